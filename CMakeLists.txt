@@ -1,0 +1,59 @@
+# seatwin: ray-traced underwater sensor simulator and digital twin.
+# Root file: project, options, dependencies, modules in layer order (lower first).
+cmake_minimum_required(VERSION 3.25)
+project(seatwin VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SEATWIN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SEATWIN_BUILD_BENCH "Build the Google Benchmark suite (make bench)" OFF)
+option(SEATWIN_WERROR "Treat compiler warnings as errors" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/tools/cmake)
+include(SeatwinDefaults)
+find_program(SEATWIN_CCACHE ccache)
+if(SEATWIN_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SEATWIN_CCACHE})
+endif()
+
+# dependencies: Debian 12 packages only (tools/install-deps.sh)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(embree 3 REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(Bullet REQUIRED CONFIGS BulletConfig-float64.cmake)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+# source revision baked into the binary (manifest.json), empty outside a git checkout
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  OUTPUT_VARIABLE SEATWIN_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+
+# modules, in layer order
+add_subdirectory(sim)
+add_subdirectory(slam)
+add_subdirectory(scenes)
+add_subdirectory(render)
+add_subdirectory(vehicle)
+add_subdirectory(sensors)
+add_subdirectory(scenarios)
+add_subdirectory(tools)
+
+if(SEATWIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SEATWIN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,80 @@
+#pragma once
+/// @file
+/// Ground-truth ray queries against a committed `scenes::Scene` (the Embree 3 adapter lives behind this
+/// interface, in render/embree_*.cpp; no Embree type appears here).
+///
+/// Frames and units: everything in the world frame W (NED), metres. Ray directions must be unit vectors, so
+/// that `distance_m` is a distance. Read-only and thread-safe after `Build` returns.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+
+#include "scenes/scene.h"
+
+namespace seatwin::render {
+
+/// A ray o + t·d, t ∈ [t_min_m, t_max_m].
+struct Ray {
+  Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dir_W = Eigen::Vector3d::UnitZ();  ///< @pre unit length
+  double t_min_m = 0.0;
+  double t_max_m = std::numeric_limits<double>::infinity();
+};
+
+/// The closest hit of a ray; `valid == false` means no return (the other fields are then unspecified).
+struct Hit {
+  bool valid = false;
+  double distance_m = 0.0;                            ///< t along the ray
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();   ///< origin + t·dir
+  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();  ///< unit geometric normal, facing the ray origin
+  int object_id = -1;
+  int material_id = -1;
+  int primitive_id = -1;  ///< triangle index within the object
+};
+
+/// The closest point of the scene surface to a query point.
+struct ClosestPoint {
+  bool valid = false;  ///< false when nothing lies within the search radius
+  double distance_m = 0.0;
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();
+  int object_id = -1;
+  int primitive_id = -1;
+};
+
+/// Options of a batch query.
+struct BatchOptions {
+  bool coherent = true;  ///< rays share an origin / direction trend (sonar fans, camera rows)
+};
+
+/// An immutable, committed acceleration structure over a scene.
+class RayScene {
+ public:
+  virtual ~RayScene() = default;
+
+  /// Builds the BVH. The scene is copied as needed; it may be destroyed afterwards.
+  /// @throws sim::InputError when the scene is degenerate in a way the tracer cannot accept.
+  static std::unique_ptr<RayScene> Build(const scenes::Scene& scene);
+
+  /// Closest hit along one ray.
+  virtual Hit Intersect(const Ray& ray) const = 0;
+
+  /// True when anything lies on the ray within [t_min_m, t_max_m].
+  virtual bool Occluded(const Ray& ray) const = 0;
+
+  /// Closest hits of many rays (same results as `Intersect` one by one, faster for coherent sets).
+  /// @pre hits.size() == rays.size()
+  virtual void IntersectBatch(std::span<const Ray> rays, std::span<Hit> hits,
+                              const BatchOptions& options = {}) const = 0;
+
+  /// Closest surface point to p_W within max_distance_m.
+  virtual ClosestPoint Closest(const Eigen::Vector3d& p_W,
+                               double max_distance_m = std::numeric_limits<double>::infinity()) const = 0;
+
+  /// The scene this was built from.
+  virtual const scenes::Scene& scene() const = 0;
+};
+
+}  // namespace seatwin::render

@@ -1,0 +1,14 @@
+# seatwin::sim — layer 0, the core: time, pose algebra, Gaussians, randomness, diagnostics, errors, and the
+# dataset records and their readers/writers (so slam/ can read a dataset without anything higher). Eigen only
+# in public headers.
+seatwin_add_module(sim
+  SOURCES
+    assert.cpp
+    time.cpp
+    pose.cpp
+    rng.cpp
+    diagnostics.cpp
+    error.cpp
+    config.cpp
+  PUBLIC_LIBS Eigen3::Eigen Threads::Threads
+  PRIVATE_LIBS nlohmann_json::nlohmann_json)

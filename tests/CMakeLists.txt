@@ -1,0 +1,31 @@
+# Tests mirror the modules. seatwin_add_test(name SOURCES ... LIBS ... LABELS unit|integration).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(seatwin_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  seatwin_set_target_defaults(${name})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
+  gtest_discover_tests(${name}
+    PROPERTIES LABELS "${T_LABELS}"
+    ENVIRONMENT "SEATWIN_SOURCE_DIR=${PROJECT_SOURCE_DIR};SEATWIN_BINARY=$<TARGET_FILE:seatwin>"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(sim)
+add_subdirectory(slam)
+add_subdirectory(scenes)
+add_subdirectory(render)
+add_subdirectory(vehicle)
+add_subdirectory(sensors)
+add_subdirectory(scenarios)
+add_subdirectory(integration)
+
+# the layering check: lower modules never include higher ones; slam/ includes only sim/
+add_test(NAME layering COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering PROPERTIES LABELS unit)

@@ -1,0 +1,7 @@
+seatwin_add_test(sim_test
+  SOURCES
+    time_test.cpp
+    pose_test.cpp
+    rng_test.cpp
+    diagnostics_test.cpp
+  LIBS seatwin::sim)

@@ -1,0 +1,14 @@
+# tools/: the `seatwin` executable. Each command family has its own cmd_*.cpp (see seatwin/command.h).
+add_executable(seatwin
+  seatwin/main.cpp
+  seatwin/progress.cpp
+  seatwin/cmd_run.cpp
+  seatwin/cmd_scene.cpp
+  seatwin/cmd_laser.cpp
+  seatwin/cmd_slam.cpp
+  seatwin/cmd_mbes.cpp
+  seatwin/cmd_vehicle.cpp)
+seatwin_set_target_defaults(seatwin)
+target_compile_definitions(seatwin PRIVATE SEATWIN_VERSION="${PROJECT_VERSION}" SEATWIN_GIT_REV="${SEATWIN_GIT_REV}")
+target_link_libraries(seatwin PRIVATE seatwin::scenarios seatwin::slam seatwin::sensors seatwin::vehicle
+  seatwin::render seatwin::scenes seatwin::sim CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages seatwin needs to build and test (apt-get only, idempotent).
+# Usage: tools/install-deps.sh [--bench]   (--bench adds the benchmark-only packages, e.g. Open3D)
+set -euo pipefail
+
+pkgs=(
+  build-essential cmake pkg-config git
+  libeigen3-dev
+  libembree-dev
+  libopenexr-dev
+  libopenimageio-dev
+  libtinygltf-dev nlohmann-json3-dev libstb-dev
+  libbullet-dev
+  libyaml-cpp-dev
+  libcli11-dev
+  libceres-dev
+  libtbb-dev
+  libgtest-dev libgmock-dev
+  python3-numpy python3-matplotlib
+)
+bench_pkgs=(libbenchmark-dev libopen3d-dev)
+
+if [[ "${1:-}" == "--bench" ]]; then pkgs+=("${bench_pkgs[@]}"); fi
+
+# only call apt-get when something is missing, so repeated runs are fast and offline-safe
+missing=()
+for p in "${pkgs[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install-deps: all ${#pkgs[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

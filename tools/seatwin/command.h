@@ -1,0 +1,25 @@
+#pragma once
+/// @file
+/// How the `seatwin` executable is assembled: each command family registers its subcommands on the
+/// top-level app (and on the shared `bench` subcommand) from its own cmd_*.cpp.
+///
+/// Exit codes: 0 success, 1 a run completed but an expectation failed, 2 bad input (sim::InputError,
+/// thrown from a callback and caught in main), 3 an internal error.
+
+#include <CLI/CLI.hpp>
+
+namespace seatwin::tools {
+
+/// Shared state of one invocation; a callback sets `exit_code` when it should not be 0.
+struct CommandContext {
+  int exit_code = 0;
+};
+
+void RegisterRunCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);      // cmd_run.cpp
+void RegisterSceneCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);    // cmd_scene.cpp
+void RegisterLaserCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);    // cmd_laser.cpp
+void RegisterSlamCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);     // cmd_slam.cpp
+void RegisterMbesCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);     // cmd_mbes.cpp
+void RegisterVehicleCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);  // cmd_vehicle.cpp
+
+}  // namespace seatwin::tools
