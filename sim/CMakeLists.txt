@@ -10,5 +10,6 @@ seatwin_add_module(sim
     diagnostics.cpp
     error.cpp
     config.cpp
+    dataset.cpp
   PUBLIC_LIBS Eigen3::Eigen Threads::Threads
   PRIVATE_LIBS nlohmann_json::nlohmann_json)

@@ -60,3 +60,11 @@ struct PoseConfig {
 };
 
 }  // namespace seatwin::sim
+
+namespace seatwin::sim {
+
+/// Marks a string field as a path to an input file: the loader resolves it relative to the scenario
+/// file's folder (absolute paths stay) and reports a missing file as a located error.
+struct FileRef {};
+
+}  // namespace seatwin::sim

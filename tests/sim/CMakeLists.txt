@@ -4,4 +4,5 @@ seatwin_add_test(sim_test
     pose_test.cpp
     rng_test.cpp
     diagnostics_test.cpp
+    dataset_test.cpp
   LIBS seatwin::sim)
