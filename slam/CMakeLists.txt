@@ -1,4 +1,6 @@
-# seatwin::slam — placeholder until the module's sources land (its owner replaces this file).
-add_library(seatwin_slam INTERFACE)
-add_library(seatwin::slam ALIAS seatwin_slam)
-target_link_libraries(seatwin_slam INTERFACE seatwin::sim)
+# seatwin::slam — see README.md in this folder. Depends on the core (sim) and Eigen only.
+seatwin_add_module(slam
+  SOURCES
+    dr_models.cpp
+    dr_ekf.cpp
+  PUBLIC_LIBS seatwin::sim Eigen3::Eigen)

@@ -1,1 +1,7 @@
-# tests for slam
+# tests for slam (fixtures: analytic seabed, simulated multibeam and navigation, in slam_fixtures.*)
+seatwin_add_test(slam_test
+  SOURCES
+    slam_fixtures.cpp
+    dr_models_test.cpp
+    dr_ekf_test.cpp
+  LIBS seatwin::slam)
