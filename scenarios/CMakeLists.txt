@@ -1,8 +1,12 @@
 # seatwin::scenarios — layer 4: the scenario schema, strict YAML loading/saving (yaml-cpp, private), the run loop.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/default.yaml SEATWIN_DEFAULT_SCENARIO)
+configure_file(embedded_default.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS default.yaml)
 seatwin_add_module(scenarios
   SOURCES
     yaml_archive.cpp
     scenario.cpp
     runner.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp
   PUBLIC_LIBS seatwin::sensors seatwin::vehicle seatwin::slam seatwin::render seatwin::scenes seatwin::sim
   PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)

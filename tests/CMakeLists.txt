@@ -11,10 +11,10 @@ function(seatwin_add_test name)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
-  gtest_discover_tests(${name}
-    PROPERTIES LABELS "${T_LABELS}"
-    ENVIRONMENT "SEATWIN_SOURCE_DIR=${PROJECT_SOURCE_DIR};SEATWIN_BINARY=$<TARGET_FILE:seatwin>"
-    DISCOVERY_TIMEOUT 60)
+  # where the sources and the seatwin executable are (environment variables of the same names override)
+  target_compile_definitions(${name} PRIVATE SEATWIN_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SEATWIN_TEST_BINARY="$<TARGET_FILE:seatwin>")
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(sim)

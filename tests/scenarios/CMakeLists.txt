@@ -1,1 +1,5 @@
-# tests for scenarios
+seatwin_add_test(scenarios_test
+  SOURCES
+    scenario_test.cpp
+    yaml_archive_test.cpp
+  LIBS seatwin::scenarios yaml-cpp)

@@ -1,8 +1,132 @@
 // Commands: run, validate, version.
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+
+#include "scenarios/runner.h"
+#include "scenarios/scenario.h"
+#include "sim/dataset.h"
 #include "tools/seatwin/command.h"
+#include "tools/seatwin/progress.h"
 
 namespace seatwin::tools {
 
-void RegisterRunCommands(CLI::App& /*app*/, CLI::App& /*bench*/, CommandContext& /*ctx*/) {}
+namespace {
+
+std::string UtcNow() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string XmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// JUnit XML: one testcase per expectation
+std::string JUnitXml(const std::string& suite, const std::vector<scenarios::ExpectationResult>& results) {
+  int failures = 0;
+  for (const auto& r : results) failures += !r.passed;
+  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  x += "<testsuite name=\"" + XmlEscape(suite) + "\" tests=\"" + std::to_string(results.size()) + "\" failures=\"" +
+       std::to_string(failures) + "\">\n";
+  for (const auto& r : results) {
+    x += "  <testcase classname=\"" + XmlEscape(suite) + "\" name=\"" + XmlEscape(r.expectation.metric) + "\"";
+    if (r.passed) {
+      x += "/>\n";
+    } else {
+      x += ">\n    <failure message=\"" + XmlEscape(r.message) + "\"/>\n  </testcase>\n";
+    }
+  }
+  x += "</testsuite>\n";
+  return x;
+}
+
+}  // namespace
+
+void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx) {
+  // seatwin run [SCENARIO.yaml] --out DIR
+  struct RunArgs {
+    std::string scenario;
+    std::string out;
+    std::uint64_t seed = 0;
+    int threads = 1;
+    bool quiet = false;
+    std::string junit;
+  };
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand("run", "Run a scenario (the embedded default without a file) into a run directory");
+  run->add_option("scenario", args->scenario, "Scenario YAML file (default: the embedded default scenario)");
+  run->add_option("--out", args->out, "Run directory to create")->required();
+  CLI::Option* seed_opt = run->add_option("--seed", args->seed, "Override the scenario's random_seed");
+  run->add_option("--threads", args->threads, "Worker threads (results are identical for any count)")
+      ->check(CLI::Range(1, 256));
+  run->add_flag("--quiet", args->quiet, "No progress output");
+  run->add_option("--junit", args->junit, "Write the expectation results as JUnit XML to this file");
+  run->callback([args, seed_opt, &ctx] {
+    const scenarios::Scenario scenario =
+        args->scenario.empty() ? scenarios::DefaultScenario() : scenarios::LoadScenarioFile(args->scenario);
+    Progress progress(args->quiet);
+    scenarios::RunOptions options;
+    options.out_dir = args->out;
+    if (seed_opt->count() > 0) options.seed = args->seed;
+    options.threads = args->threads;
+    options.seatwin_version = SEATWIN_VERSION;
+    options.source_revision = SEATWIN_GIT_REV;
+    options.created_utc = UtcNow();
+    options.progress = [&progress](double f, const std::string& stage) { progress.Update(f, stage); };
+    sim::Diagnostics diagnostics;
+    const scenarios::RunResult result = scenarios::Run(scenario, options, &diagnostics);
+    progress.Finish();
+    if (!args->junit.empty()) sim::WriteFile(args->junit, JUnitXml(scenario.name, result.expectations));
+    if (!args->quiet) {
+      for (const auto& [kind, count] : diagnostics.Counts())
+        std::fprintf(stderr, "seatwin: warning %s ×%lld\n", kind.c_str(), static_cast<long long>(count));
+      if (!result.expectations.empty()) {
+        std::printf("%-6s %s\n", "result", "expectation");
+        for (const auto& e : result.expectations)
+          std::printf("%-6s %s\n", e.passed ? "PASS" : "FAIL", e.message.c_str());
+      }
+    }
+    std::printf("run written to %s\n", std::filesystem::absolute(result.run_dir).string().c_str());
+    if (!result.all_expectations_passed()) ctx.exit_code = 1;
+  });
+
+  // seatwin validate FILE
+  auto validate_file = std::make_shared<std::string>();
+  CLI::App* validate = app.add_subcommand("validate", "Check a scenario file without running it");
+  validate->add_option("file", *validate_file, "Scenario YAML file")->required();
+  validate->callback([validate_file] {
+    const scenarios::Scenario s = scenarios::LoadScenarioFile(*validate_file);
+    std::printf("%s: valid (scenario '%s', seed %llu)\n", validate_file->c_str(), s.name.c_str(),
+                static_cast<unsigned long long>(s.random_seed));
+  });
+
+  // seatwin scenario print-default
+  CLI::App* print_default = app.add_subcommand("default-scenario", "Print the embedded default scenario, resolved");
+  print_default->callback([] { std::fputs(scenarios::SaveScenario(scenarios::DefaultScenario()).c_str(), stdout); });
+
+  // seatwin version
+  CLI::App* version = app.add_subcommand("version", "Print the version and source revision");
+  version->callback([] {
+    std::printf("seatwin %s%s%s\n", SEATWIN_VERSION, std::string(SEATWIN_GIT_REV).empty() ? "" : " (",
+                std::string(SEATWIN_GIT_REV).empty() ? "" : (std::string(SEATWIN_GIT_REV) + ")").c_str());
+  });
+}
 
 }  // namespace seatwin::tools

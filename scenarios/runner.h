@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// The run loop: scenario → run directory (docs/dataset.md). One screen of stages:
+///   1 build the world and its ray scene      4 run the estimators (dead reckoning, SLAM)
+///   2 fly the mission through the dynamics   5 evaluate against truth, check expectations
+///   3 sample every sensor on its schedule    6 write the manifest and commit the run atomically
+///
+/// Threads only change speed: every random draw is a pure function of (seed, stream, index), and parallel
+/// work writes results by index, so a run is byte-identical at any thread count.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scenarios/scenario.h"
+#include "sim/diagnostics.h"
+
+namespace seatwin::scenarios {
+
+/// Called with the fraction done in [0, 1] and the current stage's name (for a progress bar).
+using ProgressFn = std::function<void(double fraction, const std::string& stage)>;
+
+struct RunOptions {
+  std::filesystem::path out_dir;            ///< the finished run lands here (written as <out>.partial first)
+  std::optional<std::uint64_t> seed;        ///< overrides scenario.random_seed
+  int threads = 1;                          ///< worker threads (≥ 1)
+  std::string seatwin_version;              ///< recorded in manifest.json
+  std::string source_revision;              ///< recorded in manifest.json
+  std::string created_utc;                  ///< timestamp recorded in manifest.json
+  ProgressFn progress;                      ///< optional
+};
+
+/// The outcome of one expectation.
+struct ExpectationResult {
+  Expectation expectation;
+  bool passed = false;
+  bool metric_missing = false;
+  double value = 0.0;
+  std::string message;  ///< e.g. "slam.ate_rmse_m = 0.41 < 0.6 × dr.ate_rmse_m = 0.52"
+};
+
+struct RunResult {
+  std::filesystem::path run_dir;
+  std::map<std::string, double> metrics;
+  std::vector<ExpectationResult> expectations;
+  bool all_expectations_passed() const {
+    for (const auto& e : expectations)
+      if (!e.passed) return false;
+    return true;
+  }
+};
+
+/// Runs a scenario end to end and commits its run directory.
+/// @throws sim::InputError for bad input discovered while setting up (assets, impossible configs).
+RunResult Run(const Scenario& scenario, const RunOptions& options, sim::Diagnostics* diagnostics);
+
+/// Checks expectations against a metrics map (pure; used by Run and by `seatwin eval`).
+std::vector<ExpectationResult> CheckExpectations(const std::vector<Expectation>& expect,
+                                                 const std::map<std::string, double>& metrics);
+
+}  // namespace seatwin::scenarios

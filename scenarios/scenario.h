@@ -1,0 +1,92 @@
+#pragma once
+/// @file
+/// The scenario schema: one plain struct describing a run, loaded strictly from YAML (see docs/scenarios.md).
+///
+///     schema_version: 1          # mandatory
+///     random_seed: 42            # mandatory: the only source of entropy of the run
+///     name: pockmarks_survey
+///     duration_s: 600
+///     world:    {...}            # scenes::WorldConfig
+///     vehicle:  {...}            # vehicle model, controllers, mission, current
+///     sensors:  {dvl: {...}, ahrs: {...}, depth: {...}, usbl: {...}, mbes: {...}}
+///     slam:     {...}
+///     expect:   [{metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.6}, ...]
+///
+/// Load → save → load gives an equal Scenario; the saved form (`scenario.resolved.yaml`) spells out every
+/// default so an old run stays reproducible when defaults change.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/config.h"
+
+namespace seatwin::scenarios {
+
+/// The schema version this build reads and writes.
+inline constexpr int kSchemaVersion = 1;
+
+/// A pass/fail condition on a metric of metrics.json, checked at the end of a run.
+/// Passes when metric < below (if set), metric > above (if set), and
+/// metric < ratio · metrics[below_ratio_of] (if below_ratio_of is set).
+struct Expectation {
+  std::string metric;                 ///< key of metrics.json, e.g. "slam.ate_rmse_m"
+  std::optional<double> below;        ///< metric must be strictly below this
+  std::optional<double> above;        ///< metric must be strictly above this
+  std::string below_ratio_of;         ///< another metric key ("" = unused)
+  double ratio = 1.0;                 ///< with below_ratio_of: metric < ratio · other
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("metric", &metric);
+    a->Visit("below", &below);
+    a->Visit("above", &above);
+    a->Visit("below_ratio_of", &below_ratio_of);
+    a->Visit("ratio", &ratio, sim::Range{0.0, 1e9});
+  }
+  bool operator==(const Expectation&) const = default;
+};
+
+struct Scenario {
+  int schema_version = kSchemaVersion;
+  std::uint64_t random_seed = 0;
+  std::string name = "unnamed";
+  std::string description;
+  double duration_s = 60.0;          ///< simulated time (s)
+  double truth_rate_hz = 100.0;      ///< dynamics and truth-recording rate (Hz)
+  std::vector<Expectation> expect;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("schema_version", &schema_version, sim::Range{kSchemaVersion, kSchemaVersion});
+    a->Visit("random_seed", &random_seed);
+    a->Visit("name", &name);
+    a->Visit("description", &description);
+    a->Visit("duration_s", &duration_s, sim::Range{0.0, 1e7});
+    a->Visit("truth_rate_hz", &truth_rate_hz, sim::Range{1.0, 10000.0});
+    a->Visit("expect", &expect);
+  }
+  bool operator==(const Scenario&) const = default;
+};
+
+/// Loads and validates a scenario file. Referenced files resolve relative to its folder.
+/// @throws sim::InputError (syntax errors, unknown keys, wrong types, out-of-range values, missing
+///         mandatory keys or referenced files), naming file:line:col and the key path.
+Scenario LoadScenarioFile(const std::filesystem::path& path);
+
+/// Loads a scenario from YAML text; `file_for_errors` names it in messages, `base_dir` resolves files.
+Scenario LoadScenarioString(const std::string& yaml, const std::string& file_for_errors,
+                            const std::filesystem::path& base_dir);
+
+/// The resolved YAML of a scenario (every field, defaults included).
+std::string SaveScenario(const Scenario& scenario);
+
+/// The embedded default scenario (scenarios/default.yaml, compiled into the binary).
+Scenario DefaultScenario();
+
+/// The YAML text of the embedded default scenario.
+const char* DefaultScenarioYaml();
+
+}  // namespace seatwin::scenarios

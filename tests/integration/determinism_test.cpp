@@ -1,0 +1,34 @@
+// Same scenario and seed → byte-identical run directories, at 1 and 2 threads (manifest timestamp aside).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "test_utils/cli.h"
+
+namespace seatwin::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// every short scenario runs through this check ("" = the embedded default)
+class Determinism : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Determinism, SameSeedSameBytesAtAnyThreadCount) {
+  const std::string scenario = GetParam().empty() ? "" : (SourceDir() / GetParam()).string();
+  const std::string tag = GetParam().empty() ? "default" : fs::path(GetParam()).stem().string();
+  const fs::path dir = FreshTempDir("determinism_" + tag);
+  std::string out;
+  ASSERT_EQ(RunSeatwin("run " + scenario + " --quiet --threads 1 --out " + (dir / "a").string(), &out), 0) << out;
+  ASSERT_EQ(RunSeatwin("run " + scenario + " --quiet --threads 2 --out " + (dir / "b").string(), &out), 0) << out;
+  ASSERT_EQ(RunSeatwin("run " + scenario + " --quiet --threads 1 --out " + (dir / "c").string(), &out), 0) << out;
+  EXPECT_EQ(DiffRunDirs(dir / "a", dir / "b"), std::vector<std::string>{});
+  EXPECT_EQ(DiffRunDirs(dir / "a", dir / "c"), std::vector<std::string>{});
+  // a different seed must change something (the check can fail)
+  ASSERT_EQ(RunSeatwin("run " + scenario + " --quiet --seed 7 --out " + (dir / "d").string(), &out), 0) << out;
+  EXPECT_FALSE(DiffRunDirs(dir / "a", dir / "d").empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(ShortScenarios, Determinism, ::testing::Values(std::string("")));
+
+}  // namespace
+}  // namespace seatwin::test

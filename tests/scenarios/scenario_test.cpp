@@ -1,0 +1,60 @@
+#include "scenarios/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include "sim/error.h"
+
+namespace seatwin::scenarios {
+namespace {
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    LoadScenarioString(yaml, "s.yaml", ".");
+  } catch (const sim::InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Scenario, MandatoryKeys) {
+  EXPECT_EQ(ErrorOf("random_seed: 1\n"),
+            "s.yaml:1:1: key 'schema_version': expected the mandatory key 'schema_version', found nothing");
+  EXPECT_EQ(ErrorOf("schema_version: 1\n"),
+            "s.yaml:1:1: key 'random_seed': expected the mandatory key 'random_seed', found nothing");
+  EXPECT_EQ(ErrorOf("schema_version: 2\nrandom_seed: 1\n"),
+            "s.yaml:1:17: key 'schema_version': expected a value in [1, 1], found '2'");
+  EXPECT_EQ(ErrorOf("- a\n- b\n"),
+            "s.yaml:1:1: expected a mapping with schema_version and random_seed, found a list of 2 items");
+}
+
+TEST(Scenario, DefaultLoadsAndRoundTrips) {
+  const Scenario s = DefaultScenario();
+  EXPECT_EQ(s.schema_version, kSchemaVersion);
+  EXPECT_EQ(s.random_seed, 42u);
+  const Scenario back = LoadScenarioString(SaveScenario(s), "resolved.yaml", ".");
+  EXPECT_EQ(back, s);
+  EXPECT_EQ(SaveScenario(back), SaveScenario(s));
+}
+
+TEST(Scenario, ExpectationsRoundTrip) {
+  const Scenario s = LoadScenarioString(
+      "schema_version: 1\nrandom_seed: 3\nexpect:\n  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, "
+      "ratio: 0.6}\n  - {metric: slam.cells, below: 1000}\n",
+      "s.yaml", ".");
+  ASSERT_EQ(s.expect.size(), 2u);
+  EXPECT_EQ(s.expect[0].ratio, 0.6);
+  EXPECT_EQ(*s.expect[1].below, 1000.0);
+  EXPECT_EQ(LoadScenarioString(SaveScenario(s), "r.yaml", "."), s);
+}
+
+TEST(Scenario, MissingFileIsAnInputError) {
+  try {
+    LoadScenarioFile("/nonexistent/seatwin.yaml");
+    FAIL();
+  } catch (const sim::InputError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/seatwin.yaml: cannot open file for reading");
+  }
+}
+
+}  // namespace
+}  // namespace seatwin::scenarios
