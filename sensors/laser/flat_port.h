@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// A flat viewport: two parallel interfaces (inside medium | glass | outside medium) in the sensor frame
+/// (the camera frame C of the laser scanner), after Palomer Ch.4 §4.1.3–4.1.4 (Ω = {π, t}) and
+/// PHYSICS.md §1.3.
+///
+/// Geometry: unit normal n pointing from the inside (air, where the camera and laser are) to the outside
+/// (water). The inner interface π₀ is {p : n·p = inner_offset_m}, the outer π₁ {p : n·p = inner_offset_m +
+/// thickness_m}. Indices n_a (inside), n_g (glass), n_w (outside); the in-air mode of the scanner simply
+/// sets n_w = n_a.
+
+#include <Eigen/Core>
+
+#include "sensors/laser/optics.h"
+
+namespace seatwin::sensors::laser {
+
+/// Physical description of a flat port (frame C, metres, dimensionless indices).
+struct FlatPortGeometry {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, inside → outside
+  double inner_offset_m = 0.01;                       ///< n·p of the inner interface π₀
+  double thickness_m = 0.01;                          ///< glass thickness t (> 0)
+  double n_inside = 1.0003;                           ///< air
+  double n_glass = 1.49;                              ///< PMMA
+  double n_outside = 1.34;                            ///< sea water at 532 nm
+};
+
+/// Result of tracing a ray from the inside through both interfaces.
+struct PortTrace {
+  bool valid = false;          ///< false: misses the port (parallel / backwards) or total internal reflection
+  bool tir = false;            ///< true when a refraction was totally reflected
+  Eigen::Vector3d inner_point = Eigen::Vector3d::Zero();  ///< hit on π₀
+  Ray3 glass;                  ///< the ray inside the glass, from inner_point
+  Ray3 outside;                ///< the ray in the outside medium, from the hit on π₁
+};
+
+/// Result of the forward (point → inside direction) solve.
+struct PortProjection {
+  bool valid = false;       ///< false: the point is not beyond the outer interface
+  Eigen::Vector3d dir_inside = Eigen::Vector3d::UnitZ();  ///< unit direction leaving the centre, inside
+  Eigen::Vector3d outer_point = Eigen::Vector3d::Zero();  ///< where the path crosses π₁ (water side)
+  double invariant = 0.0;   ///< the Snell invariant s = n_k·sin θ_k
+  int iterations = 0;       ///< Halley iterations used (≤ 6)
+  double residual_m = 0.0;  ///< |F(s)| at the end (radial miss, metres)
+};
+
+/// A flat port with its derived planes. Immutable, cheap to copy.
+class FlatPort {
+ public:
+  explicit FlatPort(const FlatPortGeometry& geometry);
+
+  const FlatPortGeometry& geometry() const { return g_; }
+  Plane3 inner_plane() const { return {g_.normal, g_.inner_offset_m}; }
+  Plane3 outer_plane() const { return {g_.normal, g_.inner_offset_m + g_.thickness_m}; }
+
+  /// Traces a ray that starts inside (n·origin < inner offset) through π₀ and π₁ with vector Snell.
+  PortTrace TraceOut(const Ray3& inside) const;
+
+  /// The inside direction from `centre` whose refracted path reaches the outside point `p` (both frame C).
+  ///
+  /// Solves the Snell invariant (PHYSICS.md §1.3): with z = n·(p − c), ρ the radial distance, D the axial
+  /// distance from c to π₀ and W = z − D − t the water leg,
+  ///   F(s) = D·s/√(n_a²−s²) + t·s/√(n_g²−s²) + W·s/√(n_w²−s²) − ρ = 0,  s ∈ [0, min n_k).
+  /// F is strictly increasing and convex, so Halley's method from the all-water upper bracket, safeguarded
+  /// by the pinhole lower bracket, converges monotonically; at most 6 iterations.
+  /// @pre centre inside (n·c < inner offset).
+  PortProjection ProjectInward(const Eigen::Vector3d& centre, const Eigen::Vector3d& p) const;
+
+  /// Baseline for the benchmark only: the same projection by Gauss–Newton on the 2-D tangent of the
+  /// inside direction with central-difference Jacobians (4 extra traces per iteration, COLMAP FLATPORT
+  /// style), stopping when the step falls below 1e-12 (at most 100 iterations).
+  PortProjection ProjectInwardGaussNewton(const Eigen::Vector3d& centre, const Eigen::Vector3d& p) const;
+
+ private:
+  FlatPortGeometry g_;
+  Plane3 inner_, outer_;
+};
+
+}  // namespace seatwin::sensors::laser

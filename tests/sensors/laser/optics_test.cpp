@@ -1,0 +1,168 @@
+// Closed-form checks of the optical primitives, the flat port, the pinhole and the refractive camera.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sensors/laser/flat_port.h"
+#include "sensors/laser/optics.h"
+#include "sensors/laser/pinhole.h"
+#include "sensors/laser/refractive_camera.h"
+
+namespace seatwin::sensors::laser {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+TEST(Refract, SnellClosedFormAtEachAngle) {
+  const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  for (double th : {0.0, 10.0, 30.0, 45.0, 60.0, 85.0}) {
+    const Eigen::Vector3d d(std::sin(th * kDeg), 0.0, std::cos(th * kDeg));
+    const Refraction r = Refract(d, n, 1.0003, 1.49);
+    ASSERT_TRUE(r.transmitted);
+    // n1 sin θ1 = n2 sin θ2, the transmitted ray stays in the plane of incidence, unit length
+    const double sin_t = std::hypot(r.dir.x(), r.dir.y());
+    EXPECT_NEAR(1.0003 * std::sin(th * kDeg), 1.49 * sin_t, 1e-14);
+    EXPECT_NEAR(r.dir.y(), 0.0, 1e-15);
+    EXPECT_NEAR(r.dir.norm(), 1.0, 1e-15);
+    EXPECT_GT(r.dir.z(), 0.0);
+  }
+}
+
+TEST(Refract, NormalOrientationDoesNotMatter) {
+  const Eigen::Vector3d d = Eigen::Vector3d(0.3, -0.2, 0.9).normalized();
+  const Eigen::Vector3d n = Eigen::Vector3d(0.1, 0.05, 1.0).normalized();
+  const Refraction a = Refract(d, n, 1.49, 1.34), b = Refract(d, -n, 1.49, 1.34);
+  EXPECT_LT((a.dir - b.dir).norm(), 1e-15);
+}
+
+TEST(Refract, TotalInternalReflectionIsData) {
+  const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  const double critical = std::asin(1.34 / 1.49);
+  const Eigen::Vector3d below(std::sin(critical - 1e-6), 0.0, std::cos(critical - 1e-6));
+  const Eigen::Vector3d above(std::sin(critical + 1e-6), 0.0, std::cos(critical + 1e-6));
+  EXPECT_TRUE(Refract(below, n, 1.49, 1.34).transmitted);
+  const Refraction r = Refract(above, n, 1.49, 1.34);
+  EXPECT_FALSE(r.transmitted);
+  // the reported direction is the mirror reflection
+  EXPECT_LT((r.dir - Reflect(above, n)).norm(), 1e-15);
+}
+
+TEST(Reflect, LawOfReflection) {
+  const Eigen::Vector3d m = Eigen::Vector3d(0.2, -0.4, 1.0).normalized();
+  const Eigen::Vector3d d = Eigen::Vector3d(1.0, 0.3, -0.5).normalized();
+  const Eigen::Vector3d r = Reflect(d, m);
+  // equal angles, coplanar with d and m, unit length
+  EXPECT_NEAR(r.dot(m), -d.dot(m), 1e-15);
+  EXPECT_NEAR(r.dot(d.cross(m)), 0.0, 1e-15);
+  EXPECT_NEAR(r.norm(), 1.0, 1e-15);
+}
+
+FlatPortGeometry Port() {
+  return {.normal = Eigen::Vector3d(0.05, -0.03, 1.0).normalized(), .inner_offset_m = 0.012,
+          .thickness_m = 0.015, .n_inside = 1.0003, .n_glass = 1.49, .n_outside = 1.34};
+}
+
+TEST(FlatPort, SnellInvariantAndParallelShiftInAir) {
+  const FlatPort port(Port());
+  const Ray3 in{Eigen::Vector3d::Zero(), Eigen::Vector3d(0.3, 0.2, 1.0).normalized()};
+  const PortTrace tr = port.TraceOut(in);
+  ASSERT_TRUE(tr.valid);
+  const Eigen::Vector3d n = port.geometry().normal;
+  auto sin_of = [&](const Eigen::Vector3d& d) { return d.cross(n).norm(); };
+  EXPECT_NEAR(1.0003 * sin_of(in.dir), 1.49 * sin_of(tr.glass.dir), 1e-14);
+  EXPECT_NEAR(1.49 * sin_of(tr.glass.dir), 1.34 * sin_of(tr.outside.dir), 1e-14);
+  EXPECT_NEAR(port.outer_plane().SignedDistance(tr.outside.origin), 0.0, 1e-15);
+  // in air both sides have the same index: the outgoing ray is parallel to the incoming one
+  FlatPortGeometry g = Port();
+  g.n_outside = g.n_inside;
+  const PortTrace air = FlatPort(g).TraceOut(in);
+  ASSERT_TRUE(air.valid);
+  EXPECT_LT((air.outside.dir - in.dir).norm(), 1e-15);
+}
+
+TEST(FlatPort, ForwardSolveRoundTripAndIterations) {
+  const FlatPort port(Port());
+  int worst_it = 0;
+  double worst_miss = 0.0;
+  for (double ax = -0.6; ax <= 0.6; ax += 0.1)
+    for (double ay = -0.5; ay <= 0.5; ay += 0.1) {
+      const Ray3 in{Eigen::Vector3d::Zero(), Eigen::Vector3d(ax, ay, 1.0).normalized()};
+      const PortTrace tr = port.TraceOut(in);
+      ASSERT_TRUE(tr.valid);
+      for (double range : {0.05, 0.5, 3.0}) {
+        const Eigen::Vector3d p = tr.outside.At(range);
+        const PortProjection pp = port.ProjectInward(Eigen::Vector3d::Zero(), p);
+        ASSERT_TRUE(pp.valid);
+        worst_it = std::max(worst_it, pp.iterations);
+        worst_miss = std::max(worst_miss, (pp.dir_inside - in.dir).norm());
+        EXPECT_LT((pp.outer_point - tr.outside.origin).norm(), 1e-12);
+      }
+    }
+  EXPECT_LE(worst_it, 6);
+  EXPECT_LT(worst_miss, 1e-13);
+}
+
+TEST(FlatPort, GaussNewtonBaselineAgrees) {
+  const FlatPort port(Port());
+  const Ray3 in{Eigen::Vector3d::Zero(), Eigen::Vector3d(0.4, -0.3, 1.0).normalized()};
+  const Eigen::Vector3d p = port.TraceOut(in).outside.At(0.8);
+  const PortProjection gn = port.ProjectInwardGaussNewton(Eigen::Vector3d::Zero(), p);
+  ASSERT_TRUE(gn.valid);
+  EXPECT_LT((gn.dir_inside - in.dir).norm(), 1e-10);
+  EXPECT_GT(gn.iterations, 1);
+}
+
+TEST(FlatPort, RejectsPointsInsideThePort) {
+  const FlatPort port(Port());
+  EXPECT_FALSE(port.ProjectInward(Eigen::Vector3d::Zero(), {0.0, 0.0, 0.015}).valid);
+}
+
+TEST(Pinhole, UndistortInvertsDistort) {
+  const Pinhole cam({.width_px = 1920, .height_px = 1200, .fx_px = 1900, .fy_px = 1890, .cx_px = 960.2,
+                     .cy_px = 601.1, .k1 = -0.12, .k2 = 0.05, .k3 = -0.01, .p1 = 3e-4, .p2 = -2e-4});
+  for (double x = -0.5; x <= 0.5; x += 0.05)
+    for (double y = -0.35; y <= 0.35; y += 0.05) {
+      const Eigen::Vector2d xy(x, y);
+      bool ok = false;
+      const Eigen::Vector2d back = cam.FromPixel(cam.ToPixel(xy), &ok);
+      ASSERT_TRUE(ok);
+      EXPECT_LT((back - xy).norm(), 1e-14);
+    }
+}
+
+TEST(Pinhole, DistortionJacobianMatchesFiniteDifferences) {
+  const Pinhole cam({.k1 = -0.12, .k2 = 0.05, .k3 = -0.01, .p1 = 3e-4, .p2 = -2e-4});
+  const Eigen::Vector2d xy(0.31, -0.22);
+  Eigen::Matrix2d J;
+  cam.Distort(xy, &J);
+  for (int k = 0; k < 2; ++k) {
+    Eigen::Vector2d h = Eigen::Vector2d::Zero();
+    h[k] = 1e-6;
+    const Eigen::Vector2d fd = (cam.Distort(xy + h) - cam.Distort(xy - h)) / 2e-6;
+    EXPECT_LT((fd - J.col(k)).norm(), 1e-8);
+  }
+}
+
+TEST(RefractiveCamera, PixelRayPointPixelRoundTripBelow1e9px) {
+  const RefractiveCamera cam({.width_px = 1920, .height_px = 1200, .fx_px = 1900, .fy_px = 1900,
+                              .cx_px = 959.5, .cy_px = 599.5, .k1 = -0.05, .k2 = 0.02, .p1 = 1e-4,
+                              .p2 = -1e-4},
+                             Port());
+  double worst = 0.0;
+  for (double u = 0.0; u < 1920.0; u += 97.3)
+    for (double v = 0.0; v < 1200.0; v += 71.1) {
+      const CameraRay ray = cam.PixelToWaterRay({u, v});
+      ASSERT_TRUE(ray.valid);
+      for (double range : {0.1, 1.0, 4.0}) {
+        const CameraProjection pr = cam.Project(ray.water.At(range));
+        ASSERT_TRUE(pr.valid);
+        EXPECT_TRUE(pr.in_image);
+        EXPECT_LE(pr.iterations, 6);
+        worst = std::max(worst, (pr.uv_px - Eigen::Vector2d(u, v)).norm());
+      }
+    }
+  EXPECT_LT(worst, 1e-9);
+}
+
+}  // namespace
+}  // namespace seatwin::sensors::laser
