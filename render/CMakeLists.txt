@@ -1,4 +1,7 @@
-# seatwin::render — placeholder until the module's sources land (its owner replaces this file).
-add_library(seatwin_render INTERFACE)
-add_library(seatwin::render ALIAS seatwin_render)
-target_link_libraries(seatwin_render INTERFACE seatwin::sim)
+# seatwin::render — ray queries over a committed scene (Embree 3, private), the preview camera and image
+# output. See README.md in this folder.
+seatwin_add_module(render
+  SOURCES
+    embree_ray_scene.cpp
+  PUBLIC_LIBS seatwin::scenes seatwin::sim Eigen3::Eigen
+  PRIVATE_LIBS embree)

@@ -7,6 +7,7 @@
 /// that `distance_m` is a distance. Read-only and thread-safe after `Build` returns.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -44,9 +45,19 @@ struct ClosestPoint {
   int primitive_id = -1;
 };
 
+/// How a batch is handed to the tracer. `kAuto` is what sensors use; the others exist so that
+/// `seatwin bench rays` can measure each (see docs/scenes.md for the figures that chose `kAuto`).
+enum class BatchKernel {
+  kAuto,     ///< kPacket16 for coherent batches, kSingle otherwise (measured fastest on this Embree)
+  kSingle,   ///< one single-ray query per ray (rtcIntersect1)
+  kStream,   ///< ray streams of 256 (rtcIntersect1M, coherent flag from `coherent`)
+  kPacket16  ///< SIMD packets of 16 consecutive rays (rtcIntersect16)
+};
+
 /// Options of a batch query.
 struct BatchOptions {
   bool coherent = true;  ///< rays share an origin / direction trend (sonar fans, camera rows)
+  BatchKernel kernel = BatchKernel::kAuto;
 };
 
 /// An immutable, committed acceleration structure over a scene.
@@ -57,6 +68,11 @@ class RayScene {
   /// Builds the BVH. The scene is copied as needed; it may be destroyed afterwards.
   /// @throws sim::InputError when the scene is degenerate in a way the tracer cannot accept.
   static std::unique_ptr<RayScene> Build(const scenes::Scene& scene);
+
+  /// As above, but takes ownership of the scene's buffers (no copy: use it for the 1 km² seabed, whose
+  /// meshes are ~0.6 GB). Embree traces the very vertex and index arrays of the moved scene.
+  /// @throws sim::InputError as above.
+  static std::unique_ptr<RayScene> Build(scenes::Scene&& scene);
 
   /// Closest hit along one ray.
   virtual Hit Intersect(const Ray& ray) const = 0;
@@ -75,6 +91,9 @@ class RayScene {
 
   /// The scene this was built from.
   virtual const scenes::Scene& scene() const = 0;
+
+  /// Total triangle count over all objects.
+  virtual std::size_t triangle_count() const = 0;
 };
 
 }  // namespace seatwin::render

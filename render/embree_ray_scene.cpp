@@ -1,0 +1,431 @@
+// The Embree 3 adapter: the only file of seatwin that calls rtc* functions.
+//
+// One Embree device and one scene per RayScene; one triangle geometry per scene object, attached with
+// geomID = object id, tracing the object's own vertex/index arrays (shared buffers, no copy). Embree traces
+// in single precision; every hit is then refined in double precision against the hit triangle (distance to
+// its plane, normal from its edges), so distances are exact to double rounding for any ray origin.
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <utility>
+
+#include "render/embree_raw.h"
+#include "render/ray_scene.h"
+#include "render/triangle_geometry.h"
+#include "sim/assert.h"
+#include "sim/error.h"
+
+namespace seatwin::render {
+namespace {
+
+constexpr unsigned kInvalidId = RTC_INVALID_GEOMETRY_ID;
+constexpr int kStreamSize = 256;
+
+// errors reported by the device callback; before `built` they become an InputError, after it an abort
+struct ErrorState {
+  std::mutex mutex;
+  std::string first_message;
+  bool any = false;
+  std::atomic<bool> built{false};
+};
+
+void OnEmbreeError(void* user, RTCError code, const char* message) {
+  auto* state = static_cast<ErrorState*>(user);
+  const std::string text = "Embree error " + std::to_string(static_cast<int>(code)) + ": " +
+                           (message != nullptr ? message : "(no message)");
+  // after the build, an Embree error is a seatwin bug (the scene was validated)
+  if (state->built.load(std::memory_order_acquire))
+    sim::internal::AssertionFailed(text.c_str(), __FILE__, __LINE__);
+  std::lock_guard<std::mutex> lock(state->mutex);
+  if (!state->any) state->first_message = text;
+  state->any = true;
+}
+
+sim::FileLocation SceneLocation() { return sim::FileLocation{"<scene>", 0, 0}; }
+
+// checks what Embree would otherwise reject or trace wrongly: bad indices, non-finite vertices, materials
+void ValidateScene(const scenes::Scene& scene) {
+  if (scene.objects.size() >= static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw sim::InputError(SceneLocation(), "objects", "fewer than 2^31 objects", "too many");
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const scenes::SceneObject& obj = scene.objects[i];
+    const std::string key = "objects[" + std::to_string(i) + "] '" + obj.name + "'";
+    if (obj.material_id < 0 || obj.material_id >= static_cast<int>(scene.materials.size()))
+      throw sim::InputError(SceneLocation(), key + ".material_id",
+                            "an index in [0, " + std::to_string(scene.materials.size()) + ")",
+                            std::to_string(obj.material_id));
+    const int n = static_cast<int>(obj.mesh.vertices.size());
+    if (obj.mesh.vertices.size() >= static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
+        obj.mesh.triangles.size() >= static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      throw sim::InputError(SceneLocation(), key + ".mesh", "fewer than 2^31 vertices and triangles",
+                            "too many");
+    for (std::size_t v = 0; v < obj.mesh.vertices.size(); ++v)
+      if (!obj.mesh.vertices[v].allFinite())
+        throw sim::InputError(SceneLocation(), key + ".mesh.vertices[" + std::to_string(v) + "]",
+                              "finite coordinates", "NaN or infinity");
+    for (std::size_t t = 0; t < obj.mesh.triangles.size(); ++t) {
+      const Eigen::Vector3i& tri = obj.mesh.triangles[t];
+      if (tri.minCoeff() < 0 || tri.maxCoeff() >= n)
+        throw sim::InputError(SceneLocation(), key + ".mesh.triangles[" + std::to_string(t) + "]",
+                              "vertex indices in [0, " + std::to_string(n) + ")",
+                              "[" + std::to_string(tri.x()) + ", " + std::to_string(tri.y()) + ", " +
+                                  std::to_string(tri.z()) + "]");
+    }
+  }
+}
+
+inline float ToFloatT(double t) {
+  if (std::isinf(t)) return t > 0 ? std::numeric_limits<float>::infinity() : 0.0f;
+  return static_cast<float>(t);
+}
+
+inline void FillRay(const Ray& r, RTCRay* out) {
+  out->org_x = static_cast<float>(r.origin_W.x());
+  out->org_y = static_cast<float>(r.origin_W.y());
+  out->org_z = static_cast<float>(r.origin_W.z());
+  out->tnear = ToFloatT(r.t_min_m);
+  out->dir_x = static_cast<float>(r.dir_W.x());
+  out->dir_y = static_cast<float>(r.dir_W.y());
+  out->dir_z = static_cast<float>(r.dir_W.z());
+  out->time = 0.0f;
+  out->tfar = ToFloatT(r.t_max_m);
+  out->mask = 0xFFFFFFFFu;
+  out->id = 0;
+  out->flags = 0;
+}
+
+inline void FillRayHit(const Ray& r, RTCRayHit* out) {
+  FillRay(r, &out->ray);
+  out->hit.geomID = kInvalidId;
+  out->hit.primID = kInvalidId;
+  out->hit.instID[0] = kInvalidId;
+}
+
+// SOA lane k of a 16-packet
+inline void FillLane16(const Ray& r, int k, RTCRayHit16* p) {
+  p->ray.org_x[k] = static_cast<float>(r.origin_W.x());
+  p->ray.org_y[k] = static_cast<float>(r.origin_W.y());
+  p->ray.org_z[k] = static_cast<float>(r.origin_W.z());
+  p->ray.tnear[k] = ToFloatT(r.t_min_m);
+  p->ray.dir_x[k] = static_cast<float>(r.dir_W.x());
+  p->ray.dir_y[k] = static_cast<float>(r.dir_W.y());
+  p->ray.dir_z[k] = static_cast<float>(r.dir_W.z());
+  p->ray.time[k] = 0.0f;
+  p->ray.tfar[k] = ToFloatT(r.t_max_m);
+  p->ray.mask[k] = 0xFFFFFFFFu;
+  p->ray.id[k] = 0;
+  p->ray.flags[k] = 0;
+  p->hit.geomID[k] = kInvalidId;
+  p->hit.primID[k] = kInvalidId;
+  p->hit.instID[0][k] = kInvalidId;
+}
+
+// loads a packet of up to 16 rays; returns the valid mask Embree expects (-1 valid, 0 invalid)
+inline void LoadPacket16(std::span<const Ray> rays, std::size_t begin, RTCRayHit16* p, int* valid) {
+  const std::size_t n = std::min<std::size_t>(16, rays.size() - begin);
+  for (int k = 0; k < 16; ++k) {
+    if (static_cast<std::size_t>(k) < n) {
+      FillLane16(rays[begin + static_cast<std::size_t>(k)], k, p);
+      valid[k] = -1;
+    } else {
+      FillLane16(rays[begin], k, p);  // inactive lanes still hold finite data
+      valid[k] = 0;
+    }
+  }
+}
+
+// kAuto resolved: the fastest kernel measured on this Embree build (docs/scenes.md, `seatwin bench rays`)
+BatchKernel ResolveKernel(const BatchOptions& options) {
+  if (options.kernel != BatchKernel::kAuto) return options.kernel;
+  return options.coherent ? BatchKernel::kPacket16 : BatchKernel::kSingle;
+}
+
+class EmbreeRayScene final : public RayScene {
+ public:
+  explicit EmbreeRayScene(scenes::Scene&& scene) : scene_(std::move(scene)) {
+    ValidateScene(scene_);
+    // device with the error callback first, so every later failure is reported
+    device_ = rtcNewDevice(nullptr);
+    if (device_ == nullptr)
+      throw sim::InputError(SceneLocation(), "cannot create an Embree device (error " +
+                                                 std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) +
+                                                 ")");
+    rtcSetDeviceErrorFunction(device_, &OnEmbreeError, &errors_);
+    rtc_ = rtcNewScene(device_);
+    ThrowIfError("creating the scene");
+    // robust traversal: no leaks between adjacent seabed triangles; compact: ~half the BVH memory
+    rtcSetSceneFlags(rtc_, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT);
+    rtcSetSceneBuildQuality(rtc_, RTC_BUILD_QUALITY_MEDIUM);
+    // one geometry per non-empty object, geomID = object id, sharing the object's arrays
+    material_of_object_.resize(scene_.objects.size());
+    for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
+      scenes::TriangleMesh& mesh = scene_.objects[i].mesh;
+      material_of_object_[i] = scene_.objects[i].material_id;
+      if (mesh.triangles.empty()) continue;
+      // embree reads the last vertex with a 16-byte load: keep one spare element allocated
+      mesh.vertices.reserve(mesh.vertices.size() + 1);
+      RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.vertices.data(), 0,
+                                 sizeof(Eigen::Vector3f), mesh.vertices.size());
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.triangles.data(), 0,
+                                 sizeof(Eigen::Vector3i), mesh.triangles.size());
+      rtcCommitGeometry(geom);
+      rtcAttachGeometryByID(rtc_, geom, static_cast<unsigned>(i));
+      rtcReleaseGeometry(geom);
+      ThrowIfError("adding object '" + scene_.objects[i].name + "'");
+      triangle_count_ += mesh.triangles.size();
+    }
+    rtcCommitScene(rtc_);
+    ThrowIfError("building the BVH");
+    errors_.built.store(true, std::memory_order_release);
+  }
+
+  ~EmbreeRayScene() override {
+    if (rtc_ != nullptr) rtcReleaseScene(rtc_);
+    if (device_ != nullptr) rtcReleaseDevice(device_);
+  }
+
+  EmbreeRayScene(const EmbreeRayScene&) = delete;
+  EmbreeRayScene& operator=(const EmbreeRayScene&) = delete;
+
+  Hit Intersect(const Ray& ray) const override {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh;
+    FillRayHit(ray, &rh);
+    rtcIntersect1(rtc_, &context, &rh);
+    return MakeHit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID);
+  }
+
+  bool Occluded(const Ray& ray) const override {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRay r;
+    FillRay(ray, &r);
+    rtcOccluded1(rtc_, &context, &r);
+    return r.tfar < 0.0f;  // embree sets tfar = -inf on occlusion
+  }
+
+  void IntersectBatch(std::span<const Ray> rays, std::span<Hit> hits,
+                      const BatchOptions& options) const override {
+    SEATWIN_DEMAND(hits.size() == rays.size());
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = options.coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    switch (ResolveKernel(options)) {
+      case BatchKernel::kSingle:
+      case BatchKernel::kAuto:
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+          RTCRayHit rh;
+          FillRayHit(rays[i], &rh);
+          rtcIntersect1(rtc_, &context, &rh);
+          hits[i] = MakeHit(rays[i], rh.ray.tfar, rh.hit.geomID, rh.hit.primID);
+        }
+        break;
+      case BatchKernel::kStream: {
+        RTCRayHit stream[kStreamSize];
+        for (std::size_t begin = 0; begin < rays.size(); begin += kStreamSize) {
+          const std::size_t n = std::min<std::size_t>(kStreamSize, rays.size() - begin);
+          for (std::size_t k = 0; k < n; ++k) FillRayHit(rays[begin + k], &stream[k]);
+          rtcIntersect1M(rtc_, &context, stream, static_cast<unsigned>(n), sizeof(RTCRayHit));
+          for (std::size_t k = 0; k < n; ++k)
+            hits[begin + k] =
+                MakeHit(rays[begin + k], stream[k].ray.tfar, stream[k].hit.geomID, stream[k].hit.primID);
+        }
+        break;
+      }
+      case BatchKernel::kPacket16: {
+        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        RTCRayHit16 packet;
+        alignas(64) int valid[16];
+        for (std::size_t begin = 0; begin < rays.size(); begin += 16) {
+          LoadPacket16(rays, begin, &packet, valid);
+          rtcIntersect16(valid, rtc_, &context, &packet);
+          const std::size_t n = std::min<std::size_t>(16, rays.size() - begin);
+          for (std::size_t k = 0; k < n; ++k)
+            hits[begin + k] =
+                MakeHit(rays[begin + k], packet.ray.tfar[k], packet.hit.geomID[k], packet.hit.primID[k]);
+        }
+        break;
+      }
+    }
+  }
+
+  ClosestPoint Closest(const Eigen::Vector3d& p_W, double max_distance_m) const override {
+    ClosestQuery query{this, p_W, std::numeric_limits<double>::infinity(), Eigen::Vector3d::Zero(), -1, -1};
+    RTCPointQuery q;
+    q.x = static_cast<float>(p_W.x());
+    q.y = static_cast<float>(p_W.y());
+    q.z = static_cast<float>(p_W.z());
+    q.time = 0.0f;
+    // widen by the float rounding of the query point so no candidate within max_distance is culled
+    const double slack = 1e-6 * (1.0 + p_W.cwiseAbs().maxCoeff());
+    q.radius = std::isinf(max_distance_m) ? std::numeric_limits<float>::infinity()
+                                          : static_cast<float>(max_distance_m + slack);
+    RTCPointQueryContext context;
+    rtcInitPointQueryContext(&context);
+    rtcPointQuery(rtc_, &q, &context, &EmbreeRayScene::ClosestCallback, &query);
+    ClosestPoint out;
+    if (query.object_id < 0 || query.best_distance_m > max_distance_m) return out;
+    out.valid = true;
+    out.distance_m = query.best_distance_m;
+    out.point_W = query.best_point_W;
+    out.object_id = query.object_id;
+    out.primitive_id = query.primitive_id;
+    return out;
+  }
+
+  const scenes::Scene& scene() const override { return scene_; }
+  std::size_t triangle_count() const override { return triangle_count_; }
+
+  // raw baselines (embree_raw.h): the same rays with direct calls and no post-processing
+  void Raw(std::span<const Ray> rays, RawKernel kernel, std::span<float> tfar) const {
+    SEATWIN_DEMAND(tfar.size() == rays.size());
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    switch (kernel) {
+      case RawKernel::kIntersect1Loop:
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+          RTCRayHit rh;
+          FillRayHit(rays[i], &rh);
+          rtcIntersect1(rtc_, &context, &rh);
+          tfar[i] = rh.hit.geomID == kInvalidId ? std::numeric_limits<float>::infinity() : rh.ray.tfar;
+        }
+        break;
+      case RawKernel::kIntersect1M:
+      case RawKernel::kIntersect1MCoherent: {
+        context.flags = kernel == RawKernel::kIntersect1MCoherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+                                                                  : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+        RTCRayHit stream[kStreamSize];
+        for (std::size_t begin = 0; begin < rays.size(); begin += kStreamSize) {
+          const std::size_t n = std::min<std::size_t>(kStreamSize, rays.size() - begin);
+          for (std::size_t k = 0; k < n; ++k) FillRayHit(rays[begin + k], &stream[k]);
+          rtcIntersect1M(rtc_, &context, stream, static_cast<unsigned>(n), sizeof(RTCRayHit));
+          for (std::size_t k = 0; k < n; ++k)
+            tfar[begin + k] = stream[k].hit.geomID == kInvalidId ? std::numeric_limits<float>::infinity()
+                                                                 : stream[k].ray.tfar;
+        }
+        break;
+      }
+      case RawKernel::kIntersect16: {
+        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        RTCRayHit16 packet;
+        alignas(64) int valid[16];
+        for (std::size_t begin = 0; begin < rays.size(); begin += 16) {
+          LoadPacket16(rays, begin, &packet, valid);
+          rtcIntersect16(valid, rtc_, &context, &packet);
+          const std::size_t n = std::min<std::size_t>(16, rays.size() - begin);
+          for (std::size_t k = 0; k < n; ++k)
+            tfar[begin + k] = packet.hit.geomID[k] == kInvalidId ? std::numeric_limits<float>::infinity()
+                                                                 : packet.ray.tfar[k];
+        }
+        break;
+      }
+    }
+  }
+
+ private:
+  struct ClosestQuery {
+    const EmbreeRayScene* self;
+    Eigen::Vector3d p_W;
+    double best_distance_m;
+    Eigen::Vector3d best_point_W;
+    int object_id;
+    int primitive_id;
+  };
+
+  // the closest point on one candidate triangle, in double; shrinks the search sphere when closer
+  static bool ClosestCallback(RTCPointQueryFunctionArguments* args) {
+    auto* query = static_cast<ClosestQuery*>(args->userPtr);
+    const scenes::TriangleMesh& mesh = query->self->scene_.objects[args->geomID].mesh;
+    const Eigen::Vector3i& tri = mesh.triangles[args->primID];
+    const Eigen::Vector3d c = ClosestPointOnTriangle(query->p_W, mesh.vertices[tri.x()].cast<double>(),
+                                                     mesh.vertices[tri.y()].cast<double>(),
+                                                     mesh.vertices[tri.z()].cast<double>());
+    const double d = (c - query->p_W).norm();
+    if (d >= query->best_distance_m) return false;
+    query->best_distance_m = d;
+    query->best_point_W = c;
+    query->object_id = static_cast<int>(args->geomID);
+    query->primitive_id = static_cast<int>(args->primID);
+    const float r = static_cast<float>(d) * (1.0f + 1e-6f) + 1e-6f;
+    if (r < args->query->radius) {
+      args->query->radius = r;
+      return true;
+    }
+    return false;
+  }
+
+  // a hit record from embree's (tfar, geomID, primID), refined in double against the triangle
+  Hit MakeHit(const Ray& ray, float tfar, unsigned geom_id, unsigned prim_id) const {
+    Hit hit;
+    if (geom_id == kInvalidId) return hit;
+    const scenes::TriangleMesh& mesh = scene_.objects[geom_id].mesh;
+    const Eigen::Vector3i& tri = mesh.triangles[prim_id];
+    const Eigen::Vector3d a = mesh.vertices[tri.x()].cast<double>();
+    const Eigen::Vector3d b = mesh.vertices[tri.y()].cast<double>();
+    const Eigen::Vector3d c = mesh.vertices[tri.z()].cast<double>();
+    double t = tfar;
+    Eigen::Vector3d n;
+    if (!RayPlaneDistance(ray.origin_W, ray.dir_W, a, b, c, &t, &n)) {
+      // grazing or degenerate: keep embree's float distance and a best-effort normal
+      t = tfar;
+      n = (b - a).cross(c - a);
+      n = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d(-ray.dir_W);
+    }
+    if (n.dot(ray.dir_W) > 0.0) n = -n;
+    hit.valid = true;
+    hit.distance_m = t;
+    hit.point_W = ray.origin_W + t * ray.dir_W;
+    hit.normal_W = n;
+    hit.object_id = static_cast<int>(geom_id);
+    hit.material_id = material_of_object_[geom_id];
+    hit.primitive_id = static_cast<int>(prim_id);
+    return hit;
+  }
+
+  void ThrowIfError(const std::string& during) {
+    std::lock_guard<std::mutex> lock(errors_.mutex);
+    if (errors_.any) throw sim::InputError(SceneLocation(), errors_.first_message + " (while " + during + ")");
+  }
+
+  scenes::Scene scene_;
+  ErrorState errors_;
+  RTCDevice device_ = nullptr;
+  RTCScene rtc_ = nullptr;
+  std::vector<int> material_of_object_;
+  std::size_t triangle_count_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<RayScene> RayScene::Build(const scenes::Scene& scene) { return Build(scenes::Scene(scene)); }
+
+std::unique_ptr<RayScene> RayScene::Build(scenes::Scene&& scene) {
+  return std::make_unique<EmbreeRayScene>(std::move(scene));
+}
+
+void RawIntersect(const RayScene& scene, std::span<const Ray> rays, RawKernel kernel,
+                  std::span<float> tfar_out) {
+  const auto* embree = dynamic_cast<const EmbreeRayScene*>(&scene);
+  SEATWIN_DEMAND(embree != nullptr);
+  embree->Raw(rays, kernel, tfar_out);
+}
+
+RawKernel RawKernelOf(const BatchOptions& options) {
+  switch (ResolveKernel(options)) {
+    case BatchKernel::kStream:
+      return options.coherent ? RawKernel::kIntersect1MCoherent : RawKernel::kIntersect1M;
+    case BatchKernel::kPacket16:
+      return RawKernel::kIntersect16;
+    default:
+      return RawKernel::kIntersect1Loop;
+  }
+}
+
+}  // namespace seatwin::render

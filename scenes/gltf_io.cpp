@@ -1,0 +1,351 @@
+// The tinygltf adapter: the only file that includes tiny_gltf.h.
+#include "scenes/gltf_io.h"
+
+#include <tiny_gltf.h>
+
+#include <Eigen/Geometry>
+#include <cstring>
+#include <functional>
+#include <utility>
+
+#include "sim/error.h"
+
+namespace seatwin::scenes {
+namespace {
+
+constexpr int kModeTriangles = 4, kModeStrip = 5, kModeFan = 6;
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what) {
+  throw sim::InputError(sim::FileLocation{path, 0, 0}, what);
+}
+
+// images are never needed: accept them without decoding
+bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
+               void*) {
+  return true;
+}
+
+// the bytes of element i of an accessor, bounds-checked
+struct AccessorView {
+  const unsigned char* base = nullptr;
+  std::size_t stride = 0, count = 0;
+  int component_type = 0;
+};
+
+AccessorView View(const tinygltf::Model& m, int index, const std::string& path, int expect_components) {
+  if (index < 0 || index >= static_cast<int>(m.accessors.size()))
+    Fail(path, "accessor " + std::to_string(index) + " does not exist");
+  const tinygltf::Accessor& acc = m.accessors[static_cast<std::size_t>(index)];
+  const std::string name = "accessor " + std::to_string(index);
+  if (acc.sparse.isSparse) Fail(path, name + ": sparse accessors are not supported");
+  if (acc.bufferView < 0 || acc.bufferView >= static_cast<int>(m.bufferViews.size()))
+    Fail(path, name + " has no buffer view");
+  const tinygltf::BufferView& bv = m.bufferViews[static_cast<std::size_t>(acc.bufferView)];
+  if (bv.buffer < 0 || bv.buffer >= static_cast<int>(m.buffers.size())) Fail(path, name + ": buffer missing");
+  const tinygltf::Buffer& buf = m.buffers[static_cast<std::size_t>(bv.buffer)];
+  const int ncomp = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type));
+  if (ncomp != expect_components)
+    Fail(path, name + ": expected " + std::to_string(expect_components) + " components, found " + std::to_string(ncomp));
+  const int csize = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(acc.componentType));
+  if (csize <= 0) Fail(path, name + ": invalid component type " + std::to_string(acc.componentType));
+  AccessorView v;
+  v.component_type = acc.componentType;
+  v.count = acc.count;
+  const std::size_t elem = static_cast<std::size_t>(csize) * static_cast<std::size_t>(ncomp);
+  v.stride = bv.byteStride > 0 ? bv.byteStride : elem;
+  const std::size_t begin = bv.byteOffset + acc.byteOffset;
+  const std::size_t end = v.count == 0 ? begin : begin + (v.count - 1) * v.stride + elem;
+  if (end > bv.byteOffset + bv.byteLength || end > buf.data.size())
+    Fail(path, name + " reads past the end of its buffer (" + std::to_string(end) + " > " +
+                   std::to_string(std::min(bv.byteOffset + bv.byteLength, buf.data.size())) + " bytes)");
+  v.base = buf.data.data() + begin;
+  return v;
+}
+
+Eigen::Matrix4d NodeLocal(const tinygltf::Node& n) {
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+  if (n.matrix.size() == 16) {
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) M(r, c) = n.matrix[static_cast<std::size_t>(4 * c + r)];  // column-major
+    return M;
+  }
+  Eigen::Vector3d t = Eigen::Vector3d::Zero(), s = Eigen::Vector3d::Ones();
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  if (n.translation.size() == 3) t = Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]);
+  if (n.rotation.size() == 4) q = Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]).normalized();
+  if (n.scale.size() == 3) s = Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]);
+  // T · R · S (glTF 2.0 §3.5.3)
+  M.block<3, 3>(0, 0) = q.toRotationMatrix() * s.asDiagonal();
+  M.block<3, 1>(0, 3) = t;
+  return M;
+}
+
+double ExtraNumber(const tinygltf::Value& obj, const char* key, double fallback) {
+  if (obj.IsObject() && obj.Has(key) && obj.Get(key).IsNumber()) return obj.Get(key).GetNumberAsDouble();
+  return fallback;
+}
+
+Material ToMaterial(const tinygltf::Material& gm) {
+  Material m;
+  if (!gm.name.empty()) m.name = gm.name;
+  const auto& base = gm.pbrMetallicRoughness.baseColorFactor;
+  if (base.size() >= 3) m.reflectance = (base[0] + base[1] + base[2]) / 3.0;
+  if (gm.extras.IsObject() && gm.extras.Has("seatwin")) {
+    const tinygltf::Value& x = gm.extras.Get("seatwin");
+    m.reflectance = ExtraNumber(x, "reflectance", m.reflectance);
+    m.specular = ExtraNumber(x, "specular", m.specular);
+    m.specular_exponent = ExtraNumber(x, "specular_exponent", m.specular_exponent);
+    m.backscatter_mu_db = ExtraNumber(x, "backscatter_mu_db", m.backscatter_mu_db);
+  }
+  return m;
+}
+
+std::uint32_t ReadIndex(const AccessorView& v, std::size_t i) {
+  const unsigned char* p = v.base + i * v.stride;
+  switch (v.component_type) {
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return *p;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      std::uint16_t x;
+      std::memcpy(&x, p, 2);
+      return x;
+    }
+    default: {
+      std::uint32_t x;
+      std::memcpy(&x, p, 4);
+      return x;
+    }
+  }
+}
+
+}  // namespace
+
+Eigen::Matrix3d GltfToNed() {
+  Eigen::Matrix3d R;
+  // rows: north = +z_G, east = −x_G, down = −y_G
+  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  return R;
+}
+
+Scene ImportGltf(const std::string& path, sim::Diagnostics* diagnostics) {
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(&SkipImage, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const bool binary = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 ||
+                                           path.compare(path.size() - 4, 4, ".GLB") == 0);
+  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  if (!ok) Fail(path, "cannot load glTF: " + (err.empty() ? std::string("unknown error") : err));
+  for (const std::string& ext : model.extensionsRequired)
+    Fail(path, "required glTF extension '" + ext + "' is not supported");
+
+  // materials keep their glTF indices; a default one is appended for primitives without material
+  Scene scene;
+  scene.materials.clear();
+  for (const tinygltf::Material& gm : model.materials) scene.materials.push_back(ToMaterial(gm));
+  int default_material = -1;
+  auto material_id = [&](int gi) {
+    if (gi >= 0 && gi < static_cast<int>(scene.materials.size()) && gi < static_cast<int>(model.materials.size()))
+      return gi;
+    if (default_material < 0) {
+      scene.materials.push_back(Material{});
+      default_material = static_cast<int>(scene.materials.size()) - 1;
+    }
+    return default_material;
+  };
+
+  const Eigen::Matrix3d R_WG = GltfToNed();
+  // depth-first over the node tree, accumulating X_G,node
+  std::function<void(int, const Eigen::Matrix4d&, int)> visit = [&](int ni, const Eigen::Matrix4d& parent, int depth) {
+    if (ni < 0 || ni >= static_cast<int>(model.nodes.size())) Fail(path, "node " + std::to_string(ni) + " does not exist");
+    if (depth > 256) Fail(path, "node hierarchy deeper than 256 (a cycle?)");
+    const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(ni)];
+    const Eigen::Matrix4d M = parent * NodeLocal(node);
+    if (node.mesh >= 0) {
+      if (node.mesh >= static_cast<int>(model.meshes.size())) Fail(path, "mesh " + std::to_string(node.mesh) + " does not exist");
+      const tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
+      const Eigen::Matrix3d L = R_WG * M.block<3, 3>(0, 0);
+      const Eigen::Vector3d t = R_WG * M.block<3, 1>(0, 3);
+      const bool mirrored = M.block<3, 3>(0, 0).determinant() < 0;
+      const std::string base = !node.name.empty() ? node.name : (!mesh.name.empty() ? mesh.name : "node" + std::to_string(ni));
+      for (std::size_t k = 0; k < mesh.primitives.size(); ++k) {
+        const tinygltf::Primitive& prim = mesh.primitives[k];
+        if (prim.mode != kModeTriangles && prim.mode != kModeStrip && prim.mode != kModeFan) {
+          if (diagnostics != nullptr)
+            diagnostics->Warn("scenes.gltf_skipped_primitive",
+                              path + ": mesh '" + mesh.name + "' primitive " + std::to_string(k) + " has mode " +
+                                  std::to_string(prim.mode) + " (points/lines), skipped");
+          continue;
+        }
+        auto pos_it = prim.attributes.find("POSITION");
+        if (pos_it == prim.attributes.end()) Fail(path, "mesh '" + mesh.name + "' primitive without POSITION");
+        const AccessorView pos = View(model, pos_it->second, path, 3);
+        if (pos.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT)
+          Fail(path, "accessor " + std::to_string(pos_it->second) + ": POSITION must be float (quantized positions are not supported)");
+        SceneObject obj;
+        obj.name = mesh.primitives.size() > 1 ? base + "#" + std::to_string(k) : base;
+        obj.material_id = material_id(prim.material);
+        obj.mesh.vertices.reserve(pos.count);
+        for (std::size_t i = 0; i < pos.count; ++i) {
+          float xyz[3];
+          std::memcpy(xyz, pos.base + i * pos.stride, sizeof xyz);
+          const Eigen::Vector3d p_G(xyz[0], xyz[1], xyz[2]);
+          obj.mesh.vertices.push_back((L * p_G + t).cast<float>());
+        }
+        // index list (or 0..n−1), then triangles per mode
+        std::vector<std::uint32_t> idx;
+        if (prim.indices >= 0) {
+          const AccessorView iv = View(model, prim.indices, path, 1);
+          if (iv.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+              iv.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+              iv.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+            Fail(path, "accessor " + std::to_string(prim.indices) + ": indices must be unsigned integers");
+          idx.resize(iv.count);
+          for (std::size_t i = 0; i < iv.count; ++i) idx[i] = ReadIndex(iv, i);
+        } else {
+          idx.resize(pos.count);
+          for (std::size_t i = 0; i < pos.count; ++i) idx[i] = static_cast<std::uint32_t>(i);
+        }
+        for (std::uint32_t i : idx)
+          if (i >= pos.count)
+            Fail(path, "mesh '" + mesh.name + "' primitive " + std::to_string(k) + ": index " + std::to_string(i) +
+                           " out of range (" + std::to_string(pos.count) + " vertices)");
+        auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+          if (mirrored) std::swap(b, c);
+          obj.mesh.triangles.emplace_back(static_cast<int>(a), static_cast<int>(b), static_cast<int>(c));
+        };
+        if (prim.mode == kModeTriangles) {
+          for (std::size_t i = 0; i + 2 < idx.size(); i += 3) add(idx[i], idx[i + 1], idx[i + 2]);
+        } else if (prim.mode == kModeStrip) {
+          for (std::size_t i = 0; i + 2 < idx.size(); ++i)
+            (i % 2 == 0) ? add(idx[i], idx[i + 1], idx[i + 2]) : add(idx[i + 1], idx[i], idx[i + 2]);
+        } else {
+          for (std::size_t i = 1; i + 1 < idx.size(); ++i) add(idx[0], idx[i], idx[i + 1]);
+        }
+        scene.objects.push_back(std::move(obj));
+      }
+    }
+    for (int child : node.children) visit(child, M, depth + 1);
+  };
+
+  if (!model.scenes.empty()) {
+    const int si = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size()) ? model.defaultScene : 0;
+    for (int root : model.scenes[static_cast<std::size_t>(si)].nodes) visit(root, Eigen::Matrix4d::Identity(), 0);
+  } else {
+    // no scene: every node that is nobody's child is a root
+    std::vector<bool> is_child(model.nodes.size(), false);
+    for (const auto& n : model.nodes)
+      for (int c : n.children)
+        if (c >= 0 && c < static_cast<int>(is_child.size())) is_child[static_cast<std::size_t>(c)] = true;
+    for (std::size_t i = 0; i < model.nodes.size(); ++i)
+      if (!is_child[i]) visit(static_cast<int>(i), Eigen::Matrix4d::Identity(), 0);
+  }
+  if (scene.materials.empty()) scene.materials.push_back(Material{});
+  return scene;
+}
+
+void ExportGlb(const Scene& scene, const std::string& path) {
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "seatwin";
+  model.buffers.emplace_back();
+  std::vector<unsigned char>& data = model.buffers[0].data;
+  // materials, with our fields in extras.seatwin and a grey base colour
+  for (const Material& m : scene.materials) {
+    tinygltf::Material gm;
+    gm.name = m.name;
+    gm.pbrMetallicRoughness.baseColorFactor = {m.reflectance, m.reflectance, m.reflectance, 1.0};
+    gm.pbrMetallicRoughness.metallicFactor = 0.0;
+    gm.pbrMetallicRoughness.roughnessFactor = 1.0 - 0.5 * m.specular;
+    gm.doubleSided = true;
+    tinygltf::Value::Object x;
+    x["reflectance"] = tinygltf::Value(m.reflectance);
+    x["specular"] = tinygltf::Value(m.specular);
+    x["specular_exponent"] = tinygltf::Value(m.specular_exponent);
+    x["backscatter_mu_db"] = tinygltf::Value(m.backscatter_mu_db);
+    tinygltf::Value::Object extras;
+    extras["seatwin"] = tinygltf::Value(std::move(x));
+    gm.extras = tinygltf::Value(std::move(extras));
+    model.materials.push_back(std::move(gm));
+  }
+  const Eigen::Matrix3d R_GW = GltfToNed().transpose();
+  tinygltf::Scene gscene;
+  auto append = [&](const void* src, std::size_t n) {
+    // 4-byte alignment of every view
+    while (data.size() % 4 != 0) data.push_back(0);
+    const std::size_t off = data.size();
+    data.resize(off + n);
+    std::memcpy(data.data() + off, src, n);
+    return off;
+  };
+  for (const SceneObject& o : scene.objects) {
+    if (o.mesh.vertices.empty() || o.mesh.triangles.empty()) continue;
+    // positions in glTF coordinates (exact: a signed permutation), with their bounds
+    std::vector<float> pos;
+    pos.reserve(3 * o.mesh.vertices.size());
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (const auto& v : o.mesh.vertices) {
+      const Eigen::Vector3d g = R_GW * v.cast<double>();
+      lo = lo.cwiseMin(g);
+      hi = hi.cwiseMax(g);
+      pos.push_back(static_cast<float>(g.x()));
+      pos.push_back(static_cast<float>(g.y()));
+      pos.push_back(static_cast<float>(g.z()));
+    }
+    const std::size_t pos_off = append(pos.data(), pos.size() * sizeof(float));
+    std::vector<std::uint32_t> idx;
+    idx.reserve(3 * o.mesh.triangles.size());
+    for (const auto& t : o.mesh.triangles)
+      for (int k = 0; k < 3; ++k) idx.push_back(static_cast<std::uint32_t>(t[k]));
+    const std::size_t idx_off = append(idx.data(), idx.size() * sizeof(std::uint32_t));
+    tinygltf::BufferView pv;
+    pv.buffer = 0;
+    pv.byteOffset = pos_off;
+    pv.byteLength = pos.size() * sizeof(float);
+    pv.target = TINYGLTF_TARGET_ARRAY_BUFFER;
+    tinygltf::BufferView iv;
+    iv.buffer = 0;
+    iv.byteOffset = idx_off;
+    iv.byteLength = idx.size() * sizeof(std::uint32_t);
+    iv.target = TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER;
+    model.bufferViews.push_back(pv);
+    model.bufferViews.push_back(iv);
+    tinygltf::Accessor pa;
+    pa.bufferView = static_cast<int>(model.bufferViews.size()) - 2;
+    pa.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    pa.count = o.mesh.vertices.size();
+    pa.type = TINYGLTF_TYPE_VEC3;
+    pa.minValues = {lo.x(), lo.y(), lo.z()};
+    pa.maxValues = {hi.x(), hi.y(), hi.z()};
+    tinygltf::Accessor ia;
+    ia.bufferView = static_cast<int>(model.bufferViews.size()) - 1;
+    ia.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    ia.count = idx.size();
+    ia.type = TINYGLTF_TYPE_SCALAR;
+    model.accessors.push_back(pa);
+    model.accessors.push_back(ia);
+    tinygltf::Primitive prim;
+    prim.attributes["POSITION"] = static_cast<int>(model.accessors.size()) - 2;
+    prim.indices = static_cast<int>(model.accessors.size()) - 1;
+    prim.material = o.material_id;
+    prim.mode = kModeTriangles;
+    tinygltf::Mesh mesh;
+    mesh.name = o.name;
+    mesh.primitives.push_back(prim);
+    model.meshes.push_back(std::move(mesh));
+    tinygltf::Node node;
+    node.name = o.name;
+    node.mesh = static_cast<int>(model.meshes.size()) - 1;
+    model.nodes.push_back(std::move(node));
+    gscene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
+  }
+  model.scenes.push_back(gscene);
+  model.defaultScene = 0;
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToFile(&model, path, /*embedImages=*/true, /*embedBuffers=*/true,
+                                   /*prettyPrint=*/false, /*writeBinary=*/true))
+    throw sim::InputError(sim::FileLocation{path, 0, 0}, "cannot write the .glb file");
+}
+
+}  // namespace seatwin::scenes

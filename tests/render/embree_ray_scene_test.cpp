@@ -1,0 +1,238 @@
+// Ray queries against analytic meshes: exact distances on planes, tessellation-bounded ones on curved
+// surfaces, closest points, occlusion, batches equal to single queries, input errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <thread>
+#include <vector>
+
+#include "render/embree_raw.h"
+#include "render/ray_scene.h"
+#include "sim/error.h"
+#include "test_utils/analytic_meshes.h"
+
+namespace seatwin::render {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Ray MakeRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  Ray r;
+  r.origin_W = o;
+  r.dir_W = d.normalized();
+  return r;
+}
+
+TEST(EmbreeRaySceneTest, PlaneHitsAtExactSlantRange) {
+  auto rs = RayScene::Build(test::SceneOf({test::MakeTestPlane(30.0, 100.0, 8)}));
+  for (double th_deg : {0.0, 15.0, 40.0, 60.0}) {
+    const double th = th_deg * kPi / 180;
+    const Hit h = rs->Intersect(MakeRay({1.3, -2.7, 0.0}, {std::sin(th), 0.2 * std::sin(th), std::cos(th)}));
+    ASSERT_TRUE(h.valid);
+    const Eigen::Vector3d d = Eigen::Vector3d(std::sin(th), 0.2 * std::sin(th), std::cos(th)).normalized();
+    EXPECT_NEAR(h.distance_m, 30.0 / d.z(), 1e-9) << th_deg;
+    EXPECT_NEAR(h.point_W.z(), 30.0, 1e-9);
+    EXPECT_NEAR((h.normal_W - Eigen::Vector3d(0, 0, -1)).norm(), 0.0, 1e-12);
+    EXPECT_EQ(h.object_id, 0);
+    EXPECT_EQ(h.material_id, 0);
+    EXPECT_GE(h.primitive_id, 0);
+  }
+}
+
+TEST(EmbreeRaySceneTest, DoubleRefinementIsExactFarFromTheOrigin) {
+  // at x ≈ 4000 m a float ray origin is quantised to ~0.5 mm; the refined distance must not be
+  auto rs = RayScene::Build(test::SceneOf({test::MakeTestPlane(20.0, 5000.0, 4)}));
+  const Hit h = rs->Intersect(MakeRay({4000.123456, 3000.654321, 0.0}, {0.3, 0.1, 1.0}));
+  ASSERT_TRUE(h.valid);
+  const Eigen::Vector3d d = Eigen::Vector3d(0.3, 0.1, 1.0).normalized();
+  EXPECT_NEAR(h.distance_m, 20.0 / d.z(), 1e-9);
+}
+
+TEST(EmbreeRaySceneTest, NormalFacesTheRayOrigin) {
+  auto rs = RayScene::Build(test::SceneOf({test::MakeTestPlane(10.0, 10.0, 2)}));
+  const Hit below = rs->Intersect(MakeRay({0.1, 0.2, 15.0}, {0, 0, -1}));
+  ASSERT_TRUE(below.valid);
+  EXPECT_NEAR(below.normal_W.z(), 1.0, 1e-12);
+  EXPECT_NEAR(below.distance_m, 5.0, 1e-9);
+}
+
+TEST(EmbreeRaySceneTest, SphereHitWithinTessellationTolerance) {
+  const Eigen::Vector3d c(2.0, -1.0, 8.0);
+  const double r = 1.5;
+  const int seg = 64;
+  auto rs = RayScene::Build(test::SceneOf({test::MakeTestSphere(c, r, seg)}));
+  // the facets lie between r·cos²(π/seg) and r from the centre
+  const double tol = r * (1 - std::pow(std::cos(kPi / seg), 2)) + 1e-6;
+  for (int k = 0; k < 20; ++k) {
+    const double az = 2 * kPi * k / 20, el = 0.3 * std::sin(k);
+    const Eigen::Vector3d dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    const Eigen::Vector3d o = c + 10.0 * dir;
+    const Hit h = rs->Intersect(MakeRay(o, -dir));
+    ASSERT_TRUE(h.valid);
+    EXPECT_NEAR(h.distance_m, 10.0 - r, tol) << k;
+    // the facet normal is within ~π/seg of the radial direction
+    EXPECT_GT(h.normal_W.dot(dir), std::cos(1.5 * kPi / seg)) << k;
+    EXPECT_NEAR(h.normal_W.norm(), 1.0, 1e-12);
+  }
+}
+
+TEST(EmbreeRaySceneTest, CylinderHitAndClosestPoint) {
+  const double r = 0.5;
+  const int seg = 128;
+  auto rs = RayScene::Build(test::SceneOf({test::MakeTestCylinder(0.0, 0.0, r, 2.0, 6.0, seg)}));
+  const double tol = r * (1 - std::cos(kPi / seg)) + 1e-6;
+  for (int k = 0; k < 12; ++k) {
+    const double az = 2 * kPi * (k + 0.37) / 12;
+    const Eigen::Vector3d radial(std::cos(az), std::sin(az), 0.0);
+    const Hit h = rs->Intersect(MakeRay(Eigen::Vector3d(0, 0, 4.0) + 5.0 * radial, -radial));
+    ASSERT_TRUE(h.valid);
+    EXPECT_NEAR(h.distance_m, 5.0 - r, tol);
+    EXPECT_GT(h.normal_W.dot(radial), std::cos(kPi / seg) - 1e-9);
+    EXPECT_NEAR(h.normal_W.z(), 0.0, 1e-6);
+    // closest point from 3 m out: distance 3 − r (within the chordal error), on the mantle
+    const ClosestPoint cp = rs->Closest(Eigen::Vector3d(0, 0, 4.0) + 3.0 * radial);
+    ASSERT_TRUE(cp.valid);
+    EXPECT_NEAR(cp.distance_m, 3.0 - r, tol);
+    EXPECT_NEAR(cp.point_W.z(), 4.0, 1e-6);
+    EXPECT_EQ(cp.object_id, 0);
+  }
+  // above the cap: distance to the plane z = 2
+  const ClosestPoint top = rs->Closest(Eigen::Vector3d(0.1, 0.1, 0.5));
+  ASSERT_TRUE(top.valid);
+  EXPECT_NEAR(top.distance_m, 1.5, 1e-6);
+}
+
+TEST(EmbreeRaySceneTest, ClosestPointOnPlaneAndSphereIsAnalytic) {
+  const Eigen::Vector3d c(0.0, 30.0, 10.0);
+  auto rs = RayScene::Build(test::SceneOf({test::MakeTestPlane(20.0, 50.0, 10), test::MakeTestSphere(c, 2.0, 96)}));
+  const ClosestPoint p = rs->Closest(Eigen::Vector3d(-12.3, 4.5, 16.0));
+  ASSERT_TRUE(p.valid);
+  EXPECT_NEAR(p.distance_m, 4.0, 1e-6);
+  EXPECT_EQ(p.object_id, 0);
+  EXPECT_NEAR((p.point_W - Eigen::Vector3d(-12.3, 4.5, 20.0)).norm(), 0.0, 1e-5);
+  const ClosestPoint s = rs->Closest(c + Eigen::Vector3d(3.0, 0.0, 0.0));
+  ASSERT_TRUE(s.valid);
+  EXPECT_EQ(s.object_id, 1);
+  EXPECT_NEAR(s.distance_m, 1.0, 2.0 * (1 - std::pow(std::cos(kPi / 96), 2)) + 1e-6);
+  // a search radius smaller than the distance finds nothing
+  EXPECT_FALSE(rs->Closest(Eigen::Vector3d(-12.3, 4.5, 16.0), 3.9).valid);
+  EXPECT_TRUE(rs->Closest(Eigen::Vector3d(-12.3, 4.5, 16.0), 4.1).valid);
+}
+
+TEST(EmbreeRaySceneTest, RangeLimitsAndOcclusion) {
+  auto rs = RayScene::Build(test::SceneOf({test::MakeTestPlane(10.0, 10.0, 2)}));
+  Ray r = MakeRay({0, 0, 0}, {0, 0, 1});
+  r.t_max_m = 9.5;
+  EXPECT_FALSE(rs->Intersect(r).valid);
+  EXPECT_FALSE(rs->Occluded(r));
+  r.t_max_m = 10.5;
+  EXPECT_TRUE(rs->Intersect(r).valid);
+  EXPECT_TRUE(rs->Occluded(r));
+  r.t_min_m = 10.2;
+  EXPECT_FALSE(rs->Intersect(r).valid);
+  EXPECT_FALSE(rs->Occluded(r));
+  EXPECT_FALSE(rs->Intersect(MakeRay({0, 0, 0}, {0, 0, -1})).valid);
+  EXPECT_FALSE(rs->Intersect(MakeRay({50, 0, 0}, {0, 0, 1})).valid);
+}
+
+TEST(EmbreeRaySceneTest, ObjectAndMaterialIds) {
+  scenes::Scene s = test::SceneOf({test::MakeTestPlane(10.0, 10.0, 2), test::MakeTestPlane(5.0, 1.0, 1)});
+  s.materials.push_back(scenes::Material{});
+  s.materials.back().name = "second";
+  s.objects[1].material_id = 1;
+  auto rs = RayScene::Build(s);
+  EXPECT_EQ(rs->triangle_count(), 8u + 2u);
+  const Hit h = rs->Intersect(MakeRay({0, 0, 0}, {0, 0, 1}));
+  ASSERT_TRUE(h.valid);
+  EXPECT_EQ(h.object_id, 1);
+  EXPECT_EQ(h.material_id, 1);
+  const Hit g = rs->Intersect(MakeRay({5, 5, 0}, {0, 0, 1}));
+  ASSERT_TRUE(g.valid);
+  EXPECT_EQ(g.object_id, 0);
+  EXPECT_EQ(g.material_id, 0);
+  EXPECT_EQ(rs->scene(), s);
+}
+
+std::vector<Ray> Fan(int n) {
+  std::vector<Ray> rays;
+  for (int i = 0; i < n; ++i) {
+    const double a = -1.1 + 2.2 * i / (n - 1);
+    rays.push_back(MakeRay({0.3, 0.1, 0}, {0.05 * std::sin(7.0 * i), std::sin(a), std::cos(a)}));
+  }
+  return rays;
+}
+
+TEST(EmbreeRaySceneTest, BatchKernelsEqualSingleQueries) {
+  auto rs = RayScene::Build(test::SceneOf({test::MakeTestPlane(10.0, 12.0, 6), test::MakeTestSphere({0, 3, 7}, 1.0, 32)}));
+  const std::vector<Ray> rays = Fan(1003);  // not a multiple of 16 or 256
+  for (BatchKernel k : {BatchKernel::kAuto, BatchKernel::kSingle, BatchKernel::kStream, BatchKernel::kPacket16}) {
+    for (bool coherent : {true, false}) {
+      std::vector<Hit> hits(rays.size());
+      rs->IntersectBatch(rays, hits, BatchOptions{coherent, k});
+      int valid = 0;
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        const Hit s = rs->Intersect(rays[i]);
+        ASSERT_EQ(hits[i].valid, s.valid) << i;
+        if (!s.valid) continue;
+        ++valid;
+        EXPECT_EQ(hits[i].object_id, s.object_id);
+        EXPECT_EQ(hits[i].primitive_id, s.primitive_id);
+        EXPECT_DOUBLE_EQ(hits[i].distance_m, s.distance_m);
+      }
+      EXPECT_GT(valid, 500);
+      // the raw baseline agrees to float precision
+      std::vector<float> tfar(rays.size());
+      RawIntersect(*rs, rays, RawKernelOf(BatchOptions{coherent, k}), tfar);
+      for (std::size_t i = 0; i < rays.size(); ++i)
+        if (hits[i].valid) {
+          EXPECT_NEAR(tfar[i], hits[i].distance_m, 1e-4 * hits[i].distance_m);
+        }
+    }
+  }
+}
+
+TEST(EmbreeRaySceneTest, ConcurrentQueriesAgree) {
+  auto rs = RayScene::Build(test::SceneOf({test::MakeTestSphere({0, 0, 5}, 2.0, 48)}));
+  const std::vector<Ray> rays = Fan(4000);
+  std::vector<Hit> a(rays.size()), b(rays.size());
+  std::thread t1([&] { rs->IntersectBatch(rays, a); });
+  std::thread t2([&] {
+    for (std::size_t i = 0; i < rays.size(); ++i) b[i] = rs->Intersect(rays[i]);
+  });
+  t1.join();
+  t2.join();
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    ASSERT_EQ(a[i].valid, b[i].valid);
+    if (a[i].valid) {
+      EXPECT_EQ(a[i].distance_m, b[i].distance_m);
+    }
+  }
+}
+
+TEST(EmbreeRaySceneTest, EmptySceneHasNoHits) {
+  auto rs = RayScene::Build(scenes::Scene{});
+  EXPECT_FALSE(rs->Intersect(MakeRay({0, 0, 0}, {0, 0, 1})).valid);
+  EXPECT_FALSE(rs->Occluded(MakeRay({0, 0, 0}, {0, 0, 1})));
+  EXPECT_FALSE(rs->Closest(Eigen::Vector3d::Zero()).valid);
+}
+
+TEST(EmbreeRaySceneTest, InvalidScenesAreInputErrors) {
+  scenes::Scene bad_index = test::SceneOf({test::MakeTestPlane(1.0, 1.0, 1)});
+  bad_index.objects[0].mesh.triangles[1] = Eigen::Vector3i(0, 1, 99);
+  try {
+    (void)RayScene::Build(bad_index);
+    FAIL() << "no throw";
+  } catch (const sim::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("triangles[1]"), std::string::npos) << e.what();
+  }
+  scenes::Scene bad_material = test::SceneOf({test::MakeTestPlane(1.0, 1.0, 1)});
+  bad_material.objects[0].material_id = 3;
+  EXPECT_THROW((void)RayScene::Build(bad_material), sim::InputError);
+  scenes::Scene nan = test::SceneOf({test::MakeTestPlane(1.0, 1.0, 1)});
+  nan.objects[0].mesh.vertices[2].x() = std::nanf("");
+  EXPECT_THROW((void)RayScene::Build(nan), sim::InputError);
+}
+
+}  // namespace
+}  // namespace seatwin::render
