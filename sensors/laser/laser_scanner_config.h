@@ -191,9 +191,9 @@ struct ImagingConfig {
 struct TriangulationConfig {
   std::string method = "cone";    ///< cone (closed form), plane, ray (1-D minimisation over α)
   int fit_rays = 35;              ///< rays per step sampled for the cone/plane fit (Ch.6 §4.1.5)
-  int fit_points_per_ray = 5;
-  double fit_first_m = 0.1;       ///< first sample, beyond the outer port interface
-  double fit_spacing_m = 0.1;
+  int fit_points_per_ray = 6;     ///< samples span the working range (the thesis's study: 5 × 0.1 m)
+  double fit_first_m = 0.2;       ///< first sample, beyond the outer port interface
+  double fit_spacing_m = 0.25;
   std::string detector = "gaussian";  ///< com, gaussian, blais_rioux
   double detection_threshold_dn = 40.0;  ///< minimum peak above background
 

@@ -2,5 +2,6 @@
 seatwin_add_test(laser_test
   SOURCES
     optics_test.cpp
+    triangulation_test.cpp
   LIBS seatwin::sensors Ceres::ceres
   LABELS unit)

@@ -131,7 +131,13 @@ TEST(Pinhole, UndistortInvertsDistort) {
 }
 
 TEST(Pinhole, DistortionJacobianMatchesFiniteDifferences) {
-  const Pinhole cam({.k1 = -0.12, .k2 = 0.05, .k3 = -0.01, .p1 = 3e-4, .p2 = -2e-4});
+  PinholeIntrinsics k;
+  k.k1 = -0.12;
+  k.k2 = 0.05;
+  k.k3 = -0.01;
+  k.p1 = 3e-4;
+  k.p2 = -2e-4;
+  const Pinhole cam(k);
   const Eigen::Vector2d xy(0.31, -0.22);
   Eigen::Matrix2d J;
   cam.Distort(xy, &J);
@@ -145,8 +151,8 @@ TEST(Pinhole, DistortionJacobianMatchesFiniteDifferences) {
 
 TEST(RefractiveCamera, PixelRayPointPixelRoundTripBelow1e9px) {
   const RefractiveCamera cam({.width_px = 1920, .height_px = 1200, .fx_px = 1900, .fy_px = 1900,
-                              .cx_px = 959.5, .cy_px = 599.5, .k1 = -0.05, .k2 = 0.02, .p1 = 1e-4,
-                              .p2 = -1e-4},
+                              .cx_px = 959.5, .cy_px = 599.5, .k1 = -0.05, .k2 = 0.02, .k3 = 0.0,
+                              .p1 = 1e-4, .p2 = -1e-4},
                              Port());
   double worst = 0.0;
   for (double u = 0.0; u < 1920.0; u += 97.3)
