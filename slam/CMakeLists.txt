@@ -3,4 +3,7 @@ seatwin_add_module(slam
   SOURCES
     dr_models.cpp
     dr_ekf.cpp
+    boundary.cpp
+    submap.cpp
+    octree.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen)

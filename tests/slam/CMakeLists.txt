@@ -4,4 +4,6 @@ seatwin_add_test(slam_test
     slam_fixtures.cpp
     dr_models_test.cpp
     dr_ekf_test.cpp
+    submap_test.cpp
+    octree_test.cpp
   LIBS seatwin::slam)

@@ -189,6 +189,38 @@ sim::MbesPing SimulatePing(const Seabed& seabed, const sim::PoseVec& X_WB, const
   return p;
 }
 
+Survey RunSurvey(const std::vector<TruthSample>& truth, const Seabed& seabed, const SurveySpec& spec) {
+  Survey out;
+  out.truth = truth;
+  const std::vector<NavRecord> nav = GenerateNav(truth, spec.nav, spec.seed);
+  DeadReckoningEkf ekf(spec.dr);
+  DrMatrix P0 = DrMatrix::Identity() * 1e-8;
+  ekf.Initialize(truth.front().t_ns, truth.front().x, P0);
+  SubmapBuilder builder(spec.submap);
+  const sim::Schedule pings(spec.ping_rate_hz);
+  std::int64_t k = 1;
+  const auto ping = [&](sim::TimeNs t) {
+    const PingDisplacement d = ekf.OnPing(t, static_cast<std::uint64_t>(k));
+    out.dr.push_back(d);
+    const sim::MbesPing p = SimulatePing(seabed, TruthAt(truth, t).x.head<6>(), spec.mbes, t,
+                                         static_cast<std::uint64_t>(k), spec.seed);
+    if (auto s = builder.Add(p, d)) out.submaps.push_back(std::move(*s));
+    ++k;
+  };
+  for (const NavRecord& r : nav) {
+    const sim::TimeNs t = std::visit([](const auto& s) { return s.t_ns; }, r);
+    while (pings.TickTime(k) < t) ping(pings.TickTime(k));
+    std::visit([&](const auto& s) { ekf.Update(s); }, r);
+  }
+  if (spec.flush)
+    if (auto s = builder.Flush()) out.submaps.push_back(std::move(*s));
+  return out;
+}
+
+sim::PoseVec TrueSubmapPose(const Survey& s, const Submap& m) {
+  return TruthAt(s.truth, m.ping_t_ns[m.mp]).x.head<6>();
+}
+
 TwistProfile ConstantTwist(const sim::Vector6d& nu) {
   return [nu](double) { return nu; };
 }

@@ -12,7 +12,9 @@
 #include "sim/pose.h"
 #include "sim/records.h"
 #include "sim/rng.h"
+#include "slam/dr_ekf.h"
 #include "slam/dr_models.h"
+#include "slam/submap.h"
 
 namespace seatwin::slam::test {
 
@@ -87,6 +89,27 @@ sim::MbesPing SimulatePing(const Seabed& seabed, const sim::PoseVec& X_WB, const
 
 /// Constant-twist body velocity profile.
 TwistProfile ConstantTwist(const sim::Vector6d& nu);
+
+/// A simulated survey: DR EKF over generated navigation, a multibeam over the seabed from the truth, and the
+/// submap builder; the remaining data is flushed into a last submap.
+struct Survey {
+  std::vector<TruthSample> truth;
+  std::vector<Submap> submaps;
+  std::vector<PingDisplacement> dr;  ///< the filter's output at every ping
+};
+struct SurveySpec {
+  NavSensorSpec nav;
+  MbesSpec mbes;
+  DrConfig dr;
+  SubmapConfig submap;
+  double ping_rate_hz = 2.0;
+  std::uint64_t seed = 1;
+  bool flush = true;
+};
+Survey RunSurvey(const std::vector<TruthSample>& truth, const Seabed& seabed, const SurveySpec& spec);
+
+/// True pose of I in W for a submap (the truth vehicle pose at its central ping).
+sim::PoseVec TrueSubmapPose(const Survey& s, const Submap& m);
 
 /// χ² quantile (Wilson–Hilferty; accurate to < 0.5 % for k ≥ 10).
 double ChiSquareQuantile(double p, double k);

@@ -1,0 +1,227 @@
+#include "slam/submap.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "sim/assert.h"
+
+namespace seatwin::slam {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using sim::Matrix6d;
+using sim::Vector6d;
+
+Matrix3d Skew(const Vector3d& v) {
+  Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+Matrix6d Diag(double a, double b, double c, double d, double e, double f) {
+  Vector6d v;
+  v << a, b, c, d, e, f;
+  return v.asDiagonal();
+}
+
+// index of the ping at half the horizontal distance travelled
+std::size_t CentralIndex(const std::vector<PingDisplacement>& D) {
+  double total = 0.0;
+  for (std::size_t k = 1; k < D.size(); ++k) total += D[k].o.head<2>().norm();
+  double acc = 0.0;
+  for (std::size_t k = 1; k < D.size(); ++k) {
+    acc += D[k].o.head<2>().norm();
+    if (acc >= 0.5 * total) return k;
+  }
+  return D.size() / 2;
+}
+
+// eq. (8)–(14): q_k from the centre outward (P_q only when want_cov)
+std::vector<sim::Gaussian6> ComputeQ(const std::vector<PingDisplacement>& D, std::size_t mp, bool want_cov) {
+  const std::size_t n = D.size();
+  std::vector<sim::Gaussian6> Q(n, sim::Gaussian6{Vector6d::Zero(), Matrix6d::Zero()});
+  const Matrix6d J1 = Diag(1, 1, 0, 0, 0, 0), J3 = Diag(0, 0, -1, 0, 0, 0);
+  const Matrix6d J4 = Diag(0, 0, 1, 1, 1, 1), J5 = Diag(-1, -1, 0, 0, 0, 0);
+  const Vector6d& omp = D[mp].o;
+  const Matrix6d& Pmp = D[mp].P_o;
+  // k = mp
+  Q[mp].mean << 0, 0, 0, omp(3), omp(4), omp(5);
+  if (want_cov) Q[mp].cov = Diag(0, 0, 0, 1, 1, 1) * Pmp * Diag(0, 0, 0, 1, 1, 1);
+  // k > mp
+  for (std::size_t k = mp + 1; k < n; ++k) {
+    const Vector6d& o = D[k].o;
+    Q[k].mean << Q[k - 1].mean(0) + o(0), Q[k - 1].mean(1) + o(1), o(2) - omp(2), o(3), o(4), o(5);
+    if (want_cov) Q[k].cov = J1 * Q[k - 1].cov * J1.transpose() + D[k].P_o + J3 * Pmp * J3.transpose();
+  }
+  // k < mp
+  for (std::size_t k = mp; k-- > 0;) {
+    const Vector6d& o = D[k].o;
+    const Vector6d& o1 = D[k + 1].o;
+    Q[k].mean << Q[k + 1].mean(0) - o1(0), Q[k + 1].mean(1) - o1(1), o(2) - omp(2), o(3), o(4), o(5);
+    if (want_cov)
+      Q[k].cov = J1 * Q[k + 1].cov * J1.transpose() + J5 * D[k + 1].P_o * J5.transpose() +
+                 J3 * Pmp * J3.transpose() + J4 * D[k].P_o * J4.transpose();
+  }
+  for (auto& q : Q) q.cov = 0.5 * (q.cov + q.cov.transpose()).eval();
+  return Q;
+}
+
+}  // namespace
+
+std::string SubmapConfig::Validate() const {
+  std::ostringstream err;
+  if (!(min_size_m >= 0.0) || !(max_size_m > 0.0) || min_size_m > max_size_m)
+    err << "need 0 <= min_size_m <= max_size_m, max_size_m > 0; ";
+  if (!(normal_occupancy_fraction > 0.0)) err << "normal_occupancy_fraction must be > 0; ";
+  if (occupancy_check_every < 1) err << "occupancy_check_every must be >= 1; ";
+  if (!(normal_cell_m > 0.0)) err << "normal_cell_m must be > 0; ";
+  if (polar_bins < 1 || azimuth_bins < 1) err << "histogram bins must be >= 1; ";
+  if (min_range_m < 0.0) err << "min_range_m must be >= 0; ";
+  return err.str();
+}
+
+Vector3d PolarToCartesian(double r, double beta, Eigen::Matrix<double, 3, 2>* J) {
+  const double s = std::sin(beta), c = std::cos(beta);
+  if (J != nullptr) *J << 0, 0, s, r * c, c, -r * s;
+  return {0.0, r * s, r * c};
+}
+
+double NormalOccupancy(const std::vector<Vector3d>& p, const SubmapConfig& cfg) {
+  // pca normal per x–y cell
+  std::map<std::pair<long, long>, std::vector<int>> cells;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    cells[{static_cast<long>(std::floor(p[i].x() / cfg.normal_cell_m)),
+           static_cast<long>(std::floor(p[i].y() / cfg.normal_cell_m))}]
+        .push_back(static_cast<int>(i));
+  const int total_bins = 1 + (cfg.polar_bins - 1) * cfg.azimuth_bins;
+  std::vector<int> hist(total_bins, 0);
+  const double ring = (M_PI / 4) / cfg.polar_bins;
+  for (const auto& [key, idx] : cells) {
+    if (idx.size() < 6) continue;
+    Vector3d mean = Vector3d::Zero();
+    for (int i : idx) mean += p[i];
+    mean /= static_cast<double>(idx.size());
+    Matrix3d C = Matrix3d::Zero();
+    for (int i : idx) C += (p[i] - mean) * (p[i] - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Matrix3d> es(C);
+    if (es.eigenvalues()(1) <= 1e-12) continue;  // collinear (one ping in the cell)
+    const Vector3d n = es.eigenvectors().col(0);
+    // histogram: a vertical cap bin, then rings × azimuth sectors
+    const double tilt = std::acos(std::min(1.0, std::abs(n.z())));
+    const int pb = std::min(static_cast<int>(tilt / ring), cfg.polar_bins - 1);
+    int bin = 0;
+    if (pb > 0) {
+      const Vector3d up = n.z() > 0 ? Vector3d(-n) : n;
+      const double az = std::atan2(up.y(), up.x()) + M_PI;
+      const int ab = std::min(static_cast<int>(az / (2 * M_PI) * cfg.azimuth_bins), cfg.azimuth_bins - 1);
+      bin = 1 + (pb - 1) * cfg.azimuth_bins + ab;
+    }
+    ++hist[bin];
+  }
+  int occupied = 0;
+  for (int h : hist) occupied += h >= 2 ? 1 : 0;
+  return static_cast<double>(occupied) / total_bins;
+}
+
+Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
+                  const SubmapConfig& cfg, std::uint64_t id, SubmapClose closed_by) {
+  SEATWIN_DEMAND(!D.empty() && D.size() == M.size());
+  Submap s;
+  s.id = id;
+  s.closed_by = closed_by;
+  s.mp = CentralIndex(D);
+  s.X_WI = {D[s.mp].X_WB, D[s.mp].P_X_WB};
+  for (std::size_t k = 0; k < D.size(); ++k) {
+    s.O.push_back({D[k].o, D[k].P_o});
+    s.ping_t_ns.push_back(D[k].t_ns);
+    s.ping_index.push_back(D[k].ping_index);
+    if (k > 0) s.size_m += D[k].o.head<2>().norm();
+  }
+  s.Q = ComputeQ(D, s.mp, true);
+  const Matrix3d R_mp = sim::RotationFromRpy(s.X_WI.mean(3), s.X_WI.mean(4), s.X_WI.mean(5));
+  std::vector<Vector3d> p_W;
+  for (std::size_t k = 0; k < M.size(); ++k) {
+    const sim::MbesPing& ping = M[k];
+    const Matrix3d R_BS = ping.q_BS.normalized().toRotationMatrix();
+    for (std::size_t i = 0; i < ping.beam_count(); ++i) {
+      if (!ping.valid[i] || ping.range_m[i] < cfg.min_range_m) continue;
+      // eq. (15)–(16): p× = r_k ⊕ g(δ) in B
+      Eigen::Matrix<double, 3, 2> Jg;
+      const Vector3d g = PolarToCartesian(ping.range_m[i], ping.beam_angle_rad[i], &Jg);
+      const Eigen::Vector2d sig(ping.sigma_range_m[i], ping.sigma_angle_rad[i]);
+      const Vector3d p_x = ping.p_BS_B + R_BS * g;
+      Eigen::Matrix<double, 3, 6> Jr;
+      Jr << Matrix3d::Identity(), -Skew(R_BS * g);
+      const Matrix3d P_x = Jr * cfg.P_r * Jr.transpose() +
+                           R_BS * Jg * sig.cwiseAbs2().asDiagonal() * Jg.transpose() * R_BS.transpose();
+      // eq. (17)–(18): p = q_k ⊕ p× in I_a
+      sim::Matrix36d J1;
+      Matrix3d J2;
+      const Vector3d p_a = sim::CompoundPoint(s.Q[k].mean, p_x, &J1, &J2);
+      const Matrix3d P_a = J1 * s.Q[k].cov * J1.transpose() + J2 * P_x * J2.transpose();
+      // into I (the vehicle frame at mp)
+      const Vector3d p_I = R_mp.transpose() * p_a;
+      Matrix3d P_I = R_mp.transpose() * P_a * R_mp;
+      P_I = 0.5 * (P_I + P_I.transpose()).eval();
+      s.points.Add(p_I, P_I);
+      s.point_ping.push_back(static_cast<std::uint32_t>(k));
+      p_W.push_back(sim::CompoundPoint(s.X_WI.mean, p_I));
+    }
+  }
+  s.B = ComputeBoundary(p_W);
+  return s;
+}
+
+SubmapBuilder::SubmapBuilder(const SubmapConfig& config) : config_(config) {
+  SEATWIN_DEMAND(config_.Validate().empty());
+}
+
+std::optional<Submap> SubmapBuilder::Close(SubmapClose why) {
+  if (D_.empty()) return std::nullopt;
+  Submap s = FormSubmap(D_, M_, config_, next_id_++, why);
+  D_.clear();
+  M_.clear();
+  size_m_ = 0.0;
+  since_check_ = 0;
+  return s;
+}
+
+std::optional<Submap> SubmapBuilder::Flush() { return Close(SubmapClose::kFlush); }
+
+std::optional<Submap> SubmapBuilder::Add(const sim::MbesPing& ping, const PingDisplacement& d) {
+  SEATWIN_DEMAND(d.ping_index == ping.ping_index);
+  std::optional<Submap> closed;
+  if (config_.close_on_sweep) {
+    // a new sweep closes the previous one; this ping starts the next submap
+    if (!M_.empty() && ping.sweep_index != M_.back().sweep_index) closed = Close(SubmapClose::kSweepCompleted);
+    D_.push_back(d);
+    M_.push_back(ping);
+    return closed;
+  }
+  if (!D_.empty()) size_m_ += d.o.head<2>().norm();
+  D_.push_back(d);
+  M_.push_back(ping);
+  if (size_m_ >= config_.max_size_m) return Close(SubmapClose::kMaxSize);
+  if (size_m_ >= config_.min_size_m && ++since_check_ >= config_.occupancy_check_every) {
+    since_check_ = 0;
+    // mean-only points in the W-aligned frame of the first ping
+    const std::vector<sim::Gaussian6> Q = ComputeQ(D_, 0, false);
+    std::vector<Vector3d> p;
+    for (std::size_t k = 0; k < M_.size(); ++k) {
+      const Matrix3d R_BS = M_[k].q_BS.normalized().toRotationMatrix();
+      for (std::size_t i = 0; i < M_[k].beam_count(); ++i) {
+        if (!M_[k].valid[i] || M_[k].range_m[i] < config_.min_range_m) continue;
+        const Vector3d g = PolarToCartesian(M_[k].range_m[i], M_[k].beam_angle_rad[i], nullptr);
+        p.push_back(sim::CompoundPoint(Q[k].mean, M_[k].p_BS_B + R_BS * g));
+      }
+    }
+    if (NormalOccupancy(p, config_) >= config_.normal_occupancy_fraction)
+      return Close(SubmapClose::kNormalOccupancy);
+  }
+  return std::nullopt;
+}
+
+}  // namespace seatwin::slam
