@@ -7,6 +7,7 @@ seatwin_add_module(scenarios
     yaml_archive.cpp
     scenario.cpp
     runner.cpp
+    evaluation.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp
   PUBLIC_LIBS seatwin::sensors seatwin::vehicle seatwin::slam seatwin::render seatwin::scenes seatwin::sim
   PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)

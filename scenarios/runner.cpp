@@ -102,7 +102,8 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
   manifest.streams.push_back("metrics.json");
   result.expectations = CheckExpectations(scenario.expect, result.metrics);
 
-  // 6 manifest last, then the atomic rename
+  // 6 report hook, manifest last, then the atomic rename
+  if (options.before_commit) options.before_commit(run.partial_dir());
   manifest.warnings = diagnostics ? diagnostics->Counts() : std::map<std::string, std::int64_t>{};
   manifest.complete = true;
   run.WriteText("manifest.json", sim::ManifestToJson(manifest));

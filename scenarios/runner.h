@@ -32,6 +32,9 @@ struct RunOptions {
   std::string source_revision;              ///< recorded in manifest.json
   std::string created_utc;                  ///< timestamp recorded in manifest.json
   ProgressFn progress;                      ///< optional
+  /// Called with the partial run directory after everything else is written and before the manifest
+  /// and the commit: the tool renders report/ here (so a report is part of the atomic run).
+  std::function<void(const std::filesystem::path& partial_dir)> before_commit;
 };
 
 /// The outcome of one expectation.

@@ -11,5 +11,6 @@ seatwin_add_module(sim
     error.cpp
     config.cpp
     dataset.cpp
+    ply.cpp
   PUBLIC_LIBS Eigen3::Eigen Threads::Threads
   PRIVATE_LIBS nlohmann_json::nlohmann_json)

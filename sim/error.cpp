@@ -16,21 +16,26 @@ std::string FileLocation::ToString() const {
 }
 
 namespace {
-std::string FormatKeyError(const FileLocation& where, const std::string& key_path,
-                           const std::string& expected, const std::string& found) {
-  std::string s = where.ToString() + ": ";
+std::string FormatKeyBody(const std::string& key_path, const std::string& expected, const std::string& found) {
+  std::string s;
   if (!key_path.empty()) s += "key '" + key_path + "': ";
   s += "expected " + expected + ", found " + found;
   return s;
 }
 }  // namespace
 
-InputError::InputError(FileLocation where, std::string key_path, std::string expected, std::string found)
-    : std::runtime_error(FormatKeyError(where, key_path, expected, found)),
+InputError::InputError(FileLocation where, std::string key_path, std::string body, int /*tag*/)
+    : std::runtime_error(where.ToString() + ": " + body),
       where_(std::move(where)),
-      key_path_(std::move(key_path)) {}
+      key_path_(std::move(key_path)),
+      body_(std::move(body)) {}
+
+InputError::InputError(FileLocation where, std::string key_path, std::string expected, std::string found)
+    : InputError(std::move(where), key_path, FormatKeyBody(key_path, expected, found), 0) {}
 
 InputError::InputError(FileLocation where, const std::string& message)
-    : std::runtime_error(where.ToString() + ": " + message), where_(std::move(where)) {}
+    : InputError(std::move(where), std::string(), message, 0) {}
+
+InputError InputError::Relocated(FileLocation where) const { return InputError(std::move(where), key_path_, body_, 0); }
 
 }  // namespace seatwin::sim

@@ -30,9 +30,17 @@ class InputError : public std::runtime_error {
   const FileLocation& where() const { return where_; }
   const std::string& key_path() const { return key_path_; }
 
+  /// The message without its location prefix.
+  const std::string& body() const { return body_; }
+
+  /// The same error located at `where` (for validators that know the key but not the file position).
+  InputError Relocated(FileLocation where) const;
+
  private:
+  InputError(FileLocation where, std::string key_path, std::string body, int /*tag*/);
   FileLocation where_;
   std::string key_path_;
+  std::string body_;
 };
 
 }  // namespace seatwin::sim

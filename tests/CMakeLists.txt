@@ -2,8 +2,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# SEATWIN_STRICT_TESTS=OFF (developers only, while files are in flight) skips a test whose sources are
+# missing instead of failing the configure; CI always runs strict.
+option(SEATWIN_STRICT_TESTS "Fail the configure when a test source is missing" ON)
+
 function(seatwin_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT SEATWIN_STRICT_TESTS)
+    foreach(src ${T_SOURCES})
+      if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+        message(WARNING "skipping test ${name}: ${src} is missing")
+        return()
+      endif()
+    endforeach()
+  endif()
   add_executable(${name} ${T_SOURCES})
   seatwin_set_target_defaults(${name})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)

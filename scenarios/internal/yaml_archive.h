@@ -14,6 +14,7 @@
 #include <concepts>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -58,6 +59,18 @@ class YamlReadArchive {
     VisitField(key, value, nullptr, nullptr, true);
   }
 
+  /// Where a key path was read (its nearest read ancestor if the key itself was absent; the file
+  /// alone if nothing matches), so that validators reporting a key path get a file position too.
+  sim::FileLocation LocationOf(std::string path) const {
+    while (true) {
+      const auto it = locations_.find(path);
+      if (it != locations_.end()) return it->second;
+      const std::size_t cut = path.find_last_of(".[");
+      if (cut == std::string::npos || path.empty()) return sim::FileLocation{file_};
+      path.resize(cut);
+    }
+  }
+
   sim::FileLocation Where(const YAML::Node& node) const {
     const YAML::Mark m = node.Mark();
     return sim::FileLocation{file_, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0};
@@ -81,6 +94,7 @@ class YamlReadArchive {
     const YAML::Node child = f.node[key];
     if (!child.IsDefined()) return;  // absent: keep the default
     const std::string path = Join(f.path, key);
+    locations_[path] = Where(child);
     ReadValue(child, path, value, range, one_of, file_ref);
   }
 
@@ -144,6 +158,7 @@ class YamlReadArchive {
       if (!node.IsSequence()) throw sim::InputError(Where(node), path, "a list", DescribeNode(node));
       value->clear();
       for (std::size_t i = 0; i < node.size(); ++i) {
+        locations_[path + "[" + std::to_string(i) + "]"] = Where(node[i]);
         typename T::value_type item{};
         ReadValue(node[i], path + "[" + std::to_string(i) + "]", &item, range, one_of, file_ref);
         value->push_back(std::move(item));
@@ -186,6 +201,7 @@ class YamlReadArchive {
   std::string file_;
   std::filesystem::path base_dir_;
   std::vector<Frame> stack_;
+  std::map<std::string, sim::FileLocation> locations_;
 };
 
 class YamlWriteArchive {

@@ -2,4 +2,5 @@ seatwin_add_test(scenarios_test
   SOURCES
     scenario_test.cpp
     yaml_archive_test.cpp
+    evaluation_test.cpp
   LIBS seatwin::scenarios yaml-cpp)

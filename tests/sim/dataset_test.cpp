@@ -135,3 +135,25 @@ TEST(Dataset, RunDirectoryIsAtomic) {
 
 }  // namespace
 }  // namespace seatwin::sim
+
+#include "sim/ply.h"
+
+namespace seatwin::sim {
+namespace {
+
+TEST(Ply, RoundTripAndErrors) {
+  PlyTable t;
+  t.float_columns = {{"x", {1, 2, 3}}, {"y", {4, 5, 6}}, {"z", {7, 8, 9.5f}}};
+  t.int_columns = {{"submap", {0, 1, -1}}};
+  const std::string bytes = PlyToBinary(t, {"frame W (NED)"});
+  EXPECT_EQ(bytes.rfind("ply\nformat binary_little_endian 1.0\ncomment frame W (NED)\nelement vertex 3\n", 0), 0u);
+  const PlyTable back = PlyFromBinary(bytes, "m.ply");
+  EXPECT_EQ(*back.Float("z"), t.float_columns[2].second);
+  EXPECT_EQ(*back.Int("submap"), t.int_columns[0].second);
+  EXPECT_EQ(back.Float("w"), nullptr);
+  EXPECT_THROW(PlyFromBinary(bytes.substr(0, bytes.size() - 2), "m.ply"), InputError);
+  EXPECT_THROW(PlyFromBinary("hello", "m.ply"), InputError);
+}
+
+}  // namespace
+}  // namespace seatwin::sim

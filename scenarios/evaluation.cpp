@@ -1,0 +1,213 @@
+#include "scenarios/evaluation.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+#include <unordered_map>
+
+namespace seatwin::scenarios {
+
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  double m = v[mid];
+  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
+  return m;
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(std::floor(pos));
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+Eigen::Isometry3d Iso(const sim::PoseVec& X) { return sim::ToIsometry(X); }
+
+}  // namespace
+
+std::optional<sim::PoseVec> InterpolatePose(const std::vector<sim::TrajectorySample>& truth, sim::TimeNs t) {
+  if (truth.empty() || t < truth.front().t_ns || t > truth.back().t_ns) return std::nullopt;
+  // binary search for the bracketing samples
+  auto it = std::lower_bound(truth.begin(), truth.end(), t,
+                             [](const sim::TrajectorySample& s, sim::TimeNs tt) { return s.t_ns < tt; });
+  if (it->t_ns == t) return it->X_WB;
+  const auto& b = *it;
+  const auto& a = *(it - 1);
+  const double f = static_cast<double>(t - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
+  const Eigen::Vector3d p = (1 - f) * a.X_WB.head<3>() + f * b.X_WB.head<3>();
+  const Eigen::Quaterniond q = sim::ToQuaternion(a.X_WB).slerp(f, sim::ToQuaternion(b.X_WB));
+  return sim::FromPositionQuaternion(p, q);
+}
+
+TrajectoryErrors EvaluateTrajectory(const std::vector<sim::TrajectorySample>& estimate,
+                                    const std::vector<sim::TrajectorySample>& truth, double rpe_delta_s,
+                                    bool align_se3) {
+  TrajectoryErrors e;
+  e.rpe_delta_s = rpe_delta_s;
+  // pair each estimate with the interpolated truth
+  std::vector<sim::TimeNs> t;
+  std::vector<Eigen::Isometry3d> est, tru;
+  for (const auto& s : estimate) {
+    const auto X = InterpolatePose(truth, s.t_ns);
+    if (!X) continue;
+    t.push_back(s.t_ns);
+    est.push_back(Iso(s.X_WB));
+    tru.push_back(Iso(*X));
+  }
+  if (est.empty()) return e;
+  // optional rigid alignment (Umeyama, no scale) of estimated positions onto true ones
+  if (align_se3 && est.size() >= 3) {
+    Eigen::Matrix3Xd src(3, static_cast<Eigen::Index>(est.size())), dst(3, static_cast<Eigen::Index>(est.size()));
+    for (std::size_t i = 0; i < est.size(); ++i) {
+      src.col(static_cast<Eigen::Index>(i)) = est[i].translation();
+      dst.col(static_cast<Eigen::Index>(i)) = tru[i].translation();
+    }
+    Eigen::Isometry3d A = Eigen::Isometry3d::Identity();
+    A.matrix() = Eigen::umeyama(src, dst, false);
+    for (auto& X : est) X = A * X;
+  }
+  // absolute translation errors
+  double sum_sq = 0;
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    const double d = (est[i].translation() - tru[i].translation()).norm();
+    e.error_m.push_back(d);
+    sum_sq += d * d;
+    e.ate_mean_m += d;
+    e.ate_max_m = std::max(e.ate_max_m, d);
+  }
+  e.t_ns = t;
+  e.samples = static_cast<int>(est.size());
+  e.ate_rmse_m = std::sqrt(sum_sq / e.samples);
+  e.ate_mean_m /= e.samples;
+  e.ate_median_m = Median(e.error_m);
+  e.final_error_m = e.error_m.back();
+  // relative errors over Δ: for each i, the first j with t_j ≥ t_i + Δ
+  const auto delta_ns = static_cast<sim::TimeNs>(std::llround(rpe_delta_s * 1e9));
+  double rpe_sq = 0;
+  int rpe_n = 0;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    j = std::max(j, i + 1);
+    while (j < est.size() && t[j] < t[i] + delta_ns) ++j;
+    if (j >= est.size()) break;
+    const Eigen::Isometry3d d_est = est[i].inverse() * est[j];
+    const Eigen::Isometry3d d_tru = tru[i].inverse() * tru[j];
+    const double d = (d_tru.inverse() * d_est).translation().norm();
+    rpe_sq += d * d;
+    ++rpe_n;
+  }
+  e.rpe_rmse_m = rpe_n ? std::sqrt(rpe_sq / rpe_n) : 0.0;
+  return e;
+}
+
+ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOptions& o) {
+  ConsistencyMetrics m;
+  const std::size_t n = map.p_W.size();
+  if (n == 0) return m;
+  // 3D occupancy: #Cells
+  {
+    std::vector<std::tuple<long, long, long>> cells;
+    cells.reserve(n);
+    for (const auto& p : map.p_W)
+      cells.emplace_back(std::lround(std::floor(p.x() / o.cell_3d_m)), std::lround(std::floor(p.y() / o.cell_3d_m)),
+                         std::lround(std::floor(p.z() / o.cell_3d_m)));
+    std::sort(cells.begin(), cells.end());
+    m.cells_3d = static_cast<int>(std::unique(cells.begin(), cells.end()) - cells.begin());
+  }
+  // 2D grid: cell → submap → point indices (in input order, so everything below is deterministic)
+  using Key = std::pair<long, long>;
+  std::map<Key, std::map<int, std::vector<std::size_t>>> grid;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Key k{std::lround(std::floor(map.p_W[i].x() / o.cell_2d_m)), std::lround(std::floor(map.p_W[i].y() / o.cell_2d_m))};
+    grid[k][map.submap_id[i]].push_back(i);
+  }
+  // per-cell depth std over cells seen by ≥ 2 submaps
+  double std_sum = 0;
+  int std_cells = 0;
+  for (const auto& [k, subs] : grid) {
+    if (subs.size() < 2) continue;
+    double s = 0, s2 = 0;
+    int c = 0;
+    for (const auto& [id, idx] : subs)
+      for (std::size_t i : idx) s += map.p_W[i].z(), s2 += map.p_W[i].z() * map.p_W[i].z(), ++c;
+    const double mean = s / c;
+    std_sum += std::sqrt(std::max(0.0, s2 / c - mean * mean));
+    ++std_cells;
+  }
+  m.grid_std_mean_m = std_cells ? std_sum / std_cells : 0.0;
+  if (!o.compute_cbee) return m;
+  // CBEE: subsample each submap's points per cell with a fixed stride (deterministic stand-in for
+  // auvlib's random subsampling), then for draw d take point (d mod count) of each submap m, its minimum
+  // distance to the points of every other submap n in the 3×3 neighbourhood, and keep the maximum over
+  // (m, n); the cell value is the mean over draws; CBEE is the RMS over cells with a value > 0.
+  const auto subsample = [&](const std::vector<std::size_t>& idx) {
+    std::vector<std::size_t> out;
+    const std::size_t keep = std::min<std::size_t>(idx.size(), static_cast<std::size_t>(o.points_per_submap_cell));
+    for (std::size_t s = 0; s < keep; ++s) out.push_back(idx[s * idx.size() / keep]);
+    return out;
+  };
+  double sum_sq = 0;
+  int cells = 0;
+  for (const auto& [k, subs] : grid) {
+    if (subs.size() < 2) continue;
+    // neighbourhood points of each submap (3×3 cells), subsampled
+    std::map<int, std::vector<std::size_t>> neigh;
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy) {
+        const auto it = grid.find({k.first + dx, k.second + dy});
+        if (it == grid.end()) continue;
+        for (const auto& [id, idx] : it->second) {
+          const auto sub = subsample(idx);
+          neigh[id].insert(neigh[id].end(), sub.begin(), sub.end());
+        }
+      }
+    double cell_sum = 0;
+    for (int d = 0; d < o.draws; ++d) {
+      double worst = 0;
+      for (const auto& [id_m, idx_m] : subs) {
+        const auto sub_m = subsample(idx_m);
+        const Eigen::Vector3d& p = map.p_W[sub_m[static_cast<std::size_t>(d) % sub_m.size()]];
+        for (const auto& [id_n, idx_n] : neigh) {
+          if (id_n == id_m) continue;
+          double best = INFINITY;
+          for (std::size_t j : idx_n) best = std::min(best, (map.p_W[j] - p).norm());
+          worst = std::max(worst, best);
+        }
+      }
+      cell_sum += worst;
+    }
+    const double value = cell_sum / o.draws;
+    if (value > 0) {
+      sum_sq += value * value;
+      ++cells;
+    }
+  }
+  m.cbee_cells = cells;
+  m.cbee_rms_m = cells ? std::sqrt(sum_sq / cells) : 0.0;
+  return m;
+}
+
+MapToTruth EvaluateMapToTruth(const MapCloud& map, const std::function<double(const Eigen::Vector3d&)>& distance_fn) {
+  MapToTruth r;
+  std::vector<double> d;
+  d.reserve(map.p_W.size());
+  for (const auto& p : map.p_W) d.push_back(distance_fn(p));
+  if (d.empty()) return r;
+  r.points = static_cast<int>(d.size());
+  double s = 0;
+  for (double x : d) s += x;
+  r.mean_m = s / static_cast<double>(d.size());
+  r.median_m = Median(d);
+  r.p95_m = Percentile(d, 0.95);
+  return r;
+}
+
+}  // namespace seatwin::scenarios

@@ -1,0 +1,215 @@
+#!/usr/bin/python3
+"""Builds the report of a seatwin run directory: report/index.html plus PNGs.
+
+Usage: /usr/bin/python3 tools/report/make_report.py RUN_DIR
+
+Reads (whatever is present): truth/trajectory.tum, est/{dr,slam,usbl}.tum, est/{dr,slam}_map.ply,
+est/truth_map.ply, metrics.json. Writes report/*.png and report/index.html. Deterministic: the same run
+gives byte-identical PNGs (no timestamps in the metadata). Uses only Debian's python3-numpy and
+python3-matplotlib.
+"""
+import html
+import json
+import pathlib
+import sys
+
+import numpy as np
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+PNG_META = {"Software": None}  # keep PNGs free of version strings / timestamps
+COLOURS = {"truth": "k", "dr": "tab:red", "slam": "tab:blue", "usbl": "tab:green"}
+
+
+def read_tum(path):
+    if not path.exists():
+        return None
+    rows = [l.split() for l in path.read_text().splitlines() if l and not l.startswith("#")]
+    if not rows:
+        return None
+    return np.array([[float(x) for x in r[:4]] for r in rows])
+
+
+def read_ply(path):
+    """Binary little-endian PLY with float/int vertex properties (as seatwin writes them)."""
+    if not path.exists():
+        return None
+    data = path.read_bytes()
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    header = data[:end].decode("ascii").splitlines()
+    count = 0
+    props = []
+    types = {"float": "<f4", "double": "<f8", "int": "<i4", "uint": "<u4", "uchar": "u1", "int32": "<i4",
+             "float32": "<f4", "uint8": "u1", "float64": "<f8"}
+    for line in header:
+        parts = line.split()
+        if parts[:2] == ["element", "vertex"]:
+            count = int(parts[2])
+        elif parts[0] == "property":
+            props.append((parts[2], types[parts[1]]))
+    arr = np.frombuffer(data[end:], dtype=np.dtype(props), count=count)
+    return arr
+
+
+def save(fig, path):
+    fig.savefig(path, dpi=110, metadata=PNG_META)
+    plt.close(fig)
+
+
+def plot_trajectories(run, out, trajs):
+    fig, ax = plt.subplots(figsize=(6.4, 5.2))
+    for name, t in trajs.items():
+        # NED: plot east (y) horizontally and north (x) vertically
+        ax.plot(t[:, 2], t[:, 1], color=COLOURS.get(name, None), lw=1.2 if name != "truth" else 2.0,
+                label=name, alpha=0.9)
+    ax.set_xlabel("east y (m)")
+    ax.set_ylabel("north x (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title("Top view: trajectories")
+    save(fig, out / "trajectories.png")
+
+
+def interp_truth(truth, t):
+    return np.stack([np.interp(t, truth[:, 0], truth[:, k]) for k in (1, 2, 3)], axis=1)
+
+
+def plot_errors(out, truth, trajs):
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    for name, t in trajs.items():
+        if name == "truth":
+            continue
+        inside = (t[:, 0] >= truth[0, 0]) & (t[:, 0] <= truth[-1, 0])
+        tt = t[inside]
+        err = np.linalg.norm(tt[:, 1:4] - interp_truth(truth, tt[:, 0]), axis=1)
+        ax.plot(tt[:, 0], err, color=COLOURS.get(name, None), label=name, lw=1.0)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("position error (m)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title("Position error against truth")
+    save(fig, out / "position_error.png")
+
+
+def grid_map(points, values, cell, extent):
+    x0, x1, y0, y1 = extent
+    nx = max(1, int(np.ceil((x1 - x0) / cell)))
+    ny = max(1, int(np.ceil((y1 - y0) / cell)))
+    ix = np.clip(((points[:, 0] - x0) / cell).astype(int), 0, nx - 1)
+    iy = np.clip(((points[:, 1] - y0) / cell).astype(int), 0, ny - 1)
+    s = np.zeros((nx, ny))
+    c = np.zeros((nx, ny))
+    np.add.at(s, (ix, iy), values)
+    np.add.at(c, (ix, iy), 1)
+    with np.errstate(invalid="ignore"):
+        g = s / c
+    g[c == 0] = np.nan
+    return g
+
+
+def plot_maps(out, maps, cell):
+    pts_all = np.concatenate([np.stack([m["x"], m["y"]], axis=1) for m in maps.values()])
+    extent = (pts_all[:, 0].min(), pts_all[:, 0].max() + 1e-6, pts_all[:, 1].min(), pts_all[:, 1].max() + 1e-6)
+    zs = np.concatenate([m["z"] for m in maps.values()])
+    vmin, vmax = np.percentile(zs, [1, 99])
+    fig, axes = plt.subplots(1, len(maps), figsize=(4.2 * len(maps), 4.0), squeeze=False)
+    for ax, (name, m) in zip(axes[0], maps.items()):
+        g = grid_map(np.stack([m["x"], m["y"]], axis=1), m["z"], cell, extent)
+        im = ax.imshow(g, origin="lower", extent=(extent[2], extent[3], extent[0], extent[1]), cmap="viridis_r",
+                       vmin=vmin, vmax=vmax, interpolation="nearest")
+        ax.set_title(f"{name} bathymetry")
+        ax.set_xlabel("east y (m)")
+        ax.set_ylabel("north x (m)")
+    fig.colorbar(im, ax=axes[0].tolist(), label="depth z (m, down)")
+    save(fig, out / "bathymetry.png")
+    # map-to-truth error maps, when the distances are stored
+    err_maps = {n: m for n, m in maps.items() if "truth_dist_m" in (m.dtype.names or ())}
+    if err_maps:
+        fig, axes = plt.subplots(1, len(err_maps), figsize=(4.2 * len(err_maps), 4.0), squeeze=False)
+        vmax_e = max(np.percentile(m["truth_dist_m"], 99) for m in err_maps.values()) + 1e-6
+        for ax, (name, m) in zip(axes[0], err_maps.items()):
+            g = grid_map(np.stack([m["x"], m["y"]], axis=1), m["truth_dist_m"], cell, extent)
+            im = ax.imshow(g, origin="lower", extent=(extent[2], extent[3], extent[0], extent[1]), cmap="magma",
+                           vmin=0, vmax=vmax_e, interpolation="nearest")
+            ax.set_title(f"{name}: distance to true surface")
+            ax.set_xlabel("east y (m)")
+            ax.set_ylabel("north x (m)")
+        fig.colorbar(im, ax=axes[0].tolist(), label="m")
+        save(fig, out / "map_to_truth.png")
+    # per-cell depth std (consistency) maps
+    fig, axes = plt.subplots(1, len(maps), figsize=(4.2 * len(maps), 4.0), squeeze=False)
+    for ax, (name, m) in zip(axes[0], maps.items()):
+        p = np.stack([m["x"], m["y"]], axis=1)
+        mean = grid_map(p, m["z"], cell, extent)
+        mean2 = grid_map(p, m["z"] ** 2, cell, extent)
+        std = np.sqrt(np.maximum(mean2 - mean ** 2, 0))
+        im = ax.imshow(std, origin="lower", extent=(extent[2], extent[3], extent[0], extent[1]), cmap="inferno",
+                       vmin=0, vmax=max(0.05, np.nanpercentile(std, 99) if np.isfinite(std).any() else 0.05),
+                       interpolation="nearest")
+        ax.set_title(f"{name}: per-cell depth std")
+    fig.colorbar(im, ax=axes[0].tolist(), label="m")
+    save(fig, out / "consistency.png")
+
+
+def main():
+    run = pathlib.Path(sys.argv[1])
+    out = run / "report"
+    out.mkdir(parents=True, exist_ok=True)
+    truth = read_tum(run / "truth/trajectory.tum")
+    trajs = {}
+    if truth is not None:
+        trajs["truth"] = truth
+    for name in ("dr", "usbl", "slam"):
+        t = read_tum(run / f"est/{name}.tum")
+        if t is not None:
+            trajs[name] = t
+    images = []
+    if trajs:
+        plot_trajectories(run, out, trajs)
+        images.append(("trajectories.png", "Top-view trajectories (truth, dead reckoning, SLAM, USBL)"))
+    if truth is not None and len(trajs) > 1:
+        plot_errors(out, truth, trajs)
+        images.append(("position_error.png", "Position error against time"))
+    maps = {}
+    for name in ("truth", "dr", "slam"):
+        m = read_ply(run / f"est/{name}_map.ply")
+        if m is not None and len(m) > 0:
+            maps[name] = m
+    if maps:
+        plot_maps(out, maps, cell=1.0)
+        images.append(("bathymetry.png", "Bathymetric maps"))
+        if (out / "map_to_truth.png").exists():
+            images.append(("map_to_truth.png", "Distance of each map point to the true surface"))
+        images.append(("consistency.png", "Per-cell depth spread (a map seen twice shows up here)"))
+    metrics = {}
+    if (run / "metrics.json").exists():
+        metrics = json.loads((run / "metrics.json").read_text())
+    manifest = json.loads((run / "manifest.json").read_text()) if (run / "manifest.json").exists() else {}
+    rows = "\n".join(f"<tr><td>{html.escape(k)}</td><td>{v:.6g}</td></tr>" if isinstance(v, (int, float))
+                     else f"<tr><td>{html.escape(k)}</td><td>{html.escape(str(v))}</td></tr>"
+                     for k, v in metrics.items())
+    figs = "\n".join(f'<figure><img src="{f}" alt="{html.escape(c)}"><figcaption>{html.escape(c)}</figcaption></figure>'
+                     for f, c in images)
+    name = html.escape(str(manifest.get("scenario_name", run.name)))
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>seatwin run: {name}</title>
+<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}
+table{{border-collapse:collapse}}td{{border:1px solid #ccc;padding:2px 8px;font-family:monospace}}
+figure{{margin:1em 0}}img{{max-width:100%}}</style></head>
+<body><h1>seatwin run: {name}</h1>
+<p>seed {html.escape(str(manifest.get("random_seed", "?")))} · seatwin {html.escape(str(manifest.get("seatwin_version", "?")))}
+{html.escape(str(manifest.get("source_revision", "")))}</p>
+<h2>Metrics</h2><table>{rows}</table>
+<h2>Figures</h2>{figs}
+<p>Files: see <code>docs/dataset.md</code> and <code>docs/metrics.md</code> in the seatwin sources.</p>
+</body></html>
+"""
+    (out / "index.html").write_text(page)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
