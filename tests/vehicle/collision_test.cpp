@@ -1,0 +1,81 @@
+// Contacts: driven into a wall, the vehicle stops at the wall; the grid index and the altimeter ray.
+#include <gtest/gtest.h>
+
+#include "test_scenes.h"
+#include "vehicle/physics/collision_world.h"
+#include "vehicle/physics/triangle_grid.h"
+#include "vehicle/simulator.h"
+
+namespace seatwin::vehicle {
+namespace {
+
+WaypointConfig Wp(const Eigen::Vector3d& p, double hold_s = 0.0, std::optional<double> heading_deg = {}) {
+  WaypointConfig w;
+  w.p_m = p;
+  w.hold_s = hold_s;
+  w.heading_deg = heading_deg;
+  return w;
+}
+
+TEST(Collision, DrivenIntoTheWallTheVehicleStopsAtTheWall) {
+  scenes::Scene scene = testing::FlatSeabed(30.0f, -50.f, -50.f, 100.f, 10);
+  testing::AddWall(&scene, 15.0f, 30.0f);
+  MissionConfig m;
+  m.type = "waypoints";
+  m.speed_mps = 1.0;
+  m.waypoints = {Wp({0, 0, 10}), Wp({40, 0, 10})};
+  m.start.translation_m = {0.0, 0.0, 10.0};
+  VehicleConfig v;
+  Simulator sim(v, m, CurrentConfig{}, &scene, 1);
+  const double front = 15.0 - 0.5 * v.hull.size_m.x();
+  double max_x = -1e9;
+  for (int k = 0; k < 8000; ++k) {
+    sim.Step();
+    max_x = std::max(max_x, sim.truth().X_WB[0]);
+  }
+  // pressed against the wall by the controller, never through it
+  EXPECT_GT(sim.tracking().contact_steps, 1000);
+  EXPECT_LE(max_x, front + 0.02);
+  EXPECT_NEAR(sim.truth().X_WB[0], front, 0.05);
+  const Eigen::Matrix3d R = sim::RotationFromRpy(sim.truth().X_WB[3], sim.truth().X_WB[4], sim.truth().X_WB[5]);
+  EXPECT_LT(std::abs((R * sim.truth().nu_B.head<3>()).x()), 0.02);
+  EXPECT_FALSE(sim.mission_complete());
+}
+
+TEST(Collision, WithoutCollisionsTheVehiclePassesThrough) {
+  scenes::Scene scene;
+  testing::AddWall(&scene, 15.0f, 30.0f);
+  MissionConfig m;
+  m.type = "waypoints";
+  m.speed_mps = 1.0;
+  m.waypoints = {Wp({0, 0, 10}), Wp({40, 0, 10})};
+  m.start.translation_m = {0.0, 0.0, 10.0};
+  VehicleConfig v;
+  v.collisions = false;
+  Simulator sim(v, m, CurrentConfig{}, &scene, 1);
+  for (int k = 0; k < 8000; ++k) sim.Step();
+  EXPECT_GT(sim.truth().X_WB[0], 20.0);
+}
+
+TEST(Collision, AltimeterRayAndGridIndex) {
+  const scenes::Scene scene = testing::FlatSeabed(30.0f, 0.f, 0.f, 100.f, 50);
+  const physics::TriangleGrid grid(scene, 8.0);
+  std::int64_t listed = 0;
+  for (std::int64_t k = 0; k < grid.cell_count(); ++k) listed += grid.cell(k).triangle_count;
+  EXPECT_GE(listed, 2 * 50 * 50);
+  EXPECT_TRUE(grid.CellsOverlapping({10, 10, 0}, {12, 12, 20}).empty());  // above the seabed's z range
+  EXPECT_EQ(grid.CellsOverlapping({10, 10, 0}, {12, 12, 31}).size(), 1u);
+  physics::CollisionWorld world(scene, HullConfig{});
+  const physics::RayResult r = world.RayCast({40.0, 60.0, 22.5}, Eigen::Vector3d::UnitZ(), 100.0);
+  ASSERT_TRUE(r.hit);
+  EXPECT_NEAR(r.distance_m, 7.5, 1e-9);
+  EXPECT_FALSE(world.RayCast({40.0, 60.0, 22.5}, -Eigen::Vector3d::UnitZ(), 100.0).hit);
+  EXPECT_TRUE(world.Contacts(sim::MakePose(40, 60, 25, 0, 0, 0)).empty());
+  const std::vector<physics::Contact> c = world.Contacts(sim::MakePose(40, 60, 29.8, 0, 0, 0));
+  ASSERT_FALSE(c.empty());
+  EXPECT_NEAR(c.front().normal_W.z(), -1.0, 1e-6);  // pushes the hull up
+  EXPECT_NEAR(c.front().depth_m, 0.3, 0.05);
+}
+
+}  // namespace
+}  // namespace seatwin::vehicle

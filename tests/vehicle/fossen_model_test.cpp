@@ -1,0 +1,179 @@
+// Physics of the Fossen model against closed forms and invariants.
+#include "vehicle/fossen_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sim/error.h"
+#include "vehicle/simulator.h"
+
+namespace seatwin::vehicle {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// complete elliptic integral of the first kind K(k) by the arithmetic–geometric mean
+double EllipticK(double k) {
+  double a = 1.0, b = std::sqrt(1.0 - k * k);
+  for (int i = 0; i < 30; ++i) {
+    const double an = 0.5 * (a + b);
+    b = std::sqrt(a * b);
+    a = an;
+  }
+  return std::numbers::pi / (2.0 * a);
+}
+
+VehicleConfig Undamped(VehicleConfig c) {
+  c.linear_damping.assign(6, 0.0);
+  c.quadratic_damping.assign(6, 0.0);
+  return c;
+}
+
+// times at which roll crosses zero downwards (linear interpolation)
+std::vector<double> DownCrossings(const FossenModel& m, RigidBodyState x, double dt, double t_end) {
+  std::vector<double> t_cross;
+  for (double t = 0.0; t < t_end; t += dt) {
+    const RigidBodyState n = m.StepRk4(x, sim::Vector6d::Zero(), Eigen::Vector3d::Zero(), dt);
+    if (x.X_WB[3] > 0.0 && n.X_WB[3] <= 0.0) t_cross.push_back(t + dt * x.X_WB[3] / (x.X_WB[3] - n.X_WB[3]));
+    x = n;
+  }
+  return t_cross;
+}
+
+TEST(FossenModel, TerminalSurgeSpeedBalancesLinearPlusQuadraticDamping) {
+  VehicleConfig c;
+  c.linear_damping = {20.0, 20.0, 20.0, 130.0, 130.0, 130.0};
+  const FossenModel m(c);
+  // two surge thrusters at 0.8 rotor command through the thruster curve
+  const ThrusterSet thrusters(c.thrusters);
+  ThrusterState s = thrusters.InitialState();
+  s.rotor[0] = s.rotor[1] = 0.8;
+  const sim::Vector6d tau = thrusters.Wrench(s);
+  const double F = tau[0];
+  ASSERT_NEAR(F, 2.0 * 154.0 * 0.64, 1e-9);
+  // u* solves d_q u² + d_l u = F
+  const double dq = c.quadratic_damping[0], dl = c.linear_damping[0];
+  const double u_star = (-dl + std::sqrt(dl * dl + 4.0 * dq * F)) / (2.0 * dq);
+  RigidBodyState x;
+  for (int k = 0; k < 12000; ++k) x = m.StepRk4(x, tau, Eigen::Vector3d::Zero(), 0.01);
+  EXPECT_NEAR(x.nu_B[0], u_star, 0.01 * u_star);
+  EXPECT_NEAR(x.nu_B[0], u_star, 1e-6);  // in fact converged to the integrator's precision
+  EXPECT_NEAR(x.nu_B[1], 0.0, 1e-9);
+}
+
+TEST(FossenModel, RollPeriodIsThePendulumPeriodOfRestoringMomentAndInertiaPlusAddedMass) {
+  // body origin at the CG, CB 5 cm above: pure roll about the CG is an exact pendulum
+  VehicleConfig c = Undamped(VehicleConfig{});
+  c.r_BG_B_m.setZero();
+  c.r_BB_B_m = {0.0, 0.0, -0.05};
+  const FossenModel m(c);
+  const double I = c.inertia_cg_kgm2.x() + c.added_mass_diag[3];
+  const double k = m.buoyancy_n() * 0.05;  // restoring moment per sin φ (N·m)
+  const double phi0 = 20.0 * kDeg;
+  const double T_expected = 4.0 * std::sqrt(I / k) * EllipticK(std::sin(0.5 * phi0));
+  RigidBodyState x;
+  x.X_WB[3] = phi0;
+  const std::vector<double> tc = DownCrossings(m, x, 0.01, 12.0);
+  ASSERT_GE(tc.size(), 3u);
+  const double T = (tc.back() - tc.front()) / double(tc.size() - 1);
+  EXPECT_NEAR(T, T_expected, 1e-3 * T_expected);
+  // and not the small-angle period: the test resolves the 0.8 % amplitude correction
+  EXPECT_GT(std::abs(T - 2.0 * std::numbers::pi * std::sqrt(I / k)), 5e-3 * T_expected);
+}
+
+TEST(FossenModel, SmallRollOfTheGirona500CouplesSwayThroughTheCgOffset) {
+  // default geometry (CB at O, CG 5 cm below): linearised roll–sway gives
+  // (I_O + K_ṗ − (m z_G)²/(m + Y_v̇)) φ̈ = −W z_G φ
+  const VehicleConfig c = Undamped(VehicleConfig{});
+  const FossenModel m(c);
+  const double zg = c.r_BG_B_m.z(), mass = c.mass_kg;
+  const double I_eff = c.inertia_cg_kgm2.x() + mass * zg * zg + c.added_mass_diag[3] -
+                       (mass * zg) * (mass * zg) / (mass + c.added_mass_diag[1]);
+  const double T_expected = 2.0 * std::numbers::pi * std::sqrt(I_eff / (m.weight_n() * zg));
+  RigidBodyState x;
+  x.X_WB[3] = 1.0 * kDeg;
+  const std::vector<double> tc = DownCrossings(m, x, 0.01, 15.0);
+  ASSERT_GE(tc.size(), 3u);
+  const double T = (tc.back() - tc.front()) / double(tc.size() - 1);
+  EXPECT_NEAR(T, T_expected, 2e-3 * T_expected);
+}
+
+TEST(FossenModel, NeutrallyBuoyantVehicleWithoutThrustOrCurrentStaysPut) {
+  VehicleConfig c;
+  c.buoyancy_ratio = 1.0;
+  MissionConfig mission;
+  mission.start.translation_m = {3.0, -2.0, 12.0};
+  mission.start.rpy_deg = {0.0, 0.0, 40.0};
+  Simulator sim(c, mission, CurrentConfig{}, nullptr, 1);
+  sim.SetWrenchOverride(sim::Vector6d::Zero());
+  for (int k = 0; k < 6000; ++k) sim.Step();
+  const sim::TrajectorySample t = sim.truth();
+  EXPECT_NEAR((t.X_WB - mission.start.ToPoseVec()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(t.nu_B.norm(), 0.0, 1e-12);
+  EXPECT_EQ(t.t_ns, 60 * sim::kNsPerSecond);
+}
+
+TEST(FossenModel, PositivelyBuoyantVehicleRises) {
+  VehicleConfig c;
+  c.buoyancy_ratio = 1.01;
+  const FossenModel m(c);
+  RigidBodyState x;
+  x.X_WB[2] = 10.0;
+  for (int k = 0; k < 6000; ++k) x = m.StepRk4(x, sim::Vector6d::Zero(), Eigen::Vector3d::Zero(), 0.01);
+  EXPECT_LT(x.X_WB[2], 10.0 - 1.0);
+  // terminal heave speed: d_q w² = B − W
+  EXPECT_NEAR(-x.nu_B[2], std::sqrt(0.01 * m.weight_n() / c.quadratic_damping[2]), 1e-3);
+}
+
+TEST(FossenModel, EnergyDoesNotGrowWithDampingOff) {
+  VehicleConfig c = Undamped(VehicleConfig{});
+  c.added_mass_diag = {49.0, 60.0, 70.0, 1.0, 2.0, 1.5};
+  const FossenModel m(c);
+  RigidBodyState x;
+  x.X_WB << 0.0, 0.0, 10.0, 10.0 * kDeg, -5.0 * kDeg, 30.0 * kDeg;
+  x.nu_B << 0.5, 0.2, -0.1, 0.3, -0.2, 0.4;
+  const double E0 = m.Energy(x);
+  const double KE0 = 0.5 * x.nu_B.dot((m.M_RB() + m.M_A()) * x.nu_B);
+  double E_max = E0, E_min = E0;
+  for (int k = 0; k < 6000; ++k) {
+    x = m.StepRk4(x, sim::Vector6d::Zero(), Eigen::Vector3d::Zero(), 0.01);
+    const double E = m.Energy(x);
+    E_max = std::max(E_max, E);
+    E_min = std::min(E_min, E);
+  }
+  EXPECT_LE(E_max - E0, 1e-9 * std::abs(E0) + 1e-9);
+  // and it is (nearly) conserved, so the check above is not vacuous
+  EXPECT_LT(E0 - E_min, 1e-6 * KE0);
+}
+
+TEST(FossenModel, DampingDissipatesEnergy) {
+  const VehicleConfig c;
+  const FossenModel m(c);
+  RigidBodyState x;
+  x.X_WB[2] = 10.0;
+  x.nu_B << 0.5, 0.2, -0.1, 0.3, -0.2, 0.4;
+  double E = m.Energy(x);
+  for (int k = 0; k < 500; ++k) {
+    x = m.StepRk4(x, sim::Vector6d::Zero(), Eigen::Vector3d::Zero(), 0.01);
+    const double En = m.Energy(x);
+    EXPECT_LE(En, E + 1e-12);
+    E = En;
+  }
+}
+
+TEST(FossenModel, ConfigValidationRejectsBadInput) {
+  VehicleConfig c;
+  c.added_mass_diag = {1.0, 2.0};
+  EXPECT_THROW(c.Validate(), sim::InputError);
+  c = VehicleConfig{};
+  c.added_mass_full.assign(36, 0.0);
+  c.added_mass_full[1] = 1.0;  // asymmetric
+  EXPECT_THROW(c.Validate(), sim::InputError);
+  c = VehicleConfig{};
+  EXPECT_NO_THROW(c.Validate());
+}
+
+}  // namespace
+}  // namespace seatwin::vehicle
