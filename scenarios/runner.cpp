@@ -3,8 +3,14 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "render/ray_scene.h"
+#include "scenes/world_config.h"
 #include "sim/dataset.h"
 #include "sim/time.h"
+#include "vehicle/simulator.h"
+
+#include <algorithm>
+#include <memory>
 
 namespace seatwin::scenarios {
 
@@ -78,18 +84,26 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
   run.WriteText("scenario.resolved.yaml", SaveScenario(scenario));
   manifest.streams.push_back("scenario.resolved.yaml");
 
-  // 2 truth: the vehicle's trajectory at the truth rate
-  progress(0.0, "truth");
-  const sim::Schedule truth_schedule(scenario.truth_rate_hz);
-  const std::int64_t n_truth = truth_schedule.TickCount(sim::SecondsToNs(scenario.duration_s));
+  // 1 the world and its ray scene
+  progress(0.0, "world");
+  const scenes::Scene scene = scenes::BuildWorld(scenario.world, scenario.random_seed, "", diagnostics);
+  std::unique_ptr<render::RayScene> ray_scene;
+  if (!scene.objects.empty()) ray_scene = render::RayScene::Build(scene);
+
+  // 2 fly the mission through the dynamics, recording the truth
+  vehicle::Simulator vehicle_sim(scenario.vehicle, scenario.mission, scenario.current,
+                                 scene.objects.empty() ? nullptr : &scene, scenario.random_seed);
+  const sim::TimeNs t_end_ns = sim::SecondsToNs(scenario.duration_s);
   std::vector<sim::TrajectorySample> truth;
-  truth.reserve(static_cast<std::size_t>(n_truth));
-  for (std::int64_t k = 0; k < n_truth; ++k) {
-    sim::TrajectorySample s;
-    s.t_ns = truth_schedule.TickTime(k);
-    truth.push_back(s);
-    if (k % 1000 == 0) progress(0.9 * static_cast<double>(k) / static_cast<double>(n_truth), "truth");
+  for (std::int64_t k = 0;; ++k) {
+    const sim::TrajectorySample x = vehicle_sim.truth();
+    if (k % scenario.truth_decimation == 0) truth.push_back(x);
+    if (x.t_ns >= t_end_ns || (scenario.stop_at_mission_end && vehicle_sim.mission_complete())) break;
+    vehicle_sim.Step();
+    if (k % 2000 == 0) progress(0.05 + 0.6 * sim::NsToSeconds(x.t_ns) / std::max(1e-9, scenario.duration_s), "vehicle");
   }
+  if (!vehicle_sim.mission_complete())
+    if (diagnostics) diagnostics->Warn("run.mission_incomplete", "duration_s ended the run before the mission");
   run.WriteText("truth/trajectory.tum", sim::TrajectoryToTum(truth));
   run.WriteText("truth/velocity.csv", sim::VelocitiesToCsv(truth));
   manifest.streams.push_back("truth/trajectory.tum");
@@ -98,6 +112,10 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
   // 5 evaluation and expectations
   RunResult result;
   result.metrics["truth.samples"] = static_cast<double>(truth.size());
+  result.metrics["truth.duration_s"] = truth.empty() ? 0.0 : sim::NsToSeconds(truth.back().t_ns);
+  result.metrics["vehicle.cross_track_rms_m"] = vehicle_sim.tracking().CrossTrackRms();
+  result.metrics["vehicle.vertical_rms_m"] = vehicle_sim.tracking().VerticalRms();
+  result.metrics["vehicle.mission_complete"] = vehicle_sim.mission_complete() ? 1.0 : 0.0;
   run.WriteText("metrics.json", MetricsToJson(result.metrics));
   manifest.streams.push_back("metrics.json");
   result.expectations = CheckExpectations(scenario.expect, result.metrics);

@@ -23,12 +23,42 @@ Scenario LoadScenarioString(const std::string& yaml, const std::string& file, co
   }
   Scenario s;
   archive.ReadRoot(root, &s);
+  // cross-field validation, with errors located at the key they name
+  try {
+    s.Validate();
+  } catch (const sim::InputError& e) {
+    if (e.where().line > 0) throw;
+    throw e.Relocated(archive.LocationOf(e.key_path()));
+  }
+  // referenced glTF files must exist (relative to the scenario's folder)
+  for (std::size_t i = 0; i < s.world.objects.size(); ++i) {
+    auto& gltf = s.world.objects[i].gltf;
+    if (!gltf) continue;
+    std::filesystem::path p(*gltf);
+    if (p.is_relative()) p = base_dir / p;
+    const std::string key = "world.objects[" + std::to_string(i) + "].gltf";
+    if (!std::filesystem::is_regular_file(p))
+      throw sim::InputError(archive.LocationOf(key), key, "an existing .gltf/.glb file",
+                            "'" + *gltf + "' (no such file: " + p.string() + ")");
+    *gltf = std::filesystem::absolute(p).lexically_normal().string();
+  }
   return s;
+}
+
+void Scenario::Validate() const {
+  world.Validate();
+  vehicle.Validate("vehicle");
+  mission.Validate("mission");
+  current.Validate("current");
+}
+
+std::filesystem::path ScenarioBaseDir(const std::filesystem::path& scenario_file) {
+  return scenario_file.has_parent_path() ? scenario_file.parent_path() : std::filesystem::path(".");
 }
 
 Scenario LoadScenarioFile(const std::filesystem::path& path) {
   const std::string text = sim::ReadFile(path);
-  return LoadScenarioString(text, path.string(), path.parent_path());
+  return LoadScenarioString(text, path.string(), ScenarioBaseDir(path));
 }
 
 std::string SaveScenario(const Scenario& scenario) {

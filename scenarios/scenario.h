@@ -21,7 +21,11 @@
 #include <string>
 #include <vector>
 
+#include "scenes/world_config.h"
 #include "sim/config.h"
+#include "vehicle/current.h"
+#include "vehicle/mission.h"
+#include "vehicle/vehicle_config.h"
 
 namespace seatwin::scenarios {
 
@@ -54,8 +58,13 @@ struct Scenario {
   std::uint64_t random_seed = 0;
   std::string name = "unnamed";
   std::string description;
-  double duration_s = 60.0;          ///< simulated time (s)
-  double truth_rate_hz = 100.0;      ///< dynamics and truth-recording rate (Hz)
+  double duration_s = 60.0;          ///< simulated time limit (s); the run also ends when the mission does
+  bool stop_at_mission_end = true;   ///< end the run when the mission is complete (before duration_s)
+  int truth_decimation = 1;          ///< write every n-th dynamics step to truth/trajectory.tum
+  scenes::WorldConfig world;         ///< the world (empty = open water)
+  vehicle::VehicleConfig vehicle;    ///< vehicle model, thrusters, controllers (rate_hz = dynamics rate)
+  vehicle::MissionConfig mission;
+  vehicle::CurrentConfig current;
   std::vector<Expectation> expect;
 
   template <class A>
@@ -65,9 +74,18 @@ struct Scenario {
     a->Visit("name", &name);
     a->Visit("description", &description);
     a->Visit("duration_s", &duration_s, sim::Range{0.0, 1e7});
-    a->Visit("truth_rate_hz", &truth_rate_hz, sim::Range{1.0, 10000.0});
+    a->Visit("stop_at_mission_end", &stop_at_mission_end);
+    a->Visit("truth_decimation", &truth_decimation, sim::Range{1, 1000000});
+    a->Visit("world", &world);
+    a->Visit("vehicle", &vehicle);
+    a->Visit("mission", &mission);
+    a->Visit("current", &current);
     a->Visit("expect", &expect);
   }
+
+  /// Cross-field checks of every section (the loader re-locates their errors at the offending key).
+  /// @throws sim::InputError naming the key path.
+  void Validate() const;
   bool operator==(const Scenario&) const = default;
 };
 
@@ -75,6 +93,9 @@ struct Scenario {
 /// @throws sim::InputError (syntax errors, unknown keys, wrong types, out-of-range values, missing
 ///         mandatory keys or referenced files), naming file:line:col and the key path.
 Scenario LoadScenarioFile(const std::filesystem::path& path);
+
+/// The folder glTF paths of a loaded scenario resolve against (set by the loaders).
+std::filesystem::path ScenarioBaseDir(const std::filesystem::path& scenario_file);
 
 /// Loads a scenario from YAML text; `file_for_errors` names it in messages, `base_dir` resolves files.
 Scenario LoadScenarioString(const std::string& yaml, const std::string& file_for_errors,

@@ -52,10 +52,12 @@ class YamlReadArchive {
   void Visit(const char* key, T* value, const sim::Range& range) {
     VisitField(key, value, &range, nullptr, false);
   }
-  void Visit(const char* key, std::string* value, const sim::OneOf& one_of) {
+  template <class T>
+  void Visit(const char* key, T* value, const sim::OneOf& one_of) {
     VisitField(key, value, nullptr, &one_of, false);
   }
-  void Visit(const char* key, std::string* value, const sim::FileRef&) {
+  template <class T>
+  void Visit(const char* key, T* value, const sim::FileRef&) {
     VisitField(key, value, nullptr, nullptr, true);
   }
 

@@ -58,3 +58,30 @@ TEST(Scenario, MissingFileIsAnInputError) {
 
 }  // namespace
 }  // namespace seatwin::scenarios
+
+namespace seatwin::scenarios {
+namespace {
+
+TEST(Scenario, CrossFieldErrorsAreLocatedAtTheirKey) {
+  const std::string err = ErrorOf("schema_version: 1\nrandom_seed: 1\nmission:\n  type: waypoints\n");
+  // the validator names the mission; the loader adds where the mission section is
+  EXPECT_EQ(err.rfind("s.yaml:4:3: key 'mission", 0), 0u) << err;
+}
+
+TEST(Scenario, MissingGltfIsLocated) {
+  const std::string err = ErrorOf(
+      "schema_version: 1\nrandom_seed: 1\nworld:\n  objects:\n    - {name: wreck, gltf: nowhere/wreck.glb}\n");
+  EXPECT_EQ(err.rfind("s.yaml:5:27: key 'world.objects[0].gltf': expected an existing .gltf/.glb file, found "
+                      "'nowhere/wreck.glb'",
+                      0),
+            0u)
+      << err;
+}
+
+TEST(Scenario, UnknownNestedKeyNamesItsFullPath) {
+  const std::string err = ErrorOf("schema_version: 1\nrandom_seed: 1\nvehicle:\n  mass_kgs: 3\n");
+  EXPECT_EQ(err.rfind("s.yaml:4:3: key 'vehicle.mass_kgs': expected one of the known keys (", 0), 0u) << err;
+}
+
+}  // namespace
+}  // namespace seatwin::scenarios
