@@ -1,0 +1,83 @@
+#pragma once
+/// @file
+/// The cone-limit study of Palomer Ch.7 §7.2.1 (Figs 7.5–7.7) and its extension, on the exact ray model
+/// of a scanner config: (a) plane vs cone fit error against the laser–viewport incidence, (b) the curved
+/// projection of a very wide fan on a plane, (c) cone-fit cost against aperture, (d) the errors against
+/// viewport thickness, glass index and water index. Pure computation; `seatwin cone-study` writes files.
+///
+/// Incidence γ: the angle between the laser sheet in air (after the mirror) and the laser-port normal;
+/// γ = 0 when the sheet contains the normal (then the refracted sheet is exactly planar). A step with the
+/// requested γ is found by a secant solve on the mirror step.
+
+#include <string>
+#include <vector>
+
+#include "sensors/laser/laser_scanner_config.h"
+#include "sensors/laser/triangulation.h"
+
+namespace seatwin::sensors::laser {
+
+/// Signed incidence γ (rad) of the sheet at a (fractional) mirror step.
+double SheetIncidence(const LaserProjector& projector, double step);
+
+/// The step whose sheet has incidence γ (secant iterations to 1e-12 rad).
+double StepForIncidence(const LaserProjector& projector, double gamma_rad);
+
+/// Options; defaults are the thesis's numbers.
+struct ConeStudyOptions {
+  // (a)
+  int a_rays = 35;
+  double a_aperture_deg = 55.0;
+  double a_gamma_max_deg = 22.0;
+  double a_gamma_step_deg = 1.0;
+  SheetSampling a_sampling{.rays = 35, .points_per_ray = 5, .first_m = 0.1, .spacing_m = 0.1};
+  // (b)
+  int b_rays = 171;
+  double b_aperture_deg = 175.0;
+  double b_gamma_min_deg = -20.0, b_gamma_max_deg = 20.0;
+  int b_gamma_count = 9;
+  double b_plane_distance_m = 0.5;  ///< from the outer viewport interface
+  // (c)
+  double c_gamma_deg = 20.0;
+  double c_aperture_min_deg = 10.0, c_aperture_max_deg = 175.0, c_aperture_step_deg = 5.0;
+  // (d)
+  std::vector<double> d_thickness_m{0.002, 0.005, 0.01, 0.02, 0.04};
+  std::vector<double> d_glass_index{1.0003, 1.49, 1.52, 1.77};
+  std::vector<double> d_water_index{1.33, 1.34, 1.35};
+  double d_gamma_deg = 20.0;
+};
+
+/// One fit of the study.
+struct StudyFit {
+  double gamma_deg = 0.0;
+  double aperture_deg = 0.0;
+  double parameter = 0.0;  ///< (d): the varied value
+  double plane_worst_mm = 0.0, plane_rms_mm = 0.0;
+  double cone_worst_mm = 0.0, cone_rms_mm = 0.0;
+  double cone_cost_mm2 = 0.0;  ///< final cost ½Σ r² of the cone fit
+  bool cone_degenerate = false;  ///< planar sheet: the cone's limit is the plane (its errors are reported)
+  int rays = 0;
+};
+
+/// One projected point of (b).
+struct StudyProjection {
+  double gamma_deg = 0.0, alpha_deg = 0.0;
+  double u_m = 0.0, v_m = 0.0;  ///< on the projection plane: u across the fan's normal plane, v along y_C
+  bool valid = false;           ///< false: lost (total internal reflection or missing the plane)
+};
+
+/// All results.
+struct ConeStudy {
+  std::vector<StudyFit> a;
+  std::vector<StudyProjection> b;
+  std::vector<StudyFit> c;
+  double c_knee_aperture_deg = 0.0;     ///< largest distance below the chord of the normalised cost curve
+  double c_steepest_aperture_deg = 0.0; ///< aperture where the cost's slope is largest
+  std::vector<StudyFit> d_thickness, d_glass, d_water;
+  std::string geometry;  ///< a one-paragraph description of the geometry used
+};
+
+/// Runs (a)–(d) on `config`'s scanner (its laser aperture is overridden per part).
+ConeStudy RunConeStudy(const LaserScannerConfig& config, const ConeStudyOptions& options = {});
+
+}  // namespace seatwin::sensors::laser
