@@ -1,0 +1,125 @@
+#include "sensors/nav/dvl.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <numbers>
+
+#include "sim/error.h"
+#include "sim/rng.h"
+
+namespace seatwin::sensors::nav {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+}  // namespace
+
+void DvlConfig::Validate(const std::string& p) const {
+  if (!(min_range_m < max_range_m))
+    throw sim::InputError({}, p + ".min_range_m", "less than max_range_m (" + std::to_string(max_range_m) + ")",
+                          std::to_string(min_range_m));
+}
+
+DvlModel::DvlModel(const DvlConfig& config, std::string name)
+    : config_(config), name_(std::move(name)), X_BS_(config.X_BS.ToPoseVec()) {
+  // Janus beam directions in S
+  const double a = config_.beam_angle_deg * kDeg;
+  for (int i = 0; i < 4; ++i) {
+    const double b = (config_.beam_azimuth_offset_deg + 90.0 * i) * kDeg;
+    beams_S_[static_cast<std::size_t>(i)] =
+        Eigen::Vector3d(std::sin(a) * std::cos(b), std::sin(a) * std::sin(b), std::cos(a));
+  }
+}
+
+DvlState DvlModel::InitialState(std::uint64_t seed) const {
+  DvlState s;
+  sim::Rng rng(seed, sim::StreamId(name_ + ".bias"), 0);
+  for (int i = 0; i < 4; ++i) {
+    s.beam_bias_mps[static_cast<std::size_t>(i)] = config_.beam_bias_sigma_mps * rng.Normal();
+    s.beam_scale_error[static_cast<std::size_t>(i)] = config_.scale_factor_sigma * rng.Normal();
+  }
+  return s;
+}
+
+DvlMeasurement DvlModel::Sample(const sim::TrajectorySample& truth, const render::RayScene& scene,
+                                const DvlState& state, std::uint64_t seed, std::uint64_t index) const {
+  DvlMeasurement m;
+  DvlTruth& tr = m.truth;
+  sim::DvlSample& out = m.sample;
+  tr.t_ns = truth.t_ns;
+  tr.index = index;
+  out.t_ns = truth.t_ns + sim::SecondsToNs(config_.latency_s);
+
+  // sensor pose and its velocity over the bottom (lever arm ω × r)
+  tr.X_WS = sim::Compound(truth.X_WB, X_BS_);
+  const Eigen::Matrix3d R_BS = sim::RotationFromRpy(X_BS_[3], X_BS_[4], X_BS_[5]);
+  const Eigen::Matrix3d R_WS = sim::RotationFromRpy(tr.X_WS[3], tr.X_WS[4], tr.X_WS[5]);
+  const Eigen::Vector3d r_BS = X_BS_.head<3>();
+  tr.v_S = R_BS.transpose() * (truth.nu_B.head<3>() + truth.nu_B.tail<3>().cross(r_BS));
+  const Eigen::Vector3d p_WS = tr.X_WS.head<3>();
+
+  // trace the four beams and the axis
+  sim::Rng rng(seed, sim::StreamId(name_), index);
+  const double sigma_v = config_.velocity_sigma_fraction * tr.v_S.norm() + config_.velocity_sigma_mps;
+  Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d Atu = Eigen::Vector3d::Zero();
+  Eigen::Vector3d pts[4];
+  int valid = 0;
+  for (int i = 0; i < 4; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Eigen::Vector3d& d_S = beams_S_[k];
+    render::Ray ray;
+    ray.origin_W = p_WS;
+    ray.dir_W = R_WS * d_S;
+    ray.t_max_m = 2.0 * config_.max_range_m;
+    const render::Hit hit = scene.Intersect(ray);
+    // noise draws in a fixed order for every beam
+    const double n_v = rng.Normal();
+    const double n_r = rng.Normal();
+    tr.beam_velocity_mps[k] = d_S.dot(tr.v_S);
+    if (hit.valid) {
+      tr.beam_hit[k] = 1;
+      tr.range_m[k] = hit.distance_m;
+      tr.hit_W[k] = hit.point_W;
+      tr.object_id[k] = hit.object_id;
+    }
+    const bool ok = hit.valid && hit.distance_m >= config_.min_range_m && hit.distance_m <= config_.max_range_m;
+    if (!ok) continue;
+    // measured radial velocity and range of a locked beam
+    const double u = (1.0 + state.beam_scale_error[k]) * tr.beam_velocity_mps[k] + state.beam_bias_mps[k] +
+                     sigma_v * n_v;
+    const double r = hit.distance_m + config_.range_sigma_m * n_r;
+    out.beam_valid[k] = 1;
+    out.beam_velocity_mps[k] = static_cast<float>(u);
+    out.beam_range_m[k] = static_cast<float>(r);
+    AtA += d_S * d_S.transpose();
+    Atu += d_S * u;
+    pts[valid++] = r * d_S;
+  }
+  {
+    render::Ray axis;
+    axis.origin_W = p_WS;
+    axis.dir_W = R_WS.col(2);
+    axis.t_max_m = 2.0 * config_.max_range_m;
+    const render::Hit h = scene.Intersect(axis);
+    tr.altitude_valid = h.valid;
+    tr.altitude_m = h.valid ? h.distance_m : 0.0;
+  }
+
+  // least-squares velocity and plane altitude from ≥ 3 locked beams
+  if (valid >= 3) {
+    out.valid = true;
+    out.three_beam = valid == 3;
+    out.v_S = AtA.ldlt().solve(Atu);
+    Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (int j = 0; j < valid; ++j) {
+      const Eigen::Vector3d row(pts[j].x(), pts[j].y(), 1.0);
+      N += row * row.transpose();
+      rhs += row * pts[j].z();
+    }
+    out.altitude_m = N.ldlt().solve(rhs).z();
+  }
+  return m;
+}
+
+}  // namespace seatwin::sensors::nav

@@ -1,0 +1,204 @@
+// DVL: exact velocity over flat and tilted bottoms, bottom-lock logic, noise statistics, determinism.
+#include "sensors/nav/dvl.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "analytic_scene.h"
+#include "sim/error.h"
+
+namespace seatwin::sensors::nav {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+DvlConfig NoiseFree() {
+  DvlConfig c;
+  c.velocity_sigma_fraction = 0.0;
+  c.velocity_sigma_mps = 0.0;
+  c.beam_bias_sigma_mps = 0.0;
+  c.scale_factor_sigma = 0.0;
+  c.range_sigma_m = 0.0;
+  c.X_BS.translation_m = {-0.3, 0.2, 0.45};
+  c.X_BS.rpy_deg = {0.0, 0.0, 45.0};  // head rotated on the hull: the lever arm and R_BS both matter
+  return c;
+}
+
+sim::TrajectorySample Moving(double depth_m) {
+  sim::TrajectorySample t;
+  t.t_ns = 12 * sim::kNsPerSecond;
+  t.X_WB = sim::MakePose(3.0, -4.0, depth_m, 4.0 * kDeg, -3.0 * kDeg, 70.0 * kDeg);
+  t.nu_B << 0.8, -0.15, 0.05, 0.02, -0.03, 0.1;
+  return t;
+}
+
+// the velocity of S in S computed independently of the model
+Eigen::Vector3d TrueVS(const DvlConfig& c, const sim::TrajectorySample& t) {
+  const Eigen::Matrix3d R_BS = sim::RotationFromRpy(c.X_BS.rpy_deg.x() * kDeg, c.X_BS.rpy_deg.y() * kDeg,
+                                                    c.X_BS.rpy_deg.z() * kDeg);
+  const Eigen::Vector3d w = t.nu_B.tail<3>();
+  return R_BS.transpose() * (t.nu_B.head<3>() + w.cross(c.X_BS.translation_m));
+}
+
+TEST(Dvl, ZeroNoiseOverFlatSeabedReturnsTheTrueVelocity) {
+  const DvlConfig c = NoiseFree();
+  const DvlModel dvl(c);
+  const auto scene = testing::AnalyticScene::Flat(30.0);
+  const sim::TrajectorySample t = Moving(20.0);
+  const DvlMeasurement m = dvl.Sample(t, scene, dvl.InitialState(1), 1, 0);
+  ASSERT_TRUE(m.sample.valid);
+  EXPECT_FALSE(m.sample.three_beam);
+  EXPECT_LT((m.sample.v_S - TrueVS(c, t)).norm(), 1e-9);
+  EXPECT_LT((m.truth.v_S - TrueVS(c, t)).norm(), 1e-12);
+  // the altitude along z_S equals the traced axis range
+  EXPECT_NEAR(m.sample.altitude_m, m.truth.altitude_m, 1e-9);
+  EXPECT_EQ(m.sample.t_ns, t.t_ns);
+}
+
+TEST(Dvl, ZeroNoiseOverTiltedSeabedReturnsTheTrueVelocity) {
+  const DvlConfig c = NoiseFree();
+  const DvlModel dvl(c);
+  // a 20° slope: normal tilted about y
+  const Eigen::Vector3d n = Eigen::Vector3d(std::sin(20.0 * kDeg), 0.0, std::cos(20.0 * kDeg));
+  const testing::AnalyticScene scene({testing::PlanePatch{n, n.dot(Eigen::Vector3d(0, 0, 30))}});
+  const sim::TrajectorySample t = Moving(22.0);
+  const DvlMeasurement m = dvl.Sample(t, scene, dvl.InitialState(1), 1, 0);
+  ASSERT_TRUE(m.sample.valid);
+  EXPECT_LT((m.sample.v_S - TrueVS(c, t)).norm(), 1e-9);
+  EXPECT_NEAR(m.sample.altitude_m, m.truth.altitude_m, 1e-9);  // plane fit exact on a plane
+  // the beams see different ranges on the slope
+  EXPECT_GT(std::abs(m.sample.beam_range_m[0] - m.sample.beam_range_m[2]), 0.5f);
+}
+
+TEST(Dvl, BottomLockIsLostPastACliffEdgeAndBeyondMaxRange) {
+  const DvlConfig c = NoiseFree();
+  const DvlModel dvl(c);
+  // a plateau at 20 m for x < 10, a drop to 80 m (beyond the 50 m window) for x ≥ 10
+  const testing::AnalyticScene cliff({testing::PlanePatch{Eigen::Vector3d::UnitZ(), 20.0, -1e9, 10.0},
+                                      testing::PlanePatch{Eigen::Vector3d::UnitZ(), 80.0, 10.0, 1e9}});
+  sim::TrajectorySample t;
+  t.nu_B << 0.5, 0.0, 0.0, 0.0, 0.0, 0.0;
+  auto at = [&](double x) {
+    t.X_WB = sim::MakePose(x, 0.0, 10.0, 0.0, 0.0, 0.0);
+    return dvl.Sample(t, cliff, DvlState{}, 1, 0).sample;
+  };
+  // well before the edge: 4 beams; across it: some beams see the deep floor
+  const sim::DvlSample before = at(0.0);
+  EXPECT_TRUE(before.valid);
+  EXPECT_FALSE(before.three_beam);
+  int straddle_valid = 0;
+  bool saw_three = false, saw_lost = false;
+  for (double x = 0.0; x < 25.0; x += 0.25) {
+    const sim::DvlSample s = at(x);
+    int n = 0;
+    for (auto b : s.beam_valid) n += b;
+    straddle_valid += n;
+    EXPECT_EQ(s.valid, n >= 3);
+    saw_three = saw_three || (s.valid && s.three_beam);
+    saw_lost = saw_lost || !s.valid;
+  }
+  EXPECT_GT(straddle_valid, 0);
+  EXPECT_TRUE(saw_lost);
+  const sim::DvlSample past = at(20.0);
+  EXPECT_FALSE(past.valid);
+  for (auto b : past.beam_valid) EXPECT_EQ(b, 0);
+  // beyond max range over a flat deep bottom, and too close to it
+  const auto deep = testing::AnalyticScene::Flat(70.0);
+  t.X_WB = sim::MakePose(0, 0, 10.0, 0, 0, 0);
+  EXPECT_FALSE(dvl.Sample(t, deep, DvlState{}, 1, 0).sample.valid);
+  const auto shallow = testing::AnalyticScene::Flat(10.8);
+  EXPECT_FALSE(dvl.Sample(t, shallow, DvlState{}, 1, 0).sample.valid);
+  (void)saw_three;
+}
+
+TEST(Dvl, ThreeBeamSolutionIsExactAndFlagged) {
+  // the bottom exists only for y > 0.5 m of the head's... use an edge across x so exactly one beam is lost
+  DvlConfig c = NoiseFree();
+  c.X_BS.rpy_deg = {0.0, 0.0, 0.0};
+  c.X_BS.translation_m.setZero();
+  c.beam_azimuth_offset_deg = 0.0;  // beams along ±x and ±y
+  const DvlModel dvl(c);
+  // beam along +x hits x = 20·tan30° ≈ 11.5 m ahead; the floor ends at x = 8 (deep beyond)
+  const testing::AnalyticScene scene({testing::PlanePatch{Eigen::Vector3d::UnitZ(), 30.0, -1e9, 8.0},
+                                      testing::PlanePatch{Eigen::Vector3d::UnitZ(), 200.0, 8.0, 1e9}});
+  sim::TrajectorySample t;
+  t.X_WB = sim::MakePose(0, 0, 10.0, 0, 0, 0);
+  t.nu_B << 0.4, 0.1, -0.05, 0.0, 0.0, 0.0;
+  const DvlMeasurement m = dvl.Sample(t, scene, DvlState{}, 1, 0);
+  ASSERT_TRUE(m.sample.valid);
+  EXPECT_TRUE(m.sample.three_beam);
+  EXPECT_EQ(m.sample.beam_valid[0], 0);
+  EXPECT_LT((m.sample.v_S - t.nu_B.head<3>()).norm(), 1e-9);
+}
+
+TEST(Dvl, BeamNoiseMeanAndSigmaMatchTheConfiguration) {
+  DvlConfig c;
+  c.X_BS = sim::PoseConfig{};
+  c.beam_bias_sigma_mps = 0.0;
+  const DvlModel dvl(c);
+  DvlState st;
+  st.beam_bias_mps = {0.001, -0.002, 0.0005, 0.0};
+  st.beam_scale_error = {0.01, 0.0, -0.01, 0.0};
+  const auto scene = testing::AnalyticScene::Flat(30.0);
+  sim::TrajectorySample t;
+  t.X_WB = sim::MakePose(0, 0, 10.0, 0, 0, 0.3);
+  t.nu_B << 1.0, 0.3, 0.0, 0.0, 0.0, 0.0;
+  const double speed = t.nu_B.head<3>().norm();
+  const double sigma = 0.003 * speed + 0.002;
+  const int n = 100000;
+  double sum[4] = {}, sum2[4] = {}, rsum = 0.0, rsum2 = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const DvlMeasurement m = dvl.Sample(t, scene, st, 5, static_cast<std::uint64_t>(k));
+    for (int i = 0; i < 4; ++i) {
+      const double e = m.sample.beam_velocity_mps[i] - m.truth.beam_velocity_mps[i];
+      sum[i] += e;
+      sum2[i] += e * e;
+    }
+    const double er = m.sample.beam_range_m[0] - m.truth.range_m[0];
+    rsum += er;
+    rsum2 += er * er;
+  }
+  for (int i = 0; i < 4; ++i) {
+    const double u = dvl.beam_S(i).dot(t.nu_B.head<3>());
+    const double mean_expected = st.beam_scale_error[i] * u + st.beam_bias_mps[i];
+    const double mean = sum[i] / n;
+    const double sd = std::sqrt(sum2[i] / n - mean * mean);
+    EXPECT_NEAR(sd, sigma, 0.02 * sigma) << "beam " << i;
+    // the mean within 2 % of the expected offset, or the float rounding of the record
+    EXPECT_NEAR(mean, mean_expected, std::max(0.02 * std::abs(mean_expected), 4.0 * sigma / std::sqrt(n)))
+        << "beam " << i;
+  }
+  const double rmean = rsum / n;
+  EXPECT_NEAR(std::sqrt(rsum2 / n - rmean * rmean), 0.03, 0.02 * 0.03);
+}
+
+TEST(Dvl, SameSeedSameSamplesAndBiasesDrawnOnce) {
+  const DvlModel dvl(DvlConfig{});
+  const auto scene = testing::AnalyticScene::Flat(30.0);
+  const sim::TrajectorySample t = Moving(20.0);
+  const DvlState a = dvl.InitialState(11), b = dvl.InitialState(11), other = dvl.InitialState(12);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, other);
+  EXPECT_NE(a.beam_bias_mps[0], 0.0);
+  EXPECT_EQ(dvl.Sample(t, scene, a, 11, 3).sample, dvl.Sample(t, scene, b, 11, 3).sample);
+  EXPECT_NE(dvl.Sample(t, scene, a, 11, 3).sample, dvl.Sample(t, scene, a, 11, 4).sample);
+  EXPECT_NE(dvl.Sample(t, scene, a, 11, 3).sample, DvlModel(DvlConfig{}, "dvl2").Sample(t, scene, a, 11, 3).sample);
+}
+
+TEST(Dvl, LatencyShiftsTheRecordTimeAndValidationRejectsAnEmptyWindow) {
+  DvlConfig c = NoiseFree();
+  c.latency_s = 0.25;
+  const DvlModel dvl(c);
+  const auto scene = testing::AnalyticScene::Flat(30.0);
+  const sim::TrajectorySample t = Moving(20.0);
+  const DvlMeasurement m = dvl.Sample(t, scene, DvlState{}, 1, 0);
+  EXPECT_EQ(m.sample.t_ns, t.t_ns + 250'000'000);
+  EXPECT_EQ(m.truth.t_ns, t.t_ns);
+  c.min_range_m = 60.0;
+  EXPECT_THROW(c.Validate(), sim::InputError);
+}
+
+}  // namespace
+}  // namespace seatwin::sensors::nav
