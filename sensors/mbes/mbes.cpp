@@ -1,0 +1,429 @@
+#include "sensors/mbes/mbes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "sensors/mbes/echo_detection.h"
+#include "sensors/mbes/parallel_for.h"
+#include "sim/assert.h"
+#include "sim/rng.h"
+
+namespace seatwin::sensors::mbes {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kBeamsPerBlock = 8;
+
+// one acoustic path: the hit at its end, its length, one-way time and final direction
+struct Path {
+  bool valid = false;
+  double length_m = 0.0;
+  double time_s = 0.0;
+  Eigen::Vector3d dir_W = Eigen::Vector3d::UnitZ();
+  render::Hit hit;
+};
+
+Eigen::Vector3d BeamDirection(double beta, double v) {
+  return Eigen::Vector3d(std::sin(v), std::cos(v) * std::sin(beta), std::cos(v) * std::cos(beta));
+}
+
+}  // namespace
+
+// per-ping values shared by all blocks
+struct MbesModel::PingContext {
+  Eigen::Isometry3d X_WS;             // true sensor pose
+  Eigen::Isometry3d X_WS_processing;  // what processing believes (true vehicle, nominal mount, encoders)
+  double absorption_np_per_m;         // α·ln10/10 (1/m): two-way intensity loss e^{−2·this·L}
+  std::vector<double> mu_lin;         // 10^(μ/10) per material id
+  std::uint64_t seed, ping_index;
+  DetectionParams detection;
+};
+
+// per-worker buffers, reused across blocks
+struct MbesModel::Scratch {
+  std::vector<render::Ray> rays, seg_rays;
+  std::vector<render::Hit> hits;
+  std::vector<Path> paths;
+  std::vector<int> active, layer;
+  std::vector<Eigen::Vector3d> pos, dir;
+  std::vector<double> remaining;
+  std::vector<Scatterer> scatterers;
+  DetectionScratch detection;
+  std::size_t rays_traced = 0;
+  std::size_t outliers = 0;
+};
+
+MbesModel::MbesModel(const MbesConfig& config, const MbesMount& mount, std::string name,
+                     const std::string& key_prefix)
+    : config_(config),
+      mount_(mount),
+      name_(std::move(name)),
+      profile_((config.Validate(key_prefix), config.sound_speed_profile)),
+      pattern_(BeamPatternFromName(config.beam_pattern)) {
+  const bool level0 = config_.mode == "level0";
+  const int na = level0 ? 1 : config_.subrays_across, nb = level0 ? 1 : config_.subrays_along;
+  subrays_ = na * nb;
+  // beam angles: equal steps in β or in tan β
+  const int n = config_.beam_count;
+  const double half = 0.5 * config_.swath_deg * kDegToRad;
+  for (int i = 0; i < n; ++i) {
+    const double f = n == 1 ? 0.0 : -1.0 + 2.0 * i / (n - 1);
+    beam_angle_.push_back(config_.beam_spacing == "equiangular" ? f * half : std::atan(f * std::tan(half)));
+  }
+  // the path-length limit: max range at the fastest layer speed
+  double c_max = 0.0;
+  for (int i = 0; i < profile_.layer_count(); ++i) c_max = std::max(c_max, profile_.LayerSpeed(i));
+  max_path_m_ = config_.max_range_m * c_max / config_.assumed_sound_speed_mps * 1.001;
+  // pattern integrals scale with the width: ∫P(θ; w) over ±s·w = w·∫P(x; 1) over ±s
+  const double s = config_.subray_span_beamwidths;
+  const double psi_unit = IntegratedBeamPattern(pattern_, 1.0, s);
+  const double bw_tx = config_.beamwidth_along_deg * kDegToRad;
+  dv_ = 2.0 * s * bw_tx / nb;
+  du_ = 2.0 * s * config_.beamwidth_across_deg * kDegToRad / na;
+  // sub-ray grids, cell-centred over ±s beamwidths
+  for (int i = 0; i < n; ++i) {
+    const double beta = beam_angle_[static_cast<std::size_t>(i)];
+    const double bw_rx = beamwidth_across_rad(i);
+    const double du = 2.0 * s * bw_rx / na;
+    beam_du_.push_back(du);
+    psi_sr_.push_back(psi_unit * bw_rx * psi_unit * bw_tx);
+    for (int a = 0; a < na; ++a) {
+      for (int b = 0; b < nb; ++b) {
+        SubRay r;
+        r.u_rad = level0 ? 0.0 : (a + 0.5) * du - s * bw_rx;
+        const double v = level0 ? 0.0 : (b + 0.5) * dv_ - s * bw_tx;
+        r.d_S = BeamDirection(beta + r.u_rad, v);
+        r.e_u_S = Eigen::Vector3d(0.0, std::cos(v) * std::cos(beta + r.u_rad), -std::cos(v) * std::sin(beta + r.u_rad));
+        r.e_v_S = Eigen::Vector3d(std::cos(v), -std::sin(v) * std::sin(beta + r.u_rad),
+                                  -std::sin(v) * std::cos(beta + r.u_rad));
+        r.weight_sr = level0 ? psi_sr_.back()
+                             : BeamPowerPattern(pattern_, r.u_rad, bw_rx) * BeamPowerPattern(pattern_, v, bw_tx) *
+                                   du * dv_;
+        subray_.push_back(r);
+      }
+    }
+  }
+}
+
+double MbesModel::beamwidth_across_rad(int beam) const {
+  const double w = config_.beamwidth_across_deg * kDegToRad;
+  if (!config_.steering_widening) return w;
+  return w / std::max(0.05, std::cos(beam_angle_[static_cast<std::size_t>(beam)]));
+}
+
+double MbesModel::equivalent_solid_angle_sr(int beam) const { return psi_sr_[static_cast<std::size_t>(beam)]; }
+
+Eigen::Isometry3d MbesModel::TrueSensorPose(const sim::PoseVec& X_WB, double pan_rad, double tilt_rad) const {
+  Eigen::Isometry3d X_MS = Eigen::Isometry3d::Identity();
+  X_MS.linear() = PanTiltRotation(pan_rad, tilt_rad);
+  return sim::ToIsometry(X_WB) * sim::ToIsometry(mount_.X_BS_true) * X_MS;
+}
+
+void MbesModel::LaunchRays(const Eigen::Isometry3d& X_WS, std::vector<render::Ray>* rays) const {
+  rays->resize(subray_.size());
+  for (std::size_t j = 0; j < subray_.size(); ++j) {
+    render::Ray& r = (*rays)[j];
+    r.origin_W = X_WS.translation();
+    r.dir_W = X_WS.linear() * subray_[j].d_S;
+    r.t_min_m = 0.0;
+    r.t_max_m = max_path_m_;
+  }
+}
+
+void MbesModel::TracePaths(const render::RayScene& scene, Scratch* sc) const {
+  const std::size_t n = sc->rays.size();
+  sc->paths.assign(n, Path{});
+  sc->hits.resize(n);
+  // homogeneous water: one straight query per ray
+  if (profile_.homogeneous()) {
+    scene.IntersectBatch(sc->rays, sc->hits);
+    sc->rays_traced += n;
+    const double c = profile_.LayerSpeed(0);
+    for (std::size_t j = 0; j < n; ++j) {
+      Path& p = sc->paths[j];
+      p.valid = sc->hits[j].valid;
+      p.length_m = sc->hits[j].distance_m;
+      p.time_s = p.length_m / c;
+      p.dir_W = sc->rays[j].dir_W;
+      p.hit = sc->hits[j];
+    }
+    return;
+  }
+  // layered water: one query per layer segment for the rays still travelling
+  sc->active.resize(n);
+  sc->layer.resize(n);
+  sc->pos.resize(n);
+  sc->dir.resize(n);
+  sc->remaining.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    sc->active[j] = static_cast<int>(j);
+    sc->pos[j] = sc->rays[j].origin_W;
+    sc->dir[j] = sc->rays[j].dir_W;
+    sc->layer[j] = profile_.LayerOf(sc->pos[j].z());
+    sc->remaining[j] = sc->rays[j].t_max_m;
+  }
+  const int max_rounds = 4 * profile_.layer_count() + 16;
+  for (int round = 0; round < max_rounds && !sc->active.empty(); ++round) {
+    const std::size_t m = sc->active.size();
+    sc->seg_rays.resize(m);
+    sc->hits.resize(m);
+    for (std::size_t k = 0; k < m; ++k) {
+      const int j = sc->active[k];
+      render::Ray& r = sc->seg_rays[k];
+      r.origin_W = sc->pos[j];
+      r.dir_W = sc->dir[j];
+      r.t_min_m = 0.0;
+      r.t_max_m = std::min(std::max(0.0, profile_.DistanceToBoundary(sc->layer[j], sc->pos[j].z(), sc->dir[j])),
+                           sc->remaining[j]);
+    }
+    scene.IntersectBatch(std::span<const render::Ray>(sc->seg_rays.data(), m),
+                         std::span<render::Hit>(sc->hits.data(), m));
+    sc->rays_traced += m;
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < m; ++k) {
+      const int j = sc->active[k];
+      Path& p = sc->paths[static_cast<std::size_t>(j)];
+      const double c = profile_.LayerSpeed(sc->layer[j]);
+      const render::Hit& h = sc->hits[k];
+      if (h.valid) {
+        // the segment ends on the scene
+        p.valid = true;
+        p.length_m += h.distance_m;
+        p.time_s += h.distance_m / c;
+        p.dir_W = sc->dir[j];
+        p.hit = h;
+        continue;
+      }
+      // no hit: advance to the boundary and refract, unless the path budget is spent
+      const double s = sc->seg_rays[k].t_max_m;
+      if (!std::isfinite(s) || s >= sc->remaining[j]) continue;
+      sc->pos[j] += sc->dir[j] * s;
+      p.length_m += s;
+      p.time_s += s / c;
+      sc->remaining[j] -= s;
+      const int next = sc->dir[j].z() > 0.0 ? sc->layer[j] + 1 : sc->layer[j] - 1;
+      const Eigen::Vector3d d = SoundSpeedProfile::Refract(sc->dir[j], c, profile_.LayerSpeed(next));
+      if (d.z() * sc->dir[j].z() > 0.0) sc->layer[j] = next;
+      sc->dir[j] = d;
+      sc->active[kept++] = j;
+    }
+    sc->active.resize(kept);
+  }
+}
+
+void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& ping, std::size_t beam_begin,
+                             std::size_t beam_end, Scratch* sc, MbesOutput* out) const {
+  const std::size_t K = static_cast<std::size_t>(subrays_);
+  const std::size_t nb = beam_end - beam_begin;
+  const Eigen::Matrix3d R_WS = ping.X_WS.linear();
+  const Eigen::Vector3d p_WS = ping.X_WS.translation();
+  // launch every sub-ray of the block and trace the true paths
+  sc->rays.resize(nb * K);
+  for (std::size_t k = 0; k < nb * K; ++k) {
+    const SubRay& s = subray_[beam_begin * K + k];
+    sc->rays[k] = render::Ray{p_WS, R_WS * s.d_S, 0.0, max_path_m_};
+  }
+  TracePaths(scene, sc);
+  // the beam axes, straight, for truth
+  std::vector<render::Ray> axis(nb);
+  std::vector<render::Hit> axis_hit(nb);
+  for (std::size_t b = 0; b < nb; ++b)
+    axis[b] = render::Ray{p_WS, R_WS * BeamDirection(beam_angle_[beam_begin + b], 0.0), 0.0, kInf};
+  scene.IntersectBatch(axis, axis_hit);
+  sc->rays_traced += nb;
+
+  const MbesConfig& c = config_;
+  const double ca = c.assumed_sound_speed_mps;
+  const double sl_lin = std::pow(10.0, c.source_level_db / 10.0);
+  const double delta = c.range_resolution_m();
+  const bool level0 = c.mode == "level0";
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::size_t beam = beam_begin + b;
+    const double beta = beam_angle_[beam];
+    // truth of the axis
+    const render::Hit& ah = axis_hit[b];
+    out->truth.true_range_m[beam] = ah.valid ? static_cast<float>(ah.distance_m) : 0.0f;
+    out->truth.hit_W[beam] = ah.valid ? Eigen::Vector3f(ah.point_W.cast<float>()) : Eigen::Vector3f::Zero();
+    out->truth.object_id[beam] = ah.valid ? ah.object_id : -1;
+    out->ping.beam_angle_rad[beam] = static_cast<float>(beta);
+
+    sim::Rng rng(ping.seed, sim::StreamId(name_ + ".beam"), (ping.ping_index << 16) + beam);
+    bool valid = false;
+    double range = 0.0, sigma_r = 0.0, sigma_a = 0.0, level_db = 0.0;
+    if (level0) {
+      // level 0: the axis path with Gaussian range noise
+      const Path& p = sc->paths[b];
+      const double n0 = rng.Normal();
+      const double r = ca * p.time_s;
+      if (p.valid && r >= c.min_range_m && r <= c.max_range_m) {
+        valid = true;
+        sigma_r = std::hypot(c.level0_sigma_range_m, c.level0_sigma_range_fraction * r);
+        range = r + sigma_r * n0;
+        const double cos_inc = std::max(1e-6, std::abs(p.hit.normal_W.dot(p.dir_W)));
+        const int mat = p.hit.material_id;
+        const double mu_lin = mat >= 0 && static_cast<std::size_t>(mat) < ping.mu_lin.size() ? ping.mu_lin[mat] : 2e-3;
+        const double L = p.length_m;
+        const double e = sl_lin * mu_lin * psi_sr_[beam] * cos_inc * std::exp(-2.0 * ping.absorption_np_per_m * L) / (L * L);
+        level_db = 10.0 * std::log10(e);
+      }
+    } else {
+      // physical: each hit sub-ray becomes a scatterer (sonar equation, footprint, speckle)
+      auto& scat = sc->scatterers;
+      scat.clear();
+      const double du = beam_du_[beam];
+      for (std::size_t j = 0; j < K; ++j) {
+        const double u1 = rng.UniformOpen0(), u2 = rng.Uniform();
+        const Path& p = sc->paths[b * K + j];
+        if (!p.valid || p.length_m <= 0.0) continue;
+        const double r = ca * p.time_s;
+        if (r < c.min_range_m || r > c.max_range_m) continue;
+        const Eigen::Vector3d& n = p.hit.normal_W;
+        const double cos_inc = std::abs(n.dot(p.dir_W));
+        if (cos_inc < 1e-6) continue;
+        const SubRay& s = subray_[beam * K + j];
+        const int mat = p.hit.material_id;
+        const double mu_lin = mat >= 0 && static_cast<std::size_t>(mat) < ping.mu_lin.size() ? ping.mu_lin[mat] : 2e-3;
+        const double L = p.length_m;
+        // EL = SL − 2TL + BS + 10 log A, in linear form: SL·μ·w·cos θ·e^{−2αL}/L²
+        const double intensity =
+            sl_lin * mu_lin * s.weight_sr * cos_inc * std::exp(-2.0 * ping.absorption_np_per_m * L) / (L * L);
+        // the patch's range extent from the range gradient across the sub-ray cell
+        const double gu = std::abs(n.dot(R_WS * s.e_u_S)) * du, gv = std::abs(n.dot(R_WS * s.e_v_S)) * dv_;
+        const double hw = std::min(0.5 * L * (gu + gv) / cos_inc, 0.25 * L) * (r / L);
+        // speckle averaged over the patch's independent range cells: Gamma(N, 1/N), exponential for N ≈ 1,
+        // Wilson–Hilferty cube-of-normal beyond
+        const double cells = 1.0 + 2.0 * hw / delta;
+        double x = 1.0;
+        if (c.speckle) {
+          if (cells < 1.5) {
+            x = -std::log(u1);
+          } else {
+            const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+            const double k = 1.0 / (9.0 * cells);
+            x = std::pow(std::max(0.0, 1.0 - k + z * std::sqrt(k)), 3);
+          }
+        }
+        scat.push_back(Scatterer{r, hw, s.u_rad, intensity, x, cells < 1.5 ? 1.0 : cells});
+      }
+      DetectionParams dp = ping.detection;
+      dp.phase_window_rad = c.phase_window_beamwidths * beamwidth_across_rad(static_cast<int>(beam));
+      const Detection det = DetectBottom(scat, dp, &sc->detection);
+      const double n_snr = rng.Normal();
+      if (det.valid) {
+        valid = true;
+        const double sigma_snr = c.snr_jitter ? delta / std::sqrt(2.0 * std::max(det.snr, 1e-12)) : 0.0;
+        range = det.range_m + sigma_snr * n_snr;
+        double var = det.sigma_range_m * det.sigma_range_m + sigma_snr * sigma_snr;
+        if (c.range_quantisation) {
+          range = std::round(range / delta) * delta;
+          var += delta * delta / 12.0;
+        }
+        sigma_r = std::sqrt(var);
+        sigma_a = det.sigma_angle_rad;
+        level_db = 10.0 * std::log10(det.echo_energy);
+      }
+    }
+    // random dropouts and outliers
+    const double u_drop = rng.Uniform(), u_out = rng.Uniform(), u_out_range = rng.Uniform();
+    if (valid && u_drop < c.dropout_probability) valid = false;
+    if (valid && u_out < c.outlier_probability) {
+      range = c.min_range_m + u_out_range * (c.max_range_m - c.min_range_m);
+      ++sc->outliers;
+    }
+    if (valid && (range < c.min_range_m || range > c.max_range_m)) valid = false;
+    // processing: straight beam at the assumed speed, or the true profile re-traced
+    double beta_report = beta, range_report = range;
+    if (valid && c.processing_profile == "true_profile") {
+      const Eigen::Vector3d d_W = ping.X_WS_processing.linear() * BeamDirection(beta, 0.0);
+      const Eigen::Vector3d p_W = profile_.PointAfterTime(ping.X_WS_processing.translation(), d_W, range / ca);
+      const Eigen::Vector3d p_S = ping.X_WS_processing.inverse() * p_W;
+      beta_report = std::atan2(p_S.y(), p_S.z());
+      range_report = std::hypot(p_S.y(), p_S.z());
+    }
+    out->ping.beam_angle_rad[beam] = static_cast<float>(beta_report);
+    out->ping.valid[beam] = valid ? 1 : 0;
+    out->ping.range_m[beam] = valid ? static_cast<float>(range_report) : 0.0f;
+    out->ping.intensity_db[beam] = valid ? static_cast<float>(level_db) : 0.0f;
+    out->ping.sigma_range_m[beam] = valid ? static_cast<float>(sigma_r) : 0.0f;
+    out->ping.sigma_angle_rad[beam] = valid ? static_cast<float>(sigma_a) : 0.0f;
+  }
+}
+
+MbesOutput MbesModel::Sample(const render::RayScene& scene, const sim::TrajectorySample& truth, MbesState* state,
+                             std::uint64_t seed, std::uint64_t ping_index, int threads, MbesPingStats* stats) const {
+  SEATWIN_DEMAND(state != nullptr && threads >= 1);
+  // pan-and-tilt: true angles and encoder readings at this ping
+  sim::Rng ping_rng(seed, sim::StreamId(name_), ping_index);
+  AdvancePanTilt(config_.pan_tilt, truth.t_ns, ping_rng, &state->pan_tilt);
+  const PanTiltState& ptu = state->pan_tilt;
+  // true and believed sensor poses
+  Eigen::Isometry3d X_MS_true = Eigen::Isometry3d::Identity(), X_MS_read = Eigen::Isometry3d::Identity();
+  X_MS_true.linear() = PanTiltRotation(ptu.pan_rad, ptu.tilt_rad);
+  X_MS_read.linear() = PanTiltRotation(ptu.measured_pan_rad, ptu.measured_tilt_rad);
+  const Eigen::Isometry3d X_BS_true = sim::ToIsometry(mount_.X_BS_true) * X_MS_true;
+  const Eigen::Isometry3d X_BS_read = sim::ToIsometry(mount_.X_BS_nominal) * X_MS_read;
+  const Eigen::Isometry3d X_WB = sim::ToIsometry(truth.X_WB);
+  PingContext ping;
+  ping.X_WS = X_WB * X_BS_true;
+  ping.X_WS_processing = X_WB * X_BS_read;
+  // absorption at the sensor's depth, backscatter per material
+  const double z = ping.X_WS.translation().z();
+  const double alpha_db = AinslieMcColmAbsorptionDbPerM(config_.frequency_hz, profile_.TemperatureAt(z),
+                                                        profile_.SalinityAt(z), std::max(0.0, z), config_.ph);
+  ping.absorption_np_per_m = alpha_db * std::log(10.0) / 10.0;  // intensity: 10^(−2αL/10) = e^{−2·this·L}
+  for (const scenes::Material& m : scene.scene().materials) ping.mu_lin.push_back(std::pow(10.0, m.backscatter_mu_db / 10.0));
+  ping.seed = seed;
+  ping.ping_index = ping_index;
+  ping.detection.bin_m = config_.range_resolution_m();
+  ping.detection.noise_power = std::pow(10.0, config_.noise_level_db / 10.0);
+  ping.detection.threshold_power = ping.detection.noise_power * std::pow(10.0, config_.detection_threshold_db / 10.0);
+  ping.detection.kind = config_.detection == "amplitude" ? DetectionKind::kAmplitude
+                        : config_.detection == "phase"   ? DetectionKind::kPhase
+                                                         : DetectionKind::kBlend;
+  ping.detection.max_bins = config_.max_envelope_bins;
+  ping.detection.speckle_variance = config_.speckle;
+  // output records
+  const std::size_t n = beam_angle_.size();
+  MbesOutput out;
+  out.ping.t_ns = truth.t_ns + sim::SecondsToNs(config_.latency_s);
+  out.ping.ping_index = ping_index;
+  out.ping.sweep_index = ptu.sweep_index;
+  out.ping.p_BS_B = X_BS_read.translation();
+  out.ping.q_BS = Eigen::Quaterniond(X_BS_read.linear()).normalized();
+  if (out.ping.q_BS.w() < 0.0) out.ping.q_BS.coeffs() *= -1.0;
+  out.ping.beam_angle_rad.assign(n, 0.0f);
+  out.ping.range_m.assign(n, 0.0f);
+  out.ping.valid.assign(n, 0);
+  out.ping.intensity_db.assign(n, 0.0f);
+  out.ping.sigma_range_m.assign(n, 0.0f);
+  out.ping.sigma_angle_rad.assign(n, 0.0f);
+  out.truth.t_ns = truth.t_ns;
+  out.truth.ping_index = ping_index;
+  out.truth.X_WB = truth.X_WB;
+  out.truth.p_BS_B = X_BS_true.translation();
+  out.truth.q_BS = Eigen::Quaterniond(X_BS_true.linear()).normalized();
+  if (out.truth.q_BS.w() < 0.0) out.truth.q_BS.coeffs() *= -1.0;
+  out.truth.true_range_m.assign(n, 0.0f);
+  out.truth.hit_W.assign(n, Eigen::Vector3f::Zero());
+  out.truth.object_id.assign(n, -1);
+  // beams in blocks over the threads
+  std::vector<Scratch> scratch(static_cast<std::size_t>(threads));
+  ParallelFor(threads, n, kBeamsPerBlock, [&](int worker, std::size_t begin, std::size_t end) {
+    ProcessBlock(scene, ping, begin, end, &scratch[static_cast<std::size_t>(worker)], &out);
+  });
+  ++state->pings;
+  if (stats != nullptr) {
+    *stats = {};
+    for (const Scratch& s : scratch) {
+      stats->rays_traced += s.rays_traced;
+      stats->outliers += s.outliers;
+    }
+    for (std::uint8_t v : out.ping.valid) stats->valid_beams += v;
+  }
+  return out;
+}
+
+}  // namespace seatwin::sensors::mbes

@@ -1,0 +1,130 @@
+#pragma once
+/// @file
+/// The multibeam echosounder model: beams of sub-rays traced through the layered water column against a
+/// `render::RayScene`, the sonar equation per sub-ray, echo-envelope bottom detection and its noise, on an
+/// optional pan-and-tilt unit (issue 5; PHYSICS.md §4; thesis Ch.2 §2).
+///
+/// Frames (sim/records.h): S is the sensor frame (x forward, y starboard, z down along nadir); beam i
+/// points along d_S(β_i) = [0, sin β_i, cos β_i]. The true sensor pose is X_WS = X_WB ⊕ X_BM ⊕ R_MS(pan,
+/// tilt) with X_BM the true mount; the record's mount pose is the nominal mount ∘ R_MS(measured encoders),
+/// as translation + quaternion (valid at 90° tilt). Sub-ray (a, b) of beam i leaves along
+/// d_S = [sin v_b, cos v_b sin(β_i + u_a), cos v_b cos(β_i + u_a)] with u across and v along track.
+///
+/// Measurement equation (physical mode), per sub-ray j hitting the scene after path length L_j and one-way
+/// time τ_j (Snell-bent path): the sonar equation EL_j = SL − 2(20 log L_j + α L_j) + BS_j + 10 log A_j,
+/// BS_j = μ + 10 log cos²θ_inc (Lambert), A_j = L_j² ΔΩ_j P_tx(v) P_rx(u) / cos θ_inc (the pattern-weighted
+/// beam-limited patch), α from Ainslie–McColm at the sensor's depth; acoustic range r_j = c_a·τ_j with c_a
+/// the assumed speed. Detection (echo_detection.h) gives the beam's acoustic range r̂; the report is
+/// ρ = q(r̂ + n_snr) with n_snr ~ N(0, (c_a/2B)²/(2·SNR)) and q the c_a/(2B) grid; the polar point is
+/// g(β, ρ) = ρ [0, sin β, cos β] (Ch.2 Eq (15)) and P_δ = diag(σ_ρ², σ_β²) (Ch.2 Eq (16)) with
+/// σ_ρ² = σ²_speckle + σ²_snr + δ²/12, σ_β the speckle spread of the echo direction. Level 0: one ray
+/// along the axis, ρ = c_a·τ + N(0, σ₀² + (f·ρ)²). Processing with `true_profile` re-traces the launch
+/// direction (vehicle attitude, nominal mount) through the true profile for τ and reports that point's
+/// polar coordinates in S instead.
+///
+/// Randomness: per ping `Rng(seed, StreamId(name), ping_index)` (encoders), per beam
+/// `Rng(seed, StreamId(name + ".beam"), ping_index · 2¹⁶ + beam)` with per-sub-ray draws in sub-ray order,
+/// so a ping is identical on any thread count.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "render/ray_scene.h"
+#include "sensors/mbes/acoustics.h"
+#include "sensors/mbes/mbes_config.h"
+#include "sensors/mbes/pan_tilt.h"
+#include "sensors/mbes/sound_speed_profile.h"
+#include "sim/records.h"
+#include "sim/time.h"
+
+namespace seatwin::sensors::mbes {
+
+/// Where the multibeam (or the PTU base) sits on the vehicle: the truth and what the vehicle believes
+/// (calib/nominal.json). Their difference is a misalignment processing does not know.
+struct MbesMount {
+  sim::PoseVec X_BS_true = sim::PoseVec::Zero();
+  sim::PoseVec X_BS_nominal = sim::PoseVec::Zero();
+};
+
+/// The evolving state of one multibeam (owned by the run loop).
+struct MbesState {
+  PanTiltState pan_tilt{};
+  std::uint64_t pings = 0;  ///< pings sampled so far
+  bool operator==(const MbesState&) const = default;
+};
+
+/// One ping: the record the estimator reads and its truth.
+struct MbesOutput {
+  sim::MbesPing ping;
+  sim::MbesPingTruth truth;
+};
+
+/// Per-ping counters for the run report (no printing in the library).
+struct MbesPingStats {
+  std::size_t rays_traced = 0;     ///< ray queries issued (segments × rays)
+  std::size_t valid_beams = 0;
+  std::size_t outliers = 0;
+};
+
+class MbesModel {
+ public:
+  /// @throws sim::InputError when `config.Validate(key_prefix)` fails.
+  MbesModel(const MbesConfig& config, const MbesMount& mount, std::string name = "mbes",
+            const std::string& key_prefix = "sensors.mbes");
+
+  /// Simulates the ping at truth.t_ns (index `ping_index`) and advances `state` (pan-and-tilt, counter).
+  /// `threads` ≥ 1 threads trace and process the beams; the result does not depend on it.
+  /// @pre state != nullptr; threads ≥ 1.
+  MbesOutput Sample(const render::RayScene& scene, const sim::TrajectorySample& truth, MbesState* state,
+                    std::uint64_t seed, std::uint64_t ping_index, int threads,
+                    MbesPingStats* stats = nullptr) const;
+
+  /// The ping times t_k = t0 + k / ping_rate_hz.
+  sim::Schedule PingSchedule(sim::TimeNs t0_ns = 0) const { return sim::Schedule(config_.ping_rate_hz, t0_ns); }
+
+  /// The true sensor pose in W for a vehicle pose and true PTU angles.
+  Eigen::Isometry3d TrueSensorPose(const sim::PoseVec& X_WB, double pan_rad, double tilt_rad) const;
+
+  /// The first-segment rays of every sub-ray of a ping from X_WS, in tracing order (beam-major), with
+  /// t_max the path-length limit: what `seatwin bench mbes` traces raw as the baseline.
+  void LaunchRays(const Eigen::Isometry3d& X_WS, std::vector<render::Ray>* rays) const;
+
+  const MbesConfig& config() const { return config_; }
+  const SoundSpeedProfile& profile() const { return profile_; }
+  /// β_i (rad), i = 0 … beam_count − 1, port (negative) to starboard.
+  const std::vector<double>& beam_angles_rad() const { return beam_angle_; }
+  /// Sub-rays traced per beam (1 in level 0).
+  int subrays_per_beam() const { return subrays_; }
+  /// Receive −3 dB width of beam i (rad), widened off broadside when configured.
+  double beamwidth_across_rad(int beam) const;
+  /// Integrated two-way pattern Ψ_tx·Ψ_rx (sr) of beam i over the sub-ray window (closed form of A).
+  double equivalent_solid_angle_sr(int beam) const;
+
+ private:
+  struct Scratch;
+  struct SubRay {
+    Eigen::Vector3d d_S, e_u_S, e_v_S;  // direction and its derivatives in u and v
+    double u_rad, weight_sr;            // across offset, pattern-weighted solid angle
+  };
+  struct PingContext;
+  void ProcessBlock(const render::RayScene& scene, const PingContext& ping, std::size_t beam_begin,
+                    std::size_t beam_end, Scratch* scratch, MbesOutput* out) const;
+  void TracePaths(const render::RayScene& scene, Scratch* scratch) const;
+
+  MbesConfig config_;
+  MbesMount mount_;
+  std::string name_;
+  SoundSpeedProfile profile_;
+  BeamPattern pattern_;
+  int subrays_ = 1;
+  double du_ = 0.0, dv_ = 0.0;  // sub-ray spacing per beam is du_·widening(β), dv_
+  double max_path_m_ = 0.0;     // path-length limit of a sub-ray (max range at the fastest speed)
+  std::vector<double> beam_angle_;
+  std::vector<double> beam_du_;  // across-track sub-ray spacing per beam
+  std::vector<SubRay> subray_;  // beam-major, subrays_ per beam
+  std::vector<double> psi_sr_;
+};
+
+}  // namespace seatwin::sensors::mbes
