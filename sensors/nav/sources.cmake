@@ -1,6 +1,7 @@
-# navigation sensors (DVL, AHRS, pressure/depth, USBL); paths relative to sensors/
+# navigation sensors (DVL, AHRS, pressure/depth, USBL, surface GPS); paths relative to sensors/
 set(SEATWIN_SENSORS_NAV_SOURCES
   nav/dvl.cpp
   nav/ahrs.cpp
   nav/depth.cpp
-  nav/usbl.cpp)
+  nav/usbl.cpp
+  nav/gps.cpp)
