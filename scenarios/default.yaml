@@ -4,7 +4,7 @@ schema_version: 1
 random_seed: 42
 name: default
 description: "Short default run: a Girona 500 flies a small lawnmower survey over a pockmarked seabed."
-duration_s: 600.0
+duration_s: 1200.0
 world:
   objects:
     - name: seabed

@@ -121,6 +121,8 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
   result.expectations = CheckExpectations(scenario.expect, result.metrics);
 
   // 6 report hook, manifest last, then the atomic rename
+  manifest.warnings = diagnostics ? diagnostics->Counts() : std::map<std::string, std::int64_t>{};
+  run.WriteText("manifest.json", sim::ManifestToJson(manifest));  // provisional (complete: false)
   if (options.before_commit) options.before_commit(run.partial_dir());
   manifest.warnings = diagnostics ? diagnostics->Counts() : std::map<std::string, std::int64_t>{};
   manifest.complete = true;

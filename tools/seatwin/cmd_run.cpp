@@ -1,5 +1,6 @@
 // Commands: run, validate, version.
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -59,6 +60,17 @@ std::string JUnitXml(const std::string& suite, const std::vector<scenarios::Expe
 
 }  // namespace
 
+std::string RenderReport(const std::filesystem::path& run_dir, bool quiet) {
+  // the report is drawn by a Debian-python script (numpy + matplotlib); a missing interpreter is not fatal
+  const std::filesystem::path script = std::filesystem::path(SEATWIN_SOURCE_DIR) / "tools/report/make_report.py";
+  if (!std::filesystem::exists("/usr/bin/python3") || !std::filesystem::exists(script))
+    return "report skipped: /usr/bin/python3 or " + script.string() + " not found";
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + run_dir.string() + "'" +
+                          (quiet ? " >/dev/null 2>&1" : " >/dev/null");
+  const int rc = std::system(cmd.c_str());
+  return rc == 0 ? std::string() : "report script failed (exit " + std::to_string(rc) + ")";
+}
+
 void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx) {
   // seatwin run [SCENARIO.yaml] --out DIR
   struct RunArgs {
@@ -91,6 +103,11 @@ void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx
     options.created_utc = UtcNow();
     options.progress = [&progress](double f, const std::string& stage) { progress.Update(f, stage); };
     sim::Diagnostics diagnostics;
+    options.before_commit = [&](const std::filesystem::path& partial) {
+      progress.Update(0.97, "report");
+      const std::string problem = RenderReport(partial, args->quiet);
+      if (!problem.empty()) diagnostics.Warn("report.not_rendered", problem);
+    };
     const scenarios::RunResult result = scenarios::Run(scenario, options, &diagnostics);
     progress.Finish();
     if (!args->junit.empty()) sim::WriteFile(args->junit, JUnitXml(scenario.name, result.expectations));
@@ -103,7 +120,10 @@ void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx
           std::printf("%-6s %s\n", e.passed ? "PASS" : "FAIL", e.message.c_str());
       }
     }
-    std::printf("run written to %s\n", std::filesystem::absolute(result.run_dir).string().c_str());
+    const std::string abs_dir = std::filesystem::absolute(result.run_dir).string();
+    std::printf("run written to %s\n", abs_dir.c_str());
+    if (std::filesystem::exists(result.run_dir / "report/index.html"))
+      std::printf("report: %s/report/index.html\n", abs_dir.c_str());
     if (!result.all_expectations_passed()) ctx.exit_code = 1;
   });
 

@@ -7,6 +7,8 @@
 /// thrown from a callback and caught in main), 3 an internal error.
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
+#include <string>
 
 namespace seatwin::tools {
 
@@ -14,6 +16,9 @@ namespace seatwin::tools {
 struct CommandContext {
   int exit_code = 0;
 };
+
+/// Renders report/ of a (partial or finished) run directory; returns "" or what went wrong.
+std::string RenderReport(const std::filesystem::path& run_dir, bool quiet);
 
 void RegisterRunCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);      // cmd_run.cpp
 void RegisterSceneCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);    // cmd_scene.cpp
