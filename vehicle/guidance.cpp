@@ -29,7 +29,11 @@ double HeadingFor(const Leg& leg, const Eigen::Vector2d& p, double path_heading)
 }  // namespace
 
 Guidance::Guidance(MissionPlan plan, const ControllerConfig& controller)
-    : plan_(std::move(plan)), kp_(controller.position_kp_per_s), v_max_(controller.max_cross_speed_mps) {}
+    : plan_(std::move(plan)),
+      kp_(controller.position_kp_per_s),
+      v_max_(controller.max_cross_speed_mps),
+      los_(controller.line_following == "los"),
+      lookahead_m_(controller.los_lookahead_m) {}
 
 GuidanceOutput Guidance::Evaluate(const Leg& leg, const RigidBodyState& x, std::optional<double> altitude_m,
                                   double leg_elapsed_s, bool* done) const {
@@ -47,8 +51,17 @@ GuidanceOutput Guidance::Evaluate(const Leg& leg, const RigidBodyState& x, std::
     const double to_end = (leg.b_W - p).norm();
     *done = to_end < plan_.acceptance_radius_m || s >= L;
     const double u = std::min(leg.speed_mps, 0.1 + kp_ * to_end);
-    out.reference.v_W_mps = u * t - std::clamp(kp_ * e, -v_max_, v_max_) * n;
-    out.reference.heading_rad = HeadingFor(leg, p, std::atan2(t.y(), t.x()));
+    const double chi_line = std::atan2(t.y(), t.x());
+    if (los_) {
+      // line of sight: steer the ground course towards a point Δ ahead on the line
+      const double chi_d = chi_line - std::atan(e / lookahead_m_);
+      out.reference.v_W_mps = u * Eigen::Vector2d(std::cos(chi_d), std::sin(chi_d));
+      out.reference.heading_rad = HeadingFor(leg, p, chi_d);
+    } else {
+      // cross-track velocity with the heading along the line
+      out.reference.v_W_mps = u * t - std::clamp(kp_ * e, -v_max_, v_max_) * n;
+      out.reference.heading_rad = HeadingFor(leg, p, chi_line);
+    }
     out.on_line = leg.surveyed;
     out.cross_track_m = e;
     const double a = std::clamp(s / L, 0.0, 1.0);

@@ -8,6 +8,9 @@
 ///   v_d = U_s t − sat(k_p e, v_max) n,  U_s = min(U, 0.1 m/s + k_p·|b − p|) (slow-down at the end),
 ///   ψ_d = atan2(t) (along path), the bearing to a point, or a fixed heading (Leg::heading_mode),
 ///   z target interpolated between the ends at s/L.
+/// With `line_following: los` the line is followed by line-of-sight guidance instead (Fossen 2011 §10.3.2):
+///   χ_d = atan2(t) − atan(e/Δ),  v_d = U_s [cos χ_d, sin χ_d],  ψ_d = χ_d (along-path heading mode),
+/// the velocity loops' integrals compensating the current so that the ground course follows χ_d.
 /// The line is done when |b − p| < acceptance radius or s ≥ L. A hold drives v_d = sat(k_p (a − p), v_max)
 /// for `duration_s`. Vertical targets are depths, or altitudes when the plan is in altitude mode (then
 /// the vertical error uses the measured altitude: e_z = altitude − altitude_target).
@@ -57,6 +60,8 @@ class Guidance {
   MissionPlan plan_;
   double kp_;
   double v_max_;
+  bool los_;
+  double lookahead_m_;
 };
 
 }  // namespace seatwin::vehicle

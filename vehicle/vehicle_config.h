@@ -100,6 +100,8 @@ struct HullConfig {
 /// | max_heave_speed_mps | m/s | 0.3 | cap of the depth-rate reference |
 /// | max_yaw_rate_dps | deg/s | 15 | cap of the yaw-rate reference |
 /// | altimeter_rate_hz | Hz | 10 | rate of the altitude measurement used by altitude hold |
+/// | line_following | – | cross_track | `cross_track` (heading along the line, sway removes e) or `los` |
+/// | los_lookahead_m | m | 5 | Δ of line-of-sight guidance (course χ_d = χ_line − atan(e/Δ)) |
 struct ControllerConfig {
   std::vector<double> velocity_kp_per_s{1.5, 1.5, 1.5, 0.0, 2.0, 2.0};
   std::vector<double> velocity_ki_per_s2{0.4, 0.4, 0.6, 0.0, 0.5, 0.5};
@@ -112,6 +114,8 @@ struct ControllerConfig {
   double max_heave_speed_mps = 0.3;
   double max_yaw_rate_dps = 15.0;
   double altimeter_rate_hz = 10.0;
+  std::string line_following = "cross_track";
+  double los_lookahead_m = 5.0;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -126,6 +130,8 @@ struct ControllerConfig {
     a->Visit("max_heave_speed_mps", &max_heave_speed_mps, sim::Range{0.0, 10.0});
     a->Visit("max_yaw_rate_dps", &max_yaw_rate_dps, sim::Range{0.0, 360.0});
     a->Visit("altimeter_rate_hz", &altimeter_rate_hz, sim::Range{0.01, 1000.0});
+    a->Visit("line_following", &line_following, sim::OneOf{{"cross_track", "los"}});
+    a->Visit("los_lookahead_m", &los_lookahead_m, sim::Range{0.1, 1e4});
   }
   /// @throws sim::InputError naming `key_prefix`.<key> when a vector does not have 6 entries.
   void Validate(const std::string& key_prefix = "vehicle.controller") const;

@@ -1,6 +1,7 @@
 // Contacts: driven into a wall, the vehicle stops at the wall; the grid index and the altimeter ray.
 #include <gtest/gtest.h>
 
+#include "scenes/harbour.h"
 #include "test_scenes.h"
 #include "vehicle/physics/collision_world.h"
 #include "vehicle/physics/triangle_grid.h"
@@ -40,6 +41,29 @@ TEST(Collision, DrivenIntoTheWallTheVehicleStopsAtTheWall) {
   const Eigen::Matrix3d R = sim::RotationFromRpy(sim.truth().X_WB[3], sim.truth().X_WB[4], sim.truth().X_WB[5]);
   EXPECT_LT(std::abs((R * sim.truth().nu_B.head<3>()).x()), 0.02);
   EXPECT_FALSE(sim.mission_complete());
+}
+
+TEST(Collision, DrivenIntoTheHarbourQuayWallTheVehicleStopsAtTheWall) {
+  // the generated harbour corner: quay wall face y = 0, water on +y; the vehicle heads south at it
+  const scenes::Scene harbour = scenes::GenerateHarbour(scenes::HarbourConfig{}, 3);
+  MissionConfig m;
+  m.type = "waypoints";
+  m.speed_mps = 0.8;
+  m.waypoints = {Wp({30, 20, 5}), Wp({30, -20, 5})};
+  m.start.translation_m = {30.0, 20.0, 5.0};
+  m.start.rpy_deg = {0.0, 0.0, -90.0};
+  const VehicleConfig v;
+  Simulator sim(v, m, CurrentConfig{}, &harbour, 1);
+  double min_y = 1e9;
+  for (int k = 0; k < 9000; ++k) {
+    sim.Step();
+    min_y = std::min(min_y, sim.truth().X_WB[1]);
+  }
+  const double front = 0.5 * v.hull.size_m.x();  // bow to centre along the approach
+  EXPECT_GT(sim.tracking().contact_steps, 100);
+  EXPECT_GE(min_y, front - 0.03);
+  EXPECT_NEAR(sim.truth().X_WB[1], front, 0.06);
+  EXPECT_NEAR(sim.truth().X_WB[0], 30.0, 0.3);
 }
 
 TEST(Collision, WithoutCollisionsTheVehiclePassesThrough) {

@@ -77,6 +77,19 @@ TEST(Simulator, LawnmowerAltitudeHoldOverFlatSeabedInCrossCurrent) {
   ASSERT_TRUE(sim.status().altitude_m.has_value());
 }
 
+TEST(Simulator, LineOfSightGuidanceTracksTheLawnmowerInCrossCurrent) {
+  VehicleConfig v;
+  v.controller.line_following = "los";
+  Simulator sim(v, SmallLawnmower(), CrossCurrent(), nullptr, 42);
+  Fly(&sim, 2000.0);
+  ASSERT_TRUE(sim.mission_complete());
+  const TrackingStats& s = sim.tracking();
+  std::printf("[ figures  ] lawnmower LOS guidance, 0.2 m/s cross current: cross-track RMS %.3f m (max %.3f), "
+              "depth RMS %.3f m\n", s.CrossTrackRms(), s.max_abs_cross_track_m, s.VerticalRms());
+  EXPECT_LE(s.CrossTrackRms(), 0.5);
+  EXPECT_LE(s.VerticalRms(), 0.2);
+}
+
 TEST(Simulator, SameInputsGiveBitIdenticalTrajectories) {
   CurrentConfig c = CrossCurrent();
   c.gauss_markov_sigma_mps = 0.05;

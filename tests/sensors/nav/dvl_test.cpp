@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "analytic_scene.h"
+#include "scenes/seabed.h"
 #include "sim/error.h"
 
 namespace seatwin::sensors::nav {
@@ -70,6 +71,28 @@ TEST(Dvl, ZeroNoiseOverTiltedSeabedReturnsTheTrueVelocity) {
   EXPECT_NEAR(m.sample.altitude_m, m.truth.altitude_m, 1e-9);  // plane fit exact on a plane
   // the beams see different ranges on the slope
   EXPECT_GT(std::abs(m.sample.beam_range_m[0] - m.sample.beam_range_m[2]), 0.5f);
+}
+
+TEST(Dvl, ZeroNoiseOverAGeneratedSeabedTracedWithEmbree) {
+  // the real tracer over a rough procedural seabed: the velocity stays exact, the altitude close
+  scenes::SeabedConfig bed;
+  bed.extent_m = {60.0, 60.0};
+  bed.resolution_m = 0.5;
+  bed.tile_size_m = 30.0;
+  bed.cliff = false;
+  bed.lava_ridge = false;
+  bed.boulders = 0;
+  bed.random_pockmarks = 0;
+  const std::unique_ptr<render::RayScene> rays = render::RayScene::Build(scenes::GenerateSeabed(bed, 5));
+  const DvlConfig c = NoiseFree();
+  const DvlModel dvl(c);
+  const sim::TrajectorySample t = Moving(22.0);
+  const DvlMeasurement m = dvl.Sample(t, *rays, DvlState{}, 1, 0);
+  ASSERT_TRUE(m.sample.valid);
+  EXPECT_LT((m.sample.v_S - TrueVS(c, t)).norm(), 1e-9);
+  ASSERT_TRUE(m.truth.altitude_valid);
+  EXPECT_NEAR(m.sample.altitude_m, m.truth.altitude_m, 0.5);  // plane fit through 4 points of a rough bed
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(m.truth.hit_W[i].z(), 30.0, 4.0);
 }
 
 TEST(Dvl, BottomLockIsLostPastACliffEdgeAndBeyondMaxRange) {
