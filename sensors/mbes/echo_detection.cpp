@@ -18,20 +18,12 @@ struct PhaseFit {
   double root_x = 0.0, slope = 0.0;
 };
 
-template <class Weight>
-PhaseFit FitPhase(std::span<const Scatterer> s, const std::vector<std::uint8_t>& use, double r_ref, double scale,
-                  Weight weight) {
+// the fit from its moments: H_ik = Σ w x^(i+k) (m[0..4]), rhs_i = Σ w u x^i (g[0..2])
+PhaseFit SolvePhase(const double m[5], const double g[3]) {
   PhaseFit f;
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  for (std::size_t j = 0; j < s.size(); ++j) {
-    if (!use[j]) continue;
-    const double x = (s[j].range_m - r_ref) / scale;
-    const Eigen::Vector3d b(1.0, x, x * x);
-    const double w = weight(s[j]);
-    H += w * b * b.transpose();
-    rhs += w * s[j].u_rad * b;
-  }
+  Eigen::Matrix3d H;
+  H << m[0], m[1], m[2], m[1], m[2], m[3], m[2], m[3], m[4];
+  const Eigen::Vector3d rhs(g[0], g[1], g[2]);
   bool invertible = false;
   H.computeInverseWithCheck(f.H_inv, invertible, 1e-300);
   if (!invertible || !(std::abs(H.determinant()) > 1e-12 * std::pow(H(0, 0), 3))) return f;
@@ -99,27 +91,33 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
     step[static_cast<std::size_t>(ia) + 1] += rho;
     step[static_cast<std::size_t>(ib)] -= rho;
   }
-  // integrate the steps, then the matched-filter triangle [1/4 1/2 1/4]
-  env.assign(static_cast<std::size_t>(n), 0.0);
-  double run = 0.0;
+  // integrate the steps and apply the matched-filter triangle [1/4 1/2 1/4] in one pass, tracking the peak
+  env.resize(static_cast<std::size_t>(n));
+  double run = 0.0, prev = 0.0, cur = partial[0] + step[0];
+  run = step[0];
+  int peak = 0;
   for (int k = 0; k < n; ++k) {
-    run += step[static_cast<std::size_t>(k)];
-    partial[static_cast<std::size_t>(k)] += run;
+    double next = 0.0;
+    if (k + 1 < n) {
+      run += step[static_cast<std::size_t>(k) + 1];
+      next = partial[static_cast<std::size_t>(k) + 1] + run;
+    }
+    const double e = 0.25 * prev + 0.5 * cur + 0.25 * next;
+    env[static_cast<std::size_t>(k)] = e;
+    if (e > env[static_cast<std::size_t>(peak)]) peak = k;
+    prev = cur;
+    cur = next;
   }
-  for (int k = 0; k < n; ++k) {
-    const double l = k > 0 ? partial[static_cast<std::size_t>(k) - 1] : 0.0;
-    const double r = k + 1 < n ? partial[static_cast<std::size_t>(k) + 1] : 0.0;
-    env[static_cast<std::size_t>(k)] = 0.25 * l + 0.5 * partial[static_cast<std::size_t>(k)] + 0.25 * r;
-  }
-  // peak and threshold
-  const int peak = static_cast<int>(std::max_element(env.begin(), env.end()) - env.begin());
-  if (env[static_cast<std::size_t>(peak)] < p.threshold_power) return d;
+  // threshold and noise per bin scale with the bin width when bins were widened
+  const double widen = bin / p.bin_m;
+  const double threshold = p.threshold_power * widen;
+  if (env[static_cast<std::size_t>(peak)] < threshold) return d;
   // echo window: bins above threshold around the peak, bridging short gaps
   // (a speckle dip shorter than 8 bins or 5 % of the envelope does not end the echo)
   const int max_gap = std::max(kGapBins, n / 20);
   int k_lo = peak, k_hi = peak;
   for (int k = peak - 1, gap = 0; k >= 0 && gap <= max_gap; --k) {
-    if (env[static_cast<std::size_t>(k)] >= p.threshold_power) {
+    if (env[static_cast<std::size_t>(k)] >= threshold) {
       k_lo = k;
       gap = 0;
     } else {
@@ -127,7 +125,7 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
     }
   }
   for (int k = peak + 1, gap = 0; k < n && gap <= max_gap; ++k) {
-    if (env[static_cast<std::size_t>(k)] >= p.threshold_power) {
+    if (env[static_cast<std::size_t>(k)] >= threshold) {
       k_hi = k;
       gap = 0;
     } else {
@@ -183,8 +181,24 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
     const double r_ref = p_wr / p_w;
     const double scale = std::sqrt(std::max(p_wrr / p_w - r_ref * r_ref, 0.0));
     if (scale > 1e-9) {
-      const PhaseFit fx = FitPhase(s, phase_use, r_ref, scale, [](const Scatterer& x) { return x.speckle * x.intensity; });
-      const PhaseFit fm = FitPhase(s, phase_use, r_ref, scale, [](const Scatterer& x) { return x.intensity; });
+      // moments of both weightings (speckled: the estimate; mean: its predicted variance) in one pass
+      double mx[5] = {0, 0, 0, 0, 0}, mm[5] = {0, 0, 0, 0, 0}, gx[3] = {0, 0, 0}, gm[3] = {0, 0, 0};
+      for (std::size_t j = 0; j < s.size(); ++j) {
+        if (!phase_use[j]) continue;
+        const double x = (s[j].range_m - r_ref) / scale, x2 = x * x;
+        const double pw[5] = {1.0, x, x2, x2 * x, x2 * x2};
+        const double wm = s[j].intensity, wx = s[j].speckle * wm, u = s[j].u_rad;
+        for (int q = 0; q < 5; ++q) {
+          mx[q] += wx * pw[q];
+          mm[q] += wm * pw[q];
+        }
+        for (int q = 0; q < 3; ++q) {
+          gx[q] += wx * u * pw[q];
+          gm[q] += wm * u * pw[q];
+        }
+      }
+      const PhaseFit fx = SolvePhase(mx, gx);
+      const PhaseFit fm = SolvePhase(mm, gm);
       r_p = r_ref + scale * fx.root_x;
       // the root must lie inside the phase scatterers' own range spread (else the fit has wrapped)
       d.phase_valid = fx.ok && fm.ok && r_p >= r_lo && r_p <= r_hi && std::abs(fx.root_x) <= 2.0;
@@ -223,7 +237,7 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
   }
   d.echo_energy = w_x;
   d.mean_energy = w_m;
-  d.snr = w_m / (p.noise_power * std::max(1, d.echo_bins));
+  d.snr = w_m / (p.noise_power * widen * std::max(1, d.echo_bins));
   return d;
 }
 

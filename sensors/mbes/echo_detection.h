@@ -49,7 +49,8 @@ struct DetectionParams {
   double threshold_power = 10.0;   ///< a detection needs a bin above this
   DetectionKind kind = DetectionKind::kBlend;
   double phase_window_rad = 0.02;  ///< |u| limit of the scatterers in the phase fit
-  int max_bins = 4096;             ///< envelope length cap (bins widen beyond)
+  int max_bins = 512;              ///< envelope length cap: longer echoes get wider bins, with the
+                                   ///< noise and threshold per bin scaled by the widening
   bool speckle_variance = true;    ///< include the speckle terms in the reported σ
 };
 

@@ -303,7 +303,8 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
           } else {
             const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
             const double k = 1.0 / (9.0 * cells);
-            x = std::pow(std::max(0.0, 1.0 - k + z * std::sqrt(k)), 3);
+            const double base = std::max(0.0, 1.0 - k + z * std::sqrt(k));
+            x = base * base * base;
           }
         }
         scat.push_back(Scatterer{r, hw, s.u_rad, intensity, x, cells < 1.5 ? 1.0 : cells});
