@@ -125,7 +125,7 @@ struct OrbitConfig {
 /// | depth_m | m | 10 | target depth (depth mode, all but waypoints) |
 /// | altitude_m | m | 5 | target altitude (altitude mode, all but waypoints) |
 /// | speed_mps | m/s | 0.5 | cruise speed (Girona 500 survey speed, assumption) |
-/// | acceptance_radius_m | m | 1.0 | a line ends when within this of its end (or past it) |
+/// | acceptance_radius_m | m | 0.5 | a line ends when within this of its end (or past it) |
 /// | start | pose | origin, level | initial X_WB of the vehicle |
 struct MissionConfig {
   std::string type = "lawnmower";
@@ -133,7 +133,7 @@ struct MissionConfig {
   double depth_m = 10.0;
   double altitude_m = 5.0;
   double speed_mps = 0.5;
-  double acceptance_radius_m = 1.0;
+  double acceptance_radius_m = 0.5;
   sim::PoseConfig start;
   std::vector<WaypointConfig> waypoints;
   LawnmowerConfig lawnmower;
@@ -189,7 +189,7 @@ struct Leg {
 /// The legs of a mission.
 struct MissionPlan {
   bool altitude_mode = false;  ///< vertical targets are altitudes
-  double acceptance_radius_m = 1.0;
+  double acceptance_radius_m = 0.5;
   std::vector<Leg> legs;
 };
 

@@ -60,6 +60,8 @@ struct AhrsConfig {
     a->Visit("angular_rate_sigma_dps", &angular_rate_sigma_dps, sim::Range{0.0, 100.0});
     a->Visit("angular_rate_bias_sigma_dps", &angular_rate_bias_sigma_dps, sim::Range{0.0, 100.0});
   }
+  /// The key ranges in Serialize are the whole contract; kept for a uniform config protocol.
+  void Validate(const std::string& /*key_prefix*/ = "sensors.ahrs") const {}
   bool operator==(const AhrsConfig&) const = default;
 };
 

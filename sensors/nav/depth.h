@@ -52,6 +52,8 @@ struct DepthConfig {
     a->Visit("pressure_sigma_pa", &pressure_sigma_pa, sim::Range{0.0, 1e6});
     a->Visit("bias_pa", &bias_pa, sim::Range{-1e6, 1e6});
   }
+  /// The key ranges in Serialize are the whole contract; kept for a uniform config protocol.
+  void Validate(const std::string& /*key_prefix*/ = "sensors.depth") const {}
   bool operator==(const DepthConfig&) const = default;
 };
 

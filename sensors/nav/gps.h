@@ -52,6 +52,8 @@ struct GpsConfig {
     a->Visit("max_antenna_depth_m", &max_antenna_depth_m, sim::Range{-10.0, 10.0});
     a->Visit("dropout_probability", &dropout_probability, sim::Range{0.0, 1.0});
   }
+  /// The key ranges in Serialize are the whole contract; kept for a uniform config protocol.
+  void Validate(const std::string& /*key_prefix*/ = "sensors.gps") const {}
   bool operator==(const GpsConfig&) const = default;
 };
 

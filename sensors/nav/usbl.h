@@ -75,6 +75,8 @@ struct UsblConfig {
     a->Visit("max_range_m", &max_range_m, sim::Range{0.0, 1e5});
     a->Visit("check_occlusion", &check_occlusion);
   }
+  /// The key ranges in Serialize are the whole contract; kept for a uniform config protocol.
+  void Validate(const std::string& /*key_prefix*/ = "sensors.usbl") const {}
   bool operator==(const UsblConfig&) const = default;
 };
 
