@@ -145,7 +145,7 @@ struct ScanConfig {
 struct WaterConfig {
   double attenuation_c_per_m = 0.151;     ///< beam attenuation c, both legs (Beer–Lambert)
   double backscatter_per_m_sr = 0.002;    ///< volume scattering β near 180°, light curtain
-  int backscatter_samples = 16;           ///< samples per laser ray along its water leg (0 = off)
+  int backscatter_samples = 8;            ///< samples per laser ray along its water leg (0 = off)
 
   template <class A>
   void Serialize(A* a) {

@@ -199,7 +199,7 @@ SheetFit FitSheet(const std::vector<Eigen::Vector3d>& points, const std::vector<
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-9;
+  so.function_tolerance = 1e-6;
   so.gradient_tolerance = 1e-20;
   so.parameter_tolerance = 1e-10;
   so.logging_type = ceres::SILENT;

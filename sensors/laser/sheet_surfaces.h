@@ -76,7 +76,7 @@ struct SheetFit {
 struct SheetFitOptions {
   Eigen::Vector3d axis_hint = Eigen::Vector3d::UnitZ();  ///< initial cone axis (the laser port normal)
   double planar_tolerance_m = 1e-10;  ///< plane max error below this: the sheet is planar, no cone
-  int max_iterations = 50;
+  int max_iterations = 100;
 };
 
 /// Fits the total-least-squares plane (exact PCA minimiser of Σ orthogonal distance²) and the elliptical

@@ -11,4 +11,6 @@ set(SEATWIN_SENSORS_LASER_SOURCES
   laser/triangulation.cpp
   laser/cone_study.cpp
   laser/laser_io.cpp
+  laser/laser_image.cpp
+  laser/laser_scan.cpp
 )

@@ -3,5 +3,6 @@ seatwin_add_test(laser_test
   SOURCES
     optics_test.cpp
     triangulation_test.cpp
+    laser_image_test.cpp
   LIBS seatwin::sensors Ceres::ceres
   LABELS unit)

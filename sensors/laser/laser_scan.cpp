@@ -1,0 +1,99 @@
+#include "sensors/laser/laser_scan.h"
+
+#include <cmath>
+
+#include "sensors/laser/laser_io.h"
+
+namespace seatwin::sensors::laser {
+
+std::vector<int> ScanSteps(const ScanConfig& scan) {
+  std::vector<int> steps;
+  for (int s = scan.step_begin; s <= scan.step_end; s += scan.step_stride) steps.push_back(s);
+  return steps;
+}
+
+std::vector<StepSheet> CalibrateScan(const LaserScannerConfig& config, const LaserScannerOptics& optics) {
+  const SheetSampling sampling{.rays = config.triangulation.fit_rays,
+                               .points_per_ray = config.triangulation.fit_points_per_ray,
+                               .first_m = config.triangulation.fit_first_m,
+                               .spacing_m = config.triangulation.fit_spacing_m};
+  std::vector<StepSheet> sheets;
+  for (int s : ScanSteps(config.scan)) sheets.push_back(CalibrateStep(optics.projector, s, sampling));
+  return sheets;
+}
+
+Triangulation TriangulatePixel(const LaserScannerOptics& optics, const StepSheet& sheet,
+                               const Eigen::Vector2d& uv_px, const std::string& method) {
+  const CameraRay ray = optics.camera.PixelToWaterRay(uv_px);
+  if (!ray.valid) return {};
+  if (method == "plane") return TriangulatePlane(sheet, ray.water);
+  if (method == "ray") return TriangulateRayModel(optics.projector, sheet.mirror, ray.water);
+  return TriangulateCone(sheet, ray.water);
+}
+
+ScanResult RunScan(const LaserScannerConfig& config, const LaserScannerOptics& optics,
+                   const std::vector<StepSheet>& sheets, const render::RayScene& scene,
+                   const std::function<Eigen::Isometry3d(double t_s)>& X_WC_at, const ScanOptions& options) {
+  ScanResult out;
+  const PeakDetector detector = PeakDetectorFromName(config.triangulation.detector);
+  const Eigen::Isometry3d X_WC0 = X_WC_at(0.0);
+  for (size_t k = 0; k < sheets.size(); ++k) {
+    const StepSheet& sheet = sheets[k];
+    // render line k at its own time and pose
+    const double t = static_cast<double>(k) / config.scan.camera_rate_hz;
+    const Eigen::Isometry3d X_WC = X_WC_at(t);
+    StepImage img = RenderStep(config, optics, scene, X_WC, sheet.step, options.seed, k);
+    ++out.lines;
+    // detect per row and triangulate
+    const Eigen::Isometry3d& X_place = options.compensate_motion ? X_WC : X_WC0;
+    for (int row = 0; row < img.image.height; ++row) {
+      const RowPeak peak = DetectRowPeak(img.image, row, detector, config.triangulation.detection_threshold_dn);
+      if (!peak.valid) {
+        if (std::isfinite(img.truth.column_px[row])) ++out.rows_missed;
+        continue;
+      }
+      ++out.rows_detected;
+      const Eigen::Vector2d uv(peak.column_px, row);
+      const Triangulation tri = TriangulatePixel(optics, sheet, uv, config.triangulation.method);
+      if (!tri.valid) {
+        ++out.triangulation_failures;
+        continue;
+      }
+      ScanPoint p;
+      p.p_W = X_place * tri.p_C;
+      p.uv_px = uv;
+      p.step = static_cast<int>(std::lround(sheet.step));
+      p.line = static_cast<int>(k);
+      p.time_s = t;
+      p.intensity_dn = peak.peak_dn;
+      if (std::isfinite(img.truth.column_px[row])) {
+        p.truth_W = img.truth.point_W[row];
+        p.object_id = img.truth.object_id[row];
+        p.column_error_px = peak.column_px - img.truth.column_px[row];
+      } else {
+        p.column_error_px = std::numeric_limits<double>::quiet_NaN();
+      }
+      out.points.push_back(p);
+    }
+    if (static_cast<int>(out.images.size()) < options.keep_images) out.images.push_back(std::move(img));
+  }
+  return out;
+}
+
+std::string WriteScanPly(const std::string& path, const ScanResult& scan) {
+  std::vector<PlyColumn> cols = {{"x", false, {}},         {"y", false, {}},      {"z", false, {}},
+                                 {"u", false, {}},         {"v", false, {}},      {"step", true, {}},
+                                 {"line", true, {}},       {"intensity", false, {}}, {"true_x", false, {}},
+                                 {"true_y", false, {}},    {"true_z", false, {}}, {"object_id", true, {}},
+                                 {"column_error_px", false, {}}};
+  for (auto& c : cols) c.values.reserve(scan.points.size());
+  for (const ScanPoint& p : scan.points) {
+    const double v[13] = {p.p_W.x(),     p.p_W.y(),     p.p_W.z(),    p.uv_px.x(),  p.uv_px.y(),
+                          double(p.step), double(p.line), p.intensity_dn, p.truth_W.x(), p.truth_W.y(),
+                          p.truth_W.z(), double(p.object_id), p.column_error_px};
+    for (int i = 0; i < 13; ++i) cols[i].values.push_back(v[i]);
+  }
+  return WritePly(path, cols, "seatwin laser-line scan; frame W (NED), metres");
+}
+
+}  // namespace seatwin::sensors::laser

@@ -1,0 +1,201 @@
+// Image formation, stripe detection and the rendered tank-wall scan (cf. Palomer Fig 7.8).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "analytic_scene.h"
+#include "sensors/laser/laser_image.h"
+#include "sensors/laser/laser_io.h"
+#include "sensors/laser/laser_scan.h"
+
+namespace seatwin::sensors::laser {
+namespace {
+
+LaserImage Row(double centre, double sigma, double peak, double background) {
+  LaserImage img;
+  img.width = 64;
+  img.height = 1;
+  for (int x = 0; x < 64; ++x)
+    img.dn.push_back(static_cast<float>(background + peak * std::exp(-0.5 * std::pow((x - centre) / sigma, 2))));
+  return img;
+}
+
+TEST(StripeDetection, SubPixelDetectorsAgainstAnExactGaussian) {
+  double worst_g = 0.0, worst_c = 0.0, worst_b = 0.0;
+  for (double centre = 30.0; centre < 31.0; centre += 0.05) {
+    const LaserImage img = Row(centre, 1.2, 1000.0, 20.0);
+    const RowPeak g = DetectRowPeak(img, 0, PeakDetector::kGaussian3, 50.0);
+    const RowPeak c = DetectRowPeak(img, 0, PeakDetector::kCentreOfMass, 50.0);
+    const RowPeak b = DetectRowPeak(img, 0, PeakDetector::kBlaisRioux, 50.0);
+    ASSERT_TRUE(g.valid && c.valid && b.valid);
+    worst_g = std::max(worst_g, std::abs(g.column_px - centre));
+    worst_c = std::max(worst_c, std::abs(c.column_px - centre));
+    worst_b = std::max(worst_b, std::abs(b.column_px - centre));
+  }
+  EXPECT_LT(worst_g, 1e-4);  // exact for a sampled Gaussian (up to float storage)
+  EXPECT_LT(worst_c, 0.05);
+  EXPECT_LT(worst_b, 0.05);
+  EXPECT_GT(worst_c, 1e-4);  // the truncated window biases the centre of mass
+  // below the threshold nothing is detected
+  EXPECT_FALSE(DetectRowPeak(Row(30.0, 1.2, 30.0, 20.0), 0, PeakDetector::kGaussian3, 50.0).valid);
+}
+
+LaserScannerConfig Quiet() {
+  LaserScannerConfig c;
+  c.imaging.noise = false;
+  c.imaging.ambient_e = 0.0;
+  c.water.backscatter_samples = 0;
+  return c;
+}
+
+double Sum(const LaserImage& img) {
+  double s = 0.0;
+  for (float v : img.dn) s += v;
+  return s;
+}
+
+TEST(ImageFormation, LambertianAndBeerLambertScaling) {
+  LaserScannerConfig c = Quiet();
+  c.imaging.full_well_e = 1e12;  // no clipping
+  testing::AnalyticScene scene;
+  scene.AddPlane(Eigen::Vector3d::UnitZ(), 1.0);
+  const LaserScannerOptics o = BuildOptics(c);
+  const Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  scene.mutable_scene().materials[0].reflectance = 0.25;
+  c.water.attenuation_c_per_m = 0.0;
+  const StepImage a = RenderStep(c, o, scene, X_WC, 0.0, 1, 0);
+  scene.mutable_scene().materials[0].reflectance = 0.5;
+  const StepImage b = RenderStep(c, o, scene, X_WC, 0.0, 1, 0);
+  EXPECT_GT(a.stats.in_image, 500);
+  EXPECT_NEAR(Sum(b.image) / Sum(a.image), 2.0, 1e-9);
+  // both legs are at least 1 m and at most 2.2 m long here
+  c.water.attenuation_c_per_m = 0.4;
+  const StepImage att = RenderStep(c, o, scene, X_WC, 0.0, 1, 0);
+  const double ratio = Sum(att.image) / Sum(b.image);
+  EXPECT_LT(ratio, std::exp(-0.4 * 1.9));
+  EXPECT_GT(ratio, std::exp(-0.4 * 4.4));
+}
+
+TEST(ImageFormation, OcclusionRemovesTheShadowedStripe) {
+  const LaserScannerConfig c = Quiet();
+  testing::AnalyticScene scene;
+  scene.AddPlane(Eigen::Vector3d::UnitZ(), 1.0);
+  const LaserScannerOptics o = BuildOptics(c);
+  const StepImage free = RenderStep(c, o, scene, Eigen::Isometry3d::Identity(), 0.0, 1, 0);
+  // a ball between the wall and the camera, off the laser sheet: it hides part of the stripe
+  const int row = 600;
+  const Eigen::Vector3d p = free.truth.point_W[row];
+  ASSERT_TRUE(std::isfinite(free.truth.column_px[row]));
+  scene.AddSphere(0.5 * p + Eigen::Vector3d(-0.01, 0.0, 0.0), 0.03);
+  const StepImage hidden = RenderStep(c, o, scene, Eigen::Isometry3d::Identity(), 0.0, 1, 0);
+  EXPECT_GT(hidden.stats.occluded, 10);
+  EXPECT_FALSE(std::isfinite(hidden.truth.column_px[row]) && hidden.truth.object_id[row] == 0);
+}
+
+TEST(ImageFormation, NoiseIsReproducibleAndSeedDependent) {
+  LaserScannerConfig c;
+  c.laser.rays_per_line = 256;
+  c.camera.width_px = 320;
+  c.camera.height_px = 200;
+  c.camera.cx_px = 159.5;
+  c.camera.cy_px = 99.5;
+  c.camera.fx_px = c.camera.fy_px = 320.0;
+  testing::AnalyticScene scene;
+  scene.AddPlane(Eigen::Vector3d::UnitZ(), 1.0);
+  const LaserScannerOptics o = BuildOptics(c);
+  const StepImage a = RenderStep(c, o, scene, Eigen::Isometry3d::Identity(), 0.0, 7, 3);
+  const StepImage b = RenderStep(c, o, scene, Eigen::Isometry3d::Identity(), 0.0, 7, 3);
+  const StepImage d = RenderStep(c, o, scene, Eigen::Isometry3d::Identity(), 0.0, 8, 3);
+  EXPECT_EQ(a.image.dn, b.image.dn);
+  EXPECT_NE(a.image.dn, d.image.dn);
+  // ADC: integer DN within the 12-bit range
+  for (float v : a.image.dn) {
+    ASSERT_EQ(v, std::round(v));
+    ASSERT_LE(v, 4095.0f);
+  }
+}
+
+// the flat tank wall of Fig 7.8, scanned without noise and triangulated with cones and with planes
+TEST(Scan, TankWallConesOnTheWallPlanesBent) {
+  LaserScannerConfig c;
+  c.imaging.noise = false;
+  c.water.backscatter_samples = 0;  // the light curtain is deterministic but not on the wall
+  c.scan.step_begin = -1300;
+  c.scan.step_end = 1300;
+  c.scan.step_stride = 260;
+  testing::AnalyticScene scene;
+  const double wall_z = 1.0;
+  scene.AddPlane(Eigen::Vector3d::UnitZ(), wall_z);
+  const LaserScannerOptics o = BuildOptics(c);
+  const std::vector<StepSheet> sheets = CalibrateScan(c, o);
+  auto still = [](double) { return Eigen::Isometry3d::Identity(); };
+  ScanOptions options;
+  options.keep_images = 1;
+  const ScanResult cone = RunScan(c, o, sheets, scene, still, options);
+  ASSERT_GT(cone.points.size(), 10000u);
+  double cone_worst = 0.0, cone_edge = 0.0, plane_edge = 0.0, det = 0.0;
+  int edge = 0, untrue = 0;
+  for (const ScanPoint& p : cone.points) {
+    if (!std::isfinite(p.column_error_px)) {
+      ++untrue;
+      continue;
+    }
+    cone_worst = std::max(cone_worst, std::abs(p.p_W.z() - wall_z));
+    det = std::max(det, std::abs(p.column_error_px));
+    if (std::abs(p.uv_px.y() - 599.5) > 450.0) {
+      const Triangulation pl = TriangulatePixel(o, sheets[p.line], p.uv_px, "plane");
+      ASSERT_TRUE(pl.valid);
+      cone_edge += std::abs(p.p_W.z() - wall_z);
+      plane_edge += std::abs(pl.p_C.z() - wall_z);
+      ++edge;
+    }
+  }
+  ASSERT_GT(edge, 500);
+  cone_edge /= edge;
+  plane_edge /= edge;
+  RecordProperty("cone_worst_mm", std::to_string(cone_worst * 1e3));
+  RecordProperty("cone_edge_mean_mm", std::to_string(cone_edge * 1e3));
+  RecordProperty("plane_edge_mean_mm", std::to_string(plane_edge * 1e3));
+  EXPECT_LT(cone_worst, 0.1e-3) << "detection worst " << det << " px";
+  EXPECT_LT(untrue, static_cast<int>(cone.points.size() / 200));  // detections past the stripe ends
+  EXPECT_GT(plane_edge, 10.0 * cone_edge) << "plane " << plane_edge * 1e3 << " mm, cone " << cone_edge * 1e3;
+  // the PLY holds every point
+  const std::string ply = (std::filesystem::temp_directory_path() / "seatwin_laser_test.ply").string();
+  EXPECT_EQ(WriteScanPly(ply, cone), "");
+  EXPECT_GT(std::filesystem::file_size(ply), cone.points.size() * 90);
+  std::filesystem::remove(ply);
+}
+
+TEST(Scan, MotionDistortsUnlessCompensated) {
+  LaserScannerConfig c;
+  c.imaging.noise = false;
+  c.scan.step_begin = -1000;
+  c.scan.step_end = 1000;
+  c.scan.step_stride = 500;
+  c.scan.camera_rate_hz = 10.0;
+  c.camera.width_px = 640;
+  c.camera.height_px = 400;
+  c.camera.cx_px = 319.5;
+  c.camera.cy_px = 199.5;
+  c.camera.fx_px = c.camera.fy_px = 633.0;
+  c.laser.rays_per_line = 700;
+  testing::AnalyticScene scene;
+  scene.AddPlane(Eigen::Vector3d::UnitZ(), 1.0);
+  const LaserScannerOptics o = BuildOptics(c);
+  const std::vector<StepSheet> sheets = CalibrateScan(c, o);
+  // the camera moves 0.1 m/s towards the wall
+  auto moving = [](double t) { return Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 0.1 * t)); };
+  ScanOptions raw, comp;
+  comp.compensate_motion = true;
+  double raw_err = 0.0, comp_err = 0.0;
+  for (const ScanPoint& p : RunScan(c, o, sheets, scene, moving, raw).points)
+    if (std::isfinite(p.column_error_px)) raw_err = std::max(raw_err, (p.p_W - p.truth_W).norm());
+  for (const ScanPoint& p : RunScan(c, o, sheets, scene, moving, comp).points)
+    if (std::isfinite(p.column_error_px)) comp_err = std::max(comp_err, (p.p_W - p.truth_W).norm());
+  EXPECT_GT(raw_err, 0.02);  // 0.4 s × 0.1 m/s at the last line
+  EXPECT_LT(comp_err, 0.2e-3);
+}
+
+}  // namespace
+}  // namespace seatwin::sensors::laser
