@@ -8,6 +8,8 @@ seatwin_add_module(scenarios
     scenario.cpp
     runner.cpp
     evaluation.cpp
+    sensing.cpp
+    estimators.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp
   PUBLIC_LIBS seatwin::sensors seatwin::vehicle seatwin::slam seatwin::render seatwin::scenes seatwin::sim
   PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)

@@ -27,7 +27,17 @@ mission:
   lawnmower:
     origin_m: [-30.0, -20.0]
     line_heading_deg: 0.0
-    line_length_m: 60.0
+    line_length_m: 50.0
     line_spacing_m: 10.0
-    line_count: 5
+    line_count: 4
     passes: single
+sensors:
+  dvl: {}
+  ahrs: {}
+  depth: {}
+  mbes:
+    mode: physical
+    beam_count: 128
+    ping_rate_hz: 4.0
+    subrays_across: 5
+    subrays_along: 3

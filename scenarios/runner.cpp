@@ -4,6 +4,10 @@
 #include <nlohmann/json.hpp>
 
 #include "render/ray_scene.h"
+#include "scenarios/estimators.h"
+#include "scenarios/evaluation.h"
+#include "scenarios/sensing.h"
+#include "sim/ply.h"
 #include "scenes/world_config.h"
 #include "sim/dataset.h"
 #include "sim/time.h"
@@ -20,6 +24,89 @@ std::string MetricsToJson(const std::map<std::string, double>& metrics) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (const auto& [k, v] : metrics) j[k] = v;
   return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+namespace {
+
+void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, std::vector<std::string>* streams) {
+  const auto put = [&](const std::string& rel, const std::string& content) {
+    run.WriteText(rel, content);
+    streams->push_back(rel);
+  };
+  put("est/dr.tum", sim::TrajectoryToTum(est.dr));
+  put("est/slam.tum", sim::TrajectoryToTum(est.slam));
+  if (!est.usbl.empty()) put("est/usbl.tum", sim::TrajectoryToTum(est.usbl));
+}
+
+// a map as PLY: x y z in W, submap id, and (when known) the distance to the true surface
+std::string MapPly(const MapCloud& map, const std::vector<double>* truth_dist, const std::string& what) {
+  sim::PlyTable t;
+  std::vector<float> x, y, z, d;
+  for (const auto& p : map.p_W)
+    x.push_back(static_cast<float>(p.x())), y.push_back(static_cast<float>(p.y())), z.push_back(static_cast<float>(p.z()));
+  t.float_columns = {{"x", x}, {"y", y}, {"z", z}};
+  if (truth_dist) {
+    for (double v : *truth_dist) d.push_back(static_cast<float>(v));
+    t.float_columns.push_back({"truth_dist_m", d});
+  }
+  t.int_columns = {{"submap", map.submap_id}};
+  return sim::PlyToBinary(t, {"seatwin " + what + " in W (NED, m)"});
+}
+
+void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
+                       const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
+                       std::vector<std::string>* streams, std::map<std::string, double>* metrics) {
+  auto& m = *metrics;
+  // trajectories
+  const auto traj = [&](const std::string& name, const std::vector<sim::TrajectorySample>& t) {
+    if (t.empty()) return;
+    const TrajectoryErrors e = EvaluateTrajectory(t, truth);
+    m[name + ".ate_rmse_m"] = e.ate_rmse_m;
+    m[name + ".ate_mean_m"] = e.ate_mean_m;
+    m[name + ".ate_median_m"] = e.ate_median_m;
+    m[name + ".ate_max_m"] = e.ate_max_m;
+    m[name + ".rpe_rmse_m"] = e.rpe_rmse_m;
+    m[name + ".final_error_m"] = e.final_error_m;
+  };
+  traj("dr", est.dr);
+  traj("slam", est.slam);
+  traj("usbl", est.usbl);
+  m["slam.submaps"] = static_cast<double>(est.submaps.size());
+  m["slam.registrations_attempted"] = est.registrations_attempted;
+  m["slam.registrations_accepted"] = est.registrations_accepted;
+  // maps: consistency and distance to the true surface
+  ConsistencyOptions options;
+  options.compute_cbee = bathymetric;
+  const auto map_metrics = [&](const std::string& name, const MapCloud& map) {
+    if (map.p_W.empty()) return;
+    const ConsistencyMetrics c = EvaluateConsistency(map, options);
+    if (bathymetric) {
+      m[name + ".cbee"] = c.cbee_rms_m;
+      m[name + ".cbee_cells"] = c.cbee_cells;
+    }
+    m[name + ".cells"] = c.cells_3d;
+    m[name + ".grid_std_m"] = c.grid_std_mean_m;
+    std::vector<double> dist;
+    if (scene) {
+      dist.reserve(map.p_W.size());
+      for (const auto& p : map.p_W) {
+        const render::ClosestPoint cp = scene->Closest(p, 50.0);
+        dist.push_back(cp.valid ? cp.distance_m : 50.0);
+      }
+      const MapToTruth mt = EvaluateMapToTruth(map, [&, i = std::size_t{0}](const Eigen::Vector3d&) mutable {
+        return dist[i++];
+      });
+      m[name + ".map_to_truth_mean_m"] = mt.mean_m;
+      m[name + ".map_to_truth_median_m"] = mt.median_m;
+      m[name + ".map_to_truth_p95_m"] = mt.p95_m;
+    }
+    run.WriteText("est/" + name + "_map.ply", MapPly(map, scene ? &dist : nullptr, name + " map"));
+    streams->push_back("est/" + name + "_map.ply");
+  };
+  map_metrics("dr", est.dr_map);
+  map_metrics("slam", est.slam_map);
 }
 
 }  // namespace
@@ -93,11 +180,15 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
   // 2 fly the mission through the dynamics, recording the truth
   vehicle::Simulator vehicle_sim(scenario.vehicle, scenario.mission, scenario.current,
                                  scene.objects.empty() ? nullptr : &scene, scenario.random_seed);
+  SensorSuite sensors(scenario.sensors, scenario.random_seed);
+  sensors.SetInitialPosition(scenario.mission.start.translation_m);  // the launch point, as a surface fix
   const sim::TimeNs t_end_ns = sim::SecondsToNs(scenario.duration_s);
   std::vector<sim::TrajectorySample> truth;
   for (std::int64_t k = 0;; ++k) {
     const sim::TrajectorySample x = vehicle_sim.truth();
     if (k % scenario.truth_decimation == 0) truth.push_back(x);
+    // 3 every sensor whose next sample is due
+    sensors.SampleDue(x, ray_scene.get(), options.threads, diagnostics);
     if (x.t_ns >= t_end_ns || (scenario.stop_at_mission_end && vehicle_sim.mission_complete())) break;
     vehicle_sim.Step();
     if (k % 2000 == 0) progress(0.05 + 0.6 * sim::NsToSeconds(x.t_ns) / std::max(1e-9, scenario.duration_s), "vehicle");
@@ -108,9 +199,22 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
   run.WriteText("truth/velocity.csv", sim::VelocitiesToCsv(truth));
   manifest.streams.push_back("truth/trajectory.tum");
   manifest.streams.push_back("truth/velocity.csv");
+  sensors.Write(run, &manifest.streams);
 
-  // 5 evaluation and expectations
+  // 4 the estimators, fed only measurements and beliefs (as `seatwin slam` would read them back)
   RunResult result;
+  if (!sensors.pings().empty()) {
+    progress(0.8, "slam");
+    EstimatorConfig est_config;
+    est_config.pan_tilt = scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled;
+    const EstimatorOutputs est = RunEstimators(sensors.AsDataset(), est_config);
+    WriteEstimates(run, est, &manifest.streams);
+    // 5 evaluation against truth
+    progress(0.9, "evaluate");
+    EvaluateEstimates(est, truth, ray_scene.get(), !est_config.pan_tilt, run, &manifest.streams, &result.metrics);
+  }
+
+  // 5 run-level metrics and expectations
   result.metrics["truth.samples"] = static_cast<double>(truth.size());
   result.metrics["truth.duration_s"] = truth.empty() ? 0.0 : sim::NsToSeconds(truth.back().t_ns);
   result.metrics["vehicle.cross_track_rms_m"] = vehicle_sim.tracking().CrossTrackRms();

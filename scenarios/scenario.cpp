@@ -50,6 +50,15 @@ void Scenario::Validate() const {
   vehicle.Validate("vehicle");
   mission.Validate("mission");
   current.Validate("current");
+  sensors.Validate();
+}
+
+void SensorsConfig::Validate() const {
+  if (dvl) dvl->Validate("sensors.dvl");
+  if (ahrs) ahrs->Validate("sensors.ahrs");
+  if (depth) depth->Validate("sensors.depth");
+  if (usbl) usbl->Validate("sensors.usbl");
+  if (mbes) mbes->model.Validate("sensors.mbes");
 }
 
 std::filesystem::path ScenarioBaseDir(const std::filesystem::path& scenario_file) {

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "scenarios/sensors_config.h"
 #include "scenes/world_config.h"
 #include "sim/config.h"
 #include "vehicle/current.h"
@@ -65,6 +66,7 @@ struct Scenario {
   vehicle::VehicleConfig vehicle;    ///< vehicle model, thrusters, controllers (rate_hz = dynamics rate)
   vehicle::MissionConfig mission;
   vehicle::CurrentConfig current;
+  SensorsConfig sensors;
   std::vector<Expectation> expect;
 
   template <class A>
@@ -80,6 +82,7 @@ struct Scenario {
     a->Visit("vehicle", &vehicle);
     a->Visit("mission", &mission);
     a->Visit("current", &current);
+    a->Visit("sensors", &sensors);
     a->Visit("expect", &expect);
   }
 

@@ -581,6 +581,8 @@ std::string NominalCalibrationToJson(const NominalCalibration& c) {
   }
   j["X_BS"] = mounts;
   j["assumed_sound_speed_mps"] = c.assumed_sound_speed_mps;
+  j["initial_position_W_m"] = {c.initial_position_W_m.x(), c.initial_position_W_m.y(), c.initial_position_W_m.z()};
+  j["initial_position_sigma_m"] = c.initial_position_sigma_m;
   j["noise"] = c.noise;
   return j.dump(2) + "\n";
 }
@@ -601,6 +603,10 @@ NominalCalibration NominalCalibrationFromJson(const std::string& text, const std
     }
   }
   c.assumed_sound_speed_mps = JsonGet<double>(j, "assumed_sound_speed_mps", file);
+  const auto p0 = JsonGet<std::vector<double>>(j, "initial_position_W_m", file);
+  if (p0.size() != 3) throw InputError(FileLocation{file}, "initial_position_W_m", "3 numbers", std::to_string(p0.size()));
+  c.initial_position_W_m = {p0[0], p0[1], p0[2]};
+  c.initial_position_sigma_m = JsonGet<double>(j, "initial_position_sigma_m", file);
   c.noise = JsonGet<std::map<std::string, std::map<std::string, double>>>(j, "noise", file);
   return c;
 }

@@ -107,6 +107,9 @@ struct TrajectorySample {
 struct NominalCalibration {
   std::map<std::string, PoseVec> X_BS;  ///< nominal mount pose of each sensor (by sensor name)
   double assumed_sound_speed_mps = 1500.0;
+  /// Where navigation starts: the vehicle's known launch position in W (e.g. a surface GPS fix) and its 1σ.
+  Eigen::Vector3d initial_position_W_m = Eigen::Vector3d::Zero();
+  double initial_position_sigma_m = 0.0;
   /// 1σ noise figures per sensor and quantity, e.g. {"dvl", {{"velocity_mps", 0.002}}}.
   std::map<std::string, std::map<std::string, double>> noise;
   bool operator==(const NominalCalibration&) const = default;

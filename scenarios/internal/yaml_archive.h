@@ -166,7 +166,8 @@ class YamlReadArchive {
         value->push_back(std::move(item));
       }
     } else if constexpr (IsOptional<T>::value) {
-      if (node.IsNull()) {
+      // "key:" with nothing: an optional section is present with its defaults, an optional value is unset
+      if (node.IsNull() && !Serializable<typename T::value_type, YamlReadArchive>) {
         value->reset();
         return;
       }

@@ -182,12 +182,15 @@ TEST(EmbreeRaySceneTest, BatchKernelsEqualSingleQueries) {
       }
       EXPECT_GT(valid, 500);
       // the raw baseline agrees to float precision
-      std::vector<float> tfar(rays.size());
-      RawIntersect(*rs, rays, RawKernelOf(BatchOptions{coherent, k}), tfar);
-      for (std::size_t i = 0; i < rays.size(); ++i)
+      RawHits raw;
+      RawIntersect(*rs, rays, RawKernelOf(BatchOptions{coherent, k}), &raw);
+      for (std::size_t i = 0; i < rays.size(); ++i) {
         if (hits[i].valid) {
-          EXPECT_NEAR(tfar[i], hits[i].distance_m, 1e-4 * hits[i].distance_m);
+          EXPECT_NEAR(raw.distance(i), hits[i].distance_m, 1e-4 * hits[i].distance_m);
+        } else {
+          EXPECT_TRUE(std::isinf(raw.distance(i)));
         }
+      }
     }
   }
 }

@@ -107,6 +107,8 @@ TEST(Dataset, TumAndCalibrationRoundTrip) {
   NominalCalibration c;
   c.X_BS["mbes"] = MakePose(0.5, 0, 0.4, 0, 0, 0);
   c.assumed_sound_speed_mps = 1490.5;
+  c.initial_position_W_m = {1.5, -2.0, 0.25};
+  c.initial_position_sigma_m = 0.5;
   c.noise["dvl"]["velocity_mps"] = 0.002;
   EXPECT_EQ(NominalCalibrationFromJson(NominalCalibrationToJson(c), "c.json"), c);
   EXPECT_THROW(NominalCalibrationFromJson("{not json", "c.json"), InputError);

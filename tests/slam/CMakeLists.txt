@@ -6,4 +6,6 @@ seatwin_add_test(slam_test
     dr_ekf_test.cpp
     submap_test.cpp
     octree_test.cpp
+    association_test.cpp
+    picp_test.cpp
   LIBS seatwin::slam)

@@ -116,6 +116,30 @@ TEST(ImageFormation, NoiseIsReproducibleAndSeedDependent) {
   }
 }
 
+TEST(ImageFormation, ShotAndReadNoiseStatistics) {
+  LaserScannerConfig c;
+  c.laser.power_w = 0.0;
+  c.water.backscatter_samples = 0;
+  c.imaging.ambient_e = 400.0;
+  c.camera.width_px = 400;
+  c.camera.height_px = 300;
+  testing::AnalyticScene scene;
+  scene.AddPlane(Eigen::Vector3d::UnitZ(), 1.0);
+  const StepImage img = RenderStep(c, BuildOptics(c), scene, Eigen::Isometry3d::Identity(), 0.0, 3, 0);
+  double m = 0.0, m2 = 0.0;
+  for (float v : img.image.dn) {
+    m += v;
+    m2 += double(v) * v;
+  }
+  const double n = img.image.dn.size();
+  m /= n;
+  const double var = m2 / n - m * m;
+  // poisson(400 e) + N(0, 5 e), then DN = e·4095/20000 rounded (+1/12 DN² quantisation)
+  const double gain = 4095.0 / 20000.0;
+  EXPECT_NEAR(m, 400.0 * gain, 0.01 * 400.0 * gain);
+  EXPECT_NEAR(var, (400.0 + 25.0) * gain * gain + 1.0 / 12.0, 0.03 * var);
+}
+
 // the flat tank wall of Fig 7.8, scanned without noise and triangulated with cones and with planes
 TEST(Scan, TankWallConesOnTheWallPlanesBent) {
   LaserScannerConfig c;

@@ -1,0 +1,41 @@
+#pragma once
+/// @file
+/// The estimators of a run, fed only measurements and beliefs (a `sim::Dataset`: what `sim::LoadDataset`
+/// reads from `sensors/` and `calib/`, never `truth/`). The same function serves `seatwin run` (in memory)
+/// and `seatwin slam DATASET` (from files), so both give the same trajectory.
+///
+/// Pipeline (thesis Ch.2): all records merged in time order → dead-reckoning EKF (Ch.2 §2.1) → at each ping
+/// the displacement o_k → submaps (Ch.2 §2.2) → pose-based EKF SLAM over the submap poses (Ch.2 §4) →
+/// per-ping poses and maps. A second DR filter also takes the USBL fixes ("usbl").
+
+#include <vector>
+
+#include "scenarios/evaluation.h"
+#include "sim/dataset.h"
+#include "sim/records.h"
+#include "slam/dr_ekf.h"
+#include "slam/submap.h"
+
+namespace seatwin::scenarios {
+
+struct EstimatorConfig {
+  slam::SubmapConfig submap;  ///< closing criteria (defaults: thesis Table 1, 2.5D)
+  bool run_slam = true;
+  bool pan_tilt = false;      ///< one submap per sweep (3D scenarios)
+};
+
+struct EstimatorOutputs {
+  std::vector<sim::TrajectorySample> dr;    ///< per-ping dead-reckoning pose of B in W
+  std::vector<sim::TrajectorySample> usbl;  ///< per-ping DR + USBL (empty without USBL fixes)
+  std::vector<sim::TrajectorySample> slam;  ///< per-ping pose rebuilt from corrected submap poses
+  std::vector<slam::Submap> submaps;        ///< as formed from dead reckoning
+  std::vector<sim::PoseVec> slam_X_WI;      ///< corrected submap poses (index-aligned with submaps)
+  MapCloud dr_map;                          ///< submap points placed with their DR poses
+  MapCloud slam_map;                        ///< the same points placed with the corrected poses
+  int registrations_attempted = 0;
+  int registrations_accepted = 0;
+};
+
+EstimatorOutputs RunEstimators(const sim::Dataset& data, const EstimatorConfig& config);
+
+}  // namespace seatwin::scenarios

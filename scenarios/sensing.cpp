@@ -1,0 +1,255 @@
+#include "scenarios/sensing.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "sim/ply.h"
+
+namespace seatwin::scenarios {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// a CSV row builder with the dataset's number formatting
+class Row {
+ public:
+  Row& T(sim::TimeNs t) { return Add(sim::FormatSeconds(t)); }
+  Row& N(double v) { return Add(sim::FormatDouble(v)); }
+  Row& I(long long v) { return Add(std::to_string(v)); }
+  Row& Pose(const sim::PoseVec& X) {
+    for (int k = 0; k < 6; ++k) N(X[k]);
+    return *this;
+  }
+  Row& V3(const Eigen::Vector3d& v) { return N(v.x()).N(v.y()).N(v.z()); }
+  std::string End() {
+    std::string s = out_.str() + "\n";
+    out_.str("");
+    first_ = true;
+    return s;
+  }
+
+ private:
+  Row& Add(const std::string& s) {
+    if (!first_) out_ << ',';
+    out_ << s;
+    first_ = false;
+    return *this;
+  }
+  std::ostringstream out_;
+  bool first_ = true;
+};
+
+constexpr const char* kPoseCols = "x_WS_m,y_WS_m,z_WS_m,roll_WS_rad,pitch_WS_rad,yaw_WS_rad";
+
+}  // namespace
+
+SensorSuite::SensorSuite(const SensorsConfig& config, std::uint64_t seed) : config_(config), seed_(seed) {
+  config_.Validate();
+  if (config_.dvl) {
+    dvl_.emplace(*config_.dvl, "dvl");
+    dvl_state_ = dvl_->InitialState(seed);
+  }
+  if (config_.ahrs) {
+    ahrs_.emplace(*config_.ahrs, "ahrs");
+    ahrs_state_ = ahrs_->InitialState(seed);
+  }
+  if (config_.depth) depth_.emplace(*config_.depth, "depth");
+  if (config_.usbl) usbl_.emplace(*config_.usbl, "usbl");
+  if (config_.mbes) {
+    sensors::mbes::MbesMount mount;
+    mount.X_BS_nominal = config_.mbes->X_BS.ToPoseVec();
+    mount.X_BS_true = sim::Compound(mount.X_BS_nominal, config_.mbes->X_BS_error.ToPoseVec());
+    mbes_ = std::make_unique<sensors::mbes::MbesModel>(config_.mbes->model, mount, "mbes", "sensors.mbes");
+  }
+}
+
+void SensorSuite::SampleDue(const sim::TrajectorySample& x, const render::RayScene* scene, int threads,
+                            sim::Diagnostics* diagnostics) {
+  const sim::TimeNs t = x.t_ns;
+  // navigation sensors, each on its own schedule
+  if (dvl_ && scene) {
+    const sim::Schedule s = dvl_->schedule();
+    while (s.TickTime(next_dvl_) <= t) {
+      const auto m = dvl_->Sample(x, *scene, dvl_state_, seed_, static_cast<std::uint64_t>(next_dvl_));
+      if (!m.sample.valid && diagnostics) diagnostics->Warn("dvl.no_bottom_lock", "t=" + sim::FormatSeconds(t));
+      dvl_samples_.push_back(m.sample);
+      dvl_truth_.push_back(m.truth);
+      ++next_dvl_;
+    }
+  }
+  if (ahrs_) {
+    const sim::Schedule s = ahrs_->schedule();
+    while (s.TickTime(next_ahrs_) <= t) {
+      const auto m = ahrs_->Sample(x, &ahrs_state_, seed_, static_cast<std::uint64_t>(next_ahrs_));
+      ahrs_samples_.push_back(m.sample);
+      ahrs_truth_.push_back(m.truth);
+      ++next_ahrs_;
+    }
+  }
+  if (depth_) {
+    const sim::Schedule s = depth_->schedule();
+    while (s.TickTime(next_depth_) <= t) {
+      const auto m = depth_->Sample(x, depth_state_, seed_, static_cast<std::uint64_t>(next_depth_));
+      depth_samples_.push_back(m.sample);
+      depth_truth_.push_back(m.truth);
+      ++next_depth_;
+    }
+  }
+  if (usbl_) {
+    const sim::Schedule s = usbl_->schedule();
+    while (s.TickTime(next_usbl_) <= t) {
+      const auto m = usbl_->Sample(x, scene, usbl_state_, seed_, static_cast<std::uint64_t>(next_usbl_));
+      usbl_fixes_.push_back(m.fix);
+      usbl_truth_.push_back(m.truth);
+      ++next_usbl_;
+    }
+  }
+  // the multibeam: beams traced in parallel inside the ping
+  if (mbes_ && scene) {
+    const sim::Schedule s = mbes_->PingSchedule();
+    while (s.TickTime(next_mbes_) <= t) {
+      sensors::mbes::MbesPingStats stats;
+      auto out = mbes_->Sample(*scene, x, &mbes_state_, seed_, static_cast<std::uint64_t>(next_mbes_), threads, &stats);
+      rays_traced_ += stats.rays_traced;
+      if (stats.valid_beams == 0 && diagnostics) diagnostics->Warn("mbes.empty_ping", "t=" + sim::FormatSeconds(t));
+      pings_.push_back(std::move(out.ping));
+      ping_truths_.push_back(std::move(out.truth));
+      ++next_mbes_;
+    }
+  }
+}
+
+sim::NominalCalibration SensorSuite::NominalCalibration() const {
+  sim::NominalCalibration c;
+  if (config_.dvl) {
+    const auto& d = *config_.dvl;
+    c.X_BS["dvl"] = d.X_BS.ToPoseVec();
+    // body-velocity 1σ from the per-beam σ at survey speed (~0.5 m/s) through the Janus geometry
+    const double beam_sigma = d.velocity_sigma_mps + d.velocity_sigma_fraction * 0.5 + d.beam_bias_sigma_mps;
+    c.noise["dvl"]["velocity_mps"] = beam_sigma / (std::sqrt(2.0) * std::sin(d.beam_angle_deg * kDeg));
+  }
+  if (config_.ahrs) {
+    const auto& a = *config_.ahrs;
+    c.X_BS["ahrs"] = a.X_BS.ToPoseVec();
+    const double rp = std::hypot(a.roll_pitch_sigma_deg, a.roll_pitch_bias_sigma_deg) * kDeg;
+    c.noise["ahrs"]["roll_rad"] = rp;
+    c.noise["ahrs"]["pitch_rad"] = rp;
+    c.noise["ahrs"]["yaw_rad"] = std::hypot(a.heading_sigma_deg, a.heading_bias_sigma_deg) * kDeg;
+    c.noise["ahrs"]["rate_radps"] = std::hypot(a.angular_rate_sigma_dps, a.angular_rate_bias_sigma_dps) * kDeg;
+  }
+  if (config_.depth) {
+    const auto& d = *config_.depth;
+    c.X_BS["depth"] = d.X_BS.ToPoseVec();
+    c.noise["depth"]["depth_m"] = std::max(1e-3, d.pressure_sigma_pa / (d.assumed_density_kgm3 * d.gravity_mps2));
+  }
+  if (config_.usbl) {
+    const auto& u = *config_.usbl;
+    c.X_BS["usbl"] = sim::MakePose(u.r_BT_B_m.x(), u.r_BT_B_m.y(), u.r_BT_B_m.z(), 0, 0, 0);
+    c.noise["usbl"]["range_sigma_m"] = u.range_sigma_m;
+    c.noise["usbl"]["range_sigma_fraction"] = u.range_sigma_fraction;
+    c.noise["usbl"]["bearing_rad"] = u.bearing_sigma_deg * kDeg;
+    c.noise["usbl"]["elevation_rad"] = u.elevation_sigma_deg * kDeg;
+    c.noise["usbl"]["transceiver_x_W_m"] = u.transceiver_W_m.x();
+    c.noise["usbl"]["transceiver_y_W_m"] = u.transceiver_W_m.y();
+    c.noise["usbl"]["transceiver_z_W_m"] = u.transceiver_W_m.z();
+  }
+  c.initial_position_W_m = initial_position_W_m_;
+  if (config_.mbes) {
+    c.X_BS["mbes"] = config_.mbes->X_BS.ToPoseVec();  // nominal: the misalignment is not known
+    c.assumed_sound_speed_mps = config_.mbes->model.assumed_sound_speed_mps;
+  }
+  return c;
+}
+
+sim::Dataset SensorSuite::AsDataset() const {
+  sim::Dataset d;
+  d.calib = NominalCalibration();
+  d.dvl = dvl_samples_;
+  d.ahrs = ahrs_samples_;
+  d.depth = depth_samples_;
+  d.usbl = usbl_fixes_;
+  d.pings = pings_;
+  return d;
+}
+
+void SensorSuite::Write(const sim::RunDirectory& run, std::vector<std::string>* streams) const {
+  const auto put = [&](const std::string& rel, const std::string& content) {
+    run.WriteText(rel, content);
+    streams->push_back(rel);
+  };
+  put("calib/nominal.json", sim::NominalCalibrationToJson(NominalCalibration()));
+  Row r;
+  if (dvl_) {
+    put("sensors/dvl/dvl.csv", sim::DvlToCsv(dvl_samples_));
+    std::string csv = std::string("t_s,index,") + kPoseCols +
+                      ",vx_S_mps,vy_S_mps,vz_S_mps,altitude_valid,altitude_m,r0_m,r1_m,r2_m,r3_m,obj0,obj1,obj2,obj3\n";
+    for (const auto& t : dvl_truth_) {
+      r.T(t.t_ns).I(static_cast<long long>(t.index)).Pose(t.X_WS).V3(t.v_S).I(t.altitude_valid).N(t.altitude_m);
+      for (double v : t.range_m) r.N(v);
+      for (int id : t.object_id) r.I(id);
+      csv += r.End();
+    }
+    put("truth/dvl_truth.csv", csv);
+  }
+  if (ahrs_) {
+    put("sensors/ahrs/ahrs.csv", sim::AhrsToCsv(ahrs_samples_));
+    std::string csv = std::string("t_s,index,") + kPoseCols +
+                      ",roll_rad,pitch_rad,yaw_rad,wx_S_radps,wy_S_radps,wz_S_radps,heading_walk_rad\n";
+    for (const auto& t : ahrs_truth_)
+      csv += r.T(t.t_ns).I(static_cast<long long>(t.index)).Pose(t.X_WS).V3(t.rpy_rad).V3(t.w_S_radps).N(t.heading_walk_rad).End();
+    put("truth/ahrs_truth.csv", csv);
+  }
+  if (depth_) {
+    put("sensors/depth/depth.csv", sim::DepthToCsv(depth_samples_));
+    std::string csv = std::string("t_s,index,") + kPoseCols + ",depth_m,pressure_pa\n";
+    for (const auto& t : depth_truth_)
+      csv += r.T(t.t_ns).I(static_cast<long long>(t.index)).Pose(t.X_WS).N(t.depth_m).N(t.pressure_pa).End();
+    put("truth/depth_truth.csv", csv);
+  }
+  if (usbl_) {
+    put("sensors/usbl/usbl.csv", sim::UsblToCsv(usbl_fixes_));
+    std::string csv = "t_s,index,x_WT_m,y_WT_m,z_WT_m,slant_range_m,bearing_rad,elevation_rad,occluded,dropped,outlier\n";
+    for (const auto& t : usbl_truth_)
+      csv += r.T(t.t_ns).I(static_cast<long long>(t.index)).V3(t.p_WT).N(t.slant_range_m).N(t.bearing_rad).N(t.elevation_rad)
+                 .I(t.occluded).I(t.dropped).I(t.outlier).End();
+    put("truth/usbl_truth.csv", csv);
+  }
+  if (mbes_) {
+    put("sensors/mbes/pings.bin", sim::PingsToBinary(pings_));
+    put("truth/mbes_truth.bin", sim::PingTruthsToBinary(ping_truths_));
+    // a viewable cloud: each valid beam's measured point placed with the TRUE vehicle and mount pose (so it
+    // shows the sensor's own errors only), beside its true hit point and its uncertainty
+    sim::PlyTable ply;
+    std::vector<float> x, y, z, tx, ty, tz, range, sr, sa, inten;
+    std::vector<std::int32_t> ping, beam, obj;
+    for (std::size_t k = 0; k < pings_.size(); ++k) {
+      const auto& p = pings_[k];
+      const auto& tr = ping_truths_[k];
+      Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
+      X_BS.linear() = tr.q_BS.normalized().toRotationMatrix();
+      X_BS.translation() = tr.p_BS_B;
+      const Eigen::Isometry3d X_WS = sim::ToIsometry(tr.X_WB) * X_BS;
+      for (std::size_t i = 0; i < p.beam_count(); ++i) {
+        if (!p.valid[i]) continue;
+        const double b = p.beam_angle_rad[i];
+        const Eigen::Vector3d q = X_WS * (p.range_m[i] * Eigen::Vector3d(0, std::sin(b), std::cos(b)));
+        x.push_back(static_cast<float>(q.x())), y.push_back(static_cast<float>(q.y())), z.push_back(static_cast<float>(q.z()));
+        tx.push_back(tr.hit_W[i].x()), ty.push_back(tr.hit_W[i].y()), tz.push_back(tr.hit_W[i].z());
+        range.push_back(p.range_m[i]), sr.push_back(p.sigma_range_m[i]), sa.push_back(p.sigma_angle_rad[i]);
+        inten.push_back(p.intensity_db[i]);
+        ping.push_back(static_cast<std::int32_t>(p.ping_index)), beam.push_back(static_cast<std::int32_t>(i));
+        obj.push_back(tr.object_id[i]);
+      }
+    }
+    ply.float_columns = {{"x", x}, {"y", y}, {"z", z}, {"true_x", tx}, {"true_y", ty}, {"true_z", tz},
+                         {"range_m", range}, {"sigma_range_m", sr}, {"sigma_angle_rad", sa}, {"intensity_db", inten}};
+    ply.int_columns = {{"ping", ping}, {"beam", beam}, {"object_id", obj}};
+    put("sensors/mbes/pings.ply",
+        sim::PlyToBinary(ply, {"seatwin multibeam returns in W (NED, m), placed with the true pose",
+                               "true_* = true hit of the beam axis; sigma_* = reported 1-sigma"}));
+  }
+}
+
+}  // namespace seatwin::scenarios

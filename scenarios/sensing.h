@@ -1,0 +1,83 @@
+#pragma once
+/// @file
+/// The sensing stage of a run: every configured sensor sampled on its own schedule from the true vehicle
+/// state, records and their truth kept apart, written to `sensors/`, `truth/` and `calib/` as
+/// docs/dataset.md documents.
+///
+/// Sampling: at each dynamics step with true state x(t_k), a sensor whose next scheduled tick is ≤ t_k takes
+/// that sample from x(t_k) (schedules are drift-free; with rates dividing the dynamics rate tick and step
+/// times coincide). Sample n of sensor s draws from Rng(seed, StreamId(s), n) only, so the records do not
+/// depend on thread count; the multibeam parallelises its beams over `threads`.
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "render/ray_scene.h"
+#include "scenarios/sensors_config.h"
+#include "sensors/mbes/mbes.h"
+#include "sensors/nav/ahrs.h"
+#include "sensors/nav/depth.h"
+#include "sensors/nav/dvl.h"
+#include "sensors/nav/usbl.h"
+#include "sim/dataset.h"
+#include "sim/diagnostics.h"
+
+namespace seatwin::scenarios {
+
+class SensorSuite {
+ public:
+  /// @throws sim::InputError from the sensor models' validation.
+  SensorSuite(const SensorsConfig& config, std::uint64_t seed);
+
+  /// The launch position the vehicle knows (recorded as the belief's initial position).
+  void SetInitialPosition(const Eigen::Vector3d& p_W_m) { initial_position_W_m_ = p_W_m; }
+
+  /// Takes every sample due at or before truth.t_ns. `scene` may be null (open water: no DVL/MBES returns).
+  void SampleDue(const sim::TrajectorySample& truth, const render::RayScene* scene, int threads,
+                 sim::Diagnostics* diagnostics);
+
+  /// Writes sensors/, truth/ and calib/nominal.json into the run; appends the files to `streams`.
+  void Write(const sim::RunDirectory& run, std::vector<std::string>* streams) const;
+
+  /// What the vehicle believes (calib/nominal.json).
+  sim::NominalCalibration NominalCalibration() const;
+
+  /// The measurements in memory, as an estimator would read them from the files.
+  sim::Dataset AsDataset() const;
+
+  const std::vector<sim::MbesPing>& pings() const { return pings_; }
+  const std::vector<sim::MbesPingTruth>& ping_truths() const { return ping_truths_; }
+  std::size_t rays_traced() const { return rays_traced_; }
+
+ private:
+  SensorsConfig config_;
+  std::uint64_t seed_;
+  std::optional<sensors::nav::DvlModel> dvl_;
+  std::optional<sensors::nav::AhrsModel> ahrs_;
+  std::optional<sensors::nav::DepthModel> depth_;
+  std::optional<sensors::nav::UsblModel> usbl_;
+  std::unique_ptr<sensors::mbes::MbesModel> mbes_;
+  // evolving state
+  sensors::nav::DvlState dvl_state_;
+  sensors::nav::AhrsState ahrs_state_;
+  sensors::nav::DepthState depth_state_;
+  sensors::nav::UsblState usbl_state_;
+  sensors::mbes::MbesState mbes_state_;
+  std::int64_t next_dvl_ = 0, next_ahrs_ = 0, next_depth_ = 0, next_usbl_ = 0, next_mbes_ = 0;
+  // records and truth
+  std::vector<sim::DvlSample> dvl_samples_;
+  std::vector<sensors::nav::DvlTruth> dvl_truth_;
+  std::vector<sim::AhrsSample> ahrs_samples_;
+  std::vector<sensors::nav::AhrsTruth> ahrs_truth_;
+  std::vector<sim::DepthSample> depth_samples_;
+  std::vector<sensors::nav::DepthTruth> depth_truth_;
+  std::vector<sim::UsblFix> usbl_fixes_;
+  std::vector<sensors::nav::UsblTruth> usbl_truth_;
+  std::vector<sim::MbesPing> pings_;
+  std::vector<sim::MbesPingTruth> ping_truths_;
+  std::size_t rays_traced_ = 0;
+  Eigen::Vector3d initial_position_W_m_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace seatwin::scenarios

@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// The scenario's `sensors:` section: which instruments the vehicle carries and how they are mounted.
+///
+///     sensors:
+///       dvl:   {rate_hz: 5, X_BS: {...}, ...}        # sensors::nav::DvlConfig
+///       ahrs:  {...}                                   # sensors::nav::AhrsConfig
+///       depth: {...}                                   # sensors::nav::DepthConfig
+///       usbl:  {...}                                   # sensors::nav::UsblConfig
+///       mbes:                                          # sensors::mbes::MbesConfig plus its mount:
+///         X_BS: {translation_m: [0.6, 0, 0.3], rpy_deg: [0, 0, 0]}   # nominal mount (the belief)
+///         X_BS_error: {rpy_deg: [0.5, 0, 0]}           # true mount = nominal ⊕ error (unknown to processing)
+///         beam_count: 256
+///         ...
+/// A sensor is present when its key is. The nominal mounts, assumed sound speed and noise figures of
+/// the present sensors go to `calib/nominal.json`; the true ones to `truth/`.
+
+#include <optional>
+
+#include "sensors/mbes/mbes_config.h"
+#include "sensors/nav/ahrs.h"
+#include "sensors/nav/depth.h"
+#include "sensors/nav/dvl.h"
+#include "sensors/nav/usbl.h"
+#include "sim/config.h"
+
+namespace seatwin::scenarios {
+
+/// The multibeam with its mount.
+struct MbesSensorConfig {
+  sim::PoseConfig X_BS{.translation_m = {0.6, 0.0, 0.35}, .rpy_deg = {0.0, 0.0, 0.0}};  ///< nominal mount
+  sim::PoseConfig X_BS_error;  ///< true mount = X_BS ⊕ X_BS_error (a misalignment; zero by default)
+  sensors::mbes::MbesConfig model;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("X_BS", &X_BS);
+    a->Visit("X_BS_error", &X_BS_error);
+    model.Serialize(a);  // the model's keys sit beside the mount's
+  }
+  bool operator==(const MbesSensorConfig&) const = default;
+};
+
+struct SensorsConfig {
+  std::optional<sensors::nav::DvlConfig> dvl;
+  std::optional<sensors::nav::AhrsConfig> ahrs;
+  std::optional<sensors::nav::DepthConfig> depth;
+  std::optional<sensors::nav::UsblConfig> usbl;
+  std::optional<MbesSensorConfig> mbes;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("dvl", &dvl);
+    a->Visit("ahrs", &ahrs);
+    a->Visit("depth", &depth);
+    a->Visit("usbl", &usbl);
+    a->Visit("mbes", &mbes);
+  }
+  /// @throws sim::InputError naming sensors.<name>.<key>.
+  void Validate() const;
+  bool operator==(const SensorsConfig&) const = default;
+};
+
+}  // namespace seatwin::scenarios

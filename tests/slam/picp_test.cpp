@@ -1,0 +1,141 @@
+#include "slam/picp.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "bench/picp_pairs.h"
+#include "test_utils/numeric_jacobian.h"
+#include "tests/slam/slam_fixtures.h"
+
+namespace seatwin::slam {
+namespace {
+
+sim::Vector6d Err(const sim::PoseVec& est, const sim::PoseVec& truth) { return sim::PoseDifference(est, truth); }
+
+bench::PicpPairSpec NeesSpec() {
+  bench::PicpPairSpec s;
+  s.points = 1600;
+  s.spacing_m = 0.25;
+  s.relief_m = 1.0;
+  s.scale_m = 8.0;
+  s.sigma_h_m = 0.02;
+  s.sigma_v_m = 0.02;
+  return s;
+}
+
+TEST(Picp, PointToPlaneJacobianMatchesNumeric) {
+  // s(q) = νᵀ(q ⊕ n − p_µ) has ∂s/∂q = νᵀ J1⊕
+  const sim::PoseVec q = sim::MakePose(1, -2, 0.5, 0.1, -0.05, 0.7);
+  const Eigen::Vector3d n(3.0, -1.0, 20.0), nu = Eigen::Vector3d(0.1, 0.2, 1.0).normalized(), pmu(2, 1, 19);
+  sim::Matrix36d J1;
+  Eigen::Matrix3d J2;
+  sim::CompoundPoint(q, n, &J1, &J2);
+  const auto f = [&](const sim::Vector6d& x) {
+    Eigen::Matrix<double, 1, 1> s;
+    s(0) = nu.dot(sim::CompoundPoint(x, n) - pmu);
+    return s;
+  };
+  EXPECT_LT((nu.transpose() * J1 - seatwin::test::NumericJacobian<1, 6>(f, q)).norm(), 1e-6);
+  // and the point-to-point error e = r − q ⊕ n has ∂e/∂q = −J1⊕
+  const auto g = [&](const sim::Vector6d& x) -> Eigen::Vector3d { return -sim::CompoundPoint(x, n); };
+  EXPECT_LT((-J1 - seatwin::test::NumericJacobian<3, 6>(g, q)).norm(), 1e-6);
+}
+
+TEST(Picp, PerfectInitialGuessConverges) {
+  const bench::PicpPair pair = bench::MakePicpPair(NeesSpec(), 0);
+  sim::Gaussian6 q0{pair.q_true, pair.q0.cov};
+  const RegistrationResult r = Register(pair.ref, pair.moved, q0);
+  EXPECT_EQ(r.termination, PicpTermination::kConverged) << r.message;
+  EXPECT_LE(r.iterations, 6);
+  EXPECT_GE(r.point_to_plane_iterations, 1);
+  const sim::Vector6d e = Err(r.q, pair.q_true);
+  for (int k = 0; k < 6; ++k) EXPECT_LT(std::abs(e(k)), 4.0 * std::sqrt(r.covariance(k, k))) << k;
+  EXPECT_EQ(r.degenerate_directions, 0);
+}
+
+TEST(Picp, RecoversTruePoseFromDrawnGuesses) {
+  double worst_t = 0.0, worst_r = 0.0, worst_t0 = 0.0;
+  for (int run = 0; run < 8; ++run) {
+    const bench::PicpPair pair = bench::MakePicpPair(NeesSpec(), 100 + run);
+    const RegistrationResult r = Register(pair.ref, pair.moved, pair.q0);
+    EXPECT_EQ(r.termination, PicpTermination::kConverged) << r.message;
+    const sim::Vector6d e = Err(r.q, pair.q_true);
+    worst_t = std::max(worst_t, e.head<3>().norm());
+    worst_r = std::max(worst_r, e.tail<3>().norm());
+    worst_t0 = std::max(worst_t0, Err(pair.q0.mean, pair.q_true).head<3>().norm());
+  }
+  std::cout << "[report] pICP from drawn guesses (8 runs): worst initial translation error " << worst_t0
+            << " m -> worst final " << worst_t * 1e3 << " mm, " << worst_r * 180 / M_PI << " deg\n";
+  EXPECT_LT(worst_t, 0.02);
+  EXPECT_LT(worst_r, 0.002);
+}
+
+TEST(Picp, CovarianceIsHonestOnIndependentNoise) {
+  const int runs = 50;
+  double nees = 0.0, nees_h = 0.0;
+  for (int run = 0; run < runs; ++run) {
+    const bench::PicpPair pair = bench::MakePicpPair(NeesSpec(), 1000 + run);
+    const RegistrationResult r = Register(pair.ref, pair.moved, pair.q0);
+    ASSERT_EQ(r.termination, PicpTermination::kConverged) << r.message;
+    const sim::Vector6d e = Err(r.q, pair.q_true);
+    nees += e.dot(r.covariance.ldlt().solve(e));
+    const sim::Matrix6d Hinv = r.information.inverse();
+    nees_h += e.dot(Hinv.ldlt().solve(e));
+  }
+  nees /= runs;
+  nees_h /= runs;
+  const auto band = test::NeesBand95(runs, 6);
+  std::cout << "[report] pICP NEES (independent point noise, " << runs << " runs): " << nees << " band ["
+            << band.first << ", " << band.second << "]; with the plain inverse Hessian instead: " << nees_h << "\n";
+  EXPECT_GT(nees, band.first);
+  EXPECT_LT(nees, band.second);
+}
+
+TEST(Picp, FlatSeabedIsDegenerateAlongXYYaw) {
+  bench::PicpPairSpec s = NeesSpec();
+  s.relief_m = 0.0;
+  const bench::PicpPair pair = bench::MakePicpPair(s, 0);
+  const RegistrationResult r = Register(pair.ref, pair.moved, pair.q0);
+  EXPECT_EQ(r.termination, PicpTermination::kDegenerate) << r.message;
+  ASSERT_EQ(r.degenerate_directions, 3);
+  for (int k = 0; k < 3; ++k) {
+    const sim::Vector6d v = r.hessian_eigenvectors.col(k);
+    const double in_xy_yaw = std::sqrt(v(0) * v(0) + v(1) * v(1) + v(5) * v(5));
+    EXPECT_GT(in_xy_yaw, 0.99) << v.transpose();
+  }
+  // observable directions are recovered; unobservable ones stay at the guess with a huge variance
+  const sim::Vector6d e = Err(r.q, pair.q_true);
+  EXPECT_LT(std::abs(e(2)), 0.01);
+  EXPECT_NEAR(r.q(0), pair.q0.mean(0), 1e-6);
+  EXPECT_GT(r.covariance(0, 0), 1e3);
+}
+
+TEST(Picp, DisjointCloudsHaveTooFewAssociations) {
+  bench::PicpPairSpec s = NeesSpec();
+  s.overlap_shift_m = 100.0;
+  const bench::PicpPair pair = bench::MakePicpPair(s, 0);
+  const RegistrationResult r = Register(pair.ref, pair.moved, pair.q0);
+  EXPECT_EQ(r.termination, PicpTermination::kTooFewAssociations);
+  EXPECT_EQ(r.iterations, 0);
+}
+
+TEST(Picp, AllAssociationMethodsGiveTheSameResult) {
+  bench::PicpPairSpec s = NeesSpec();
+  s.points = 900;
+  const bench::PicpPair pair = bench::MakePicpPair(s, 3);
+  PicpConfig c;
+  const RegistrationResult g = Register(pair.ref, pair.moved, pair.q0, c);
+  c.association = AssociationMethod::kKdTree;
+  const RegistrationResult k = Register(pair.ref, pair.moved, pair.q0, c);
+  c.association = AssociationMethod::kBruteForce;
+  const RegistrationResult b = Register(pair.ref, pair.moved, pair.q0, c);
+  EXPECT_EQ(g.q, b.q);
+  EXPECT_EQ(k.q, b.q);
+  EXPECT_EQ(g.associations, b.associations);
+  EXPECT_EQ(g.iterations, b.iterations);
+}
+
+}  // namespace
+}  // namespace seatwin::slam
