@@ -47,9 +47,12 @@ FossenModel::FossenModel(const VehicleConfig& c)
 }
 
 sim::Vector6d FossenModel::Restoring(const sim::PoseVec& X_WB) const {
+  return RestoringFromRotation(sim::RotationFromRpy(X_WB[3], X_WB[4], X_WB[5]));
+}
+
+sim::Vector6d FossenModel::RestoringFromRotation(const Eigen::Matrix3d& R_WB) const {
   // gravity and buoyancy in B; g(η) = −[f; r × f] summed (Fossen Eq. 4.6)
-  const Eigen::Matrix3d R_WB = sim::RotationFromRpy(X_WB[3], X_WB[4], X_WB[5]);
-  const Eigen::Vector3d down_B = R_WB.transpose().col(2);
+  const Eigen::Vector3d down_B = R_WB.row(2).transpose();
   const Eigen::Vector3d f_g = weight_n_ * down_B;
   const Eigen::Vector3d f_b = -buoyancy_n_ * down_B;
   sim::Vector6d g;
@@ -64,8 +67,11 @@ sim::Vector6d FossenModel::Damping(const sim::Vector6d& nu_r) const {
 }
 
 sim::Vector6d FossenModel::PoseRate(const RigidBodyState& x) {
-  const double phi = x.X_WB[3], theta = x.X_WB[4], psi = x.X_WB[5];
-  const Eigen::Matrix3d R_WB = sim::RotationFromRpy(phi, theta, psi);
+  return PoseRateFromRotation(x, sim::RotationFromRpy(x.X_WB[3], x.X_WB[4], x.X_WB[5]));
+}
+
+sim::Vector6d FossenModel::PoseRateFromRotation(const RigidBodyState& x, const Eigen::Matrix3d& R_WB) {
+  const double phi = x.X_WB[3], theta = x.X_WB[4];
   const double sf = std::sin(phi), cf = std::cos(phi);
   const double ct = std::cos(theta), tt = std::tan(theta);
   const double p = x.nu_B[3], q = x.nu_B[4], r = x.nu_B[5];
@@ -80,9 +86,14 @@ sim::Vector6d FossenModel::PoseRate(const RigidBodyState& x) {
 
 sim::Vector6d FossenModel::Acceleration(const RigidBodyState& x, const sim::Vector6d& tau_B,
                                         const Eigen::Vector3d& v_current_W) const {
+  return AccelerationFromRotation(x, sim::RotationFromRpy(x.X_WB[3], x.X_WB[4], x.X_WB[5]), tau_B, v_current_W);
+}
+
+sim::Vector6d FossenModel::AccelerationFromRotation(const RigidBodyState& x, const Eigen::Matrix3d& R_WB,
+                                                    const sim::Vector6d& tau_B,
+                                                    const Eigen::Vector3d& v_current_W) const {
   const Eigen::Vector3d v1 = x.nu_B.head<3>();
   const Eigen::Vector3d v2 = x.nu_B.tail<3>();
-  const Eigen::Matrix3d R_WB = sim::RotationFromRpy(x.X_WB[3], x.X_WB[4], x.X_WB[5]);
 
   // current in B and its body-frame rate for a current fixed in W: ν̇_c = −ω × ν_c
   const Eigen::Vector3d vc_B = R_WB.transpose() * v_current_W;
@@ -107,15 +118,17 @@ sim::Vector6d FossenModel::Acceleration(const RigidBodyState& x, const sim::Vect
 
   // (M_RB + M_A) ν̇ = τ − C_RB ν − C_A ν_r − D ν_r − g + M_A ν̇_c
   const sim::Vector6d rhs =
-      tau_B - c_rb - c_a - Damping(nu_r) - Restoring(x.X_WB) + M_A_ * nu_c_dot;
+      tau_B - c_rb - c_a - Damping(nu_r) - RestoringFromRotation(R_WB) + M_A_ * nu_c_dot;
   return M_inv_ * rhs;
 }
 
 RigidBodyState FossenModel::StepRk4(const RigidBodyState& x, const sim::Vector6d& tau_B,
                                     const Eigen::Vector3d& v_current_W, double dt_s) const {
+  // one rotation matrix per stage, shared by the kinematics and the kinetics
   auto deriv = [&](const RigidBodyState& s, sim::Vector6d* deta, sim::Vector6d* dnu) {
-    *deta = PoseRate(s);
-    *dnu = Acceleration(s, tau_B, v_current_W);
+    const Eigen::Matrix3d R_WB = sim::RotationFromRpy(s.X_WB[3], s.X_WB[4], s.X_WB[5]);
+    *deta = PoseRateFromRotation(s, R_WB);
+    *dnu = AccelerationFromRotation(s, R_WB, tau_B, v_current_W);
   };
   auto offset = [](const RigidBodyState& s, const sim::Vector6d& deta, const sim::Vector6d& dnu,
                    double h) {

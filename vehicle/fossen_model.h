@@ -67,6 +67,11 @@ class FossenModel {
   const Eigen::Vector3d& r_BB_B() const { return r_B_; }
 
  private:
+  static sim::Vector6d PoseRateFromRotation(const RigidBodyState& x, const Eigen::Matrix3d& R_WB);
+  sim::Vector6d AccelerationFromRotation(const RigidBodyState& x, const Eigen::Matrix3d& R_WB,
+                                         const sim::Vector6d& tau_B, const Eigen::Vector3d& v_current_W) const;
+  sim::Vector6d RestoringFromRotation(const Eigen::Matrix3d& R_WB) const;
+
   sim::Matrix6d M_RB_;
   sim::Matrix6d M_A_;
   Eigen::Matrix<double, 6, 6> M_inv_;  ///< (M_RB + M_A)⁻¹

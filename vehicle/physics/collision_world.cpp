@@ -67,13 +67,15 @@ struct CollisionWorld::Impl {
     for (auto& [k, c] : cells) world.removeCollisionObject(c.object.get());
   }
 
-  // builds the cells overlapping [lo, hi] that are not live yet, marks all of them used
-  void Ensure(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-    for (std::int64_t k : grid.CellsOverlapping(lo, hi)) {
+  // builds the cells overlapping [lo, hi] that are not live yet, marks all of them used; returns how many
+  std::size_t Ensure(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    const std::vector<std::int64_t> near = grid.CellsOverlapping(lo, hi);
+    for (std::int64_t k : near) {
       auto it = cells.find(k);
       if (it == cells.end()) it = cells.emplace(k, Build(k)).first;
       it->second.last_used = query;
     }
+    return near.size();
   }
 
   CellShape Build(std::int64_t k) {
@@ -126,9 +128,10 @@ std::vector<Contact> CollisionWorld::Contacts(const sim::PoseVec& X_WB) {
   const Eigen::Matrix3d R = sim::RotationFromRpy(X_WB[3], X_WB[4], X_WB[5]);
   const Eigen::Vector3d c_W = R * m.hull.center_B_m + X_WB.head<3>();
   const Eigen::Vector3d half_W = R.cwiseAbs() * (0.5 * m.hull.size_m) + Eigen::Vector3d::Constant(0.25);
-  m.Ensure(c_W - half_W, c_W + half_W);
+  const std::size_t near = m.Ensure(c_W - half_W, c_W + half_W);
   m.Evict();
-  if (m.cells.empty()) return out;
+  // no scene triangles near the hull's box: nothing to test
+  if (near == 0) return out;
   btTransform tr;
   tr.setBasis(btMatrix3x3(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)));
   tr.setOrigin(ToBt(c_W));
@@ -146,10 +149,10 @@ RayResult CollisionWorld::RayCast(const Eigen::Vector3d& origin_W, const Eigen::
   Impl& m = *impl_;
   ++m.query;
   const Eigen::Vector3d end_W = origin_W + max_range_m * dir_W;
-  m.Ensure(origin_W.cwiseMin(end_W), origin_W.cwiseMax(end_W));
+  const std::size_t near = m.Ensure(origin_W.cwiseMin(end_W), origin_W.cwiseMax(end_W));
   m.Evict();
   RayResult r;
-  if (m.cells.empty()) return r;
+  if (near == 0) return r;
   btCollisionWorld::ClosestRayResultCallback cb(ToBt(origin_W), ToBt(end_W));
   cb.m_collisionFilterMask = btBroadphaseProxy::StaticFilter;
   m.world.rayTest(ToBt(origin_W), ToBt(end_W), cb);
