@@ -49,7 +49,7 @@ struct DetectionParams {
   double threshold_power = 10.0;   ///< a detection needs a bin above this
   DetectionKind kind = DetectionKind::kBlend;
   double phase_window_rad = 0.02;  ///< |u| limit of the scatterers in the phase fit
-  int max_bins = 512;              ///< envelope length cap: longer echoes get wider bins, with the
+  int max_bins = 256;              ///< envelope length cap: longer echoes get wider bins, with the
                                    ///< noise and threshold per bin scaled by the widening
   bool speckle_variance = true;    ///< include the speckle terms in the reported σ
 };

@@ -81,9 +81,15 @@ MbesModel::MbesModel(const MbesConfig& config, const MbesMount& mount, std::stri
   const double s = config_.subray_span_beamwidths;
   const double psi_unit = IntegratedBeamPattern(pattern_, 1.0, s);
   const double bw_tx = config_.beamwidth_along_deg * kDegToRad;
+  na_ = na;
+  nb_ = nb;
   dv_ = 2.0 * s * bw_tx / nb;
-  du_ = 2.0 * s * config_.beamwidth_across_deg * kDegToRad / na;
-  // sub-ray grids, cell-centred over ±s beamwidths
+  // along-track cells, shared by all beams
+  for (int b = 0; b < nb; ++b) {
+    const double v = level0 ? 0.0 : (b + 0.5) * dv_ - s * bw_tx;
+    along_.push_back({std::sin(v), std::cos(v), level0 ? 1.0 : BeamPowerPattern(pattern_, v, bw_tx) * dv_});
+  }
+  // across-track cells per beam, cell-centred over ±s beamwidths
   for (int i = 0; i < n; ++i) {
     const double beta = beam_angle_[static_cast<std::size_t>(i)];
     const double bw_rx = beamwidth_across_rad(i);
@@ -91,19 +97,9 @@ MbesModel::MbesModel(const MbesConfig& config, const MbesMount& mount, std::stri
     beam_du_.push_back(du);
     psi_sr_.push_back(psi_unit * bw_rx * psi_unit * bw_tx);
     for (int a = 0; a < na; ++a) {
-      for (int b = 0; b < nb; ++b) {
-        SubRay r;
-        r.u_rad = level0 ? 0.0 : (a + 0.5) * du - s * bw_rx;
-        const double v = level0 ? 0.0 : (b + 0.5) * dv_ - s * bw_tx;
-        r.d_S = BeamDirection(beta + r.u_rad, v);
-        r.e_u_S = Eigen::Vector3d(0.0, std::cos(v) * std::cos(beta + r.u_rad), -std::cos(v) * std::sin(beta + r.u_rad));
-        r.e_v_S = Eigen::Vector3d(std::cos(v), -std::sin(v) * std::sin(beta + r.u_rad),
-                                  -std::sin(v) * std::cos(beta + r.u_rad));
-        r.weight_sr = level0 ? psi_sr_.back()
-                             : BeamPowerPattern(pattern_, r.u_rad, bw_rx) * BeamPowerPattern(pattern_, v, bw_tx) *
-                                   du * dv_;
-        subray_.push_back(r);
-      }
+      const double u = level0 ? 0.0 : (a + 0.5) * du - s * bw_rx;
+      across_.push_back({u, std::sin(beta + u), std::cos(beta + u),
+                         level0 ? psi_sr_.back() : BeamPowerPattern(pattern_, u, bw_rx) * du});
     }
   }
 }
@@ -123,14 +119,15 @@ Eigen::Isometry3d MbesModel::TrueSensorPose(const sim::PoseVec& X_WB, double pan
 }
 
 void MbesModel::LaunchRays(const Eigen::Isometry3d& X_WS, std::vector<render::Ray>* rays) const {
-  rays->resize(subray_.size());
-  for (std::size_t j = 0; j < subray_.size(); ++j) {
-    render::Ray& r = (*rays)[j];
-    r.origin_W = X_WS.translation();
-    r.dir_W = X_WS.linear() * subray_[j].d_S;
-    r.t_min_m = 0.0;
-    r.t_max_m = max_path_m_;
-  }
+  rays->resize(beam_angle_.size() * static_cast<std::size_t>(subrays_));
+  std::size_t j = 0;
+  for (std::size_t beam = 0; beam < beam_angle_.size(); ++beam)
+    for (int a = 0; a < na_; ++a)
+      for (const Along& v : along_) {
+        const Across& u = across_[beam * static_cast<std::size_t>(na_) + static_cast<std::size_t>(a)];
+        const Eigen::Vector3d d_S(v.sin_v, v.cos_v * u.sin_bu, v.cos_v * u.cos_bu);
+        (*rays)[j++] = render::Ray{X_WS.translation(), X_WS.linear() * d_S, 0.0, max_path_m_};
+      }
 }
 
 void MbesModel::TracePaths(const render::RayScene& scene, Scratch* sc) const {
@@ -222,10 +219,13 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
   const Eigen::Vector3d p_WS = ping.X_WS.translation();
   // launch every sub-ray of the block and trace the true paths
   sc->rays.resize(nb * K);
-  for (std::size_t k = 0; k < nb * K; ++k) {
-    const SubRay& s = subray_[beam_begin * K + k];
-    sc->rays[k] = render::Ray{p_WS, R_WS * s.d_S, 0.0, max_path_m_};
-  }
+  for (std::size_t b = 0, k = 0; b < nb; ++b)
+    for (int a = 0; a < na_; ++a)
+      for (const Along& v : along_) {
+        const Across& u = across_[(beam_begin + b) * static_cast<std::size_t>(na_) + static_cast<std::size_t>(a)];
+        sc->rays[k++] = render::Ray{p_WS, R_WS * Eigen::Vector3d(v.sin_v, v.cos_v * u.sin_bu, v.cos_v * u.cos_bu),
+                                    0.0, max_path_m_};
+      }
   TracePaths(scene, sc);
   // the beam axes, straight, for truth
   std::vector<render::Ray> axis(nb);
@@ -283,15 +283,18 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
         const Eigen::Vector3d& n = p.hit.normal_W;
         const double cos_inc = std::abs(n.dot(p.dir_W));
         if (cos_inc < 1e-6) continue;
-        const SubRay& s = subray_[beam * K + j];
+        const Across& ua = across_[beam * static_cast<std::size_t>(na_) + j / static_cast<std::size_t>(nb_)];
+        const Along& va = along_[j % static_cast<std::size_t>(nb_)];
         const int mat = p.hit.material_id;
         const double mu_lin = mat >= 0 && static_cast<std::size_t>(mat) < ping.mu_lin.size() ? ping.mu_lin[mat] : 2e-3;
         const double L = p.length_m;
         // EL = SL − 2TL + BS + 10 log A, in linear form: SL·μ·w·cos θ·e^{−2αL}/L²
         const double intensity =
-            sl_lin * mu_lin * s.weight_sr * cos_inc * std::exp(-2.0 * ping.absorption_np_per_m * L) / (L * L);
+            sl_lin * mu_lin * ua.weight * va.weight * cos_inc * std::exp(-2.0 * ping.absorption_np_per_m * L) / (L * L);
         // the patch's range extent from the range gradient across the sub-ray cell
-        const double gu = std::abs(n.dot(R_WS * s.e_u_S)) * du, gv = std::abs(n.dot(R_WS * s.e_v_S)) * dv_;
+        const Eigen::Vector3d n_S = R_WS.transpose() * n;
+        const double gu = std::abs(va.cos_v * (n_S.y() * ua.cos_bu - n_S.z() * ua.sin_bu)) * du;
+        const double gv = std::abs(n_S.x() * va.cos_v - va.sin_v * (n_S.y() * ua.sin_bu + n_S.z() * ua.cos_bu)) * dv_;
         const double hw = std::min(0.5 * L * (gu + gv) / cos_inc, 0.25 * L) * (r / L);
         // speckle averaged over the patch's independent range cells: Gamma(N, 1/N), exponential for N ≈ 1,
         // Wilson–Hilferty cube-of-normal beyond
@@ -307,7 +310,7 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
             x = base * base * base;
           }
         }
-        scat.push_back(Scatterer{r, hw, s.u_rad, intensity, x, cells < 1.5 ? 1.0 : cells});
+        scat.push_back(Scatterer{r, hw, ua.u_rad, intensity, x, cells < 1.5 ? 1.0 : cells});
       }
       DetectionParams dp = ping.detection;
       dp.phase_window_rad = c.phase_window_beamwidths * beamwidth_across_rad(static_cast<int>(beam));

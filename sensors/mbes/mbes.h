@@ -104,9 +104,13 @@ class MbesModel {
 
  private:
   struct Scratch;
-  struct SubRay {
-    Eigen::Vector3d d_S, e_u_S, e_v_S;  // direction and its derivatives in u and v
-    double u_rad, weight_sr;            // across offset, pattern-weighted solid angle
+  // the sub-ray grid: per beam the across-track cells (offset u, sin and cos of β + u, receive pattern × Δu),
+  // shared along-track cells (sin and cos of v, transmit pattern × Δv); sub-ray j = a·nb + b
+  struct Across {
+    double u_rad, sin_bu, cos_bu, weight;
+  };
+  struct Along {
+    double sin_v, cos_v, weight;
   };
   struct PingContext;
   void ProcessBlock(const render::RayScene& scene, const PingContext& ping, std::size_t beam_begin,
@@ -119,11 +123,13 @@ class MbesModel {
   SoundSpeedProfile profile_;
   BeamPattern pattern_;
   int subrays_ = 1;
-  double du_ = 0.0, dv_ = 0.0;  // sub-ray spacing per beam is du_·widening(β), dv_
+  int na_ = 1, nb_ = 1;
+  double dv_ = 0.0;  // along-track sub-ray spacing
   double max_path_m_ = 0.0;     // path-length limit of a sub-ray (max range at the fastest speed)
   std::vector<double> beam_angle_;
   std::vector<double> beam_du_;  // across-track sub-ray spacing per beam
-  std::vector<SubRay> subray_;  // beam-major, subrays_ per beam
+  std::vector<Across> across_;   // beam-major, na_ per beam
+  std::vector<Along> along_;     // nb_
   std::vector<double> psi_sr_;
 };
 

@@ -38,7 +38,7 @@
 /// | assumed_sound_speed_mps | m/s | 1500 | the speed processing converts time with |
 /// | processing_profile | – | constant | `constant` (assumed speed, straight beams) or `true_profile` |
 /// | latency_s | s | 0.0 | the ping's time stamp lags acquisition by this |
-/// | max_envelope_bins | – | 512 | envelope length cap (longer echoes: wider bins, noise scaled alike) |
+/// | max_envelope_bins | – | 256 | envelope length cap (longer echoes: wider bins, noise scaled alike) |
 /// | sound_speed_profile | – | 13 °C, 38 ‰ | the true water column (SoundSpeedProfileConfig) |
 /// | pan_tilt | – | disabled | the pan-and-tilt unit (PanTiltConfig) |
 
@@ -83,7 +83,7 @@ struct MbesConfig {
   double assumed_sound_speed_mps = 1500.0;
   std::string processing_profile = "constant";
   double latency_s = 0.0;
-  int max_envelope_bins = 512;
+  int max_envelope_bins = 256;
   SoundSpeedProfileConfig sound_speed_profile{};
   PanTiltConfig pan_tilt{};
 

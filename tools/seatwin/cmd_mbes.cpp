@@ -78,15 +78,17 @@ struct BenchCase {
   double valid_fraction = 0.0;
 };
 
-int RunMbesBench(bool json, bool quick) {
+int RunMbesBench(bool json, bool quick, double only_range_m, int only_subrays) {
   const double swath_half = 65.0 * kDeg;
   std::vector<BenchCase> cases;
-  const double budget_s = quick ? 0.1 : 0.6;
+  const double budget_s = quick ? 0.1 : 1.0;
   for (double range : {10.0, 60.0}) {
+    if (only_range_m > 0.0 && range != only_range_m) continue;
     // the outermost beam reaches `range`: altitude = range·cos 65°
     const double altitude = range * std::cos(swath_half);
     const auto scene = render::RayScene::Build(Terrain(altitude, range * std::sin(swath_half) * 1.3 + 5.0, 12.0));
     for (auto [k, na, nb] : {std::tuple{1, 1, 1}, std::tuple{11, 11, 1}, std::tuple{114, 19, 6}}) {
+      if (only_subrays > 0 && k != only_subrays) continue;
       MbesConfig c;
       c.beam_count = 512;
       c.subrays_across = na;
@@ -97,22 +99,6 @@ int RunMbesBench(bool json, bool quick) {
       sim::TrajectorySample truth;
       for (int threads : {1, 2}) {
         BenchCase bc{range, k, na, nb, threads};
-        // warm-up ping, then as many pings as fit the budget (at least 3)
-        MbesState state;
-        MbesOutput out = model.Sample(*scene, truth, &state, 1, 0, threads);
-        int n = 0;
-        const auto t0 = Clock::now();
-        double elapsed = 0.0;
-        std::size_t valid = 0;
-        while (n < 3 || elapsed < budget_s) {
-          out = model.Sample(*scene, truth, &state, 1, static_cast<std::uint64_t>(n + 1), threads);
-          for (auto v : out.ping.valid) valid += v;
-          ++n;
-          elapsed = Seconds(t0, Clock::now());
-        }
-        bc.ms_per_ping = 1e3 * elapsed / n;
-        bc.pings_per_s = n / elapsed;
-        bc.valid_fraction = static_cast<double>(valid) / (n * 512.0);
         // the same first-segment rays through IntersectBatch alone, split into the same beam blocks
         std::vector<render::Ray> rays;
         model.LaunchRays(model.TrueSensorPose(truth.X_WB, 0.0, 0.0), &rays);
@@ -124,16 +110,41 @@ int RunMbesBench(bool json, bool quick) {
                                   std::span<render::Hit>(hits.data() + b, e - b));
           });
         };
+        // interleaved rounds of pings and raw traces; the fastest round of each counts (the machine is
+        // shared, so the minimum is the least disturbed estimate of either)
+        MbesState state;
+        MbesOutput out = model.Sample(*scene, truth, &state, 1, 0, threads);
         trace();
-        int m = 0;
-        const auto r0 = Clock::now();
-        double raw_elapsed = 0.0;
-        while (m < 5 || raw_elapsed < budget_s / 2) {
-          trace();
-          ++m;
-          raw_elapsed = Seconds(r0, Clock::now());
+        const int rounds = quick ? 2 : 7;
+        double best_ping = 1e30, best_raw = 1e30;
+        std::size_t valid = 0, sampled = 0;
+        std::uint64_t index = 1;
+        for (int round = 0; round < rounds; ++round) {
+          int n = 0;
+          const auto t0 = Clock::now();
+          double elapsed = 0.0;
+          while (n < 2 || elapsed < budget_s / rounds) {
+            out = model.Sample(*scene, truth, &state, 1, index++, threads);
+            for (auto v : out.ping.valid) valid += v;
+            sampled += out.ping.valid.size();
+            ++n;
+            elapsed = Seconds(t0, Clock::now());
+          }
+          best_ping = std::min(best_ping, elapsed / n);
+          int m = 0;
+          const auto r0 = Clock::now();
+          double raw_elapsed = 0.0;
+          while (m < 2 || raw_elapsed < 0.5 * budget_s / rounds) {
+            trace();
+            ++m;
+            raw_elapsed = Seconds(r0, Clock::now());
+          }
+          best_raw = std::min(best_raw, raw_elapsed / m);
         }
-        bc.raw_ms = 1e3 * raw_elapsed / m;
+        bc.ms_per_ping = 1e3 * best_ping;
+        bc.pings_per_s = 1.0 / best_ping;
+        bc.valid_fraction = static_cast<double>(valid) / static_cast<double>(sampled);
+        bc.raw_ms = 1e3 * best_raw;
         bc.ratio = bc.ms_per_ping / bc.raw_ms;
         bc.ns_per_subray = 1e6 * bc.ms_per_ping / static_cast<double>(rays.size());
         cases.push_back(bc);
@@ -326,9 +337,15 @@ void RegisterMbesCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx) {
                                           "1 and 2 threads, cost over raw ray tracing");
   auto json = std::make_shared<bool>(false);
   auto quick = std::make_shared<bool>(false);
+  auto only_range = std::make_shared<double>(0.0);
+  auto only_subrays = std::make_shared<int>(0);
   mb->add_flag("--json", *json, "print one JSON object");
   mb->add_flag("--quick", *quick, "a shorter run (CI smoke test)");
-  mb->callback([json, quick, &ctx]() { ctx.exit_code = RunMbesBench(*json, *quick); });
+  mb->add_option("--range-m", *only_range, "only this range (10 or 60)");
+  mb->add_option("--subrays", *only_subrays, "only this sub-ray count (1, 11 or 114)");
+  mb->callback([json, quick, only_range, only_subrays, &ctx]() {
+    ctx.exit_code = RunMbesBench(*json, *quick, *only_range, *only_subrays);
+  });
 }
 
 }  // namespace seatwin::tools
