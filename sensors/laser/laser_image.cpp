@@ -48,18 +48,31 @@ void Deposit(std::vector<double>* img, int w, int h, double u, double v, double 
   }
 }
 
-// poisson sample (normal approximation above 30 electrons)
+// exact poisson sample: multiplication method below 10, Hörmann's PTRS transformed rejection above
 double Poisson(sim::Rng& rng, double mean) {
   if (mean <= 0.0) return 0.0;
-  if (mean > 30.0) return std::max(0.0, std::round(rng.Normal(mean, std::sqrt(mean))));
-  const double L = std::exp(-mean);
-  double p = 1.0;
-  int k = 0;
-  do {
-    ++k;
-    p *= rng.Uniform();
-  } while (p > L);
-  return k - 1;
+  if (mean < 10.0) {
+    const double L = std::exp(-mean);
+    double p = 1.0;
+    int k = 0;
+    do {
+      ++k;
+      p *= rng.Uniform();
+    } while (p > L);
+    return k - 1;
+  }
+  const double smu = std::sqrt(mean), lmu = std::log(mean);
+  const double b = 0.931 + 2.53 * smu, a = -0.059 + 0.02483 * b;
+  const double inv_alpha = 1.1239 + 1.1328 / (b - 3.4), vr = 0.9277 - 3.6224 / (b - 2.0);
+  for (;;) {
+    const double U = rng.Uniform() - 0.5, V = rng.Uniform();
+    const double us = 0.5 - std::abs(U);
+    const double k = std::floor((2.0 * a / us + b) * U + mean + 0.43);
+    if (us >= 0.07 && V <= vr) return k;
+    if (k < 0.0 || (us < 0.013 && V > us)) continue;
+    if (std::log(V) + std::log(inv_alpha) - std::log(a / (us * us) + b) <= -mean + k * lmu - std::lgamma(k + 1.0))
+      return k;
+  }
 }
 
 }  // namespace

@@ -1,6 +1,10 @@
 // Commands of the laser family (registered from main.cpp): `seatwin cone-study` and `seatwin bench laser`.
+#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <thread>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -8,7 +12,9 @@
 #include <string>
 
 #include "sensors/laser/cone_study.h"
+#include "sensors/laser/laser_image.h"
 #include "sensors/laser/laser_io.h"
+#include "render/ray_scene.h"
 #include "sim/error.h"
 #include "tools/seatwin/command.h"
 
@@ -176,10 +182,217 @@ void RegisterLaserCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx) 
 
 namespace seatwin::tools {
 namespace {
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// a 10 m × 10 m wall at z = z_m in front of the scanner (C = W)
+scenes::Scene WallScene(double z_m) {
+  scenes::Scene s;
+  scenes::SceneObject wall;
+  wall.name = "tank_wall";
+  const float z = static_cast<float>(z_m);
+  wall.mesh.vertices = {{-5.f, -5.f, z}, {5.f, -5.f, z}, {5.f, 5.f, z}, {-5.f, 5.f, z}};
+  wall.mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
+  s.objects.push_back(wall);
+  return s;
+}
+
+double LoadAverage() {
+  double l = 0.0;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &l) != 1) l = 0.0;
+    std::fclose(f);
+  }
+  return l;
+}
+
+struct LitPixel {
+  int sheet = 0;
+  Eigen::Vector2d uv;
+  Eigen::Vector3d truth;
+};
+
 int RunLaserBench(bool json, bool quick) {
-  (void)json;
-  (void)quick;
+  const LaserScannerConfig config;
+  const LaserScannerOptics o = BuildOptics(config);
+  const double wall_z = 1.0;
+  const int steps = quick ? 16 : 64;
+  // calibration of the per-step cones and planes (not part of the triangulation timings)
+  std::vector<StepSheet> sheets;
+  const SheetSampling sampling{.rays = config.triangulation.fit_rays,
+                               .points_per_ray = config.triangulation.fit_points_per_ray,
+                               .first_m = config.triangulation.fit_first_m,
+                               .spacing_m = config.triangulation.fit_spacing_m};
+  auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) sheets.push_back(CalibrateStep(o.projector, -1300.0 + 2600.0 * k / (steps - 1), sampling));
+  const double calib_s = Seconds(t0) / steps;
+
+  // the detected pixels: the stripe of each step on the wall, ~1 px apart along the stripe
+  std::vector<LitPixel> pixels;
+  for (int k = 0; k < steps; ++k) {
+    const int n = 1400;
+    for (int i = 0; i < n; ++i) {
+      const double a = o.projector.alpha_begin_rad() + (o.projector.alpha_end_rad() - o.projector.alpha_begin_rad()) * (i + 0.5) / n;
+      const LaserRay r = o.projector.Trace(a, sheets[k].mirror);
+      double t = 0.0;
+      if (!r.valid || !IntersectPlane(r.water, {Eigen::Vector3d::UnitZ(), wall_z}, &t)) continue;
+      const Eigen::Vector3d p = r.water.At(t);
+      const CameraProjection pr = o.camera.Project(p);
+      if (pr.in_image) pixels.push_back({k, pr.uv_px, p});
+    }
+  }
+  const size_t P = pixels.size();
+  // camera water rays, shared by the three models
+  std::vector<Ray3> rays(P);
+  t0 = std::chrono::steady_clock::now();
+  for (size_t i = 0; i < P; ++i) rays[i] = o.camera.PixelToWaterRay(pixels[i].uv).water;
+  const double camray_s = Seconds(t0);
+
+  // the three triangulation models on the same rays
+  std::vector<Triangulation> tr_ray(P), tr_cone(P), tr_plane(P);
+  long evals = 0;
+  t0 = std::chrono::steady_clock::now();
+  for (size_t i = 0; i < P; ++i) {
+    tr_ray[i] = TriangulateRayModel(o.projector, sheets[pixels[i].sheet].mirror, rays[i], 1e-9);
+    evals += tr_ray[i].evaluations;
+  }
+  const double ray_s = Seconds(t0);
+  const int reps = 20;
+  t0 = std::chrono::steady_clock::now();
+  for (int r = 0; r < reps; ++r)
+    for (size_t i = 0; i < P; ++i) tr_cone[i] = TriangulateCone(sheets[pixels[i].sheet], rays[i]);
+  const double cone_s = Seconds(t0) / reps;
+  t0 = std::chrono::steady_clock::now();
+  for (int r = 0; r < reps; ++r)
+    for (size_t i = 0; i < P; ++i) tr_plane[i] = TriangulatePlane(sheets[pixels[i].sheet], rays[i]);
+  const double plane_s = Seconds(t0) / reps;
+  double cone_diff = 0.0, plane_diff = 0.0, ray_truth = 0.0, cone_truth_max = 0.0;
+  size_t valid = 0;
+  for (size_t i = 0; i < P; ++i) {
+    if (!tr_ray[i].valid || !tr_cone[i].valid || !tr_plane[i].valid) continue;
+    ++valid;
+    cone_diff += (tr_cone[i].p_C - tr_ray[i].p_C).norm();
+    plane_diff += (tr_plane[i].p_C - tr_ray[i].p_C).norm();
+    ray_truth = std::max(ray_truth, (tr_ray[i].p_C - pixels[i].truth).norm());
+    cone_truth_max = std::max(cone_truth_max, (tr_cone[i].p_C - pixels[i].truth).norm());
+  }
+
+  // a full-resolution scan (~5 M pixels): pixel → water ray → cone on 2 threads
+  const size_t full = quick ? 500000 : 4096ull * 1200ull;
+  std::vector<double> sink(2, 0.0), cpu(2, 0.0);
+  t0 = std::chrono::steady_clock::now();
+  {
+    std::vector<std::thread> pool;
+    for (int th = 0; th < 2; ++th)
+      pool.emplace_back([&, th]() {
+        double acc = 0.0;
+        timespec c0{}, c1{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
+        for (size_t i = th; i < full; i += 2) {
+          const LitPixel& px = pixels[i % P];
+          const CameraRay cr = o.camera.PixelToWaterRay(px.uv);
+          const Triangulation t = TriangulateCone(sheets[px.sheet], cr.water);
+          acc += t.p_C.z();
+        }
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+        cpu[th] = (c1.tv_sec - c0.tv_sec) + 1e-9 * (c1.tv_nsec - c0.tv_nsec);
+        sink[th] = acc;
+      });
+    for (auto& t : pool) t.join();
+  }
+  const double full_s = Seconds(t0);
+
+  // forward projection: Halley on the Snell invariant vs Gauss–Newton with numeric Jacobians
+  const size_t F = std::min<size_t>(P, quick ? 20000 : 100000);
+  int halley_max_it = 0;
+  long gn_it = 0;
+  double rt_max_px = 0.0, gn_vs_halley_px = 0.0;
+  std::vector<Eigen::Vector2d> uv_h(F), uv_g(F);
+  t0 = std::chrono::steady_clock::now();
+  for (size_t i = 0; i < F; ++i) {
+    const CameraProjection pr = o.camera.Project(pixels[i].truth);
+    uv_h[i] = pr.uv_px;
+    halley_max_it = std::max(halley_max_it, pr.iterations);
+  }
+  const double halley_s = Seconds(t0);
+  t0 = std::chrono::steady_clock::now();
+  for (size_t i = 0; i < F; ++i) {
+    const CameraProjection pr = o.camera.ProjectGaussNewton(pixels[i].truth);
+    uv_g[i] = pr.uv_px;
+    gn_it += pr.iterations;
+  }
+  const double gn_s = Seconds(t0);
+  for (size_t i = 0; i < F; ++i) {
+    // pixel → water ray → point on the wall → pixel
+    double t = 0.0;
+    if (IntersectPlane(rays[i], {Eigen::Vector3d::UnitZ(), wall_z}, &t))
+      rt_max_px = std::max(rt_max_px, (o.camera.Project(rays[i].At(t)).uv_px - pixels[i].uv).norm());
+    gn_vs_halley_px = std::max(gn_vs_halley_px, (uv_g[i] - uv_h[i]).norm());
+  }
+
+  // image formation on the Embree wall
+  const std::unique_ptr<render::RayScene> scene = render::RayScene::Build(WallScene(wall_z));
+  const int lines = quick ? 3 : 12;
+  timespec p0{}, p1{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &p0);
+  t0 = std::chrono::steady_clock::now();
+  double lit = 0.0;
+  int detected = 0;
+  for (int k = 0; k < lines; ++k) {
+    const StepImage img = RenderStep(config, o, *scene, Eigen::Isometry3d::Identity(), sheets[k % steps].step, 1, k);
+    lit += img.stats.in_image;
+    if (k == 0)
+      for (int r = 0; r < img.image.height; ++r) detected += DetectRowPeak(img.image, r, PeakDetector::kGaussian3, 40.0).valid;
+  }
+  const double render_s = Seconds(t0) / lines;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &p1);
+  const double render_cpu_s = ((p1.tv_sec - p0.tv_sec) + 1e-9 * (p1.tv_nsec - p0.tv_nsec)) / lines;
+
+  nlohmann::json j;
+  j["pixels"] = P;
+  j["valid_pixels"] = valid;
+  j["ray_points_per_s"] = P / ray_s;
+  j["cone_points_per_s"] = P / cone_s;
+  j["plane_points_per_s"] = P / plane_s;
+  j["camera_ray_points_per_s"] = P / camray_s;
+  j["cone_over_ray_speedup"] = ray_s / cone_s;
+  j["plane_over_ray_speedup"] = ray_s / plane_s;
+  j["ray_mean_laser_traces"] = static_cast<double>(evals) / P;
+  j["cone_mean_diff_mm"] = cone_diff / valid * 1e3;
+  j["plane_mean_diff_mm"] = plane_diff / valid * 1e3;
+  j["ray_worst_vs_truth_mm"] = ray_truth * 1e3;
+  j["cone_worst_vs_truth_mm"] = cone_truth_max * 1e3;
+  j["full_scan_pixels"] = full;
+  j["full_scan_cone_s_2t"] = full_s;
+  j["full_scan_cone_thread_cpu_s"] = std::max(cpu[0], cpu[1]);
+  j["load_average_1min"] = LoadAverage();
+  j["full_scan_ray_s_2t_estimate"] = full * (ray_s + camray_s) / P / 2.0;
+  j["fwdproj_speedup_vs_gn"] = gn_s / halley_s;
+  j["fwdproj_halley_max_iterations"] = halley_max_it;
+  j["fwdproj_gn_mean_iterations"] = static_cast<double>(gn_it) / F;
+  j["fwdproj_roundtrip_max_px"] = rt_max_px;
+  j["fwdproj_gn_vs_halley_max_px"] = gn_vs_halley_px;
+  j["fwdproj_points_per_s"] = F / halley_s;
+  j["image_lines_per_s"] = 1.0 / render_s;
+  j["image_lines_per_cpu_s"] = 1.0 / render_cpu_s;
+  j["image_rays_per_line"] = config.laser.rays_per_line;
+  j["image_lit_pixels_per_line"] = lit / lines;
+  j["detected_rows_first_line"] = detected;
+  j["calibration_s_per_step"] = calib_s;
+  j["thesis"] = {{"cone_over_ray_speedup", 4.2}, {"cone_mean_diff_mm", 0.05}, {"full_scan_cone_s", 5.0},
+                 {"full_scan_ray_s", 21.0}};
+  j["goals"] = {{"cone_over_ray_speedup", ">= 20"}, {"cone_mean_diff_mm", "<= 0.05"},
+                {"full_scan_cone_s_2t", "<= 0.5"}, {"fwdproj_speedup_vs_gn", ">= 10"}};
+  if (json) {
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (!it.value().is_object()) std::printf("%-32s %s\n", it.key().c_str(), it.value().dump().c_str());
+  }
   return 0;
 }
+
 }  // namespace
 }  // namespace seatwin::tools
