@@ -197,6 +197,37 @@ TEST(Dvl, BeamNoiseMeanAndSigmaMatchTheConfiguration) {
   EXPECT_NEAR(std::sqrt(rsum2 / n - rmean * rmean), 0.03, 0.02 * 0.03);
 }
 
+TEST(Dvl, LeastSquaresVelocityNoiseFollowsTheJanusGeometry) {
+  // σ of the LS solution: σ·√diag((AᵀA)⁻¹) = σ·[1/(√2 sin α), 1/(√2 sin α), 1/(2 cos α)]
+  DvlConfig c;
+  c.X_BS = sim::PoseConfig{};
+  c.beam_bias_sigma_mps = 0.0;
+  c.velocity_sigma_fraction = 0.0;
+  c.velocity_sigma_mps = 0.01;
+  const DvlModel dvl(c);
+  const auto scene = testing::AnalyticScene::Flat(30.0);
+  sim::TrajectorySample t;
+  t.X_WB = sim::MakePose(0, 0, 10.0, 0, 0, 0);
+  t.nu_B << 0.5, 0.0, 0.0, 0.0, 0.0, 0.0;
+  const int n = 100000;
+  Eigen::Vector3d s = Eigen::Vector3d::Zero(), s2 = Eigen::Vector3d::Zero();
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d e = dvl.Sample(t, scene, DvlState{}, 2, static_cast<std::uint64_t>(k)).sample.v_S -
+                              t.nu_B.head<3>();
+    s += e;
+    s2 += e.cwiseProduct(e);
+  }
+  const double a = 30.0 * kDeg;
+  const Eigen::Vector3d expected = 0.01 * Eigen::Vector3d(1.0 / (std::sqrt(2.0) * std::sin(a)),
+                                                          1.0 / (std::sqrt(2.0) * std::sin(a)), 1.0 / (2.0 * std::cos(a)));
+  const Eigen::Vector3d mean = s / n;
+  const Eigen::Vector3d sd = (s2 / n - mean.cwiseProduct(mean)).cwiseSqrt();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(sd[i], expected[i], 0.02 * expected[i]) << "axis " << i;
+    EXPECT_NEAR(mean[i], 0.0, 4.0 * expected[i] / std::sqrt(n)) << "axis " << i;
+  }
+}
+
 TEST(Dvl, SameSeedSameSamplesAndBiasesDrawnOnce) {
   const DvlModel dvl(DvlConfig{});
   const auto scene = testing::AnalyticScene::Flat(30.0);
