@@ -66,6 +66,26 @@ TEST(Collision, DrivenIntoTheHarbourQuayWallTheVehicleStopsAtTheWall) {
   EXPECT_NEAR(sim.truth().X_WB[0], 30.0, 0.3);
 }
 
+TEST(Collision, NegativelyBuoyantVehicleSettlesOnTheSeabed) {
+  const scenes::Scene scene = testing::FlatSeabed(20.0f, -20.f, -20.f, 40.f, 20);
+  VehicleConfig v;
+  v.buoyancy_ratio = 0.98;
+  MissionConfig m;
+  m.start.translation_m = {0.0, 0.0, 15.0};
+  Simulator sim(v, m, CurrentConfig{}, &scene, 1);
+  sim.SetWrenchOverride(sim::Vector6d::Zero());
+  double max_z = 0.0;
+  for (int k = 0; k < 6000; ++k) {
+    sim.Step();
+    max_z = std::max(max_z, sim.truth().X_WB[2]);
+  }
+  const double resting = 20.0 - 0.5 * v.hull.size_m.z();
+  EXPECT_LE(max_z, resting + 0.01);
+  EXPECT_NEAR(sim.truth().X_WB[2], resting, 0.01);
+  EXPECT_LT(std::abs(sim.truth().nu_B[2]), 1e-3);
+  EXPECT_GT(sim.tracking().contact_steps, 1000);
+}
+
 TEST(Collision, WithoutCollisionsTheVehiclePassesThrough) {
   scenes::Scene scene;
   testing::AddWall(&scene, 15.0f, 30.0f);
