@@ -148,6 +148,38 @@ TEST(FossenModel, EnergyDoesNotGrowWithDampingOff) {
   EXPECT_LT(E0 - E_min, 1e-6 * KE0);
 }
 
+TEST(FossenModel, EnergyIsConservedWithAFullCoupledAddedMassMatrix) {
+  // a symmetric positive-definite 6×6 M_A with translation–rotation coupling exercises every C_A term
+  VehicleConfig c = Undamped(VehicleConfig{});
+  Eigen::Matrix<double, 6, 6> L = Eigen::Matrix<double, 6, 6>::Zero();
+  L.diagonal() << 7.0, 7.5, 8.0, 1.0, 1.2, 1.1;
+  L(1, 0) = 0.8;
+  L(4, 0) = 0.6;
+  L(3, 1) = -0.5;
+  L(5, 2) = 0.4;
+  L(5, 3) = 0.2;
+  const Eigen::Matrix<double, 6, 6> M_A = L * L.transpose();
+  c.added_mass_full.resize(36);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) c.added_mass_full[6 * i + j] = M_A(i, j);
+  ASSERT_NO_THROW(c.Validate());
+  const FossenModel m(c);
+  EXPECT_NEAR(m.M_A()(4, 0), M_A(4, 0), 1e-12);
+  RigidBodyState x;
+  x.X_WB << 0.0, 0.0, 10.0, 5.0 * kDeg, 3.0 * kDeg, -20.0 * kDeg;
+  x.nu_B << 0.4, -0.3, 0.2, -0.2, 0.3, 0.5;
+  const double E0 = m.Energy(x);
+  const double KE0 = 0.5 * x.nu_B.dot((m.M_RB() + m.M_A()) * x.nu_B);
+  double E_max = E0, E_min = E0;
+  for (int k = 0; k < 6000; ++k) {
+    x = m.StepRk4(x, sim::Vector6d::Zero(), Eigen::Vector3d::Zero(), 0.01);
+    E_max = std::max(E_max, m.Energy(x));
+    E_min = std::min(E_min, m.Energy(x));
+  }
+  EXPECT_LE(E_max - E0, 1e-9 * std::abs(E0) + 1e-9);
+  EXPECT_LT(E0 - E_min, 1e-6 * KE0);
+}
+
 TEST(FossenModel, DampingDissipatesEnergy) {
   const VehicleConfig c;
   const FossenModel m(c);
