@@ -10,6 +10,7 @@ seatwin_add_module(scenarios
     evaluation.cpp
     sensing.cpp
     estimators.cpp
+    run_eval.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp
   PUBLIC_LIBS seatwin::sensors seatwin::vehicle seatwin::slam seatwin::render seatwin::scenes seatwin::sim
   PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,115 +1,19 @@
 #include "scenarios/runner.h"
 
+#include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
+#include <memory>
 
 #include "render/ray_scene.h"
 #include "scenarios/estimators.h"
-#include "scenarios/evaluation.h"
+#include "scenarios/run_eval.h"
 #include "scenarios/sensing.h"
-#include "sim/ply.h"
 #include "scenes/world_config.h"
 #include "sim/dataset.h"
 #include "sim/time.h"
 #include "vehicle/simulator.h"
 
-#include <algorithm>
-#include <memory>
-
 namespace seatwin::scenarios {
-
-namespace {
-
-std::string MetricsToJson(const std::map<std::string, double>& metrics) {
-  nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  for (const auto& [k, v] : metrics) j[k] = v;
-  return j.dump(2) + "\n";
-}
-
-}  // namespace
-
-namespace {
-
-void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, std::vector<std::string>* streams) {
-  const auto put = [&](const std::string& rel, const std::string& content) {
-    run.WriteText(rel, content);
-    streams->push_back(rel);
-  };
-  put("est/dr.tum", sim::TrajectoryToTum(est.dr));
-  put("est/slam.tum", sim::TrajectoryToTum(est.slam));
-  if (!est.usbl.empty()) put("est/usbl.tum", sim::TrajectoryToTum(est.usbl));
-}
-
-// a map as PLY: x y z in W, submap id, and (when known) the distance to the true surface
-std::string MapPly(const MapCloud& map, const std::vector<double>* truth_dist, const std::string& what) {
-  sim::PlyTable t;
-  std::vector<float> x, y, z, d;
-  for (const auto& p : map.p_W)
-    x.push_back(static_cast<float>(p.x())), y.push_back(static_cast<float>(p.y())), z.push_back(static_cast<float>(p.z()));
-  t.float_columns = {{"x", x}, {"y", y}, {"z", z}};
-  if (truth_dist) {
-    for (double v : *truth_dist) d.push_back(static_cast<float>(v));
-    t.float_columns.push_back({"truth_dist_m", d});
-  }
-  t.int_columns = {{"submap", map.submap_id}};
-  return sim::PlyToBinary(t, {"seatwin " + what + " in W (NED, m)"});
-}
-
-void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
-                       const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
-                       std::vector<std::string>* streams, std::map<std::string, double>* metrics) {
-  auto& m = *metrics;
-  // trajectories
-  const auto traj = [&](const std::string& name, const std::vector<sim::TrajectorySample>& t) {
-    if (t.empty()) return;
-    const TrajectoryErrors e = EvaluateTrajectory(t, truth);
-    m[name + ".ate_rmse_m"] = e.ate_rmse_m;
-    m[name + ".ate_mean_m"] = e.ate_mean_m;
-    m[name + ".ate_median_m"] = e.ate_median_m;
-    m[name + ".ate_max_m"] = e.ate_max_m;
-    m[name + ".rpe_rmse_m"] = e.rpe_rmse_m;
-    m[name + ".final_error_m"] = e.final_error_m;
-  };
-  traj("dr", est.dr);
-  traj("slam", est.slam);
-  traj("usbl", est.usbl);
-  m["slam.submaps"] = static_cast<double>(est.submaps.size());
-  m["slam.registrations_attempted"] = est.registrations_attempted;
-  m["slam.registrations_accepted"] = est.registrations_accepted;
-  // maps: consistency and distance to the true surface
-  ConsistencyOptions options;
-  options.compute_cbee = bathymetric;
-  const auto map_metrics = [&](const std::string& name, const MapCloud& map) {
-    if (map.p_W.empty()) return;
-    const ConsistencyMetrics c = EvaluateConsistency(map, options);
-    if (bathymetric) {
-      m[name + ".cbee"] = c.cbee_rms_m;
-      m[name + ".cbee_cells"] = c.cbee_cells;
-    }
-    m[name + ".cells"] = c.cells_3d;
-    m[name + ".grid_std_m"] = c.grid_std_mean_m;
-    std::vector<double> dist;
-    if (scene) {
-      dist.reserve(map.p_W.size());
-      for (const auto& p : map.p_W) {
-        const render::ClosestPoint cp = scene->Closest(p, 50.0);
-        dist.push_back(cp.valid ? cp.distance_m : 50.0);
-      }
-      const MapToTruth mt = EvaluateMapToTruth(map, [&, i = std::size_t{0}](const Eigen::Vector3d&) mutable {
-        return dist[i++];
-      });
-      m[name + ".map_to_truth_mean_m"] = mt.mean_m;
-      m[name + ".map_to_truth_median_m"] = mt.median_m;
-      m[name + ".map_to_truth_p95_m"] = mt.p95_m;
-    }
-    run.WriteText("est/" + name + "_map.ply", MapPly(map, scene ? &dist : nullptr, name + " map"));
-    streams->push_back("est/" + name + "_map.ply");
-  };
-  map_metrics("dr", est.dr_map);
-  map_metrics("slam", est.slam_map);
-}
-
-}  // namespace
 
 std::vector<ExpectationResult> CheckExpectations(const std::vector<Expectation>& expect,
                                                  const std::map<std::string, double>& metrics) {
@@ -209,9 +113,15 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
     est_config.pan_tilt = scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled;
     const EstimatorOutputs est = RunEstimators(sensors.AsDataset(), est_config);
     WriteEstimates(run, est, &manifest.streams);
+    result.metrics["slam.submaps"] = static_cast<double>(est.submaps.size());
+    result.metrics["slam.registrations_attempted"] = est.registrations_attempted;
+    result.metrics["slam.registrations_accepted"] = est.registrations_accepted;
     // 5 evaluation against truth
     progress(0.9, "evaluate");
-    EvaluateEstimates(est, truth, ray_scene.get(), !est_config.pan_tilt, run, &manifest.streams, &result.metrics);
+    // (scored from the files just written, so `seatwin eval` on the run gives the same numbers)
+    const auto truth_as_written = sim::TrajectoryFromTum(sim::ReadFile(run.Path("truth/trajectory.tum")), "truth");
+    EvaluateEstimates(LoadEstimates(run.partial_dir()), truth_as_written, ray_scene.get(), !est_config.pan_tilt, run,
+                      &manifest.streams, &result.metrics);
   }
 
   // 5 run-level metrics and expectations

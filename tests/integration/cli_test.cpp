@@ -75,3 +75,35 @@ TEST(Cli, UnknownOptionIsBadInput) {
 
 }  // namespace
 }  // namespace seatwin::test
+
+namespace seatwin::test {
+namespace {
+
+std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+TEST(Cli, SlamReadsOnlyMeasurementsAndEvalReproducesMetrics) {
+  const fs::path dir = FreshTempDir("slam_offline");
+  std::string out;
+  ASSERT_EQ(RunSeatwin("run --quiet --out " + (dir / "run").string(), &out), 0) << out;
+  // a copy without truth/: the offline SLAM must give the same trajectory
+  fs::copy(dir / "run", dir / "copy", fs::copy_options::recursive);
+  fs::remove_all(dir / "copy/truth");
+  ASSERT_EQ(RunSeatwin("slam " + (dir / "copy").string() + " --out " + (dir / "slam").string(), &out), 0) << out;
+  EXPECT_EQ(Slurp(dir / "slam/est/slam.tum"), Slurp(dir / "run/est/slam.tum"));
+  EXPECT_EQ(Slurp(dir / "slam/est/dr.tum"), Slurp(dir / "run/est/dr.tum"));
+  EXPECT_FALSE(Slurp(dir / "run/est/slam.tum").empty());
+  // re-scoring from the files gives the metrics the run computed
+  const std::string before = Slurp(dir / "run/metrics.json");
+  ASSERT_EQ(RunSeatwin("eval " + (dir / "run").string(), &out), 0) << out;
+  EXPECT_EQ(Slurp(dir / "run/metrics.json"), before);
+  EXPECT_NE(out.find("ate_rmse_m"), std::string::npos) << out;
+  // a dataset that is not a complete run is refused as bad input
+  fs::remove(dir / "copy/manifest.json");
+  EXPECT_EQ(RunSeatwin("slam " + (dir / "copy").string() + " --out " + (dir / "slam2").string(), &out), 2) << out;
+}
+
+}  // namespace
+}  // namespace seatwin::test

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "scenarios/run_eval.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 #include "sim/dataset.h"
@@ -60,6 +61,22 @@ std::string JUnitXml(const std::string& suite, const std::vector<scenarios::Expe
 
 }  // namespace
 
+void PrintMetricsTable(const std::map<std::string, double>& metrics) {
+  // the headline figures side by side: dead reckoning, SLAM, USBL-aided
+  const char* rows[] = {"ate_rmse_m", "rpe_rmse_m", "final_error_m", "cbee", "cells", "grid_std_m", "map_to_truth_mean_m",
+                        "map_to_truth_p95_m"};
+  std::printf("%-22s %12s %12s %12s\n", "metric", "dr", "slam", "usbl");
+  for (const char* r : rows) {
+    std::printf("%-22s", r);
+    for (const char* est : {"dr", "slam", "usbl"}) {
+      const auto it = metrics.find(std::string(est) + "." + r);
+      if (it == metrics.end()) std::printf(" %12s", "-");
+      else std::printf(" %12.4g", it->second);
+    }
+    std::printf("\n");
+  }
+}
+
 std::string RenderReport(const std::filesystem::path& run_dir, bool quiet) {
   // the report is drawn by a Debian-python script (numpy + matplotlib); a missing interpreter is not fatal
   const std::filesystem::path script = std::filesystem::path(SEATWIN_SOURCE_DIR) / "tools/report/make_report.py";
@@ -112,6 +129,7 @@ void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx
     progress.Finish();
     if (!args->junit.empty()) sim::WriteFile(args->junit, JUnitXml(scenario.name, result.expectations));
     if (!args->quiet) {
+      if (result.metrics.count("dr.ate_rmse_m")) PrintMetricsTable(result.metrics);
       for (const auto& [kind, count] : diagnostics.Counts())
         std::fprintf(stderr, "seatwin: warning %s ×%lld\n", kind.c_str(), static_cast<long long>(count));
       if (!result.expectations.empty()) {
@@ -140,6 +158,29 @@ void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx
   // seatwin scenario print-default
   CLI::App* print_default = app.add_subcommand("default-scenario", "Print the embedded default scenario, resolved");
   print_default->callback([] { std::fputs(scenarios::SaveScenario(scenarios::DefaultScenario()).c_str(), stdout); });
+
+  // seatwin slam DATASET --out DIR
+  auto slam_args = std::make_shared<std::pair<std::string, std::string>>();
+  CLI::App* slam = app.add_subcommand("slam", "Run the SLAM pipeline on a dataset's measurements and beliefs (never truth/)");
+  slam->add_option("dataset", slam_args->first, "A run directory in seatwin's dataset format")->required();
+  slam->add_option("--out", slam_args->second, "Where to write est/")->required();
+  slam->callback([slam_args] {
+    const auto est = scenarios::RunSlamOnDataset(slam_args->first, slam_args->second, SEATWIN_VERSION);
+    std::printf("%zu pings, %zu submaps, %d/%d registrations accepted\n", est.dr.size(), est.submaps.size(),
+                est.registrations_accepted, est.registrations_attempted);
+    std::printf("estimates written to %s/est\n", std::filesystem::absolute(slam_args->second).string().c_str());
+  });
+
+  // seatwin eval RUN_DIR
+  auto eval_dir = std::make_shared<std::string>();
+  CLI::App* eval = app.add_subcommand("eval", "Re-score a finished run against its truth and rewrite metrics.json and report/");
+  eval->add_option("run_dir", *eval_dir, "A finished run directory")->required();
+  eval->callback([eval_dir] {
+    const auto metrics = scenarios::EvaluateRunDirectory(*eval_dir);
+    PrintMetricsTable(metrics);
+    const std::string problem = RenderReport(*eval_dir, false);
+    if (!problem.empty()) std::fprintf(stderr, "seatwin: warning: %s\n", problem.c_str());
+  });
 
   // seatwin version
   CLI::App* version = app.add_subcommand("version", "Print the version and source revision");

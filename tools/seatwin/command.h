@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <map>
 #include <string>
 
 namespace seatwin::tools {
@@ -19,6 +20,9 @@ struct CommandContext {
 
 /// Renders report/ of a (partial or finished) run directory; returns "" or what went wrong.
 std::string RenderReport(const std::filesystem::path& run_dir, bool quiet);
+
+/// Prints the dr / slam / usbl metrics side by side.
+void PrintMetricsTable(const std::map<std::string, double>& metrics);
 
 void RegisterRunCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);      // cmd_run.cpp
 void RegisterSceneCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);    // cmd_scene.cpp

@@ -1,0 +1,185 @@
+#include "scenarios/run_eval.h"
+
+#include <algorithm>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "scenarios/scenario.h"
+#include "scenes/world_config.h"
+#include "sim/error.h"
+#include "sim/ply.h"
+
+namespace seatwin::scenarios {
+
+namespace fs = std::filesystem;
+
+namespace {
+// a map as PLY: x y z in W, submap id, and (when known) the distance to the true surface
+std::string MapPly(const MapCloud& map, const std::vector<double>* truth_dist, const std::string& what) {
+  sim::PlyTable t;
+  std::vector<float> x, y, z, d;
+  for (const auto& p : map.p_W)
+    x.push_back(static_cast<float>(p.x())), y.push_back(static_cast<float>(p.y())), z.push_back(static_cast<float>(p.z()));
+  t.float_columns = {{"x", x}, {"y", y}, {"z", z}};
+  if (truth_dist) {
+    for (double v : *truth_dist) d.push_back(static_cast<float>(v));
+    t.float_columns.push_back({"truth_dist_m", d});
+  }
+  t.int_columns = {{"submap", map.submap_id}};
+  return sim::PlyToBinary(t, {"seatwin " + what + " in W (NED, m)"});
+}
+
+MapCloud MapFromPly(const fs::path& path) {
+  MapCloud m;
+  if (!fs::exists(path)) return m;
+  const sim::PlyTable t = sim::PlyFromBinary(sim::ReadFile(path), path.string());
+  const auto *x = t.Float("x"), *y = t.Float("y"), *z = t.Float("z");
+  const auto* id = t.Int("submap");
+  if (!x || !y || !z || !id) throw sim::InputError(sim::FileLocation{path.string()}, "PLY columns", "x, y, z, submap", "others");
+  for (std::size_t i = 0; i < x->size(); ++i) {
+    m.p_W.emplace_back((*x)[i], (*y)[i], (*z)[i]);
+    m.submap_id.push_back((*id)[i]);
+  }
+  return m;
+}
+
+std::vector<sim::TrajectorySample> TumIfExists(const fs::path& p) {
+  return fs::exists(p) ? sim::TrajectoryFromTum(sim::ReadFile(p), p.string()) : std::vector<sim::TrajectorySample>{};
+}
+
+}  // namespace
+
+EstimatorOutputs LoadEstimates(const fs::path& run_dir) {
+  EstimatorOutputs est;
+  est.dr = TumIfExists(run_dir / "est/dr.tum");
+  est.slam = TumIfExists(run_dir / "est/slam.tum");
+  est.usbl = TumIfExists(run_dir / "est/usbl.tum");
+  est.dr_map = MapFromPly(run_dir / "est/dr_map.ply");
+  est.slam_map = MapFromPly(run_dir / "est/slam_map.ply");
+  return est;
+}
+
+void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, std::vector<std::string>* streams) {
+  const auto put = [&](const std::string& rel, const std::string& content) {
+    run.WriteText(rel, content);
+    streams->push_back(rel);
+  };
+  put("est/dr.tum", sim::TrajectoryToTum(est.dr));
+  put("est/slam.tum", sim::TrajectoryToTum(est.slam));
+  if (!est.usbl.empty()) put("est/usbl.tum", sim::TrajectoryToTum(est.usbl));
+  if (!est.dr_map.p_W.empty()) put("est/dr_map.ply", MapPly(est.dr_map, nullptr, "dr map"));
+  if (!est.slam_map.p_W.empty()) put("est/slam_map.ply", MapPly(est.slam_map, nullptr, "slam map"));
+}
+
+void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
+                       const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
+                       std::vector<std::string>* streams, std::map<std::string, double>* metrics) {
+  auto& m = *metrics;
+  // trajectories
+  const auto traj = [&](const std::string& name, const std::vector<sim::TrajectorySample>& t) {
+    if (t.empty()) return;
+    const TrajectoryErrors e = EvaluateTrajectory(t, truth);
+    m[name + ".ate_rmse_m"] = e.ate_rmse_m;
+    m[name + ".ate_mean_m"] = e.ate_mean_m;
+    m[name + ".ate_median_m"] = e.ate_median_m;
+    m[name + ".ate_max_m"] = e.ate_max_m;
+    m[name + ".rpe_rmse_m"] = e.rpe_rmse_m;
+    m[name + ".final_error_m"] = e.final_error_m;
+  };
+  traj("dr", est.dr);
+  traj("slam", est.slam);
+  traj("usbl", est.usbl);
+  // maps: consistency and distance to the true surface
+  ConsistencyOptions options;
+  options.compute_cbee = bathymetric;
+  const auto map_metrics = [&](const std::string& name, const MapCloud& map) {
+    if (map.p_W.empty()) return;
+    const ConsistencyMetrics c = EvaluateConsistency(map, options);
+    if (bathymetric) {
+      m[name + ".cbee"] = c.cbee_rms_m;
+      m[name + ".cbee_cells"] = c.cbee_cells;
+    }
+    m[name + ".cells"] = c.cells_3d;
+    m[name + ".grid_std_m"] = c.grid_std_mean_m;
+    std::vector<double> dist;
+    if (scene) {
+      dist.reserve(map.p_W.size());
+      for (const auto& p : map.p_W) {
+        const render::ClosestPoint cp = scene->Closest(p, 50.0);
+        dist.push_back(cp.valid ? cp.distance_m : 50.0);
+      }
+      const MapToTruth mt = EvaluateMapToTruth(map, [&, i = std::size_t{0}](const Eigen::Vector3d&) mutable {
+        return dist[i++];
+      });
+      m[name + ".map_to_truth_mean_m"] = mt.mean_m;
+      m[name + ".map_to_truth_median_m"] = mt.median_m;
+      m[name + ".map_to_truth_p95_m"] = mt.p95_m;
+    }
+    run.WriteText("est/" + name + "_map.ply", MapPly(map, scene ? &dist : nullptr, name + " map"));
+    if (std::find(streams->begin(), streams->end(), "est/" + name + "_map.ply") == streams->end())
+      streams->push_back("est/" + name + "_map.ply");
+  };
+  map_metrics("dr", est.dr_map);
+  map_metrics("slam", est.slam_map);
+}
+
+
+std::string MetricsToJson(const std::map<std::string, double>& metrics) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : metrics) j[k] = v;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace seatwin::scenarios
+
+namespace seatwin::scenarios {
+
+EstimatorOutputs RunSlamOnDataset(const fs::path& dataset_dir, const fs::path& out_dir,
+                                  const std::string& seatwin_version) {
+  // measurements and beliefs only
+  const sim::Dataset data = sim::LoadDataset(dataset_dir);
+  EstimatorConfig config;
+  config.pan_tilt = false;
+  for (const auto& p : data.pings)
+    if (p.sweep_index != data.pings.front().sweep_index) config.pan_tilt = true;
+  const EstimatorOutputs est = RunEstimators(data, config);
+  sim::RunDirectory run(out_dir);
+  sim::Manifest manifest;
+  manifest.seatwin_version = seatwin_version;
+  manifest.scenario_name = "slam of " + dataset_dir.filename().string();
+  WriteEstimates(run, est, &manifest.streams);
+  manifest.complete = true;
+  run.WriteText("manifest.json", sim::ManifestToJson(manifest));
+  run.Commit();
+  return est;
+}
+
+std::map<std::string, double> EvaluateRunDirectory(const fs::path& run_dir) {
+  const sim::Manifest manifest = sim::ManifestFromJson(sim::ReadFile(run_dir / "manifest.json"), (run_dir / "manifest.json").string());
+  if (!manifest.complete) throw sim::InputError(sim::FileLocation{(run_dir / "manifest.json").string()}, "complete", "true", "false");
+  const Scenario scenario = LoadScenarioFile(run_dir / "scenario.resolved.yaml");
+  // the true surface, rebuilt from the resolved scenario
+  const scenes::Scene scene = scenes::BuildWorld(scenario.world, scenario.random_seed, "", nullptr);
+  std::unique_ptr<render::RayScene> ray_scene;
+  if (!scene.objects.empty()) ray_scene = render::RayScene::Build(scene);
+  const auto truth = sim::TrajectoryFromTum(sim::ReadFile(run_dir / "truth/trajectory.tum"), "truth/trajectory.tum");
+  const EstimatorOutputs est = LoadEstimates(run_dir);
+  // keep the counters the run recorded (they need the submaps, which are not files)
+  std::map<std::string, double> metrics;
+  if (fs::exists(run_dir / "metrics.json")) {
+    const auto j = nlohmann::json::parse(sim::ReadFile(run_dir / "metrics.json"));
+    for (const auto& [k, v] : j.items())
+      if (v.is_number()) metrics[k] = v.get<double>();
+  }
+  const bool bathymetric = !(scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled);
+  // rewrite in place: evaluation files go through a scratch run directory, then are moved over
+  sim::RunDirectory scratch(run_dir.string() + ".eval");
+  std::vector<std::string> streams;
+  EvaluateEstimates(est, truth, ray_scene.get(), bathymetric, scratch, &streams, &metrics);
+  for (const auto& f : streams) fs::copy_file(scratch.Path(f), run_dir / f, fs::copy_options::overwrite_existing);
+  sim::WriteFile(run_dir / "metrics.json", MetricsToJson(metrics));
+  fs::remove_all(scratch.partial_dir());
+  return metrics;
+}
+
+}  // namespace seatwin::scenarios
