@@ -95,9 +95,12 @@ PortProjection FlatPort::ProjectInward(const Eigen::Vector3d& centre, const Eige
   double f = 0.0;
   int it = 0;
   // safeguarded Halley on F(s) (monotone, convex)
+  double radial_air = 0.0, radial_glass = 0.0;  // D·g_a, T·g_g at the last evaluation
   for (; it < 6; ++it) {
     const LayerTerm a = Layer(s, na), gl = Layer(s, ng), w = Layer(s, nw);
-    f = D * a.g + T * gl.g + W * w.g - rho;
+    radial_air = D * a.g;
+    radial_glass = T * gl.g;
+    f = radial_air + radial_glass + W * w.g - rho;
     if (f == 0.0) break;
     const double f1 = D * a.g1 + T * gl.g1 + W * w.g1;
     const double f2 = D * a.g2 + T * gl.g2 + W * w.g2;
@@ -110,17 +113,19 @@ PortProjection FlatPort::ProjectInward(const Eigen::Vector3d& centre, const Eige
     if (!(s_new >= lo && s_new <= hi)) s_new = 0.5 * (lo + hi);
     const double ds = s_new - s;
     s = s_new;
-    if (std::abs(ds) <= 1e-15 * s) {
+    // cubic convergence: after a Halley step below 1e-7 the error is below rounding; carry the radial
+    // offsets to the new s to first order (their error is then O(ds²))
+    if (std::abs(ds) <= 1e-7 * s && s_new != 0.5 * (lo + hi)) {
+      radial_air += D * a.g1 * ds;
+      radial_glass += T * gl.g1 * ds;
       ++it;
       break;
     }
   }
-  const LayerTerm a = Layer(s, na), gl = Layer(s, ng);
-  f = D * a.g + T * gl.g + W * Layer(s, nw).g - rho;
   // inside direction and the crossing of the outer interface
   const double sin_a = s / na;
   out.dir_inside = std::sqrt(1.0 - sin_a * sin_a) * n + sin_a * er;
-  out.outer_point = centre + (D + T) * n + (D * a.g + T * gl.g) * er;
+  out.outer_point = centre + (D + T) * n + (radial_air + radial_glass) * er;
   out.invariant = s;
   out.iterations = it;
   out.residual_m = std::abs(f);

@@ -14,6 +14,7 @@
 #include "sensors/laser/cone_study.h"
 #include "sensors/laser/laser_image.h"
 #include "sensors/laser/laser_io.h"
+#include "sensors/laser/laser_scan.h"
 #include "render/ray_scene.h"
 #include "sim/error.h"
 #include "tools/seatwin/command.h"
@@ -160,6 +161,7 @@ void RunConeStudyCommand(const std::string& out_dir) {
 }
 
 int RunLaserBench(bool json, bool quick);
+void RunLaserScanDemo(const std::string& out_dir, int lines, bool noise, const std::string& method);
 
 }  // namespace
 
@@ -169,6 +171,18 @@ void RegisterLaserCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx) 
   auto out = std::make_shared<std::string>("cone-study");
   study->add_option("--out", *out, "output directory (CSV, PNG, cone_study.json)");
   study->callback([out]() { RunConeStudyCommand(*out); });
+
+  auto* demo = app.add_subcommand("laser-scan", "Scan a flat tank wall with a ball in front: PLY cloud with truth "
+                                               "columns, first images as EXR and PNG");
+  auto demo_out = std::make_shared<std::string>("laser-scan");
+  auto demo_lines = std::make_shared<int>(64);
+  auto demo_noise = std::make_shared<bool>(false);
+  auto demo_method = std::make_shared<std::string>("cone");
+  demo->add_option("--out", *demo_out, "output directory");
+  demo->add_option("--lines", *demo_lines, "number of mirror steps over the default scan range")->check(CLI::Range(2, 100000));
+  demo->add_flag("--noise", *demo_noise, "speckle, shot and read noise on");
+  demo->add_option("--method", *demo_method, "triangulation: cone, plane or ray")->check(CLI::IsMember({"cone", "plane", "ray"}));
+  demo->callback([=]() { RunLaserScanDemo(*demo_out, *demo_lines, *demo_noise, *demo_method); });
 
   auto* lb = bench.add_subcommand("laser", "Laser scanner: triangulation models, forward projection, image formation");
   auto json = std::make_shared<bool>(false);
@@ -185,6 +199,13 @@ namespace {
 
 double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// cpu time of the calling thread: the single-thread timings are immune to other processes' load
+double ThreadCpu() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
 // a 10 m × 10 m wall at z = z_m in front of the scanner (C = W)
@@ -208,11 +229,77 @@ double LoadAverage() {
   return l;
 }
 
+// the least thread-cpu time of `reps` runs of f (the usual guard against interference)
+template <class F>
+double MinCpu(int reps, F&& f) {
+  double best = 1e300;
+  for (int r = 0; r < reps; ++r) {
+    const double c0 = ThreadCpu();
+    f();
+    best = std::min(best, ThreadCpu() - c0);
+  }
+  return best;
+}
+
 struct LitPixel {
   int sheet = 0;
   Eigen::Vector2d uv;
   Eigen::Vector3d truth;
 };
+
+void RunLaserScanDemo(const std::string& out_dir, int lines, bool noise, const std::string& method) {
+  fs::create_directories(out_dir);
+  LaserScannerConfig config;
+  config.imaging.noise = noise;
+  config.triangulation.method = method;
+  config.scan.step_stride = std::max(1, (config.scan.step_end - config.scan.step_begin) / (lines - 1));
+  config.Validate();
+  const LaserScannerOptics o = BuildOptics(config);
+  scenes::Scene world = WallScene(1.0);
+  // a ball in front of the wall (icosphere-free: a latitude–longitude mesh)
+  scenes::SceneObject ball;
+  ball.name = "ball";
+  const int nu = 48, nv = 24;
+  const Eigen::Vector3f c(0.05f, 0.05f, 0.8f);
+  const float r = 0.08f;
+  for (int j = 0; j <= nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const float th = 3.14159265f * j / nv, ph = 2.0f * 3.14159265f * i / nu;
+      ball.mesh.vertices.push_back(c + r * Eigen::Vector3f(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
+    }
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const int a = j * nu + i, b = j * nu + (i + 1) % nu, cc = a + nu, d = b + nu;
+      ball.mesh.triangles.push_back({a, cc, b});
+      ball.mesh.triangles.push_back({b, cc, d});
+    }
+  world.objects.push_back(ball);
+  const std::unique_ptr<render::RayScene> scene = render::RayScene::Build(world);
+  const std::vector<StepSheet> sheets = CalibrateScan(config, o);
+  ScanOptions options;
+  options.keep_images = 2;
+  const ScanResult scan = RunScan(config, o, sheets, *scene, [](double) { return Eigen::Isometry3d::Identity(); }, options);
+  const fs::path dir(out_dir);
+  Check(WriteScanPly((dir / "scan.ply").string(), scan));
+  const float white = static_cast<float>(std::pow(2.0, config.imaging.adc_bits) - 1.0);
+  for (size_t k = 0; k < scan.images.size(); ++k) {
+    const LaserImage& im = scan.images[k].image;
+    const std::string stem = "laser_image_" + std::to_string(k);
+    Check(WriteExr((dir / (stem + ".exr")).string(), im.width, im.height, 1, im.dn.data()));
+    Check(WritePng((dir / (stem + ".png")).string(), im.width, im.height, 1, im.dn.data(), white));
+  }
+  double err = 0.0, col = 0.0;
+  int n = 0;
+  for (const ScanPoint& p : scan.points)
+    if (std::isfinite(p.column_error_px)) {
+      err += (p.p_W - p.truth_W).norm();
+      col += std::abs(p.column_error_px);
+      ++n;
+    }
+  std::printf("%d lines, %zu points (%d rows missed), mean |p - truth| %.4f mm, mean |column error| %.4f px -> %s\n",
+              scan.lines, scan.points.size(), scan.rows_missed, n ? err / n * 1e3 : 0.0, n ? col / n : 0.0,
+              (dir / "scan.ply").string().c_str());
+}
 
 int RunLaserBench(bool json, bool quick) {
   const LaserScannerConfig config;
@@ -225,9 +312,9 @@ int RunLaserBench(bool json, bool quick) {
                                .points_per_ray = config.triangulation.fit_points_per_ray,
                                .first_m = config.triangulation.fit_first_m,
                                .spacing_m = config.triangulation.fit_spacing_m};
-  auto t0 = std::chrono::steady_clock::now();
+  double c0 = ThreadCpu();
   for (int k = 0; k < steps; ++k) sheets.push_back(CalibrateStep(o.projector, -1300.0 + 2600.0 * k / (steps - 1), sampling));
-  const double calib_s = Seconds(t0) / steps;
+  const double calib_s = (ThreadCpu() - c0) / steps;
 
   // the detected pixels: the stripe of each step on the wall, ~1 px apart along the stripe
   std::vector<LitPixel> pixels;
@@ -246,28 +333,26 @@ int RunLaserBench(bool json, bool quick) {
   const size_t P = pixels.size();
   // camera water rays, shared by the three models
   std::vector<Ray3> rays(P);
-  t0 = std::chrono::steady_clock::now();
-  for (size_t i = 0; i < P; ++i) rays[i] = o.camera.PixelToWaterRay(pixels[i].uv).water;
-  const double camray_s = Seconds(t0);
+  const double camray_s = MinCpu(3, [&] {
+    for (size_t i = 0; i < P; ++i) rays[i] = o.camera.PixelToWaterRay(pixels[i].uv).water;
+  });
 
   // the three triangulation models on the same rays
   std::vector<Triangulation> tr_ray(P), tr_cone(P), tr_plane(P);
   long evals = 0;
-  t0 = std::chrono::steady_clock::now();
-  for (size_t i = 0; i < P; ++i) {
-    tr_ray[i] = TriangulateRayModel(o.projector, sheets[pixels[i].sheet].mirror, rays[i], 1e-9);
-    evals += tr_ray[i].evaluations;
-  }
-  const double ray_s = Seconds(t0);
-  const int reps = 20;
-  t0 = std::chrono::steady_clock::now();
-  for (int r = 0; r < reps; ++r)
+  const double ray_s = MinCpu(3, [&] {
+    evals = 0;
+    for (size_t i = 0; i < P; ++i) {
+      tr_ray[i] = TriangulateRayModel(o.projector, sheets[pixels[i].sheet].mirror, rays[i], 1e-9);
+      evals += tr_ray[i].evaluations;
+    }
+  });
+  const double cone_s = MinCpu(10, [&] {
     for (size_t i = 0; i < P; ++i) tr_cone[i] = TriangulateCone(sheets[pixels[i].sheet], rays[i]);
-  const double cone_s = Seconds(t0) / reps;
-  t0 = std::chrono::steady_clock::now();
-  for (int r = 0; r < reps; ++r)
+  });
+  const double plane_s = MinCpu(10, [&] {
     for (size_t i = 0; i < P; ++i) tr_plane[i] = TriangulatePlane(sheets[pixels[i].sheet], rays[i]);
-  const double plane_s = Seconds(t0) / reps;
+  });
   double cone_diff = 0.0, plane_diff = 0.0, ray_truth = 0.0, cone_truth_max = 0.0;
   size_t valid = 0;
   for (size_t i = 0; i < P; ++i) {
@@ -282,7 +367,7 @@ int RunLaserBench(bool json, bool quick) {
   // a full-resolution scan (~5 M pixels): pixel → water ray → cone on 2 threads
   const size_t full = quick ? 500000 : 4096ull * 1200ull;
   std::vector<double> sink(2, 0.0), cpu(2, 0.0);
-  t0 = std::chrono::steady_clock::now();
+  auto t0 = std::chrono::steady_clock::now();
   {
     std::vector<std::thread> pool;
     for (int th = 0; th < 2; ++th)
@@ -310,20 +395,31 @@ int RunLaserBench(bool json, bool quick) {
   long gn_it = 0;
   double rt_max_px = 0.0, gn_vs_halley_px = 0.0;
   std::vector<Eigen::Vector2d> uv_h(F), uv_g(F);
-  t0 = std::chrono::steady_clock::now();
-  for (size_t i = 0; i < F; ++i) {
-    const CameraProjection pr = o.camera.Project(pixels[i].truth);
-    uv_h[i] = pr.uv_px;
-    halley_max_it = std::max(halley_max_it, pr.iterations);
-  }
-  const double halley_s = Seconds(t0);
-  t0 = std::chrono::steady_clock::now();
-  for (size_t i = 0; i < F; ++i) {
-    const CameraProjection pr = o.camera.ProjectGaussNewton(pixels[i].truth);
-    uv_g[i] = pr.uv_px;
-    gn_it += pr.iterations;
-  }
-  const double gn_s = Seconds(t0);
+  const double halley_s = MinCpu(3, [&] {
+    for (size_t i = 0; i < F; ++i) {
+      const CameraProjection pr = o.camera.Project(pixels[i].truth);
+      uv_h[i] = pr.uv_px;
+      halley_max_it = std::max(halley_max_it, pr.iterations);
+    }
+  });
+  const double gn_s = MinCpu(3, [&] {
+    gn_it = 0;
+    for (size_t i = 0; i < F; ++i) {
+      const CameraProjection pr = o.camera.ProjectGaussNewton(pixels[i].truth);
+      uv_g[i] = pr.uv_px;
+      gn_it += pr.iterations;
+    }
+  });
+  // the port solve alone (without the pinhole), the part the two methods differ in
+  double sink_port = 0.0;
+  const FlatPort& port = o.camera.port();
+  const double port_halley_s = MinCpu(3, [&] {
+    for (size_t i = 0; i < F; ++i) sink_port += port.ProjectInward(Eigen::Vector3d::Zero(), pixels[i].truth).invariant;
+  });
+  const double port_gn_s = MinCpu(3, [&] {
+    for (size_t i = 0; i < F; ++i)
+      sink_port += port.ProjectInwardGaussNewton(Eigen::Vector3d::Zero(), pixels[i].truth).invariant;
+  });
   for (size_t i = 0; i < F; ++i) {
     // pixel → water ray → point on the wall → pixel
     double t = 0.0;
@@ -368,8 +464,10 @@ int RunLaserBench(bool json, bool quick) {
   j["full_scan_cone_s_2t"] = full_s;
   j["full_scan_cone_thread_cpu_s"] = std::max(cpu[0], cpu[1]);
   j["load_average_1min"] = LoadAverage();
+  j["timing"] = "single-thread figures: least thread CPU time of 3-10 repeats; full scan in wall time (and its per-thread CPU time)";
   j["full_scan_ray_s_2t_estimate"] = full * (ray_s + camray_s) / P / 2.0;
   j["fwdproj_speedup_vs_gn"] = gn_s / halley_s;
+  j["fwdproj_port_only_speedup_vs_gn"] = port_gn_s / port_halley_s;
   j["fwdproj_halley_max_iterations"] = halley_max_it;
   j["fwdproj_gn_mean_iterations"] = static_cast<double>(gn_it) / F;
   j["fwdproj_roundtrip_max_px"] = rt_max_px;
