@@ -3,5 +3,8 @@
 seatwin_add_module(render
   SOURCES
     embree_ray_scene.cpp
+    preview.cpp
+    image_io.cpp
+    ray_bench.cpp
   PUBLIC_LIBS seatwin::scenes seatwin::sim Eigen3::Eigen
-  PRIVATE_LIBS embree)
+  PRIVATE_LIBS embree OpenEXR::OpenEXR PkgConfig::OIIO)

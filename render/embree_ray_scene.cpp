@@ -24,7 +24,7 @@ namespace seatwin::render {
 namespace {
 
 constexpr unsigned kInvalidId = RTC_INVALID_GEOMETRY_ID;
-constexpr int kStreamSize = 256;
+constexpr int kStreamSize = 64;  // rays per group: traced together, then refined together (index prefetch)
 
 // errors reported by the device callback; before `built` they become an InputError, after it an abort
 struct ErrorState {
@@ -162,13 +162,13 @@ class EmbreeRayScene final : public RayScene {
     rtcSetSceneFlags(rtc_, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT);
     rtcSetSceneBuildQuality(rtc_, RTC_BUILD_QUALITY_MEDIUM);
     // one geometry per non-empty object, geomID = object id, sharing the object's arrays
-    material_of_object_.resize(scene_.objects.size());
+    geoms_.resize(scene_.objects.size());
     for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
       scenes::TriangleMesh& mesh = scene_.objects[i].mesh;
-      material_of_object_[i] = scene_.objects[i].material_id;
-      if (mesh.triangles.empty()) continue;
       // embree reads the last vertex with a 16-byte load: keep one spare element allocated
       mesh.vertices.reserve(mesh.vertices.size() + 1);
+      geoms_[i] = GeomView{mesh.vertices.data(), mesh.triangles.data(), scene_.objects[i].material_id};
+      if (mesh.triangles.empty()) continue;
       RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
       rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.vertices.data(), 0,
                                  sizeof(Eigen::Vector3f), mesh.vertices.size());
@@ -199,7 +199,10 @@ class EmbreeRayScene final : public RayScene {
     RTCRayHit rh;
     FillRayHit(ray, &rh);
     rtcIntersect1(rtc_, &context, &rh);
-    return MakeHit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID);
+    Hit hit;
+    const float ng[3] = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+    MakeHit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, ng, &hit);
+    return hit;
   }
 
   bool Occluded(const Ray& ray) const override {
@@ -216,43 +219,49 @@ class EmbreeRayScene final : public RayScene {
     SEATWIN_DEMAND(hits.size() == rays.size());
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    context.flags = options.coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    switch (ResolveKernel(options)) {
-      case BatchKernel::kSingle:
-      case BatchKernel::kAuto:
-        for (std::size_t i = 0; i < rays.size(); ++i) {
-          RTCRayHit rh;
-          FillRayHit(rays[i], &rh);
-          rtcIntersect1(rtc_, &context, &rh);
-          hits[i] = MakeHit(rays[i], rh.ray.tfar, rh.hit.geomID, rh.hit.primID);
-        }
-        break;
-      case BatchKernel::kStream: {
-        RTCRayHit stream[kStreamSize];
-        for (std::size_t begin = 0; begin < rays.size(); begin += kStreamSize) {
-          const std::size_t n = std::min<std::size_t>(kStreamSize, rays.size() - begin);
-          for (std::size_t k = 0; k < n; ++k) FillRayHit(rays[begin + k], &stream[k]);
+    const BatchKernel kernel = ResolveKernel(options);
+    context.flags = options.coherent || kernel == BatchKernel::kPacket16 ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+                                                                        : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    // groups of 256 rays: trace them all, then refine them all (so the index-buffer loads of the
+    // refinement can be prefetched together instead of missing the cache one after another)
+    GroupHits group;
+    for (std::size_t begin = 0; begin < rays.size(); begin += kStreamSize) {
+      const std::size_t n = std::min<std::size_t>(kStreamSize, rays.size() - begin);
+      const std::span<const Ray> g = rays.subspan(begin, n);
+      switch (kernel) {
+        case BatchKernel::kAuto:
+        case BatchKernel::kSingle:
+          for (std::size_t k = 0; k < n; ++k) {
+            RTCRayHit rh;
+            FillRayHit(g[k], &rh);
+            rtcIntersect1(rtc_, &context, &rh);
+            group.Set(k, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+          }
+          break;
+        case BatchKernel::kStream: {
+          RTCRayHit stream[kStreamSize];
+          for (std::size_t k = 0; k < n; ++k) FillRayHit(g[k], &stream[k]);
           rtcIntersect1M(rtc_, &context, stream, static_cast<unsigned>(n), sizeof(RTCRayHit));
           for (std::size_t k = 0; k < n; ++k)
-            hits[begin + k] =
-                MakeHit(rays[begin + k], stream[k].ray.tfar, stream[k].hit.geomID, stream[k].hit.primID);
+            group.Set(k, stream[k].ray.tfar, stream[k].hit.geomID, stream[k].hit.primID, stream[k].hit.Ng_x,
+                      stream[k].hit.Ng_y, stream[k].hit.Ng_z);
+          break;
         }
-        break;
-      }
-      case BatchKernel::kPacket16: {
-        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        RTCRayHit16 packet;
-        alignas(64) int valid[16];
-        for (std::size_t begin = 0; begin < rays.size(); begin += 16) {
-          LoadPacket16(rays, begin, &packet, valid);
-          rtcIntersect16(valid, rtc_, &context, &packet);
-          const std::size_t n = std::min<std::size_t>(16, rays.size() - begin);
-          for (std::size_t k = 0; k < n; ++k)
-            hits[begin + k] =
-                MakeHit(rays[begin + k], packet.ray.tfar[k], packet.hit.geomID[k], packet.hit.primID[k]);
+        case BatchKernel::kPacket16: {
+          RTCRayHit16 packet;
+          alignas(64) int valid[16];
+          for (std::size_t p = 0; p < n; p += 16) {
+            LoadPacket16(g, p, &packet, valid);
+            rtcIntersect16(valid, rtc_, &context, &packet);
+            const std::size_t m = std::min<std::size_t>(16, n - p);
+            for (std::size_t k = 0; k < m; ++k)
+              group.Set(p + k, packet.ray.tfar[k], packet.hit.geomID[k], packet.hit.primID[k], packet.hit.Ng_x[k],
+                        packet.hit.Ng_y[k], packet.hit.Ng_z[k]);
+          }
+          break;
         }
-        break;
       }
+      FinishGroup(g, group, hits.subspan(begin, n));
     }
   }
 
@@ -283,53 +292,35 @@ class EmbreeRayScene final : public RayScene {
   const scenes::Scene& scene() const override { return scene_; }
   std::size_t triangle_count() const override { return triangle_count_; }
 
-  // raw baselines (embree_raw.h): the same rays with direct calls and no post-processing
-  void Raw(std::span<const Ray> rays, RawKernel kernel, std::span<float> tfar) const {
-    SEATWIN_DEMAND(tfar.size() == rays.size());
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    switch (kernel) {
-      case RawKernel::kIntersect1Loop:
-        for (std::size_t i = 0; i < rays.size(); ++i) {
-          RTCRayHit rh;
-          FillRayHit(rays[i], &rh);
-          rtcIntersect1(rtc_, &context, &rh);
-          tfar[i] = rh.hit.geomID == kInvalidId ? std::numeric_limits<float>::infinity() : rh.ray.tfar;
-        }
-        break;
-      case RawKernel::kIntersect1M:
-      case RawKernel::kIntersect1MCoherent: {
-        context.flags = kernel == RawKernel::kIntersect1MCoherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
-                                                                  : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-        RTCRayHit stream[kStreamSize];
-        for (std::size_t begin = 0; begin < rays.size(); begin += kStreamSize) {
-          const std::size_t n = std::min<std::size_t>(kStreamSize, rays.size() - begin);
-          for (std::size_t k = 0; k < n; ++k) FillRayHit(rays[begin + k], &stream[k]);
-          rtcIntersect1M(rtc_, &context, stream, static_cast<unsigned>(n), sizeof(RTCRayHit));
-          for (std::size_t k = 0; k < n; ++k)
-            tfar[begin + k] = stream[k].hit.geomID == kInvalidId ? std::numeric_limits<float>::infinity()
-                                                                 : stream[k].ray.tfar;
-        }
-        break;
-      }
-      case RawKernel::kIntersect16: {
-        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        RTCRayHit16 packet;
-        alignas(64) int valid[16];
-        for (std::size_t begin = 0; begin < rays.size(); begin += 16) {
-          LoadPacket16(rays, begin, &packet, valid);
-          rtcIntersect16(valid, rtc_, &context, &packet);
-          const std::size_t n = std::min<std::size_t>(16, rays.size() - begin);
-          for (std::size_t k = 0; k < n; ++k)
-            tfar[begin + k] = packet.hit.geomID[k] == kInvalidId ? std::numeric_limits<float>::infinity()
-                                                                 : packet.ray.tfar[k];
-        }
-        break;
-      }
-    }
-  }
+  // raw baselines (embree_raw.h): the same rays with direct calls into an Embree record array
+  void Raw(std::span<const Ray> rays, RawKernel kernel, RawHits::Impl* out) const;
 
  private:
+  // embree's answers for one group of rays, before refinement
+  struct GroupHits {
+    float tfar[kStreamSize];
+    unsigned geom[kStreamSize];
+    unsigned prim[kStreamSize];
+    float ng[kStreamSize][3];
+    void Set(std::size_t k, float t, unsigned g, unsigned p, float nx, float ny, float nz) {
+      tfar[k] = t;
+      geom[k] = g;
+      prim[k] = p;
+      ng[k][0] = nx;
+      ng[k][1] = ny;
+      ng[k][2] = nz;
+    }
+  };
+
+  // prefetch every hit triangle's indices, then refine each hit
+  void FinishGroup(std::span<const Ray> rays, const GroupHits& group, std::span<Hit> hits) const {
+    const std::size_t n = rays.size();
+    for (std::size_t k = 0; k < n; ++k)
+      if (group.geom[k] != kInvalidId) __builtin_prefetch(geoms_[group.geom[k]].triangles + group.prim[k]);
+    for (std::size_t k = 0; k < n; ++k)
+      MakeHit(rays[k], group.tfar[k], group.geom[k], group.prim[k], group.ng[k], &hits[k]);
+  }
+
   struct ClosestQuery {
     const EmbreeRayScene* self;
     Eigen::Vector3d p_W;
@@ -342,11 +333,11 @@ class EmbreeRayScene final : public RayScene {
   // the closest point on one candidate triangle, in double; shrinks the search sphere when closer
   static bool ClosestCallback(RTCPointQueryFunctionArguments* args) {
     auto* query = static_cast<ClosestQuery*>(args->userPtr);
-    const scenes::TriangleMesh& mesh = query->self->scene_.objects[args->geomID].mesh;
-    const Eigen::Vector3i& tri = mesh.triangles[args->primID];
-    const Eigen::Vector3d c = ClosestPointOnTriangle(query->p_W, mesh.vertices[tri.x()].cast<double>(),
-                                                     mesh.vertices[tri.y()].cast<double>(),
-                                                     mesh.vertices[tri.z()].cast<double>());
+    const GeomView& g = query->self->geoms_[args->geomID];
+    const Eigen::Vector3i& tri = g.triangles[args->primID];
+    const Eigen::Vector3d c = ClosestPointOnTriangle(query->p_W, g.vertices[tri.x()].cast<double>(),
+                                                     g.vertices[tri.y()].cast<double>(),
+                                                     g.vertices[tri.z()].cast<double>());
     const double d = (c - query->p_W).norm();
     if (d >= query->best_distance_m) return false;
     query->best_distance_m = d;
@@ -361,32 +352,30 @@ class EmbreeRayScene final : public RayScene {
     return false;
   }
 
-  // a hit record from embree's (tfar, geomID, primID), refined in double against the triangle
-  Hit MakeHit(const Ray& ray, float tfar, unsigned geom_id, unsigned prim_id) const {
-    Hit hit;
-    if (geom_id == kInvalidId) return hit;
-    const scenes::TriangleMesh& mesh = scene_.objects[geom_id].mesh;
-    const Eigen::Vector3i& tri = mesh.triangles[prim_id];
-    const Eigen::Vector3d a = mesh.vertices[tri.x()].cast<double>();
-    const Eigen::Vector3d b = mesh.vertices[tri.y()].cast<double>();
-    const Eigen::Vector3d c = mesh.vertices[tri.z()].cast<double>();
-    double t = tfar;
-    Eigen::Vector3d n;
-    if (!RayPlaneDistance(ray.origin_W, ray.dir_W, a, b, c, &t, &n)) {
-      // grazing or degenerate: keep embree's float distance and a best-effort normal
-      t = tfar;
-      n = (b - a).cross(c - a);
-      n = n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d(-ray.dir_W);
+  // the hit record of embree's (tfar, geomID, primID, Ng), refined in double: the distance to the plane
+  // through the triangle's first vertex a with normal Ng, t = ((a − o)·Ng) / (d·Ng); the unit normal is Ng
+  // normalised and turned towards the ray origin
+  void MakeHit(const Ray& ray, float tfar, unsigned geom_id, unsigned prim_id, const float* ng, Hit* hit) const {
+    if (geom_id == kInvalidId) {
+      hit->valid = false;
+      return;
     }
-    if (n.dot(ray.dir_W) > 0.0) n = -n;
-    hit.valid = true;
-    hit.distance_m = t;
-    hit.point_W = ray.origin_W + t * ray.dir_W;
-    hit.normal_W = n;
-    hit.object_id = static_cast<int>(geom_id);
-    hit.material_id = material_of_object_[geom_id];
-    hit.primitive_id = static_cast<int>(prim_id);
-    return hit;
+    const GeomView& g = geoms_[geom_id];
+    const Eigen::Vector3d a = g.vertices[g.triangles[prim_id].x()].cast<double>();
+    const Eigen::Vector3d n(ng[0], ng[1], ng[2]);
+    const double nn = n.squaredNorm();
+    const double dn = ray.dir_W.dot(n);
+    double t = tfar;
+    // grazing (|d·n̂| ≤ 1e-9) or degenerate: keep embree's float distance
+    if (nn > 0.0 && dn * dn > 1e-18 * nn) t = (a - ray.origin_W).dot(n) / dn;
+    const double scale = nn > 0.0 ? (dn > 0.0 ? -1.0 : 1.0) / std::sqrt(nn) : 0.0;
+    hit->valid = true;
+    hit->distance_m = t;
+    hit->point_W = ray.origin_W + t * ray.dir_W;
+    hit->normal_W = nn > 0.0 ? Eigen::Vector3d(scale * n) : Eigen::Vector3d(-ray.dir_W);
+    hit->object_id = static_cast<int>(geom_id);
+    hit->material_id = g.material_id;
+    hit->primitive_id = static_cast<int>(prim_id);
   }
 
   void ThrowIfError(const std::string& during) {
@@ -394,11 +383,18 @@ class EmbreeRayScene final : public RayScene {
     if (errors_.any) throw sim::InputError(SceneLocation(), errors_.first_message + " (while " + during + ")");
   }
 
+  // per object: the arrays Embree traces and the material, one load away from a hit's geomID
+  struct GeomView {
+    const Eigen::Vector3f* vertices;
+    const Eigen::Vector3i* triangles;
+    int material_id;
+  };
+
   scenes::Scene scene_;
+  std::vector<GeomView> geoms_;
   ErrorState errors_;
   RTCDevice device_ = nullptr;
   RTCScene rtc_ = nullptr;
-  std::vector<int> material_of_object_;
   std::size_t triangle_count_ = 0;
 };
 
@@ -410,11 +406,69 @@ std::unique_ptr<RayScene> RayScene::Build(scenes::Scene&& scene) {
   return std::make_unique<EmbreeRayScene>(std::move(scene));
 }
 
-void RawIntersect(const RayScene& scene, std::span<const Ray> rays, RawKernel kernel,
-                  std::span<float> tfar_out) {
+struct RawHits::Impl {
+  RawKernel kernel = RawKernel::kIntersect1Loop;
+  std::vector<RTCRayHit> records;    // kIntersect1Loop, kIntersect1M*
+  std::vector<RTCRayHit16> packets;  // kIntersect16 (64-byte aligned by the allocator)
+};
+
+RawHits::RawHits() : impl(std::make_unique<Impl>()) {}
+RawHits::~RawHits() = default;
+
+float RawHits::distance(std::size_t i) const {
+  if (impl->kernel == RawKernel::kIntersect16) {
+    const RTCRayHit16& p = impl->packets[i / 16];
+    return p.hit.geomID[i % 16] == kInvalidId ? std::numeric_limits<float>::infinity() : p.ray.tfar[i % 16];
+  }
+  const RTCRayHit& r = impl->records[i];
+  return r.hit.geomID == kInvalidId ? std::numeric_limits<float>::infinity() : r.ray.tfar;
+}
+
+void EmbreeRayScene::Raw(std::span<const Ray> rays, RawKernel kernel, RawHits::Impl* out) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  out->kernel = kernel;
+  const std::size_t n = rays.size();
+  switch (kernel) {
+    case RawKernel::kIntersect1Loop:
+      out->records.resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        FillRayHit(rays[i], &out->records[i]);
+        rtcIntersect1(rtc_, &context, &out->records[i]);
+      }
+      break;
+    case RawKernel::kIntersect1M:
+    case RawKernel::kIntersect1MCoherent:
+      context.flags = kernel == RawKernel::kIntersect1MCoherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+                                                                : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+      out->records.resize(n);
+      for (std::size_t i = 0; i < n; ++i) FillRayHit(rays[i], &out->records[i]);
+      rtcIntersect1M(rtc_, &context, out->records.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
+      break;
+    case RawKernel::kIntersect16: {
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      out->packets.resize((n + 15) / 16);
+      alignas(64) int valid[16];
+      for (std::size_t p = 0; p < out->packets.size(); ++p) {
+        LoadPacket16(rays, 16 * p, &out->packets[p], valid);
+        rtcIntersect16(valid, rtc_, &context, &out->packets[p]);
+      }
+      break;
+    }
+  }
+}
+
+void RawIntersect(const RayScene& scene, std::span<const Ray> rays, RawKernel kernel, RawHits* out) {
   const auto* embree = dynamic_cast<const EmbreeRayScene*>(&scene);
-  SEATWIN_DEMAND(embree != nullptr);
-  embree->Raw(rays, kernel, tfar_out);
+  SEATWIN_DEMAND(embree != nullptr && out != nullptr);
+  embree->Raw(rays, kernel, out->impl.get());
+}
+
+void RawIntersect(const RayScene& scene, std::span<const Ray> rays, RawKernel kernel, std::span<float> tfar_out) {
+  SEATWIN_DEMAND(tfar_out.size() == rays.size());
+  RawHits out;
+  RawIntersect(scene, rays, kernel, &out);
+  for (std::size_t i = 0; i < rays.size(); ++i) tfar_out[i] = out.distance(i);
 }
 
 RawKernel RawKernelOf(const BatchOptions& options) {

@@ -11,7 +11,7 @@ namespace seatwin::render {
 
 /// Distance t along the ray o + t·d to the plane of triangle (a, b, c), t = ((a − o)·n) / (d·n) with
 /// n = (b − a) × (c − a). Returns false (t untouched) when the ray is parallel to the plane within 1e-12
-/// relative, or the triangle is degenerate.
+/// relative (|d| = 1 assumed), or the triangle is degenerate.
 inline bool RayPlaneDistance(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
                              const Eigen::Vector3d& b, const Eigen::Vector3d& c, double* t,
                              Eigen::Vector3d* n_unit) {
@@ -19,7 +19,7 @@ inline bool RayPlaneDistance(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
   const double n_norm = n.norm();
   if (!(n_norm > 0.0)) return false;
   const double dn = d.dot(n);
-  if (std::abs(dn) <= 1e-12 * n_norm * d.norm()) return false;
+  if (std::abs(dn) <= 1e-12 * n_norm) return false;  // |d| = 1 by precondition
   *t = (a - o).dot(n) / dn;
   *n_unit = n / n_norm;
   return true;

@@ -10,14 +10,22 @@ namespace {
 // quintic fade 6t⁵ − 15t⁴ + 10t³ (C² continuous)
 inline double Fade(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
 
-// dot of the hashed unit gradient at lattice point (i, j) with the offset (dx, dy)
+// dot of the hashed gradient at lattice point (i, j) with the offset (dx, dy): one of 8 unit directions
+// (the axes and diagonals, Perlin's 2-D set), chosen by 3 hash bits, so no trigonometry per sample
 inline double GradDot(std::uint64_t seed, std::int64_t i, std::int64_t j, double dx, double dy) {
-  const std::uint64_t h =
-      sim::Mix64(seed ^ sim::Mix64(static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull ^
-                                   static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4Full));
-  // angle from the top 16 bits: 65536 evenly spaced unit gradients
-  const double a = static_cast<double>(h >> 48) * (6.283185307179586 / 65536.0);
-  return std::cos(a) * dx + std::sin(a) * dy;
+  const std::uint64_t h = sim::Mix64(seed ^ (static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull) ^
+                                     (static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4Full));
+  constexpr double s = 0.7071067811865476;
+  switch (h >> 61) {
+    case 0: return dx;
+    case 1: return -dx;
+    case 2: return dy;
+    case 3: return -dy;
+    case 4: return s * (dx + dy);
+    case 5: return s * (-dx + dy);
+    case 6: return s * (dx - dy);
+    default: return s * (-dx - dy);
+  }
 }
 
 std::uint64_t OctaveSeed(std::uint64_t seed, int k) { return sim::Mix64(seed + 0x632BE59BD9B4E019ull * (k + 1)); }

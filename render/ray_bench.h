@@ -1,0 +1,50 @@
+#pragma once
+/// @file
+/// Ray-throughput measurement behind `seatwin bench rays`: workloads (multibeam-like coherent fans and
+/// random rays) over a scene, and the timing of our query API against raw Embree calls on the very same
+/// rays in the same run (render/embree_raw.h). Threads are std::threads, their count passed explicitly;
+/// each thread traces a contiguous share of the rays.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "render/ray_scene.h"
+#include "scenes/scene.h"
+
+namespace seatwin::render {
+
+/// Multibeam-like fans: `pings` fans along a north-going track over the middle of the scene, each with
+/// `beams` beams across track over ±65° and `subrays` rays per beam spread ±0.75° along track (the
+/// multibeam engineer's 512 × 114 ≈ 58k rays per ping), from 10 m above the shallowest vertex, pointing down.
+std::vector<Ray> MakeFanRays(const scenes::Scene& scene, int pings, int beams, int subrays);
+
+/// `n` incoherent rays: origins uniform over the middle 90% of the scene's horizontal bounds, 0–10 m above
+/// its shallowest vertex; directions uniform over the downward cone within 78° of nadir. Seeded, fixed.
+std::vector<Ray> MakeRandomRays(const scenes::Scene& scene, std::size_t n, std::uint64_t seed);
+
+/// The throughput of one (rays, threads) case. Throughputs are rays / (thread CPU seconds / threads):
+/// the rate with `threads` cores to ourselves, robust to other processes sharing the machine (the wall-clock
+/// rates are given too). Ratios are of summed thread CPU times, API over raw.
+struct RayThroughput {
+  std::size_t rays = 0;
+  int threads = 1;
+  double hit_fraction = 0.0;
+  double api_batch_mrays_s = 0.0;   ///< IntersectBatch (kAuto kernel for `coherent`)
+  double raw_batch_mrays_s = 0.0;   ///< the raw Embree call IntersectBatch makes, same rays
+  double api_single_mrays_s = 0.0;  ///< Intersect per ray
+  double raw_single_mrays_s = 0.0;  ///< rtcIntersect1 per ray
+  double api_batch_wall_mrays_s = 0.0;  ///< IntersectBatch, wall clock
+  double raw_batch_wall_mrays_s = 0.0;  ///< raw batch, wall clock
+  double batch_ratio = 0.0;         ///< API time / raw time, batches
+  double single_ratio = 0.0;        ///< API time / raw time, single rays
+};
+
+/// Times API and raw tracing of `rays`, interleaved, best of `repeats` (≥ 1) each.
+RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool coherent, int threads, int repeats);
+
+/// Mrays/s (per CPU-second per thread) of IntersectBatch with one explicit kernel, best of `repeats`.
+double MeasureKernel(const RayScene& scene, std::span<const Ray> rays, BatchKernel kernel, bool coherent,
+                     int threads, int repeats);
+
+}  // namespace seatwin::render
