@@ -156,7 +156,7 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
   double va = 0.0, vu = 0.0;
   for (std::size_t j = 0; j < s.size(); ++j) {
     if (!use[j]) continue;
-    const double i2 = s[j].intensity * s[j].intensity / s[j].speckle_cells;
+    const double i2 = s[j].intensity * s[j].intensity * s[j].speckle_variance;
     va += i2 * (s[j].range_m - rbar_m) * (s[j].range_m - rbar_m);
     vu += i2 * (s[j].u_rad - ubar_m) * (s[j].u_rad - ubar_m);
   }
@@ -181,11 +181,12 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
     const double r_ref = p_wr / p_w;
     const double scale = std::sqrt(std::max(p_wrr / p_w - r_ref * r_ref, 0.0));
     if (scale > 1e-9) {
+      const double inv_scale = 1.0 / scale, inv_w_m = 1.0 / w_m;
       // moments of both weightings (speckled: the estimate; mean: its predicted variance) in one pass
       double mx[5] = {0, 0, 0, 0, 0}, mm[5] = {0, 0, 0, 0, 0}, gx[3] = {0, 0, 0}, gm[3] = {0, 0, 0};
       for (std::size_t j = 0; j < s.size(); ++j) {
         if (!phase_use[j]) continue;
-        const double x = (s[j].range_m - r_ref) / scale, x2 = x * x;
+        const double x = (s[j].range_m - r_ref) * inv_scale, x2 = x * x;
         const double pw[5] = {1.0, x, x2, x2 * x, x2 * x2};
         const double wm = s[j].intensity, wx = s[j].speckle * wm, u = s[j].u_rad;
         for (int q = 0; q < 5; ++q) {
@@ -206,15 +207,17 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
         // ∂r_p/∂w_j = −scale·[1 x* x*²]·H⁻¹·b_j·e_j / slope (delta method at the mean weights)
         const double xs = fm.root_x;
         const Eigen::RowVector3d g = -scale / fm.slope * Eigen::RowVector3d(1.0, xs, xs * xs) * fm.H_inv;
+        // (scalar code: Eigen temporaries here stall on store forwarding)
+        const double g0 = g(0), g1 = g(1), g2 = g(2);
+        const double t0 = fm.theta(0), t1 = fm.theta(1), t2 = fm.theta(2);
         for (std::size_t j = 0; j < s.size(); ++j) {
           if (!phase_use[j]) continue;
-          const double x = (s[j].range_m - r_ref) / scale;
-          const Eigen::Vector3d b(1.0, x, x * x);
-          const double e = s[j].u_rad - fm.theta.dot(b);
-          const double dj = g.dot(b) * e;
-          const double i2 = s[j].intensity * s[j].intensity / s[j].speckle_cells;
+          const double x = (s[j].range_m - r_ref) * inv_scale;
+          const double e = s[j].u_rad - (t0 + x * (t1 + x * t2));
+          const double dj = (g0 + x * (g1 + x * g2)) * e;
+          const double i2 = s[j].intensity * s[j].intensity * s[j].speckle_variance;
           vp += i2 * dj * dj;
-          cov += i2 * dj * (s[j].range_m - rbar_m) / w_m;
+          cov += i2 * dj * (s[j].range_m - rbar_m) * inv_w_m;
         }
       }
     }

@@ -36,7 +36,7 @@ struct Scatterer {
   double u_rad = 0.0;        ///< across-track arrival offset from the beam axis (rad)
   double intensity = 0.0;    ///< mean echo intensity I_j (linear, re 1 µPa²·s-equivalent)
   double speckle = 1.0;      ///< speckle factor X_j (1 when speckle is off)
-  double speckle_cells = 1.0;  ///< N_j, independent resolution cells in the patch: Var X_j = 1/N_j
+  double speckle_variance = 1.0;  ///< Var X_j = 1/N_j, N_j the independent range cells of the patch
 };
 
 /// Which estimator the beam reports.

@@ -17,14 +17,36 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kBeamsPerBlock = 8;
 
-// one acoustic path: the hit at its end, its length, one-way time and final direction
-struct Path {
-  bool valid = false;
-  double length_m = 0.0;
-  double time_s = 0.0;
-  Eigen::Vector3d dir_W = Eigen::Vector3d::UnitZ();
-  render::Hit hit;
+// the end of one acoustic path: its hit, length, one-way time and final direction
+struct PathView {
+  bool valid;
+  double length_m, time_s;
+  const Eigen::Vector3d* dir_W;
+  const render::Hit* hit;
 };
+
+// standard normal quantile (Acklam's rational approximation, relative error < 1.2e-9): one uniform per
+// normal and no trigonometry in the central 95 %
+double NormalQuantile(double p) {
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+                                 1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
+                                 6.680131188771972e+01,  -1.328068155288572e+01};
+  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
+                                 -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
+  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
+                                 3.754408661907416e+00};
+  constexpr double lo = 0.02425;
+  if (p < lo) {
+    const double q = std::sqrt(-2.0 * std::log(p));
+    return (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+           ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+  }
+  if (p > 1.0 - lo) return -NormalQuantile(1.0 - p);
+  const double q = p - 0.5, r = q * q;
+  return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+}
 
 Eigen::Vector3d BeamDirection(double beta, double v) {
   return Eigen::Vector3d(std::sin(v), std::cos(v) * std::sin(beta), std::cos(v) * std::cos(beta));
@@ -46,7 +68,8 @@ struct MbesModel::PingContext {
 struct MbesModel::Scratch {
   std::vector<render::Ray> rays, seg_rays;
   std::vector<render::Hit> hits;
-  std::vector<Path> paths;
+  std::vector<render::Hit> final_hits;           // the hit ending each path
+  std::vector<double> path_length, path_time;  // layered water only (else from the hit)
   std::vector<int> active, layer;
   std::vector<Eigen::Vector3d> pos, dir;
   std::vector<double> remaining;
@@ -132,23 +155,16 @@ void MbesModel::LaunchRays(const Eigen::Isometry3d& X_WS, std::vector<render::Ra
 
 void MbesModel::TracePaths(const render::RayScene& scene, Scratch* sc) const {
   const std::size_t n = sc->rays.size();
-  sc->paths.assign(n, Path{});
-  sc->hits.resize(n);
-  // homogeneous water: one straight query per ray
+  sc->final_hits.resize(n);
+  // homogeneous water: one straight query per ray, the hits are the path ends
   if (profile_.homogeneous()) {
-    scene.IntersectBatch(sc->rays, sc->hits);
+    scene.IntersectBatch(sc->rays, sc->final_hits);
     sc->rays_traced += n;
-    const double c = profile_.LayerSpeed(0);
-    for (std::size_t j = 0; j < n; ++j) {
-      Path& p = sc->paths[j];
-      p.valid = sc->hits[j].valid;
-      p.length_m = sc->hits[j].distance_m;
-      p.time_s = p.length_m / c;
-      p.dir_W = sc->rays[j].dir_W;
-      p.hit = sc->hits[j];
-    }
     return;
   }
+  for (render::Hit& h : sc->final_hits) h.valid = false;
+  sc->path_length.assign(n, 0.0);
+  sc->path_time.assign(n, 0.0);
   // layered water: one query per layer segment for the rays still travelling
   sc->active.resize(n);
   sc->layer.resize(n);
@@ -182,24 +198,21 @@ void MbesModel::TracePaths(const render::RayScene& scene, Scratch* sc) const {
     std::size_t kept = 0;
     for (std::size_t k = 0; k < m; ++k) {
       const int j = sc->active[k];
-      Path& p = sc->paths[static_cast<std::size_t>(j)];
       const double c = profile_.LayerSpeed(sc->layer[j]);
       const render::Hit& h = sc->hits[k];
       if (h.valid) {
         // the segment ends on the scene
-        p.valid = true;
-        p.length_m += h.distance_m;
-        p.time_s += h.distance_m / c;
-        p.dir_W = sc->dir[j];
-        p.hit = h;
+        sc->final_hits[j] = h;
+        sc->path_length[j] += h.distance_m;
+        sc->path_time[j] += h.distance_m / c;
         continue;
       }
       // no hit: advance to the boundary and refract, unless the path budget is spent
       const double s = sc->seg_rays[k].t_max_m;
       if (!std::isfinite(s) || s >= sc->remaining[j]) continue;
       sc->pos[j] += sc->dir[j] * s;
-      p.length_m += s;
-      p.time_s += s / c;
+      sc->path_length[j] += s;
+      sc->path_time[j] += s / c;
       sc->remaining[j] -= s;
       const int next = sc->dir[j].z() > 0.0 ? sc->layer[j] + 1 : sc->layer[j] - 1;
       const Eigen::Vector3d d = SoundSpeedProfile::Refract(sc->dir[j], c, profile_.LayerSpeed(next));
@@ -227,6 +240,13 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
                                     0.0, max_path_m_};
       }
   TracePaths(scene, sc);
+  const bool bent = !profile_.homogeneous();
+  const double inv_c0 = 1.0 / profile_.LayerSpeed(0);
+  auto path = [&](std::size_t j) {
+    const render::Hit& h = sc->final_hits[j];
+    if (bent) return PathView{h.valid, sc->path_length[j], sc->path_time[j], &sc->dir[j], &h};
+    return PathView{h.valid, h.distance_m, h.distance_m * inv_c0, &sc->rays[j].dir_W, &h};
+  };
   // the beam axes, straight, for truth
   std::vector<render::Ray> axis(nb);
   std::vector<render::Hit> axis_hit(nb);
@@ -255,15 +275,15 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
     double range = 0.0, sigma_r = 0.0, sigma_a = 0.0, level_db = 0.0;
     if (level0) {
       // level 0: the axis path with Gaussian range noise
-      const Path& p = sc->paths[b];
+      const PathView p = path(b);
       const double n0 = rng.Normal();
       const double r = ca * p.time_s;
       if (p.valid && r >= c.min_range_m && r <= c.max_range_m) {
         valid = true;
         sigma_r = std::hypot(c.level0_sigma_range_m, c.level0_sigma_range_fraction * r);
         range = r + sigma_r * n0;
-        const double cos_inc = std::max(1e-6, std::abs(p.hit.normal_W.dot(p.dir_W)));
-        const int mat = p.hit.material_id;
+        const double cos_inc = std::max(1e-6, std::abs(p.hit->normal_W.dot(*p.dir_W)));
+        const int mat = p.hit->material_id;
         const double mu_lin = mat >= 0 && static_cast<std::size_t>(mat) < ping.mu_lin.size() ? ping.mu_lin[mat] : 2e-3;
         const double L = p.length_m;
         const double e = sl_lin * mu_lin * psi_sr_[beam] * cos_inc * std::exp(-2.0 * ping.absorption_np_per_m * L) / (L * L);
@@ -275,17 +295,17 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
       scat.clear();
       const double du = beam_du_[beam];
       for (std::size_t j = 0; j < K; ++j) {
-        const double u1 = rng.UniformOpen0(), u2 = rng.Uniform();
-        const Path& p = sc->paths[b * K + j];
+        const double u1 = rng.UniformOpen0();
+        const PathView p = path(b * K + j);
         if (!p.valid || p.length_m <= 0.0) continue;
         const double r = ca * p.time_s;
         if (r < c.min_range_m || r > c.max_range_m) continue;
-        const Eigen::Vector3d& n = p.hit.normal_W;
-        const double cos_inc = std::abs(n.dot(p.dir_W));
+        const Eigen::Vector3d& n = p.hit->normal_W;
+        const double cos_inc = std::abs(n.dot(*p.dir_W));
         if (cos_inc < 1e-6) continue;
         const Across& ua = across_[beam * static_cast<std::size_t>(na_) + j / static_cast<std::size_t>(nb_)];
         const Along& va = along_[j % static_cast<std::size_t>(nb_)];
-        const int mat = p.hit.material_id;
+        const int mat = p.hit->material_id;
         const double mu_lin = mat >= 0 && static_cast<std::size_t>(mat) < ping.mu_lin.size() ? ping.mu_lin[mat] : 2e-3;
         const double L = p.length_m;
         // EL = SL − 2TL + BS + 10 log A, in linear form: SL·μ·w·cos θ·e^{−2αL}/L²
@@ -304,13 +324,20 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
           if (cells < 1.5) {
             x = -std::log(u1);
           } else {
-            const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+            const double z = NormalQuantile(u1);
             const double k = 1.0 / (9.0 * cells);
             const double base = std::max(0.0, 1.0 - k + z * std::sqrt(k));
             x = base * base * base;
           }
         }
-        scat.push_back(Scatterer{r, hw, ua.u_rad, intensity, x, cells < 1.5 ? 1.0 : cells});
+        // (field by field: a braced temporary here stalls on store forwarding)
+        Scatterer& sj = scat.emplace_back();
+        sj.range_m = r;
+        sj.halfwidth_m = hw;
+        sj.u_rad = ua.u_rad;
+        sj.intensity = intensity;
+        sj.speckle = x;
+        sj.speckle_variance = cells < 1.5 ? 1.0 : 1.0 / cells;
       }
       DetectionParams dp = ping.detection;
       dp.phase_window_rad = c.phase_window_beamwidths * beamwidth_across_rad(static_cast<int>(beam));
