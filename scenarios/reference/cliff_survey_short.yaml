@@ -1,0 +1,41 @@
+# Short CI variant of cliff_survey: lines across a 3 m seabed step (cliff); the footprint bias of the
+# outer beams on the steep face and the DR drift show up at the cliff edge.
+schema_version: 1
+random_seed: 3
+name: cliff_survey_short
+description: "Lawnmower across a 3 m seabed step (short)."
+duration_s: 1500.0
+world:
+  objects:
+    - name: cliff
+      seabed:
+        extent_m: [150.0, 150.0]
+        resolution_m: 0.5
+        depth_m: 30.0
+        relief_m: 0.5
+        random_pockmarks: 0
+        boulders: 15
+        cliff: true
+        cliff_height_m: 3.0
+        cliff_width_m: 1.0
+        cliff_offset_m: 0.0
+        cliff_azimuth_deg: 90.0
+        lava_ridge: false
+mission:
+  type: lawnmower
+  vertical_mode: depth
+  depth_m: 20.0
+  speed_mps: 0.8
+  start: {translation_m: [-30.0, -30.0, 20.0], rpy_deg: [0.0, 0.0, 0.0]}
+  lawnmower: {origin_m: [-30.0, -30.0], line_heading_deg: 0.0, line_length_m: 60.0, line_spacing_m: 15.0,
+              line_count: 5, passes: repeated, repeat_count: 2}
+sensors:
+  dvl: {velocity_sigma_mps: 0.004, beam_bias_sigma_mps: 0.002, scale_factor_sigma: 0.003}
+  ahrs: {heading_bias_sigma_deg: 1.0, heading_random_walk_deg_per_sqrt_s: 0.03}
+  depth: {}
+  mbes:
+    mode: physical
+    beam_count: 128
+    ping_rate_hz: 3.0
+    subrays_across: 5
+    subrays_along: 3

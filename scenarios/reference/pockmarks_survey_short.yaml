@@ -1,0 +1,49 @@
+# Short CI variant of pockmarks_survey (thesis Ch.2 §5, Tasmania-like): a 2.5D lawnmower with crossing
+# transects over a pockmarked seabed at constant altitude; the multibeam fixed, down-looking.
+schema_version: 1
+random_seed: 7
+name: pockmarks_survey_short
+description: "2.5D lawnmower with crossing transects over a pockmark field (short CI variant)."
+duration_s: 1500.0
+world:
+  objects:
+    - name: pockmarks
+      seabed:
+        extent_m: [150.0, 150.0]
+        resolution_m: 0.5
+        depth_m: 35.0
+        relief_m: 0.6
+        random_pockmarks: 5
+        pockmark_diameter_range_m: [10.0, 25.0]
+        pockmark_depth_range_m: [1.0, 3.0]
+        pockmarks:
+          - {center_m: [0.0, 0.0], diameter_m: 30.0, depth_m: 4.0}
+        boulders: 10
+        cliff: false
+        lava_ridge: false
+mission:
+  type: lawnmower
+  vertical_mode: altitude
+  altitude_m: 10.0
+  speed_mps: 0.8
+  start: {translation_m: [-30.0, -30.0, 25.0], rpy_deg: [0.0, 0.0, 0.0]}
+  lawnmower:
+    origin_m: [-30.0, -30.0]
+    line_heading_deg: 0.0
+    line_length_m: 60.0
+    line_spacing_m: 15.0
+    line_count: 5
+    passes: crossing
+sensors:
+  dvl: {velocity_sigma_mps: 0.004, beam_bias_sigma_mps: 0.002, scale_factor_sigma: 0.003}
+  ahrs: {heading_bias_sigma_deg: 1.0, heading_random_walk_deg_per_sqrt_s: 0.03}
+  depth: {}
+  mbes:
+    mode: physical
+    beam_count: 128
+    ping_rate_hz: 3.0
+    subrays_across: 5
+    subrays_along: 3
+expect:
+  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 1.0}
+  - {metric: slam.map_to_truth_mean_m, below: 0.5}

@@ -1,0 +1,48 @@
+# Short CI variant of rock_orbits (thesis Ch.7, Porto Pim-like): orbits around a 40 × 20 m rock mound with
+# a step on one side, the multibeam on a pan-and-tilt unit looking at it; one submap per sweep. 3D.
+schema_version: 1
+random_seed: 13
+name: rock_orbits_short
+description: "Orbits around a 40 x 20 m rock with a step on one side, pan-and-tilt multibeam (short)."
+duration_s: 1500.0
+world:
+  objects:
+    - name: rock
+      seabed:
+        extent_m: [120.0, 120.0]
+        resolution_m: 0.5
+        depth_m: 25.0
+        relief_m: 0.4
+        random_pockmarks: 0
+        boulders: 10
+        cliff: true
+        cliff_height_m: 2.0
+        cliff_width_m: 1.0
+        cliff_offset_m: 12.0
+        cliff_azimuth_deg: 0.0
+        lava_ridge: true
+        ridge_start_m: [-20.0, 0.0]
+        ridge_azimuth_deg: 0.0
+        ridge_length_m: 40.0
+        ridge_width_m: 20.0
+        ridge_height_m: 6.0
+        ridge_meander_m: 1.0
+mission:
+  type: orbit
+  vertical_mode: depth
+  depth_m: 16.0
+  speed_mps: 0.5
+  start: {translation_m: [0.0, -22.0, 16.0], rpy_deg: [0.0, 0.0, 90.0]}
+  orbit: {center_m: [0.0, 0.0], radius_m: 22.0, laps: 1.5, stop_angles_deg: [], stop_duration_s: 0.0}
+sensors:
+  dvl: {velocity_sigma_mps: 0.004, beam_bias_sigma_mps: 0.002, scale_factor_sigma: 0.003}
+  ahrs: {heading_bias_sigma_deg: 1.0, heading_random_walk_deg_per_sqrt_s: 0.03}
+  depth: {}
+  mbes:
+    mode: physical
+    beam_count: 128
+    ping_rate_hz: 5.0
+    subrays_across: 3
+    subrays_along: 3
+    max_range_m: 40.0
+    pan_tilt: {enabled: true, tilt_min_deg: 0.0, tilt_max_deg: 45.0, tilt_speed_deg_s: 3.0}
