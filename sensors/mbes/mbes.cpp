@@ -258,7 +258,7 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
   const MbesConfig& c = config_;
   const double ca = c.assumed_sound_speed_mps;
   const double sl_lin = std::pow(10.0, c.source_level_db / 10.0);
-  const double delta = c.range_resolution_m();
+  const double delta = c.range_resolution_m(), inv_delta = 1.0 / delta;
   const bool level0 = c.mode == "level0";
   for (std::size_t b = 0; b < nb; ++b) {
     const std::size_t beam = beam_begin + b;
@@ -307,25 +307,25 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
         const Along& va = along_[j % static_cast<std::size_t>(nb_)];
         const int mat = p.hit->material_id;
         const double mu_lin = mat >= 0 && static_cast<std::size_t>(mat) < ping.mu_lin.size() ? ping.mu_lin[mat] : 2e-3;
-        const double L = p.length_m;
+        const double L = p.length_m, inv_L = 1.0 / L;
         // EL = SL − 2TL + BS + 10 log A, in linear form: SL·μ·w·cos θ·e^{−2αL}/L²
         const double intensity =
-            sl_lin * mu_lin * ua.weight * va.weight * cos_inc * std::exp(-2.0 * ping.absorption_np_per_m * L) / (L * L);
-        // the patch's range extent from the range gradient across the sub-ray cell
+            sl_lin * mu_lin * ua.weight * va.weight * cos_inc * std::exp(-2.0 * ping.absorption_np_per_m * L) * inv_L * inv_L;
+        // the patch's range extent from the range gradient across the sub-ray cell (in acoustic range)
         const Eigen::Vector3d n_S = R_WS.transpose() * n;
         const double gu = std::abs(va.cos_v * (n_S.y() * ua.cos_bu - n_S.z() * ua.sin_bu)) * du;
         const double gv = std::abs(n_S.x() * va.cos_v - va.sin_v * (n_S.y() * ua.sin_bu + n_S.z() * ua.cos_bu)) * dv_;
-        const double hw = std::min(0.5 * L * (gu + gv) / cos_inc, 0.25 * L) * (r / L);
+        const double hw = std::min(0.5 * (gu + gv) / cos_inc, 0.25) * r;
         // speckle averaged over the patch's independent range cells: Gamma(N, 1/N), exponential for N ≈ 1,
         // Wilson–Hilferty cube-of-normal beyond
-        const double cells = 1.0 + 2.0 * hw / delta;
+        const double cells = 1.0 + 2.0 * hw * inv_delta, inv_cells = 1.0 / cells;
         double x = 1.0;
         if (c.speckle) {
           if (cells < 1.5) {
             x = -std::log(u1);
           } else {
             const double z = NormalQuantile(u1);
-            const double k = 1.0 / (9.0 * cells);
+            const double k = inv_cells * (1.0 / 9.0);
             const double base = std::max(0.0, 1.0 - k + z * std::sqrt(k));
             x = base * base * base;
           }
@@ -337,7 +337,7 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
         sj.u_rad = ua.u_rad;
         sj.intensity = intensity;
         sj.speckle = x;
-        sj.speckle_variance = cells < 1.5 ? 1.0 : 1.0 / cells;
+        sj.speckle_variance = cells < 1.5 ? 1.0 : inv_cells;
       }
       DetectionParams dp = ping.detection;
       dp.phase_window_rad = c.phase_window_beamwidths * beamwidth_across_rad(static_cast<int>(beam));

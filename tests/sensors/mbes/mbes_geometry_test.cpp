@@ -58,6 +58,25 @@ TEST(MbesGeometry, FlatSeabedGivesHOverCosBeta) {
   }
 }
 
+TEST(MbesGeometry, FlatSeabedThroughEmbree) {
+  // the same closed form through the real tracer: a 2-triangle seabed, float vertices
+  scenes::Scene seabed;
+  scenes::SceneObject o;
+  o.name = "seabed";
+  const float z = 31.5f, w = 500.0f;
+  o.mesh.vertices = {{-w, -w, z}, {w, -w, z}, {w, w, z}, {-w, w, z}};
+  o.mesh.triangles = {{0, 2, 1}, {0, 3, 2}};
+  seabed.objects.push_back(o);
+  const auto scene = render::RayScene::Build(seabed);
+  const MbesModel model(Exact("level0"), MbesMount{});
+  MbesState state;
+  const MbesOutput out = model.Sample(*scene, At(0.3, 0.2, 1.5), &state, 1, 0, 2);
+  for (std::size_t i = 0; i < out.ping.beam_count(); ++i) {
+    const double expected = 30.0 / std::cos(static_cast<double>(out.ping.beam_angle_rad[i]));
+    EXPECT_NEAR(out.ping.range_m[i], expected, 1e-5 * expected) << i;
+  }
+}
+
 TEST(MbesGeometry, WallAndSlopeGiveTheirClosedForms) {
   const double h = 20.0, d = 6.0;
   // a vertical wall at y = d facing the sensor, over a seabed at z = h
