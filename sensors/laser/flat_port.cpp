@@ -14,11 +14,10 @@ struct LayerTerm {
   double g, g1, g2;
 };
 
-inline LayerTerm Layer(double s, double n) {
-  const double q = n * n - s * s;
-  const double r = 1.0 / std::sqrt(q);
+inline LayerTerm Layer(double s, double n2) {
+  const double r = 1.0 / std::sqrt(n2 - s * s);
   const double r3 = r * r * r;
-  return {s * r, n * n * r3, 3.0 * n * n * s * r3 * r * r};
+  return {s * r, n2 * r3, 3.0 * n2 * s * r3 * r * r};
 }
 
 // an orthonormal basis (e1, e2) of the plane perpendicular to n
@@ -35,6 +34,9 @@ FlatPort::FlatPort(const FlatPortGeometry& geometry) : g_(geometry) {
   SEATWIN_DEMAND(g_.thickness_m > 0.0 && g_.n_inside > 0.0 && g_.n_glass > 0.0 && g_.n_outside > 0.0);
   inner_ = inner_plane();
   outer_ = outer_plane();
+  n_lo_ = std::min({g_.n_inside, g_.n_glass, g_.n_outside});
+  n_hi_ = std::max({g_.n_inside, g_.n_glass, g_.n_outside});
+  s_max_ = n_lo_ * (1.0 - 1e-15);
 }
 
 PortTrace FlatPort::TraceOut(const Ray3& inside) const {
@@ -75,6 +77,7 @@ PortProjection FlatPort::ProjectInward(const Eigen::Vector3d& centre, const Eige
   const double W = z - D - T;
   if (D <= 0.0 || W <= 0.0) return out;
   const double na = g_.n_inside, ng = g_.n_glass, nw = g_.n_outside;
+  const double na2 = na * na, ng2 = ng * ng, nw2 = nw * nw;
   // on the axis: no bending
   if (rho < 1e-15 * std::max(1.0, z)) {
     out.valid = true;
@@ -83,11 +86,10 @@ PortProjection FlatPort::ProjectInward(const Eigen::Vector3d& centre, const Eige
     return out;
   }
   const Eigen::Vector3d er = radial / rho;
-  const double s_max = std::min({na, ng, nw}) * (1.0 - 1e-15);
   // brackets: pinhole (air) guess below the root, all-in-the-slowest-medium guess above it
-  const double n_lo = std::min({na, ng, nw}), n_hi = std::max({na, ng, nw});
-  double lo = n_lo * rho / std::hypot(rho, z);
-  double hi = std::min(s_max, n_hi * rho / std::hypot(rho, z));
+  const double sin_straight = rho / std::sqrt(rho * rho + z * z);
+  double lo = n_lo_ * sin_straight;
+  double hi = std::min(s_max_, n_hi_ * sin_straight);
   // paraxial guess: g(s; n) ≥ s/n makes it an upper bracket too, tight for small angles
   const double s_par = rho / (D / na + T / ng + W / nw);
   double s = std::min(hi, s_par);
@@ -97,7 +99,7 @@ PortProjection FlatPort::ProjectInward(const Eigen::Vector3d& centre, const Eige
   // safeguarded Halley on F(s) (monotone, convex)
   double radial_air = 0.0, radial_glass = 0.0;  // D·g_a, T·g_g at the last evaluation
   for (; it < 6; ++it) {
-    const LayerTerm a = Layer(s, na), gl = Layer(s, ng), w = Layer(s, nw);
+    const LayerTerm a = Layer(s, na2), gl = Layer(s, ng2), w = Layer(s, nw2);
     radial_air = D * a.g;
     radial_glass = T * gl.g;
     f = radial_air + radial_glass + W * w.g - rho;

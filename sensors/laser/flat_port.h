@@ -74,6 +74,7 @@ class FlatPort {
  private:
   FlatPortGeometry g_;
   Plane3 inner_, outer_;
+  double n_lo_ = 1.0, n_hi_ = 1.0, s_max_ = 1.0;  ///< smallest/largest index, the invariant's bound
 };
 
 }  // namespace seatwin::sensors::laser
