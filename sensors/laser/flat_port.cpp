@@ -92,8 +92,11 @@ PortProjection FlatPort::ProjectInward(const Eigen::Vector3d& centre, const Eige
   double hi = std::min(s_max_, n_hi_ * sin_straight);
   // paraxial guess: g(s; n) ≥ s/n makes it an upper bracket too, tight for small angles
   const double s_par = rho / (D / na + T / ng + W / nw);
-  double s = std::min(hi, s_par);
-  hi = s;
+  hi = std::min(hi, s_par);
+  // start from the guess that is exact for the water leg (linear in its tangent τ) and paraxial for the
+  // thin layers: τ₀ = ρ / (W + D·n_w/n_a + T·n_w/n_g), s₀ = n_w τ₀/√(1 + τ₀²)
+  const double tau = rho / (W + D * nw / na + T * nw / ng);
+  double s = std::clamp(nw * tau / std::sqrt(1.0 + tau * tau), lo, hi);
   double f = 0.0;
   int it = 0;
   // safeguarded Halley on F(s) (monotone, convex)

@@ -392,14 +392,17 @@ int RunLaserBench(bool json, bool quick) {
   // forward projection: Halley on the Snell invariant vs Gauss–Newton with numeric Jacobians
   const size_t F = std::min<size_t>(P, quick ? 20000 : 100000);
   int halley_max_it = 0;
+  long halley_it = 0;
   long gn_it = 0;
   double rt_max_px = 0.0, gn_vs_halley_px = 0.0;
   std::vector<Eigen::Vector2d> uv_h(F), uv_g(F);
   const double halley_s = MinCpu(3, [&] {
+    halley_it = 0;
     for (size_t i = 0; i < F; ++i) {
       const CameraProjection pr = o.camera.Project(pixels[i].truth);
       uv_h[i] = pr.uv_px;
       halley_max_it = std::max(halley_max_it, pr.iterations);
+      halley_it += pr.iterations;
     }
   });
   const double gn_s = MinCpu(3, [&] {
@@ -469,6 +472,7 @@ int RunLaserBench(bool json, bool quick) {
   j["fwdproj_speedup_vs_gn"] = gn_s / halley_s;
   j["fwdproj_port_only_speedup_vs_gn"] = port_gn_s / port_halley_s;
   j["fwdproj_halley_max_iterations"] = halley_max_it;
+  j["fwdproj_halley_mean_iterations"] = static_cast<double>(halley_it) / F;
   j["fwdproj_gn_mean_iterations"] = static_cast<double>(gn_it) / F;
   j["fwdproj_roundtrip_max_px"] = rt_max_px;
   j["fwdproj_gn_vs_halley_max_px"] = gn_vs_halley_px;
