@@ -6,4 +6,5 @@ set(SEATWIN_SENSORS_MBES_SOURCES
   mbes/parallel_for.cpp
   mbes/mbes_config.cpp
   mbes/echo_detection.cpp
-  mbes/mbes.cpp)
+  mbes/mbes.cpp
+  mbes/soundings.cpp)

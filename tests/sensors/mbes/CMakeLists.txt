@@ -6,4 +6,5 @@ seatwin_add_test(sensors_mbes_test
     pan_tilt_test.cpp
     mbes_geometry_test.cpp
     mbes_physics_test.cpp
+    soundings_test.cpp
   LIBS seatwin::sensors)
