@@ -15,13 +15,16 @@
 /// is the run of bins around the peak above the detection threshold (gaps of up to max(8 bins, 5 % of the envelope) bridged); a beam
 /// whose peak stays below the threshold is a dropout. Scatterers whose centre lies in the echo are used:
 ///  - amplitude: r_a = Σ X I r / Σ X I (the envelope's centroid in the fine-bin limit);
-///  - phase: the split-aperture phase of the echo at range r is ∝ the arrival offset ū(r); the weighted
-///    least-squares line u = b·(r − r_p) through the scatterers with |u| ≤ the phase window gives the zero
-///    crossing r_p (the echo from the beam axis).
+///  - phase: the split-aperture phase of the echo at range r is ∝ its arrival offset ū(r); a weighted
+///    least-squares quadratic u = θ₀ + θ₁x + θ₂x² (x the range about the centroid, scaled) through the
+///    scatterers with |u| ≤ the phase window gives the zero crossing r_p nearest the centroid (the echo from
+///    the beam axis); the quadratic term absorbs the curvature of u(r) that would bias a straight-line fit.
 /// Predicted σ (delta method over the speckle factors, Var X_j = 1/N_j): for an estimator r̂(w), w_j = X_j I_j,
 /// Var r̂ ≈ Σ_j (∂r̂/∂w_j)² I_j² / N_j, evaluated at w = I. Amplitude: ∂r_a/∂w_j = (r_j − r̄)/W. Phase:
-/// ∂r_p/∂w_j = −e_j/(W b) + ū (r_j − r̄) e_j /(b² S_rr), with e_j the fit residual. Blend: weights
-/// w_a = (V_p − C)/(V_a + V_p − 2C) (minimum variance for correlated estimators), clamped to [0, 1].
+/// ∂r_p/∂w_j = −[1 x* x*²]·H⁻¹·b_j·e_j / (θ₁ + 2θ₂x*), with H = Σ w b bᵀ, b_j = [1 x_j x_j²], e_j the
+/// fit residual and x* the root. Blend: weights w_a = (V_p − C)/(V_a + V_p − 2C) (minimum variance for two
+/// correlated estimators, C their covariance), clamped to [0, 1]; the phase estimate is used only when its
+/// root lies inside the echo and within two range spreads of the centroid.
 
 #include <cstdint>
 #include <span>

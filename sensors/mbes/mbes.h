@@ -20,10 +20,12 @@
 /// σ_ρ² = σ²_speckle + σ²_snr + δ²/12, σ_β the speckle spread of the echo direction. Level 0: one ray
 /// along the axis, ρ = c_a·τ + N(0, σ₀² + (f·ρ)²). Processing with `true_profile` re-traces the launch
 /// direction (vehicle attitude, nominal mount) through the true profile for τ and reports that point's
-/// polar coordinates in S instead.
+/// polar coordinates in S instead (its small out-of-plane x component, when S's y–z plane is not
+/// vertical, is dropped).
 ///
 /// Randomness: per ping `Rng(seed, StreamId(name), ping_index)` (encoders), per beam
-/// `Rng(seed, StreamId(name + ".beam"), ping_index · 2¹⁶ + beam)` with per-sub-ray draws in sub-ray order,
+/// `Rng(seed, StreamId(name + ".beam"), ping_index · 2¹⁶ + beam)` with one uniform per sub-ray in sub-ray
+/// order (drawn whether or not the sub-ray hits), then the beam's jitter, dropout and outlier draws,
 /// so a ping is identical on any thread count.
 
 #include <Eigen/Geometry>

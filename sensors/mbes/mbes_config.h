@@ -28,7 +28,7 @@
 /// | ph | – | 8.0 | sea-water pH for absorption (Ainslie–McColm) |
 /// | detection | – | blend | `amplitude`, `phase`, or `blend` (inverse-variance, Norbit-style seamless [V]) |
 /// | phase_window_beamwidths | – | 1.0 | scatterers within ± this × the beam's width enter the phase fit |
-/// | speckle | – | true | Rayleigh speckle: an exponential intensity factor per sub-ray |
+/// | speckle | – | true | fully developed speckle averaged over each sub-ray patch (Gamma(N, 1/N), N its range cells) |
 /// | snr_jitter | – | true | time-of-arrival jitter σ = c/(2B)/√(2·SNR) (Cramér–Rao) |
 /// | range_quantisation | – | true | ranges reported on the c/(2B) sample grid |
 /// | dropout_probability | – | 0.0 | extra random no-returns per beam |
