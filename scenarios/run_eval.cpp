@@ -73,7 +73,8 @@ void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, s
 
 void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
                        const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
-                       std::vector<std::string>* streams, std::map<std::string, double>* metrics) {
+                       std::vector<std::string>* streams, std::map<std::string, double>* metrics,
+                       const std::optional<WallProbe>& wall) {
   auto& m = *metrics;
   // trajectories
   const auto traj = [&](const std::string& name, const std::vector<sim::TrajectorySample>& t) {
@@ -121,6 +122,24 @@ void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::Traje
   };
   map_metrics("dr", est.dr_map);
   map_metrics("slam", est.slam_map);
+  // the apparent thickness of a wall (harbour scenarios): one wall seen once is thin
+  if (wall) {
+    const Eigen::Isometry3d T_OW = sim::ToIsometry(wall->X_WO).inverse();
+    for (const auto& [name, map] : {std::pair{"dr", &est.dr_map}, std::pair{"slam", &est.slam_map}}) {
+      std::vector<double> y;
+      for (const auto& p_W : map->p_W) {
+        const Eigen::Vector3d p = T_OW * p_W;
+        if (p.x() >= wall->x_min_m && p.x() <= wall->x_max_m && p.z() >= wall->z_min_m && p.z() <= wall->z_max_m &&
+            std::abs(p.y()) < wall->half_width_m)
+          y.push_back(p.y());
+      }
+      if (y.size() < 20) continue;
+      std::sort(y.begin(), y.end());
+      const auto q = [&](double f) { return y[static_cast<std::size_t>(f * static_cast<double>(y.size() - 1))]; };
+      m[std::string(name) + ".wall_thickness_m"] = q(0.95) - q(0.05);
+      m[std::string(name) + ".wall_points"] = static_cast<double>(y.size());
+    }
+  }
 }
 
 
@@ -133,6 +152,20 @@ std::string MetricsToJson(const std::map<std::string, double>& metrics) {
 }  // namespace seatwin::scenarios
 
 namespace seatwin::scenarios {
+
+std::optional<WallProbe> HarbourWallProbe(const Scenario& scenario) {
+  for (const auto& o : scenario.world.objects) {
+    if (!o.harbour) continue;
+    WallProbe w;
+    w.X_WO = o.X_WO.ToPoseVec();
+    w.x_min_m = 5.0;
+    w.x_max_m = o.harbour->quay_length_m - 5.0;
+    w.z_min_m = 1.0;
+    w.z_max_m = o.harbour->depth_at_wall_m - 1.5;
+    return w;
+  }
+  return std::nullopt;
+}
 
 EstimatorOutputs RunSlamOnDataset(const fs::path& dataset_dir, const fs::path& out_dir,
                                   const std::string& seatwin_version) {
@@ -175,7 +208,7 @@ std::map<std::string, double> EvaluateRunDirectory(const fs::path& run_dir) {
   // rewrite in place: evaluation files go through a scratch run directory, then are moved over
   sim::RunDirectory scratch(run_dir.string() + ".eval");
   std::vector<std::string> streams;
-  EvaluateEstimates(est, truth, ray_scene.get(), bathymetric, scratch, &streams, &metrics);
+  EvaluateEstimates(est, truth, ray_scene.get(), bathymetric, scratch, &streams, &metrics, HarbourWallProbe(scenario));
   for (const auto& f : streams) fs::copy_file(scratch.Path(f), run_dir / f, fs::copy_options::overwrite_existing);
   sim::WriteFile(run_dir / "metrics.json", MetricsToJson(metrics));
   fs::remove_all(scratch.partial_dir());

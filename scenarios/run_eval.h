@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,11 +21,24 @@ EstimatorOutputs LoadEstimates(const std::filesystem::path& run_dir);
 /// Writes est/dr.tum, est/slam.tum, est/usbl.tum (when present) and the maps into the run.
 void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, std::vector<std::string>* streams);
 
+/// A vertical wall to measure in the maps (the harbour's main quay wall): in the frame O of the harbour
+/// object the wall face is the plane y = 0; map points with x ∈ [x_min, x_max], z ∈ [z_min, z_max] and
+/// |y| < half_width_m are the wall's; its apparent thickness is P95(y) − P5(y) of those points (a wall seen
+/// twice by a drifting map is thick).
+struct WallProbe {
+  sim::PoseVec X_WO = sim::PoseVec::Zero();
+  double x_min_m = 0, x_max_m = 0, z_min_m = 0, z_max_m = 0, half_width_m = 4.0;
+};
+
+/// The probe of the first harbour object of a scenario's world, if any.
+std::optional<WallProbe> HarbourWallProbe(const struct Scenario& scenario);
+
 /// Scores the estimates against truth and writes est/{dr,slam}_map.ply (with each point's distance to the
 /// true surface when `scene` is given). `bathymetric` = 2.5D (CBEE computed). Metrics go into `metrics`.
 void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
                        const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
-                       std::vector<std::string>* streams, std::map<std::string, double>* metrics);
+                       std::vector<std::string>* streams, std::map<std::string, double>* metrics,
+                       const std::optional<WallProbe>& wall = std::nullopt);
 
 /// The metrics map as the JSON of metrics.json (sorted keys, shortest round-trip numbers).
 std::string MetricsToJson(const std::map<std::string, double>& metrics);

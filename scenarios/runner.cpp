@@ -121,7 +121,7 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
     // (scored from the files just written, so `seatwin eval` on the run gives the same numbers)
     const auto truth_as_written = sim::TrajectoryFromTum(sim::ReadFile(run.Path("truth/trajectory.tum")), "truth");
     EvaluateEstimates(LoadEstimates(run.partial_dir()), truth_as_written, ray_scene.get(), !est_config.pan_tilt, run,
-                      &manifest.streams, &result.metrics);
+                      &manifest.streams, &result.metrics, HarbourWallProbe(scenario));
   }
 
   // 5 run-level metrics and expectations

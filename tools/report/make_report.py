@@ -58,8 +58,19 @@ def save(fig, path):
     plt.close(fig)
 
 
+def read_usbl(path):
+    if not path.exists():
+        return None
+    rows = [l.split(",") for l in path.read_text().splitlines()[1:] if l]
+    pts = np.array([[float(r[5]), float(r[6])] for r in rows if r[1] == "1"]) if rows else None
+    return pts if pts is not None and len(pts) else None
+
+
 def plot_trajectories(run, out, trajs):
-    fig, ax = plt.subplots(figsize=(6.4, 5.2))
+    fig, ax = plt.subplots(figsize=(6.4, 5.2), layout="constrained")
+    usbl = read_usbl(run / "sensors/usbl/usbl.csv")
+    if usbl is not None:
+        ax.scatter(usbl[:, 1], usbl[:, 0], s=6, c="tab:green", alpha=0.5, label="USBL fixes")
     for name, t in trajs.items():
         # NED: plot east (y) horizontally and north (x) vertically
         ax.plot(t[:, 2], t[:, 1], color=COLOURS.get(name, None), lw=1.2 if name != "truth" else 2.0,
@@ -78,7 +89,7 @@ def interp_truth(truth, t):
 
 
 def plot_errors(out, truth, trajs):
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    fig, ax = plt.subplots(figsize=(6.4, 3.6), layout="constrained")
     for name, t in trajs.items():
         if name == "truth":
             continue
@@ -115,7 +126,7 @@ def plot_maps(out, maps, cell):
     extent = (pts_all[:, 0].min(), pts_all[:, 0].max() + 1e-6, pts_all[:, 1].min(), pts_all[:, 1].max() + 1e-6)
     zs = np.concatenate([m["z"] for m in maps.values()])
     vmin, vmax = np.percentile(zs, [1, 99])
-    fig, axes = plt.subplots(1, len(maps), figsize=(4.2 * len(maps), 4.0), squeeze=False)
+    fig, axes = plt.subplots(1, len(maps), figsize=(4.4 * len(maps), 4.2), squeeze=False, layout="constrained")
     for ax, (name, m) in zip(axes[0], maps.items()):
         g = grid_map(np.stack([m["x"], m["y"]], axis=1), m["z"], cell, extent)
         im = ax.imshow(g, origin="lower", extent=(extent[2], extent[3], extent[0], extent[1]), cmap="viridis_r",
@@ -128,7 +139,7 @@ def plot_maps(out, maps, cell):
     # map-to-truth error maps, when the distances are stored
     err_maps = {n: m for n, m in maps.items() if "truth_dist_m" in (m.dtype.names or ())}
     if err_maps:
-        fig, axes = plt.subplots(1, len(err_maps), figsize=(4.2 * len(err_maps), 4.0), squeeze=False)
+        fig, axes = plt.subplots(1, len(err_maps), figsize=(4.4 * len(err_maps), 4.2), squeeze=False, layout="constrained")
         vmax_e = max(np.percentile(m["truth_dist_m"], 99) for m in err_maps.values()) + 1e-6
         for ax, (name, m) in zip(axes[0], err_maps.items()):
             g = grid_map(np.stack([m["x"], m["y"]], axis=1), m["truth_dist_m"], cell, extent)
@@ -140,7 +151,7 @@ def plot_maps(out, maps, cell):
         fig.colorbar(im, ax=axes[0].tolist(), label="m")
         save(fig, out / "map_to_truth.png")
     # per-cell depth std (consistency) maps
-    fig, axes = plt.subplots(1, len(maps), figsize=(4.2 * len(maps), 4.0), squeeze=False)
+    fig, axes = plt.subplots(1, len(maps), figsize=(4.4 * len(maps), 4.2), squeeze=False, layout="constrained")
     for ax, (name, m) in zip(axes[0], maps.items()):
         p = np.stack([m["x"], m["y"]], axis=1)
         mean = grid_map(p, m["z"], cell, extent)
@@ -152,6 +163,27 @@ def plot_maps(out, maps, cell):
         ax.set_title(f"{name}: per-cell depth std")
     fig.colorbar(im, ax=axes[0].tolist(), label="m")
     save(fig, out / "consistency.png")
+
+
+def plot_slice(out, maps):
+    """Top view of a horizontal slice of each map (the walls of a 3D scene: a drifting map shows them twice)."""
+    zs = np.concatenate([m["z"] for m in maps.values()])
+    z0, z50 = np.percentile(zs, [0.5, 50])
+    lo, hi = z0 + 0.2 * (z50 - z0), z0 + 0.7 * (z50 - z0)
+    if hi - lo < 1.0:
+        return False
+    fig, axes = plt.subplots(1, len(maps), figsize=(4.4 * len(maps), 4.2), squeeze=False, layout="constrained")
+    for ax, (name, m) in zip(axes[0], maps.items()):
+        sel = (m["z"] >= lo) & (m["z"] <= hi)
+        ax.scatter(m["y"][sel], m["x"][sel], s=0.3, c=m["submap"][sel] if "submap" in m.dtype.names else "k",
+                   cmap="tab20", alpha=0.6)
+        ax.set_title(f"{name}: points with z in [{lo:.1f}, {hi:.1f}] m")
+        ax.set_xlabel("east y (m)")
+        ax.set_ylabel("north x (m)")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(alpha=0.3)
+    save(fig, out / "slice.png")
+    return True
 
 
 def main():
@@ -184,6 +216,8 @@ def main():
         if (out / "map_to_truth.png").exists():
             images.append(("map_to_truth.png", "Distance of each map point to the true surface"))
         images.append(("consistency.png", "Per-cell depth spread (a map seen twice shows up here)"))
+        if plot_slice(out, {n: m for n, m in maps.items() if n != "truth"}):
+            images.append(("slice.png", "Horizontal slice of the maps, coloured by submap (walls seen twice show up here)"))
     metrics = {}
     if (run / "metrics.json").exists():
         metrics = json.loads((run / "metrics.json").read_text())
