@@ -61,8 +61,10 @@ class FlatPort {
   /// Solves the Snell invariant (PHYSICS.md §1.3): with z = n·(p − c), ρ the radial distance, D the axial
   /// distance from c to π₀ and W = z − D − t the water leg,
   ///   F(s) = D·s/√(n_a²−s²) + t·s/√(n_g²−s²) + W·s/√(n_w²−s²) − ρ = 0,  s ∈ [0, min n_k).
-  /// F is strictly increasing and convex, so Halley's method from the all-water upper bracket, safeguarded
-  /// by the pinhole lower bracket, converges monotonically; at most 6 iterations.
+  /// F is strictly increasing and convex, with one root bracketed by the pinhole guess (below) and the
+  /// paraxial guess ρ/(D/n_a + t/n_g + W/n_w) (above). Halley's method, safeguarded by bisection inside the
+  /// bracket, starts from τ₀ = ρ/(W + D·n_w/n_a + t·n_w/n_g), s₀ = n_w τ₀/√(1+τ₀²) (exact for the water
+  /// leg, which is linear in its tangent τ): 2 iterations typically, at most 6.
   /// @pre centre inside (n·c < inner offset).
   PortProjection ProjectInward(const Eigen::Vector3d& centre, const Eigen::Vector3d& p) const;
 
