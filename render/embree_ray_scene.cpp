@@ -2,8 +2,9 @@
 //
 // One Embree device and one scene per RayScene; one triangle geometry per scene object, attached with
 // geomID = object id, tracing the object's own vertex/index arrays (shared buffers, no copy). Embree traces
-// in single precision; every hit is then refined in double precision against the hit triangle (distance to
-// its plane, normal from its edges), so distances are exact to double rounding for any ray origin.
+// in single precision; every hit is then refined in double precision against the plane of the hit triangle
+// (through its first vertex, with Embree's geometric normal), so distances do not carry the float rounding
+// of the ray origin. Batches trace groups of 64 rays, then refine the group with its index loads prefetched.
 #include <embree3/rtcore.h>
 
 #include <algorithm>

@@ -12,8 +12,8 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// a distinct, stable colour per object id (golden-ratio hues, moderate saturation)
-Eigen::Vector3d ObjectColour(int id) {
+// a distinct, stable colour per material id (golden-ratio hues, moderate saturation)
+Eigen::Vector3d MaterialColour(int id) {
   const double h = std::fmod(0.13 + 0.618033988749895 * id, 1.0) * 6.0;
   const double s = 0.45, v = 1.0;
   const double c = v * s, x = c * (1 - std::abs(std::fmod(h, 2.0) - 1)), m = v - c;
@@ -42,7 +42,8 @@ Eigen::Vector3d PixelDirection_C(const PreviewCamera& camera, double u_px, doubl
       .normalized();
 }
 
-PreviewCamera FramingCamera(const scenes::Scene& scene, int width_px, int height_px, double hfov_deg) {
+PreviewCamera FramingCamera(const scenes::Scene& scene, int width_px, int height_px, double hfov_deg,
+                            const std::vector<int>& focus_object_ids, double azimuth_deg) {
   SEATWIN_DEMAND(width_px > 0 && height_px > 0);
   PreviewCamera cam;
   cam.width_px = width_px;
@@ -50,23 +51,28 @@ PreviewCamera FramingCamera(const scenes::Scene& scene, int width_px, int height
   cam.hfov_deg = hfov_deg;
   // bounds of the scene (a unit box at the origin when empty)
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (const auto& o : scene.objects)
-    for (const auto& v : o.mesh.vertices) {
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    if (!focus_object_ids.empty() &&
+        std::find(focus_object_ids.begin(), focus_object_ids.end(), static_cast<int>(i)) == focus_object_ids.end())
+      continue;
+    for (const auto& v : scene.objects[i].mesh.vertices) {
       lo = lo.cwiseMin(v.cast<double>());
       hi = hi.cwiseMax(v.cast<double>());
     }
+  }
   if (!(lo.array() <= hi.array()).all()) lo = -Eigen::Vector3d::Ones(), hi = Eigen::Vector3d::Ones();
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
   const double radius = std::max(0.5 * (hi - lo).norm(), 1e-3);
-  // view direction: from the south-west (azimuth 225°), 35° below the horizon (NED: +z is down)
-  const double az = 225.0 * kPi / 180.0, el = 35.0 * kPi / 180.0;
+  // view direction: from `azimuth_deg` (from north towards east), 35° below the horizon (NED: +z is down)
+  const double az = azimuth_deg * kPi / 180.0, el = 35.0 * kPi / 180.0;
   const Eigen::Vector3d from_centre(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), -std::sin(el));
   const double half_fov = 0.5 * std::min(hfov_deg, hfov_deg * height_px / width_px) * kPi / 180.0;
   const double dist = radius / std::sin(half_fov) * 0.85;  // the bounding sphere slightly cropped
   const Eigen::Vector3d p = centre + dist * from_centre;
-  // optical axis towards the centre; image "down" as close to world down (+z) as possible
+  // optical axis towards the centre; image "down" (y_C) as close to world down (+z) as possible:
+  // x_C = ẑ × z_C, y_C = z_C × x_C has y_C·ẑ = 1 − (z_C·ẑ)² ≥ 0
   const Eigen::Vector3d z_C = (centre - p).normalized();
-  Eigen::Vector3d x_C = z_C.cross(Eigen::Vector3d::UnitZ());
+  Eigen::Vector3d x_C = Eigen::Vector3d::UnitZ().cross(z_C);
   if (x_C.norm() < 1e-9) x_C = Eigen::Vector3d::UnitY();
   x_C.normalize();
   const Eigen::Vector3d y_C = z_C.cross(x_C);
@@ -91,7 +97,7 @@ PreviewImage RenderPreview(const RayScene& scene, const PreviewCamera& camera) {
   const Eigen::Matrix3d R_WC = camera.X_WC.linear();
   const Eigen::Vector3d z_W = R_WC.col(2);
   // key light from the north-west, 40° above the horizon (direction towards the light, NED)
-  const double laz = 315.0 * kPi / 180.0, lel = 40.0 * kPi / 180.0;
+  const double laz = 315.0 * kPi / 180.0, lel = 30.0 * kPi / 180.0;
   const Eigen::Vector3d to_light(std::cos(lel) * std::cos(laz), std::cos(lel) * std::sin(laz), -std::sin(lel));
   std::vector<Ray> rays(static_cast<std::size_t>(w));
   std::vector<Hit> hits(static_cast<std::size_t>(w));
@@ -117,8 +123,8 @@ PreviewImage RenderPreview(const RayScene& scene, const PreviewCamera& camera) {
         const auto& mats = scene.scene().materials;
         const double albedo =
             hit.material_id >= 0 && hit.material_id < static_cast<int>(mats.size()) ? mats[static_cast<std::size_t>(hit.material_id)].reflectance : 0.5;
-        const double shade = 0.12 + 0.63 * key + 0.25 * head;
-        colour = ObjectColour(hit.object_id) * shade * (0.5 + albedo);
+        const double shade = 0.08 + 0.77 * key + 0.15 * head;
+        colour = MaterialColour(hit.material_id) * shade * (0.5 + albedo);
       } else {
         // background: a vertical gradient
         const double t = static_cast<double>(v) / h;

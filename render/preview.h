@@ -35,17 +35,20 @@ struct PreviewImage {
   std::vector<std::uint8_t> rgb;         ///< shaded colour, 3 bytes per pixel (sRGB-ish, gamma 2.2)
 };
 
-/// A camera looking at the scene's bounding box from the south-west and above (azimuth 225°, 35° down),
-/// far enough that the whole box fits the horizontal and vertical fields of view.
+/// A camera looking at the bounding box of the scene (or of the objects `focus_object_ids`, when not
+/// empty) from the direction `azimuth_deg` (from north towards east; 225° = from the south-west) and above
+/// (35° below the horizon), at the distance where the
+/// box's bounding sphere about fills the field of view; image rows run downwards in W (y_C·ẑ ≥ 0).
 /// @pre width_px, height_px > 0
-PreviewCamera FramingCamera(const scenes::Scene& scene, int width_px, int height_px, double hfov_deg = 60.0);
+PreviewCamera FramingCamera(const scenes::Scene& scene, int width_px, int height_px, double hfov_deg = 60.0,
+                            const std::vector<int>& focus_object_ids = {}, double azimuth_deg = 225.0);
 
 /// The direction of pixel (u, v) in C (unit), per the equation in the file comment.
 Eigen::Vector3d PixelDirection_C(const PreviewCamera& camera, double u_px, double v_px);
 
 /// Renders all layers: one ray per pixel (row batches through IntersectBatch), Lambertian shading with a
-/// key light from the north-west 40° above the horizon plus a headlight, each object coloured by a hue
-/// from its id scaled by its material reflectance.
+/// key light from the north-west 30° above the horizon plus a headlight, each material coloured by a hue
+/// from its id, scaled by its reflectance.
 PreviewImage RenderPreview(const RayScene& scene, const PreviewCamera& camera);
 
 }  // namespace seatwin::render

@@ -4,7 +4,14 @@
 /// interface, in render/embree_*.cpp; no Embree type appears here).
 ///
 /// Frames and units: everything in the world frame W (NED), metres. Ray directions must be unit vectors, so
-/// that `distance_m` is a distance. Read-only and thread-safe after `Build` returns.
+/// that `distance_m` is a distance. Read-only and thread-safe after `Build` returns: any number of threads
+/// may query one RayScene concurrently (each call uses only its own stack).
+///
+/// Precision: Embree traverses in single precision; every hit is then refined in double precision against
+/// the plane of the hit triangle, t = ((a − o)·n) / (d·n) with a the triangle's first vertex and n Embree's
+/// geometric normal of that triangle, and point_W = o + t·d. The distance is thus free of the float rounding
+/// of the ray origin (which is ~0.1 mm at 1 km from W's origin); what remains is the float rounding of n,
+/// ≲ 1e-7 × the triangle's size. Closest-point queries are evaluated in double on the candidate triangles.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -48,9 +55,9 @@ struct ClosestPoint {
 /// How a batch is handed to the tracer. `kAuto` is what sensors use; the others exist so that
 /// `seatwin bench rays` can measure each (see docs/scenes.md for the figures that chose `kAuto`).
 enum class BatchKernel {
-  kAuto,     ///< kPacket16 for coherent batches, kSingle otherwise (measured fastest on this Embree)
+  kAuto,     ///< kPacket16 for coherent batches, kSingle otherwise (the fastest measured: docs/scenes.md)
   kSingle,   ///< one single-ray query per ray (rtcIntersect1)
-  kStream,   ///< ray streams of 256 (rtcIntersect1M, coherent flag from `coherent`)
+  kStream,   ///< ray streams of 64 (rtcIntersect1M, coherent flag from `coherent`)
   kPacket16  ///< SIMD packets of 16 consecutive rays (rtcIntersect16)
 };
 
@@ -80,7 +87,9 @@ class RayScene {
   /// True when anything lies on the ray within [t_min_m, t_max_m].
   virtual bool Occluded(const Ray& ray) const = 0;
 
-  /// Closest hits of many rays (same results as `Intersect` one by one, faster for coherent sets).
+  /// Closest hits of many rays (same results as `Intersect` one by one, faster for coherent sets). Rays
+  /// are traced in groups of 64, then refined together (the triangle-index loads of a group prefetched at
+  /// once). For a sonar ping, pass the whole ping (e.g. 512 beams × 114 rays) in one call.
   /// @pre hits.size() == rays.size()
   virtual void IntersectBatch(std::span<const Ray> rays, std::span<Hit> hits,
                               const BatchOptions& options = {}) const = 0;

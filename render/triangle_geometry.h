@@ -1,29 +1,13 @@
 #pragma once
 /// @file
-/// Exact (double-precision) geometry of one triangle, used to refine Embree's single-precision hits and to
-/// answer closest-point queries. All points in one frame (W), metres. Inline: these run once per ray.
+/// Exact (double-precision) geometry of one triangle for the closest-point queries. All points in one frame
+/// (W), metres. Inline: it runs once per candidate triangle.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
 
 namespace seatwin::render {
-
-/// Distance t along the ray o + t·d to the plane of triangle (a, b, c), t = ((a − o)·n) / (d·n) with
-/// n = (b − a) × (c − a). Returns false (t untouched) when the ray is parallel to the plane within 1e-12
-/// relative (|d| = 1 assumed), or the triangle is degenerate.
-inline bool RayPlaneDistance(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
-                             const Eigen::Vector3d& b, const Eigen::Vector3d& c, double* t,
-                             Eigen::Vector3d* n_unit) {
-  const Eigen::Vector3d n = (b - a).cross(c - a);
-  const double n_norm = n.norm();
-  if (!(n_norm > 0.0)) return false;
-  const double dn = d.dot(n);
-  if (std::abs(dn) <= 1e-12 * n_norm) return false;  // |d| = 1 by precondition
-  *t = (a - o).dot(n) / dn;
-  *n_unit = n / n_norm;
-  return true;
-}
 
 /// Closest point of triangle (a, b, c) to p (Ericson, "Real-Time Collision Detection", §5.1.5: Voronoi
 /// regions of the vertices, edges and face, tested in that order). Degenerate triangles give a point on an

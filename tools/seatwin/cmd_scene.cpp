@@ -172,7 +172,7 @@ void RegisterSceneCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx) 
 
   // preview
   struct PreviewArgs {
-    std::string name, out, exr;
+    std::string name, out, exr, focus;
     int width = 480, height = 320;
     std::uint64_t seed = 1;
   };
@@ -184,10 +184,24 @@ void RegisterSceneCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx) 
   prev->add_option("--width", pa->width, "Image width, pixels")->check(CLI::Range(8, 8192));
   prev->add_option("--height", pa->height, "Image height, pixels")->check(CLI::Range(8, 8192));
   prev->add_option("--seed", pa->seed, "Generator seed");
+  prev->add_option("--focus", pa->focus,
+                   "Frame only the objects whose name contains this text (default for 'tank': the test objects)");
   prev->callback([pa] {
     sim::Diagnostics diagnostics;
     scenes::Scene s = LoadWorld(pa->name, pa->seed, &diagnostics);
-    const render::PreviewCamera cam = render::FramingCamera(s, pa->width, pa->height);
+    // the objects to frame: --focus, or the tank's test objects (its walls would hide them)
+    std::vector<int> focus;
+    for (std::size_t i = 0; i < s.objects.size(); ++i) {
+      const std::string& n = s.objects[i].name;
+      const bool pick = !pa->focus.empty() ? n.find(pa->focus) != std::string::npos
+                                           : pa->name == "tank" && !n.ends_with("/floor") && !n.ends_with("/walls");
+      if (pick) focus.push_back(static_cast<int>(i));
+    }
+    if (!pa->focus.empty() && focus.empty())
+      throw sim::InputError(sim::FileLocation{}, "--focus", "a text contained in an object name", "'" + pa->focus + "'");
+    // the harbour is seen from the water (north-east), the rest from the south-west
+    const double azimuth_deg = pa->name == "harbour" ? 45.0 : 225.0;
+    const render::PreviewCamera cam = render::FramingCamera(s, pa->width, pa->height, 60.0, focus, azimuth_deg);
     auto rs = render::RayScene::Build(std::move(s));
     const render::PreviewImage img = render::RenderPreview(*rs, cam);
     render::WritePreviewRgb(pa->out, img);
