@@ -6,4 +6,12 @@ seatwin_add_module(slam
     boundary.cpp
     submap.cpp
     octree.cpp
+    kdtree.cpp
+    support_grid.cpp
+    association.cpp
+    plane_fit.cpp
+    picp.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen)
+
+# the pose-based EKF SLAM (issue 8) adds its sources here
+include(${CMAKE_CURRENT_SOURCE_DIR}/pose_slam.cmake OPTIONAL)

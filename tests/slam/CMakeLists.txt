@@ -9,3 +9,6 @@ seatwin_add_test(slam_test
     association_test.cpp
     picp_test.cpp
   LIBS seatwin::slam)
+
+# the pose-based EKF SLAM tests (issue 8)
+include(${CMAKE_CURRENT_SOURCE_DIR}/pose_slam_tests.cmake OPTIONAL)

@@ -1,0 +1,286 @@
+#include "slam/picp.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "sim/assert.h"
+#include "slam/kdtree.h"
+
+namespace seatwin::slam {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using sim::Matrix6d;
+using sim::Vector6d;
+using Matrix63 = Eigen::Matrix<double, 6, 3>;
+using RowVector6d = Eigen::Matrix<double, 1, 6>;
+
+// the linear system of one iteration and the pieces of the sandwich covariance
+struct System {
+  Matrix6d H = Matrix6d::Zero();
+  Vector6d g = Vector6d::Zero();
+  Matrix6d M_new = Matrix6d::Zero();  // Σ G_i P_ni G_iᵀ
+  std::vector<Matrix63> G_ref;        // per reference point
+  std::vector<char> is_touched;
+  std::vector<std::uint32_t> touched;
+  double cost = 0.0;
+  double lever2 = 0.0;
+  Vector3d centroid = Vector3d::Zero();
+  int residuals = 0;
+};
+
+// δη = E(η)⁻¹ δθ: Euler increments of a small world-frame rotation δθ
+Matrix3d EulerFromWorldRotation(const Vector3d& rpy) {
+  const double st = std::sin(rpy.y()), ct = std::cos(rpy.y());
+  const double sp = std::sin(rpy.z()), cp = std::cos(rpy.z());
+  Matrix3d E;
+  E << cp * ct, -sp, 0, sp * ct, cp, 0, -st, 0, 1;
+  return E.inverse();
+}
+
+void AddRef(System* s, std::uint32_t j, const Matrix63& G) {
+  if (!s->is_touched[j]) s->is_touched[j] = 1, s->touched.push_back(j);
+  s->G_ref[j] += G;
+}
+
+}  // namespace
+
+std::string PicpConfig::Validate() const {
+  std::ostringstream err;
+  if (!(chi2 > 0.0)) err << "chi2 must be > 0; ";
+  if (max_iterations < 1) err << "max_iterations must be >= 1; ";
+  if (!(switch_translation_m > 0.0) || !(switch_rotation_rad > 0.0)) err << "switch thresholds must be > 0; ";
+  if (!(converge_translation_m > 0.0) || !(converge_rotation_rad > 0.0)) err << "converge thresholds must be > 0; ";
+  if (min_associations < 6) err << "min_associations must be >= 6; ";
+  if (min_plane_points < 3 || plane_points < min_plane_points) err << "need 3 <= min_plane_points <= plane_points; ";
+  if (!(max_plane_flatness > 0.0)) err << "max_plane_flatness must be > 0; ";
+  if (!(degeneracy_ratio > 0.0 && degeneracy_ratio < 1.0)) err << "degeneracy_ratio must be in (0, 1); ";
+  if (!use_point_to_point && !use_point_to_plane) err << "at least one stage must be enabled; ";
+  return err.str();
+}
+
+const char* ToString(PicpTermination t) {
+  switch (t) {
+    case PicpTermination::kConverged: return "converged";
+    case PicpTermination::kMaxIterations: return "max_iterations";
+    case PicpTermination::kTooFewAssociations: return "too_few_associations";
+    case PicpTermination::kDegenerate: return "degenerate";
+  }
+  return "unknown";
+}
+
+void MapNewPoints(const PointCloud& nc, const sim::Gaussian6& q, std::vector<Vector3d>* m,
+                  std::vector<Matrix3d>* C) {
+  m->resize(nc.size());
+  C->resize(nc.size());
+  for (std::size_t i = 0; i < nc.size(); ++i) {
+    // eq. (21) without P_rj: C_i = J1 P_q0 J1ᵀ + J2 P_ni J2ᵀ
+    sim::Matrix36d J1;
+    Matrix3d J2;
+    (*m)[i] = sim::CompoundPoint(q.mean, nc.points[i], &J1, &J2);
+    (*C)[i] = J1 * q.cov * J1.transpose() + J2 * nc.covariances[i] * J2.transpose();
+  }
+}
+
+RegistrationResult Register(const PointCloud& ref, const PointCloud& new_cloud, const sim::Gaussian6& q0,
+                            const PicpConfig& config) {
+  SEATWIN_DEMAND(config.Validate().empty());
+  double cell = config.grid_cell_m;
+  if (config.association == AssociationMethod::kGrid && cell <= 0.0) {
+    // size the grid cells from both the reference and the initial query ellipsoids
+    std::vector<Vector3d> m;
+    std::vector<Matrix3d> C;
+    MapNewPoints(new_cloud, q0, &m, &C);
+    cell = AutoGridCell(ref, C, config.chi2);
+  }
+  const Associator assoc(ref, config.chi2, config.association, cell);
+  return Register(ref, assoc, new_cloud, q0, config);
+}
+
+RegistrationResult Register(const PointCloud& ref, const Associator& assoc, const PointCloud& nc,
+                            const sim::Gaussian6& q0, const PicpConfig& cfg) {
+  SEATWIN_DEMAND(cfg.Validate().empty());
+  RegistrationResult res;
+  res.q = q0.mean;
+  int stage = cfg.use_point_to_point ? 0 : 1;
+  bool done = false;
+  bool have_prev2 = false;
+  sim::PoseVec q_prev2 = res.q;
+  std::vector<Vector3d> m;
+  std::vector<Matrix3d> C;
+  Associations A;
+  System sys;
+  sys.G_ref.assign(ref.size(), Matrix63::Zero());
+  sys.is_touched.assign(ref.size(), 0);
+  std::vector<std::pair<double, std::uint32_t>> near;
+  const KdTree3 tree(ref.points);
+  std::vector<std::uint32_t> plane_idx;
+
+  for (int it = 0; it < cfg.max_iterations && !done; ++it) {
+    // map and associate (eq. (20)–(22))
+    MapNewPoints(nc, {res.q, q0.cov}, &m, &C);
+    assoc.Associate(m, C, &A);
+    for (std::uint32_t j : sys.touched) sys.G_ref[j].setZero(), sys.is_touched[j] = 0;
+    sys.touched.clear();
+    sys.H.setZero();
+    sys.g.setZero();
+    sys.M_new.setZero();
+    sys.cost = sys.lever2 = 0.0;
+    sys.centroid.setZero();
+    sys.residuals = 0;
+    const Matrix3d R = sim::RotationFromRpy(res.q(3), res.q(4), res.q(5));
+
+    for (std::size_t i = 0; i < nc.size(); ++i) {
+      if (A.best[i] < 0) continue;
+      sim::Matrix36d J1;
+      Matrix3d J2;
+      sim::CompoundPoint(res.q, nc.points[i], &J1, &J2);
+      const Matrix3d Pn = R * nc.covariances[i] * R.transpose();
+      if (stage == 0) {
+        // point-to-point residual e = r_j − m_i
+        const auto j = static_cast<std::uint32_t>(A.best[i]);
+        const Vector3d e = ref.points[j] - m[i];
+        const Matrix3d W = (ref.covariances[j] + Pn).inverse();
+        const Eigen::Matrix<double, 6, 3> JW = J1.transpose() * W;
+        sys.H += JW * J1;
+        sys.g += JW * e;
+        sys.cost += e.dot(W * e);
+        const Matrix63 Gn = -JW * R;
+        sys.M_new += Gn * nc.covariances[i] * Gn.transpose();
+        AddRef(&sys, j, JW);
+      } else {
+        // plane from the nearest reference points of an associated point (eq. (23)–(28))
+        tree.KNearest(m[i], static_cast<std::size_t>(cfg.plane_points), &near);
+        if (static_cast<int>(near.size()) < cfg.min_plane_points) continue;
+        const std::size_t K = near.size();
+        plane_idx.clear();
+        for (std::size_t k = 0; k < K; ++k) plane_idx.push_back(near[k].second);
+        const Plane pl = FitPlane(ref, plane_idx, cfg.plane_weights);
+        if (!pl.valid || pl.eigenvalues(0) > cfg.max_plane_flatness * pl.eigenvalues(1)) continue;
+        // virtual point a_i = m_i − s ν (eq. (29)); scalar residual along ν (eq. (30), (21))
+        const Vector3d& nu = pl.normal;
+        const double s = pl.Distance(m[i]);
+        const double var = nu.dot(Pn * nu) + pl.DistanceVariance(m[i]);
+        const double w = 1.0 / var;
+        const RowVector6d J = nu.transpose() * J1;
+        const double e = -s;
+        sys.H += w * J.transpose() * J;
+        sys.g += w * J.transpose() * e;
+        sys.cost += w * s * s;
+        const Matrix63 Gn = -w * J.transpose() * (nu.transpose() * R);
+        sys.M_new += Gn * nc.covariances[i] * Gn.transpose();
+        const std::vector<Eigen::RowVector3d> dr = DistanceJacobianWrtPoints(pl, ref, plane_idx, m[i]);
+        for (std::size_t k = 0; k < plane_idx.size(); ++k) AddRef(&sys, plane_idx[k], -w * J.transpose() * dr[k]);
+      }
+      sys.lever2 += m[i].squaredNorm();
+      sys.centroid += m[i];
+      ++sys.residuals;
+    }
+    res.associations.push_back(sys.residuals);
+    res.stage.push_back(stage);
+    if (sys.residuals < cfg.min_associations) {
+      res.termination = PicpTermination::kTooFewAssociations;
+      res.message = "too few associations (" + std::to_string(sys.residuals) + ") in iteration " + std::to_string(it);
+      return res;
+    }
+
+    // centroid twist coordinates ξ = [δt', δθ'] with δm = δt' + δθ' × (m − c): δq = A ξ
+    const Vector3d c = sys.centroid / sys.residuals;
+    Matrix6d A = Matrix6d::Identity();
+    const Vector3d tc = res.q.head<3>() - c;
+    Matrix3d S_tc;
+    S_tc << 0, -tc.z(), tc.y(), tc.z(), 0, -tc.x(), -tc.y(), tc.x(), 0;
+    A.block<3, 3>(0, 3) = -S_tc;
+    A.block<3, 3>(3, 3) = EulerFromWorldRotation(res.q.tail<3>());
+    // scaled hessian (rotations × L, the rms radius about c) and its eigen-decomposition
+    const double L = std::max(std::sqrt(std::max(sys.lever2 / sys.residuals - c.squaredNorm(), 0.0)), 1e-3);
+    Vector6d dvec;
+    dvec << 1, 1, 1, 1 / L, 1 / L, 1 / L;
+    const auto D = dvec.asDiagonal();
+    const Matrix6d AD = A * D;
+    const Matrix6d Hs = AD.transpose() * sys.H * AD;
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(0.5 * (Hs + Hs.transpose()));
+    const Vector6d lam = es.eigenvalues();
+    const Matrix6d V = es.eigenvectors();
+    const double lmax = std::max(lam(5), 1e-300);
+    // gauss–newton step (eq. (32)) outside the degenerate directions
+    const Vector6d gs = AD.transpose() * sys.g;
+    Vector6d ds = Vector6d::Zero();
+    Matrix6d Hs_inv_nd = Matrix6d::Zero(), deg = Matrix6d::Zero();
+    int n_deg = 0;
+    double lmin_nd = lmax;
+    for (int k = 0; k < 6; ++k)
+      if (lam(k) >= cfg.degeneracy_ratio * lmax) lmin_nd = std::min(lmin_nd, lam(k));
+    for (int k = 0; k < 6; ++k) {
+      if (lam(k) < cfg.degeneracy_ratio * lmax) {
+        // unobservable: 10⁶ × the variance of the least-constrained observable direction
+        ++n_deg;
+        deg += V.col(k) * V.col(k).transpose() * (1e6 / lmin_nd);
+        continue;
+      }
+      ds += V.col(k) * (V.col(k).dot(gs) / lam(k));
+      Hs_inv_nd += V.col(k) * V.col(k).transpose() / lam(k);
+    }
+    const Vector6d delta = AD * ds;
+    // sandwich covariance
+    Matrix6d M = sys.M_new;
+    for (std::uint32_t j : sys.touched) M += sys.G_ref[j] * ref.covariances[j] * sys.G_ref[j].transpose();
+    const Matrix6d Ms = AD.transpose() * M * AD;
+    res.covariance = AD * (Hs_inv_nd * Ms * Hs_inv_nd + deg) * AD.transpose();
+    res.covariance = 0.5 * (res.covariance + res.covariance.transpose()).eval();
+    res.information = sys.H;
+    res.hessian_eigenvalues = lam;
+    res.hessian_eigenvectors = V;
+    res.degenerate_directions = n_deg;
+    res.lever_m = L;
+    res.cost = sys.cost;
+
+    // update
+    const sim::PoseVec q_before = res.q;
+    res.q += delta;
+    for (int k = 3; k < 6; ++k) res.q(k) = sim::WrapAngle(res.q(k));
+    ++res.iterations;
+    (stage == 0 ? res.point_to_point_iterations : res.point_to_plane_iterations)++;
+    const double dt = delta.head<3>().norm(), dr = delta.tail<3>().norm();
+    res.step_m.push_back(dt);
+    res.step_rad.push_back(dr);
+    const bool small = dt < cfg.converge_translation_m && dr < cfg.converge_rotation_rad;
+    if (stage == 0) {
+      if (dt < cfg.switch_translation_m && dr < cfg.switch_rotation_rad) {
+        if (cfg.use_point_to_plane) {
+          stage = 1;
+        } else if (small) {
+          done = true;
+        }
+      }
+    } else if (small) {
+      done = true;
+    } else if (have_prev2) {
+      // a two-cycle between association sets: converged at the midpoint of the cycle
+      const sim::Vector6d back = sim::PoseDifference(res.q, q_prev2);
+      if (back.head<3>().norm() < cfg.converge_translation_m && back.tail<3>().norm() < cfg.converge_rotation_rad) {
+        res.q = q_before + 0.5 * sim::PoseDifference(res.q, q_before);
+        for (int k = 3; k < 6; ++k) res.q(k) = sim::WrapAngle(res.q(k));
+        res.message = "two-cycle; ";
+        done = true;
+      }
+    }
+    have_prev2 = stage == 1 || !cfg.use_point_to_plane;
+    q_prev2 = q_before;
+  }
+  res.termination = done ? PicpTermination::kConverged : PicpTermination::kMaxIterations;
+  if (res.degenerate_directions > 0) res.termination = PicpTermination::kDegenerate;
+  std::ostringstream msg;
+  msg << res.message << ToString(res.termination) << " after " << res.iterations << " iterations (" << res.point_to_point_iterations
+      << " point-to-point, " << res.point_to_plane_iterations << " point-to-plane), "
+      << res.associations.back() << " associations";
+  if (res.degenerate_directions > 0) msg << ", " << res.degenerate_directions << " degenerate directions";
+  res.message = msg.str();
+  return res;
+}
+
+}  // namespace seatwin::slam

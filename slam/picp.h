@@ -1,0 +1,153 @@
+#pragma once
+/// @file
+/// Probabilistic ICP between two submaps (Ch.2 §3): point-to-point association by individual compatibility
+/// (Eq (20)–(22)) for the rough alignment, then point-to-plane through virtual points on weighted-PCA planes
+/// (Eq (23)–(30)), each stage followed by weighted least squares (Eq (31)–(32)); association through the
+/// χ²-ellipsoid support grid (§3.5) or the kd-tree / brute-force references.
+///
+/// Frames: `ref` points in I_ref, `new_cloud` points in I_new (slam/submap.h); q = X_{I_ref I_new}, the pose
+/// of I_new in I_ref as a pose vector [x y z φ θ ψ] (so r ≈ q ⊕ n). q0 = N(q̂0, P_q0) is the initial guess,
+/// e.g. the tail-to-tail ⊖x_ref ⊕ x_new of Eq (49)–(51).
+///
+/// ## Iteration
+/// 1. Map the new points m_i = q̂ ⊕ n_i with C_i = J1⊕ P_q0 J1⊕ᵀ + J2⊕ P_ni J2⊕ᵀ and find the compatible sets
+///    A_i against χ²_{3,α} (Eq (21)–(22)); P_q0 enters the gate, as in Eq (21), in every iteration.
+/// 2. Point-to-point stage: the residual e_i = r_j − m_i of the most compatible r_j, weighted by
+///    (P_rj + J2⊕ P_ni J2⊕ᵀ)⁻¹.
+///    Point-to-plane stage: a new point with a non-empty A_i gets the plane Π_i fitted (slam/plane_fit.h) to
+///    the `plane_points` reference points nearest to m_i. When A_i holds that many points (a large P_q0, as
+///    in the thesis) these are the nearest members of A_i; when P_q0 is small A_i may hold only one or two
+///    points, too few for a plane, which is why the neighbourhood is not restricted to A_i. The virtual point
+///    a_i is the projection of m_i on Π_i (Eq (29)). The error a_i − m_i
+///    is parallel to ν_i by construction, so its covariance (Eq (30) with Eq (21)) is informative only along
+///    ν_i; using it with its pseudo-inverse is the same as the scalar residual s_i = ν_iᵀ(m_i − p_µ,i) with
+///    variance ν_iᵀ J2⊕ P_ni J2⊕ᵀ ν_i + σ²_plane(m_i). That scalar form is what is solved (a full-rank 3-D
+///    covariance would invent information along the plane and hide the degeneracy of a flat seabed).
+/// 3. One Gauss–Newton step of Eq (32), Δ = (Jᵀ P_ξ⁻¹ J)⁻¹ Jᵀ P_ξ⁻¹ ξ, computed in the eigenbasis of the
+///    scaled Hessian with the degenerate directions (below) left at their current value.
+/// Deviation from Eq (31): the P_q0 term of Eq (21) is used for gating only, not in the weights P_ξ; the
+/// registration is a measurement of q that the pose-based SLAM fuses with its own prior (Eq (52)), so
+/// counting the prior's uncertainty as measurement noise would be wrong.
+///
+/// ## Stages and termination
+/// - The stage switches from point-to-point to point-to-plane when a step moves less than
+///   `switch_translation_m` and `switch_rotation_rad` (Ch.2 Table 1: 1 cm).
+/// - **Converged** means: in the last stage (point-to-plane, or point-to-point when the plane stage is
+///   disabled) a step moved less than `converge_translation_m` and `converge_rotation_rad`. A perfect initial
+///   guess therefore converges in a few iterations (switch, then one small step), with q̂ = the least-squares
+///   optimum, not q̂0. A two-cycle (the step returns to the estimate of two iterations before, as when the
+///   association set alternates between two configurations) is also converged, at the cycle's midpoint.
+/// - kTooFewAssociations when fewer than `min_associations` residuals are formed in an iteration;
+///   kMaxIterations when `max_iterations` pass; kDegenerate (reported instead of kConverged or
+///   kMaxIterations) when the final scaled Hessian has eigenvalues below `degeneracy_ratio`·λ_max.
+///
+/// ## Covariance
+/// The Hessian H = Jᵀ P_ξ⁻¹ J treats the residuals as independent, but neighbouring point-to-plane residuals
+/// share the reference points of their planes. The returned `covariance` is therefore the first-order
+/// (sandwich) covariance of the estimate under independent point noise:
+///   Cov(q̂) = H⁻¹ (Σ_i G_i P_ni G_iᵀ + Σ_j G_j P_rj G_jᵀ) H⁻¹,  G = Jᵀ P_ξ⁻¹ ∂ξ/∂(point),
+/// where ∂ξ/∂r_j goes through the plane fit (`DistanceJacobianWrtPoints`). It is honest (NEES-consistent)
+/// when the point errors are independent; submap points share navigation errors (the q_k of Eq (8)), which
+/// no per-point covariance can express, so on real submaps it is optimistic (see the tests' report).
+/// Along degenerate directions the covariance is 10⁶ × that of the least-constrained observable direction:
+/// effectively unbounded. A pose-based SLAM should then prefer `information` (H, which is simply small
+/// along those directions) or skip the degenerate directions.
+///
+/// Degeneracy: H is re-expressed in centroid twist coordinates ξ = [δt', L·δθ'] — a translation and a small
+/// world-frame rotation about the centroid c of the associated mapped points, the rotation scaled by L, their
+/// RMS distance from c — so that every coordinate is in metres and rotations are not mixed with
+/// translations by the lever arm from I_ref's origin. `hessian_eigenvalues` are its eigenvalues (m⁻²,
+/// ascending) and `hessian_eigenvectors` its eigenvectors in ξ = [x y z, L·roll L·pitch L·yaw]: on a flat
+/// seabed the three degenerate ones span x, y and yaw.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "sim/gaussian.h"
+#include "sim/pose.h"
+#include "slam/association.h"
+#include "slam/plane_fit.h"
+#include "slam/point_cloud.h"
+
+namespace seatwin::slam {
+
+/// pICP configuration.
+///
+/// | field | unit | default | meaning |
+/// |---|---|---|---|
+/// | chi2 | – | 7.8147 | χ²_{3,0.95} gate of Eq (22) |
+/// | association | – | kGrid | search structure (kGrid, kKdTree, kBruteForce: same result) |
+/// | grid_cell_m | m | 0 (auto) | support-grid cell |
+/// | max_iterations | – | 60 | over both stages |
+/// | switch_translation_m, switch_rotation_rad | m, rad | 0.01, 0.001 | p2p → p2plane switch |
+/// | converge_translation_m, converge_rotation_rad | m, rad | 1e-4, 1e-5 | convergence step |
+/// | min_associations | – | 12 | fewer residuals end the registration |
+/// | plane_points | – | 8 | nearest reference points used per plane |
+/// | min_plane_points | – | 5 | fewer skip the point |
+/// | max_plane_flatness | – | 0.1 | λ_0/λ_1 above this: not a plane, point skipped |
+/// | plane_weights | – | kNormalVariance | see slam/plane_fit.h |
+/// | degeneracy_ratio | – | 1e-3 | scaled-Hessian eigenvalue ratio flagged degenerate |
+/// | use_point_to_point, use_point_to_plane | – | true | stages to run |
+struct PicpConfig {
+  double chi2 = 7.8147;
+  AssociationMethod association = AssociationMethod::kGrid;
+  double grid_cell_m = 0.0;
+  int max_iterations = 60;
+  double switch_translation_m = 0.01;
+  double switch_rotation_rad = 0.001;
+  double converge_translation_m = 1e-4;
+  double converge_rotation_rad = 1e-5;
+  int min_associations = 12;
+  int plane_points = 8;
+  int min_plane_points = 5;
+  double max_plane_flatness = 0.1;
+  PlaneWeights plane_weights = PlaneWeights::kNormalVariance;
+  double degeneracy_ratio = 1e-3;
+  bool use_point_to_point = true;
+  bool use_point_to_plane = true;
+
+  std::string Validate() const;  ///< empty when valid
+};
+
+enum class PicpTermination { kConverged, kMaxIterations, kTooFewAssociations, kDegenerate };
+
+/// Name of a termination reason ("converged", "max_iterations", "too_few_associations", "degenerate").
+const char* ToString(PicpTermination t);
+
+/// What a registration returns (all numerical outcomes are data).
+struct RegistrationResult {
+  sim::PoseVec q = sim::PoseVec::Zero();               ///< X_{I_ref I_new}, the estimate
+  sim::Matrix6d covariance = sim::Matrix6d::Identity();  ///< first-order covariance of q (see above)
+  sim::Matrix6d information = sim::Matrix6d::Zero();   ///< H = Jᵀ P_ξ⁻¹ J at the last iteration (unscaled)
+  PicpTermination termination = PicpTermination::kTooFewAssociations;
+  int iterations = 0;
+  int point_to_point_iterations = 0;
+  int point_to_plane_iterations = 0;
+  std::vector<int> associations;   ///< residuals formed in each iteration
+  std::vector<int> stage;          ///< 0 = point-to-point, 1 = point-to-plane, per iteration
+  std::vector<double> step_m;      ///< translation norm of each iteration's step
+  std::vector<double> step_rad;    ///< rotation norm of each iteration's step
+  sim::Vector6d hessian_eigenvalues = sim::Vector6d::Zero();   ///< scaled, ascending (m⁻²)
+  sim::Matrix6d hessian_eigenvectors = sim::Matrix6d::Identity();  ///< columns, scaled coordinates
+  int degenerate_directions = 0;   ///< eigenvalues below degeneracy_ratio·λ_max
+  double lever_m = 1.0;            ///< L used in the scaling
+  double cost = 0.0;               ///< Σ Mahalanobis² of the last iteration's residuals
+  std::string message;
+};
+
+/// Registers `new_cloud` (in I_new) to `ref` (in I_ref) from the initial guess q0 (pose of I_new in I_ref).
+/// @pre config.Validate() is empty; covariances are symmetric positive definite.
+RegistrationResult Register(const PointCloud& ref, const PointCloud& new_cloud, const sim::Gaussian6& q0,
+                            const PicpConfig& config = {});
+
+/// The same with a prebuilt reference search structure (to time association alone, or to register many
+/// clouds against one reference). @pre `assoc` was built over `ref` with config.chi2.
+RegistrationResult Register(const PointCloud& ref, const Associator& assoc, const PointCloud& new_cloud,
+                            const sim::Gaussian6& q0, const PicpConfig& config);
+
+/// Maps new points into the reference frame with the gate covariance of Eq (21) (the C_i above).
+void MapNewPoints(const PointCloud& new_cloud, const sim::Gaussian6& q, std::vector<Eigen::Vector3d>* m,
+                  std::vector<Eigen::Matrix3d>* C);
+
+}  // namespace seatwin::slam

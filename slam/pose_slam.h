@@ -1,0 +1,205 @@
+#pragma once
+/// @file
+/// The pose-based EKF SLAM over submap poses (Ch.2 §4, Eq (36)–(52)).
+///
+/// ## State (Eq (36)–(38))
+/// x = [x_S0 … x_S(n−1)], one 6-vector x_Si = X_WI of submap i (the pose of its frame I, the vehicle body
+/// frame at the central ping, in the dead-reckoning frame W; see slam/submap.h), **oldest first** (the
+/// thesis lists the newest first; only the order differs). P is the full 6n × 6n covariance, cross terms
+/// included. Submap poses are static, so prediction is the identity.
+///
+/// ## State augmentation (Eq (39)–(48))
+/// When submap S_{n+1} closes, n q_{n+1} = N(q̂, P_q) relates the centres of S_n and S_{n+1}:
+///   q1 = Σ_{k>mp_n} f1(o_k) over S_n,  q2 = f2(o_mp) + Σ_{k≤mp_{n+1}} f1(o_k) over S_{n+1},
+///   f1(o) = [Δx Δy 0 0 0 0], f2(o) = [0 0 z φ θ ψ], P_q = Σ F1 P_ok F1ᵀ + F2 P_omp F2ᵀ (Eq (42)–(44)),
+/// where o_k[0..1] is the horizontal DR displacement since the previous ping (the first ping of S_{n+1}
+/// carries the step from the last ping of S_n). The new pose is x_Sn ⊞ q = [x + q_x, y + q_y, q_z, q_φ,
+/// q_θ, q_ψ] (Eq (47)): horizontal position chained, depth and attitude absolute (they are measured by the
+/// pressure sensor and the AHRS). With no updates x_S equals the DR X_WI of every submap exactly
+/// (the Δ's telescope). The o_k are treated as independent, as in the thesis; DR velocity errors are
+/// correlated over consecutive pings, so P_q can be optimistic: `augmentation_noise_scale` inflates the
+/// horizontal part (see the tests' NEES report).
+///
+/// ## Matching (§4.2)
+/// The new submap's B (slam/boundary.h, moved to the current estimates with `MoveBoundary`) is
+/// intersected with every earlier one at least `min_index_gap` submaps older; those sharing more than
+/// `overlap_fraction` are candidates. With `merge_consecutive`, runs of consecutive candidates (i, i+1, …,
+/// at most `max_merge`) are joined into one reference patch in the frame I of the earliest, placing the
+/// later ones with the current tail-to-tail mean ⊖x_Si ⊕ x_Sj (point covariances rotated, the relative
+/// pose uncertainty not added, as in the thesis). Candidates are processed in ascending index order.
+///
+/// ## Registration and update (Eq (49)–(52))
+/// q0 = ⊖x_Si ⊕ x_Sn with P_q0 = H P Hᵀ, H = [.. Ja .. Jc ..] (Eq (49)–(51), `sim::TailToTail`);
+/// `slam::Register` (pICP, slam/picp.h) gives q̂ with covariance P_q̂. The measurement model is
+/// z = ⊖x_Si ⊕ x_Sn + v, v ~ N(0, P_q̂) (Eq (52)). A result is accepted when pICP stopped before
+/// `max_iterations` (converged, or degenerate but settled), when at least one direction is constrained,
+/// and when the innovation passes the χ² test ν = q̂ ⊖ q̂0, νᵀ (P_q0 + P_q̂)⁻¹ ν < χ²_{d, gate_probability}
+/// (d = constrained directions). Degenerate directions (pICP's `degenerate_directions`, e.g. x, y, yaw on a
+/// flat seabed) are handled by `degenerate_policy`: kSubspace updates only the well-constrained subspace
+/// (the eigenvectors of T P_q̂ T, T = diag(1,1,1,L,L,L), L = pICP's lever, outside the `degenerate_directions`
+/// largest-variance ones), kSkip rejects the registration. The update is the standard EKF with the Joseph
+/// form; angles are wrapped.
+///
+/// Deterministic and single-threaded; all outcomes (rejections and their reasons) are data.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/gaussian.h"
+#include "sim/pose.h"
+#include "slam/boundary.h"
+#include "slam/octree.h"
+#include "slam/picp.h"
+#include "slam/point_cloud.h"
+#include "slam/submap.h"
+
+namespace seatwin::slam {
+
+/// What to do with registrations that pICP flags degenerate.
+enum class DegeneratePolicy { kSubspace, kSkip };
+
+/// Pose-based SLAM configuration (defaults: Ch.2 Table 1, 2.5D column).
+///
+/// | field | unit | default | meaning |
+/// |---|---|---|---|
+/// | overlap_fraction | – | 0.30 | B intersection (over the smaller volume) needed to register (Table 1) |
+/// | overlap_min_thickness_m | m | 0.5 | depth padding of thin B (flat seabeds) |
+/// | min_index_gap | – | 1 | register only with submaps at least this many older (1: the previous one too) |
+/// | merge_consecutive | – | true | join runs of consecutive candidates (§4.2) |
+/// | max_merge | – | 3 | at most this many patches joined |
+/// | subsample | – | true | octree-subsample every cloud once when it is added (§3.4) |
+/// | octree | | see slam/octree.h | subsampling parameters |
+/// | picp | | see slam/picp.h | registration parameters |
+/// | guess_sigma_floor_m, guess_sigma_floor_rad | m, rad | 0.2, 0.01 | added in quadrature to P_q0 for pICP's association gate only (individual compatibility needs a gate wider than the point spacing; the χ² test uses the true P_q0) |
+/// | min_points | – | 50 | clouds with fewer points are not registered |
+/// | gate_probability | – | 0.99 | χ² gate of the innovation q̂ ⊖ q̂0 |
+/// | degenerate_policy | – | kSubspace | see the file comment |
+/// | augmentation_noise_scale | – | 1 | multiplies the horizontal P_q of Eq (44) (≥ 1 to compensate correlated o_k) |
+/// | registration_covariance_scale | – | 1 | multiplies P_q̂ before the test and the update (pICP's covariance ignores the navigation errors shared by a submap's points and is optimistic on real submaps) |
+/// | drift_sigma_fraction | – | 0 | adds (f·d)² to each horizontal axis of P_q, d the horizontal distance between the centres (unmodelled DR drift: biases) |
+/// | max_registrations_per_submap | – | 0 | 0 = all candidates |
+struct PoseSlamConfig {
+  double overlap_fraction = 0.30;
+  double overlap_min_thickness_m = 0.5;
+  int min_index_gap = 1;
+  bool merge_consecutive = true;
+  int max_merge = 3;
+  bool subsample = true;
+  OctreeConfig octree;
+  PicpConfig picp;
+  double guess_sigma_floor_m = 0.2;
+  double guess_sigma_floor_rad = 0.01;
+  int min_points = 50;
+  double gate_probability = 0.99;
+  DegeneratePolicy degenerate_policy = DegeneratePolicy::kSubspace;
+  double augmentation_noise_scale = 1.0;
+  double drift_sigma_fraction = 0.0;
+  double registration_covariance_scale = 1.0;
+  int max_registrations_per_submap = 0;
+
+  std::string Validate() const;  ///< empty when valid
+};
+
+/// Outcome of one registration attempt.
+enum class RegistrationOutcome {
+  kAccepted,
+  kTooFewPoints,      ///< a cloud had fewer than min_points (pICP not run)
+  kNotConverged,      ///< pICP hit max_iterations or had too few associations
+  kDegenerateSkipped, ///< degenerate and degenerate_policy == kSkip
+  kNoConstraint,      ///< every direction degenerate
+  kGated,             ///< χ² test on q̂ ⊖ q̂0 failed
+};
+
+/// Name of an outcome ("accepted", "too_few_points", "not_converged", "degenerate_skipped",
+/// "no_constraint", "gated").
+const char* ToString(RegistrationOutcome o);
+
+/// One registration between the new submap and an (optionally merged) earlier patch.
+struct RegistrationRecord {
+  std::size_t new_index = 0;              ///< state index of the new submap
+  std::uint64_t new_id = 0;               ///< its Submap::id
+  std::vector<std::size_t> ref_indices;   ///< merged patch members, ascending; the frame is ref_indices[0]
+  std::vector<std::uint64_t> ref_ids;
+  double overlap_fraction = 0.0;          ///< largest member overlap with the new submap
+  sim::Gaussian6 q0{sim::PoseVec::Zero(), sim::Matrix6d::Zero()};  ///< Eq (49)–(51), pose of I_new in I_ref
+  RegistrationResult result;              ///< pICP output (result.q, result.covariance)
+  RegistrationOutcome outcome = RegistrationOutcome::kTooFewPoints;
+  bool accepted = false;
+  int dof = 0;                            ///< constrained directions used in the update/test
+  double nis = 0.0;                       ///< νᵀ S⁻¹ ν of the test (0 when not reached)
+  double gate = 0.0;                      ///< χ²_{dof, gate_probability}
+  std::string reason;                     ///< human-readable explanation
+};
+
+/// χ² quantile: x with P(χ²_dof ≤ x) = p (regularised incomplete gamma, bisection; |error| < 1e-9·x).
+/// @pre 0 < p < 1, dof ≥ 1.
+double ChiSquareQuantile(double p, int dof);
+
+/// n q_{n+1} between the centres of two consecutive submaps from their stored o_k (Eq (39)–(44)).
+/// @pre prev.O and next.O non-empty, mp indices valid.
+sim::Gaussian6 RelativeFromDisplacements(const Submap& prev, const Submap& next);
+
+/// The augmentation operator of Eq (47): [x + q_x, y + q_y, q_z, q_φ, q_θ, q_ψ], with J_x = ∂/∂x_Sn and
+/// J_q = ∂/∂q (Eq (48)).
+sim::PoseVec AugmentPose(const sim::PoseVec& x_Sn, const sim::Vector6d& q, sim::Matrix6d* J_x,
+                         sim::Matrix6d* J_q);
+
+/// The measurement h(x) = ⊖x_Si ⊕ x_Sn (Eq (52)) and its 6 × 6n Jacobian (Eq (51)) over the full state.
+sim::PoseVec RelativeMeasurement(const Eigen::VectorXd& x, std::size_t i, std::size_t n, Eigen::MatrixXd* H);
+
+/// The filter. Not thread-safe.
+class PoseSlam {
+ public:
+  /// @pre config.Validate() is empty.
+  explicit PoseSlam(const PoseSlamConfig& config);
+
+  /// Adds a closed submap (in closing order): augments the state, then registers against the overlapping
+  /// earlier patches and applies the accepted updates. Returns the number of records appended.
+  std::size_t AddSubmap(const Submap& submap);
+
+  /// Applies an external relative measurement z = ⊖x_Si ⊕ x_Sn + v, v ~ N(0, R) restricted to the rows of
+  /// U (m × 6, full row rank; identity for all six), with the χ² gate. Returns the NIS; `accepted` tells
+  /// whether it was applied. @pre i ≠ n < size().
+  double ApplyRelativeMeasurement(std::size_t i, std::size_t n, const sim::PoseVec& z, const sim::Matrix6d& R,
+                                  const Eigen::MatrixXd& U, bool* accepted);
+
+  std::size_t size() const { return submaps_.size(); }
+  /// Corrected submap poses X_WI' (index = order of AddSubmap).
+  std::vector<sim::PoseVec> poses() const;
+  sim::PoseVec pose(std::size_t i) const { return x_.segment<6>(6 * static_cast<Eigen::Index>(i)); }
+  sim::Matrix6d covariance(std::size_t i) const;
+  const Eigen::VectorXd& state() const { return x_; }
+  const Eigen::MatrixXd& state_covariance() const { return P_; }
+  /// The DR pose the submap was formed with (Submap::X_WI.mean).
+  const sim::PoseVec& dr_pose(std::size_t i) const { return submaps_[i].X_WI_dr; }
+  std::uint64_t submap_id(std::size_t i) const { return submaps_[i].id; }
+  /// The cloud registered for submap i (subsampled when config.subsample), in its frame I.
+  const PointCloud& cloud(std::size_t i) const { return submaps_[i].cloud; }
+  const std::vector<RegistrationRecord>& registrations() const { return records_; }
+  const PoseSlamConfig& config() const { return config_; }
+
+ private:
+  struct Stored {
+    std::uint64_t id = 0;
+    sim::PoseVec X_WI_dr = sim::PoseVec::Zero();
+    std::vector<sim::Gaussian6> O;
+    std::size_t mp = 0;
+    PointCloud cloud;
+    BoundaryVolume B;
+  };
+
+  void Augment(const Submap& s);
+  std::vector<std::vector<std::size_t>> Candidates(std::size_t n, std::vector<double>* overlap) const;
+  PointCloud MergedCloud(const std::vector<std::size_t>& group) const;
+  RegistrationRecord RegisterAndUpdate(std::size_t n, const std::vector<std::size_t>& group, double overlap);
+
+  PoseSlamConfig config_;
+  std::vector<Stored> submaps_;
+  Eigen::VectorXd x_;
+  Eigen::MatrixXd P_;
+  std::vector<RegistrationRecord> records_;
+};
+
+}  // namespace seatwin::slam

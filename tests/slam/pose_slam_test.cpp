@@ -1,0 +1,259 @@
+#include "slam/pose_slam.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "test_utils/numeric_jacobian.h"
+#include "tests/slam/pose_slam_fixtures.h"
+
+namespace seatwin::slam {
+namespace {
+
+using sim::Matrix6d;
+using sim::PoseVec;
+using sim::Vector6d;
+
+const auto kPoseDiff = [](const PoseVec& a, const PoseVec& b) { return sim::PoseDifference(a, b); };
+
+// the configuration the fixtures are scored with (see the report in the final note)
+PoseSlamConfig TestConfig() {
+  PoseSlamConfig c;
+  c.subsample = false;
+  c.picp.use_point_to_point = false;
+  c.guess_sigma_floor_m = 0.2;
+  c.augmentation_noise_scale = 10.0;
+  c.registration_covariance_scale = 100.0;
+  return c;
+}
+
+test::Survey NoisySurvey(std::uint64_t seed, double sigma_dvl = 0.05) {
+  const auto truth = test::LawnmowerTruth({});
+  return test::RunBiasedSurvey(truth, test::RoughSeabed(30.0), test::NoisySurveySpec(sigma_dvl, 0.002, seed),
+                               Eigen::Vector3d::Zero());
+}
+
+std::vector<PoseVec> DrPoses(const test::Survey& s) {
+  std::vector<PoseVec> out;
+  for (const auto& m : s.submaps) out.push_back(m.X_WI.mean);
+  return out;
+}
+
+TEST(PoseSlam, ChiSquareQuantileMatchesTables) {
+  EXPECT_NEAR(ChiSquareQuantile(0.95, 3), 7.8147, 1e-4);
+  EXPECT_NEAR(ChiSquareQuantile(0.99, 1), 6.6349, 1e-4);
+  EXPECT_NEAR(ChiSquareQuantile(0.99, 6), 16.8119, 1e-4);
+  EXPECT_NEAR(ChiSquareQuantile(0.5, 2), 2.0 * std::log(2.0), 1e-6);
+  EXPECT_NEAR(ChiSquareQuantile(0.999, 3), 16.2662, 1e-4);
+}
+
+TEST(PoseSlam, AugmentationJacobiansMatchNumeric) {
+  const PoseVec x = sim::MakePose(3, -4, 20, 0.1, -0.05, 2.9);
+  const Vector6d q = (Vector6d() << 1.5, -0.7, 21, 0.02, 0.03, -3.0).finished();
+  Matrix6d Jx, Jq;
+  AugmentPose(x, q, &Jx, &Jq);
+  const auto fx = [&](const PoseVec& v) { return AugmentPose(v, q, nullptr, nullptr); };
+  const auto fq = [&](const Vector6d& v) { return AugmentPose(x, v, nullptr, nullptr); };
+  EXPECT_TRUE(Jx.isApprox(seatwin::test::NumericJacobian<6, 6>(fx, x, kPoseDiff), 1e-7));
+  EXPECT_TRUE(Jq.isApprox(seatwin::test::NumericJacobian<6, 6>(fq, q, kPoseDiff), 1e-7));
+}
+
+TEST(PoseSlam, MeasurementJacobianMatchesNumeric) {
+  Eigen::VectorXd x(18);
+  x << 1, 2, 20, 0.05, -0.02, 0.3, 7, -1, 21, -0.03, 0.04, 2.5, 15, 5, 19, 0.01, 0.02, -2.8;
+  Eigen::MatrixXd H;
+  RelativeMeasurement(x, 0, 2, &H);
+  ASSERT_EQ(H.rows(), 6);
+  ASSERT_EQ(H.cols(), 18);
+  for (int j = 0; j < 18; ++j) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp(j) += 1e-6;
+    xm(j) -= 1e-6;
+    const Vector6d col = sim::PoseDifference(RelativeMeasurement(xp, 0, 2, nullptr), RelativeMeasurement(xm, 0, 2, nullptr)) / 2e-6;
+    EXPECT_TRUE(col.isApprox(H.col(j), 1e-6) || (col - H.col(j)).norm() < 1e-8) << "column " << j;
+  }
+  EXPECT_TRUE(H.middleCols(6, 6).isZero());
+}
+
+TEST(PoseSlam, AugmentationWithoutUpdatesReproducesDeadReckoning) {
+  // eq. (42)–(47): the Δ's telescope, so every chained pose is the DR X_WI of its submap
+  const test::Survey s = NoisySurvey(5);
+  ASSERT_GE(s.submaps.size(), 5u);
+  PoseSlamConfig c = TestConfig();
+  c.overlap_fraction = 1.0;  // nothing overlaps more than everything: no registrations
+  const PoseSlam slam = test::RunSlam(s, c);
+  EXPECT_TRUE(slam.registrations().empty());
+  for (std::size_t i = 0; i < s.submaps.size(); ++i) {
+    EXPECT_LT(sim::PoseDifference(slam.pose(i), s.submaps[i].X_WI.mean).norm(), 1e-9) << i;
+    // horizontal variance grows along the chain; depth and attitude are the DR's absolute ones
+    if (i > 0) EXPECT_GT(slam.covariance(i)(0, 0), slam.covariance(i - 1)(0, 0));
+    EXPECT_NEAR(slam.covariance(i)(2, 2), s.submaps[i].O[s.submaps[i].mp].cov(2, 2), 1e-15);
+  }
+  // cross-covariance kept: x of the last pose is correlated with the first one's
+  EXPECT_GT(slam.state_covariance()(6 * (s.submaps.size() - 1), 0), 0.0);
+}
+
+// three poses along a line with a chained prior; a measurement between the first and the last
+struct Chain {
+  PoseSlam slam{PoseSlamConfig{}};
+  std::vector<PoseVec> truth;
+};
+
+Chain MakeChain(const PoseVec& drift) {
+  Chain c;
+  std::vector<Submap> maps(3);
+  for (int i = 0; i < 3; ++i) {
+    c.truth.push_back(sim::MakePose(20.0 * i, 0.0, 20.0, 0.01, -0.02, 0.1 * i));
+    maps[i].id = i;
+    maps[i].mp = 1;
+    // o_k: [Δx Δy z φ θ ψ]; pings 0, 1 (centre), 2; the drift shows up as a Δ error on the first ping
+    for (int k = 0; k < 3; ++k) {
+      sim::Gaussian6 o{Vector6d::Zero(), Matrix6d::Zero()};
+      o.mean.tail<4>() = c.truth[i].tail<4>();
+      o.mean(0) = (i == 0 && k == 0) ? 0.0 : (k == 0 ? 10.0 : (k == 1 ? 0.0 : 10.0));
+      if (k == 1) o.mean.head<2>() = (i == 0 ? Eigen::Vector2d(0, 0) : Eigen::Vector2d(0, 0));
+      if (i > 0 && k == 0) o.mean.head<2>() += drift.head<2>() / 2;
+      if (i > 0 && k == 1) o.mean.head<2>() += drift.head<2>() / 2;
+      o.cov = (Vector6d() << 0.01, 0.01, 1e-4, 1e-6, 1e-6, 1e-6).finished().asDiagonal();
+      maps[i].O.push_back(o);
+    }
+    maps[i].X_WI = {c.truth[i], Matrix6d::Identity() * 1e-6};
+  }
+  for (auto& m : maps) c.slam.AddSubmap(m);
+  return c;
+}
+
+TEST(PoseSlam, ExactRelativeMeasurementIsReproducedAndSpreadsAlongTheChain) {
+  const PoseVec drift = sim::MakePose(0.4, -0.3, 0, 0, 0, 0);
+  Chain c = MakeChain(drift);
+  // the prior chains the drift: pose 2 off by 2·drift, pose 1 by drift
+  EXPECT_NEAR((c.slam.pose(2) - c.truth[2]).head<2>().norm(), 2 * drift.head<2>().norm(), 1e-9);
+  const PoseVec z = sim::TailToTail(c.truth[0], c.truth[2]);
+  bool accepted = false;
+  c.slam.ApplyRelativeMeasurement(0, 2, z, Matrix6d::Identity() * 1e-12, Eigen::MatrixXd::Identity(6, 6), &accepted);
+  ASSERT_TRUE(accepted);
+  // the measured relative pose is reproduced exactly
+  EXPECT_LT(sim::PoseDifference(sim::TailToTail(c.slam.pose(0), c.slam.pose(2)), z).norm(), 1e-5);
+  // the middle pose moved back by about half the correction (equal increments)
+  EXPECT_LT((c.slam.pose(1) - c.truth[1]).head<2>().norm(), 0.2 * drift.head<2>().norm());
+  // a gross outlier (10 m off) is gated and changes nothing
+  const Eigen::VectorXd before = c.slam.state();
+  PoseVec bad = z;
+  bad(0) += 10.0;
+  c.slam.ApplyRelativeMeasurement(0, 2, bad, Matrix6d::Identity() * 1e-4, Eigen::MatrixXd::Identity(6, 6), &accepted);
+  EXPECT_FALSE(accepted);
+  EXPECT_EQ(c.slam.state(), before);
+}
+
+TEST(PoseSlam, SubspaceUpdateLeavesUnobservedDirectionsAlone) {
+  Chain c = MakeChain(sim::MakePose(0.4, -0.3, 0, 0, 0, 0));
+  const PoseVec before = c.slam.pose(2);
+  // only z and roll/pitch observed (a flat-seabed registration): x, y, yaw must not move
+  Eigen::MatrixXd U = Eigen::MatrixXd::Zero(3, 6);
+  U(0, 2) = U(1, 3) = U(2, 4) = 1.0;
+  PoseVec z = sim::TailToTail(c.truth[0], c.truth[2]);
+  z(0) += 5.0;  // a wrong x in the unobserved direction is ignored
+  bool accepted = false;
+  c.slam.ApplyRelativeMeasurement(0, 2, z, Matrix6d::Identity() * 1e-8, U, &accepted);
+  ASSERT_TRUE(accepted);
+  EXPECT_NEAR(c.slam.pose(2)(0), before(0), 1e-6);
+  EXPECT_NEAR(c.slam.pose(2)(1), before(1), 1e-6);
+  EXPECT_NEAR(c.slam.pose(2)(5), before(5), 1e-6);
+}
+
+TEST(PoseSlam, NoiseFreeNavigationGivesTheTruth) {
+  const auto truth = test::LawnmowerTruth({});
+  test::SurveySpec spec = test::NoisySurveySpec(0.0, 0.0, 3);
+  spec.nav.sigma_rpy_rad.setZero();
+  spec.nav.sigma_rate_radps.setZero();
+  spec.nav.sigma_depth_m = 0.0;
+  spec.mbes.sigma_range_m = spec.mbes.sigma_angle_rad = 0.0;
+  const test::Survey s = test::RunBiasedSurvey(truth, test::RoughSeabed(30.0), spec, Eigen::Vector3d::Zero());
+  PoseSlamConfig c = TestConfig();
+  c.augmentation_noise_scale = c.registration_covariance_scale = 1.0;
+  const PoseSlam slam = test::RunSlam(s, c);
+  int accepted = 0;
+  for (const auto& r : slam.registrations()) accepted += r.accepted ? 1 : 0;
+  EXPECT_GE(accepted, 3);
+  const double rmse = test::PositionRmse(s, slam.poses());
+  std::cout << "[report] noise-free: " << accepted << "/" << slam.registrations().size()
+            << " registrations accepted, SLAM position RMSE " << rmse * 1e3 << " mm\n";
+  EXPECT_LT(rmse, 0.01);
+  for (std::size_t i = 0; i < slam.size(); ++i)
+    EXPECT_LT(sim::PoseDifference(slam.pose(i), test::TrueSubmapPose(s, s.submaps[i])).tail<3>().norm(), 2e-3);
+}
+
+TEST(PoseSlam, SurveyIsCloserToTruthThanDeadReckoningAndReportsNees) {
+  // monte carlo over independent white navigation noise (drift only from DVL and AHRS noise)
+  const int runs = 6;
+  double dr_sq = 0.0, slam_sq = 0.0, nees = 0.0, upd_sq = 0.0, guess_sq = 0.0;
+  int poses = 0, accepted = 0, attempted = 0, better = 0;
+  for (int run = 0; run < runs; ++run) {
+    const test::Survey s = NoisySurvey(100 + run);
+    const PoseSlam slam = test::RunSlam(s, TestConfig());
+    const double dr = test::PositionRmse(s, DrPoses(s)), sl = test::PositionRmse(s, slam.poses());
+    better += sl < dr ? 1 : 0;
+    dr_sq += dr * dr;
+    slam_sq += sl * sl;
+    for (std::size_t i = 0; i < slam.size(); ++i) {
+      const Vector6d e = sim::PoseDifference(slam.pose(i), test::TrueSubmapPose(s, s.submaps[i]));
+      nees += sim::MahalanobisSq<6>(e, slam.covariance(i) + Matrix6d::Identity() * 1e-14);
+      ++poses;
+    }
+    // each update scored against the true relative pose
+    for (const auto& r : slam.registrations()) {
+      ++attempted;
+      if (!r.accepted) continue;
+      ++accepted;
+      const PoseVec q_true = sim::TailToTail(test::TrueSubmapPose(s, s.submaps[r.ref_indices[0]]),
+                                             test::TrueSubmapPose(s, s.submaps[r.new_index]));
+      upd_sq += sim::PoseDifference(r.result.q, q_true).head<3>().squaredNorm();
+      guess_sq += sim::PoseDifference(r.q0.mean, q_true).head<3>().squaredNorm();
+    }
+  }
+  const double dr_rmse = std::sqrt(dr_sq / runs), slam_rmse = std::sqrt(slam_sq / runs);
+  const double mean_nees = nees / poses;
+  const auto band = test::NeesBand95(poses, 6);
+  std::cout << "[report] " << runs << " runs: DR RMSE " << dr_rmse << " m, SLAM RMSE " << slam_rmse << " m ("
+            << better << "/" << runs << " runs better); " << accepted << "/" << attempted
+            << " registrations accepted, translation RMSE of accepted q̂ " << std::sqrt(upd_sq / std::max(accepted, 1))
+            << " m vs guess " << std::sqrt(guess_sq / std::max(accepted, 1)) << " m; mean NEES of the " << poses
+            << " submap poses " << mean_nees << " (6 dof, 95 % band [" << band.first << ", " << band.second
+            << "])\n";
+  EXPECT_LT(slam_rmse, 0.7 * dr_rmse);
+  EXPECT_GE(better, runs - 1);
+  EXPECT_GT(accepted, attempted / 2);
+  EXPECT_LT(std::sqrt(upd_sq / accepted), 0.6 * std::sqrt(guess_sq / accepted));
+  // consistency: recorded, bounded loosely (see the report for the figure)
+  EXPECT_LT(mean_nees, 20.0);
+}
+
+TEST(PoseSlam, DeterministicAcrossRuns) {
+  const test::Survey s = NoisySurvey(7);
+  const PoseSlam a = test::RunSlam(s, TestConfig());
+  const PoseSlam b = test::RunSlam(s, TestConfig());
+  EXPECT_EQ(a.state(), b.state());
+  EXPECT_EQ(a.state_covariance(), b.state_covariance());
+  ASSERT_EQ(a.registrations().size(), b.registrations().size());
+  for (std::size_t k = 0; k < a.registrations().size(); ++k)
+    EXPECT_EQ(a.registrations()[k].result.q, b.registrations()[k].result.q);
+}
+
+TEST(PoseSlam, ConsecutiveOverlappingPatchesAreMerged) {
+  const test::Survey s = NoisySurvey(8);
+  PoseSlamConfig c = TestConfig();
+  c.overlap_fraction = 0.05;
+  const PoseSlam slam = test::RunSlam(s, c);
+  bool merged = false;
+  for (const auto& r : slam.registrations()) {
+    for (std::size_t k = 1; k < r.ref_indices.size(); ++k) EXPECT_EQ(r.ref_indices[k], r.ref_indices[k - 1] + 1);
+    merged = merged || r.ref_indices.size() > 1;
+  }
+  EXPECT_TRUE(merged);
+  c.merge_consecutive = false;
+  for (const auto& r : test::RunSlam(s, c).registrations()) EXPECT_EQ(r.ref_indices.size(), 1u);
+}
+
+}  // namespace
+}  // namespace seatwin::slam
