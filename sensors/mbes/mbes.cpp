@@ -86,6 +86,7 @@ MbesModel::MbesModel(const MbesConfig& config, const MbesMount& mount, std::stri
       name_(std::move(name)),
       profile_((config.Validate(key_prefix), config.sound_speed_profile)),
       pattern_(BeamPatternFromName(config.beam_pattern)) {
+  beam_stream_ = sim::StreamId(name_ + ".beam");
   const bool level0 = config_.mode == "level0";
   const int na = level0 ? 1 : config_.subrays_across, nb = level0 ? 1 : config_.subrays_along;
   subrays_ = na * nb;
@@ -270,7 +271,7 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
     out->truth.object_id[beam] = ah.valid ? ah.object_id : -1;
     out->ping.beam_angle_rad[beam] = static_cast<float>(beta);
 
-    sim::Rng rng(ping.seed, sim::StreamId(name_ + ".beam"), (ping.ping_index << 16) + beam);
+    sim::Rng rng(ping.seed, beam_stream_, (ping.ping_index << 16) + beam);
     bool valid = false;
     double range = 0.0, sigma_r = 0.0, sigma_a = 0.0, level_db = 0.0;
     if (level0) {

@@ -122,6 +122,7 @@ class MbesModel {
   MbesConfig config_;
   MbesMount mount_;
   std::string name_;
+  std::uint64_t beam_stream_ = 0;  // StreamId(name + ".beam")
   SoundSpeedProfile profile_;
   BeamPattern pattern_;
   int subrays_ = 1;
