@@ -1,7 +1,7 @@
 // Commands of the scene family (registered from main.cpp):
 //   seatwin scene list
-//   seatwin scene export NAME --out FILE.glb [--seed N]
-//   seatwin scene preview NAME --out FILE.png [--exr FILE.exr] [--width W] [--height H] [--seed N]
+//   seatwin scene export NAME|SCENARIO.yaml|FILE.glb --out FILE.glb [--seed N]
+//   seatwin scene preview NAME|SCENARIO.yaml|FILE.glb --out FILE.png [--exr FILE.exr] [--width W] [--height H]
 //   seatwin bench rays [--json] [--quick]
 #include <chrono>
 #include <cstdio>
@@ -15,6 +15,7 @@
 #include "render/preview.h"
 #include "render/ray_bench.h"
 #include "render/ray_scene.h"
+#include "scenarios/scenario.h"
 #include "scenes/gltf_io.h"
 #include "scenes/scene_utils.h"
 #include "scenes/world_config.h"
@@ -29,13 +30,14 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// NAME of a built-in world; the SCENARIO.yaml form is the hook for the scenario loader (scenarios/)
+// NAME of a built-in world, a SCENARIO.yaml (its world: section, its random_seed, glTF paths relative to
+// the file), or a .glb/.gltf file
 scenes::Scene LoadWorld(const std::string& name_or_file, std::uint64_t seed, sim::Diagnostics* diagnostics) {
-  const bool is_yaml = name_or_file.size() > 5 && (name_or_file.ends_with(".yaml") || name_or_file.ends_with(".yml"));
-  if (is_yaml)
-    throw sim::InputError(sim::FileLocation{name_or_file, 0, 0},
-                          "scenario files are not supported here yet (needs the scenarios/ loader); use a built-in "
-                          "world name (seatwin scene list)");
+  if (name_or_file.ends_with(".yaml") || name_or_file.ends_with(".yml")) {
+    const scenarios::Scenario scenario = scenarios::LoadScenarioFile(name_or_file);
+    return scenes::BuildWorld(scenario.world, scenario.random_seed, scenarios::ScenarioBaseDir(name_or_file).string(),
+                              diagnostics);
+  }
   if (name_or_file.ends_with(".glb") || name_or_file.ends_with(".gltf")) return scenes::ImportGltf(name_or_file, diagnostics);
   return scenes::BuildWorld(scenes::BuiltinWorld(name_or_file), seed, "", diagnostics);
 }
@@ -158,9 +160,9 @@ void RegisterSceneCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx) 
   auto export_out = std::make_shared<std::string>();
   auto export_seed = std::make_shared<std::uint64_t>(1);
   CLI::App* exp = scene->add_subcommand("export", "Write a world as a binary glTF (.glb)");
-  exp->add_option("name", *export_name, "Built-in world name (or a .glb/.gltf to re-export)")->required();
+  exp->add_option("name", *export_name, "Built-in world name, SCENARIO.yaml (its world: and random_seed), or a .glb/.gltf")->required();
   exp->add_option("--out", *export_out, "Output .glb file")->required();
-  exp->add_option("--seed", *export_seed, "Generator seed");
+  exp->add_option("--seed", *export_seed, "Generator seed (built-in worlds)");
   exp->callback([export_name, export_out, export_seed] {
     sim::Diagnostics diagnostics;
     const scenes::Scene s = LoadWorld(*export_name, *export_seed, &diagnostics);
@@ -178,12 +180,12 @@ void RegisterSceneCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx) 
   };
   auto pa = std::make_shared<PreviewArgs>();
   CLI::App* prev = scene->add_subcommand("preview", "Render a world with a pinhole camera in air");
-  prev->add_option("name", pa->name, "Built-in world name (or a .glb/.gltf)")->required();
+  prev->add_option("name", pa->name, "Built-in world name, SCENARIO.yaml (its world: and random_seed), or a .glb/.gltf")->required();
   prev->add_option("--out", pa->out, "Shaded image (.png, .jpg, …)")->required();
   prev->add_option("--exr", pa->exr, "Also write depth/normal/object-id layers to this OpenEXR file");
   prev->add_option("--width", pa->width, "Image width, pixels")->check(CLI::Range(8, 8192));
   prev->add_option("--height", pa->height, "Image height, pixels")->check(CLI::Range(8, 8192));
-  prev->add_option("--seed", pa->seed, "Generator seed");
+  prev->add_option("--seed", pa->seed, "Generator seed (built-in worlds)");
   prev->add_option("--focus", pa->focus,
                    "Frame only the objects whose name contains this text (default for 'tank': the test objects)");
   prev->callback([pa] {
