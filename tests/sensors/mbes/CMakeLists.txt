@@ -7,4 +7,5 @@ seatwin_add_test(sensors_mbes_test
     mbes_geometry_test.cpp
     mbes_physics_test.cpp
     soundings_test.cpp
+    echo_detection_test.cpp
   LIBS seatwin::sensors)
