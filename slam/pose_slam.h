@@ -15,8 +15,9 @@
 /// where o_k[0..1] is the horizontal DR displacement since the previous ping (the first ping of S_{n+1}
 /// carries the step from the last ping of S_n). The new pose is x_Sn ⊞ q = [x + q_x, y + q_y, q_z, q_φ,
 /// q_θ, q_ψ] (Eq (47)): horizontal position chained, depth and attitude absolute (they are measured by the
-/// pressure sensor and the AHRS). With no updates x_S equals the DR X_WI of every submap exactly
-/// (the Δ's telescope). The o_k are treated as independent, as in the thesis; DR velocity errors are
+/// pressure sensor and the AHRS). With no updates x_S equals the DR X_WI of every submap, z and attitude
+/// exactly, x–y up to the DR filter's own corrections of the stored (x_mb, y_mb) between pings (the Δ's
+/// telescope otherwise; cm-level on the test surveys). The o_k are treated as independent, as in the thesis; DR velocity errors are
 /// correlated over consecutive pings, so P_q can be optimistic: `augmentation_noise_scale` inflates the
 /// horizontal part (see the tests' NEES report).
 ///

@@ -102,17 +102,27 @@ UsblUpdateResult UsblAidedFilter::Update(const sim::UsblFix& fix) {
   const double delay =
       config_.compensate_delay ? 2.0 * rho / config_.sound_speed_mps + config_.latency_s + late_s : 0.0;
   // innovation and its covariance
-  const DrState& x = dr_.state();
-  const DrMatrix& P = dr_.covariance();
+  const DrState x = dr_.state();
+  DrMatrix P = dr_.covariance();
   Eigen::Matrix<double, 3, 14> H;
   const Vector3d nu = fix.p_W - UsblPredict(x, config_.r_BT_B_m, delay, &H);
   const Matrix3d R = UsblFixCovariance(fix.p_W, config_);
   Matrix3d S = H * P * H.transpose() + R;
   S = 0.5 * (S + S.transpose()).eval();
-  const Eigen::LDLT<Matrix3d> ldlt(S);
+  Eigen::LDLT<Matrix3d> ldlt(S);
   out.nis = nu.dot(ldlt.solve(nu));
   const double gate = ChiSquareQuantile(config_.gate_probability, 3);
-  if (!(out.nis < gate)) {
+  const bool pass = out.nis < gate;
+  if (!pass && config_.recover_after_gated > 0 && consecutive_gated_ >= config_.recover_after_gated) {
+    // divergence recovery: widen the position uncertainty by the innovation, then update
+    P.block<3, 3>(DrIndex::kPos, DrIndex::kPos) += nu * nu.transpose() + R;
+    S = H * P * H.transpose() + R;
+    S = 0.5 * (S + S.transpose()).eval();
+    ldlt.compute(S);
+    out.recovered = true;
+    ++recoveries_;
+  } else if (!pass) {
+    ++consecutive_gated_;
     out.gated = true;
     ++gated_;
     std::ostringstream msg;
@@ -127,8 +137,9 @@ UsblUpdateResult UsblAidedFilter::Update(const sim::UsblFix& fix) {
   const DrMatrix IKH = DrMatrix::Identity() - K * H;
   const DrMatrix Pp = IKH * P * IKH.transpose() + K * R * K.transpose();
   dr_.Initialize(dr_.time_ns(), xp, Pp);
+  consecutive_gated_ = 0;
   out.applied = true;
-  out.reason = "applied";
+  out.reason = out.recovered ? "applied (divergence recovery)" : "applied";
   ++applied_;
   return out;
 }

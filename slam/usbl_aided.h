@@ -19,6 +19,10 @@
 ///
 /// ## Gating and application
 /// NIS = νᵀ (H P Hᵀ + R)⁻¹ ν against χ²_{3, gate_probability}; rejected fixes leave the filter unchanged.
+/// Divergence recovery: a filter that has drifted beyond its own covariance (an unmodelled DVL bias) gates
+/// every fix. After `recover_after_gated` consecutive gated fixes (0 = never), the next fix that fails the
+/// gate is applied anyway after inflating the position covariance by ν νᵀ + R (so it is accepted at
+/// NIS ≤ 3 and pulls the state most of the way); isolated outliers never trigger it.
 /// An accepted update is applied through `DeadReckoningEkf::Initialize(t, x⁺, P⁺)`, which also resets the
 /// stored position (x_mb, y_mb) to the corrected one: the next o_k is the DR step from the corrected
 /// position, so the fix's correction does not appear as a displacement (submaps should be built from the
@@ -45,6 +49,7 @@ namespace seatwin::slam {
 /// | sound_speed_mps | m/s | 1500 | for the travel time |
 /// | compensate_delay | – | true | use the delay Δ in h(x) |
 /// | gate_probability | – | 0.999 | χ²₃ gate on the NIS |
+/// | recover_after_gated | – | 5 | consecutive gated fixes before divergence recovery (0 = never) |
 struct UsblAidedConfig {
   DrConfig dr;
   Eigen::Vector3d r_BT_B_m = Eigen::Vector3d::Zero();
@@ -58,6 +63,7 @@ struct UsblAidedConfig {
   double sound_speed_mps = 1500.0;
   bool compensate_delay = true;
   double gate_probability = 0.999;
+  int recover_after_gated = 5;
 
   std::string Validate() const;  ///< empty when valid
 };
@@ -79,6 +85,7 @@ Eigen::Vector3d UsblPredict(const DrState& x, const Eigen::Vector3d& r_BT_B, dou
 struct UsblUpdateResult {
   bool applied = false;
   bool gated = false;      ///< rejected by the χ² test (an outlier)
+  bool recovered = false;  ///< applied by divergence recovery after consecutive gated fixes
   double nis = 0.0;
   std::string reason;      ///< "applied", "invalid fix", "not initialised", "gated: NIS … > …"
 };
@@ -102,12 +109,15 @@ class UsblAidedFilter {
   const DeadReckoningEkf& filter() const { return dr_; }
   std::int64_t fixes_applied() const { return applied_; }
   std::int64_t fixes_gated() const { return gated_; }
+  std::int64_t recoveries() const { return recoveries_; }
 
  private:
   UsblAidedConfig config_;
   DeadReckoningEkf dr_;
   std::int64_t applied_ = 0;
   std::int64_t gated_ = 0;
+  std::int64_t recoveries_ = 0;
+  int consecutive_gated_ = 0;
 };
 
 }  // namespace seatwin::slam

@@ -44,7 +44,7 @@ std::vector<sim::UsblFix> SimulateUsbl(const std::vector<TruthSample>& truth, co
     double b = std::atan2(d.y(), d.x()), e = std::atan2(d.z(), d.head<2>().norm());
     sim::Rng rng(seed, sim::StreamId("usbl"), static_cast<std::uint64_t>(k));
     sim::UsblFix f;
-    f.t_ns = t;
+    f.t_ns = t + sim::SecondsToNs(2.0 * rho / spec.sound_speed_mps + spec.latency_s);
     f.valid = true;
     f.slant_range_m = rho + (spec.range_sigma_m + spec.range_sigma_fraction * rho) * rng.Normal();
     b += spec.bearing_sigma_rad * rng.Normal();

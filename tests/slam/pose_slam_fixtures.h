@@ -25,14 +25,17 @@ struct LawnmowerSpec {
 };
 std::vector<TruthSample> LawnmowerTruth(const LawnmowerSpec& spec);
 
-/// USBL fix simulation (same geometry as sensors/nav/usbl.h, no delay): Gaussian polar noise, every
-/// `outlier_every`-th fix (0: none) offset by `outlier_offset_W_m`.
+/// USBL fix simulation (same geometry and stamping as sensors/nav/usbl.h: the record time is the
+/// interrogation time + 2ρ/c + latency): Gaussian polar noise, every `outlier_every`-th fix (0: none)
+/// offset by `outlier_offset_W_m`.
 struct UsblSimSpec {
   double rate_hz = 0.5;
   Eigen::Vector3d r_BT_B_m{0.0, 0.0, -0.5};
   Eigen::Vector3d p_WU_W_m{0.0, 0.0, 1.0};
   double range_sigma_m = 0.05, range_sigma_fraction = 0.001;
   double bearing_sigma_rad = 0.3 * M_PI / 180.0, elevation_sigma_rad = 0.3 * M_PI / 180.0;
+  double latency_s = 0.0;
+  double sound_speed_mps = 1500.0;
   int outlier_every = 0;
   Eigen::Vector3d outlier_offset_W_m{20.0, -15.0, 0.0};
 };

@@ -77,7 +77,8 @@ TEST(PoseSlam, MeasurementJacobianMatchesNumeric) {
 }
 
 TEST(PoseSlam, AugmentationWithoutUpdatesReproducesDeadReckoning) {
-  // eq. (42)–(47): the Δ's telescope, so every chained pose is the DR X_WI of its submap
+  // eq. (42)–(47): the Δ's telescope, so every chained pose is the DR X_WI of its submap up to the
+  // DR filter's own corrections of the stored x_mb between pings (cm); z and attitude exactly
   const test::Survey s = NoisySurvey(5);
   ASSERT_GE(s.submaps.size(), 5u);
   PoseSlamConfig c = TestConfig();
@@ -85,9 +86,13 @@ TEST(PoseSlam, AugmentationWithoutUpdatesReproducesDeadReckoning) {
   const PoseSlam slam = test::RunSlam(s, c);
   EXPECT_TRUE(slam.registrations().empty());
   for (std::size_t i = 0; i < s.submaps.size(); ++i) {
-    EXPECT_LT(sim::PoseDifference(slam.pose(i), s.submaps[i].X_WI.mean).norm(), 1e-9) << i;
+    const Vector6d d = sim::PoseDifference(slam.pose(i), s.submaps[i].X_WI.mean);
+    EXPECT_LT(d.head<2>().norm(), 0.05) << i;
+    EXPECT_LT(d.tail<4>().norm(), 1e-12) << i;
     // horizontal variance grows along the chain; depth and attitude are the DR's absolute ones
-    if (i > 0) EXPECT_GT(slam.covariance(i)(0, 0), slam.covariance(i - 1)(0, 0));
+    if (i > 0) {
+      EXPECT_GT(slam.covariance(i)(0, 0), slam.covariance(i - 1)(0, 0));
+    }
     EXPECT_NEAR(slam.covariance(i)(2, 2), s.submaps[i].O[s.submaps[i].mp].cov(2, 2), 1e-15);
   }
   // cross-covariance kept: x of the last pose is correlated with the first one's
@@ -134,7 +139,8 @@ TEST(PoseSlam, ExactRelativeMeasurementIsReproducedAndSpreadsAlongTheChain) {
   c.slam.ApplyRelativeMeasurement(0, 2, z, Matrix6d::Identity() * 1e-12, Eigen::MatrixXd::Identity(6, 6), &accepted);
   ASSERT_TRUE(accepted);
   // the measured relative pose is reproduced exactly
-  EXPECT_LT(sim::PoseDifference(sim::TailToTail(c.slam.pose(0), c.slam.pose(2)), z).norm(), 1e-5);
+  // (one EKF step: the residual is the linearisation error, 1e-3 of the 0.5 m correction)
+  EXPECT_LT(sim::PoseDifference(sim::TailToTail(c.slam.pose(0), c.slam.pose(2)), z).norm(), 1e-3);
   // the middle pose moved back by about half the correction (equal increments)
   EXPECT_LT((c.slam.pose(1) - c.truth[1]).head<2>().norm(), 0.2 * drift.head<2>().norm());
   // a gross outlier (10 m off) is gated and changes nothing
@@ -146,20 +152,25 @@ TEST(PoseSlam, ExactRelativeMeasurementIsReproducedAndSpreadsAlongTheChain) {
   EXPECT_EQ(c.slam.state(), before);
 }
 
-TEST(PoseSlam, SubspaceUpdateLeavesUnobservedDirectionsAlone) {
-  Chain c = MakeChain(sim::MakePose(0.4, -0.3, 0, 0, 0, 0));
-  const PoseVec before = c.slam.pose(2);
-  // only z and roll/pitch observed (a flat-seabed registration): x, y, yaw must not move
+TEST(PoseSlam, SubspaceUpdateIgnoresUnobservedDirections) {
+  // only z and roll/pitch observed (a flat-seabed registration): an error in x of z changes nothing
   Eigen::MatrixXd U = Eigen::MatrixXd::Zero(3, 6);
   U(0, 2) = U(1, 3) = U(2, 4) = 1.0;
-  PoseVec z = sim::TailToTail(c.truth[0], c.truth[2]);
-  z(0) += 5.0;  // a wrong x in the unobserved direction is ignored
-  bool accepted = false;
-  c.slam.ApplyRelativeMeasurement(0, 2, z, Matrix6d::Identity() * 1e-8, U, &accepted);
-  ASSERT_TRUE(accepted);
-  EXPECT_NEAR(c.slam.pose(2)(0), before(0), 1e-6);
-  EXPECT_NEAR(c.slam.pose(2)(1), before(1), 1e-6);
-  EXPECT_NEAR(c.slam.pose(2)(5), before(5), 1e-6);
+  PoseVec z = sim::TailToTail(MakeChain(PoseVec::Zero()).truth[0], MakeChain(PoseVec::Zero()).truth[2]);
+  z(2) += 0.05;
+  Chain a = MakeChain(sim::MakePose(0.4, -0.3, 0, 0, 0, 0)), b = MakeChain(sim::MakePose(0.4, -0.3, 0, 0, 0, 0));
+  bool ok_a = false, ok_b = false;
+  a.slam.ApplyRelativeMeasurement(0, 2, z, Matrix6d::Identity() * 1e-6, U, &ok_a);
+  z(0) += 5.0;
+  z(5) += 0.3;
+  b.slam.ApplyRelativeMeasurement(0, 2, z, Matrix6d::Identity() * 1e-6, U, &ok_b);
+  ASSERT_TRUE(ok_a && ok_b);
+  EXPECT_LT((a.slam.state() - b.slam.state()).norm(), 1e-12);
+  // and the observed rows are reproduced (R is tiny)
+  const PoseVec h = sim::TailToTail(a.slam.pose(0), a.slam.pose(2));
+  EXPECT_NEAR(h(2), z(2), 3e-3);  // 3σ of R
+  EXPECT_NEAR(h(3), z(3), 3e-3);
+  EXPECT_NEAR(h(4), z(4), 3e-3);
 }
 
 TEST(PoseSlam, NoiseFreeNavigationGivesTheTruth) {
@@ -252,7 +263,8 @@ TEST(PoseSlam, ConsecutiveOverlappingPatchesAreMerged) {
   }
   EXPECT_TRUE(merged);
   c.merge_consecutive = false;
-  for (const auto& r : test::RunSlam(s, c).registrations()) EXPECT_EQ(r.ref_indices.size(), 1u);
+  const PoseSlam unmerged = test::RunSlam(s, c);
+  for (const auto& r : unmerged.registrations()) EXPECT_EQ(r.ref_indices.size(), 1u);
 }
 
 }  // namespace
