@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <tuple>
 
+#include "scenarios/scenario.h"
 #include "sim/error.h"
 
 namespace seatwin::scenarios {
@@ -48,6 +49,22 @@ void AppendMap(const slam::Submap& s, const sim::PoseVec& X_WI, int id, MapCloud
 
 }  // namespace
 
+EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
+  EstimatorConfig c;
+  c.run_slam = s.enabled;
+  c.pan_tilt = pan_tilt;
+  c.submap.min_size_m = s.submap_min_size_m;
+  c.submap.max_size_m = s.submap_max_size_m;
+  c.slam.overlap_fraction = s.overlap_fraction;
+  c.slam.gate_probability = s.gate_probability;
+  c.slam.drift_sigma_fraction = s.drift_sigma_fraction;
+  c.slam.augmentation_noise_scale = s.augmentation_noise_scale;
+  c.slam.registration_covariance_scale = s.registration_covariance_scale;
+  c.slam.degenerate_policy =
+      s.degenerate_policy == "skip" ? slam::DegeneratePolicy::kSkip : slam::DegeneratePolicy::kSubspace;
+  return c;
+}
+
 EstimatorOutputs RunEstimators(const sim::Dataset& data, const EstimatorConfig& config) {
   EstimatorOutputs out;
   // 1 dead reckoning from the nominal calibration, starting at the known launch point
@@ -86,9 +103,31 @@ EstimatorOutputs RunEstimators(const sim::Dataset& data, const EstimatorConfig& 
   for (std::size_t i = 0; i < out.submaps.size(); ++i)
     AppendMap(out.submaps[i], out.submaps[i].X_WI.mean, static_cast<int>(i), &out.dr_map);
 
-  // 4 SLAM over the submap poses (until the pose-based EKF lands, the corrected poses are the DR ones)
+  // 4 the pose-based EKF SLAM over the submap poses (Ch.2 §4): augment, register overlaps, update
   out.slam_X_WI.clear();
-  for (const auto& s : out.submaps) out.slam_X_WI.push_back(s.X_WI.mean);
+  std::vector<sim::Matrix6d> P_slam;
+  if (config.run_slam && !out.submaps.empty()) {
+    if (const std::string problem = config.slam.Validate(); !problem.empty())
+      throw sim::InputError(sim::FileLocation{}, "pose-based SLAM configuration: " + problem);
+    slam::PoseSlam pose_slam(config.slam);
+    for (const auto& s : out.submaps) pose_slam.AddSubmap(s);
+    out.slam_X_WI = pose_slam.poses();
+    for (std::size_t i = 0; i < out.submaps.size(); ++i) P_slam.push_back(pose_slam.covariance(i));
+    out.registrations = pose_slam.registrations();
+    for (const auto& r : out.registrations) {
+      ++out.registrations_attempted;
+      out.registrations_accepted += r.accepted ? 1 : 0;
+    }
+  } else {
+    for (const auto& s : out.submaps) {
+      out.slam_X_WI.push_back(s.X_WI.mean);
+      P_slam.push_back(s.X_WI.cov);
+    }
+  }
+  for (std::size_t i = 0; i < out.submaps.size(); ++i) {
+    const auto& s = out.submaps[i];
+    out.submap_estimates.push_back({s.id, s.ping_t_ns[s.mp], s.X_WI.mean, out.slam_X_WI[i], P_slam[i]});
+  }
   // per-ping poses rebuilt from the corrected submap poses: X_WB,k = X_WI' ⊕ (⊖X_WI ⊕ X_WB,k)
   std::size_t ping = 0;
   for (std::size_t i = 0; i < out.submaps.size(); ++i) {

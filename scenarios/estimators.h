@@ -14,14 +14,25 @@
 #include "sim/dataset.h"
 #include "sim/records.h"
 #include "slam/dr_ekf.h"
+#include "slam/pose_slam.h"
 #include "slam/submap.h"
 
 namespace seatwin::scenarios {
 
 struct EstimatorConfig {
   slam::SubmapConfig submap;  ///< closing criteria (defaults: thesis Table 1, 2.5D)
+  slam::PoseSlamConfig slam;  ///< pose-based EKF SLAM (defaults: thesis Table 1, 2.5D)
   bool run_slam = true;
   bool pan_tilt = false;      ///< one submap per sweep (3D scenarios)
+};
+
+/// One corrected submap pose, for scoring (est/submaps.csv).
+struct SubmapEstimate {
+  std::uint64_t id = 0;
+  sim::TimeNs t_center_ns = 0;           ///< time of the central ping (frame I = body at that ping)
+  sim::PoseVec X_WI_dr = sim::PoseVec::Zero();
+  sim::PoseVec X_WI_slam = sim::PoseVec::Zero();
+  sim::Matrix6d P_slam = sim::Matrix6d::Zero();
 };
 
 struct EstimatorOutputs {
@@ -30,11 +41,16 @@ struct EstimatorOutputs {
   std::vector<sim::TrajectorySample> slam;  ///< per-ping pose rebuilt from corrected submap poses
   std::vector<slam::Submap> submaps;        ///< as formed from dead reckoning
   std::vector<sim::PoseVec> slam_X_WI;      ///< corrected submap poses (index-aligned with submaps)
+  std::vector<SubmapEstimate> submap_estimates;  ///< index-aligned with submaps
+  std::vector<slam::RegistrationRecord> registrations;
   MapCloud dr_map;                          ///< submap points placed with their DR poses
   MapCloud slam_map;                        ///< the same points placed with the corrected poses
   int registrations_attempted = 0;
   int registrations_accepted = 0;
 };
+
+/// The estimator configuration of a scenario's `slam:` section (`pan_tilt`: one submap per sweep).
+EstimatorConfig EstimatorConfigFrom(const struct SlamSection& section, bool pan_tilt);
 
 EstimatorOutputs RunEstimators(const sim::Dataset& data, const EstimatorConfig& config);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "scenarios/scenario.h"
@@ -67,6 +68,38 @@ void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, s
   put("est/dr.tum", sim::TrajectoryToTum(est.dr));
   put("est/slam.tum", sim::TrajectoryToTum(est.slam));
   if (!est.usbl.empty()) put("est/usbl.tum", sim::TrajectoryToTum(est.usbl));
+  // corrected submap poses with covariance (upper triangle, row-major) and every registration attempt
+  if (!est.submap_estimates.empty()) {
+    std::ostringstream csv;
+    csv << "index,id,t_center_s,x_dr_m,y_dr_m,z_dr_m,roll_dr_rad,pitch_dr_rad,yaw_dr_rad,"
+           "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad";
+    for (int r = 0; r < 6; ++r)
+      for (int c = r; c < 6; ++c) csv << ",P" << r << c;
+    csv << '\n';
+    for (std::size_t i = 0; i < est.submap_estimates.size(); ++i) {
+      const auto& e = est.submap_estimates[i];
+      csv << i << ',' << e.id << ',' << sim::FormatSeconds(e.t_center_ns);
+      for (int k = 0; k < 6; ++k) csv << ',' << sim::FormatDouble(e.X_WI_dr[k]);
+      for (int k = 0; k < 6; ++k) csv << ',' << sim::FormatDouble(e.X_WI_slam[k]);
+      for (int r = 0; r < 6; ++r)
+        for (int c = r; c < 6; ++c) csv << ',' << sim::FormatDouble(e.P_slam(r, c));
+      csv << '\n';
+    }
+    put("est/submaps.csv", csv.str());
+    std::ostringstream reg;
+    reg << "new_index,ref_index,merged,outcome,accepted,dof,nis,gate,overlap,iterations,"
+           "q0_x_m,q0_y_m,q0_z_m,q0_roll_rad,q0_pitch_rad,q0_yaw_rad,q_x_m,q_y_m,q_z_m,q_roll_rad,q_pitch_rad,q_yaw_rad\n";
+    for (const auto& r : est.registrations) {
+      reg << r.new_index << ',' << (r.ref_indices.empty() ? 0 : r.ref_indices.front()) << ',' << r.ref_indices.size()
+          << ',' << slam::ToString(r.outcome) << ',' << (r.accepted ? 1 : 0) << ',' << r.dof << ','
+          << sim::FormatDouble(r.nis) << ',' << sim::FormatDouble(r.gate) << ',' << sim::FormatDouble(r.overlap_fraction)
+          << ',' << r.result.iterations;
+      for (int k = 0; k < 6; ++k) reg << ',' << sim::FormatDouble(r.q0.mean[k]);
+      for (int k = 0; k < 6; ++k) reg << ',' << sim::FormatDouble(r.result.q[k]);
+      reg << '\n';
+    }
+    put("est/registrations.csv", reg.str());
+  }
   if (!est.dr_map.p_W.empty()) put("est/dr_map.ply", MapPly(est.dr_map, nullptr, "dr map"));
   if (!est.slam_map.p_W.empty()) put("est/slam_map.ply", MapPly(est.slam_map, nullptr, "slam map"));
 }
@@ -171,10 +204,14 @@ EstimatorOutputs RunSlamOnDataset(const fs::path& dataset_dir, const fs::path& o
                                   const std::string& seatwin_version) {
   // measurements and beliefs only
   const sim::Dataset data = sim::LoadDataset(dataset_dir);
-  EstimatorConfig config;
-  config.pan_tilt = false;
+  // the estimator settings travel with the dataset (its scenario.resolved.yaml; defaults without one)
+  SlamSection section;
+  bool pan_tilt = false;
   for (const auto& p : data.pings)
-    if (p.sweep_index != data.pings.front().sweep_index) config.pan_tilt = true;
+    if (p.sweep_index != data.pings.front().sweep_index) pan_tilt = true;
+  if (fs::exists(dataset_dir / "scenario.resolved.yaml"))
+    section = LoadScenarioFile(dataset_dir / "scenario.resolved.yaml").slam;
+  const EstimatorConfig config = EstimatorConfigFrom(section, pan_tilt);
   const EstimatorOutputs est = RunEstimators(data, config);
   sim::RunDirectory run(out_dir);
   sim::Manifest manifest;

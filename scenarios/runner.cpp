@@ -109,8 +109,8 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
   RunResult result;
   if (!sensors.pings().empty()) {
     progress(0.8, "slam");
-    EstimatorConfig est_config;
-    est_config.pan_tilt = scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled;
+    const EstimatorConfig est_config = EstimatorConfigFrom(
+        scenario.slam, scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled);
     const EstimatorOutputs est = RunEstimators(sensors.AsDataset(), est_config);
     WriteEstimates(run, est, &manifest.streams);
     result.metrics["slam.submaps"] = static_cast<double>(est.submaps.size());

@@ -51,6 +51,9 @@ void Scenario::Validate() const {
   mission.Validate("mission");
   current.Validate("current");
   sensors.Validate();
+  if (slam.submap_min_size_m > slam.submap_max_size_m)
+    throw sim::InputError(sim::FileLocation{}, "slam.submap_min_size_m", "at most slam.submap_max_size_m",
+                          sim::FormatDouble(slam.submap_min_size_m));
 }
 
 void SensorsConfig::Validate() const {

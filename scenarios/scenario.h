@@ -54,6 +54,34 @@ struct Expectation {
   bool operator==(const Expectation&) const = default;
 };
 
+/// The scenario's `slam:` section: the estimator knobs a user tunes (everything else keeps the thesis's
+/// Table 1 defaults of slam/submap.h and slam/pose_slam.h).
+struct SlamSection {
+  bool enabled = true;                      ///< false: SLAM poses = dead-reckoning poses
+  double submap_min_size_m = 30.0;          ///< minimum distance travelled per submap
+  double submap_max_size_m = 80.0;          ///< maximum distance travelled per submap
+  double overlap_fraction = 0.30;           ///< boundary-volume overlap needed to register
+  double gate_probability = 0.99;           ///< χ² gate of registration innovations
+  double drift_sigma_fraction = 0.0;        ///< unmodelled DR drift per metre between submap centres
+  double augmentation_noise_scale = 1.0;    ///< inflation of the DR relative-pose covariance
+  double registration_covariance_scale = 1.0;  ///< inflation of the pICP covariance
+  std::string degenerate_policy = "subspace";  ///< subspace | skip
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("enabled", &enabled);
+    a->Visit("submap_min_size_m", &submap_min_size_m, sim::Range{0.1, 1e5});
+    a->Visit("submap_max_size_m", &submap_max_size_m, sim::Range{0.1, 1e5});
+    a->Visit("overlap_fraction", &overlap_fraction, sim::Range{0.0, 1.0});
+    a->Visit("gate_probability", &gate_probability, sim::Range{0.5, 0.999999});
+    a->Visit("drift_sigma_fraction", &drift_sigma_fraction, sim::Range{0.0, 1.0});
+    a->Visit("augmentation_noise_scale", &augmentation_noise_scale, sim::Range{1.0, 1e6});
+    a->Visit("registration_covariance_scale", &registration_covariance_scale, sim::Range{1e-3, 1e6});
+    a->Visit("degenerate_policy", &degenerate_policy, sim::OneOf{{"subspace", "skip"}});
+  }
+  bool operator==(const SlamSection&) const = default;
+};
+
 struct Scenario {
   int schema_version = kSchemaVersion;
   std::uint64_t random_seed = 0;
@@ -67,6 +95,7 @@ struct Scenario {
   vehicle::MissionConfig mission;
   vehicle::CurrentConfig current;
   SensorsConfig sensors;
+  SlamSection slam;
   std::vector<Expectation> expect;
 
   template <class A>
@@ -83,6 +112,7 @@ struct Scenario {
     a->Visit("mission", &mission);
     a->Visit("current", &current);
     a->Visit("sensors", &sensors);
+    a->Visit("slam", &slam);
     a->Visit("expect", &expect);
   }
 
