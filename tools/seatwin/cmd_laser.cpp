@@ -288,6 +288,36 @@ void RunLaserScanDemo(const std::string& out_dir, int lines, bool noise, const s
     Check(WriteExr((dir / (stem + ".exr")).string(), im.width, im.height, 1, im.dn.data()));
     Check(WritePng((dir / (stem + ".png")).string(), im.width, im.height, 1, im.dn.data(), white));
   }
+  // cf. Fig 7.8: the wall's points coloured by their distance to the wall, cone vs plane on the same pixels
+  for (const char* m : {"cone", "plane"}) {
+    double all = 0.0, edge = 0.0;
+    int n_all = 0, n_edge = 0;
+    PlotSeries pts;
+    pts.line = false;
+    pts.markers = true;
+    for (size_t i = 0; i < scan.points.size(); i += 7) {
+      const ScanPoint& p = scan.points[i];
+      if (p.object_id != 0) continue;
+      const Triangulation t = TriangulatePixel(o, sheets[p.line], p.uv_px, m);
+      if (!t.valid) continue;
+      const double dev = std::abs(t.p_C.z() - 1.0);
+      all += dev;
+      ++n_all;
+      if (std::abs(p.uv_px.y() - config.camera.cy_px) > 0.375 * config.camera.height_px) {
+        edge += dev;
+        ++n_edge;
+      }
+      pts.x.push_back(t.p_C.x());
+      pts.y.push_back(-t.p_C.y());
+      pts.colour_value.push_back((t.p_C.z() - 1.0) * 1e3);
+    }
+    PlotSpec plot = Plot(std::string("tank wall at 1 m triangulated with ") + m + "s", "x (m)", "-y (m)", false);
+    plot.series = {pts};
+    plot.colour_label = "z - wall (mm)";
+    Check(WritePlotPng((dir / (std::string("laser_wall_") + m + ".png")).string(), plot));
+    std::printf("%-5s: mean |z - wall| %.4f mm over the wall, %.4f mm on the top/bottom eighths of the image\n", m,
+                n_all ? all / n_all * 1e3 : 0.0, n_edge ? edge / n_edge * 1e3 : 0.0);
+  }
   double err = 0.0, col = 0.0;
   int n = 0;
   for (const ScanPoint& p : scan.points)
