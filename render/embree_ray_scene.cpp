@@ -164,11 +164,16 @@ class EmbreeRayScene final : public RayScene {
     rtcSetSceneBuildQuality(rtc_, RTC_BUILD_QUALITY_MEDIUM);
     // one geometry per non-empty object, geomID = object id, sharing the object's arrays
     geoms_.resize(scene_.objects.size());
+    first_vertex_.reserve(scene_.objects.size());
     for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
       scenes::TriangleMesh& mesh = scene_.objects[i].mesh;
       // embree reads the last vertex with a 16-byte load: keep one spare element allocated
       mesh.vertices.reserve(mesh.vertices.size() + 1);
-      geoms_[i] = GeomView{mesh.vertices.data(), mesh.triangles.data(), scene_.objects[i].material_id};
+      first_vertex_.emplace_back(mesh.triangles.size());
+      for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+        first_vertex_.back()[t] = static_cast<std::uint32_t>(mesh.triangles[t].x());
+      geoms_[i] = GeomView{mesh.vertices.data(), mesh.triangles.data(), first_vertex_.back().data(),
+                           scene_.objects[i].material_id};
       if (mesh.triangles.empty()) continue;
       RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
       rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh.vertices.data(), 0,
@@ -317,7 +322,7 @@ class EmbreeRayScene final : public RayScene {
   void FinishGroup(std::span<const Ray> rays, const GroupHits& group, std::span<Hit> hits) const {
     const std::size_t n = rays.size();
     for (std::size_t k = 0; k < n; ++k)
-      if (group.geom[k] != kInvalidId) __builtin_prefetch(geoms_[group.geom[k]].triangles + group.prim[k]);
+      if (group.geom[k] != kInvalidId) __builtin_prefetch(geoms_[group.geom[k]].first_vertex + group.prim[k]);
     for (std::size_t k = 0; k < n; ++k)
       MakeHit(rays[k], group.tfar[k], group.geom[k], group.prim[k], group.ng[k], &hits[k]);
   }
@@ -362,7 +367,7 @@ class EmbreeRayScene final : public RayScene {
       return;
     }
     const GeomView& g = geoms_[geom_id];
-    const Eigen::Vector3d a = g.vertices[g.triangles[prim_id].x()].cast<double>();
+    const Eigen::Vector3d a = g.vertices[g.first_vertex[prim_id]].cast<double>();
     const Eigen::Vector3d n(ng[0], ng[1], ng[2]);
     const double nn = n.squaredNorm();
     const double dn = ray.dir_W.dot(n);
@@ -388,11 +393,14 @@ class EmbreeRayScene final : public RayScene {
   struct GeomView {
     const Eigen::Vector3f* vertices;
     const Eigen::Vector3i* triangles;
+    const std::uint32_t* first_vertex;  // triangles[i].x() for every i: 4 B per triangle instead of 12, so
+                                        // the refinement's one cold load hits the cache 3× more often
     int material_id;
   };
 
   scenes::Scene scene_;
   std::vector<GeomView> geoms_;
+  std::vector<std::vector<std::uint32_t>> first_vertex_;
   ErrorState errors_;
   RTCDevice device_ = nullptr;
   RTCScene rtc_ = nullptr;
