@@ -92,6 +92,23 @@ std::string PoseSlamConfig::Validate() const {
   return err.str();
 }
 
+PoseSlamConfig PoseSlamConfig::Recommended25D() {
+  PoseSlamConfig c;
+  c.subsample = true;
+  c.octree.max_leaf_m = 1.0;
+  c.guess_sigma_floor_m = 0.2;
+  c.augmentation_noise_scale = 10.0;
+  c.registration_covariance_scale = 100.0;
+  return c;
+}
+
+PoseSlamConfig PoseSlamConfig::RecommendedPanTilt() {
+  PoseSlamConfig c = Recommended25D();
+  c.octree.max_leaf_m = 1.5;
+  c.overlap_fraction = 0.30;
+  return c;
+}
+
 const char* ToString(RegistrationOutcome o) {
   switch (o) {
     case RegistrationOutcome::kAccepted: return "accepted";

@@ -101,6 +101,15 @@ struct PoseSlamConfig {
   int max_registrations_per_submap = 0;
 
   std::string Validate() const;  ///< empty when valid
+
+  /// The configuration validated on the 2.5D test surveys (lawnmower, 64–256 beams, ~10 m altitude):
+  /// octree leaves ≤ 1 m, augmentation_noise_scale 10 and registration_covariance_scale 100 (the DR's
+  /// chained P_q and pICP's P_q̂ are each optimistic there; with these the submap-pose NEES is inside its
+  /// 95 % band, see tests/slam/pose_slam_test.cpp). Other fields as the defaults.
+  static PoseSlamConfig Recommended25D();
+  /// Pan-and-tilt 3D surveys, one submap per sweep (Ch.2 Table 1, 3D column: overlap 30 %, 1.5 m
+  /// subsampling); the scales as Recommended25D. Not validated on a 3D fixture yet.
+  static PoseSlamConfig RecommendedPanTilt();
 };
 
 /// Outcome of one registration attempt.
@@ -173,6 +182,11 @@ class PoseSlam {
   sim::Matrix6d covariance(std::size_t i) const;
   const Eigen::VectorXd& state() const { return x_; }
   const Eigen::MatrixXd& state_covariance() const { return P_; }
+  /// A DR vehicle pose X_WB recorded during submap i, moved with the correction of its submap:
+  /// X_WI' ⊕ (⊖X_WI ⊕ X_WB) (the per-ping SLAM trajectory, issue 8).
+  sim::PoseVec CorrectedPose(std::size_t i, const sim::PoseVec& X_WB_dr) const {
+    return sim::Compound(pose(i), sim::TailToTail(dr_pose(i), X_WB_dr));
+  }
   /// The DR pose the submap was formed with (Submap::X_WI.mean).
   const sim::PoseVec& dr_pose(std::size_t i) const { return submaps_[i].X_WI_dr; }
   std::uint64_t submap_id(std::size_t i) const { return submaps_[i].id; }

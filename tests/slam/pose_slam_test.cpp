@@ -18,15 +18,7 @@ using sim::Vector6d;
 const auto kPoseDiff = [](const PoseVec& a, const PoseVec& b) { return sim::PoseDifference(a, b); };
 
 // the configuration the fixtures are scored with (see the report in the final note)
-PoseSlamConfig TestConfig() {
-  PoseSlamConfig c;
-  c.subsample = false;
-  c.picp.use_point_to_point = false;
-  c.guess_sigma_floor_m = 0.2;
-  c.augmentation_noise_scale = 10.0;
-  c.registration_covariance_scale = 100.0;
-  return c;
-}
+PoseSlamConfig TestConfig() { return PoseSlamConfig::Recommended25D(); }
 
 test::Survey NoisySurvey(std::uint64_t seed, double sigma_dvl = 0.05) {
   const auto truth = test::LawnmowerTruth({});
@@ -193,6 +185,16 @@ TEST(PoseSlam, NoiseFreeNavigationGivesTheTruth) {
   EXPECT_LT(rmse, 0.01);
   for (std::size_t i = 0; i < slam.size(); ++i)
     EXPECT_LT(sim::PoseDifference(slam.pose(i), test::TrueSubmapPose(s, s.submaps[i])).tail<3>().norm(), 2e-3);
+  // per-ping poses rebuilt from the corrected submap poses stay on the truth too
+  double worst = 0.0;
+  std::size_t ping = 0;
+  for (std::size_t i = 0; i < slam.size(); ++i)
+    for (std::size_t k = 0; k < s.submaps[i].O.size(); ++k, ++ping) {
+      const PoseVec X = slam.CorrectedPose(i, s.dr[ping].X_WB);
+      worst = std::max(worst, (X.head<3>() - test::TruthAt(s.truth, s.dr[ping].t_ns).x.head<3>()).norm());
+    }
+  EXPECT_EQ(ping, s.dr.size());
+  EXPECT_LT(worst, 0.03);
 }
 
 TEST(PoseSlam, SurveyIsCloserToTruthThanDeadReckoningAndReportsNees) {
@@ -240,28 +242,27 @@ TEST(PoseSlam, SurveyIsCloserToTruthThanDeadReckoningAndReportsNees) {
   EXPECT_LT(mean_nees, 20.0);
 }
 
-TEST(PoseSlam, DeterministicAcrossRuns) {
-  const test::Survey s = NoisySurvey(7);
-  const PoseSlam a = test::RunSlam(s, TestConfig());
-  const PoseSlam b = test::RunSlam(s, TestConfig());
+TEST(PoseSlam, MergesConsecutivePatchesDeterministically) {
+  // a low overlap threshold makes runs of consecutive candidates (§4.2)
+  const test::Survey s = NoisySurvey(8);
+  PoseSlamConfig c = TestConfig();
+  c.overlap_fraction = 0.05;
+  const PoseSlam a = test::RunSlam(s, c);
+  bool merged = false;
+  for (const auto& r : a.registrations()) {
+    for (std::size_t k = 1; k < r.ref_indices.size(); ++k) EXPECT_EQ(r.ref_indices[k], r.ref_indices[k - 1] + 1);
+    EXPECT_LE(r.ref_indices.size(), static_cast<std::size_t>(c.max_merge));
+    merged = merged || r.ref_indices.size() > 1;
+  }
+  EXPECT_TRUE(merged);
+  // the same input gives bit-identical output
+  const PoseSlam b = test::RunSlam(s, c);
   EXPECT_EQ(a.state(), b.state());
   EXPECT_EQ(a.state_covariance(), b.state_covariance());
   ASSERT_EQ(a.registrations().size(), b.registrations().size());
   for (std::size_t k = 0; k < a.registrations().size(); ++k)
     EXPECT_EQ(a.registrations()[k].result.q, b.registrations()[k].result.q);
-}
-
-TEST(PoseSlam, ConsecutiveOverlappingPatchesAreMerged) {
-  const test::Survey s = NoisySurvey(8);
-  PoseSlamConfig c = TestConfig();
-  c.overlap_fraction = 0.05;
-  const PoseSlam slam = test::RunSlam(s, c);
-  bool merged = false;
-  for (const auto& r : slam.registrations()) {
-    for (std::size_t k = 1; k < r.ref_indices.size(); ++k) EXPECT_EQ(r.ref_indices[k], r.ref_indices[k - 1] + 1);
-    merged = merged || r.ref_indices.size() > 1;
-  }
-  EXPECT_TRUE(merged);
+  // without merging every patch is registered alone
   c.merge_consecutive = false;
   const PoseSlam unmerged = test::RunSlam(s, c);
   for (const auto& r : unmerged.registrations()) EXPECT_EQ(r.ref_indices.size(), 1u);
