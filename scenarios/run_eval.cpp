@@ -1,6 +1,8 @@
 #include "scenarios/run_eval.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <sstream>
 #include <nlohmann/json.hpp>
@@ -48,6 +50,50 @@ std::vector<sim::TrajectorySample> TumIfExists(const fs::path& p) {
   return fs::exists(p) ? sim::TrajectoryFromTum(sim::ReadFile(p), p.string()) : std::vector<sim::TrajectorySample>{};
 }
 
+// splits a CSV (header skipped) into numeric rows; non-numeric fields (outcome names) become NaN
+std::vector<std::vector<double>> NumericCsv(const fs::path& p) {
+  std::vector<std::vector<double>> rows;
+  if (!fs::exists(p)) return rows;
+  std::istringstream in(sim::ReadFile(p));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream ls(line);
+    std::string f;
+    while (std::getline(ls, f, ',')) {
+      char* end = nullptr;
+      const double v = std::strtod(f.c_str(), &end);
+      row.push_back(end && *end == '\0' && !f.empty() ? v : std::nan(""));
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+void LoadSubmapRecords(const fs::path& run_dir, EstimatorOutputs* est) {
+  for (const auto& r : NumericCsv(run_dir / "est/submaps.csv")) {
+    if (r.size() < 36) continue;
+    SubmapEstimate e;
+    e.id = static_cast<std::uint64_t>(r[1]);
+    e.t_center_ns = static_cast<sim::TimeNs>(std::llround(r[2] * 1e9));
+    for (int k = 0; k < 6; ++k) e.X_WI_dr[k] = r[3 + k], e.X_WI_slam[k] = r[9 + k];
+    int idx = 15;
+    for (int a = 0; a < 6; ++a)
+      for (int b = a; b < 6; ++b) e.P_slam(a, b) = e.P_slam(b, a) = r[static_cast<std::size_t>(idx++)];
+    est->submap_estimates.push_back(e);
+  }
+  for (const auto& r : NumericCsv(run_dir / "est/registrations.csv")) {
+    if (r.size() < 22) continue;
+    slam::RegistrationRecord rec;
+    rec.new_index = static_cast<std::size_t>(r[0]);
+    rec.ref_indices = {static_cast<std::size_t>(r[1])};
+    rec.accepted = r[4] != 0.0;
+    for (int k = 0; k < 6; ++k) rec.q0.mean[k] = r[10 + k], rec.result.q[k] = r[16 + k];
+    est->registrations.push_back(rec);
+  }
+}
+
 }  // namespace
 
 EstimatorOutputs LoadEstimates(const fs::path& run_dir) {
@@ -57,6 +103,7 @@ EstimatorOutputs LoadEstimates(const fs::path& run_dir) {
   est.usbl = TumIfExists(run_dir / "est/usbl.tum");
   est.dr_map = MapFromPly(run_dir / "est/dr_map.ply");
   est.slam_map = MapFromPly(run_dir / "est/slam_map.ply");
+  LoadSubmapRecords(run_dir, &est);
   return est;
 }
 
@@ -123,6 +170,48 @@ void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::Traje
   traj("dr", est.dr);
   traj("slam", est.slam);
   traj("usbl", est.usbl);
+  // consistency of the SLAM submap poses: NEES against the true pose of each frame I (body at the centre)
+  if (!est.submap_estimates.empty()) {
+    double nees_sum = 0;
+    int n = 0, inside = 0;
+    constexpr double kChi2_6_95 = 12.5916;
+    for (const auto& e : est.submap_estimates) {
+      const auto X_true = InterpolatePose(truth, e.t_center_ns);
+      if (!X_true) continue;
+      const sim::Vector6d err = sim::PoseDifference(e.X_WI_slam, *X_true);
+      const double nees = err.dot(e.P_slam.ldlt().solve(err));
+      if (!std::isfinite(nees)) continue;
+      nees_sum += nees;
+      inside += nees < kChi2_6_95;
+      ++n;
+    }
+    if (n > 0) {
+      m["slam.nees_mean"] = nees_sum / n;
+      m["slam.nees_inside_95_fraction"] = static_cast<double>(inside) / n;
+    }
+    // each accepted pICP update against the true relative pose of its two submap frames
+    double err_t = 0, err_r = 0, guess_t = 0;
+    int accepted = 0;
+    for (const auto& r : est.registrations) {
+      if (!r.accepted || r.ref_indices.empty()) continue;
+      const std::size_t i = r.ref_indices.front(), j = r.new_index;
+      if (i >= est.submap_estimates.size() || j >= est.submap_estimates.size()) continue;
+      const auto Xi = InterpolatePose(truth, est.submap_estimates[i].t_center_ns);
+      const auto Xj = InterpolatePose(truth, est.submap_estimates[j].t_center_ns);
+      if (!Xi || !Xj) continue;
+      const sim::PoseVec q_true = sim::TailToTail(*Xi, *Xj);
+      const sim::PoseVec d = sim::PoseDifference(r.result.q, q_true);
+      err_t += d.head<3>().norm();
+      err_r += d.tail<3>().norm();
+      guess_t += sim::PoseDifference(r.q0.mean, q_true).head<3>().norm();
+      ++accepted;
+    }
+    if (accepted > 0) {
+      m["slam.picp_error_mean_m"] = err_t / accepted;
+      m["slam.picp_error_mean_deg"] = err_r / accepted * 180.0 / M_PI;
+      m["slam.picp_guess_error_mean_m"] = guess_t / accepted;
+    }
+  }
   // maps: consistency and distance to the true surface
   ConsistencyOptions options;
   options.compute_cbee = bathymetric;
