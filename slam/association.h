@@ -20,13 +20,17 @@ namespace seatwin::slam {
 
 enum class AssociationMethod { kGrid, kKdTree, kBruteForce };
 
+/// What a query needs: the full compatible sets (kFull), or only whether one compatible point exists
+/// (kAnyCompatible: stops at the first one; `best` is then that point, not the nearest, and no sets are kept).
+enum class AssociationMode { kFull, kAnyCompatible };
+
 /// Compatible sets of all queries in CSR form.
 struct Associations {
   std::vector<std::uint32_t> offsets{0};  ///< set of query i is [offsets[i], offsets[i+1])
   std::vector<std::uint32_t> ref;         ///< reference indices, ascending within a set
   std::vector<double> d2;                 ///< Mahalanobis² of each entry
   std::vector<std::int64_t> best;         ///< per query: reference index of smallest d², −1 if none
-  std::size_t exact_tests = 0;            ///< number of Eq (22) evaluations made
+  std::size_t exact_tests = 0;            ///< number of candidates tested (trace pre-check or Eq (22))
 
   std::size_t queries() const { return best.size(); }
   std::size_t SetSize(std::size_t i) const { return offsets[i + 1] - offsets[i]; }
@@ -52,7 +56,10 @@ class Associator {
 
   /// Compatible sets of the queries (m_i, C_i) in the reference frame.
   void Associate(const std::vector<Eigen::Vector3d>& m, const std::vector<Eigen::Matrix3d>& C,
-                 Associations* out) const;
+                 Associations* out, AssociationMode mode = AssociationMode::kFull) const;
+
+  /// Eq (22) for one pair: reference point j against the query (m, C).
+  bool IsCompatible(std::uint32_t j, const Eigen::Vector3d& m, const Eigen::Matrix3d& C) const;
 
   AssociationMethod method() const { return method_; }
   double grid_cell_m() const { return cell_m_; }
@@ -63,6 +70,7 @@ class Associator {
   AssociationMethod method_;
   double cell_m_ = 0.0;
   double max_ref_lambda_ = 0.0;
+  std::vector<double> ref_trace_;
   std::unique_ptr<KdTree3> tree_;
   std::unique_ptr<SupportGrid> grid_;
 };

@@ -116,14 +116,39 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
   System sys;
   sys.G_ref.assign(ref.size(), Matrix63::Zero());
   sys.is_touched.assign(ref.size(), 0);
-  std::vector<std::pair<double, std::uint32_t>> near;
+  std::vector<std::vector<std::pair<double, std::uint32_t>>> knn;
   const KdTree3 tree(ref.points);
   std::vector<std::uint32_t> plane_idx;
 
-  for (int it = 0; it < cfg.max_iterations && !done; ++it) {
+  bool max_reached = false;
+  for (int it = 0;; ++it) {
+    // after the last step, one more pass at the final q evaluates the system and its covariance
+    max_reached = !done && it >= cfg.max_iterations;
+    const bool final_pass = done || max_reached;
     // map and associate (eq. (20)–(22))
     MapNewPoints(nc, {res.q, q0.cov}, &m, &C);
-    assoc.Associate(m, C, &A);
+    if (stage == 0) {
+      assoc.Associate(m, C, &A, AssociationMode::kFull);
+    } else {
+      // point-to-plane needs only "some compatible point": try the plane neighbours first
+      std::vector<Vector3d> m_rest;
+      std::vector<Matrix3d> C_rest;
+      std::vector<std::size_t> rest;
+      A.best.assign(nc.size(), -1);
+      knn.resize(nc.size());
+      for (std::size_t i = 0; i < nc.size(); ++i) {
+        tree.KNearest(m[i], static_cast<std::size_t>(cfg.plane_points), &knn[i]);
+        for (const auto& [d2, j] : knn[i])
+          if (assoc.IsCompatible(j, m[i], C[i])) {
+            A.best[i] = j;
+            break;
+          }
+        if (A.best[i] < 0) rest.push_back(i), m_rest.push_back(m[i]), C_rest.push_back(C[i]);
+      }
+      Associations B;
+      assoc.Associate(m_rest, C_rest, &B, AssociationMode::kAnyCompatible);
+      for (std::size_t k = 0; k < rest.size(); ++k) A.best[rest[k]] = B.best[k];
+    }
     for (std::uint32_t j : sys.touched) sys.G_ref[j].setZero(), sys.is_touched[j] = 0;
     sys.touched.clear();
     sys.H.setZero();
@@ -149,12 +174,14 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
         sys.H += JW * J1;
         sys.g += JW * e;
         sys.cost += e.dot(W * e);
-        const Matrix63 Gn = -JW * R;
-        sys.M_new += Gn * nc.covariances[i] * Gn.transpose();
-        AddRef(&sys, j, JW);
+        if (final_pass) {
+          const Matrix63 Gn = -JW * R;
+          sys.M_new += Gn * nc.covariances[i] * Gn.transpose();
+          AddRef(&sys, j, JW);
+        }
       } else {
         // plane from the nearest reference points of an associated point (eq. (23)–(28))
-        tree.KNearest(m[i], static_cast<std::size_t>(cfg.plane_points), &near);
+        const auto& near = knn[i];
         if (static_cast<int>(near.size()) < cfg.min_plane_points) continue;
         const std::size_t K = near.size();
         plane_idx.clear();
@@ -171,17 +198,21 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
         sys.H += w * J.transpose() * J;
         sys.g += w * J.transpose() * e;
         sys.cost += w * s * s;
-        const Matrix63 Gn = -w * J.transpose() * (nu.transpose() * R);
-        sys.M_new += Gn * nc.covariances[i] * Gn.transpose();
-        const std::vector<Eigen::RowVector3d> dr = DistanceJacobianWrtPoints(pl, ref, plane_idx, m[i]);
-        for (std::size_t k = 0; k < plane_idx.size(); ++k) AddRef(&sys, plane_idx[k], -w * J.transpose() * dr[k]);
+        if (final_pass) {
+          const Matrix63 Gn = -w * J.transpose() * (nu.transpose() * R);
+          sys.M_new += Gn * nc.covariances[i] * Gn.transpose();
+          const std::vector<Eigen::RowVector3d> dr = DistanceJacobianWrtPoints(pl, ref, plane_idx, m[i]);
+          for (std::size_t k = 0; k < plane_idx.size(); ++k) AddRef(&sys, plane_idx[k], -w * J.transpose() * dr[k]);
+        }
       }
       sys.lever2 += m[i].squaredNorm();
       sys.centroid += m[i];
       ++sys.residuals;
     }
-    res.associations.push_back(sys.residuals);
-    res.stage.push_back(stage);
+    if (!final_pass) {
+      res.associations.push_back(sys.residuals);
+      res.stage.push_back(stage);
+    }
     if (sys.residuals < cfg.min_associations) {
       res.termination = PicpTermination::kTooFewAssociations;
       res.message = "too few associations (" + std::to_string(sys.residuals) + ") in iteration " + std::to_string(it);
@@ -226,6 +257,7 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
       Hs_inv_nd += V.col(k) * V.col(k).transpose() / lam(k);
     }
     const Vector6d delta = AD * ds;
+    if (final_pass) {
     // sandwich covariance
     Matrix6d M = sys.M_new;
     for (std::uint32_t j : sys.touched) M += sys.G_ref[j] * ref.covariances[j] * sys.G_ref[j].transpose();
@@ -238,6 +270,8 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
     res.degenerate_directions = n_deg;
     res.lever_m = L;
     res.cost = sys.cost;
+    break;
+    }
 
     // update
     const sim::PoseVec q_before = res.q;
@@ -272,7 +306,7 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
     have_prev2 = stage == 1 || !cfg.use_point_to_plane;
     q_prev2 = q_before;
   }
-  res.termination = done ? PicpTermination::kConverged : PicpTermination::kMaxIterations;
+  res.termination = max_reached ? PicpTermination::kMaxIterations : PicpTermination::kConverged;
   if (res.degenerate_directions > 0) res.termination = PicpTermination::kDegenerate;
   std::ostringstream msg;
   msg << res.message << ToString(res.termination) << " after " << res.iterations << " iterations (" << res.point_to_point_iterations

@@ -20,7 +20,8 @@ void Solve(const PointCloud& cloud, const std::vector<std::uint32_t>& idx, Plane
     const Eigen::Vector3d u = cloud.points[idx[k]] - pl->centroid;
     C += pl->weights[k] * u * u.transpose();  // eq. (27)
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(C);
   pl->eigenvalues = es.eigenvalues();
   pl->eigenvectors = es.eigenvectors();
   if (pl->eigenvectors.col(0).z() < 0) pl->eigenvectors.col(0) *= -1.0;

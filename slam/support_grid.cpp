@@ -67,7 +67,6 @@ void SupportGrid::Candidates(const Eigen::Vector3d& m, const Eigen::Matrix3d& C,
     for (std::uint32_t j : it->second)
       if (stamp_[j] != tag_) stamp_[j] = tag_, out->push_back(j);
   });
-  std::sort(out->begin(), out->end());
 }
 
 }  // namespace seatwin::slam

@@ -28,7 +28,7 @@ class SupportGrid {
   SupportGrid(const std::vector<Eigen::Vector3d>& centres, const std::vector<Eigen::Matrix3d>& covariances,
               double chi2, double cell_m);
 
-  /// Reference indices whose marked cells meet the query ellipsoid E(m, C), ascending, without repeats.
+  /// Reference indices whose marked cells meet the query ellipsoid E(m, C), without repeats (unordered).
   void Candidates(const Eigen::Vector3d& m, const Eigen::Matrix3d& C, std::vector<std::uint32_t>* out) const;
 
   double cell_m() const { return cell_m_; }
