@@ -8,6 +8,7 @@ seatwin_add_test(slam_test
     octree_test.cpp
     association_test.cpp
     picp_test.cpp
+    submap_registration_test.cpp
   LIBS seatwin::slam)
 
 # the pose-based EKF SLAM tests (issue 8)

@@ -69,24 +69,32 @@ TEST(PoseSlam, MeasurementJacobianMatchesNumeric) {
 }
 
 TEST(PoseSlam, AugmentationWithoutUpdatesReproducesDeadReckoning) {
-  // eq. (42)–(47): the Δ's telescope, so every chained pose is the DR X_WI of its submap up to the
-  // DR filter's own corrections of the stored x_mb between pings (cm); z and attitude exactly
   const test::Survey s = NoisySurvey(5);
   ASSERT_GE(s.submaps.size(), 5u);
   PoseSlamConfig c = TestConfig();
   c.overlap_fraction = 1.0;  // nothing overlaps more than everything: no registrations
   const PoseSlam slam = test::RunSlam(s, c);
   EXPECT_TRUE(slam.registrations().empty());
+  // the literal eq. (42)–(47): the Δ's telescope up to the DR filter's own corrections of the stored x_mb
+  // between pings (cm); z and attitude exactly
+  c.augmentation_mean = AugmentationMean::kDisplacements;
+  const PoseSlam literal = test::RunSlam(s, c);
+  double worst_literal = 0.0;
   for (std::size_t i = 0; i < s.submaps.size(); ++i) {
-    const Vector6d d = sim::PoseDifference(slam.pose(i), s.submaps[i].X_WI.mean);
+    EXPECT_LT(sim::PoseDifference(slam.pose(i), s.submaps[i].X_WI.mean).norm(), 1e-9) << i;
+    const Vector6d d = sim::PoseDifference(literal.pose(i), s.submaps[i].X_WI.mean);
+    worst_literal = std::max(worst_literal, d.head<2>().norm());
     EXPECT_LT(d.head<2>().norm(), 0.05) << i;
     EXPECT_LT(d.tail<4>().norm(), 1e-12) << i;
-    // horizontal variance grows along the chain; depth and attitude are the DR's absolute ones
+    // the same covariance either way; horizontal variance grows along the chain, depth and attitude are
+    // the DR's absolute ones
+    EXPECT_EQ(slam.covariance(i), literal.covariance(i));
     if (i > 0) {
       EXPECT_GT(slam.covariance(i)(0, 0), slam.covariance(i - 1)(0, 0));
     }
     EXPECT_NEAR(slam.covariance(i)(2, 2), s.submaps[i].O[s.submaps[i].mp].cov(2, 2), 1e-15);
   }
+  std::cout << "[report] literal Σo_k chain vs DR X_WI: worst horizontal difference " << worst_literal << " m\n";
   // cross-covariance kept: x of the last pose is correlated with the first one's
   EXPECT_GT(slam.state_covariance()(6 * (s.submaps.size() - 1), 0), 0.0);
 }

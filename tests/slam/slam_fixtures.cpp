@@ -194,8 +194,7 @@ Survey RunSurvey(const std::vector<TruthSample>& truth, const Seabed& seabed, co
   out.truth = truth;
   const std::vector<NavRecord> nav = GenerateNav(truth, spec.nav, spec.seed);
   DeadReckoningEkf ekf(spec.dr);
-  DrMatrix P0 = DrMatrix::Identity() * 1e-8;
-  ekf.Initialize(truth.front().t_ns, truth.front().x, P0);
+  ekf.Initialize(truth.front().t_ns, truth.front().x + spec.init_error, spec.P0);
   SubmapBuilder builder(spec.submap);
   const sim::Schedule pings(spec.ping_rate_hz);
   std::int64_t k = 1;

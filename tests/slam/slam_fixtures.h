@@ -105,6 +105,8 @@ struct SurveySpec {
   double ping_rate_hz = 2.0;
   std::uint64_t seed = 1;
   bool flush = true;
+  DrState init_error = DrState::Zero();  ///< added to the true initial state given to the filter
+  DrMatrix P0 = DrMatrix::Identity() * 1e-8;  ///< the filter's initial covariance
 };
 Survey RunSurvey(const std::vector<TruthSample>& truth, const Seabed& seabed, const SurveySpec& spec);
 
