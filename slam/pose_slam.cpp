@@ -190,6 +190,10 @@ void PoseSlam::Augment(const Submap& s) {
     // eq. (45)–(46): x_{n+1} = x_n ⊞ n q_{n+1}
     const Stored& prev = submaps_.back();
     sim::Gaussian6 q = Relative(prev.O, prev.mp, st.O, st.mp);
+    if (config_.augmentation_mean == AugmentationMean::kDrPoses) {
+      q.mean.head<2>() = st.X_WI_dr.head<2>() - prev.X_WI_dr.head<2>();
+      q.mean.tail<4>() = st.X_WI_dr.tail<4>();
+    }
     q.cov.topLeftCorner<2, 2>() *= config_.augmentation_noise_scale;
     const double sd = config_.drift_sigma_fraction * q.mean.head<2>().norm();
     q.cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * sd * sd;

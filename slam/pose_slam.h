@@ -17,7 +17,11 @@
 /// q_θ, q_ψ] (Eq (47)): horizontal position chained, depth and attitude absolute (they are measured by the
 /// pressure sensor and the AHRS). With no updates x_S equals the DR X_WI of every submap, z and attitude
 /// exactly, x–y up to the DR filter's own corrections of the stored (x_mb, y_mb) between pings (the Δ's
-/// telescope otherwise; cm-level on the test surveys). The o_k are treated as independent, as in the thesis; DR velocity errors are
+/// telescope otherwise; cm-level on the test surveys, 0.13 m RMS on a pan-and-tilt harbour run).
+/// `augmentation_mean = kDrPoses` (the default) therefore takes the horizontal mean of q from the DR
+/// poses the submaps were formed with, Δ = X_WI,n+1[x y] − X_WI,n[x y] (the DR filter's best estimate),
+/// and keeps the covariance of Eq (44); kDisplacements is the literal Σ f1(o_k) of Eq (42)–(43).
+/// The o_k are treated as independent, as in the thesis; DR velocity errors are
 /// correlated over consecutive pings, so P_q can be optimistic: `augmentation_noise_scale` inflates the
 /// horizontal part (see the tests' NEES report).
 ///
@@ -58,6 +62,9 @@
 
 namespace seatwin::slam {
 
+/// Where the horizontal mean of the augmentation step comes from (see the file comment).
+enum class AugmentationMean { kDrPoses, kDisplacements };
+
 /// What to do with registrations that pICP flags degenerate.
 enum class DegeneratePolicy { kSubspace, kSkip };
 
@@ -77,6 +84,7 @@ enum class DegeneratePolicy { kSubspace, kSkip };
 /// | min_points | – | 50 | clouds with fewer points are not registered |
 /// | gate_probability | – | 0.99 | χ² gate of the innovation q̂ ⊖ q̂0 |
 /// | degenerate_policy | – | kSubspace | see the file comment |
+/// | augmentation_mean | – | kDrPoses | horizontal mean of n q_{n+1}: DR pose difference or Σ o_k |
 /// | augmentation_noise_scale | – | 1 | multiplies the horizontal P_q of Eq (44) (≥ 1 to compensate correlated o_k) |
 /// | registration_covariance_scale | – | 1 | multiplies P_q̂ before the test and the update (pICP's covariance ignores the navigation errors shared by a submap's points and is optimistic on real submaps) |
 /// | drift_sigma_fraction | – | 0 | adds (f·d)² to each horizontal axis of P_q, d the horizontal distance between the centres (unmodelled DR drift: biases) |
@@ -95,6 +103,7 @@ struct PoseSlamConfig {
   int min_points = 50;
   double gate_probability = 0.99;
   DegeneratePolicy degenerate_policy = DegeneratePolicy::kSubspace;
+  AugmentationMean augmentation_mean = AugmentationMean::kDrPoses;
   double augmentation_noise_scale = 1.0;
   double drift_sigma_fraction = 0.0;
   double registration_covariance_scale = 1.0;

@@ -123,7 +123,10 @@ Chain MakeChain(const PoseVec& drift) {
       o.cov = (Vector6d() << 0.01, 0.01, 1e-4, 1e-6, 1e-6, 1e-6).finished().asDiagonal();
       maps[i].O.push_back(o);
     }
-    maps[i].X_WI = {c.truth[i], Matrix6d::Identity() * 1e-6};
+    // the DR pose the submap was formed with carries the same drift
+    PoseVec X = c.truth[i];
+    X.head<2>() += i * drift.head<2>();
+    maps[i].X_WI = {X, Matrix6d::Identity() * 1e-6};
   }
   for (auto& m : maps) c.slam.AddSubmap(m);
   return c;
