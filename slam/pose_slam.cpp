@@ -340,6 +340,7 @@ RegistrationRecord PoseSlam::RegisterAndUpdate(std::size_t n, const std::vector<
     U = es.eigenvectors().leftCols(6 - deg).transpose() * t.asDiagonal();
   }
   rec.dof = static_cast<int>(U.rows());
+  rec.U = U;
   rec.gate = ChiSquareQuantile(config_.gate_probability, rec.dof);
   bool ok = false;
   rec.nis = ApplyRelativeMeasurement(i, n, r.q, config_.registration_covariance_scale * r.covariance, U, &ok);

@@ -147,6 +147,9 @@ struct RegistrationRecord {
   RegistrationOutcome outcome = RegistrationOutcome::kTooFewPoints;
   bool accepted = false;
   int dof = 0;                            ///< constrained directions used in the update/test
+  /// The rows of q used (dof × 6; identity when nothing is degenerate): score an update against the true
+  /// relative pose as U·(q̂ ⊖ q_true) with covariance U·P_q̂·Uᵀ (×registration_covariance_scale).
+  Eigen::MatrixXd U;
   double nis = 0.0;                       ///< νᵀ S⁻¹ ν of the test (0 when not reached)
   double gate = 0.0;                      ///< χ²_{dof, gate_probability}
   std::string reason;                     ///< human-readable explanation

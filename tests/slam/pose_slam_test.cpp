@@ -232,6 +232,8 @@ TEST(PoseSlam, SurveyIsCloserToTruthThanDeadReckoningAndReportsNees) {
       ++accepted;
       const PoseVec q_true = sim::TailToTail(test::TrueSubmapPose(s, s.submaps[r.ref_indices[0]]),
                                              test::TrueSubmapPose(s, s.submaps[r.new_index]));
+      ASSERT_EQ(r.U.rows(), r.dof);
+      ASSERT_EQ(r.U.cols(), 6);
       upd_sq += sim::PoseDifference(r.result.q, q_true).head<3>().squaredNorm();
       guess_sq += sim::PoseDifference(r.q0.mean, q_true).head<3>().squaredNorm();
     }
