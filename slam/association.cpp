@@ -20,7 +20,8 @@ double LambdaMax(const Eigen::Matrix3d& P) {
 
 // eq. (22) on a list of candidates, appending the compatible ones
 void Test(const PointCloud& ref, const std::vector<double>& ref_trace, const Eigen::Vector3d& m,
-          const Eigen::Matrix3d& C, double chi2, const std::vector<std::uint32_t>& cand, bool any, Associations* out) {
+          const Eigen::Matrix3d& C, double chi2, const std::vector<std::uint32_t>& cand, bool any, bool keep,
+          Associations* out) {
   std::int64_t best = -1;
   double best_d2 = 0.0;
   const double trace_C = C.trace();
@@ -39,8 +40,10 @@ void Test(const PointCloud& ref, const std::vector<double>& ref_trace, const Eig
       best = j;
       break;
     }
-    out->ref.push_back(j);
-    out->d2.push_back(d2);
+    if (keep) {
+      out->ref.push_back(j);
+      out->d2.push_back(d2);
+    }
     if (best < 0 || d2 < best_d2 || (d2 == best_d2 && j < best)) best = j, best_d2 = d2;
   }
   // the set in ascending reference order
@@ -89,6 +92,7 @@ Associator::~Associator() = default;
 void Associator::Associate(const std::vector<Eigen::Vector3d>& m, const std::vector<Eigen::Matrix3d>& C,
                            Associations* out, AssociationMode mode) const {
   const bool any = mode == AssociationMode::kAnyCompatible;
+  const bool keep = mode == AssociationMode::kFull;
   SEATWIN_DEMAND(m.size() == C.size());
   *out = Associations{};
   out->best.reserve(m.size());
@@ -102,18 +106,18 @@ void Associator::Associate(const std::vector<Eigen::Vector3d>& m, const std::vec
   for (std::size_t i = 0; i < m.size(); ++i) {
     switch (method_) {
       case AssociationMethod::kBruteForce:
-        Test(ref_, ref_trace_, m[i], C[i], chi2_, all, any, out);
+        Test(ref_, ref_trace_, m[i], C[i], chi2_, all, any, keep, out);
         break;
       case AssociationMethod::kKdTree: {
         // |e|² ≤ χ²·λ_max(P_r + C) ≤ χ²·(max λ_max(P_r) + λ_max(C))
         cand.clear();
         tree_->RadiusSearch(m[i], std::sqrt(chi2_ * (max_ref_lambda_ + LambdaMax(C[i]))), &cand);
-        Test(ref_, ref_trace_, m[i], C[i], chi2_, cand, any, out);
+        Test(ref_, ref_trace_, m[i], C[i], chi2_, cand, any, keep, out);
         break;
       }
       case AssociationMethod::kGrid:
         grid_->Candidates(m[i], C[i], &cand);
-        Test(ref_, ref_trace_, m[i], C[i], chi2_, cand, any, out);
+        Test(ref_, ref_trace_, m[i], C[i], chi2_, cand, any, keep, out);
         break;
     }
   }

@@ -22,7 +22,8 @@ enum class AssociationMethod { kGrid, kKdTree, kBruteForce };
 
 /// What a query needs: the full compatible sets (kFull), or only whether one compatible point exists
 /// (kAnyCompatible: stops at the first one; `best` is then that point, not the nearest, and no sets are kept).
-enum class AssociationMode { kFull, kAnyCompatible };
+/// kBestOnly keeps `best` (the smallest d²) but stores no sets.
+enum class AssociationMode { kFull, kBestOnly, kAnyCompatible };
 
 /// Compatible sets of all queries in CSR form.
 struct Associations {

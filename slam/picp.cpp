@@ -128,7 +128,7 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
     // map and associate (eq. (20)–(22))
     MapNewPoints(nc, {res.q, q0.cov}, &m, &C);
     if (stage == 0) {
-      assoc.Associate(m, C, &A, AssociationMode::kFull);
+      assoc.Associate(m, C, &A, AssociationMode::kBestOnly);
     } else {
       // point-to-plane needs only "some compatible point": try the plane neighbours first
       std::vector<Vector3d> m_rest;
