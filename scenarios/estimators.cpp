@@ -1,10 +1,12 @@
 #include "scenarios/estimators.h"
 
 #include <algorithm>
+#include <optional>
 #include <tuple>
 
 #include "scenarios/scenario.h"
 #include "sim/error.h"
+#include "slam/usbl_aided.h"
 
 namespace seatwin::scenarios {
 
@@ -51,6 +53,8 @@ void AppendMap(const slam::Submap& s, const sim::PoseVec& X_WI, int id, MapCloud
 
 EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   EstimatorConfig c;
+  // the tuned defaults of slam/pose_slam.h, then the scenario's overrides
+  c.slam = pan_tilt ? slam::PoseSlamConfig::RecommendedPanTilt() : slam::PoseSlamConfig::Recommended25D();
   c.run_slam = s.enabled;
   c.pan_tilt = pan_tilt;
   c.submap.min_size_m = s.submap_min_size_m;
@@ -58,8 +62,8 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   c.slam.overlap_fraction = s.overlap_fraction;
   c.slam.gate_probability = s.gate_probability;
   c.slam.drift_sigma_fraction = s.drift_sigma_fraction;
-  c.slam.augmentation_noise_scale = s.augmentation_noise_scale;
-  c.slam.registration_covariance_scale = s.registration_covariance_scale;
+  if (s.augmentation_noise_scale) c.slam.augmentation_noise_scale = *s.augmentation_noise_scale;
+  if (s.registration_covariance_scale) c.slam.registration_covariance_scale = *s.registration_covariance_scale;
   c.slam.degenerate_policy =
       s.degenerate_policy == "skip" ? slam::DegeneratePolicy::kSkip : slam::DegeneratePolicy::kSubspace;
   return c;
@@ -79,17 +83,38 @@ EstimatorOutputs RunEstimators(const sim::Dataset& data, const EstimatorConfig& 
     throw sim::InputError(sim::FileLocation{}, "submap configuration: " + problem);
   slam::DeadReckoningEkf dr(dr_config);
   slam::SubmapBuilder builder(submap_config);
+  // the USBL-aided filter: the same dead reckoning, also updated with the fixes (only with a USBL)
+  std::optional<slam::UsblAidedFilter> aided;
+  if (!data.usbl.empty()) {
+    slam::UsblAidedConfig uc = slam::UsblAidedConfigFromCalibration(data.calib);
+    uc.dr = dr_config;
+    if (const std::string problem = uc.Validate(); !problem.empty())
+      throw sim::InputError(sim::FileLocation{"calib/nominal.json"}, "USBL-aided configuration: " + problem);
+    aided.emplace(uc);
+  }
 
   // 2 feed every record in time order; at each ping, the displacement o_k goes to the submap builder
   for (const Event& e : MergeByTime(data)) {
     switch (e.kind) {
-      case 0: dr.Update(data.ahrs[e.index]); break;
-      case 1: if (dr.initialized()) dr.Update(data.depth[e.index]); break;
-      case 2: if (dr.initialized()) dr.Update(data.dvl[e.index]); break;
-      case 3: break;  // USBL: used by the aided filter only
+      case 0:
+        dr.Update(data.ahrs[e.index]);
+        if (aided) aided->Update(data.ahrs[e.index]);
+        break;
+      case 1:
+        if (dr.initialized()) dr.Update(data.depth[e.index]);
+        if (aided && aided->initialized()) aided->Update(data.depth[e.index]);
+        break;
+      case 2:
+        if (dr.initialized()) dr.Update(data.dvl[e.index]);
+        if (aided && aided->initialized()) aided->Update(data.dvl[e.index]);
+        break;
+      case 3:  // USBL: the aided filter only
+        if (aided && aided->initialized()) aided->Update(data.usbl[e.index]);
+        break;
       case 4: {
         if (!dr.initialized()) break;
         const sim::MbesPing& ping = data.pings[e.index];
+        if (aided && aided->initialized()) out.usbl.push_back(Sample(ping.t_ns, aided->OnPing(ping).X_WB));
         const slam::PingDisplacement d = dr.OnPing(ping);
         out.dr.push_back(Sample(d.t_ns, d.X_WB));
         if (auto s = builder.Add(ping, d)) out.submaps.push_back(std::move(*s));

@@ -63,8 +63,8 @@ struct SlamSection {
   double overlap_fraction = 0.30;           ///< boundary-volume overlap needed to register
   double gate_probability = 0.99;           ///< χ² gate of registration innovations
   double drift_sigma_fraction = 0.0;        ///< unmodelled DR drift per metre between submap centres
-  double augmentation_noise_scale = 1.0;    ///< inflation of the DR relative-pose covariance
-  double registration_covariance_scale = 1.0;  ///< inflation of the pICP covariance
+  std::optional<double> augmentation_noise_scale;       ///< inflation of the DR relative-pose covariance (default: slam/pose_slam.h Recommended*)
+  std::optional<double> registration_covariance_scale;  ///< inflation of the pICP covariance (default: idem)
   std::string degenerate_policy = "subspace";  ///< subspace | skip
 
   template <class A>

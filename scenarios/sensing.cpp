@@ -150,6 +150,7 @@ sim::NominalCalibration SensorSuite::NominalCalibration() const {
     c.noise["usbl"]["range_sigma_m"] = u.range_sigma_m;
     c.noise["usbl"]["range_sigma_fraction"] = u.range_sigma_fraction;
     c.noise["usbl"]["bearing_rad"] = u.bearing_sigma_deg * kDeg;
+    c.noise["usbl"]["latency_s"] = u.latency_s;
     c.noise["usbl"]["elevation_rad"] = u.elevation_sigma_deg * kDeg;
     c.noise["usbl"]["transceiver_x_W_m"] = u.transceiver_W_m.x();
     c.noise["usbl"]["transceiver_y_W_m"] = u.transceiver_W_m.y();

@@ -39,3 +39,6 @@ sensors:
     ping_rate_hz: 3.0
     subrays_across: 5
     subrays_along: 3
+expect:
+  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.99}
+  - {metric: slam.cbee, below_ratio_of: dr.cbee, ratio: 0.99}

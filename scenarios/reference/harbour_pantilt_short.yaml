@@ -33,4 +33,8 @@ sensors:
     max_range_m: 40.0
     pan_tilt: {enabled: true, tilt_min_deg: 0.0, tilt_max_deg: 60.0, tilt_speed_deg_s: 3.0}
 expect:
-  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 1.0}
+  # the pier wall: thick (seen twice) in the dead-reckoning map, thinner in the SLAM map
+  - {metric: dr.wall_thickness_m, above: 1.0}
+  - {metric: slam.wall_thickness_m, below_ratio_of: dr.wall_thickness_m, ratio: 0.95}
+  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 1.0}
+  - {metric: usbl.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.6}

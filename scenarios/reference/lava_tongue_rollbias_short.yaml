@@ -42,3 +42,8 @@ sensors:
     ping_rate_hz: 3.0
     subrays_across: 5
     subrays_along: 3
+expect:
+  # SLAM cannot remove a systematic mount error: the misaligned swaths do not register consistently,
+  # and the map stays as far from the true surface as the dead-reckoning one
+  - {metric: dr.map_to_truth_mean_m, above: 0.2}
+  - {metric: slam.map_to_truth_mean_m, above: 0.2}

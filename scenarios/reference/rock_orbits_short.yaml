@@ -46,3 +46,7 @@ sensors:
     subrays_along: 3
     max_range_m: 40.0
     pan_tilt: {enabled: true, tilt_min_deg: 0.0, tilt_max_deg: 45.0, tilt_speed_deg_s: 3.0}
+expect:
+  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 1.0}
+  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.98}
+  - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 1.0}

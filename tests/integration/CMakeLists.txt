@@ -8,3 +8,13 @@ seatwin_add_test(cli_test
   LIBS seatwin::scenarios
   LABELS integration)
 add_dependencies(cli_test seatwin)
+
+# the short reference scenarios run headless with their `expect:` conditions, as a CI gate (JUnit per run)
+foreach(scenario pockmarks_survey_short harbour_pantilt_short rock_orbits_short cliff_survey_short
+                 lava_tongue_rollbias_short lava_tongue_control_short)
+  add_test(NAME scenario.${scenario}
+    COMMAND seatwin run ${PROJECT_SOURCE_DIR}/scenarios/reference/${scenario}.yaml --quiet --threads 2
+            --out ${CMAKE_BINARY_DIR}/scenario_runs/${scenario}
+            --junit ${CMAKE_BINARY_DIR}/scenario_runs/${scenario}.junit.xml)
+  set_tests_properties(scenario.${scenario} PROPERTIES LABELS integration TIMEOUT 900)
+endforeach()

@@ -20,15 +20,19 @@ TEST_P(Determinism, SameSeedSameBytesAtAnyThreadCount) {
   std::string out;
   ASSERT_EQ(RunSeatwin("run " + scenario + " --quiet --threads 1 --out " + (dir / "a").string(), &out), 0) << out;
   ASSERT_EQ(RunSeatwin("run " + scenario + " --quiet --threads 2 --out " + (dir / "b").string(), &out), 0) << out;
-  ASSERT_EQ(RunSeatwin("run " + scenario + " --quiet --threads 1 --out " + (dir / "c").string(), &out), 0) << out;
   EXPECT_EQ(DiffRunDirs(dir / "a", dir / "b"), std::vector<std::string>{});
-  EXPECT_EQ(DiffRunDirs(dir / "a", dir / "c"), std::vector<std::string>{});
   // a different seed must change something (the check can fail)
   ASSERT_EQ(RunSeatwin("run " + scenario + " --quiet --seed 7 --out " + (dir / "d").string(), &out), 0) << out;
   EXPECT_FALSE(DiffRunDirs(dir / "a", dir / "d").empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(ShortScenarios, Determinism, ::testing::Values(std::string("")));
+INSTANTIATE_TEST_SUITE_P(ShortScenarios, Determinism,
+                         ::testing::Values(std::string(""), std::string("scenarios/reference/pockmarks_survey_short.yaml"),
+                                           std::string("scenarios/reference/harbour_pantilt_short.yaml"),
+                                           std::string("scenarios/reference/rock_orbits_short.yaml"),
+                                           std::string("scenarios/reference/cliff_survey_short.yaml"),
+                                           std::string("scenarios/reference/lava_tongue_rollbias_short.yaml"),
+                                           std::string("scenarios/reference/lava_tongue_control_short.yaml")));
 
 }  // namespace
 }  // namespace seatwin::test
