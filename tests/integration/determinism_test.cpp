@@ -21,8 +21,9 @@ TEST_P(Determinism, SameSeedSameBytesAtAnyThreadCount) {
   ASSERT_EQ(RunSeatwin("run " + scenario + " --quiet --threads 1 --out " + (dir / "a").string(), &out), 0) << out;
   ASSERT_EQ(RunSeatwin("run " + scenario + " --quiet --threads 2 --out " + (dir / "b").string(), &out), 0) << out;
   EXPECT_EQ(DiffRunDirs(dir / "a", dir / "b"), std::vector<std::string>{});
-  // a different seed must change something (the check can fail)
-  ASSERT_EQ(RunSeatwin("run " + scenario + " --quiet --seed 7 --out " + (dir / "d").string(), &out), 0) << out;
+  // a different seed must change something (the check can fail); its expectations may pass or fail (exit 1)
+  const int rc = RunSeatwin("run " + scenario + " --quiet --seed 987654 --out " + (dir / "d").string(), &out);
+  ASSERT_TRUE(rc == 0 || rc == 1) << out;
   EXPECT_FALSE(DiffRunDirs(dir / "a", dir / "d").empty());
 }
 
