@@ -1,0 +1,47 @@
+# pockmarks_survey (thesis Ch.2 §5, Tasmania-like): a 2.5D lawnmower with crossing
+# transects over a pockmarked seabed at constant altitude; the multibeam fixed, down-looking.
+schema_version: 1
+random_seed: 7
+name: pockmarks_survey
+description: "2.5D lawnmower with repeated crossing transects over a 300 m pockmark field, default physical multibeam (full)."
+duration_s: 20000.0
+world:
+  objects:
+    - name: pockmarks
+      seabed:
+        extent_m: [300.0, 300.0]
+        resolution_m: 0.5
+        depth_m: 35.0
+        relief_m: 0.6
+        random_pockmarks: 14
+        pockmark_diameter_range_m: [10.0, 25.0]
+        pockmark_depth_range_m: [1.0, 3.0]
+        pockmarks:
+          - {center_m: [0.0, 0.0], diameter_m: 30.0, depth_m: 4.0}
+        boulders: 10
+        cliff: false
+        lava_ridge: false
+mission:
+  type: lawnmower
+  vertical_mode: altitude
+  altitude_m: 10.0
+  speed_mps: 0.8
+  start: {translation_m: [-100.0, -60.0, 25.0], rpy_deg: [0.0, 0.0, 0.0]}
+  lawnmower:
+    origin_m: [-100.0, -60.0]
+    line_heading_deg: 0.0
+    line_length_m: 200.0
+    line_spacing_m: 15.0
+    line_count: 9
+    passes: crossing
+sensors:
+  dvl: {velocity_sigma_mps: 0.004, beam_bias_sigma_mps: 0.002, scale_factor_sigma: 0.003}
+  ahrs: {heading_bias_sigma_deg: 1.0, heading_random_walk_deg_per_sqrt_s: 0.03}
+  depth: {}
+  mbes:
+    mode: physical   # every other key at its default (256 beams, 7 x 5 sub-rays, 20 Hz)
+expect:
+  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.97}
+  - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 0.97}
+  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 1.0}
+  - {metric: slam.cbee, below_ratio_of: dr.cbee, ratio: 1.0}
