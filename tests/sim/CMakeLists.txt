@@ -5,4 +5,5 @@ seatwin_add_test(sim_test
     rng_test.cpp
     diagnostics_test.cpp
     dataset_test.cpp
+    gaussian_test.cpp
   LIBS seatwin::sim)
