@@ -26,6 +26,15 @@
 
 namespace seatwin::scenarios::internal {
 
+template <class T>
+struct IsVector : std::false_type {};
+template <class T, class A>
+struct IsVector<std::vector<T, A>> : std::true_type {};
+template <class T>
+struct IsOptional : std::false_type {};
+template <class T>
+struct IsOptional<std::optional<T>> : std::true_type {};
+
 template <class T, class A>
 concept Serializable = requires(T t, A* a) { t.Serialize(a); };
 
@@ -192,15 +201,6 @@ class YamlReadArchive {
   void CheckRange(const YAML::Node& node, const std::string& path, double v, const sim::Range* range) const;
   void ResolveFile(const YAML::Node& node, const std::string& path, std::string* value) const;
 
-  template <class T>
-  struct IsVector : std::false_type {};
-  template <class T, class A>
-  struct IsVector<std::vector<T, A>> : std::true_type {};
-  template <class T>
-  struct IsOptional : std::false_type {};
-  template <class T>
-  struct IsOptional<std::optional<T>> : std::true_type {};
-
   std::string file_;
   std::filesystem::path base_dir_;
   std::vector<Frame> stack_;
@@ -273,15 +273,6 @@ class YamlWriteArchive {
     if (s == "nan") return ".nan";
     return s;
   }
-
-  template <class T>
-  struct IsVector : std::false_type {};
-  template <class T, class A>
-  struct IsVector<std::vector<T, A>> : std::true_type {};
-  template <class T>
-  struct IsOptional : std::false_type {};
-  template <class T>
-  struct IsOptional<std::optional<T>> : std::true_type {};
 
   YAML::Emitter out_;
 };
