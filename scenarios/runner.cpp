@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 
 #include "render/ray_scene.h"
@@ -138,6 +139,13 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
   manifest.warnings = diagnostics ? diagnostics->Counts() : std::map<std::string, std::int64_t>{};
   run.WriteText("manifest.json", sim::ManifestToJson(manifest));  // provisional (complete: false)
   if (options.before_commit) options.before_commit(run.partial_dir());
+  if (std::filesystem::is_directory(run.partial_dir() / "report")) {
+    std::vector<std::string> report_files;
+    for (const auto& f : std::filesystem::directory_iterator(run.partial_dir() / "report"))
+      report_files.push_back("report/" + f.path().filename().string());
+    std::sort(report_files.begin(), report_files.end());  // directory order is not deterministic
+    manifest.streams.insert(manifest.streams.end(), report_files.begin(), report_files.end());
+  }
   manifest.warnings = diagnostics ? diagnostics->Counts() : std::map<std::string, std::int64_t>{};
   manifest.complete = true;
   run.WriteText("manifest.json", sim::ManifestToJson(manifest));
