@@ -9,8 +9,8 @@ for b in rays mbes laser picp vehicle; do
   if "$build/tools/seatwin" bench "$b" --json >"$out/$b.json"; then cat "$out/$b.json"; else echo "(bench $b failed)"; fi
 done
 # Google Benchmark / Open3D comparison targets, when built
-for exe in "$build"/bench/*_bench; do
-  [ -x "$exe" ] || continue
+for exe in "$build"/bench/*; do
+  [ -f "$exe" ] && [ -x "$exe" ] || continue
   echo "== $exe"
-  "$exe" --benchmark_format=json --benchmark_out="$out/$(basename "$exe").json" || true
+  "$exe" --benchmark_out_format=json --benchmark_out="$out/$(basename "$exe").json" || true
 done
