@@ -4,6 +4,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "sim/csv.h"
 #include "sim/ply.h"
 
 namespace seatwin::scenarios {
@@ -11,35 +12,6 @@ namespace seatwin::scenarios {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-// a CSV row builder with the dataset's number formatting
-class Row {
- public:
-  Row& T(sim::TimeNs t) { return Add(sim::FormatSeconds(t)); }
-  Row& N(double v) { return Add(sim::FormatDouble(v)); }
-  Row& I(long long v) { return Add(std::to_string(v)); }
-  Row& Pose(const sim::PoseVec& X) {
-    for (int k = 0; k < 6; ++k) N(X[k]);
-    return *this;
-  }
-  Row& V3(const Eigen::Vector3d& v) { return N(v.x()).N(v.y()).N(v.z()); }
-  std::string End() {
-    std::string s = out_.str() + "\n";
-    out_.str("");
-    first_ = true;
-    return s;
-  }
-
- private:
-  Row& Add(const std::string& s) {
-    if (!first_) out_ << ',';
-    out_ << s;
-    first_ = false;
-    return *this;
-  }
-  std::ostringstream out_;
-  bool first_ = true;
-};
 
 constexpr const char* kPoseCols = "x_WS_m,y_WS_m,z_WS_m,roll_WS_rad,pitch_WS_rad,yaw_WS_rad";
 
@@ -181,41 +153,41 @@ void SensorSuite::Write(const sim::RunDirectory& run, std::vector<std::string>* 
     streams->push_back(rel);
   };
   put("calib/nominal.json", sim::NominalCalibrationToJson(NominalCalibration()));
-  Row r;
   if (dvl_) {
     put("sensors/dvl/dvl.csv", sim::DvlToCsv(dvl_samples_));
-    std::string csv = std::string("t_s,index,") + kPoseCols +
-                      ",vx_S_mps,vy_S_mps,vz_S_mps,altitude_valid,altitude_m,r0_m,r1_m,r2_m,r3_m,obj0,obj1,obj2,obj3\n";
+    sim::CsvWriter w(std::string("t_s,index,") + kPoseCols +
+                     ",vx_S_mps,vy_S_mps,vz_S_mps,altitude_valid,altitude_m,r0_m,r1_m,r2_m,r3_m,obj0,obj1,obj2,obj3");
     for (const auto& t : dvl_truth_) {
-      r.T(t.t_ns).I(static_cast<long long>(t.index)).Pose(t.X_WS).V3(t.v_S).I(t.altitude_valid).N(t.altitude_m);
-      for (double v : t.range_m) r.N(v);
-      for (int id : t.object_id) r.I(id);
-      csv += r.End();
+      w.Time(t.t_ns).Int(static_cast<long long>(t.index)).Pose(t.X_WS).Vec3(t.v_S).Int(t.altitude_valid).Num(t.altitude_m);
+      for (double v : t.range_m) w.Num(v);
+      for (int id : t.object_id) w.Int(id);
+      w.EndRow();
     }
-    put("truth/dvl_truth.csv", csv);
+    put("truth/dvl_truth.csv", w.str());
   }
   if (ahrs_) {
     put("sensors/ahrs/ahrs.csv", sim::AhrsToCsv(ahrs_samples_));
-    std::string csv = std::string("t_s,index,") + kPoseCols +
-                      ",roll_rad,pitch_rad,yaw_rad,wx_S_radps,wy_S_radps,wz_S_radps,heading_walk_rad\n";
+    sim::CsvWriter w(std::string("t_s,index,") + kPoseCols +
+                     ",roll_rad,pitch_rad,yaw_rad,wx_S_radps,wy_S_radps,wz_S_radps,heading_walk_rad");
     for (const auto& t : ahrs_truth_)
-      csv += r.T(t.t_ns).I(static_cast<long long>(t.index)).Pose(t.X_WS).V3(t.rpy_rad).V3(t.w_S_radps).N(t.heading_walk_rad).End();
-    put("truth/ahrs_truth.csv", csv);
+      w.Time(t.t_ns).Int(static_cast<long long>(t.index)).Pose(t.X_WS).Vec3(t.rpy_rad).Vec3(t.w_S_radps)
+          .Num(t.heading_walk_rad).EndRow();
+    put("truth/ahrs_truth.csv", w.str());
   }
   if (depth_) {
     put("sensors/depth/depth.csv", sim::DepthToCsv(depth_samples_));
-    std::string csv = std::string("t_s,index,") + kPoseCols + ",depth_m,pressure_pa\n";
+    sim::CsvWriter w(std::string("t_s,index,") + kPoseCols + ",depth_m,pressure_pa");
     for (const auto& t : depth_truth_)
-      csv += r.T(t.t_ns).I(static_cast<long long>(t.index)).Pose(t.X_WS).N(t.depth_m).N(t.pressure_pa).End();
-    put("truth/depth_truth.csv", csv);
+      w.Time(t.t_ns).Int(static_cast<long long>(t.index)).Pose(t.X_WS).Num(t.depth_m).Num(t.pressure_pa).EndRow();
+    put("truth/depth_truth.csv", w.str());
   }
   if (usbl_) {
     put("sensors/usbl/usbl.csv", sim::UsblToCsv(usbl_fixes_));
-    std::string csv = "t_s,index,x_WT_m,y_WT_m,z_WT_m,slant_range_m,bearing_rad,elevation_rad,occluded,dropped,outlier\n";
+    sim::CsvWriter w("t_s,index,x_WT_m,y_WT_m,z_WT_m,slant_range_m,bearing_rad,elevation_rad,occluded,dropped,outlier");
     for (const auto& t : usbl_truth_)
-      csv += r.T(t.t_ns).I(static_cast<long long>(t.index)).V3(t.p_WT).N(t.slant_range_m).N(t.bearing_rad).N(t.elevation_rad)
-                 .I(t.occluded).I(t.dropped).I(t.outlier).End();
-    put("truth/usbl_truth.csv", csv);
+      w.Time(t.t_ns).Int(static_cast<long long>(t.index)).Vec3(t.p_WT).Num(t.slant_range_m).Num(t.bearing_rad)
+          .Num(t.elevation_rad).Int(t.occluded).Int(t.dropped).Int(t.outlier).EndRow();
+    put("truth/usbl_truth.csv", w.str());
   }
   if (mbes_) {
     put("sensors/mbes/pings.bin", sim::PingsToBinary(pings_));

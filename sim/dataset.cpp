@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "sim/assert.h"
+#include "sim/csv.h"
 #include "sim/error.h"
 
 namespace seatwin::sim {
@@ -173,29 +174,6 @@ Manifest ManifestFromJson(const std::string& text, const std::string& file) {
 // ---------------------------------------------------------------- CSV helpers
 
 namespace {
-
-class CsvWriter {
- public:
-  explicit CsvWriter(const char* header) { out_ << header << '\n'; }
-  CsvWriter& Time(TimeNs t) { return Field(FormatSeconds(t)); }
-  CsvWriter& Num(double v) { return Field(FormatDouble(v)); }
-  CsvWriter& Int(long long v) { return Field(std::to_string(v)); }
-  void EndRow() {
-    out_ << '\n';
-    first_ = true;
-  }
-  std::string str() const { return out_.str(); }
-
- private:
-  CsvWriter& Field(const std::string& s) {
-    if (!first_) out_ << ',';
-    out_ << s;
-    first_ = false;
-    return *this;
-  }
-  std::ostringstream out_;
-  bool first_ = true;
-};
 
 // splits CSV text into rows of fields, checking the header and the column count
 std::vector<std::vector<std::string>> ParseCsv(const std::string& text, const std::string& header,
