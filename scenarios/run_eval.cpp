@@ -248,14 +248,27 @@ void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::Traje
   if (wall) {
     const Eigen::Isometry3d T_OW = sim::ToIsometry(wall->X_WO).inverse();
     for (const auto& [name, map] : {std::pair{"dr", &est.dr_map}, std::pair{"slam", &est.slam_map}}) {
-      std::vector<double> y;
+      std::vector<Eigen::Vector2d> xy;
       for (const auto& p_W : map->p_W) {
         const Eigen::Vector3d p = T_OW * p_W;
         if (p.x() >= wall->x_min_m && p.x() <= wall->x_max_m && p.z() >= wall->z_min_m && p.z() <= wall->z_max_m &&
             std::abs(p.y()) < wall->half_width_m)
-          y.push_back(p.y());
+          xy.emplace_back(p.x(), p.y());
       }
-      if (y.size() < 20) continue;
+      if (xy.size() < 20) continue;
+      // the wall's own line in the map, y = a + b x (least squares): a map rotated or shifted as a whole
+      // keeps a thin wall; only an inconsistent one (the wall seen twice) is thick
+      Eigen::Matrix2d AtA = Eigen::Matrix2d::Zero();
+      Eigen::Vector2d Aty = Eigen::Vector2d::Zero();
+      for (const auto& v : xy) {
+        const Eigen::Vector2d a(1.0, v.x());
+        AtA += a * a.transpose();
+        Aty += a * v.y();
+      }
+      const Eigen::Vector2d line = AtA.ldlt().solve(Aty);
+      std::vector<double> y;
+      y.reserve(xy.size());
+      for (const auto& v : xy) y.push_back((v.y() - line(0) - line(1) * v.x()) / std::hypot(1.0, line(1)));
       std::sort(y.begin(), y.end());
       const auto q = [&](double f) { return y[static_cast<std::size_t>(f * static_cast<double>(y.size() - 1))]; };
       m[std::string(name) + ".wall_thickness_m"] = q(0.95) - q(0.05);

@@ -20,7 +20,9 @@ mission:
   zero_loop: {center_m: [28.0, 17.0], heading_deg: 0.0, straight_length_m: 30.0, width_m: 16.0, laps: 1.5}
 sensors:
   dvl: {velocity_sigma_mps: 0.004, beam_bias_sigma_mps: 0.002, scale_factor_sigma: 0.003}
-  ahrs: {heading_bias_sigma_deg: 1.0, heading_random_walk_deg_per_sqrt_s: 0.03}
+  # a low-cost AHRS disturbed by the steel quay: 0.1° bias, 0.15°/√s heading random walk, so that the laps
+  # drift apart and the dead-reckoning map shows the pier wall twice (thesis Ch.7 §7.1: 1.33 m apart)
+  ahrs: {heading_bias_sigma_deg: 0.1, heading_random_walk_deg_per_sqrt_s: 0.15}
   depth: {}
   usbl: {transceiver_W_m: [40.0, 40.0, 1.0]}
   mbes:

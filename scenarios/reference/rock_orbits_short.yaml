@@ -36,7 +36,9 @@ mission:
   orbit: {center_m: [0.0, 0.0], radius_m: 22.0, laps: 1.5, stop_angles_deg: [], stop_duration_s: 0.0}
 sensors:
   dvl: {velocity_sigma_mps: 0.004, beam_bias_sigma_mps: 0.002, scale_factor_sigma: 0.003}
-  ahrs: {heading_bias_sigma_deg: 1.0, heading_random_walk_deg_per_sqrt_s: 0.03}
+  # navigation-grade heading: a 0.1° bias after calibration (a constant bias turns the whole map rigidly,
+  # which no SLAM can observe) and a 0.05°/√s random walk, the drift that loop closures correct
+  ahrs: {heading_bias_sigma_deg: 0.1, heading_random_walk_deg_per_sqrt_s: 0.05}
   depth: {}
   mbes:
     mode: physical
