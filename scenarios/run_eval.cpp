@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <memory>
 #include <sstream>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "scenarios/scenario.h"
@@ -226,11 +227,22 @@ void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::Traje
     m[name + ".grid_std_m"] = c.grid_std_mean_m;
     std::vector<double> dist;
     if (scene) {
-      dist.reserve(map.p_W.size());
-      for (const auto& p : map.p_W) {
-        const render::ClosestPoint cp = scene->Closest(p, 50.0);
-        dist.push_back(cp.valid ? cp.distance_m : 50.0);
-      }
+      // closest points in parallel chunks (each point its own slot: the same numbers for any thread count)
+      dist.assign(map.p_W.size(), 50.0);
+      const std::size_t workers =
+          std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
+      const std::size_t chunk = (map.p_W.size() + workers - 1) / workers;
+      const auto work = [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+          const render::ClosestPoint cp = scene->Closest(map.p_W[i], 50.0);
+          if (cp.valid) dist[i] = cp.distance_m;
+        }
+      };
+      std::vector<std::thread> pool;
+      for (std::size_t w = 1; w < workers && w * chunk < map.p_W.size(); ++w)
+        pool.emplace_back(work, w * chunk, std::min(map.p_W.size(), (w + 1) * chunk));
+      work(0, std::min(map.p_W.size(), chunk));
+      for (auto& t : pool) t.join();
       const MapToTruth mt = EvaluateMapToTruth(map, [&, i = std::size_t{0}](const Eigen::Vector3d&) mutable {
         return dist[i++];
       });

@@ -1,0 +1,34 @@
+#!/bin/bash
+# Run every short reference scenario (optionally over several seeds) and print the tables beside the thesis.
+# usage: tools/reference-runs.sh [BUILD_DIR] [OUT_DIR] [SEEDS...]
+#   tools/reference-runs.sh build out/reference            # each scenario at its own seed
+#   tools/reference-runs.sh build out/reference 1 2 3      # each scenario at seeds 1, 2 and 3
+# Writes OUT_DIR/<scenario>[_seed<N>]/ run directories and OUT_DIR/tables.md. Exit status 0 even when an
+# expectation fails (the tables say which scenario did what); 2 on bad input.
+set -u
+build=${1:-build}
+out=${2:-out/reference}
+shift $(( $# < 2 ? $# : 2 ))
+seeds=("$@")
+here=$(cd "$(dirname "$0")/.." && pwd)
+mkdir -p "$out"
+for f in "$here"/scenarios/reference/*_short.yaml; do
+  name=$(basename "$f" .yaml)
+  if [ ${#seeds[@]} -eq 0 ]; then
+    rm -rf "$out/$name"
+    "$build/tools/seatwin" run "$f" --out "$out/$name" --quiet > "$out/$name.log" 2>&1
+    rc=$?
+    echo "$name: exit $rc"
+    [ $rc -eq 2 ] && exit 2
+  else
+    for s in "${seeds[@]}"; do
+      rm -rf "$out/${name}_seed$s"
+      "$build/tools/seatwin" run "$f" --seed "$s" --out "$out/${name}_seed$s" --quiet > "$out/${name}_seed$s.log" 2>&1
+      rc=$?
+      echo "$name seed $s: exit $rc"
+      [ $rc -eq 2 ] && exit 2
+    done
+  fi
+done
+/usr/bin/python3 "$here/tools/report/reference_tables.py" "$out" > "$out/tables.md"
+echo "tables: $out/tables.md"
