@@ -26,10 +26,8 @@ COLOURS = {"truth": "k", "dr": "tab:red", "slam": "tab:blue", "usbl": "tab:green
 def read_tum(path):
     if not path.exists():
         return None
-    rows = [l.split() for l in path.read_text().splitlines() if l and not l.startswith("#")]
-    if not rows:
-        return None
-    return np.array([[float(x) for x in r[:4]] for r in rows])
+    a = np.loadtxt(path, comments="#", usecols=(0, 1, 2, 3), ndmin=2)
+    return a if a.size else None
 
 
 def read_ply(path):
@@ -111,10 +109,9 @@ def grid_map(points, values, cell, extent):
     ny = max(1, int(np.ceil((y1 - y0) / cell)))
     ix = np.clip(((points[:, 0] - x0) / cell).astype(int), 0, nx - 1)
     iy = np.clip(((points[:, 1] - y0) / cell).astype(int), 0, ny - 1)
-    s = np.zeros((nx, ny))
-    c = np.zeros((nx, ny))
-    np.add.at(s, (ix, iy), values)
-    np.add.at(c, (ix, iy), 1)
+    flat = ix * ny + iy  # bincount: the sums of np.add.at, in the same order, far faster
+    s = np.bincount(flat, weights=np.asarray(values, dtype=float), minlength=nx * ny).reshape(nx, ny)
+    c = np.bincount(flat, minlength=nx * ny).reshape(nx, ny).astype(float)
     with np.errstate(invalid="ignore"):
         g = s / c
     g[c == 0] = np.nan
