@@ -3,22 +3,12 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sim/assert.h"
 
 namespace seatwin::sensors::laser {
 namespace {
-
-// radial offset per unit axial length of a layer, and its first two derivatives in s
-struct LayerTerm {
-  double g, g1, g2;
-};
-
-inline LayerTerm Layer(double s, double n2) {
-  const double r = 1.0 / std::sqrt(n2 - s * s);
-  const double r3 = r * r * r;
-  return {s * r, n2 * r3, 3.0 * n2 * s * r3 * r * r};
-}
 
 // an orthonormal basis (e1, e2) of the plane perpendicular to n
 void TangentBasis(const Eigen::Vector3d& n, Eigen::Vector3d* e1, Eigen::Vector3d* e2) {
@@ -34,9 +24,21 @@ FlatPort::FlatPort(const FlatPortGeometry& geometry) : g_(geometry) {
   SEATWIN_DEMAND(g_.thickness_m > 0.0 && g_.n_inside > 0.0 && g_.n_glass > 0.0 && g_.n_outside > 0.0);
   inner_ = inner_plane();
   outer_ = outer_plane();
-  n_lo_ = std::min({g_.n_inside, g_.n_glass, g_.n_outside});
-  n_hi_ = std::max({g_.n_inside, g_.n_glass, g_.n_outside});
-  s_max_ = n_lo_ * (1.0 - 1e-15);
+  // the layers' tangents as functions of one layer's tangent: tan θ_k = r u/√(1 + k u²), r = n_j/n_k, k = 1 − r²
+  const double idx[3] = {g_.n_inside, g_.n_glass, g_.n_outside};
+  least_dense_ = 0;
+  for (int i = 1; i < 3; ++i)
+    if (idx[i] < idx[least_dense_]) least_dense_ = i;
+  for (int i = 0; i < 3; ++i) {
+    layer_r_[i] = idx[least_dense_] / idx[i];
+    layer_k_[i] = 1.0 - layer_r_[i] * layer_r_[i];
+  }
+  for (int i = 0; i < 2; ++i) {
+    guess_r_[i] = g_.n_outside / idx[i];
+    guess_k_[i] = 1.0 - guess_r_[i] * guess_r_[i];
+  }
+  water_r_ = g_.n_outside / idx[least_dense_];
+  water_k_ = 1.0 - water_r_ * water_r_;
 }
 
 PortTrace FlatPort::TraceOut(const Ray3& inside) const {
@@ -71,69 +73,98 @@ PortProjection FlatPort::ProjectInward(const Eigen::Vector3d& centre, const Eige
   const Eigen::Vector3d v = p - centre;
   const double z = n.dot(v);
   const Eigen::Vector3d radial = v - z * n;
-  const double rho = radial.norm();
+  const double rho2 = radial.squaredNorm();
   const double D = g_.inner_offset_m - n.dot(centre);
   const double T = g_.thickness_m;
   const double W = z - D - T;
   if (D <= 0.0 || W <= 0.0) return out;
-  const double na = g_.n_inside, ng = g_.n_glass, nw = g_.n_outside;
-  const double na2 = na * na, ng2 = ng * ng, nw2 = nw * nw;
   // on the axis: no bending
-  if (rho < 1e-15 * std::max(1.0, z)) {
+  if (rho2 < 1e-30 * std::max(1.0, z * z)) {
     out.valid = true;
     out.dir_inside = n;
     out.outer_point = centre + (D + T) * n;
     return out;
   }
+  const double rho = std::sqrt(rho2);
   const Eigen::Vector3d er = radial / rho;
-  // brackets: pinhole (air) guess below the root, all-in-the-slowest-medium guess above it
-  const double sin_straight = rho / std::sqrt(rho * rho + z * z);
-  double lo = n_lo_ * sin_straight;
-  double hi = std::min(s_max_, n_hi_ * sin_straight);
-  // paraxial guess: g(s; n) ≥ s/n makes it an upper bracket too, tight for small angles
-  const double s_par = rho / (D / na + T / ng + W / nw);
-  hi = std::min(hi, s_par);
-  // start from the guess that is exact for the water leg (linear in its tangent τ) and paraxial for the
-  // thin layers: τ₀ = ρ / (W + D·n_w/n_a + T·n_w/n_g), s₀ = n_w τ₀/√(1 + τ₀²)
-  const double tau = rho / (W + D * nw / na + T * nw / ng);
-  double s = std::clamp(nw * tau / std::sqrt(1.0 + tau * tau), lo, hi);
-  double f = 0.0;
+  const double h[3] = {D, T, W};
+  // initial guess in the water tangent τ: exact for the water leg, the thin layers by the series
+  // tan θ_k ≈ r_k τ (1 − ½k_kτ² + ⅜k_k²τ⁴) about the paraxial root (r_k = n_w/n_k, k_k = 1 − r_k²)
+  double tau = rho / (W + D * guess_r_[0] + T * guess_r_[1]);
+  {
+    double den = W;
+    for (int i = 0; i < 2; ++i) {
+      const double x = guess_k_[i] * tau * tau;
+      den += h[i] * guess_r_[i] * (1.0 + x * (-0.5 + 0.375 * x));
+    }
+    tau = rho / den;
+  }
+  // the unknown u: tangent in the least dense layer m; every other layer's tangent is the bounded,
+  // concave φ_k(u) = r_k u/√(1 + k_k u²) (r_k = n_m/n_k ≤ 1), so G(u) = h_m u + Σ h_k φ_k(u) − ρ is
+  // increasing and concave with no asymptote, G(0) < 0 ≤ G(ρ/h_m)
+  const int m = least_dense_;
+  double lo = 0.0, hi = rho / h[m];
+  double u = tau;
+  if (m != 2) {
+    const double w = 1.0 + water_k_ * tau * tau;
+    u = w > 0.0 ? water_r_ * tau / std::sqrt(w) : hi;
+  }
+  u = std::clamp(u, lo, hi);
+  double t[3] = {0.0, 0.0, 0.0}, d1[3] = {0.0, 0.0, 0.0}, d2[3] = {0.0, 0.0, 0.0};
+  double g = 0.0, du = 0.0;
   int it = 0;
-  // safeguarded Halley on F(s) (monotone, convex)
-  double radial_air = 0.0, radial_glass = 0.0;  // D·g_a, T·g_g at the last evaluation
+  // safeguarded Halley on G(u)
   for (; it < 6; ++it) {
-    const LayerTerm a = Layer(s, na2), gl = Layer(s, ng2), w = Layer(s, nw2);
-    radial_air = D * a.g;
-    radial_glass = T * gl.g;
-    f = radial_air + radial_glass + W * w.g - rho;
-    if (f == 0.0) break;
-    const double f1 = D * a.g1 + T * gl.g1 + W * w.g1;
-    const double f2 = D * a.g2 + T * gl.g2 + W * w.g2;
-    if (f > 0.0) hi = std::min(hi, s);
-    else lo = std::max(lo, s);
-    const double newton = f / f1;
-    double step = newton / (1.0 - 0.5 * newton * f2 / f1);
+    g = -rho;
+    double g1 = 0.0, g2 = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      if (i == m) {
+        t[i] = u;
+        d1[i] = 1.0;
+        d2[i] = 0.0;
+      } else {
+        // φ = r u q, φ' = r q³, φ'' = −3 r k u q⁵ with q = 1/√(1 + k u²)
+        const double q = 1.0 / std::sqrt(1.0 + layer_k_[i] * u * u), q2 = q * q;
+        t[i] = layer_r_[i] * u * q;
+        d1[i] = layer_r_[i] * q * q2;
+        d2[i] = -3.0 * layer_k_[i] * u * d1[i] * q2;
+      }
+      g += h[i] * t[i];
+      g1 += h[i] * d1[i];
+      g2 += h[i] * d2[i];
+    }
+    du = 0.0;
+    if (g == 0.0) {
+      ++it;
+      break;
+    }
+    if (g > 0.0) hi = std::min(hi, u);
+    else lo = std::max(lo, u);
+    const double newton = g / g1;
+    double step = newton / (1.0 - 0.5 * newton * g2 / g1);
     if (!std::isfinite(step)) step = newton;
-    double s_new = s - step;
-    if (!(s_new >= lo && s_new <= hi)) s_new = 0.5 * (lo + hi);
-    const double ds = s_new - s;
-    s = s_new;
-    // cubic convergence: after a Halley step below 1e-7 the error is below rounding; carry the radial
-    // offsets to the new s to first order (their error is then O(ds²))
-    if (std::abs(ds) <= 1e-7 * s && s_new != 0.5 * (lo + hi)) {
-      radial_air += D * a.g1 * ds;
-      radial_glass += T * gl.g1 * ds;
+    double u_new = u - step;
+    const bool bisect = !(u_new >= lo && u_new <= hi);
+    if (bisect) u_new = 0.5 * (lo + hi);
+    du = u_new - u;
+    u = u_new;
+    // cubic convergence: after a Halley step below 1e-5 (relative) the error is below rounding
+    if (!bisect && std::abs(du) <= 1e-5 * (1.0 + u)) {
       ++it;
       break;
     }
   }
-  // inside direction and the crossing of the outer interface
-  const double sin_a = s / na;
-  out.dir_inside = std::sqrt(1.0 - sin_a * sin_a) * n + sin_a * er;
-  out.outer_point = centre + (D + T) * n + (radial_air + radial_glass) * er;
-  out.invariant = s;
+  // the layer tangents at the final u, carried from the last evaluation to second order (error O(du³))
+  double tan_a = t[0] + du * (d1[0] + 0.5 * du * d2[0]);
+  const double tan_g = t[1] + du * (d1[1] + 0.5 * du * d2[1]);
+  if (m == 0) tan_a = u;
+  // inside direction from its tangent, and the crossing of the outer interface
+  const double cos_a = 1.0 / std::sqrt(1.0 + tan_a * tan_a), sin_a = tan_a * cos_a;
+  out.dir_inside = cos_a * n + sin_a * er;
+  out.outer_point = centre + (D + T) * n + (D * tan_a + T * (m == 1 ? u : tan_g)) * er;
+  out.invariant = g_.n_inside * sin_a;
   out.iterations = it;
-  out.residual_m = std::abs(f);
+  out.residual_m = std::abs(g);
   out.valid = true;
   return out;
 }

@@ -40,8 +40,8 @@ struct PortProjection {
   Eigen::Vector3d dir_inside = Eigen::Vector3d::UnitZ();  ///< unit direction leaving the centre, inside
   Eigen::Vector3d outer_point = Eigen::Vector3d::Zero();  ///< where the path crosses π₁ (water side)
   double invariant = 0.0;   ///< the Snell invariant s = n_k·sin θ_k
-  int iterations = 0;       ///< Halley iterations used (≤ 6)
-  double residual_m = 0.0;  ///< |F(s)| at the end (radial miss, metres)
+  int iterations = 0;       ///< evaluations of G used (≤ 6; Gauss–Newton: its iterations)
+  double residual_m = 0.0;  ///< |G(τ)| at the last evaluation, before the final step (radial miss, m)
 };
 
 /// A flat port with its derived planes. Immutable, cheap to copy.
@@ -58,13 +58,16 @@ class FlatPort {
 
   /// The inside direction from `centre` whose refracted path reaches the outside point `p` (both frame C).
   ///
-  /// Solves the Snell invariant (PHYSICS.md §1.3): with z = n·(p − c), ρ the radial distance, D the axial
-  /// distance from c to π₀ and W = z − D − t the water leg,
-  ///   F(s) = D·s/√(n_a²−s²) + t·s/√(n_g²−s²) + W·s/√(n_w²−s²) − ρ = 0,  s ∈ [0, min n_k).
-  /// F is strictly increasing and convex, with one root bracketed by the pinhole guess (below) and the
-  /// paraxial guess ρ/(D/n_a + t/n_g + W/n_w) (above). Halley's method, safeguarded by bisection inside the
-  /// bracket, starts from τ₀ = ρ/(W + D·n_w/n_a + t·n_w/n_g), s₀ = n_w τ₀/√(1+τ₀²) (exact for the water
-  /// leg, which is linear in its tangent τ): 2 iterations typically, at most 6.
+  /// The Snell invariant s = n_k·sin θ_k (PHYSICS.md §1.3) makes the path planar, in the plane of n and p;
+  /// with z = n·(p − c), ρ the radial distance, D the axial distance from c to π₀ and W = z − D − t the
+  /// water leg, the radial offsets of the layers add up to ρ. Written in the water tangent τ = tan θ_w
+  /// (each thin layer's tangent is tan θ_k = r_k τ/√(1 + k_k τ²), r_k = n_w/n_k, k_k = 1 − r_k²):
+  ///   G(τ) = W·τ + D·tan θ_a(τ) + t·tan θ_g(τ) − ρ = 0,  τ ∈ [0, ρ/W],
+  /// the same equation as PHYSICS.md's F(s) = 0 with s = n_w τ/√(1 + τ²), but the dominant water term is
+  /// linear. G is strictly increasing with G(0) < 0 ≤ G(ρ/W). Halley's method, safeguarded by bisection
+  /// inside the bracket, starts from the paraxial root corrected by the series tan θ_k ≈ r_k τ(1 − ½k_kτ² +
+  /// ⅜k_k²τ⁴), and stops after a step below 1e-5 (cubic convergence: the error is then below rounding);
+  /// one or two evaluations (two square roots each), at most 6.
   /// @pre centre inside (n·c < inner offset).
   PortProjection ProjectInward(const Eigen::Vector3d& centre, const Eigen::Vector3d& p) const;
 
@@ -76,7 +79,12 @@ class FlatPort {
  private:
   FlatPortGeometry g_;
   Plane3 inner_, outer_;
-  double n_lo_ = 1.0, n_hi_ = 1.0, s_max_ = 1.0;  ///< smallest/largest index, the invariant's bound
+  int least_dense_ = 0;                      ///< layer (0 inside, 1 glass, 2 outside) of the unknown tangent
+  double layer_r_[3] = {1.0, 1.0, 1.0};      ///< n_m/n_k: tan θ_k = r u/√(1 + k u²) with u = tan θ_m
+  double layer_k_[3] = {0.0, 0.0, 0.0};      ///< 1 − r²
+  double guess_r_[2] = {1.0, 1.0};           ///< n_w/n_k of the inside and glass layers (initial guess)
+  double guess_k_[2] = {0.0, 0.0};
+  double water_r_ = 1.0, water_k_ = 0.0;     ///< n_w/n_m, 1 − r²: τ = tan θ_w → u
 };
 
 }  // namespace seatwin::sensors::laser

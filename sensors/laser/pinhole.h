@@ -34,8 +34,9 @@ class Pinhole {
   /// Undistorted normalised → distorted normalised coordinates (and the 2×2 Jacobian if requested).
   Eigen::Vector2d Distort(const Eigen::Vector2d& xy, Eigen::Matrix2d* J = nullptr) const;
 
-  /// Inverse of Distort by Newton's method with the analytic Jacobian, from x_d; `converged` false when
-  /// 20 iterations did not reach |Δ| < 1e-14 (strong distortion outside its valid radius).
+  /// Inverse of Distort by Newton's method with the analytic Jacobian, from the series inverse of the
+  /// radial factor; stops after a step below 1e-9 (quadratic convergence: the error is then below 1e-17);
+  /// `converged` false when 20 iterations did not get there (strong distortion outside its valid radius).
   Eigen::Vector2d Undistort(const Eigen::Vector2d& xy_d, bool* converged = nullptr) const;
 
   /// Pixel of a normalised undistorted point.

@@ -394,30 +394,38 @@ int RunLaserBench(bool json, bool quick) {
     cone_truth_max = std::max(cone_truth_max, (tr_cone[i].p_C - pixels[i].truth).norm());
   }
 
-  // a full-resolution scan (~5 M pixels): pixel → water ray → cone on 2 threads
+  // a full-resolution scan (~5 M pixels): pixel → water ray → cone on 2 threads, each on a contiguous half
+  // (cycling through the detected pixels); the least wall time of 3 repeats and its per-thread CPU time
   const size_t full = quick ? 500000 : 4096ull * 1200ull;
   std::vector<double> sink(2, 0.0), cpu(2, 0.0);
-  auto t0 = std::chrono::steady_clock::now();
-  {
+  double full_s = 1e300, full_cpu_s = 0.0, full_cpu_total_s = 0.0;
+  for (int rep = 0; rep < (quick ? 1 : 3); ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::thread> pool;
     for (int th = 0; th < 2; ++th)
       pool.emplace_back([&, th]() {
         double acc = 0.0;
-        timespec c0{}, c1{};
-        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
-        for (size_t i = th; i < full; i += 2) {
-          const LitPixel& px = pixels[i % P];
+        const double c0 = ThreadCpu();
+        const size_t begin = full * th / 2, end = full * (th + 1) / 2;
+        size_t k = begin % P;
+        for (size_t i = begin; i < end; ++i) {
+          const LitPixel& px = pixels[k];
+          if (++k == P) k = 0;
           const CameraRay cr = o.camera.PixelToWaterRay(px.uv);
           const Triangulation t = TriangulateCone(sheets[px.sheet], cr.water);
           acc += t.p_C.z();
         }
-        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
-        cpu[th] = (c1.tv_sec - c0.tv_sec) + 1e-9 * (c1.tv_nsec - c0.tv_nsec);
+        cpu[th] = ThreadCpu() - c0;
         sink[th] = acc;
       });
     for (auto& t : pool) t.join();
+    const double wall = Seconds(t0);
+    if (wall < full_s) {
+      full_s = wall;
+      full_cpu_s = std::max(cpu[0], cpu[1]);
+      full_cpu_total_s = cpu[0] + cpu[1];
+    }
   }
-  const double full_s = Seconds(t0);
 
   // forward projection: Halley on the Snell invariant vs Gauss–Newton with numeric Jacobians
   const size_t F = std::min<size_t>(P, quick ? 20000 : 100000);
@@ -466,7 +474,7 @@ int RunLaserBench(bool json, bool quick) {
   const int lines = quick ? 3 : 12;
   timespec p0{}, p1{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &p0);
-  t0 = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
   double lit = 0.0;
   int detected = 0;
   for (int k = 0; k < lines; ++k) {
@@ -495,9 +503,12 @@ int RunLaserBench(bool json, bool quick) {
   j["cone_worst_vs_truth_mm"] = cone_truth_max * 1e3;
   j["full_scan_pixels"] = full;
   j["full_scan_cone_s_2t"] = full_s;
-  j["full_scan_cone_thread_cpu_s"] = std::max(cpu[0], cpu[1]);
+  j["full_scan_cone_s_2t_is"] = "wall-clock seconds, least of 3 repeats, 2 threads (inflated when other processes share the 2 cores: see load_average_1min)";
+  j["full_scan_cone_thread_cpu_s"] = full_cpu_s;
+  j["full_scan_cone_thread_cpu_s_is"] = "CPU seconds of the slower thread in that repeat: the wall time on 2 free cores";
+  j["full_scan_cone_cpu_total_s"] = full_cpu_total_s;
   j["load_average_1min"] = LoadAverage();
-  j["timing"] = "single-thread figures: least thread CPU time of 3-10 repeats; full scan in wall time (and its per-thread CPU time)";
+  j["timing"] = "single-thread figures: least thread CPU time of 3-10 repeats; full scan: wall time and per-thread CPU time";
   j["full_scan_ray_s_2t_estimate"] = full * (ray_s + camray_s) / P / 2.0;
   j["fwdproj_speedup_vs_gn"] = gn_s / halley_s;
   j["fwdproj_port_only_speedup_vs_gn"] = port_gn_s / port_halley_s;

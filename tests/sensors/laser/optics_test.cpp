@@ -7,6 +7,7 @@
 #include "sensors/laser/optics.h"
 #include "sensors/laser/pinhole.h"
 #include "sensors/laser/refractive_camera.h"
+#include "sensors/laser/reference_port_solve.h"
 
 namespace seatwin::sensors::laser {
 namespace {
@@ -100,6 +101,62 @@ TEST(FlatPort, ForwardSolveRoundTripAndIterations) {
     }
   EXPECT_LE(worst_it, 6);
   EXPECT_LT(worst_miss, 1e-13);
+}
+
+TEST(FlatPort, ForwardSolveMatchesTheInvariantReferenceOnEveryLayerStack) {
+  // the water-tangent Halley solve against the previous Snell-invariant Halley (kept in tests/), on stacks
+  // where each layer is the densest or the least dense one (glass < water makes the glass the TIR limit)
+  struct Stack { double na, ng, nw; };
+  int worst_it = 0;
+  double worst = 0.0, worst_outer = 0.0;
+  for (const Stack st : {Stack{1.0003, 1.49, 1.34}, Stack{1.0003, 1.0003, 1.34}, Stack{1.0003, 1.77, 1.33},
+                         Stack{1.0003, 1.49, 1.0003}, Stack{1.34, 1.49, 1.0003}, Stack{1.0003, 1.2, 1.34}}) {
+    FlatPortGeometry g = Port();
+    g.n_inside = st.na;
+    g.n_glass = st.ng;
+    g.n_outside = st.nw;
+    const FlatPort port(g);
+    // inside directions up to 5e-4 rad short of grazing in the least dense medium that bounds them
+    const double sin_max = std::min({1.0, st.ng / st.na, st.nw / st.na}) * (1.0 - 5e-4);
+    for (double f : {0.0, 0.05, 0.3, 0.6, 0.9, 0.99, 1.0})
+      for (double phi : {0.3, 2.1, 4.4}) {
+        const double sa = f * sin_max;
+        const Eigen::Vector3d e1 = Eigen::Vector3d::UnitX() - g.normal.x() * g.normal;
+        const Eigen::Vector3d u = e1.normalized(), w = g.normal.cross(u);
+        const Eigen::Vector3d d = std::sqrt(1.0 - sa * sa) * g.normal + sa * (std::cos(phi) * u + std::sin(phi) * w);
+        const PortTrace tr = port.TraceOut({Eigen::Vector3d::Zero(), d});
+        ASSERT_TRUE(tr.valid) << st.na << " " << st.ng << " " << st.nw << " f " << f;
+        for (double range : {1e-4, 0.05, 1.0, 20.0}) {
+          const Eigen::Vector3d p = tr.outside.At(range);
+          const PortProjection pp = port.ProjectInward(Eigen::Vector3d::Zero(), p);
+          const reference::ReferenceProjection ref = reference::ProjectInwardInvariant(g, p);
+          ASSERT_TRUE(pp.valid && ref.valid);
+          worst = std::max(worst, (pp.dir_inside - ref.dir_inside).norm());
+          worst_outer = std::max(worst_outer, (pp.outer_point - tr.outside.origin).norm() / (1.0 + range));
+          worst_it = std::max(worst_it, pp.iterations);
+        }
+      }
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(worst_outer, 1e-12);
+  // up to 5e-4 rad from grazing the solve stays within its 6 evaluations (the reference needs up to 12)
+  EXPECT_LE(worst_it, 6);
+}
+
+TEST(FlatPort, ForwardSolveNeedsOneEvaluationOverTheImage) {
+  // the scanner's camera port (10 mm PMMA 10 mm in front of the centre) over a 1920 x 1200, f = 1900 image
+  const FlatPort port({.normal = Eigen::Vector3d::UnitZ(), .inner_offset_m = 0.01, .thickness_m = 0.01,
+                       .n_inside = 1.0003, .n_glass = 1.49, .n_outside = 1.34});
+  long evaluations = 0, points = 0;
+  for (double x = -0.51; x <= 0.51; x += 0.03)
+    for (double y = -0.32; y <= 0.32; y += 0.04)
+      for (double range : {0.3, 1.0, 3.0}) {
+        const PortTrace tr = port.TraceOut({Eigen::Vector3d::Zero(), Eigen::Vector3d(x, y, 1.0).normalized()});
+        evaluations += port.ProjectInward(Eigen::Vector3d::Zero(), tr.outside.At(range)).iterations;
+        ++points;
+      }
+  // the guess is good enough that nearly every point needs one evaluation (the previous guess needed 2)
+  EXPECT_LT(static_cast<double>(evaluations) / points, 1.2);
 }
 
 TEST(FlatPort, GaussNewtonBaselineAgrees) {
