@@ -122,24 +122,60 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
     std::sort(cells.begin(), cells.end());
     m.cells_3d = static_cast<int>(std::unique(cells.begin(), cells.end()) - cells.begin());
   }
-  // 2D grid: cell → submap → point indices (in input order, so everything below is deterministic)
-  using Key = std::pair<long, long>;
-  std::map<Key, std::map<int, std::vector<std::size_t>>> grid;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Key k{std::lround(std::floor(map.p_W[i].x() / o.cell_2d_m)), std::lround(std::floor(map.p_W[i].y() / o.cell_2d_m))};
-    grid[k][map.submap_id[i]].push_back(i);
+  // 2D grid: cell → submap → point indices (in input order, so everything below is deterministic), as
+  // one array sorted by (cell, submap, index) with the ranges of each cell and of each (cell, submap)
+  struct Entry {
+    long cx, cy;
+    int submap;
+    std::size_t index;
+  };
+  std::vector<Entry> entries(n);
+  for (std::size_t i = 0; i < n; ++i)
+    entries[i] = {std::lround(std::floor(map.p_W[i].x() / o.cell_2d_m)),
+                  std::lround(std::floor(map.p_W[i].y() / o.cell_2d_m)), map.submap_id[i], i};
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+    return std::tie(a.cx, a.cy, a.submap, a.index) < std::tie(b.cx, b.cy, b.submap, b.index);
+  });
+  struct Group {  // the points of one submap in one cell: entries[begin, end)
+    int submap;
+    std::size_t begin, end;
+  };
+  struct Cell {
+    long cx, cy;
+    std::size_t first_group, group_end;  // into groups
+  };
+  std::vector<Group> groups;
+  std::vector<Cell> cells_2d;
+  for (std::size_t k = 0; k < n;) {
+    std::size_t e = k;
+    while (e < n && entries[e].cx == entries[k].cx && entries[e].cy == entries[k].cy && entries[e].submap == entries[k].submap) ++e;
+    if (cells_2d.empty() || cells_2d.back().cx != entries[k].cx || cells_2d.back().cy != entries[k].cy)
+      cells_2d.push_back({entries[k].cx, entries[k].cy, groups.size(), groups.size()});
+    groups.push_back({entries[k].submap, k, e});
+    cells_2d.back().group_end = groups.size();
+    k = e;
   }
+  const auto find_cell = [&](long cx, long cy) -> const Cell* {
+    const auto it = std::lower_bound(cells_2d.begin(), cells_2d.end(), std::pair{cx, cy},
+                                     [](const Cell& c, const std::pair<long, long>& key) {
+                                       return std::pair{c.cx, c.cy} < key;
+                                     });
+    return it != cells_2d.end() && it->cx == cx && it->cy == cy ? &*it : nullptr;
+  };
   // per-cell depth std over cells seen by ≥ 2 submaps
   double std_sum = 0;
   int std_cells = 0;
-  for (const auto& [k, subs] : grid) {
-    if (subs.size() < 2) continue;
+  for (const Cell& c : cells_2d) {
+    if (c.group_end - c.first_group < 2) continue;
     double s = 0, s2 = 0;
-    int c = 0;
-    for (const auto& [id, idx] : subs)
-      for (std::size_t i : idx) s += map.p_W[i].z(), s2 += map.p_W[i].z() * map.p_W[i].z(), ++c;
-    const double mean = s / c;
-    std_sum += std::sqrt(std::max(0.0, s2 / c - mean * mean));
+    int count = 0;
+    for (std::size_t g = c.first_group; g < c.group_end; ++g)
+      for (std::size_t k = groups[g].begin; k < groups[g].end; ++k) {
+        const double z = map.p_W[entries[k].index].z();
+        s += z, s2 += z * z, ++count;
+      }
+    const double mean = s / count;
+    std_sum += std::sqrt(std::max(0.0, s2 / count - mean * mean));
     ++std_cells;
   }
   m.grid_std_mean_m = std_cells ? std_sum / std_cells : 0.0;
@@ -148,35 +184,34 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
   // auvlib's random subsampling), then for draw d take point (d mod count) of each submap m, its minimum
   // distance to the points of every other submap n in the 3×3 neighbourhood, and keep the maximum over
   // (m, n); the cell value is the mean over draws; CBEE is the RMS over cells with a value > 0.
-  const auto subsample = [&](const std::vector<std::size_t>& idx) {
-    std::vector<std::size_t> out;
-    const std::size_t keep = std::min<std::size_t>(idx.size(), static_cast<std::size_t>(o.points_per_submap_cell));
-    for (std::size_t s = 0; s < keep; ++s) out.push_back(idx[s * idx.size() / keep]);
-    return out;
+  const auto subsample = [&](const Group& g, std::vector<std::size_t>* out) {
+    const std::size_t size = g.end - g.begin;
+    const std::size_t keep = std::min<std::size_t>(size, static_cast<std::size_t>(o.points_per_submap_cell));
+    for (std::size_t s = 0; s < keep; ++s) out->push_back(entries[g.begin + s * size / keep].index);
   };
   double sum_sq = 0;
   int cells = 0;
-  for (const auto& [k, subs] : grid) {
-    if (subs.size() < 2) continue;
+  std::map<int, std::vector<std::size_t>> neigh;
+  std::vector<std::size_t> sub_m;
+  for (const Cell& c : cells_2d) {
+    if (c.group_end - c.first_group < 2) continue;
     // neighbourhood points of each submap (3×3 cells), subsampled
-    std::map<int, std::vector<std::size_t>> neigh;
+    for (auto& [id, v] : neigh) v.clear();
     for (long dx = -1; dx <= 1; ++dx)
       for (long dy = -1; dy <= 1; ++dy) {
-        const auto it = grid.find({k.first + dx, k.second + dy});
-        if (it == grid.end()) continue;
-        for (const auto& [id, idx] : it->second) {
-          const auto sub = subsample(idx);
-          neigh[id].insert(neigh[id].end(), sub.begin(), sub.end());
-        }
+        const Cell* nc = find_cell(c.cx + dx, c.cy + dy);
+        if (nc == nullptr) continue;
+        for (std::size_t g = nc->first_group; g < nc->group_end; ++g) subsample(groups[g], &neigh[groups[g].submap]);
       }
     double cell_sum = 0;
     for (int d = 0; d < o.draws; ++d) {
       double worst = 0;
-      for (const auto& [id_m, idx_m] : subs) {
-        const auto sub_m = subsample(idx_m);
+      for (std::size_t g = c.first_group; g < c.group_end; ++g) {
+        sub_m.clear();
+        subsample(groups[g], &sub_m);
         const Eigen::Vector3d& p = map.p_W[sub_m[static_cast<std::size_t>(d) % sub_m.size()]];
         for (const auto& [id_n, idx_n] : neigh) {
-          if (id_n == id_m) continue;
+          if (id_n == groups[g].submap || idx_n.empty()) continue;
           double best = INFINITY;
           for (std::size_t j : idx_n) best = std::min(best, (map.p_W[j] - p).norm());
           worst = std::max(worst, best);
