@@ -58,16 +58,18 @@ class FlatPort {
 
   /// The inside direction from `centre` whose refracted path reaches the outside point `p` (both frame C).
   ///
-  /// The Snell invariant s = n_k·sin θ_k (PHYSICS.md §1.3) makes the path planar, in the plane of n and p;
-  /// with z = n·(p − c), ρ the radial distance, D the axial distance from c to π₀ and W = z − D − t the
-  /// water leg, the radial offsets of the layers add up to ρ. Written in the water tangent τ = tan θ_w
-  /// (each thin layer's tangent is tan θ_k = r_k τ/√(1 + k_k τ²), r_k = n_w/n_k, k_k = 1 − r_k²):
-  ///   G(τ) = W·τ + D·tan θ_a(τ) + t·tan θ_g(τ) − ρ = 0,  τ ∈ [0, ρ/W],
-  /// the same equation as PHYSICS.md's F(s) = 0 with s = n_w τ/√(1 + τ²), but the dominant water term is
-  /// linear. G is strictly increasing with G(0) < 0 ≤ G(ρ/W). Halley's method, safeguarded by bisection
-  /// inside the bracket, starts from the paraxial root corrected by the series tan θ_k ≈ r_k τ(1 − ½k_kτ² +
-  /// ⅜k_k²τ⁴), and stops after a step below 1e-5 (cubic convergence: the error is then below rounding);
-  /// one or two evaluations (two square roots each), at most 6.
+  /// The Snell invariant s = n_k·sin θ_k (PHYSICS.md §1.3) keeps the path in the plane of n and p; with
+  /// z = n·(p − c), ρ the radial distance, D the axial distance from c to π₀ and W = z − D − t the water
+  /// leg, the layers' radial offsets add up to ρ: D·tan θ_a + t·tan θ_g + W·tan θ_w = ρ (PHYSICS.md's
+  /// F(s) = 0). The unknown is u = tan θ_m in the least dense layer m; every other layer's tangent is then
+  /// tan θ_k = r_k u/√(1 + k_k u²) with r_k = n_m/n_k ≤ 1, k_k = 1 − r_k² ≥ 0 (bounded and concave), so
+  ///   G(u) = Σ_k h_k·tan θ_k(u) − ρ
+  /// is increasing and concave with no asymptote, G(0) < 0 ≤ G(ρ/h_m), also at grazing incidence.
+  /// Initial guess: in the water tangent τ, the water leg exact and the thin layers by the series
+  /// tan θ_k ≈ (n_w/n_k)τ(1 − ½κτ² + ⅜κ²τ⁴), κ = 1 − (n_w/n_k)², about the paraxial root. Halley's method,
+  /// safeguarded by bisection inside the bracket, stops after a step below 1e-5·(1 + u) (cubic
+  /// convergence: the error is then below rounding): one evaluation (two square roots) over the
+  /// scanner's image, at most 6 (measured up to 5e-4 rad from grazing).
   /// @pre centre inside (n·c < inner offset).
   PortProjection ProjectInward(const Eigen::Vector3d& centre, const Eigen::Vector3d& p) const;
 
