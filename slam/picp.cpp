@@ -42,6 +42,23 @@ Matrix3d EulerFromWorldRotation(const Vector3d& rpy) {
   return E.inverse();
 }
 
+// σ_g: median over the new points of √λ_max of the horizontal block of J1⊕ P_q0 J1⊕ᵀ
+double GuessSigma(const PointCloud& nc, const sim::Gaussian6& q0) {
+  if (nc.empty()) return 0.0;
+  std::vector<double> s;
+  s.reserve(nc.size());
+  for (const auto& p : nc.points) {
+    sim::Matrix36d J1;
+    Matrix3d J2;
+    sim::CompoundPoint(q0.mean, p, &J1, &J2);
+    const Eigen::Matrix2d C = (J1 * q0.cov * J1.transpose()).topLeftCorner<2, 2>();
+    const double tr = 0.5 * C.trace(), det = C.determinant();
+    s.push_back(std::sqrt(std::max(tr + std::sqrt(std::max(tr * tr - det, 0.0)), 0.0)));
+  }
+  std::nth_element(s.begin(), s.begin() + s.size() / 2, s.end());
+  return s[s.size() / 2];
+}
+
 void AddRef(System* s, std::uint32_t j, const Matrix63& G) {
   if (!s->is_touched[j]) s->is_touched[j] = 1, s->touched.push_back(j);
   s->G_ref[j] += G;
@@ -60,6 +77,7 @@ std::string PicpConfig::Validate() const {
   if (!(max_plane_flatness > 0.0)) err << "max_plane_flatness must be > 0; ";
   if (!(degeneracy_ratio > 0.0 && degeneracy_ratio < 1.0)) err << "degeneracy_ratio must be in (0, 1); ";
   if (!use_point_to_point && !use_point_to_plane) err << "at least one stage must be enabled; ";
+  if (!(point_to_point_min_sigma_m >= 0.0)) err << "point_to_point_min_sigma_m must be >= 0; ";
   return err.str();
 }
 
@@ -106,7 +124,9 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
   SEATWIN_DEMAND(cfg.Validate().empty());
   RegistrationResult res;
   res.q = q0.mean;
-  int stage = cfg.use_point_to_point ? 0 : 1;
+  res.guess_sigma_m = GuessSigma(nc, q0);
+  // point-to-point only from a poor guess (see the header)
+  int stage = cfg.use_point_to_point && (!cfg.use_point_to_plane || res.guess_sigma_m > cfg.point_to_point_min_sigma_m) ? 0 : 1;
   bool done = false;
   bool have_prev2 = false;
   sim::PoseVec q_prev2 = res.q;
@@ -270,6 +290,15 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
     res.degenerate_directions = n_deg;
     res.lever_m = L;
     res.cost = sys.cost;
+    // unobservable directions back at the guess: drop the degenerate part of q̂ ⊖ q̂0
+    if (n_deg > 0) {
+      const Vector6d xs = AD.inverse() * sim::PoseDifference(res.q, q0.mean);
+      Vector6d back = Vector6d::Zero();
+      for (int k = 0; k < 6; ++k)
+        if (lam(k) < cfg.degeneracy_ratio * lmax) back += V.col(k) * V.col(k).dot(xs);
+      res.q -= AD * back;
+      for (int k = 3; k < 6; ++k) res.q(k) = sim::WrapAngle(res.q(k));
+    }
     break;
     }
 

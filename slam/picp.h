@@ -30,6 +30,15 @@
 /// counting the prior's uncertainty as measurement noise would be wrong.
 ///
 /// ## Stages and termination
+/// - The point-to-point stage runs only when the guess is poor: when the prior's horizontal 1σ at the
+///   mapped points, σ_g = median_i √λ_max([J1⊕ P_q0 J1⊕ᵀ]_xy), exceeds `point_to_point_min_sigma_m`;
+///   otherwise registration starts in point-to-plane (σ_g is returned as `guess_sigma_m`). Deviation from
+///   the thesis, which always starts point-to-point: on octree-subsampled submaps (≈ 1 m between points) the
+///   nearest compatible point is rarely the same seabed point, so the point-to-point optimum lies on the
+///   sampling lattice, up to half a spacing from the truth, and the point-to-point stage dragged the estimate
+///   along weakly observable directions that the plane stage then leaves alone (seatwin bench picp-real on
+///   the pockmarks survey: 0.29 m mean error with it, 0.14 m without, 0.17 m for the guess).
+///   `point_to_point_min_sigma_m = 0` restores the thesis behaviour.
 /// - The stage switches from point-to-point to point-to-plane when a step moves less than
 ///   `switch_translation_m` and `switch_rotation_rad` (Ch.2 Table 1: 1 cm).
 /// - **Converged** means: in the last stage (point-to-plane, or point-to-point when the plane stage is
@@ -40,6 +49,11 @@
 /// - kTooFewAssociations when fewer than `min_associations` residuals are formed in an iteration;
 ///   kMaxIterations when `max_iterations` pass; kDegenerate (reported instead of kConverged or
 ///   kMaxIterations) when the final scaled Hessian has eigenvalues below `degeneracy_ratio`·λ_max.
+/// - Unobservable directions stay at the guess: after the last iteration the component of q̂ ⊖ q̂0 along
+///   the degenerate eigenvectors of the final scaled Hessian is removed (to first order, in the centroid
+///   twist coordinates below), so that motion the point-to-point stage made along them, which the planes
+///   do not confirm, is undone. The cost does not change along those directions, so the system and the
+///   covariance evaluated before the reset still hold.
 ///
 /// ## Covariance
 /// The Hessian H = Jᵀ P_ξ⁻¹ J treats the residuals as independent, but neighbouring point-to-plane residuals
@@ -89,6 +103,7 @@ namespace seatwin::slam {
 /// | plane_weights | – | kNormalVariance | see slam/plane_fit.h |
 /// | degeneracy_ratio | – | 1e-3 | scaled-Hessian eigenvalue ratio flagged degenerate |
 /// | use_point_to_point, use_point_to_plane | – | true | stages to run |
+/// | point_to_point_min_sigma_m | m | 0.5 | the point-to-point stage runs only when σ_g exceeds this (0: always) |
 struct PicpConfig {
   double chi2 = 7.8147;
   AssociationMethod association = AssociationMethod::kGrid;
@@ -106,6 +121,7 @@ struct PicpConfig {
   double degeneracy_ratio = 1e-3;
   bool use_point_to_point = true;
   bool use_point_to_plane = true;
+  double point_to_point_min_sigma_m = 0.5;
 
   std::string Validate() const;  ///< empty when valid
 };
@@ -133,6 +149,7 @@ struct RegistrationResult {
   int degenerate_directions = 0;   ///< eigenvalues below degeneracy_ratio·λ_max
   double lever_m = 1.0;            ///< L used in the scaling
   double cost = 0.0;               ///< Σ Mahalanobis² of the last iteration's residuals
+  double guess_sigma_m = 0.0;      ///< σ_g, the prior's median horizontal 1σ at the mapped points (m)
   std::string message;
 };
 

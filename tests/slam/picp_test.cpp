@@ -122,6 +122,47 @@ TEST(Picp, FlatSeabedIsDegenerateAlongXYYaw) {
   EXPECT_LT(r.covariance(2, 2), 1e-3);
 }
 
+TEST(Picp, UnobservableDirectionsStayAtTheGuess) {
+  // flat seabed, point-to-point forced: whatever it did along x, y and yaw is undone
+  bench::PicpPairSpec s = NeesSpec();
+  s.relief_m = 0.0;
+  const bench::PicpPair pair = bench::MakePicpPair(s, 0);
+  PicpConfig c;
+  c.point_to_point_min_sigma_m = 0.0;
+  const RegistrationResult r = Register(pair.ref, pair.moved, pair.q0, c);
+  ASSERT_EQ(r.degenerate_directions, 3) << r.message;
+  EXPECT_GE(r.point_to_point_iterations, 1);
+  // the cloud's centroid has not moved horizontally, nor has the heading (roll and pitch, which are
+  // observable, move the points horizontally through the lever arm from I's origin, so compare centroids)
+  Eigen::Vector3d n_c = Eigen::Vector3d::Zero();
+  for (const auto& p : pair.moved.points) n_c += p;
+  n_c /= static_cast<double>(pair.moved.size());
+  const Eigen::Vector3d shift = sim::CompoundPoint(r.q, n_c) - sim::CompoundPoint(pair.q0.mean, n_c);
+  EXPECT_LT(shift.head<2>().norm(), 1e-3) << shift.transpose();
+  EXPECT_LT(std::abs(sim::PoseDifference(r.q, pair.q0.mean)(5)), 1e-4);
+  // while the observable ones are the truth's
+  const sim::Vector6d e = Err(r.q, pair.q_true);
+  EXPECT_LT(std::abs(e(2)), 0.01);
+  EXPECT_LT(std::abs(e(3)), 0.002);
+  EXPECT_LT(std::abs(e(4)), 0.002);
+}
+
+TEST(Picp, PointToPointRunsOnlyFromAPoorGuess) {
+  const bench::PicpPair pair = bench::MakePicpPair(NeesSpec(), 2);
+  // NeesSpec's prior: 0.1 m horizontal 1σ (below the 0.5 m default)
+  const RegistrationResult good = Register(pair.ref, pair.moved, pair.q0);
+  EXPECT_NEAR(good.guess_sigma_m, 0.1, 0.03);
+  EXPECT_EQ(good.point_to_point_iterations, 0);
+  EXPECT_EQ(good.stage.front(), 1);
+  PicpConfig c;
+  c.point_to_point_min_sigma_m = 0.05;
+  const RegistrationResult poor = Register(pair.ref, pair.moved, pair.q0, c);
+  EXPECT_GE(poor.point_to_point_iterations, 1);
+  EXPECT_EQ(poor.stage.front(), 0);
+  EXPECT_EQ(poor.termination, PicpTermination::kConverged) << poor.message;
+  EXPECT_LT(Err(poor.q, pair.q_true).head<3>().norm(), 0.05);
+}
+
 TEST(Picp, DisjointCloudsHaveTooFewAssociations) {
   bench::PicpPairSpec s = NeesSpec();
   s.overlap_shift_m = 100.0;

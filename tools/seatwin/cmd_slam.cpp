@@ -1,19 +1,32 @@
 // Commands of the slam family (registered from main.cpp):
 //   seatwin bench picp [--json] [--quick]
+//   seatwin bench picp-real RUN_DIR [--json] [--set key=value ...]: pICP on the submap pairs of a finished
+//     run (est/registrations.csv), guess and result against the true relative pose (truth/mbes_truth.bin)
 // The Open3D side-by-side comparison on the same pairs is the separate bench/picp_open3d target
 // (SEATWIN_BUILD_BENCH=ON), so that the seatwin executable never depends on Open3D.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <filesystem>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "bench/picp_pairs.h"
+#include "scenarios/estimators.h"
+#include "scenarios/scenario.h"
+#include "sim/dataset.h"
+#include "sim/error.h"
 #include "slam/association.h"
+#include "slam/octree.h"
 #include "slam/picp.h"
+#include "slam/pose_slam.h"
 #include "tools/seatwin/command.h"
 
 namespace seatwin::tools {
@@ -143,6 +156,297 @@ nlohmann::json BenchPicp(bool quick, bool verbose) {
   return out;
 }
 
+// ---- seatwin bench picp-real RUN_DIR: pICP on the submap pairs of a finished run ----
+
+// a numeric CSV with a header line, by column name
+struct Csv {
+  std::map<std::string, std::size_t> col;
+  std::vector<std::vector<std::string>> rows;
+  double Num(std::size_t r, const std::string& name) const {
+    const auto it = col.find(name);
+    if (it == col.end()) throw sim::InputError(sim::FileLocation{}, "CSV column '" + name + "' missing");
+    return std::stod(rows[r][it->second]);
+  }
+  const std::string& Str(std::size_t r, const std::string& name) const { return rows[r][col.at(name)]; }
+};
+
+Csv ReadCsv(const std::filesystem::path& path) {
+  std::istringstream in(sim::ReadFile(path));
+  Csv c;
+  std::string line;
+  const auto split = [](const std::string& l) {
+    std::vector<std::string> f;
+    std::string x;
+    std::istringstream ls(l);
+    while (std::getline(ls, x, ',')) f.push_back(x);
+    return f;
+  };
+  if (!std::getline(in, line)) throw sim::InputError(sim::FileLocation{path.string()}, "empty CSV");
+  const auto head = split(line);
+  for (std::size_t k = 0; k < head.size(); ++k) c.col[head[k]] = k;
+  while (std::getline(in, line))
+    if (!line.empty()) c.rows.push_back(split(line));
+  return c;
+}
+
+sim::PoseVec PoseColumns(const Csv& c, std::size_t r, const std::string& prefix, const std::string& suffix) {
+  static const char* names[] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  sim::PoseVec q;
+  for (int k = 0; k < 6; ++k)
+    q(k) = c.Num(r, prefix + names[k] + (k < 3 ? "_m" : "_rad") + suffix);
+  return q;
+}
+
+// error of an estimate a against the truth t: translation and rotation vector of t⁻¹·a (in I_new)
+struct PoseError {
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();  // rad
+};
+
+PoseError ErrorAgainst(const sim::PoseVec& a, const sim::PoseVec& truth) {
+  const Eigen::Isometry3d D = sim::ToIsometry(truth).inverse() * sim::ToIsometry(a);
+  const Eigen::AngleAxisd aa(D.linear());
+  return {D.translation(), aa.axis() * aa.angle()};
+}
+
+// a `key=value` override of the registration settings
+void ApplySetting(const std::string& kv, slam::PoseSlamConfig* c) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos) throw sim::InputError(sim::FileLocation{}, "--set expects key=value, got '" + kv + "'");
+  const std::string k = kv.substr(0, eq);
+  const double v = std::stod(kv.substr(eq + 1));
+  slam::PicpConfig& p = c->picp;
+  const std::map<std::string, double*> d = {
+      {"chi2", &p.chi2},
+      {"switch_translation_m", &p.switch_translation_m},
+      {"switch_rotation_rad", &p.switch_rotation_rad},
+      {"converge_translation_m", &p.converge_translation_m},
+      {"converge_rotation_rad", &p.converge_rotation_rad},
+      {"max_plane_flatness", &p.max_plane_flatness},
+      {"degeneracy_ratio", &p.degeneracy_ratio},
+      {"grid_cell_m", &p.grid_cell_m},
+      {"point_to_point_min_sigma_m", &p.point_to_point_min_sigma_m},
+      {"floor_m", &c->guess_sigma_floor_m},
+      {"floor_rad", &c->guess_sigma_floor_rad},
+      {"octree.threshold_m", &c->octree.threshold_m},
+      {"octree.max_leaf_m", &c->octree.max_leaf_m},
+      {"octree.min_leaf_m", &c->octree.min_leaf_m}};
+  const std::map<std::string, int*> i = {{"max_iterations", &p.max_iterations},
+                                         {"plane_points", &p.plane_points},
+                                         {"min_plane_points", &p.min_plane_points},
+                                         {"min_associations", &p.min_associations}};
+  if (auto it = d.find(k); it != d.end()) {
+    *it->second = v;
+  } else if (auto jt = i.find(k); jt != i.end()) {
+    *jt->second = static_cast<int>(v);
+  } else if (k == "subsample") {
+    c->subsample = v != 0.0;
+  } else if (k == "point_to_point") {
+    p.use_point_to_point = v != 0.0;
+  } else if (k == "plane_weights") {
+    p.plane_weights = v != 0.0 ? slam::PlaneWeights::kNormalVariance : slam::PlaneWeights::kTrace;
+  } else {
+    throw sim::InputError(sim::FileLocation{}, "--set: unknown key '" + k + "'");
+  }
+}
+
+// Kabsch: the rigid X with X ⊕ a_k ≈ b_k (least squares), and the rms residual
+sim::PoseVec RigidFit(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b, double* rms) {
+  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < a.size(); ++k) ca += a[k], cb += b[k];
+  ca /= static_cast<double>(a.size());
+  cb /= static_cast<double>(b.size());
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < a.size(); ++k) S += (b[k] - cb) * (a[k] - ca).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d Dg = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) Dg(2, 2) = -1;
+  const Eigen::Matrix3d R = svd.matrixU() * Dg * svd.matrixV().transpose();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = cb - R * ca;
+  double ss = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) ss += (T * a[k] - b[k]).squaredNorm();
+  *rms = std::sqrt(ss / static_cast<double>(a.size()));
+  return sim::FromIsometry(T);
+}
+
+nlohmann::json BenchPicpReal(const std::filesystem::path& run_dir, const std::vector<std::string>& settings,
+                             bool from_truth, bool distortion, bool verbose) {
+  namespace fs = std::filesystem;
+  // the measurements, and the estimator settings of the run (as `seatwin slam` reads them)
+  const sim::Dataset data = sim::LoadDataset(run_dir);
+  bool pan_tilt = false;
+  for (const auto& p : data.pings)
+    if (p.sweep_index != data.pings.front().sweep_index) pan_tilt = true;
+  scenarios::SlamSection section;
+  if (fs::exists(run_dir / "scenario.resolved.yaml"))
+    section = scenarios::LoadScenarioFile(run_dir / "scenario.resolved.yaml").slam;
+  scenarios::EstimatorConfig config = scenarios::EstimatorConfigFrom(section, pan_tilt);
+  for (const auto& s : settings) ApplySetting(s, &config.slam);
+  if (const std::string e = config.slam.Validate(); !e.empty()) throw sim::InputError(sim::FileLocation{}, e);
+  // dead reckoning and submaps exactly as the run formed them (no SLAM)
+  config.run_slam = false;
+  const scenarios::EstimatorOutputs est = scenarios::RunEstimators(data, config);
+  const auto& submaps = est.submaps;
+  std::vector<slam::PointCloud> clouds;
+  for (const auto& s : submaps)
+    clouds.push_back(config.slam.subsample ? slam::OctreeSubsample(s.points, config.slam.octree) : s.points);
+  // the dead-reckoning chain of submap poses (the SLAM state before any update): P_q0 = H P Hᵀ
+  slam::PoseSlamConfig chain_cfg = config.slam;
+  chain_cfg.overlap_fraction = 1.0;  // an overlap fraction is never > 1: no registration
+  slam::PoseSlam chain(chain_cfg);
+  for (const auto& s : submaps) chain.AddSubmap(s);
+  // truth: the vehicle pose at each central ping (tools may read truth/, slam/ never does)
+  const std::vector<sim::MbesPingTruth> ping_truth = sim::PingTruthsFromBinary(
+      sim::ReadFile(run_dir / "truth/mbes_truth.bin"), (run_dir / "truth/mbes_truth.bin").string());
+  std::map<std::uint64_t, std::size_t> truth_of;
+  for (std::size_t k = 0; k < ping_truth.size(); ++k) truth_of[ping_truth[k].ping_index] = k;
+  const auto true_X_WI = [&](std::size_t i) {
+    const auto& s = submaps.at(i);
+    return ping_truth.at(truth_of.at(s.ping_index[s.mp])).X_WB;
+  };
+  if (distortion) {
+    // each submap point against the true beam-axis hit in the true I: the rigid offset of the cloud's frame
+    std::map<std::uint64_t, std::size_t> ping_of;
+    for (std::size_t k = 0; k < data.pings.size(); ++k) ping_of[data.pings[k].ping_index] = k;
+    const double min_range = config.submap.min_range_m;
+    double st = 0, sy = 0, sr = 0;
+    for (std::size_t i = 0; i < submaps.size(); ++i) {
+      const auto& s = submaps[i];
+      const Eigen::Isometry3d T_IW = sim::ToIsometry(true_X_WI(i)).inverse();
+      std::vector<Eigen::Vector3d> a, b;
+      std::size_t j = 0;
+      for (std::size_t k = 0; k < s.ping_index.size(); ++k) {
+        const sim::MbesPing& ping = data.pings.at(ping_of.at(s.ping_index[k]));
+        const sim::MbesPingTruth& tr = ping_truth.at(truth_of.at(s.ping_index[k]));
+        for (std::size_t bm = 0; bm < ping.beam_count(); ++bm) {
+          if (!ping.valid[bm] || ping.range_m[bm] < min_range) continue;
+          if (tr.object_id[bm] >= 0) a.push_back(s.points.points[j]), b.push_back(T_IW * tr.hit_W[bm].cast<double>());
+          ++j;
+        }
+      }
+      double rms = 0.0;
+      const sim::PoseVec X = RigidFit(a, b, &rms);
+      const Eigen::AngleAxisd aa(sim::ToIsometry(X).linear());
+      const Eigen::Vector3d rv = aa.axis() * aa.angle() * 180.0 / M_PI;
+      st += X.head<3>().norm(), sy += std::abs(rv.z()), sr += rms;
+      if (verbose)
+        std::printf("submap %3zu: %6zu pts  frame offset t [%+.3f %+.3f %+.3f] m  r [%+.2f %+.2f %+.2f] deg  rms %.3f m\n", i,
+                    a.size(), X(0), X(1), X(2), rv.x(), rv.y(), rv.z(), rms);
+    }
+    if (verbose)
+      std::printf("submap frame offsets: mean |t| %.3f m, mean |yaw| %.3f deg, mean rms after fit %.3f m\n",
+                  st / submaps.size(), sy / submaps.size(), sr / submaps.size());
+  }
+  // the pairs and guesses of the run; merged patches placed with the run's final SLAM poses
+  const Csv reg = ReadCsv(run_dir / "est/registrations.csv");
+  const Csv sm = ReadCsv(run_dir / "est/submaps.csv");
+  if (sm.rows.size() != submaps.size())
+    throw sim::InputError(sim::FileLocation{(run_dir / "est/submaps.csv").string()},
+                          "submap count differs from the re-formed submaps (" + std::to_string(submaps.size()) + ")");
+  std::vector<sim::PoseVec> X_WI_final;
+  for (std::size_t r = 0; r < sm.rows.size(); ++r) X_WI_final.push_back(PoseColumns(sm, r, "", ""));
+
+  nlohmann::json rows = nlohmann::json::array();
+  double sum_t0 = 0, sum_t1 = 0, sum_y0 = 0, sum_y1 = 0, sum_time = 0, sum_nees = 0;
+  int n = 0, better_t = 0, better_y = 0, converged = 0, nees_n = 0;
+  for (std::size_t r = 0; r < reg.rows.size(); ++r) {
+    const auto i = static_cast<std::size_t>(reg.Num(r, "ref_index"));
+    const auto nn = static_cast<std::size_t>(reg.Num(r, "new_index"));
+    const auto merged = static_cast<std::size_t>(reg.Num(r, "merged"));
+    if (reg.Str(r, "outcome") == "too_few_points") continue;
+    slam::PointCloud ref = clouds.at(i);
+    for (std::size_t k = 1; k < merged; ++k) {
+      const sim::PoseVec q = sim::TailToTail(X_WI_final.at(i), X_WI_final.at(i + k));
+      const Eigen::Matrix3d R = sim::RotationFromRpy(q(3), q(4), q(5));
+      for (std::size_t j = 0; j < clouds.at(i + k).size(); ++j)
+        ref.Add(sim::CompoundPoint(q, clouds[i + k].points[j]), R * clouds[i + k].covariances[j] * R.transpose());
+    }
+    // the guess: the run's mean, the chained DR covariance widened by the gate floor (as PoseSlam does)
+    sim::Gaussian6 q0;
+    q0.mean = PoseColumns(reg, r, "q0_", "");
+    Eigen::MatrixXd H;
+    slam::RelativeMeasurement(chain.state(), i, nn, &H);
+    q0.cov = H * chain.state_covariance() * H.transpose();
+    sim::Vector6d floor;
+    floor << Eigen::Vector3d::Constant(config.slam.guess_sigma_floor_m),
+        Eigen::Vector3d::Constant(config.slam.guess_sigma_floor_rad);
+    q0.cov = 0.5 * (q0.cov + q0.cov.transpose()).eval();
+    q0.cov += sim::Matrix6d(floor.cwiseAbs2().asDiagonal()) + sim::Matrix6d::Identity() * 1e-12;
+    const sim::PoseVec q_true = sim::TailToTail(true_X_WI(i), true_X_WI(nn));
+    // diagnostic: start at the true relative pose (where does the objective's optimum lie?)
+    const sim::PoseVec q0_run = q0.mean;
+    if (from_truth) q0.mean = q_true;
+    const auto t0 = Clock::now();
+    const slam::RegistrationResult res = slam::Register(ref, clouds.at(nn), q0, config.slam.picp);
+    const double secs = Seconds(t0);
+    const PoseError e0 = ErrorAgainst(q0_run, q_true), e1 = ErrorAgainst(res.q, q_true);
+    const sim::PoseVec e = sim::PoseDifference(res.q, q_true);
+    const double nees = e.dot(res.covariance.ldlt().solve(e));
+    const bool ok = res.termination == slam::PicpTermination::kConverged ||
+                    (res.termination == slam::PicpTermination::kDegenerate && res.iterations < config.slam.picp.max_iterations);
+    ++n;
+    sum_t0 += e0.t.norm();
+    sum_t1 += e1.t.norm();
+    sum_y0 += std::abs(e0.r.z());
+    sum_y1 += std::abs(e1.r.z());
+    sum_time += secs;
+    better_t += e1.t.norm() < e0.t.norm() ? 1 : 0;
+    better_y += std::abs(e1.r.z()) < std::abs(e0.r.z()) ? 1 : 0;
+    converged += ok ? 1 : 0;
+    if (std::isfinite(nees)) sum_nees += nees, ++nees_n;
+    const auto vec = [](const Eigen::Vector3d& v, double s) { return nlohmann::json{v.x() * s, v.y() * s, v.z() * s}; };
+    rows.push_back({{"new", nn},
+                    {"ref", i},
+                    {"merged", merged},
+                    {"n_ref", ref.size()},
+                    {"n_new", clouds[nn].size()},
+                    {"guess_t_m", vec(e0.t, 1.0)},
+                    {"guess_r_deg", vec(e0.r, 180.0 / M_PI)},
+                    {"picp_t_m", vec(e1.t, 1.0)},
+                    {"picp_r_deg", vec(e1.r, 180.0 / M_PI)},
+                    {"termination", slam::ToString(res.termination)},
+                    {"iterations", res.iterations},
+                    {"p2p_iterations", res.point_to_point_iterations},
+                    {"degenerate_directions", res.degenerate_directions},
+                    {"nees", nees},
+                    {"time_s", secs}});
+    std::string degen;
+    for (int k = 0; k < res.degenerate_directions; ++k) {
+      // the dominant components of each degenerate direction (scaled coordinates x y z L·roll L·pitch L·yaw)
+      static const char* axis[] = {"x", "y", "z", "R", "P", "Y"};
+      const sim::Vector6d v = res.hessian_eigenvectors.col(k);
+      degen += k ? "," : " [";
+      for (int a = 0; a < 6; ++a)
+        if (std::abs(v(a)) > 0.4) degen += axis[a];
+    }
+    if (!degen.empty()) degen += "]";
+    if (verbose)
+      std::printf("%3zu<-%3zu%s %5zu/%5zu pts  guess |t| %.3f yaw %+.2f  |  picp |t| %.3f yaw %+.2f  %s it %d (%d p2p) "
+                  "deg %d%s  NEES %.0f  %.0f ms\n",
+                  nn, i, merged > 1 ? "+" : " ", ref.size(), clouds[nn].size(), e0.t.norm(), e0.r.z() * 180 / M_PI,
+                  e1.t.norm(), e1.r.z() * 180 / M_PI, slam::ToString(res.termination), res.iterations,
+                  res.point_to_point_iterations, res.degenerate_directions, degen.c_str(), nees, secs * 1e3);
+  }
+  nlohmann::json out;
+  out["benchmark"] = "picp-real";
+  out["run_dir"] = run_dir.string();
+  out["pairs"] = rows;
+  const double dn = std::max(n, 1);
+  out["summary"] = {{"pairs", n},
+                    {"mean_guess_translation_m", sum_t0 / dn},
+                    {"mean_picp_translation_m", sum_t1 / dn},
+                    {"mean_guess_abs_yaw_deg", sum_y0 / dn * 180 / M_PI},
+                    {"mean_picp_abs_yaw_deg", sum_y1 / dn * 180 / M_PI},
+                    {"translation_improved", better_t},
+                    {"yaw_improved", better_y},
+                    {"settled", converged},
+                    {"mean_nees", nees_n > 0 ? sum_nees / nees_n : 0.0},
+                    {"mean_time_s", sum_time / dn}};
+  return out;
+}
+
 }  // namespace
 
 void RegisterSlamCommands(CLI::App& /*app*/, CLI::App& bench, CommandContext& ctx) {
@@ -170,6 +474,39 @@ void RegisterSlamCommands(CLI::App& /*app*/, CLI::App& bench, CommandContext& ct
                   reg["converged"].get<int>());
     }
     if (r["grid_time_ratio_10x"].get<double>() > 12.0) ctx.exit_code = 1;
+  });
+
+  auto run_dir = std::make_shared<std::string>();
+  auto settings = std::make_shared<std::vector<std::string>>();
+  auto real_json = std::make_shared<bool>(false);
+  auto from_truth = std::make_shared<bool>(false);
+  auto distortion = std::make_shared<bool>(false);
+  CLI::App* real = bench.add_subcommand(
+      "picp-real", "pICP on the submap pairs of a finished run: guess and result against the true relative pose");
+  real->add_option("RUN_DIR", *run_dir, "A run directory written by `seatwin run`")->required();
+  real->add_flag("--json", *real_json, "Print one JSON object to stdout");
+  real->add_flag("--distortion", *distortion,
+                 "Diagnostic: fit each submap's points to the true beam hits in the true I frame (rigid offset, rms)");
+  real->add_flag("--from-truth", *from_truth,
+                 "Diagnostic: start pICP at the true relative pose (the guess error columns still show the run's q0)");
+  real->add_option("--set", *settings,
+                   "Override a registration setting, key=value (chi2, plane_points, max_plane_flatness, "
+                   "switch_translation_m, converge_translation_m, floor_m, floor_rad, octree.max_leaf_m, ...)");
+  real->callback([run_dir, settings, real_json, from_truth, distortion, &ctx] {
+    const nlohmann::json r = BenchPicpReal(*run_dir, *settings, *from_truth, *distortion, !*real_json);
+    const auto& s = r["summary"];
+    if (*real_json) {
+      std::printf("%s\n", r.dump().c_str());
+    } else {
+      std::printf("%d pairs: translation error guess %.3f m -> pICP %.3f m (%d improved); |yaw| guess %.3f deg -> "
+                  "pICP %.3f deg (%d improved); %d settled; NEES %.1f; %.0f ms/pair\n",
+                  s["pairs"].get<int>(), s["mean_guess_translation_m"].get<double>(),
+                  s["mean_picp_translation_m"].get<double>(), s["translation_improved"].get<int>(),
+                  s["mean_guess_abs_yaw_deg"].get<double>(), s["mean_picp_abs_yaw_deg"].get<double>(),
+                  s["yaw_improved"].get<int>(), s["settled"].get<int>(), s["mean_nees"].get<double>(),
+                  1e3 * s["mean_time_s"].get<double>());
+    }
+    if (s["mean_picp_translation_m"].get<double>() >= s["mean_guess_translation_m"].get<double>()) ctx.exit_code = 1;
   });
 }
 
