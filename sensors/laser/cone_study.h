@@ -8,6 +8,14 @@
 /// Incidence γ: the angle between the laser sheet in air (after the mirror) and the laser-port normal;
 /// γ = 0 when the sheet contains the normal (then the refracted sheet is exactly planar). A step with the
 /// requested γ is found by a secant solve on the mirror step.
+///
+/// Why the cone is not exact (docs/laser.md §3): the refracted directions lie exactly on an elliptical
+/// cone about the port normal n, and every refracted ray, extended back, crosses the line ℓ = {S + z·n}
+/// through the virtual source S (the laser origin mirrored in the mirror), because each ray stays in its
+/// plane of incidence, which contains ℓ. The rays cross ℓ at different z (spread Δz ∝ the source-to-port
+/// distance D), so they are not concurrent and no cone holds them all; the residual is measured here as
+/// worst ≈ κ·Δz·sin γ with κ ≈ 0.06–0.07, i.e. it grows linearly with the incidence. Each fit also
+/// reports a control: the same directions from one common point, which the cone fits to rounding.
 
 #include <string>
 #include <vector>
@@ -44,7 +52,9 @@ struct ConeStudyOptions {
   std::vector<double> d_thickness_m{0.002, 0.005, 0.01, 0.02, 0.04};
   std::vector<double> d_glass_index{1.0003, 1.49, 1.52, 1.77};
   std::vector<double> d_water_index{1.33, 1.34, 1.35};
+  std::vector<double> d_port_gap_m{0.005, 0.03, 0.06, 0.1, 0.2};  ///< mirror axis → inner port interface
   double d_gamma_deg = 20.0;
+  int fit_max_iterations = 5000;  ///< converged fits (the calibration default of 100 is within ≈ 1 %)
 };
 
 /// One fit of the study.
@@ -53,9 +63,18 @@ struct StudyFit {
   double aperture_deg = 0.0;
   double parameter = 0.0;  ///< (d): the varied value
   double plane_worst_mm = 0.0, plane_rms_mm = 0.0;
-  double cone_worst_mm = 0.0, cone_rms_mm = 0.0;
+  double cone_worst_mm = 0.0;          ///< worst exact orthogonal distance (ConeGeometricDistance)
+  double cone_rms_mm = 0.0;            ///< of the Sampson distances the fit minimises
+  double cone_sampson_worst_mm = 0.0;  ///< worst Sampson distance (agrees with the exact one to ≈ 0.05 %)
   double cone_cost_mm2 = 0.0;  ///< final cost ½Σ r² of the cone fit
   bool cone_degenerate = false;  ///< planar sheet: the cone's limit is the plane (its errors are reported)
+  bool cone_converged = false;   ///< Ceres stopped on its tolerances
+  int cone_iterations = 0;
+  double concurrent_cone_worst_mm = 0.0;  ///< control: the same directions from one point, fitted alike
+  double source_to_port_m = 0.0;  ///< D: virtual source S to the inner port interface, along n
+  double apex_spread_mm = 0.0;    ///< Δz: spread of the rays' crossings of ℓ = {S + z·n}
+  double line_miss_max_m = 0.0;   ///< largest distance of a ray to ℓ (0 up to rounding: the rays do cross it)
+  double law_coefficient = 0.0;   ///< κ = cone_worst / (Δz·sin γ) (0 at γ = 0)
   int rays = 0;
 };
 
@@ -73,7 +92,10 @@ struct ConeStudy {
   std::vector<StudyFit> c;
   double c_knee_aperture_deg = 0.0;     ///< largest distance below the chord of the normalised cost curve
   double c_steepest_aperture_deg = 0.0; ///< aperture where the cost's slope is largest
-  std::vector<StudyFit> d_thickness, d_glass, d_water;
+  std::vector<StudyFit> d_thickness, d_glass, d_water, d_port_gap;
+  double a_cone_slope_mm_per_deg = 0.0;  ///< least-squares slope of the cone's worst error over γ ≥ 5°
+  double a_cone_growth_ratio = 0.0;      ///< cone worst at the largest γ over cone worst at 5°
+  double law_coefficient_min = 0.0, law_coefficient_max = 0.0;  ///< κ over (a) and (d), γ > 0
   std::string geometry;  ///< a one-paragraph description of the geometry used
 };
 

@@ -126,6 +126,46 @@ double ConeDistance(const EllipticalCone& cone, const Eigen::Vector3d& p_C) {
   return F / g.norm();
 }
 
+double ConeGeometricDistance(const EllipticalCone& cone, const Eigen::Vector3d& p_C) {
+  const Eigen::Vector3d q = cone.X_CQ.inverse() * p_C;
+  // squared distance to the generatrix at β (its h ≥ 0 half), from the difference vector (no cancellation)
+  auto dist2 = [&](double beta) {
+    const Eigen::Vector3d g = Eigen::Vector3d(cone.a * std::cos(beta), cone.b * std::sin(beta), 1.0).normalized();
+    return (q - std::max(0.0, q.dot(g)) * g).squaredNorm();
+  };
+  // coarse scan over the full turn, then golden section around the best sample
+  constexpr int kScan = 256;
+  double best = std::numeric_limits<double>::infinity(), best_beta = 0.0;
+  for (int i = 0; i < kScan; ++i) {
+    const double beta = -kPi + 2.0 * kPi * i / kScan;
+    const double d = dist2(beta);
+    if (d < best) {
+      best = d;
+      best_beta = beta;
+    }
+  }
+  const double invphi = 0.5 * (std::sqrt(5.0) - 1.0);
+  double lo = best_beta - 2.0 * kPi / kScan, hi = best_beta + 2.0 * kPi / kScan;
+  double x1 = hi - invphi * (hi - lo), x2 = lo + invphi * (hi - lo);
+  double f1 = dist2(x1), f2 = dist2(x2);
+  while (hi - lo > 1e-13) {
+    if (f1 < f2) {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - invphi * (hi - lo);
+      f1 = dist2(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + invphi * (hi - lo);
+      f2 = dist2(x2);
+    }
+  }
+  return std::sqrt(std::min({best, f1, f2}));
+}
+
 SheetFit FitSheet(const std::vector<Eigen::Vector3d>& points, const std::vector<Ray3>& rays,
                   const SheetFitOptions& options) {
   SheetFit out;
@@ -207,6 +247,7 @@ SheetFit FitSheet(const std::vector<Eigen::Vector3d>& points, const std::vector<
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   out.cone_iterations = static_cast<int>(summary.iterations.size());
+  out.cone_converged = summary.termination_type == ceres::CONVERGENCE;
   out.message = summary.BriefReport();
   if (!summary.IsSolutionUsable()) return out;
 

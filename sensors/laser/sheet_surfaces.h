@@ -60,6 +60,12 @@ SurfaceHit IntersectSheetPlane(const Plane3& plane, const Ray3& ray_C);
 /// First-order geometric (Sampson) distance of p_C to the cone surface: F/|∇F|, F = x²/a² + y²/b² − z².
 double ConeDistance(const EllipticalCone& cone, const Eigen::Vector3d& p_C);
 
+/// Exact orthogonal distance of p_C to the cone surface (both nappes' h ≥ 0 half, apex included): the
+/// cone is the union of the generatrices h·ĝ(β), ĝ ∝ (a cos β, b sin β, 1), h ≥ 0, so the distance is
+/// min_β |q − max(0, q·ĝ)ĝ|, found by a 256-point scan of β and golden-section refinement (1e-13 rad).
+/// Unsigned, metres. Slow (≈ 400 evaluations); for studies and tests, not for triangulation.
+double ConeGeometricDistance(const EllipticalCone& cone, const Eigen::Vector3d& p_C);
+
 /// Result of fitting a plane and a cone to one step's sample points.
 struct SheetFit {
   Plane3 plane;
@@ -69,6 +75,7 @@ struct SheetFit {
   double cone_rms_m = 0.0, cone_max_m = 0.0;
   double cone_cost_m2 = 0.0;     ///< final Ceres cost ½Σ r² (the thesis's Fig 7.7 quantity)
   int cone_iterations = 0;
+  bool cone_converged = false;   ///< Ceres stopped on a tolerance (not on max_iterations)
   std::string message;           ///< solver report or the reason the cone is not valid
 };
 
@@ -76,6 +83,9 @@ struct SheetFit {
 struct SheetFitOptions {
   Eigen::Vector3d axis_hint = Eigen::Vector3d::UnitZ();  ///< initial cone axis (the laser port normal)
   double planar_tolerance_m = 1e-10;  ///< plane max error below this: the sheet is planar, no cone
+  /// LM iterations. The cost valley is very flat (a, b, the axis tilt and the apex along the axis trade
+  /// off): 100 iterations leave the cost within ≈ 1 % and the worst distance within ≈ 0.5 % of the
+  /// converged fit, which needs 650–1100 (docs/laser.md §3); the study uses 5000.
   int max_iterations = 100;
 };
 

@@ -34,17 +34,26 @@ nlohmann::json FitJson(const StudyFit& f) {
           {"parameter", f.parameter},         {"plane_worst_mm", f.plane_worst_mm},
           {"plane_rms_mm", f.plane_rms_mm},   {"cone_worst_mm", f.cone_worst_mm},
           {"cone_rms_mm", f.cone_rms_mm},     {"cone_cost_mm2", f.cone_cost_mm2},
-          {"cone_degenerate", f.cone_degenerate}, {"rays", f.rays}};
+          {"cone_degenerate", f.cone_degenerate}, {"rays", f.rays},
+          {"cone_sampson_worst_mm", f.cone_sampson_worst_mm}, {"cone_converged", f.cone_converged},
+          {"cone_iterations", f.cone_iterations}, {"concurrent_cone_worst_mm", f.concurrent_cone_worst_mm},
+          {"source_to_port_mm", f.source_to_port_m * 1e3}, {"apex_spread_mm", f.apex_spread_mm},
+          {"line_miss_max_m", f.line_miss_max_m}, {"law_coefficient", f.law_coefficient}};
 }
 
 void WriteFitsCsv(const fs::path& path, const std::string& first, const std::vector<StudyFit>& fits,
                   double StudyFit::*key) {
   std::ofstream os(path);
   if (!os) throw sim::InputError({}, "cannot write " + path.string());
-  os << first << ",plane_worst_mm,plane_rms_mm,cone_worst_mm,cone_rms_mm,cone_cost_mm2,cone_degenerate,rays\n";
+  os << first << ",plane_worst_mm,plane_rms_mm,cone_worst_mm,cone_rms_mm,cone_cost_mm2,cone_degenerate,rays,"
+     << "cone_sampson_worst_mm,cone_converged,cone_iterations,concurrent_cone_worst_mm,source_to_port_mm,"
+     << "apex_spread_mm,law_coefficient\n";
   for (const auto& f : fits)
     os << f.*key << "," << f.plane_worst_mm << "," << f.plane_rms_mm << "," << f.cone_worst_mm << ","
-       << f.cone_rms_mm << "," << f.cone_cost_mm2 << "," << (f.cone_degenerate ? 1 : 0) << "," << f.rays << "\n";
+       << f.cone_rms_mm << "," << f.cone_cost_mm2 << "," << (f.cone_degenerate ? 1 : 0) << "," << f.rays << ","
+       << f.cone_sampson_worst_mm << "," << (f.cone_converged ? 1 : 0) << "," << f.cone_iterations << ","
+       << f.concurrent_cone_worst_mm << "," << f.source_to_port_m * 1e3 << "," << f.apex_spread_mm << ","
+       << f.law_coefficient << "\n";
 }
 
 PlotSpec Plot(const std::string& title, const std::string& x, const std::string& y, bool log_y) {
@@ -60,6 +69,7 @@ PlotSeries Series(const std::vector<StudyFit>& fits, double StudyFit::*x, double
                   const std::string& label, Eigen::Vector3f rgb) {
   PlotSeries s;
   for (const auto& f : fits) {
+    if (!(f.*y > 0.0)) continue;  // log axes: the exact zeros (planar sheet at γ = 0) are left out
     s.x.push_back(f.*x);
     s.y.push_back(f.*y);
   }
@@ -78,9 +88,17 @@ void RunConeStudyCommand(const std::string& out_dir) {
 
   // (a) fit errors against incidence
   WriteFitsCsv(dir / "cone_study_a.csv", "gamma_deg", s.a, &StudyFit::gamma_deg);
-  PlotSpec pa = Plot("(a) worst fit error, 35 rays over 55 deg, 100-500 mm", "incidence between laser sheet and viewport normal (deg)", "worst fit error (mm)", false);
+  PlotSpec pa = Plot("(a) worst fit error, 35 rays over 55 deg, 100-500 mm", "incidence between laser sheet and viewport normal (deg)", "worst distance to the fitted surface (mm)", true);
+  PlotSeries thesis;
+  thesis.x = {22.0, 0.0, 22.0};
+  thesis.y = {0.85, 0.19, 0.19};
+  thesis.line = false;
+  thesis.label = "thesis: plane 0.85 at 22, cone <= 0.19";
+  thesis.rgb = Eigen::Vector3f(0.5f, 0.5f, 0.5f);
   pa.series = {Series(s.a, &StudyFit::gamma_deg, &StudyFit::plane_worst_mm, "plane", red),
-               Series(s.a, &StudyFit::gamma_deg, &StudyFit::cone_worst_mm, "elliptical cone", blue)};
+               Series(s.a, &StudyFit::gamma_deg, &StudyFit::cone_worst_mm, "elliptical cone", blue),
+               Series(s.a, &StudyFit::gamma_deg, &StudyFit::concurrent_cone_worst_mm, "cone, same rays from one point (control)", green),
+               thesis};
   Check(WritePlotPng((dir / "laser_cone_study_a.png").string(), pa));
 
   // (b) the 175° fan on a plane 0.5 m from the viewport, coloured by α
@@ -125,6 +143,19 @@ void RunConeStudyCommand(const std::string& out_dir) {
   pd.series = {Series(s.d_thickness, &StudyFit::parameter, &StudyFit::plane_worst_mm, "plane", red),
                Series(s.d_thickness, &StudyFit::parameter, &StudyFit::cone_worst_mm, "elliptical cone", blue)};
   Check(WritePlotPng((dir / "laser_cone_study_d.png").string(), pd));
+  WriteFitsCsv(dir / "cone_study_d_port_gap.csv", "port_gap_m", s.d_port_gap, &StudyFit::parameter);
+  PlotSpec pg = Plot("(d) cone worst error at 20 deg against the source-to-port distance D", "virtual source to inner port interface D (mm)", "worst fit error (mm)", false);
+  {
+    PlotSeries cone;
+    for (const auto& f : s.d_port_gap) {
+      cone.x.push_back(f.source_to_port_m * 1e3);
+      cone.y.push_back(f.cone_worst_mm);
+    }
+    cone.label = "elliptical cone";
+    cone.rgb = blue;
+    pg.series = {cone};
+  }
+  Check(WritePlotPng((dir / "laser_cone_study_d_gap.png").string(), pg));
 
   // summary json
   double plane_worst = 0.0, cone_worst = 0.0;
@@ -136,8 +167,26 @@ void RunConeStudyCommand(const std::string& out_dir) {
   }
   nlohmann::json j;
   j["geometry"] = s.geometry;
+  bool all_converged = true;
+  double control_worst = 0.0;
+  for (const auto& f : s.a) {
+    all_converged = all_converged && (f.cone_degenerate || f.cone_converged);
+    control_worst = std::max(control_worst, f.concurrent_cone_worst_mm);
+  }
   j["a"] = {{"plane_worst_mm", plane_worst}, {"cone_worst_mm", cone_worst},
             {"cone_below_plane_above_5deg", cone_below},
+            {"cone_slope_mm_per_deg", s.a_cone_slope_mm_per_deg},
+            {"cone_growth_ratio_max_over_5deg", s.a_cone_growth_ratio},
+            {"cone_grows_with_incidence", s.a_cone_growth_ratio > 1.5},
+            {"all_cone_fits_converged", all_converged},
+            {"concurrent_control_worst_mm", control_worst},
+            {"law_coefficient_min", s.law_coefficient_min},
+            {"law_coefficient_max", s.law_coefficient_max},
+            {"cone_trend_explanation",
+             "the refracted rays all cross the port-normal line through the virtual source, at heights spread "
+             "over apex_spread_mm; a cone needs one apex, and its worst error is law_coefficient * apex_spread_mm * "
+             "sin(incidence), so it grows linearly with incidence; with the same directions from one point (control) "
+             "the cone is exact to rounding. The thesis's flat 0.19 mm is not reproduced by the exact model."},
             {"plane_at_max_incidence_mm", s.a.back().plane_worst_mm},
             {"cone_at_max_incidence_mm", s.a.back().cone_worst_mm},
             {"thesis", {{"plane_worst_mm", 0.85}, {"cone_worst_mm", 0.19}}}};
@@ -153,9 +202,13 @@ void RunConeStudyCommand(const std::string& out_dir) {
   for (const auto& f : s.d_thickness) j["d"]["thickness"].push_back(FitJson(f));
   for (const auto& f : s.d_glass) j["d"]["glass_index"].push_back(FitJson(f));
   for (const auto& f : s.d_water) j["d"]["water_index"].push_back(FitJson(f));
+  for (const auto& f : s.d_port_gap) j["d"]["port_gap"].push_back(FitJson(f));
   std::ofstream(dir / "cone_study.json") << j.dump(2) << "\n";
   std::printf("cone study written to %s\n", out_dir.c_str());
-  std::printf("(a) worst plane %.3f mm, worst cone %.3f mm (thesis 0.85 / 0.19)\n", plane_worst, cone_worst);
+  std::printf("(a) worst plane %.3f mm, worst cone %.3f mm (thesis 0.85 / 0.19); cone %.4f mm/deg, x%.1f from 5 to "
+              "%.0f deg; control (rays from one point) %.1e mm; worst = k * spread * sin(gamma), k %.3f-%.3f\n",
+              plane_worst, cone_worst, s.a_cone_slope_mm_per_deg, s.a_cone_growth_ratio, s.a.back().gamma_deg,
+              control_worst, s.law_coefficient_min, s.law_coefficient_max);
   std::printf("(c) knee %.0f deg, steepest rise at %.1f deg, 10x the 55-deg cost at %.0f deg (thesis ~80)\n",
               s.c_knee_aperture_deg, s.c_steepest_aperture_deg, ten_x);
 }
