@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <span>
 
 #include "sensors/mbes/echo_detection.h"
 #include "sensors/mbes/parallel_for.h"
@@ -59,15 +60,15 @@ struct MbesModel::PingContext {
   Eigen::Isometry3d X_WS;             // true sensor pose
   Eigen::Isometry3d X_WS_processing;  // what processing believes (true vehicle, nominal mount, encoders)
   double absorption_np_per_m;         // α·ln10/10 (1/m): two-way intensity loss e^{−2·this·L}
-  std::vector<double> mu_lin;         // 10^(μ/10) per material id
+  std::span<const double> mu_lin;     // 10^(μ/10) per material id
   std::uint64_t seed, ping_index;
   DetectionParams detection;
 };
 
 // per-worker buffers, reused across blocks
 struct MbesModel::Scratch {
-  std::vector<render::Ray> rays, seg_rays;
-  std::vector<render::Hit> hits;
+  std::vector<render::Ray> rays, seg_rays, axis;
+  std::vector<render::Hit> hits, axis_hits;
   std::vector<render::Hit> final_hits;           // the hit ending each path
   std::vector<double> path_length, path_time;  // layered water only (else from the hit)
   std::vector<int> active, layer;
@@ -79,6 +80,16 @@ struct MbesModel::Scratch {
   std::size_t outliers = 0;
 };
 
+// the pool and one scratch per thread, plus the per-ping material table
+struct MbesModel::Workers {
+  explicit Workers(int threads) : pool(threads), scratch(static_cast<std::size_t>(threads)) {}
+  WorkerPool pool;
+  std::vector<Scratch> scratch;
+  std::vector<double> mu_lin;
+};
+
+void MbesModel::WorkersDeleter::operator()(Workers* w) const { delete w; }
+
 MbesModel::MbesModel(const MbesConfig& config, const MbesMount& mount, std::string name,
                      const std::string& key_prefix)
     : config_(config),
@@ -87,6 +98,7 @@ MbesModel::MbesModel(const MbesConfig& config, const MbesMount& mount, std::stri
       profile_((config.Validate(key_prefix), config.sound_speed_profile)),
       pattern_(BeamPatternFromName(config.beam_pattern)) {
   beam_stream_ = sim::StreamId(name_ + ".beam");
+  sl_lin_ = std::pow(10.0, config_.source_level_db / 10.0);
   const bool level0 = config_.mode == "level0";
   const int na = level0 ? 1 : config_.subrays_across, nb = level0 ? 1 : config_.subrays_along;
   subrays_ = na * nb;
@@ -249,8 +261,10 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
     return PathView{h.valid, h.distance_m, h.distance_m * inv_c0, &sc->rays[j].dir_W, &h};
   };
   // the beam axes, straight, for truth
-  std::vector<render::Ray> axis(nb);
-  std::vector<render::Hit> axis_hit(nb);
+  std::vector<render::Ray>& axis = sc->axis;
+  std::vector<render::Hit>& axis_hit = sc->axis_hits;
+  axis.resize(nb);
+  axis_hit.resize(nb);
   for (std::size_t b = 0; b < nb; ++b)
     axis[b] = render::Ray{p_WS, R_WS * BeamDirection(beam_angle_[beam_begin + b], 0.0), 0.0, kInf};
   scene.IntersectBatch(axis, axis_hit);
@@ -258,7 +272,7 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
 
   const MbesConfig& c = config_;
   const double ca = c.assumed_sound_speed_mps;
-  const double sl_lin = std::pow(10.0, c.source_level_db / 10.0);
+  const double sl_lin = sl_lin_;
   const double delta = c.range_resolution_m(), inv_delta = 1.0 / delta;
   const bool level0 = c.mode == "level0";
   for (std::size_t b = 0; b < nb; ++b) {
@@ -406,7 +420,21 @@ MbesOutput MbesModel::Sample(const render::RayScene& scene, const sim::Trajector
   const double alpha_db = AinslieMcColmAbsorptionDbPerM(config_.frequency_hz, profile_.TemperatureAt(z),
                                                         profile_.SalinityAt(z), std::max(0.0, z), config_.ph);
   ping.absorption_np_per_m = alpha_db * std::log(10.0) / 10.0;  // intensity: 10^(−2αL/10) = e^{−2·this·L}
-  for (const scenes::Material& m : scene.scene().materials) ping.mu_lin.push_back(std::pow(10.0, m.backscatter_mu_db / 10.0));
+  // the threads and scratch of this model (or private ones when a concurrent Sample holds them)
+  std::unique_lock<std::mutex> lock(cache_.mutex, std::try_to_lock);
+  std::unique_ptr<Workers, WorkersDeleter> own;
+  Workers* workers = nullptr;
+  if (lock.owns_lock()) {
+    if (!cache_.workers || cache_.workers->pool.threads() != threads) cache_.workers.reset(new Workers(threads));
+    workers = cache_.workers.get();
+  } else {
+    own.reset(new Workers(threads));
+    workers = own.get();
+  }
+  workers->mu_lin.clear();
+  for (const scenes::Material& m : scene.scene().materials)
+    workers->mu_lin.push_back(std::pow(10.0, m.backscatter_mu_db / 10.0));
+  ping.mu_lin = workers->mu_lin;
   ping.seed = seed;
   ping.ping_index = ping_index;
   ping.detection.bin_m = config_.range_resolution_m();
@@ -442,8 +470,9 @@ MbesOutput MbesModel::Sample(const render::RayScene& scene, const sim::Trajector
   out.truth.hit_W.assign(n, Eigen::Vector3f::Zero());
   out.truth.object_id.assign(n, -1);
   // beams in blocks over the threads
-  std::vector<Scratch> scratch(static_cast<std::size_t>(threads));
-  ParallelFor(threads, n, kBeamsPerBlock, [&](int worker, std::size_t begin, std::size_t end) {
+  std::vector<Scratch>& scratch = workers->scratch;
+  for (Scratch& s : scratch) s.rays_traced = s.outliers = 0;
+  workers->pool.Run(n, kBeamsPerBlock, [&](int worker, std::size_t begin, std::size_t end) {
     ProcessBlock(scene, ping, begin, end, &scratch[static_cast<std::size_t>(worker)], &out);
   });
   ++state->pings;

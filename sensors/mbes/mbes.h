@@ -30,6 +30,8 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -115,6 +117,19 @@ class MbesModel {
     double sin_v, cos_v, weight;
   };
   struct PingContext;
+  // worker threads and per-worker scratch, kept from ping to ping; a cache, not part of the model's value
+  // (a copy starts empty, and a Sample that finds it in use by a concurrent Sample makes its own)
+  struct Workers;
+  struct WorkersDeleter {
+    void operator()(Workers* w) const;
+  };
+  struct WorkerCache {
+    WorkerCache() = default;
+    WorkerCache(const WorkerCache&) {}
+    WorkerCache& operator=(const WorkerCache&) { return *this; }
+    std::mutex mutex;
+    std::unique_ptr<Workers, WorkersDeleter> workers;
+  };
   void ProcessBlock(const render::RayScene& scene, const PingContext& ping, std::size_t beam_begin,
                     std::size_t beam_end, Scratch* scratch, MbesOutput* out) const;
   void TracePaths(const render::RayScene& scene, Scratch* scratch) const;
@@ -134,6 +149,8 @@ class MbesModel {
   std::vector<Across> across_;   // beam-major, na_ per beam
   std::vector<Along> along_;     // nb_
   std::vector<double> psi_sr_;
+  double sl_lin_ = 0.0;  // 10^(SL/10)
+  mutable WorkerCache cache_;
 };
 
 }  // namespace seatwin::sensors::mbes
