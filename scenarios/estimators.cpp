@@ -64,6 +64,7 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   c.slam.drift_sigma_fraction = s.drift_sigma_fraction;
   if (s.augmentation_noise_scale) c.slam.augmentation_noise_scale = *s.augmentation_noise_scale;
   if (s.registration_covariance_scale) c.slam.registration_covariance_scale = *s.registration_covariance_scale;
+  c.chain_heading = s.chain_heading;
   c.slam.degenerate_policy =
       s.degenerate_policy == "skip" ? slam::DegeneratePolicy::kSkip : slam::DegeneratePolicy::kSubspace;
   return c;
@@ -134,7 +135,13 @@ EstimatorOutputs RunEstimators(const sim::Dataset& data, const EstimatorConfig& 
   if (config.run_slam && !out.submaps.empty()) {
     if (const std::string problem = config.slam.Validate(); !problem.empty())
       throw sim::InputError(sim::FileLocation{}, "pose-based SLAM configuration: " + problem);
-    slam::PoseSlam pose_slam(config.slam);
+    slam::PoseSlamConfig slam_config = config.slam;
+    // the heading random walk the vehicle believes (its AHRS datasheet, in the nominal calibration)
+    if (config.chain_heading)
+      if (const auto a = data.calib.noise.find("ahrs"); a != data.calib.noise.end())
+        if (const auto rw = a->second.find("heading_random_walk_rad_per_sqrt_s"); rw != a->second.end())
+          slam_config.heading_random_walk_rad_per_sqrt_s = rw->second;
+    slam::PoseSlam pose_slam(slam_config);
     for (const auto& s : out.submaps) pose_slam.AddSubmap(s);
     out.slam_X_WI = pose_slam.poses();
     for (std::size_t i = 0; i < out.submaps.size(); ++i) P_slam.push_back(pose_slam.covariance(i));

@@ -24,6 +24,7 @@ struct EstimatorConfig {
   slam::PoseSlamConfig slam;  ///< pose-based EKF SLAM (defaults: thesis Table 1, 2.5D)
   bool run_slam = true;
   bool pan_tilt = false;      ///< one submap per sweep (3D scenarios)
+  bool chain_heading = true;  ///< take the AHRS heading random walk of calib/nominal.json into the SLAM
 };
 
 /// One corrected submap pose, for scoring (est/submaps.csv).

@@ -66,6 +66,7 @@ struct SlamSection {
   std::optional<double> augmentation_noise_scale;       ///< inflation of the DR relative-pose covariance (default: slam/pose_slam.h Recommended*)
   std::optional<double> registration_covariance_scale;  ///< inflation of the pICP covariance (default: idem)
   std::string degenerate_policy = "subspace";  ///< subspace | skip
+  bool chain_heading = true;  ///< chain submap headings with the AHRS random walk of calib/ (slam/pose_slam.h)
 
   template <class A>
   void Serialize(A* a) {
@@ -78,6 +79,7 @@ struct SlamSection {
     a->Visit("augmentation_noise_scale", &augmentation_noise_scale, sim::Range{1.0, 1e6});
     a->Visit("registration_covariance_scale", &registration_covariance_scale, sim::Range{1e-3, 1e6});
     a->Visit("degenerate_policy", &degenerate_policy, sim::OneOf{{"subspace", "skip"}});
+    a->Visit("chain_heading", &chain_heading);
   }
   bool operator==(const SlamSection&) const = default;
 };

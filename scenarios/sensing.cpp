@@ -109,6 +109,7 @@ sim::NominalCalibration SensorSuite::NominalCalibration() const {
     c.noise["ahrs"]["roll_rad"] = rp;
     c.noise["ahrs"]["pitch_rad"] = rp;
     c.noise["ahrs"]["yaw_rad"] = std::hypot(a.heading_sigma_deg, a.heading_bias_sigma_deg) * kDeg;
+    c.noise["ahrs"]["heading_random_walk_rad_per_sqrt_s"] = a.heading_random_walk_deg_per_sqrt_s * kDeg;
     c.noise["ahrs"]["rate_radps"] = std::hypot(a.angular_rate_sigma_dps, a.angular_rate_bias_sigma_dps) * kDeg;
   }
   if (config_.depth) {

@@ -84,6 +84,7 @@ std::string PoseSlamConfig::Validate() const {
   if (!(augmentation_noise_scale >= 1.0)) err << "augmentation_noise_scale must be >= 1; ";
   if (!(registration_covariance_scale >= 1.0)) err << "registration_covariance_scale must be >= 1; ";
   if (!(drift_sigma_fraction >= 0.0)) err << "drift_sigma_fraction must be >= 0; ";
+  if (!(heading_random_walk_rad_per_sqrt_s >= 0.0)) err << "heading_random_walk_rad_per_sqrt_s must be >= 0; ";
   if (max_registrations_per_submap < 0) err << "max_registrations_per_submap must be >= 0; ";
   if (subsample) {
     if (const std::string e = octree.Validate(); !e.empty()) err << "octree: " << e;
@@ -150,6 +151,29 @@ PoseVec AugmentPose(const PoseVec& x, const Vector6d& q, Matrix6d* J_x, Matrix6d
   return y;
 }
 
+PoseVec AugmentPoseChainedHeading(const PoseVec& x, double yaw_dr_rad, const Vector6d& q, Matrix6d* J_x,
+                                  Matrix6d* J_q) {
+  const double delta = sim::WrapAngle(x(5) - yaw_dr_rad);
+  const double c = std::cos(delta), sn = std::sin(delta);
+  const Eigen::Vector2d d = q.head<2>();
+  PoseVec y = q;
+  y(0) = x(0) + c * d.x() - sn * d.y();
+  y(1) = x(1) + sn * d.x() + c * d.y();
+  y(5) = sim::WrapAngle(q(5) + delta);
+  for (int k = 3; k < 5; ++k) y(k) = sim::WrapAngle(y(k));
+  if (J_x != nullptr) {
+    J_x->setZero();
+    (*J_x)(0, 0) = (*J_x)(1, 1) = (*J_x)(5, 5) = 1.0;
+    (*J_x)(0, 5) = -sn * d.x() - c * d.y();
+    (*J_x)(1, 5) = c * d.x() - sn * d.y();
+  }
+  if (J_q != nullptr) {
+    J_q->setIdentity();
+    (*J_q)(0, 0) = c, (*J_q)(0, 1) = -sn, (*J_q)(1, 0) = sn, (*J_q)(1, 1) = c;
+  }
+  return y;
+}
+
 PoseVec RelativeMeasurement(const VectorXd& x, std::size_t i, std::size_t n, MatrixXd* H) {
   Matrix6d Ja, Jc;
   const PoseVec h = sim::TailToTail(x.segment<6>(Off(i)), x.segment<6>(Off(n)), &Ja, &Jc);
@@ -177,6 +201,7 @@ void PoseSlam::Augment(const Submap& s) {
   Stored st;
   st.id = s.id;
   st.X_WI_dr = s.X_WI.mean;
+  st.t_center_ns = s.ping_t_ns.empty() ? 0 : s.ping_t_ns[s.mp];
   st.O = s.O;
   st.mp = s.mp;
   st.B = s.B;
@@ -198,7 +223,16 @@ void PoseSlam::Augment(const Submap& s) {
     const double sd = config_.drift_sigma_fraction * q.mean.head<2>().norm();
     q.cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * sd * sd;
     Matrix6d Jx, Jq;
-    const PoseVec xn = AugmentPose(x_.tail<6>(), q.mean, &Jx, &Jq);
+    PoseVec xn;
+    if (config_.heading_random_walk_rad_per_sqrt_s > 0.0) {
+      // chained heading: the step turned by S_n's heading correction, the heading random walk added
+      xn = AugmentPoseChainedHeading(x_.tail<6>(), prev.X_WI_dr(5), q.mean, &Jx, &Jq);
+      const double dt_s = 1e-9 * static_cast<double>(std::max<sim::TimeNs>(0, st.t_center_ns - prev.t_center_ns));
+      const double rw = config_.heading_random_walk_rad_per_sqrt_s;
+      q.cov(5, 5) += rw * rw * dt_s;
+    } else {
+      xn = AugmentPose(x_.tail<6>(), q.mean, &Jx, &Jq);
+    }
     VectorXd x(n + 6);
     x << x_, xn;
     MatrixXd P = MatrixXd::Zero(n + 6, n + 6);

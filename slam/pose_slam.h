@@ -54,6 +54,7 @@
 
 #include "sim/gaussian.h"
 #include "sim/pose.h"
+#include "sim/time.h"
 #include "slam/boundary.h"
 #include "slam/octree.h"
 #include "slam/picp.h"
@@ -88,7 +89,18 @@ enum class DegeneratePolicy { kSubspace, kSkip };
 /// | augmentation_noise_scale | – | 1 | multiplies the horizontal P_q of Eq (44) (≥ 1 to compensate correlated o_k) |
 /// | registration_covariance_scale | – | 1 | multiplies P_q̂ before the test and the update (pICP's covariance ignores the navigation errors shared by a submap's points and is optimistic on real submaps) |
 /// | drift_sigma_fraction | – | 0 | adds (f·d)² to each horizontal axis of P_q, d the horizontal distance between the centres (unmodelled DR drift: biases) |
+/// | heading_random_walk_rad_per_sqrt_s | rad/√s | 0 | the AHRS heading random walk the vehicle believes (datasheet); > 0 chains the heading (see below) |
 /// | max_registrations_per_submap | – | 0 | 0 = all candidates |
+///
+/// ### Chained heading (a deviation from Eq (47), off by default)
+/// Eq (47) takes each submap's attitude as absolute, so the relative heading of two submaps is as certain
+/// as two AHRS readings, however far apart in time. An AHRS heading error that random-walks (σ_rw rad/√s)
+/// makes that optimistic: submaps hundreds of seconds apart disagree by σ_rw √Δt. With
+/// `heading_random_walk_rad_per_sqrt_s` > 0 the augmentation chains the heading and turns the horizontal
+/// step with the current heading correction δ_n = ψ_n − ψ_dr,n of S_n:
+///   xy_{n+1} = xy_n + R(δ_n) Δ_dr,  ψ_{n+1} = ψ_dr,n+1 + δ_n,  var(ψ_{n+1} | ψ_n) = P_q,ψψ + σ_rw² Δt,
+/// z, roll and pitch absolute as in Eq (47); Δt is the time between the two centres. A registration that
+/// corrects one submap's heading then also turns the steps that follow it.
 struct PoseSlamConfig {
   double overlap_fraction = 0.30;
   double overlap_min_thickness_m = 0.5;
@@ -107,6 +119,7 @@ struct PoseSlamConfig {
   double augmentation_noise_scale = 1.0;
   double drift_sigma_fraction = 0.0;
   double registration_covariance_scale = 1.0;
+  double heading_random_walk_rad_per_sqrt_s = 0.0;
   int max_registrations_per_submap = 0;
 
   std::string Validate() const;  ///< empty when valid
@@ -168,6 +181,12 @@ sim::Gaussian6 RelativeFromDisplacements(const Submap& prev, const Submap& next)
 sim::PoseVec AugmentPose(const sim::PoseVec& x_Sn, const sim::Vector6d& q, sim::Matrix6d* J_x,
                          sim::Matrix6d* J_q);
 
+/// The chained-heading augmentation (see "Chained heading" above): with δ = ψ(x_Sn) − yaw_dr_rad (the
+/// heading correction of S_n against its dead-reckoning pose), [x + R(δ) q_xy, q_z, q_φ, q_θ, q_ψ + δ]; q's
+/// horizontal part is the DR step in W. J_x = ∂/∂x_Sn, J_q = ∂/∂q. With δ = 0 it equals AugmentPose.
+sim::PoseVec AugmentPoseChainedHeading(const sim::PoseVec& x_Sn, double yaw_dr_rad, const sim::Vector6d& q,
+                                       sim::Matrix6d* J_x, sim::Matrix6d* J_q);
+
 /// The measurement h(x) = ⊖x_Si ⊕ x_Sn (Eq (52)) and its 6 × 6n Jacobian (Eq (51)) over the full state.
 sim::PoseVec RelativeMeasurement(const Eigen::VectorXd& x, std::size_t i, std::size_t n, Eigen::MatrixXd* H);
 
@@ -211,6 +230,7 @@ class PoseSlam {
   struct Stored {
     std::uint64_t id = 0;
     sim::PoseVec X_WI_dr = sim::PoseVec::Zero();
+    sim::TimeNs t_center_ns = 0;
     std::vector<sim::Gaussian6> O;
     std::size_t mp = 0;
     PointCloud cloud;

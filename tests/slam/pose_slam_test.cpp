@@ -51,6 +51,48 @@ TEST(PoseSlam, AugmentationJacobiansMatchNumeric) {
   EXPECT_TRUE(Jq.isApprox(seatwin::test::NumericJacobian<6, 6>(fq, q, kPoseDiff), 1e-7));
 }
 
+TEST(PoseSlam, ChainedHeadingAugmentationJacobiansAndRotation) {
+  const PoseVec x = sim::MakePose(3, -4, 20, 0.1, -0.05, 2.9);
+  const double yaw_dr = 2.85;  // S_n's heading was corrected by +0.05 rad
+  const Vector6d q = (Vector6d() << 1.5, -0.7, 21, 0.02, 0.03, -3.0).finished();
+  Matrix6d Jx, Jq;
+  const PoseVec y = AugmentPoseChainedHeading(x, yaw_dr, q, &Jx, &Jq);
+  const auto fx = [&](const PoseVec& v) { return AugmentPoseChainedHeading(v, yaw_dr, q, nullptr, nullptr); };
+  const auto fq = [&](const Vector6d& v) { return AugmentPoseChainedHeading(x, yaw_dr, v, nullptr, nullptr); };
+  EXPECT_TRUE(Jx.isApprox(seatwin::test::NumericJacobian<6, 6>(fx, x, kPoseDiff), 1e-7));
+  EXPECT_TRUE(Jq.isApprox(seatwin::test::NumericJacobian<6, 6>(fq, q, kPoseDiff), 1e-7));
+  // the DR step turned by the correction, its length kept; the heading shifted by it
+  const Eigen::Vector2d step = y.head<2>() - x.head<2>();
+  EXPECT_NEAR(step.norm(), q.head<2>().norm(), 1e-12);
+  EXPECT_NEAR(std::atan2(step.y(), step.x()) - std::atan2(q(1), q(0)), 0.05, 1e-12);
+  EXPECT_NEAR(sim::WrapAngle(y(5) - q(5)), 0.05, 1e-12);
+  EXPECT_EQ(y(2), q(2));
+  // no correction: Eq (47)
+  const PoseVec y0 = AugmentPoseChainedHeading(x, x(5), q, nullptr, nullptr);
+  EXPECT_LT(sim::PoseDifference(y0, AugmentPose(x, q, nullptr, nullptr)).norm(), 1e-12);
+}
+
+TEST(PoseSlam, ChainedHeadingGrowsTheRelativeHeadingUncertaintyWithTime) {
+  const test::Survey s = NoisySurvey(3);
+  ASSERT_GE(s.submaps.size(), 4u);
+  PoseSlamConfig literal = TestConfig(), chained = TestConfig();
+  literal.overlap_fraction = chained.overlap_fraction = 1.0;      // no registrations
+  chained.heading_random_walk_rad_per_sqrt_s = 0.001;
+  PoseSlam a(literal), b(chained);
+  for (const auto& m : s.submaps) a.AddSubmap(m), b.AddSubmap(m);
+  ASSERT_TRUE(a.registrations().empty() && b.registrations().empty());
+  const std::size_t last = s.submaps.size() - 1;
+  // without registrations the poses stay the dead-reckoning ones either way
+  for (std::size_t i = 0; i <= last; ++i) {
+    EXPECT_LT(sim::PoseDifference(a.pose(i), b.pose(i)).norm(), 1e-9) << i;
+  }
+  // yaw variance: absolute per submap in Eq (47); chained, it grows by σ² Δt per step
+  const double dt_s = 1e-9 * static_cast<double>(s.submaps[last].ping_t_ns[s.submaps[last].mp] -
+                                                 s.submaps[0].ping_t_ns[s.submaps[0].mp]);
+  EXPECT_LT(a.covariance(last)(5, 5), 1e-3 * 1e-3 * dt_s * 0.1);
+  EXPECT_NEAR(b.covariance(last)(5, 5) - b.covariance(0)(5, 5), 1e-3 * 1e-3 * dt_s, 0.2 * 1e-3 * 1e-3 * dt_s);
+}
+
 TEST(PoseSlam, MeasurementJacobianMatchesNumeric) {
   Eigen::VectorXd x(18);
   x << 1, 2, 20, 0.05, -0.02, 0.3, 7, -1, 21, -0.03, 0.04, 2.5, 15, 5, 19, 0.01, 0.02, -2.8;
