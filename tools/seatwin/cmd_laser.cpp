@@ -214,7 +214,16 @@ void RunConeStudyCommand(const std::string& out_dir) {
 }
 
 int RunLaserBench(bool json, bool quick);
-void RunLaserScanDemo(const std::string& out_dir, int lines, bool noise, const std::string& method);
+// the platform's motion during a laser-scan demo: constant velocity and turn rate from the scan's start
+struct DemoMotion {
+  std::vector<double> velocity_m_s{0.0, 0.0, 0.0};  ///< in C at the scan's start (= W of the demo)
+  double turn_rate_deg_s = 0.0;                      ///< about y_C (the stripe direction)
+  double camera_rate_hz = 0.0;                       ///< 0: the config's 250 Hz
+  bool compensate = false;
+};
+
+void RunLaserScanDemo(const std::string& out_dir, int lines, bool noise, const std::string& method,
+                      const DemoMotion& motion);
 
 }  // namespace
 
@@ -235,7 +244,14 @@ void RegisterLaserCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx) 
   demo->add_option("--lines", *demo_lines, "number of mirror steps over the default scan range")->check(CLI::Range(2, 100000));
   demo->add_flag("--noise", *demo_noise, "speckle, shot and read noise on");
   demo->add_option("--method", *demo_method, "triangulation: cone, plane or ray")->check(CLI::IsMember({"cone", "plane", "ray"}));
-  demo->callback([=]() { RunLaserScanDemo(*demo_out, *demo_lines, *demo_noise, *demo_method); });
+  auto motion = std::make_shared<DemoMotion>();
+  demo->add_option("--velocity", motion->velocity_m_s, "platform velocity VX VY VZ in m/s, in the camera frame at the scan's start")
+      ->expected(3);
+  demo->add_option("--turn-rate", motion->turn_rate_deg_s, "platform turn rate about the camera's y axis, deg/s");
+  demo->add_option("--rate-hz", motion->camera_rate_hz, "camera rate, one image per line (default 250 Hz)")
+      ->check(CLI::Range(1e-3, 1e5));
+  demo->add_flag("--compensate", motion->compensate, "place each line with its own pose (motion compensation)");
+  demo->callback([=]() { RunLaserScanDemo(*demo_out, *demo_lines, *demo_noise, *demo_method, *motion); });
 
   auto* lb = bench.add_subcommand("laser", "Laser scanner: triangulation models, forward projection, image formation");
   auto json = std::make_shared<bool>(false);
@@ -300,10 +316,12 @@ struct LitPixel {
   Eigen::Vector3d truth;
 };
 
-void RunLaserScanDemo(const std::string& out_dir, int lines, bool noise, const std::string& method) {
+void RunLaserScanDemo(const std::string& out_dir, int lines, bool noise, const std::string& method,
+                      const DemoMotion& motion) {
   fs::create_directories(out_dir);
   LaserScannerConfig config;
   config.imaging.noise = noise;
+  if (motion.camera_rate_hz > 0.0) config.scan.camera_rate_hz = motion.camera_rate_hz;
   config.triangulation.method = method;
   config.scan.step_stride = std::max(1, (config.scan.step_end - config.scan.step_begin) / (lines - 1));
   config.Validate();
@@ -331,7 +349,13 @@ void RunLaserScanDemo(const std::string& out_dir, int lines, bool noise, const s
   const std::vector<StepSheet> sheets = CalibrateScan(config, o);
   ScanOptions options;
   options.keep_images = 2;
-  const ScanResult scan = RunScan(config, o, sheets, *scene, [](double) { return Eigen::Isometry3d::Identity(); }, options);
+  options.compensate_motion = motion.compensate;
+  const Eigen::Vector3d v(motion.velocity_m_s[0], motion.velocity_m_s[1], motion.velocity_m_s[2]);
+  const double turn_rad_s = motion.turn_rate_deg_s * 3.14159265358979323846 / 180.0;
+  auto X_WC_at = [v, turn_rad_s](double t) {
+    return Eigen::Isometry3d(Eigen::Translation3d(v * t) * Eigen::AngleAxisd(turn_rad_s * t, Eigen::Vector3d::UnitY()));
+  };
+  const ScanResult scan = RunScan(config, o, sheets, *scene, X_WC_at, options);
   const fs::path dir(out_dir);
   Check(WriteScanPly((dir / "scan.ply").string(), scan));
   const float white = static_cast<float>(std::pow(2.0, config.imaging.adc_bits) - 1.0);
@@ -353,16 +377,18 @@ void RunLaserScanDemo(const std::string& out_dir, int lines, bool noise, const s
       if (p.object_id != 0) continue;
       const Triangulation t = TriangulatePixel(o, sheets[p.line], p.uv_px, m);
       if (!t.valid) continue;
-      const double dev = std::abs(t.p_C.z() - 1.0);
+      // placed as the scan placed it: the line's own pose with compensation, else the start pose
+      const Eigen::Vector3d p_W = X_WC_at(motion.compensate ? p.time_s : 0.0) * t.p_C;
+      const double dev = std::abs(p_W.z() - 1.0);
       all += dev;
       ++n_all;
       if (std::abs(p.uv_px.y() - config.camera.cy_px) > 0.375 * config.camera.height_px) {
         edge += dev;
         ++n_edge;
       }
-      pts.x.push_back(t.p_C.x());
-      pts.y.push_back(-t.p_C.y());
-      pts.colour_value.push_back((t.p_C.z() - 1.0) * 1e3);
+      pts.x.push_back(p_W.x());
+      pts.y.push_back(-p_W.y());
+      pts.colour_value.push_back((p_W.z() - 1.0) * 1e3);
     }
     PlotSpec plot = Plot(std::string("tank wall at 1 m triangulated with ") + m + "s", "x (m)", "-y (m)", false);
     plot.series = {pts};
@@ -371,17 +397,29 @@ void RunLaserScanDemo(const std::string& out_dir, int lines, bool noise, const s
     std::printf("%-5s: mean |z - wall| %.4f mm over the wall, %.4f mm on the top/bottom eighths of the image\n", m,
                 n_all ? all / n_all * 1e3 : 0.0, n_edge ? edge / n_edge * 1e3 : 0.0);
   }
-  double err = 0.0, col = 0.0;
-  int n = 0;
+  // point errors against the lit points, over the rows whose detection found the true stripe (|column
+  // error| < 1 px: a row crossing the ball's silhouette shows two stripe pieces and the detector keeps one)
+  double err = 0.0, err_max = 0.0, col = 0.0;
+  int n = 0, ambiguous = 0;
   for (const ScanPoint& p : scan.points)
     if (std::isfinite(p.column_error_px)) {
+      if (std::abs(p.column_error_px) >= 1.0) {
+        ++ambiguous;
+        continue;
+      }
       err += (p.p_W - p.truth_W).norm();
+      err_max = std::max(err_max, (p.p_W - p.truth_W).norm());
       col += std::abs(p.column_error_px);
       ++n;
     }
-  std::printf("%d lines, %zu points (%d rows missed), mean |p - truth| %.4f mm, mean |column error| %.4f px -> %s\n",
-              scan.lines, scan.points.size(), scan.rows_missed, n ? err / n * 1e3 : 0.0, n ? col / n : 0.0,
-              (dir / "scan.ply").string().c_str());
+  const double duration_s = (scan.lines - 1) / config.scan.camera_rate_hz;
+  std::printf("platform: velocity (%g, %g, %g) m/s, turn %g deg/s, scan %.3f s at %g Hz, motion %s\n", v.x(), v.y(),
+              v.z(), motion.turn_rate_deg_s, duration_s, config.scan.camera_rate_hz,
+              motion.compensate ? "compensated (each line with its own pose)" : "not compensated (start pose)");
+  std::printf("%d lines, %zu points (%d rows missed, %d rows with the other stripe piece detected), |p - truth| "
+              "mean %.4f mm, max %.4f mm, mean |column error| %.4f px -> %s\n",
+              scan.lines, scan.points.size(), scan.rows_missed, ambiguous, n ? err / n * 1e3 : 0.0, err_max * 1e3,
+              n ? col / n : 0.0, (dir / "scan.ply").string().c_str());
 }
 
 int RunLaserBench(bool json, bool quick) {

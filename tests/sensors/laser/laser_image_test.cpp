@@ -191,7 +191,7 @@ TEST(Scan, TankWallConesOnTheWallPlanesBent) {
   std::filesystem::remove(ply);
 }
 
-TEST(Scan, MotionDistortsUnlessCompensated) {
+TEST(Scan, CompensationRemovesTheMotionDistortion) {
   LaserScannerConfig c;
   c.imaging.noise = false;
   c.scan.step_begin = -1000;
@@ -208,17 +208,40 @@ TEST(Scan, MotionDistortsUnlessCompensated) {
   scene.AddPlane(Eigen::Vector3d::UnitZ(), 1.0);
   const LaserScannerOptics o = BuildOptics(c);
   const std::vector<StepSheet> sheets = CalibrateScan(c, o);
-  // the camera moves 0.1 m/s towards the wall
-  auto moving = [](double t) { return Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 0.1 * t)); };
-  ScanOptions raw, comp;
-  comp.compensate_motion = true;
-  double raw_err = 0.0, comp_err = 0.0;
-  for (const ScanPoint& p : RunScan(c, o, sheets, scene, moving, raw).points)
-    if (std::isfinite(p.column_error_px)) raw_err = std::max(raw_err, (p.p_W - p.truth_W).norm());
-  for (const ScanPoint& p : RunScan(c, o, sheets, scene, moving, comp).points)
-    if (std::isfinite(p.column_error_px)) comp_err = std::max(comp_err, (p.p_W - p.truth_W).norm());
-  EXPECT_GT(raw_err, 0.02);  // 0.4 s × 0.1 m/s at the last line
-  EXPECT_LT(comp_err, 0.2e-3);
+  // mean distance of the scan's points to the lit points
+  auto mean_error = [&](double speed_m_s, bool compensate) {
+    // the platform moves across the stripes and towards the wall, and turns about y_C
+    const Eigen::Vector3d v = speed_m_s * Eigen::Vector3d(1.0, 0.0, 0.5).normalized();
+    const double turn_rad_s = 0.5 * speed_m_s;
+    auto X_WC_at = [&](double t) {
+      return Eigen::Isometry3d(Eigen::Translation3d(v * t) * Eigen::AngleAxisd(turn_rad_s * t, Eigen::Vector3d::UnitY()));
+    };
+    ScanOptions opt;
+    opt.compensate_motion = compensate;
+    double sum = 0.0;
+    int n = 0;
+    for (const ScanPoint& p : RunScan(c, o, sheets, scene, X_WC_at, opt).points)
+      if (std::isfinite(p.column_error_px)) {
+        sum += (p.p_W - p.truth_W).norm();
+        ++n;
+      }
+    EXPECT_GT(n, 1000);
+    return sum / std::max(n, 1);
+  };
+  const double still = mean_error(0.0, false);
+  EXPECT_LT(still, 0.1e-3);
+  double raw_at[2] = {0.0, 0.0};
+  for (int i = 0; i < 2; ++i) {
+    const double speed = i == 0 ? 0.05 : 0.2;
+    const double raw = mean_error(speed, false), comp = mean_error(speed, true);
+    // with compensation: the static error (the moving camera sees the wall from other places: within
+    // 15 %); without: the platform's displacement during the scan
+    EXPECT_NEAR(comp, still, 0.15 * still) << speed;
+    EXPECT_GT(raw, 100.0 * still) << speed;
+    raw_at[i] = raw;
+  }
+  // the distortion grows in proportion to the speed (4× the speed, 4× the error)
+  EXPECT_NEAR(raw_at[1] / raw_at[0], 4.0, 0.4);
 }
 
 }  // namespace
