@@ -176,7 +176,7 @@ std::string WritePlotPng(const std::string& path, const PlotSpec& plot) {
     text(W - R + 45, H - B, Label(cmin), 13, AX::Left);
     text(W - R + 10, T - 12, plot.colour_label, 14, AX::Left);
   }
-  int ly = T + 22;
+  int ly = T + 22 + static_cast<int>(plot.legend_top_fraction * (H - T - B));
   for (const auto& s : plot.series) {
     if (s.label.empty()) continue;
     const float c[3] = {s.rgb.x(), s.rgb.y(), s.rgb.z()};

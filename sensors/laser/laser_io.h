@@ -35,6 +35,7 @@ struct PlotSpec {
   int width_px = 960, height_px = 640;
   std::vector<PlotSeries> series;
   std::string colour_label;  ///< legend text of the colour map, when a series has colour values
+  double legend_top_fraction = 0.0;  ///< where the legend starts, as a fraction of the plot area's height
 };
 
 /// Renders and writes a plot as PNG.

@@ -95,10 +95,13 @@ void RunConeStudyCommand(const std::string& out_dir) {
   thesis.line = false;
   thesis.label = "thesis: plane 0.85 at 22, cone <= 0.19";
   thesis.rgb = Eigen::Vector3f(0.5f, 0.5f, 0.5f);
-  pa.series = {Series(s.a, &StudyFit::gamma_deg, &StudyFit::plane_worst_mm, "plane", red),
-               Series(s.a, &StudyFit::gamma_deg, &StudyFit::cone_worst_mm, "elliptical cone", blue),
-               Series(s.a, &StudyFit::gamma_deg, &StudyFit::concurrent_cone_worst_mm, "cone, same rays from one point (control)", green),
+  // γ = 0 (planar, both exact to rounding) is left off the log axis
+  const std::vector<StudyFit> a_oblique(s.a.begin() + (s.a.size() > 1 && s.a.front().gamma_deg == 0.0 ? 1 : 0), s.a.end());
+  pa.series = {Series(a_oblique, &StudyFit::gamma_deg, &StudyFit::plane_worst_mm, "plane", red),
+               Series(a_oblique, &StudyFit::gamma_deg, &StudyFit::cone_worst_mm, "elliptical cone", blue),
+               Series(a_oblique, &StudyFit::gamma_deg, &StudyFit::concurrent_cone_worst_mm, "cone on the same directions from one point (control)", green),
                thesis};
+  pa.legend_top_fraction = 0.45;
   Check(WritePlotPng((dir / "laser_cone_study_a.png").string(), pa));
 
   // (b) the 175° fan on a plane 0.5 m from the viewport, coloured by α
