@@ -59,6 +59,38 @@ double GuessSigma(const PointCloud& nc, const sim::Gaussian6& q0) {
   return s[s.size() / 2];
 }
 
+// the new cloud with every point replaced by the trace-weighted centroid of its K nearest new points
+struct Smoothed {
+  PointCloud cloud;
+  std::vector<std::size_t> offsets{0};  // neighbours of point i: [offsets[i], offsets[i+1])
+  std::vector<std::uint32_t> idx;
+  std::vector<double> w;                // normalised weights (sum 1 per point)
+};
+
+Smoothed Smooth(const PointCloud& nc, int k) {
+  Smoothed out;
+  const KdTree3 tree(nc.points);
+  std::vector<std::pair<double, std::uint32_t>> near;
+  out.cloud.Reserve(nc.size());
+  for (std::size_t i = 0; i < nc.size(); ++i) {
+    tree.KNearest(nc.points[i], static_cast<std::size_t>(k), &near);
+    double W = 0.0;
+    for (const auto& [d2, j] : near) W += 3.0 / std::max(nc.covariances[j].trace(), 1e-300);
+    Vector3d c = Vector3d::Zero();
+    Matrix3d P = Matrix3d::Zero();
+    for (const auto& [d2, j] : near) {
+      const double wj = 3.0 / std::max(nc.covariances[j].trace(), 1e-300) / W;
+      c += wj * nc.points[j];
+      P += wj * wj * nc.covariances[j];
+      out.idx.push_back(j);
+      out.w.push_back(wj);
+    }
+    out.offsets.push_back(out.idx.size());
+    out.cloud.Add(c, P);
+  }
+  return out;
+}
+
 void AddRef(System* s, std::uint32_t j, const Matrix63& G) {
   if (!s->is_touched[j]) s->is_touched[j] = 1, s->touched.push_back(j);
   s->G_ref[j] += G;
@@ -119,12 +151,15 @@ RegistrationResult Register(const PointCloud& ref, const PointCloud& new_cloud, 
   return Register(ref, assoc, new_cloud, q0, config);
 }
 
-RegistrationResult Register(const PointCloud& ref, const Associator& assoc, const PointCloud& nc,
+RegistrationResult Register(const PointCloud& ref, const Associator& assoc, const PointCloud& nc_in,
                             const sim::Gaussian6& q0, const PicpConfig& cfg) {
   SEATWIN_DEMAND(cfg.Validate().empty());
+  // the plane stage's new points: each point's neighbourhood centroid (see the header), once
+  const Smoothed smooth = cfg.centroid_residual ? Smooth(nc_in, cfg.plane_points) : Smoothed{};
+  std::vector<Matrix63> G_new(cfg.centroid_residual ? nc_in.size() : 0, Matrix63::Zero());
   RegistrationResult res;
   res.q = q0.mean;
-  res.guess_sigma_m = GuessSigma(nc, q0);
+  res.guess_sigma_m = GuessSigma(nc_in, q0);
   // point-to-point only from a poor guess (see the header)
   int stage = cfg.use_point_to_point && (!cfg.use_point_to_plane || res.guess_sigma_m > cfg.point_to_point_min_sigma_m) ? 0 : 1;
   bool done = false;
@@ -146,6 +181,8 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
     max_reached = !done && it >= cfg.max_iterations;
     const bool final_pass = done || max_reached;
     // map and associate (eq. (20)–(22))
+    const bool centroids = stage == 1 && cfg.centroid_residual;
+    const PointCloud& nc = centroids ? smooth.cloud : nc_in;
     MapNewPoints(nc, {res.q, q0.cov}, &m, &C);
     if (stage == 0) {
       assoc.Associate(m, C, &A, AssociationMode::kBestOnly);
@@ -220,7 +257,12 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
         sys.cost += w * s * s;
         if (final_pass) {
           const Matrix63 Gn = -w * J.transpose() * (nu.transpose() * R);
-          sys.M_new += Gn * nc.covariances[i] * Gn.transpose();
+          if (centroids) {
+            // through the centroid weights to the original new points (shared by neighbouring residuals)
+            for (std::size_t k = smooth.offsets[i]; k < smooth.offsets[i + 1]; ++k) G_new[smooth.idx[k]] += smooth.w[k] * Gn;
+          } else {
+            sys.M_new += Gn * nc.covariances[i] * Gn.transpose();
+          }
           const std::vector<Eigen::RowVector3d> dr = DistanceJacobianWrtPoints(pl, ref, plane_idx, m[i]);
           for (std::size_t k = 0; k < plane_idx.size(); ++k) AddRef(&sys, plane_idx[k], -w * J.transpose() * dr[k]);
         }
@@ -280,6 +322,7 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
     if (final_pass) {
     // sandwich covariance
     Matrix6d M = sys.M_new;
+    for (std::size_t k = 0; k < G_new.size(); ++k) M += G_new[k] * nc_in.covariances[k] * G_new[k].transpose();
     for (std::uint32_t j : sys.touched) M += sys.G_ref[j] * ref.covariances[j] * sys.G_ref[j].transpose();
     const Matrix6d Ms = AD.transpose() * M * AD;
     res.covariance = AD * (Hs_inv_nd * Ms * Hs_inv_nd + deg) * AD.transpose();

@@ -23,6 +23,15 @@
 ///    ν_i; using it with its pseudo-inverse is the same as the scalar residual s_i = ν_iᵀ(m_i − p_µ,i) with
 ///    variance ν_iᵀ J2⊕ P_ni J2⊕ᵀ ν_i + σ²_plane(m_i). That scalar form is what is solved (a full-rank 3-D
 ///    covariance would invent information along the plane and hide the degeneracy of a flat seabed).
+///    With `centroid_residual` (the default) the point-to-plane stage uses, in place of each new point n_i,
+///    the trace-weighted centroid n̄_i of its `plane_points` nearest new points (computed once, covariance
+///    Σ w_k² P_nk): the residual is then ν_iᵀ(q̂ ⊕ n̄_i − p_µ,i), the distance between two neighbourhood
+///    centroids of the same seabed along the reference normal. Deviation from Eq (29): a plane through the
+///    centroid of points on a curved seabed lies off the surface by ≈ κ·E[ρ²]/2 (κ the curvature, ρ the
+///    points' distances from the centroid), which biases the point-to-plane residual of every point on
+///    the same bump the same way; the new neighbourhood's centroid lies off the surface by the same amount
+///    when both clouds have the same density, so the bias cancels to first order. The new points' noise
+///    reaches the covariance below through the centroid weights (neighbouring residuals share it).
 /// 3. One Gauss–Newton step of Eq (32), Δ = (Jᵀ P_ξ⁻¹ J)⁻¹ Jᵀ P_ξ⁻¹ ξ, computed in the eigenbasis of the
 ///    scaled Hessian with the degenerate directions (below) left at their current value.
 /// Deviation from Eq (31): the P_q0 term of Eq (21) is used for gating only, not in the weights P_ξ; the
@@ -63,6 +72,8 @@
 /// where ∂ξ/∂r_j goes through the plane fit (`DistanceJacobianWrtPoints`). It is honest (NEES-consistent)
 /// when the point errors are independent; submap points share navigation errors (the q_k of Eq (8)), which
 /// no per-point covariance can express, so on real submaps it is optimistic (see the tests' report).
+/// With `centroid_residual` the same first-order covariance is about 15 % optimistic on independent noise
+/// (NEES 7.0–7.4 instead of 6 over 50 runs; tests/slam/picp_test.cpp), against 5.6 for the point residual.
 /// Along degenerate directions the covariance is 10⁶ × that of the least-constrained observable direction:
 /// effectively unbounded. A pose-based SLAM should then prefer `information` (H, which is simply small
 /// along those directions) or skip the degenerate directions.
@@ -103,7 +114,8 @@ namespace seatwin::slam {
 /// | plane_weights | – | kNormalVariance | see slam/plane_fit.h |
 /// | degeneracy_ratio | – | 1e-3 | scaled-Hessian eigenvalue ratio flagged degenerate |
 /// | use_point_to_point, use_point_to_plane | – | true | stages to run |
-/// | point_to_point_min_sigma_m | m | 0.5 | the point-to-point stage runs only when σ_g exceeds this (0: always) |
+/// | centroid_residual | – | true | point-to-plane residual of the new points' neighbourhood centroids |
+/// | point_to_point_min_sigma_m | m | 1.0 | the point-to-point stage runs only when σ_g exceeds this (0: always) |
 struct PicpConfig {
   double chi2 = 7.8147;
   AssociationMethod association = AssociationMethod::kGrid;
@@ -121,7 +133,8 @@ struct PicpConfig {
   double degeneracy_ratio = 1e-3;
   bool use_point_to_point = true;
   bool use_point_to_plane = true;
-  double point_to_point_min_sigma_m = 0.5;
+  double point_to_point_min_sigma_m = 1.0;
+  bool centroid_residual = true;
 
   std::string Validate() const;  ///< empty when valid
 };

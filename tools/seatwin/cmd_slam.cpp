@@ -241,6 +241,8 @@ void ApplySetting(const std::string& kv, slam::PoseSlamConfig* c) {
     *jt->second = static_cast<int>(v);
   } else if (k == "subsample") {
     c->subsample = v != 0.0;
+  } else if (k == "centroid_residual") {
+    p.centroid_residual = v != 0.0;
   } else if (k == "point_to_point") {
     p.use_point_to_point = v != 0.0;
   } else if (k == "plane_weights") {
@@ -411,6 +413,7 @@ nlohmann::json BenchPicpReal(const std::filesystem::path& run_dir, const std::ve
                     {"p2p_iterations", res.point_to_point_iterations},
                     {"degenerate_directions", res.degenerate_directions},
                     {"nees", nees},
+                    {"guess_sigma_m", res.guess_sigma_m},
                     {"time_s", secs}});
     std::string degen;
     for (int k = 0; k < res.degenerate_directions; ++k) {
