@@ -14,7 +14,7 @@
 /// through the virtual source S (the laser origin mirrored in the mirror), because each ray stays in its
 /// plane of incidence, which contains ℓ. The rays cross ℓ at different z (spread Δz ∝ the source-to-port
 /// distance D), so they are not concurrent and no cone holds them all; the residual is measured here as
-/// worst ≈ κ·Δz·sin γ with κ ≈ 0.06–0.07, i.e. it grows linearly with the incidence. Each fit also
+/// worst ≈ κ·Δz·sin γ (κ = 0.065 over (a), 0.05–0.07 over (d)): it grows linearly with the incidence. Each fit also
 /// reports a control: the same directions from one common point, which the cone fits to rounding.
 
 #include <string>
