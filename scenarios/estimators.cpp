@@ -65,6 +65,8 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   if (s.augmentation_noise_scale) c.slam.augmentation_noise_scale = *s.augmentation_noise_scale;
   if (s.registration_covariance_scale) c.slam.registration_covariance_scale = *s.registration_covariance_scale;
   c.chain_heading = s.chain_heading;
+  if (s.update_roll_pitch) c.slam.update_roll_pitch = *s.update_roll_pitch;
+  if (s.min_index_gap) c.slam.min_index_gap = *s.min_index_gap;
   c.slam.degenerate_policy =
       s.degenerate_policy == "skip" ? slam::DegeneratePolicy::kSkip : slam::DegeneratePolicy::kSubspace;
   return c;

@@ -67,6 +67,8 @@ struct SlamSection {
   std::optional<double> registration_covariance_scale;  ///< inflation of the pICP covariance (default: idem)
   std::string degenerate_policy = "subspace";  ///< subspace | skip
   bool chain_heading = true;  ///< chain submap headings with the AHRS random walk of calib/ (slam/pose_slam.h)
+  std::optional<int> min_index_gap;       ///< register only with submaps at least this many older (default: idem)
+  std::optional<bool> update_roll_pitch;  ///< registrations also update roll and pitch (default: idem Recommended*)
 
   template <class A>
   void Serialize(A* a) {
@@ -80,6 +82,8 @@ struct SlamSection {
     a->Visit("registration_covariance_scale", &registration_covariance_scale, sim::Range{1e-3, 1e6});
     a->Visit("degenerate_policy", &degenerate_policy, sim::OneOf{{"subspace", "skip"}});
     a->Visit("chain_heading", &chain_heading);
+    a->Visit("update_roll_pitch", &update_roll_pitch);
+    a->Visit("min_index_gap", &min_index_gap, sim::Range{1, 1000});
   }
   bool operator==(const SlamSection&) const = default;
 };

@@ -100,6 +100,7 @@ PoseSlamConfig PoseSlamConfig::Recommended25D() {
   c.guess_sigma_floor_m = 0.2;
   c.augmentation_noise_scale = 10.0;
   c.registration_covariance_scale = 100.0;
+  c.update_roll_pitch = false;  // the AHRS's roll and pitch beat pICP's on bathymetry (see the header)
   return c;
 }
 
@@ -107,6 +108,7 @@ PoseSlamConfig PoseSlamConfig::RecommendedPanTilt() {
   PoseSlamConfig c = Recommended25D();
   c.octree.max_leaf_m = 1.5;
   c.overlap_fraction = 0.30;
+  c.update_roll_pitch = true;  // walls and sweeps constrain roll and pitch (harbour: better with them)
   return c;
 }
 
@@ -367,7 +369,28 @@ RegistrationRecord PoseSlam::RegisterAndUpdate(std::size_t n, const std::vector<
   Vector6d t;
   t << 1, 1, 1, r.lever_m, r.lever_m, r.lever_m;
   MatrixXd U = MatrixXd::Identity(6, 6);
-  if (deg > 0) {
+  if (!config_.update_roll_pitch) {
+    // x, y, z, yaw only: marginalise q̂ onto them, then drop the directions of the marginal whose scaled
+    // variance exceeds pICP's degeneracy threshold (λ_min of the full scaled covariance / degeneracy_ratio)
+    Eigen::Matrix<double, 4, 6> S = Eigen::Matrix<double, 4, 6>::Zero();
+    S(0, 0) = S(1, 1) = S(2, 2) = S(3, 5) = 1.0;
+    const Eigen::Vector4d t4(1, 1, 1, r.lever_m);
+    const Eigen::Matrix4d Cs4 = t4.asDiagonal() * S * r.covariance * S.transpose() * t4.asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es4(0.5 * (Cs4 + Cs4.transpose()));
+    int keep = 4;
+    if (deg > 0) {
+      const Eigen::SelfAdjointEigenSolver<Matrix6d> es(Sym(t.asDiagonal() * r.covariance * t.asDiagonal()));
+      const double tau = es.eigenvalues()(0) / config_.picp.degeneracy_ratio;
+      keep = 0;
+      while (keep < 4 && es4.eigenvalues()(keep) <= tau) ++keep;  // ascending
+    }
+    if (keep == 0) {
+      rec.outcome = RegistrationOutcome::kNoConstraint;
+      rec.reason = "no constrained direction among x, y, z, yaw; " + r.message;
+      return rec;
+    }
+    U = es4.eigenvectors().leftCols(keep).transpose() * t4.asDiagonal() * S;
+  } else if (deg > 0) {
     const Matrix6d Cs = Sym(t.asDiagonal() * r.covariance * t.asDiagonal());
     const Eigen::SelfAdjointEigenSolver<Matrix6d> es(Cs);
     // eigenvalues ascending: keep the first 6 − deg

@@ -90,7 +90,15 @@ enum class DegeneratePolicy { kSubspace, kSkip };
 /// | registration_covariance_scale | – | 1 | multiplies P_q̂ before the test and the update (pICP's covariance ignores the navigation errors shared by a submap's points and is optimistic on real submaps) |
 /// | drift_sigma_fraction | – | 0 | adds (f·d)² to each horizontal axis of P_q, d the horizontal distance between the centres (unmodelled DR drift: biases) |
 /// | heading_random_walk_rad_per_sqrt_s | rad/√s | 0 | the AHRS heading random walk the vehicle believes (datasheet); > 0 chains the heading (see below) |
+/// | update_roll_pitch | – | true | false: registrations update x, y, z and yaw only (below) |
 /// | max_registrations_per_submap | – | 0 | 0 = all candidates |
+///
+/// ### Four-DoF updates (`update_roll_pitch = false`, a deviation from Eq (52))
+/// The AHRS measures roll and pitch absolutely to ~0.1° without drift, while pICP's roll and pitch on small
+/// pan-and-tilt sweeps or gently sloping seabeds are its weakest estimates (degrees off on the reference
+/// scenarios). With the option off, q̂ is marginalised onto S = rows x, y, z, yaw (z = S q̂, S P_q̂ Sᵀ), the
+/// marginal's directions whose scaled variance exceeds pICP's degeneracy threshold (λ_min of the full scaled
+/// covariance / degeneracy_ratio) are dropped, and the update and χ² test use the rest.
 ///
 /// ### Chained heading (a deviation from Eq (47), off by default)
 /// Eq (47) takes each submap's attitude as absolute, so the relative heading of two submaps is as certain
@@ -120,6 +128,7 @@ struct PoseSlamConfig {
   double drift_sigma_fraction = 0.0;
   double registration_covariance_scale = 1.0;
   double heading_random_walk_rad_per_sqrt_s = 0.0;
+  bool update_roll_pitch = true;
   int max_registrations_per_submap = 0;
 
   std::string Validate() const;  ///< empty when valid
@@ -127,10 +136,12 @@ struct PoseSlamConfig {
   /// The configuration validated on the 2.5D test surveys (lawnmower, 64–256 beams, ~10 m altitude):
   /// octree leaves ≤ 1 m, augmentation_noise_scale 10 and registration_covariance_scale 100 (the DR's
   /// chained P_q and pICP's P_q̂ are each optimistic there; with these the submap-pose NEES is inside its
-  /// 95 % band, see tests/slam/pose_slam_test.cpp). Other fields as the defaults.
+  /// 95 % band, see tests/slam/pose_slam_test.cpp), four-DoF updates (update_roll_pitch = false). Other
+  /// fields as the defaults.
   static PoseSlamConfig Recommended25D();
   /// Pan-and-tilt 3D surveys, one submap per sweep (Ch.2 Table 1, 3D column: overlap 30 %, 1.5 m
-  /// subsampling); the scales as Recommended25D. Not validated on a 3D fixture yet.
+  /// subsampling); the scales as Recommended25D, six-DoF updates (walls and sweeps constrain roll and
+  /// pitch: the harbour reference scenario is better with them). Not validated on a 3D fixture yet.
   static PoseSlamConfig RecommendedPanTilt();
 };
 

@@ -297,6 +297,27 @@ TEST(PoseSlam, SurveyIsCloserToTruthThanDeadReckoningAndReportsNees) {
   EXPECT_LT(mean_nees, 20.0);
 }
 
+TEST(PoseSlam, FourDofUpdatesUseOnlyXyzYawAndStillCorrectTheSurvey) {
+  const test::Survey s = NoisySurvey(101);
+  PoseSlamConfig four = TestConfig(), six = TestConfig();
+  four.update_roll_pitch = false;
+  six.update_roll_pitch = true;
+  const PoseSlam a = test::RunSlam(s, four), b = test::RunSlam(s, six);
+  int accepted = 0, six_dof_rows = 0;
+  for (const auto& r : a.registrations()) {
+    if (!r.accepted) continue;
+    ++accepted;
+    EXPECT_LE(r.dof, 4);
+    EXPECT_LT(r.U.col(3).norm() + r.U.col(4).norm(), 1e-12);  // no roll or pitch in any row
+  }
+  for (const auto& r : b.registrations())
+    if (r.accepted && (r.U.col(3).norm() + r.U.col(4).norm()) > 1e-6) ++six_dof_rows;
+  ASSERT_GT(accepted, 0);
+  EXPECT_GT(six_dof_rows, 0);  // the six-DoF filter does use them
+  const double dr = test::PositionRmse(s, DrPoses(s));
+  EXPECT_LT(test::PositionRmse(s, a.poses()), 0.7 * dr);
+}
+
 TEST(PoseSlam, MergesConsecutivePatchesDeterministically) {
   // a low overlap threshold makes runs of consecutive candidates (§4.2)
   const test::Survey s = NoisySurvey(8);
