@@ -70,74 +70,69 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
     n = p.max_bins;
   }
   const double inv_bin = 1.0 / bin;
+  // threshold and noise per bin scale with the bin width when bins were widened
+  const double widen = bin / p.bin_m;
+  const double threshold = p.threshold_power * widen;
   // splat each patch as a box: partial edge bins directly, covered bins through a step array
-  auto& partial = scratch->partial;
-  auto& step = scratch->step;
-  auto& env = scratch->envelope;
-  partial.assign(static_cast<std::size_t>(n) + 1, 0.0);
-  step.assign(static_cast<std::size_t>(n) + 1, 0.0);
+  auto& cell = scratch->cells;
+  cell.assign(static_cast<std::size_t>(n) + 1, EnvelopeCell{});
   for (const Scatterer& x : s) {
     const double e = x.speckle * x.intensity;
     const double a = (x.range_m - x.halfwidth_m - lo) * inv_bin;
     const double b = (x.range_m + x.halfwidth_m - lo) * inv_bin;
     const int ia = static_cast<int>(a), ib = static_cast<int>(b);
     if (ia == ib || b - a < 1e-12) {
-      partial[static_cast<std::size_t>(ia)] += e;
+      cell[static_cast<std::size_t>(ia)].partial += e;
       continue;
     }
     const double rho = e / (b - a);
-    partial[static_cast<std::size_t>(ia)] += rho * (ia + 1 - a);
-    partial[static_cast<std::size_t>(ib)] += rho * (b - ib);
-    step[static_cast<std::size_t>(ia) + 1] += rho;
-    step[static_cast<std::size_t>(ib)] -= rho;
+    cell[static_cast<std::size_t>(ia)].partial += rho * (ia + 1 - a);
+    cell[static_cast<std::size_t>(ib)].partial += rho * (b - ib);
+    cell[static_cast<std::size_t>(ia) + 1].step += rho;
+    cell[static_cast<std::size_t>(ib)].step -= rho;
   }
-  // integrate the steps and apply the matched-filter triangle [1/4 1/2 1/4] in one pass, tracking the peak
-  env.resize(static_cast<std::size_t>(n));
-  double run = 0.0, prev = 0.0, cur = partial[0] + step[0];
-  run = step[0];
-  int peak = 0;
+  // one pass: integrate the steps, apply the matched-filter triangle [1/4 1/2 1/4], track the peak and the
+  // echo window around it: the bins above threshold linked to the peak through gaps of at most max_gap
+  // bins (a speckle dip shorter than 8 bins or 5 % of the envelope does not end the echo)
+  const int max_gap = std::max(kGapBins, n / 20);
+  double run = cell[0].step, prev = 0.0, cur = cell[0].partial + cell[0].step;
+  double peak_e = 0.0;
+  int cluster_lo = 0, last_above = std::numeric_limits<int>::min() / 2;  // current run of linked bins
+  int k_lo = 0, k_hi = 0, peak_cluster = -1;                            // the peak's run
   for (int k = 0; k < n; ++k) {
     double next = 0.0;
     if (k + 1 < n) {
-      run += step[static_cast<std::size_t>(k) + 1];
-      next = partial[static_cast<std::size_t>(k) + 1] + run;
+      run += cell[static_cast<std::size_t>(k) + 1].step;
+      next = cell[static_cast<std::size_t>(k) + 1].partial + run;
     }
     const double e = 0.25 * prev + 0.5 * cur + 0.25 * next;
-    env[static_cast<std::size_t>(k)] = e;
-    if (e > env[static_cast<std::size_t>(peak)]) peak = k;
+    const bool above = e >= threshold;
+    if (above) {
+      if (k - last_above - 1 > max_gap) cluster_lo = k;
+      last_above = k;
+      if (cluster_lo == peak_cluster) k_hi = k;
+    }
+    if (k == 0 || e > peak_e) {
+      peak_e = e;
+      if (above) {
+        peak_cluster = k_lo = cluster_lo;
+        k_hi = k;
+      }
+    }
     prev = cur;
     cur = next;
   }
-  // threshold and noise per bin scale with the bin width when bins were widened
-  const double widen = bin / p.bin_m;
-  const double threshold = p.threshold_power * widen;
-  if (env[static_cast<std::size_t>(peak)] < threshold) return d;
-  // echo window: bins above threshold around the peak, bridging short gaps
-  // (a speckle dip shorter than 8 bins or 5 % of the envelope does not end the echo)
-  const int max_gap = std::max(kGapBins, n / 20);
-  int k_lo = peak, k_hi = peak;
-  for (int k = peak - 1, gap = 0; k >= 0 && gap <= max_gap; --k) {
-    if (env[static_cast<std::size_t>(k)] >= threshold) {
-      k_lo = k;
-      gap = 0;
-    } else {
-      ++gap;
-    }
-  }
-  for (int k = peak + 1, gap = 0; k < n && gap <= max_gap; ++k) {
-    if (env[static_cast<std::size_t>(k)] >= threshold) {
-      k_hi = k;
-      gap = 0;
-    } else {
-      ++gap;
-    }
-  }
+  if (peak_e < threshold) return d;
   const double r_lo = lo + k_lo * bin, r_hi = lo + (k_hi + 1) * bin;
   d.echo_bins = k_hi - k_lo + 1;
-  // scatterers of the echo
+  // scatterers of the echo, and those of them inside the phase window
   auto& use = scratch->used;
+  auto& phase_use = scratch->phase_used;
   use.assign(s.size(), 0);
+  phase_use.assign(s.size(), 0);
   double w_x = 0.0, w_m = 0.0, wr_x = 0.0, wr_m = 0.0, wu_x = 0.0, wu_m = 0.0;
+  double p_w = 0.0, p_wr = 0.0, p_wrr = 0.0;
+  int p_n = 0;
   for (std::size_t j = 0; j < s.size(); ++j) {
     if (s[j].range_m < r_lo || s[j].range_m >= r_hi) continue;
     use[j] = 1;
@@ -148,77 +143,71 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
     wr_m += em * s[j].range_m;
     wu_x += ex * s[j].u_rad;
     wu_m += em * s[j].u_rad;
-  }
-  if (!(w_x > 0.0) || !(w_m > 0.0)) return d;
-  // amplitude detection: energy centroid, and its delta-method variance
-  const double r_a = wr_x / w_x;
-  const double rbar_m = wr_m / w_m, ubar_m = wu_m / w_m;
-  double va = 0.0, vu = 0.0;
-  for (std::size_t j = 0; j < s.size(); ++j) {
-    if (!use[j]) continue;
-    const double i2 = s[j].intensity * s[j].intensity * s[j].speckle_variance;
-    va += i2 * (s[j].range_m - rbar_m) * (s[j].range_m - rbar_m);
-    vu += i2 * (s[j].u_rad - ubar_m) * (s[j].u_rad - ubar_m);
-  }
-  va /= w_m * w_m;
-  vu /= w_m * w_m;
-  // phase detection: zero crossing of the arrival-angle line inside the phase window
-  auto& phase_use = scratch->phase_used;
-  phase_use.assign(use.begin(), use.end());
-  for (std::size_t j = 0; j < s.size(); ++j)
-    if (std::abs(s[j].u_rad) > p.phase_window_rad) phase_use[j] = 0;
-  double p_w = 0.0, p_wr = 0.0, p_wrr = 0.0;
-  int p_n = 0;
-  for (std::size_t j = 0; j < s.size(); ++j) {
-    if (!phase_use[j]) continue;
+    if (std::abs(s[j].u_rad) > p.phase_window_rad) continue;
+    phase_use[j] = 1;
     p_w += s[j].intensity;
     p_wr += s[j].intensity * s[j].range_m;
     p_wrr += s[j].intensity * s[j].range_m * s[j].range_m;
     ++p_n;
   }
+  if (!(w_x > 0.0) || !(w_m > 0.0)) return d;
+  // amplitude detection: energy centroid, and its delta-method variance
+  const double r_a = wr_x / w_x;
+  const double rbar_m = wr_m / w_m, ubar_m = wu_m / w_m;
+  // phase fit frame: x = (r − r_ref)/scale over the phase scatterers (usable with ≥ 4 of them and a spread)
+  const bool fit_phase = p_n >= 4 && p_w > 0.0;
+  const double r_ref = fit_phase ? p_wr / p_w : 0.0;
+  const double scale = fit_phase ? std::sqrt(std::max(p_wrr / p_w - r_ref * r_ref, 0.0)) : 0.0;
+  const bool moments = fit_phase && scale > 1e-9;
+  const double inv_scale = moments ? 1.0 / scale : 0.0;
+  // one pass: the amplitude estimate's delta-method variance, and the moments of both phase-fit
+  // weightings (speckled: the estimate; mean: its predicted variance)
+  double va = 0.0, vu = 0.0;
+  double mx[5] = {0, 0, 0, 0, 0}, mm[5] = {0, 0, 0, 0, 0}, gx[3] = {0, 0, 0}, gm[3] = {0, 0, 0};
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    if (!use[j]) continue;
+    const double i2 = s[j].intensity * s[j].intensity * s[j].speckle_variance;
+    va += i2 * (s[j].range_m - rbar_m) * (s[j].range_m - rbar_m);
+    vu += i2 * (s[j].u_rad - ubar_m) * (s[j].u_rad - ubar_m);
+    if (!moments || !phase_use[j]) continue;
+    const double x = (s[j].range_m - r_ref) * inv_scale, x2 = x * x;
+    const double pw[5] = {1.0, x, x2, x2 * x, x2 * x2};
+    const double wm = s[j].intensity, wx = s[j].speckle * wm, u = s[j].u_rad;
+    for (int q = 0; q < 5; ++q) {
+      mx[q] += wx * pw[q];
+      mm[q] += wm * pw[q];
+    }
+    for (int q = 0; q < 3; ++q) {
+      gx[q] += wx * u * pw[q];
+      gm[q] += wm * u * pw[q];
+    }
+  }
+  va /= w_m * w_m;
+  vu /= w_m * w_m;
+  // phase detection: zero crossing of the arrival-angle curve inside the phase window
   double vp = 0.0, cov = 0.0, r_p = 0.0;
-  if (p_n >= 4 && p_w > 0.0) {
-    const double r_ref = p_wr / p_w;
-    const double scale = std::sqrt(std::max(p_wrr / p_w - r_ref * r_ref, 0.0));
-    if (scale > 1e-9) {
-      const double inv_scale = 1.0 / scale, inv_w_m = 1.0 / w_m;
-      // moments of both weightings (speckled: the estimate; mean: its predicted variance) in one pass
-      double mx[5] = {0, 0, 0, 0, 0}, mm[5] = {0, 0, 0, 0, 0}, gx[3] = {0, 0, 0}, gm[3] = {0, 0, 0};
+  if (moments) {
+    const double inv_w_m = 1.0 / w_m;
+    const PhaseFit fx = SolvePhase(mx, gx);
+    const PhaseFit fm = SolvePhase(mm, gm);
+    r_p = r_ref + scale * fx.root_x;
+    // the root must lie inside the phase scatterers' own range spread (else the fit has wrapped)
+    d.phase_valid = fx.ok && fm.ok && r_p >= r_lo && r_p <= r_hi && std::abs(fx.root_x) <= 2.0;
+    if (d.phase_valid) {
+      // ∂r_p/∂w_j = −scale·[1 x* x*²]·H⁻¹·b_j·e_j / slope (delta method at the mean weights)
+      const double xs = fm.root_x;
+      const Eigen::RowVector3d g = -scale / fm.slope * Eigen::RowVector3d(1.0, xs, xs * xs) * fm.H_inv;
+      // (scalar code: Eigen temporaries here stall on store forwarding)
+      const double g0 = g(0), g1 = g(1), g2 = g(2);
+      const double t0 = fm.theta(0), t1 = fm.theta(1), t2 = fm.theta(2);
       for (std::size_t j = 0; j < s.size(); ++j) {
         if (!phase_use[j]) continue;
-        const double x = (s[j].range_m - r_ref) * inv_scale, x2 = x * x;
-        const double pw[5] = {1.0, x, x2, x2 * x, x2 * x2};
-        const double wm = s[j].intensity, wx = s[j].speckle * wm, u = s[j].u_rad;
-        for (int q = 0; q < 5; ++q) {
-          mx[q] += wx * pw[q];
-          mm[q] += wm * pw[q];
-        }
-        for (int q = 0; q < 3; ++q) {
-          gx[q] += wx * u * pw[q];
-          gm[q] += wm * u * pw[q];
-        }
-      }
-      const PhaseFit fx = SolvePhase(mx, gx);
-      const PhaseFit fm = SolvePhase(mm, gm);
-      r_p = r_ref + scale * fx.root_x;
-      // the root must lie inside the phase scatterers' own range spread (else the fit has wrapped)
-      d.phase_valid = fx.ok && fm.ok && r_p >= r_lo && r_p <= r_hi && std::abs(fx.root_x) <= 2.0;
-      if (d.phase_valid) {
-        // ∂r_p/∂w_j = −scale·[1 x* x*²]·H⁻¹·b_j·e_j / slope (delta method at the mean weights)
-        const double xs = fm.root_x;
-        const Eigen::RowVector3d g = -scale / fm.slope * Eigen::RowVector3d(1.0, xs, xs * xs) * fm.H_inv;
-        // (scalar code: Eigen temporaries here stall on store forwarding)
-        const double g0 = g(0), g1 = g(1), g2 = g(2);
-        const double t0 = fm.theta(0), t1 = fm.theta(1), t2 = fm.theta(2);
-        for (std::size_t j = 0; j < s.size(); ++j) {
-          if (!phase_use[j]) continue;
-          const double x = (s[j].range_m - r_ref) * inv_scale;
-          const double e = s[j].u_rad - (t0 + x * (t1 + x * t2));
-          const double dj = (g0 + x * (g1 + x * g2)) * e;
-          const double i2 = s[j].intensity * s[j].intensity * s[j].speckle_variance;
-          vp += i2 * dj * dj;
-          cov += i2 * dj * (s[j].range_m - rbar_m) * inv_w_m;
-        }
+        const double x = (s[j].range_m - r_ref) * inv_scale;
+        const double e = s[j].u_rad - (t0 + x * (t1 + x * t2));
+        const double dj = (g0 + x * (g1 + x * g2)) * e;
+        const double i2 = s[j].intensity * s[j].intensity * s[j].speckle_variance;
+        vp += i2 * dj * dj;
+        cov += i2 * dj * (s[j].range_m - rbar_m) * inv_w_m;
       }
     }
   }

@@ -72,9 +72,16 @@ struct Detection {
   int echo_bins = 0;              ///< length of the echo in bins
 };
 
+/// One envelope bin before smoothing: the patches' partial edge contributions and the step of the
+/// covered-bin density starting at this bin.
+struct EnvelopeCell {
+  double partial = 0.0;
+  double step = 0.0;
+};
+
 /// Scratch buffers reused between beams (no allocation in steady state).
 struct DetectionScratch {
-  std::vector<double> envelope, partial, step;
+  std::vector<EnvelopeCell> cells;
   std::vector<std::uint8_t> used, phase_used;
 };
 

@@ -53,6 +53,20 @@ Eigen::Vector3d BeamDirection(double beta, double v) {
   return Eigen::Vector3d(std::sin(v), std::cos(v) * std::sin(beta), std::cos(v) * std::cos(beta));
 }
 
+// the sub-rays of one beam that hit inside the range gate (structure of arrays, capacity K)
+struct SubrayHits {
+  std::vector<double> u1;  // per sub-ray (all K)
+  std::vector<std::size_t> j;
+  std::vector<double> r, L, cos_inc, mu, att, cells;
+  std::vector<Eigen::Vector3d> n;
+  void Resize(std::size_t k) {
+    if (u1.size() == k) return;
+    for (auto* v : {&u1, &r, &L, &cos_inc, &mu, &att, &cells}) v->resize(k);
+    j.resize(k);
+    n.resize(k);
+  }
+};
+
 }  // namespace
 
 // per-ping values shared by all blocks
@@ -75,6 +89,7 @@ struct MbesModel::Scratch {
   std::vector<Eigen::Vector3d> pos, dir;
   std::vector<double> remaining;
   std::vector<Scatterer> scatterers;
+  SubrayHits sub;
   DetectionScratch detection;
   std::size_t rays_traced = 0;
   std::size_t outliers = 0;
@@ -129,6 +144,8 @@ MbesModel::MbesModel(const MbesConfig& config, const MbesMount& mount, std::stri
   for (int i = 0; i < n; ++i) {
     const double beta = beam_angle_[static_cast<std::size_t>(i)];
     const double bw_rx = beamwidth_across_rad(i);
+    axis_S_.push_back(BeamDirection(beta, 0.0));
+    phase_window_rad_.push_back(config_.phase_window_beamwidths * bw_rx);
     const double du = 2.0 * s * bw_rx / na;
     beam_du_.push_back(du);
     psi_sr_.push_back(psi_unit * bw_rx * psi_unit * bw_tx);
@@ -266,7 +283,7 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
   axis.resize(nb);
   axis_hit.resize(nb);
   for (std::size_t b = 0; b < nb; ++b)
-    axis[b] = render::Ray{p_WS, R_WS * BeamDirection(beam_angle_[beam_begin + b], 0.0), 0.0, kInf};
+    axis[b] = render::Ray{p_WS, R_WS * axis_S_[beam_begin + b], 0.0, kInf};
   scene.IntersectBatch(axis, axis_hit);
   sc->rays_traced += nb;
 
@@ -305,12 +322,17 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
         level_db = 10.0 * std::log10(e);
       }
     } else {
-      // physical: each hit sub-ray becomes a scatterer (sonar equation, footprint, speckle)
+      // physical: each hit sub-ray becomes a scatterer (sonar equation, footprint, speckle), in passes
+      // over the beam's sub-rays so that the long divisions and libm calls of different sub-rays overlap
       auto& scat = sc->scatterers;
-      scat.clear();
+      SubrayHits& sub = sc->sub;
+      sub.Resize(K);
       const double du = beam_du_[beam];
+      // one uniform per sub-ray in sub-ray order, drawn whether or not the sub-ray hits
+      for (std::size_t j = 0; j < K; ++j) sub.u1[j] = rng.UniformOpen0();
+      // the sub-rays whose paths end on the scene inside the range gate, not grazing
+      std::size_t m = 0;
       for (std::size_t j = 0; j < K; ++j) {
-        const double u1 = rng.UniformOpen0();
         const PathView p = path(b * K + j);
         if (!p.valid || p.length_m <= 0.0) continue;
         const double r = ca * p.time_s;
@@ -318,44 +340,61 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
         const Eigen::Vector3d& n = p.hit->normal_W;
         const double cos_inc = std::abs(n.dot(*p.dir_W));
         if (cos_inc < 1e-6) continue;
+        const int mat = p.hit->material_id;
+        sub.j[m] = j;
+        sub.r[m] = r;
+        sub.L[m] = p.length_m;
+        sub.cos_inc[m] = cos_inc;
+        sub.n[m] = n;
+        sub.mu[m] = mat >= 0 && static_cast<std::size_t>(mat) < ping.mu_lin.size() ? ping.mu_lin[mat] : 2e-3;
+        ++m;
+      }
+      // two-way absorption e^{−2αL}
+      const double minus_two_alpha = -2.0 * ping.absorption_np_per_m;
+      for (std::size_t i = 0; i < m; ++i) sub.att[i] = std::exp(minus_two_alpha * sub.L[i]);
+      scat.resize(m);
+      for (std::size_t i = 0; i < m; ++i) {
+        const std::size_t j = sub.j[i];
         const Across& ua = across_[beam * static_cast<std::size_t>(na_) + j / static_cast<std::size_t>(nb_)];
         const Along& va = along_[j % static_cast<std::size_t>(nb_)];
-        const int mat = p.hit->material_id;
-        const double mu_lin = mat >= 0 && static_cast<std::size_t>(mat) < ping.mu_lin.size() ? ping.mu_lin[mat] : 2e-3;
-        const double L = p.length_m, inv_L = 1.0 / L;
+        const double r = sub.r[i], cos_inc = sub.cos_inc[i];
+        const double L = sub.L[i], inv_L = 1.0 / L;
         // EL = SL − 2TL + BS + 10 log A, in linear form: SL·μ·w·cos θ·e^{−2αL}/L²
-        const double intensity =
-            sl_lin * mu_lin * ua.weight * va.weight * cos_inc * std::exp(-2.0 * ping.absorption_np_per_m * L) * inv_L * inv_L;
+        const double intensity = sl_lin * sub.mu[i] * ua.weight * va.weight * cos_inc * sub.att[i] * inv_L * inv_L;
         // the patch's range extent from the range gradient across the sub-ray cell (in acoustic range)
-        const Eigen::Vector3d n_S = R_WS.transpose() * n;
+        const Eigen::Vector3d n_S = R_WS.transpose() * sub.n[i];
         const double gu = std::abs(va.cos_v * (n_S.y() * ua.cos_bu - n_S.z() * ua.sin_bu)) * du;
         const double gv = std::abs(n_S.x() * va.cos_v - va.sin_v * (n_S.y() * ua.sin_bu + n_S.z() * ua.cos_bu)) * dv_;
         const double hw = std::min(0.5 * (gu + gv) / cos_inc, 0.25) * r;
-        // speckle averaged over the patch's independent range cells: Gamma(N, 1/N), exponential for N ≈ 1,
-        // Wilson–Hilferty cube-of-normal beyond
-        const double cells = 1.0 + 2.0 * hw * inv_delta, inv_cells = 1.0 / cells;
-        double x = 1.0;
-        if (c.speckle) {
-          if (cells < 1.5) {
-            x = -std::log(u1);
-          } else {
-            const double z = NormalQuantile(u1);
-            const double k = inv_cells * (1.0 / 9.0);
-            const double base = std::max(0.0, 1.0 - k + z * std::sqrt(k));
-            x = base * base * base;
-          }
-        }
-        // (field by field: a braced temporary here stalls on store forwarding)
-        Scatterer& sj = scat.emplace_back();
+        const double cells = 1.0 + 2.0 * hw * inv_delta;
+        sub.cells[i] = cells;
+        Scatterer& sj = scat[i];
         sj.range_m = r;
         sj.halfwidth_m = hw;
         sj.u_rad = ua.u_rad;
         sj.intensity = intensity;
-        sj.speckle = x;
-        sj.speckle_variance = cells < 1.5 ? 1.0 : inv_cells;
+        sj.speckle = 1.0;
+        sj.speckle_variance = cells < 1.5 ? 1.0 : 1.0 / cells;
+      }
+      // speckle averaged over the patch's independent range cells: Gamma(N, 1/N), exponential for N ≈ 1,
+      // Wilson–Hilferty cube-of-normal beyond
+      if (c.speckle) {
+        for (std::size_t i = 0; i < m; ++i) {
+          const double u1 = sub.u1[sub.j[i]], cells = sub.cells[i];
+          double x;
+          if (cells < 1.5) {
+            x = -std::log(u1);
+          } else {
+            const double z = NormalQuantile(u1);
+            const double k = scat[i].speckle_variance * (1.0 / 9.0);
+            const double base = std::max(0.0, 1.0 - k + z * std::sqrt(k));
+            x = base * base * base;
+          }
+          scat[i].speckle = x;
+        }
       }
       DetectionParams dp = ping.detection;
-      dp.phase_window_rad = c.phase_window_beamwidths * beamwidth_across_rad(static_cast<int>(beam));
+      dp.phase_window_rad = phase_window_rad_[beam];
       const Detection det = DetectBottom(scat, dp, &sc->detection);
       const double n_snr = rng.Normal();
       if (det.valid) {
@@ -383,7 +422,7 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
     // processing: straight beam at the assumed speed, or the true profile re-traced
     double beta_report = beta, range_report = range;
     if (valid && c.processing_profile == "true_profile") {
-      const Eigen::Vector3d d_W = ping.X_WS_processing.linear() * BeamDirection(beta, 0.0);
+      const Eigen::Vector3d d_W = ping.X_WS_processing.linear() * axis_S_[beam];
       const Eigen::Vector3d p_W = profile_.PointAfterTime(ping.X_WS_processing.translation(), d_W, range / ca);
       const Eigen::Vector3d p_S = ping.X_WS_processing.inverse() * p_W;
       beta_report = std::atan2(p_S.y(), p_S.z());

@@ -149,6 +149,8 @@ class MbesModel {
   std::vector<Across> across_;   // beam-major, na_ per beam
   std::vector<Along> along_;     // nb_
   std::vector<double> psi_sr_;
+  std::vector<Eigen::Vector3d> axis_S_;    // beam axis d_S(β_i) per beam
+  std::vector<double> phase_window_rad_;  // phase-fit window per beam
   double sl_lin_ = 0.0;  // 10^(SL/10)
   mutable WorkerCache cache_;
 };
