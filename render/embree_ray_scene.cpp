@@ -4,7 +4,9 @@
 // geomID = object id, tracing the object's own vertex/index arrays (shared buffers, no copy). Embree traces
 // in single precision; every hit is then refined in double precision against the plane of the hit triangle
 // (through its first vertex, with Embree's geometric normal), so distances do not carry the float rounding
-// of the ray origin. Batches trace groups of 64 rays, then refine the group with its index loads prefetched.
+// of the ray origin (unless HitPrecision::kFloat). Batches are software-pipelined: the hits of one packet
+// (stream, single ray) are written between loading the next one and tracing it, so their stores and
+// arithmetic overlap the trace, and the hit triangles' index loads are prefetched one trace ahead.
 #include <embree3/rtcore.h>
 
 #include <algorithm>
@@ -25,7 +27,7 @@ namespace seatwin::render {
 namespace {
 
 constexpr unsigned kInvalidId = RTC_INVALID_GEOMETRY_ID;
-constexpr int kStreamSize = 64;  // rays per group: traced together, then refined together (index prefetch)
+constexpr std::size_t kStreamSize = 64;  // rays per rtcIntersect1M call of the kStream kernel
 
 // errors reported by the device callback; before `built` they become an InputError, after it an abort
 struct ErrorState {
@@ -126,6 +128,37 @@ inline void FillLane16(const Ray& r, int k, RTCRayHit16* p) {
   p->hit.instID[0][k] = kInvalidId;
 }
 
+// the fields of a 16-packet that Embree reads but never writes, and the instance ids it writes only with
+// instancing (none here): set once per reused packet
+void InitPacket16(RTCRayHit16* p) {
+  for (int k = 0; k < 16; ++k) {
+    p->ray.time[k] = 0.0f;
+    p->ray.mask[k] = 0xFFFFFFFFu;
+    p->ray.id[k] = 0;
+    p->ray.flags[k] = 0;
+    p->hit.instID[0][k] = kInvalidId;
+  }
+}
+
+// the per-ray fields of up to 16 rays into a packet set up by InitPacket16, and the valid mask
+inline void LoadLanes16(std::span<const Ray> rays, std::size_t begin, RTCRayHit16* p, int* valid) {
+  const std::size_t n = std::min<std::size_t>(16, rays.size() - begin);
+  for (std::size_t k = 0; k < 16; ++k) {
+    // inactive lanes repeat the first ray (finite data)
+    const Ray& r = rays[begin + (k < n ? k : 0)];
+    p->ray.org_x[k] = static_cast<float>(r.origin_W.x());
+    p->ray.org_y[k] = static_cast<float>(r.origin_W.y());
+    p->ray.org_z[k] = static_cast<float>(r.origin_W.z());
+    p->ray.tnear[k] = ToFloatT(r.t_min_m);
+    p->ray.dir_x[k] = static_cast<float>(r.dir_W.x());
+    p->ray.dir_y[k] = static_cast<float>(r.dir_W.y());
+    p->ray.dir_z[k] = static_cast<float>(r.dir_W.z());
+    p->ray.tfar[k] = ToFloatT(r.t_max_m);
+    p->hit.geomID[k] = kInvalidId;
+    valid[k] = k < n ? -1 : 0;
+  }
+}
+
 // loads a packet of up to 16 rays; returns the valid mask Embree expects (-1 valid, 0 invalid)
 inline void LoadPacket16(std::span<const Ray> rays, std::size_t begin, RTCRayHit16* p, int* valid) {
   const std::size_t n = std::min<std::size_t>(16, rays.size() - begin);
@@ -199,17 +232,9 @@ class EmbreeRayScene final : public RayScene {
   EmbreeRayScene(const EmbreeRayScene&) = delete;
   EmbreeRayScene& operator=(const EmbreeRayScene&) = delete;
 
-  Hit Intersect(const Ray& ray) const override {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    RTCRayHit rh;
-    FillRayHit(ray, &rh);
-    rtcIntersect1(rtc_, &context, &rh);
-    Hit hit;
-    const float ng[3] = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
-    MakeHit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, ng, &hit);
-    return hit;
-  }
+  Hit Intersect(const Ray& ray) const override { return IntersectOne<true>(ray); }
+
+  Hit IntersectFloat(const Ray& ray) const override { return IntersectOne<false>(ray); }
 
   bool Occluded(const Ray& ray) const override {
     RTCIntersectContext context;
@@ -223,52 +248,10 @@ class EmbreeRayScene final : public RayScene {
   void IntersectBatch(std::span<const Ray> rays, std::span<Hit> hits,
                       const BatchOptions& options) const override {
     SEATWIN_DEMAND(hits.size() == rays.size());
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    const BatchKernel kernel = ResolveKernel(options);
-    context.flags = options.coherent || kernel == BatchKernel::kPacket16 ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
-                                                                        : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    // groups of 256 rays: trace them all, then refine them all (so the index-buffer loads of the
-    // refinement can be prefetched together instead of missing the cache one after another)
-    GroupHits group;
-    for (std::size_t begin = 0; begin < rays.size(); begin += kStreamSize) {
-      const std::size_t n = std::min<std::size_t>(kStreamSize, rays.size() - begin);
-      const std::span<const Ray> g = rays.subspan(begin, n);
-      switch (kernel) {
-        case BatchKernel::kAuto:
-        case BatchKernel::kSingle:
-          for (std::size_t k = 0; k < n; ++k) {
-            RTCRayHit rh;
-            FillRayHit(g[k], &rh);
-            rtcIntersect1(rtc_, &context, &rh);
-            group.Set(k, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
-          }
-          break;
-        case BatchKernel::kStream: {
-          RTCRayHit stream[kStreamSize];
-          for (std::size_t k = 0; k < n; ++k) FillRayHit(g[k], &stream[k]);
-          rtcIntersect1M(rtc_, &context, stream, static_cast<unsigned>(n), sizeof(RTCRayHit));
-          for (std::size_t k = 0; k < n; ++k)
-            group.Set(k, stream[k].ray.tfar, stream[k].hit.geomID, stream[k].hit.primID, stream[k].hit.Ng_x,
-                      stream[k].hit.Ng_y, stream[k].hit.Ng_z);
-          break;
-        }
-        case BatchKernel::kPacket16: {
-          RTCRayHit16 packet;
-          alignas(64) int valid[16];
-          for (std::size_t p = 0; p < n; p += 16) {
-            LoadPacket16(g, p, &packet, valid);
-            rtcIntersect16(valid, rtc_, &context, &packet);
-            const std::size_t m = std::min<std::size_t>(16, n - p);
-            for (std::size_t k = 0; k < m; ++k)
-              group.Set(p + k, packet.ray.tfar[k], packet.hit.geomID[k], packet.hit.primID[k], packet.hit.Ng_x[k],
-                        packet.hit.Ng_y[k], packet.hit.Ng_z[k]);
-          }
-          break;
-        }
-      }
-      FinishGroup(g, group, hits.subspan(begin, n));
-    }
+    if (options.precision == HitPrecision::kExact)
+      TraceBatch<true>(rays, hits, options);
+    else
+      TraceBatch<false>(rays, hits, options);
   }
 
   ClosestPoint Closest(const Eigen::Vector3d& p_W, double max_distance_m) const override {
@@ -302,29 +285,97 @@ class EmbreeRayScene final : public RayScene {
   void Raw(std::span<const Ray> rays, RawKernel kernel, RawHits::Impl* out) const;
 
  private:
-  // embree's answers for one group of rays, before refinement
-  struct GroupHits {
-    float tfar[kStreamSize];
-    unsigned geom[kStreamSize];
-    unsigned prim[kStreamSize];
-    float ng[kStreamSize][3];
-    void Set(std::size_t k, float t, unsigned g, unsigned p, float nx, float ny, float nz) {
-      tfar[k] = t;
-      geom[k] = g;
-      prim[k] = p;
-      ng[k][0] = nx;
-      ng[k][1] = ny;
-      ng[k][2] = nz;
-    }
-  };
+  template <bool kExact>
+  Hit IntersectOne(const Ray& ray) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh;
+    FillRayHit(ray, &rh);
+    rtcIntersect1(rtc_, &context, &rh);
+    Hit hit;
+    MakeHit<kExact>(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, &hit);
+    return hit;
+  }
 
-  // prefetch every hit triangle's indices, then refine each hit
-  void FinishGroup(std::span<const Ray> rays, const GroupHits& group, std::span<Hit> hits) const {
+  // starts the load of the hit triangle's first-vertex index (needed one trace later)
+  void PrefetchIndex(unsigned geom_id, unsigned prim_id) const {
+    if (geom_id != kInvalidId) __builtin_prefetch(geoms_[geom_id].first_vertex + prim_id);
+  }
+
+  // the batch, pipelined: load the records of chunk c, write the hits of chunk c − 1 (traced last time,
+  // its index loads prefetched since), trace chunk c, prefetch its index loads; two record buffers
+  template <bool kExact>
+  void TraceBatch(std::span<const Ray> rays, std::span<Hit> hits, const BatchOptions& options) const {
     const std::size_t n = rays.size();
-    for (std::size_t k = 0; k < n; ++k)
-      if (group.geom[k] != kInvalidId) __builtin_prefetch(geoms_[group.geom[k]].first_vertex + group.prim[k]);
-    for (std::size_t k = 0; k < n; ++k)
-      MakeHit(rays[k], group.tfar[k], group.geom[k], group.prim[k], group.ng[k], &hits[k]);
+    if (n == 0) return;
+    const BatchKernel kernel = ResolveKernel(options);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = options.coherent || kernel == BatchKernel::kPacket16 ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
+                                                                        : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    switch (kernel) {
+      case BatchKernel::kAuto:
+      case BatchKernel::kSingle: {
+        RTCRayHit rh[2];
+        for (std::size_t i = 0; i < n; ++i) {
+          RTCRayHit& cur = rh[i & 1];
+          FillRayHit(rays[i], &cur);
+          if (i > 0) WriteRecord<kExact>(rays[i - 1], rh[(i - 1) & 1], &hits[i - 1]);
+          rtcIntersect1(rtc_, &context, &cur);
+          PrefetchIndex(cur.hit.geomID, cur.hit.primID);
+        }
+        WriteRecord<kExact>(rays[n - 1], rh[(n - 1) & 1], &hits[n - 1]);
+        break;
+      }
+      case BatchKernel::kStream: {
+        RTCRayHit stream[2][kStreamSize];
+        std::size_t prev_begin = 0, prev_count = 0;
+        for (std::size_t begin = 0, c = 0; begin < n; begin += kStreamSize, ++c) {
+          const std::size_t m = std::min(kStreamSize, n - begin);
+          RTCRayHit* cur = stream[c & 1];
+          for (std::size_t k = 0; k < m; ++k) FillRayHit(rays[begin + k], &cur[k]);
+          for (std::size_t k = 0; k < prev_count; ++k)
+            WriteRecord<kExact>(rays[prev_begin + k], stream[(c - 1) & 1][k], &hits[prev_begin + k]);
+          rtcIntersect1M(rtc_, &context, cur, static_cast<unsigned>(m), sizeof(RTCRayHit));
+          for (std::size_t k = 0; k < m; ++k) PrefetchIndex(cur[k].hit.geomID, cur[k].hit.primID);
+          prev_begin = begin;
+          prev_count = m;
+          if (begin + m == n)
+            for (std::size_t k = 0; k < m; ++k) WriteRecord<kExact>(rays[begin + k], cur[k], &hits[begin + k]);
+        }
+        break;
+      }
+      case BatchKernel::kPacket16: {
+        RTCRayHit16 packet[2];
+        alignas(64) int valid[2][16];
+        InitPacket16(&packet[0]);
+        InitPacket16(&packet[1]);
+        for (std::size_t begin = 0, c = 0; begin < n; begin += 16, ++c) {
+          RTCRayHit16& cur = packet[c & 1];
+          LoadLanes16(rays, begin, &cur, valid[c & 1]);
+          if (begin > 0) WritePacket<kExact>(rays, begin - 16, packet[(c - 1) & 1], hits);
+          rtcIntersect16(valid[c & 1], rtc_, &context, &cur);
+          const std::size_t m = std::min<std::size_t>(16, n - begin);
+          for (std::size_t k = 0; k < m; ++k) PrefetchIndex(cur.hit.geomID[k], cur.hit.primID[k]);
+          if (begin + m == n) WritePacket<kExact>(rays, begin, cur, hits);
+        }
+        break;
+      }
+    }
+  }
+
+  template <bool kExact>
+  void WriteRecord(const Ray& ray, const RTCRayHit& r, Hit* hit) const {
+    MakeHit<kExact>(ray, r.ray.tfar, r.hit.geomID, r.hit.primID, r.hit.Ng_x, r.hit.Ng_y, r.hit.Ng_z, hit);
+  }
+
+  // the hits of the (up to 16) rays of the packet starting at ray `begin`
+  template <bool kExact>
+  void WritePacket(std::span<const Ray> rays, std::size_t begin, const RTCRayHit16& p, std::span<Hit> hits) const {
+    const std::size_t m = std::min<std::size_t>(16, rays.size() - begin);
+    for (std::size_t k = 0; k < m; ++k)
+      MakeHit<kExact>(rays[begin + k], p.ray.tfar[k], p.hit.geomID[k], p.hit.primID[k], p.hit.Ng_x[k], p.hit.Ng_y[k],
+                      p.hit.Ng_z[k], &hits[begin + k]);
   }
 
   struct ClosestQuery {
@@ -358,27 +409,37 @@ class EmbreeRayScene final : public RayScene {
     return false;
   }
 
-  // the hit record of embree's (tfar, geomID, primID, Ng), refined in double: the distance to the plane
-  // through the triangle's first vertex a with normal Ng, t = ((a − o)·Ng) / (d·Ng); the unit normal is Ng
-  // normalised and turned towards the ray origin
-  void MakeHit(const Ray& ray, float tfar, unsigned geom_id, unsigned prim_id, const float* ng, Hit* hit) const {
+  // the hit record of embree's (tfar, geomID, primID, Ng). kExact: t refined in double against the plane
+  // through the triangle's first vertex a with normal Ng, t = ((a − o)·Ng) / (d·Ng), unless grazing
+  // (|d·n̂| ≤ 1e-9, which also covers a degenerate Ng = 0). The unit normal is Ng normalised and turned
+  // towards the ray origin (−d for a degenerate triangle).
+  template <bool kExact>
+  void MakeHit(const Ray& ray, float tfar, unsigned geom_id, unsigned prim_id, float ng_x, float ng_y, float ng_z,
+               Hit* hit) const {
     if (geom_id == kInvalidId) {
       hit->valid = false;
       return;
     }
     const GeomView& g = geoms_[geom_id];
-    const Eigen::Vector3d a = g.vertices[g.first_vertex[prim_id]].cast<double>();
-    const Eigen::Vector3d n(ng[0], ng[1], ng[2]);
-    const double nn = n.squaredNorm();
-    const double dn = ray.dir_W.dot(n);
+    const Eigen::Vector3d& o = ray.origin_W;
+    const Eigen::Vector3d& d = ray.dir_W;
+    const double nx = ng_x, ny = ng_y, nz = ng_z;
+    const double nn = nx * nx + ny * ny + nz * nz;
+    const double dn = d.x() * nx + d.y() * ny + d.z() * nz;
     double t = tfar;
-    // grazing (|d·n̂| ≤ 1e-9) or degenerate: keep embree's float distance
-    if (nn > 0.0 && dn * dn > 1e-18 * nn) t = (a - ray.origin_W).dot(n) / dn;
-    const double scale = nn > 0.0 ? (dn > 0.0 ? -1.0 : 1.0) / std::sqrt(nn) : 0.0;
+    if constexpr (kExact) {
+      const Eigen::Vector3f& a = g.vertices[g.first_vertex[prim_id]];
+      if (dn * dn > 1e-18 * nn) t = ((a.x() - o.x()) * nx + (a.y() - o.y()) * ny + (a.z() - o.z()) * nz) / dn;
+    }
     hit->valid = true;
     hit->distance_m = t;
-    hit->point_W = ray.origin_W + t * ray.dir_W;
-    hit->normal_W = nn > 0.0 ? Eigen::Vector3d(scale * n) : Eigen::Vector3d(-ray.dir_W);
+    hit->point_W = o + t * d;
+    if (nn > 0.0) {
+      const double scale = (dn > 0.0 ? -1.0 : 1.0) / std::sqrt(nn);
+      hit->normal_W = Eigen::Vector3d(scale * nx, scale * ny, scale * nz);
+    } else {
+      hit->normal_W = -d;
+    }
     hit->object_id = static_cast<int>(geom_id);
     hit->material_id = g.material_id;
     hit->primitive_id = static_cast<int>(prim_id);

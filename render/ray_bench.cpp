@@ -71,7 +71,12 @@ Timing TimeSplit(std::size_t n, int threads, const std::function<void(std::size_
   return t;
 }
 
-Timing Min(const Timing& a, const Timing& b) { return {std::min(a.wall_s, b.wall_s), std::min(a.cpu_s, b.cpu_s)}; }
+// the median (the mean of the middle two for an even count); @pre !v.empty()
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
 
 }  // namespace
 
@@ -121,10 +126,11 @@ std::vector<Ray> MakeRandomRays(const scenes::Scene& scene, std::size_t n, std::
 RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool coherent, int threads, int repeats) {
   SEATWIN_DEMAND(repeats >= 1 && threads >= 1);
   const std::size_t n = rays.size();
-  const BatchOptions options{coherent, BatchKernel::kAuto};
-  const RawKernel raw_kernel = RawKernelOf(options);
+  const BatchOptions exact{coherent, BatchKernel::kAuto, HitPrecision::kExact};
+  const BatchOptions fast{coherent, BatchKernel::kAuto, HitPrecision::kFloat};
+  const RawKernel raw_kernel = RawKernelOf(exact);
   // one ping-sized output per thread share, reused from call to call (as a sensor reuses its ping
-  // buffer): Hit records for the API, Embree records for raw
+  // buffer): Hit records for the API, Embree records for raw; each its own allocation (no false sharing)
   std::vector<std::vector<Hit>> hits(static_cast<std::size_t>(threads), std::vector<Hit>(kChunk));
   std::vector<std::unique_ptr<RawHits>> raw(static_cast<std::size_t>(threads));
   for (auto& r : raw) r = std::make_unique<RawHits>();
@@ -132,24 +138,35 @@ RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool
     return std::min(static_cast<std::size_t>(threads) - 1,
                     static_cast<std::size_t>(static_cast<double>(b) * threads / static_cast<double>(n) + 0.5));
   };
-  auto api_batch = [&](std::size_t b, std::size_t e) {
-    std::vector<Hit>& out = hits[share_of(b)];
-    for (std::size_t s = b; s < e; s += kChunk) {
-      const std::size_t m = std::min(kChunk, e - s);
-      scene.IntersectBatch(rays.subspan(s, m), std::span<Hit>(out).first(m), options);
-    }
+  auto api_batch_with = [&](const BatchOptions& options) {
+    return [&, options](std::size_t b, std::size_t e) {
+      std::vector<Hit>& out = hits[share_of(b)];
+      for (std::size_t s = b; s < e; s += kChunk) {
+        const std::size_t m = std::min(kChunk, e - s);
+        scene.IntersectBatch(rays.subspan(s, m), std::span<Hit>(out).first(m), options);
+      }
+    };
   };
+  const auto api_batch = api_batch_with(fast);
+  const auto api_batch_exact = api_batch_with(exact);
   auto raw_batch = [&](std::size_t b, std::size_t e) {
     RawHits* out = raw[share_of(b)].get();
     for (std::size_t s = b; s < e; s += kChunk) RawIntersect(scene, rays.subspan(s, std::min(kChunk, e - s)), raw_kernel, out);
   };
-  auto api_single = [&](std::size_t b, std::size_t e) {
-    std::vector<Hit>& out = hits[share_of(b)];
-    for (std::size_t s = b; s < e; s += kChunk) {
-      const std::size_t m = std::min(kChunk, e - s);
-      for (std::size_t i = 0; i < m; ++i) out[i] = scene.Intersect(rays[s + i]);
-    }
+  auto api_single_with = [&](bool exact_hits) {
+    return [&, exact_hits](std::size_t b, std::size_t e) {
+      std::vector<Hit>& out = hits[share_of(b)];
+      for (std::size_t s = b; s < e; s += kChunk) {
+        const std::size_t m = std::min(kChunk, e - s);
+        if (exact_hits)
+          for (std::size_t i = 0; i < m; ++i) out[i] = scene.Intersect(rays[s + i]);
+        else
+          for (std::size_t i = 0; i < m; ++i) out[i] = scene.IntersectFloat(rays[s + i]);
+      }
+    };
   };
+  const auto api_single = api_single_with(false);
+  const auto api_single_exact = api_single_with(true);
   auto raw_single = [&](std::size_t b, std::size_t e) {
     RawHits* out = raw[share_of(b)].get();
     for (std::size_t s = b; s < e; s += kChunk)
@@ -159,19 +176,32 @@ RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool
   std::size_t valid = 0;
   for (std::size_t s = 0; s < n; s += kChunk) {
     const std::size_t m = std::min(kChunk, n - s);
-    scene.IntersectBatch(rays.subspan(s, m), std::span<Hit>(hits[0]).first(m), options);
+    scene.IntersectBatch(rays.subspan(s, m), std::span<Hit>(hits[0]).first(m), exact);
     for (std::size_t i = 0; i < m; ++i) valid += hits[0][i].valid ? 1 : 0;
   }
   TimeSplit(n, threads, raw_batch);
   TimeSplit(n, threads, raw_single);
-  // interleaved repeats, best of each (the machine is shared)
-  const double inf = std::numeric_limits<double>::infinity();
-  Timing t_ab{inf, inf}, t_rb{inf, inf}, t_as{inf, inf}, t_rs{inf, inf};
+  // interleaved repetitions: each times raw and the API paths back to back (the machine is shared)
+  std::vector<double> ab, abx, rb, as, asx, rs, ab_wall, rb_wall, r_b, r_bx, r_s, r_sx;
   for (int k = 0; k < repeats; ++k) {
-    t_rb = Min(t_rb, TimeSplit(n, threads, raw_batch));
-    t_ab = Min(t_ab, TimeSplit(n, threads, api_batch));
-    t_rs = Min(t_rs, TimeSplit(n, threads, raw_single));
-    t_as = Min(t_as, TimeSplit(n, threads, api_single));
+    const Timing t_rb = TimeSplit(n, threads, raw_batch);
+    const Timing t_ab = TimeSplit(n, threads, api_batch);
+    const Timing t_abx = TimeSplit(n, threads, api_batch_exact);
+    const Timing t_rs = TimeSplit(n, threads, raw_single);
+    const Timing t_as = TimeSplit(n, threads, api_single);
+    const Timing t_asx = TimeSplit(n, threads, api_single_exact);
+    rb.push_back(t_rb.cpu_s);
+    ab.push_back(t_ab.cpu_s);
+    abx.push_back(t_abx.cpu_s);
+    rs.push_back(t_rs.cpu_s);
+    as.push_back(t_as.cpu_s);
+    asx.push_back(t_asx.cpu_s);
+    rb_wall.push_back(t_rb.wall_s);
+    ab_wall.push_back(t_ab.wall_s);
+    r_b.push_back(t_ab.cpu_s / t_rb.cpu_s);
+    r_bx.push_back(t_abx.cpu_s / t_rb.cpu_s);
+    r_s.push_back(t_as.cpu_s / t_rs.cpu_s);
+    r_sx.push_back(t_asx.cpu_s / t_rs.cpu_s);
   }
   RayThroughput out;
   out.rays = n;
@@ -179,14 +209,18 @@ RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool
   out.hit_fraction = n > 0 ? static_cast<double>(valid) / static_cast<double>(n) : 0.0;
   const double mr = static_cast<double>(n) * 1e-6;
   // throughput with `threads` cores to ourselves: rays per (CPU seconds / threads)
-  out.api_batch_mrays_s = mr * threads / t_ab.cpu_s;
-  out.raw_batch_mrays_s = mr * threads / t_rb.cpu_s;
-  out.api_single_mrays_s = mr * threads / t_as.cpu_s;
-  out.raw_single_mrays_s = mr * threads / t_rs.cpu_s;
-  out.api_batch_wall_mrays_s = mr / t_ab.wall_s;
-  out.raw_batch_wall_mrays_s = mr / t_rb.wall_s;
-  out.batch_ratio = t_ab.cpu_s / t_rb.cpu_s;
-  out.single_ratio = t_as.cpu_s / t_rs.cpu_s;
+  out.api_batch_mrays_s = mr * threads / Median(ab);
+  out.api_batch_exact_mrays_s = mr * threads / Median(abx);
+  out.raw_batch_mrays_s = mr * threads / Median(rb);
+  out.api_single_mrays_s = mr * threads / Median(as);
+  out.api_single_exact_mrays_s = mr * threads / Median(asx);
+  out.raw_single_mrays_s = mr * threads / Median(rs);
+  out.api_batch_wall_mrays_s = mr / Median(ab_wall);
+  out.raw_batch_wall_mrays_s = mr / Median(rb_wall);
+  out.batch_ratio = Median(r_b);
+  out.batch_exact_ratio = Median(r_bx);
+  out.single_ratio = Median(r_s);
+  out.single_exact_ratio = Median(r_sx);
   return out;
 }
 
@@ -203,10 +237,10 @@ double MeasureKernel(const RayScene& scene, std::span<const Ray> rays, BatchKern
       scene.IntersectBatch(rays.subspan(s, m), std::span<Hit>(out).first(m), options);
     }
   };
-  double best = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < repeats; ++k)
-    best = std::min(best, TimeSplit(n, threads, work).cpu_s / static_cast<double>(shares));
-  return static_cast<double>(n) * 1e-6 / best;
+  std::vector<double> cpu;
+  for (int k = 0; k < std::max(repeats, 1); ++k)
+    cpu.push_back(TimeSplit(n, threads, work).cpu_s / static_cast<double>(shares));
+  return static_cast<double>(n) * 1e-6 / Median(cpu);
 }
 
 }  // namespace seatwin::render

@@ -25,25 +25,38 @@ std::vector<Ray> MakeRandomRays(const scenes::Scene& scene, std::size_t n, std::
 
 /// The throughput of one (rays, threads) case. Throughputs are rays / (thread CPU seconds / threads):
 /// the rate with `threads` cores to ourselves, robust to other processes sharing the machine (the wall-clock
-/// rates are given too). Ratios are of summed thread CPU times, API over raw.
+/// rates are given too). Every figure is the median over the repetitions; ratios are medians of the
+/// per-repetition ratios of summed thread CPU times, API over raw (each repetition times raw and API back
+/// to back on the same rays).
+///
+/// Like for like: raw Embree returns its float t and unnormalised Ng; the API's `HitPrecision::kFloat`
+/// does the same work plus the Hit record (point, unit normal, material). `batch_ratio` / `single_ratio`
+/// compare those. The default `kExact` path also refines every distance in double (ray_scene.h); its
+/// cost is `batch_exact_ratio` / `single_exact_ratio`.
 struct RayThroughput {
   std::size_t rays = 0;
   int threads = 1;
   double hit_fraction = 0.0;
-  double api_batch_mrays_s = 0.0;   ///< IntersectBatch (kAuto kernel for `coherent`)
-  double raw_batch_mrays_s = 0.0;   ///< the raw Embree call IntersectBatch makes, same rays
-  double api_single_mrays_s = 0.0;  ///< Intersect per ray
-  double raw_single_mrays_s = 0.0;  ///< rtcIntersect1 per ray
-  double api_batch_wall_mrays_s = 0.0;  ///< IntersectBatch, wall clock
-  double raw_batch_wall_mrays_s = 0.0;  ///< raw batch, wall clock
-  double batch_ratio = 0.0;         ///< API time / raw time, batches
-  double single_ratio = 0.0;        ///< API time / raw time, single rays
+  double api_batch_mrays_s = 0.0;        ///< IntersectBatch (kAuto kernel for `coherent`), HitPrecision::kFloat
+  double api_batch_exact_mrays_s = 0.0;  ///< IntersectBatch, HitPrecision::kExact (the default)
+  double raw_batch_mrays_s = 0.0;        ///< the raw Embree call IntersectBatch makes, same rays
+  double api_single_mrays_s = 0.0;       ///< IntersectFloat per ray
+  double api_single_exact_mrays_s = 0.0;  ///< Intersect per ray (kExact)
+  double raw_single_mrays_s = 0.0;       ///< rtcIntersect1 per ray
+  double api_batch_wall_mrays_s = 0.0;   ///< IntersectBatch kFloat, wall clock
+  double raw_batch_wall_mrays_s = 0.0;   ///< raw batch, wall clock
+  double batch_ratio = 0.0;         ///< API kFloat time / raw time, batches
+  double single_ratio = 0.0;        ///< API kFloat time / raw time, single rays
+  double batch_exact_ratio = 0.0;   ///< API kExact time / raw time, batches
+  double single_exact_ratio = 0.0;  ///< API kExact time / raw time, single rays
 };
 
-/// Times API and raw tracing of `rays`, interleaved, best of `repeats` (≥ 1) each.
+/// Times API (kFloat and kExact) and raw tracing of `rays`, interleaved, `repeats` (≥ 1) repetitions,
+/// medians reported.
 RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool coherent, int threads, int repeats);
 
-/// Mrays/s (per CPU-second per thread) of IntersectBatch with one explicit kernel, best of `repeats`.
+/// Mrays/s (per CPU-second per thread) of IntersectBatch (kExact) with one explicit kernel, median of
+/// `repeats`.
 double MeasureKernel(const RayScene& scene, std::span<const Ray> rays, BatchKernel kernel, bool coherent,
                      int threads, int repeats);
 

@@ -33,14 +33,15 @@ struct Ray {
 };
 
 /// The closest hit of a ray; `valid == false` means no return (the other fields are then unspecified).
+/// 72 bytes, the flag last (no padding hole): batches write one per ray.
 struct Hit {
-  bool valid = false;
   double distance_m = 0.0;                            ///< t along the ray
   Eigen::Vector3d point_W = Eigen::Vector3d::Zero();   ///< origin + t·dir
   Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();  ///< unit geometric normal, facing the ray origin
   int object_id = -1;
   int material_id = -1;
   int primitive_id = -1;  ///< triangle index within the object
+  bool valid = false;
 };
 
 /// The closest point of the scene surface to a query point.
@@ -61,10 +62,18 @@ enum class BatchKernel {
   kPacket16  ///< SIMD packets of 16 consecutive rays (rtcIntersect16)
 };
 
+/// How a hit's distance is computed.
+enum class HitPrecision {
+  kExact,  ///< refined in double against the hit triangle's plane (see Precision above): the default
+  kFloat   ///< Embree's single-precision t as is, |error| ≲ 1e-7·(|o|∞ + t) (~0.1 mm at 1 km from W's
+           ///< origin): for pictures and coarse visibility; point = o + t·d, normal and ids as for kExact
+};
+
 /// Options of a batch query.
 struct BatchOptions {
   bool coherent = true;  ///< rays share an origin / direction trend (sonar fans, camera rows)
   BatchKernel kernel = BatchKernel::kAuto;
+  HitPrecision precision = HitPrecision::kExact;
 };
 
 /// An immutable, committed acceleration structure over a scene.
@@ -87,9 +96,15 @@ class RayScene {
   /// True when anything lies on the ray within [t_min_m, t_max_m].
   virtual bool Occluded(const Ray& ray) const = 0;
 
-  /// Closest hits of many rays (same results as `Intersect` one by one, faster for coherent sets). Rays
-  /// are traced in groups of 64, then refined together (the triangle-index loads of a group prefetched at
-  /// once). For a sonar ping, pass the whole ping (e.g. 512 beams × 114 rays) in one call.
+  /// As `Intersect` with HitPrecision::kFloat: no double refinement of the distance. The default
+  /// implementation (analytic test scenes) is `Intersect`.
+  virtual Hit IntersectFloat(const Ray& ray) const { return Intersect(ray); }
+
+  /// Closest hits of many rays (same results as `Intersect` one by one, or as `IntersectFloat` with
+  /// HitPrecision::kFloat; faster for coherent sets). The tracing is pipelined: the hits of one packet
+  /// (16 rays), stream (64) or single ray are written while the next one's Embree records are loaded,
+  /// with its triangle-index loads prefetched one trace ahead, into the caller's `hits` (no allocation).
+  /// For a sonar ping, pass the whole ping (e.g. 512 beams × 114 rays) in one call.
   /// @pre hits.size() == rays.size()
   virtual void IntersectBatch(std::span<const Ray> rays, std::span<Hit> hits,
                               const BatchOptions& options = {}) const = 0;

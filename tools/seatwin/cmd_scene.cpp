@@ -60,23 +60,27 @@ nlohmann::json ToJson(const render::RayThroughput& t) {
           {"threads", t.threads},
           {"hit_fraction", t.hit_fraction},
           {"api_batch_mrays_s", t.api_batch_mrays_s},
+          {"api_batch_exact_mrays_s", t.api_batch_exact_mrays_s},
           {"raw_batch_mrays_s", t.raw_batch_mrays_s},
           {"api_single_mrays_s", t.api_single_mrays_s},
+          {"api_single_exact_mrays_s", t.api_single_exact_mrays_s},
           {"raw_single_mrays_s", t.raw_single_mrays_s},
           {"api_batch_wall_mrays_s", t.api_batch_wall_mrays_s},
           {"raw_batch_wall_mrays_s", t.raw_batch_wall_mrays_s},
           {"batch_ratio", t.batch_ratio},
-          {"single_ratio", t.single_ratio}};
+          {"single_ratio", t.single_ratio},
+          {"batch_exact_ratio", t.batch_exact_ratio},
+          {"single_exact_ratio", t.single_exact_ratio}};
 }
 
 // the ray benchmark over the 1 km² seabed and the harbour
 nlohmann::json BenchRays(bool quick, bool verbose, const std::string& only_world, const std::string& only_workload) {
   nlohmann::json out;
   out["benchmark"] = "rays";
-  double worst = 0.0;
-  std::string worst_case;
+  double worst = 0.0, worst_exact = 0.0;
+  std::string worst_case, worst_exact_case;
   nlohmann::json worlds = nlohmann::json::array();
-  const int repeats = quick ? 1 : 3;
+  const int repeats = quick ? 1 : 5;
   for (const std::string& name : {std::string("seabed_1km2"), std::string("harbour")}) {
     if (!only_world.empty() && name != only_world) continue;
     scenes::WorldConfig config = scenes::BuiltinWorld(name);
@@ -106,17 +110,26 @@ nlohmann::json BenchRays(bool quick, bool verbose, const std::string& only_world
         nlohmann::json c = ToJson(t);
         c["workload"] = kind;
         cases.push_back(c);
+        const std::string where = name + "/" + kind + "/";
+        const std::string th = "/" + std::to_string(threads) + "t";
         for (const auto& [ratio, label] : {std::pair{t.batch_ratio, "batch"}, std::pair{t.single_ratio, "single"}})
           if (ratio > worst) {
             worst = ratio;
-            worst_case = name + "/" + kind + "/" + label + "/" + std::to_string(threads) + "t";
+            worst_case = where + label + th;
+          }
+        for (const auto& [ratio, label] :
+             {std::pair{t.batch_exact_ratio, "batch"}, std::pair{t.single_exact_ratio, "single"}})
+          if (ratio > worst_exact) {
+            worst_exact = ratio;
+            worst_exact_case = where + label + th;
           }
         if (verbose)
           std::fprintf(stderr,
-                       "  %-13s %dt: batch API %.2f raw %.2f Mrays/s (x%.3f); single API %.2f raw %.2f Mrays/s (x%.3f); "
-                       "hits %.0f%%\n",
-                       kind, threads, t.api_batch_mrays_s, t.raw_batch_mrays_s, t.batch_ratio, t.api_single_mrays_s,
-                       t.raw_single_mrays_s, t.single_ratio, 100 * t.hit_fraction);
+                       "  %-13s %dt: batch raw %.2f API %.2f (x%.3f) exact %.2f (x%.3f) | single raw %.2f API %.2f "
+                       "(x%.3f) exact %.2f (x%.3f) Mrays/s; hits %.0f%%\n",
+                       kind, threads, t.raw_batch_mrays_s, t.api_batch_mrays_s, t.batch_ratio,
+                       t.api_batch_exact_mrays_s, t.batch_exact_ratio, t.raw_single_mrays_s, t.api_single_mrays_s,
+                       t.single_ratio, t.api_single_exact_mrays_s, t.single_exact_ratio, 100 * t.hit_fraction);
       }
     }
     // the batch kernels compared on the coherent fans, one thread (the kAuto choice)
@@ -137,8 +150,19 @@ nlohmann::json BenchRays(bool quick, bool verbose, const std::string& only_world
     worlds.push_back(w);
   }
   out["worlds"] = worlds;
+  out["repetitions"] = repeats;
+  out["statistic"] = "median over the repetitions of thread-CPU-time rates and of per-repetition API/raw ratios";
   out["api_over_raw_ratio"] = worst;
   out["api_over_raw_worst_case"] = worst_case;
+  out["api_over_raw_compares"] =
+      "like for like: IntersectBatch / IntersectFloat with HitPrecision::kFloat (Embree's float t, no double "
+      "refinement) against the same raw Embree call on the same rays; the API side also writes the full Hit "
+      "(point, unit normal, material)";
+  out["exact_api_over_raw_ratio"] = worst_exact;
+  out["exact_api_over_raw_worst_case"] = worst_exact_case;
+  out["exact_api_over_raw_compares"] =
+      "the default HitPrecision::kExact (every distance refined in double against the hit triangle's plane) "
+      "against the same raw Embree call on the same rays";
   out["goal_api_over_raw_ratio"] = 1.1;
   return out;
 }
@@ -228,8 +252,11 @@ void RegisterSceneCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx) 
     if (*json)
       std::printf("%s\n", r.dump().c_str());
     else
-      std::printf("api_over_raw_ratio %.3f (worst: %s; goal <= 1.1)\n", r["api_over_raw_ratio"].get<double>(),
-                  r["api_over_raw_worst_case"].get<std::string>().c_str());
+      std::printf("api_over_raw_ratio %.3f (kFloat, like for like; worst: %s; goal <= 1.1)\n"
+                  "exact_api_over_raw_ratio %.3f (kExact, the default; worst: %s)\n",
+                  r["api_over_raw_ratio"].get<double>(), r["api_over_raw_worst_case"].get<std::string>().c_str(),
+                  r["exact_api_over_raw_ratio"].get<double>(),
+                  r["exact_api_over_raw_worst_case"].get<std::string>().c_str());
     if (r["api_over_raw_ratio"].get<double>() > 1.1) ctx.exit_code = 1;
   });
 }
