@@ -1,5 +1,5 @@
 # Short CI variant of rock_orbits (thesis Ch.7, Porto Pim-like): orbits around a 40 × 20 m rock mound with
-# a step on one side, the multibeam on a pan-and-tilt unit looking at it; one submap per sweep. 3D.
+# a step on one side; the multibeam down-looking, as in the thesis (its pan-and-tilt unit was broken there).
 schema_version: 1
 random_seed: 13
 name: rock_orbits_short
@@ -47,7 +47,6 @@ sensors:
     subrays_across: 3
     subrays_along: 3
     max_range_m: 40.0
-    pan_tilt: {enabled: true, tilt_min_deg: 0.0, tilt_max_deg: 45.0, tilt_speed_deg_s: 3.0}
 expect:
   - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 1.0}
   - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.98}
