@@ -9,4 +9,5 @@ seatwin_add_test(sensors_mbes_test
     soundings_test.cpp
     echo_detection_test.cpp
     parallel_for_test.cpp
+    echo_detection_diff_test.cpp
   LIBS seatwin::sensors)
