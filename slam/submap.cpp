@@ -1,5 +1,6 @@
 #include "slam/submap.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <map>
@@ -173,6 +174,45 @@ Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim:
   }
   s.B = ComputeBoundary(p_W);
   return s;
+}
+
+Matrix6d SubmapNavigationCovariance(const Submap& s) {
+  Matrix6d out = Matrix6d::Zero();
+  if (s.points.empty() || s.Q.empty()) return out;
+  const std::size_t n_pings = s.Q.size();
+  Vector3d c = Vector3d::Zero();
+  for (const auto& p : s.points.points) c += p;
+  const double N = static_cast<double>(s.points.size());
+  c /= N;
+  // linearised kabsch over the points, the points of one ping sharing its shift: G_k = Σ_{i∈k} J_i
+  Matrix6d A = Matrix6d::Zero();
+  std::vector<Eigen::Matrix<double, 3, 6>> G(n_pings, Eigen::Matrix<double, 3, 6>::Zero());
+  std::vector<double> nk(n_pings, 0.0);
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    Eigen::Matrix<double, 3, 6> J;
+    J << Matrix3d::Identity(), -Skew(s.points.points[i] - c);
+    A += J.transpose() * J;
+    G[s.point_ping[i]] += J;
+    nk[s.point_ping[i]] += 1.0;
+  }
+  const Matrix3d R_mp = sim::RotationFromRpy(s.X_WI.mean(3), s.X_WI.mean(4), s.X_WI.mean(5));
+  Matrix6d B = Matrix6d::Zero();
+  double sum_n2 = 0.0;
+  for (std::size_t k = 0; k < n_pings; ++k) {
+    if (nk[k] == 0.0) continue;
+    const Matrix3d P = R_mp.transpose() * s.Q[k].cov.topLeftCorner<3, 3>() * R_mp;
+    B += G[k].transpose() * P * G[k];
+    sum_n2 += nk[k] * nk[k];
+  }
+  const Eigen::LDLT<Matrix6d> ldlt(A);
+  const Matrix6d Ainv = ldlt.solve(Matrix6d::Identity());
+  // the pings' shifts as fully correlated in magnitude: N² / Σ n_k² × the independent-shift covariance
+  const Matrix6d C_xi = (N * N / sum_n2) * Ainv * B * Ainv;
+  // twist about c to the pose of the apparent frame: δt_I = δt' − δθ × c = δt' + [c]× δθ
+  Matrix6d T = Matrix6d::Identity();
+  T.block<3, 3>(0, 3) = Skew(c);
+  out = T * C_xi * T.transpose();
+  return 0.5 * (out + out.transpose());
 }
 
 SubmapBuilder::SubmapBuilder(const SubmapConfig& config) : config_(config) {

@@ -95,6 +95,26 @@ struct Submap {
 Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
                   const SubmapConfig& config, std::uint64_t id, SubmapClose closed_by = SubmapClose::kFlush);
 
+/// Covariance of the rigid offset of a submap's cloud against its frame I caused by the dead-reckoning
+/// errors of its pings (the navigation errors that all points of one ping share and that the per-point
+/// covariances cannot express; what makes pICP's covariance optimistic on real submaps, slam/picp.h).
+///
+/// Each ping k moves its points by δp_k with covariance P_k = R_mpᵀ [P_qk]_pos R_mp (the position block of
+/// q_k, Eq (14), in I). The rigid motion ξ = [δt', δθ] about the cloud's centroid c that best explains the
+/// shifted points (linearised Kabsch, J_i = [I, −[p_i − c]×]) is ξ = A⁻¹ Σ_k G_kᵀ δp_k with A = Σ_i J_iᵀ J_i
+/// and G_k = Σ_{i ∈ ping k} J_i. Along-track the δp_k are strongly correlated (a random walk from the
+/// centre), so instead of averaging them as independent this takes
+///   Cov(ξ) = (N² / Σ_k n_k²) · A⁻¹ (Σ_k G_kᵀ P_k G_k) A⁻¹   (n_k points in ping k, N in all),
+/// whose translation block is exactly P for equal P_k (as for fully correlated equal shifts) and whose
+/// rotation block is that of independent shifts scaled the same way (for isotropic P_k = σ²I: yaw variance
+/// σ²·(N²/Σn_k²)·Σ_k n_k² r_k² / (Σ_i r_i²)², r the horizontal distances from c). A heuristic bound, not an
+/// exact model: on the reference scenarios it brings pICP's NEES from 10²–10⁴ to 5–21
+/// (`seatwin bench picp-real`). Returned as the covariance of the pose of the cloud's apparent frame in I
+/// (6×6, [x y z φ θ ψ], small angles): δt_I = δt' − δθ × c. Attitude errors of the pings are not included
+/// (absolute AHRS errors, bounded, not accumulated). Units m², rad². Zero for a submap without points.
+/// Use: P_q̂ + SubmapNavigationCovariance(ref) + J P_new Jᵀ (J = ∂(q ⊕ x)/∂x at x = 0).
+sim::Matrix6d SubmapNavigationCovariance(const Submap& s);
+
 /// The polar-to-Cartesian g(δ) = r·[0, sin β, cos β] in S and its Jacobian J_g = ∂g/∂(r, β) (Eq (15)–(16)).
 Eigen::Vector3d PolarToCartesian(double range_m, double beam_angle_rad, Eigen::Matrix<double, 3, 2>* J_g);
 

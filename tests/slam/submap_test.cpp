@@ -176,5 +176,64 @@ TEST(Boundary, OverlapOfShiftedSquares) {
   EXPECT_EQ(BoundaryOverlapFraction(A, far), 0.0);
 }
 
+// a hand-made submap: pings along x at y = ±w, their points centred on the origin of I
+Submap PingRows(const Eigen::Matrix3d& P_pos, double grow_per_ping, double tilt = 0.1) {
+  Submap s;
+  s.X_WI.mean = sim::MakePose(0, 0, 0, 0, 0, 0.3);
+  const int pings = 11;
+  for (int k = 0; k < pings; ++k) {
+    sim::Gaussian6 q{sim::Vector6d::Zero(), sim::Matrix6d::Zero()};
+    q.cov.topLeftCorner<3, 3>() = P_pos * (1.0 + grow_per_ping * std::abs(k - pings / 2));
+    s.Q.push_back(q);
+    for (double y : {-10.0, -3.0, 4.0, 9.0}) {
+      s.points.Add(Eigen::Vector3d(k - pings / 2, y + 0.5, 10.0 + tilt * y), Eigen::Matrix3d::Identity() * 1e-4);
+      s.point_ping.push_back(static_cast<std::uint32_t>(k));
+    }
+  }
+  return s;
+}
+
+TEST(Submap, NavigationCovarianceOfEqualShiftsIsTheirCovariance) {
+  // equal shift covariances P: the translation block is P (rotated into I)
+  Eigen::Matrix3d P;
+  P << 0.04, 0.01, 0.0, 0.01, 0.09, 0.0, 0.0, 0.0, 0.0025;
+  Submap s = PingRows(P, 0.0);
+  // centre the cloud on I's origin so that the translation block is δt' itself
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : s.points.points) c += p;
+  c /= static_cast<double>(s.points.size());
+  for (auto& p : s.points.points) p -= c;
+  const sim::Matrix6d C = SubmapNavigationCovariance(s);
+  const Eigen::Matrix3d R = sim::RotationFromRpy(0, 0, 0.3);
+  const Eigen::Matrix3d expected = R.transpose() * P * R;
+  EXPECT_LT((C.topLeftCorner(3, 3) - expected).norm(), 1e-9) << C;
+  // isotropic σ² on a level cloud (yaw decoupled from roll and pitch): the closed form in the header
+  const double sig2 = 0.01;
+  const Submap iso = PingRows(Eigen::Matrix3d::Identity() * sig2, 0.0, 0.0);
+  double sum_r2 = 0.0, sum_nk2_rk2 = 0.0, N = 0.0, sum_n2 = 0.0;
+  Eigen::Vector3d ci = Eigen::Vector3d::Zero();
+  for (const auto& p : iso.points.points) ci += p;
+  ci /= static_cast<double>(iso.points.size());
+  std::vector<Eigen::Vector3d> ping_sum(iso.Q.size(), Eigen::Vector3d::Zero());
+  std::vector<double> nk(iso.Q.size(), 0.0);
+  for (std::size_t i = 0; i < iso.points.size(); ++i) {
+    const Eigen::Vector3d d = iso.points.points[i] - ci;
+    sum_r2 += d.head<2>().squaredNorm();
+    ping_sum[iso.point_ping[i]] += d;
+    nk[iso.point_ping[i]] += 1.0;
+    N += 1.0;
+  }
+  for (std::size_t k = 0; k < nk.size(); ++k)
+    sum_nk2_rk2 += ping_sum[k].head<2>().squaredNorm(), sum_n2 += nk[k] * nk[k];
+  const double yaw_var = sig2 * (N * N / sum_n2) * sum_nk2_rk2 / (sum_r2 * sum_r2);
+  EXPECT_NEAR(SubmapNavigationCovariance(iso)(5, 5), yaw_var, 1e-6 * yaw_var);
+  // shifts growing away from the centre (a random walk) give a larger covariance
+  const sim::Matrix6d G = SubmapNavigationCovariance(PingRows(P, 0.5));
+  EXPECT_GT(G(0, 0), C(0, 0));
+  EXPECT_GT(G(5, 5), SubmapNavigationCovariance(PingRows(P, 0.0))(5, 5));
+  // nothing to offset without navigation errors
+  EXPECT_EQ(SubmapNavigationCovariance(PingRows(Eigen::Matrix3d::Zero(), 0.0)), sim::Matrix6d::Zero());
+}
+
 }  // namespace
 }  // namespace seatwin::slam

@@ -351,7 +351,7 @@ nlohmann::json BenchPicpReal(const std::filesystem::path& run_dir, const std::ve
   for (std::size_t r = 0; r < sm.rows.size(); ++r) X_WI_final.push_back(PoseColumns(sm, r, "", ""));
 
   nlohmann::json rows = nlohmann::json::array();
-  double sum_t0 = 0, sum_t1 = 0, sum_y0 = 0, sum_y1 = 0, sum_time = 0, sum_nees = 0;
+  double sum_t0 = 0, sum_t1 = 0, sum_y0 = 0, sum_y1 = 0, sum_time = 0, sum_nees = 0, sum_nees_floor = 0;
   int n = 0, better_t = 0, better_y = 0, converged = 0, nees_n = 0;
   for (std::size_t r = 0; r < reg.rows.size(); ++r) {
     const auto i = static_cast<std::size_t>(reg.Num(r, "ref_index"));
@@ -386,6 +386,13 @@ nlohmann::json BenchPicpReal(const std::filesystem::path& run_dir, const std::ve
     const PoseError e0 = ErrorAgainst(q0_run, q_true), e1 = ErrorAgainst(res.q, q_true);
     const sim::PoseVec e = sim::PoseDifference(res.q, q_true);
     const double nees = e.dot(res.covariance.ldlt().solve(e));
+    // with the navigation floor of both submaps (the new one's rotated into I_ref)
+    sim::Matrix6d Jn;
+    sim::Compound(res.q, sim::PoseVec::Zero(), nullptr, &Jn);
+    sim::Matrix6d Cf = slam::SubmapNavigationCovariance(submaps[i]) + Jn * slam::SubmapNavigationCovariance(submaps[nn]) * Jn.transpose();
+    for (std::size_t k = 1; k < merged; ++k) Cf += slam::SubmapNavigationCovariance(submaps[i + k]) / static_cast<double>(merged);
+    const sim::Matrix6d Cn = res.covariance + Cf;
+    const double nees_floor = e.dot(Cn.ldlt().solve(e));
     const bool ok = res.termination == slam::PicpTermination::kConverged ||
                     (res.termination == slam::PicpTermination::kDegenerate && res.iterations < config.slam.picp.max_iterations);
     ++n;
@@ -397,7 +404,7 @@ nlohmann::json BenchPicpReal(const std::filesystem::path& run_dir, const std::ve
     better_t += e1.t.norm() < e0.t.norm() ? 1 : 0;
     better_y += std::abs(e1.r.z()) < std::abs(e0.r.z()) ? 1 : 0;
     converged += ok ? 1 : 0;
-    if (std::isfinite(nees)) sum_nees += nees, ++nees_n;
+    if (std::isfinite(nees)) sum_nees += nees, sum_nees_floor += nees_floor, ++nees_n;
     const auto vec = [](const Eigen::Vector3d& v, double s) { return nlohmann::json{v.x() * s, v.y() * s, v.z() * s}; };
     rows.push_back({{"new", nn},
                     {"ref", i},
@@ -413,6 +420,7 @@ nlohmann::json BenchPicpReal(const std::filesystem::path& run_dir, const std::ve
                     {"p2p_iterations", res.point_to_point_iterations},
                     {"degenerate_directions", res.degenerate_directions},
                     {"nees", nees},
+                    {"nees_with_navigation_floor", nees_floor},
                     {"guess_sigma_m", res.guess_sigma_m},
                     {"time_s", secs}});
     std::string degen;
@@ -446,6 +454,7 @@ nlohmann::json BenchPicpReal(const std::filesystem::path& run_dir, const std::ve
                     {"yaw_improved", better_y},
                     {"settled", converged},
                     {"mean_nees", nees_n > 0 ? sum_nees / nees_n : 0.0},
+                    {"mean_nees_with_navigation_floor", nees_n > 0 ? sum_nees_floor / nees_n : 0.0},
                     {"mean_time_s", sum_time / dn}};
   return out;
 }
