@@ -37,16 +37,46 @@ struct ErrorState {
   std::atomic<bool> built{false};
 };
 
+const char* ErrorName(RTCError code) {
+  switch (code) {
+    case RTC_ERROR_NONE: return "RTC_ERROR_NONE";
+    case RTC_ERROR_UNKNOWN: return "RTC_ERROR_UNKNOWN";
+    case RTC_ERROR_INVALID_ARGUMENT: return "RTC_ERROR_INVALID_ARGUMENT";
+    case RTC_ERROR_INVALID_OPERATION: return "RTC_ERROR_INVALID_OPERATION";
+    case RTC_ERROR_OUT_OF_MEMORY: return "RTC_ERROR_OUT_OF_MEMORY";
+    case RTC_ERROR_UNSUPPORTED_CPU: return "RTC_ERROR_UNSUPPORTED_CPU";
+    case RTC_ERROR_CANCELLED: return "RTC_ERROR_CANCELLED";
+  }
+  return "an unknown code";
+}
+
 void OnEmbreeError(void* user, RTCError code, const char* message) {
   auto* state = static_cast<ErrorState*>(user);
-  const std::string text = "Embree error " + std::to_string(static_cast<int>(code)) + ": " +
-                           (message != nullptr ? message : "(no message)");
+  const std::string text = "Embree error " + std::to_string(static_cast<int>(code)) + " (" + ErrorName(code) +
+                           "): " + (message != nullptr ? message : "(no message)");
   // after the build, an Embree error is a seatwin bug (the scene was validated)
   if (state->built.load(std::memory_order_acquire))
     sim::internal::AssertionFailed(text.c_str(), __FILE__, __LINE__);
   std::lock_guard<std::mutex> lock(state->mutex);
   if (!state->any) state->first_message = text;
   state->any = true;
+}
+
+// the tracer's allocations, against BuildOptions::max_tracer_memory_bytes (Embree's memory monitor: a
+// `false` answer makes the allocation fail with RTC_ERROR_OUT_OF_MEMORY)
+struct MemoryBudget {
+  std::size_t limit_bytes = 0;  // 0: no limit
+  std::atomic<std::int64_t> used_bytes{0};
+};
+
+bool OnEmbreeMemory(void* user, ssize_t bytes, bool /*post*/) {
+  auto* budget = static_cast<MemoryBudget*>(user);
+  const std::int64_t now = budget->used_bytes.fetch_add(bytes, std::memory_order_relaxed) + bytes;
+  if (bytes > 0 && budget->limit_bytes > 0 && now > static_cast<std::int64_t>(budget->limit_bytes)) {
+    budget->used_bytes.fetch_sub(bytes, std::memory_order_relaxed);  // refused: embree will not free it
+    return false;
+  }
+  return true;
 }
 
 sim::FileLocation SceneLocation() { return sim::FileLocation{"<scene>", 0, 0}; }
@@ -181,8 +211,33 @@ BatchKernel ResolveKernel(const BatchOptions& options) {
 
 class EmbreeRayScene final : public RayScene {
  public:
-  explicit EmbreeRayScene(scenes::Scene&& scene) : scene_(std::move(scene)) {
+  EmbreeRayScene(scenes::Scene&& scene, const BuildOptions& options) : scene_(std::move(scene)) {
     ValidateScene(scene_);
+    budget_.limit_bytes = options.max_tracer_memory_bytes;
+    // a failed build releases what it made (the destructor does not run for a throwing constructor)
+    try {
+      Commit();
+    } catch (...) {
+      Release();
+      throw;
+    }
+  }
+
+  ~EmbreeRayScene() override { Release(); }
+
+  EmbreeRayScene(const EmbreeRayScene&) = delete;
+  EmbreeRayScene& operator=(const EmbreeRayScene&) = delete;
+
+ private:
+  void Release() {
+    if (rtc_ != nullptr) rtcReleaseScene(rtc_);
+    if (device_ != nullptr) rtcReleaseDevice(device_);
+    rtc_ = nullptr;
+    device_ = nullptr;
+  }
+
+  // the device, one geometry per object and the BVH
+  void Commit() {
     // device with the error callback first, so every later failure is reported
     device_ = rtcNewDevice(nullptr);
     if (device_ == nullptr)
@@ -190,6 +245,7 @@ class EmbreeRayScene final : public RayScene {
                                                  std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) +
                                                  ")");
     rtcSetDeviceErrorFunction(device_, &OnEmbreeError, &errors_);
+    rtcSetDeviceMemoryMonitorFunction(device_, &OnEmbreeMemory, &budget_);
     rtc_ = rtcNewScene(device_);
     ThrowIfError("creating the scene");
     // robust traversal: no leaks between adjacent seabed triangles; compact: ~half the BVH memory
@@ -224,13 +280,7 @@ class EmbreeRayScene final : public RayScene {
     errors_.built.store(true, std::memory_order_release);
   }
 
-  ~EmbreeRayScene() override {
-    if (rtc_ != nullptr) rtcReleaseScene(rtc_);
-    if (device_ != nullptr) rtcReleaseDevice(device_);
-  }
-
-  EmbreeRayScene(const EmbreeRayScene&) = delete;
-  EmbreeRayScene& operator=(const EmbreeRayScene&) = delete;
+ public:
 
   Hit Intersect(const Ray& ray) const override { return IntersectOne<true>(ray); }
 
@@ -463,6 +513,7 @@ class EmbreeRayScene final : public RayScene {
   std::vector<GeomView> geoms_;
   std::vector<std::vector<std::uint32_t>> first_vertex_;
   ErrorState errors_;
+  MemoryBudget budget_;
   RTCDevice device_ = nullptr;
   RTCScene rtc_ = nullptr;
   std::size_t triangle_count_ = 0;
@@ -470,10 +521,12 @@ class EmbreeRayScene final : public RayScene {
 
 }  // namespace
 
-std::unique_ptr<RayScene> RayScene::Build(const scenes::Scene& scene) { return Build(scenes::Scene(scene)); }
+std::unique_ptr<RayScene> RayScene::Build(const scenes::Scene& scene, const BuildOptions& options) {
+  return Build(scenes::Scene(scene), options);
+}
 
-std::unique_ptr<RayScene> RayScene::Build(scenes::Scene&& scene) {
-  return std::make_unique<EmbreeRayScene>(std::move(scene));
+std::unique_ptr<RayScene> RayScene::Build(scenes::Scene&& scene, const BuildOptions& options) {
+  return std::make_unique<EmbreeRayScene>(std::move(scene), options);
 }
 
 struct RawHits::Impl {

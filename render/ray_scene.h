@@ -76,19 +76,28 @@ struct BatchOptions {
   HitPrecision precision = HitPrecision::kExact;
 };
 
+/// Options of `RayScene::Build`.
+struct BuildOptions {
+  /// Upper bound on the memory the tracer may allocate for this scene (BVH, builder scratch), bytes;
+  /// 0 = no bound. Exceeding it makes `Build` throw (the 1 km² seabed needs ~1.2 GB beyond its meshes).
+  std::size_t max_tracer_memory_bytes = 0;
+};
+
 /// An immutable, committed acceleration structure over a scene.
 class RayScene {
  public:
   virtual ~RayScene() = default;
 
   /// Builds the BVH. The scene is copied as needed; it may be destroyed afterwards.
-  /// @throws sim::InputError when the scene is degenerate in a way the tracer cannot accept.
-  static std::unique_ptr<RayScene> Build(const scenes::Scene& scene);
+  /// @throws sim::InputError when the scene is degenerate in a way the tracer cannot accept (bad indices
+  /// or material ids, non-finite vertices: named by key), and for any error Embree reports while building
+  /// (e.g. out of memory under `options.max_tracer_memory_bytes`: Embree's code and message).
+  static std::unique_ptr<RayScene> Build(const scenes::Scene& scene, const BuildOptions& options = {});
 
   /// As above, but takes ownership of the scene's buffers (no copy: use it for the 1 km² seabed, whose
   /// meshes are ~0.6 GB). Embree traces the very vertex and index arrays of the moved scene.
   /// @throws sim::InputError as above.
-  static std::unique_ptr<RayScene> Build(scenes::Scene&& scene);
+  static std::unique_ptr<RayScene> Build(scenes::Scene&& scene, const BuildOptions& options = {});
 
   /// Closest hit along one ray.
   virtual Hit Intersect(const Ray& ray) const = 0;

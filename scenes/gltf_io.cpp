@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <utility>
 
@@ -342,9 +344,14 @@ void ExportGlb(const Scene& scene, const std::string& path) {
   }
   model.scenes.push_back(gscene);
   model.defaultScene = 0;
+  // tinygltf's binary writer does not check its stream: open the file ourselves first, check the size after
+  if (!std::ofstream(path, std::ios::binary))
+    throw sim::InputError(sim::FileLocation{path, 0, 0}, "cannot open the .glb file for writing");
   tinygltf::TinyGLTF writer;
+  std::error_code ec;
   if (!writer.WriteGltfSceneToFile(&model, path, /*embedImages=*/true, /*embedBuffers=*/true,
-                                   /*prettyPrint=*/false, /*writeBinary=*/true))
+                                   /*prettyPrint=*/false, /*writeBinary=*/true) ||
+      std::filesystem::file_size(path, ec) < 12 || ec)
     throw sim::InputError(sim::FileLocation{path, 0, 0}, "cannot write the .glb file");
 }
 

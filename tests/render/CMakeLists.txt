@@ -11,3 +11,9 @@ seatwin_add_test(render_ray_bench_test
   SOURCES ray_bench_test.cpp ../test_utils/analytic_meshes.cpp
   LIBS seatwin::render
   LABELS unit)
+# the scene commands through the built executable (exit codes, the files they write)
+seatwin_add_test(render_scene_cli_test
+  SOURCES scene_cli_test.cpp ../test_utils/cli.cpp
+  LIBS seatwin::scenes
+  LABELS integration)
+add_dependencies(render_scene_cli_test seatwin)

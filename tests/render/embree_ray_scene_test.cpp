@@ -239,3 +239,77 @@ TEST(EmbreeRaySceneTest, InvalidScenesAreInputErrors) {
 
 }  // namespace
 }  // namespace seatwin::render
+
+namespace seatwin::render {
+namespace {
+
+// the path from Embree's own error callback to sim::InputError: an allocation refused under a memory
+// bound is RTC_ERROR_OUT_OF_MEMORY inside Embree, reported with its code and what was being built
+TEST(EmbreeRaySceneTest, EmbreeErrorsDuringTheBuildAreInputErrors) {
+  const scenes::Scene s = test::SceneOf({test::MakeTestSphere({0, 0, 5}, 2.0, 64)});
+  try {
+    (void)RayScene::Build(s, BuildOptions{4096});
+    FAIL() << "no throw";
+  } catch (const sim::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("Embree error 4 (RTC_ERROR_OUT_OF_MEMORY): memory monitor"), std::string::npos) << what;
+    EXPECT_NE(what.find("(while building the BVH)"), std::string::npos) << what;
+  }
+  // the same scene under a sufficient bound, and after the failure, builds and traces
+  auto rs = RayScene::Build(s, BuildOptions{std::size_t{1} << 30});
+  const Hit h = rs->Intersect(MakeRay({0, 0, 0}, {0, 0, 1}));
+  ASSERT_TRUE(h.valid);
+  EXPECT_NEAR(h.distance_m, 3.0, 2.0 * (1 - std::cos(kPi / 64)) + 1e-6);
+}
+
+// degenerate but finite meshes are not errors: zero-area triangles are never hit, the rest of the mesh is
+TEST(EmbreeRaySceneTest, DegenerateTrianglesAreSkippedNotErrors) {
+  scenes::Scene s = test::SceneOf({test::MakeTestPlane(10.0, 4.0, 2)});
+  scenes::TriangleMesh& m = s.objects[0].mesh;
+  const int base = static_cast<int>(m.vertices.size());
+  m.vertices.push_back(Eigen::Vector3f(0, 0, 5));
+  m.vertices.push_back(Eigen::Vector3f(1, 1, 5));
+  m.triangles.push_back(Eigen::Vector3i(base, base, base + 1));      // two coincident vertices
+  m.triangles.push_back(Eigen::Vector3i(base, base + 1, base + 1));  // a segment
+  auto rs = RayScene::Build(s);
+  const Hit h = rs->Intersect(MakeRay({0.5, 0.5, 0}, {0, 0, 1}));
+  ASSERT_TRUE(h.valid);
+  EXPECT_NEAR(h.distance_m, 10.0, 1e-9);  // through z = 5 (the degenerate ones) to the plane at 10
+  EXPECT_LT(h.primitive_id, base);
+}
+
+// HitPrecision::kFloat: the same hits as kExact with Embree's float distance, for every kernel
+TEST(EmbreeRaySceneTest, FloatPrecisionHitsMatchTheExactOnesToFloatRounding) {
+  auto rs = RayScene::Build(test::SceneOf({test::MakeTestPlane(10.0, 12.0, 6), test::MakeTestSphere({0, 3, 7}, 1.0, 32)}));
+  const std::vector<Ray> rays = Fan(1003);
+  std::vector<Hit> exact(rays.size()), fast(rays.size());
+  for (BatchKernel k : {BatchKernel::kAuto, BatchKernel::kSingle, BatchKernel::kStream, BatchKernel::kPacket16}) {
+    rs->IntersectBatch(rays, exact, BatchOptions{true, k, HitPrecision::kExact});
+    rs->IntersectBatch(rays, fast, BatchOptions{true, k, HitPrecision::kFloat});
+    int differ = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      ASSERT_EQ(fast[i].valid, exact[i].valid) << i;
+      if (!exact[i].valid) continue;
+      EXPECT_EQ(fast[i].object_id, exact[i].object_id);
+      EXPECT_EQ(fast[i].primitive_id, exact[i].primitive_id);
+      EXPECT_EQ(fast[i].material_id, exact[i].material_id);
+      EXPECT_EQ(fast[i].normal_W, exact[i].normal_W);
+      EXPECT_NEAR(fast[i].distance_m, exact[i].distance_m, 1e-6 * (1.0 + exact[i].distance_m));
+      EXPECT_NEAR((fast[i].point_W - (rays[i].origin_W + fast[i].distance_m * rays[i].dir_W)).norm(), 0.0, 1e-12);
+      const Hit single = rs->IntersectFloat(rays[i]);
+      EXPECT_EQ(single.distance_m, fast[i].distance_m);
+      differ += fast[i].distance_m != exact[i].distance_m ? 1 : 0;
+    }
+    EXPECT_GT(differ, 0);  // the refinement does change the float distances
+  }
+  // far from W's origin kFloat carries the float rounding of the origin, kExact does not
+  auto far = RayScene::Build(test::SceneOf({test::MakeTestPlane(20.0, 20000.0, 4)}));
+  const Ray r = MakeRay({4000.123456, 3000.654321, 0.0}, {0.3, 0.1, 1.0});
+  const double truth = 20.0 / r.dir_W.z();
+  EXPECT_NEAR(far->Intersect(r).distance_m, truth, 1e-9);
+  EXPECT_NEAR(far->IntersectFloat(r).distance_m, truth, 1e-3);
+  EXPECT_GT(std::abs(far->IntersectFloat(r).distance_m - truth), 1e-7);
+}
+
+}  // namespace
+}  // namespace seatwin::render
