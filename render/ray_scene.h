@@ -11,7 +11,8 @@
 /// the plane of the hit triangle, t = ((a − o)·n) / (d·n) with a the triangle's first vertex and n Embree's
 /// geometric normal of that triangle, and point_W = o + t·d. The distance is thus free of the float rounding
 /// of the ray origin (which is ~0.1 mm at 1 km from W's origin); what remains is the float rounding of n,
-/// ≲ 1e-7 × the triangle's size. Closest-point queries are evaluated in double on the candidate triangles.
+/// ≲ 1e-7 × the triangle's size. This is the default (HitPrecision::kExact); HitPrecision::kFloat keeps
+/// Embree's float t. Closest-point queries are evaluated in double on the candidate triangles.
 
 #include <Eigen/Core>
 #include <cstddef>

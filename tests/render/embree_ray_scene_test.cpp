@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <thread>
 #include <vector>
 
@@ -276,6 +277,28 @@ TEST(EmbreeRaySceneTest, DegenerateTrianglesAreSkippedNotErrors) {
   ASSERT_TRUE(h.valid);
   EXPECT_NEAR(h.distance_m, 10.0, 1e-9);  // through z = 5 (the degenerate ones) to the plane at 10
   EXPECT_LT(h.primitive_id, base);
+}
+
+// the pipelined batch loops at their edges: empty, one ray, one short of and one past a packet / stream
+TEST(EmbreeRaySceneTest, BatchesOfEveryEdgeSizeEqualSingleQueries) {
+  auto rs = RayScene::Build(test::SceneOf({test::MakeTestPlane(10.0, 12.0, 6), test::MakeTestSphere({0, 3, 7}, 1.0, 32)}));
+  const std::vector<Ray> all = Fan(200);
+  for (std::size_t n : {0u, 1u, 2u, 15u, 16u, 17u, 63u, 64u, 65u, 129u}) {
+    const std::span<const Ray> rays(all.data(), n);
+    for (BatchKernel k : {BatchKernel::kSingle, BatchKernel::kStream, BatchKernel::kPacket16}) {
+      std::vector<Hit> hits(n + 1);
+      hits[n].object_id = 12345;  // a sentinel past the end: must stay untouched
+      rs->IntersectBatch(rays, std::span<Hit>(hits).first(n), BatchOptions{true, k});
+      for (std::size_t i = 0; i < n; ++i) {
+        const Hit s = rs->Intersect(rays[i]);
+        ASSERT_EQ(hits[i].valid, s.valid) << n << " " << i;
+        if (s.valid) {
+          EXPECT_EQ(hits[i].distance_m, s.distance_m) << n << " " << i;
+        }
+      }
+      EXPECT_EQ(hits[n].object_id, 12345);
+    }
+  }
 }
 
 // HitPrecision::kFloat: the same hits as kExact with Embree's float distance, for every kernel
