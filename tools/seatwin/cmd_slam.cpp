@@ -87,6 +87,7 @@ nlohmann::json BenchPicp(bool quick, bool verbose) {
   nlohmann::json rows = nlohmann::json::array();
   std::vector<double> grid_t, kd_t, brute_t;
   std::vector<double> grid_full_t;
+  std::vector<double> grid_pairs;
   for (int n : sizes) {
     const bench::PicpPair pair = bench::MakePicpPair(PairSpec(n, true), 0);
     const bench::PicpPair pair_full = bench::MakePicpPair(PairSpec(n), 0);
@@ -107,6 +108,7 @@ nlohmann::json BenchPicp(bool quick, bool verbose) {
                           {"compatible_pairs", g.pairs},
                           {"grid_full_prior_s", gf.build_s + gf.query_s}};
     grid_t.push_back(g.build_s + g.query_s);
+    grid_pairs.push_back(static_cast<double>(g.pairs));
     kd_t.push_back(k.build_s + k.query_s);
     if (n <= brute_max) {
       const AssocTiming b = TimeAssociation(pair, slam::AssociationMethod::kBruteForce, 1);
@@ -122,6 +124,11 @@ nlohmann::json BenchPicp(bool quick, bool verbose) {
   }
   out["association"] = rows;
   out["grid_time_ratio_10x"] = grid_t[1] / grid_t[0];
+  // the work: compatible pairs per query grow with the patch here (25.6 at n = 1000, 35 at n = 10000: gates
+  // cut off at the border of the small patch, and its steeper relief), so the time per compatible pair
+  // tells whether the search itself is linear
+  out["grid_pairs_ratio_10x"] = grid_pairs[1] / grid_pairs[0];
+  out["grid_time_per_pair_ratio_10x"] = (grid_t[1] / grid_pairs[1]) / (grid_t[0] / grid_pairs[0]);
   out["kdtree_time_ratio_10x"] = kd_t[1] / kd_t[0];
   out["grid_time_ratio_10x_full_prior"] = grid_full_t[1] / grid_full_t[0];
   if (brute_t.size() >= 2) out["brute_time_ratio_10x"] = brute_t[1] / brute_t[0];
