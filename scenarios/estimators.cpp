@@ -67,6 +67,7 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   c.chain_heading = s.chain_heading;
   if (s.update_roll_pitch) c.slam.update_roll_pitch = *s.update_roll_pitch;
   if (s.min_index_gap) c.slam.min_index_gap = *s.min_index_gap;
+  if (s.navigation_floor) c.slam.navigation_floor = *s.navigation_floor;
   c.slam.degenerate_policy =
       s.degenerate_policy == "skip" ? slam::DegeneratePolicy::kSkip : slam::DegeneratePolicy::kSubspace;
   return c;

@@ -68,6 +68,7 @@ struct SlamSection {
   std::string degenerate_policy = "subspace";  ///< subspace | skip
   bool chain_heading = true;  ///< chain submap headings with the AHRS random walk of calib/ (slam/pose_slam.h)
   std::optional<int> min_index_gap;       ///< register only with submaps at least this many older (default: idem)
+  std::optional<bool> navigation_floor;    ///< add the submaps' navigation covariance to pICP's (default: idem)
   std::optional<bool> update_roll_pitch;  ///< registrations also update roll and pitch (default: idem Recommended*)
 
   template <class A>
@@ -83,6 +84,7 @@ struct SlamSection {
     a->Visit("degenerate_policy", &degenerate_policy, sim::OneOf{{"subspace", "skip"}});
     a->Visit("chain_heading", &chain_heading);
     a->Visit("update_roll_pitch", &update_roll_pitch);
+    a->Visit("navigation_floor", &navigation_floor);
     a->Visit("min_index_gap", &min_index_gap, sim::Range{1, 1000});
   }
   bool operator==(const SlamSection&) const = default;

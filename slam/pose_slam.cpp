@@ -204,6 +204,7 @@ void PoseSlam::Augment(const Submap& s) {
   st.id = s.id;
   st.X_WI_dr = s.X_WI.mean;
   st.t_center_ns = s.ping_t_ns.empty() ? 0 : s.ping_t_ns[s.mp];
+  if (config_.navigation_floor) st.N = SubmapNavigationCovariance(s);
   st.O = s.O;
   st.mp = s.mp;
   st.B = s.B;
@@ -400,7 +401,14 @@ RegistrationRecord PoseSlam::RegisterAndUpdate(std::size_t n, const std::vector<
   rec.U = U;
   rec.gate = ChiSquareQuantile(config_.gate_probability, rec.dof);
   bool ok = false;
-  rec.nis = ApplyRelativeMeasurement(i, n, r.q, config_.registration_covariance_scale * r.covariance, U, &ok);
+  Matrix6d R = config_.registration_covariance_scale * r.covariance;
+  if (config_.navigation_floor) {
+    // the clouds' shared navigation errors: N_ref + J N_new Jᵀ, J = ∂(q̂ ⊕ x)/∂x at 0
+    Matrix6d J1, J2;
+    sim::Compound(r.q, PoseVec::Zero(), &J1, &J2);
+    R += submaps_[i].N + J2 * submaps_[n].N * J2.transpose();
+  }
+  rec.nis = ApplyRelativeMeasurement(i, n, r.q, Sym(R), U, &ok);
   rec.accepted = ok;
   rec.outcome = ok ? RegistrationOutcome::kAccepted : RegistrationOutcome::kGated;
   std::ostringstream msg;

@@ -91,7 +91,15 @@ enum class DegeneratePolicy { kSubspace, kSkip };
 /// | drift_sigma_fraction | – | 0 | adds (f·d)² to each horizontal axis of P_q, d the horizontal distance between the centres (unmodelled DR drift: biases) |
 /// | heading_random_walk_rad_per_sqrt_s | rad/√s | 0 | the AHRS heading random walk the vehicle believes (datasheet); > 0 chains the heading (see below) |
 /// | update_roll_pitch | – | true | false: registrations update x, y, z and yaw only (below) |
+/// | navigation_floor | – | false | adds the submaps' own navigation covariance to P_q̂ (below) |
 /// | max_registrations_per_submap | – | 0 | 0 = all candidates |
+///
+/// ### Navigation floor (`navigation_floor = true`)
+/// pICP's P_q̂ treats the points as independent, but the points of a submap share the DR errors of their
+/// pings relative to the centre, which shift the cloud as a whole and do not average out. With the option
+/// on, the registration noise is R = s·P_q̂ + N_ref + J N_new Jᵀ, N = slam::SubmapNavigationCovariance (the
+/// rigid offset those shared errors give a cloud, slam/submap.h; for a merged patch, that of its first
+/// member), J = ∂(q̂ ⊕ x)/∂x at x = 0, s = registration_covariance_scale.
 ///
 /// ### Four-DoF updates (`update_roll_pitch = false`, a deviation from Eq (52))
 /// The AHRS measures roll and pitch absolutely to ~0.1° without drift, while pICP's roll and pitch on small
@@ -129,6 +137,7 @@ struct PoseSlamConfig {
   double registration_covariance_scale = 1.0;
   double heading_random_walk_rad_per_sqrt_s = 0.0;
   bool update_roll_pitch = true;
+  bool navigation_floor = false;
   int max_registrations_per_submap = 0;
 
   std::string Validate() const;  ///< empty when valid
@@ -244,6 +253,7 @@ class PoseSlam {
     sim::TimeNs t_center_ns = 0;
     std::vector<sim::Gaussian6> O;
     std::size_t mp = 0;
+    sim::Matrix6d N = sim::Matrix6d::Zero();  ///< SubmapNavigationCovariance (with navigation_floor)
     PointCloud cloud;
     BoundaryVolume B;
   };

@@ -318,6 +318,23 @@ TEST(PoseSlam, FourDofUpdatesUseOnlyXyzYawAndStillCorrectTheSurvey) {
   EXPECT_LT(test::PositionRmse(s, a.poses()), 0.7 * dr);
 }
 
+TEST(PoseSlam, NavigationFloorWidensTheRegistrationNoise) {
+  const test::Survey s = NoisySurvey(102);
+  PoseSlamConfig plain = TestConfig(), floored = TestConfig();
+  floored.navigation_floor = true;
+  const PoseSlam a = test::RunSlam(s, plain), b = test::RunSlam(s, floored);
+  ASSERT_FALSE(a.registrations().empty());
+  ASSERT_FALSE(b.registrations().empty());
+  // the first registration sees the same state in both: same q̂, smaller NIS with the wider noise
+  const auto& ra = a.registrations().front();
+  const auto& rb = b.registrations().front();
+  ASSERT_EQ(ra.new_index, rb.new_index);
+  ASSERT_LT(sim::PoseDifference(ra.result.q, rb.result.q).norm(), 1e-12);
+  ASSERT_GT(ra.nis, 0.0);
+  EXPECT_LT(rb.nis, ra.nis);
+  EXPECT_GT(SubmapNavigationCovariance(s.submaps[ra.new_index]).trace(), 0.0);
+}
+
 TEST(PoseSlam, MergesConsecutivePatchesDeterministically) {
   // a low overlap threshold makes runs of consecutive candidates (§4.2)
   const test::Survey s = NoisySurvey(8);
