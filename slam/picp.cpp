@@ -334,7 +334,7 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
     res.lever_m = L;
     res.cost = sys.cost;
     // unobservable directions back at the guess: drop the degenerate part of q̂ ⊖ q̂0
-    if (n_deg > 0) {
+    if (n_deg > 0 && cfg.degenerate_at_guess) {
       const Vector6d xs = AD.inverse() * sim::PoseDifference(res.q, q0.mean);
       Vector6d back = Vector6d::Zero();
       for (int k = 0; k < 6; ++k)

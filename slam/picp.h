@@ -114,6 +114,7 @@ namespace seatwin::slam {
 /// | plane_weights | – | kNormalVariance | see slam/plane_fit.h |
 /// | degeneracy_ratio | – | 1e-3 | scaled-Hessian eigenvalue ratio flagged degenerate |
 /// | use_point_to_point, use_point_to_plane | – | true | stages to run |
+/// | degenerate_at_guess | – | true | reset the degenerate directions to the guess at the end (false: leave them where the iterations put them) |
 /// | centroid_residual | – | true | point-to-plane residual of the new points' neighbourhood centroids |
 /// | point_to_point_min_sigma_m | m | 1.0 | the point-to-point stage runs only when σ_g exceeds this (0: always) |
 struct PicpConfig {
@@ -135,6 +136,7 @@ struct PicpConfig {
   bool use_point_to_plane = true;
   double point_to_point_min_sigma_m = 1.0;
   bool centroid_residual = true;
+  bool degenerate_at_guess = true;
 
   std::string Validate() const;  ///< empty when valid
 };

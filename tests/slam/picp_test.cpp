@@ -151,6 +151,11 @@ TEST(Picp, UnobservableDirectionsStayAtTheGuess) {
   const Eigen::Vector3d shift = sim::CompoundPoint(r.q, n_c) - sim::CompoundPoint(pair.q0.mean, n_c);
   EXPECT_LT(shift.head<2>().norm(), 1e-3) << shift.transpose();
   EXPECT_LT(std::abs(sim::PoseDifference(r.q, pair.q0.mean)(5)), 1e-4);
+  // (without the reset they stay where the point-to-point stage dragged them)
+  c.degenerate_at_guess = false;
+  const RegistrationResult dragged = Register(pair.ref, pair.moved, pair.q0, c);
+  const Eigen::Vector3d drag = sim::CompoundPoint(dragged.q, n_c) - sim::CompoundPoint(pair.q0.mean, n_c);
+  EXPECT_GT(drag.head<2>().norm(), 3e-3) << drag.transpose();
   // while the observable ones are the truth's
   const sim::Vector6d e = Err(r.q, pair.q_true);
   EXPECT_LT(std::abs(e(2)), 0.01);

@@ -248,6 +248,8 @@ void ApplySetting(const std::string& kv, slam::PoseSlamConfig* c) {
     *jt->second = static_cast<int>(v);
   } else if (k == "subsample") {
     c->subsample = v != 0.0;
+  } else if (k == "degenerate_at_guess") {
+    p.degenerate_at_guess = v != 0.0;
   } else if (k == "centroid_residual") {
     p.centroid_residual = v != 0.0;
   } else if (k == "point_to_point") {
