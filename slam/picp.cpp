@@ -174,6 +174,9 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
   std::vector<std::vector<std::pair<double, std::uint32_t>>> knn;
   const KdTree3 tree(ref.points);
   std::vector<std::uint32_t> plane_idx;
+  // per new point: the plane of its last neighbour set (refitted only when the set changes)
+  std::vector<std::vector<std::uint32_t>> cached_idx(nc_in.size());
+  std::vector<Plane> cached_plane(nc_in.size());
 
   bool max_reached = false;
   for (int it = 0;; ++it) {
@@ -243,7 +246,11 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
         const std::size_t K = near.size();
         plane_idx.clear();
         for (std::size_t k = 0; k < K; ++k) plane_idx.push_back(near[k].second);
-        const Plane pl = FitPlane(ref, plane_idx, cfg.plane_weights);
+        if (plane_idx != cached_idx[i]) {
+          cached_idx[i] = plane_idx;
+          cached_plane[i] = FitPlane(ref, plane_idx, cfg.plane_weights);
+        }
+        const Plane& pl = cached_plane[i];
         if (!pl.valid || pl.eigenvalues(0) > cfg.max_plane_flatness * pl.eigenvalues(1)) continue;
         // virtual point a_i = m_i − s ν (eq. (29)); scalar residual along ν (eq. (30), (21))
         const Vector3d& nu = pl.normal;
