@@ -35,8 +35,10 @@ sensors:
     max_range_m: 40.0
     pan_tilt: {enabled: true, tilt_min_deg: 0.0, tilt_max_deg: 60.0, tilt_speed_deg_s: 3.0}
 expect:
-  # the pier wall: thick (seen twice) in the dead-reckoning map, thinner in the SLAM map
+  # the pier wall: seen twice (laps apart) in the dead-reckoning map, once in the SLAM map
   - {metric: dr.wall_thickness_m, above: 1.0}
-  - {metric: slam.wall_thickness_m, below_ratio_of: dr.wall_thickness_m, ratio: 0.95}
+  - {metric: slam.wall_thickness_m, below_ratio_of: dr.wall_thickness_m, ratio: 0.3}
+  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.6}
+  - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 0.6}
   - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 1.0}
   - {metric: usbl.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.6}

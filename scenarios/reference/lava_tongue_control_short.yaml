@@ -45,6 +45,7 @@ sensors:
     subrays_across: 5
     subrays_along: 3
 expect:
-  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.95}
+  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.7}
+  - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 0.85}
   - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.99}
-  - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 1.0}
+  - {metric: slam.cbee, below_ratio_of: dr.cbee, ratio: 1.0}

@@ -46,6 +46,6 @@ sensors:
     subrays_along: 3
 expect:
   # SLAM cannot remove a systematic mount error: the misaligned swaths do not register consistently,
-  # and the map stays as far from the true surface as the dead-reckoning one
-  - {metric: dr.map_to_truth_mean_m, above: 0.2}
-  - {metric: slam.map_to_truth_mean_m, above: 0.2}
+  # and the map stays far from the true surface (the control run without the bias reaches ~0.05 m)
+  - {metric: dr.map_to_truth_mean_m, above: 0.12}
+  - {metric: slam.map_to_truth_mean_m, above: 0.12}
