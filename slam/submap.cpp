@@ -90,41 +90,50 @@ Vector3d PolarToCartesian(double r, double beta, Eigen::Matrix<double, 3, 2>* J)
   return {0.0, r * s, r * c};
 }
 
+namespace {
+
+// the normal-histogram bin of one x–y cell's points (PCA normal), or -1 when the cell does not count
+int CellNormalBin(const std::vector<Vector3d>& p, const std::vector<int>& idx, const SubmapConfig& cfg) {
+  if (idx.size() < 6) return -1;
+  Vector3d mean = Vector3d::Zero();
+  for (int i : idx) mean += p[i];
+  mean /= static_cast<double>(idx.size());
+  Matrix3d C = Matrix3d::Zero();
+  for (int i : idx) C += (p[i] - mean) * (p[i] - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Matrix3d> es(C);
+  if (es.eigenvalues()(1) <= 1e-12) return -1;  // collinear (one ping in the cell)
+  const Vector3d n = es.eigenvectors().col(0);
+  // histogram: a vertical cap bin, then rings × azimuth sectors
+  const double ring = (M_PI / 4) / cfg.polar_bins;
+  const double tilt = std::acos(std::min(1.0, std::abs(n.z())));
+  const int pb = std::min(static_cast<int>(tilt / ring), cfg.polar_bins - 1);
+  if (pb == 0) return 0;
+  const Vector3d up = n.z() > 0 ? Vector3d(-n) : n;
+  const double az = std::atan2(up.y(), up.x()) + M_PI;
+  const int ab = std::min(static_cast<int>(az / (2 * M_PI) * cfg.azimuth_bins), cfg.azimuth_bins - 1);
+  return 1 + (pb - 1) * cfg.azimuth_bins + ab;
+}
+
+std::pair<long, long> NormalCellKey(const Vector3d& p, const SubmapConfig& cfg) {
+  return {static_cast<long>(std::floor(p.x() / cfg.normal_cell_m)), static_cast<long>(std::floor(p.y() / cfg.normal_cell_m))};
+}
+
+double OccupiedFraction(const std::vector<int>& hist) {
+  int occupied = 0;
+  for (int h : hist) occupied += h >= 2 ? 1 : 0;
+  return static_cast<double>(occupied) / static_cast<double>(hist.size());
+}
+
+}  // namespace
+
 double NormalOccupancy(const std::vector<Vector3d>& p, const SubmapConfig& cfg) {
   // pca normal per x–y cell
   std::map<std::pair<long, long>, std::vector<int>> cells;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    cells[{static_cast<long>(std::floor(p[i].x() / cfg.normal_cell_m)),
-           static_cast<long>(std::floor(p[i].y() / cfg.normal_cell_m))}]
-        .push_back(static_cast<int>(i));
-  const int total_bins = 1 + (cfg.polar_bins - 1) * cfg.azimuth_bins;
-  std::vector<int> hist(total_bins, 0);
-  const double ring = (M_PI / 4) / cfg.polar_bins;
-  for (const auto& [key, idx] : cells) {
-    if (idx.size() < 6) continue;
-    Vector3d mean = Vector3d::Zero();
-    for (int i : idx) mean += p[i];
-    mean /= static_cast<double>(idx.size());
-    Matrix3d C = Matrix3d::Zero();
-    for (int i : idx) C += (p[i] - mean) * (p[i] - mean).transpose();
-    const Eigen::SelfAdjointEigenSolver<Matrix3d> es(C);
-    if (es.eigenvalues()(1) <= 1e-12) continue;  // collinear (one ping in the cell)
-    const Vector3d n = es.eigenvectors().col(0);
-    // histogram: a vertical cap bin, then rings × azimuth sectors
-    const double tilt = std::acos(std::min(1.0, std::abs(n.z())));
-    const int pb = std::min(static_cast<int>(tilt / ring), cfg.polar_bins - 1);
-    int bin = 0;
-    if (pb > 0) {
-      const Vector3d up = n.z() > 0 ? Vector3d(-n) : n;
-      const double az = std::atan2(up.y(), up.x()) + M_PI;
-      const int ab = std::min(static_cast<int>(az / (2 * M_PI) * cfg.azimuth_bins), cfg.azimuth_bins - 1);
-      bin = 1 + (pb - 1) * cfg.azimuth_bins + ab;
-    }
-    ++hist[bin];
-  }
-  int occupied = 0;
-  for (int h : hist) occupied += h >= 2 ? 1 : 0;
-  return static_cast<double>(occupied) / total_bins;
+  for (std::size_t i = 0; i < p.size(); ++i) cells[NormalCellKey(p[i], cfg)].push_back(static_cast<int>(i));
+  std::vector<int> hist(1 + (cfg.polar_bins - 1) * cfg.azimuth_bins, 0);
+  for (const auto& [key, idx] : cells)
+    if (const int bin = CellNormalBin(p, idx, cfg); bin >= 0) ++hist[bin];
+  return OccupiedFraction(hist);
 }
 
 Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
@@ -226,10 +235,35 @@ std::optional<Submap> SubmapBuilder::Close(SubmapClose why) {
   M_.clear();
   size_m_ = 0.0;
   since_check_ = 0;
+  occ_points_.clear();
+  occ_cells_.clear();
   return s;
 }
 
 std::optional<Submap> SubmapBuilder::Flush() { return Close(SubmapClose::kFlush); }
+
+void SubmapBuilder::AddOccupancyPoints() {
+  // q_k (mean only) of the newest ping in the W-aligned frame of the first one, as ComputeQ(D, 0) gives it
+  const std::size_t k = D_.size() - 1;
+  const Vector6d& o = D_[k].o;
+  if (k == 0) {
+    occ_q_ << 0, 0, 0, o(3), o(4), o(5);
+  } else {
+    occ_q_ << occ_q_(0) + o(0), occ_q_(1) + o(1), o(2) - D_[0].o(2), o(3), o(4), o(5);
+  }
+  // its points, R q_k ⊕ (p_BS + R_BS g): one rotation per ping (what sim::CompoundPoint computes per point)
+  const sim::MbesPing& ping = M_[k];
+  const Matrix3d R_BS = ping.q_BS.normalized().toRotationMatrix();
+  const Matrix3d R = sim::RotationFromRpy(occ_q_(3), occ_q_(4), occ_q_(5));
+  for (std::size_t i = 0; i < ping.beam_count(); ++i) {
+    if (!ping.valid[i] || ping.range_m[i] < config_.min_range_m) continue;
+    const Vector3d g = PolarToCartesian(ping.range_m[i], ping.beam_angle_rad[i], nullptr);
+    occ_points_.push_back(R * (ping.p_BS_B + R_BS * g) + occ_q_.head<3>());
+    OccupancyCell& cell = occ_cells_[NormalCellKey(occ_points_.back(), config_)];
+    cell.idx.push_back(static_cast<int>(occ_points_.size() - 1));
+    cell.dirty = true;
+  }
+}
 
 std::optional<Submap> SubmapBuilder::Add(const sim::MbesPing& ping, const PingDisplacement& d) {
   SEATWIN_DEMAND(d.ping_index == ping.ping_index);
@@ -244,22 +278,18 @@ std::optional<Submap> SubmapBuilder::Add(const sim::MbesPing& ping, const PingDi
   if (!D_.empty()) size_m_ += d.o.head<2>().norm();
   D_.push_back(d);
   M_.push_back(ping);
+  AddOccupancyPoints();
   if (size_m_ >= config_.max_size_m) return Close(SubmapClose::kMaxSize);
   if (size_m_ >= config_.min_size_m && ++since_check_ >= config_.occupancy_check_every) {
     since_check_ = 0;
-    // mean-only points in the W-aligned frame of the first ping
-    const std::vector<sim::Gaussian6> Q = ComputeQ(D_, 0, false);
-    std::vector<Vector3d> p;
-    for (std::size_t k = 0; k < M_.size(); ++k) {
-      const Matrix3d R_BS = M_[k].q_BS.normalized().toRotationMatrix();
-      for (std::size_t i = 0; i < M_[k].beam_count(); ++i) {
-        if (!M_[k].valid[i] || M_[k].range_m[i] < config_.min_range_m) continue;
-        const Vector3d g = PolarToCartesian(M_[k].range_m[i], M_[k].beam_angle_rad[i], nullptr);
-        p.push_back(sim::CompoundPoint(Q[k].mean, M_[k].p_BS_B + R_BS * g));
-      }
+    // only the cells the new pings touched are refitted; the fraction is that of NormalOccupancy over
+    // every point so far (the same points, the same order per cell)
+    std::vector<int> hist(1 + (config_.polar_bins - 1) * config_.azimuth_bins, 0);
+    for (auto& [key, cell] : occ_cells_) {
+      if (cell.dirty) cell.bin = CellNormalBin(occ_points_, cell.idx, config_), cell.dirty = false;
+      if (cell.bin >= 0) ++hist[cell.bin];
     }
-    if (NormalOccupancy(p, config_) >= config_.normal_occupancy_fraction)
-      return Close(SubmapClose::kNormalOccupancy);
+    if (OccupiedFraction(hist) >= config_.normal_occupancy_fraction) return Close(SubmapClose::kNormalOccupancy);
   }
   return std::nullopt;
 }

@@ -30,6 +30,7 @@
 /// (the ping that starts the new sweep begins the next submap; size criteria are then not used).
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -139,6 +140,18 @@ class SubmapBuilder {
 
  private:
   std::optional<Submap> Close(SubmapClose why);
+  void AddOccupancyPoints();
+
+  // the normal-occupancy check, kept incrementally: mean-only points in the W-aligned frame of the first
+  // ping, grouped by x–y cell; a cell's bin is refitted only when it gained points
+  struct OccupancyCell {
+    std::vector<int> idx;
+    int bin = -1;
+    bool dirty = false;
+  };
+  sim::Vector6d occ_q_ = sim::Vector6d::Zero();
+  std::vector<Eigen::Vector3d> occ_points_;
+  std::map<std::pair<long, long>, OccupancyCell> occ_cells_;
 
   SubmapConfig config_;
   std::vector<PingDisplacement> D_;
