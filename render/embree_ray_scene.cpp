@@ -139,25 +139,6 @@ inline void FillRayHit(const Ray& r, RTCRayHit* out) {
   out->hit.instID[0] = kInvalidId;
 }
 
-// SOA lane k of a 16-packet
-inline void FillLane16(const Ray& r, int k, RTCRayHit16* p) {
-  p->ray.org_x[k] = static_cast<float>(r.origin_W.x());
-  p->ray.org_y[k] = static_cast<float>(r.origin_W.y());
-  p->ray.org_z[k] = static_cast<float>(r.origin_W.z());
-  p->ray.tnear[k] = ToFloatT(r.t_min_m);
-  p->ray.dir_x[k] = static_cast<float>(r.dir_W.x());
-  p->ray.dir_y[k] = static_cast<float>(r.dir_W.y());
-  p->ray.dir_z[k] = static_cast<float>(r.dir_W.z());
-  p->ray.time[k] = 0.0f;
-  p->ray.tfar[k] = ToFloatT(r.t_max_m);
-  p->ray.mask[k] = 0xFFFFFFFFu;
-  p->ray.id[k] = 0;
-  p->ray.flags[k] = 0;
-  p->hit.geomID[k] = kInvalidId;
-  p->hit.primID[k] = kInvalidId;
-  p->hit.instID[0][k] = kInvalidId;
-}
-
 // the fields of a 16-packet that Embree reads but never writes, and the instance ids it writes only with
 // instancing (none here): set once per reused packet
 void InitPacket16(RTCRayHit16* p) {
@@ -189,18 +170,10 @@ inline void LoadLanes16(std::span<const Ray> rays, std::size_t begin, RTCRayHit1
   }
 }
 
-// loads a packet of up to 16 rays; returns the valid mask Embree expects (-1 valid, 0 invalid)
+// loads a fresh packet of up to 16 rays; returns the valid mask Embree expects (-1 valid, 0 invalid)
 inline void LoadPacket16(std::span<const Ray> rays, std::size_t begin, RTCRayHit16* p, int* valid) {
-  const std::size_t n = std::min<std::size_t>(16, rays.size() - begin);
-  for (int k = 0; k < 16; ++k) {
-    if (static_cast<std::size_t>(k) < n) {
-      FillLane16(rays[begin + static_cast<std::size_t>(k)], k, p);
-      valid[k] = -1;
-    } else {
-      FillLane16(rays[begin], k, p);  // inactive lanes still hold finite data
-      valid[k] = 0;
-    }
-  }
+  InitPacket16(p);
+  LoadLanes16(rays, begin, p, valid);
 }
 
 // kAuto resolved: the fastest kernel measured on this Embree build (docs/scenes.md, `seatwin bench rays`)
