@@ -54,6 +54,21 @@ struct Expectation {
   bool operator==(const Expectation&) const = default;
 };
 
+/// The scenario's `slam: picp:` subsection: overrides of slam::PicpConfig (slam/picp.h), unset = its default.
+struct PicpSection {
+  std::optional<double> degeneracy_ratio;            ///< scaled-Hessian eigenvalue ratio flagged degenerate
+  std::optional<int> max_iterations;                 ///< over both stages
+  std::optional<double> point_to_point_min_sigma_m;  ///< the point-to-point stage runs when σ_g exceeds this
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("degeneracy_ratio", &degeneracy_ratio, sim::Range{1e-12, 0.5});
+    a->Visit("max_iterations", &max_iterations, sim::Range{1, 100000});
+    a->Visit("point_to_point_min_sigma_m", &point_to_point_min_sigma_m, sim::Range{0.0, 1e3});
+  }
+  bool operator==(const PicpSection&) const = default;
+};
+
 /// The scenario's `slam:` section: the estimator knobs a user tunes (everything else keeps the thesis's
 /// Table 1 defaults of slam/submap.h and slam/pose_slam.h).
 struct SlamSection {
@@ -70,6 +85,7 @@ struct SlamSection {
   std::optional<int> min_index_gap;       ///< register only with submaps at least this many older (default: idem)
   std::optional<bool> navigation_floor;    ///< add the submaps' navigation covariance to pICP's (default: idem)
   std::optional<bool> update_roll_pitch;  ///< registrations also update roll and pitch (default: idem Recommended*)
+  PicpSection picp;                       ///< pICP overrides (default: idem)
 
   template <class A>
   void Serialize(A* a) {
@@ -86,6 +102,7 @@ struct SlamSection {
     a->Visit("update_roll_pitch", &update_roll_pitch);
     a->Visit("navigation_floor", &navigation_floor);
     a->Visit("min_index_gap", &min_index_gap, sim::Range{1, 1000});
+    a->Visit("picp", &picp);
   }
   bool operator==(const SlamSection&) const = default;
 };

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "scenarios/estimators.h"
 #include "sim/error.h"
 
 namespace seatwin::scenarios {
@@ -81,6 +82,24 @@ TEST(Scenario, MissingGltfIsLocated) {
 TEST(Scenario, UnknownNestedKeyNamesItsFullPath) {
   const std::string err = ErrorOf("schema_version: 1\nrandom_seed: 1\nvehicle:\n  mass_kgs: 3\n");
   EXPECT_EQ(err.rfind("s.yaml:4:3: key 'vehicle.mass_kgs': expected one of the known keys (", 0), 0u) << err;
+}
+
+TEST(Scenario, PicpOverridesReachTheEstimator) {
+  const Scenario s = LoadScenarioString(
+      "schema_version: 1\nrandom_seed: 1\nslam:\n  picp: {degeneracy_ratio: 1.0e-5, max_iterations: 90}\n", "s.yaml",
+      ".");
+  const EstimatorConfig c = EstimatorConfigFrom(s.slam, false);
+  EXPECT_EQ(c.slam.picp.degeneracy_ratio, 1e-5);
+  EXPECT_EQ(c.slam.picp.max_iterations, 90);
+  // unset keys keep slam::PicpConfig's defaults
+  EXPECT_EQ(c.slam.picp.point_to_point_min_sigma_m, slam::PicpConfig{}.point_to_point_min_sigma_m);
+  EXPECT_EQ(EstimatorConfigFrom(DefaultScenario().slam, false).slam.picp.degeneracy_ratio,
+            slam::PicpConfig{}.degeneracy_ratio);
+  EXPECT_EQ(LoadScenarioString(SaveScenario(s), "r.yaml", "."), s);
+  const std::string err = ErrorOf("schema_version: 1\nrandom_seed: 1\nslam:\n  picp:\n    chi2: 3\n");
+  EXPECT_EQ(err.rfind("s.yaml:5:5: key 'slam.picp.chi2': expected one of the known keys (", 0), 0u) << err;
+  EXPECT_NE(ErrorOf("schema_version: 1\nrandom_seed: 1\nslam: {picp: {max_iterations: 0}}\n").find("slam.picp.max_iterations"),
+            std::string::npos);
 }
 
 }  // namespace
