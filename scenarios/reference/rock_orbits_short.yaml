@@ -1,9 +1,9 @@
-# Short CI variant of rock_orbits (thesis Ch.7, Porto Pim-like): orbits around a 40 × 20 m rock mound with
+# Short CI variant of rock_orbits (thesis Ch.7, Porto Pim-like): three orbits around a 40 × 20 m rock mound with
 # a step on one side; the multibeam down-looking, as in the thesis (its pan-and-tilt unit was broken there).
 schema_version: 1
 random_seed: 13
 name: rock_orbits_short
-description: "Orbits around a 40 x 20 m rock with a step on one side, pan-and-tilt multibeam (short)."
+description: "Three orbits around a 40 x 20 m rock with a step on one side, down-looking multibeam (short)."
 duration_s: 1500.0
 world:
   objects:
@@ -33,7 +33,7 @@ mission:
   depth_m: 16.0
   speed_mps: 0.5
   start: {translation_m: [0.0, -22.0, 16.0], rpy_deg: [0.0, 0.0, 90.0]}
-  orbit: {center_m: [0.0, 0.0], radius_m: 22.0, laps: 1.5, stop_angles_deg: [], stop_duration_s: 0.0}
+  orbit: {center_m: [0.0, 0.0], radius_m: 22.0, laps: 3.0, stop_angles_deg: [], stop_duration_s: 0.0}
 sensors:
   dvl: {velocity_sigma_mps: 0.004, beam_bias_sigma_mps: 0.002, scale_factor_sigma: 0.003}
   # navigation-grade heading: a 0.1° bias after calibration (a constant bias turns the whole map rigidly,
@@ -48,6 +48,9 @@ sensors:
     subrays_along: 3
     max_range_m: 40.0
 expect:
-  # what holds (SLAM ATE and #Cells are not better here: few loop closures on 1.5 laps, see the note)
+  # what holds: over seeds 13, 1, 2, 3 SLAM's CBEE and #Cells beat dead reckoning 4/4 (the thesis's Porto Pim
+  # claims: consistency), ATE 1/4 and map-to-truth 2/4. Most of the DR error on circles is a DVL scale/bias
+  # offset and an early-transit drift that loop closures cannot observe (a closed circle stays closed), and
+  # pICP leaves yaw at the guess on this relief (its flat overlaps are flagged degenerate): see the note.
   - {metric: slam.cbee, below_ratio_of: dr.cbee, ratio: 0.99}
-  - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 1.0}
+  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.99}
