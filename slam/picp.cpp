@@ -4,6 +4,8 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <span>
+#include <memory>
 #include <sstream>
 
 #include "sim/assert.h"
@@ -42,15 +44,38 @@ Matrix3d EulerFromWorldRotation(const Vector3d& rpy) {
   return E.inverse();
 }
 
+// q̂ ⊕ p and J1⊕ with the trigonometry of q̂ done once: the arithmetic of sim::CompoundPoint, term by term
+// (so the results are bit-identical), for many points; J2⊕ = R
+struct PointMapper {
+  explicit PointMapper(const sim::PoseVec& q)
+      : R(sim::RotationFromRpy(q(3), q(4), q(5))), t(q.head<3>()) {
+    // E(rpy): Euler-angle rates to the angular velocity in the parent frame
+    const double cp = std::cos(q(4)), sp = std::sin(q(4));
+    const double cy = std::cos(q(5)), sy = std::sin(q(5));
+    E << cy * cp, -sy, 0, sy * cp, cy, 0, -sp, 0, 1;
+  }
+  Vector3d Map(const Vector3d& p, sim::Matrix36d* J1) const {
+    const Vector3d Rp = R * p;
+    Matrix3d S;
+    S << 0, -Rp.z(), Rp.y(), Rp.z(), 0, -Rp.x(), -Rp.y(), Rp.x(), 0;
+    J1->block<3, 3>(0, 0).setIdentity();
+    J1->block<3, 3>(0, 3) = -S * E;
+    return Rp + t;
+  }
+  Matrix3d R;
+  Matrix3d E;
+  Vector3d t;
+};
+
 // σ_g: median over the new points of √λ_max of the horizontal block of J1⊕ P_q0 J1⊕ᵀ
 double GuessSigma(const PointCloud& nc, const sim::Gaussian6& q0) {
   if (nc.empty()) return 0.0;
   std::vector<double> s;
   s.reserve(nc.size());
+  const PointMapper map(q0.mean);
   for (const auto& p : nc.points) {
     sim::Matrix36d J1;
-    Matrix3d J2;
-    sim::CompoundPoint(q0.mean, p, &J1, &J2);
+    map.Map(p, &J1);
     const Eigen::Matrix2d C = (J1 * q0.cov * J1.transpose()).topLeftCorner<2, 2>();
     const double tr = 0.5 * C.trace(), det = C.determinant();
     s.push_back(std::sqrt(std::max(tr + std::sqrt(std::max(tr * tr - det, 0.0)), 0.0)));
@@ -127,33 +152,80 @@ void MapNewPoints(const PointCloud& nc, const sim::Gaussian6& q, std::vector<Vec
                   std::vector<Matrix3d>* C) {
   m->resize(nc.size());
   C->resize(nc.size());
+  const PointMapper map(q.mean);
+  const Matrix3d& J2 = map.R;
   for (std::size_t i = 0; i < nc.size(); ++i) {
     // eq. (21) without P_rj: C_i = J1 P_q0 J1ᵀ + J2 P_ni J2ᵀ
     sim::Matrix36d J1;
-    Matrix3d J2;
-    (*m)[i] = sim::CompoundPoint(q.mean, nc.points[i], &J1, &J2);
+    (*m)[i] = map.Map(nc.points[i], &J1);
     (*C)[i] = J1 * q.cov * J1.transpose() + J2 * nc.covariances[i] * J2.transpose();
   }
 }
 
+namespace {
+
+// the association structure, built on first use (a registration that starts in point-to-plane and finds a
+// compatible point among every plane neighbourhood never needs it)
+class LazyAssociator {
+ public:
+  explicit LazyAssociator(const Associator& prebuilt) : assoc_(&prebuilt) {}
+  LazyAssociator(const PointCloud& ref, const PointCloud& nc, const sim::Gaussian6& q0, const PicpConfig& cfg)
+      : ref_(&ref), nc_(&nc), q0_(&q0), cfg_(&cfg) {}
+  const Associator& Get() {
+    if (assoc_ == nullptr) {
+      double cell = cfg_->grid_cell_m;
+      if (cfg_->association == AssociationMethod::kGrid && cell <= 0.0) {
+        // size the grid cells from both the reference and the initial query ellipsoids
+        std::vector<Vector3d> m;
+        std::vector<Matrix3d> C;
+        MapNewPoints(*nc_, *q0_, &m, &C);
+        cell = AutoGridCell(*ref_, C, cfg_->chi2);
+      }
+      own_ = std::make_unique<Associator>(*ref_, cfg_->chi2, cfg_->association, cell);
+      assoc_ = own_.get();
+    }
+    return *assoc_;
+  }
+
+ private:
+  const Associator* assoc_ = nullptr;
+  std::unique_ptr<Associator> own_;
+  const PointCloud* ref_ = nullptr;
+  const PointCloud* nc_ = nullptr;
+  const sim::Gaussian6* q0_ = nullptr;
+  const PicpConfig* cfg_ = nullptr;
+};
+
+// eq. (22) for one pair, the arithmetic of Associator::IsCompatible
+bool Compatible(const PointCloud& ref, std::uint32_t j, const Vector3d& m, const Matrix3d& C, double chi2) {
+  const Vector3d e = ref.points[j] - m;
+  if (e.squaredNorm() >= chi2 * (ref.covariances[j].trace() + C.trace())) return false;
+  return e.dot((ref.covariances[j] + C).inverse() * e) < chi2;
+}
+
+RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, const PointCloud& nc_in,
+                                const sim::Gaussian6& q0, const PicpConfig& cfg);
+
+}  // namespace
+
 RegistrationResult Register(const PointCloud& ref, const PointCloud& new_cloud, const sim::Gaussian6& q0,
                             const PicpConfig& config) {
   SEATWIN_DEMAND(config.Validate().empty());
-  double cell = config.grid_cell_m;
-  if (config.association == AssociationMethod::kGrid && cell <= 0.0) {
-    // size the grid cells from both the reference and the initial query ellipsoids
-    std::vector<Vector3d> m;
-    std::vector<Matrix3d> C;
-    MapNewPoints(new_cloud, q0, &m, &C);
-    cell = AutoGridCell(ref, C, config.chi2);
-  }
-  const Associator assoc(ref, config.chi2, config.association, cell);
-  return Register(ref, assoc, new_cloud, q0, config);
+  LazyAssociator assoc(ref, new_cloud, q0, config);
+  return RegisterWith(ref, assoc, new_cloud, q0, config);
 }
 
 RegistrationResult Register(const PointCloud& ref, const Associator& assoc, const PointCloud& nc_in,
                             const sim::Gaussian6& q0, const PicpConfig& cfg) {
   SEATWIN_DEMAND(cfg.Validate().empty());
+  LazyAssociator lazy(assoc);
+  return RegisterWith(ref, lazy, nc_in, q0, cfg);
+}
+
+namespace {
+
+RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, const PointCloud& nc_in,
+                                const sim::Gaussian6& q0, const PicpConfig& cfg) {
   // the plane stage's new points: each point's neighbourhood centroid (see the header), once
   const Smoothed smooth = cfg.centroid_residual ? Smooth(nc_in, cfg.plane_points) : Smoothed{};
   std::vector<Matrix63> G_new(cfg.centroid_residual ? nc_in.size() : 0, Matrix63::Zero());
@@ -167,13 +239,18 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
   sim::PoseVec q_prev2 = res.q;
   std::vector<Vector3d> m;
   std::vector<Matrix3d> C;
-  Associations A;
+  Associations A, B;
+  std::vector<Vector3d> m_rest;
+  std::vector<Matrix3d> C_rest;
+  std::vector<std::size_t> rest;
   System sys;
   sys.G_ref.assign(ref.size(), Matrix63::Zero());
   sys.is_touched.assign(ref.size(), 0);
-  std::vector<std::vector<std::pair<double, std::uint32_t>>> knn;
+  std::vector<std::span<const std::uint32_t>> knn;
   const KdTree3 tree(ref.points);
-  std::vector<std::uint32_t> plane_idx;
+  // the plane neighbourhoods move little between iterations: exact k-NN from a cached superset of k + 4
+  KNearestCache knn_cache(tree, nc_in.size(), static_cast<std::size_t>(cfg.plane_points),
+                          static_cast<std::size_t>(cfg.plane_points) + 4);
   // per new point: the plane of its last neighbour set (refitted only when the set changes)
   std::vector<std::vector<std::uint32_t>> cached_idx(nc_in.size());
   std::vector<Plane> cached_plane(nc_in.size());
@@ -188,26 +265,27 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
     const PointCloud& nc = centroids ? smooth.cloud : nc_in;
     MapNewPoints(nc, {res.q, q0.cov}, &m, &C);
     if (stage == 0) {
-      assoc.Associate(m, C, &A, AssociationMode::kBestOnly);
+      assoc.Get().Associate(m, C, &A, AssociationMode::kBestOnly);
     } else {
       // point-to-plane needs only "some compatible point": try the plane neighbours first
-      std::vector<Vector3d> m_rest;
-      std::vector<Matrix3d> C_rest;
-      std::vector<std::size_t> rest;
+      m_rest.clear();
+      C_rest.clear();
+      rest.clear();
       A.best.assign(nc.size(), -1);
       knn.resize(nc.size());
       for (std::size_t i = 0; i < nc.size(); ++i) {
-        tree.KNearest(m[i], static_cast<std::size_t>(cfg.plane_points), &knn[i]);
-        for (const auto& [d2, j] : knn[i])
-          if (assoc.IsCompatible(j, m[i], C[i])) {
+        knn[i] = knn_cache.Query(i, m[i]);
+        for (const std::uint32_t j : knn[i])
+          if (Compatible(ref, j, m[i], C[i], cfg.chi2)) {
             A.best[i] = j;
             break;
           }
         if (A.best[i] < 0) rest.push_back(i), m_rest.push_back(m[i]), C_rest.push_back(C[i]);
       }
-      Associations B;
-      assoc.Associate(m_rest, C_rest, &B, AssociationMode::kAnyCompatible);
-      for (std::size_t k = 0; k < rest.size(); ++k) A.best[rest[k]] = B.best[k];
+      if (!rest.empty()) {
+        assoc.Get().Associate(m_rest, C_rest, &B, AssociationMode::kAnyCompatible);
+        for (std::size_t k = 0; k < rest.size(); ++k) A.best[rest[k]] = B.best[k];
+      }
     }
     for (std::uint32_t j : sys.touched) sys.G_ref[j].setZero(), sys.is_touched[j] = 0;
     sys.touched.clear();
@@ -217,13 +295,13 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
     sys.cost = sys.lever2 = 0.0;
     sys.centroid.setZero();
     sys.residuals = 0;
-    const Matrix3d R = sim::RotationFromRpy(res.q(3), res.q(4), res.q(5));
+    const PointMapper map(res.q);
+    const Matrix3d& R = map.R;
 
     for (std::size_t i = 0; i < nc.size(); ++i) {
       if (A.best[i] < 0) continue;
       sim::Matrix36d J1;
-      Matrix3d J2;
-      sim::CompoundPoint(res.q, nc.points[i], &J1, &J2);
+      map.Map(nc.points[i], &J1);
       const Matrix3d Pn = R * nc.covariances[i] * R.transpose();
       if (stage == 0) {
         // point-to-point residual e = r_j − m_i
@@ -241,13 +319,11 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
         }
       } else {
         // plane from the nearest reference points of an associated point (eq. (23)–(28))
-        const auto& near = knn[i];
+        const std::span<const std::uint32_t> near = knn[i];
         if (static_cast<int>(near.size()) < cfg.min_plane_points) continue;
-        const std::size_t K = near.size();
-        plane_idx.clear();
-        for (std::size_t k = 0; k < K; ++k) plane_idx.push_back(near[k].second);
-        if (plane_idx != cached_idx[i]) {
-          cached_idx[i] = plane_idx;
+        std::vector<std::uint32_t>& plane_idx = cached_idx[i];
+        if (!std::equal(near.begin(), near.end(), plane_idx.begin(), plane_idx.end())) {
+          plane_idx.assign(near.begin(), near.end());
           cached_plane[i] = FitPlane(ref, plane_idx, cfg.plane_weights);
         }
         const Plane& pl = cached_plane[i];
@@ -395,5 +471,7 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
   res.message = msg.str();
   return res;
 }
+
+}  // namespace
 
 }  // namespace seatwin::slam

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <span>
 
 #include "bench/picp_pairs.h"
 #include "sim/rng.h"
@@ -33,6 +35,81 @@ TEST(KdTree, RadiusAndNearestMatchBruteForce) {
     EXPECT_EQ(got, want);
     EXPECT_EQ(tree.Nearest(c), nearest);
   }
+}
+
+// the k nearest by brute force: (squared distance, index) ascending
+std::vector<std::uint32_t> BruteKNearest(const std::vector<Eigen::Vector3d>& p, const Eigen::Vector3d& q, std::size_t k) {
+  std::vector<std::pair<double, std::uint32_t>> all;
+  for (std::uint32_t j = 0; j < p.size(); ++j) all.emplace_back((p[j] - q).squaredNorm(), j);
+  std::sort(all.begin(), all.end());
+  std::vector<std::uint32_t> out;
+  for (std::size_t s = 0; s < std::min(k, all.size()); ++s) out.push_back(all[s].second);
+  return out;
+}
+
+TEST(KdTree, KNearestMatchesBruteForceWithTies) {
+  // a regular lattice (many exact distance ties) plus random points
+  sim::Rng rng(5, sim::StreamId("knn"), 0);
+  std::vector<Eigen::Vector3d> p;
+  for (int a = 0; a < 20; ++a)
+    for (int b = 0; b < 20; ++b) p.emplace_back(0.5 * a, 0.5 * b, 0.0);
+  for (int k = 0; k < 600; ++k) p.emplace_back(rng.Uniform(0, 10), rng.Uniform(0, 10), rng.Uniform(-0.5, 0.5));
+  const KdTree3 tree(p);
+  std::vector<std::pair<double, std::uint32_t>> got;
+  for (int q = 0; q < 200; ++q) {
+    // lattice nodes and cell centres give ties; the rest random
+    const Eigen::Vector3d c = q < 50 ? Eigen::Vector3d(0.5 * (q % 7) + 0.25 * (q % 2), 0.5 * (q / 7), 0.0)
+                                     : Eigen::Vector3d(rng.Uniform(-1, 11), rng.Uniform(-1, 11), rng.Uniform(-1, 1));
+    for (std::size_t k : {1u, 8u, 16u}) {
+      tree.KNearest(c, k, &got);
+      std::vector<std::uint32_t> idx;
+      for (std::size_t s = 0; s < got.size(); ++s) {
+        idx.push_back(got[s].second);
+        EXPECT_EQ(got[s].first, (p[got[s].second] - c).squaredNorm());
+      }
+      EXPECT_EQ(idx, BruteKNearest(p, c, k)) << "query " << q << " k " << k;
+    }
+  }
+}
+
+TEST(KdTree, KNearestCacheEqualsTheTreeUnderMotion) {
+  sim::Rng rng(6, sim::StreamId("knn_cache"), 0);
+  std::vector<Eigen::Vector3d> p;
+  for (int a = 0; a < 30; ++a)
+    for (int b = 0; b < 30; ++b)
+      p.emplace_back(0.3 * a + 0.05 * rng.Uniform(), 0.3 * b + 0.05 * rng.Uniform(), 0.2 * std::sin(0.5 * a));
+  const KdTree3 tree(p);
+  const std::size_t n = 300, k = 8;
+  KNearestCache cache(tree, n, k, 16);
+  std::vector<Eigen::Vector3d> q(n);
+  for (auto& x : q) x = Eigen::Vector3d(rng.Uniform(0, 9), rng.Uniform(0, 9), rng.Uniform(-0.3, 0.3));
+  std::vector<std::pair<double, std::uint32_t>> want;
+  for (int it = 0; it < 12; ++it) {
+    // a large step, then ever smaller ones (as pICP's iterations), and a rigid shift of every query
+    const double step = it == 0 ? 0.0 : (it == 1 ? 0.5 : 0.1 / it);
+    const Eigen::Vector3d shift(rng.Uniform(-step, step), rng.Uniform(-step, step), 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      q[i] += shift + Eigen::Vector3d(rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1), 0.0) * step;
+      const std::span<const std::uint32_t> got = cache.Query(i, q[i]);
+      tree.KNearest(q[i], k, &want);
+      ASSERT_EQ(got.size(), want.size());
+      for (std::size_t s = 0; s < got.size(); ++s) ASSERT_EQ(got[s], want[s].second) << "iteration " << it << " query " << i;
+    }
+  }
+  // every path was taken: tree searches, re-ordered caches and unchanged ones
+  EXPECT_GT(cache.tree_searches(), n);
+  EXPECT_GT(cache.reordered(), 0u);
+  EXPECT_GT(cache.unchanged(), 0u);
+  // a cache that holds the whole set (fewer points than slots) is always exact
+  const std::vector<Eigen::Vector3d> few = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {3, 3, 0}};
+  const KdTree3 small(few);
+  KNearestCache all(small, 1, 2, 8);
+  for (double x : {0.0, 0.9, 2.5, -4.0}) {
+    const std::span<const std::uint32_t> got = all.Query(0, Eigen::Vector3d(x, 0.2, 0));
+    const std::vector<std::uint32_t> brute = BruteKNearest(few, Eigen::Vector3d(x, 0.2, 0), 2);
+    EXPECT_EQ(std::vector<std::uint32_t>(got.begin(), got.end()), brute);
+  }
+  EXPECT_EQ(all.tree_searches(), 1u);
 }
 
 TEST(Association, GridAndKdTreeEqualBruteForce) {
