@@ -23,6 +23,13 @@ function(seatwin_add_test name)
   if(NOT T_LABELS)
     set(T_LABELS unit)
   endif()
+  # the module under test labels every test of its folder (tests/<module>/...): `ctest -L slam`
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+  string(REGEX REPLACE "/.*" "" module "${rel}")
+  get_property(dir_labels DIRECTORY PROPERTY LABELS)
+  if(NOT module IN_LIST dir_labels)
+    set_property(DIRECTORY APPEND PROPERTY LABELS ${module})
+  endif()
   # where the sources and the seatwin executable are (environment variables of the same names override)
   target_compile_definitions(${name} PRIVATE SEATWIN_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SEATWIN_TEST_BINARY="$<TARGET_FILE:seatwin>")

@@ -18,3 +18,12 @@ foreach(scenario pockmarks_survey_short harbour_pantilt_short rock_orbits_short 
             --junit ${CMAKE_BINARY_DIR}/scenario_runs/${scenario}.junit.xml)
   set_tests_properties(scenario.${scenario} PROPERTIES LABELS integration TIMEOUT 900)
 endforeach()
+
+# every reference scenario (the full variants too, which CI does not run) loads and validates
+foreach(scenario pockmarks_survey harbour_pantilt rock_orbits cliff_survey lava_tongue_rollbias lava_tongue_control
+                 pockmarks_survey_short harbour_pantilt_short rock_orbits_short cliff_survey_short
+                 lava_tongue_rollbias_short lava_tongue_control_short)
+  add_test(NAME validate.${scenario}
+    COMMAND seatwin validate ${PROJECT_SOURCE_DIR}/scenarios/reference/${scenario}.yaml)
+  set_tests_properties(validate.${scenario} PROPERTIES LABELS integration TIMEOUT 60)
+endforeach()
