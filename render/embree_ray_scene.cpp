@@ -8,14 +8,24 @@
 // (stream, single ray) are written between loading the next one and tracing it, so their stores and
 // arithmetic overlap the trace, and the hit triangles' index loads are prefetched one trace ahead.
 #include <embree3/rtcore.h>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
+#include <cstddef>
+#include <cstdlib>
+#include <new>
 #include <atomic>
 #include <cmath>
 #include <limits>
 #include <mutex>
 #include <string>
 #include <utility>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "render/embree_raw.h"
 #include "render/ray_scene.h"
@@ -117,7 +127,19 @@ inline float ToFloatT(double t) {
   return static_cast<float>(t);
 }
 
+// the ray record in three 16-byte stores, (org, tnear), (dir, time), (tfar, mask, id, flags): Embree loads
+// these quads as vectors, and a vector load that spans several scalar stores cannot be forwarded from the
+// store buffer (it waits until they reach the cache, i.e. until everything before them has retired, which
+// exposed the previous ray's hit arithmetic: ×1.13 on a raw rtcIntersect1 loop over the harbour)
 inline void FillRay(const Ray& r, RTCRay* out) {
+#if defined(__SSE2__)
+  float* f = &out->org_x;  // RTCRay is 16-byte aligned
+  _mm_store_ps(f, _mm_setr_ps(static_cast<float>(r.origin_W.x()), static_cast<float>(r.origin_W.y()),
+                              static_cast<float>(r.origin_W.z()), ToFloatT(r.t_min_m)));
+  _mm_store_ps(f + 4, _mm_setr_ps(static_cast<float>(r.dir_W.x()), static_cast<float>(r.dir_W.y()),
+                                  static_cast<float>(r.dir_W.z()), 0.0f));
+  _mm_store_ps(f + 8, _mm_move_ss(_mm_castsi128_ps(_mm_setr_epi32(0, -1, 0, 0)), _mm_set_ss(ToFloatT(r.t_max_m))));
+#else
   out->org_x = static_cast<float>(r.origin_W.x());
   out->org_y = static_cast<float>(r.origin_W.y());
   out->org_z = static_cast<float>(r.origin_W.z());
@@ -130,14 +152,26 @@ inline void FillRay(const Ray& r, RTCRay* out) {
   out->mask = 0xFFFFFFFFu;
   out->id = 0;
   out->flags = 0;
+#endif
 }
 
+// the ray and the hit ids (invalid), the ids as one 16-byte store of (v, primID, geomID, instID[0])
 inline void FillRayHit(const Ray& r, RTCRayHit* out) {
   FillRay(r, &out->ray);
+#if defined(__SSE2__)
+  static_assert(offsetof(RTCHit, v) % 16 == 0 && offsetof(RTCHit, instID) == offsetof(RTCHit, v) + 12);
+  _mm_store_si128(reinterpret_cast<__m128i*>(&out->hit.v), _mm_setr_epi32(0, -1, -1, -1));
+#else
   out->hit.geomID = kInvalidId;
   out->hit.primID = kInvalidId;
   out->hit.instID[0] = kInvalidId;
+#endif
 }
+
+// one field of a record Embree has just written, as a load of exactly its 4 bytes: Embree stores the hit's
+// fields one by one, and a wider load merging two of them (which the optimiser makes of Ng_x, Ng_y) cannot
+// be forwarded from the store buffer, so it waits for the stores to reach the cache (×1.03 on single rays)
+inline float LoadJustStored(const float& field) { return static_cast<const volatile float&>(field); }
 
 // the fields of a 16-packet that Embree reads but never writes, and the instance ids it writes only with
 // instancing (none here): set once per reused packet
@@ -174,6 +208,32 @@ inline void LoadLanes16(std::span<const Ray> rays, std::size_t begin, RTCRayHit1
 inline void LoadPacket16(std::span<const Ray> rays, std::size_t begin, RTCRayHit16* p, int* valid) {
   InitPacket16(p);
   LoadLanes16(rays, begin, p, valid);
+}
+
+// an array of uint32 in memory the kernel may back with 2 MB pages: the exact refinement reads it at random
+// (one triangle per ray; 128 MB on the 1 km² seabed), and a TLB miss under virtualised paging costs more
+// than the cache miss itself
+struct FreeDeleter {
+  void operator()(std::uint32_t* p) const { std::free(p); }
+};
+using IndexArray = std::unique_ptr<std::uint32_t[], FreeDeleter>;
+
+IndexArray AllocateIndexArray(std::size_t n) {
+  constexpr std::size_t kHugePage = std::size_t{2} << 20;
+  const std::size_t bytes = std::max<std::size_t>(n, 1) * sizeof(std::uint32_t);
+  void* p = nullptr;
+  if (bytes >= kHugePage) {
+    // whole 2 MB pages, aligned to them, marked for transparent huge pages (a hint: no effect if disabled)
+    const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    p = std::aligned_alloc(kHugePage, rounded);
+#if defined(__linux__)
+    if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);
+#endif
+  } else {
+    p = std::malloc(bytes);
+  }
+  if (p == nullptr) throw std::bad_alloc();
+  return IndexArray(static_cast<std::uint32_t*>(p));
 }
 
 // kAuto resolved: the fastest kernel measured on this Embree build (docs/scenes.md, `seatwin bench rays`)
@@ -231,10 +291,10 @@ class EmbreeRayScene final : public RayScene {
       scenes::TriangleMesh& mesh = scene_.objects[i].mesh;
       // embree reads the last vertex with a 16-byte load: keep one spare element allocated
       mesh.vertices.reserve(mesh.vertices.size() + 1);
-      first_vertex_.emplace_back(mesh.triangles.size());
+      first_vertex_.push_back(AllocateIndexArray(mesh.triangles.size()));
       for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
         first_vertex_.back()[t] = static_cast<std::uint32_t>(mesh.triangles[t].x());
-      geoms_[i] = GeomView{mesh.vertices.data(), mesh.triangles.data(), first_vertex_.back().data(),
+      geoms_[i] = GeomView{mesh.vertices.data(), mesh.triangles.data(), first_vertex_.back().get(),
                            scene_.objects[i].material_id};
       if (mesh.triangles.empty()) continue;
       RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -315,14 +375,21 @@ class EmbreeRayScene final : public RayScene {
     RTCRayHit rh;
     FillRayHit(ray, &rh);
     rtcIntersect1(rtc_, &context, &rh);
-    Hit hit;
-    MakeHit<kExact>(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z, &hit);
-    return hit;
+    if (rh.hit.geomID == kInvalidId) return Hit{};
+    return HitOf<kExact>(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, LoadJustStored(rh.hit.Ng_x),
+                         LoadJustStored(rh.hit.Ng_y), LoadJustStored(rh.hit.Ng_z));
   }
 
-  // starts the load of the hit triangle's first-vertex index (needed one trace later)
+  // starts the load of the hit triangle's first-vertex index (needed one trace later). An asm statement on
+  // x86: GCC 12 at -O3 silently drops this __builtin_prefetch (no prefetch instruction was emitted)
   void PrefetchIndex(unsigned geom_id, unsigned prim_id) const {
-    if (geom_id != kInvalidId) __builtin_prefetch(geoms_[geom_id].first_vertex + prim_id);
+    if (geom_id == kInvalidId) return;
+    const std::uint32_t* p = geoms_[geom_id].first_vertex + prim_id;
+#if defined(__x86_64__) || defined(__i386__)
+    asm volatile("prefetcht0 %0" : : "m"(*p));
+#else
+    __builtin_prefetch(p);
+#endif
   }
 
   // the batch, pipelined: load the records of chunk c, write the hits of chunk c − 1 (traced last time,
@@ -339,13 +406,23 @@ class EmbreeRayScene final : public RayScene {
     switch (kernel) {
       case BatchKernel::kAuto:
       case BatchKernel::kSingle: {
+        if constexpr (!kExact) {
+          // nothing to wait for: each hit written as soon as it is traced
+          for (std::size_t i = 0; i < n; ++i) {
+            RTCRayHit rh;
+            FillRayHit(rays[i], &rh);
+            rtcIntersect1(rtc_, &context, &rh);
+            WriteRecord<false>(rays[i], rh, &hits[i]);
+          }
+          break;
+        }
         RTCRayHit rh[2];
         for (std::size_t i = 0; i < n; ++i) {
           RTCRayHit& cur = rh[i & 1];
           FillRayHit(rays[i], &cur);
-          if (i > 0) WriteRecord<kExact>(rays[i - 1], rh[(i - 1) & 1], &hits[i - 1]);
           rtcIntersect1(rtc_, &context, &cur);
           PrefetchIndex(cur.hit.geomID, cur.hit.primID);
+          if (i > 0) WriteRecord<kExact>(rays[i - 1], rh[(i - 1) & 1], &hits[i - 1]);
         }
         WriteRecord<kExact>(rays[n - 1], rh[(n - 1) & 1], &hits[n - 1]);
         break;
@@ -357,10 +434,10 @@ class EmbreeRayScene final : public RayScene {
           const std::size_t m = std::min(kStreamSize, n - begin);
           RTCRayHit* cur = stream[c & 1];
           for (std::size_t k = 0; k < m; ++k) FillRayHit(rays[begin + k], &cur[k]);
-          for (std::size_t k = 0; k < prev_count; ++k)
-            WriteRecord<kExact>(rays[prev_begin + k], stream[(c - 1) & 1][k], &hits[prev_begin + k]);
           rtcIntersect1M(rtc_, &context, cur, static_cast<unsigned>(m), sizeof(RTCRayHit));
           for (std::size_t k = 0; k < m; ++k) PrefetchIndex(cur[k].hit.geomID, cur[k].hit.primID);
+          for (std::size_t k = 0; k < prev_count; ++k)
+            WriteRecord<kExact>(rays[prev_begin + k], stream[(c - 1) & 1][k], &hits[prev_begin + k]);
           prev_begin = begin;
           prev_count = m;
           if (begin + m == n)
@@ -369,19 +446,21 @@ class EmbreeRayScene final : public RayScene {
         break;
       }
       case BatchKernel::kPacket16: {
-        RTCRayHit16 packet[2];
-        alignas(64) int valid[2][16];
-        InitPacket16(&packet[0]);
-        InitPacket16(&packet[1]);
-        for (std::size_t begin = 0, c = 0; begin < n; begin += 16, ++c) {
-          RTCRayHit16& cur = packet[c & 1];
-          LoadLanes16(rays, begin, &cur, valid[c & 1]);
-          if (begin > 0) WritePacket<kExact>(rays, begin - 16, packet[(c - 1) & 1], hits);
-          rtcIntersect16(valid[c & 1], rtc_, &context, &cur);
-          const std::size_t m = std::min<std::size_t>(16, n - begin);
+        // packet c is loaded one step before it is traced (three packets in turn)
+        RTCRayHit16 packet[3];
+        alignas(64) int valid[3][16];
+        for (RTCRayHit16& p : packet) InitPacket16(&p);
+        const std::size_t packets = (n + 15) / 16;
+        LoadLanes16(rays, 0, &packet[0], valid[0]);
+        for (std::size_t c = 0; c < packets; ++c) {
+          if (c + 1 < packets) LoadLanes16(rays, 16 * (c + 1), &packet[(c + 1) % 3], valid[(c + 1) % 3]);
+          RTCRayHit16& cur = packet[c % 3];
+          rtcIntersect16(valid[c % 3], rtc_, &context, &cur);
+          const std::size_t m = std::min<std::size_t>(16, n - 16 * c);
           for (std::size_t k = 0; k < m; ++k) PrefetchIndex(cur.hit.geomID[k], cur.hit.primID[k]);
-          if (begin + m == n) WritePacket<kExact>(rays, begin, cur, hits);
+          if (c > 0) WritePacket<kExact>(rays, 16 * (c - 1), packet[(c - 1) % 3], hits);
         }
+        WritePacket<kExact>(rays, 16 * (packets - 1), packet[(packets - 1) % 3], hits);
         break;
       }
     }
@@ -443,6 +522,13 @@ class EmbreeRayScene final : public RayScene {
       hit->valid = false;
       return;
     }
+    *hit = HitOf<kExact>(ray, tfar, geom_id, prim_id, ng_x, ng_y, ng_z);
+  }
+
+  // the record of a hit (geom_id valid), every field written once (no default-initialised Hit first)
+  template <bool kExact>
+  Hit HitOf(const Ray& ray, float tfar, unsigned geom_id, unsigned prim_id, float ng_x, float ng_y,
+            float ng_z) const {
     const GeomView& g = geoms_[geom_id];
     const Eigen::Vector3d& o = ray.origin_W;
     const Eigen::Vector3d& d = ray.dir_W;
@@ -454,18 +540,12 @@ class EmbreeRayScene final : public RayScene {
       const Eigen::Vector3f& a = g.vertices[g.first_vertex[prim_id]];
       if (dn * dn > 1e-18 * nn) t = ((a.x() - o.x()) * nx + (a.y() - o.y()) * ny + (a.z() - o.z()) * nz) / dn;
     }
-    hit->valid = true;
-    hit->distance_m = t;
-    hit->point_W = o + t * d;
+    Eigen::Vector3d normal = -d;
     if (nn > 0.0) {
       const double scale = (dn > 0.0 ? -1.0 : 1.0) / std::sqrt(nn);
-      hit->normal_W = Eigen::Vector3d(scale * nx, scale * ny, scale * nz);
-    } else {
-      hit->normal_W = -d;
+      normal = Eigen::Vector3d(scale * nx, scale * ny, scale * nz);
     }
-    hit->object_id = static_cast<int>(geom_id);
-    hit->material_id = g.material_id;
-    hit->primitive_id = static_cast<int>(prim_id);
+    return Hit{t, o + t * d, normal, static_cast<int>(geom_id), g.material_id, static_cast<int>(prim_id), true};
   }
 
   void ThrowIfError(const std::string& during) {
@@ -484,7 +564,7 @@ class EmbreeRayScene final : public RayScene {
 
   scenes::Scene scene_;
   std::vector<GeomView> geoms_;
-  std::vector<std::vector<std::uint32_t>> first_vertex_;
+  std::vector<IndexArray> first_vertex_;
   ErrorState errors_;
   MemoryBudget budget_;
   RTCDevice device_ = nullptr;

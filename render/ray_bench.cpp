@@ -1,6 +1,7 @@
 #include "render/ray_bench.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -71,6 +72,24 @@ Timing TimeSplit(std::size_t n, int threads, const std::function<void(std::size_
   return t;
 }
 
+// runs `work(thread, begin, end)` over [0, n) split into `threads` contiguous shares, one std::thread each
+void ForEachShare(std::size_t n, int threads, const std::function<void(int, std::size_t, std::size_t)>& work) {
+  auto run = [&](int k) {
+    work(k, n * static_cast<std::size_t>(k) / static_cast<std::size_t>(threads),
+         n * static_cast<std::size_t>(k + 1) / static_cast<std::size_t>(threads));
+  };
+  if (threads <= 1) {
+    run(0);
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (int k = 0; k < threads; ++k) pool.emplace_back(run, k);
+  for (auto& t : pool) t.join();
+}
+
+// the timed paths of MeasureRays
+enum Path : int { kRawBatch, kApiBatch, kApiBatchExact, kRawSingle, kApiSingle, kApiSingleExact, kPaths };
+
 // the median (the mean of the middle two for an even count); @pre !v.empty()
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -129,79 +148,80 @@ RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool
   const BatchOptions exact{coherent, BatchKernel::kAuto, HitPrecision::kExact};
   const BatchOptions fast{coherent, BatchKernel::kAuto, HitPrecision::kFloat};
   const RawKernel raw_kernel = RawKernelOf(exact);
-  // one ping-sized output per thread share, reused from call to call (as a sensor reuses its ping
-  // buffer): Hit records for the API, Embree records for raw; each its own allocation (no false sharing)
-  std::vector<std::vector<Hit>> hits(static_cast<std::size_t>(threads), std::vector<Hit>(kChunk));
-  std::vector<std::unique_ptr<RawHits>> raw(static_cast<std::size_t>(threads));
-  for (auto& r : raw) r = std::make_unique<RawHits>();
-  auto share_of = [n, threads](std::size_t b) {
-    return std::min(static_cast<std::size_t>(threads) - 1,
-                    static_cast<std::size_t>(static_cast<double>(b) * threads / static_cast<double>(n) + 0.5));
+  // per thread: one ping-sized output reused from call to call (as a sensor reuses its ping buffer), Hit
+  // records for the API, Embree records for raw, each its own allocation (no false sharing); the time
+  // spent in each path
+  struct Share {
+    std::vector<Hit> hits = std::vector<Hit>(kChunk);
+    RawHits raw;
+    std::array<double, kPaths> cpu_s{};
+    std::array<double, kPaths> wall_s{};
   };
-  auto api_batch_with = [&](const BatchOptions& options) {
-    return [&, options](std::size_t b, std::size_t e) {
-      std::vector<Hit>& out = hits[share_of(b)];
-      for (std::size_t s = b; s < e; s += kChunk) {
-        const std::size_t m = std::min(kChunk, e - s);
-        scene.IntersectBatch(rays.subspan(s, m), std::span<Hit>(out).first(m), options);
-      }
-    };
-  };
-  const auto api_batch = api_batch_with(fast);
-  const auto api_batch_exact = api_batch_with(exact);
-  auto raw_batch = [&](std::size_t b, std::size_t e) {
-    RawHits* out = raw[share_of(b)].get();
-    for (std::size_t s = b; s < e; s += kChunk) RawIntersect(scene, rays.subspan(s, std::min(kChunk, e - s)), raw_kernel, out);
-  };
-  auto api_single_with = [&](bool exact_hits) {
-    return [&, exact_hits](std::size_t b, std::size_t e) {
-      std::vector<Hit>& out = hits[share_of(b)];
-      for (std::size_t s = b; s < e; s += kChunk) {
-        const std::size_t m = std::min(kChunk, e - s);
-        if (exact_hits)
-          for (std::size_t i = 0; i < m; ++i) out[i] = scene.Intersect(rays[s + i]);
-        else
-          for (std::size_t i = 0; i < m; ++i) out[i] = scene.IntersectFloat(rays[s + i]);
-      }
-    };
-  };
-  const auto api_single = api_single_with(false);
-  const auto api_single_exact = api_single_with(true);
-  auto raw_single = [&](std::size_t b, std::size_t e) {
-    RawHits* out = raw[share_of(b)].get();
-    for (std::size_t s = b; s < e; s += kChunk)
-      RawIntersect(scene, rays.subspan(s, std::min(kChunk, e - s)), RawKernel::kIntersect1Loop, out);
+  std::vector<std::unique_ptr<Share>> shares(static_cast<std::size_t>(threads));
+  for (auto& sh : shares) sh = std::make_unique<Share>();
+  auto trace = [&](int path, std::span<const Ray> chunk, Share& sh) {
+    const std::size_t m = chunk.size();
+    const std::span<Hit> out = std::span<Hit>(sh.hits).first(m);
+    switch (path) {
+      case kRawBatch: RawIntersect(scene, chunk, raw_kernel, &sh.raw); break;
+      case kApiBatch: scene.IntersectBatch(chunk, out, fast); break;
+      case kApiBatchExact: scene.IntersectBatch(chunk, out, exact); break;
+      case kRawSingle: RawIntersect(scene, chunk, RawKernel::kIntersect1Loop, &sh.raw); break;
+      case kApiSingle:
+        for (std::size_t i = 0; i < m; ++i) out[i] = scene.IntersectFloat(chunk[i]);
+        break;
+      case kApiSingleExact:
+        for (std::size_t i = 0; i < m; ++i) out[i] = scene.Intersect(chunk[i]);
+        break;
+    }
   };
   // the hit fraction, from one pass (which also warms the caches)
   std::size_t valid = 0;
   for (std::size_t s = 0; s < n; s += kChunk) {
     const std::size_t m = std::min(kChunk, n - s);
-    scene.IntersectBatch(rays.subspan(s, m), std::span<Hit>(hits[0]).first(m), exact);
-    for (std::size_t i = 0; i < m; ++i) valid += hits[0][i].valid ? 1 : 0;
+    scene.IntersectBatch(rays.subspan(s, m), std::span<Hit>(shares[0]->hits).first(m), exact);
+    for (std::size_t i = 0; i < m; ++i) valid += shares[0]->hits[i].valid ? 1 : 0;
   }
-  TimeSplit(n, threads, raw_batch);
-  TimeSplit(n, threads, raw_single);
-  // interleaved repetitions: each times raw and the API paths back to back (the machine is shared)
-  std::vector<double> ab, abx, rb, as, asx, rs, ab_wall, rb_wall, r_b, r_bx, r_s, r_sx;
+  // repetitions; in each, every thread goes over its share ping by ping: an untimed warm-up trace of the
+  // ping, then the six paths on it back to back, timed, in an order rotated from ping to ping so that
+  // every path takes every place equally often (paired: the machine is shared, its load changes)
+  std::array<std::vector<double>, kPaths> cpu, wall;
+  std::vector<double> r_b, r_bx, r_s, r_sx;
   for (int k = 0; k < repeats; ++k) {
-    const Timing t_rb = TimeSplit(n, threads, raw_batch);
-    const Timing t_ab = TimeSplit(n, threads, api_batch);
-    const Timing t_abx = TimeSplit(n, threads, api_batch_exact);
-    const Timing t_rs = TimeSplit(n, threads, raw_single);
-    const Timing t_as = TimeSplit(n, threads, api_single);
-    const Timing t_asx = TimeSplit(n, threads, api_single_exact);
-    rb.push_back(t_rb.cpu_s);
-    ab.push_back(t_ab.cpu_s);
-    abx.push_back(t_abx.cpu_s);
-    rs.push_back(t_rs.cpu_s);
-    as.push_back(t_as.cpu_s);
-    asx.push_back(t_asx.cpu_s);
-    rb_wall.push_back(t_rb.wall_s);
-    ab_wall.push_back(t_ab.wall_s);
-    r_b.push_back(t_ab.cpu_s / t_rb.cpu_s);
-    r_bx.push_back(t_abx.cpu_s / t_rb.cpu_s);
-    r_s.push_back(t_as.cpu_s / t_rs.cpu_s);
-    r_sx.push_back(t_asx.cpu_s / t_rs.cpu_s);
+    ForEachShare(n, threads, [&](int t, std::size_t b, std::size_t e) {
+      Share& sh = *shares[static_cast<std::size_t>(t)];
+      sh.cpu_s.fill(0.0);
+      sh.wall_s.fill(0.0);
+      std::size_t ping = static_cast<std::size_t>(k) * ((e - b + kChunk - 1) / kChunk);
+      for (std::size_t s = b; s < e; s += kChunk, ++ping) {
+        const std::span<const Ray> chunk = rays.subspan(s, std::min(kChunk, e - s));
+        trace(kApiBatch, chunk, sh);
+        for (int j = 0; j < kPaths; ++j) {
+          const int path = static_cast<int>((ping + static_cast<std::size_t>(j)) % kPaths);
+          const auto w0 = std::chrono::steady_clock::now();
+          const double c0 = ThreadCpuSeconds();
+          trace(path, chunk, sh);
+          sh.cpu_s[static_cast<std::size_t>(path)] += ThreadCpuSeconds() - c0;
+          sh.wall_s[static_cast<std::size_t>(path)] +=
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        }
+      }
+    });
+    // cpu: summed over the threads; wall: the slowest thread's
+    std::array<double, kPaths> c{}, w{};
+    for (const auto& sh : shares)
+      for (std::size_t p = 0; p < kPaths; ++p) {
+        c[p] += sh->cpu_s[p];
+        w[p] = std::max(w[p], sh->wall_s[p]);
+      }
+    for (std::size_t p = 0; p < kPaths; ++p) {
+      cpu[p].push_back(c[p]);
+      wall[p].push_back(w[p]);
+    }
+    r_b.push_back(c[kApiBatch] / c[kRawBatch]);
+    r_bx.push_back(c[kApiBatchExact] / c[kRawBatch]);
+    r_s.push_back(c[kApiSingle] / c[kRawSingle]);
+    r_sx.push_back(c[kApiSingleExact] / c[kRawSingle]);
   }
   RayThroughput out;
   out.rays = n;
@@ -209,14 +229,14 @@ RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool
   out.hit_fraction = n > 0 ? static_cast<double>(valid) / static_cast<double>(n) : 0.0;
   const double mr = static_cast<double>(n) * 1e-6;
   // throughput with `threads` cores to ourselves: rays per (CPU seconds / threads)
-  out.api_batch_mrays_s = mr * threads / Median(ab);
-  out.api_batch_exact_mrays_s = mr * threads / Median(abx);
-  out.raw_batch_mrays_s = mr * threads / Median(rb);
-  out.api_single_mrays_s = mr * threads / Median(as);
-  out.api_single_exact_mrays_s = mr * threads / Median(asx);
-  out.raw_single_mrays_s = mr * threads / Median(rs);
-  out.api_batch_wall_mrays_s = mr / Median(ab_wall);
-  out.raw_batch_wall_mrays_s = mr / Median(rb_wall);
+  out.api_batch_mrays_s = mr * threads / Median(cpu[kApiBatch]);
+  out.api_batch_exact_mrays_s = mr * threads / Median(cpu[kApiBatchExact]);
+  out.raw_batch_mrays_s = mr * threads / Median(cpu[kRawBatch]);
+  out.api_single_mrays_s = mr * threads / Median(cpu[kApiSingle]);
+  out.api_single_exact_mrays_s = mr * threads / Median(cpu[kApiSingleExact]);
+  out.raw_single_mrays_s = mr * threads / Median(cpu[kRawSingle]);
+  out.api_batch_wall_mrays_s = mr / Median(wall[kApiBatch]);
+  out.raw_batch_wall_mrays_s = mr / Median(wall[kRawBatch]);
   out.batch_ratio = Median(r_b);
   out.batch_exact_ratio = Median(r_bx);
   out.single_ratio = Median(r_s);

@@ -2,7 +2,12 @@
 // surfaces, closest points, occlusion, batches equal to single queries, input errors.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <numbers>
 #include <span>
 #include <thread>
@@ -332,6 +337,73 @@ TEST(EmbreeRaySceneTest, FloatPrecisionHitsMatchTheExactOnesToFloatRounding) {
   EXPECT_NEAR(far->Intersect(r).distance_m, truth, 1e-9);
   EXPECT_NEAR(far->IntersectFloat(r).distance_m, truth, 1e-3);
   EXPECT_GT(std::abs(far->IntersectFloat(r).distance_m - truth), 1e-7);
+}
+
+// the distance to the plane through the hit triangle's three (float) vertices, in double: the truth both
+// refinements approximate
+double TrianglePlaneDistance(const RayScene& rs, const Ray& r, const Hit& h) {
+  const scenes::TriangleMesh& m = rs.scene().objects[static_cast<std::size_t>(h.object_id)].mesh;
+  const Eigen::Vector3i& tri = m.triangles[static_cast<std::size_t>(h.primitive_id)];
+  const Eigen::Vector3d a = m.vertices[tri.x()].cast<double>(), b = m.vertices[tri.y()].cast<double>(),
+                        c = m.vertices[tri.z()].cast<double>();
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  return (a - r.origin_W).dot(n) / r.dir_W.dot(n);
+}
+
+// The refinement in use (plane through the triangle's first vertex with Embree's normal) against a
+// vertex-free one (the plane through Embree's float hit o_f + t_f·d_f with the same normal:
+// t = (n·(o_f − o) + t_f·(n·d_f)) / (n·d)), ~1 km from W's origin on a tilted, tessellated plane. The
+// vertex-free one removes the origin's rounding but keeps Embree's float arithmetic on t, so it is not as
+// exact as ray_scene.h documents, and is not used.
+TEST(EmbreeRaySceneTest, PlaneRefinementBeatsTheVertexFreeOneFarFromTheOrigin) {
+  scenes::TriangleMesh m;
+  const int cells = 80;  // 1 m cells, an 80 m patch centred at (1000, −700), z = 30 + 0.2 x' + 0.1 y'
+  for (int i = 0; i <= cells; ++i)
+    for (int j = 0; j <= cells; ++j) {
+      const double x = i - 40.0, y = j - 40.0;
+      m.vertices.emplace_back(static_cast<float>(1000.0 + x), static_cast<float>(-700.0 + y),
+                              static_cast<float>(30.0 + 0.2 * x + 0.1 * y));
+    }
+  for (int i = 0; i < cells; ++i)
+    for (int j = 0; j < cells; ++j) {
+      const int a = i * (cells + 1) + j, b = (i + 1) * (cells + 1) + j;
+      m.triangles.emplace_back(a, a + 1, b + 1);
+      m.triangles.emplace_back(a, b + 1, b);
+    }
+  auto rs = RayScene::Build(test::SceneOf({m}));
+  double worst_exact = 0.0, worst_vertex_free = 0.0, worst_float = 0.0;
+  int hits = 0, exact_to_1nm = 0, vertex_free_to_1nm = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double ax = 0.6 * std::sin(1.7 * k), ay = 0.6 * std::cos(2.3 * k);
+    const Ray r = MakeRay({1000.0 + 0.0137 * k - 2.7, -700.0 - 0.0291 * k + 5.3, 0.123 * (k % 7)},
+                          {std::sin(ax), std::sin(ay), 1.0});
+    const Hit exact = rs->Intersect(r), fast = rs->IntersectFloat(r);
+    ASSERT_TRUE(exact.valid && fast.valid) << k;
+    ASSERT_EQ(exact.primitive_id, fast.primitive_id);
+    ++hits;
+    const double truth = TrianglePlaneDistance(*rs, r, exact);
+    // vertex-free: the float ray Embree traced, its float t, the hit's normal (any scale)
+    const Eigen::Vector3d o_f = r.origin_W.cast<float>().cast<double>(), d_f = r.dir_W.cast<float>().cast<double>();
+    const Eigen::Vector3d& n = fast.normal_W;
+    const double t_vertex_free = (n.dot(o_f - r.origin_W) + fast.distance_m * n.dot(d_f)) / n.dot(r.dir_W);
+    worst_exact = std::max(worst_exact, std::abs(exact.distance_m - truth));
+    worst_vertex_free = std::max(worst_vertex_free, std::abs(t_vertex_free - truth));
+    worst_float = std::max(worst_float, std::abs(fast.distance_m - truth));
+    exact_to_1nm += std::abs(exact.distance_m - truth) < 1e-9 ? 1 : 0;
+    vertex_free_to_1nm += std::abs(t_vertex_free - truth) < 1e-9 ? 1 : 0;
+  }
+  EXPECT_EQ(hits, 400);
+  // in use: exact to 1 nm on most rays; the rest carry the rounding of Embree's normal (computed from the
+  // vertices relative to the float origin): ≲ 1e-7·t (t ≈ 30–45 m here)
+  EXPECT_GT(exact_to_1nm, 300);
+  EXPECT_LT(worst_exact, 3e-6);
+  // vertex-free: Embree's float t is in it, so it is rarely exact and its worst is several times worse,
+  // about kFloat's (~1e-5 m here)
+  EXPECT_LT(vertex_free_to_1nm, 40);
+  EXPECT_GT(worst_vertex_free, 3.0 * worst_exact);
+  EXPECT_GT(worst_float, 3.0 * worst_exact);
+  std::printf("worst |t - truth|: plane refinement %.3g m (%d of 400 rays to 1 nm), vertex-free %.3g m (%d), "
+              "float %.3g m\n", worst_exact, exact_to_1nm, worst_vertex_free, vertex_free_to_1nm, worst_float);
 }
 
 }  // namespace
