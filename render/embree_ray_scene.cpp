@@ -623,11 +623,15 @@ void EmbreeRayScene::Raw(std::span<const Ray> rays, RawKernel kernel, RawHits::I
       break;
     case RawKernel::kIntersect16: {
       context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      out->packets.resize((n + 15) / 16);
-      alignas(64) int valid[16];
-      for (std::size_t p = 0; p < out->packets.size(); ++p) {
-        LoadPacket16(rays, 16 * p, &out->packets[p], valid);
-        rtcIntersect16(valid, rtc_, &context, &out->packets[p]);
+      // each packet filled one step before it is traced (as IntersectBatch does: the trace's vector loads
+      // then find the lane stores in the cache, not in the store buffer)
+      const std::size_t packets = (n + 15) / 16;
+      out->packets.resize(packets);
+      alignas(64) int valid[2][16];
+      if (packets > 0) LoadPacket16(rays, 0, &out->packets[0], valid[0]);
+      for (std::size_t p = 0; p < packets; ++p) {
+        if (p + 1 < packets) LoadPacket16(rays, 16 * (p + 1), &out->packets[p + 1], valid[(p + 1) & 1]);
+        rtcIntersect16(valid[p & 1], rtc_, &context, &out->packets[p]);
       }
       break;
     }
