@@ -22,11 +22,14 @@ double Median(std::vector<double> v) {
 
 double Percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
   const double pos = q * static_cast<double>(v.size() - 1);
   const std::size_t i = static_cast<std::size_t>(std::floor(pos));
   const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+  // the i-th and (i+1)-th smallest values, as a full sort would place them
+  const auto at = v.begin() + static_cast<std::ptrdiff_t>(i);
+  std::nth_element(v.begin(), at, v.end());
+  if (i + 1 >= v.size()) return v[i];
+  return v[i] * (1 - f) + *std::min_element(at + 1, v.end()) * f;
 }
 
 Eigen::Isometry3d Iso(const sim::PoseVec& X) { return sim::ToIsometry(X); }

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
+#include <future>
+#include <tuple>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -51,11 +54,10 @@ std::vector<sim::TrajectorySample> TumIfExists(const fs::path& p) {
   return fs::exists(p) ? sim::TrajectoryFromTum(sim::ReadFile(p), p.string()) : std::vector<sim::TrajectorySample>{};
 }
 
-// splits a CSV (header skipped) into numeric rows; non-numeric fields (outcome names) become NaN
-std::vector<std::vector<double>> NumericCsv(const fs::path& p) {
+// splits a CSV text (header skipped) into numeric rows; non-numeric fields (outcome names) become NaN
+std::vector<std::vector<double>> NumericCsvText(const std::string& text) {
   std::vector<std::vector<double>> rows;
-  if (!fs::exists(p)) return rows;
-  std::istringstream in(sim::ReadFile(p));
+  std::istringstream in(text);
   std::string line;
   std::getline(in, line);
   while (std::getline(in, line)) {
@@ -72,8 +74,14 @@ std::vector<std::vector<double>> NumericCsv(const fs::path& p) {
   return rows;
 }
 
-void LoadSubmapRecords(const fs::path& run_dir, EstimatorOutputs* est) {
-  for (const auto& r : NumericCsv(run_dir / "est/submaps.csv")) {
+std::vector<std::vector<double>> NumericCsv(const fs::path& p) {
+  return fs::exists(p) ? NumericCsvText(sim::ReadFile(p)) : std::vector<std::vector<double>>{};
+}
+
+// the submap estimates and registrations as est/submaps.csv and est/registrations.csv hold them
+void ParseSubmapRecords(const std::vector<std::vector<double>>& submaps,
+                        const std::vector<std::vector<double>>& registrations, EstimatorOutputs* est) {
+  for (const auto& r : submaps) {
     if (r.size() < 36) continue;
     SubmapEstimate e;
     e.id = static_cast<std::uint64_t>(r[1]);
@@ -84,7 +92,7 @@ void LoadSubmapRecords(const fs::path& run_dir, EstimatorOutputs* est) {
       for (int b = a; b < 6; ++b) e.P_slam(a, b) = e.P_slam(b, a) = r[static_cast<std::size_t>(idx++)];
     est->submap_estimates.push_back(e);
   }
-  for (const auto& r : NumericCsv(run_dir / "est/registrations.csv")) {
+  for (const auto& r : registrations) {
     if (r.size() < 22) continue;
     slam::RegistrationRecord rec;
     rec.new_index = static_cast<std::size_t>(r[0]);
@@ -93,6 +101,43 @@ void LoadSubmapRecords(const fs::path& run_dir, EstimatorOutputs* est) {
     for (int k = 0; k < 6; ++k) rec.q0.mean[k] = r[10 + k], rec.result.q[k] = r[16 + k];
     est->registrations.push_back(rec);
   }
+}
+
+// est/submaps.csv: corrected submap poses with covariance (upper triangle, row-major)
+std::string SubmapsCsv(const EstimatorOutputs& est) {
+  std::ostringstream csv;
+  csv << "index,id,t_center_s,x_dr_m,y_dr_m,z_dr_m,roll_dr_rad,pitch_dr_rad,yaw_dr_rad,"
+         "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad";
+  for (int r = 0; r < 6; ++r)
+    for (int c = r; c < 6; ++c) csv << ",P" << r << c;
+  csv << '\n';
+  for (std::size_t i = 0; i < est.submap_estimates.size(); ++i) {
+    const auto& e = est.submap_estimates[i];
+    csv << i << ',' << e.id << ',' << sim::FormatSeconds(e.t_center_ns);
+    for (int k = 0; k < 6; ++k) csv << ',' << sim::FormatDouble(e.X_WI_dr[k]);
+    for (int k = 0; k < 6; ++k) csv << ',' << sim::FormatDouble(e.X_WI_slam[k]);
+    for (int r = 0; r < 6; ++r)
+      for (int c = r; c < 6; ++c) csv << ',' << sim::FormatDouble(e.P_slam(r, c));
+    csv << '\n';
+  }
+  return csv.str();
+}
+
+// est/registrations.csv: every registration attempt
+std::string RegistrationsCsv(const EstimatorOutputs& est) {
+  std::ostringstream reg;
+  reg << "new_index,ref_index,merged,outcome,accepted,dof,nis,gate,overlap,iterations,"
+         "q0_x_m,q0_y_m,q0_z_m,q0_roll_rad,q0_pitch_rad,q0_yaw_rad,q_x_m,q_y_m,q_z_m,q_roll_rad,q_pitch_rad,q_yaw_rad\n";
+  for (const auto& r : est.registrations) {
+    reg << r.new_index << ',' << (r.ref_indices.empty() ? 0 : r.ref_indices.front()) << ',' << r.ref_indices.size()
+        << ',' << slam::ToString(r.outcome) << ',' << (r.accepted ? 1 : 0) << ',' << r.dof << ','
+        << sim::FormatDouble(r.nis) << ',' << sim::FormatDouble(r.gate) << ',' << sim::FormatDouble(r.overlap_fraction)
+        << ',' << r.result.iterations;
+    for (int k = 0; k < 6; ++k) reg << ',' << sim::FormatDouble(r.q0.mean[k]);
+    for (int k = 0; k < 6; ++k) reg << ',' << sim::FormatDouble(r.result.q[k]);
+    reg << '\n';
+  }
+  return reg.str();
 }
 
 }  // namespace
@@ -104,11 +149,34 @@ EstimatorOutputs LoadEstimates(const fs::path& run_dir) {
   est.usbl = TumIfExists(run_dir / "est/usbl.tum");
   est.dr_map = MapFromPly(run_dir / "est/dr_map.ply");
   est.slam_map = MapFromPly(run_dir / "est/slam_map.ply");
-  LoadSubmapRecords(run_dir, &est);
+  ParseSubmapRecords(NumericCsv(run_dir / "est/submaps.csv"), NumericCsv(run_dir / "est/registrations.csv"), &est);
   return est;
 }
 
-void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, std::vector<std::string>* streams) {
+EstimatorOutputs AsWritten(const EstimatorOutputs& est) {
+  EstimatorOutputs w;
+  // trajectories through their TUM text
+  const auto tum = [](const std::vector<sim::TrajectorySample>& t, const std::string& name) {
+    return t.empty() ? std::vector<sim::TrajectorySample>{} : sim::TrajectoryFromTum(sim::TrajectoryToTum(t), name);
+  };
+  w.dr = sim::TrajectoryFromTum(sim::TrajectoryToTum(est.dr), "est/dr.tum");
+  w.slam = sim::TrajectoryFromTum(sim::TrajectoryToTum(est.slam), "est/slam.tum");
+  w.usbl = tum(est.usbl, "est/usbl.tum");
+  // maps at the PLY's float32 precision
+  for (const auto& [from, to] : {std::pair{&est.dr_map, &w.dr_map}, std::pair{&est.slam_map, &w.slam_map}}) {
+    to->p_W.reserve(from->p_W.size());
+    for (const auto& p : from->p_W)
+      to->p_W.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    to->submap_id = from->submap_id;
+  }
+  // submap records through their CSV text
+  if (!est.submap_estimates.empty())
+    ParseSubmapRecords(NumericCsvText(SubmapsCsv(est)), NumericCsvText(RegistrationsCsv(est)), &w);
+  return w;
+}
+
+void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, std::vector<std::string>* streams,
+                    bool write_maps) {
   const auto put = [&](const std::string& rel, const std::string& content) {
     run.WriteText(rel, content);
     streams->push_back(rel);
@@ -118,44 +186,24 @@ void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, s
   if (!est.usbl.empty()) put("est/usbl.tum", sim::TrajectoryToTum(est.usbl));
   // corrected submap poses with covariance (upper triangle, row-major) and every registration attempt
   if (!est.submap_estimates.empty()) {
-    std::ostringstream csv;
-    csv << "index,id,t_center_s,x_dr_m,y_dr_m,z_dr_m,roll_dr_rad,pitch_dr_rad,yaw_dr_rad,"
-           "x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad";
-    for (int r = 0; r < 6; ++r)
-      for (int c = r; c < 6; ++c) csv << ",P" << r << c;
-    csv << '\n';
-    for (std::size_t i = 0; i < est.submap_estimates.size(); ++i) {
-      const auto& e = est.submap_estimates[i];
-      csv << i << ',' << e.id << ',' << sim::FormatSeconds(e.t_center_ns);
-      for (int k = 0; k < 6; ++k) csv << ',' << sim::FormatDouble(e.X_WI_dr[k]);
-      for (int k = 0; k < 6; ++k) csv << ',' << sim::FormatDouble(e.X_WI_slam[k]);
-      for (int r = 0; r < 6; ++r)
-        for (int c = r; c < 6; ++c) csv << ',' << sim::FormatDouble(e.P_slam(r, c));
-      csv << '\n';
-    }
-    put("est/submaps.csv", csv.str());
-    std::ostringstream reg;
-    reg << "new_index,ref_index,merged,outcome,accepted,dof,nis,gate,overlap,iterations,"
-           "q0_x_m,q0_y_m,q0_z_m,q0_roll_rad,q0_pitch_rad,q0_yaw_rad,q_x_m,q_y_m,q_z_m,q_roll_rad,q_pitch_rad,q_yaw_rad\n";
-    for (const auto& r : est.registrations) {
-      reg << r.new_index << ',' << (r.ref_indices.empty() ? 0 : r.ref_indices.front()) << ',' << r.ref_indices.size()
-          << ',' << slam::ToString(r.outcome) << ',' << (r.accepted ? 1 : 0) << ',' << r.dof << ','
-          << sim::FormatDouble(r.nis) << ',' << sim::FormatDouble(r.gate) << ',' << sim::FormatDouble(r.overlap_fraction)
-          << ',' << r.result.iterations;
-      for (int k = 0; k < 6; ++k) reg << ',' << sim::FormatDouble(r.q0.mean[k]);
-      for (int k = 0; k < 6; ++k) reg << ',' << sim::FormatDouble(r.result.q[k]);
-      reg << '\n';
-    }
-    put("est/registrations.csv", reg.str());
+    put("est/submaps.csv", SubmapsCsv(est));
+    put("est/registrations.csv", RegistrationsCsv(est));
   }
-  if (!est.dr_map.p_W.empty()) put("est/dr_map.ply", MapPly(est.dr_map, nullptr, "dr map"));
-  if (!est.slam_map.p_W.empty()) put("est/slam_map.ply", MapPly(est.slam_map, nullptr, "slam map"));
+  // the maps (or only their names, when EvaluateEstimates writes them)
+  for (const auto& [name, map] : {std::pair{"dr", &est.dr_map}, std::pair{"slam", &est.slam_map}}) {
+    if (map->p_W.empty()) continue;
+    const std::string rel = std::string("est/") + name + "_map.ply";
+    if (write_maps)
+      put(rel, MapPly(*map, nullptr, std::string(name) + " map"));
+    else
+      streams->push_back(rel);
+  }
 }
 
 void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
                        const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
                        std::vector<std::string>* streams, std::map<std::string, double>* metrics,
-                       const std::optional<WallProbe>& wall) {
+                       const std::optional<WallProbe>& wall, int threads) {
   auto& m = *metrics;
   // trajectories
   const auto traj = [&](const std::string& name, const std::vector<sim::TrajectorySample>& t) {
@@ -213,25 +261,25 @@ void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::Traje
       m["slam.picp_guess_error_mean_m"] = guess_t / accepted;
     }
   }
-  // maps: consistency and distance to the true surface
+  // maps: consistency and distance to the true surface, the two maps side by side when threads allow
   ConsistencyOptions options;
   options.compute_cbee = bathymetric;
-  const auto map_metrics = [&](const std::string& name, const MapCloud& map) {
+  const int workers = threads > 0 ? threads : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+  const auto map_metrics = [&](const std::string& name, const MapCloud& map, int map_threads,
+                               std::map<std::string, double>* mm) {
     if (map.p_W.empty()) return;
     const ConsistencyMetrics c = EvaluateConsistency(map, options);
     if (bathymetric) {
-      m[name + ".cbee"] = c.cbee_rms_m;
-      m[name + ".cbee_cells"] = c.cbee_cells;
+      (*mm)[name + ".cbee"] = c.cbee_rms_m;
+      (*mm)[name + ".cbee_cells"] = c.cbee_cells;
     }
-    m[name + ".cells"] = c.cells_3d;
-    m[name + ".grid_std_m"] = c.grid_std_mean_m;
+    (*mm)[name + ".cells"] = c.cells_3d;
+    (*mm)[name + ".grid_std_m"] = c.grid_std_mean_m;
     std::vector<double> dist;
     if (scene) {
       // closest points in parallel chunks (each point its own slot: the same numbers for any thread count)
       dist.assign(map.p_W.size(), 50.0);
-      const std::size_t workers =
-          std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
-      const std::size_t chunk = (map.p_W.size() + workers - 1) / workers;
+      const std::size_t chunk = (map.p_W.size() + static_cast<std::size_t>(map_threads) - 1) / static_cast<std::size_t>(map_threads);
       const auto work = [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
           const render::ClosestPoint cp = scene->Closest(map.p_W[i], 50.0);
@@ -239,23 +287,43 @@ void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::Traje
         }
       };
       std::vector<std::thread> pool;
-      for (std::size_t w = 1; w < workers && w * chunk < map.p_W.size(); ++w)
+      for (std::size_t w = 1; w < static_cast<std::size_t>(map_threads) && w * chunk < map.p_W.size(); ++w)
         pool.emplace_back(work, w * chunk, std::min(map.p_W.size(), (w + 1) * chunk));
       work(0, std::min(map.p_W.size(), chunk));
       for (auto& t : pool) t.join();
       const MapToTruth mt = EvaluateMapToTruth(map, [&, i = std::size_t{0}](const Eigen::Vector3d&) mutable {
         return dist[i++];
       });
-      m[name + ".map_to_truth_mean_m"] = mt.mean_m;
-      m[name + ".map_to_truth_median_m"] = mt.median_m;
-      m[name + ".map_to_truth_p95_m"] = mt.p95_m;
+      (*mm)[name + ".map_to_truth_mean_m"] = mt.mean_m;
+      (*mm)[name + ".map_to_truth_median_m"] = mt.median_m;
+      (*mm)[name + ".map_to_truth_p95_m"] = mt.p95_m;
     }
     run.WriteText("est/" + name + "_map.ply", MapPly(map, scene ? &dist : nullptr, name + " map"));
-    if (std::find(streams->begin(), streams->end(), "est/" + name + "_map.ply") == streams->end())
-      streams->push_back("est/" + name + "_map.ply");
   };
-  map_metrics("dr", est.dr_map);
-  map_metrics("slam", est.slam_map);
+  std::map<std::string, double> dr_metrics, slam_metrics;
+  if (workers >= 2 && !est.dr_map.p_W.empty() && !est.slam_map.p_W.empty()) {
+    // one map per half of the threads; std::async carries an exception back to get()
+    const int half = std::max(1, workers / 2);
+    auto dr = std::async(std::launch::async, [&] { map_metrics("dr", est.dr_map, half, &dr_metrics); });
+    std::exception_ptr slam_error;
+    try {
+      map_metrics("slam", est.slam_map, std::max(1, workers - half), &slam_metrics);
+    } catch (...) {
+      slam_error = std::current_exception();
+    }
+    dr.get();
+    if (slam_error) std::rethrow_exception(slam_error);
+  } else {
+    map_metrics("dr", est.dr_map, workers, &dr_metrics);
+    map_metrics("slam", est.slam_map, workers, &slam_metrics);
+  }
+  // merged and listed in a fixed order
+  for (const auto& [name, map, mm] : {std::tuple{"dr", &est.dr_map, &dr_metrics}, std::tuple{"slam", &est.slam_map, &slam_metrics}}) {
+    if (map->p_W.empty()) continue;
+    for (const auto& [k, v] : *mm) m[k] = v;
+    const std::string rel = std::string("est/") + name + "_map.ply";
+    if (std::find(streams->begin(), streams->end(), rel) == streams->end()) streams->push_back(rel);
+  }
   // the apparent thickness of a wall (harbour scenarios): one wall seen once is thin
   if (wall) {
     const Eigen::Isometry3d T_OW = sim::ToIsometry(wall->X_WO).inverse();

@@ -18,8 +18,15 @@ namespace seatwin::scenarios {
 /// Reads est/*.tum and est/*_map.ply of a run (what evaluation scores: the files, to their precision).
 EstimatorOutputs LoadEstimates(const std::filesystem::path& run_dir);
 
-/// Writes est/dr.tum, est/slam.tum, est/usbl.tum (when present) and the maps into the run.
-void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, std::vector<std::string>* streams);
+/// The estimates exactly as `LoadEstimates` would read back what `WriteEstimates` writes (trajectories and
+/// submap records through their text, maps rounded to the PLY's float32), without touching the files.
+EstimatorOutputs AsWritten(const EstimatorOutputs& est);
+
+/// Writes est/dr.tum, est/slam.tum, est/usbl.tum (when present), est/submaps.csv, est/registrations.csv and
+/// the maps into the run. With `write_maps` false the maps are only listed in `streams` (in the same
+/// place): `EvaluateEstimates` writes them, with the truth distances, so writing them here is wasted.
+void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, std::vector<std::string>* streams,
+                    bool write_maps = true);
 
 /// A vertical wall to measure in the maps (the harbour's main quay wall): in the frame O of the harbour
 /// object the wall face is the plane y = 0; map points with x ∈ [x_min, x_max], z ∈ [z_min, z_max] and
@@ -35,10 +42,11 @@ std::optional<WallProbe> HarbourWallProbe(const struct Scenario& scenario);
 
 /// Scores the estimates against truth and writes est/{dr,slam}_map.ply (with each point's distance to the
 /// true surface when `scene` is given). `bathymetric` = 2.5D (CBEE computed). Metrics go into `metrics`.
+/// The two maps are scored on `threads` threads (0: the hardware's); the results do not depend on it.
 void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
                        const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
                        std::vector<std::string>* streams, std::map<std::string, double>* metrics,
-                       const std::optional<WallProbe>& wall = std::nullopt);
+                       const std::optional<WallProbe>& wall = std::nullopt, int threads = 0);
 
 /// The metrics map as the JSON of metrics.json (sorted keys, shortest round-trip numbers).
 std::string MetricsToJson(const std::map<std::string, double>& metrics);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <future>
 #include <memory>
 
 #include "render/ray_scene.h"
@@ -98,13 +99,26 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
     vehicle_sim.Step();
     if (k % 2000 == 0) progress(0.05 + 0.6 * sim::NsToSeconds(x.t_ns) / std::max(1e-9, scenario.duration_s), "vehicle");
   }
+  sensors.FinishSampling(diagnostics);
   if (!vehicle_sim.mission_complete())
     if (diagnostics) diagnostics->Warn("run.mission_incomplete", "duration_s ended the run before the mission");
-  run.WriteText("truth/trajectory.tum", sim::TrajectoryToTum(truth));
-  run.WriteText("truth/velocity.csv", sim::VelocitiesToCsv(truth));
+  // the truth and the dataset files, written on their own thread while the estimators run (when threads
+  // allow); the stream list keeps its order
+  const std::string truth_tum = sim::TrajectoryToTum(truth);
   manifest.streams.push_back("truth/trajectory.tum");
   manifest.streams.push_back("truth/velocity.csv");
-  sensors.Write(run, &manifest.streams);
+  const std::size_t sensor_streams_at = manifest.streams.size();
+  std::vector<std::string> sensor_streams;
+  const auto write_dataset = [&] {
+    run.WriteText("truth/trajectory.tum", truth_tum);
+    run.WriteText("truth/velocity.csv", sim::VelocitiesToCsv(truth));
+    sensors.Write(run, &sensor_streams);
+  };
+  std::future<void> writer;
+  if (options.threads >= 2 && !sensors.pings().empty())
+    writer = std::async(std::launch::async, write_dataset);
+  else
+    write_dataset();
 
   // 4 the estimators, fed only measurements and beliefs (as `seatwin slam` would read them back)
   RunResult result;
@@ -112,18 +126,28 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
     progress(0.8, "slam");
     const EstimatorConfig est_config = EstimatorConfigFrom(
         scenario.slam, scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled);
-    const EstimatorOutputs est = RunEstimators(sensors.AsDataset(), est_config);
-    WriteEstimates(run, est, &manifest.streams);
+    EstimatorOutputs est;
+    try {
+      est = RunEstimators(sensors.AsDataset(), est_config);
+    } catch (...) {
+      if (writer.valid()) writer.wait();  // no thread left writing into the run
+      throw;
+    }
+    if (writer.valid()) writer.get();
+    // (the maps are written once, by the evaluation, with their truth distances)
+    WriteEstimates(run, est, &manifest.streams, /*write_maps=*/false);
     result.metrics["slam.submaps"] = static_cast<double>(est.submaps.size());
     result.metrics["slam.registrations_attempted"] = est.registrations_attempted;
     result.metrics["slam.registrations_accepted"] = est.registrations_accepted;
     // 5 evaluation against truth
     progress(0.9, "evaluate");
-    // (scored from the files just written, so `seatwin eval` on the run gives the same numbers)
-    const auto truth_as_written = sim::TrajectoryFromTum(sim::ReadFile(run.Path("truth/trajectory.tum")), "truth");
-    EvaluateEstimates(LoadEstimates(run.partial_dir()), truth_as_written, ray_scene.get(), !est_config.pan_tilt, run,
-                      &manifest.streams, &result.metrics, HarbourWallProbe(scenario));
+    // (scored as read back from the files just written, so `seatwin eval` on the run gives the same numbers)
+    const auto truth_as_written = sim::TrajectoryFromTum(truth_tum, "truth");
+    EvaluateEstimates(AsWritten(est), truth_as_written, ray_scene.get(), !est_config.pan_tilt, run,
+                      &manifest.streams, &result.metrics, HarbourWallProbe(scenario), options.threads);
   }
+  manifest.streams.insert(manifest.streams.begin() + static_cast<std::ptrdiff_t>(sensor_streams_at),
+                          sensor_streams.begin(), sensor_streams.end());
 
   // 5 run-level metrics and expectations
   result.metrics["truth.samples"] = static_cast<double>(truth.size());

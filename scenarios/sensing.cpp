@@ -4,6 +4,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "sim/assert.h"
 #include "sim/csv.h"
 #include "sim/ply.h"
 
@@ -78,19 +79,37 @@ void SensorSuite::SampleDue(const sim::TrajectorySample& x, const render::RaySce
       ++next_usbl_;
     }
   }
-  // the multibeam: beams traced in parallel inside the ping
+  // the multibeam: each ping started here in order, traced on the pipeline's threads
   if (mbes_ && scene) {
+    if (!pipeline_) pipeline_ = std::make_unique<sensors::mbes::PingPipeline>(*mbes_, *scene, threads);
+    SEATWIN_DEMAND(pipeline_->threads() == threads);
     const sim::Schedule s = mbes_->PingSchedule();
     while (s.TickTime(next_mbes_) <= t) {
-      sensors::mbes::MbesPingStats stats;
-      auto out = mbes_->Sample(*scene, x, &mbes_state_, seed_, static_cast<std::uint64_t>(next_mbes_), threads, &stats);
-      rays_traced_ += stats.rays_traced;
-      if (stats.valid_beams == 0 && diagnostics) diagnostics->Warn("mbes.empty_ping", "t=" + sim::FormatSeconds(t));
-      pings_.push_back(std::move(out.ping));
-      ping_truths_.push_back(std::move(out.truth));
+      pipeline_->Submit(mbes_->BeginPing(x, &mbes_state_, seed_, static_cast<std::uint64_t>(next_mbes_)));
       ++next_mbes_;
     }
+    CollectPings(/*wait=*/false, diagnostics);
   }
+}
+
+void SensorSuite::FinishSampling(sim::Diagnostics* diagnostics) { CollectPings(/*wait=*/true, diagnostics); }
+
+void SensorSuite::CollectPings(bool wait, sim::Diagnostics* diagnostics) {
+  if (!pipeline_) return;
+  std::vector<sensors::mbes::TracedPing> ready;
+  if (wait)
+    pipeline_->Finish(&ready);
+  else
+    pipeline_->TakeReady(&ready);
+  // in ping order: counters, warnings, records
+  for (auto& r : ready) {
+    rays_traced_ += r.stats.rays_traced;
+    if (r.stats.valid_beams == 0 && diagnostics)
+      diagnostics->Warn("mbes.empty_ping", "t=" + sim::FormatSeconds(r.output.truth.t_ns));
+    pings_.push_back(std::move(r.output.ping));
+    ping_truths_.push_back(std::move(r.output.truth));
+  }
+  if (wait) pipeline_.reset();
 }
 
 sim::NominalCalibration SensorSuite::NominalCalibration() const {
@@ -198,6 +217,11 @@ void SensorSuite::Write(const sim::RunDirectory& run, std::vector<std::string>* 
     sim::PlyTable ply;
     std::vector<float> x, y, z, tx, ty, tz, range, sr, sa, inten;
     std::vector<std::int32_t> ping, beam, obj;
+    std::size_t valid = 0;
+    for (const auto& p : pings_)
+      for (std::uint8_t v : p.valid) valid += v != 0;
+    for (auto* c : {&x, &y, &z, &tx, &ty, &tz, &range, &sr, &sa, &inten}) c->reserve(valid);
+    for (auto* c : {&ping, &beam, &obj}) c->reserve(valid);
     for (std::size_t k = 0; k < pings_.size(); ++k) {
       const auto& p = pings_[k];
       const auto& tr = ping_truths_[k];
@@ -217,9 +241,14 @@ void SensorSuite::Write(const sim::RunDirectory& run, std::vector<std::string>* 
         obj.push_back(tr.object_id[i]);
       }
     }
-    ply.float_columns = {{"x", x}, {"y", y}, {"z", z}, {"true_x", tx}, {"true_y", ty}, {"true_z", tz},
-                         {"range_m", range}, {"sigma_range_m", sr}, {"sigma_angle_rad", sa}, {"intensity_db", inten}};
-    ply.int_columns = {{"ping", ping}, {"beam", beam}, {"object_id", obj}};
+    // (moved in: an initializer list would copy every column)
+    for (auto& [name, c] : {std::pair{"x", &x}, std::pair{"y", &y}, std::pair{"z", &z}, std::pair{"true_x", &tx},
+                            std::pair{"true_y", &ty}, std::pair{"true_z", &tz}, std::pair{"range_m", &range},
+                            std::pair{"sigma_range_m", &sr}, std::pair{"sigma_angle_rad", &sa},
+                            std::pair{"intensity_db", &inten}})
+      ply.float_columns.emplace_back(name, std::move(*c));
+    for (auto& [name, c] : {std::pair{"ping", &ping}, std::pair{"beam", &beam}, std::pair{"object_id", &obj}})
+      ply.int_columns.emplace_back(name, std::move(*c));
     put("sensors/mbes/pings.ply",
         sim::PlyToBinary(ply, {"seatwin multibeam returns in W (NED, m), placed with the true pose",
                                "true_* = true hit of the beam axis; sigma_* = reported 1-sigma"}));

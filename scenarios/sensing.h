@@ -7,7 +7,9 @@
 /// Sampling: at each dynamics step with true state x(t_k), a sensor whose next scheduled tick is ≤ t_k takes
 /// that sample from x(t_k) (schedules are drift-free; with rates dividing the dynamics rate tick and step
 /// times coincide). Sample n of sensor s draws from Rng(seed, StreamId(s), n) only, so the records do not
-/// depend on thread count; the multibeam parallelises its beams over `threads`.
+/// depend on thread count. Multibeam pings are started in order here (`MbesModel::BeginPing`) and traced
+/// on a `sensors::mbes::PingPipeline` of `threads` threads while the dynamics go on; `FinishSampling` waits
+/// for the last ones. Records come back in ping order, identical for any thread count.
 
 #include <memory>
 #include <optional>
@@ -16,6 +18,7 @@
 #include "render/ray_scene.h"
 #include "scenarios/sensors_config.h"
 #include "sensors/mbes/mbes.h"
+#include "sensors/mbes/ping_pipeline.h"
 #include "sensors/nav/ahrs.h"
 #include "sensors/nav/depth.h"
 #include "sensors/nav/dvl.h"
@@ -33,9 +36,16 @@ class SensorSuite {
   /// The launch position the vehicle knows (recorded as the belief's initial position).
   void SetInitialPosition(const Eigen::Vector3d& p_W_m) { initial_position_W_m_ = p_W_m; }
 
-  /// Takes every sample due at or before truth.t_ns. `scene` may be null (open water: no DVL/MBES returns).
+  /// Takes every sample due at or before truth.t_ns. `scene` may be null (open water: no DVL/MBES returns);
+  /// a non-null scene must outlive `FinishSampling` and be the same on every call, as must `threads`.
+  /// Multibeam records may still be in flight until `FinishSampling`.
+  /// @pre threads ≥ 1
   void SampleDue(const sim::TrajectorySample& truth, const render::RayScene* scene, int threads,
                  sim::Diagnostics* diagnostics);
+
+  /// Waits for the pings still being traced and stops the pipeline's threads. Call after the last
+  /// `SampleDue`, before `Write`, `AsDataset` or `pings()`.
+  void FinishSampling(sim::Diagnostics* diagnostics);
 
   /// Writes sensors/, truth/ and calib/nominal.json into the run; appends the files to `streams`.
   void Write(const sim::RunDirectory& run, std::vector<std::string>* streams) const;
@@ -51,6 +61,9 @@ class SensorSuite {
   std::size_t rays_traced() const { return rays_traced_; }
 
  private:
+  // moves the traced pings (all, with `wait`) into the records
+  void CollectPings(bool wait, sim::Diagnostics* diagnostics);
+
   SensorsConfig config_;
   std::uint64_t seed_;
   std::optional<sensors::nav::DvlModel> dvl_;
@@ -58,6 +71,7 @@ class SensorSuite {
   std::optional<sensors::nav::DepthModel> depth_;
   std::optional<sensors::nav::UsblModel> usbl_;
   std::unique_ptr<sensors::mbes::MbesModel> mbes_;
+  std::unique_ptr<sensors::mbes::PingPipeline> pipeline_;  // after mbes_: destroyed first
   // evolving state
   sensors::nav::DvlState dvl_state_;
   sensors::nav::AhrsState ahrs_state_;

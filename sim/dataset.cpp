@@ -356,38 +356,104 @@ std::vector<UsblFix> UsblFromCsv(const std::string& text, const std::string& fil
 
 // ---------------------------------------------------------------- trajectories
 
+namespace {
+
+// appends the shortest round-trip text of v (FormatDouble's text) without a temporary string
+void AppendDouble(std::string* out, double v) {
+  if (!std::isfinite(v)) {
+    *out += FormatDouble(v);
+    return;
+  }
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  out->append(buf, static_cast<std::size_t>(res.ptr - buf));
+}
+
+// one TUM row the slow, general way (istream semantics; the reference for the fast path below)
+TrajectorySample TumRowSlow(const std::string& line, const std::string& file, int lineno) {
+  std::istringstream ls(line);
+  std::string t;
+  double v[7];
+  ls >> t;
+  for (double& x : v) ls >> x;
+  if (!ls) throw InputError(FileLocation{file, lineno, 1}, "TUM row", "'t x y z qx qy qz qw'", "'" + line + "'");
+  TrajectorySample s;
+  try {
+    s.t_ns = ParseSeconds(t);
+  } catch (const InputError&) {
+    throw InputError(FileLocation{file, lineno, 1}, "TUM time", "a time in seconds", "'" + t + "'");
+  }
+  s.X_WB = FromPositionQuaternion({v[0], v[1], v[2]}, Eigen::Quaterniond(v[6], v[3], v[4], v[5]));
+  return s;
+}
+
+bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f' || c == '\r'; }
+
+// the common row (a time of digits with a point, then seven plain finite numbers) parsed with from_chars,
+// which rounds exactly as the istream does; false for anything else (the slow path decides)
+bool TumRowFast(const char* b, const char* e, TrajectorySample* s) {
+  const auto skip = [&] {
+    while (b < e && IsSpace(*b)) ++b;
+  };
+  skip();
+  const char* t0 = b;
+  while (b < e && !IsSpace(*b)) ++b;
+  // time: digits '.' up to 9 digits, exactly as ParseSeconds reads them
+  const char* p = t0;
+  std::int64_t whole = 0, frac = 0;
+  int whole_digits = 0, frac_digits = 0;
+  for (; p < b && *p >= '0' && *p <= '9'; ++p, ++whole_digits) whole = whole * 10 + (*p - '0');
+  if (p == b || *p != '.' || whole_digits == 0 || whole_digits > 12) return false;
+  for (++p; p < b && *p >= '0' && *p <= '9' && frac_digits < 9; ++p, ++frac_digits) frac = frac * 10 + (*p - '0');
+  if (p != b) return false;
+  for (int d = frac_digits; d < 9; ++d) frac *= 10;
+  double v[7];
+  for (double& x : v) {
+    skip();
+    if (b == e || *b == '+') return false;
+    const auto res = std::from_chars(b, e, x);
+    if (res.ec != std::errc() || !std::isfinite(x) || (x != 0.0 && std::abs(x) < 2.2250738585072014e-308) ||
+        (res.ptr < e && !IsSpace(*res.ptr)))
+      return false;  // unusual (non-finite, subnormal, trailing text): the slow path decides
+    b = res.ptr;
+  }
+  s->t_ns = whole * kNsPerSecond + frac;
+  s->X_WB = FromPositionQuaternion({v[0], v[1], v[2]}, Eigen::Quaterniond(v[6], v[3], v[4], v[5]));
+  return true;
+}
+
+}  // namespace
+
 std::string TrajectoryToTum(const std::vector<TrajectorySample>& traj) {
-  std::ostringstream out;
+  std::string out;
+  out.reserve(traj.size() * 160);
   for (const auto& s : traj) {
     const Eigen::Quaterniond q = ToQuaternion(s.X_WB);
-    out << FormatSeconds(s.t_ns) << ' ' << FormatDouble(s.X_WB[0]) << ' ' << FormatDouble(s.X_WB[1]) << ' '
-        << FormatDouble(s.X_WB[2]) << ' ' << FormatDouble(q.x()) << ' ' << FormatDouble(q.y()) << ' '
-        << FormatDouble(q.z()) << ' ' << FormatDouble(q.w()) << '\n';
+    out += FormatSeconds(s.t_ns);
+    for (const double v : {s.X_WB[0], s.X_WB[1], s.X_WB[2], q.x(), q.y(), q.z(), q.w()}) {
+      out += ' ';
+      AppendDouble(&out, v);
+    }
+    out += '\n';
   }
-  return out.str();
+  return out;
 }
 
 std::vector<TrajectorySample> TrajectoryFromTum(const std::string& text, const std::string& file) {
   std::vector<TrajectorySample> out;
-  std::istringstream in(text);
-  std::string line;
+  // rows split at '\n' as getline does; each row parsed fast, or the general way when unusual
   int lineno = 0;
-  while (std::getline(in, line)) {
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
     ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ls(line);
-    std::string t;
-    double v[7];
-    ls >> t;
-    for (double& x : v) ls >> x;
-    if (!ls) throw InputError(FileLocation{file, lineno, 1}, "TUM row", "'t x y z qx qy qz qw'", "'" + line + "'");
+    const char* b = text.data() + pos;
+    const char* e = text.data() + end;
+    pos = end + 1;
+    if (b == e || *b == '#') continue;
     TrajectorySample s;
-    try {
-      s.t_ns = ParseSeconds(t);
-    } catch (const InputError&) {
-      throw InputError(FileLocation{file, lineno, 1}, "TUM time", "a time in seconds", "'" + t + "'");
-    }
-    s.X_WB = FromPositionQuaternion({v[0], v[1], v[2]}, Eigen::Quaterniond(v[6], v[3], v[4], v[5]));
+    if (!TumRowFast(b, e, &s)) s = TumRowSlow(std::string(b, e), file, lineno);
     out.push_back(s);
   }
   return out;
@@ -478,6 +544,10 @@ Eigen::Quaterniond GetQuat(BinReader& r) {
 
 std::string PingsToBinary(const std::vector<MbesPing>& pings) {
   BinWriter w;
+  // the exact size up front (no regrowth of a large buffer)
+  std::size_t bytes = 8;
+  for (const auto& p : pings) bytes += 8 + 8 + 4 + 4 + 3 * 8 + 4 * 8 + p.range_m.size() * (5 * 4 + 1);
+  w.str().reserve(bytes);
   w.PutBytes(kPingMagic, 8);
   for (const auto& p : pings) {
     const auto n = static_cast<std::uint32_t>(p.range_m.size());
@@ -513,6 +583,10 @@ std::vector<MbesPing> PingsFromBinary(const std::string& bytes, const std::strin
 
 std::string PingTruthsToBinary(const std::vector<MbesPingTruth>& truths) {
   BinWriter w;
+  // the exact size up front (no regrowth of a large buffer)
+  std::size_t bytes = 8;
+  for (const auto& t : truths) bytes += 8 + 8 + 4 + 6 * 8 + 3 * 8 + 4 * 8 + t.true_range_m.size() * (4 + 3 * 4 + 4);
+  w.str().reserve(bytes);
   w.PutBytes(kTruthMagic, 8);
   for (const auto& t : truths) {
     const auto n = static_cast<std::uint32_t>(t.true_range_m.size());

@@ -437,13 +437,22 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
   }
 }
 
-MbesOutput MbesModel::Sample(const render::RayScene& scene, const sim::TrajectorySample& truth, MbesState* state,
-                             std::uint64_t seed, std::uint64_t ping_index, int threads, MbesPingStats* stats) const {
-  SEATWIN_DEMAND(state != nullptr && threads >= 1);
+MbesPingRequest MbesModel::BeginPing(const sim::TrajectorySample& truth, MbesState* state, std::uint64_t seed,
+                                     std::uint64_t ping_index) const {
+  SEATWIN_DEMAND(state != nullptr);
   // pan-and-tilt: true angles and encoder readings at this ping
   sim::Rng ping_rng(seed, sim::StreamId(name_), ping_index);
   AdvancePanTilt(config_.pan_tilt, truth.t_ns, ping_rng, &state->pan_tilt);
-  const PanTiltState& ptu = state->pan_tilt;
+  ++state->pings;
+  return MbesPingRequest{truth, state->pan_tilt, seed, ping_index};
+}
+
+void MbesModel::PreparePing(const render::RayScene& scene, const MbesPingRequest& request,
+                            std::vector<double>* mu_lin, PingContext* ping_out, MbesOutput* out_ptr) const {
+  const sim::TrajectorySample& truth = request.truth;
+  const PanTiltState& ptu = request.pan_tilt;
+  PingContext& ping = *ping_out;
+  MbesOutput& out = *out_ptr;
   // true and believed sensor poses
   Eigen::Isometry3d X_MS_true = Eigen::Isometry3d::Identity(), X_MS_read = Eigen::Isometry3d::Identity();
   X_MS_true.linear() = PanTiltRotation(ptu.pan_rad, ptu.tilt_rad);
@@ -451,7 +460,6 @@ MbesOutput MbesModel::Sample(const render::RayScene& scene, const sim::Trajector
   const Eigen::Isometry3d X_BS_true = sim::ToIsometry(mount_.X_BS_true) * X_MS_true;
   const Eigen::Isometry3d X_BS_read = sim::ToIsometry(mount_.X_BS_nominal) * X_MS_read;
   const Eigen::Isometry3d X_WB = sim::ToIsometry(truth.X_WB);
-  PingContext ping;
   ping.X_WS = X_WB * X_BS_true;
   ping.X_WS_processing = X_WB * X_BS_read;
   // absorption at the sensor's depth, backscatter per material
@@ -459,23 +467,11 @@ MbesOutput MbesModel::Sample(const render::RayScene& scene, const sim::Trajector
   const double alpha_db = AinslieMcColmAbsorptionDbPerM(config_.frequency_hz, profile_.TemperatureAt(z),
                                                         profile_.SalinityAt(z), std::max(0.0, z), config_.ph);
   ping.absorption_np_per_m = alpha_db * std::log(10.0) / 10.0;  // intensity: 10^(−2αL/10) = e^{−2·this·L}
-  // the threads and scratch of this model (or private ones when a concurrent Sample holds them)
-  std::unique_lock<std::mutex> lock(cache_.mutex, std::try_to_lock);
-  std::unique_ptr<Workers, WorkersDeleter> own;
-  Workers* workers = nullptr;
-  if (lock.owns_lock()) {
-    if (!cache_.workers || cache_.workers->pool.threads() != threads) cache_.workers.reset(new Workers(threads));
-    workers = cache_.workers.get();
-  } else {
-    own.reset(new Workers(threads));
-    workers = own.get();
-  }
-  workers->mu_lin.clear();
-  for (const scenes::Material& m : scene.scene().materials)
-    workers->mu_lin.push_back(std::pow(10.0, m.backscatter_mu_db / 10.0));
-  ping.mu_lin = workers->mu_lin;
-  ping.seed = seed;
-  ping.ping_index = ping_index;
+  mu_lin->clear();
+  for (const scenes::Material& m : scene.scene().materials) mu_lin->push_back(std::pow(10.0, m.backscatter_mu_db / 10.0));
+  ping.mu_lin = *mu_lin;
+  ping.seed = request.seed;
+  ping.ping_index = request.ping_index;
   ping.detection.bin_m = config_.range_resolution_m();
   ping.detection.noise_power = std::pow(10.0, config_.noise_level_db / 10.0);
   ping.detection.threshold_power = ping.detection.noise_power * std::pow(10.0, config_.detection_threshold_db / 10.0);
@@ -486,9 +482,8 @@ MbesOutput MbesModel::Sample(const render::RayScene& scene, const sim::Trajector
   ping.detection.speckle_variance = config_.speckle;
   // output records
   const std::size_t n = beam_angle_.size();
-  MbesOutput out;
   out.ping.t_ns = truth.t_ns + sim::SecondsToNs(config_.latency_s);
-  out.ping.ping_index = ping_index;
+  out.ping.ping_index = request.ping_index;
   out.ping.sweep_index = ptu.sweep_index;
   out.ping.p_BS_B = X_BS_read.translation();
   out.ping.q_BS = Eigen::Quaterniond(X_BS_read.linear()).normalized();
@@ -500,7 +495,7 @@ MbesOutput MbesModel::Sample(const render::RayScene& scene, const sim::Trajector
   out.ping.sigma_range_m.assign(n, 0.0f);
   out.ping.sigma_angle_rad.assign(n, 0.0f);
   out.truth.t_ns = truth.t_ns;
-  out.truth.ping_index = ping_index;
+  out.truth.ping_index = request.ping_index;
   out.truth.X_WB = truth.X_WB;
   out.truth.p_BS_B = X_BS_true.translation();
   out.truth.q_BS = Eigen::Quaterniond(X_BS_true.linear()).normalized();
@@ -508,19 +503,70 @@ MbesOutput MbesModel::Sample(const render::RayScene& scene, const sim::Trajector
   out.truth.true_range_m.assign(n, 0.0f);
   out.truth.hit_W.assign(n, Eigen::Vector3f::Zero());
   out.truth.object_id.assign(n, -1);
+}
+
+MbesOutput MbesModel::Sample(const render::RayScene& scene, const sim::TrajectorySample& truth, MbesState* state,
+                             std::uint64_t seed, std::uint64_t ping_index, int threads, MbesPingStats* stats) const {
+  SEATWIN_DEMAND(state != nullptr && threads >= 1);
+  return TracePing(scene, BeginPing(truth, state, seed, ping_index), threads, stats);
+}
+
+MbesOutput MbesModel::TracePing(const render::RayScene& scene, const MbesPingRequest& request, int threads,
+                                MbesPingStats* stats) const {
+  SEATWIN_DEMAND(threads >= 1);
+  // the threads and scratch of this model (or private ones when a concurrent Sample holds them)
+  std::unique_lock<std::mutex> lock(cache_.mutex, std::try_to_lock);
+  std::unique_ptr<Workers, WorkersDeleter> own;
+  Workers* workers = nullptr;
+  if (lock.owns_lock()) {
+    if (!cache_.workers || cache_.workers->pool.threads() != threads) cache_.workers.reset(new Workers(threads));
+    workers = cache_.workers.get();
+  } else {
+    own.reset(new Workers(threads));
+    workers = own.get();
+  }
+  PingContext ping;
+  MbesOutput out;
+  PreparePing(scene, request, &workers->mu_lin, &ping, &out);
   // beams in blocks over the threads
+  const std::size_t n = beam_angle_.size();
   std::vector<Scratch>& scratch = workers->scratch;
   for (Scratch& s : scratch) s.rays_traced = s.outliers = 0;
   workers->pool.Run(n, kBeamsPerBlock, [&](int worker, std::size_t begin, std::size_t end) {
     ProcessBlock(scene, ping, begin, end, &scratch[static_cast<std::size_t>(worker)], &out);
   });
-  ++state->pings;
   if (stats != nullptr) {
     *stats = {};
     for (const Scratch& s : scratch) {
       stats->rays_traced += s.rays_traced;
       stats->outliers += s.outliers;
     }
+    for (std::uint8_t v : out.ping.valid) stats->valid_beams += v;
+  }
+  return out;
+}
+
+MbesModel::Workspace::Workspace() : scratch_(std::make_unique<Scratch>()) {}
+MbesModel::Workspace::~Workspace() = default;
+MbesModel::Workspace::Workspace(Workspace&&) noexcept = default;
+MbesModel::Workspace& MbesModel::Workspace::operator=(Workspace&&) noexcept = default;
+
+MbesOutput MbesModel::TracePing(const render::RayScene& scene, const MbesPingRequest& request, Workspace* workspace,
+                                MbesPingStats* stats) const {
+  SEATWIN_DEMAND(workspace != nullptr && workspace->scratch_ != nullptr);
+  PingContext ping;
+  MbesOutput out;
+  PreparePing(scene, request, &workspace->mu_lin_, &ping, &out);
+  // the same blocks as the pooled overload, in order on this thread
+  const std::size_t n = beam_angle_.size();
+  Scratch& sc = *workspace->scratch_;
+  sc.rays_traced = sc.outliers = 0;
+  for (std::size_t begin = 0; begin < n; begin += kBeamsPerBlock)
+    ProcessBlock(scene, ping, begin, std::min(n, begin + kBeamsPerBlock), &sc, &out);
+  if (stats != nullptr) {
+    *stats = {};
+    stats->rays_traced = sc.rays_traced;
+    stats->outliers = sc.outliers;
     for (std::uint8_t v : out.ping.valid) stats->valid_beams += v;
   }
   return out;

@@ -65,6 +65,16 @@ struct MbesOutput {
   sim::MbesPingTruth truth;
 };
 
+/// A ping after its sequential part (BeginPing): the vehicle's truth at the ping and the pan-and-tilt state
+/// advanced to it. Everything else about the ping depends only on this, the model and the scene, so
+/// `TracePing` may run later and on any thread (pings of one run traced out of order stay identical).
+struct MbesPingRequest {
+  sim::TrajectorySample truth;  ///< true vehicle state at the ping
+  PanTiltState pan_tilt{};      ///< true and encoder PTU angles at the ping
+  std::uint64_t seed = 0;
+  std::uint64_t ping_index = 0;
+};
+
 /// Per-ping counters for the run report (no printing in the library).
 struct MbesPingStats {
   std::size_t rays_traced = 0;     ///< ray queries issued (segments × rays)
@@ -73,6 +83,8 @@ struct MbesPingStats {
 };
 
 class MbesModel {
+  struct Scratch;  // per-thread tracing buffers (defined in mbes.cpp)
+
  public:
   /// @throws sim::InputError when `config.Validate(key_prefix)` fails.
   MbesModel(const MbesConfig& config, const MbesMount& mount, std::string name = "mbes",
@@ -84,6 +96,39 @@ class MbesModel {
   MbesOutput Sample(const render::RayScene& scene, const sim::TrajectorySample& truth, MbesState* state,
                     std::uint64_t seed, std::uint64_t ping_index, int threads,
                     MbesPingStats* stats = nullptr) const;
+
+  /// The sequential part of `Sample`: advances `state` (pan-and-tilt from `Rng(seed, StreamId(name),
+  /// ping_index)`, the ping counter) and returns what `TracePing` needs.
+  /// @pre state != nullptr
+  MbesPingRequest BeginPing(const sim::TrajectorySample& truth, MbesState* state, std::uint64_t seed,
+                            std::uint64_t ping_index) const;
+
+  /// The rest of `Sample`: traces and processes the ping's beams on `threads` threads (the model's own
+  /// pool). `Sample` = `TracePing(BeginPing(...))`.
+  /// @pre threads ≥ 1
+  MbesOutput TracePing(const render::RayScene& scene, const MbesPingRequest& request, int threads,
+                       MbesPingStats* stats = nullptr) const;
+
+  /// Buffers for tracing a ping on the calling thread alone (one per thread that traces concurrently),
+  /// reused from ping to ping.
+  class Workspace {
+   public:
+    Workspace();
+    ~Workspace();
+    Workspace(Workspace&&) noexcept;
+    Workspace& operator=(Workspace&&) noexcept;
+
+   private:
+    friend class MbesModel;
+    std::unique_ptr<Scratch> scratch_;
+    std::vector<double> mu_lin_;
+  };
+
+  /// `TracePing` on the calling thread with `workspace`'s buffers; safe to call concurrently with other
+  /// workspaces (the model is only read). Same output as the pooled overload for any thread count.
+  /// @pre workspace != nullptr
+  MbesOutput TracePing(const render::RayScene& scene, const MbesPingRequest& request, Workspace* workspace,
+                       MbesPingStats* stats = nullptr) const;
 
   /// The ping times t_k = t0 + k / ping_rate_hz.
   sim::Schedule PingSchedule(sim::TimeNs t0_ns = 0) const { return sim::Schedule(config_.ping_rate_hz, t0_ns); }
@@ -107,7 +152,6 @@ class MbesModel {
   double equivalent_solid_angle_sr(int beam) const;
 
  private:
-  struct Scratch;
   // the sub-ray grid: per beam the across-track cells (offset u, sin and cos of β + u, receive pattern × Δu),
   // shared along-track cells (sin and cos of v, transmit pattern × Δv); sub-ray j = a·nb + b
   struct Across {
@@ -130,6 +174,9 @@ class MbesModel {
     std::mutex mutex;
     std::unique_ptr<Workers, WorkersDeleter> workers;
   };
+  // the per-ping context and the output records sized for the beams (no beam processed yet)
+  void PreparePing(const render::RayScene& scene, const MbesPingRequest& request, std::vector<double>* mu_lin,
+                   PingContext* ping, MbesOutput* out) const;
   void ProcessBlock(const render::RayScene& scene, const PingContext& ping, std::size_t beam_begin,
                     std::size_t beam_end, Scratch* scratch, MbesOutput* out) const;
   void TracePaths(const render::RayScene& scene, Scratch* scratch) const;

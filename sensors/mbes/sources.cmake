@@ -7,4 +7,5 @@ set(SEATWIN_SENSORS_MBES_SOURCES
   mbes/mbes_config.cpp
   mbes/echo_detection.cpp
   mbes/mbes.cpp
+  mbes/ping_pipeline.cpp
   mbes/soundings.cpp)

@@ -2,7 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <unistd.h>
+
+#include "scenarios/run_eval.h"
+#include "sim/csv.h"
+#include "sim/error.h"
+#include "sim/rng.h"
 
 namespace seatwin::scenarios {
 namespace {
@@ -81,6 +90,170 @@ TEST(Evaluation, MapToTruthAgainstAPlane) {
   EXPECT_EQ(r.points, 20000);
   EXPECT_NEAR(r.mean_m, 0.1, 1e-9);
   EXPECT_NEAR(r.p95_m, 0.2, 1e-9);
+}
+
+
+TEST(Evaluation, PercentilesAsAFullSortGivesThem) {
+  // the median and P95 (selection, not a sort) against the sorted values, on ties and on distinct values
+  for (int n : {1, 2, 3, 20, 1001, 20000}) {
+    std::vector<double> v;
+    sim::Rng rng(5, sim::StreamId("percentile"), static_cast<std::uint64_t>(n));
+    for (int i = 0; i < n; ++i) v.push_back(i % 7 == 0 ? 0.5 : rng.Uniform());
+    MapCloud m;
+    m.p_W.assign(v.size(), Eigen::Vector3d::Zero());
+    m.submap_id.assign(v.size(), 0);
+    const auto r = EvaluateMapToTruth(m, [&, i = std::size_t{0}](const Eigen::Vector3d&) mutable { return v[i++]; });
+    std::vector<double> s = v;
+    std::sort(s.begin(), s.end());
+    const double pos = 0.95 * static_cast<double>(n - 1);
+    const std::size_t i = static_cast<std::size_t>(std::floor(pos));
+    const double f = pos - static_cast<double>(i);
+    const double p95 = i + 1 < s.size() ? s[i] * (1 - f) + s[i + 1] * f : s[i];
+    const double median = n % 2 ? s[n / 2] : 0.5 * (s[n / 2] + s[n / 2 - 1]);
+    EXPECT_EQ(r.p95_m, p95) << n;
+    EXPECT_EQ(r.median_m, median) << n;
+  }
+}
+
+// the TUM reader of the dataset before its fast path (istream parsing), kept as the reference
+std::vector<sim::TrajectorySample> ReferenceTum(const std::string& text) {
+  std::vector<sim::TrajectorySample> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string t;
+    double v[7];
+    ls >> t;
+    for (double& x : v) ls >> x;
+    if (!ls) throw std::runtime_error("bad row");
+    sim::TrajectorySample s;
+    s.t_ns = sim::ParseSeconds(t);
+    s.X_WB = sim::FromPositionQuaternion({v[0], v[1], v[2]}, Eigen::Quaterniond(v[6], v[3], v[4], v[5]));
+    out.push_back(s);
+  }
+  return out;
+}
+
+TEST(DatasetText, TumReaderMatchesTheIstreamReaderOnUnusualRows) {
+  const std::string text =
+      "# t x y z qx qy qz qw\n"
+      "1.5 1 2 3 0 0 0 1\n"
+      "\n"
+      "  2.000000001\t1e-3 -2.5E+2 3 0.1 -0.2 0.3 0.9\n"
+      "3.1234567895 0.1 0.2 0.3 0 0 0 1\n"     // a 10th decimal: rounded
+      "-1.25 7 8 9 0 0 1 0\n"                  // negative time
+      "4 1 2 3 0 0 0 1\n"                      // no decimal point
+      "5.0 +1 2 3 0 0 0 1\n"                   // explicit plus sign
+      "6.0 1 2 3 0 0 0 1 trailing words\n"
+      "7.0 1 2 3 0 0 0 1\r\n"                   // CRLF
+      "8.0 123456789.123456789 -0 1e-300 0 0 0 1\n"
+      "9.000000000 0.30000000000000004 2 3 0 0 0 1";  // no final newline
+  const auto fast = sim::TrajectoryFromTum(text, "test.tum");
+  const auto ref = ReferenceTum(text);
+  ASSERT_EQ(fast.size(), ref.size());
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    EXPECT_EQ(fast[i].t_ns, ref[i].t_ns) << i;
+    EXPECT_EQ(fast[i].X_WB, ref[i].X_WB) << i;
+  }
+  EXPECT_THROW(sim::TrajectoryFromTum("1.0 1 2 3\n", "short.tum"), sim::InputError);
+  EXPECT_THROW(sim::TrajectoryFromTum("1.0x 1 2 3 0 0 0 1\n", "time.tum"), sim::InputError);
+}
+
+TEST(DatasetText, TumRoundTripOfRandomPosesMatchesTheIstreamReader) {
+  std::vector<sim::TrajectorySample> t;
+  sim::Rng rng(3, sim::StreamId("tum"), 0);
+  for (int i = 0; i < 2000; ++i)
+    t.push_back({static_cast<sim::TimeNs>(i) * 12'345'679ll, sim::MakePose(1e3 * rng.Normal(), rng.Normal(), 1e-4 * rng.Normal(),
+                 rng.Normal(), 0.5 * rng.Normal(), 3 * rng.Normal()), sim::Vector6d::Zero()});
+  const std::string text = sim::TrajectoryToTum(t);
+  const auto fast = sim::TrajectoryFromTum(text, "t.tum");
+  const auto ref = ReferenceTum(text);
+  ASSERT_EQ(fast.size(), t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_EQ(fast[i].t_ns, t[i].t_ns);
+    EXPECT_EQ(fast[i].X_WB, ref[i].X_WB);
+  }
+}
+
+TEST(DatasetText, CsvWriterWritesTheDatasetNumberFormats) {
+  sim::CsvWriter w("a,b,c");
+  const std::vector<sim::TimeNs> times = {0, 1, 999'999'999, 1'000'000'000, -1, -1'500'000'000, 123'456'789'012'345};
+  const std::vector<double> nums = {0.0, -0.0, 0.1, 1e-300, -2.5e300, NAN, INFINITY, -INFINITY, 1.0 / 3.0};
+  std::string expected = "a,b,c\n";
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const double v = nums[i % nums.size()];
+    w.Time(times[i]).Num(v).Int(-static_cast<long long>(i) * 1'000'000'007ll).EndRow();
+    expected += sim::FormatSeconds(times[i]) + "," + sim::FormatDouble(v) + "," +
+                std::to_string(-static_cast<long long>(i) * 1'000'000'007ll) + "\n";
+  }
+  for (double v : nums) w.Num(v);
+  w.EndRow();
+  for (std::size_t i = 0; i < nums.size(); ++i) expected += (i ? "," : "") + sim::FormatDouble(nums[i]);
+  expected += "\n";
+  EXPECT_EQ(w.str(), expected);
+}
+
+TEST(Evaluation, AsWrittenIsWhatLoadEstimatesReadsBack) {
+  EstimatorOutputs est;
+  sim::Rng rng(11, sim::StreamId("as_written"), 0);
+  for (int i = 0; i < 300; ++i) {
+    const sim::TimeNs t = static_cast<sim::TimeNs>(i) * 50'000'001ll;
+    est.dr.push_back({t, sim::MakePose(rng.Normal(), rng.Normal(), 20 + rng.Normal(), 0.1 * rng.Normal(), 0.1 * rng.Normal(), rng.Normal()), sim::Vector6d::Zero()});
+    est.slam.push_back({t, sim::MakePose(rng.Normal(), 1e3 * rng.Normal(), rng.Normal(), 0, 0, rng.Normal()), sim::Vector6d::Zero()});
+    if (i % 3 == 0) est.usbl.push_back(est.dr.back());
+    est.dr_map.p_W.emplace_back(100 * rng.Normal(), 100 * rng.Normal(), 30 + rng.Normal());
+    est.dr_map.submap_id.push_back(i / 40);
+  }
+  est.slam_map = est.dr_map;
+  for (auto& p : est.slam_map.p_W) p.x() += 1.0 / 3.0;
+  for (int k = 0; k < 4; ++k) {
+    SubmapEstimate e;
+    e.id = static_cast<std::uint64_t>(10 + k);
+    e.t_center_ns = 1'000'000'007ll * k;
+    for (int j = 0; j < 6; ++j) e.X_WI_dr[j] = rng.Normal(), e.X_WI_slam[j] = rng.Normal() / 3.0;
+    e.P_slam = sim::Matrix6d::Identity() * 0.01;
+    e.P_slam(0, 1) = e.P_slam(1, 0) = 1e-3 / 7.0;
+    est.submap_estimates.push_back(e);
+  }
+  slam::RegistrationRecord r;
+  r.new_index = 3;
+  r.ref_indices = {1, 2};
+  r.accepted = true;
+  for (int j = 0; j < 6; ++j) r.q0.mean[j] = rng.Normal(), r.result.q[j] = rng.Normal() / 7.0;
+  est.registrations.push_back(r);
+  const auto dir = std::filesystem::temp_directory_path() / ("seatwin_as_written_" + std::to_string(::getpid()));
+  sim::RunDirectory run(dir);
+  std::vector<std::string> streams;
+  WriteEstimates(run, est, &streams);
+  const EstimatorOutputs read = LoadEstimates(run.partial_dir());
+  const EstimatorOutputs mem = AsWritten(est);
+  EXPECT_EQ(mem.dr, read.dr);
+  EXPECT_EQ(mem.slam, read.slam);
+  EXPECT_EQ(mem.usbl, read.usbl);
+  EXPECT_EQ(mem.dr_map.p_W, read.dr_map.p_W);
+  EXPECT_EQ(mem.slam_map.p_W, read.slam_map.p_W);
+  EXPECT_EQ(mem.slam_map.submap_id, read.slam_map.submap_id);
+  EXPECT_NE(mem.slam_map.p_W, est.slam_map.p_W);  // rounded to float32, as the file is
+  ASSERT_EQ(mem.submap_estimates.size(), read.submap_estimates.size());
+  for (std::size_t k = 0; k < read.submap_estimates.size(); ++k) {
+    EXPECT_EQ(mem.submap_estimates[k].id, read.submap_estimates[k].id);
+    EXPECT_EQ(mem.submap_estimates[k].t_center_ns, read.submap_estimates[k].t_center_ns);
+    EXPECT_EQ(mem.submap_estimates[k].X_WI_dr, read.submap_estimates[k].X_WI_dr);
+    EXPECT_EQ(mem.submap_estimates[k].X_WI_slam, read.submap_estimates[k].X_WI_slam);
+    EXPECT_EQ(mem.submap_estimates[k].P_slam, read.submap_estimates[k].P_slam);
+  }
+  ASSERT_EQ(mem.registrations.size(), 1u);
+  EXPECT_EQ(mem.registrations[0].ref_indices, read.registrations[0].ref_indices);
+  EXPECT_EQ(mem.registrations[0].q0.mean, read.registrations[0].q0.mean);
+  EXPECT_EQ(mem.registrations[0].result.q, read.registrations[0].result.q);
+  EXPECT_EQ(mem.registrations[0].accepted, read.registrations[0].accepted);
+  // without the maps, their names are still listed in the same place
+  std::vector<std::string> names_only;
+  WriteEstimates(run, est, &names_only, /*write_maps=*/false);
+  EXPECT_EQ(names_only, streams);
+  std::filesystem::remove_all(run.partial_dir());
 }
 
 }  // namespace

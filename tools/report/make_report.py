@@ -10,8 +10,10 @@ python3-matplotlib.
 """
 import html
 import json
+import os
 import pathlib
 import sys
+import traceback
 
 import numpy as np
 import matplotlib
@@ -103,29 +105,46 @@ def plot_errors(out, truth, trajs):
     save(fig, out / "position_error.png")
 
 
+class Gridder:
+    """The cell of every point of one map, computed once; mean(values) per cell for any values."""
+
+    def __init__(self, points, cell, extent):
+        x0, x1, y0, y1 = extent
+        self.nx = max(1, int(np.ceil((x1 - x0) / cell)))
+        self.ny = max(1, int(np.ceil((y1 - y0) / cell)))
+        # (np.minimum/np.maximum in place: what np.clip computes, without its slow path)
+        ix = ((points[:, 0] - x0) / cell).astype(int)
+        np.minimum(np.maximum(ix, 0, out=ix), self.nx - 1, out=ix)
+        iy = ((points[:, 1] - y0) / cell).astype(int)
+        np.minimum(np.maximum(iy, 0, out=iy), self.ny - 1, out=iy)
+        self.flat = ix * self.ny + iy
+        self.count = np.bincount(self.flat, minlength=self.nx * self.ny).reshape(self.nx, self.ny).astype(float)
+
+    def mean(self, values):
+        # bincount: the sums of np.add.at, in the same order, far faster
+        s = np.bincount(self.flat, weights=np.asarray(values, dtype=float),
+                        minlength=self.nx * self.ny).reshape(self.nx, self.ny)
+        with np.errstate(invalid="ignore"):
+            g = s / self.count
+        g[self.count == 0] = np.nan
+        return g
+
+
 def grid_map(points, values, cell, extent):
-    x0, x1, y0, y1 = extent
-    nx = max(1, int(np.ceil((x1 - x0) / cell)))
-    ny = max(1, int(np.ceil((y1 - y0) / cell)))
-    ix = np.clip(((points[:, 0] - x0) / cell).astype(int), 0, nx - 1)
-    iy = np.clip(((points[:, 1] - y0) / cell).astype(int), 0, ny - 1)
-    flat = ix * ny + iy  # bincount: the sums of np.add.at, in the same order, far faster
-    s = np.bincount(flat, weights=np.asarray(values, dtype=float), minlength=nx * ny).reshape(nx, ny)
-    c = np.bincount(flat, minlength=nx * ny).reshape(nx, ny).astype(float)
-    with np.errstate(invalid="ignore"):
-        g = s / c
-    g[c == 0] = np.nan
-    return g
+    return Gridder(points, cell, extent).mean(values)
 
 
-def plot_maps(out, maps, cell):
+def map_extent(maps):
     pts_all = np.concatenate([np.stack([m["x"], m["y"]], axis=1) for m in maps.values()])
-    extent = (pts_all[:, 0].min(), pts_all[:, 0].max() + 1e-6, pts_all[:, 1].min(), pts_all[:, 1].max() + 1e-6)
+    return (pts_all[:, 0].min(), pts_all[:, 0].max() + 1e-6, pts_all[:, 1].min(), pts_all[:, 1].max() + 1e-6)
+
+
+def plot_bathymetry(out, maps, grids, extent):
     zs = np.concatenate([m["z"] for m in maps.values()])
     vmin, vmax = np.percentile(zs, [1, 99])
     fig, axes = plt.subplots(1, len(maps), figsize=(4.4 * len(maps), 4.2), squeeze=False, layout="constrained")
     for ax, (name, m) in zip(axes[0], maps.items()):
-        g = grid_map(np.stack([m["x"], m["y"]], axis=1), m["z"], cell, extent)
+        g = grids[name].mean(m["z"])
         im = ax.imshow(g, origin="lower", extent=(extent[2], extent[3], extent[0], extent[1]), cmap="viridis_r",
                        vmin=vmin, vmax=vmax, interpolation="nearest")
         ax.set_title(f"{name} bathymetry")
@@ -133,26 +152,36 @@ def plot_maps(out, maps, cell):
         ax.set_ylabel("north x (m)")
     fig.colorbar(im, ax=axes[0].tolist(), label="depth z (m, down)")
     save(fig, out / "bathymetry.png")
-    # map-to-truth error maps, when the distances are stored
-    err_maps = {n: m for n, m in maps.items() if "truth_dist_m" in (m.dtype.names or ())}
-    if err_maps:
-        fig, axes = plt.subplots(1, len(err_maps), figsize=(4.4 * len(err_maps), 4.2), squeeze=False, layout="constrained")
-        vmax_e = max(np.percentile(m["truth_dist_m"], 99) for m in err_maps.values()) + 1e-6
-        for ax, (name, m) in zip(axes[0], err_maps.items()):
-            g = grid_map(np.stack([m["x"], m["y"]], axis=1), m["truth_dist_m"], cell, extent)
-            im = ax.imshow(g, origin="lower", extent=(extent[2], extent[3], extent[0], extent[1]), cmap="magma",
-                           vmin=0, vmax=vmax_e, interpolation="nearest")
-            ax.set_title(f"{name}: distance to true surface")
-            ax.set_xlabel("east y (m)")
-            ax.set_ylabel("north x (m)")
-        fig.colorbar(im, ax=axes[0].tolist(), label="m")
-        save(fig, out / "map_to_truth.png")
-    # per-cell depth std (consistency) maps
+
+
+def error_maps(maps):
+    return {n: m for n, m in maps.items() if "truth_dist_m" in (m.dtype.names or ())}
+
+
+def plot_map_to_truth(out, maps, grids, extent):
+    """Map-to-truth error maps, when the distances are stored."""
+    err_maps = error_maps(maps)
+    if not err_maps:
+        return
+    fig, axes = plt.subplots(1, len(err_maps), figsize=(4.4 * len(err_maps), 4.2), squeeze=False, layout="constrained")
+    vmax_e = max(np.percentile(m["truth_dist_m"], 99) for m in err_maps.values()) + 1e-6
+    for ax, (name, m) in zip(axes[0], err_maps.items()):
+        g = grids[name].mean(m["truth_dist_m"])
+        im = ax.imshow(g, origin="lower", extent=(extent[2], extent[3], extent[0], extent[1]), cmap="magma",
+                       vmin=0, vmax=vmax_e, interpolation="nearest")
+        ax.set_title(f"{name}: distance to true surface")
+        ax.set_xlabel("east y (m)")
+        ax.set_ylabel("north x (m)")
+    fig.colorbar(im, ax=axes[0].tolist(), label="m")
+    save(fig, out / "map_to_truth.png")
+
+
+def plot_consistency(out, maps, grids, extent):
+    """Per-cell depth std (consistency) maps."""
     fig, axes = plt.subplots(1, len(maps), figsize=(4.4 * len(maps), 4.2), squeeze=False, layout="constrained")
     for ax, (name, m) in zip(axes[0], maps.items()):
-        p = np.stack([m["x"], m["y"]], axis=1)
-        mean = grid_map(p, m["z"], cell, extent)
-        mean2 = grid_map(p, m["z"] ** 2, cell, extent)
+        mean = grids[name].mean(m["z"])
+        mean2 = grids[name].mean(m["z"] ** 2)
         std = np.sqrt(np.maximum(mean2 - mean ** 2, 0))
         im = ax.imshow(std, origin="lower", extent=(extent[2], extent[3], extent[0], extent[1]), cmap="inferno",
                        vmin=0, vmax=max(0.05, np.nanpercentile(std, 99) if np.isfinite(std).any() else 0.05),
@@ -162,13 +191,25 @@ def plot_maps(out, maps, cell):
     save(fig, out / "consistency.png")
 
 
-def plot_slice(out, maps):
-    """Top view of a horizontal slice of each map (the walls of a 3D scene: a drifting map shows them twice)."""
+def plot_maps(out, maps, cell):
+    extent = map_extent(maps)
+    grids = {name: Gridder(np.stack([m["x"], m["y"]], axis=1), cell, extent) for name, m in maps.items()}
+    plot_bathymetry(out, maps, grids, extent)
+    plot_map_to_truth(out, maps, grids, extent)
+    plot_consistency(out, maps, grids, extent)
+
+
+def slice_bounds(maps):
+    """The depth band of the horizontal slice, or None when the maps are too flat for one (2.5D)."""
     zs = np.concatenate([m["z"] for m in maps.values()])
     z0, z50 = np.percentile(zs, [0.5, 50])
     lo, hi = z0 + 0.2 * (z50 - z0), z0 + 0.7 * (z50 - z0)
-    if hi - lo < 1.0:
-        return False
+    return None if hi - lo < 1.0 else (lo, hi)
+
+
+def plot_slice(out, maps, bounds):
+    """Top view of a horizontal slice of each map (the walls of a 3D scene: a drifting map shows them twice)."""
+    lo, hi = bounds
     fig, axes = plt.subplots(1, len(maps), figsize=(4.4 * len(maps), 4.2), squeeze=False, layout="constrained")
     for ax, (name, m) in zip(axes[0], maps.items()):
         sel = (m["z"] >= lo) & (m["z"] <= hi)
@@ -180,7 +221,40 @@ def plot_slice(out, maps):
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(alpha=0.3)
     save(fig, out / "slice.png")
-    return True
+
+
+def run_groups(groups):
+    """Runs groups of figure jobs: every group but the last in a forked child, the last here, when the machine
+    has two cores or more (each figure is still drawn by one process alone: the same PNGs)."""
+    groups = [g for g in groups if g]
+    if len(groups) < 2 or not hasattr(os, "fork") or len(os.sched_getaffinity(0)) < 2:
+        for g in groups:
+            for job in g:
+                job()
+        return
+    sys.stdout.flush()
+    sys.stderr.flush()
+    pids = []
+    for g in groups[:-1]:
+        pid = os.fork()
+        if pid == 0:
+            code = 0
+            try:
+                for job in g:
+                    job()
+            except BaseException:  # noqa: B036 (report and leave: the parent fails the report)
+                traceback.print_exc()
+                code = 1
+            finally:
+                os._exit(code)
+        pids.append(pid)
+    try:
+        for job in groups[-1]:
+            job()
+    finally:
+        failed = [pid for pid in pids if os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1]) != 0]
+    if failed:
+        raise RuntimeError("a report worker failed")
 
 
 def main():
@@ -195,26 +269,35 @@ def main():
         t = read_tum(run / f"est/{name}.tum")
         if t is not None:
             trajs[name] = t
-    images = []
-    if trajs:
-        plot_trajectories(run, out, trajs)
-        images.append(("trajectories.png", "Top-view trajectories (truth, dead reckoning, SLAM, USBL)"))
-    if truth is not None and len(trajs) > 1:
-        plot_errors(out, truth, trajs)
-        images.append(("position_error.png", "Position error against time"))
     maps = {}
     for name in ("truth", "dr", "slam"):
         m = read_ply(run / f"est/{name}_map.ply")
         if m is not None and len(m) > 0:
             maps[name] = m
+    # the figures (in the order of the page), drawn on two processes: the maps' on one, the rest on the other
+    images, mine, forked = [], [], []
+    if trajs:
+        mine.append(lambda: plot_trajectories(run, out, trajs))
+        images.append(("trajectories.png", "Top-view trajectories (truth, dead reckoning, SLAM, USBL)"))
+    if truth is not None and len(trajs) > 1:
+        mine.append(lambda: plot_errors(out, truth, trajs))
+        images.append(("position_error.png", "Position error against time"))
     if maps:
-        plot_maps(out, maps, cell=1.0)
+        extent = map_extent(maps)
+        grids = {name: Gridder(np.stack([m["x"], m["y"]], axis=1), 1.0, extent) for name, m in maps.items()}
+        forked.append(lambda: plot_bathymetry(out, maps, grids, extent))
         images.append(("bathymetry.png", "Bathymetric maps"))
-        if (out / "map_to_truth.png").exists():
+        if error_maps(maps):
+            forked.append(lambda: plot_map_to_truth(out, maps, grids, extent))
             images.append(("map_to_truth.png", "Distance of each map point to the true surface"))
+        mine.append(lambda: plot_consistency(out, maps, grids, extent))
         images.append(("consistency.png", "Per-cell depth spread (a map seen twice shows up here)"))
-        if plot_slice(out, {n: m for n, m in maps.items() if n != "truth"}):
+        measured = {n: m for n, m in maps.items() if n != "truth"}
+        bounds = slice_bounds(measured) if measured else None
+        if bounds is not None:
+            mine.append(lambda: plot_slice(out, measured, bounds))
             images.append(("slice.png", "Horizontal slice of the maps, coloured by submap (walls seen twice show up here)"))
+    run_groups([forked, mine])
     metrics = {}
     if (run / "metrics.json").exists():
         metrics = json.loads((run / "metrics.json").read_text())
