@@ -3,7 +3,8 @@
 /// Raw Embree baselines, for benchmarks only: the same rays traced with direct Embree calls the way a
 /// direct Embree user would (an array of Embree ray/hit records for the whole batch, filled from the rays,
 /// traced in place, results left in the records), so that `seatwin bench rays` can state the cost of our
-/// query API over raw Embree in the same run. Implemented in render/embree_ray_scene.cpp (the only file
+/// query API over raw Embree in the same run. The records are filled with the API's own 16-byte stores,
+/// so the raw side is not slowed by what the API avoids. Implemented in render/embree_ray_scene.cpp (the only file
 /// that calls Embree); no Embree type appears here.
 
 #include <cstddef>

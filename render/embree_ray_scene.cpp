@@ -4,9 +4,15 @@
 // geomID = object id, tracing the object's own vertex/index arrays (shared buffers, no copy). Embree traces
 // in single precision; every hit is then refined in double precision against the plane of the hit triangle
 // (through its first vertex, with Embree's geometric normal), so distances do not carry the float rounding
-// of the ray origin (unless HitPrecision::kFloat). Batches are software-pipelined: the hits of one packet
-// (stream, single ray) are written between loading the next one and tracing it, so their stores and
-// arithmetic overlap the trace, and the hit triangles' index loads are prefetched one trace ahead.
+// of the ray origin (unless HitPrecision::kFloat). Batches are software-pipelined: a packet is loaded one
+// step before its trace, and the hits of a packet (stream, single ray) are written after the next one's
+// trace, the hit triangles' index loads prefetched in between.
+//
+// Store forwarding decides much of the cost around each Embree call: a load that spans several earlier
+// stores, or only part of one, cannot take its data from the store buffer and waits until those stores
+// reach the cache, i.e. until everything before them has retired. So ray records are written with the
+// 16-byte stores Embree's loads match, packets (whose 64-byte lane loads no SSE store can feed) one step
+// ahead, and Embree's hit fields are read with loads of their exact size.
 #include <embree3/rtcore.h>
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -372,7 +378,7 @@ class EmbreeRayScene final : public RayScene {
   Hit IntersectOne(const Ray& ray) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRayHit rh;
+    alignas(64) RTCRayHit rh;  // on two cache lines, not three
     FillRayHit(ray, &rh);
     rtcIntersect1(rtc_, &context, &rh);
     if (rh.hit.geomID == kInvalidId) return Hit{};
@@ -623,15 +629,13 @@ void EmbreeRayScene::Raw(std::span<const Ray> rays, RawKernel kernel, RawHits::I
       break;
     case RawKernel::kIntersect16: {
       context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      // each packet filled one step before it is traced (as IntersectBatch does: the trace's vector loads
-      // then find the lane stores in the cache, not in the store buffer)
-      const std::size_t packets = (n + 15) / 16;
-      out->packets.resize(packets);
-      alignas(64) int valid[2][16];
-      if (packets > 0) LoadPacket16(rays, 0, &out->packets[0], valid[0]);
-      for (std::size_t p = 0; p < packets; ++p) {
-        if (p + 1 < packets) LoadPacket16(rays, 16 * (p + 1), &out->packets[p + 1], valid[(p + 1) & 1]);
-        rtcIntersect16(valid[p & 1], rtc_, &context, &out->packets[p]);
+      // each packet filled, then traced (filling the next one first, as IntersectBatch does, was measured
+      // slower here: the record array is not in L1 as the API's three stack packets are)
+      out->packets.resize((n + 15) / 16);
+      alignas(64) int valid[16];
+      for (std::size_t p = 0; p < out->packets.size(); ++p) {
+        LoadPacket16(rays, 16 * p, &out->packets[p], valid);
+        rtcIntersect16(valid, rtc_, &context, &out->packets[p]);
       }
       break;
     }

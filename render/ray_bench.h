@@ -25,9 +25,12 @@ std::vector<Ray> MakeRandomRays(const scenes::Scene& scene, std::size_t n, std::
 
 /// The throughput of one (rays, threads) case. Throughputs are rays / (thread CPU seconds / threads):
 /// the rate with `threads` cores to ourselves, robust to other processes sharing the machine (the wall-clock
-/// rates are given too). Every figure is the median over the repetitions; ratios are medians of the
-/// per-repetition ratios of summed thread CPU times, API over raw (each repetition times raw and API back
-/// to back on the same rays).
+/// rates are given too: the slowest thread's time in that path). Timing is paired ping by ping: in each
+/// repetition every thread goes over its share in pings of 58 368 rays; each ping is traced once untimed
+/// (warm-up), then by the six paths (raw batch, API batch kFloat and kExact, raw single, API single kFloat
+/// and kExact) back to back, in an order rotated from ping to ping so that each path takes each place
+/// equally often. Every figure is the median over the repetitions; ratios are medians of the
+/// per-repetition ratios of summed thread CPU times, API over raw.
 ///
 /// Like for like: raw Embree returns its float t and unnormalised Ng; the API's `HitPrecision::kFloat`
 /// does the same work plus the Hit record (point, unit normal, material). `batch_ratio` / `single_ratio`

@@ -10,9 +10,13 @@
 /// Precision: Embree traverses in single precision; every hit is then refined in double precision against
 /// the plane of the hit triangle, t = ((a − o)·n) / (d·n) with a the triangle's first vertex and n Embree's
 /// geometric normal of that triangle, and point_W = o + t·d. The distance is thus free of the float rounding
-/// of the ray origin (which is ~0.1 mm at 1 km from W's origin); what remains is the float rounding of n,
-/// ≲ 1e-7 × the triangle's size. This is the default (HitPrecision::kExact); HitPrecision::kFloat keeps
-/// Embree's float t. Closest-point queries are evaluated in double on the candidate triangles.
+/// of the ray origin (which is ~0.1 mm at 1 km from W's origin); what remains is the float rounding of n
+/// (Embree computes it in float from the vertices): none on most rays, at worst ≲ 5e-8 × the range
+/// (tests/render: 393 of 400 rays exact to 1 nm at 1 km from W's origin, the worst 1.4e-6 m at 35 m).
+/// A vertex-free variant (the plane through Embree's float hit point instead of a) would keep Embree's
+/// float t error (~1e-5 m in the same test) and is not used. This is the default (HitPrecision::kExact);
+/// HitPrecision::kFloat keeps Embree's float t. Closest-point queries are evaluated in double on the
+/// candidate triangles.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -111,9 +115,10 @@ class RayScene {
   virtual Hit IntersectFloat(const Ray& ray) const { return Intersect(ray); }
 
   /// Closest hits of many rays (same results as `Intersect` one by one, or as `IntersectFloat` with
-  /// HitPrecision::kFloat; faster for coherent sets). The tracing is pipelined: the hits of one packet
-  /// (16 rays), stream (64) or single ray are written while the next one's Embree records are loaded,
-  /// with its triangle-index loads prefetched one trace ahead, into the caller's `hits` (no allocation).
+  /// HitPrecision::kFloat; faster for coherent sets). The tracing is pipelined: a packet (16 rays) is
+  /// loaded one step before it is traced, and the hits of a packet, stream (64) or single ray are written
+  /// after the next one's trace, its triangle-index loads prefetched in between (kFloat single rays are
+  /// written at once: nothing to wait for), into the caller's `hits` (no allocation).
   /// For a sonar ping, pass the whole ping (e.g. 512 beams × 114 rays) in one call.
   /// @pre hits.size() == rays.size()
   virtual void IntersectBatch(std::span<const Ray> rays, std::span<Hit> hits,
