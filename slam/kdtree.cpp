@@ -77,7 +77,7 @@ void KdTree3::Near(std::int32_t n, const Eigen::Vector3d& q, double* best_d2, st
   if (d * d <= *best_d2) Near(second, q, best_d2, best);
 }
 
-void KdTree3::Best::Insert(double d2, std::uint32_t j) {
+inline void KdTree3::Best::Insert(double d2, std::uint32_t j) {
   const std::pair<double, std::uint32_t> c{d2, j};
   if (n == k && !(c < v[n - 1])) return;
   // insertion into the sorted list (the last one drops out when full)

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <span>
 #include <memory>
@@ -321,9 +322,14 @@ RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, co
         // plane from the nearest reference points of an associated point (eq. (23)–(28))
         const std::span<const std::uint32_t> near = knn[i];
         if (static_cast<int>(near.size()) < cfg.min_plane_points) continue;
+        // the plane depends on the neighbour set only: fitted in ascending index order, refitted when the set changes
         std::vector<std::uint32_t>& plane_idx = cached_idx[i];
-        if (!std::equal(near.begin(), near.end(), plane_idx.begin(), plane_idx.end())) {
-          plane_idx.assign(near.begin(), near.end());
+        std::array<std::uint32_t, 64> sorted;
+        const std::size_t K = std::min<std::size_t>(near.size(), sorted.size());
+        std::copy(near.begin(), near.begin() + K, sorted.begin());
+        std::sort(sorted.begin(), sorted.begin() + K);
+        if (!std::equal(sorted.begin(), sorted.begin() + K, plane_idx.begin(), plane_idx.end())) {
+          plane_idx.assign(sorted.begin(), sorted.begin() + K);
           cached_plane[i] = FitPlane(ref, plane_idx, cfg.plane_weights);
         }
         const Plane& pl = cached_plane[i];

@@ -1,13 +1,14 @@
 // Commands of the slam family (registered from main.cpp):
-//   seatwin bench picp [--json] [--quick]
+//   seatwin bench picp [--json] [--quick]: association time against n (thread CPU time, medians) on a flat
+//     seabed (grid_time_ratio_10x) and on the relief, and registration time and error
 //   seatwin bench picp-real RUN_DIR [--json] [--set key=value ...]: pICP on the submap pairs of a finished
 //     run (est/registrations.csv), guess and result against the true relative pose (truth/mbes_truth.bin)
 // The Open3D side-by-side comparison on the same pairs is the separate bench/picp_open3d target
 // (SEATWIN_BUILD_BENCH=ON), so that the seatwin executable never depends on Open3D.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <filesystem>
@@ -32,24 +33,35 @@
 namespace seatwin::tools {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
 // the pairs every figure is measured on: bumpy relief, 2 cm point noise, the default P_q0; with
 // `translation_prior` the prior has no rotational part, so that every point's gate ellipsoid has the same
-// size whatever the patch extent (the rotational part grows the ellipsoids with the lever arm, ∝ √n)
-bench::PicpPairSpec PairSpec(int points, bool translation_prior = false) {
+// size whatever the patch extent (the rotational part grows the ellipsoids with the lever arm, ∝ √n);
+// `flat` gives a flat seabed, where the compatible points per query do not depend on the patch
+bench::PicpPairSpec PairSpec(int points, bool translation_prior = false, bool flat = false) {
   bench::PicpPairSpec s;
   if (translation_prior) s.P_q0.bottomRightCorner<3, 3>().setZero();
   s.points = points;
   s.spacing_m = 0.3;
-  s.relief_m = 1.5;
+  s.relief_m = flat ? 0.0 : 1.5;
   s.scale_m = 10.0;
   return s;
 }
 
-// build + one association pass over all new points (best of `reps`)
+// CPU time of this thread (s): the machine is shared, wall time counts the other processes
+double ThreadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+
+// build + one association pass over all new points: medians of `reps` (thread CPU time)
 struct AssocTiming {
   double build_s = 0.0;
   double query_s = 0.0;
@@ -62,39 +74,40 @@ AssocTiming TimeAssociation(const bench::PicpPair& pair, slam::AssociationMethod
   std::vector<Eigen::Matrix3d> C;
   slam::MapNewPoints(pair.moved, pair.q0, &m, &C);
   AssocTiming t;
-  t.build_s = t.query_s = 1e30;
+  std::vector<double> build, query;
   for (int r = 0; r < reps; ++r) {
+    const double t0 = ThreadSeconds();
     const double cell = method == slam::AssociationMethod::kGrid ? slam::AutoGridCell(pair.ref, C, 7.8147) : 0.0;
-    const auto t0 = Clock::now();
     const slam::Associator a(pair.ref, 7.8147, method, cell);
-    t.build_s = std::min(t.build_s, Seconds(t0));
+    build.push_back(ThreadSeconds() - t0);
     slam::Associations out;
-    const auto t1 = Clock::now();
+    const double t1 = ThreadSeconds();
     a.Associate(m, C, &out);
-    t.query_s = std::min(t.query_s, Seconds(t1));
+    query.push_back(ThreadSeconds() - t1);
     t.exact_tests = out.exact_tests;
     t.pairs = out.ref.size();
   }
+  t.build_s = Median(build);
+  t.query_s = Median(query);
   return t;
 }
 
 nlohmann::json BenchPicp(bool quick, bool verbose) {
   nlohmann::json out;
   out["benchmark"] = "picp";
-  // association time against n (fixed density: the patch grows with n)
+  out["timing"] = "thread CPU time, medians";
+  // association time against n at a fixed density (the patch grows with n), on a flat seabed, where the
+  // work per query (the compatible points) is the same at every n: the O(n) check
   const std::vector<int> sizes = quick ? std::vector<int>{500, 5000} : std::vector<int>{1000, 10000, 30000};
   const int brute_max = quick ? 5000 : 10000;
-  nlohmann::json rows = nlohmann::json::array();
-  std::vector<double> grid_t, kd_t, brute_t;
-  std::vector<double> grid_full_t;
-  std::vector<double> grid_pairs;
+  const int reps = quick ? 3 : 5;
+  nlohmann::json rows = nlohmann::json::array(), relief_rows = nlohmann::json::array();
+  std::vector<double> grid_t, kd_t, brute_t, grid_pairs;
+  std::vector<double> relief_t, relief_pairs, relief_full_t;
   for (int n : sizes) {
-    const bench::PicpPair pair = bench::MakePicpPair(PairSpec(n, true), 0);
-    const bench::PicpPair pair_full = bench::MakePicpPair(PairSpec(n), 0);
-    const AssocTiming gf = TimeAssociation(pair_full, slam::AssociationMethod::kGrid, 1);
-    grid_full_t.push_back(gf.build_s + gf.query_s);
-    const AssocTiming g = TimeAssociation(pair, slam::AssociationMethod::kGrid, 3);
-    const AssocTiming k = TimeAssociation(pair, slam::AssociationMethod::kKdTree, 3);
+    const bench::PicpPair pair = bench::MakePicpPair(PairSpec(n, true, true), 0);
+    const AssocTiming g = TimeAssociation(pair, slam::AssociationMethod::kGrid, reps);
+    const AssocTiming k = TimeAssociation(pair, slam::AssociationMethod::kKdTree, reps);
     nlohmann::json row = {{"n_new", pair.moved.size()},
                           {"n_ref", pair.ref.size()},
                           {"grid_build_s", g.build_s},
@@ -105,8 +118,7 @@ nlohmann::json BenchPicp(bool quick, bool verbose) {
                           {"kdtree_query_s", k.query_s},
                           {"kdtree_s", k.build_s + k.query_s},
                           {"kdtree_exact_tests", k.exact_tests},
-                          {"compatible_pairs", g.pairs},
-                          {"grid_full_prior_s", gf.build_s + gf.query_s}};
+                          {"compatible_pairs", g.pairs}};
     grid_t.push_back(g.build_s + g.query_s);
     grid_pairs.push_back(static_cast<double>(g.pairs));
     kd_t.push_back(k.build_s + k.query_s);
@@ -115,34 +127,52 @@ nlohmann::json BenchPicp(bool quick, bool verbose) {
       row["brute_s"] = b.query_s;
       brute_t.push_back(b.query_s);
     }
+    // the same sizes on the bumpy relief (with and without the rotational prior): the work per query
+    // depends on the local slope, which differs between the small and the large patch
+    const bench::PicpPair rp = bench::MakePicpPair(PairSpec(n, true), 0);
+    const AssocTiming r = TimeAssociation(rp, slam::AssociationMethod::kGrid, reps);
+    const AssocTiming rf = TimeAssociation(bench::MakePicpPair(PairSpec(n), 0), slam::AssociationMethod::kGrid, reps);
+    relief_t.push_back(r.build_s + r.query_s);
+    relief_pairs.push_back(static_cast<double>(r.pairs));
+    relief_full_t.push_back(rf.build_s + rf.query_s);
+    relief_rows.push_back({{"n_new", rp.moved.size()},
+                           {"n_ref", rp.ref.size()},
+                           {"grid_s", r.build_s + r.query_s},
+                           {"compatible_pairs", r.pairs},
+                           {"grid_full_prior_s", rf.build_s + rf.query_s}});
     if (verbose)
-      std::fprintf(stdout, "association n=%zu: grid %.4f s, kd-tree %.4f s%s\n", pair.moved.size(),
-                   g.build_s + g.query_s, k.build_s + k.query_s,
+      std::fprintf(stdout, "association n=%zu (flat): grid %.4f s, kd-tree %.4f s%s; relief: grid %.4f s\n",
+                   pair.moved.size(), g.build_s + g.query_s, k.build_s + k.query_s,
                    row.contains("brute_s") ? (", brute " + std::to_string(row["brute_s"].get<double>()) + " s").c_str()
-                                           : "");
+                                           : "",
+                   r.build_s + r.query_s);
     rows.push_back(row);
   }
   out["association"] = rows;
+  out["association_relief"] = relief_rows;
   out["grid_time_ratio_10x"] = grid_t[1] / grid_t[0];
-  // the work: compatible pairs per query grow with the patch here (25.6 at n = 1000, 35 at n = 10000: gates
-  // cut off at the border of the small patch, and its steeper relief), so the time per compatible pair
-  // tells whether the search itself is linear
   out["grid_pairs_ratio_10x"] = grid_pairs[1] / grid_pairs[0];
   out["grid_time_per_pair_ratio_10x"] = (grid_t[1] / grid_pairs[1]) / (grid_t[0] / grid_pairs[0]);
   out["kdtree_time_ratio_10x"] = kd_t[1] / kd_t[0];
-  out["grid_time_ratio_10x_full_prior"] = grid_full_t[1] / grid_full_t[0];
   if (brute_t.size() >= 2) out["brute_time_ratio_10x"] = brute_t[1] / brute_t[0];
+  // on the relief the compatible pairs per query grow with the patch (25.6 at n = 1000, 35 at n = 10000:
+  // the small patch has other slopes), so the time per compatible pair tells whether the search is linear
+  out["grid_time_ratio_10x_relief"] = relief_t[1] / relief_t[0];
+  out["grid_pairs_ratio_10x_relief"] = relief_pairs[1] / relief_pairs[0];
+  out["grid_time_per_pair_ratio_10x_relief"] = (relief_t[1] / relief_pairs[1]) / (relief_t[0] / relief_pairs[0]);
+  out["grid_time_ratio_10x_full_prior"] = relief_full_t[1] / relief_full_t[0];
 
   // full registrations on pairs with guesses drawn from P_q0
   const int pairs = quick ? 3 : 10;
   const int points = quick ? 1500 : 4000;
-  double time_sum = 0.0, et_sum = 0.0, er_sum = 0.0, et_max = 0.0, nees = 0.0, e0_sum = 0.0;
+  double et_sum = 0.0, er_sum = 0.0, et_max = 0.0, nees = 0.0, e0_sum = 0.0;
+  std::vector<double> times;
   int converged = 0;
   for (int p = 0; p < pairs; ++p) {
     const bench::PicpPair pair = bench::MakePicpPair(PairSpec(points), 100 + p);
-    const auto t0 = Clock::now();
+    const double t0 = ThreadSeconds();
     const slam::RegistrationResult r = slam::Register(pair.ref, pair.moved, pair.q0);
-    time_sum += Seconds(t0);
+    times.push_back(ThreadSeconds() - t0);
     const sim::Vector6d e = sim::PoseDifference(r.q, pair.q_true);
     et_sum += e.head<3>().norm();
     et_max = std::max(et_max, e.head<3>().norm());
@@ -151,9 +181,12 @@ nlohmann::json BenchPicp(bool quick, bool verbose) {
     nees += e.dot(r.covariance.ldlt().solve(e));
     converged += r.termination == slam::PicpTermination::kConverged ? 1 : 0;
   }
+  double time_sum = 0.0;
+  for (double t : times) time_sum += t;
   out["registration"] = {{"pairs", pairs},
                          {"points", points},
                          {"mean_time_s", time_sum / pairs},
+                         {"median_time_s", Median(times)},
                          {"mean_initial_error_m", e0_sum / pairs},
                          {"mean_translation_error_m", et_sum / pairs},
                          {"max_translation_error_m", et_max},
@@ -389,9 +422,9 @@ nlohmann::json BenchPicpReal(const std::filesystem::path& run_dir, const std::ve
     // diagnostic: start at the true relative pose (where does the objective's optimum lie?)
     const sim::PoseVec q0_run = q0.mean;
     if (from_truth) q0.mean = q_true;
-    const auto t0 = Clock::now();
+    const double t0 = ThreadSeconds();
     const slam::RegistrationResult res = slam::Register(ref, clouds.at(nn), q0, config.slam.picp);
-    const double secs = Seconds(t0);
+    const double secs = ThreadSeconds() - t0;
     const PoseError e0 = ErrorAgainst(q0_run, q_true), e1 = ErrorAgainst(res.q, q_true);
     const sim::PoseVec e = sim::PoseDifference(res.q, q_true);
     const double nees = e.dot(res.covariance.ldlt().solve(e));
@@ -483,13 +516,16 @@ void RegisterSlamCommands(CLI::App& /*app*/, CLI::App& bench, CommandContext& ct
       std::printf("%s\n", r.dump().c_str());
     } else {
       const auto& reg = r["registration"];
-      std::printf("grid_time_ratio_10x %.2f (goal <= 12), kdtree %.2f", r["grid_time_ratio_10x"].get<double>(),
+      std::printf("grid_time_ratio_10x %.2f (goal <= 12; flat seabed, pairs ratio %.2f), kdtree %.2f",
+                  r["grid_time_ratio_10x"].get<double>(), r["grid_pairs_ratio_10x"].get<double>(),
                   r["kdtree_time_ratio_10x"].get<double>());
       if (r.contains("brute_time_ratio_10x")) std::printf(", brute force %.1f", r["brute_time_ratio_10x"].get<double>());
-      std::printf(", grid with the rotational prior %.1f", r["grid_time_ratio_10x_full_prior"].get<double>());
-      std::printf("\nregistration: %d pairs of %d points, %.3f s mean, error %.1f mm mean (%.1f mm max), %.3f deg, "
-                  "NEES %.1f, %d converged\n",
-                  reg["pairs"].get<int>(), reg["points"].get<int>(), reg["mean_time_s"].get<double>(),
+      std::printf("\nrelief: grid %.2f (pairs ratio %.2f, per pair %.2f), with the rotational prior %.1f",
+                  r["grid_time_ratio_10x_relief"].get<double>(), r["grid_pairs_ratio_10x_relief"].get<double>(),
+                  r["grid_time_per_pair_ratio_10x_relief"].get<double>(), r["grid_time_ratio_10x_full_prior"].get<double>());
+      std::printf("\nregistration: %d pairs of %d points, %.1f ms median (thread CPU), error %.1f mm mean (%.1f mm max), "
+                  "%.3f deg, NEES %.1f, %d converged\n",
+                  reg["pairs"].get<int>(), reg["points"].get<int>(), 1e3 * reg["median_time_s"].get<double>(),
                   1e3 * reg["mean_translation_error_m"].get<double>(), 1e3 * reg["max_translation_error_m"].get<double>(),
                   reg["mean_rotation_error_deg"].get<double>(), reg["mean_nees"].get<double>(),
                   reg["converged"].get<int>());
