@@ -37,4 +37,9 @@ sensors:
   mbes:
     mode: physical   # every other key at its default (256 beams, 7 x 5 sub-rays, 20 Hz)
 expect:
-  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 1.0}
+  # measured at this seed: ATE 1.088 -> 0.367 m, map-to-truth 0.0385 -> 0.0346 m, CBEE 0.864 -> 0.828,
+  # #Cells 133.3 k -> 127.4 k
+  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.5}
+  - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 0.95}
+  - {metric: slam.cbee, below_ratio_of: dr.cbee, ratio: 0.98}
+  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.98}

@@ -38,4 +38,9 @@ sensors:
     X_BS_error: {rpy_deg: [0.0, 0.0, 0.0]}
     mode: physical   # every other key at its default (256 beams, 7 x 5 sub-rays, 20 Hz)
 expect:
-  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 1.0}
+  # measured at this seed: ATE 1.237 -> 0.325 m, map-to-truth 0.0746 -> 0.0369 m, CBEE 0.934 -> 0.911,
+  # #Cells 153.9 k -> 140.2 k
+  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.5}
+  - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 0.7}
+  - {metric: slam.cbee, below_ratio_of: dr.cbee, ratio: 0.99}
+  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.95}

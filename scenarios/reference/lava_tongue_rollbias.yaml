@@ -40,4 +40,7 @@ sensors:
     X_BS_error: {rpy_deg: [1.0, 0.0, 0.0]}
     mode: physical   # every other key at its default (256 beams, 7 x 5 sub-rays, 20 Hz)
 expect:
+  # measured at this seed: 1 of 118 registrations accepted (the misaligned swaths do not register
+  # consistently); ATE 1.237 -> 1.184 m, map-to-truth 0.190 -> 0.187 m (the control run: 0.325 m, 0.037 m)
+  - {metric: dr.map_to_truth_mean_m, above: 0.12}
   - {metric: slam.map_to_truth_mean_m, above: 0.12}
