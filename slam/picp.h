@@ -32,6 +32,10 @@
 ///    the same bump the same way; the new neighbourhood's centroid lies off the surface by the same amount
 ///    when both clouds have the same density, so the bias cancels to first order. The new points' noise
 ///    reaches the covariance below through the centroid weights (neighbouring residuals share it).
+///    Cost: the neighbourhoods come from an exact k-NN cache (`KNearestCache`, slam/kdtree.h: the tree is
+///    searched only when a point moved too far for its cached neighbours to be provably the nearest), and a
+///    plane is fitted to its neighbour set in ascending index order and refitted only when the set changes
+///    (its order by distance does not change the plane).
 /// 3. One Gauss–Newton step of Eq (32), Δ = (Jᵀ P_ξ⁻¹ J)⁻¹ Jᵀ P_ξ⁻¹ ξ, computed in the eigenbasis of the
 ///    scaled Hessian with the degenerate directions (below) left at their current value.
 /// Deviation from Eq (31): the P_q0 term of Eq (21) is used for gating only, not in the weights P_ξ; the
