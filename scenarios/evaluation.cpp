@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <map>
 #include <tuple>
@@ -33,6 +34,11 @@ double Percentile(std::vector<double> v, double q) {
 }
 
 Eigen::Isometry3d Iso(const sim::PoseVec& X) { return sim::ToIsometry(X); }
+
+// v ∈ [−2^(bits−1), 2^(bits−1)): representable in a packed key field of `bits` bits
+bool FitsBits(long v, int bits) { return v >= -(1L << (bits - 1)) && v < (1L << (bits - 1)); }
+// v + 2^(bits−1): the field value, ordered as v is
+std::uint64_t Biased(long v, int bits) { return static_cast<std::uint64_t>(v + (1L << (bits - 1))); }
 
 }  // namespace
 
@@ -115,15 +121,29 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
   ConsistencyMetrics m;
   const std::size_t n = map.p_W.size();
   if (n == 0) return m;
-  // 3D occupancy: #Cells
+  // 3D occupancy: #Cells (distinct cells counted on packed 64-bit keys when the indices fit 21 bits)
   {
     std::vector<std::tuple<long, long, long>> cells;
     cells.reserve(n);
-    for (const auto& p : map.p_W)
+    bool packable = true;
+    for (const auto& p : map.p_W) {
       cells.emplace_back(std::lround(std::floor(p.x() / o.cell_3d_m)), std::lround(std::floor(p.y() / o.cell_3d_m)),
                          std::lround(std::floor(p.z() / o.cell_3d_m)));
-    std::sort(cells.begin(), cells.end());
-    m.cells_3d = static_cast<int>(std::unique(cells.begin(), cells.end()) - cells.begin());
+      const auto& [cx, cy, cz] = cells.back();
+      packable = packable && FitsBits(cx, 21) && FitsBits(cy, 21) && FitsBits(cz, 21);
+    }
+    if (packable) {
+      std::vector<std::uint64_t> keys(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto& [cx, cy, cz] = cells[i];
+        keys[i] = Biased(cx, 21) << 42 | Biased(cy, 21) << 21 | Biased(cz, 21);
+      }
+      std::sort(keys.begin(), keys.end());
+      m.cells_3d = static_cast<int>(std::unique(keys.begin(), keys.end()) - keys.begin());
+    } else {
+      std::sort(cells.begin(), cells.end());
+      m.cells_3d = static_cast<int>(std::unique(cells.begin(), cells.end()) - cells.begin());
+    }
   }
   // 2D grid: cell → submap → point indices (in input order, so everything below is deterministic), as
   // one array sorted by (cell, submap, index) with the ranges of each cell and of each (cell, submap)
@@ -133,12 +153,27 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
     std::size_t index;
   };
   std::vector<Entry> entries(n);
-  for (std::size_t i = 0; i < n; ++i)
+  bool packable = n < (std::size_t{1} << 32);
+  for (std::size_t i = 0; i < n; ++i) {
     entries[i] = {std::lround(std::floor(map.p_W[i].x() / o.cell_2d_m)),
                   std::lround(std::floor(map.p_W[i].y() / o.cell_2d_m)), map.submap_id[i], i};
-  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-    return std::tie(a.cx, a.cy, a.submap, a.index) < std::tie(b.cx, b.cy, b.submap, b.index);
-  });
+    packable = packable && FitsBits(entries[i].cx, 21) && FitsBits(entries[i].cy, 21) && FitsBits(entries[i].submap, 22);
+  }
+  if (packable) {
+    // the same order through one 64-bit key (cx, cy, submap order-preserving) and the index
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n);
+    for (std::size_t i = 0; i < n; ++i)
+      keys[i] = {Biased(entries[i].cx, 21) << 43 | Biased(entries[i].cy, 21) << 22 | Biased(entries[i].submap, 22),
+                 static_cast<std::uint32_t>(i)};
+    std::sort(keys.begin(), keys.end());
+    std::vector<Entry> sorted(n);
+    for (std::size_t k = 0; k < n; ++k) sorted[k] = entries[keys[k].second];
+    entries.swap(sorted);
+  } else {
+    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+      return std::tie(a.cx, a.cy, a.submap, a.index) < std::tie(b.cx, b.cy, b.submap, b.index);
+    });
+  }
   struct Group {  // the points of one submap in one cell: entries[begin, end)
     int submap;
     std::size_t begin, end;
