@@ -32,17 +32,25 @@ class SupportGrid {
   void Candidates(const Eigen::Vector3d& m, const Eigen::Matrix3d& C, std::vector<std::uint32_t>* out) const;
 
   double cell_m() const { return cell_m_; }
-  std::size_t occupied_cells() const { return cells_.size(); }
+  std::size_t occupied_cells() const { return cell_count_; }
   std::size_t marks() const { return marks_; }
 
  private:
-  // calls fn(key) for every cell that the ellipsoid E(c, P) may touch (the conservative test above)
+  // calls fn(ix, iy, iz) for every cell of the index box [lo, hi] that the ellipsoid E(c, P) may touch (the
+  // conservative test above); the box is the ellipsoid's bounding box clipped to [clip_lo, clip_hi]
   template <class Fn>
-  void ForEachCell(const Eigen::Vector3d& c, const Eigen::Matrix3d& P, Fn&& fn) const;
+  void ForEachCell(const Eigen::Vector3d& c, const Eigen::Matrix3d& P, const Eigen::Array3i& clip_lo,
+                   const Eigen::Array3i& clip_hi, Fn&& fn) const;
 
   double chi2_;
   double cell_m_;
   std::size_t marks_ = 0;
+  std::size_t cell_count_ = 0;
+  // the marked cells: a dense index box [lo_, hi_] in CSR form (cell c holds marks_of_[begin_[c], begin_[c+1])),
+  // or, when that box would be too large, a hash map
+  Eigen::Array3i lo_ = Eigen::Array3i::Zero(), hi_ = Eigen::Array3i::Constant(-1);
+  std::vector<std::uint32_t> begin_;
+  std::vector<std::uint32_t> marks_of_;
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells_;
   mutable std::vector<std::uint32_t> stamp_;  // per reference point: last query tag (dedupe)
   mutable std::uint32_t tag_ = 0;

@@ -141,6 +141,38 @@ TEST(Association, GridAndKdTreeEqualBruteForce) {
   EXPECT_GT(g.grid_cell_m(), 0.0);
 }
 
+TEST(Association, SparseGridOverAFarApartCloudEqualsBruteForce) {
+  // two patches 2 km apart with 5 cm cells: the index box of the marked cells is too large for the dense
+  // layout, so the grid keeps its cells in a hash map; queries inside, between and outside the patches
+  sim::Rng rng(8, sim::StreamId("sparse_grid"), 0);
+  PointCloud ref;
+  const Eigen::Matrix3d P = Eigen::Vector3d(0.01, 0.01, 0.0004).asDiagonal();
+  for (int k = 0; k < 400; ++k) {
+    const double x0 = k % 2 ? 2000.0 : 0.0;
+    ref.Add(Eigen::Vector3d(x0 + rng.Uniform(0, 5), rng.Uniform(0, 5), 0.1 * rng.Uniform()), P);
+  }
+  std::vector<Eigen::Vector3d> m;
+  std::vector<Eigen::Matrix3d> C;
+  for (int k = 0; k < 300; ++k) {
+    const double x0 = k % 3 == 0 ? 0.0 : (k % 3 == 1 ? 2000.0 : 1000.0);
+    m.emplace_back(x0 + rng.Uniform(-1, 6), rng.Uniform(-1, 6), 0.1 * rng.Uniform());
+    C.push_back(Eigen::Vector3d(0.04, 0.04, 0.001).asDiagonal());
+  }
+  Associations brute, grid;
+  Associator(ref, 7.8147, AssociationMethod::kBruteForce).Associate(m, C, &brute);
+  const Associator g(ref, 7.8147, AssociationMethod::kGrid, 0.05);
+  g.Associate(m, C, &grid);
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < brute.queries(); ++i) total += brute.SetSize(i);
+  ASSERT_GT(total, brute.queries());
+  EXPECT_EQ(grid.offsets, brute.offsets);
+  EXPECT_EQ(grid.ref, brute.ref);
+  EXPECT_EQ(grid.best, brute.best);
+  const SupportGrid sg(ref.points, ref.covariances, 7.8147, 0.05);
+  EXPECT_GT(sg.occupied_cells(), 0u);
+  EXPECT_GE(sg.marks(), sg.occupied_cells());
+}
+
 TEST(Association, BestIsTheSmallestMahalanobisDistance) {
   PointCloud ref;
   ref.Add({0, 0, 0}, Eigen::Matrix3d::Identity() * 0.01);
