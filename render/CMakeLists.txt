@@ -8,3 +8,5 @@ seatwin_add_module(render
     ray_bench.cpp
   PUBLIC_LIBS seatwin::scenes seatwin::sim Eigen3::Eigen
   PRIVATE_LIBS embree OpenEXR::OpenEXR PkgConfig::OIIO)
+# no errno from sqrt (the hit normal's argument is never negative): the square root is one instruction
+target_compile_options(seatwin_render PRIVATE -fno-math-errno)
