@@ -151,7 +151,10 @@ nlohmann::json BenchRays(bool quick, bool verbose, const std::string& only_world
   }
   out["worlds"] = worlds;
   out["repetitions"] = repeats;
-  out["statistic"] = "median over the repetitions of thread-CPU-time rates and of per-repetition API/raw ratios";
+  out["statistic"] =
+      "median over the repetitions of thread-CPU-time rates and of per-repetition API/raw ratios; timing paired "
+      "ping by ping (each ping of 58368 rays warmed up, then traced by the six paths back to back in a rotated "
+      "order)";
   out["api_over_raw_ratio"] = worst;
   out["api_over_raw_worst_case"] = worst_case;
   out["api_over_raw_compares"] =
