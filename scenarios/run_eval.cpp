@@ -21,6 +21,8 @@ namespace seatwin::scenarios {
 namespace fs = std::filesystem;
 
 namespace {
+constexpr double kNearSearch_m = 0.5;  // first radius of the map-to-truth closest-point search
+
 // a map as PLY: x y z in W, submap id, and (when known) the distance to the true surface
 std::string MapPly(const MapCloud& map, const std::vector<double>* truth_dist, const std::string& what) {
   sim::PlyTable t;
@@ -282,7 +284,10 @@ void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::Traje
       const std::size_t chunk = (map.p_W.size() + static_cast<std::size_t>(map_threads) - 1) / static_cast<std::size_t>(map_threads);
       const auto work = [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
-          const render::ClosestPoint cp = scene->Closest(map.p_W[i], 50.0);
+          // a tight search radius first (the closest point within it is the closest point: the query's
+          // culling is conservative, so the distance is the same), the full 50 m for the rare point beyond
+          render::ClosestPoint cp = scene->Closest(map.p_W[i], kNearSearch_m);
+          if (!cp.valid) cp = scene->Closest(map.p_W[i], 50.0);
           if (cp.valid) dist[i] = cp.distance_m;
         }
       };

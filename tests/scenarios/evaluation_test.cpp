@@ -8,7 +8,9 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "render/ray_scene.h"
 #include "scenarios/run_eval.h"
+#include "scenes/seabed.h"
 #include "sim/csv.h"
 #include "sim/error.h"
 #include "sim/rng.h"
@@ -254,6 +256,50 @@ TEST(Evaluation, AsWrittenIsWhatLoadEstimatesReadsBack) {
   WriteEstimates(run, est, &names_only, /*write_maps=*/false);
   EXPECT_EQ(names_only, streams);
   std::filesystem::remove_all(run.partial_dir());
+}
+
+TEST(Evaluation, MapToTruthOfTheTwoRadiusSearchIsTheFullSearch) {
+  // points from 1 mm to 40 m off a rough Embree seabed: the tight-then-full closest-point search of
+  // EvaluateEstimates gives every point the distance of one 50 m search, at 1 and 2 threads
+  scenes::SeabedConfig bed;
+  bed.extent_m = {40.0, 40.0};
+  bed.resolution_m = 0.5;
+  bed.tile_size_m = 20.0;
+  bed.boulders = 3;
+  bed.random_pockmarks = 2;
+  const std::unique_ptr<render::RayScene> scene = render::RayScene::Build(scenes::GenerateSeabed(bed, 3));
+  EstimatorOutputs est;
+  sim::Rng rng(2, sim::StreamId("m2t"), 0);
+  for (int i = 0; i < 4000; ++i) {
+    const double off = std::pow(10.0, -3.0 + 4.6 * rng.Uniform()) * (rng.Uniform() < 0.5 ? -1.0 : 1.0);
+    est.dr_map.p_W.emplace_back(40 * rng.Uniform() - 20, 40 * rng.Uniform() - 20, bed.depth_m + off);
+    est.dr_map.submap_id.push_back(i / 500);
+  }
+  est.slam_map = est.dr_map;
+  std::vector<double> full;
+  for (const auto& p : est.dr_map.p_W) {
+    const render::ClosestPoint cp = scene->Closest(p, 50.0);
+    full.push_back(cp.valid ? cp.distance_m : 50.0);
+  }
+  const MapToTruth expected = EvaluateMapToTruth(est.dr_map, [&, i = std::size_t{0}](const Eigen::Vector3d&) mutable {
+    return full[i++];
+  });
+  ASSERT_GT(expected.p95_m, 1.0);  // many points beyond the tight radius
+  ASSERT_LT(expected.median_m, 10.0);
+  for (int threads : {1, 2}) {
+    const auto dir = std::filesystem::temp_directory_path() / ("seatwin_m2t_" + std::to_string(::getpid()));
+    sim::RunDirectory run(dir);
+    std::vector<std::string> streams;
+    std::map<std::string, double> metrics;
+    EvaluateEstimates(est, {}, scene.get(), true, run, &streams, &metrics, std::nullopt, threads);
+    for (const std::string name : {"dr", "slam"}) {
+      EXPECT_EQ(metrics[name + ".map_to_truth_mean_m"], expected.mean_m) << name << threads;
+      EXPECT_EQ(metrics[name + ".map_to_truth_median_m"], expected.median_m);
+      EXPECT_EQ(metrics[name + ".map_to_truth_p95_m"], expected.p95_m);
+    }
+    EXPECT_EQ(streams, (std::vector<std::string>{"est/dr_map.ply", "est/slam_map.ply"}));
+    std::filesystem::remove_all(run.partial_dir());
+  }
 }
 
 }  // namespace
