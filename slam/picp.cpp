@@ -330,7 +330,7 @@ RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, co
         std::sort(sorted.begin(), sorted.begin() + K);
         if (!std::equal(sorted.begin(), sorted.begin() + K, plane_idx.begin(), plane_idx.end())) {
           plane_idx.assign(sorted.begin(), sorted.begin() + K);
-          cached_plane[i] = FitPlane(ref, plane_idx, cfg.plane_weights);
+          FitPlane(ref, plane_idx, cfg.plane_weights, &cached_plane[i]);
         }
         const Plane& pl = cached_plane[i];
         if (!pl.valid || pl.eigenvalues(0) > cfg.max_plane_flatness * pl.eigenvalues(1)) continue;

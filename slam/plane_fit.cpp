@@ -1,7 +1,9 @@
 #include "slam/plane_fit.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace seatwin::slam {
 namespace {
@@ -46,18 +48,28 @@ Eigen::Matrix3d Plane::NormalCovariance() const {
 
 Plane FitPlane(const PointCloud& cloud, const std::vector<std::uint32_t>& idx, PlaneWeights weights) {
   Plane pl;
-  if (idx.size() < 3) return pl;
+  FitPlane(cloud, idx, weights, &pl);
+  return pl;
+}
+
+void FitPlane(const PointCloud& cloud, const std::vector<std::uint32_t>& idx, PlaneWeights weights, Plane* out) {
+  Plane& pl = *out;
+  // a fresh plane, keeping the weights' storage
+  std::vector<double> w = std::move(pl.weights);
+  pl = Plane{};
+  pl.weights = std::move(w);
+  pl.weights.clear();
+  if (idx.size() < 3) return;
   // trace weights w = 3 / Tr P (eq. (24), exponent −1)
   pl.weights.resize(idx.size());
   for (std::size_t k = 0; k < idx.size(); ++k) pl.weights[k] = 3.0 / std::max(cloud.covariances[idx[k]].trace(), 1e-300);
   Solve(cloud, idx, &pl);
-  if (!pl.valid || weights == PlaneWeights::kTrace) return pl;
+  if (!pl.valid || weights == PlaneWeights::kTrace) return;
   // refit with the variance along the normal
   const Eigen::Vector3d n = pl.normal;
   for (std::size_t k = 0; k < idx.size(); ++k)
     pl.weights[k] = 1.0 / std::max(n.dot(cloud.covariances[idx[k]] * n), 1e-300);
   Solve(cloud, idx, &pl);
-  return pl;
 }
 
 std::vector<Eigen::RowVector3d> DistanceJacobianWrtPoints(const Plane& pl, const PointCloud& cloud,

@@ -60,6 +60,9 @@ struct Plane {
 /// Fits the plane to the points `idx` of `cloud`. @pre every index < cloud.size().
 Plane FitPlane(const PointCloud& cloud, const std::vector<std::uint32_t>& idx, PlaneWeights weights);
 
+/// The same into `out`, reusing its storage (no allocation once `out->weights` has the capacity).
+void FitPlane(const PointCloud& cloud, const std::vector<std::uint32_t>& idx, PlaneWeights weights, Plane* out);
+
 /// ∂s(x)/∂r_j for each input point j (1×3 rows), with x fixed, to first order (eigenvector perturbation of
 /// the scatter; weights held fixed). Used to propagate the reference noise into pICP's covariance.
 std::vector<Eigen::RowVector3d> DistanceJacobianWrtPoints(const Plane& plane, const PointCloud& cloud,
