@@ -461,6 +461,7 @@ nlohmann::json BenchPicpReal(const std::filesystem::path& run_dir, const std::ve
                     {"iterations", res.iterations},
                     {"p2p_iterations", res.point_to_point_iterations},
                     {"degenerate_directions", res.degenerate_directions},
+                    {"hessian_eigenvalues", std::vector<double>(res.hessian_eigenvalues.data(), res.hessian_eigenvalues.data() + 6)},
                     {"nees", nees},
                     {"nees_with_navigation_floor", nees_floor},
                     {"guess_sigma_m", res.guess_sigma_m},
