@@ -1,6 +1,6 @@
 // Commands of the slam family (registered from main.cpp):
 //   seatwin bench picp [--json] [--quick]: association time against n (thread CPU time, medians) on a flat
-//     seabed (grid_time_ratio_10x) and on the relief, and registration time and error
+//     bumpy relief (grid_time_ratio_10x, the headline) and on a flat seabed (_flat), and registration time and error
 //   seatwin bench picp-real RUN_DIR [--json] [--set key=value ...]: pICP on the submap pairs of a finished
 //     run (est/registrations.csv), guess and result against the true relative pose (truth/mbes_truth.bin)
 // The Open3D side-by-side comparison on the same pairs is the separate bench/picp_open3d target
@@ -150,16 +150,17 @@ nlohmann::json BenchPicp(bool quick, bool verbose) {
   }
   out["association"] = rows;
   out["association_relief"] = relief_rows;
-  out["grid_time_ratio_10x"] = grid_t[1] / grid_t[0];
-  out["grid_pairs_ratio_10x"] = grid_pairs[1] / grid_pairs[0];
-  out["grid_time_per_pair_ratio_10x"] = (grid_t[1] / grid_pairs[1]) / (grid_t[0] / grid_pairs[0]);
+  out["grid_time_ratio_10x_flat"] = grid_t[1] / grid_t[0];
+  out["grid_pairs_ratio_10x_flat"] = grid_pairs[1] / grid_pairs[0];
+  out["grid_time_per_pair_ratio_10x_flat"] = (grid_t[1] / grid_pairs[1]) / (grid_t[0] / grid_pairs[0]);
   out["kdtree_time_ratio_10x"] = kd_t[1] / kd_t[0];
   if (brute_t.size() >= 2) out["brute_time_ratio_10x"] = brute_t[1] / brute_t[0];
   // on the relief the compatible pairs per query grow with the patch (25.6 at n = 1000, 35 at n = 10000:
   // the small patch has other slopes), so the time per compatible pair tells whether the search is linear
-  out["grid_time_ratio_10x_relief"] = relief_t[1] / relief_t[0];
-  out["grid_pairs_ratio_10x_relief"] = relief_pairs[1] / relief_pairs[0];
-  out["grid_time_per_pair_ratio_10x_relief"] = (relief_t[1] / relief_pairs[1]) / (relief_t[0] / relief_pairs[0]);
+  // (the headline, as the issue defines it: time at 10n over time at n on the bench's relief)
+  out["grid_time_ratio_10x"] = relief_t[1] / relief_t[0];
+  out["grid_pairs_ratio_10x"] = relief_pairs[1] / relief_pairs[0];
+  out["grid_time_per_pair_ratio_10x"] = (relief_t[1] / relief_pairs[1]) / (relief_t[0] / relief_pairs[0]);
   out["grid_time_ratio_10x_full_prior"] = relief_full_t[1] / relief_full_t[0];
 
   // full registrations on pairs with guesses drawn from P_q0
@@ -517,13 +518,14 @@ void RegisterSlamCommands(CLI::App& /*app*/, CLI::App& bench, CommandContext& ct
       std::printf("%s\n", r.dump().c_str());
     } else {
       const auto& reg = r["registration"];
-      std::printf("grid_time_ratio_10x %.2f (goal <= 12; flat seabed, pairs ratio %.2f), kdtree %.2f",
-                  r["grid_time_ratio_10x"].get<double>(), r["grid_pairs_ratio_10x"].get<double>(),
+      std::printf("flat seabed: grid %.2f (pairs ratio %.2f), kdtree %.2f",
+                  r["grid_time_ratio_10x_flat"].get<double>(), r["grid_pairs_ratio_10x_flat"].get<double>(),
                   r["kdtree_time_ratio_10x"].get<double>());
       if (r.contains("brute_time_ratio_10x")) std::printf(", brute force %.1f", r["brute_time_ratio_10x"].get<double>());
-      std::printf("\nrelief: grid %.2f (pairs ratio %.2f, per pair %.2f), with the rotational prior %.1f",
-                  r["grid_time_ratio_10x_relief"].get<double>(), r["grid_pairs_ratio_10x_relief"].get<double>(),
-                  r["grid_time_per_pair_ratio_10x_relief"].get<double>(), r["grid_time_ratio_10x_full_prior"].get<double>());
+      std::printf("\ngrid_time_ratio_10x %.2f (goal <= 12; relief, pairs ratio %.2f, per pair %.2f), with the "
+                  "rotational prior %.1f",
+                  r["grid_time_ratio_10x"].get<double>(), r["grid_pairs_ratio_10x"].get<double>(),
+                  r["grid_time_per_pair_ratio_10x"].get<double>(), r["grid_time_ratio_10x_full_prior"].get<double>());
       std::printf("\nregistration: %d pairs of %d points, %.1f ms median (thread CPU), error %.1f mm mean (%.1f mm max), "
                   "%.3f deg, NEES %.1f, %d converged\n",
                   reg["pairs"].get<int>(), reg["points"].get<int>(), 1e3 * reg["median_time_s"].get<double>(),
