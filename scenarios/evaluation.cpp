@@ -123,24 +123,25 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
   if (n == 0) return m;
   // 3D occupancy: #Cells (distinct cells counted on packed 64-bit keys when the indices fit 21 bits)
   {
-    std::vector<std::tuple<long, long, long>> cells;
-    cells.reserve(n);
+    const auto cell3 = [&](const Eigen::Vector3d& p) {
+      return std::tuple<long, long, long>{std::lround(std::floor(p.x() / o.cell_3d_m)),
+                                          std::lround(std::floor(p.y() / o.cell_3d_m)),
+                                          std::lround(std::floor(p.z() / o.cell_3d_m))};
+    };
+    std::vector<std::uint64_t> keys(n);
     bool packable = true;
-    for (const auto& p : map.p_W) {
-      cells.emplace_back(std::lround(std::floor(p.x() / o.cell_3d_m)), std::lround(std::floor(p.y() / o.cell_3d_m)),
-                         std::lround(std::floor(p.z() / o.cell_3d_m)));
-      const auto& [cx, cy, cz] = cells.back();
-      packable = packable && FitsBits(cx, 21) && FitsBits(cy, 21) && FitsBits(cz, 21);
+    for (std::size_t i = 0; i < n && packable; ++i) {
+      const auto [cx, cy, cz] = cell3(map.p_W[i]);
+      packable = FitsBits(cx, 21) && FitsBits(cy, 21) && FitsBits(cz, 21);
+      keys[i] = Biased(cx, 21) << 42 | Biased(cy, 21) << 21 | Biased(cz, 21);
     }
     if (packable) {
-      std::vector<std::uint64_t> keys(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto& [cx, cy, cz] = cells[i];
-        keys[i] = Biased(cx, 21) << 42 | Biased(cy, 21) << 21 | Biased(cz, 21);
-      }
       std::sort(keys.begin(), keys.end());
       m.cells_3d = static_cast<int>(std::unique(keys.begin(), keys.end()) - keys.begin());
     } else {
+      std::vector<std::tuple<long, long, long>> cells;
+      cells.reserve(n);
+      for (const auto& p : map.p_W) cells.push_back(cell3(p));
       std::sort(cells.begin(), cells.end());
       m.cells_3d = static_cast<int>(std::unique(cells.begin(), cells.end()) - cells.begin());
     }
@@ -152,27 +153,31 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
     int submap;
     std::size_t index;
   };
-  std::vector<Entry> entries(n);
-  bool packable = n < (std::size_t{1} << 32);
-  for (std::size_t i = 0; i < n; ++i) {
-    entries[i] = {std::lround(std::floor(map.p_W[i].x() / o.cell_2d_m)),
-                  std::lround(std::floor(map.p_W[i].y() / o.cell_2d_m)), map.submap_id[i], i};
-    packable = packable && FitsBits(entries[i].cx, 21) && FitsBits(entries[i].cy, 21) && FitsBits(entries[i].submap, 22);
-  }
-  if (packable) {
-    // the same order through one 64-bit key (cx, cy, submap order-preserving) and the index
+  const auto entry = [&](std::size_t i) -> Entry {
+    return {std::lround(std::floor(map.p_W[i].x() / o.cell_2d_m)), std::lround(std::floor(map.p_W[i].y() / o.cell_2d_m)),
+            map.submap_id[i], i};
+  };
+  std::vector<Entry> entries;
+  {
+    // the order through one 64-bit key (cx, cy, submap, order-preserving) and the index, when they fit
     std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n);
-    for (std::size_t i = 0; i < n; ++i)
-      keys[i] = {Biased(entries[i].cx, 21) << 43 | Biased(entries[i].cy, 21) << 22 | Biased(entries[i].submap, 22),
-                 static_cast<std::uint32_t>(i)};
-    std::sort(keys.begin(), keys.end());
-    std::vector<Entry> sorted(n);
-    for (std::size_t k = 0; k < n; ++k) sorted[k] = entries[keys[k].second];
-    entries.swap(sorted);
-  } else {
-    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-      return std::tie(a.cx, a.cy, a.submap, a.index) < std::tie(b.cx, b.cy, b.submap, b.index);
-    });
+    bool packable = n < (std::size_t{1} << 32);
+    for (std::size_t i = 0; i < n && packable; ++i) {
+      const Entry e = entry(i);
+      packable = FitsBits(e.cx, 21) && FitsBits(e.cy, 21) && FitsBits(e.submap, 22);
+      keys[i] = {Biased(e.cx, 21) << 43 | Biased(e.cy, 21) << 22 | Biased(e.submap, 22), static_cast<std::uint32_t>(i)};
+    }
+    entries.reserve(n);
+    if (packable) {
+      std::sort(keys.begin(), keys.end());
+      for (const auto& k : keys) entries.push_back(entry(k.second));
+    } else {
+      keys = {};
+      for (std::size_t i = 0; i < n; ++i) entries.push_back(entry(i));
+      std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+        return std::tie(a.cx, a.cy, a.submap, a.index) < std::tie(b.cx, b.cy, b.submap, b.index);
+      });
+    }
   }
   struct Group {  // the points of one submap in one cell: entries[begin, end)
     int submap;

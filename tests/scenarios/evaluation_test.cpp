@@ -302,5 +302,32 @@ TEST(Evaluation, MapToTruthOfTheTwoRadiusSearchIsTheFullSearch) {
   }
 }
 
+TEST(Evaluation, ConsistencyIsTheSameFarFromTheOrigin) {
+  // cell indices beyond the packed keys' 21 bits take the general path: the same grid, the same metrics
+  // (points on a 1/8 m lattice, shifted by 2^22 m: exact in double, so every distance is exact too)
+  MapCloud near;
+  sim::Rng rng(8, sim::StreamId("far"), 0);
+  for (int i = 0; i < 6000; ++i) {
+    near.p_W.emplace_back(std::floor(rng.Uniform() * 240) / 8.0, std::floor(rng.Uniform() * 160) / 8.0,
+                          20.0 + std::floor(rng.Uniform() * 12) / 8.0);
+    near.submap_id.push_back(static_cast<int>((i * 7) % 5));
+  }
+  MapCloud far = near;
+  for (auto& p : far.p_W) p += Eigen::Vector3d(4194304.0, -4194304.0, 0.0);
+  for (const bool cbee : {true, false}) {
+    ConsistencyOptions o;
+    o.compute_cbee = cbee;
+    const ConsistencyMetrics a = EvaluateConsistency(near, o), b = EvaluateConsistency(far, o);
+    ASSERT_GT(a.cells_3d, 100);
+    EXPECT_EQ(a.cells_3d, b.cells_3d);
+    EXPECT_EQ(a.grid_std_mean_m, b.grid_std_mean_m);
+    EXPECT_EQ(a.cbee_cells, b.cbee_cells);
+    EXPECT_EQ(a.cbee_rms_m, b.cbee_rms_m);
+    if (cbee) {
+      EXPECT_GT(a.cbee_cells, 10);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace seatwin::scenarios
