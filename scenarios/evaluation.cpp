@@ -133,6 +133,7 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
     for (std::size_t i = 0; i < n && packable; ++i) {
       const auto [cx, cy, cz] = cell3(map.p_W[i]);
       packable = FitsBits(cx, 21) && FitsBits(cy, 21) && FitsBits(cz, 21);
+      if (!packable) break;  // (no biased key of an out-of-range cell: it could overflow)
       keys[i] = Biased(cx, 21) << 42 | Biased(cy, 21) << 21 | Biased(cz, 21);
     }
     if (packable) {
@@ -165,6 +166,7 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
     for (std::size_t i = 0; i < n && packable; ++i) {
       const Entry e = entry(i);
       packable = FitsBits(e.cx, 21) && FitsBits(e.cy, 21) && FitsBits(e.submap, 22);
+      if (!packable) break;
       keys[i] = {Biased(e.cx, 21) << 43 | Biased(e.cy, 21) << 22 | Biased(e.submap, 22), static_cast<std::uint32_t>(i)};
     }
     entries.reserve(n);

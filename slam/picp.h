@@ -112,7 +112,7 @@ namespace seatwin::slam {
 /// | switch_translation_m, switch_rotation_rad | m, rad | 0.01, 0.001 | p2p → p2plane switch |
 /// | converge_translation_m, converge_rotation_rad | m, rad | 1e-4, 1e-5 | convergence step |
 /// | min_associations | – | 12 | fewer residuals end the registration |
-/// | plane_points | – | 8 | nearest reference points used per plane |
+/// | plane_points | – | 8 | nearest reference points used per plane (≤ 64) |
 /// | min_plane_points | – | 5 | fewer skip the point |
 /// | max_plane_flatness | – | 0.1 | λ_0/λ_1 above this: not a plane, point skipped |
 /// | plane_weights | – | kNormalVariance | see slam/plane_fit.h |

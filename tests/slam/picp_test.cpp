@@ -28,6 +28,15 @@ bench::PicpPairSpec NeesSpec() {
   return s;
 }
 
+TEST(Picp, ConfigRejectsMorePlanePointsThanTheFitHolds) {
+  PicpConfig c;
+  EXPECT_TRUE(c.Validate().empty());
+  c.plane_points = 64;
+  EXPECT_TRUE(c.Validate().empty());
+  c.plane_points = 65;  // the plane fit keeps at most 64 neighbours
+  EXPECT_NE(c.Validate().find("plane_points must be <= 64"), std::string::npos);
+}
+
 TEST(Picp, PointToPlaneJacobianMatchesNumeric) {
   // s(q) = νᵀ(q ⊕ n − p_µ) has ∂s/∂q = νᵀ J1⊕
   const sim::PoseVec q = sim::MakePose(1, -2, 0.5, 0.1, -0.05, 0.7);

@@ -151,7 +151,9 @@ TEST(PingPipeline, AFailureWhileTracingReachesTheCaller) {
       pipeline.Finish(&out);
     };
     EXPECT_THROW(run(), std::runtime_error) << "threads " << threads;
-    EXPECT_LE(out.size(), 20u);  // nothing at or after the failed ping was handed out
+    // nothing at or after the failed ping was handed out: the failing query is counted over all threads, so
+    // with several it falls in one of the ≤ threads + 2 pings in flight around ping 20, never past ping 24
+    EXPECT_LE(out.size(), 24u);
   }
 }
 
