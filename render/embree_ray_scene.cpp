@@ -344,14 +344,15 @@ class EmbreeRayScene final : public RayScene {
   }
 
   ClosestPoint Closest(const Eigen::Vector3d& p_W, double max_distance_m) const override {
-    ClosestQuery query{this, p_W, std::numeric_limits<double>::infinity(), Eigen::Vector3d::Zero(), -1, -1};
+    // widen by the float rounding of the query point so no candidate within max_distance (or, while the
+    // search sphere shrinks, within the best distance so far) is culled
+    const double slack = 1e-6 * (1.0 + p_W.cwiseAbs().maxCoeff());
+    ClosestQuery query{this, p_W, slack, std::numeric_limits<double>::infinity(), Eigen::Vector3d::Zero(), -1, -1};
     RTCPointQuery q;
     q.x = static_cast<float>(p_W.x());
     q.y = static_cast<float>(p_W.y());
     q.z = static_cast<float>(p_W.z());
     q.time = 0.0f;
-    // widen by the float rounding of the query point so no candidate within max_distance is culled
-    const double slack = 1e-6 * (1.0 + p_W.cwiseAbs().maxCoeff());
     q.radius = std::isinf(max_distance_m) ? std::numeric_limits<float>::infinity()
                                           : static_cast<float>(max_distance_m + slack);
     RTCPointQueryContext context;
@@ -489,6 +490,7 @@ class EmbreeRayScene final : public RayScene {
   struct ClosestQuery {
     const EmbreeRayScene* self;
     Eigen::Vector3d p_W;
+    double slack_m;  // the float rounding allowance of the query point
     double best_distance_m;
     Eigen::Vector3d best_point_W;
     int object_id;
@@ -509,7 +511,7 @@ class EmbreeRayScene final : public RayScene {
     query->best_point_W = c;
     query->object_id = static_cast<int>(args->geomID);
     query->primitive_id = static_cast<int>(args->primID);
-    const float r = static_cast<float>(d) * (1.0f + 1e-6f) + 1e-6f;
+    const float r = static_cast<float>(d + query->slack_m) * (1.0f + 1e-6f) + 1e-6f;
     if (r < args->query->radius) {
       args->query->radius = r;
       return true;
