@@ -132,7 +132,7 @@ std::string PicpConfig::Validate() const {
   if (!(converge_translation_m > 0.0) || !(converge_rotation_rad > 0.0)) err << "converge thresholds must be > 0; ";
   if (min_associations < 6) err << "min_associations must be >= 6; ";
   if (min_plane_points < 3 || plane_points < min_plane_points) err << "need 3 <= min_plane_points <= plane_points; ";
-  if (plane_points > 64) err << "plane_points must be <= 64; ";
+  if (plane_points > kMaxPlanePoints) err << "plane_points must be <= " << kMaxPlanePoints << "; ";
   if (!(max_plane_flatness > 0.0)) err << "max_plane_flatness must be > 0; ";
   if (!(degeneracy_ratio > 0.0 && degeneracy_ratio < 1.0)) err << "degeneracy_ratio must be in (0, 1); ";
   if (!use_point_to_point && !use_point_to_plane) err << "at least one stage must be enabled; ";
@@ -325,7 +325,7 @@ RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, co
         if (static_cast<int>(near.size()) < cfg.min_plane_points) continue;
         // the plane depends on the neighbour set only: fitted in ascending index order, refitted when the set changes
         std::vector<std::uint32_t>& plane_idx = cached_idx[i];
-        std::array<std::uint32_t, 64> sorted;
+        std::array<std::uint32_t, kMaxPlanePoints> sorted;
         const std::size_t K = std::min<std::size_t>(near.size(), sorted.size());
         std::copy(near.begin(), near.begin() + K, sorted.begin());
         std::sort(sorted.begin(), sorted.begin() + K);

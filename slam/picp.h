@@ -112,7 +112,7 @@ namespace seatwin::slam {
 /// | switch_translation_m, switch_rotation_rad | m, rad | 0.01, 0.001 | p2p → p2plane switch |
 /// | converge_translation_m, converge_rotation_rad | m, rad | 1e-4, 1e-5 | convergence step |
 /// | min_associations | – | 12 | fewer residuals end the registration |
-/// | plane_points | – | 8 | nearest reference points used per plane (≤ 64) |
+/// | plane_points | – | 8 | nearest reference points used per plane (≤ kMaxPlanePoints = 64) |
 /// | min_plane_points | – | 5 | fewer skip the point |
 /// | max_plane_flatness | – | 0.1 | λ_0/λ_1 above this: not a plane, point skipped |
 /// | plane_weights | – | kNormalVariance | see slam/plane_fit.h |
@@ -121,6 +121,9 @@ namespace seatwin::slam {
 /// | degenerate_at_guess | – | true | reset the degenerate directions to the guess at the end (false: leave them where the iterations put them) |
 /// | centroid_residual | – | true | point-to-plane residual of the new points' neighbourhood centroids |
 /// | point_to_point_min_sigma_m | m | 1.0 | the point-to-point stage runs only when σ_g exceeds this (0: always) |
+/// The most reference points a plane fit uses (`PicpConfig::plane_points` ≤ this).
+inline constexpr int kMaxPlanePoints = 64;
+
 struct PicpConfig {
   double chi2 = 7.8147;
   AssociationMethod association = AssociationMethod::kGrid;
