@@ -178,8 +178,9 @@ MissionPlan CompileMission(const MissionConfig& c) {
     }
     AppendPolyline(pts, c.speed_mps, &legs);
   } else if (c.type == "orbit") {
-    // polyline around the circle, facing the centre, with holds at the stop bearings
+    // polyline around the circle, facing the centre or along the track, with holds at the stop bearings
     const OrbitConfig& o = c.orbit;
+    const bool along_track = o.heading == "along_track";
     const double dir = o.clockwise ? 1.0 : -1.0;
     const double total = o.laps * 2.0 * std::numbers::pi;
     const double step = o.arc_step_deg * kDegToRad;
@@ -201,8 +202,12 @@ MissionPlan CompileMission(const MissionConfig& c) {
     while (s < total - 1e-9 || next_stop < stops.size()) {
       // a stop due at the current parameter
       if (next_stop < stops.size() && stops[next_stop] <= s + 1e-9) {
-        if (o.stop_duration_s > 0.0)
-          legs.push_back(Hold(at(s), v, o.stop_duration_s, HeadingMode::kTowardsPoint, 0.0, o.center_m));
+        if (o.stop_duration_s > 0.0) {
+          // along the track: the bearing of the tangent, a0 + dir·s ± 90° (NED, bearing from north)
+          const double tangent = a0 + dir * s + dir * 0.5 * std::numbers::pi;
+          legs.push_back(along_track ? Hold(at(s), v, o.stop_duration_s, HeadingMode::kFixed, tangent, o.center_m)
+                                     : Hold(at(s), v, o.stop_duration_s, HeadingMode::kTowardsPoint, 0.0, o.center_m));
+        }
         ++next_stop;
         continue;
       }
@@ -214,7 +219,7 @@ MissionPlan CompileMission(const MissionConfig& c) {
       l.b_W = at(s_next);
       l.vertical_a_m = l.vertical_b_m = v;
       l.speed_mps = c.speed_mps;
-      l.heading_mode = HeadingMode::kTowardsPoint;
+      l.heading_mode = along_track ? HeadingMode::kAlongPath : HeadingMode::kTowardsPoint;
       l.heading_point_W = o.center_m;
       legs.push_back(l);
       s = s_next;

@@ -16,9 +16,12 @@
 ///    `straight_length_m`, `width_m` apart, joined by half circles, major axis along `heading_deg`,
 ///    centred on `center_m`, flown clockwise from the start of the port straight (Ch.5 §4.3's harbour
 ///    corner loop), arcs as polylines of `arc_step_deg`;
-///  - `orbit`: `laps` circles of `radius_m` around `center_m`, heading towards the centre (for scanning a
-///    structure), with station-keeping stops of `stop_duration_s` at each of `stop_angles_deg` (bearing
-///    from the centre, degrees from north).
+///  - `orbit`: `laps` circles of `radius_m` around `center_m`, with station-keeping stops of
+///    `stop_duration_s` at each of `stop_angles_deg` (bearing from the centre, degrees from north);
+///    `heading`: `towards_center` (the bow faces the structure and the vehicle sways along the circle: for a
+///    forward-looking or pan-and-tilt sensor) or `along_track` (the bow along the circle, as a vehicle with a
+///    down-looking multibeam flies an orbit: the across-track swath then covers the structure; stops hold
+///    the heading of the circle's tangent there).
 /// Every mission starts with a transit leg from `start` to its first point and a hold there until the
 /// vertical target is reached within 0.1 m (at most 300 s); neither counts in the tracking statistics. It ends when the last leg is done; the vehicle then keeps station at its last target.
 
@@ -102,6 +105,7 @@ struct OrbitConfig {
   std::vector<double> stop_angles_deg{180.0, 270.0, 0.0, 90.0};
   double stop_duration_s = 20.0;
   double arc_step_deg = 5.0;
+  std::string heading = "towards_center";  ///< towards_center | along_track (see the file comment)
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -113,6 +117,7 @@ struct OrbitConfig {
     a->Visit("stop_angles_deg", &stop_angles_deg);
     a->Visit("stop_duration_s", &stop_duration_s, sim::Range{0.0, 1e7});
     a->Visit("arc_step_deg", &arc_step_deg, sim::Range{0.5, 90.0});
+    a->Visit("heading", &heading, sim::OneOf{{"towards_center", "along_track"}});
   }
   bool operator==(const OrbitConfig&) const = default;
 };

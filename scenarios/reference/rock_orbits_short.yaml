@@ -1,5 +1,7 @@
 # Short CI variant of rock_orbits (thesis Ch.7, Porto Pim-like): three orbits around a 40 × 20 m rock mound with
-# a step on one side; the multibeam down-looking, as in the thesis (its pan-and-tilt unit was broken there).
+# a step on one side; the multibeam down-looking, as in the thesis (its pan-and-tilt unit was broken there),
+# flown bow along the circle so the across-track swath covers the rock's flanks (facing the centre, the swath
+# would lie along the track and map only a thin ring of flat seabed outside the orbit).
 schema_version: 1
 random_seed: 13
 name: rock_orbits_short
@@ -32,8 +34,9 @@ mission:
   vertical_mode: depth
   depth_m: 16.0
   speed_mps: 0.5
-  start: {translation_m: [0.0, -22.0, 16.0], rpy_deg: [0.0, 0.0, 90.0]}
-  orbit: {center_m: [0.0, 0.0], radius_m: 22.0, laps: 3.0, stop_angles_deg: [], stop_duration_s: 0.0}
+  start: {translation_m: [-22.0, 0.0, 16.0], rpy_deg: [0.0, 0.0, -90.0]}  # on the circle, along its tangent
+  orbit: {center_m: [0.0, 0.0], radius_m: 22.0, laps: 3.0, stop_angles_deg: [], stop_duration_s: 0.0,
+          heading: along_track}
 sensors:
   dvl: {velocity_sigma_mps: 0.004, beam_bias_sigma_mps: 0.002, scale_factor_sigma: 0.003}
   # navigation-grade heading: a 0.1° bias after calibration (a constant bias turns the whole map rigidly,
@@ -48,9 +51,10 @@ sensors:
     subrays_along: 3
     max_range_m: 40.0
 expect:
-  # what holds: over seeds 13, 1, 2, 3 SLAM's CBEE and #Cells beat dead reckoning 4/4 (the thesis's Porto Pim
-  # claims: consistency), ATE 1/4 and map-to-truth 2/4. Most of the DR error on circles is a DVL scale/bias
-  # offset and an early-transit drift that loop closures cannot observe (a closed circle stays closed), and
-  # pICP leaves yaw at the guess on this relief (its flat overlaps are flagged degenerate): see the note.
-  - {metric: slam.cbee, below_ratio_of: dr.cbee, ratio: 0.99}
-  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.99}
+  # measured at seeds 13, 1, 2, 3 (DR -> SLAM): ATE 0.601->0.299, 0.560->0.193, 0.699->0.620, 0.426->0.144 m;
+  # map-to-truth 0.096->0.052, 0.086->0.042, 0.106->0.081, 0.061->0.033 m; CBEE and #Cells better at all four
+  # (thesis Table 7.1, Porto Pim 3: CBEE -8.5 %, #Cells -4.6 %). Bounds leave room for the weakest seed (2).
+  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.9}
+  - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 0.8}
+  - {metric: slam.cbee, below_ratio_of: dr.cbee, ratio: 0.97}
+  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.97}

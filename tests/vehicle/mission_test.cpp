@@ -110,6 +110,48 @@ TEST(Mission, OrbitHasItsStopsAndFacesTheCentre) {
   EXPECT_NEAR(PathLength(p, true), 2.0 * std::numbers::pi * 8.0, 0.01 * 2.0 * std::numbers::pi * 8.0);
 }
 
+TEST(Mission, AlongTrackOrbitFliesTheTangentAndHoldsIt) {
+  MissionConfig c;
+  c.type = "orbit";
+  c.orbit.center_m = {5.0, 5.0};
+  c.orbit.radius_m = 8.0;
+  c.orbit.laps = 1.0;
+  c.orbit.heading = "along_track";
+  for (const bool clockwise : {true, false}) {
+    c.orbit.clockwise = clockwise;
+    c.orbit.stop_angles_deg = {180.0, 270.0};
+    const MissionPlan p = CompileMission(c);
+    int holds = 0, lines = 0;
+    for (std::size_t i = 0; i < p.legs.size(); ++i) {
+      const Leg& l = p.legs[i];
+      if (!l.surveyed) continue;
+      EXPECT_NEAR((l.a_W - c.orbit.center_m).norm(), 8.0, 1e-9);
+      if (l.type == Leg::Type::kLine) {
+        ++lines;
+        EXPECT_EQ(l.heading_mode, HeadingMode::kAlongPath);
+        // each chord is perpendicular to the radius through its midpoint
+        const Eigen::Vector2d mid = 0.5 * (l.a_W + l.b_W) - c.orbit.center_m;
+        EXPECT_NEAR(mid.normalized().dot((l.b_W - l.a_W).normalized()), 0.0, 1e-9);
+        continue;
+      }
+      // a stop holds the tangent's bearing: the direction of travel, not the centre
+      ++holds;
+      ASSERT_EQ(l.heading_mode, HeadingMode::kFixed);
+      const Eigen::Vector2d heading(std::cos(l.heading_rad), std::sin(l.heading_rad));
+      const Eigen::Vector2d radial = (l.a_W - c.orbit.center_m).normalized();
+      EXPECT_NEAR(heading.dot(radial), 0.0, 1e-9);
+      const Leg* next = nullptr;
+      for (std::size_t j = i + 1; j < p.legs.size() && !next; ++j)
+        if (p.legs[j].type == Leg::Type::kLine) next = &p.legs[j];
+      if (next) {
+        EXPECT_GT(heading.dot((next->b_W - next->a_W).normalized()), std::cos(5.0 * std::numbers::pi / 180.0));
+      }
+    }
+    EXPECT_EQ(holds, 3);  // two stops, the start bearing again after the lap
+    EXPECT_GT(lines, 60);
+  }
+}
+
 TEST(Mission, WaypointsWithHoldsAndValidation) {
   MissionConfig c;
   c.type = "waypoints";
