@@ -44,6 +44,9 @@ namespace {
 
 constexpr unsigned kInvalidId = RTC_INVALID_GEOMETRY_ID;
 constexpr std::size_t kStreamSize = 64;  // rays per rtcIntersect1M call of the kStream kernel
+// scenes above this many triangles get the compact BVH (the 1 km² seabed at 0.5 m has 8 M): the vertex
+// leaves of the fast one cost ~27 more bytes per triangle (measured: +19 MB for 0.72 M)
+constexpr std::size_t kCompactAboveTriangles = std::size_t{4} << 20;
 
 // errors reported by the device callback; before `built` they become an InputError, after it an abort
 struct ErrorState {
@@ -287,8 +290,13 @@ class EmbreeRayScene final : public RayScene {
     rtcSetDeviceMemoryMonitorFunction(device_, &OnEmbreeMemory, &budget_);
     rtc_ = rtcNewScene(device_);
     ThrowIfError("creating the scene");
-    // robust traversal: no leaks between adjacent seabed triangles; compact: ~half the BVH memory
-    rtcSetSceneFlags(rtc_, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT);
+    // robust traversal: no leaks between adjacent seabed triangles. Compact (indexed leaves, ~half the BVH
+    // memory) only for large scenes or under a memory bound: its leaves gather the vertices of every tested
+    // triangle from the shared arrays, ~18 % of the traversal on the pockmarks seabed (docs/mbes.md)
+    std::size_t triangles = 0;
+    for (const scenes::SceneObject& obj : scene_.objects) triangles += obj.mesh.triangles.size();
+    const bool compact = triangles > kCompactAboveTriangles || budget_.limit_bytes > 0;
+    rtcSetSceneFlags(rtc_, compact ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT : RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(rtc_, RTC_BUILD_QUALITY_MEDIUM);
     // one geometry per non-empty object, geomID = object id, sharing the object's arrays
     geoms_.resize(scene_.objects.size());

@@ -1,5 +1,7 @@
 // Commands of the multibeam family (registered from main.cpp): `seatwin mbes sigma-study` and
-// `seatwin bench mbes` (docs/mbes.md gives the figures and how to read them).
+// `seatwin bench mbes`, `seatwin bench mbes-survey` (docs/mbes.md gives the figures and how to read them).
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,9 +16,12 @@
 #include <vector>
 
 #include "render/ray_scene.h"
+#include "scenarios/scenario.h"
+#include "scenes/world_config.h"
 #include "sensors/laser/laser_io.h"
 #include "sensors/mbes/mbes.h"
 #include "sensors/mbes/parallel_for.h"
+#include "sim/diagnostics.h"
 #include "sim/error.h"
 #include "sim/rng.h"
 #include "tools/seatwin/command.h"
@@ -318,6 +323,132 @@ void RunSigmaStudy(const SigmaStudyOptions& o) {
   std::printf("worst |reported/measured - 1| over 5-deg grazing bins: %.3f\n", worst);
 }
 
+// ---------------------------------------------------------------------------------------------------------
+// seatwin bench mbes-survey: the multibeam of a scenario (default: pockmarks_survey, 256 beams x 35 sub-rays)
+// over its own world, pinging along a straight line at the mission's altitude, on the calling thread
+
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// FNV-1a over the bytes of a float / int array
+void HashBytes(const void* data, std::size_t bytes, std::uint64_t* h) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < bytes; ++i) *h = (*h ^ p[i]) * 1099511628211ull;
+}
+
+struct SurveyOptions {
+  std::string scenario = "scenarios/reference/pockmarks_survey.yaml";
+  int pings = 1000;
+  int rounds = 3;
+  bool json = false;
+};
+
+int RunMbesSurveyBench(const SurveyOptions& o) {
+  if (o.pings < 1 || o.rounds < 1) throw sim::InputError({}, "--pings", "at least 1", std::to_string(o.pings));
+  const scenarios::Scenario sc = scenarios::LoadScenarioFile(o.scenario);
+  if (!sc.sensors.mbes) throw sim::InputError({"<" + o.scenario + ">", 0, 0}, "sensors.mbes", "a multibeam", "none");
+  sim::Diagnostics diagnostics;
+  const scenes::Scene world =
+      scenes::BuildWorld(sc.world, sc.random_seed, scenarios::ScenarioBaseDir(o.scenario).string(), &diagnostics);
+  if (world.objects.empty()) throw sim::InputError({"<" + o.scenario + ">", 0, 0}, "world", "a scene", "open water");
+  const auto scene = render::RayScene::Build(world);
+  MbesMount mount;
+  mount.X_BS_nominal = sc.sensors.mbes->X_BS.ToPoseVec();
+  mount.X_BS_true = sim::Compound(mount.X_BS_nominal, sc.sensors.mbes->X_BS_error.ToPoseVec());
+  const MbesModel model(sc.sensors.mbes->model, mount, "mbes", "sensors.mbes");
+  // the line: from the mission start along x at 0.8 m/s, the seabed `altitude` below (a vertical ray)
+  const double altitude = sc.mission.altitude_m > 0.0 ? sc.mission.altitude_m : 10.0;
+  const double step_m = 0.8 / model.config().ping_rate_hz;
+  const sim::PoseVec start = sc.mission.start.ToPoseVec();
+  std::vector<sim::TrajectorySample> line(static_cast<std::size_t>(o.pings));
+  for (int k = 0; k < o.pings; ++k) {
+    sim::TrajectorySample& t = line[static_cast<std::size_t>(k)];
+    t.t_ns = sim::SecondsToNs(k / model.config().ping_rate_hz);
+    t.X_WB = start;
+    t.X_WB(0) += step_m * k;
+    const render::Hit down = scene->Intersect(render::Ray{Eigen::Vector3d(t.X_WB(0), t.X_WB(1), -1000.0),
+                                                          Eigen::Vector3d::UnitZ(), 0.0, 1e4});
+    t.X_WB(2) = (down.valid ? down.point_W.z() : 35.0) - altitude;
+  }
+  // interleaved rounds: the whole ping (TracePing on this thread), then IntersectBatch alone on the same
+  // launch rays in the same blocks of 8 beams; thread CPU time, the least of the rounds
+  MbesModel::Workspace workspace;
+  const std::size_t block = 8 * static_cast<std::size_t>(model.subrays_per_beam());
+  std::vector<render::Ray> rays;
+  std::vector<render::Hit> hits;
+  double best_ping = 1e30, best_raw = 1e30;
+  std::uint64_t hash = 1469598103934665603ull, first_hash = 0;
+  std::size_t valid = 0, beams = 0, rays_traced = 0;
+  for (int round = 0; round < o.rounds; ++round) {
+    hash = 1469598103934665603ull;
+    valid = beams = rays_traced = 0;
+    MbesState state;
+    const double t0 = ThreadCpuSeconds();
+    for (int k = 0; k < o.pings; ++k) {
+      MbesPingStats stats;
+      const MbesPingRequest request = model.BeginPing(line[static_cast<std::size_t>(k)], &state, sc.random_seed,
+                                                      static_cast<std::uint64_t>(k));
+      const MbesOutput out = model.TracePing(*scene, request, &workspace, &stats);
+      HashBytes(out.ping.range_m.data(), out.ping.range_m.size() * sizeof(float), &hash);
+      HashBytes(out.ping.intensity_db.data(), out.ping.intensity_db.size() * sizeof(float), &hash);
+      HashBytes(out.ping.sigma_range_m.data(), out.ping.sigma_range_m.size() * sizeof(float), &hash);
+      HashBytes(out.truth.true_range_m.data(), out.truth.true_range_m.size() * sizeof(float), &hash);
+      valid += stats.valid_beams;
+      beams += out.ping.valid.size();
+      rays_traced += stats.rays_traced;
+    }
+    best_ping = std::min(best_ping, (ThreadCpuSeconds() - t0) / o.pings);
+    if (round == 0) first_hash = hash;
+    const double r0 = ThreadCpuSeconds();
+    for (int k = 0; k < o.pings; ++k) {
+      const sim::TrajectorySample& t = line[static_cast<std::size_t>(k)];
+      model.LaunchRays(model.TrueSensorPose(t.X_WB, 0.0, 0.0), &rays);
+      hits.resize(rays.size());
+      for (std::size_t b = 0; b < rays.size(); b += block) {
+        const std::size_t e = std::min(rays.size(), b + block);
+        scene->IntersectBatch(std::span<const render::Ray>(rays.data() + b, e - b),
+                              std::span<render::Hit>(hits.data() + b, e - b));
+      }
+    }
+    best_raw = std::min(best_raw, (ThreadCpuSeconds() - r0) / o.pings);
+  }
+  const bool stable = hash == first_hash;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  if (o.json) {
+    nlohmann::json j;
+    j["scenario"] = o.scenario;
+    j["pings"] = o.pings;
+    j["rounds"] = o.rounds;
+    j["beams"] = model.config().beam_count;
+    j["subrays_per_beam"] = model.subrays_per_beam();
+    j["triangles"] = scene->triangle_count();
+    j["cpu_ms_per_ping"] = 1e3 * best_ping;
+    j["raw_intersect_batch_cpu_ms_per_ping"] = 1e3 * best_raw;
+    j["physics_cpu_ms_per_ping"] = 1e3 * (best_ping - best_raw);
+    j["rays_per_ping"] = static_cast<double>(rays_traced) / o.pings;
+    j["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(std::max<std::size_t>(beams, 1));
+    j["output_hash"] = hex;
+    j["deterministic"] = stable;
+    j["statistic"] = "least thread CPU time of the rounds, one thread";
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("seatwin bench mbes-survey: %s, %d pings x %d rounds, %d beams x %d sub-rays, %zu triangles\n",
+                o.scenario.c_str(), o.pings, o.rounds, model.config().beam_count, model.subrays_per_beam(),
+                scene->triangle_count());
+    std::printf("  ping (TracePing, 1 thread)   %.3f ms CPU\n", 1e3 * best_ping);
+    std::printf("  IntersectBatch of the rays   %.3f ms CPU\n", 1e3 * best_raw);
+    std::printf("  the rest (physics, records)  %.3f ms CPU\n", 1e3 * (best_ping - best_raw));
+    std::printf("  valid beams %.3f, output hash %s%s\n",
+                static_cast<double>(valid) / static_cast<double>(std::max<std::size_t>(beams, 1)), hex,
+                stable ? "" : " (NOT the same in every round)");
+  }
+  return stable ? 0 : 1;
+}
+
 }  // namespace
 
 void RegisterMbesCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx) {
@@ -346,6 +477,15 @@ void RegisterMbesCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx) {
   mb->callback([json, quick, only_range, only_subrays, &ctx]() {
     ctx.exit_code = RunMbesBench(*json, *quick, *only_range, *only_subrays);
   });
+
+  auto* ms = bench.add_subcommand("mbes-survey", "Multibeam of a scenario over its world (default pockmarks_survey): "
+                                                 "CPU per ping on one thread, and of its ray queries alone");
+  auto so = std::make_shared<SurveyOptions>();
+  ms->add_option("--scenario", so->scenario, "scenario YAML (default scenarios/reference/pockmarks_survey.yaml)");
+  ms->add_option("--pings", so->pings, "pings per round (default 1000)");
+  ms->add_option("--rounds", so->rounds, "interleaved rounds, the least counts (default 3)");
+  ms->add_flag("--json", so->json, "print one JSON object");
+  ms->callback([so, &ctx]() { ctx.exit_code = RunMbesSurveyBench(*so); });
 }
 
 }  // namespace seatwin::tools
