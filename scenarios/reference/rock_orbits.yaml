@@ -33,8 +33,9 @@ mission:
   vertical_mode: depth
   depth_m: 16.0
   speed_mps: 0.5
-  start: {translation_m: [0.0, -22.0, 16.0], rpy_deg: [0.0, 0.0, 90.0]}
-  orbit: {center_m: [0.0, 0.0], radius_m: 22.0, laps: 3.0, stop_angles_deg: [], stop_duration_s: 0.0}
+  start: {translation_m: [-22.0, 0.0, 16.0], rpy_deg: [0.0, 0.0, -90.0]}  # on the circle, along its tangent
+  orbit: {center_m: [0.0, 0.0], radius_m: 22.0, laps: 3.0, stop_angles_deg: [], stop_duration_s: 0.0,
+          heading: along_track}  # bow along the circle: the across-track swath covers the rock
 sensors:
   dvl: {velocity_sigma_mps: 0.004, beam_bias_sigma_mps: 0.002, scale_factor_sigma: 0.003}
   ahrs: {heading_bias_sigma_deg: 0.1, heading_random_walk_deg_per_sqrt_s: 0.05}
@@ -43,7 +44,9 @@ sensors:
     mode: physical   # every other key at its default (256 beams, 7 x 5 sub-rays, 20 Hz)
     max_range_m: 40.0
 expect:
-  # measured at this seed: ATE 0.395 -> 0.381 m, #Cells 14.2 k -> 13.9 k; CBEE (0.927 -> 0.937) and
-  # map-to-truth (0.037 -> 0.040 m) are not better here (see rock_orbits_short.yaml)
-  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 1.0}
-  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 1.0}
+  # measured at this seed: ATE 0.601 -> 0.306 m, map-to-truth 0.094 -> 0.052 m, CBEE 0.741 -> 0.711,
+  # #Cells 28.9 k -> 26.7 k (thesis Table 7.1, Porto Pim 3: CBEE -8.5 %, #Cells -4.6 %)
+  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.8}
+  - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 0.8}
+  - {metric: slam.cbee, below_ratio_of: dr.cbee, ratio: 0.98}
+  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.98}
