@@ -10,6 +10,8 @@ seatwin_add_module(scenarios
     evaluation.cpp
     sensing.cpp
     estimators.cpp
+    record_merge.cpp
+    online_estimator.cpp
     run_eval.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp
   PUBLIC_LIBS seatwin::sensors seatwin::vehicle seatwin::slam seatwin::render seatwin::scenes seatwin::sim

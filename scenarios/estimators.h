@@ -4,7 +4,7 @@
 /// reads from `sensors/` and `calib/`, never `truth/`). The same function serves `seatwin run` (in memory)
 /// and `seatwin slam DATASET` (from files), so both give the same trajectory.
 ///
-/// Pipeline (thesis Ch.2): all records merged in time order → dead-reckoning EKF (Ch.2 §2.1) → at each ping
+/// Pipeline (thesis Ch.2): all records merged in time order (by (t_ns, kind, index); scenarios/record_merge.h) → dead-reckoning EKF (Ch.2 §2.1) → at each ping
 /// the displacement o_k → submaps (Ch.2 §2.2) → pose-based EKF SLAM over the submap poses (Ch.2 §4) →
 /// per-ping poses and maps. A second DR filter also takes the USBL fixes ("usbl").
 
@@ -53,6 +53,9 @@ struct EstimatorOutputs {
 /// The estimator configuration of a scenario's `slam:` section (`pan_tilt`: one submap per sweep).
 EstimatorConfig EstimatorConfigFrom(const struct SlamSection& section, bool pan_tilt);
 
+/// The estimators on a whole dataset: an `OnlineEstimator` (scenarios/online_estimator.h) fed the dataset's
+/// records, so `seatwin slam` and the online estimators of `seatwin run` are one implementation.
+/// @throws sim::InputError for an invalid configuration (DR, submaps; USBL-aided with fixes; SLAM with submaps).
 EstimatorOutputs RunEstimators(const sim::Dataset& data, const EstimatorConfig& config);
 
 }  // namespace seatwin::scenarios

@@ -142,6 +142,159 @@ std::string RegistrationsCsv(const EstimatorOutputs& est) {
   return reg.str();
 }
 
+// a trajectory through its TUM text (empty stays empty)
+std::vector<sim::TrajectorySample> TumText(const std::vector<sim::TrajectorySample>& t, const std::string& name) {
+  return t.empty() ? std::vector<sim::TrajectorySample>{} : sim::TrajectoryFromTum(sim::TrajectoryToTum(t), name);
+}
+
+// a map at the PLY's float32 precision
+MapCloud AsFloat32(const MapCloud& from) {
+  MapCloud to;
+  to.p_W.reserve(from.p_W.size());
+  for (const auto& p : from.p_W)
+    to.p_W.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+  to.submap_id = from.submap_id;
+  return to;
+}
+
+// ATE/RPE of one trajectory as metrics `name.*`
+void TrajectoryMetrics(const std::string& name, const std::vector<sim::TrajectorySample>& t,
+                       const std::vector<sim::TrajectorySample>& truth, std::map<std::string, double>* metrics) {
+  if (t.empty()) return;
+  auto& m = *metrics;
+  const TrajectoryErrors e = EvaluateTrajectory(t, truth);
+  m[name + ".ate_rmse_m"] = e.ate_rmse_m;
+  m[name + ".ate_mean_m"] = e.ate_mean_m;
+  m[name + ".ate_median_m"] = e.ate_median_m;
+  m[name + ".ate_max_m"] = e.ate_max_m;
+  m[name + ".rpe_rmse_m"] = e.rpe_rmse_m;
+  m[name + ".final_error_m"] = e.final_error_m;
+}
+
+// consistency of the SLAM submap poses and of the accepted registrations against truth
+void SubmapMetrics(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
+                   std::map<std::string, double>* metrics) {
+  if (est.submap_estimates.empty()) return;
+  auto& m = *metrics;
+  // NEES against the true pose of each frame I (body at the centre)
+  double nees_sum = 0;
+  int n = 0, inside = 0;
+  constexpr double kChi2_6_95 = 12.5916;
+  for (const auto& e : est.submap_estimates) {
+    const auto X_true = InterpolatePose(truth, e.t_center_ns);
+    if (!X_true) continue;
+    const sim::Vector6d err = sim::PoseDifference(e.X_WI_slam, *X_true);
+    const double nees = err.dot(e.P_slam.ldlt().solve(err));
+    if (!std::isfinite(nees)) continue;
+    nees_sum += nees;
+    inside += nees < kChi2_6_95;
+    ++n;
+  }
+  if (n > 0) {
+    m["slam.nees_mean"] = nees_sum / n;
+    m["slam.nees_inside_95_fraction"] = static_cast<double>(inside) / n;
+  }
+  // each accepted pICP update against the true relative pose of its two submap frames
+  double err_t = 0, err_r = 0, guess_t = 0;
+  int accepted = 0;
+  for (const auto& r : est.registrations) {
+    if (!r.accepted || r.ref_indices.empty()) continue;
+    const std::size_t i = r.ref_indices.front(), j = r.new_index;
+    if (i >= est.submap_estimates.size() || j >= est.submap_estimates.size()) continue;
+    const auto Xi = InterpolatePose(truth, est.submap_estimates[i].t_center_ns);
+    const auto Xj = InterpolatePose(truth, est.submap_estimates[j].t_center_ns);
+    if (!Xi || !Xj) continue;
+    const sim::PoseVec q_true = sim::TailToTail(*Xi, *Xj);
+    const sim::PoseVec d = sim::PoseDifference(r.result.q, q_true);
+    err_t += d.head<3>().norm();
+    err_r += d.tail<3>().norm();
+    guess_t += sim::PoseDifference(r.q0.mean, q_true).head<3>().norm();
+    ++accepted;
+  }
+  if (accepted > 0) {
+    m["slam.picp_error_mean_m"] = err_t / accepted;
+    m["slam.picp_error_mean_deg"] = err_r / accepted * 180.0 / M_PI;
+    m["slam.picp_guess_error_mean_m"] = guess_t / accepted;
+  }
+}
+
+// one map: consistency, distance to the true surface (on `threads` threads), est/<name>_map.ply
+void MapMetrics(const std::string& name, const MapCloud& map, const render::RayScene* scene, bool bathymetric,
+                int threads, const sim::RunDirectory& run, std::map<std::string, double>* mm) {
+  if (map.p_W.empty()) return;
+  ConsistencyOptions options;
+  options.compute_cbee = bathymetric;
+  const ConsistencyMetrics c = EvaluateConsistency(map, options);
+  if (bathymetric) {
+    (*mm)[name + ".cbee"] = c.cbee_rms_m;
+    (*mm)[name + ".cbee_cells"] = c.cbee_cells;
+  }
+  (*mm)[name + ".cells"] = c.cells_3d;
+  (*mm)[name + ".grid_std_m"] = c.grid_std_mean_m;
+  std::vector<double> dist;
+  if (scene) {
+    // closest points in parallel chunks (each point its own slot: the same numbers for any thread count)
+    dist.assign(map.p_W.size(), 50.0);
+    const std::size_t chunk = (map.p_W.size() + static_cast<std::size_t>(threads) - 1) / static_cast<std::size_t>(threads);
+    const auto work = [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        // a tight search radius first (the closest point within it is the closest point: the query's
+        // culling is conservative, so the distance is the same), the full 50 m for the rare point beyond
+        render::ClosestPoint cp = scene->Closest(map.p_W[i], kNearSearch_m);
+        if (!cp.valid) cp = scene->Closest(map.p_W[i], 50.0);
+        if (cp.valid) dist[i] = cp.distance_m;
+      }
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t w = 1; w < static_cast<std::size_t>(threads) && w * chunk < map.p_W.size(); ++w)
+      pool.emplace_back(work, w * chunk, std::min(map.p_W.size(), (w + 1) * chunk));
+    work(0, std::min(map.p_W.size(), chunk));
+    for (auto& t : pool) t.join();
+    const MapToTruth mt = EvaluateMapToTruth(map, [&, i = std::size_t{0}](const Eigen::Vector3d&) mutable {
+      return dist[i++];
+    });
+    (*mm)[name + ".map_to_truth_mean_m"] = mt.mean_m;
+    (*mm)[name + ".map_to_truth_median_m"] = mt.median_m;
+    (*mm)[name + ".map_to_truth_p95_m"] = mt.p95_m;
+  }
+  run.WriteText("est/" + name + "_map.ply", MapPly(map, scene ? &dist : nullptr, name + " map"));
+}
+
+// the apparent thickness of a wall (harbour scenarios) in one map: one wall seen once is thin
+void WallMetrics(const std::string& name, const MapCloud& map, const WallProbe& wall,
+                 std::map<std::string, double>* metrics) {
+  const Eigen::Isometry3d T_OW = sim::ToIsometry(wall.X_WO).inverse();
+  std::vector<Eigen::Vector2d> xy;
+  for (const auto& p_W : map.p_W) {
+    const Eigen::Vector3d p = T_OW * p_W;
+    if (p.x() >= wall.x_min_m && p.x() <= wall.x_max_m && p.z() >= wall.z_min_m && p.z() <= wall.z_max_m &&
+        std::abs(p.y()) < wall.half_width_m)
+      xy.emplace_back(p.x(), p.y());
+  }
+  if (xy.size() < 20) return;
+  // the wall's own line in the map, y = a + b x (least squares): a map rotated or shifted as a whole
+  // keeps a thin wall; only an inconsistent one (the wall seen twice) is thick
+  Eigen::Matrix2d AtA = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d Aty = Eigen::Vector2d::Zero();
+  for (const auto& v : xy) {
+    const Eigen::Vector2d a(1.0, v.x());
+    AtA += a * a.transpose();
+    Aty += a * v.y();
+  }
+  const Eigen::Vector2d line = AtA.ldlt().solve(Aty);
+  std::vector<double> y;
+  y.reserve(xy.size());
+  for (const auto& v : xy) y.push_back((v.y() - line(0) - line(1) * v.x()) / std::hypot(1.0, line(1)));
+  std::sort(y.begin(), y.end());
+  const auto q = [&](double f) { return y[static_cast<std::size_t>(f * static_cast<double>(y.size() - 1))]; };
+  (*metrics)[name + ".wall_thickness_m"] = q(0.95) - q(0.05);
+  (*metrics)[name + ".wall_points"] = static_cast<double>(y.size());
+}
+
+int Workers(int threads) {
+  return threads > 0 ? threads : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+}
+
 }  // namespace
 
 EstimatorOutputs LoadEstimates(const fs::path& run_dir) {
@@ -155,25 +308,32 @@ EstimatorOutputs LoadEstimates(const fs::path& run_dir) {
   return est;
 }
 
-EstimatorOutputs AsWritten(const EstimatorOutputs& est) {
+EstimatorOutputs AsWrittenDeadReckoning(const EstimatorOutputs& est) {
   EstimatorOutputs w;
-  // trajectories through their TUM text
-  const auto tum = [](const std::vector<sim::TrajectorySample>& t, const std::string& name) {
-    return t.empty() ? std::vector<sim::TrajectorySample>{} : sim::TrajectoryFromTum(sim::TrajectoryToTum(t), name);
-  };
+  // trajectories through their TUM text, the map at the PLY's float32 precision
   w.dr = sim::TrajectoryFromTum(sim::TrajectoryToTum(est.dr), "est/dr.tum");
+  w.usbl = TumText(est.usbl, "est/usbl.tum");
+  w.dr_map = AsFloat32(est.dr_map);
+  return w;
+}
+
+EstimatorOutputs AsWrittenSlam(const EstimatorOutputs& est) {
+  EstimatorOutputs w;
   w.slam = sim::TrajectoryFromTum(sim::TrajectoryToTum(est.slam), "est/slam.tum");
-  w.usbl = tum(est.usbl, "est/usbl.tum");
-  // maps at the PLY's float32 precision
-  for (const auto& [from, to] : {std::pair{&est.dr_map, &w.dr_map}, std::pair{&est.slam_map, &w.slam_map}}) {
-    to->p_W.reserve(from->p_W.size());
-    for (const auto& p : from->p_W)
-      to->p_W.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-    to->submap_id = from->submap_id;
-  }
+  w.slam_map = AsFloat32(est.slam_map);
   // submap records through their CSV text
   if (!est.submap_estimates.empty())
     ParseSubmapRecords(NumericCsvText(SubmapsCsv(est)), NumericCsvText(RegistrationsCsv(est)), &w);
+  return w;
+}
+
+EstimatorOutputs AsWritten(const EstimatorOutputs& est) {
+  EstimatorOutputs w = AsWrittenDeadReckoning(est);
+  EstimatorOutputs s = AsWrittenSlam(est);
+  w.slam = std::move(s.slam);
+  w.slam_map = std::move(s.slam_map);
+  w.submap_estimates = std::move(s.submap_estimates);
+  w.registrations = std::move(s.registrations);
   return w;
 }
 
@@ -202,166 +362,59 @@ void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, s
   }
 }
 
+void EvaluateDeadReckoning(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
+                           const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
+                           std::map<std::string, double>* metrics, const std::optional<WallProbe>& wall,
+                           int threads) {
+  TrajectoryMetrics("dr", est.dr, truth, metrics);
+  TrajectoryMetrics("usbl", est.usbl, truth, metrics);
+  MapMetrics("dr", est.dr_map, scene, bathymetric, Workers(threads), run, metrics);
+  if (wall) WallMetrics("dr", est.dr_map, *wall, metrics);
+}
+
+void EvaluateSlam(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
+                  const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
+                  std::map<std::string, double>* metrics, const std::optional<WallProbe>& wall, int threads) {
+  TrajectoryMetrics("slam", est.slam, truth, metrics);
+  SubmapMetrics(est, truth, metrics);
+  MapMetrics("slam", est.slam_map, scene, bathymetric, Workers(threads), run, metrics);
+  if (wall) WallMetrics("slam", est.slam_map, *wall, metrics);
+}
+
 void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
                        const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
                        std::vector<std::string>* streams, std::map<std::string, double>* metrics,
                        const std::optional<WallProbe>& wall, int threads) {
-  auto& m = *metrics;
-  // trajectories
-  const auto traj = [&](const std::string& name, const std::vector<sim::TrajectorySample>& t) {
-    if (t.empty()) return;
-    const TrajectoryErrors e = EvaluateTrajectory(t, truth);
-    m[name + ".ate_rmse_m"] = e.ate_rmse_m;
-    m[name + ".ate_mean_m"] = e.ate_mean_m;
-    m[name + ".ate_median_m"] = e.ate_median_m;
-    m[name + ".ate_max_m"] = e.ate_max_m;
-    m[name + ".rpe_rmse_m"] = e.rpe_rmse_m;
-    m[name + ".final_error_m"] = e.final_error_m;
-  };
-  traj("dr", est.dr);
-  traj("slam", est.slam);
-  traj("usbl", est.usbl);
-  // consistency of the SLAM submap poses: NEES against the true pose of each frame I (body at the centre)
-  if (!est.submap_estimates.empty()) {
-    double nees_sum = 0;
-    int n = 0, inside = 0;
-    constexpr double kChi2_6_95 = 12.5916;
-    for (const auto& e : est.submap_estimates) {
-      const auto X_true = InterpolatePose(truth, e.t_center_ns);
-      if (!X_true) continue;
-      const sim::Vector6d err = sim::PoseDifference(e.X_WI_slam, *X_true);
-      const double nees = err.dot(e.P_slam.ldlt().solve(err));
-      if (!std::isfinite(nees)) continue;
-      nees_sum += nees;
-      inside += nees < kChi2_6_95;
-      ++n;
-    }
-    if (n > 0) {
-      m["slam.nees_mean"] = nees_sum / n;
-      m["slam.nees_inside_95_fraction"] = static_cast<double>(inside) / n;
-    }
-    // each accepted pICP update against the true relative pose of its two submap frames
-    double err_t = 0, err_r = 0, guess_t = 0;
-    int accepted = 0;
-    for (const auto& r : est.registrations) {
-      if (!r.accepted || r.ref_indices.empty()) continue;
-      const std::size_t i = r.ref_indices.front(), j = r.new_index;
-      if (i >= est.submap_estimates.size() || j >= est.submap_estimates.size()) continue;
-      const auto Xi = InterpolatePose(truth, est.submap_estimates[i].t_center_ns);
-      const auto Xj = InterpolatePose(truth, est.submap_estimates[j].t_center_ns);
-      if (!Xi || !Xj) continue;
-      const sim::PoseVec q_true = sim::TailToTail(*Xi, *Xj);
-      const sim::PoseVec d = sim::PoseDifference(r.result.q, q_true);
-      err_t += d.head<3>().norm();
-      err_r += d.tail<3>().norm();
-      guess_t += sim::PoseDifference(r.q0.mean, q_true).head<3>().norm();
-      ++accepted;
-    }
-    if (accepted > 0) {
-      m["slam.picp_error_mean_m"] = err_t / accepted;
-      m["slam.picp_error_mean_deg"] = err_r / accepted * 180.0 / M_PI;
-      m["slam.picp_guess_error_mean_m"] = guess_t / accepted;
-    }
-  }
-  // maps: consistency and distance to the true surface, the two maps side by side when threads allow
-  ConsistencyOptions options;
-  options.compute_cbee = bathymetric;
-  const int workers = threads > 0 ? threads : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
-  const auto map_metrics = [&](const std::string& name, const MapCloud& map, int map_threads,
-                               std::map<std::string, double>* mm) {
-    if (map.p_W.empty()) return;
-    const ConsistencyMetrics c = EvaluateConsistency(map, options);
-    if (bathymetric) {
-      (*mm)[name + ".cbee"] = c.cbee_rms_m;
-      (*mm)[name + ".cbee_cells"] = c.cbee_cells;
-    }
-    (*mm)[name + ".cells"] = c.cells_3d;
-    (*mm)[name + ".grid_std_m"] = c.grid_std_mean_m;
-    std::vector<double> dist;
-    if (scene) {
-      // closest points in parallel chunks (each point its own slot: the same numbers for any thread count)
-      dist.assign(map.p_W.size(), 50.0);
-      const std::size_t chunk = (map.p_W.size() + static_cast<std::size_t>(map_threads) - 1) / static_cast<std::size_t>(map_threads);
-      const auto work = [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-          // a tight search radius first (the closest point within it is the closest point: the query's
-          // culling is conservative, so the distance is the same), the full 50 m for the rare point beyond
-          render::ClosestPoint cp = scene->Closest(map.p_W[i], kNearSearch_m);
-          if (!cp.valid) cp = scene->Closest(map.p_W[i], 50.0);
-          if (cp.valid) dist[i] = cp.distance_m;
-        }
-      };
-      std::vector<std::thread> pool;
-      for (std::size_t w = 1; w < static_cast<std::size_t>(map_threads) && w * chunk < map.p_W.size(); ++w)
-        pool.emplace_back(work, w * chunk, std::min(map.p_W.size(), (w + 1) * chunk));
-      work(0, std::min(map.p_W.size(), chunk));
-      for (auto& t : pool) t.join();
-      const MapToTruth mt = EvaluateMapToTruth(map, [&, i = std::size_t{0}](const Eigen::Vector3d&) mutable {
-        return dist[i++];
-      });
-      (*mm)[name + ".map_to_truth_mean_m"] = mt.mean_m;
-      (*mm)[name + ".map_to_truth_median_m"] = mt.median_m;
-      (*mm)[name + ".map_to_truth_p95_m"] = mt.p95_m;
-    }
-    run.WriteText("est/" + name + "_map.ply", MapPly(map, scene ? &dist : nullptr, name + " map"));
-  };
+  // the two sides, side by side when threads allow (each on half of them; the results do not depend on it)
+  const int workers = Workers(threads);
   std::map<std::string, double> dr_metrics, slam_metrics;
-  if (workers >= 2 && !est.dr_map.p_W.empty() && !est.slam_map.p_W.empty()) {
-    // one map per half of the threads; std::async carries an exception back to get()
+  if (workers >= 2) {
     const int half = std::max(1, workers / 2);
-    auto dr = std::async(std::launch::async, [&] { map_metrics("dr", est.dr_map, half, &dr_metrics); });
+    // std::async carries an exception back to get()
+    auto dr = std::async(std::launch::async, [&] {
+      EvaluateDeadReckoning(est, truth, scene, bathymetric, run, &dr_metrics, wall, half);
+    });
     std::exception_ptr slam_error;
     try {
-      map_metrics("slam", est.slam_map, std::max(1, workers - half), &slam_metrics);
+      EvaluateSlam(est, truth, scene, bathymetric, run, &slam_metrics, wall, std::max(1, workers - half));
     } catch (...) {
       slam_error = std::current_exception();
     }
     dr.get();
     if (slam_error) std::rethrow_exception(slam_error);
   } else {
-    map_metrics("dr", est.dr_map, workers, &dr_metrics);
-    map_metrics("slam", est.slam_map, workers, &slam_metrics);
+    EvaluateDeadReckoning(est, truth, scene, bathymetric, run, &dr_metrics, wall, workers);
+    EvaluateSlam(est, truth, scene, bathymetric, run, &slam_metrics, wall, workers);
   }
-  // merged and listed in a fixed order
-  for (const auto& [name, map, mm] : {std::tuple{"dr", &est.dr_map, &dr_metrics}, std::tuple{"slam", &est.slam_map, &slam_metrics}}) {
+  for (const auto* mm : {&dr_metrics, &slam_metrics})
+    for (const auto& [k, v] : *mm) (*metrics)[k] = v;
+  // the maps listed in a fixed order
+  for (const auto& [name, map] : {std::pair{"dr", &est.dr_map}, std::pair{"slam", &est.slam_map}}) {
     if (map->p_W.empty()) continue;
-    for (const auto& [k, v] : *mm) m[k] = v;
     const std::string rel = std::string("est/") + name + "_map.ply";
     if (std::find(streams->begin(), streams->end(), rel) == streams->end()) streams->push_back(rel);
   }
-  // the apparent thickness of a wall (harbour scenarios): one wall seen once is thin
-  if (wall) {
-    const Eigen::Isometry3d T_OW = sim::ToIsometry(wall->X_WO).inverse();
-    for (const auto& [name, map] : {std::pair{"dr", &est.dr_map}, std::pair{"slam", &est.slam_map}}) {
-      std::vector<Eigen::Vector2d> xy;
-      for (const auto& p_W : map->p_W) {
-        const Eigen::Vector3d p = T_OW * p_W;
-        if (p.x() >= wall->x_min_m && p.x() <= wall->x_max_m && p.z() >= wall->z_min_m && p.z() <= wall->z_max_m &&
-            std::abs(p.y()) < wall->half_width_m)
-          xy.emplace_back(p.x(), p.y());
-      }
-      if (xy.size() < 20) continue;
-      // the wall's own line in the map, y = a + b x (least squares): a map rotated or shifted as a whole
-      // keeps a thin wall; only an inconsistent one (the wall seen twice) is thick
-      Eigen::Matrix2d AtA = Eigen::Matrix2d::Zero();
-      Eigen::Vector2d Aty = Eigen::Vector2d::Zero();
-      for (const auto& v : xy) {
-        const Eigen::Vector2d a(1.0, v.x());
-        AtA += a * a.transpose();
-        Aty += a * v.y();
-      }
-      const Eigen::Vector2d line = AtA.ldlt().solve(Aty);
-      std::vector<double> y;
-      y.reserve(xy.size());
-      for (const auto& v : xy) y.push_back((v.y() - line(0) - line(1) * v.x()) / std::hypot(1.0, line(1)));
-      std::sort(y.begin(), y.end());
-      const auto q = [&](double f) { return y[static_cast<std::size_t>(f * static_cast<double>(y.size() - 1))]; };
-      m[std::string(name) + ".wall_thickness_m"] = q(0.95) - q(0.05);
-      m[std::string(name) + ".wall_points"] = static_cast<double>(y.size());
-    }
-  }
 }
-
 
 std::string MetricsToJson(const std::map<std::string, double>& metrics) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();

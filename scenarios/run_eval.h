@@ -22,6 +22,11 @@ EstimatorOutputs LoadEstimates(const std::filesystem::path& run_dir);
 /// submap records through their text, maps rounded to the PLY's float32), without touching the files.
 EstimatorOutputs AsWritten(const EstimatorOutputs& est);
 
+/// The DR side of `AsWritten` (dr, usbl, dr_map) and its SLAM side (slam, slam_map, submap estimates,
+/// registrations): `AsWritten` is the two together.
+EstimatorOutputs AsWrittenDeadReckoning(const EstimatorOutputs& est);
+EstimatorOutputs AsWrittenSlam(const EstimatorOutputs& est);
+
 /// Writes est/dr.tum, est/slam.tum, est/usbl.tum (when present), est/submaps.csv, est/registrations.csv and
 /// the maps into the run. With `write_maps` false the maps are only listed in `streams` (in the same
 /// place): `EvaluateEstimates` writes them, with the truth distances, so writing them here is wasted.
@@ -47,6 +52,20 @@ void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::Traje
                        const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
                        std::vector<std::string>* streams, std::map<std::string, double>* metrics,
                        const std::optional<WallProbe>& wall = std::nullopt, int threads = 0);
+
+/// The DR side of `EvaluateEstimates`: dr.* and usbl.* trajectory metrics, the DR map's metrics and
+/// est/dr_map.ply, the DR wall. Needs no SLAM output (run while the SLAM finishes). Lists no stream.
+/// `threads` 0: the hardware's; the results do not depend on it.
+void EvaluateDeadReckoning(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
+                           const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
+                           std::map<std::string, double>* metrics, const std::optional<WallProbe>& wall,
+                           int threads);
+
+/// The SLAM side: slam.* trajectory, submap NEES and pICP metrics, the SLAM map and est/slam_map.ply, the
+/// SLAM wall. `EvaluateEstimates` = `EvaluateDeadReckoning` + `EvaluateSlam` (+ the maps' stream names).
+void EvaluateSlam(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
+                  const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
+                  std::map<std::string, double>* metrics, const std::optional<WallProbe>& wall, int threads);
 
 /// The metrics map as the JSON of metrics.json (sorted keys, shortest round-trip numbers).
 std::string MetricsToJson(const std::map<std::string, double>& metrics);

@@ -4,10 +4,13 @@
 #include <cmath>
 #include <filesystem>
 #include <future>
+#include <exception>
 #include <memory>
+#include <optional>
 
 #include "render/ray_scene.h"
 #include "scenarios/estimators.h"
+#include "scenarios/online_estimator.h"
 #include "scenarios/run_eval.h"
 #include "scenarios/sensing.h"
 #include "scenes/world_config.h"
@@ -16,6 +19,11 @@
 #include "vehicle/simulator.h"
 
 namespace seatwin::scenarios {
+
+namespace {
+// records that go to the online estimators at once when no ping came with them (a ping releases records)
+constexpr std::size_t kFeedRecords = 512;
+}  // namespace
 
 std::vector<ExpectationResult> CheckExpectations(const std::vector<Expectation>& expect,
                                                  const std::map<std::string, double>& metrics) {
@@ -88,21 +96,44 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
                                  scene.objects.empty() ? nullptr : &scene, scenario.random_seed);
   SensorSuite sensors(scenario.sensors, scenario.random_seed);
   sensors.SetInitialPosition(scenario.mission.start.translation_m);  // the launch point, as a surface fix
+  // 4 the estimators, online: fed only measurements and beliefs (as `seatwin slam` would read them back)
+  // while sensing goes on, on their own thread when threads allow; they count only if pings came (a setup
+  // error is kept for then too)
+  const EstimatorConfig est_config = EstimatorConfigFrom(
+      scenario.slam, scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled);
+  std::unique_ptr<EstimatorWorker> estimators;
+  std::exception_ptr estimator_setup_error;
+  if (ray_scene && scenario.sensors.mbes) {
+    try {
+      estimators = std::make_unique<EstimatorWorker>(
+          std::make_unique<OnlineEstimator>(sensors.NominalCalibration(), est_config, scenario.sensors.usbl.has_value()),
+          /*threaded=*/options.threads >= 2);
+    } catch (...) {
+      estimator_setup_error = std::current_exception();
+    }
+  }
+  const auto feed = [&] {
+    RecordBatch batch;
+    sensors.TakeNewRecords(&batch);
+    estimators->Feed(std::move(batch));
+  };
   const sim::TimeNs t_end_ns = sim::SecondsToNs(scenario.duration_s);
   std::vector<sim::TrajectorySample> truth;
   for (std::int64_t k = 0;; ++k) {
     const sim::TrajectorySample x = vehicle_sim.truth();
     if (k % scenario.truth_decimation == 0) truth.push_back(x);
-    // 3 every sensor whose next sample is due
+    // 3 every sensor whose next sample is due; new pings (or many records) go to the estimators
     sensors.SampleDue(x, ray_scene.get(), options.threads, diagnostics);
+    if (estimators && (sensors.new_pings() > 0 || sensors.new_records() >= kFeedRecords)) feed();
     if (x.t_ns >= t_end_ns || (scenario.stop_at_mission_end && vehicle_sim.mission_complete())) break;
     vehicle_sim.Step();
     if (k % 2000 == 0) progress(0.05 + 0.6 * sim::NsToSeconds(x.t_ns) / std::max(1e-9, scenario.duration_s), "vehicle");
   }
   sensors.FinishSampling(diagnostics);
+  if (estimators) feed();  // the rest, every stream closed
   if (!vehicle_sim.mission_complete())
     if (diagnostics) diagnostics->Warn("run.mission_incomplete", "duration_s ended the run before the mission");
-  // the truth and the dataset files, written on their own thread while the estimators run (when threads
+  // the truth and the dataset files, written on their own thread while the estimators finish (when threads
   // allow); the stream list keeps its order
   const std::string truth_tum = sim::TrajectoryToTum(truth);
   manifest.streams.push_back("truth/trajectory.tum");
@@ -120,31 +151,47 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
   else
     write_dataset();
 
-  // 4 the estimators, fed only measurements and beliefs (as `seatwin slam` would read them back)
   RunResult result;
   if (!sensors.pings().empty()) {
     progress(0.8, "slam");
-    const EstimatorConfig est_config = EstimatorConfigFrom(
-        scenario.slam, scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled);
-    EstimatorOutputs est;
+    // (scored as read back from the files, so `seatwin eval` on the run gives the same numbers)
+    const auto truth_as_written = sim::TrajectoryFromTum(truth_tum, "truth");
+    const bool bathymetric = !est_config.pan_tilt;
+    const std::optional<WallProbe> wall = HarbourWallProbe(scenario);
+    EstimatorOutputs dr_written, est;
+    std::map<std::string, double> dr_metrics;
+    std::future<void> dr_eval;  // (after what it reads: destroyed, so joined, first)
     try {
-      est = RunEstimators(sensors.AsDataset(), est_config);
+      if (estimator_setup_error) std::rethrow_exception(estimator_setup_error);
+      // 5a the DR side scored while the SLAM finishes (it needs no SLAM result)
+      dr_written = AsWrittenDeadReckoning(estimators->WaitDeadReckoning());
+      const auto eval_dr = [&](int threads) {
+        EvaluateDeadReckoning(dr_written, truth_as_written, ray_scene.get(), bathymetric, run, &dr_metrics, wall,
+                              threads);
+      };
+      if (options.threads >= 2)
+        dr_eval = std::async(std::launch::async, eval_dr, std::max(1, options.threads - 1));
+      else
+        eval_dr(1);
+      est = estimators->Finish();
+      if (writer.valid()) writer.get();
+      // (the maps are written once, by the evaluation, with their truth distances)
+      WriteEstimates(run, est, &manifest.streams, /*write_maps=*/false);
+      result.metrics["slam.submaps"] = static_cast<double>(est.submaps.size());
+      result.metrics["slam.registrations_attempted"] = est.registrations_attempted;
+      result.metrics["slam.registrations_accepted"] = est.registrations_accepted;
+      // 5b the SLAM side
+      progress(0.9, "evaluate");
+      EvaluateSlam(AsWrittenSlam(est), truth_as_written, ray_scene.get(), bathymetric, run, &result.metrics, wall,
+                   options.threads);
+      if (dr_eval.valid()) dr_eval.get();
     } catch (...) {
-      if (writer.valid()) writer.wait();  // no thread left writing into the run
+      // no thread left writing into the run
+      if (dr_eval.valid()) dr_eval.wait();
+      if (writer.valid()) writer.wait();
       throw;
     }
-    if (writer.valid()) writer.get();
-    // (the maps are written once, by the evaluation, with their truth distances)
-    WriteEstimates(run, est, &manifest.streams, /*write_maps=*/false);
-    result.metrics["slam.submaps"] = static_cast<double>(est.submaps.size());
-    result.metrics["slam.registrations_attempted"] = est.registrations_attempted;
-    result.metrics["slam.registrations_accepted"] = est.registrations_accepted;
-    // 5 evaluation against truth
-    progress(0.9, "evaluate");
-    // (scored as read back from the files just written, so `seatwin eval` on the run gives the same numbers)
-    const auto truth_as_written = sim::TrajectoryFromTum(truth_tum, "truth");
-    EvaluateEstimates(AsWritten(est), truth_as_written, ray_scene.get(), !est_config.pan_tilt, run,
-                      &manifest.streams, &result.metrics, HarbourWallProbe(scenario), options.threads);
+    for (const auto& [k, v] : dr_metrics) result.metrics[k] = v;
   }
   manifest.streams.insert(manifest.streams.begin() + static_cast<std::ptrdiff_t>(sensor_streams_at),
                           sensor_streams.begin(), sensor_streams.end());

@@ -4,6 +4,8 @@
 ///   1 build the world and its ray scene      4 run the estimators (dead reckoning, SLAM)
 ///   2 fly the mission through the dynamics   5 evaluate against truth, check expectations
 ///   3 sample every sensor on its schedule    6 write the manifest and commit the run atomically
+/// Stage 4 runs online, fed the records while 2–3 go on (scenarios/online_estimator.h: on its own thread
+/// with threads ≥ 2); the DR side of 5 is scored while the SLAM finishes, the SLAM side after it.
 ///
 /// Threads only change speed: every random draw is a pure function of (seed, stream, index), and parallel
 /// work writes results by index, so a run is byte-identical at any thread count.

@@ -41,6 +41,7 @@ SensorSuite::SensorSuite(const SensorsConfig& config, std::uint64_t seed) : conf
 void SensorSuite::SampleDue(const sim::TrajectorySample& x, const render::RayScene* scene, int threads,
                             sim::Diagnostics* diagnostics) {
   const sim::TimeNs t = x.t_ns;
+  has_scene_ = scene != nullptr;
   // navigation sensors, each on its own schedule
   if (dvl_ && scene) {
     const sim::Schedule s = dvl_->schedule();
@@ -86,13 +87,17 @@ void SensorSuite::SampleDue(const sim::TrajectorySample& x, const render::RaySce
     const sim::Schedule s = mbes_->PingSchedule();
     while (s.TickTime(next_mbes_) <= t) {
       pipeline_->Submit(mbes_->BeginPing(x, &mbes_state_, seed_, static_cast<std::uint64_t>(next_mbes_)));
+      in_flight_t_ns_.push_back(x.t_ns);
       ++next_mbes_;
     }
     CollectPings(/*wait=*/false, diagnostics);
   }
 }
 
-void SensorSuite::FinishSampling(sim::Diagnostics* diagnostics) { CollectPings(/*wait=*/true, diagnostics); }
+void SensorSuite::FinishSampling(sim::Diagnostics* diagnostics) {
+  CollectPings(/*wait=*/true, diagnostics);
+  finished_ = true;
+}
 
 void SensorSuite::CollectPings(bool wait, sim::Diagnostics* diagnostics) {
   if (!pipeline_) return;
@@ -107,9 +112,43 @@ void SensorSuite::CollectPings(bool wait, sim::Diagnostics* diagnostics) {
     if (r.stats.valid_beams == 0 && diagnostics)
       diagnostics->Warn("mbes.empty_ping", "t=" + sim::FormatSeconds(r.output.truth.t_ns));
     pings_.push_back(std::move(r.output.ping));
+    in_flight_t_ns_.pop_front();
     ping_truths_.push_back(std::move(r.output.truth));
   }
   if (wait) pipeline_.reset();
+}
+
+std::size_t SensorSuite::new_records() const {
+  return ahrs_samples_.size() - taken_[0] + depth_samples_.size() - taken_[1] + dvl_samples_.size() - taken_[2] +
+         usbl_fixes_.size() - taken_[3] + pings_.size() - taken_[4];
+}
+
+void SensorSuite::TakeNewRecords(RecordBatch* b) {
+  // the new records of each stream
+  const auto take = [&](const auto& from, auto* to, std::size_t* taken) {
+    to->assign(from.begin() + static_cast<std::ptrdiff_t>(*taken), from.end());
+    *taken = from.size();
+  };
+  take(ahrs_samples_, &b->ahrs, &taken_[0]);
+  take(depth_samples_, &b->depth, &taken_[1]);
+  take(dvl_samples_, &b->dvl, &taken_[2]);
+  take(usbl_fixes_, &b->usbl, &taken_[3]);
+  take(pings_, &b->pings, &taken_[4]);
+  // the watermarks: the next tick's time plus the stamp's latency (pings: the oldest still in flight)
+  b->t_min_ns.fill(kNeverNs);
+  if (finished_) return;
+  const auto next_stamp = [](const sim::Schedule& s, std::int64_t next, double latency_s) {
+    return s.TickTime(next) + sim::SecondsToNs(latency_s);
+  };
+  if (ahrs_) b->t_min_ns[0] = next_stamp(ahrs_->schedule(), next_ahrs_, config_.ahrs->latency_s);
+  if (depth_) b->t_min_ns[1] = next_stamp(depth_->schedule(), next_depth_, config_.depth->latency_s);
+  if (dvl_ && has_scene_) b->t_min_ns[2] = next_stamp(dvl_->schedule(), next_dvl_, config_.dvl->latency_s);
+  if (usbl_) b->t_min_ns[3] = next_stamp(usbl_->schedule(), next_usbl_, config_.usbl->latency_s);
+  if (mbes_ && has_scene_) {
+    const sim::TimeNs latency_ns = sim::SecondsToNs(config_.mbes->model.latency_s);
+    b->t_min_ns[4] = in_flight_t_ns_.empty() ? mbes_->PingSchedule().TickTime(next_mbes_) + latency_ns
+                                             : in_flight_t_ns_.front() + latency_ns;
+  }
 }
 
 sim::NominalCalibration SensorSuite::NominalCalibration() const {

@@ -10,12 +10,21 @@
 /// depend on thread count. Multibeam pings are started in order here (`MbesModel::BeginPing`) and traced
 /// on a `sensors::mbes::PingPipeline` of `threads` threads while the dynamics go on; `FinishSampling` waits
 /// for the last ones. Records come back in ping order, identical for any thread count.
+///
+/// Online estimators: `TakeNewRecords` hands the records produced since its last call over with each
+/// stream's watermark, the smallest time stamp any later record of the stream can have: a navigation
+/// record is stamped t = t_k + latency (plus the travel time for a USBL fix) at a step t_k ≥ its tick, so
+/// the bound is TickTime(next tick) + latency; a ping's stamp is its request's time + latency, so the
+/// bound is that of the oldest ping still being traced (or, with none, of the next tick).
 
+#include <array>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <vector>
 
 #include "render/ray_scene.h"
+#include "scenarios/online_estimator.h"
 #include "scenarios/sensors_config.h"
 #include "sensors/mbes/mbes.h"
 #include "sensors/mbes/ping_pipeline.h"
@@ -46,6 +55,14 @@ class SensorSuite {
   /// Waits for the pings still being traced and stops the pipeline's threads. Call after the last
   /// `SampleDue`, before `Write`, `AsDataset` or `pings()`.
   void FinishSampling(sim::Diagnostics* diagnostics);
+
+  /// Copies the records produced since the last call into `batch` (replacing its content; in index order per
+  /// stream) with every stream's watermark (scenarios/record_merge.h): later records of stream k have
+  /// t ≥ batch->t_min_ns[k]; kNeverNs for a stream that has no more (absent, or after `FinishSampling`).
+  void TakeNewRecords(RecordBatch* batch);
+  /// Records produced and not yet taken (pings: those collected in order so far).
+  std::size_t new_records() const;
+  std::size_t new_pings() const { return pings_.size() - taken_[4]; }
 
   /// Writes sensors/, truth/ and calib/nominal.json into the run; appends the files to `streams`.
   void Write(const sim::RunDirectory& run, std::vector<std::string>* streams) const;
@@ -91,6 +108,11 @@ class SensorSuite {
   std::vector<sim::MbesPing> pings_;
   std::vector<sim::MbesPingTruth> ping_truths_;
   std::size_t rays_traced_ = 0;
+  // online hand-over: records taken per stream (RecordKind order), pings in flight, sampling state
+  std::array<std::size_t, kRecordKinds> taken_{};
+  std::deque<sim::TimeNs> in_flight_t_ns_;  // request times of the pings submitted and not yet collected
+  bool has_scene_ = false;
+  bool finished_ = false;
   Eigen::Vector3d initial_position_W_m_ = Eigen::Vector3d::Zero();
 };
 

@@ -3,4 +3,5 @@ seatwin_add_test(scenarios_test
     scenario_test.cpp
     yaml_archive_test.cpp
     evaluation_test.cpp
+    online_estimator_test.cpp
   LIBS seatwin::scenarios yaml-cpp)

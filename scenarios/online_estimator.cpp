@@ -1,0 +1,360 @@
+#include "scenarios/online_estimator.h"
+
+#include <utility>
+
+#include "sim/assert.h"
+#include "sim/error.h"
+
+namespace seatwin::scenarios {
+
+namespace {
+
+// dead reckoning from the nominal calibration, starting at the known launch point
+slam::DrConfig DrConfigOf(const sim::NominalCalibration& calib) {
+  slam::DrConfig c = slam::DrConfigFromCalibration(calib);
+  c.initial_xy_m = calib.initial_position_W_m.head<2>();
+  c.initial_sigma_xy_m = calib.initial_position_sigma_m;
+  return c;
+}
+
+slam::DrConfig ValidDrConfig(const sim::NominalCalibration& calib) {
+  const slam::DrConfig c = DrConfigOf(calib);
+  if (const std::string problem = c.Validate(); !problem.empty())
+    throw sim::InputError(sim::FileLocation{"calib/nominal.json"}, "dead-reckoning configuration: " + problem);
+  return c;
+}
+
+slam::SubmapConfig ValidSubmapConfig(const EstimatorConfig& config) {
+  slam::SubmapConfig c = config.submap;
+  c.close_on_sweep = config.pan_tilt;
+  if (const std::string problem = c.Validate(); !problem.empty())
+    throw sim::InputError(sim::FileLocation{}, "submap configuration: " + problem);
+  return c;
+}
+
+// the SLAM settings with the heading random walk the vehicle believes (its AHRS datasheet)
+slam::PoseSlamConfig SlamConfigOf(const sim::NominalCalibration& calib, const EstimatorConfig& config) {
+  slam::PoseSlamConfig c = config.slam;
+  if (config.chain_heading)
+    if (const auto a = calib.noise.find("ahrs"); a != calib.noise.end())
+      if (const auto rw = a->second.find("heading_random_walk_rad_per_sqrt_s"); rw != a->second.end())
+        c.heading_random_walk_rad_per_sqrt_s = rw->second;
+  return c;
+}
+
+sim::TrajectorySample Sample(sim::TimeNs t, const sim::PoseVec& X) {
+  sim::TrajectorySample s;
+  s.t_ns = t;
+  s.X_WB = X;
+  return s;
+}
+
+// the points of a submap placed in W with a pose of its frame I
+void AppendMap(const slam::Submap& s, const sim::PoseVec& X_WI, int id, MapCloud* map) {
+  const Eigen::Isometry3d T = sim::ToIsometry(X_WI);
+  for (const auto& p : s.points.points) {
+    map->p_W.push_back(T * p);
+    map->submap_id.push_back(id);
+  }
+}
+
+}  // namespace
+
+OnlineEstimator::OnlineEstimator(const sim::NominalCalibration& calib, const EstimatorConfig& config,
+                                 bool usbl_expected)
+    : config_(config),
+      slam_config_(SlamConfigOf(calib, config)),
+      dr_(ValidDrConfig(calib)),
+      builder_(ValidSubmapConfig(config)),
+      usbl_expected_(usbl_expected) {
+  // the USBL-aided filter: the same dead reckoning, also updated with the fixes
+  if (usbl_expected) {
+    slam::UsblAidedConfig uc = slam::UsblAidedConfigFromCalibration(calib);
+    uc.dr = DrConfigOf(calib);
+    if (const std::string problem = uc.Validate(); !problem.empty())
+      usbl_error_ = std::make_exception_ptr(
+          sim::InputError(sim::FileLocation{"calib/nominal.json"}, "USBL-aided configuration: " + problem));
+    else
+      aided_.emplace(uc);
+  }
+}
+
+void OnlineEstimator::Add(const sim::AhrsSample& s) {
+  merger_.Push(RecordKind::kAhrs, s.t_ns);
+  ahrs_.Push(s);
+}
+void OnlineEstimator::Add(const sim::DepthSample& s) {
+  merger_.Push(RecordKind::kDepth, s.t_ns);
+  depth_.Push(s);
+}
+void OnlineEstimator::Add(const sim::DvlSample& s) {
+  merger_.Push(RecordKind::kDvl, s.t_ns);
+  dvl_.Push(s);
+}
+void OnlineEstimator::Add(const sim::UsblFix& f) {
+  SEATWIN_DEMAND(usbl_expected_);
+  if (usbl_error_) std::rethrow_exception(usbl_error_);
+  usbl_seen_ = true;
+  merger_.Push(RecordKind::kUsbl, f.t_ns);
+  usbl_.Push(f);
+}
+void OnlineEstimator::Add(sim::MbesPing ping) {
+  merger_.Push(RecordKind::kPing, ping.t_ns);
+  pings_.Push(std::move(ping));
+}
+
+void OnlineEstimator::Add(RecordBatch&& b) {
+  for (const auto& s : b.ahrs) Add(s);
+  for (const auto& s : b.depth) Add(s);
+  for (const auto& s : b.dvl) Add(s);
+  for (const auto& f : b.usbl) Add(f);
+  for (auto& p : b.pings) Add(std::move(p));
+  for (std::size_t k = 0; k < kRecordKinds; ++k) merger_.Advance(static_cast<RecordKind>(k), b.t_min_ns[k]);
+}
+
+std::size_t OnlineEstimator::ProcessReleased() {
+  SEATWIN_DEMAND(!dr_finished_);
+  std::size_t n = 0;
+  for (RecordKey key; merger_.Pop(&key); ++n) Process(key);
+  return n;
+}
+
+void OnlineEstimator::Process(const RecordKey& key) {
+  // one record in merge order; at each ping, the displacement o_k goes to the submap builder
+  switch (key.kind) {
+    case RecordKind::kAhrs: {
+      const sim::AhrsSample s = ahrs_.Take(key.index);
+      dr_.Update(s);
+      if (aided_) aided_->Update(s);
+      break;
+    }
+    case RecordKind::kDepth: {
+      const sim::DepthSample s = depth_.Take(key.index);
+      if (dr_.initialized()) dr_.Update(s);
+      if (aided_ && aided_->initialized()) aided_->Update(s);
+      break;
+    }
+    case RecordKind::kDvl: {
+      const sim::DvlSample s = dvl_.Take(key.index);
+      if (dr_.initialized()) dr_.Update(s);
+      if (aided_ && aided_->initialized()) aided_->Update(s);
+      break;
+    }
+    case RecordKind::kUsbl: {  // the aided filter only
+      const sim::UsblFix f = usbl_.Take(key.index);
+      if (aided_ && aided_->initialized()) aided_->Update(f);
+      break;
+    }
+    case RecordKind::kPing: {
+      const sim::MbesPing ping = pings_.Take(key.index);
+      if (!dr_.initialized()) break;
+      if (aided_ && aided_->initialized()) out_.usbl.push_back(Sample(ping.t_ns, aided_->OnPing(ping).X_WB));
+      const slam::PingDisplacement d = dr_.OnPing(ping);
+      out_.dr.push_back(Sample(d.t_ns, d.X_WB));
+      if (auto s = builder_.Add(ping, d)) out_.submaps.push_back(std::move(*s));
+      break;
+    }
+  }
+}
+
+bool OnlineEstimator::StepSlam() {
+  if (slam_waiting() == 0) return false;
+  const slam::Submap& s = out_.submaps[slam_added_++];
+  if (!config_.run_slam || slam_error_) return true;
+  if (!slam_) {
+    // the pose-based EKF SLAM over the submap poses (Ch.2 §4), configured when the first submap needs it
+    if (const std::string problem = config_.slam.Validate(); !problem.empty()) {
+      slam_error_ = std::make_exception_ptr(
+          sim::InputError(sim::FileLocation{}, "pose-based SLAM configuration: " + problem));
+      return true;
+    }
+    slam_.emplace(slam_config_);
+  }
+  slam_->AddSubmap(s);  // augment, register overlaps, update
+  return true;
+}
+
+const EstimatorOutputs& OnlineEstimator::FinishDeadReckoning() {
+  SEATWIN_DEMAND(merger_.all_closed());
+  if (dr_finished_) return out_;
+  ProcessReleased();
+  SEATWIN_DEMAND(merger_.pending() == 0);
+  if (auto s = builder_.Flush()) out_.submaps.push_back(std::move(*s));
+  // no fix at all: no USBL-aided trajectory (as on a dataset without fixes)
+  if (!usbl_seen_) out_.usbl.clear();
+  // the DR map: every submap with its dead-reckoning pose
+  for (std::size_t i = 0; i < out_.submaps.size(); ++i)
+    AppendMap(out_.submaps[i], out_.submaps[i].X_WI.mean, static_cast<int>(i), &out_.dr_map);
+  dr_finished_ = true;
+  return out_;
+}
+
+void OnlineEstimator::FinishSlam() {
+  SEATWIN_DEMAND(dr_finished_);
+  if (slam_finished_) return;
+  while (StepSlam()) {
+  }
+  if (slam_error_) std::rethrow_exception(slam_error_);
+  // the corrected submap poses with their covariance (the DR ones without SLAM)
+  std::vector<sim::Matrix6d> P_slam;
+  if (slam_) {
+    out_.slam_X_WI = slam_->poses();
+    for (std::size_t i = 0; i < out_.submaps.size(); ++i) P_slam.push_back(slam_->covariance(i));
+    out_.registrations = slam_->registrations();
+    for (const auto& r : out_.registrations) {
+      ++out_.registrations_attempted;
+      out_.registrations_accepted += r.accepted ? 1 : 0;
+    }
+  } else {
+    for (const auto& s : out_.submaps) {
+      out_.slam_X_WI.push_back(s.X_WI.mean);
+      P_slam.push_back(s.X_WI.cov);
+    }
+  }
+  for (std::size_t i = 0; i < out_.submaps.size(); ++i) {
+    const auto& s = out_.submaps[i];
+    out_.submap_estimates.push_back({s.id, s.ping_t_ns[s.mp], s.X_WI.mean, out_.slam_X_WI[i], P_slam[i]});
+  }
+  // per-ping poses rebuilt from the corrected submap poses: X_WB,k = X_WI' ⊕ (⊖X_WI ⊕ X_WB,k)
+  std::size_t ping = 0;
+  for (std::size_t i = 0; i < out_.submaps.size(); ++i) {
+    const auto& s = out_.submaps[i];
+    for (std::size_t k = 0; k < s.ping_t_ns.size(); ++k) {
+      while (ping < out_.dr.size() && out_.dr[ping].t_ns < s.ping_t_ns[k]) ++ping;
+      if (ping >= out_.dr.size()) break;
+      const sim::PoseVec X_IB = sim::TailToTail(s.X_WI.mean, out_.dr[ping].X_WB);
+      out_.slam.push_back(Sample(s.ping_t_ns[k], sim::Compound(out_.slam_X_WI[i], X_IB)));
+    }
+    AppendMap(s, out_.slam_X_WI[i], static_cast<int>(i), &out_.slam_map);
+  }
+  slam_finished_ = true;
+}
+
+EstimatorOutputs OnlineEstimator::TakeOutputs() {
+  SEATWIN_DEMAND(slam_finished_);
+  return std::move(out_);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+
+EstimatorWorker::EstimatorWorker(std::unique_ptr<OnlineEstimator> estimator, bool threaded)
+    : est_(std::move(estimator)), threaded_(threaded) {
+  SEATWIN_DEMAND(est_ != nullptr);
+  if (threaded_) thread_ = std::thread([this] { Loop(); });
+}
+
+EstimatorWorker::~EstimatorWorker() {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void EstimatorWorker::Feed(RecordBatch&& batch) {
+  bool ends = true;
+  for (sim::TimeNs t : batch.t_min_ns) ends = ends && t == kNeverNs;
+  if (!threaded_) {
+    if (error_) return;
+    try {
+      // inline: the records, then the SLAM of every submap they closed
+      est_->Add(std::move(batch));
+      est_->ProcessReleased();
+      while (est_->StepSlam()) {
+      }
+    } catch (...) {
+      error_ = std::current_exception();
+    }
+    input_ended_ = input_ended_ || ends;
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SEATWIN_DEMAND(!input_ended_);
+    inbox_.push_back(std::move(batch));
+    input_ended_ = ends;
+  }
+  wake_.notify_one();
+}
+
+void EstimatorWorker::Loop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  try {
+    while (!stop_) {
+      // the records first (the DR stays current), then one submap of SLAM, then look again
+      if (!inbox_.empty()) {
+        std::vector<RecordBatch> batches;
+        batches.swap(inbox_);
+        lock.unlock();
+        for (auto& b : batches) est_->Add(std::move(b));
+        est_->ProcessReleased();
+        lock.lock();
+        continue;
+      }
+      if (input_ended_ && !dr_done_) {
+        lock.unlock();
+        const EstimatorOutputs* dr = &est_->FinishDeadReckoning();
+        lock.lock();
+        dr_outputs_ = dr;
+        dr_done_ = true;
+        done_.notify_all();
+        continue;
+      }
+      if (est_->slam_waiting() > 0) {
+        lock.unlock();
+        est_->StepSlam();
+        lock.lock();
+        continue;
+      }
+      if (dr_done_) {
+        lock.unlock();
+        est_->FinishSlam();
+        lock.lock();
+        slam_done_ = true;
+        done_.notify_all();
+        return;
+      }
+      wake_.wait(lock);
+    }
+  } catch (...) {
+    if (!lock.owns_lock()) lock.lock();
+    error_ = std::current_exception();
+    dr_done_ = slam_done_ = true;
+    done_.notify_all();
+  }
+}
+
+const EstimatorOutputs& EstimatorWorker::WaitDeadReckoning() {
+  if (!threaded_) {
+    SEATWIN_DEMAND(input_ended_);
+    if (error_) std::rethrow_exception(error_);
+    return est_->FinishDeadReckoning();
+  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  SEATWIN_DEMAND(input_ended_);
+  done_.wait(lock, [&] { return dr_done_; });
+  if (error_) std::rethrow_exception(error_);
+  return *dr_outputs_;
+}
+
+EstimatorOutputs EstimatorWorker::Finish() {
+  if (!threaded_) {
+    SEATWIN_DEMAND(input_ended_);
+    if (error_) std::rethrow_exception(error_);
+    est_->FinishDeadReckoning();
+    est_->FinishSlam();
+    return est_->TakeOutputs();
+  }
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    SEATWIN_DEMAND(input_ended_);
+    done_.wait(lock, [&] { return slam_done_; });
+    if (error_) std::rethrow_exception(error_);
+  }
+  thread_.join();
+  return est_->TakeOutputs();
+}
+
+}  // namespace seatwin::scenarios

@@ -1,0 +1,163 @@
+#pragma once
+/// @file
+/// The estimators of a run (dead reckoning, USBL-aided filter, submaps, pose-based EKF SLAM; see
+/// scenarios/estimators.h) fed record by record while sensing goes on. Records of each stream arrive in
+/// index order with a watermark per stream (`RecordMerger`), and are processed in the merge order of the
+/// whole dataset, so the outputs are bit-identical to `RunEstimators` on the finished dataset (which is this
+/// class fed from the dataset) for any legal arrival order and thread count.
+///
+/// Stages: `ProcessReleased` runs the cheap part (DR filters, submap builder: thesis Ch.2 §2.1–2.2) on every
+/// releasable record; `StepSlam` adds one formed submap to the SLAM (Ch.2 §4), the expensive part, so a
+/// caller can keep the DR up to date and run the SLAM when idle. `FinishDeadReckoning` completes the DR
+/// side (trajectory, submaps, DR map) before the SLAM tail, so it can be scored while the SLAM finishes.
+
+#include <array>
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "scenarios/estimators.h"
+#include "scenarios/record_merge.h"
+#include "sim/dataset.h"
+#include "sim/records.h"
+#include "slam/dr_ekf.h"
+#include "slam/pose_slam.h"
+#include "slam/submap.h"
+#include "slam/usbl_aided.h"
+
+namespace seatwin::scenarios {
+
+/// Records handed from sensing to the estimators: the new records of each stream (in index order) and each
+/// stream's watermark after them (every later record of stream k has t ≥ t_min_ns[k]; kNeverNs: closed).
+struct RecordBatch {
+  std::vector<sim::AhrsSample> ahrs;
+  std::vector<sim::DepthSample> depth;
+  std::vector<sim::DvlSample> dvl;
+  std::vector<sim::UsblFix> usbl;
+  std::vector<sim::MbesPing> pings;
+  std::array<sim::TimeNs, kRecordKinds> t_min_ns{};
+  std::size_t records() const { return ahrs.size() + depth.size() + dvl.size() + usbl.size() + pings.size(); }
+};
+
+class OnlineEstimator {
+ public:
+  /// `calib`: what the vehicle believes (calib/nominal.json). `usbl_expected`: also run the USBL-aided
+  /// filter; its trajectory is kept only if a fix arrives (as `RunEstimators` runs it only on a dataset with
+  /// fixes). An invalid USBL-aided or SLAM configuration throws only once a fix or a submap needs it.
+  /// @throws sim::InputError for an invalid dead-reckoning or submap configuration.
+  OnlineEstimator(const sim::NominalCalibration& calib, const EstimatorConfig& config, bool usbl_expected);
+
+  /// The next record of a stream (each stream in index order). @pre t ≥ the stream's watermark.
+  /// Adding a fix throws sim::InputError if the USBL-aided configuration is invalid. @pre usbl_expected.
+  void Add(const sim::AhrsSample& s);
+  void Add(const sim::DepthSample& s);
+  void Add(const sim::DvlSample& s);
+  void Add(const sim::UsblFix& f);
+  void Add(sim::MbesPing ping);
+  /// Every later record of `kind` has t ≥ t_min_ns (kNeverNs closes the stream).
+  void Advance(RecordKind kind, sim::TimeNs t_min_ns) { merger_.Advance(kind, t_min_ns); }
+  void CloseAll() { merger_.CloseAll(); }
+  /// Adds the batch's records, then its watermarks.
+  void Add(RecordBatch&& batch);
+
+  /// Runs the DR filters and the submap builder on every record that can be released. Returns their count.
+  std::size_t ProcessReleased();
+  /// Submaps formed and not yet in the SLAM.
+  std::size_t slam_waiting() const { return out_.submaps.size() - slam_added_; }
+  /// Adds the oldest waiting submap to the SLAM; false if none waits.
+  bool StepSlam();
+
+  /// Completes the DR side: every record processed, the last submap closed, the DR map built. Fields dr,
+  /// usbl, submaps and dr_map of the returned outputs are final; later calls write the other fields only,
+  /// so another thread may read these while `FinishSlam` runs. @pre every stream closed.
+  const EstimatorOutputs& FinishDeadReckoning();
+  /// Every waiting submap into the SLAM, then the corrected poses, per-ping poses and SLAM map.
+  /// @pre FinishDeadReckoning. @throws sim::InputError for an invalid SLAM configuration.
+  void FinishSlam();
+  /// @pre FinishSlam.
+  EstimatorOutputs TakeOutputs();
+
+  std::size_t records_pending() const { return merger_.pending(); }
+
+ private:
+  // the payloads of one stream not yet released, from index `base` on
+  template <class T>
+  struct Buffer {
+    std::deque<T> items;
+    std::deque<bool> released;
+    std::size_t base = 0;
+    void Push(T item) {
+      items.push_back(std::move(item));
+      released.push_back(false);
+    }
+    // the record of `index`, to use once; the front is dropped as far as it is released
+    T Take(std::size_t index) {
+      const std::size_t i = index - base;
+      T item = std::move(items[i]);
+      released[i] = true;
+      while (!released.empty() && released.front()) items.pop_front(), released.pop_front(), ++base;
+      return item;
+    }
+  };
+  void Process(const RecordKey& key);
+
+  EstimatorConfig config_;
+  slam::PoseSlamConfig slam_config_;
+  slam::DeadReckoningEkf dr_;
+  slam::SubmapBuilder builder_;
+  std::optional<slam::UsblAidedFilter> aided_;
+  std::exception_ptr usbl_error_;  // invalid USBL-aided configuration (thrown when a fix arrives)
+  std::exception_ptr slam_error_;  // invalid SLAM configuration (thrown by FinishSlam)
+  bool usbl_expected_ = false;
+  bool usbl_seen_ = false;
+  RecordMerger merger_;
+  Buffer<sim::AhrsSample> ahrs_;
+  Buffer<sim::DepthSample> depth_;
+  Buffer<sim::DvlSample> dvl_;
+  Buffer<sim::UsblFix> usbl_;
+  Buffer<sim::MbesPing> pings_;
+  std::optional<slam::PoseSlam> slam_;
+  std::size_t slam_added_ = 0;
+  bool dr_finished_ = false, slam_finished_ = false;
+  EstimatorOutputs out_;
+};
+
+/// Runs an `OnlineEstimator` beside sensing: on its own thread when `threaded` (the DR kept up with the
+/// records first, the SLAM in between), else inline in the calls. Results are the same either way.
+class EstimatorWorker {
+ public:
+  explicit EstimatorWorker(std::unique_ptr<OnlineEstimator> estimator, bool threaded);
+  /// Stops the thread (work not finished is dropped).
+  ~EstimatorWorker();
+  EstimatorWorker(const EstimatorWorker&) = delete;
+  EstimatorWorker& operator=(const EstimatorWorker&) = delete;
+
+  /// Hands records over (a batch with every stream closed ends the input).
+  void Feed(RecordBatch&& batch);
+  /// Waits for the DR side (`OnlineEstimator::FinishDeadReckoning`); the reference stays valid and its DR
+  /// fields unchanged until `Finish`. @pre the input ended. @throws what the estimator threw.
+  const EstimatorOutputs& WaitDeadReckoning();
+  /// Waits for the SLAM and returns every output. @throws what the estimator threw.
+  EstimatorOutputs Finish();
+
+ private:
+  void Loop();
+
+  std::unique_ptr<OnlineEstimator> est_;
+  bool threaded_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::vector<RecordBatch> inbox_;
+  bool input_ended_ = false, stop_ = false, dr_done_ = false, slam_done_ = false;
+  std::exception_ptr error_;
+  const EstimatorOutputs* dr_outputs_ = nullptr;
+  std::thread thread_;
+};
+
+}  // namespace seatwin::scenarios
