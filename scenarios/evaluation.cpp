@@ -2,6 +2,9 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <climits>
 #include <cstdint>
 #include <cmath>
 #include <map>
@@ -35,10 +38,73 @@ double Percentile(std::vector<double> v, double q) {
 
 Eigen::Isometry3d Iso(const sim::PoseVec& X) { return sim::ToIsometry(X); }
 
-// v ∈ [−2^(bits−1), 2^(bits−1)): representable in a packed key field of `bits` bits
-bool FitsBits(long v, int bits) { return v >= -(1L << (bits - 1)) && v < (1L << (bits - 1)); }
-// v + 2^(bits−1): the field value, ordered as v is
-std::uint64_t Biased(long v, int bits) { return static_cast<std::uint64_t>(v + (1L << (bits - 1))); }
+
+// three integer fields packed into one order-preserving key, most significant first: each field's offset
+// from its smallest value in as many bits as its range needs
+struct KeyPacking {
+  std::array<long, 3> lo{};
+  std::array<int, 3> shift{};
+  int total_bits = 0;
+  std::uint64_t Key(long a, long b, long c) const {
+    return Offset(a, 0) << shift[0] | Offset(b, 1) << shift[1] | Offset(c, 2) << shift[2];
+  }
+  long Field(std::uint64_t key, int f, int bits) const {
+    const std::uint64_t mask = bits == 0 ? 0 : (~std::uint64_t{0} >> (64 - bits));
+    return static_cast<long>(static_cast<std::uint64_t>(lo[static_cast<std::size_t>(f)]) + ((key >> shift[static_cast<std::size_t>(f)]) & mask));
+  }
+  std::uint64_t Offset(long v, int f) const {
+    return static_cast<std::uint64_t>(v) - static_cast<std::uint64_t>(lo[static_cast<std::size_t>(f)]);
+  }
+};
+
+// the packing of fields with ranges [lo, hi] (total_bits > 64: they do not fit one key)
+KeyPacking PackingOf(const std::array<long, 3>& lo, const std::array<long, 3>& hi, std::array<int, 3>* bits) {
+  KeyPacking k;
+  k.lo = lo;
+  for (std::size_t f = 0; f < 3; ++f) {
+    // (the range as unsigned: hi − lo < 2^64 always)
+    (*bits)[f] = static_cast<int>(std::bit_width(static_cast<std::uint64_t>(hi[f]) - static_cast<std::uint64_t>(lo[f])));
+    k.total_bits += (*bits)[f];
+  }
+  // (a field of one value has 0 bits and offset 0: its shift is kept below 64)
+  if (k.total_bits <= 64) {
+    k.shift[2] = 0;
+    k.shift[1] = std::min(63, (*bits)[2]);
+    k.shift[0] = std::min(63, (*bits)[2] + (*bits)[1]);
+  }
+  return k;
+}
+
+// the componentwise smallest and largest coordinates
+std::pair<Eigen::Vector3d, Eigen::Vector3d> Extent(const std::vector<Eigen::Vector3d>& p) {
+  Eigen::Vector3d lo = p.front(), hi = p.front();
+  for (const auto& q : p) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  return {lo, hi};
+}
+
+// sorts keys of `bits` significant bits ascending (LSD radix, digits of at most 11 bits), carrying `payload`
+// along when given; stable, so equal keys keep their payload order
+void RadixSort(int bits, std::vector<std::uint64_t>* keys, std::vector<std::uint32_t>* payload) {
+  const std::size_t n = keys->size();
+  if (bits == 0 || n < 2) return;
+  const int passes = (bits + 10) / 11, digit = (bits + passes - 1) / passes;
+  const std::uint64_t mask = (std::uint64_t{1} << digit) - 1;
+  std::vector<std::uint64_t> k2(n);
+  std::vector<std::uint32_t> p2(payload ? n : 0);
+  std::vector<std::size_t> start(mask + 2);
+  for (int shift = 0; shift < bits; shift += digit) {
+    std::fill(start.begin(), start.end(), 0);
+    for (std::uint64_t k : *keys) ++start[((k >> shift) & mask) + 1];
+    for (std::size_t b = 0; b <= mask; ++b) start[b + 1] += start[b];
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t dst = start[((*keys)[i] >> shift) & mask]++;
+      k2[dst] = (*keys)[i];
+      if (payload) p2[dst] = (*payload)[i];
+    }
+    keys->swap(k2);
+    if (payload) payload->swap(p2);
+  }
+}
 
 }  // namespace
 
@@ -128,16 +194,21 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
                                           std::lround(std::floor(p.y() / o.cell_3d_m)),
                                           std::lround(std::floor(p.z() / o.cell_3d_m))};
     };
-    std::vector<std::uint64_t> keys(n);
-    bool packable = true;
-    for (std::size_t i = 0; i < n && packable; ++i) {
-      const auto [cx, cy, cz] = cell3(map.p_W[i]);
-      packable = FitsBits(cx, 21) && FitsBits(cy, 21) && FitsBits(cz, 21);
-      if (!packable) break;  // (no biased key of an out-of-range cell: it could overflow)
-      keys[i] = Biased(cx, 21) << 42 | Biased(cy, 21) << 21 | Biased(cz, 21);
-    }
-    if (packable) {
-      std::sort(keys.begin(), keys.end());
+    // the cells' ranges (the cells of the extreme coordinates: x ↦ ⌊x / cell⌉ is monotone), then one packed
+    // key per point when they fit 64 bits
+    const auto [lo_p, hi_p] = Extent(map.p_W);
+    const auto [lo_x, lo_y, lo_z] = cell3(lo_p);
+    const auto [hi_x, hi_y, hi_z] = cell3(hi_p);
+    const std::array<long, 3> lo{lo_x, lo_y, lo_z}, hi{hi_x, hi_y, hi_z};
+    std::array<int, 3> bits{};
+    const KeyPacking pack = PackingOf(lo, hi, &bits);
+    if (pack.total_bits <= 64) {
+      std::vector<std::uint64_t> keys(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto [cx, cy, cz] = cell3(map.p_W[i]);
+        keys[i] = pack.Key(cx, cy, cz);
+      }
+      RadixSort(pack.total_bits, &keys, nullptr);
       m.cells_3d = static_cast<int>(std::unique(keys.begin(), keys.end()) - keys.begin());
     } else {
       std::vector<std::tuple<long, long, long>> cells;
@@ -154,27 +225,33 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
     int submap;
     std::size_t index;
   };
+  const auto cell2 = [&](double v) { return std::lround(std::floor(v / o.cell_2d_m)); };
   const auto entry = [&](std::size_t i) -> Entry {
-    return {std::lround(std::floor(map.p_W[i].x() / o.cell_2d_m)), std::lround(std::floor(map.p_W[i].y() / o.cell_2d_m)),
-            map.submap_id[i], i};
+    return {cell2(map.p_W[i].x()), cell2(map.p_W[i].y()), map.submap_id[i], i};
   };
   std::vector<Entry> entries;
   {
-    // the order through one 64-bit key (cx, cy, submap, order-preserving) and the index, when they fit
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n);
-    bool packable = n < (std::size_t{1} << 32);
-    for (std::size_t i = 0; i < n && packable; ++i) {
-      const Entry e = entry(i);
-      packable = FitsBits(e.cx, 21) && FitsBits(e.cy, 21) && FitsBits(e.submap, 22);
-      if (!packable) break;
-      keys[i] = {Biased(e.cx, 21) << 43 | Biased(e.cy, 21) << 22 | Biased(e.submap, 22), static_cast<std::uint32_t>(i)};
-    }
+    // the order through one packed key (cx, cy, submap) and the index, when they fit: a stable radix sort
+    // of the keys in index order is the (key, index) order; the entries decoded from it
+    const auto [lo_p, hi_p] = Extent(map.p_W);
+    const auto [lo_id, hi_id] = std::minmax_element(map.submap_id.begin(), map.submap_id.end());
+    const std::array<long, 3> lo{cell2(lo_p.x()), cell2(lo_p.y()), *lo_id}, hi{cell2(hi_p.x()), cell2(hi_p.y()), *hi_id};
+    std::array<int, 3> bits{};
+    const KeyPacking pack = PackingOf(lo, hi, &bits);
     entries.reserve(n);
-    if (packable) {
-      std::sort(keys.begin(), keys.end());
-      for (const auto& k : keys) entries.push_back(entry(k.second));
+    if (pack.total_bits <= 64 && n < (std::size_t{1} << 32)) {
+      std::vector<std::uint64_t> keys(n);
+      std::vector<std::uint32_t> index(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const Entry e = entry(i);
+        keys[i] = pack.Key(e.cx, e.cy, e.submap);
+        index[i] = static_cast<std::uint32_t>(i);
+      }
+      RadixSort(pack.total_bits, &keys, &index);
+      for (std::size_t k = 0; k < n; ++k)
+        entries.push_back({pack.Field(keys[k], 0, bits[0]), pack.Field(keys[k], 1, bits[1]),
+                           static_cast<int>(pack.Field(keys[k], 2, bits[2])), index[k]});
     } else {
-      keys = {};
       for (std::size_t i = 0; i < n; ++i) entries.push_back(entry(i));
       std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
         return std::tie(a.cx, a.cy, a.submap, a.index) < std::tie(b.cx, b.cy, b.submap, b.index);
@@ -237,7 +314,7 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
   double sum_sq = 0;
   int cells = 0;
   std::map<int, std::vector<std::size_t>> neigh;
-  std::vector<std::size_t> sub_m;
+  std::vector<std::size_t> sub_m, sub_first;
   for (const Cell& c : cells_2d) {
     if (c.group_end - c.first_group < 2) continue;
     // neighbourhood points of each submap (3×3 cells), subsampled
@@ -248,18 +325,26 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
         if (nc == nullptr) continue;
         for (std::size_t g = nc->first_group; g < nc->group_end; ++g) subsample(groups[g], &neigh[groups[g].submap]);
       }
+    // each group's subsample, once per cell (the same for every draw)
+    sub_first.clear();
+    sub_m.clear();
+    for (std::size_t g = c.first_group; g < c.group_end; ++g) {
+      sub_first.push_back(sub_m.size());
+      subsample(groups[g], &sub_m);
+    }
+    sub_first.push_back(sub_m.size());
     double cell_sum = 0;
     for (int d = 0; d < o.draws; ++d) {
       double worst = 0;
       for (std::size_t g = c.first_group; g < c.group_end; ++g) {
-        sub_m.clear();
-        subsample(groups[g], &sub_m);
-        const Eigen::Vector3d& p = map.p_W[sub_m[static_cast<std::size_t>(d) % sub_m.size()]];
+        const std::size_t at = sub_first[g - c.first_group], count = sub_first[g - c.first_group + 1] - at;
+        const Eigen::Vector3d& p = map.p_W[sub_m[at + static_cast<std::size_t>(d) % count]];
         for (const auto& [id_n, idx_n] : neigh) {
           if (id_n == groups[g].submap || idx_n.empty()) continue;
-          double best = INFINITY;
-          for (std::size_t j : idx_n) best = std::min(best, (map.p_W[j] - p).norm());
-          worst = std::max(worst, best);
+          // (the smallest norm is the root of the smallest squared norm: sqrt is monotone and exact)
+          double best_sq = INFINITY;
+          for (std::size_t j : idx_n) best_sq = std::min(best_sq, (map.p_W[j] - p).squaredNorm());
+          worst = std::max(worst, std::sqrt(best_sq));
         }
       }
       cell_sum += worst;

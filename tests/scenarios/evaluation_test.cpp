@@ -302,9 +302,8 @@ TEST(Evaluation, MapToTruthOfTheTwoRadiusSearchIsTheFullSearch) {
   }
 }
 
-TEST(Evaluation, ConsistencyIsTheSameFarFromTheOrigin) {
-  // cell indices beyond the packed keys' 21 bits take the general path: the same grid, the same metrics
-  // (points on a 1/8 m lattice, shifted by 2^22 m: exact in double, so every distance is exact too)
+// points on a 1/8 m lattice in a 30 × 20 × 1.5 m box, 5 submaps
+MapCloud LatticeCloud() {
   MapCloud near;
   sim::Rng rng(8, sim::StreamId("far"), 0);
   for (int i = 0; i < 6000; ++i) {
@@ -312,6 +311,13 @@ TEST(Evaluation, ConsistencyIsTheSameFarFromTheOrigin) {
                           20.0 + std::floor(rng.Uniform() * 12) / 8.0);
     near.submap_id.push_back(static_cast<int>((i * 7) % 5));
   }
+  return near;
+}
+
+TEST(Evaluation, ConsistencyIsTheSameFarFromTheOrigin) {
+  // cell keys are packed relative to the smallest cell: the same grid, the same metrics far away
+  // (points on a 1/8 m lattice, shifted by 2^22 m: exact in double, so every distance is exact too)
+  const MapCloud near = LatticeCloud();
   MapCloud far = near;
   for (auto& p : far.p_W) p += Eigen::Vector3d(4194304.0, -4194304.0, 0.0);
   for (const bool cbee : {true, false}) {
@@ -325,6 +331,37 @@ TEST(Evaluation, ConsistencyIsTheSameFarFromTheOrigin) {
     EXPECT_EQ(a.cbee_rms_m, b.cbee_rms_m);
     if (cbee) {
       EXPECT_GT(a.cbee_cells, 10);
+    }
+  }
+}
+
+TEST(Evaluation, ConsistencyOfCellRangesBeyondOneKeyTakesTheGeneralPathWithTheSameMetrics) {
+  // two copies of a cloud 2^40 m apart in x and y: their cell ranges need more than 64 bits, so the grid is
+  // sorted on index tuples; with the copy 2^20 m away the keys are packed; every metric is the same
+  const MapCloud a = LatticeCloud();
+  const auto two_copies = [&](double offset_m) {
+    MapCloud m = a;
+    for (std::size_t i = 0; i < a.p_W.size(); ++i) {
+      m.p_W.push_back(a.p_W[i] + Eigen::Vector3d(offset_m, offset_m, 0.0));
+      m.submap_id.push_back(a.submap_id[i]);
+    }
+    return m;
+  };
+  const MapCloud packed = two_copies(1048576.0), general = two_copies(1099511627776.0);
+  for (const bool cbee : {true, false}) {
+    ConsistencyOptions o;
+    o.compute_cbee = cbee;
+    const ConsistencyMetrics one = EvaluateConsistency(a, o), p = EvaluateConsistency(packed, o),
+                             g = EvaluateConsistency(general, o);
+    EXPECT_EQ(p.cells_3d, 2 * one.cells_3d);
+    EXPECT_EQ(g.cells_3d, p.cells_3d);
+    EXPECT_EQ(g.grid_std_mean_m, p.grid_std_mean_m);
+    EXPECT_EQ(g.cbee_cells, p.cbee_cells);
+    EXPECT_EQ(g.cbee_rms_m, p.cbee_rms_m);
+    EXPECT_NEAR(p.grid_std_mean_m, one.grid_std_mean_m, 1e-12);
+    if (cbee) {
+      EXPECT_EQ(p.cbee_cells, 2 * one.cbee_cells);
+      EXPECT_NEAR(p.cbee_rms_m, one.cbee_rms_m, 1e-12);
     }
   }
 }
