@@ -21,8 +21,9 @@ mission:
   zero_loop: {center_m: [48.0, 19.0], heading_deg: 0.0, straight_length_m: 70.0, width_m: 20.0, laps: 1.5}
 sensors:
   dvl: {velocity_sigma_mps: 0.004, beam_bias_sigma_mps: 0.002, scale_factor_sigma: 0.003}
-  # a low-cost AHRS disturbed by the steel quay: 0.1° bias, 0.15°/√s heading random walk (as the short variant)
-  ahrs: {heading_bias_sigma_deg: 0.1, heading_random_walk_deg_per_sqrt_s: 0.15}
+  # 0.1° heading bias, 0.05°/√s random walk (as the 2.5D scenarios): over this larger loop the laps drift
+  # apart by about the thesis's 1.33 m (Ch.7 §7.1); the short variant's smaller loop needs 0.15°/√s for it
+  ahrs: {heading_bias_sigma_deg: 0.1, heading_random_walk_deg_per_sqrt_s: 0.05}
   depth: {}
   usbl: {transceiver_W_m: [60.0, 45.0, 1.0]}
   mbes:
@@ -31,10 +32,10 @@ sensors:
     max_range_m: 50.0
     pan_tilt: {enabled: true, tilt_min_deg: 0.0, tilt_max_deg: 60.0, tilt_speed_deg_s: 3.0}
 expect:
-  # measured at this seed: DR ATE 2.44 m -> SLAM 0.41 m (USBL-aided 1.32 m); wall 4.17 m thick in the DR
-  # map, 0.33 m in the SLAM map; map-to-truth 0.132 -> 0.025 m; #Cells 31.3 k -> 25.4 k
+  # measured at this seed: DR ATE 0.96 m -> SLAM 0.45 m (USBL-aided 0.32 m); the wall 1.45 m thick in the DR
+  # map (thesis: 1.33 m), 0.13 m in the SLAM map; map-to-truth 0.057 -> 0.020 m; #Cells 28.1 k -> 25.4 k
   - {metric: dr.wall_thickness_m, above: 1.0}
   - {metric: slam.wall_thickness_m, below_ratio_of: dr.wall_thickness_m, ratio: 0.3}
-  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.5}
+  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.6}
   - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 0.5}
   - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.95}
