@@ -125,17 +125,17 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
   if (peak_e < threshold) return d;
   const double r_lo = lo + k_lo * bin, r_hi = lo + (k_hi + 1) * bin;
   d.echo_bins = k_hi - k_lo + 1;
-  // scatterers of the echo, and those of them inside the phase window
+  // scatterers of the echo, and those of them inside the phase window (indices, ascending)
   auto& use = scratch->used;
   auto& phase_use = scratch->phase_used;
-  use.assign(s.size(), 0);
-  phase_use.assign(s.size(), 0);
+  use.clear();
+  phase_use.clear();
   double w_x = 0.0, w_m = 0.0, wr_x = 0.0, wr_m = 0.0, wu_x = 0.0, wu_m = 0.0;
   double p_w = 0.0, p_wr = 0.0, p_wrr = 0.0;
   int p_n = 0;
   for (std::size_t j = 0; j < s.size(); ++j) {
     if (s[j].range_m < r_lo || s[j].range_m >= r_hi) continue;
-    use[j] = 1;
+    use.push_back(static_cast<std::uint32_t>(j));
     const double ex = s[j].speckle * s[j].intensity, em = s[j].intensity;
     w_x += ex;
     w_m += em;
@@ -144,7 +144,7 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
     wu_x += ex * s[j].u_rad;
     wu_m += em * s[j].u_rad;
     if (std::abs(s[j].u_rad) > p.phase_window_rad) continue;
-    phase_use[j] = 1;
+    phase_use.push_back(static_cast<std::uint32_t>(j));
     p_w += s[j].intensity;
     p_wr += s[j].intensity * s[j].range_m;
     p_wrr += s[j].intensity * s[j].range_m * s[j].range_m;
@@ -164,22 +164,24 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
   // weightings (speckled: the estimate; mean: its predicted variance)
   double va = 0.0, vu = 0.0;
   double mx[5] = {0, 0, 0, 0, 0}, mm[5] = {0, 0, 0, 0, 0}, gx[3] = {0, 0, 0}, gm[3] = {0, 0, 0};
-  for (std::size_t j = 0; j < s.size(); ++j) {
-    if (!use[j]) continue;
+  for (const std::uint32_t j : use) {
     const double i2 = s[j].intensity * s[j].intensity * s[j].speckle_variance;
     va += i2 * (s[j].range_m - rbar_m) * (s[j].range_m - rbar_m);
     vu += i2 * (s[j].u_rad - ubar_m) * (s[j].u_rad - ubar_m);
-    if (!moments || !phase_use[j]) continue;
-    const double x = (s[j].range_m - r_ref) * inv_scale, x2 = x * x;
-    const double pw[5] = {1.0, x, x2, x2 * x, x2 * x2};
-    const double wm = s[j].intensity, wx = s[j].speckle * wm, u = s[j].u_rad;
-    for (int q = 0; q < 5; ++q) {
-      mx[q] += wx * pw[q];
-      mm[q] += wm * pw[q];
-    }
-    for (int q = 0; q < 3; ++q) {
-      gx[q] += wx * u * pw[q];
-      gm[q] += wm * u * pw[q];
+  }
+  if (moments) {
+    for (const std::uint32_t j : phase_use) {
+      const double x = (s[j].range_m - r_ref) * inv_scale, x2 = x * x;
+      const double pw[5] = {1.0, x, x2, x2 * x, x2 * x2};
+      const double wm = s[j].intensity, wx = s[j].speckle * wm, u = s[j].u_rad;
+      for (int q = 0; q < 5; ++q) {
+        mx[q] += wx * pw[q];
+        mm[q] += wm * pw[q];
+      }
+      for (int q = 0; q < 3; ++q) {
+        gx[q] += wx * u * pw[q];
+        gm[q] += wm * u * pw[q];
+      }
     }
   }
   va /= w_m * w_m;
@@ -200,8 +202,7 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
       // (scalar code: Eigen temporaries here stall on store forwarding)
       const double g0 = g(0), g1 = g(1), g2 = g(2);
       const double t0 = fm.theta(0), t1 = fm.theta(1), t2 = fm.theta(2);
-      for (std::size_t j = 0; j < s.size(); ++j) {
-        if (!phase_use[j]) continue;
+      for (const std::uint32_t j : phase_use) {
         const double x = (s[j].range_m - r_ref) * inv_scale;
         const double e = s[j].u_rad - (t0 + x * (t1 + x * t2));
         const double dj = (g0 + x * (g1 + x * g2)) * e;

@@ -82,7 +82,7 @@ struct EnvelopeCell {
 /// Scratch buffers reused between beams (no allocation in steady state).
 struct DetectionScratch {
   std::vector<EnvelopeCell> cells;
-  std::vector<std::uint8_t> used, phase_used;
+  std::vector<std::uint32_t> used, phase_used;  ///< scatterers in the echo / in its phase window
 };
 
 /// Detects the bottom in one beam. @pre every scatterer has intensity ≥ 0 and halfwidth ≥ 0.

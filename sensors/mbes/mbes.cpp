@@ -16,7 +16,9 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr std::size_t kBeamsPerBlock = 8;
+// beams traced per IntersectBatch call: 16 beams × 35 sub-rays (the default grid) and their 16 axes fill
+// whole 16-ray packets (8 left half-empty packets: 5 % more packets per ping)
+constexpr std::size_t kBeamsPerBlock = 16;
 
 // the end of one acoustic path: its hit, length, one-way time and final direction
 struct PathView {
@@ -57,12 +59,14 @@ Eigen::Vector3d BeamDirection(double beta, double v) {
 struct SubrayHits {
   std::vector<double> u1;  // per sub-ray (all K)
   std::vector<std::size_t> j;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ab;  // (across, along) cell of sub-ray j
   std::vector<double> r, L, cos_inc, mu, att, cells;
   std::vector<Eigen::Vector3d> n;
   void Resize(std::size_t k) {
     if (u1.size() == k) return;
     for (auto* v : {&u1, &r, &L, &cos_inc, &mu, &att, &cells}) v->resize(k);
     j.resize(k);
+    ab.resize(k);
     n.resize(k);
   }
 };
@@ -134,6 +138,8 @@ MbesModel::MbesModel(const MbesConfig& config, const MbesMount& mount, std::stri
   const double bw_tx = config_.beamwidth_along_deg * kDegToRad;
   na_ = na;
   nb_ = nb;
+  for (int a = 0; a < na; ++a)
+    for (int b = 0; b < nb; ++b) subray_ab_.emplace_back(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b));
   dv_ = 2.0 * s * bw_tx / nb;
   // along-track cells, shared by all beams
   for (int b = 0; b < nb; ++b) {
@@ -162,6 +168,8 @@ double MbesModel::beamwidth_across_rad(int beam) const {
   if (!config_.steering_widening) return w;
   return w / std::max(0.05, std::cos(beam_angle_[static_cast<std::size_t>(beam)]));
 }
+
+std::size_t MbesModel::beams_per_block() { return kBeamsPerBlock; }
 
 double MbesModel::equivalent_solid_angle_sr(int beam) const { return psi_sr_[static_cast<std::size_t>(beam)]; }
 
@@ -342,6 +350,7 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
         if (cos_inc < 1e-6) continue;
         const int mat = p.hit->material_id;
         sub.j[m] = j;
+        sub.ab[m] = subray_ab_[j];
         sub.r[m] = r;
         sub.L[m] = p.length_m;
         sub.cos_inc[m] = cos_inc;
@@ -354,9 +363,8 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
       for (std::size_t i = 0; i < m; ++i) sub.att[i] = std::exp(minus_two_alpha * sub.L[i]);
       scat.resize(m);
       for (std::size_t i = 0; i < m; ++i) {
-        const std::size_t j = sub.j[i];
-        const Across& ua = across_[beam * static_cast<std::size_t>(na_) + j / static_cast<std::size_t>(nb_)];
-        const Along& va = along_[j % static_cast<std::size_t>(nb_)];
+        const Across& ua = across_[beam * static_cast<std::size_t>(na_) + sub.ab[i].first];
+        const Along& va = along_[sub.ab[i].second];
         const double r = sub.r[i], cos_inc = sub.cos_inc[i];
         const double L = sub.L[i], inv_L = 1.0 / L;
         // EL = SL − 2TL + BS + 10 log A, in linear form: SL·μ·w·cos θ·e^{−2αL}/L²

@@ -33,6 +33,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "render/ray_scene.h"
@@ -144,6 +145,9 @@ class MbesModel {
   const SoundSpeedProfile& profile() const { return profile_; }
   /// β_i (rad), i = 0 … beam_count − 1, port (negative) to starboard.
   const std::vector<double>& beam_angles_rad() const { return beam_angle_; }
+  /// Beams per block: the beams whose rays go to the tracer in one `IntersectBatch` call (the unit the
+  /// pooled `TracePing` hands to its threads).
+  static std::size_t beams_per_block();
   /// Sub-rays traced per beam (1 in level 0).
   int subrays_per_beam() const { return subrays_; }
   /// Receive −3 dB width of beam i (rad), widened off broadside when configured.
@@ -195,6 +199,7 @@ class MbesModel {
   std::vector<double> beam_du_;  // across-track sub-ray spacing per beam
   std::vector<Across> across_;   // beam-major, na_ per beam
   std::vector<Along> along_;     // nb_
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> subray_ab_;  // sub-ray j = a·nb_ + b → (a, b)
   std::vector<double> psi_sr_;
   std::vector<Eigen::Vector3d> axis_S_;    // beam axis d_S(β_i) per beam
   std::vector<double> phase_window_rad_;  // phase-fit window per beam

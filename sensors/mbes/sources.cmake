@@ -9,3 +9,5 @@ set(SEATWIN_SENSORS_MBES_SOURCES
   mbes/mbes.cpp
   mbes/ping_pipeline.cpp
   mbes/soundings.cpp)
+# no errno from sqrt (its arguments are never negative here): one instruction, same results
+set_source_files_properties(mbes/echo_detection.cpp mbes/mbes.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "render/embree_raw.h"
 #include "render/ray_scene.h"
 #include "scenarios/scenario.h"
 #include "scenes/world_config.h"
@@ -374,12 +375,14 @@ int RunMbesSurveyBench(const SurveyOptions& o) {
     t.X_WB(2) = (down.valid ? down.point_W.z() : 35.0) - altitude;
   }
   // interleaved rounds: the whole ping (TracePing on this thread), then IntersectBatch alone on the same
-  // launch rays in the same blocks of 8 beams; thread CPU time, the least of the rounds
+  // launch rays in the model's blocks of beams; thread CPU time, the least of the rounds
   MbesModel::Workspace workspace;
-  const std::size_t block = 8 * static_cast<std::size_t>(model.subrays_per_beam());
+  const std::size_t block = MbesModel::beams_per_block() * static_cast<std::size_t>(model.subrays_per_beam());
   std::vector<render::Ray> rays;
   std::vector<render::Hit> hits;
-  double best_ping = 1e30, best_raw = 1e30;
+  render::RawHits raw_hits;
+  const render::RawKernel raw_kernel = render::RawKernelOf(render::BatchOptions{});
+  double best_ping = 1e30, best_raw = 1e30, best_embree = 1e30;
   std::uint64_t hash = 1469598103934665603ull, first_hash = 0;
   std::size_t valid = 0, beams = 0, rays_traced = 0;
   for (int round = 0; round < o.rounds; ++round) {
@@ -414,6 +417,17 @@ int RunMbesSurveyBench(const SurveyOptions& o) {
       }
     }
     best_raw = std::min(best_raw, (ThreadCpuSeconds() - r0) / o.pings);
+    // the same rays and blocks through the raw Embree call IntersectBatch makes (no hit records)
+    const double e0 = ThreadCpuSeconds();
+    for (int k = 0; k < o.pings; ++k) {
+      const sim::TrajectorySample& t = line[static_cast<std::size_t>(k)];
+      model.LaunchRays(model.TrueSensorPose(t.X_WB, 0.0, 0.0), &rays);
+      for (std::size_t b = 0; b < rays.size(); b += block) {
+        const std::size_t e = std::min(rays.size(), b + block);
+        render::RawIntersect(*scene, std::span<const render::Ray>(rays.data() + b, e - b), raw_kernel, &raw_hits);
+      }
+    }
+    best_embree = std::min(best_embree, (ThreadCpuSeconds() - e0) / o.pings);
   }
   const bool stable = hash == first_hash;
   char hex[17];
@@ -428,6 +442,7 @@ int RunMbesSurveyBench(const SurveyOptions& o) {
     j["triangles"] = scene->triangle_count();
     j["cpu_ms_per_ping"] = 1e3 * best_ping;
     j["raw_intersect_batch_cpu_ms_per_ping"] = 1e3 * best_raw;
+    j["raw_embree_cpu_ms_per_ping"] = 1e3 * best_embree;
     j["physics_cpu_ms_per_ping"] = 1e3 * (best_ping - best_raw);
     j["rays_per_ping"] = static_cast<double>(rays_traced) / o.pings;
     j["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(std::max<std::size_t>(beams, 1));
@@ -441,6 +456,7 @@ int RunMbesSurveyBench(const SurveyOptions& o) {
                 scene->triangle_count());
     std::printf("  ping (TracePing, 1 thread)   %.3f ms CPU\n", 1e3 * best_ping);
     std::printf("  IntersectBatch of the rays   %.3f ms CPU\n", 1e3 * best_raw);
+    std::printf("  raw Embree calls of the same %.3f ms CPU\n", 1e3 * best_embree);
     std::printf("  the rest (physics, records)  %.3f ms CPU\n", 1e3 * (best_ping - best_raw));
     std::printf("  valid beams %.3f, output hash %s%s\n",
                 static_cast<double>(valid) / static_cast<double>(std::max<std::size_t>(beams, 1)), hex,

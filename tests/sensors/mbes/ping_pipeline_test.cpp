@@ -138,8 +138,9 @@ class FailingScene : public PlaneScene {
 TEST(PingPipeline, AFailureWhileTracingReachesTheCaller) {
   const MbesModel model(SweepingConfig(), MbesMount{});
   for (int threads : {1, 2, 3}) {
-    // 48 beams in blocks of 8, two queries per block: 12 per ping; fail in the middle of ping 20
-    const FailingScene scene(12 * 20 + 5);
+    // 48 beams in the model's blocks, two queries per block; fail in the middle of ping 20
+    const int per_ping = 2 * static_cast<int>((48 + MbesModel::beams_per_block() - 1) / MbesModel::beams_per_block());
+    const FailingScene scene(per_ping * 20 + per_ping / 2);
     MbesState state;
     std::vector<TracedPing> out;
     const auto run = [&] {
