@@ -95,6 +95,13 @@ TEST(Cli, SlamReadsOnlyMeasurementsAndEvalReproducesMetrics) {
   EXPECT_EQ(Slurp(dir / "slam/est/slam.tum"), Slurp(dir / "run/est/slam.tum"));
   EXPECT_EQ(Slurp(dir / "slam/est/dr.tum"), Slurp(dir / "run/est/dr.tum"));
   EXPECT_FALSE(Slurp(dir / "run/est/slam.tum").empty());
+  for (const char* f : {"est/submaps.csv", "est/registrations.csv"})
+    EXPECT_EQ(Slurp(dir / "slam" / f), Slurp(dir / "run" / f)) << f;
+  // the estimators online on their own thread (--threads 2) write the same bytes as inline (--threads 1)
+  ASSERT_EQ(RunSeatwin("run --quiet --threads 2 --out " + (dir / "run2").string(), &out), 0) << out;
+  for (const char* f : {"est/dr.tum", "est/slam.tum", "est/submaps.csv", "est/registrations.csv", "est/dr_map.ply",
+                        "est/slam_map.ply", "metrics.json"})
+    EXPECT_EQ(Slurp(dir / "run2" / f), Slurp(dir / "run" / f)) << f;
   // re-scoring from the files gives the metrics the run computed
   const std::string before = Slurp(dir / "run/metrics.json");
   ASSERT_EQ(RunSeatwin("eval " + (dir / "run").string(), &out), 0) << out;
