@@ -75,6 +75,10 @@ KeyPacking PackingOf(const std::array<long, 3>& lo, const std::array<long, 3>& h
   return k;
 }
 
+// the 3×3 cells around a CBEE cell, the cell itself first (its points are the likeliest to be near)
+constexpr std::array<std::pair<long, long>, 9> kNeighbourhood = {
+    {{0, 0}, {-1, -1}, {-1, 0}, {-1, 1}, {0, -1}, {0, 1}, {1, -1}, {1, 0}, {1, 1}}};
+
 // the componentwise smallest and largest coordinates
 std::pair<Eigen::Vector3d, Eigen::Vector3d> Extent(const std::vector<Eigen::Vector3d>& p) {
   Eigen::Vector3d lo = p.front(), hi = p.front();
@@ -313,18 +317,23 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
   };
   double sum_sq = 0;
   int cells = 0;
-  std::map<int, std::vector<std::size_t>> neigh;
-  std::vector<std::size_t> sub_m, sub_first;
+  std::map<int, std::vector<Eigen::Vector3d>> neigh;
+  std::vector<std::size_t> sub_m, sub_first, sub_n;
+
   for (const Cell& c : cells_2d) {
     if (c.group_end - c.first_group < 2) continue;
-    // neighbourhood points of each submap (3×3 cells), subsampled
+    // neighbourhood points of each submap (3×3 cells, the cell itself first), subsampled, copied together
     for (auto& [id, v] : neigh) v.clear();
-    for (long dx = -1; dx <= 1; ++dx)
-      for (long dy = -1; dy <= 1; ++dy) {
-        const Cell* nc = find_cell(c.cx + dx, c.cy + dy);
-        if (nc == nullptr) continue;
-        for (std::size_t g = nc->first_group; g < nc->group_end; ++g) subsample(groups[g], &neigh[groups[g].submap]);
+    for (const auto& [dx, dy] : kNeighbourhood) {
+      const Cell* nc = find_cell(c.cx + dx, c.cy + dy);
+      if (nc == nullptr) continue;
+      for (std::size_t g = nc->first_group; g < nc->group_end; ++g) {
+        sub_n.clear();
+        subsample(groups[g], &sub_n);
+        auto& pts = neigh[groups[g].submap];
+        for (std::size_t j : sub_n) pts.push_back(map.p_W[j]);
       }
+    }
     // each group's subsample, once per cell (the same for every draw)
     sub_first.clear();
     sub_m.clear();
@@ -335,19 +344,28 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
     sub_first.push_back(sub_m.size());
     double cell_sum = 0;
     for (int d = 0; d < o.draws; ++d) {
-      double worst = 0;
+      // the maximum over (m, n) of the squared minimum distances (its root is the maximum of the minimum
+      // distances: sqrt is monotone and exact); a submap n with a point within the maximum so far cannot
+      // raise it, so its scan stops there
+      double worst_sq = 0;
       for (std::size_t g = c.first_group; g < c.group_end; ++g) {
         const std::size_t at = sub_first[g - c.first_group], count = sub_first[g - c.first_group + 1] - at;
         const Eigen::Vector3d& p = map.p_W[sub_m[at + static_cast<std::size_t>(d) % count]];
-        for (const auto& [id_n, idx_n] : neigh) {
-          if (id_n == groups[g].submap || idx_n.empty()) continue;
-          // (the smallest norm is the root of the smallest squared norm: sqrt is monotone and exact)
+        for (const auto& [id_n, pts_n] : neigh) {
+          if (id_n == groups[g].submap || pts_n.empty()) continue;
           double best_sq = INFINITY;
-          for (std::size_t j : idx_n) best_sq = std::min(best_sq, (map.p_W[j] - p).squaredNorm());
-          worst = std::max(worst, std::sqrt(best_sq));
+          for (const Eigen::Vector3d& q : pts_n) {
+            const double d2 = (q - p).squaredNorm();
+            if (d2 <= worst_sq) {
+              best_sq = d2;
+              break;
+            }
+            best_sq = std::min(best_sq, d2);
+          }
+          worst_sq = std::max(worst_sq, best_sq);
         }
       }
-      cell_sum += worst;
+      cell_sum += std::sqrt(worst_sq);
     }
     const double value = cell_sum / o.draws;
     if (value > 0) {

@@ -151,15 +151,37 @@ void OnlineEstimator::Process(const RecordKey& key) {
       if (aided_ && aided_->initialized()) out_.usbl.push_back(Sample(ping.t_ns, aided_->OnPing(ping).X_WB));
       const slam::PingDisplacement d = dr_.OnPing(ping);
       out_.dr.push_back(Sample(d.t_ns, d.X_WB));
-      if (auto s = builder_.Add(ping, d)) out_.submaps.push_back(std::move(*s));
+      if (auto s = builder_.Add(ping, d)) AddFormed(std::move(*s));
       break;
     }
   }
 }
 
+void OnlineEstimator::AddFormed(slam::Submap s) {
+  // the DR map: the submap with its dead-reckoning pose
+  std::size_t index;
+  {
+    std::lock_guard<std::mutex> lock(formed_mutex_);
+    index = formed_.size();
+  }
+  AppendMap(s, s.X_WI.mean, static_cast<int>(index), &out_.dr_map);
+  std::lock_guard<std::mutex> lock(formed_mutex_);
+  formed_.push_back(std::move(s));
+}
+
+std::size_t OnlineEstimator::slam_waiting() const {
+  std::lock_guard<std::mutex> lock(formed_mutex_);
+  return formed_.size() - slam_added_;
+}
+
 bool OnlineEstimator::StepSlam() {
-  if (slam_waiting() == 0) return false;
-  const slam::Submap& s = out_.submaps[slam_added_++];
+  const slam::Submap* next = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(formed_mutex_);
+    if (slam_added_ == formed_.size()) return false;
+    next = &formed_[slam_added_++];
+  }
+  const slam::Submap& s = *next;
   if (!config_.run_slam || slam_error_) return true;
   if (!slam_) {
     // the pose-based EKF SLAM over the submap poses (Ch.2 §4), configured when the first submap needs it
@@ -179,12 +201,9 @@ const EstimatorOutputs& OnlineEstimator::FinishDeadReckoning() {
   if (dr_finished_) return out_;
   ProcessReleased();
   SEATWIN_DEMAND(merger_.pending() == 0);
-  if (auto s = builder_.Flush()) out_.submaps.push_back(std::move(*s));
+  if (auto s = builder_.Flush()) AddFormed(std::move(*s));
   // no fix at all: no USBL-aided trajectory (as on a dataset without fixes)
   if (!usbl_seen_) out_.usbl.clear();
-  // the DR map: every submap with its dead-reckoning pose
-  for (std::size_t i = 0; i < out_.submaps.size(); ++i)
-    AppendMap(out_.submaps[i], out_.submaps[i].X_WI.mean, static_cast<int>(i), &out_.dr_map);
   dr_finished_ = true;
   return out_;
 }
@@ -195,6 +214,11 @@ void OnlineEstimator::FinishSlam() {
   while (StepSlam()) {
   }
   if (slam_error_) std::rethrow_exception(slam_error_);
+  {
+    std::lock_guard<std::mutex> lock(formed_mutex_);
+    out_.submaps.assign(std::make_move_iterator(formed_.begin()), std::make_move_iterator(formed_.end()));
+    formed_.clear();
+  }
   // the corrected submap poses with their covariance (the DR ones without SLAM)
   std::vector<sim::Matrix6d> P_slam;
   if (slam_) {
@@ -240,17 +264,21 @@ EstimatorOutputs OnlineEstimator::TakeOutputs() {
 EstimatorWorker::EstimatorWorker(std::unique_ptr<OnlineEstimator> estimator, bool threaded)
     : est_(std::move(estimator)), threaded_(threaded) {
   SEATWIN_DEMAND(est_ != nullptr);
-  if (threaded_) thread_ = std::thread([this] { Loop(); });
+  if (threaded_) {
+    dr_thread_ = std::thread([this] { DeadReckoningLoop(); });
+    slam_thread_ = std::thread([this] { SlamLoop(); });
+  }
 }
 
 EstimatorWorker::~EstimatorWorker() {
-  if (!thread_.joinable()) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
   }
   wake_.notify_all();
-  thread_.join();
+  slam_wake_.notify_all();
+  if (dr_thread_.joinable()) dr_thread_.join();
+  if (slam_thread_.joinable()) slam_thread_.join();
 }
 
 void EstimatorWorker::Feed(RecordBatch&& batch) {
@@ -279,36 +307,63 @@ void EstimatorWorker::Feed(RecordBatch&& batch) {
   wake_.notify_one();
 }
 
-void EstimatorWorker::Loop() {
+void EstimatorWorker::Fail(std::exception_ptr error) {
+  if (!error_) error_ = error;
+  stop_ = true;
+  dr_done_ = slam_done_ = true;
+  done_.notify_all();
+  wake_.notify_all();
+  slam_wake_.notify_all();
+}
+
+void EstimatorWorker::DeadReckoningLoop() {
   std::unique_lock<std::mutex> lock(mutex_);
   try {
     while (!stop_) {
-      // the records first (the DR stays current), then one submap of SLAM, then look again
       if (!inbox_.empty()) {
+        // the records of every batch so far, then the SLAM thread told of the submaps they closed
         std::vector<RecordBatch> batches;
         batches.swap(inbox_);
         lock.unlock();
         for (auto& b : batches) est_->Add(std::move(b));
         est_->ProcessReleased();
+        const bool formed = est_->slam_waiting() > 0;
         lock.lock();
+        if (formed) ++slam_signal_, slam_wake_.notify_one();
         continue;
       }
-      if (input_ended_ && !dr_done_) {
+      if (input_ended_) {
         lock.unlock();
         const EstimatorOutputs* dr = &est_->FinishDeadReckoning();
         lock.lock();
         dr_outputs_ = dr;
         dr_done_ = true;
+        ++slam_signal_;
         done_.notify_all();
-        continue;
+        slam_wake_.notify_one();
+        return;
       }
-      if (est_->slam_waiting() > 0) {
-        lock.unlock();
-        est_->StepSlam();
-        lock.lock();
-        continue;
-      }
-      if (dr_done_) {
+      wake_.wait(lock);
+    }
+  } catch (...) {
+    if (!lock.owns_lock()) lock.lock();
+    Fail(std::current_exception());
+  }
+}
+
+void EstimatorWorker::SlamLoop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  try {
+    while (!stop_) {
+      // (dr_done_ read before the count: once set, every submap is formed; the signal count read with it,
+      // so that a submap formed after the count is not waited past)
+      const bool dr_done = dr_done_;
+      const std::uint64_t signal = slam_signal_;
+      lock.unlock();
+      const bool stepped = est_->StepSlam();
+      lock.lock();
+      if (stepped) continue;
+      if (dr_done) {
         lock.unlock();
         est_->FinishSlam();
         lock.lock();
@@ -316,13 +371,11 @@ void EstimatorWorker::Loop() {
         done_.notify_all();
         return;
       }
-      wake_.wait(lock);
+      slam_wake_.wait(lock, [&] { return stop_ || slam_signal_ != signal; });
     }
   } catch (...) {
     if (!lock.owns_lock()) lock.lock();
-    error_ = std::current_exception();
-    dr_done_ = slam_done_ = true;
-    done_.notify_all();
+    Fail(std::current_exception());
   }
 }
 
@@ -353,7 +406,8 @@ EstimatorOutputs EstimatorWorker::Finish() {
     done_.wait(lock, [&] { return slam_done_; });
     if (error_) std::rethrow_exception(error_);
   }
-  thread_.join();
+  dr_thread_.join();
+  slam_thread_.join();
   return est_->TakeOutputs();
 }
 

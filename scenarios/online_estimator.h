@@ -6,13 +6,16 @@
 /// whole dataset, so the outputs are bit-identical to `RunEstimators` on the finished dataset (which is this
 /// class fed from the dataset) for any legal arrival order and thread count.
 ///
-/// Stages: `ProcessReleased` runs the cheap part (DR filters, submap builder: thesis Ch.2 §2.1–2.2) on every
-/// releasable record; `StepSlam` adds one formed submap to the SLAM (Ch.2 §4), the expensive part, so a
-/// caller can keep the DR up to date and run the SLAM when idle. `FinishDeadReckoning` completes the DR
-/// side (trajectory, submaps, DR map) before the SLAM tail, so it can be scored while the SLAM finishes.
+/// Stages: `ProcessReleased` runs the cheap part (DR filters, submap builder, DR map: thesis Ch.2 §2.1–2.2)
+/// on every releasable record; `StepSlam` adds one formed submap to the SLAM (Ch.2 §4), the expensive part.
+/// The two may run on two threads (one calling Add/ProcessReleased/FinishDeadReckoning, the other
+/// StepSlam/FinishSlam): the formed submaps are handed over under a lock, so a long registration never
+/// holds the DR back. `FinishDeadReckoning` completes the DR side (trajectories, DR map) before the SLAM
+/// tail, so it can be scored while the SLAM finishes.
 
 #include <array>
 #include <condition_variable>
+#include <cstdint>
 #include <cstddef>
 #include <deque>
 #include <exception>
@@ -68,17 +71,18 @@ class OnlineEstimator {
 
   /// Runs the DR filters and the submap builder on every record that can be released. Returns their count.
   std::size_t ProcessReleased();
-  /// Submaps formed and not yet in the SLAM.
-  std::size_t slam_waiting() const { return out_.submaps.size() - slam_added_; }
+  /// Submaps formed and not yet in the SLAM (callable from either thread).
+  std::size_t slam_waiting() const;
   /// Adds the oldest waiting submap to the SLAM; false if none waits.
   bool StepSlam();
 
-  /// Completes the DR side: every record processed, the last submap closed, the DR map built. Fields dr,
-  /// usbl, submaps and dr_map of the returned outputs are final; later calls write the other fields only,
-  /// so another thread may read these while `FinishSlam` runs. @pre every stream closed.
+  /// Completes the DR side: every record processed, the last submap closed. Fields dr, usbl and dr_map of
+  /// the returned outputs are final; later calls write the other fields only, so another thread may read
+  /// these while `FinishSlam` runs. @pre every stream closed.
   const EstimatorOutputs& FinishDeadReckoning();
-  /// Every waiting submap into the SLAM, then the corrected poses, per-ping poses and SLAM map.
-  /// @pre FinishDeadReckoning. @throws sim::InputError for an invalid SLAM configuration.
+  /// Every waiting submap into the SLAM, then the submaps, corrected poses, per-ping poses and SLAM map.
+  /// @pre FinishDeadReckoning returned (on this thread, or on the other one before a synchronisation).
+  /// @throws sim::InputError for an invalid SLAM configuration.
   void FinishSlam();
   /// @pre FinishSlam.
   EstimatorOutputs TakeOutputs();
@@ -106,6 +110,7 @@ class OnlineEstimator {
     }
   };
   void Process(const RecordKey& key);
+  void AddFormed(slam::Submap s);
 
   EstimatorConfig config_;
   slam::PoseSlamConfig slam_config_;
@@ -123,13 +128,16 @@ class OnlineEstimator {
   Buffer<sim::UsblFix> usbl_;
   Buffer<sim::MbesPing> pings_;
   std::optional<slam::PoseSlam> slam_;
+  // submaps formed by the DR side, taken by the SLAM side in order (element addresses stay valid)
+  mutable std::mutex formed_mutex_;
+  std::deque<slam::Submap> formed_;
   std::size_t slam_added_ = 0;
   bool dr_finished_ = false, slam_finished_ = false;
   EstimatorOutputs out_;
 };
 
-/// Runs an `OnlineEstimator` beside sensing: on its own thread when `threaded` (the DR kept up with the
-/// records first, the SLAM in between), else inline in the calls. Results are the same either way.
+/// Runs an `OnlineEstimator` beside sensing: with `threaded`, the DR side on one thread (kept up with the
+/// records) and the SLAM on another (as submaps form), else inline in the calls. Results are the same.
 class EstimatorWorker {
  public:
   explicit EstimatorWorker(std::unique_ptr<OnlineEstimator> estimator, bool threaded);
@@ -147,17 +155,20 @@ class EstimatorWorker {
   EstimatorOutputs Finish();
 
  private:
-  void Loop();
+  void DeadReckoningLoop();
+  void SlamLoop();
+  void Fail(std::exception_ptr error);  // with mutex_ held
 
   std::unique_ptr<OnlineEstimator> est_;
   bool threaded_;
   std::mutex mutex_;
-  std::condition_variable wake_, done_;
+  std::condition_variable wake_, slam_wake_, done_;
   std::vector<RecordBatch> inbox_;
   bool input_ended_ = false, stop_ = false, dr_done_ = false, slam_done_ = false;
+  std::uint64_t slam_signal_ = 0;  // counts the DR thread's "submaps formed" and "done" signals
   std::exception_ptr error_;
   const EstimatorOutputs* dr_outputs_ = nullptr;
-  std::thread thread_;
+  std::thread dr_thread_, slam_thread_;
 };
 
 }  // namespace seatwin::scenarios
