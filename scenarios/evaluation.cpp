@@ -389,7 +389,7 @@ MapToTruth EvaluateMapToTruth(const MapCloud& map, const std::function<double(co
   for (double x : d) s += x;
   r.mean_m = s / static_cast<double>(d.size());
   r.median_m = Median(d);
-  r.p95_m = Percentile(d, 0.95);
+  r.p95_m = Percentile(std::move(d), 0.95);  // (the last use: no copy)
   return r;
 }
 

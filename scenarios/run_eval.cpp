@@ -27,12 +27,17 @@ constexpr double kNearSearch_m = 0.5;  // first radius of the map-to-truth close
 std::string MapPly(const MapCloud& map, const std::vector<double>* truth_dist, const std::string& what) {
   sim::PlyTable t;
   std::vector<float> x, y, z, d;
+  x.reserve(map.p_W.size()), y.reserve(map.p_W.size()), z.reserve(map.p_W.size());
   for (const auto& p : map.p_W)
     x.push_back(static_cast<float>(p.x())), y.push_back(static_cast<float>(p.y())), z.push_back(static_cast<float>(p.z()));
-  t.float_columns = {{"x", x}, {"y", y}, {"z", z}};
+  // (moved in: an initializer list would copy every column)
+  t.float_columns.emplace_back("x", std::move(x));
+  t.float_columns.emplace_back("y", std::move(y));
+  t.float_columns.emplace_back("z", std::move(z));
   if (truth_dist) {
+    d.reserve(truth_dist->size());
     for (double v : *truth_dist) d.push_back(static_cast<float>(v));
-    t.float_columns.push_back({"truth_dist_m", d});
+    t.float_columns.emplace_back("truth_dist_m", std::move(d));
   }
   t.int_columns = {{"submap", map.submap_id}};
   return sim::PlyToBinary(t, {"seatwin " + what + " in W (NED, m)"});
