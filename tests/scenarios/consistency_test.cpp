@@ -1,0 +1,193 @@
+#include "scenarios/consistency.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "render/ray_scene.h"
+#include "scenarios/map_distance.h"
+#include "scenes/seabed.h"
+#include "sim/rng.h"
+
+namespace seatwin::scenarios {
+namespace {
+
+// every field ==, the fast function at 1, 2 and 3 threads against the reference
+void ExpectSameAsReference(const MapCloud& map, const ConsistencyOptions& o, const std::string& what) {
+  const ConsistencyMetrics ref = EvaluateConsistency(map, o);
+  for (int threads : {1, 2, 3}) {
+    const ConsistencyMetrics fast = EvaluateConsistencyFast(map, o, threads);
+    EXPECT_EQ(fast.cbee_rms_m, ref.cbee_rms_m) << what << " threads " << threads;
+    EXPECT_EQ(fast.cbee_cells, ref.cbee_cells) << what << " threads " << threads;
+    EXPECT_EQ(fast.cells_3d, ref.cells_3d) << what << " threads " << threads;
+    EXPECT_EQ(fast.grid_std_mean_m, ref.grid_std_mean_m) << what << " threads " << threads;
+  }
+}
+
+// `submaps` strips of a bumpy surface overlapping in y, each shifted by its own offset (an inconsistent
+// map), the points of all submaps interleaved in a pseudo-random order when `shuffle`
+MapCloud OverlappingStrips(int submaps, int points_per_submap, std::uint64_t seed, bool shuffle,
+                           const Eigen::Vector3d& origin = Eigen::Vector3d::Zero(), double spread_m = 1.0) {
+  MapCloud map;
+  sim::Rng rng(seed, sim::StreamId("strips"), 0);
+  for (int s = 0; s < submaps; ++s) {
+    const Eigen::Vector3d shift(rng.Normal(0, 0.3), rng.Normal(0, 0.3), rng.Normal(0, 0.2));
+    for (int i = 0; i < points_per_submap; ++i) {
+      const double x = rng.Uniform(0, 30) * spread_m, y = (4.0 * s + rng.Uniform(0, 12)) * spread_m;
+      const double z = 20 + 0.5 * std::sin(0.3 * x) * std::cos(0.2 * y) + rng.Normal(0, 0.02);
+      map.p_W.push_back(origin + Eigen::Vector3d(x, y, z) + shift);
+      map.submap_id.push_back(3 * s - 4);  // negative ids too
+    }
+  }
+  if (shuffle)
+    for (std::size_t i = map.p_W.size(); i > 1; --i) {
+      const std::size_t j = rng.UniformInt(i);
+      std::swap(map.p_W[i - 1], map.p_W[j]);
+      std::swap(map.submap_id[i - 1], map.submap_id[j]);
+    }
+  return map;
+}
+
+TEST(ConsistencyFast, OverlappingSubmapsAsTheReference) {
+  const MapCloud map = OverlappingStrips(6, 4000, 1, /*shuffle=*/false);
+  const ConsistencyMetrics ref = EvaluateConsistency(map, {});
+  ASSERT_GT(ref.cbee_cells, 100);  // a map with something to score
+  ASSERT_GT(ref.cbee_rms_m, 0.05);
+  ASSERT_GT(ref.grid_std_mean_m, 0.01);
+  ExpectSameAsReference(map, {}, "in submap order");
+}
+
+TEST(ConsistencyFast, InterleavedSubmapsAsTheReference) {
+  // submaps not in input order: each cell's groups need the stable sort by submap
+  const MapCloud map = OverlappingStrips(5, 3000, 2, /*shuffle=*/true);
+  ExpectSameAsReference(map, {}, "shuffled");
+  ConsistencyOptions o;
+  o.points_per_submap_cell = 3;  // fewer points than draws: draws wrap around
+  o.cell_2d_m = 0.7;
+  o.cell_3d_m = 0.3;
+  ExpectSameAsReference(map, o, "3 per cell");
+  o.compute_cbee = false;
+  ExpectSameAsReference(map, o, "no cbee");
+  o.compute_cbee = true;
+  o.draws = 0;  // the reference's 0 / 0: no cell scores
+  ExpectSameAsReference(map, o, "no draws");
+}
+
+TEST(ConsistencyFast, TiedCellsAndDuplicatePoints) {
+  // points exactly on cell edges, duplicates inside one submap and across submaps (zero distances)
+  MapCloud map;
+  for (int s = 0; s < 3; ++s)
+    for (int i = -6; i <= 6; ++i)
+      for (int j = -6; j <= 6; ++j)
+        for (int rep = 0; rep < 1 + (i + j + s) % 3 * ((i + j + s) % 3 > 0); ++rep) {
+          map.p_W.emplace_back(0.5 * i, 0.5 * j, s == 2 ? 10.0 : 10.0 + 0.25 * (i % 2));
+          map.submap_id.push_back(s);
+        }
+  const ConsistencyMetrics ref = EvaluateConsistency(map, {});
+  ASSERT_GT(ref.cells_3d, 0);
+  ExpectSameAsReference(map, {}, "ties");
+}
+
+TEST(ConsistencyFast, CellsBeyondTwentyOneBits) {
+  // the reference's packed keys do not fit (its tuple sorts), here the sparse (radix) path
+  MapCloud far = OverlappingStrips(4, 1500, 3, true, Eigen::Vector3d(3.0e6, -2.5e6, 1.5e6));
+  const MapCloud near = OverlappingStrips(3, 1500, 4, true);
+  far.p_W.insert(far.p_W.end(), near.p_W.begin(), near.p_W.end());
+  far.submap_id.insert(far.submap_id.end(), near.submap_id.begin(), near.submap_id.end());
+  ExpectSameAsReference(far, {}, "3e6 m apart");
+  // submap ids beyond 22 bits
+  MapCloud big_ids = near;
+  for (int& id : big_ids.submap_id) id = id * 5'000'000 + 123;
+  ExpectSameAsReference(big_ids, {}, "large submap ids");
+}
+
+TEST(ConsistencyFast, GridsBeyondTwoToTheSixtyFourCells) {
+  // clusters 1e15 m apart on every axis: the 3D grid falls back to the tuple sort, the 2D axes to ranks
+  MapCloud map;
+  for (int c = 0; c < 3; ++c) {
+    const Eigen::Vector3d origin = Eigen::Vector3d::Constant(c == 0 ? -1.0e15 : c == 1 ? 0.0 : 2.0e15);
+    const MapCloud part = OverlappingStrips(3, 800, 10 + c, true, origin);
+    map.p_W.insert(map.p_W.end(), part.p_W.begin(), part.p_W.end());
+    map.submap_id.insert(map.submap_id.end(), part.submap_id.begin(), part.submap_id.end());
+  }
+  ExpectSameAsReference(map, {}, "1e15 m apart");
+}
+
+TEST(ConsistencyFast, EmptyAndOneSubmap) {
+  ExpectSameAsReference({}, {}, "empty");
+  const MapCloud one = OverlappingStrips(1, 2000, 5, false);
+  const ConsistencyMetrics fast = EvaluateConsistencyFast(one, {}, 2);
+  EXPECT_EQ(fast.cbee_cells, 0);  // no cell is seen twice
+  EXPECT_EQ(fast.grid_std_mean_m, 0.0);
+  EXPECT_GT(fast.cells_3d, 100);
+  ExpectSameAsReference(one, {}, "one submap");
+  MapCloud single;
+  single.p_W = {Eigen::Vector3d(1.2, -3.4, 5.6)};
+  single.submap_id = {7};
+  ExpectSameAsReference(single, {}, "one point");
+}
+
+TEST(ConsistencyFast, TwoParallelPlanesClosedForm) {
+  // submap 0 on z = 10, submap 1 on z = 10 + h over the same xy grid: every point's nearest other-submap
+  // point is straight below or above (distance h), so every cell's value and the CBEE are h; the depth
+  // std of a cell with as many points of each is h / 2; #Cells counts two layers of 0.5 m cells
+  const double h = 0.3;
+  MapCloud map;
+  for (int s = 0; s < 2; ++s)
+    for (int i = 0; i < 40; ++i)
+      for (int j = 0; j < 40; ++j) {
+        map.p_W.emplace_back(0.05 + 0.25 * i, 0.05 + 0.25 * j, 10.35 + h * s);
+        map.submap_id.push_back(s);
+      }
+  const ConsistencyMetrics m = EvaluateConsistencyFast(map, {}, 2);
+  EXPECT_EQ(m.cbee_cells, 100);  // 10 × 10 cells of 1 m
+  EXPECT_NEAR(m.cbee_rms_m, h, 1e-12);
+  EXPECT_NEAR(m.grid_std_mean_m, h / 2, 1e-12);
+  EXPECT_EQ(m.cells_3d, 2 * 20 * 20);  // z 10.35 and 10.65 fall in two different 0.5 m layers
+}
+
+TEST(MapDistance, NeighbourRadiusGivesTheTwoRadiusDistances) {
+  // survey-like lines of points from 1 mm to 60 m off a rough seabed (some beyond the full radius,
+  // some jumping far from their neighbour): the same distance as the two fixed searches, per point
+  scenes::SeabedConfig bed;
+  bed.extent_m = {40.0, 40.0};
+  bed.resolution_m = 0.5;
+  bed.tile_size_m = 20.0;
+  bed.boulders = 3;
+  bed.random_pockmarks = 2;
+  const std::unique_ptr<render::RayScene> scene = render::RayScene::Build(scenes::GenerateSeabed(bed, 3));
+  std::vector<Eigen::Vector3d> p;
+  sim::Rng rng(4, sim::StreamId("map_distance"), 0);
+  for (int line = 0; line < 30; ++line)
+    for (int k = 0; k < 200; ++k) {
+      const double u = rng.Uniform();
+      const double off = u < 0.8 ? rng.Normal(0, 0.05) : u < 0.97 ? rng.Uniform(-2, 2) : rng.Uniform(-60, 60);
+      const double x = -20 + 0.2 * k + rng.Normal(0, 0.02), y = -19 + 1.3 * line;
+      p.emplace_back(x, y, scenes::SeabedDepth(bed, 3, x, y) + off);
+    }
+  std::vector<double> reference;
+  for (const auto& q : p) {
+    render::ClosestPoint cp = scene->Closest(q, kMapToTruthNear_m);
+    if (!cp.valid) cp = scene->Closest(q, kMapToTruthFar_m);
+    reference.push_back(cp.valid ? cp.distance_m : kMapToTruthFar_m);
+  }
+  int beyond = 0, near = 0;
+  for (double d : reference) beyond += d == kMapToTruthFar_m, near += d < 0.1;
+  ASSERT_GT(beyond, 10);
+  ASSERT_GT(near, 3000);
+  for (int threads : {1, 2, 3}) {
+    const std::vector<double> fast = MapToTruthDistances(*scene, p, threads);
+    const std::vector<double> two = MapToTruthDistancesTwoRadii(*scene, p, threads);
+    ASSERT_EQ(fast.size(), p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      ASSERT_EQ(fast[i], reference[i]) << i << " threads " << threads;
+      ASSERT_EQ(two[i], reference[i]) << i << " threads " << threads;
+    }
+  }
+  EXPECT_TRUE(MapToTruthDistances(*scene, {}, 2).empty());
+}
+
+}  // namespace
+}  // namespace seatwin::scenarios
