@@ -1,7 +1,7 @@
 // The map metrics of `seatwin eval` on a finished run's two maps (est/dr_map.ply, est/slam_map.ply):
 // EvaluateConsistency against EvaluateConsistencyFast, and the two-radius map-to-truth search against
 // MapToTruthDistances, each timed in this run and compared field by field / point by point.
-// Run: ./bench/eval_maps RUN_DIR [--threads N] [--repeat R] [--skip-reference]
+// Run: ./bench/eval_maps RUN_DIR [--threads N] [--repeat R] [--skip-reference] [--skip-distances]
 // (RUN_DIR e.g. /tmp/pkfull from `seatwin run scenarios/reference/pockmarks_survey.yaml --out /tmp/pkfull`).
 // Prints one line per measurement and a JSON object last; exit 1 when anything differs.
 
@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -26,6 +27,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU time of the process (all threads), s: on a shared machine the steadier figure
+double CpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // the process's peak resident set (VmHWM), MB; reset between measurements through clear_refs
 double PeakRssMb() {
@@ -58,12 +66,13 @@ int main(int argc, char** argv) {
   using namespace seatwin;
   std::string run_dir = "/tmp/pkfull";
   int threads = 2, repeat = 3;
-  bool reference = true;
+  bool reference = true, distances = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
     else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
     else if (a == "--skip-reference") reference = false;
+    else if (a == "--skip-distances") distances = false;
     else run_dir = a;
   }
   // the maps and the true surface, as `seatwin eval` loads them
@@ -83,24 +92,26 @@ int main(int argc, char** argv) {
     if (map->p_W.empty()) continue;
     // consistency: reference once (it is slow), fast at 1 and `threads` threads
     scenarios::ConsistencyMetrics ref{};
-    double ref_s = 0, ref_mb = 0;
+    double ref_s = 0, ref_mb = 0, ref_cpu = 0;
     if (reference) {
       ResetPeakRss();
       const double base_mb = PeakRssMb();
       t0 = Clock::now();
+      const double c0 = CpuSeconds();
       ref = scenarios::EvaluateConsistency(*map, options);
-      ref_s = Seconds(t0);
+      ref_s = Seconds(t0), ref_cpu = CpuSeconds() - c0;
       ref_mb = PeakRssMb() - base_mb;
     }
-    std::vector<double> fast1, fastn;
+    std::vector<double> fast1, fastn, fast1_cpu;
     double fast_mb = 0;
     scenarios::ConsistencyMetrics fast{};
     for (int r = 0; r < repeat; ++r) {
       ResetPeakRss();
       const double base_mb = PeakRssMb();
       t0 = Clock::now();
+      const double c0 = CpuSeconds();
       fast = scenarios::EvaluateConsistencyFast(*map, options, 1);
-      fast1.push_back(Seconds(t0));
+      fast1.push_back(Seconds(t0)), fast1_cpu.push_back(CpuSeconds() - c0);
       fast_mb = std::max(fast_mb, PeakRssMb() - base_mb);
       if (reference && !Same(fast, ref)) all_same = false;
       t0 = Clock::now();
@@ -108,21 +119,23 @@ int main(int argc, char** argv) {
       fastn.push_back(Seconds(t0));
       if (reference && !Same(fast, ref)) all_same = false;
     }
-    std::printf("%s map, %zu points: consistency reference %.3f s (+%.0f MB peak), fast %.3f s at 1 thread (+%.0f MB),"
-                " %.3f s at %d; cbee %.17g cells %d cells_3d %d grid_std %.17g; identical: %s\n",
-                name, map->p_W.size(), ref_s, ref_mb, Median(fast1), fast_mb, Median(fastn), threads, fast.cbee_rms_m,
+    std::printf("%s map, %zu points: consistency reference %.3f s wall %.3f s cpu (+%.0f MB peak), fast %.3f s wall %.3f s cpu"
+                " at 1 thread (+%.0f MB), %.3f s wall at %d; cbee %.17g cells %d cells_3d %d grid_std %.17g; identical: %s\n",
+                name, map->p_W.size(), ref_s, ref_cpu, ref_mb, Median(fast1), Median(fast1_cpu), fast_mb, Median(fastn), threads, fast.cbee_rms_m,
                 fast.cbee_cells, fast.cells_3d, fast.grid_std_mean_m,
                 reference ? (Same(fast, ref) ? "yes" : "NO") : "not checked");
     // map to truth: the two fixed radii against the neighbour radius, at 1 and `threads` threads
-    std::vector<double> two1, twon, nb1, nbn;
+    std::vector<double> two1, twon, nb1, nbn, two1_cpu, nb1_cpu;
     bool same_d = true;
-    for (int r = 0; r < repeat; ++r) {
+    for (int r = 0; r < (distances ? repeat : 0); ++r) {
       t0 = Clock::now();
+      double c0 = CpuSeconds();
       const std::vector<double> a = scenarios::MapToTruthDistancesTwoRadii(*rays, map->p_W, 1);
-      two1.push_back(Seconds(t0));
+      two1.push_back(Seconds(t0)), two1_cpu.push_back(CpuSeconds() - c0);
       t0 = Clock::now();
+      c0 = CpuSeconds();
       const std::vector<double> b = scenarios::MapToTruthDistances(*rays, map->p_W, 1);
-      nb1.push_back(Seconds(t0));
+      nb1.push_back(Seconds(t0)), nb1_cpu.push_back(CpuSeconds() - c0);
       t0 = Clock::now();
       const std::vector<double> c = scenarios::MapToTruthDistancesTwoRadii(*rays, map->p_W, threads);
       twon.push_back(Seconds(t0));
@@ -132,17 +145,20 @@ int main(int argc, char** argv) {
       same_d = same_d && a == b && a == c && a == d;
     }
     all_same = all_same && same_d;
-    std::printf("%s map: map-to-truth two radii %.3f s at 1 thread, %.3f s at %d; neighbour radius %.3f s at 1 thread,"
-                " %.3f s at %d; identical: %s\n",
-                name, Median(two1), Median(twon), threads, Median(nb1), Median(nbn), threads, same_d ? "yes" : "NO");
+    if (!distances) two1 = twon = nb1 = nbn = two1_cpu = nb1_cpu = {0.0};
+    std::printf("%s map: map-to-truth two radii %.3f s wall %.3f s cpu at 1 thread, %.3f s wall at %d; neighbour radius"
+                " %.3f s wall %.3f s cpu at 1 thread, %.3f s wall at %d; identical: %s\n",
+                name, Median(two1), Median(two1_cpu), Median(twon), threads, Median(nb1), Median(nb1_cpu), Median(nbn), threads,
+                same_d ? "yes" : "NO");
     char buf[1024];
     std::snprintf(buf, sizeof buf,
                   ", \"%s\": {\"points\": %zu, \"consistency_reference_s\": %.4f, \"consistency_reference_peak_mb\": %.1f, "
-                  "\"consistency_fast_1t_s\": %.4f, \"consistency_fast_nt_s\": %.4f, \"consistency_fast_peak_mb\": %.1f, "
-                  "\"map_to_truth_two_radii_1t_s\": %.4f, \"map_to_truth_two_radii_nt_s\": %.4f, "
-                  "\"map_to_truth_neighbour_1t_s\": %.4f, \"map_to_truth_neighbour_nt_s\": %.4f}",
-                  name, map->p_W.size(), ref_s, ref_mb, Median(fast1), Median(fastn), fast_mb, Median(two1), Median(twon),
-                  Median(nb1), Median(nbn));
+                  "\"consistency_reference_cpu_s\": %.4f, \"consistency_fast_1t_s\": %.4f, \"consistency_fast_1t_cpu_s\": %.4f, \"consistency_fast_nt_s\": %.4f, \"consistency_fast_peak_mb\": %.1f, "
+                  "\"map_to_truth_two_radii_1t_s\": %.4f, \"map_to_truth_two_radii_1t_cpu_s\": %.4f, "
+                  "\"map_to_truth_two_radii_nt_s\": %.4f, \"map_to_truth_neighbour_1t_s\": %.4f, "
+                  "\"map_to_truth_neighbour_1t_cpu_s\": %.4f, \"map_to_truth_neighbour_nt_s\": %.4f}",
+                  name, map->p_W.size(), ref_s, ref_mb, ref_cpu, Median(fast1), Median(fast1_cpu), Median(fastn), fast_mb,
+                  Median(two1), Median(two1_cpu), Median(twon), Median(nb1), Median(nb1_cpu), Median(nbn));
     json += buf;
   }
   json += std::string(", \"identical\": ") + (all_same ? "true" : "false") + "}";

@@ -58,6 +58,46 @@ long CellIndex(double v, double cell) {
   return std::lround(f);
 }
 
+// CellIndex through a multiplication by 1 / cell where that provably gives the same floor: with
+// inv = fl(1/cell), q' = fl(v·inv) and q = fl(v/cell) both lie within 2.3e-16 |v/cell| of v/cell, so when
+// q' is farther than 1e-15 (|q'| + 1) from every integer no integer separates them and
+// floor(q) = floor(q'); otherwise (and for |q'| ≥ 2^50, NaN) the division itself
+struct CellOf {
+  double cell, inv;
+  explicit CellOf(double c) : cell(c), inv(1.0 / c) {}
+  long operator()(double v) const {
+    const double q = v * inv;
+    if (std::abs(q) < 0x1p50) {
+      const double f = std::floor(q), frac = q - f, tol = 1e-15 * (std::abs(q) + 1.0);
+      if (frac > tol && frac < 1.0 - tol) return static_cast<long>(f);
+    }
+    return CellIndex(v, cell);
+  }
+};
+
+// the bounding box of the points, and whether every coordinate is finite
+struct Bounds {
+  Eigen::Vector3d lo, hi;
+  bool finite = true;
+};
+
+Bounds PointBounds(const MapCloud& map, int threads) {
+  const std::size_t t = static_cast<std::size_t>(std::max(threads, 1));
+  std::vector<Bounds> part(t, Bounds{Eigen::Vector3d::Constant(INFINITY), Eigen::Vector3d::Constant(-INFINITY), true});
+  ParallelChunks(map.p_W.size(), threads, [&](std::size_t b, std::size_t e, std::size_t w) {
+    Bounds r = part[w];
+    for (std::size_t i = b; i < e; ++i) {
+      const Eigen::Vector3d& p = map.p_W[i];
+      r.finite = r.finite && std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+      r.lo = r.lo.cwiseMin(p), r.hi = r.hi.cwiseMax(p);
+    }
+    part[w] = r;
+  });
+  Bounds all = part[0];
+  for (const Bounds& r : part) all.lo = all.lo.cwiseMin(r.lo), all.hi = all.hi.cwiseMax(r.hi), all.finite = all.finite && r.finite;
+  return all;
+}
+
 // a · b, or kNoCode when it does not fit below kNoCode
 std::uint64_t MulOrNone(std::uint64_t a, std::uint64_t b) {
   if (a == kNoCode || b == kNoCode) return kNoCode;
@@ -104,9 +144,22 @@ struct Axis {
   }
 };
 
-// per-axis [min, max] of the cell indices of all points, in parallel
+// per-axis [min, max] of the cell indices of all points: the cells of the bounding box when every
+// coordinate is finite and its cells convert exactly (floor(v / cell) is monotone in v), else a scan
 template <int kAxes>
-void CellRanges(const MapCloud& map, const double* cell_m, int threads, long* lo, long* hi) {
+void CellRanges(const MapCloud& map, const Bounds& box, const double* cell_m, int threads, long* lo, long* hi) {
+  bool from_box = box.finite;
+  for (int a = 0; a < kAxes && from_box; ++a) {
+    const double f0 = std::floor(box.lo[a] / cell_m[a]), f1 = std::floor(box.hi[a] / cell_m[a]);
+    from_box = std::abs(f0) < 9.0e18 && std::abs(f1) < 9.0e18;
+  }
+  if (from_box) {
+    for (int a = 0; a < kAxes; ++a) {
+      const long c0 = CellIndex(box.lo[a], cell_m[a]), c1 = CellIndex(box.hi[a], cell_m[a]);
+      lo[a] = std::min(c0, c1), hi[a] = std::max(c0, c1);
+    }
+    return;
+  }
   const std::size_t n = map.p_W.size();
   // per chunk [min..., max...], neutral for a chunk that gets no points
   std::array<long, 2 * kAxes> neutral;
@@ -153,16 +206,16 @@ int BitsOf(std::uint64_t size) { return size <= 1 ? 0 : static_cast<int>(std::bi
 
 // #Cells: distinct 3D cells, on a bitmap of the cell grid when small, else radix-sorted keys, else
 // (a grid beyond 2^64 cells) the reference's tuple sort
-int CountCells3d(const MapCloud& map, double cell_m, int threads) {
+int CountCells3d(const MapCloud& map, const Bounds& box, double cell_m, int threads) {
   const std::size_t n = map.p_W.size();
   const double cells[3] = {cell_m, cell_m, cell_m};
   long lo[3], hi[3];
-  CellRanges<3>(map, cells, threads, lo, hi);
+  CellRanges<3>(map, box, cells, threads, lo, hi);
+  const CellOf cell_of(cell_m);
   const Axis ax = Axis::Dense(lo[0], hi[0]), ay = Axis::Dense(lo[1], hi[1]), az = Axis::Dense(lo[2], hi[2]);
   const std::uint64_t total = MulOrNone(MulOrNone(ax.size, ay.size), az.size);
   const auto key = [&](const Eigen::Vector3d& p) {
-    return (ax.Code(CellIndex(p.x(), cell_m)) * ay.size + ay.Code(CellIndex(p.y(), cell_m))) * az.size +
-           az.Code(CellIndex(p.z(), cell_m));
+    return (ax.Code(cell_of(p.x())) * ay.size + ay.Code(cell_of(p.y()))) * az.size + az.Code(cell_of(p.z()));
   };
   const std::uint64_t bitmap_budget = std::max<std::uint64_t>(std::uint64_t{1} << 26, 16 * static_cast<std::uint64_t>(n));
   if (total <= bitmap_budget) {
@@ -228,13 +281,14 @@ struct Grid2d {
   }
 };
 
-Grid2d BuildGrid2d(const MapCloud& map, double cell_m, int threads) {
+Grid2d BuildGrid2d(const MapCloud& map, const Bounds& box, double cell_m, int threads) {
   const std::size_t n = map.p_W.size();
   const int t = std::max(threads, 1);
   Grid2d g;
   const double cells2[2] = {cell_m, cell_m};
   long lo[2], hi[2];
-  CellRanges<2>(map, cells2, threads, lo, hi);
+  CellRanges<2>(map, box, cells2, threads, lo, hi);
+  const CellOf cell_of(cell_m);
   g.ax = Axis::Dense(lo[0], hi[0]);
   g.ay = Axis::Dense(lo[1], hi[1]);
   if (MulOrNone(g.ax.size, g.ay.size) == kNoCode) {
@@ -248,7 +302,7 @@ Grid2d BuildGrid2d(const MapCloud& map, double cell_m, int threads) {
   }
   const std::uint64_t total = g.ax.size * g.ay.size;
   const auto code = [&](const Eigen::Vector3d& p) {
-    return g.ax.Code(CellIndex(p.x(), cell_m)) * g.ay.size + g.ay.Code(CellIndex(p.y(), cell_m));
+    return g.ax.Code(cell_of(p.x())) * g.ay.size + g.ay.Code(cell_of(p.y()));
   };
   const std::uint64_t dense_budget = std::max<std::uint64_t>(std::uint64_t{1} << 22, n / 2);
   g.order.resize(n);
@@ -342,14 +396,15 @@ double CellCbee(const MapCloud& map, const Grid2d& g, const Grid2d::Cell& c, con
   const auto keep_of = [&](const Grid2d::Group& grp) {
     return std::min<std::size_t>(grp.end - grp.begin, static_cast<std::size_t>(o.points_per_submap_cell));
   };
-  // the neighbourhood's groups, by submap (stable: the reference's cell and group order inside one)
+  // the neighbourhood's groups, by submap (stable: the centre cell's first, whose points are likely the
+  // closest, so that the scans below stop early)
+  static constexpr int kOffsets[9][2] = {{0, 0}, {-1, -1}, {-1, 0}, {-1, 1}, {0, -1}, {0, 1}, {1, -1}, {1, 0}, {1, 1}};
   s->members.clear();
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy) {
-      const Grid2d::Cell* nc = g.Neighbour(c, dx, dy);
-      if (nc == nullptr) continue;
-      for (Index k = nc->first_group; k < nc->group_end; ++k) s->members.emplace_back(g.groups[k].submap, k);
-    }
+  for (const auto& [dx, dy] : kOffsets) {
+    const Grid2d::Cell* nc = g.Neighbour(c, dx, dy);
+    if (nc == nullptr) continue;
+    for (Index k = nc->first_group; k < nc->group_end; ++k) s->members.emplace_back(g.groups[k].submap, k);
+  }
   std::stable_sort(s->members.begin(), s->members.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   // their subsamples (fixed stride), one contiguous set of points per submap
@@ -362,28 +417,35 @@ double CellCbee(const MapCloud& map, const Grid2d& g, const Grid2d::Cell& c, con
     for (std::size_t j = 0; j < keep; ++j) s->points.push_back(map.p_W[g.order[grp.begin + j * size / keep]]);
     s->sets.back().end = s->points.size();
   }
-  // per draw: the largest over (m, n) of the smallest squared distance, one square root at the end
+  // per draw: the largest over (m, n) of the smallest squared distance, one square root at the end; the
+  // pair that gave the largest in the previous draw goes first (a large maximum early stops more scans)
   double cell_sum = 0;
+  std::size_t lead_group = c.first_group, lead_set = s->sets.size();
   for (int d = 0; d < o.draws; ++d) {
     double worst_sq = 0;
-    for (Index k = c.first_group; k < c.group_end; ++k) {
+    std::size_t worst_group = lead_group, worst_set = lead_set;
+    const auto pair = [&](std::size_t k, std::size_t si) {
       const Grid2d::Group& grp = g.groups[k];
+      const CbeeScratch::Set& set = s->sets[si];
+      if (set.submap == grp.submap) return;
       const std::size_t size = grp.end - grp.begin, keep = keep_of(grp);
       const Eigen::Vector3d& p = map.p_W[g.order[grp.begin + (static_cast<std::size_t>(d) % keep) * size / keep]];
-      for (const CbeeScratch::Set& set : s->sets) {
-        if (set.submap == grp.submap) continue;
-        double best_sq = INFINITY;
-        for (std::size_t j = set.begin; j < set.end; ++j) {
-          const double sq = (s->points[j] - p).squaredNorm();
-          if (sq < best_sq) {
-            best_sq = sq;
-            if (best_sq <= worst_sq) break;  // this pair can no longer raise the maximum
-          }
+      double best_sq = INFINITY;
+      for (std::size_t j = set.begin; j < set.end; ++j) {
+        const double sq = (s->points[j] - p).squaredNorm();
+        if (sq < best_sq) {
+          best_sq = sq;
+          if (best_sq <= worst_sq) return;  // this pair can no longer raise the maximum
         }
-        if (worst_sq < best_sq) worst_sq = best_sq;
       }
-    }
+      if (worst_sq < best_sq) worst_sq = best_sq, worst_group = k, worst_set = si;
+    };
+    if (lead_set < s->sets.size()) pair(lead_group, lead_set);
+    for (std::size_t k = c.first_group; k < c.group_end; ++k)
+      for (std::size_t si = 0; si < s->sets.size(); ++si)
+        if (k != lead_group || si != lead_set) pair(k, si);
     cell_sum += std::sqrt(worst_sq);
+    lead_group = worst_group, lead_set = worst_set;
   }
   return cell_sum / o.draws;
 }
@@ -399,9 +461,10 @@ ConsistencyMetrics EvaluateConsistencyFast(const MapCloud& map, const Consistenc
   SEATWIN_DEMAND(!o.compute_cbee || o.draws < 1 || o.points_per_submap_cell >= 1);
   const int t = std::max(threads, 1);
   // 3D occupancy: #Cells
-  m.cells_3d = CountCells3d(map, o.cell_3d_m, t);
+  const Bounds box = PointBounds(map, t);
+  m.cells_3d = CountCells3d(map, box, o.cell_3d_m, t);
   // 2D grid, then per cell seen by ≥ 2 submaps its depth std and CBEE value, each in its own slot
-  const Grid2d g = BuildGrid2d(map, o.cell_2d_m, t);
+  const Grid2d g = BuildGrid2d(map, box, o.cell_2d_m, t);
   std::vector<double> std_m(g.cells.size(), 0.0), cbee_m(g.cells.size(), 0.0);
   ParallelBlocks(g.cells.size(), t, 64, [&](std::size_t b, std::size_t e) {
     CbeeScratch scratch;
