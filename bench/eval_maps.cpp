@@ -1,5 +1,5 @@
 // The map metrics of `seatwin eval` on a finished run's two maps (est/dr_map.ply, est/slam_map.ply):
-// EvaluateConsistency against EvaluateConsistencyFast, and the two-radius map-to-truth search against
+// EvaluateConsistency against EvaluateConsistencyFast, and the reference map-to-truth loop against
 // MapToTruthDistances, each timed in this run and compared field by field / point by point.
 // Run: ./bench/eval_maps RUN_DIR [--threads N] [--repeat R] [--skip-reference] [--skip-distances]
 // (RUN_DIR e.g. /tmp/pkfull from `seatwin run scenarios/reference/pockmarks_survey.yaml --out /tmp/pkfull`).
@@ -53,6 +53,17 @@ void ResetPeakRss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
+}
+
+// the reference map-to-truth search (the loop EvaluateEstimates ran before MapToTruthDistances), one thread
+std::vector<double> ReferenceDistances(const seatwin::render::RayScene& scene, const std::vector<Eigen::Vector3d>& p_W) {
+  std::vector<double> dist(p_W.size(), 50.0);
+  for (std::size_t i = 0; i < p_W.size(); ++i) {
+    seatwin::render::ClosestPoint cp = scene.Closest(p_W[i], 0.5);
+    if (!cp.valid) cp = scene.Closest(p_W[i], 50.0);
+    if (cp.valid) dist[i] = cp.distance_m;
+  }
+  return dist;
 }
 
 bool Same(const seatwin::scenarios::ConsistencyMetrics& a, const seatwin::scenarios::ConsistencyMetrics& b) {
@@ -125,40 +136,37 @@ int main(int argc, char** argv) {
                 fast.cbee_cells, fast.cells_3d, fast.grid_std_mean_m,
                 reference ? (Same(fast, ref) ? "yes" : "NO") : "not checked");
     // map to truth: the two fixed radii against the neighbour radius, at 1 and `threads` threads
-    std::vector<double> two1, twon, nb1, nbn, two1_cpu, nb1_cpu;
+    std::vector<double> two1, nb1, nbn, two1_cpu, nb1_cpu;
     bool same_d = true;
     for (int r = 0; r < (distances ? repeat : 0); ++r) {
       t0 = Clock::now();
       double c0 = CpuSeconds();
-      const std::vector<double> a = scenarios::MapToTruthDistancesTwoRadii(*rays, map->p_W, 1);
+      const std::vector<double> a = ReferenceDistances(*rays, map->p_W);
       two1.push_back(Seconds(t0)), two1_cpu.push_back(CpuSeconds() - c0);
       t0 = Clock::now();
       c0 = CpuSeconds();
       const std::vector<double> b = scenarios::MapToTruthDistances(*rays, map->p_W, 1);
       nb1.push_back(Seconds(t0)), nb1_cpu.push_back(CpuSeconds() - c0);
       t0 = Clock::now();
-      const std::vector<double> c = scenarios::MapToTruthDistancesTwoRadii(*rays, map->p_W, threads);
-      twon.push_back(Seconds(t0));
-      t0 = Clock::now();
       const std::vector<double> d = scenarios::MapToTruthDistances(*rays, map->p_W, threads);
       nbn.push_back(Seconds(t0));
-      same_d = same_d && a == b && a == c && a == d;
+      same_d = same_d && a == b && a == d;
     }
     all_same = all_same && same_d;
-    if (!distances) two1 = twon = nb1 = nbn = two1_cpu = nb1_cpu = {0.0};
-    std::printf("%s map: map-to-truth two radii %.3f s wall %.3f s cpu at 1 thread, %.3f s wall at %d; neighbour radius"
+    if (!distances) two1 = nb1 = nbn = two1_cpu = nb1_cpu = {0.0};
+    std::printf("%s map: map-to-truth reference loop %.3f s wall %.3f s cpu at 1 thread; MapToTruthDistances"
                 " %.3f s wall %.3f s cpu at 1 thread, %.3f s wall at %d; identical: %s\n",
-                name, Median(two1), Median(two1_cpu), Median(twon), threads, Median(nb1), Median(nb1_cpu), Median(nbn), threads,
+                name, Median(two1), Median(two1_cpu), Median(nb1), Median(nb1_cpu), Median(nbn), threads,
                 same_d ? "yes" : "NO");
     char buf[1024];
     std::snprintf(buf, sizeof buf,
                   ", \"%s\": {\"points\": %zu, \"consistency_reference_s\": %.4f, \"consistency_reference_peak_mb\": %.1f, "
                   "\"consistency_reference_cpu_s\": %.4f, \"consistency_fast_1t_s\": %.4f, \"consistency_fast_1t_cpu_s\": %.4f, \"consistency_fast_nt_s\": %.4f, \"consistency_fast_peak_mb\": %.1f, "
-                  "\"map_to_truth_two_radii_1t_s\": %.4f, \"map_to_truth_two_radii_1t_cpu_s\": %.4f, "
-                  "\"map_to_truth_two_radii_nt_s\": %.4f, \"map_to_truth_neighbour_1t_s\": %.4f, "
-                  "\"map_to_truth_neighbour_1t_cpu_s\": %.4f, \"map_to_truth_neighbour_nt_s\": %.4f}",
+                  "\"map_to_truth_reference_1t_s\": %.4f, \"map_to_truth_reference_1t_cpu_s\": %.4f, "
+                  "\"map_to_truth_fast_1t_s\": %.4f, "
+                  "\"map_to_truth_fast_1t_cpu_s\": %.4f, \"map_to_truth_fast_nt_s\": %.4f}",
                   name, map->p_W.size(), ref_s, ref_mb, ref_cpu, Median(fast1), Median(fast1_cpu), Median(fastn), fast_mb,
-                  Median(two1), Median(two1_cpu), Median(twon), Median(nb1), Median(nb1_cpu), Median(nbn));
+                  Median(two1), Median(two1_cpu), Median(nb1), Median(nb1_cpu), Median(nbn));
     json += buf;
   }
   json += std::string(", \"identical\": ") + (all_same ? "true" : "false") + "}";

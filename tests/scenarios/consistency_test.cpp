@@ -148,9 +148,9 @@ TEST(ConsistencyFast, TwoParallelPlanesClosedForm) {
   EXPECT_EQ(m.cells_3d, 2 * 20 * 20);  // z 10.35 and 10.65 fall in two different 0.5 m layers
 }
 
-TEST(MapDistance, NeighbourRadiusGivesTheTwoRadiusDistances) {
-  // survey-like lines of points from 1 mm to 60 m off a rough seabed (some beyond the full radius,
-  // some jumping far from their neighbour): the same distance as the two fixed searches, per point
+TEST(MapDistance, TheTwoRadiusDistancesAtAnyThreadCount) {
+  // survey-like lines of points from 1 mm to 60 m off a rough seabed (some beyond the full radius):
+  // per point the distance of one full 50 m search, at 1, 2 and 3 threads
   scenes::SeabedConfig bed;
   bed.extent_m = {40.0, 40.0};
   bed.resolution_m = 0.5;
@@ -169,8 +169,7 @@ TEST(MapDistance, NeighbourRadiusGivesTheTwoRadiusDistances) {
     }
   std::vector<double> reference;
   for (const auto& q : p) {
-    render::ClosestPoint cp = scene->Closest(q, kMapToTruthNear_m);
-    if (!cp.valid) cp = scene->Closest(q, kMapToTruthFar_m);
+    const render::ClosestPoint cp = scene->Closest(q, kMapToTruthFar_m);
     reference.push_back(cp.valid ? cp.distance_m : kMapToTruthFar_m);
   }
   int beyond = 0, near = 0;
@@ -179,11 +178,9 @@ TEST(MapDistance, NeighbourRadiusGivesTheTwoRadiusDistances) {
   ASSERT_GT(near, 3000);
   for (int threads : {1, 2, 3}) {
     const std::vector<double> fast = MapToTruthDistances(*scene, p, threads);
-    const std::vector<double> two = MapToTruthDistancesTwoRadii(*scene, p, threads);
     ASSERT_EQ(fast.size(), p.size());
     for (std::size_t i = 0; i < p.size(); ++i) {
       ASSERT_EQ(fast[i], reference[i]) << i << " threads " << threads;
-      ASSERT_EQ(two[i], reference[i]) << i << " threads " << threads;
     }
   }
   EXPECT_TRUE(MapToTruthDistances(*scene, {}, 2).empty());
