@@ -13,3 +13,9 @@ if(Open3D_FOUND)
 else()
   message(STATUS "bench: Open3D not found, picp_open3d skipped")
 endif()
+
+# --- scenarios: the map metrics of `seatwin eval` on a finished run's two maps, reference against fast
+# (consistency and map-to-truth), timed in the same run. Run: ./bench/eval_maps /tmp/pkfull
+add_executable(eval_maps eval_maps.cpp)
+seatwin_set_target_defaults(eval_maps)
+target_link_libraries(eval_maps PRIVATE seatwin::scenarios)

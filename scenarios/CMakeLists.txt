@@ -8,6 +8,8 @@ seatwin_add_module(scenarios
     scenario.cpp
     runner.cpp
     evaluation.cpp
+    consistency.cpp
+    map_distance.cpp
     sensing.cpp
     estimators.cpp
     run_eval.cpp

@@ -11,6 +11,8 @@
 #include <thread>
 #include <nlohmann/json.hpp>
 
+#include "scenarios/consistency.h"
+#include "scenarios/map_distance.h"
 #include "scenarios/scenario.h"
 #include "scenes/world_config.h"
 #include "sim/error.h"
@@ -21,8 +23,6 @@ namespace seatwin::scenarios {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double kNearSearch_m = 0.5;  // first radius of the map-to-truth closest-point search
-
 // a map as PLY: x y z in W, submap id, and (when known) the distance to the true surface
 std::string MapPly(const MapCloud& map, const std::vector<double>* truth_dist, const std::string& what) {
   sim::PlyTable t;
@@ -270,7 +270,7 @@ void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::Traje
   const auto map_metrics = [&](const std::string& name, const MapCloud& map, int map_threads,
                                std::map<std::string, double>* mm) {
     if (map.p_W.empty()) return;
-    const ConsistencyMetrics c = EvaluateConsistency(map, options);
+    const ConsistencyMetrics c = EvaluateConsistencyFast(map, options, map_threads);
     if (bathymetric) {
       (*mm)[name + ".cbee"] = c.cbee_rms_m;
       (*mm)[name + ".cbee_cells"] = c.cbee_cells;
@@ -279,23 +279,8 @@ void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::Traje
     (*mm)[name + ".grid_std_m"] = c.grid_std_mean_m;
     std::vector<double> dist;
     if (scene) {
-      // closest points in parallel chunks (each point its own slot: the same numbers for any thread count)
-      dist.assign(map.p_W.size(), 50.0);
-      const std::size_t chunk = (map.p_W.size() + static_cast<std::size_t>(map_threads) - 1) / static_cast<std::size_t>(map_threads);
-      const auto work = [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-          // a tight search radius first (the closest point within it is the closest point: the query's
-          // culling is conservative, so the distance is the same), the full 50 m for the rare point beyond
-          render::ClosestPoint cp = scene->Closest(map.p_W[i], kNearSearch_m);
-          if (!cp.valid) cp = scene->Closest(map.p_W[i], 50.0);
-          if (cp.valid) dist[i] = cp.distance_m;
-        }
-      };
-      std::vector<std::thread> pool;
-      for (std::size_t w = 1; w < static_cast<std::size_t>(map_threads) && w * chunk < map.p_W.size(); ++w)
-        pool.emplace_back(work, w * chunk, std::min(map.p_W.size(), (w + 1) * chunk));
-      work(0, std::min(map.p_W.size(), chunk));
-      for (auto& t : pool) t.join();
+      // closest points in parallel (each point its own slot: the same numbers for any thread count)
+      dist = MapToTruthDistances(*scene, map.p_W, map_threads);
       const MapToTruth mt = EvaluateMapToTruth(map, [&, i = std::size_t{0}](const Eigen::Vector3d&) mutable {
         return dist[i++];
       });

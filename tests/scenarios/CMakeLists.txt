@@ -4,3 +4,7 @@ seatwin_add_test(scenarios_test
     yaml_archive_test.cpp
     evaluation_test.cpp
   LIBS seatwin::scenarios yaml-cpp)
+seatwin_add_test(scenarios_consistency_test
+  SOURCES
+    consistency_test.cpp
+  LIBS seatwin::scenarios)
