@@ -27,10 +27,12 @@ namespace {
 std::string MapPly(const MapCloud& map, const std::vector<double>* truth_dist, const std::string& what) {
   sim::PlyTable t;
   std::vector<float> x, y, z, d;
+  x.reserve(map.p_W.size()), y.reserve(map.p_W.size()), z.reserve(map.p_W.size());
   for (const auto& p : map.p_W)
     x.push_back(static_cast<float>(p.x())), y.push_back(static_cast<float>(p.y())), z.push_back(static_cast<float>(p.z()));
   t.float_columns = {{"x", x}, {"y", y}, {"z", z}};
   if (truth_dist) {
+    d.reserve(truth_dist->size());
     for (double v : *truth_dist) d.push_back(static_cast<float>(v));
     t.float_columns.push_back({"truth_dist_m", d});
   }
@@ -45,6 +47,7 @@ MapCloud MapFromPly(const fs::path& path) {
   const auto *x = t.Float("x"), *y = t.Float("y"), *z = t.Float("z");
   const auto* id = t.Int("submap");
   if (!x || !y || !z || !id) throw sim::InputError(sim::FileLocation{path.string()}, "PLY columns", "x, y, z, submap", "others");
+  m.p_W.reserve(x->size()), m.submap_id.reserve(x->size());
   for (std::size_t i = 0; i < x->size(); ++i) {
     m.p_W.emplace_back((*x)[i], (*y)[i], (*z)[i]);
     m.submap_id.push_back((*id)[i]);
