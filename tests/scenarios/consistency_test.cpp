@@ -186,5 +186,57 @@ TEST(MapDistance, TheTwoRadiusDistancesAtAnyThreadCount) {
   EXPECT_TRUE(MapToTruthDistances(*scene, {}, 2).empty());
 }
 
+TEST(MapDistance, WallsAndPointsOffTheGridAsOneFullSearch) {
+  // a small seabed with a vertical wall of long thin triangles standing on it, and points beside the
+  // wall, on grid-cell borders, off the patch (some beyond the full radius) and far away
+  scenes::SeabedConfig bed;
+  bed.extent_m = {20.0, 20.0};
+  bed.resolution_m = 0.5;
+  bed.tile_size_m = 10.0;
+  bed.boulders = 2;
+  bed.random_pockmarks = 1;
+  scenes::Scene world = scenes::GenerateSeabed(bed, 5);
+  scenes::SceneObject wall;
+  wall.name = "wall";
+  for (int k = 0; k <= 8; ++k) {
+    wall.mesh.vertices.emplace_back(2.0f, -8.0f + 2.0f * k, 20.0f);
+    wall.mesh.vertices.emplace_back(2.0f, -8.0f + 2.0f * k, 40.0f);
+  }
+  for (int k = 0; k < 8; ++k) {
+    wall.mesh.triangles.emplace_back(2 * k, 2 * k + 2, 2 * k + 1);
+    wall.mesh.triangles.emplace_back(2 * k + 1, 2 * k + 2, 2 * k + 3);
+  }
+  world.objects.push_back(wall);
+  const std::unique_ptr<render::RayScene> scene = render::RayScene::Build(world);
+  std::vector<Eigen::Vector3d> p;
+  sim::Rng rng(6, sim::StreamId("map_distance_wall"), 0);
+  for (int i = 0; i < 3000; ++i) {
+    const double u = rng.Uniform();
+    if (u < 0.4)  // beside the wall
+      p.emplace_back(2.0 + rng.Normal(0, 0.3), rng.Uniform(-9, 9), rng.Uniform(20, 41));
+    else if (u < 0.6)  // on half-metre borders
+      p.emplace_back(0.5 * std::round(rng.Uniform(-20, 20)), 0.5 * std::round(rng.Uniform(-20, 20)), bed.depth_m + rng.Normal(0, 0.1));
+    else if (u < 0.9)  // off the patch, up to 70 m
+      p.emplace_back(rng.Uniform(-80, 80), rng.Uniform(-80, 80), rng.Uniform(0, 60));
+    else  // far away
+      p.emplace_back(rng.Uniform(-1e4, 1e4), 1e5, -3e3);
+  }
+  p.emplace_back(NAN, 0.0, 30.0);  // no distance: the far radius, as the scene query gives
+  int beyond = 0, near_wall = 0;
+  std::vector<double> reference;
+  for (const auto& q : p) {
+    const render::ClosestPoint cp = scene->Closest(q, kMapToTruthFar_m);
+    reference.push_back(cp.valid ? cp.distance_m : kMapToTruthFar_m);
+    beyond += reference.back() == kMapToTruthFar_m;
+    near_wall += std::abs(q.x() - 2.0) < 0.3 && std::abs(q.y()) < 8 && q.z() < 40 && reference.back() < 0.3;
+  }
+  ASSERT_GT(beyond, 300);
+  ASSERT_GT(near_wall, 500);
+  for (int threads : {1, 3}) {
+    const std::vector<double> fast = MapToTruthDistances(*scene, p, threads);
+    for (std::size_t i = 0; i < p.size(); ++i) ASSERT_EQ(fast[i], reference[i]) << i << " threads " << threads;
+  }
+}
+
 }  // namespace
 }  // namespace seatwin::scenarios
