@@ -20,9 +20,11 @@ namespace seatwin::scenarios {
 /// √min s = min √s exactly), and a neighbour submap's scan stops once its minimum cannot raise the draw's
 /// maximum (order-free min/max: the same value).
 ///
-/// Memory beyond the map: two 32-bit words per point (cell code, sorted index) plus grids of at most
-/// max(2^22, n/2) cells; the 3D count uses a bitmap of at most max(2^26, 16 n) bits (else a radix sort of
-/// 64-bit keys, else the reference's tuple sort for grids beyond 2^64 cells).
+/// Memory beyond the map: two 32-bit words per point (cell code, sorted index) plus, per thread, one
+/// 32-bit count per cell of a 2D grid of at most max(2^22, n/2) cells (a sparser grid is radix-sorted on
+/// 64-bit codes instead); the 3D count uses a bitmap of at most max(2^26, 16 n) bits (else a radix sort
+/// of 64-bit keys, else the reference's tuple sort for grids beyond 2^64 cells). 24.4 M points: +186 MB
+/// (the reference: +1117 MB), 3.9× less CPU (bench/eval_maps).
 /// @pre map.submap_id.size() == map.p_W.size(); options.points_per_submap_cell ≥ 1 when CBEE is computed
 /// with options.draws ≥ 1 (the reference divides by zero otherwise). threads < 1 is taken as 1. Maps of
 /// 2^32 points or more are handed to `EvaluateConsistency` itself.
