@@ -11,6 +11,8 @@
 #include <thread>
 #include <nlohmann/json.hpp>
 
+#include "scenarios/consistency.h"
+#include "scenarios/map_distance.h"
 #include "scenarios/scenario.h"
 #include "scenes/world_config.h"
 #include "sim/error.h"
@@ -21,8 +23,6 @@ namespace seatwin::scenarios {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double kNearSearch_m = 0.5;  // first radius of the map-to-truth closest-point search
-
 // a map as PLY: x y z in W, submap id, and (when known) the distance to the true surface
 std::string MapPly(const MapCloud& map, const std::vector<double>* truth_dist, const std::string& what) {
   sim::PlyTable t;
@@ -50,6 +50,7 @@ MapCloud MapFromPly(const fs::path& path) {
   const auto *x = t.Float("x"), *y = t.Float("y"), *z = t.Float("z");
   const auto* id = t.Int("submap");
   if (!x || !y || !z || !id) throw sim::InputError(sim::FileLocation{path.string()}, "PLY columns", "x, y, z, submap", "others");
+  m.p_W.reserve(x->size()), m.submap_id.reserve(x->size());
   for (std::size_t i = 0; i < x->size(); ++i) {
     m.p_W.emplace_back((*x)[i], (*y)[i], (*z)[i]);
     m.submap_id.push_back((*id)[i]);
@@ -229,7 +230,7 @@ void MapMetrics(const std::string& name, const MapCloud& map, const render::RayS
   if (map.p_W.empty()) return;
   ConsistencyOptions options;
   options.compute_cbee = bathymetric;
-  const ConsistencyMetrics c = EvaluateConsistency(map, options);
+  const ConsistencyMetrics c = EvaluateConsistencyFast(map, options, threads);
   if (bathymetric) {
     (*mm)[name + ".cbee"] = c.cbee_rms_m;
     (*mm)[name + ".cbee_cells"] = c.cbee_cells;
@@ -238,23 +239,8 @@ void MapMetrics(const std::string& name, const MapCloud& map, const render::RayS
   (*mm)[name + ".grid_std_m"] = c.grid_std_mean_m;
   std::vector<double> dist;
   if (scene) {
-    // closest points in parallel chunks (each point its own slot: the same numbers for any thread count)
-    dist.assign(map.p_W.size(), 50.0);
-    const std::size_t chunk = (map.p_W.size() + static_cast<std::size_t>(threads) - 1) / static_cast<std::size_t>(threads);
-    const auto work = [&](std::size_t begin, std::size_t end) {
-      for (std::size_t i = begin; i < end; ++i) {
-        // a tight search radius first (the closest point within it is the closest point: the query's
-        // culling is conservative, so the distance is the same), the full 50 m for the rare point beyond
-        render::ClosestPoint cp = scene->Closest(map.p_W[i], kNearSearch_m);
-        if (!cp.valid) cp = scene->Closest(map.p_W[i], 50.0);
-        if (cp.valid) dist[i] = cp.distance_m;
-      }
-    };
-    std::vector<std::thread> pool;
-    for (std::size_t w = 1; w < static_cast<std::size_t>(threads) && w * chunk < map.p_W.size(); ++w)
-      pool.emplace_back(work, w * chunk, std::min(map.p_W.size(), (w + 1) * chunk));
-    work(0, std::min(map.p_W.size(), chunk));
-    for (auto& t : pool) t.join();
+    // closest points in parallel (each point its own slot: the same numbers for any thread count)
+    dist = MapToTruthDistances(*scene, map.p_W, threads);
     const MapToTruth mt = EvaluateMapToTruth(map, [&, i = std::size_t{0}](const Eigen::Vector3d&) mutable {
       return dist[i++];
     });

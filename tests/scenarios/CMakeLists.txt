@@ -5,3 +5,7 @@ seatwin_add_test(scenarios_test
     evaluation_test.cpp
     online_estimator_test.cpp
   LIBS seatwin::scenarios yaml-cpp)
+seatwin_add_test(scenarios_consistency_test
+  SOURCES
+    consistency_test.cpp
+  LIBS seatwin::scenarios)
