@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -84,7 +85,15 @@ int main(int argc, char** argv) {
     else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
     else if (a == "--skip-reference") reference = false;
     else if (a == "--skip-distances") distances = false;
+    else if (a.rfind("--benchmark", 0) == 0) continue;  // Google Benchmark flags (tools/run-benchmarks.sh)
     else run_dir = a;
+  }
+  // the maps come from a full run: without one there is nothing to time (make bench runs every bench/ exe)
+  if (!std::filesystem::is_directory(std::filesystem::path(run_dir) / "est")) {
+    std::printf("eval_maps: no run directory at %s (make one with `seatwin run "
+                "scenarios/reference/pockmarks_survey.yaml --out %s --threads 2`); skipped\n",
+                run_dir.c_str(), run_dir.c_str());
+    return 0;
   }
   // the maps and the true surface, as `seatwin eval` loads them
   auto t0 = Clock::now();
