@@ -240,7 +240,9 @@ void OnlineEstimator::FinishSlam() {
     out_.submap_estimates.push_back({s.id, s.ping_t_ns[s.mp], s.X_WI.mean, out_.slam_X_WI[i], P_slam[i]});
   }
   // per-ping poses rebuilt from the corrected submap poses: X_WB,k = X_WI' ⊕ (⊖X_WI ⊕ X_WB,k)
-  std::size_t ping = 0;
+  std::size_t ping = 0, points = 0;
+  for (const auto& s : out_.submaps) points += s.points.points.size();
+  out_.slam_map.p_W.reserve(points), out_.slam_map.submap_id.reserve(points);  // (no regrowth of GB vectors)
   for (std::size_t i = 0; i < out_.submaps.size(); ++i) {
     const auto& s = out_.submaps[i];
     for (std::size_t k = 0; k < s.ping_t_ns.size(); ++k) {

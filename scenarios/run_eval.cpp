@@ -15,6 +15,7 @@
 #include "scenarios/map_distance.h"
 #include "scenarios/scenario.h"
 #include "scenes/world_config.h"
+#include "sim/byte_sink.h"
 #include "sim/error.h"
 #include "sim/ply.h"
 
@@ -23,24 +24,22 @@ namespace seatwin::scenarios {
 namespace fs = std::filesystem;
 
 namespace {
-// a map as PLY: x y z in W, submap id, and (when known) the distance to the true surface
-std::string MapPly(const MapCloud& map, const std::vector<double>* truth_dist, const std::string& what) {
-  sim::PlyTable t;
-  std::vector<float> x, y, z, d;
-  x.reserve(map.p_W.size()), y.reserve(map.p_W.size()), z.reserve(map.p_W.size());
-  for (const auto& p : map.p_W)
-    x.push_back(static_cast<float>(p.x())), y.push_back(static_cast<float>(p.y())), z.push_back(static_cast<float>(p.z()));
-  // (moved in: an initializer list would copy every column)
-  t.float_columns.emplace_back("x", std::move(x));
-  t.float_columns.emplace_back("y", std::move(y));
-  t.float_columns.emplace_back("z", std::move(z));
-  if (truth_dist) {
-    d.reserve(truth_dist->size());
-    for (double v : *truth_dist) d.push_back(static_cast<float>(v));
-    t.float_columns.emplace_back("truth_dist_m", std::move(d));
+// a map as PLY, streamed to its file: x y z in W, submap id, and (when known) the distance to the true surface
+void WriteMapPly(const sim::RunDirectory& run, const std::string& rel, const MapCloud& map,
+                 const std::vector<double>* truth_dist, const std::string& what) {
+  sim::FileSink out(run.Path(rel));
+  std::vector<std::string> floats = {"x", "y", "z"};
+  if (truth_dist) floats.push_back("truth_dist_m");
+  sim::PlyRowWriter ply(&out, floats, {"submap"}, map.p_W.size(), {"seatwin " + what + " in W (NED, m)"});
+  const std::size_t nf = floats.size();
+  for (std::size_t i = 0; i < map.p_W.size(); ++i) {
+    const Eigen::Vector3d& p = map.p_W[i];
+    const float f[4] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()),
+                        truth_dist ? static_cast<float>((*truth_dist)[i]) : 0.0f};
+    ply.Row({f, nf}, {&map.submap_id[i], 1});
   }
-  t.int_columns = {{"submap", map.submap_id}};
-  return sim::PlyToBinary(t, {"seatwin " + what + " in W (NED, m)"});
+  ply.Finish();
+  out.Close();
 }
 
 MapCloud MapFromPly(const fs::path& path) {
@@ -248,7 +247,7 @@ void MapMetrics(const std::string& name, const MapCloud& map, const render::RayS
     (*mm)[name + ".map_to_truth_median_m"] = mt.median_m;
     (*mm)[name + ".map_to_truth_p95_m"] = mt.p95_m;
   }
-  run.WriteText("est/" + name + "_map.ply", MapPly(map, scene ? &dist : nullptr, name + " map"));
+  WriteMapPly(run, "est/" + name + "_map.ply", map, scene ? &dist : nullptr, name + " map");
 }
 
 // the apparent thickness of a wall (harbour scenarios) in one map: one wall seen once is thin
@@ -346,10 +345,8 @@ void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, s
   for (const auto& [name, map] : {std::pair{"dr", &est.dr_map}, std::pair{"slam", &est.slam_map}}) {
     if (map->p_W.empty()) continue;
     const std::string rel = std::string("est/") + name + "_map.ply";
-    if (write_maps)
-      put(rel, MapPly(*map, nullptr, std::string(name) + " map"));
-    else
-      streams->push_back(rel);
+    if (write_maps) WriteMapPly(run, rel, *map, nullptr, std::string(name) + " map");
+    streams->push_back(rel);
   }
 }
 

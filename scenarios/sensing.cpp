@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "sim/assert.h"
+#include "sim/byte_sink.h"
 #include "sim/csv.h"
 #include "sim/ply.h"
 
@@ -249,48 +250,48 @@ void SensorSuite::Write(const sim::RunDirectory& run, std::vector<std::string>* 
     put("truth/usbl_truth.csv", w.str());
   }
   if (mbes_) {
-    put("sensors/mbes/pings.bin", sim::PingsToBinary(pings_));
-    put("truth/mbes_truth.bin", sim::PingTruthsToBinary(ping_truths_));
+    // the bulk streams go straight to their files (a survey's pings are gigabytes as text)
+    const auto stream = [&](const std::string& rel, const auto& write) {
+      sim::FileSink out(run.Path(rel));
+      write(&out);
+      out.Close();
+      streams->push_back(rel);
+    };
+    stream("sensors/mbes/pings.bin", [&](sim::ByteSink* out) { sim::WritePingsBinary(pings_, out); });
+    stream("truth/mbes_truth.bin", [&](sim::ByteSink* out) { sim::WritePingTruthsBinary(ping_truths_, out); });
     // a viewable cloud: each valid beam's measured point placed with the TRUE vehicle and mount pose (so it
-    // shows the sensor's own errors only), beside its true hit point and its uncertainty
-    sim::PlyTable ply;
-    std::vector<float> x, y, z, tx, ty, tz, range, sr, sa, inten;
-    std::vector<std::int32_t> ping, beam, obj;
+    // shows the sensor's own errors only), beside its true hit point and its uncertainty; row by row
     std::size_t valid = 0;
     for (const auto& p : pings_)
       for (std::uint8_t v : p.valid) valid += v != 0;
-    for (auto* c : {&x, &y, &z, &tx, &ty, &tz, &range, &sr, &sa, &inten}) c->reserve(valid);
-    for (auto* c : {&ping, &beam, &obj}) c->reserve(valid);
-    for (std::size_t k = 0; k < pings_.size(); ++k) {
-      const auto& p = pings_[k];
-      const auto& tr = ping_truths_[k];
-      Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
-      X_BS.linear() = tr.q_BS.normalized().toRotationMatrix();
-      X_BS.translation() = tr.p_BS_B;
-      const Eigen::Isometry3d X_WS = sim::ToIsometry(tr.X_WB) * X_BS;
-      for (std::size_t i = 0; i < p.beam_count(); ++i) {
-        if (!p.valid[i]) continue;
-        const double b = p.beam_angle_rad[i];
-        const Eigen::Vector3d q = X_WS * (p.range_m[i] * Eigen::Vector3d(0, std::sin(b), std::cos(b)));
-        x.push_back(static_cast<float>(q.x())), y.push_back(static_cast<float>(q.y())), z.push_back(static_cast<float>(q.z()));
-        tx.push_back(tr.hit_W[i].x()), ty.push_back(tr.hit_W[i].y()), tz.push_back(tr.hit_W[i].z());
-        range.push_back(p.range_m[i]), sr.push_back(p.sigma_range_m[i]), sa.push_back(p.sigma_angle_rad[i]);
-        inten.push_back(p.intensity_db[i]);
-        ping.push_back(static_cast<std::int32_t>(p.ping_index)), beam.push_back(static_cast<std::int32_t>(i));
-        obj.push_back(tr.object_id[i]);
+    stream("sensors/mbes/pings.ply", [&](sim::ByteSink* out) {
+      sim::PlyRowWriter ply(out,
+                            {"x", "y", "z", "true_x", "true_y", "true_z", "range_m", "sigma_range_m",
+                             "sigma_angle_rad", "intensity_db"},
+                            {"ping", "beam", "object_id"}, valid,
+                            {"seatwin multibeam returns in W (NED, m), placed with the true pose",
+                             "true_* = true hit of the beam axis; sigma_* = reported 1-sigma"});
+      for (std::size_t k = 0; k < pings_.size(); ++k) {
+        const auto& p = pings_[k];
+        const auto& tr = ping_truths_[k];
+        Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
+        X_BS.linear() = tr.q_BS.normalized().toRotationMatrix();
+        X_BS.translation() = tr.p_BS_B;
+        const Eigen::Isometry3d X_WS = sim::ToIsometry(tr.X_WB) * X_BS;
+        for (std::size_t i = 0; i < p.beam_count(); ++i) {
+          if (!p.valid[i]) continue;
+          const double b = p.beam_angle_rad[i];
+          const Eigen::Vector3d q = X_WS * (p.range_m[i] * Eigen::Vector3d(0, std::sin(b), std::cos(b)));
+          const float f[10] = {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()),
+                               tr.hit_W[i].x(), tr.hit_W[i].y(), tr.hit_W[i].z(), p.range_m[i],
+                               p.sigma_range_m[i], p.sigma_angle_rad[i], p.intensity_db[i]};
+          const std::int32_t n[3] = {static_cast<std::int32_t>(p.ping_index), static_cast<std::int32_t>(i),
+                                     tr.object_id[i]};
+          ply.Row(f, n);
+        }
       }
-    }
-    // (moved in: an initializer list would copy every column)
-    for (auto& [name, c] : {std::pair{"x", &x}, std::pair{"y", &y}, std::pair{"z", &z}, std::pair{"true_x", &tx},
-                            std::pair{"true_y", &ty}, std::pair{"true_z", &tz}, std::pair{"range_m", &range},
-                            std::pair{"sigma_range_m", &sr}, std::pair{"sigma_angle_rad", &sa},
-                            std::pair{"intensity_db", &inten}})
-      ply.float_columns.emplace_back(name, std::move(*c));
-    for (auto& [name, c] : {std::pair{"ping", &ping}, std::pair{"beam", &beam}, std::pair{"object_id", &obj}})
-      ply.int_columns.emplace_back(name, std::move(*c));
-    put("sensors/mbes/pings.ply",
-        sim::PlyToBinary(ply, {"seatwin multibeam returns in W (NED, m), placed with the true pose",
-                               "true_* = true hit of the beam axis; sigma_* = reported 1-sigma"}));
+      ply.Finish();
+    });
   }
 }
 

@@ -12,5 +12,6 @@ seatwin_add_module(sim
     config.cpp
     dataset.cpp
     ply.cpp
+    byte_sink.cpp
   PUBLIC_LIBS Eigen3::Eigen Threads::Threads
   PRIVATE_LIBS nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "sim/assert.h"
+#include "sim/byte_sink.h"
 #include "sim/csv.h"
 #include "sim/error.h"
 
@@ -75,19 +76,7 @@ std::string ReadFile(const fs::path& path) {
   return ss.str();
 }
 
-void WriteFile(const fs::path& path, const std::string& content) {
-  std::error_code ec;
-  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(FileLocation{path.string()}, "cannot open file for writing");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    if (!out) throw InputError(FileLocation{path.string()}, "write failed");
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) throw InputError(FileLocation{path.string()}, "cannot rename into place: " + ec.message());
-}
+void WriteFile(const fs::path& path, const std::string& content) { WriteFileAtomically(path, content); }
 
 // ---------------------------------------------------------------- run directory
 
@@ -477,25 +466,6 @@ constexpr char kPingMagic[8] = {'S', 'W', 'P', 'I', 'N', 'G', '1', '\0'};
 constexpr char kTruthMagic[8] = {'S', 'W', 'P', 'T', 'R', 'U', '1', '\0'};
 
 // little-endian writer (x86-64 and aarch64 are little-endian; we write bytes as they are in memory)
-class BinWriter {
- public:
-  template <class T>
-  void Put(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    const char* p = reinterpret_cast<const char*>(&v);
-    out_.append(p, sizeof(T));
-  }
-  template <class T>
-  void PutArray(const std::vector<T>& v) {
-    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
-  }
-  void PutBytes(const char* p, std::size_t n) { out_.append(p, n); }
-  std::string& str() { return out_; }
-
- private:
-  std::string out_;
-};
-
 class BinReader {
  public:
   BinReader(const std::string& bytes, const std::string& file) : b_(bytes), file_(file) {}
@@ -532,7 +502,7 @@ class BinReader {
   std::size_t pos_ = 0;
 };
 
-void PutQuat(BinWriter& w, const Eigen::Quaterniond& q) {
+void PutQuat(ByteSink& w, const Eigen::Quaterniond& q) {
   w.Put(q.w()), w.Put(q.x()), w.Put(q.y()), w.Put(q.z());
 }
 Eigen::Quaterniond GetQuat(BinReader& r) {
@@ -542,13 +512,17 @@ Eigen::Quaterniond GetQuat(BinReader& r) {
 
 }  // namespace
 
-std::string PingsToBinary(const std::vector<MbesPing>& pings) {
-  BinWriter w;
-  // the exact size up front (no regrowth of a large buffer)
+namespace {
+std::size_t PingsBinaryBytes(const std::vector<MbesPing>& pings) {
   std::size_t bytes = 8;
   for (const auto& p : pings) bytes += 8 + 8 + 4 + 4 + 3 * 8 + 4 * 8 + p.range_m.size() * (5 * 4 + 1);
-  w.str().reserve(bytes);
-  w.PutBytes(kPingMagic, 8);
+  return bytes;
+}
+}  // namespace
+
+void WritePingsBinary(const std::vector<MbesPing>& pings, ByteSink* sink) {
+  ByteSink& w = *sink;
+  w.Write(kPingMagic, 8);
   for (const auto& p : pings) {
     const auto n = static_cast<std::uint32_t>(p.range_m.size());
     SEATWIN_DEMAND(p.beam_angle_rad.size() == n && p.valid.size() == n && p.intensity_db.size() == n &&
@@ -559,7 +533,13 @@ std::string PingsToBinary(const std::vector<MbesPing>& pings) {
     w.PutArray(p.beam_angle_rad), w.PutArray(p.range_m), w.PutArray(p.valid);
     w.PutArray(p.intensity_db), w.PutArray(p.sigma_range_m), w.PutArray(p.sigma_angle_rad);
   }
-  return std::move(w.str());
+}
+
+std::string PingsToBinary(const std::vector<MbesPing>& pings) {
+  StringSink w;
+  w.Reserve(PingsBinaryBytes(pings));  // the exact size up front (no regrowth of a large buffer)
+  WritePingsBinary(pings, &w);
+  return w.Take();
 }
 
 std::vector<MbesPing> PingsFromBinary(const std::string& bytes, const std::string& file) {
@@ -581,13 +561,9 @@ std::vector<MbesPing> PingsFromBinary(const std::string& bytes, const std::strin
   return out;
 }
 
-std::string PingTruthsToBinary(const std::vector<MbesPingTruth>& truths) {
-  BinWriter w;
-  // the exact size up front (no regrowth of a large buffer)
-  std::size_t bytes = 8;
-  for (const auto& t : truths) bytes += 8 + 8 + 4 + 6 * 8 + 3 * 8 + 4 * 8 + t.true_range_m.size() * (4 + 3 * 4 + 4);
-  w.str().reserve(bytes);
-  w.PutBytes(kTruthMagic, 8);
+void WritePingTruthsBinary(const std::vector<MbesPingTruth>& truths, ByteSink* sink) {
+  ByteSink& w = *sink;
+  w.Write(kTruthMagic, 8);
   for (const auto& t : truths) {
     const auto n = static_cast<std::uint32_t>(t.true_range_m.size());
     SEATWIN_DEMAND(t.hit_W.size() == n && t.object_id.size() == n);
@@ -599,7 +575,15 @@ std::string PingTruthsToBinary(const std::vector<MbesPingTruth>& truths) {
     for (const auto& h : t.hit_W) w.Put(h.x()), w.Put(h.y()), w.Put(h.z());
     w.PutArray(t.object_id);
   }
-  return std::move(w.str());
+}
+
+std::string PingTruthsToBinary(const std::vector<MbesPingTruth>& truths) {
+  StringSink w;
+  std::size_t bytes = 8;  // the exact size up front (no regrowth of a large buffer)
+  for (const auto& t : truths) bytes += 8 + 8 + 4 + 6 * 8 + 3 * 8 + 4 * 8 + t.true_range_m.size() * (4 + 3 * 4 + 4);
+  w.Reserve(bytes);
+  WritePingTruthsBinary(truths, &w);
+  return w.Take();
 }
 
 std::vector<MbesPingTruth> PingTruthsFromBinary(const std::string& bytes, const std::string& file) {

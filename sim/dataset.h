@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/byte_sink.h"
 #include "sim/records.h"
 
 namespace seatwin::sim {
@@ -95,8 +96,12 @@ std::vector<UsblFix> UsblFromCsv(const std::string& text, const std::string& fil
 
 // ---- multibeam pings (little-endian binary streams, format in docs/dataset.md) ----
 std::string PingsToBinary(const std::vector<MbesPing>& pings);
+/// The same bytes as PingsToBinary, into a sink (a FileSink writes a whole survey without holding it).
+void WritePingsBinary(const std::vector<MbesPing>& pings, ByteSink* sink);
 std::vector<MbesPing> PingsFromBinary(const std::string& bytes, const std::string& file_for_errors);
 std::string PingTruthsToBinary(const std::vector<MbesPingTruth>& truths);
+/// The same bytes as PingTruthsToBinary, into a sink.
+void WritePingTruthsBinary(const std::vector<MbesPingTruth>& truths, ByteSink* sink);
 std::vector<MbesPingTruth> PingTruthsFromBinary(const std::string& bytes, const std::string& file_for_errors);
 
 // ---- beliefs ----

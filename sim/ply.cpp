@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "sim/assert.h"
+#include "sim/byte_sink.h"
 #include "sim/error.h"
 
 namespace seatwin::sim {
@@ -26,29 +27,54 @@ const std::vector<std::int32_t>* PlyTable::Int(const std::string& name) const {
   return nullptr;
 }
 
+PlyRowWriter::PlyRowWriter(ByteSink* sink, const std::vector<std::string>& float_names,
+                           const std::vector<std::string>& int_names, std::size_t rows,
+                           const std::vector<std::string>& comments)
+    : sink_(sink), floats_(float_names.size()), ints_(int_names.size()), rows_(rows) {
+  SEATWIN_DEMAND(sink != nullptr && floats_ + ints_ <= 32);
+  std::ostringstream h;
+  h << "ply\nformat binary_little_endian 1.0\n";
+  for (const auto& c : comments) h << "comment " << c << "\n";
+  h << "element vertex " << rows << "\n";
+  for (const auto& name : float_names) h << "property float " << name << "\n";
+  for (const auto& name : int_names) h << "property int " << name << "\n";
+  h << "end_header\n";
+  const std::string header = h.str();
+  sink_->Write(header.data(), header.size());
+}
+
+void PlyRowWriter::Row(std::span<const float> f, std::span<const std::int32_t> i) {
+  SEATWIN_DEMAND(f.size() == floats_ && i.size() == ints_ && written_ < rows_);
+  // one row, interleaved, one write
+  char row[32 * 4];
+  std::memcpy(row, f.data(), 4 * floats_);
+  std::memcpy(row + 4 * floats_, i.data(), 4 * ints_);
+  sink_->Write(row, 4 * (floats_ + ints_));
+  ++written_;
+}
+
+void PlyRowWriter::Finish() const { SEATWIN_DEMAND(written_ == rows_); }
+
 std::string PlyToBinary(const PlyTable& t, const std::vector<std::string>& comments) {
   const std::size_t n = t.rows();
   for (const auto& [name, c] : t.float_columns) SEATWIN_DEMAND(c.size() == n);
   for (const auto& [name, c] : t.int_columns) SEATWIN_DEMAND(c.size() == n);
-  // header
-  std::ostringstream h;
-  h << "ply\nformat binary_little_endian 1.0\n";
-  for (const auto& c : comments) h << "comment " << c << "\n";
-  h << "element vertex " << n << "\n";
-  for (const auto& [name, c] : t.float_columns) h << "property float " << name << "\n";
-  for (const auto& [name, c] : t.int_columns) h << "property int " << name << "\n";
-  h << "end_header\n";
-  std::string out = h.str();
+  std::vector<std::string> fnames, inames;
+  for (const auto& [name, c] : t.float_columns) fnames.push_back(name);
+  for (const auto& [name, c] : t.int_columns) inames.push_back(name);
+  StringSink out;
+  out.Reserve(256 + n * 4 * (fnames.size() + inames.size()));
   // rows, interleaved
-  const std::size_t row_bytes = 4 * (t.float_columns.size() + t.int_columns.size());
-  const std::size_t start = out.size();
-  out.resize(start + n * row_bytes);
-  char* p = out.data() + start;
+  PlyRowWriter w(&out, fnames, inames, n, comments);
+  std::vector<float> f(fnames.size());
+  std::vector<std::int32_t> iv(inames.size());
   for (std::size_t i = 0; i < n; ++i) {
-    for (const auto& [name, c] : t.float_columns) std::memcpy(p, &c[i], 4), p += 4;
-    for (const auto& [name, c] : t.int_columns) std::memcpy(p, &c[i], 4), p += 4;
+    for (std::size_t k = 0; k < f.size(); ++k) f[k] = t.float_columns[k].second[i];
+    for (std::size_t k = 0; k < iv.size(); ++k) iv[k] = t.int_columns[k].second[i];
+    w.Row(f, iv);
   }
-  return out;
+  w.Finish();
+  return out.Take();
 }
 
 PlyTable PlyFromBinary(const std::string& bytes, const std::string& file) {

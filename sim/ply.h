@@ -5,6 +5,7 @@
 /// by convention the first three float columns are `x y z` in metres in the frame the file documents.
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,6 +26,25 @@ struct PlyTable {
 
 /// Serialises a table as binary little-endian PLY (vertex element only). `comment` lines go in the header.
 std::string PlyToBinary(const PlyTable& table, const std::vector<std::string>& comments = {});
+
+class ByteSink;
+
+/// Writes the same bytes as PlyToBinary row by row into a sink, so a cloud of millions of points is never
+/// held as columns and a string: the header first (the row count must be known), then `Row` `rows` times.
+class PlyRowWriter {
+ public:
+  /// Writes the header. @pre at most 32 columns in all
+  PlyRowWriter(ByteSink* sink, const std::vector<std::string>& float_names, const std::vector<std::string>& int_names,
+               std::size_t rows, const std::vector<std::string>& comments = {});
+  /// One row: the float columns' values, then the int columns'. @pre sizes match the names; fewer rows than announced
+  void Row(std::span<const float> f, std::span<const std::int32_t> i);
+  /// @pre every announced row was written
+  void Finish() const;
+
+ private:
+  ByteSink* sink_;
+  std::size_t floats_, ints_, rows_, written_ = 0;
+};
 
 /// Reads what PlyToBinary writes (float/int vertex properties, binary little-endian).
 /// @throws InputError naming the file for anything else or a truncated body.

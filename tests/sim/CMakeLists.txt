@@ -6,4 +6,5 @@ seatwin_add_test(sim_test
     diagnostics_test.cpp
     dataset_test.cpp
     gaussian_test.cpp
+    byte_sink_test.cpp
   LIBS seatwin::sim)
