@@ -308,9 +308,20 @@ EstimatorOutputs AsWrittenDeadReckoning(const EstimatorOutputs& est) {
 }
 
 EstimatorOutputs AsWrittenSlam(const EstimatorOutputs& est) {
+  EstimatorOutputs copy;
+  copy.slam = est.slam;
+  copy.submap_estimates = est.submap_estimates;
+  copy.registrations = est.registrations;
+  copy.slam_map = AsFloat32(est.slam_map);
+  return AsWrittenSlam(std::move(copy));
+}
+
+EstimatorOutputs AsWrittenSlam(EstimatorOutputs&& est) {
   EstimatorOutputs w;
   w.slam = sim::TrajectoryFromTum(sim::TrajectoryToTum(est.slam), "est/slam.tum");
-  w.slam_map = AsFloat32(est.slam_map);
+  // the map rounded in place (no second GB-sized copy)
+  w.slam_map = std::move(est.slam_map);
+  for (auto& p : w.slam_map.p_W) p = p.cast<float>().cast<double>();
   // submap records through their CSV text
   if (!est.submap_estimates.empty())
     ParseSubmapRecords(NumericCsvText(SubmapsCsv(est)), NumericCsvText(RegistrationsCsv(est)), &w);

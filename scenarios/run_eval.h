@@ -26,6 +26,8 @@ EstimatorOutputs AsWritten(const EstimatorOutputs& est);
 /// registrations): `AsWritten` is the two together.
 EstimatorOutputs AsWrittenDeadReckoning(const EstimatorOutputs& est);
 EstimatorOutputs AsWrittenSlam(const EstimatorOutputs& est);
+/// The same, consuming `est`'s SLAM map (rounded in place).
+EstimatorOutputs AsWrittenSlam(EstimatorOutputs&& est);
 
 /// Writes est/dr.tum, est/slam.tum, est/usbl.tum (when present), est/submaps.csv, est/registrations.csv and
 /// the maps into the run. With `write_maps` false the maps are only listed in `streams` (in the same

@@ -182,7 +182,7 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
       result.metrics["slam.registrations_accepted"] = est.registrations_accepted;
       // 5b the SLAM side
       progress(0.9, "evaluate");
-      EvaluateSlam(AsWrittenSlam(est), truth_as_written, ray_scene.get(), bathymetric, run, &result.metrics, wall,
+      EvaluateSlam(AsWrittenSlam(std::move(est)), truth_as_written, ray_scene.get(), bathymetric, run, &result.metrics, wall,
                    options.threads);
       if (dr_eval.valid()) dr_eval.get();
     } catch (...) {
