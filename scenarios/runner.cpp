@@ -174,7 +174,6 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
       else
         eval_dr(1);
       est = estimators->Finish();
-      if (writer.valid()) writer.get();
       // (the maps are written once, by the evaluation, with their truth distances)
       WriteEstimates(run, est, &manifest.streams, /*write_maps=*/false);
       result.metrics["slam.submaps"] = static_cast<double>(est.submaps.size());
@@ -185,6 +184,8 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
       EvaluateSlam(AsWrittenSlam(std::move(est)), truth_as_written, ray_scene.get(), bathymetric, run, &result.metrics, wall,
                    options.threads);
       if (dr_eval.valid()) dr_eval.get();
+      // the dataset files last: they need nothing of the estimates (and the estimates nothing of them)
+      if (writer.valid()) writer.get();
     } catch (...) {
       // no thread left writing into the run
       if (dr_eval.valid()) dr_eval.wait();
