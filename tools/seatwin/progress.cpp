@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 
 namespace seatwin::tools {
 
@@ -29,7 +30,11 @@ void Progress::Update(double fraction, const std::string& stage) {
   } else {
     // plain lines: one per stage and one per 25 %
     if (stage == last_stage_ && percent / 25 == last_percent_ / 25) return;
-    std::fprintf(stderr, "seatwin: %-12s %3d%%  (%.1f s)\n", stage.c_str(), percent, elapsed_s);
+    // with the process's CPU time (all threads): on a shared machine the steadier figure of a stage
+    timespec cpu{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
+    const double cpu_s = static_cast<double>(cpu.tv_sec) + 1e-9 * static_cast<double>(cpu.tv_nsec);
+    std::fprintf(stderr, "seatwin: %-12s %3d%%  (%.1f s, cpu %.1f s)\n", stage.c_str(), percent, elapsed_s, cpu_s);
   }
   last_stage_ = stage;
   last_percent_ = percent;
