@@ -271,17 +271,25 @@ void SensorSuite::Write(const sim::RunDirectory& run, std::vector<std::string>* 
                             {"ping", "beam", "object_id"}, valid,
                             {"seatwin multibeam returns in W (NED, m), placed with the true pose",
                              "true_* = true hit of the beam axis; sigma_* = reported 1-sigma"});
+      // (a fan's beam angles repeat from ping to ping: their sin/cos are kept while they do)
+      std::vector<float> angle;
+      std::vector<double> sin_b, cos_b;
       for (std::size_t k = 0; k < pings_.size(); ++k) {
         const auto& p = pings_[k];
         const auto& tr = ping_truths_[k];
+        if (p.beam_angle_rad != angle) {
+          angle = p.beam_angle_rad;
+          sin_b.resize(angle.size()), cos_b.resize(angle.size());
+          for (std::size_t i = 0; i < angle.size(); ++i)
+            sin_b[i] = std::sin(static_cast<double>(angle[i])), cos_b[i] = std::cos(static_cast<double>(angle[i]));
+        }
         Eigen::Isometry3d X_BS = Eigen::Isometry3d::Identity();
         X_BS.linear() = tr.q_BS.normalized().toRotationMatrix();
         X_BS.translation() = tr.p_BS_B;
         const Eigen::Isometry3d X_WS = sim::ToIsometry(tr.X_WB) * X_BS;
         for (std::size_t i = 0; i < p.beam_count(); ++i) {
           if (!p.valid[i]) continue;
-          const double b = p.beam_angle_rad[i];
-          const Eigen::Vector3d q = X_WS * (p.range_m[i] * Eigen::Vector3d(0, std::sin(b), std::cos(b)));
+          const Eigen::Vector3d q = X_WS * (p.range_m[i] * Eigen::Vector3d(0, sin_b[i], cos_b[i]));
           const float f[10] = {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()),
                                tr.hit_W[i].x(), tr.hit_W[i].y(), tr.hit_W[i].z(), p.range_m[i],
                                p.sigma_range_m[i], p.sigma_angle_rad[i], p.intensity_db[i]};
