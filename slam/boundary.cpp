@@ -28,26 +28,82 @@ double SignedArea(const std::vector<Vector2d>& p) {
 double BoundaryVolume::Area() const { return polygon_xy_W.size() < 3 ? 0.0 : std::abs(SignedArea(polygon_xy_W)); }
 
 BoundaryVolume ComputeBoundary(const std::vector<Eigen::Vector3d>& p_W) {
-  BoundaryVolume B;
-  if (p_W.empty()) return B;
+  if (p_W.empty()) return {};
   std::vector<Vector2d> pts;
   pts.reserve(p_W.size());
-  B.z_min_m = B.z_max_m = p_W.front().z();
+  double z_min = p_W.front().z(), z_max = p_W.front().z();
   for (const auto& p : p_W) {
     pts.emplace_back(p.x(), p.y());
-    B.z_min_m = std::min(B.z_min_m, p.z());
-    B.z_max_m = std::max(B.z_max_m, p.z());
+    z_min = std::min(z_min, p.z());
+    z_max = std::max(z_max, p.z());
   }
+  BoundaryScratch scratch;
+  return ComputeBoundaryXy(&pts, z_min, z_max, &scratch);
+}
+
+namespace {
+
+bool LexLess(const Vector2d& a, const Vector2d& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); }
+
+// lexicographic sort of *pts; the bucket path yields exactly std::sort's order when equivalent points are
+// bitwise identical (finite, no ±0 coordinate), since the sorted sequence is then unique
+void SortLex(std::vector<Vector2d>* pts, BoundaryScratch* scratch) {
+  const std::size_t n = pts->size();
+  auto& v = *pts;
+  const auto fallback = [&] { std::sort(v.begin(), v.end(), LexLess); };
+  if (n < 256) return fallback();
+  double x_min = v[0].x(), x_max = v[0].x();
+  bool plain = true;
+  for (const auto& p : v) {
+    plain = plain && std::isfinite(p.x()) && std::isfinite(p.y()) && p.x() != 0.0 && p.y() != 0.0;
+    x_min = std::min(x_min, p.x());
+    x_max = std::max(x_max, p.x());
+  }
+  const double span = x_max - x_min;
+  if (!plain || !(span > 0.0) || !std::isfinite(span)) return fallback();
+  // bucket b(x) = floor((x − x_min)·scale) is non-decreasing in x (each step rounds monotonically)
+  const std::size_t nb = n / 4;
+  const double scale = static_cast<double>(nb) / span;
+  if (!std::isfinite(scale)) return fallback();
+  const auto bucket_of = [&](double x) {
+    const double t = (x - x_min) * scale;
+    return t >= static_cast<double>(nb - 1) ? nb - 1 : static_cast<std::size_t>(t);
+  };
+  auto& start = scratch->bucket;
+  start.assign(nb + 1, 0);
+  for (const auto& p : v) ++start[bucket_of(p.x()) + 1];
+  for (std::size_t b = 0; b < nb; ++b) start[b + 1] += start[b];
+  auto& out = scratch->sorted;
+  out.resize(n);
+  for (const auto& p : v) out[start[bucket_of(p.x())]++] = p;
+  // start[b] is now the end of bucket b
+  std::size_t begin = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::size_t end = start[b];
+    if (end - begin > 1) std::sort(out.begin() + static_cast<std::ptrdiff_t>(begin), out.begin() + static_cast<std::ptrdiff_t>(end), LexLess);
+    begin = end;
+  }
+  v.swap(out);
+}
+
+}  // namespace
+
+BoundaryVolume ComputeBoundaryXy(std::vector<Vector2d>* xy, double z_min_m, double z_max_m,
+                                 BoundaryScratch* scratch) {
+  BoundaryVolume B;
+  if (xy->empty()) return B;
+  B.z_min_m = z_min_m;
+  B.z_max_m = z_max_m;
   // monotone chain
-  std::sort(pts.begin(), pts.end(), [](const Vector2d& a, const Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
+  SortLex(xy, scratch);
+  auto& pts = *xy;
   pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
   if (pts.size() < 3) {
     B.polygon_xy_W = pts;
     return B;
   }
-  std::vector<Vector2d> hull(2 * pts.size());
+  auto& hull = scratch->hull;
+  hull.resize(2 * pts.size());
   std::size_t k = 0;
   for (const auto& p : pts) {
     while (k >= 2 && Cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
@@ -57,8 +113,7 @@ BoundaryVolume ComputeBoundary(const std::vector<Eigen::Vector3d>& p_W) {
     while (k >= t && Cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
     hull[k++] = pts[i];
   }
-  hull.resize(k - 1);
-  B.polygon_xy_W = hull;
+  B.polygon_xy_W.assign(hull.begin(), hull.begin() + static_cast<std::ptrdiff_t>(k - 1));
   return B;
 }
 

@@ -5,6 +5,7 @@
 /// The pose-based SLAM (Ch.2 §4.2) tests overlap by intersecting these volumes.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "sim/pose.h"
@@ -24,6 +25,21 @@ struct BoundaryVolume {
 
 /// Convex hull (Andrew's monotone chain) of the x–y of the points and their z range.
 BoundaryVolume ComputeBoundary(const std::vector<Eigen::Vector3d>& p_W);
+
+/// Buffers that `ComputeBoundaryXy` reuses between calls (capacity only; results never depend on them).
+struct BoundaryScratch {
+  std::vector<Eigen::Vector2d> sorted;
+  std::vector<Eigen::Vector2d> hull;
+  std::vector<std::uint32_t> bucket;
+};
+
+/// The same volume as `ComputeBoundary` from the points' x–y (in the points' order; sorted in place, so
+/// the contents are lost) and their z range [z_min_m, z_max_m] computed by the caller, bit for bit. The
+/// lexicographic sort is a bucket sort on x (a monotone key) with a comparison sort per bucket, which
+/// gives the same order as one comparison sort whenever equivalent points are identical (no coordinate
+/// ±0 or NaN; otherwise it falls back to the comparison sort). @pre !xy->empty() or any z range.
+BoundaryVolume ComputeBoundaryXy(std::vector<Eigen::Vector2d>* xy, double z_min_m, double z_max_m,
+                                 BoundaryScratch* scratch);
 
 /// Area of the intersection of two convex polygons (Sutherland–Hodgman clipping).
 double ConvexIntersectionArea(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b);

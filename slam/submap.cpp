@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <sstream>
 
@@ -92,6 +93,39 @@ Vector3d PolarToCartesian(double r, double beta, Eigen::Matrix<double, 3, 2>* J)
 
 namespace {
 
+// every entry +0 (not −0)
+bool AllPositiveZero(const Matrix6d& A) {
+  for (int i = 0; i < A.size(); ++i)
+    if (A.data()[i] != 0.0 || std::signbit(A.data()[i])) return false;
+  return true;
+}
+
+// sim/pose.cpp's E(rpy) of CompoundPoint's J1 (the same expressions, so the same values)
+Matrix3d EulerRateToOmega(const Vector3d& rpy) {
+  const double cp = std::cos(rpy[1]), sp = std::sin(rpy[1]);
+  const double cy = std::cos(rpy[2]), sy = std::sin(rpy[2]);
+  Matrix3d E;
+  E << cy * cp, -sy, 0, sy * cp, cy, 0, -sp, 0, 1;
+  return E;
+}
+
+// sin/cos of the ping's beam angles (as PolarToCartesian takes them), recomputed only when the angles
+// differ bitwise from the previous ping's
+void BeamTrig(const sim::MbesPing& ping, SubmapScratch* sc) {
+  const std::vector<float>& a = ping.beam_angle_rad;
+  if (a.size() == sc->trig_angles_rad.size() &&
+      (a.empty() || std::memcmp(a.data(), sc->trig_angles_rad.data(), a.size() * sizeof(float)) == 0))
+    return;
+  sc->trig_angles_rad = a;
+  sc->sin_beam.resize(a.size());
+  sc->cos_beam.resize(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double beta = a[i];
+    sc->sin_beam[i] = std::sin(beta);
+    sc->cos_beam[i] = std::cos(beta);
+  }
+}
+
 // the normal-histogram bin of one x–y cell's points (PCA normal), or -1 when the cell does not count
 int CellNormalBin(const std::vector<Vector3d>& p, const std::vector<int>& idx, const SubmapConfig& cfg) {
   if (idx.size() < 6) return -1;
@@ -138,12 +172,21 @@ double NormalOccupancy(const std::vector<Vector3d>& p, const SubmapConfig& cfg) 
 
 Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
                   const SubmapConfig& cfg, std::uint64_t id, SubmapClose closed_by) {
-  SEATWIN_DEMAND(!D.empty() && D.size() == M.size());
+  SubmapScratch scratch;
+  return FormSubmap(D, M, cfg, id, closed_by, &scratch);
+}
+
+Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
+                  const SubmapConfig& cfg, std::uint64_t id, SubmapClose closed_by, SubmapScratch* scratch) {
+  SEATWIN_DEMAND(!D.empty() && D.size() == M.size() && scratch != nullptr);
   Submap s;
   s.id = id;
   s.closed_by = closed_by;
   s.mp = CentralIndex(D);
   s.X_WI = {D[s.mp].X_WB, D[s.mp].P_X_WB};
+  s.O.reserve(D.size());
+  s.ping_t_ns.reserve(D.size());
+  s.ping_index.reserve(D.size());
   for (std::size_t k = 0; k < D.size(); ++k) {
     s.O.push_back({D[k].o, D[k].P_o});
     s.ping_t_ns.push_back(D[k].t_ns);
@@ -151,26 +194,56 @@ Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim:
     if (k > 0) s.size_m += D[k].o.head<2>().norm();
   }
   s.Q = ComputeQ(D, s.mp, true);
-  const Matrix3d R_mp = sim::RotationFromRpy(s.X_WI.mean(3), s.X_WI.mean(4), s.X_WI.mean(5));
-  std::vector<Vector3d> p_W;
+  // the output sized once (no regrowth of the per-point vectors)
+  std::size_t n_points = 0;
+  for (const sim::MbesPing& ping : M)
+    for (std::size_t i = 0; i < ping.beam_count(); ++i)
+      n_points += (ping.valid[i] && !(ping.range_m[i] < cfg.min_range_m)) ? 1 : 0;
+  s.points.Reserve(n_points);
+  s.point_ping.reserve(n_points);
+  std::vector<Eigen::Vector2d>& xy_W = scratch->xy_W;
+  xy_W.clear();
+  xy_W.reserve(n_points);
+  double z_min_m = 0.0, z_max_m = 0.0;
+  // with P_r = +0 the mount term J_r·P_r·J_rᵀ is +0 wherever J_r is finite (each entry sums a 1·(+0) term)
+  const bool mount_exact = AllPositiveZero(cfg.P_r);
+  const sim::PoseVec& X_WI = s.X_WI.mean;
+  const Matrix3d R_mp = sim::RotationFromRpy(X_WI(3), X_WI(4), X_WI(5));
   for (std::size_t k = 0; k < M.size(); ++k) {
     const sim::MbesPing& ping = M[k];
     const Matrix3d R_BS = ping.q_BS.normalized().toRotationMatrix();
+    BeamTrig(ping, scratch);
+    const double* sin_b = scratch->sin_beam.data();
+    const double* cos_b = scratch->cos_beam.data();
+    // what sim::CompoundPoint(q_k, ·, J1, J2) evaluates per point, once per ping
+    const sim::PoseVec& X_q = s.Q[k].mean;
+    const Matrix3d R_q = sim::RotationFromRpy(X_q[3], X_q[4], X_q[5]);
+    const Matrix3d E_q = EulerRateToOmega(X_q.tail<3>());
     for (std::size_t i = 0; i < ping.beam_count(); ++i) {
       if (!ping.valid[i] || ping.range_m[i] < cfg.min_range_m) continue;
-      // eq. (15)–(16): p× = r_k ⊕ g(δ) in B
+      // eq. (15)–(16): p× = r_k ⊕ g(δ) in B (PolarToCartesian with the cached sin/cos)
+      const double r = ping.range_m[i];
       Eigen::Matrix<double, 3, 2> Jg;
-      const Vector3d g = PolarToCartesian(ping.range_m[i], ping.beam_angle_rad[i], &Jg);
+      Jg << 0, 0, sin_b[i], r * cos_b[i], cos_b[i], -r * sin_b[i];
+      const Vector3d g{0.0, r * sin_b[i], r * cos_b[i]};
       const Eigen::Vector2d sig(ping.sigma_range_m[i], ping.sigma_angle_rad[i]);
       const Vector3d p_x = ping.p_BS_B + R_BS * g;
       Eigen::Matrix<double, 3, 6> Jr;
       Jr << Matrix3d::Identity(), -Skew(R_BS * g);
-      const Matrix3d P_x = Jr * cfg.P_r * Jr.transpose() +
-                           R_BS * Jg * sig.cwiseAbs2().asDiagonal() * Jg.transpose() * R_BS.transpose();
+      const Matrix3d P_x =
+          mount_exact && Jr.allFinite()
+              ? Matrix3d(Matrix3d::Zero() +
+                         R_BS * Jg * sig.cwiseAbs2().asDiagonal() * Jg.transpose() * R_BS.transpose())
+              : Matrix3d(Jr * cfg.P_r * Jr.transpose() +
+                         R_BS * Jg * sig.cwiseAbs2().asDiagonal() * Jg.transpose() * R_BS.transpose());
       // eq. (17)–(18): p = q_k ⊕ p× in I_a
       sim::Matrix36d J1;
       Matrix3d J2;
-      const Vector3d p_a = sim::CompoundPoint(s.Q[k].mean, p_x, &J1, &J2);
+      const Vector3d Rp = R_q * p_x;
+      J1.block<3, 3>(0, 0).setIdentity();
+      J1.block<3, 3>(0, 3) = -Skew(Rp) * E_q;
+      J2 = R_q;
+      const Vector3d p_a = Rp + X_q.head<3>();
       const Matrix3d P_a = J1 * s.Q[k].cov * J1.transpose() + J2 * P_x * J2.transpose();
       // into I (the vehicle frame at mp)
       const Vector3d p_I = R_mp.transpose() * p_a;
@@ -178,10 +251,15 @@ Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim:
       P_I = 0.5 * (P_I + P_I.transpose()).eval();
       s.points.Add(p_I, P_I);
       s.point_ping.push_back(static_cast<std::uint32_t>(k));
-      p_W.push_back(sim::CompoundPoint(s.X_WI.mean, p_I));
+      // in W for the boundary (sim::CompoundPoint(X_WI, p_I))
+      const Vector3d p_W = R_mp * p_I + X_WI.head<3>();
+      if (xy_W.empty()) z_min_m = z_max_m = p_W.z();
+      xy_W.emplace_back(p_W.x(), p_W.y());
+      z_min_m = std::min(z_min_m, p_W.z());
+      z_max_m = std::max(z_max_m, p_W.z());
     }
   }
-  s.B = ComputeBoundary(p_W);
+  s.B = ComputeBoundaryXy(&xy_W, z_min_m, z_max_m, &scratch->boundary);
   return s;
 }
 
@@ -230,7 +308,7 @@ SubmapBuilder::SubmapBuilder(const SubmapConfig& config) : config_(config) {
 
 std::optional<Submap> SubmapBuilder::Close(SubmapClose why) {
   if (D_.empty()) return std::nullopt;
-  Submap s = FormSubmap(D_, M_, config_, next_id_++, why);
+  Submap s = FormSubmap(D_, M_, config_, next_id_++, why, &scratch_);
   D_.clear();
   M_.clear();
   size_m_ = 0.0;
@@ -255,9 +333,12 @@ void SubmapBuilder::AddOccupancyPoints() {
   const sim::MbesPing& ping = M_[k];
   const Matrix3d R_BS = ping.q_BS.normalized().toRotationMatrix();
   const Matrix3d R = sim::RotationFromRpy(occ_q_(3), occ_q_(4), occ_q_(5));
+  BeamTrig(ping, &scratch_);
   for (std::size_t i = 0; i < ping.beam_count(); ++i) {
     if (!ping.valid[i] || ping.range_m[i] < config_.min_range_m) continue;
-    const Vector3d g = PolarToCartesian(ping.range_m[i], ping.beam_angle_rad[i], nullptr);
+    // PolarToCartesian(r, β) with the cached sin/cos
+    const double r = ping.range_m[i];
+    const Vector3d g{0.0, r * scratch_.sin_beam[i], r * scratch_.cos_beam[i]};
     occ_points_.push_back(R * (ping.p_BS_B + R_BS * g) + occ_q_.head<3>());
     OccupancyCell& cell = occ_cells_[NormalCellKey(occ_points_.back(), config_)];
     cell.idx.push_back(static_cast<int>(occ_points_.size() - 1));

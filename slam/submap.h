@@ -89,12 +89,25 @@ struct Submap {
   SubmapClose closed_by = SubmapClose::kFlush;
 };
 
+/// Buffers that `FormSubmap` and the builder reuse between submaps (capacity and a cache of the sin/cos of
+/// the last beam angles seen; results never depend on what they hold).
+struct SubmapScratch {
+  std::vector<Eigen::Vector2d> xy_W;  ///< x–y of the points in W, for the boundary
+  BoundaryScratch boundary;
+  std::vector<float> trig_angles_rad;  ///< the beam angles sin_beam/cos_beam were computed for
+  std::vector<double> sin_beam, cos_beam;
+};
+
 /// Eq (8)–(18) on a finished S_temp: picks the central ping mp (half the distance travelled), computes q_k
 /// from the centre outward, then the points. `D[k]` (the filter's output at ping k) and `M[k]` are aligned.
 /// x = X_WI is the DR pose at mp with its covariance (`D[mp].X_WB`, `P_X_WB`); a pose-based SLAM may instead
 /// chain submap poses from O (Eq (42)–(45)). Exposed for tests; the builder calls it. @pre !D.empty().
 Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
                   const SubmapConfig& config, std::uint64_t id, SubmapClose closed_by = SubmapClose::kFlush);
+
+/// The same, bit for bit, reusing `scratch` (@pre scratch != nullptr).
+Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
+                  const SubmapConfig& config, std::uint64_t id, SubmapClose closed_by, SubmapScratch* scratch);
 
 /// Covariance of the rigid offset of a submap's cloud against its frame I caused by the dead-reckoning
 /// errors of its pings (the navigation errors that all points of one ping share and that the per-point
@@ -154,6 +167,7 @@ class SubmapBuilder {
   std::map<std::pair<long, long>, OccupancyCell> occ_cells_;
 
   SubmapConfig config_;
+  SubmapScratch scratch_;
   std::vector<PingDisplacement> D_;
   std::vector<sim::MbesPing> M_;
   double size_m_ = 0.0;

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iostream>
 
 #include "test_utils/numeric_jacobian.h"
@@ -233,6 +235,257 @@ TEST(Submap, NavigationCovarianceOfEqualShiftsIsTheirCovariance) {
   EXPECT_GT(G(5, 5), SubmapNavigationCovariance(PingRows(P, 0.0))(5, 5));
   // nothing to offset without navigation errors
   EXPECT_EQ(SubmapNavigationCovariance(PingRows(Eigen::Matrix3d::Zero(), 0.0)), sim::Matrix6d::Zero());
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Differential tests: the submap forming as it was before the per-ping hoisting, sin/cos cache and bucket
+// sort (seatwin 584c578), kept verbatim as the reference; the optimised code must match it bit for bit.
+namespace legacy {
+
+using Eigen::Matrix3d;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+using sim::Matrix6d;
+using sim::Vector6d;
+
+Matrix3d Skew(const Vector3d& v) {
+  Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+Matrix6d Diag(double a, double b, double c, double d, double e, double f) {
+  Vector6d v;
+  v << a, b, c, d, e, f;
+  return v.asDiagonal();
+}
+
+std::size_t CentralIndex(const std::vector<PingDisplacement>& D) {
+  double total = 0.0;
+  for (std::size_t k = 1; k < D.size(); ++k) total += D[k].o.head<2>().norm();
+  double acc = 0.0;
+  for (std::size_t k = 1; k < D.size(); ++k) {
+    acc += D[k].o.head<2>().norm();
+    if (acc >= 0.5 * total) return k;
+  }
+  return D.size() / 2;
+}
+
+std::vector<sim::Gaussian6> ComputeQ(const std::vector<PingDisplacement>& D, std::size_t mp) {
+  const std::size_t n = D.size();
+  std::vector<sim::Gaussian6> Q(n, sim::Gaussian6{Vector6d::Zero(), Matrix6d::Zero()});
+  const Matrix6d J1 = Diag(1, 1, 0, 0, 0, 0), J3 = Diag(0, 0, -1, 0, 0, 0);
+  const Matrix6d J4 = Diag(0, 0, 1, 1, 1, 1), J5 = Diag(-1, -1, 0, 0, 0, 0);
+  const Vector6d& omp = D[mp].o;
+  const Matrix6d& Pmp = D[mp].P_o;
+  Q[mp].mean << 0, 0, 0, omp(3), omp(4), omp(5);
+  Q[mp].cov = Diag(0, 0, 0, 1, 1, 1) * Pmp * Diag(0, 0, 0, 1, 1, 1);
+  for (std::size_t k = mp + 1; k < n; ++k) {
+    const Vector6d& o = D[k].o;
+    Q[k].mean << Q[k - 1].mean(0) + o(0), Q[k - 1].mean(1) + o(1), o(2) - omp(2), o(3), o(4), o(5);
+    Q[k].cov = J1 * Q[k - 1].cov * J1.transpose() + D[k].P_o + J3 * Pmp * J3.transpose();
+  }
+  for (std::size_t k = mp; k-- > 0;) {
+    const Vector6d& o = D[k].o;
+    const Vector6d& o1 = D[k + 1].o;
+    Q[k].mean << Q[k + 1].mean(0) - o1(0), Q[k + 1].mean(1) - o1(1), o(2) - omp(2), o(3), o(4), o(5);
+    Q[k].cov = J1 * Q[k + 1].cov * J1.transpose() + J5 * D[k + 1].P_o * J5.transpose() +
+               J3 * Pmp * J3.transpose() + J4 * D[k].P_o * J4.transpose();
+  }
+  for (auto& q : Q) q.cov = 0.5 * (q.cov + q.cov.transpose()).eval();
+  return Q;
+}
+
+double Cross(const Vector2d& o, const Vector2d& a, const Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+BoundaryVolume ComputeBoundary(const std::vector<Vector3d>& p_W) {
+  BoundaryVolume B;
+  if (p_W.empty()) return B;
+  std::vector<Vector2d> pts;
+  pts.reserve(p_W.size());
+  B.z_min_m = B.z_max_m = p_W.front().z();
+  for (const auto& p : p_W) {
+    pts.emplace_back(p.x(), p.y());
+    B.z_min_m = std::min(B.z_min_m, p.z());
+    B.z_max_m = std::max(B.z_max_m, p.z());
+  }
+  std::sort(pts.begin(), pts.end(), [](const Vector2d& a, const Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) {
+    B.polygon_xy_W = pts;
+    return B;
+  }
+  std::vector<Vector2d> hull(2 * pts.size());
+  std::size_t k = 0;
+  for (const auto& p : pts) {
+    while (k >= 2 && Cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
+    hull[k++] = p;
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && Cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  hull.resize(k - 1);
+  B.polygon_xy_W = hull;
+  return B;
+}
+
+Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
+                  const SubmapConfig& cfg, std::uint64_t id, SubmapClose closed_by) {
+  Submap s;
+  s.id = id;
+  s.closed_by = closed_by;
+  s.mp = CentralIndex(D);
+  s.X_WI = {D[s.mp].X_WB, D[s.mp].P_X_WB};
+  for (std::size_t k = 0; k < D.size(); ++k) {
+    s.O.push_back({D[k].o, D[k].P_o});
+    s.ping_t_ns.push_back(D[k].t_ns);
+    s.ping_index.push_back(D[k].ping_index);
+    if (k > 0) s.size_m += D[k].o.head<2>().norm();
+  }
+  s.Q = ComputeQ(D, s.mp);
+  const Matrix3d R_mp = sim::RotationFromRpy(s.X_WI.mean(3), s.X_WI.mean(4), s.X_WI.mean(5));
+  std::vector<Vector3d> p_W;
+  for (std::size_t k = 0; k < M.size(); ++k) {
+    const sim::MbesPing& ping = M[k];
+    const Matrix3d R_BS = ping.q_BS.normalized().toRotationMatrix();
+    for (std::size_t i = 0; i < ping.beam_count(); ++i) {
+      if (!ping.valid[i] || ping.range_m[i] < cfg.min_range_m) continue;
+      Eigen::Matrix<double, 3, 2> Jg;
+      const Vector3d g = PolarToCartesian(ping.range_m[i], ping.beam_angle_rad[i], &Jg);
+      const Eigen::Vector2d sig(ping.sigma_range_m[i], ping.sigma_angle_rad[i]);
+      const Vector3d p_x = ping.p_BS_B + R_BS * g;
+      Eigen::Matrix<double, 3, 6> Jr;
+      Jr << Matrix3d::Identity(), -Skew(R_BS * g);
+      const Matrix3d P_x = Jr * cfg.P_r * Jr.transpose() +
+                           R_BS * Jg * sig.cwiseAbs2().asDiagonal() * Jg.transpose() * R_BS.transpose();
+      sim::Matrix36d J1;
+      Matrix3d J2;
+      const Vector3d p_a = sim::CompoundPoint(s.Q[k].mean, p_x, &J1, &J2);
+      const Matrix3d P_a = J1 * s.Q[k].cov * J1.transpose() + J2 * P_x * J2.transpose();
+      const Vector3d p_I = R_mp.transpose() * p_a;
+      Matrix3d P_I = R_mp.transpose() * P_a * R_mp;
+      P_I = 0.5 * (P_I + P_I.transpose()).eval();
+      s.points.Add(p_I, P_I);
+      s.point_ping.push_back(static_cast<std::uint32_t>(k));
+      p_W.push_back(sim::CompoundPoint(s.X_WI.mean, p_I));
+    }
+  }
+  s.B = ComputeBoundary(p_W);
+  return s;
+}
+
+}  // namespace legacy
+
+template <class A, class B>
+bool SameBits(const A& a, const B& b) {
+  static_assert(sizeof(typename A::Scalar) == sizeof(typename B::Scalar));
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(typename A::Scalar) * a.size()) == 0;
+}
+
+// every field of two submaps, bit for bit
+::testing::AssertionResult SameSubmap(const Submap& a, const Submap& b) {
+  if (a.id != b.id || a.mp != b.mp || a.closed_by != b.closed_by || a.ping_t_ns != b.ping_t_ns ||
+      a.ping_index != b.ping_index || a.point_ping != b.point_ping)
+    return ::testing::AssertionFailure() << "ids, pings or point_ping differ";
+  if (std::memcmp(&a.size_m, &b.size_m, sizeof(double)) != 0) return ::testing::AssertionFailure() << "size_m";
+  if (!SameBits(a.X_WI.mean, b.X_WI.mean) || !SameBits(a.X_WI.cov, b.X_WI.cov))
+    return ::testing::AssertionFailure() << "X_WI";
+  if (a.O.size() != b.O.size() || a.Q.size() != b.Q.size()) return ::testing::AssertionFailure() << "O/Q sizes";
+  for (std::size_t k = 0; k < a.Q.size(); ++k)
+    if (!SameBits(a.Q[k].mean, b.Q[k].mean) || !SameBits(a.Q[k].cov, b.Q[k].cov) ||
+        !SameBits(a.O[k].mean, b.O[k].mean) || !SameBits(a.O[k].cov, b.O[k].cov))
+      return ::testing::AssertionFailure() << "O/Q at ping " << k;
+  if (a.points.size() != b.points.size()) return ::testing::AssertionFailure() << "point counts";
+  for (std::size_t i = 0; i < a.points.size(); ++i)
+    if (!SameBits(a.points.points[i], b.points.points[i]) ||
+        !SameBits(a.points.covariances[i], b.points.covariances[i]))
+      return ::testing::AssertionFailure() << "point " << i;
+  if (a.B.polygon_xy_W.size() != b.B.polygon_xy_W.size()) return ::testing::AssertionFailure() << "hull sizes";
+  for (std::size_t i = 0; i < a.B.polygon_xy_W.size(); ++i)
+    if (!SameBits(a.B.polygon_xy_W[i], b.B.polygon_xy_W[i])) return ::testing::AssertionFailure() << "hull " << i;
+  if (std::memcmp(&a.B.z_min_m, &b.B.z_min_m, sizeof(double)) != 0 ||
+      std::memcmp(&a.B.z_max_m, &b.B.z_max_m, sizeof(double)) != 0)
+    return ::testing::AssertionFailure() << "depth interval";
+  return ::testing::AssertionSuccess();
+}
+
+// S_temp of `pings` pings along a curved line over the rough seabed, with noisy DR-like displacements
+struct STemp {
+  std::vector<PingDisplacement> D;
+  std::vector<sim::MbesPing> M;
+};
+STemp MakeSTemp(int pings, std::uint64_t seed, bool vary_angles) {
+  STemp st;
+  const Seabed seabed = test::RoughSeabed(25.0);
+  test::MbesSpec mbes;
+  mbes.X_BS = sim::MakePose(0.3, 0.05, 0.5, 0.01, -0.02, 0.03);
+  sim::Rng rng(seed, sim::StreamId("submap-diff"), 0);
+  sim::PoseVec X = sim::MakePose(-15, 3, 8, 0.02, -0.03, 0.4);
+  for (int k = 0; k < pings; ++k) {
+    PingDisplacement d;
+    d.t_ns = sim::SecondsToNs(0.5 * k);
+    d.ping_index = static_cast<std::uint64_t>(k);
+    const sim::PoseVec X_prev = X;
+    X(0) += 0.4 * std::cos(X(5));
+    X(1) += 0.4 * std::sin(X(5));
+    X(3) = 0.03 * std::sin(0.3 * k);
+    X(4) = -0.02 + 0.01 * std::cos(0.2 * k);
+    X(5) += 0.01;
+    d.X_WB = X;
+    d.o << X(0) - X_prev(0), X(1) - X_prev(1), X(2), X(3), X(4), X(5);
+    Eigen::Matrix<double, 6, 6> A;
+    for (int i = 0; i < 36; ++i) A.data()[i] = 1e-2 * rng.Normal();
+    d.P_o = A * A.transpose() + sim::Matrix6d::Identity() * 1e-6;
+    d.P_X_WB = d.P_o * (1.0 + k);
+    st.D.push_back(d);
+    if (vary_angles && k % 3 == 0) mbes.half_aperture_rad = 1.0 + 0.01 * k;
+    sim::MbesPing p = test::SimulatePing(seabed, X, mbes, d.t_ns, d.ping_index, seed);
+    if (k % 5 == 0) p.range_m[3] = 0.2f;  // below min_range_m
+    st.M.push_back(p);
+  }
+  return st;
+}
+
+TEST(SubmapDifferential, FormSubmapEqualsTheReferenceBitForBit) {
+  SubmapScratch scratch;  // reused across the cases, as the builder does
+  for (int c = 0; c < 4; ++c) {
+    const STemp st = MakeSTemp(40 + 7 * c, 11 + c, c % 2 == 1);
+    SubmapConfig cfg;
+    if (c >= 2) {  // a non-zero mount covariance takes the full J_r P_r J_rᵀ path
+      for (int i = 0; i < 6; ++i) cfg.P_r(i, i) = 1e-4 * (i + 1);
+      cfg.P_r(0, 4) = cfg.P_r(4, 0) = 2e-5;
+    }
+    const Submap ref = legacy::FormSubmap(st.D, st.M, cfg, 7, SubmapClose::kMaxSize);
+    ASSERT_GT(ref.points.size(), 1000u);
+    EXPECT_TRUE(SameSubmap(FormSubmap(st.D, st.M, cfg, 7, SubmapClose::kMaxSize, &scratch), ref)) << c;
+    EXPECT_TRUE(SameSubmap(FormSubmap(st.D, st.M, cfg, 7, SubmapClose::kMaxSize), ref)) << c;
+  }
+}
+
+TEST(SubmapDifferential, BoundaryEqualsTheReferenceOnAwkwardInputs) {
+  sim::Rng rng(5, sim::StreamId("boundary-diff"), 0);
+  for (int c = 0; c < 6; ++c) {
+    std::vector<Eigen::Vector3d> p;
+    const int n = c == 0 ? 10 : 3000;
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3d q(40.0 * rng.Uniform() - 20.0, 30.0 * rng.Uniform() - 15.0, 20.0 + rng.Normal());
+      if (c == 2) q.x() = std::round(q.x());          // many equal x: ties broken by y
+      if (c == 3 && i > 0 && i % 10 == 0) q = p[i / 2];  // duplicates
+      if (c == 4 && i % 7 == 0) q.y() = (i % 14 == 0) ? 0.0 : -0.0;  // ±0 coordinates: the fallback
+      if (c == 5) q.y() = 0.5 * q.x() + 1e-12 * rng.Normal();      // nearly collinear
+      p.push_back(q);
+    }
+    const BoundaryVolume a = ComputeBoundary(p), b = legacy::ComputeBoundary(p);
+    ASSERT_EQ(a.polygon_xy_W.size(), b.polygon_xy_W.size()) << c;
+    for (std::size_t i = 0; i < a.polygon_xy_W.size(); ++i) EXPECT_TRUE(SameBits(a.polygon_xy_W[i], b.polygon_xy_W[i]));
+    EXPECT_EQ(a.z_min_m, b.z_min_m);
+    EXPECT_EQ(a.z_max_m, b.z_max_m);
+  }
 }
 
 }  // namespace
