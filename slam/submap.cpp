@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstring>
+#include <algorithm>
 #include <map>
 #include <sstream>
 
@@ -127,13 +128,13 @@ void BeamTrig(const sim::MbesPing& ping, SubmapScratch* sc) {
 }
 
 // the normal-histogram bin of one x–y cell's points (PCA normal), or -1 when the cell does not count
-int CellNormalBin(const std::vector<Vector3d>& p, const std::vector<int>& idx, const SubmapConfig& cfg) {
-  if (idx.size() < 6) return -1;
+int CellNormalBin(const std::vector<Vector3d>& p, const SubmapConfig& cfg) {
+  if (p.size() < 6) return -1;
   Vector3d mean = Vector3d::Zero();
-  for (int i : idx) mean += p[i];
-  mean /= static_cast<double>(idx.size());
+  for (const Vector3d& q : p) mean += q;
+  mean /= static_cast<double>(p.size());
   Matrix3d C = Matrix3d::Zero();
-  for (int i : idx) C += (p[i] - mean) * (p[i] - mean).transpose();
+  for (const Vector3d& q : p) C += (q - mean) * (q - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Matrix3d> es(C);
   if (es.eigenvalues()(1) <= 1e-12) return -1;  // collinear (one ping in the cell)
   const Vector3d n = es.eigenvectors().col(0);
@@ -152,6 +153,11 @@ std::pair<long, long> NormalCellKey(const Vector3d& p, const SubmapConfig& cfg) 
   return {static_cast<long>(std::floor(p.x() / cfg.normal_cell_m)), static_cast<long>(std::floor(p.y() / cfg.normal_cell_m))};
 }
 
+std::size_t CellHash(long cx, long cy) {
+  const auto x = static_cast<std::uint64_t>(cx), y = static_cast<std::uint64_t>(cy);
+  return static_cast<std::size_t>((x * 0x9E3779B97F4A7C15ull ^ (y * 0xC2B2AE3D27D4EB4Full)) >> 20);
+}
+
 double OccupiedFraction(const std::vector<int>& hist) {
   int occupied = 0;
   for (int h : hist) occupied += h >= 2 ? 1 : 0;
@@ -162,11 +168,11 @@ double OccupiedFraction(const std::vector<int>& hist) {
 
 double NormalOccupancy(const std::vector<Vector3d>& p, const SubmapConfig& cfg) {
   // pca normal per x–y cell
-  std::map<std::pair<long, long>, std::vector<int>> cells;
-  for (std::size_t i = 0; i < p.size(); ++i) cells[NormalCellKey(p[i], cfg)].push_back(static_cast<int>(i));
+  std::map<std::pair<long, long>, std::vector<Vector3d>> cells;
+  for (const Vector3d& q : p) cells[NormalCellKey(q, cfg)].push_back(q);
   std::vector<int> hist(1 + (cfg.polar_bins - 1) * cfg.azimuth_bins, 0);
-  for (const auto& [key, idx] : cells)
-    if (const int bin = CellNormalBin(p, idx, cfg); bin >= 0) ++hist[bin];
+  for (const auto& [key, pts] : cells)
+    if (const int bin = CellNormalBin(pts, cfg); bin >= 0) ++hist[bin];
   return OccupiedFraction(hist);
 }
 
@@ -313,12 +319,52 @@ std::optional<Submap> SubmapBuilder::Close(SubmapClose why) {
   M_.clear();
   size_m_ = 0.0;
   since_check_ = 0;
-  occ_points_.clear();
-  occ_cells_.clear();
+  ClearOccupancy();
   return s;
 }
 
 std::optional<Submap> SubmapBuilder::Flush() { return Close(SubmapClose::kFlush); }
+
+void SubmapBuilder::ClearOccupancy() {
+  occ_cell_count_ = 0;
+  std::fill(occ_slots_.begin(), occ_slots_.end(), -1);
+  occ_last_ = 0;
+}
+
+SubmapBuilder::OccupancyCell& SubmapBuilder::OccupancyCellAt(long cx, long cy) {
+  // the previous point's cell, else the open-addressing table (linear probing, load ≤ 1/2)
+  if (occ_last_ < occ_cell_count_ && occ_cells_[occ_last_].cx == cx && occ_cells_[occ_last_].cy == cy)
+    return occ_cells_[occ_last_];
+  if (occ_slots_.size() < 2 * (occ_cell_count_ + 1)) {
+    occ_slots_.assign(std::max<std::size_t>(1024, 2 * occ_slots_.size()), -1);
+    const std::size_t mask = occ_slots_.size() - 1;
+    for (std::size_t c = 0; c < occ_cell_count_; ++c) {
+      std::size_t h = CellHash(occ_cells_[c].cx, occ_cells_[c].cy) & mask;
+      while (occ_slots_[h] >= 0) h = (h + 1) & mask;
+      occ_slots_[h] = static_cast<std::int32_t>(c);
+    }
+  }
+  const std::size_t mask = occ_slots_.size() - 1;
+  std::size_t h = CellHash(cx, cy) & mask;
+  for (; occ_slots_[h] >= 0; h = (h + 1) & mask) {
+    OccupancyCell& cell = occ_cells_[static_cast<std::size_t>(occ_slots_[h])];
+    if (cell.cx == cx && cell.cy == cy) {
+      occ_last_ = static_cast<std::size_t>(occ_slots_[h]);
+      return cell;
+    }
+  }
+  // a new cell (reusing a previous submap's storage when there is one)
+  if (occ_cell_count_ == occ_cells_.size()) occ_cells_.emplace_back();
+  OccupancyCell& cell = occ_cells_[occ_cell_count_];
+  cell.cx = cx;
+  cell.cy = cy;
+  cell.p.clear();
+  cell.bin = -1;
+  cell.dirty = false;
+  occ_slots_[h] = static_cast<std::int32_t>(occ_cell_count_);
+  occ_last_ = occ_cell_count_++;
+  return cell;
+}
 
 void SubmapBuilder::AddOccupancyPoints() {
   // q_k (mean only) of the newest ping in the W-aligned frame of the first one, as ComputeQ(D, 0) gives it
@@ -339,9 +385,10 @@ void SubmapBuilder::AddOccupancyPoints() {
     // PolarToCartesian(r, β) with the cached sin/cos
     const double r = ping.range_m[i];
     const Vector3d g{0.0, r * scratch_.sin_beam[i], r * scratch_.cos_beam[i]};
-    occ_points_.push_back(R * (ping.p_BS_B + R_BS * g) + occ_q_.head<3>());
-    OccupancyCell& cell = occ_cells_[NormalCellKey(occ_points_.back(), config_)];
-    cell.idx.push_back(static_cast<int>(occ_points_.size() - 1));
+    const Vector3d q = R * (ping.p_BS_B + R_BS * g) + occ_q_.head<3>();
+    const auto [cx, cy] = NormalCellKey(q, config_);
+    OccupancyCell& cell = OccupancyCellAt(cx, cy);
+    cell.p.push_back(q);
     cell.dirty = true;
   }
 }
@@ -366,8 +413,9 @@ std::optional<Submap> SubmapBuilder::Add(const sim::MbesPing& ping, const PingDi
     // only the cells the new pings touched are refitted; the fraction is that of NormalOccupancy over
     // every point so far (the same points, the same order per cell)
     std::vector<int> hist(1 + (config_.polar_bins - 1) * config_.azimuth_bins, 0);
-    for (auto& [key, cell] : occ_cells_) {
-      if (cell.dirty) cell.bin = CellNormalBin(occ_points_, cell.idx, config_), cell.dirty = false;
+    for (std::size_t c = 0; c < occ_cell_count_; ++c) {
+      OccupancyCell& cell = occ_cells_[c];
+      if (cell.dirty) cell.bin = CellNormalBin(cell.p, config_), cell.dirty = false;
       if (cell.bin >= 0) ++hist[cell.bin];
     }
     if (OccupiedFraction(hist) >= config_.normal_occupancy_fraction) return Close(SubmapClose::kNormalOccupancy);

@@ -30,7 +30,6 @@
 /// (the ping that starts the new sweep begins the next submap; size criteria are then not used).
 
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <vector>
 
@@ -156,15 +155,21 @@ class SubmapBuilder {
   void AddOccupancyPoints();
 
   // the normal-occupancy check, kept incrementally: mean-only points in the W-aligned frame of the first
-  // ping, grouped by x–y cell; a cell's bin is refitted only when it gained points
+  // ping, grouped by x–y cell (each cell keeps its points in arrival order); a cell's bin is refitted only
+  // when it gained points. Cells and the open-addressing table over their keys are reused across submaps.
   struct OccupancyCell {
-    std::vector<int> idx;
+    long cx = 0, cy = 0;
+    std::vector<Eigen::Vector3d> p;
     int bin = -1;
     bool dirty = false;
   };
+  OccupancyCell& OccupancyCellAt(long cx, long cy);
+  void ClearOccupancy();
   sim::Vector6d occ_q_ = sim::Vector6d::Zero();
-  std::vector<Eigen::Vector3d> occ_points_;
-  std::map<std::pair<long, long>, OccupancyCell> occ_cells_;
+  std::vector<OccupancyCell> occ_cells_;  // the first occ_cell_count_ are in use
+  std::size_t occ_cell_count_ = 0;
+  std::vector<std::int32_t> occ_slots_;   // cell index per slot, −1 when empty (size a power of 2)
+  std::size_t occ_last_ = 0;              // cell of the previous point (most points share their neighbour's)
 
   SubmapConfig config_;
   SubmapScratch scratch_;

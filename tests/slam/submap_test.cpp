@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <map>
+#include <optional>
 
 #include "test_utils/numeric_jacobian.h"
 #include "tests/slam/slam_fixtures.h"
@@ -379,6 +383,101 @@ Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim:
   return s;
 }
 
+// the builder's closing logic as it was (std::map of cells over one point array)
+class Builder {
+ public:
+  explicit Builder(const SubmapConfig& c) : config_(c) {}
+  std::optional<Submap> Add(const sim::MbesPing& ping, const PingDisplacement& d) {
+    if (!D_.empty()) size_m_ += d.o.head<2>().norm();
+    D_.push_back(d);
+    M_.push_back(ping);
+    AddOccupancyPoints();
+    if (size_m_ >= config_.max_size_m) return Close(SubmapClose::kMaxSize);
+    if (size_m_ >= config_.min_size_m && ++since_check_ >= config_.occupancy_check_every) {
+      since_check_ = 0;
+      std::vector<int> hist(1 + (config_.polar_bins - 1) * config_.azimuth_bins, 0);
+      for (auto& [key, cell] : cells_) {
+        if (cell.dirty) cell.bin = CellNormalBin(points_, cell.idx, config_), cell.dirty = false;
+        if (cell.bin >= 0) ++hist[cell.bin];
+      }
+      int occupied = 0;
+      for (int h : hist) occupied += h >= 2 ? 1 : 0;
+      if (static_cast<double>(occupied) / static_cast<double>(hist.size()) >= config_.normal_occupancy_fraction)
+        return Close(SubmapClose::kNormalOccupancy);
+    }
+    return std::nullopt;
+  }
+  std::optional<Submap> Flush() { return Close(SubmapClose::kFlush); }
+
+ private:
+  struct Cell {
+    std::vector<int> idx;
+    int bin = -1;
+    bool dirty = false;
+  };
+  static int CellNormalBin(const std::vector<Vector3d>& p, const std::vector<int>& idx, const SubmapConfig& cfg) {
+    if (idx.size() < 6) return -1;
+    Vector3d mean = Vector3d::Zero();
+    for (int i : idx) mean += p[i];
+    mean /= static_cast<double>(idx.size());
+    Matrix3d C = Matrix3d::Zero();
+    for (int i : idx) C += (p[i] - mean) * (p[i] - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Matrix3d> es(C);
+    if (es.eigenvalues()(1) <= 1e-12) return -1;
+    const Vector3d n = es.eigenvectors().col(0);
+    const double ring = (M_PI / 4) / cfg.polar_bins;
+    const double tilt = std::acos(std::min(1.0, std::abs(n.z())));
+    const int pb = std::min(static_cast<int>(tilt / ring), cfg.polar_bins - 1);
+    if (pb == 0) return 0;
+    const Vector3d up = n.z() > 0 ? Vector3d(-n) : n;
+    const double az = std::atan2(up.y(), up.x()) + M_PI;
+    const int ab = std::min(static_cast<int>(az / (2 * M_PI) * cfg.azimuth_bins), cfg.azimuth_bins - 1);
+    return 1 + (pb - 1) * cfg.azimuth_bins + ab;
+  }
+  std::optional<Submap> Close(SubmapClose why) {
+    if (D_.empty()) return std::nullopt;
+    Submap s = legacy::FormSubmap(D_, M_, config_, next_id_++, why);
+    D_.clear();
+    M_.clear();
+    size_m_ = 0.0;
+    since_check_ = 0;
+    points_.clear();
+    cells_.clear();
+    return s;
+  }
+  void AddOccupancyPoints() {
+    const std::size_t k = D_.size() - 1;
+    const Vector6d& o = D_[k].o;
+    if (k == 0) {
+      q_ << 0, 0, 0, o(3), o(4), o(5);
+    } else {
+      q_ << q_(0) + o(0), q_(1) + o(1), o(2) - D_[0].o(2), o(3), o(4), o(5);
+    }
+    const sim::MbesPing& ping = M_[k];
+    const Matrix3d R_BS = ping.q_BS.normalized().toRotationMatrix();
+    const Matrix3d R = sim::RotationFromRpy(q_(3), q_(4), q_(5));
+    for (std::size_t i = 0; i < ping.beam_count(); ++i) {
+      if (!ping.valid[i] || ping.range_m[i] < config_.min_range_m) continue;
+      const Vector3d g = PolarToCartesian(ping.range_m[i], ping.beam_angle_rad[i], nullptr);
+      points_.push_back(R * (ping.p_BS_B + R_BS * g) + q_.head<3>());
+      const Vector3d& p = points_.back();
+      Cell& cell = cells_[{static_cast<long>(std::floor(p.x() / config_.normal_cell_m)),
+                           static_cast<long>(std::floor(p.y() / config_.normal_cell_m))}];
+      cell.idx.push_back(static_cast<int>(points_.size() - 1));
+      cell.dirty = true;
+    }
+  }
+  SubmapConfig config_;
+  std::vector<PingDisplacement> D_;
+  std::vector<sim::MbesPing> M_;
+  double size_m_ = 0.0;
+  std::uint64_t next_id_ = 0;
+  int since_check_ = 0;
+  Vector6d q_ = Vector6d::Zero();
+  std::vector<Vector3d> points_;
+  std::map<std::pair<long, long>, Cell> cells_;
+};
+
 }  // namespace legacy
 
 template <class A, class B>
@@ -485,6 +584,35 @@ TEST(SubmapDifferential, BoundaryEqualsTheReferenceOnAwkwardInputs) {
     for (std::size_t i = 0; i < a.polygon_xy_W.size(); ++i) EXPECT_TRUE(SameBits(a.polygon_xy_W[i], b.polygon_xy_W[i]));
     EXPECT_EQ(a.z_min_m, b.z_min_m);
     EXPECT_EQ(a.z_max_m, b.z_max_m);
+  }
+}
+
+TEST(SubmapDifferential, BuilderClosesAndFormsLikeTheReference) {
+  // a long curved line over the rough seabed: closes on occupancy and at max size, reusing its buffers
+  const STemp st = MakeSTemp(320, 3, true);
+  for (const double min_size : {6.0, 15.0}) {
+    SubmapConfig cfg;
+    cfg.min_size_m = min_size;
+    cfg.max_size_m = 30.0;
+    cfg.occupancy_check_every = 5;
+    SubmapBuilder builder(cfg);
+    legacy::Builder reference(cfg);
+    std::vector<Submap> got, want;
+    for (std::size_t k = 0; k < st.D.size(); ++k) {
+      if (auto s = builder.Add(st.M[k], st.D[k])) got.push_back(std::move(*s));
+      if (auto s = reference.Add(st.M[k], st.D[k])) want.push_back(std::move(*s));
+    }
+    if (auto s = builder.Flush()) got.push_back(std::move(*s));
+    if (auto s = reference.Flush()) want.push_back(std::move(*s));
+    ASSERT_EQ(got.size(), want.size());
+    ASSERT_GE(got.size(), 4u);
+    int by_occupancy = 0;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_TRUE(SameSubmap(got[i], want[i])) << i;
+      by_occupancy += want[i].closed_by == SubmapClose::kNormalOccupancy ? 1 : 0;
+    }
+    EXPECT_GE(by_occupancy, 1) << min_size;
+    EXPECT_LT(by_occupancy, static_cast<int>(got.size())) << min_size;
   }
 }
 
