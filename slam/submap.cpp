@@ -94,6 +94,49 @@ Vector3d PolarToCartesian(double r, double beta, Eigen::Matrix<double, 3, 2>* J)
 
 namespace {
 
+// the sum, in any order, of the identity block's terms x·1, y·0, z·0 (x, y, z finite): x when x ≠ 0, else a
+// sum of signed zeros, which is −0 exactly when every term is −0
+double IdentityTerms(double x, double y, double z) {
+  if (x != 0.0) return x;
+  return std::signbit(x) && std::signbit(y) && std::signbit(z) ? -0.0 : 0.0;
+}
+
+// J1·P·J1ᵀ for J1 = [I | A] (3×6) and a 6×6 P, bit for bit as Eigen constructs a Matrix3d from
+// `J1 * P * J1.transpose()` with SSE2 (and neither AVX nor FMA): both lazy products take rows 0–1 as
+// packets, summing k = 0…5 in sequence, and row 2 as the unrolled redux (a0 + (a1 + a2)) + (a3 + (a4 + a5));
+// the identity block's three terms are summed exactly by IdentityTerms. Returns false, writing nothing,
+// when a factor that multiplies an identity-block zero is not finite, or on other builds; the caller then
+// evaluates the Eigen expression. @pre P.allFinite() when P_finite. Guarded by the differential test.
+bool StructuredJPJt(const Matrix3d& A, const Matrix6d& P, bool P_finite, Matrix3d* out) {
+#if defined(EIGEN_VECTORIZE_SSE2) && !defined(EIGEN_VECTORIZE_AVX) && !defined(EIGEN_VECTORIZE_FMA)
+  if (!P_finite) return false;
+  // T = J1·P (3×6)
+  double T[3][6];
+  for (int j = 0; j < 6; ++j) {
+    const double s0 = IdentityTerms(P(0, j), P(1, j), P(2, j));
+    const double s1 = IdentityTerms(P(1, j), P(0, j), P(2, j));
+    const double s2 = IdentityTerms(P(2, j), P(0, j), P(1, j));
+    T[0][j] = ((s0 + A(0, 0) * P(3, j)) + A(0, 1) * P(4, j)) + A(0, 2) * P(5, j);
+    T[1][j] = ((s1 + A(1, 0) * P(3, j)) + A(1, 1) * P(4, j)) + A(1, 2) * P(5, j);
+    T[2][j] = s2 + (A(2, 0) * P(3, j) + (A(2, 1) * P(4, j) + A(2, 2) * P(5, j)));
+  }
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(T[i][0]) || !std::isfinite(T[i][1]) || !std::isfinite(T[i][2])) return false;
+  // T·J1ᵀ (3×3)
+  for (int i = 0; i < 3; ++i) {
+    const double s[3] = {IdentityTerms(T[i][0], T[i][1], T[i][2]), IdentityTerms(T[i][1], T[i][0], T[i][2]),
+                         IdentityTerms(T[i][2], T[i][0], T[i][1])};
+    for (int j = 0; j < 3; ++j)
+      (*out)(i, j) = i < 2 ? ((s[j] + T[i][3] * A(j, 0)) + T[i][4] * A(j, 1)) + T[i][5] * A(j, 2)
+                           : s[j] + (T[i][3] * A(j, 0) + (T[i][4] * A(j, 1) + T[i][5] * A(j, 2)));
+  }
+  return true;
+#else
+  (void)A, (void)P, (void)P_finite, (void)out;
+  return false;
+#endif
+}
+
 // every entry +0 (not −0)
 bool AllPositiveZero(const Matrix6d& A) {
   for (int i = 0; i < A.size(); ++i)
@@ -225,6 +268,7 @@ Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim:
     const sim::PoseVec& X_q = s.Q[k].mean;
     const Matrix3d R_q = sim::RotationFromRpy(X_q[3], X_q[4], X_q[5]);
     const Matrix3d E_q = EulerRateToOmega(X_q.tail<3>());
+    const bool P_q_finite = s.Q[k].cov.allFinite();
     for (std::size_t i = 0; i < ping.beam_count(); ++i) {
       if (!ping.valid[i] || ping.range_m[i] < cfg.min_range_m) continue;
       // eq. (15)–(16): p× = r_k ⊕ g(δ) in B (PolarToCartesian with the cached sin/cos)
@@ -250,7 +294,11 @@ Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim:
       J1.block<3, 3>(0, 3) = -Skew(Rp) * E_q;
       J2 = R_q;
       const Vector3d p_a = Rp + X_q.head<3>();
-      const Matrix3d P_a = J1 * s.Q[k].cov * J1.transpose() + J2 * P_x * J2.transpose();
+      // (constructed, never assigned: Eigen assigns a product through another evaluation order)
+      Matrix3d JPJt;
+      const Matrix3d P_a = StructuredJPJt(J1.block<3, 3>(0, 3), s.Q[k].cov, P_q_finite, &JPJt)
+                               ? Matrix3d(JPJt + J2 * P_x * J2.transpose())
+                               : Matrix3d(J1 * s.Q[k].cov * J1.transpose() + J2 * P_x * J2.transpose());
       // into I (the vehicle frame at mp)
       const Vector3d p_I = R_mp.transpose() * p_a;
       Matrix3d P_I = R_mp.transpose() * P_a * R_mp;
