@@ -18,6 +18,18 @@ struct PhaseFit {
   double root_x = 0.0, slope = 0.0;
 };
 
+// |det H| > 1e-12·H₀₀³, with 1e-12·pow(H₀₀, 3) as the threshold; the product H₀₀·H₀₀·H₀₀ is within
+// 1e-15 (relative) of that threshold for H₀₀ in [1e-90, 1e90], so pow runs only when |det H| lies within
+// 1e-13 of it (same outcome as always calling pow)
+bool WellConditioned(double abs_det, double h00) {
+  if (h00 > 1e-90 && h00 < 1e90) {
+    const double t = 1e-12 * (h00 * h00 * h00);
+    if (abs_det > t * (1.0 + 1e-13)) return true;
+    if (abs_det < t * (1.0 - 1e-13)) return false;
+  }
+  return abs_det > 1e-12 * std::pow(h00, 3);
+}
+
 // the fit from its moments: H_ik = Σ w x^(i+k) (m[0..4]), rhs_i = Σ w u x^i (g[0..2])
 PhaseFit SolvePhase(const double m[5], const double g[3]) {
   PhaseFit f;
@@ -26,7 +38,7 @@ PhaseFit SolvePhase(const double m[5], const double g[3]) {
   const Eigen::Vector3d rhs(g[0], g[1], g[2]);
   bool invertible = false;
   H.computeInverseWithCheck(f.H_inv, invertible, 1e-300);
-  if (!invertible || !(std::abs(H.determinant()) > 1e-12 * std::pow(H(0, 0), 3))) return f;
+  if (!invertible || !WellConditioned(std::abs(H.determinant()), H(0, 0))) return f;
   f.theta = f.H_inv * rhs;
   const double a = f.theta(0), b = f.theta(1), c = f.theta(2);
   // the root nearest the centroid (stable form of the quadratic formula)
@@ -48,6 +60,42 @@ PhaseFit SolvePhase(const double m[5], const double g[3]) {
   f.slope = b + 2.0 * c * f.root_x;
   f.ok = std::isfinite(f.root_x) && std::abs(f.slope) > 0.0;
   return f;
+}
+
+// the echo window by the branching one-pass loop (kept for envelopes with a non-finite bin, where the
+// branch-free peak below would order NaNs differently)
+void PeakWindowBranching(const EnvelopeCell* cell, int n, double threshold, int max_gap, double* peak_out,
+                         int* lo_out, int* hi_out) {
+  double run = cell[0].step, prev = 0.0, cur = cell[0].partial + cell[0].step;
+  double peak_e = 0.0;
+  int cluster_lo = 0, last_above = std::numeric_limits<int>::min() / 2;
+  int k_lo = 0, k_hi = 0, peak_cluster = -1;
+  for (int k = 0; k < n; ++k) {
+    double next = 0.0;
+    if (k + 1 < n) {
+      run += cell[k + 1].step;
+      next = cell[k + 1].partial + run;
+    }
+    const double e = 0.25 * prev + 0.5 * cur + 0.25 * next;
+    const bool above = e >= threshold;
+    if (above) {
+      if (k - last_above - 1 > max_gap) cluster_lo = k;
+      last_above = k;
+      if (cluster_lo == peak_cluster) k_hi = k;
+    }
+    if (k == 0 || e > peak_e) {
+      peak_e = e;
+      if (above) {
+        peak_cluster = k_lo = cluster_lo;
+        k_hi = k;
+      }
+    }
+    prev = cur;
+    cur = next;
+  }
+  *peak_out = peak_e;
+  *lo_out = k_lo;
+  *hi_out = k_hi;
 }
 
 }  // namespace
@@ -93,35 +141,38 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
   }
   // one pass: integrate the steps, apply the matched-filter triangle [1/4 1/2 1/4], track the peak and the
   // echo window around it: the bins above threshold linked to the peak through gaps of at most max_gap
-  // bins (a speckle dip shorter than 8 bins or 5 % of the envelope does not end the echo)
+  // bins (a speckle dip shorter than 8 bins or 5 % of the envelope does not end the echo). The peak (the
+  // first maximum) is tracked without a branch; the end of its run is kept when a run closes.
   const int max_gap = std::max(kGapBins, n / 20);
-  double run = cell[0].step, prev = 0.0, cur = cell[0].partial + cell[0].step;
-  double peak_e = 0.0;
+  const EnvelopeCell* cp = cell.data();
+  double run = cp[0].step, prev = 0.0, cur = cp[0].partial + cp[0].step;
+  double peak_e = -std::numeric_limits<double>::infinity();
+  bool finite = true;
   int cluster_lo = 0, last_above = std::numeric_limits<int>::min() / 2;  // current run of linked bins
-  int k_lo = 0, k_hi = 0, peak_cluster = -1;                            // the peak's run
-  for (int k = 0; k < n; ++k) {
-    double next = 0.0;
-    if (k + 1 < n) {
-      run += cell[static_cast<std::size_t>(k) + 1].step;
-      next = cell[static_cast<std::size_t>(k) + 1].partial + run;
-    }
-    const double e = 0.25 * prev + 0.5 * cur + 0.25 * next;
-    const bool above = e >= threshold;
-    if (above) {
-      if (k - last_above - 1 > max_gap) cluster_lo = k;
-      last_above = k;
-      if (cluster_lo == peak_cluster) k_hi = k;
-    }
-    if (k == 0 || e > peak_e) {
-      peak_e = e;
-      if (above) {
-        peak_cluster = k_lo = cluster_lo;
-        k_hi = k;
+  int peak_lo = 0, peak_hi = 0;  // the peak's run: its first bin, its last bin once the run closed
+  const auto visit = [&](int k, double e) {
+    if (e >= threshold) {
+      if (k - last_above - 1 > max_gap) {
+        if (cluster_lo == peak_lo) peak_hi = last_above;
+        cluster_lo = k;
       }
+      last_above = k;
     }
+    const bool higher = e > peak_e;
+    finite = finite && e == e;
+    peak_e = higher ? e : peak_e;
+    peak_lo = higher ? cluster_lo : peak_lo;
+  };
+  for (int k = 0; k + 1 < n; ++k) {
+    run += cp[k + 1].step;
+    const double next = cp[k + 1].partial + run;
+    visit(k, 0.25 * prev + 0.5 * cur + 0.25 * next);
     prev = cur;
     cur = next;
   }
+  visit(n - 1, 0.25 * prev + 0.5 * cur + 0.25 * 0.0);
+  int k_lo = peak_lo, k_hi = peak_lo == cluster_lo ? last_above : peak_hi;
+  if (!finite) PeakWindowBranching(cp, n, threshold, max_gap, &peak_e, &k_lo, &k_hi);
   if (peak_e < threshold) return d;
   const double r_lo = lo + k_lo * bin, r_hi = lo + (k_hi + 1) * bin;
   d.echo_bins = k_hi - k_lo + 1;

@@ -19,6 +19,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // beams traced per IntersectBatch call: 16 beams × 35 sub-rays (the default grid) and their 16 axes fill
 // whole 16-ray packets (8 left half-empty packets: 5 % more packets per ping)
 constexpr std::size_t kBeamsPerBlock = 16;
+// the lower tail of the normal quantile's rational approximation
+constexpr double kQuantileTail = 0.02425;
 
 // the end of one acoustic path: its hit, length, one-way time and final direction
 struct PathView {
@@ -29,8 +31,9 @@ struct PathView {
 };
 
 // standard normal quantile (Acklam's rational approximation, relative error < 1.2e-9): one uniform per
-// normal and no trigonometry in the central 95 %
-double NormalQuantile(double p) {
+// normal and no trigonometry in the central 95 %. The lower half: the tail below 0.02425, else the central
+// rational function
+inline double NormalQuantileLower(double p) {
   static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
                                  1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
@@ -39,16 +42,20 @@ double NormalQuantile(double p) {
                                  -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
                                  3.754408661907416e+00};
-  constexpr double lo = 0.02425;
-  if (p < lo) {
+  if (p < kQuantileTail) {
     const double q = std::sqrt(-2.0 * std::log(p));
     return (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
            ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
   }
-  if (p > 1.0 - lo) return -NormalQuantile(1.0 - p);
   const double q = p - 0.5, r = q * q;
   return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
          (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+}
+
+// the upper tail by symmetry, Q(p) = −Q(1 − p) (no recursion, so it inlines into the speckle pass)
+inline double NormalQuantile(double p) {
+  if (p > 1.0 - kQuantileTail) return -NormalQuantileLower(1.0 - p);
+  return NormalQuantileLower(p);
 }
 
 Eigen::Vector3d BeamDirection(double beta, double v) {
