@@ -225,9 +225,12 @@ Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim:
   return FormSubmap(D, M, cfg, id, closed_by, &scratch);
 }
 
-Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
-                  const SubmapConfig& cfg, std::uint64_t id, SubmapClose closed_by, SubmapScratch* scratch) {
-  SEATWIN_DEMAND(!D.empty() && D.size() == M.size() && scratch != nullptr);
+namespace {
+
+// FormSubmap over the first D.size() pings at M
+Submap FormSubmapOf(const std::vector<PingDisplacement>& D, const sim::MbesPing* M, const SubmapConfig& cfg,
+                    std::uint64_t id, SubmapClose closed_by, SubmapScratch* scratch) {
+  SEATWIN_DEMAND(!D.empty() && scratch != nullptr);
   Submap s;
   s.id = id;
   s.closed_by = closed_by;
@@ -245,9 +248,9 @@ Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim:
   s.Q = ComputeQ(D, s.mp, true);
   // the output sized once (no regrowth of the per-point vectors)
   std::size_t n_points = 0;
-  for (const sim::MbesPing& ping : M)
-    for (std::size_t i = 0; i < ping.beam_count(); ++i)
-      n_points += (ping.valid[i] && !(ping.range_m[i] < cfg.min_range_m)) ? 1 : 0;
+  for (std::size_t k = 0; k < D.size(); ++k)
+    for (std::size_t i = 0; i < M[k].beam_count(); ++i)
+      n_points += (M[k].valid[i] && !(M[k].range_m[i] < cfg.min_range_m)) ? 1 : 0;
   s.points.Reserve(n_points);
   s.point_ping.reserve(n_points);
   std::vector<Eigen::Vector2d>& xy_W = scratch->xy_W;
@@ -258,7 +261,7 @@ Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim:
   const bool mount_exact = AllPositiveZero(cfg.P_r);
   const sim::PoseVec& X_WI = s.X_WI.mean;
   const Matrix3d R_mp = sim::RotationFromRpy(X_WI(3), X_WI(4), X_WI(5));
-  for (std::size_t k = 0; k < M.size(); ++k) {
+  for (std::size_t k = 0; k < D.size(); ++k) {
     const sim::MbesPing& ping = M[k];
     const Matrix3d R_BS = ping.q_BS.normalized().toRotationMatrix();
     BeamTrig(ping, scratch);
@@ -317,6 +320,14 @@ Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim:
   return s;
 }
 
+}  // namespace
+
+Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
+                  const SubmapConfig& cfg, std::uint64_t id, SubmapClose closed_by, SubmapScratch* scratch) {
+  SEATWIN_DEMAND(D.size() == M.size());
+  return FormSubmapOf(D, M.data(), cfg, id, closed_by, scratch);
+}
+
 Matrix6d SubmapNavigationCovariance(const Submap& s) {
   Matrix6d out = Matrix6d::Zero();
   if (s.points.empty() || s.Q.empty()) return out;
@@ -362,9 +373,9 @@ SubmapBuilder::SubmapBuilder(const SubmapConfig& config) : config_(config) {
 
 std::optional<Submap> SubmapBuilder::Close(SubmapClose why) {
   if (D_.empty()) return std::nullopt;
-  Submap s = FormSubmap(D_, M_, config_, next_id_++, why, &scratch_);
+  Submap s = FormSubmapOf(D_, M_.data(), config_, next_id_++, why, &scratch_);
   D_.clear();
-  M_.clear();
+  m_count_ = 0;  // the ping copies stay allocated for the next submap
   size_m_ = 0.0;
   since_check_ = 0;
   ClearOccupancy();
@@ -372,6 +383,16 @@ std::optional<Submap> SubmapBuilder::Close(SubmapClose why) {
 }
 
 std::optional<Submap> SubmapBuilder::Flush() { return Close(SubmapClose::kFlush); }
+
+void SubmapBuilder::PushPing(const sim::MbesPing& ping) {
+  // copy-assigned into a previous submap's ping when there is one (its vectors keep their capacity)
+  if (m_count_ < M_.size()) {
+    M_[m_count_] = ping;
+  } else {
+    M_.push_back(ping);
+  }
+  ++m_count_;
+}
 
 void SubmapBuilder::ClearOccupancy() {
   occ_cell_count_ = 0;
@@ -446,14 +467,15 @@ std::optional<Submap> SubmapBuilder::Add(const sim::MbesPing& ping, const PingDi
   std::optional<Submap> closed;
   if (config_.close_on_sweep) {
     // a new sweep closes the previous one; this ping starts the next submap
-    if (!M_.empty() && ping.sweep_index != M_.back().sweep_index) closed = Close(SubmapClose::kSweepCompleted);
+    if (m_count_ > 0 && ping.sweep_index != M_[m_count_ - 1].sweep_index)
+      closed = Close(SubmapClose::kSweepCompleted);
     D_.push_back(d);
-    M_.push_back(ping);
+    PushPing(ping);
     return closed;
   }
   if (!D_.empty()) size_m_ += d.o.head<2>().norm();
   D_.push_back(d);
-  M_.push_back(ping);
+  PushPing(ping);
   AddOccupancyPoints();
   if (size_m_ >= config_.max_size_m) return Close(SubmapClose::kMaxSize);
   if (size_m_ >= config_.min_size_m && ++since_check_ >= config_.occupancy_check_every) {

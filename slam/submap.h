@@ -147,12 +147,13 @@ class SubmapBuilder {
   /// Closes whatever is pending (end of the mission); nothing if empty.
   std::optional<Submap> Flush();
 
-  std::size_t pending_pings() const { return M_.size(); }
+  std::size_t pending_pings() const { return m_count_; }
   double pending_size_m() const { return size_m_; }
 
  private:
   std::optional<Submap> Close(SubmapClose why);
   void AddOccupancyPoints();
+  void PushPing(const sim::MbesPing& ping);
 
   // the normal-occupancy check, kept incrementally: mean-only points in the W-aligned frame of the first
   // ping, grouped by x–y cell (each cell keeps its points in arrival order); a cell's bin is refitted only
@@ -174,7 +175,8 @@ class SubmapBuilder {
   SubmapConfig config_;
   SubmapScratch scratch_;
   std::vector<PingDisplacement> D_;
-  std::vector<sim::MbesPing> M_;
+  std::vector<sim::MbesPing> M_;  // the first m_count_ are the pending pings (the rest are reusable storage)
+  std::size_t m_count_ = 0;
   double size_m_ = 0.0;
   std::uint64_t next_id_ = 0;
   int since_check_ = 0;
