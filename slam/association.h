@@ -56,8 +56,14 @@ class Associator {
   Associator& operator=(const Associator&) = delete;
 
   /// Compatible sets of the queries (m_i, C_i) in the reference frame.
+  ///
+  /// Same result as testing every reference point by Eq (22) (cheaper: candidates are skipped only by exact
+  /// bounds, see association.cpp). `hint` (kBestOnly only; −1 entries: none), e.g. the previous pICP
+  /// iteration's `best`, only speeds the search up: a compatible hint bounds the best d² and so the
+  /// search region. @pre hint is null or holds one entry per query.
   void Associate(const std::vector<Eigen::Vector3d>& m, const std::vector<Eigen::Matrix3d>& C,
-                 Associations* out, AssociationMode mode = AssociationMode::kFull) const;
+                 Associations* out, AssociationMode mode = AssociationMode::kFull,
+                 const std::vector<std::int64_t>* hint = nullptr) const;
 
   /// Eq (22) for one pair: reference point j against the query (m, C).
   bool IsCompatible(std::uint32_t j, const Eigen::Vector3d& m, const Eigen::Matrix3d& C) const;
@@ -72,6 +78,7 @@ class Associator {
   double cell_m_ = 0.0;
   double max_ref_lambda_ = 0.0;
   std::vector<double> ref_trace_;
+  std::vector<double> ref_lambda_;  // upper bounds of λ_max(P_rj)
   std::unique_ptr<KdTree3> tree_;
   std::unique_ptr<SupportGrid> grid_;
 };

@@ -242,6 +242,7 @@ RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, co
   std::vector<Vector3d> m;
   std::vector<Matrix3d> C;
   Associations A, B;
+  std::vector<std::int64_t> hint;
   std::vector<Vector3d> m_rest;
   std::vector<Matrix3d> C_rest;
   std::vector<std::size_t> rest;
@@ -267,7 +268,9 @@ RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, co
     const PointCloud& nc = centroids ? smooth.cloud : nc_in;
     MapNewPoints(nc, {res.q, q0.cov}, &m, &C);
     if (stage == 0) {
-      assoc.Get().Associate(m, C, &A, AssociationMode::kBestOnly);
+      // the previous iteration's nearest compatible points bound this one's search (same result)
+      assoc.Get().Associate(m, C, &A, AssociationMode::kBestOnly, hint.empty() ? nullptr : &hint);
+      hint = A.best;
     } else {
       // point-to-plane needs only "some compatible point": try the plane neighbours first
       m_rest.clear();

@@ -21,10 +21,10 @@ std::int64_t Key(std::int64_t ix, std::int64_t iy, std::int64_t iz) {
 }  // namespace
 
 template <class Fn>
-void SupportGrid::ForEachCell(const Eigen::Vector3d& c, const Eigen::Matrix3d& P, const Eigen::Array3i& clip_lo,
-                              const Eigen::Array3i& clip_hi, Fn&& fn) const {
+void SupportGrid::ForEachCell(const Eigen::Vector3d& c, const Eigen::Matrix3d& P, double chi2,
+                              const Eigen::Array3i& clip_lo, const Eigen::Array3i& clip_hi, Fn&& fn) const {
   // bounding box of the ellipsoid: half-widths √(χ² P_kk)
-  const Eigen::Vector3d h = (chi2_ * P.diagonal()).cwiseMax(0.0).cwiseSqrt();
+  const Eigen::Vector3d h = (chi2 * P.diagonal()).cwiseMax(0.0).cwiseSqrt();
   const Eigen::Vector3d lo = ((c - h) / cell_m_).array().floor(), hi = ((c + h) / cell_m_).array().floor();
   const auto clamp = [](double v, int a, int b) {
     return static_cast<std::int64_t>(std::clamp(v, static_cast<double>(a) - 1.0, static_cast<double>(b) + 1.0));
@@ -41,7 +41,7 @@ void SupportGrid::ForEachCell(const Eigen::Vector3d& c, const Eigen::Matrix3d& P
   es.computeDirect(P, Eigen::EigenvaluesOnly);
   const double lambda_min = std::max(es.eigenvalues()(0), 1e-30);
   const double half_diag = 0.5 * std::sqrt(3.0) * cell_m_;
-  const double limit = std::sqrt(chi2_) + half_diag / std::sqrt(lambda_min);
+  const double limit = std::sqrt(chi2) + half_diag / std::sqrt(lambda_min);
   const double limit2 = limit * limit;
   for (std::int64_t ix = x0; ix <= x1; ++ix)
     for (std::int64_t iy = y0; iy <= y1; ++iy)
@@ -67,7 +67,7 @@ SupportGrid::SupportGrid(const std::vector<Eigen::Vector3d>& centres, const std:
   Eigen::Array3i lo = Eigen::Array3i::Constant(std::numeric_limits<int>::max());
   Eigen::Array3i hi = Eigen::Array3i::Constant(std::numeric_limits<int>::min());
   for (std::uint32_t j = 0; j < centres.size(); ++j)
-    ForEachCell(centres[j], covs[j], any_lo, any_hi, [&](std::int64_t ix, std::int64_t iy, std::int64_t iz) {
+    ForEachCell(centres[j], covs[j], chi2_, any_lo, any_hi, [&](std::int64_t ix, std::int64_t iy, std::int64_t iz) {
       const Eigen::Array3i i(static_cast<int>(ix), static_cast<int>(iy), static_cast<int>(iz));
       lo = lo.min(i), hi = hi.max(i);
       marks.emplace_back(Key(ix, iy, iz), j);
@@ -101,9 +101,10 @@ SupportGrid::SupportGrid(const std::vector<Eigen::Vector3d>& centres, const std:
   }
 }
 
-void SupportGrid::Candidates(const Eigen::Vector3d& m, const Eigen::Matrix3d& C,
-                             std::vector<std::uint32_t>* out) const {
+void SupportGrid::Candidates(const Eigen::Vector3d& m, const Eigen::Matrix3d& C, std::vector<std::uint32_t>* out,
+                             double level_chi2) const {
   out->clear();
+  const double level = level_chi2 > 0.0 ? std::min(level_chi2, chi2_) : chi2_;
   if (marks_ == 0) return;
   if (++tag_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0);
@@ -116,12 +117,12 @@ void SupportGrid::Candidates(const Eigen::Vector3d& m, const Eigen::Matrix3d& C,
   // only cells inside the marked box can hold marks
   if (!begin_.empty()) {
     const std::int64_t ny = hi_.y() - lo_.y() + 1, nz = hi_.z() - lo_.z() + 1;
-    ForEachCell(m, C, lo_, hi_, [&](std::int64_t ix, std::int64_t iy, std::int64_t iz) {
+    ForEachCell(m, C, level, lo_, hi_, [&](std::int64_t ix, std::int64_t iy, std::int64_t iz) {
       const auto c = static_cast<std::size_t>(((ix - lo_.x()) * ny + (iy - lo_.y())) * nz + (iz - lo_.z()));
       take(marks_of_.data() + begin_[c], marks_of_.data() + begin_[c + 1]);
     });
   } else {
-    ForEachCell(m, C, lo_, hi_, [&](std::int64_t ix, std::int64_t iy, std::int64_t iz) {
+    ForEachCell(m, C, level, lo_, hi_, [&](std::int64_t ix, std::int64_t iy, std::int64_t iz) {
       const auto it = cells_.find(Key(ix, iy, iz));
       if (it != cells_.end()) take(it->second.data(), it->second.data() + it->second.size());
     });

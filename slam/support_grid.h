@@ -28,18 +28,22 @@ class SupportGrid {
   SupportGrid(const std::vector<Eigen::Vector3d>& centres, const std::vector<Eigen::Matrix3d>& covariances,
               double chi2, double cell_m);
 
-  /// Reference indices whose marked cells meet the query ellipsoid E(m, C), without repeats (unordered).
-  void Candidates(const Eigen::Vector3d& m, const Eigen::Matrix3d& C, std::vector<std::uint32_t>* out) const;
+  /// Reference indices whose marked cells meet the query ellipsoid E(m, C) at level `level_chi2` (≤ 0:
+  /// the grid's χ²), without repeats (unordered). A level below χ² still finds every r_j with
+  /// (r_j − m)ᵀ(P_rj + C)⁻¹(r_j − m) ≤ level: the ellipsoids at that level meet, and r_j's is inside its
+  /// marked χ² one. @pre level_chi2 ≤ the grid's χ².
+  void Candidates(const Eigen::Vector3d& m, const Eigen::Matrix3d& C, std::vector<std::uint32_t>* out,
+                  double level_chi2 = 0.0) const;
 
   double cell_m() const { return cell_m_; }
   std::size_t occupied_cells() const { return cell_count_; }
   std::size_t marks() const { return marks_; }
 
  private:
-  // calls fn(ix, iy, iz) for every cell of the index box [lo, hi] that the ellipsoid E(c, P) may touch (the
+  // calls fn(ix, iy, iz) for every cell of the index box [lo, hi] that the ellipsoid E(c, P) at level chi2 may touch (the
   // conservative test above); the box is the ellipsoid's bounding box clipped to [clip_lo, clip_hi]
   template <class Fn>
-  void ForEachCell(const Eigen::Vector3d& c, const Eigen::Matrix3d& P, const Eigen::Array3i& clip_lo,
+  void ForEachCell(const Eigen::Vector3d& c, const Eigen::Matrix3d& P, double chi2, const Eigen::Array3i& clip_lo,
                    const Eigen::Array3i& clip_hi, Fn&& fn) const;
 
   double chi2_;

@@ -173,6 +173,154 @@ TEST(Association, SparseGridOverAFarApartCloudEqualsBruteForce) {
   EXPECT_GE(sg.marks(), sg.occupied_cells());
 }
 
+// the association before the exact bounds (tests only): every reference point by the trace pre-check and
+// Eq (22) in ascending order; kAnyCompatible keeps the smallest compatible index
+Associations ReferenceAssociate(const PointCloud& ref, const std::vector<Eigen::Vector3d>& m,
+                                const std::vector<Eigen::Matrix3d>& C, double chi2, AssociationMode mode) {
+  Associations out;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    std::int64_t best = -1;
+    double best_d2 = 0.0;
+    for (std::uint32_t j = 0; j < ref.size(); ++j) {
+      ++out.exact_tests;
+      const Eigen::Vector3d e = ref.points[j] - m[i];
+      if (e.squaredNorm() >= chi2 * (ref.covariances[j].trace() + C[i].trace())) continue;
+      const Eigen::Matrix3d S = ref.covariances[j] + C[i];
+      const double d2 = e.dot(S.inverse() * e);
+      if (!(d2 < chi2)) continue;
+      if (mode == AssociationMode::kFull) out.ref.push_back(j), out.d2.push_back(d2);
+      if (best < 0 || d2 < best_d2) best = j, best_d2 = d2;
+      if (mode == AssociationMode::kAnyCompatible) break;
+    }
+    out.best.push_back(best);
+    out.offsets.push_back(static_cast<std::uint32_t>(out.ref.size()));
+  }
+  return out;
+}
+
+// every mode, method and hint against the reference on one set of queries
+void ExpectSameAsReference(const PointCloud& ref, const std::vector<Eigen::Vector3d>& m,
+                           const std::vector<Eigen::Matrix3d>& C, double cell_m, const char* what,
+                           std::vector<AssociationMethod> methods = {AssociationMethod::kGrid, AssociationMethod::kKdTree,
+                                                                     AssociationMethod::kBruteForce}) {
+  const double chi2 = 7.8147;
+  const Associations full = ReferenceAssociate(ref, m, C, chi2, AssociationMode::kFull);
+  const Associations any = ReferenceAssociate(ref, m, C, chi2, AssociationMode::kAnyCompatible);
+  // hints: none, the answer, an index shifted off the answer (mostly compatible but not the best), random
+  sim::Rng rng(11, sim::StreamId("assoc_hints"), 0);
+  std::vector<std::int64_t> exact = full.best, shifted(m.size()), random(m.size()), none(m.size(), -1);
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    shifted[i] = full.best[i] < 0 ? -1 : std::min<std::int64_t>(full.best[i] + 1, static_cast<std::int64_t>(ref.size()) - 1);
+    random[i] = static_cast<std::int64_t>(rng.Uniform(0.0, static_cast<double>(ref.size()) - 1e-9));
+  }
+  for (AssociationMethod method : methods) {
+    const Associator a(ref, chi2, method, method == AssociationMethod::kGrid ? cell_m : 0.0);
+    Associations got;
+    a.Associate(m, C, &got, AssociationMode::kFull);
+    EXPECT_EQ(got.offsets, full.offsets) << what;
+    EXPECT_EQ(got.ref, full.ref) << what;
+    EXPECT_EQ(got.d2, full.d2) << what;
+    EXPECT_EQ(got.best, full.best) << what;
+    const std::size_t tested = got.exact_tests;
+    const std::vector<const std::vector<std::int64_t>*> hints = {nullptr, &exact, &shifted, &random, &none};
+    for (std::size_t h = 0; h < hints.size(); ++h) {
+      a.Associate(m, C, &got, AssociationMode::kBestOnly, hints[h]);
+      EXPECT_EQ(got.best, full.best) << what << ", method " << static_cast<int>(method) << ", hint " << h;
+      EXPECT_TRUE(got.ref.empty());
+      if (h == 0) {
+        EXPECT_EQ(got.exact_tests, tested);  // every candidate is examined (most by a bound)
+      }
+    }
+    a.Associate(m, C, &got, AssociationMode::kAnyCompatible);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      // the first compatible candidate found: the smallest index only for brute force
+      ASSERT_EQ(got.best[i] < 0, any.best[i] < 0) << what << " query " << i;
+      if (got.best[i] >= 0) {
+        EXPECT_TRUE(a.IsCompatible(static_cast<std::uint32_t>(got.best[i]), m[i], C[i]));
+      }
+      if (method == AssociationMethod::kBruteForce) {
+        EXPECT_EQ(got.best[i], any.best[i]);
+      }
+    }
+  }
+}
+
+TEST(Association, BoundedSearchEqualsTheReferenceInEveryMode) {
+  // pICP's regime on real submaps: query ellipsoids (P_q0 mapped) far larger than the point ellipsoids,
+  // with duplicated reference points (exact d² ties: the smallest index wins)
+  bench::PicpPairSpec spec;
+  spec.points = 900;
+  spec.sigma_h_m = 0.012;
+  spec.sigma_v_m = 0.008;
+  spec.P_q0 = (sim::Vector6d() << 0.4, 0.3, 0.05, 0.004, 0.006, 0.02).finished().cwiseAbs2().asDiagonal();
+  bench::PicpPair pair = bench::MakePicpPair(spec, 1);
+  const std::size_t n = pair.ref.size();
+  for (std::size_t j = 0; j < n; j += 7) pair.ref.Add(pair.ref.points[j], pair.ref.covariances[j]);
+  // a few rounder, larger reference ellipsoids (a spread of λ_max)
+  for (std::size_t j = 3; j < n; j += 50) pair.ref.covariances[j] = Eigen::Matrix3d::Identity() * 0.004;
+  std::vector<Eigen::Vector3d> m;
+  std::vector<Eigen::Matrix3d> C;
+  MapNewPoints(pair.moved, pair.q0, &m, &C);
+  m.resize(400), C.resize(400);
+  // queries off the patch have no compatible point
+  for (int k = 0; k < 20; ++k) m.emplace_back(100.0 + k, 0.0, 20.0), C.push_back(C.front());
+  const Associations full = ReferenceAssociate(pair.ref, m, C, 7.8147, AssociationMode::kFull);
+  std::size_t with = 0, total = 0;
+  for (std::size_t i = 0; i < full.queries(); ++i) with += full.best[i] >= 0, total += full.SetSize(i);
+  ASSERT_GT(with, 300u);
+  ASSERT_GT(total, 10 * with);  // many compatible points per query: the best-only bound has work to do
+  ExpectSameAsReference(pair.ref, m, C, AutoGridCell(pair.ref, C, 7.8147), "large query ellipsoids");
+  ExpectSameAsReference(pair.ref, m, C, 0.2, "large query ellipsoids, finer grid");
+}
+
+TEST(Association, BoundedSearchEqualsTheReferenceForSmallAndSingularQueries) {
+  // query ellipsoids like the point ones (the bound is loose) and singular ones (the bound is off)
+  bench::PicpPairSpec spec;
+  spec.points = 900;
+  spec.sigma_h_m = 0.1;
+  spec.sigma_v_m = 0.03;
+  const bench::PicpPair pair = bench::MakePicpPair(spec, 2);
+  std::vector<Eigen::Vector3d> m;
+  std::vector<Eigen::Matrix3d> C;
+  MapNewPoints(pair.moved, {pair.q_true, sim::Matrix6d::Zero()}, &m, &C);
+  m.resize(300), C.resize(300);
+  ExpectSameAsReference(pair.ref, m, C, 0.0, "point-like query ellipsoids");
+  // ill-conditioned (κ = 2·10⁷: the bound is off) and singular ones (the grid needs them positive definite)
+  for (std::size_t i = 0; i < C.size(); ++i) C[i] = Eigen::Vector3d(0.02, 1e-9, 0.001).asDiagonal();
+  ExpectSameAsReference(pair.ref, m, C, 0.0, "ill-conditioned query ellipsoids");
+  for (std::size_t i = 0; i < C.size(); ++i) C[i] = i % 2 ? Eigen::Matrix3d::Zero() : Eigen::Matrix3d(Eigen::Vector3d(0.02, 0.0, 0.001).asDiagonal());
+  ExpectSameAsReference(pair.ref, m, C, 0.0, "singular query ellipsoids", {AssociationMethod::kKdTree, AssociationMethod::kBruteForce});
+}
+
+TEST(SupportGrid, ALowerLevelStillFindsEveryPointWithinIt) {
+  bench::PicpPairSpec spec;
+  spec.points = 900;
+  spec.sigma_h_m = 0.02;
+  const bench::PicpPair pair = bench::MakePicpPair(spec, 3);
+  std::vector<Eigen::Vector3d> m;
+  std::vector<Eigen::Matrix3d> C;
+  MapNewPoints(pair.moved, pair.q0, &m, &C);
+  const double chi2 = 7.8147;
+  const SupportGrid grid(pair.ref.points, pair.ref.covariances, chi2, 0.1);
+  std::vector<std::uint32_t> at_chi2, at_level;
+  std::size_t found = 0, fewer = 0;
+  for (std::size_t i = 0; i < m.size(); i += 3) {
+    const double level = 0.05 + 2.0 * static_cast<double>(i % 5);
+    grid.Candidates(m[i], C[i], &at_chi2);
+    grid.Candidates(m[i], C[i], &at_level, level);
+    std::sort(at_level.begin(), at_level.end());
+    for (std::uint32_t j = 0; j < pair.ref.size(); ++j) {
+      const Eigen::Vector3d e = pair.ref.points[j] - m[i];
+      if (e.dot((pair.ref.covariances[j] + C[i]).inverse() * e) > level) continue;
+      ++found;
+      EXPECT_TRUE(std::binary_search(at_level.begin(), at_level.end(), j)) << "query " << i << " point " << j;
+    }
+    fewer += at_level.size() < at_chi2.size();
+  }
+  EXPECT_GT(found, 100u);
+  EXPECT_GT(fewer, 50u);  // the lower level does cut the candidates
+}
+
 TEST(Association, BestIsTheSmallestMahalanobisDistance) {
   PointCloud ref;
   ref.Add({0, 0, 0}, Eigen::Matrix3d::Identity() * 0.01);
