@@ -213,28 +213,31 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
   const double inv_scale = moments ? 1.0 / scale : 0.0;
   // one pass: the amplitude estimate's delta-method variance, and the moments of both phase-fit
   // weightings (speckled: the estimate; mean: its predicted variance)
-  double va = 0.0, vu = 0.0;
-  double mx[5] = {0, 0, 0, 0, 0}, mm[5] = {0, 0, 0, 0, 0}, gx[3] = {0, 0, 0}, gm[3] = {0, 0, 0};
+  // (each sum pairs the two weightings, lane 0 speckled and lane 1 mean, so the compiler can issue one
+  // two-lane SSE2 operation where the scalar code had two: the same operations in the same order)
+  alignas(16) double v2[2] = {0.0, 0.0};  // va, vu
+  alignas(16) double acc[8][2] = {};       // mx/mm for x^0..x^4, then gx/gm for x^0..x^2
   for (const std::uint32_t j : use) {
     const double i2 = s[j].intensity * s[j].intensity * s[j].speckle_variance;
-    va += i2 * (s[j].range_m - rbar_m) * (s[j].range_m - rbar_m);
-    vu += i2 * (s[j].u_rad - ubar_m) * (s[j].u_rad - ubar_m);
+    const double dev[2] = {s[j].range_m - rbar_m, s[j].u_rad - ubar_m};
+    for (int l = 0; l < 2; ++l) v2[l] += i2 * dev[l] * dev[l];
   }
   if (moments) {
     for (const std::uint32_t j : phase_use) {
       const double x = (s[j].range_m - r_ref) * inv_scale, x2 = x * x;
       const double pw[5] = {1.0, x, x2, x2 * x, x2 * x2};
       const double wm = s[j].intensity, wx = s[j].speckle * wm, u = s[j].u_rad;
-      for (int q = 0; q < 5; ++q) {
-        mx[q] += wx * pw[q];
-        mm[q] += wm * pw[q];
-      }
-      for (int q = 0; q < 3; ++q) {
-        gx[q] += wx * u * pw[q];
-        gm[q] += wm * u * pw[q];
-      }
+      const double w[2] = {wx, wm}, wu[2] = {wx * u, wm * u};
+      for (int q = 0; q < 5; ++q)
+        for (int l = 0; l < 2; ++l) acc[q][l] += w[l] * pw[q];
+      for (int q = 0; q < 3; ++q)
+        for (int l = 0; l < 2; ++l) acc[5 + q][l] += wu[l] * pw[q];
     }
   }
+  double va = v2[0], vu = v2[1];
+  const double mx[5] = {acc[0][0], acc[1][0], acc[2][0], acc[3][0], acc[4][0]};
+  const double mm[5] = {acc[0][1], acc[1][1], acc[2][1], acc[3][1], acc[4][1]};
+  const double gx[3] = {acc[5][0], acc[6][0], acc[7][0]}, gm[3] = {acc[5][1], acc[6][1], acc[7][1]};
   va /= w_m * w_m;
   vu /= w_m * w_m;
   // phase detection: zero crossing of the arrival-angle curve inside the phase window
