@@ -85,16 +85,12 @@ double GuessSigma(const PointCloud& nc, const sim::Gaussian6& q0) {
   return s[s.size() / 2];
 }
 
-// the new cloud with every point replaced by the trace-weighted centroid of its K nearest new points
-struct Smoothed {
-  PointCloud cloud;
-  std::vector<std::size_t> offsets{0};  // neighbours of point i: [offsets[i], offsets[i+1])
-  std::vector<std::uint32_t> idx;
-  std::vector<double> w;                // normalised weights (sum 1 per point)
-};
+}  // namespace
 
-Smoothed Smooth(const PointCloud& nc, int k) {
-  Smoothed out;
+NewCloudCentroids ComputeNewCloudCentroids(const PointCloud& nc, int k) {
+  // the new cloud with every point replaced by the trace-weighted centroid of its K nearest new points
+  NewCloudCentroids out;
+  out.plane_points = k;
   const KdTree3 tree(nc.points);
   std::vector<std::pair<double, std::uint32_t>> near;
   out.cloud.Reserve(nc.size());
@@ -116,6 +112,8 @@ Smoothed Smooth(const PointCloud& nc, int k) {
   }
   return out;
 }
+
+namespace {
 
 void AddRef(System* s, std::uint32_t j, const Matrix63& G) {
   if (!s->is_touched[j]) s->is_touched[j] = 1, s->touched.push_back(j);
@@ -206,7 +204,7 @@ bool Compatible(const PointCloud& ref, std::uint32_t j, const Vector3d& m, const
 }
 
 RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, const PointCloud& nc_in,
-                                const sim::Gaussian6& q0, const PicpConfig& cfg);
+                                const NewCloudCentroids* centroids, const sim::Gaussian6& q0, const PicpConfig& cfg);
 
 }  // namespace
 
@@ -214,22 +212,33 @@ RegistrationResult Register(const PointCloud& ref, const PointCloud& new_cloud, 
                             const PicpConfig& config) {
   SEATWIN_DEMAND(config.Validate().empty());
   LazyAssociator assoc(ref, new_cloud, q0, config);
-  return RegisterWith(ref, assoc, new_cloud, q0, config);
+  return RegisterWith(ref, assoc, new_cloud, nullptr, q0, config);
+}
+
+RegistrationResult Register(const PointCloud& ref, const PointCloud& new_cloud, const NewCloudCentroids& centroids,
+                            const sim::Gaussian6& q0, const PicpConfig& config) {
+  SEATWIN_DEMAND(config.Validate().empty());
+  SEATWIN_DEMAND(!config.centroid_residual ||
+                 (centroids.plane_points == config.plane_points && centroids.cloud.size() == new_cloud.size()));
+  LazyAssociator assoc(ref, new_cloud, q0, config);
+  return RegisterWith(ref, assoc, new_cloud, &centroids, q0, config);
 }
 
 RegistrationResult Register(const PointCloud& ref, const Associator& assoc, const PointCloud& nc_in,
                             const sim::Gaussian6& q0, const PicpConfig& cfg) {
   SEATWIN_DEMAND(cfg.Validate().empty());
   LazyAssociator lazy(assoc);
-  return RegisterWith(ref, lazy, nc_in, q0, cfg);
+  return RegisterWith(ref, lazy, nc_in, nullptr, q0, cfg);
 }
 
 namespace {
 
 RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, const PointCloud& nc_in,
-                                const sim::Gaussian6& q0, const PicpConfig& cfg) {
+                                const NewCloudCentroids* centroids_in, const sim::Gaussian6& q0, const PicpConfig& cfg) {
   // the plane stage's new points: each point's neighbourhood centroid (see the header), once
-  const Smoothed smooth = cfg.centroid_residual ? Smooth(nc_in, cfg.plane_points) : Smoothed{};
+  NewCloudCentroids own;
+  if (cfg.centroid_residual && centroids_in == nullptr) own = ComputeNewCloudCentroids(nc_in, cfg.plane_points);
+  const NewCloudCentroids& smooth = centroids_in != nullptr ? *centroids_in : own;
   std::vector<Matrix63> G_new(cfg.centroid_residual ? nc_in.size() : 0, Matrix63::Zero());
   RegistrationResult res;
   res.q = q0.mean;

@@ -185,6 +185,24 @@ RegistrationResult Register(const PointCloud& ref, const PointCloud& new_cloud, 
 RegistrationResult Register(const PointCloud& ref, const Associator& assoc, const PointCloud& new_cloud,
                             const sim::Gaussian6& q0, const PicpConfig& config);
 
+/// The new cloud's neighbourhood centroids of `centroid_residual` (above): they depend on the new cloud and
+/// `plane_points` only, so a cloud registered against several references needs them once.
+struct NewCloudCentroids {
+  PointCloud cloud;                     ///< per new point n_i: the centroid n̄_i and its covariance Σ w_k² P_nk
+  std::vector<std::size_t> offsets{0};  ///< the neighbours of point i: [offsets[i], offsets[i+1])
+  std::vector<std::uint32_t> idx;       ///< neighbour indices in the new cloud
+  std::vector<double> w;                ///< normalised trace weights (sum 1 per point)
+  int plane_points = 0;                 ///< the K they were computed with
+};
+
+/// The centroids of the `plane_points` nearest new points of every new point (frame and units of the cloud).
+NewCloudCentroids ComputeNewCloudCentroids(const PointCloud& new_cloud, int plane_points);
+
+/// The same as the first `Register` with the new cloud's centroids computed beforehand (bit-identical).
+/// @pre with config.centroid_residual, `centroids` = ComputeNewCloudCentroids(new_cloud, config.plane_points).
+RegistrationResult Register(const PointCloud& ref, const PointCloud& new_cloud, const NewCloudCentroids& centroids,
+                            const sim::Gaussian6& q0, const PicpConfig& config);
+
 /// Maps new points into the reference frame with the gate covariance of Eq (21) (the C_i above).
 void MapNewPoints(const PointCloud& new_cloud, const sim::Gaussian6& q, std::vector<Eigen::Vector3d>* m,
                   std::vector<Eigen::Matrix3d>* C);

@@ -322,7 +322,7 @@ double PoseSlam::ApplyRelativeMeasurement(std::size_t i, std::size_t n, const Po
 }
 
 RegistrationRecord PoseSlam::RegisterAndUpdate(std::size_t n, const std::vector<std::size_t>& group,
-                                               double overlap) {
+                                               double overlap, std::optional<NewCloudCentroids>* centroids) {
   RegistrationRecord rec;
   rec.new_index = n;
   rec.new_id = submaps_[n].id;
@@ -346,7 +346,11 @@ RegistrationRecord PoseSlam::RegisterAndUpdate(std::size_t n, const std::vector<
   Vector6d floor;
   floor << Eigen::Vector3d::Constant(config_.guess_sigma_floor_m), Eigen::Vector3d::Constant(config_.guess_sigma_floor_rad);
   q0.cov += Matrix6d(floor.cwiseAbs2().asDiagonal()) + Matrix6d::Identity() * 1e-12;
-  rec.result = Register(ref, nc, q0, config_.picp);
+  // the new cloud's centroids depend on it alone: once for all the groups it is registered with
+  if (config_.picp.centroid_residual && !centroids->has_value())
+    centroids->emplace(ComputeNewCloudCentroids(nc, config_.picp.plane_points));
+  rec.result = config_.picp.centroid_residual ? Register(ref, nc, **centroids, q0, config_.picp)
+                                              : Register(ref, nc, q0, config_.picp);
   const RegistrationResult& r = rec.result;
   const bool settled = r.iterations < config_.picp.max_iterations;
   if (r.termination == PicpTermination::kTooFewAssociations || r.termination == PicpTermination::kMaxIterations ||
@@ -426,11 +430,12 @@ std::size_t PoseSlam::AddSubmap(const Submap& submap) {
   std::vector<double> overlap;
   const std::vector<std::vector<std::size_t>> groups = Candidates(n, &overlap);
   std::size_t added = 0;
+  std::optional<NewCloudCentroids> centroids;
   for (std::size_t g = 0; g < groups.size(); ++g) {
     if (config_.max_registrations_per_submap > 0 &&
         static_cast<int>(added) >= config_.max_registrations_per_submap)
       break;
-    records_.push_back(RegisterAndUpdate(n, groups[g], overlap[g]));
+    records_.push_back(RegisterAndUpdate(n, groups[g], overlap[g], &centroids));
     ++added;
   }
   return added;

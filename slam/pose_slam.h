@@ -49,6 +49,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -261,7 +262,9 @@ class PoseSlam {
   void Augment(const Submap& s);
   std::vector<std::vector<std::size_t>> Candidates(std::size_t n, std::vector<double>* overlap) const;
   PointCloud MergedCloud(const std::vector<std::size_t>& group) const;
-  RegistrationRecord RegisterAndUpdate(std::size_t n, const std::vector<std::size_t>& group, double overlap);
+  // `centroids`: the new cloud's pICP centroids, computed on first use and kept for the next groups
+  RegistrationRecord RegisterAndUpdate(std::size_t n, const std::vector<std::size_t>& group, double overlap,
+                                       std::optional<NewCloudCentroids>* centroids);
 
   PoseSlamConfig config_;
   std::vector<Stored> submaps_;

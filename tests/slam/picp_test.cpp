@@ -213,5 +213,29 @@ TEST(Picp, AllAssociationMethodsGiveTheSameResult) {
   EXPECT_EQ(g.iterations, b.iterations);
 }
 
+TEST(Picp, PrecomputedCentroidsGiveTheSameResult) {
+  // one new cloud against two references (the second shifted): centroids computed once, results bit for bit
+  bench::PicpPairSpec s = NeesSpec();
+  s.points = 900;
+  const bench::PicpPair pair = bench::MakePicpPair(s, 4);
+  PicpConfig c;
+  c.point_to_point_min_sigma_m = 0.0;  // both stages
+  const NewCloudCentroids centroids = ComputeNewCloudCentroids(pair.moved, c.plane_points);
+  PointCloud shifted = pair.ref;
+  for (auto& p : shifted.points) p.x() += 0.3;
+  sim::Gaussian6 q0_shifted = pair.q0;
+  q0_shifted.mean.x() += 0.3;
+  for (const auto& [ref, q0] : {std::pair<const PointCloud*, sim::Gaussian6>{&pair.ref, pair.q0}, {&shifted, q0_shifted}}) {
+    const RegistrationResult want = Register(*ref, pair.moved, q0, c);
+    const RegistrationResult got = Register(*ref, pair.moved, centroids, q0, c);
+    ASSERT_EQ(want.termination, PicpTermination::kConverged);
+    EXPECT_GT(want.point_to_point_iterations, 0);
+    EXPECT_EQ(got.q, want.q);
+    EXPECT_EQ(got.covariance, want.covariance);
+    EXPECT_EQ(got.associations, want.associations);
+    EXPECT_EQ(got.step_m, want.step_m);
+  }
+}
+
 }  // namespace
 }  // namespace seatwin::slam
