@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstring>
+#include <algorithm>
 #include <map>
 #include <sstream>
 
@@ -92,14 +94,90 @@ Vector3d PolarToCartesian(double r, double beta, Eigen::Matrix<double, 3, 2>* J)
 
 namespace {
 
+// the sum, in any order, of the identity block's terms x·1, y·0, z·0 (x, y, z finite): x when x ≠ 0, else a
+// sum of signed zeros, which is −0 exactly when every term is −0
+double IdentityTerms(double x, double y, double z) {
+  if (x != 0.0) return x;
+  return std::signbit(x) && std::signbit(y) && std::signbit(z) ? -0.0 : 0.0;
+}
+
+// J1·P·J1ᵀ for J1 = [I | A] (3×6) and a 6×6 P, bit for bit as Eigen constructs a Matrix3d from
+// `J1 * P * J1.transpose()` with SSE2 (and neither AVX nor FMA): both lazy products take rows 0–1 as
+// packets, summing k = 0…5 in sequence, and row 2 as the unrolled redux (a0 + (a1 + a2)) + (a3 + (a4 + a5));
+// the identity block's three terms are summed exactly by IdentityTerms. Returns false, writing nothing,
+// when a factor that multiplies an identity-block zero is not finite, or on other builds; the caller then
+// evaluates the Eigen expression. @pre P.allFinite() when P_finite. Guarded by the differential test.
+bool StructuredJPJt(const Matrix3d& A, const Matrix6d& P, bool P_finite, Matrix3d* out) {
+#if defined(EIGEN_VECTORIZE_SSE2) && !defined(EIGEN_VECTORIZE_AVX) && !defined(EIGEN_VECTORIZE_FMA)
+  if (!P_finite) return false;
+  // T = J1·P (3×6)
+  double T[3][6];
+  for (int j = 0; j < 6; ++j) {
+    const double s0 = IdentityTerms(P(0, j), P(1, j), P(2, j));
+    const double s1 = IdentityTerms(P(1, j), P(0, j), P(2, j));
+    const double s2 = IdentityTerms(P(2, j), P(0, j), P(1, j));
+    T[0][j] = ((s0 + A(0, 0) * P(3, j)) + A(0, 1) * P(4, j)) + A(0, 2) * P(5, j);
+    T[1][j] = ((s1 + A(1, 0) * P(3, j)) + A(1, 1) * P(4, j)) + A(1, 2) * P(5, j);
+    T[2][j] = s2 + (A(2, 0) * P(3, j) + (A(2, 1) * P(4, j) + A(2, 2) * P(5, j)));
+  }
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(T[i][0]) || !std::isfinite(T[i][1]) || !std::isfinite(T[i][2])) return false;
+  // T·J1ᵀ (3×3)
+  for (int i = 0; i < 3; ++i) {
+    const double s[3] = {IdentityTerms(T[i][0], T[i][1], T[i][2]), IdentityTerms(T[i][1], T[i][0], T[i][2]),
+                         IdentityTerms(T[i][2], T[i][0], T[i][1])};
+    for (int j = 0; j < 3; ++j)
+      (*out)(i, j) = i < 2 ? ((s[j] + T[i][3] * A(j, 0)) + T[i][4] * A(j, 1)) + T[i][5] * A(j, 2)
+                           : s[j] + (T[i][3] * A(j, 0) + (T[i][4] * A(j, 1) + T[i][5] * A(j, 2)));
+  }
+  return true;
+#else
+  (void)A, (void)P, (void)P_finite, (void)out;
+  return false;
+#endif
+}
+
+// every entry +0 (not −0)
+bool AllPositiveZero(const Matrix6d& A) {
+  for (int i = 0; i < A.size(); ++i)
+    if (A.data()[i] != 0.0 || std::signbit(A.data()[i])) return false;
+  return true;
+}
+
+// sim/pose.cpp's E(rpy) of CompoundPoint's J1 (the same expressions, so the same values)
+Matrix3d EulerRateToOmega(const Vector3d& rpy) {
+  const double cp = std::cos(rpy[1]), sp = std::sin(rpy[1]);
+  const double cy = std::cos(rpy[2]), sy = std::sin(rpy[2]);
+  Matrix3d E;
+  E << cy * cp, -sy, 0, sy * cp, cy, 0, -sp, 0, 1;
+  return E;
+}
+
+// sin/cos of the ping's beam angles (as PolarToCartesian takes them), recomputed only when the angles
+// differ bitwise from the previous ping's
+void BeamTrig(const sim::MbesPing& ping, SubmapScratch* sc) {
+  const std::vector<float>& a = ping.beam_angle_rad;
+  if (a.size() == sc->trig_angles_rad.size() &&
+      (a.empty() || std::memcmp(a.data(), sc->trig_angles_rad.data(), a.size() * sizeof(float)) == 0))
+    return;
+  sc->trig_angles_rad = a;
+  sc->sin_beam.resize(a.size());
+  sc->cos_beam.resize(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double beta = a[i];
+    sc->sin_beam[i] = std::sin(beta);
+    sc->cos_beam[i] = std::cos(beta);
+  }
+}
+
 // the normal-histogram bin of one x–y cell's points (PCA normal), or -1 when the cell does not count
-int CellNormalBin(const std::vector<Vector3d>& p, const std::vector<int>& idx, const SubmapConfig& cfg) {
-  if (idx.size() < 6) return -1;
+int CellNormalBin(const std::vector<Vector3d>& p, const SubmapConfig& cfg) {
+  if (p.size() < 6) return -1;
   Vector3d mean = Vector3d::Zero();
-  for (int i : idx) mean += p[i];
-  mean /= static_cast<double>(idx.size());
+  for (const Vector3d& q : p) mean += q;
+  mean /= static_cast<double>(p.size());
   Matrix3d C = Matrix3d::Zero();
-  for (int i : idx) C += (p[i] - mean) * (p[i] - mean).transpose();
+  for (const Vector3d& q : p) C += (q - mean) * (q - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Matrix3d> es(C);
   if (es.eigenvalues()(1) <= 1e-12) return -1;  // collinear (one ping in the cell)
   const Vector3d n = es.eigenvectors().col(0);
@@ -118,6 +196,11 @@ std::pair<long, long> NormalCellKey(const Vector3d& p, const SubmapConfig& cfg) 
   return {static_cast<long>(std::floor(p.x() / cfg.normal_cell_m)), static_cast<long>(std::floor(p.y() / cfg.normal_cell_m))};
 }
 
+std::size_t CellHash(long cx, long cy) {
+  const auto x = static_cast<std::uint64_t>(cx), y = static_cast<std::uint64_t>(cy);
+  return static_cast<std::size_t>((x * 0x9E3779B97F4A7C15ull ^ (y * 0xC2B2AE3D27D4EB4Full)) >> 20);
+}
+
 double OccupiedFraction(const std::vector<int>& hist) {
   int occupied = 0;
   for (int h : hist) occupied += h >= 2 ? 1 : 0;
@@ -128,22 +211,34 @@ double OccupiedFraction(const std::vector<int>& hist) {
 
 double NormalOccupancy(const std::vector<Vector3d>& p, const SubmapConfig& cfg) {
   // pca normal per x–y cell
-  std::map<std::pair<long, long>, std::vector<int>> cells;
-  for (std::size_t i = 0; i < p.size(); ++i) cells[NormalCellKey(p[i], cfg)].push_back(static_cast<int>(i));
+  std::map<std::pair<long, long>, std::vector<Vector3d>> cells;
+  for (const Vector3d& q : p) cells[NormalCellKey(q, cfg)].push_back(q);
   std::vector<int> hist(1 + (cfg.polar_bins - 1) * cfg.azimuth_bins, 0);
-  for (const auto& [key, idx] : cells)
-    if (const int bin = CellNormalBin(p, idx, cfg); bin >= 0) ++hist[bin];
+  for (const auto& [key, pts] : cells)
+    if (const int bin = CellNormalBin(pts, cfg); bin >= 0) ++hist[bin];
   return OccupiedFraction(hist);
 }
 
 Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
                   const SubmapConfig& cfg, std::uint64_t id, SubmapClose closed_by) {
-  SEATWIN_DEMAND(!D.empty() && D.size() == M.size());
+  SubmapScratch scratch;
+  return FormSubmap(D, M, cfg, id, closed_by, &scratch);
+}
+
+namespace {
+
+// FormSubmap over the first D.size() pings at M
+Submap FormSubmapOf(const std::vector<PingDisplacement>& D, const sim::MbesPing* M, const SubmapConfig& cfg,
+                    std::uint64_t id, SubmapClose closed_by, SubmapScratch* scratch) {
+  SEATWIN_DEMAND(!D.empty() && scratch != nullptr);
   Submap s;
   s.id = id;
   s.closed_by = closed_by;
   s.mp = CentralIndex(D);
   s.X_WI = {D[s.mp].X_WB, D[s.mp].P_X_WB};
+  s.O.reserve(D.size());
+  s.ping_t_ns.reserve(D.size());
+  s.ping_index.reserve(D.size());
   for (std::size_t k = 0; k < D.size(); ++k) {
     s.O.push_back({D[k].o, D[k].P_o});
     s.ping_t_ns.push_back(D[k].t_ns);
@@ -151,38 +246,86 @@ Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim:
     if (k > 0) s.size_m += D[k].o.head<2>().norm();
   }
   s.Q = ComputeQ(D, s.mp, true);
-  const Matrix3d R_mp = sim::RotationFromRpy(s.X_WI.mean(3), s.X_WI.mean(4), s.X_WI.mean(5));
-  std::vector<Vector3d> p_W;
-  for (std::size_t k = 0; k < M.size(); ++k) {
+  // the output sized once (no regrowth of the per-point vectors)
+  std::size_t n_points = 0;
+  for (std::size_t k = 0; k < D.size(); ++k)
+    for (std::size_t i = 0; i < M[k].beam_count(); ++i)
+      n_points += (M[k].valid[i] && !(M[k].range_m[i] < cfg.min_range_m)) ? 1 : 0;
+  s.points.Reserve(n_points);
+  s.point_ping.reserve(n_points);
+  std::vector<Eigen::Vector2d>& xy_W = scratch->xy_W;
+  xy_W.clear();
+  xy_W.reserve(n_points);
+  double z_min_m = 0.0, z_max_m = 0.0;
+  // with P_r = +0 the mount term J_r·P_r·J_rᵀ is +0 wherever J_r is finite (each entry sums a 1·(+0) term)
+  const bool mount_exact = AllPositiveZero(cfg.P_r);
+  const sim::PoseVec& X_WI = s.X_WI.mean;
+  const Matrix3d R_mp = sim::RotationFromRpy(X_WI(3), X_WI(4), X_WI(5));
+  for (std::size_t k = 0; k < D.size(); ++k) {
     const sim::MbesPing& ping = M[k];
     const Matrix3d R_BS = ping.q_BS.normalized().toRotationMatrix();
+    BeamTrig(ping, scratch);
+    const double* sin_b = scratch->sin_beam.data();
+    const double* cos_b = scratch->cos_beam.data();
+    // what sim::CompoundPoint(q_k, ·, J1, J2) evaluates per point, once per ping
+    const sim::PoseVec& X_q = s.Q[k].mean;
+    const Matrix3d R_q = sim::RotationFromRpy(X_q[3], X_q[4], X_q[5]);
+    const Matrix3d E_q = EulerRateToOmega(X_q.tail<3>());
+    const bool P_q_finite = s.Q[k].cov.allFinite();
     for (std::size_t i = 0; i < ping.beam_count(); ++i) {
       if (!ping.valid[i] || ping.range_m[i] < cfg.min_range_m) continue;
-      // eq. (15)–(16): p× = r_k ⊕ g(δ) in B
+      // eq. (15)–(16): p× = r_k ⊕ g(δ) in B (PolarToCartesian with the cached sin/cos)
+      const double r = ping.range_m[i];
       Eigen::Matrix<double, 3, 2> Jg;
-      const Vector3d g = PolarToCartesian(ping.range_m[i], ping.beam_angle_rad[i], &Jg);
+      Jg << 0, 0, sin_b[i], r * cos_b[i], cos_b[i], -r * sin_b[i];
+      const Vector3d g{0.0, r * sin_b[i], r * cos_b[i]};
       const Eigen::Vector2d sig(ping.sigma_range_m[i], ping.sigma_angle_rad[i]);
       const Vector3d p_x = ping.p_BS_B + R_BS * g;
       Eigen::Matrix<double, 3, 6> Jr;
       Jr << Matrix3d::Identity(), -Skew(R_BS * g);
-      const Matrix3d P_x = Jr * cfg.P_r * Jr.transpose() +
-                           R_BS * Jg * sig.cwiseAbs2().asDiagonal() * Jg.transpose() * R_BS.transpose();
+      const Matrix3d P_x =
+          mount_exact && Jr.allFinite()
+              ? Matrix3d(Matrix3d::Zero() +
+                         R_BS * Jg * sig.cwiseAbs2().asDiagonal() * Jg.transpose() * R_BS.transpose())
+              : Matrix3d(Jr * cfg.P_r * Jr.transpose() +
+                         R_BS * Jg * sig.cwiseAbs2().asDiagonal() * Jg.transpose() * R_BS.transpose());
       // eq. (17)–(18): p = q_k ⊕ p× in I_a
       sim::Matrix36d J1;
       Matrix3d J2;
-      const Vector3d p_a = sim::CompoundPoint(s.Q[k].mean, p_x, &J1, &J2);
-      const Matrix3d P_a = J1 * s.Q[k].cov * J1.transpose() + J2 * P_x * J2.transpose();
+      const Vector3d Rp = R_q * p_x;
+      J1.block<3, 3>(0, 0).setIdentity();
+      J1.block<3, 3>(0, 3) = -Skew(Rp) * E_q;
+      J2 = R_q;
+      const Vector3d p_a = Rp + X_q.head<3>();
+      // (constructed, never assigned: Eigen assigns a product through another evaluation order)
+      Matrix3d JPJt;
+      const Matrix3d P_a = StructuredJPJt(J1.block<3, 3>(0, 3), s.Q[k].cov, P_q_finite, &JPJt)
+                               ? Matrix3d(JPJt + J2 * P_x * J2.transpose())
+                               : Matrix3d(J1 * s.Q[k].cov * J1.transpose() + J2 * P_x * J2.transpose());
       // into I (the vehicle frame at mp)
       const Vector3d p_I = R_mp.transpose() * p_a;
       Matrix3d P_I = R_mp.transpose() * P_a * R_mp;
       P_I = 0.5 * (P_I + P_I.transpose()).eval();
       s.points.Add(p_I, P_I);
       s.point_ping.push_back(static_cast<std::uint32_t>(k));
-      p_W.push_back(sim::CompoundPoint(s.X_WI.mean, p_I));
+      // in W for the boundary (sim::CompoundPoint(X_WI, p_I))
+      const Vector3d p_W = R_mp * p_I + X_WI.head<3>();
+      if (xy_W.empty()) z_min_m = z_max_m = p_W.z();
+      xy_W.emplace_back(p_W.x(), p_W.y());
+      z_min_m = std::min(z_min_m, p_W.z());
+      z_max_m = std::max(z_max_m, p_W.z());
     }
   }
-  s.B = ComputeBoundary(p_W);
+  s.B = ComputeBoundaryXy(&xy_W, z_min_m, z_max_m, &scratch->boundary);
   return s;
+}
+
+}  // namespace
+
+Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
+                  const SubmapConfig& cfg, std::uint64_t id, SubmapClose closed_by, SubmapScratch* scratch) {
+  SEATWIN_DEMAND(D.size() == M.size());
+  return FormSubmapOf(D, M.data(), cfg, id, closed_by, scratch);
 }
 
 Matrix6d SubmapNavigationCovariance(const Submap& s) {
@@ -230,17 +373,67 @@ SubmapBuilder::SubmapBuilder(const SubmapConfig& config) : config_(config) {
 
 std::optional<Submap> SubmapBuilder::Close(SubmapClose why) {
   if (D_.empty()) return std::nullopt;
-  Submap s = FormSubmap(D_, M_, config_, next_id_++, why);
+  Submap s = FormSubmapOf(D_, M_.data(), config_, next_id_++, why, &scratch_);
   D_.clear();
-  M_.clear();
+  m_count_ = 0;  // the ping copies stay allocated for the next submap
   size_m_ = 0.0;
   since_check_ = 0;
-  occ_points_.clear();
-  occ_cells_.clear();
+  ClearOccupancy();
   return s;
 }
 
 std::optional<Submap> SubmapBuilder::Flush() { return Close(SubmapClose::kFlush); }
+
+void SubmapBuilder::PushPing(const sim::MbesPing& ping) {
+  // copy-assigned into a previous submap's ping when there is one (its vectors keep their capacity)
+  if (m_count_ < M_.size()) {
+    M_[m_count_] = ping;
+  } else {
+    M_.push_back(ping);
+  }
+  ++m_count_;
+}
+
+void SubmapBuilder::ClearOccupancy() {
+  occ_cell_count_ = 0;
+  std::fill(occ_slots_.begin(), occ_slots_.end(), -1);
+  occ_last_ = 0;
+}
+
+SubmapBuilder::OccupancyCell& SubmapBuilder::OccupancyCellAt(long cx, long cy) {
+  // the previous point's cell, else the open-addressing table (linear probing, load ≤ 1/2)
+  if (occ_last_ < occ_cell_count_ && occ_cells_[occ_last_].cx == cx && occ_cells_[occ_last_].cy == cy)
+    return occ_cells_[occ_last_];
+  if (occ_slots_.size() < 2 * (occ_cell_count_ + 1)) {
+    occ_slots_.assign(std::max<std::size_t>(1024, 2 * occ_slots_.size()), -1);
+    const std::size_t mask = occ_slots_.size() - 1;
+    for (std::size_t c = 0; c < occ_cell_count_; ++c) {
+      std::size_t h = CellHash(occ_cells_[c].cx, occ_cells_[c].cy) & mask;
+      while (occ_slots_[h] >= 0) h = (h + 1) & mask;
+      occ_slots_[h] = static_cast<std::int32_t>(c);
+    }
+  }
+  const std::size_t mask = occ_slots_.size() - 1;
+  std::size_t h = CellHash(cx, cy) & mask;
+  for (; occ_slots_[h] >= 0; h = (h + 1) & mask) {
+    OccupancyCell& cell = occ_cells_[static_cast<std::size_t>(occ_slots_[h])];
+    if (cell.cx == cx && cell.cy == cy) {
+      occ_last_ = static_cast<std::size_t>(occ_slots_[h]);
+      return cell;
+    }
+  }
+  // a new cell (reusing a previous submap's storage when there is one)
+  if (occ_cell_count_ == occ_cells_.size()) occ_cells_.emplace_back();
+  OccupancyCell& cell = occ_cells_[occ_cell_count_];
+  cell.cx = cx;
+  cell.cy = cy;
+  cell.p.clear();
+  cell.bin = -1;
+  cell.dirty = false;
+  occ_slots_[h] = static_cast<std::int32_t>(occ_cell_count_);
+  occ_last_ = occ_cell_count_++;
+  return cell;
+}
 
 void SubmapBuilder::AddOccupancyPoints() {
   // q_k (mean only) of the newest ping in the W-aligned frame of the first one, as ComputeQ(D, 0) gives it
@@ -255,12 +448,16 @@ void SubmapBuilder::AddOccupancyPoints() {
   const sim::MbesPing& ping = M_[k];
   const Matrix3d R_BS = ping.q_BS.normalized().toRotationMatrix();
   const Matrix3d R = sim::RotationFromRpy(occ_q_(3), occ_q_(4), occ_q_(5));
+  BeamTrig(ping, &scratch_);
   for (std::size_t i = 0; i < ping.beam_count(); ++i) {
     if (!ping.valid[i] || ping.range_m[i] < config_.min_range_m) continue;
-    const Vector3d g = PolarToCartesian(ping.range_m[i], ping.beam_angle_rad[i], nullptr);
-    occ_points_.push_back(R * (ping.p_BS_B + R_BS * g) + occ_q_.head<3>());
-    OccupancyCell& cell = occ_cells_[NormalCellKey(occ_points_.back(), config_)];
-    cell.idx.push_back(static_cast<int>(occ_points_.size() - 1));
+    // PolarToCartesian(r, β) with the cached sin/cos
+    const double r = ping.range_m[i];
+    const Vector3d g{0.0, r * scratch_.sin_beam[i], r * scratch_.cos_beam[i]};
+    const Vector3d q = R * (ping.p_BS_B + R_BS * g) + occ_q_.head<3>();
+    const auto [cx, cy] = NormalCellKey(q, config_);
+    OccupancyCell& cell = OccupancyCellAt(cx, cy);
+    cell.p.push_back(q);
     cell.dirty = true;
   }
 }
@@ -270,14 +467,15 @@ std::optional<Submap> SubmapBuilder::Add(const sim::MbesPing& ping, const PingDi
   std::optional<Submap> closed;
   if (config_.close_on_sweep) {
     // a new sweep closes the previous one; this ping starts the next submap
-    if (!M_.empty() && ping.sweep_index != M_.back().sweep_index) closed = Close(SubmapClose::kSweepCompleted);
+    if (m_count_ > 0 && ping.sweep_index != M_[m_count_ - 1].sweep_index)
+      closed = Close(SubmapClose::kSweepCompleted);
     D_.push_back(d);
-    M_.push_back(ping);
+    PushPing(ping);
     return closed;
   }
   if (!D_.empty()) size_m_ += d.o.head<2>().norm();
   D_.push_back(d);
-  M_.push_back(ping);
+  PushPing(ping);
   AddOccupancyPoints();
   if (size_m_ >= config_.max_size_m) return Close(SubmapClose::kMaxSize);
   if (size_m_ >= config_.min_size_m && ++since_check_ >= config_.occupancy_check_every) {
@@ -285,8 +483,9 @@ std::optional<Submap> SubmapBuilder::Add(const sim::MbesPing& ping, const PingDi
     // only the cells the new pings touched are refitted; the fraction is that of NormalOccupancy over
     // every point so far (the same points, the same order per cell)
     std::vector<int> hist(1 + (config_.polar_bins - 1) * config_.azimuth_bins, 0);
-    for (auto& [key, cell] : occ_cells_) {
-      if (cell.dirty) cell.bin = CellNormalBin(occ_points_, cell.idx, config_), cell.dirty = false;
+    for (std::size_t c = 0; c < occ_cell_count_; ++c) {
+      OccupancyCell& cell = occ_cells_[c];
+      if (cell.dirty) cell.bin = CellNormalBin(cell.p, config_), cell.dirty = false;
       if (cell.bin >= 0) ++hist[cell.bin];
     }
     if (OccupiedFraction(hist) >= config_.normal_occupancy_fraction) return Close(SubmapClose::kNormalOccupancy);

@@ -30,7 +30,6 @@
 /// (the ping that starts the new sweep begins the next submap; size criteria are then not used).
 
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <vector>
 
@@ -89,12 +88,25 @@ struct Submap {
   SubmapClose closed_by = SubmapClose::kFlush;
 };
 
+/// Buffers that `FormSubmap` and the builder reuse between submaps (capacity and a cache of the sin/cos of
+/// the last beam angles seen; results never depend on what they hold).
+struct SubmapScratch {
+  std::vector<Eigen::Vector2d> xy_W;  ///< x–y of the points in W, for the boundary
+  BoundaryScratch boundary;
+  std::vector<float> trig_angles_rad;  ///< the beam angles sin_beam/cos_beam were computed for
+  std::vector<double> sin_beam, cos_beam;
+};
+
 /// Eq (8)–(18) on a finished S_temp: picks the central ping mp (half the distance travelled), computes q_k
 /// from the centre outward, then the points. `D[k]` (the filter's output at ping k) and `M[k]` are aligned.
 /// x = X_WI is the DR pose at mp with its covariance (`D[mp].X_WB`, `P_X_WB`); a pose-based SLAM may instead
 /// chain submap poses from O (Eq (42)–(45)). Exposed for tests; the builder calls it. @pre !D.empty().
 Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
                   const SubmapConfig& config, std::uint64_t id, SubmapClose closed_by = SubmapClose::kFlush);
+
+/// The same, bit for bit, reusing `scratch` (@pre scratch != nullptr).
+Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
+                  const SubmapConfig& config, std::uint64_t id, SubmapClose closed_by, SubmapScratch* scratch);
 
 /// Covariance of the rigid offset of a submap's cloud against its frame I caused by the dead-reckoning
 /// errors of its pings (the navigation errors that all points of one ping share and that the per-point
@@ -135,27 +147,36 @@ class SubmapBuilder {
   /// Closes whatever is pending (end of the mission); nothing if empty.
   std::optional<Submap> Flush();
 
-  std::size_t pending_pings() const { return M_.size(); }
+  std::size_t pending_pings() const { return m_count_; }
   double pending_size_m() const { return size_m_; }
 
  private:
   std::optional<Submap> Close(SubmapClose why);
   void AddOccupancyPoints();
+  void PushPing(const sim::MbesPing& ping);
 
   // the normal-occupancy check, kept incrementally: mean-only points in the W-aligned frame of the first
-  // ping, grouped by x–y cell; a cell's bin is refitted only when it gained points
+  // ping, grouped by x–y cell (each cell keeps its points in arrival order); a cell's bin is refitted only
+  // when it gained points. Cells and the open-addressing table over their keys are reused across submaps.
   struct OccupancyCell {
-    std::vector<int> idx;
+    long cx = 0, cy = 0;
+    std::vector<Eigen::Vector3d> p;
     int bin = -1;
     bool dirty = false;
   };
+  OccupancyCell& OccupancyCellAt(long cx, long cy);
+  void ClearOccupancy();
   sim::Vector6d occ_q_ = sim::Vector6d::Zero();
-  std::vector<Eigen::Vector3d> occ_points_;
-  std::map<std::pair<long, long>, OccupancyCell> occ_cells_;
+  std::vector<OccupancyCell> occ_cells_;  // the first occ_cell_count_ are in use
+  std::size_t occ_cell_count_ = 0;
+  std::vector<std::int32_t> occ_slots_;   // cell index per slot, −1 when empty (size a power of 2)
+  std::size_t occ_last_ = 0;              // cell of the previous point (most points share their neighbour's)
 
   SubmapConfig config_;
+  SubmapScratch scratch_;
   std::vector<PingDisplacement> D_;
-  std::vector<sim::MbesPing> M_;
+  std::vector<sim::MbesPing> M_;  // the first m_count_ are the pending pings (the rest are reusable storage)
+  std::size_t m_count_ = 0;
   double size_m_ = 0.0;
   std::uint64_t next_id_ = 0;
   int since_check_ = 0;

@@ -18,6 +18,18 @@ struct PhaseFit {
   double root_x = 0.0, slope = 0.0;
 };
 
+// |det H| > 1e-12·H₀₀³, with 1e-12·pow(H₀₀, 3) as the threshold; the product H₀₀·H₀₀·H₀₀ is within
+// 1e-15 (relative) of that threshold for H₀₀ in [1e-90, 1e90], so pow runs only when |det H| lies within
+// 1e-13 of it (same outcome as always calling pow)
+bool WellConditioned(double abs_det, double h00) {
+  if (h00 > 1e-90 && h00 < 1e90) {
+    const double t = 1e-12 * (h00 * h00 * h00);
+    if (abs_det > t * (1.0 + 1e-13)) return true;
+    if (abs_det < t * (1.0 - 1e-13)) return false;
+  }
+  return abs_det > 1e-12 * std::pow(h00, 3);
+}
+
 // the fit from its moments: H_ik = Σ w x^(i+k) (m[0..4]), rhs_i = Σ w u x^i (g[0..2])
 PhaseFit SolvePhase(const double m[5], const double g[3]) {
   PhaseFit f;
@@ -26,7 +38,7 @@ PhaseFit SolvePhase(const double m[5], const double g[3]) {
   const Eigen::Vector3d rhs(g[0], g[1], g[2]);
   bool invertible = false;
   H.computeInverseWithCheck(f.H_inv, invertible, 1e-300);
-  if (!invertible || !(std::abs(H.determinant()) > 1e-12 * std::pow(H(0, 0), 3))) return f;
+  if (!invertible || !WellConditioned(std::abs(H.determinant()), H(0, 0))) return f;
   f.theta = f.H_inv * rhs;
   const double a = f.theta(0), b = f.theta(1), c = f.theta(2);
   // the root nearest the centroid (stable form of the quadratic formula)
@@ -48,6 +60,42 @@ PhaseFit SolvePhase(const double m[5], const double g[3]) {
   f.slope = b + 2.0 * c * f.root_x;
   f.ok = std::isfinite(f.root_x) && std::abs(f.slope) > 0.0;
   return f;
+}
+
+// the echo window by the branching one-pass loop (kept for envelopes with a non-finite bin, where the
+// branch-free peak below would order NaNs differently)
+void PeakWindowBranching(const EnvelopeCell* cell, int n, double threshold, int max_gap, double* peak_out,
+                         int* lo_out, int* hi_out) {
+  double run = cell[0].step, prev = 0.0, cur = cell[0].partial + cell[0].step;
+  double peak_e = 0.0;
+  int cluster_lo = 0, last_above = std::numeric_limits<int>::min() / 2;
+  int k_lo = 0, k_hi = 0, peak_cluster = -1;
+  for (int k = 0; k < n; ++k) {
+    double next = 0.0;
+    if (k + 1 < n) {
+      run += cell[k + 1].step;
+      next = cell[k + 1].partial + run;
+    }
+    const double e = 0.25 * prev + 0.5 * cur + 0.25 * next;
+    const bool above = e >= threshold;
+    if (above) {
+      if (k - last_above - 1 > max_gap) cluster_lo = k;
+      last_above = k;
+      if (cluster_lo == peak_cluster) k_hi = k;
+    }
+    if (k == 0 || e > peak_e) {
+      peak_e = e;
+      if (above) {
+        peak_cluster = k_lo = cluster_lo;
+        k_hi = k;
+      }
+    }
+    prev = cur;
+    cur = next;
+  }
+  *peak_out = peak_e;
+  *lo_out = k_lo;
+  *hi_out = k_hi;
 }
 
 }  // namespace
@@ -93,35 +141,38 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
   }
   // one pass: integrate the steps, apply the matched-filter triangle [1/4 1/2 1/4], track the peak and the
   // echo window around it: the bins above threshold linked to the peak through gaps of at most max_gap
-  // bins (a speckle dip shorter than 8 bins or 5 % of the envelope does not end the echo)
+  // bins (a speckle dip shorter than 8 bins or 5 % of the envelope does not end the echo). The peak (the
+  // first maximum) is tracked without a branch; the end of its run is kept when a run closes.
   const int max_gap = std::max(kGapBins, n / 20);
-  double run = cell[0].step, prev = 0.0, cur = cell[0].partial + cell[0].step;
-  double peak_e = 0.0;
+  const EnvelopeCell* cp = cell.data();
+  double run = cp[0].step, prev = 0.0, cur = cp[0].partial + cp[0].step;
+  double peak_e = -std::numeric_limits<double>::infinity();
+  bool finite = true;
   int cluster_lo = 0, last_above = std::numeric_limits<int>::min() / 2;  // current run of linked bins
-  int k_lo = 0, k_hi = 0, peak_cluster = -1;                            // the peak's run
-  for (int k = 0; k < n; ++k) {
-    double next = 0.0;
-    if (k + 1 < n) {
-      run += cell[static_cast<std::size_t>(k) + 1].step;
-      next = cell[static_cast<std::size_t>(k) + 1].partial + run;
-    }
-    const double e = 0.25 * prev + 0.5 * cur + 0.25 * next;
-    const bool above = e >= threshold;
-    if (above) {
-      if (k - last_above - 1 > max_gap) cluster_lo = k;
-      last_above = k;
-      if (cluster_lo == peak_cluster) k_hi = k;
-    }
-    if (k == 0 || e > peak_e) {
-      peak_e = e;
-      if (above) {
-        peak_cluster = k_lo = cluster_lo;
-        k_hi = k;
+  int peak_lo = 0, peak_hi = 0;  // the peak's run: its first bin, its last bin once the run closed
+  const auto visit = [&](int k, double e) {
+    if (e >= threshold) {
+      if (k - last_above - 1 > max_gap) {
+        if (cluster_lo == peak_lo) peak_hi = last_above;
+        cluster_lo = k;
       }
+      last_above = k;
     }
+    const bool higher = e > peak_e;
+    finite = finite && e == e;
+    peak_e = higher ? e : peak_e;
+    peak_lo = higher ? cluster_lo : peak_lo;
+  };
+  for (int k = 0; k + 1 < n; ++k) {
+    run += cp[k + 1].step;
+    const double next = cp[k + 1].partial + run;
+    visit(k, 0.25 * prev + 0.5 * cur + 0.25 * next);
     prev = cur;
     cur = next;
   }
+  visit(n - 1, 0.25 * prev + 0.5 * cur + 0.25 * 0.0);
+  int k_lo = peak_lo, k_hi = peak_lo == cluster_lo ? last_above : peak_hi;
+  if (!finite) PeakWindowBranching(cp, n, threshold, max_gap, &peak_e, &k_lo, &k_hi);
   if (peak_e < threshold) return d;
   const double r_lo = lo + k_lo * bin, r_hi = lo + (k_hi + 1) * bin;
   d.echo_bins = k_hi - k_lo + 1;
@@ -162,28 +213,31 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
   const double inv_scale = moments ? 1.0 / scale : 0.0;
   // one pass: the amplitude estimate's delta-method variance, and the moments of both phase-fit
   // weightings (speckled: the estimate; mean: its predicted variance)
-  double va = 0.0, vu = 0.0;
-  double mx[5] = {0, 0, 0, 0, 0}, mm[5] = {0, 0, 0, 0, 0}, gx[3] = {0, 0, 0}, gm[3] = {0, 0, 0};
+  // (each sum pairs the two weightings, lane 0 speckled and lane 1 mean, so the compiler can issue one
+  // two-lane SSE2 operation where the scalar code had two: the same operations in the same order)
+  alignas(16) double v2[2] = {0.0, 0.0};  // va, vu
+  alignas(16) double acc[8][2] = {};       // mx/mm for x^0..x^4, then gx/gm for x^0..x^2
   for (const std::uint32_t j : use) {
     const double i2 = s[j].intensity * s[j].intensity * s[j].speckle_variance;
-    va += i2 * (s[j].range_m - rbar_m) * (s[j].range_m - rbar_m);
-    vu += i2 * (s[j].u_rad - ubar_m) * (s[j].u_rad - ubar_m);
+    const double dev[2] = {s[j].range_m - rbar_m, s[j].u_rad - ubar_m};
+    for (int l = 0; l < 2; ++l) v2[l] += i2 * dev[l] * dev[l];
   }
   if (moments) {
     for (const std::uint32_t j : phase_use) {
       const double x = (s[j].range_m - r_ref) * inv_scale, x2 = x * x;
       const double pw[5] = {1.0, x, x2, x2 * x, x2 * x2};
       const double wm = s[j].intensity, wx = s[j].speckle * wm, u = s[j].u_rad;
-      for (int q = 0; q < 5; ++q) {
-        mx[q] += wx * pw[q];
-        mm[q] += wm * pw[q];
-      }
-      for (int q = 0; q < 3; ++q) {
-        gx[q] += wx * u * pw[q];
-        gm[q] += wm * u * pw[q];
-      }
+      const double w[2] = {wx, wm}, wu[2] = {wx * u, wm * u};
+      for (int q = 0; q < 5; ++q)
+        for (int l = 0; l < 2; ++l) acc[q][l] += w[l] * pw[q];
+      for (int q = 0; q < 3; ++q)
+        for (int l = 0; l < 2; ++l) acc[5 + q][l] += wu[l] * pw[q];
     }
   }
+  double va = v2[0], vu = v2[1];
+  const double mx[5] = {acc[0][0], acc[1][0], acc[2][0], acc[3][0], acc[4][0]};
+  const double mm[5] = {acc[0][1], acc[1][1], acc[2][1], acc[3][1], acc[4][1]};
+  const double gx[3] = {acc[5][0], acc[6][0], acc[7][0]}, gm[3] = {acc[5][1], acc[6][1], acc[7][1]};
   va /= w_m * w_m;
   vu /= w_m * w_m;
   // phase detection: zero crossing of the arrival-angle curve inside the phase window
