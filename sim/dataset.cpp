@@ -465,7 +465,8 @@ namespace {
 constexpr char kPingMagic[8] = {'S', 'W', 'P', 'I', 'N', 'G', '1', '\0'};
 constexpr char kTruthMagic[8] = {'S', 'W', 'P', 'T', 'R', 'U', '1', '\0'};
 
-// little-endian writer (x86-64 and aarch64 are little-endian; we write bytes as they are in memory)
+// little-endian reader (x86-64 and aarch64 are little-endian: bytes as they are in memory; the writer is
+// sim::ByteSink)
 class BinReader {
  public:
   BinReader(const std::string& bytes, const std::string& file) : b_(bytes), file_(file) {}
