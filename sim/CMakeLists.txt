@@ -11,6 +11,7 @@ seatwin_add_module(sim
     error.cpp
     config.cpp
     dataset.cpp
+    run_directory.cpp
     ply.cpp
     byte_sink.cpp
   PUBLIC_LIBS Eigen3::Eigen Threads::Threads

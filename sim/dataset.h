@@ -26,6 +26,7 @@
 
 #include "sim/byte_sink.h"
 #include "sim/records.h"
+#include "sim/run_directory.h"
 
 namespace seatwin::sim {
 
@@ -37,31 +38,6 @@ std::string FormatSeconds(TimeNs t_ns);
 
 /// Parses FormatSeconds' text (or any decimal seconds) back to nanoseconds, exactly.
 TimeNs ParseSeconds(const std::string& text);
-
-/// A run directory being written. Files go to `<final>.partial/` until `Commit()`.
-class RunDirectory {
- public:
-  /// Creates `<final_dir>.partial/` (removing a stale one). @throws InputError if it cannot.
-  explicit RunDirectory(std::filesystem::path final_dir);
-
-  /// Absolute path of a file inside the (partial) run; parent folders are created.
-  std::filesystem::path Path(const std::string& relative) const;
-
-  /// Writes a text file atomically inside the run.
-  void WriteText(const std::string& relative, const std::string& content) const;
-
-  /// Renames `<final>.partial/` to `<final>/` (replacing an existing run there).
-  void Commit();
-
-  const std::filesystem::path& final_dir() const { return final_dir_; }
-  const std::filesystem::path& partial_dir() const { return partial_dir_; }
-  bool committed() const { return committed_; }
-
- private:
-  std::filesystem::path final_dir_;
-  std::filesystem::path partial_dir_;
-  bool committed_ = false;
-};
 
 /// The manifest of a run.
 struct Manifest {

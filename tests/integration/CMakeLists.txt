@@ -4,6 +4,9 @@ seatwin_add_test(cli_test
     cli_test.cpp
     determinism_test.cpp
     layering_test.cpp
+    out_safety_test.cpp
+    dataset_doc_test.cpp
+    validate_test.cpp
     ../test_utils/cli.cpp
   LIBS seatwin::scenarios
   LABELS integration)

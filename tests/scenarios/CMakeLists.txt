@@ -4,6 +4,7 @@ seatwin_add_test(scenarios_test
     yaml_archive_test.cpp
     evaluation_test.cpp
     online_estimator_test.cpp
+    scenario_validation_test.cpp
   LIBS seatwin::scenarios yaml-cpp)
 seatwin_add_test(scenarios_consistency_test
   SOURCES

@@ -7,4 +7,6 @@ seatwin_add_test(sim_test
     dataset_test.cpp
     gaussian_test.cpp
     byte_sink_test.cpp
+    run_directory_test.cpp
+    dataset_validation_test.cpp
   LIBS seatwin::sim)

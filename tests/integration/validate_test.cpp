@@ -1,0 +1,2 @@
+// placeholder: filled by issue 15
+#include <gtest/gtest.h>
