@@ -44,6 +44,8 @@ add_subdirectory(vehicle)
 add_subdirectory(sensors)
 add_subdirectory(scenarios)
 add_subdirectory(integration)
+add_subdirectory(bench)
+add_subdirectory(studies)
 
 # the layering check: lower modules never include higher ones; slam/ includes only sim/
 add_test(NAME layering COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
