@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
 
 #include "scenarios/online_estimator.h"
 #include "scenarios/scenario.h"
@@ -10,12 +11,35 @@ namespace seatwin::scenarios {
 
 namespace {
 
-// every record of a stream from index i on has t ≥ suffix[i] (its watermark once record i − 1 is in)
+// one stream of a dataset: its size, the time stamp of record i and record i as a sim::Record
+struct Stream {
+  std::size_t size = 0;
+  std::function<sim::TimeNs(std::size_t)> t_ns;
+  std::function<sim::Record(std::size_t)> record;
+  std::vector<sim::TimeNs> suffix{kNeverNs};  // every record from index i on has t ≥ suffix[i]
+};
+
 template <class T>
-std::vector<sim::TimeNs> SuffixMinima(const std::vector<T>& records) {
-  std::vector<sim::TimeNs> m(records.size() + 1, kNeverNs);
-  for (std::size_t i = records.size(); i-- > 0;) m[i] = std::min(m[i + 1], records[i].t_ns);
-  return m;
+Stream StreamOf(const std::vector<T>& records) {
+  Stream s;
+  s.size = records.size();
+  s.t_ns = [&records](std::size_t i) { return records[i].t_ns; };
+  s.record = [&records](std::size_t i) { return sim::Record(records[i]); };
+  // (its watermark once record i − 1 is in)
+  s.suffix.assign(records.size() + 1, kNeverNs);
+  for (std::size_t i = records.size(); i-- > 0;) s.suffix[i] = std::min(s.suffix[i + 1], records[i].t_ns);
+  return s;
+}
+
+// the dataset's streams by kind (a sim::Dataset holds no GPS fixes or laser stripes: those stay empty)
+std::array<Stream, kRecordKinds> StreamsOf(const sim::Dataset& data) {
+  std::array<Stream, kRecordKinds> s;
+  s[static_cast<std::size_t>(RecordKind::kAhrs)] = StreamOf(data.ahrs);
+  s[static_cast<std::size_t>(RecordKind::kDepth)] = StreamOf(data.depth);
+  s[static_cast<std::size_t>(RecordKind::kDvl)] = StreamOf(data.dvl);
+  s[static_cast<std::size_t>(RecordKind::kUsbl)] = StreamOf(data.usbl);
+  s[static_cast<std::size_t>(RecordKind::kPing)] = StreamOf(data.pings);
+  return s;
 }
 
 }  // namespace
@@ -50,38 +74,20 @@ EstimatorOutputs RunEstimators(const sim::Dataset& data, const EstimatorConfig& 
   // the online estimator, fed from the whole dataset: the streams interleaved by their next time stamp,
   // each stream's watermark the smallest time stamp of its records still to come
   OnlineEstimator est(data.calib, config, /*usbl_expected=*/!data.usbl.empty());
-  const std::array<std::vector<sim::TimeNs>, kRecordKinds> suffix = {
-      SuffixMinima(data.ahrs), SuffixMinima(data.depth), SuffixMinima(data.dvl), SuffixMinima(data.usbl),
-      SuffixMinima(data.pings)};
-  const std::array<std::size_t, kRecordKinds> size = {data.ahrs.size(), data.depth.size(), data.dvl.size(),
-                                                      data.usbl.size(), data.pings.size()};
-  const auto t_of = [&](std::size_t k, std::size_t i) -> sim::TimeNs {
-    switch (static_cast<RecordKind>(k)) {
-      case RecordKind::kAhrs: return data.ahrs[i].t_ns;
-      case RecordKind::kDepth: return data.depth[i].t_ns;
-      case RecordKind::kDvl: return data.dvl[i].t_ns;
-      case RecordKind::kUsbl: return data.usbl[i].t_ns;
-      case RecordKind::kPing: return data.pings[i].t_ns;
-    }
-    return kNeverNs;
-  };
+  const std::array<Stream, kRecordKinds> streams = StreamsOf(data);
   std::array<std::size_t, kRecordKinds> next{};
-  for (std::size_t k = 0; k < kRecordKinds; ++k) est.Advance(static_cast<RecordKind>(k), suffix[k][0]);
+  for (std::size_t k = 0; k < kRecordKinds; ++k) est.Advance(static_cast<RecordKind>(k), streams[k].suffix[0]);
   for (;;) {
     // the stream whose next record is earliest (the lower kind on a tie)
     std::size_t best = kRecordKinds;
     for (std::size_t k = 0; k < kRecordKinds; ++k)
-      if (next[k] < size[k] && (best == kRecordKinds || t_of(k, next[k]) < t_of(best, next[best]))) best = k;
+      if (next[k] < streams[k].size &&
+          (best == kRecordKinds || streams[k].t_ns(next[k]) < streams[best].t_ns(next[best])))
+        best = k;
     if (best == kRecordKinds) break;
     const std::size_t i = next[best]++;
-    switch (static_cast<RecordKind>(best)) {
-      case RecordKind::kAhrs: est.Add(data.ahrs[i]); break;
-      case RecordKind::kDepth: est.Add(data.depth[i]); break;
-      case RecordKind::kDvl: est.Add(data.dvl[i]); break;
-      case RecordKind::kUsbl: est.Add(data.usbl[i]); break;
-      case RecordKind::kPing: est.Add(data.pings[i]); break;
-    }
-    est.Advance(static_cast<RecordKind>(best), suffix[best][i + 1]);
+    est.Add(streams[best].record(i));
+    est.Advance(static_cast<RecordKind>(best), streams[best].suffix[i + 1]);
     est.ProcessReleased();
     while (est.StepSlam()) {
     }

@@ -10,7 +10,6 @@
 
 #include <vector>
 
-#include "scenarios/evaluation.h"
 #include "sim/dataset.h"
 #include "sim/records.h"
 #include "slam/dr_ekf.h"
@@ -27,14 +26,9 @@ struct EstimatorConfig {
   bool chain_heading = true;  ///< take the AHRS heading random walk of calib/nominal.json into the SLAM
 };
 
-/// One corrected submap pose, for scoring (est/submaps.csv).
-struct SubmapEstimate {
-  std::uint64_t id = 0;
-  sim::TimeNs t_center_ns = 0;           ///< time of the central ping (frame I = body at that ping)
-  sim::PoseVec X_WI_dr = sim::PoseVec::Zero();
-  sim::PoseVec X_WI_slam = sim::PoseVec::Zero();
-  sim::Matrix6d P_slam = sim::Matrix6d::Zero();
-};
+/// One corrected submap pose, for scoring (est/submaps.csv), and a map (sim/records.h).
+using sim::MapCloud;
+using sim::SubmapEstimate;
 
 struct EstimatorOutputs {
   std::vector<sim::TrajectorySample> dr;    ///< per-ping dead-reckoning pose of B in W

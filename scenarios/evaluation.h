@@ -37,11 +37,8 @@ TrajectoryErrors EvaluateTrajectory(const std::vector<sim::TrajectorySample>& es
                                     const std::vector<sim::TrajectorySample>& truth, double rpe_delta_s = 10.0,
                                     bool align_se3 = false);
 
-/// A map as points in W tagged with the submap (or swath) they came from.
-struct MapCloud {
-  std::vector<Eigen::Vector3d> p_W;
-  std::vector<int> submap_id;
-};
+/// A map as points in W tagged with the submap it came from (sim/records.h).
+using sim::MapCloud;
 
 /// Map consistency on a horizontal grid (2.5D) and a 3D grid.
 struct ConsistencyMetrics {

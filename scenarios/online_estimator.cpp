@@ -79,36 +79,19 @@ OnlineEstimator::OnlineEstimator(const sim::NominalCalibration& calib, const Est
   }
 }
 
-void OnlineEstimator::Add(const sim::AhrsSample& s) {
-  merger_.Push(RecordKind::kAhrs, s.t_ns);
-  ahrs_.Push(s);
-}
-void OnlineEstimator::Add(const sim::DepthSample& s) {
-  merger_.Push(RecordKind::kDepth, s.t_ns);
-  depth_.Push(s);
-}
-void OnlineEstimator::Add(const sim::DvlSample& s) {
-  merger_.Push(RecordKind::kDvl, s.t_ns);
-  dvl_.Push(s);
-}
-void OnlineEstimator::Add(const sim::UsblFix& f) {
-  SEATWIN_DEMAND(usbl_expected_);
-  if (usbl_error_) std::rethrow_exception(usbl_error_);
-  usbl_seen_ = true;
-  merger_.Push(RecordKind::kUsbl, f.t_ns);
-  usbl_.Push(f);
-}
-void OnlineEstimator::Add(sim::MbesPing ping) {
-  merger_.Push(RecordKind::kPing, ping.t_ns);
-  pings_.Push(std::move(ping));
+void OnlineEstimator::Add(sim::Record record) {
+  const RecordKind kind = sim::KindOf(record);
+  if (kind == RecordKind::kUsbl) {
+    SEATWIN_DEMAND(usbl_expected_);
+    if (usbl_error_) std::rethrow_exception(usbl_error_);
+    usbl_seen_ = true;
+  }
+  merger_.Push(kind, sim::TimeOf(record));
+  pending_[static_cast<std::size_t>(kind)].Push(std::move(record));
 }
 
 void OnlineEstimator::Add(RecordBatch&& b) {
-  for (const auto& s : b.ahrs) Add(s);
-  for (const auto& s : b.depth) Add(s);
-  for (const auto& s : b.dvl) Add(s);
-  for (const auto& f : b.usbl) Add(f);
-  for (auto& p : b.pings) Add(std::move(p));
+  for (auto& r : b.records) Add(std::move(r));
   for (std::size_t k = 0; k < kRecordKinds; ++k) merger_.Advance(static_cast<RecordKind>(k), b.t_min_ns[k]);
 }
 
@@ -120,41 +103,38 @@ std::size_t OnlineEstimator::ProcessReleased() {
 }
 
 void OnlineEstimator::Process(const RecordKey& key) {
-  // one record in merge order; at each ping, the displacement o_k goes to the submap builder
-  switch (key.kind) {
-    case RecordKind::kAhrs: {
-      const sim::AhrsSample s = ahrs_.Take(key.index);
-      dr_.Update(s);
-      if (aided_) aided_->Update(s);
-      break;
-    }
-    case RecordKind::kDepth: {
-      const sim::DepthSample s = depth_.Take(key.index);
-      if (dr_.initialized()) dr_.Update(s);
-      if (aided_ && aided_->initialized()) aided_->Update(s);
-      break;
-    }
-    case RecordKind::kDvl: {
-      const sim::DvlSample s = dvl_.Take(key.index);
-      if (dr_.initialized()) dr_.Update(s);
-      if (aided_ && aided_->initialized()) aided_->Update(s);
-      break;
-    }
-    case RecordKind::kUsbl: {  // the aided filter only
-      const sim::UsblFix f = usbl_.Take(key.index);
-      if (aided_ && aided_->initialized()) aided_->Update(f);
-      break;
-    }
-    case RecordKind::kPing: {
-      const sim::MbesPing ping = pings_.Take(key.index);
-      if (!dr_.initialized()) break;
-      if (aided_ && aided_->initialized()) out_.usbl.push_back(Sample(ping.t_ns, aided_->OnPing(ping).X_WB));
-      const slam::PingDisplacement d = dr_.OnPing(ping);
-      out_.dr.push_back(Sample(d.t_ns, d.X_WB));
-      if (auto s = builder_.Add(ping, d)) AddFormed(std::move(*s));
-      break;
-    }
-  }
+  // one record in merge order
+  const sim::Record r = pending_[static_cast<std::size_t>(key.kind)].Take(key.index);
+  std::visit([this](const auto& record) { Update(record); }, r);
+}
+
+void OnlineEstimator::Update(const sim::AhrsSample& s) {
+  dr_.Update(s);
+  if (aided_) aided_->Update(s);
+}
+
+void OnlineEstimator::Update(const sim::DepthSample& s) {
+  if (dr_.initialized()) dr_.Update(s);
+  if (aided_ && aided_->initialized()) aided_->Update(s);
+}
+
+void OnlineEstimator::Update(const sim::DvlSample& s) {
+  if (dr_.initialized()) dr_.Update(s);
+  if (aided_ && aided_->initialized()) aided_->Update(s);
+}
+
+void OnlineEstimator::Update(const sim::UsblFix& f) {
+  // the aided filter only
+  if (aided_ && aided_->initialized()) aided_->Update(f);
+}
+
+void OnlineEstimator::Update(const sim::MbesPing& ping) {
+  // at each ping, the displacement o_k goes to the submap builder
+  if (!dr_.initialized()) return;
+  if (aided_ && aided_->initialized()) out_.usbl.push_back(Sample(ping.t_ns, aided_->OnPing(ping).X_WB));
+  const slam::PingDisplacement d = dr_.OnPing(ping);
+  out_.dr.push_back(Sample(d.t_ns, d.X_WB));
+  if (auto s = builder_.Add(ping, d)) AddFormed(std::move(*s));
 }
 
 void OnlineEstimator::AddFormed(slam::Submap s) {

@@ -36,16 +36,13 @@
 
 namespace seatwin::scenarios {
 
-/// Records handed from sensing to the estimators: the new records of each stream (in index order) and each
-/// stream's watermark after them (every later record of stream k has t ≥ t_min_ns[k]; kNeverNs: closed).
+/// Records handed from sensing to the estimators: the new records of every stream (each stream's in index
+/// order; streams in any order) and each stream's watermark after them (every later record of stream k has
+/// t ≥ t_min_ns[k]; kNeverNs: closed).
 struct RecordBatch {
-  std::vector<sim::AhrsSample> ahrs;
-  std::vector<sim::DepthSample> depth;
-  std::vector<sim::DvlSample> dvl;
-  std::vector<sim::UsblFix> usbl;
-  std::vector<sim::MbesPing> pings;
+  std::vector<sim::Record> records;
   std::array<sim::TimeNs, kRecordKinds> t_min_ns{};
-  std::size_t records() const { return ahrs.size() + depth.size() + dvl.size() + usbl.size() + pings.size(); }
+  std::size_t size() const { return records.size(); }
 };
 
 class OnlineEstimator {
@@ -56,13 +53,11 @@ class OnlineEstimator {
   /// @throws sim::InputError for an invalid dead-reckoning or submap configuration.
   OnlineEstimator(const sim::NominalCalibration& calib, const EstimatorConfig& config, bool usbl_expected);
 
-  /// The next record of a stream (each stream in index order). @pre t ≥ the stream's watermark.
-  /// Adding a fix throws sim::InputError if the USBL-aided configuration is invalid. @pre usbl_expected.
-  void Add(const sim::AhrsSample& s);
-  void Add(const sim::DepthSample& s);
-  void Add(const sim::DvlSample& s);
-  void Add(const sim::UsblFix& f);
-  void Add(sim::MbesPing ping);
+  /// The next record of its stream (each stream in index order). The DR filters take AHRS, depth, DVL and
+  /// USBL records, the submaps the pings; GPS fixes and laser stripes are merged and not used yet.
+  /// @pre t ≥ the stream's watermark; a USBL fix only with usbl_expected.
+  /// @throws sim::InputError for a fix when the USBL-aided configuration is invalid.
+  void Add(sim::Record record);
   /// Every later record of `kind` has t ≥ t_min_ns (kNeverNs closes the stream).
   void Advance(RecordKind kind, sim::TimeNs t_min_ns) { merger_.Advance(kind, t_min_ns); }
   void CloseAll() { merger_.CloseAll(); }
@@ -110,6 +105,14 @@ class OnlineEstimator {
     }
   };
   void Process(const RecordKey& key);
+  // one released record into the filters and the submap builder
+  void Update(const sim::AhrsSample& s);
+  void Update(const sim::DepthSample& s);
+  void Update(const sim::DvlSample& s);
+  void Update(const sim::UsblFix& f);
+  void Update(const sim::GpsFix&) {}
+  void Update(const sim::MbesPing& ping);
+  void Update(const sim::LaserStripes&) {}
   void AddFormed(slam::Submap s);
 
   EstimatorConfig config_;
@@ -122,11 +125,7 @@ class OnlineEstimator {
   bool usbl_expected_ = false;
   bool usbl_seen_ = false;
   RecordMerger merger_;
-  Buffer<sim::AhrsSample> ahrs_;
-  Buffer<sim::DepthSample> depth_;
-  Buffer<sim::DvlSample> dvl_;
-  Buffer<sim::UsblFix> usbl_;
-  Buffer<sim::MbesPing> pings_;
+  std::array<Buffer<sim::Record>, kRecordKinds> pending_;  // per stream
   std::optional<slam::PoseSlam> slam_;
   // submaps formed by the DR side, taken by the SLAM side in order (element addresses stay valid)
   mutable std::mutex formed_mutex_;

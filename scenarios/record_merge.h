@@ -4,7 +4,8 @@
 /// sensing goes on (each stream in its own index order, pings later than the navigation records of the
 /// same time because they are traced on pool threads), and the estimators must see them in exactly the
 /// order a sort of the whole dataset by the key (t_ns, kind, index) gives (thesis Ch.2 §2.1: the DR filter
-/// consumes every record in time order; equal times in kind order AHRS, depth, DVL, USBL, ping).
+/// consumes every record in time order; equal times in kind order, sim::RecordKind: AHRS, depth, DVL, USBL,
+/// GPS, ping, laser stripes).
 ///
 /// Watermark: each stream k carries a lower bound W_k on the time stamp of every record it has not yet
 /// pushed (`Advance`), or is closed (`Close`: no more records). A pushed record r = (t, kind, index) is
@@ -20,13 +21,14 @@
 #include <queue>
 #include <vector>
 
+#include "sim/records.h"
 #include "sim/time.h"
 
 namespace seatwin::scenarios {
 
-/// The streams, in their order for equal time stamps.
-enum class RecordKind : int { kAhrs = 0, kDepth = 1, kDvl = 2, kUsbl = 3, kPing = 4 };
-inline constexpr std::size_t kRecordKinds = 5;
+/// The streams, in their order for equal time stamps: the kinds of the closed record set (sim/records.h).
+using sim::kRecordKinds;
+using sim::RecordKind;
 
 /// One record of the merged stream: its time stamp, stream and index within the stream.
 struct RecordKey {
@@ -41,8 +43,7 @@ struct RecordKey {
   friend bool operator==(const RecordKey&, const RecordKey&) = default;
 };
 
-/// No record can still appear at or below this time (a closed stream's bound).
-inline constexpr sim::TimeNs kNeverNs = std::numeric_limits<sim::TimeNs>::max();
+using sim::kNeverNs;
 
 class RecordMerger {
  public:

@@ -12,15 +12,24 @@
 ///         X_BS_error: {rpy_deg: [0.5, 0, 0]}           # true mount = nominal ⊕ error (unknown to processing)
 ///         beam_count: 256
 ///         ...
-/// A sensor is present when its key is. The nominal mounts, assumed sound speed and noise figures of
+///       gps:   {...}                                   # sensors::nav::GpsConfig (antenna on the mast)
+///       laser_scanner:                                 # sensors::laser::LaserScannerConfig plus its mount:
+///         X_BS: {...}                                  # camera optical frame C in B (nominal)
+///         X_BS_error: {...}                            # true mount = nominal ⊕ error
+///         latency_s: 0                                 # exposure to record stamp
+///         camera: {width_px: 480, ...}                 # the scanner's keys (defaults: VehicleScannerConfig)
+/// A sensor is present when its key is. The set of keys is the closed set of sensors/sensor.h. The nominal mounts, assumed sound speed and noise figures of
 /// the present sensors go to `calib/nominal.json`; the true ones to `truth/`.
 
 #include <optional>
 
+#include "sensors/laser/laser_scanner_config.h"
+#include "sensors/laser_stripes.h"
 #include "sensors/mbes/mbes_config.h"
 #include "sensors/nav/ahrs.h"
 #include "sensors/nav/depth.h"
 #include "sensors/nav/dvl.h"
+#include "sensors/nav/gps.h"
 #include "sensors/nav/usbl.h"
 #include "sim/config.h"
 
@@ -41,12 +50,32 @@ struct MbesSensorConfig {
   bool operator==(const MbesSensorConfig&) const = default;
 };
 
+/// The laser-line scanner with its mount. Its sensor frame is the camera's optical frame C (x right, y down,
+/// z forward); the default mount looks straight down from under the bow, image columns to starboard.
+struct LaserScannerSensorConfig {
+  sim::PoseConfig X_BS{.translation_m = {0.5, 0.0, 0.3}, .rpy_deg = {0.0, 0.0, 90.0}};  ///< nominal mount
+  sim::PoseConfig X_BS_error;  ///< true mount = X_BS ⊕ X_BS_error (unknown to processing)
+  double latency_s = 0.0;      ///< from the exposure to the record's time stamp
+  sensors::laser::LaserScannerConfig model = sensors::laser::VehicleScannerConfig();
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("X_BS", &X_BS);
+    a->Visit("X_BS_error", &X_BS_error);
+    a->Visit("latency_s", &latency_s, sim::Range{0.0, 100.0});
+    model.Serialize(a);  // the scanner's keys sit beside the mount's
+  }
+  bool operator==(const LaserScannerSensorConfig&) const = default;
+};
+
 struct SensorsConfig {
   std::optional<sensors::nav::DvlConfig> dvl;
   std::optional<sensors::nav::AhrsConfig> ahrs;
   std::optional<sensors::nav::DepthConfig> depth;
   std::optional<sensors::nav::UsblConfig> usbl;
   std::optional<MbesSensorConfig> mbes;
+  std::optional<sensors::nav::GpsConfig> gps;
+  std::optional<LaserScannerSensorConfig> laser_scanner;
 
   template <class A>
   void Serialize(A* a) {
@@ -55,6 +84,8 @@ struct SensorsConfig {
     a->Visit("depth", &depth);
     a->Visit("usbl", &usbl);
     a->Visit("mbes", &mbes);
+    a->Visit("gps", &gps);
+    a->Visit("laser_scanner", &laser_scanner);
   }
   /// @throws sim::InputError naming sensors.<name>.<key>.
   void Validate() const;

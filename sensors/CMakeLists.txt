@@ -1,5 +1,6 @@
 # seatwin::sensors — layer 3: sensor models (one pair per model). Uses sim, scenes, render; never vehicle.
 set(SEATWIN_SENSORS_SOURCES sensors.cpp)
+list(APPEND SEATWIN_SENSORS_SOURCES sensor.cpp sensor_io.cpp laser_stripes.cpp)  # the sensor seam (sensor.h)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/laser/sources.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/laser/sources.cmake)
   list(APPEND SEATWIN_SENSORS_SOURCES ${SEATWIN_SENSORS_LASER_SOURCES})

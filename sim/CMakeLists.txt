@@ -14,5 +14,6 @@ seatwin_add_module(sim
     run_directory.cpp
     ply.cpp
     byte_sink.cpp
+    sensor_streams.cpp
   PUBLIC_LIBS Eigen3::Eigen Threads::Threads
   PRIVATE_LIBS nlohmann_json::nlohmann_json)

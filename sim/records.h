@@ -4,6 +4,7 @@
 ///
 /// These are what an estimator reads: the simulator fills them, a converter from a real vehicle's logs could
 /// too. Truth records (suffix `Truth`) are kept apart and go to `truth/`; estimators never read them.
+/// `Record` is the closed set of measurement records: every sensor of the run emits one of its alternatives.
 ///
 /// Frames: W world (NED, metres), B vehicle body (FRD), S a sensor's own frame (for the multibeam: x along
 /// track/forward, y starboard, z down along nadir; beams lie in the S y–z plane at across-track angle
@@ -13,8 +14,11 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "sim/pose.h"
@@ -95,12 +99,90 @@ struct UsblFix {
   bool operator==(const UsblFix&) const = default;
 };
 
+/// GPS fix of the antenna: its horizontal position in W (only x, y are measured), when the antenna is out of
+/// the water.
+struct GpsFix {
+  TimeNs t_ns = 0;
+  bool valid = false;
+  Eigen::Vector2d p_W_xy = Eigen::Vector2d::Zero();  ///< antenna x, y in W (0 when !valid)
+  bool operator==(const GpsFix&) const = default;
+};
+
+/// The laser scanner's measurement of one mirror step: the stripe pixels the detector found on the step's
+/// image (one per image row at most), in the camera's pixel grid (u column, v row, from the top-left pixel
+/// centre). The raw measurement from which the points are triangulated with the scanner's description.
+struct LaserStripes {
+  TimeNs t_ns = 0;                  ///< exposure time stamp (after latency)
+  std::uint64_t image_index = 0;    ///< images taken by the scanner so far (one per mirror step)
+  std::uint32_t scan_index = 0;     ///< scans completed before this image
+  std::int32_t step = 0;            ///< mirror step of the image (ScanConfig steps)
+  std::vector<float> u_px;          ///< detected stripe centre, sub-pixel column
+  std::vector<float> v_px;          ///< its row
+  std::vector<float> intensity_dn;  ///< peak value (DN) at the detection
+  std::size_t pixel_count() const { return u_px.size(); }
+  bool operator==(const LaserStripes&) const = default;
+};
+
+/// Every measurement record, the closed set in one place. The alternative's index is the record's kind: the
+/// order of equal time stamps in the merged stream (scenarios/record_merge.h) and of the sensor models
+/// (sensors/sensor.h, index-aligned).
+using Record = std::variant<AhrsSample, DepthSample, DvlSample, UsblFix, GpsFix, MbesPing, LaserStripes>;
+
+/// The kind of a record: its index in `Record`.
+enum class RecordKind : int { kAhrs = 0, kDepth = 1, kDvl = 2, kUsbl = 3, kGps = 4, kPing = 5, kLaserStripes = 6 };
+inline constexpr std::size_t kRecordKinds = std::variant_size_v<Record>;
+
+template <RecordKind K>
+using RecordOf = std::variant_alternative_t<static_cast<std::size_t>(K), Record>;
+static_assert(std::is_same_v<RecordOf<RecordKind::kAhrs>, AhrsSample> &&
+              std::is_same_v<RecordOf<RecordKind::kUsbl>, UsblFix> && std::is_same_v<RecordOf<RecordKind::kGps>, GpsFix> &&
+              std::is_same_v<RecordOf<RecordKind::kPing>, MbesPing> &&
+              std::is_same_v<RecordOf<RecordKind::kLaserStripes>, LaserStripes> && kRecordKinds == 7);
+
+inline RecordKind KindOf(const Record& r) { return static_cast<RecordKind>(r.index()); }
+/// The record's time stamp.
+inline TimeNs TimeOf(const Record& r) {
+  return std::visit([](const auto& x) { return x.t_ns; }, r);
+}
+
+/// A list per kind: `ListsOf<std::variant<A, B>>` is `std::variant<std::vector<A>, std::vector<B>>` (the
+/// records of one stream stored as their own type).
+template <class V>
+struct ListsOfT;
+template <class... T>
+struct ListsOfT<std::variant<T...>> {
+  using type = std::variant<std::vector<T>...>;
+};
+template <class V>
+using ListsOf = typename ListsOfT<V>::type;
+/// The records of one stream, as their own type (alternative i holds records of kind i).
+using RecordList = ListsOf<Record>;
+
+/// No record can still appear at or below this time (a closed stream's bound).
+inline constexpr TimeNs kNeverNs = std::numeric_limits<TimeNs>::max();
+
 /// A vehicle state sample (truth/ or an estimator's output).
 struct TrajectorySample {
   TimeNs t_ns = 0;
   PoseVec X_WB = PoseVec::Zero();
   Vector6d nu_B = Vector6d::Zero();  ///< body velocities [u v w p q r] (m/s, rad/s)
   bool operator==(const TrajectorySample&) const = default;
+};
+
+/// A map as points in W tagged with the submap (or swath) they came from (est/*_map.ply): what the
+/// estimators make and the evaluation scores.
+struct MapCloud {
+  std::vector<Eigen::Vector3d> p_W;
+  std::vector<int> submap_id;
+};
+
+/// One corrected submap pose with its covariance, for scoring (est/submaps.csv).
+struct SubmapEstimate {
+  std::uint64_t id = 0;
+  TimeNs t_center_ns = 0;  ///< time of the central ping (frame I = body at that ping)
+  PoseVec X_WI_dr = PoseVec::Zero();
+  PoseVec X_WI_slam = PoseVec::Zero();
+  Matrix6d P_slam = Matrix6d::Zero();
 };
 
 /// What the vehicle believes about itself (calib/nominal.json): nominal mounts and noise figures.

@@ -142,6 +142,9 @@ class MbesModel {
   void LaunchRays(const Eigen::Isometry3d& X_WS, std::vector<render::Ray>* rays) const;
 
   const MbesConfig& config() const { return config_; }
+  /// The true and the nominal mount (the PTU base on a pan-and-tilt unit).
+  const MbesMount& mount() const { return mount_; }
+  const std::string& name() const { return name_; }
   const SoundSpeedProfile& profile() const { return profile_; }
   /// β_i (rad), i = 0 … beam_count − 1, port (negative) to starboard.
   const std::vector<double>& beam_angles_rad() const { return beam_angle_; }

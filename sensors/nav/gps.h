@@ -6,7 +6,7 @@
 ///   p_WA = X_WB ⊕ r_BA;  valid ⇔ z_A ≤ max_antenna_depth_m and not dropped (probability p_drop);
 ///   p̃ = p_WA,xy + σ_h [n₁, n₂]  (horizontal only; the fix's z is the true antenna depth, 0 at the surface).
 /// Draws from sim::Rng(seed, StreamId(name), index): drop u, n₁, n₂. Record time t + latency.
-/// The fix is reported as a `GpsFix` (below; sim/records.h has no GPS record yet).
+/// The fix is reported as a `sim::GpsFix` (sim/records.h).
 /// Parameter table (assumptions: a consumer GNSS receiver on a mast):
 /// | key | unit | default | meaning |
 /// |---|---|---|---|
@@ -27,13 +27,8 @@
 
 namespace seatwin::sensors::nav {
 
-/// A GPS fix (position of the antenna in W; only x, y are measured).
-struct GpsFix {
-  sim::TimeNs t_ns = 0;
-  bool valid = false;
-  Eigen::Vector2d p_W_xy = Eigen::Vector2d::Zero();
-  bool operator==(const GpsFix&) const = default;
-};
+/// A GPS fix (position of the antenna in W; only x, y are measured): the dataset record sim::GpsFix.
+using GpsFix = sim::GpsFix;
 
 struct GpsConfig {
   double rate_hz = 1.0;
@@ -71,10 +66,16 @@ struct GpsMeasurement {
   GpsTruth truth;
 };
 
+/// The GPS has no evolving internals (an empty state, for the uniform sensor shape of sensors/sensor.h).
+struct GpsState {
+  bool operator==(const GpsState&) const = default;
+};
+
 /// The GPS model (immutable, no evolving internals).
 class GpsModel {
  public:
   GpsModel(const GpsConfig& config, std::string name = "gps");
+  GpsState InitialState(std::uint64_t /*seed*/) const { return {}; }
   GpsMeasurement Sample(const sim::TrajectorySample& truth, std::uint64_t seed, std::uint64_t index) const;
   sim::Schedule schedule() const { return sim::Schedule(config_.rate_hz); }
   const GpsConfig& config() const { return config_; }

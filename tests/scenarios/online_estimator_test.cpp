@@ -283,12 +283,26 @@ void ExpectIdentical(const EstimatorOutputs& a, const EstimatorOutputs& b) {
   EXPECT_EQ(a.registrations_accepted, b.registrations_accepted);
 }
 
-template <class T>
-std::vector<sim::TimeNs> Suffix(const std::vector<T>& v) {
-  std::vector<sim::TimeNs> s(v.size() + 1, kNeverNs);
-  for (std::size_t i = v.size(); i-- > 0;) s[i] = std::min(s[i + 1], v[i].t_ns);
-  return s;
-}
+// the dataset's streams by record kind (sim::RecordKind): their records and suffix minima
+struct KindStreams {
+  std::array<std::vector<sim::Record>, kRecordKinds> records;
+  std::array<std::vector<sim::TimeNs>, kRecordKinds> suffix;
+  explicit KindStreams(const sim::Dataset& d) {
+    Put(RecordKind::kAhrs, d.ahrs);
+    Put(RecordKind::kDepth, d.depth);
+    Put(RecordKind::kDvl, d.dvl);
+    Put(RecordKind::kUsbl, d.usbl);
+    Put(RecordKind::kPing, d.pings);
+    for (std::size_t k = 0; k < kRecordKinds; ++k) {
+      suffix[k].assign(records[k].size() + 1, kNeverNs);
+      for (std::size_t i = records[k].size(); i-- > 0;) suffix[k][i] = std::min(suffix[k][i + 1], sim::TimeOf(records[k][i]));
+    }
+  }
+  template <class T>
+  void Put(RecordKind kind, const std::vector<T>& from) {
+    records[static_cast<std::size_t>(kind)].assign(from.begin(), from.end());
+  }
+};
 
 class OnlineEstimatorTest : public ::testing::Test {
  protected:
@@ -324,30 +338,21 @@ TEST_F(OnlineEstimatorTest, AdversarialLegalFeedGivesTheOfflineOutputsBitForBit)
   for (std::uint64_t trial = 0; trial < 2; ++trial) {
     sim::Rng rng(trial, sim::StreamId("feed"), 0);
     OnlineEstimator est(d.calib, SurveyConfig(), /*usbl_expected=*/true);
-    const std::array<std::vector<sim::TimeNs>, kRecordKinds> suffix = {Suffix(d.ahrs), Suffix(d.depth), Suffix(d.dvl),
-                                                                       Suffix(d.usbl), Suffix(d.pings)};
-    const std::array<std::size_t, kRecordKinds> size = {d.ahrs.size(), d.depth.size(), d.dvl.size(), d.usbl.size(),
-                                                        d.pings.size()};
+    const KindStreams streams(d);
+    const auto& suffix = streams.suffix;
     std::array<std::size_t, kRecordKinds> next{};
     int slam_steps = 0;
     for (;;) {
       std::vector<std::size_t> open;
       for (std::size_t k = 0; k < kRecordKinds; ++k)
-        if (next[k] < size[k]) open.push_back(k);
+        if (next[k] < streams.records[k].size()) open.push_back(k);
       if (open.empty()) break;
       // pings come in rarer, larger bursts (traced on pool threads, far behind the navigation)
       const std::size_t k = open[rng.UniformInt(open.size())];
-      const std::uint64_t burst = k == 4 ? 1 + rng.UniformInt(40) : 1 + rng.UniformInt(25);
-      for (std::uint64_t b = 0; b < burst && next[k] < size[k]; ++b) {
-        const std::size_t i = next[k]++;
-        switch (static_cast<RecordKind>(k)) {
-          case RecordKind::kAhrs: est.Add(d.ahrs[i]); break;
-          case RecordKind::kDepth: est.Add(d.depth[i]); break;
-          case RecordKind::kDvl: est.Add(d.dvl[i]); break;
-          case RecordKind::kUsbl: est.Add(d.usbl[i]); break;
-          case RecordKind::kPing: est.Add(d.pings[i]); break;
-        }
-      }
+      const bool ping = static_cast<RecordKind>(k) == RecordKind::kPing;
+      const std::uint64_t burst = ping ? 1 + rng.UniformInt(40) : 1 + rng.UniformInt(25);
+      for (std::uint64_t b = 0; b < burst && next[k] < streams.records[k].size(); ++b)
+        est.Add(streams.records[k][next[k]++]);
       // a legal watermark: the tightest (equal to the next record's stamp), a lagging one, or none
       const double u = rng.Uniform();
       const sim::TimeNs tight = suffix[k][next[k]];
@@ -397,19 +402,15 @@ TEST_F(OnlineEstimatorTest, WorkerThreadedAndInlineGiveTheOfflineOutputs) {
     EstimatorWorker worker(std::make_unique<OnlineEstimator>(d.calib, SurveyConfig(), true), threaded);
     // batches of 2 s of records, each stream's watermark the next record's stamp (pings 3 s behind)
     std::array<std::size_t, kRecordKinds> next{};
-    const std::array<std::vector<sim::TimeNs>, kRecordKinds> suffix = {Suffix(d.ahrs), Suffix(d.depth), Suffix(d.dvl),
-                                                                       Suffix(d.usbl), Suffix(d.pings)};
+    const KindStreams streams(d);
     for (sim::TimeNs until = 0;; until += 2000 * kMs) {
       RecordBatch b;
-      const auto take = [&](const auto& from, auto* to, std::size_t k, sim::TimeNs t_max) {
-        while (next[k] < from.size() && from[next[k]].t_ns <= t_max) to->push_back(from[next[k]++]);
-        b.t_min_ns[k] = suffix[k][next[k]];
-      };
-      take(d.ahrs, &b.ahrs, 0, until);
-      take(d.depth, &b.depth, 1, until);
-      take(d.dvl, &b.dvl, 2, until);
-      take(d.usbl, &b.usbl, 3, until);
-      take(d.pings, &b.pings, 4, until - 3000 * kMs);
+      for (std::size_t k = 0; k < kRecordKinds; ++k) {
+        const auto& from = streams.records[k];
+        const sim::TimeNs t_max = static_cast<RecordKind>(k) == RecordKind::kPing ? until - 3000 * kMs : until;
+        while (next[k] < from.size() && sim::TimeOf(from[next[k]]) <= t_max) b.records.push_back(from[next[k]++]);
+        b.t_min_ns[k] = streams.suffix[k][next[k]];
+      }
       bool ends = true;
       for (sim::TimeNs t : b.t_min_ns) ends = ends && t == kNeverNs;
       worker.Feed(std::move(b));

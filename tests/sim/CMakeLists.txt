@@ -9,4 +9,5 @@ seatwin_add_test(sim_test
     byte_sink_test.cpp
     run_directory_test.cpp
     dataset_validation_test.cpp
+    sensor_streams_test.cpp
   LIBS seatwin::sim)
