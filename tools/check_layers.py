@@ -1,13 +1,27 @@
 #!/usr/bin/python3
-"""Layering check: fails when a module includes a module it may not use.
+"""Layering check: fails when a file includes a module its folder may not use.
 
-Allowed dependencies (lower layers never include higher ones; slam/ sees only the core, sim/, so it runs
-unchanged on real data). Run: /usr/bin/python3 tools/check_layers.py [REPO_ROOT]
+Every tracked C++ file (*.h, *.cpp) is checked, so the printed file count equals
+`git ls-files '*.h' '*.cpp' | wc -l`. A file whose top-level folder is not a module below is itself a
+violation: a new folder needs its rule here first.
+
+Library modules, lower first (a lower layer never includes a higher one; slam/ sees only the core, sim/,
+so it runs unchanged on real data):
+  sim < slam, scenes < render, vehicle < sensors < eval < scenarios
+Around the library: tools/ (the seatwin executable) and bench/ and studies/ each use the library and
+themselves only (tools/ never includes bench/ or studies/: `seatwin bench` runs the separate
+seatwin-bench executable); tests/ may use everything but tools/.
+
+Run: /usr/bin/python3 tools/check_layers.py [REPO_ROOT]
+In a git checkout the files are those `git ls-files` lists (plus untracked, not ignored ones, counted
+separately); elsewhere a walk of the tree that skips .git, build*/ and out/.
 """
 import pathlib
 import re
+import subprocess
 import sys
 
+LIBRARY = ("sim", "slam", "scenes", "render", "vehicle", "sensors", "eval", "scenarios")
 ALLOWED = {
     "sim": {"sim"},
     "slam": {"sim", "slam"},
@@ -15,32 +29,117 @@ ALLOWED = {
     "render": {"sim", "scenes", "render"},
     "vehicle": {"sim", "scenes", "vehicle"},
     "sensors": {"sim", "scenes", "render", "sensors"},
-    "scenarios": {"sim", "slam", "scenes", "render", "vehicle", "sensors", "scenarios"},
+    "eval": {"sim", "slam", "scenes", "render", "eval"},
+    "scenarios": set(LIBRARY),
+    "tools": set(LIBRARY) | {"tools"},
+    "bench": set(LIBRARY) | {"bench"},
+    "studies": set(LIBRARY) | {"studies"},
+    "tests": set(LIBRARY) | {"bench", "studies", "tests"},
 }
-MODULES = set(ALLOWED) | {"tools", "tests", "bench"}
+MODULES = set(ALLOWED)
+
+# TEMPORARY: the one include that breaks the rules today. The move of the benchmarks into seatwin-bench
+# takes this include out of cmd_slam.cpp; the entry is deleted when that move is merged. An entry whose
+# include is gone is reported as stale (and fails), so this list can only shrink.
+TEMPORARY_ALLOWED = {
+    ("tools/seatwin/cmd_slam.cpp", "bench/picp_pairs.h"),
+}
+
+SUFFIXES = ("*.h", "*.cpp")  # the house spells C++ files .h / .cpp
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
+
+
+def git_files(root: pathlib.Path):
+    """(tracked, untracked-not-ignored) C++ files when root is the top of a git work tree, else None."""
+    try:
+        top = subprocess.run(["git", "-C", str(root), "rev-parse", "--show-toplevel"], capture_output=True,
+                             text=True, check=True).stdout.strip()
+        if pathlib.Path(top).resolve() != root:
+            return None
+        tracked = subprocess.run(["git", "-C", str(root), "ls-files", "-z", "--", *SUFFIXES],
+                                 capture_output=True, text=True, check=True).stdout.split("\0")
+        untracked = subprocess.run(["git", "-C", str(root), "ls-files", "-z", "--others", "--exclude-standard",
+                                    "--", *SUFFIXES], capture_output=True, text=True, check=True).stdout.split("\0")
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return [f for f in tracked if f], [f for f in untracked if f]
+
+
+def walk_files(root: pathlib.Path):
+    """Every *.h / *.cpp below root, outside .git (and other dot folders), build*/ and out/."""
+    found = []
+    for path in sorted(root.rglob("*")):
+        rel = path.relative_to(root)
+        top = rel.parts[0]
+        if top.startswith(".") or top.startswith("build") or top == "out" or not path.is_file():
+            continue
+        if path.suffix in {".h", ".cpp"}:
+            found.append(rel.as_posix())
+    return found
+
+
+def module_of(rel: str) -> str:
+    parts = rel.split("/")
+    return parts[0] if len(parts) > 1 else ""  # a file at the root is in no module
+
+
+def target_module(root: pathlib.Path, rel: str, include: str):
+    """The module an include "..." names: its first folder, or (for a bare name) where it resolves."""
+    first = include.split("/")[0]
+    if first in MODULES and "/" in include:
+        return first
+    here = (root / rel).parent
+    candidates = [here / include]
+    if module_of(rel) == "tests":
+        candidates.append(root / "tests" / include)  # tests/ is on the test targets' include path
+    for c in candidates:
+        if c.is_file():
+            return module_of(c.resolve().relative_to(root).as_posix())
+    return None
+
+
+def check_file(root: pathlib.Path, rel: str, bad: list, used_temporary: set) -> None:
+    module = module_of(rel)
+    if module not in ALLOWED:
+        where = f"folder {module}/" if module else "the repository root"
+        bad.append(f"{rel}: {where} is not a known module (add its rule to tools/check_layers.py)")
+        return
+    path = root / rel
+    if not path.is_file():
+        return  # tracked but deleted in the work tree
+    allowed = ALLOWED[module]
+    for lineno, line in enumerate(path.read_text(errors="replace").splitlines(), 1):
+        m = INCLUDE.match(line)
+        if not m:
+            continue
+        include = m.group(1)
+        target = target_module(root, rel, include)
+        if target is None:
+            bad.append(f"{rel}:{lineno}: cannot resolve \"{include}\" (spell includes from the repository "
+                       "root, e.g. \"sim/pose.h\")")
+        elif target not in allowed:
+            if (rel, include) in TEMPORARY_ALLOWED:
+                used_temporary.add((rel, include))
+                continue
+            bad.append(f"{rel}:{lineno}: {module}/ may not include \"{include}\" "
+                       f"(allowed: {', '.join(sorted(allowed))})")
 
 
 def main() -> int:
     root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ".").resolve()
-    bad = []
-    checked = 0
-    for module, allowed in ALLOWED.items():
-        for path in sorted((root / module).rglob("*")):
-            if path.suffix not in {".h", ".hpp", ".cpp", ".cc"}:
-                continue
-            checked += 1
-            for lineno, line in enumerate(path.read_text(errors="replace").splitlines(), 1):
-                m = INCLUDE.match(line)
-                if not m:
-                    continue
-                target = m.group(1).split("/")[0]
-                if target in MODULES and target not in allowed:
-                    bad.append(f"{path.relative_to(root)}:{lineno}: {module}/ may not include "
-                               f"\"{m.group(1)}\" (allowed: {', '.join(sorted(allowed))})")
+    listed = git_files(root)
+    tracked, untracked = listed if listed is not None else (walk_files(root), [])
+    bad, used_temporary = [], set()
+    for rel in tracked + untracked:
+        check_file(root, rel, bad, used_temporary)
+    for rel, include in sorted(TEMPORARY_ALLOWED - used_temporary):
+        if (root / rel).is_file():
+            bad.append(f"{rel}: stale TEMPORARY_ALLOWED entry for \"{include}\" (the include is gone: delete "
+                       "the entry in tools/check_layers.py)")
     for b in bad:
         print(b)
-    print(f"check_layers: {checked} files, {len(bad)} violations")
+    extra = f" (+{len(untracked)} untracked)" if untracked else ""
+    print(f"check_layers: {len(tracked)} files{extra}, {len(bad)} violations")
     return 1 if bad else 0
 
 
