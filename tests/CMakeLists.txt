@@ -2,20 +2,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# SEATWIN_STRICT_TESTS=OFF (developers only, while files are in flight) skips a test whose sources are
-# missing instead of failing the configure; CI always runs strict.
-option(SEATWIN_STRICT_TESTS "Fail the configure when a test source is missing" ON)
-
 function(seatwin_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
-  if(NOT SEATWIN_STRICT_TESTS)
-    foreach(src ${T_SOURCES})
-      if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
-        message(WARNING "skipping test ${name}: ${src} is missing")
-        return()
-      endif()
-    endforeach()
-  endif()
   add_executable(${name} ${T_SOURCES})
   seatwin_set_target_defaults(${name})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -47,6 +35,9 @@ add_subdirectory(integration)
 add_subdirectory(bench)
 add_subdirectory(studies)
 
-# the layering check: lower modules never include higher ones; slam/ includes only sim/
+# the layering check (tools/check_layers.py: which folder may include which) and the size check
+# (tools/check_sizes.py: files <= 800 lines, functions <= 80 outside tests/), each with its own test
 add_test(NAME layering COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
-set_tests_properties(layering PROPERTIES LABELS unit)
+add_test(NAME sizes COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_sizes.py ${PROJECT_SOURCE_DIR})
+add_test(NAME sizes_selftest COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/check_sizes_test.py)
+set_tests_properties(layering sizes sizes_selftest PROPERTIES LABELS unit)

@@ -125,10 +125,15 @@ def check_file(root: pathlib.Path, rel: str, bad: list, used_temporary: set) -> 
                        f"(allowed: {', '.join(sorted(allowed))})")
 
 
+def cxx_files(root: pathlib.Path):
+    """(tracked, untracked) C++ files of the tree at root, paths relative to it (shared with check_sizes.py)."""
+    listed = git_files(root)
+    return listed if listed is not None else (walk_files(root), [])
+
+
 def main() -> int:
     root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ".").resolve()
-    listed = git_files(root)
-    tracked, untracked = listed if listed is not None else (walk_files(root), [])
+    tracked, untracked = cxx_files(root)
     bad, used_temporary = [], set()
     for rel in tracked + untracked:
         check_file(root, rel, bad, used_temporary)
