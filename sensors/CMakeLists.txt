@@ -1,18 +1,9 @@
 # seatwin::sensors — layer 3: sensor models (one pair per model). Uses sim, scenes, render; never vehicle.
-set(SEATWIN_SENSORS_SOURCES sensors.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/laser/sources.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/laser/sources.cmake)
-  list(APPEND SEATWIN_SENSORS_SOURCES ${SEATWIN_SENSORS_LASER_SOURCES})
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mbes/sources.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/mbes/sources.cmake)
-  list(APPEND SEATWIN_SENSORS_SOURCES ${SEATWIN_SENSORS_MBES_SOURCES})
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/nav/sources.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/nav/sources.cmake)
-  list(APPEND SEATWIN_SENSORS_SOURCES ${SEATWIN_SENSORS_NAV_SOURCES})
-endif()
+# Each sensor folder lists its sources (paths relative to this folder) in its sources.cmake.
+include(${CMAKE_CURRENT_SOURCE_DIR}/laser/sources.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/mbes/sources.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/nav/sources.cmake)
 seatwin_add_module(sensors
-  SOURCES ${SEATWIN_SENSORS_SOURCES}
+  SOURCES ${SEATWIN_SENSORS_LASER_SOURCES} ${SEATWIN_SENSORS_MBES_SOURCES} ${SEATWIN_SENSORS_NAV_SOURCES}
   PUBLIC_LIBS seatwin::render seatwin::scenes seatwin::sim
   PRIVATE_LIBS Ceres::ceres OpenEXR::OpenEXR PkgConfig::OIIO)

@@ -11,7 +11,6 @@ seatwin_add_module(slam
     association.cpp
     plane_fit.cpp
     picp.cpp
+    pose_slam.cpp
+    usbl_aided.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen)
-
-# the pose-based EKF SLAM (issue 8) adds its sources here
-include(${CMAKE_CURRENT_SOURCE_DIR}/pose_slam.cmake OPTIONAL)

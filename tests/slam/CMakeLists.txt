@@ -11,5 +11,11 @@ seatwin_add_test(slam_test
     submap_registration_test.cpp
   LIBS seatwin::slam)
 
-# the pose-based EKF SLAM tests (issue 8)
-include(${CMAKE_CURRENT_SOURCE_DIR}/pose_slam_tests.cmake OPTIONAL)
+# the pose-based EKF SLAM and the USBL-aided navigation filter
+seatwin_add_test(pose_slam_test
+  SOURCES
+    slam_fixtures.cpp
+    pose_slam_fixtures.cpp
+    pose_slam_test.cpp
+    usbl_aided_test.cpp
+  LIBS seatwin::slam)
