@@ -235,7 +235,7 @@ class PoseSlam {
   const Eigen::VectorXd& state() const { return x_; }
   const Eigen::MatrixXd& state_covariance() const { return P_; }
   /// A DR vehicle pose X_WB recorded during submap i, moved with the correction of its submap:
-  /// X_WI' ⊕ (⊖X_WI ⊕ X_WB) (the per-ping SLAM trajectory, issue 8).
+  /// X_WI' ⊕ (⊖X_WI ⊕ X_WB) (the per-ping SLAM trajectory).
   sim::PoseVec CorrectedPose(std::size_t i, const sim::PoseVec& X_WB_dr) const {
     return sim::Compound(pose(i), sim::TailToTail(dr_pose(i), X_WB_dr));
   }

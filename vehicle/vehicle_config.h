@@ -15,7 +15,7 @@
 /// assumption. Parameter table:
 /// | key | unit | default | source / meaning |
 /// |---|---|---|---|
-/// | rate_hz | Hz | 100 | integration rate (≥ 100 Hz, issue 4) |
+/// | rate_hz | Hz | 100 | integration rate (≥ 100 Hz for the Fossen integrator) |
 /// | mass_kg | kg | 98 | UWSim g500 `mass` |
 /// | inertia_cg_kgm2 | kg·m² | [8, 8, 8] | UWSim g500 `tensor` (principal, about the CG) |
 /// | r_BG_B_m | m | [0, 0, 0.05] | UWSim g500 `gravity_center` (CG 5 cm below O) |

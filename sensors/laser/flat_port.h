@@ -2,7 +2,7 @@
 /// @file
 /// A flat viewport: two parallel interfaces (inside medium | glass | outside medium) in the sensor frame
 /// (the camera frame C of the laser scanner), after Palomer Ch.4 §4.1.3–4.1.4 (Ω = {π, t}) and
-/// PHYSICS.md §1.3.
+/// docs/physics.md §1.3.
 ///
 /// Geometry: unit normal n pointing from the inside (air, where the camera and laser are) to the outside
 /// (water). The inner interface π₀ is {p : n·p = inner_offset_m}, the outer π₁ {p : n·p = inner_offset_m +
@@ -58,10 +58,10 @@ class FlatPort {
 
   /// The inside direction from `centre` whose refracted path reaches the outside point `p` (both frame C).
   ///
-  /// The Snell invariant s = n_k·sin θ_k (PHYSICS.md §1.3) keeps the path in the plane of n and p; with
+  /// The Snell invariant s = n_k·sin θ_k (docs/physics.md §1.3) keeps the path in the plane of n and p; with
   /// z = n·(p − c), ρ the radial distance, D the axial distance from c to π₀ and W = z − D − t the water
-  /// leg, the layers' radial offsets add up to ρ: D·tan θ_a + t·tan θ_g + W·tan θ_w = ρ (PHYSICS.md's
-  /// F(s) = 0). The unknown is u = tan θ_m in the least dense layer m; every other layer's tangent is then
+  /// leg, the layers' radial offsets add up to ρ: D·tan θ_a + t·tan θ_g + W·tan θ_w = ρ (docs/physics.md
+  /// (1.3a)). The unknown is u = tan θ_m in the least dense layer m; every other layer's tangent is then
   /// tan θ_k = r_k u/√(1 + k_k u²) with r_k = n_m/n_k ≤ 1, k_k = 1 − r_k² ≥ 0 (bounded and concave), so
   ///   G(u) = Σ_k h_k·tan θ_k(u) − ρ
   /// is increasing and concave with no asymptote, G(0) < 0 ≤ G(ρ/h_m), also at grazing incidence.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Image formation of one mirror step (PHYSICS.md §2.4, §3): the fan is traced through the mirror and the
+/// Image formation of one mirror step (docs/physics.md §2.2, §3): the fan is traced through the mirror and the
 /// laser port into the scene (`render::RayScene`), each hit is projected into the camera through its port
 /// (Snell-invariant solve) and, if the straight water segment from the hit to the camera port is free
 /// (occlusion query), splatted into the image as a Gaussian stripe; plus the single-scatter light curtain
@@ -61,7 +61,7 @@ StepImage RenderStep(const LaserScannerConfig& config, const LaserScannerOptics&
                      const render::RayScene& scene, const Eigen::Isometry3d& X_WC, double step,
                      std::uint64_t seed, std::uint64_t image_index);
 
-/// Sub-pixel stripe peak detectors, per image row (PHYSICS.md §3.3).
+/// Sub-pixel stripe peak detectors, per image row (docs/physics.md §3.4).
 enum class PeakDetector { kCentreOfMass, kGaussian3, kBlaisRioux };
 
 /// The stripe peak found on one row.

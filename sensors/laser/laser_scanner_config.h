@@ -141,7 +141,7 @@ struct ScanConfig {
   bool operator==(const ScanConfig&) const = default;
 };
 
-/// Water optics at the laser wavelength (PHYSICS.md §3.2).
+/// Water optics at the laser wavelength (docs/physics.md §3.1, §3.2).
 struct WaterConfig {
   double attenuation_c_per_m = 0.151;     ///< beam attenuation c, both legs (Beer–Lambert)
   double backscatter_per_m_sr = 0.002;    ///< volume scattering β near 180°, light curtain

@@ -34,7 +34,7 @@ struct Refraction {
   double cos_transmission = 0.0;                  ///< cos θ_t ∈ [0, 1] (0 under TIR)
 };
 
-/// Vector form of Snell's law n1·sin θ1 = n2·sin θ2 (PHYSICS.md §1.1, Agrawal et al. 2012):
+/// Vector form of Snell's law n1·sin θ1 = n2·sin θ2 (docs/physics.md §1.1, Agrawal et al. 2012):
 /// t = η·d + (η·cos θ_i − cos θ_t)·m with η = n1/n2, m the normal oriented against d (m·d ≤ 0),
 /// cos θ_i = −m·d and cos θ_t = √(1 − η²(1 − cos²θ_i)). A negative radicand is total internal reflection:
 /// `transmitted == false` and `dir` is the mirror reflection of d.

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The scanner's camera behind its flat viewport Ω_C = {π_C, t_C} (Palomer Ch.4 §4.1.3): exact pixel →
-/// ray in water, and point in water → pixel by the 1-D Snell-invariant solve (PHYSICS.md §1.3).
+/// ray in water, and point in water → pixel by the 1-D Snell-invariant solve (docs/physics.md §1.3).
 ///
 /// Frame C: the camera optical frame (pinhole.h), projection centre at the origin. Points and rays in C,
 /// metres; pixels as in pinhole.h.

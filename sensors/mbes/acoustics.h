@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Underwater-acoustics closed forms used by the multibeam model (PHYSICS.md §4.1): sound speed, absorption,
+/// Underwater-acoustics closed forms used by the multibeam model (docs/physics.md §4.1–§4.4): sound speed, absorption,
 /// seabed backscatter and the transmit/receive beam power patterns.
 
 #include <string_view>

@@ -2,7 +2,7 @@
 /// @file
 /// Bottom detection of one beam from its scatterers: the echo envelope over time, amplitude detection
 /// (energy centroid), phase detection (split-aperture zero crossing) and their blend, each with a predicted
-/// 1σ (PHYSICS.md §4.3).
+/// 1σ (docs/physics.md §4.6).
 ///
 /// A beam's sub-rays become scatterers: patches of the seabed at acoustic range r_j (assumed speed × one-way
 /// travel time), spread over ±h_j in range (the patch's own range extent), seen at across-track offset u_j

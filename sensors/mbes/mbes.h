@@ -2,7 +2,7 @@
 /// @file
 /// The multibeam echosounder model: beams of sub-rays traced through the layered water column against a
 /// `render::RayScene`, the sonar equation per sub-ray, echo-envelope bottom detection and its noise, on an
-/// optional pan-and-tilt unit (issue 5; PHYSICS.md §4; thesis Ch.2 §2).
+/// optional pan-and-tilt unit (docs/physics.md §4; thesis Ch.2 §2).
 ///
 /// Frames (sim/records.h): S is the sensor frame (x forward, y starboard, z down along nadir); beam i
 /// points along d_S(β_i) = [0, sin β_i, cos β_i]. The true sensor pose is X_WS = X_WB ⊕ X_BM ⊕ R_MS(pan,

@@ -1,10 +1,10 @@
 #pragma once
 /// @file
 /// Configuration of the multibeam echosounder model (scenario YAML `!Mbes`), with defaults of a 400 kHz,
-/// 256-beam, 130° swath survey sonar of the Norbit WBMS / R2Sonic 2022 class (PHYSICS.md §4.4, §7).
+/// 256-beam, 130° swath survey sonar of the Norbit WBMS / R2Sonic 2022 class (docs/physics.md §4.7).
 ///
-/// Source tags: [V] verified in PHYSICS.md from a manual or datasheet page; [M] typical class figure not
-/// verified against a datasheet; [D] derived here.
+/// Source tags: [V] read in a manual or datasheet (docs/physics.md §4 names it); [M] typical class figure not
+/// verified against a datasheet; [D] derived here or in docs/physics.md.
 ///
 /// | key | unit | default | meaning (source) |
 /// |---|---|---|---|
@@ -20,7 +20,7 @@
 /// | subray_span_beamwidths | – | 1.5 | the grid covers ±span × the −3 dB width on each axis |
 /// | frequency_hz | Hz | 400e3 | centre frequency (Norbit "optimised for 400 kHz" [V]) |
 /// | bandwidth_hz | Hz | 80e3 | pulse bandwidth; range resolution c/(2B) = 0.94 cm (Norbit 80 kHz [V]) |
-/// | source_level_db | dB re 1 µPa @ 1 m | 220 | SL (DAVE default, PHYSICS.md §7 [V]) |
+/// | source_level_db | dB re 1 µPa @ 1 m | 220 | SL (DAVE default, docs/physics.md §4.7 [V]) |
 /// | noise_level_db | dB re 1 µPa | 55 | in-band noise after array gain: thermal −15 + 20 log f_kHz + 10 log B − DI ≈ 37 + 49 − 31 [D] |
 /// | detection_threshold_db | dB | 10 | echo-to-noise ratio a detection needs |
 /// | ping_rate_hz | Hz | 20 | ping rate (Norbit FM ≤ 20 Hz; R2Sonic 0.1–60 Hz [V]) |

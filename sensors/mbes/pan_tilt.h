@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The pan-and-tilt unit (PTU) that carries the multibeam: a pure kinematic chain with encoder noise and
-/// a time offset (PHYSICS.md §4.3; thesis Ch.2 §2.2: one submap per sweep).
+/// a time offset (docs/physics.md §4.6; thesis Ch.2 §2.2: one submap per sweep).
 ///
 /// Frames: M is the PTU's base (its mount pose X_BM on the vehicle is the multibeam mount passed to the
 /// model); the sensor frame S is M rotated by the pan angle ψ about M's z axis, then by the tilt angle θ

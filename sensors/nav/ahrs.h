@@ -9,8 +9,8 @@
 ///   w(t_k) = w(t_{k−1}) + q √(t_k − t_{k−1}) n_w                 (heading random walk, AhrsState)
 /// b_att, b_gyro are drawn once per run (InitialState, stream name + ".bias"); n, n', n_w ~ N(0, 1) from
 /// sim::Rng(seed, StreamId(name), sample index), in the order n_w, n(3), n'(3).
-/// Parameter table (Stonefish IMU example noise 0.1/0.1/0.5 deg, rate 0.05; PHYSICS.md §5 "typical
-/// MEMS AHRS: roll/pitch 0.1–0.5°, heading ≈ 1°"):
+/// Parameter table (Stonefish IMU example noise 0.1/0.1/0.5 deg, rate 0.05; docs/physics.md §5.2: typical
+/// MEMS AHRS roll/pitch 0.1–0.5°, heading ≈ 1°):
 /// | key | unit | default | meaning |
 /// |---|---|---|---|
 /// | rate_hz | Hz | 20 | output rate (assumption) |

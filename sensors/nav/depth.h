@@ -16,7 +16,7 @@
 /// | assumed_density_kgm3 | kg/m³ | 1025 | density the sensor converts with |
 /// | gravity_mps2 | m/s² | 9.81 | |
 /// | atmosphere_pa | Pa | 101325 | standard atmosphere |
-/// | pressure_sigma_pa | Pa | 200 | 0.01 % of a 20 bar full scale (PHYSICS.md §5: 0.01–0.1 % FS) |
+/// | pressure_sigma_pa | Pa | 200 | 0.01 % of a 20 bar full scale (docs/physics.md §5.3: 0.01–0.1 % FS) |
 /// | bias_pa | Pa | 0 | constant offset |
 
 #include <cstdint>

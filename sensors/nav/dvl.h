@@ -18,7 +18,7 @@
 ///              (the distance along z_S to the bottom; exact for a planar bottom)
 /// n_i, m_i ~ N(0, 1) from sim::Rng(seed, StreamId(name), sample index), drawn for all four beams in beam
 /// order whether valid or not. The record's t_ns is t + latency; the truth keeps t.
-/// Parameter table (defaults: PHYSICS.md §5 / §7 and the issue):
+/// Parameter table (defaults: docs/physics.md §5.1):
 /// | key | unit | default | source / meaning |
 /// |---|---|---|---|
 /// | rate_hz | Hz | 5 | COLA2 Girona 500 sim DVL rate |

@@ -13,10 +13,10 @@
 /// probability p_drop. Record time: t + 2ρ/c + latency (the reply's arrival); the truth keeps t.
 /// Draw order from sim::Rng(seed, StreamId(name), index): drop u, outlier u, n_ρ, n_β, n_ε, then three
 /// outlier normals.
-/// Parameter table (assumptions consistent with PEERS-SIMULATORS.md's USBL entries; no datasheet):
+/// Parameter table (assumptions, no datasheet: docs/physics.md §5.4):
 /// | key | unit | default | meaning |
 /// |---|---|---|---|
-/// | rate_hz | Hz | 0.5 | ping rate (issue: 0.2–1 Hz) |
+/// | rate_hz | Hz | 0.5 | ping rate (USBL positioning: 0.2–1 Hz) |
 /// | r_BT_B_m | m | (0, 0, −0.5) | transponder on top of the vehicle |
 /// | transceiver_W_m | m | (0, 0, 1) | p_WU, 1 m below the surface |
 /// | latency_s | s | 0.3 | processing delay after the reply arrives |

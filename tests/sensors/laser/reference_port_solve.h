@@ -1,7 +1,8 @@
 #pragma once
-// Reference forward solve kept for the differential test (STYLE-ANCHORS §3.7 item 9): the previous
-// FlatPort::ProjectInward, safeguarded Halley on the Snell invariant s (PHYSICS.md §1.3 F(s) = 0), written
-// against the public geometry only. Returns the inside unit direction from the origin-centred camera.
+// Reference forward solve kept for the differential test (a rewritten algorithm is compared with the one it
+// replaced): the previous FlatPort::ProjectInward, safeguarded Halley on the Snell invariant s (docs/physics.md
+// §1.3, F(s) = 0), written against the public geometry only. Returns the inside unit direction from the
+// origin-centred camera.
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>

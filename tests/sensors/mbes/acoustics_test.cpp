@@ -9,7 +9,7 @@ namespace seatwin::sensors::mbes {
 namespace {
 
 TEST(Acoustics, MackenzieMatchesPublishedExample) {
-  // PHYSICS.md §4.1: Mediterranean, 13 °C, 38 ‰, 50 m gives 1504.6 m/s; 0 °C/35 ‰/0 m is the constant term
+  // docs/physics.md §4.1: Mediterranean, 13 °C, 38 ‰, 50 m gives 1504.6 m/s; 0 °C/35 ‰/0 m is the constant term
   EXPECT_NEAR(MackenzieSoundSpeed(13.0, 38.0, 50.0), 1504.6, 0.1);
   EXPECT_DOUBLE_EQ(MackenzieSoundSpeed(0.0, 35.0, 0.0), 1448.96);
   // speed grows with temperature and depth
@@ -18,7 +18,7 @@ TEST(Acoustics, MackenzieMatchesPublishedExample) {
 }
 
 TEST(Acoustics, AinslieMcColmMatchesTable) {
-  // PHYSICS.md §4.1 table, T = 10 °C, S = 35, D = 10 m, pH 8
+  // docs/physics.md §4.2, T = 10 °C, S = 35, D = 10 m, pH 8
   EXPECT_NEAR(AinslieMcColmAbsorptionDbPerM(200e3, 10.0, 35.0, 10.0, 8.0), 0.056, 0.002);
   EXPECT_NEAR(AinslieMcColmAbsorptionDbPerM(400e3, 10.0, 35.0, 10.0, 8.0), 0.101, 0.002);
   EXPECT_NEAR(AinslieMcColmAbsorptionDbPerM(900e3, 10.0, 35.0, 10.0, 8.0), 0.322, 0.004);

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// The echo detector as it was before the one-pass envelope rewrite, kept as the reference of the
-/// differential test (STYLE-ANCHORS §3.7.9): the rewrite must give bit-identical detections.
+/// differential test (a rewritten algorithm is compared with the one it replaced): the rewrite must give
+/// bit-identical detections.
 
 #include <Eigen/Dense>
 #include <algorithm>
