@@ -1,13 +1,13 @@
 // The layering check itself must be able to fail: planted violations are caught, and it sees every file.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <string>
-#include <sys/wait.h>
 
 #include "test_utils/cli.h"
 
@@ -29,8 +29,7 @@ int Shell(const std::string& command, std::string* output = nullptr) {
 }
 
 int CheckLayers(const fs::path& root, std::string* output = nullptr) {
-  return Shell("/usr/bin/python3 " + (SourceDir() / "tools/check_layers.py").string() + " " + root.string(),
-               output);
+  return Shell("/usr/bin/python3 " + (SourceDir() / "tools/check_layers.py").string() + " " + root.string(), output);
 }
 
 void Plant(const fs::path& file, const std::string& text) {
@@ -74,16 +73,16 @@ TEST(Layering, PlantedViolationsAreCaught) {
     fs::remove(root / file);
     EXPECT_EQ(CheckLayers(root), 0) << "after removing " << file;
   };
-  expect_caught("slam/bad.cpp", "#include \"scenes/scene.h\"\n");              // slam may include only sim
-  expect_caught("sim/bad.h", "#include \"render/ray_scene.h\"\n");             // a lower layer including a higher
-  expect_caught("sim/bad2.h", "#include \"slam/picp.h\"\n");                   // sim is the bottom
-  expect_caught("tools/seatwin/bad.cpp", "#include \"bench/timing.h\"\n");     // seatwin execs seatwin-bench
-  expect_caught("bench/bad.cpp", "#include \"tools/seatwin/command.h\"\n");    // bench is beside tools
+  expect_caught("slam/bad.cpp", "#include \"scenes/scene.h\"\n");                // slam may include only sim
+  expect_caught("sim/bad.h", "#include \"render/ray_scene.h\"\n");               // a lower layer including a higher
+  expect_caught("sim/bad2.h", "#include \"slam/picp.h\"\n");                     // sim is the bottom
+  expect_caught("tools/seatwin/bad.cpp", "#include \"bench/timing.h\"\n");       // seatwin execs seatwin-bench
+  expect_caught("bench/bad.cpp", "#include \"tools/seatwin/command.h\"\n");      // bench is beside tools
   expect_caught("tests/sim/bad.cpp", "#include \"tools/seatwin/command.h\"\n");  // tests use no tools internals
-  expect_caught("eval/bad.cpp", "#include \"scenarios/runner.h\"\n");          // eval is below scenarios
-  expect_caught("newfolder/a.cpp", "\n");                                      // a folder without a rule
-  expect_caught("stray.h", "\n");                                              // a file at the root
-  expect_caught("sim/bare.cpp", "#include \"nowhere.h\"\n");                   // an include that names no module
+  expect_caught("eval/bad.cpp", "#include \"scenarios/runner.h\"\n");            // eval is below scenarios
+  expect_caught("newfolder/a.cpp", "\n");                                        // a folder without a rule
+  expect_caught("stray.h", "\n");                                                // a file at the root
+  expect_caught("sim/bare.cpp", "#include \"nowhere.h\"\n");                     // an include that names no module
 }
 
 }  // namespace
