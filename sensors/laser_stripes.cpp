@@ -27,10 +27,10 @@ LaserScannerConfig BinnedScannerConfig(int factor, int rays, int step_stride, do
   k.fy_px /= f;
   k.cx_px = (k.cx_px - 0.5 * (f - 1.0)) / f;
   k.cy_px = (k.cy_px - 0.5 * (f - 1.0)) / f;
-  // a binned pixel sums f² pixels: their light, ambient and capacity; read noise adds in quadrature
+  // a binned pixel sums f² pixels: their light and ambient; read noise adds in quadrature; the charge is
+  // read through the same full well and ADC (so the stripe's peak DN rises with the binning)
   c.imaging.pixel_etendue_m2_sr *= f2;
   c.imaging.ambient_e *= f2;
-  c.imaging.full_well_e *= f2;
   c.imaging.read_noise_e *= f;
   c.laser.rays_per_line = rays;
   c.scan.step_stride = step_stride;
@@ -40,8 +40,8 @@ LaserScannerConfig BinnedScannerConfig(int factor, int rays, int step_stride, do
 
 LaserScannerConfig VehicleScannerConfig() { return BinnedScannerConfig(4, 512, 25, 25.0); }
 
-LaserStripeModel::LaserStripeModel(const LaserScannerConfig& config, const LaserStripeMount& mount,
-                                   double latency_s, std::string name, const std::string& key_prefix)
+LaserStripeModel::LaserStripeModel(const LaserScannerConfig& config, const LaserStripeMount& mount, double latency_s,
+                                   std::string name, const std::string& key_prefix)
     : config_(Validated(config, key_prefix)),
       optics_(BuildOptics(config_)),
       mount_(mount),
@@ -66,8 +66,7 @@ LaserStripesOutput LaserStripeModel::Sample(const sim::TrajectorySample& truth, 
   tr.image_index = index;
   tr.X_WC = sim::Compound(truth.X_WB, mount_.X_BC_true);
   // the image of this step from the true camera pose
-  const StepImage img =
-      RenderStep(config_, optics_, scene, sim::ToIsometry(tr.X_WC), rec.step, seed, index);
+  const StepImage img = RenderStep(config_, optics_, scene, sim::ToIsometry(tr.X_WC), rec.step, seed, index);
   tr.stats = img.stats;
   // the detector on every row; the truth of each detection from the image model's row truth
   const double threshold = config_.triangulation.detection_threshold_dn;

@@ -34,8 +34,9 @@
 namespace seatwin::sensors::laser {
 
 /// The default scanner with its camera binned `factor` × `factor` (the same field of view and optics:
-/// intrinsics divided by the factor; pixel étendue, ambient light and full well × factor², read noise ×
-/// factor, as summing the pixels would give), `rays` fan rays and every `step_stride`-th mirror step.
+/// intrinsics divided by the factor; pixel étendue and ambient light × factor², read noise × factor, as
+/// summing the pixels' charge gives; the same full well and ADC, so the stripe's peak DN rises above the
+/// detector's threshold at the 2–3 m working range), `rays` fan rays and every `step_stride`-th mirror step.
 /// @pre factor ≥ 1, rays ≥ 2, step_stride ≥ 1
 LaserScannerConfig BinnedScannerConfig(int factor, int rays, int step_stride, double camera_rate_hz);
 

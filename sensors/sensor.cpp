@@ -194,15 +194,22 @@ V EmptyLists(std::size_t kind, std::index_sequence<I...>) {
 }  // namespace
 
 SensorLog::SensorLog(sim::RecordKind kind)
-    : records(EmptyLists<sim::RecordList>(static_cast<std::size_t>(kind), std::make_index_sequence<sim::kRecordKinds>{})),
+    : records(
+          EmptyLists<sim::RecordList>(static_cast<std::size_t>(kind), std::make_index_sequence<sim::kRecordKinds>{})),
       truths(EmptyLists<TruthList>(static_cast<std::size_t>(kind), std::make_index_sequence<sim::kRecordKinds>{})) {}
 
 void SensorLog::Append(SensorSample&& s) {
   SEATWIN_DEMAND(s.record.index() == records.index() && s.truth.index() == truths.index());
-  std::visit([&](auto& list) { list.push_back(std::get<typename std::decay_t<decltype(list)>::value_type>(std::move(s.record))); },
-             records);
-  std::visit([&](auto& list) { list.push_back(std::get<typename std::decay_t<decltype(list)>::value_type>(std::move(s.truth))); },
-             truths);
+  std::visit(
+      [&](auto& list) {
+        list.push_back(std::get<typename std::decay_t<decltype(list)>::value_type>(std::move(s.record)));
+      },
+      records);
+  std::visit(
+      [&](auto& list) {
+        list.push_back(std::get<typename std::decay_t<decltype(list)>::value_type>(std::move(s.truth)));
+      },
+      truths);
 }
 
 std::size_t SensorLog::size() const {

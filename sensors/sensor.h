@@ -156,9 +156,9 @@ class Sensor {
   sim::Schedule schedule_;
   sim::TimeNs latency_ns_ = 0;
   SensorState state_;
-  std::int64_t next_ = 0;                    // index of the next sample
-  std::deque<SensorSample> ready_;           // synchronous samples not yet collected
-  std::deque<sim::TimeNs> in_flight_t_ns_;   // step times of the samples submitted and not yet collected
+  std::int64_t next_ = 0;                         // index of the next sample
+  std::deque<SensorSample> ready_;                // synchronous samples not yet collected
+  std::deque<sim::TimeNs> in_flight_t_ns_;        // step times of the samples submitted and not yet collected
   std::unique_ptr<mbes::PingPipeline> pipeline_;  // the multibeam's tracing threads
 };
 

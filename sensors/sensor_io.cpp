@@ -3,11 +3,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/assert.h"
 #include "sim/byte_sink.h"
 #include "sim/csv.h"
 #include "sim/dataset.h"
 #include "sim/ply.h"
-#include "sim/assert.h"
 #include "sim/sensor_streams.h"
 
 namespace seatwin::sensors {
@@ -95,13 +95,18 @@ struct Out {
   }
 };
 
-void Write(const nav::DvlModel&, const std::vector<sim::DvlSample>& records,
-           const std::vector<nav::DvlTruth>& truths, const Out& out) {
+void Write(const nav::DvlModel&, const std::vector<sim::DvlSample>& records, const std::vector<nav::DvlTruth>& truths,
+           const Out& out) {
   out.Text("sensors/dvl/dvl.csv", sim::DvlToCsv(records));
   sim::CsvWriter w(std::string("t_s,index,") + kPoseCols +
                    ",vx_S_mps,vy_S_mps,vz_S_mps,altitude_valid,altitude_m,r0_m,r1_m,r2_m,r3_m,obj0,obj1,obj2,obj3");
   for (const auto& t : truths) {
-    w.Time(t.t_ns).Int(static_cast<long long>(t.index)).Pose(t.X_WS).Vec3(t.v_S).Int(t.altitude_valid).Num(t.altitude_m);
+    w.Time(t.t_ns)
+        .Int(static_cast<long long>(t.index))
+        .Pose(t.X_WS)
+        .Vec3(t.v_S)
+        .Int(t.altitude_valid)
+        .Num(t.altitude_m);
     for (double v : t.range_m) w.Num(v);
     for (int id : t.object_id) w.Int(id);
     w.EndRow();
@@ -115,8 +120,13 @@ void Write(const nav::AhrsModel&, const std::vector<sim::AhrsSample>& records,
   sim::CsvWriter w(std::string("t_s,index,") + kPoseCols +
                    ",roll_rad,pitch_rad,yaw_rad,wx_S_radps,wy_S_radps,wz_S_radps,heading_walk_rad");
   for (const auto& t : truths)
-    w.Time(t.t_ns).Int(static_cast<long long>(t.index)).Pose(t.X_WS).Vec3(t.rpy_rad).Vec3(t.w_S_radps)
-        .Num(t.heading_walk_rad).EndRow();
+    w.Time(t.t_ns)
+        .Int(static_cast<long long>(t.index))
+        .Pose(t.X_WS)
+        .Vec3(t.rpy_rad)
+        .Vec3(t.w_S_radps)
+        .Num(t.heading_walk_rad)
+        .EndRow();
   out.Text("truth/ahrs_truth.csv", w.str());
 }
 
@@ -129,18 +139,26 @@ void Write(const nav::DepthModel&, const std::vector<sim::DepthSample>& records,
   out.Text("truth/depth_truth.csv", w.str());
 }
 
-void Write(const nav::UsblModel&, const std::vector<sim::UsblFix>& records,
-           const std::vector<nav::UsblTruth>& truths, const Out& out) {
+void Write(const nav::UsblModel&, const std::vector<sim::UsblFix>& records, const std::vector<nav::UsblTruth>& truths,
+           const Out& out) {
   out.Text("sensors/usbl/usbl.csv", sim::UsblToCsv(records));
   sim::CsvWriter w("t_s,index,x_WT_m,y_WT_m,z_WT_m,slant_range_m,bearing_rad,elevation_rad,occluded,dropped,outlier");
   for (const auto& t : truths)
-    w.Time(t.t_ns).Int(static_cast<long long>(t.index)).Vec3(t.p_WT).Num(t.slant_range_m).Num(t.bearing_rad)
-        .Num(t.elevation_rad).Int(t.occluded).Int(t.dropped).Int(t.outlier).EndRow();
+    w.Time(t.t_ns)
+        .Int(static_cast<long long>(t.index))
+        .Vec3(t.p_WT)
+        .Num(t.slant_range_m)
+        .Num(t.bearing_rad)
+        .Num(t.elevation_rad)
+        .Int(t.occluded)
+        .Int(t.dropped)
+        .Int(t.outlier)
+        .EndRow();
   out.Text("truth/usbl_truth.csv", w.str());
 }
 
-void Write(const nav::GpsModel&, const std::vector<sim::GpsFix>& records,
-           const std::vector<nav::GpsTruth>& truths, const Out& out) {
+void Write(const nav::GpsModel&, const std::vector<sim::GpsFix>& records, const std::vector<nav::GpsTruth>& truths,
+           const Out& out) {
   out.Text("sensors/gps/gps.csv", sim::GpsToCsv(records));
   sim::CsvWriter w("t_s,index,x_WA_m,y_WA_m,z_WA_m,submerged,dropped");
   for (const auto& t : truths)
@@ -155,12 +173,11 @@ void WritePingCloud(const std::vector<sim::MbesPing>& pings, const std::vector<s
   std::size_t valid = 0;
   for (const auto& p : pings)
     for (std::uint8_t v : p.valid) valid += v != 0;
-  sim::PlyRowWriter ply(out,
-                        {"x", "y", "z", "true_x", "true_y", "true_z", "range_m", "sigma_range_m", "sigma_angle_rad",
-                         "intensity_db"},
-                        {"ping", "beam", "object_id"}, valid,
-                        {"seatwin multibeam returns in W (NED, m), placed with the true pose",
-                         "true_* = true hit of the beam axis; sigma_* = reported 1-sigma"});
+  sim::PlyRowWriter ply(
+      out, {"x", "y", "z", "true_x", "true_y", "true_z", "range_m", "sigma_range_m", "sigma_angle_rad", "intensity_db"},
+      {"ping", "beam", "object_id"}, valid,
+      {"seatwin multibeam returns in W (NED, m), placed with the true pose",
+       "true_* = true hit of the beam axis; sigma_* = reported 1-sigma"});
   // (a fan's beam angles repeat from ping to ping: their sin/cos are kept while they do)
   std::vector<float> angle;
   std::vector<double> sin_b, cos_b;
@@ -180,9 +197,16 @@ void WritePingCloud(const std::vector<sim::MbesPing>& pings, const std::vector<s
     for (std::size_t i = 0; i < p.beam_count(); ++i) {
       if (!p.valid[i]) continue;
       const Eigen::Vector3d q = X_WS * (p.range_m[i] * Eigen::Vector3d(0, sin_b[i], cos_b[i]));
-      const float f[10] = {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()),
-                           tr.hit_W[i].x(), tr.hit_W[i].y(), tr.hit_W[i].z(), p.range_m[i],
-                           p.sigma_range_m[i], p.sigma_angle_rad[i], p.intensity_db[i]};
+      const float f[10] = {static_cast<float>(q.x()),
+                           static_cast<float>(q.y()),
+                           static_cast<float>(q.z()),
+                           tr.hit_W[i].x(),
+                           tr.hit_W[i].y(),
+                           tr.hit_W[i].z(),
+                           p.range_m[i],
+                           p.sigma_range_m[i],
+                           p.sigma_angle_rad[i],
+                           p.intensity_db[i]};
       const std::int32_t n[3] = {static_cast<std::int32_t>(p.ping_index), static_cast<std::int32_t>(i),
                                  tr.object_id[i]};
       ply.Row(f, n);
@@ -201,21 +225,34 @@ void Write(const mbes::MbesModel&, const std::vector<sim::MbesPing>& records,
 
 void Write(const laser::LaserStripeModel&, const std::vector<sim::LaserStripes>& records,
            const std::vector<laser::LaserStripesTruth>& truths, const Out& out) {
-  out.Stream("sensors/laser_scanner/stripes.bin",
-             [&](sim::ByteSink* s) { sim::WriteLaserStripesBinary(records, s); });
+  out.Stream("sensors/laser_scanner/stripes.bin", [&](sim::ByteSink* s) { sim::WriteLaserStripesBinary(records, s); });
   // per image: the true camera pose and the stripe's rows; per detection: the true centre and lit point
-  sim::CsvWriter images("t_s,index,x_WC_m,y_WC_m,z_WC_m,roll_WC_rad,pitch_WC_rad,yaw_WC_rad,"
-                        "rows_with_stripe,rows_missed,detections,rays,hits,in_image,occluded");
+  sim::CsvWriter images(
+      "t_s,index,x_WC_m,y_WC_m,z_WC_m,roll_WC_rad,pitch_WC_rad,yaw_WC_rad,"
+      "rows_with_stripe,rows_missed,detections,rays,hits,in_image,occluded");
   sim::CsvWriter pixels("index,u_px,v_px,true_u_px,x_W_m,y_W_m,z_W_m,object_id");
   for (std::size_t k = 0; k < truths.size(); ++k) {
     const auto& t = truths[k];
     const auto& r = records[k];
-    images.Time(t.t_ns).Int(static_cast<long long>(t.image_index)).Pose(t.X_WC).Int(t.rows_with_stripe)
-        .Int(t.rows_missed).Int(static_cast<long long>(r.pixel_count())).Int(t.stats.rays).Int(t.stats.hits)
-        .Int(t.stats.in_image).Int(t.stats.occluded).EndRow();
+    images.Time(t.t_ns)
+        .Int(static_cast<long long>(t.image_index))
+        .Pose(t.X_WC)
+        .Int(t.rows_with_stripe)
+        .Int(t.rows_missed)
+        .Int(static_cast<long long>(r.pixel_count()))
+        .Int(t.stats.rays)
+        .Int(t.stats.hits)
+        .Int(t.stats.in_image)
+        .Int(t.stats.occluded)
+        .EndRow();
     for (std::size_t i = 0; i < r.pixel_count(); ++i)
-      pixels.Int(static_cast<long long>(t.image_index)).Num(r.u_px[i]).Num(r.v_px[i]).Num(t.true_u_px[i])
-          .Vec3(t.point_W[i].cast<double>()).Int(t.object_id[i]).EndRow();
+      pixels.Int(static_cast<long long>(t.image_index))
+          .Num(r.u_px[i])
+          .Num(r.v_px[i])
+          .Num(t.true_u_px[i])
+          .Vec3(t.point_W[i].cast<double>())
+          .Int(t.object_id[i])
+          .EndRow();
   }
   out.Text("truth/laser_scanner_truth.csv", images.str());
   out.Text("truth/laser_scanner_pixels.csv", pixels.str());

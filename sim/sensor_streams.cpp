@@ -27,7 +27,8 @@ std::vector<std::vector<std::string>> CsvRows(const std::string& text, const std
   for (int lineno = 1; std::getline(in, line); ++lineno) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (lineno == 1) {
-      if (line != header) throw InputError(FileLocation{file, 1, 1}, "CSV header", "'" + header + "'", "'" + line + "'");
+      if (line != header)
+        throw InputError(FileLocation{file, 1, 1}, "CSV header", "'" + header + "'", "'" + line + "'");
       continue;
     }
     if (line.empty()) continue;
@@ -49,8 +50,8 @@ double Number(const std::string& s, const std::string& file, std::size_t row, st
   double v = 0;
   const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
   if (res.ec != std::errc() || res.ptr != s.data() + s.size())
-    throw InputError(FileLocation{file, static_cast<int>(row) + 2, static_cast<int>(col) + 1}, "CSV field",
-                     "a number", "'" + s + "'");
+    throw InputError(FileLocation{file, static_cast<int>(row) + 2, static_cast<int>(col) + 1}, "CSV field", "a number",
+                     "'" + s + "'");
   return v;
 }
 
@@ -82,7 +83,8 @@ class Reader {
 
  private:
   void Need(std::size_t n) const {
-    if (n > b_.size() - pos_) throw InputError(FileLocation{file_}, "truncated binary stream at byte " + std::to_string(pos_));
+    if (n > b_.size() - pos_)
+      throw InputError(FileLocation{file_}, "truncated binary stream at byte " + std::to_string(pos_));
   }
   const std::string& b_;
   const std::string& file_;
@@ -105,7 +107,8 @@ std::vector<GpsFix> GpsFromCsv(const std::string& text, const std::string& file)
     try {
       f.t_ns = ParseSeconds(rows[r][0]);
     } catch (const InputError&) {
-      throw InputError(FileLocation{file, static_cast<int>(r) + 2, 1}, "t_s", "a time in seconds", "'" + rows[r][0] + "'");
+      throw InputError(FileLocation{file, static_cast<int>(r) + 2, 1}, "t_s", "a time in seconds",
+                       "'" + rows[r][0] + "'");
     }
     f.valid = Number(rows[r][1], file, r, 1) != 0.0;
     f.p_W_xy = {Number(rows[r][2], file, r, 2), Number(rows[r][3], file, r, 3)};

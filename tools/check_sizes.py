@@ -63,7 +63,6 @@ PENDING_CUTS = {
     "tools/seatwin/cmd_run.cpp:RegisterRunCommands": 101,
     "slam/pose_slam.cpp:PoseSlam::RegisterAndUpdate": 100,
     "scenarios/consistency.cpp:BuildGrid2d": 97,
-    "scenarios/sensing.cpp:SensorSuite::Write": 95,
     "tools/seatwin/cmd_scene.cpp:BenchRays": 95,
     "scenes/pipes.cpp:GeneratePipes": 93,
     "sensors/laser/laser_io.cpp:WritePlotPng": 93,

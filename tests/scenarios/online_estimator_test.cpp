@@ -28,11 +28,14 @@ TEST(RecordMerger, EqualTimesReleaseInKindOrderOnlyOnceNoEarlierKindCanCome) {
   m.Push(RecordKind::kPing, 10 * kMs);
   m.Advance(RecordKind::kPing, 11 * kMs);
   RecordKey key;
-  // AHRS, depth, DVL, USBL could still bring a record at 10 ms, which sorts before the ping
+  // AHRS, depth, DVL, USBL, GPS could still bring a record at 10 ms, which sorts before the ping (laser
+  // stripes at 10 ms would sort after it)
   m.Advance(RecordKind::kAhrs, 10 * kMs);
   m.Advance(RecordKind::kDepth, 11 * kMs);
   m.Advance(RecordKind::kDvl, 11 * kMs);
   m.Advance(RecordKind::kUsbl, 11 * kMs);
+  m.Advance(RecordKind::kGps, 11 * kMs);
+  m.Advance(RecordKind::kLaserStripes, 10 * kMs);
   EXPECT_FALSE(m.Pop(&key));
   // an AHRS record at the same time comes first
   m.Push(RecordKind::kAhrs, 10 * kMs);
@@ -50,6 +53,8 @@ TEST(RecordMerger, EqualTimesReleaseInKindOrderOnlyOnceNoEarlierKindCanCome) {
   m.Advance(RecordKind::kDepth, 20 * kMs);
   m.Advance(RecordKind::kDvl, 20 * kMs);
   m.Advance(RecordKind::kUsbl, 20 * kMs);
+  m.Advance(RecordKind::kGps, 20 * kMs);
+  m.Advance(RecordKind::kLaserStripes, 20 * kMs);
   ASSERT_TRUE(m.Pop(&key));
   EXPECT_EQ(key, (RecordKey{20 * kMs, RecordKind::kAhrs, 1}));
   // a lower bound than the current one is ignored
@@ -340,6 +345,8 @@ TEST_F(OnlineEstimatorTest, AdversarialLegalFeedGivesTheOfflineOutputsBitForBit)
     OnlineEstimator est(d.calib, SurveyConfig(), /*usbl_expected=*/true);
     const KindStreams streams(d);
     const auto& suffix = streams.suffix;
+    // every stream's first watermark (the streams this dataset lacks, GPS and laser, close at once)
+    for (std::size_t k = 0; k < kRecordKinds; ++k) est.Advance(static_cast<RecordKind>(k), suffix[k][0]);
     std::array<std::size_t, kRecordKinds> next{};
     int slam_steps = 0;
     for (;;) {

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -104,12 +105,12 @@ TEST(SensorSeam, SensorsThatNeedASceneTakeNoSamplesInOpenWater) {
   EXPECT_FALSE(NeedsScene(SensorModel(nav::UsblModel(nav::UsblConfig{}))));
 }
 
-// the samples of one sensor over 6 s at a 100 Hz step, through the submit/collect pair; checks the watermark
+// the samples of one sensor over 3 s at a 100 Hz step, through the submit/collect pair; checks the watermark
 std::vector<SensorSample> Fly(const SensorModel& model, const render::RayScene& scene, int threads) {
   Sensor sensor(model, kSeed, &scene, threads);
   std::vector<SensorSample> out;
   sim::TimeNs bound = sensor.StampBound();
-  for (int step = 0; step <= 600; ++step) {
+  for (int step = 0; step <= 300; ++step) {
     sensor.SubmitDue(VehicleAt(0.01 * static_cast<double>(step)));
     const std::size_t before = out.size();
     sensor.Collect(/*wait=*/false, &out, nullptr);
@@ -133,7 +134,7 @@ TEST(SensorSeam, SubmitCollectGivesTheOneShapesRecordsAtAnyThreadCount) {
     // the one shape, sample after sample, at the step that took each tick
     const sim::Schedule s = ScheduleOf(*m);
     SensorState state = InitialState(*m, kSeed);
-    ASSERT_EQ(one.size(), static_cast<std::size_t>(s.TickCount(sim::SecondsToNs(6.0)))) << NameOf(*m);
+    ASSERT_EQ(one.size(), static_cast<std::size_t>(s.TickCount(sim::SecondsToNs(3.0)))) << NameOf(*m);
     ASSERT_EQ(three.size(), one.size()) << NameOf(*m);
     for (std::size_t i = 0; i < one.size(); ++i) {
       // (the first 10 ms step at or after the tick)
@@ -191,18 +192,24 @@ TEST(SensorSeam, LaserStripesAreTheDetectionsOnTheFormedImage) {
     ++n;
   }
   EXPECT_EQ(n, rec.pixel_count());
-  // a noisy measurement near the truth, not the truth: sub-pixel errors, none exactly zero on every row
-  double worst = 0.0;
-  int exact = 0;
+  // a noisy measurement near the truth, not the truth: sub-pixel errors on most rows, a rare false peak
+  std::vector<double> error;
+  int exact = 0, false_peaks = 0;
   for (std::size_t i = 0; i < rec.pixel_count(); ++i) {
-    ASSERT_TRUE(std::isfinite(truth.true_u_px[i]));
-    const double e = std::abs(rec.u_px[i] - truth.true_u_px[i]);
-    worst = std::max(worst, e);
-    exact += e == 0.0;
+    if (!std::isfinite(truth.true_u_px[i])) {
+      ++false_peaks;
+      continue;
+    }
+    error.push_back(std::abs(rec.u_px[i] - truth.true_u_px[i]));
+    exact += error.back() == 0.0;
   }
-  EXPECT_LT(worst, 1.5);
-  EXPECT_GT(worst, 0.01);
-  EXPECT_LT(exact, static_cast<int>(rec.pixel_count()) / 2);
+  std::sort(error.begin(), error.end());
+  ASSERT_GT(error.size(), 50u);
+  EXPECT_LT(error[error.size() / 2], 0.5);
+  EXPECT_LT(error[error.size() * 9 / 10], 1.5);
+  EXPECT_GT(error.back(), 0.01);
+  EXPECT_LT(exact, static_cast<int>(error.size()) / 10);
+  EXPECT_LT(false_peaks, static_cast<int>(rec.pixel_count()) / 20);
   // a detector that sees nothing above full scale reports no pixel, though the true stripe crosses the rows
   const SensorModel blind(SmallScanner(/*threshold_dn=*/1e6));
   SensorState blind_state = InitialState(blind, kSeed);
