@@ -47,6 +47,7 @@ add_subdirectory(scenes)
 add_subdirectory(render)
 add_subdirectory(vehicle)
 add_subdirectory(sensors)
+add_subdirectory(eval)
 add_subdirectory(scenarios)
 add_subdirectory(tools)
 

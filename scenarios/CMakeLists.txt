@@ -7,14 +7,11 @@ seatwin_add_module(scenarios
     yaml_archive.cpp
     scenario.cpp
     runner.cpp
-    evaluation.cpp
-    consistency.cpp
-    map_distance.cpp
     sensing.cpp
     estimators.cpp
     record_merge.cpp
     online_estimator.cpp
     run_eval.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp
-  PUBLIC_LIBS seatwin::sensors seatwin::vehicle seatwin::slam seatwin::render seatwin::scenes seatwin::sim
+  PUBLIC_LIBS seatwin::eval seatwin::sensors seatwin::vehicle seatwin::slam seatwin::render seatwin::scenes seatwin::sim
   PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)

@@ -1,4 +1,4 @@
-#include "scenarios/consistency.h"
+#include "eval/consistency.h"
 
 #include <gtest/gtest.h>
 
@@ -7,11 +7,11 @@
 #include <string>
 
 #include "render/ray_scene.h"
-#include "scenarios/map_distance.h"
+#include "eval/map_distance.h"
 #include "scenes/seabed.h"
 #include "sim/rng.h"
 
-namespace seatwin::scenarios {
+namespace seatwin::eval {
 namespace {
 
 // every field ==, the fast function at 1, 2 and 3 threads against the reference
@@ -239,4 +239,4 @@ TEST(MapDistance, WallsAndPointsOffTheGridAsOneFullSearch) {
 }
 
 }  // namespace
-}  // namespace seatwin::scenarios
+}  // namespace seatwin::eval

@@ -1,4 +1,4 @@
-#include "scenarios/map_distance.h"
+#include "eval/map_distance.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "render/triangle_geometry.h"
 
-namespace seatwin::scenarios {
+namespace seatwin::eval {
 
 namespace {
 
@@ -177,4 +177,4 @@ std::vector<double> MapToTruthDistances(const render::RayScene& scene, const std
   return dist;
 }
 
-}  // namespace seatwin::scenarios
+}  // namespace seatwin::eval

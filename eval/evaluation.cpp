@@ -1,4 +1,4 @@
-#include "scenarios/evaluation.h"
+#include "eval/evaluation.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -11,7 +11,7 @@
 #include <tuple>
 #include <unordered_map>
 
-namespace seatwin::scenarios {
+namespace seatwin::eval {
 
 namespace {
 
@@ -393,4 +393,4 @@ MapToTruth EvaluateMapToTruth(const MapCloud& map, const std::function<double(co
   return r;
 }
 
-}  // namespace seatwin::scenarios
+}  // namespace seatwin::eval

@@ -1,4 +1,4 @@
-#include "scenarios/consistency.h"
+#include "eval/consistency.h"
 
 #include <algorithm>
 #include <array>
@@ -14,7 +14,7 @@
 
 #include "sim/assert.h"
 
-namespace seatwin::scenarios {
+namespace seatwin::eval {
 
 namespace {
 
@@ -508,4 +508,4 @@ ConsistencyMetrics EvaluateConsistencyFast(const MapCloud& map, const Consistenc
   return m;
 }
 
-}  // namespace seatwin::scenarios
+}  // namespace seatwin::eval

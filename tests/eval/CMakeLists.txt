@@ -1,0 +1,3 @@
+# tests of the evaluation module (eval/): metrics definitions, the fast consistency and map-to-truth paths
+seatwin_add_test(eval_test SOURCES evaluation_test.cpp LIBS seatwin::eval)
+seatwin_add_test(eval_consistency_test SOURCES consistency_test.cpp LIBS seatwin::eval seatwin::scenes)
