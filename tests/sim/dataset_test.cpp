@@ -126,6 +126,7 @@ TEST(Dataset, RunDirectoryIsAtomic) {
   }
   EXPECT_TRUE(fs::exists(dir / "truth/trajectory.tum"));
   EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+  EXPECT_FALSE(fs::exists(dir / RunDirectory::kPartialMarker));  // the marker stays out of the run
   // loading a run without a complete manifest is refused
   EXPECT_THROW(LoadDataset(dir), InputError);
   Manifest m;
