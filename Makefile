@@ -18,7 +18,7 @@ build: deps
 
 # run the main job on the embedded default scenario
 demo: build
-	$(BUILD)/tools/seatwin run --out $(DEMO_OUT) --threads $(JOBS)
+	$(BUILD)/tools/seatwin run --out $(DEMO_OUT) --overwrite --threads $(JOBS)
 	@echo "demo outputs: $(abspath $(DEMO_OUT))  (report: $(abspath $(DEMO_OUT))/report/index.html)"
 
 # every test (unit + integration); benchmarks are not built here

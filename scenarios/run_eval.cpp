@@ -440,7 +440,12 @@ std::optional<WallProbe> HarbourWallProbe(const Scenario& scenario) {
 }
 
 EstimatorOutputs RunSlamOnDataset(const fs::path& dataset_dir, const fs::path& out_dir,
-                                  const std::string& seatwin_version) {
+                                  const std::string& seatwin_version, bool overwrite) {
+  // the output checked first (never the dataset, nor around it); removed again on an error
+  sim::OutputPolicy output;
+  output.overwrite = overwrite;
+  output.inputs = {dataset_dir};
+  sim::RunDirectory run(out_dir, output);
   // measurements and beliefs only
   const sim::Dataset data = sim::LoadDataset(dataset_dir);
   // the estimator settings travel with the dataset (its scenario.resolved.yaml; defaults without one)
@@ -452,7 +457,6 @@ EstimatorOutputs RunSlamOnDataset(const fs::path& dataset_dir, const fs::path& o
     section = LoadScenarioFile(dataset_dir / "scenario.resolved.yaml").slam;
   const EstimatorConfig config = EstimatorConfigFrom(section, pan_tilt);
   const EstimatorOutputs est = RunEstimators(data, config);
-  sim::RunDirectory run(out_dir);
   sim::Manifest manifest;
   manifest.seatwin_version = seatwin_version;
   manifest.scenario_name = "slam of " + dataset_dir.filename().string();
@@ -481,13 +485,18 @@ std::map<std::string, double> EvaluateRunDirectory(const fs::path& run_dir) {
       if (v.is_number()) metrics[k] = v.get<double>();
   }
   const bool bathymetric = !(scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled);
-  // rewrite in place: evaluation files go through a scratch run directory, then are moved over
-  sim::RunDirectory scratch(run_dir.string() + ".eval");
+  // rewrite in place: evaluation files go through a scratch run directory beside the run (never committed;
+  // its destructor removes it), then are copied over
+  sim::OutputPolicy scratch_policy;
+  scratch_policy.inputs = {run_dir};
+  fs::path scratch_dir = sim::NormalisedPath(run_dir);
+  scratch_dir += ".eval";
+  sim::RunDirectory scratch(scratch_dir, scratch_policy);
   std::vector<std::string> streams;
   EvaluateEstimates(est, truth, ray_scene.get(), bathymetric, scratch, &streams, &metrics, HarbourWallProbe(scenario));
   for (const auto& f : streams) fs::copy_file(scratch.Path(f), run_dir / f, fs::copy_options::overwrite_existing);
   sim::WriteFile(run_dir / "metrics.json", MetricsToJson(metrics));
-  fs::remove_all(scratch.partial_dir());
+  scratch.Abandon();
   return metrics;
 }
 

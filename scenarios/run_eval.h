@@ -12,6 +12,7 @@
 #include "render/ray_scene.h"
 #include "scenarios/estimators.h"
 #include "sim/dataset.h"
+#include "sim/run_directory.h"
 
 namespace seatwin::scenarios {
 
@@ -77,13 +78,19 @@ std::string MetricsToJson(const std::map<std::string, double>& metrics);
 namespace seatwin::scenarios {
 
 /// `seatwin slam DATASET --out DIR`: runs the estimators on a run directory's measurements and beliefs
-/// only (truth/ is never opened) and writes est/ into `out_dir` (atomically, with a manifest).
-/// @throws sim::InputError when the dataset is incomplete or malformed.
+/// only (truth/ is never opened) and writes est/ into `out_dir` (atomically, with a manifest). `out_dir`
+/// follows the output rule of sim/run_directory.h with the dataset as input: it is checked before the
+/// dataset is read, may never be the dataset, hold it or lie inside it, and replaces a previous seatwin
+/// run only with `overwrite`.
+/// @throws sim::InputError when the dataset is incomplete or malformed, or the rule refuses `out_dir`.
 EstimatorOutputs RunSlamOnDataset(const std::filesystem::path& dataset_dir, const std::filesystem::path& out_dir,
-                                  const std::string& seatwin_version);
+                                  const std::string& seatwin_version, bool overwrite = false);
 
 /// `seatwin eval RUN_DIR`: re-scores a finished run from its files (truth/, est/, scenario.resolved.yaml
-/// for the true surface) and rewrites metrics.json. Returns the metrics.
+/// for the true surface) and rewrites metrics.json and est/*_map.ply in place. Returns the metrics. The new
+/// files are written first into a scratch `<run>.eval.partial/` beside the run (the output rule of
+/// sim/run_directory.h, with the run as input; removed at the end, also on an error).
+/// @throws sim::InputError when the run is incomplete or malformed, or the scratch folder is refused.
 std::map<std::string, double> EvaluateRunDirectory(const std::filesystem::path& run_dir);
 
 }  // namespace seatwin::scenarios

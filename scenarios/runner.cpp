@@ -15,6 +15,7 @@
 #include "scenarios/sensing.h"
 #include "scenes/world_config.h"
 #include "sim/dataset.h"
+#include "sim/run_directory.h"
 #include "sim/time.h"
 #include "vehicle/simulator.h"
 
@@ -73,7 +74,12 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
   const auto progress = [&](double f, const std::string& stage) {
     if (options.progress) options.progress(f, stage);
   };
-  sim::RunDirectory run(options.out_dir);
+  sim::OutputPolicy output;
+  output.overwrite = options.overwrite;
+  output.inputs = options.inputs;
+  for (const auto& object : scenario.world.objects)
+    if (object.gltf) output.inputs.emplace_back(*object.gltf);
+  sim::RunDirectory run(options.out_dir, output);  // (destroyed uncommitted on an error: removes its partial)
   sim::Manifest manifest;
   manifest.seatwin_version = options.seatwin_version;
   manifest.source_revision = options.source_revision;

@@ -28,6 +28,11 @@ using ProgressFn = std::function<void(double fraction, const std::string& stage)
 
 struct RunOptions {
   std::filesystem::path out_dir;            ///< the finished run lands here (written as <out>.partial first)
+  /// May replace a previous seatwin run at out_dir; any other non-empty folder is refused (sim/run_directory.h).
+  bool overwrite = false;
+  /// What the run reads besides the scenario's glTF assets (which Run adds): the scenario file. out_dir may
+  /// not be, hold or lie inside one of them.
+  std::vector<std::filesystem::path> inputs;
   std::optional<std::uint64_t> seed;        ///< overrides scenario.random_seed
   int threads = 1;                          ///< worker threads (≥ 1)
   std::string seatwin_version;              ///< recorded in manifest.json
@@ -59,8 +64,10 @@ struct RunResult {
   }
 };
 
-/// Runs a scenario end to end and commits its run directory.
-/// @throws sim::InputError for bad input discovered while setting up (assets, impossible configs).
+/// Runs a scenario end to end and commits its run directory. out_dir is checked before anything else
+/// (the output rule of sim/run_directory.h); an error leaves no partial folder behind.
+/// @throws sim::InputError for bad input discovered while setting up (assets, impossible configs) and for an
+/// out_dir the output rule refuses.
 RunResult Run(const Scenario& scenario, const RunOptions& options, sim::Diagnostics* diagnostics);
 
 /// Checks expectations against a metrics map (pure; used by Run and by `seatwin eval`).

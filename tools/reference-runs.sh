@@ -3,7 +3,8 @@
 # usage: tools/reference-runs.sh [BUILD_DIR] [OUT_DIR] [SEEDS...]
 #   tools/reference-runs.sh build out/reference            # each scenario at its own seed
 #   tools/reference-runs.sh build out/reference 1 2 3      # each scenario at seeds 1, 2 and 3
-# Writes OUT_DIR/<scenario>[_seed<N>]/ run directories and OUT_DIR/tables.md. Exit status 0 even when an
+# Writes OUT_DIR/<scenario>[_seed<N>]/ run directories (replacing earlier seatwin runs there, --overwrite; any
+# other folder in the way is refused, exit 2) and OUT_DIR/tables.md. Exit status 0 even when an
 # expectation fails (the tables say which scenario did what); 2 on bad input.
 set -u
 build=${1:-build}
@@ -15,15 +16,13 @@ mkdir -p "$out"
 for f in "$here"/scenarios/reference/*_short.yaml; do
   name=$(basename "$f" .yaml)
   if [ ${#seeds[@]} -eq 0 ]; then
-    rm -rf "$out/$name"
-    "$build/tools/seatwin" run "$f" --out "$out/$name" --quiet > "$out/$name.log" 2>&1
+    "$build/tools/seatwin" run "$f" --out "$out/$name" --overwrite --quiet > "$out/$name.log" 2>&1
     rc=$?
     echo "$name: exit $rc"
     [ $rc -eq 2 ] && exit 2
   else
     for s in "${seeds[@]}"; do
-      rm -rf "$out/${name}_seed$s"
-      "$build/tools/seatwin" run "$f" --seed "$s" --out "$out/${name}_seed$s" --quiet > "$out/${name}_seed$s.log" 2>&1
+      "$build/tools/seatwin" run "$f" --seed "$s" --out "$out/${name}_seed$s" --overwrite --quiet > "$out/${name}_seed$s.log" 2>&1
       rc=$?
       echo "$name seed $s: exit $rc"
       [ $rc -eq 2 ] && exit 2

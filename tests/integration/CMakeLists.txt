@@ -16,7 +16,7 @@ add_dependencies(cli_test seatwin)
 foreach(scenario pockmarks_survey_short harbour_pantilt_short rock_orbits_short cliff_survey_short
                  lava_tongue_rollbias_short lava_tongue_control_short)
   add_test(NAME scenario.${scenario}
-    COMMAND seatwin run ${PROJECT_SOURCE_DIR}/scenarios/reference/${scenario}.yaml --quiet --threads 2
+    COMMAND seatwin run ${PROJECT_SOURCE_DIR}/scenarios/reference/${scenario}.yaml --quiet --threads 2 --overwrite
             --out ${CMAKE_BINARY_DIR}/scenario_runs/${scenario}
             --junit ${CMAKE_BINARY_DIR}/scenario_runs/${scenario}.junit.xml)
   set_tests_properties(scenario.${scenario} PROPERTIES LABELS integration TIMEOUT 900)

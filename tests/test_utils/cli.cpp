@@ -21,8 +21,10 @@ fs::path SourceDir() {
   return p ? fs::path(p) : fs::path(SEATWIN_TEST_SOURCE_DIR);
 }
 
-int RunSeatwin(const std::string& args, std::string* output) {
-  const std::string cmd = SeatwinBinary() + " " + args + " 2>&1";
+namespace {
+
+// runs a shell command line with stdout/stderr captured; returns the exit code (-1 if it did not exit)
+int RunCaptured(const std::string& cmd, std::string* output) {
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return -1;
   std::string out;
@@ -32,6 +34,16 @@ int RunSeatwin(const std::string& args, std::string* output) {
   const int status = pclose(pipe);
   if (output) *output = out;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+int RunSeatwin(const std::string& args, std::string* output) {
+  return RunCaptured(SeatwinBinary() + " " + args + " 2>&1", output);
+}
+
+int RunSeatwinIn(const fs::path& cwd, const std::string& args, std::string* output) {
+  return RunCaptured("cd '" + cwd.string() + "' && " + SeatwinBinary() + " " + args + " 2>&1", output);
 }
 
 fs::path FreshTempDir(const std::string& name) {

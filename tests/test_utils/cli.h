@@ -19,6 +19,9 @@ std::filesystem::path SourceDir();
 /// Runs `seatwin <args>` with stdout/stderr captured; returns the exit code.
 int RunSeatwin(const std::string& args, std::string* output = nullptr);
 
+/// The same, run from the folder `cwd`.
+int RunSeatwinIn(const std::filesystem::path& cwd, const std::string& args, std::string* output = nullptr);
+
 /// A fresh empty temporary folder for one test.
 std::filesystem::path FreshTempDir(const std::string& name);
 

@@ -1,21 +1,39 @@
 // Commands: run, validate, version.
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
-#include <cstdlib>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
+#include <string>
+#include <vector>
 
 #include "scenarios/run_eval.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 #include "sim/dataset.h"
+#include "sim/run_directory.h"
 #include "tools/seatwin/command.h"
 #include "tools/seatwin/progress.h"
 
 namespace seatwin::tools {
 
 namespace {
+
+// the output rule (sim/run_directory.h), in the help of every command with --out
+constexpr const char* kOutRule =
+    "--out: seatwin never deletes what it did not create. The run is written to DIR.partial and renamed to DIR\n"
+    "when complete. DIR (trailing slashes, '.', '..' and symlinks resolved first) must not exist, or be an\n"
+    "empty folder; a non-empty DIR is refused (exit 2, nothing touched) unless --overwrite is given and DIR is\n"
+    "a seatwin run directory (its manifest.json says so), which is then replaced at the end. DIR may never be\n"
+    "an input (the scenario, its assets, the dataset), hold one or lie inside one, even with --overwrite.\n"
+    "A leftover DIR.partial is removed only when seatwin made it; an error removes the run's own.";
 
 std::string UtcNow() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -80,12 +98,37 @@ void PrintMetricsTable(const std::map<std::string, double>& metrics) {
 std::string RenderReport(const std::filesystem::path& run_dir, bool quiet) {
   // the report is drawn by a Debian-python script (numpy + matplotlib); a missing interpreter is not fatal
   const std::filesystem::path script = std::filesystem::path(SEATWIN_SOURCE_DIR) / "tools/report/make_report.py";
-  if (!std::filesystem::exists("/usr/bin/python3") || !std::filesystem::exists(script))
-    return "report skipped: /usr/bin/python3 or " + script.string() + " not found";
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + run_dir.string() + "'" +
-                          (quiet ? " >/dev/null 2>&1" : " >/dev/null");
-  const int rc = std::system(cmd.c_str());
-  return rc == 0 ? std::string() : "report script failed (exit " + std::to_string(rc) + ")";
+  const std::string python = "/usr/bin/python3";
+  if (!std::filesystem::exists(python) || !std::filesystem::exists(script))
+    return "report skipped: " + python + " or " + script.string() + " not found";
+  // fork/exec rather than a shell: the child gets SIGKILL when seatwin dies (even by kill -9), so it never
+  // writes on into a partial run that a later run may reuse and commit
+  std::vector<std::string> words = {python, script.string(), run_dir.string()};
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  std::fflush(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) return std::string("report not rendered: fork failed: ") + std::strerror(errno);
+  if (pid == 0) {
+    // (only async-signal-safe calls here.) PR_SET_PDEATHSIG fires when the forking thread exits: this is
+    // called on the thread that runs the command. The getppid check covers a parent that died before the prctl.
+    if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(127);
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    if (null_fd >= 0) {
+      ::dup2(null_fd, STDOUT_FILENO);
+      if (quiet) ::dup2(null_fd, STDERR_FILENO);
+    }
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return std::string("report not rendered: waitpid failed: ") + std::strerror(errno);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return std::string();
+  if (WIFSIGNALED(status)) return "report script killed by signal " + std::to_string(WTERMSIG(status));
+  return "report script failed (exit " + std::to_string(WEXITSTATUS(status)) + ")";
 }
 
 void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx) {
@@ -96,23 +139,28 @@ void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx
     std::uint64_t seed = 0;
     int threads = 1;
     bool quiet = false;
+    bool overwrite = false;
     std::string junit;
   };
   auto args = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand("run", "Run a scenario (the embedded default without a file) into a run directory");
   run->add_option("scenario", args->scenario, "Scenario YAML file (default: the embedded default scenario)");
-  run->add_option("--out", args->out, "Run directory to create")->required();
+  run->add_option("--out", args->out, "Run directory to create (see the rule below)")->required();
+  run->add_flag("--overwrite", args->overwrite, "Replace a previous seatwin run at --out (never anything else)");
   CLI::Option* seed_opt = run->add_option("--seed", args->seed, "Override the scenario's random_seed");
   run->add_option("--threads", args->threads, "Worker threads (results are identical for any count)")
       ->check(CLI::Range(1, 256));
   run->add_flag("--quiet", args->quiet, "No progress output");
   run->add_option("--junit", args->junit, "Write the expectation results as JUnit XML to this file");
+  run->footer(kOutRule);
   run->callback([args, seed_opt, &ctx] {
     const scenarios::Scenario scenario =
         args->scenario.empty() ? scenarios::DefaultScenario() : scenarios::LoadScenarioFile(args->scenario);
     Progress progress(args->quiet);
     scenarios::RunOptions options;
     options.out_dir = args->out;
+    options.overwrite = args->overwrite;
+    if (!args->scenario.empty()) options.inputs.emplace_back(args->scenario);
     if (seed_opt->count() > 0) options.seed = args->seed;
     options.threads = args->threads;
     options.seatwin_version = SEATWIN_VERSION;
@@ -128,7 +176,11 @@ void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx
     const scenarios::RunResult result = scenarios::Run(scenario, options, &diagnostics);
     progress.Finish();
     if (!args->junit.empty()) sim::WriteFile(args->junit, JUnitXml(scenario.name, result.expectations));
-    if (!args->quiet) {
+    if (args->quiet) {
+      // quiet still says why the exit code is 1
+      for (const auto& e : result.expectations)
+        if (!e.passed) std::fprintf(stderr, "seatwin: expectation FAILED: %s\n", e.message.c_str());
+    } else {
       if (result.metrics.count("dr.ate_rmse_m")) PrintMetricsTable(result.metrics);
       for (const auto& [kind, count] : diagnostics.Counts())
         std::fprintf(stderr, "seatwin: warning %s ×%lld\n", kind.c_str(), static_cast<long long>(count));
@@ -138,7 +190,7 @@ void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx
           std::printf("%-6s %s\n", e.passed ? "PASS" : "FAIL", e.message.c_str());
       }
     }
-    const std::string abs_dir = std::filesystem::absolute(result.run_dir).string();
+    const std::string abs_dir = result.run_dir.string();  // (normalised by the run directory)
     std::printf("run written to %s\n", abs_dir.c_str());
     if (std::filesystem::exists(result.run_dir / "report/index.html"))
       std::printf("report: %s/report/index.html\n", abs_dir.c_str());
@@ -160,15 +212,24 @@ void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx
   print_default->callback([] { std::fputs(scenarios::SaveScenario(scenarios::DefaultScenario()).c_str(), stdout); });
 
   // seatwin slam DATASET --out DIR
-  auto slam_args = std::make_shared<std::pair<std::string, std::string>>();
+  struct SlamArgs {
+    std::string dataset;
+    std::string out;
+    bool overwrite = false;
+  };
+  auto slam_args = std::make_shared<SlamArgs>();
   CLI::App* slam = app.add_subcommand("slam", "Run the SLAM pipeline on a dataset's measurements and beliefs (never truth/)");
-  slam->add_option("dataset", slam_args->first, "A run directory in seatwin's dataset format")->required();
-  slam->add_option("--out", slam_args->second, "Where to write est/")->required();
+  slam->add_option("dataset", slam_args->dataset, "A run directory in seatwin's dataset format")->required();
+  slam->add_option("--out", slam_args->out, "Where to write est/ (never the dataset, nor around it; see below)")
+      ->required();
+  slam->add_flag("--overwrite", slam_args->overwrite, "Replace a previous seatwin run at --out (never anything else)");
+  slam->footer(kOutRule);
   slam->callback([slam_args] {
-    const auto est = scenarios::RunSlamOnDataset(slam_args->first, slam_args->second, SEATWIN_VERSION);
+    const auto est =
+        scenarios::RunSlamOnDataset(slam_args->dataset, slam_args->out, SEATWIN_VERSION, slam_args->overwrite);
     std::printf("%zu pings, %zu submaps, %d/%d registrations accepted\n", est.dr.size(), est.submaps.size(),
                 est.registrations_accepted, est.registrations_attempted);
-    std::printf("estimates written to %s/est\n", std::filesystem::absolute(slam_args->second).string().c_str());
+    std::printf("estimates written to %s/est\n", sim::NormalisedPath(slam_args->out).string().c_str());
   });
 
   // seatwin eval RUN_DIR

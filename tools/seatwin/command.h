@@ -18,7 +18,9 @@ struct CommandContext {
   int exit_code = 0;
 };
 
-/// Renders report/ of a (partial or finished) run directory; returns "" or what went wrong.
+/// Renders report/ of a (partial or finished) run directory with tools/report/make_report.py; returns "" or
+/// what went wrong. The script runs as a child process that is killed when seatwin dies (PR_SET_PDEATHSIG),
+/// so call it from the thread that runs the command (the signal follows the forking thread's exit).
 std::string RenderReport(const std::filesystem::path& run_dir, bool quiet);
 
 /// Prints the dr / slam / usbl metrics side by side.

@@ -1,9 +1,44 @@
 // seatwin: the command-line entry point. Each command family registers itself (see command.h).
 #include <cstdio>
 #include <exception>
+#include <functional>
+#include <string>
+#include <vector>
 
 #include "sim/error.h"
 #include "tools/seatwin/command.h"
+
+namespace {
+
+// "seatwin bogus" (CLI11 would say only "A subcommand is required"): names the unknown command and lists
+// the valid ones. Walks the leading words while the command reached has subcommands and no positionals.
+// Returns true (message printed) when a word is not a command.
+bool ReportUnknownCommand(CLI::App& app, int argc, char** argv) {
+  CLI::App* at = &app;
+  std::string path = "seatwin";
+  for (int i = 1; i < argc; ++i) {
+    const std::vector<CLI::App*> subs = at->get_subcommands(std::function<bool(CLI::App*)>{});
+    const bool has_positionals =
+        !static_cast<const CLI::App*>(at)->get_options([](const CLI::Option* o) { return o->get_positional(); }).empty();
+    const std::string word = argv[i];
+    if (subs.empty() || has_positionals || word.empty() || word[0] == '-') return false;
+    CLI::App* next = nullptr;
+    for (CLI::App* s : subs)
+      if (s->check_name(word)) next = s;
+    if (!next) {
+      std::string names;
+      for (const CLI::App* s : subs) names += (names.empty() ? "" : ", ") + s->get_name();
+      std::fprintf(stderr, "seatwin: error: unknown command '%s %s'; the commands of %s are: %s (see %s --help)\n",
+                   path.c_str(), word.c_str(), path.c_str(), names.c_str(), path.c_str());
+      return true;
+    }
+    at = next;
+    path += " " + word;
+  }
+  return false;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace seatwin::tools;
@@ -19,6 +54,7 @@ int main(int argc, char** argv) {
   RegisterSlamCommands(app, *bench, ctx);
   RegisterMbesCommands(app, *bench, ctx);
   RegisterVehicleCommands(app, *bench, ctx);
+  if (ReportUnknownCommand(app, argc, argv)) return 2;  // a command-line error is bad input
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
