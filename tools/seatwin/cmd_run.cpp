@@ -131,7 +131,27 @@ std::string RenderReport(const std::filesystem::path& run_dir, bool quiet) {
   return "report script failed (exit " + std::to_string(WEXITSTATUS(status)) + ")";
 }
 
-void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx) {
+namespace {
+
+// what a finished run prints: the metrics, warnings and expectations (quiet: only the failed expectations)
+void PrintRunOutcome(const scenarios::RunResult& result, const sim::Diagnostics& diagnostics, bool quiet) {
+  if (quiet) {
+    // quiet still says why the exit code is 1
+    for (const auto& e : result.expectations)
+      if (!e.passed) std::fprintf(stderr, "seatwin: expectation FAILED: %s\n", e.message.c_str());
+  } else {
+    if (result.metrics.count("dr.ate_rmse_m")) PrintMetricsTable(result.metrics);
+    for (const auto& [kind, count] : diagnostics.Counts())
+      std::fprintf(stderr, "seatwin: warning %s ×%lld\n", kind.c_str(), static_cast<long long>(count));
+    if (!result.expectations.empty()) {
+      std::printf("%-6s %s\n", "result", "expectation");
+      for (const auto& e : result.expectations)
+        std::printf("%-6s %s\n", e.passed ? "PASS" : "FAIL", e.message.c_str());
+    }
+  }
+}
+
+void RegisterRun(CLI::App& app, CommandContext& ctx) {
   // seatwin run [SCENARIO.yaml] --out DIR
   struct RunArgs {
     std::string scenario;
@@ -176,27 +196,16 @@ void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx
     const scenarios::RunResult result = scenarios::Run(scenario, options, &diagnostics);
     progress.Finish();
     if (!args->junit.empty()) sim::WriteFile(args->junit, JUnitXml(scenario.name, result.expectations));
-    if (args->quiet) {
-      // quiet still says why the exit code is 1
-      for (const auto& e : result.expectations)
-        if (!e.passed) std::fprintf(stderr, "seatwin: expectation FAILED: %s\n", e.message.c_str());
-    } else {
-      if (result.metrics.count("dr.ate_rmse_m")) PrintMetricsTable(result.metrics);
-      for (const auto& [kind, count] : diagnostics.Counts())
-        std::fprintf(stderr, "seatwin: warning %s ×%lld\n", kind.c_str(), static_cast<long long>(count));
-      if (!result.expectations.empty()) {
-        std::printf("%-6s %s\n", "result", "expectation");
-        for (const auto& e : result.expectations)
-          std::printf("%-6s %s\n", e.passed ? "PASS" : "FAIL", e.message.c_str());
-      }
-    }
+    PrintRunOutcome(result, diagnostics, args->quiet);
     const std::string abs_dir = result.run_dir.string();  // (normalised by the run directory)
     std::printf("run written to %s\n", abs_dir.c_str());
     if (std::filesystem::exists(result.run_dir / "report/index.html"))
       std::printf("report: %s/report/index.html\n", abs_dir.c_str());
     if (!result.all_expectations_passed()) ctx.exit_code = 1;
   });
+}
 
+void RegisterValidate(CLI::App& app) {
   // seatwin validate FILE
   auto validate_file = std::make_shared<std::string>();
   CLI::App* validate = app.add_subcommand("validate", "Check a scenario file without running it");
@@ -206,7 +215,9 @@ void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx
     std::printf("%s: valid (scenario '%s', seed %llu)\n", validate_file->c_str(), s.name.c_str(),
                 static_cast<unsigned long long>(s.random_seed));
   });
+}
 
+void RegisterDatasetCommands(CLI::App& app) {
   // seatwin scenario print-default
   CLI::App* print_default = app.add_subcommand("default-scenario", "Print the embedded default scenario, resolved");
   print_default->callback([] { std::fputs(scenarios::SaveScenario(scenarios::DefaultScenario()).c_str(), stdout); });
@@ -249,6 +260,14 @@ void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx
     std::printf("seatwin %s%s%s\n", SEATWIN_VERSION, std::string(SEATWIN_GIT_REV).empty() ? "" : " (",
                 std::string(SEATWIN_GIT_REV).empty() ? "" : (std::string(SEATWIN_GIT_REV) + ")").c_str());
   });
+}
+
+}  // namespace
+
+void RegisterRunCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& ctx) {
+  RegisterRun(app, ctx);
+  RegisterValidate(app);
+  RegisterDatasetCommands(app);
 }
 
 }  // namespace seatwin::tools
