@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <system_error>
@@ -18,6 +20,11 @@ namespace seatwin::sim {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+namespace {
+// how far from 1 a stored quaternion's norm may be (it is normalised where used; more is a garbled value)
+constexpr double kQuaternionNormTolerance = 0.1;
+}  // namespace
 
 // ---------------------------------------------------------------- number formatting
 
@@ -46,8 +53,12 @@ TimeNs ParseSeconds(const std::string& text) {
   std::int64_t whole = 0, frac = 0;
   int frac_digits = 0;
   bool any = false;
-  for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i, any = true)
+  constexpr std::int64_t kMaxWholeSeconds = std::numeric_limits<TimeNs>::max() / kNsPerSecond - 1;
+  for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i, any = true) {
     whole = whole * 10 + (text[i] - '0');
+    if (whole > kMaxWholeSeconds)  // (no signed overflow: TimeNs holds ±292 years)
+      throw InputError(FileLocation{}, "", "a time in seconds within ±292 years", "'" + text + "'");
+  }
   if (i < text.size() && text[i] == '.') {
     ++i;
     for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i, any = true) {
@@ -95,12 +106,39 @@ std::string ManifestToJson(const Manifest& m) {
 
 namespace {
 
+// parses JSON, refusing a key given twice in one object (nlohmann keeps the last one silently)
 json ParseJson(const std::string& text, const std::string& file) {
+  std::vector<std::set<std::string>> keys;  // of each object being parsed
+  const json::parser_callback_t no_duplicates = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) {
+      keys.emplace_back();
+    } else if (event == json::parse_event_t::object_end) {
+      keys.pop_back();
+    } else if (event == json::parse_event_t::key && !keys.empty()) {
+      const std::string key = parsed.get<std::string>();
+      if (!keys.back().insert(key).second)
+        throw InputError(FileLocation{file}, key, "each key once in an object", "it twice (which one holds?)");
+    }
+    return true;
+  };
   try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
+    return json::parse(text, no_duplicates);
+  } catch (const json::exception& e) {  // a syntax error, or a number beyond double
     throw InputError(FileLocation{file}, std::string("syntax error in JSON: ") + e.what());
   }
+}
+
+// where the keys (or strings) `path` occur in the JSON text, each after the one before: its line and column
+// (file only when not found: a locating heuristic for messages, not a parser)
+FileLocation Locate(const std::string& text, std::initializer_list<std::string> path, const std::string& file) {
+  std::size_t at = 0;
+  for (const std::string& p : path) {
+    at = text.find("\"" + p + "\"", at);
+    if (at == std::string::npos) return FileLocation{file};
+  }
+  const std::size_t bol = text.rfind('\n', at);
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+  return FileLocation{file, static_cast<int>(line), static_cast<int>(at - (bol == std::string::npos ? 0 : bol + 1)) + 1};
 }
 
 template <class T>
@@ -126,81 +164,20 @@ Manifest ManifestFromJson(const std::string& text, const std::string& file) {
   m.warnings = JsonGet<std::map<std::string, std::int64_t>>(j, "warnings", file);
   m.complete = JsonGet<bool>(j, "complete", file);
   m.created_utc = JsonGet<std::string>(j, "created_utc", file);
+  for (const std::string& s : m.streams) {
+    const fs::path p(s);
+    bool inside = !s.empty() && p.is_relative();
+    for (const auto& part : p) inside = inside && part != "..";
+    if (!inside)
+      throw InputError(Locate(text, {"streams", s}, file), "streams", "paths relative to the run, inside it",
+                       "'" + s + "'");
+  }
   return m;
 }
 
-// ---------------------------------------------------------------- CSV helpers
+// ---------------------------------------------------------------- CSV
 
 namespace {
-
-// splits CSV text into rows of fields, checking the header and the column count
-std::vector<std::vector<std::string>> ParseCsv(const std::string& text, const std::string& header,
-                                               const std::string& file) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(text);
-  std::string line;
-  int lineno = 0;
-  std::size_t ncols = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (lineno == 1) {
-      if (line != header) throw InputError(FileLocation{file, 1, 1}, "CSV header", "'" + header + "'", "'" + line + "'");
-      ncols = static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1;
-      continue;
-    }
-    if (line.empty()) continue;
-    std::vector<std::string> fields;
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t comma = line.find(',', start);
-      fields.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
-    if (fields.size() != ncols)
-      throw InputError(FileLocation{file, lineno, 1}, "CSV row", std::to_string(ncols) + " columns",
-                       std::to_string(fields.size()));
-    rows.push_back(std::move(fields));
-  }
-  if (lineno == 0) throw InputError(FileLocation{file}, "CSV header", "'" + header + "'", "an empty file");
-  return rows;
-}
-
-double ToDouble(const std::string& s, const std::string& file, std::size_t row, std::size_t col) {
-  if (s == "nan") return std::nan("");
-  if (s == "inf") return INFINITY;
-  if (s == "-inf") return -INFINITY;
-  double v = 0;
-  auto res = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (res.ec != std::errc() || res.ptr != s.data() + s.size())
-    throw InputError(FileLocation{file, static_cast<int>(row) + 2, static_cast<int>(col) + 1}, "CSV field",
-                     "a number", "'" + s + "'");
-  return v;
-}
-
-TimeNs ToTime(const std::string& s, const std::string& file, std::size_t row) {
-  try {
-    return ParseSeconds(s);
-  } catch (const InputError&) {
-    throw InputError(FileLocation{file, static_cast<int>(row) + 2, 1}, "t_s", "a time in seconds", "'" + s + "'");
-  }
-}
-
-// a row reader that walks the columns left to right
-struct RowReader {
-  const std::vector<std::string>& f;
-  const std::string& file;
-  std::size_t row;
-  std::size_t col = 0;
-  TimeNs Time() { return ToTime(f[col++], file, row); }
-  double Num() {
-    const double v = ToDouble(f[col], file, row, col);
-    ++col;
-    return v;
-  }
-  bool Flag() { return Num() != 0.0; }
-};
 
 constexpr const char* kDvlHeader =
     "t_s,valid,three_beam,vx_S_mps,vy_S_mps,vz_S_mps,altitude_m,"
@@ -225,10 +202,10 @@ std::string DvlToCsv(const std::vector<DvlSample>& samples) {
 }
 
 std::vector<DvlSample> DvlFromCsv(const std::string& text, const std::string& file) {
+  CsvReader r(text, kDvlHeader, file);
   std::vector<DvlSample> out;
-  const auto rows = ParseCsv(text, kDvlHeader, file);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    RowReader r{rows[i], file, i};
+  out.reserve(r.MaxRows());
+  while (r.NextRow()) {
     DvlSample s;
     s.t_ns = r.Time();
     s.valid = r.Flag();
@@ -237,7 +214,7 @@ std::vector<DvlSample> DvlFromCsv(const std::string& text, const std::string& fi
     s.altitude_m = r.Num();
     for (auto& v : s.beam_range_m) v = static_cast<float>(r.Num());
     for (auto& v : s.beam_velocity_mps) v = static_cast<float>(r.Num());
-    for (auto& v : s.beam_valid) v = static_cast<std::uint8_t>(r.Num());
+    for (auto& v : s.beam_valid) v = r.Flag() ? 1 : 0;
     out.push_back(s);
   }
   return out;
@@ -253,10 +230,10 @@ std::string AhrsToCsv(const std::vector<AhrsSample>& samples) {
 }
 
 std::vector<AhrsSample> AhrsFromCsv(const std::string& text, const std::string& file) {
+  CsvReader r(text, kAhrsHeader, file);
   std::vector<AhrsSample> out;
-  const auto rows = ParseCsv(text, kAhrsHeader, file);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    RowReader r{rows[i], file, i};
+  out.reserve(r.MaxRows());
+  while (r.NextRow()) {
     AhrsSample s;
     s.t_ns = r.Time();
     for (int k = 0; k < 3; ++k) s.rpy_rad[k] = r.Num();
@@ -273,10 +250,10 @@ std::string DepthToCsv(const std::vector<DepthSample>& samples) {
 }
 
 std::vector<DepthSample> DepthFromCsv(const std::string& text, const std::string& file) {
+  CsvReader r(text, kDepthHeader, file);
   std::vector<DepthSample> out;
-  const auto rows = ParseCsv(text, kDepthHeader, file);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    RowReader r{rows[i], file, i};
+  out.reserve(r.MaxRows());
+  while (r.NextRow()) {
     DepthSample s;
     s.t_ns = r.Time();
     s.pressure_pa = r.Num();
@@ -296,10 +273,10 @@ std::string UsblToCsv(const std::vector<UsblFix>& fixes) {
 }
 
 std::vector<UsblFix> UsblFromCsv(const std::string& text, const std::string& file) {
+  CsvReader r(text, kUsblHeader, file);
   std::vector<UsblFix> out;
-  const auto rows = ParseCsv(text, kUsblHeader, file);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    RowReader r{rows[i], file, i};
+  out.reserve(r.MaxRows());
+  while (r.NextRow()) {
     UsblFix s;
     s.t_ns = r.Time();
     s.valid = r.Flag();
@@ -327,29 +304,51 @@ void AppendDouble(std::string* out, double v) {
   out->append(buf, static_cast<std::size_t>(res.ptr - buf));
 }
 
-// one TUM row the slow, general way (istream semantics; the reference for the fast path below)
-TrajectorySample TumRowSlow(const std::string& line, const std::string& file, int lineno) {
-  std::istringstream ls(line);
-  std::string t;
-  double v[7];
-  ls >> t;
-  for (double& x : v) ls >> x;
-  if (!ls) throw InputError(FileLocation{file, lineno, 1}, "TUM row", "'t x y z qx qy qz qw'", "'" + line + "'");
-  TrajectorySample s;
-  try {
-    s.t_ns = ParseSeconds(t);
-  } catch (const InputError&) {
-    throw InputError(FileLocation{file, lineno, 1}, "TUM time", "a time in seconds", "'" + t + "'");
-  }
-  s.X_WB = FromPositionQuaternion({v[0], v[1], v[2]}, Eigen::Quaterniond(v[6], v[3], v[4], v[5]));
-  return s;
-}
-
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f' || c == '\r'; }
+
+// a TUM row as read: t and x y z qx qy qz qw
+struct TumRow {
+  TimeNs t_ns = 0;
+  double v[7] = {};
+};
+
+constexpr const char* kTumColumns[8] = {"t_s", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw"};
+
+// one TUM row the slow, general way (strtod, which is what the istream uses), each field located: its
+// time, seven finite numbers; more fields are ignored
+TumRow TumRowSlow(const std::string& line, const std::string& file, int lineno) {
+  std::size_t at = 0;
+  double v[7];
+  TimeNs t_ns = 0;
+  for (int k = 0; k < 8; ++k) {
+    while (at < line.size() && IsSpace(line[at])) ++at;
+    const std::size_t start = at;
+    while (at < line.size() && !IsSpace(line[at])) ++at;
+    const FileLocation where{file, lineno, static_cast<int>(start) + 1};
+    const std::string f = line.substr(start, at - start);
+    if (f.empty()) throw InputError(where, kTumColumns[k], "8 fields 't x y z qx qy qz qw'", std::to_string(k));
+    if (k == 0) {
+      try {
+        t_ns = ParseSeconds(f);
+      } catch (const InputError&) {
+        throw InputError(where, kTumColumns[0], "a time in seconds (up to 9 decimals)", "'" + f + "'");
+      }
+      continue;
+    }
+    char* end = nullptr;
+    v[k - 1] = std::strtod(f.c_str(), &end);
+    if (end != f.c_str() + f.size()) throw InputError(where, kTumColumns[k], "a number", "'" + f + "'");
+    if (!std::isfinite(v[k - 1])) throw InputError(where, kTumColumns[k], "a finite number", "'" + f + "'");
+  }
+  TumRow row;
+  row.t_ns = t_ns;
+  std::copy(v, v + 7, row.v);
+  return row;
+}
 
 // the common row (a time of digits with a point, then seven plain finite numbers) parsed with from_chars,
 // which rounds exactly as the istream does; false for anything else (the slow path decides)
-bool TumRowFast(const char* b, const char* e, TrajectorySample* s) {
+bool TumRowFast(const char* b, const char* e, TumRow* row) {
   const auto skip = [&] {
     while (b < e && IsSpace(*b)) ++b;
   };
@@ -361,12 +360,11 @@ bool TumRowFast(const char* b, const char* e, TrajectorySample* s) {
   std::int64_t whole = 0, frac = 0;
   int whole_digits = 0, frac_digits = 0;
   for (; p < b && *p >= '0' && *p <= '9'; ++p, ++whole_digits) whole = whole * 10 + (*p - '0');
-  if (p == b || *p != '.' || whole_digits == 0 || whole_digits > 12) return false;
+  if (p == b || *p != '.' || whole_digits == 0 || whole_digits > 9) return false;
   for (++p; p < b && *p >= '0' && *p <= '9' && frac_digits < 9; ++p, ++frac_digits) frac = frac * 10 + (*p - '0');
   if (p != b) return false;
   for (int d = frac_digits; d < 9; ++d) frac *= 10;
-  double v[7];
-  for (double& x : v) {
+  for (double& x : row->v) {
     skip();
     if (b == e || *b == '+') return false;
     const auto res = std::from_chars(b, e, x);
@@ -375,8 +373,7 @@ bool TumRowFast(const char* b, const char* e, TrajectorySample* s) {
       return false;  // unusual (non-finite, subnormal, trailing text): the slow path decides
     b = res.ptr;
   }
-  s->t_ns = whole * kNsPerSecond + frac;
-  s->X_WB = FromPositionQuaternion({v[0], v[1], v[2]}, Eigen::Quaterniond(v[6], v[3], v[4], v[5]));
+  row->t_ns = whole * kNsPerSecond + frac;
   return true;
 }
 
@@ -399,8 +396,9 @@ std::string TrajectoryToTum(const std::vector<TrajectorySample>& traj) {
 
 std::vector<TrajectorySample> TrajectoryFromTum(const std::string& text, const std::string& file) {
   std::vector<TrajectorySample> out;
-  // rows split at '\n' as getline does; each row parsed fast, or the general way when unusual
-  int lineno = 0;
+  // rows split at '\n' as getline does; each row parsed fast, or the general way when unusual; then checked:
+  // time stamps increase, quaternions are unit (a row that fails is a located InputError)
+  int lineno = 0, prev_line = 0;
   std::size_t pos = 0;
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
@@ -410,9 +408,25 @@ std::vector<TrajectorySample> TrajectoryFromTum(const std::string& text, const s
     const char* e = text.data() + end;
     pos = end + 1;
     if (b == e || *b == '#') continue;
+    TumRow row;
+    if (!TumRowFast(b, e, &row)) row = TumRowSlow(std::string(b, e), file, lineno);
+    const auto col = [&] { return static_cast<int>(std::find_if(b, e, [](char c) { return !IsSpace(c); }) - b) + 1; };
+    if (!out.empty() && row.t_ns <= out.back().t_ns) {
+      const bool same = row.t_ns == out.back().t_ns;
+      const std::string prev = "a time later than line " + std::to_string(prev_line) + "'s " + FormatSeconds(out.back().t_ns);
+      throw InputError(FileLocation{file, lineno, col()}, "t_s", same ? prev : prev + " (time stamps must increase)",
+                       same ? "the same time again (a duplicated record)" : FormatSeconds(row.t_ns));
+    }
+    const double* v = row.v;
+    const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+    if (!(std::abs(q.norm() - 1.0) <= kQuaternionNormTolerance))
+      throw InputError(FileLocation{file, lineno, col()}, "qx qy qz qw", "a unit quaternion (norm 1 ± 0.1)",
+                       "norm " + FormatDouble(q.norm()));
     TrajectorySample s;
-    if (!TumRowFast(b, e, &s)) s = TumRowSlow(std::string(b, e), file, lineno);
+    s.t_ns = row.t_ns;
+    s.X_WB = FromPositionQuaternion({v[0], v[1], v[2]}, q);
     out.push_back(s);
+    prev_line = lineno;
   }
   return out;
 }
@@ -435,7 +449,7 @@ constexpr char kPingMagic[8] = {'S', 'W', 'P', 'I', 'N', 'G', '1', '\0'};
 constexpr char kTruthMagic[8] = {'S', 'W', 'P', 'T', 'R', 'U', '1', '\0'};
 
 // little-endian reader (x86-64 and aarch64 are little-endian: bytes as they are in memory; the writer is
-// sim::ByteSink)
+// sim::ByteSink), record by record: a refusal names the byte offset, the record and the field
 class BinReader {
  public:
   BinReader(const std::string& bytes, const std::string& file) : b_(bytes), file_(file) {}
@@ -451,26 +465,76 @@ class BinReader {
   void GetArray(std::vector<T>* v, std::size_t n) {
     Need(n * sizeof(T));
     v->resize(n);
-    std::memcpy(v->data(), b_.data() + pos_, n * sizeof(T));
+    if (n > 0) std::memcpy(v->data(), b_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
   }
   void Expect(const char* magic) {
-    Need(8);
-    if (std::memcmp(b_.data(), magic, 8) != 0)
+    if (b_.size() < 8 || std::memcmp(b_.data(), magic, 8) != 0)
       throw InputError(FileLocation{file_}, "file header", std::string("magic '") + magic + "'", "something else");
     pos_ = 8;
   }
   bool AtEnd() const { return pos_ == b_.size(); }
+  std::size_t pos() const { return pos_; }
+  std::size_t record() const { return record_; }
+  /// Starts the next record, whose fixed part (`fixed_bytes`) must be there.
+  void BeginRecord(std::size_t fixed_bytes) {
+    start_ = pos_;
+    record_ = count_++;
+    Need(fixed_bytes);
+  }
+  /// The record's variable part, n items of `item_bytes` after the fixed part, must be there: checked
+  /// before anything is allocated (a garbled count cannot ask for more memory than the file holds).
+  void NeedItems(std::uint64_t n, std::size_t item_bytes, std::size_t count_offset) const {
+    if (n > (b_.size() - pos_) / item_bytes)
+      Fail(start_ + count_offset, "n",
+           std::to_string(n) + " items of " + std::to_string(item_bytes) + " bytes before the end of the file",
+           std::to_string(b_.size() - pos_) + " bytes (the file is truncated, or the count is garbled)");
+  }
+  /// Refuses field `key` of the current record, at byte offset `at` of the file.
+  [[noreturn]] void Fail(std::size_t at, const std::string& key, const std::string& expected,
+                         const std::string& found) const {
+    throw InputError(FileLocation{file_}, "byte " + std::to_string(at) + " (record " + std::to_string(record_) +
+                                              "): key '" + key + "': expected " + expected + ", found " + found);
+  }
+  std::size_t start() const { return start_; }
 
  private:
   void Need(std::size_t n) const {
-    if (pos_ + n > b_.size())
-      throw InputError(FileLocation{file_}, "truncated binary stream at byte " + std::to_string(pos_));
+    if (n > b_.size() - pos_)
+      Fail(pos_, "record", std::to_string(n) + " more bytes",
+           std::to_string(b_.size() - pos_) + " before the end of the file (the file is truncated)");
   }
   const std::string& b_;
   const std::string& file_;
   std::size_t pos_ = 0;
+  std::size_t start_ = 0, record_ = 0, count_ = 0;
 };
+
+// the checks shared by both ping streams: time stamps and ping indices increase, finite poses, unit quaternions
+void CheckRecordOrder(const BinReader& r, TimeNs t_ns, std::uint64_t ping_index, const TimeNs* prev_t,
+                      const std::uint64_t* prev_index) {
+  if (prev_t && t_ns <= *prev_t) {
+    const bool same = t_ns == *prev_t;
+    const std::string prev = "a time later than the previous record's " + FormatSeconds(*prev_t) + " s";
+    r.Fail(r.start(), "t_ns", same ? prev : prev + " (time stamps must increase)",
+           same ? "the same time again (a duplicated record)" : FormatSeconds(t_ns) + " s");
+  }
+  if (prev_index && ping_index <= *prev_index)
+    r.Fail(r.start() + 8, "ping_index", "an index above the previous record's " + std::to_string(*prev_index),
+           std::to_string(ping_index) + (ping_index == *prev_index ? " again (a duplicated record)" : ""));
+}
+template <class V>
+void CheckFinite(const BinReader& r, const V& v, int n, std::size_t at, const char* key) {
+  for (int k = 0; k < n; ++k)
+    if (!std::isfinite(v[k])) r.Fail(at + 8 * k, std::string(key) + "[" + std::to_string(k) + "]", "a finite number",
+                                     FormatDouble(v[k]));
+}
+void CheckQuaternion(const BinReader& r, const Eigen::Quaterniond& q, std::size_t at) {
+  const Eigen::Vector4d wxyz(q.w(), q.x(), q.y(), q.z());
+  CheckFinite(r, wxyz, 4, at, "q_BS");
+  if (!(std::abs(wxyz.norm() - 1.0) <= kQuaternionNormTolerance))
+    r.Fail(at, "q_BS", "a unit quaternion (norm 1 ± 0.1)", "norm " + FormatDouble(wxyz.norm()));
+}
 
 void PutQuat(ByteSink& w, const Eigen::Quaterniond& q) {
   w.Put(q.w()), w.Put(q.x()), w.Put(q.y()), w.Put(q.z());
@@ -512,11 +576,38 @@ std::string PingsToBinary(const std::vector<MbesPing>& pings) {
   return w.Take();
 }
 
+namespace {
+// a ping's beams: flags 0/1, finite angles; a valid beam's range, level and σ's finite, range and σ's ≥ 0
+// (what an invalid beam carries besides its angle is not read: docs/dataset.md, "Rejected records")
+void CheckBeams(const BinReader& r, const MbesPing& p) {
+  const std::size_t n = p.beam_count(), at = r.start() + 80;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t angle_at = at + 4 * i, range_at = at + 4 * n + 4 * i, valid_at = at + 8 * n + i;
+    const std::size_t level_at = at + 9 * n + 4 * i, sr_at = at + 13 * n + 4 * i, sa_at = at + 17 * n + 4 * i;
+    const auto idx = [&](const char* key) { return std::string(key) + "[" + std::to_string(i) + "]"; };
+    if (p.valid[i] > 1) r.Fail(valid_at, idx("valid"), "0 or 1", std::to_string(p.valid[i]));
+    if (!std::isfinite(p.beam_angle_rad[i]))
+      r.Fail(angle_at, idx("beam_angle_rad"), "a finite number", FormatDouble(p.beam_angle_rad[i]));
+    if (!p.valid[i]) continue;
+    const std::pair<std::size_t, const char*> fields[4] = {
+        {range_at, "range_m"}, {level_at, "intensity_db"}, {sr_at, "sigma_range_m"}, {sa_at, "sigma_angle_rad"}};
+    const float values[4] = {p.range_m[i], p.intensity_db[i], p.sigma_range_m[i], p.sigma_angle_rad[i]};
+    for (int k = 0; k < 4; ++k) {
+      if (!std::isfinite(values[k]))
+        r.Fail(fields[k].first, idx(fields[k].second), "a finite number (the beam is valid)", FormatDouble(values[k]));
+      if (k != 1 && values[k] < 0.0f)
+        r.Fail(fields[k].first, idx(fields[k].second), "a value >= 0", FormatDouble(values[k]));
+    }
+  }
+}
+}  // namespace
+
 std::vector<MbesPing> PingsFromBinary(const std::string& bytes, const std::string& file) {
   BinReader r(bytes, file);
   r.Expect(kPingMagic);
   std::vector<MbesPing> out;
   while (!r.AtEnd()) {
+    r.BeginRecord(80);
     MbesPing p;
     p.t_ns = r.Get<TimeNs>();
     p.ping_index = r.Get<std::uint64_t>();
@@ -524,8 +615,14 @@ std::vector<MbesPing> PingsFromBinary(const std::string& bytes, const std::strin
     const auto n = r.Get<std::uint32_t>();
     for (int k = 0; k < 3; ++k) p.p_BS_B[k] = r.Get<double>();
     p.q_BS = GetQuat(r);
+    r.NeedItems(n, 5 * 4 + 1, 20);
     r.GetArray(&p.beam_angle_rad, n), r.GetArray(&p.range_m, n), r.GetArray(&p.valid, n);
     r.GetArray(&p.intensity_db, n), r.GetArray(&p.sigma_range_m, n), r.GetArray(&p.sigma_angle_rad, n);
+    CheckRecordOrder(r, p.t_ns, p.ping_index, out.empty() ? nullptr : &out.back().t_ns,
+                     out.empty() ? nullptr : &out.back().ping_index);
+    CheckFinite(r, p.p_BS_B, 3, r.start() + 24, "p_BS_B");
+    CheckQuaternion(r, p.q_BS, r.start() + 48);
+    CheckBeams(r, p);
     out.push_back(std::move(p));
   }
   return out;
@@ -561,6 +658,7 @@ std::vector<MbesPingTruth> PingTruthsFromBinary(const std::string& bytes, const 
   r.Expect(kTruthMagic);
   std::vector<MbesPingTruth> out;
   while (!r.AtEnd()) {
+    r.BeginRecord(124);
     MbesPingTruth t;
     t.t_ns = r.Get<TimeNs>();
     t.ping_index = r.Get<std::uint64_t>();
@@ -568,10 +666,24 @@ std::vector<MbesPingTruth> PingTruthsFromBinary(const std::string& bytes, const 
     for (int k = 0; k < 6; ++k) t.X_WB[k] = r.Get<double>();
     for (int k = 0; k < 3; ++k) t.p_BS_B[k] = r.Get<double>();
     t.q_BS = GetQuat(r);
+    r.NeedItems(n, 4 + 3 * 4 + 4, 16);
     r.GetArray(&t.true_range_m, n);
     t.hit_W.resize(n);
     for (auto& h : t.hit_W) h.x() = r.Get<float>(), h.y() = r.Get<float>(), h.z() = r.Get<float>();
     r.GetArray(&t.object_id, n);
+    CheckRecordOrder(r, t.t_ns, t.ping_index, out.empty() ? nullptr : &out.back().t_ns,
+                     out.empty() ? nullptr : &out.back().ping_index);
+    CheckFinite(r, t.X_WB, 6, r.start() + 20, "X_WB");
+    CheckFinite(r, t.p_BS_B, 3, r.start() + 68, "p_BS_B");
+    CheckQuaternion(r, t.q_BS, r.start() + 92);
+    const std::size_t at = r.start() + 124;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto idx = [&](const char* key) { return std::string(key) + "[" + std::to_string(i) + "]"; };
+      if (!std::isfinite(t.true_range_m[i]))
+        r.Fail(at + 4 * i, idx("true_range_m"), "a finite number", FormatDouble(t.true_range_m[i]));
+      if (!t.hit_W[i].allFinite()) r.Fail(at + 4 * n + 12 * i, idx("hit_W"), "finite numbers", "a non-finite value");
+      if (t.object_id[i] < -1) r.Fail(at + 16 * n + 4 * i, idx("object_id"), "an id >= -1", std::to_string(t.object_id[i]));
+    }
     out.push_back(std::move(t));
   }
   return out;
@@ -596,24 +708,42 @@ std::string NominalCalibrationToJson(const NominalCalibration& c) {
 NominalCalibration NominalCalibrationFromJson(const std::string& text, const std::string& file) {
   const json j = ParseJson(text, file);
   NominalCalibration c;
-  if (!j.contains("X_BS") || !j["X_BS"].is_object())
-    throw InputError(FileLocation{file}, "X_BS", "an object of mount poses", j.contains("X_BS") ? j["X_BS"].dump() : "nothing");
-  for (const auto& [name, m] : j["X_BS"].items()) {
+  if (!j.contains("X_BS") || !j.at("X_BS").is_object())
+    throw InputError(FileLocation{file}, "X_BS", "an object of mount poses",
+                     j.contains("X_BS") ? j.at("X_BS").dump() : "nothing");
+  // every number finite (a σ also ≥ 0): a belief that cannot poison an estimator
+  const auto finite = [&](double v, std::initializer_list<std::string> path, const std::string& key) {
+    if (!std::isfinite(v)) throw InputError(Locate(text, path, file), key, "a finite number", FormatDouble(v));
+    return v;
+  };
+  for (const auto& [name, m] : j.at("X_BS").items()) {
+    std::vector<double> t, r;
     try {
-      const auto t = m.at("translation_m").get<std::vector<double>>();
-      const auto r = m.at("rpy_rad").get<std::vector<double>>();
-      if (t.size() != 3 || r.size() != 3) throw std::runtime_error("size");
-      c.X_BS[name] = MakePose(t[0], t[1], t[2], r[0], r[1], r[2]);
+      t = m.at("translation_m").get<std::vector<double>>();
+      r = m.at("rpy_rad").get<std::vector<double>>();
     } catch (const std::exception&) {
-      throw InputError(FileLocation{file}, "X_BS." + name, "{translation_m: [3], rpy_rad: [3]}", m.dump());
     }
+    if (t.size() != 3 || r.size() != 3)
+      throw InputError(Locate(text, {"X_BS", name}, file), "X_BS." + name, "{translation_m: [3], rpy_rad: [3]}",
+                       m.dump());
+    for (double v : {t[0], t[1], t[2], r[0], r[1], r[2]}) finite(v, {"X_BS", name}, "X_BS." + name);
+    c.X_BS[name] = MakePose(t[0], t[1], t[2], r[0], r[1], r[2]);
   }
   c.assumed_sound_speed_mps = JsonGet<double>(j, "assumed_sound_speed_mps", file);
+  if (!(c.assumed_sound_speed_mps > 0.0 && std::isfinite(c.assumed_sound_speed_mps)))
+    throw InputError(Locate(text, {"assumed_sound_speed_mps"}, file), "assumed_sound_speed_mps",
+                     "a finite speed > 0", FormatDouble(c.assumed_sound_speed_mps));
   const auto p0 = JsonGet<std::vector<double>>(j, "initial_position_W_m", file);
   if (p0.size() != 3) throw InputError(FileLocation{file}, "initial_position_W_m", "3 numbers", std::to_string(p0.size()));
+  for (double v : p0) finite(v, {"initial_position_W_m"}, "initial_position_W_m");
   c.initial_position_W_m = {p0[0], p0[1], p0[2]};
   c.initial_position_sigma_m = JsonGet<double>(j, "initial_position_sigma_m", file);
+  if (!(finite(c.initial_position_sigma_m, {"initial_position_sigma_m"}, "initial_position_sigma_m") >= 0.0))
+    throw InputError(Locate(text, {"initial_position_sigma_m"}, file), "initial_position_sigma_m", "a σ >= 0",
+                     FormatDouble(c.initial_position_sigma_m));
   c.noise = JsonGet<std::map<std::string, std::map<std::string, double>>>(j, "noise", file);
+  for (const auto& [sensor, figures] : c.noise)
+    for (const auto& [key, v] : figures) finite(v, {"noise", sensor, key}, "noise." + sensor + "." + key);
   return c;
 }
 
@@ -623,8 +753,19 @@ Dataset LoadDataset(const fs::path& run_dir) {
   const fs::path manifest_path = run_dir / "manifest.json";
   if (!fs::exists(manifest_path))
     throw InputError(FileLocation{run_dir.string()}, "not a seatwin run directory (no manifest.json)");
-  const Manifest m = ManifestFromJson(ReadFile(manifest_path), manifest_path.string());
-  if (!m.complete) throw InputError(FileLocation{manifest_path.string()}, "complete", "true", "false");
+  const std::string manifest_text = ReadFile(manifest_path);
+  const std::string mfile = manifest_path.string();
+  const Manifest m = ManifestFromJson(manifest_text, mfile);
+  if (!m.complete)
+    throw InputError(Locate(manifest_text, {"complete"}, mfile), "complete", "true (a finished run)",
+                     "false (the run was interrupted or is still being written)");
+  // every file the manifest lists is there (a missing stream would silently leave its records out)
+  for (const std::string& s : m.streams) {
+    std::error_code ec;
+    if (!fs::is_regular_file(run_dir / s, ec))
+      throw InputError(Locate(manifest_text, {"streams", s}, mfile), "streams", "the listed file '" + s + "' in the run",
+                       fs::exists(run_dir / s, ec) ? "something other than a file" : "no such file (the run is incomplete)");
+  }
   Dataset d;
   const auto load = [&](const char* rel, auto parse) {
     const fs::path p = run_dir / rel;

@@ -115,11 +115,13 @@ PlyTable PlyFromBinary(const std::string& bytes, const std::string& file) {
       }
     }
   }
-  // columns must be floats first, then ints (as written)
+  // the announced rows must be in the file: checked before anything is allocated (no overflow of n × row)
   const std::size_t row_bytes = 4 * props.size();
   const std::size_t body = end + std::strlen("end_header\n");
-  if (bytes.size() < body + n * row_bytes)
-    throw InputError(FileLocation{file}, "truncated PLY body: " + std::to_string(n) + " rows announced");
+  if (n > 0 && (row_bytes == 0 || n > (bytes.size() - body) / row_bytes))
+    throw InputError(FileLocation{file}, "truncated PLY body: " + std::to_string(n) + " rows announced, " +
+                                             std::to_string(bytes.size() - body) + " bytes of " +
+                                             std::to_string(row_bytes) + "-byte rows found");
   for (auto& [name, c] : t.float_columns) c.resize(n);
   for (auto& [name, c] : t.int_columns) c.resize(n);
   const char* p = bytes.data() + body;
