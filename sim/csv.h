@@ -192,7 +192,8 @@ class CsvReader {
   std::string_view Take() {
     const std::size_t comma = row_.find(',', next_);
     col_ = static_cast<int>(next_) + 1;
-    const std::string_view f = row_.substr(next_, comma == std::string_view::npos ? std::string_view::npos : comma - next_);
+    const std::string_view f =
+        row_.substr(next_, comma == std::string_view::npos ? std::string_view::npos : comma - next_);
     next_ = comma == std::string_view::npos ? row_.size() : comma + 1;
     ++field_;
     return f;

@@ -138,7 +138,8 @@ FileLocation Locate(const std::string& text, std::initializer_list<std::string> 
   }
   const std::size_t bol = text.rfind('\n', at);
   const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
-  return FileLocation{file, static_cast<int>(line), static_cast<int>(at - (bol == std::string::npos ? 0 : bol + 1)) + 1};
+  const std::size_t col = at - (bol == std::string::npos ? 0 : bol + 1) + 1;
+  return FileLocation{file, static_cast<int>(line), static_cast<int>(col)};
 }
 
 template <class T>
@@ -413,7 +414,8 @@ std::vector<TrajectorySample> TrajectoryFromTum(const std::string& text, const s
     const auto col = [&] { return static_cast<int>(std::find_if(b, e, [](char c) { return !IsSpace(c); }) - b) + 1; };
     if (!out.empty() && row.t_ns <= out.back().t_ns) {
       const bool same = row.t_ns == out.back().t_ns;
-      const std::string prev = "a time later than line " + std::to_string(prev_line) + "'s " + FormatSeconds(out.back().t_ns);
+      const std::string prev =
+          "a time later than line " + std::to_string(prev_line) + "'s " + FormatSeconds(out.back().t_ns);
       throw InputError(FileLocation{file, lineno, col()}, "t_s", same ? prev : prev + " (time stamps must increase)",
                        same ? "the same time again (a duplicated record)" : FormatSeconds(row.t_ns));
     }
@@ -474,8 +476,6 @@ class BinReader {
     pos_ = 8;
   }
   bool AtEnd() const { return pos_ == b_.size(); }
-  std::size_t pos() const { return pos_; }
-  std::size_t record() const { return record_; }
   /// Starts the next record, whose fixed part (`fixed_bytes`) must be there.
   void BeginRecord(std::size_t fixed_bytes) {
     start_ = pos_;
@@ -682,7 +682,8 @@ std::vector<MbesPingTruth> PingTruthsFromBinary(const std::string& bytes, const 
       if (!std::isfinite(t.true_range_m[i]))
         r.Fail(at + 4 * i, idx("true_range_m"), "a finite number", FormatDouble(t.true_range_m[i]));
       if (!t.hit_W[i].allFinite()) r.Fail(at + 4 * n + 12 * i, idx("hit_W"), "finite numbers", "a non-finite value");
-      if (t.object_id[i] < -1) r.Fail(at + 16 * n + 4 * i, idx("object_id"), "an id >= -1", std::to_string(t.object_id[i]));
+      if (t.object_id[i] < -1)
+        r.Fail(at + 16 * n + 4 * i, idx("object_id"), "an id >= -1", std::to_string(t.object_id[i]));
     }
     out.push_back(std::move(t));
   }
@@ -759,16 +760,16 @@ Dataset LoadDataset(const fs::path& run_dir) {
   if (!m.complete)
     throw InputError(Locate(manifest_text, {"complete"}, mfile), "complete", "true (a finished run)",
                      "false (the run was interrupted or is still being written)");
-  // every file the manifest lists is there (a missing stream would silently leave its records out)
-  for (const std::string& s : m.streams) {
-    std::error_code ec;
-    if (!fs::is_regular_file(run_dir / s, ec))
-      throw InputError(Locate(manifest_text, {"streams", s}, mfile), "streams", "the listed file '" + s + "' in the run",
-                       fs::exists(run_dir / s, ec) ? "something other than a file" : "no such file (the run is incomplete)");
-  }
+  // what the manifest lists of what is read here must be there (a missing stream would silently leave its
+  // records out); what is not read (truth/, est/, report/) may be gone: a dataset shared without its truth
   Dataset d;
-  const auto load = [&](const char* rel, auto parse) {
+  const auto load = [&](const std::string& rel, auto parse) {
     const fs::path p = run_dir / rel;
+    std::error_code ec;
+    if (std::find(m.streams.begin(), m.streams.end(), rel) != m.streams.end() && !fs::is_regular_file(p, ec))
+      throw InputError(Locate(manifest_text, {"streams", rel}, mfile), "streams",
+                       "the listed file '" + rel + "' in the run",
+                       fs::exists(p, ec) ? "something other than a file" : "no such file (the run is incomplete)");
     if (fs::exists(p)) parse(ReadFile(p), p.string());
   };
   load("calib/nominal.json", [&](const std::string& s, const std::string& f) { d.calib = NominalCalibrationFromJson(s, f); });

@@ -16,7 +16,11 @@
 /// completion flag set; an interrupted run never looks complete. Numbers are printed with the shortest
 /// round-trip representation, so files are byte-identical for identical values.
 ///
-/// Everything here throws `sim::InputError` on unreadable or malformed input files.
+/// Every reader throws `sim::InputError` on an unreadable or malformed input, and on any record that could
+/// poison an estimate (NaN/Inf where a finite value is required, time stamps that do not increase, a
+/// truncated stream, a count larger than the file): located (`file:line:col` and the column for text, byte
+/// offset, record and field for binary), never skipped or repaired. The rules: docs/dataset.md, "Rejected
+/// records". Counts read from a file are checked against the file's size before anything is allocated.
 
 #include <cstdint>
 #include <filesystem>
@@ -37,6 +41,7 @@ std::string FormatDouble(double v);
 std::string FormatSeconds(TimeNs t_ns);
 
 /// Parses FormatSeconds' text (or any decimal seconds) back to nanoseconds, exactly.
+/// @throws InputError (unlocated) for anything else, or a time beyond TimeNs (±292 years).
 TimeNs ParseSeconds(const std::string& text);
 
 /// The manifest of a run.
@@ -56,6 +61,8 @@ Manifest ManifestFromJson(const std::string& json, const std::string& file_for_e
 
 // ---- trajectories (TUM: "t x y z qx qy qz qw", t in seconds, world frame W, quaternion of R_WB) ----
 std::string TrajectoryToTum(const std::vector<TrajectorySample>& traj);
+/// @throws InputError for a row with fewer than 8 fields or a non-finite number, time stamps that do not
+/// increase, a quaternion of norm outside 1 ± 0.1 (it is normalised).
 std::vector<TrajectorySample> TrajectoryFromTum(const std::string& text, const std::string& file_for_errors);
 /// Body velocities: "t_s,u_mps,v_mps,w_mps,p_radps,q_radps,r_radps".
 std::string VelocitiesToCsv(const std::vector<TrajectorySample>& traj);
@@ -100,8 +107,11 @@ struct Dataset {
   std::vector<MbesPing> pings;
 };
 
-/// Loads measurements and `calib/nominal.json` from a run directory; absent streams stay empty.
-/// @throws InputError when the directory is not a complete run or a file is malformed.
+/// Loads measurements and `calib/nominal.json` from a run directory; a stream the run does not have (neither
+/// listed in the manifest nor present) stays empty.
+/// @throws InputError when the directory is not a complete run (no manifest, `complete` not true, a stream
+/// read here that the manifest lists missing; truth/ and other listed files may be absent) or a file is
+/// malformed or holds a rejected record.
 Dataset LoadDataset(const std::filesystem::path& run_dir);
 
 }  // namespace seatwin::sim

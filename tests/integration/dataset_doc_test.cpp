@@ -97,96 +97,79 @@ std::map<std::string, std::vector<std::string>> WrittenPlys(const fs::path& run)
   return out;
 }
 
-// one short run of the embedded default (multibeam, submaps, SLAM) shared by the tests below
-class DatasetDoc : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new fs::path(FreshTempDir("dataset_doc"));
-    std::string yaml;
-    ASSERT_EQ(RunSeatwin("default-scenario", &yaml), 0);
-    const std::size_t at = yaml.find("duration_s: 1200.0");
-    ASSERT_NE(at, std::string::npos) << yaml;
-    yaml.replace(at, 18, "duration_s: 240.0");
-    Spit(*dir_ / "short.yaml", yaml);
-    std::string out;
-    ASSERT_EQ(RunSeatwin("run " + (*dir_ / "short.yaml").string() + " --quiet --threads 2 --out " + Run().string(), &out),
-              0)
-        << out;
-  }
-  static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
-  }
-  static fs::path Run() { return *dir_ / "run"; }
-  // a copy of the run to damage (a fresh path each time)
-  static fs::path CopyOfRun(const std::string& name) {
-    const fs::path copy = *dir_ / name;
-    fs::copy(Run(), copy, fs::copy_options::recursive);
-    return copy;
-  }
-  static fs::path* dir_;
-};
-fs::path* DatasetDoc::dir_ = nullptr;
+// a short run of the embedded default (multibeam, submaps, SLAM); one test, since a run costs ~12 s (its report)
+TEST(DatasetDoc, AShortRunWritesTheDocumentedPlysAndSlamRefusesItsPoisonedCopies) {
+  const fs::path dir = FreshTempDir("dataset_doc"), run = dir / "run";
+  std::string yaml, out;
+  ASSERT_EQ(RunSeatwin("default-scenario", &yaml), 0);
+  const std::size_t at_duration = yaml.find("duration_s: 1200.0");
+  ASSERT_NE(at_duration, std::string::npos) << yaml;
+  yaml.replace(at_duration, 18, "duration_s: 240.0");
+  Spit(dir / "short.yaml", yaml);
+  ASSERT_EQ(RunSeatwin("run " + (dir / "short.yaml").string() + " --quiet --threads 2 --out " + run.string(), &out), 0)
+      << out;
 
-TEST_F(DatasetDoc, DocumentedPlyColumnsAreThoseWritten) {
-  const auto documented = DocumentedPlys();
-  ASSERT_FALSE(documented.empty()) << "no PLY table in docs/dataset.md's \"Point clouds (PLY)\" section";
-  // the run's PLYs, then those of `seatwin slam` on it (its maps carry no distance to the truth)
-  std::string out;
-  const fs::path slam = *dir_ / "slam_out";
-  ASSERT_EQ(RunSeatwin("slam " + Run().string() + " --out " + slam.string(), &out), 0) << out;
-  for (const fs::path& run : {Run(), slam}) {
-    const auto written = WrittenPlys(run);
-    for (const auto& [file, cols] : written) {
-      const auto d = documented.find(file);
-      if (d == documented.end()) {
-        ADD_FAILURE() << run << ": " << file << " is written but not documented in docs/dataset.md";
-        continue;
+  {
+    SCOPED_TRACE("the PLY columns of docs/dataset.md are those written");
+    const auto documented = DocumentedPlys();
+    EXPECT_FALSE(documented.empty()) << "no PLY table in docs/dataset.md's \"Point clouds (PLY)\" section";
+    // the run's PLYs, then those of `seatwin slam` on it (its maps carry no distance to the truth)
+    const fs::path slam = dir / "slam_out";
+    EXPECT_EQ(RunSeatwin("slam " + run.string() + " --out " + slam.string(), &out), 0) << out;
+    for (const fs::path& r : {run, slam}) {
+      const auto written = WrittenPlys(r);
+      for (const auto& [file, cols] : written) {
+        const auto d = documented.find(file);
+        if (d == documented.end()) {
+          ADD_FAILURE() << r << ": " << file << " is written but not documented in docs/dataset.md";
+          continue;
+        }
+        EXPECT_TRUE(Matches(cols, d->second)) << r << ": " << file << " has columns " << Join(cols);
       }
-      EXPECT_TRUE(Matches(cols, d->second)) << run << ": " << file << " has columns " << Join(cols);
+      if (r != run) continue;
+      for (const auto& [file, cols] : documented) {
+        EXPECT_TRUE(written.count(file)) << file << " not written by the run";
+      }
     }
-    if (run != Run()) continue;
-    for (const auto& [file, cols] : documented) {
-      EXPECT_TRUE(written.count(file)) << file << " not written by the run";
-    }
+    // the optional distance is in the run's maps, not in those of `seatwin slam`
+    EXPECT_EQ(PlyColumns(run / "est/slam_map.ply").size(), 5u);
+    EXPECT_EQ(PlyColumns(slam / "est/slam_map.ply").size(), 4u);
   }
-  // the optional distance is in the run's maps, not in those of `seatwin slam`
-  EXPECT_EQ(PlyColumns(Run() / "est/slam_map.ply").size(), 5u);
-  EXPECT_EQ(PlyColumns(slam / "est/slam_map.ply").size(), 4u);
-}
-
-TEST_F(DatasetDoc, SlamRefusesANanInTheDvlStreamNamingItsPlace) {
-  const fs::path run = CopyOfRun("nan_run");
-  const fs::path dvl = run / "sensors/dvl/dvl.csv";
-  std::string text = Slurp(dvl);
-  // line 101's vx_S_mps (its 4th field) becomes nan
-  std::size_t at = 0;
-  for (int l = 1; l < 101; ++l) at = text.find('\n', at) + 1;
-  const std::size_t bol = at;
-  for (int f = 0; f < 3; ++f) at = text.find(',', at) + 1;
-  text.replace(at, text.find(',', at) - at, "nan");
-  Spit(dvl, text);
-  std::string out;
-  const fs::path slam = *dir_ / "nan_slam";  // (today: exit 0, a NaN trajectory and one submap)
-  EXPECT_EQ(RunSeatwin("slam " + run.string() + " --out " + slam.string(), &out), 2) << out;
-  EXPECT_NE(out.find(dvl.string() + ":101:" + std::to_string(at - bol + 1) +
-                     ": key 'vx_S_mps': expected a finite number, found 'nan'"),
-            std::string::npos)
-      << out;
-  EXPECT_FALSE(fs::exists(slam));
-}
-
-TEST_F(DatasetDoc, SlamRefusesARunWithAListedStreamMissing) {
-  const fs::path run = CopyOfRun("missing_run");
-  fs::remove(run / "sensors/depth/depth.csv");
-  std::string out;
-  const fs::path slam = *dir_ / "missing_slam";  // (today: exit 0, dead reckoning without depth)
-  EXPECT_EQ(RunSeatwin("slam " + run.string() + " --out " + slam.string(), &out), 2) << out;
-  EXPECT_NE(out.find((run / "manifest.json").string() + ":"), std::string::npos) << out;
-  EXPECT_NE(out.find("key 'streams': expected the listed file 'sensors/depth/depth.csv' in the run, found no such file"),
-            std::string::npos)
-      << out;
-  EXPECT_FALSE(fs::exists(slam));
+  {
+    SCOPED_TRACE("a nan in one DVL field: exit 2 naming file:line:col (today: exit 0, a NaN trajectory)");
+    const fs::path copy = dir / "nan_run";
+    fs::copy(run, copy, fs::copy_options::recursive);
+    const fs::path dvl = copy / "sensors/dvl/dvl.csv";
+    std::string text = Slurp(dvl);
+    std::size_t at = 0;  // line 101's vx_S_mps, its 4th field
+    for (int l = 1; l < 101; ++l) at = text.find('\n', at) + 1;
+    const std::size_t bol = at;
+    for (int f = 0; f < 3; ++f) at = text.find(',', at) + 1;
+    text.replace(at, text.find(',', at) - at, "nan");
+    Spit(dvl, text);
+    const fs::path slam = dir / "nan_slam";
+    EXPECT_EQ(RunSeatwin("slam " + copy.string() + " --out " + slam.string(), &out), 2) << out;
+    EXPECT_NE(out.find(dvl.string() + ":101:" + std::to_string(at - bol + 1) +
+                       ": key 'vx_S_mps': expected a finite number, found 'nan'"),
+              std::string::npos)
+        << out;
+    EXPECT_FALSE(fs::exists(slam));
+  }
+  {
+    SCOPED_TRACE("a listed stream missing: exit 2 naming the manifest (today: exit 0, dead reckoning without it)");
+    const fs::path copy = dir / "missing_run";
+    fs::copy(run, copy, fs::copy_options::recursive);
+    fs::remove(copy / "sensors/depth/depth.csv");
+    const fs::path slam = dir / "missing_slam";
+    EXPECT_EQ(RunSeatwin("slam " + copy.string() + " --out " + slam.string(), &out), 2) << out;
+    EXPECT_NE(out.find((copy / "manifest.json").string() + ":"), std::string::npos) << out;
+    EXPECT_NE(out.find("key 'streams': expected the listed file 'sensors/depth/depth.csv' in the run, found no "
+                       "such file"),
+              std::string::npos)
+        << out;
+    EXPECT_FALSE(fs::exists(slam));
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

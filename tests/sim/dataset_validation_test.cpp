@@ -131,7 +131,8 @@ TEST(DatasetValidation, AFlagOtherThanZeroOrOneIsRefused) {
 }
 
 TEST(DatasetValidation, NonMonotonicTimeStampsAreRefused) {
-  const std::string text = "t_s,pressure_pa,depth_m\n0.000000000,101325,0\n1.000000000,101400,1\n0.900000000,101500,2\n";
+  const std::string text =
+      "t_s,pressure_pa,depth_m\n0.000000000,101325,0\n1.000000000,101400,1\n0.900000000,101500,2\n";
   EXPECT_EQ(ErrorOf([&] { DepthFromCsv(text, "depth.csv"); }),
             "depth.csv:4:1: key 't_s': expected a time later than line 3's 1.000000000 (time stamps must increase), "
             "found 0.900000000");
@@ -265,9 +266,11 @@ TEST(DatasetValidation, NonFiniteOrUnorderedPingsAreRefused) {
             "pings.bin: byte " + std::to_string(8 + rec + 80 + 20 + 12) +
                 " (record 1): key 'range_m[3]': expected a finite number (the beam is valid), found nan");
   EXPECT_EQ(error([](auto* p) { (*p)[1].sigma_range_m[0] = -0.1f; }).substr(0, 10), "pings.bin:");
-  EXPECT_NE(error([](auto* p) { (*p)[1].sigma_range_m[0] = -0.1f; }).find("key 'sigma_range_m[0]': expected a value >= 0"),
+  EXPECT_NE(error([](auto* p) { (*p)[1].sigma_range_m[0] = -0.1f; })
+                .find("key 'sigma_range_m[0]': expected a value >= 0"),
             std::string::npos);
-  EXPECT_NE(error([](auto* p) { (*p)[2].beam_angle_rad[4] = INFINITY; }).find("key 'beam_angle_rad[4]': expected a finite"),
+  EXPECT_NE(error([](auto* p) { (*p)[2].beam_angle_rad[4] = INFINITY; })
+                .find("key 'beam_angle_rad[4]': expected a finite"),
             std::string::npos);
   EXPECT_NE(error([](auto* p) { (*p)[0].valid[1] = 7; }).find("key 'valid[1]': expected 0 or 1, found 7"),
             std::string::npos);
@@ -315,7 +318,8 @@ TEST(DatasetValidation, GarbledInputIsAnInputErrorForEveryReader) {
       {PingTruthsToBinary(SomeTruths(3, 6)), [](const std::string& s) { PingTruthsFromBinary(s, "f"); }},
       {TrajectoryToTum({{0, MakePose(1, 2, 3, 0.1, 0.2, 0.3), {}}, {10, MakePose(1, 2, 3, 0, 0, 0), {}}}),
        [](const std::string& s) { TrajectoryFromTum(s, "f"); }},
-      {NominalCalibrationToJson(NominalCalibration{}), [](const std::string& s) { NominalCalibrationFromJson(s, "f"); }},
+      {NominalCalibrationToJson(NominalCalibration{}),
+       [](const std::string& s) { NominalCalibrationFromJson(s, "f"); }},
       {ManifestToJson(Manifest{}), [](const std::string& s) { ManifestFromJson(s, "f"); }},
       {PlyToBinary(PlyTable{{{"x", {1, 2}}, {"y", {3, 4}}}, {{"id", {5, 6}}}}),
        [](const std::string& s) { PlyFromBinary(s, "f"); }},
@@ -401,6 +405,7 @@ class RunDir : public ::testing::Test {
 };
 
 TEST_F(RunDir, ACompleteRunLoads) {
+  manifest_.streams.push_back("truth/trajectory.tum");  // listed, absent: a dataset shared without its truth
   WriteManifest();
   const Dataset d = LoadDataset(dir_);
   EXPECT_EQ(d.depth.size(), 1u);
