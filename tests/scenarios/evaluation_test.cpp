@@ -141,11 +141,11 @@ std::vector<sim::TrajectorySample> ReferenceTum(const std::string& text) {
 TEST(DatasetText, TumReaderMatchesTheIstreamReaderOnUnusualRows) {
   const std::string text =
       "# t x y z qx qy qz qw\n"
+      "-1.25 7 8 9 0 0 1 0\n"  // negative time
       "1.5 1 2 3 0 0 0 1\n"
       "\n"
       "  2.000000001\t1e-3 -2.5E+2 3 0.1 -0.2 0.3 0.9\n"
       "3.1234567895 0.1 0.2 0.3 0 0 0 1\n"     // a 10th decimal: rounded
-      "-1.25 7 8 9 0 0 1 0\n"                  // negative time
       "4 1 2 3 0 0 0 1\n"                      // no decimal point
       "5.0 +1 2 3 0 0 0 1\n"                   // explicit plus sign
       "6.0 1 2 3 0 0 0 1 trailing words\n"

@@ -64,7 +64,7 @@ TEST(Dataset, MalformedCsvNamesFileLineColumn) {
     DepthFromCsv(text, "depth.csv");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "depth.csv:3:2: key 'CSV field': expected a number, found 'abc'");
+    EXPECT_STREQ(e.what(), "depth.csv:3:13: key 'pressure_pa': expected a number, found 'abc'");
   }
   EXPECT_THROW(DepthFromCsv("t,p\n", "depth.csv"), InputError);
 }
