@@ -64,7 +64,7 @@ TEST(Dataset, MalformedCsvNamesFileLineColumn) {
     DepthFromCsv(text, "depth.csv");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "depth.csv:3:2: key 'CSV field': expected a number, found 'abc'");
+    EXPECT_STREQ(e.what(), "depth.csv:3:13: key 'pressure_pa': expected a number, found 'abc'");
   }
   EXPECT_THROW(DepthFromCsv("t,p\n", "depth.csv"), InputError);
 }
@@ -126,6 +126,7 @@ TEST(Dataset, RunDirectoryIsAtomic) {
   }
   EXPECT_TRUE(fs::exists(dir / "truth/trajectory.tum"));
   EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+  EXPECT_FALSE(fs::exists(dir / RunDirectory::kPartialMarker));  // the marker stays out of the run
   // loading a run without a complete manifest is refused
   EXPECT_THROW(LoadDataset(dir), InputError);
   Manifest m;
