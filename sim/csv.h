@@ -135,7 +135,7 @@ class CsvReader {
     try {
       t = ParseSeconds(std::string(f));
     } catch (const InputError&) {
-      Fail("a time in seconds (up to 9 decimals)", "'" + std::string(f) + "'");
+      Fail("a time in seconds (up to 9 decimals)", Quoted(f));
     }
     if (has_prev_ && t <= prev_t_) {
       const std::string prev = "later than line " + std::to_string(prev_line_) + "'s " + FormatSeconds(prev_t_);
@@ -157,15 +157,15 @@ class CsvReader {
       v = std::strtod(s.c_str(), nullptr);
       ok = true;
     }
-    if (!ok) Fail("a number", "'" + std::string(f) + "'");
-    if (!std::isfinite(v)) Fail("a finite number", "'" + std::string(f) + "'");
+    if (!ok) Fail("a number", Quoted(f));
+    if (!std::isfinite(v)) Fail("a finite number", Quoted(f));
     return v;
   }
 
   /// The next field as a flag: 0 or 1.
   bool Flag() {
     const std::string_view f = Take();
-    if (f != "0" && f != "1") Fail("0 or 1", "'" + std::string(f) + "'");
+    if (f != "0" && f != "1") Fail("0 or 1", Quoted(f));
     return f == "1";
   }
 
@@ -197,6 +197,13 @@ class CsvReader {
     next_ = comma == std::string_view::npos ? row_.size() : comma + 1;
     ++field_;
     return f;
+  }
+  // the field in quotes (built by appends: GCC 12 warns falsely on "'" + std::string inlined here)
+  static std::string Quoted(std::string_view f) {
+    std::string q(1, '\'');
+    q.append(f);
+    q += '\'';
+    return q;
   }
   [[noreturn]] void Fail(const std::string& expected, const std::string& found) const {
     throw InputError(FileLocation{file_, line_, col_}, names_[field_ - 1], expected, found);

@@ -1,10 +1,6 @@
 #include "sim/sensor_streams.h"
 
-#include <algorithm>
-#include <charconv>
-#include <cmath>
 #include <cstring>
-#include <sstream>
 
 #include "sim/assert.h"
 #include "sim/csv.h"
@@ -16,44 +12,6 @@ namespace {
 
 constexpr const char* kGpsHeader = "t_s,valid,x_W_m,y_W_m";
 constexpr char kStripesMagic[8] = {'S', 'W', 'L', 'S', 'T', 'R', '1', '\0'};
-
-// the data rows of a CSV text as fields, after checking the header line and each row's column count
-std::vector<std::vector<std::string>> CsvRows(const std::string& text, const std::string& header,
-                                              const std::string& file) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(text);
-  std::string line;
-  const std::size_t ncols = static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1;
-  for (int lineno = 1; std::getline(in, line); ++lineno) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (lineno == 1) {
-      if (line != header)
-        throw InputError(FileLocation{file, 1, 1}, "CSV header", "'" + header + "'", "'" + line + "'");
-      continue;
-    }
-    if (line.empty()) continue;
-    std::vector<std::string> fields;
-    std::istringstream ls(line);
-    for (std::string f; std::getline(ls, f, ',');) fields.push_back(f);
-    if (!line.empty() && line.back() == ',') fields.emplace_back();
-    if (fields.size() != ncols)
-      throw InputError(FileLocation{file, lineno, 1}, "CSV row", std::to_string(ncols) + " columns",
-                       std::to_string(fields.size()));
-    rows.push_back(std::move(fields));
-  }
-  if (text.empty()) throw InputError(FileLocation{file}, "CSV header", "'" + header + "'", "an empty file");
-  return rows;
-}
-
-double Number(const std::string& s, const std::string& file, std::size_t row, std::size_t col) {
-  if (s == "nan") return std::nan("");
-  double v = 0;
-  const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (res.ec != std::errc() || res.ptr != s.data() + s.size())
-    throw InputError(FileLocation{file, static_cast<int>(row) + 2, static_cast<int>(col) + 1}, "CSV field", "a number",
-                     "'" + s + "'");
-  return v;
-}
 
 // little-endian reads with a bounds check (the writer is sim::ByteSink)
 class Reader {
@@ -100,18 +58,14 @@ std::string GpsToCsv(const std::vector<GpsFix>& fixes) {
 }
 
 std::vector<GpsFix> GpsFromCsv(const std::string& text, const std::string& file) {
+  CsvReader r(text, kGpsHeader, file);
   std::vector<GpsFix> out;
-  const auto rows = CsvRows(text, kGpsHeader, file);
-  for (std::size_t r = 0; r < rows.size(); ++r) {
+  out.reserve(r.MaxRows());
+  while (r.NextRow()) {
     GpsFix f;
-    try {
-      f.t_ns = ParseSeconds(rows[r][0]);
-    } catch (const InputError&) {
-      throw InputError(FileLocation{file, static_cast<int>(r) + 2, 1}, "t_s", "a time in seconds",
-                       "'" + rows[r][0] + "'");
-    }
-    f.valid = Number(rows[r][1], file, r, 1) != 0.0;
-    f.p_W_xy = {Number(rows[r][2], file, r, 2), Number(rows[r][3], file, r, 3)};
+    f.t_ns = r.Time();
+    f.valid = r.Flag();
+    for (int k = 0; k < 2; ++k) f.p_W_xy[k] = r.Num();
     out.push_back(f);
   }
   return out;

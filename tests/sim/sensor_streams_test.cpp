@@ -24,7 +24,7 @@ TEST(SensorStreams, GpsFixesRoundTripExactly) {
     GpsFromCsv(text + "4.0,1,x,2\n", "sensors/gps/gps.csv");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("sensors/gps/gps.csv:5:3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sensors/gps/gps.csv:5:7: key 'x_W_m'"), std::string::npos) << e.what();
   }
 }
 
