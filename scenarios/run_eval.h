@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/metrics.h"
 #include "render/ray_scene.h"
 #include "scenarios/estimators.h"
 #include "sim/dataset.h"
@@ -36,14 +37,8 @@ EstimatorOutputs AsWrittenSlam(EstimatorOutputs&& est);
 void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, std::vector<std::string>* streams,
                     bool write_maps = true);
 
-/// A vertical wall to measure in the maps (the harbour's main quay wall): in the frame O of the harbour
-/// object the wall face is the plane y = 0; map points with x ∈ [x_min, x_max], z ∈ [z_min, z_max] and
-/// |y| < half_width_m are the wall's; its apparent thickness is P95(y) − P5(y) of those points (a wall seen
-/// twice by a drifting map is thick).
-struct WallProbe {
-  sim::PoseVec X_WO = sim::PoseVec::Zero();
-  double x_min_m = 0, x_max_m = 0, z_min_m = 0, z_max_m = 0, half_width_m = 4.0;
-};
+/// The wall a harbour scenario measures in its maps (eval/metrics.h).
+using eval::WallProbe;
 
 /// The probe of the first harbour object of a scenario's world, if any.
 std::optional<WallProbe> HarbourWallProbe(const struct Scenario& scenario);
@@ -70,8 +65,8 @@ void EvaluateSlam(const EstimatorOutputs& est, const std::vector<sim::Trajectory
                   const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
                   std::map<std::string, double>* metrics, const std::optional<WallProbe>& wall, int threads);
 
-/// The metrics map as the JSON of metrics.json (sorted keys, shortest round-trip numbers).
-std::string MetricsToJson(const std::map<std::string, double>& metrics);
+/// The metrics map as the JSON of metrics.json (eval/metrics.h).
+using eval::MetricsToJson;
 
 }  // namespace seatwin::scenarios
 
