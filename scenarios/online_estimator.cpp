@@ -289,10 +289,20 @@ void EstimatorWorker::Feed(RecordBatch&& batch) {
   wake_.notify_one();
 }
 
+void EstimatorWorker::EndInput(RecordBatch&& last, DeadReckoningTask after_dead_reckoning) {
+  for (sim::TimeNs t : last.t_min_ns) SEATWIN_DEMAND(t == kNeverNs);
+  {
+    // (set before the input ends: the DR thread takes it once it has)
+    std::lock_guard<std::mutex> lock(mutex_);
+    after_dr_ = std::move(after_dead_reckoning);
+  }
+  Feed(std::move(last));
+}
+
 void EstimatorWorker::Fail(std::exception_ptr error) {
   if (!error_) error_ = error;
   stop_ = true;
-  dr_done_ = slam_done_ = true;
+  dr_done_ = slam_done_ = dr_task_done_ = true;
   done_.notify_all();
   wake_.notify_all();
   slam_wake_.notify_all();
@@ -315,6 +325,8 @@ void EstimatorWorker::DeadReckoningLoop() {
         continue;
       }
       if (input_ended_) {
+        // the DR side completed (the SLAM may finish), then the task on it
+        const DeadReckoningTask task = std::move(after_dr_);
         lock.unlock();
         const EstimatorOutputs* dr = &est_->FinishDeadReckoning();
         lock.lock();
@@ -323,6 +335,13 @@ void EstimatorWorker::DeadReckoningLoop() {
         ++slam_signal_;
         done_.notify_all();
         slam_wake_.notify_one();
+        if (task) {
+          lock.unlock();
+          task(*dr);
+          lock.lock();
+        }
+        dr_task_done_ = true;
+        done_.notify_all();
         return;
       }
       wake_.wait(lock);
@@ -378,14 +397,15 @@ EstimatorOutputs EstimatorWorker::Finish() {
   if (!threaded_) {
     SEATWIN_DEMAND(input_ended_);
     if (error_) std::rethrow_exception(error_);
-    est_->FinishDeadReckoning();
+    const EstimatorOutputs& dr = est_->FinishDeadReckoning();
+    if (after_dr_) std::exchange(after_dr_, nullptr)(dr);
     est_->FinishSlam();
     return est_->TakeOutputs();
   }
   {
     std::unique_lock<std::mutex> lock(mutex_);
     SEATWIN_DEMAND(input_ended_);
-    done_.wait(lock, [&] { return slam_done_; });
+    done_.wait(lock, [&] { return slam_done_ && dr_task_done_; });
     if (error_) std::rethrow_exception(error_);
   }
   dr_thread_.join();

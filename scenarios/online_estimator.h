@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -135,22 +136,50 @@ class OnlineEstimator {
   EstimatorOutputs out_;
 };
 
-/// Runs an `OnlineEstimator` beside sensing: with `threaded`, the DR side on one thread (kept up with the
-/// records) and the SLAM on another (as submaps form), else inline in the calls. Results are the same.
+/// What to do with the final dead-reckoning side of the outputs (fields dr, usbl, dr_map), e.g. score it.
+using DeadReckoningTask = std::function<void(const EstimatorOutputs& dead_reckoning)>;
+
+/// Runs an `OnlineEstimator` beside sensing: the one place where a run's estimation is concurrent (the
+/// multibeam's tracing threads are the sensor's own: sensors/mbes/ping_pipeline.h). With `threaded`, two
+/// threads besides the caller's:
+///  - the DR thread takes the fed batches in order, runs the DR filters and the submap builder on every
+///    releasable record (`ProcessReleased`), completes the DR side once the input ended, then runs the
+///    `DeadReckoningTask` on it;
+///  - the SLAM thread adds each formed submap to the SLAM as it forms (`StepSlam`), and completes the SLAM
+///    side (`FinishSlam`) once the DR side is complete.
+/// Without `threaded` the same steps run inline, in the same order per side, inside the calls.
+///
+/// Invariants (they make the outputs bit-identical to `RunEstimators` at any thread count):
+///  1. hand-off caller → DR thread: batches are applied in the order fed, each stream's records in index
+///     order with its watermark after them; the merger releases only records no later record can precede
+///     (scenarios/record_merge.h), so the DR side sees the dataset's sorted order whatever the batching;
+///  2. hand-off DR thread → SLAM thread: formed submaps are appended under `OnlineEstimator`'s lock and
+///     taken in formation order; their addresses stay valid (a deque); the DR side never touches a submap
+///     after handing it over, the SLAM side never writes the DR fields (dr, usbl, dr_map);
+///  3. the SLAM side completes only after the DR side (every submap formed), and `Finish` returns only
+///     after both and the DR task: no thread is left touching the outputs when they are moved out;
+///  4. a failure on either thread (or in the task) stops both; `Finish` rethrows the first one.
+/// All state shared between the three threads is below, behind `mutex_`; each side's own state is
+/// `OnlineEstimator`'s, touched only by its thread.
 class EstimatorWorker {
  public:
   explicit EstimatorWorker(std::unique_ptr<OnlineEstimator> estimator, bool threaded);
-  /// Stops the thread (work not finished is dropped).
+  /// Stops the threads (work not finished is dropped; a DR task already running is waited for).
   ~EstimatorWorker();
   EstimatorWorker(const EstimatorWorker&) = delete;
   EstimatorWorker& operator=(const EstimatorWorker&) = delete;
 
   /// Hands records over (a batch with every stream closed ends the input).
   void Feed(RecordBatch&& batch);
+  /// Hands the last records over (every stream of `last` closed: the input ends) with what to do with the
+  /// final DR side: `after_dead_reckoning` runs once it is complete, while the SLAM finishes (on the DR
+  /// thread when threaded), before `Finish` returns. It may read the DR fields only.
+  void EndInput(RecordBatch&& last, DeadReckoningTask after_dead_reckoning);
   /// Waits for the DR side (`OnlineEstimator::FinishDeadReckoning`); the reference stays valid and its DR
   /// fields unchanged until `Finish`. @pre the input ended. @throws what the estimator threw.
   const EstimatorOutputs& WaitDeadReckoning();
-  /// Waits for the SLAM and returns every output. @throws what the estimator threw.
+  /// Waits for the SLAM and the DR task and returns every output. @throws what the estimator (or the task)
+  /// threw.
   EstimatorOutputs Finish();
 
  private:
@@ -163,7 +192,8 @@ class EstimatorWorker {
   std::mutex mutex_;
   std::condition_variable wake_, slam_wake_, done_;
   std::vector<RecordBatch> inbox_;
-  bool input_ended_ = false, stop_ = false, dr_done_ = false, slam_done_ = false;
+  DeadReckoningTask after_dr_;
+  bool input_ended_ = false, stop_ = false, dr_done_ = false, slam_done_ = false, dr_task_done_ = false;
   std::uint64_t slam_signal_ = 0;  // counts the DR thread's "submaps formed" and "done" signals
   std::exception_ptr error_;
   const EstimatorOutputs* dr_outputs_ = nullptr;

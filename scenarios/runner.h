@@ -1,14 +1,20 @@
 #pragma once
 /// @file
-/// The run loop: scenario → run directory (docs/dataset.md). One screen of stages:
-///   1 build the world and its ray scene      4 run the estimators (dead reckoning, SLAM)
-///   2 fly the mission through the dynamics   5 evaluate against truth, check expectations
-///   3 sample every sensor on its schedule    6 write the manifest and commit the run atomically
-/// Stage 4 runs online, fed the records while 2–3 go on (scenarios/online_estimator.h: on its own thread
-/// with threads ≥ 2); the DR side of 5 is scored while the SLAM finishes, the SLAM side after it.
+/// The run loop: scenario → run directory (docs/dataset.md), as stage calls on one screen (`Run`):
+///   0 the run directory, checked first, and the resolved scenario
+///   1 the world and its ray scene
+///   4 the online estimators started (scenarios/online_estimator.h: `EstimatorWorker`, the one place where
+///     the run's estimation is concurrent, its invariants written there)
+///   2–3 the mission flown through the dynamics, every sensor sampled on its schedule (scenarios/sensing.h;
+///     the multibeam traced on its own threads meanwhile), the records fed to the estimators as they come
+///   4–5 the estimators finished and scored against truth: the DR side while the SLAM finishes and the
+///     dataset is written, then est/ and the SLAM side
+///   5 the run-level metrics and the expectations
+///   6 metrics.json, the report hook, the manifest last, then the atomic commit
 ///
-/// Threads only change speed: every random draw is a pure function of (seed, stream, index), and parallel
-/// work writes results by index, so a run is byte-identical at any thread count.
+/// Threads only change speed: every random draw is a pure function of (seed, stream, index), parallel
+/// work writes results by index, and the estimators see the records in the dataset's merge order, so a run
+/// is byte-identical at any thread count.
 
 #include <cstdint>
 #include <filesystem>

@@ -429,6 +429,35 @@ TEST_F(OnlineEstimatorTest, WorkerThreadedAndInlineGiveTheOfflineOutputs) {
   }
 }
 
+TEST_F(OnlineEstimatorTest, WorkerRunsTheDeadReckoningTaskOnTheFinalDrSideBeforeFinishReturns) {
+  const sim::Dataset& d = *data_;
+  for (bool threaded : {false, true}) {
+    EstimatorWorker worker(std::make_unique<OnlineEstimator>(d.calib, SurveyConfig(), true), threaded);
+    // the first half of every stream, then the rest with the end of the input
+    const KindStreams streams(d);
+    RecordBatch first, last;
+    for (std::size_t k = 0; k < kRecordKinds; ++k) {
+      const auto& from = streams.records[k];
+      const std::size_t half = from.size() / 2;
+      first.records.insert(first.records.end(), from.begin(), from.begin() + static_cast<std::ptrdiff_t>(half));
+      last.records.insert(last.records.end(), from.begin() + static_cast<std::ptrdiff_t>(half), from.end());
+      first.t_min_ns[k] = streams.suffix[k][half];
+      last.t_min_ns[k] = kNeverNs;
+    }
+    worker.Feed(std::move(first));
+    std::vector<sim::TrajectorySample> seen_dr;  // (the task reads only the DR fields: the SLAM side may still run)
+    std::size_t seen_map = 0;
+    worker.EndInput(std::move(last), [&](const EstimatorOutputs& dr) {
+      seen_dr = dr.dr;
+      seen_map = dr.dr_map.p_W.size();
+    });
+    const EstimatorOutputs out = worker.Finish();
+    EXPECT_EQ(seen_dr, offline_->dr) << "threaded " << threaded;
+    EXPECT_EQ(seen_map, offline_->dr_map.p_W.size());
+    ExpectIdentical(out, *offline_);
+  }
+}
+
 TEST(OnlineEstimator, UsblExpectedButNoFixGivesNoAidedTrajectory) {
   sim::Dataset d = Survey();
   d.usbl.clear();
