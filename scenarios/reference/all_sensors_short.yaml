@@ -6,7 +6,7 @@ schema_version: 1
 random_seed: 5
 name: all_sensors_short
 description: "Every sensor of the closed set (AHRS, depth, DVL, USBL, GPS, multibeam, laser scanner), briefly."
-duration_s: 80.0
+duration_s: 60.0
 world:
   objects:
     - name: seabed
@@ -42,7 +42,7 @@ sensors:
     ping_rate_hz: 4.0
   gps: {}
   laser_scanner:
-    scan: {step_stride: 50, camera_rate_hz: 5.0}
+    scan: {step_stride: 50, camera_rate_hz: 3.0}
 expect:
   - {metric: dr.ate_rmse_m, below: 1.0}
-  - {metric: truth.duration_s, above: 79.0}
+  - {metric: truth.duration_s, above: 59.0}

@@ -33,7 +33,8 @@ INSTANTIATE_TEST_SUITE_P(ShortScenarios, Determinism,
                                            std::string("scenarios/reference/rock_orbits_short.yaml"),
                                            std::string("scenarios/reference/cliff_survey_short.yaml"),
                                            std::string("scenarios/reference/lava_tongue_rollbias_short.yaml"),
-                                           std::string("scenarios/reference/lava_tongue_control_short.yaml")));
+                                           std::string("scenarios/reference/lava_tongue_control_short.yaml"),
+                                           std::string("scenarios/reference/all_sensors_short.yaml")));
 
 }  // namespace
 }  // namespace seatwin::test
