@@ -1,7 +1,6 @@
 #include "sensors/laser_stripes.h"
 
 #include <cmath>
-#include <limits>
 #include <utility>
 
 #include "sim/assert.h"
@@ -82,7 +81,7 @@ LaserStripesOutput LaserStripeModel::Sample(const sim::TrajectorySample& truth, 
     rec.v_px.push_back(static_cast<float>(row));
     rec.intensity_dn.push_back(peak.peak_dn);
     const auto r = static_cast<std::size_t>(row);
-    tr.true_u_px.push_back(lit ? static_cast<float>(img.truth.column_px[r]) : std::numeric_limits<float>::quiet_NaN());
+    tr.true_u_px.push_back(lit ? static_cast<float>(img.truth.column_px[r]) : 0.0f);
     tr.point_W.push_back(lit ? Eigen::Vector3f(img.truth.point_W[r].cast<float>()) : Eigen::Vector3f::Zero());
     tr.object_id.push_back(lit ? img.truth.object_id[r] : -1);
   }

@@ -61,9 +61,9 @@ struct LaserStripesTruth {
   sim::TimeNs t_ns = 0;  ///< exposure time (the record is stamped t_ns + latency)
   std::uint64_t image_index = 0;
   sim::PoseVec X_WC = sim::PoseVec::Zero();  ///< true camera pose
-  std::vector<float> true_u_px;              ///< true stripe column on the detection's row (NaN: none there)
-  std::vector<Eigen::Vector3f> point_W;      ///< lit point at the true centre (0 when none)
-  std::vector<std::int32_t> object_id;       ///< −1 when none
+  std::vector<float> true_u_px;              ///< true stripe column on the detection's row (0: none there)
+  std::vector<Eigen::Vector3f> point_W;      ///< lit point at the true centre (0: none)
+  std::vector<std::int32_t> object_id;       ///< the lit object; −1: no true stripe on the row (a false peak)
   int rows_with_stripe = 0;                  ///< rows crossed by the true stripe
   int rows_missed = 0;                       ///< of those, rows without a detection
   StepImageStats stats;                      ///< the image's ray counters

@@ -1,5 +1,6 @@
 #include "sim/sensor_streams.h"
 
+#include <cmath>
 #include <cstring>
 
 #include "sim/assert.h"
@@ -13,40 +14,54 @@ namespace {
 constexpr const char* kGpsHeader = "t_s,valid,x_W_m,y_W_m";
 constexpr char kStripesMagic[8] = {'S', 'W', 'L', 'S', 'T', 'R', '1', '\0'};
 
-// little-endian reads with a bounds check (the writer is sim::ByteSink)
+// little-endian reads with a bounds check (the writer is sim::ByteSink); refusals name the byte, the record
+// and the field (docs/dataset.md, "Rejected records")
 class Reader {
  public:
   Reader(const std::string& bytes, const std::string& file) : b_(bytes), file_(file) {}
   template <class T>
-  T Get() {
+  T Get(const char* key) {
     T v;
-    Need(sizeof(T));
+    Need(sizeof(T), key, "a " + std::to_string(sizeof(T)) + "-byte field");
     std::memcpy(&v, b_.data() + pos_, sizeof(T));
     pos_ += sizeof(T);
     return v;
   }
-  void GetArray(std::vector<float>* v, std::size_t n) {
-    Need(n * sizeof(float));
+  // n finite floats (the count checked against the bytes left before anything is allocated)
+  void GetFinite(std::vector<float>* v, std::size_t n, const char* key) {
+    Need(n * sizeof(float), key, std::to_string(n) + " float32 values");
     v->resize(n);
     std::memcpy(v->data(), b_.data() + pos_, n * sizeof(float));
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite((*v)[i]))
+        Fail(pos_ + i * sizeof(float), std::string(key) + "[" + std::to_string(i) + "]", "a finite number",
+             std::to_string((*v)[i]));
     pos_ += n * sizeof(float);
   }
   void Expect(const char* magic) {
-    Need(8);
-    if (std::memcmp(b_.data(), magic, 8) != 0)
+    if (b_.size() < 8 || std::memcmp(b_.data(), magic, 8) != 0)
       throw InputError(FileLocation{file_}, "file header", std::string("magic '") + magic + "'", "something else");
     pos_ = 8;
   }
+  void NextRecord() { start_ = pos_, ++record_; }
   bool AtEnd() const { return pos_ == b_.size(); }
+  std::size_t start() const { return start_; }
+  [[noreturn]] void Fail(std::size_t at, const std::string& key, const std::string& expected,
+                         const std::string& found) const {
+    throw InputError(FileLocation{file_}, "byte " + std::to_string(at) + " (record " + std::to_string(record_) +
+                                              "): key '" + key + "': expected " + expected + ", found " + found);
+  }
 
  private:
-  void Need(std::size_t n) const {
+  void Need(std::size_t n, const char* key, const std::string& what) const {
     if (n > b_.size() - pos_)
-      throw InputError(FileLocation{file_}, "truncated binary stream at byte " + std::to_string(pos_));
+      Fail(pos_, key, what + " before the end of the file",
+           std::to_string(b_.size() - pos_) + " bytes (the file is truncated)");
   }
   const std::string& b_;
   const std::string& file_;
-  std::size_t pos_ = 0;
+  std::size_t pos_ = 0, start_ = 0;
+  std::size_t record_ = static_cast<std::size_t>(-1);
 };
 
 }  // namespace
@@ -93,13 +108,21 @@ std::vector<LaserStripes> LaserStripesFromBinary(const std::string& bytes, const
   r.Expect(kStripesMagic);
   std::vector<LaserStripes> out;
   while (!r.AtEnd()) {
+    r.NextRecord();
     LaserStripes s;
-    s.t_ns = r.Get<TimeNs>();
-    s.image_index = r.Get<std::uint64_t>();
-    s.scan_index = r.Get<std::uint32_t>();
-    s.step = r.Get<std::int32_t>();
-    const auto n = r.Get<std::uint32_t>();
-    r.GetArray(&s.u_px, n), r.GetArray(&s.v_px, n), r.GetArray(&s.intensity_dn, n);
+    s.t_ns = r.Get<TimeNs>("t_ns");
+    s.image_index = r.Get<std::uint64_t>("image_index");
+    s.scan_index = r.Get<std::uint32_t>("scan_index");
+    s.step = r.Get<std::int32_t>("step");
+    const auto n = r.Get<std::uint32_t>("n");
+    r.GetFinite(&s.u_px, n, "u_px"), r.GetFinite(&s.v_px, n, "v_px"), r.GetFinite(&s.intensity_dn, n, "intensity_dn");
+    // one record per image, in order
+    if (!out.empty() && !(s.t_ns > out.back().t_ns))
+      r.Fail(r.start(), "t_ns", "a time later than the previous record's " + std::to_string(out.back().t_ns),
+             std::to_string(s.t_ns));
+    if (!out.empty() && !(s.image_index > out.back().image_index))
+      r.Fail(r.start() + 8, "image_index", "more than the previous record's " + std::to_string(out.back().image_index),
+             std::to_string(s.image_index));
     out.push_back(std::move(s));
   }
   return out;

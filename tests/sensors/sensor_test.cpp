@@ -196,7 +196,7 @@ TEST(SensorSeam, LaserStripesAreTheDetectionsOnTheFormedImage) {
   std::vector<double> error;
   int exact = 0, false_peaks = 0;
   for (std::size_t i = 0; i < rec.pixel_count(); ++i) {
-    if (!std::isfinite(truth.true_u_px[i])) {
+    if (truth.object_id[i] < 0) {
       ++false_peaks;
       continue;
     }

@@ -37,6 +37,28 @@ TEST(SensorStreams, LaserStripesRoundTripExactly) {
   EXPECT_EQ(LaserStripesFromBinary(bytes, "stripes.bin"), records);
   EXPECT_THROW(LaserStripesFromBinary(bytes.substr(0, bytes.size() - 3), "stripes.bin"), InputError);
   EXPECT_THROW(LaserStripesFromBinary("SWPING1" + std::string(1, '\0'), "stripes.bin"), InputError);
+  // a record out of order, a non-finite pixel, a count beyond the file: refused, the field named
+  const auto refused = [&](std::vector<LaserStripes> bad, const std::string& what) {
+    try {
+      LaserStripesFromBinary(LaserStripesToBinary(bad), "stripes.bin");
+      ADD_FAILURE() << what;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  std::vector<LaserStripes> swapped = {records[1], records[0]};
+  refused(swapped, "(record 1): key 't_ns'");
+  std::vector<LaserStripes> nan = records;
+  nan[0].v_px[1] = std::nanf("");
+  refused(nan, "key 'v_px[1]': expected a finite number");
+  std::string cut = LaserStripesToBinary(records);
+  cut[8 + 8 + 8 + 4 + 4] = '\x7f';  // record 0's count n, now beyond the file
+  try {
+    LaserStripesFromBinary(cut, "stripes.bin");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the file is truncated"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SensorStreams, RecordListsGoToTheDatasetStreamsOfTheirKind) {
