@@ -6,6 +6,7 @@ seatwin_add_module(scenarios
   SOURCES
     yaml_archive.cpp
     scenario.cpp
+    preflight.cpp
     runner.cpp
     evaluation.cpp
     consistency.cpp

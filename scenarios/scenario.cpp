@@ -23,12 +23,12 @@ Scenario LoadScenarioString(const std::string& yaml, const std::string& file, co
   }
   Scenario s;
   archive.ReadRoot(root, &s);
+  s.source = ScenarioSource(file, archive.locations());
   // cross-field validation, with errors located at the key they name
   try {
     s.Validate();
   } catch (const sim::InputError& e) {
-    if (e.where().line > 0) throw;
-    throw e.Relocated(archive.LocationOf(e.key_path()));
+    throw s.source.Locate(e);
   }
   // referenced glTF files must exist (relative to the scenario's folder)
   for (std::size_t i = 0; i < s.world.objects.size(); ++i) {
@@ -38,11 +38,31 @@ Scenario LoadScenarioString(const std::string& yaml, const std::string& file, co
     if (p.is_relative()) p = base_dir / p;
     const std::string key = "world.objects[" + std::to_string(i) + "].gltf";
     if (!std::filesystem::is_regular_file(p))
-      throw sim::InputError(archive.LocationOf(key), key, "an existing .gltf/.glb file",
+      throw sim::InputError(s.source.LocationOf(key), key, "an existing .gltf/.glb file",
                             "'" + *gltf + "' (no such file: " + p.string() + ")");
     *gltf = std::filesystem::absolute(p).lexically_normal().string();
   }
   return s;
+}
+
+ScenarioSource::ScenarioSource(std::string file, std::map<std::string, sim::FileLocation> locations)
+    : data_(std::make_shared<const Data>(Data{std::move(file), std::move(locations)})) {}
+
+sim::FileLocation ScenarioSource::LocationOf(std::string path) const {
+  if (!data_) return sim::FileLocation{};
+  while (true) {
+    const auto it = data_->locations.find(path);
+    if (it != data_->locations.end()) return it->second;
+    const std::size_t cut = path.find_last_of(".[");
+    if (cut == std::string::npos || path.empty()) return sim::FileLocation{data_->file};
+    path.resize(cut);
+  }
+}
+
+sim::InputError ScenarioSource::Locate(const sim::InputError& e) const {
+  // (an error without a key that names its own file, e.g. an asset's, keeps it)
+  if (e.where().line > 0 || !data_ || (e.key_path().empty() && !e.where().file.empty())) return e;
+  return e.Relocated(LocationOf(e.key_path()));
 }
 
 void Scenario::Validate() const {

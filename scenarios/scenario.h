@@ -17,6 +17,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +26,7 @@
 #include "scenarios/sensors_config.h"
 #include "scenes/world_config.h"
 #include "sim/config.h"
+#include "sim/error.h"
 #include "vehicle/current.h"
 #include "vehicle/mission.h"
 #include "vehicle/vehicle_config.h"
@@ -107,6 +110,33 @@ struct SlamSection {
   bool operator==(const SlamSection&) const = default;
 };
 
+/// Where the keys of a loaded scenario were read: key path ("world.objects[0].seabed.resolution_m") →
+/// file:line:col of its value. Not part of the scenario's value: ignored by ==, never saved, empty for a
+/// scenario built in code or loaded from elsewhere than a file. Cheap to copy (shared, immutable).
+class ScenarioSource {
+ public:
+  ScenarioSource() = default;
+  ScenarioSource(std::string file, std::map<std::string, sim::FileLocation> locations);
+
+  /// Where `key_path` was read; for a key absent from the file (a default) its nearest ancestor read
+  /// ("world.objects[0].seabed" for "world.objects[0].seabed.resolution_m"); the file alone otherwise.
+  sim::FileLocation LocationOf(std::string key_path) const;
+
+  /// `error` placed at its key path's position when it has no line yet (unchanged when it has one, or
+  /// names no key but a file of its own).
+  sim::InputError Locate(const sim::InputError& error) const;
+
+  bool empty() const { return data_ == nullptr; }
+  bool operator==(const ScenarioSource&) const { return true; }  // provenance is not part of the value
+
+ private:
+  struct Data {
+    std::string file;
+    std::map<std::string, sim::FileLocation> locations;
+  };
+  std::shared_ptr<const Data> data_;
+};
+
 struct Scenario {
   int schema_version = kSchemaVersion;
   std::uint64_t random_seed = 0;
@@ -122,6 +152,7 @@ struct Scenario {
   SensorsConfig sensors;
   SlamSection slam;
   std::vector<Expectation> expect;
+  ScenarioSource source;  ///< where each key was read (set by the loaders; not serialized, ignored by ==)
 
   template <class A>
   void Serialize(A* a) {
@@ -147,9 +178,12 @@ struct Scenario {
   bool operator==(const Scenario&) const = default;
 };
 
-/// Loads and validates a scenario file. Referenced files resolve relative to its folder.
-/// @throws sim::InputError (syntax errors, unknown keys, wrong types, out-of-range values, missing
-///         mandatory keys or referenced files), naming file:line:col and the key path.
+/// Loads and validates a scenario file. Referenced files resolve relative to its folder. The result's
+/// `source` keeps where every key was read, so that later checks (Preflight, scenarios/preflight.h) can
+/// place their errors at file:line:col.
+/// @throws sim::InputError (syntax errors, duplicate or unknown keys, wrong types, out-of-range values,
+///         missing mandatory keys or referenced files, invalid world objects), naming file:line:col and
+///         the key path.
 Scenario LoadScenarioFile(const std::filesystem::path& path);
 
 /// The folder glTF paths of a loaded scenario resolve against (set by the loaders).

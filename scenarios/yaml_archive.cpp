@@ -1,6 +1,7 @@
 #include "scenarios/internal/yaml_archive.h"
 
 #include <cmath>
+#include <map>
 
 namespace seatwin::scenarios::internal {
 
@@ -47,12 +48,44 @@ void YamlReadArchive::ResolveFile(const YAML::Node& node, const std::string& pat
   *value = p.lexically_normal().string();
 }
 
+namespace {
+
+std::string LineCol(const YAML::Mark& m) { return std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1); }
+
+// depth-first over the whole tree (known keys or not): the first key met twice in one mapping
+void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const std::string& file) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      CheckDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", file);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, YAML::Mark> seen;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    // a non-scalar (complex) key is named by its position; the strict reader refuses it later anyway
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : "<key at " + LineCol(it->first.Mark()) + ">";
+    const std::string key_path = path.empty() ? key : path + "." + key;
+    const auto [first, inserted] = seen.emplace(key, it->first.Mark());
+    if (!inserted) {
+      const YAML::Mark m = it->first.Mark();
+      throw sim::InputError(sim::FileLocation{file, m.line + 1, m.column + 1},
+                            "duplicate key '" + key_path + "' (first at line " + LineCol(first->second) + ")");
+    }
+    CheckDuplicateKeys(it->second, key_path, file);
+  }
+}
+
+}  // namespace
+
 YAML::Node ParseYaml(const std::string& text, const std::string& file) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw sim::InputError(sim::FileLocation{file, e.mark.line + 1, e.mark.column + 1}, "syntax error: " + e.msg);
   }
+  CheckDuplicateKeys(root, "", file);
+  return root;
 }
 
 }  // namespace seatwin::scenarios::internal

@@ -8,6 +8,7 @@
 #include "scenes/mesh_builders.h"
 #include "scenes/scene_utils.h"
 #include "scenes/noise.h"
+#include "sim/dataset.h"  // FormatDouble
 #include "sim/error.h"
 #include "sim/rng.h"
 
@@ -138,29 +139,44 @@ double Depth(const SeabedModel& m, const LocalFeatures& f, double x, double y) {
   return z;
 }
 
-void Fail(const std::string& key, const std::string& expected, const std::string& found) {
-  std::string path = "seabed.";
-  path += key;
-  throw sim::InputError(sim::FileLocation{}, path, expected, found);
+[[noreturn]] void Fail(const std::string& prefix, const std::string& key, const std::string& expected,
+                       const std::string& found) {
+  throw sim::InputError(sim::FileLocation{}, prefix + "." + key, expected, found);
 }
 
 std::string Pair(double a, double b) {
   std::string s = "[";
-  s += std::to_string(a);
+  s += sim::FormatDouble(a);
   s += ", ";
-  s += std::to_string(b);
+  s += sim::FormatDouble(b);
   s += "]";
   return s;
 }
 
-void CheckRange(const std::string& key, const Eigen::Vector2d& r, double lo) {
+void CheckRange(const std::string& prefix, const std::string& key, const Eigen::Vector2d& r, double lo) {
   if (!(r.x() >= lo && r.y() >= r.x()))
-    Fail(key, "[min, max] with min >= " + std::to_string(lo), Pair(r.x(), r.y()));
+    Fail(prefix, key, "[min, max] with min >= " + std::to_string(lo), Pair(r.x(), r.y()));
 }
+
+// the grid as GenerateSeabed cuts it
+struct Grid {
+  int nx = 1, ny = 1, tile_cells = 1, tiles_x = 1, tiles_y = 1;
+};
+Grid GridOf(const SeabedConfig& c) {
+  Grid g;
+  g.nx = std::max(1, static_cast<int>(std::lround(c.extent_m.x() / c.resolution_m)));
+  g.ny = std::max(1, static_cast<int>(std::lround(c.extent_m.y() / c.resolution_m)));
+  g.tile_cells = std::max(1, static_cast<int>(std::lround(c.tile_size_m / c.resolution_m)));
+  g.tiles_x = (g.nx + g.tile_cells - 1) / g.tile_cells;
+  g.tiles_y = (g.ny + g.tile_cells - 1) / g.tile_cells;
+  return g;
+}
+
+constexpr int kBoulderSegments = 14;
 
 // a lumpy boulder: an ellipsoid of semi-axes (a, b, c) with radial noise, centred on the origin
 TriangleMesh MakeBoulder(std::uint64_t seed, double a, double b, double c) {
-  TriangleMesh m = MakeSphere(1.0, 14);
+  TriangleMesh m = MakeSphere(1.0, kBoulderSegments);
   for (auto& v : m.vertices) {
     const Eigen::Vector3d p = v.cast<double>();
     const double bump = 1.0 + 0.18 * GradientNoise(seed, 1.7 * p.x() + 2.3 * p.z(), 1.7 * p.y() - 1.1 * p.z());
@@ -171,23 +187,41 @@ TriangleMesh MakeBoulder(std::uint64_t seed, double a, double b, double c) {
 
 }  // namespace
 
-void SeabedConfig::Validate() const {
+void SeabedConfig::Validate(const std::string& p) const {
   if (!(extent_m.x() > 0 && extent_m.y() > 0))
-    Fail("extent_m", "positive sizes", Pair(extent_m.x(), extent_m.y()));
-  if (!(resolution_m > 0)) Fail("resolution_m", "> 0", std::to_string(resolution_m));
-  if (extent_m.maxCoeff() / resolution_m > 20000.0)
-    Fail("resolution_m", "at most 20000 cells per side", std::to_string(extent_m.maxCoeff() / resolution_m));
-  if (!(tile_size_m >= resolution_m)) Fail("tile_size_m", ">= resolution_m", std::to_string(tile_size_m));
-  if (!(relief_wavelength_m > 0)) Fail("relief_wavelength_m", "> 0", std::to_string(relief_wavelength_m));
-  CheckRange("pockmark_diameter_range_m", pockmark_diameter_range_m, 1e-3);
-  CheckRange("pockmark_depth_range_m", pockmark_depth_range_m, 0.0);
-  CheckRange("boulder_diameter_range_m", boulder_diameter_range_m, 1e-3);
-  if (!(cliff_width_m > 0)) Fail("cliff_width_m", "> 0", std::to_string(cliff_width_m));
-  if (!(ridge_width_m > 0)) Fail("ridge_width_m", "> 0", std::to_string(ridge_width_m));
-  if (!(ridge_length_m > 0)) Fail("ridge_length_m", "> 0", std::to_string(ridge_length_m));
+    Fail(p, "extent_m", "positive sizes", Pair(extent_m.x(), extent_m.y()));
+  if (!(resolution_m > 0)) Fail(p, "resolution_m", "> 0", std::to_string(resolution_m));
+  if (extent_m.maxCoeff() / resolution_m > kMaxSeabedCellsPerSide)
+    Fail(p, "resolution_m", "at most 20000 cells per side",
+         sim::FormatDouble(extent_m.maxCoeff() / resolution_m) + " cells along " +
+             (extent_m.x() >= extent_m.y() ? "x" : "y") + " (extent_m " + Pair(extent_m.x(), extent_m.y()) +
+             " at " + sim::FormatDouble(resolution_m) + " m)");
+  if (!(tile_size_m >= resolution_m)) Fail(p, "tile_size_m", ">= resolution_m", std::to_string(tile_size_m));
+  if (!(relief_wavelength_m > 0)) Fail(p, "relief_wavelength_m", "> 0", std::to_string(relief_wavelength_m));
+  CheckRange(p, "pockmark_diameter_range_m", pockmark_diameter_range_m, 1e-3);
+  CheckRange(p, "pockmark_depth_range_m", pockmark_depth_range_m, 0.0);
+  CheckRange(p, "boulder_diameter_range_m", boulder_diameter_range_m, 1e-3);
+  if (!(cliff_width_m > 0)) Fail(p, "cliff_width_m", "> 0", std::to_string(cliff_width_m));
+  if (!(ridge_width_m > 0)) Fail(p, "ridge_width_m", "> 0", std::to_string(ridge_width_m));
+  if (!(ridge_length_m > 0)) Fail(p, "ridge_length_m", "> 0", std::to_string(ridge_length_m));
   for (std::size_t i = 0; i < pockmarks.size(); ++i)
     if (!(pockmarks[i].diameter_m > 0 && pockmarks[i].depth_m > 0))
-      Fail("pockmarks[" + std::to_string(i) + "]", "diameter_m > 0 and depth_m > 0", "a non-positive value");
+      Fail(p, "pockmarks[" + std::to_string(i) + "]", "diameter_m > 0 and depth_m > 0", "a non-positive value");
+}
+
+SeabedMeshSize EstimateSeabedMesh(const SeabedConfig& config) {
+  const Grid g = GridOf(config);
+  SeabedMeshSize s;
+  s.cells = static_cast<std::uint64_t>(g.nx) * static_cast<std::uint64_t>(g.ny);
+  // every tile has (its cells + 1) vertices per side: Σ over tiles = (nx + tiles_x) · (ny + tiles_y)
+  s.vertices = static_cast<std::uint64_t>(g.nx + g.tiles_x) * static_cast<std::uint64_t>(g.ny + g.tiles_y);
+  s.triangles = 2 * s.cells;
+  if (config.boulders > 0) {
+    const TriangleMesh boulder = MakeSphere(1.0, kBoulderSegments);
+    s.vertices += static_cast<std::uint64_t>(config.boulders) * boulder.vertices.size();
+    s.triangles += static_cast<std::uint64_t>(config.boulders) * boulder.triangles.size();
+  }
+  return s;
 }
 
 std::vector<PockmarkConfig> SeabedPockmarks(const SeabedConfig& config, std::uint64_t seed) {
@@ -220,12 +254,11 @@ Scene GenerateSeabed(const SeabedConfig& config, std::uint64_t seed) {
   scene.materials = {MakeMaterial("sediment", 0.35, -27.0),
                      MakeMaterial("rock", 0.2, -18.0)};
   // grid: n cells per side, vertex (i, j) at (x0 + i·dx, y0 + j·dy), cut into tiles of t cells
-  const int nx = std::max(1, static_cast<int>(std::lround(config.extent_m.x() / config.resolution_m)));
-  const int ny = std::max(1, static_cast<int>(std::lround(config.extent_m.y() / config.resolution_m)));
+  const Grid grid = GridOf(config);
+  const int nx = grid.nx, ny = grid.ny;
   const double dx = config.extent_m.x() / nx, dy = config.extent_m.y() / ny;
   const double x0 = -0.5 * config.extent_m.x(), y0 = -0.5 * config.extent_m.y();
-  const int tile_cells = std::max(1, static_cast<int>(std::lround(config.tile_size_m / config.resolution_m)));
-  const int tiles_x = (nx + tile_cells - 1) / tile_cells, tiles_y = (ny + tile_cells - 1) / tile_cells;
+  const int tile_cells = grid.tile_cells, tiles_x = grid.tiles_x, tiles_y = grid.tiles_y;
   for (int ti = 0; ti < tiles_x; ++ti) {
     for (int tj = 0; tj < tiles_y; ++tj) {
       const int i0 = ti * tile_cells, i1 = std::min(nx, i0 + tile_cells);

@@ -20,10 +20,12 @@
 ///
 /// Tiling: the grid is cut into square tiles of about tile_size_m, one SceneObject per tile
 /// ("tile_<i>_<j>"); tiles share their edge vertices bit for bit (same function of (x, y)), so the surface
-/// is watertight. Memory: 12 B per vertex + 24 B per cell, i.e. ~0.58 GB for 1 km² at 0.25 m.
+/// is watertight. Mesh memory: 12 B per vertex + 24 B per cell, i.e. ~0.58 GB for 1 km² at 0.25 m
+/// (EstimateSeabedMesh counts them; a run needs several times that: scenarios/preflight.h).
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "scenes/scene.h"
@@ -105,11 +107,24 @@ struct SeabedConfig {
     a->Visit("ridge_meander_m", &ridge_meander_m, sim::Range{0.0, 1e4});
   }
 
-  /// @throws sim::InputError (key path "seabed.<field>") on values Serialize's ranges cannot express:
-  /// non-positive extent, more than 20000 cells per side, inverted [min, max] ranges.
-  void Validate() const;
+  /// @throws sim::InputError (key path "<key_prefix>.<field>") on values Serialize's ranges cannot
+  /// express: non-positive extent, more than kMaxSeabedCellsPerSide cells per side, inverted [min, max]
+  /// ranges.
+  void Validate(const std::string& key_prefix = "seabed") const;
   bool operator==(const SeabedConfig&) const = default;
 };
+
+/// The most grid cells a seabed may have along one side.
+inline constexpr double kMaxSeabedCellsPerSide = 20000.0;
+
+/// The mesh GenerateSeabed builds for `config`, counted without building it (exact).
+struct SeabedMeshSize {
+  std::uint64_t cells = 0;      ///< grid cells (two triangles each)
+  std::uint64_t vertices = 0;   ///< tiles and boulders (tile edge vertices are duplicated per tile)
+  std::uint64_t triangles = 0;  ///< tiles and boulders
+};
+/// @pre config.Validate() passed.
+SeabedMeshSize EstimateSeabedMesh(const SeabedConfig& config);
 
 /// The seabed height field (tiles, material "sediment") and the boulders (object "boulders", material
 /// "rock"), in frame O. Pure function of (config, seed).

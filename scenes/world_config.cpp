@@ -1,5 +1,7 @@
 #include "scenes/world_config.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <utility>
@@ -27,16 +29,28 @@ WorldObjectConfig WithSection(WorldObjectConfig o, std::optional<T> WorldObjectC
 
 std::string Key(std::size_t i) { return "world.objects[" + std::to_string(i) + "]"; }
 
+// `e` with its key path `k` renamed `prefix.k`; its body "key 'k': expected E, found F" (sim/error.cpp's
+// form for an error with a key path) is rebuilt around the new key
+sim::InputError WithKeyPrefix(const sim::InputError& e, const std::string& prefix) {
+  const std::string key = prefix + "." + e.key_path();
+  const std::string head = "key '" + e.key_path() + "': expected ";
+  const std::string& body = e.body();
+  const std::size_t found = body.find(", found ", head.size());
+  if (body.rfind(head, 0) == 0 && found != std::string::npos)
+    return sim::InputError(e.where(), key, body.substr(head.size(), found - head.size()),
+                           body.substr(found + std::string(", found ").size()));
+  return sim::InputError(e.where(), key, "a valid value", body);
+}
+
 }  // namespace
 
-std::string WorldObjectConfig::Kind() const {
+std::string WorldObjectConfig::Kind(const std::string& key) const {
   std::vector<std::string> present;
   if (seabed) present.push_back("seabed");
   if (harbour) present.push_back("harbour");
   if (pipes) present.push_back("pipes");
   if (tank) present.push_back("tank");
   if (gltf) present.push_back("gltf");
-  const std::string key = "world.objects '" + name + "'";
   if (present.size() > 1)
     throw sim::InputError(sim::FileLocation{}, key, "exactly one of seabed, harbour, pipes, tank, gltf",
                           present[0] + " and " + present[1]);
@@ -59,7 +73,38 @@ void WorldConfig::Validate() const {
       throw sim::InputError(sim::FileLocation{}, Key(i) + ".name", "a non-empty name without '/'", "'" + o.name + "'");
     if (!names.insert(o.name).second)
       throw sim::InputError(sim::FileLocation{}, Key(i) + ".name", "a unique name", "duplicate '" + o.name + "'");
-    (void)o.Kind();
+    if (o.Kind(Key(i)) == "seabed") o.seabed.value_or(SeabedConfig{}).Validate(Key(i) + ".seabed");
+  }
+}
+
+std::string WorldObjectKey(std::size_t index) { return Key(index); }
+
+Scene BuildWorldObject(const WorldObjectConfig& o, std::size_t index, std::uint64_t seed, const std::string& base_dir,
+                       sim::Diagnostics* diagnostics) {
+  const std::uint64_t object_seed = sim::Mix64(sim::Mix64(seed) ^ sim::StreamId(o.name));
+  const std::string key = Key(index);
+  const std::string kind = o.Kind(key);
+  if (kind == "gltf") {
+    // relative glTF paths are relative to the scenario's folder
+    std::filesystem::path p(*o.gltf);
+    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+    try {
+      return ImportGltf(p.string(), diagnostics);
+    } catch (const sim::InputError& e) {
+      // (the message names the asset's path and what is wrong with it)
+      throw sim::InputError(e.where().line > 0 ? e.where() : sim::FileLocation{}, key + ".gltf",
+                            "a readable glTF 2.0 file (.gltf or .glb)", e.what());
+    }
+  }
+  try {
+    if (kind == "seabed") return GenerateSeabed(o.seabed.value_or(SeabedConfig{}), object_seed);
+    if (kind == "harbour") return GenerateHarbour(o.harbour.value_or(HarbourConfig{}), object_seed);
+    if (kind == "pipes") return GeneratePipes(o.pipes.value_or(PipesConfig{}), object_seed);
+    return GenerateTank(o.tank.value_or(TankConfig{}), object_seed);
+  } catch (const sim::InputError& e) {
+    // the generators name their own keys ("harbour.seabed_resolution_m"): prefix the object's
+    if (e.key_path().rfind(kind + ".", 0) == 0) throw WithKeyPrefix(e, key);
+    throw;
   }
 }
 
@@ -68,28 +113,33 @@ Scene BuildWorld(const WorldConfig& config, std::uint64_t seed, const std::strin
   config.Validate();
   Scene world;
   world.materials.clear();
-  for (const WorldObjectConfig& o : config.objects) {
-    const std::uint64_t object_seed = sim::Mix64(sim::Mix64(seed) ^ sim::StreamId(o.name));
-    const std::string kind = o.Kind();
-    Scene part;
-    if (kind == "seabed") {
-      part = GenerateSeabed(o.seabed.value_or(SeabedConfig{}), object_seed);
-    } else if (kind == "harbour") {
-      part = GenerateHarbour(o.harbour.value_or(HarbourConfig{}), object_seed);
-    } else if (kind == "pipes") {
-      part = GeneratePipes(o.pipes.value_or(PipesConfig{}), object_seed);
-    } else if (kind == "tank") {
-      part = GenerateTank(o.tank.value_or(TankConfig{}), object_seed);
-    } else {
-      // relative glTF paths are relative to the scenario's folder
-      std::filesystem::path p(*o.gltf);
-      if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
-      part = ImportGltf(p.string(), diagnostics);
-    }
+  for (std::size_t i = 0; i < config.objects.size(); ++i) {
+    const WorldObjectConfig& o = config.objects[i];
+    Scene part = BuildWorldObject(o, i, seed, base_dir, diagnostics);
     AppendScene(&world, std::move(part), MakeTransform(o.X_WO.translation_m, o.X_WO.rpy_deg), o.name + "/");
   }
   if (world.materials.empty()) world.materials.push_back(Material{});
   return world;
+}
+
+std::optional<MeshSize> EstimateGeneratedMesh(const WorldObjectConfig& o) {
+  const std::string kind = o.Kind();
+  if (kind == "seabed") {
+    const SeabedMeshSize s = EstimateSeabedMesh(o.seabed.value_or(SeabedConfig{}));
+    return MeshSize{s.vertices, s.triangles};
+  }
+  if (kind != "harbour") return std::nullopt;
+  // as GenerateHarbour builds it: the seabed grid, two wall boxes, the blocks, the breakwater's prism and
+  // armour cubes (a box: 8 vertices, 12 triangles; the prism of a 4-gon: at most 16 and 12)
+  const HarbourConfig c = o.harbour.value_or(HarbourConfig{});
+  const double reach_x = c.quay_length_m, reach_y = std::max(c.return_length_m, c.seabed_extent_m);
+  const double nx = std::max(2.0, std::round((reach_x + 1.0) / c.seabed_resolution_m) + 1.0);
+  const double ny = std::max(2.0, std::round((reach_y + 1.0) / c.seabed_resolution_m) + 1.0);
+  const double boxes = 2.0 + c.blocks + (c.breakwater ? std::floor(c.breakwater_length_m / 2.0) : 0.0);
+  MeshSize m;
+  m.vertices = static_cast<std::uint64_t>(nx * ny + 8.0 * boxes + 16.0);
+  m.triangles = static_cast<std::uint64_t>(2.0 * (nx - 1.0) * (ny - 1.0) + 12.0 * boxes + 12.0);
+  return m;
 }
 
 std::vector<std::string> BuiltinWorldNames() {

@@ -59,9 +59,11 @@ struct WorldObjectConfig {
   }
 
   /// The object's kind ("seabed", …, "gltf").
-  /// @throws sim::InputError (key "world.objects[i]") unless exactly one section is present and agrees
-  /// with `generator`.
-  std::string Kind() const;
+  /// @throws sim::InputError (key `key_path`, or `key_path`.generator) unless exactly one section is
+  /// present and agrees with `generator`.
+  std::string Kind(const std::string& key_path) const;
+  /// Kind() with the key path "world.objects '<name>'".
+  std::string Kind() const { return Kind("world.objects '" + name + "'"); }
   bool operator==(const WorldObjectConfig&) const = default;
 };
 
@@ -74,7 +76,10 @@ struct WorldConfig {
     a->Visit("objects", &objects);
   }
 
-  /// @throws sim::InputError for duplicate or empty names and for objects whose kind is ambiguous.
+  /// Checks what can be checked without generating or reading anything: names, kinds, and every
+  /// seabed's parameters (SeabedConfig::Validate: the cell limit, ranges).
+  /// @throws sim::InputError for duplicate or empty names, objects whose kind is ambiguous and invalid
+  /// seabeds, with the full key path ("world.objects[1].seabed.resolution_m").
   void Validate() const;
   bool operator==(const WorldConfig&) const = default;
 };
@@ -82,9 +87,32 @@ struct WorldConfig {
 /// Generates / imports every object and places it in W. glTF paths are resolved against `base_dir`
 /// (the scenario file's folder; "" = current directory). Warnings (e.g. skipped non-triangle glTF
 /// primitives) go to `diagnostics` when non-null.
-/// @throws sim::InputError for invalid configs or unreadable / malformed glTF files (naming the file).
+/// @throws sim::InputError for invalid configs or unreadable / malformed glTF files, with the object's
+/// full key path (see BuildWorldObject).
 Scene BuildWorld(const WorldConfig& config, std::uint64_t seed, const std::string& base_dir,
                  sim::Diagnostics* diagnostics);
+
+/// "world.objects[i]": the key path of object i of the `world:` section.
+std::string WorldObjectKey(std::size_t index);
+
+/// Generates / imports object `index` of a world, in its own frame O (BuildWorld places it by X_WO);
+/// `world_seed` as for BuildWorld. @pre config.Validate() passed for its world.
+/// @throws sim::InputError with the object's full key path: a generator's own check as
+/// "world.objects[i].harbour.seabed_resolution_m"; an unreadable, truncated or malformed glTF file (or a
+/// file that is no glTF at all) as "world.objects[i].gltf", the asset's path and the reason in the message.
+Scene BuildWorldObject(const WorldObjectConfig& config, std::size_t index, std::uint64_t world_seed,
+                       const std::string& base_dir, sim::Diagnostics* diagnostics);
+
+/// Mesh size of a generated object, computed from its parameters without generating it.
+struct MeshSize {
+  std::uint64_t vertices = 0;
+  std::uint64_t triangles = 0;
+};
+
+/// The mesh size object `config` will have, for the generators whose size grows with their parameters
+/// (seabed: exact; harbour: its seabed grid, walls and blocks, an upper bound); nullopt for the others
+/// (pipes, tank: bounded by their parameter ranges; glTF: known once imported).
+std::optional<MeshSize> EstimateGeneratedMesh(const WorldObjectConfig& config);
 
 /// The built-in worlds, by name: "seabed" (250 m × 250 m at 0.5 m, all features), "pockmarks" (a
 /// 300 m × 300 m pockmark field), "harbour", "pipes", "tank", and "seabed_1km2" (1 km² at 0.25 m, 32 M

@@ -70,17 +70,8 @@ class YamlReadArchive {
     VisitField(key, value, nullptr, nullptr, true);
   }
 
-  /// Where a key path was read (its nearest read ancestor if the key itself was absent; the file
-  /// alone if nothing matches), so that validators reporting a key path get a file position too.
-  sim::FileLocation LocationOf(std::string path) const {
-    while (true) {
-      const auto it = locations_.find(path);
-      if (it != locations_.end()) return it->second;
-      const std::size_t cut = path.find_last_of(".[");
-      if (cut == std::string::npos || path.empty()) return sim::FileLocation{file_};
-      path.resize(cut);
-    }
-  }
+  /// Every key path read so far with its position (values' positions; list items as "path[i]").
+  const std::map<std::string, sim::FileLocation>& locations() const { return locations_; }
 
   sim::FileLocation Where(const YAML::Node& node) const {
     const YAML::Mark m = node.Mark();
@@ -277,7 +268,9 @@ class YamlWriteArchive {
   YAML::Emitter out_;
 };
 
-/// Parses YAML text, turning yaml-cpp's parser errors into "file:line:col: syntax error: ...".
+/// Parses YAML text, turning yaml-cpp's parser errors into "file:line:col: syntax error: ...". A key that
+/// appears twice in one mapping, at any depth (yaml-cpp would keep both and `node[key]` see the first), is an
+/// error too: "file:line:col: duplicate key 'sensors.mbes' (first at line 12:3)", at the second occurrence.
 YAML::Node ParseYaml(const std::string& text, const std::string& file);
 
 }  // namespace seatwin::scenarios::internal

@@ -35,14 +35,21 @@ std::string Join(const std::vector<double>& v) {
 void SoundSpeedProfileConfig::Validate(const std::string& key_prefix) const {
   const std::size_t n = depth_m.size();
   if (n == 0) throw sim::InputError({}, key_prefix + ".depth_m", "at least one sample", "[]");
-  if (temperature_degc.size() != n)
-    throw sim::InputError({}, key_prefix + ".temperature_degc", std::to_string(n) + " values",
+  const std::string per_depth = std::to_string(n) + (n == 1 ? " value (one per depth_m)" : " values (one per depth_m)");
+  // S: one per depth or one for the whole column; T too when the speeds are given (T then only feeds the
+  // absorption), else one per depth (it sets the speeds)
+  const std::string whole_column = n == 1 ? per_depth : "1 value (the whole column) or " + per_depth;
+  const bool speeds_given = !sound_speed_mps.empty();
+  if (temperature_degc.size() != n && !(speeds_given && temperature_degc.size() == 1))
+    throw sim::InputError({}, key_prefix + ".temperature_degc",
+                          speeds_given || n == 1 ? whole_column
+                                                 : per_depth + ", or sound_speed_mps with one speed per depth",
                           Join(temperature_degc));
-  if (salinity_ppt.size() != n)
-    throw sim::InputError({}, key_prefix + ".salinity_ppt", std::to_string(n) + " values",
-                          Join(salinity_ppt));
+  if (salinity_ppt.size() != n && salinity_ppt.size() != 1)
+    throw sim::InputError({}, key_prefix + ".salinity_ppt", whole_column, Join(salinity_ppt));
   if (!sound_speed_mps.empty() && sound_speed_mps.size() != n)
-    throw sim::InputError({}, key_prefix + ".sound_speed_mps", "empty or " + std::to_string(n) + " values",
+    throw sim::InputError({}, key_prefix + ".sound_speed_mps",
+                          per_depth + ", or none (speeds from temperature_degc and salinity_ppt)",
                           Join(sound_speed_mps));
   for (std::size_t i = 1; i < n; ++i)
     if (!(depth_m[i] > depth_m[i - 1]))
@@ -60,11 +67,18 @@ SoundSpeedProfileConfig SoundSpeedProfileConfig::Constant(double c) {
   return p;
 }
 
+namespace {
+// one value per depth (a single value holds for the whole column)
+std::vector<double> PerDepth(const std::vector<double>& v, std::size_t n) {
+  return v.size() == 1 ? std::vector<double>(n, v.front()) : v;
+}
+}  // namespace
+
 SoundSpeedProfile::SoundSpeedProfile(const SoundSpeedProfileConfig& config)
     : thickness_(config.layer_thickness_m),
       sample_z_(config.depth_m),
-      sample_t_(config.temperature_degc),
-      sample_s_(config.salinity_ppt) {
+      sample_t_(PerDepth(config.temperature_degc, config.depth_m.size())),
+      sample_s_(PerDepth(config.salinity_ppt, config.depth_m.size())) {
   // speeds at the samples: given, or Mackenzie from T, S, depth
   std::vector<double> c = config.sound_speed_mps;
   if (c.empty())

@@ -18,14 +18,20 @@
 
 namespace seatwin::sensors::mbes {
 
-/// Scenario config of the true sound-speed profile.
+/// Scenario config of the true sound-speed profile. Two forms are accepted:
+///  - temperatures: `depth_m` + `temperature_degc` (+ `salinity_ppt`): the speeds come from Mackenzie (1981);
+///  - speeds: `depth_m` + `sound_speed_mps` (a measured SVP): the rays are bent by these speeds, and the
+///    absorption (Ainslie & McColm, which needs T and S) uses `temperature_degc` / `salinity_ppt`, i.e.
+///    13 °C and 38 ‰ at every depth unless given.
+/// `salinity_ppt` takes one value per depth or a single value for the whole column; so does
+/// `temperature_degc` in the speeds form (in the temperatures form it sets the speeds: one per depth).
 ///
 /// | key | unit | default | meaning |
 /// |---|---|---|---|
 /// | depth_m | m | [0] | sample depths, strictly increasing |
-/// | temperature_degc | °C | [13] | temperature at each sample (Mediterranean, PHYSICS.md §4.1) |
-/// | salinity_ppt | ‰ | [38] | salinity at each sample |
-/// | sound_speed_mps | m/s | [] | if not empty: the speeds themselves (then T and S only feed absorption) |
+/// | temperature_degc | °C | [13] | temperature at each sample (with speeds: or one for all); PHYSICS.md §4.1 |
+/// | salinity_ppt | ‰ | [38] | salinity at each sample, or one for all |
+/// | sound_speed_mps | m/s | [] | if not empty: the speeds at each sample (then T and S only feed absorption) |
 /// | layer_thickness_m | m | 1.0 | thickness of the constant-speed layers the rays are traced through |
 struct SoundSpeedProfileConfig {
   std::vector<double> depth_m{0.0};
@@ -43,8 +49,9 @@ struct SoundSpeedProfileConfig {
     a->Visit("layer_thickness_m", &layer_thickness_m, sim::Range{0.01, 1000.0});
   }
 
-  /// @throws sim::InputError (key path under `key_prefix`) when the vectors are empty, of unequal length,
-  /// the depths are not increasing or a speed lies outside 1300–1700 m/s.
+  /// @throws sim::InputError (key path under `key_prefix`) when depth_m is empty or not increasing,
+  /// sound_speed_mps is neither empty nor one per depth, temperature_degc or salinity_ppt has neither
+  /// one value per depth nor (as above) a single one, or a given speed lies outside 1300–1700 m/s.
   void Validate(const std::string& key_prefix) const;
 
   /// A profile with one constant speed.
