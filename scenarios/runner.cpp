@@ -71,6 +71,7 @@ std::vector<ExpectationResult> CheckExpectations(const std::vector<Expectation>&
 RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagnostics* diagnostics) {
   Scenario scenario = scenario_in;
   if (options.seed) scenario.random_seed = *options.seed;
+  Preflight(scenario, options.preflight);  // everything refusable, before the run directory exists
   const auto progress = [&](double f, const std::string& stage) {
     if (options.progress) options.progress(f, stage);
   };

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "scenarios/preflight.h"
 #include "scenarios/scenario.h"
 #include "sim/diagnostics.h"
 
@@ -39,6 +40,7 @@ struct RunOptions {
   std::string source_revision;              ///< recorded in manifest.json
   std::string created_utc;                  ///< timestamp recorded in manifest.json
   ProgressFn progress;                      ///< optional
+  PreflightOptions preflight;               ///< the checks run before anything is written (scenarios/preflight.h)
   /// Called with the partial run directory after everything else is written and before the manifest
   /// and the commit: the tool renders report/ here (so a report is part of the atomic run).
   std::function<void(const std::filesystem::path& partial_dir)> before_commit;

@@ -45,7 +45,7 @@ PENDING_CUTS = {
     "sensors/mbes/echo_detection.cpp:DetectBottom": 187,
     "tools/seatwin/cmd_slam.cpp:BenchPicpReal": 186,
     "sensors/mbes/mbes.cpp:MbesModel::ProcessBlock": 182,
-    "scenarios/runner.cpp:Run": 164,  # +5 for the --out inputs (issue 15); the stage-call rewrite (issue 16 b) cuts it
+    "scenarios/runner.cpp:Run": 165,  # +5 for the --out inputs (issue 15); the stage-call rewrite (issue 16 b) cuts it
     "vehicle/mission.cpp:CompileMission": 138,
     "sensors/laser/cone_study.cpp:RunConeStudy": 137,
     "tools/seatwin/cmd_laser.cpp:RunConeStudyCommand": 137,

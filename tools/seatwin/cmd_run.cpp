@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "scenarios/preflight.h"
 #include "scenarios/run_eval.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
@@ -133,6 +134,9 @@ std::string RenderReport(const std::filesystem::path& run_dir, bool quiet) {
 
 namespace {
 
+constexpr const char* kMaxMemoryHelp =
+    "Refuse a run estimated to need more memory, in GB (default: 80% of this machine's; 0 = no limit)";
+
 // what a finished run prints: the metrics, warnings and expectations (quiet: only the failed expectations)
 void PrintRunOutcome(const scenarios::RunResult& result, const sim::Diagnostics& diagnostics, bool quiet) {
   if (quiet) {
@@ -161,6 +165,7 @@ void RegisterRun(CLI::App& app, CommandContext& ctx) {
     bool quiet = false;
     bool overwrite = false;
     std::string junit;
+    double max_memory_gb = -1.0;
   };
   auto args = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand("run", "Run a scenario (the embedded default without a file) into a run directory");
@@ -172,6 +177,7 @@ void RegisterRun(CLI::App& app, CommandContext& ctx) {
       ->check(CLI::Range(1, 256));
   run->add_flag("--quiet", args->quiet, "No progress output");
   run->add_option("--junit", args->junit, "Write the expectation results as JUnit XML to this file");
+  run->add_option("--max-memory-gb", args->max_memory_gb, kMaxMemoryHelp)->check(CLI::NonNegativeNumber);
   run->footer(kOutRule);
   run->callback([args, seed_opt, &ctx] {
     const scenarios::Scenario scenario =
@@ -183,6 +189,7 @@ void RegisterRun(CLI::App& app, CommandContext& ctx) {
     if (!args->scenario.empty()) options.inputs.emplace_back(args->scenario);
     if (seed_opt->count() > 0) options.seed = args->seed;
     options.threads = args->threads;
+    if (args->max_memory_gb >= 0.0) options.preflight.max_memory_gb = args->max_memory_gb;
     options.seatwin_version = SEATWIN_VERSION;
     options.source_revision = SEATWIN_GIT_REV;
     options.created_utc = UtcNow();
@@ -206,14 +213,19 @@ void RegisterRun(CLI::App& app, CommandContext& ctx) {
 }
 
 void RegisterValidate(CLI::App& app) {
-  // seatwin validate FILE
+  // seatwin validate FILE: everything `run` would refuse, short of running
   auto validate_file = std::make_shared<std::string>();
-  CLI::App* validate = app.add_subcommand("validate", "Check a scenario file without running it");
+  auto validate_memory_gb = std::make_shared<double>(-1.0);
+  CLI::App* validate = app.add_subcommand("validate", "Check a scenario file without running it (everything run checks)");
   validate->add_option("file", *validate_file, "Scenario YAML file")->required();
-  validate->callback([validate_file] {
+  validate->add_option("--max-memory-gb", *validate_memory_gb, kMaxMemoryHelp)->check(CLI::NonNegativeNumber);
+  validate->callback([validate_file, validate_memory_gb] {
     const scenarios::Scenario s = scenarios::LoadScenarioFile(*validate_file);
-    std::printf("%s: valid (scenario '%s', seed %llu)\n", validate_file->c_str(), s.name.c_str(),
-                static_cast<unsigned long long>(s.random_seed));
+    scenarios::PreflightOptions preflight;
+    if (*validate_memory_gb >= 0.0) preflight.max_memory_gb = *validate_memory_gb;
+    const scenarios::PreflightReport report = scenarios::Preflight(s, preflight);
+    std::printf("%s: valid (scenario '%s', seed %llu); estimated peak memory: %s\n", validate_file->c_str(),
+                s.name.c_str(), static_cast<unsigned long long>(s.random_seed), report.memory.ToString().c_str());
   });
 }
 
