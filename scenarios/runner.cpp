@@ -260,6 +260,7 @@ void AddRunMetrics(const Flight& f, std::map<std::string, double>* metrics) {
 RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagnostics* diagnostics) {
   Scenario scenario = scenario_in;
   if (options.seed) scenario.random_seed = *options.seed;
+  Preflight(scenario, options.preflight);  // everything refusable, before the run directory exists
   const Progress progress = [&](double f, const std::string& stage) {
     if (options.progress) options.progress(f, stage);
   };

@@ -51,17 +51,8 @@ SensorSuite::SensorSuite(const SensorsConfig& config, std::uint64_t seed, const 
 
 void SensorSuite::Start(const render::RayScene* scene, int threads) {
   SEATWIN_DEMAND(!started_ && threads >= 1);
-  scene_ = scene;
-  threads_ = threads;
   for (Slot& s : slots_) s.sensor.emplace(*s.model, seed_, scene, threads);
   started_ = true;
-}
-
-void SensorSuite::SampleDue(const sim::TrajectorySample& x, const render::RayScene* scene, int threads,
-                            sim::Diagnostics* diagnostics) {
-  if (!started_) Start(scene, threads);
-  SEATWIN_DEMAND(scene == scene_ && threads == threads_);
-  SampleDue(x, diagnostics);
 }
 
 void SensorSuite::SampleDue(const sim::TrajectorySample& x, sim::Diagnostics* diagnostics) {

@@ -43,19 +43,16 @@ class SensorSuite {
   /// The configured sensors against `scene` (null: open water; it must outlive the suite), the pipelined
   /// ones on `threads` threads. @pre threads ≥ 1. @throws sim::InputError from the models' validation.
   SensorSuite(const SensorsConfig& config, std::uint64_t seed, const render::RayScene* scene, int threads);
-  /// The same, with scene and threads given by the first `SampleDue` (which must then pass the same each time).
+  /// The models only, not started (their validation and `NominalCalibration`: scenarios/preflight.h); it
+  /// takes no samples.
   SensorSuite(const SensorsConfig& config, std::uint64_t seed);
 
   /// The launch position the vehicle knows (recorded as the belief's initial position).
   void SetInitialPosition(const Eigen::Vector3d& p_W_m) { initial_position_W_m_ = p_W_m; }
 
   /// Takes every sample due at or before truth.t_ns. Pipelined records may still be in flight until
-  /// `FinishSampling`. @pre truth.t_ns does not decrease.
+  /// `FinishSampling`. @pre started (the constructor with a scene); truth.t_ns does not decrease.
   void SampleDue(const sim::TrajectorySample& truth, sim::Diagnostics* diagnostics);
-  /// `SampleDue` of a suite built without a scene: @pre the same `scene` and `threads` on every call.
-  void SampleDue(const sim::TrajectorySample& truth, const render::RayScene* scene, int threads,
-                 sim::Diagnostics* diagnostics);
-
   /// Waits for the samples still in flight and stops the pipelines' threads. Call after the last
   /// `SampleDue`, before `Write` or `AsDataset`.
   void FinishSampling(sim::Diagnostics* diagnostics);
@@ -88,7 +85,7 @@ class SensorSuite {
   // one configured sensor: its model (at a fixed address), its run state, its records and truth
   struct Slot {
     std::unique_ptr<sensors::SensorModel> model;
-    std::optional<sensors::Sensor> sensor;  // from the first SampleDue (or the constructor with a scene)
+    std::optional<sensors::Sensor> sensor;  // once started
     sensors::SensorLog log;
     std::size_t taken = 0;  // records handed to the estimators
   };
@@ -98,8 +95,6 @@ class SensorSuite {
   std::uint64_t seed_;
   std::vector<Slot> slots_;
   bool started_ = false, finished_ = false;
-  const render::RayScene* scene_ = nullptr;
-  int threads_ = 1;
   std::vector<sim::MbesPing> no_pings_;
   Eigen::Vector3d initial_position_W_m_ = Eigen::Vector3d::Zero();
 };
