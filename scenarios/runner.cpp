@@ -181,7 +181,7 @@ Flight Fly(const Scenario& scenario, const World& world, SensorSuite* sensors, E
     const sim::TrajectorySample x = vehicle.truth();
     if (k % scenario.truth_decimation == 0) f.truth.push_back(x);
     sensors->SampleDue(x, diagnostics);
-    if (estimators && (sensors->new_pings() > 0 || sensors->new_records() >= kFeedRecords)) {
+    if (estimators && (sensors->new_records(sim::RecordKind::kPing) > 0 || sensors->new_records() >= kFeedRecords)) {
       RecordBatch batch;
       sensors->TakeNewRecords(&batch);
       estimators->Feed(std::move(batch));

@@ -4,7 +4,6 @@
 
 #include "sensors/sensor_io.h"
 #include "sim/assert.h"
-#include "sim/sensor_streams.h"
 
 namespace seatwin::scenarios {
 
@@ -110,19 +109,6 @@ sim::NominalCalibration SensorSuite::NominalCalibration() const {
   for (const Slot& s : slots_) sensors::AddBelief(*s.model, &c);
   c.initial_position_W_m = initial_position_W_m_;
   return c;
-}
-
-sim::Dataset SensorSuite::AsDataset() const {
-  sim::Dataset d;
-  d.calib = NominalCalibration();
-  for (const Slot& s : slots_) sim::AppendToDataset(s.log.records, &d);
-  return d;
-}
-
-const std::vector<sim::MbesPing>& SensorSuite::pings() const {
-  for (const Slot& s : slots_)
-    if (const auto* p = std::get_if<std::vector<sim::MbesPing>>(&s.log.records)) return *p;
-  return no_pings_;
 }
 
 void SensorSuite::Write(const sim::RunDirectory& run, std::vector<std::string>* streams) const {

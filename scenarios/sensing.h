@@ -54,7 +54,7 @@ class SensorSuite {
   /// `FinishSampling`. @pre started (the constructor with a scene); truth.t_ns does not decrease.
   void SampleDue(const sim::TrajectorySample& truth, sim::Diagnostics* diagnostics);
   /// Waits for the samples still in flight and stops the pipelines' threads. Call after the last
-  /// `SampleDue`, before `Write` or `AsDataset`.
+  /// `SampleDue`, before `Write`.
   void FinishSampling(sim::Diagnostics* diagnostics);
 
   /// Moves copies of the records produced since the last call into `batch` (replacing its content; in index
@@ -64,7 +64,6 @@ class SensorSuite {
   /// Records produced and not yet taken (of one kind, or of all).
   std::size_t new_records() const;
   std::size_t new_records(sim::RecordKind kind) const;
-  std::size_t new_pings() const { return new_records(sim::RecordKind::kPing); }
   /// Records produced so far of one kind.
   std::size_t records(sim::RecordKind kind) const;
 
@@ -74,12 +73,6 @@ class SensorSuite {
 
   /// What the vehicle believes (calib/nominal.json).
   sim::NominalCalibration NominalCalibration() const;
-
-  /// The measurements in memory, as an estimator would read them from the files.
-  sim::Dataset AsDataset() const;
-
-  /// The multibeam's pings (empty without one).
-  const std::vector<sim::MbesPing>& pings() const;
 
  private:
   // one configured sensor: its model (at a fixed address), its run state, its records and truth
@@ -95,7 +88,6 @@ class SensorSuite {
   std::uint64_t seed_;
   std::vector<Slot> slots_;
   bool started_ = false, finished_ = false;
-  std::vector<sim::MbesPing> no_pings_;
   Eigen::Vector3d initial_position_W_m_ = Eigen::Vector3d::Zero();
 };
 

@@ -128,13 +128,4 @@ std::vector<LaserStripes> LaserStripesFromBinary(const std::string& bytes, const
   return out;
 }
 
-void AppendToDataset(const RecordList& records, Dataset* data) {
-  const auto append = [](auto* to, const auto& from) { to->insert(to->end(), from.begin(), from.end()); };
-  if (const auto* l = std::get_if<std::vector<AhrsSample>>(&records)) append(&data->ahrs, *l);
-  if (const auto* l = std::get_if<std::vector<DepthSample>>(&records)) append(&data->depth, *l);
-  if (const auto* l = std::get_if<std::vector<DvlSample>>(&records)) append(&data->dvl, *l);
-  if (const auto* l = std::get_if<std::vector<UsblFix>>(&records)) append(&data->usbl, *l);
-  if (const auto* l = std::get_if<std::vector<MbesPing>>(&records)) append(&data->pings, *l);
-}
-
 }  // namespace seatwin::sim

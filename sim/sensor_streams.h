@@ -1,7 +1,6 @@
 #pragma once
 /// @file
-/// The dataset files of the GPS and the laser scanner (docs/dataset.md: sensors/gps/, sensors/laser_scanner/),
-/// and the bridge from a stream's record list to a `sim::Dataset`.
+/// The dataset files of the GPS and the laser scanner (docs/dataset.md: sensors/gps/, sensors/laser_scanner/).
 ///
 ///     sensors/gps/gps.csv                    t_s,valid,x_W_m,y_W_m
 ///     sensors/laser_scanner/stripes.bin      magic "SWLSTR1\0", then per mirror step (little-endian):
@@ -26,9 +25,5 @@ std::vector<GpsFix> GpsFromCsv(const std::string& text, const std::string& file_
 void WriteLaserStripesBinary(const std::vector<LaserStripes>& records, ByteSink* sink);
 std::string LaserStripesToBinary(const std::vector<LaserStripes>& records);
 std::vector<LaserStripes> LaserStripesFromBinary(const std::string& bytes, const std::string& file_for_errors);
-
-/// Appends the records to the dataset's stream of their kind, for the kinds a `Dataset` holds (AHRS,
-/// depth, DVL, USBL, pings); the others are not read by the estimators and are left out.
-void AppendToDataset(const RecordList& records, Dataset* data);
 
 }  // namespace seatwin::sim

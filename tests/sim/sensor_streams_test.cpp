@@ -61,15 +61,5 @@ TEST(SensorStreams, LaserStripesRoundTripExactly) {
   }
 }
 
-TEST(SensorStreams, RecordListsGoToTheDatasetStreamsOfTheirKind) {
-  Dataset d;
-  RecordList dvl = std::vector<DvlSample>(2);
-  RecordList gps = std::vector<GpsFix>(3);
-  AppendToDataset(dvl, &d);
-  AppendToDataset(gps, &d);
-  EXPECT_EQ(d.dvl.size(), 2u);
-  EXPECT_TRUE(d.ahrs.empty() && d.pings.empty());
-}
-
 }  // namespace
 }  // namespace seatwin::sim
