@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "scenarios/estimators.h"
+#include "scenarios/sensing.h"
 #include "sim/error.h"
 
 namespace seatwin::scenarios {
@@ -82,6 +83,30 @@ TEST(Scenario, MissingGltfIsLocated) {
 TEST(Scenario, UnknownNestedKeyNamesItsFullPath) {
   const std::string err = ErrorOf("schema_version: 1\nrandom_seed: 1\nvehicle:\n  mass_kgs: 3\n");
   EXPECT_EQ(err.rfind("s.yaml:4:3: key 'vehicle.mass_kgs': expected one of the known keys (", 0), 0u) << err;
+}
+
+TEST(Scenario, GpsAndLaserScannerKeysLoadValidateAndRoundTrip) {
+  const Scenario s = LoadScenarioString(
+      "schema_version: 1\nrandom_seed: 1\nsensors:\n  gps: {rate_hz: 2.0}\n  laser_scanner:\n"
+      "    X_BS: {translation_m: [0.4, 0.0, 0.3], rpy_deg: [0.0, 0.0, 90.0]}\n    scan: {step_stride: 50}\n",
+      "s.yaml", ".");
+  ASSERT_TRUE(s.sensors.gps && s.sensors.laser_scanner);
+  EXPECT_EQ(s.sensors.gps->rate_hz, 2.0);
+  // unset scanner keys keep the vehicle scanner's (binned, cheap) defaults
+  EXPECT_EQ(s.sensors.laser_scanner->model.camera.width_px, 480);
+  EXPECT_EQ(s.sensors.laser_scanner->model.scan.step_stride, 50);
+  EXPECT_EQ(LoadScenarioString(SaveScenario(s), "r.yaml", "."), s);
+  // the config → model factory makes one model per key, in key order, named after it
+  const auto models = MakeSensorModels(s.sensors);
+  ASSERT_EQ(models.size(), 2u);
+  EXPECT_EQ(sensors::NameOf(*models[0]), "gps");
+  EXPECT_EQ(sensors::KindOf(*models[1]), sim::RecordKind::kLaserStripes);
+  // a scanner's cross-field error and an unknown key name their full path
+  const std::string bad = ErrorOf(
+      "schema_version: 1\nrandom_seed: 1\nsensors:\n  laser_scanner:\n    scan: {step_begin: 10, step_end: 0}\n");
+  EXPECT_NE(bad.find("key 'sensors.laser_scanner.scan.step_end'"), std::string::npos) << bad;
+  const std::string typo = ErrorOf("schema_version: 1\nrandom_seed: 1\nsensors:\n  gps: {rate: 2}\n");
+  EXPECT_EQ(typo.rfind("s.yaml:4:9: key 'sensors.gps.rate': expected one of the known keys (", 0), 0u) << typo;
 }
 
 TEST(Scenario, PicpOverridesReachTheEstimator) {
