@@ -71,9 +71,25 @@ void Scenario::Validate() const {
   mission.Validate("mission");
   current.Validate("current");
   sensors.Validate();
+  ValidateSensorRates();
   if (slam.submap_min_size_m > slam.submap_max_size_m)
     throw sim::InputError(sim::FileLocation{}, "slam.submap_min_size_m", "at most slam.submap_max_size_m",
                           sim::FormatDouble(slam.submap_min_size_m));
+}
+
+void Scenario::ValidateSensorRates() const {
+  // a sensor samples the dynamics steps, so it cannot be faster than them: above vehicle.rate_hz two samples
+  // would take the same step and share a time stamp, which the dataset readers refuse as a duplicated record
+  const auto check = [&](const char* key, double rate_hz) {
+    if (rate_hz > vehicle.rate_hz)
+      throw sim::InputError(sim::FileLocation{}, key, "at most vehicle.rate_hz (" + sim::FormatDouble(vehicle.rate_hz) +
+                            " Hz: a sensor samples the dynamics steps)", sim::FormatDouble(rate_hz));
+  };
+  if (sensors.dvl) check("sensors.dvl.rate_hz", sensors.dvl->rate_hz);
+  if (sensors.ahrs) check("sensors.ahrs.rate_hz", sensors.ahrs->rate_hz);
+  if (sensors.depth) check("sensors.depth.rate_hz", sensors.depth->rate_hz);
+  if (sensors.usbl) check("sensors.usbl.rate_hz", sensors.usbl->rate_hz);
+  if (sensors.mbes) check("sensors.mbes.ping_rate_hz", sensors.mbes->model.ping_rate_hz);
 }
 
 void SensorsConfig::Validate() const {

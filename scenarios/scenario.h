@@ -175,6 +175,8 @@ struct Scenario {
   /// Cross-field checks of every section (the loader re-locates their errors at the offending key).
   /// @throws sim::InputError naming the key path.
   void Validate() const;
+  /// @throws sim::InputError when a sensor rate exceeds vehicle.rate_hz (the steps it samples).
+  void ValidateSensorRates() const;
   bool operator==(const Scenario&) const = default;
 };
 

@@ -49,6 +49,17 @@ std::string PreflightError(const Scenario& s, const PreflightOptions& options = 
   return "no error";
 }
 
+// ---- sensor rates ----
+
+TEST(SensorRates, FasterThanTheDynamicsIsRefusedAtItsKey) {
+  // today: accepted, and two samples share each dynamics step's time stamp, which `seatwin slam` then refuses
+  const std::string e = LoadError("schema_version: 1\nrandom_seed: 1\nsensors:\n  ahrs:\n    rate_hz: 200\n");
+  EXPECT_NE(e.find("s.yaml:5:14: key 'sensors.ahrs.rate_hz': expected at most vehicle.rate_hz (100 Hz"),
+            std::string::npos) << e;
+  EXPECT_EQ(LoadError("schema_version: 1\nrandom_seed: 1\nvehicle: {rate_hz: 200}\nsensors:\n  ahrs:\n    rate_hz: 200\n"),
+            "no error");
+}
+
 // ---- duplicate keys ----
 
 TEST(DuplicateKeys, TopLevelKeyNamesBothPositions) {
