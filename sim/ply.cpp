@@ -11,6 +11,7 @@ namespace seatwin::sim {
 
 std::size_t PlyTable::rows() const {
   if (!float_columns.empty()) return float_columns.front().second.size();
+  if (!double_columns.empty()) return double_columns.front().second.size();
   if (!int_columns.empty()) return int_columns.front().second.size();
   return 0;
 }
@@ -27,16 +28,28 @@ const std::vector<std::int32_t>* PlyTable::Int(const std::string& name) const {
   return nullptr;
 }
 
+const std::vector<double>* PlyTable::Double(const std::string& name) const {
+  for (const auto& [n, c] : double_columns)
+    if (n == name) return &c;
+  return nullptr;
+}
+
 PlyRowWriter::PlyRowWriter(ByteSink* sink, const std::vector<std::string>& float_names,
                            const std::vector<std::string>& int_names, std::size_t rows,
                            const std::vector<std::string>& comments)
-    : sink_(sink), floats_(float_names.size()), ints_(int_names.size()), rows_(rows) {
-  SEATWIN_DEMAND(sink != nullptr && floats_ + ints_ <= 32);
+    : PlyRowWriter(sink, float_names, {}, int_names, rows, comments) {}
+
+PlyRowWriter::PlyRowWriter(ByteSink* sink, const std::vector<std::string>& float_names,
+                           const std::vector<std::string>& double_names, const std::vector<std::string>& int_names,
+                           std::size_t rows, const std::vector<std::string>& comments)
+    : sink_(sink), floats_(float_names.size()), doubles_(double_names.size()), ints_(int_names.size()), rows_(rows) {
+  SEATWIN_DEMAND(sink != nullptr && floats_ + doubles_ + ints_ <= 32);
   std::ostringstream h;
   h << "ply\nformat binary_little_endian 1.0\n";
   for (const auto& c : comments) h << "comment " << c << "\n";
   h << "element vertex " << rows << "\n";
   for (const auto& name : float_names) h << "property float " << name << "\n";
+  for (const auto& name : double_names) h << "property double " << name << "\n";
   for (const auto& name : int_names) h << "property int " << name << "\n";
   h << "end_header\n";
   const std::string header = h.str();
@@ -44,12 +57,22 @@ PlyRowWriter::PlyRowWriter(ByteSink* sink, const std::vector<std::string>& float
 }
 
 void PlyRowWriter::Row(std::span<const float> f, std::span<const std::int32_t> i) {
-  SEATWIN_DEMAND(f.size() == floats_ && i.size() == ints_ && written_ < rows_);
+  SEATWIN_DEMAND(doubles_ == 0 && f.size() == floats_ && i.size() == ints_ && written_ < rows_);
   // one row, interleaved, one write
   char row[32 * 4];
   std::memcpy(row, f.data(), 4 * floats_);
   std::memcpy(row + 4 * floats_, i.data(), 4 * ints_);
   sink_->Write(row, 4 * (floats_ + ints_));
+  ++written_;
+}
+
+void PlyRowWriter::Row(std::span<const float> f, std::span<const double> d, std::span<const std::int32_t> i) {
+  SEATWIN_DEMAND(f.size() == floats_ && d.size() == doubles_ && i.size() == ints_ && written_ < rows_);
+  char row[32 * 8];
+  std::memcpy(row, f.data(), 4 * floats_);
+  std::memcpy(row + 4 * floats_, d.data(), 8 * doubles_);
+  std::memcpy(row + 4 * floats_ + 8 * doubles_, i.data(), 4 * ints_);
+  sink_->Write(row, 4 * floats_ + 8 * doubles_ + 4 * ints_);
   ++written_;
 }
 
@@ -59,19 +82,23 @@ std::string PlyToBinary(const PlyTable& t, const std::vector<std::string>& comme
   const std::size_t n = t.rows();
   for (const auto& [name, c] : t.float_columns) SEATWIN_DEMAND(c.size() == n);
   for (const auto& [name, c] : t.int_columns) SEATWIN_DEMAND(c.size() == n);
-  std::vector<std::string> fnames, inames;
+  for (const auto& [name, c] : t.double_columns) SEATWIN_DEMAND(c.size() == n);
+  std::vector<std::string> fnames, dnames, inames;
   for (const auto& [name, c] : t.float_columns) fnames.push_back(name);
+  for (const auto& [name, c] : t.double_columns) dnames.push_back(name);
   for (const auto& [name, c] : t.int_columns) inames.push_back(name);
   StringSink out;
-  out.Reserve(256 + n * 4 * (fnames.size() + inames.size()));
+  out.Reserve(256 + n * (4 * (fnames.size() + inames.size()) + 8 * dnames.size()));
   // rows, interleaved
-  PlyRowWriter w(&out, fnames, inames, n, comments);
+  PlyRowWriter w(&out, fnames, dnames, inames, n, comments);
   std::vector<float> f(fnames.size());
+  std::vector<double> dv(dnames.size());
   std::vector<std::int32_t> iv(inames.size());
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t k = 0; k < f.size(); ++k) f[k] = t.float_columns[k].second[i];
+    for (std::size_t k = 0; k < dv.size(); ++k) dv[k] = t.double_columns[k].second[i];
     for (std::size_t k = 0; k < iv.size(); ++k) iv[k] = t.int_columns[k].second[i];
-    w.Row(f, iv);
+    w.Row(f, dv, iv);
   }
   w.Finish();
   return out.Take();
@@ -84,7 +111,8 @@ PlyTable PlyFromBinary(const std::string& bytes, const std::string& file) {
   std::istringstream h(bytes.substr(0, end));
   std::string line;
   std::size_t n = 0;
-  std::vector<std::pair<std::string, bool>> props;  // name, is_float
+  enum class Type { kFloat, kDouble, kInt };
+  std::vector<Type> props;
   PlyTable t;
   int lineno = 0;
   while (std::getline(h, line)) {
@@ -105,30 +133,42 @@ PlyTable PlyFromBinary(const std::string& bytes, const std::string& file) {
       std::string type, name;
       ls >> type >> name;
       if (type == "float" || type == "float32") {
-        props.emplace_back(name, true);
+        props.push_back(Type::kFloat);
         t.float_columns.push_back({name, {}});
+      } else if (type == "double" || type == "float64") {
+        props.push_back(Type::kDouble);
+        t.double_columns.push_back({name, {}});
       } else if (type == "int" || type == "int32") {
-        props.emplace_back(name, false);
+        props.push_back(Type::kInt);
         t.int_columns.push_back({name, {}});
       } else {
-        throw InputError(FileLocation{file, lineno, 1}, "PLY property type", "float or int", "'" + type + "'");
+        throw InputError(FileLocation{file, lineno, 1}, "PLY property type", "float, double or int", "'" + type + "'");
       }
     }
   }
-  // columns must be floats first, then ints (as written)
-  const std::size_t row_bytes = 4 * props.size();
+  // the columns in their file order (PlyToBinary writes floats, doubles, ints)
+  std::size_t row_bytes = 0;
+  for (Type p : props) row_bytes += p == Type::kDouble ? 8 : 4;
   const std::size_t body = end + std::strlen("end_header\n");
   if (bytes.size() < body + n * row_bytes)
     throw InputError(FileLocation{file}, "truncated PLY body: " + std::to_string(n) + " rows announced");
   for (auto& [name, c] : t.float_columns) c.resize(n);
   for (auto& [name, c] : t.int_columns) c.resize(n);
+  for (auto& [name, c] : t.double_columns) c.resize(n);
   const char* p = bytes.data() + body;
   for (std::size_t i = 0; i < n; ++i) {
-    std::size_t fi = 0, ii = 0;
-    for (const auto& [name, is_float] : props) {
-      if (is_float) std::memcpy(&t.float_columns[fi++].second[i], p, 4);
-      else std::memcpy(&t.int_columns[ii++].second[i], p, 4);
-      p += 4;
+    std::size_t fi = 0, di = 0, ii = 0;
+    for (Type type : props) {
+      if (type == Type::kFloat) {
+        std::memcpy(&t.float_columns[fi++].second[i], p, 4);
+        p += 4;
+      } else if (type == Type::kDouble) {
+        std::memcpy(&t.double_columns[di++].second[i], p, 8);
+        p += 8;
+      } else {
+        std::memcpy(&t.int_columns[ii++].second[i], p, 4);
+        p += 4;
+      }
     }
   }
   return t;
