@@ -1,6 +1,36 @@
-# Benchmarks, built only with -DSEATWIN_BUILD_BENCH=ON (the root adds this folder under that option).
-# One block per benchmark target; append new targets below with their own find_package calls, so that a
-# missing optional dependency skips only its own target.
+# bench/: all performance code of seatwin, out of the product.
+#  - seatwin::bench (seatwin_bench): the raw-Embree baselines (embree_raw.cpp, with render/ the only rtc*
+#    code) and the ray-throughput workloads (ray_bench.cpp); tests may link it.
+#  - seatwin-bench: the benchmark executable, built by the default configuration next to `seatwin`
+#    (build/tools/), which `seatwin bench X …` runs. See README.md in this folder.
+#  - with -DSEATWIN_BUILD_BENCH=ON only: the Google Benchmark / Open3D comparison targets below.
+seatwin_add_module(bench
+  SOURCES embree_raw.cpp ray_bench.cpp
+  PUBLIC_LIBS seatwin::render seatwin::scenes seatwin::sim
+  PRIVATE_LIBS embree Threads::Threads)
+
+add_executable(seatwin-bench
+  main.cpp
+  rays.cpp
+  mbes.cpp
+  mbes_survey.cpp
+  laser.cpp
+  picp.cpp
+  picp_real.cpp
+  vehicle.cpp)
+seatwin_set_target_defaults(seatwin-bench)
+target_compile_definitions(seatwin-bench PRIVATE SEATWIN_VERSION="${PROJECT_VERSION}")
+target_link_libraries(seatwin-bench PRIVATE seatwin::bench seatwin::scenarios seatwin::slam seatwin::sensors
+  seatwin::vehicle seatwin::render seatwin::scenes seatwin::sim CLI11::CLI11 nlohmann_json::nlohmann_json
+  Threads::Threads)
+# next to the seatwin executable: `seatwin bench` execs the sibling file
+set_target_properties(seatwin-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
+
+if(NOT SEATWIN_BUILD_BENCH)
+  return()
+endif()
+# Benchmark-only dependencies. One block per target with its own find_package calls, so that a missing
+# optional dependency skips only its own target.
 find_package(benchmark REQUIRED)
 
 # --- slam: pICP against Open3D point-to-plane ICP and GICP on the same pairs (Open3D is a

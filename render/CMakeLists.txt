@@ -5,7 +5,6 @@ seatwin_add_module(render
     embree_ray_scene.cpp
     preview.cpp
     image_io.cpp
-    ray_bench.cpp
   PUBLIC_LIBS seatwin::scenes seatwin::sim Eigen3::Eigen
   PRIVATE_LIBS embree OpenEXR::OpenEXR PkgConfig::OIIO)
 # no errno from sqrt (the hit normal's argument is never negative): the square root is one instruction

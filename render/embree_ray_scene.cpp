@@ -1,4 +1,5 @@
-// The Embree 3 adapter: the only file of seatwin that calls rtc* functions.
+// The Embree 3 adapter: with bench/embree_raw.cpp (the raw baselines) the only file of seatwin that calls
+// rtc* functions; the record fills both use are in embree_internal.h.
 //
 // One Embree device and one scene per RayScene; one triangle geometry per scene object, attached with
 // geomID = object id, tracing the object's own vertex/index arrays (shared buffers, no copy). Embree traces
@@ -33,7 +34,7 @@
 #include <sys/mman.h>
 #endif
 
-#include "render/embree_raw.h"
+#include "render/embree_internal.h"
 #include "render/ray_scene.h"
 #include "render/triangle_geometry.h"
 #include "sim/assert.h"
@@ -42,7 +43,9 @@
 namespace seatwin::render {
 namespace {
 
-constexpr unsigned kInvalidId = RTC_INVALID_GEOMETRY_ID;
+// the record fills and kernel choice shared with the raw baselines (embree_internal.h)
+using namespace internal;
+
 constexpr std::size_t kStreamSize = 64;  // rays per rtcIntersect1M call of the kStream kernel
 // scenes above this many triangles get the compact BVH (the 1 km² seabed at 0.5 m has 8 M): the vertex
 // leaves of the fast one cost ~27 more bytes per triangle (measured: +19 MB for 0.72 M)
@@ -131,93 +134,10 @@ void ValidateScene(const scenes::Scene& scene) {
   }
 }
 
-inline float ToFloatT(double t) {
-  if (std::isinf(t)) return t > 0 ? std::numeric_limits<float>::infinity() : 0.0f;
-  return static_cast<float>(t);
-}
-
-// the ray record in three 16-byte stores, (org, tnear), (dir, time), (tfar, mask, id, flags): Embree loads
-// these quads as vectors, and a vector load that spans several scalar stores cannot be forwarded from the
-// store buffer (it waits until they reach the cache, i.e. until everything before them has retired, which
-// exposed the previous ray's hit arithmetic: ×1.13 on a raw rtcIntersect1 loop over the harbour)
-inline void FillRay(const Ray& r, RTCRay* out) {
-#if defined(__SSE2__)
-  float* f = &out->org_x;  // RTCRay is 16-byte aligned
-  _mm_store_ps(f, _mm_setr_ps(static_cast<float>(r.origin_W.x()), static_cast<float>(r.origin_W.y()),
-                              static_cast<float>(r.origin_W.z()), ToFloatT(r.t_min_m)));
-  _mm_store_ps(f + 4, _mm_setr_ps(static_cast<float>(r.dir_W.x()), static_cast<float>(r.dir_W.y()),
-                                  static_cast<float>(r.dir_W.z()), 0.0f));
-  _mm_store_ps(f + 8, _mm_move_ss(_mm_castsi128_ps(_mm_setr_epi32(0, -1, 0, 0)), _mm_set_ss(ToFloatT(r.t_max_m))));
-#else
-  out->org_x = static_cast<float>(r.origin_W.x());
-  out->org_y = static_cast<float>(r.origin_W.y());
-  out->org_z = static_cast<float>(r.origin_W.z());
-  out->tnear = ToFloatT(r.t_min_m);
-  out->dir_x = static_cast<float>(r.dir_W.x());
-  out->dir_y = static_cast<float>(r.dir_W.y());
-  out->dir_z = static_cast<float>(r.dir_W.z());
-  out->time = 0.0f;
-  out->tfar = ToFloatT(r.t_max_m);
-  out->mask = 0xFFFFFFFFu;
-  out->id = 0;
-  out->flags = 0;
-#endif
-}
-
-// the ray and the hit ids (invalid), the ids as one 16-byte store of (v, primID, geomID, instID[0])
-inline void FillRayHit(const Ray& r, RTCRayHit* out) {
-  FillRay(r, &out->ray);
-#if defined(__SSE2__)
-  static_assert(offsetof(RTCHit, v) % 16 == 0 && offsetof(RTCHit, instID) == offsetof(RTCHit, v) + 12);
-  _mm_store_si128(reinterpret_cast<__m128i*>(&out->hit.v), _mm_setr_epi32(0, -1, -1, -1));
-#else
-  out->hit.geomID = kInvalidId;
-  out->hit.primID = kInvalidId;
-  out->hit.instID[0] = kInvalidId;
-#endif
-}
-
 // one field of a record Embree has just written, as a load of exactly its 4 bytes: Embree stores the hit's
 // fields one by one, and a wider load merging two of them (which the optimiser makes of Ng_x, Ng_y) cannot
 // be forwarded from the store buffer, so it waits for the stores to reach the cache (×1.03 on single rays)
 inline float LoadJustStored(const float& field) { return static_cast<const volatile float&>(field); }
-
-// the fields of a 16-packet that Embree reads but never writes, and the instance ids it writes only with
-// instancing (none here): set once per reused packet
-void InitPacket16(RTCRayHit16* p) {
-  for (int k = 0; k < 16; ++k) {
-    p->ray.time[k] = 0.0f;
-    p->ray.mask[k] = 0xFFFFFFFFu;
-    p->ray.id[k] = 0;
-    p->ray.flags[k] = 0;
-    p->hit.instID[0][k] = kInvalidId;
-  }
-}
-
-// the per-ray fields of up to 16 rays into a packet set up by InitPacket16, and the valid mask
-inline void LoadLanes16(std::span<const Ray> rays, std::size_t begin, RTCRayHit16* p, int* valid) {
-  const std::size_t n = std::min<std::size_t>(16, rays.size() - begin);
-  for (std::size_t k = 0; k < 16; ++k) {
-    // inactive lanes repeat the first ray (finite data)
-    const Ray& r = rays[begin + (k < n ? k : 0)];
-    p->ray.org_x[k] = static_cast<float>(r.origin_W.x());
-    p->ray.org_y[k] = static_cast<float>(r.origin_W.y());
-    p->ray.org_z[k] = static_cast<float>(r.origin_W.z());
-    p->ray.tnear[k] = ToFloatT(r.t_min_m);
-    p->ray.dir_x[k] = static_cast<float>(r.dir_W.x());
-    p->ray.dir_y[k] = static_cast<float>(r.dir_W.y());
-    p->ray.dir_z[k] = static_cast<float>(r.dir_W.z());
-    p->ray.tfar[k] = ToFloatT(r.t_max_m);
-    p->hit.geomID[k] = kInvalidId;
-    valid[k] = k < n ? -1 : 0;
-  }
-}
-
-// loads a fresh packet of up to 16 rays; returns the valid mask Embree expects (-1 valid, 0 invalid)
-inline void LoadPacket16(std::span<const Ray> rays, std::size_t begin, RTCRayHit16* p, int* valid) {
-  InitPacket16(p);
-  LoadLanes16(rays, begin, p, valid);
-}
 
 // an array of uint32 in memory the kernel may back with 2 MB pages: the exact refinement reads it at random
 // (one triangle per ray; 128 MB on the 1 km² seabed), and a TLB miss under virtualised paging costs more
@@ -243,12 +163,6 @@ IndexArray AllocateIndexArray(std::size_t n) {
   }
   if (p == nullptr) throw std::bad_alloc();
   return IndexArray(static_cast<std::uint32_t*>(p));
-}
-
-// kAuto resolved: the fastest kernel measured on this Embree build (docs/scenes.md, `seatwin bench rays`)
-BatchKernel ResolveKernel(const BatchOptions& options) {
-  if (options.kernel != BatchKernel::kAuto) return options.kernel;
-  return options.coherent ? BatchKernel::kPacket16 : BatchKernel::kSingle;
 }
 
 class EmbreeRayScene final : public RayScene {
@@ -379,8 +293,8 @@ class EmbreeRayScene final : public RayScene {
   const scenes::Scene& scene() const override { return scene_; }
   std::size_t triangle_count() const override { return triangle_count_; }
 
-  // raw baselines (embree_raw.h): the same rays with direct calls into an Embree record array
-  void Raw(std::span<const Ray> rays, RawKernel kernel, RawHits::Impl* out) const;
+  // the committed scene, for the raw baselines of bench/ (embree_internal.h)
+  RTCScene rtc() const { return rtc_; }
 
  private:
   template <bool kExact>
@@ -598,82 +512,9 @@ std::unique_ptr<RayScene> RayScene::Build(scenes::Scene&& scene, const BuildOpti
   return std::make_unique<EmbreeRayScene>(std::move(scene), options);
 }
 
-struct RawHits::Impl {
-  RawKernel kernel = RawKernel::kIntersect1Loop;
-  std::vector<RTCRayHit> records;    // kIntersect1Loop, kIntersect1M*
-  std::vector<RTCRayHit16> packets;  // kIntersect16 (64-byte aligned by the allocator)
-};
-
-RawHits::RawHits() : impl(std::make_unique<Impl>()) {}
-RawHits::~RawHits() = default;
-
-float RawHits::distance(std::size_t i) const {
-  if (impl->kernel == RawKernel::kIntersect16) {
-    const RTCRayHit16& p = impl->packets[i / 16];
-    return p.hit.geomID[i % 16] == kInvalidId ? std::numeric_limits<float>::infinity() : p.ray.tfar[i % 16];
-  }
-  const RTCRayHit& r = impl->records[i];
-  return r.hit.geomID == kInvalidId ? std::numeric_limits<float>::infinity() : r.ray.tfar;
-}
-
-void EmbreeRayScene::Raw(std::span<const Ray> rays, RawKernel kernel, RawHits::Impl* out) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  out->kernel = kernel;
-  const std::size_t n = rays.size();
-  switch (kernel) {
-    case RawKernel::kIntersect1Loop:
-      out->records.resize(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        FillRayHit(rays[i], &out->records[i]);
-        rtcIntersect1(rtc_, &context, &out->records[i]);
-      }
-      break;
-    case RawKernel::kIntersect1M:
-    case RawKernel::kIntersect1MCoherent:
-      context.flags = kernel == RawKernel::kIntersect1MCoherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
-                                                                : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-      out->records.resize(n);
-      for (std::size_t i = 0; i < n; ++i) FillRayHit(rays[i], &out->records[i]);
-      rtcIntersect1M(rtc_, &context, out->records.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
-      break;
-    case RawKernel::kIntersect16: {
-      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      // each packet filled, then traced (filling the next one first, as IntersectBatch does, was measured
-      // slower here: the record array is not in L1 as the API's three stack packets are)
-      out->packets.resize((n + 15) / 16);
-      alignas(64) int valid[16];
-      for (std::size_t p = 0; p < out->packets.size(); ++p) {
-        LoadPacket16(rays, 16 * p, &out->packets[p], valid);
-        rtcIntersect16(valid, rtc_, &context, &out->packets[p]);
-      }
-      break;
-    }
-  }
-}
-
-void RawIntersect(const RayScene& scene, std::span<const Ray> rays, RawKernel kernel, RawHits* out) {
+RTCScene internal::EmbreeSceneOf(const RayScene& scene) {
   const auto* embree = dynamic_cast<const EmbreeRayScene*>(&scene);
-  SEATWIN_DEMAND(embree != nullptr && out != nullptr);
-  embree->Raw(rays, kernel, out->impl.get());
-}
-
-void RawIntersect(const RayScene& scene, std::span<const Ray> rays, RawKernel kernel, std::span<float> tfar_out) {
-  SEATWIN_DEMAND(tfar_out.size() == rays.size());
-  RawHits out;
-  RawIntersect(scene, rays, kernel, &out);
-  for (std::size_t i = 0; i < rays.size(); ++i) tfar_out[i] = out.distance(i);
-}
-
-RawKernel RawKernelOf(const BatchOptions& options) {
-  switch (ResolveKernel(options)) {
-    case BatchKernel::kStream:
-      return options.coherent ? RawKernel::kIntersect1MCoherent : RawKernel::kIntersect1M;
-    case BatchKernel::kPacket16:
-      return RawKernel::kIntersect16;
-    default:
-      return RawKernel::kIntersect1Loop;
-  }
+  return embree != nullptr ? embree->rtc() : nullptr;
 }
 
 }  // namespace seatwin::render

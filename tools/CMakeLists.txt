@@ -1,13 +1,14 @@
 # tools/: the `seatwin` executable. Each command family has its own cmd_*.cpp (see seatwin/command.h).
+# `seatwin bench …` and the studies run the sibling executables seatwin-bench (bench/) and seatwin-study
+# (studies/), built into this folder's build directory (seatwin/cmd_bench.h).
 add_executable(seatwin
   seatwin/main.cpp
   seatwin/progress.cpp
   seatwin/cmd_run.cpp
   seatwin/cmd_scene.cpp
   seatwin/cmd_laser.cpp
-  seatwin/cmd_slam.cpp
   seatwin/cmd_mbes.cpp
-  seatwin/cmd_vehicle.cpp)
+  seatwin/cmd_bench.cpp)
 seatwin_set_target_defaults(seatwin)
 target_compile_definitions(seatwin PRIVATE SEATWIN_VERSION="${PROJECT_VERSION}" SEATWIN_GIT_REV="${SEATWIN_GIT_REV}"
   SEATWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

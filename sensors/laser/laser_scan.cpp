@@ -1,8 +1,11 @@
 #include "sensors/laser/laser_scan.h"
 
 #include <cmath>
+#include <cstdint>
+#include <exception>
 
-#include "sensors/laser/laser_io.h"
+#include "sim/byte_sink.h"
+#include "sim/ply.h"
 
 namespace seatwin::sensors::laser {
 
@@ -81,19 +84,27 @@ ScanResult RunScan(const LaserScannerConfig& config, const LaserScannerOptics& o
 }
 
 std::string WriteScanPly(const std::string& path, const ScanResult& scan) {
-  std::vector<PlyColumn> cols = {{"x", false, {}},         {"y", false, {}},      {"z", false, {}},
-                                 {"u", false, {}},         {"v", false, {}},      {"step", true, {}},
-                                 {"line", true, {}},       {"intensity", false, {}}, {"true_x", false, {}},
-                                 {"true_y", false, {}},    {"true_z", false, {}}, {"object_id", true, {}},
-                                 {"column_error_px", false, {}}};
-  for (auto& c : cols) c.values.reserve(scan.points.size());
+  // float64 columns (the points are sub-millimetre: float32 would round them at ~0.1 mm beyond 1 km)
+  sim::PlyTable t;
+  const char* doubles[] = {"x", "y", "z", "u", "v", "intensity", "true_x", "true_y", "true_z", "column_error_px"};
+  const char* ints[] = {"step", "line", "object_id"};
+  for (const char* n : doubles) t.double_columns.push_back({n, {}});
+  for (const char* n : ints) t.int_columns.push_back({n, {}});
+  for (auto& c : t.double_columns) c.second.reserve(scan.points.size());
+  for (auto& c : t.int_columns) c.second.reserve(scan.points.size());
   for (const ScanPoint& p : scan.points) {
-    const double v[13] = {p.p_W.x(),     p.p_W.y(),     p.p_W.z(),    p.uv_px.x(),  p.uv_px.y(),
-                          double(p.step), double(p.line), p.intensity_dn, p.truth_W.x(), p.truth_W.y(),
-                          p.truth_W.z(), double(p.object_id), p.column_error_px};
-    for (int i = 0; i < 13; ++i) cols[i].values.push_back(v[i]);
+    const double d[10] = {p.p_W.x(),     p.p_W.y(),     p.p_W.z(),     p.uv_px.x(), p.uv_px.y(),
+                          p.intensity_dn, p.truth_W.x(), p.truth_W.y(), p.truth_W.z(), p.column_error_px};
+    const std::int32_t i[3] = {p.step, p.line, p.object_id};
+    for (int k = 0; k < 10; ++k) t.double_columns[k].second.push_back(d[k]);
+    for (int k = 0; k < 3; ++k) t.int_columns[k].second.push_back(i[k]);
   }
-  return WritePly(path, cols, "seatwin laser-line scan; frame W (NED), metres");
+  try {
+    sim::WriteFileAtomically(path, sim::PlyToBinary(t, {"seatwin laser-line scan; frame W (NED), metres"}));
+  } catch (const std::exception& e) {
+    return std::string("cannot write ") + path + ": " + e.what();
+  }
+  return "";
 }
 
 }  // namespace seatwin::sensors::laser

@@ -67,8 +67,8 @@ ScanResult RunScan(const LaserScannerConfig& config, const LaserScannerOptics& o
 Triangulation TriangulatePixel(const LaserScannerOptics& optics, const StepSheet& sheet,
                                const Eigen::Vector2d& uv_px, const std::string& method);
 
-/// Writes the cloud as binary PLY: x y z (W), u v (px), step, line, intensity, true_x true_y true_z,
-/// object_id, column_error_px. @return "" or an error message.
+/// Writes the cloud as binary PLY through sim/ply: float64 x y z (W), u v (px), intensity, true_x true_y
+/// true_z, column_error_px, then int32 step, line, object_id. @return "" or an error message.
 std::string WriteScanPly(const std::string& path, const ScanResult& scan);
 
 }  // namespace seatwin::sensors::laser

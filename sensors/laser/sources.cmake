@@ -9,7 +9,6 @@ set(SEATWIN_SENSORS_LASER_SOURCES
   laser/laser_scanner_config.cpp
   laser/sheet_surfaces.cpp
   laser/triangulation.cpp
-  laser/cone_study.cpp
   laser/laser_io.cpp
   laser/laser_image.cpp
   laser/laser_scan.cpp

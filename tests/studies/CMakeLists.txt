@@ -1,1 +1,11 @@
-# Tests of the studies (cone study, sigma study, demo scans); filled by the renovation (issue 16).
+# Tests of the studies (studies/): the cone study's physics, the plotting path, and the study commands
+# through `seatwin` (forwarded to seatwin-study).
+seatwin_add_test(studies_test
+  SOURCES cone_study_test.cpp plot_test.cpp
+  LIBS seatwin::studies seatwin::sensors
+  LABELS unit)
+seatwin_add_test(studies_cli_test
+  SOURCES studies_cli_test.cpp ../test_utils/cli.cpp
+  LIBS seatwin::sim
+  LABELS integration)
+add_dependencies(studies_cli_test seatwin seatwin-study)

@@ -4,6 +4,5 @@ seatwin_add_test(laser_test
     optics_test.cpp
     triangulation_test.cpp
     laser_image_test.cpp
-    cone_study_test.cpp
   LIBS seatwin::sensors Ceres::ceres
   LABELS unit)

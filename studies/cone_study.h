@@ -3,7 +3,7 @@
 /// The cone-limit study of Palomer Ch.7 §7.2.1 (Figs 7.5–7.7) and its extension, on the exact ray model
 /// of a scanner config: (a) plane vs cone fit error against the laser–viewport incidence, (b) the curved
 /// projection of a very wide fan on a plane, (c) cone-fit cost against aperture, (d) the errors against
-/// viewport thickness, glass index and water index. Pure computation; `seatwin cone-study` writes files.
+/// viewport thickness, glass index and water index. Pure computation; `seatwin cone-study` (cone_study_files.h) writes files.
 ///
 /// Incidence γ: the angle between the laser sheet in air (after the mirror) and the laser-port normal;
 /// γ = 0 when the sheet contains the normal (then the refracted sheet is exactly planar). A step with the
@@ -23,7 +23,11 @@
 #include "sensors/laser/laser_scanner_config.h"
 #include "sensors/laser/triangulation.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::studies {
+
+using sensors::laser::LaserProjector;
+using sensors::laser::LaserScannerConfig;
+using sensors::laser::SheetSampling;
 
 /// Signed incidence γ (rad) of the sheet at a (fractional) mirror step.
 double SheetIncidence(const LaserProjector& projector, double step);
@@ -102,4 +106,4 @@ struct ConeStudy {
 /// Runs (a)–(d) on `config`'s scanner (its laser aperture is overridden per part).
 ConeStudy RunConeStudy(const LaserScannerConfig& config, const ConeStudyOptions& options = {});
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::studies

@@ -4,11 +4,13 @@
 
 #include <cmath>
 
-#include "sensors/laser/cone_study.h"
 #include "sensors/laser/sheet_surfaces.h"
+#include "studies/cone_study.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::studies {
 namespace {
+
+using namespace seatwin::sensors::laser;
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -130,4 +132,4 @@ TEST(ConeLimit, ConeErrorGrowsWithIncidenceAndSourceDistanceAsTheLawSays) {
 }
 
 }  // namespace
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::studies

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// Ray-throughput measurement behind `seatwin bench rays`: workloads (multibeam-like coherent fans and
+/// Ray-throughput measurement behind `seatwin-bench rays`: workloads (multibeam-like coherent fans and
 /// random rays) over a scene, and the timing of our query API against raw Embree calls on the very same
-/// rays in the same run (render/embree_raw.h). Threads are std::threads, their count passed explicitly;
+/// rays in the same run (bench/embree_raw.h). Threads are std::threads, their count passed explicitly;
 /// each thread traces a contiguous share of the rays.
 
 #include <cstdint>
@@ -12,7 +12,11 @@
 #include "render/ray_scene.h"
 #include "scenes/scene.h"
 
-namespace seatwin::render {
+namespace seatwin::bench {
+
+using render::BatchKernel;
+using render::Ray;
+using render::RayScene;
 
 /// Multibeam-like fans: `pings` fans along a north-going track over the middle of the scene, each with
 /// `beams` beams across track over ±65° and `subrays` rays per beam spread ±0.75° along track (the
@@ -63,4 +67,4 @@ RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool
 double MeasureKernel(const RayScene& scene, std::span<const Ray> rays, BatchKernel kernel, bool coherent,
                      int threads, int repeats);
 
-}  // namespace seatwin::render
+}  // namespace seatwin::bench

@@ -1,9 +1,8 @@
-#include "render/ray_bench.h"
+#include "bench/ray_bench.h"
 
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -11,11 +10,18 @@
 #include <numbers>
 #include <thread>
 
-#include "render/embree_raw.h"
+#include "bench/embree_raw.h"
+#include "bench/timing.h"
 #include "sim/assert.h"
 #include "sim/rng.h"
 
-namespace seatwin::render {
+namespace seatwin::bench {
+
+using render::BatchKernel;
+using render::BatchOptions;
+using render::Hit;
+using render::HitPrecision;
+
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -35,12 +41,6 @@ Box BoundsOf(const scenes::Scene& scene) {
     }
   if (!(b.lo.array() <= b.hi.array()).all()) b.lo = b.hi = Eigen::Vector3d::Zero();
   return b;
-}
-
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 struct Timing {
@@ -90,13 +90,6 @@ void ForEachShare(std::size_t n, int threads, const std::function<void(int, std:
 // the timed paths of MeasureRays
 enum Path : int { kRawBatch, kApiBatch, kApiBatchExact, kRawSingle, kApiSingle, kApiSingleExact, kPaths };
 
-// the median (the mean of the middle two for an even count); @pre !v.empty()
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
 }  // namespace
 
 std::vector<Ray> MakeFanRays(const scenes::Scene& scene, int pings, int beams, int subrays) {
@@ -142,24 +135,25 @@ std::vector<Ray> MakeRandomRays(const scenes::Scene& scene, std::size_t n, std::
   return rays;
 }
 
-RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool coherent, int threads, int repeats) {
-  SEATWIN_DEMAND(repeats >= 1 && threads >= 1);
-  const std::size_t n = rays.size();
-  const BatchOptions exact{coherent, BatchKernel::kAuto, HitPrecision::kExact};
-  const BatchOptions fast{coherent, BatchKernel::kAuto, HitPrecision::kFloat};
-  const RawKernel raw_kernel = RawKernelOf(exact);
-  // per thread: one ping-sized output reused from call to call (as a sensor reuses its ping buffer), Hit
-  // records for the API, Embree records for raw, each its own allocation (no false sharing); the time
-  // spent in each path
-  struct Share {
-    std::vector<Hit> hits = std::vector<Hit>(kChunk);
-    RawHits raw;
-    std::array<double, kPaths> cpu_s{};
-    std::array<double, kPaths> wall_s{};
-  };
-  std::vector<std::unique_ptr<Share>> shares(static_cast<std::size_t>(threads));
-  for (auto& sh : shares) sh = std::make_unique<Share>();
-  auto trace = [&](int path, std::span<const Ray> chunk, Share& sh) {
+namespace {
+
+// per thread: one ping-sized output reused from call to call (as a sensor reuses its ping buffer), Hit
+// records for the API, Embree records for raw, each its own allocation (no false sharing); the time
+// spent in each path
+struct Share {
+  std::vector<Hit> hits = std::vector<Hit>(kChunk);
+  RawHits raw;
+  std::array<double, kPaths> cpu_s{};
+  std::array<double, kPaths> wall_s{};
+};
+
+// the six timed paths over one chunk of rays
+struct Paths {
+  const RayScene& scene;
+  BatchOptions exact, fast;
+  RawKernel raw_kernel;
+
+  void Trace(int path, std::span<const Ray> chunk, Share& sh) const {
     const std::size_t m = chunk.size();
     const std::span<Hit> out = std::span<Hit>(sh.hits).first(m);
     switch (path) {
@@ -174,39 +168,56 @@ RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool
         for (std::size_t i = 0; i < m; ++i) out[i] = scene.Intersect(chunk[i]);
         break;
     }
-  };
+  }
+};
+
+// one repetition: every thread goes over its share ping by ping: an untimed warm-up trace of the ping,
+// then the six paths on it back to back, timed, in an order rotated from ping to ping so that every path
+// takes every place equally often (paired: the machine is shared, its load changes)
+void Repetition(const Paths& paths, std::span<const Ray> rays, int threads, int k,
+                std::vector<std::unique_ptr<Share>>& shares) {
+  ForEachShare(rays.size(), threads, [&](int t, std::size_t b, std::size_t e) {
+    Share& sh = *shares[static_cast<std::size_t>(t)];
+    sh.cpu_s.fill(0.0);
+    sh.wall_s.fill(0.0);
+    std::size_t ping = static_cast<std::size_t>(k) * ((e - b + kChunk - 1) / kChunk);
+    for (std::size_t s = b; s < e; s += kChunk, ++ping) {
+      const std::span<const Ray> chunk = rays.subspan(s, std::min(kChunk, e - s));
+      paths.Trace(kApiBatch, chunk, sh);
+      for (int j = 0; j < kPaths; ++j) {
+        const int path = static_cast<int>((ping + static_cast<std::size_t>(j)) % kPaths);
+        const auto w0 = std::chrono::steady_clock::now();
+        const double c0 = ThreadCpuSeconds();
+        paths.Trace(path, chunk, sh);
+        sh.cpu_s[static_cast<std::size_t>(path)] += ThreadCpuSeconds() - c0;
+        sh.wall_s[static_cast<std::size_t>(path)] +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+      }
+    }
+  });
+}
+
+}  // namespace
+
+RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool coherent, int threads, int repeats) {
+  SEATWIN_DEMAND(repeats >= 1 && threads >= 1);
+  const std::size_t n = rays.size();
+  const Paths paths{scene, BatchOptions{coherent, BatchKernel::kAuto, HitPrecision::kExact},
+                    BatchOptions{coherent, BatchKernel::kAuto, HitPrecision::kFloat},
+                    RawKernelOf(BatchOptions{coherent, BatchKernel::kAuto, HitPrecision::kExact})};
+  std::vector<std::unique_ptr<Share>> shares(static_cast<std::size_t>(threads));
+  for (auto& sh : shares) sh = std::make_unique<Share>();
   // the hit fraction, from one pass (which also warms the caches)
   std::size_t valid = 0;
   for (std::size_t s = 0; s < n; s += kChunk) {
     const std::size_t m = std::min(kChunk, n - s);
-    scene.IntersectBatch(rays.subspan(s, m), std::span<Hit>(shares[0]->hits).first(m), exact);
+    scene.IntersectBatch(rays.subspan(s, m), std::span<Hit>(shares[0]->hits).first(m), paths.exact);
     for (std::size_t i = 0; i < m; ++i) valid += shares[0]->hits[i].valid ? 1 : 0;
   }
-  // repetitions; in each, every thread goes over its share ping by ping: an untimed warm-up trace of the
-  // ping, then the six paths on it back to back, timed, in an order rotated from ping to ping so that
-  // every path takes every place equally often (paired: the machine is shared, its load changes)
   std::array<std::vector<double>, kPaths> cpu, wall;
   std::vector<double> r_b, r_bx, r_s, r_sx;
   for (int k = 0; k < repeats; ++k) {
-    ForEachShare(n, threads, [&](int t, std::size_t b, std::size_t e) {
-      Share& sh = *shares[static_cast<std::size_t>(t)];
-      sh.cpu_s.fill(0.0);
-      sh.wall_s.fill(0.0);
-      std::size_t ping = static_cast<std::size_t>(k) * ((e - b + kChunk - 1) / kChunk);
-      for (std::size_t s = b; s < e; s += kChunk, ++ping) {
-        const std::span<const Ray> chunk = rays.subspan(s, std::min(kChunk, e - s));
-        trace(kApiBatch, chunk, sh);
-        for (int j = 0; j < kPaths; ++j) {
-          const int path = static_cast<int>((ping + static_cast<std::size_t>(j)) % kPaths);
-          const auto w0 = std::chrono::steady_clock::now();
-          const double c0 = ThreadCpuSeconds();
-          trace(path, chunk, sh);
-          sh.cpu_s[static_cast<std::size_t>(path)] += ThreadCpuSeconds() - c0;
-          sh.wall_s[static_cast<std::size_t>(path)] +=
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-        }
-      }
-    });
+    Repetition(paths, rays, threads, k, shares);
     // cpu: summed over the threads; wall: the slowest thread's
     std::array<double, kPaths> c{}, w{};
     for (const auto& sh : shares)
@@ -263,4 +274,4 @@ double MeasureKernel(const RayScene& scene, std::span<const Ray> rays, BatchKern
   return static_cast<double>(n) * 1e-6 / Median(cpu);
 }
 
-}  // namespace seatwin::render
+}  // namespace seatwin::bench

@@ -1,11 +1,13 @@
-#include "sensors/laser/cone_study.h"
+#include "studies/cone_study.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-namespace seatwin::sensors::laser {
+namespace seatwin::studies {
+
+using namespace seatwin::sensors::laser;
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
@@ -107,72 +109,69 @@ double StepForIncidence(const LaserProjector& projector, double gamma_rad) {
   return s1;
 }
 
-ConeStudy RunConeStudy(const LaserScannerConfig& config, const ConeStudyOptions& opt) {
-  ConeStudy out;
-  // (a) plane and cone fit errors against incidence
-  SheetSampling sa = opt.a_sampling;
-  sa.rays = opt.a_rays;
-  for (double g = 0.0; g <= opt.a_gamma_max_deg + 1e-9; g += opt.a_gamma_step_deg)
-    out.a.push_back(FitAt(config, opt.a_aperture_deg, g, sa, opt.fit_max_iterations));
+namespace {
 
-  // (b) a 175° fan projected on a plane parallel to the viewport
-  {
-    const LaserScannerOptics o = BuildOptics(WithAperture(config, opt.b_aperture_deg));
-    const FlatPort& port = o.projector.port();
-    const Eigen::Vector3d n = port.geometry().normal;
-    const Plane3 screen{n, port.outer_plane().offset_m + opt.b_plane_distance_m};
-    const Eigen::Vector3d ev = (Eigen::Vector3d::UnitY() - n.y() * n).normalized();
-    const Eigen::Vector3d eu = ev.cross(n);
-    for (int gi = 0; gi < opt.b_gamma_count; ++gi) {
-      const double g = opt.b_gamma_min_deg +
-                       (opt.b_gamma_max_deg - opt.b_gamma_min_deg) * gi / std::max(1, opt.b_gamma_count - 1);
-      const MirrorAtStep m = o.projector.Mirror(StepForIncidence(o.projector, g * kDeg));
-      for (int i = 0; i < opt.b_rays; ++i) {
-        StudyProjection p;
-        p.gamma_deg = g;
-        const double alpha = o.projector.alpha_begin_rad() +
-                             (o.projector.alpha_end_rad() - o.projector.alpha_begin_rad()) * i / (opt.b_rays - 1);
-        p.alpha_deg = alpha / kDeg;
-        const LaserRay r = o.projector.Trace(alpha, m);
-        double t = 0.0;
-        if (r.valid && IntersectPlane(r.water, screen, &t)) {
-          const Eigen::Vector3d q = r.water.At(t);
-          p.u_m = q.dot(eu);
-          p.v_m = q.dot(ev);
-          p.valid = true;
-        }
-        out.b.push_back(p);
+// (b) a wide fan projected on a plane parallel to the viewport
+void ProjectWideFan(const LaserScannerConfig& config, const ConeStudyOptions& opt, ConeStudy* study) {
+  ConeStudy& out = *study;
+  const LaserScannerOptics o = BuildOptics(WithAperture(config, opt.b_aperture_deg));
+  const FlatPort& port = o.projector.port();
+  const Eigen::Vector3d n = port.geometry().normal;
+  const Plane3 screen{n, port.outer_plane().offset_m + opt.b_plane_distance_m};
+  const Eigen::Vector3d ev = (Eigen::Vector3d::UnitY() - n.y() * n).normalized();
+  const Eigen::Vector3d eu = ev.cross(n);
+  for (int gi = 0; gi < opt.b_gamma_count; ++gi) {
+    const double g = opt.b_gamma_min_deg +
+                     (opt.b_gamma_max_deg - opt.b_gamma_min_deg) * gi / std::max(1, opt.b_gamma_count - 1);
+    const MirrorAtStep m = o.projector.Mirror(StepForIncidence(o.projector, g * kDeg));
+    for (int i = 0; i < opt.b_rays; ++i) {
+      StudyProjection p;
+      p.gamma_deg = g;
+      const double alpha = o.projector.alpha_begin_rad() +
+                           (o.projector.alpha_end_rad() - o.projector.alpha_begin_rad()) * i / (opt.b_rays - 1);
+      p.alpha_deg = alpha / kDeg;
+      const LaserRay r = o.projector.Trace(alpha, m);
+      double t = 0.0;
+      if (r.valid && IntersectPlane(r.water, screen, &t)) {
+        const Eigen::Vector3d q = r.water.At(t);
+        p.u_m = q.dot(eu);
+        p.v_m = q.dot(ev);
+        p.valid = true;
+      }
+      out.b.push_back(p);
+    }
+  }
+}
+
+// (c): the knee (largest distance below the chord of the normalised curve) and the steepest rise of the
+// cone-fit cost against aperture
+void FindKnee(ConeStudy* study) {
+  ConeStudy& out = *study;
+  const double x0 = out.c.front().aperture_deg, x1 = out.c.back().aperture_deg;
+  const double y0 = out.c.front().cone_cost_mm2, y1 = out.c.back().cone_cost_mm2;
+  double best = -1.0, steep = -1.0;
+  for (size_t i = 0; i < out.c.size(); ++i) {
+    // knee: largest distance below the chord of the normalised curve
+    const double X = (out.c[i].aperture_deg - x0) / (x1 - x0);
+    const double Y = (out.c[i].cone_cost_mm2 - y0) / std::max(1e-300, y1 - y0);
+    if (X - Y > best) {
+      best = X - Y;
+      out.c_knee_aperture_deg = out.c[i].aperture_deg;
+    }
+    if (i + 1 < out.c.size()) {
+      const double slope = (out.c[i + 1].cone_cost_mm2 - out.c[i].cone_cost_mm2) /
+                           (out.c[i + 1].aperture_deg - out.c[i].aperture_deg);
+      if (slope > steep) {
+        steep = slope;
+        out.c_steepest_aperture_deg = 0.5 * (out.c[i].aperture_deg + out.c[i + 1].aperture_deg);
       }
     }
   }
+}
 
-  // (c) cone-fit cost against aperture at fixed incidence
-  for (double ap = opt.c_aperture_min_deg; ap <= opt.c_aperture_max_deg + 1e-9; ap += opt.c_aperture_step_deg)
-    out.c.push_back(FitAt(config, ap, opt.c_gamma_deg, sa, opt.fit_max_iterations));
-  if (out.c.size() >= 3) {
-    const double x0 = out.c.front().aperture_deg, x1 = out.c.back().aperture_deg;
-    const double y0 = out.c.front().cone_cost_mm2, y1 = out.c.back().cone_cost_mm2;
-    double best = -1.0, steep = -1.0;
-    for (size_t i = 0; i < out.c.size(); ++i) {
-      // knee: largest distance below the chord of the normalised curve
-      const double X = (out.c[i].aperture_deg - x0) / (x1 - x0);
-      const double Y = (out.c[i].cone_cost_mm2 - y0) / std::max(1e-300, y1 - y0);
-      if (X - Y > best) {
-        best = X - Y;
-        out.c_knee_aperture_deg = out.c[i].aperture_deg;
-      }
-      if (i + 1 < out.c.size()) {
-        const double slope = (out.c[i + 1].cone_cost_mm2 - out.c[i].cone_cost_mm2) /
-                             (out.c[i + 1].aperture_deg - out.c[i].aperture_deg);
-        if (slope > steep) {
-          steep = slope;
-          out.c_steepest_aperture_deg = 0.5 * (out.c[i].aperture_deg + out.c[i + 1].aperture_deg);
-        }
-      }
-    }
-  }
-
-  // (d) beyond the thesis: thickness, glass index, water index
+// (d) beyond the thesis: thickness, glass index, water index, source-to-port distance
+void VaryPort(const LaserScannerConfig& config, const ConeStudyOptions& opt, const SheetSampling& sa, ConeStudy* study) {
+  ConeStudy& out = *study;
   for (double t : opt.d_thickness_m) {
     LaserScannerConfig c = config;
     c.laser_port.thickness_m = t;
@@ -198,36 +197,39 @@ ConeStudy RunConeStudy(const LaserScannerConfig& config, const ConeStudyOptions&
     out.d_port_gap.push_back(FitAt(c, opt.a_aperture_deg, opt.d_gamma_deg, sa, opt.fit_max_iterations));
     out.d_port_gap.back().parameter = gap;
   }
+}
 
-  // the trend of (a): slope over γ ≥ 5°, growth ratio, and the range of the law coefficient κ
-  {
-    double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, at5 = 0.0;
-    int k = 0;
-    for (const StudyFit& f : out.a) {
-      if (std::abs(f.gamma_deg - 5.0) < 1e-9) at5 = f.cone_worst_mm;
-      if (f.gamma_deg < 5.0 - 1e-9) continue;
-      sx += f.gamma_deg;
-      sy += f.cone_worst_mm;
-      sxx += f.gamma_deg * f.gamma_deg;
-      sxy += f.gamma_deg * f.cone_worst_mm;
-      ++k;
-    }
-    if (k >= 2) out.a_cone_slope_mm_per_deg = (k * sxy - sx * sy) / (k * sxx - sx * sx);
-    if (at5 > 0.0 && !out.a.empty()) out.a_cone_growth_ratio = out.a.back().cone_worst_mm / at5;
-    double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
-    for (const auto* set : {&out.a, &out.d_thickness, &out.d_glass, &out.d_water, &out.d_port_gap})
-      for (const StudyFit& f : *set)
-        if (f.law_coefficient > 0.0) {
-          lo = std::min(lo, f.law_coefficient);
-          hi = std::max(hi, f.law_coefficient);
-        }
-    if (hi > 0.0) {
-      out.law_coefficient_min = lo;
-      out.law_coefficient_max = hi;
-    }
+// the trend of (a): slope over γ ≥ 5°, growth ratio, and the range of the law coefficient κ
+void Trend(ConeStudy* study) {
+  ConeStudy& out = *study;
+  double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, at5 = 0.0;
+  int k = 0;
+  for (const StudyFit& f : out.a) {
+    if (std::abs(f.gamma_deg - 5.0) < 1e-9) at5 = f.cone_worst_mm;
+    if (f.gamma_deg < 5.0 - 1e-9) continue;
+    sx += f.gamma_deg;
+    sy += f.cone_worst_mm;
+    sxx += f.gamma_deg * f.gamma_deg;
+    sxy += f.gamma_deg * f.cone_worst_mm;
+    ++k;
   }
+  if (k >= 2) out.a_cone_slope_mm_per_deg = (k * sxy - sx * sy) / (k * sxx - sx * sx);
+  if (at5 > 0.0 && !out.a.empty()) out.a_cone_growth_ratio = out.a.back().cone_worst_mm / at5;
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (const auto* set : {&out.a, &out.d_thickness, &out.d_glass, &out.d_water, &out.d_port_gap})
+    for (const StudyFit& f : *set)
+      if (f.law_coefficient > 0.0) {
+        lo = std::min(lo, f.law_coefficient);
+        hi = std::max(hi, f.law_coefficient);
+      }
+  if (hi > 0.0) {
+    out.law_coefficient_min = lo;
+    out.law_coefficient_max = hi;
+  }
+}
 
-  // the geometry used, for the report
+// the geometry used, for the report
+std::string Geometry(const LaserScannerConfig& config, const ConeStudyOptions& opt, const ConeStudy& out) {
   std::ostringstream os;
   const Eigen::Vector3d n = config.laser_port.normal.normalized();
   os << "laser port: normal (" << n.x() << ", " << n.y() << ", " << n.z() << ") in C, inner interface n.p = "
@@ -241,8 +243,27 @@ ConeStudy RunConeStudy(const LaserScannerConfig& config, const ConeStudyOptions&
      << (out.a.empty() ? 0.0 : out.a.back().source_to_port_m) * 1e3 << " mm at the largest incidence; fits: "
      << "Ceres LM on the Sampson distance, up to " << opt.fit_max_iterations
      << " iterations; errors: exact orthogonal distances.";
-  out.geometry = os.str();
+  return os.str();
+}
+
+}  // namespace
+
+ConeStudy RunConeStudy(const LaserScannerConfig& config, const ConeStudyOptions& opt) {
+  ConeStudy out;
+  // (a) plane and cone fit errors against incidence
+  SheetSampling sa = opt.a_sampling;
+  sa.rays = opt.a_rays;
+  for (double g = 0.0; g <= opt.a_gamma_max_deg + 1e-9; g += opt.a_gamma_step_deg)
+    out.a.push_back(FitAt(config, opt.a_aperture_deg, g, sa, opt.fit_max_iterations));
+  ProjectWideFan(config, opt, &out);
+  // (c) cone-fit cost against aperture at fixed incidence
+  for (double ap = opt.c_aperture_min_deg; ap <= opt.c_aperture_max_deg + 1e-9; ap += opt.c_aperture_step_deg)
+    out.c.push_back(FitAt(config, ap, opt.c_gamma_deg, sa, opt.fit_max_iterations));
+  if (out.c.size() >= 3) FindKnee(&out);
+  VaryPort(config, opt, sa, &out);
+  Trend(&out);
+  out.geometry = Geometry(config, opt, out);
   return out;
 }
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::studies

@@ -2,10 +2,11 @@
 /// @file
 /// Raw Embree baselines, for benchmarks only: the same rays traced with direct Embree calls the way a
 /// direct Embree user would (an array of Embree ray/hit records for the whole batch, filled from the rays,
-/// traced in place, results left in the records), so that `seatwin bench rays` can state the cost of our
-/// query API over raw Embree in the same run. The records are filled with the API's own 16-byte stores,
-/// so the raw side is not slowed by what the API avoids. Implemented in render/embree_ray_scene.cpp (the only file
-/// that calls Embree); no Embree type appears here.
+/// traced in place, results left in the records), so that `seatwin-bench rays` can state the cost of our
+/// query API over raw Embree in the same run. The records are filled with the API's own 16-byte stores
+/// (render/embree_internal.h), so the raw side is not slowed by what the API avoids. Implemented in
+/// bench/embree_raw.cpp, the one file outside render/ that calls Embree (the bench-only target
+/// seatwin_bench_embree_raw); no Embree type appears here.
 
 #include <cstddef>
 #include <memory>
@@ -13,7 +14,11 @@
 
 #include "render/ray_scene.h"
 
-namespace seatwin::render {
+namespace seatwin::bench {
+
+using render::BatchOptions;
+using render::Ray;
+using render::RayScene;
 
 /// Which raw Embree call traces the rays.
 enum class RawKernel {
@@ -49,4 +54,4 @@ void RawIntersect(const RayScene& scene, std::span<const Ray> rays, RawKernel ke
 /// The raw call that `IntersectBatch` makes for these options (the like-for-like baseline).
 RawKernel RawKernelOf(const BatchOptions& options);
 
-}  // namespace seatwin::render
+}  // namespace seatwin::bench

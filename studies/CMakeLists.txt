@@ -1,0 +1,22 @@
+# studies/: the studies of seatwin's sensor models (thesis figures, demo scans), out of the library and
+# out of the main tool. See README.md in this folder.
+#  - seatwin::studies (seatwin_studies): the pure study computations (cone_study) and the one plotting
+#    path (plot.cpp runs plot_study.py with Debian's /usr/bin/python3 + matplotlib).
+#  - seatwin-study: the study executable, built next to `seatwin` (build/tools/), which `seatwin
+#    cone-study`, `seatwin laser-scan` and `seatwin mbes sigma-study` run.
+seatwin_add_module(studies
+  SOURCES cone_study.cpp plot.cpp
+  PUBLIC_LIBS seatwin::sensors seatwin::render seatwin::scenes seatwin::sim)
+target_compile_definitions(seatwin_studies PRIVATE SEATWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(seatwin-study
+  main.cpp
+  cone_study_command.cpp
+  sigma_study_command.cpp
+  laser_scan_command.cpp)
+seatwin_set_target_defaults(seatwin-study)
+target_compile_definitions(seatwin-study PRIVATE SEATWIN_VERSION="${PROJECT_VERSION}")
+target_link_libraries(seatwin-study PRIVATE seatwin::studies seatwin::sensors seatwin::render seatwin::scenes
+  seatwin::sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+# next to the seatwin executable: `seatwin cone-study` etc. exec the sibling file
+set_target_properties(seatwin-study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
