@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 namespace seatwin::studies {
@@ -10,7 +11,7 @@ namespace seatwin::studies {
 using namespace seatwin::sensors::laser;
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 LaserScannerConfig WithAperture(LaserScannerConfig c, double aperture_deg) {
   c.laser.aperture_begin_deg = -0.5 * aperture_deg;
