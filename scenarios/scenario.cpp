@@ -90,6 +90,8 @@ void Scenario::ValidateSensorRates() const {
   if (sensors.depth) check("sensors.depth.rate_hz", sensors.depth->rate_hz);
   if (sensors.usbl) check("sensors.usbl.rate_hz", sensors.usbl->rate_hz);
   if (sensors.mbes) check("sensors.mbes.ping_rate_hz", sensors.mbes->model.ping_rate_hz);
+  if (sensors.gps) check("sensors.gps.rate_hz", sensors.gps->rate_hz);
+  if (sensors.laser_scanner) check("sensors.laser_scanner.scan.camera_rate_hz", sensors.laser_scanner->model.scan.camera_rate_hz);
 }
 
 void SensorsConfig::Validate() const {

@@ -107,6 +107,12 @@ TEST(Scenario, GpsAndLaserScannerKeysLoadValidateAndRoundTrip) {
   EXPECT_NE(bad.find("key 'sensors.laser_scanner.scan.step_end'"), std::string::npos) << bad;
   const std::string typo = ErrorOf("schema_version: 1\nrandom_seed: 1\nsensors:\n  gps: {rate: 2}\n");
   EXPECT_EQ(typo.rfind("s.yaml:4:9: key 'sensors.gps.rate': expected one of the known keys (", 0), 0u) << typo;
+  // one image per dynamics step at most (the thesis's 250 Hz camera needs vehicle.rate_hz ≥ 250)
+  const std::string fast = ErrorOf(
+      "schema_version: 1\nrandom_seed: 1\nsensors:\n  laser_scanner:\n    scan: {camera_rate_hz: 250.0}\n");
+  EXPECT_NE(fast.find("key 'sensors.laser_scanner.scan.camera_rate_hz': expected at most vehicle.rate_hz"),
+            std::string::npos)
+      << fast;
 }
 
 TEST(Scenario, PicpOverridesReachTheEstimator) {
