@@ -38,12 +38,14 @@ ALLOWED = {
 }
 MODULES = set(ALLOWED)
 
-# TEMPORARY: the one include that breaks the rules today. The move of the benchmarks into seatwin-bench
-# takes this include out of cmd_slam.cpp; the entry is deleted when that move is merged. An entry whose
-# include is gone is reported as stale (and fails), so this list can only shrink.
-TEMPORARY_ALLOWED = {
-    ("tools/seatwin/cmd_slam.cpp", "bench/picp_pairs.h"),
-}
+# TEMPORARY: includes that break the rules, each to be removed by a named change (an entry whose include is
+# gone is reported as stale and fails, so this list can only shrink). Empty since the benchmarks left tools/.
+TEMPORARY_ALLOWED = set()
+
+# Embree is reached only through render::RayScene: its headers and the adapter's internals are included by the
+# adapter itself and by the raw-Embree baselines of the benchmarks, nowhere else.
+EMBREE_USERS = {"render/embree_ray_scene.cpp", "render/embree_internal.h", "bench/embree_raw.cpp", "bench/embree_raw.h"}
+EMBREE_INCLUDE = re.compile(r'^\s*#\s*include\s*[<"](embree3/[^>"]+|render/embree_internal\.h)[>"]')
 
 SUFFIXES = ("*.h", "*.cpp")  # the house spells C++ files .h / .cpp
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
@@ -109,6 +111,10 @@ def check_file(root: pathlib.Path, rel: str, bad: list, used_temporary: set) -> 
         return  # tracked but deleted in the work tree
     allowed = ALLOWED[module]
     for lineno, line in enumerate(path.read_text(errors="replace").splitlines(), 1):
+        e = EMBREE_INCLUDE.match(line)
+        if e and rel not in EMBREE_USERS:
+            bad.append(f"{rel}:{lineno}: only {', '.join(sorted(EMBREE_USERS))} may include "
+                       f"\"{e.group(1)}\" (Embree is reached through render::RayScene)")
         m = INCLUDE.match(line)
         if not m:
             continue

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The water column's sound-speed profile as horizontal layers of constant speed, and acoustic ray
-/// propagation through it (PHYSICS.md §4.1, "simulator rule").
+/// propagation through it (docs/physics.md §4.5).
 ///
 /// Depth is the W z coordinate (NED: positive down, W's origin at the sea surface). The profile is built
 /// from samples (depth, c) — given directly or from temperature and salinity with Mackenzie (1981) — and cut
@@ -29,7 +29,7 @@ namespace seatwin::sensors::mbes {
 /// | key | unit | default | meaning |
 /// |---|---|---|---|
 /// | depth_m | m | [0] | sample depths, strictly increasing |
-/// | temperature_degc | °C | [13] | temperature at each sample (with speeds: or one for all); PHYSICS.md §4.1 |
+/// | temperature_degc | °C | [13] | temperature at each sample (with speeds: or one for all); docs/physics.md §4.1 |
 /// | salinity_ppt | ‰ | [38] | salinity at each sample, or one for all |
 /// | sound_speed_mps | m/s | [] | if not empty: the speeds at each sample (then T and S only feed absorption) |
 /// | layer_thickness_m | m | 1.0 | thickness of the constant-speed layers the rays are traced through |

@@ -1,4 +1,4 @@
-# sources of the multibeam echosounder (issue 5), relative to sensors/
+# sources of the multibeam echosounder, relative to sensors/
 set(SEATWIN_SENSORS_MBES_SOURCES
   mbes/acoustics.cpp
   mbes/sound_speed_profile.cpp

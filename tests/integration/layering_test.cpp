@@ -83,6 +83,8 @@ TEST(Layering, PlantedViolationsAreCaught) {
   expect_caught("newfolder/a.cpp", "\n");                                        // a folder without a rule
   expect_caught("stray.h", "\n");                                                // a file at the root
   expect_caught("sim/bare.cpp", "#include \"nowhere.h\"\n");                     // an include that names no module
+  expect_caught("sensors/bad.cpp", "#include <embree3/rtcore.h>\n");             // Embree only behind RayScene
+  expect_caught("scenarios/bad.cpp", "#include \"render/embree_internal.h\"\n");  // nor the adapter's internals
 }
 
 }  // namespace

@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "render/embree_raw.h"
+#include "bench/embree_raw.h"
 #include "render/ray_scene.h"
 #include "sim/error.h"
 #include "test_utils/analytic_meshes.h"
@@ -188,8 +188,8 @@ TEST(EmbreeRaySceneTest, BatchKernelsEqualSingleQueries) {
       }
       EXPECT_GT(valid, 500);
       // the raw baseline agrees to float precision
-      RawHits raw;
-      RawIntersect(*rs, rays, RawKernelOf(BatchOptions{coherent, k}), &raw);
+      bench::RawHits raw;
+      bench::RawIntersect(*rs, rays, bench::RawKernelOf(BatchOptions{coherent, k}), &raw);
       for (std::size_t i = 0; i < rays.size(); ++i) {
         if (hits[i].valid) {
           EXPECT_NEAR(raw.distance(i), hits[i].distance_m, 1e-4 * hits[i].distance_m);

@@ -321,7 +321,7 @@ TEST(DatasetValidation, GarbledInputIsAnInputErrorForEveryReader) {
       {NominalCalibrationToJson(NominalCalibration{}),
        [](const std::string& s) { NominalCalibrationFromJson(s, "f"); }},
       {ManifestToJson(Manifest{}), [](const std::string& s) { ManifestFromJson(s, "f"); }},
-      {PlyToBinary(PlyTable{{{"x", {1, 2}}, {"y", {3, 4}}}, {{"id", {5, 6}}}}),
+      {PlyToBinary(PlyTable{{{"x", {1, 2}}, {"y", {3, 4}}}, {{"id", {5, 6}}}, {}}),
        [](const std::string& s) { PlyFromBinary(s, "f"); }},
   };
   Rng rng(9, StreamId("garble"), 0);
@@ -341,7 +341,7 @@ TEST(DatasetValidation, GarbledInputIsAnInputErrorForEveryReader) {
 }
 
 TEST(DatasetValidation, APlyHeaderClaimingHugeRowCountsDoesNotAllocate) {
-  const std::string ply = PlyToBinary(PlyTable{{{"x", {1, 2}}}, {}});
+  const std::string ply = PlyToBinary(PlyTable{{{"x", {1, 2}}}, {}, {}});
   for (const char* n : {"18446744073709551615", "1537228672809129302", "1000000000000"}) {
     std::string bad = ply;
     bad.replace(bad.find("vertex 2"), 8, std::string("vertex ") + n);

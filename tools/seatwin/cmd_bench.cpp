@@ -69,9 +69,4 @@ void RegisterBenchForwarding(CLI::App& bench) {
   for (const auto& [name, description] : benches) AddForwardingCommand(bench, name, description, "seatwin-bench", {name});
 }
 
-// Transitional, until main.cpp calls RegisterBenchForwarding(*bench) itself: the slam and vehicle
-// families had only benchmarks, which now live in seatwin-bench.
-void RegisterSlamCommands(CLI::App& /*app*/, CLI::App& bench, CommandContext& /*ctx*/) { RegisterBenchForwarding(bench); }
-void RegisterVehicleCommands(CLI::App& /*app*/, CLI::App& /*bench*/, CommandContext& /*ctx*/) {}
-
 }  // namespace seatwin::tools

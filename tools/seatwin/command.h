@@ -29,8 +29,6 @@ void PrintMetricsTable(const std::map<std::string, double>& metrics);
 void RegisterRunCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);      // cmd_run.cpp
 void RegisterSceneCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);    // cmd_scene.cpp
 void RegisterLaserCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);    // cmd_laser.cpp
-void RegisterSlamCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);     // cmd_slam.cpp
 void RegisterMbesCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);     // cmd_mbes.cpp
-void RegisterVehicleCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);  // cmd_vehicle.cpp
 
 }  // namespace seatwin::tools

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "sim/error.h"
+#include "tools/seatwin/cmd_bench.h"
 #include "tools/seatwin/command.h"
 
 namespace {
@@ -47,13 +48,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("seatwin ") + SEATWIN_VERSION);
   CLI::App* bench = app.add_subcommand("bench", "Run a benchmark (ratios against baselines measured in the same run)");
   bench->require_subcommand(1);
+  RegisterBenchForwarding(*bench);
   CommandContext ctx;
   RegisterRunCommands(app, *bench, ctx);
   RegisterSceneCommands(app, *bench, ctx);
   RegisterLaserCommands(app, *bench, ctx);
-  RegisterSlamCommands(app, *bench, ctx);
   RegisterMbesCommands(app, *bench, ctx);
-  RegisterVehicleCommands(app, *bench, ctx);
   if (ReportUnknownCommand(app, argc, argv)) return 2;  // a command-line error is bad input
   try {
     app.parse(argc, argv);
