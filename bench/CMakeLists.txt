@@ -44,7 +44,7 @@ else()
   message(STATUS "bench: Open3D not found, picp_open3d skipped")
 endif()
 
-# --- scenarios: the map metrics of `seatwin eval` on a finished run's two maps, reference against fast
+# --- eval: the map metrics of `seatwin eval` on a finished run's two maps, reference against fast
 # (consistency and map-to-truth), timed in the same run. Run: ./bench/eval_maps /tmp/pkfull
 add_executable(eval_maps eval_maps.cpp)
 seatwin_set_target_defaults(eval_maps)

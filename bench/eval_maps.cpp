@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "eval/consistency.h"
+#include "eval/map_distance.h"
 #include "render/ray_scene.h"
-#include "scenarios/consistency.h"
-#include "scenarios/map_distance.h"
 #include "scenarios/run_eval.h"
 #include "scenarios/scenario.h"
 #include "scenes/world_config.h"
@@ -67,7 +67,7 @@ std::vector<double> ReferenceDistances(const seatwin::render::RayScene& scene, c
   return dist;
 }
 
-bool Same(const seatwin::scenarios::ConsistencyMetrics& a, const seatwin::scenarios::ConsistencyMetrics& b) {
+bool Same(const seatwin::eval::ConsistencyMetrics& a, const seatwin::eval::ConsistencyMetrics& b) {
   return a.cbee_rms_m == b.cbee_rms_m && a.cbee_cells == b.cbee_cells && a.cells_3d == b.cells_3d &&
          a.grid_std_mean_m == b.grid_std_mean_m;
 }
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
   const scenes::Scene scene = scenes::BuildWorld(scenario.world, scenario.random_seed, "", nullptr);
   const std::unique_ptr<render::RayScene> rays = render::RayScene::Build(scene);
   const bool bathymetric = !(scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled);
-  scenarios::ConsistencyOptions options;
+  eval::ConsistencyOptions options;
   options.compute_cbee = bathymetric;
   std::printf("run %s: maps loaded in %.2f s, threads %d, repeat %d (medians)\n", run_dir.c_str(), load_s, threads, repeat);
   bool all_same = true;
@@ -111,31 +111,31 @@ int main(int argc, char** argv) {
   for (const auto& [name, map] : {std::pair{"dr", &est.dr_map}, std::pair{"slam", &est.slam_map}}) {
     if (map->p_W.empty()) continue;
     // consistency: reference once (it is slow), fast at 1 and `threads` threads
-    scenarios::ConsistencyMetrics ref{};
+    eval::ConsistencyMetrics ref{};
     double ref_s = 0, ref_mb = 0, ref_cpu = 0;
     if (reference) {
       ResetPeakRss();
       const double base_mb = PeakRssMb();
       t0 = Clock::now();
       const double c0 = CpuSeconds();
-      ref = scenarios::EvaluateConsistency(*map, options);
+      ref = eval::EvaluateConsistency(*map, options);
       ref_s = Seconds(t0), ref_cpu = CpuSeconds() - c0;
       ref_mb = PeakRssMb() - base_mb;
     }
     std::vector<double> fast1, fastn, fast1_cpu;
     double fast_mb = 0;
-    scenarios::ConsistencyMetrics fast{};
+    eval::ConsistencyMetrics fast{};
     for (int r = 0; r < repeat; ++r) {
       ResetPeakRss();
       const double base_mb = PeakRssMb();
       t0 = Clock::now();
       const double c0 = CpuSeconds();
-      fast = scenarios::EvaluateConsistencyFast(*map, options, 1);
+      fast = eval::EvaluateConsistencyFast(*map, options, 1);
       fast1.push_back(Seconds(t0)), fast1_cpu.push_back(CpuSeconds() - c0);
       fast_mb = std::max(fast_mb, PeakRssMb() - base_mb);
       if (reference && !Same(fast, ref)) all_same = false;
       t0 = Clock::now();
-      fast = scenarios::EvaluateConsistencyFast(*map, options, threads);
+      fast = eval::EvaluateConsistencyFast(*map, options, threads);
       fastn.push_back(Seconds(t0));
       if (reference && !Same(fast, ref)) all_same = false;
     }
@@ -154,10 +154,10 @@ int main(int argc, char** argv) {
       two1.push_back(Seconds(t0)), two1_cpu.push_back(CpuSeconds() - c0);
       t0 = Clock::now();
       c0 = CpuSeconds();
-      const std::vector<double> b = scenarios::MapToTruthDistances(*rays, map->p_W, 1);
+      const std::vector<double> b = eval::MapToTruthDistances(*rays, map->p_W, 1);
       nb1.push_back(Seconds(t0)), nb1_cpu.push_back(CpuSeconds() - c0);
       t0 = Clock::now();
-      const std::vector<double> d = scenarios::MapToTruthDistances(*rays, map->p_W, threads);
+      const std::vector<double> d = eval::MapToTruthDistances(*rays, map->p_W, threads);
       nbn.push_back(Seconds(t0));
       same_d = same_d && a == b && a == d;
     }
