@@ -90,10 +90,8 @@ RawKernel RawKernelOf(const BatchOptions& options) {
   switch (render::internal::ResolveKernel(options)) {
     case render::BatchKernel::kStream:
       return options.coherent ? RawKernel::kIntersect1MCoherent : RawKernel::kIntersect1M;
-    case render::BatchKernel::kPacket16:
-      return RawKernel::kIntersect16;
-    default:
-      return RawKernel::kIntersect1Loop;
+    case render::BatchKernel::kPacket16: return RawKernel::kIntersect16;
+    default: return RawKernel::kIntersect1Loop;
   }
 }
 

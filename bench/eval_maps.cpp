@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -57,7 +57,8 @@ double Median(std::vector<double> v) {
 }
 
 // the reference map-to-truth search (the loop EvaluateEstimates ran before MapToTruthDistances), one thread
-std::vector<double> ReferenceDistances(const seatwin::render::RayScene& scene, const std::vector<Eigen::Vector3d>& p_W) {
+std::vector<double> ReferenceDistances(const seatwin::render::RayScene& scene,
+                                       const std::vector<Eigen::Vector3d>& p_W) {
   std::vector<double> dist(p_W.size(), 50.0);
   for (std::size_t i = 0; i < p_W.size(); ++i) {
     seatwin::render::ClosestPoint cp = scene.Closest(p_W[i], 0.5);
@@ -81,31 +82,40 @@ int main(int argc, char** argv) {
   bool reference = true, distances = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
-    else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--skip-reference") reference = false;
-    else if (a == "--skip-distances") distances = false;
-    else if (a.rfind("--benchmark", 0) == 0) continue;  // Google Benchmark flags (tools/run-benchmarks.sh)
-    else run_dir = a;
+    if (a == "--threads" && i + 1 < argc)
+      threads = std::atoi(argv[++i]);
+    else if (a == "--repeat" && i + 1 < argc)
+      repeat = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--skip-reference")
+      reference = false;
+    else if (a == "--skip-distances")
+      distances = false;
+    else if (a.rfind("--benchmark", 0) == 0)
+      continue;  // Google Benchmark flags (tools/run-benchmarks.sh)
+    else
+      run_dir = a;
   }
   // the maps come from a full run: without one there is nothing to time (make bench runs every bench/ exe)
   if (!std::filesystem::is_directory(std::filesystem::path(run_dir) / "est")) {
-    std::printf("eval_maps: no run directory at %s (make one with `seatwin run "
-                "scenarios/reference/pockmarks_survey.yaml --out %s --threads 2`); skipped\n",
-                run_dir.c_str(), run_dir.c_str());
+    std::printf(
+        "eval_maps: no run directory at %s (make one with `seatwin run "
+        "scenarios/reference/pockmarks_survey.yaml --out %s --threads 2`); skipped\n",
+        run_dir.c_str(), run_dir.c_str());
     return 0;
   }
   // the maps and the true surface, as `seatwin eval` loads them
   auto t0 = Clock::now();
   const scenarios::EstimatorOutputs est = scenarios::LoadEstimates(run_dir);
   const double load_s = Seconds(t0);
-  const scenarios::Scenario scenario = scenarios::LoadScenarioFile(std::filesystem::path(run_dir) / "scenario.resolved.yaml");
+  const scenarios::Scenario scenario = scenarios::LoadScenarioFile(std::filesystem::path(run_dir) /
+                                                                   "scenario.resolved.yaml");
   const scenes::Scene scene = scenes::BuildWorld(scenario.world, scenario.random_seed, "", nullptr);
   const std::unique_ptr<render::RayScene> rays = render::RayScene::Build(scene);
   const bool bathymetric = !(scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled);
   eval::ConsistencyOptions options;
   options.compute_cbee = bathymetric;
-  std::printf("run %s: maps loaded in %.2f s, threads %d, repeat %d (medians)\n", run_dir.c_str(), load_s, threads, repeat);
+  std::printf("run %s: maps loaded in %.2f s, threads %d, repeat %d (medians)\n", run_dir.c_str(), load_s, threads,
+              repeat);
   bool all_same = true;
   std::string json = "{\"run_dir\": \"" + run_dir + "\", \"threads\": " + std::to_string(threads);
   for (const auto& [name, map] : {std::pair{"dr", &est.dr_map}, std::pair{"slam", &est.slam_map}}) {
@@ -139,11 +149,12 @@ int main(int argc, char** argv) {
       fastn.push_back(Seconds(t0));
       if (reference && !Same(fast, ref)) all_same = false;
     }
-    std::printf("%s map, %zu points: consistency reference %.3f s wall %.3f s cpu (+%.0f MB peak), fast %.3f s wall %.3f s cpu"
-                " at 1 thread (+%.0f MB), %.3f s wall at %d; cbee %.17g cells %d cells_3d %d grid_std %.17g; identical: %s\n",
-                name, map->p_W.size(), ref_s, ref_cpu, ref_mb, Median(fast1), Median(fast1_cpu), fast_mb, Median(fastn), threads, fast.cbee_rms_m,
-                fast.cbee_cells, fast.cells_3d, fast.grid_std_mean_m,
-                reference ? (Same(fast, ref) ? "yes" : "NO") : "not checked");
+    std::printf(
+        "%s map, %zu points: consistency reference %.3f s wall %.3f s cpu (+%.0f MB peak), fast %.3f s wall %.3f s cpu"
+        " at 1 thread (+%.0f MB), %.3f s wall at %d; cbee %.17g cells %d cells_3d %d grid_std %.17g; identical: %s\n",
+        name, map->p_W.size(), ref_s, ref_cpu, ref_mb, Median(fast1), Median(fast1_cpu), fast_mb, Median(fastn),
+        threads, fast.cbee_rms_m, fast.cbee_cells, fast.cells_3d, fast.grid_std_mean_m,
+        reference ? (Same(fast, ref) ? "yes" : "NO") : "not checked");
     // map to truth: the two fixed radii against the neighbour radius, at 1 and `threads` threads
     std::vector<double> two1, nb1, nbn, two1_cpu, nb1_cpu;
     bool same_d = true;
@@ -163,19 +174,22 @@ int main(int argc, char** argv) {
     }
     all_same = all_same && same_d;
     if (!distances) two1 = nb1 = nbn = two1_cpu = nb1_cpu = {0.0};
-    std::printf("%s map: map-to-truth reference loop %.3f s wall %.3f s cpu at 1 thread; MapToTruthDistances"
-                " %.3f s wall %.3f s cpu at 1 thread, %.3f s wall at %d; identical: %s\n",
-                name, Median(two1), Median(two1_cpu), Median(nb1), Median(nb1_cpu), Median(nbn), threads,
-                same_d ? "yes" : "NO");
+    std::printf(
+        "%s map: map-to-truth reference loop %.3f s wall %.3f s cpu at 1 thread; MapToTruthDistances"
+        " %.3f s wall %.3f s cpu at 1 thread, %.3f s wall at %d; identical: %s\n",
+        name, Median(two1), Median(two1_cpu), Median(nb1), Median(nb1_cpu), Median(nbn), threads,
+        same_d ? "yes" : "NO");
     char buf[1024];
-    std::snprintf(buf, sizeof buf,
-                  ", \"%s\": {\"points\": %zu, \"consistency_reference_s\": %.4f, \"consistency_reference_peak_mb\": %.1f, "
-                  "\"consistency_reference_cpu_s\": %.4f, \"consistency_fast_1t_s\": %.4f, \"consistency_fast_1t_cpu_s\": %.4f, \"consistency_fast_nt_s\": %.4f, \"consistency_fast_peak_mb\": %.1f, "
-                  "\"map_to_truth_reference_1t_s\": %.4f, \"map_to_truth_reference_1t_cpu_s\": %.4f, "
-                  "\"map_to_truth_fast_1t_s\": %.4f, "
-                  "\"map_to_truth_fast_1t_cpu_s\": %.4f, \"map_to_truth_fast_nt_s\": %.4f}",
-                  name, map->p_W.size(), ref_s, ref_mb, ref_cpu, Median(fast1), Median(fast1_cpu), Median(fastn), fast_mb,
-                  Median(two1), Median(two1_cpu), Median(nb1), Median(nb1_cpu), Median(nbn));
+    std::snprintf(
+        buf, sizeof buf,
+        ", \"%s\": {\"points\": %zu, \"consistency_reference_s\": %.4f, \"consistency_reference_peak_mb\": %.1f, "
+        "\"consistency_reference_cpu_s\": %.4f, \"consistency_fast_1t_s\": %.4f, \"consistency_fast_1t_cpu_s\": %.4f, "
+        "\"consistency_fast_nt_s\": %.4f, \"consistency_fast_peak_mb\": %.1f, "
+        "\"map_to_truth_reference_1t_s\": %.4f, \"map_to_truth_reference_1t_cpu_s\": %.4f, "
+        "\"map_to_truth_fast_1t_s\": %.4f, "
+        "\"map_to_truth_fast_1t_cpu_s\": %.4f, \"map_to_truth_fast_nt_s\": %.4f}",
+        name, map->p_W.size(), ref_s, ref_mb, ref_cpu, Median(fast1), Median(fast1_cpu), Median(fastn), fast_mb,
+        Median(two1), Median(two1_cpu), Median(nb1), Median(nb1_cpu), Median(nbn));
     json += buf;
   }
   json += std::string(", \"identical\": ") + (all_same ? "true" : "false") + "}";

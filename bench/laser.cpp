@@ -165,12 +165,16 @@ void TimeFullScan(const LaserBenchSetup& s, bool quick, double ray_model_s_per_p
   nlohmann::json& r = *j;
   r["full_scan_pixels"] = full;
   r["full_scan_cone_s_2t"] = full_s;
-  r["full_scan_cone_s_2t_is"] = "wall-clock seconds, least of 3 repeats, 2 threads (inflated when other processes share the 2 cores: see load_average_1min)";
+  r["full_scan_cone_s_2t_is"] =
+      "wall-clock seconds, least of 3 repeats, 2 threads (inflated when other processes share the 2 cores: see "
+      "load_average_1min)";
   r["full_scan_cone_thread_cpu_s"] = full_cpu_s;
-  r["full_scan_cone_thread_cpu_s_is"] = "CPU seconds of the slower thread in that repeat: the wall time on 2 free cores";
+  r["full_scan_cone_thread_cpu_s_is"] =
+      "CPU seconds of the slower thread in that repeat: the wall time on 2 free cores";
   r["full_scan_cone_cpu_total_s"] = full_cpu_total_s;
   r["load_average_1min"] = LoadAverage();
-  r["timing"] = "single-thread figures: least thread CPU time of 3-10 repeats; full scan: wall time and per-thread CPU time";
+  r["timing"] =
+      "single-thread figures: least thread CPU time of 3-10 repeats; full scan: wall time and per-thread CPU time";
   r["full_scan_ray_s_2t_estimate"] = full * ray_model_s_per_pixel / 2.0;
 }
 
@@ -202,7 +206,8 @@ void TimeForwardProjection(const LaserBenchSetup& s, bool quick, nlohmann::json*
   double sink_port = 0.0;
   const FlatPort& port = s.o.camera.port();
   const double port_halley_s = MinThreadCpu(3, [&] {
-    for (size_t i = 0; i < F; ++i) sink_port += port.ProjectInward(Eigen::Vector3d::Zero(), s.pixels[i].truth).invariant;
+    for (size_t i = 0; i < F; ++i)
+      sink_port += port.ProjectInward(Eigen::Vector3d::Zero(), s.pixels[i].truth).invariant;
   });
   const double port_gn_s = MinThreadCpu(3, [&] {
     for (size_t i = 0; i < F; ++i)
@@ -235,11 +240,12 @@ void TimeImageFormation(const LaserBenchSetup& s, bool quick, nlohmann::json* j)
   double lit = 0.0;
   int detected = 0;
   for (int k = 0; k < lines; ++k) {
-    const StepImage img =
-        RenderStep(s.config, s.o, *scene, Eigen::Isometry3d::Identity(), s.sheets[k % s.steps].step, 1, k);
+    const StepImage img = RenderStep(s.config, s.o, *scene, Eigen::Isometry3d::Identity(), s.sheets[k % s.steps].step,
+                                     1, k);
     lit += img.stats.in_image;
     if (k == 0)
-      for (int r = 0; r < img.image.height; ++r) detected += DetectRowPeak(img.image, r, PeakDetector::kGaussian3, 40.0).valid;
+      for (int r = 0; r < img.image.height; ++r)
+        detected += DetectRowPeak(img.image, r, PeakDetector::kGaussian3, 40.0).valid;
   }
   const double render_s = Seconds(t0) / lines;
   const double render_cpu_s = (ProcessCpuSeconds() - p0) / lines;
@@ -260,10 +266,14 @@ int RunLaserBench(bool json, bool quick) {
   TimeForwardProjection(s, quick, &j);
   TimeImageFormation(s, quick, &j);
   j["calibration_s_per_step"] = calib_s;
-  j["thesis"] = {{"cone_over_ray_speedup", 4.2}, {"cone_mean_diff_mm", 0.05}, {"full_scan_cone_s", 5.0},
+  j["thesis"] = {{"cone_over_ray_speedup", 4.2},
+                 {"cone_mean_diff_mm", 0.05},
+                 {"full_scan_cone_s", 5.0},
                  {"full_scan_ray_s", 21.0}};
-  j["goals"] = {{"cone_over_ray_speedup", ">= 20"}, {"cone_mean_diff_mm", "<= 0.05"},
-                {"full_scan_cone_s_2t", "<= 0.5"}, {"fwdproj_speedup_vs_gn", ">= 10"}};
+  j["goals"] = {{"cone_over_ray_speedup", ">= 20"},
+                {"cone_mean_diff_mm", "<= 0.05"},
+                {"full_scan_cone_s_2t", "<= 0.5"},
+                {"fwdproj_speedup_vs_gn", ">= 10"}};
   if (json) {
     std::printf("%s\n", j.dump().c_str());
   } else {

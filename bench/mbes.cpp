@@ -128,10 +128,16 @@ void PrintMbesBench(const std::vector<BenchCase>& cases, bool json) {
     j["geometry"] = "512 beams over 130 deg, altitude = range * cos(65 deg) over a 0.5 m heightfield, Embree";
     nlohmann::json rows = nlohmann::json::array();
     for (const BenchCase& b : cases)
-      rows.push_back({{"range_m", b.range_m}, {"subrays", b.subrays}, {"grid", std::to_string(b.across) + "x" + std::to_string(b.along)},
-                      {"threads", b.threads}, {"pings_per_s", b.pings_per_s}, {"ms_per_ping", b.ms_per_ping},
-                      {"raw_intersect_batch_ms", b.raw_ms}, {"cost_over_raw", b.ratio},
-                      {"ns_per_subray", b.ns_per_subray}, {"valid_fraction", b.valid_fraction}});
+      rows.push_back({{"range_m", b.range_m},
+                      {"subrays", b.subrays},
+                      {"grid", std::to_string(b.across) + "x" + std::to_string(b.along)},
+                      {"threads", b.threads},
+                      {"pings_per_s", b.pings_per_s},
+                      {"ms_per_ping", b.ms_per_ping},
+                      {"raw_intersect_batch_ms", b.raw_ms},
+                      {"cost_over_raw", b.ratio},
+                      {"ns_per_subray", b.ns_per_subray},
+                      {"valid_fraction", b.valid_fraction}});
     j["cases"] = rows;
     std::printf("%s\n", j.dump(2).c_str());
     return;
@@ -140,11 +146,12 @@ void PrintMbesBench(const std::vector<BenchCase>& cases, bool json) {
   std::printf("%8s %8s %7s %8s %10s %10s %9s %9s %7s\n", "range_m", "subrays", "threads", "pings/s", "ms/ping",
               "raw_ms", "ratio", "ns/ray", "valid");
   for (const BenchCase& b : cases)
-    std::printf("%8.0f %8d %7d %8.1f %10.2f %10.2f %9.2f %9.1f %7.3f\n", b.range_m, b.subrays, b.threads,
-                b.pings_per_s, b.ms_per_ping, b.raw_ms, b.ratio, b.ns_per_subray, b.valid_fraction);
-  std::printf("headline: %.1f pings/s at 512x114 / 60 m / 2 threads (goal >= 10; DAVE RTX 2080 Ti: 0.5 Hz), "
-              "cost over raw IntersectBatch %.2f (goal <= 2)\n",
-              headline, ratio);
+    std::printf("%8.0f %8d %7d %8.1f %10.2f %10.2f %9.2f %9.1f %7.3f\n", b.range_m, b.subrays, b.threads, b.pings_per_s,
+                b.ms_per_ping, b.raw_ms, b.ratio, b.ns_per_subray, b.valid_fraction);
+  std::printf(
+      "headline: %.1f pings/s at 512x114 / 60 m / 2 threads (goal >= 10; DAVE RTX 2080 Ti: 0.5 Hz), "
+      "cost over raw IntersectBatch %.2f (goal <= 2)\n",
+      headline, ratio);
 }
 
 int RunMbesBench(bool json, bool quick, double only_range_m, int only_subrays) {
@@ -164,7 +171,8 @@ int RunMbesBench(bool json, bool quick, double only_range_m, int only_subrays) {
       c.max_range_m = 1.2 * range;
       c.sound_speed_profile = SoundSpeedProfileConfig::Constant(1500.0);
       const MbesModel model(c, MbesMount{});
-      for (int threads : {1, 2}) cases.push_back(MeasureCase(*scene, model, BenchCase{range, k, na, nb, threads}, quick));
+      for (int threads : {1, 2})
+        cases.push_back(MeasureCase(*scene, model, BenchCase{range, k, na, nb, threads}, quick));
     }
   }
   PrintMbesBench(cases, json);
@@ -174,8 +182,9 @@ int RunMbesBench(bool json, bool quick, double only_range_m, int only_subrays) {
 }  // namespace
 
 void RegisterMbesBench(CLI::App& app, BenchContext& ctx) {
-  auto* mb = app.add_subcommand("mbes", "Multibeam: pings/s for 512 beams x {1, 11, 114} sub-rays at 10 and 60 m, "
-                                        "1 and 2 threads, cost over raw ray tracing");
+  auto* mb = app.add_subcommand("mbes",
+                                "Multibeam: pings/s for 512 beams x {1, 11, 114} sub-rays at 10 and 60 m, "
+                                "1 and 2 threads, cost over raw ray tracing");
   auto json = std::make_shared<bool>(false);
   auto quick = std::make_shared<bool>(false);
   auto only_range = std::make_shared<double>(0.0);

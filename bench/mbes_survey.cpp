@@ -51,8 +51,8 @@ Survey LoadSurvey(const SurveyOptions& o) {
   const scenarios::Scenario sc = scenarios::LoadScenarioFile(o.scenario);
   if (!sc.sensors.mbes) throw sim::InputError({"<" + o.scenario + ">", 0, 0}, "sensors.mbes", "a multibeam", "none");
   sim::Diagnostics diagnostics;
-  const scenes::Scene world =
-      scenes::BuildWorld(sc.world, sc.random_seed, scenarios::ScenarioBaseDir(o.scenario).string(), &diagnostics);
+  const scenes::Scene world = scenes::BuildWorld(sc.world, sc.random_seed,
+                                                 scenarios::ScenarioBaseDir(o.scenario).string(), &diagnostics);
   if (world.objects.empty()) throw sim::InputError({"<" + o.scenario + ">", 0, 0}, "world", "a scene", "open water");
   Survey s;
   s.seed = sc.random_seed;
@@ -70,8 +70,8 @@ Survey LoadSurvey(const SurveyOptions& o) {
     t.t_ns = sim::SecondsToNs(k / s.model->config().ping_rate_hz);
     t.X_WB = start;
     t.X_WB(0) += step_m * k;
-    const render::Hit down = s.scene->Intersect(render::Ray{Eigen::Vector3d(t.X_WB(0), t.X_WB(1), -1000.0),
-                                                            Eigen::Vector3d::UnitZ(), 0.0, 1e4});
+    const render::Hit down = s.scene->Intersect(
+        render::Ray{Eigen::Vector3d(t.X_WB(0), t.X_WB(1), -1000.0), Eigen::Vector3d::UnitZ(), 0.0, 1e4});
     t.X_WB(2) = (down.valid ? down.point_W.z() : 35.0) - altitude;
   }
   return s;
@@ -160,7 +160,8 @@ void PrintSurvey(const SurveyOptions& o, const Survey& s, const SurveyTimes& t, 
   std::printf("  IntersectBatch of the rays   %.3f ms CPU\n", 1e3 * t.raw);
   std::printf("  raw Embree calls of the same %.3f ms CPU\n", 1e3 * t.embree);
   std::printf("  the rest (physics, records)  %.3f ms CPU\n", 1e3 * (t.ping - t.raw));
-  std::printf("  valid beams %.3f, output hash %s%s\n", valid_fraction, hex, stable ? "" : " (NOT the same in every round)");
+  std::printf("  valid beams %.3f, output hash %s%s\n", valid_fraction, hex,
+              stable ? "" : " (NOT the same in every round)");
 }
 
 // interleaved rounds: the whole ping, then IntersectBatch alone on the same launch rays, then the raw
@@ -184,8 +185,9 @@ int RunMbesSurveyBench(const SurveyOptions& o) {
 }  // namespace
 
 void RegisterMbesSurveyBench(CLI::App& app, BenchContext& ctx) {
-  auto* ms = app.add_subcommand("mbes-survey", "Multibeam of a scenario over its world (default pockmarks_survey): "
-                                               "CPU per ping on one thread, and of its ray queries alone");
+  auto* ms = app.add_subcommand("mbes-survey",
+                                "Multibeam of a scenario over its world (default pockmarks_survey): "
+                                "CPU per ping on one thread, and of its ray queries alone");
   auto so = std::make_shared<SurveyOptions>();
   ms->add_option("--scenario", so->scenario, "scenario YAML (default scenarios/reference/pockmarks_survey.yaml)");
   ms->add_option("--pings", so->pings, "pings per round (default 1000)");

@@ -74,12 +74,11 @@ void AssociationAt(int n, int reps, int brute_max, bool verbose, AssocSeries* s)
   const PicpPair pair = MakePicpPair(PairSpec(n, true, true), 0);
   const AssocTiming g = TimeAssociation(pair, slam::AssociationMethod::kGrid, reps);
   const AssocTiming k = TimeAssociation(pair, slam::AssociationMethod::kKdTree, reps);
-  nlohmann::json row = {{"n_new", pair.moved.size()},      {"n_ref", pair.ref.size()},
-                        {"grid_build_s", g.build_s},       {"grid_query_s", g.query_s},
-                        {"grid_s", g.build_s + g.query_s}, {"grid_exact_tests", g.exact_tests},
-                        {"kdtree_build_s", k.build_s},     {"kdtree_query_s", k.query_s},
-                        {"kdtree_s", k.build_s + k.query_s}, {"kdtree_exact_tests", k.exact_tests},
-                        {"compatible_pairs", g.pairs}};
+  nlohmann::json row = {
+      {"n_new", pair.moved.size()},          {"n_ref", pair.ref.size()},        {"grid_build_s", g.build_s},
+      {"grid_query_s", g.query_s},           {"grid_s", g.build_s + g.query_s}, {"grid_exact_tests", g.exact_tests},
+      {"kdtree_build_s", k.build_s},         {"kdtree_query_s", k.query_s},     {"kdtree_s", k.build_s + k.query_s},
+      {"kdtree_exact_tests", k.exact_tests}, {"compatible_pairs", g.pairs}};
   s->grid_t.push_back(g.build_s + g.query_s);
   s->grid_pairs.push_back(static_cast<double>(g.pairs));
   s->kd_t.push_back(k.build_s + k.query_s);
@@ -183,15 +182,17 @@ void PrintPicp(const nlohmann::json& r) {
   std::printf("flat seabed: grid %.2f (pairs ratio %.2f), kdtree %.2f", r["grid_time_ratio_10x_flat"].get<double>(),
               r["grid_pairs_ratio_10x_flat"].get<double>(), r["kdtree_time_ratio_10x"].get<double>());
   if (r.contains("brute_time_ratio_10x")) std::printf(", brute force %.1f", r["brute_time_ratio_10x"].get<double>());
-  std::printf("\ngrid_time_ratio_10x %.2f (goal <= 12; relief, pairs ratio %.2f, per pair %.2f), with the "
-              "rotational prior %.1f",
-              r["grid_time_ratio_10x"].get<double>(), r["grid_pairs_ratio_10x"].get<double>(),
-              r["grid_time_per_pair_ratio_10x"].get<double>(), r["grid_time_ratio_10x_full_prior"].get<double>());
-  std::printf("\nregistration: %d pairs of %d points, %.1f ms median (thread CPU), error %.1f mm mean (%.1f mm max), "
-              "%.3f deg, NEES %.1f, %d converged\n",
-              reg["pairs"].get<int>(), reg["points"].get<int>(), 1e3 * reg["median_time_s"].get<double>(),
-              1e3 * reg["mean_translation_error_m"].get<double>(), 1e3 * reg["max_translation_error_m"].get<double>(),
-              reg["mean_rotation_error_deg"].get<double>(), reg["mean_nees"].get<double>(), reg["converged"].get<int>());
+  std::printf(
+      "\ngrid_time_ratio_10x %.2f (goal <= 12; relief, pairs ratio %.2f, per pair %.2f), with the "
+      "rotational prior %.1f",
+      r["grid_time_ratio_10x"].get<double>(), r["grid_pairs_ratio_10x"].get<double>(),
+      r["grid_time_per_pair_ratio_10x"].get<double>(), r["grid_time_ratio_10x_full_prior"].get<double>());
+  std::printf(
+      "\nregistration: %d pairs of %d points, %.1f ms median (thread CPU), error %.1f mm mean (%.1f mm max), "
+      "%.3f deg, NEES %.1f, %d converged\n",
+      reg["pairs"].get<int>(), reg["points"].get<int>(), 1e3 * reg["median_time_s"].get<double>(),
+      1e3 * reg["mean_translation_error_m"].get<double>(), 1e3 * reg["max_translation_error_m"].get<double>(),
+      reg["mean_rotation_error_deg"].get<double>(), reg["mean_nees"].get<double>(), reg["converged"].get<int>());
 }
 
 }  // namespace

@@ -8,14 +8,14 @@
 // (point-to-plane) and covariances (GICP) are estimated from 8 / 20 neighbours inside the timed region.
 #include <benchmark/benchmark.h>
 
-#include <chrono>
-#include <cmath>
-#include <ctime>
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/pipelines/registration/GeneralizedICP.h>
 #include <open3d/pipelines/registration/Registration.h>
 #include <open3d/pipelines/registration/TransformationEstimation.h>
+#include <chrono>
+#include <cmath>
+#include <ctime>
 #include <vector>
 
 #include "bench/picp_pairs.h"
@@ -109,8 +109,8 @@ void BM_Open3d(benchmark::State& state) {
       if constexpr (kGicp) {
         target.EstimateCovariances(open3d::geometry::KDTreeSearchParamKNN(20));
         source.EstimateCovariances(open3d::geometry::KDTreeSearchParamKNN(20));
-        r = reg::RegistrationGeneralizedICP(source, target, 1.0, init,
-                                            reg::TransformationEstimationForGeneralizedICP(), criteria);
+        r = reg::RegistrationGeneralizedICP(source, target, 1.0, init, reg::TransformationEstimationForGeneralizedICP(),
+                                            criteria);
       } else {
         target.EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(8));
         r = reg::RegistrationICP(source, target, 1.0, init, reg::TransformationEstimationPointToPlane(), criteria);
@@ -127,7 +127,11 @@ void BM_Open3d(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Picp)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5);
-BENCHMARK(BM_Open3d<false>)->Name("BM_Open3dPointToPlane")->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5);
+BENCHMARK(BM_Open3d<false>)
+    ->Name("BM_Open3dPointToPlane")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5);
 BENCHMARK(BM_Open3d<true>)->Name("BM_Open3dGicp")->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5);
 
 }  // namespace

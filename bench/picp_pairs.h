@@ -22,19 +22,19 @@
 namespace seatwin::bench {
 
 struct PicpPairSpec {
-  int points = 4000;            ///< approximate points per cloud
-  double spacing_m = 0.3;       ///< sampling step (the patch side is spacing·√points)
+  int points = 4000;       ///< approximate points per cloud
+  double spacing_m = 0.3;  ///< sampling step (the patch side is spacing·√points)
   double depth_m = 20.0;
-  double relief_m = 1.0;        ///< 0 gives a flat seabed
-  double scale_m = 12.0;        ///< horizontal length scale of the relief
+  double relief_m = 1.0;  ///< 0 gives a flat seabed
+  double scale_m = 12.0;  ///< horizontal length scale of the relief
   /// kBumps: sinusoids with mounds and pits; kFacets: planar facets (triangle waves); kCosines: two cosines
   /// with one whole period over the new patch, whose curvature biases of a local-plane
   /// fit cancel by symmetry, leaving the registration error to the point noise alone.
   enum class Surface { kBumps, kFacets, kCosines } surface = Surface::kBumps;
-  double sigma_h_m = 0.02;      ///< horizontal point noise (drawn and reported)
-  double sigma_v_m = 0.02;      ///< vertical point noise
-  double overlap_shift_m = 0.0; ///< the new patch is sampled this far along x from the reference one
-  double ref_margin_m = 1.0;    ///< the reference patch extends this much beyond the new one on every side
+  double sigma_h_m = 0.02;       ///< horizontal point noise (drawn and reported)
+  double sigma_v_m = 0.02;       ///< vertical point noise
+  double overlap_shift_m = 0.0;  ///< the new patch is sampled this far along x from the reference one
+  double ref_margin_m = 1.0;     ///< the reference patch extends this much beyond the new one on every side
   sim::PoseVec q_true = sim::MakePose(0.8, -0.6, 0.1, 0.01, -0.01, 0.05);
   sim::Matrix6d P_q0 = (sim::Vector6d() << 0.5, 0.5, 0.05, 0.005, 0.005, 0.03).finished().cwiseAbs2().asDiagonal();
   std::uint64_t seed = 7;
@@ -42,9 +42,9 @@ struct PicpPairSpec {
 
 struct PicpPair {
   slam::PointCloud ref;
-  slam::PointCloud moved;      ///< the new cloud, in I_new
+  slam::PointCloud moved;  ///< the new cloud, in I_new
   sim::PoseVec q_true;
-  sim::Gaussian6 q0;           ///< drawn from N(q_true, P_q0)
+  sim::Gaussian6 q0;  ///< drawn from N(q_true, P_q0)
 };
 
 /// Depth of the analytic seabed at (x, y) in I_ref.

@@ -85,21 +85,20 @@ void ApplySetting(const std::string& kv, slam::PoseSlamConfig* c) {
   const std::string k = kv.substr(0, eq);
   const double v = std::stod(kv.substr(eq + 1));
   slam::PicpConfig& p = c->picp;
-  const std::map<std::string, double*> d = {
-      {"chi2", &p.chi2},
-      {"switch_translation_m", &p.switch_translation_m},
-      {"switch_rotation_rad", &p.switch_rotation_rad},
-      {"converge_translation_m", &p.converge_translation_m},
-      {"converge_rotation_rad", &p.converge_rotation_rad},
-      {"max_plane_flatness", &p.max_plane_flatness},
-      {"degeneracy_ratio", &p.degeneracy_ratio},
-      {"grid_cell_m", &p.grid_cell_m},
-      {"point_to_point_min_sigma_m", &p.point_to_point_min_sigma_m},
-      {"floor_m", &c->guess_sigma_floor_m},
-      {"floor_rad", &c->guess_sigma_floor_rad},
-      {"octree.threshold_m", &c->octree.threshold_m},
-      {"octree.max_leaf_m", &c->octree.max_leaf_m},
-      {"octree.min_leaf_m", &c->octree.min_leaf_m}};
+  const std::map<std::string, double*> d = {{"chi2", &p.chi2},
+                                            {"switch_translation_m", &p.switch_translation_m},
+                                            {"switch_rotation_rad", &p.switch_rotation_rad},
+                                            {"converge_translation_m", &p.converge_translation_m},
+                                            {"converge_rotation_rad", &p.converge_rotation_rad},
+                                            {"max_plane_flatness", &p.max_plane_flatness},
+                                            {"degeneracy_ratio", &p.degeneracy_ratio},
+                                            {"grid_cell_m", &p.grid_cell_m},
+                                            {"point_to_point_min_sigma_m", &p.point_to_point_min_sigma_m},
+                                            {"floor_m", &c->guess_sigma_floor_m},
+                                            {"floor_rad", &c->guess_sigma_floor_rad},
+                                            {"octree.threshold_m", &c->octree.threshold_m},
+                                            {"octree.max_leaf_m", &c->octree.max_leaf_m},
+                                            {"octree.min_leaf_m", &c->octree.min_leaf_m}};
   const std::map<std::string, int*> i = {{"max_iterations", &p.max_iterations},
                                          {"plane_points", &p.plane_points},
                                          {"min_plane_points", &p.min_plane_points},
@@ -178,7 +177,8 @@ RealRun LoadRealRun(const fs::path& run_dir, const std::vector<std::string>& set
   run.config.run_slam = false;
   run.est = scenarios::RunEstimators(run.data, run.config);
   for (const auto& s : run.est.submaps)
-    run.clouds.push_back(run.config.slam.subsample ? slam::OctreeSubsample(s.points, run.config.slam.octree) : s.points);
+    run.clouds.push_back(run.config.slam.subsample ? slam::OctreeSubsample(s.points, run.config.slam.octree)
+                                                   : s.points);
   slam::PoseSlamConfig chain_cfg = run.config.slam;
   chain_cfg.overlap_fraction = 1.0;  // an overlap fraction is never > 1: no registration
   run.chain = std::make_unique<slam::PoseSlam>(chain_cfg);
@@ -216,8 +216,8 @@ void PrintDistortion(const RealRun& run) {
     const Eigen::AngleAxisd aa(sim::ToIsometry(X).linear());
     const Eigen::Vector3d rv = aa.axis() * aa.angle() * 180.0 / M_PI;
     st += X.head<3>().norm(), sy += std::abs(rv.z()), sr += rms;
-    std::printf("submap %3zu: %6zu pts  frame offset t [%+.3f %+.3f %+.3f] m  r [%+.2f %+.2f %+.2f] deg  rms %.3f m\n", i,
-                a.size(), X(0), X(1), X(2), rv.x(), rv.y(), rv.z(), rms);
+    std::printf("submap %3zu: %6zu pts  frame offset t [%+.3f %+.3f %+.3f] m  r [%+.2f %+.2f %+.2f] deg  rms %.3f m\n",
+                i, a.size(), X(0), X(1), X(2), rv.x(), rv.y(), rv.z(), rms);
   }
   std::printf("submap frame offsets: mean |t| %.3f m, mean |yaw| %.3f deg, mean rms after fit %.3f m\n",
               st / submaps.size(), sy / submaps.size(), sr / submaps.size());
@@ -258,8 +258,10 @@ double NeesWithFloor(const RealRun& run, const slam::RegistrationResult& res, co
   const auto& submaps = run.est.submaps;
   sim::Matrix6d Jn;
   sim::Compound(res.q, sim::PoseVec::Zero(), nullptr, &Jn);
-  sim::Matrix6d Cf = slam::SubmapNavigationCovariance(submaps[i]) + Jn * slam::SubmapNavigationCovariance(submaps[nn]) * Jn.transpose();
-  for (std::size_t k = 1; k < merged; ++k) Cf += slam::SubmapNavigationCovariance(submaps[i + k]) / static_cast<double>(merged);
+  sim::Matrix6d Cf = slam::SubmapNavigationCovariance(submaps[i]) +
+                     Jn * slam::SubmapNavigationCovariance(submaps[nn]) * Jn.transpose();
+  for (std::size_t k = 1; k < merged; ++k)
+    Cf += slam::SubmapNavigationCovariance(submaps[i + k]) / static_cast<double>(merged);
   const sim::Matrix6d Cn = res.covariance + Cf;
   return e.dot(Cn.ldlt().solve(e));
 }
@@ -305,7 +307,8 @@ nlohmann::json RegisterPair(const RealRun& run, const slam::PointCloud& ref, sim
   const double nees = e.dot(res.covariance.ldlt().solve(e));
   const double nees_floor = NeesWithFloor(run, res, e, i, nn, in.merged);
   const bool ok = res.termination == slam::PicpTermination::kConverged ||
-                  (res.termination == slam::PicpTermination::kDegenerate && res.iterations < run.config.slam.picp.max_iterations);
+                  (res.termination == slam::PicpTermination::kDegenerate &&
+                   res.iterations < run.config.slam.picp.max_iterations);
   ++sum->n;
   sum->t0 += e0.t.norm();
   sum->t1 += e1.t.norm();
@@ -317,30 +320,32 @@ nlohmann::json RegisterPair(const RealRun& run, const slam::PointCloud& ref, sim
   sum->converged += ok ? 1 : 0;
   if (std::isfinite(nees)) sum->nees += nees, sum->nees_floor += nees_floor, ++sum->nees_n;
   if (in.verbose)
-    std::printf("%3zu<-%3zu%s %5zu/%5zu pts  guess |t| %.3f yaw %+.2f  |  picp |t| %.3f yaw %+.2f  %s it %d (%d p2p) "
-                "deg %d%s  NEES %.0f  %.0f ms\n",
-                nn, i, in.merged > 1 ? "+" : " ", ref.size(), run.clouds[nn].size(), e0.t.norm(), e0.r.z() * 180 / M_PI,
-                e1.t.norm(), e1.r.z() * 180 / M_PI, slam::ToString(res.termination), res.iterations,
-                res.point_to_point_iterations, res.degenerate_directions, DegenerateAxes(res).c_str(), nees, secs * 1e3);
+    std::printf(
+        "%3zu<-%3zu%s %5zu/%5zu pts  guess |t| %.3f yaw %+.2f  |  picp |t| %.3f yaw %+.2f  %s it %d (%d p2p) "
+        "deg %d%s  NEES %.0f  %.0f ms\n",
+        nn, i, in.merged > 1 ? "+" : " ", ref.size(), run.clouds[nn].size(), e0.t.norm(), e0.r.z() * 180 / M_PI,
+        e1.t.norm(), e1.r.z() * 180 / M_PI, slam::ToString(res.termination), res.iterations,
+        res.point_to_point_iterations, res.degenerate_directions, DegenerateAxes(res).c_str(), nees, secs * 1e3);
   const auto vec = [](const Eigen::Vector3d& v, double s) { return nlohmann::json{v.x() * s, v.y() * s, v.z() * s}; };
-  return {{"new", nn},
-          {"ref", i},
-          {"merged", in.merged},
-          {"n_ref", ref.size()},
-          {"n_new", run.clouds[nn].size()},
-          {"guess_t_m", vec(e0.t, 1.0)},
-          {"guess_r_deg", vec(e0.r, 180.0 / M_PI)},
-          {"picp_t_m", vec(e1.t, 1.0)},
-          {"picp_r_deg", vec(e1.r, 180.0 / M_PI)},
-          {"termination", slam::ToString(res.termination)},
-          {"iterations", res.iterations},
-          {"p2p_iterations", res.point_to_point_iterations},
-          {"degenerate_directions", res.degenerate_directions},
-          {"hessian_eigenvalues", std::vector<double>(res.hessian_eigenvalues.data(), res.hessian_eigenvalues.data() + 6)},
-          {"nees", nees},
-          {"nees_with_navigation_floor", nees_floor},
-          {"guess_sigma_m", res.guess_sigma_m},
-          {"time_s", secs}};
+  return {
+      {"new", nn},
+      {"ref", i},
+      {"merged", in.merged},
+      {"n_ref", ref.size()},
+      {"n_new", run.clouds[nn].size()},
+      {"guess_t_m", vec(e0.t, 1.0)},
+      {"guess_r_deg", vec(e0.r, 180.0 / M_PI)},
+      {"picp_t_m", vec(e1.t, 1.0)},
+      {"picp_r_deg", vec(e1.r, 180.0 / M_PI)},
+      {"termination", slam::ToString(res.termination)},
+      {"iterations", res.iterations},
+      {"p2p_iterations", res.point_to_point_iterations},
+      {"degenerate_directions", res.degenerate_directions},
+      {"hessian_eigenvalues", std::vector<double>(res.hessian_eigenvalues.data(), res.hessian_eigenvalues.data() + 6)},
+      {"nees", nees},
+      {"nees_with_navigation_floor", nees_floor},
+      {"guess_sigma_m", res.guess_sigma_m},
+      {"time_s", secs}};
 }
 
 nlohmann::json Summary(const RealSums& s) {
@@ -367,13 +372,15 @@ nlohmann::json BenchPicpReal(const fs::path& run_dir, const std::vector<std::str
   const Csv sm = ReadCsv(run_dir / "est/submaps.csv");
   if (sm.rows.size() != run.est.submaps.size())
     throw sim::InputError(sim::FileLocation{(run_dir / "est/submaps.csv").string()},
-                          "submap count differs from the re-formed submaps (" + std::to_string(run.est.submaps.size()) + ")");
+                          "submap count differs from the re-formed submaps (" + std::to_string(run.est.submaps.size()) +
+                              ")");
   std::vector<sim::PoseVec> X_WI_final;
   for (std::size_t r = 0; r < sm.rows.size(); ++r) X_WI_final.push_back(PoseColumns(sm, r, "", ""));
   nlohmann::json rows = nlohmann::json::array();
   RealSums sums;
   for (std::size_t r = 0; r < reg.rows.size(); ++r) {
-    const PairInputs in{static_cast<std::size_t>(reg.Num(r, "ref_index")), static_cast<std::size_t>(reg.Num(r, "new_index")),
+    const PairInputs in{static_cast<std::size_t>(reg.Num(r, "ref_index")),
+                        static_cast<std::size_t>(reg.Num(r, "new_index")),
                         static_cast<std::size_t>(reg.Num(r, "merged")), from_truth, verbose};
     if (reg.Str(r, "outcome") == "too_few_points") continue;
     const slam::PointCloud ref = MergedReference(run, in.i, in.merged, X_WI_final);
@@ -412,13 +419,14 @@ void RegisterPicpRealBench(CLI::App& app, BenchContext& ctx) {
     if (*real_json) {
       std::printf("%s\n", r.dump().c_str());
     } else {
-      std::printf("%d pairs: translation error guess %.3f m -> pICP %.3f m (%d improved); |yaw| guess %.3f deg -> "
-                  "pICP %.3f deg (%d improved); %d settled; NEES %.1f; %.0f ms/pair\n",
-                  s["pairs"].get<int>(), s["mean_guess_translation_m"].get<double>(),
-                  s["mean_picp_translation_m"].get<double>(), s["translation_improved"].get<int>(),
-                  s["mean_guess_abs_yaw_deg"].get<double>(), s["mean_picp_abs_yaw_deg"].get<double>(),
-                  s["yaw_improved"].get<int>(), s["settled"].get<int>(), s["mean_nees"].get<double>(),
-                  1e3 * s["mean_time_s"].get<double>());
+      std::printf(
+          "%d pairs: translation error guess %.3f m -> pICP %.3f m (%d improved); |yaw| guess %.3f deg -> "
+          "pICP %.3f deg (%d improved); %d settled; NEES %.1f; %.0f ms/pair\n",
+          s["pairs"].get<int>(), s["mean_guess_translation_m"].get<double>(),
+          s["mean_picp_translation_m"].get<double>(), s["translation_improved"].get<int>(),
+          s["mean_guess_abs_yaw_deg"].get<double>(), s["mean_picp_abs_yaw_deg"].get<double>(),
+          s["yaw_improved"].get<int>(), s["settled"].get<int>(), s["mean_nees"].get<double>(),
+          1e3 * s["mean_time_s"].get<double>());
     }
     if (s["mean_picp_translation_m"].get<double>() >= s["mean_guess_translation_m"].get<double>()) ctx.exit_code = 1;
   });

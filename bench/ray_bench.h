@@ -44,18 +44,18 @@ struct RayThroughput {
   std::size_t rays = 0;
   int threads = 1;
   double hit_fraction = 0.0;
-  double api_batch_mrays_s = 0.0;        ///< IntersectBatch (kAuto kernel for `coherent`), HitPrecision::kFloat
-  double api_batch_exact_mrays_s = 0.0;  ///< IntersectBatch, HitPrecision::kExact (the default)
-  double raw_batch_mrays_s = 0.0;        ///< the raw Embree call IntersectBatch makes, same rays
-  double api_single_mrays_s = 0.0;       ///< IntersectFloat per ray
+  double api_batch_mrays_s = 0.0;         ///< IntersectBatch (kAuto kernel for `coherent`), HitPrecision::kFloat
+  double api_batch_exact_mrays_s = 0.0;   ///< IntersectBatch, HitPrecision::kExact (the default)
+  double raw_batch_mrays_s = 0.0;         ///< the raw Embree call IntersectBatch makes, same rays
+  double api_single_mrays_s = 0.0;        ///< IntersectFloat per ray
   double api_single_exact_mrays_s = 0.0;  ///< Intersect per ray (kExact)
-  double raw_single_mrays_s = 0.0;       ///< rtcIntersect1 per ray
-  double api_batch_wall_mrays_s = 0.0;   ///< IntersectBatch kFloat, wall clock
-  double raw_batch_wall_mrays_s = 0.0;   ///< raw batch, wall clock
-  double batch_ratio = 0.0;         ///< API kFloat time / raw time, batches
-  double single_ratio = 0.0;        ///< API kFloat time / raw time, single rays
-  double batch_exact_ratio = 0.0;   ///< API kExact time / raw time, batches
-  double single_exact_ratio = 0.0;  ///< API kExact time / raw time, single rays
+  double raw_single_mrays_s = 0.0;        ///< rtcIntersect1 per ray
+  double api_batch_wall_mrays_s = 0.0;    ///< IntersectBatch kFloat, wall clock
+  double raw_batch_wall_mrays_s = 0.0;    ///< raw batch, wall clock
+  double batch_ratio = 0.0;               ///< API kFloat time / raw time, batches
+  double single_ratio = 0.0;              ///< API kFloat time / raw time, single rays
+  double batch_exact_ratio = 0.0;         ///< API kExact time / raw time, batches
+  double single_exact_ratio = 0.0;        ///< API kExact time / raw time, single rays
 };
 
 /// Times API (kFloat and kExact) and raw tracing of `rays`, interleaved, `repeats` (≥ 1) repetitions,
@@ -64,7 +64,7 @@ RayThroughput MeasureRays(const RayScene& scene, std::span<const Ray> rays, bool
 
 /// Mrays/s (per CPU-second per thread) of IntersectBatch (kExact) with one explicit kernel, median of
 /// `repeats`.
-double MeasureKernel(const RayScene& scene, std::span<const Ray> rays, BatchKernel kernel, bool coherent,
-                     int threads, int repeats);
+double MeasureKernel(const RayScene& scene, std::span<const Ray> rays, BatchKernel kernel, bool coherent, int threads,
+                     int repeats);
 
 }  // namespace seatwin::bench

@@ -73,14 +73,14 @@ void PrintCase(const char* kind, int threads, const RayThroughput& t) {
 nlohmann::json KernelRates(const render::RayScene& rs, const std::vector<render::Ray>& fans,
                            const std::vector<render::Ray>& random, const std::string& only_workload, int repeats) {
   nlohmann::json kernels;
-  for (const auto& [kname, k] : {std::pair{"single", BatchKernel::kSingle},
-                                 std::pair{"stream_coherent", BatchKernel::kStream},
-                                 std::pair{"packet16", BatchKernel::kPacket16}})
+  for (const auto& [kname, k] :
+       {std::pair{"single", BatchKernel::kSingle}, std::pair{"stream_coherent", BatchKernel::kStream},
+        std::pair{"packet16", BatchKernel::kPacket16}})
     if (only_workload.empty() || only_workload == "coherent_fans")
       kernels[kname] = MeasureKernel(rs, fans, k, true, 1, repeats);
-  for (const auto& [kname, k] : {std::pair{"random_single", BatchKernel::kSingle},
-                                 std::pair{"random_stream", BatchKernel::kStream},
-                                 std::pair{"random_packet16", BatchKernel::kPacket16}})
+  for (const auto& [kname, k] :
+       {std::pair{"random_single", BatchKernel::kSingle}, std::pair{"random_stream", BatchKernel::kStream},
+        std::pair{"random_packet16", BatchKernel::kPacket16}})
     if (only_workload.empty() || only_workload == "random")
       kernels[kname] = MeasureKernel(rs, random, k, false, 1, repeats);
   return kernels;
@@ -173,11 +173,11 @@ void RegisterRaysBench(CLI::App& app, BenchContext& ctx) {
     if (o->json)
       std::printf("%s\n", r.dump().c_str());
     else
-      std::printf("api_over_raw_ratio %.3f (kFloat, like for like; worst: %s; goal <= 1.1)\n"
-                  "exact_api_over_raw_ratio %.3f (kExact, the default; worst: %s)\n",
-                  r["api_over_raw_ratio"].get<double>(), r["api_over_raw_worst_case"].get<std::string>().c_str(),
-                  r["exact_api_over_raw_ratio"].get<double>(),
-                  r["exact_api_over_raw_worst_case"].get<std::string>().c_str());
+      std::printf(
+          "api_over_raw_ratio %.3f (kFloat, like for like; worst: %s; goal <= 1.1)\n"
+          "exact_api_over_raw_ratio %.3f (kExact, the default; worst: %s)\n",
+          r["api_over_raw_ratio"].get<double>(), r["api_over_raw_worst_case"].get<std::string>().c_str(),
+          r["exact_api_over_raw_ratio"].get<double>(), r["exact_api_over_raw_worst_case"].get<std::string>().c_str());
     if (r["api_over_raw_ratio"].get<double>() > 1.1) ctx.exit_code = 1;
   });
 }

@@ -100,8 +100,8 @@ void PrintVehicle(const BenchOptions& o, const vehicle::Simulator& sim, const ve
                   const VehicleTimes& t, const SensorCounts& n, const nlohmann::json& j) {
   const double sim_s = sim::NsToSeconds(sim.t_ns());
   const vehicle::TrackingStats& st = sim.tracking();
-  std::printf("seatwin bench vehicle: %s (%zu triangles), %.0f s simulated at %.0f Hz\n", o.world.c_str(),
-              t.triangles, sim_s, vehicle::VehicleConfig{}.rate_hz);
+  std::printf("seatwin bench vehicle: %s (%zu triangles), %.0f s simulated at %.0f Hz\n", o.world.c_str(), t.triangles,
+              sim_s, vehicle::VehicleConfig{}.rate_hz);
   std::printf("  real-time factor (dynamics + contacts + altimeter + DVL/AHRS/depth/USBL): %.0f×  (%.2f s wall)\n",
               sim_s / t.run_s, t.run_s);
   std::printf("  baseline, dynamics + controllers only, open water:                     %.0f×  (%.2f s wall)\n",
@@ -204,7 +204,8 @@ void RegisterVehicleBench(CLI::App& app, BenchContext& ctx) {
       if (o.world == "seabed_1km2") o.world = "seabed";
       if (o.duration_s == 3600.0) o.duration_s = 600.0;
     }
-    if (!(o.duration_s > 0.0)) throw sim::InputError({}, "--duration-s", "a positive duration", std::to_string(o.duration_s));
+    if (!(o.duration_s > 0.0))
+      throw sim::InputError({}, "--duration-s", "a positive duration", std::to_string(o.duration_s));
     RunBench(o, ctx);
   });
 }

@@ -24,7 +24,8 @@ constexpr std::uint64_t kNoCode = std::numeric_limits<std::uint64_t>::max();
 // fn(begin, end) over [0, count) in `threads` contiguous chunks, the calling thread taking the first
 template <class Fn>
 void ParallelChunks(std::size_t count, int threads, const Fn& fn) {
-  const std::size_t t = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), 1, std::max<std::size_t>(count, 1));
+  const std::size_t t = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), 1,
+                                                std::max<std::size_t>(count, 1));
   const std::size_t chunk = (count + t - 1) / t;
   std::vector<std::thread> pool;
   for (std::size_t w = 1; w < t && w * chunk < count; ++w)
@@ -94,7 +95,8 @@ Bounds PointBounds(const MapCloud& map, int threads) {
     part[w] = r;
   });
   Bounds all = part[0];
-  for (const Bounds& r : part) all.lo = all.lo.cwiseMin(r.lo), all.hi = all.hi.cwiseMax(r.hi), all.finite = all.finite && r.finite;
+  for (const Bounds& r : part)
+    all.lo = all.lo.cwiseMin(r.lo), all.hi = all.hi.cwiseMax(r.hi), all.finite = all.finite && r.finite;
   return all;
 }
 
@@ -109,7 +111,7 @@ std::uint64_t MulOrNone(std::uint64_t a, std::uint64_t b) {
 // preserve the order of v, so codes sort as the reference's signed cell indices
 struct Axis {
   long min = 0;
-  std::uint64_t size = 1;   // codes are [0, size); kNoCode when the span does not fit
+  std::uint64_t size = 1;    // codes are [0, size); kNoCode when the span does not fit
   std::vector<long> values;  // sorted distinct values when compressed
 
   static Axis Dense(long lo, long hi) {
@@ -163,7 +165,8 @@ void CellRanges(const MapCloud& map, const Bounds& box, const double* cell_m, in
   const std::size_t n = map.p_W.size();
   // per chunk [min..., max...], neutral for a chunk that gets no points
   std::array<long, 2 * kAxes> neutral;
-  for (int a = 0; a < kAxes; ++a) neutral[a] = std::numeric_limits<long>::max(), neutral[kAxes + a] = std::numeric_limits<long>::min();
+  for (int a = 0; a < kAxes; ++a)
+    neutral[a] = std::numeric_limits<long>::max(), neutral[kAxes + a] = std::numeric_limits<long>::min();
   std::vector<std::array<long, 2 * kAxes>> part(static_cast<std::size_t>(std::max(threads, 1)), neutral);
   ParallelChunks(n, threads, [&](std::size_t b, std::size_t e, std::size_t w) {
     std::array<long, 2 * kAxes> r = neutral;
@@ -217,7 +220,8 @@ int CountCells3d(const MapCloud& map, const Bounds& box, double cell_m, int thre
   const auto key = [&](const Eigen::Vector3d& p) {
     return (ax.Code(cell_of(p.x())) * ay.size + ay.Code(cell_of(p.y()))) * az.size + az.Code(cell_of(p.z()));
   };
-  const std::uint64_t bitmap_budget = std::max<std::uint64_t>(std::uint64_t{1} << 26, 16 * static_cast<std::uint64_t>(n));
+  const std::uint64_t bitmap_budget = std::max<std::uint64_t>(std::uint64_t{1} << 26,
+                                                              16 * static_cast<std::uint64_t>(n));
   if (total <= bitmap_budget) {
     // mark each point's cell (relaxed atomics: setting a bit is order-free), then count the bits
     std::vector<std::uint64_t> bits((total + 63) / 64, 0);
@@ -244,7 +248,8 @@ int CountCells3d(const MapCloud& map, const Bounds& box, double cell_m, int thre
   }
   std::vector<std::tuple<long, long, long>> all;
   all.reserve(n);
-  for (const auto& p : map.p_W) all.emplace_back(CellIndex(p.x(), cell_m), CellIndex(p.y(), cell_m), CellIndex(p.z(), cell_m));
+  for (const auto& p : map.p_W)
+    all.emplace_back(CellIndex(p.x(), cell_m), CellIndex(p.y(), cell_m), CellIndex(p.z(), cell_m));
   std::sort(all.begin(), all.end());
   return static_cast<int>(std::unique(all.begin(), all.end()) - all.begin());
 }
@@ -276,7 +281,8 @@ struct Grid2d {
       const std::int32_t k = cell_of_code[code];
       return k < 0 ? nullptr : &cells[static_cast<std::size_t>(k)];
     }
-    const auto it = std::lower_bound(cells.begin(), cells.end(), code, [](const Cell& a, std::uint64_t v) { return a.code < v; });
+    const auto it = std::lower_bound(cells.begin(), cells.end(), code,
+                                     [](const Cell& a, std::uint64_t v) { return a.code < v; });
     return it != cells.end() && it->code == code ? &*it : nullptr;
   }
 };
@@ -411,7 +417,8 @@ double CellCbee(const MapCloud& map, const Grid2d& g, const Grid2d::Cell& c, con
   s->points.clear();
   s->sets.clear();
   for (std::size_t k = 0; k < s->members.size(); ++k) {
-    if (k == 0 || s->members[k].first != s->members[k - 1].first) s->sets.push_back({s->members[k].first, s->points.size(), 0});
+    if (k == 0 || s->members[k].first != s->members[k - 1].first)
+      s->sets.push_back({s->members[k].first, s->points.size(), 0});
     const Grid2d::Group& grp = g.groups[s->members[k].second];
     const std::size_t size = grp.end - grp.begin, keep = keep_of(grp);
     for (std::size_t j = 0; j < keep; ++j) s->points.push_back(map.p_W[g.order[grp.begin + j * size / keep]]);

@@ -5,8 +5,8 @@
 #include <array>
 #include <bit>
 #include <climits>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <tuple>
 #include <unordered_map>
@@ -38,7 +38,6 @@ double Percentile(std::vector<double> v, double q) {
 
 Eigen::Isometry3d Iso(const sim::PoseVec& X) { return sim::ToIsometry(X); }
 
-
 // three integer fields packed into one order-preserving key, most significant first: each field's offset
 // from its smallest value in as many bits as its range needs
 struct KeyPacking {
@@ -50,7 +49,8 @@ struct KeyPacking {
   }
   long Field(std::uint64_t key, int f, int bits) const {
     const std::uint64_t mask = bits == 0 ? 0 : (~std::uint64_t{0} >> (64 - bits));
-    return static_cast<long>(static_cast<std::uint64_t>(lo[static_cast<std::size_t>(f)]) + ((key >> shift[static_cast<std::size_t>(f)]) & mask));
+    return static_cast<long>(static_cast<std::uint64_t>(lo[static_cast<std::size_t>(f)]) +
+                             ((key >> shift[static_cast<std::size_t>(f)]) & mask));
   }
   std::uint64_t Offset(long v, int f) const {
     return static_cast<std::uint64_t>(v) - static_cast<std::uint64_t>(lo[static_cast<std::size_t>(f)]);
@@ -63,7 +63,8 @@ KeyPacking PackingOf(const std::array<long, 3>& lo, const std::array<long, 3>& h
   k.lo = lo;
   for (std::size_t f = 0; f < 3; ++f) {
     // (the range as unsigned: hi − lo < 2^64 always)
-    (*bits)[f] = static_cast<int>(std::bit_width(static_cast<std::uint64_t>(hi[f]) - static_cast<std::uint64_t>(lo[f])));
+    (*bits)[f] = static_cast<int>(
+        std::bit_width(static_cast<std::uint64_t>(hi[f]) - static_cast<std::uint64_t>(lo[f])));
     k.total_bits += (*bits)[f];
   }
   // (a field of one value has 0 bits and offset 0: its shift is kept below 64)
@@ -239,7 +240,8 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
     // of the keys in index order is the (key, index) order; the entries decoded from it
     const auto [lo_p, hi_p] = Extent(map.p_W);
     const auto [lo_id, hi_id] = std::minmax_element(map.submap_id.begin(), map.submap_id.end());
-    const std::array<long, 3> lo{cell2(lo_p.x()), cell2(lo_p.y()), *lo_id}, hi{cell2(hi_p.x()), cell2(hi_p.y()), *hi_id};
+    const std::array<long, 3> lo{cell2(lo_p.x()), cell2(lo_p.y()), *lo_id},
+        hi{cell2(hi_p.x()), cell2(hi_p.y()), *hi_id};
     std::array<int, 3> bits{};
     const KeyPacking pack = PackingOf(lo, hi, &bits);
     entries.reserve(n);
@@ -274,7 +276,9 @@ ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOpt
   std::vector<Cell> cells_2d;
   for (std::size_t k = 0; k < n;) {
     std::size_t e = k;
-    while (e < n && entries[e].cx == entries[k].cx && entries[e].cy == entries[k].cy && entries[e].submap == entries[k].submap) ++e;
+    while (e < n && entries[e].cx == entries[k].cx && entries[e].cy == entries[k].cy &&
+           entries[e].submap == entries[k].submap)
+      ++e;
     if (cells_2d.empty() || cells_2d.back().cx != entries[k].cx || cells_2d.back().cy != entries[k].cy)
       cells_2d.push_back({entries[k].cx, entries[k].cy, groups.size(), groups.size()});
     groups.push_back({entries[k].submap, k, e});

@@ -15,14 +15,14 @@ namespace seatwin::eval {
 
 /// Translation errors of an estimated trajectory against truth.
 struct TrajectoryErrors {
-  int samples = 0;             ///< estimate samples scored (those inside the truth's time span)
-  double ate_rmse_m = 0.0;     ///< sqrt(mean |p_est − p_true|²), positions in W
+  int samples = 0;          ///< estimate samples scored (those inside the truth's time span)
+  double ate_rmse_m = 0.0;  ///< sqrt(mean |p_est − p_true|²), positions in W
   double ate_mean_m = 0.0;
   double ate_median_m = 0.0;
   double ate_max_m = 0.0;
-  double rpe_rmse_m = 0.0;     ///< RMSE of the translation of (X_est(t)⁻¹X_est(t+Δ)) vs the same of truth
-  double rpe_delta_s = 0.0;    ///< Δ used for RPE
-  double final_error_m = 0.0;  ///< |p_est − p_true| at the last scored sample
+  double rpe_rmse_m = 0.0;      ///< RMSE of the translation of (X_est(t)⁻¹X_est(t+Δ)) vs the same of truth
+  double rpe_delta_s = 0.0;     ///< Δ used for RPE
+  double final_error_m = 0.0;   ///< |p_est − p_true| at the last scored sample
   std::vector<double> error_m;  ///< per scored sample, in order
   std::vector<sim::TimeNs> t_ns;
 };
@@ -42,18 +42,18 @@ using sim::MapCloud;
 
 /// Map consistency on a horizontal grid (2.5D) and a 3D grid.
 struct ConsistencyMetrics {
-  double cbee_rms_m = 0.0;      ///< CBEE (docs/metrics.md): RMS over cells of the consistency error
-  int cbee_cells = 0;           ///< cells that contributed to CBEE (seen by ≥ 2 submaps)
-  int cells_3d = 0;             ///< #Cells: occupied cells of the 3D grid
+  double cbee_rms_m = 0.0;       ///< CBEE (docs/metrics.md): RMS over cells of the consistency error
+  int cbee_cells = 0;            ///< cells that contributed to CBEE (seen by ≥ 2 submaps)
+  int cells_3d = 0;              ///< #Cells: occupied cells of the 3D grid
   double grid_std_mean_m = 0.0;  ///< mean over 2D cells hit by ≥ 2 submaps of the depth std
 };
 
 struct ConsistencyOptions {
-  double cell_2d_m = 1.0;        ///< CBEE / std grid resolution
-  double cell_3d_m = 0.5;        ///< #Cells grid resolution
+  double cell_2d_m = 1.0;           ///< CBEE / std grid resolution
+  double cell_3d_m = 0.5;           ///< #Cells grid resolution
   int points_per_submap_cell = 20;  ///< subsampling per submap and cell (auvlib: ~20)
-  int draws = 10;                ///< deterministic "draws" per cell (auvlib: 10 random ones)
-  bool compute_cbee = true;      ///< false for 3D scenarios (pan-and-tilt), as in the thesis
+  int draws = 10;                   ///< deterministic "draws" per cell (auvlib: 10 random ones)
+  bool compute_cbee = true;         ///< false for 3D scenarios (pan-and-tilt), as in the thesis
 };
 
 ConsistencyMetrics EvaluateConsistency(const MapCloud& map, const ConsistencyOptions& options = {});

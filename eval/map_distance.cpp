@@ -74,7 +74,8 @@ class TriangleGrid {
     for (std::size_t i = 0; i < boxes_.size(); ++i) {
       range(boxes_[i], &x0, &x1, &y0, &y1);
       for (long x = x0; x <= x1; ++x)
-        for (long y = y0; y <= y1; ++y) entries_[fill[static_cast<std::size_t>(x * ny_ + y)]++] = static_cast<std::uint32_t>(i);
+        for (long y = y0; y <= y1; ++y)
+          entries_[fill[static_cast<std::size_t>(x * ny_ + y)]++] = static_cast<std::uint32_t>(i);
     }
     usable_ = true;
   }
@@ -121,7 +122,8 @@ class TriangleGrid {
             continue;
           }
           // a cell farther than the best so far holds no closer box that a nearer searched cell misses
-          const double cell_x = origin_.x() + static_cast<double>(x) * cell_m_, cell_y = origin_.y() + static_cast<double>(y) * cell_m_;
+          const double cell_x = origin_.x() + static_cast<double>(x) * cell_m_,
+                       cell_y = origin_.y() + static_cast<double>(y) * cell_m_;
           const double gx = std::max({cell_x - p.x(), 0.0, p.x() - cell_x - cell_m_});
           const double gy = std::max({cell_y - p.y(), 0.0, p.y() - cell_y - cell_m_});
           const double limit = best + 2 * slack;
@@ -131,8 +133,10 @@ class TriangleGrid {
         }
       }
       // unseen boxes lie outside the searched square: at least `reach` away horizontally
-      const double left = origin_.x() + static_cast<double>(cx - k) * cell_m_, right = left + static_cast<double>(2 * k + 1) * cell_m_;
-      const double bottom = origin_.y() + static_cast<double>(cy - k) * cell_m_, top = bottom + static_cast<double>(2 * k + 1) * cell_m_;
+      const double left = origin_.x() + static_cast<double>(cx - k) * cell_m_,
+                   right = left + static_cast<double>(2 * k + 1) * cell_m_;
+      const double bottom = origin_.y() + static_cast<double>(cy - k) * cell_m_,
+                   top = bottom + static_cast<double>(2 * k + 1) * cell_m_;
       const double reach = std::min({p.x() - left, right - p.x(), p.y() - bottom, top - p.y()}) - slack;
       const bool covers_grid = cx - k <= 0 && cy - k <= 0 && cx + k >= nx_ - 1 && cy + k >= ny_ - 1;
       if (best + slack < reach || covers_grid || reach > kMapToTruthFar_m + slack) break;
@@ -163,7 +167,8 @@ std::vector<double> MapToTruthDistances(const render::RayScene& scene, const std
   std::vector<double> dist(p_W.size(), kMapToTruthFar_m);
   const TriangleGrid grid(scene.scene());
   const std::size_t n = p_W.size();
-  const std::size_t t = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), 1, std::max<std::size_t>(n, 1));
+  const std::size_t t = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), 1,
+                                                std::max<std::size_t>(n, 1));
   const std::size_t chunk = (n + t - 1) / t;
   const auto work = [&](std::size_t begin, std::size_t end) {
     long hint = -1;  // the previous point's closest triangle

@@ -20,13 +20,13 @@
 #endif
 
 #include <algorithm>
-#include <cstddef>
-#include <cstdlib>
-#include <new>
 #include <atomic>
 #include <cmath>
+#include <cstddef>
+#include <cstdlib>
 #include <limits>
 #include <mutex>
+#include <new>
 #include <string>
 #include <utility>
 
@@ -77,8 +77,7 @@ void OnEmbreeError(void* user, RTCError code, const char* message) {
   const std::string text = "Embree error " + std::to_string(static_cast<int>(code)) + " (" + ErrorName(code) +
                            "): " + (message != nullptr ? message : "(no message)");
   // after the build, an Embree error is a seatwin bug (the scene was validated)
-  if (state->built.load(std::memory_order_acquire))
-    sim::internal::AssertionFailed(text.c_str(), __FILE__, __LINE__);
+  if (state->built.load(std::memory_order_acquire)) sim::internal::AssertionFailed(text.c_str(), __FILE__, __LINE__);
   std::lock_guard<std::mutex> lock(state->mutex);
   if (!state->any) state->first_message = text;
   state->any = true;
@@ -117,12 +116,11 @@ void ValidateScene(const scenes::Scene& scene) {
     const int n = static_cast<int>(obj.mesh.vertices.size());
     if (obj.mesh.vertices.size() >= static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
         obj.mesh.triangles.size() >= static_cast<std::size_t>(std::numeric_limits<int>::max()))
-      throw sim::InputError(SceneLocation(), key + ".mesh", "fewer than 2^31 vertices and triangles",
-                            "too many");
+      throw sim::InputError(SceneLocation(), key + ".mesh", "fewer than 2^31 vertices and triangles", "too many");
     for (std::size_t v = 0; v < obj.mesh.vertices.size(); ++v)
       if (!obj.mesh.vertices[v].allFinite())
-        throw sim::InputError(SceneLocation(), key + ".mesh.vertices[" + std::to_string(v) + "]",
-                              "finite coordinates", "NaN or infinity");
+        throw sim::InputError(SceneLocation(), key + ".mesh.vertices[" + std::to_string(v) + "]", "finite coordinates",
+                              "NaN or infinity");
     for (std::size_t t = 0; t < obj.mesh.triangles.size(); ++t) {
       const Eigen::Vector3i& tri = obj.mesh.triangles[t];
       if (tri.minCoeff() < 0 || tri.maxCoeff() >= n)
@@ -198,8 +196,7 @@ class EmbreeRayScene final : public RayScene {
     device_ = rtcNewDevice(nullptr);
     if (device_ == nullptr)
       throw sim::InputError(SceneLocation(), "cannot create an Embree device (error " +
-                                                 std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) +
-                                                 ")");
+                                                 std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
     rtcSetDeviceErrorFunction(device_, &OnEmbreeError, &errors_);
     rtcSetDeviceMemoryMonitorFunction(device_, &OnEmbreeMemory, &budget_);
     rtc_ = rtcNewScene(device_);
@@ -242,7 +239,6 @@ class EmbreeRayScene final : public RayScene {
   }
 
  public:
-
   Hit Intersect(const Ray& ray) const override { return IntersectOne<true>(ray); }
 
   Hit IntersectFloat(const Ray& ray) const override { return IntersectOne<false>(ray); }
@@ -256,8 +252,7 @@ class EmbreeRayScene final : public RayScene {
     return r.tfar < 0.0f;  // embree sets tfar = -inf on occlusion
   }
 
-  void IntersectBatch(std::span<const Ray> rays, std::span<Hit> hits,
-                      const BatchOptions& options) const override {
+  void IntersectBatch(std::span<const Ray> rays, std::span<Hit> hits, const BatchOptions& options) const override {
     SEATWIN_DEMAND(hits.size() == rays.size());
     if (options.precision == HitPrecision::kExact)
       TraceBatch<true>(rays, hits, options);
@@ -331,7 +326,7 @@ class EmbreeRayScene final : public RayScene {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = options.coherent || kernel == BatchKernel::kPacket16 ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT
-                                                                        : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+                                                                         : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
     switch (kernel) {
       case BatchKernel::kAuto:
       case BatchKernel::kSingle: {
@@ -457,8 +452,7 @@ class EmbreeRayScene final : public RayScene {
 
   // the record of a hit (geom_id valid), every field written once (no default-initialised Hit first)
   template <bool kExact>
-  Hit HitOf(const Ray& ray, float tfar, unsigned geom_id, unsigned prim_id, float ng_x, float ng_y,
-            float ng_z) const {
+  Hit HitOf(const Ray& ray, float tfar, unsigned geom_id, unsigned prim_id, float ng_x, float ng_y, float ng_z) const {
     const GeomView& g = geoms_[geom_id];
     const Eigen::Vector3d& o = ray.origin_W;
     const Eigen::Vector3d& d = ray.dir_W;

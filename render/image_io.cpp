@@ -74,8 +74,9 @@ void WritePreviewExr(const std::string& path, const PreviewImage& image) {
     nz[i] = image.normal_W[i].z();
     id[i] = static_cast<float>(image.object_id[i]);
   }
-  WriteExrLayers(path, w, h,
-                 {{"Z", image.depth_m.data()}, {"N.X", nx.data()}, {"N.Y", ny.data()}, {"N.Z", nz.data()}, {"id", id.data()}});
+  WriteExrLayers(
+      path, w, h,
+      {{"Z", image.depth_m.data()}, {"N.X", nx.data()}, {"N.Y", ny.data()}, {"N.Z", nz.data()}, {"id", id.data()}});
 }
 
 void WritePreviewRgb(const std::string& path, const PreviewImage& image) {

@@ -121,8 +121,9 @@ PreviewImage RenderPreview(const RayScene& scene, const PreviewCamera& camera) {
         const double key = std::max(0.0, hit.normal_W.dot(to_light));
         const double head = std::max(0.0, -hit.normal_W.dot(rays[static_cast<std::size_t>(u)].dir_W));
         const auto& mats = scene.scene().materials;
-        const double albedo =
-            hit.material_id >= 0 && hit.material_id < static_cast<int>(mats.size()) ? mats[static_cast<std::size_t>(hit.material_id)].reflectance : 0.5;
+        const double albedo = hit.material_id >= 0 && hit.material_id < static_cast<int>(mats.size())
+                                  ? mats[static_cast<std::size_t>(hit.material_id)].reflectance
+                                  : 0.5;
         const double shade = 0.08 + 0.77 * key + 0.15 * head;
         colour = MaterialColour(hit.material_id) * shade * (0.5 + albedo);
       } else {

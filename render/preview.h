@@ -29,10 +29,10 @@ struct PreviewCamera {
 /// The rendered layers, row-major (index v·width + u).
 struct PreviewImage {
   int width_px = 0, height_px = 0;
-  std::vector<float> depth_m;            ///< z_C of the hit, +inf for no hit
-  std::vector<Eigen::Vector3f> normal_W; ///< unit normal facing the camera; zero for no hit
-  std::vector<int> object_id;            ///< −1 for no hit
-  std::vector<std::uint8_t> rgb;         ///< shaded colour, 3 bytes per pixel (sRGB-ish, gamma 2.2)
+  std::vector<float> depth_m;             ///< z_C of the hit, +inf for no hit
+  std::vector<Eigen::Vector3f> normal_W;  ///< unit normal facing the camera; zero for no hit
+  std::vector<int> object_id;             ///< −1 for no hit
+  std::vector<std::uint8_t> rgb;          ///< shaded colour, 3 bytes per pixel (sRGB-ish, gamma 2.2)
 };
 
 /// A camera looking at the bounding box of the scene (or of the objects `focus_object_ids`, when not

@@ -40,7 +40,7 @@ struct Ray {
 /// The closest hit of a ray; `valid == false` means no return (the other fields are then unspecified).
 /// 72 bytes, the flag last (no padding hole): batches write one per ray.
 struct Hit {
-  double distance_m = 0.0;                            ///< t along the ray
+  double distance_m = 0.0;                             ///< t along the ray
   Eigen::Vector3d point_W = Eigen::Vector3d::Zero();   ///< origin + t·dir
   Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();  ///< unit geometric normal, facing the ray origin
   int object_id = -1;

@@ -34,8 +34,7 @@ inline Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Ei
   if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac;
   // edge region bc
   const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
-    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
   // face region (barycentric v, w)
   const double denom = va + vb + vc;
   if (!(std::abs(denom) > 0.0)) return a;  // fully degenerate (all three points coincide)

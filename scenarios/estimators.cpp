@@ -63,10 +63,9 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   if (s.navigation_floor) c.slam.navigation_floor = *s.navigation_floor;
   if (s.picp.degeneracy_ratio) c.slam.picp.degeneracy_ratio = *s.picp.degeneracy_ratio;
   if (s.picp.max_iterations) c.slam.picp.max_iterations = *s.picp.max_iterations;
-  if (s.picp.point_to_point_min_sigma_m)
-    c.slam.picp.point_to_point_min_sigma_m = *s.picp.point_to_point_min_sigma_m;
-  c.slam.degenerate_policy =
-      s.degenerate_policy == "skip" ? slam::DegeneratePolicy::kSkip : slam::DegeneratePolicy::kSubspace;
+  if (s.picp.point_to_point_min_sigma_m) c.slam.picp.point_to_point_min_sigma_m = *s.picp.point_to_point_min_sigma_m;
+  c.slam.degenerate_policy = s.degenerate_policy == "skip" ? slam::DegeneratePolicy::kSkip
+                                                           : slam::DegeneratePolicy::kSubspace;
   return c;
 }
 

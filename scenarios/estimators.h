@@ -4,9 +4,9 @@
 /// reads from `sensors/` and `calib/`, never `truth/`). The same function serves `seatwin run` (in memory)
 /// and `seatwin slam DATASET` (from files), so both give the same trajectory.
 ///
-/// Pipeline (thesis Ch.2): all records merged in time order (by (t_ns, kind, index); scenarios/record_merge.h) → dead-reckoning EKF (Ch.2 §2.1) → at each ping
-/// the displacement o_k → submaps (Ch.2 §2.2) → pose-based EKF SLAM over the submap poses (Ch.2 §4) →
-/// per-ping poses and maps. A second DR filter also takes the USBL fixes ("usbl").
+/// Pipeline (thesis Ch.2): all records merged in time order (by (t_ns, kind, index); scenarios/record_merge.h) →
+/// dead-reckoning EKF (Ch.2 §2.1) → at each ping the displacement o_k → submaps (Ch.2 §2.2) → pose-based EKF SLAM over
+/// the submap poses (Ch.2 §4) → per-ping poses and maps. A second DR filter also takes the USBL fixes ("usbl").
 
 #include <vector>
 
@@ -31,15 +31,15 @@ using sim::MapCloud;
 using sim::SubmapEstimate;
 
 struct EstimatorOutputs {
-  std::vector<sim::TrajectorySample> dr;    ///< per-ping dead-reckoning pose of B in W
-  std::vector<sim::TrajectorySample> usbl;  ///< per-ping DR + USBL (empty without USBL fixes)
-  std::vector<sim::TrajectorySample> slam;  ///< per-ping pose rebuilt from corrected submap poses
-  std::vector<slam::Submap> submaps;        ///< as formed from dead reckoning
-  std::vector<sim::PoseVec> slam_X_WI;      ///< corrected submap poses (index-aligned with submaps)
+  std::vector<sim::TrajectorySample> dr;         ///< per-ping dead-reckoning pose of B in W
+  std::vector<sim::TrajectorySample> usbl;       ///< per-ping DR + USBL (empty without USBL fixes)
+  std::vector<sim::TrajectorySample> slam;       ///< per-ping pose rebuilt from corrected submap poses
+  std::vector<slam::Submap> submaps;             ///< as formed from dead reckoning
+  std::vector<sim::PoseVec> slam_X_WI;           ///< corrected submap poses (index-aligned with submaps)
   std::vector<SubmapEstimate> submap_estimates;  ///< index-aligned with submaps
   std::vector<slam::RegistrationRecord> registrations;
-  MapCloud dr_map;                          ///< submap points placed with their DR poses
-  MapCloud slam_map;                        ///< the same points placed with the corrected poses
+  MapCloud dr_map;    ///< submap points placed with their DR poses
+  MapCloud slam_map;  ///< the same points placed with the corrected poses
   int registrations_attempted = 0;
   int registrations_accepted = 0;
 };

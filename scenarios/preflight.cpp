@@ -50,7 +50,7 @@ constexpr double kBytesPerWorldTriangle = 60.0;
 constexpr double kBytesPerBeam = 280.0;
 constexpr double kBytesPerNavRecord = 200.0;    // the record, its truth, the estimators' copies
 constexpr double kBytesPerTruthSample = 330.0;  // TrajectorySample (104 B) + its TUM and CSV text
-constexpr double kBytesPerLaserRow = 48.0;       // a detection (3 floats) and its truth (7 floats, an id)
+constexpr double kBytesPerLaserRow = 48.0;      // a detection (3 floats) and its truth (7 floats, an id)
 // Sensing time of a run that stops at the mission's end: the plan's lines at their speeds and its holds,
 // times this factor (measured: real/planned = 1.005–1.056 on the five runs above that completed their
 // mission), plus the settle holds' time-outs in full (what they wait at most; real: 8–47 s of 300 s).
@@ -147,8 +147,9 @@ WorldSize MeasureWorld(const Scenario& s, double limit_gb, const PreflightOption
       std::error_code ec;
       const double file_bytes = static_cast<double>(std::filesystem::file_size(*o.gltf, ec));
       if (!ec && limit_gb > 0.0 && kBaseBytes + kGltfImportBytesPerFileByte * file_bytes > limit_gb * kGB)
-        RefuseMemory(SizeKey(o, i), "an asset of " + Gb(file_bytes) + " (importing it needs ≈ " +
-                                        Gb(kGltfImportBytesPerFileByte * file_bytes) + ")",
+        RefuseMemory(SizeKey(o, i),
+                     "an asset of " + Gb(file_bytes) + " (importing it needs ≈ " +
+                         Gb(kGltfImportBytesPerFileByte * file_bytes) + ")",
                      limit_gb, options);
       const scenes::Scene part = scenes::BuildWorldObject(o, i, s.random_seed, "", options.diagnostics);
       for (const scenes::SceneObject& so : part.objects) {
@@ -172,9 +173,9 @@ WorldSize MeasureWorld(const Scenario& s, double limit_gb, const PreflightOption
 
 std::string MemoryEstimate::ToString() const {
   std::ostringstream o;
-  o << "≈ " << Gb(total_bytes()) << " (world " << Gb(world_bytes) << ": " << Millions(world_triangles)
-    << " triangles, " << Millions(world_vertices) << " vertices; sensing " << Gb(sensing_bytes) << ": "
-    << Millions(mbes_beams) << " beams, " << Millions(nav_records) << " navigation records over "
+  o << "≈ " << Gb(total_bytes()) << " (world " << Gb(world_bytes) << ": " << Millions(world_triangles) << " triangles, "
+    << Millions(world_vertices) << " vertices; sensing " << Gb(sensing_bytes) << ": " << Millions(mbes_beams)
+    << " beams, " << Millions(nav_records) << " navigation records over "
     << sim::FormatDouble(std::round(sensing_duration_s)) << " s; base " << Gb(base_bytes) << ")";
   return o.str();
 }
@@ -184,8 +185,7 @@ MemoryEstimate EstimateRunMemory(const Scenario& s, std::uint64_t world_vertices
   m.world_vertices = world_vertices;
   m.world_triangles = world_triangles;
   m.sensing_duration_s = s.duration_s;
-  if (s.stop_at_mission_end)
-    m.sensing_duration_s = std::min(s.duration_s, EstimatedMissionTime(s.mission));
+  if (s.stop_at_mission_end) m.sensing_duration_s = std::min(s.duration_s, EstimatedMissionTime(s.mission));
   const double t = m.sensing_duration_s;
   const auto count = [t](double rate_hz) { return static_cast<std::uint64_t>(std::floor(t * rate_hz)) + 1; };
   const SensorsConfig& sc = s.sensors;
@@ -215,11 +215,11 @@ MemoryEstimate EstimateRunMemory(const Scenario& s, std::uint64_t world_vertices
 
 PreflightReport Preflight(const Scenario& s, const PreflightOptions& options) {
   try {
-    s.Validate();                // 1
-    CheckVehicleAndSensors(s);   // 2
+    s.Validate();               // 1
+    CheckVehicleAndSensors(s);  // 2
     PreflightReport report;
     report.max_memory_gb = LimitGb(options);
-    WorldSize world = MeasureWorld(s, report.max_memory_gb, options);  // 3
+    WorldSize world = MeasureWorld(s, report.max_memory_gb, options);       // 3
     report.memory = EstimateRunMemory(s, world.vertices, world.triangles);  // 4
     if (report.memory.largest_key == "world") report.memory.largest_key = world.largest_key;
     if (report.max_memory_gb > 0.0 && report.memory.total_bytes() > report.max_memory_gb * kGB)

@@ -30,16 +30,16 @@ namespace seatwin::scenarios {
 
 /// What a run is estimated to hold in memory at its peak (bytes; GB below = 1e9 bytes).
 struct MemoryEstimate {
-  std::uint64_t world_vertices = 0;   ///< all objects of the world
+  std::uint64_t world_vertices = 0;  ///< all objects of the world
   std::uint64_t world_triangles = 0;
-  double sensing_duration_s = 0.0;    ///< simulated time the sensors record (duration or mission end)
-  std::uint64_t mbes_beams = 0;       ///< pings × beams over that time
-  std::uint64_t nav_records = 0;      ///< DVL, AHRS, depth, USBL, GPS and laser-image records
-  std::uint64_t truth_samples = 0;    ///< dynamics steps kept in memory
-  double world_bytes = 0.0;           ///< the mesh, the ray scene's copy and BVH, the collision index
-  double sensing_bytes = 0.0;         ///< records, their truth, the estimators' maps and the evaluation
-  double base_bytes = 0.0;            ///< the process without world or records
-  std::string largest_key;            ///< key path of the largest contributor ("world.objects[0].seabed...")
+  double sensing_duration_s = 0.0;  ///< simulated time the sensors record (duration or mission end)
+  std::uint64_t mbes_beams = 0;     ///< pings × beams over that time
+  std::uint64_t nav_records = 0;    ///< DVL, AHRS, depth, USBL, GPS and laser-image records
+  std::uint64_t truth_samples = 0;  ///< dynamics steps kept in memory
+  double world_bytes = 0.0;         ///< the mesh, the ray scene's copy and BVH, the collision index
+  double sensing_bytes = 0.0;       ///< records, their truth, the estimators' maps and the evaluation
+  double base_bytes = 0.0;          ///< the process without world or records
+  std::string largest_key;          ///< key path of the largest contributor ("world.objects[0].seabed...")
 
   double total_bytes() const { return world_bytes + sensing_bytes + base_bytes; }
   /// "3.2 GB (world 2.9 GB: 16.0 M triangles; sensing 0.2 GB: 1.1 M beams over 600 s; base 0.1 GB)".
@@ -69,8 +69,7 @@ PreflightReport Preflight(const Scenario& scenario, const PreflightOptions& opti
 
 /// The memory estimate of a run of `scenario` whose world has `world_vertices` / `world_triangles`
 /// (calibrated against measured peak RSS: see preflight.cpp). Pure.
-MemoryEstimate EstimateRunMemory(const Scenario& scenario, std::uint64_t world_vertices,
-                                 std::uint64_t world_triangles);
+MemoryEstimate EstimateRunMemory(const Scenario& scenario, std::uint64_t world_vertices, std::uint64_t world_triangles);
 
 /// The default memory limit: 80 % of the machine's memory, the smaller of MemTotal in `meminfo`
 /// (/proc/meminfo) and the cgroup v2 limit in `cgroup_memory_max` (/sys/fs/cgroup/memory.max, when

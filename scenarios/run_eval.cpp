@@ -5,11 +5,11 @@
 #include <cstdlib>
 #include <exception>
 #include <future>
-#include <tuple>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
-#include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "eval/metrics.h"
 #include "scenarios/scenario.h"
@@ -31,7 +31,8 @@ MapCloud MapFromPly(const fs::path& path) {
   const sim::PlyTable t = sim::PlyFromBinary(sim::ReadFile(path), path.string());
   const auto *x = t.Float("x"), *y = t.Float("y"), *z = t.Float("z");
   const auto* id = t.Int("submap");
-  if (!x || !y || !z || !id) throw sim::InputError(sim::FileLocation{path.string()}, "PLY columns", "x, y, z, submap", "others");
+  if (!x || !y || !z || !id)
+    throw sim::InputError(sim::FileLocation{path.string()}, "PLY columns", "x, y, z, submap", "others");
   m.p_W.reserve(x->size()), m.submap_id.reserve(x->size());
   for (std::size_t i = 0; i < x->size(); ++i) {
     m.p_W.emplace_back((*x)[i], (*y)[i], (*z)[i]);
@@ -117,7 +118,8 @@ std::string SubmapsCsv(const EstimatorOutputs& est) {
 std::string RegistrationsCsv(const EstimatorOutputs& est) {
   std::ostringstream reg;
   reg << "new_index,ref_index,merged,outcome,accepted,dof,nis,gate,overlap,iterations,"
-         "q0_x_m,q0_y_m,q0_z_m,q0_roll_rad,q0_pitch_rad,q0_yaw_rad,q_x_m,q_y_m,q_z_m,q_roll_rad,q_pitch_rad,q_yaw_rad\n";
+         "q0_x_m,q0_y_m,q0_z_m,q0_roll_rad,q0_pitch_rad,q0_yaw_rad,q_x_m,q_y_m,q_z_m,q_roll_rad,q_pitch_rad,q_yaw_"
+         "rad\n";
   for (const auto& r : est.registrations) {
     reg << r.new_index << ',' << (r.ref_indices.empty() ? 0 : r.ref_indices.front()) << ',' << r.ref_indices.size()
         << ',' << slam::ToString(r.outcome) << ',' << (r.accepted ? 1 : 0) << ',' << r.dof << ','
@@ -223,8 +225,7 @@ void WriteEstimates(const sim::RunDirectory& run, const EstimatorOutputs& est, s
 
 void EvaluateDeadReckoning(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
                            const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
-                           std::map<std::string, double>* metrics, const std::optional<WallProbe>& wall,
-                           int threads) {
+                           std::map<std::string, double>* metrics, const std::optional<WallProbe>& wall, int threads) {
   eval::TrajectoryMetrics("dr", est.dr, truth, metrics);
   eval::TrajectoryMetrics("usbl", est.usbl, truth, metrics);
   eval::MapMetrics("dr", est.dr_map, scene, bathymetric, eval::Workers(threads), run, metrics);
@@ -250,9 +251,8 @@ void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::Traje
   if (workers >= 2) {
     const int half = std::max(1, workers / 2);
     // std::async carries an exception back to get()
-    auto dr = std::async(std::launch::async, [&] {
-      EvaluateDeadReckoning(est, truth, scene, bathymetric, run, &dr_metrics, wall, half);
-    });
+    auto dr = std::async(std::launch::async,
+                         [&] { EvaluateDeadReckoning(est, truth, scene, bathymetric, run, &dr_metrics, wall, half); });
     std::exception_ptr slam_error;
     try {
       EvaluateSlam(est, truth, scene, bathymetric, run, &slam_metrics, wall, std::max(1, workers - half));
@@ -322,8 +322,10 @@ EstimatorOutputs RunSlamOnDataset(const fs::path& dataset_dir, const fs::path& o
 }
 
 std::map<std::string, double> EvaluateRunDirectory(const fs::path& run_dir) {
-  const sim::Manifest manifest = sim::ManifestFromJson(sim::ReadFile(run_dir / "manifest.json"), (run_dir / "manifest.json").string());
-  if (!manifest.complete) throw sim::InputError(sim::FileLocation{(run_dir / "manifest.json").string()}, "complete", "true", "false");
+  const sim::Manifest manifest = sim::ManifestFromJson(sim::ReadFile(run_dir / "manifest.json"),
+                                                       (run_dir / "manifest.json").string());
+  if (!manifest.complete)
+    throw sim::InputError(sim::FileLocation{(run_dir / "manifest.json").string()}, "complete", "true", "false");
   const Scenario scenario = LoadScenarioFile(run_dir / "scenario.resolved.yaml");
   // the true surface, rebuilt from the resolved scenario
   const scenes::Scene scene = scenes::BuildWorld(scenario.world, scenario.random_seed, "", nullptr);

@@ -56,8 +56,7 @@ void EvaluateEstimates(const EstimatorOutputs& est, const std::vector<sim::Traje
 /// `threads` 0: the hardware's; the results do not depend on it.
 void EvaluateDeadReckoning(const EstimatorOutputs& est, const std::vector<sim::TrajectorySample>& truth,
                            const render::RayScene* scene, bool bathymetric, const sim::RunDirectory& run,
-                           std::map<std::string, double>* metrics, const std::optional<WallProbe>& wall,
-                           int threads);
+                           std::map<std::string, double>* metrics, const std::optional<WallProbe>& wall, int threads);
 
 /// The SLAM side: slam.* trajectory, submap NEES and pICP metrics, the SLAM map and est/slam_map.ply, the
 /// SLAM wall. `EvaluateEstimates` = `EvaluateDeadReckoning` + `EvaluateSlam` (+ the maps' stream names).

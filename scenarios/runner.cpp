@@ -73,8 +73,7 @@ using Progress = std::function<void(double fraction, const std::string& stage)>;
 // stream list is kept in writing order
 class RunOutput {
  public:
-  RunOutput(const Scenario& scenario, const RunOptions& options)
-      : dir_(options.out_dir, PolicyOf(scenario, options)) {
+  RunOutput(const Scenario& scenario, const RunOptions& options) : dir_(options.out_dir, PolicyOf(scenario, options)) {
     manifest_.seatwin_version = options.seatwin_version;
     manifest_.source_revision = options.source_revision;
     manifest_.random_seed = scenario.random_seed;
@@ -154,7 +153,8 @@ Estimators StartEstimators(const Scenario& scenario, const World& world, const S
   e.config = EstimatorConfigFrom(scenario.slam, pan_tilt);
   if (!world.rays || !scenario.sensors.mbes) return e;
   try {
-    auto online = std::make_unique<OnlineEstimator>(sensors.NominalCalibration(), e.config, scenario.sensors.usbl.has_value());
+    auto online = std::make_unique<OnlineEstimator>(sensors.NominalCalibration(), e.config,
+                                                    scenario.sensors.usbl.has_value());
     e.worker = std::make_unique<EstimatorWorker>(std::move(online), /*threaded=*/threads >= 2);
   } catch (...) {
     e.setup_error = std::current_exception();
@@ -273,7 +273,7 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
   const Flight flight = Fly(scenario, world, &sensors, estimators.worker.get(), progress, diagnostics);  // 2, 3
   RunResult result;
   EstimateAndScore(scenario, world, flight, &sensors, &estimators, options.threads, progress, &out,
-                   &result.metrics);  // 4, 5
+                   &result.metrics);       // 4, 5
   AddRunMetrics(flight, &result.metrics);  // 5
   result.expectations = CheckExpectations(scenario.expect, result.metrics);
   result.run_dir = out.Commit(result.metrics, options, diagnostics);  // 6 metrics, report, manifest, commit

@@ -34,19 +34,19 @@ namespace seatwin::scenarios {
 using ProgressFn = std::function<void(double fraction, const std::string& stage)>;
 
 struct RunOptions {
-  std::filesystem::path out_dir;            ///< the finished run lands here (written as <out>.partial first)
+  std::filesystem::path out_dir;  ///< the finished run lands here (written as <out>.partial first)
   /// May replace a previous seatwin run at out_dir; any other non-empty folder is refused (sim/run_directory.h).
   bool overwrite = false;
   /// What the run reads besides the scenario's glTF assets (which Run adds): the scenario file. out_dir may
   /// not be, hold or lie inside one of them.
   std::vector<std::filesystem::path> inputs;
-  std::optional<std::uint64_t> seed;        ///< overrides scenario.random_seed
-  int threads = 1;                          ///< worker threads (≥ 1)
-  std::string seatwin_version;              ///< recorded in manifest.json
-  std::string source_revision;              ///< recorded in manifest.json
-  std::string created_utc;                  ///< timestamp recorded in manifest.json
-  ProgressFn progress;                      ///< optional
-  PreflightOptions preflight;               ///< the checks run before anything is written (scenarios/preflight.h)
+  std::optional<std::uint64_t> seed;  ///< overrides scenario.random_seed
+  int threads = 1;                    ///< worker threads (≥ 1)
+  std::string seatwin_version;        ///< recorded in manifest.json
+  std::string source_revision;        ///< recorded in manifest.json
+  std::string created_utc;            ///< timestamp recorded in manifest.json
+  ProgressFn progress;                ///< optional
+  PreflightOptions preflight;         ///< the checks run before anything is written (scenarios/preflight.h)
   /// Called with the partial run directory after everything else is written and before the manifest
   /// and the commit: the tool renders report/ here (so a report is part of the atomic run).
   std::function<void(const std::filesystem::path& partial_dir)> before_commit;

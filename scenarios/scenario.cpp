@@ -82,8 +82,10 @@ void Scenario::ValidateSensorRates() const {
   // would take the same step and share a time stamp, which the dataset readers refuse as a duplicated record
   const auto check = [&](const char* key, double rate_hz) {
     if (rate_hz > vehicle.rate_hz)
-      throw sim::InputError(sim::FileLocation{}, key, "at most vehicle.rate_hz (" + sim::FormatDouble(vehicle.rate_hz) +
-                            " Hz: a sensor samples the dynamics steps)", sim::FormatDouble(rate_hz));
+      throw sim::InputError(sim::FileLocation{}, key,
+                            "at most vehicle.rate_hz (" + sim::FormatDouble(vehicle.rate_hz) +
+                                " Hz: a sensor samples the dynamics steps)",
+                            sim::FormatDouble(rate_hz));
   };
   if (sensors.dvl) check("sensors.dvl.rate_hz", sensors.dvl->rate_hz);
   if (sensors.ahrs) check("sensors.ahrs.rate_hz", sensors.ahrs->rate_hz);
@@ -91,7 +93,8 @@ void Scenario::ValidateSensorRates() const {
   if (sensors.usbl) check("sensors.usbl.rate_hz", sensors.usbl->rate_hz);
   if (sensors.mbes) check("sensors.mbes.ping_rate_hz", sensors.mbes->model.ping_rate_hz);
   if (sensors.gps) check("sensors.gps.rate_hz", sensors.gps->rate_hz);
-  if (sensors.laser_scanner) check("sensors.laser_scanner.scan.camera_rate_hz", sensors.laser_scanner->model.scan.camera_rate_hz);
+  if (sensors.laser_scanner)
+    check("sensors.laser_scanner.scan.camera_rate_hz", sensors.laser_scanner->model.scan.camera_rate_hz);
 }
 
 void SensorsConfig::Validate() const {

@@ -40,11 +40,11 @@ inline constexpr int kSchemaVersion = 1;
 /// Passes when metric < below (if set), metric > above (if set), and
 /// metric < ratio · metrics[below_ratio_of] (if below_ratio_of is set).
 struct Expectation {
-  std::string metric;                 ///< key of metrics.json, e.g. "slam.ate_rmse_m"
-  std::optional<double> below;        ///< metric must be strictly below this
-  std::optional<double> above;        ///< metric must be strictly above this
-  std::string below_ratio_of;         ///< another metric key ("" = unused)
-  double ratio = 1.0;                 ///< with below_ratio_of: metric < ratio · other
+  std::string metric;           ///< key of metrics.json, e.g. "slam.ate_rmse_m"
+  std::optional<double> below;  ///< metric must be strictly below this
+  std::optional<double> above;  ///< metric must be strictly above this
+  std::string below_ratio_of;   ///< another metric key ("" = unused)
+  double ratio = 1.0;           ///< with below_ratio_of: metric < ratio · other
 
   template <class A>
   void Serialize(A* a) {
@@ -75,18 +75,19 @@ struct PicpSection {
 /// The scenario's `slam:` section: the estimator knobs a user tunes (everything else keeps the thesis's
 /// Table 1 defaults of slam/submap.h and slam/pose_slam.h).
 struct SlamSection {
-  bool enabled = true;                      ///< false: SLAM poses = dead-reckoning poses
-  double submap_min_size_m = 30.0;          ///< minimum distance travelled per submap
-  double submap_max_size_m = 80.0;          ///< maximum distance travelled per submap
-  double overlap_fraction = 0.30;           ///< boundary-volume overlap needed to register
-  double gate_probability = 0.99;           ///< χ² gate of registration innovations
-  double drift_sigma_fraction = 0.0;        ///< unmodelled DR drift per metre between submap centres
-  std::optional<double> augmentation_noise_scale;       ///< inflation of the DR relative-pose covariance (default: slam/pose_slam.h Recommended*)
+  bool enabled = true;                                  ///< false: SLAM poses = dead-reckoning poses
+  double submap_min_size_m = 30.0;                      ///< minimum distance travelled per submap
+  double submap_max_size_m = 80.0;                      ///< maximum distance travelled per submap
+  double overlap_fraction = 0.30;                       ///< boundary-volume overlap needed to register
+  double gate_probability = 0.99;                       ///< χ² gate of registration innovations
+  double drift_sigma_fraction = 0.0;                    ///< unmodelled DR drift per metre between submap centres
+  std::optional<double> augmentation_noise_scale;       ///< inflation of the DR relative-pose covariance (default:
+                                                        ///< slam/pose_slam.h Recommended*)
   std::optional<double> registration_covariance_scale;  ///< inflation of the pICP covariance (default: idem)
-  std::string degenerate_policy = "subspace";  ///< subspace | skip
-  bool chain_heading = true;  ///< chain submap headings with the AHRS random walk of calib/ (slam/pose_slam.h)
-  std::optional<int> min_index_gap;       ///< register only with submaps at least this many older (default: idem)
-  std::optional<bool> navigation_floor;    ///< add the submaps' navigation covariance to pICP's (default: idem)
+  std::string degenerate_policy = "subspace";           ///< subspace | skip
+  bool chain_heading = true;         ///< chain submap headings with the AHRS random walk of calib/ (slam/pose_slam.h)
+  std::optional<int> min_index_gap;  ///< register only with submaps at least this many older (default: idem)
+  std::optional<bool> navigation_floor;   ///< add the submaps' navigation covariance to pICP's (default: idem)
   std::optional<bool> update_roll_pitch;  ///< registrations also update roll and pitch (default: idem Recommended*)
   PicpSection picp;                       ///< pICP overrides (default: idem)
 
@@ -142,11 +143,11 @@ struct Scenario {
   std::uint64_t random_seed = 0;
   std::string name = "unnamed";
   std::string description;
-  double duration_s = 60.0;          ///< simulated time limit (s); the run also ends when the mission does
-  bool stop_at_mission_end = true;   ///< end the run when the mission is complete (before duration_s)
-  int truth_decimation = 1;          ///< write every n-th dynamics step to truth/trajectory.tum
-  scenes::WorldConfig world;         ///< the world (empty = open water)
-  vehicle::VehicleConfig vehicle;    ///< vehicle model, thrusters, controllers (rate_hz = dynamics rate)
+  double duration_s = 60.0;         ///< simulated time limit (s); the run also ends when the mission does
+  bool stop_at_mission_end = true;  ///< end the run when the mission is complete (before duration_s)
+  int truth_decimation = 1;         ///< write every n-th dynamics step to truth/trajectory.tum
+  scenes::WorldConfig world;        ///< the world (empty = open water)
+  vehicle::VehicleConfig vehicle;   ///< vehicle model, thrusters, controllers (rate_hz = dynamics rate)
   vehicle::MissionConfig mission;
   vehicle::CurrentConfig current;
   SensorsConfig sensors;

@@ -42,8 +42,7 @@ SensorSuite::SensorSuite(const SensorsConfig& config, std::uint64_t seed) : seed
   }
 }
 
-SensorSuite::SensorSuite(const SensorsConfig& config, std::uint64_t seed, const render::RayScene* scene,
-                         int threads)
+SensorSuite::SensorSuite(const SensorsConfig& config, std::uint64_t seed, const render::RayScene* scene, int threads)
     : SensorSuite(config, seed) {
   Start(scene, threads);
 }

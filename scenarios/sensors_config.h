@@ -18,8 +18,8 @@
 ///         X_BS_error: {...}                            # true mount = nominal ⊕ error
 ///         latency_s: 0                                 # exposure to record stamp
 ///         camera: {width_px: 480, ...}                 # the scanner's keys (defaults: VehicleScannerConfig)
-/// A sensor is present when its key is. The set of keys is the closed set of sensors/sensor.h. The nominal mounts, assumed sound speed and noise figures of
-/// the present sensors go to `calib/nominal.json`; the true ones to `truth/`.
+/// A sensor is present when its key is. The set of keys is the closed set of sensors/sensor.h. The nominal mounts,
+/// assumed sound speed and noise figures of the present sensors go to `calib/nominal.json`; the true ones to `truth/`.
 
 #include <optional>
 

@@ -9,16 +9,11 @@ namespace fs = std::filesystem;
 
 std::string DescribeNode(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing (null)";
-    case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
-    case YAML::NodeType::Sequence:
-      return "a list of " + std::to_string(node.size()) + " items";
-    case YAML::NodeType::Map:
-      return "a mapping";
-    default:
-      return "an undefined value";
+    case YAML::NodeType::Null: return "nothing (null)";
+    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a list of " + std::to_string(node.size()) + " items";
+    case YAML::NodeType::Map: return "a mapping";
+    default: return "an undefined value";
   }
 }
 

@@ -22,8 +22,7 @@ constexpr int kModeTriangles = 4, kModeStrip = 5, kModeFan = 6;
 }
 
 // images are never needed: accept them without decoding
-bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
-               void*) {
+bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
   return true;
 }
 
@@ -47,7 +46,8 @@ AccessorView View(const tinygltf::Model& m, int index, const std::string& path, 
   const tinygltf::Buffer& buf = m.buffers[static_cast<std::size_t>(bv.buffer)];
   const int ncomp = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type));
   if (ncomp != expect_components)
-    Fail(path, name + ": expected " + std::to_string(expect_components) + " components, found " + std::to_string(ncomp));
+    Fail(path,
+         name + ": expected " + std::to_string(expect_components) + " components, found " + std::to_string(ncomp));
   const int csize = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(acc.componentType));
   if (csize <= 0) Fail(path, name + ": invalid component type " + std::to_string(acc.componentType));
   AccessorView v;
@@ -74,7 +74,8 @@ Eigen::Matrix4d NodeLocal(const tinygltf::Node& n) {
   Eigen::Vector3d t = Eigen::Vector3d::Zero(), s = Eigen::Vector3d::Ones();
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   if (n.translation.size() == 3) t = Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]);
-  if (n.rotation.size() == 4) q = Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]).normalized();
+  if (n.rotation.size() == 4)
+    q = Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]).normalized();
   if (n.scale.size() == 3) s = Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]);
   // T · R · S (glTF 2.0 §3.5.3)
   M.block<3, 3>(0, 0) = q.toRotationMatrix() * s.asDiagonal();
@@ -105,8 +106,7 @@ Material ToMaterial(const tinygltf::Material& gm) {
 std::uint32_t ReadIndex(const AccessorView& v, std::size_t i) {
   const unsigned char* p = v.base + i * v.stride;
   switch (v.component_type) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-      return *p;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return *p;
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
       std::uint16_t x;
       std::memcpy(&x, p, 2);
@@ -134,8 +134,8 @@ Scene ImportGltf(const std::string& path, sim::Diagnostics* diagnostics) {
   loader.SetImageLoader(&SkipImage, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  const bool binary = path.size() >= 4 && (path.compare(path.size() - 4, 4, ".glb") == 0 ||
-                                           path.compare(path.size() - 4, 4, ".GLB") == 0);
+  const bool binary = path.size() >= 4 &&
+                      (path.compare(path.size() - 4, 4, ".glb") == 0 || path.compare(path.size() - 4, 4, ".GLB") == 0);
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                          : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   if (!ok) Fail(path, "cannot load glTF: " + (err.empty() ? std::string("unknown error") : err));
@@ -160,17 +160,20 @@ Scene ImportGltf(const std::string& path, sim::Diagnostics* diagnostics) {
   const Eigen::Matrix3d R_WG = GltfToNed();
   // depth-first over the node tree, accumulating X_G,node
   std::function<void(int, const Eigen::Matrix4d&, int)> visit = [&](int ni, const Eigen::Matrix4d& parent, int depth) {
-    if (ni < 0 || ni >= static_cast<int>(model.nodes.size())) Fail(path, "node " + std::to_string(ni) + " does not exist");
+    if (ni < 0 || ni >= static_cast<int>(model.nodes.size()))
+      Fail(path, "node " + std::to_string(ni) + " does not exist");
     if (depth > 256) Fail(path, "node hierarchy deeper than 256 (a cycle?)");
     const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(ni)];
     const Eigen::Matrix4d M = parent * NodeLocal(node);
     if (node.mesh >= 0) {
-      if (node.mesh >= static_cast<int>(model.meshes.size())) Fail(path, "mesh " + std::to_string(node.mesh) + " does not exist");
+      if (node.mesh >= static_cast<int>(model.meshes.size()))
+        Fail(path, "mesh " + std::to_string(node.mesh) + " does not exist");
       const tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
       const Eigen::Matrix3d L = R_WG * M.block<3, 3>(0, 0);
       const Eigen::Vector3d t = R_WG * M.block<3, 1>(0, 3);
       const bool mirrored = M.block<3, 3>(0, 0).determinant() < 0;
-      const std::string base = !node.name.empty() ? node.name : (!mesh.name.empty() ? mesh.name : "node" + std::to_string(ni));
+      const std::string base = !node.name.empty() ? node.name
+                                                  : (!mesh.name.empty() ? mesh.name : "node" + std::to_string(ni));
       for (std::size_t k = 0; k < mesh.primitives.size(); ++k) {
         const tinygltf::Primitive& prim = mesh.primitives[k];
         if (prim.mode != kModeTriangles && prim.mode != kModeStrip && prim.mode != kModeFan) {
@@ -184,7 +187,8 @@ Scene ImportGltf(const std::string& path, sim::Diagnostics* diagnostics) {
         if (pos_it == prim.attributes.end()) Fail(path, "mesh '" + mesh.name + "' primitive without POSITION");
         const AccessorView pos = View(model, pos_it->second, path, 3);
         if (pos.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT)
-          Fail(path, "accessor " + std::to_string(pos_it->second) + ": POSITION must be float (quantized positions are not supported)");
+          Fail(path, "accessor " + std::to_string(pos_it->second) +
+                         ": POSITION must be float (quantized positions are not supported)");
         SceneObject obj;
         obj.name = mesh.primitives.size() > 1 ? base + "#" + std::to_string(k) : base;
         obj.material_id = material_id(prim.material);
@@ -232,7 +236,9 @@ Scene ImportGltf(const std::string& path, sim::Diagnostics* diagnostics) {
   };
 
   if (!model.scenes.empty()) {
-    const int si = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size()) ? model.defaultScene : 0;
+    const int si = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size())
+                       ? model.defaultScene
+                       : 0;
     for (int root : model.scenes[static_cast<std::size_t>(si)].nodes) visit(root, Eigen::Matrix4d::Identity(), 0);
   } else {
     // no scene: every node that is nobody's child is a root

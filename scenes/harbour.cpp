@@ -6,8 +6,8 @@
 #include <string>
 
 #include "scenes/mesh_builders.h"
-#include "scenes/scene_utils.h"
 #include "scenes/noise.h"
+#include "scenes/scene_utils.h"
 #include "sim/error.h"
 #include "sim/rng.h"
 
@@ -32,8 +32,7 @@ Scene GenerateHarbour(const HarbourConfig& c, std::uint64_t seed) {
     throw sim::InputError(sim::FileLocation{}, "harbour.seabed_resolution_m", "at most 20000 cells per side",
                           std::to_string(std::max(reach_x, reach_y) / c.seabed_resolution_m));
   Scene scene;
-  scene.materials = {MakeMaterial("concrete", 0.5, -15.0),
-                     MakeMaterial("sediment", 0.3, -27.0),
+  scene.materials = {MakeMaterial("concrete", 0.5, -15.0), MakeMaterial("sediment", 0.3, -27.0),
                      MakeMaterial("rock", 0.25, -17.0)};
   // walls: boxes behind the faces y = 0 and x = 0, from the freeboard down into the seabed
   const double wall_bottom = c.depth_at_wall_m + c.roughness_m + kWallEmbed;

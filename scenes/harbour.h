@@ -20,19 +20,19 @@ namespace seatwin::scenes {
 
 /// Parameters of the harbour generator (metres, degrees).
 struct HarbourConfig {
-  double quay_length_m = 60.0;      ///< main wall length along x, > 0
-  double return_length_m = 40.0;    ///< return wall length along y, > 0
-  double wall_freeboard_m = 2.0;    ///< wall top above the surface, ≥ 0
-  double depth_at_wall_m = 10.0;    ///< seabed depth at the wall foot, > 0
-  double seabed_slope_deg = 4.0;    ///< slope away from the walls (positive: deeper), (−45, 45)
-  double seabed_extent_m = 70.0;    ///< seabed reach in front of the walls, > 0
-  double seabed_resolution_m = 0.5; ///< seabed grid spacing, > 0
-  double roughness_m = 0.15;        ///< fBm seabed roughness amplitude, ≥ 0
-  int blocks = 14;                  ///< concrete blocks along the wall foot, ≥ 0
+  double quay_length_m = 60.0;                  ///< main wall length along x, > 0
+  double return_length_m = 40.0;                ///< return wall length along y, > 0
+  double wall_freeboard_m = 2.0;                ///< wall top above the surface, ≥ 0
+  double depth_at_wall_m = 10.0;                ///< seabed depth at the wall foot, > 0
+  double seabed_slope_deg = 4.0;                ///< slope away from the walls (positive: deeper), (−45, 45)
+  double seabed_extent_m = 70.0;                ///< seabed reach in front of the walls, > 0
+  double seabed_resolution_m = 0.5;             ///< seabed grid spacing, > 0
+  double roughness_m = 0.15;                    ///< fBm seabed roughness amplitude, ≥ 0
+  int blocks = 14;                              ///< concrete blocks along the wall foot, ≥ 0
   Eigen::Vector3d block_size_m{1.6, 1.0, 0.8};  ///< nominal block size (±20% per block)
-  bool breakwater = true;           ///< add a breakwater parallel to the main wall
-  double breakwater_distance_m = 55.0;  ///< its axis at y = distance, > 0
-  double breakwater_length_m = 45.0;    ///< along x, starting at x = quay_length_m − length
+  bool breakwater = true;                       ///< add a breakwater parallel to the main wall
+  double breakwater_distance_m = 55.0;          ///< its axis at y = distance, > 0
+  double breakwater_length_m = 45.0;            ///< along x, starting at x = quay_length_m − length
   double breakwater_crest_width_m = 4.0;
   double breakwater_crest_freeboard_m = 1.5;  ///< crest above the surface
   double breakwater_side_slope_deg = 35.0;    ///< angle of repose of the armour, (10, 80)

@@ -42,8 +42,8 @@ TriangleMesh MakeRevolution(const std::vector<Eigen::Vector2d>& profile_rz_m, in
 TriangleMesh MakePrism(const std::vector<Eigen::Vector2d>& polygon_xy_m, double length_m);
 
 /// A lofted tube through closed cross-section loops (each loop counter-clockwise by the right-hand rule
-/// about the direction towards the next loop, all with the same point count), capped at both ends with a fan about each loop's centroid. The
-/// propeller blades and the boulders are built with it.
+/// about the direction towards the next loop, all with the same point count), capped at both ends with a fan about each
+/// loop's centroid. The propeller blades and the boulders are built with it.
 /// @pre loops.size() ≥ 2, every loop has ≥ 3 points
 TriangleMesh MakeLoft(const std::vector<std::vector<Eigen::Vector3d>>& loops);
 

@@ -4,7 +4,8 @@
 /// any tile of a height field can be evaluated on its own and adjacent tiles agree on their shared edge.
 ///
 /// Gradient noise (Perlin 2002, "Improving noise", with quintic fade) on the unit lattice, with the lattice
-/// gradients (one of the 8 axis/diagonal unit vectors) drawn by hashing (seed, i, j) through sim::Mix64. Range ≈ [−1, 1], zero at lattice points.
+/// gradients (one of the 8 axis/diagonal unit vectors) drawn by hashing (seed, i, j) through sim::Mix64. Range ≈ [−1,
+/// 1], zero at lattice points.
 
 #include <cstdint>
 

@@ -40,8 +40,7 @@ Scene GeneratePipes(const PipesConfig& c, std::uint64_t seed) {
                           "pipe radius < bend_radius_m < min(length_m, width_m)/2 and axis_height_m > pipe radius",
                           std::to_string(R));
   Scene scene;
-  scene.materials = {MakeMaterial("painted_steel", 0.55, -10.0, 0.25),
-                     MakeMaterial("bronze", 0.45, -10.0, 0.4),
+  scene.materials = {MakeMaterial("painted_steel", 0.55, -10.0, 0.25), MakeMaterial("bronze", 0.45, -10.0, 0.4),
                      MakeMaterial("concrete", 0.5, -15.0)};
   const int seg = c.segments;
   const double hx = 0.5 * c.length_m, hy = 0.5 * c.width_m, z = -c.axis_height_m;
@@ -68,11 +67,12 @@ Scene GeneratePipes(const PipesConfig& c, std::uint64_t seed) {
       AddPipe(&valve.mesh, va, vb, 1.1 * r, seg);
       // stem up (−z) and a handwheel: rim torus + 4 spokes, at a seed-jittered angle
       const double stem_top = z - 1.35 * r - 0.25;
-      AddPipe(&valve.mesh, mid + Eigen::Vector3d(0, 0, -1.2 * r), Eigen::Vector3d(mid.x(), mid.y(), stem_top), 0.12 * r, 12);
+      AddPipe(&valve.mesh, mid + Eigen::Vector3d(0, 0, -1.2 * r), Eigen::Vector3d(mid.x(), mid.y(), stem_top), 0.12 * r,
+              12);
       sim::Rng rng(seed, sim::StreamId("pipes.handwheel"), 0);
       const double wheel_r = 1.6 * r, angle = rng.Uniform(0.0, 90.0);
-      const Eigen::Isometry3d X_wheel =
-          MakeTransform(Eigen::Vector3d(mid.x(), mid.y(), stem_top), Eigen::Vector3d(0, 0, angle));
+      const Eigen::Isometry3d X_wheel = MakeTransform(Eigen::Vector3d(mid.x(), mid.y(), stem_top),
+                                                      Eigen::Vector3d(0, 0, angle));
       AppendMesh(&valve.mesh, MakeTorus(wheel_r, 0.08 * r, 2 * kPi, 32, 8), X_wheel);
       for (int s = 0; s < 4; ++s) {
         const double t = s * kPi / 2;

@@ -18,15 +18,15 @@ namespace seatwin::scenes {
 
 /// Parameters of the pipe structure (metres).
 struct PipesConfig {
-  double length_m = 4.0;          ///< loop length along x (pipe axes), > 4·bend radius
-  double width_m = 2.0;           ///< loop width along y (pipe axes), > 4·bend radius
-  double pipe_diameter_m = 0.2;   ///< outer diameter, > 0
-  double axis_height_m = 0.7;     ///< pipe axis above the floor plate, > pipe radius
-  double bend_radius_m = 0.3;     ///< elbow centre-line radius, > pipe radius
-  double riser_height_m = 1.0;    ///< vertical riser above the T, > 0
-  double support_spacing_m = 1.5; ///< nominal spacing of the supports along the long sides, > 0
-  bool floor_plate = true;        ///< a 0.1 m slab under the structure
-  int segments = 32;              ///< facets around each pipe, 8..256
+  double length_m = 4.0;           ///< loop length along x (pipe axes), > 4·bend radius
+  double width_m = 2.0;            ///< loop width along y (pipe axes), > 4·bend radius
+  double pipe_diameter_m = 0.2;    ///< outer diameter, > 0
+  double axis_height_m = 0.7;      ///< pipe axis above the floor plate, > pipe radius
+  double bend_radius_m = 0.3;      ///< elbow centre-line radius, > pipe radius
+  double riser_height_m = 1.0;     ///< vertical riser above the T, > 0
+  double support_spacing_m = 1.5;  ///< nominal spacing of the supports along the long sides, > 0
+  bool floor_plate = true;         ///< a 0.1 m slab under the structure
+  int segments = 32;               ///< facets around each pipe, 8..256
 
   template <class Archive>
   void Serialize(Archive* a) {

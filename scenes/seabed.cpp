@@ -6,8 +6,8 @@
 #include <string>
 
 #include "scenes/mesh_builders.h"
-#include "scenes/scene_utils.h"
 #include "scenes/noise.h"
+#include "scenes/scene_utils.h"
 #include "sim/dataset.h"  // FormatDouble
 #include "sim/error.h"
 #include "sim/rng.h"
@@ -57,9 +57,8 @@ SeabedModel MakeModel(const SeabedConfig& cfg, std::uint64_t seed) {
     double along = 0.0;
     for (int k = 1; k <= kSegments; ++k) {
       const double a = cfg.ridge_length_m * k / kSegments;
-      const Eigen::Vector2d p =
-          cfg.ridge_start_m + a * u +
-          cfg.ridge_meander_m * std::sin(2 * kPi * a / (0.5 * cfg.ridge_length_m) + phase) * n;
+      const Eigen::Vector2d p = cfg.ridge_start_m + a * u +
+                                cfg.ridge_meander_m * std::sin(2 * kPi * a / (0.5 * cfg.ridge_length_m) + phase) * n;
       m.ridge.push_back(Segment{prev, p, along});
       along += (p - prev).norm();
       prev = p;
@@ -188,14 +187,13 @@ TriangleMesh MakeBoulder(std::uint64_t seed, double a, double b, double c) {
 }  // namespace
 
 void SeabedConfig::Validate(const std::string& p) const {
-  if (!(extent_m.x() > 0 && extent_m.y() > 0))
-    Fail(p, "extent_m", "positive sizes", Pair(extent_m.x(), extent_m.y()));
+  if (!(extent_m.x() > 0 && extent_m.y() > 0)) Fail(p, "extent_m", "positive sizes", Pair(extent_m.x(), extent_m.y()));
   if (!(resolution_m > 0)) Fail(p, "resolution_m", "> 0", std::to_string(resolution_m));
   if (extent_m.maxCoeff() / resolution_m > kMaxSeabedCellsPerSide)
     Fail(p, "resolution_m", "at most 20000 cells per side",
          sim::FormatDouble(extent_m.maxCoeff() / resolution_m) + " cells along " +
-             (extent_m.x() >= extent_m.y() ? "x" : "y") + " (extent_m " + Pair(extent_m.x(), extent_m.y()) +
-             " at " + sim::FormatDouble(resolution_m) + " m)");
+             (extent_m.x() >= extent_m.y() ? "x" : "y") + " (extent_m " + Pair(extent_m.x(), extent_m.y()) + " at " +
+             sim::FormatDouble(resolution_m) + " m)");
   if (!(tile_size_m >= resolution_m)) Fail(p, "tile_size_m", ">= resolution_m", std::to_string(tile_size_m));
   if (!(relief_wavelength_m > 0)) Fail(p, "relief_wavelength_m", "> 0", std::to_string(relief_wavelength_m));
   CheckRange(p, "pockmark_diameter_range_m", pockmark_diameter_range_m, 1e-3);
@@ -251,8 +249,7 @@ Scene GenerateSeabed(const SeabedConfig& config, std::uint64_t seed) {
   config.Validate();
   const SeabedModel model = MakeModel(config, seed);
   Scene scene;
-  scene.materials = {MakeMaterial("sediment", 0.35, -27.0),
-                     MakeMaterial("rock", 0.2, -18.0)};
+  scene.materials = {MakeMaterial("sediment", 0.35, -27.0), MakeMaterial("rock", 0.2, -18.0)};
   // grid: n cells per side, vertex (i, j) at (x0 + i·dx, y0 + j·dy), cut into tiles of t cells
   const Grid grid = GridOf(config);
   const int nx = grid.nx, ny = grid.ny;

@@ -50,32 +50,32 @@ struct PockmarkConfig {
 
 /// Parameters of the seabed generator (all lengths in metres, angles in degrees).
 struct SeabedConfig {
-  Eigen::Vector2d extent_m{200.0, 200.0};  ///< patch size along x (north) and y (east), > 0
-  double resolution_m = 0.5;               ///< grid spacing, > 0; ≤ 20000 cells per side
-  double tile_size_m = 250.0;              ///< tile edge (one SceneObject per tile), ≥ resolution_m
-  double depth_m = 30.0;                   ///< mean seabed depth (z in O, down positive)
-  double relief_m = 1.5;                   ///< fBm relief amplitude, ≥ 0
-  double relief_wavelength_m = 60.0;       ///< wavelength λ of the first relief octave, > 0
-  int relief_octaves = 6;                  ///< fBm octaves, 1..12
-  double ridged_fraction = 0.3;            ///< ρ, blend of ridged noise in the relief, [0, 1]
-  int random_pockmarks = 4;                ///< pockmarks placed at random inside the patch, ≥ 0
+  Eigen::Vector2d extent_m{200.0, 200.0};                 ///< patch size along x (north) and y (east), > 0
+  double resolution_m = 0.5;                              ///< grid spacing, > 0; ≤ 20000 cells per side
+  double tile_size_m = 250.0;                             ///< tile edge (one SceneObject per tile), ≥ resolution_m
+  double depth_m = 30.0;                                  ///< mean seabed depth (z in O, down positive)
+  double relief_m = 1.5;                                  ///< fBm relief amplitude, ≥ 0
+  double relief_wavelength_m = 60.0;                      ///< wavelength λ of the first relief octave, > 0
+  int relief_octaves = 6;                                 ///< fBm octaves, 1..12
+  double ridged_fraction = 0.3;                           ///< ρ, blend of ridged noise in the relief, [0, 1]
+  int random_pockmarks = 4;                               ///< pockmarks placed at random inside the patch, ≥ 0
   Eigen::Vector2d pockmark_diameter_range_m{10.0, 50.0};  ///< [min, max] diameter of random pockmarks
   Eigen::Vector2d pockmark_depth_range_m{1.0, 5.0};       ///< [min, max] depth of random pockmarks
-  std::vector<PockmarkConfig> pockmarks;   ///< explicit pockmarks, in addition to the random ones
-  int boulders = 30;                       ///< boulders lying on the seabed, ≥ 0
-  Eigen::Vector2d boulder_diameter_range_m{0.4, 2.5};  ///< [min, max] boulder diameter
-  bool cliff = true;                       ///< add a step (cliff) across the patch
-  double cliff_height_m = 3.0;             ///< step height (the +s side is deeper), ≥ 0
-  double cliff_width_m = 1.0;              ///< horizontal run of the step, > 0 (1 m, 3 m: 72°)
-  double cliff_offset_m = 40.0;            ///< signed distance of the cliff line from O along its normal
-  double cliff_azimuth_deg = 20.0;         ///< direction of the cliff line, from north towards east
-  bool lava_ridge = true;                  ///< add a lava-tongue ridge
-  Eigen::Vector2d ridge_start_m{-70.0, -60.0};  ///< source of the tongue (x, y) in O
-  double ridge_azimuth_deg = 50.0;         ///< mean flow direction, from north towards east
-  double ridge_length_m = 140.0;           ///< length of the tongue, > 0
-  double ridge_width_m = 16.0;             ///< base width, > 0
-  double ridge_height_m = 2.5;             ///< crest height above the surroundings, ≥ 0
-  double ridge_meander_m = 8.0;            ///< lateral amplitude of the sinuous path, ≥ 0
+  std::vector<PockmarkConfig> pockmarks;                  ///< explicit pockmarks, in addition to the random ones
+  int boulders = 30;                                      ///< boulders lying on the seabed, ≥ 0
+  Eigen::Vector2d boulder_diameter_range_m{0.4, 2.5};     ///< [min, max] boulder diameter
+  bool cliff = true;                                      ///< add a step (cliff) across the patch
+  double cliff_height_m = 3.0;                            ///< step height (the +s side is deeper), ≥ 0
+  double cliff_width_m = 1.0;                             ///< horizontal run of the step, > 0 (1 m, 3 m: 72°)
+  double cliff_offset_m = 40.0;                           ///< signed distance of the cliff line from O along its normal
+  double cliff_azimuth_deg = 20.0;                        ///< direction of the cliff line, from north towards east
+  bool lava_ridge = true;                                 ///< add a lava-tongue ridge
+  Eigen::Vector2d ridge_start_m{-70.0, -60.0};            ///< source of the tongue (x, y) in O
+  double ridge_azimuth_deg = 50.0;                        ///< mean flow direction, from north towards east
+  double ridge_length_m = 140.0;                          ///< length of the tongue, > 0
+  double ridge_width_m = 16.0;                            ///< base width, > 0
+  double ridge_height_m = 2.5;                            ///< crest height above the surroundings, ≥ 0
+  double ridge_meander_m = 8.0;                           ///< lateral amplitude of the sinuous path, ≥ 0
 
   template <class Archive>
   void Serialize(Archive* a) {

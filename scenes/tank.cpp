@@ -23,7 +23,7 @@ TriangleMesh MakeBlade(double r_hub_m, double r_tip_m, double pitch_m, double ch
     const double r = r_hub_m + (r_tip_m - r_hub_m) * s / kSections;
     const double f = static_cast<double>(s) / kSections;
     const double c = chord_m * (0.6 + 0.8 * f * (1.0 - f)) * (s == kSections ? 0.3 : 1.0);  // rounded tip
-    const double twist = std::atan2(pitch_m, 2 * kPi * r);  // blade angle at radius r
+    const double twist = std::atan2(pitch_m, 2 * kPi * r);                                  // blade angle at radius r
     std::vector<Eigen::Vector3d> loop;
     for (int j = 0; j < kAround; ++j) {
       const double a = 2 * kPi * j / kAround;
@@ -60,10 +60,8 @@ Scene GenerateTank(const TankConfig& config, std::uint64_t /*seed*/) {
   if (!(config.size_m.minCoeff() > 0))
     throw sim::InputError(sim::FileLocation{}, "tank.size_m", "positive sizes", "a non-positive size");
   Scene scene;
-  scene.materials = {MakeMaterial("concrete", 0.55, -15.0),
-                     MakeMaterial("painted_steel", 0.6, -12.0, 0.2),
-                     MakeMaterial("ceramic", 0.8, -14.0, 0.1),
-                     MakeMaterial("pla", 0.7, -16.0),
+  scene.materials = {MakeMaterial("concrete", 0.55, -15.0), MakeMaterial("painted_steel", 0.6, -12.0, 0.2),
+                     MakeMaterial("ceramic", 0.8, -14.0, 0.1), MakeMaterial("pla", 0.7, -16.0),
                      MakeMaterial("terracotta", 0.45, -18.0)};
   const Eigen::Vector3d s = config.size_m;
   const double t = config.wall_thickness_m;
@@ -96,7 +94,8 @@ Scene GenerateTank(const TankConfig& config, std::uint64_t /*seed*/) {
     const double lengths[] = {0.020, 0.050, 0.100};
     for (int k = 0; k < 3; ++k) {
       SceneObject o{.name = "gauge_" + std::to_string(static_cast<int>(std::lround(lengths[k] * 1000))) + "mm",
-                    .material_id = 2, .mesh = {}};
+                    .material_id = 2,
+                    .mesh = {}};
       AppendMesh(&o.mesh, MakeBox(Eigen::Vector3d(lengths[k], 0.035, 0.009)),
                  ToTransform(config.X_O_gauges) * MakeTransform(Eigen::Vector3d(0, 0.06 * (k - 1), -0.0045)));
       scene.objects.push_back(std::move(o));
@@ -112,7 +111,8 @@ Scene GenerateTank(const TankConfig& config, std::uint64_t /*seed*/) {
                X_hub * MakeTransform(Eigen::Vector3d(-0.012, 0, 0), Eigen::Vector3d(0, 90, 0)));
     // blades: built along +z with the axis along their local y; rotate local y onto x, spread by 120°
     for (int b = 0; b < 3; ++b) {
-      const Eigen::Isometry3d X_blade = X_hub * MakeTransform(Eigen::Vector3d::Zero(), Eigen::Vector3d(120.0 * b, 0, 0)) *
+      const Eigen::Isometry3d X_blade = X_hub *
+                                        MakeTransform(Eigen::Vector3d::Zero(), Eigen::Vector3d(120.0 * b, 0, 0)) *
                                         MakeTransform(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, -90));
       AppendMesh(&o.mesh, MakeBlade(0.009, 0.050, 0.08, 0.032, 0.003), X_blade);
     }
@@ -122,13 +122,14 @@ Scene GenerateTank(const TankConfig& config, std::uint64_t /*seed*/) {
   }
   // amphora: revolution profile (radius, height) from foot to rim, 0.6 m tall, lying on its side
   if (config.amphora) {
-    const std::vector<Eigen::Vector2d> profile = {
-        {0.0, 0.0},   {0.02, 0.0},  {0.03, 0.03}, {0.08, 0.10}, {0.13, 0.20}, {0.15, 0.28},
-        {0.14, 0.36}, {0.10, 0.44}, {0.05, 0.49}, {0.045, 0.55}, {0.055, 0.59}, {0.0, 0.60}};
+    const std::vector<Eigen::Vector2d> profile = {{0.0, 0.0},   {0.02, 0.0},   {0.03, 0.03},  {0.08, 0.10},
+                                                  {0.13, 0.20}, {0.15, 0.28},  {0.14, 0.36},  {0.10, 0.44},
+                                                  {0.05, 0.49}, {0.045, 0.55}, {0.055, 0.59}, {0.0, 0.60}};
     SceneObject o{.name = "amphora", .material_id = 4, .mesh = {}};
     // axis along +x, lying with its widest radius (0.15 m) on the floor
     AppendMesh(&o.mesh, MakeRevolution(profile, 48),
-               ToTransform(config.X_O_amphora) * MakeTransform(Eigen::Vector3d(-0.3, 0, -0.15), Eigen::Vector3d(0, 90, 0)));
+               ToTransform(config.X_O_amphora) *
+                   MakeTransform(Eigen::Vector3d(-0.3, 0, -0.15), Eigen::Vector3d(0, 90, 0)));
     // two handles: half tori from the neck to the shoulder
     for (int side = -1; side <= 1; side += 2) {
       const Eigen::Isometry3d X_h = ToTransform(config.X_O_amphora) *

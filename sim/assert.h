@@ -8,8 +8,8 @@ namespace seatwin::sim::internal {
 [[noreturn]] void AssertionFailed(const char* condition, const char* file, int line);
 }  // namespace seatwin::sim::internal
 
-#define SEATWIN_DEMAND(cond)                                                       \
-  do {                                                                             \
+#define SEATWIN_DEMAND(cond)                                                           \
+  do {                                                                                 \
     if (!(cond)) ::seatwin::sim::internal::AssertionFailed(#cond, __FILE__, __LINE__); \
   } while (0)
 

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr std::size_t kFileBuffer = std::size_t{4} << 20;  // 4 MiB blocks
-constexpr std::size_t kDirectAlign = 4096;                  // O_DIRECT: buffer, size and offset aligned
+constexpr std::size_t kDirectAlign = 4096;                 // O_DIRECT: buffer, size and offset aligned
 
 std::string ErrnoText() { return std::generic_category().message(errno); }
 }  // namespace

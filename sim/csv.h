@@ -81,7 +81,6 @@ class CsvWriter {
   bool first_ = true;
 };
 
-
 /// Reads a dataset CSV row by row and field by field, checking each field as it is taken. Every refusal is
 /// an InputError at `file:line:col` (col: the field's first character, 1-based) naming the column
 /// (docs/dataset.md, "Rejected records"):
@@ -117,8 +116,8 @@ class CsvReader {
       if (row_.empty()) continue;
       const std::size_t n = static_cast<std::size_t>(std::count(row_.begin(), row_.end(), ',')) + 1;
       if (n != names_.size()) {
-        const std::string where =
-            n < names_.size() ? " (the row ends before column '" + names_[n] + "')" : " (more than the header)";
+        const std::string where = n < names_.size() ? " (the row ends before column '" + names_[n] + "')"
+                                                    : " (more than the header)";
         throw InputError(FileLocation{file_, line_, 1}, "CSV row", std::to_string(names_.size()) + " fields",
                          std::to_string(n) + where);
       }
@@ -192,8 +191,8 @@ class CsvReader {
   std::string_view Take() {
     const std::size_t comma = row_.find(',', next_);
     col_ = static_cast<int>(next_) + 1;
-    const std::string_view f =
-        row_.substr(next_, comma == std::string_view::npos ? std::string_view::npos : comma - next_);
+    const std::string_view f = row_.substr(next_,
+                                           comma == std::string_view::npos ? std::string_view::npos : comma - next_);
     next_ = comma == std::string_view::npos ? row_.size() : comma + 1;
     ++field_;
     return f;
@@ -212,13 +211,13 @@ class CsvReader {
   std::string_view text_;
   std::string file_;
   std::vector<std::string> names_;
-  std::size_t pos_ = 0;     // start of the next line
-  int line_ = 0;            // 1-based number of row_
-  std::string_view row_;    // the current line
+  std::size_t pos_ = 0;        // start of the next line
+  int line_ = 0;               // 1-based number of row_
+  std::string_view row_;       // the current line
   bool unterminated_ = false;  // row_ is the last line and has no newline
-  std::size_t next_ = 0;    // offset of the next field in row_
-  std::size_t field_ = 0;   // fields taken from row_
-  int col_ = 0;             // column of the last field taken
+  std::size_t next_ = 0;       // offset of the next field in row_
+  std::size_t field_ = 0;      // fields taken from row_
+  int col_ = 0;                // column of the last field taken
   bool has_prev_ = false;
   TimeNs prev_t_ = 0;
   int prev_line_ = 0;

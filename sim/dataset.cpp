@@ -6,8 +6,8 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <system_error>
 
@@ -414,8 +414,8 @@ std::vector<TrajectorySample> TrajectoryFromTum(const std::string& text, const s
     const auto col = [&] { return static_cast<int>(std::find_if(b, e, [](char c) { return !IsSpace(c); }) - b) + 1; };
     if (!out.empty() && row.t_ns <= out.back().t_ns) {
       const bool same = row.t_ns == out.back().t_ns;
-      const std::string prev =
-          "a time later than line " + std::to_string(prev_line) + "'s " + FormatSeconds(out.back().t_ns);
+      const std::string prev = "a time later than line " + std::to_string(prev_line) + "'s " +
+                               FormatSeconds(out.back().t_ns);
       throw InputError(FileLocation{file, lineno, col()}, "t_s", same ? prev : prev + " (time stamps must increase)",
                        same ? "the same time again (a duplicated record)" : FormatSeconds(row.t_ns));
     }
@@ -526,8 +526,8 @@ void CheckRecordOrder(const BinReader& r, TimeNs t_ns, std::uint64_t ping_index,
 template <class V>
 void CheckFinite(const BinReader& r, const V& v, int n, std::size_t at, const char* key) {
   for (int k = 0; k < n; ++k)
-    if (!std::isfinite(v[k])) r.Fail(at + 8 * k, std::string(key) + "[" + std::to_string(k) + "]", "a finite number",
-                                     FormatDouble(v[k]));
+    if (!std::isfinite(v[k]))
+      r.Fail(at + 8 * k, std::string(key) + "[" + std::to_string(k) + "]", "a finite number", FormatDouble(v[k]));
 }
 void CheckQuaternion(const BinReader& r, const Eigen::Quaterniond& q, std::size_t at) {
   const Eigen::Vector4d wxyz(q.w(), q.x(), q.y(), q.z());
@@ -536,9 +536,7 @@ void CheckQuaternion(const BinReader& r, const Eigen::Quaterniond& q, std::size_
     r.Fail(at, "q_BS", "a unit quaternion (norm 1 ± 0.1)", "norm " + FormatDouble(wxyz.norm()));
 }
 
-void PutQuat(ByteSink& w, const Eigen::Quaterniond& q) {
-  w.Put(q.w()), w.Put(q.x()), w.Put(q.y()), w.Put(q.z());
-}
+void PutQuat(ByteSink& w, const Eigen::Quaterniond& q) { w.Put(q.w()), w.Put(q.x()), w.Put(q.y()), w.Put(q.z()); }
 Eigen::Quaterniond GetQuat(BinReader& r) {
   const double qw = r.Get<double>(), qx = r.Get<double>(), qy = r.Get<double>(), qz = r.Get<double>();
   return Eigen::Quaterniond(qw, qx, qy, qz);
@@ -732,10 +730,11 @@ NominalCalibration NominalCalibrationFromJson(const std::string& text, const std
   }
   c.assumed_sound_speed_mps = JsonGet<double>(j, "assumed_sound_speed_mps", file);
   if (!(c.assumed_sound_speed_mps > 0.0 && std::isfinite(c.assumed_sound_speed_mps)))
-    throw InputError(Locate(text, {"assumed_sound_speed_mps"}, file), "assumed_sound_speed_mps",
-                     "a finite speed > 0", FormatDouble(c.assumed_sound_speed_mps));
+    throw InputError(Locate(text, {"assumed_sound_speed_mps"}, file), "assumed_sound_speed_mps", "a finite speed > 0",
+                     FormatDouble(c.assumed_sound_speed_mps));
   const auto p0 = JsonGet<std::vector<double>>(j, "initial_position_W_m", file);
-  if (p0.size() != 3) throw InputError(FileLocation{file}, "initial_position_W_m", "3 numbers", std::to_string(p0.size()));
+  if (p0.size() != 3)
+    throw InputError(FileLocation{file}, "initial_position_W_m", "3 numbers", std::to_string(p0.size()));
   for (double v : p0) finite(v, {"initial_position_W_m"}, "initial_position_W_m");
   c.initial_position_W_m = {p0[0], p0[1], p0[2]};
   c.initial_position_sigma_m = JsonGet<double>(j, "initial_position_sigma_m", file);
@@ -772,7 +771,8 @@ Dataset LoadDataset(const fs::path& run_dir) {
                        fs::exists(p, ec) ? "something other than a file" : "no such file (the run is incomplete)");
     if (fs::exists(p)) parse(ReadFile(p), p.string());
   };
-  load("calib/nominal.json", [&](const std::string& s, const std::string& f) { d.calib = NominalCalibrationFromJson(s, f); });
+  load("calib/nominal.json",
+       [&](const std::string& s, const std::string& f) { d.calib = NominalCalibrationFromJson(s, f); });
   load("sensors/dvl/dvl.csv", [&](const std::string& s, const std::string& f) { d.dvl = DvlFromCsv(s, f); });
   load("sensors/ahrs/ahrs.csv", [&](const std::string& s, const std::string& f) { d.ahrs = AhrsFromCsv(s, f); });
   load("sensors/depth/depth.csv", [&](const std::string& s, const std::string& f) { d.depth = DepthFromCsv(s, f); });

@@ -50,7 +50,7 @@ struct Manifest {
   std::string source_revision;  ///< git revision, empty if unknown
   std::uint64_t random_seed = 0;
   std::string scenario_name;
-  std::vector<std::string> streams;  ///< e.g. "truth/trajectory.tum", "sensors/dvl/dvl.csv"
+  std::vector<std::string> streams;              ///< e.g. "truth/trajectory.tum", "sensors/dvl/dvl.csv"
   std::map<std::string, std::int64_t> warnings;  ///< diagnostics counts by kind
   bool complete = false;
   std::string created_utc;  ///< ISO 8601 timestamp (the one field that differs between identical runs)

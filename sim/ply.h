@@ -41,8 +41,9 @@ class PlyRowWriter {
   PlyRowWriter(ByteSink* sink, const std::vector<std::string>& float_names, const std::vector<std::string>& int_names,
                std::size_t rows, const std::vector<std::string>& comments = {});
   /// As above with float64 columns between the floats and the ints. @pre at most 32 columns in all
-  PlyRowWriter(ByteSink* sink, const std::vector<std::string>& float_names, const std::vector<std::string>& double_names,
-               const std::vector<std::string>& int_names, std::size_t rows, const std::vector<std::string>& comments = {});
+  PlyRowWriter(ByteSink* sink, const std::vector<std::string>& float_names,
+               const std::vector<std::string>& double_names, const std::vector<std::string>& int_names,
+               std::size_t rows, const std::vector<std::string>& comments = {});
   /// One row: the float columns' values, then the int columns'. @pre no double columns; sizes match the
   /// names; fewer rows than announced
   void Row(std::span<const float> f, std::span<const std::int32_t> i);

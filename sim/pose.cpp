@@ -148,9 +148,7 @@ PoseVec Inverse(const PoseVec& a, Matrix6d* J) {
   return inv;
 }
 
-PoseVec TailToTail(const PoseVec& X_AB, const PoseVec& X_AC) {
-  return Compound(Inverse(X_AB), X_AC);
-}
+PoseVec TailToTail(const PoseVec& X_AB, const PoseVec& X_AC) { return Compound(Inverse(X_AB), X_AC); }
 
 PoseVec TailToTail(const PoseVec& X_AB, const PoseVec& X_AC, Matrix6d* Ja, Matrix6d* Jc) {
   // Eq (49)–(51): X_BC = ⊖X_AB ⊕ X_AC, Ja = J1⊕·J⊖, Jc = J2⊕
@@ -166,8 +164,7 @@ Eigen::Vector3d CompoundPoint(const PoseVec& X, const Eigen::Vector3d& p) {
   return RotationFromRpy(X[3], X[4], X[5]) * p + X.head<3>();
 }
 
-Eigen::Vector3d CompoundPoint(const PoseVec& X, const Eigen::Vector3d& p, Matrix36d* J1,
-                              Eigen::Matrix3d* J2) {
+Eigen::Vector3d CompoundPoint(const PoseVec& X, const Eigen::Vector3d& p, Matrix36d* J1, Eigen::Matrix3d* J2) {
   const Eigen::Matrix3d R = RotationFromRpy(X[3], X[4], X[5]);
   const Eigen::Vector3d Rp = R * p;
   if (J1) {

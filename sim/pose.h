@@ -73,8 +73,7 @@ PoseVec TailToTail(const PoseVec& X_AB, const PoseVec& X_AC, Matrix6d* Ja, Matri
 Eigen::Vector3d CompoundPoint(const PoseVec& X_AB, const Eigen::Vector3d& p_B);
 
 /// Point compounding with Jacobians J1 = ∂p_A/∂X_AB (3×6) and J2 = ∂p_A/∂p_B = R (3×3).
-Eigen::Vector3d CompoundPoint(const PoseVec& X_AB, const Eigen::Vector3d& p_B, Matrix36d* J1,
-                              Eigen::Matrix3d* J2);
+Eigen::Vector3d CompoundPoint(const PoseVec& X_AB, const Eigen::Vector3d& p_B, Matrix36d* J1, Eigen::Matrix3d* J2);
 
 /// Difference of two pose vectors with the angle parts wrapped: a − b.
 PoseVec PoseDifference(const PoseVec& a, const PoseVec& b);

@@ -50,24 +50,24 @@ struct MbesPing {
 struct MbesPingTruth {
   TimeNs t_ns = 0;
   std::uint64_t ping_index = 0;
-  PoseVec X_WB = PoseVec::Zero();                      ///< true vehicle pose at the ping
-  Eigen::Vector3d p_BS_B = Eigen::Vector3d::Zero();    ///< true mount translation
+  PoseVec X_WB = PoseVec::Zero();                            ///< true vehicle pose at the ping
+  Eigen::Vector3d p_BS_B = Eigen::Vector3d::Zero();          ///< true mount translation
   Eigen::Quaterniond q_BS = Eigen::Quaterniond::Identity();  ///< true mount rotation
-  std::vector<float> true_range_m;                     ///< geometric range along the beam axis
-  std::vector<Eigen::Vector3f> hit_W;                  ///< true hit point of the beam axis in W
-  std::vector<std::int32_t> object_id;                 ///< −1 when the axis hits nothing
+  std::vector<float> true_range_m;                           ///< geometric range along the beam axis
+  std::vector<Eigen::Vector3f> hit_W;                        ///< true hit point of the beam axis in W
+  std::vector<std::int32_t> object_id;                       ///< −1 when the axis hits nothing
   bool operator==(const MbesPingTruth&) const = default;
 };
 
 /// Doppler velocity log sample: body velocity of the sensor frame expressed in S.
 struct DvlSample {
   TimeNs t_ns = 0;
-  bool valid = false;       ///< bottom lock with ≥ 3 beams
-  bool three_beam = false;  ///< solved from exactly 3 beams
+  bool valid = false;                             ///< bottom lock with ≥ 3 beams
+  bool three_beam = false;                        ///< solved from exactly 3 beams
   Eigen::Vector3d v_S = Eigen::Vector3d::Zero();  ///< m/s, velocity of S relative to the bottom, in S
   double altitude_m = 0.0;                        ///< along S's z axis to the bottom (0 when !valid)
   std::array<float, 4> beam_range_m{};
-  std::array<float, 4> beam_velocity_mps{};       ///< radial velocities (positive away from sensor)
+  std::array<float, 4> beam_velocity_mps{};  ///< radial velocities (positive away from sensor)
   std::array<std::uint8_t, 4> beam_valid{};
   bool operator==(const DvlSample&) const = default;
 };
@@ -93,8 +93,8 @@ struct UsblFix {
   TimeNs t_ns = 0;
   bool valid = false;
   double slant_range_m = 0.0;
-  double bearing_rad = 0.0;    ///< from north, clockwise
-  double elevation_rad = 0.0;  ///< below horizontal, positive down
+  double bearing_rad = 0.0;                       ///< from north, clockwise
+  double elevation_rad = 0.0;                     ///< below horizontal, positive down
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< the fix as a position in W
   bool operator==(const UsblFix&) const = default;
 };
@@ -135,7 +135,8 @@ inline constexpr std::size_t kRecordKinds = std::variant_size_v<Record>;
 template <RecordKind K>
 using RecordOf = std::variant_alternative_t<static_cast<std::size_t>(K), Record>;
 static_assert(std::is_same_v<RecordOf<RecordKind::kAhrs>, AhrsSample> &&
-              std::is_same_v<RecordOf<RecordKind::kUsbl>, UsblFix> && std::is_same_v<RecordOf<RecordKind::kGps>, GpsFix> &&
+              std::is_same_v<RecordOf<RecordKind::kUsbl>, UsblFix> &&
+              std::is_same_v<RecordOf<RecordKind::kGps>, GpsFix> &&
               std::is_same_v<RecordOf<RecordKind::kPing>, MbesPing> &&
               std::is_same_v<RecordOf<RecordKind::kLaserStripes>, LaserStripes> && kRecordKinds == 7);
 

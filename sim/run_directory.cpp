@@ -30,9 +30,12 @@ void CheckAgainstInputs(const fs::path& path, const std::vector<fs::path>& input
   for (const fs::path& raw : inputs) {
     const fs::path input = NormalisedPath(raw);
     const char* relation = nullptr;
-    if (path == input) relation = "is the input ";
-    else if (IsWithinOrEqual(input, path)) relation = "holds the input ";
-    else if (IsWithinOrEqual(path, input)) relation = "lies inside the input ";
+    if (path == input)
+      relation = "is the input ";
+    else if (IsWithinOrEqual(input, path))
+      relation = "holds the input ";
+    else if (IsWithinOrEqual(path, input))
+      relation = "lies inside the input ";
     if (relation)
       throw InputError(FileLocation{path.string()},
                        std::string("refusing to write the run here: it ") + relation + input.string() +
@@ -50,17 +53,20 @@ TargetState CheckTarget(const fs::path& target, bool overwrite) {
   if (st.type() == fs::file_type::not_found) return TargetState::kAbsent;
   if (ec) throw InputError(where, "cannot inspect the output folder: " + ec.message());
   if (st.type() != fs::file_type::directory)
-    throw InputError(where, "refusing to write the run here: it exists and is not a folder (seatwin never "
-                            "replaces what it did not create; choose another --out)");
+    throw InputError(where,
+                     "refusing to write the run here: it exists and is not a folder (seatwin never "
+                     "replaces what it did not create; choose another --out)");
   const bool empty = fs::directory_iterator(target, ec) == fs::directory_iterator();
   if (ec) throw InputError(where, "cannot read the output folder: " + ec.message());
   if (empty) return TargetState::kEmptyFolder;
   if (!overwrite)
-    throw InputError(where, "refusing to write the run here: the folder exists and is not empty (choose another "
-                            "--out, or pass --overwrite to replace a previous seatwin run)");
+    throw InputError(where,
+                     "refusing to write the run here: the folder exists and is not empty (choose another "
+                     "--out, or pass --overwrite to replace a previous seatwin run)");
   if (!IsSeatwinRunDirectory(target))
-    throw InputError(where, "refusing to replace this folder: it is not a seatwin run directory (no manifest.json "
-                            "with a seatwin_version); --overwrite replaces only a seatwin run");
+    throw InputError(where,
+                     "refusing to replace this folder: it is not a seatwin run directory (no manifest.json "
+                     "with a seatwin_version); --overwrite replaces only a seatwin run");
   return TargetState::kSeatwinRun;
 }
 
@@ -126,9 +132,8 @@ RunDirectory::RunDirectory(const fs::path& final_dir, const OutputPolicy& policy
                      "cannot create the run directory" + (ec ? ": " + ec.message() : std::string(" (it appeared)")));
   owns_partial_ = true;
   try {
-    WriteFile(partial_dir_ / kPartialMarker,
-              "seatwin partial run directory (pid " + std::to_string(::getpid()) + "): the next run into " +
-                  final_dir_.string() + " removes it\n");
+    WriteFile(partial_dir_ / kPartialMarker, "seatwin partial run directory (pid " + std::to_string(::getpid()) +
+                                                 "): the next run into " + final_dir_.string() + " removes it\n");
   } catch (...) {
     Abandon();
     throw;
@@ -163,7 +168,8 @@ void RunDirectory::Commit() {
   fs::remove(partial_dir_ / kPartialMarker, ec);
   owns_partial_ = false;
   const auto kept = [&](const std::string& why) {
-    return InputError(FileLocation{final_dir_.string()}, why + "; the finished run is left in " + partial_dir_.string());
+    return InputError(FileLocation{final_dir_.string()},
+                      why + "; the finished run is left in " + partial_dir_.string());
   };
   TargetState state;
   try {

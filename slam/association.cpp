@@ -39,8 +39,8 @@ bool ExactD2(const PointCloud& ref, const std::vector<double>& ref_trace, std::u
 // a lower bound of λ_min(C): det C / m₂(C), m₂ the sum of the principal 2×2 minors (= λ₀λ₁ + λ₀λ₂ + λ₁λ₂ ≥ λ₁λ₂);
 // 0 when C is not safely positive definite
 double LambdaMinLowerBound(const Eigen::Matrix3d& C) {
-  const double m2 = C(0, 0) * C(1, 1) - C(0, 1) * C(1, 0) + C(0, 0) * C(2, 2) - C(0, 2) * C(2, 0) +
-                    C(1, 1) * C(2, 2) - C(1, 2) * C(2, 1);
+  const double m2 = C(0, 0) * C(1, 1) - C(0, 1) * C(1, 0) + C(0, 0) * C(2, 2) - C(0, 2) * C(2, 0) + C(1, 1) * C(2, 2) -
+                    C(1, 2) * C(2, 1);
   const double det = C.determinant();
   return det > 0.0 && m2 > 0.0 && std::isfinite(det / m2) ? det / m2 : 0.0;
 }
@@ -105,7 +105,8 @@ void Test(const PointCloud& ref, const std::vector<double>& ref_trace, const std
     std::vector<std::pair<std::uint32_t, double>> tmp;
     for (std::size_t k = begin; k < out->ref.size(); ++k) tmp.emplace_back(out->ref[k], out->d2[k]);
     std::sort(tmp.begin(), tmp.end());
-    for (std::size_t k = begin; k < out->ref.size(); ++k) out->ref[k] = tmp[k - begin].first, out->d2[k] = tmp[k - begin].second;
+    for (std::size_t k = begin; k < out->ref.size(); ++k)
+      out->ref[k] = tmp[k - begin].first, out->d2[k] = tmp[k - begin].second;
   }
   out->best.push_back(best);
   out->offsets.push_back(static_cast<std::uint32_t>(out->ref.size()));
@@ -137,7 +138,8 @@ Associator::Associator(const PointCloud& ref, double chi2, AssociationMethod met
     const Eigen::Matrix3d& P = ref.covariances[j];
     const double gershgorin = P.cwiseAbs().rowwise().sum().maxCoeff();
     ref_lambda_.push_back(std::min(P.trace(), gershgorin));
-    if (!(ref_lambda_.back() * (1.0 + 1e-9) <= max_ref_lambda_)) max_ref_lambda_ = std::max(max_ref_lambda_, LambdaMax(P));
+    if (!(ref_lambda_.back() * (1.0 + 1e-9) <= max_ref_lambda_))
+      max_ref_lambda_ = std::max(max_ref_lambda_, LambdaMax(P));
   }
   ref_trace_.reserve(ref.size());
   for (const auto& P : ref.covariances) ref_trace_.push_back(P.trace());

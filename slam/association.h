@@ -61,9 +61,8 @@ class Associator {
   /// bounds, see association.cpp). `hint` (kBestOnly only; −1 entries: none), e.g. the previous pICP
   /// iteration's `best`, only speeds the search up: a compatible hint bounds the best d² and so the
   /// search region. @pre hint is null or holds one entry per query.
-  void Associate(const std::vector<Eigen::Vector3d>& m, const std::vector<Eigen::Matrix3d>& C,
-                 Associations* out, AssociationMode mode = AssociationMode::kFull,
-                 const std::vector<std::int64_t>* hint = nullptr) const;
+  void Associate(const std::vector<Eigen::Vector3d>& m, const std::vector<Eigen::Matrix3d>& C, Associations* out,
+                 AssociationMode mode = AssociationMode::kFull, const std::vector<std::int64_t>* hint = nullptr) const;
 
   /// Eq (22) for one pair: reference point j against the query (m, C).
   bool IsCompatible(std::uint32_t j, const Eigen::Vector3d& m, const Eigen::Matrix3d& C) const;

@@ -80,7 +80,9 @@ void SortLex(std::vector<Vector2d>* pts, BoundaryScratch* scratch) {
   std::size_t begin = 0;
   for (std::size_t b = 0; b < nb; ++b) {
     const std::size_t end = start[b];
-    if (end - begin > 1) std::sort(out.begin() + static_cast<std::ptrdiff_t>(begin), out.begin() + static_cast<std::ptrdiff_t>(end), LexLess);
+    if (end - begin > 1)
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(begin), out.begin() + static_cast<std::ptrdiff_t>(end),
+                LexLess);
     begin = end;
   }
   v.swap(out);
@@ -88,8 +90,7 @@ void SortLex(std::vector<Vector2d>* pts, BoundaryScratch* scratch) {
 
 }  // namespace
 
-BoundaryVolume ComputeBoundaryXy(std::vector<Vector2d>* xy, double z_min_m, double z_max_m,
-                                 BoundaryScratch* scratch) {
+BoundaryVolume ComputeBoundaryXy(std::vector<Vector2d>* xy, double z_min_m, double z_max_m, BoundaryScratch* scratch) {
   BoundaryVolume B;
   if (xy->empty()) return B;
   B.z_min_m = z_min_m;
@@ -162,8 +163,7 @@ BoundaryVolume MoveBoundary(const BoundaryVolume& B, const sim::PoseVec& X_old, 
   const double dpsi = X_new(5) - X_old(5);
   const Eigen::Rotation2Dd R(dpsi);
   BoundaryVolume out;
-  for (const auto& p : B.polygon_xy_W)
-    out.polygon_xy_W.push_back(X_new.head<2>() + R * (p - X_old.head<2>()));
+  for (const auto& p : B.polygon_xy_W) out.polygon_xy_W.push_back(X_new.head<2>() + R * (p - X_old.head<2>()));
   out.z_min_m = B.z_min_m + X_new(2) - X_old(2);
   out.z_max_m = B.z_max_m + X_new(2) - X_old(2);
   return out;

@@ -8,8 +8,7 @@
 namespace seatwin::slam {
 namespace {
 
-double NoiseOr(const sim::NominalCalibration& c, const std::string& sensor, const std::string& key,
-               double fallback) {
+double NoiseOr(const sim::NominalCalibration& c, const std::string& sensor, const std::string& key, double fallback) {
   const auto s = c.noise.find(sensor);
   if (s == c.noise.end()) return fallback;
   const auto k = s->second.find(key);
@@ -122,8 +121,8 @@ DrUpdateResult DeadReckoningEkf::Update(const sim::DvlSample& s) {
 }
 
 DrUpdateResult DeadReckoningEkf::Update(const sim::AhrsSample& s) {
-  const AhrsBodyMeasurement m = AhrsToBody(s.rpy_rad, s.w_S_radps, config_.X_B_ahrs,
-                                           config_.sigma_ahrs_rpy_rad, config_.sigma_ahrs_rate_radps);
+  const AhrsBodyMeasurement m = AhrsToBody(s.rpy_rad, s.w_S_radps, config_.X_B_ahrs, config_.sigma_ahrs_rpy_rad,
+                                           config_.sigma_ahrs_rate_radps);
   const bool use_rates = (config_.sigma_ahrs_rate_radps.array() > 0.0).all();
   if (!initialized_) {
     // auto-initialisation from the first attitude
@@ -135,12 +134,12 @@ DrUpdateResult DeadReckoningEkf::Update(const sim::AhrsSample& s) {
     P.block<2, 2>(0, 0) = Eigen::Matrix2d::Identity() * config_.initial_sigma_xy_m * config_.initial_sigma_xy_m;
     P(2, 2) = config_.initial_sigma_z_m * config_.initial_sigma_z_m;
     P.block<3, 3>(DrIndex::kAtt, DrIndex::kAtt) = m.R.topLeftCorner<3, 3>();
-    P.block<3, 3>(DrIndex::kLin, DrIndex::kLin) =
-        Eigen::Matrix3d::Identity() * config_.initial_sigma_velocity_mps * config_.initial_sigma_velocity_mps;
-    P.block<3, 3>(DrIndex::kAng, DrIndex::kAng) =
-        use_rates ? Eigen::Matrix3d(m.R.bottomRightCorner<3, 3>())
-                  : Eigen::Matrix3d(Eigen::Matrix3d::Identity() * config_.initial_sigma_rate_radps *
-                                    config_.initial_sigma_rate_radps);
+    P.block<3, 3>(DrIndex::kLin, DrIndex::kLin) = Eigen::Matrix3d::Identity() * config_.initial_sigma_velocity_mps *
+                                                  config_.initial_sigma_velocity_mps;
+    P.block<3, 3>(DrIndex::kAng, DrIndex::kAng) = use_rates ? Eigen::Matrix3d(m.R.bottomRightCorner<3, 3>())
+                                                            : Eigen::Matrix3d(Eigen::Matrix3d::Identity() *
+                                                                              config_.initial_sigma_rate_radps *
+                                                                              config_.initial_sigma_rate_radps);
     Initialize(s.t_ns, x, P);
     return {true, 0.0};
   }

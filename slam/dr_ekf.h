@@ -114,9 +114,8 @@ class DeadReckoningEkf {
 
  private:
   template <int M>
-  DrUpdateResult ApplyUpdate(const Eigen::Matrix<double, M, 1>& innovation,
-                             const Eigen::Matrix<double, M, 14>& H, const Eigen::Matrix<double, M, M>& R,
-                             double gate_chi2);
+  DrUpdateResult ApplyUpdate(const Eigen::Matrix<double, M, 1>& innovation, const Eigen::Matrix<double, M, 14>& H,
+                             const Eigen::Matrix<double, M, M>& R, double gate_chi2);
   bool Advance(sim::TimeNs t_ns);
 
   DrConfig config_;

@@ -25,11 +25,11 @@ using DrMatrix = Eigen::Matrix<double, kDrStateSize, kDrStateSize>;
 
 /// Indices into DrState.
 struct DrIndex {
-  static constexpr int kPos = 0;    ///< x, y, z
-  static constexpr int kAtt = 3;    ///< φ, θ, ψ
-  static constexpr int kLin = 6;    ///< u, v, w
-  static constexpr int kAng = 9;    ///< p, q, r
-  static constexpr int kMb = 12;    ///< x_mb, y_mb
+  static constexpr int kPos = 0;  ///< x, y, z
+  static constexpr int kAtt = 3;  ///< φ, θ, ψ
+  static constexpr int kLin = 6;  ///< u, v, w
+  static constexpr int kAng = 9;  ///< p, q, r
+  static constexpr int kMb = 12;  ///< x_mb, y_mb
 };
 
 /// ∂(R(η)·v)/∂η for R(η) = Rz(ψ)·Ry(θ)·Rx(φ): column j is (∂R/∂η_j)·v.
@@ -68,8 +68,8 @@ double DepthPredict(const DrState& x, const Eigen::Vector3d& p_BD_B, Eigen::Matr
 /// `AhrsToBody` converts a sample and its noise; the attitude covariance is mapped with
 /// E(η_B)⁻¹·E(η_S) (a world-frame rotation error is the same for S and B).
 struct AhrsBodyMeasurement {
-  Eigen::Matrix<double, 6, 1> z;     ///< [φ θ ψ p q r] of B
-  Eigen::Matrix<double, 6, 6> R;     ///< its covariance
+  Eigen::Matrix<double, 6, 1> z;  ///< [φ θ ψ p q r] of B
+  Eigen::Matrix<double, 6, 6> R;  ///< its covariance
 };
 
 /// Converts an AHRS reading of S (rpy of S in W, rates of S in S) to body B.

@@ -22,7 +22,8 @@ std::int32_t KdTree3::Build(std::uint32_t begin, std::uint32_t end) {
   if (end - begin <= 8) return id;
   // widest axis, median split
   Eigen::Vector3d lo = points_[index_[begin]], hi = lo;
-  for (std::uint32_t i = begin; i < end; ++i) lo = lo.cwiseMin(points_[index_[i]]), hi = hi.cwiseMax(points_[index_[i]]);
+  for (std::uint32_t i = begin; i < end; ++i)
+    lo = lo.cwiseMin(points_[index_[i]]), hi = hi.cwiseMax(points_[index_[i]]);
   int axis;
   (hi - lo).maxCoeff(&axis);
   const std::uint32_t mid = begin + (end - begin) / 2;

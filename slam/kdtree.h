@@ -49,8 +49,8 @@ class KdTree3 {
   void KNear(std::int32_t node, const Eigen::Vector3d& q, Eigen::Vector3d* off, double box_d2, Best* best) const;
 
   const std::vector<Eigen::Vector3d>& points_;
-  std::vector<Eigen::Vector3d> pts_;   // the points in leaf order (contiguous leaves)
-  std::vector<std::uint32_t> index_;   // their indices in points_
+  std::vector<Eigen::Vector3d> pts_;  // the points in leaf order (contiguous leaves)
+  std::vector<std::uint32_t> index_;  // their indices in points_
   std::vector<Node> nodes_;
 };
 

@@ -21,8 +21,8 @@ constexpr double kSkipMargin = 1e-6;
 // λ₀ = d/(λ₁λ₂) ≤ d/(m₂ − u·t); +∞ when no bound is found
 double LambdaMinUpperBound(const Eigen::Matrix3d& C) {
   const double t = C.trace();
-  const double m2 = C(0, 0) * C(1, 1) - C(0, 1) * C(1, 0) + C(0, 0) * C(2, 2) - C(0, 2) * C(2, 0) +
-                    C(1, 1) * C(2, 2) - C(1, 2) * C(2, 1);
+  const double m2 = C(0, 0) * C(1, 1) - C(0, 1) * C(1, 0) + C(0, 0) * C(2, 2) - C(0, 2) * C(2, 0) + C(1, 1) * C(2, 2) -
+                    C(1, 2) * C(2, 1);
   const double d = std::max(C.determinant(), 0.0);
   if (!(m2 > 0.0) || !std::isfinite(d)) return std::numeric_limits<double>::infinity();
   double u = std::min(3.0 * d / m2, C.diagonal().minCoeff());
@@ -104,8 +104,8 @@ struct Builder {
     for (std::size_t k = 0; k < n; ++k) tmp[fill[c_of[k]]++] = idx[k];
     std::copy(tmp, tmp + n, idx);
     for (int c = 0; c < 8; ++c)
-      Cell(idx + begin[c], at + begin[c], count[c], lo + Vector3d((c & 1) ? h : 0, (c & 2) ? h : 0, (c & 4) ? h : 0),
-           h, depth + 1);
+      Cell(idx + begin[c], at + begin[c], count[c], lo + Vector3d((c & 1) ? h : 0, (c & 2) ? h : 0, (c & 4) ? h : 0), h,
+           depth + 1);
   }
 };
 

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <span>
 #include <memory>
+#include <span>
 #include <sstream>
 
 #include "sim/assert.h"
@@ -48,8 +48,7 @@ Matrix3d EulerFromWorldRotation(const Vector3d& rpy) {
 // q̂ ⊕ p and J1⊕ with the trigonometry of q̂ done once: the arithmetic of sim::CompoundPoint, term by term
 // (so the results are bit-identical), for many points; J2⊕ = R
 struct PointMapper {
-  explicit PointMapper(const sim::PoseVec& q)
-      : R(sim::RotationFromRpy(q(3), q(4), q(5))), t(q.head<3>()) {
+  explicit PointMapper(const sim::PoseVec& q) : R(sim::RotationFromRpy(q(3), q(4), q(5))), t(q.head<3>()) {
     // E(rpy): Euler-angle rates to the angular velocity in the parent frame
     const double cp = std::cos(q(4)), sp = std::sin(q(4));
     const double cy = std::cos(q(5)), sy = std::sin(q(5));
@@ -148,8 +147,7 @@ const char* ToString(PicpTermination t) {
   return "unknown";
 }
 
-void MapNewPoints(const PointCloud& nc, const sim::Gaussian6& q, std::vector<Vector3d>* m,
-                  std::vector<Matrix3d>* C) {
+void MapNewPoints(const PointCloud& nc, const sim::Gaussian6& q, std::vector<Vector3d>* m, std::vector<Matrix3d>* C) {
   m->resize(nc.size());
   C->resize(nc.size());
   const PointMapper map(q.mean);
@@ -234,7 +232,8 @@ RegistrationResult Register(const PointCloud& ref, const Associator& assoc, cons
 namespace {
 
 RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, const PointCloud& nc_in,
-                                const NewCloudCentroids* centroids_in, const sim::Gaussian6& q0, const PicpConfig& cfg) {
+                                const NewCloudCentroids* centroids_in, const sim::Gaussian6& q0,
+                                const PicpConfig& cfg) {
   // the plane stage's new points: each point's neighbourhood centroid (see the header), once
   NewCloudCentroids own;
   if (cfg.centroid_residual && centroids_in == nullptr) own = ComputeNewCloudCentroids(nc_in, cfg.plane_points);
@@ -244,7 +243,9 @@ RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, co
   res.q = q0.mean;
   res.guess_sigma_m = GuessSigma(nc_in, q0);
   // point-to-point only from a poor guess (see the header)
-  int stage = cfg.use_point_to_point && (!cfg.use_point_to_plane || res.guess_sigma_m > cfg.point_to_point_min_sigma_m) ? 0 : 1;
+  int stage = cfg.use_point_to_point && (!cfg.use_point_to_plane || res.guess_sigma_m > cfg.point_to_point_min_sigma_m)
+                  ? 0
+                  : 1;
   bool done = false;
   bool have_prev2 = false;
   sim::PoseVec q_prev2 = res.q;
@@ -361,7 +362,8 @@ RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, co
           const Matrix63 Gn = -w * J.transpose() * (nu.transpose() * R);
           if (centroids) {
             // through the centroid weights to the original new points (shared by neighbouring residuals)
-            for (std::size_t k = smooth.offsets[i]; k < smooth.offsets[i + 1]; ++k) G_new[smooth.idx[k]] += smooth.w[k] * Gn;
+            for (std::size_t k = smooth.offsets[i]; k < smooth.offsets[i + 1]; ++k)
+              G_new[smooth.idx[k]] += smooth.w[k] * Gn;
           } else {
             sys.M_new += Gn * nc.covariances[i] * Gn.transpose();
           }
@@ -422,29 +424,29 @@ RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, co
     }
     const Vector6d delta = AD * ds;
     if (final_pass) {
-    // sandwich covariance
-    Matrix6d M = sys.M_new;
-    for (std::size_t k = 0; k < G_new.size(); ++k) M += G_new[k] * nc_in.covariances[k] * G_new[k].transpose();
-    for (std::uint32_t j : sys.touched) M += sys.G_ref[j] * ref.covariances[j] * sys.G_ref[j].transpose();
-    const Matrix6d Ms = AD.transpose() * M * AD;
-    res.covariance = AD * (Hs_inv_nd * Ms * Hs_inv_nd + deg) * AD.transpose();
-    res.covariance = 0.5 * (res.covariance + res.covariance.transpose()).eval();
-    res.information = sys.H;
-    res.hessian_eigenvalues = lam;
-    res.hessian_eigenvectors = V;
-    res.degenerate_directions = n_deg;
-    res.lever_m = L;
-    res.cost = sys.cost;
-    // unobservable directions back at the guess: drop the degenerate part of q̂ ⊖ q̂0
-    if (n_deg > 0 && cfg.degenerate_at_guess) {
-      const Vector6d xs = AD.inverse() * sim::PoseDifference(res.q, q0.mean);
-      Vector6d back = Vector6d::Zero();
-      for (int k = 0; k < 6; ++k)
-        if (lam(k) < cfg.degeneracy_ratio * lmax) back += V.col(k) * V.col(k).dot(xs);
-      res.q -= AD * back;
-      for (int k = 3; k < 6; ++k) res.q(k) = sim::WrapAngle(res.q(k));
-    }
-    break;
+      // sandwich covariance
+      Matrix6d M = sys.M_new;
+      for (std::size_t k = 0; k < G_new.size(); ++k) M += G_new[k] * nc_in.covariances[k] * G_new[k].transpose();
+      for (std::uint32_t j : sys.touched) M += sys.G_ref[j] * ref.covariances[j] * sys.G_ref[j].transpose();
+      const Matrix6d Ms = AD.transpose() * M * AD;
+      res.covariance = AD * (Hs_inv_nd * Ms * Hs_inv_nd + deg) * AD.transpose();
+      res.covariance = 0.5 * (res.covariance + res.covariance.transpose()).eval();
+      res.information = sys.H;
+      res.hessian_eigenvalues = lam;
+      res.hessian_eigenvectors = V;
+      res.degenerate_directions = n_deg;
+      res.lever_m = L;
+      res.cost = sys.cost;
+      // unobservable directions back at the guess: drop the degenerate part of q̂ ⊖ q̂0
+      if (n_deg > 0 && cfg.degenerate_at_guess) {
+        const Vector6d xs = AD.inverse() * sim::PoseDifference(res.q, q0.mean);
+        Vector6d back = Vector6d::Zero();
+        for (int k = 0; k < 6; ++k)
+          if (lam(k) < cfg.degeneracy_ratio * lmax) back += V.col(k) * V.col(k).dot(xs);
+        res.q -= AD * back;
+        for (int k = 3; k < 6; ++k) res.q(k) = sim::WrapAngle(res.q(k));
+      }
+      break;
     }
 
     // update
@@ -483,8 +485,8 @@ RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, co
   res.termination = max_reached ? PicpTermination::kMaxIterations : PicpTermination::kConverged;
   if (res.degenerate_directions > 0) res.termination = PicpTermination::kDegenerate;
   std::ostringstream msg;
-  msg << res.message << ToString(res.termination) << " after " << res.iterations << " iterations (" << res.point_to_point_iterations
-      << " point-to-point, " << res.point_to_plane_iterations << " point-to-plane), "
+  msg << res.message << ToString(res.termination) << " after " << res.iterations << " iterations ("
+      << res.point_to_point_iterations << " point-to-point, " << res.point_to_plane_iterations << " point-to-plane), "
       << res.associations.back() << " associations";
   if (res.degenerate_directions > 0) msg << ", " << res.degenerate_directions << " degenerate directions";
   res.message = msg.str();

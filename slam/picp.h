@@ -155,23 +155,23 @@ const char* ToString(PicpTermination t);
 
 /// What a registration returns (all numerical outcomes are data).
 struct RegistrationResult {
-  sim::PoseVec q = sim::PoseVec::Zero();               ///< X_{I_ref I_new}, the estimate
+  sim::PoseVec q = sim::PoseVec::Zero();                 ///< X_{I_ref I_new}, the estimate
   sim::Matrix6d covariance = sim::Matrix6d::Identity();  ///< first-order covariance of q (see above)
-  sim::Matrix6d information = sim::Matrix6d::Zero();   ///< H = Jᵀ P_ξ⁻¹ J at the last iteration (unscaled)
+  sim::Matrix6d information = sim::Matrix6d::Zero();     ///< H = Jᵀ P_ξ⁻¹ J at the last iteration (unscaled)
   PicpTermination termination = PicpTermination::kTooFewAssociations;
   int iterations = 0;
   int point_to_point_iterations = 0;
   int point_to_plane_iterations = 0;
-  std::vector<int> associations;   ///< residuals formed in each iteration
-  std::vector<int> stage;          ///< 0 = point-to-point, 1 = point-to-plane, per iteration
-  std::vector<double> step_m;      ///< translation norm of each iteration's step
-  std::vector<double> step_rad;    ///< rotation norm of each iteration's step
-  sim::Vector6d hessian_eigenvalues = sim::Vector6d::Zero();   ///< scaled, ascending (m⁻²)
+  std::vector<int> associations;                              ///< residuals formed in each iteration
+  std::vector<int> stage;                                     ///< 0 = point-to-point, 1 = point-to-plane, per iteration
+  std::vector<double> step_m;                                 ///< translation norm of each iteration's step
+  std::vector<double> step_rad;                               ///< rotation norm of each iteration's step
+  sim::Vector6d hessian_eigenvalues = sim::Vector6d::Zero();  ///< scaled, ascending (m⁻²)
   sim::Matrix6d hessian_eigenvectors = sim::Matrix6d::Identity();  ///< columns, scaled coordinates
-  int degenerate_directions = 0;   ///< eigenvalues below degeneracy_ratio·λ_max
-  double lever_m = 1.0;            ///< L used in the scaling
-  double cost = 0.0;               ///< Σ Mahalanobis² of the last iteration's residuals
-  double guess_sigma_m = 0.0;      ///< σ_g, the prior's median horizontal 1σ at the mapped points (m)
+  int degenerate_directions = 0;                                   ///< eigenvalues below degeneracy_ratio·λ_max
+  double lever_m = 1.0;                                            ///< L used in the scaling
+  double cost = 0.0;           ///< Σ Mahalanobis² of the last iteration's residuals
+  double guess_sigma_m = 0.0;  ///< σ_g, the prior's median horizontal 1σ at the mapped points (m)
   std::string message;
 };
 

@@ -62,7 +62,8 @@ void FitPlane(const PointCloud& cloud, const std::vector<std::uint32_t>& idx, Pl
   if (idx.size() < 3) return;
   // trace weights w = 3 / Tr P (eq. (24), exponent −1)
   pl.weights.resize(idx.size());
-  for (std::size_t k = 0; k < idx.size(); ++k) pl.weights[k] = 3.0 / std::max(cloud.covariances[idx[k]].trace(), 1e-300);
+  for (std::size_t k = 0; k < idx.size(); ++k)
+    pl.weights[k] = 3.0 / std::max(cloud.covariances[idx[k]].trace(), 1e-300);
   Solve(cloud, idx, &pl);
   if (!pl.valid || weights == PlaneWeights::kTrace) return;
   // refit with the variance along the normal

@@ -40,13 +40,13 @@ enum class PlaneWeights {
 
 /// A fitted plane νᵀx = d through p_µ.
 struct Plane {
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< ν, unit; sign: ν·(0,0,1) ≥ 0 (NED: points down)
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< p_µ (Eq (26))
-  double d = 0.0;                                      ///< νᵀp_µ
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();      ///< ν, unit; sign: ν·(0,0,1) ≥ 0 (NED: points down)
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();     ///< p_µ (Eq (26))
+  double d = 0.0;                                         ///< νᵀp_µ
   Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  ///< λ_0 ≤ λ_1 ≤ λ_2 of the weighted scatter (m²·m⁻²)
   Eigen::Matrix3d eigenvectors = Eigen::Matrix3d::Identity();  ///< columns e_0 = ν, e_1, e_2
-  double weight_sum = 0.0;                             ///< Σ w_j (m⁻²)
-  std::vector<double> weights;                         ///< w_j, index-aligned with the input
+  double weight_sum = 0.0;                                     ///< Σ w_j (m⁻²)
+  std::vector<double> weights;                                 ///< w_j, index-aligned with the input
   bool valid = false;  ///< false for < 3 points or a scatter without two in-plane directions
 
   /// s(x) = νᵀ(x − p_µ), the signed distance of x to the plane (m).

@@ -187,9 +187,7 @@ PoseVec RelativeMeasurement(const VectorXd& x, std::size_t i, std::size_t n, Mat
   return h;
 }
 
-PoseSlam::PoseSlam(const PoseSlamConfig& config) : config_(config) {
-  SEATWIN_DEMAND(config_.Validate().empty());
-}
+PoseSlam::PoseSlam(const PoseSlamConfig& config) : config_(config) { SEATWIN_DEMAND(config_.Validate().empty()); }
 
 std::vector<PoseVec> PoseSlam::poses() const {
   std::vector<PoseVec> out;
@@ -321,8 +319,8 @@ double PoseSlam::ApplyRelativeMeasurement(std::size_t i, std::size_t n, const Po
   return nis;
 }
 
-RegistrationRecord PoseSlam::RegisterAndUpdate(std::size_t n, const std::vector<std::size_t>& group,
-                                               double overlap, std::optional<NewCloudCentroids>* centroids) {
+RegistrationRecord PoseSlam::RegisterAndUpdate(std::size_t n, const std::vector<std::size_t>& group, double overlap,
+                                               std::optional<NewCloudCentroids>* centroids) {
   RegistrationRecord rec;
   rec.new_index = n;
   rec.new_id = submaps_[n].id;
@@ -344,7 +342,8 @@ RegistrationRecord PoseSlam::RegisterAndUpdate(std::size_t n, const std::vector<
   // the association gate: P_q0 widened by the floor (positive definite)
   sim::Gaussian6 q0 = rec.q0;
   Vector6d floor;
-  floor << Eigen::Vector3d::Constant(config_.guess_sigma_floor_m), Eigen::Vector3d::Constant(config_.guess_sigma_floor_rad);
+  floor << Eigen::Vector3d::Constant(config_.guess_sigma_floor_m),
+      Eigen::Vector3d::Constant(config_.guess_sigma_floor_rad);
   q0.cov += Matrix6d(floor.cwiseAbs2().asDiagonal()) + Matrix6d::Identity() * 1e-12;
   // the new cloud's centroids depend on it alone: once for all the groups it is registered with
   if (config_.picp.centroid_residual && !centroids->has_value())
@@ -432,8 +431,7 @@ std::size_t PoseSlam::AddSubmap(const Submap& submap) {
   std::size_t added = 0;
   std::optional<NewCloudCentroids> centroids;
   for (std::size_t g = 0; g < groups.size(); ++g) {
-    if (config_.max_registrations_per_submap > 0 &&
-        static_cast<int>(added) >= config_.max_registrations_per_submap)
+    if (config_.max_registrations_per_submap > 0 && static_cast<int>(added) >= config_.max_registrations_per_submap)
       break;
     records_.push_back(RegisterAndUpdate(n, groups[g], overlap[g], &centroids));
     ++added;

@@ -158,11 +158,11 @@ struct PoseSlamConfig {
 /// Outcome of one registration attempt.
 enum class RegistrationOutcome {
   kAccepted,
-  kTooFewPoints,      ///< a cloud had fewer than min_points (pICP not run)
-  kNotConverged,      ///< pICP hit max_iterations or had too few associations
-  kDegenerateSkipped, ///< degenerate and degenerate_policy == kSkip
-  kNoConstraint,      ///< every direction degenerate
-  kGated,             ///< χ² test on q̂ ⊖ q̂0 failed
+  kTooFewPoints,       ///< a cloud had fewer than min_points (pICP not run)
+  kNotConverged,       ///< pICP hit max_iterations or had too few associations
+  kDegenerateSkipped,  ///< degenerate and degenerate_policy == kSkip
+  kNoConstraint,       ///< every direction degenerate
+  kGated,              ///< χ² test on q̂ ⊖ q̂0 failed
 };
 
 /// Name of an outcome ("accepted", "too_few_points", "not_converged", "degenerate_skipped",
@@ -171,22 +171,22 @@ const char* ToString(RegistrationOutcome o);
 
 /// One registration between the new submap and an (optionally merged) earlier patch.
 struct RegistrationRecord {
-  std::size_t new_index = 0;              ///< state index of the new submap
-  std::uint64_t new_id = 0;               ///< its Submap::id
-  std::vector<std::size_t> ref_indices;   ///< merged patch members, ascending; the frame is ref_indices[0]
+  std::size_t new_index = 0;             ///< state index of the new submap
+  std::uint64_t new_id = 0;              ///< its Submap::id
+  std::vector<std::size_t> ref_indices;  ///< merged patch members, ascending; the frame is ref_indices[0]
   std::vector<std::uint64_t> ref_ids;
-  double overlap_fraction = 0.0;          ///< largest member overlap with the new submap
+  double overlap_fraction = 0.0;                                   ///< largest member overlap with the new submap
   sim::Gaussian6 q0{sim::PoseVec::Zero(), sim::Matrix6d::Zero()};  ///< Eq (49)–(51), pose of I_new in I_ref
-  RegistrationResult result;              ///< pICP output (result.q, result.covariance)
+  RegistrationResult result;                                       ///< pICP output (result.q, result.covariance)
   RegistrationOutcome outcome = RegistrationOutcome::kTooFewPoints;
   bool accepted = false;
-  int dof = 0;                            ///< constrained directions used in the update/test
+  int dof = 0;  ///< constrained directions used in the update/test
   /// The rows of q used (dof × 6; identity when nothing is degenerate): score an update against the true
   /// relative pose as U·(q̂ ⊖ q_true) with covariance U·P_q̂·Uᵀ (×registration_covariance_scale).
   Eigen::MatrixXd U;
-  double nis = 0.0;                       ///< νᵀ S⁻¹ ν of the test (0 when not reached)
-  double gate = 0.0;                      ///< χ²_{dof, gate_probability}
-  std::string reason;                     ///< human-readable explanation
+  double nis = 0.0;    ///< νᵀ S⁻¹ ν of the test (0 when not reached)
+  double gate = 0.0;   ///< χ²_{dof, gate_probability}
+  std::string reason;  ///< human-readable explanation
 };
 
 /// χ² quantile: x with P(χ²_dof ≤ x) = p (regularised incomplete gamma, bisection; |error| < 1e-9·x).
@@ -199,8 +199,7 @@ sim::Gaussian6 RelativeFromDisplacements(const Submap& prev, const Submap& next)
 
 /// The augmentation operator of Eq (47): [x + q_x, y + q_y, q_z, q_φ, q_θ, q_ψ], with J_x = ∂/∂x_Sn and
 /// J_q = ∂/∂q (Eq (48)).
-sim::PoseVec AugmentPose(const sim::PoseVec& x_Sn, const sim::Vector6d& q, sim::Matrix6d* J_x,
-                         sim::Matrix6d* J_q);
+sim::PoseVec AugmentPose(const sim::PoseVec& x_Sn, const sim::Vector6d& q, sim::Matrix6d* J_x, sim::Matrix6d* J_q);
 
 /// The chained-heading augmentation (see "Chained heading" above): with δ = ψ(x_Sn) − yaw_dr_rad (the
 /// heading correction of S_n against its dead-reckoning pose), [x + R(δ) q_xy, q_z, q_φ, q_θ, q_ψ + δ]; q's

@@ -2,9 +2,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <algorithm>
 #include <map>
 #include <sstream>
 
@@ -65,8 +65,8 @@ std::vector<sim::Gaussian6> ComputeQ(const std::vector<PingDisplacement>& D, std
     const Vector6d& o1 = D[k + 1].o;
     Q[k].mean << Q[k + 1].mean(0) - o1(0), Q[k + 1].mean(1) - o1(1), o(2) - omp(2), o(3), o(4), o(5);
     if (want_cov)
-      Q[k].cov = J1 * Q[k + 1].cov * J1.transpose() + J5 * D[k + 1].P_o * J5.transpose() +
-                 J3 * Pmp * J3.transpose() + J4 * D[k].P_o * J4.transpose();
+      Q[k].cov = J1 * Q[k + 1].cov * J1.transpose() + J5 * D[k + 1].P_o * J5.transpose() + J3 * Pmp * J3.transpose() +
+                 J4 * D[k].P_o * J4.transpose();
   }
   for (auto& q : Q) q.cov = 0.5 * (q.cov + q.cov.transpose()).eval();
   return Q;
@@ -193,7 +193,8 @@ int CellNormalBin(const std::vector<Vector3d>& p, const SubmapConfig& cfg) {
 }
 
 std::pair<long, long> NormalCellKey(const Vector3d& p, const SubmapConfig& cfg) {
-  return {static_cast<long>(std::floor(p.x() / cfg.normal_cell_m)), static_cast<long>(std::floor(p.y() / cfg.normal_cell_m))};
+  return {static_cast<long>(std::floor(p.x() / cfg.normal_cell_m)),
+          static_cast<long>(std::floor(p.y() / cfg.normal_cell_m))};
 }
 
 std::size_t CellHash(long cx, long cy) {
@@ -219,8 +220,8 @@ double NormalOccupancy(const std::vector<Vector3d>& p, const SubmapConfig& cfg) 
   return OccupiedFraction(hist);
 }
 
-Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
-                  const SubmapConfig& cfg, std::uint64_t id, SubmapClose closed_by) {
+Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M, const SubmapConfig& cfg,
+                  std::uint64_t id, SubmapClose closed_by) {
   SubmapScratch scratch;
   return FormSubmap(D, M, cfg, id, closed_by, &scratch);
 }
@@ -283,12 +284,11 @@ Submap FormSubmapOf(const std::vector<PingDisplacement>& D, const sim::MbesPing*
       const Vector3d p_x = ping.p_BS_B + R_BS * g;
       Eigen::Matrix<double, 3, 6> Jr;
       Jr << Matrix3d::Identity(), -Skew(R_BS * g);
-      const Matrix3d P_x =
-          mount_exact && Jr.allFinite()
-              ? Matrix3d(Matrix3d::Zero() +
-                         R_BS * Jg * sig.cwiseAbs2().asDiagonal() * Jg.transpose() * R_BS.transpose())
-              : Matrix3d(Jr * cfg.P_r * Jr.transpose() +
-                         R_BS * Jg * sig.cwiseAbs2().asDiagonal() * Jg.transpose() * R_BS.transpose());
+      const Matrix3d P_x = mount_exact && Jr.allFinite()
+                               ? Matrix3d(Matrix3d::Zero() +
+                                          R_BS * Jg * sig.cwiseAbs2().asDiagonal() * Jg.transpose() * R_BS.transpose())
+                               : Matrix3d(Jr * cfg.P_r * Jr.transpose() +
+                                          R_BS * Jg * sig.cwiseAbs2().asDiagonal() * Jg.transpose() * R_BS.transpose());
       // eq. (17)–(18): p = q_k ⊕ p× in I_a
       sim::Matrix36d J1;
       Matrix3d J2;
@@ -322,8 +322,8 @@ Submap FormSubmapOf(const std::vector<PingDisplacement>& D, const sim::MbesPing*
 
 }  // namespace
 
-Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
-                  const SubmapConfig& cfg, std::uint64_t id, SubmapClose closed_by, SubmapScratch* scratch) {
+Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M, const SubmapConfig& cfg,
+                  std::uint64_t id, SubmapClose closed_by, SubmapScratch* scratch) {
   SEATWIN_DEMAND(D.size() == M.size());
   return FormSubmapOf(D, M.data(), cfg, id, closed_by, scratch);
 }
@@ -467,8 +467,7 @@ std::optional<Submap> SubmapBuilder::Add(const sim::MbesPing& ping, const PingDi
   std::optional<Submap> closed;
   if (config_.close_on_sweep) {
     // a new sweep closes the previous one; this ping starts the next submap
-    if (m_count_ > 0 && ping.sweep_index != M_[m_count_ - 1].sweep_index)
-      closed = Close(SubmapClose::kSweepCompleted);
+    if (m_count_ > 0 && ping.sweep_index != M_[m_count_ - 1].sweep_index) closed = Close(SubmapClose::kSweepCompleted);
     D_.push_back(d);
     PushPing(ping);
     return closed;

@@ -76,15 +76,15 @@ enum class SubmapClose { kMaxSize, kNormalOccupancy, kSweepCompleted, kFlush };
 struct Submap {
   std::uint64_t id = 0;
   sim::Gaussian6 X_WI{sim::Vector6d::Zero(), sim::Matrix6d::Zero()};  ///< x: pose of I in W (Eq (43) state)
-  std::vector<sim::Gaussian6> O;        ///< the o_k of the submap's pings (Eq (3)–(4)), in ping order
-  std::vector<sim::TimeNs> ping_t_ns;   ///< ping times, index-aligned with O
+  std::vector<sim::Gaussian6> O;       ///< the o_k of the submap's pings (Eq (3)–(4)), in ping order
+  std::vector<sim::TimeNs> ping_t_ns;  ///< ping times, index-aligned with O
   std::vector<std::uint64_t> ping_index;
-  std::size_t mp = 0;                   ///< index of the central ping in O
-  std::vector<sim::Gaussian6> Q;        ///< q_k: vehicle pose at ping k in I_a (Eq (8)–(14)), index-aligned with O
-  PointCloud points;                    ///< W: points in I with covariances (Eq (15)–(18))
+  std::size_t mp = 0;                     ///< index of the central ping in O
+  std::vector<sim::Gaussian6> Q;          ///< q_k: vehicle pose at ping k in I_a (Eq (8)–(14)), index-aligned with O
+  PointCloud points;                      ///< W: points in I with covariances (Eq (15)–(18))
   std::vector<std::uint32_t> point_ping;  ///< which ping (index into O) each point came from
-  BoundaryVolume B;                     ///< in W under X_WI.mean
-  double size_m = 0.0;                  ///< horizontal distance travelled
+  BoundaryVolume B;                       ///< in W under X_WI.mean
+  double size_m = 0.0;                    ///< horizontal distance travelled
   SubmapClose closed_by = SubmapClose::kFlush;
 };
 
@@ -169,8 +169,8 @@ class SubmapBuilder {
   sim::Vector6d occ_q_ = sim::Vector6d::Zero();
   std::vector<OccupancyCell> occ_cells_;  // the first occ_cell_count_ are in use
   std::size_t occ_cell_count_ = 0;
-  std::vector<std::int32_t> occ_slots_;   // cell index per slot, −1 when empty (size a power of 2)
-  std::size_t occ_last_ = 0;              // cell of the previous point (most points share their neighbour's)
+  std::vector<std::int32_t> occ_slots_;  // cell index per slot, −1 when empty (size a power of 2)
+  std::size_t occ_last_ = 0;             // cell of the previous point (most points share their neighbour's)
 
   SubmapConfig config_;
   SubmapScratch scratch_;

@@ -47,8 +47,9 @@ void SupportGrid::ForEachCell(const Eigen::Vector3d& c, const Eigen::Matrix3d& P
     for (std::int64_t iy = y0; iy <= y1; ++iy)
       for (std::int64_t iz = z0; iz <= z1; ++iz) {
         // conservative cell test at the cell centre
-        const Eigen::Vector3d cc = (Eigen::Vector3d(static_cast<double>(ix), static_cast<double>(iy),
-                                                    static_cast<double>(iz)).array() + 0.5) * cell_m_;
+        const Eigen::Vector3d cc =
+            (Eigen::Vector3d(static_cast<double>(ix), static_cast<double>(iy), static_cast<double>(iz)).array() + 0.5) *
+            cell_m_;
         const Eigen::Vector3d e = cc - c;
         if (e.dot(P_inv * e) <= limit2) fn(ix, iy, iz);
       }

@@ -25,8 +25,8 @@ namespace seatwin::slam {
 class SupportGrid {
  public:
   /// Marks the ellipsoids of the reference points (metres, m²). @pre cell_m > 0, chi2 > 0.
-  SupportGrid(const std::vector<Eigen::Vector3d>& centres, const std::vector<Eigen::Matrix3d>& covariances,
-              double chi2, double cell_m);
+  SupportGrid(const std::vector<Eigen::Vector3d>& centres, const std::vector<Eigen::Matrix3d>& covariances, double chi2,
+              double cell_m);
 
   /// Reference indices whose marked cells meet the query ellipsoid E(m, C) at level `level_chi2` (≤ 0:
   /// the grid's χ²), without repeats (unordered). A level below χ² still finds every r_j with
@@ -40,8 +40,8 @@ class SupportGrid {
   std::size_t marks() const { return marks_; }
 
  private:
-  // calls fn(ix, iy, iz) for every cell of the index box [lo, hi] that the ellipsoid E(c, P) at level chi2 may touch (the
-  // conservative test above); the box is the ellipsoid's bounding box clipped to [clip_lo, clip_hi]
+  // calls fn(ix, iy, iz) for every cell of the index box [lo, hi] that the ellipsoid E(c, P) at level chi2 may touch
+  // (the conservative test above); the box is the ellipsoid's bounding box clipped to [clip_lo, clip_hi]
   template <class Fn>
   void ForEachCell(const Eigen::Vector3d& c, const Eigen::Matrix3d& P, double chi2, const Eigen::Array3i& clip_lo,
                    const Eigen::Array3i& clip_hi, Fn&& fn) const;

@@ -99,8 +99,8 @@ UsblUpdateResult UsblAidedFilter::Update(const sim::UsblFix& fix) {
   dr_.PredictTo(fix.t_ns);
   const double late_s = static_cast<double>(dr_.time_ns() - fix.t_ns) * 1e-9;
   const double rho = (fix.p_W - config_.p_WU_W_m).norm();
-  const double delay =
-      config_.compensate_delay ? 2.0 * rho / config_.sound_speed_mps + config_.latency_s + late_s : 0.0;
+  const double delay = config_.compensate_delay ? 2.0 * rho / config_.sound_speed_mps + config_.latency_s + late_s
+                                                : 0.0;
   // innovation and its covariance
   const DrState x = dr_.state();
   DrMatrix P = dr_.covariance();

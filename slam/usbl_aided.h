@@ -87,7 +87,7 @@ struct UsblUpdateResult {
   bool gated = false;      ///< rejected by the χ² test (an outlier)
   bool recovered = false;  ///< applied by divergence recovery after consecutive gated fixes
   double nis = 0.0;
-  std::string reason;      ///< "applied", "invalid fix", "not initialised", "gated: NIS … > …"
+  std::string reason;  ///< "applied", "invalid fix", "not initialised", "gated: NIS … > …"
 };
 
 /// The aided filter (one per vehicle, not thread-safe).

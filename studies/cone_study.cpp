@@ -26,8 +26,8 @@ double WorstGeometric(const EllipticalCone& cone, const std::vector<Eigen::Vecto
   return worst;
 }
 
-StudyFit FitAt(const LaserScannerConfig& config, double aperture_deg, double gamma_deg,
-               const SheetSampling& sampling, int max_iterations) {
+StudyFit FitAt(const LaserScannerConfig& config, double aperture_deg, double gamma_deg, const SheetSampling& sampling,
+               int max_iterations) {
   const LaserScannerOptics o = BuildOptics(WithAperture(config, aperture_deg));
   const double step = StepForIncidence(o.projector, gamma_deg * kDeg);
   const SheetSamples s = SampleSheet(o.projector, step, sampling);
@@ -77,7 +77,8 @@ StudyFit FitAt(const LaserScannerConfig& config, double aperture_deg, double gam
     const Eigen::Vector3d origin = s.rays[s.rays.size() / 2].origin;
     for (Ray3& r : rays) {
       r.origin = origin;
-      for (int k = 0; k < sampling.points_per_ray; ++k) points.push_back(r.At(sampling.first_m + k * sampling.spacing_m));
+      for (int k = 0; k < sampling.points_per_ray; ++k)
+        points.push_back(r.At(sampling.first_m + k * sampling.spacing_m));
     }
     const SheetFit c = FitSheet(points, rays, fo);
     out.concurrent_cone_worst_mm = c.cone_valid ? WorstGeometric(c.cone, points) * 1e3 : c.plane_max_m * 1e3;
@@ -171,7 +172,8 @@ void FindKnee(ConeStudy* study) {
 }
 
 // (d) beyond the thesis: thickness, glass index, water index, source-to-port distance
-void VaryPort(const LaserScannerConfig& config, const ConeStudyOptions& opt, const SheetSampling& sa, ConeStudy* study) {
+void VaryPort(const LaserScannerConfig& config, const ConeStudyOptions& opt, const SheetSampling& sa,
+              ConeStudy* study) {
   ConeStudy& out = *study;
   for (double t : opt.d_thickness_m) {
     LaserScannerConfig c = config;
@@ -233,13 +235,14 @@ void Trend(ConeStudy* study) {
 std::string Geometry(const LaserScannerConfig& config, const ConeStudyOptions& opt, const ConeStudy& out) {
   std::ostringstream os;
   const Eigen::Vector3d n = config.laser_port.normal.normalized();
-  os << "laser port: normal (" << n.x() << ", " << n.y() << ", " << n.z() << ") in C, inner interface n.p = "
-     << config.laser_port.inner_offset_m << " m, thickness " << config.laser_port.thickness_m * 1e3
-     << " mm, glass index " << config.laser_port.glass_index << "; air " << config.air_index << ", water "
-     << config.water_index << "; mirror axis at (" << config.mirror.X_CM.translation_m.transpose()
-     << ") m with surface offset " << config.mirror.surface_offset_m * 1e3 << " mm; laser at ("
-     << config.laser.X_CL.translation_m.transpose() << ") m; incidence set by the mirror step; samples every "
-     << opt.a_sampling.spacing_m * 1e3 << " mm from " << opt.a_sampling.first_m * 1e3
+  os << "laser port: normal (" << n.x() << ", " << n.y() << ", " << n.z()
+     << ") in C, inner interface n.p = " << config.laser_port.inner_offset_m << " m, thickness "
+     << config.laser_port.thickness_m * 1e3 << " mm, glass index " << config.laser_port.glass_index << "; air "
+     << config.air_index << ", water " << config.water_index << "; mirror axis at ("
+     << config.mirror.X_CM.translation_m.transpose() << ") m with surface offset "
+     << config.mirror.surface_offset_m * 1e3 << " mm; laser at (" << config.laser.X_CL.translation_m.transpose()
+     << ") m; incidence set by the mirror step; samples every " << opt.a_sampling.spacing_m * 1e3 << " mm from "
+     << opt.a_sampling.first_m * 1e3
      << " mm beyond the outer interface along each ray; virtual source to inner interface D = "
      << (out.a.empty() ? 0.0 : out.a.back().source_to_port_m) * 1e3 << " mm at the largest incidence; fits: "
      << "Ceres LM on the Sampson distance, up to " << opt.fit_max_iterations

@@ -3,7 +3,8 @@
 /// The cone-limit study of Palomer Ch.7 §7.2.1 (Figs 7.5–7.7) and its extension, on the exact ray model
 /// of a scanner config: (a) plane vs cone fit error against the laser–viewport incidence, (b) the curved
 /// projection of a very wide fan on a plane, (c) cone-fit cost against aperture, (d) the errors against
-/// viewport thickness, glass index and water index. Pure computation; `seatwin cone-study` (cone_study_files.h) writes files.
+/// viewport thickness, glass index and water index. Pure computation; `seatwin cone-study` (cone_study_files.h) writes
+/// files.
 ///
 /// Incidence γ: the angle between the laser sheet in air (after the mirror) and the laser-port normal;
 /// γ = 0 when the sheet contains the normal (then the refracted sheet is exactly planar). A step with the
@@ -70,15 +71,15 @@ struct StudyFit {
   double cone_worst_mm = 0.0;          ///< worst exact orthogonal distance (ConeGeometricDistance)
   double cone_rms_mm = 0.0;            ///< of the Sampson distances the fit minimises
   double cone_sampson_worst_mm = 0.0;  ///< worst Sampson distance (agrees with the exact one to ≈ 0.05 %)
-  double cone_cost_mm2 = 0.0;  ///< final cost ½Σ r² of the cone fit
-  bool cone_degenerate = false;  ///< planar sheet: the cone's limit is the plane (its errors are reported)
-  bool cone_converged = false;   ///< Ceres stopped on its tolerances
+  double cone_cost_mm2 = 0.0;          ///< final cost ½Σ r² of the cone fit
+  bool cone_degenerate = false;        ///< planar sheet: the cone's limit is the plane (its errors are reported)
+  bool cone_converged = false;         ///< Ceres stopped on its tolerances
   int cone_iterations = 0;
   double concurrent_cone_worst_mm = 0.0;  ///< control: the same directions from one point, fitted alike
-  double source_to_port_m = 0.0;  ///< D: virtual source S to the inner port interface, along n
-  double apex_spread_mm = 0.0;    ///< Δz: spread of the rays' crossings of ℓ = {S + z·n}
-  double line_miss_max_m = 0.0;   ///< largest distance of a ray to ℓ (0 up to rounding: the rays do cross it)
-  double law_coefficient = 0.0;   ///< κ = cone_worst / (Δz·sin γ) (0 at γ = 0)
+  double source_to_port_m = 0.0;          ///< D: virtual source S to the inner port interface, along n
+  double apex_spread_mm = 0.0;            ///< Δz: spread of the rays' crossings of ℓ = {S + z·n}
+  double line_miss_max_m = 0.0;           ///< largest distance of a ray to ℓ (0 up to rounding: the rays do cross it)
+  double law_coefficient = 0.0;           ///< κ = cone_worst / (Δz·sin γ) (0 at γ = 0)
   int rays = 0;
 };
 
@@ -94,13 +95,13 @@ struct ConeStudy {
   std::vector<StudyFit> a;
   std::vector<StudyProjection> b;
   std::vector<StudyFit> c;
-  double c_knee_aperture_deg = 0.0;     ///< largest distance below the chord of the normalised cost curve
-  double c_steepest_aperture_deg = 0.0; ///< aperture where the cost's slope is largest
+  double c_knee_aperture_deg = 0.0;      ///< largest distance below the chord of the normalised cost curve
+  double c_steepest_aperture_deg = 0.0;  ///< aperture where the cost's slope is largest
   std::vector<StudyFit> d_thickness, d_glass, d_water, d_port_gap;
   double a_cone_slope_mm_per_deg = 0.0;  ///< least-squares slope of the cone's worst error over γ ≥ 5°
   double a_cone_growth_ratio = 0.0;      ///< cone worst at the largest γ over cone worst at 5°
   double law_coefficient_min = 0.0, law_coefficient_max = 0.0;  ///< κ over (a) and (d), γ > 0
-  std::string geometry;  ///< a one-paragraph description of the geometry used
+  std::string geometry;                                         ///< a one-paragraph description of the geometry used
 };
 
 /// Runs (a)–(d) on `config`'s scanner (its laser aperture is overridden per part).

@@ -21,15 +21,24 @@ namespace {
 namespace fs = std::filesystem;
 
 nlohmann::json FitJson(const StudyFit& f) {
-  return {{"gamma_deg", f.gamma_deg},         {"aperture_deg", f.aperture_deg},
-          {"parameter", f.parameter},         {"plane_worst_mm", f.plane_worst_mm},
-          {"plane_rms_mm", f.plane_rms_mm},   {"cone_worst_mm", f.cone_worst_mm},
-          {"cone_rms_mm", f.cone_rms_mm},     {"cone_cost_mm2", f.cone_cost_mm2},
-          {"cone_degenerate", f.cone_degenerate}, {"rays", f.rays},
-          {"cone_sampson_worst_mm", f.cone_sampson_worst_mm}, {"cone_converged", f.cone_converged},
-          {"cone_iterations", f.cone_iterations}, {"concurrent_cone_worst_mm", f.concurrent_cone_worst_mm},
-          {"source_to_port_mm", f.source_to_port_m * 1e3}, {"apex_spread_mm", f.apex_spread_mm},
-          {"line_miss_max_m", f.line_miss_max_m}, {"law_coefficient", f.law_coefficient}};
+  return {{"gamma_deg", f.gamma_deg},
+          {"aperture_deg", f.aperture_deg},
+          {"parameter", f.parameter},
+          {"plane_worst_mm", f.plane_worst_mm},
+          {"plane_rms_mm", f.plane_rms_mm},
+          {"cone_worst_mm", f.cone_worst_mm},
+          {"cone_rms_mm", f.cone_rms_mm},
+          {"cone_cost_mm2", f.cone_cost_mm2},
+          {"cone_degenerate", f.cone_degenerate},
+          {"rays", f.rays},
+          {"cone_sampson_worst_mm", f.cone_sampson_worst_mm},
+          {"cone_converged", f.cone_converged},
+          {"cone_iterations", f.cone_iterations},
+          {"concurrent_cone_worst_mm", f.concurrent_cone_worst_mm},
+          {"source_to_port_mm", f.source_to_port_m * 1e3},
+          {"apex_spread_mm", f.apex_spread_mm},
+          {"line_miss_max_m", f.line_miss_max_m},
+          {"law_coefficient", f.law_coefficient}};
 }
 
 std::ofstream OpenCsv(const fs::path& path) {
@@ -45,8 +54,8 @@ void WriteFitsCsv(const fs::path& path, const std::string& first, const std::vec
      << "cone_sampson_worst_mm,cone_converged,cone_iterations,concurrent_cone_worst_mm,source_to_port_mm,"
      << "apex_spread_mm,law_coefficient\n";
   for (const auto& f : fits)
-    os << f.*key << "," << f.plane_worst_mm << "," << f.plane_rms_mm << "," << f.cone_worst_mm << ","
-       << f.cone_rms_mm << "," << f.cone_cost_mm2 << "," << (f.cone_degenerate ? 1 : 0) << "," << f.rays << ","
+    os << f.*key << "," << f.plane_worst_mm << "," << f.plane_rms_mm << "," << f.cone_worst_mm << "," << f.cone_rms_mm
+       << "," << f.cone_cost_mm2 << "," << (f.cone_degenerate ? 1 : 0) << "," << f.rays << ","
        << f.cone_sampson_worst_mm << "," << (f.cone_converged ? 1 : 0) << "," << f.cone_iterations << ","
        << f.concurrent_cone_worst_mm << "," << f.source_to_port_m * 1e3 << "," << f.apex_spread_mm << ","
        << f.law_coefficient << "\n";
@@ -92,7 +101,8 @@ nlohmann::json SummariseC(const ConeStudy& s, double* ten_x_out) {
     if (i > 0 && s.c[i].cone_cost_mm2 <= s.c[i - 1].cone_cost_mm2) monotonic = false;
   }
   for (const auto& f : s.c)
-    if (ten_x == 0.0 && cost55 > 0.0 && f.aperture_deg > 55.0 && f.cone_cost_mm2 > 10.0 * cost55) ten_x = f.aperture_deg;
+    if (ten_x == 0.0 && cost55 > 0.0 && f.aperture_deg > 55.0 && f.cone_cost_mm2 > 10.0 * cost55)
+      ten_x = f.aperture_deg;
   *ten_x_out = ten_x;
   nlohmann::json c = {{"knee_aperture_deg", s.c_knee_aperture_deg},
                       {"steepest_rise_aperture_deg", s.c_steepest_aperture_deg},
@@ -106,7 +116,8 @@ nlohmann::json SummariseC(const ConeStudy& s, double* ten_x_out) {
 nlohmann::json SummaryJson(const ConeStudy& s, const ConeStudyOptions& options, const PartA& a, double* ten_x) {
   nlohmann::json j;
   j["geometry"] = s.geometry;
-  j["a"] = {{"plane_worst_mm", a.plane_worst}, {"cone_worst_mm", a.cone_worst},
+  j["a"] = {{"plane_worst_mm", a.plane_worst},
+            {"cone_worst_mm", a.cone_worst},
             {"cone_below_plane_above_5deg", a.cone_below},
             {"cone_slope_mm_per_deg", s.a_cone_slope_mm_per_deg},
             {"cone_growth_ratio_max_over_5deg", s.a_cone_growth_ratio},
@@ -124,8 +135,10 @@ nlohmann::json SummaryJson(const ConeStudy& s, const ConeStudyOptions& options, 
             {"cone_at_max_incidence_mm", s.a.back().cone_worst_mm},
             {"thesis", {{"plane_worst_mm", 0.85}, {"cone_worst_mm", 0.19}}}};
   for (const auto& f : s.a) j["a"]["fits"].push_back(FitJson(f));
-  j["b"] = {{"rays", options.b_rays}, {"aperture_deg", options.b_aperture_deg},
-            {"plane_distance_m", options.b_plane_distance_m}, {"points", s.b.size()}};
+  j["b"] = {{"rays", options.b_rays},
+            {"aperture_deg", options.b_aperture_deg},
+            {"plane_distance_m", options.b_plane_distance_m},
+            {"points", s.b.size()}};
   j["c"] = SummariseC(s, ten_x);
   for (const auto& f : s.d_thickness) j["d"]["thickness"].push_back(FitJson(f));
   for (const auto& f : s.d_glass) j["d"]["glass_index"].push_back(FitJson(f));
@@ -147,10 +160,11 @@ void RunConeStudyCommand(const std::string& out_dir) {
   std::ofstream(dir / "cone_study.json") << j.dump(2) << "\n";
   WarnIfNotPlotted(PlotStudy("cone", dir));
   std::printf("cone study written to %s\n", out_dir.c_str());
-  std::printf("(a) worst plane %.3f mm, worst cone %.3f mm (thesis 0.85 / 0.19); cone %.4f mm/deg, x%.1f from 5 to "
-              "%.0f deg; control (rays from one point) %.1e mm; worst = k * spread * sin(gamma), k %.3f-%.3f\n",
-              a.plane_worst, a.cone_worst, s.a_cone_slope_mm_per_deg, s.a_cone_growth_ratio, s.a.back().gamma_deg,
-              a.control_worst, s.law_coefficient_min, s.law_coefficient_max);
+  std::printf(
+      "(a) worst plane %.3f mm, worst cone %.3f mm (thesis 0.85 / 0.19); cone %.4f mm/deg, x%.1f from 5 to "
+      "%.0f deg; control (rays from one point) %.1e mm; worst = k * spread * sin(gamma), k %.3f-%.3f\n",
+      a.plane_worst, a.cone_worst, s.a_cone_slope_mm_per_deg, s.a_cone_growth_ratio, s.a.back().gamma_deg,
+      a.control_worst, s.law_coefficient_min, s.law_coefficient_max);
   std::printf("(c) knee %.0f deg, steepest rise at %.1f deg, 10x the 55-deg cost at %.0f deg (thesis ~80)\n",
               s.c_knee_aperture_deg, s.c_steepest_aperture_deg, ten_x);
 }
@@ -158,8 +172,9 @@ void RunConeStudyCommand(const std::string& out_dir) {
 }  // namespace
 
 void RegisterConeStudy(CLI::App& app) {
-  auto* study = app.add_subcommand("cone-study", "Plane vs elliptical-cone limits of the refracted laser sheet "
-                                                 "(Palomer Ch.7 §7.2.1, Figs 7.5-7.7)");
+  auto* study = app.add_subcommand("cone-study",
+                                   "Plane vs elliptical-cone limits of the refracted laser sheet "
+                                   "(Palomer Ch.7 §7.2.1, Figs 7.5-7.7)");
   auto out = std::make_shared<std::string>("cone-study");
   study->add_option("--out", *out, "output directory (CSV, PNG, cone_study.json)");
   study->callback([out]() { RunConeStudyCommand(*out); });

@@ -33,8 +33,8 @@ void Check(const std::string& err) {
 // the platform's motion during the scan: constant velocity and turn rate from the scan's start
 struct DemoMotion {
   std::vector<double> velocity_m_s{0.0, 0.0, 0.0};  ///< in C at the scan's start (= W of the demo)
-  double turn_rate_deg_s = 0.0;                      ///< about y_C (the stripe direction)
-  double camera_rate_hz = 0.0;                       ///< 0: the config's 250 Hz
+  double turn_rate_deg_s = 0.0;                     ///< about y_C (the stripe direction)
+  double camera_rate_hz = 0.0;                      ///< 0: the config's 250 Hz
   bool compensate = false;
 };
 
@@ -115,10 +115,11 @@ void PrintPointErrors(const ScanResult& scan, const LaserScannerConfig& config, 
               motion.velocity_m_s[0], motion.velocity_m_s[1], motion.velocity_m_s[2], motion.turn_rate_deg_s,
               duration_s, config.scan.camera_rate_hz,
               motion.compensate ? "compensated (each line with its own pose)" : "not compensated (start pose)");
-  std::printf("%d lines, %zu points (%d rows missed, %d rows with the other stripe piece detected), |p - truth| "
-              "mean %.4f mm, max %.4f mm, mean |column error| %.4f px -> %s\n",
-              scan.lines, scan.points.size(), scan.rows_missed, ambiguous, n ? err / n * 1e3 : 0.0, err_max * 1e3,
-              n ? col / n : 0.0, ply.string().c_str());
+  std::printf(
+      "%d lines, %zu points (%d rows missed, %d rows with the other stripe piece detected), |p - truth| "
+      "mean %.4f mm, max %.4f mm, mean |column error| %.4f px -> %s\n",
+      scan.lines, scan.points.size(), scan.rows_missed, ambiguous, n ? err / n * 1e3 : 0.0, err_max * 1e3,
+      n ? col / n : 0.0, ply.string().c_str());
 }
 
 void RunLaserScanDemo(const DemoOptions& d) {
@@ -154,14 +155,18 @@ void RunLaserScanDemo(const DemoOptions& d) {
 }  // namespace
 
 void RegisterLaserScan(CLI::App& app) {
-  auto* demo = app.add_subcommand("laser-scan", "Scan a flat tank wall with a ball in front: PLY cloud with truth "
-                                               "columns, first images as EXR and PNG");
+  auto* demo = app.add_subcommand("laser-scan",
+                                  "Scan a flat tank wall with a ball in front: PLY cloud with truth "
+                                  "columns, first images as EXR and PNG");
   auto d = std::make_shared<DemoOptions>();
   demo->add_option("--out", d->out, "output directory");
-  demo->add_option("--lines", d->lines, "number of mirror steps over the default scan range")->check(CLI::Range(2, 100000));
+  demo->add_option("--lines", d->lines, "number of mirror steps over the default scan range")
+      ->check(CLI::Range(2, 100000));
   demo->add_flag("--noise", d->noise, "speckle, shot and read noise on");
-  demo->add_option("--method", d->method, "triangulation: cone, plane or ray")->check(CLI::IsMember({"cone", "plane", "ray"}));
-  demo->add_option("--velocity", d->motion.velocity_m_s, "platform velocity VX VY VZ in m/s, in the camera frame at the scan's start")
+  demo->add_option("--method", d->method, "triangulation: cone, plane or ray")
+      ->check(CLI::IsMember({"cone", "plane", "ray"}));
+  demo->add_option("--velocity", d->motion.velocity_m_s,
+                   "platform velocity VX VY VZ in m/s, in the camera frame at the scan's start")
       ->expected(3);
   demo->add_option("--turn-rate", d->motion.turn_rate_deg_s, "platform turn rate about the camera's y axis, deg/s");
   demo->add_option("--rate-hz", d->motion.camera_rate_hz, "camera rate, one image per line (default 250 Hz)")

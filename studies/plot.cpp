@@ -36,8 +36,8 @@ std::string PlotStudy(const std::string& kind, const std::filesystem::path& dir,
   }
   const int rc = std::system(cmd.c_str());
   if (rc != 0)
-    return "figures not drawn: " + cmd + " exited with " +
-           std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1) + " (needs python3-matplotlib; the CSVs are written)";
+    return "figures not drawn: " + cmd + " exited with " + std::to_string(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1) +
+           " (needs python3-matplotlib; the CSVs are written)";
   return "";
 }
 

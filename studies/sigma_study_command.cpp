@@ -101,8 +101,8 @@ Bins WriteBeamCsv(const fs::path& path, const MbesModel& model, const std::vecto
     col(a[i], &ba, &ma, &ra);
     col(b[i], &bb, &mb, &rb);
     os << i << "," << beta << "," << grazing << "," << a[i].n / double(pings) << "," << ba << "," << ma << "," << ra
-       << "," << std::sqrt(a[i].sig_angle2 / std::max(1, a[i].n)) / kDeg << "," << b[i].n / double(pings) << ","
-       << bb << "," << mb << "," << rb << "\n";
+       << "," << std::sqrt(a[i].sig_angle2 / std::max(1, a[i].n)) / kDeg << "," << b[i].n / double(pings) << "," << bb
+       << "," << mb << "," << rb << "\n";
     auto& bin = bins[static_cast<int>(std::floor(grazing / 5.0))];
     bin[0] += ma * ma * a[i].n;
     bin[1] += ra * ra * a[i].n;
@@ -165,8 +165,9 @@ void RunSigmaStudy(const SigmaStudyOptions& o) {
 void RegisterSigmaStudy(CLI::App& app) {
   auto* mbes = app.add_subcommand("mbes", "Multibeam echosounder studies");
   mbes->require_subcommand(1);
-  auto* study = mbes->add_subcommand("sigma-study", "Range-error sigma against grazing angle over a flat seabed "
-                                                    "(CSV + PNG): measured vs reported, with and without quantisation");
+  auto* study = mbes->add_subcommand("sigma-study",
+                                     "Range-error sigma against grazing angle over a flat seabed "
+                                     "(CSV + PNG): measured vs reported, with and without quantisation");
   auto opt = std::make_shared<SigmaStudyOptions>();
   study->add_option("--out", opt->out, "output directory");
   study->add_option("--pings", opt->pings, "pings per configuration (default 10000)");

@@ -41,4 +41,6 @@ add_subdirectory(studies)
 add_test(NAME layering COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
 add_test(NAME sizes COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_sizes.py ${PROJECT_SOURCE_DIR})
 add_test(NAME sizes_selftest COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/check_sizes_test.py)
-set_tests_properties(layering sizes sizes_selftest PROPERTIES LABELS unit)
+# the house format: every tracked C++ file as clang-format-14 formats it with the root .clang-format
+add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering sizes sizes_selftest format PROPERTIES LABELS unit)

@@ -16,6 +16,7 @@ pkgs=(
   libceres-dev
   libtbb-dev
   libgtest-dev libgmock-dev
+  clang-format-14
   python3-numpy python3-matplotlib
 )
 bench_pkgs=(libbenchmark-dev libopen3d-dev)

@@ -40,8 +40,7 @@ class Controller {
   sim::Vector6d VelocityReference(const ControlReference& ref, const RigidBodyState& x) const;
 
   /// Desired body wrench τ_d (N, N·m) and the integral update over dt_s.
-  sim::Vector6d Wrench(const ControlReference& ref, const RigidBodyState& x, double dt_s,
-                       ControllerState* state) const;
+  sim::Vector6d Wrench(const ControlReference& ref, const RigidBodyState& x, double dt_s, ControllerState* state) const;
 
  private:
   ControllerConfig config_;

@@ -9,21 +9,17 @@ namespace seatwin::vehicle {
 
 void CurrentConfig::Validate(const std::string& p) const {
   if (model != "depth_profile") return;
-  if (profile_depth_m.empty())
-    throw sim::InputError({}, p + ".profile_depth_m", "at least one knot", "none");
+  if (profile_depth_m.empty()) throw sim::InputError({}, p + ".profile_depth_m", "at least one knot", "none");
   if (profile_depth_m.size() != profile_velocity_W_mps.size())
-    throw sim::InputError({}, p + ".profile_velocity_W_mps",
-                          std::to_string(profile_depth_m.size()) + " vectors",
+    throw sim::InputError({}, p + ".profile_velocity_W_mps", std::to_string(profile_depth_m.size()) + " vectors",
                           std::to_string(profile_velocity_W_mps.size()));
   for (std::size_t i = 1; i < profile_depth_m.size(); ++i)
     if (!(profile_depth_m[i] > profile_depth_m[i - 1]))
       throw sim::InputError({}, p + ".profile_depth_m", "strictly increasing depths",
-                            std::to_string(profile_depth_m[i]) + " after " +
-                                std::to_string(profile_depth_m[i - 1]));
+                            std::to_string(profile_depth_m[i]) + " after " + std::to_string(profile_depth_m[i - 1]));
 }
 
-CurrentModel::CurrentModel(const CurrentConfig& config)
-    : config_(config), schedule_(config.gauss_markov_rate_hz) {}
+CurrentModel::CurrentModel(const CurrentConfig& config) : config_(config), schedule_(config.gauss_markov_rate_hz) {}
 
 Eigen::Vector3d CurrentModel::Velocity(double z_m, const CurrentState& state) const {
   Eigen::Vector3d base = config_.velocity_W_mps;

@@ -20,8 +20,7 @@ sim::Vector6d FromStd(const std::vector<double>& v) {
 
 }  // namespace
 
-FossenModel::FossenModel(const VehicleConfig& c)
-    : mass_kg_(c.mass_kg), r_G_(c.r_BG_B_m), r_B_(c.r_BB_B_m) {
+FossenModel::FossenModel(const VehicleConfig& c) : mass_kg_(c.mass_kg), r_G_(c.r_BG_B_m), r_B_(c.r_BB_B_m) {
   // rigid-body mass about O (Fossen Eq. 3.44): I_O = I_G − m S(r_G)²
   const Eigen::Matrix3d S_rg = Skew(r_G_);
   I_O_ = Eigen::Matrix3d(c.inertia_cg_kgm2.asDiagonal()) - mass_kg_ * S_rg * S_rg;
@@ -62,8 +61,7 @@ sim::Vector6d FossenModel::RestoringFromRotation(const Eigen::Matrix3d& R_WB) co
 }
 
 sim::Vector6d FossenModel::Damping(const sim::Vector6d& nu_r) const {
-  return (d_lin_.array() * nu_r.array() + d_quad_.array() * nu_r.array().abs() * nu_r.array())
-      .matrix();
+  return (d_lin_.array() * nu_r.array() + d_quad_.array() * nu_r.array().abs() * nu_r.array()).matrix();
 }
 
 sim::Vector6d FossenModel::PoseRate(const RigidBodyState& x) {
@@ -117,8 +115,7 @@ sim::Vector6d FossenModel::AccelerationFromRotation(const RigidBodyState& x, con
   c_a.tail<3>() = r1.cross(a1) + r2.cross(a2);
 
   // (M_RB + M_A) ν̇ = τ − C_RB ν − C_A ν_r − D ν_r − g + M_A ν̇_c
-  const sim::Vector6d rhs =
-      tau_B - c_rb - c_a - Damping(nu_r) - RestoringFromRotation(R_WB) + M_A_ * nu_c_dot;
+  const sim::Vector6d rhs = tau_B - c_rb - c_a - Damping(nu_r) - RestoringFromRotation(R_WB) + M_A_ * nu_c_dot;
   return M_inv_ * rhs;
 }
 
@@ -130,8 +127,7 @@ RigidBodyState FossenModel::StepRk4(const RigidBodyState& x, const sim::Vector6d
     *deta = PoseRateFromRotation(s, R_WB);
     *dnu = AccelerationFromRotation(s, R_WB, tau_B, v_current_W);
   };
-  auto offset = [](const RigidBodyState& s, const sim::Vector6d& deta, const sim::Vector6d& dnu,
-                   double h) {
+  auto offset = [](const RigidBodyState& s, const sim::Vector6d& deta, const sim::Vector6d& dnu, double h) {
     RigidBodyState o;
     o.X_WB = s.X_WB + h * deta;
     o.nu_B = s.nu_B + h * dnu;

@@ -46,8 +46,8 @@ class FossenModel {
 
   /// One classical RK4 step of length dt_s with τ and the current held constant over the step; the
   /// Euler angles of the result are wrapped.
-  RigidBodyState StepRk4(const RigidBodyState& x, const sim::Vector6d& tau_B,
-                         const Eigen::Vector3d& v_current_W, double dt_s) const;
+  RigidBodyState StepRk4(const RigidBodyState& x, const sim::Vector6d& tau_B, const Eigen::Vector3d& v_current_W,
+                         double dt_s) const;
 
   /// Mechanical energy ½ νᵀ (M_RB + M_A) ν − W z_G + B z_B (J; z_G, z_B world depths of CG and CB).
   /// This is the energy of the motion relative to still water.

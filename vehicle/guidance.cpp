@@ -14,14 +14,12 @@ Eigen::Vector2d SatNorm(const Eigen::Vector2d& v, double limit) {
 
 double HeadingFor(const Leg& leg, const Eigen::Vector2d& p, double path_heading) {
   switch (leg.heading_mode) {
-    case HeadingMode::kAlongPath:
-      return path_heading;
+    case HeadingMode::kAlongPath: return path_heading;
     case HeadingMode::kTowardsPoint: {
       const Eigen::Vector2d d = leg.heading_point_W - p;
       return d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : path_heading;
     }
-    case HeadingMode::kFixed:
-      return leg.heading_rad;
+    case HeadingMode::kFixed: return leg.heading_rad;
   }
   return path_heading;
 }
@@ -82,8 +80,7 @@ GuidanceOutput Guidance::Evaluate(const Leg& leg, const RigidBodyState& x, std::
     out.reference.vertical_error_m = -out.vertical_error_m;
   }
   // a settling hold also waits for the vertical target (bounded by its timeout)
-  if (leg.type == Leg::Type::kHold && leg.settle_tolerance_m > 0.0 && *done &&
-      leg_elapsed_s < leg.settle_timeout_s)
+  if (leg.type == Leg::Type::kHold && leg.settle_tolerance_m > 0.0 && *done && leg_elapsed_s < leg.settle_timeout_s)
     *done = out.vertical_valid && std::abs(out.vertical_error_m) < leg.settle_tolerance_m;
   return out;
 }

@@ -35,8 +35,8 @@ struct GuidanceState {
 /// One guidance evaluation.
 struct GuidanceOutput {
   ControlReference reference;
-  bool on_line = false;        ///< following a surveyed line leg (statistics are taken there)
-  double cross_track_m = 0.0;  ///< signed e on the current line
+  bool on_line = false;           ///< following a surveyed line leg (statistics are taken there)
+  double cross_track_m = 0.0;     ///< signed e on the current line
   double vertical_error_m = 0.0;  ///< depth error (z − z_ref) or altitude error (alt − alt_ref), signed
   bool vertical_valid = true;     ///< false in altitude mode without an altitude measurement
 };

@@ -43,8 +43,8 @@ Leg Hold(const Eigen::Vector2d& p, double vertical, double duration, HeadingMode
 
 // boustrophedon lines from `origin` along unit `t`, successive lines stepped along unit `n`
 std::vector<Eigen::Vector3d> LawnmowerPoints(const Eigen::Vector2d& origin, const Eigen::Vector2d& t,
-                                             const Eigen::Vector2d& n, double length, double spacing,
-                                             int count, double v) {
+                                             const Eigen::Vector2d& n, double length, double spacing, int count,
+                                             double v) {
   std::vector<Eigen::Vector3d> pts;
   for (int k = 0; k < count; ++k) {
     const Eigen::Vector2d s = origin + double(k) * spacing * n;
@@ -142,8 +142,8 @@ MissionPlan CompileMission(const MissionConfig& c) {
     const LawnmowerConfig& m = c.lawnmower;
     const Eigen::Vector2d t = Dir(m.line_heading_deg * kDegToRad);
     const Eigen::Vector2d n(-t.y(), t.x());  // starboard of t (x north, y east)
-    std::vector<Eigen::Vector3d> pts =
-        LawnmowerPoints(m.origin_m, t, n, m.line_length_m, m.line_spacing_m, m.line_count, v);
+    std::vector<Eigen::Vector3d> pts = LawnmowerPoints(m.origin_m, t, n, m.line_length_m, m.line_spacing_m,
+                                                       m.line_count, v);
     if (m.passes == "repeated") {
       std::vector<Eigen::Vector3d> all = pts;
       for (int r = 1; r < m.repeat_count; ++r) {
@@ -159,16 +159,15 @@ MissionPlan CompileMission(const MissionConfig& c) {
       const int cross_count = static_cast<int>(std::floor(m.line_length_m / m.line_spacing_m + 1e-9)) + 1;
       const bool at_far = (m.line_count % 2) == 1;
       const Eigen::Vector2d corner = pts.back().head<2>();
-      const std::vector<Eigen::Vector3d> cross = LawnmowerPoints(
-          corner, -n, at_far ? Eigen::Vector2d(-t) : t, width, m.line_spacing_m, cross_count, v);
+      const std::vector<Eigen::Vector3d> cross = LawnmowerPoints(corner, -n, at_far ? Eigen::Vector2d(-t) : t, width,
+                                                                 m.line_spacing_m, cross_count, v);
       pts.insert(pts.end(), cross.begin(), cross.end());
     }
     AppendPolyline(pts, c.speed_mps, &legs);
   } else if (c.type == "zero_loop") {
     // stadium laps, rotated to the heading and moved to the centre
     const ZeroLoopConfig& z = c.zero_loop;
-    const std::vector<Eigen::Vector2d> lap =
-        StadiumLap(z.straight_length_m, z.width_m, z.arc_step_deg * kDegToRad);
+    const std::vector<Eigen::Vector2d> lap = StadiumLap(z.straight_length_m, z.width_m, z.arc_step_deg * kDegToRad);
     const std::vector<Eigen::Vector2d> path = AlongLaps(lap, z.laps * LapLength(lap));
     const Eigen::Rotation2Dd rot(z.heading_deg * kDegToRad);
     std::vector<Eigen::Vector3d> pts;

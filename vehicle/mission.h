@@ -23,7 +23,8 @@
 ///    down-looking multibeam flies an orbit: the across-track swath then covers the structure; stops hold
 ///    the heading of the circle's tangent there).
 /// Every mission starts with a transit leg from `start` to its first point and a hold there until the
-/// vertical target is reached within 0.1 m (at most 300 s); neither counts in the tracking statistics. It ends when the last leg is done; the vehicle then keeps station at its last target.
+/// vertical target is reached within 0.1 m (at most 300 s); neither counts in the tracking statistics. It ends when the
+/// last leg is done; the vehicle then keeps station at its last target.
 
 #include <Eigen/Core>
 #include <optional>
@@ -177,7 +178,7 @@ struct Leg {
   Type type = Type::kLine;
   Eigen::Vector2d a_W = Eigen::Vector2d::Zero();  ///< line start (hold: the station)
   Eigen::Vector2d b_W = Eigen::Vector2d::Zero();  ///< line end (hold: equal to a_W)
-  double vertical_a_m = 0.0;  ///< depth or altitude target at a (linearly interpolated to b)
+  double vertical_a_m = 0.0;                      ///< depth or altitude target at a (linearly interpolated to b)
   double vertical_b_m = 0.0;
   double speed_mps = 0.5;
   double duration_s = 0.0;  ///< holds only

@@ -51,8 +51,7 @@ Simulator::Simulator(const VehicleConfig& vehicle, const MissionConfig& mission,
       dt_s_(sim::NsToSeconds(dt_ns_)),
       altimeter_schedule_(vehicle_config_.controller.altimeter_rate_hz) {
   if (guidance_.plan().altitude_mode && scene == nullptr)
-    throw sim::InputError({}, "mission.vertical_mode", "depth (there is no scene to measure altitude in)",
-                          "altitude");
+    throw sim::InputError({}, "mission.vertical_mode", "depth (there is no scene to measure altitude in)", "altitude");
   if (scene != nullptr) physics_ = std::make_unique<Physics>(*scene, vehicle_config_.hull);
   x_.X_WB = mission.start.ToPoseVec();
   thruster_state_ = thrusters_.InitialState();
@@ -104,9 +103,8 @@ void Simulator::Step() {
     for (int iter = 0; iter < 4; ++iter) {
       const std::vector<physics::Contact> contacts = physics_->world.Contacts(next.X_WB);
       if (contacts.empty()) break;
-      const auto deepest = std::max_element(contacts.begin(), contacts.end(), [](const auto& a, const auto& b) {
-        return a.depth_m < b.depth_m;
-      });
+      const auto deepest = std::max_element(contacts.begin(), contacts.end(),
+                                            [](const auto& a, const auto& b) { return a.depth_m < b.depth_m; });
       const Eigen::Vector3d n = deepest->normal_W;
       next.X_WB.head<3>() += deepest->depth_m * n;
       const Eigen::Matrix3d R = sim::RotationFromRpy(next.X_WB[3], next.X_WB[4], next.X_WB[5]);

@@ -35,13 +35,13 @@ namespace seatwin::vehicle {
 
 /// Mission-tracking figures accumulated over the surveyed line legs (the initial transit excluded).
 struct TrackingStats {
-  std::int64_t line_samples = 0;      ///< steps spent on surveyed lines
+  std::int64_t line_samples = 0;  ///< steps spent on surveyed lines
   double cross_track_sq_sum_m2 = 0.0;
   double max_abs_cross_track_m = 0.0;
   std::int64_t vertical_samples = 0;  ///< steps with a valid vertical error (all surveyed legs)
   double vertical_sq_sum_m2 = 0.0;
   double max_abs_vertical_m = 0.0;
-  std::int64_t contact_steps = 0;     ///< steps with at least one hull contact
+  std::int64_t contact_steps = 0;  ///< steps with at least one hull contact
   double CrossTrackRms() const;
   double VerticalRms() const;  ///< depth or altitude hold error RMS (m)
 };

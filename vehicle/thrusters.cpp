@@ -74,8 +74,7 @@ std::vector<double> ThrusterSet::Thrusts(const ThrusterState& state) const {
 
 sim::Vector6d ThrusterSet::Wrench(const ThrusterState& state) const {
   sim::Vector6d tau = sim::Vector6d::Zero();
-  for (std::size_t i = 0; i < configs_.size(); ++i)
-    tau += T_.col(static_cast<int>(i)) * ThrustCurve(i, state.rotor[i]);
+  for (std::size_t i = 0; i < configs_.size(); ++i) tau += T_.col(static_cast<int>(i)) * ThrustCurve(i, state.rotor[i]);
   return tau;
 }
 

@@ -12,8 +12,7 @@ namespace {
 
 void RequireSize(const std::vector<double>& v, std::size_t n, const std::string& key) {
   if (v.size() != n)
-    throw sim::InputError({}, key, std::to_string(n) + " numbers",
-                          std::to_string(v.size()) + " numbers");
+    throw sim::InputError({}, key, std::to_string(n) + " numbers", std::to_string(v.size()) + " numbers");
 }
 
 void RequireNonNegative(const std::vector<double>& v, const std::string& key) {
@@ -76,9 +75,7 @@ void VehicleConfig::Validate(const std::string& p) const {
     for (int i = 0; i < 6; ++i) M_A(i, i) = added_mass_diag[i];
   }
   const Eigen::Matrix<double, 6, 6> M_A_sym = 0.5 * (M_A + M_A.transpose());
-  const double min_eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(M_A_sym)
-                             .eigenvalues()
-                             .minCoeff();
+  const double min_eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(M_A_sym).eigenvalues().minCoeff();
   if (min_eig < 0.0)
     throw sim::InputError({}, p + ".added_mass", "a positive semi-definite added mass",
                           "smallest eigenvalue " + std::to_string(min_eig));

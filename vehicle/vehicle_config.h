@@ -46,11 +46,11 @@ namespace seatwin::vehicle {
 /// rotor response ṡ = (s_cmd − s)/τ.
 struct ThrusterConfig {
   std::string name = "thruster";
-  Eigen::Vector3d r_BT_B_m = Eigen::Vector3d::Zero();  ///< position of the thruster in B (m)
+  Eigen::Vector3d r_BT_B_m = Eigen::Vector3d::Zero();      ///< position of the thruster in B (m)
   Eigen::Vector3d direction_B = Eigen::Vector3d::UnitX();  ///< unit direction of positive thrust, in B
-  double max_thrust_forward_n = 154.0;  ///< N at s = +1 (UWSim g500: ctf·gain² = 6.835e-5·1500²)
-  double max_thrust_reverse_n = 154.0;  ///< N (magnitude) at s = −1 (UWSim g500: ctb = ctf)
-  double time_constant_s = 0.2;         ///< first-order rotor response (UWSim g500 `actuators_tau`)
+  double max_thrust_forward_n = 154.0;                     ///< N at s = +1 (UWSim g500: ctf·gain² = 6.835e-5·1500²)
+  double max_thrust_reverse_n = 154.0;                     ///< N (magnitude) at s = −1 (UWSim g500: ctb = ctf)
+  double time_constant_s = 0.2;                            ///< first-order rotor response (UWSim g500 `actuators_tau`)
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -70,7 +70,7 @@ std::vector<ThrusterConfig> Girona500Thrusters();
 
 /// Collision hull: a box centred at `center_B_m` (the Bullet shape in vehicle/physics/).
 struct HullConfig {
-  Eigen::Vector3d size_m{1.5, 1.0, 1.0};            ///< full lengths along x, y, z of B (Ch.6 §3.3.1)
+  Eigen::Vector3d size_m{1.5, 1.0, 1.0};                 ///< full lengths along x, y, z of B (Ch.6 §3.3.1)
   Eigen::Vector3d center_B_m = Eigen::Vector3d::Zero();  ///< box centre in B
   double restitution = 0.0;  ///< normal restitution of a contact, [0, 1] (0: the vehicle stops)
   double friction = 0.3;     ///< Coulomb coefficient on the tangential velocity at contact (assumption)

@@ -36,7 +36,9 @@ template <class T>
 struct IsOptional<std::optional<T>> : std::true_type {};
 
 template <class T, class A>
-concept Serializable = requires(T t, A* a) { t.Serialize(a); };
+concept Serializable = requires(T t, A* a) {
+  t.Serialize(a);
+};
 
 /// Short description of what a YAML node is, for "found ..." in messages.
 std::string DescribeNode(const YAML::Node& node);
@@ -44,7 +46,8 @@ std::string DescribeNode(const YAML::Node& node);
 class YamlReadArchive {
  public:
   /// `file` names the input in messages; `base_dir` resolves relative FileRef paths.
-  YamlReadArchive(std::string file, std::filesystem::path base_dir) : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
+  YamlReadArchive(std::string file, std::filesystem::path base_dir)
+      : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
 
   /// Reads the whole mapping `node` into `config` (keys not visited are errors).
   template <class T>

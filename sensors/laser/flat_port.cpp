@@ -138,8 +138,10 @@ PortProjection FlatPort::ProjectInward(const Eigen::Vector3d& centre, const Eige
       ++it;
       break;
     }
-    if (g > 0.0) hi = std::min(hi, u);
-    else lo = std::max(lo, u);
+    if (g > 0.0)
+      hi = std::min(hi, u);
+    else
+      lo = std::max(lo, u);
     const double newton = g / g1;
     double step = newton / (1.0 - 0.5 * newton * g2 / g1);
     if (!std::isfinite(step)) step = newton;
@@ -169,8 +171,7 @@ PortProjection FlatPort::ProjectInward(const Eigen::Vector3d& centre, const Eige
   return out;
 }
 
-PortProjection FlatPort::ProjectInwardGaussNewton(const Eigen::Vector3d& centre,
-                                                  const Eigen::Vector3d& p) const {
+PortProjection FlatPort::ProjectInwardGaussNewton(const Eigen::Vector3d& centre, const Eigen::Vector3d& p) const {
   PortProjection out;
   const Eigen::Vector3d& n = g_.normal;
   Eigen::Vector3d e1, e2;

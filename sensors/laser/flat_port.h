@@ -27,19 +27,19 @@ struct FlatPortGeometry {
 
 /// Result of tracing a ray from the inside through both interfaces.
 struct PortTrace {
-  bool valid = false;          ///< false: misses the port (parallel / backwards) or total internal reflection
-  bool tir = false;            ///< true when a refraction was totally reflected
+  bool valid = false;  ///< false: misses the port (parallel / backwards) or total internal reflection
+  bool tir = false;    ///< true when a refraction was totally reflected
   Eigen::Vector3d inner_point = Eigen::Vector3d::Zero();  ///< hit on π₀
-  Ray3 glass;                  ///< the ray inside the glass, from inner_point
-  Ray3 outside;                ///< the ray in the outside medium, from the hit on π₁
+  Ray3 glass;                                             ///< the ray inside the glass, from inner_point
+  Ray3 outside;                                           ///< the ray in the outside medium, from the hit on π₁
 };
 
 /// Result of the forward (point → inside direction) solve.
 struct PortProjection {
-  bool valid = false;       ///< false: the point is not beyond the outer interface
+  bool valid = false;                                     ///< false: the point is not beyond the outer interface
   Eigen::Vector3d dir_inside = Eigen::Vector3d::UnitZ();  ///< unit direction leaving the centre, inside
   Eigen::Vector3d outer_point = Eigen::Vector3d::Zero();  ///< where the path crosses π₁ (water side)
-  double invariant = 0.0;   ///< the Snell invariant s = n_k·sin θ_k
+  double invariant = 0.0;                                 ///< the Snell invariant s = n_k·sin θ_k
   int iterations = 0;       ///< evaluations of G used (≤ 6; Gauss–Newton: its iterations)
   double residual_m = 0.0;  ///< |G(τ)| at the last evaluation, before the final step (radial miss, m)
 };
@@ -81,12 +81,12 @@ class FlatPort {
  private:
   FlatPortGeometry g_;
   Plane3 inner_, outer_;
-  int least_dense_ = 0;                      ///< layer (0 inside, 1 glass, 2 outside) of the unknown tangent
-  double layer_r_[3] = {1.0, 1.0, 1.0};      ///< n_m/n_k: tan θ_k = r u/√(1 + k u²) with u = tan θ_m
-  double layer_k_[3] = {0.0, 0.0, 0.0};      ///< 1 − r²
-  double guess_r_[2] = {1.0, 1.0};           ///< n_w/n_k of the inside and glass layers (initial guess)
+  int least_dense_ = 0;                  ///< layer (0 inside, 1 glass, 2 outside) of the unknown tangent
+  double layer_r_[3] = {1.0, 1.0, 1.0};  ///< n_m/n_k: tan θ_k = r u/√(1 + k u²) with u = tan θ_m
+  double layer_k_[3] = {0.0, 0.0, 0.0};  ///< 1 − r²
+  double guess_r_[2] = {1.0, 1.0};       ///< n_w/n_k of the inside and glass layers (initial guess)
   double guess_k_[2] = {0.0, 0.0};
-  double water_r_ = 1.0, water_k_ = 0.0;     ///< n_w/n_m, 1 − r²: τ = tan θ_w → u
+  double water_r_ = 1.0, water_k_ = 0.0;  ///< n_w/n_m, 1 − r²: τ = tan θ_w → u
 };
 
 }  // namespace seatwin::sensors::laser

@@ -84,9 +84,8 @@ PeakDetector PeakDetectorFromName(const std::string& name) {
   throw sim::InputError({}, "triangulation.detector", "com, gaussian or blais_rioux", name);
 }
 
-StepImage RenderStep(const LaserScannerConfig& config, const LaserScannerOptics& optics,
-                     const render::RayScene& scene, const Eigen::Isometry3d& X_WC, double step,
-                     std::uint64_t seed, std::uint64_t image_index) {
+StepImage RenderStep(const LaserScannerConfig& config, const LaserScannerOptics& optics, const render::RayScene& scene,
+                     const Eigen::Isometry3d& X_WC, double step, std::uint64_t seed, std::uint64_t image_index) {
   StepImage out;
   const PinholeIntrinsics& K = optics.camera.pinhole().intrinsics();
   const int W = K.width_px, H = K.height_px;
@@ -158,7 +157,9 @@ StepImage RenderStep(const LaserScannerConfig& config, const LaserScannerOptics&
   for (int i = 0; i < N; ++i) {
     HitRecord& h = rec[i];
     if (!h.visible) continue;
-    auto neighbour = [&](int j) { return j >= 0 && j < N && traced[j] && hits[j].valid && hits[j].object_id == h.object; };
+    auto neighbour = [&](int j) {
+      return j >= 0 && j < N && traced[j] && hits[j].valid && hits[j].object_id == h.object;
+    };
     const bool lo = neighbour(i - 1), hi = neighbour(i + 1);
     const Eigen::Vector3d pl = lo ? Eigen::Vector3d(X_CW * hits[i - 1].point_W) : h.p_C;
     const Eigen::Vector3d ph = hi ? Eigen::Vector3d(X_CW * hits[i + 1].point_W) : h.p_C;
@@ -174,7 +175,8 @@ StepImage RenderStep(const LaserScannerConfig& config, const LaserScannerOptics&
     const double sin_a = std::max(0.05, std::sqrt(std::max(0.0, 1.0 - std::pow(h.n_C.dot(ns), 2))));
     const double ws = w / sin_a;
     const double rho = h.material >= 0 && h.material < static_cast<int>(materials.size())
-                           ? materials[h.material].reflectance : 0.5;
+                           ? materials[h.material].reflectance
+                           : 0.5;
     h.irradiance = p_ray * std::exp(-c * h.R_L) / (ell * ws);
     const double radiance = rho * h.irradiance / kPi;
     const double cos_v = std::abs(h.n_C.dot((h.Q_C - h.p_C).normalized()));

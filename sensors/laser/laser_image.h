@@ -37,10 +37,10 @@ struct LaserImage {
 
 /// The true stripe centre per image row (NaN column where the row has no stripe).
 struct StripeTruth {
-  std::vector<double> column_px;             ///< per row
-  std::vector<Eigen::Vector3d> point_W;      ///< the lit surface point seen at that centre
-  std::vector<int> object_id;                ///< -1 when none
-  std::vector<double> irradiance_w_m2;       ///< E at that point
+  std::vector<double> column_px;         ///< per row
+  std::vector<Eigen::Vector3d> point_W;  ///< the lit surface point seen at that centre
+  std::vector<int> object_id;            ///< -1 when none
+  std::vector<double> irradiance_w_m2;   ///< E at that point
 };
 
 /// Counters of one step.
@@ -57,9 +57,8 @@ struct StepImage {
 
 /// Renders the image of mirror step `step` for camera pose X_WC; randomness from
 /// Rng(seed, StreamId("laser.image"), image_index) only.
-StepImage RenderStep(const LaserScannerConfig& config, const LaserScannerOptics& optics,
-                     const render::RayScene& scene, const Eigen::Isometry3d& X_WC, double step,
-                     std::uint64_t seed, std::uint64_t image_index);
+StepImage RenderStep(const LaserScannerConfig& config, const LaserScannerOptics& optics, const render::RayScene& scene,
+                     const Eigen::Isometry3d& X_WC, double step, std::uint64_t seed, std::uint64_t image_index);
 
 /// Sub-pixel stripe peak detectors, per image row (docs/physics.md §3.4).
 enum class PeakDetector { kCentreOfMass, kGaussian3, kBlaisRioux };

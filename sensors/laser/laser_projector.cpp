@@ -4,8 +4,8 @@
 
 namespace seatwin::sensors::laser {
 
-LaserProjector::LaserProjector(const Eigen::Isometry3d& X_CL, const GalvoMirror& mirror,
-                               const FlatPortGeometry& port, double alpha_begin_rad, double alpha_end_rad)
+LaserProjector::LaserProjector(const Eigen::Isometry3d& X_CL, const GalvoMirror& mirror, const FlatPortGeometry& port,
+                               double alpha_begin_rad, double alpha_end_rad)
     : X_CL_(X_CL), mirror_(mirror), port_(port), alpha0_(alpha_begin_rad), alpha1_(alpha_end_rad) {}
 
 MirrorAtStep LaserProjector::Mirror(double step) const {
@@ -21,8 +21,7 @@ MirrorAtStep LaserProjector::Mirror(double step) const {
 LaserRay LaserProjector::Trace(double alpha_rad, const MirrorAtStep& mirror) const {
   LaserRay out;
   // r_α,0 from the laser origin
-  const Ray3 r0{X_CL_.translation(),
-                X_CL_.linear() * Eigen::Vector3d(std::cos(alpha_rad), std::sin(alpha_rad), 0.0)};
+  const Ray3 r0{X_CL_.translation(), X_CL_.linear() * Eigen::Vector3d(std::cos(alpha_rad), std::sin(alpha_rad), 0.0)};
   // reflection on the mirror surface: r_α,1
   double t = 0.0;
   if (!IntersectPlane(r0, mirror.plane, &t)) return out;

@@ -22,13 +22,13 @@ namespace seatwin::sensors::laser {
 /// Mirror–galvanometer model Π (angles in radians, lengths in metres).
 struct GalvoMirror {
   double step_rad = 0.008 * 3.14159265358979323846 / 180.0;  ///< ρ, mechanical rotation per step
-  double surface_offset_m = 0.002;                            ///< δ, mirror surface to rotation axis
-  Eigen::Isometry3d X_CM = Eigen::Isometry3d::Identity();     ///< pose of M in C
+  double surface_offset_m = 0.002;                           ///< δ, mirror surface to rotation axis
+  Eigen::Isometry3d X_CM = Eigen::Isometry3d::Identity();    ///< pose of M in C
 };
 
 /// The mirror plane at one step, precomputed.
 struct MirrorAtStep {
-  Plane3 plane;        ///< in C; normal m(s)
+  Plane3 plane;            ///< in C; normal m(s)
   double angle_rad = 0.0;  ///< s·ρ
 };
 
@@ -37,8 +37,8 @@ struct LaserRay {
   bool valid = false;  ///< false: misses the mirror or the port, or total internal reflection
   bool tir = false;
   Eigen::Vector3d mirror_point = Eigen::Vector3d::Zero();  ///< where r_α,0 meets the mirror
-  Ray3 air;    ///< r_α,1 (after the mirror)
-  Ray3 water;  ///< r_α,3, origin on π_L,1
+  Ray3 air;                                                ///< r_α,1 (after the mirror)
+  Ray3 water;                                              ///< r_α,3, origin on π_L,1
 };
 
 /// Laser + mirror + laser port. Immutable.

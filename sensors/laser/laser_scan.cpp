@@ -25,8 +25,8 @@ std::vector<StepSheet> CalibrateScan(const LaserScannerConfig& config, const Las
   return sheets;
 }
 
-Triangulation TriangulatePixel(const LaserScannerOptics& optics, const StepSheet& sheet,
-                               const Eigen::Vector2d& uv_px, const std::string& method) {
+Triangulation TriangulatePixel(const LaserScannerOptics& optics, const StepSheet& sheet, const Eigen::Vector2d& uv_px,
+                               const std::string& method) {
   const CameraRay ray = optics.camera.PixelToWaterRay(uv_px);
   if (!ray.valid) return {};
   if (method == "plane") return TriangulatePlane(sheet, ray.water);
@@ -93,7 +93,7 @@ std::string WriteScanPly(const std::string& path, const ScanResult& scan) {
   for (auto& c : t.double_columns) c.second.reserve(scan.points.size());
   for (auto& c : t.int_columns) c.second.reserve(scan.points.size());
   for (const ScanPoint& p : scan.points) {
-    const double d[10] = {p.p_W.x(),     p.p_W.y(),     p.p_W.z(),     p.uv_px.x(), p.uv_px.y(),
+    const double d[10] = {p.p_W.x(),      p.p_W.y(),     p.p_W.z(),     p.uv_px.x(),   p.uv_px.y(),
                           p.intensity_dn, p.truth_W.x(), p.truth_W.y(), p.truth_W.z(), p.column_error_px};
     const std::int32_t i[3] = {p.step, p.line, p.object_id};
     for (int k = 0; k < 10; ++k) t.double_columns[k].second.push_back(d[k]);

@@ -33,8 +33,8 @@ std::vector<StepSheet> CalibrateScan(const LaserScannerConfig& config, const Las
 /// Options of one scan.
 struct ScanOptions {
   bool compensate_motion = false;
-  int keep_images = 0;      ///< keep the first n rendered images (for EXR/PNG output)
-  std::uint64_t seed = 1;   ///< the scenario's random_seed
+  int keep_images = 0;     ///< keep the first n rendered images (for EXR/PNG output)
+  std::uint64_t seed = 1;  ///< the scenario's random_seed
 };
 
 /// One triangulated detection.
@@ -64,8 +64,8 @@ ScanResult RunScan(const LaserScannerConfig& config, const LaserScannerOptics& o
 
 /// Triangulates one detected pixel of step `sheet` with `method` ("cone", "plane" or "ray"); the point
 /// in C.
-Triangulation TriangulatePixel(const LaserScannerOptics& optics, const StepSheet& sheet,
-                               const Eigen::Vector2d& uv_px, const std::string& method);
+Triangulation TriangulatePixel(const LaserScannerOptics& optics, const StepSheet& sheet, const Eigen::Vector2d& uv_px,
+                               const std::string& method);
 
 /// Writes the cloud as binary PLY through sim/ply: float64 x y z (W), u v (px), intensity, true_x true_y
 /// true_z, column_error_px, then int32 step, line, object_id. @return "" or an error message.

@@ -18,15 +18,23 @@ std::string Num(double v) {
 }
 
 void CheckPort(const PortConfig& p, const std::string& key) {
-  if (!(p.normal.norm() > 1e-9))
-    throw sim::InputError({}, key + ".normal", "a non-zero vector", "a zero vector");
+  if (!(p.normal.norm() > 1e-9)) throw sim::InputError({}, key + ".normal", "a non-zero vector", "a zero vector");
 }
 
 }  // namespace
 
 PinholeIntrinsics PinholeConfig::ToIntrinsics() const {
-  return {.width_px = width_px, .height_px = height_px, .fx_px = fx_px, .fy_px = fy_px, .cx_px = cx_px,
-          .cy_px = cy_px, .k1 = k1, .k2 = k2, .k3 = k3, .p1 = p1, .p2 = p2};
+  return {.width_px = width_px,
+          .height_px = height_px,
+          .fx_px = fx_px,
+          .fy_px = fy_px,
+          .cx_px = cx_px,
+          .cy_px = cy_px,
+          .k1 = k1,
+          .k2 = k2,
+          .k3 = k3,
+          .p1 = p1,
+          .p2 = p2};
 }
 
 void LaserScannerConfig::Validate(const std::string& key_prefix) const {
@@ -34,11 +42,10 @@ void LaserScannerConfig::Validate(const std::string& key_prefix) const {
   CheckPort(camera_port, k + "camera_port");
   CheckPort(laser_port, k + "laser_port");
   if (!(laser.aperture_end_deg > laser.aperture_begin_deg))
-    throw sim::InputError({}, k + "laser.aperture_end_deg", "> aperture_begin_deg (" +
-                          Num(laser.aperture_begin_deg) + ")", Num(laser.aperture_end_deg));
+    throw sim::InputError({}, k + "laser.aperture_end_deg",
+                          "> aperture_begin_deg (" + Num(laser.aperture_begin_deg) + ")", Num(laser.aperture_end_deg));
   if (scan.step_end < scan.step_begin)
-    throw sim::InputError({}, k + "scan.step_end", ">= step_begin (" + Num(scan.step_begin) + ")",
-                          Num(scan.step_end));
+    throw sim::InputError({}, k + "scan.step_end", ">= step_begin (" + Num(scan.step_begin) + ")", Num(scan.step_end));
   // the centres must be inside their ports
   if (!(camera_port.inner_offset_m > 0.0))
     throw sim::InputError({}, k + "camera_port.inner_offset_m", "> 0 (camera centre inside the port)",
@@ -46,8 +53,9 @@ void LaserScannerConfig::Validate(const std::string& key_prefix) const {
   const Eigen::Vector3d nl = laser_port.normal.normalized();
   const Eigen::Vector3d t_CM = mirror.X_CM.translation_m;
   if (!(nl.dot(t_CM) < laser_port.inner_offset_m))
-    throw sim::InputError({}, k + "laser_port.inner_offset_m", "> n·t_CM = " + Num(nl.dot(t_CM)) +
-                          " (mirror inside the port)", Num(laser_port.inner_offset_m));
+    throw sim::InputError({}, k + "laser_port.inner_offset_m",
+                          "> n·t_CM = " + Num(nl.dot(t_CM)) + " (mirror inside the port)",
+                          Num(laser_port.inner_offset_m));
 }
 
 FlatPortGeometry MakePortGeometry(const PortConfig& port, const LaserScannerConfig& config) {

@@ -37,9 +37,9 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "sim/config.h"
 #include "sensors/laser/laser_projector.h"
 #include "sensors/laser/refractive_camera.h"
+#include "sim/config.h"
 
 namespace seatwin::sensors::laser {
 
@@ -143,9 +143,9 @@ struct ScanConfig {
 
 /// Water optics at the laser wavelength (docs/physics.md §3.1, §3.2).
 struct WaterConfig {
-  double attenuation_c_per_m = 0.151;     ///< beam attenuation c, both legs (Beer–Lambert)
-  double backscatter_per_m_sr = 0.002;    ///< volume scattering β near 180°, light curtain
-  int backscatter_samples = 8;            ///< samples per laser ray along its water leg (0 = off)
+  double attenuation_c_per_m = 0.151;   ///< beam attenuation c, both legs (Beer–Lambert)
+  double backscatter_per_m_sr = 0.002;  ///< volume scattering β near 180°, light curtain
+  int backscatter_samples = 8;          ///< samples per laser ray along its water leg (0 = off)
 
   template <class A>
   void Serialize(A* a) {
@@ -162,13 +162,13 @@ struct ImagingConfig {
   double pixel_etendue_m2_sr = 3e-12;  ///< A_pixel·π/(4N²): pixel irradiance per scene radiance × area
   double quantum_efficiency = 0.6;
   double wavelength_nm = 532.0;
-  double ambient_e = 30.0;             ///< ambient light, electrons per pixel per exposure
-  double optics_blur_px = 0.7;         ///< Gaussian PSF σ added to the stripe width
-  int speckle_looks = 8;               ///< speckle as Gamma(M, 1/M) multiplicative noise (0 = off)
+  double ambient_e = 30.0;      ///< ambient light, electrons per pixel per exposure
+  double optics_blur_px = 0.7;  ///< Gaussian PSF σ added to the stripe width
+  int speckle_looks = 8;        ///< speckle as Gamma(M, 1/M) multiplicative noise (0 = off)
   double read_noise_e = 5.0;
   double full_well_e = 20000.0;
   int adc_bits = 12;
-  bool noise = true;                   ///< false: deterministic, noise-free image (tests)
+  bool noise = true;  ///< false: deterministic, noise-free image (tests)
 
   template <class A>
   void Serialize(A* a) {
@@ -189,12 +189,12 @@ struct ImagingConfig {
 
 /// How laser-line pixels become points.
 struct TriangulationConfig {
-  std::string method = "cone";    ///< cone (closed form), plane, ray (1-D minimisation over α)
-  int fit_rays = 35;              ///< rays per step sampled for the cone/plane fit (Ch.6 §4.1.5)
-  int fit_points_per_ray = 6;     ///< samples span the working range (the thesis's study: 5 × 0.1 m)
-  double fit_first_m = 0.2;       ///< first sample, beyond the outer port interface
+  std::string method = "cone";  ///< cone (closed form), plane, ray (1-D minimisation over α)
+  int fit_rays = 35;            ///< rays per step sampled for the cone/plane fit (Ch.6 §4.1.5)
+  int fit_points_per_ray = 6;   ///< samples span the working range (the thesis's study: 5 × 0.1 m)
+  double fit_first_m = 0.2;     ///< first sample, beyond the outer port interface
   double fit_spacing_m = 0.25;
-  std::string detector = "gaussian";  ///< com, gaussian, blais_rioux
+  std::string detector = "gaussian";     ///< com, gaussian, blais_rioux
   double detection_threshold_dn = 40.0;  ///< minimum peak above background
 
   template <class A>

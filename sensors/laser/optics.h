@@ -43,9 +43,7 @@ struct Refraction {
 Refraction Refract(const Eigen::Vector3d& d, const Eigen::Vector3d& normal, double n1, double n2);
 
 /// Mirror reflection r = d − 2(d·m)m of a direction d on a surface of unit normal m (either orientation).
-inline Eigen::Vector3d Reflect(const Eigen::Vector3d& d, const Eigen::Vector3d& m) {
-  return d - 2.0 * d.dot(m) * m;
-}
+inline Eigen::Vector3d Reflect(const Eigen::Vector3d& d, const Eigen::Vector3d& m) { return d - 2.0 * d.dot(m) * m; }
 
 /// Ray–plane intersection: the t ≥ t_min_m with ray.At(t) on the plane.
 /// @return false when the ray is parallel to the plane (|n·d| < 1e-15) or the hit lies behind t_min_m.

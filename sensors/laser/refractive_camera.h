@@ -25,7 +25,7 @@ struct CameraProjection {
   bool in_image = false;  ///< valid and inside the sensor
   Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();
   Eigen::Vector3d outer_point = Eigen::Vector3d::Zero();  ///< crossing of π_C,1, for the occlusion test
-  int iterations = 0;     ///< of the port solve
+  int iterations = 0;                                     ///< of the port solve
 };
 
 /// Pinhole + flat port. Immutable.

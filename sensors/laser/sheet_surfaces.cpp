@@ -21,8 +21,8 @@ double WrapPi(double a) {
 
 // sampson distance of a point (already centred on the initial apex) to the cone
 struct ConeResidual {
-  Eigen::Vector3d p;     // point minus initial apex
-  Eigen::Matrix3d R0t;   // initial R_CQ transposed
+  Eigen::Vector3d p;    // point minus initial apex
+  Eigen::Matrix3d R0t;  // initial R_CQ transposed
   template <class T>
   bool operator()(const T* apex, const T* w, const T* logab, T* r) const {
     // p_Q = Exp(w)ᵀ R0ᵀ (p − apex)
@@ -232,8 +232,7 @@ SheetFit FitSheet(const std::vector<Eigen::Vector3d>& points, const std::vector<
   double logab[2] = {std::log(a0), std::log(b0)};
   ceres::Problem problem;
   for (const auto& p : points) {
-    auto* cost = new ceres::AutoDiffCostFunction<ConeResidual, 1, 3, 3, 2>(
-        new ConeResidual{p - apex0, R0.transpose()});
+    auto* cost = new ceres::AutoDiffCostFunction<ConeResidual, 1, 3, 3, 2>(new ConeResidual{p - apex0, R0.transpose()});
     problem.AddResidualBlock(cost, nullptr, apex, w, logab);
   }
   ceres::Solver::Options so;

@@ -22,10 +22,10 @@ namespace seatwin::sensors::laser {
 /// An elliptical cone with its fan extent.
 struct EllipticalCone {
   Eigen::Isometry3d X_CQ = Eigen::Isometry3d::Identity();  ///< apex = translation, axis = z column
-  double a = 1.0;  ///< half-width slope along x_Q (> 0)
-  double b = 1.0;  ///< half-width slope along y_Q (> 0)
-  double beta_begin_rad = -3.14159265358979323846;  ///< fan extent, β = atan2(y/b, x/a)
-  double beta_end_rad = 3.14159265358979323846;     ///< β_end > β_begin, span ≤ 2π
+  double a = 1.0;                                          ///< half-width slope along x_Q (> 0)
+  double b = 1.0;                                          ///< half-width slope along y_Q (> 0)
+  double beta_begin_rad = -3.14159265358979323846;         ///< fan extent, β = atan2(y/b, x/a)
+  double beta_end_rad = 3.14159265358979323846;            ///< β_end > β_begin, span ≤ 2π
 };
 
 /// Precomputed form of a cone for fast intersection (the hot path of the triangulation).
@@ -71,18 +71,18 @@ struct SheetFit {
   Plane3 plane;
   double plane_rms_m = 0.0, plane_max_m = 0.0;
   EllipticalCone cone;
-  bool cone_valid = false;       ///< false: degenerate (planar sheet, in air) or the solver failed
+  bool cone_valid = false;  ///< false: degenerate (planar sheet, in air) or the solver failed
   double cone_rms_m = 0.0, cone_max_m = 0.0;
-  double cone_cost_m2 = 0.0;     ///< final Ceres cost ½Σ r² (the thesis's Fig 7.7 quantity)
+  double cone_cost_m2 = 0.0;  ///< final Ceres cost ½Σ r² (the thesis's Fig 7.7 quantity)
   int cone_iterations = 0;
-  bool cone_converged = false;   ///< Ceres stopped on a tolerance (not on max_iterations)
-  std::string message;           ///< solver report or the reason the cone is not valid
+  bool cone_converged = false;  ///< Ceres stopped on a tolerance (not on max_iterations)
+  std::string message;          ///< solver report or the reason the cone is not valid
 };
 
 /// Options of the fit.
 struct SheetFitOptions {
   Eigen::Vector3d axis_hint = Eigen::Vector3d::UnitZ();  ///< initial cone axis (the laser port normal)
-  double planar_tolerance_m = 1e-10;  ///< plane max error below this: the sheet is planar, no cone
+  double planar_tolerance_m = 1e-10;                     ///< plane max error below this: the sheet is planar, no cone
   /// LM iterations. The cost valley is very flat (a, b, the axis tilt and the apex along the axis trade
   /// off): 100 iterations leave the cost within ≈ 1 % and the worst distance within ≈ 0.5 % of the
   /// converged fit, which needs 650–1100 (docs/laser.md §3); the study uses 5000.

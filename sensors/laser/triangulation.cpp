@@ -60,8 +60,8 @@ StepSheet CalibrateStep(const LaserProjector& projector, double step, const Shee
   return out;
 }
 
-Triangulation TriangulateRayModel(const LaserProjector& projector, const MirrorAtStep& mirror,
-                                  const Ray3& camera_ray, double tolerance_rad) {
+Triangulation TriangulateRayModel(const LaserProjector& projector, const MirrorAtStep& mirror, const Ray3& camera_ray,
+                                  double tolerance_rad) {
   Triangulation out;
   SignedMiss miss{projector, mirror, camera_ray, &out.evaluations};
   // bracket: the fan's aperture
@@ -78,8 +78,12 @@ Triangulation TriangulateRayModel(const LaserProjector& projector, const MirrorA
       d = e = b - a;
     }
     if (std::abs(fc) < std::abs(fb)) {
-      a = b; b = c; c = a;
-      fa = fb; fb = fc; fc = fa;
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
     }
     const double tol = 0.5 * tolerance_rad;
     const double m = 0.5 * (c - b);
@@ -95,8 +99,10 @@ Triangulation TriangulateRayModel(const LaserProjector& projector, const MirrorA
         p = s * (2.0 * m * qq * (qq - r) - (b - a) * (r - 1.0));
         q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
       }
-      if (p > 0.0) q = -q;
-      else p = -p;
+      if (p > 0.0)
+        q = -q;
+      else
+        p = -p;
       if (2.0 * p < std::min(3.0 * m * q - std::abs(tol * q), std::abs(e * q))) {
         e = d;
         d = p / q;

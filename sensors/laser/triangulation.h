@@ -51,14 +51,14 @@ StepSheet CalibrateStep(const LaserProjector& projector, double step, const Shee
 struct Triangulation {
   bool valid = false;
   Eigen::Vector3d p_C = Eigen::Vector3d::Zero();  ///< on the camera ray
-  double alpha_rad = 0.0;   ///< ray model only
-  double miss_m = 0.0;      ///< ray model only: remaining ray–ray distance
-  int evaluations = 0;      ///< ray model only: laser traces used
+  double alpha_rad = 0.0;                         ///< ray model only
+  double miss_m = 0.0;                            ///< ray model only: remaining ray–ray distance
+  int evaluations = 0;                            ///< ray model only: laser traces used
 };
 
 /// Ray model. @param tolerance_rad bracket width at which the search stops.
-Triangulation TriangulateRayModel(const LaserProjector& projector, const MirrorAtStep& mirror,
-                                  const Ray3& camera_ray, double tolerance_rad = 1e-9);
+Triangulation TriangulateRayModel(const LaserProjector& projector, const MirrorAtStep& mirror, const Ray3& camera_ray,
+                                  double tolerance_rad = 1e-9);
 
 /// Cone model (falls back to the plane when the step's sheet is planar: then the plane is exact).
 Triangulation TriangulateCone(const StepSheet& sheet, const Ray3& camera_ray);

@@ -10,8 +10,8 @@ namespace seatwin::sensors::mbes {
 double MackenzieSoundSpeed(double T, double S, double D) {
   // Mackenzie (1981), nine-term fit
   const double s = S - 35.0;
-  return 1448.96 + 4.591 * T - 5.304e-2 * T * T + 2.374e-4 * T * T * T + 1.340 * s + 1.630e-2 * D +
-         1.675e-7 * D * D - 1.025e-2 * T * s - 7.139e-13 * T * D * D * D;
+  return 1448.96 + 4.591 * T - 5.304e-2 * T * T + 2.374e-4 * T * T * T + 1.340 * s + 1.630e-2 * D + 1.675e-7 * D * D -
+         1.025e-2 * T * s - 7.139e-13 * T * D * D * D;
 }
 
 double AinslieMcColmAbsorptionDbPerM(double frequency_hz, double T, double S, double depth_m, double ph) {

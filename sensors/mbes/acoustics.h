@@ -18,8 +18,8 @@ double MackenzieSoundSpeed(double temperature_degc, double salinity_ppt, double 
 /// (one way): boric acid + MgSO₄ relaxation + pure water, within 10 % of Francois–Garrison 100 Hz–1 MHz.
 /// @param frequency_hz f (Hz); @param temperature_degc T (°C); @param salinity_ppt S (‰);
 /// @param depth_m D (m); @param ph acidity (8 for the open ocean). At 400 kHz, 10 °C, 35 ‰, 10 m: 0.101 dB/m.
-double AinslieMcColmAbsorptionDbPerM(double frequency_hz, double temperature_degc, double salinity_ppt,
-                                     double depth_m, double ph);
+double AinslieMcColmAbsorptionDbPerM(double frequency_hz, double temperature_degc, double salinity_ppt, double depth_m,
+                                     double ph);
 
 /// Lambert's law for seabed backscatter strength (dB): BS = μ + 10·log10(cos²θ_inc), θ_inc from the
 /// surface normal. @param mu_db μ (dB, −27 by default in scenes::Material); @param cos_incidence cos θ_inc > 0.

@@ -64,8 +64,8 @@ PhaseFit SolvePhase(const double m[5], const double g[3]) {
 
 // the echo window by the branching one-pass loop (kept for envelopes with a non-finite bin, where the
 // branch-free peak below would order NaNs differently)
-void PeakWindowBranching(const EnvelopeCell* cell, int n, double threshold, int max_gap, double* peak_out,
-                         int* lo_out, int* hi_out) {
+void PeakWindowBranching(const EnvelopeCell* cell, int n, double threshold, int max_gap, double* peak_out, int* lo_out,
+                         int* hi_out) {
   double run = cell[0].step, prev = 0.0, cur = cell[0].partial + cell[0].step;
   double peak_e = 0.0;
   int cluster_lo = 0, last_above = std::numeric_limits<int>::min() / 2;
@@ -216,7 +216,7 @@ Detection DetectBottom(std::span<const Scatterer> s, const DetectionParams& p, D
   // (each sum pairs the two weightings, lane 0 speckled and lane 1 mean, so the compiler can issue one
   // two-lane SSE2 operation where the scalar code had two: the same operations in the same order)
   alignas(16) double v2[2] = {0.0, 0.0};  // va, vu
-  alignas(16) double acc[8][2] = {};       // mx/mm for x^0..x^4, then gx/gm for x^0..x^2
+  alignas(16) double acc[8][2] = {};      // mx/mm for x^0..x^4, then gx/gm for x^0..x^2
   for (const std::uint32_t j : use) {
     const double i2 = s[j].intensity * s[j].intensity * s[j].speckle_variance;
     const double dev[2] = {s[j].range_m - rbar_m, s[j].u_rad - ubar_m};

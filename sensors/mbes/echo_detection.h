@@ -12,8 +12,9 @@
 ///
 /// Envelope: bins of the range resolution δ = c/(2B) (the matched-filter width), each holding Σ_j X_j I_j ×
 /// (fraction of patch j inside the bin), smoothed by the triangle [¼ ½ ¼] of the compressed pulse. The echo
-/// is the run of bins around the peak above the detection threshold (gaps of up to max(8 bins, 5 % of the envelope) bridged); a beam
-/// whose peak stays below the threshold is a dropout. Scatterers whose centre lies in the echo are used:
+/// is the run of bins around the peak above the detection threshold (gaps of up to max(8 bins, 5 % of the envelope)
+/// bridged); a beam whose peak stays below the threshold is a dropout. Scatterers whose centre lies in the echo are
+/// used:
 ///  - amplitude: r_a = Σ X I r / Σ X I (the envelope's centroid in the fine-bin limit);
 ///  - phase: the split-aperture phase of the echo at range r is ∝ its arrival offset ū(r); a weighted
 ///    least-squares quadratic u = θ₀ + θ₁x + θ₂x² (x the range about the centroid, scaled) through the
@@ -34,11 +35,11 @@ namespace seatwin::sensors::mbes {
 
 /// One scatterer (sub-ray patch) of a beam.
 struct Scatterer {
-  double range_m = 0.0;      ///< acoustic range r_j (m)
-  double halfwidth_m = 0.0;  ///< half the patch's range extent h_j (m), ≥ 0
-  double u_rad = 0.0;        ///< across-track arrival offset from the beam axis (rad)
-  double intensity = 0.0;    ///< mean echo intensity I_j (linear, re 1 µPa²·s-equivalent)
-  double speckle = 1.0;      ///< speckle factor X_j (1 when speckle is off)
+  double range_m = 0.0;           ///< acoustic range r_j (m)
+  double halfwidth_m = 0.0;       ///< half the patch's range extent h_j (m), ≥ 0
+  double u_rad = 0.0;             ///< across-track arrival offset from the beam axis (rad)
+  double intensity = 0.0;         ///< mean echo intensity I_j (linear, re 1 µPa²·s-equivalent)
+  double speckle = 1.0;           ///< speckle factor X_j (1 when speckle is off)
   double speckle_variance = 1.0;  ///< Var X_j = 1/N_j, N_j the independent range cells of the patch
 };
 
@@ -47,9 +48,9 @@ enum class DetectionKind { kAmplitude, kPhase, kBlend };
 
 /// Envelope and detector settings of a beam.
 struct DetectionParams {
-  double bin_m = 0.01;             ///< envelope bin δ (m): c/(2B)
-  double noise_power = 1.0;        ///< noise per bin (linear, same units as intensity)
-  double threshold_power = 10.0;   ///< a detection needs a bin above this
+  double bin_m = 0.01;            ///< envelope bin δ (m): c/(2B)
+  double noise_power = 1.0;       ///< noise per bin (linear, same units as intensity)
+  double threshold_power = 10.0;  ///< a detection needs a bin above this
   DetectionKind kind = DetectionKind::kBlend;
   double phase_window_rad = 0.02;  ///< |u| limit of the scatterers in the phase fit
   int max_bins = 256;              ///< envelope length cap: longer echoes get wider bins, with the
@@ -86,7 +87,6 @@ struct DetectionScratch {
 };
 
 /// Detects the bottom in one beam. @pre every scatterer has intensity ≥ 0 and halfwidth ≥ 0.
-Detection DetectBottom(std::span<const Scatterer> scatterers, const DetectionParams& params,
-                       DetectionScratch* scratch);
+Detection DetectBottom(std::span<const Scatterer> scatterers, const DetectionParams& params, DetectionScratch* scratch);
 
 }  // namespace seatwin::sensors::mbes

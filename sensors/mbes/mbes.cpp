@@ -34,10 +34,10 @@ struct PathView {
 // normal and no trigonometry in the central 95 %. The lower half: the tail below 0.02425, else the central
 // rational function
 inline double NormalQuantileLower(double p) {
-  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                                  1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                                 6.680131188771972e+01,  -1.328068155288572e+01};
+                                 6.680131188771972e+01, -1.328068155288572e+01};
   static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
                                  -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
@@ -94,7 +94,7 @@ struct MbesModel::PingContext {
 struct MbesModel::Scratch {
   std::vector<render::Ray> rays, seg_rays, axis;
   std::vector<render::Hit> hits, axis_hits;
-  std::vector<render::Hit> final_hits;           // the hit ending each path
+  std::vector<render::Hit> final_hits;         // the hit ending each path
   std::vector<double> path_length, path_time;  // layered water only (else from the hit)
   std::vector<int> active, layer;
   std::vector<Eigen::Vector3d> pos, dir;
@@ -116,8 +116,7 @@ struct MbesModel::Workers {
 
 void MbesModel::WorkersDeleter::operator()(Workers* w) const { delete w; }
 
-MbesModel::MbesModel(const MbesConfig& config, const MbesMount& mount, std::string name,
-                     const std::string& key_prefix)
+MbesModel::MbesModel(const MbesConfig& config, const MbesMount& mount, std::string name, const std::string& key_prefix)
     : config_(config),
       mount_(mount),
       name_(std::move(name)),
@@ -281,8 +280,8 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
     for (int a = 0; a < na_; ++a)
       for (const Along& v : along_) {
         const Across& u = across_[(beam_begin + b) * static_cast<std::size_t>(na_) + static_cast<std::size_t>(a)];
-        sc->rays[k++] = render::Ray{p_WS, R_WS * Eigen::Vector3d(v.sin_v, v.cos_v * u.sin_bu, v.cos_v * u.cos_bu),
-                                    0.0, max_path_m_};
+        sc->rays[k++] = render::Ray{p_WS, R_WS * Eigen::Vector3d(v.sin_v, v.cos_v * u.sin_bu, v.cos_v * u.cos_bu), 0.0,
+                                    max_path_m_};
       }
   TracePaths(scene, sc);
   const bool bent = !profile_.homogeneous();
@@ -297,8 +296,7 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
   std::vector<render::Hit>& axis_hit = sc->axis_hits;
   axis.resize(nb);
   axis_hit.resize(nb);
-  for (std::size_t b = 0; b < nb; ++b)
-    axis[b] = render::Ray{p_WS, R_WS * axis_S_[beam_begin + b], 0.0, kInf};
+  for (std::size_t b = 0; b < nb; ++b) axis[b] = render::Ray{p_WS, R_WS * axis_S_[beam_begin + b], 0.0, kInf};
   scene.IntersectBatch(axis, axis_hit);
   sc->rays_traced += nb;
 
@@ -333,7 +331,8 @@ void MbesModel::ProcessBlock(const render::RayScene& scene, const PingContext& p
         const int mat = p.hit->material_id;
         const double mu_lin = mat >= 0 && static_cast<std::size_t>(mat) < ping.mu_lin.size() ? ping.mu_lin[mat] : 2e-3;
         const double L = p.length_m;
-        const double e = sl_lin * mu_lin * psi_sr_[beam] * cos_inc * std::exp(-2.0 * ping.absorption_np_per_m * L) / (L * L);
+        const double e = sl_lin * mu_lin * psi_sr_[beam] * cos_inc * std::exp(-2.0 * ping.absorption_np_per_m * L) /
+                         (L * L);
         level_db = 10.0 * std::log10(e);
       }
     } else {
@@ -462,8 +461,8 @@ MbesPingRequest MbesModel::BeginPing(const sim::TrajectorySample& truth, MbesSta
   return MbesPingRequest{truth, state->pan_tilt, seed, ping_index};
 }
 
-void MbesModel::PreparePing(const render::RayScene& scene, const MbesPingRequest& request,
-                            std::vector<double>* mu_lin, PingContext* ping_out, MbesOutput* out_ptr) const {
+void MbesModel::PreparePing(const render::RayScene& scene, const MbesPingRequest& request, std::vector<double>* mu_lin,
+                            PingContext* ping_out, MbesOutput* out_ptr) const {
   const sim::TrajectorySample& truth = request.truth;
   const PanTiltState& ptu = request.pan_tilt;
   PingContext& ping = *ping_out;
@@ -483,7 +482,8 @@ void MbesModel::PreparePing(const render::RayScene& scene, const MbesPingRequest
                                                         profile_.SalinityAt(z), std::max(0.0, z), config_.ph);
   ping.absorption_np_per_m = alpha_db * std::log(10.0) / 10.0;  // intensity: 10^(−2αL/10) = e^{−2·this·L}
   mu_lin->clear();
-  for (const scenes::Material& m : scene.scene().materials) mu_lin->push_back(std::pow(10.0, m.backscatter_mu_db / 10.0));
+  for (const scenes::Material& m : scene.scene().materials)
+    mu_lin->push_back(std::pow(10.0, m.backscatter_mu_db / 10.0));
   ping.mu_lin = *mu_lin;
   ping.seed = request.seed;
   ping.ping_index = request.ping_index;

@@ -78,7 +78,7 @@ struct MbesPingRequest {
 
 /// Per-ping counters for the run report (no printing in the library).
 struct MbesPingStats {
-  std::size_t rays_traced = 0;     ///< ray queries issued (segments × rays)
+  std::size_t rays_traced = 0;  ///< ray queries issued (segments × rays)
   std::size_t valid_beams = 0;
   std::size_t outliers = 0;
 };
@@ -95,8 +95,7 @@ class MbesModel {
   /// `threads` ≥ 1 threads trace and process the beams; the result does not depend on it.
   /// @pre state != nullptr; threads ≥ 1.
   MbesOutput Sample(const render::RayScene& scene, const sim::TrajectorySample& truth, MbesState* state,
-                    std::uint64_t seed, std::uint64_t ping_index, int threads,
-                    MbesPingStats* stats = nullptr) const;
+                    std::uint64_t seed, std::uint64_t ping_index, int threads, MbesPingStats* stats = nullptr) const;
 
   /// The sequential part of `Sample`: advances `state` (pan-and-tilt from `Rng(seed, StreamId(name),
   /// ping_index)`, the ping counter) and returns what `TracePing` needs.
@@ -196,17 +195,17 @@ class MbesModel {
   BeamPattern pattern_;
   int subrays_ = 1;
   int na_ = 1, nb_ = 1;
-  double dv_ = 0.0;  // along-track sub-ray spacing
-  double max_path_m_ = 0.0;     // path-length limit of a sub-ray (max range at the fastest speed)
+  double dv_ = 0.0;          // along-track sub-ray spacing
+  double max_path_m_ = 0.0;  // path-length limit of a sub-ray (max range at the fastest speed)
   std::vector<double> beam_angle_;
-  std::vector<double> beam_du_;  // across-track sub-ray spacing per beam
-  std::vector<Across> across_;   // beam-major, na_ per beam
-  std::vector<Along> along_;     // nb_
+  std::vector<double> beam_du_;                                     // across-track sub-ray spacing per beam
+  std::vector<Across> across_;                                      // beam-major, na_ per beam
+  std::vector<Along> along_;                                        // nb_
   std::vector<std::pair<std::uint32_t, std::uint32_t>> subray_ab_;  // sub-ray j = a·nb_ + b → (a, b)
   std::vector<double> psi_sr_;
-  std::vector<Eigen::Vector3d> axis_S_;    // beam axis d_S(β_i) per beam
+  std::vector<Eigen::Vector3d> axis_S_;   // beam axis d_S(β_i) per beam
   std::vector<double> phase_window_rad_;  // phase-fit window per beam
-  double sl_lin_ = 0.0;  // 10^(SL/10)
+  double sl_lin_ = 0.0;                   // 10^(SL/10)
   mutable WorkerCache cache_;
 };
 

@@ -15,8 +15,7 @@ void MbesConfig::Validate(const std::string& p) const {
   Expect(mode == "level0" || mode == "physical", p + ".mode", "level0 | physical", mode);
   Expect(beam_spacing == "equiangular" || beam_spacing == "equidistant", p + ".beam_spacing",
          "equiangular | equidistant", beam_spacing);
-  Expect(beam_pattern == "sinc2" || beam_pattern == "gaussian", p + ".beam_pattern", "sinc2 | gaussian",
-         beam_pattern);
+  Expect(beam_pattern == "sinc2" || beam_pattern == "gaussian", p + ".beam_pattern", "sinc2 | gaussian", beam_pattern);
   Expect(detection == "amplitude" || detection == "phase" || detection == "blend", p + ".detection",
          "amplitude | phase | blend", detection);
   Expect(processing_profile == "constant" || processing_profile == "true_profile", p + ".processing_profile",

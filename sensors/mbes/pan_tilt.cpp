@@ -41,8 +41,7 @@ void PanTiltConfig::Validate(const std::string& p) const {
     throw sim::InputError({}, p + ".tilt_start_deg", "within [tilt_min_deg, tilt_max_deg]",
                           std::to_string(tilt_start_deg));
   if (pan_speed_deg_s > 0.0 && (pan_start_deg < pan_min_deg || pan_start_deg > pan_max_deg))
-    throw sim::InputError({}, p + ".pan_start_deg", "within [pan_min_deg, pan_max_deg]",
-                          std::to_string(pan_start_deg));
+    throw sim::InputError({}, p + ".pan_start_deg", "within [pan_min_deg, pan_max_deg]", std::to_string(pan_start_deg));
 }
 
 PanTiltState PanTiltAt(const PanTiltConfig& c, sim::TimeNs t_ns) {
@@ -77,8 +76,7 @@ void AdvancePanTilt(const PanTiltConfig& c, sim::TimeNs t_ns, sim::Rng& rng, Pan
 }
 
 Eigen::Matrix3d PanTiltRotation(double pan_rad, double tilt_rad) {
-  return (Eigen::AngleAxisd(pan_rad, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitY()))
+  return (Eigen::AngleAxisd(pan_rad, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitY()))
       .toRotationMatrix();
 }
 

@@ -60,7 +60,7 @@ class WorkerPool {
   std::uint64_t generation_ = 0;  // bumped by every Run
   bool open_ = false;             // workers may still join the current Run
   bool stop_ = false;
-  int busy_ = 0;                  // workers inside the current Run
+  int busy_ = 0;                      // workers inside the current Run
   std::atomic<std::size_t> next_{0};  // next free block of the current Run
   std::vector<std::thread> workers_;
 };

@@ -4,14 +4,14 @@
 
 namespace seatwin::sensors::mbes {
 
-PingPipeline::PingPipeline(const MbesModel& model, const render::RayScene& scene, int threads,
-                           std::size_t max_pending)
+PingPipeline::PingPipeline(const MbesModel& model, const render::RayScene& scene, int threads, std::size_t max_pending)
     : model_(model), scene_(scene) {
   SEATWIN_DEMAND(threads >= 1);
   max_pending_ = max_pending > 0 ? max_pending : 4 * static_cast<std::size_t>(threads);
   worker_workspaces_.resize(static_cast<std::size_t>(threads - 1));
   workers_.reserve(static_cast<std::size_t>(threads - 1));
-  for (std::size_t w = 0; w + 1 < static_cast<std::size_t>(threads); ++w) workers_.emplace_back([this, w] { WorkerLoop(w); });
+  for (std::size_t w = 0; w + 1 < static_cast<std::size_t>(threads); ++w)
+    workers_.emplace_back([this, w] { WorkerLoop(w); });
 }
 
 PingPipeline::~PingPipeline() {

@@ -109,9 +109,7 @@ int SoundSpeedProfile::LayerOf(double z) const {
 
 double SoundSpeedProfile::LayerTop(int i) const { return i == 0 ? -kInf : z_first_ + (i - 1) * thickness_; }
 
-double SoundSpeedProfile::LayerBottom(int i) const {
-  return i == layer_count() - 1 ? kInf : z_first_ + i * thickness_;
-}
+double SoundSpeedProfile::LayerBottom(int i) const { return i == layer_count() - 1 ? kInf : z_first_ + i * thickness_; }
 
 double SoundSpeedProfile::HarmonicMeanSpeed(double z0, double z1) const {
   if (z1 < z0) std::swap(z0, z1);

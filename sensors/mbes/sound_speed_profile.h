@@ -88,8 +88,7 @@ class SoundSpeedProfile {
 
   /// The end point of a ray launched at p0_W with unit direction d0_W after one-way travel time
   /// `time_s`, ignoring any scene (how processing that knows the profile places a sounding).
-  Eigen::Vector3d PointAfterTime(const Eigen::Vector3d& p0_W, const Eigen::Vector3d& d0_W,
-                                 double time_s) const;
+  Eigen::Vector3d PointAfterTime(const Eigen::Vector3d& p0_W, const Eigen::Vector3d& d0_W, double time_s) const;
 
   /// Refracts unit direction d at a horizontal boundary from speed c_from into c_to (Snell, sin θ / c
   /// constant, θ from the vertical); turns the ray (flips d.z) when sin θ would exceed 1.
@@ -100,7 +99,7 @@ class SoundSpeedProfile {
   double DistanceToBoundary(int layer, double z_m, const Eigen::Vector3d& d) const;
 
  private:
-  double z_first_ = 0.0;   // top boundary of layer 1
+  double z_first_ = 0.0;  // top boundary of layer 1
   double thickness_ = 1.0;
   std::vector<double> speed_;
   std::vector<double> sample_z_, sample_t_, sample_s_;

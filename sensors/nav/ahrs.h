@@ -80,9 +80,9 @@ struct AhrsTruth {
   sim::TimeNs t_ns = 0;
   std::uint64_t index = 0;
   sim::PoseVec X_WS = sim::PoseVec::Zero();
-  Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();     ///< true roll, pitch, yaw of S
-  Eigen::Vector3d w_S_radps = Eigen::Vector3d::Zero();   ///< true angular rate of S in S
-  double heading_walk_rad = 0.0;                          ///< the random-walk error at this sample
+  Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();    ///< true roll, pitch, yaw of S
+  Eigen::Vector3d w_S_radps = Eigen::Vector3d::Zero();  ///< true angular rate of S in S
+  double heading_walk_rad = 0.0;                        ///< the random-walk error at this sample
 };
 
 struct AhrsMeasurement {

@@ -9,8 +9,8 @@ namespace seatwin::sensors::nav {
 DepthModel::DepthModel(const DepthConfig& config, std::string name)
     : config_(config), name_(std::move(name)), X_BS_(config.X_BS.ToPoseVec()) {}
 
-DepthMeasurement DepthModel::Sample(const sim::TrajectorySample& truth, const DepthState& /*state*/,
-                                    std::uint64_t seed, std::uint64_t index) const {
+DepthMeasurement DepthModel::Sample(const sim::TrajectorySample& truth, const DepthState& /*state*/, std::uint64_t seed,
+                                    std::uint64_t index) const {
   DepthMeasurement m;
   m.truth.t_ns = truth.t_ns;
   m.truth.index = index;
@@ -23,8 +23,8 @@ DepthMeasurement DepthModel::Sample(const sim::TrajectorySample& truth, const De
   // noise and bias, then the sensor's own conversion
   sim::Rng rng(seed, sim::StreamId(name_), index);
   m.sample.pressure_pa = m.truth.pressure_pa + config_.bias_pa + config_.pressure_sigma_pa * rng.Normal();
-  m.sample.depth_m =
-      (m.sample.pressure_pa - config_.atmosphere_pa) / (config_.assumed_density_kgm3 * config_.gravity_mps2);
+  m.sample.depth_m = (m.sample.pressure_pa - config_.atmosphere_pa) /
+                     (config_.assumed_density_kgm3 * config_.gravity_mps2);
   return m;
 }
 

@@ -25,8 +25,8 @@ DvlModel::DvlModel(const DvlConfig& config, std::string name)
   const double a = config_.beam_angle_deg * kDeg;
   for (int i = 0; i < 4; ++i) {
     const double b = (config_.beam_azimuth_offset_deg + 90.0 * i) * kDeg;
-    beams_S_[static_cast<std::size_t>(i)] =
-        Eigen::Vector3d(std::sin(a) * std::cos(b), std::sin(a) * std::sin(b), std::cos(a));
+    beams_S_[static_cast<std::size_t>(i)] = Eigen::Vector3d(std::sin(a) * std::cos(b), std::sin(a) * std::sin(b),
+                                                            std::cos(a));
   }
 }
 

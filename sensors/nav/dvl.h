@@ -94,9 +94,9 @@ struct DvlTruth {
   sim::PoseVec X_WS = sim::PoseVec::Zero();
   Eigen::Vector3d v_S = Eigen::Vector3d::Zero();  ///< noise-free velocity of S over the bottom, in S
   bool altitude_valid = false;
-  double altitude_m = 0.0;  ///< range along z_S to the scene (traced)
-  std::array<std::uint8_t, 4> beam_hit{};  ///< the ray hit anything (within 2·max range)
-  std::array<double, 4> range_m{};        ///< true slant range (0 without hit)
+  double altitude_m = 0.0;                    ///< range along z_S to the scene (traced)
+  std::array<std::uint8_t, 4> beam_hit{};     ///< the ray hit anything (within 2·max range)
+  std::array<double, 4> range_m{};            ///< true slant range (0 without hit)
   std::array<double, 4> beam_velocity_mps{};  ///< noise-free u_i
   std::array<Eigen::Vector3d, 4> hit_W{};     ///< beam hit points in W
   std::array<int, 4> object_id{-1, -1, -1, -1};
@@ -118,8 +118,8 @@ class DvlModel {
   DvlState InitialState(std::uint64_t seed) const;
 
   /// One sample at truth.t_ns. Deterministic in (config, truth, scene, state, seed, index).
-  DvlMeasurement Sample(const sim::TrajectorySample& truth, const render::RayScene& scene,
-                        const DvlState& state, std::uint64_t seed, std::uint64_t index) const;
+  DvlMeasurement Sample(const sim::TrajectorySample& truth, const render::RayScene& scene, const DvlState& state,
+                        std::uint64_t seed, std::uint64_t index) const;
 
   /// Beam i's unit direction in S.
   const Eigen::Vector3d& beam_S(int i) const { return beams_S_[static_cast<std::size_t>(i)]; }

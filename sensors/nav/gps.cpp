@@ -18,8 +18,7 @@ GpsMeasurement GpsModel::Sample(const sim::TrajectorySample& truth, std::uint64_
   m.truth.dropped = rng.Bernoulli(config_.dropout_probability);
   const double n1 = rng.Normal(), n2 = rng.Normal();
   m.fix.valid = !m.truth.submerged && !m.truth.dropped;
-  if (m.fix.valid)
-    m.fix.p_W_xy = m.truth.p_WA.head<2>() + config_.horizontal_sigma_m * Eigen::Vector2d(n1, n2);
+  if (m.fix.valid) m.fix.p_W_xy = m.truth.p_WA.head<2>() + config_.horizontal_sigma_m * Eigen::Vector2d(n1, n2);
   return m;
 }
 

@@ -58,9 +58,9 @@ UsblMeasurement UsblModel::Sample(const sim::TrajectorySample& truth, const rend
   }
   f.bearing_rad = sim::WrapAngle(f.bearing_rad);
   const double ce = std::cos(f.elevation_rad);
-  f.p_W = config_.transceiver_W_m +
-          f.slant_range_m * Eigen::Vector3d(ce * std::cos(f.bearing_rad), ce * std::sin(f.bearing_rad),
-                                            std::sin(f.elevation_rad));
+  f.p_W = config_.transceiver_W_m + f.slant_range_m * Eigen::Vector3d(ce * std::cos(f.bearing_rad),
+                                                                      ce * std::sin(f.bearing_rad),
+                                                                      std::sin(f.elevation_rad));
   if (!f.valid) {
     f.slant_range_m = f.bearing_rad = f.elevation_rad = 0.0;
     f.p_W.setZero();

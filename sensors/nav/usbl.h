@@ -109,8 +109,8 @@ class UsblModel {
   UsblModel(const UsblConfig& config, std::string name = "usbl");
   UsblState InitialState(std::uint64_t /*seed*/) const { return {}; }
   /// One ping at truth.t_ns. `scene` may be null (no occlusion test).
-  UsblMeasurement Sample(const sim::TrajectorySample& truth, const render::RayScene* scene,
-                         const UsblState& state, std::uint64_t seed, std::uint64_t index) const;
+  UsblMeasurement Sample(const sim::TrajectorySample& truth, const render::RayScene* scene, const UsblState& state,
+                         std::uint64_t seed, std::uint64_t index) const;
   sim::Schedule schedule() const { return sim::Schedule(config_.rate_hz); }
   const UsblConfig& config() const { return config_; }
   const std::string& name() const { return name_; }

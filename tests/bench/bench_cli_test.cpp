@@ -24,10 +24,9 @@ TEST(BenchForwarding, TheBenchAndStudyExecutablesAreNextToSeatwin) {
 
 TEST(BenchForwarding, HelpOfEveryBenchmarkComesFromSeatwinBench) {
   // the options of each benchmark, as only seatwin-bench knows them
-  const std::pair<const char*, const char*> benches[] = {{"rays", "--workload"},  {"mbes", "--subrays"},
-                                                         {"mbes-survey", "--rounds"}, {"laser", "--quick"},
-                                                         {"picp", "--quick"},   {"picp-real", "--from-truth"},
-                                                         {"vehicle", "--duration-s"}};
+  const std::pair<const char*, const char*> benches[] = {
+      {"rays", "--workload"}, {"mbes", "--subrays"},         {"mbes-survey", "--rounds"}, {"laser", "--quick"},
+      {"picp", "--quick"},    {"picp-real", "--from-truth"}, {"vehicle", "--duration-s"}};
   for (const auto& [name, option] : benches) {
     std::string out;
     EXPECT_EQ(RunSeatwin(std::string("bench ") + name + " --help", &out), 0) << name << "\n" << out;

@@ -23,7 +23,7 @@ TEST(RayBenchTest, FansAndRandomRaysAreUnitAndDeterministic) {
   ASSERT_EQ(fans.size(), 3u * 64 * 5);
   for (const Ray& r : fans) {
     EXPECT_NEAR(r.dir_W.norm(), 1.0, 1e-12);
-    EXPECT_GT(r.dir_W.z(), 0.4);                  // within ±65° of nadir
+    EXPECT_GT(r.dir_W.z(), 0.4);                     // within ±65° of nadir
     EXPECT_NEAR(r.origin_W.z(), 30.0 - 10.0, 1e-6);  // 10 m above the shallowest vertex
   }
   const std::vector<Ray> a = MakeRandomRays(s, 500, 3), b = MakeRandomRays(s, 500, 3), c = MakeRandomRays(s, 500, 4);

@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
-#include "render/ray_scene.h"
 #include "eval/map_distance.h"
+#include "render/ray_scene.h"
 #include "scenes/seabed.h"
 #include "sim/rng.h"
 
@@ -215,7 +215,8 @@ TEST(MapDistance, WallsAndPointsOffTheGridAsOneFullSearch) {
     if (u < 0.4)  // beside the wall
       p.emplace_back(2.0 + rng.Normal(0, 0.3), rng.Uniform(-9, 9), rng.Uniform(20, 41));
     else if (u < 0.6)  // on half-metre borders
-      p.emplace_back(0.5 * std::round(rng.Uniform(-20, 20)), 0.5 * std::round(rng.Uniform(-20, 20)), bed.depth_m + rng.Normal(0, 0.1));
+      p.emplace_back(0.5 * std::round(rng.Uniform(-20, 20)), 0.5 * std::round(rng.Uniform(-20, 20)),
+                     bed.depth_m + rng.Normal(0, 0.1));
     else if (u < 0.9)  // off the patch, up to 70 m
       p.emplace_back(rng.Uniform(-80, 80), rng.Uniform(-80, 80), rng.Uniform(0, 60));
     else  // far away

@@ -26,8 +26,7 @@ TEST(Cli, BadScenarioExitsTwoAndWritesNothing) {
   std::ofstream(dir / "bad.yaml") << "schema_version: 1\nrandom_seed: 1\nduration_s: -5\n";
   std::string out;
   EXPECT_EQ(RunSeatwin("run " + (dir / "bad.yaml").string() + " --out " + (dir / "run").string(), &out), 2);
-  EXPECT_NE(out.find("bad.yaml:3:13: key 'duration_s': expected a value in [0, 1e+07], found '-5'"),
-            std::string::npos)
+  EXPECT_NE(out.find("bad.yaml:3:13: key 'duration_s': expected a value in [0, 1e+07], found '-5'"), std::string::npos)
       << out;
   EXPECT_FALSE(fs::exists(dir / "run"));
   EXPECT_FALSE(fs::exists(dir / "run.partial"));
@@ -56,8 +55,8 @@ TEST(Cli, ImpossibleExpectationExitsOneWithJUnitFailure) {
   std::ofstream(dir / "e.yaml") << "schema_version: 1\nrandom_seed: 1\nduration_s: 1\n"
                                    "expect: [{metric: truth.samples, below: 0}]\n";
   std::string out;
-  EXPECT_EQ(RunSeatwin("run " + (dir / "e.yaml").string() + " --quiet --out " + (dir / "run").string() +
-                           " --junit " + (dir / "junit.xml").string(),
+  EXPECT_EQ(RunSeatwin("run " + (dir / "e.yaml").string() + " --quiet --out " + (dir / "run").string() + " --junit " +
+                           (dir / "junit.xml").string(),
                        &out),
             1)
       << out;

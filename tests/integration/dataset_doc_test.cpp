@@ -76,8 +76,10 @@ std::map<std::string, std::vector<std::pair<std::string, bool>>> DocumentedPlys(
 bool Matches(const std::vector<std::string>& written, const std::vector<std::pair<std::string, bool>>& documented) {
   std::size_t w = 0;
   for (const auto& [name, optional] : documented) {
-    if (w < written.size() && written[w] == name) ++w;
-    else if (!optional) return false;
+    if (w < written.size() && written[w] == name)
+      ++w;
+    else if (!optional)
+      return false;
   }
   return w == written.size();
 }

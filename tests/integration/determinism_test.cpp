@@ -28,7 +28,8 @@ TEST_P(Determinism, SameSeedSameBytesAtAnyThreadCount) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ShortScenarios, Determinism,
-                         ::testing::Values(std::string(""), std::string("scenarios/reference/pockmarks_survey_short.yaml"),
+                         ::testing::Values(std::string(""),
+                                           std::string("scenarios/reference/pockmarks_survey_short.yaml"),
                                            std::string("scenarios/reference/harbour_pantilt_short.yaml"),
                                            std::string("scenarios/reference/rock_orbits_short.yaml"),
                                            std::string("scenarios/reference/cliff_survey_short.yaml"),

@@ -73,17 +73,17 @@ TEST(Layering, PlantedViolationsAreCaught) {
     fs::remove(root / file);
     EXPECT_EQ(CheckLayers(root), 0) << "after removing " << file;
   };
-  expect_caught("slam/bad.cpp", "#include \"scenes/scene.h\"\n");                // slam may include only sim
-  expect_caught("sim/bad.h", "#include \"render/ray_scene.h\"\n");               // a lower layer including a higher
-  expect_caught("sim/bad2.h", "#include \"slam/picp.h\"\n");                     // sim is the bottom
-  expect_caught("tools/seatwin/bad.cpp", "#include \"bench/timing.h\"\n");       // seatwin execs seatwin-bench
-  expect_caught("bench/bad.cpp", "#include \"tools/seatwin/command.h\"\n");      // bench is beside tools
-  expect_caught("tests/sim/bad.cpp", "#include \"tools/seatwin/command.h\"\n");  // tests use no tools internals
-  expect_caught("eval/bad.cpp", "#include \"scenarios/runner.h\"\n");            // eval is below scenarios
-  expect_caught("newfolder/a.cpp", "\n");                                        // a folder without a rule
-  expect_caught("stray.h", "\n");                                                // a file at the root
-  expect_caught("sim/bare.cpp", "#include \"nowhere.h\"\n");                     // an include that names no module
-  expect_caught("sensors/bad.cpp", "#include <embree3/rtcore.h>\n");             // Embree only behind RayScene
+  expect_caught("slam/bad.cpp", "#include \"scenes/scene.h\"\n");                 // slam may include only sim
+  expect_caught("sim/bad.h", "#include \"render/ray_scene.h\"\n");                // a lower layer including a higher
+  expect_caught("sim/bad2.h", "#include \"slam/picp.h\"\n");                      // sim is the bottom
+  expect_caught("tools/seatwin/bad.cpp", "#include \"bench/timing.h\"\n");        // seatwin execs seatwin-bench
+  expect_caught("bench/bad.cpp", "#include \"tools/seatwin/command.h\"\n");       // bench is beside tools
+  expect_caught("tests/sim/bad.cpp", "#include \"tools/seatwin/command.h\"\n");   // tests use no tools internals
+  expect_caught("eval/bad.cpp", "#include \"scenarios/runner.h\"\n");             // eval is below scenarios
+  expect_caught("newfolder/a.cpp", "\n");                                         // a folder without a rule
+  expect_caught("stray.h", "\n");                                                 // a file at the root
+  expect_caught("sim/bare.cpp", "#include \"nowhere.h\"\n");                      // an include that names no module
+  expect_caught("sensors/bad.cpp", "#include <embree3/rtcore.h>\n");              // Embree only behind RayScene
   expect_caught("scenarios/bad.cpp", "#include \"render/embree_internal.h\"\n");  // nor the adapter's internals
 }
 

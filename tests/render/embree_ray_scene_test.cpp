@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <string>
 #include <numbers>
 #include <span>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -170,7 +170,8 @@ std::vector<Ray> Fan(int n) {
 }
 
 TEST(EmbreeRaySceneTest, BatchKernelsEqualSingleQueries) {
-  auto rs = RayScene::Build(test::SceneOf({test::MakeTestPlane(10.0, 12.0, 6), test::MakeTestSphere({0, 3, 7}, 1.0, 32)}));
+  auto rs = RayScene::Build(
+      test::SceneOf({test::MakeTestPlane(10.0, 12.0, 6), test::MakeTestSphere({0, 3, 7}, 1.0, 32)}));
   const std::vector<Ray> rays = Fan(1003);  // not a multiple of 16 or 256
   for (BatchKernel k : {BatchKernel::kAuto, BatchKernel::kSingle, BatchKernel::kStream, BatchKernel::kPacket16}) {
     for (bool coherent : {true, false}) {
@@ -286,7 +287,8 @@ TEST(EmbreeRaySceneTest, DegenerateTrianglesAreSkippedNotErrors) {
 
 // the pipelined batch loops at their edges: empty, one ray, one short of and one past a packet / stream
 TEST(EmbreeRaySceneTest, BatchesOfEveryEdgeSizeEqualSingleQueries) {
-  auto rs = RayScene::Build(test::SceneOf({test::MakeTestPlane(10.0, 12.0, 6), test::MakeTestSphere({0, 3, 7}, 1.0, 32)}));
+  auto rs = RayScene::Build(
+      test::SceneOf({test::MakeTestPlane(10.0, 12.0, 6), test::MakeTestSphere({0, 3, 7}, 1.0, 32)}));
   const std::vector<Ray> all = Fan(200);
   for (std::size_t n : {0u, 1u, 2u, 15u, 16u, 17u, 63u, 64u, 65u, 129u}) {
     const std::span<const Ray> rays(all.data(), n);
@@ -308,7 +310,8 @@ TEST(EmbreeRaySceneTest, BatchesOfEveryEdgeSizeEqualSingleQueries) {
 
 // HitPrecision::kFloat: the same hits as kExact with Embree's float distance, for every kernel
 TEST(EmbreeRaySceneTest, FloatPrecisionHitsMatchTheExactOnesToFloatRounding) {
-  auto rs = RayScene::Build(test::SceneOf({test::MakeTestPlane(10.0, 12.0, 6), test::MakeTestSphere({0, 3, 7}, 1.0, 32)}));
+  auto rs = RayScene::Build(
+      test::SceneOf({test::MakeTestPlane(10.0, 12.0, 6), test::MakeTestSphere({0, 3, 7}, 1.0, 32)}));
   const std::vector<Ray> rays = Fan(1003);
   std::vector<Hit> exact(rays.size()), fast(rays.size());
   for (BatchKernel k : {BatchKernel::kAuto, BatchKernel::kSingle, BatchKernel::kStream, BatchKernel::kPacket16}) {
@@ -402,8 +405,10 @@ TEST(EmbreeRaySceneTest, PlaneRefinementBeatsTheVertexFreeOneFarFromTheOrigin) {
   EXPECT_LT(vertex_free_to_1nm, 40);
   EXPECT_GT(worst_vertex_free, 3.0 * worst_exact);
   EXPECT_GT(worst_float, 3.0 * worst_exact);
-  std::printf("worst |t - truth|: plane refinement %.3g m (%d of 400 rays to 1 nm), vertex-free %.3g m (%d), "
-              "float %.3g m\n", worst_exact, exact_to_1nm, worst_vertex_free, vertex_free_to_1nm, worst_float);
+  std::printf(
+      "worst |t - truth|: plane refinement %.3g m (%d of 400 rays to 1 nm), vertex-free %.3g m (%d), "
+      "float %.3g m\n",
+      worst_exact, exact_to_1nm, worst_vertex_free, vertex_free_to_1nm, worst_float);
 }
 
 }  // namespace

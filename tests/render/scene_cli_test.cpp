@@ -76,10 +76,10 @@ TEST(SceneCli, PreviewWritesAPngOfTheAskedSizeAndAnExr) {
   const fs::path dir = FreshTempDir("scene_preview");
   const fs::path png = dir / "pipes.png", exr = dir / "pipes.exr";
   std::string out;
-  ASSERT_EQ(RunSeatwin("scene preview pipes --out " + png.string() + " --exr " + exr.string() +
-                           " --width 64 --height 40",
-                       &out),
-            0)
+  ASSERT_EQ(
+      RunSeatwin("scene preview pipes --out " + png.string() + " --exr " + exr.string() + " --width 64 --height 40",
+                 &out),
+      0)
       << out;
   // PNG signature, then the IHDR chunk with width and height (big endian)
   const std::vector<unsigned char> p = Bytes(png);

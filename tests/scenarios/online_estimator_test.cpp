@@ -300,7 +300,8 @@ struct KindStreams {
     Put(RecordKind::kPing, d.pings);
     for (std::size_t k = 0; k < kRecordKinds; ++k) {
       suffix[k].assign(records[k].size() + 1, kNeverNs);
-      for (std::size_t i = records[k].size(); i-- > 0;) suffix[k][i] = std::min(suffix[k][i + 1], sim::TimeOf(records[k][i]));
+      for (std::size_t i = records[k].size(); i-- > 0;)
+        suffix[k][i] = std::min(suffix[k][i + 1], sim::TimeOf(records[k][i]));
     }
   }
   template <class T>
@@ -334,7 +335,8 @@ TEST_F(OnlineEstimatorTest, TheSurveyExercisesEveryStage) {
   EXPECT_EQ(offline_->slam.size(), offline_->dr.size());
   // the USBL stamps are not monotone, so the watermark is not just the last time stamp
   bool monotone = true;
-  for (std::size_t i = 1; i < data_->usbl.size(); ++i) monotone = monotone && data_->usbl[i].t_ns >= data_->usbl[i - 1].t_ns;
+  for (std::size_t i = 1; i < data_->usbl.size(); ++i)
+    monotone = monotone && data_->usbl[i].t_ns >= data_->usbl[i - 1].t_ns;
   EXPECT_FALSE(monotone);
 }
 

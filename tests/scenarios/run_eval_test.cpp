@@ -48,9 +48,9 @@ TEST(DatasetText, TumReaderMatchesTheIstreamReaderOnUnusualRows) {
       "1.5 1 2 3 0 0 0 1\n"
       "\n"
       "  2.000000001\t1e-3 -2.5E+2 3 0.1 -0.2 0.3 0.9\n"
-      "3.1234567895 0.1 0.2 0.3 0 0 0 1\n"     // a 10th decimal: rounded
-      "4 1 2 3 0 0 0 1\n"                      // no decimal point
-      "5.0 +1 2 3 0 0 0 1\n"                   // explicit plus sign
+      "3.1234567895 0.1 0.2 0.3 0 0 0 1\n"  // a 10th decimal: rounded
+      "4 1 2 3 0 0 0 1\n"                   // no decimal point
+      "5.0 +1 2 3 0 0 0 1\n"                // explicit plus sign
       "6.0 1 2 3 0 0 0 1 trailing words\n"
       "7.0 1 2 3 0 0 0 1\r\n"  // CRLF
       "8.0 123456789.123456789 -0 1e-300 0 0 0 1\n"

@@ -129,7 +129,8 @@ TEST(Scenario, PicpOverridesReachTheEstimator) {
   EXPECT_EQ(LoadScenarioString(SaveScenario(s), "r.yaml", "."), s);
   const std::string err = ErrorOf("schema_version: 1\nrandom_seed: 1\nslam:\n  picp:\n    chi2: 3\n");
   EXPECT_EQ(err.rfind("s.yaml:5:5: key 'slam.picp.chi2': expected one of the known keys (", 0), 0u) << err;
-  EXPECT_NE(ErrorOf("schema_version: 1\nrandom_seed: 1\nslam: {picp: {max_iterations: 0}}\n").find("slam.picp.max_iterations"),
+  EXPECT_NE(ErrorOf("schema_version: 1\nrandom_seed: 1\nslam: {picp: {max_iterations: 0}}\n")
+                .find("slam.picp.max_iterations"),
             std::string::npos);
 }
 

@@ -55,9 +55,11 @@ TEST(SensorRates, FasterThanTheDynamicsIsRefusedAtItsKey) {
   // today: accepted, and two samples share each dynamics step's time stamp, which `seatwin slam` then refuses
   const std::string e = LoadError("schema_version: 1\nrandom_seed: 1\nsensors:\n  ahrs:\n    rate_hz: 200\n");
   EXPECT_NE(e.find("s.yaml:5:14: key 'sensors.ahrs.rate_hz': expected at most vehicle.rate_hz (100 Hz"),
-            std::string::npos) << e;
-  EXPECT_EQ(LoadError("schema_version: 1\nrandom_seed: 1\nvehicle: {rate_hz: 200}\nsensors:\n  ahrs:\n    rate_hz: 200\n"),
-            "no error");
+            std::string::npos)
+      << e;
+  EXPECT_EQ(
+      LoadError("schema_version: 1\nrandom_seed: 1\nvehicle: {rate_hz: 200}\nsensors:\n  ahrs:\n    rate_hz: 200\n"),
+      "no error");
 }
 
 // ---- duplicate keys ----
@@ -289,8 +291,7 @@ TEST(Preflight, EstimatesMatchTheCalibration) {
   EXPECT_GE(slice.memory.total_bytes() / 1e9, 1.23);
   EXPECT_LE(slice.memory.total_bytes() / 1e9, 1.25 * 1.23);
   // the 2 km × 2 km world without sensors
-  const double world_gb =
-      EstimateRunMemory(Scenario{}, 4008u * 4008u, 2u * 4000u * 4000u).total_bytes() / 1e9;
+  const double world_gb = EstimateRunMemory(Scenario{}, 4008u * 4008u, 2u * 4000u * 4000u).total_bytes() / 1e9;
   EXPECT_GE(world_gb, 2.45);
   EXPECT_LE(world_gb, 1.25 * 2.45);
 }

@@ -160,7 +160,8 @@ TEST(YamlArchive, MissingReferencedFileIsLocated) {
     bad.ReadRoot(ParseYaml("mesh: boulder.glb\n", "s.yaml"), &w);
     FAIL();
   } catch (const sim::InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("s.yaml:1:7: key 'mesh': expected an existing file, found 'boulder.glb'", 0), 0u)
+    EXPECT_EQ(std::string(e.what()).rfind("s.yaml:1:7: key 'mesh': expected an existing file, found 'boulder.glb'", 0),
+              0u)
         << e.what();
   }
 }

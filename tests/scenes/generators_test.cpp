@@ -112,7 +112,8 @@ TEST(GeneratorsTest, PrismAnglesAndEdgeMeasuredOnTheMesh) {
   // distinct face normals: base (+z, down onto the floor), two slanted faces, two end faces (±y)
   std::vector<Eigen::Vector3d> normals;
   for (const auto& t : prism->mesh.triangles) {
-    const Eigen::Vector3d a = prism->mesh.vertices[t.x()].cast<double>(), b = prism->mesh.vertices[t.y()].cast<double>(),
+    const Eigen::Vector3d a = prism->mesh.vertices[t.x()].cast<double>(),
+                          b = prism->mesh.vertices[t.y()].cast<double>(),
                           c = prism->mesh.vertices[t.z()].cast<double>();
     const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
     bool seen = false;

@@ -18,7 +18,9 @@ struct KeyRecorder {
   std::string prefix;
   std::set<std::string>* keys;
   template <class T>
-  static constexpr bool kNested = requires(T t, KeyRecorder* a) { t.Serialize(a); };
+  static constexpr bool kNested = requires(T t, KeyRecorder* a) {
+    t.Serialize(a);
+  };
   template <class T, class... Bounds>
   void Visit(const char* name, T* value, Bounds...) {
     keys->insert(prefix + name);
@@ -98,12 +100,12 @@ class BuiltinWorldTest : public ::testing::TestWithParam<std::string> {};
 TEST_P(BuiltinWorldTest, Builds) {
   const Scene s = BuildWorld(BuiltinWorld(GetParam()), 42, "", nullptr);
   EXPECT_GT(TriangleCount(s), 100u);
-  for (const auto& o : s.objects) EXPECT_EQ(o.name.rfind(GetParam() == "seabed_1km2" ? "seabed/" : GetParam() + "/", 0), 0u);
+  for (const auto& o : s.objects)
+    EXPECT_EQ(o.name.rfind(GetParam() == "seabed_1km2" ? "seabed/" : GetParam() + "/", 0), 0u);
 }
 
 // seabed_1km2 (32 M triangles) is exercised by `seatwin bench rays`, not by unit tests
-INSTANTIATE_TEST_SUITE_P(Names, BuiltinWorldTest,
-                         ::testing::Values("seabed", "pockmarks", "harbour", "pipes", "tank"));
+INSTANTIATE_TEST_SUITE_P(Names, BuiltinWorldTest, ::testing::Values("seabed", "pockmarks", "harbour", "pipes", "tank"));
 
 TEST(WorldConfigTest, UnknownBuiltinIsAnInputError) {
   EXPECT_THROW((void)BuiltinWorld("atlantis"), sim::InputError);

@@ -44,7 +44,8 @@ fs::path TempDir(const std::string& name) {
 TEST(ByteSink, StringSinkKeepsEveryByteInOrderAcrossBufferBoundaries) {
   // writes of odd sizes straddle the 64 KiB buffer many times, one write is larger than the buffer
   const std::string data = Pattern(3 * 65536 + 777);
-  for (std::size_t step : {std::size_t{1}, std::size_t{7}, std::size_t{4096}, std::size_t{65535}, std::size_t{200000}}) {
+  for (std::size_t step :
+       {std::size_t{1}, std::size_t{7}, std::size_t{4096}, std::size_t{65535}, std::size_t{200000}}) {
     StringSink s;
     for (std::size_t at = 0; at < data.size(); at += step) s.Write(data.data() + at, std::min(step, data.size() - at));
     EXPECT_EQ(s.Take(), data) << "step " << step;

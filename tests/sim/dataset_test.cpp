@@ -49,8 +49,8 @@ TEST(Dataset, NavCsvRoundTrip) {
     }
     ahrs[i] = {i * 10'000'000, {rng.Normal(), rng.Normal(), rng.Normal()}, {rng.Normal(), rng.Normal(), rng.Normal()}};
     depth[i] = {i * 1'000'000, rng.Uniform(1e5, 5e5), rng.Uniform(0, 40)};
-    usbl[i] = {i * 1'000'000'000ll, i > 0, rng.Uniform(10, 100), rng.Normal(), rng.Normal(),
-               {rng.Normal(), rng.Normal(), rng.Normal()}};
+    usbl[i] = {i * 1'000'000'000ll, i > 0,        rng.Uniform(10, 100),
+               rng.Normal(),        rng.Normal(), {rng.Normal(), rng.Normal(), rng.Normal()}};
   }
   EXPECT_EQ(DvlFromCsv(DvlToCsv(dvl), "dvl.csv"), dvl);
   EXPECT_EQ(AhrsFromCsv(AhrsToCsv(ahrs), "ahrs.csv"), ahrs);

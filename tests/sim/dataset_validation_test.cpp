@@ -216,14 +216,14 @@ TEST(DatasetValidation, ABinaryPingHeaderClaimingHugeBeamCountsDoesNotAllocate) 
   PutAt<std::uint32_t>(&bytes, 8 + 20, 0xFFFFFFFFu);  // record 0's n
   EXPECT_EQ(ErrorOf([&] { PingsFromBinary(bytes, "pings.bin"); }),
             "pings.bin: byte 28 (record 0): key 'n': expected 4294967295 items of 21 bytes before the end of the "
-            "file, found " + std::to_string(bytes.size() - 88) +
-                " bytes (the file is truncated, or the count is garbled)");
+            "file, found " +
+                std::to_string(bytes.size() - 88) + " bytes (the file is truncated, or the count is garbled)");
   std::string truth = PingTruthsToBinary(SomeTruths(2, 4));
   PutAt<std::uint32_t>(&truth, 8 + 16, 0xFFFFFFFFu);  // today: 4e9 hit points allocated before any check
   EXPECT_EQ(ErrorOf([&] { PingTruthsFromBinary(truth, "mbes_truth.bin"); }),
             "mbes_truth.bin: byte 24 (record 0): key 'n': expected 4294967295 items of 20 bytes before the end of the "
-            "file, found " + std::to_string(truth.size() - 132) +
-                " bytes (the file is truncated, or the count is garbled)");
+            "file, found " +
+                std::to_string(truth.size() - 132) + " bytes (the file is truncated, or the count is garbled)");
 }
 
 TEST(DatasetValidation, ATruncatedBinaryStreamIsRefusedAtEveryCut) {
@@ -266,12 +266,12 @@ TEST(DatasetValidation, NonFiniteOrUnorderedPingsAreRefused) {
             "pings.bin: byte " + std::to_string(8 + rec + 80 + 20 + 12) +
                 " (record 1): key 'range_m[3]': expected a finite number (the beam is valid), found nan");
   EXPECT_EQ(error([](auto* p) { (*p)[1].sigma_range_m[0] = -0.1f; }).substr(0, 10), "pings.bin:");
-  EXPECT_NE(error([](auto* p) { (*p)[1].sigma_range_m[0] = -0.1f; })
-                .find("key 'sigma_range_m[0]': expected a value >= 0"),
-            std::string::npos);
-  EXPECT_NE(error([](auto* p) { (*p)[2].beam_angle_rad[4] = INFINITY; })
-                .find("key 'beam_angle_rad[4]': expected a finite"),
-            std::string::npos);
+  EXPECT_NE(
+      error([](auto* p) { (*p)[1].sigma_range_m[0] = -0.1f; }).find("key 'sigma_range_m[0]': expected a value >= 0"),
+      std::string::npos);
+  EXPECT_NE(
+      error([](auto* p) { (*p)[2].beam_angle_rad[4] = INFINITY; }).find("key 'beam_angle_rad[4]': expected a finite"),
+      std::string::npos);
   EXPECT_NE(error([](auto* p) { (*p)[0].valid[1] = 7; }).find("key 'valid[1]': expected 0 or 1, found 7"),
             std::string::npos);
   EXPECT_NE(error([](auto* p) { (*p)[2].p_BS_B.y() = NAN; }).find("(record 2): key 'p_BS_B[1]': expected a finite"),
@@ -284,8 +284,9 @@ TEST(DatasetValidation, NonFiniteOrUnorderedPingsAreRefused) {
                 "same time again (a duplicated record)");
   EXPECT_NE(error([](auto* p) { (*p)[2].t_ns = 1; }).find("(time stamps must increase), found 0.000000001 s"),
             std::string::npos);
-  EXPECT_NE(error([](auto* p) { (*p)[2].ping_index = 1; }).find("key 'ping_index': expected an index above the "
-                                                                 "previous record's 1, found 1 again"),
+  EXPECT_NE(error([](auto* p) { (*p)[2].ping_index = 1; })
+                .find("key 'ping_index': expected an index above the "
+                      "previous record's 1, found 1 again"),
             std::string::npos);
   // the documented tolerance: what an invalid beam carries besides its angle is not read
   EXPECT_EQ(error([](auto* p) { (*p)[1].range_m[2] = NAN, (*p)[1].sigma_range_m[2] = -INFINITY; }), "no error");
@@ -294,18 +295,21 @@ TEST(DatasetValidation, NonFiniteOrUnorderedPingsAreRefused) {
 TEST(DatasetValidation, NonFinitePingTruthsAreRefused) {
   auto t = SomeTruths(2, 3);
   t[1].hit_W[2].z() = NAN;
-  EXPECT_NE(ErrorOf([&] { PingTruthsFromBinary(PingTruthsToBinary(t), "t.bin"); })
-                .find("t.bin: byte " + std::to_string(8 + 184 + 124 + 12 + 24) + " (record 1): key 'hit_W[2]'"),
+  EXPECT_NE(ErrorOf([&] {
+              PingTruthsFromBinary(PingTruthsToBinary(t), "t.bin");
+            }).find("t.bin: byte " + std::to_string(8 + 184 + 124 + 12 + 24) + " (record 1): key 'hit_W[2]'"),
             std::string::npos);
   t = SomeTruths(2, 3);
   t[0].X_WB[4] = INFINITY;
-  EXPECT_NE(ErrorOf([&] { PingTruthsFromBinary(PingTruthsToBinary(t), "t.bin"); })
-                .find("(record 0): key 'X_WB[4]': expected a finite number, found inf"),
+  EXPECT_NE(ErrorOf([&] {
+              PingTruthsFromBinary(PingTruthsToBinary(t), "t.bin");
+            }).find("(record 0): key 'X_WB[4]': expected a finite number, found inf"),
             std::string::npos);
   t = SomeTruths(2, 3);
   t[0].object_id[0] = -5;
-  EXPECT_NE(ErrorOf([&] { PingTruthsFromBinary(PingTruthsToBinary(t), "t.bin"); })
-                .find("key 'object_id[0]': expected an id >= -1, found -5"),
+  EXPECT_NE(ErrorOf([&] {
+              PingTruthsFromBinary(PingTruthsToBinary(t), "t.bin");
+            }).find("key 'object_id[0]': expected an id >= -1, found -5"),
             std::string::npos);
 }
 
@@ -368,20 +372,22 @@ TEST(DatasetValidation, JsonWithNumbersBeyondDoubleOrRepeatedKeysIsRefused) {
             "manifest.json: key 'complete': expected each key once in an object, found it twice (which one holds?)");
   json = NominalCalibrationToJson(c);
   json.replace(json.find("\"initial_position_sigma_m\": 0.0"), 31, "\"initial_position_sigma_m\": -1.0");
-  EXPECT_NE(ErrorOf([&] { NominalCalibrationFromJson(json, "nominal.json"); })
-                .find("key 'initial_position_sigma_m': expected a σ >= 0, found -1"),
+  EXPECT_NE(ErrorOf([&] {
+              NominalCalibrationFromJson(json, "nominal.json");
+            }).find("key 'initial_position_sigma_m': expected a σ >= 0, found -1"),
             std::string::npos);
   c.noise["dvl"]["velocity_mps"] = INFINITY;  // written as null
-  EXPECT_NE(ErrorOf([&] { NominalCalibrationFromJson(NominalCalibrationToJson(c), "nominal.json"); })
-                .find("key 'noise': expected a value of the right type"),
+  EXPECT_NE(ErrorOf([&] {
+              NominalCalibrationFromJson(NominalCalibrationToJson(c), "nominal.json");
+            }).find("key 'noise': expected a value of the right type"),
             std::string::npos);
 }
 
 class RunDir : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("seatwin_validation_" + std::string(
-        ::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = fs::temp_directory_path() /
+           ("seatwin_validation_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "sensors/depth");
     fs::create_directories(dir_ / "sensors/dvl");
@@ -427,25 +433,26 @@ TEST_F(RunDir, AStreamOutsideTheRunIsRefused) {
   manifest_.streams.push_back("../elsewhere/dvl.csv");
   WriteManifest();
   EXPECT_EQ(ErrorOf([&] { LoadDataset(dir_); }),
-            At("\"../elsewhere") + ": key 'streams': expected paths relative to the run, inside it, found "
-                                    "'../elsewhere/dvl.csv'");
+            At("\"../elsewhere") +
+                ": key 'streams': expected paths relative to the run, inside it, found "
+                "'../elsewhere/dvl.csv'");
 }
 
 TEST_F(RunDir, AnIncompleteManifestIsRefused) {
   manifest_.complete = false;
   WriteManifest();
   EXPECT_EQ(ErrorOf([&] { LoadDataset(dir_); }),
-            At("\"complete\"") + ": key 'complete': expected true (a finished run), found false (the run was "
-                                 "interrupted or is still being written)");
+            At("\"complete\"") +
+                ": key 'complete': expected true (a finished run), found false (the run was "
+                "interrupted or is still being written)");
 }
 
 TEST_F(RunDir, APoisonedStreamIsRefusedThroughLoadDataset) {
   WriteManifest();
   int col = 0;
   WriteFile(dir_ / "sensors/dvl/dvl.csv", WithField(DvlToCsv(SomeDvl(3)), 3, 6, "nan", &col));
-  EXPECT_EQ(ErrorOf([&] { LoadDataset(dir_); }),
-            (dir_ / "sensors/dvl/dvl.csv").string() + ":3:" + std::to_string(col) +
-                ": key 'altitude_m': expected a finite number, found 'nan'");
+  EXPECT_EQ(ErrorOf([&] { LoadDataset(dir_); }), (dir_ / "sensors/dvl/dvl.csv").string() + ":3:" + std::to_string(col) +
+                                                     ": key 'altitude_m': expected a finite number, found 'nan'");
 }
 
 }  // namespace

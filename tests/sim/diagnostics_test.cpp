@@ -19,8 +19,7 @@ TEST(Diagnostics, CountsByKindAndKeepsFirstMessages) {
 }
 
 TEST(InputError, MessageNamesLocationKeyExpectedFound) {
-  const InputError e(FileLocation{"a.yaml", 3, 14}, "sensors.mbes.beam_count", "an integer in [1, 4096]",
-                     "'many'");
+  const InputError e(FileLocation{"a.yaml", 3, 14}, "sensors.mbes.beam_count", "an integer in [1, 4096]", "'many'");
   EXPECT_STREQ(e.what(), "a.yaml:3:14: key 'sensors.mbes.beam_count': expected an integer in [1, 4096], found 'many'");
   EXPECT_EQ(e.where().line, 3);
   EXPECT_EQ(e.key_path(), "sensors.mbes.beam_count");

@@ -38,7 +38,8 @@ TEST(KdTree, RadiusAndNearestMatchBruteForce) {
 }
 
 // the k nearest by brute force: (squared distance, index) ascending
-std::vector<std::uint32_t> BruteKNearest(const std::vector<Eigen::Vector3d>& p, const Eigen::Vector3d& q, std::size_t k) {
+std::vector<std::uint32_t> BruteKNearest(const std::vector<Eigen::Vector3d>& p, const Eigen::Vector3d& q,
+                                         std::size_t k) {
   std::vector<std::pair<double, std::uint32_t>> all;
   for (std::uint32_t j = 0; j < p.size(); ++j) all.emplace_back((p[j] - q).squaredNorm(), j);
   std::sort(all.begin(), all.end());
@@ -93,7 +94,8 @@ TEST(KdTree, KNearestCacheEqualsTheTreeUnderMotion) {
       const std::span<const std::uint32_t> got = cache.Query(i, q[i]);
       tree.KNearest(q[i], k, &want);
       ASSERT_EQ(got.size(), want.size());
-      for (std::size_t s = 0; s < got.size(); ++s) ASSERT_EQ(got[s], want[s].second) << "iteration " << it << " query " << i;
+      for (std::size_t s = 0; s < got.size(); ++s)
+        ASSERT_EQ(got[s], want[s].second) << "iteration " << it << " query " << i;
     }
   }
   // every path was taken: tree searches, re-ordered caches and unchanged ones
@@ -201,8 +203,8 @@ Associations ReferenceAssociate(const PointCloud& ref, const std::vector<Eigen::
 // every mode, method and hint against the reference on one set of queries
 void ExpectSameAsReference(const PointCloud& ref, const std::vector<Eigen::Vector3d>& m,
                            const std::vector<Eigen::Matrix3d>& C, double cell_m, const char* what,
-                           std::vector<AssociationMethod> methods = {AssociationMethod::kGrid, AssociationMethod::kKdTree,
-                                                                     AssociationMethod::kBruteForce}) {
+                           std::vector<AssociationMethod> methods = {
+                               AssociationMethod::kGrid, AssociationMethod::kKdTree, AssociationMethod::kBruteForce}) {
   const double chi2 = 7.8147;
   const Associations full = ReferenceAssociate(ref, m, C, chi2, AssociationMode::kFull);
   const Associations any = ReferenceAssociate(ref, m, C, chi2, AssociationMode::kAnyCompatible);
@@ -210,7 +212,8 @@ void ExpectSameAsReference(const PointCloud& ref, const std::vector<Eigen::Vecto
   sim::Rng rng(11, sim::StreamId("assoc_hints"), 0);
   std::vector<std::int64_t> exact = full.best, shifted(m.size()), random(m.size()), none(m.size(), -1);
   for (std::size_t i = 0; i < m.size(); ++i) {
-    shifted[i] = full.best[i] < 0 ? -1 : std::min<std::int64_t>(full.best[i] + 1, static_cast<std::int64_t>(ref.size()) - 1);
+    shifted[i] = full.best[i] < 0 ? -1
+                                  : std::min<std::int64_t>(full.best[i] + 1, static_cast<std::int64_t>(ref.size()) - 1);
     random[i] = static_cast<std::int64_t>(rng.Uniform(0.0, static_cast<double>(ref.size()) - 1e-9));
   }
   for (AssociationMethod method : methods) {
@@ -288,8 +291,10 @@ TEST(Association, BoundedSearchEqualsTheReferenceForSmallAndSingularQueries) {
   // ill-conditioned (κ = 2·10⁷: the bound is off) and singular ones (the grid needs them positive definite)
   for (std::size_t i = 0; i < C.size(); ++i) C[i] = Eigen::Vector3d(0.02, 1e-9, 0.001).asDiagonal();
   ExpectSameAsReference(pair.ref, m, C, 0.0, "ill-conditioned query ellipsoids");
-  for (std::size_t i = 0; i < C.size(); ++i) C[i] = i % 2 ? Eigen::Matrix3d::Zero() : Eigen::Matrix3d(Eigen::Vector3d(0.02, 0.0, 0.001).asDiagonal());
-  ExpectSameAsReference(pair.ref, m, C, 0.0, "singular query ellipsoids", {AssociationMethod::kKdTree, AssociationMethod::kBruteForce});
+  for (std::size_t i = 0; i < C.size(); ++i)
+    C[i] = i % 2 ? Eigen::Matrix3d::Zero() : Eigen::Matrix3d(Eigen::Vector3d(0.02, 0.0, 0.001).asDiagonal());
+  ExpectSameAsReference(pair.ref, m, C, 0.0, "singular query ellipsoids",
+                        {AssociationMethod::kKdTree, AssociationMethod::kBruteForce});
 }
 
 TEST(SupportGrid, ALowerLevelStillFindsEveryPointWithinIt) {
@@ -327,13 +332,13 @@ TEST(Association, BestIsTheSmallestMahalanobisDistance) {
   ref.Add({0.1, 0, 0}, Eigen::Matrix3d::Identity() * 1.0);  // nearer in metres, farther in Mahalanobis
   ref.Add({5, 0, 0}, Eigen::Matrix3d::Identity() * 0.01);
   Associations a;
-  Associator(ref, 7.8147, AssociationMethod::kGrid).Associate({Eigen::Vector3d(0.08, 0, 0)},
-                                                              {Eigen::Matrix3d::Identity() * 0.01}, &a);
+  Associator(ref, 7.8147, AssociationMethod::kGrid)
+      .Associate({Eigen::Vector3d(0.08, 0, 0)}, {Eigen::Matrix3d::Identity() * 0.01}, &a);
   ASSERT_EQ(a.SetSize(0), 2u);
   EXPECT_EQ(a.best[0], 1);  // d² = 0.0004/1.01 < 0.0064/0.02
   Associations b;
-  Associator(ref, 7.8147, AssociationMethod::kGrid).Associate({Eigen::Vector3d(0.0, 0, 0)},
-                                                              {Eigen::Matrix3d::Identity() * 0.01}, &b);
+  Associator(ref, 7.8147, AssociationMethod::kGrid)
+      .Associate({Eigen::Vector3d(0.0, 0, 0)}, {Eigen::Matrix3d::Identity() * 0.01}, &b);
   EXPECT_EQ(b.best[0], 0);
 }
 

@@ -15,7 +15,7 @@ using test::TruthSample;
 
 // feeds nav records in order, calling OnPing at every ping time (after the records of that time)
 std::vector<PingDisplacement> RunDr(DeadReckoningEkf& ekf, const std::vector<NavRecord>& nav,
-                                  const std::vector<sim::TimeNs>& pings) {
+                                    const std::vector<sim::TimeNs>& pings) {
   std::vector<PingDisplacement> out;
   std::size_t p = 0;
   for (const NavRecord& r : nav) {

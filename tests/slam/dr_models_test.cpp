@@ -90,10 +90,9 @@ TEST(DrModels, AhrsToBodyInvertsTheMount) {
   const sim::PoseVec X_BS = sim::MakePose(0, 0, 0, 0.02, -0.03, M_PI / 2);
   const Eigen::Vector3d rpy_WB(0.1, 0.05, -1.0), w_B(0.01, 0.02, -0.03);
   const Eigen::Matrix3d R_BS = sim::RotationFromRpy(X_BS(3), X_BS(4), X_BS(5));
-  const Eigen::Vector3d rpy_WS =
-      sim::RpyFromRotation(sim::RotationFromRpy(rpy_WB.x(), rpy_WB.y(), rpy_WB.z()) * R_BS);
-  const AhrsBodyMeasurement m =
-      AhrsToBody(rpy_WS, R_BS.transpose() * w_B, X_BS, Eigen::Vector3d::Constant(0.01), Eigen::Vector3d::Constant(0.001));
+  const Eigen::Vector3d rpy_WS = sim::RpyFromRotation(sim::RotationFromRpy(rpy_WB.x(), rpy_WB.y(), rpy_WB.z()) * R_BS);
+  const AhrsBodyMeasurement m = AhrsToBody(rpy_WS, R_BS.transpose() * w_B, X_BS, Eigen::Vector3d::Constant(0.01),
+                                           Eigen::Vector3d::Constant(0.001));
   EXPECT_LT((m.z.head<3>() - rpy_WB).norm(), 1e-12);
   EXPECT_LT((m.z.tail<3>() - w_B).norm(), 1e-12);
   // isotropic attitude noise stays isotropic in world-rotation terms: E_B R E_Bᵀ = E_S Σ E_Sᵀ

@@ -132,7 +132,7 @@ TEST(Octree, EqualsTheLegacySubsamplingOnEverySeabed) {
   std::vector<Eigen::Vector3d> odd;
   sim::Rng rng(4, sim::StreamId("octree_odd"), 0);
   for (int k = 0; k < 3000; ++k) odd.emplace_back(0.01 * k, 0.02 * k, 5.0);  // a line
-  for (int k = 0; k < 2000; ++k) odd.emplace_back(3.0, 3.0, 5.0);  // one point, repeated
+  for (int k = 0; k < 2000; ++k) odd.emplace_back(3.0, 3.0, 5.0);            // one point, repeated
   for (int k = 0; k < 4000; ++k) odd.emplace_back(rng.Uniform(0, 8), rng.Uniform(0, 8), 5.0 + 0.04 * rng.Normal());
   clouds.push_back(odd);
   int configs = 0;

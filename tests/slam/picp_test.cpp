@@ -110,8 +110,8 @@ TEST(Picp, CovarianceIsHonestOnIndependentNoise) {
   nees_h /= runs;
   nees_c /= runs;
   const auto band = test::NeesBand95(runs, 6);
-  std::cout << "[report] pICP NEES (independent point noise, " << runs << " runs): " << nees << " band ["
-            << band.first << ", " << band.second << "]; with the plain inverse Hessian instead: " << nees_h
+  std::cout << "[report] pICP NEES (independent point noise, " << runs << " runs): " << nees << " band [" << band.first
+            << ", " << band.second << "]; with the plain inverse Hessian instead: " << nees_h
             << "; centroid residual (default): " << nees_c << "\n";
   EXPECT_GT(nees, band.first);
   EXPECT_LT(nees, band.second);
@@ -225,7 +225,8 @@ TEST(Picp, PrecomputedCentroidsGiveTheSameResult) {
   for (auto& p : shifted.points) p.x() += 0.3;
   sim::Gaussian6 q0_shifted = pair.q0;
   q0_shifted.mean.x() += 0.3;
-  for (const auto& [ref, q0] : {std::pair<const PointCloud*, sim::Gaussian6>{&pair.ref, pair.q0}, {&shifted, q0_shifted}}) {
+  for (const auto& [ref, q0] :
+       {std::pair<const PointCloud*, sim::Gaussian6>{&pair.ref, pair.q0}, {&shifted, q0_shifted}}) {
     const RegistrationResult want = Register(*ref, pair.moved, q0, c);
     const RegistrationResult got = Register(*ref, pair.moved, centroids, q0, c);
     ASSERT_EQ(want.termination, PicpTermination::kConverged);

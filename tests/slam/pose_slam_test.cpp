@@ -76,7 +76,7 @@ TEST(PoseSlam, ChainedHeadingGrowsTheRelativeHeadingUncertaintyWithTime) {
   const test::Survey s = NoisySurvey(3);
   ASSERT_GE(s.submaps.size(), 4u);
   PoseSlamConfig literal = TestConfig(), chained = TestConfig();
-  literal.overlap_fraction = chained.overlap_fraction = 1.0;      // no registrations
+  literal.overlap_fraction = chained.overlap_fraction = 1.0;  // no registrations
   chained.heading_random_walk_rad_per_sqrt_s = 0.001;
   PoseSlam a(literal), b(chained);
   for (const auto& m : s.submaps) a.AddSubmap(m), b.AddSubmap(m);
@@ -104,7 +104,8 @@ TEST(PoseSlam, MeasurementJacobianMatchesNumeric) {
     Eigen::VectorXd xp = x, xm = x;
     xp(j) += 1e-6;
     xm(j) -= 1e-6;
-    const Vector6d col = sim::PoseDifference(RelativeMeasurement(xp, 0, 2, nullptr), RelativeMeasurement(xm, 0, 2, nullptr)) / 2e-6;
+    const Vector6d col =
+        sim::PoseDifference(RelativeMeasurement(xp, 0, 2, nullptr), RelativeMeasurement(xm, 0, 2, nullptr)) / 2e-6;
     EXPECT_TRUE(col.isApprox(H.col(j), 1e-6) || (col - H.col(j)).norm() < 1e-8) << "column " << j;
   }
   EXPECT_TRUE(H.middleCols(6, 6).isZero());
@@ -283,12 +284,11 @@ TEST(PoseSlam, SurveyIsCloserToTruthThanDeadReckoningAndReportsNees) {
   const double dr_rmse = std::sqrt(dr_sq / runs), slam_rmse = std::sqrt(slam_sq / runs);
   const double mean_nees = nees / poses;
   const auto band = test::NeesBand95(poses, 6);
-  std::cout << "[report] " << runs << " runs: DR RMSE " << dr_rmse << " m, SLAM RMSE " << slam_rmse << " m ("
-            << better << "/" << runs << " runs better); " << accepted << "/" << attempted
+  std::cout << "[report] " << runs << " runs: DR RMSE " << dr_rmse << " m, SLAM RMSE " << slam_rmse << " m (" << better
+            << "/" << runs << " runs better); " << accepted << "/" << attempted
             << " registrations accepted, translation RMSE of accepted q̂ " << std::sqrt(upd_sq / std::max(accepted, 1))
             << " m vs guess " << std::sqrt(guess_sq / std::max(accepted, 1)) << " m; mean NEES of the " << poses
-            << " submap poses " << mean_nees << " (6 dof, 95 % band [" << band.first << ", " << band.second
-            << "])\n";
+            << " submap poses " << mean_nees << " (6 dof, 95 % band [" << band.first << ", " << band.second << "])\n";
   EXPECT_LT(slam_rmse, 0.7 * dr_rmse);
   EXPECT_GE(better, runs - 1);
   EXPECT_GT(accepted, attempted / 2);

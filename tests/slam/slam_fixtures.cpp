@@ -46,8 +46,8 @@ std::vector<TruthSample> IntegrateTruth(const sim::PoseVec& X0, const TwistProfi
   return out;
 }
 
-std::vector<TruthSample> RandomWalkTruth(const DrState& x0, const Vector3d& sl, const Vector3d& sa,
-                                         double duration_s, double dt, sim::Rng& rng) {
+std::vector<TruthSample> RandomWalkTruth(const DrState& x0, const Vector3d& sl, const Vector3d& sa, double duration_s,
+                                         double dt, sim::Rng& rng) {
   std::vector<TruthSample> out;
   const auto n = static_cast<std::int64_t>(std::llround(duration_s / dt));
   const sim::TimeNs dt_ns = sim::SecondsToNs(dt);
@@ -76,7 +76,8 @@ std::vector<NavRecord> GenerateNav(const std::vector<TruthSample>& truth, const 
   const sim::TimeNs t_end = truth.back().t_ns;
   const auto sched = [&](double rate, int order, auto&& make) {
     const sim::Schedule s(rate);
-    for (std::int64_t k = 0; s.TickTime(k) <= t_end; ++k) recs.push_back({{s.TickTime(k), order}, make(k, s.TickTime(k))});
+    for (std::int64_t k = 0; s.TickTime(k) <= t_end; ++k)
+      recs.push_back({{s.TickTime(k), order}, make(k, s.TickTime(k))});
   };
   // ahrs: rpy of S in W and rates of S in S
   sched(spec.ahrs_rate_hz, 0, [&](std::int64_t k, sim::TimeNs t) -> NavRecord {

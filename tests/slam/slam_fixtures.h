@@ -77,15 +77,15 @@ struct MbesSpec {
   int beams = 64;
   double half_aperture_rad = 1.0;
   double max_range_m = 80.0;
-  double sigma_range_m = 0.0;   ///< noise drawn
+  double sigma_range_m = 0.0;  ///< noise drawn
   double sigma_angle_rad = 0.0;
   double reported_sigma_range_m = 0.02;  ///< what the ping says (P_δ)
   double reported_sigma_angle_rad = 0.002;
 };
 
 /// One ping over the seabed from the true vehicle pose; noise from Rng(seed, "mbes", ping_index).
-sim::MbesPing SimulatePing(const Seabed& seabed, const sim::PoseVec& X_WB, const MbesSpec& spec,
-                           sim::TimeNs t_ns, std::uint64_t ping_index, std::uint64_t seed);
+sim::MbesPing SimulatePing(const Seabed& seabed, const sim::PoseVec& X_WB, const MbesSpec& spec, sim::TimeNs t_ns,
+                           std::uint64_t ping_index, std::uint64_t seed);
 
 /// Constant-twist body velocity profile.
 TwistProfile ConstantTwist(const sim::Vector6d& nu);
@@ -105,7 +105,7 @@ struct SurveySpec {
   double ping_rate_hz = 2.0;
   std::uint64_t seed = 1;
   bool flush = true;
-  DrState init_error = DrState::Zero();  ///< added to the true initial state given to the filter
+  DrState init_error = DrState::Zero();       ///< added to the true initial state given to the filter
   DrMatrix P0 = DrMatrix::Identity() * 1e-8;  ///< the filter's initial covariance
 };
 Survey RunSurvey(const std::vector<TruthSample>& truth, const Seabed& seabed, const SurveySpec& spec);

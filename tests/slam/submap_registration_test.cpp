@@ -16,8 +16,8 @@ test::Survey NoisyLine(const test::Seabed& seabed, double x0, double y0, double 
                        bool perturb) {
   sim::Vector6d nu;
   nu << 1.0, 0, 0, 0, 0, 0;
-  const auto truth =
-      test::IntegrateTruth(sim::MakePose(x0, y0, 10.0, 0.0, 0.0, heading), test::ConstantTwist(nu), 40.0, 0.01);
+  const auto truth = test::IntegrateTruth(sim::MakePose(x0, y0, 10.0, 0.0, 0.0, heading), test::ConstantTwist(nu), 40.0,
+                                          0.01);
   test::SurveySpec spec;
   spec.seed = seed;
   spec.nav.sigma_dvl_mps.setConstant(0.01);

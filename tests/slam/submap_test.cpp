@@ -20,12 +20,11 @@ namespace {
 using test::Seabed;
 
 // a straight line at constant heading with a little roll and pitch, noise-free sensors
-test::Survey Line(const Seabed& seabed, double x0, double y0, double heading, double length_m,
-                  SubmapConfig sub = {}) {
+test::Survey Line(const Seabed& seabed, double x0, double y0, double heading, double length_m, SubmapConfig sub = {}) {
   sim::Vector6d nu;
   nu << 1.0, 0, 0, 0, 0, 0;
-  const auto truth =
-      test::IntegrateTruth(sim::MakePose(x0, y0, 10.0, 0.04, -0.03, heading), test::ConstantTwist(nu), length_m, 0.01);
+  const auto truth = test::IntegrateTruth(sim::MakePose(x0, y0, 10.0, 0.04, -0.03, heading), test::ConstantTwist(nu),
+                                          length_m, 0.01);
   test::SurveySpec spec;
   spec.mbes.X_BS = sim::MakePose(0.3, 0.0, 0.5, 0.0, 0.0, 0.0);
   spec.submap = sub;
@@ -133,7 +132,8 @@ TEST(Submap, RoughSeabedClosesOnNormalOccupancy) {
   c.max_size_m = 70;
   const test::Survey s = Line(test::RoughSeabed(30.0), -20, 0, 0.0, 70.0, c);
   ASSERT_GE(s.submaps.size(), 1u);
-  std::cout << "[report] occupancy " << NormalOccupancy(s.submaps[0].points.points, c) << " size " << s.submaps[0].size_m << "\n";
+  std::cout << "[report] occupancy " << NormalOccupancy(s.submaps[0].points.points, c) << " size "
+            << s.submaps[0].size_m << "\n";
   EXPECT_EQ(s.submaps[0].closed_by, SubmapClose::kNormalOccupancy);
   EXPECT_GE(s.submaps[0].size_m, 10.0);
   EXPECT_LT(s.submaps[0].size_m, 70.0);
@@ -293,8 +293,8 @@ std::vector<sim::Gaussian6> ComputeQ(const std::vector<PingDisplacement>& D, std
     const Vector6d& o = D[k].o;
     const Vector6d& o1 = D[k + 1].o;
     Q[k].mean << Q[k + 1].mean(0) - o1(0), Q[k + 1].mean(1) - o1(1), o(2) - omp(2), o(3), o(4), o(5);
-    Q[k].cov = J1 * Q[k + 1].cov * J1.transpose() + J5 * D[k + 1].P_o * J5.transpose() +
-               J3 * Pmp * J3.transpose() + J4 * D[k].P_o * J4.transpose();
+    Q[k].cov = J1 * Q[k + 1].cov * J1.transpose() + J5 * D[k + 1].P_o * J5.transpose() + J3 * Pmp * J3.transpose() +
+               J4 * D[k].P_o * J4.transpose();
   }
   for (auto& q : Q) q.cov = 0.5 * (q.cov + q.cov.transpose()).eval();
   return Q;
@@ -315,9 +315,8 @@ BoundaryVolume ComputeBoundary(const std::vector<Vector3d>& p_W) {
     B.z_min_m = std::min(B.z_min_m, p.z());
     B.z_max_m = std::max(B.z_max_m, p.z());
   }
-  std::sort(pts.begin(), pts.end(), [](const Vector2d& a, const Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
+  std::sort(pts.begin(), pts.end(),
+            [](const Vector2d& a, const Vector2d& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
   if (pts.size() < 3) {
     B.polygon_xy_W = pts;
@@ -338,8 +337,8 @@ BoundaryVolume ComputeBoundary(const std::vector<Vector3d>& p_W) {
   return B;
 }
 
-Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M,
-                  const SubmapConfig& cfg, std::uint64_t id, SubmapClose closed_by) {
+Submap FormSubmap(const std::vector<PingDisplacement>& D, const std::vector<sim::MbesPing>& M, const SubmapConfig& cfg,
+                  std::uint64_t id, SubmapClose closed_by) {
   Submap s;
   s.id = id;
   s.closed_by = closed_by;
@@ -573,10 +572,10 @@ TEST(SubmapDifferential, BoundaryEqualsTheReferenceOnAwkwardInputs) {
     const int n = c == 0 ? 10 : 3000;
     for (int i = 0; i < n; ++i) {
       Eigen::Vector3d q(40.0 * rng.Uniform() - 20.0, 30.0 * rng.Uniform() - 15.0, 20.0 + rng.Normal());
-      if (c == 2) q.x() = std::round(q.x());          // many equal x: ties broken by y
-      if (c == 3 && i > 0 && i % 10 == 0) q = p[i / 2];  // duplicates
+      if (c == 2) q.x() = std::round(q.x());                         // many equal x: ties broken by y
+      if (c == 3 && i > 0 && i % 10 == 0) q = p[i / 2];              // duplicates
       if (c == 4 && i % 7 == 0) q.y() = (i % 14 == 0) ? 0.0 : -0.0;  // ±0 coordinates: the fallback
-      if (c == 5) q.y() = 0.5 * q.x() + 1e-12 * rng.Normal();      // nearly collinear
+      if (c == 5) q.y() = 0.5 * q.x() + 1e-12 * rng.Normal();        // nearly collinear
       p.push_back(q);
     }
     const BoundaryVolume a = ComputeBoundary(p), b = legacy::ComputeBoundary(p);

@@ -119,7 +119,12 @@ AidedRun RunAided(const Vector3d& dvl_bias, const test::UsblSimSpec& usbl, bool 
       }
       ++k;
     }
-    std::visit([&](const auto& s) { dr.Update(s); aided.Update(s); }, r);
+    std::visit(
+        [&](const auto& s) {
+          dr.Update(s);
+          aided.Update(s);
+        },
+        r);
   }
   out.aided_rms_m = std::sqrt(sq / std::max(n, 1));
   out.mean_nis = nis_sum / std::max(out.applied, 1);
@@ -130,8 +135,9 @@ TEST(UsblAided, BoundsTheDrift) {
   test::UsblSimSpec usbl;
   usbl.p_WU_W_m = Vector3d(0, 40, 1);
   const AidedRun r = RunAided(Vector3d(0.03, 0.01, 0.0), usbl, true, 11);
-  std::cout << "[report] USBL-aided: DR final error " << r.dr_final_m << " m, aided max " << r.aided_max_m
-            << " m, rms " << r.aided_rms_m << " m; " << r.applied << " fixes applied, " << r.gated << " gated, " << r.recoveries << " recoveries\n";
+  std::cout << "[report] USBL-aided: DR final error " << r.dr_final_m << " m, aided max " << r.aided_max_m << " m, rms "
+            << r.aided_rms_m << " m; " << r.applied << " fixes applied, " << r.gated << " gated, " << r.recoveries
+            << " recoveries\n";
   EXPECT_GT(r.dr_final_m, 4.0);
   EXPECT_LT(r.aided_max_m, 2.0);
   EXPECT_LT(r.aided_rms_m, 0.8);
@@ -144,8 +150,8 @@ TEST(UsblAided, GrossOutliersAreRejectedAndGoodFixesConsistent) {
   usbl.latency_s = 0.8;
   const AidedRun r = RunAided(Vector3d::Zero(), usbl, true, 12);
   std::cout << "[report] outliers: " << r.gated_outliers << "/" << r.outliers << " gated, "
-            << r.gated - r.gated_outliers << " good fixes gated, " << r.applied << " applied, mean NIS "
-            << r.mean_nis << " (3 expected)\n";
+            << r.gated - r.gated_outliers << " good fixes gated, " << r.applied << " applied, mean NIS " << r.mean_nis
+            << " (3 expected)\n";
   ASSERT_GT(r.outliers, 20);
   EXPECT_EQ(r.recoveries, 0);
   EXPECT_EQ(r.gated_outliers, r.outliers);

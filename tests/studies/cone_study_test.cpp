@@ -94,9 +94,9 @@ TEST(ConeLimit, TheSameDirectionsFromOnePointLieOnACone) {
   ASSERT_TRUE(concurrent.cone_valid && real.cone_valid);
   double worst = 0.0;
   for (const auto& p : points) worst = std::max(worst, ConeGeometricDistance(concurrent.cone, p));
-  EXPECT_LT(worst, 1e-12);                 // exact up to rounding, while the plane is millimetres off
+  EXPECT_LT(worst, 1e-12);  // exact up to rounding, while the plane is millimetres off
   EXPECT_GT(concurrent.plane_max_m, 1e-3);
-  EXPECT_GT(real.cone_max_m, 1e-5);        // the real, non-concurrent rays: tens of micrometres
+  EXPECT_GT(real.cone_max_m, 1e-5);  // the real, non-concurrent rays: tens of micrometres
 }
 
 TEST(ConeLimit, ConeErrorGrowsWithIncidenceAndSourceDistanceAsTheLawSays) {

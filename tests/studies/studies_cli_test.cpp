@@ -42,8 +42,8 @@ TEST(StudiesCli, LaserScanWritesAFloat64CloudWithTruthImagesAndWallCsvs) {
     EXPECT_LE((*t.Int("line"))[i], 2) << i;
   }
   EXPECT_GT(wall, 1000);
-  for (const char* f : {"laser_image_0.exr", "laser_image_0.png", "laser_image_1.exr", "laser_wall_cone.csv",
-                        "laser_wall_plane.csv"})
+  for (const char* f :
+       {"laser_image_0.exr", "laser_image_0.png", "laser_image_1.exr", "laser_wall_cone.csv", "laser_wall_plane.csv"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   if (HaveMatplotlib()) {
     for (const char* f : {"laser_wall_cone.png", "laser_wall_plane.png"}) EXPECT_TRUE(fs::exists(dir / f)) << f;

@@ -34,7 +34,8 @@ scenes::TriangleMesh MakeTestSphere(const Eigen::Vector3d& c, double r, int segm
     const double th = kPi * i / stacks;  // from the −z pole
     for (int j = 0; j < segments; ++j) {
       const double ph = 2 * kPi * j / segments;
-      Add(&m, c.x() + r * std::sin(th) * std::cos(ph), c.y() + r * std::sin(th) * std::sin(ph), c.z() - r * std::cos(th));
+      Add(&m, c.x() + r * std::sin(th) * std::cos(ph), c.y() + r * std::sin(th) * std::sin(ph),
+          c.z() - r * std::cos(th));
     }
   }
   auto ring = [&](int i, int j) { return 2 + (i - 1) * segments + (j % segments); };

@@ -1,11 +1,11 @@
 #include "test_utils/cli.h"
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace seatwin::test {
 

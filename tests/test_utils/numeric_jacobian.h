@@ -9,8 +9,7 @@ namespace seatwin::test {
 /// J(i, j) = (f(x + h e_j) − f(x − h e_j))_i / 2h. `diff(a, b)` is the difference in f's space (so angle
 /// components can be wrapped); default a − b.
 template <int M, int N, class F, class D>
-Eigen::Matrix<double, M, N> NumericJacobian(F&& f, const Eigen::Matrix<double, N, 1>& x, D&& diff,
-                                            double h = 1e-6) {
+Eigen::Matrix<double, M, N> NumericJacobian(F&& f, const Eigen::Matrix<double, N, 1>& x, D&& diff, double h = 1e-6) {
   Eigen::Matrix<double, M, N> J;
   for (int j = 0; j < N; ++j) {
     Eigen::Matrix<double, N, 1> xp = x, xm = x;

@@ -49,10 +49,10 @@ TEST(Simulator, LawnmowerInCrossCurrentTracksLinesAndDepth) {
   Fly(&sim, 2000.0);
   ASSERT_TRUE(sim.mission_complete());
   const TrackingStats& s = sim.tracking();
-  std::printf("[ figures  ] lawnmower depth mode, 0.2 m/s cross current: cross-track RMS %.3f m (max %.3f), "
-              "depth RMS %.3f m (max %.3f), %.0f s\n",
-              s.CrossTrackRms(), s.max_abs_cross_track_m, s.VerticalRms(), s.max_abs_vertical_m,
-              sim::NsToSeconds(sim.t_ns()));
+  std::printf(
+      "[ figures  ] lawnmower depth mode, 0.2 m/s cross current: cross-track RMS %.3f m (max %.3f), "
+      "depth RMS %.3f m (max %.3f), %.0f s\n",
+      s.CrossTrackRms(), s.max_abs_cross_track_m, s.VerticalRms(), s.max_abs_vertical_m, sim::NsToSeconds(sim.t_ns()));
   EXPECT_LE(s.CrossTrackRms(), 0.5);
   EXPECT_LE(s.VerticalRms(), 0.2);
   EXPECT_GT(s.line_samples, 50000);  // ~ 570 s on lines at 100 Hz
@@ -69,8 +69,10 @@ TEST(Simulator, LawnmowerAltitudeHoldOverFlatSeabedInCrossCurrent) {
   Fly(&sim, 2000.0);
   ASSERT_TRUE(sim.mission_complete());
   const TrackingStats& s = sim.tracking();
-  std::printf("[ figures  ] lawnmower altitude mode, 0.2 m/s cross current: cross-track RMS %.3f m, "
-              "altitude RMS %.3f m\n", s.CrossTrackRms(), s.VerticalRms());
+  std::printf(
+      "[ figures  ] lawnmower altitude mode, 0.2 m/s cross current: cross-track RMS %.3f m, "
+      "altitude RMS %.3f m\n",
+      s.CrossTrackRms(), s.VerticalRms());
   EXPECT_LE(s.CrossTrackRms(), 0.5);
   EXPECT_LE(s.VerticalRms(), 0.2);
   EXPECT_NEAR(sim.truth().X_WB[2], 20.0, 0.2);
@@ -84,8 +86,10 @@ TEST(Simulator, LineOfSightGuidanceTracksTheLawnmowerInCrossCurrent) {
   Fly(&sim, 2000.0);
   ASSERT_TRUE(sim.mission_complete());
   const TrackingStats& s = sim.tracking();
-  std::printf("[ figures  ] lawnmower LOS guidance, 0.2 m/s cross current: cross-track RMS %.3f m (max %.3f), "
-              "depth RMS %.3f m\n", s.CrossTrackRms(), s.max_abs_cross_track_m, s.VerticalRms());
+  std::printf(
+      "[ figures  ] lawnmower LOS guidance, 0.2 m/s cross current: cross-track RMS %.3f m (max %.3f), "
+      "depth RMS %.3f m\n",
+      s.CrossTrackRms(), s.max_abs_cross_track_m, s.VerticalRms());
   EXPECT_LE(s.CrossTrackRms(), 0.5);
   EXPECT_LE(s.VerticalRms(), 0.2);
 }

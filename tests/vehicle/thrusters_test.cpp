@@ -55,7 +55,8 @@ TEST(Thrusters, InverseCurveRoundTripsAndIsAsymmetric) {
   c[0].max_thrust_forward_n = 100.0;
   c[0].max_thrust_reverse_n = 60.0;
   const ThrusterSet t(c);
-  for (double f : {-60.0, -30.0, -1.0, 0.0, 2.0, 50.0, 100.0}) EXPECT_NEAR(t.ThrustCurve(0, t.InverseCurve(0, f)), f, 1e-9);
+  for (double f : {-60.0, -30.0, -1.0, 0.0, 2.0, 50.0, 100.0})
+    EXPECT_NEAR(t.ThrustCurve(0, t.InverseCurve(0, f)), f, 1e-9);
   EXPECT_DOUBLE_EQ(t.InverseCurve(0, -200.0), -1.0);
   EXPECT_NEAR(t.ThrustCurve(0, -1.0), -60.0, 1e-12);
 }

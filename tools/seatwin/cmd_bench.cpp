@@ -17,7 +17,8 @@ namespace seatwin::tools {
 std::filesystem::path SiblingExecutable(const std::string& name) {
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw sim::InputError(sim::FileLocation{"/proc/self/exe"}, "cannot locate the seatwin executable: " + ec.message());
+  if (ec)
+    throw sim::InputError(sim::FileLocation{"/proc/self/exe"}, "cannot locate the seatwin executable: " + ec.message());
   return self.parent_path() / name;
 }
 
@@ -47,8 +48,8 @@ namespace {
 CLI::App* AddForwardingCommand(CLI::App& parent, const std::string& name, const std::string& description,
                                const std::string& executable, const std::vector<std::string>& forwarded_path) {
   CLI::App* sub = parent.add_subcommand(name, description + " [runs " + executable + "]");
-  sub->set_help_flag();    // --help goes to the sibling
-  sub->prefix_command();   // every argument after the subcommand is left for the sibling
+  sub->set_help_flag();   // --help goes to the sibling
+  sub->prefix_command();  // every argument after the subcommand is left for the sibling
   sub->callback([sub, executable, forwarded_path] {
     std::vector<std::string> args = forwarded_path;
     for (const std::string& a : sub->remaining()) args.push_back(a);
@@ -66,7 +67,8 @@ void RegisterBenchForwarding(CLI::App& bench) {
       {"picp", "pICP association time against n and registration time/error"},
       {"picp-real", "pICP on the submap pairs of a finished run against the true relative pose"},
       {"vehicle", "Real-time factor of vehicle dynamics + navigation sensors on a 1-hour lawnmower survey"}};
-  for (const auto& [name, description] : benches) AddForwardingCommand(bench, name, description, "seatwin-bench", {name});
+  for (const auto& [name, description] : benches)
+    AddForwardingCommand(bench, name, description, "seatwin-bench", {name});
 }
 
 }  // namespace seatwin::tools

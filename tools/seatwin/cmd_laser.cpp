@@ -6,9 +6,10 @@
 namespace seatwin::tools {
 
 void RegisterLaserCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& /*ctx*/) {
-  AddForwardingCommand(app, "cone-study",
-                       "Plane vs elliptical-cone limits of the refracted laser sheet (Palomer Ch.7 §7.2.1, Figs 7.5-7.7)",
-                       "seatwin-study", {"cone-study"});
+  AddForwardingCommand(
+      app, "cone-study",
+      "Plane vs elliptical-cone limits of the refracted laser sheet (Palomer Ch.7 §7.2.1, Figs 7.5-7.7)",
+      "seatwin-study", {"cone-study"});
   AddForwardingCommand(app, "laser-scan",
                        "Scan a flat tank wall with a ball in front: PLY cloud with truth columns, first images as "
                        "EXR and PNG",

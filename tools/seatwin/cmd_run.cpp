@@ -82,15 +82,17 @@ std::string JUnitXml(const std::string& suite, const std::vector<scenarios::Expe
 
 void PrintMetricsTable(const std::map<std::string, double>& metrics) {
   // the headline figures side by side: dead reckoning, SLAM, USBL-aided
-  const char* rows[] = {"ate_rmse_m", "rpe_rmse_m", "final_error_m", "cbee", "cells", "grid_std_m", "map_to_truth_mean_m",
-                        "map_to_truth_p95_m"};
+  const char* rows[] = {"ate_rmse_m", "rpe_rmse_m", "final_error_m",       "cbee",
+                        "cells",      "grid_std_m", "map_to_truth_mean_m", "map_to_truth_p95_m"};
   std::printf("%-22s %12s %12s %12s\n", "metric", "dr", "slam", "usbl");
   for (const char* r : rows) {
     std::printf("%-22s", r);
     for (const char* est : {"dr", "slam", "usbl"}) {
       const auto it = metrics.find(std::string(est) + "." + r);
-      if (it == metrics.end()) std::printf(" %12s", "-");
-      else std::printf(" %12.4g", it->second);
+      if (it == metrics.end())
+        std::printf(" %12s", "-");
+      else
+        std::printf(" %12.4g", it->second);
     }
     std::printf("\n");
   }
@@ -149,8 +151,7 @@ void PrintRunOutcome(const scenarios::RunResult& result, const sim::Diagnostics&
       std::fprintf(stderr, "seatwin: warning %s ×%lld\n", kind.c_str(), static_cast<long long>(count));
     if (!result.expectations.empty()) {
       std::printf("%-6s %s\n", "result", "expectation");
-      for (const auto& e : result.expectations)
-        std::printf("%-6s %s\n", e.passed ? "PASS" : "FAIL", e.message.c_str());
+      for (const auto& e : result.expectations) std::printf("%-6s %s\n", e.passed ? "PASS" : "FAIL", e.message.c_str());
     }
   }
 }
@@ -168,7 +169,8 @@ void RegisterRun(CLI::App& app, CommandContext& ctx) {
     double max_memory_gb = -1.0;
   };
   auto args = std::make_shared<RunArgs>();
-  CLI::App* run = app.add_subcommand("run", "Run a scenario (the embedded default without a file) into a run directory");
+  CLI::App* run = app.add_subcommand("run",
+                                     "Run a scenario (the embedded default without a file) into a run directory");
   run->add_option("scenario", args->scenario, "Scenario YAML file (default: the embedded default scenario)");
   run->add_option("--out", args->out, "Run directory to create (see the rule below)")->required();
   run->add_flag("--overwrite", args->overwrite, "Replace a previous seatwin run at --out (never anything else)");
@@ -180,8 +182,8 @@ void RegisterRun(CLI::App& app, CommandContext& ctx) {
   run->add_option("--max-memory-gb", args->max_memory_gb, kMaxMemoryHelp)->check(CLI::NonNegativeNumber);
   run->footer(kOutRule);
   run->callback([args, seed_opt, &ctx] {
-    const scenarios::Scenario scenario =
-        args->scenario.empty() ? scenarios::DefaultScenario() : scenarios::LoadScenarioFile(args->scenario);
+    const scenarios::Scenario scenario = args->scenario.empty() ? scenarios::DefaultScenario()
+                                                                : scenarios::LoadScenarioFile(args->scenario);
     Progress progress(args->quiet);
     scenarios::RunOptions options;
     options.out_dir = args->out;
@@ -216,7 +218,8 @@ void RegisterValidate(CLI::App& app) {
   // seatwin validate FILE: everything `run` would refuse, short of running
   auto validate_file = std::make_shared<std::string>();
   auto validate_memory_gb = std::make_shared<double>(-1.0);
-  CLI::App* validate = app.add_subcommand("validate", "Check a scenario file without running it (everything run checks)");
+  CLI::App* validate = app.add_subcommand("validate",
+                                          "Check a scenario file without running it (everything run checks)");
   validate->add_option("file", *validate_file, "Scenario YAML file")->required();
   validate->add_option("--max-memory-gb", *validate_memory_gb, kMaxMemoryHelp)->check(CLI::NonNegativeNumber);
   validate->callback([validate_file, validate_memory_gb] {
@@ -241,15 +244,16 @@ void RegisterDatasetCommands(CLI::App& app) {
     bool overwrite = false;
   };
   auto slam_args = std::make_shared<SlamArgs>();
-  CLI::App* slam = app.add_subcommand("slam", "Run the SLAM pipeline on a dataset's measurements and beliefs (never truth/)");
+  CLI::App* slam = app.add_subcommand("slam",
+                                      "Run the SLAM pipeline on a dataset's measurements and beliefs (never truth/)");
   slam->add_option("dataset", slam_args->dataset, "A run directory in seatwin's dataset format")->required();
   slam->add_option("--out", slam_args->out, "Where to write est/ (never the dataset, nor around it; see below)")
       ->required();
   slam->add_flag("--overwrite", slam_args->overwrite, "Replace a previous seatwin run at --out (never anything else)");
   slam->footer(kOutRule);
   slam->callback([slam_args] {
-    const auto est =
-        scenarios::RunSlamOnDataset(slam_args->dataset, slam_args->out, SEATWIN_VERSION, slam_args->overwrite);
+    const auto est = scenarios::RunSlamOnDataset(slam_args->dataset, slam_args->out, SEATWIN_VERSION,
+                                                 slam_args->overwrite);
     std::printf("%zu pings, %zu submaps, %d/%d registrations accepted\n", est.dr.size(), est.submaps.size(),
                 est.registrations_accepted, est.registrations_attempted);
     std::printf("estimates written to %s/est\n", sim::NormalisedPath(slam_args->out).string().c_str());
@@ -257,7 +261,8 @@ void RegisterDatasetCommands(CLI::App& app) {
 
   // seatwin eval RUN_DIR
   auto eval_dir = std::make_shared<std::string>();
-  CLI::App* eval = app.add_subcommand("eval", "Re-score a finished run against its truth and rewrite metrics.json and report/");
+  CLI::App* eval = app.add_subcommand("eval",
+                                      "Re-score a finished run against its truth and rewrite metrics.json and report/");
   eval->add_option("run_dir", *eval_dir, "A finished run directory")->required();
   eval->callback([eval_dir] {
     const auto metrics = scenarios::EvaluateRunDirectory(*eval_dir);

@@ -29,12 +29,14 @@ scenes::Scene LoadWorld(const std::string& name_or_file, std::uint64_t seed, sim
     return scenes::BuildWorld(scenario.world, scenario.random_seed, scenarios::ScenarioBaseDir(name_or_file).string(),
                               diagnostics);
   }
-  if (name_or_file.ends_with(".glb") || name_or_file.ends_with(".gltf")) return scenes::ImportGltf(name_or_file, diagnostics);
+  if (name_or_file.ends_with(".glb") || name_or_file.ends_with(".gltf"))
+    return scenes::ImportGltf(name_or_file, diagnostics);
   return scenes::BuildWorld(scenes::BuiltinWorld(name_or_file), seed, "", diagnostics);
 }
 
 void PrintWarnings(const sim::Diagnostics& d) {
-  for (const auto& [kind, count] : d.Counts()) std::fprintf(stderr, "warning: %s ×%lld\n", kind.c_str(), static_cast<long long>(count));
+  for (const auto& [kind, count] : d.Counts())
+    std::fprintf(stderr, "warning: %s ×%lld\n", kind.c_str(), static_cast<long long>(count));
 }
 
 }  // namespace
@@ -54,7 +56,9 @@ void RegisterSceneCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& /
   auto export_out = std::make_shared<std::string>();
   auto export_seed = std::make_shared<std::uint64_t>(1);
   CLI::App* exp = scene->add_subcommand("export", "Write a world as a binary glTF (.glb)");
-  exp->add_option("name", *export_name, "Built-in world name, SCENARIO.yaml (its world: and random_seed), or a .glb/.gltf")->required();
+  exp->add_option("name", *export_name,
+                  "Built-in world name, SCENARIO.yaml (its world: and random_seed), or a .glb/.gltf")
+      ->required();
   exp->add_option("--out", *export_out, "Output .glb file")->required();
   exp->add_option("--seed", *export_seed, "Generator seed (built-in worlds)");
   exp->callback([export_name, export_out, export_seed] {
@@ -74,7 +78,8 @@ void RegisterSceneCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& /
   };
   auto pa = std::make_shared<PreviewArgs>();
   CLI::App* prev = scene->add_subcommand("preview", "Render a world with a pinhole camera in air");
-  prev->add_option("name", pa->name, "Built-in world name, SCENARIO.yaml (its world: and random_seed), or a .glb/.gltf")->required();
+  prev->add_option("name", pa->name, "Built-in world name, SCENARIO.yaml (its world: and random_seed), or a .glb/.gltf")
+      ->required();
   prev->add_option("--out", pa->out, "Shaded image (.png, .jpg, …)")->required();
   prev->add_option("--exr", pa->exr, "Also write depth/normal/object-id layers to this OpenEXR file");
   prev->add_option("--width", pa->width, "Image width, pixels")->check(CLI::Range(8, 8192));
@@ -94,7 +99,8 @@ void RegisterSceneCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& /
       if (pick) focus.push_back(static_cast<int>(i));
     }
     if (!pa->focus.empty() && focus.empty())
-      throw sim::InputError(sim::FileLocation{}, "--focus", "a text contained in an object name", "'" + pa->focus + "'");
+      throw sim::InputError(sim::FileLocation{}, "--focus", "a text contained in an object name",
+                            "'" + pa->focus + "'");
     // the harbour is seen from the water (north-east), the rest from the south-west
     const double azimuth_deg = pa->name == "harbour" ? 45.0 : 225.0;
     const render::PreviewCamera cam = render::FramingCamera(s, pa->width, pa->height, 60.0, focus, azimuth_deg);

@@ -26,9 +26,9 @@ std::string RenderReport(const std::filesystem::path& run_dir, bool quiet);
 /// Prints the dr / slam / usbl metrics side by side.
 void PrintMetricsTable(const std::map<std::string, double>& metrics);
 
-void RegisterRunCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);      // cmd_run.cpp
-void RegisterSceneCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);    // cmd_scene.cpp
-void RegisterLaserCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);    // cmd_laser.cpp
-void RegisterMbesCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);     // cmd_mbes.cpp
+void RegisterRunCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);    // cmd_run.cpp
+void RegisterSceneCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);  // cmd_scene.cpp
+void RegisterLaserCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);  // cmd_laser.cpp
+void RegisterMbesCommands(CLI::App& app, CLI::App& bench, CommandContext& ctx);   // cmd_mbes.cpp
 
 }  // namespace seatwin::tools

@@ -19,8 +19,9 @@ bool ReportUnknownCommand(CLI::App& app, int argc, char** argv) {
   std::string path = "seatwin";
   for (int i = 1; i < argc; ++i) {
     const std::vector<CLI::App*> subs = at->get_subcommands(std::function<bool(CLI::App*)>{});
-    const bool has_positionals =
-        !static_cast<const CLI::App*>(at)->get_options([](const CLI::Option* o) { return o->get_positional(); }).empty();
+    const bool has_positionals = !static_cast<const CLI::App*>(at)
+                                      ->get_options([](const CLI::Option* o) { return o->get_positional(); })
+                                      .empty();
     const std::string word = argv[i];
     if (subs.empty() || has_positionals || word.empty() || word[0] == '-') return false;
     CLI::App* next = nullptr;

@@ -24,8 +24,8 @@ void Progress::Update(double fraction, const std::string& stage) {
     if (stage == last_stage_ && now - last_draw_ < std::chrono::milliseconds(100) && percent < 100) return;
     constexpr int kWidth = 30;
     const int filled = percent * kWidth / 100;
-    std::fprintf(stderr, "\r[%.*s%*s] %3d%%  %-12s %6.1f s", filled, "##############################",
-                 kWidth - filled, "", percent, stage.c_str(), elapsed_s);
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%%  %-12s %6.1f s", filled, "##############################", kWidth - filled,
+                 "", percent, stage.c_str(), elapsed_s);
     std::fflush(stderr);
   } else {
     // plain lines: one per stage and one per 25 %

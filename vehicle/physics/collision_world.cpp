@@ -86,8 +86,8 @@ struct CollisionWorld::Impl {
       const auto& mesh = scene.objects[static_cast<std::size_t>(run.object)].mesh;
       for (std::int32_t t = run.begin; t < run.end; ++t) {
         const Eigen::Vector3i& tri = mesh.triangles[static_cast<std::size_t>(t)];
-        c.mesh->addTriangle(ToBt(mesh.vertices[tri[0]]), ToBt(mesh.vertices[tri[1]]),
-                            ToBt(mesh.vertices[tri[2]]), false);
+        c.mesh->addTriangle(ToBt(mesh.vertices[tri[0]]), ToBt(mesh.vertices[tri[1]]), ToBt(mesh.vertices[tri[2]]),
+                            false);
       }
     }
     c.shape = std::make_unique<btBvhTriangleMeshShape>(c.mesh.get(), true, true);
@@ -144,8 +144,7 @@ std::vector<Contact> CollisionWorld::Contacts(const sim::PoseVec& X_WB) {
   return out;
 }
 
-RayResult CollisionWorld::RayCast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W,
-                                  double max_range_m) {
+RayResult CollisionWorld::RayCast(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& dir_W, double max_range_m) {
   Impl& m = *impl_;
   ++m.query;
   const Eigen::Vector3d end_W = origin_W + max_range_m * dir_W;

@@ -75,8 +75,7 @@ TriangleGrid::TriangleGrid(const scenes::Scene& scene, double cell_size_m, std::
   for (auto& c : cells_) c.runs.shrink_to_fit();
 }
 
-std::vector<std::int64_t> TriangleGrid::CellsOverlapping(const Eigen::Vector3d& lo,
-                                                         const Eigen::Vector3d& hi) const {
+std::vector<std::int64_t> TriangleGrid::CellsOverlapping(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
   std::vector<std::int64_t> out;
   if (cells_.empty()) return out;
   const double inv = 1.0 / cell_m_;

@@ -214,7 +214,8 @@ TEST(Scan, CompensationRemovesTheMotionDistortion) {
     const Eigen::Vector3d v = speed_m_s * Eigen::Vector3d(1.0, 0.0, 0.5).normalized();
     const double turn_rad_s = 0.5 * speed_m_s;
     auto X_WC_at = [&](double t) {
-      return Eigen::Isometry3d(Eigen::Translation3d(v * t) * Eigen::AngleAxisd(turn_rad_s * t, Eigen::Vector3d::UnitY()));
+      return Eigen::Isometry3d(Eigen::Translation3d(v * t) *
+                               Eigen::AngleAxisd(turn_rad_s * t, Eigen::Vector3d::UnitY()));
     };
     ScanOptions opt;
     opt.compensate_motion = compensate;

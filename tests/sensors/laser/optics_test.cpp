@@ -6,8 +6,8 @@
 #include "sensors/laser/flat_port.h"
 #include "sensors/laser/optics.h"
 #include "sensors/laser/pinhole.h"
-#include "sensors/laser/refractive_camera.h"
 #include "sensors/laser/reference_port_solve.h"
+#include "sensors/laser/refractive_camera.h"
 
 namespace seatwin::sensors::laser {
 namespace {
@@ -59,8 +59,12 @@ TEST(Reflect, LawOfReflection) {
 }
 
 FlatPortGeometry Port() {
-  return {.normal = Eigen::Vector3d(0.05, -0.03, 1.0).normalized(), .inner_offset_m = 0.012,
-          .thickness_m = 0.015, .n_inside = 1.0003, .n_glass = 1.49, .n_outside = 1.34};
+  return {.normal = Eigen::Vector3d(0.05, -0.03, 1.0).normalized(),
+          .inner_offset_m = 0.012,
+          .thickness_m = 0.015,
+          .n_inside = 1.0003,
+          .n_glass = 1.49,
+          .n_outside = 1.34};
 }
 
 TEST(FlatPort, SnellInvariantAndParallelShiftInAir) {
@@ -106,7 +110,9 @@ TEST(FlatPort, ForwardSolveRoundTripAndIterations) {
 TEST(FlatPort, ForwardSolveMatchesTheInvariantReferenceOnEveryLayerStack) {
   // the water-tangent Halley solve against the previous Snell-invariant Halley (kept in tests/), on stacks
   // where each layer is the densest or the least dense one (glass < water makes the glass the TIR limit)
-  struct Stack { double na, ng, nw; };
+  struct Stack {
+    double na, ng, nw;
+  };
   int worst_it = 0;
   double worst = 0.0, worst_outer = 0.0;
   for (const Stack st : {Stack{1.0003, 1.49, 1.34}, Stack{1.0003, 1.0003, 1.34}, Stack{1.0003, 1.77, 1.33},
@@ -145,8 +151,12 @@ TEST(FlatPort, ForwardSolveMatchesTheInvariantReferenceOnEveryLayerStack) {
 
 TEST(FlatPort, ForwardSolveNeedsOneEvaluationOverTheImage) {
   // the scanner's camera port (10 mm PMMA 10 mm in front of the centre) over a 1920 x 1200, f = 1900 image
-  const FlatPort port({.normal = Eigen::Vector3d::UnitZ(), .inner_offset_m = 0.01, .thickness_m = 0.01,
-                       .n_inside = 1.0003, .n_glass = 1.49, .n_outside = 1.34});
+  const FlatPort port({.normal = Eigen::Vector3d::UnitZ(),
+                       .inner_offset_m = 0.01,
+                       .thickness_m = 0.01,
+                       .n_inside = 1.0003,
+                       .n_glass = 1.49,
+                       .n_outside = 1.34});
   long evaluations = 0, points = 0;
   for (double x = -0.51; x <= 0.51; x += 0.03)
     for (double y = -0.32; y <= 0.32; y += 0.04)
@@ -175,8 +185,17 @@ TEST(FlatPort, RejectsPointsInsideThePort) {
 }
 
 TEST(Pinhole, UndistortInvertsDistort) {
-  const Pinhole cam({.width_px = 1920, .height_px = 1200, .fx_px = 1900, .fy_px = 1890, .cx_px = 960.2,
-                     .cy_px = 601.1, .k1 = -0.12, .k2 = 0.05, .k3 = -0.01, .p1 = 3e-4, .p2 = -2e-4});
+  const Pinhole cam({.width_px = 1920,
+                     .height_px = 1200,
+                     .fx_px = 1900,
+                     .fy_px = 1890,
+                     .cx_px = 960.2,
+                     .cy_px = 601.1,
+                     .k1 = -0.12,
+                     .k2 = 0.05,
+                     .k3 = -0.01,
+                     .p1 = 3e-4,
+                     .p2 = -2e-4});
   for (double x = -0.5; x <= 0.5; x += 0.05)
     for (double y = -0.35; y <= 0.35; y += 0.05) {
       const Eigen::Vector2d xy(x, y);
@@ -207,9 +226,17 @@ TEST(Pinhole, DistortionJacobianMatchesFiniteDifferences) {
 }
 
 TEST(RefractiveCamera, PixelRayPointPixelRoundTripBelow1e9px) {
-  const RefractiveCamera cam({.width_px = 1920, .height_px = 1200, .fx_px = 1900, .fy_px = 1900,
-                              .cx_px = 959.5, .cy_px = 599.5, .k1 = -0.05, .k2 = 0.02, .k3 = 0.0,
-                              .p1 = 1e-4, .p2 = -1e-4},
+  const RefractiveCamera cam({.width_px = 1920,
+                              .height_px = 1200,
+                              .fx_px = 1900,
+                              .fy_px = 1900,
+                              .cx_px = 959.5,
+                              .cy_px = 599.5,
+                              .k1 = -0.05,
+                              .k2 = 0.02,
+                              .k3 = 0.0,
+                              .p1 = 1e-4,
+                              .p2 = -1e-4},
                              Port());
   double worst = 0.0;
   for (double u = 0.0; u < 1920.0; u += 97.3)

@@ -54,8 +54,10 @@ inline ReferenceProjection ProjectInwardInvariant(const FlatPortGeometry& g, con
     out.iterations = it + 1;
     if (f == 0.0) break;
     const double f1 = D * a1 + T * b1 + W * c1, f2 = D * a2 + T * b2 + W * c2;
-    if (f > 0.0) hi = std::min(hi, s);
-    else lo = std::max(lo, s);
+    if (f > 0.0)
+      hi = std::min(hi, s);
+    else
+      lo = std::max(lo, s);
     const double newton = f / f1;
     double s_new = s - newton / (1.0 - 0.5 * newton * f2 / f1);
     if (!(s_new >= lo && s_new <= hi)) s_new = 0.5 * (lo + hi);

@@ -102,7 +102,8 @@ TEST(Cone, ClosedFormIntersectionFindsTheRightNappe) {
   narrow.beta_end_rad = 2.0;
   const ConeKernel kn = MakeConeKernel(narrow);
   const Eigen::Vector3d outside = cone.X_CQ * Eigen::Vector3d(cone.a * 0.5, 0.0, 0.5);  // β = 0
-  const Eigen::Vector3d inside = cone.X_CQ * Eigen::Vector3d(cone.a * 0.5 * std::cos(1.5), cone.b * 0.5 * std::sin(1.5), 0.5);
+  const Eigen::Vector3d inside = cone.X_CQ *
+                                 Eigen::Vector3d(cone.a * 0.5 * std::cos(1.5), cone.b * 0.5 * std::sin(1.5), 0.5);
   const Eigen::Vector3d from = cone.X_CQ * Eigen::Vector3d(0.0, 0.0, 0.25);
   EXPECT_FALSE(IntersectCone(kn, {from, (outside - from).normalized()}).valid);
   EXPECT_TRUE(IntersectCone(kn, {from, (inside - from).normalized()}).valid);

@@ -42,7 +42,8 @@ TEST(Acoustics, PatternsHaveHalfPowerAtHalfWidth) {
 TEST(Acoustics, IntegratedPatternsMatchClosedForms) {
   // ∫ sinc²(a x) dx over R = π/a → w/0.88589; the Gaussian integral is w·√(π/(4 ln 2))
   const double w = 0.02;
-  EXPECT_NEAR(IntegratedBeamPattern(BeamPattern::kGaussian, w, 5 * w), w * std::sqrt(std::numbers::pi / (4 * std::numbers::ln2)), 1e-9);
+  EXPECT_NEAR(IntegratedBeamPattern(BeamPattern::kGaussian, w, 5 * w),
+              w * std::sqrt(std::numbers::pi / (4 * std::numbers::ln2)), 1e-9);
   // sinc² tails decay as 1/x²: over ±40 widths the missing part is ≈ 2/(a²·40w)·… < 0.2 %
   EXPECT_NEAR(IntegratedBeamPattern(BeamPattern::kSinc2, w, 40 * w) / (w / 0.88589), 1.0, 3e-3);
 }

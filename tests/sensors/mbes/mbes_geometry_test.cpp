@@ -137,8 +137,14 @@ TEST(MbesGeometry, SweepingPanTiltCountsSweepsAndReportsEncoders) {
   const PlaneScene scene = FlatSeabed(30.0);
   const MbesModel model(c, MbesMount{});
   MbesState state;
-  const MbesOutput a = model.Sample(scene, [] { auto t = At(0, 0, 0); t.t_ns = sim::SecondsToNs(1.0); return t; }(),
-                                    &state, 9, 0, 1);
+  const MbesOutput a = model.Sample(
+      scene,
+      [] {
+        auto t = At(0, 0, 0);
+        t.t_ns = sim::SecondsToNs(1.0);
+        return t;
+      }(),
+      &state, 9, 0, 1);
   EXPECT_EQ(a.ping.sweep_index, 0u);
   EXPECT_NEAR(state.pan_tilt.tilt_rad, 45.0 * kDeg, 1e-12);
   // reported = nominal ∘ Ry(measured tilt); the angle between reported and true is the encoder error
@@ -146,8 +152,14 @@ TEST(MbesGeometry, SweepingPanTiltCountsSweepsAndReportsEncoders) {
   EXPECT_NEAR(a.ping.q_BS.angularDistance(read), 0.0, 1e-9);
   EXPECT_GT(a.ping.q_BS.angularDistance(a.truth.q_BS), 0.0);
   EXPECT_LT(a.ping.q_BS.angularDistance(a.truth.q_BS), 5 * 0.1 * kDeg);
-  const MbesOutput b = model.Sample(scene, [] { auto t = At(0, 0, 0); t.t_ns = sim::SecondsToNs(5.0); return t; }(),
-                                    &state, 9, 1, 1);
+  const MbesOutput b = model.Sample(
+      scene,
+      [] {
+        auto t = At(0, 0, 0);
+        t.t_ns = sim::SecondsToNs(5.0);
+        return t;
+      }(),
+      &state, 9, 1, 1);
   EXPECT_EQ(b.ping.sweep_index, 2u);
 }
 

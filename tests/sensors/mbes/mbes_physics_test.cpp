@@ -2,8 +2,8 @@
 // footprint bias on a slope, refraction in a constant-gradient profile.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <numbers>
@@ -105,9 +105,8 @@ void ExpectHonestSigma(const MbesConfig& c, double altitude_m) {
   }
   for (const auto& [bin, b] : bins) {
     const double measured = std::sqrt(b[0] / b[2]), reported = std::sqrt(b[1] / b[2]);
-    EXPECT_NEAR(reported / measured, 1.0, 0.2)
-        << "grazing " << bin * 10 << "–" << bin * 10 + 10 << "°: measured σ " << measured * 1e3 << " mm, reported "
-        << reported * 1e3 << " mm";
+    EXPECT_NEAR(reported / measured, 1.0, 0.2) << "grazing " << bin * 10 << "–" << bin * 10 + 10 << "°: measured σ "
+                                               << measured * 1e3 << " mm, reported " << reported * 1e3 << " mm";
   }
 }
 

@@ -82,7 +82,7 @@ TEST(SoundSpeedProfile, PointAfterTimeFollowsTheCircularArc) {
   const SoundSpeedProfile p(Linear(c0, g, 100.0, 0.1));
   for (double theta0 : {0.0, 0.3, 0.8, 1.1}) {
     const Eigen::Vector3d d0(std::sin(theta0), 0.0, std::cos(theta0));
-    double x_exact = 0.0, t_exact = z1 / (g) * 0.0;
+    double x_exact = 0.0, t_exact = z1 / (g)*0.0;
     if (theta0 == 0.0) {
       t_exact = std::log((c0 + g * z1) / c0) / g;
     } else {

@@ -36,8 +36,8 @@ TEST(Ahrs, ZeroNoiseEqualsTheTruth) {
   const sim::TrajectorySample t = Truth(5 * sim::kNsPerSecond);
   const AhrsMeasurement m = ahrs.Sample(t, &s, 3, 0);
   // S yawed 90° on B: heading of S = heading of B + 90°
-  const Eigen::Matrix3d R_WS =
-      sim::RotationFromRpy(t.X_WB[3], t.X_WB[4], t.X_WB[5]) * sim::RotationFromRpy(0, 0, 90.0 * kDeg);
+  const Eigen::Matrix3d R_WS = sim::RotationFromRpy(t.X_WB[3], t.X_WB[4], t.X_WB[5]) *
+                               sim::RotationFromRpy(0, 0, 90.0 * kDeg);
   EXPECT_LT((m.sample.rpy_rad - sim::RpyFromRotation(R_WS)).norm(), 1e-12);
   EXPECT_LT((m.sample.rpy_rad - m.truth.rpy_rad).norm(), 1e-12);
   EXPECT_LT((m.sample.w_S_radps - Eigen::Vector3d(-0.02, -0.01, 0.05)).norm(), 1e-12);

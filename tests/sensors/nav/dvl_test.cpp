@@ -219,7 +219,8 @@ TEST(Dvl, LeastSquaresVelocityNoiseFollowsTheJanusGeometry) {
   }
   const double a = 30.0 * kDeg;
   const Eigen::Vector3d expected = 0.01 * Eigen::Vector3d(1.0 / (std::sqrt(2.0) * std::sin(a)),
-                                                          1.0 / (std::sqrt(2.0) * std::sin(a)), 1.0 / (2.0 * std::cos(a)));
+                                                          1.0 / (std::sqrt(2.0) * std::sin(a)),
+                                                          1.0 / (2.0 * std::cos(a)));
   const Eigen::Vector3d mean = s / n;
   const Eigen::Vector3d sd = (s2 / n - mean.cwiseProduct(mean)).cwiseSqrt();
   for (int i = 0; i < 3; ++i) {
