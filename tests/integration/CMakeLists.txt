@@ -20,8 +20,24 @@ foreach(scenario pockmarks_survey_short harbour_pantilt_short rock_orbits_short 
     COMMAND seatwin run ${PROJECT_SOURCE_DIR}/scenarios/reference/${scenario}.yaml --quiet --threads 2 --overwrite
             --out ${CMAKE_BINARY_DIR}/scenario_runs/${scenario}
             --junit ${CMAKE_BINARY_DIR}/scenario_runs/${scenario}.junit.xml)
-  set_tests_properties(scenario.${scenario} PROPERTIES LABELS integration TIMEOUT 900)
+  set_tests_properties(scenario.${scenario} PROPERTIES LABELS integration TIMEOUT 900
+                       FIXTURES_SETUP reference_scenario_runs)
 endforeach()
+
+# across code versions the short reference scenarios' headline metrics stay within 1 % of the committed table
+# (tests/reference/README.md: the identity policy); the script itself is tested on planted changes
+set(reference_required)
+foreach(scenario pockmarks_survey_short harbour_pantilt_short rock_orbits_short cliff_survey_short
+                 lava_tongue_rollbias_short lava_tongue_control_short)
+  list(APPEND reference_required --scenario ${scenario})
+endforeach()
+add_test(NAME reference.metrics_table
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/reference/metrics_table.py check
+          ${PROJECT_SOURCE_DIR}/tests/reference/metrics_table.json ${CMAKE_BINARY_DIR}/scenario_runs ${reference_required})
+set_tests_properties(reference.metrics_table PROPERTIES LABELS integration FIXTURES_REQUIRED reference_scenario_runs)
+add_test(NAME reference.metrics_table_selftest
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/reference/metrics_table_test.py)
+set_tests_properties(reference.metrics_table_selftest PROPERTIES LABELS unit)
 
 # every reference scenario (the full variants too, which CI does not run) loads and validates
 foreach(scenario pockmarks_survey harbour_pantilt rock_orbits cliff_survey lava_tongue_rollbias lava_tongue_control
