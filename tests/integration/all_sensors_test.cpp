@@ -16,13 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST(AllSensors, EverySensorWritesItsStreamFolderAndReadsBack) {
   const fs::path dir = FreshTempDir("all_sensors");
   std::string out;
@@ -43,11 +36,12 @@ TEST(AllSensors, EverySensorWritesItsStreamFolderAndReadsBack) {
   // the measurements as an estimator reads them
   const sim::Dataset data = sim::LoadDataset(run);
   EXPECT_FALSE(data.ahrs.empty() || data.depth.empty() || data.dvl.empty() || data.usbl.empty() || data.pings.empty());
-  const auto gps = sim::GpsFromCsv(Slurp(run / "sensors/gps/gps.csv"), "gps.csv");
+  const auto gps = sim::GpsFromCsv(sim::ReadFile(run / "sensors/gps/gps.csv"), "gps.csv");
   ASSERT_EQ(gps.size(), 61u);      // 1 Hz over 60 s, from t = 0
   EXPECT_TRUE(gps.front().valid);  // at the surface
   EXPECT_FALSE(gps.back().valid);  // dived
-  const auto stripes = sim::LaserStripesFromBinary(Slurp(run / "sensors/laser_scanner/stripes.bin"), "stripes.bin");
+  const auto stripes = sim::LaserStripesFromBinary(sim::ReadFile(run / "sensors/laser_scanner/stripes.bin"),
+                                                   "stripes.bin");
   ASSERT_EQ(stripes.size(), 181u);  // one record per mirror step: 3 Hz over 60 s
   std::size_t pixels = 0;
   for (std::size_t i = 0; i < stripes.size(); ++i) {
@@ -56,13 +50,13 @@ TEST(AllSensors, EverySensorWritesItsStreamFolderAndReadsBack) {
   }
   EXPECT_GT(pixels, 10000u);  // the seabed seen at 3 m altitude
   // the belief names every sensor's mount
-  const auto calib = sim::NominalCalibrationFromJson(Slurp(run / "calib/nominal.json"), "nominal.json");
+  const auto calib = sim::NominalCalibrationFromJson(sim::ReadFile(run / "calib/nominal.json"), "nominal.json");
   for (const char* name : {"ahrs", "depth", "dvl", "usbl", "gps", "mbes", "laser_scanner"})
     EXPECT_EQ(calib.X_BS.count(name), 1u) << name;
   // the offline SLAM reads the run (the streams it does not use included) and agrees with it
   ASSERT_EQ(RunSeatwin("slam " + run.string() + " --out " + (dir / "slam").string(), &out), 0) << out;
-  EXPECT_EQ(Slurp(dir / "slam/est/dr.tum"), Slurp(run / "est/dr.tum"));
-  EXPECT_EQ(Slurp(dir / "slam/est/slam.tum"), Slurp(run / "est/slam.tum"));
+  EXPECT_EQ(sim::ReadFile(dir / "slam/est/dr.tum"), sim::ReadFile(run / "est/dr.tum"));
+  EXPECT_EQ(sim::ReadFile(dir / "slam/est/slam.tum"), sim::ReadFile(run / "est/slam.tum"));
 }
 
 }  // namespace

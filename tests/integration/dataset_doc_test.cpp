@@ -8,19 +8,13 @@
 #include <map>
 #include <sstream>
 
+#include "sim/dataset.h"
 #include "test_utils/cli.h"
 
 namespace seatwin::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 void Spit(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
 
@@ -52,7 +46,7 @@ std::vector<std::pair<std::string, bool>> DocColumns(std::string cell, const std
 
 // the table of docs/dataset.md's "Point clouds (PLY)" section: file → documented columns, floats then ints
 std::map<std::string, std::vector<std::pair<std::string, bool>>> DocumentedPlys() {
-  std::istringstream doc(Slurp(SourceDir() / "docs/dataset.md"));
+  std::istringstream doc(sim::ReadFile(SourceDir() / "docs/dataset.md"));
   std::map<std::string, std::vector<std::pair<std::string, bool>>> out;
   std::string line;
   bool in_section = false;
@@ -142,7 +136,7 @@ TEST(DatasetDoc, AShortRunWritesTheDocumentedPlysAndSlamRefusesItsPoisonedCopies
     const fs::path copy = dir / "nan_run";
     fs::copy(run, copy, fs::copy_options::recursive);
     const fs::path dvl = copy / "sensors/dvl/dvl.csv";
-    std::string text = Slurp(dvl);
+    std::string text = sim::ReadFile(dvl);
     std::size_t at = 0;  // line 101's vx_S_mps, its 4th field
     for (int l = 1; l < 101; ++l) at = text.find('\n', at) + 1;
     const std::size_t bol = at;
