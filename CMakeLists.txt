@@ -44,6 +44,7 @@ execute_process(COMMAND git rev-parse --short=12 HEAD
 add_subdirectory(sim)
 add_subdirectory(mcap)
 add_subdirectory(slam)
+add_subdirectory(optics)
 add_subdirectory(scenes)
 add_subdirectory(render)
 add_subdirectory(vehicle)

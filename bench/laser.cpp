@@ -19,6 +19,7 @@
 namespace seatwin::bench {
 namespace {
 
+using namespace seatwin::optics;
 using namespace seatwin::sensors::laser;
 
 // a 10 m × 10 m wall at z = z_m in front of the scanner (C = W)

@@ -13,7 +13,7 @@
 ///         beam_count: 256
 ///         ...
 ///       gps:   {...}                                   # sensors::nav::GpsConfig (antenna on the mast)
-///       laser_scanner:                                 # sensors::laser::LaserScannerConfig plus its mount:
+///       laser_scanner:                                 # optics::LaserScannerConfig plus its mount:
 ///         X_BS: {...}                                  # camera optical frame C in B (nominal)
 ///         X_BS_error: {...}                            # true mount = nominal ⊕ error
 ///         latency_s: 0                                 # exposure to record stamp
@@ -23,8 +23,8 @@
 
 #include <optional>
 
-#include "sensors/laser/laser_scanner_config.h"
-#include "sensors/laser_stripes.h"
+#include "optics/laser_scanner_config.h"
+#include "sensors/laser/laser_stripes.h"
 #include "sensors/mbes/mbes_config.h"
 #include "sensors/nav/ahrs.h"
 #include "sensors/nav/depth.h"
@@ -56,7 +56,7 @@ struct LaserScannerSensorConfig {
   sim::PoseConfig X_BS{.translation_m = {0.5, 0.0, 0.3}, .rpy_deg = {0.0, 0.0, 90.0}};  ///< nominal mount
   sim::PoseConfig X_BS_error;  ///< true mount = X_BS ⊕ X_BS_error (unknown to processing)
   double latency_s = 0.0;      ///< from the exposure to the record's time stamp
-  sensors::laser::LaserScannerConfig model = sensors::laser::VehicleScannerConfig();
+  optics::LaserScannerConfig model = sensors::laser::VehicleScannerConfig();
 
   template <class A>
   void Serialize(A* a) {

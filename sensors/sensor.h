@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "render/ray_scene.h"
-#include "sensors/laser_stripes.h"
+#include "sensors/laser/laser_stripes.h"
 #include "sensors/mbes/mbes.h"
 #include "sensors/nav/ahrs.h"
 #include "sensors/nav/depth.h"

@@ -8,7 +8,7 @@
 
 namespace seatwin::studies {
 
-using namespace seatwin::sensors::laser;
+using namespace seatwin::optics;
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;

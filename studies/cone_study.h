@@ -21,14 +21,14 @@
 #include <string>
 #include <vector>
 
-#include "sensors/laser/laser_scanner_config.h"
-#include "sensors/laser/triangulation.h"
+#include "optics/laser_scanner_config.h"
+#include "optics/triangulation.h"
 
 namespace seatwin::studies {
 
-using sensors::laser::LaserProjector;
-using sensors::laser::LaserScannerConfig;
-using sensors::laser::SheetSampling;
+using optics::LaserProjector;
+using optics::LaserScannerConfig;
+using optics::SheetSampling;
 
 /// Signed incidence γ (rad) of the sheet at a (fractional) mirror step.
 double SheetIncidence(const LaserProjector& projector, double step);

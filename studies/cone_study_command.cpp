@@ -150,7 +150,7 @@ nlohmann::json SummaryJson(const ConeStudy& s, const ConeStudyOptions& options, 
 void RunConeStudyCommand(const std::string& out_dir) {
   fs::create_directories(out_dir);
   const fs::path dir(out_dir);
-  const sensors::laser::LaserScannerConfig config;
+  const optics::LaserScannerConfig config;
   const ConeStudyOptions options;
   const ConeStudy s = RunConeStudy(config, options);
   WriteCsvs(dir, s);

@@ -24,6 +24,7 @@ namespace seatwin::studies {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace seatwin::optics;
 using namespace seatwin::sensors::laser;
 
 void Check(const std::string& err) {

@@ -26,6 +26,7 @@ endfunction()
 
 add_subdirectory(sim)
 add_subdirectory(slam)
+add_subdirectory(optics)
 add_subdirectory(scenes)
 add_subdirectory(render)
 add_subdirectory(vehicle)

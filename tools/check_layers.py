@@ -7,7 +7,8 @@ violation: a new folder needs its rule here first.
 
 Library modules, lower first (a lower layer never includes a higher one; slam/ sees only the core, sim/,
 so it runs unchanged on real data):
-  sim < slam, scenes < render, vehicle < sensors < eval < scenarios
+  sim < slam, optics, scenes < render, vehicle < sensors < eval < scenarios
+(optics/ is the laser scanner's measurement model without rendering, so `seatwin slam` triangulates without sensors/)
 Around the library: tools/ (the seatwin executable) and bench/ and studies/ each use the library and
 themselves only (tools/ never includes bench/ or studies/: `seatwin bench` runs the separate
 seatwin-bench executable); tests/ may use everything but tools/.
@@ -21,15 +22,16 @@ import re
 import subprocess
 import sys
 
-LIBRARY = ("sim", "mcap", "slam", "scenes", "render", "vehicle", "sensors", "eval", "scenarios", "sweeps")
+LIBRARY = ("sim", "mcap", "slam", "optics", "scenes", "render", "vehicle", "sensors", "eval", "scenarios", "sweeps")
 ALLOWED = {
     "sim": {"sim"},
     "mcap": {"sim", "mcap"},
     "slam": {"sim", "slam"},
+    "optics": {"sim", "optics"},
     "scenes": {"sim", "scenes"},
     "render": {"sim", "scenes", "render"},
     "vehicle": {"sim", "scenes", "vehicle"},
-    "sensors": {"sim", "scenes", "render", "sensors"},
+    "sensors": {"sim", "optics", "scenes", "render", "sensors"},
     "eval": {"sim", "slam", "scenes", "render", "eval"},
     "scenarios": set(LIBRARY) - {"sweeps"},
     "tools": set(LIBRARY) | {"tools"},

@@ -88,8 +88,8 @@ namespace {
 
 // what every stage of one step's image needs: the scanner, the camera pose and the radiometric constants
 struct StepContext {
-  const LaserScannerConfig& config;
-  const LaserScannerOptics& optics;
+  const optics::LaserScannerConfig& config;
+  const optics::LaserScannerOptics& optics;
   const render::RayScene& scene;
   const Eigen::Isometry3d& X_WC;
   Eigen::Isometry3d X_CW;
@@ -98,14 +98,14 @@ struct StepContext {
   double p_ray = 0.0;  // P/N, W
   double k_e = 0.0;    // electrons per (W/sr of intensity)·(1/m² of range), docs/laser.md (5.3)
   double a0 = 0.0, a1 = 0.0;
-  MirrorAtStep mirror;
+  optics::MirrorAtStep mirror;
 };
 
-StepContext MakeStepContext(const LaserScannerConfig& config, const LaserScannerOptics& optics,
+StepContext MakeStepContext(const optics::LaserScannerConfig& config, const optics::LaserScannerOptics& optics,
                             const render::RayScene& scene, const Eigen::Isometry3d& X_WC, double step) {
   StepContext x{config, optics, scene, X_WC, X_WC.inverse(), 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0.0, {}};
-  const PinholeIntrinsics& K = optics.camera.pinhole().intrinsics();
-  const ImagingConfig& im = config.imaging;
+  const optics::PinholeIntrinsics& K = optics.camera.pinhole().intrinsics();
+  const optics::ImagingConfig& im = config.imaging;
   x.W = K.width_px;
   x.H = K.height_px;
   x.N = config.laser.rays_per_line;
@@ -122,7 +122,7 @@ StepContext MakeStepContext(const LaserScannerConfig& config, const LaserScanner
 
 // the fan's water rays (cell centres of [α0, α1]) and their scene hits
 struct FanTrace {
-  std::vector<Ray3> water;
+  std::vector<optics::Ray3> water;
   std::vector<bool> traced;
   std::vector<render::Hit> hits;
   bool HitAt(int i) const { return traced[i] && hits[i].valid; }
@@ -135,7 +135,7 @@ FanTrace TraceFan(const StepContext& x, StepImageStats* stats) {
   f.traced.assign(x.N, false);
   std::vector<render::Ray> rays_W(x.N);
   for (int i = 0; i < x.N; ++i) {
-    const LaserRay r = x.optics.projector.Trace(x.a0 + (x.a1 - x.a0) * (i + 0.5) / x.N, x.mirror);
+    const optics::LaserRay r = x.optics.projector.Trace(x.a0 + (x.a1 - x.a0) * (i + 0.5) / x.N, x.mirror);
     if (!r.valid) {
       ++stats->lost_in_port;
       rays_W[i].t_max_m = 0.0;
@@ -167,7 +167,7 @@ std::vector<HitRecord> ProjectVisibleHits(const StepContext& x, const FanTrace& 
     h.R_L = f.hits[i].distance_m;
     h.object = f.hits[i].object_id;
     h.material = f.hits[i].material_id;
-    const CameraProjection pr = x.optics.camera.Project(h.p_C);
+    const optics::CameraProjection pr = x.optics.camera.Project(h.p_C);
     if (!pr.in_image) continue;
     ++stats->in_image;
     h.uv = pr.uv_px;
@@ -232,8 +232,8 @@ double StripeSigmaPx(const StepContext& x, const RayTube& t, const HitRecord& h)
   Eigen::Vector3d across = t.sheet_normal_C - t.sheet_normal_C.dot(h.n_C) * h.n_C;
   if (across.norm() > 1e-12) {
     across.normalize();
-    const CameraProjection a = x.optics.camera.Project(h.p_C + 0.5 * t.ws_m * across);
-    const CameraProjection b = x.optics.camera.Project(h.p_C - 0.5 * t.ws_m * across);
+    const optics::CameraProjection a = x.optics.camera.Project(h.p_C + 0.5 * t.ws_m * across);
+    const optics::CameraProjection b = x.optics.camera.Project(h.p_C - 0.5 * t.ws_m * across);
     if (a.valid && b.valid) sigma_px = (a.uv_px - b.uv_px).norm() / 4.0;
   }
   const double blur = x.config.imaging.optics_blur_px;
@@ -313,7 +313,7 @@ std::vector<double> LightCurtain(const StepContext& x, const FanTrace& f) {
     for (int k = 0; k < M; ++k) {
       const double t = (k + 0.5) * dt;
       const Eigen::Vector3d p = f.water[i].At(t);
-      const CameraProjection pr = x.optics.camera.Project(p);
+      const optics::CameraProjection pr = x.optics.camera.Project(p);
       if (!pr.in_image) continue;
       const double rc = (p - pr.outer_point).norm();
       const double e = beta * x.p_ray * std::exp(-x.c * t) * dt * x.k_e / (rc * rc) * std::exp(-x.c * rc);
@@ -327,7 +327,7 @@ std::vector<double> LightCurtain(const StepContext& x, const FanTrace& f) {
 // noise, full well, ADC; randomness from Rng(seed, "laser.image", image_index) only
 LaserImage SensorReadout(const StepContext& x, const std::vector<double>& laser, const std::vector<double>& curtain,
                          std::uint64_t seed, std::uint64_t image_index) {
-  const ImagingConfig& im = x.config.imaging;
+  const optics::ImagingConfig& im = x.config.imaging;
   LaserImage out;
   out.width = x.W;
   out.height = x.H;
@@ -352,8 +352,9 @@ LaserImage SensorReadout(const StepContext& x, const std::vector<double>& laser,
 
 }  // namespace
 
-StepImage RenderStep(const LaserScannerConfig& config, const LaserScannerOptics& optics, const render::RayScene& scene,
-                     const Eigen::Isometry3d& X_WC, double step, std::uint64_t seed, std::uint64_t image_index) {
+StepImage RenderStep(const optics::LaserScannerConfig& config, const optics::LaserScannerOptics& optics,
+                     const render::RayScene& scene, const Eigen::Isometry3d& X_WC, double step, std::uint64_t seed,
+                     std::uint64_t image_index) {
   StepImage out;
   const StepContext x = MakeStepContext(config, optics, scene, X_WC, step);
   out.stats.rays = x.N;

@@ -22,8 +22,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "optics/laser_scanner_config.h"
 #include "render/ray_scene.h"
-#include "sensors/laser/laser_scanner_config.h"
 #include "sim/rng.h"
 
 namespace seatwin::sensors::laser {
@@ -57,8 +57,9 @@ struct StepImage {
 
 /// Renders the image of mirror step `step` for camera pose X_WC; randomness from
 /// Rng(seed, StreamId("laser.image"), image_index) only.
-StepImage RenderStep(const LaserScannerConfig& config, const LaserScannerOptics& optics, const render::RayScene& scene,
-                     const Eigen::Isometry3d& X_WC, double step, std::uint64_t seed, std::uint64_t image_index);
+StepImage RenderStep(const optics::LaserScannerConfig& config, const optics::LaserScannerOptics& optics,
+                     const render::RayScene& scene, const Eigen::Isometry3d& X_WC, double step, std::uint64_t seed,
+                     std::uint64_t image_index);
 
 /// Sub-pixel stripe peak detectors, per image row (docs/physics.md §3.4).
 enum class PeakDetector { kCentreOfMass, kGaussian3, kBlaisRioux };

@@ -9,39 +9,40 @@
 
 namespace seatwin::sensors::laser {
 
-std::vector<int> ScanSteps(const ScanConfig& scan) {
+std::vector<int> ScanSteps(const optics::ScanConfig& scan) {
   std::vector<int> steps;
   for (int s = scan.step_begin; s <= scan.step_end; s += scan.step_stride) steps.push_back(s);
   return steps;
 }
 
-std::vector<StepSheet> CalibrateScan(const LaserScannerConfig& config, const LaserScannerOptics& optics) {
-  const SheetSampling sampling{.rays = config.triangulation.fit_rays,
-                               .points_per_ray = config.triangulation.fit_points_per_ray,
-                               .first_m = config.triangulation.fit_first_m,
-                               .spacing_m = config.triangulation.fit_spacing_m};
-  std::vector<StepSheet> sheets;
-  for (int s : ScanSteps(config.scan)) sheets.push_back(CalibrateStep(optics.projector, s, sampling));
+std::vector<optics::StepSheet> CalibrateScan(const optics::LaserScannerConfig& config,
+                                             const optics::LaserScannerOptics& optics) {
+  const optics::SheetSampling sampling{.rays = config.triangulation.fit_rays,
+                                       .points_per_ray = config.triangulation.fit_points_per_ray,
+                                       .first_m = config.triangulation.fit_first_m,
+                                       .spacing_m = config.triangulation.fit_spacing_m};
+  std::vector<optics::StepSheet> sheets;
+  for (int s : ScanSteps(config.scan)) sheets.push_back(optics::CalibrateStep(optics.projector, s, sampling));
   return sheets;
 }
 
-Triangulation TriangulatePixel(const LaserScannerOptics& optics, const StepSheet& sheet, const Eigen::Vector2d& uv_px,
-                               const std::string& method) {
-  const CameraRay ray = optics.camera.PixelToWaterRay(uv_px);
+optics::Triangulation TriangulatePixel(const optics::LaserScannerOptics& optics, const optics::StepSheet& sheet,
+                                       const Eigen::Vector2d& uv_px, const std::string& method) {
+  const optics::CameraRay ray = optics.camera.PixelToWaterRay(uv_px);
   if (!ray.valid) return {};
-  if (method == "plane") return TriangulatePlane(sheet, ray.water);
-  if (method == "ray") return TriangulateRayModel(optics.projector, sheet.mirror, ray.water);
-  return TriangulateCone(sheet, ray.water);
+  if (method == "plane") return optics::TriangulatePlane(sheet, ray.water);
+  if (method == "ray") return optics::TriangulateRayModel(optics.projector, sheet.mirror, ray.water);
+  return optics::TriangulateCone(sheet, ray.water);
 }
 
-ScanResult RunScan(const LaserScannerConfig& config, const LaserScannerOptics& optics,
-                   const std::vector<StepSheet>& sheets, const render::RayScene& scene,
+ScanResult RunScan(const optics::LaserScannerConfig& config, const optics::LaserScannerOptics& optics,
+                   const std::vector<optics::StepSheet>& sheets, const render::RayScene& scene,
                    const std::function<Eigen::Isometry3d(double t_s)>& X_WC_at, const ScanOptions& options) {
   ScanResult out;
   const PeakDetector detector = PeakDetectorFromName(config.triangulation.detector);
   const Eigen::Isometry3d X_WC0 = X_WC_at(0.0);
   for (size_t k = 0; k < sheets.size(); ++k) {
-    const StepSheet& sheet = sheets[k];
+    const optics::StepSheet& sheet = sheets[k];
     // render line k at its own time and pose
     const double t = static_cast<double>(k) / config.scan.camera_rate_hz;
     const Eigen::Isometry3d X_WC = X_WC_at(t);
@@ -57,7 +58,7 @@ ScanResult RunScan(const LaserScannerConfig& config, const LaserScannerOptics& o
       }
       ++out.rows_detected;
       const Eigen::Vector2d uv(peak.column_px, row);
-      const Triangulation tri = TriangulatePixel(optics, sheet, uv, config.triangulation.method);
+      const optics::Triangulation tri = TriangulatePixel(optics, sheet, uv, config.triangulation.method);
       if (!tri.valid) {
         ++out.triangulation_failures;
         continue;

@@ -16,19 +16,20 @@
 #include <string>
 #include <vector>
 
+#include "optics/laser_scanner_config.h"
+#include "optics/triangulation.h"
 #include "render/ray_scene.h"
 #include "sensors/laser/laser_image.h"
-#include "sensors/laser/laser_scanner_config.h"
-#include "sensors/laser/triangulation.h"
 
 namespace seatwin::sensors::laser {
 
 /// The steps of `config.scan`, in order.
-std::vector<int> ScanSteps(const ScanConfig& scan);
+std::vector<int> ScanSteps(const optics::ScanConfig& scan);
 
 /// The per-step sheet models (plane and cone) of every step of the scan, from the exact ray model
 /// (calibration, Ch.6 §4.1.5), sampled as config.triangulation says.
-std::vector<StepSheet> CalibrateScan(const LaserScannerConfig& config, const LaserScannerOptics& optics);
+std::vector<optics::StepSheet> CalibrateScan(const optics::LaserScannerConfig& config,
+                                             const optics::LaserScannerOptics& optics);
 
 /// Options of one scan.
 struct ScanOptions {
@@ -58,14 +59,14 @@ struct ScanResult {
 };
 
 /// Runs the scan. @pre sheets = CalibrateScan(config, optics) (or the same steps).
-ScanResult RunScan(const LaserScannerConfig& config, const LaserScannerOptics& optics,
-                   const std::vector<StepSheet>& sheets, const render::RayScene& scene,
+ScanResult RunScan(const optics::LaserScannerConfig& config, const optics::LaserScannerOptics& optics,
+                   const std::vector<optics::StepSheet>& sheets, const render::RayScene& scene,
                    const std::function<Eigen::Isometry3d(double t_s)>& X_WC_at, const ScanOptions& options);
 
 /// Triangulates one detected pixel of step `sheet` with `method` ("cone", "plane" or "ray"); the point
 /// in C.
-Triangulation TriangulatePixel(const LaserScannerOptics& optics, const StepSheet& sheet, const Eigen::Vector2d& uv_px,
-                               const std::string& method);
+optics::Triangulation TriangulatePixel(const optics::LaserScannerOptics& optics, const optics::StepSheet& sheet,
+                                       const Eigen::Vector2d& uv_px, const std::string& method);
 
 /// Writes the cloud as binary PLY through sim/ply: float64 x y z (W), u v (px), intensity, true_x true_y
 /// true_z, column_error_px, then int32 step, line, object_id. @return "" or an error message.

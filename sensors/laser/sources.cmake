@@ -1,15 +1,9 @@
 # Sources of the refracting laser-line scanner (sensors/laser/), relative to sensors/; included by
-# sensors/CMakeLists.txt into the seatwin_sensors module.
+# sensors/CMakeLists.txt into the seatwin_sensors module. Its measurement model (ports, pinhole, projector,
+# sheets, triangulation, the scanner description) is the optics/ module below; this folder renders images.
 set(SEATWIN_SENSORS_LASER_SOURCES
-  laser/optics.cpp
-  laser/flat_port.cpp
-  laser/pinhole.cpp
-  laser/refractive_camera.cpp
-  laser/laser_projector.cpp
-  laser/laser_scanner_config.cpp
-  laser/sheet_surfaces.cpp
-  laser/triangulation.cpp
   laser/laser_io.cpp
   laser/laser_image.cpp
   laser/laser_scan.cpp
+  laser/laser_stripes.cpp  # the laser as a vehicle sensor
 )

@@ -45,7 +45,7 @@ mbes::MbesModel SmallMbes() {
 }
 
 laser::LaserStripeModel SmallScanner(double threshold_dn = 40.0) {
-  laser::LaserScannerConfig c = laser::BinnedScannerConfig(8, 256, 250, 5.0);  // 240 × 150 px, 12 steps
+  optics::LaserScannerConfig c = laser::BinnedScannerConfig(8, 256, 250, 5.0);  // 240 × 150 px, 12 steps
   c.triangulation.detection_threshold_dn = threshold_dn;
   laser::LaserStripeMount mount;
   mount.X_BC_true = mount.X_BC_nominal = sim::MakePose(0.5, 0.0, 0.3, 0.0, 0.0, M_PI / 2);  // looking down
@@ -180,7 +180,7 @@ TEST(SensorSeam, LaserStripesAreTheDetectionsOnTheFormedImage) {
   ASSERT_GT(rec.pixel_count(), 50u);
   // the same image formed here, the detector run on each row: exactly the record's pixels
   const Eigen::Isometry3d X_WC = sim::ToIsometry(sim::Compound(x.X_WB, scanner.mount().X_BC_true));
-  const laser::StepImage img = laser::RenderStep(scanner.config(), laser::BuildOptics(scanner.config()), scene, X_WC,
+  const laser::StepImage img = laser::RenderStep(scanner.config(), optics::BuildOptics(scanner.config()), scene, X_WC,
                                                  rec.step, kSeed, image);
   std::size_t n = 0;
   for (int row = 0; row < img.image.height; ++row) {

@@ -4,13 +4,13 @@
 
 #include <cmath>
 
-#include "sensors/laser/sheet_surfaces.h"
+#include "optics/sheet_surfaces.h"
 #include "studies/cone_study.h"
 
 namespace seatwin::studies {
 namespace {
 
-using namespace seatwin::sensors::laser;
+using namespace seatwin::optics;
 
 constexpr double kDeg = M_PI / 180.0;
 

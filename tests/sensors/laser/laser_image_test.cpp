@@ -41,8 +41,8 @@ TEST(StripeDetection, SubPixelDetectorsAgainstAnExactGaussian) {
   EXPECT_FALSE(DetectRowPeak(Row(30.0, 1.2, 30.0, 20.0), 0, PeakDetector::kGaussian3, 50.0).valid);
 }
 
-LaserScannerConfig Quiet() {
-  LaserScannerConfig c;
+optics::LaserScannerConfig Quiet() {
+  optics::LaserScannerConfig c;
   c.imaging.noise = false;
   c.imaging.ambient_e = 0.0;
   c.water.backscatter_samples = 0;
@@ -55,24 +55,25 @@ double Sum(const LaserImage& img) {
   return s;
 }
 
-// the closed form of (5.3) for a plane z = 1 in front of the scanner, from the generating chain (Trace, the
+// the closed form of (5.3) for a plane z = 1 in front of the scanner, from the generating chain (optics::Trace, the
 // plane hit, the camera's forward projection) and not the renderer: E·ℓ·w_s = (P/N)e^{−cR_L} cancels the ray
 // tube, so each visible ray gives ρ(P/N)/π·cos θ_v·k_e/R_c²·e^{−c(R_L + R_c)} electrons
 struct PlaneClosedForm {
   double sum_w = 0.0, sum_w_att = 0.0;  // Σ cos θ_v/R_c² and Σ cos θ_v/R_c²·e^{−c(R_L + R_c)}
 };
 
-PlaneClosedForm ClosedFormOnPlane(const LaserScannerConfig& c, const LaserScannerOptics& o, double atten) {
+PlaneClosedForm ClosedFormOnPlane(const optics::LaserScannerConfig& c, const optics::LaserScannerOptics& o,
+                                  double atten) {
   PlaneClosedForm out;
   const int N = c.laser.rays_per_line;
-  const MirrorAtStep m = o.projector.Mirror(0.0);
+  const optics::MirrorAtStep m = o.projector.Mirror(0.0);
   const double a0 = o.projector.alpha_begin_rad(), a1 = o.projector.alpha_end_rad();
   for (int i = 0; i < N; ++i) {
-    const LaserRay r = o.projector.Trace(a0 + (a1 - a0) * (i + 0.5) / N, m);
+    const optics::LaserRay r = o.projector.Trace(a0 + (a1 - a0) * (i + 0.5) / N, m);
     double t = 0.0;
-    if (!r.valid || !IntersectPlane(r.water, {Eigen::Vector3d::UnitZ(), 1.0}, &t)) continue;
+    if (!r.valid || !optics::IntersectPlane(r.water, {Eigen::Vector3d::UnitZ(), 1.0}, &t)) continue;
     const Eigen::Vector3d p = r.water.At(t);
-    const CameraProjection pr = o.camera.Project(p);
+    const optics::CameraProjection pr = o.camera.Project(p);
     if (!pr.in_image) continue;
     const double R_c = (p - pr.outer_point).norm();
     const double w = std::abs((pr.outer_point - p).z()) / R_c / (R_c * R_c);
@@ -83,11 +84,11 @@ PlaneClosedForm ClosedFormOnPlane(const LaserScannerConfig& c, const LaserScanne
 }
 
 TEST(ImageFormation, LambertianAndBeerLambertScaling) {
-  LaserScannerConfig c = Quiet();
+  optics::LaserScannerConfig c = Quiet();
   c.imaging.full_well_e = 1e12;  // no clipping
   testing::AnalyticScene scene;
   scene.AddPlane(Eigen::Vector3d::UnitZ(), 1.0);
-  const LaserScannerOptics o = BuildOptics(c);
+  const optics::LaserScannerOptics o = optics::BuildOptics(c);
   const Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
   scene.mutable_scene().materials[0].reflectance = 0.25;
   c.water.attenuation_c_per_m = 0.0;
@@ -98,8 +99,8 @@ TEST(ImageFormation, LambertianAndBeerLambertScaling) {
   EXPECT_NEAR(Sum(b.image) / Sum(a.image), 2.0, 1e-9);
   // the absolute signal against the closed form (5.3): DN = gain·ρ(P/N)/π·k_e·Σ cos θ_v/R_c²
   const PlaneClosedForm cf = ClosedFormOnPlane(c, o, 0.4);
-  const ImagingConfig& im = c.imaging;
-  const PinholeIntrinsics& K = o.camera.pinhole().intrinsics();
+  const optics::ImagingConfig& im = c.imaging;
+  const optics::PinholeIntrinsics& K = o.camera.pinhole().intrinsics();
   const double photon_j = 6.62607015e-34 * 299792458.0 / (im.wavelength_nm * 1e-9);
   const double k_e = im.pixel_etendue_m2_sr * K.fx_px * K.fy_px * im.exposure_s * im.quantum_efficiency / photon_j;
   const double gain = (std::pow(2.0, im.adc_bits) - 1.0) / im.full_well_e;
@@ -116,10 +117,10 @@ TEST(ImageFormation, LambertianAndBeerLambertScaling) {
 }
 
 TEST(ImageFormation, OcclusionRemovesTheShadowedStripe) {
-  const LaserScannerConfig c = Quiet();
+  const optics::LaserScannerConfig c = Quiet();
   testing::AnalyticScene scene;
   scene.AddPlane(Eigen::Vector3d::UnitZ(), 1.0);
-  const LaserScannerOptics o = BuildOptics(c);
+  const optics::LaserScannerOptics o = optics::BuildOptics(c);
   const StepImage free = RenderStep(c, o, scene, Eigen::Isometry3d::Identity(), 0.0, 1, 0);
   // a ball between the wall and the camera, off the laser sheet: it hides part of the stripe
   const int row = 600;
@@ -132,7 +133,7 @@ TEST(ImageFormation, OcclusionRemovesTheShadowedStripe) {
 }
 
 TEST(ImageFormation, NoiseIsReproducibleAndSeedDependent) {
-  LaserScannerConfig c;
+  optics::LaserScannerConfig c;
   c.laser.rays_per_line = 256;
   c.camera.width_px = 320;
   c.camera.height_px = 200;
@@ -141,7 +142,7 @@ TEST(ImageFormation, NoiseIsReproducibleAndSeedDependent) {
   c.camera.fx_px = c.camera.fy_px = 320.0;
   testing::AnalyticScene scene;
   scene.AddPlane(Eigen::Vector3d::UnitZ(), 1.0);
-  const LaserScannerOptics o = BuildOptics(c);
+  const optics::LaserScannerOptics o = optics::BuildOptics(c);
   const StepImage a = RenderStep(c, o, scene, Eigen::Isometry3d::Identity(), 0.0, 7, 3);
   const StepImage b = RenderStep(c, o, scene, Eigen::Isometry3d::Identity(), 0.0, 7, 3);
   const StepImage d = RenderStep(c, o, scene, Eigen::Isometry3d::Identity(), 0.0, 8, 3);
@@ -155,7 +156,7 @@ TEST(ImageFormation, NoiseIsReproducibleAndSeedDependent) {
 }
 
 TEST(ImageFormation, ShotAndReadNoiseStatistics) {
-  LaserScannerConfig c;
+  optics::LaserScannerConfig c;
   c.laser.power_w = 0.0;
   c.water.backscatter_samples = 0;
   c.imaging.ambient_e = 400.0;
@@ -163,7 +164,7 @@ TEST(ImageFormation, ShotAndReadNoiseStatistics) {
   c.camera.height_px = 300;
   testing::AnalyticScene scene;
   scene.AddPlane(Eigen::Vector3d::UnitZ(), 1.0);
-  const StepImage img = RenderStep(c, BuildOptics(c), scene, Eigen::Isometry3d::Identity(), 0.0, 3, 0);
+  const StepImage img = RenderStep(c, optics::BuildOptics(c), scene, Eigen::Isometry3d::Identity(), 0.0, 3, 0);
   double m = 0.0, m2 = 0.0;
   for (float v : img.image.dn) {
     m += v;
@@ -180,7 +181,7 @@ TEST(ImageFormation, ShotAndReadNoiseStatistics) {
 
 // the flat tank wall of Fig 7.8, scanned without noise and triangulated with cones and with planes
 TEST(Scan, TankWallConesOnTheWallPlanesBent) {
-  LaserScannerConfig c;
+  optics::LaserScannerConfig c;
   c.imaging.noise = false;
   c.water.backscatter_samples = 0;  // the light curtain is deterministic but not on the wall
   c.scan.step_begin = -1300;
@@ -189,8 +190,8 @@ TEST(Scan, TankWallConesOnTheWallPlanesBent) {
   testing::AnalyticScene scene;
   const double wall_z = 1.0;
   scene.AddPlane(Eigen::Vector3d::UnitZ(), wall_z);
-  const LaserScannerOptics o = BuildOptics(c);
-  const std::vector<StepSheet> sheets = CalibrateScan(c, o);
+  const optics::LaserScannerOptics o = optics::BuildOptics(c);
+  const std::vector<optics::StepSheet> sheets = CalibrateScan(c, o);
   auto still = [](double) { return Eigen::Isometry3d::Identity(); };
   ScanOptions options;
   options.keep_images = 1;
@@ -206,7 +207,7 @@ TEST(Scan, TankWallConesOnTheWallPlanesBent) {
     cone_worst = std::max(cone_worst, std::abs(p.p_W.z() - wall_z));
     det = std::max(det, std::abs(p.column_error_px));
     if (std::abs(p.uv_px.y() - 599.5) > 450.0) {
-      const Triangulation pl = TriangulatePixel(o, sheets[p.line], p.uv_px, "plane");
+      const optics::Triangulation pl = TriangulatePixel(o, sheets[p.line], p.uv_px, "plane");
       ASSERT_TRUE(pl.valid);
       cone_edge += std::abs(p.p_W.z() - wall_z);
       plane_edge += std::abs(pl.p_C.z() - wall_z);
@@ -230,7 +231,7 @@ TEST(Scan, TankWallConesOnTheWallPlanesBent) {
 }
 
 TEST(Scan, CompensationRemovesTheMotionDistortion) {
-  LaserScannerConfig c;
+  optics::LaserScannerConfig c;
   c.imaging.noise = false;
   c.scan.step_begin = -1000;
   c.scan.step_end = 1000;
@@ -244,8 +245,8 @@ TEST(Scan, CompensationRemovesTheMotionDistortion) {
   c.laser.rays_per_line = 700;
   testing::AnalyticScene scene;
   scene.AddPlane(Eigen::Vector3d::UnitZ(), 1.0);
-  const LaserScannerOptics o = BuildOptics(c);
-  const std::vector<StepSheet> sheets = CalibrateScan(c, o);
+  const optics::LaserScannerOptics o = optics::BuildOptics(c);
+  const std::vector<optics::StepSheet> sheets = CalibrateScan(c, o);
   // mean distance of the scan's points to the lit points
   auto mean_error = [&](double speed_m_s, bool compensate) {
     // the platform moves across the stripes and towards the wall, and turns about y_C

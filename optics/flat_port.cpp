@@ -1,4 +1,4 @@
-#include "sensors/laser/flat_port.h"
+#include "optics/flat_port.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -7,7 +7,7 @@
 
 #include "sim/assert.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 namespace {
 
 // an orthonormal basis (e1, e2) of the plane perpendicular to n
@@ -247,4 +247,4 @@ PortProjection FlatPort::ProjectInwardGaussNewton(const Eigen::Vector3d& centre,
   return out;
 }
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

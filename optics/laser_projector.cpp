@@ -1,8 +1,8 @@
-#include "sensors/laser/laser_projector.h"
+#include "optics/laser_projector.h"
 
 #include <cmath>
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 namespace {
 
 // the derivative of a point carried along d to the plane {n·p = offset}: p = o + t d, t = (offset − n·o)/(n·d)
@@ -144,4 +144,4 @@ LaserRay LaserProjector::RayThrough(const Eigen::Vector3d& p_C, const MirrorAtSt
   return out;
 }
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

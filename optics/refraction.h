@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 
 /// A half-line o + t·d, t ≥ 0, in a frame chosen by the owner.
 struct Ray3 {
@@ -57,4 +57,4 @@ Eigen::Vector3d ClosestPointToRays(const Ray3* rays, int count);
 /// a.At(t_a), b.At(t_b). For parallel lines t_a = 0 and the distance is that of a.origin to b.
 double LineLineDistance(const Ray3& a, const Ray3& b, double* t_a = nullptr, double* t_b = nullptr);
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

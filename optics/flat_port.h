@@ -11,9 +11,9 @@
 
 #include <Eigen/Core>
 
-#include "sensors/laser/optics.h"
+#include "optics/refraction.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 
 /// Physical description of a flat port (frame C, metres, dimensionless indices).
 struct FlatPortGeometry {
@@ -116,4 +116,4 @@ class FlatPort {
   double water_r_ = 1.0, water_k_ = 0.0;  ///< n_w/n_m, 1 − r²: τ = tan θ_w → u
 };
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

@@ -37,11 +37,11 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "sensors/laser/laser_projector.h"
-#include "sensors/laser/refractive_camera.h"
+#include "optics/laser_projector.h"
+#include "optics/refractive_camera.h"
 #include "sim/config.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 
 /// Pinhole intrinsics and distortion.
 struct PinholeConfig {
@@ -263,4 +263,4 @@ FlatPortGeometry MakePortGeometry(const PortConfig& port, const LaserScannerConf
 /// Builds the optical model. @pre config.Validate() passed.
 LaserScannerOptics BuildOptics(const LaserScannerConfig& config);
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

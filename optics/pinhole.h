@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 
 /// Intrinsics and distortion (pixels; dimensionless coefficients).
 struct PinholeIntrinsics {
@@ -54,4 +54,4 @@ class Pinhole {
   PinholeIntrinsics k_;
 };
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

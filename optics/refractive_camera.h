@@ -8,10 +8,10 @@
 
 #include <Eigen/Core>
 
-#include "sensors/laser/flat_port.h"
-#include "sensors/laser/pinhole.h"
+#include "optics/flat_port.h"
+#include "optics/pinhole.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 
 /// A camera ray after the port: r_u,2 of the thesis (Ch.4 §3.1), origin on the outer interface.
 struct CameraRay {
@@ -52,4 +52,4 @@ class RefractiveCamera {
   FlatPort port_;
 };
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

@@ -6,11 +6,11 @@
 #include <cstdio>
 #include <limits>
 
-#include "sensors/laser/laser_scanner_config.h"
-#include "sensors/laser/sheet_surfaces.h"
-#include "sensors/laser/triangulation.h"
+#include "optics/laser_scanner_config.h"
+#include "optics/sheet_surfaces.h"
+#include "optics/triangulation.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
@@ -299,4 +299,4 @@ TEST(Config, ValidateLocatesBadInput) {
 }
 
 }  // namespace
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

@@ -12,10 +12,10 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "sensors/laser/laser_projector.h"
-#include "sensors/laser/sheet_surfaces.h"
+#include "optics/laser_projector.h"
+#include "optics/sheet_surfaces.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 
 /// How a step's sheet is sampled for the fit (Ch.6 §4.1.5, Ch.7 §7.2.1: 35 rays, 5 points every 100 mm
 /// starting 100 mm beyond the outer port interface).
@@ -102,4 +102,4 @@ Triangulation TriangulateCone(const StepSheet& sheet, const Ray3& camera_ray);
 /// Plane model.
 Triangulation TriangulatePlane(const StepSheet& sheet, const Ray3& camera_ray);
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

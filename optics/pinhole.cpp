@@ -1,9 +1,9 @@
-#include "sensors/laser/pinhole.h"
+#include "optics/pinhole.h"
 
 #include <Eigen/Dense>
 #include <cmath>
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 
 Eigen::Vector2d Pinhole::Distort(const Eigen::Vector2d& xy, Eigen::Matrix2d* J) const {
   const double x = xy.x(), y = xy.y();
@@ -58,4 +58,4 @@ Eigen::Vector2d Pinhole::FromPixel(const Eigen::Vector2d& uv, bool* converged) c
   return Undistort({(uv.x() - k_.cx_px) / k_.fx_px, (uv.y() - k_.cy_px) / k_.fy_px}, converged);
 }
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

@@ -17,16 +17,15 @@
 ///
 /// Cost: `VehicleScannerConfig` (the default of `sensors.laser_scanner`) bins the default 1920 × 1200
 /// camera 4 × 4 and traces 512 fan rays, which keeps an image to a few milliseconds of CPU.
-/// (This file belongs in sensors/laser/ once that folder's source list is free to edit.)
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "optics/laser_scanner_config.h"
 #include "render/ray_scene.h"
 #include "sensors/laser/laser_image.h"
-#include "sensors/laser/laser_scanner_config.h"
 #include "sim/pose.h"
 #include "sim/records.h"
 #include "sim/time.h"
@@ -38,11 +37,11 @@ namespace seatwin::sensors::laser {
 /// summing the pixels' charge gives; the same full well and ADC, so the stripe's peak DN rises above the
 /// detector's threshold at the 2–3 m working range), `rays` fan rays and every `step_stride`-th mirror step.
 /// @pre factor ≥ 1, rays ≥ 2, step_stride ≥ 1
-LaserScannerConfig BinnedScannerConfig(int factor, int rays, int step_stride, double camera_rate_hz);
+optics::LaserScannerConfig BinnedScannerConfig(int factor, int rays, int step_stride, double camera_rate_hz);
 
 /// What `sensors.laser_scanner` starts from: BinnedScannerConfig(4, 512, 25, 25 Hz): 480 × 300 px
 /// images, 111 steps a scan, 4.4 s a scan.
-LaserScannerConfig VehicleScannerConfig();
+optics::LaserScannerConfig VehicleScannerConfig();
 
 /// Where the scanner sits on the vehicle: the truth and what the vehicle believes (calib/nominal.json).
 struct LaserStripeMount {
@@ -78,7 +77,7 @@ struct LaserStripesOutput {
 class LaserStripeModel {
  public:
   /// @throws sim::InputError when `config.Validate(key_prefix)` fails (or the detector is unknown).
-  LaserStripeModel(const LaserScannerConfig& config, const LaserStripeMount& mount, double latency_s,
+  LaserStripeModel(const optics::LaserScannerConfig& config, const LaserStripeMount& mount, double latency_s,
                    std::string name = "laser_scanner", const std::string& key_prefix = "sensors.laser_scanner");
 
   LaserStripeState InitialState(std::uint64_t /*seed*/) const { return {}; }
@@ -89,7 +88,7 @@ class LaserStripeModel {
 
   /// One image per tick.
   sim::Schedule schedule() const { return sim::Schedule(config_.scan.camera_rate_hz); }
-  const LaserScannerConfig& config() const { return config_; }
+  const optics::LaserScannerConfig& config() const { return config_; }
   const LaserStripeMount& mount() const { return mount_; }
   double latency_s() const { return latency_s_; }
   const std::string& name() const { return name_; }
@@ -97,8 +96,8 @@ class LaserStripeModel {
   const std::vector<int>& steps() const { return steps_; }
 
  private:
-  LaserScannerConfig config_;
-  LaserScannerOptics optics_;
+  optics::LaserScannerConfig config_;
+  optics::LaserScannerOptics optics_;
   LaserStripeMount mount_;
   double latency_s_ = 0.0;
   std::string name_;

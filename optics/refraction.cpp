@@ -1,9 +1,9 @@
-#include "sensors/laser/optics.h"
+#include "optics/refraction.h"
 
 #include <Eigen/Dense>
 #include <cmath>
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 
 Refraction Refract(const Eigen::Vector3d& d, const Eigen::Vector3d& normal, double n1, double n2) {
   Refraction out;
@@ -69,4 +69,4 @@ double LineLineDistance(const Ray3& a, const Ray3& b, double* t_a, double* t_b) 
   return (a.At(ta) - b.At(tb)).norm();
 }
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

@@ -1,4 +1,4 @@
-#include "sensors/laser/sheet_surfaces.h"
+#include "optics/sheet_surfaces.h"
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -324,4 +324,4 @@ SheetFit FitSheet(const std::vector<Eigen::Vector3d>& points, const std::vector<
   return out;
 }
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

@@ -1,4 +1,4 @@
-#include "sensors/laser_stripes.h"
+#include "sensors/laser/laser_stripes.h"
 
 #include <cmath>
 #include <utility>
@@ -8,18 +8,18 @@
 namespace seatwin::sensors::laser {
 
 namespace {
-const LaserScannerConfig& Validated(const LaserScannerConfig& config, const std::string& key_prefix) {
+const optics::LaserScannerConfig& Validated(const optics::LaserScannerConfig& config, const std::string& key_prefix) {
   config.Validate(key_prefix);
   return config;
 }
 }  // namespace
 
-LaserScannerConfig BinnedScannerConfig(int factor, int rays, int step_stride, double camera_rate_hz) {
+optics::LaserScannerConfig BinnedScannerConfig(int factor, int rays, int step_stride, double camera_rate_hz) {
   SEATWIN_DEMAND(factor >= 1 && rays >= 2 && step_stride >= 1);
-  LaserScannerConfig c;
+  optics::LaserScannerConfig c;
   const double f = factor, f2 = f * f;
   // the same field of view on fewer, larger pixels (pixel centres: x_binned = (x − (f − 1)/2) / f)
-  PinholeConfig& k = c.camera;
+  optics::PinholeConfig& k = c.camera;
   k.width_px /= factor;
   k.height_px /= factor;
   k.fx_px /= f;
@@ -37,12 +37,12 @@ LaserScannerConfig BinnedScannerConfig(int factor, int rays, int step_stride, do
   return c;
 }
 
-LaserScannerConfig VehicleScannerConfig() { return BinnedScannerConfig(4, 512, 25, 25.0); }
+optics::LaserScannerConfig VehicleScannerConfig() { return BinnedScannerConfig(4, 512, 25, 25.0); }
 
-LaserStripeModel::LaserStripeModel(const LaserScannerConfig& config, const LaserStripeMount& mount, double latency_s,
-                                   std::string name, const std::string& key_prefix)
+LaserStripeModel::LaserStripeModel(const optics::LaserScannerConfig& config, const LaserStripeMount& mount,
+                                   double latency_s, std::string name, const std::string& key_prefix)
     : config_(Validated(config, key_prefix)),
-      optics_(BuildOptics(config_)),
+      optics_(optics::BuildOptics(config_)),
       mount_(mount),
       latency_s_(latency_s),
       name_(std::move(name)),

@@ -1,11 +1,11 @@
-#include "sensors/laser/triangulation.h"
+#include "optics/triangulation.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 namespace {
 
 // signed distance between the camera line and a laser line (its zero is the distance minimum)
@@ -274,4 +274,4 @@ Triangulation TriangulatePlane(const StepSheet& sheet, const Ray3& camera_ray) {
   return out;
 }
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

@@ -14,10 +14,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "sensors/laser/flat_port.h"
-#include "sensors/laser/optics.h"
+#include "optics/flat_port.h"
+#include "optics/refraction.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 
 /// Mirror–galvanometer model Π (angles in radians, lengths in metres).
 struct GalvoMirror {
@@ -86,4 +86,4 @@ class LaserProjector {
   double alpha0_, alpha1_;
 };
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

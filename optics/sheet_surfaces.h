@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "sensors/laser/optics.h"
+#include "optics/refraction.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 
 /// An elliptical cone with its fan extent.
 struct EllipticalCone {
@@ -97,4 +97,4 @@ struct SheetFitOptions {
 SheetFit FitSheet(const std::vector<Eigen::Vector3d>& points_C, const std::vector<Ray3>& rays_C,
                   const SheetFitOptions& options = {});
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

@@ -1,4 +1,4 @@
-#include "sensors/laser/laser_scanner_config.h"
+#include "optics/laser_scanner_config.h"
 
 #include <cmath>
 #include <sstream>
@@ -6,7 +6,7 @@
 #include "sim/error.h"
 #include "sim/pose.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
@@ -78,4 +78,4 @@ LaserScannerOptics BuildOptics(const LaserScannerConfig& config) {
                          config.laser.aperture_end_deg * kDeg)};
 }
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

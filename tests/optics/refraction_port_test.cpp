@@ -3,12 +3,12 @@
 
 #include <cmath>
 
-#include "sensors/laser/flat_port.h"
-#include "sensors/laser/optics.h"
-#include "sensors/laser/pinhole.h"
-#include "sensors/laser/refractive_camera.h"
+#include "optics/flat_port.h"
+#include "optics/pinhole.h"
+#include "optics/refraction.h"
+#include "optics/refractive_camera.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
@@ -256,4 +256,4 @@ TEST(RefractiveCamera, PixelRayPointPixelRoundTripBelow1e9px) {
 }
 
 }  // namespace
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

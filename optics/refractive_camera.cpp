@@ -1,6 +1,6 @@
-#include "sensors/laser/refractive_camera.h"
+#include "optics/refractive_camera.h"
 
-namespace seatwin::sensors::laser {
+namespace seatwin::optics {
 
 CameraRay RefractiveCamera::PixelToWaterRay(const Eigen::Vector2d& uv_px) const {
   CameraRay out;
@@ -35,4 +35,4 @@ CameraProjection RefractiveCamera::ProjectGaussNewton(const Eigen::Vector3d& p_C
   return Finish(port_.ProjectInwardGaussNewton(Eigen::Vector3d::Zero(), p_C));
 }
 
-}  // namespace seatwin::sensors::laser
+}  // namespace seatwin::optics

@@ -1,0 +1,16 @@
+# seatwin::optics — layer 1, beside slam/: the laser scanner's calibrated measurement model (refraction at flat
+# ports, pinhole camera, laser projector and galvanometer mirror, the per-step sheets and their triangulation, the
+# scanner description). No rendering and no scene: `seatwin slam` triangulates recorded stripe pixels with it,
+# on real data as on simulated. Uses sim only (plus Eigen; Ceres privately for the sheet fits).
+seatwin_add_module(optics
+  SOURCES
+    refraction.cpp
+    flat_port.cpp
+    pinhole.cpp
+    refractive_camera.cpp
+    laser_projector.cpp
+    laser_scanner_config.cpp
+    sheet_surfaces.cpp
+    triangulation.cpp
+  PUBLIC_LIBS seatwin::sim Eigen3::Eigen
+  PRIVATE_LIBS Ceres::ceres)

@@ -1,0 +1,7 @@
+# tests of the laser scanner's measurement model (optics/): refraction and flat ports, pinhole, triangulation
+seatwin_add_test(optics_test
+  SOURCES
+    refraction_port_test.cpp
+    triangulation_test.cpp
+  LIBS seatwin::optics Ceres::ceres
+  LABELS unit)
