@@ -9,13 +9,13 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "bench/benches.h"
 #include "bench/timing.h"
 #include "scenarios/estimators.h"
+#include "scenarios/run_eval.h"
 #include "scenarios/scenario.h"
 #include "sim/dataset.h"
 #include "sim/error.h"
@@ -27,44 +27,6 @@ namespace seatwin::bench {
 namespace {
 
 namespace fs = std::filesystem;
-
-// a numeric CSV with a header line, by column name
-struct Csv {
-  std::map<std::string, std::size_t> col;
-  std::vector<std::vector<std::string>> rows;
-  double Num(std::size_t r, const std::string& name) const {
-    const auto it = col.find(name);
-    if (it == col.end()) throw sim::InputError(sim::FileLocation{}, "CSV column '" + name + "' missing");
-    return std::stod(rows[r][it->second]);
-  }
-  const std::string& Str(std::size_t r, const std::string& name) const { return rows[r][col.at(name)]; }
-};
-
-Csv ReadCsv(const fs::path& path) {
-  std::istringstream in(sim::ReadFile(path));
-  Csv c;
-  std::string line;
-  const auto split = [](const std::string& l) {
-    std::vector<std::string> f;
-    std::string x;
-    std::istringstream ls(l);
-    while (std::getline(ls, x, ',')) f.push_back(x);
-    return f;
-  };
-  if (!std::getline(in, line)) throw sim::InputError(sim::FileLocation{path.string()}, "empty CSV");
-  const auto head = split(line);
-  for (std::size_t k = 0; k < head.size(); ++k) c.col[head[k]] = k;
-  while (std::getline(in, line))
-    if (!line.empty()) c.rows.push_back(split(line));
-  return c;
-}
-
-sim::PoseVec PoseColumns(const Csv& c, std::size_t r, const std::string& prefix, const std::string& suffix) {
-  static const char* names[] = {"x", "y", "z", "roll", "pitch", "yaw"};
-  sim::PoseVec q;
-  for (int k = 0; k < 6; ++k) q(k) = c.Num(r, prefix + names[k] + (k < 3 ? "_m" : "_rad") + suffix);
-  return q;
-}
 
 // error of an estimate a against the truth t: translation and rotation vector of t⁻¹·a (in I_new)
 struct PoseError {
@@ -238,9 +200,9 @@ slam::PointCloud MergedReference(const RealRun& run, std::size_t i, std::size_t 
 }
 
 // the guess: the run's mean, the chained DR covariance widened by the gate floor (as PoseSlam does)
-sim::Gaussian6 Guess(const RealRun& run, const Csv& reg, std::size_t r, std::size_t i, std::size_t nn) {
+sim::Gaussian6 Guess(const RealRun& run, const slam::RegistrationRecord& reg, std::size_t i, std::size_t nn) {
   sim::Gaussian6 q0;
-  q0.mean = PoseColumns(reg, r, "q0_", "");
+  q0.mean = reg.q0.mean;
   Eigen::MatrixXd H;
   slam::RelativeMeasurement(run.chain->state(), i, nn, &H);
   q0.cov = H * run.chain->state_covariance() * H.transpose();
@@ -368,23 +330,21 @@ nlohmann::json BenchPicpReal(const fs::path& run_dir, const std::vector<std::str
   const RealRun run = LoadRealRun(run_dir, settings);
   if (distortion && verbose) PrintDistortion(run);
   // the pairs and guesses of the run; merged patches placed with the run's final SLAM poses
-  const Csv reg = ReadCsv(run_dir / "est/registrations.csv");
-  const Csv sm = ReadCsv(run_dir / "est/submaps.csv");
-  if (sm.rows.size() != run.est.submaps.size())
+  scenarios::EstimatorOutputs records;
+  scenarios::LoadSubmapRecords(run_dir, &records);
+  if (records.submap_estimates.size() != run.est.submaps.size())
     throw sim::InputError(sim::FileLocation{(run_dir / "est/submaps.csv").string()},
                           "submap count differs from the re-formed submaps (" + std::to_string(run.est.submaps.size()) +
                               ")");
   std::vector<sim::PoseVec> X_WI_final;
-  for (std::size_t r = 0; r < sm.rows.size(); ++r) X_WI_final.push_back(PoseColumns(sm, r, "", ""));
+  for (const auto& e : records.submap_estimates) X_WI_final.push_back(e.X_WI_slam);
   nlohmann::json rows = nlohmann::json::array();
   RealSums sums;
-  for (std::size_t r = 0; r < reg.rows.size(); ++r) {
-    const PairInputs in{static_cast<std::size_t>(reg.Num(r, "ref_index")),
-                        static_cast<std::size_t>(reg.Num(r, "new_index")),
-                        static_cast<std::size_t>(reg.Num(r, "merged")), from_truth, verbose};
-    if (reg.Str(r, "outcome") == "too_few_points") continue;
+  for (const slam::RegistrationRecord& reg : records.registrations) {
+    const PairInputs in{reg.ref_indices.front(), reg.new_index, reg.ref_indices.size(), from_truth, verbose};
+    if (reg.outcome == slam::RegistrationOutcome::kTooFewPoints) continue;
     const slam::PointCloud ref = MergedReference(run, in.i, in.merged, X_WI_final);
-    rows.push_back(RegisterPair(run, ref, Guess(run, reg, r, in.i, in.nn), in, &sums));
+    rows.push_back(RegisterPair(run, ref, Guess(run, reg, in.i, in.nn), in, &sums));
   }
   nlohmann::json out;
   out["benchmark"] = "picp-real";

@@ -46,30 +46,6 @@ std::vector<sim::TrajectorySample> TumIfExists(const fs::path& p) {
   return fs::exists(p) ? sim::TrajectoryFromTum(sim::ReadFile(p), p.string()) : std::vector<sim::TrajectorySample>{};
 }
 
-// splits a CSV text (header skipped) into numeric rows; non-numeric fields (outcome names) become NaN
-std::vector<std::vector<double>> NumericCsvText(const std::string& text) {
-  std::vector<std::vector<double>> rows;
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::istringstream ls(line);
-    std::string f;
-    while (std::getline(ls, f, ',')) {
-      char* end = nullptr;
-      const double v = std::strtod(f.c_str(), &end);
-      row.push_back(end && *end == '\0' && !f.empty() ? v : std::nan(""));
-    }
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-
-std::vector<std::vector<double>> NumericCsv(const fs::path& p) {
-  return fs::exists(p) ? NumericCsvText(sim::ReadFile(p)) : std::vector<std::vector<double>>{};
-}
-
 // the columns of est/submaps.csv: index, id, centre time, DR and corrected pose, the corrected covariance's
 // upper triangle (row-major); then (since the evaluation floor) the first and last ping_index and the DR
 // covariance's upper triangle
@@ -115,24 +91,63 @@ void ParseSubmaps(const std::string& text, const std::string& file, EstimatorOut
   }
 }
 
-// est/registrations.csv read back: indices, acceptance, dof, q0, q̂, and (since the evaluation floor) pICP's
-// covariance (upper triangle) and the rows U of q used (6 × 6, the first dof rows meaningful)
-void ParseRegistrations(const std::vector<std::vector<double>>& registrations, EstimatorOutputs* est) {
-  for (const auto& r : registrations) {
-    if (r.size() < 22) continue;
+// the columns of est/registrations.csv: the pair (new index, first reference index, how many consecutive
+// submaps merged), outcome, acceptance, dof, NIS and gate (nan when not reached), overlap, iterations, q̂0 and q̂;
+// then (since the evaluation floor) pICP's covariance (upper triangle) and the rows U of q used (6 × 6)
+std::string RegistrationsHeader(bool with_covariance) {
+  std::ostringstream h;
+  h << "new_index,ref_index,merged,outcome,accepted,dof,nis,gate,overlap,iterations,"
+       "q0_x_m,q0_y_m,q0_z_m,q0_roll_rad,q0_pitch_rad,q0_yaw_rad,q_x_m,q_y_m,q_z_m,q_roll_rad,q_pitch_rad,q_yaw_rad";
+  if (!with_covariance) return h.str();
+  for (int r = 0; r < 6; ++r)
+    for (int c = r; c < 6; ++c) h << ",P_q" << r << c;
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) h << ",U" << r << c;
+  return h.str();
+}
+
+// an outcome from its name (slam::ToString), or the field refused
+slam::RegistrationOutcome OutcomeFromName(sim::CsvReader* csv) {
+  using O = slam::RegistrationOutcome;
+  const std::string_view name = csv->Text();
+  for (O o : {O::kAccepted, O::kTooFewPoints, O::kNotConverged, O::kDegenerateSkipped, O::kNoConstraint, O::kGated})
+    if (name == slam::ToString(o)) return o;
+  csv->Refuse("an outcome (accepted, too_few_points, not_converged, degenerate_skipped, no_constraint, gated)", name);
+}
+
+// an index column: a non-negative integer
+std::size_t Index(sim::CsvReader* csv) {
+  const long long v = csv->Int();
+  if (v < 0) csv->Refuse("a non-negative index", std::to_string(v));
+  return static_cast<std::size_t>(v);
+}
+
+// est/registrations.csv read back (either header); the merged patch is `merged` consecutive submaps from
+// ref_index, as PoseSlam forms them
+void ParseRegistrations(const std::string& text, const std::string& file, EstimatorOutputs* est) {
+  const bool with_covariance = text.compare(0, text.find('\n'), RegistrationsHeader(false)) != 0;
+  sim::CsvReader csv(text, RegistrationsHeader(with_covariance), file);
+  const auto nan_ok = sim::CsvReader::NonFinite::kAllowed;
+  while (csv.NextRow()) {
     slam::RegistrationRecord rec;
-    rec.new_index = static_cast<std::size_t>(r[0]);
-    rec.ref_indices = {static_cast<std::size_t>(r[1])};
-    rec.accepted = r[4] != 0.0;
-    for (int k = 0; k < 6; ++k) rec.q0.mean[k] = r[10 + k], rec.result.q[k] = r[16 + k];
-    if (r.size() >= 22 + 21 + 36) {
-      rec.dof = static_cast<int>(r[5]);
-      std::size_t idx = 22;
-      rec.result.covariance = UpperTriangle([&] { return r[idx++]; });
+    rec.new_index = Index(&csv);
+    const std::size_t ref = Index(&csv), merged = Index(&csv);
+    for (std::size_t k = 0; k < std::max<std::size_t>(merged, 1); ++k) rec.ref_indices.push_back(ref + k);
+    rec.outcome = OutcomeFromName(&csv);
+    rec.accepted = csv.Flag();
+    rec.dof = static_cast<int>(csv.Int());
+    rec.nis = csv.Num(nan_ok), rec.gate = csv.Num(nan_ok), rec.overlap_fraction = csv.Num(nan_ok);
+    rec.result.iterations = static_cast<int>(csv.Int());
+    for (int k = 0; k < 6; ++k) rec.q0.mean[k] = csv.Num();
+    for (int k = 0; k < 6; ++k) rec.result.q[k] = csv.Num();
+    if (with_covariance) {
+      rec.result.covariance = UpperTriangle([&] { return csv.Num(); });
       rec.U.resize(std::clamp(rec.dof, 0, 6), 6);
       for (int a = 0; a < 6; ++a)
-        for (int b = 0; b < 6; ++b, ++idx)
-          if (a < rec.U.rows()) rec.U(a, b) = r[idx];
+        for (int b = 0; b < 6; ++b) {
+          const double u = csv.Num();
+          if (a < rec.U.rows()) rec.U(a, b) = u;
+        }
     }
     est->registrations.push_back(rec);
   }
@@ -163,29 +178,20 @@ std::string SubmapsCsv(const EstimatorOutputs& est) {
 
 // est/registrations.csv: every registration attempt
 std::string RegistrationsCsv(const EstimatorOutputs& est) {
-  std::ostringstream reg;
-  reg << "new_index,ref_index,merged,outcome,accepted,dof,nis,gate,overlap,iterations,"
-         "q0_x_m,q0_y_m,q0_z_m,q0_roll_rad,q0_pitch_rad,q0_yaw_rad,q_x_m,q_y_m,q_z_m,q_roll_rad,q_pitch_rad,q_yaw_"
-         "rad";
-  for (int r = 0; r < 6; ++r)
-    for (int c = r; c < 6; ++c) reg << ",P_q" << r << c;
-  for (int r = 0; r < 6; ++r)
-    for (int c = 0; c < 6; ++c) reg << ",U" << r << c;
-  reg << '\n';
+  sim::CsvWriter csv(RegistrationsHeader(true));
   for (const auto& r : est.registrations) {
-    reg << r.new_index << ',' << (r.ref_indices.empty() ? 0 : r.ref_indices.front()) << ',' << r.ref_indices.size()
-        << ',' << slam::ToString(r.outcome) << ',' << (r.accepted ? 1 : 0) << ',' << r.dof << ','
-        << sim::FormatDouble(r.nis) << ',' << sim::FormatDouble(r.gate) << ',' << sim::FormatDouble(r.overlap_fraction)
-        << ',' << r.result.iterations;
-    for (int k = 0; k < 6; ++k) reg << ',' << sim::FormatDouble(r.q0.mean[k]);
-    for (int k = 0; k < 6; ++k) reg << ',' << sim::FormatDouble(r.result.q[k]);
+    csv.Int(static_cast<long long>(r.new_index))
+        .Int(static_cast<long long>(r.ref_indices.empty() ? 0 : r.ref_indices.front()));
+    csv.Int(static_cast<long long>(r.ref_indices.size())).Text(slam::ToString(r.outcome)).Int(r.accepted ? 1 : 0);
+    csv.Int(r.dof).Num(r.nis).Num(r.gate).Num(r.overlap_fraction).Int(r.result.iterations);
+    csv.Pose(r.q0.mean).Pose(r.result.q);
     for (int a = 0; a < 6; ++a)
-      for (int b = a; b < 6; ++b) reg << ',' << sim::FormatDouble(r.result.covariance(a, b));
+      for (int b = a; b < 6; ++b) csv.Num(r.result.covariance(a, b));
     for (int a = 0; a < 6; ++a)
-      for (int b = 0; b < 6; ++b) reg << ',' << sim::FormatDouble(a < r.U.rows() && r.U.cols() == 6 ? r.U(a, b) : 0.0);
-    reg << '\n';
+      for (int b = 0; b < 6; ++b) csv.Num(a < r.U.rows() && r.U.cols() == 6 ? r.U(a, b) : 0.0);
+    csv.EndRow();
   }
-  return reg.str();
+  return csv.str();
 }
 
 // a trajectory through its TUM text (empty stays empty)
@@ -225,10 +231,14 @@ EstimatorOutputs LoadEstimates(const fs::path& run_dir) {
   est.usbl = TumIfExists(run_dir / "est/usbl.tum");
   est.dr_map = MapFromPly(run_dir / "est/dr_map.ply");
   est.slam_map = MapFromPly(run_dir / "est/slam_map.ply");
-  if (fs::exists(run_dir / "est/submaps.csv"))
-    ParseSubmaps(sim::ReadFile(run_dir / "est/submaps.csv"), (run_dir / "est/submaps.csv").string(), &est);
-  ParseRegistrations(NumericCsv(run_dir / "est/registrations.csv"), &est);
+  LoadSubmapRecords(run_dir, &est);
   return est;
+}
+
+void LoadSubmapRecords(const fs::path& run_dir, EstimatorOutputs* est) {
+  if (const fs::path p = run_dir / "est/submaps.csv"; fs::exists(p)) ParseSubmaps(sim::ReadFile(p), p.string(), est);
+  if (const fs::path p = run_dir / "est/registrations.csv"; fs::exists(p))
+    ParseRegistrations(sim::ReadFile(p), p.string(), est);
 }
 
 EstimatorOutputs AsWrittenDeadReckoning(const EstimatorOutputs& est) {
@@ -260,7 +270,7 @@ EstimatorOutputs AsWrittenSlam(EstimatorOutputs&& est) {
   // submap records through their CSV text
   if (!est.submap_estimates.empty()) {
     ParseSubmaps(SubmapsCsv(est), "est/submaps.csv", &w);
-    ParseRegistrations(NumericCsvText(RegistrationsCsv(est)), &w);
+    ParseRegistrations(RegistrationsCsv(est), "est/registrations.csv", &w);
   }
   return w;
 }

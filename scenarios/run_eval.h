@@ -17,8 +17,14 @@
 
 namespace seatwin::scenarios {
 
-/// Reads est/*.tum and est/*_map.ply of a run (what evaluation scores: the files, to their precision).
+/// Reads est/*.tum, est/*_map.ply and the submap records of a run (what evaluation scores: the files, to
+/// their precision).
 EstimatorOutputs LoadEstimates(const std::filesystem::path& run_dir);
+
+/// Reads est/submaps.csv and est/registrations.csv of a run, each when present, into `est` (submap_estimates,
+/// submap_pings, submap_P_dr, registrations), with sim::CsvReader's checks: a refused field is an InputError
+/// at file:line:col naming its column.
+void LoadSubmapRecords(const std::filesystem::path& run_dir, EstimatorOutputs* est);
 
 /// The estimates exactly as `LoadEstimates` would read back what `WriteEstimates` writes (trajectories and
 /// submap records through their text, maps rounded to the PLY's float32), without touching the files.

@@ -54,6 +54,12 @@ class CsvWriter {
     out_.append(buf, static_cast<std::size_t>(res.ptr - buf));
     return *this;
   }
+  /// A text field, written as it is. @pre `s` holds no ',' and no newline
+  CsvWriter& Text(std::string_view s) {
+    Separate();
+    out_.append(s.data(), s.size());
+    return *this;
+  }
   /// Six fields x y z φ θ ψ.
   CsvWriter& Pose(const PoseVec& X) {
     for (int k = 0; k < 6; ++k) Num(X[k]);
@@ -72,11 +78,7 @@ class CsvWriter {
     if (!first_) out_ += ',';
     first_ = false;
   }
-  CsvWriter& Field(const std::string& s) {
-    Separate();
-    out_.append(s.data(), s.size());
-    return *this;
-  }
+  CsvWriter& Field(const std::string& s) { return Text(s); }
   std::string out_;
   bool first_ = true;
 };
@@ -89,11 +91,17 @@ class CsvWriter {
 ///  - a last row without its newline (every row our writers emit ends with one: the file was cut);
 ///  - a time (`Time`) that is not seconds with up to 9 decimals, or not later than the previous row's
 ///    (a non-monotonic or a duplicated record);
-///  - a number (`Num`) that does not parse, or is not finite (nan, inf);
-///  - a flag (`Flag`) other than 0 or 1.
+///  - a number (`Num`) that does not parse, or is not finite (nan, inf) unless the column allows it
+///    (`NonFinite::kAllowed`: a statistic that is undefined, written as FormatDouble's nan, inf, -inf);
+///  - an integer (`Int`) that does not parse as a whole decimal number;
+///  - a flag (`Flag`) other than 0 or 1;
+///  - a text field (`Text`) the caller refuses (`Refuse`: a name outside its set, say).
 /// Blank lines and a '\r' before a newline are accepted.
 class CsvReader {
  public:
+  /// Whether a numeric column may hold nan, inf or -inf.
+  enum class NonFinite { kRefused, kAllowed };
+
   /// @pre `text` outlives the reader
   CsvReader(std::string_view text, const std::string& header, std::string file) : text_(text), file_(std::move(file)) {
     for (std::size_t a = 0;;) {
@@ -145,8 +153,8 @@ class CsvReader {
     return t;
   }
 
-  /// The next field as a finite number.
-  double Num() {
+  /// The next field as a number: finite unless `non_finite` allows nan and ±inf.
+  double Num(NonFinite non_finite = NonFinite::kRefused) {
     const std::string_view f = Take();
     double v = 0.0;
     const auto res = std::from_chars(f.data(), f.data() + f.size(), v);
@@ -157,9 +165,24 @@ class CsvReader {
       ok = true;
     }
     if (!ok) Fail("a number", Quoted(f));
-    if (!std::isfinite(v)) Fail("a finite number", Quoted(f));
+    if (!std::isfinite(v) && non_finite == NonFinite::kRefused) Fail("a finite number", Quoted(f));
     return v;
   }
+
+  /// The next field as a whole decimal number.
+  long long Int() {
+    const std::string_view f = Take();
+    long long v = 0;
+    const auto res = std::from_chars(f.data(), f.data() + f.size(), v);
+    if (res.ec != std::errc() || res.ptr != f.data() + f.size()) Fail("an integer", Quoted(f));
+    return v;
+  }
+
+  /// The next field as it is written (the caller checks it; `Refuse` reports it).
+  std::string_view Text() { return Take(); }
+
+  /// Refuses the field taken last: an InputError at its file:line:col naming its column.
+  [[noreturn]] void Refuse(const std::string& expected, std::string_view found) const { Fail(expected, Quoted(found)); }
 
   /// The next field as a flag: 0 or 1.
   bool Flag() {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "eval/evaluation.h"
@@ -142,6 +143,8 @@ TEST(Evaluation, AsWrittenIsWhatLoadEstimatesReadsBack) {
   r.new_index = 3;
   r.ref_indices = {1, 2};
   r.accepted = true;
+  r.outcome = slam::RegistrationOutcome::kGated;
+  r.nis = NAN, r.gate = INFINITY, r.overlap_fraction = 1.0 / 3.0, r.result.iterations = 17;
   for (int j = 0; j < 6; ++j) r.q0.mean[j] = rng.Normal(), r.result.q[j] = rng.Normal() / 7.0;
   est.registrations.push_back(r);
   const auto dir = std::filesystem::temp_directory_path() / ("seatwin_as_written_" + std::to_string(::getpid()));
@@ -178,11 +181,68 @@ TEST(Evaluation, AsWrittenIsWhatLoadEstimatesReadsBack) {
   EXPECT_EQ(mem.registrations[0].q0.mean, read.registrations[0].q0.mean);
   EXPECT_EQ(mem.registrations[0].result.q, read.registrations[0].result.q);
   EXPECT_EQ(mem.registrations[0].accepted, read.registrations[0].accepted);
+  // every column of the record reads back: the merged patch, the outcome, a NIS never reached (nan)
+  EXPECT_EQ(read.registrations[0].ref_indices, r.ref_indices);
+  EXPECT_EQ(read.registrations[0].outcome, r.outcome);
+  EXPECT_TRUE(std::isnan(read.registrations[0].nis));
+  EXPECT_EQ(read.registrations[0].gate, r.gate);
+  EXPECT_EQ(read.registrations[0].overlap_fraction, r.overlap_fraction);
+  EXPECT_EQ(read.registrations[0].result.iterations, 17);
   // without the maps, their names are still listed in the same place
   std::vector<std::string> names_only;
   WriteEstimates(run, est, &names_only, /*write_maps=*/false);
   EXPECT_EQ(names_only, streams);
   std::filesystem::remove_all(run.partial_dir());
+}
+
+// est/registrations.csv as written before the evaluation floor (no P_q / U columns), and a damaged one
+std::filesystem::path RegistrationsRun(const std::string& name, const std::string& rows) {
+  const auto dir = std::filesystem::temp_directory_path() / ("seatwin_reg_" + name + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "est");
+  std::ofstream(dir / "est/registrations.csv")
+      << "new_index,ref_index,merged,outcome,accepted,dof,nis,gate,overlap,iterations,q0_x_m,q0_y_m,q0_z_m,"
+         "q0_roll_rad,q0_pitch_rad,q0_yaw_rad,q_x_m,q_y_m,q_z_m,q_roll_rad,q_pitch_rad,q_yaw_rad\n"
+      << rows;
+  return dir;
+}
+
+TEST(DatasetText, RegistrationsCsvWithoutTheFloorColumnsReadsBack) {
+  const auto dir = RegistrationsRun("old", "4,2,3,not_converged,0,6,0,12.59,0.5,40,1,2,3,0.1,0.2,0.3,4,5,6,0,0,-0.5\n");
+  EstimatorOutputs est;
+  LoadSubmapRecords(dir, &est);
+  ASSERT_EQ(est.registrations.size(), 1u);
+  const slam::RegistrationRecord& r = est.registrations[0];
+  EXPECT_EQ(r.new_index, 4u);
+  EXPECT_EQ(r.ref_indices, (std::vector<std::size_t>{2, 3, 4}));
+  EXPECT_EQ(r.outcome, slam::RegistrationOutcome::kNotConverged);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.gate, 12.59);
+  EXPECT_EQ(r.result.iterations, 40);
+  EXPECT_EQ(r.q0.mean[5], 0.3);
+  EXPECT_EQ(r.result.q[5], -0.5);
+  EXPECT_EQ(r.U.size(), 0);  // the old header has no U
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DatasetText, RegistrationsCsvRefusesADamagedRowAtItsLineAndColumn) {
+  const std::string good = "4,2,1,gated,0,6,30,12.59,0.5,3,1,2,3,0.1,0.2,0.3,4,5,6,0,0,0\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"4,2,1,lost,0,6,30,12.59,0.5,3,1,2,3,0.1,0.2,0.3,4,5,6,0,0,0\n", ":3:7: key 'outcome'"},  // unknown outcome
+      {"4,-2,1,gated,0,6,30,12.59,0.5,3,1,2,3,0.1,0.2,0.3,4,5,6,0,0,0\n", ":3:3: key 'ref_index'"},
+      {"4,2,1,gated,0,6,30,12.59,0.5,3,1,2,3,0.1,0.2,0.3,4,5,6,0,0,nan\n", ":3:"},  // a pose is finite
+      {"4,2,1,gated,0,6,30,12.59\n", ":3:1: key 'CSV row'"},                        // cut short
+      {"4,2,1.5,gated,0,6,30,12.59,0.5,3,1,2,3,0.1,0.2,0.3,4,5,6,0,0,0\n", ":3:5: key 'merged'"}};
+  for (const auto& [row, where] : cases) {
+    const auto dir = RegistrationsRun("bad", good + row);
+    EstimatorOutputs est;
+    try {
+      LoadSubmapRecords(dir, &est);
+      ADD_FAILURE() << "accepted: " << row;
+    } catch (const sim::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("registrations.csv" + where), std::string::npos) << e.what();
+    }
+    std::filesystem::remove_all(dir);
+  }
 }
 
 TEST(Evaluation, MapToTruthOfTheTwoRadiusSearchIsTheFullSearch) {

@@ -11,4 +11,5 @@ seatwin_add_test(sim_test
     dataset_validation_test.cpp
     sensor_streams_test.cpp
     parallel_for_test.cpp
+    csv_test.cpp
   LIBS seatwin::sim)
