@@ -163,9 +163,13 @@ TEST(MbesPhysics, ReportedSpeckleSigmaIsHonestPerGrazingBin) {
 // across-track arrival angle, so the u terms drop out but the along-track ones stay (the scatterers at u = 0
 // spread along track over r(0, v)): r_p − r(0,0) ≈ ½ r_vv m_v + r_v (ln g)_v m_v.
 // On a 30° slope with 3° beams at 20 m the amplitude bias runs from ≈ +9.7 mm at 9° incidence through 0 at
-// 30° to ≈ −12 cm at 56° (the bright near side wins), the phase bias from ≈ +4.4 mm at 26° to ≈ +7 mm at 56°;
-// the test checks amplitude within 5 % of these (it agrees within 2 %) and phase within 22 % for |β| < 55°
-// (it agrees within 11 %: the binned split-aperture angle, not the scatterers', crosses zero).
+// 30° to ≈ −12 cm at 56° (the bright near side wins), the phase bias from ≈ +4.4 mm at 26° to ≈ +7 mm at 56°.
+// Amplitude: within 2.5 % + 0.06 mm of the expansion (it agrees within 1.2 % (at 65°, third order) + 0.03 mm). Phase:
+// the binned split-aperture angle, not the scatterers', crosses zero, and the phase fit spans the phase window, so the
+// expansion gives the order, not the value: the detector's bias is 0.94–1.36× the expansion for |β| < 55°, the
+// same on the 21×15 and the 84×60 grid within 1.5 % (the grid-converged value; the old midpoint grid's 0.97–1.1
+// on 21×15 moved to 0.93–1.29 on 84×60). Asserted: within [0.85, 1.5] of the expansion, and the 21×15 grid within
+// 3 % + 0.05 mm of the 42×30 grid (the cell moments of mbes.cpp's CellRangeMoments make it grid-independent).
 TEST(MbesPhysics, FootprintBiasOnASlopeMatchesTheAnalyticExpectation) {
   MbesConfig c = Quiet();
   c.beam_count = 31;
@@ -180,9 +184,13 @@ TEST(MbesPhysics, FootprintBiasOnASlopeMatchesTheAnalyticExpectation) {
   const MbesModel model(c, MbesMount{});
   c.detection = "phase";
   const MbesModel phase_model(c, MbesMount{});
+  c.subrays_across = 42;
+  c.subrays_along = 30;
+  const MbesModel phase_fine(c, MbesMount{});
   MbesState state;
   const MbesOutput out = model.Sample(scene, Level(0.0), &state, 1, 0, 1);
   const MbesOutput phase = phase_model.Sample(scene, Level(0.0), &state, 1, 0, 1);
+  const MbesOutput fine = phase_fine.Sample(scene, Level(0.0), &state, 1, 0, 1);
   const double alpha_np = AinslieMcColmAbsorptionDbPerM(400e3, 13.0, 38.0, 0.0, 8.0) * std::log(10.0) / 10.0;
   // pattern second moments over the ±1.5-width window (quadrature, independent of the model's grid)
   auto moment = [](double w) {
@@ -218,15 +226,19 @@ TEST(MbesPhysics, FootprintBiasOnASlopeMatchesTheAnalyticExpectation) {
     const double along = 0.5 * d2(range, false) * mv + d1(range, false) * d1(log_g, false) * mv;
     const double expected = 0.5 * d2(range, true) * mu + d1(range, true) * d1(log_g, true) * mu + along;
     const double bias = out.ping.range_m[i] - out.truth.true_range_m[i];
-    EXPECT_NEAR(bias, expected, 0.05 * std::abs(expected) + 2e-5)
+    EXPECT_NEAR(bias, expected, 0.025 * std::abs(expected) + 6e-5)
         << "amplitude, incidence " << inc / kDeg << "°: bias " << bias * 1e3 << " mm, expected " << expected * 1e3
         << " mm";
     // phase detection needs a sloped arrival-angle ramp; beyond |β| = 55° (receive beams widened > 1.7×) the
-    // binned arrival-angle curve bends away from the scatterer-level expansion (up to 2× at |β| = 65°)
+    // binned arrival-angle curve bends away from the scatterer-level expansion (up to 2.9× at |β| = 65°)
     if (inc > 25 * kDeg && std::abs(beta) < 55 * kDeg) {
       const double bias_p = phase.ping.range_m[i] - phase.truth.true_range_m[i];
-      EXPECT_NEAR(bias_p / along, 1.0, 0.22) << "phase, incidence " << inc / kDeg << "°: bias " << bias_p * 1e3
-                                             << " mm, expected " << along * 1e3 << " mm";
+      const double bias_fine = fine.ping.range_m[i] - fine.truth.true_range_m[i];
+      EXPECT_GT(bias_p / along, 0.85) << "phase, incidence " << inc / kDeg << "°: bias " << bias_p * 1e3 << " mm";
+      EXPECT_LT(bias_p / along, 1.5) << "phase, incidence " << inc / kDeg << "°: bias " << bias_p * 1e3 << " mm";
+      EXPECT_NEAR(bias_p, bias_fine, 0.03 * std::abs(bias_fine) + 5e-5)
+          << "phase, incidence " << inc / kDeg << "°: 21×15 " << bias_p * 1e3 << " mm, 42×30 " << bias_fine * 1e3
+          << " mm";
     }
     ++checked;
   }
@@ -358,59 +370,65 @@ TEST(MbesPhysics, TruthFollowsTheBentAxisUnderAConstantGradient) {
 
 // Grid independence (issue 17 item 3): range-error σ and miss rate within 10 %, bias within 10 % or 0.1 σ,
 // between the 7×5 and the 14×10 sub-ray grids at 0°, 30° and 60° (2000 pings: 2000 samples at nadir, 4000 at
-// ±30° and ±60°), defaults otherwise, altitude drawn per ping over 1 m. Known open: at 60° the 7×5 grid's
-// footprint discretisation biases the range by ≈ −4 mm (1.3 σ) against −0.3 mm on 14×10 (`seatwin bench
-// mbes-stats` reports it); the 60° bias is recorded, not asserted.
-TEST(MbesPhysics, RangeStatisticsDoNotDependOnTheSubrayGrid) {
-  struct Stats {
-    std::array<double, 3> bias{}, sigma{}, miss{};
-  };
-  const auto measure = [](int na, int nb) {
-    MbesConfig c;
-    c.beam_count = 5;
-    c.swath_deg = 120.0;
-    c.subrays_across = na;
-    c.subrays_along = nb;
-    c.sound_speed_profile = SoundSpeedProfileConfig::Constant(1500.0);
-    const MbesModel model(c, MbesMount{});
-    std::array<double, 3> s{}, s2{}, n{}, missed{};
-    MbesState state;
-    for (int k = 0; k < 2000; ++k) {
-      sim::Rng alt(8, sim::StreamId("test.grid.altitude"), static_cast<std::uint64_t>(k));
-      const PlaneScene scene = FlatSeabed(20.0 + alt.Uniform());
-      const MbesOutput out = model.Sample(scene, Level(0.0), &state, 21, static_cast<std::uint64_t>(k), 1);
-      for (std::size_t i = 0; i < 5; ++i) {
-        const std::size_t a = i == 2 ? 0 : (i == 1 || i == 3) ? 1 : 2;
-        if (!out.ping.valid[i]) {
-          missed[a] += 1.0;
-          continue;
-        }
-        const double e = out.ping.range_m[i] - out.truth.true_range_m[i];
-        s[a] += e;
-        s2[a] += e * e;
-        n[a] += 1.0;
+// ±30° and ±60°), defaults otherwise, altitude drawn per ping over 1 m; and the default 7×5 grid against the
+// converged 28×20 grid: σ within 5 %, bias within 0.1 σ. Before the cell moments (the angular spread of a bin from
+// the patches' own angle ramps, the cells' mean range) the 7×5 σ at 30° was 0.937× the 28×20 one (the phase
+// noise from a spread that was 0 at patch edges) and the 60° bias −4.3 mm against +0.7 mm (1.6 σ).
+struct GridStats {
+  std::array<double, 3> bias{}, sigma{}, miss{};
+};
+
+GridStats MeasureGrid(int na, int nb) {
+  MbesConfig c;
+  c.beam_count = 5;
+  c.swath_deg = 120.0;
+  c.subrays_across = na;
+  c.subrays_along = nb;
+  c.sound_speed_profile = SoundSpeedProfileConfig::Constant(1500.0);
+  const MbesModel model(c, MbesMount{});
+  std::array<double, 3> s{}, s2{}, n{}, missed{};
+  MbesState state;
+  for (int k = 0; k < 2000; ++k) {
+    sim::Rng alt(8, sim::StreamId("test.grid.altitude"), static_cast<std::uint64_t>(k));
+    const PlaneScene scene = FlatSeabed(20.0 + alt.Uniform());
+    const MbesOutput out = model.Sample(scene, Level(0.0), &state, 21, static_cast<std::uint64_t>(k), 1);
+    for (std::size_t i = 0; i < 5; ++i) {
+      const std::size_t a = i == 2 ? 0 : (i == 1 || i == 3) ? 1 : 2;
+      if (!out.ping.valid[i]) {
+        missed[a] += 1.0;
+        continue;
       }
+      const double e = out.ping.range_m[i] - out.truth.true_range_m[i];
+      s[a] += e;
+      s2[a] += e * e;
+      n[a] += 1.0;
     }
-    Stats st;
-    for (std::size_t a = 0; a < 3; ++a) {
-      st.bias[a] = s[a] / n[a];
-      st.sigma[a] = std::sqrt(s2[a] / n[a] - st.bias[a] * st.bias[a]);
-      st.miss[a] = missed[a] / (n[a] + missed[a]);
-    }
-    return st;
-  };
-  const Stats coarse = measure(7, 5), fine = measure(14, 10);
+  }
+  GridStats st;
+  for (std::size_t a = 0; a < 3; ++a) {
+    st.bias[a] = s[a] / n[a];
+    st.sigma[a] = std::sqrt(s2[a] / n[a] - st.bias[a] * st.bias[a]);
+    st.miss[a] = missed[a] / (n[a] + missed[a]);
+  }
+  return st;
+}
+
+TEST(MbesPhysics, RangeStatisticsDoNotDependOnTheSubrayGrid) {
+  const GridStats coarse = MeasureGrid(7, 5), fine = MeasureGrid(14, 10), converged = MeasureGrid(28, 20);
   for (std::size_t a = 0; a < 3; ++a) {
     const std::string angle = std::to_string(30 * a) + "°";
     EXPECT_NEAR(fine.sigma[a] / coarse.sigma[a], 1.0, 0.1) << angle;
     EXPECT_NEAR(fine.miss[a], coarse.miss[a], 0.1 * std::max(fine.miss[a], coarse.miss[a])) << angle;
     const double db = std::abs(fine.bias[a] - coarse.bias[a]);
-    ::testing::Test::RecordProperty("bias_difference_over_sigma_" + std::to_string(30 * a) + "deg",
-                                    std::to_string(db / coarse.sigma[a]));
-    if (a < 2) {
-      EXPECT_TRUE(db <= 0.1 * std::abs(coarse.bias[a]) || db <= 0.1 * coarse.sigma[a])
-          << angle << ": bias " << coarse.bias[a] * 1e3 << " vs " << fine.bias[a] * 1e3 << " mm";
-    }
+    EXPECT_TRUE(db <= 0.1 * std::abs(coarse.bias[a]) || db <= 0.1 * coarse.sigma[a])
+        << angle << ": bias " << coarse.bias[a] * 1e3 << " vs " << fine.bias[a] * 1e3 << " mm";
+    EXPECT_NEAR(coarse.sigma[a] / converged.sigma[a], 1.0, 0.05) << angle;
+    EXPECT_LE(std::abs(coarse.bias[a] - converged.bias[a]), 0.1 * converged.sigma[a])
+        << angle << ": bias 7×5 " << coarse.bias[a] * 1e3 << " mm, 28×20 " << converged.bias[a] * 1e3 << " mm";
+    ::testing::Test::RecordProperty("sigma_ratio_7x5_over_28x20_" + std::to_string(30 * a) + "deg",
+                                    std::to_string(coarse.sigma[a] / converged.sigma[a]));
+    ::testing::Test::RecordProperty("bias_difference_over_sigma_7x5_vs_28x20_" + std::to_string(30 * a) + "deg",
+                                    std::to_string((coarse.bias[a] - converged.bias[a]) / converged.sigma[a]));
   }
 }
 
