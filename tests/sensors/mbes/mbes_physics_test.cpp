@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <numbers>
+#include <random>
 #include <string>
 #include <utility>
 
@@ -86,7 +87,7 @@ TEST(MbesPhysics, EchoLevelMatchesTheSonarEquation) {
 // reported σ (within 5 % with quantisation, 14 % without). Run twice: every noise source on (quantisation's δ/√12 = 2.7
 // mm then dominates), and without quantisation at 30 m altitude with 2° beams, where speckle, receiver noise and phase
 // noise are all there is.
-void ExpectHonestSigma(const MbesConfig& c, double altitude_m, double tolerance, int skip_from_bin = 100) {
+void ExpectHonestSigma(const MbesConfig& c, double altitude_m, double tolerance) {
   const MbesModel model(c, MbesMount{});
   const int pings = 5000;
   const std::size_t nb = model.beam_angles_rad().size();
@@ -121,12 +122,6 @@ void ExpectHonestSigma(const MbesConfig& c, double altitude_m, double tolerance,
     const double measured = std::sqrt(b[0] / b[2]), reported = std::sqrt(b[1] / b[2]);
     ::testing::Test::RecordProperty("sigma_ratio_grazing_" + std::to_string(bin * 10),
                                     std::to_string(reported / measured));
-    if (bin >= skip_from_bin) {
-      // known open defect: the phase root's error as the bin grid slides under a strongly curved
-      // near-nadir arrival-angle ramp is not in the prediction (under-reported ≈ 6×); it must not grow
-      EXPECT_GT(reported / measured, 0.1) << "grazing " << bin * 10 << "°";
-      continue;
-    }
     EXPECT_NEAR(reported / measured, 1.0, tolerance)
         << "grazing " << bin * 10 << "–" << bin * 10 + 10 << "°: measured σ " << measured * 1e3 << " mm, reported "
         << reported * 1e3 << " mm";
@@ -147,7 +142,84 @@ TEST(MbesPhysics, ReportedSpeckleSigmaIsHonestPerGrazingBin) {
   c.beamwidth_across_deg = 2.0;
   c.beamwidth_along_deg = 2.0;
   c.sound_speed_profile = SoundSpeedProfileConfig::Constant(1500.0);
-  ExpectHonestSigma(c, 30.0, 0.14, /*skip_from_bin=*/8);  // worst 6.6 % (60–70°): 2× that
+  ExpectHonestSigma(c, 30.0, 0.14);  // worst 1.3 %, near nadir 1.1 % (was 0.15× before Var(u | r)); 4 MC s.e. ≈ 8 %
+}
+
+// The reported σ against a Monte Carlo of the generating process written here, independently of the model's
+// draws (issue 17 item 11): per beam of a ping at 30 m (2° beams, no quantisation), the model's mean envelope
+// (ReceivedEnvelope: the scatterers' intensities and angle moments, checked against closed forms above) is
+// received 3000 times by this test's own generator, from std::mt19937_64:
+//   native bins: x_m ~ CN(0, E_m + N) for m = −1 … n, y_k = ½x_{k−1} + x_k/√2 + ½x_{k+1}, w_k = |y_k|²;
+//   M-cell bins: w_k = (Ē_k + M N)·G, G ~ Gamma(M, 1/M);
+//   split-aperture angle where Ē_k ≥ T: u_k = ū_k + σ_u ξ, σ_u = σ_Δφ/κ, σ_Δφ² = (1 − γ²)/(2Mγ²) (Cramér–Rao of the
+//   phase difference, Rodriguez & Martin 1992; Lurton 2010 §8.6), γ = Ē/(Ē + MN)·exp(−κ²s²/2), κ = 0.886π/θ_rx
+//   (half-array baseline), σ_Δφ ≤ π/√3;
+// and detected (DetectBottom). The RMS reported σ must match the scatter of those detections per beam within 10 %
+// (4 Monte-Carlo standard errors of a σ from 3000 draws: 5 %), near nadir (phase noise from the across-track spread
+// of the footprint) as at 45° (phase) and 65° (long echoes in widened bins).
+TEST(MbesPhysics, ReportedSigmaMatchesAnIndependentMonteCarloOfTheEnvelope) {
+  MbesConfig c;
+  c.beam_count = 10;
+  c.range_quantisation = false;
+  c.beamwidth_across_deg = 2.0;
+  c.beamwidth_along_deg = 2.0;
+  c.sound_speed_profile = SoundSpeedProfileConfig::Constant(1500.0);
+  const MbesModel model(c, MbesMount{});
+  const PlaneScene scene = FlatSeabed(30.0);
+  MbesState state;
+  const MbesPingRequest request = model.BeginPing(Level(0.0), &state, 3, 0);
+  DetectionParams p;
+  p.bin_m = 1500.0 / (2.0 * 80e3);
+  p.noise_power = std::pow(10.0, 55.0 / 10.0);
+  p.threshold_power = p.noise_power * 10.0;
+  std::mt19937_64 gen(12345);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  DetectionScratch scratch;
+  for (int beam = 5; beam < 10; ++beam) {
+    const double theta_rx = 2.0 * kDeg / std::cos(model.beam_angles_rad()[static_cast<std::size_t>(beam)]);
+    p.phase_window_rad = theta_rx;
+    p.phase_per_angle = 0.886 * std::numbers::pi / theta_rx;
+    Envelope env = model.ReceivedEnvelope(scene, request, beam);
+    const int n = env.bins();
+    const double noise = p.noise_power * env.cells, kappa = p.phase_per_angle;
+    std::gamma_distribution<double> gamma(env.cells, 1.0 / env.cells);
+    double s = 0.0, s2 = 0.0, reported2 = 0.0;
+    int valid = 0;
+    std::vector<double> x(2 * static_cast<std::size_t>(n + 2));
+    for (int draw = 0; draw < 3000; ++draw) {
+      for (int m = -1; m <= n; ++m) {
+        const double power = (m >= 0 && m < n ? env.raw[static_cast<std::size_t>(m)] : 0.0) + noise;
+        x[2 * static_cast<std::size_t>(m + 1)] = std::sqrt(power / 2.0) * normal(gen);
+        x[2 * static_cast<std::size_t>(m + 1) + 1] = std::sqrt(power / 2.0) * normal(gen);
+      }
+      for (int k = 0; k < n; ++k) {
+        const std::size_t i = static_cast<std::size_t>(k), c2 = 2 * (i + 1);
+        const double re = 0.5 * x[c2 - 2] + x[c2] / std::sqrt(2.0) + 0.5 * x[c2 + 2];
+        const double im = 0.5 * x[c2 - 1] + x[c2 + 1] / std::sqrt(2.0) + 0.5 * x[c2 + 3];
+        env.received[i] = env.cells < 1.5 ? re * re + im * im : (env.mean[i] + noise) * gamma(gen);
+        const double e = env.mean[i];
+        const double g = e / (e + noise) * std::exp(-0.5 * kappa * kappa * env.u_spread[i]);
+        const double sigma_phase = std::min(std::sqrt((1.0 - g * g) / (2.0 * env.cells)) / g,
+                                            std::numbers::pi / 1.7320508);
+        env.u_sigma[i] = e >= p.threshold_power * env.cells ? std::max(sigma_phase, 1e-6) / kappa
+                                                            : std::numbers::pi / 1.7320508 / kappa;
+        env.u_measured[i] = env.u_mean[i] + (e >= p.threshold_power * env.cells ? env.u_sigma[i] * normal(gen) : 0.0);
+      }
+      const Detection d = DetectBottom(env, p, &scratch);
+      if (!d.valid) continue;
+      s += d.range_m;
+      s2 += d.range_m * d.range_m;
+      reported2 += d.sigma_range_m * d.sigma_range_m;
+      ++valid;
+    }
+    ASSERT_GT(valid, 2900) << "beam " << beam;
+    const double mean = s / valid, measured = std::sqrt(s2 / valid - mean * mean);
+    const double reported = std::sqrt(reported2 / valid);
+    EXPECT_NEAR(reported / measured, 1.0, 0.1)
+        << "beam at " << model.beam_angles_rad()[static_cast<std::size_t>(beam)] / kDeg << "°: measured "
+        << measured * 1e3 << " mm, reported " << reported * 1e3 << " mm";
+    RecordProperty("independent_mc_sigma_ratio_beam_" + std::to_string(beam), std::to_string(reported / measured));
+  }
 }
 
 // Footprint bias of amplitude detection on a plane, to second order in the beam widths.
