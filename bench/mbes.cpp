@@ -243,7 +243,8 @@ GridStats MeasureGrid(const render::RayScene& scene, int na, int nb, int pings, 
 }
 
 // the DVL's horizontal output σ at 1 m/s over a flat seabed (no beam biases) against the datasheet σ
-// √(σ₀² + (k·|v|)²), through DvlModel's public API
+// k·|v| + σ₀ (the accuracy "±0.3 % ± 0.2 cm/s" as sensors/nav/dvl.h defines it: SpecSigmaMps), through DvlModel's
+// public API
 double DvlOutputSigmaOverSpec(int samples) {
   sensors::nav::DvlConfig c;
   c.beam_bias_sigma_mps = 0.0;
@@ -262,7 +263,7 @@ double DvlOutputSigmaOverSpec(int samples) {
     s2 += (m.sample.v_S - v_true).head<2>().squaredNorm();
     n += 2;
   }
-  const double spec = std::hypot(c.velocity_sigma_mps, c.velocity_sigma_fraction * 1.0);
+  const double spec = dvl.SpecSigmaMps(1.0);
   return n > 0 ? std::sqrt(s2 / n) / spec : 0.0;
 }
 
