@@ -123,14 +123,26 @@ void SplatPatch(double a, double b, const double p[3], const double q[3], double
   const int m0 = std::max(0, static_cast<int>(std::floor(a - 0.5)) - 1);
   const int m1 = std::min(n - 1, static_cast<int>(std::ceil(b - 0.5)) + 1);
   const double mid = 0.5 * (a + b), len = b - a;
+  const bool point = len < 1e-9;
+  const double inv_len = point ? 0.0 : 1.0 / len;
   for (int m = m0; m <= m1; ++m) {
     const double c = m + 0.5, d = c - mid;
-    const bool point = len < 1e-9;
-    // ∫ tent(t − c)·(t − c)^k dt / len over [a, b], k = 0, 1, 2 (t − mid = (t − c) + d)
-    const double w0 = point ? std::max(0.0, 1.0 - std::abs(mid - c))
-                            : (TentIntegral(b - c) - TentIntegral(a - c)) / len;
-    const double w1 = point ? -d * w0 : (TentMoment(b - c) - TentMoment(a - c)) / len;
-    const double w2 = point ? d * d * w0 : (TentSecondMoment(b - c) - TentSecondMoment(a - c)) / len;
+    // ∫ tent(t − c)·(t − c)^k dt / len over [a, b], k = 0, 1, 2 (t − mid = (t − c) + d); a bin whose whole tent
+    // lies inside the patch has the tent's own moments 1, 0, 1/6
+    double w0, w1, w2;
+    if (point) {
+      w0 = std::max(0.0, 1.0 - std::abs(mid - c));
+      w1 = -d * w0;
+      w2 = d * d * w0;
+    } else if (a <= c - 1.0 && c + 1.0 <= b) {
+      w0 = inv_len;
+      w1 = 0.0;
+      w2 = inv_len * (1.0 / 6.0);
+    } else {
+      w0 = (TentIntegral(b - c) - TentIntegral(a - c)) * inv_len;
+      w1 = (TentMoment(b - c) - TentMoment(a - c)) * inv_len;
+      w2 = (TentSecondMoment(b - c) - TentSecondMoment(a - c)) * inv_len;
+    }
     const std::size_t i = static_cast<std::size_t>(m);
     env->raw[i] += p[0] * w0;
     env->u_mean[i] += (p[1] + q[1] * d) * w0 + q[1] * w1;
