@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <numbers>
+#include <random>
 #include <string>
 #include <utility>
 
@@ -86,7 +87,7 @@ TEST(MbesPhysics, EchoLevelMatchesTheSonarEquation) {
 // reported σ (within 5 % with quantisation, 14 % without). Run twice: every noise source on (quantisation's δ/√12 = 2.7
 // mm then dominates), and without quantisation at 30 m altitude with 2° beams, where speckle, receiver noise and phase
 // noise are all there is.
-void ExpectHonestSigma(const MbesConfig& c, double altitude_m, double tolerance, int skip_from_bin = 100) {
+void ExpectHonestSigma(const MbesConfig& c, double altitude_m, double tolerance) {
   const MbesModel model(c, MbesMount{});
   const int pings = 5000;
   const std::size_t nb = model.beam_angles_rad().size();
@@ -121,12 +122,6 @@ void ExpectHonestSigma(const MbesConfig& c, double altitude_m, double tolerance,
     const double measured = std::sqrt(b[0] / b[2]), reported = std::sqrt(b[1] / b[2]);
     ::testing::Test::RecordProperty("sigma_ratio_grazing_" + std::to_string(bin * 10),
                                     std::to_string(reported / measured));
-    if (bin >= skip_from_bin) {
-      // known open defect: the phase root's error as the bin grid slides under a strongly curved
-      // near-nadir arrival-angle ramp is not in the prediction (under-reported ≈ 6×); it must not grow
-      EXPECT_GT(reported / measured, 0.1) << "grazing " << bin * 10 << "°";
-      continue;
-    }
     EXPECT_NEAR(reported / measured, 1.0, tolerance)
         << "grazing " << bin * 10 << "–" << bin * 10 + 10 << "°: measured σ " << measured * 1e3 << " mm, reported "
         << reported * 1e3 << " mm";
@@ -147,7 +142,84 @@ TEST(MbesPhysics, ReportedSpeckleSigmaIsHonestPerGrazingBin) {
   c.beamwidth_across_deg = 2.0;
   c.beamwidth_along_deg = 2.0;
   c.sound_speed_profile = SoundSpeedProfileConfig::Constant(1500.0);
-  ExpectHonestSigma(c, 30.0, 0.14, /*skip_from_bin=*/8);  // worst 6.6 % (60–70°): 2× that
+  ExpectHonestSigma(c, 30.0, 0.14);  // worst 1.3 %, near nadir 1.1 % (was 0.15× before Var(u | r)); 4 MC s.e. ≈ 8 %
+}
+
+// The reported σ against a Monte Carlo of the generating process written here, independently of the model's
+// draws (issue 17 item 11): per beam of a ping at 30 m (2° beams, no quantisation), the model's mean envelope
+// (ReceivedEnvelope: the scatterers' intensities and angle moments, checked against closed forms above) is
+// received 3000 times by this test's own generator, from std::mt19937_64:
+//   native bins: x_m ~ CN(0, E_m + N) for m = −1 … n, y_k = ½x_{k−1} + x_k/√2 + ½x_{k+1}, w_k = |y_k|²;
+//   M-cell bins: w_k = (Ē_k + M N)·G, G ~ Gamma(M, 1/M);
+//   split-aperture angle where Ē_k ≥ T: u_k = ū_k + σ_u ξ, σ_u = σ_Δφ/κ, σ_Δφ² = (1 − γ²)/(2Mγ²) (Cramér–Rao of the
+//   phase difference, Rodriguez & Martin 1992; Lurton 2010 §8.6), γ = Ē/(Ē + MN)·exp(−κ²s²/2), κ = 0.886π/θ_rx
+//   (half-array baseline), σ_Δφ ≤ π/√3;
+// and detected (DetectBottom). The RMS reported σ must match the scatter of those detections per beam within 10 %
+// (4 Monte-Carlo standard errors of a σ from 3000 draws: 5 %), near nadir (phase noise from the across-track spread
+// of the footprint) as at 45° (phase) and 65° (long echoes in widened bins).
+TEST(MbesPhysics, ReportedSigmaMatchesAnIndependentMonteCarloOfTheEnvelope) {
+  MbesConfig c;
+  c.beam_count = 10;
+  c.range_quantisation = false;
+  c.beamwidth_across_deg = 2.0;
+  c.beamwidth_along_deg = 2.0;
+  c.sound_speed_profile = SoundSpeedProfileConfig::Constant(1500.0);
+  const MbesModel model(c, MbesMount{});
+  const PlaneScene scene = FlatSeabed(30.0);
+  MbesState state;
+  const MbesPingRequest request = model.BeginPing(Level(0.0), &state, 3, 0);
+  DetectionParams p;
+  p.bin_m = 1500.0 / (2.0 * 80e3);
+  p.noise_power = std::pow(10.0, 55.0 / 10.0);
+  p.threshold_power = p.noise_power * 10.0;
+  std::mt19937_64 gen(12345);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  DetectionScratch scratch;
+  for (int beam = 5; beam < 10; ++beam) {
+    const double theta_rx = 2.0 * kDeg / std::cos(model.beam_angles_rad()[static_cast<std::size_t>(beam)]);
+    p.phase_window_rad = theta_rx;
+    p.phase_per_angle = 0.886 * std::numbers::pi / theta_rx;
+    Envelope env = model.ReceivedEnvelope(scene, request, beam);
+    const int n = env.bins();
+    const double noise = p.noise_power * env.cells, kappa = p.phase_per_angle;
+    std::gamma_distribution<double> gamma(env.cells, 1.0 / env.cells);
+    double s = 0.0, s2 = 0.0, reported2 = 0.0;
+    int valid = 0;
+    std::vector<double> x(2 * static_cast<std::size_t>(n + 2));
+    for (int draw = 0; draw < 3000; ++draw) {
+      for (int m = -1; m <= n; ++m) {
+        const double power = (m >= 0 && m < n ? env.raw[static_cast<std::size_t>(m)] : 0.0) + noise;
+        x[2 * static_cast<std::size_t>(m + 1)] = std::sqrt(power / 2.0) * normal(gen);
+        x[2 * static_cast<std::size_t>(m + 1) + 1] = std::sqrt(power / 2.0) * normal(gen);
+      }
+      for (int k = 0; k < n; ++k) {
+        const std::size_t i = static_cast<std::size_t>(k), c2 = 2 * (i + 1);
+        const double re = 0.5 * x[c2 - 2] + x[c2] / std::sqrt(2.0) + 0.5 * x[c2 + 2];
+        const double im = 0.5 * x[c2 - 1] + x[c2 + 1] / std::sqrt(2.0) + 0.5 * x[c2 + 3];
+        env.received[i] = env.cells < 1.5 ? re * re + im * im : (env.mean[i] + noise) * gamma(gen);
+        const double e = env.mean[i];
+        const double g = e / (e + noise) * std::exp(-0.5 * kappa * kappa * env.u_spread[i]);
+        const double sigma_phase = std::min(std::sqrt((1.0 - g * g) / (2.0 * env.cells)) / g,
+                                            std::numbers::pi / 1.7320508);
+        env.u_sigma[i] = e >= p.threshold_power * env.cells ? std::max(sigma_phase, 1e-6) / kappa
+                                                            : std::numbers::pi / 1.7320508 / kappa;
+        env.u_measured[i] = env.u_mean[i] + (e >= p.threshold_power * env.cells ? env.u_sigma[i] * normal(gen) : 0.0);
+      }
+      const Detection d = DetectBottom(env, p, &scratch);
+      if (!d.valid) continue;
+      s += d.range_m;
+      s2 += d.range_m * d.range_m;
+      reported2 += d.sigma_range_m * d.sigma_range_m;
+      ++valid;
+    }
+    ASSERT_GT(valid, 2900) << "beam " << beam;
+    const double mean = s / valid, measured = std::sqrt(s2 / valid - mean * mean);
+    const double reported = std::sqrt(reported2 / valid);
+    EXPECT_NEAR(reported / measured, 1.0, 0.1)
+        << "beam at " << model.beam_angles_rad()[static_cast<std::size_t>(beam)] / kDeg << "°: measured "
+        << measured * 1e3 << " mm, reported " << reported * 1e3 << " mm";
+    RecordProperty("independent_mc_sigma_ratio_beam_" + std::to_string(beam), std::to_string(reported / measured));
+  }
 }
 
 // Footprint bias of amplitude detection on a plane, to second order in the beam widths.
@@ -163,9 +235,13 @@ TEST(MbesPhysics, ReportedSpeckleSigmaIsHonestPerGrazingBin) {
 // across-track arrival angle, so the u terms drop out but the along-track ones stay (the scatterers at u = 0
 // spread along track over r(0, v)): r_p − r(0,0) ≈ ½ r_vv m_v + r_v (ln g)_v m_v.
 // On a 30° slope with 3° beams at 20 m the amplitude bias runs from ≈ +9.7 mm at 9° incidence through 0 at
-// 30° to ≈ −12 cm at 56° (the bright near side wins), the phase bias from ≈ +4.4 mm at 26° to ≈ +7 mm at 56°;
-// the test checks amplitude within 5 % of these (it agrees within 2 %) and phase within 22 % for |β| < 55°
-// (it agrees within 11 %: the binned split-aperture angle, not the scatterers', crosses zero).
+// 30° to ≈ −12 cm at 56° (the bright near side wins), the phase bias from ≈ +4.4 mm at 26° to ≈ +7 mm at 56°.
+// Amplitude: within 2.5 % + 0.06 mm of the expansion (it agrees within 1.2 % (at 65°, third order) + 0.03 mm). Phase:
+// the binned split-aperture angle, not the scatterers', crosses zero, and the phase fit spans the phase window, so the
+// expansion gives the order, not the value: the detector's bias is 0.94–1.36× the expansion for |β| < 55°, the
+// same on the 21×15 and the 84×60 grid within 1.5 % (the grid-converged value; the old midpoint grid's 0.97–1.1
+// on 21×15 moved to 0.93–1.29 on 84×60). Asserted: within [0.85, 1.5] of the expansion, and the 21×15 grid within
+// 3 % + 0.05 mm of the 42×30 grid (the cell moments of mbes.cpp's CellRangeMoments make it grid-independent).
 TEST(MbesPhysics, FootprintBiasOnASlopeMatchesTheAnalyticExpectation) {
   MbesConfig c = Quiet();
   c.beam_count = 31;
@@ -180,9 +256,13 @@ TEST(MbesPhysics, FootprintBiasOnASlopeMatchesTheAnalyticExpectation) {
   const MbesModel model(c, MbesMount{});
   c.detection = "phase";
   const MbesModel phase_model(c, MbesMount{});
+  c.subrays_across = 42;
+  c.subrays_along = 30;
+  const MbesModel phase_fine(c, MbesMount{});
   MbesState state;
   const MbesOutput out = model.Sample(scene, Level(0.0), &state, 1, 0, 1);
   const MbesOutput phase = phase_model.Sample(scene, Level(0.0), &state, 1, 0, 1);
+  const MbesOutput fine = phase_fine.Sample(scene, Level(0.0), &state, 1, 0, 1);
   const double alpha_np = AinslieMcColmAbsorptionDbPerM(400e3, 13.0, 38.0, 0.0, 8.0) * std::log(10.0) / 10.0;
   // pattern second moments over the ±1.5-width window (quadrature, independent of the model's grid)
   auto moment = [](double w) {
@@ -218,15 +298,19 @@ TEST(MbesPhysics, FootprintBiasOnASlopeMatchesTheAnalyticExpectation) {
     const double along = 0.5 * d2(range, false) * mv + d1(range, false) * d1(log_g, false) * mv;
     const double expected = 0.5 * d2(range, true) * mu + d1(range, true) * d1(log_g, true) * mu + along;
     const double bias = out.ping.range_m[i] - out.truth.true_range_m[i];
-    EXPECT_NEAR(bias, expected, 0.05 * std::abs(expected) + 2e-5)
+    EXPECT_NEAR(bias, expected, 0.025 * std::abs(expected) + 6e-5)
         << "amplitude, incidence " << inc / kDeg << "°: bias " << bias * 1e3 << " mm, expected " << expected * 1e3
         << " mm";
     // phase detection needs a sloped arrival-angle ramp; beyond |β| = 55° (receive beams widened > 1.7×) the
-    // binned arrival-angle curve bends away from the scatterer-level expansion (up to 2× at |β| = 65°)
+    // binned arrival-angle curve bends away from the scatterer-level expansion (up to 2.9× at |β| = 65°)
     if (inc > 25 * kDeg && std::abs(beta) < 55 * kDeg) {
       const double bias_p = phase.ping.range_m[i] - phase.truth.true_range_m[i];
-      EXPECT_NEAR(bias_p / along, 1.0, 0.22) << "phase, incidence " << inc / kDeg << "°: bias " << bias_p * 1e3
-                                             << " mm, expected " << along * 1e3 << " mm";
+      const double bias_fine = fine.ping.range_m[i] - fine.truth.true_range_m[i];
+      EXPECT_GT(bias_p / along, 0.85) << "phase, incidence " << inc / kDeg << "°: bias " << bias_p * 1e3 << " mm";
+      EXPECT_LT(bias_p / along, 1.5) << "phase, incidence " << inc / kDeg << "°: bias " << bias_p * 1e3 << " mm";
+      EXPECT_NEAR(bias_p, bias_fine, 0.03 * std::abs(bias_fine) + 5e-5)
+          << "phase, incidence " << inc / kDeg << "°: 21×15 " << bias_p * 1e3 << " mm, 42×30 " << bias_fine * 1e3
+          << " mm";
     }
     ++checked;
   }
@@ -358,59 +442,65 @@ TEST(MbesPhysics, TruthFollowsTheBentAxisUnderAConstantGradient) {
 
 // Grid independence (issue 17 item 3): range-error σ and miss rate within 10 %, bias within 10 % or 0.1 σ,
 // between the 7×5 and the 14×10 sub-ray grids at 0°, 30° and 60° (2000 pings: 2000 samples at nadir, 4000 at
-// ±30° and ±60°), defaults otherwise, altitude drawn per ping over 1 m. Known open: at 60° the 7×5 grid's
-// footprint discretisation biases the range by ≈ −4 mm (1.3 σ) against −0.3 mm on 14×10 (`seatwin bench
-// mbes-stats` reports it); the 60° bias is recorded, not asserted.
-TEST(MbesPhysics, RangeStatisticsDoNotDependOnTheSubrayGrid) {
-  struct Stats {
-    std::array<double, 3> bias{}, sigma{}, miss{};
-  };
-  const auto measure = [](int na, int nb) {
-    MbesConfig c;
-    c.beam_count = 5;
-    c.swath_deg = 120.0;
-    c.subrays_across = na;
-    c.subrays_along = nb;
-    c.sound_speed_profile = SoundSpeedProfileConfig::Constant(1500.0);
-    const MbesModel model(c, MbesMount{});
-    std::array<double, 3> s{}, s2{}, n{}, missed{};
-    MbesState state;
-    for (int k = 0; k < 2000; ++k) {
-      sim::Rng alt(8, sim::StreamId("test.grid.altitude"), static_cast<std::uint64_t>(k));
-      const PlaneScene scene = FlatSeabed(20.0 + alt.Uniform());
-      const MbesOutput out = model.Sample(scene, Level(0.0), &state, 21, static_cast<std::uint64_t>(k), 1);
-      for (std::size_t i = 0; i < 5; ++i) {
-        const std::size_t a = i == 2 ? 0 : (i == 1 || i == 3) ? 1 : 2;
-        if (!out.ping.valid[i]) {
-          missed[a] += 1.0;
-          continue;
-        }
-        const double e = out.ping.range_m[i] - out.truth.true_range_m[i];
-        s[a] += e;
-        s2[a] += e * e;
-        n[a] += 1.0;
+// ±30° and ±60°), defaults otherwise, altitude drawn per ping over 1 m; and the default 7×5 grid against the
+// converged 28×20 grid: σ within 5 %, bias within 0.1 σ. Before the cell moments (the angular spread of a bin from
+// the patches' own angle ramps, the cells' mean range) the 7×5 σ at 30° was 0.937× the 28×20 one (the phase
+// noise from a spread that was 0 at patch edges) and the 60° bias −4.3 mm against +0.7 mm (1.6 σ).
+struct GridStats {
+  std::array<double, 3> bias{}, sigma{}, miss{};
+};
+
+GridStats MeasureGrid(int na, int nb) {
+  MbesConfig c;
+  c.beam_count = 5;
+  c.swath_deg = 120.0;
+  c.subrays_across = na;
+  c.subrays_along = nb;
+  c.sound_speed_profile = SoundSpeedProfileConfig::Constant(1500.0);
+  const MbesModel model(c, MbesMount{});
+  std::array<double, 3> s{}, s2{}, n{}, missed{};
+  MbesState state;
+  for (int k = 0; k < 2000; ++k) {
+    sim::Rng alt(8, sim::StreamId("test.grid.altitude"), static_cast<std::uint64_t>(k));
+    const PlaneScene scene = FlatSeabed(20.0 + alt.Uniform());
+    const MbesOutput out = model.Sample(scene, Level(0.0), &state, 21, static_cast<std::uint64_t>(k), 1);
+    for (std::size_t i = 0; i < 5; ++i) {
+      const std::size_t a = i == 2 ? 0 : (i == 1 || i == 3) ? 1 : 2;
+      if (!out.ping.valid[i]) {
+        missed[a] += 1.0;
+        continue;
       }
+      const double e = out.ping.range_m[i] - out.truth.true_range_m[i];
+      s[a] += e;
+      s2[a] += e * e;
+      n[a] += 1.0;
     }
-    Stats st;
-    for (std::size_t a = 0; a < 3; ++a) {
-      st.bias[a] = s[a] / n[a];
-      st.sigma[a] = std::sqrt(s2[a] / n[a] - st.bias[a] * st.bias[a]);
-      st.miss[a] = missed[a] / (n[a] + missed[a]);
-    }
-    return st;
-  };
-  const Stats coarse = measure(7, 5), fine = measure(14, 10);
+  }
+  GridStats st;
+  for (std::size_t a = 0; a < 3; ++a) {
+    st.bias[a] = s[a] / n[a];
+    st.sigma[a] = std::sqrt(s2[a] / n[a] - st.bias[a] * st.bias[a]);
+    st.miss[a] = missed[a] / (n[a] + missed[a]);
+  }
+  return st;
+}
+
+TEST(MbesPhysics, RangeStatisticsDoNotDependOnTheSubrayGrid) {
+  const GridStats coarse = MeasureGrid(7, 5), fine = MeasureGrid(14, 10), converged = MeasureGrid(28, 20);
   for (std::size_t a = 0; a < 3; ++a) {
     const std::string angle = std::to_string(30 * a) + "°";
     EXPECT_NEAR(fine.sigma[a] / coarse.sigma[a], 1.0, 0.1) << angle;
     EXPECT_NEAR(fine.miss[a], coarse.miss[a], 0.1 * std::max(fine.miss[a], coarse.miss[a])) << angle;
     const double db = std::abs(fine.bias[a] - coarse.bias[a]);
-    ::testing::Test::RecordProperty("bias_difference_over_sigma_" + std::to_string(30 * a) + "deg",
-                                    std::to_string(db / coarse.sigma[a]));
-    if (a < 2) {
-      EXPECT_TRUE(db <= 0.1 * std::abs(coarse.bias[a]) || db <= 0.1 * coarse.sigma[a])
-          << angle << ": bias " << coarse.bias[a] * 1e3 << " vs " << fine.bias[a] * 1e3 << " mm";
-    }
+    EXPECT_TRUE(db <= 0.1 * std::abs(coarse.bias[a]) || db <= 0.1 * coarse.sigma[a])
+        << angle << ": bias " << coarse.bias[a] * 1e3 << " vs " << fine.bias[a] * 1e3 << " mm";
+    EXPECT_NEAR(coarse.sigma[a] / converged.sigma[a], 1.0, 0.05) << angle;
+    EXPECT_LE(std::abs(coarse.bias[a] - converged.bias[a]), 0.1 * converged.sigma[a])
+        << angle << ": bias 7×5 " << coarse.bias[a] * 1e3 << " mm, 28×20 " << converged.bias[a] * 1e3 << " mm";
+    ::testing::Test::RecordProperty("sigma_ratio_7x5_over_28x20_" + std::to_string(30 * a) + "deg",
+                                    std::to_string(coarse.sigma[a] / converged.sigma[a]));
+    ::testing::Test::RecordProperty("bias_difference_over_sigma_7x5_vs_28x20_" + std::to_string(30 * a) + "deg",
+                                    std::to_string((coarse.bias[a] - converged.bias[a]) / converged.sigma[a]));
   }
 }
 
