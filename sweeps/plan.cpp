@@ -33,6 +33,7 @@ nlohmann::ordered_json PlanJson(const SweepFile& sweep, const Plan& plan) {
   for (const Axis& a : sweep.axes) j["axes"].push_back({{"key", a.key}, {"values", a.values}});
   j["statistics"] = {{"bootstrap_resamples", sweep.statistics.bootstrap_resamples},
                      {"bootstrap_seed", sweep.statistics.bootstrap_seed}};
+  j["shard_reports"] = plan.shard_reports;
   j["shards"] = nlohmann::ordered_json::array();
   for (const PlannedShard& s : plan.shards)
     j["shards"].push_back({{"index", s.index}, {"seed", s.seed}, {"values", s.values}});
@@ -41,8 +42,9 @@ nlohmann::ordered_json PlanJson(const SweepFile& sweep, const Plan& plan) {
 
 }  // namespace
 
-Plan WritePlan(const SweepFile& sweep, const std::string& sweep_text, const fs::path& dir) {
+Plan WritePlan(const SweepFile& sweep, const std::string& sweep_text, const fs::path& dir, bool shard_reports) {
   Plan plan;
+  plan.shard_reports = shard_reports;
   plan.dir = sim::NormalisedPath(dir);
   std::error_code ec;
   if (fs::exists(plan.dir, ec) && (!fs::is_directory(plan.dir, ec) || !fs::is_empty(plan.dir, ec)))
@@ -83,6 +85,7 @@ Plan ReadPlan(const fs::path& dir) {
     for (const auto& a : j.at("axes")) plan.axis_keys.push_back(a.at("key").get<std::string>());
     plan.statistics.bootstrap_resamples = j.at("statistics").at("bootstrap_resamples").get<int>();
     plan.statistics.bootstrap_seed = j.at("statistics").at("bootstrap_seed").get<std::uint64_t>();
+    plan.shard_reports = j.value("shard_reports", true);  // (absent from the plans of the first version)
     for (const auto& s : j.at("shards"))
       plan.shards.push_back(PlannedShard{s.at("index").get<int>(), s.at("seed").get<std::uint64_t>(),
                                          s.at("values").get<std::vector<std::string>>()});
@@ -111,6 +114,7 @@ std::vector<std::string> ShardRunArguments(const Plan& plan, int i) {
       "run", plan.ScenarioPath(i).string(), "--out", plan.RunPath(i).string(), "--threads", "1", "--quiet"};
   std::error_code ec;
   if (fs::exists(plan.RunPath(i), ec) && sim::IsSeatwinRunDirectory(plan.RunPath(i))) args.push_back("--overwrite");
+  if (!plan.shard_reports) args.push_back("--no-report");
   return args;
 }
 

@@ -30,6 +30,9 @@ struct Plan {
   std::vector<std::string> axis_keys;  ///< in the documented order (sweep_file.h)
   std::vector<PlannedShard> shards;
   StatisticsSettings statistics;
+  /// Whether each shard renders its own run report (report/, 2–3 CPU-s a shard); `sweep plan --no-report`
+  /// turns it off for every driver (local, Slurm, Kubernetes: they all read the plan).
+  bool shard_reports = true;
 
   std::string ShardName(int i) const;  ///< "shard-0007"
   std::filesystem::path ScenarioPath(int i) const;
@@ -39,7 +42,8 @@ struct Plan {
 
 /// Expands `sweep` into `dir` (which must not exist or be an empty folder). Returns the plan.
 /// @throws sim::InputError for a non-empty `dir` or a refused combination (sweep_file.h).
-Plan WritePlan(const SweepFile& sweep, const std::string& sweep_text, const std::filesystem::path& dir);
+Plan WritePlan(const SweepFile& sweep, const std::string& sweep_text, const std::filesystem::path& dir,
+               bool shard_reports = true);
 
 /// Reads DIR/plan.json. @throws sim::InputError when it is missing or malformed.
 Plan ReadPlan(const std::filesystem::path& dir);
@@ -48,7 +52,7 @@ Plan ReadPlan(const std::filesystem::path& dir);
 bool ShardComplete(const Plan& plan, int i);
 
 /// The arguments of `seatwin …` that run shard i: run SCENARIO --out RUN --threads 1 --quiet (and
-/// --overwrite when an incomplete seatwin run directory is in the way).
+/// --overwrite when an incomplete seatwin run directory is in the way, --no-report unless shard_reports).
 std::vector<std::string> ShardRunArguments(const Plan& plan, int i);
 
 }  // namespace seatwin::sweeps

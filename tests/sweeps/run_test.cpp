@@ -18,12 +18,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path PlanTiny(const std::string& name, int seeds) {
+fs::path PlanTiny(const std::string& name, int seeds, const std::string& plan_flags = "") {
   const fs::path dir = test::FreshTempDir(name);
   sim::WriteFile(dir / "sweep.yaml", "base: " + (test::SourceDir() / "tests/sweeps/tiny.yaml").string() +
                                          "\nseeds: {from: 1, count: " + std::to_string(seeds) + "}\n");
   std::string out;
-  EXPECT_EQ(test::RunSeatwin("sweep plan " + (dir / "sweep.yaml").string() + " --out " + (dir / "plan").string(), &out),
+  EXPECT_EQ(test::RunSeatwin(
+                "sweep plan " + (dir / "sweep.yaml").string() + " --out " + (dir / "plan").string() + plan_flags, &out),
             0)
       << out;
   return dir / "plan";
@@ -53,7 +54,7 @@ void RunAndKillMidway(const Plan& plan, int i) {
 }
 
 TEST(SweepRun, ResumeSkipsCompletedShardsAndRerunsAKilledOne) {
-  const fs::path dir = PlanTiny("sweep_resume", 3);
+  const fs::path dir = PlanTiny("sweep_resume", 3, " --no-report");
   const Plan plan = ReadPlan(dir);
   std::string out;
   ASSERT_EQ(test::RunSeatwin("sweep shard " + dir.string() + " 0", &out), 0) << out;
@@ -83,7 +84,7 @@ TEST(SweepRun, ResumeSkipsCompletedShardsAndRerunsAKilledOne) {
 }
 
 TEST(SweepRun, FailedShardsAreRetriedOnceAndListed) {
-  const fs::path dir = PlanTiny("sweep_failing", 2);
+  const fs::path dir = PlanTiny("sweep_failing", 2, " --no-report");
   const Plan plan = ReadPlan(dir);
   for (int i = 0; i < 2; ++i) sim::WriteFile(plan.ScenarioPath(i), "schema_version: 1\nrandom_seed: 1\nspeed: 3\n");
   std::string out;
@@ -98,6 +99,25 @@ TEST(SweepRun, FailedShardsAreRetriedOnceAndListed) {
   EXPECT_NE(log.find("unknown key 'speed'", first + 1), std::string::npos) << log;
   EXPECT_EQ(test::RunSeatwin("sweep shard " + dir.string() + " 1", &out), 1) << out;
   EXPECT_NE(out.find("shard-0001 FAILED (exit 2)"), std::string::npos) << out;
+}
+
+// `sweep plan --no-report`: every shard runs `seatwin run --no-report` (no report/ and the manifest lists
+// none), the metrics are the same as with the report, and the sweep's own report is still drawn
+TEST(SweepRun, NoReportPlansShardsWithoutTheirRunReports) {
+  const fs::path with = PlanTiny("sweep_with_report", 1), without = PlanTiny("sweep_no_report", 1, " --no-report");
+  EXPECT_TRUE(ReadPlan(with).shard_reports);
+  ASSERT_FALSE(ReadPlan(without).shard_reports);
+  const std::vector<std::string> args = ShardRunArguments(ReadPlan(without), 0);
+  EXPECT_EQ(args.back(), "--no-report");
+  std::string out;
+  for (const fs::path& dir : {with, without}) ASSERT_EQ(test::RunSeatwin("sweep run " + dir.string(), &out), 0) << out;
+  EXPECT_TRUE(fs::is_regular_file(ReadPlan(with).RunPath(0) / "report/index.html"));
+  EXPECT_FALSE(fs::exists(ReadPlan(without).RunPath(0) / "report"));
+  EXPECT_EQ(sim::ReadFile(ReadPlan(without).RunPath(0) / "manifest.json").find("report/"), std::string::npos);
+  EXPECT_EQ(sim::ReadFile(ReadPlan(with).RunPath(0) / "metrics.json"),
+            sim::ReadFile(ReadPlan(without).RunPath(0) / "metrics.json"));
+  ASSERT_EQ(test::RunSeatwin("sweep collect " + without.string(), &out), 0) << out;
+  EXPECT_TRUE(fs::is_regular_file(without / "report/index.html"));
 }
 
 TEST(SweepRun, PlanRefusesANonEmptyFolderAndRunRefusesAFolderWithoutPlan) {

@@ -115,8 +115,8 @@ seeds: {from: 1, count: 2}
 axes:
   sensors.dvl.velocity_sigma_mps: [0.002, 0.01]
 EOF
-"$seatwin" sweep plan "$work/sweep.yaml" --out "$work/local" > /dev/null || fail "plan"
-"$seatwin" sweep plan "$work/sweep.yaml" --out "$work/slurm" > /dev/null || fail "plan"
+"$seatwin" sweep plan "$work/sweep.yaml" --out "$work/local" --no-report > /dev/null || fail "plan"
+"$seatwin" sweep plan "$work/sweep.yaml" --out "$work/slurm" --no-report > /dev/null || fail "plan"
 
 # submit first (the cluster runs while the local copy runs)
 submitted=$("$seatwin" sweep submit "$work/slurm" --partition seatwin --array-parallel 2) || fail "submit: $submitted"

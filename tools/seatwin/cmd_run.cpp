@@ -167,6 +167,7 @@ void RegisterRun(CLI::App& app, CommandContext& ctx) {
     bool quiet = false;
     bool overwrite = false;
     bool mcap = false;
+    bool no_report = false;
     std::string junit;
     double max_memory_gb = -1.0;
   };
@@ -181,6 +182,7 @@ void RegisterRun(CLI::App& app, CommandContext& ctx) {
       ->check(CLI::Range(1, 256));
   run->add_flag("--quiet", args->quiet, "No progress output");
   run->add_flag("--mcap", args->mcap, "Also write the run as a ROS 2 MCAP bag, DIR/run.mcap (docs/mcap.md)");
+  run->add_flag("--no-report", args->no_report, "Do not render report/ (the PNG plots and the HTML page)");
   run->add_option("--junit", args->junit, "Write the expectation results as JUnit XML to this file");
   run->add_option("--max-memory-gb", args->max_memory_gb, kMaxMemoryHelp)->check(CLI::NonNegativeNumber);
   run->footer(kOutRule);
@@ -205,6 +207,7 @@ void RegisterRun(CLI::App& app, CommandContext& ctx) {
         progress.Update(0.96, "mcap");
         WriteRunMcap(partial);
       }
+      if (args->no_report) return;
       progress.Update(0.97, "report");
       const std::string problem = RenderReport(partial, args->quiet);
       if (!problem.empty()) diagnostics.Warn("report.not_rendered", problem);

@@ -25,14 +25,17 @@ std::filesystem::path Self() { return SiblingExecutable("seatwin"); }
 void RegisterPlan(CLI::App& sweep) {
   struct Args {
     std::string file, out;
+    bool no_report = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* plan = sweep.add_subcommand("plan", "Expand a sweep file into numbered shard scenarios in DIR");
   plan->add_option("sweep", args->file, "Sweep YAML file")->required();
   plan->add_option("--out", args->out, "Folder to create (must not exist or be empty)")->required();
+  plan->add_flag("--no-report", args->no_report,
+                 "Shards skip their run reports (seatwin run --no-report; the sweep's own report is unaffected)");
   plan->callback([args] {
     const sweeps::SweepFile sweep = sweeps::LoadSweepFile(args->file);
-    const sweeps::Plan p = sweeps::WritePlan(sweep, sim::ReadFile(args->file), args->out);
+    const sweeps::Plan p = sweeps::WritePlan(sweep, sim::ReadFile(args->file), args->out, !args->no_report);
     std::printf("%zu shards (%d combinations x %d seeds) planned in %s\n", p.shards.size(),
                 sweeps::CombinationCount(sweep), sweep.seed_count, p.dir.string().c_str());
   });
