@@ -18,9 +18,21 @@ namespace {
 const char* const kLowerIsBetter[] = {"ate_rmse_m", "rpe_rmse_m", "final_error_m",       "cbee",
                                       "cells",      "grid_std_m", "map_to_truth_mean_m", "map_to_truth_p95_m"};
 
-// metrics.json plus the slam_beats_dr.X indicators
+// the NEES families of metrics.json (docs/metrics.md): indicator name → the metrics' prefix
+const std::pair<const char*, const char*> kNeesFamilies[] = {{"nees_consistent.dr", "dr.nees_mean"},
+                                                             {"nees_consistent.slam", "slam.nees_mean"},
+                                                             {"nees_consistent.picp", "slam.picp_nees_mean"}};
+
+// metrics.json plus the slam_beats_dr.X and nees_consistent.E indicators
 std::map<std::string, double> WithWins(const std::map<std::string, double>& m) {
   std::map<std::string, double> out = m;
+  for (const auto& [name, prefix] : kNeesFamilies) {
+    const auto mean = m.find(prefix), lo = m.find(std::string(prefix) + "_lo95"),
+               hi = m.find(std::string(prefix) + "_hi95");
+    if (mean == m.end() || lo == m.end() || hi == m.end()) continue;
+    if (!std::isfinite(mean->second) || !std::isfinite(lo->second) || !std::isfinite(hi->second)) continue;
+    out[name] = lo->second <= mean->second && mean->second <= hi->second ? 1.0 : 0.0;
+  }
   for (const char* x : kLowerIsBetter) {
     const auto dr = m.find(std::string("dr.") + x);
     const auto slam = m.find(std::string("slam.") + x);

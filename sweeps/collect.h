@@ -10,9 +10,12 @@
 /// are finite, for X one of the headline metrics where lower is better (ate_rmse_m, rpe_rmse_m,
 /// final_error_m, cbee, cells, grid_std_m, map_to_truth_mean_m, map_to_truth_p95_m), gets
 /// `slam_beats_dr.X` = 1 when slam.X < dr.X, else 0: its mean is the fraction of shards where SLAM beats
-/// DR. A non-finite metric value is left out of its statistics (n counts the values used). Numbers are
-/// written as the shortest text that reads back exactly, so the files are a pure function of the shards'
-/// metrics.json and the plan (no time stamps, no paths).
+/// DR. Likewise `nees_consistent.E` = 1 when the shard's mean NEES of estimate E (dr: the DR submap poses,
+/// slam: the corrected ones, picp: the registrations; metrics.json `dr.nees_mean`, `slam.nees_mean`,
+/// `slam.picp_nees_mean`) lies inside its own 95 % interval for a consistent estimator (`_lo95`, `_hi95`,
+/// docs/metrics.md), else 0: its mean is the fraction of shards where E is consistent. A non-finite metric value is
+/// left out of its statistics (n counts the values used). Numbers are written as the shortest text that reads back
+/// exactly, so the files are a pure function of the shards' metrics.json and the plan (no time stamps, no paths).
 
 #include <map>
 #include <string>

@@ -7,7 +7,7 @@ Reads DIR/sweep.json (the statistics of sweeps/collect.h) and DIR/shards.csv (on
   - dr_vs_slam.png: each headline metric over all shards, DR and SLAM side by side: every shard's value,
     the mean and its 95 % bootstrap interval;
   - axis_<k>.png: for each axis, each headline metric's mean and 95 % interval against the axis value;
-  - nees.png: SLAM's mean NEES per shard against the chi-square(6) expectation 6.
+  - nees.png: per shard the mean NEES of DR, SLAM and the registrations against their consistency intervals.
 Deterministic (no timestamps in the PNG metadata). Uses only Debian's python3-numpy and python3-matplotlib,
 the house plotting path of tools/report/make_report.py.
 """
@@ -97,19 +97,36 @@ def plot_axis(groups, axis, k, out):
     return out.name
 
 
+NEES_FAMILIES = [("dr.nees_mean", "DR submap poses (d = 6)", "dr"),
+                 ("slam.nees_mean", "SLAM submap poses (d = 6)", "slam"),
+                 ("slam.picp_nees_mean", "registrations q̂ (d = dof)", None)]
+
+
 def plot_nees(rows, out):
-    values = [number(r.get("slam.nees_mean")) for r in rows]
-    values = [v for v in values if v is not None]
-    if not values:
+    """Per shard the mean NEES of each estimate with the 95 % interval of that mean for a consistent
+    estimator with the shard's sample count (metrics.json <prefix>_lo95, _hi95)."""
+    present = [f for f in NEES_FAMILIES if any(number(r.get(f[0])) is not None for r in rows)]
+    if not present:
         return None
-    fig, ax = plt.subplots(figsize=(6, 3.2))
-    ax.plot(range(len(values)), values, "o", color=COLOURS["slam"], label="SLAM mean NEES per shard")
-    ax.axhline(6.0, color="k", lw=1, label="E[χ²₆] = 6 (consistent)")
-    ax.axhline(12.59, color="k", lw=1, ls="--", label="χ²₆ 95 % = 12.59")
-    ax.set_yscale("log")
-    ax.set_xlabel("shard")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+    fig, axes = plt.subplots(len(present), 1, figsize=(6.5, 2.4 * len(present)), squeeze=False)
+    for ax, (key, label, colour) in zip(axes[:, 0], present):
+        xs, values, lo, hi = [], [], [], []
+        for k, r in enumerate(rows):
+            v, a, b = number(r.get(key)), number(r.get(key + "_lo95")), number(r.get(key + "_hi95"))
+            if v is None:
+                continue
+            xs.append(k)
+            values.append(v)
+            lo.append(a if a is not None else float("nan"))
+            hi.append(b if b is not None else float("nan"))
+        inside = sum(1 for v, a, b in zip(values, lo, hi) if a <= v <= b)
+        ax.fill_between(xs, lo, hi, step="mid", color="0.8", label="consistent: 95 % interval of the mean")
+        ax.plot(xs, values, "o", ms=3, color=COLOURS.get(colour, "C2"),
+                label=f"{label}: mean NEES per shard ({inside} of {len(values)} inside)")
+        ax.set_yscale("log")
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    axes[-1][0].set_xlabel("shard")
     save(fig, out)
     return out.name
 

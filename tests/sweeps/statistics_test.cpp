@@ -55,6 +55,28 @@ TEST(SweepStatistics, HandComputedSmallTable) {
   EXPECT_NE(csv.find("\na,x,slam_beats_dr.ate_rmse_m,2,1,1,0,1,1\n"), std::string::npos) << csv;
 }
 
+// nees_consistent.E: 1 where E's mean NEES lies inside its own [lo95, hi95], the bounds included
+TEST(SweepStatistics, NeesConsistencyFractionPerEstimate) {
+  std::vector<ShardMetrics> m(4);
+  const double dr[] = {5.0, 646.8, 4.5, 7.7}, picp[] = {3.0, 1.0, 1820.5, 2.5};
+  for (int i = 0; i < 4; ++i) {
+    m[i].complete = true;
+    m[i].metrics = {{"dr.nees_mean", dr[i]},           {"dr.nees_mean_lo95", 4.5},
+                    {"dr.nees_mean_hi95", 7.7},        {"slam.picp_nees_mean", picp[i]},
+                    {"slam.picp_nees_mean_lo95", 2.5}, {"slam.picp_nees_mean_hi95", 4.2}};
+  }
+  m[3].metrics["slam.picp_nees_mean_hi95"] = NAN;  // no interval: the shard is left out
+  const Collected c = Aggregate(SmallPlan(), m);
+  const SampleSummary& d = c.groups[0].metrics.at("nees_consistent.dr");
+  EXPECT_EQ(d.n, 4);
+  EXPECT_DOUBLE_EQ(d.mean, 0.75);  // shards 0, 2, 3 (4.5 and 7.7 on the bounds)
+  const SampleSummary& p = c.groups[0].metrics.at("nees_consistent.picp");
+  EXPECT_EQ(p.n, 3);
+  EXPECT_DOUBLE_EQ(p.mean, 1.0 / 3.0);                                       // shard 0 only
+  EXPECT_EQ(c.groups[0].metrics.count("nees_consistent.slam"), 0u);          // no slam.nees_mean
+  EXPECT_DOUBLE_EQ(c.groups[1].metrics.at("nees_consistent.dr").mean, 0.5);  // a = x: shards 0, 1
+}
+
 TEST(SweepStatistics, IncompleteShardsAreMissingNotZero) {
   std::vector<ShardMetrics> m = SmallTable();
   m[3] = ShardMetrics{};  // not complete
