@@ -8,6 +8,8 @@ seatwin_add_module(mcap
     cdr.cpp
     writer.cpp
     ros2_messages.cpp
+    run_readers.cpp
+    export_topics.cpp
     export.cpp
     reader.cpp
     import.cpp

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 
+#include "mcap/export_topics.h"
 #include "mcap/writer.h"
 #include "sim/byte_sink.h"
 
@@ -19,11 +20,16 @@ struct ExportSummary {
   std::size_t channels = 0;
 };
 
-/// Writes the run's streams that exist (measurements, truth, estimates, maps) into `sink` as one MCAP file,
-/// messages in time order. The run may be a finished one or a partial folder being committed (it is read
-/// file by file with sim/'s readers, not through sim::LoadDataset's completeness check).
+/// Writes the run's streams that exist (measurements, truth, estimates, maps, diagnostics) into `sink` as one
+/// MCAP file, messages in time order. The run may be a finished one or a partial folder being committed (it
+/// is read file by file with sim/'s readers, not through sim::LoadDataset's completeness check).
+/// Streamed: every file is read record by record (mcap/run_readers.h) and merged by time, so the memory
+/// held is one block per open file, one chunk of the writer and its indexes, and, at the end, one map
+/// (/map/dr, /map/slam are single messages): bounded whatever the run's length. GPS positions become
+/// latitude and longitude about `origin` (export_topics.h).
 /// @throws sim::InputError for an unreadable or malformed file of the run (named).
-ExportSummary ExportRun(const std::filesystem::path& run_dir, sim::ByteSink* sink, const WriterOptions& options);
+ExportSummary ExportRun(const std::filesystem::path& run_dir, sim::ByteSink* sink, const WriterOptions& options,
+                        const GeodeticOrigin& origin = {});
 
 /// seatwin's topic map (the `topics.yaml` written beside every export): which topic holds which stream.
 std::string TopicsYaml();
@@ -33,7 +39,7 @@ std::string TopicsYaml();
 /// map to `TopicsPathFor(out)` the same way.
 /// @throws sim::InputError when refused or the run is unreadable.
 ExportSummary ExportRunToFile(const std::filesystem::path& run_dir, const std::filesystem::path& out,
-                              const WriterOptions& options, bool overwrite);
+                              const WriterOptions& options, bool overwrite, const GeodeticOrigin& origin = {});
 
 /// `run.mcap` → `run.topics.yaml` beside it.
 std::filesystem::path TopicsPathFor(const std::filesystem::path& mcap_path);

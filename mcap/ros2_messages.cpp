@@ -63,6 +63,24 @@ const std::map<std::string, Definition>& Definitions() {
        {"std_msgs/Header header\nuint32 height\nuint32 width\nPointField[] fields\nbool is_bigendian\n"
         "uint32 point_step\nuint32 row_step\nuint8[] data\nbool is_dense\n",
         {"std_msgs/Header", "sensor_msgs/PointField"}}},
+      {"sensor_msgs/NavSatStatus",
+       {"int8 STATUS_NO_FIX = -1\nint8 STATUS_FIX = 0\nint8 STATUS_SBAS_FIX = 1\nint8 STATUS_GBAS_FIX = 2\n"
+        "int8 status\nuint16 SERVICE_GPS = 1\nuint16 SERVICE_GLONASS = 2\nuint16 SERVICE_COMPASS = 4\n"
+        "uint16 SERVICE_GALILEO = 8\nuint16 service\n",
+        {}}},
+      {"sensor_msgs/NavSatFix",
+       {"std_msgs/Header header\nNavSatStatus status\nfloat64 latitude\nfloat64 longitude\nfloat64 altitude\n"
+        "float64[9] position_covariance\nuint8 COVARIANCE_TYPE_UNKNOWN = 0\nuint8 COVARIANCE_TYPE_APPROXIMATED = 1\n"
+        "uint8 COVARIANCE_TYPE_DIAGONAL_KNOWN = 2\nuint8 COVARIANCE_TYPE_KNOWN = 3\nuint8 position_covariance_type\n",
+        {"std_msgs/Header", "sensor_msgs/NavSatStatus"}}},
+      {"diagnostic_msgs/KeyValue", {"string key\nstring value\n", {}}},
+      {"diagnostic_msgs/DiagnosticStatus",
+       {"byte OK = 0\nbyte WARN = 1\nbyte ERROR = 2\nbyte STALE = 3\nbyte level\nstring name\nstring message\n"
+        "string hardware_id\nKeyValue[] values\n",
+        {"diagnostic_msgs/KeyValue"}}},
+      {"diagnostic_msgs/DiagnosticArray",
+       {"std_msgs/Header header\nDiagnosticStatus[] status\n",
+        {"std_msgs/Header", "diagnostic_msgs/DiagnosticStatus"}}},
   };
   return defs;
 }
@@ -228,6 +246,35 @@ std::string PointCloud2(const Header& h, const std::vector<CloudField>& fields, 
   w.Put<std::uint32_t>(static_cast<std::uint32_t>(step * points));
   w.PutBytes(point_bytes);
   w.PutBool(true);
+  return w.Take();
+}
+
+std::string NavSatFixMessage(const NavSatFix& f) {
+  CdrWriter w;
+  Put(&w, f.header);
+  w.Put<std::int8_t>(f.status);
+  w.Put<std::uint16_t>(1);  // SERVICE_GPS
+  for (double v : {f.latitude_deg, f.longitude_deg, f.altitude_m}) w.Put<double>(v);
+  PutArray(&w, f.position_covariance);
+  w.Put<std::uint8_t>(f.covariance_type);
+  return w.Take();
+}
+
+std::string DiagnosticArray(const Header& h, const std::vector<DiagnosticStatus>& statuses) {
+  CdrWriter w;
+  Put(&w, h);
+  w.PutCount(statuses.size());
+  for (const DiagnosticStatus& s : statuses) {
+    w.Put<std::uint8_t>(s.level);
+    w.PutString(s.name);
+    w.PutString(s.message);
+    w.PutString(s.hardware_id);
+    w.PutCount(s.values.size());
+    for (const auto& [key, value] : s.values) {
+      w.PutString(key);
+      w.PutString(value);
+    }
+  }
   return w.Take();
 }
 

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mcap/cdr.h"
@@ -83,5 +84,25 @@ struct CloudField {
 /// `rows[i]` holds point i's values in field order (uint32 fields as their value in a float-free slot).
 std::string PointCloud2(const Header& h, const std::vector<CloudField>& fields, std::size_t points,
                         const std::string& point_bytes);
+
+/// sensor_msgs/NavSatFix (service GPS): latitude, longitude in degrees (WGS-84), altitude in m above the
+/// ellipsoid (NaN when unknown); position_covariance in m² on (east, north, up), row-major.
+struct NavSatFix {
+  Header header;
+  std::int8_t status = -1;  ///< STATUS_NO_FIX −1, STATUS_FIX 0
+  double latitude_deg = 0.0, longitude_deg = 0.0, altitude_m = 0.0;
+  std::array<double, 9> position_covariance{};
+  std::uint8_t covariance_type = 0;  ///< UNKNOWN 0, APPROXIMATED 1, DIAGONAL_KNOWN 2, KNOWN 3
+};
+std::string NavSatFixMessage(const NavSatFix& f);
+
+/// diagnostic_msgs/DiagnosticStatus (level OK 0, WARN 1, ERROR 2, STALE 3) with its key/value pairs.
+struct DiagnosticStatus {
+  std::uint8_t level = 0;
+  std::string name, message, hardware_id;
+  std::vector<std::pair<std::string, std::string>> values;
+};
+/// diagnostic_msgs/DiagnosticArray.
+std::string DiagnosticArray(const Header& h, const std::vector<DiagnosticStatus>& statuses);
 
 }  // namespace seatwin::mcap::ros2

@@ -5,6 +5,7 @@ find_package(GTest REQUIRED)  # (imported targets are folder-scoped: this folder
 seatwin_add_test(mcap_test
   SOURCES
     mcap_test.cpp
+    export_test.cpp
     reader_test.cpp
     ../test_utils/cli.cpp
   LIBS seatwin::mcap
@@ -27,30 +28,36 @@ set_tests_properties(mcap.npm_install PROPERTIES FIXTURES_SETUP mcap_npm TIMEOUT
 # one short run with --mcap (its run.mcap is validated too), exported again per compression below
 add_test(NAME mcap.run
   COMMAND seatwin run ${PROJECT_SOURCE_DIR}/scenarios/reference/harbour_pantilt_short.yaml --quiet --threads 2
-          --overwrite --mcap --out ${run_dir})
+          --overwrite --mcap --no-report --out ${run_dir})
 set_tests_properties(mcap.run PROPERTIES FIXTURES_SETUP mcap_run TIMEOUT 300 LABELS integration)
 
-add_test(NAME mcap.validate_run_flag COMMAND /usr/bin/node ${validate} ${run_dir}/run.mcap ${run_dir})
-set_tests_properties(mcap.validate_run_flag PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_run" ENVIRONMENT "${node_env}"
-                     TIMEOUT 120 LABELS integration)
-# (run.mcap above is the uncompressed export of the same run)
-foreach(compression zstd lz4)
-  add_test(NAME mcap.export_${compression}
-    COMMAND bash -c "rm -f '${bag_dir}/${compression}.mcap' '${bag_dir}/${compression}.topics.yaml' && '$<TARGET_FILE:seatwin>' export mcap '${run_dir}' --out '${bag_dir}/${compression}.mcap' --compression ${compression} && /usr/bin/node '${validate}' '${bag_dir}/${compression}.mcap' '${run_dir}'")
-  set_tests_properties(mcap.export_${compression} PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_run"
-                       ENVIRONMENT "${node_env}" TIMEOUT 120 LABELS integration)
-endforeach()
+# a second run with every sensor (GPS fixes and dropouts, a manifest with warnings), exported with zstd
+set(all_dir ${CMAKE_CURRENT_BINARY_DIR}/all_sensors_run)
+add_test(NAME mcap.run_all_sensors
+  COMMAND bash -c "'$<TARGET_FILE:seatwin>' run '${PROJECT_SOURCE_DIR}/scenarios/reference/all_sensors_short.yaml' --quiet --threads 2 --overwrite --no-report --out '${all_dir}' && rm -f '${bag_dir}/all.mcap' '${bag_dir}/all.topics.yaml' && '$<TARGET_FILE:seatwin>' export mcap '${all_dir}' --out '${bag_dir}/all.mcap' --compression zstd")
+set_tests_properties(mcap.run_all_sensors PROPERTIES FIXTURES_SETUP mcap_all TIMEOUT 300 LABELS integration)
+
+# the run's zstd and lz4 exports (run.mcap, from `run --mcap`, is the uncompressed one): one validator process
+# reads run.mcap in full against the run and the compressed bags record by record, their messages equal
+add_test(NAME mcap.validate_exports
+  COMMAND bash -c "rm -f '${bag_dir}'/zstd.* '${bag_dir}'/lz4.* && for c in zstd lz4; do '$<TARGET_FILE:seatwin>' export mcap '${run_dir}' --out '${bag_dir}/'$c.mcap --compression $c > /dev/null || exit 1; done && /usr/bin/node '${validate}' '${run_dir}' '${run_dir}/run.mcap' '${bag_dir}/zstd.mcap' '${bag_dir}/lz4.mcap'")
+set_tests_properties(mcap.validate_exports PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_run" FIXTURES_SETUP mcap_bags
+                     ENVIRONMENT "${node_env}" TIMEOUT 120 LABELS integration)
+add_test(NAME mcap.validate_all_sensors COMMAND /usr/bin/node ${validate} ${all_dir} ${bag_dir}/all.mcap)
+set_tests_properties(mcap.validate_all_sensors PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_all"
+                     ENVIRONMENT "${node_env}" TIMEOUT 120 LABELS integration)
 # the validator itself: one flipped byte inside a chunk's records must fail it (a CRC the client checks)
 add_test(NAME mcap.validator_catches_corruption
-  COMMAND bash -c "python3 -c \"import sys; b=bytearray(open(sys.argv[1],'rb').read()); b[len(b)//2]^=0x40; open(sys.argv[2],'wb').write(b)\" '${run_dir}/run.mcap' '${bag_dir}/corrupt.mcap' && ! /usr/bin/node '${validate}' '${bag_dir}/corrupt.mcap' '${run_dir}'")
+  COMMAND bash -c "python3 -c \"import sys; b=bytearray(open(sys.argv[1],'rb').read()); b[len(b)//2]^=0x40; open(sys.argv[2],'wb').write(b)\" '${run_dir}/run.mcap' '${bag_dir}/corrupt.mcap' && ! /usr/bin/node '${validate}' '${run_dir}' '${bag_dir}/corrupt.mcap'")
 set_tests_properties(mcap.validator_catches_corruption PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_run"
                      ENVIRONMENT "${node_env}" TIMEOUT 120 LABELS integration)
 
-# export -> import -> seatwin slam: DR byte-identical, SLAM within 1 cm of seatwin slam on the run itself
+# the lz4 bag -> import -> seatwin slam: DR byte-identical, SLAM within 1 cm of `seatwin slam` on the run
+# itself, which is the run's own est/ (tests/integration/cli_test.cpp, all_sensors_test.cpp check that)
 add_test(NAME mcap.round_trip
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/round_trip.sh $<TARGET_FILE:seatwin> ${run_dir}
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/round_trip.sh $<TARGET_FILE:seatwin> ${run_dir} ${bag_dir}/lz4.mcap
           ${CMAKE_CURRENT_BINARY_DIR}/round_trip)
-set_tests_properties(mcap.round_trip PROPERTIES FIXTURES_REQUIRED mcap_run TIMEOUT 300 LABELS integration)
+set_tests_properties(mcap.round_trip PROPERTIES FIXTURES_REQUIRED "mcap_run;mcap_bags" TIMEOUT 300 LABELS integration)
 
 # our reader on bags written by @mcap/core's writer: foreign topic names and frames, zstd and lz4 chunks
 add_test(NAME mcap.foreign_bags
@@ -65,3 +72,9 @@ add_test(NAME mcap.layout_topics
           ${run_dir}/run.mcap)
 set_tests_properties(mcap.layout_topics PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_run" ENVIRONMENT "${node_env}"
                      TIMEOUT 120 LABELS integration)
+
+# the export streams: exporting 3 copies of the run back to back takes no more memory than the run itself
+add_test(NAME mcap.export_bounded_memory
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bounded_memory.py $<TARGET_FILE:seatwin> ${run_dir}
+          ${CMAKE_CURRENT_BINARY_DIR}/bounded_memory)
+set_tests_properties(mcap.export_bounded_memory PROPERTIES FIXTURES_REQUIRED mcap_run TIMEOUT 300 LABELS integration)

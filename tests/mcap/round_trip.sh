@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
-# Round trip: export a run (lz4 chunks), import the bag, run `seatwin slam` on both; the DR trajectory must
-# be byte-identical and the SLAM positions within 1 cm of the original's.
-#   round_trip.sh SEATWIN RUN_DIR WORK_DIR
+# Round trip: import the run's bag (lz4 chunks), run `seatwin slam` on it; the DR trajectory must be
+# byte-identical and the SLAM positions within 1 cm of `seatwin slam` on the run itself, which writes the
+# run's own est/dr.tum and est/slam.tum byte for byte (tests/integration/cli_test.cpp, all_sensors_test.cpp).
+#   round_trip.sh SEATWIN RUN_DIR BAG WORK_DIR
 set -euo pipefail
-seatwin=$1 run=$2 work=$3
+seatwin=$1 run=$2 bag=$3 work=$4
 rm -rf "$work" && mkdir -p "$work"
-"$seatwin" export mcap "$run" --out "$work/bag.mcap" --compression lz4
-"$seatwin" import mcap "$work/bag.mcap" --out "$work/dataset"
+"$seatwin" import mcap "$bag" --out "$work/dataset"
 "$seatwin" slam "$work/dataset" --out "$work/slam_imported"
-"$seatwin" slam "$run" --out "$work/slam_original"
+mkdir -p "$work/slam_original" && cp -r "$run/est" "$work/slam_original/est"
 cmp "$work/slam_imported/est/dr.tum" "$work/slam_original/est/dr.tum"
 echo "dr.tum byte-identical"
 /usr/bin/python3 - "$work/slam_imported/est/slam.tum" "$work/slam_original/est/slam.tum" <<'PY'

@@ -1,5 +1,7 @@
-// Reads a seatwin MCAP export with the reference clients and checks it against its run directory.
-//   node validate_export.cjs BAG.mcap RUN_DIR
+// Reads seatwin MCAP exports with the reference clients and checks them against their run directory.
+//   node validate_export.cjs RUN_DIR BAG.mcap [OTHER.mcap ...]
+// BAG is checked in full (below); each OTHER (the same run exported with other chunk compressions) gets the
+// same record, CRC and summary checks, and its messages must be BAG's, byte for byte, in the same order.
 // @mcap/core reads every record (stream reader, chunk CRCs checked), then the indexed reader checks the
 // summary CRC and reads every message through the chunk and message indexes; the data-section CRC is
 // recomputed with @foxglove/crc. Every message is decoded with @foxglove/rosmsg (the ros2msg schema) and
@@ -20,7 +22,7 @@ function check(ok, what) {
   checks++;
   if (!ok) {
     failures++;
-    if (failures <= 20) console.error("FAIL: " + what);
+    if (failures <= Number(process.env.VALIDATE_MAX_FAILURES ?? 20)) console.error("FAIL: " + what);
   }
 }
 
@@ -54,16 +56,8 @@ function plyInfo(file) {
   return { count, first };
 }
 
-async function main() {
-  const [bagPath, runDir] = process.argv.slice(2);
-  await zstd.isLoaded;
-  await lz4.isLoaded;
-  const decompressHandlers = {
-    zstd: (buf, size) => zstd.decompress(buf, Number(size)),
-    lz4: (buf, size) => lz4(buf, Number(size)),
-  };
+async function readBag(bagPath, decompressHandlers) {
   const bytes = new Uint8Array(fs.readFileSync(bagPath));
-
   // 1. every record, in file order
   const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true, includeChunks: true });
   stream.append(bytes);
@@ -110,6 +104,18 @@ async function main() {
   check(indexedCount === streamed.length, "indexed reader reads every message");
   for (const [id, n] of stats.channelMessageCounts) check(perChannel.get(id) === n, "channel " + id + " count");
   check(stats.messageStartTime === streamed[0].logTime, "statistics start time");
+  return { indexed, streamed, counts };
+}
+
+async function main() {
+  const [runDir, bagPath, ...others] = process.argv.slice(2);
+  await zstd.isLoaded;
+  await lz4.isLoaded;
+  const decompressHandlers = {
+    zstd: (buf, size) => zstd.decompress(buf, Number(size)),
+    lz4: (buf, size) => lz4(buf, Number(size)),
+  };
+  const { indexed, streamed, counts } = await readBag(bagPath, decompressHandlers);
 
   // 3. decode every message with the Foxglove ROS 2 deserialiser
   const readers = new Map();
@@ -130,6 +136,22 @@ async function main() {
   compareWithRun(byTopic, runDir);
   console.log(`${path.basename(bagPath)}: ${streamed.length} messages, ${counts.Chunk} chunks, ` +
               `${Object.keys(byTopic).length} topics; ${checks - failures} passed, ${failures} failed`);
+  // 4. the other compressions: the same messages, byte for byte
+  const topicOf = (bag, m) => bag.indexed.channelsById.get(m.channelId).topic;
+  for (const other of others) {
+    const o = await readBag(other, decompressHandlers);
+    check(o.streamed.length === streamed.length, other + ": message count");
+    let same = 0;
+    o.streamed.forEach((m, i) => {
+      const a = streamed[i];
+      if (a && m.logTime === a.logTime && topicOf(o, m) === topicOf({ indexed }, a) &&
+          Buffer.compare(Buffer.from(m.data), Buffer.from(a.data)) === 0)
+        same++;
+    });
+    check(same === streamed.length, `${other}: ${same} of ${streamed.length} messages equal to ${bagPath}'s`);
+    console.log(`${path.basename(other)}: ${o.streamed.length} messages, ${o.counts.Chunk} chunks; same messages`);
+  }
+  console.log(`${checks - failures} passed, ${failures} failed`);
   process.exit(failures === 0 ? 0 : 1);
 }
 
@@ -204,6 +226,138 @@ function compareWithRun(byTopic, runDir) {
   const tfStatic = (byTopic["/tf_static"] ?? [])[0];
   check(tfStatic && tfStatic.transforms.some((t) => t.child_frame_id === "world_ned"), "/tf_static map→world_ned");
   check((byTopic["/tf"] ?? []).length > 0, "/tf present");
+  checkCovariances(byTopic, runDir);
+  checkDetections(byTopic);
+  checkGps(byTopic, runDir);
+  checkDiagnostics(byTopic, runDir);
+}
+
+// /mbes/points decoded: per ping its stamp, ping_index and per-beam valid flag and range
+function pingsOf(byTopic) {
+  return (byTopic["/mbes/points"] ?? []).map((c) => {
+    const dv = new DataView(c.data.buffer, c.data.byteOffset, c.data.byteLength);
+    const valid = [], range = [];
+    for (let i = 0; i < c.width; i++) {
+      valid.push(dv.getUint32(i * c.point_step + 32, true));
+      range.push(dv.getFloat32(i * c.point_step + 16, true));
+    }
+    const index = c.width > 0 ? dv.getUint32(36, true) : -1;
+    return { t: stampNs(c.header), index, valid, range };
+  });
+}
+
+// /dr/odometry and /slam/odometry: the covariance of the submap whose ping span holds the stamp (est/submaps.csv,
+// its upper triangle mirrored), all zeros elsewhere
+function checkCovariances(byTopic, runDir) {
+  const rows = csvRows(path.join(runDir, "est/submaps.csv"));
+  if (!rows.length || rows[0].first_ping === undefined) return;
+  const tOf = new Map(pingsOf(byTopic).map((p) => [p.index, p.t]));
+  const spans = rows.map((r) => ({ first: tOf.get(Number(r.first_ping)), last: tOf.get(Number(r.last_ping)), r }));
+  for (const [topic, prefix] of [["/dr/odometry", "P_dr"], ["/slam/odometry", "P"]]) {
+    let with_cov = 0;
+    for (const [i, m] of (byTopic[topic] ?? []).entries()) {
+      const t = stampNs(m.header);
+      const s = spans.find((x) => x.first <= t && t <= x.last);
+      const c = m.pose.covariance;
+      let ok = true;
+      for (let a = 0; a < 6; a++)
+        for (let b = 0; b < 6; b++) {
+          const want = s ? Number(s.r[prefix + Math.min(a, b) + Math.max(a, b)]) : 0;
+          ok &&= c[6 * a + b] === want;
+        }
+      check(ok, `${topic}[${i}] pose covariance = ${s ? "its submap's " + prefix : "0 (in no submap)"}`);
+      with_cov += s ? 1 : 0;
+    }
+    check(with_cov > 0, `${topic}: ${with_cov} poses carry a submap covariance`);
+  }
+}
+
+// /mbes/detections: one cloud per ping with its valid beams (the same ranges as /mbes/points), and per point
+// the trace invariant of the Cartesian covariance: var_y + var_z = σ_r² + r² σ_β² (J P_δ Jᵀ rotates P_δ's axes)
+function checkDetections(byTopic) {
+  const pings = pingsOf(byTopic), det = byTopic["/mbes/detections"] ?? [];
+  check(det.length === pings.length, "/mbes/detections: one message per ping");
+  det.forEach((c, k) => {
+    const p = pings[k];
+    const beams = p.valid.map((v, i) => (v ? i : -1)).filter((i) => i >= 0);
+    check(c.width === beams.length && c.fields.length === 13 && c.header.frame_id === "mbes",
+          `/mbes/detections[${k}]: ${c.width} detections, ${beams.length} valid beams`);
+    const dv = new DataView(c.data.buffer, c.data.byteOffset, c.data.byteLength);
+    for (let j = 0; j < c.width; j++) {
+      const f = (n) => dv.getFloat32(j * c.point_step + 4 * n, true);
+      const beam = dv.getUint32(j * c.point_step + 44, true);
+      const r = f(4), sr = f(6), sb = f(7);
+      const trace = sr * sr + r * r * sb * sb;
+      check(beam === beams[j] && r === p.range[beam] && Math.abs(f(8) + f(9) - trace) <= 1e-5 * trace + 1e-12 &&
+            f(8) >= 0 && f(9) >= 0 && f(10) * f(10) <= f(8) * f(9) * (1 + 1e-5),
+            `/mbes/detections[${k}] point ${j}`);
+    }
+  });
+}
+
+// /gps: one NavSatFix per gps.csv row; a fix: STATUS_FIX, latitude/longitude of x, y about the origin (0, 0)
+// (the local-tangent-plane formula, written here from WGS-84's radii), σ² from calib; a dropout: NO_FIX, NaN
+function checkGps(byTopic, runDir) {
+  const rows = csvRows(path.join(runDir, "sensors/gps/gps.csv"));
+  const gps = byTopic["/gps"] ?? [];
+  check(gps.length === rows.length, `/gps: ${gps.length} messages for ${rows.length} gps.csv rows`);
+  if (!rows.length) return;
+  const calib = JSON.parse(fs.readFileSync(path.join(runDir, "calib/nominal.json"), "utf8"));
+  const sigma = calib.noise.gps.horizontal_sigma_m;
+  const a = 6378137.0, f = 1 / 298.257223563, e2 = f * (2 - f);
+  const M = a * (1 - e2), N = a;  // at latitude 0
+  rows.forEach((row, i) => {
+    const m = gps[i];
+    check(stampNs(m.header) === ns(row.t_s) && m.header.frame_id === "gps", `/gps[${i}] stamp and frame`);
+    if (row.valid !== "1")
+      return check(m.status.status === -1 && Number.isNaN(m.latitude) && m.position_covariance_type === 0,
+                   `/gps[${i}] dropout`);
+    const lat = (Number(row.x_W_m) / M) * (180 / Math.PI), lon = (Number(row.y_W_m) / N) * (180 / Math.PI);
+    check(m.status.status === 0 && Math.abs(m.latitude - lat) < 1e-12 && Math.abs(m.longitude - lon) < 1e-12 &&
+          Number.isNaN(m.altitude) && m.position_covariance_type === 2 &&
+          m.position_covariance[0] === sigma * sigma && m.position_covariance[4] === sigma * sigma,
+          `/gps[${i}] fix`);
+  });
+}
+
+// /diagnostics: per sensor a status at its first record and at every change of validity (recomputed here from
+// the CSVs and the decoded pings), and the run's warnings (manifest.json) as a final seatwin/run status
+function checkDiagnostics(byTopic, runDir) {
+  const diag = (byTopic["/diagnostics"] ?? []).map((m) => ({ t: stampNs(m.header), s: m.status[0] }));
+  const transitions = (records) => {
+    const out = [];
+    let last = null, drops = 0;
+    for (const { t, ok } of records) {
+      if (ok === last) continue;
+      if (!ok) drops++;
+      out.push({ t, level: ok ? 0 : 1, drops });
+      last = ok;
+    }
+    return out;
+  };
+  const fromCsv = (file) => csvRows(path.join(runDir, file)).map((r) => ({ t: ns(r.t_s), ok: r.valid === "1" }));
+  const expected = {
+    "seatwin/dvl": transitions(fromCsv("sensors/dvl/dvl.csv")),
+    "seatwin/usbl": transitions(fromCsv("sensors/usbl/usbl.csv")),
+    "seatwin/gps": transitions(fromCsv("sensors/gps/gps.csv")),
+    "seatwin/mbes": transitions(pingsOf(byTopic).map((p) => ({ t: p.t, ok: p.valid.some((v) => v === 1) }))),
+  };
+  for (const [name, want] of Object.entries(expected)) {
+    const got = diag.filter((d) => d.s.name === name);
+    check(got.length === want.length &&
+          got.every((d, k) => d.t === want[k].t && d.s.level === want[k].level &&
+                              d.s.values[0].value === String(want[k].drops)),
+          `/diagnostics ${name}: ${got.length} statuses, ${want.length} changes of validity expected`);
+  }
+  const manifest = path.join(runDir, "manifest.json");
+  const run = diag.filter((d) => d.s.name === "seatwin/run");
+  if (!fs.existsSync(manifest)) return check(run.length === 0, "/diagnostics: no seatwin/run without a manifest");
+  const warnings = JSON.parse(fs.readFileSync(manifest, "utf8")).warnings;
+  const last = diag[diag.length - 1];
+  check(run.length === 1 && last.s.name === "seatwin/run" &&
+        JSON.stringify(Object.fromEntries(last.s.values.map((v) => [v.key, Number(v.value)]))) ===
+          JSON.stringify(warnings) && last.s.level === (Object.keys(warnings).length ? 1 : 0),
+        "/diagnostics seatwin/run = manifest.json warnings");
 }
 
 main().catch((e) => {

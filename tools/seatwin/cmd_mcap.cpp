@@ -1,13 +1,16 @@
 // Commands: export mcap, import mcap (and the bag of `run --mcap`).
 #include "tools/seatwin/cmd_mcap.h"
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "mcap/export.h"
 #include "mcap/import.h"
 #include "sim/byte_sink.h"
+#include "sim/error.h"
 
 namespace seatwin::tools {
 
@@ -47,6 +50,7 @@ void RegisterMcapCommands(CLI::App& app, CommandContext& /*ctx*/) {
   RegisterImport(app);
   struct ExportArgs {
     std::string run_dir, out, compression = "none";
+    std::vector<double> origin;
     bool overwrite = false;
   };
   auto args = std::make_shared<ExportArgs>();
@@ -57,13 +61,24 @@ void RegisterMcapCommands(CLI::App& app, CommandContext& /*ctx*/) {
   mcap->add_option("--out", args->out, "The bag to write (BAG.mcap; BAG.topics.yaml is written beside it)")->required();
   mcap->add_option("--compression", args->compression, "Chunk compression: none (default), zstd or lz4");
   mcap->add_flag("--overwrite", args->overwrite, "Replace an existing file at --out");
+  mcap->add_option("--geodetic-origin", args->origin,
+                   "LAT,LON[,ALT]: W's origin on WGS-84 (deg, deg, m) for /gps (default 0,0,0)")
+      ->delimiter(',')
+      ->expected(2, 3);
   mcap->footer(
       "--out: an existing file is never replaced without --overwrite, a folder never; the bag is written to\n"
       "BAG.mcap.tmp and renamed when complete (an error leaves nothing); it may not lie inside RUN_DIR.");
   mcap->callback([args] {
     mcap::WriterOptions options;
     options.compression = mcap::ParseCompression(args->compression);
-    const auto summary = mcap::ExportRunToFile(args->run_dir, args->out, options, args->overwrite);
+    mcap::GeodeticOrigin origin;
+    if (args->origin.size() >= 2)
+      origin = {args->origin[0], args->origin[1], args->origin.size() > 2 ? args->origin[2] : 0.0};
+    if (std::abs(origin.latitude_deg) > 89.0 || std::abs(origin.longitude_deg) > 180.0)
+      throw sim::InputError(sim::FileLocation{}, "--geodetic-origin",
+                            "a latitude within ±89° and a longitude within ±180°",
+                            std::to_string(origin.latitude_deg) + "," + std::to_string(origin.longitude_deg));
+    const auto summary = mcap::ExportRunToFile(args->run_dir, args->out, options, args->overwrite, origin);
     std::printf("%llu messages on %zu topics written to %s\n", static_cast<unsigned long long>(summary.messages),
                 summary.channels, args->out.c_str());
   });
