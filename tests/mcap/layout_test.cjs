@@ -20,6 +20,7 @@ async function main() {
       Object.keys(cfg.transforms ?? {}).forEach((k) => frames.add(k.replace(/^frame:/, "")));
     }
     if (id.startsWith("Plot!")) for (const p of cfg.paths) topics.add(/^(\/[^.]*)\./.exec(p.value)[1]);
+    if (cfg.topicToRender) topics.add(cfg.topicToRender);  // (the diagnostics panels)
   }
   const bytes = new Uint8Array(fs.readFileSync(bagPath));
   const reader = await McapIndexedReader.Initialize({
