@@ -3,6 +3,7 @@
 #include "scenarios/internal/yaml_archive.h"
 #include "sim/dataset.h"
 #include "sim/error.h"
+#include "sim/input_limits.h"
 
 namespace seatwin::scenarios {
 
@@ -112,7 +113,7 @@ std::filesystem::path ScenarioBaseDir(const std::filesystem::path& scenario_file
 }
 
 Scenario LoadScenarioFile(const std::filesystem::path& path) {
-  const std::string text = sim::ReadFile(path);
+  const std::string text = sim::ReadFileCapped(path, sim::kMaxScenarioFileBytes, "kMaxScenarioFileBytes");
   return LoadScenarioString(text, path.string(), ScenarioBaseDir(path));
 }
 

@@ -1,7 +1,10 @@
 #include "scenarios/internal/yaml_archive.h"
 
 #include <cmath>
+#include <cstdint>
 #include <map>
+
+#include "sim/input_limits.h"
 
 namespace seatwin::scenarios::internal {
 
@@ -70,15 +73,50 @@ void CheckDuplicateKeys(const YAML::Node& node, const std::string& path, const s
   }
 }
 
+// ---- the hostile-input limits (sim/input_limits.h): depth and node count, aliases expanded where used
+class YamlLimitWalk {
+ public:
+  explicit YamlLimitWalk(const std::string& file) : file_(file) {}
+
+  void Visit(const YAML::Node& node, int depth) {
+    if (++nodes_ > sim::kMaxYamlNodes)
+      Refuse(node, "more than the limit kMaxYamlNodes = " + std::to_string(sim::kMaxYamlNodes) +
+                       " nodes (aliases counted where they are used)");
+    if (depth > sim::kMaxYamlDepth)
+      Refuse(node, "nested deeper than the limit kMaxYamlDepth = " + std::to_string(sim::kMaxYamlDepth));
+    if (node.IsSequence()) {
+      for (const YAML::Node& item : node) Visit(item, depth + 1);
+    } else if (node.IsMap()) {
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        Visit(it->first, depth + 1);
+        Visit(it->second, depth + 1);
+      }
+    }
+  }
+
+ private:
+  [[noreturn]] void Refuse(const YAML::Node& node, const std::string& what) const {
+    const YAML::Mark m = node.Mark();
+    throw sim::InputError(sim::FileLocation{file_, m.line + 1, m.column + 1}, "YAML " + what);
+  }
+  const std::string& file_;
+  std::uint64_t nodes_ = 0;
+};
+
 }  // namespace
 
 YAML::Node ParseYaml(const std::string& text, const std::string& file) {
+  if (text.size() > sim::kMaxScenarioFileBytes)
+    throw sim::InputError(sim::FileLocation{file}, "YAML text of " + std::to_string(text.size()) +
+                                                       " bytes exceeds the limit kMaxScenarioFileBytes = " +
+                                                       std::to_string(sim::kMaxScenarioFileBytes) + " bytes");
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw sim::InputError(sim::FileLocation{file, e.mark.line + 1, e.mark.column + 1}, "syntax error: " + e.msg);
   }
+  YamlLimitWalk(file).Visit(root, 0);
   CheckDuplicateKeys(root, "", file);
   return root;
 }

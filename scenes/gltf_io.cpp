@@ -7,9 +7,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 #include <utility>
 
 #include "sim/error.h"
+#include "sim/input_limits.h"
 
 namespace seatwin::scenes {
 namespace {
@@ -32,12 +34,26 @@ struct AccessorView {
   int component_type = 0;
 };
 
+// end of element `count − 1` of an accessor (begin + (count − 1)·stride + elem), false when it overflows
+bool AccessorEnd(std::size_t begin, std::size_t count, std::size_t stride, std::size_t elem, std::size_t* end) {
+  if (count == 0) {
+    *end = begin;
+    return true;
+  }
+  std::size_t span = 0;
+  return !__builtin_mul_overflow(count - 1, stride, &span) && !__builtin_add_overflow(span, elem, &span) &&
+         !__builtin_add_overflow(begin, span, end);
+}
+
 AccessorView View(const tinygltf::Model& m, int index, const std::string& path, int expect_components) {
   if (index < 0 || index >= static_cast<int>(m.accessors.size()))
     Fail(path, "accessor " + std::to_string(index) + " does not exist");
   const tinygltf::Accessor& acc = m.accessors[static_cast<std::size_t>(index)];
   const std::string name = "accessor " + std::to_string(index);
   if (acc.sparse.isSparse) Fail(path, name + ": sparse accessors are not supported");
+  if (acc.count > sim::kMaxGltfAccessorElements)
+    Fail(path, name + " declares " + std::to_string(acc.count) + " elements, more than the limit " +
+                   "kMaxGltfAccessorElements = " + std::to_string(sim::kMaxGltfAccessorElements));
   if (acc.bufferView < 0 || acc.bufferView >= static_cast<int>(m.bufferViews.size()))
     Fail(path, name + " has no buffer view");
   const tinygltf::BufferView& bv = m.bufferViews[static_cast<std::size_t>(acc.bufferView)];
@@ -54,11 +70,14 @@ AccessorView View(const tinygltf::Model& m, int index, const std::string& path, 
   v.count = acc.count;
   const std::size_t elem = static_cast<std::size_t>(csize) * static_cast<std::size_t>(ncomp);
   v.stride = bv.byteStride > 0 ? bv.byteStride : elem;
-  const std::size_t begin = bv.byteOffset + acc.byteOffset;
-  const std::size_t end = v.count == 0 ? begin : begin + (v.count - 1) * v.stride + elem;
-  if (end > bv.byteOffset + bv.byteLength || end > buf.data.size())
-    Fail(path, name + " reads past the end of its buffer (" + std::to_string(end) + " > " +
-                   std::to_string(std::min(bv.byteOffset + bv.byteLength, buf.data.size())) + " bytes)");
+  // (every sum and product checked: declared offsets and counts are the file's, not ours)
+  std::size_t begin = 0, end = 0, view_end = 0;
+  const bool fits = !__builtin_add_overflow(bv.byteOffset, acc.byteOffset, &begin) &&
+                    !__builtin_add_overflow(bv.byteOffset, bv.byteLength, &view_end) &&
+                    AccessorEnd(begin, v.count, v.stride, elem, &end);
+  if (!fits || end > view_end || end > buf.data.size())
+    Fail(path, name + " reads past the end of its buffer (" + (fits ? std::to_string(end) : "an overflowing end") +
+                   " > " + std::to_string(std::min(view_end, buf.data.size())) + " bytes)");
   v.base = buf.data.data() + begin;
   return v;
 }
@@ -130,15 +149,44 @@ Eigen::Matrix3d GltfToNed() {
 
 namespace {
 
-tinygltf::Model LoadModel(const std::string& path) {
+// tinygltf's file reads (external buffers and images) capped at kMaxGltfFileBytes, regular files only
+bool ReadCapped(std::vector<unsigned char>* out, std::string* err, const std::string& file, void*) {
+  try {
+    const std::string bytes = sim::ReadFileCapped(file, sim::kMaxGltfFileBytes, "kMaxGltfFileBytes");
+    out->assign(bytes.begin(), bytes.end());
+    return true;
+  } catch (const sim::InputError& e) {
+    if (err != nullptr) *err += e.what() + std::string("\n");
+    return false;
+  }
+}
+
+bool Exists(const std::string& file, void*) {
+  std::error_code ec;
+  return std::filesystem::exists(file, ec);
+}
+
+// the JSON chunk of a .glb (header: magic, version, length; then chunk 0: length, type "JSON", data)
+std::string_view GlbJsonChunk(const std::string& bytes) {
+  if (bytes.size() < 20) return {};
+  std::uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);
+  return std::string_view(bytes).substr(20, length);
+}
+
+tinygltf::Model LoadModel(const std::string& bytes, bool binary, const std::string& path, const std::string& base_dir) {
+  sim::CheckJsonDepth(binary ? GlbJsonChunk(bytes) : std::string_view(bytes), sim::kMaxJsonDepth, path);
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&SkipImage, nullptr);
+  loader.SetFsCallbacks(
+      tinygltf::FsCallbacks{&Exists, &tinygltf::ExpandFilePath, &ReadCapped, &tinygltf::WriteWholeFile, nullptr});
   tinygltf::Model model;
   std::string err, warn;
-  const bool binary = path.size() >= 4 &&
-                      (path.compare(path.size() - 4, 4, ".glb") == 0 || path.compare(path.size() - 4, 4, ".GLB") == 0);
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, static_cast<unsigned>(bytes.size()),
+                                                       base_dir)
+                         : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
+                                                      static_cast<unsigned>(bytes.size()), base_dir);
   if (!ok) Fail(path, "cannot load glTF: " + (err.empty() ? std::string("unknown error") : err));
   for (const std::string& ext : model.extensionsRequired)
     Fail(path, "required glTF extension '" + ext + "' is not supported");
@@ -372,8 +420,19 @@ void AppendObject(const SceneObject& o, tinygltf::Model* model, tinygltf::Scene*
 }  // namespace
 
 Scene ImportGltf(const std::string& path, sim::Diagnostics* diagnostics) {
-  const tinygltf::Model model = LoadModel(path);
-  return Importer(model, path, diagnostics).Run();
+  const bool binary = path.size() >= 4 &&
+                      (path.compare(path.size() - 4, 4, ".glb") == 0 || path.compare(path.size() - 4, 4, ".GLB") == 0);
+  const std::string bytes = sim::ReadFileCapped(path, sim::kMaxGltfFileBytes, "kMaxGltfFileBytes");
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return ImportGltfBytes(bytes, binary, path, parent.empty() ? "." : parent.string(), diagnostics);
+}
+
+Scene ImportGltfBytes(const std::string& bytes, bool binary, const std::string& name, const std::string& base_dir,
+                      sim::Diagnostics* diagnostics) {
+  if (bytes.size() > sim::kMaxGltfFileBytes)
+    Fail(name, "more than the limit kMaxGltfFileBytes = " + std::to_string(sim::kMaxGltfFileBytes) + " bytes");
+  const tinygltf::Model model = LoadModel(bytes, binary, name, base_dir);
+  return Importer(model, name, diagnostics).Run();
 }
 
 void ExportGlb(const Scene& scene, const std::string& path) {

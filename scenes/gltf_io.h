@@ -32,7 +32,16 @@ Eigen::Matrix3d GltfToNed();
 /// Loads a .gltf (JSON, external or embedded buffers) or .glb file into a scene in W.
 /// @throws sim::InputError naming the file: unreadable, syntax error, unsupported feature (required
 /// extensions such as Draco, sparse accessors, non-float positions), or out-of-range indices.
+/// Limits (sim/input_limits.h, docs/reliability.md): the file and each external buffer at most
+/// kMaxGltfFileBytes, regular files only; JSON nested at most kMaxJsonDepth; an accessor at most
+/// kMaxGltfAccessorElements elements and inside its buffer view and buffer (overflow-checked), all refused
+/// before any allocation sized by the file's declarations.
 Scene ImportGltf(const std::string& path, sim::Diagnostics* diagnostics = nullptr);
+
+/// ImportGltf of bytes already in memory (`binary`: a .glb), named `name` in errors, external buffers
+/// resolved against `base_dir`.
+Scene ImportGltfBytes(const std::string& bytes, bool binary, const std::string& name, const std::string& base_dir,
+                      sim::Diagnostics* diagnostics = nullptr);
 
 /// Writes the scene as a binary .glb: one node and one mesh per object, materials with their extras.
 /// @throws sim::InputError when the file cannot be written.

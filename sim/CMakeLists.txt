@@ -13,6 +13,7 @@ seatwin_add_module(sim
     dataset.cpp
     run_directory.cpp
     ply.cpp
+    input_limits.cpp
     byte_sink.cpp
     sensor_streams.cpp
     parallel_for.cpp

@@ -36,6 +36,7 @@ add_subdirectory(integration)
 add_subdirectory(bench)
 add_subdirectory(studies)
 add_subdirectory(sweeps)
+add_subdirectory(fuzz)
 
 # the layering check (tools/check_layers.py: which folder may include which) and the size check
 # (tools/check_sizes.py: files <= 800 lines, functions <= 80 outside tests/), each with its own test
