@@ -14,6 +14,18 @@ option(SEATWIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEATWIN_BUILD_BENCH "Also build the Google Benchmark / Open3D comparison targets of bench/ (make bench)" OFF)
 option(SEATWIN_WERROR "Treat compiler warnings as errors" ON)
 
+# sanitizers and fuzzing (issue 25, docs/reliability.md; clang): SEATWIN_SANITIZE=address,undefined or thread
+# instruments every target; SEATWIN_FUZZ adds libFuzzer's coverage and the fuzz targets of tests/fuzz
+set(SEATWIN_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize=...), e.g. address,undefined")
+option(SEATWIN_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(SEATWIN_SANITIZE)
+  add_compile_options(-fsanitize=${SEATWIN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SEATWIN_SANITIZE})
+endif()
+if(SEATWIN_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/tools/cmake)
 include(SeatwinDefaults)
 find_program(SEATWIN_CCACHE ccache)

@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DSEATWIN_WERROR=ON
 DEMO_OUT ?= out/demo
 
-.PHONY: all deps build demo test bench clean
+.PHONY: all deps build demo test bench fuzz sanitize clean
 
 all: build
 
@@ -32,5 +32,23 @@ bench:
 	cmake --build $(BUILD)-bench -j$(JOBS)
 	bash tools/run-benchmarks.sh $(BUILD)-bench
 
+# fuzzing and sanitizers (issue 25, docs/reliability.md): one clang build with ASan + UBSan + libFuzzer coverage;
+# only the targets the fuzzers and the sanitizer subset need are built
+SAN_BUILD ?= build-san
+FUZZ_SECONDS ?= 60
+SAN_FLAGS ?= -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -gline-tables-only -DNDEBUG" \
+  -DCMAKE_CXX_COMPILER=clang++-14 -DSEATWIN_SANITIZE=address,undefined -DSEATWIN_FUZZ=ON -DSEATWIN_WERROR=OFF
+FUZZ_TARGETS = fuzz_scenario fuzz_gltf fuzz_dataset fuzz_mcap
+
+# every fuzz target for FUZZ_SECONDS each (a crash, sanitizer report or leak fails)
+fuzz: deps
+	cmake -S . -B $(SAN_BUILD) $(SAN_FLAGS)
+	cmake --build $(SAN_BUILD) -j$(JOBS) --target $(FUZZ_TARGETS)
+	bash tests/fuzz/run.sh $(SAN_BUILD) $(FUZZ_SECONDS)
+
+# the sanitizer subset (unit tests of the loaders and the short scenarios under ASan + UBSan, one TSan run)
+sanitize: deps
+	bash tests/fuzz/sanitize.sh $(SAN_BUILD) $(JOBS)
+
 clean:
-	rm -rf $(BUILD) $(BUILD)-bench
+	rm -rf $(BUILD) $(BUILD)-bench $(SAN_BUILD)

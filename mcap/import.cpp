@@ -311,6 +311,24 @@ void SortByTime(std::vector<T>* v) {
 
 }  // namespace
 
+ImportedDataset DecodeMcap(std::string bytes, const std::string& topic_map_yaml, const std::string& map_file,
+                           const std::string& file) {
+  const TopicMap map = LoadTopicMap(topic_map_yaml, map_file);
+  const McapFile mcap = ReadMcap(std::move(bytes), file);
+  Decoded d = DecodeBag(mcap, map, file);
+  CompleteRecords(&d);
+  SortByTime(&d.dvl), SortByTime(&d.ahrs), SortByTime(&d.depth), SortByTime(&d.usbl);
+  ImportedDataset out;
+  out.pings = Pings(d, map);
+  SortByTime(&out.pings);
+  out.calib = Calibration(mcap, d, map, file);
+  out.dvl = std::move(d.dvl), out.ahrs = std::move(d.ahrs), out.depth = std::move(d.depth);
+  out.usbl = std::move(d.usbl);
+  if (const auto it = mcap.attachments.find("scenario.resolved.yaml"); it != mcap.attachments.end())
+    out.scenario_yaml = it->second;
+  return out;
+}
+
 ImportSummary ImportMcap(const fs::path& bag, const fs::path& config, const fs::path& out, bool overwrite,
                          const std::string& seatwin_version) {
   sim::OutputPolicy policy;
@@ -318,15 +336,9 @@ ImportSummary ImportMcap(const fs::path& bag, const fs::path& config, const fs::
   policy.inputs = {bag};
   if (!config.empty()) policy.inputs.push_back(config);
   sim::RunDirectory dir(out, policy);  // checked first; removed again on any error below
-  const TopicMap map = config.empty() ? LoadTopicMap(TopicsYaml(), "<seatwin topic map>")
-                                      : LoadTopicMap(sim::ReadFile(config), config.string());
-  const McapFile file = ReadMcap(sim::ReadFile(bag), bag.string());
-  Decoded d = DecodeBag(file, map, bag.string());
-  CompleteRecords(&d);
-  SortByTime(&d.dvl), SortByTime(&d.ahrs), SortByTime(&d.depth), SortByTime(&d.usbl);
-  std::vector<sim::MbesPing> pings = Pings(d, map);
-  SortByTime(&pings);
-  const sim::NominalCalibration calib = Calibration(file, d, map, bag.string());
+  const ImportedDataset d = config.empty()
+                                ? DecodeMcap(sim::ReadFile(bag), TopicsYaml(), "<seatwin topic map>", bag.string())
+                                : DecodeMcap(sim::ReadFile(bag), sim::ReadFile(config), config.string(), bag.string());
   sim::Manifest manifest;
   manifest.seatwin_version = seatwin_version;
   manifest.scenario_name = "import of " + bag.filename().string();
@@ -334,18 +346,17 @@ ImportSummary ImportMcap(const fs::path& bag, const fs::path& config, const fs::
     dir.WriteText(rel, content);
     manifest.streams.push_back(rel);
   };
-  write("calib/nominal.json", sim::NominalCalibrationToJson(calib));
+  write("calib/nominal.json", sim::NominalCalibrationToJson(d.calib));
   if (!d.dvl.empty()) write("sensors/dvl/dvl.csv", sim::DvlToCsv(d.dvl));
   if (!d.ahrs.empty()) write("sensors/ahrs/ahrs.csv", sim::AhrsToCsv(d.ahrs));
   if (!d.depth.empty()) write("sensors/depth/depth.csv", sim::DepthToCsv(d.depth));
   if (!d.usbl.empty()) write("sensors/usbl/usbl.csv", sim::UsblToCsv(d.usbl));
-  if (!pings.empty()) write("sensors/mbes/pings.bin", sim::PingsToBinary(pings));
-  if (const auto it = file.attachments.find("scenario.resolved.yaml"); it != file.attachments.end())
-    dir.WriteText("scenario.resolved.yaml", it->second);
+  if (!d.pings.empty()) write("sensors/mbes/pings.bin", sim::PingsToBinary(d.pings));
+  if (d.scenario_yaml) dir.WriteText("scenario.resolved.yaml", *d.scenario_yaml);
   manifest.complete = true;
   dir.WriteText("manifest.json", sim::ManifestToJson(manifest));
   dir.Commit();
-  return {d.dvl.size(), d.ahrs.size(), d.depth.size(), d.usbl.size(), pings.size()};
+  return {d.dvl.size(), d.ahrs.size(), d.depth.size(), d.usbl.size(), d.pings.size()};
 }
 
 }  // namespace seatwin::mcap

@@ -18,13 +18,32 @@
 /// Without the calib attachment `calib/nominal.json` is built from /tf_static (mounts) with default noise.
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "sim/dataset.h"
 
 namespace seatwin::mcap {
 
 struct ImportSummary {
   std::size_t dvl = 0, ahrs = 0, depth = 0, usbl = 0, pings = 0;
 };
+
+/// The records of a bag held in `bytes` (named `file` in errors), decoded with the topic map `topic_map_yaml`
+/// (named `map_file`), sorted by time: what ImportMcap writes. Pure: no file is touched.
+/// @throws sim::InputError as ImportMcap.
+struct ImportedDataset {
+  std::vector<sim::DvlSample> dvl;
+  std::vector<sim::AhrsSample> ahrs;
+  std::vector<sim::DepthSample> depth;
+  std::vector<sim::UsblFix> usbl;
+  std::vector<sim::MbesPing> pings;
+  sim::NominalCalibration calib;
+  std::optional<std::string> scenario_yaml;  ///< the bag's scenario.resolved.yaml attachment, if any
+};
+ImportedDataset DecodeMcap(std::string bytes, const std::string& topic_map_yaml, const std::string& map_file,
+                           const std::string& file);
 
 /// Reads `bag` whole, decodes the mapped topics, then writes the dataset at `out` through sim::RunDirectory
 /// (its output rule; the bag is an input): nothing is written when anything fails.

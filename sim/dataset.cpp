@@ -360,8 +360,11 @@ bool TumRowFast(const char* b, const char* e, TumRow* row) {
   const char* p = t0;
   std::int64_t whole = 0, frac = 0;
   int whole_digits = 0, frac_digits = 0;
-  for (; p < b && *p >= '0' && *p <= '9'; ++p, ++whole_digits) whole = whole * 10 + (*p - '0');
-  if (p == b || *p != '.' || whole_digits == 0 || whole_digits > 9) return false;
+  for (; p < b && *p >= '0' && *p <= '9'; ++p) {
+    if (++whole_digits > 9) return false;  // (before the product: 10+ digits overflow int64)
+    whole = whole * 10 + (*p - '0');
+  }
+  if (p == b || *p != '.' || whole_digits == 0) return false;
   for (++p; p < b && *p >= '0' && *p <= '9' && frac_digits < 9; ++p, ++frac_digits) frac = frac * 10 + (*p - '0');
   if (p != b) return false;
   for (int d = frac_digits; d < 9; ++d) frac *= 10;

@@ -17,6 +17,7 @@ pkgs=(
   libtbb-dev
   libgtest-dev libgmock-dev
   clang-format-14
+  clang-14 libclang-rt-14-dev   # tests/fuzz: libFuzzer and the ASan/UBSan/TSan runtimes (make fuzz, make sanitize)
   python3-numpy python3-matplotlib
   libzstd-dev liblz4-dev   # mcap/: zstd and lz4 chunks
   nodejs                   # tests/mcap: the reference MCAP / ROS 2 clients from npm

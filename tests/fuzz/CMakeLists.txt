@@ -1,4 +1,24 @@
-# tests/fuzz: the hostile-input limits (issue 25, docs/reliability.md), the fuzz targets' regression inputs,
-# and (SEATWIN_FUZZ=ON, clang) the libFuzzer targets themselves.
+# tests/fuzz (issue 25, docs/reliability.md): the hostile-input limits; the fuzz targets, replayed over their
+# seed corpora and regression inputs in every build; with SEATWIN_FUZZ=ON (clang) the libFuzzer executables.
 seatwin_add_test(fuzz_hostile_inputs_test SOURCES hostile_inputs_test.cpp
   LIBS seatwin::scenarios seatwin::scenes LABELS unit)
+
+set(fuzz_libs_scenario seatwin::scenarios)
+set(fuzz_libs_gltf seatwin::scenes)
+set(fuzz_libs_dataset seatwin::sim)
+set(fuzz_libs_mcap seatwin::mcap)
+foreach(t scenario gltf dataset mcap)
+  # the replay of corpus/<t>/ and regressions/<t>/ (a unit test of every build)
+  add_executable(fuzz_replay_${t} fuzz_${t}.cpp replay_main.cpp)
+  seatwin_set_target_defaults(fuzz_replay_${t})
+  target_link_libraries(fuzz_replay_${t} PRIVATE ${fuzz_libs_${t}})
+  add_test(NAME fuzz.replay_${t} COMMAND fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t}
+    ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
+  set_tests_properties(fuzz.replay_${t} PROPERTIES LABELS "unit;fuzz")
+  if(SEATWIN_FUZZ)
+    add_executable(fuzz_${t} fuzz_${t}.cpp)
+    seatwin_set_target_defaults(fuzz_${t})
+    target_link_libraries(fuzz_${t} PRIVATE ${fuzz_libs_${t}})
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  endif()
+endforeach()
