@@ -22,3 +22,15 @@ foreach(t scenario gltf dataset mcap)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   endif()
 endforeach()
+
+# faults end to end (kill -9, full disk, unusable output parents) with the seatwin executable
+seatwin_add_test(fuzz_fault_test SOURCES fault_test.cpp ../test_utils/cli.cpp LIBS seatwin::sim LABELS integration)
+add_dependencies(fuzz_fault_test seatwin)
+
+# TSan (SEATWIN_SANITIZE=thread): the run loop's worker pool with its own tests, three translation units
+if(SEATWIN_SANITIZE MATCHES "thread")
+  add_executable(tsan_worker_pool_test ${PROJECT_SOURCE_DIR}/tests/sim/parallel_for_test.cpp
+    ${PROJECT_SOURCE_DIR}/sim/parallel_for.cpp ${PROJECT_SOURCE_DIR}/sim/assert.cpp)
+  seatwin_set_target_defaults(tsan_worker_pool_test)
+  target_link_libraries(tsan_worker_pool_test PRIVATE Threads::Threads Eigen3::Eigen GTest::gtest GTest::gtest_main)
+endif()
