@@ -202,6 +202,33 @@ void VaryPort(const LaserScannerConfig& config, const ConeStudyOptions& opt, con
   }
 }
 
+}  // namespace
+
+LawFit FitLawCoefficient(const std::vector<StudyFit>& fits, double gamma_min_deg, double gamma_max_deg) {
+  LawFit out;
+  double sxy = 0.0, sxx = 0.0;
+  const auto in_range = [&](const StudyFit& f) {
+    return f.gamma_deg >= gamma_min_deg - 1e-9 && f.gamma_deg <= gamma_max_deg + 1e-9;
+  };
+  for (const StudyFit& f : fits) {
+    if (!in_range(f)) continue;
+    const double x = f.apex_spread_mm * std::sin(f.gamma_deg * kDeg);
+    sxy += x * f.cone_worst_mm;
+    sxx += x * x;
+    ++out.points;
+  }
+  if (out.points == 0 || !(sxx > 0.0)) return {};
+  out.kappa = sxy / sxx;
+  for (const StudyFit& f : fits)
+    if (in_range(f) && f.cone_worst_mm > 0.0)
+      out.worst_rel_residual = std::max(
+          out.worst_rel_residual,
+          std::abs(f.cone_worst_mm - out.kappa * f.apex_spread_mm * std::sin(f.gamma_deg * kDeg)) / f.cone_worst_mm);
+  return out;
+}
+
+namespace {
+
 // the trend of (a): slope over γ ≥ 5°, growth ratio, and the range of the law coefficient κ
 void Trend(ConeStudy* study) {
   ConeStudy& out = *study;
@@ -266,6 +293,10 @@ ConeStudy RunConeStudy(const LaserScannerConfig& config, const ConeStudyOptions&
   if (out.c.size() >= 3) FindKnee(&out);
   VaryPort(config, opt, sa, &out);
   Trend(&out);
+  const LawFit law = FitLawCoefficient(out.a, opt.law_fit_gamma_min_deg, opt.law_fit_gamma_max_deg);
+  out.law_coefficient_fit = law.kappa;
+  out.law_fit_worst_rel_residual = law.worst_rel_residual;
+  out.law_fit_points = law.points;
   out.geometry = Geometry(config, opt, out);
   return out;
 }

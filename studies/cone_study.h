@@ -15,8 +15,11 @@
 /// through the virtual source S (the laser origin mirrored in the mirror), because each ray stays in its
 /// plane of incidence, which contains ℓ. The rays cross ℓ at different z (spread Δz ∝ the source-to-port
 /// distance D), so they are not concurrent and no cone holds them all; the residual is measured here as
-/// worst ≈ κ·Δz·sin γ (κ = 0.065 over (a), 0.05–0.07 over (d)): it grows linearly with the incidence. Each fit also
-/// reports a control: the same directions from one common point, which the cone fits to rounding.
+/// worst ≈ κ·Δz·sin γ (κ = 0.065 over (a), 0.05–0.07 over (d)): it grows linearly with the incidence. This law
+/// replaces the thesis's "the cone error does not grow with incidence" as the expected behaviour (issue 20);
+/// one κ is fitted over (a) (FitLawCoefficient). Each fit also reports a control: the same directions from one
+/// common point, which the cone fits to rounding. All worst errors are those of least-squares fits (the cone
+/// minimises Σ Sampson², the plane Σ distance²), not of minimax fits, whose worst error would be lower.
 
 #include <string>
 #include <vector>
@@ -60,6 +63,7 @@ struct ConeStudyOptions {
   std::vector<double> d_port_gap_m{0.005, 0.03, 0.06, 0.1, 0.2};  ///< mirror axis → inner port interface
   double d_gamma_deg = 20.0;
   int fit_max_iterations = 5000;  ///< converged fits (the calibration default of 100 is within ≈ 1 %)
+  double law_fit_gamma_min_deg = 1.0, law_fit_gamma_max_deg = 22.0;  ///< the (a) points κ is fitted over
 };
 
 /// One fit of the study.
@@ -101,8 +105,20 @@ struct ConeStudy {
   double a_cone_slope_mm_per_deg = 0.0;  ///< least-squares slope of the cone's worst error over γ ≥ 5°
   double a_cone_growth_ratio = 0.0;      ///< cone worst at the largest γ over cone worst at 5°
   double law_coefficient_min = 0.0, law_coefficient_max = 0.0;  ///< κ over (a) and (d), γ > 0
-  std::string geometry;                                         ///< a one-paragraph description of the geometry used
+  double law_coefficient_fit = 0.0;         ///< κ fitted over (a) within the options' γ range (FitLawCoefficient)
+  double law_fit_worst_rel_residual = 0.0;  ///< max |worst − κ·Δz·sin γ| / worst over those points
+  int law_fit_points = 0;
+  std::string geometry;  ///< a one-paragraph description of the geometry used
 };
+
+/// The least-squares κ of worst = κ·x, x = Δz·sin γ (apex_spread_mm · sin gamma_deg), over the fits with
+/// γ ∈ [gamma_min_deg, gamma_max_deg]: κ = Σ x·worst / Σ x² (the minimiser of Σ (worst − κx)²).
+struct LawFit {
+  double kappa = 0.0;
+  double worst_rel_residual = 0.0;  ///< max over the points of |worst − κx| / worst
+  int points = 0;                   ///< 0: no point in range (κ = 0)
+};
+LawFit FitLawCoefficient(const std::vector<StudyFit>& fits, double gamma_min_deg, double gamma_max_deg);
 
 /// Runs (a)–(d) on `config`'s scanner (its laser aperture is overridden per part).
 ConeStudy RunConeStudy(const LaserScannerConfig& config, const ConeStudyOptions& options = {});

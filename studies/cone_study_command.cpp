@@ -126,6 +126,16 @@ nlohmann::json SummaryJson(const ConeStudy& s, const ConeStudyOptions& options, 
             {"concurrent_control_worst_mm", a.control_worst},
             {"law_coefficient_min", s.law_coefficient_min},
             {"law_coefficient_max", s.law_coefficient_max},
+            {"law",
+             "cone_worst_mm = law_coefficient_fit * apex_spread_mm * sin(gamma): the expected behaviour of the "
+             "exact flat-port model, replacing the thesis's 'the cone error does not grow with incidence'"},
+            {"law_coefficient_fit", s.law_coefficient_fit},
+            {"law_fit_gamma_range_deg", {options.law_fit_gamma_min_deg, options.law_fit_gamma_max_deg}},
+            {"law_fit_points", s.law_fit_points},
+            {"law_fit_worst_rel_residual", s.law_fit_worst_rel_residual},
+            {"worst_errors_are_of",
+             "least-squares fits (cone: sum of squared Sampson distances; plane: total least "
+             "squares), not minimax fits"},
             {"cone_trend_explanation",
              "the refracted rays all cross the port-normal line through the virtual source, at heights spread "
              "over apex_spread_mm; a cone needs one apex, and its worst error is law_coefficient * apex_spread_mm * "
@@ -161,10 +171,16 @@ void RunConeStudyCommand(const std::string& out_dir) {
   WarnIfNotPlotted(PlotStudy("cone", dir));
   std::printf("cone study written to %s\n", out_dir.c_str());
   std::printf(
-      "(a) worst plane %.3f mm, worst cone %.3f mm (thesis 0.85 / 0.19); cone %.4f mm/deg, x%.1f from 5 to "
-      "%.0f deg; control (rays from one point) %.1e mm; worst = k * spread * sin(gamma), k %.3f-%.3f\n",
+      "(a) worst plane %.3f mm, worst cone %.3f mm (thesis 0.85 / 0.19; least-squares fits); cone %.4f mm/deg, "
+      "x%.1f from 5 to %.0f deg; control (rays from one point) %.1e mm\n",
       a.plane_worst, a.cone_worst, s.a_cone_slope_mm_per_deg, s.a_cone_growth_ratio, s.a.back().gamma_deg,
-      a.control_worst, s.law_coefficient_min, s.law_coefficient_max);
+      a.control_worst);
+  std::printf(
+      "law: cone worst = k * apex spread * sin(gamma) (it grows with incidence; the thesis's 'does not grow' is not "
+      "the exact model's behaviour): k fitted over %g-%g deg = %.4f (worst relative residual %.1f %%), per point "
+      "%.4f-%.4f over (a) and (d)\n",
+      options.law_fit_gamma_min_deg, options.law_fit_gamma_max_deg, s.law_coefficient_fit,
+      100.0 * s.law_fit_worst_rel_residual, s.law_coefficient_min, s.law_coefficient_max);
   std::printf("(c) knee %.0f deg, steepest rise at %.1f deg, 10x the 55-deg cost at %.0f deg (thesis ~80)\n",
               s.c_knee_aperture_deg, s.c_steepest_aperture_deg, ten_x);
 }

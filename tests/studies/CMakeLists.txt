@@ -6,6 +6,6 @@ seatwin_add_test(studies_test
   LABELS unit)
 seatwin_add_test(studies_cli_test
   SOURCES studies_cli_test.cpp ../test_utils/cli.cpp
-  LIBS seatwin::sim
+  LIBS seatwin::sim nlohmann_json::nlohmann_json
   LABELS integration)
 add_dependencies(studies_cli_test seatwin seatwin-study)

@@ -129,6 +129,38 @@ TEST(ConeLimit, ConeErrorGrowsWithIncidenceAndSourceDistanceAsTheLawSays) {
               0.2 * far.apex_spread_mm / near.apex_spread_mm);
   EXPECT_NEAR(far.plane_worst_mm, near.plane_worst_mm, 1e-6);  // the plane's error is the directions' alone
   EXPECT_LT(g20.concurrent_cone_worst_mm, 1e-9);
+  // one κ over 1–22°: here the 10° and 20° points (γ = 0 is outside the range), between their own κ, and the
+  // law holds at both within 1 %
+  EXPECT_EQ(st.law_fit_points, 2);
+  EXPECT_GE(st.law_coefficient_fit, std::min(g10.law_coefficient, g20.law_coefficient));
+  EXPECT_LE(st.law_coefficient_fit, std::max(g10.law_coefficient, g20.law_coefficient));
+  EXPECT_LT(st.law_fit_worst_rel_residual, 0.01);
+}
+
+StudyFit LawPoint(double gamma_deg, double spread_mm, double worst_mm) {
+  StudyFit f;
+  f.gamma_deg = gamma_deg;
+  f.apex_spread_mm = spread_mm;
+  f.cone_worst_mm = worst_mm;
+  return f;
+}
+
+TEST(ConeLimit, LawCoefficientFitIsTheLeastSquaresSlopeThroughTheOriginOverItsRange) {
+  // points on worst = 0.07·Δz·sin γ for γ = 1…22°, plus points outside [1°, 22°] that must not count
+  std::vector<StudyFit> fits{LawPoint(0.0, 6.0, 5.0), LawPoint(0.5, 6.0, 5.0), LawPoint(30.0, 6.0, 5.0)};
+  for (int g = 1; g <= 22; ++g)
+    fits.push_back(LawPoint(g, 6.0 + 0.01 * g, 0.07 * (6.0 + 0.01 * g) * std::sin(g * kDeg)));
+  const LawFit exact = FitLawCoefficient(fits, 1.0, 22.0);
+  EXPECT_EQ(exact.points, 22);
+  EXPECT_NEAR(exact.kappa, 0.07, 1e-14);
+  EXPECT_LT(exact.worst_rel_residual, 1e-12);
+  // two points off the law: x = (1, 2), worst = (0.1, 0.1) → κ = (0.1 + 0.2)/(1 + 4) = 0.06,
+  // residuals |0.1 − 0.06| / 0.1 = 0.4 and |0.1 − 0.12| / 0.1 = 0.2
+  const double s10 = std::sin(10.0 * kDeg);
+  const LawFit two = FitLawCoefficient({LawPoint(10.0, 1.0 / s10, 0.1), LawPoint(10.0, 2.0 / s10, 0.1)}, 1.0, 22.0);
+  EXPECT_NEAR(two.kappa, 0.06, 1e-15);
+  EXPECT_NEAR(two.worst_rel_residual, 0.4, 1e-13);
+  EXPECT_EQ(FitLawCoefficient({LawPoint(0.0, 6.0, 1.0)}, 1.0, 22.0).points, 0);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "sim/dataset.h"
@@ -48,6 +49,29 @@ TEST(StudiesCli, LaserScanWritesAFloat64CloudWithTruthImagesAndWallCsvs) {
   if (HaveMatplotlib()) {
     for (const char* f : {"laser_wall_cone.png", "laser_wall_plane.png"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
   }
+  fs::remove_all(dir);
+}
+
+TEST(StudiesCli, ConeStudyStatesTheLawAndItsFittedCoefficientBesideThePerPointValues) {
+  const fs::path dir = FreshTempDir("study_cone");
+  std::string out;
+  ASSERT_EQ(RunSeatwin("cone-study --out " + dir.string(), &out), 0) << out;
+  EXPECT_NE(out.find("law: cone worst = k * apex spread * sin(gamma)"), std::string::npos) << out;
+  const nlohmann::json j = nlohmann::json::parse(sim::ReadFile(dir / "cone_study.json"));
+  const auto& a = j.at("a");
+  const double kappa = a.at("law_coefficient_fit").get<double>();
+  EXPECT_EQ(a.at("law_fit_points").get<int>(), 22);  // 1, 2, …, 22°
+  // the fitted κ lies within the per-point values it summarises, each of which stays in the file
+  EXPECT_GE(kappa, a.at("law_coefficient_min").get<double>());
+  EXPECT_LE(kappa, a.at("law_coefficient_max").get<double>());
+  int per_point = 0;
+  for (const auto& f : a.at("fits"))
+    if (f.at("gamma_deg").get<double>() >= 1.0) {
+      ++per_point;
+      EXPECT_NEAR(f.at("law_coefficient").get<double>(), kappa, 0.05 * kappa) << f.dump();
+    }
+  EXPECT_EQ(per_point, 22);
+  EXPECT_NE(a.at("worst_errors_are_of").get<std::string>().find("least-squares"), std::string::npos);
   fs::remove_all(dir);
 }
 
