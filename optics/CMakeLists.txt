@@ -10,6 +10,8 @@ seatwin_add_module(optics
     refractive_camera.cpp
     laser_projector.cpp
     laser_scanner_config.cpp
+    cone_family.cpp
+    calib_camera_viewport.cpp
     sheet_surfaces.cpp
     triangulation.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen

@@ -3,5 +3,7 @@ seatwin_add_test(optics_test
   SOURCES
     refraction_port_test.cpp
     triangulation_test.cpp
+    cone_family_test.cpp
+    calib_camera_viewport_test.cpp
   LIBS seatwin::optics Ceres::ceres
   LABELS unit)

@@ -1,0 +1,163 @@
+#include "optics/calib_camera_viewport.h"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+namespace seatwin::optics {
+namespace {
+
+// Snell's law in vector form, the normal n along the light (c = n·d > 0)
+template <class T>
+void Snell(const T* d, const T* n, double eta, T* out) {
+  const T c = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
+  const T ct = sqrt(1.0 - eta * eta * (1.0 - c * c));
+  for (int i = 0; i < 3; ++i) out[i] = eta * d[i] + (ct - eta * c) * n[i];
+}
+
+// (V1) for one corner
+struct ViewportResidual {
+  Eigen::Vector3d r0, P, n0, e1, e2;
+  double eta_ag, eta_gw;
+  template <class T>
+  bool operator()(const T* uvdt, const T* pose, T* e) const {
+    T n[3];
+    for (int i = 0; i < 3; ++i) n[i] = T(n0[i]) + uvdt[0] * e1[i] + uvdt[1] * e2[i];
+    const T nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (T& v : n) v /= nn;
+    const T d0[3] = {T(r0[0]), T(r0[1]), T(r0[2])};
+    const T t1 = uvdt[2] / (n[0] * d0[0] + n[1] * d0[1] + n[2] * d0[2]);
+    T d1[3], d2[3], o2[3];
+    Snell(d0, n, eta_ag, d1);
+    const T t2 = uvdt[3] / (n[0] * d1[0] + n[1] * d1[1] + n[2] * d1[2]);
+    for (int i = 0; i < 3; ++i) o2[i] = t1 * d0[i] + t2 * d1[i];
+    Snell(d1, n, eta_gw, d2);
+    const T Pt[3] = {T(P[0]), T(P[1]), T(P[2])};
+    T X[3];
+    ceres::AngleAxisRotatePoint(pose, Pt, X);
+    const T q[3] = {X[0] + pose[3] - o2[0], X[1] + pose[4] - o2[1], X[2] + pose[5] - o2[2]};
+    const T len = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    e[0] = (d2[1] * q[2] - d2[2] * q[1]) / len;
+    e[1] = (d2[2] * q[0] - d2[0] * q[2]) / len;
+    e[2] = (d2[0] * q[1] - d2[1] * q[0]) / len;
+    return true;
+  }
+};
+
+ViewportResidual MakeResidual(const FlatPortGeometry& port, const Eigen::Vector3d& r0, const Eigen::Vector3d& P) {
+  ViewportResidual r{.r0 = r0, .P = P, .n0 = port.normal, .e1 = {}, .e2 = {}, .eta_ag = 0, .eta_gw = 0};
+  PortTiltBasis(port.normal, &r.e1, &r.e2);
+  r.eta_ag = port.n_inside / port.n_glass;
+  r.eta_gw = port.n_glass / port.n_outside;
+  return r;
+}
+
+void PoseToParams(const Eigen::Isometry3d& X, double* p) {
+  const Eigen::AngleAxisd aa(X.linear());
+  const Eigen::Vector3d w = aa.angle() * aa.axis();
+  for (int i = 0; i < 3; ++i) {
+    p[i] = w[i];
+    p[3 + i] = X.translation()[i];
+  }
+}
+
+Eigen::Isometry3d ParamsToPose(const double* p) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d w(p[0], p[1], p[2]);
+  if (w.norm() > 0.0) X.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  X.translation() << p[3], p[4], p[5];
+  return X;
+}
+
+// the covariance of (u, v, d, t), scaled by σ̂²
+void PortCovariance(ceres::Problem* problem, double* uvdt, double sigma2, CameraViewportResult* out) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  ceres::Covariance cov(co);
+  const std::vector<std::pair<const double*, const double*>> blocks{{uvdt, uvdt}};
+  out->covariance_ok = cov.Compute(blocks, problem);
+  if (!out->covariance_ok) return;
+  double c[16];
+  cov.GetCovarianceBlock(uvdt, uvdt, c);
+  out->covariance = sigma2 * Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(c);
+}
+
+}  // namespace
+
+Eigen::Vector3d InAirRay(const Pinhole& pinhole, const Eigen::Vector2d& uv_px) {
+  const Eigen::Vector2d xy = pinhole.FromPixel(uv_px);
+  return Eigen::Vector3d(xy.x(), xy.y(), 1.0).normalized();
+}
+
+void PortTiltBasis(const Eigen::Vector3d& n0, Eigen::Vector3d* e1, Eigen::Vector3d* e2) {
+  const Eigen::Vector3d a = std::abs(n0.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  *e1 = (a - a.dot(n0) * n0).normalized();
+  *e2 = n0.cross(*e1);
+}
+
+Eigen::Vector2d PortTilt(const Eigen::Vector3d& n0, const Eigen::Vector3d& n) {
+  Eigen::Vector3d e1, e2;
+  PortTiltBasis(n0, &e1, &e2);
+  return Eigen::Vector2d(n.dot(e1), n.dot(e2)) / n.dot(n0);
+}
+
+void CameraViewportResidual(const FlatPortGeometry& port, const Eigen::Vector3d& r0_C, const Eigen::Vector3d& P_O,
+                            const double* uvdt, const double* pose6, double* e3, double* J_port, double* J_pose) {
+  ceres::AutoDiffCostFunction<ViewportResidual, 3, 4, 6> f(new ViewportResidual(MakeResidual(port, r0_C, P_O)));
+  const double* params[2] = {uvdt, pose6};
+  double* jac[2] = {J_port, J_pose};
+  f.Evaluate(params, e3, (J_port != nullptr || J_pose != nullptr) ? jac : nullptr);
+}
+
+CameraViewportResult CalibrateCameraViewport(const Pinhole& pinhole, const FlatPortGeometry& nominal,
+                                             const std::vector<ChessboardView>& views,
+                                             const CameraViewportOptions& options) {
+  CameraViewportResult out;
+  double uvdt[4] = {0.0, 0.0, nominal.inner_offset_m, nominal.thickness_m};
+  std::vector<std::array<double, 6>> poses(views.size());
+  ceres::Problem problem;
+  for (size_t i = 0; i < views.size(); ++i) {
+    PoseToParams(views[i].X_CO_start, poses[i].data());
+    for (size_t k = 0; k < views[i].uv_px.size(); ++k) {
+      auto* r = new ViewportResidual(MakeResidual(nominal, InAirRay(pinhole, views[i].uv_px[k]), views[i].P_O[k]));
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ViewportResidual, 3, 4, 6>(r), nullptr, uvdt,
+                               poses[i].data());
+      out.residuals += 3;
+    }
+  }
+  if (!options.estimate_thickness) problem.SetManifold(uvdt, new ceres::SubsetManifold(4, {3}));
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_SCHUR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-20;
+  so.num_threads = 1;
+  ceres::Solver::Summary sum;
+  ceres::Solve(so, &problem, &sum);
+  out.iterations = static_cast<int>(sum.iterations.size()) - 1;
+  out.converged = sum.termination_type == ceres::CONVERGENCE;
+  out.message = sum.BriefReport();
+  const int free_params = (options.estimate_thickness ? 4 : 3) + 6 * static_cast<int>(views.size());
+  // each corner's 3-vector residual is orthogonal to r2: 2 degrees of freedom per corner
+  const int dof = 2 * (out.residuals / 3) - free_params;
+  const double sigma2 = 2.0 * sum.final_cost / std::max(1, dof);
+  out.sigma_hat_rad = std::sqrt(sigma2);
+  out.rms_rad = std::sqrt(2.0 * sum.final_cost / std::max(1, out.residuals / 3));  // per corner
+  PortCovariance(&problem, uvdt, sigma2, &out);
+  Eigen::Vector3d e1, e2;
+  PortTiltBasis(nominal.normal, &e1, &e2);
+  out.parameters << uvdt[0], uvdt[1], uvdt[2], uvdt[3];
+  out.port = nominal;
+  out.port.normal = (nominal.normal + uvdt[0] * e1 + uvdt[1] * e2).normalized();
+  out.port.inner_offset_m = uvdt[2];
+  out.port.thickness_m = uvdt[3];
+  for (const auto& p : poses) out.X_CO.push_back(ParamsToPose(p.data()));
+  return out;
+}
+
+}  // namespace seatwin::optics
