@@ -12,6 +12,7 @@ seatwin_add_module(optics
     laser_scanner_config.cpp
     cone_family.cpp
     calib_camera_viewport.cpp
+    calib_laser_viewport.cpp
     sheet_surfaces.cpp
     triangulation.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen

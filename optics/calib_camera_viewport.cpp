@@ -7,16 +7,10 @@
 #include <cmath>
 #include <memory>
 
+#include "optics/calib_snell.h"
+
 namespace seatwin::optics {
 namespace {
-
-// Snell's law in vector form, the normal n along the light (c = n·d > 0)
-template <class T>
-void Snell(const T* d, const T* n, double eta, T* out) {
-  const T c = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
-  const T ct = sqrt(1.0 - eta * eta * (1.0 - c * c));
-  for (int i = 0; i < 3; ++i) out[i] = eta * d[i] + (ct - eta * c) * n[i];
-}
 
 // (V1) for one corner
 struct ViewportResidual {
@@ -31,10 +25,10 @@ struct ViewportResidual {
     const T d0[3] = {T(r0[0]), T(r0[1]), T(r0[2])};
     const T t1 = uvdt[2] / (n[0] * d0[0] + n[1] * d0[1] + n[2] * d0[2]);
     T d1[3], d2[3], o2[3];
-    Snell(d0, n, eta_ag, d1);
+    CalibSnell(d0, n, eta_ag, d1);
     const T t2 = uvdt[3] / (n[0] * d1[0] + n[1] * d1[1] + n[2] * d1[2]);
     for (int i = 0; i < 3; ++i) o2[i] = t1 * d0[i] + t2 * d1[i];
-    Snell(d1, n, eta_gw, d2);
+    CalibSnell(d1, n, eta_gw, d2);
     const T Pt[3] = {T(P[0]), T(P[1]), T(P[2])};
     T X[3];
     ceres::AngleAxisRotatePoint(pose, Pt, X);

@@ -1,0 +1,139 @@
+#include "optics/calib_laser_viewport.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "optics/calib_camera_viewport.h"
+#include "optics/calib_snell.h"
+
+namespace seatwin::optics {
+namespace {
+
+// (L1) for one point, the mirror plane of its step and the in-air laser fixed
+struct LaserResidual {
+  Eigen::Vector3d L, ex, ey;  // t_CL and the fan plane's axes R_CL·x, R_CL·y
+  Eigen::Vector3d m;          // mirror normal at the step
+  double m_offset;            // m·p of the mirror surface
+  Eigen::Vector3d P, n0, e1, e2;
+  double eta_ag, eta_gw;
+  template <class T>
+  bool operator()(const T* uvdt, const T* alpha, T* e) const {
+    T n[3];
+    for (int i = 0; i < 3; ++i) n[i] = T(n0[i]) + uvdt[0] * e1[i] + uvdt[1] * e2[i];
+    const T nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (T& v : n) v /= nn;
+    const T ca = cos(alpha[0]), sa = sin(alpha[0]);
+    T r0[3], p1[3], r1[3], p2[3], r2[3], p3[3], r3[3];
+    for (int i = 0; i < 3; ++i) r0[i] = ca * ex[i] + sa * ey[i];
+    const T mr0 = m[0] * r0[0] + m[1] * r0[1] + m[2] * r0[2];
+    const T l1 = (m_offset - m.dot(L)) / mr0;
+    for (int i = 0; i < 3; ++i) {
+      p1[i] = L[i] + l1 * r0[i];
+      r1[i] = r0[i] - 2.0 * mr0 * m[i];
+    }
+    const T l2 = (uvdt[2] - (n[0] * p1[0] + n[1] * p1[1] + n[2] * p1[2])) /
+                 (n[0] * r1[0] + n[1] * r1[1] + n[2] * r1[2]);
+    for (int i = 0; i < 3; ++i) p2[i] = p1[i] + l2 * r1[i];
+    CalibSnell(r1, n, eta_ag, r2);
+    const T l3 = uvdt[3] / (n[0] * r2[0] + n[1] * r2[1] + n[2] * r2[2]);
+    for (int i = 0; i < 3; ++i) p3[i] = p2[i] + l3 * r2[i];
+    CalibSnell(r2, n, eta_gw, r3);
+    const T q[3] = {P[0] - p3[0], P[1] - p3[1], P[2] - p3[2]};
+    e[0] = r3[1] * q[2] - r3[2] * q[1];
+    e[1] = r3[2] * q[0] - r3[0] * q[2];
+    e[2] = r3[0] * q[1] - r3[1] * q[0];
+    return true;
+  }
+};
+
+LaserResidual MakeResidual(const LaserProjector& projector, const LaserPlanePoint& point) {
+  const FlatPortGeometry& g = projector.port().geometry();
+  const MirrorAtStep mirror = projector.Mirror(point.step);
+  LaserResidual r{.L = projector.X_CL().translation(),
+                  .ex = projector.X_CL().linear().col(0),
+                  .ey = projector.X_CL().linear().col(1),
+                  .m = mirror.plane.normal,
+                  .m_offset = mirror.plane.offset_m,
+                  .P = point.P_C,
+                  .n0 = g.normal,
+                  .e1 = {},
+                  .e2 = {},
+                  .eta_ag = g.n_inside / g.n_glass,
+                  .eta_gw = g.n_glass / g.n_outside};
+  PortTiltBasis(g.normal, &r.e1, &r.e2);
+  return r;
+}
+
+using LaserCost = ceres::AutoDiffCostFunction<LaserResidual, 3, 4, 1>;
+
+void Covariance(ceres::Problem* problem, double* uvdt, double sigma2, LaserViewportResult* out) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  ceres::Covariance cov(co);
+  const std::vector<std::pair<const double*, const double*>> blocks{{uvdt, uvdt}};
+  out->covariance_ok = cov.Compute(blocks, problem);
+  if (!out->covariance_ok) return;
+  double c[16];
+  cov.GetCovarianceBlock(uvdt, uvdt, c);
+  out->covariance = sigma2 * Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(c);
+}
+
+}  // namespace
+
+void LaserViewportResidual(const LaserProjector& projector, const LaserPlanePoint& point, const double* uvdt,
+                           double alpha_rad, double* e3, double* J_port, double* J_alpha) {
+  LaserCost f(new LaserResidual(MakeResidual(projector, point)));
+  const double* params[2] = {uvdt, &alpha_rad};
+  double* jac[2] = {J_port, J_alpha};
+  f.Evaluate(params, e3, (J_port != nullptr || J_alpha != nullptr) ? jac : nullptr);
+}
+
+LaserViewportResult CalibrateLaserViewport(const LaserProjector& nominal, const std::vector<LaserPlanePoint>& points,
+                                           const LaserViewportOptions& options) {
+  LaserViewportResult out;
+  const FlatPortGeometry& g = nominal.port().geometry();
+  double uvdt[4] = {0.0, 0.0, g.inner_offset_m, g.thickness_m};
+  std::vector<double> alpha(points.size());
+  ceres::Problem problem;
+  for (size_t k = 0; k < points.size(); ++k) {
+    double a = 0.0;
+    const LaserRay through = nominal.RayThrough(points[k].P_C, nominal.Mirror(points[k].step), &a);
+    alpha[k] = through.valid ? a : 0.5 * (nominal.alpha_begin_rad() + nominal.alpha_end_rad());
+    problem.AddResidualBlock(new LaserCost(new LaserResidual(MakeResidual(nominal, points[k]))), nullptr, uvdt,
+                             &alpha[k]);
+  }
+  out.points = static_cast<int>(points.size());
+  if (!options.estimate_thickness) problem.SetManifold(uvdt, new ceres::SubsetManifold(4, {3}));
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_SCHUR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-20;
+  so.num_threads = 1;
+  ceres::Solver::Summary sum;
+  ceres::Solve(so, &problem, &sum);
+  out.iterations = static_cast<int>(sum.iterations.size()) - 1;
+  out.converged = sum.termination_type == ceres::CONVERGENCE;
+  out.message = sum.BriefReport();
+  const int dof = out.points - (options.estimate_thickness ? 4 : 3);
+  const double sigma2 = 2.0 * sum.final_cost / std::max(1, dof);
+  out.sigma_hat_m = std::sqrt(sigma2);
+  out.rms_m = std::sqrt(2.0 * sum.final_cost / std::max(1, out.points));
+  Covariance(&problem, uvdt, sigma2, &out);
+  Eigen::Vector3d e1, e2;
+  PortTiltBasis(g.normal, &e1, &e2);
+  out.parameters << uvdt[0], uvdt[1], uvdt[2], uvdt[3];
+  out.port = g;
+  out.port.normal = (g.normal + uvdt[0] * e1 + uvdt[1] * e2).normalized();
+  out.port.inner_offset_m = uvdt[2];
+  out.port.thickness_m = uvdt[3];
+  return out;
+}
+
+}  // namespace seatwin::optics
