@@ -13,6 +13,7 @@ seatwin_add_module(optics
     cone_family.cpp
     calib_camera_viewport.cpp
     calib_laser_viewport.cpp
+    calib_laser_in_air.cpp
     sheet_surfaces.cpp
     triangulation.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen

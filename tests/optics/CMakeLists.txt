@@ -6,5 +6,6 @@ seatwin_add_test(optics_test
     cone_family_test.cpp
     calib_camera_viewport_test.cpp
     calib_laser_viewport_test.cpp
+    calib_laser_in_air_test.cpp
   LIBS seatwin::optics Ceres::ceres
   LABELS unit)

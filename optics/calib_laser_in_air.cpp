@@ -1,0 +1,195 @@
+#include "optics/calib_laser_in_air.h"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "optics/calib_snell.h"
+
+namespace seatwin::optics {
+namespace {
+
+using Vec13 = Eigen::Matrix<double, 13, 1>;
+
+Eigen::Vector3d Log(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Eigen::Matrix3d Exp(const Eigen::Vector3d& w) {
+  return w.norm() > 0.0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+}
+
+// v in C of R0·Exp(w)·v_local
+template <class T>
+void Rotate(const Eigen::Matrix3d& R0, const T* w, const T* v_local, T* out) {
+  T u[3];
+  ceres::AngleAxisRotatePoint(w, v_local, u);
+  for (int i = 0; i < 3; ++i) out[i] = R0(i, 0) * u[0] + R0(i, 1) * u[1] + R0(i, 2) * u[2];
+}
+
+template <class T>
+T Dot(const T* a, const T* b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+// (A1) for one point
+struct InAirResidual {
+  Eigen::Matrix3d R0_M, R0_L;
+  Eigen::Vector3d t0_M, P, n;
+  double step, port_offset, thickness, eta_ag, eta_ga;
+  template <class T>
+  bool operator()(const T* p, const T* alpha, T* e) const {
+    // the mirror at this step: m = R_CM·Rx(s·ρ)·z_M, surface m·(x − t_CM) = δ
+    const T th = step * p[0];
+    const T z_rot[3] = {T(0.0), -sin(th), cos(th)};
+    T m[3], tM[3];
+    Rotate(R0_M, p + 2, z_rot, m);
+    for (int i = 0; i < 3; ++i) tM[i] = t0_M[i] + p[5] * R0_M(i, 1) + p[6] * R0_M(i, 2);
+    // the fan ray from t_CL, reflected
+    const T fan[3] = {cos(alpha[0]), sin(alpha[0]), T(0.0)};
+    T r0[3], p1[3], r1[3], p2[3], r2[3], p3[3], r3[3];
+    Rotate(R0_L, p + 10, fan, r0);
+    const T* tL = p + 7;
+    const T mr0 = Dot(m, r0);
+    T d_tL[3] = {tM[0] - tL[0], tM[1] - tL[1], tM[2] - tL[2]};
+    const T l1 = (Dot(m, d_tL) + p[1]) / mr0;
+    for (int i = 0; i < 3; ++i) {
+      p1[i] = tL[i] + l1 * r0[i];
+      r1[i] = r0[i] - 2.0 * mr0 * m[i];
+    }
+    // the port slab (nominal, in air)
+    const T nn[3] = {T(n[0]), T(n[1]), T(n[2])};
+    const T l2 = (port_offset - Dot(nn, p1)) / Dot(nn, r1);
+    for (int i = 0; i < 3; ++i) p2[i] = p1[i] + l2 * r1[i];
+    CalibSnell(r1, nn, eta_ag, r2);
+    const T l3 = thickness / Dot(nn, r2);
+    for (int i = 0; i < 3; ++i) p3[i] = p2[i] + l3 * r2[i];
+    CalibSnell(r2, nn, eta_ga, r3);
+    const T q[3] = {P[0] - p3[0], P[1] - p3[1], P[2] - p3[2]};
+    e[0] = r3[1] * q[2] - r3[2] * q[1];
+    e[1] = r3[2] * q[0] - r3[0] * q[2];
+    e[2] = r3[0] * q[1] - r3[1] * q[0];
+    return true;
+  }
+};
+
+InAirResidual MakeResidual(const LaserProjector& nominal, const InAirLaserPoint& point) {
+  const FlatPortGeometry& g = nominal.port().geometry();
+  return {.R0_M = nominal.mirror().X_CM.linear(),
+          .R0_L = nominal.X_CL().linear(),
+          .t0_M = nominal.mirror().X_CM.translation(),
+          .P = point.P_C,
+          .n = g.normal,
+          .step = point.step,
+          .port_offset = g.inner_offset_m,
+          .thickness = g.thickness_m,
+          .eta_ag = g.n_inside / g.n_glass,
+          .eta_ga = g.n_glass / g.n_outside};
+}
+
+using InAirCost = ceres::AutoDiffCostFunction<InAirResidual, 3, 13, 1>;
+
+void Covariance(ceres::Problem* problem, double* p, double sigma2, InAirLaserResult* out) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  ceres::Covariance cov(co);
+  const std::vector<std::pair<const double*, const double*>> blocks{{p, p}};
+  out->covariance_ok = cov.Compute(blocks, problem);
+  if (!out->covariance_ok) return;
+  double c[169];
+  cov.GetCovarianceBlock(p, p, c);
+  out->covariance = sigma2 * Eigen::Map<Eigen::Matrix<double, 13, 13, Eigen::RowMajor>>(c);
+}
+
+// the model of the 13 parameters
+void ToModel(const LaserProjector& nominal, const Vec13& p, InAirLaserResult* out) {
+  out->parameters = p;
+  out->mirror.step_rad = p(0);
+  out->mirror.surface_offset_m = p(1);
+  const Eigen::Matrix3d R0_M = nominal.mirror().X_CM.linear();
+  out->mirror.X_CM.linear() = R0_M * Exp(p.segment<3>(2));
+  out->mirror.X_CM.translation() = nominal.mirror().X_CM.translation() + p(5) * R0_M.col(1) + p(6) * R0_M.col(2);
+  out->X_CL.linear() = nominal.X_CL().linear() * Exp(p.segment<3>(10));
+  out->X_CL.translation() = p.segment<3>(7);
+}
+
+}  // namespace
+
+Vec13 InAirLaserParameters(const LaserProjector& nominal, const GalvoMirror& mirror, const Eigen::Isometry3d& X_CL) {
+  const Eigen::Matrix3d R0_M = nominal.mirror().X_CM.linear();
+  const Eigen::Vector3d t0 = nominal.mirror().X_CM.translation();
+  const Eigen::Vector3d axis = mirror.X_CM.linear().col(0);
+  // slide t_CM along its own axis into the plane through t0 orthogonal to the nominal axis
+  const Eigen::Vector3d d = mirror.X_CM.translation() - t0;
+  const Eigen::Vector3d t = mirror.X_CM.translation() - (d.dot(R0_M.col(0)) / axis.dot(R0_M.col(0))) * axis;
+  Vec13 p;
+  p(0) = mirror.step_rad;
+  p(1) = mirror.surface_offset_m;
+  p.segment<3>(2) = Log(R0_M.transpose() * mirror.X_CM.linear());
+  p(5) = (t - t0).dot(R0_M.col(1));
+  p(6) = (t - t0).dot(R0_M.col(2));
+  p.segment<3>(7) = X_CL.translation();
+  p.segment<3>(10) = Log(nominal.X_CL().linear().transpose() * X_CL.linear());
+  return p;
+}
+
+void InAirLaserResidual(const LaserProjector& nominal, const InAirLaserPoint& point, const double* params13,
+                        double alpha_rad, double* e3, double* J_params, double* J_alpha) {
+  InAirCost f(new InAirResidual(MakeResidual(nominal, point)));
+  const double* params[2] = {params13, &alpha_rad};
+  double* jac[2] = {J_params, J_alpha};
+  f.Evaluate(params, e3, (J_params != nullptr || J_alpha != nullptr) ? jac : nullptr);
+}
+
+InAirLaserResult CalibrateLaserInAir(const LaserProjector& nominal, const std::vector<InAirLaserPoint>& points,
+                                     int max_iterations) {
+  InAirLaserResult out;
+  Vec13 p = InAirLaserParameters(nominal, nominal.mirror(), nominal.X_CL());
+  std::vector<double> alpha(points.size());
+  double edges[2] = {nominal.alpha_begin_rad(), nominal.alpha_end_rad()};
+  ceres::Problem problem;
+  for (size_t k = 0; k < points.size(); ++k) {
+    double a = 0.0;
+    const LaserRay through = nominal.RayThrough(points[k].P_C, nominal.Mirror(points[k].step), &a);
+    alpha[k] = through.valid ? a : 0.5 * (edges[0] + edges[1]);
+    double* block = points[k].end < 0 ? &edges[0] : points[k].end > 0 ? &edges[1] : &alpha[k];
+    problem.AddResidualBlock(new InAirCost(new InAirResidual(MakeResidual(nominal, points[k]))), nullptr, p.data(),
+                             block);
+  }
+  out.points = static_cast<int>(points.size());
+  // the gauge: a rotation of the mirror about its own axis by ε is undone exactly by the laser rotated by 2ε
+  // about it (the reflections compose), and a rotation about z_L only renames α: both held at the nominal
+  problem.SetManifold(p.data(), new ceres::SubsetManifold(13, {2, 12}));
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_SCHUR;
+  so.max_num_iterations = max_iterations;
+  so.function_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-20;
+  so.num_threads = 1;
+  ceres::Solver::Summary sum;
+  ceres::Solve(so, &problem, &sum);
+  out.iterations = static_cast<int>(sum.iterations.size()) - 1;
+  out.converged = sum.termination_type == ceres::CONVERGENCE;
+  out.message = sum.BriefReport();
+  int interior = 0;
+  for (const auto& q : points) interior += q.end == 0 ? 1 : 0;
+  // two residual degrees of freedom a point, one per interior α, two edge angles, 11 model parameters
+  const int dof = 2 * out.points - interior - 2 - 11;
+  const double sigma2 = 2.0 * sum.final_cost / std::max(1, dof);
+  out.sigma_hat_m = std::sqrt(sigma2);
+  out.rms_m = std::sqrt(2.0 * sum.final_cost / std::max(1, out.points));
+  Covariance(&problem, p.data(), sigma2, &out);
+  ToModel(nominal, p, &out);
+  out.alpha_begin_rad = edges[0];
+  out.alpha_end_rad = edges[1];
+  return out;
+}
+
+}  // namespace seatwin::optics
