@@ -10,6 +10,10 @@ seatwin_add_module(optics
     refractive_camera.cpp
     laser_projector.cpp
     laser_scanner_config.cpp
+    cone_family.cpp
+    calib_camera_viewport.cpp
+    calib_laser_viewport.cpp
+    calib_laser_in_air.cpp
     sheet_surfaces.cpp
     triangulation.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen
