@@ -93,6 +93,12 @@ PhaseFit SolvePhase(const double m[5], const double g[3]) {
   return f;
 }
 
+// SplatPatch's interior coefficients per bin: 6 polynomial coefficients and the count of patches
+constexpr std::size_t kInteriorRow = 7;
+
+// the origin of the bin index x = m − x0 of the interior polynomials (the envelope's middle: small |x|)
+double InteriorOrigin(int bins) { return 0.5 * bins; }
+
 // ∫_{−1}^{t} of the tent max(0, 1 − |τ|), of τ × the tent and of τ² × the tent
 double TentIntegral(double t) {
   if (t <= -1.0) return 0.0;
@@ -118,35 +124,71 @@ double TentSecondMoment(double t) {
 // densities (per unit of t, total weight I over b − a) are I, I·u(t) and I·(u(t)² + σ²_j):
 //   p = [I, I u_j, I (u_j² + σ²_j)] (constant parts), q = [0, I s, 2 I u_j s] (× (t − mid)), r2 = I s²
 //   (× (t − mid)², the second moment's quadratic part: a patch's angle at one range is u(t), not a spread).
-void SplatPatch(double a, double b, const double p[3], const double q[3], double r2, Envelope* env) {
+// A bin whose whole tent lies inside the patch gets the tent's own moments 1, 0, 1/6: polynomials of degree 0, 1,
+// 2 in the bin index x = m − x0, whose coefficients go to `interior` as differences (added up in AddInterior,
+// which restarts from exact zeros where no patch's interior covers a bin);
+// the bins at the patch's ends take the tent integrals.
+void SplatPatch(double a, double b, const double p[3], const double q[3], double r2, Envelope* env,
+                std::vector<double>* interior) {
   const int n = env->bins();
   const int m0 = std::max(0, static_cast<int>(std::floor(a - 0.5)) - 1);
   const int m1 = std::min(n - 1, static_cast<int>(std::ceil(b - 0.5)) + 1);
   const double mid = 0.5 * (a + b), len = b - a;
   const bool point = len < 1e-9;
   const double inv_len = point ? 0.0 : 1.0 / len;
-  for (int m = m0; m <= m1; ++m) {
-    const double c = m + 0.5, d = c - mid;
-    // ∫ tent(t − c)·(t − c)^k dt / len over [a, b], k = 0, 1, 2 (t − mid = (t − c) + d); a bin whose whole tent
-    // lies inside the patch has the tent's own moments 1, 0, 1/6
-    double w0, w1, w2;
-    if (point) {
-      w0 = std::max(0.0, 1.0 - std::abs(mid - c));
-      w1 = -d * w0;
-      w2 = d * d * w0;
-    } else if (a <= c - 1.0 && c + 1.0 <= b) {
-      w0 = inv_len;
-      w1 = 0.0;
-      w2 = inv_len * (1.0 / 6.0);
-    } else {
-      w0 = (TentIntegral(b - c) - TentIntegral(a - c)) * inv_len;
-      w1 = (TentMoment(b - c) - TentMoment(a - c)) * inv_len;
-      w2 = (TentSecondMoment(b - c) - TentSecondMoment(a - c)) * inv_len;
+  // the interior bins [i0, i1]: a ≤ c − 1 and c + 1 ≤ b with c = m + ½
+  const int i0 = point ? m1 + 1 : std::max(m0, static_cast<int>(std::ceil(a + 0.5)));
+  const int i1 = point ? m1 : std::min(m1, static_cast<int>(std::floor(b - 1.5)));
+  if (i0 <= i1) {
+    const double e = InteriorOrigin(n) + 0.5 - mid;  // c − mid = x + e
+    const double coef[6] = {p[0] * inv_len,
+                            (p[1] + q[1] * e) * inv_len,
+                            q[1] * inv_len,
+                            (p[2] + r2 / 6.0 + q[2] * e + r2 * e * e) * inv_len,
+                            (q[2] + 2.0 * r2 * e) * inv_len,
+                            r2 * inv_len};
+    double* lo_row = interior->data() + kInteriorRow * static_cast<std::size_t>(i0);
+    double* hi_row = interior->data() + kInteriorRow * static_cast<std::size_t>(i1 + 1);
+    for (int k = 0; k < 6; ++k) {
+      lo_row[k] += coef[k];
+      hi_row[k] -= coef[k];
     }
+    lo_row[6] += 1.0;  // the count of patches covering the bin (exact), so the sums restart at 0 between them
+    hi_row[6] -= 1.0;
+  }
+  for (int m = m0; m <= m1; ++m) {
+    if (m == i0 && i0 <= i1) m = i1 + 1;
+    if (m > m1) break;
+    const double c = m + 0.5, d = c - mid;
+    // ∫ tent(t − c)·(t − c)^k dt / len over [a, b], k = 0, 1, 2 (t − mid = (t − c) + d)
+    const double w0 = point ? std::max(0.0, 1.0 - std::abs(mid - c))
+                            : (TentIntegral(b - c) - TentIntegral(a - c)) * inv_len;
+    const double w1 = point ? -d * w0 : (TentMoment(b - c) - TentMoment(a - c)) * inv_len;
+    const double w2 = point ? d * d * w0 : (TentSecondMoment(b - c) - TentSecondMoment(a - c)) * inv_len;
     const std::size_t i = static_cast<std::size_t>(m);
     env->raw[i] += p[0] * w0;
     env->u_mean[i] += (p[1] + q[1] * d) * w0 + q[1] * w1;
     env->u_spread[i] += (p[2] + q[2] * d + r2 * d * d) * w0 + (q[2] + 2.0 * r2 * d) * w1 + r2 * w2;
+  }
+}
+
+// the running sums of SplatPatch's interior coefficients, evaluated at each bin x = m − x0 and added
+void AddInterior(const std::vector<double>& interior, Envelope* env) {
+  const int n = env->bins();
+  const double x0 = InteriorOrigin(n);
+  double run[kInteriorRow] = {};
+  for (int m = 0; m < n; ++m) {
+    const double* row = interior.data() + kInteriorRow * static_cast<std::size_t>(m);
+    for (std::size_t k = 0; k < kInteriorRow; ++k) run[k] += row[k];
+    if (run[6] == 0.0) {  // no patch's interior here: the rounding of the ended ones is dropped
+      std::fill(run, run + 6, 0.0);
+      continue;
+    }
+    const double x = m - x0;
+    const std::size_t i = static_cast<std::size_t>(m);
+    env->raw[i] += run[0];
+    env->u_mean[i] += run[1] + run[2] * x;
+    env->u_spread[i] += run[3] + (run[4] + run[5] * x) * x;
   }
 }
 
@@ -277,6 +319,7 @@ void Envelope::Reset(double lo, double bin, double m_cells, int n) {
   centroid_m = 0.0;
   for (auto* v : {&raw, &mean, &u_mean, &u_spread, &received, &u_measured, &u_sigma})
     v->assign(static_cast<std::size_t>(n), 0.0);
+  interior.assign(7 * static_cast<std::size_t>(n + 1), 0.0);
 }
 
 void MeanEnvelope(std::span<const Scatterer> s, const DetectionParams& p, Envelope* env) {
@@ -312,8 +355,9 @@ void MeanEnvelope(std::span<const Scatterer> s, const DetectionParams& p, Envelo
     const double slope = x.du_dr * bin;
     const double pp[3] = {x.intensity, x.intensity * x.u_rad, x.intensity * (x.u_rad * x.u_rad + x.u_var_rad2)};
     const double qq[3] = {0.0, x.intensity * slope, x.intensity * 2.0 * x.u_rad * slope};
-    SplatPatch(a, b, pp, qq, x.intensity * slope * slope, env);
+    SplatPatch(a, b, pp, qq, x.intensity * slope * slope, env, &env->interior);
   }
+  AddInterior(env->interior, env);
   // the matched filter's mean output (native bins; an M-cell bin already integrates its cells), the angle
   // moments smoothed in place (keeping the previous bin's unsmoothed values)
   const bool native = env->cells < 1.5;

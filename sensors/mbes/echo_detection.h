@@ -86,6 +86,7 @@ struct Envelope {
   std::vector<double> received;    ///< w_k: received intensity (echo with speckle, plus noise)
   std::vector<double> u_measured;  ///< split-aperture arrival angle (rad)
   std::vector<double> u_sigma;     ///< its 1σ (rad)
+  std::vector<double> interior;    ///< MeanEnvelope's scratch: 7 interior sums per bin (+1), as differences
   int bins() const { return static_cast<int>(mean.size()); }
   double BinCentre(int k) const { return lo_m + (k + 0.5) * bin_m; }
   /// Empties the envelope and sizes it to `bins` zero bins starting at `lo_m`.
