@@ -54,7 +54,7 @@ void RunAndKillMidway(const Plan& plan, int i) {
 }
 
 TEST(SweepRun, ResumeSkipsCompletedShardsAndRerunsAKilledOne) {
-  const fs::path dir = PlanTiny("sweep_resume", 3, " --no-report");
+  const fs::path dir = PlanTiny("sweep_resume", 3);
   const Plan plan = ReadPlan(dir);
   std::string out;
   ASSERT_EQ(test::RunSeatwin("sweep shard " + dir.string() + " 0", &out), 0) << out;
