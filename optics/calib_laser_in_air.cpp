@@ -94,6 +94,16 @@ InAirResidual MakeResidual(const LaserProjector& nominal, const InAirLaserPoint&
 
 using InAirCost = ceres::AutoDiffCostFunction<InAirResidual, 3, 13, 1>;
 
+// the datasheet prior on δ, scaled to the point residuals
+struct DeltaPrior {
+  double delta0, weight;
+  template <class T>
+  bool operator()(const T* p, T* r) const {
+    r[0] = weight * (p[1] - delta0);
+    return true;
+  }
+};
+
 void Covariance(ceres::Problem* problem, double* p, double sigma2, InAirLaserResult* out) {
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
@@ -148,7 +158,7 @@ void InAirLaserResidual(const LaserProjector& nominal, const InAirLaserPoint& po
 }
 
 InAirLaserResult CalibrateLaserInAir(const LaserProjector& nominal, const std::vector<InAirLaserPoint>& points,
-                                     int max_iterations) {
+                                     const InAirLaserOptions& options) {
   InAirLaserResult out;
   Vec13 p = InAirLaserParameters(nominal, nominal.mirror(), nominal.X_CL());
   std::vector<double> alpha(points.size());
@@ -163,12 +173,17 @@ InAirLaserResult CalibrateLaserInAir(const LaserProjector& nominal, const std::v
                              block);
   }
   out.points = static_cast<int>(points.size());
-  // the gauge: a rotation of the mirror about its own axis by ε is undone exactly by the laser rotated by 2ε
-  // about it (the reflections compose), and a rotation about z_L only renames α: both held at the nominal
-  problem.SetManifold(p.data(), new ceres::SubsetManifold(13, {2, 12}));
+  if (options.delta_prior_sigma_m > 0.0)
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<DeltaPrior, 1, 13>(
+            new DeltaPrior{nominal.mirror().surface_offset_m, options.point_sigma_m / options.delta_prior_sigma_m}),
+        nullptr, p.data());
+  // the gauge: a rotation about z_L only renames α (held at the nominal). The mirror's rotation about its own
+  // axis is nearly undone by the laser rotated by 2ε about it, exactly only for δ = 0: it stays free
+  problem.SetManifold(p.data(), new ceres::SubsetManifold(13, {12}));
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_SCHUR;
-  so.max_num_iterations = max_iterations;
+  so.max_num_iterations = options.max_iterations;
   so.function_tolerance = 1e-16;
   so.parameter_tolerance = 1e-14;
   so.gradient_tolerance = 1e-20;
@@ -180,8 +195,8 @@ InAirLaserResult CalibrateLaserInAir(const LaserProjector& nominal, const std::v
   out.message = sum.BriefReport();
   int interior = 0;
   for (const auto& q : points) interior += q.end == 0 ? 1 : 0;
-  // two residual degrees of freedom a point, one per interior α, two edge angles, 11 model parameters
-  const int dof = 2 * out.points - interior - 2 - 11;
+  // two residual degrees of freedom a point, one per interior α, two edge angles, 12 model parameters
+  const int dof = 2 * out.points - interior - 2 - 12 + (options.delta_prior_sigma_m > 0.0 ? 1 : 0);
   const double sigma2 = 2.0 * sum.final_cost / std::max(1, dof);
   out.sigma_hat_m = std::sqrt(sigma2);
   out.rms_m = std::sqrt(2.0 * sum.final_cost / std::max(1, out.points));

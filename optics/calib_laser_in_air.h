@@ -6,17 +6,18 @@
 /// consecutive intersections, ρ from their angles, the laser plane by reflection) is not built: the
 /// refinement starts from the nominal instead.
 ///
-/// STATUS (issue 20 item 3, not finished): ρ is recovered from noise-free points to 1e-8 relative and the
-/// Jacobians are checked, but δ, t_CM and t_CL are not: on the test set (5 planes, 9 steps) the noise-free fit
-/// reaches rms 1.3e-9 m with δ 5e-5 m off, and with 0.3 px noise it slides ≈ 10 cm along a near-degenerate
-/// valley of (δ, t_CM, t_CL) while its σ(t_CL) is ≈ 2 mm. Do not use its result as a calibration yet.
+/// STATUS (issue 20 item 3, not finished): recovered exactly from noise-free points (parameters to 1e-6,
+/// rays to 1e-12; ≈ 270 LM iterations: the valley is long) and the Jacobians are checked; but with 0.3 px noise
+/// from the nominal it slides 4–12 cm along the near-degenerate valleys (δ ↔ axis position ↔ laser origin;
+/// mirror zero angle ↔ laser rotation about the axis, exact for δ = 0), with or without a 1 mm prior on δ,
+/// while reporting σ(t_CL) of millimetres. Do not use its result as a calibration yet.
 ///
 /// Inputs: per stripe point, its mirror step, P_C (camera ray ∩ plane, frame C, metres) and whether it is
 /// an end of the stripe (the fan's edge rays α0, α1: the thesis's groups P↑, P↓, which fix the laser's focal
 /// point within its fan plane; interior points only fix each step's sheet).
-/// Unknowns (13 parameters, 11 free): ρ; δ; R_CM = R0_M·Exp(w_M) (3) with w_M's x fixed at 0 (the gauge:
-/// a mirror rotated by ε about its axis x_M is undone exactly by the laser rotated by 2ε about it, since
-/// the reflections compose; the thesis fixes it by the first plane's normal); t_CM = t0_M + a·b1 + b·b2 (2: b1 =
+/// Unknowns (13 parameters, 12 free): ρ; δ; R_CM = R0_M·Exp(w_M) (3; its rotation about its own axis x_M is
+/// nearly undone by the laser rotated by 2ε about the axis, exactly only for δ = 0: ill-conditioned, kept
+/// free); t_CM = t0_M + a·b1 + b·b2 (2: b1 =
 /// y, b2 = z of the nominal mirror frame, ⟂ its axis x_M: the position along the axis is unobservable);
 /// t_CL (3); R_CL = R0_L·Exp(w_L) (3) with w_L's z fixed at 0 (a rotation about z_L only renames α); per interior point
 /// its fan angle α_k, and the two edge angles α0, α1 shared by all end points. Residual (A1): the point-to-laser-ray
@@ -42,8 +43,7 @@ struct InAirLaserPoint {
 
 /// The estimate: Π, C_t_L and the fan's edge angles, with the covariance of the 13 parameters in the
 /// order (ρ, δ, w_M (3), a, b, t_CL (3), w_L (3)) (radians, metres; w about the nominal frames' axes; the
-/// fixed w_M x and w_L z have zero rows and columns). Compare models by their traced rays, not by these
-/// parameters: a truth with a rotation about its axis is recovered as its equivalent in this gauge.
+/// fixed w_L z has a zero row and column).
 struct InAirLaserResult {
   GalvoMirror mirror;
   Eigen::Isometry3d X_CL = Eigen::Isometry3d::Identity();
@@ -69,7 +69,14 @@ void InAirLaserResidual(const LaserProjector& nominal, const InAirLaserPoint& po
 
 /// Estimates Π and C_t_L from `points`, starting from `nominal` (its mirror, laser pose, fan and port).
 /// @pre points from ≥ 3 planes and ≥ 3 steps, with end points.
+/// `delta_prior_sigma_m` > 0 adds the prior residual (δ − δ_nominal)/σ_prior·σ̂_px (the mirror's datasheet
+/// tolerance; δ is weakly observable from a short arc of virtual sources), in units of `point_sigma_m`.
+struct InAirLaserOptions {
+  int max_iterations = 1000;
+  double delta_prior_sigma_m = 0.0;  ///< 0: no prior
+  double point_sigma_m = 1e-4;       ///< the expected point residual scale, to weight the prior
+};
 InAirLaserResult CalibrateLaserInAir(const LaserProjector& nominal, const std::vector<InAirLaserPoint>& points,
-                                     int max_iterations = 200);
+                                     const InAirLaserOptions& options = {});
 
 }  // namespace seatwin::optics

@@ -71,8 +71,10 @@ void RayDifference(const LaserProjector& a, const LaserProjector& b, double* dir
   const Plane3 far{Eigen::Vector3d::UnitZ(), 0.7};
   for (double s = -1200.0; s <= 1200.0; s += 300.0)
     for (int i = 0; i <= 8; ++i) {
-      const double alpha = a.alpha_begin_rad() + (a.alpha_end_rad() - a.alpha_begin_rad()) * i / 8.0;
-      const LaserRay ra = a.Trace(alpha, s), rb = b.Trace(alpha, s);
+      // at the same fraction of each model's fan (the fan angle's zero is a gauge)
+      const double fa = a.alpha_begin_rad() + (a.alpha_end_rad() - a.alpha_begin_rad()) * i / 8.0;
+      const double fb = b.alpha_begin_rad() + (b.alpha_end_rad() - b.alpha_begin_rad()) * i / 8.0;
+      const LaserRay ra = a.Trace(fa, s), rb = b.Trace(fb, s);
       ASSERT_TRUE(ra.valid && rb.valid);
       double ta = 0.0, tb = 0.0;
       ASSERT_TRUE(IntersectPlane(ra.water, far, &ta) && IntersectPlane(rb.water, far, &tb));
@@ -85,18 +87,23 @@ LaserProjector Estimated(const LaserProjector& nominal, const InAirLaserResult& 
   return LaserProjector(r.X_CL, r.mirror, nominal.port().geometry(), r.alpha_begin_rad, r.alpha_end_rad);
 }
 
-TEST(CalibLaserInAir, RecoversTheMirrorStepAndFitsNoiseFreePoints) {
+TEST(CalibLaserInAir, RecoversPiAndTheLaserPoseFromNoiseFreePoints) {
   const Data d = MakeData(0.0, 1);
   ASSERT_GE(d.points.size(), 250u);  // of 5 × 9 × 13 (some fall outside the image)
   const LaserProjector nominal = BuildOptics(d.nominal).projector, truth = BuildOptics(d.truth).projector;
   const InAirLaserResult r = CalibrateLaserInAir(nominal, d.points);
   std::printf("%s\n", r.message.c_str());
-  EXPECT_NEAR(r.mirror.step_rad, truth.mirror().step_rad, 1e-8 * truth.mirror().step_rad);  // ρ, relative
-  // NOT recovered (issue 20 item 3, open): δ, t_CL and the rays at equal fan fraction are not checked here; on
-  // this set the fit ends at rms 1.3e-9 m with δ 5e-5 m and the rays 3e-4 rad off (a near-degenerate valley
-  // of δ, t_CM and t_CL; see DISABLED_ConvergesFromTheNominal… and docs/laser.md §9)
-  EXPECT_LT(r.rms_m, 1e-8);
-  EXPECT_GT(std::abs(nominal.mirror().step_rad / truth.mirror().step_rad - 1.0), 4e-3);  // ρ did move (0.5 %)
+  const Eigen::Matrix<double, 13, 1> x = TrueParameters(d);
+  EXPECT_NEAR(r.parameters(0), x(0), 1e-8 * x(0));                             // ρ, relative
+  for (int i = 1; i < 13; ++i) EXPECT_NEAR(r.parameters(i), x(i), 1e-6) << i;  // m, rad
+  EXPECT_NEAR(r.alpha_begin_rad, truth.alpha_begin_rad(), 1e-6);
+  EXPECT_NEAR(r.alpha_end_rad, truth.alpha_end_rad(), 1e-6);
+  double dir = 0.0, pos = 0.0;
+  RayDifference(Estimated(nominal, r), truth, &dir, &pos);
+  EXPECT_LT(dir, 1e-6);
+  EXPECT_LT(pos, 1e-6);
+  RayDifference(nominal, truth, &dir, &pos);
+  EXPECT_GT(pos, 0.005);  // the nominal's rays are millimetres off: it did move
 }
 
 TEST(CalibLaserInAir, JacobiansMatchCentralDifferences) {
@@ -133,15 +140,14 @@ TEST(CalibLaserInAir, JacobiansMatchCentralDifferences) {
 TEST(CalibLaserInAir, DISABLED_ConvergesFromTheNominalToWithinThreeSigmaWithNoise) {
   const Data exact = MakeData(0.0, 1);
   const LaserProjector nominal = BuildOptics(exact.nominal).projector;
-  // the truth in the estimator's gauge: the noise-free estimate (checked against the true rays above)
-  const Eigen::Matrix<double, 13, 1> truth = CalibrateLaserInAir(nominal, exact.points).parameters;
+  const Eigen::Matrix<double, 13, 1> truth = TrueParameters(exact);
   for (unsigned seed : {3u, 4u}) {
     const Data d = MakeData(0.3, seed);
-    const InAirLaserResult r = CalibrateLaserInAir(nominal, d.points);
+    const InAirLaserResult r = CalibrateLaserInAir(nominal, d.points, {.delta_prior_sigma_m = 0.001});
     ASSERT_TRUE(r.covariance_ok) << r.message;
     const Eigen::Matrix<double, 13, 1> err = r.parameters - truth;
     for (int i = 0; i < 13; ++i) {
-      if (i == 2 || i == 12) continue;  // the gauge
+      if (i == 12) continue;  // the gauge
       const double sig = std::sqrt(r.covariance(i, i));
       EXPECT_LT(std::abs(err(i)), 3.0 * sig) << "seed " << seed << " parameter " << i << " σ " << sig;
     }
