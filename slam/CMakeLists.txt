@@ -14,3 +14,11 @@ seatwin_add_module(slam
     pose_slam.cpp
     usbl_aided.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen)
+
+# the pose-graph back end (slam/pose_graph.h): its own library so that seatwin::slam stays Ceres-free
+find_package(Ceres REQUIRED)
+seatwin_add_module(slam_graph
+  SOURCES
+    pose_graph.cpp
+  PUBLIC_LIBS seatwin::slam
+  PRIVATE_LIBS Ceres::ceres)

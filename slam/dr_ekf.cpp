@@ -1,5 +1,6 @@
 #include "slam/dr_ekf.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -30,6 +31,7 @@ std::string DrConfig::Validate() const {
   if (initial_sigma_xy_m < 0.0 || initial_sigma_velocity_mps < 0.0 || initial_sigma_rate_radps < 0.0 ||
       !(initial_sigma_z_m > 0.0))
     err << "initial sigmas must be >= 0 (z > 0); ";
+  if (!((attitude_sigma_floor_rad.array() >= 0.0).all())) err << "attitude_sigma_floor_rad must be >= 0; ";
   return err.str();
 }
 
@@ -181,6 +183,12 @@ PingDisplacement DeadReckoningEkf::OnPing(sim::TimeNs t_ns, std::uint64_t ping_i
   d.P_o = Jo * P_ * Jo.transpose();
   d.X_WB = x_.head<6>();
   d.P_X_WB = P_.topLeftCorner<6, 6>();
+  // the AHRS bias the filter cannot average (DrConfig::attitude_sigma_floor_rad)
+  for (int k = 0; k < 2; ++k) {
+    const double floor2 = config_.attitude_sigma_floor_rad(k) * config_.attitude_sigma_floor_rad(k);
+    d.P_X_WB(3 + k, 3 + k) = std::max(d.P_X_WB(3 + k, 3 + k), floor2);
+    d.P_o(3 + k, 3 + k) = std::max(d.P_o(3 + k, 3 + k), floor2);
+  }
   // eq. (5)–(6)
   DrMatrix Jr;
   x_ = ResetStoredPosition(x_, &Jr);

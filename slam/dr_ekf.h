@@ -33,6 +33,7 @@ namespace seatwin::slam {
 /// | sigma_ahrs_rpy_rad | rad | (0.005, 0.005, 0.02) | AHRS roll, pitch, yaw 1σ |
 /// | sigma_ahrs_rate_radps | rad/s | 0.002 | AHRS rate 1σ; ≤ 0 disables the rate update |
 /// | sigma_depth_m | m | 0.02 | depth 1σ |
+/// | attitude_sigma_floor_rad | rad | (0, 0) | floor of the roll and pitch 1σ of the ping outputs (P_X_WB, P_o); see below |
 /// | initial_sigma_* | | | prior 1σ at auto-initialisation |
 /// | dvl_gate_chi2 | – | 0 | reject DVL innovations with NIS above this (0 = never) |
 struct DrConfig {
@@ -46,6 +47,13 @@ struct DrConfig {
   Eigen::Vector3d sigma_ahrs_rpy_rad = Eigen::Vector3d(0.005, 0.005, 0.02);
   Eigen::Vector3d sigma_ahrs_rate_radps = Eigen::Vector3d::Constant(0.002);
   double sigma_depth_m = 0.02;
+  /// The filter treats the AHRS attitude error as white and averages it, so its roll and pitch 1σ falls far
+  /// below the sensor's; an AHRS's constant bias cannot be averaged away (issue 22: SLAM's pitch NEES alone
+  /// was 56 on pockmarks_survey_short, a 0.1° bias against a claimed 0.017°). OnPing raises the roll and
+  /// pitch variances of P_X_WB and of P_o's absolute part to this floor² (e.g. the AHRS spec σ, white noise
+  /// and bias together). Zero (the default, also from DrConfigFromCalibration): off; an option, measured
+  /// in docs/slam.md "Diagnosis" (it moves the harbour's pICP gates: not on by default).
+  Eigen::Vector2d attitude_sigma_floor_rad = Eigen::Vector2d::Zero();
   Eigen::Vector2d initial_xy_m = Eigen::Vector2d::Zero();  ///< x–y of the vehicle at auto-initialisation
   double initial_sigma_xy_m = 0.0;
   double initial_sigma_velocity_mps = 0.5;

@@ -249,7 +249,11 @@ void PoseSlam::Augment(const Submap& s) {
   st.id = s.id;
   st.X_WI_dr = s.X_WI.mean;
   st.t_center_ns = s.ping_t_ns.empty() ? 0 : s.ping_t_ns[s.mp];
-  if (config_.navigation_floor) st.N = SubmapNavigationCovariance(s);
+  if (config_.navigation_floor) {
+    st.N = SubmapNavigationCovariance(s);
+    // the frame's own absolute z, roll, pitch errors at the central ping, which its cloud does not share
+    if (config_.frame_anchor) st.N.block<3, 3>(2, 2) += s.X_WI.cov.block<3, 3>(2, 2);
+  }
   st.O = s.O;
   st.mp = s.mp;
   st.B = s.B;
@@ -259,6 +263,7 @@ void PoseSlam::Augment(const Submap& s) {
     // the first submap: its DR pose and covariance
     x_ = s.X_WI.mean;
     P_ = Sym(s.X_WI.cov);
+    first_prior_ = {s.X_WI.mean, Sym(s.X_WI.cov)};
   } else {
     // eq. (45)–(46): x_{n+1} = x_n ⊞ n q_{n+1}
     const Stored& prev = submaps_.back();
@@ -278,9 +283,12 @@ void PoseSlam::Augment(const Submap& s) {
       const double dt_s = 1e-9 * static_cast<double>(std::max<sim::TimeNs>(0, st.t_center_ns - prev.t_center_ns));
       const double rw = config_.heading_random_walk_rad_per_sqrt_s;
       q.cov(5, 5) += rw * rw * dt_s;
+      st.aug.chained = true;
     } else {
       xn = AugmentPose(x_.tail<6>(), q.mean, &Jx, &Jq);
     }
+    st.aug.q = q;
+    st.aug.yaw_dr_prev_rad = prev.X_WI_dr(5);
     VectorXd x(n + 6);
     x << x_, xn;
     MatrixXd P = MatrixXd::Zero(n + 6, n + 6);
@@ -339,7 +347,7 @@ PointCloud PoseSlam::MergedCloud(const std::vector<std::size_t>& group) const {
 }
 
 double PoseSlam::ApplyRelativeMeasurement(std::size_t i, std::size_t n, const PoseVec& z, const Matrix6d& R,
-                                          const MatrixXd& U, bool* accepted) {
+                                          const MatrixXd& U, bool* accepted, double* direction_nis) {
   SEATWIN_DEMAND(i != n && i < size() && n < size() && U.cols() == 6 && U.rows() >= 1 && U.rows() <= 6);
   MatrixXd H6;
   const PoseVec h = RelativeMeasurement(x_, i, n, &H6);
@@ -353,6 +361,14 @@ double PoseSlam::ApplyRelativeMeasurement(std::size_t i, std::size_t n, const Po
   const double nis = nu.dot(ldlt.solve(nu));
   const double gate = ChiSquareQuantile(config_.gate_probability, static_cast<int>(U.rows()));
   *accepted = std::isfinite(nis) && nis < gate;
+  if (config_.direction_gate) {
+    // each eigendirection of S against χ²_1 (see the header)
+    const Eigen::SelfAdjointEigenSolver<MatrixXd> es(S);
+    const VectorXd w = es.eigenvectors().transpose() * nu;
+    const double worst = (w.array().square() / es.eigenvalues().array().max(1e-300)).maxCoeff();
+    if (direction_nis != nullptr) *direction_nis = worst;
+    *accepted = *accepted && worst < ChiSquareQuantile(config_.gate_probability, 1);
+  }
   if (!*accepted) return nis;
   // ekf update, joseph form
   const MatrixXd PHt = P_ * H.transpose();
@@ -422,7 +438,8 @@ RegistrationRecord PoseSlam::RegisterAndUpdate(std::size_t n, const std::vector<
   rec.gate = ChiSquareQuantile(config_.gate_probability, rec.dof);
   bool ok = false;
   const Matrix6d R = RegistrationNoise(r, submaps_[i].N, submaps_[n].N, config_);
-  rec.nis = ApplyRelativeMeasurement(i, n, r.q, R, U, &ok);
+  rec.R = R;
+  rec.nis = ApplyRelativeMeasurement(i, n, r.q, R, U, &ok, &rec.direction_nis);
   rec.accepted = ok;
   rec.outcome = ok ? RegistrationOutcome::kAccepted : RegistrationOutcome::kGated;
   std::ostringstream msg;

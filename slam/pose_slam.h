@@ -93,6 +93,8 @@ enum class DegeneratePolicy { kSubspace, kSkip };
 /// | heading_random_walk_rad_per_sqrt_s | rad/√s | 0 | the AHRS heading random walk the vehicle believes (datasheet); > 0 chains the heading (see below) |
 /// | update_roll_pitch | – | true | false: registrations update x, y, z and yaw only (below) |
 /// | navigation_floor | – | false | adds the submaps' own navigation covariance to P_q̂ (below) |
+/// | frame_anchor | – | false | with navigation_floor, also each frame's own absolute z, roll, pitch covariance (below) |
+/// | direction_gate | – | false | also gate each eigendirection of the innovation covariance (below) |
 /// | max_registrations_per_submap | – | 0 | 0 = all candidates |
 ///
 /// ### Navigation floor (`navigation_floor = true`)
@@ -139,6 +141,8 @@ struct PoseSlamConfig {
   double heading_random_walk_rad_per_sqrt_s = 0.0;
   bool update_roll_pitch = true;
   bool navigation_floor = false;
+  bool frame_anchor = false;
+  bool direction_gate = false;
   int max_registrations_per_submap = 0;
 
   std::string Validate() const;  ///< empty when valid
@@ -184,7 +188,10 @@ struct RegistrationRecord {
   /// The rows of q used (dof × 6; identity when nothing is degenerate): score an update against the true
   /// relative pose as U·(q̂ ⊖ q_true) with covariance U·P_q̂·Uᵀ (×registration_covariance_scale).
   Eigen::MatrixXd U;
-  double nis = 0.0;    ///< νᵀ S⁻¹ ν of the test (0 when not reached)
+  double nis = 0.0;  ///< νᵀ S⁻¹ ν of the test (0 when not reached)
+  double direction_nis = 0.0;
+  sim::Matrix6d R = sim::Matrix6d::Zero();  ///< the measurement noise of the test and update (6 × 6, before U)  ///<
+                                            ///< max_k (v_kᵀν)²/λ_k over the eigenvectors of S (with direction_gate)
   double gate = 0.0;   ///< χ²_{dof, gate_probability}
   std::string reason;  ///< human-readable explanation
 };
@@ -221,10 +228,11 @@ class PoseSlam {
   std::size_t AddSubmap(const Submap& submap);
 
   /// Applies an external relative measurement z = ⊖x_Si ⊕ x_Sn + v, v ~ N(0, R) restricted to the rows of
-  /// U (m × 6, full row rank; identity for all six), with the χ² gate. Returns the NIS; `accepted` tells
-  /// whether it was applied. @pre i ≠ n < size().
+  /// U (m × 6, full row rank; identity for all six), with the χ² gate (and the direction gate when
+  /// configured; its statistic in `direction_nis` when given). Returns the NIS; `accepted` tells whether it
+  /// was applied. @pre i ≠ n < size().
   double ApplyRelativeMeasurement(std::size_t i, std::size_t n, const sim::PoseVec& z, const sim::Matrix6d& R,
-                                  const Eigen::MatrixXd& U, bool* accepted);
+                                  const Eigen::MatrixXd& U, bool* accepted, double* direction_nis = nullptr);
 
   std::size_t size() const { return submaps_.size(); }
   /// Corrected submap poses X_WI' (index = order of AddSubmap).
@@ -246,6 +254,17 @@ class PoseSlam {
   const std::vector<RegistrationRecord>& registrations() const { return records_; }
   const PoseSlamConfig& config() const { return config_; }
 
+  /// The augmentation step that added submap n ≥ 1 (Eq (45)–(47) or the chained heading): n q_n with the
+  /// covariance the EKF used, and the DR heading of S_{n−1} the chained form turns by.
+  struct Augmentation {
+    sim::Gaussian6 q{sim::PoseVec::Zero(), sim::Matrix6d::Zero()};
+    bool chained = false;
+    double yaw_dr_prev_rad = 0.0;
+  };
+  const Augmentation& augmentation(std::size_t n) const { return submaps_[n].aug; }
+  /// The first submap's DR pose and covariance (the EKF's initial state).
+  const sim::Gaussian6& first_prior() const { return first_prior_; }
+
  private:
   struct Stored {
     std::uint64_t id = 0;
@@ -254,6 +273,7 @@ class PoseSlam {
     std::vector<sim::Gaussian6> O;
     std::size_t mp = 0;
     sim::Matrix6d N = sim::Matrix6d::Zero();  ///< SubmapNavigationCovariance (with navigation_floor)
+    Augmentation aug;
     PointCloud cloud;
     BoundaryVolume B;
   };
@@ -270,6 +290,7 @@ class PoseSlam {
   Eigen::VectorXd x_;
   Eigen::MatrixXd P_;
   std::vector<RegistrationRecord> records_;
+  sim::Gaussian6 first_prior_{sim::PoseVec::Zero(), sim::Matrix6d::Zero()};
 };
 
 }  // namespace seatwin::slam

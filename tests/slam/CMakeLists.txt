@@ -23,3 +23,11 @@ seatwin_add_test(pose_slam_test
     pose_slam_test.cpp
     usbl_aided_test.cpp
   LIBS seatwin::slam)
+
+# the pose-graph back end (Ceres)
+seatwin_add_test(pose_graph_test
+  SOURCES
+    slam_fixtures.cpp
+    pose_slam_fixtures.cpp
+    pose_graph_test.cpp
+  LIBS seatwin::slam_graph)

@@ -194,5 +194,37 @@ TEST(DrEkf, ConfigFromCalibrationReadsMountsAndNoise) {
   EXPECT_FALSE(bad.Validate().empty());
 }
 
+TEST(DrEkf, PingAttitudeCovarianceIsFlooredAtTheAhrsSpec) {
+  // 60 s of AHRS samples at 10 Hz: the filter averages them as white noise, so without the floor its roll
+  // and pitch σ falls well below the sensor's; a constant AHRS bias cannot be averaged (issue 22)
+  sim::NominalCalibration c;
+  c.noise["ahrs"]["roll_rad"] = 0.002;
+  c.noise["ahrs"]["pitch_rad"] = 0.003;
+  const DrConfig white = DrConfigFromCalibration(c);
+  EXPECT_EQ(white.attitude_sigma_floor_rad, Eigen::Vector2d::Zero());  // off unless asked for
+  DrConfig floored = white;
+  floored.attitude_sigma_floor_rad = white.sigma_ahrs_rpy_rad.head<2>();
+  const auto run = [](const DrConfig& cfg) {
+    DeadReckoningEkf ekf(cfg);
+    for (int k = 0; k <= 600; ++k) {
+      sim::AhrsSample a;
+      a.t_ns = k * 100'000'000LL;
+      a.rpy_rad << 0.01, -0.02, 0.5;
+      ekf.Update(a);
+    }
+    return ekf.OnPing(60'050'000'000LL, 0);
+  };
+  const PingDisplacement w = run(white), f = run(floored);
+  EXPECT_LT(std::sqrt(w.P_X_WB(3, 3)), 0.5 * 0.002);
+  EXPECT_LT(std::sqrt(w.P_X_WB(4, 4)), 0.5 * 0.003);
+  EXPECT_NEAR(std::sqrt(f.P_X_WB(3, 3)), 0.002, 1e-12);
+  EXPECT_NEAR(std::sqrt(f.P_X_WB(4, 4)), 0.003, 1e-12);
+  EXPECT_NEAR(std::sqrt(f.P_o(3, 3)), 0.002, 1e-12);
+  EXPECT_NEAR(std::sqrt(f.P_o(4, 4)), 0.003, 1e-12);
+  // the rest untouched
+  EXPECT_EQ(f.P_X_WB(5, 5), w.P_X_WB(5, 5));
+  EXPECT_EQ(f.P_X_WB(0, 0), w.P_X_WB(0, 0));
+}
+
 }  // namespace
 }  // namespace seatwin::slam

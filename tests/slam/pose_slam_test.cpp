@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <iostream>
 
@@ -148,8 +150,8 @@ struct Chain {
   std::vector<PoseVec> truth;
 };
 
-Chain MakeChain(const PoseVec& drift) {
-  Chain c;
+Chain MakeChain(const PoseVec& drift, const PoseSlamConfig& config = {}) {
+  Chain c{PoseSlam{config}, {}};
   std::vector<Submap> maps(3);
   for (int i = 0; i < 3; ++i) {
     c.truth.push_back(sim::MakePose(20.0 * i, 0.0, 20.0, 0.01, -0.02, 0.1 * i));
@@ -333,6 +335,64 @@ TEST(PoseSlam, NavigationFloorWidensTheRegistrationNoise) {
   ASSERT_GT(ra.nis, 0.0);
   EXPECT_LT(rb.nis, ra.nis);
   EXPECT_GT(SubmapNavigationCovariance(s.submaps[ra.new_index]).trace(), 0.0);
+}
+
+// the innovation ν = k·√λ v of S = H P Hᵀ + R along its eigendirection v (eigenvalue λ), planted as z = h + ν
+PoseVec PlantedOff(const PoseSlam& slam, std::size_t i, std::size_t n, const Matrix6d& R, int direction, double k) {
+  Eigen::MatrixXd H;
+  const PoseVec h = RelativeMeasurement(slam.state(), i, n, &H);
+  const Eigen::MatrixXd S = H * slam.state_covariance() * H.transpose() + R;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (S + S.transpose()));
+  return h + k * std::sqrt(es.eigenvalues()(direction)) * es.eigenvectors().col(direction);
+}
+
+TEST(PoseSlam, DirectionGateRejectsARegistrationPlanted3SigmaOff) {
+  // a six-dof registration 3σ off along one direction of its innovation covariance: NIS 9 passes the joint
+  // χ²_6(0.99) = 16.8 test (so the gate without the direction test applies it), the direction test
+  // (9 > χ²_1(0.99) = 6.63) rejects it; 1σ off in the same direction passes both
+  const PoseVec drift = sim::MakePose(0.4, -0.3, 0, 0, 0, 0);
+  const Matrix6d R = (Vector6d() << 0.01, 0.01, 0.01, 1e-4, 1e-4, 1e-4).finished().asDiagonal();
+  const Eigen::MatrixXd U = Eigen::MatrixXd::Identity(6, 6);
+  PoseSlamConfig gated;
+  gated.direction_gate = true;
+  for (int direction : {0, 3, 5}) {
+    Chain joint = MakeChain(drift), both = MakeChain(drift, gated);
+    const PoseVec z3 = PlantedOff(joint.slam, 0, 2, R, direction, 3.0);
+    bool ok_joint = false, ok_both = true;
+    double dir_nis = 0.0;
+    const double nis = joint.slam.ApplyRelativeMeasurement(0, 2, z3, R, U, &ok_joint);
+    both.slam.ApplyRelativeMeasurement(0, 2, z3, R, U, &ok_both, &dir_nis);
+    EXPECT_NEAR(nis, 9.0, 1e-6) << direction;
+    EXPECT_NEAR(dir_nis, 9.0, 1e-6) << direction;
+    EXPECT_TRUE(ok_joint) << direction;  // what the joint test alone does
+    EXPECT_FALSE(ok_both) << direction;
+    Chain one = MakeChain(drift, gated);
+    bool ok_one = false;
+    one.slam.ApplyRelativeMeasurement(0, 2, PlantedOff(one.slam, 0, 2, R, direction, 1.0), R, U, &ok_one);
+    EXPECT_TRUE(ok_one) << direction;
+  }
+}
+
+TEST(PoseSlam, FrameAnchorAddsTheCentralPingsAbsoluteZRollPitchToTheRegistrationNoise) {
+  const test::Survey s = NoisySurvey(102);
+  PoseSlamConfig plain = TestConfig(), anchored = TestConfig();
+  plain.navigation_floor = anchored.navigation_floor = true;
+  anchored.frame_anchor = true;
+  const PoseSlam a = test::RunSlam(s, plain), b = test::RunSlam(s, anchored);
+  ASSERT_FALSE(a.registrations().empty());
+  const auto& ra = a.registrations().front();
+  const auto& rb = b.registrations().front();
+  ASSERT_EQ(ra.new_index, rb.new_index);
+  const std::size_t i = ra.ref_indices[0], n = ra.new_index;
+  // R_b − R_a = the z, roll, pitch blocks of both frames' DR covariance (the new one carried by J = ∂(q̂ ⊕ x)/∂x)
+  Matrix6d Ai = Matrix6d::Zero(), An = Matrix6d::Zero();
+  Ai.block<3, 3>(2, 2) = s.submaps[i].X_WI.cov.block<3, 3>(2, 2);
+  An.block<3, 3>(2, 2) = s.submaps[n].X_WI.cov.block<3, 3>(2, 2);
+  Matrix6d J1, J2;
+  sim::Compound(rb.result.q, PoseVec::Zero(), &J1, &J2);
+  const Matrix6d expected = Ai + J2 * An * J2.transpose();
+  EXPECT_LT((rb.R - ra.R - expected).norm(), 1e-9 * expected.norm());
+  EXPECT_GT(expected(2, 2), 0.0);
 }
 
 TEST(PoseSlam, MergesConsecutivePatchesDeterministically) {

@@ -1,0 +1,97 @@
+#pragma once
+/// @file
+/// A pose-graph back end over submap poses, solved with Ceres: an option beside the EKF of slam/pose_slam.h
+/// (same submaps, same registrations, same augmentation model), not a part of the thesis (issue 22).
+///
+/// ## Variables and factors
+/// Nodes x_i = X_WI of submap i in W ([x y z φ θ ψ], m and rad, the frame convention of slam/submap.h).
+/// The least-squares cost is Σ_f ρ_f(‖r_f‖²) over three factor kinds, each residual whitened, r = W·e with
+/// Wᵀ W = C⁻¹ (W = L⁻¹, L the Cholesky factor of the factor's covariance C):
+/// - **Prior** on one node: e = x_i ⊖ x̄ (the first submap's DR pose and covariance; fixes the gauge).
+/// - **Augmentation** between consecutive nodes (Eq (45)–(47), or the chained heading of pose_slam.h):
+///   e = x_n ⊖ g(x_{n−1}, q̄), g = AugmentPose or AugmentPoseChainedHeading with the stored yaw_dr of
+///   S_{n−1}, C = J_q P_q J_qᵀ: the EKF's augmentation read as a measurement of x_n given x_{n−1}.
+/// - **Registration** between two nodes (Eq (52)): e = U (z ⊖ (⊖x_i ⊕ x_n)) on the constrained rows U
+///   (d × 6) with C = U R Uᵀ, R the registration noise the EKF used; robust ρ (Huber, `huber_scale`, in
+///   whitened units: ρ(s) = s for s ≤ k², 2k√s − k² beyond), so one wrong registration cannot drag the
+///   graph as far as it drags the EKF. Prior and augmentation factors are plain least squares. Huber bounds
+///   the pull of a wrong registration but does not reject one that contradicts a chain of registrations
+///   (beyond k its cost is linear, and so is the chain's: an L1 tie); on the square loop of
+///   tests/slam/pose_graph_test.cpp a 2 m wrong registration moves the poses 0.30 m instead of 0.70 m.
+/// ⊖ on poses is the component difference with the angles wrapped (sim::PoseDifference), as in the EKF.
+///
+/// ## Solution
+/// Levenberg–Marquardt (Ceres, single-threaded: deterministic), from the given initial values (the EKF's
+/// or the DR poses). With `covariances` the marginal 6 × 6 covariance of every node is computed at the
+/// optimum (Ceres' Covariance, the inverse of JᵀJ restricted to the node's block; robust factors enter with
+/// their reweighted information).
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "sim/gaussian.h"
+#include "sim/pose.h"
+
+namespace seatwin::slam {
+
+class PoseSlam;
+
+/// | field | unit | default | meaning |
+/// |---|---|---|---|
+/// | huber_scale | – | 3 | Huber threshold of the registration factors in whitened units (σ); ≤ 0: plain least squares |
+/// | max_iterations | – | 500 | Levenberg–Marquardt iterations |
+/// | covariances | – | true | compute the nodes' marginal covariances |
+struct PoseGraphConfig {
+  double huber_scale = 3.0;
+  int max_iterations = 500;
+  bool covariances = true;
+};
+
+/// The graph. Not thread-safe.
+class PoseGraph {
+ public:
+  /// A node with its initial value. Returns its index.
+  std::size_t AddNode(const sim::PoseVec& x0);
+  /// Prior x_i ~ N(mean, cov). @pre cov symmetric positive definite, i < nodes().
+  void AddPrior(std::size_t i, const sim::Gaussian6& prior);
+  /// Augmentation x_n = g(x_prev, q) + w, w ~ N(0, J_q q.cov J_qᵀ); `chained` selects
+  /// AugmentPoseChainedHeading with yaw_dr_prev_rad (else AugmentPose). @pre prev ≠ n, cov positive definite.
+  void AddAugmentation(std::size_t prev, std::size_t n, const sim::Gaussian6& q, bool chained, double yaw_dr_prev_rad);
+  /// Registration z = ⊖x_i ⊕ x_n + v on the rows U (d × 6, full row rank), v ~ N(0, R).
+  void AddRegistration(std::size_t i, std::size_t n, const sim::PoseVec& z, const sim::Matrix6d& R,
+                       const Eigen::MatrixXd& U);
+
+  struct Result {
+    std::vector<sim::PoseVec> poses;
+    std::vector<sim::Matrix6d> covariances;  ///< empty without config.covariances or when it failed
+    int iterations = 0;
+    double initial_cost = 0.0, final_cost = 0.0;  ///< Ceres' ½ Σ ρ
+    bool converged = false;
+    std::string report;  ///< Ceres' brief report
+  };
+  /// Solves from the initial values. @pre every node reached by a prior or a chain of factors.
+  Result Solve(const PoseGraphConfig& config = {}) const;
+
+  std::size_t nodes() const { return x0_.size(); }
+  const sim::PoseVec& initial(std::size_t i) const { return x0_[i]; }
+
+ private:
+  struct Factor {
+    int kind = 0;  // 0 prior, 1 augmentation, 2 registration
+    std::size_t a = 0, b = 0;
+    sim::PoseVec z = sim::PoseVec::Zero();
+    Eigen::MatrixXd U, W;  // rows used, whitening
+    bool chained = false;
+    double yaw_dr_rad = 0.0;
+  };
+  std::vector<sim::PoseVec> x0_;
+  std::vector<Factor> factors_;
+};
+
+/// The graph of a finished PoseSlam run: node i = submap i (initial value: its DR pose), the prior of the
+/// first submap, every augmentation step the EKF made and every accepted registration with the noise the
+/// EKF used (RegistrationRecord::R).
+PoseGraph PoseGraphOf(const PoseSlam& slam);
+
+}  // namespace seatwin::slam

@@ -1,0 +1,173 @@
+#include "slam/pose_graph.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include <chrono>
+
+#include "slam/pose_slam.h"
+#include "tests/slam/pose_slam_fixtures.h"
+
+namespace seatwin::slam {
+namespace {
+
+using sim::Matrix6d;
+using sim::PoseVec;
+using sim::Vector6d;
+
+// the augmentation step of Eq (47) between two poses: horizontal step, the rest absolute
+sim::Gaussian6 Step(const PoseVec& from, const PoseVec& to, double sigma_xy, double sigma_abs) {
+  sim::Gaussian6 q{to, Matrix6d::Zero()};
+  q.mean.head<2>() = to.head<2>() - from.head<2>();
+  q.cov.diagonal() << sigma_xy * sigma_xy, sigma_xy * sigma_xy, Vector6d::Constant(sigma_abs * sigma_abs).tail<4>();
+  return q;
+}
+
+TEST(PoseGraph, ChainWithOneLoopClosureDistributesTheMisclosureAsTheClosedForm) {
+  // nodes on a line, node 0 fixed by its prior; odometry steps of 1 m (σ_o), one closure 0 → n measuring
+  // x_n = n + δ (σ_l). Linear least squares: every step takes the same share of the misclosure,
+  // x_k = k + δ·k·σ_o² / (n σ_o² + σ_l²), and var(x_n) = n σ_o² σ_l² / (n σ_o² + σ_l²).
+  const int n = 6;
+  const double so = 0.1, sl = 0.05, delta = 0.3;
+  PoseGraph g;
+  for (int k = 0; k <= n; ++k) g.AddNode(sim::MakePose(k + 0.05 * std::sin(k), 0, 0, 0, 0, 0));  // perturbed
+  g.AddPrior(0, {PoseVec::Zero(), Matrix6d::Identity() * 1e-10});
+  for (int k = 1; k <= n; ++k)
+    g.AddAugmentation(k - 1, k, Step(sim::MakePose(k - 1, 0, 0, 0, 0, 0), sim::MakePose(k, 0, 0, 0, 0, 0), so, 1e-3),
+                      false, 0.0);
+  Eigen::MatrixXd U = Eigen::MatrixXd::Zero(1, 6);
+  U(0, 0) = 1.0;
+  g.AddRegistration(0, n, sim::MakePose(n + delta, 0, 0, 0, 0, 0), Matrix6d::Identity() * sl * sl, U);
+  PoseGraphConfig cfg;
+  cfg.huber_scale = 0.0;  // plain least squares: the closed form
+  const PoseGraph::Result r = g.Solve(cfg);
+  ASSERT_TRUE(r.converged) << r.report;
+  const double share = delta * so * so / (n * so * so + sl * sl);
+  for (int k = 0; k <= n; ++k) EXPECT_NEAR(r.poses[k](0), k + share * k, 1e-7) << k;
+  ASSERT_EQ(r.covariances.size(), static_cast<std::size_t>(n + 1));
+  EXPECT_NEAR(r.covariances[n](0, 0), n * so * so * sl * sl / (n * so * so + sl * sl), 1e-9);
+}
+
+struct Square {
+  std::vector<PoseVec> truth;
+  PoseGraph graph;
+};
+
+// a square loop of 8 poses turning 90° at the corners, exact chained-heading augmentation from a DR that
+// drifts in heading, exact registrations between consecutive and loop-closing poses
+Square MakeSquare(double heading_drift_rad, double outlier_m) {
+  Square s;
+  for (int k = 0; k < 8; ++k) {
+    const int side = k / 2;
+    const double a = side * M_PI / 2;
+    const Eigen::Vector2d corner[4] = {{0, 0}, {40, 0}, {40, 40}, {0, 40}};
+    const Eigen::Vector2d p = corner[side] + (k % 2) * 20.0 * Eigen::Vector2d(std::cos(a), std::sin(a));
+    s.truth.push_back(sim::MakePose(p.x(), p.y(), 20.0, 0.01, -0.02, sim::WrapAngle(a)));
+  }
+  // DR: each pose's heading off by k·drift, positions chained with it
+  std::vector<PoseVec> dr = s.truth;
+  for (int k = 1; k < 8; ++k) {
+    dr[k](5) = sim::WrapAngle(s.truth[k](5) + k * heading_drift_rad);
+    const Eigen::Vector2d step = s.truth[k].head<2>() - s.truth[k - 1].head<2>();
+    const double c = std::cos(k * heading_drift_rad), sn = std::sin(k * heading_drift_rad);
+    dr[k].head<2>() = dr[k - 1].head<2>() + Eigen::Vector2d(c * step.x() - sn * step.y(), sn * step.x() + c * step.y());
+  }
+  for (const auto& x : dr) s.graph.AddNode(x);
+  s.graph.AddPrior(0, {s.truth[0], Matrix6d::Identity() * 1e-8});
+  for (int k = 1; k < 8; ++k) {
+    sim::Gaussian6 q = Step(dr[k - 1], dr[k], 0.05, 0.01);
+    q.cov(5, 5) = 0.02 * 0.02;  // the heading random walk over the step
+    s.graph.AddAugmentation(k - 1, k, q, true, dr[k - 1](5));
+  }
+  // exact registrations 10⁴× more certain than the augmentation (σ 0.5 mm, 5e-5 rad): the optimum is the
+  // truth to ≈ 1e-8 of the DR's step errors
+  const Matrix6d R = (Vector6d() << 2.5e-7, 2.5e-7, 2.5e-7, 2.5e-9, 2.5e-9, 2.5e-9).finished().asDiagonal();
+  const Eigen::MatrixXd U = Eigen::MatrixXd::Identity(6, 6);
+  for (int k = 1; k < 8; ++k) s.graph.AddRegistration(k - 1, k, sim::TailToTail(s.truth[k - 1], s.truth[k]), R, U);
+  PoseVec closure = sim::TailToTail(s.truth[0], s.truth[7]);
+  s.graph.AddRegistration(0, 7, closure, R, U);
+  PoseVec wrong = sim::TailToTail(s.truth[2], s.truth[6]);
+  wrong(0) += outlier_m;
+  if (outlier_m != 0.0) s.graph.AddRegistration(2, 6, wrong, R, U);
+  return s;
+}
+
+double WorstError(const std::vector<PoseVec>& a, const std::vector<PoseVec>& b) {
+  double w = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) w = std::max(w, sim::PoseDifference(a[k], b[k]).head<3>().norm());
+  return w;
+}
+
+TEST(PoseGraph, SquareLoopWithExactRegistrationsSolvesToTheTruth) {
+  const Square s = MakeSquare(0.01, 0.0);
+  const PoseGraph::Result r = s.graph.Solve();
+  ASSERT_TRUE(r.converged) << r.report;
+  // the DR starts metres off (0.01 rad/step over 40 m legs); the registrations are exact and far more
+  // certain than the augmentation, so the optimum is the truth to the registrations' weight (≪ 1 mm)
+  std::vector<PoseVec> dr;
+  for (std::size_t k = 0; k < s.graph.nodes(); ++k) dr.push_back(s.graph.initial(k));
+  EXPECT_GT(WorstError(dr, s.truth), 1.0);
+  EXPECT_LT(WorstError(r.poses, s.truth), 1e-4);
+  for (std::size_t k = 0; k < s.truth.size(); ++k)
+    EXPECT_LT(std::abs(sim::WrapAngle(r.poses[k](5) - s.truth[k](5))), 1e-6) << k;
+}
+
+TEST(PoseGraph, HuberLossLimitsTheDamageOfAWrongRegistration) {
+  // one registration 2 m off (4000σ): plain least squares spreads it over the loop; Huber (3σ) bounds its
+  // pull but cannot reject it outright, since beyond 3σ its cost is linear and the chain of registrations it
+  // contradicts is robust too (L1 ties): measured 0.70 m → 0.30 m
+  const Square s = MakeSquare(0.01, 2.0);
+  PoseGraphConfig plain;
+  plain.huber_scale = 0.0;
+  PoseGraphConfig huber;
+  const PoseGraph::Result rp = s.graph.Solve(plain), rh = s.graph.Solve(huber);
+  const double e_plain = WorstError(rp.poses, s.truth), e_huber = WorstError(rh.poses, s.truth);
+  ASSERT_TRUE(rh.converged) << rh.report;
+  std::cout << "[report] worst position error with a 2 m wrong registration: least squares " << e_plain << " m, Huber "
+            << e_huber << " m\n";
+  EXPECT_GT(e_plain, 0.05);
+  EXPECT_LT(e_huber, 0.5 * e_plain);
+}
+
+TEST(PoseGraph, SurveyFixtureBesideTheEkf) {
+  // the fixture surveys of pose_slam_test (lawnmower over a rough seabed, white DVL and AHRS noise): the graph
+  // of each finished run (same submaps, augmentation and accepted registrations) solved from the DR poses
+  const auto truth = test::LawnmowerTruth({});
+  double dr_sq = 0, ekf_sq = 0, graph_sq = 0, nees_ekf = 0, nees_graph = 0, ms = 0;
+  int poses = 0;
+  const int runs = 3;
+  for (int run = 0; run < runs; ++run) {
+    const test::Survey s = test::RunBiasedSurvey(
+        truth, test::RoughSeabed(30.0), test::NoisySurveySpec(0.05, 0.002, 100 + run), Eigen::Vector3d::Zero());
+    const PoseSlam slam = test::RunSlam(s, PoseSlamConfig::Recommended25D());
+    const auto t0 = std::chrono::steady_clock::now();
+    const PoseGraph::Result r = PoseGraphOf(slam).Solve();
+    ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_TRUE(r.converged) << r.report;
+    ASSERT_EQ(r.covariances.size(), slam.size());
+    std::vector<PoseVec> dr;
+    for (const auto& m : s.submaps) dr.push_back(m.X_WI.mean);
+    const double d = test::PositionRmse(s, dr), e = test::PositionRmse(s, slam.poses()),
+                 g = test::PositionRmse(s, r.poses);
+    dr_sq += d * d, ekf_sq += e * e, graph_sq += g * g;
+    for (std::size_t i = 0; i < slam.size(); ++i) {
+      const PoseVec xt = test::TrueSubmapPose(s, s.submaps[i]);
+      const Vector6d ee = sim::PoseDifference(slam.pose(i), xt), eg = sim::PoseDifference(r.poses[i], xt);
+      nees_ekf += sim::MahalanobisSq<6>(ee, slam.covariance(i) + Matrix6d::Identity() * 1e-14);
+      nees_graph += sim::MahalanobisSq<6>(eg, r.covariances[i] + Matrix6d::Identity() * 1e-14);
+      ++poses;
+    }
+  }
+  const double dr = std::sqrt(dr_sq / runs), ekf = std::sqrt(ekf_sq / runs), graph = std::sqrt(graph_sq / runs);
+  std::cout << "[report] " << runs << " fixture surveys: position RMSE DR " << dr << " m, EKF " << ekf << " m, graph "
+            << graph << " m; mean NEES EKF " << nees_ekf / poses << ", graph " << nees_graph / poses << " (" << poses
+            << " poses); graph solve " << ms / runs << " ms per survey\n";
+  EXPECT_LT(graph, 0.7 * dr);
+  EXPECT_LT(graph, 1.3 * ekf);
+  EXPECT_LT(nees_graph / poses, 20.0);
+}
+
+}  // namespace
+}  // namespace seatwin::slam
