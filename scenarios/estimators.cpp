@@ -61,6 +61,8 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   if (s.update_roll_pitch) c.slam.update_roll_pitch = *s.update_roll_pitch;
   if (s.min_index_gap) c.slam.min_index_gap = *s.min_index_gap;
   if (s.navigation_floor) c.slam.navigation_floor = *s.navigation_floor;
+  if (s.frame_anchor) c.slam.frame_anchor = *s.frame_anchor;
+  if (s.direction_gate) c.slam.direction_gate = *s.direction_gate;
   if (s.picp.degeneracy_ratio) c.slam.picp.degeneracy_ratio = *s.picp.degeneracy_ratio;
   if (s.picp.max_iterations) c.slam.picp.max_iterations = *s.picp.max_iterations;
   if (s.picp.point_to_point_min_sigma_m) c.slam.picp.point_to_point_min_sigma_m = *s.picp.point_to_point_min_sigma_m;

@@ -89,6 +89,8 @@ struct SlamSection {
   std::optional<int> min_index_gap;  ///< register only with submaps at least this many older (default: idem)
   std::optional<bool> navigation_floor;   ///< add the submaps' navigation covariance to pICP's (default: idem)
   std::optional<bool> update_roll_pitch;  ///< registrations also update roll and pitch (default: idem Recommended*)
+  std::optional<bool> frame_anchor;       ///< with navigation_floor, each frame's own z/roll/pitch covariance too
+  std::optional<bool> direction_gate;     ///< also gate each eigendirection of the innovation (χ²₁)
   PicpSection picp;                       ///< pICP overrides (default: idem)
 
   template <class A>
@@ -105,6 +107,8 @@ struct SlamSection {
     a->Visit("chain_heading", &chain_heading);
     a->Visit("update_roll_pitch", &update_roll_pitch);
     a->Visit("navigation_floor", &navigation_floor);
+    a->Visit("frame_anchor", &frame_anchor);
+    a->Visit("direction_gate", &direction_gate);
     a->Visit("min_index_gap", &min_index_gap, sim::Range{1, 1000});
     a->Visit("picp", &picp);
   }

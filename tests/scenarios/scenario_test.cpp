@@ -115,6 +115,21 @@ TEST(Scenario, GpsAndLaserScannerKeysLoadValidateAndRoundTrip) {
       << fast;
 }
 
+TEST(Scenario, SlamConsistencyOptionsReachTheEstimator) {
+  // slam/pose_slam.h's frame anchor and direction gate (docs/slam.md "Diagnosis"): off unless set
+  const EstimatorConfig off = EstimatorConfigFrom(DefaultScenario().slam, false);
+  EXPECT_FALSE(off.slam.frame_anchor);
+  EXPECT_FALSE(off.slam.direction_gate);
+  const Scenario s = LoadScenarioString(
+      "schema_version: 1\nrandom_seed: 1\nslam: {navigation_floor: true, frame_anchor: true, direction_gate: true}\n",
+      "s.yaml", ".");
+  const EstimatorConfig on = EstimatorConfigFrom(s.slam, false);
+  EXPECT_TRUE(on.slam.frame_anchor);
+  EXPECT_TRUE(on.slam.direction_gate);
+  EXPECT_TRUE(on.slam.navigation_floor);
+  EXPECT_EQ(LoadScenarioString(SaveScenario(s), "r.yaml", "."), s);
+}
+
 TEST(Scenario, PicpOverridesReachTheEstimator) {
   const Scenario s = LoadScenarioString(
       "schema_version: 1\nrandom_seed: 1\nslam:\n  picp: {degeneracy_ratio: 1.0e-5, max_iterations: 90}\n", "s.yaml",
