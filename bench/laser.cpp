@@ -382,6 +382,55 @@ void TimeImageFormation(const LaserBenchSetup& s, bool quick, nlohmann::json* j)
   r["detected_rows_first_line"] = detected;
 }
 
+// the default scanner on a 1280 × 1024 camera (the same horizontal field of view), 2048 fan rays
+LaserScannerConfig Camera1280x1024() {
+  LaserScannerConfig c;
+  const double f = 1280.0 / c.camera.width_px;
+  c.camera.width_px = 1280;
+  c.camera.height_px = 1024;
+  c.camera.fx_px *= f;
+  c.camera.fy_px *= f;
+  c.camera.cx_px = 639.5;
+  c.camera.cy_px = 511.5;
+  return c;
+}
+
+// one step with `images: off` (the vehicle sensor's path): the band formed and the detector run on every row,
+// least thread CPU time over the steps of a scan, against the same step formed in full; the wall at 2.5 m
+void TimeBandStep(bool quick, nlohmann::json* j) {
+  const LaserScannerConfig c = Camera1280x1024();
+  const LaserScannerOptics o = BuildOptics(c);
+  const std::unique_ptr<render::RayScene> scene = render::RayScene::Build(WallScene(2.5));
+  const PeakDetector det = PeakDetectorFromName(c.triangulation.detector);
+  const int steps = quick ? 4 : 16;
+  int detected = 0;
+  size_t formed = 0;
+  auto step_of = [&](int k) { return -1000.0 + 2000.0 * k / (steps - 1); };
+  auto run = [&](bool band, int k) {
+    const StepImage img = RenderStep(c, o, *scene, Eigen::Isometry3d::Identity(), step_of(k), 1, k, {.band = band});
+    for (int r = 0; r < img.height(); ++r)
+      detected += DetectRowPeak(img, r, det, c.triangulation.detection_threshold_dn).valid;
+    formed += img.band.formed_pixels();
+  };
+  double band_s = 0.0;
+  for (int k = 0; k < steps; ++k) band_s += MinThreadCpu(quick ? 1 : 3, [&] { run(true, k); });
+  const int band_detected = detected;
+  detected = 0;
+  const int full_steps = quick ? 1 : 3;
+  double full_s = 0.0;
+  for (int k = 0; k < full_steps; ++k) full_s += MinThreadCpu(1, [&] { run(false, k * (steps / full_steps)); });
+  nlohmann::json& r = *j;
+  r["band_step_ms"] = band_s / steps * 1e3;
+  r["band_step_ms_is"] =
+      "thread CPU ms of one step at 1280x1024, 2048 fan rays, wall at 2.5 m: band formed and detected on every row "
+      "(least of 3 repeats, mean over the scan's steps)";
+  r["band_formed_fraction"] = static_cast<double>(formed) / (static_cast<double>(steps) * 1280.0 * 1024.0) /
+                              (quick ? 1.0 : 3.0);
+  r["band_detected_rows_per_step"] = static_cast<double>(band_detected) / steps / (quick ? 1.0 : 3.0);
+  r["full_step_ms"] = full_s / full_steps * 1e3;
+  r["band_over_full_speedup"] = (full_s / full_steps) / (band_s / steps);
+}
+
 int RunLaserBench(bool json, bool quick) {
   LaserBenchSetup s;
   const double calib_s = Setup(quick, &s);
@@ -390,14 +439,19 @@ int RunLaserBench(bool json, bool quick) {
   TimeFullScan(s, quick, &j);
   TimeForwardProjection(s, quick, &j);
   TimeImageFormation(s, quick, &j);
+  TimeBandStep(quick, &j);
   j["calibration_s_per_step"] = calib_s;
   j["thesis"] = {{"cone_over_cold_ray_speedup", 4.2},
                  {"cone_mean_diff_mm", 0.05},
                  {"full_scan_cone_s", 5.0},
                  {"full_scan_ray_s", 21.0}};
-  j["goals"] = {{"cone_over_cold_ray_speedup", ">= 20"}, {"exact_fast_ray_error_mm", "<= 1e-3"},
-                {"exact_fast_over_cone_time", "<= 3"},   {"cone_mean_diff_mm", "<= 0.05"},
-                {"full_scan_cone_s_2t", "<= 0.5"},       {"fwdproj_speedup_vs_gn", ">= 10"}};
+  j["goals"] = {{"cone_over_cold_ray_speedup", ">= 20"},
+                {"exact_fast_ray_error_mm", "<= 1e-3"},
+                {"exact_fast_over_cone_time", "<= 3"},
+                {"cone_mean_diff_mm", "<= 0.05"},
+                {"full_scan_cone_s_2t", "<= 0.5"},
+                {"fwdproj_speedup_vs_gn", ">= 10"},
+                {"band_step_ms", "<= 2"}};
   if (json) {
     std::printf("%s\n", j.dump().c_str());
   } else {

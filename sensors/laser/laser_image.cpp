@@ -21,31 +21,89 @@ struct HitRecord {
   int object = -1, material = 0;
 };
 
-// adds `energy` electrons as a discretely normalised Gaussian of σ at (u, v)
-void Deposit(std::vector<double>* img, int w, int h, double u, double v, double sigma, double energy) {
-  const int r = static_cast<int>(std::ceil(3.0 * sigma));
-  const int u0 = static_cast<int>(std::lround(u)), v0 = static_cast<int>(std::lround(v));
-  if (u0 + r < 0 || v0 + r < 0 || u0 - r >= w || v0 - r >= h) return;
-  const double k = -0.5 / (sigma * sigma);
+// a Gaussian deposit: `electrons` spread as a discretely normalised Gaussian of σ around (u, v)
+struct Blob {
+  double u = 0.0, v = 0.0, sigma = 0.5, electrons = 0.0;
+};
+
+// the blob's separable weights on its ⌈3σ⌉ support: pixel (u0 − r + i, v0 − r + j) gets scale·gu[i]·gv[j]
+struct BlobWeights {
+  int u0 = 0, v0 = 0, r = 0, n = 0;
+  double scale = 0.0;
   double gu[64], gv[64];
-  const int n = std::min(2 * r + 1, 64);
+};
+
+// @return false when the support misses the image
+bool WeighBlob(const Blob& b, int w, int h, BlobWeights* g) {
+  g->r = static_cast<int>(std::ceil(3.0 * b.sigma));
+  g->u0 = static_cast<int>(std::lround(b.u));
+  g->v0 = static_cast<int>(std::lround(b.v));
+  const int r = g->r, u0 = g->u0, v0 = g->v0;
+  if (u0 + r < 0 || v0 + r < 0 || u0 - r >= w || v0 - r >= h) return false;
+  const double k = -0.5 / (b.sigma * b.sigma);
+  g->n = std::min(2 * r + 1, 64);
   double su = 0.0, sv = 0.0;
-  for (int i = 0; i < n; ++i) {
-    gu[i] = std::exp(k * std::pow(u0 - r + i - u, 2));
-    gv[i] = std::exp(k * std::pow(v0 - r + i - v, 2));
-    su += gu[i];
-    sv += gv[i];
+  for (int i = 0; i < g->n; ++i) {
+    g->gu[i] = std::exp(k * std::pow(u0 - r + i - b.u, 2));
+    g->gv[i] = std::exp(k * std::pow(v0 - r + i - b.v, 2));
+    su += g->gu[i];
+    sv += g->gv[i];
   }
-  const double scale = energy / (su * sv);
-  for (int j = 0; j < n; ++j) {
-    const int y = v0 - r + j;
-    if (y < 0 || y >= h) continue;
-    for (int i = 0; i < n; ++i) {
-      const int x = u0 - r + i;
-      if (x < 0 || x >= w) continue;
-      (*img)[static_cast<size_t>(y) * w + x] += scale * gu[i] * gv[j];
+  g->scale = b.electrons / (su * sv);
+  return true;
+}
+
+// the deposits into the full image, in order
+std::vector<double> DepositFull(const std::vector<Blob>& blobs, int w, int h) {
+  std::vector<double> img(static_cast<size_t>(w) * h, 0.0);
+  BlobWeights g;
+  for (const Blob& b : blobs) {
+    if (!WeighBlob(b, w, h, &g)) continue;
+    for (int j = 0; j < g.n; ++j) {
+      const int y = g.v0 - g.r + j;
+      if (y < 0 || y >= h) continue;
+      for (int i = 0; i < g.n; ++i) {
+        const int x = g.u0 - g.r + i;
+        if (x < 0 || x >= w) continue;
+        img[static_cast<size_t>(y) * w + x] += g.scale * g.gu[i] * g.gv[j];
+      }
     }
   }
+  return img;
+}
+
+// whether the blob's ⌈3σ⌉ support holds a formed pixel (most curtain deposits fall outside the band)
+bool TouchesBand(const Blob& b, const BandImage& band) {
+  const int r = static_cast<int>(std::ceil(3.0 * b.sigma));
+  const int u0 = static_cast<int>(std::lround(b.u)), v0 = static_cast<int>(std::lround(b.v));
+  for (int y = std::max(0, v0 - r); y <= std::min(band.height - 1, v0 + r); ++y)
+    for (size_t s = band.row_first[y]; s < band.row_first[y + 1]; ++s) {
+      const BandImage::Segment& seg = band.segments[s];
+      if (seg.begin > u0 + r) break;
+      if (seg.end > u0 - r) return true;
+    }
+  return false;
+}
+
+// the same deposits into the band's formed pixels only (each formed pixel gets the same sum in the same order)
+std::vector<double> DepositBand(const std::vector<Blob>& blobs, const BandImage& band) {
+  std::vector<double> acc(band.formed_pixels(), 0.0);
+  BlobWeights g;
+  for (const Blob& b : blobs) {
+    if (!TouchesBand(b, band) || !WeighBlob(b, band.width, band.height, &g)) continue;
+    const int x_lo = g.u0 - g.r, x_hi = g.u0 - g.r + g.n;  // [x_lo, x_hi)
+    for (int j = 0; j < g.n; ++j) {
+      const int y = g.v0 - g.r + j;
+      if (y < 0 || y >= band.height) continue;
+      for (size_t s = band.row_first[y]; s < band.row_first[y + 1]; ++s) {
+        const BandImage::Segment& seg = band.segments[s];
+        if (seg.begin >= x_hi) break;
+        for (int x = std::max(seg.begin, x_lo); x < std::min(seg.end, x_hi); ++x)
+          acc[seg.offset + (x - seg.begin)] += g.scale * g.gu[x - x_lo] * g.gv[j];
+      }
+    }
+  }
+  return acc;
 }
 
 // exact poisson sample: multiplication method below 10, Hörmann's PTRS transformed rejection above
@@ -241,7 +299,7 @@ double StripeSigmaPx(const StepContext& x, const RayTube& t, const HitRecord& h)
 }
 
 // energy-conserving deposit of the segment between the visible hits h and g (docs/laser.md (5.5))
-void SplatSegment(const StepContext& x, const HitRecord& h, const HitRecord& g, std::vector<double>* img) {
+void SplatSegment(const HitRecord& h, const HitRecord& g, std::vector<Blob>* blobs) {
   const double len = (g.uv - h.uv).norm();
   const int n = std::max(1, static_cast<int>(std::ceil(len / 0.25)));
   double wsum = 0.0;
@@ -251,7 +309,7 @@ void SplatSegment(const StepContext& x, const HitRecord& h, const HitRecord& g, 
     const double s = (k + 0.5) / n;
     const double e = ((1.0 - s) * h.electrons + s * g.electrons) / std::max(1e-300, wsum) * seg;
     const Eigen::Vector2d uv = (1.0 - s) * h.uv + s * g.uv;
-    Deposit(img, x.W, x.H, uv.x(), uv.y(), (1.0 - s) * h.sigma_px + s * g.sigma_px, e);
+    blobs->push_back({uv.x(), uv.y(), (1.0 - s) * h.sigma_px + s * g.sigma_px, e});
   }
 }
 
@@ -272,9 +330,9 @@ void SegmentRowTruth(const StepContext& x, const HitRecord& h, const HitRecord& 
   }
 }
 
-// docs/physics.md §2.2 step 4: the stripe splatted along consecutive visible hits; isolated halves on the hit
-std::vector<double> SplatStripe(const StepContext& x, const std::vector<HitRecord>& rec, StripeTruth* truth) {
-  std::vector<double> img(static_cast<size_t>(x.W) * x.H, 0.0);
+// docs/physics.md §2.2 step 4: the stripe's deposits along consecutive visible hits; isolated halves on the hit
+std::vector<Blob> SplatStripe(const StepContext& x, const std::vector<HitRecord>& rec, StripeTruth* truth) {
+  std::vector<Blob> blobs;
   truth->column_px.assign(x.H, std::numeric_limits<double>::quiet_NaN());
   truth->point_W.assign(x.H, Eigen::Vector3d::Zero());
   truth->object_id.assign(x.H, -1);
@@ -291,20 +349,20 @@ std::vector<double> SplatStripe(const StepContext& x, const std::vector<HitRecor
     double own = 0.0;
     if (!left) own += 0.5 * h.electrons;
     if (!right) own += 0.5 * h.electrons;
-    if (own > 0.0) Deposit(&img, x.W, x.H, h.uv.x(), h.uv.y(), h.sigma_px, own);
+    if (own > 0.0) blobs.push_back({h.uv.x(), h.uv.y(), h.sigma_px, own});
     if (!right) continue;
-    SplatSegment(x, h, rec[i + 1], &img);
+    SplatSegment(h, rec[i + 1], &blobs);
     SegmentRowTruth(x, h, rec[i + 1], &truth_weight, truth);
   }
-  return img;
+  return blobs;
 }
 
 // docs/laser.md (5.6): single-scatter light curtain β·(P/N)e^{−ct}Δt along each ray's water leg, to the camera
-std::vector<double> LightCurtain(const StepContext& x, const FanTrace& f) {
-  std::vector<double> curtain(static_cast<size_t>(x.W) * x.H, 0.0);
+std::vector<Blob> LightCurtain(const StepContext& x, const FanTrace& f) {
+  std::vector<Blob> blobs;
   const int M = x.config.water.backscatter_samples;
   const double beta = x.config.water.backscatter_per_m_sr;
-  if (M <= 0 || beta <= 0.0) return curtain;
+  if (M <= 0 || beta <= 0.0) return blobs;
   const double sigma = std::max(0.5, x.config.imaging.optics_blur_px);
   for (int i = 0; i < x.N; ++i) {
     if (!f.traced[i]) continue;
@@ -317,44 +375,129 @@ std::vector<double> LightCurtain(const StepContext& x, const FanTrace& f) {
       if (!pr.in_image) continue;
       const double rc = (p - pr.outer_point).norm();
       const double e = beta * x.p_ray * std::exp(-x.c * t) * dt * x.k_e / (rc * rc) * std::exp(-x.c * rc);
-      Deposit(&curtain, x.W, x.H, pr.uv_px.x(), pr.uv_px.y(), sigma, e);
+      blobs.push_back({pr.uv_px.x(), pr.uv_px.y(), sigma, e});
     }
   }
-  return curtain;
+  return blobs;
 }
 
-// docs/laser.md (5.7) EMVA-1288 readout: speckle Gamma(M, 1/M) on the laser signal, ambient, Poisson shot noise, read
-// noise, full well, ADC; randomness from Rng(seed, "laser.image", image_index) only
+// docs/laser.md (5.7) EMVA-1288 readout of one pixel: speckle Gamma(M, 1/M) on the laser signal, ambient,
+// Poisson shot noise, read noise, full well, ADC; the draws from the pixel's own Rng
+double ReadPixel(const optics::ImagingConfig& im, double gain, double laser_e, double curtain_e, sim::Rng rng) {
+  double e = laser_e;
+  if (im.noise && im.speckle_looks > 0 && e > 0.0) {
+    double g = 0.0;
+    for (int k = 0; k < im.speckle_looks; ++k) g -= std::log(rng.UniformOpen0());
+    e *= g / im.speckle_looks;
+  }
+  e += curtain_e + im.ambient_e;
+  if (im.noise) e = Poisson(rng, e) + rng.Normal(0.0, im.read_noise_e);
+  e = std::clamp(e, 0.0, im.full_well_e);
+  const double dn = e * gain;
+  return im.noise ? std::round(dn) : dn;
+}
+
+double AdcGain(const optics::ImagingConfig& im) { return (std::pow(2.0, im.adc_bits) - 1.0) / im.full_well_e; }
+
+// the readout of the full image; pixel p = v·W + u draws from Rng(seed, PixelStream(image_index), p)
 LaserImage SensorReadout(const StepContext& x, const std::vector<double>& laser, const std::vector<double>& curtain,
                          std::uint64_t seed, std::uint64_t image_index) {
-  const optics::ImagingConfig& im = x.config.imaging;
   LaserImage out;
   out.width = x.W;
   out.height = x.H;
   out.dn.resize(static_cast<size_t>(x.W) * x.H);
-  const double gain = (std::pow(2.0, im.adc_bits) - 1.0) / im.full_well_e;
-  sim::Rng rng(seed, sim::StreamId("laser.image"), image_index);
-  for (size_t p = 0; p < laser.size(); ++p) {
-    double e = laser[p];
-    if (im.noise && im.speckle_looks > 0 && e > 0.0) {
-      double g = 0.0;
-      for (int k = 0; k < im.speckle_looks; ++k) g -= std::log(rng.UniformOpen0());
-      e *= g / im.speckle_looks;
-    }
-    e += curtain[p] + im.ambient_e;
-    if (im.noise) e = Poisson(rng, e) + rng.Normal(0.0, im.read_noise_e);
-    e = std::clamp(e, 0.0, im.full_well_e);
-    const double dn = e * gain;
-    out.dn[p] = static_cast<float>(im.noise ? std::round(dn) : dn);
-  }
+  const double gain = AdcGain(x.config.imaging);
+  const std::uint64_t stream = PixelStream(image_index);
+  for (size_t p = 0; p < laser.size(); ++p)
+    out.dn[p] = static_cast<float>(ReadPixel(x.config.imaging, gain, laser[p], curtain[p], sim::Rng(seed, stream, p)));
   return out;
+}
+
+// the same readout on the band's formed pixels, each with its full-image pixel's Rng
+void BandReadout(const StepContext& x, const std::vector<double>& laser, const std::vector<double>& curtain,
+                 std::uint64_t seed, std::uint64_t image_index, BandImage* band) {
+  const optics::ImagingConfig& im = x.config.imaging;
+  const double gain = AdcGain(im);
+  const double unformed = im.ambient_e * gain;
+  band->unformed_dn = static_cast<float>(im.noise ? std::round(unformed) : unformed);
+  const std::uint64_t stream = PixelStream(image_index);
+  for (int v = 0; v < x.H; ++v)
+    for (size_t s = band->row_first[v]; s < band->row_first[v + 1]; ++s) {
+      const BandImage::Segment& seg = band->segments[s];
+      for (int u = seg.begin; u < seg.end; ++u) {
+        const size_t q = seg.offset + (u - seg.begin);
+        const sim::Rng rng(seed, stream, static_cast<std::uint64_t>(v) * x.W + u);
+        band->dn[q] = static_cast<float>(ReadPixel(im, gain, laser[q], curtain[q], rng));
+      }
+    }
+}
+
+// docs/laser.md §5.1, the curtain's part of the band: an upper bound of the curtain on each 4 × 4 px cell, the sum
+// over the deposits whose support touches the cell of their largest weight on it. A deposit of E electrons and
+// σ ≥ 0.5 px puts on a pixel at distance (du, dv) from its centre at most E/(0.97·2πσ²)·e^{−(du² + dv²)/2σ²} (its
+// discrete normaliser Σᵢ e^{−(i−d)²/2σ²} ≥ 0.985·√(2π)σ), so with (du, dv) the distance to the cell's nearest pixel.
+// A cell is formed, widened along the row by the detector's reach, when that bound plus six standard deviations
+// of its shot and read noise reaches the detection threshold over the background.
+void AddSignificantCurtain(const StepContext& x, const std::vector<Blob>& curtain, BandLayoutBuilder* layout) {
+  constexpr int kCell = 4;
+  constexpr double kTwoPi = 2.0 * kPi;
+  const int cw = (x.W + kCell - 1) / kCell, ch = (x.H + kCell - 1) / kCell;
+  std::vector<double> bound(static_cast<size_t>(cw) * ch, 0.0);
+  // the Gaussian factor of the distance from c to the pixels [lo, lo + kCell − 1]
+  auto falloff = [](double c, int lo, double k) {
+    const double d = std::max({0.0, lo - c, c - (lo + kCell - 1)});
+    return std::exp(k * d * d);
+  };
+  for (const Blob& b : curtain) {
+    const int r = static_cast<int>(std::ceil(3.0 * b.sigma));
+    const int u0 = static_cast<int>(std::lround(b.u)), v0 = static_cast<int>(std::lround(b.v));
+    const double peak = b.electrons / (0.97 * kTwoPi * b.sigma * b.sigma), k = -0.5 / (b.sigma * b.sigma);
+    const int cx0 = std::max(0, (u0 - r) / kCell), cx1 = std::min(cw - 1, (u0 + r) / kCell);
+    for (int cy = std::max(0, (v0 - r) / kCell); cy <= std::min(ch - 1, (v0 + r) / kCell); ++cy) {
+      const double fv = peak * falloff(b.v, cy * kCell, k);
+      for (int cx = cx0; cx <= cx1; ++cx) bound[static_cast<size_t>(cy) * cw + cx] += fv * falloff(b.u, cx * kCell, k);
+    }
+  }
+  const optics::ImagingConfig& im = x.config.imaging;
+  const double threshold_e = x.config.triangulation.detection_threshold_dn / AdcGain(im);
+  for (int cy = 0; cy < ch; ++cy)
+    for (int cx = 0; cx < cw; ++cx) {
+      const double c = bound[static_cast<size_t>(cy) * cw + cx];
+      const double sd = std::sqrt(c + im.ambient_e + im.read_noise_e * im.read_noise_e);
+      if (c + 6.0 * sd >= threshold_e)
+        layout->AddSpan(cy * kCell, cy * kCell + kCell - 1, cx * kCell - kDetectorReachPx,
+                        cx * kCell + kCell - 1 + kDetectorReachPx);
+    }
+}
+
+// docs/laser.md §5.1, the K rule: per stripe deposit its ⌈3σ⌉ support (σ² = (w_s projected through the port at the
+// hit's depth)²/16 + σ_blur²) widened along the row by the detector's reach (4 px), so K = ⌈3σ⌉ + 4 px about the
+// predicted stripe; `margin_px` ≥ 0 replaces K (tests); the row ends; the curtain where it can matter
+BandImage BandLayout(const StepContext& x, const std::vector<Blob>& stripe, const std::vector<Blob>& curtain,
+                     int margin_px) {
+  BandLayoutBuilder layout(x.W, x.H);
+  const int m = std::min(16, x.W / 4);
+  layout.AddSpan(0, x.H - 1, 0, m - 1);
+  layout.AddSpan(0, x.H - 1, x.W - m, x.W - 1);
+  for (const Blob& b : stripe) {
+    const int r = static_cast<int>(std::ceil(3.0 * b.sigma));
+    const int k = margin_px >= 0 ? margin_px : r + kDetectorReachPx;
+    const int u0 = static_cast<int>(std::lround(b.u)), v0 = static_cast<int>(std::lround(b.v));
+    layout.AddSpan(v0 - r, v0 + r, u0 - k, u0 + k);
+  }
+  AddSignificantCurtain(x, curtain, &layout);
+  return layout.Build();
 }
 
 }  // namespace
 
+std::uint64_t PixelStream(std::uint64_t image_index) {
+  return sim::StreamId("laser.image") ^ sim::Mix64(image_index + 1);
+}
+
 StepImage RenderStep(const optics::LaserScannerConfig& config, const optics::LaserScannerOptics& optics,
                      const render::RayScene& scene, const Eigen::Isometry3d& X_WC, double step, std::uint64_t seed,
-                     std::uint64_t image_index) {
+                     std::uint64_t image_index, const RenderOptions& options) {
   StepImage out;
   const StepContext x = MakeStepContext(config, optics, scene, X_WC, step);
   out.stats.rays = x.N;
@@ -367,63 +510,15 @@ StepImage RenderStep(const optics::LaserScannerConfig& config, const optics::Las
     HitElectrons(x, tube, &h);
     h.sigma_px = StripeSigmaPx(x, tube, h);
   }
-  const std::vector<double> laser = SplatStripe(x, rec, &out.truth);
-  const std::vector<double> curtain = LightCurtain(x, fan);
-  out.image = SensorReadout(x, laser, curtain, seed, image_index);
-  return out;
-}
-
-RowPeak DetectRowPeak(const LaserImage& image, int row, PeakDetector detector, double threshold_dn) {
-  RowPeak out;
-  const int W = image.width;
-  const float* I = &image.dn[static_cast<size_t>(row) * W];
-  // background: median of the row's two 16-px ends
-  float ends[32];
-  const int m = std::min(16, W / 4);
-  for (int k = 0; k < m; ++k) {
-    ends[k] = I[k];
-    ends[m + k] = I[W - 1 - k];
+  const std::vector<Blob> stripe = SplatStripe(x, rec, &out.truth);
+  const std::vector<Blob> curtain = LightCurtain(x, fan);
+  if (!options.band) {
+    out.image = SensorReadout(x, DepositFull(stripe, x.W, x.H), DepositFull(curtain, x.W, x.H), seed, image_index);
+    return out;
   }
-  std::nth_element(ends, ends + m, ends + 2 * m);
-  const double bg = ends[m];
-  const int ip = static_cast<int>(std::max_element(I, I + W) - I);
-  out.peak_dn = I[ip];
-  if (I[ip] - bg < threshold_dn || ip < 5 || ip > W - 6) return out;
-  auto s = [&](int x) { return std::max(0.0, static_cast<double>(I[x]) - bg); };
-  switch (detector) {
-    case PeakDetector::kCentreOfMass: {
-      double sw = 0.0, sx = 0.0;
-      for (int x = ip - 3; x <= ip + 3; ++x) {
-        sw += s(x);
-        sx += s(x) * x;
-      }
-      if (sw <= 0.0) return out;
-      out.column_px = sx / sw;
-      break;
-    }
-    case PeakDetector::kGaussian3: {
-      const double lm = std::log(std::max(s(ip - 1), 1e-6)), l0 = std::log(std::max(s(ip), 1e-6)),
-                   lp = std::log(std::max(s(ip + 1), 1e-6));
-      const double den = lm - 2.0 * l0 + lp;
-      if (!(den < 0.0)) return out;
-      out.column_px = ip + 0.5 * (lm - lp) / den;
-      break;
-    }
-    case PeakDetector::kBlaisRioux: {
-      auto g = [&](int k) { return (s(k - 2) + s(k - 1)) - (s(k + 1) + s(k + 2)); };
-      bool found = false;
-      for (int k = ip - 2; k <= ip + 1 && !found; ++k) {
-        const double gk = g(k), g1 = g(k + 1);
-        if (gk <= 0.0 && g1 > 0.0) {
-          out.column_px = k + (-gk) / (g1 - gk);
-          found = true;
-        }
-      }
-      if (!found) return out;
-      break;
-    }
-  }
-  out.valid = true;
+  out.banded = true;
+  out.band = BandLayout(x, stripe, curtain, options.band_margin_px);
+  BandReadout(x, DepositBand(stripe, out.band), DepositBand(curtain, out.band), seed, image_index, &out.band);
   return out;
 }
 

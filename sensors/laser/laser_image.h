@@ -24,6 +24,7 @@
 
 #include "optics/laser_scanner_config.h"
 #include "render/ray_scene.h"
+#include "sensors/laser/laser_band.h"
 #include "sim/rng.h"
 
 namespace seatwin::sensors::laser {
@@ -48,18 +49,37 @@ struct StepImageStats {
   int rays = 0, hits = 0, in_image = 0, occluded = 0, lost_in_port = 0;
 };
 
-/// One rendered step.
+/// One rendered step: the full image, or (RenderOptions::band) only its band.
 struct StepImage {
-  LaserImage image;
+  bool banded = false;
+  LaserImage image;  ///< the full image (empty when banded)
+  BandImage band;    ///< the formed band (when banded)
   StripeTruth truth;
   StepImageStats stats;
+  int height() const { return banded ? band.height : image.height; }
 };
 
-/// Renders the image of mirror step `step` for camera pose X_WC; randomness from
-/// Rng(seed, StreamId("laser.image"), image_index) only.
+/// How much of the image to form.
+struct RenderOptions {
+  /// Form only the band (laser_band.h; docs/laser.md §5.1): per row ± K px about the predicted stripe,
+  /// K = ⌈3σ⌉ + kDetectorReachPx with σ the stripe deposit's Gaussian σ (blur and the sheet's width through
+  /// the port at the hit's depth), the two 16-px row ends, and the cells where the light curtain's upper
+  /// bound plus 6 noise σ reaches the detection threshold (all pixels when even the bare background can).
+  bool band = false;
+  int band_margin_px = -1;  ///< ≥ 0: K instead of the rule (tests of the rule)
+};
+
+/// How far from its maximum pixel the row-peak detector reads (Blais–Rioux: −4 … +3).
+inline constexpr int kDetectorReachPx = 4;
+
+/// The stream of the pixel noise of image `image_index`: pixel (u, v) draws from
+/// Rng(seed, PixelStream(image_index), v·W + u), so a pixel's value does not depend on which others are formed.
+std::uint64_t PixelStream(std::uint64_t image_index);
+
+/// Renders the image of mirror step `step` for camera pose X_WC; randomness from the pixels' streams only.
 StepImage RenderStep(const optics::LaserScannerConfig& config, const optics::LaserScannerOptics& optics,
                      const render::RayScene& scene, const Eigen::Isometry3d& X_WC, double step, std::uint64_t seed,
-                     std::uint64_t image_index);
+                     std::uint64_t image_index, const RenderOptions& options = {});
 
 /// Sub-pixel stripe peak detectors, per image row (docs/physics.md §3.4).
 enum class PeakDetector { kCentreOfMass, kGaussian3, kBlaisRioux };
@@ -78,6 +98,14 @@ struct RowPeak {
 ///  - Blais–Rioux: the zero crossing of g_i = (I_{i−2} + I_{i−1}) − (I_{i+1} + I_{i+2}) (the FIR
 ///    (1+z⁻¹)(1−z⁻³)), linearly interpolated.
 RowPeak DetectRowPeak(const LaserImage& image, int row, PeakDetector detector, double threshold_dn);
+
+/// The same detector on a band row: the background from the (formed) ends, the maximum over the formed
+/// pixels, unformed pixels read as `unformed_dn`. Equal to the full image's result unless a background-only
+/// pixel outside the band is the row's maximum (the K rule makes that a > 6σ event).
+RowPeak DetectRowPeak(const BandImage& band, int row, PeakDetector detector, double threshold_dn);
+
+/// DetectRowPeak on whichever the step formed.
+RowPeak DetectRowPeak(const StepImage& step, int row, PeakDetector detector, double threshold_dn);
 
 /// Parses "com", "gaussian", "blais_rioux".
 PeakDetector PeakDetectorFromName(const std::string& name);

@@ -46,12 +46,14 @@ ScanResult RunScan(const optics::LaserScannerConfig& config, const optics::Laser
     // render line k at its own time and pose
     const double t = static_cast<double>(k) / config.scan.camera_rate_hz;
     const Eigen::Isometry3d X_WC = X_WC_at(t);
-    StepImage img = RenderStep(config, optics, scene, X_WC, sheet.step, options.seed, k);
+    // the kept images in full, the others as their band (the same detections, docs/laser.md §5.1)
+    const RenderOptions render{.band = static_cast<int>(k) >= options.keep_images};
+    StepImage img = RenderStep(config, optics, scene, X_WC, sheet.step, options.seed, k, render);
     ++out.lines;
     // detect per row and triangulate
     const Eigen::Isometry3d& X_place = options.compensate_motion ? X_WC : X_WC0;
-    for (int row = 0; row < img.image.height; ++row) {
-      const RowPeak peak = DetectRowPeak(img.image, row, detector, config.triangulation.detection_threshold_dn);
+    for (int row = 0; row < img.height(); ++row) {
+      const RowPeak peak = DetectRowPeak(img, row, detector, config.triangulation.detection_threshold_dn);
       if (!peak.valid) {
         if (std::isfinite(img.truth.column_px[row])) ++out.rows_missed;
         continue;

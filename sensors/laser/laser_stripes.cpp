@@ -65,14 +65,15 @@ LaserStripesOutput LaserStripeModel::Sample(const sim::TrajectorySample& truth, 
   tr.image_index = index;
   tr.X_WC = sim::Compound(truth.X_WB, mount_.X_BC_true);
   // the image of this step from the true camera pose
-  const StepImage img = RenderStep(config_, optics_, scene, sim::ToIsometry(tr.X_WC), rec.step, seed, index);
+  const StepImage img = RenderStep(config_, optics_, scene, sim::ToIsometry(tr.X_WC), rec.step, seed, index,
+                                   RenderOptions{.band = true});
   tr.stats = img.stats;
   // the detector on every row; the truth of each detection from the image model's row truth
   const double threshold = config_.triangulation.detection_threshold_dn;
-  for (int row = 0; row < img.image.height; ++row) {
+  for (int row = 0; row < img.height(); ++row) {
     const bool lit = std::isfinite(img.truth.column_px[static_cast<std::size_t>(row)]);
     tr.rows_with_stripe += lit;
-    const RowPeak peak = DetectRowPeak(img.image, row, detector_, threshold);
+    const RowPeak peak = DetectRowPeak(img, row, detector_, threshold);
     if (!peak.valid) {
       tr.rows_missed += lit;
       continue;

@@ -16,7 +16,8 @@
 /// an image does not depend on thread count or on which images were taken before.
 ///
 /// Cost: `VehicleScannerConfig` (the default of `sensors.laser_scanner`) bins the default 1920 × 1200
-/// camera 4 × 4 and traces 512 fan rays, which keeps an image to a few milliseconds of CPU.
+/// camera 4 × 4 and traces 512 fan rays; each image is formed as its band only (RenderOptions::band,
+/// docs/laser.md §5.1: the same detections as the full image), which keeps it to a few milliseconds of CPU.
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -3,6 +3,8 @@
 # sheets, triangulation, the scanner description) is the optics/ module below; this folder renders images.
 set(SEATWIN_SENSORS_LASER_SOURCES
   laser/laser_io.cpp
+  laser/laser_band.cpp
+  laser/laser_detect.cpp
   laser/laser_image.cpp
   laser/laser_scan.cpp
   laser/laser_stripes.cpp  # the laser as a vehicle sensor

@@ -2,5 +2,6 @@
 seatwin_add_test(laser_test
   SOURCES
     laser_image_test.cpp
+    laser_band_test.cpp
   LIBS seatwin::sensors
   LABELS unit)
