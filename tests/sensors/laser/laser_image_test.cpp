@@ -1,6 +1,7 @@
 // Image formation, stripe detection and the rendered tank-wall scan (cf. Palomer Fig 7.8).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -177,6 +178,33 @@ TEST(ImageFormation, ShotAndReadNoiseStatistics) {
   const double gain = 4095.0 / 20000.0;
   EXPECT_NEAR(m, 400.0 * gain, 0.01 * 400.0 * gain);
   EXPECT_NEAR(var, (400.0 + 25.0) * gain * gain + 1.0 / 12.0, 0.03 * var);
+}
+
+// the PNG is for a person: with the old linear [0, 4095] map the brightest stripe pixel of a 2.5 m wall is 26/255
+// and the background 0/255; tone-mapped, the stripe is white and the ambient background visible
+TEST(ImageFiles, PngToneMapShowsStripeAndBackground) {
+  const optics::LaserScannerConfig c;
+  testing::AnalyticScene scene;
+  scene.AddPlane(Eigen::Vector3d::UnitZ(), 2.5);
+  const StepImage img = RenderStep(c, optics::BuildOptics(c), scene, Eigen::Isometry3d::Identity(), 0.0, 1, 0);
+  const float max_dn = *std::max_element(img.image.dn.begin(), img.image.dn.end());
+  std::vector<float> sorted = img.image.dn;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  EXPECT_LT(max_dn / 4095.0f * 255.0f, 40.0f);                    // what the linear map showed: a dim stripe
+  EXPECT_LT(sorted[sorted.size() / 2] / 4095.0f * 255.0f, 0.5f);  // on a black background
+  const std::vector<float> tone = DisplayTone(img.image, 4095.0f);
+  sorted = tone;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const float median = sorted[sorted.size() / 2];
+  EXPECT_FLOAT_EQ(*std::max_element(tone.begin(), tone.end()), 1.0f);
+  EXPECT_GT(median * 255.0f, 20.0f);   // the background is seen
+  EXPECT_LT(median * 255.0f, 128.0f);  // and darker than the stripe's half
+  const std::string stem = (std::filesystem::temp_directory_path() / "seatwin_laser_tone").string();
+  WriteLaserImage(stem, img.image, 4095.0f);
+  EXPECT_GT(std::filesystem::file_size(stem + ".png"), 1000u);
+  EXPECT_GT(std::filesystem::file_size(stem + ".exr"), 1000u);
+  std::filesystem::remove(stem + ".png");
+  std::filesystem::remove(stem + ".exr");
 }
 
 // the flat tank wall of Fig 7.8, scanned without noise and triangulated with cones and with planes
