@@ -12,5 +12,6 @@ seatwin_add_module(optics
     laser_scanner_config.cpp
     sheet_surfaces.cpp
     triangulation.cpp
+    triangulation_covariance.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen
   PRIVATE_LIBS Ceres::ceres)
