@@ -16,5 +16,6 @@ seatwin_add_module(optics
     calib_laser_in_air.cpp
     sheet_surfaces.cpp
     triangulation.cpp
+    triangulation_covariance.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen
   PRIVATE_LIBS Ceres::ceres)
