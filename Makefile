@@ -46,7 +46,7 @@ fuzz: deps
 	cmake --build $(SAN_BUILD) -j$(JOBS) --target $(FUZZ_TARGETS)
 	bash tests/fuzz/run.sh $(SAN_BUILD) $(FUZZ_SECONDS)
 
-# the sanitizer subset (unit tests of the loaders and the short scenarios under ASan + UBSan, one TSan run)
+# the CI sanitizer job: the loaders under ASan + UBSan, 20 s per fuzzer, TSan on the worker pool (tests/fuzz/sanitize.sh)
 sanitize: deps
 	bash tests/fuzz/sanitize.sh $(SAN_BUILD) $(JOBS)
 

@@ -11,7 +11,7 @@ std::string ReadFileCapped(const fs::path& path, std::uint64_t max_bytes, const 
   const FileLocation where{path.string()};
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) throw InputError(where, "cannot open file for reading (no such file)");
+  if (ec || !fs::exists(st)) throw InputError(where, "cannot open file for reading");
   if (!fs::is_regular_file(st)) throw InputError(where, "not a regular file (a folder, device or pipe)");
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) throw InputError(where, "cannot read the file size: " + ec.message());
