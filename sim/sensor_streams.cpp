@@ -31,7 +31,7 @@ class Reader {
   void GetFinite(std::vector<float>* v, std::size_t n, const char* key) {
     Need(n * sizeof(float), key, std::to_string(n) + " float32 values");
     v->resize(n);
-    std::memcpy(v->data(), b_.data() + pos_, n * sizeof(float));
+    if (n > 0) std::memcpy(v->data(), b_.data() + pos_, n * sizeof(float));  // (data() of an empty vector: null)
     for (std::size_t i = 0; i < n; ++i)
       if (!std::isfinite((*v)[i]))
         Fail(pos_ + i * sizeof(float), std::string(key) + "[" + std::to_string(i) + "]", "a finite number",
