@@ -38,7 +38,8 @@ std::string FormatDouble(double v) {
 
 std::string FormatSeconds(TimeNs t_ns) {
   const bool neg = t_ns < 0;
-  const std::uint64_t a = neg ? static_cast<std::uint64_t>(-t_ns) : static_cast<std::uint64_t>(t_ns);
+  // (negated unsigned: −INT64_MIN is not an int64)
+  const std::uint64_t a = neg ? 0 - static_cast<std::uint64_t>(t_ns) : static_cast<std::uint64_t>(t_ns);
   char buf[48];
   std::snprintf(buf, sizeof(buf), "%s%llu.%09llu", neg ? "-" : "", static_cast<unsigned long long>(a / 1000000000ull),
                 static_cast<unsigned long long>(a % 1000000000ull));

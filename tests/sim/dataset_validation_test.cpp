@@ -329,7 +329,9 @@ TEST(DatasetValidation, GarbledInputIsAnInputErrorForEveryReader) {
        [](const std::string& s) { PlyFromBinary(s, "f"); }},
   };
   Rng rng(9, StreamId("garble"), 0);
-  for (const auto& [good, read] : readers) {
+  for (const auto& reader : readers) {
+    const auto& [good, read_binding] = reader;
+    const auto& read = read_binding;  // (clang 14 cannot capture a structured binding: the sanitizer build)
     for (int trial = 0; trial < 400; ++trial) {
       std::string s = good;
       const int flips = 1 + trial % 4;
