@@ -60,8 +60,8 @@ void PlyRowWriter::Row(std::span<const float> f, std::span<const std::int32_t> i
   SEATWIN_DEMAND(doubles_ == 0 && f.size() == floats_ && i.size() == ints_ && written_ < rows_);
   // one row, interleaved, one write
   char row[32 * 4];
-  std::memcpy(row, f.data(), 4 * floats_);
-  std::memcpy(row + 4 * floats_, i.data(), 4 * ints_);
+  if (floats_ > 0) std::memcpy(row, f.data(), 4 * floats_);  // (an empty span's data() may be null)
+  if (ints_ > 0) std::memcpy(row + 4 * floats_, i.data(), 4 * ints_);
   sink_->Write(row, 4 * (floats_ + ints_));
   ++written_;
 }
@@ -69,9 +69,9 @@ void PlyRowWriter::Row(std::span<const float> f, std::span<const std::int32_t> i
 void PlyRowWriter::Row(std::span<const float> f, std::span<const double> d, std::span<const std::int32_t> i) {
   SEATWIN_DEMAND(f.size() == floats_ && d.size() == doubles_ && i.size() == ints_ && written_ < rows_);
   char row[32 * 8];
-  std::memcpy(row, f.data(), 4 * floats_);
-  std::memcpy(row + 4 * floats_, d.data(), 8 * doubles_);
-  std::memcpy(row + 4 * floats_ + 8 * doubles_, i.data(), 4 * ints_);
+  if (floats_ > 0) std::memcpy(row, f.data(), 4 * floats_);  // (an empty span's data() may be null)
+  if (doubles_ > 0) std::memcpy(row + 4 * floats_, d.data(), 8 * doubles_);
+  if (ints_ > 0) std::memcpy(row + 4 * floats_ + 8 * doubles_, i.data(), 4 * ints_);
   sink_->Write(row, 4 * floats_ + 8 * doubles_ + 4 * ints_);
   ++written_;
 }
