@@ -93,7 +93,7 @@ PhaseFit SolvePhase(const double m[5], const double g[3]) {
   return f;
 }
 
-// ∫_{−1}^{t} of the tent max(0, 1 − |τ|), of τ × the tent and of τ² × the tent
+// ∫_{−1}^{t} of the tent max(0, 1 − |τ|), and of τ × the tent
 double TentIntegral(double t) {
   if (t <= -1.0) return 0.0;
   if (t <= 0.0) return 0.5 * (t + 1.0) * (t + 1.0);
@@ -104,37 +104,26 @@ double TentMoment(double t) {
   if (t <= -1.0 || t >= 1.0) return 0.0;
   return t <= 0.0 ? t * t / 2.0 + t * t * t / 3.0 - 1.0 / 6.0 : t * t / 2.0 - t * t * t / 3.0 - 1.0 / 6.0;
 }
-double TentSecondMoment(double t) {
-  if (t <= -1.0) return 0.0;
-  if (t >= 1.0) return 1.0 / 6.0;
-  const double t3 = t * t * t;
-  return t <= 0.0 ? 1.0 / 12.0 + t3 / 3.0 + t3 * t / 4.0 : 1.0 / 12.0 + t3 / 3.0 - t3 * t / 4.0;
-}
 
 // adds a patch over [a, b] (in bin units from the first bin's leading edge) to the bins by linear interpolation
 // between bin centres (the tent): Σ_m c_m·weight_m reproduces the patch's own centroid, so the envelope keeps
-// sub-bin range information as a band-limited sampled signal does. Along the patch the arrival angle is
-// u(t) = u_j + s·(t − mid) (s rad per bin unit) with the residual variance σ²_j at each t, so the three
-// densities (per unit of t, total weight I over b − a) are I, I·u(t) and I·(u(t)² + σ²_j):
-//   p = [I, I u_j, I (u_j² + σ²_j)] (constant parts), q = [0, I s, 2 I u_j s] (× (t − mid)), r2 = I s²
-//   (× (t − mid)², the second moment's quadratic part: a patch's angle at one range is u(t), not a spread).
-void SplatPatch(double a, double b, const double p[3], const double q[3], double r2, Envelope* env) {
+// sub-bin range information as a band-limited sampled signal does. Three densities, each (p + q·(t − mid))/(b − a)
+// (total p): intensity (p0, no slope), intensity × angle (p1, q1), intensity × angle² (p2, q2)
+void SplatPatch(double a, double b, const double p[3], const double q[3], Envelope* env) {
   const int n = env->bins();
   const int m0 = std::max(0, static_cast<int>(std::floor(a - 0.5)) - 1);
   const int m1 = std::min(n - 1, static_cast<int>(std::ceil(b - 0.5)) + 1);
   const double mid = 0.5 * (a + b), len = b - a;
   for (int m = m0; m <= m1; ++m) {
-    const double c = m + 0.5, d = c - mid;
+    const double c = m + 0.5;
     const bool point = len < 1e-9;
-    // ∫ tent(t − c)·(t − c)^k dt / len over [a, b], k = 0, 1, 2 (t − mid = (t − c) + d)
     const double w0 = point ? std::max(0.0, 1.0 - std::abs(mid - c))
                             : (TentIntegral(b - c) - TentIntegral(a - c)) / len;
-    const double w1 = point ? -d * w0 : (TentMoment(b - c) - TentMoment(a - c)) / len;
-    const double w2 = point ? d * d * w0 : (TentSecondMoment(b - c) - TentSecondMoment(a - c)) / len;
+    const double w1 = point ? 0.0 : (TentMoment(b - c) - TentMoment(a - c)) / len;
     const std::size_t i = static_cast<std::size_t>(m);
     env->raw[i] += p[0] * w0;
-    env->u_mean[i] += (p[1] + q[1] * d) * w0 + q[1] * w1;
-    env->u_spread[i] += (p[2] + q[2] * d + r2 * d * d) * w0 + (q[2] + 2.0 * r2 * d) * w1 + r2 * w2;
+    env->u_mean[i] += (p[1] + q[1] * (c - mid)) * w0 + q[1] * w1;
+    env->u_spread[i] += (p[2] + q[2] * (c - mid)) * w0 + q[2] * w1;
   }
 }
 
@@ -297,10 +286,11 @@ void MeanEnvelope(std::span<const Scatterer> s, const DetectionParams& p, Envelo
   for (const Scatterer& x : s) {
     const double a = (x.range_m - x.halfwidth_m - lo) / bin, b = (x.range_m + x.halfwidth_m - lo) / bin;
     // the arrival angle varies along the patch's range extent at du_dr (rad/m): s rad per bin unit
-    const double slope = x.du_dr * bin;
-    const double pp[3] = {x.intensity, x.intensity * x.u_rad, x.intensity * (x.u_rad * x.u_rad + x.u_var_rad2)};
+    const double slope = x.du_dr * bin, spread = slope * (b - a);
+    const double pp[3] = {x.intensity, x.intensity * x.u_rad,
+                          x.intensity * (x.u_rad * x.u_rad + spread * spread / 12.0)};
     const double qq[3] = {0.0, x.intensity * slope, x.intensity * 2.0 * x.u_rad * slope};
-    SplatPatch(a, b, pp, qq, x.intensity * slope * slope, env);
+    SplatPatch(a, b, pp, qq, env);
   }
   // the matched filter's mean output (native bins; an M-cell bin already integrates its cells), the angle
   // moments smoothed in place (keeping the previous bin's unsmoothed values)

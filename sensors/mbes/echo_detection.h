@@ -54,7 +54,6 @@ struct Scatterer {
   double u_rad = 0.0;        ///< across-track arrival offset from the beam axis (rad)
   double intensity = 0.0;    ///< mean echo intensity I_j (linear, µPa²-equivalent)
   double du_dr = 0.0;        ///< mean rate of the arrival angle along range inside the patch (rad/m)
-  double u_var_rad2 = 0.0;   ///< variance of the arrival angle inside the patch at a given range (rad²), ≥ 0
 };
 
 /// Which estimator the beam reports.

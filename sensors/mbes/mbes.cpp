@@ -39,52 +39,6 @@ struct SubrayHits {
   }
 };
 
-// the second moment ∫P(x)(x − c)² / ∫P(x) of a power pattern P (−3 dB width bw) over the sub-ray cell [c − w/2,
-// c + w/2] (64-point midpoint quadrature; w²/12 for a flat pattern, the beam's own moment for a one-cell grid)
-double PatternSecondMoment(BeamPattern pattern, double c, double w, double bw) {
-  constexpr int kPoints = 64;
-  double s0 = 0.0, s2 = 0.0;
-  for (int k = 0; k < kPoints; ++k) {
-    const double x = ((k + 0.5) / kPoints - 0.5) * w, p = BeamPowerPattern(pattern, c + x, bw);
-    s0 += p;
-    s2 += p * x * x;
-  }
-  return s0 > 0.0 ? s2 / s0 : w * w / 12.0;
-}
-
-// How range and arrival angle vary over one sub-ray cell (u about its centre across, v along, with the patterns'
-// second moments Var u, Var v about the centre: du²/12 and dv²/12 for fine cells) on the local plane n_S·p = D through
-// its hit: r(u, v) = D/g, g = n·d(u, v), d = [sin v, cos v sin(β+u), cos v cos(β+u)], so
-//   r_u = −r g_u/g, r_v = −r g_v/g, r_uu = 2r_u²/r − r g_uu/g, r_vv = 2r_v²/r + r (g_vv = −g),
-//   g_u = cos v (n_y cos(β+u) − n_z sin(β+u)), g_v = n_x cos v − sin v (n_y sin(β+u) + n_z cos(β+u)),
-//   g_uu = −cos v (n_y sin(β+u) + n_z cos(β+u)).
-// The echo weight inside the cell varies with the geometry of the sonar equation, G = |g| e^{−2αr}/r²:
-// ℓ_u = ∂ln G/∂u = g_u/g − 2r_u/r − 2α r_u (alike in v). To second order in the cell size the cell's weighted
-// mean offsets are δu = ℓ_u Var u, δv = ℓ_v Var v and its mean range r̄ = r + r_u δu + r_v δv + ½(r_uu Var u +
-// r_vv Var v) (the footprint's curvature and brighter side inside the cell: what the midpoint grid otherwise leaves
-// as an O(cell²) grid-dependent bias). The patterns' own first moments inside a cell are left to the midpoint
-// rule: their nulls may lie inside a coarse cell, where a Taylor correction is worse than none. The arrival angle along
-// range inside the cell is the regression E[u − ū | r] = (r − r̄)·r_u Var u / (r_u² Var u + r_v² Var v), with the
-// residual Var(u | r) = Var u · r_v² Var v / (r_u² Var u + r_v² Var v) (all of Var u where r does not vary).
-struct CellRange {
-  double mean_offset_m, u_offset_rad, du_dr, u_var_rad2;
-};
-CellRange CellRangeMoments(const Eigen::Vector3d& n_S, double sin_v, double cos_v, double sin_bu, double cos_bu,
-                           double var_u, double var_v, double r, double alpha_np) {
-  const double in_plane = n_S.y() * sin_bu + n_S.z() * cos_bu;
-  const double g = n_S.x() * sin_v + cos_v * in_plane;
-  const double g_u = cos_v * (n_S.y() * cos_bu - n_S.z() * sin_bu);
-  const double g_v = n_S.x() * cos_v - sin_v * in_plane;
-  const double g_uu = -cos_v * in_plane;
-  const double r_u = -r * g_u / g, r_v = -r * g_v / g;
-  const double r_uu = 2.0 * r_u * r_u / r - r * g_uu / g, r_vv = 2.0 * r_v * r_v / r + r;
-  const double offset_u = var_u * (g_u / g - 2.0 * r_u / r - 2.0 * alpha_np * r_u);
-  const double offset_v = var_v * (g_v / g - 2.0 * r_v / r - 2.0 * alpha_np * r_v);
-  const double den = r_u * r_u * var_u + r_v * r_v * var_v;
-  return CellRange{r_u * offset_u + r_v * offset_v + 0.5 * (r_uu * var_u + r_vv * var_v), offset_u,
-                   den > 0.0 ? r_u * var_u / den : 0.0, den > 0.0 ? var_u * r_v * r_v * var_v / den : var_u};
-}
-
 }  // namespace
 
 // per-ping values shared by all blocks
@@ -162,8 +116,7 @@ MbesModel::MbesModel(const MbesConfig& config, const MbesMount& mount, std::stri
   // along-track cells, shared by all beams
   for (int b = 0; b < nb; ++b) {
     const double v = level0 ? 0.0 : (b + 0.5) * dv_ - s * bw_tx;
-    along_.push_back({std::sin(v), std::cos(v), level0 ? 1.0 : BeamPowerPattern(pattern_, v, bw_tx) * dv_,
-                      level0 ? 0.0 : PatternSecondMoment(pattern_, v, dv_, bw_tx)});
+    along_.push_back({std::sin(v), std::cos(v), level0 ? 1.0 : BeamPowerPattern(pattern_, v, bw_tx) * dv_});
   }
   // across-track cells per beam, cell-centred over ±s beamwidths
   for (int i = 0; i < n; ++i) {
@@ -179,8 +132,7 @@ MbesModel::MbesModel(const MbesConfig& config, const MbesMount& mount, std::stri
     for (int a = 0; a < na; ++a) {
       const double u = level0 ? 0.0 : (a + 0.5) * du - s * bw_rx;
       across_.push_back({u, std::sin(beta + u), std::cos(beta + u),
-                         level0 ? psi_sr_.back() : BeamPowerPattern(pattern_, u, bw_rx) * du,
-                         level0 ? 0.0 : PatternSecondMoment(pattern_, u, du, bw_rx)});
+                         level0 ? psi_sr_.back() : BeamPowerPattern(pattern_, u, bw_rx) * du});
     }
   }
 }
@@ -388,11 +340,13 @@ void MbesModel::SonarEquationScatterers(const PingContext& ping, std::size_t bea
     const double gu = std::abs(va.cos_v * (n_S.y() * ua.cos_bu - n_S.z() * ua.sin_bu)) * du;
     const double gv = std::abs(n_S.x() * va.cos_v - va.sin_v * (n_S.y() * ua.sin_bu + n_S.z() * ua.cos_bu)) * dv_;
     const double hw = std::min(0.5 * (gu + gv) / cos_inc, 0.25) * r;
-    const CellRange cell = CellRangeMoments(n_S, va.sin_v, va.cos_v, ua.sin_bu, ua.cos_bu, ua.var_rad2, va.var_rad2, r,
-                                            ping.absorption_np_per_m);
-    // the patch centred on the cell's mean range and angle (the mean angle is not moved along the range curvature)
-    const double shift = std::clamp(cell.mean_offset_m, -hw, hw);
-    sc->scatterers[i] = Scatterer{r + shift, hw, ua.u_rad + cell.u_offset_rad, intensity, cell.du_dr, cell.u_var_rad2};
+    // inside the cell u and r are linked: E[u − u_j | r] = (r − r_j)·a Var u / (a² Var u + b² Var v), with
+    // a = ∂r/∂u and b = ∂r/∂v (the range gradient's components), Var u = du²/12, Var v = dv²/12
+    const double nd = n_S.y() * va.cos_v * ua.sin_bu + n_S.z() * va.cos_v * ua.cos_bu + n_S.x() * va.sin_v;
+    const double dr_du = -r * va.cos_v * (n_S.y() * ua.cos_bu - n_S.z() * ua.sin_bu) / nd;
+    const double dr_dv = -r * (n_S.x() * va.cos_v - va.sin_v * (n_S.y() * ua.sin_bu + n_S.z() * ua.cos_bu)) / nd;
+    const double den = dr_du * dr_du * du * du + dr_dv * dr_dv * dv_ * dv_;
+    sc->scatterers[i] = Scatterer{r, hw, ua.u_rad, intensity, den > 0.0 ? dr_du * du * du / den : 0.0};
   }
 }
 

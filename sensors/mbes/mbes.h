@@ -175,14 +175,13 @@ class MbesModel {
   double equivalent_solid_angle_sr(int beam) const;
 
  private:
-  // the sub-ray grid: per beam the across-track cells (offset u, sin and cos of β + u, receive pattern × Δu, the
-  // pattern-weighted second moment of u about the cell centre), shared along-track cells (sin and cos of v,
-  // transmit pattern × Δv, the same moment of v); sub-ray j = a·nb + b
+  // the sub-ray grid: per beam the across-track cells (offset u, sin and cos of β + u, receive pattern × Δu),
+  // shared along-track cells (sin and cos of v, transmit pattern × Δv); sub-ray j = a·nb + b
   struct Across {
-    double u_rad, sin_bu, cos_bu, weight, var_rad2;
+    double u_rad, sin_bu, cos_bu, weight;
   };
   struct Along {
-    double sin_v, cos_v, weight, var_rad2;
+    double sin_v, cos_v, weight;
   };
   struct PingContext;
   struct PathEnd;     // the end of one acoustic path (mbes.cpp)

@@ -21,10 +21,6 @@ MbesConfig Exact(const std::string& mode) {
   c.beam_count = 64;
   c.subrays_across = 1;
   c.subrays_along = 1;
-  // a pencil beam: one sub-ray carries its cell's footprint moments (curvature and brightness tilt of the range,
-  // O(beamwidth²): 4 cm at 65° with 1° beams), which a 0.01° beam makes < 1e-7 of the range
-  c.beamwidth_across_deg = 0.01;
-  c.beamwidth_along_deg = 0.01;
   c.level0_sigma_range_m = 0.0;
   c.level0_sigma_range_fraction = 0.0;
   c.speckle = false;

@@ -218,9 +218,6 @@ TEST(MbesPhysics, FootprintBiasOnASlopeMatchesTheAnalyticExpectation) {
     const double along = 0.5 * d2(range, false) * mv + d1(range, false) * d1(log_g, false) * mv;
     const double expected = 0.5 * d2(range, true) * mu + d1(range, true) * d1(log_g, true) * mu + along;
     const double bias = out.ping.range_m[i] - out.truth.true_range_m[i];
-    std::printf("DBGF inc %.1f beta %.1f amp %.4f exp %.4f", inc / kDeg, beta / kDeg, bias * 1e3, expected * 1e3);
-    if (inc > 25 * kDeg) std::printf(" phase %.4f along %.4f ratio %.3f", (phase.ping.range_m[i] - phase.truth.true_range_m[i]) * 1e3, along * 1e3, (phase.ping.range_m[i] - phase.truth.true_range_m[i]) / along);
-    std::printf("\n");
     EXPECT_NEAR(bias, expected, 0.05 * std::abs(expected) + 2e-5)
         << "amplitude, incidence " << inc / kDeg << "°: bias " << bias * 1e3 << " mm, expected " << expected * 1e3
         << " mm";
