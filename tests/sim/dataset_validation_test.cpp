@@ -337,7 +337,7 @@ TEST(DatasetValidation, GarbledInputIsAnInputErrorForEveryReader) {
       const int flips = 1 + trial % 4;
       for (int k = 0; k < flips; ++k) {
         const auto at = static_cast<std::size_t>(rng.Uniform(0, static_cast<double>(s.size())));
-        s[std::min(at, s.size() - 1)] = static_cast<char>(rng.Uniform(0, 256));
+        s[std::min(at, s.size() - 1)] = static_cast<char>(static_cast<unsigned char>(rng.Uniform(0, 256)));
       }
       if (trial % 5 == 0) s.resize(static_cast<std::size_t>(rng.Uniform(0, static_cast<double>(s.size()))));
       const std::string e = ErrorOf([&] { read(s); });
