@@ -39,7 +39,7 @@ class ByteSink {
       c += part;
       n -= part;
     }
-    std::memcpy(buffer_ + used_, c, n);
+    if (n > 0) std::memcpy(buffer_ + used_, c, n);  // (an empty vector's data() may be null)
     used_ += n;
   }
   /// Appends the bytes of one trivially copyable value (host order: little-endian on every target).
