@@ -329,13 +329,15 @@ TEST(DatasetValidation, GarbledInputIsAnInputErrorForEveryReader) {
        [](const std::string& s) { PlyFromBinary(s, "f"); }},
   };
   Rng rng(9, StreamId("garble"), 0);
-  for (const auto& [good, read] : readers) {
+  for (const auto& reader : readers) {
+    const auto& [good, read_binding] = reader;
+    const auto& read = read_binding;  // (clang 14 cannot capture a structured binding: the sanitizer build)
     for (int trial = 0; trial < 400; ++trial) {
       std::string s = good;
       const int flips = 1 + trial % 4;
       for (int k = 0; k < flips; ++k) {
         const auto at = static_cast<std::size_t>(rng.Uniform(0, static_cast<double>(s.size())));
-        s[std::min(at, s.size() - 1)] = static_cast<char>(rng.Uniform(0, 256));
+        s[std::min(at, s.size() - 1)] = static_cast<char>(static_cast<unsigned char>(rng.Uniform(0, 256)));
       }
       if (trial % 5 == 0) s.resize(static_cast<std::size_t>(rng.Uniform(0, static_cast<double>(s.size()))));
       const std::string e = ErrorOf([&] { read(s); });
