@@ -14,7 +14,8 @@ seatwin_add_module(optics
     calib_camera_viewport.cpp
     calib_laser_viewport.cpp
     calib_laser_in_air.cpp
+    calib_camera_in_air.cpp  # the only OpenCV user (chessboard corners, calibrateCamera)
     sheet_surfaces.cpp
     triangulation.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen
-  PRIVATE_LIBS Ceres::ceres)
+  PRIVATE_LIBS Ceres::ceres opencv_core opencv_imgproc opencv_calib3d)

@@ -11,6 +11,7 @@ seatwin_add_module(scenes
     tank.cpp
     world_config.cpp
     gltf_io.cpp
+    calib_target.cpp
     triangle_grid.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen
   PRIVATE_LIBS TinyGLTF::TinyGLTF)

@@ -51,6 +51,11 @@ TEMPORARY_ALLOWED = set()
 EMBREE_USERS = {"render/embree_ray_scene.cpp", "render/embree_internal.h", "bench/embree_raw.cpp", "bench/embree_raw.h"}
 EMBREE_INCLUDE = re.compile(r'^\s*#\s*include\s*[<"](embree3/[^>"]+|render/embree_internal\.h)[>"]')
 
+# OpenCV (chessboard corners and calibrateCamera, calibration step 1) stays in one file of optics/ behind
+# optics/calib_camera_in_air.h (Eigen types only), so nothing else compiles against or depends on its headers.
+OPENCV_USERS = {"optics/calib_camera_in_air.cpp"}
+OPENCV_INCLUDE = re.compile(r'^\s*#\s*include\s*[<"](opencv2?/[^>"]+)[>"]')
+
 SUFFIXES = ("*.h", "*.cpp")  # the house spells C++ files .h / .cpp
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
 
@@ -119,6 +124,10 @@ def check_file(root: pathlib.Path, rel: str, bad: list, used_temporary: set) -> 
         if e and rel not in EMBREE_USERS:
             bad.append(f"{rel}:{lineno}: only {', '.join(sorted(EMBREE_USERS))} may include "
                        f"\"{e.group(1)}\" (Embree is reached through render::RayScene)")
+        o = OPENCV_INCLUDE.match(line)
+        if o and rel not in OPENCV_USERS:
+            bad.append(f"{rel}:{lineno}: only {', '.join(sorted(OPENCV_USERS))} may include "
+                       f"\"{o.group(1)}\" (OpenCV is reached through optics/calib_camera_in_air.h)")
         m = INCLUDE.match(line)
         if not m:
             continue

@@ -14,6 +14,7 @@ pkgs=(
   libyaml-cpp-dev
   libcli11-dev
   libceres-dev
+  libopencv-dev   # optics/calib_camera_in_air.cpp: chessboard corners and calibrateCamera (core, imgproc, calib3d)
   libtbb-dev
   libgtest-dev libgmock-dev
   clang-format-14

@@ -4,3 +4,9 @@ seatwin_add_test(laser_test
     laser_image_test.cpp
   LIBS seatwin::sensors
   LABELS unit)
+# calibration from rendered images: chessboard scene objects, OpenCV corners, step 1 (calibrateCamera)
+seatwin_add_test(laser_calib_test
+  SOURCES
+    calib_images_test.cpp
+  LIBS seatwin::sensors
+  LABELS unit)

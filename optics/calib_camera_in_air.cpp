@@ -1,0 +1,97 @@
+// The only file that includes OpenCV (tools/check_layers.py, OPENCV_USERS).
+#include "optics/calib_camera_in_air.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace seatwin::optics {
+namespace {
+
+// the image as 8 bit, linear between its 0.5 % and 99.5 % quantiles
+cv::Mat To8Bit(const GrayImageView& im) {
+  const size_t n = static_cast<size_t>(im.width) * im.height;
+  std::vector<float> sorted(im.values, im.values + n);
+  const size_t lo_i = n / 200, hi_i = n - 1 - n / 200;
+  std::nth_element(sorted.begin(), sorted.begin() + lo_i, sorted.end());
+  const float lo = sorted[lo_i];
+  std::nth_element(sorted.begin(), sorted.begin() + hi_i, sorted.end());
+  const float hi = std::max(sorted[hi_i], lo + 1e-6f);
+  cv::Mat out(im.height, im.width, CV_8UC1);
+  for (int v = 0; v < im.height; ++v) {
+    auto* row = out.ptr<unsigned char>(v);
+    for (int u = 0; u < im.width; ++u) {
+      const float x = (im.values[static_cast<size_t>(v) * im.width + u] - lo) / (hi - lo);
+      row[u] = static_cast<unsigned char>(std::lround(255.0f * std::clamp(x, 0.0f, 1.0f)));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+ChessboardDetection DetectChessboardCorners(const GrayImageView& image, int corners_x, int corners_y,
+                                            const ChessboardDetectorOptions& options) {
+  ChessboardDetection d;
+  const cv::Mat gray8 = To8Bit(image);
+  std::vector<cv::Point2f> c;
+  const cv::Size size(corners_x, corners_y);
+  d.found = options.sector_based ? cv::findChessboardCornersSB(gray8, size, c, cv::CALIB_CB_NORMALIZE_IMAGE)
+                                 : cv::findChessboardCorners(
+                                       gray8, size, c, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+  if (!d.found) return d;
+  // cv::Mat over the caller's floats (not written: cornerSubPix reads its image only)
+  const cv::Mat linear(image.height, image.width, CV_32FC1, const_cast<float*>(image.values));
+  const int h = options.subpix_half_window_px;
+  cv::cornerSubPix(linear, c, cv::Size(h, h), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, options.subpix_max_iterations,
+                                    options.subpix_epsilon_px));
+  d.corners_px.reserve(c.size());
+  for (const auto& p : c) d.corners_px.emplace_back(p.x, p.y);
+  return d;
+}
+
+InAirCameraCalibration CalibrateCameraInAir(const std::vector<std::vector<Eigen::Vector3d>>& points_T,
+                                            const std::vector<std::vector<Eigen::Vector2d>>& corners_px, int width_px,
+                                            int height_px) {
+  std::vector<std::vector<cv::Point3f>> obj(points_T.size());
+  std::vector<std::vector<cv::Point2f>> img(corners_px.size());
+  for (size_t k = 0; k < points_T.size(); ++k) {
+    for (const auto& p : points_T[k]) obj[k].emplace_back(p.x(), p.y(), p.z());
+    for (const auto& u : corners_px[k]) img[k].emplace_back(u.x(), u.y());
+  }
+  cv::Mat K, dist, std_intr, std_extr, per_view;
+  std::vector<cv::Mat> rvecs, tvecs;
+  InAirCameraCalibration r;
+  r.rms_px = cv::calibrateCamera(obj, img, cv::Size(width_px, height_px), K, dist, rvecs, tvecs, std_intr, std_extr,
+                                 per_view, 0,
+                                 cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-12));
+  r.intrinsics.width_px = width_px;
+  r.intrinsics.height_px = height_px;
+  r.intrinsics.fx_px = K.at<double>(0, 0);
+  r.intrinsics.fy_px = K.at<double>(1, 1);
+  r.intrinsics.cx_px = K.at<double>(0, 2);
+  r.intrinsics.cy_px = K.at<double>(1, 2);
+  r.intrinsics.k1 = dist.at<double>(0);
+  r.intrinsics.k2 = dist.at<double>(1);
+  r.intrinsics.p1 = dist.at<double>(2);
+  r.intrinsics.p2 = dist.at<double>(3);
+  r.intrinsics.k3 = dist.at<double>(4);
+  for (int i = 0; i < 9; ++i) r.sigma(i) = std_intr.at<double>(i);
+  for (size_t k = 0; k < rvecs.size(); ++k) {
+    cv::Mat R;
+    cv::Rodrigues(rvecs[k], R);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) X.linear()(i, j) = R.at<double>(i, j);
+      X.translation()(i) = tvecs[k].at<double>(i);
+    }
+    r.X_CT.push_back(X);
+    r.per_view_rms_px.push_back(per_view.at<double>(static_cast<int>(k)));
+  }
+  return r;
+}
+
+}  // namespace seatwin::optics

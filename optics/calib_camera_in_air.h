@@ -1,0 +1,66 @@
+#pragma once
+/// @file
+/// Calibration step 1 (Palomer Ch.6 §4.1.1): chessboard corners in an image and the in-air camera
+/// intrinsics and distortion from many views, with OpenCV (the library the thesis used). OpenCV stays
+/// inside calib_camera_in_air.cpp (tools/check_layers.py); this interface has Eigen types only.
+///
+/// Pixels as in pinhole.h (centres at integer coordinates, which is OpenCV's convention too); board points
+/// in the target frame T (scenes/calib_target.h: z_T = 0, metres); camera optical frame C.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "optics/pinhole.h"
+
+namespace seatwin::optics {
+
+/// A single-channel image in any linear unit (DN), row-major, width·height values.
+struct GrayImageView {
+  int width = 0, height = 0;
+  const float* values = nullptr;
+};
+
+/// Corners found in one image.
+struct ChessboardDetection {
+  bool found = false;
+  std::vector<Eigen::Vector2d> corners_px;  ///< x fastest, as ChessboardCorners_T (OpenCV's order)
+};
+
+/// Detector settings.
+struct ChessboardDetectorOptions {
+  /// false: the classic cv::findChessboardCorners (quads, adaptive threshold): 0.15 s on a 1920 × 1200 view,
+  /// but 15–20 s when the size is wrong; true: cv::findChessboardCornersSB (sector based, Duda & Frese
+  /// 2018): 1.5 s whether or not the size is right (measured, loaded machine)
+  bool sector_based = false;
+  int subpix_half_window_px = 5;  ///< cornerSubPix window (2·h + 1)²
+  int subpix_max_iterations = 50;
+  double subpix_epsilon_px = 1e-4;
+};
+
+/// Inner corners of a `corners_x` × `corners_y` chessboard: the image scaled to 8 bit between its 0.5 % and
+/// 99.5 % quantiles for cv::findChessboardCorners (adaptive threshold, normalise), then cv::cornerSubPix on the
+/// linear float image (the gradient-orthogonality fixed point, sub-pixel). The order may come reversed
+/// (a 180° turn of the board): OpenCV cannot tell, and calibrateCamera does not need to.
+ChessboardDetection DetectChessboardCorners(const GrayImageView& image, int corners_x, int corners_y,
+                                            const ChessboardDetectorOptions& options = {});
+
+/// Result of step 1.
+struct InAirCameraCalibration {
+  PinholeIntrinsics intrinsics;
+  /// σ of (fx, fy, cx, cy, k1, k2, p1, p2, k3), OpenCV's stdDeviationsIntrinsics (σ̂²·(JᵀJ)⁻¹ of the
+  /// reprojection error, σ̂² from the residual with the degrees of freedom counted)
+  Eigen::Matrix<double, 9, 1> sigma = Eigen::Matrix<double, 9, 1>::Zero();
+  double rms_px = 0.0;                  ///< reprojection rms over all corners
+  std::vector<Eigen::Isometry3d> X_CT;  ///< per view
+  std::vector<double> per_view_rms_px;  ///< per view
+};
+
+/// cv::calibrateCamera (Zhang's closed form, then LM on the reprojection error u(K, dist, X_CT; p_T) − ũ)
+/// over the views' corners, with distortion (k1, k2, p1, p2, k3) as in pinhole.h.
+/// @pre points_T.size() == corners_px.size() ≥ 3, each pair of equal size ≥ 4
+InAirCameraCalibration CalibrateCameraInAir(const std::vector<std::vector<Eigen::Vector3d>>& points_T,
+                                            const std::vector<std::vector<Eigen::Vector2d>>& corners_px, int width_px,
+                                            int height_px);
+
+}  // namespace seatwin::optics

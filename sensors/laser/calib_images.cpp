@@ -1,0 +1,193 @@
+#include "sensors/laser/calib_images.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sim/parallel_for.h"
+#include "sim/rng.h"
+
+namespace seatwin::sensors::laser {
+namespace {
+
+// what one pixel-corner ray found: the board (index in `boards`) and p_T there, or an object's reflectance
+struct CornerSample {
+  int board = -1;
+  int square = -1;  ///< ChessboardSquare at p_T
+  Eigen::Vector2d p_T = Eigen::Vector2d::Zero();
+  double albedo = 0.0;
+  double range_m = 0.0;
+};
+
+// the outside ray of a (sub)pixel in C: the bare pinhole's, or through the port
+bool PixelRay_C(const optics::LaserScannerOptics& optics, bool through_port, const Eigen::Vector2d& uv,
+                optics::Ray3* ray) {
+  if (through_port) {
+    const optics::CameraRay r = optics.camera.PixelToWaterRay(uv);
+    *ray = r.water;
+    return r.valid;
+  }
+  bool ok = true;
+  const Eigen::Vector2d xy = optics.camera.pinhole().FromPixel(uv, &ok);
+  ray->origin.setZero();
+  ray->dir = Eigen::Vector3d(xy.x(), xy.y(), 1.0).normalized();
+  return ok;
+}
+
+// the pixel-corner samples of corner row v (W + 1 of them) into `row`
+void TraceCornerRow(const optics::LaserScannerOptics& optics, const render::RayScene& scene,
+                    std::span<const scenes::PlacedChessboard> boards, const Eigen::Isometry3d& X_WC, bool through_port,
+                    int v, std::span<CornerSample> row) {
+  const int W = static_cast<int>(row.size());
+  std::vector<render::Ray> rays(W);
+  std::vector<render::Hit> hits(W);
+  std::vector<char> ok(W);
+  const auto& materials = scene.scene().materials;
+  for (int u = 0; u < W; ++u) {
+    optics::Ray3 r;
+    ok[u] = PixelRay_C(optics, through_port, Eigen::Vector2d(u - 0.5, v - 0.5), &r);
+    rays[u].origin_W = X_WC * r.origin;
+    rays[u].dir_W = X_WC.linear() * r.dir;
+  }
+  scene.IntersectBatch(rays, hits);
+  for (int u = 0; u < W; ++u) {
+    CornerSample& s = row[u];
+    const render::Hit& h = hits[u];
+    if (!ok[u] || !h.valid) continue;
+    s.range_m = h.distance_m;
+    s.albedo = h.material_id >= 0 && h.material_id < static_cast<int>(materials.size())
+                   ? materials[h.material_id].reflectance
+                   : 0.0;
+    for (size_t b = 0; b < boards.size(); ++b) {
+      if (boards[b].object_id != h.object_id) continue;
+      s.board = static_cast<int>(b);
+      s.p_T = (boards[b].X_WT.inverse() * h.point_W).head<2>();
+      s.square = scenes::ChessboardSquare(boards[b].board, s.p_T);
+      const double a = scenes::ChessboardAlbedo(boards[b].board, s.p_T);
+      s.albedo = std::isnan(a) ? 0.0 : a;
+    }
+  }
+}
+
+// the (W+1)×(H+1) pixel-corner samples, rows in parallel (no randomness: identical at any thread count)
+std::vector<CornerSample> TraceCorners(const optics::LaserScannerOptics& optics, const render::RayScene& scene,
+                                       std::span<const scenes::PlacedChessboard> boards, const Eigen::Isometry3d& X_WC,
+                                       bool through_port, int threads) {
+  const auto& k = optics.camera.pinhole().intrinsics();
+  const int W = k.width_px + 1, H = k.height_px + 1;
+  std::vector<CornerSample> out(static_cast<size_t>(W) * H);
+  sim::ParallelFor(threads, H, 16, [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v)
+      TraceCornerRow(optics, scene, boards, X_WC, through_port, static_cast<int>(v), std::span(out).subspan(v * W, W));
+  });
+  return out;
+}
+
+// mean albedo over the pixel whose corners are c00 (u−½, v−½), c10, c01, c11 (the box filter above)
+double PixelAlbedo(std::span<const scenes::PlacedChessboard> boards, const CornerSample& c00, const CornerSample& c10,
+                   const CornerSample& c01, const CornerSample& c11, int n) {
+  const int b = c00.board;
+  if (b < 0 || c10.board != b || c01.board != b || c11.board != b)
+    return 0.25 * (c00.albedo + c10.albedo + c01.albedo + c11.albedo);
+  if (c00.square >= 0 && c10.square == c00.square && c01.square == c00.square && c11.square == c00.square)
+    return c00.albedo;  // inside one (convex) square
+  double sum = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double t = (j + 0.5) / n;
+    for (int i = 0; i < n; ++i) {
+      const double s = (i + 0.5) / n;
+      const Eigen::Vector2d p = (1 - t) * ((1 - s) * c00.p_T + s * c10.p_T) + t * ((1 - s) * c01.p_T + s * c11.p_T);
+      const double a = scenes::ChessboardAlbedo(boards[b].board, p);
+      sum += std::isnan(a) ? 0.0 : a;
+    }
+  }
+  return sum / (n * n);
+}
+
+// separable Gaussian blur of σ (discretely normalised, the edge clamped)
+std::vector<double> Blur(const std::vector<double>& img, int W, int H, double sigma) {
+  if (sigma <= 0.0) return img;
+  const int r = static_cast<int>(std::ceil(3.0 * sigma));
+  std::vector<double> g(2 * r + 1);
+  double sum = 0.0;
+  for (int i = -r; i <= r; ++i) sum += g[i + r] = std::exp(-0.5 * i * i / (sigma * sigma));
+  for (double& x : g) x /= sum;
+  std::vector<double> tmp(img.size()), out(img.size());
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      double a = 0.0;
+      for (int i = -r; i <= r; ++i) a += g[i + r] * img[static_cast<size_t>(v) * W + std::clamp(u + i, 0, W - 1)];
+      tmp[static_cast<size_t>(v) * W + u] = a;
+    }
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      double a = 0.0;
+      for (int i = -r; i <= r; ++i) a += g[i + r] * tmp[static_cast<size_t>(std::clamp(v + i, 0, H - 1)) * W + u];
+      out[static_cast<size_t>(v) * W + u] = a;
+    }
+  return out;
+}
+
+}  // namespace
+
+LaserImage RenderPassiveImage(const optics::LaserScannerConfig& config, const optics::LaserScannerOptics& optics,
+                              const render::RayScene& scene, std::span<const scenes::PlacedChessboard> boards,
+                              const Eigen::Isometry3d& X_WC, const PassiveImaging& imaging, std::uint64_t seed,
+                              std::uint64_t image_index) {
+  const auto& k = optics.camera.pinhole().intrinsics();
+  const int W = k.width_px, H = k.height_px;
+  const std::vector<CornerSample> c = TraceCorners(optics, scene, boards, X_WC, imaging.through_port, imaging.threads);
+  const bool water = imaging.through_port && !config.in_air;
+  const double att = water ? config.water.attenuation_c_per_m : 0.0;
+  std::vector<double> e(static_cast<size_t>(W) * H);
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const auto at = [&](int du, int dv) -> const CornerSample& {
+        return c[static_cast<size_t>(v + dv) * (W + 1) + u + du];
+      };
+      const double rho = PixelAlbedo(boards, at(0, 0), at(1, 0), at(0, 1), at(1, 1), imaging.supersample);
+      const double R = 0.25 * (at(0, 0).range_m + at(1, 0).range_m + at(0, 1).range_m + at(1, 1).range_m);
+      e[static_cast<size_t>(v) * W + u] = imaging.white_e * rho * std::exp(-att * R);
+    }
+  e = Blur(e, W, H, config.imaging.optics_blur_px);
+  // readout (the conventions of laser_image.h's SensorReadout, docs/laser.md (5.7), without speckle)
+  const optics::ImagingConfig& im = config.imaging;
+  const double gain = (std::pow(2.0, im.adc_bits) - 1.0) / im.full_well_e;
+  sim::Rng rng(seed, sim::StreamId("laser.calib_image"), image_index);
+  LaserImage out{W, H, std::vector<float>(e.size())};
+  for (size_t p = 0; p < e.size(); ++p) {
+    double x = e[p];
+    if (im.noise) x = rng.Normal(x, std::sqrt(std::max(x, 0.0))) + rng.Normal(0.0, im.read_noise_e);
+    x = std::clamp(x, 0.0, im.full_well_e);
+    out.dn[p] = static_cast<float>(im.noise ? std::round(x * gain) : x * gain);
+  }
+  return out;
+}
+
+ProjectedCorners ProjectChessboardCorners(const optics::LaserScannerOptics& optics,
+                                          const scenes::PlacedChessboard& board, const Eigen::Isometry3d& X_WC,
+                                          bool through_port) {
+  ProjectedCorners out;
+  out.all_in_image = true;
+  const Eigen::Isometry3d X_CT = X_WC.inverse() * board.X_WT;
+  const optics::Pinhole& pin = optics.camera.pinhole();
+  for (const Eigen::Vector3d& p_T : scenes::ChessboardCorners_T(board.board)) {
+    const Eigen::Vector3d p_C = X_CT * p_T;
+    Eigen::Vector2d uv = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+    bool in = false;
+    if (through_port) {
+      const optics::CameraProjection pr = optics.camera.Project(p_C);
+      uv = pr.uv_px;
+      in = pr.in_image;
+    } else if (p_C.z() > 0.0) {
+      uv = pin.ToPixel(p_C.head<2>() / p_C.z());
+      in = pin.InImage(uv);
+    }
+    out.uv_px.push_back(uv);
+    out.in_image.push_back(in);
+    out.all_in_image = out.all_in_image && in;
+  }
+  return out;
+}
+
+}  // namespace seatwin::sensors::laser

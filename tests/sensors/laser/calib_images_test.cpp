@@ -1,0 +1,155 @@
+// Calibration step 1 from rendered images (Palomer Ch.6 §4.1.1): passive images of a chessboard scene object,
+// OpenCV's corners against the projected true corners, and cv::calibrateCamera against the true intrinsics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "optics/calib_camera_in_air.h"
+#include "render/ray_scene.h"
+#include "scenes/calib_target.h"
+#include "sensors/laser/calib_images.h"
+
+namespace seatwin::sensors::laser {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// one rendered in-air view: the image, its board and the board's true corner pixels (bare pinhole)
+struct View {
+  LaserImage image;
+  scenes::PlacedChessboard board;
+  ProjectedCorners truth;
+};
+
+// 12 views of a 10 × 7 board (30 mm squares) at 0.45–0.75 m, tilted 15–35° about both axes and shifted so
+// the corners reach the image's edges (distortion is observable only there); camera at W's origin
+std::vector<View> RenderViews(const optics::LaserScannerConfig& config, int threads) {
+  const optics::LaserScannerOptics optics = optics::BuildOptics(config);
+  const scenes::ChessboardTarget target;
+  std::vector<View> views;
+  for (int k = 0; k < 12; ++k) {
+    const double z = 0.45 + 0.025 * k;
+    const double ax = (k % 2 ? 1 : -1) * (15.0 + 20.0 * ((k / 2) % 3) / 2.0) * kPi / 180.0;
+    const double ay = (k % 3 == 0 ? 1 : -1) * (15.0 + 5.0 * (k % 4)) * kPi / 180.0;
+    const Eigen::Vector2d shift(0.06 * ((k % 3) - 1), 0.05 * (((k / 3) % 3) - 1));
+    const Eigen::Vector3d centre_T(0.5 * 8 * target.square_m, 0.5 * 5 * target.square_m, 0.0);
+    Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+    X_WT.linear() = (Eigen::AngleAxisd(ax, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(ay, Eigen::Vector3d::UnitY()))
+                        .toRotationMatrix();
+    X_WT.translation() = Eigen::Vector3d(shift.x(), shift.y(), z) - X_WT.linear() * centre_T;
+    scenes::Scene scene;
+    scene.materials = {scenes::Material{}};
+    const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, target, X_WT, 0);
+    const auto rays = render::RayScene::Build(scene);
+    View v{RenderPassiveImage(config, optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
+                              PassiveImaging{.through_port = false, .threads = threads}, 7, k),
+           board, ProjectChessboardCorners(optics, board, Eigen::Isometry3d::Identity(), false)};
+    views.push_back(std::move(v));
+  }
+  return views;
+}
+
+class InAirChessboard : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    config_ = new optics::LaserScannerConfig;
+    config_->in_air = true;
+    views_ = new std::vector<View>(RenderViews(*config_, 2));
+  }
+  static void TearDownTestSuite() {
+    delete views_;
+    delete config_;
+  }
+  static optics::GrayImageView ViewOf(const View& v) { return {v.image.width, v.image.height, v.image.dn.data()}; }
+  static optics::LaserScannerConfig* config_;
+  static std::vector<View>* views_;
+};
+optics::LaserScannerConfig* InAirChessboard::config_ = nullptr;
+std::vector<View>* InAirChessboard::views_ = nullptr;
+
+// rms and max distance of detected to true corners, in the order (or the reversed order, a 180° turn that
+// OpenCV cannot tell) that matches better
+void CornerError(const std::vector<Eigen::Vector2d>& found, const std::vector<Eigen::Vector2d>& truth, double* rms,
+                 double* worst) {
+  double best_sq = INFINITY;
+  for (int reversed = 0; reversed < 2; ++reversed) {
+    double sq = 0.0, w = 0.0;
+    for (size_t i = 0; i < truth.size(); ++i) {
+      const double d = (found[reversed ? found.size() - 1 - i : i] - truth[i]).norm();
+      sq += d * d;
+      w = std::max(w, d);
+    }
+    if (sq < best_sq) {
+      best_sq = sq;
+      *worst = w;
+    }
+  }
+  *rms = std::sqrt(best_sq / truth.size());
+}
+
+TEST_F(InAirChessboard, CornersMatchTheProjectedTrueCorners) {
+  double sum_sq = 0.0, worst = 0.0;
+  int n = 0;
+  for (const View& v : *views_) {
+    ASSERT_TRUE(v.truth.all_in_image);
+    const optics::ChessboardDetection d = optics::DetectChessboardCorners(ViewOf(v), 9, 6);
+    ASSERT_TRUE(d.found);
+    ASSERT_EQ(d.corners_px.size(), 54u);
+    double rms = 0.0, w = 0.0;
+    CornerError(d.corners_px, v.truth.uv_px, &rms, &w);
+    sum_sq += rms * rms * 54;
+    n += 54;
+    worst = std::max(worst, w);
+  }
+  const double rms = std::sqrt(sum_sq / n);
+  std::printf("[figure] corners of %zu views: rms %.4f px, worst %.4f px\n", views_->size(), rms, worst);
+  EXPECT_LT(rms, 0.1);
+  EXPECT_LT(worst, 0.3);
+}
+
+TEST_F(InAirChessboard, TheTransposedPatternSizeFailsTheCornerCheck) {
+  // 6 × 9 instead of 9 × 6 (the likely slip: width and height swapped; same corner count): OpenCV finds the
+  // board but orders its corners column-major, so the comparison above fails by hundreds of pixels. (A
+  // size one corner off, 8 × 6 or 9 × 5, is simply not found, in 15–20 s per image: not run here.)
+  for (size_t k = 0; k < 4; ++k) {
+    const View& v = (*views_)[k];
+    const optics::ChessboardDetection d = optics::DetectChessboardCorners(ViewOf(v), 6, 9);
+    if (!d.found) continue;
+    ASSERT_EQ(d.corners_px.size(), 54u);
+    double rms = 0.0, worst = 0.0;
+    CornerError(d.corners_px, v.truth.uv_px, &rms, &worst);
+    EXPECT_GT(rms, 10.0) << "view " << k;
+  }
+}
+
+TEST_F(InAirChessboard, CalibrateCameraRecoversTheIntrinsicsWithin3Sigma) {
+  std::vector<std::vector<Eigen::Vector3d>> points_T;
+  std::vector<std::vector<Eigen::Vector2d>> corners_px;
+  for (const View& v : *views_) {
+    const optics::ChessboardDetection d = optics::DetectChessboardCorners(ViewOf(v), 9, 6);
+    ASSERT_TRUE(d.found);
+    points_T.push_back(scenes::ChessboardCorners_T(v.board.board));
+    corners_px.push_back(d.corners_px);
+  }
+  const auto& c = config_->camera;
+  const optics::InAirCameraCalibration r = optics::CalibrateCameraInAir(points_T, corners_px, c.width_px, c.height_px);
+  const auto& e = r.intrinsics;
+  const double est[9] = {e.fx_px, e.fy_px, e.cx_px, e.cy_px, e.k1, e.k2, e.p1, e.p2, e.k3};
+  const double truth[9] = {c.fx_px, c.fy_px, c.cx_px, c.cy_px, c.k1, c.k2, c.p1, c.p2, c.k3};
+  const char* names[9] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
+  std::printf("[figure] calibrateCamera over %zu views: rms %.4f px\n", points_T.size(), r.rms_px);
+  for (int i = 0; i < 9; ++i) {
+    std::printf("[figure]   %s: estimated %.6g, true %.6g, sigma %.3g, error/sigma %+.2f\n", names[i], est[i], truth[i],
+                r.sigma(i), (est[i] - truth[i]) / r.sigma(i));
+    EXPECT_LT(std::abs(est[i] - truth[i]), 3.0 * r.sigma(i)) << names[i];
+  }
+  // the σ are those of a real calibration, not loose enough to pass anything
+  EXPECT_LT(r.sigma(0), 2.0);  // px
+  EXPECT_LT(r.sigma(4), 0.01);
+  EXPECT_LT(r.rms_px, 0.2);
+}
+
+}  // namespace
+}  // namespace seatwin::sensors::laser
