@@ -30,6 +30,18 @@ cv::Mat To8Bit(const GrayImageView& im) {
   return out;
 }
 
+// rotation vector and translation → X
+Eigen::Isometry3d PoseOf(const cv::Mat& rvec, const cv::Mat& tvec) {
+  cv::Mat R;
+  cv::Rodrigues(rvec, R);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) X.linear()(i, j) = R.at<double>(i, j);
+    X.translation()(i) = tvec.at<double>(i);
+  }
+  return X;
+}
+
 }  // namespace
 
 ChessboardDetection DetectChessboardCorners(const GrayImageView& image, int corners_x, int corners_y,
@@ -81,17 +93,23 @@ InAirCameraCalibration CalibrateCameraInAir(const std::vector<std::vector<Eigen:
   r.intrinsics.k3 = dist.at<double>(4);
   for (int i = 0; i < 9; ++i) r.sigma(i) = std_intr.at<double>(i);
   for (size_t k = 0; k < rvecs.size(); ++k) {
-    cv::Mat R;
-    cv::Rodrigues(rvecs[k], R);
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) X.linear()(i, j) = R.at<double>(i, j);
-      X.translation()(i) = tvecs[k].at<double>(i);
-    }
-    r.X_CT.push_back(X);
+    r.X_CT.push_back(PoseOf(rvecs[k], tvecs[k]));
     r.per_view_rms_px.push_back(per_view.at<double>(static_cast<int>(k)));
   }
   return r;
+}
+
+Eigen::Isometry3d EstimateBoardPose(const PinholeIntrinsics& k, const std::vector<Eigen::Vector3d>& points_T,
+                                    const std::vector<Eigen::Vector2d>& corners_px) {
+  std::vector<cv::Point3d> obj;
+  std::vector<cv::Point2d> img;
+  for (const auto& p : points_T) obj.emplace_back(p.x(), p.y(), p.z());
+  for (const auto& u : corners_px) img.emplace_back(u.x(), u.y());
+  const cv::Matx33d K(k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0);
+  const std::vector<double> dist = {k.k1, k.k2, k.p1, k.p2, k.k3};
+  cv::Mat rvec, tvec;
+  cv::solvePnP(obj, img, K, dist, rvec, tvec, false, cv::SOLVEPNP_ITERATIVE);
+  return PoseOf(rvec, tvec);
 }
 
 }  // namespace seatwin::optics

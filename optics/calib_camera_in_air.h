@@ -63,4 +63,10 @@ InAirCameraCalibration CalibrateCameraInAir(const std::vector<std::vector<Eigen:
                                             const std::vector<std::vector<Eigen::Vector2d>>& corners_px, int width_px,
                                             int height_px);
 
+/// The board pose X_CT of one view from its corners by cv::solvePnP (iterative, the pinhole with its
+/// distortion, no port): exact in air, a start for the underwater steps (the port's magnification makes it
+/// a few percent too far). @pre ≥ 4 corners, not all collinear
+Eigen::Isometry3d EstimateBoardPose(const PinholeIntrinsics& intrinsics, const std::vector<Eigen::Vector3d>& points_T,
+                                    const std::vector<Eigen::Vector2d>& corners_px);
+
 }  // namespace seatwin::optics

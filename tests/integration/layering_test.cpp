@@ -85,6 +85,7 @@ TEST(Layering, PlantedViolationsAreCaught) {
   expect_caught("sim/bare.cpp", "#include \"nowhere.h\"\n");                      // an include that names no module
   expect_caught("sensors/bad.cpp", "#include <embree3/rtcore.h>\n");              // Embree only behind RayScene
   expect_caught("scenarios/bad.cpp", "#include \"render/embree_internal.h\"\n");  // nor the adapter's internals
+  expect_caught("optics/bad.cpp", "#include <opencv2/core.hpp>\n");  // OpenCV only in optics/calib_camera_in_air.cpp
 }
 
 }  // namespace

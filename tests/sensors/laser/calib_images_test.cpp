@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "optics/calib_camera_in_air.h"
+#include "optics/calib_camera_viewport.h"
 #include "render/ray_scene.h"
 #include "scenes/calib_target.h"
 #include "sensors/laser/calib_images.h"
@@ -149,6 +150,74 @@ TEST_F(InAirChessboard, CalibrateCameraRecoversTheIntrinsicsWithin3Sigma) {
   EXPECT_LT(r.sigma(0), 2.0);  // px
   EXPECT_LT(r.sigma(4), 0.01);
   EXPECT_LT(r.rms_px, 0.2);
+}
+
+// Step 3 fed from rendered underwater views: the true camera port differs from the nominal by a 2.2° tilt
+// and +3 mm of inner offset; 8 boards at 0.6–0.95 m are rendered through it (true intrinsics: step 3's
+// precondition), their corners detected, each board's start pose from solvePnP ignoring the port, and
+// CalibrateCameraViewport started from the nominal port must land within 3σ of the true one.
+TEST(UnderwaterChessboard, CameraViewportFromRenderedViews) {
+  optics::LaserScannerConfig truth;
+  const Eigen::Vector3d n_true = (Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitX()) *
+                                  Eigen::AngleAxisd(-0.025, Eigen::Vector3d::UnitY()))
+                                     .toRotationMatrix() *
+                                 Eigen::Vector3d::UnitZ();
+  truth.camera_port.normal = n_true;
+  truth.camera_port.inner_offset_m = 0.013;
+  const optics::LaserScannerConfig nominal;
+  const optics::LaserScannerOptics optics = optics::BuildOptics(truth);
+  const scenes::ChessboardTarget target;
+  std::vector<optics::ChessboardView> views;
+  double sum_sq = 0.0, worst = 0.0;
+  int n = 0;
+  for (int k = 0; k < 8; ++k) {
+    const double ax = (k % 2 ? 1 : -1) * (15.0 + 10.0 * (k % 3)) * kPi / 180.0;
+    const double ay = (k % 3 == 0 ? 1 : -1) * (10.0 + 5.0 * (k % 4)) * kPi / 180.0;
+    const Eigen::Vector3d centre_T(0.5 * 8 * target.square_m, 0.5 * 5 * target.square_m, 0.0);
+    Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+    X_WT.linear() = (Eigen::AngleAxisd(ax, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(ay, Eigen::Vector3d::UnitY()))
+                        .toRotationMatrix();
+    X_WT.translation() = Eigen::Vector3d(0.08 * ((k % 3) - 1), 0.06 * ((k / 3) % 3 - 1), 0.6 + 0.05 * k) -
+                         X_WT.linear() * centre_T;
+    scenes::Scene scene;
+    const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, target, X_WT, 0);
+    const auto rays = render::RayScene::Build(scene);
+    const LaserImage im = RenderPassiveImage(truth, optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
+                                             PassiveImaging{.threads = 2}, 11, k);
+    const ProjectedCorners projected = ProjectChessboardCorners(optics, board, Eigen::Isometry3d::Identity(), true);
+    ASSERT_TRUE(projected.all_in_image) << "view " << k;
+    const optics::ChessboardDetection d = optics::DetectChessboardCorners({im.width, im.height, im.dn.data()}, 9, 6);
+    ASSERT_TRUE(d.found) << "view " << k;
+    double rms = 0.0, w = 0.0;
+    CornerError(d.corners_px, projected.uv_px, &rms, &w);
+    sum_sq += rms * rms * 54;
+    n += 54;
+    worst = std::max(worst, w);
+    optics::ChessboardView v{d.corners_px, scenes::ChessboardCorners_T(target), {}};
+    v.X_CO_start = optics::EstimateBoardPose(optics.camera.pinhole().intrinsics(), v.P_O, v.uv_px);
+    views.push_back(std::move(v));
+  }
+  std::printf("[figure] underwater corners of 8 views: rms %.4f px, worst %.4f px\n", std::sqrt(sum_sq / n), worst);
+  const optics::FlatPortGeometry nominal_port = optics::MakePortGeometry(nominal.camera_port, nominal);
+  const optics::CameraViewportResult r = optics::CalibrateCameraViewport(optics.camera.pinhole(), nominal_port, views);
+  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.covariance_ok);
+  const Eigen::Vector2d tilt_true = optics::PortTilt(nominal_port.normal, n_true);
+  const double d_true = truth.camera_port.inner_offset_m;
+  const double est[3] = {r.parameters(0), r.parameters(1), r.parameters(2)};
+  const double tru[3] = {tilt_true.x(), tilt_true.y(), d_true};
+  const char* names[3] = {"u (rad)", "v (rad)", "d (m)"};
+  std::printf("[figure] step 3 from rendered views: sigma_hat %.3g rad, %d iterations\n", r.sigma_hat_rad,
+              r.iterations);
+  for (int i = 0; i < 3; ++i) {
+    const double sigma = std::sqrt(r.covariance(i, i));
+    std::printf("[figure]   %s: estimated %.6g, true %.6g, nominal %.6g, sigma %.3g, error/sigma %+.2f\n", names[i],
+                est[i], tru[i], i == 2 ? nominal.camera_port.inner_offset_m : 0.0, sigma, (est[i] - tru[i]) / sigma);
+    EXPECT_LT(std::abs(est[i] - tru[i]), 3.0 * sigma) << names[i];
+  }
+  // the truth is far from the nominal in units of σ: the test sees the fit move
+  EXPECT_GT(std::abs(tilt_true.x()) / std::sqrt(r.covariance(0, 0)), 5.0);
+  EXPECT_GT(0.003 / std::sqrt(r.covariance(2, 2)), 2.0);
 }
 
 }  // namespace
