@@ -52,23 +52,7 @@ std::vector<View> RenderViews(const optics::LaserScannerConfig& config, int thre
   return views;
 }
 
-class InAirChessboard : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    config_ = new optics::LaserScannerConfig;
-    config_->in_air = true;
-    views_ = new std::vector<View>(RenderViews(*config_, 2));
-  }
-  static void TearDownTestSuite() {
-    delete views_;
-    delete config_;
-  }
-  static optics::GrayImageView ViewOf(const View& v) { return {v.image.width, v.image.height, v.image.dn.data()}; }
-  static optics::LaserScannerConfig* config_;
-  static std::vector<View>* views_;
-};
-optics::LaserScannerConfig* InAirChessboard::config_ = nullptr;
-std::vector<View>* InAirChessboard::views_ = nullptr;
+optics::GrayImageView ViewOf(const View& v) { return {v.image.width, v.image.height, v.image.dn.data()}; }
 
 // rms and max distance of detected to true corners, in the order (or the reversed order, a 180° turn that
 // OpenCV cannot tell) that matches better
@@ -90,10 +74,11 @@ void CornerError(const std::vector<Eigen::Vector2d>& found, const std::vector<Ei
   *rms = std::sqrt(best_sq / truth.size());
 }
 
-TEST_F(InAirChessboard, CornersMatchTheProjectedTrueCorners) {
+// the corners against the projected true corners
+void CheckCorners(const std::vector<View>& views) {
   double sum_sq = 0.0, worst = 0.0;
   int n = 0;
-  for (const View& v : *views_) {
+  for (const View& v : views) {
     ASSERT_TRUE(v.truth.all_in_image);
     const optics::ChessboardDetection d = optics::DetectChessboardCorners(ViewOf(v), 9, 6);
     ASSERT_TRUE(d.found);
@@ -105,17 +90,17 @@ TEST_F(InAirChessboard, CornersMatchTheProjectedTrueCorners) {
     worst = std::max(worst, w);
   }
   const double rms = std::sqrt(sum_sq / n);
-  std::printf("[figure] corners of %zu views: rms %.4f px, worst %.4f px\n", views_->size(), rms, worst);
+  std::printf("[figure] corners of %zu views: rms %.4f px, worst %.4f px\n", views.size(), rms, worst);
   EXPECT_LT(rms, 0.1);
   EXPECT_LT(worst, 0.3);
 }
 
-TEST_F(InAirChessboard, TheTransposedPatternSizeFailsTheCornerCheck) {
+void CheckTransposedPatternSize(const std::vector<View>& views) {
   // 6 × 9 instead of 9 × 6 (the likely slip: width and height swapped; same corner count): OpenCV finds the
   // board but orders its corners column-major, so the comparison above fails by hundreds of pixels. (A
   // size one corner off, 8 × 6 or 9 × 5, is simply not found, in 15–20 s per image: not run here.)
   for (size_t k = 0; k < 4; ++k) {
-    const View& v = (*views_)[k];
+    const View& v = views[k];
     const optics::ChessboardDetection d = optics::DetectChessboardCorners(ViewOf(v), 6, 9);
     if (!d.found) continue;
     ASSERT_EQ(d.corners_px.size(), 54u);
@@ -125,16 +110,16 @@ TEST_F(InAirChessboard, TheTransposedPatternSizeFailsTheCornerCheck) {
   }
 }
 
-TEST_F(InAirChessboard, CalibrateCameraRecoversTheIntrinsicsWithin3Sigma) {
+// step 1 against the true intrinsics
+void CheckCalibrateCamera(const std::vector<View>& views, const optics::PinholeConfig& c) {
   std::vector<std::vector<Eigen::Vector3d>> points_T;
   std::vector<std::vector<Eigen::Vector2d>> corners_px;
-  for (const View& v : *views_) {
+  for (const View& v : views) {
     const optics::ChessboardDetection d = optics::DetectChessboardCorners(ViewOf(v), 9, 6);
     ASSERT_TRUE(d.found);
     points_T.push_back(scenes::ChessboardCorners_T(v.board.board));
     corners_px.push_back(d.corners_px);
   }
-  const auto& c = config_->camera;
   const optics::InAirCameraCalibration r = optics::CalibrateCameraInAir(points_T, corners_px, c.width_px, c.height_px);
   const auto& e = r.intrinsics;
   const double est[9] = {e.fx_px, e.fy_px, e.cx_px, e.cy_px, e.k1, e.k2, e.p1, e.p2, e.k3};
@@ -150,6 +135,58 @@ TEST_F(InAirChessboard, CalibrateCameraRecoversTheIntrinsicsWithin3Sigma) {
   EXPECT_LT(r.sigma(0), 2.0);  // px
   EXPECT_LT(r.sigma(4), 0.01);
   EXPECT_LT(r.rms_px, 0.2);
+}
+
+// One test (ctest runs each test in its own process: the 12 renders are shared this way): the corners, the
+// transposed pattern size, step 1.
+TEST(InAirChessboard, CornersAndIntrinsicsFromRenderedViews) {
+  optics::LaserScannerConfig config;
+  config.in_air = true;
+  const std::vector<View> views = RenderViews(config, 2);
+  {
+    SCOPED_TRACE("corners against the projected true corners");
+    CheckCorners(views);
+  }
+  {
+    SCOPED_TRACE("the transposed pattern size fails the corner check");
+    CheckTransposedPatternSize(views);
+  }
+  {
+    SCOPED_TRACE("calibrateCamera recovers the intrinsics within 3 sigma");
+    CheckCalibrateCamera(views, config.camera);
+  }
+}
+
+// The image is a pure function of (seed, image index): identical at 1 and 3 threads, different for another seed;
+// and noise-free, a pixel deep inside a square reads its albedo exactly (white_e·ρ·e^{−cR}·gain).
+TEST(PassiveImage, ReproducibleAtAnyThreadCountAndExactInsideASquare) {
+  optics::LaserScannerConfig config;
+  config.camera = {.width_px = 320, .height_px = 200, .fx_px = 300, .fy_px = 300, .cx_px = 159.5, .cy_px = 99.5};
+  const optics::LaserScannerOptics optics = optics::BuildOptics(config);
+  scenes::Scene scene;
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.translation() = Eigen::Vector3d(-0.12, -0.075, 0.5);
+  const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, scenes::ChessboardTarget{}, X_WT, 0);
+  const auto rays = render::RayScene::Build(scene);
+  const auto render = [&](int threads, std::uint64_t seed) {
+    return RenderPassiveImage(config, optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
+                              PassiveImaging{.threads = threads}, seed, 3)
+        .dn;
+  };
+  EXPECT_EQ(render(1, 5), render(3, 5));
+  EXPECT_NE(render(1, 5), render(1, 6));
+  config.imaging.noise = false;
+  const std::vector<float> clean = render(2, 5);
+  // the centre of square (1, 1), p_T = (15 mm, 15 mm), i + j = 2: dark, ±12 px from its edges
+  const Eigen::Vector3d centre_C = X_WT * Eigen::Vector3d(0.015, 0.015, 0.0);  // camera at W's origin
+  const optics::CameraProjection proj = optics.camera.Project(centre_C);
+  ASSERT_TRUE(proj.in_image);
+  const Eigen::Vector2d mid = proj.uv_px;
+  const double R_water = (centre_C - proj.outer_point).norm();
+  const double gain = (std::pow(2.0, config.imaging.adc_bits) - 1.0) / config.imaging.full_well_e;
+  const double expected = 12000.0 * 0.05 * std::exp(-config.water.attenuation_c_per_m * R_water) * gain;
+  const float got = clean[static_cast<size_t>(std::lround(mid.y())) * 320 + std::lround(mid.x())];
+  EXPECT_NEAR(got, expected, 1e-5 * expected);  // float storage: 6e-8
 }
 
 // Step 3 fed from rendered underwater views: the true camera port differs from the nominal by a 2.2° tilt
