@@ -1,0 +1,261 @@
+// Calibration step 1 from rendered images (Palomer Ch.6 §4.1.1): passive images of a chessboard scene object,
+// OpenCV's corners against the projected true corners, and cv::calibrateCamera against the true intrinsics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "optics/calib_camera_in_air.h"
+#include "optics/calib_camera_viewport.h"
+#include "render/ray_scene.h"
+#include "scenes/calib_target.h"
+#include "sensors/laser/calib_images.h"
+
+namespace seatwin::sensors::laser {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// one rendered in-air view: the image, its board and the board's true corner pixels (bare pinhole)
+struct View {
+  LaserImage image;
+  scenes::PlacedChessboard board;
+  ProjectedCorners truth;
+};
+
+// 12 views of a 10 × 7 board (30 mm squares) at 0.45–0.75 m, tilted 15–35° about both axes and shifted so
+// the corners reach the image's edges (distortion is observable only there); camera at W's origin
+std::vector<View> RenderViews(const optics::LaserScannerConfig& config, int threads) {
+  const optics::LaserScannerOptics optics = optics::BuildOptics(config);
+  const scenes::ChessboardTarget target;
+  std::vector<View> views;
+  for (int k = 0; k < 12; ++k) {
+    const double z = 0.45 + 0.025 * k;
+    const double ax = (k % 2 ? 1 : -1) * (15.0 + 20.0 * ((k / 2) % 3) / 2.0) * kPi / 180.0;
+    const double ay = (k % 3 == 0 ? 1 : -1) * (15.0 + 5.0 * (k % 4)) * kPi / 180.0;
+    const Eigen::Vector2d shift(0.06 * ((k % 3) - 1), 0.05 * (((k / 3) % 3) - 1));
+    const Eigen::Vector3d centre_T(0.5 * 8 * target.square_m, 0.5 * 5 * target.square_m, 0.0);
+    Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+    X_WT.linear() = (Eigen::AngleAxisd(ax, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(ay, Eigen::Vector3d::UnitY()))
+                        .toRotationMatrix();
+    X_WT.translation() = Eigen::Vector3d(shift.x(), shift.y(), z) - X_WT.linear() * centre_T;
+    scenes::Scene scene;
+    scene.materials = {scenes::Material{}};
+    const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, target, X_WT, 0);
+    const auto rays = render::RayScene::Build(scene);
+    View v{RenderPassiveImage(config, optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
+                              PassiveImaging{.through_port = false, .threads = threads}, 7, k),
+           board, ProjectChessboardCorners(optics, board, Eigen::Isometry3d::Identity(), false)};
+    views.push_back(std::move(v));
+  }
+  return views;
+}
+
+optics::GrayImageView ViewOf(const View& v) { return {v.image.width, v.image.height, v.image.dn.data()}; }
+
+// rms and max distance of detected to true corners, in the order (or the reversed order, a 180° turn that
+// OpenCV cannot tell) that matches better
+void CornerError(const std::vector<Eigen::Vector2d>& found, const std::vector<Eigen::Vector2d>& truth, double* rms,
+                 double* worst) {
+  double best_sq = INFINITY;
+  for (int reversed = 0; reversed < 2; ++reversed) {
+    double sq = 0.0, w = 0.0;
+    for (size_t i = 0; i < truth.size(); ++i) {
+      const double d = (found[reversed ? found.size() - 1 - i : i] - truth[i]).norm();
+      sq += d * d;
+      w = std::max(w, d);
+    }
+    if (sq < best_sq) {
+      best_sq = sq;
+      *worst = w;
+    }
+  }
+  *rms = std::sqrt(best_sq / truth.size());
+}
+
+// the corners against the projected true corners
+void CheckCorners(const std::vector<View>& views) {
+  double sum_sq = 0.0, worst = 0.0;
+  int n = 0;
+  for (const View& v : views) {
+    ASSERT_TRUE(v.truth.all_in_image);
+    const optics::ChessboardDetection d = optics::DetectChessboardCorners(ViewOf(v), 9, 6);
+    ASSERT_TRUE(d.found);
+    ASSERT_EQ(d.corners_px.size(), 54u);
+    double rms = 0.0, w = 0.0;
+    CornerError(d.corners_px, v.truth.uv_px, &rms, &w);
+    sum_sq += rms * rms * 54;
+    n += 54;
+    worst = std::max(worst, w);
+  }
+  const double rms = std::sqrt(sum_sq / n);
+  std::printf("[figure] corners of %zu views: rms %.4f px, worst %.4f px\n", views.size(), rms, worst);
+  EXPECT_LT(rms, 0.1);
+  EXPECT_LT(worst, 0.3);
+}
+
+void CheckTransposedPatternSize(const std::vector<View>& views) {
+  // 6 × 9 instead of 9 × 6 (the likely slip: width and height swapped; same corner count): OpenCV finds the
+  // board but orders its corners column-major, so the comparison above fails by hundreds of pixels. (A
+  // size one corner off, 8 × 6 or 9 × 5, is simply not found, in 15–20 s per image: not run here.)
+  for (size_t k = 0; k < 4; ++k) {
+    const View& v = views[k];
+    const optics::ChessboardDetection d = optics::DetectChessboardCorners(ViewOf(v), 6, 9);
+    if (!d.found) continue;
+    ASSERT_EQ(d.corners_px.size(), 54u);
+    double rms = 0.0, worst = 0.0;
+    CornerError(d.corners_px, v.truth.uv_px, &rms, &worst);
+    EXPECT_GT(rms, 10.0) << "view " << k;
+  }
+}
+
+// step 1 against the true intrinsics
+void CheckCalibrateCamera(const std::vector<View>& views, const optics::PinholeConfig& c) {
+  std::vector<std::vector<Eigen::Vector3d>> points_T;
+  std::vector<std::vector<Eigen::Vector2d>> corners_px;
+  for (const View& v : views) {
+    const optics::ChessboardDetection d = optics::DetectChessboardCorners(ViewOf(v), 9, 6);
+    ASSERT_TRUE(d.found);
+    points_T.push_back(scenes::ChessboardCorners_T(v.board.board));
+    corners_px.push_back(d.corners_px);
+  }
+  const optics::InAirCameraCalibration r = optics::CalibrateCameraInAir(points_T, corners_px, c.width_px, c.height_px);
+  const auto& e = r.intrinsics;
+  const double est[9] = {e.fx_px, e.fy_px, e.cx_px, e.cy_px, e.k1, e.k2, e.p1, e.p2, e.k3};
+  const double truth[9] = {c.fx_px, c.fy_px, c.cx_px, c.cy_px, c.k1, c.k2, c.p1, c.p2, c.k3};
+  const char* names[9] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
+  std::printf("[figure] calibrateCamera over %zu views: rms %.4f px\n", points_T.size(), r.rms_px);
+  for (int i = 0; i < 9; ++i) {
+    std::printf("[figure]   %s: estimated %.6g, true %.6g, sigma %.3g, error/sigma %+.2f\n", names[i], est[i], truth[i],
+                r.sigma(i), (est[i] - truth[i]) / r.sigma(i));
+    EXPECT_LT(std::abs(est[i] - truth[i]), 3.0 * r.sigma(i)) << names[i];
+  }
+  // the σ are those of a real calibration, not loose enough to pass anything
+  EXPECT_LT(r.sigma(0), 2.0);  // px
+  EXPECT_LT(r.sigma(4), 0.01);
+  EXPECT_LT(r.rms_px, 0.2);
+}
+
+// One test (ctest runs each test in its own process: the 12 renders are shared this way): the corners, the
+// transposed pattern size, step 1.
+TEST(InAirChessboard, CornersAndIntrinsicsFromRenderedViews) {
+  optics::LaserScannerConfig config;
+  config.in_air = true;
+  const std::vector<View> views = RenderViews(config, 2);
+  {
+    SCOPED_TRACE("corners against the projected true corners");
+    CheckCorners(views);
+  }
+  {
+    SCOPED_TRACE("the transposed pattern size fails the corner check");
+    CheckTransposedPatternSize(views);
+  }
+  {
+    SCOPED_TRACE("calibrateCamera recovers the intrinsics within 3 sigma");
+    CheckCalibrateCamera(views, config.camera);
+  }
+}
+
+// The image is a pure function of (seed, image index): identical at 1 and 3 threads, different for another seed;
+// and noise-free, a pixel deep inside a square reads its albedo exactly (white_e·ρ·e^{−cR}·gain).
+TEST(PassiveImage, ReproducibleAtAnyThreadCountAndExactInsideASquare) {
+  optics::LaserScannerConfig config;
+  config.camera = {.width_px = 320, .height_px = 200, .fx_px = 300, .fy_px = 300, .cx_px = 159.5, .cy_px = 99.5};
+  const optics::LaserScannerOptics optics = optics::BuildOptics(config);
+  scenes::Scene scene;
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.translation() = Eigen::Vector3d(-0.12, -0.075, 0.5);
+  const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, scenes::ChessboardTarget{}, X_WT, 0);
+  const auto rays = render::RayScene::Build(scene);
+  const auto render = [&](int threads, std::uint64_t seed) {
+    return RenderPassiveImage(config, optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
+                              PassiveImaging{.threads = threads}, seed, 3)
+        .dn;
+  };
+  EXPECT_EQ(render(1, 5), render(3, 5));
+  EXPECT_NE(render(1, 5), render(1, 6));
+  config.imaging.noise = false;
+  const std::vector<float> clean = render(2, 5);
+  // the centre of square (1, 1), p_T = (15 mm, 15 mm), i + j = 2: dark, ±12 px from its edges
+  const Eigen::Vector3d centre_C = X_WT * Eigen::Vector3d(0.015, 0.015, 0.0);  // camera at W's origin
+  const optics::CameraProjection proj = optics.camera.Project(centre_C);
+  ASSERT_TRUE(proj.in_image);
+  const Eigen::Vector2d mid = proj.uv_px;
+  const double R_water = (centre_C - proj.outer_point).norm();
+  const double gain = (std::pow(2.0, config.imaging.adc_bits) - 1.0) / config.imaging.full_well_e;
+  const double expected = 12000.0 * 0.05 * std::exp(-config.water.attenuation_c_per_m * R_water) * gain;
+  const float got = clean[static_cast<size_t>(std::lround(mid.y())) * 320 + std::lround(mid.x())];
+  EXPECT_NEAR(got, expected, 1e-5 * expected);  // float storage: 6e-8
+}
+
+// Step 3 fed from rendered underwater views: the true camera port differs from the nominal by a 2.2° tilt
+// and +3 mm of inner offset; 8 boards at 0.6–0.95 m are rendered through it (true intrinsics: step 3's
+// precondition), their corners detected, each board's start pose from solvePnP ignoring the port, and
+// CalibrateCameraViewport started from the nominal port must land within 3σ of the true one.
+TEST(UnderwaterChessboard, CameraViewportFromRenderedViews) {
+  optics::LaserScannerConfig truth;
+  const Eigen::Vector3d n_true = (Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitX()) *
+                                  Eigen::AngleAxisd(-0.025, Eigen::Vector3d::UnitY()))
+                                     .toRotationMatrix() *
+                                 Eigen::Vector3d::UnitZ();
+  truth.camera_port.normal = n_true;
+  truth.camera_port.inner_offset_m = 0.013;
+  const optics::LaserScannerConfig nominal;
+  const optics::LaserScannerOptics optics = optics::BuildOptics(truth);
+  const scenes::ChessboardTarget target;
+  std::vector<optics::ChessboardView> views;
+  double sum_sq = 0.0, worst = 0.0;
+  int n = 0;
+  for (int k = 0; k < 8; ++k) {
+    const double ax = (k % 2 ? 1 : -1) * (15.0 + 10.0 * (k % 3)) * kPi / 180.0;
+    const double ay = (k % 3 == 0 ? 1 : -1) * (10.0 + 5.0 * (k % 4)) * kPi / 180.0;
+    const Eigen::Vector3d centre_T(0.5 * 8 * target.square_m, 0.5 * 5 * target.square_m, 0.0);
+    Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+    X_WT.linear() = (Eigen::AngleAxisd(ax, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(ay, Eigen::Vector3d::UnitY()))
+                        .toRotationMatrix();
+    X_WT.translation() = Eigen::Vector3d(0.08 * ((k % 3) - 1), 0.06 * ((k / 3) % 3 - 1), 0.6 + 0.05 * k) -
+                         X_WT.linear() * centre_T;
+    scenes::Scene scene;
+    const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, target, X_WT, 0);
+    const auto rays = render::RayScene::Build(scene);
+    const LaserImage im = RenderPassiveImage(truth, optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
+                                             PassiveImaging{.threads = 2}, 11, k);
+    const ProjectedCorners projected = ProjectChessboardCorners(optics, board, Eigen::Isometry3d::Identity(), true);
+    ASSERT_TRUE(projected.all_in_image) << "view " << k;
+    const optics::ChessboardDetection d = optics::DetectChessboardCorners({im.width, im.height, im.dn.data()}, 9, 6);
+    ASSERT_TRUE(d.found) << "view " << k;
+    double rms = 0.0, w = 0.0;
+    CornerError(d.corners_px, projected.uv_px, &rms, &w);
+    sum_sq += rms * rms * 54;
+    n += 54;
+    worst = std::max(worst, w);
+    optics::ChessboardView v{d.corners_px, scenes::ChessboardCorners_T(target), {}};
+    v.X_CO_start = optics::EstimateBoardPose(optics.camera.pinhole().intrinsics(), v.P_O, v.uv_px);
+    views.push_back(std::move(v));
+  }
+  std::printf("[figure] underwater corners of 8 views: rms %.4f px, worst %.4f px\n", std::sqrt(sum_sq / n), worst);
+  const optics::FlatPortGeometry nominal_port = optics::MakePortGeometry(nominal.camera_port, nominal);
+  const optics::CameraViewportResult r = optics::CalibrateCameraViewport(optics.camera.pinhole(), nominal_port, views);
+  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.covariance_ok);
+  const Eigen::Vector2d tilt_true = optics::PortTilt(nominal_port.normal, n_true);
+  const double d_true = truth.camera_port.inner_offset_m;
+  const double est[3] = {r.parameters(0), r.parameters(1), r.parameters(2)};
+  const double tru[3] = {tilt_true.x(), tilt_true.y(), d_true};
+  const char* names[3] = {"u (rad)", "v (rad)", "d (m)"};
+  std::printf("[figure] step 3 from rendered views: sigma_hat %.3g rad, %d iterations\n", r.sigma_hat_rad,
+              r.iterations);
+  for (int i = 0; i < 3; ++i) {
+    const double sigma = std::sqrt(r.covariance(i, i));
+    std::printf("[figure]   %s: estimated %.6g, true %.6g, nominal %.6g, sigma %.3g, error/sigma %+.2f\n", names[i],
+                est[i], tru[i], i == 2 ? nominal.camera_port.inner_offset_m : 0.0, sigma, (est[i] - tru[i]) / sigma);
+    EXPECT_LT(std::abs(est[i] - tru[i]), 3.0 * sigma) << names[i];
+  }
+  // the truth is far from the nominal in units of σ: the test sees the fit move
+  EXPECT_GT(std::abs(tilt_true.x()) / std::sqrt(r.covariance(0, 0)), 5.0);
+  EXPECT_GT(0.003 / std::sqrt(r.covariance(2, 2)), 2.0);
+}
+
+}  // namespace
+}  // namespace seatwin::sensors::laser
