@@ -81,10 +81,12 @@ std::string Slurp(const fs::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), {});
 }
 
-// the one reference run every other is compared with (made once per test binary)
+// the one reference run every other is compared with (made once per test process, in a folder of the test's
+// own: CTest runs each test in its own process, two at once with -j2)
 const fs::path& Reference() {
   static const fs::path ref = [] {
-    const fs::path d = FreshTempDir("fault_reference") / "run";
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    const fs::path d = FreshTempDir("fault_reference_" + test) / "run";
     const fs::path log = d.parent_path() / "log.txt";
     EXPECT_EQ(Wait(StartRun(d, log)), 0) << Slurp(log);
     return d;

@@ -54,7 +54,7 @@ TEST(Scenario, MissingFileIsAnInputError) {
     LoadScenarioFile("/nonexistent/seatwin.yaml");
     FAIL();
   } catch (const sim::InputError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/seatwin.yaml: cannot open file for reading (no such file)");
+    EXPECT_STREQ(e.what(), "/nonexistent/seatwin.yaml: cannot open file for reading");
   }
 }
 
