@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "optics/calib_covariance.h"
 #include "optics/calib_snell.h"
 
 namespace seatwin::optics {
@@ -64,20 +65,6 @@ Eigen::Isometry3d ParamsToPose(const double* p) {
   if (w.norm() > 0.0) X.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
   X.translation() << p[3], p[4], p[5];
   return X;
-}
-
-// the covariance of (u, v, d, t), scaled by σ̂²
-void PortCovariance(ceres::Problem* problem, double* uvdt, double sigma2, CameraViewportResult* out) {
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  ceres::Covariance cov(co);
-  const std::vector<std::pair<const double*, const double*>> blocks{{uvdt, uvdt}};
-  out->covariance_ok = cov.Compute(blocks, problem);
-  if (!out->covariance_ok) return;
-  double c[16];
-  cov.GetCovarianceBlock(uvdt, uvdt, c);
-  out->covariance = sigma2 * Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(c);
 }
 
 }  // namespace
@@ -142,7 +129,7 @@ CameraViewportResult CalibrateCameraViewport(const Pinhole& pinhole, const FlatP
   const double sigma2 = 2.0 * sum.final_cost / std::max(1, dof);
   out.sigma_hat_rad = std::sqrt(sigma2);
   out.rms_rad = std::sqrt(2.0 * sum.final_cost / std::max(1, out.residuals / 3));  // per corner
-  PortCovariance(&problem, uvdt, sigma2, &out);
+  out.covariance_ok = BlockCovariance<4>(&problem, uvdt, sigma2, &out.covariance);
   Eigen::Vector3d e1, e2;
   PortTiltBasis(nominal.normal, &e1, &e2);
   out.parameters << uvdt[0], uvdt[1], uvdt[2], uvdt[3];

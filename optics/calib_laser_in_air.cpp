@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "optics/calib_covariance.h"
 #include "optics/calib_snell.h"
 
 namespace seatwin::optics {
@@ -104,19 +105,6 @@ struct DeltaPrior {
   }
 };
 
-void Covariance(ceres::Problem* problem, double* p, double sigma2, InAirLaserResult* out) {
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  ceres::Covariance cov(co);
-  const std::vector<std::pair<const double*, const double*>> blocks{{p, p}};
-  out->covariance_ok = cov.Compute(blocks, problem);
-  if (!out->covariance_ok) return;
-  double c[169];
-  cov.GetCovarianceBlock(p, p, c);
-  out->covariance = sigma2 * Eigen::Map<Eigen::Matrix<double, 13, 13, Eigen::RowMajor>>(c);
-}
-
 // the model of the 13 parameters
 void ToModel(const LaserProjector& nominal, const Vec13& p, InAirLaserResult* out) {
   out->parameters = p;
@@ -200,7 +188,7 @@ InAirLaserResult CalibrateLaserInAir(const LaserProjector& nominal, const std::v
   const double sigma2 = 2.0 * sum.final_cost / std::max(1, dof);
   out.sigma_hat_m = std::sqrt(sigma2);
   out.rms_m = std::sqrt(2.0 * sum.final_cost / std::max(1, out.points));
-  Covariance(&problem, p.data(), sigma2, &out);
+  out.covariance_ok = BlockCovariance<13>(&problem, p.data(), sigma2, &out.covariance);
   ToModel(nominal, p, &out);
   out.alpha_begin_rad = edges[0];
   out.alpha_end_rad = edges[1];

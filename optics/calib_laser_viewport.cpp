@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "optics/calib_camera_viewport.h"
+#include "optics/calib_covariance.h"
 #include "optics/calib_snell.h"
 
 namespace seatwin::optics {
@@ -70,19 +71,6 @@ LaserResidual MakeResidual(const LaserProjector& projector, const LaserPlanePoin
 
 using LaserCost = ceres::AutoDiffCostFunction<LaserResidual, 3, 4, 1>;
 
-void Covariance(ceres::Problem* problem, double* uvdt, double sigma2, LaserViewportResult* out) {
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  ceres::Covariance cov(co);
-  const std::vector<std::pair<const double*, const double*>> blocks{{uvdt, uvdt}};
-  out->covariance_ok = cov.Compute(blocks, problem);
-  if (!out->covariance_ok) return;
-  double c[16];
-  cov.GetCovarianceBlock(uvdt, uvdt, c);
-  out->covariance = sigma2 * Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(c);
-}
-
 }  // namespace
 
 void LaserViewportResidual(const LaserProjector& projector, const LaserPlanePoint& point, const double* uvdt,
@@ -125,7 +113,7 @@ LaserViewportResult CalibrateLaserViewport(const LaserProjector& nominal, const 
   const double sigma2 = 2.0 * sum.final_cost / std::max(1, dof);
   out.sigma_hat_m = std::sqrt(sigma2);
   out.rms_m = std::sqrt(2.0 * sum.final_cost / std::max(1, out.points));
-  Covariance(&problem, uvdt, sigma2, &out);
+  out.covariance_ok = BlockCovariance<4>(&problem, uvdt, sigma2, &out.covariance);
   Eigen::Vector3d e1, e2;
   PortTiltBasis(g.normal, &e1, &e2);
   out.parameters << uvdt[0], uvdt[1], uvdt[2], uvdt[3];
