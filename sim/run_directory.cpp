@@ -70,13 +70,24 @@ TargetState CheckTarget(const fs::path& target, bool overwrite) {
   return TargetState::kSeatwinRun;
 }
 
-// removes a `.partial` folder seatwin left behind (it holds the marker); refuses anything else there
+// a folder killed between its creation and its marker's rename into place: empty, or holding only the
+// marker's temporary file (nothing of anyone's is lost by removing it)
+bool OnlyAnUnfinishedMarker(const fs::path& dir) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
+    if (e.path().filename() != std::string(RunDirectory::kPartialMarker) + ".tmp") return false;
+  return !ec;
+}
+
+// removes a `.partial` folder seatwin left behind (it holds the marker, or was killed before writing it);
+// refuses anything else there
 void RemoveStalePartial(const fs::path& partial) {
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(partial, ec);
   if (st.type() == fs::file_type::not_found) return;
   const bool ours = st.type() == fs::file_type::directory &&
-                    fs::symlink_status(partial / RunDirectory::kPartialMarker, ec).type() == fs::file_type::regular;
+                    (fs::symlink_status(partial / RunDirectory::kPartialMarker, ec).type() == fs::file_type::regular ||
+                     OnlyAnUnfinishedMarker(partial));
   if (!ours)
     throw InputError(FileLocation{partial.string()},
                      std::string("refusing to delete this: it exists and was not made by seatwin (no ") +

@@ -163,6 +163,17 @@ TEST(RunDirectory, StalePartialIsDeletedOnlyWhenSeatwinMadeIt) {
   EXPECT_EQ(Refusal(dir / "b"), "");
   EXPECT_FALSE(fs::exists(dir / "b/sensors"));
   EXPECT_TRUE(fs::exists(dir / "b/new.txt"));
+  // one killed between creating the folder and renaming its marker into place (empty, or only the
+  // marker's temporary; seen in the kill -9 fault test) is replaced too, and a marker temporary beside a
+  // user's file is not enough
+  fs::create_directories(dir / "c.partial");
+  EXPECT_EQ(Refusal(dir / "c"), "");
+  Put(dir / "d.partial" / (std::string(RunDirectory::kPartialMarker) + ".tmp"), "seat");
+  EXPECT_EQ(Refusal(dir / "d"), "");
+  Put(dir / "e.partial" / (std::string(RunDirectory::kPartialMarker) + ".tmp"), "seat");
+  Put(dir / "e.partial/mine.txt", "not seatwin's\n");
+  EXPECT_NE(Refusal(dir / "e").find("not made by seatwin"), std::string::npos);
+  EXPECT_EQ(Slurp(dir / "e.partial/mine.txt"), "not seatwin's\n");
   fs::remove_all(dir);
 }
 
