@@ -15,6 +15,7 @@
 #include "sim/byte_sink.h"
 #include "sim/csv.h"
 #include "sim/error.h"
+#include "sim/json_input.h"
 
 namespace seatwin::sim {
 
@@ -105,58 +106,8 @@ std::string ManifestToJson(const Manifest& m) {
   return j.dump(2) + "\n";
 }
 
-namespace {
-
-// parses JSON, refusing a key given twice in one object (nlohmann keeps the last one silently)
-json ParseJson(const std::string& text, const std::string& file) {
-  std::vector<std::set<std::string>> keys;  // of each object being parsed
-  const json::parser_callback_t no_duplicates = [&](int, json::parse_event_t event, json& parsed) {
-    if (event == json::parse_event_t::object_start) {
-      keys.emplace_back();
-    } else if (event == json::parse_event_t::object_end) {
-      keys.pop_back();
-    } else if (event == json::parse_event_t::key && !keys.empty()) {
-      const std::string key = parsed.get<std::string>();
-      if (!keys.back().insert(key).second)
-        throw InputError(FileLocation{file}, key, "each key once in an object", "it twice (which one holds?)");
-    }
-    return true;
-  };
-  try {
-    return json::parse(text, no_duplicates);
-  } catch (const json::exception& e) {  // a syntax error, or a number beyond double
-    throw InputError(FileLocation{file}, std::string("syntax error in JSON: ") + e.what());
-  }
-}
-
-// where the keys (or strings) `path` occur in the JSON text, each after the one before: its line and column
-// (file only when not found: a locating heuristic for messages, not a parser)
-FileLocation Locate(const std::string& text, std::initializer_list<std::string> path, const std::string& file) {
-  std::size_t at = 0;
-  for (const std::string& p : path) {
-    at = text.find("\"" + p + "\"", at);
-    if (at == std::string::npos) return FileLocation{file};
-  }
-  const std::size_t bol = text.rfind('\n', at);
-  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
-  const std::size_t col = at - (bol == std::string::npos ? 0 : bol + 1) + 1;
-  return FileLocation{file, static_cast<int>(line), static_cast<int>(col)};
-}
-
-template <class T>
-T JsonGet(const json& j, const char* key, const std::string& file) {
-  if (!j.contains(key)) throw InputError(FileLocation{file}, key, "the key to be present", "nothing");
-  try {
-    return j.at(key).get<T>();
-  } catch (const json::exception& e) {
-    throw InputError(FileLocation{file}, key, "a value of the right type", j.at(key).dump());
-  }
-}
-
-}  // namespace
-
 Manifest ManifestFromJson(const std::string& text, const std::string& file) {
-  const json j = ParseJson(text, file);
+  const json j = ParseJsonOnce(text, file);
   Manifest m;
   m.seatwin_version = JsonGet<std::string>(j, "seatwin_version", file);
   m.source_revision = JsonGet<std::string>(j, "source_revision", file);
@@ -171,7 +122,7 @@ Manifest ManifestFromJson(const std::string& text, const std::string& file) {
     bool inside = !s.empty() && p.is_relative();
     for (const auto& part : p) inside = inside && part != "..";
     if (!inside)
-      throw InputError(Locate(text, {"streams", s}, file), "streams", "paths relative to the run, inside it",
+      throw InputError(LocateJson(text, {"streams", s}, file), "streams", "paths relative to the run, inside it",
                        "'" + s + "'");
   }
   return m;
@@ -709,14 +660,14 @@ std::string NominalCalibrationToJson(const NominalCalibration& c) {
 }
 
 NominalCalibration NominalCalibrationFromJson(const std::string& text, const std::string& file) {
-  const json j = ParseJson(text, file);
+  const json j = ParseJsonOnce(text, file);
   NominalCalibration c;
   if (!j.contains("X_BS") || !j.at("X_BS").is_object())
     throw InputError(FileLocation{file}, "X_BS", "an object of mount poses",
                      j.contains("X_BS") ? j.at("X_BS").dump() : "nothing");
   // every number finite (a σ also ≥ 0): a belief that cannot poison an estimator
   const auto finite = [&](double v, std::initializer_list<std::string> path, const std::string& key) {
-    if (!std::isfinite(v)) throw InputError(Locate(text, path, file), key, "a finite number", FormatDouble(v));
+    if (!std::isfinite(v)) throw InputError(LocateJson(text, path, file), key, "a finite number", FormatDouble(v));
     return v;
   };
   for (const auto& [name, m] : j.at("X_BS").items()) {
@@ -727,15 +678,15 @@ NominalCalibration NominalCalibrationFromJson(const std::string& text, const std
     } catch (const std::exception&) {
     }
     if (t.size() != 3 || r.size() != 3)
-      throw InputError(Locate(text, {"X_BS", name}, file), "X_BS." + name, "{translation_m: [3], rpy_rad: [3]}",
+      throw InputError(LocateJson(text, {"X_BS", name}, file), "X_BS." + name, "{translation_m: [3], rpy_rad: [3]}",
                        m.dump());
     for (double v : {t[0], t[1], t[2], r[0], r[1], r[2]}) finite(v, {"X_BS", name}, "X_BS." + name);
     c.X_BS[name] = MakePose(t[0], t[1], t[2], r[0], r[1], r[2]);
   }
   c.assumed_sound_speed_mps = JsonGet<double>(j, "assumed_sound_speed_mps", file);
   if (!(c.assumed_sound_speed_mps > 0.0 && std::isfinite(c.assumed_sound_speed_mps)))
-    throw InputError(Locate(text, {"assumed_sound_speed_mps"}, file), "assumed_sound_speed_mps", "a finite speed > 0",
-                     FormatDouble(c.assumed_sound_speed_mps));
+    throw InputError(LocateJson(text, {"assumed_sound_speed_mps"}, file), "assumed_sound_speed_mps",
+                     "a finite speed > 0", FormatDouble(c.assumed_sound_speed_mps));
   const auto p0 = JsonGet<std::vector<double>>(j, "initial_position_W_m", file);
   if (p0.size() != 3)
     throw InputError(FileLocation{file}, "initial_position_W_m", "3 numbers", std::to_string(p0.size()));
@@ -743,7 +694,7 @@ NominalCalibration NominalCalibrationFromJson(const std::string& text, const std
   c.initial_position_W_m = {p0[0], p0[1], p0[2]};
   c.initial_position_sigma_m = JsonGet<double>(j, "initial_position_sigma_m", file);
   if (!(finite(c.initial_position_sigma_m, {"initial_position_sigma_m"}, "initial_position_sigma_m") >= 0.0))
-    throw InputError(Locate(text, {"initial_position_sigma_m"}, file), "initial_position_sigma_m", "a σ >= 0",
+    throw InputError(LocateJson(text, {"initial_position_sigma_m"}, file), "initial_position_sigma_m", "a σ >= 0",
                      FormatDouble(c.initial_position_sigma_m));
   c.noise = JsonGet<std::map<std::string, std::map<std::string, double>>>(j, "noise", file);
   for (const auto& [sensor, figures] : c.noise)
@@ -761,7 +712,7 @@ Dataset LoadDataset(const fs::path& run_dir) {
   const std::string mfile = manifest_path.string();
   const Manifest m = ManifestFromJson(manifest_text, mfile);
   if (!m.complete)
-    throw InputError(Locate(manifest_text, {"complete"}, mfile), "complete", "true (a finished run)",
+    throw InputError(LocateJson(manifest_text, {"complete"}, mfile), "complete", "true (a finished run)",
                      "false (the run was interrupted or is still being written)");
   // what the manifest lists of what is read here must be there (a missing stream would silently leave its
   // records out); what is not read (truth/, est/, report/) may be gone: a dataset shared without its truth
@@ -770,7 +721,7 @@ Dataset LoadDataset(const fs::path& run_dir) {
     const fs::path p = run_dir / rel;
     std::error_code ec;
     if (std::find(m.streams.begin(), m.streams.end(), rel) != m.streams.end() && !fs::is_regular_file(p, ec))
-      throw InputError(Locate(manifest_text, {"streams", rel}, mfile), "streams",
+      throw InputError(LocateJson(manifest_text, {"streams", rel}, mfile), "streams",
                        "the listed file '" + rel + "' in the run",
                        fs::exists(p, ec) ? "something other than a file" : "no such file (the run is incomplete)");
     if (fs::exists(p)) parse(ReadFile(p), p.string());

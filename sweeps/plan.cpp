@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/dataset.h"
+#include "sim/json_input.h"
 #include "sim/run_directory.h"
 
 namespace seatwin::sweeps {
@@ -83,11 +84,16 @@ Plan ReadPlan(const fs::path& dir) {
       throw sim::InputError(sim::FileLocation{file.string()}, "format", "seatwin-sweep-plan version 1",
                             j.at("format").dump() + " version " + j.at("version").dump());
     for (const auto& a : j.at("axes")) plan.axis_keys.push_back(a.at("key").get<std::string>());
-    plan.statistics.bootstrap_resamples = j.at("statistics").at("bootstrap_resamples").get<int>();
-    plan.statistics.bootstrap_seed = j.at("statistics").at("bootstrap_seed").get<std::uint64_t>();
+    const std::string f = file.string();
+    const nlohmann::json& stats = j.at("statistics");
+    plan.statistics.bootstrap_resamples = sim::JsonGet<int>(stats, "bootstrap_resamples", f,
+                                                            "statistics.bootstrap_resamples");
+    plan.statistics.bootstrap_seed = sim::JsonGet<std::uint64_t>(stats, "bootstrap_seed", f,
+                                                                 "statistics.bootstrap_seed");
     plan.shard_reports = j.value("shard_reports", true);  // (absent from the plans of the first version)
     for (const auto& s : j.at("shards"))
-      plan.shards.push_back(PlannedShard{s.at("index").get<int>(), s.at("seed").get<std::uint64_t>(),
+      plan.shards.push_back(PlannedShard{sim::JsonGet<int>(s, "index", f, "shards[].index"),
+                                         sim::JsonGet<std::uint64_t>(s, "seed", f, "shards[].seed"),
                                          s.at("values").get<std::vector<std::string>>()});
   } catch (const nlohmann::json::exception& e) {
     throw sim::InputError(sim::FileLocation{file.string()}, std::string("malformed plan: ") + e.what());

@@ -5,6 +5,8 @@
 # and the regression inputs; a crash, a sanitizer report, a leak or a timeout (> 10 s on one input) fails the
 # run, leaving the input in BUILD_DIR/fuzz/<t>/ (crash-*, leak-*, timeout-*): fix it, then add the input to
 # tests/fuzz/regressions/<t>/. Prints one line per target: executions, coverage (cov, ft), corpus size.
+# FUZZ_SEED=N fixes libFuzzer's seed (CI's sanitizer job: 1, so a run is reproducible and a landing does not
+# depend on the luck of the draw); unset or 0, each run draws its own (make fuzz: exploration).
 set -uo pipefail
 build=${1:?build dir}
 seconds=${2:?seconds}
@@ -22,7 +24,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$work/corpus"
   log="$work/log.txt"
   # -rss_limit_mb: a hostile input may not make the process swap; -max_len: seeds up to 128 kB
-  "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=131072 -print_final_stats=1 \
+  "$exe" -seed="${FUZZ_SEED:-0}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=131072 -print_final_stats=1 \
     -artifact_prefix="$work/" "$work/corpus" "$src/corpus/$t" "$src/regressions/$t" >"$log" 2>&1
   rc=$?
   execs=$(grep -oP 'stat::number_of_executed_units:\s*\K[0-9]+' "$log" | tail -1)

@@ -4,7 +4,8 @@
 # 1. one clang build, ASan + UBSan + libFuzzer coverage (what `make fuzz` uses too), of the loaders only
 #    (sim, scenes, mcap: ≈ 31 translation units): their unit tests, the fuzz replays of the seed corpora and
 #    regressions, then each of the fuzzers gltf, dataset, mcap for FUZZ_SECONDS (a crash, a sanitizer report
-#    or a leak fails);
+#    or a leak fails), from libFuzzer seed FUZZ_SEED=1 (reproducible: a new find comes from `make fuzz`, whose
+#    runs each draw a seed, not from the luck of a landing);
 # 2. TSan: the worker pool of the run loop (sim/parallel_for.h, its tests) with tests/fuzz/tsan.supp.
 # Not here (the 10-minute budget): the scenario loader's fuzzer, scenarios_test and the short scenarios under
 # ASan, which need every module in the clang build (`SEATWIN_SAN_FULL=1` adds them).
@@ -45,7 +46,7 @@ if [[ -n "${SEATWIN_SAN_FULL:-}" ]]; then
   "$build/tools/seatwin" run scenarios/reference/all_sensors_short.yaml --quiet --threads 2 --overwrite \
     --out "$build/san_runs/all_sensors_short"
 fi
-bash tests/fuzz/run.sh "$build" "$seconds" "${fuzz[@]}"
+FUZZ_SEED=${FUZZ_SEED:-1} bash tests/fuzz/run.sh "$build" "$seconds" "${fuzz[@]}"
 
 # ---- 2. TSan
 cmake -S . -B "$build-tsan" "${common[@]}" -DSEATWIN_SANITIZE=thread >/dev/null

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <limits>
+#include <utility>
 
 #include "sim/dataset.h"
 #include "sim/error.h"
@@ -383,6 +385,44 @@ TEST(DatasetValidation, JsonWithNumbersBeyondDoubleOrRepeatedKeysIsRefused) {
               NominalCalibrationFromJson(NominalCalibrationToJson(c), "nominal.json");
             }).find("key 'noise': expected a value of the right type"),
             std::string::npos);
+}
+
+// nlohmann's get<T>() static_casts a number to T: -5 as an unsigned seed, or 1e300 as an int64 count, was
+// undefined behaviour (UBSan; found by fuzz_dataset in CI, tests/fuzz/regressions/dataset/manifest_seed_of_minus_5)
+TEST(DatasetValidation, JsonNumbersThatDoNotFitTheirTypeAreRefused) {
+  Manifest m;
+  m.random_seed = 7;
+  m.warnings["clipped"] = 3;
+  const std::string good = ManifestToJson(m);
+  EXPECT_EQ(ManifestFromJson(good, "manifest.json").random_seed, 7u);
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const std::size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  // {written, as the message quotes it}
+  const std::pair<std::string, std::string> seeds[] = {{"-5", "-5"},
+                                                       {"2.5", "2.5"},
+                                                       {"1e300", "1e+300"},
+                                                       {"18446744073709551616", "1.8446744073709552e+19"},
+                                                       {"true", "true"}};
+  for (const auto& [seed, quoted] : seeds)
+    EXPECT_EQ(
+        ErrorOf([&] { ManifestFromJson(with("\"random_seed\": 7", "\"random_seed\": " + seed), "manifest.json"); }),
+        "manifest.json: key 'random_seed': expected a value of the right type, found " + quoted);
+  for (const char* count : {"1e300", "-9.5", "9223372036854775808"})
+    EXPECT_NE(ErrorOf([&] {
+                ManifestFromJson(with("\"clipped\": 3", std::string("\"clipped\": ") + count), "manifest.json");
+              }).find("key 'warnings': expected a value of the right type"),
+              std::string::npos)
+        << count;
+  // the edges that fit are read exactly
+  EXPECT_EQ(ManifestFromJson(with("\"random_seed\": 7", "\"random_seed\": 18446744073709551615"), "m.json").random_seed,
+            18446744073709551615u);
+  EXPECT_EQ(
+      ManifestFromJson(with("\"clipped\": 3", "\"clipped\": -9223372036854775808"), "m.json").warnings.at("clipped"),
+      std::numeric_limits<std::int64_t>::min());
 }
 
 class RunDir : public ::testing::Test {
