@@ -407,10 +407,13 @@ TEST(DatasetValidation, JsonNumbersThatDoNotFitTheirTypeAreRefused) {
                                                        {"1e300", "1e+300"},
                                                        {"18446744073709551616", "1.8446744073709552e+19"},
                                                        {"true", "true"}};
-  for (const auto& [seed, quoted] : seeds)
+  for (const auto& written : seeds) {  // (no structured binding: clang 14 cannot capture one in a lambda)
+    const std::string& seed = written.first;
+    const std::string& quoted = written.second;
     EXPECT_EQ(
         ErrorOf([&] { ManifestFromJson(with("\"random_seed\": 7", "\"random_seed\": " + seed), "manifest.json"); }),
         "manifest.json: key 'random_seed': expected a value of the right type, found " + quoted);
+  }
   for (const char* count : {"1e300", "-9.5", "9223372036854775808"})
     EXPECT_NE(ErrorOf([&] {
                 ManifestFromJson(with("\"clipped\": 3", std::string("\"clipped\": ") + count), "manifest.json");
