@@ -22,6 +22,8 @@ pkgs=(
   python3-numpy python3-matplotlib
   libzstd-dev liblz4-dev   # mcap/: zstd and lz4 chunks
   nodejs                   # tests/mcap: the reference MCAP / ROS 2 clients from npm
+  liburdfdom-dev liborocos-kdl-dev   # manip/: URDF models into KDL chains (not libkdl-parser-dev: it pulls ROS 1)
+  liboctomap-dev libompl-dev libfcl-dev   # manip/: occupancy map, RRT-Connect, collision checks (issue 21)
   slurm-wlm munge  # the sweeps' Slurm round-trip test starts its own single-node cluster (no services)
 )
 bench_pkgs=(libbenchmark-dev libopen3d-dev)

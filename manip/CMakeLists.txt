@@ -1,0 +1,16 @@
+# seatwin::manip — the manipulation twin (issue 21; docs/manipulation.md): the 8-DoF gantry + arm and the scanner's
+# pan-and-tilt read from URDF (urdfdom) into KDL chains, the occupancy map (OctoMap), collision checks (FCL) and
+# joint-space planning (OMPL RRT-Connect). Layer: above sim, scenes, render and optics; nothing below includes it.
+find_package(orocos_kdl REQUIRED)
+find_package(fcl REQUIRED)
+find_package(ompl REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(OCTOMAP REQUIRED IMPORTED_TARGET octomap)
+
+seatwin_add_module(manip
+  SOURCES
+    urdf_chain.cpp
+    kinematics.cpp
+  PUBLIC_LIBS seatwin::sim Eigen3::Eigen ${orocos_kdl_LIBRARIES}
+  PRIVATE_LIBS PkgConfig::URDFDOM)
+target_compile_definitions(seatwin_manip PRIVATE SEATWIN_MANIP_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")

@@ -1,0 +1,6 @@
+# tests for manip (issue 21)
+find_package(GTest REQUIRED)  # (imported targets are folder-scoped: this folder is added from the root)
+seatwin_add_test(manip_kinematics_test
+  SOURCES kinematics_test.cpp
+  LIBS seatwin::manip
+  LABELS unit)
