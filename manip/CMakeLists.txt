@@ -11,6 +11,12 @@ seatwin_add_module(manip
   SOURCES
     urdf_chain.cpp
     kinematics.cpp
-  PUBLIC_LIBS seatwin::sim Eigen3::Eigen ${orocos_kdl_LIBRARIES}
-  PRIVATE_LIBS PkgConfig::URDFDOM)
+    occupancy_map.cpp
+    collision.cpp
+    planner.cpp
+    trajectory.cpp
+  PUBLIC_LIBS seatwin::sim Eigen3::Eigen ${orocos_kdl_LIBRARIES} PkgConfig::OCTOMAP
+  PRIVATE_LIBS PkgConfig::URDFDOM fcl ${OMPL_LIBRARIES})
+# OMPL's include folder only (its pkg-config flags force -std=c++14)
+target_include_directories(seatwin_manip SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
 target_compile_definitions(seatwin_manip PRIVATE SEATWIN_MANIP_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")

@@ -4,3 +4,7 @@ seatwin_add_test(manip_kinematics_test
   SOURCES kinematics_test.cpp
   LIBS seatwin::manip
   LABELS unit)
+seatwin_add_test(manip_occupancy_map_test
+  SOURCES occupancy_map_test.cpp
+  LIBS seatwin::manip
+  LABELS unit)

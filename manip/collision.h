@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// Collision checks of an arm's link shapes (the URDF collision primitives of `ChainModel::shapes`) with FCL
+/// (Pan, Chitta & Manocha 2012): against an occupancy-map snapshot (FCL's octree: every occupied leaf a box) and
+/// against the arm itself (pairs of shapes at least `self_min_segment_gap` segments apart along the chain; closer
+/// pairs are joined by a joint and touch by design).
+///
+/// Frames: W the map's world frame, B the chain's base (X_WB fixed), L a link, S a shape:
+///   X_WS(q) = X_WB · X_BL(q) · X_LS.
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "manip/kinematics.h"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace seatwin::manip {
+
+struct CollisionOptions {
+  double padding_m = 0.0;        ///< every shape grown by this much against the map (not against itself)
+  int self_min_segment_gap = 2;  ///< shape pairs on segments closer than this are never checked
+};
+
+struct CollisionReport {
+  bool map = false;          ///< a link shape overlaps an occupied voxel
+  bool self = false;         ///< two checked link shapes overlap
+  int first_map_shape = -1;  ///< index into ChainModel::shapes of the first shape in contact with the map
+  bool any() const { return map || self; }
+};
+
+class ArmCollisionChecker {
+ public:
+  /// @pre `arm` outlives the checker
+  ArmCollisionChecker(const ArmKinematics& arm, const Eigen::Isometry3d& X_WB, CollisionOptions options = {});
+  ~ArmCollisionChecker();
+
+  /// Replaces the obstacles by an occupancy snapshot (OccupancyMap::Snapshot); nullptr clears them.
+  void SetObstacles(std::shared_ptr<const octomap::OcTree> tree_W);
+
+  CollisionReport Check(const JointVector& q) const;
+  bool InCollision(const JointVector& q) const { return Check(q).any(); }
+
+  /// X_WS(q) of every shape, in ChainModel::shapes order.
+  std::vector<Eigen::Isometry3d> ShapePoses(const JointVector& q) const;
+
+ private:
+  struct Geometry;
+  const ArmKinematics& arm_;
+  Eigen::Isometry3d X_WB_;
+  CollisionOptions options_;
+  std::unique_ptr<Geometry> geometry_;
+};
+
+}  // namespace seatwin::manip
