@@ -8,3 +8,9 @@ seatwin_add_test(manip_occupancy_map_test
   SOURCES occupancy_map_test.cpp
   LIBS seatwin::manip
   LABELS unit)
+find_package(ompl REQUIRED)
+seatwin_add_test(manip_planner_test
+  SOURCES planner_test.cpp
+  LIBS seatwin::manip ${OMPL_LIBRARIES}
+  LABELS unit)
+target_include_directories(manip_planner_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
