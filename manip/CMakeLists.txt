@@ -15,7 +15,8 @@ seatwin_add_module(manip
     collision.cpp
     planner.cpp
     trajectory.cpp
-  PUBLIC_LIBS seatwin::sim Eigen3::Eigen ${orocos_kdl_LIBRARIES} PkgConfig::OCTOMAP
+    arm_scene.cpp
+  PUBLIC_LIBS seatwin::render seatwin::scenes seatwin::sim Eigen3::Eigen ${orocos_kdl_LIBRARIES} PkgConfig::OCTOMAP
   PRIVATE_LIBS PkgConfig::URDFDOM fcl ${OMPL_LIBRARIES})
 # OMPL's include folder only (its pkg-config flags force -std=c++14)
 target_include_directories(seatwin_manip SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})

@@ -41,7 +41,7 @@
   <link name="flange_link"/>
   <link name="tool_link">
     <collision>
-      <origin xyz="0 0 0.05" rpy="0 0 0"/>
+      <origin xyz="0 0 -0.05" rpy="0 0 0"/>
       <geometry><cylinder radius="0.03" length="0.08"/></geometry>
     </collision>
   </link>
@@ -86,8 +86,9 @@
     <origin xyz="0 0 -0.05" rpy="0 0 0"/><axis xyz="0 0 1"/>
     <limit lower="-2.967" upper="2.967" velocity="1.5" effort="50"/>
   </joint>
-  <!-- the tool frame T (the end-effector): 0.10 m below the flange, its z axis pointing back up the arm
-       (rpy = [pi 0 0]), so with every joint at zero the tool looks straight down -->
+  <!-- the tool frame T (the end-effector): at the tool tip 0.10 m beyond the flange, its z axis the approach
+       direction pointing out of the tool (rpy = [pi 0 0]), so with every joint at zero the tool looks straight
+       down; the tool's cylinder lies between the tip and the flange (T z from -0.09 to -0.01) -->
   <joint name="tool_mount" type="fixed">
     <parent link="flange_link"/><child link="tool_link"/>
     <origin xyz="0 0 -0.10" rpy="3.141592653589793 0 0"/>

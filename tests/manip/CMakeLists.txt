@@ -19,3 +19,7 @@ seatwin_add_test(manip_render_posed_scene_test
   SOURCES render_posed_scene_test.cpp ../test_utils/analytic_meshes.cpp
   LIBS seatwin::render
   LABELS unit)
+seatwin_add_test(manip_arm_scene_test
+  SOURCES arm_scene_test.cpp
+  LIBS seatwin::manip
+  LABELS unit)

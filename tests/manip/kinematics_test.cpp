@@ -69,7 +69,7 @@ TEST(ManipKinematics, GantryArmForwardKinematicsMatchesTheLinkLengths) {
   q << 1.2, 0.7, 0, 0, 0, 0, 0, 0;
   Eigen::Isometry3d X = arm.ForwardKinematics(q);
   EXPECT_LT((X.translation() - Eigen::Vector3d(1.2, 0.7, -1.25)).norm(), 1e-12);
-  EXPECT_LT((X.linear() - Rx(M_PI)).norm(), 1e-12);  // tool z up the arm: the tool looks down
+  EXPECT_LT((X.linear() - Rx(M_PI)).norm(), 1e-12);  // the approach axis z_T points down
 
   q << 0, 0, 0, M_PI / 2, 0, 0, 0, 0;  // shoulder pitch +90°: the whole 1.05 m swings to −x
   X = arm.ForwardKinematics(q);

@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// The arm in the rendered world and the scanner's view of it (issue 21): the links' collision shapes as
+/// triangle meshes, one posed instance of a `render::PosedScene` per link, re-posed from the joints; the
+/// scanner's pose through the gantry and the pan-and-tilt; a scan of that scene; and the removal of the arm's
+/// own returns by its model before they reach the map.
+///
+/// Frames: W world, B gantry base (X_WB), L link, S shape (X_LS), H head, O scanner optical frame:
+///   X_WL(q) = X_WB X_BL(q),   X_WO(q, q_pt) = X_WB X_BH(q) X_HO(q_pt)
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "manip/kinematics.h"
+#include "render/posed_scene.h"
+#include "scenes/scene.h"
+
+namespace seatwin::manip {
+
+/// The triangle mesh of one shape in its link frame L (scenes/mesh_builders; `segments` facets around).
+scenes::TriangleMesh ShapeMesh(const LinkShape& shape, int segments);
+
+/// The static world plus the arm's links as posed instances.
+class ArmScene {
+ public:
+  /// @pre `arm` outlives this object
+  ArmScene(const scenes::Scene& static_W, const ArmKinematics& arm, const Eigen::Isometry3d& X_WB, int segments = 24);
+
+  /// Poses every link instance at X_WL(q).
+  void SetJoints(const JointVector& q);
+
+  const render::PosedScene& scene() const { return *scene_; }
+
+  /// Object ids from this one on are the arm's (one object per link with shapes, in chain order).
+  int first_arm_object() const { return first_arm_object_; }
+
+ private:
+  const ArmKinematics& arm_;
+  Eigen::Isometry3d X_WB_;
+  std::vector<int> instance_segments_;  ///< chain segment of every instance
+  int first_arm_object_ = 0;
+  std::unique_ptr<render::PosedScene> scene_;
+};
+
+/// X_WO: the scanner's optical frame in W from the arm's joints (its head link) and the pan-and-tilt's.
+Eigen::Isometry3d ScannerPose(const ArmKinematics& arm, const ArmKinematics& pan_tilt, const Eigen::Isometry3d& X_WB,
+                              const JointVector& q_arm, const JointVector& q_pan_tilt);
+
+/// A stand-in scan pattern (not the laser scanner's model): rows × cols rays from O's origin with directions
+/// (tan a, tan b, 1)/‖·‖ in O, a and b evenly over [−fov/2, fov/2] (rad).
+struct ScanPattern {
+  int rows = 32;
+  int cols = 32;
+  double fov_x_rad = 1.2;
+  double fov_y_rad = 1.2;
+  double max_range_m = 5.0;
+};
+
+/// The hits of one scan of `scene` from X_WO (valid hits only, in pattern order).
+std::vector<render::Hit> Scan(const render::PosedScene& scene, const Eigen::Isometry3d& X_WO,
+                              const ScanPattern& pattern);
+
+/// The points of `hits` that lie outside every link shape grown by margin_m at q (the arm's own returns removed).
+std::vector<Eigen::Vector3d> RemoveArmPoints(const std::vector<render::Hit>& hits, const ArmKinematics& arm,
+                                             const Eigen::Isometry3d& X_WB, const JointVector& q, double margin_m);
+
+/// Whether p_W lies inside `shape` at pose X_WS grown by margin_m.
+bool InsideShape(const LinkShape& shape, const Eigen::Isometry3d& X_WS, const Eigen::Vector3d& p_W, double margin_m);
+
+}  // namespace seatwin::manip
