@@ -7,6 +7,9 @@
 ///
 /// Frames: W the map's world frame, B the chain's base (X_WB fixed), L a link, S a shape:
 ///   X_WS(q) = X_WB · X_BL(q) · X_LS.
+///
+/// Not for concurrent use: FCL's CollisionObject constructor recomputes the shared geometries' local bounding
+/// boxes (same values each time), so two threads must not call Check on one checker at once.
 
 #include <memory>
 #include <vector>

@@ -1,5 +1,6 @@
 #include "manip/planner.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <ompl/base/PlannerTerminationCondition.h>

@@ -251,6 +251,20 @@ TEST(ManipExecution, AScriptedDiscoveryAbortsThePlanAndTheReplanGoesRound) {
   }
 }
 
+TEST(ManipExecution, TracesAreBytewiseIdenticalAcrossRuns) {
+  World first, second;
+  int step_a = -1, step_b = -1;
+  const ExecutionTrace a = RunWithDiscovery(first, Wall(), 1.0, &step_a);
+  const ExecutionTrace b = RunWithDiscovery(second, Wall(), 1.0, &step_b);
+  ASSERT_EQ(a.q.size(), b.q.size());
+  EXPECT_EQ(step_a, step_b);
+  EXPECT_EQ(a.abort_steps, b.abort_steps);
+  EXPECT_EQ(std::memcmp(a.t_s.data(), b.t_s.data(), sizeof(double) * a.t_s.size()), 0);
+  for (std::size_t k = 0; k < a.q.size(); ++k) {
+    ASSERT_EQ(std::memcmp(a.q[k].data(), b.q[k].data(), sizeof(double) * 8), 0) << k;
+  }
+}
+
 TEST(ManipExecution, ADiscoveryOffThePathKeepsThePlan) {
   World world;
   int discovery_step = -1;
