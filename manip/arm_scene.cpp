@@ -95,4 +95,28 @@ std::vector<Eigen::Vector3d> RemoveArmPoints(const std::vector<render::Hit>& hit
   return kept;
 }
 
+std::size_t ClearArmVolume(OccupancyMap& map, const ArmKinematics& arm, const Eigen::Isometry3d& X_WB,
+                           const JointVector& q) {
+  const double grow = 0.87 * map.resolution_m();
+  const std::vector<Eigen::Isometry3d> X_BL = arm.SegmentPoses(q);
+  std::size_t count = 0;
+  for (const LinkShape& shape : arm.model().shapes) {
+    const Eigen::Isometry3d X_WS = X_WB * X_BL[shape.segment] * shape.X_LS;
+    const double reach = shape.size.norm() + grow;  // bounds |p_S| over the grown shape of any kind
+    const Eigen::Vector3d r = Eigen::Vector3d::Constant(reach);
+    const Eigen::AlignedBox3d box(X_WS.translation() - r, X_WS.translation() + r);
+    count += map.SetFreeWhere(box, [&](const Eigen::Vector3d& c) { return InsideShape(shape, X_WS, c, grow); });
+  }
+  return count;
+}
+
+std::size_t MapScan(OccupancyMap& map, const render::PosedScene& scene, const Eigen::Isometry3d& X_WO,
+                    const ScanPattern& pattern, const ArmKinematics& arm, const Eigen::Isometry3d& X_WB,
+                    const JointVector& q, double margin_m) {
+  const std::vector<Eigen::Vector3d> points = RemoveArmPoints(Scan(scene, X_WO, pattern), arm, X_WB, q, margin_m);
+  map.InsertScan(X_WO.translation(), points, pattern.max_range_m);
+  ClearArmVolume(map, arm, X_WB, q);
+  return points.size();
+}
+
 }  // namespace seatwin::manip

@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include "manip/kinematics.h"
+#include "manip/occupancy_map.h"
 #include "render/posed_scene.h"
 #include "scenes/scene.h"
 
@@ -65,6 +66,17 @@ std::vector<render::Hit> Scan(const render::PosedScene& scene, const Eigen::Isom
 /// The points of `hits` that lie outside every link shape grown by margin_m at q (the arm's own returns removed).
 std::vector<Eigen::Vector3d> RemoveArmPoints(const std::vector<render::Hit>& hits, const ArmKinematics& arm,
                                              const Eigen::Isometry3d& X_WB, const JointVector& q, double margin_m);
+
+/// Sets free the map voxels the arm fills at q: those whose centres lie inside a link shape grown by
+/// 0.87 × resolution (half a voxel diagonal), so no remaining voxel overlaps a shape. Returns the voxels set.
+std::size_t ClearArmVolume(OccupancyMap& map, const ArmKinematics& arm, const Eigen::Isometry3d& X_WB,
+                           const JointVector& q);
+
+/// One mapping step of the loop: scan `scene` from X_WO, drop the arm's own returns (margin_m), insert the rest as
+/// rays from X_WO's origin (pattern.max_range_m), then clear the arm's volume. Returns the points inserted.
+std::size_t MapScan(OccupancyMap& map, const render::PosedScene& scene, const Eigen::Isometry3d& X_WO,
+                    const ScanPattern& pattern, const ArmKinematics& arm, const Eigen::Isometry3d& X_WB,
+                    const JointVector& q, double margin_m);
 
 /// Whether p_W lies inside `shape` at pose X_WS grown by margin_m.
 bool InsideShape(const LinkShape& shape, const Eigen::Isometry3d& X_WS, const Eigen::Vector3d& p_W, double margin_m);

@@ -41,6 +41,28 @@ Occupancy OccupancyMap::Query(const Eigen::Vector3d& p_W) const {
   return tree_->isNodeOccupied(node) ? Occupancy::kOccupied : Occupancy::kFree;
 }
 
+std::size_t OccupancyMap::SetFreeWhere(const Eigen::AlignedBox3d& box_W,
+                                       const std::function<bool(const Eigen::Vector3d&)>& inside) {
+  if (box_W.isEmpty()) return 0;
+  const octomap::OcTreeKey lo = tree_->coordToKey(ToOcto(box_W.min()));
+  const octomap::OcTreeKey hi = tree_->coordToKey(ToOcto(box_W.max()));
+  const float free = tree_->getClampingThresMinLog();
+  std::size_t count = 0;
+  for (unsigned x = lo[0]; x <= hi[0]; ++x) {
+    for (unsigned y = lo[1]; y <= hi[1]; ++y) {
+      for (unsigned z = lo[2]; z <= hi[2]; ++z) {
+        const octomap::OcTreeKey key(x, y, z);
+        const octomap::point3d c = tree_->keyToCoord(key);
+        if (!inside(Eigen::Vector3d(c.x(), c.y(), c.z()))) continue;
+        tree_->setNodeValue(key, free, /*lazy_eval=*/true);
+        ++count;
+      }
+    }
+  }
+  tree_->updateInnerOccupancy();
+  return count;
+}
+
 Eigen::Vector3d OccupancyMap::VoxelCentre(const Eigen::Vector3d& p_W) const {
   const octomap::point3d c = tree_->keyToCoord(tree_->coordToKey(p_W.x(), p_W.y(), p_W.z()));
   return Eigen::Vector3d(c.x(), c.y(), c.z());

@@ -8,6 +8,7 @@
 /// Resolution: the edge of a leaf voxel (m), e.g. 0.02; voxel k along an axis spans [k·res, (k+1)·res).
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -40,6 +41,10 @@ class OccupancyMap {
   void InsertScan(const Eigen::Vector3d& origin_W, const std::vector<Eigen::Vector3d>& hits_W, double max_range_m);
 
   Occupancy Query(const Eigen::Vector3d& p_W) const;
+
+  /// Sets free every full-resolution voxel overlapping box_W whose centre satisfies `inside` (e.g. the volume the
+  /// arm itself fills, where no obstacle can be). Returns the number of voxels set.
+  std::size_t SetFreeWhere(const Eigen::AlignedBox3d& box_W, const std::function<bool(const Eigen::Vector3d&)>& inside);
 
   /// Centre of the leaf voxel (at full resolution) containing p_W.
   Eigen::Vector3d VoxelCentre(const Eigen::Vector3d& p_W) const;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "manip/arm_scene.h"
+#include "manip/collision.h"
 #include "manip/occupancy_map.h"
 #include "scenes/mesh_builders.h"
 #include "sim/rng.h"
@@ -106,6 +107,51 @@ TEST(ManipArmScene, TheScanMapsTheBoxAndTheArmsOwnReturnsAreRemoved) {
   };
   EXPECT_GT(arm_voxels(raw), 0);  // unfiltered, the arm would map itself as an obstacle
   EXPECT_EQ(arm_voxels(filtered), 0);
+}
+
+// With unknown = occupied the run begins with a pan-and-tilt sweep: after it, the arm's own volume (cleared by
+// its model: the scanner never sees inside or behind the arm) and the swept space around it are known free, so
+// the arm where it stands is collision-free, while the unseen rest of the workspace still blocks it.
+TEST(ManipArmScene, APanTiltSweepMakesTheArmsSurroundingsKnown) {
+  Rig rig;
+  const JointVector q = Hanging(1.0, 1.0);
+  rig.scene.SetJoints(q);
+  OccupancyMap map(0.05);
+  ScanPattern pattern;
+  pattern.rows = pattern.cols = 24;
+  std::size_t inserted = 0;
+  for (int i = 0; i < 8; ++i) {
+    for (int j = 0; j < 3; ++j) {  // tilt −0.6 … 0.6 rad, ±0.6 rad of view: the sweep sees 1.2 rad off vertical
+      const Eigen::Vector2d q_pt(-2.8 + 0.8 * i, -0.6 + 0.6 * j);
+      const Eigen::Isometry3d X_WO = ScannerPose(rig.arm, rig.pan_tilt, BaseInTank(), q, q_pt);
+      inserted += MapScan(map, rig.scene.scene(), X_WO, pattern, rig.arm, BaseInTank(), q, 0.005);
+    }
+  }
+  EXPECT_GT(inserted, 10000u);
+  // the tank below the scanner (z 1.77 m: the shoulder and head above it are never seen and are left out)
+  const Eigen::AlignedBox3d workspace(Eigen::Vector3d(0.01, 0.01, 0.06), Eigen::Vector3d(3.49, 1.99, 1.69));
+  ArmCollisionChecker checker(rig.arm, BaseInTank());
+  checker.SetObstacles(map.Snapshot(UnknownSpace::kOccupied, workspace));
+  EXPECT_FALSE(checker.Check(q).any());
+  // without clearing the arm's volume its own unseen inside would be an obstacle
+  OccupancyMap uncleared(0.05);
+  for (int j = 0; j < 5; ++j) {
+    const Eigen::Isometry3d X_WO = ScannerPose(rig.arm, rig.pan_tilt, BaseInTank(), q,
+                                               Eigen::Vector2d(0.0, -1.2 + 0.6 * j));
+    uncleared.InsertScan(X_WO.translation(),
+                         RemoveArmPoints(Scan(rig.scene.scene(), X_WO, pattern), rig.arm, BaseInTank(), q, 0.005),
+                         pattern.max_range_m);
+  }
+  checker.SetObstacles(uncleared.Snapshot(UnknownSpace::kOccupied, workspace));
+  EXPECT_TRUE(checker.Check(q).map);
+  // 0.3 m along x the arm stands in swept space (below the scanner): free; 2.2 m along x its upper arm would
+  // stand more than 1.2 rad off the scanner's vertical, never seen: blocked when unknown is occupied only
+  checker.SetObstacles(map.Snapshot(UnknownSpace::kOccupied, workspace));
+  EXPECT_FALSE(checker.Check(Hanging(1.3, 1.0)).map);
+  EXPECT_TRUE(checker.Check(Hanging(3.2, 1.0)).map);
+  checker.SetObstacles(map.Snapshot(UnknownSpace::kFree, workspace));
+  EXPECT_FALSE(checker.Check(Hanging(3.2, 1.0)).map);
+  EXPECT_FALSE(checker.Check(q).map);
 }
 
 }  // namespace
