@@ -1,0 +1,27 @@
+# seatwin::manip — the manipulation twin (issue 21; docs/manipulation.md): the 8-DoF gantry + arm and the scanner's
+# pan-and-tilt read from URDF (urdfdom) into KDL chains, the occupancy map (OctoMap), collision checks (FCL) and
+# joint-space planning (OMPL RRT-Connect). Layer: above sim, scenes, render and optics; nothing below includes it.
+find_package(orocos_kdl REQUIRED)
+find_package(fcl REQUIRED)
+find_package(ompl REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(OCTOMAP REQUIRED IMPORTED_TARGET octomap)
+
+seatwin_add_module(manip
+  SOURCES
+    urdf_chain.cpp
+    kinematics.cpp
+    occupancy_map.cpp
+    collision.cpp
+    planner.cpp
+    trajectory.cpp
+    arm_scene.cpp
+  PUBLIC_LIBS seatwin::render seatwin::scenes seatwin::sim Eigen3::Eigen ${orocos_kdl_LIBRARIES} PkgConfig::OCTOMAP
+  PRIVATE_LIBS PkgConfig::URDFDOM fcl ${OMPL_LIBRARIES})
+# OMPL's include folder only (its pkg-config flags force -std=c++14)
+target_include_directories(seatwin_manip SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
+target_compile_definitions(seatwin_manip PRIVATE SEATWIN_MANIP_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+
+# render/posed_scene.cpp is part of seatwin::render (issue 21's posed-instance scene); it is added from here until
+# render/CMakeLists.txt lists it among its SOURCES (then this line goes)
+target_sources(seatwin_render PRIVATE ${PROJECT_SOURCE_DIR}/render/posed_scene.cpp)
