@@ -21,7 +21,3 @@ seatwin_add_module(manip
 # OMPL's include folder only (its pkg-config flags force -std=c++14)
 target_include_directories(seatwin_manip SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
 target_compile_definitions(seatwin_manip PRIVATE SEATWIN_MANIP_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
-
-# render/posed_scene.cpp is part of seatwin::render (issue 21's posed-instance scene); it is added from here until
-# render/CMakeLists.txt lists it among its SOURCES (then this line goes)
-target_sources(seatwin_render PRIVATE ${PROJECT_SOURCE_DIR}/render/posed_scene.cpp)

@@ -3,6 +3,7 @@
 seatwin_add_module(render
   SOURCES
     embree_ray_scene.cpp
+    posed_scene.cpp
     preview.cpp
     image_io.cpp
   PUBLIC_LIBS seatwin::scenes seatwin::sim Eigen3::Eigen

@@ -14,11 +14,6 @@ seatwin_add_test(manip_planner_test
   LIBS seatwin::manip ${OMPL_LIBRARIES}
   LABELS unit)
 target_include_directories(manip_planner_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
-# render/posed_scene (the scene with a static part and posed instances this module's arm needs)
-seatwin_add_test(manip_render_posed_scene_test
-  SOURCES render_posed_scene_test.cpp ../test_utils/analytic_meshes.cpp
-  LIBS seatwin::render
-  LABELS unit)
 seatwin_add_test(manip_arm_scene_test
   SOURCES arm_scene_test.cpp
   LIBS seatwin::manip
