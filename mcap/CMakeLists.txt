@@ -10,6 +10,7 @@ seatwin_add_module(mcap
     ros2_messages.cpp
     run_readers.cpp
     export_topics.cpp
+    laser_scans.cpp
     export.cpp
     reader.cpp
     import.cpp

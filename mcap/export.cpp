@@ -9,6 +9,7 @@
 #include <queue>
 
 #include "mcap/export_topics.h"
+#include "mcap/laser_scans.h"
 #include "mcap/ros2_messages.h"
 #include "mcap/run_readers.h"
 #include "sim/csv.h"
@@ -430,6 +431,28 @@ void AddDetectionsGpsDiagnostics(const fs::path& dir, const std::optional<sim::N
   }
 }
 
+// the per-scan clouds (laser_scans.h), one message per scan at its first image's time
+class ScanStream : public MessageStream {
+ public:
+  ScanStream(const fs::path& scans, const fs::path& stripes)
+      : MessageStream("/laser/points", "sensor_msgs/PointCloud2"), scans_(scans, stripes) {}
+  bool Next() override { return scans_.Next(); }
+  sim::TimeNs Time() const override { return scans_.Time(); }
+  std::string Message() override { return scans_.Message(); }
+
+ private:
+  LaserScanStream scans_;
+};
+
+// the laser scanner: its stripe pixels per mirror step and its clouds per scan (docs/mcap.md)
+void AddLaser(const fs::path& dir, Streams* out) {
+  const fs::path stripes = dir / "sensors/laser_scanner/stripes.bin", scans = dir / "sensors/laser_scanner/scans";
+  if (!fs::exists(stripes)) return;
+  out->push_back(std::make_unique<RecordStream<StripeRecords, sim::LaserStripes>>(
+      "/laser/stripes", "sensor_msgs/PointCloud2", std::make_unique<StripeRecords>(stripes), StripesCloud));
+  if (!LaserScanFiles(scans).empty()) out->push_back(std::make_unique<ScanStream>(scans, stripes));
+}
+
 std::optional<sim::NominalCalibration> Calibration(const fs::path& dir, std::string* json) {
   if (!fs::exists(dir / "calib/nominal.json")) return std::nullopt;
   *json = sim::ReadFile(dir / "calib/nominal.json");
@@ -446,6 +469,7 @@ Streams RunStreams(const fs::path& dir, const std::optional<sim::NominalCalibrat
   AddDepthAndUsbl(dir, &s);
   if (fs::exists(dir / "sensors/mbes/pings.bin"))
     s.push_back(FromPings(dir / "sensors/mbes/pings.bin", "/mbes/points", "sensor_msgs/PointCloud2", PingCloud));
+  AddLaser(dir, &s);
   AddMaps(dir, &s);
   AddDetectionsGpsDiagnostics(dir, calib, origin, &s);
   return s;
@@ -481,13 +505,17 @@ ExportSummary ExportRun(const fs::path& run_dir, sim::ByteSink* sink, const Writ
   w.Finish();
   return {w.message_count(), channel_of_topic.size()};
 }
-std::string TopicsYaml() {
+std::string TopicsYaml(const GeodeticOrigin& origin) {
   return "# seatwin's topic map (docs/mcap.md): what `seatwin import mcap` reads without --config\n"
          "dvl: {topic: /dvl, beams: /dvl/beams, frame: dvl}\n"
          "ahrs: {topic: /imu, rpy: /ahrs/rpy, frame: ahrs}\n"
          "depth: {topic: /depth, depth_m: /depth/depth_m, frame: depth}\n"
          "usbl: {topic: /usbl, polar: /usbl/polar, frame: usbl_transceiver}\n"
          "mbes: {topic: /mbes/points, frame: mbes}\n"
+         "gps: {topic: /gps, frame: gps, geodetic_origin: [" +
+         sim::FormatDouble(origin.latitude_deg) + ", " + sim::FormatDouble(origin.longitude_deg) + ", " +
+         sim::FormatDouble(origin.altitude_m) +
+         "]}\n"
          "tf: {dynamic: /tf, static: /tf_static, world: world_ned, base: base_link_frd}\n"
          "calib: {attachment: calib/nominal.json}\n";
 }
@@ -514,7 +542,7 @@ ExportSummary ExportRunToFile(const fs::path& run_dir, const fs::path& out, cons
   sim::FileSink sink(target);
   const ExportSummary summary = ExportRun(run, &sink, options, origin);
   sink.Close();
-  sim::WriteFileAtomically(topics, TopicsYaml());
+  sim::WriteFileAtomically(topics, TopicsYaml(origin));
   return summary;
 }
 

@@ -31,8 +31,9 @@ struct ExportSummary {
 ExportSummary ExportRun(const std::filesystem::path& run_dir, sim::ByteSink* sink, const WriterOptions& options,
                         const GeodeticOrigin& origin = {});
 
-/// seatwin's topic map (the `topics.yaml` written beside every export): which topic holds which stream.
-std::string TopicsYaml();
+/// seatwin's topic map (the `topics.yaml` written beside every export): which topic holds which stream, and
+/// the geodetic origin the export placed W at (`gps.geodetic_origin`: what the import turns /gps back with).
+std::string TopicsYaml(const GeodeticOrigin& origin = {});
 
 /// `seatwin export mcap`: refuses an existing `out` unless `overwrite` (never a folder, never the run or a
 /// file inside it); writes `<out>.tmp` and renames it, so a failed export leaves nothing; writes the topic

@@ -14,11 +14,6 @@ namespace {
 constexpr double kWgs84A = 6378137.0, kWgs84F = 1.0 / 298.257223563;
 constexpr double kWgs84E2 = kWgs84F * (2.0 - kWgs84F);
 
-template <class T>
-void Append(std::string* out, T v) {
-  out->append(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-
 ros2::Header H(sim::TimeNs t, const std::string& frame) { return {t, frame}; }
 
 }  // namespace
@@ -39,31 +34,34 @@ Eigen::Vector2d GeodeticFromNed(const GeodeticOrigin& origin, double x_north_m, 
           origin.longitude_deg + deg * y_east_m / (PrimeVerticalRadiusM(phi0) * std::cos(phi0))};
 }
 
+Eigen::Vector2d NedFromGeodetic(const GeodeticOrigin& origin, double latitude_deg, double longitude_deg) {
+  const double deg = 180.0 / std::numbers::pi, phi0 = origin.latitude_deg / deg;
+  return {(latitude_deg - origin.latitude_deg) / deg * MeridianRadiusM(phi0),
+          (longitude_deg - origin.longitude_deg) / deg * PrimeVerticalRadiusM(phi0) * std::cos(phi0)};
+}
+
 // the ping in S: beam i at g(δ_i) = r_i·[0, sin β_i, cos β_i] with its polar measurement and 1σ's
 std::string PingCloud(const sim::MbesPing& p) {
-  static const std::vector<ros2::CloudField> kFields = {{"x"},
-                                                        {"y"},
-                                                        {"z"},
-                                                        {"intensity"},
-                                                        {"range_m"},
-                                                        {"beam_angle_rad"},
-                                                        {"sigma_range_m"},
-                                                        {"sigma_angle_rad"},
-                                                        {"valid", true},
-                                                        {"ping_index", true},
-                                                        {"sweep_index", true}};
-  std::string bytes;
-  bytes.reserve(p.beam_count() * 4 * kFields.size());
+  using enum ros2::FieldType;
+  ros2::CloudPoints cloud({{"x"},
+                           {"y"},
+                           {"z"},
+                           {"intensity"},
+                           {"range_m"},
+                           {"beam_angle_rad"},
+                           {"sigma_range_m"},
+                           {"sigma_angle_rad"},
+                           {"valid", kUint32},
+                           {"ping_index", kUint32},
+                           {"sweep_index", kUint32}});
+  cloud.Reserve(p.beam_count());
+  const auto ping_index = static_cast<double>(static_cast<std::uint32_t>(p.ping_index));
   for (std::size_t i = 0; i < p.beam_count(); ++i) {
     const float r = p.range_m[i], b = p.beam_angle_rad[i];
-    for (float v :
-         {0.0f, r * std::sin(b), r * std::cos(b), p.intensity_db[i], r, b, p.sigma_range_m[i], p.sigma_angle_rad[i]})
-      Append(&bytes, v);
-    Append<std::uint32_t>(&bytes, p.valid[i]);
-    Append<std::uint32_t>(&bytes, static_cast<std::uint32_t>(p.ping_index));
-    Append<std::uint32_t>(&bytes, p.sweep_index);
+    cloud.Add({0.0f, r * std::sin(b), r * std::cos(b), p.intensity_db[i], r, b, p.sigma_range_m[i],
+               p.sigma_angle_rad[i], double(p.valid[i]), ping_index, double(p.sweep_index)});
   }
-  return ros2::PointCloud2(H(p.t_ns, "mbes"), kFields, p.beam_count(), bytes);
+  return cloud.Message(H(p.t_ns, "mbes"));
 }
 
 Eigen::Matrix2d DetectionCovarianceYz(double r, double b, double sigma_r, double sigma_b) {
@@ -74,33 +72,40 @@ Eigen::Matrix2d DetectionCovarianceYz(double r, double b, double sigma_r, double
 }
 
 std::string PingDetections(const sim::MbesPing& p) {
-  static const std::vector<ros2::CloudField> kFields = {{"x"},
-                                                        {"y"},
-                                                        {"z"},
-                                                        {"intensity"},
-                                                        {"range_m"},
-                                                        {"beam_angle_rad"},
-                                                        {"sigma_range_m"},
-                                                        {"sigma_angle_rad"},
-                                                        {"var_y_m2"},
-                                                        {"var_z_m2"},
-                                                        {"cov_yz_m2"},
-                                                        {"beam", true},
-                                                        {"ping_index", true}};
-  std::string bytes;
-  std::size_t n = 0;
+  using enum ros2::FieldType;
+  ros2::CloudPoints cloud({{"x"},
+                           {"y"},
+                           {"z"},
+                           {"intensity"},
+                           {"range_m"},
+                           {"beam_angle_rad"},
+                           {"sigma_range_m"},
+                           {"sigma_angle_rad"},
+                           {"var_y_m2"},
+                           {"var_z_m2"},
+                           {"cov_yz_m2"},
+                           {"beam", kUint32},
+                           {"ping_index", kUint32}});
+  const auto ping_index = static_cast<double>(static_cast<std::uint32_t>(p.ping_index));
   for (std::size_t i = 0; i < p.beam_count(); ++i) {
     if (!p.valid[i]) continue;
-    ++n;
     const double r = p.range_m[i], b = p.beam_angle_rad[i], sr = p.sigma_range_m[i], sb = p.sigma_angle_rad[i];
     const Eigen::Matrix2d P = DetectionCovarianceYz(r, b, sr, sb);
-    for (double v :
-         {0.0, r * std::sin(b), r * std::cos(b), double(p.intensity_db[i]), r, b, sr, sb, P(0, 0), P(1, 1), P(0, 1)})
-      Append(&bytes, static_cast<float>(v));
-    Append<std::uint32_t>(&bytes, static_cast<std::uint32_t>(i));
-    Append<std::uint32_t>(&bytes, static_cast<std::uint32_t>(p.ping_index));
+    cloud.Add({0.0, r * std::sin(b), r * std::cos(b), double(p.intensity_db[i]), r, b, sr, sb, P(0, 0), P(1, 1),
+               P(0, 1), double(i), ping_index});
   }
-  return ros2::PointCloud2(H(p.t_ns, "mbes"), kFields, n, bytes);
+  return cloud.Message(H(p.t_ns, "mbes"));
+}
+
+std::string StripesCloud(const sim::LaserStripes& s) {
+  using enum ros2::FieldType;
+  ros2::CloudPoints cloud(
+      {{"u_px"}, {"v_px"}, {"intensity_dn"}, {"image_index", kUint32}, {"scan_index", kUint32}, {"step", kInt32}});
+  cloud.Reserve(s.pixel_count());
+  const auto image = static_cast<double>(static_cast<std::uint32_t>(s.image_index));
+  for (std::size_t i = 0; i < s.pixel_count(); ++i)
+    cloud.Add({s.u_px[i], s.v_px[i], s.intensity_dn[i], image, double(s.scan_index), double(s.step)});
+  return cloud.Message(H(s.t_ns, "laser_scanner"));
 }
 
 std::string MapCloud(const sim::PlyTable& t, sim::TimeNs stamp) {
@@ -110,13 +115,11 @@ std::string MapCloud(const sim::PlyTable& t, sim::TimeNs stamp) {
   const auto* submap = t.Int("submap");
   if (!x || !y || !z)
     throw sim::InputError(sim::FileLocation{"est/*_map.ply"}, "map PLY without float x, y, z columns");
-  std::string bytes;
-  bytes.reserve(16 * x->size());
-  for (std::size_t i = 0; i < x->size(); ++i) {
-    for (float v : {(*x)[i], (*y)[i], (*z)[i]}) Append(&bytes, v);
-    Append<std::uint32_t>(&bytes, submap ? static_cast<std::uint32_t>((*submap)[i]) : 0u);
-  }
-  return ros2::PointCloud2(H(stamp, "world_ned"), {{"x"}, {"y"}, {"z"}, {"submap", true}}, x->size(), bytes);
+  ros2::CloudPoints cloud({{"x"}, {"y"}, {"z"}, {"submap", ros2::FieldType::kUint32}});
+  cloud.Reserve(x->size());
+  for (std::size_t i = 0; i < x->size(); ++i)
+    cloud.Add({(*x)[i], (*y)[i], (*z)[i], submap ? double(static_cast<std::uint32_t>((*submap)[i])) : 0.0});
+  return cloud.Message(H(stamp, "world_ned"));
 }
 
 std::string GpsMessage(const sim::GpsFix& f, const GeodeticOrigin& origin, double sigma_horizontal_m) {

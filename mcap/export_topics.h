@@ -29,6 +29,10 @@ double PrimeVerticalRadiusM(double latitude_rad);
 /// (the error grows as (d/R)²: below 1 cm within 1 km of the origin at mid latitudes).
 Eigen::Vector2d GeodeticFromNed(const GeodeticOrigin& origin, double x_north_m, double y_east_m);
 
+/// The inverse of GeodeticFromNed (`seatwin import mcap`): x_N = (φ − φ0) M(φ0), y_E = (λ − λ0) N(φ0) cos φ0,
+/// angles in rad; returns (x_N, y_E) in m.
+Eigen::Vector2d NedFromGeodetic(const GeodeticOrigin& origin, double latitude_deg, double longitude_deg);
+
 /// /mbes/points: the whole ping in S, one point per beam (docs/mcap.md).
 std::string PingCloud(const sim::MbesPing& p);
 
@@ -42,6 +46,13 @@ Eigen::Matrix2d DetectionCovarianceYz(double range_m, double beam_angle_rad, dou
 /// J = ∂g/∂(r, β) = [[0, 0], [sin β, r cos β], [cos β, −r sin β]], so
 ///   var_y = sin²β σ_r² + r² cos²β σ_β²,  var_z = cos²β σ_r² + r² sin²β σ_β²,  cov_yz = sin β cos β (σ_r² − r² σ_β²).
 std::string PingDetections(const sim::MbesPing& p);
+
+/// /laser/stripes: one mirror step's detected stripe pixels (sensors/laser_scanner/stripes.bin) as an
+/// unorganised PointCloud2 in the camera frame `laser_scanner` (C: the scanner's sensor frame), stamped with
+/// the exposure time, one point per detected pixel: u_px, v_px (pixel centres at integers; u from the left,
+/// v from the top), intensity_dn (float32); image_index, scan_index (uint32), step (int32), the record's
+/// counters on every point. An image without detection is a cloud of width 0.
+std::string StripesCloud(const sim::LaserStripes& s);
 
 /// /map/dr, /map/slam: a map PLY (x, y, z, submap) as one cloud in world_ned.
 /// @throws sim::InputError when the PLY has no float x, y, z.

@@ -15,6 +15,7 @@
 #include "sim/error.h"
 #include "sim/pose.h"
 #include "sim/run_directory.h"
+#include "sim/sensor_streams.h"
 
 namespace seatwin::mcap {
 
@@ -23,8 +24,9 @@ namespace {
 namespace fs = std::filesystem;
 
 struct TopicMap {
-  std::string dvl, dvl_beams, ahrs, ahrs_rpy, depth, depth_m, usbl, usbl_polar, mbes, tf = "/tf",
-                                                                                      tf_static = "/tf_static";
+  std::string dvl, dvl_beams, ahrs, ahrs_rpy, depth, depth_m, usbl, usbl_polar, mbes, gps, tf = "/tf",
+                                                                                           tf_static = "/tf_static";
+  GeodeticOrigin origin;  ///< where W's origin is on WGS-84 (gps.geodetic_origin)
   std::string base = "base_link_frd", calib_attachment = "calib/nominal.json";
   std::map<std::string, std::string> frame_to_sensor;  ///< sensor frame name → sensor name (dvl, ahrs, …)
 };
@@ -48,9 +50,16 @@ TopicMap LoadTopicMap(const std::string& text, const std::string& file) {
   get("depth", "topic", &m.depth), get("depth", "depth_m", &m.depth_m);
   get("usbl", "topic", &m.usbl), get("usbl", "polar", &m.usbl_polar);
   get("mbes", "topic", &m.mbes);
+  get("gps", "topic", &m.gps);
+  if (const YAML::Node o = root["gps"] ? root["gps"]["geodetic_origin"] : YAML::Node(); o) {
+    if (!o.IsSequence() || o.size() < 2 || o.size() > 3)
+      throw sim::InputError(sim::FileLocation{file, o.Mark().line + 1, o.Mark().column + 1}, "gps.geodetic_origin",
+                            "[LAT, LON] or [LAT, LON, ALT] (deg, deg, m)", "another node");
+    m.origin = {o[0].as<double>(), o[1].as<double>(), o.size() > 2 ? o[2].as<double>() : 0.0};
+  }
   get("tf", "dynamic", &m.tf), get("tf", "static", &m.tf_static), get("tf", "base", &m.base);
   get("calib", "attachment", &m.calib_attachment);
-  for (const char* sensor : {"dvl", "ahrs", "depth", "usbl", "mbes"}) {
+  for (const char* sensor : {"dvl", "ahrs", "depth", "usbl", "mbes", "gps"}) {
     std::string frame = sensor;
     get(sensor, "frame", &frame);
     m.frame_to_sensor[frame] = sensor;
@@ -147,6 +156,21 @@ Cloud DecodeCloud(CdrReader* r) {
   return c;
 }
 
+// sensor_msgs/NavSatFix: a fix (status ≥ STATUS_FIX, finite latitude and longitude) back to x, y of W about
+// the geodetic origin (export_topics.h); anything else a dropout (position 0, as gps.csv writes it)
+sim::GpsFix DecodeGps(CdrReader* r, const GeodeticOrigin& origin) {
+  sim::GpsFix f;
+  f.t_ns = ros2::GetHeader(r).stamp_ns;
+  const auto status = r->Get<std::int8_t>();
+  r->Get<std::uint16_t>();  // service
+  const double latitude_deg = r->Get<double>(), longitude_deg = r->Get<double>();
+  Skip(r, 1 + 9);  // altitude, position_covariance
+  r->Get<std::uint8_t>();
+  f.valid = status >= 0 && std::isfinite(latitude_deg) && std::isfinite(longitude_deg);
+  if (f.valid) f.p_W_xy = NedFromGeodetic(origin, latitude_deg, longitude_deg);
+  return f;
+}
+
 // what the bag holds, keyed by stamp where a side topic completes a main one
 struct Decoded {
   std::vector<sim::DvlSample> dvl;
@@ -156,6 +180,7 @@ struct Decoded {
   std::vector<sim::DepthSample> depth;
   std::map<sim::TimeNs, double> depth_m;
   std::vector<sim::UsblFix> usbl;
+  std::vector<sim::GpsFix> gps;
   std::vector<Cloud> clouds;
   std::vector<Tf> tf, tf_static;
 };
@@ -205,6 +230,8 @@ void DecodeMessage(const TopicMap& m, const std::string& topic, CdrReader* r, De
     d->usbl.push_back(f);
   } else if (topic == m.mbes) {
     d->clouds.push_back(DecodeCloud(r));
+  } else if (topic == m.gps) {
+    d->gps.push_back(DecodeGps(r, m.origin));
   } else if (topic == m.tf || topic == m.tf_static) {
     for (auto& t : DecodeTf(r)) (topic == m.tf ? d->tf : d->tf_static).push_back(std::move(t));
   }
@@ -212,8 +239,8 @@ void DecodeMessage(const TopicMap& m, const std::string& topic, CdrReader* r, De
 
 Decoded DecodeBag(const McapFile& f, const TopicMap& m, const std::string& file) {
   Decoded d;
-  const std::vector<std::string> wanted = {m.dvl,  m.dvl_beams,  m.ahrs, m.ahrs_rpy, m.depth,    m.depth_m,
-                                           m.usbl, m.usbl_polar, m.mbes, m.tf,       m.tf_static};
+  const std::vector<std::string> wanted = {m.dvl,  m.dvl_beams,  m.ahrs, m.ahrs_rpy, m.depth, m.depth_m,
+                                           m.usbl, m.usbl_polar, m.mbes, m.gps,      m.tf,    m.tf_static};
   for (const auto& msg : f.messages) {
     const McapChannel& ch = f.channels.at(msg.channel_id);
     if (ch.topic.empty() || std::find(wanted.begin(), wanted.end(), ch.topic) == wanted.end()) continue;
@@ -312,33 +339,34 @@ void SortByTime(std::vector<T>* v) {
 }  // namespace
 
 ImportedDataset DecodeMcap(std::string bytes, const std::string& topic_map_yaml, const std::string& map_file,
-                           const std::string& file) {
-  const TopicMap map = LoadTopicMap(topic_map_yaml, map_file);
+                           const std::string& file, const std::optional<GeodeticOrigin>& origin) {
+  TopicMap map = LoadTopicMap(topic_map_yaml, map_file);
+  if (origin) map.origin = *origin;
   const McapFile mcap = ReadMcap(std::move(bytes), file);
   Decoded d = DecodeBag(mcap, map, file);
   CompleteRecords(&d);
-  SortByTime(&d.dvl), SortByTime(&d.ahrs), SortByTime(&d.depth), SortByTime(&d.usbl);
+  SortByTime(&d.dvl), SortByTime(&d.ahrs), SortByTime(&d.depth), SortByTime(&d.usbl), SortByTime(&d.gps);
   ImportedDataset out;
   out.pings = Pings(d, map);
   SortByTime(&out.pings);
   out.calib = Calibration(mcap, d, map, file);
   out.dvl = std::move(d.dvl), out.ahrs = std::move(d.ahrs), out.depth = std::move(d.depth);
-  out.usbl = std::move(d.usbl);
+  out.usbl = std::move(d.usbl), out.gps = std::move(d.gps);
   if (const auto it = mcap.attachments.find("scenario.resolved.yaml"); it != mcap.attachments.end())
     out.scenario_yaml = it->second;
   return out;
 }
 
 ImportSummary ImportMcap(const fs::path& bag, const fs::path& config, const fs::path& out, bool overwrite,
-                         const std::string& seatwin_version) {
+                         const std::string& seatwin_version, const std::optional<GeodeticOrigin>& origin) {
   sim::OutputPolicy policy;
   policy.overwrite = overwrite;
   policy.inputs = {bag};
   if (!config.empty()) policy.inputs.push_back(config);
   sim::RunDirectory dir(out, policy);  // checked first; removed again on any error below
-  const ImportedDataset d = config.empty()
-                                ? DecodeMcap(sim::ReadFile(bag), TopicsYaml(), "<seatwin topic map>", bag.string())
-                                : DecodeMcap(sim::ReadFile(bag), sim::ReadFile(config), config.string(), bag.string());
+  const ImportedDataset d =
+      config.empty() ? DecodeMcap(sim::ReadFile(bag), TopicsYaml(), "<seatwin topic map>", bag.string(), origin)
+                     : DecodeMcap(sim::ReadFile(bag), sim::ReadFile(config), config.string(), bag.string(), origin);
   sim::Manifest manifest;
   manifest.seatwin_version = seatwin_version;
   manifest.scenario_name = "import of " + bag.filename().string();
@@ -352,11 +380,12 @@ ImportSummary ImportMcap(const fs::path& bag, const fs::path& config, const fs::
   if (!d.depth.empty()) write("sensors/depth/depth.csv", sim::DepthToCsv(d.depth));
   if (!d.usbl.empty()) write("sensors/usbl/usbl.csv", sim::UsblToCsv(d.usbl));
   if (!d.pings.empty()) write("sensors/mbes/pings.bin", sim::PingsToBinary(d.pings));
+  if (!d.gps.empty()) write("sensors/gps/gps.csv", sim::GpsToCsv(d.gps));
   if (d.scenario_yaml) dir.WriteText("scenario.resolved.yaml", *d.scenario_yaml);
   manifest.complete = true;
   dir.WriteText("manifest.json", sim::ManifestToJson(manifest));
   dir.Commit();
-  return {d.dvl.size(), d.ahrs.size(), d.depth.size(), d.usbl.size(), d.pings.size()};
+  return {d.dvl.size(), d.ahrs.size(), d.depth.size(), d.usbl.size(), d.pings.size(), d.gps.size()};
 }
 
 }  // namespace seatwin::mcap

@@ -10,6 +10,7 @@
 ///     depth: {topic, depth_m?, frame?}    sensor_msgs/FluidPressure (+ geometry_msgs/PointStamped z = depth)
 ///     usbl:  {topic, polar?, frame?}      geometry_msgs/PointStamped in W (+ Vector3Stamped range, bearing, elev.)
 ///     mbes:  {topic, frame?}              sensor_msgs/PointCloud2 in the sensor frame
+///     gps:   {topic, frame?, geodetic_origin?: [LAT, LON, ALT?]}   sensor_msgs/NavSatFix (back to x, y of W)
 ///     tf:    {dynamic?, static?, base?}   tf2_msgs/TFMessage: sensor mounts (base → sensor frame)
 ///     calib: {attachment?}                the bag's attachment holding calib/nominal.json
 ///
@@ -22,16 +23,18 @@
 #include <string>
 #include <vector>
 
+#include "mcap/export_topics.h"
 #include "sim/dataset.h"
 
 namespace seatwin::mcap {
 
 struct ImportSummary {
-  std::size_t dvl = 0, ahrs = 0, depth = 0, usbl = 0, pings = 0;
+  std::size_t dvl = 0, ahrs = 0, depth = 0, usbl = 0, pings = 0, gps = 0;
 };
 
 /// The records of a bag held in `bytes` (named `file` in errors), decoded with the topic map `topic_map_yaml`
-/// (named `map_file`), sorted by time: what ImportMcap writes. Pure: no file is touched.
+/// (named `map_file`), sorted by time: what ImportMcap writes. Pure: no file is touched. `origin`, when given,
+/// replaces the map's gps.geodetic_origin (default 0° N, 0° E, as the export's).
 /// @throws sim::InputError as ImportMcap.
 struct ImportedDataset {
   std::vector<sim::DvlSample> dvl;
@@ -39,17 +42,19 @@ struct ImportedDataset {
   std::vector<sim::DepthSample> depth;
   std::vector<sim::UsblFix> usbl;
   std::vector<sim::MbesPing> pings;
+  std::vector<sim::GpsFix> gps;  ///< x, y of W about the geodetic origin (NedFromGeodetic)
   sim::NominalCalibration calib;
   std::optional<std::string> scenario_yaml;  ///< the bag's scenario.resolved.yaml attachment, if any
 };
 ImportedDataset DecodeMcap(std::string bytes, const std::string& topic_map_yaml, const std::string& map_file,
-                           const std::string& file);
+                           const std::string& file, const std::optional<GeodeticOrigin>& origin = std::nullopt);
 
 /// Reads `bag` whole, decodes the mapped topics, then writes the dataset at `out` through sim::RunDirectory
 /// (its output rule; the bag is an input): nothing is written when anything fails.
 /// @throws sim::InputError naming the bag, the record's byte offset and the topic for a malformed or
 /// unknown record, or the config file for a bad map.
 ImportSummary ImportMcap(const std::filesystem::path& bag, const std::filesystem::path& config,
-                         const std::filesystem::path& out, bool overwrite, const std::string& seatwin_version);
+                         const std::filesystem::path& out, bool overwrite, const std::string& seatwin_version,
+                         const std::optional<GeodeticOrigin>& origin = std::nullopt);
 
 }  // namespace seatwin::mcap

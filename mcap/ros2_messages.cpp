@@ -1,5 +1,6 @@
 #include "mcap/ros2_messages.h"
 
+#include <cstring>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -227,24 +228,46 @@ std::string Float64MultiArray(const std::string& label, const std::vector<double
   return w.Take();
 }
 
-std::string PointCloud2(const Header& h, const std::vector<CloudField>& fields, std::size_t points,
-                        const std::string& point_bytes) {
+void CloudPoints::Add(std::span<const double> values) {
+  if (values.size() != fields_.size())
+    throw std::logic_error("CloudPoints::Add: " + std::to_string(values.size()) + " values for " +
+                           std::to_string(fields_.size()) + " fields");
+  auto field = fields_.begin();
+  for (const double v : values) {
+    char four[4];
+    if (field->type == FieldType::kFloat32) {
+      const auto f = static_cast<float>(v);
+      std::memcpy(four, &f, 4);
+    } else if (field->type == FieldType::kUint32) {
+      const auto u = static_cast<std::uint32_t>(v);
+      std::memcpy(four, &u, 4);
+    } else {
+      const auto i = static_cast<std::int32_t>(v);
+      std::memcpy(four, &i, 4);
+    }
+    bytes_.append(four, 4);
+    ++field;
+  }
+  ++points_;
+}
+
+std::string CloudPoints::Message(const Header& h) const {
   CdrWriter w;
   Put(&w, h);
   w.Put<std::uint32_t>(1);
-  w.Put<std::uint32_t>(static_cast<std::uint32_t>(points));
-  w.PutCount(fields.size());
-  for (std::size_t i = 0; i < fields.size(); ++i) {
-    w.PutString(fields[i].name);
+  w.Put<std::uint32_t>(static_cast<std::uint32_t>(points_));
+  w.PutCount(fields_.size());
+  for (std::size_t i = 0; i < fields_.size(); ++i) {
+    w.PutString(fields_[i].name);
     w.Put<std::uint32_t>(static_cast<std::uint32_t>(4 * i));
-    w.Put<std::uint8_t>(fields[i].is_uint32 ? 6 : 7);  // UINT32, FLOAT32
+    w.Put<std::uint8_t>(static_cast<std::uint8_t>(fields_[i].type));
     w.Put<std::uint32_t>(1);
   }
   w.PutBool(false);
-  const auto step = static_cast<std::uint32_t>(4 * fields.size());
+  const auto step = static_cast<std::uint32_t>(4 * fields_.size());
   w.Put<std::uint32_t>(step);
-  w.Put<std::uint32_t>(static_cast<std::uint32_t>(step * points));
-  w.PutBytes(point_bytes);
+  w.Put<std::uint32_t>(static_cast<std::uint32_t>(step * points_));
+  w.PutBytes(bytes_);
   w.PutBool(true);
   return w.Take();
 }

@@ -11,6 +11,8 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <initializer_list>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -76,14 +78,31 @@ std::string Vector3Stamped(const Header& h, const Eigen::Vector3d& v);
 /// std_msgs/Float64MultiArray with one dimension labelled `label`.
 std::string Float64MultiArray(const std::string& label, const std::vector<double>& data);
 
-/// sensor_msgs/PointCloud2 (unorganised: height 1) with float32 and uint32 fields, little-endian.
+/// sensor_msgs/PointCloud2 (unorganised: height 1), little-endian, each field one value of 4 bytes.
+enum class FieldType : std::uint8_t { kInt32 = 5, kUint32 = 6, kFloat32 = 7 };  ///< PointField's datatypes
 struct CloudField {
   std::string name;
-  bool is_uint32 = false;  ///< else float32
+  FieldType type = FieldType::kFloat32;
 };
-/// `rows[i]` holds point i's values in field order (uint32 fields as their value in a float-free slot).
-std::string PointCloud2(const Header& h, const std::vector<CloudField>& fields, std::size_t points,
-                        const std::string& point_bytes);
+
+/// A PointCloud2 built point by point: point i's values in field order, each stored as its field's type
+/// (float32 rounded to nearest; uint32 and int32 fields take integer values in their range).
+class CloudPoints {
+ public:
+  explicit CloudPoints(std::vector<CloudField> fields) : fields_(std::move(fields)) {}
+  void Reserve(std::size_t points) { bytes_.reserve(points * 4 * fields_.size()); }
+  /// One point. @throws std::logic_error unless there is exactly one value per field.
+  void Add(std::span<const double> values);
+  void Add(std::initializer_list<double> values) { Add(std::span<const double>(values.begin(), values.size())); }
+  std::size_t size() const { return points_; }
+  /// The cloud as a PointCloud2 message with header `h`.
+  std::string Message(const Header& h) const;
+
+ private:
+  std::vector<CloudField> fields_;
+  std::string bytes_;
+  std::size_t points_ = 0;
+};
 
 /// sensor_msgs/NavSatFix (service GPS): latitude, longitude in degrees (WGS-84), altitude in m above the
 /// ellipsoid (NaN when unknown); position_covariance in m² on (east, north, up), row-major.

@@ -91,72 +91,86 @@ template class TextRecords<sim::TrajectorySample>;
 
 namespace {
 
-constexpr std::size_t kPingFixedBytes = 80, kPingBeamBytes = 5 * 4 + 1;
-constexpr char kPingMagic[8] = {'S', 'W', 'P', 'I', 'N', 'G', '1', '\0'};
+constexpr BinaryLayout kPingLayout{"SWPING1", 80, 20, 5 * 4 + 1, "ping_index"};
+constexpr BinaryLayout kStripeLayout{"SWLSTR1", 28, 24, 3 * 4, "image_index"};
 
 }  // namespace
 
-PingRecords::PingRecords(const fs::path& file) : file_(file.string()), in_(file, std::ios::binary) {
+template <class Rec>
+BinaryRecords<Rec>::BinaryRecords(const fs::path& file, const BinaryLayout& layout, Parse parse)
+    : file_(file.string()), layout_(layout), parse_(parse), in_(file, std::ios::binary) {
   if (!in_) throw sim::InputError(sim::FileLocation{file_}, "cannot open file for reading");
   size_ = fs::file_size(file);
   char magic[8] = {};
   in_.read(magic, 8);
-  if (in_.gcount() != 8 || std::memcmp(magic, kPingMagic, 8) != 0)
-    throw sim::InputError(sim::FileLocation{file_}, "file header", "magic 'SWPING1'", "something else");
+  if (in_.gcount() != 8 || std::memcmp(magic, layout_.magic, 8) != 0)
+    throw sim::InputError(sim::FileLocation{file_}, "file header", std::string("magic '") + layout_.magic + "'",
+                          "something else");
 }
 
-// the next whole record's bytes (its beam count checked against the file's size before reading)
-bool PingRecords::ReadRecord(std::string* record, std::uint64_t* offset) {
+// the next whole record's bytes (its item count checked against the file's size before reading)
+template <class Rec>
+bool BinaryRecords<Rec>::ReadRecord(std::string* record, std::uint64_t* offset) {
   if (offset_ == size_) return false;
   *offset = offset_;
   const auto fail = [&](const std::string& what) {
     throw sim::InputError(sim::FileLocation{file_},
                           "byte " + std::to_string(offset_) + " (record " + std::to_string(record_) + "): " + what);
   };
-  if (size_ - offset_ < kPingFixedBytes) fail("a record cut short (the file is truncated)");
-  record->resize(kPingFixedBytes);
-  in_.read(record->data(), kPingFixedBytes);
+  const std::size_t fixed = layout_.fixed_bytes, item = layout_.item_bytes;
+  if (size_ - offset_ < fixed) fail("a record cut short (the file is truncated)");
+  record->resize(fixed);
+  in_.read(record->data(), static_cast<std::streamsize>(fixed));
   std::uint32_t n = 0;
-  std::memcpy(&n, record->data() + 20, 4);
-  if (n > (size_ - offset_ - kPingFixedBytes) / kPingBeamBytes)
-    fail("key 'n': " + std::to_string(n) + " beams need more bytes than the file holds (truncated, or garbled)");
-  record->resize(kPingFixedBytes + n * kPingBeamBytes);
-  in_.read(record->data() + kPingFixedBytes, static_cast<std::streamsize>(n * kPingBeamBytes));
+  std::memcpy(&n, record->data() + layout_.count_offset, 4);
+  if (n > (size_ - offset_ - fixed) / item)
+    fail("key 'n': " + std::to_string(n) + " items need more bytes than the file holds (truncated, or garbled)");
+  record->resize(fixed + n * item);
+  in_.read(record->data() + fixed, static_cast<std::streamsize>(n * item));
   if (!in_) fail("read error");
   offset_ += record->size();
   ++record_;
   return true;
 }
 
-bool PingRecords::Next() {
+template <class Rec>
+bool BinaryRecords<Rec>::Next() {
   std::string record;
   std::uint64_t at = 0;
   if (!ReadRecord(&record, &at)) return false;
-  std::vector<sim::MbesPing> one;
+  std::vector<Rec> one;
+  const std::string where = "byte " + std::to_string(at) + " (record " + std::to_string(record_ - 1);
   try {
-    one = sim::PingsFromBinary(std::string(kPingMagic, 8) + record, file_);
+    one = parse_(std::string(layout_.magic, 8) + record, file_);
   } catch (const sim::InputError& e) {
-    throw sim::InputError(sim::FileLocation{file_}, "in the record at byte " + std::to_string(at) + " (record " +
-                                                        std::to_string(record_ - 1) +
-                                                        "; sim counts from it): " + e.body());
+    throw sim::InputError(sim::FileLocation{file_}, "in the record at " + where + "; sim counts from it): " + e.body());
   }
-  if (have_previous_ && (one[0].t_ns <= ping_.t_ns || one[0].ping_index <= ping_.ping_index))
-    throw sim::InputError(sim::FileLocation{file_}, "byte " + std::to_string(at) + " (record " +
-                                                        std::to_string(record_ - 1) +
-                                                        "): t_ns and ping_index must increase from record to record");
-  ping_ = std::move(one[0]);
+  std::uint64_t index = 0;
+  std::memcpy(&index, record.data() + 8, 8);
+  if (have_previous_ && (one[0].t_ns <= current_.t_ns || index <= index_))
+    throw sim::InputError(sim::FileLocation{file_},
+                          where + "): t_ns and " + layout_.index_name + " must increase from record to record");
+  current_ = std::move(one[0]);
+  index_ = index;
   have_previous_ = true;
   return true;
 }
 
-bool PingRecords::NextHeaderOnly(sim::TimeNs* t_ns, std::uint64_t* ping_index) {
+template <class Rec>
+bool BinaryRecords<Rec>::NextHeaderOnly(sim::TimeNs* t_ns, std::uint64_t* index) {
   std::string record;
   std::uint64_t at = 0;
   if (!ReadRecord(&record, &at)) return false;
   std::memcpy(t_ns, record.data(), 8);
-  std::memcpy(ping_index, record.data() + 8, 8);
+  std::memcpy(index, record.data() + 8, 8);
   return true;
 }
+
+template class BinaryRecords<sim::MbesPing>;
+template class BinaryRecords<sim::LaserStripes>;
+
+PingRecords::PingRecords(const fs::path& file) : BinaryRecords(file, kPingLayout, sim::PingsFromBinary) {}
+StripeRecords::StripeRecords(const fs::path& file) : BinaryRecords(file, kStripeLayout, sim::LaserStripesFromBinary) {}
 
 namespace {
 

@@ -64,22 +64,51 @@ class TextRecords {
   std::optional<sim::TimeNs> last_t_;
 };
 
-/// sensors/mbes/pings.bin, one ping at a time (sim::PingsFromBinary on each record).
-class PingRecords {
+/// The layout of one of sim/'s binary record files: an 8-byte magic, then records of `fixed_bytes` (t_ns int64
+/// at 0, a counter uint64 at 8 named `index_name`, the item count n uint32 at `count_offset`) and n items of
+/// `item_bytes` each (docs/dataset.md).
+struct BinaryLayout {
+  const char* magic;
+  std::size_t fixed_bytes, count_offset, item_bytes;
+  const char* index_name;
+};
+
+/// A binary record file, one record at a time, each parsed by sim's own reader `parse` (on the magic and that
+/// record) and checked to increase in t_ns and its counter from record to record. Errors name the record's
+/// byte offset and number; a count n beyond the bytes left is refused before anything is read or allocated.
+template <class Rec>
+class BinaryRecords {
  public:
-  explicit PingRecords(const std::filesystem::path& file);
+  using Parse = std::vector<Rec> (*)(const std::string& bytes, const std::string& file);
+  BinaryRecords(const std::filesystem::path& file, const BinaryLayout& layout, Parse parse);
+  /// Moves to the next record; false after the last. @throws sim::InputError (located in the file).
   bool Next();
-  const sim::MbesPing& Current() const { return ping_; }
-  /// Only the next ping's time and index (its beams skipped, not checked): for the covariance look-up.
-  bool NextHeaderOnly(sim::TimeNs* t_ns, std::uint64_t* ping_index);
+  const Rec& Current() const { return current_; }
+  /// Only the next record's time and counter (its items skipped, not checked).
+  bool NextHeaderOnly(sim::TimeNs* t_ns, std::uint64_t* index);
 
  private:
   bool ReadRecord(std::string* record, std::uint64_t* offset);
   std::string file_;
+  BinaryLayout layout_;
+  Parse parse_;
   std::ifstream in_;
   std::uint64_t size_ = 0, offset_ = 8, record_ = 0;
-  sim::MbesPing ping_;
+  Rec current_;
+  std::uint64_t index_ = 0;
   bool have_previous_ = false;
+};
+
+/// sensors/mbes/pings.bin, one ping at a time (sim::PingsFromBinary on each record).
+class PingRecords : public BinaryRecords<sim::MbesPing> {
+ public:
+  explicit PingRecords(const std::filesystem::path& file);
+};
+
+/// sensors/laser_scanner/stripes.bin, one mirror step at a time (sim::LaserStripesFromBinary on each record).
+class StripeRecords : public BinaryRecords<sim::LaserStripes> {
+ public:
+  explicit StripeRecords(const std::filesystem::path& file);
 };
 
 /// One submap of est/submaps.csv as the export needs it: the time span of its pings and the covariances of

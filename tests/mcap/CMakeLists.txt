@@ -7,6 +7,7 @@ seatwin_add_test(mcap_test
     mcap_test.cpp
     export_test.cpp
     reader_test.cpp
+    laser_gps_test.cpp
     ../test_utils/cli.cpp
   LIBS seatwin::mcap
   LABELS unit)

@@ -230,6 +230,7 @@ function compareWithRun(byTopic, runDir) {
   checkDetections(byTopic);
   checkGps(byTopic, runDir);
   checkDiagnostics(byTopic, runDir);
+  checkStripes(byTopic, runDir);
 }
 
 // /mbes/points decoded: per ping its stamp, ping_index and per-beam valid flag and range
@@ -358,6 +359,59 @@ function checkDiagnostics(byTopic, runDir) {
         JSON.stringify(Object.fromEntries(last.s.values.map((v) => [v.key, Number(v.value)]))) ===
           JSON.stringify(warnings) && last.s.level === (Object.keys(warnings).length ? 1 : 0),
         "/diagnostics seatwin/run = manifest.json warnings");
+}
+
+// sensors/laser_scanner/stripes.bin read here from its layout (docs/dataset.md): magic SWLSTR1, per record
+// t_ns int64, image_index uint64, scan_index uint32, step int32, n uint32, u_px, v_px, intensity_dn n × float32
+function stripesOf(file) {
+  if (!fs.existsSync(file)) return [];
+  const b = fs.readFileSync(file);
+  check(b.subarray(0, 8).toString("latin1") === "SWLSTR1\0", "stripes.bin magic");
+  const out = [];
+  for (let at = 8; at < b.length;) {
+    const n = b.readUInt32LE(at + 24), f = (k, i) => b.readFloatLE(at + 28 + 4 * (k * n + i));
+    const px = [];
+    for (let i = 0; i < n; i++) px.push([f(0, i), f(1, i), f(2, i)]);
+    out.push({ t: b.readBigInt64LE(at), image: b.readBigUInt64LE(at + 8), scan: b.readUInt32LE(at + 16),
+               step: b.readInt32LE(at + 20), px });
+    at += 28 + 12 * n;
+  }
+  return out;
+}
+
+// /laser/stripes: one PointCloud2 per stripes.bin record in the camera frame laser_scanner (a /tf_static
+// child of base_link_frd), a point per pixel with u_px, v_px, intensity_dn (float32) and the counters
+function checkStripes(byTopic, runDir) {
+  const records = stripesOf(path.join(runDir, "sensors/laser_scanner/stripes.bin"));
+  const msgs = byTopic["/laser/stripes"] ?? [];
+  check(msgs.length === records.length, `/laser/stripes: ${msgs.length} messages for ${records.length} records`);
+  if (!records.length) return;
+  const tfStatic = byTopic["/tf_static"][0].transforms;
+  check(tfStatic.some((t) => t.header.frame_id === "base_link_frd" && t.child_frame_id === "laser_scanner"),
+        "/tf_static base_link_frd → laser_scanner");
+  const want = [["u_px", 7], ["v_px", 7], ["intensity_dn", 7], ["image_index", 6], ["scan_index", 6], ["step", 5]];
+  let pixels = 0;
+  records.forEach((r, k) => {
+    const m = msgs[k];
+    if (!m) return;
+    check(stampNs(m.header) === r.t && m.header.frame_id === "laser_scanner" && m.height === 1 &&
+          m.width === r.px.length && m.point_step === 24 && m.data.length === 24 * r.px.length,
+          `/laser/stripes[${k}] stamp, frame and size`);
+    check(m.fields.length === want.length &&
+          m.fields.every((f, i) => f.name === want[i][0] && f.datatype === want[i][1] && f.offset === 4 * i),
+          `/laser/stripes[${k}] fields`);
+    const dv = new DataView(m.data.buffer, m.data.byteOffset, m.data.byteLength);
+    let same = true;
+    r.px.forEach((p, i) => {
+      const o = 24 * i;
+      same &&= dv.getFloat32(o, true) === p[0] && dv.getFloat32(o + 4, true) === p[1] &&
+               dv.getFloat32(o + 8, true) === p[2] && BigInt(dv.getUint32(o + 12, true)) === r.image &&
+               dv.getUint32(o + 16, true) === r.scan && dv.getInt32(o + 20, true) === r.step;
+    });
+    check(same, `/laser/stripes[${k}] pixels`);
+    pixels += r.px.length;
+  });
+  check(pixels > 0, "/laser/stripes: the run detected some stripe pixels");
 }
 
 main().catch((e) => {
