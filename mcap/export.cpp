@@ -494,9 +494,9 @@ ExportSummary ExportRun(const fs::path& run_dir, sim::ByteSink* sink, const Writ
     channels.push_back(channel_of_topic[s->topic]);
   }
   if (calib) w.AddAttachment("calib/nominal.json", "application/json", 0, calib_json);
-  // the estimator settings travel with the data (seatwin slam reads them from the dataset)
-  if (fs::exists(run_dir / "scenario.resolved.yaml"))
-    w.AddAttachment("scenario.resolved.yaml", "application/yaml", 0, sim::ReadFile(run_dir / "scenario.resolved.yaml"));
+  // the estimator settings and the laser scanner's description travel with the data (seatwin slam reads them)
+  for (const char* yaml : {"scenario.resolved.yaml", "calib/laser_scanner.yaml"})
+    if (fs::exists(run_dir / yaml)) w.AddAttachment(yaml, "application/yaml", 0, sim::ReadFile(run_dir / yaml));
   // every message in time order (ties: the streams' order, then the stream's own)
   while (merge.Next()) {
     const auto t = static_cast<std::uint64_t>(std::max<sim::TimeNs>(merge.stream().Time(), 0));

@@ -31,6 +31,25 @@ struct TopicMap {
   std::map<std::string, std::string> frame_to_sensor;  ///< sensor frame name → sensor name (dvl, ahrs, …)
 };
 
+// gps.geodetic_origin: [LAT, LON] or [LAT, LON, ALT] (deg, deg, m), finite
+GeodeticOrigin GeodeticOriginOf(const YAML::Node& o, const std::string& file) {
+  const auto fail = [&](const std::string& found) {
+    throw sim::InputError(sim::FileLocation{file, o.Mark().line + 1, o.Mark().column + 1}, "gps.geodetic_origin",
+                          "[LAT, LON] or [LAT, LON, ALT] (deg, deg, m)", found);
+  };
+  if (!o.IsSequence() || o.size() < 2 || o.size() > 3) fail("another node");
+  double v[3] = {0.0, 0.0, 0.0};
+  for (std::size_t k = 0; k < o.size(); ++k) {
+    try {
+      v[k] = o[k].as<double>();
+    } catch (const YAML::Exception&) {
+      fail("'" + o[k].as<std::string>("") + "'");
+    }
+    if (!std::isfinite(v[k])) fail("a number that is not finite");
+  }
+  return {v[0], v[1], v[2]};
+}
+
 TopicMap LoadTopicMap(const std::string& text, const std::string& file) {
   TopicMap m;
   YAML::Node root;
@@ -51,12 +70,8 @@ TopicMap LoadTopicMap(const std::string& text, const std::string& file) {
   get("usbl", "topic", &m.usbl), get("usbl", "polar", &m.usbl_polar);
   get("mbes", "topic", &m.mbes);
   get("gps", "topic", &m.gps);
-  if (const YAML::Node o = root["gps"] ? root["gps"]["geodetic_origin"] : YAML::Node(); o) {
-    if (!o.IsSequence() || o.size() < 2 || o.size() > 3)
-      throw sim::InputError(sim::FileLocation{file, o.Mark().line + 1, o.Mark().column + 1}, "gps.geodetic_origin",
-                            "[LAT, LON] or [LAT, LON, ALT] (deg, deg, m)", "another node");
-    m.origin = {o[0].as<double>(), o[1].as<double>(), o.size() > 2 ? o[2].as<double>() : 0.0};
-  }
+  if (const YAML::Node gps = root["gps"]; gps && gps["geodetic_origin"])
+    m.origin = GeodeticOriginOf(gps["geodetic_origin"], file);
   get("tf", "dynamic", &m.tf), get("tf", "static", &m.tf_static), get("tf", "base", &m.base);
   get("calib", "attachment", &m.calib_attachment);
   for (const char* sensor : {"dvl", "ahrs", "depth", "usbl", "mbes", "gps"}) {

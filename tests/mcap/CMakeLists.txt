@@ -47,6 +47,13 @@ set_tests_properties(mcap.validate_exports PROPERTIES FIXTURES_REQUIRED "mcap_np
 add_test(NAME mcap.validate_all_sensors COMMAND /usr/bin/node ${validate} ${all_dir} ${bag_dir}/all.mcap)
 set_tests_properties(mcap.validate_all_sensors PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_all"
                      ENVIRONMENT "${node_env}" TIMEOUT 120 LABELS integration)
+# /laser/points: the all-sensors run with per-scan clouds of the layout of docs/dataset.md (written by the script
+# into a copy of the run while seatwin run does not write them yet), exported and validated against the PLYs
+set(scans_dir ${CMAKE_CURRENT_BINARY_DIR}/laser_scans_run)
+add_test(NAME mcap.validate_laser_scans
+  COMMAND bash -c "/usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/make_laser_scans.py' '${all_dir}' '${scans_dir}' && rm -f '${bag_dir}'/scans.* && '$<TARGET_FILE:seatwin>' export mcap '${scans_dir}' --out '${bag_dir}/scans.mcap' > /dev/null && /usr/bin/node '${validate}' '${scans_dir}' '${bag_dir}/scans.mcap'")
+set_tests_properties(mcap.validate_laser_scans PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_all"
+                     ENVIRONMENT "${node_env}" TIMEOUT 120 LABELS integration)
 # the validator itself: one flipped byte inside a chunk's records must fail it (a CRC the client checks)
 add_test(NAME mcap.validator_catches_corruption
   COMMAND bash -c "python3 -c \"import sys; b=bytearray(open(sys.argv[1],'rb').read()); b[len(b)//2]^=0x40; open(sys.argv[2],'wb').write(b)\" '${run_dir}/run.mcap' '${bag_dir}/corrupt.mcap' && ! /usr/bin/node '${validate}' '${run_dir}' '${bag_dir}/corrupt.mcap'")
@@ -59,6 +66,12 @@ add_test(NAME mcap.round_trip
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/round_trip.sh $<TARGET_FILE:seatwin> ${run_dir} ${bag_dir}/lz4.mcap
           ${CMAKE_CURRENT_BINARY_DIR}/round_trip)
 set_tests_properties(mcap.round_trip PROPERTIES FIXTURES_REQUIRED "mcap_run;mcap_bags" TIMEOUT 300 LABELS integration)
+
+# /gps export → import about a geodetic origin, round trip of gps.csv (within 1 µm)
+add_test(NAME mcap.gps_round_trip
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gps_round_trip.sh $<TARGET_FILE:seatwin> ${all_dir}
+          ${CMAKE_CURRENT_BINARY_DIR}/gps_round_trip)
+set_tests_properties(mcap.gps_round_trip PROPERTIES FIXTURES_REQUIRED mcap_all TIMEOUT 120 LABELS integration)
 
 # our reader on bags written by @mcap/core's writer: foreign topic names and frames, zstd and lz4 chunks
 add_test(NAME mcap.foreign_bags

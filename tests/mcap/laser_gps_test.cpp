@@ -189,6 +189,7 @@ fs::path LaserRun(const std::string& name) {
   sim::NominalCalibration calib;
   calib.X_BS["laser_scanner"] << 0.5, 0.0, 0.3, 0.0, 1.2, 0.0;
   sim::WriteFile(run / "calib/nominal.json", sim::NominalCalibrationToJson(calib));
+  sim::WriteFile(run / "calib/laser_scanner.yaml", "camera: {}\n");
   return run;
 }
 
@@ -200,13 +201,15 @@ std::vector<std::string> Messages(const McapFile& bag, const std::string& topic)
 }
 
 // /laser/points: one cloud per scan file, in the scanner's frame, stamped with the scan's first image, each
-// point with every column of its PLY row and its image's time after that stamp; the frame has its mount
+// point with every column of its PLY row and its image's time after that stamp; the frame has its mount, the
+// bag the scanner's description
 TEST(McapLaser, ScanPlyBecomesOneCloudPerScanWithPerPointTime) {
   const fs::path run = LaserRun("mcap_laser_scans");
   sim::StringSink sink;
   ExportRun(run, &sink, WriterOptions{});
   const McapFile bag = ReadMcap(sink.Take(), "bag");
   EXPECT_EQ(Messages(bag, "/laser/stripes").size(), 5u);
+  EXPECT_EQ(bag.attachments.at("calib/laser_scanner.yaml"), "camera: {}\n");  // the scanner's description
   const std::vector<std::string> scans = Messages(bag, "/laser/points");
   ASSERT_EQ(scans.size(), 2u);
   const Cloud c0 = Decode(scans[0]), c1 = Decode(scans[1]);
@@ -309,6 +312,28 @@ TEST(McapGps, ExportThenImportGivesGpsCsvBack) {
   EXPECT_GT((wrong.gps[0].p_W_xy - fixes[0].p_W_xy).norm(), 1000.0);
   const ImportedDataset given = DecodeMcap(bag, TopicsYaml(), "map", "bag", oslo);
   EXPECT_LT((given.gps[0].p_W_xy - fixes[0].p_W_xy).norm(), 1e-6);
+}
+
+// a topic map without a gps section reads (no /gps imported); a bad geodetic_origin is located in the map
+TEST(McapGps, TopicMapsWithoutOrWithABadGeodeticOrigin) {
+  const fs::path run = test::FreshTempDir("mcap_gps_maps");
+  fs::create_directories(run / "sensors/gps");
+  sim::WriteFile(run / "sensors/gps/gps.csv", sim::GpsToCsv({{0, true, {1.0, 2.0}}}));
+  sim::StringSink sink;
+  ExportRun(run, &sink, WriterOptions{});
+  const std::string bag = sink.Take();
+  EXPECT_TRUE(DecodeMcap(bag, "dvl: {topic: /dvl}\n", "map", "bag").gps.empty());
+  EXPECT_EQ(DecodeMcap(bag, "gps: {topic: /gps}\n", "map", "bag").gps.size(), 1u);
+  for (const std::string origin : {"[1]", "[1, 2, 3, 4]", "{lat: 1}", "[1, x]", "[.nan, 0]"}) {
+    try {
+      DecodeMcap(bag, "gps:\n  topic: /gps\n  geodetic_origin: " + origin + "\n", "map.yaml", "bag");
+      ADD_FAILURE() << origin;
+    } catch (const sim::InputError& e) {
+      EXPECT_EQ(e.where().file, "map.yaml");
+      EXPECT_EQ(e.where().line, 3) << origin;
+      EXPECT_NE(std::string(e.what()).find("gps.geodetic_origin"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

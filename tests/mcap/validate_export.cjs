@@ -231,6 +231,7 @@ function compareWithRun(byTopic, runDir) {
   checkGps(byTopic, runDir);
   checkDiagnostics(byTopic, runDir);
   checkStripes(byTopic, runDir);
+  checkScans(byTopic, runDir);
 }
 
 // /mbes/points decoded: per ping its stamp, ping_index and per-beam valid flag and range
@@ -412,6 +413,67 @@ function checkStripes(byTopic, runDir) {
     pixels += r.px.length;
   });
   check(pixels > 0, "/laser/stripes: the run detected some stripe pixels");
+}
+
+// a binary little-endian PLY's vertex columns by name (float, double, int properties), read here from its header
+function plyColumns(file) {
+  const buf = fs.readFileSync(file);
+  const end = buf.indexOf("end_header\n") + 11;
+  const lines = buf.subarray(0, end).toString("latin1").split("\n");
+  const rows = Number(/element vertex (\d+)/.exec(lines.join("\n"))[1]);
+  const size = { float: 4, double: 8, int: 4 };
+  const props = lines.filter((l) => l.startsWith("property ")).map((l) => l.split(" "));
+  const step = props.reduce((n, p) => n + size[p[1]], 0);
+  const cols = {};
+  let offset = 0;
+  for (const [, type, name] of props) {
+    const o = offset, col = [];
+    for (let i = 0; i < rows; i++) {
+      const at = end + i * step + o;
+      col.push(type === "float" ? buf.readFloatLE(at) : type === "double" ? buf.readDoubleLE(at) : buf.readInt32LE(at));
+    }
+    cols[name] = { type, col };
+    offset += size[type];
+  }
+  return { rows, cols };
+}
+
+// /laser/points: one PointCloud2 per sensors/laser_scanner/scans/scan_NNNNNN.ply (docs/dataset.md), in
+// laser_scanner, stamped with the first image of the scan (stripes.bin), every column of the PLY row for row and
+// time = t_image − stamp (s, float32)
+function checkScans(byTopic, runDir) {
+  const dir = path.join(runDir, "sensors/laser_scanner/scans");
+  const files = fs.existsSync(dir) ? fs.readdirSync(dir).filter((f) => /^scan_\d{6,}\.ply$/.test(f)).sort() : [];
+  const msgs = byTopic["/laser/points"] ?? [];
+  check(msgs.length === files.length, `/laser/points: ${msgs.length} messages for ${files.length} scan files`);
+  const records = stripesOf(path.join(runDir, "sensors/laser_scanner/stripes.bin"));
+  const floats = ["x", "y", "z", "u_px", "v_px", "intensity_dn", "cov_xx", "cov_xy", "cov_xz", "cov_yy", "cov_yz",
+                  "cov_zz"];
+  const names = [...floats, "image", "step", "time"];
+  files.forEach((f, k) => {
+    const m = msgs[k];
+    if (!m) return;
+    const scan = Number(/\d+/.exec(f)[0]);
+    const images = records.filter((r) => r.scan === scan);
+    const t0 = images.length ? images[0].t : -1n;
+    const tOf = new Map(images.map((r) => [Number(r.image), r.t]));
+    const ply = plyColumns(path.join(dir, f));
+    check(stampNs(m.header) === t0 && m.header.frame_id === "laser_scanner" && m.width === ply.rows &&
+          m.point_step === 4 * names.length, `/laser/points[${k}] (${f}) stamp, frame and size`);
+    check(m.fields.map((x) => x.name).join() === names.join() &&
+          m.fields.every((x, i) => x.offset === 4 * i && x.datatype === (i === 12 || i === 13 ? 5 : 7)),
+          `/laser/points[${k}] fields`);
+    const dv = new DataView(m.data.buffer, m.data.byteOffset, m.data.byteLength);
+    let same = true;
+    for (let i = 0; i < ply.rows; i++) {
+      const o = i * m.point_step;
+      floats.forEach((name, c) => (same &&= dv.getFloat32(o + 4 * c, true) === ply.cols[name].col[i]));
+      const image = ply.cols.image.col[i];
+      same &&= dv.getInt32(o + 48, true) === image && dv.getInt32(o + 52, true) === ply.cols.step.col[i];
+      same &&= tOf.has(image) && dv.getFloat32(o + 56, true) === Math.fround(Number(tOf.get(image) - t0) * 1e-9);
+    }
+    check(same, `/laser/points[${k}] (${f}) points`);
+  });
 }
 
 main().catch((e) => {
