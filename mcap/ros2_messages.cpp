@@ -232,6 +232,10 @@ void CloudPoints::Add(std::span<const double> values) {
   if (values.size() != fields_.size())
     throw std::logic_error("CloudPoints::Add: " + std::to_string(values.size()) + " values for " +
                            std::to_string(fields_.size()) + " fields");
+  const auto fail = [&](const char* what) {
+    bytes_.resize(4 * fields_.size() * points_);  // (the point's values so far dropped)
+    throw std::logic_error(std::string("CloudPoints::Add: ") + what + " out of range");
+  };
   auto field = fields_.begin();
   for (const double v : values) {
     char four[4];
@@ -239,9 +243,11 @@ void CloudPoints::Add(std::span<const double> values) {
       const auto f = static_cast<float>(v);
       std::memcpy(four, &f, 4);
     } else if (field->type == FieldType::kUint32) {
+      if (!(v >= 0.0 && v <= 4294967295.0)) fail("uint32");
       const auto u = static_cast<std::uint32_t>(v);
       std::memcpy(four, &u, 4);
     } else {
+      if (!(v >= -2147483648.0 && v <= 2147483647.0)) fail("int32");
       const auto i = static_cast<std::int32_t>(v);
       std::memcpy(four, &i, 4);
     }

@@ -86,12 +86,13 @@ struct CloudField {
 };
 
 /// A PointCloud2 built point by point: point i's values in field order, each stored as its field's type
-/// (float32 rounded to nearest; uint32 and int32 fields take integer values in their range).
+/// (float32 rounded to nearest; uint32 and int32 fields take integer values in their range, fractions truncated).
 class CloudPoints {
  public:
   explicit CloudPoints(std::vector<CloudField> fields) : fields_(std::move(fields)) {}
   void Reserve(std::size_t points) { bytes_.reserve(points * 4 * fields_.size()); }
-  /// One point. @throws std::logic_error unless there is exactly one value per field.
+  /// One point. @throws std::logic_error unless there is exactly one value per field, each integer one in its
+  /// field's range (a NaN included).
   void Add(std::span<const double> values);
   void Add(std::initializer_list<double> values) { Add(std::span<const double>(values.begin(), values.size())); }
   std::size_t size() const { return points_; }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # /gps export → import: the all-sensors run exported about a geodetic origin (Oslo), imported with the export's
 # topic map (which records the origin) and again with seatwin's default map and --geodetic-origin: both
-# gps.csv equal the run's row for row (times and validity exactly, positions within 1 µm).
+# gps.csv equal the run's row for row (times and validity exactly, positions within 1 µm). (That another
+# origin moves the positions: the unit test McapGps.ExportThenImportGivesGpsCsvBack.)
 #   gps_round_trip.sh SEATWIN RUN_DIR WORK_DIR
 set -euo pipefail
 seatwin=$1 run=$2 work=$3
@@ -9,7 +10,6 @@ rm -rf "$work" && mkdir -p "$work"
 "$seatwin" export mcap "$run" --out "$work/gps.mcap" --geodetic-origin 59.91,10.75,20 > /dev/null
 "$seatwin" import mcap "$work/gps.mcap" --config "$work/gps.topics.yaml" --out "$work/by_map" > /dev/null
 "$seatwin" import mcap "$work/gps.mcap" --geodetic-origin 59.91,10.75,20 --out "$work/by_option" > /dev/null
-"$seatwin" import mcap "$work/gps.mcap" --out "$work/about_zero" > /dev/null
 python3 - "$run/sensors/gps/gps.csv" "$work" <<'PY'
 import csv, sys
 def rows(p):
@@ -27,7 +27,4 @@ for name in ("by_map", "by_option"):
     w = worst(rows(f"{sys.argv[2]}/{name}/sensors/gps/gps.csv"))
     print(f"{name}: {len(want)} rows, largest position difference {w:.3g} m")
     assert w < 1e-6, name
-w = worst(rows(f"{sys.argv[2]}/about_zero/sensors/gps/gps.csv"))  # the default origin: not this bag's
-print(f"about 0,0: largest position difference {w:.3g} m (must be large)")
-assert w > 1000.0
 PY

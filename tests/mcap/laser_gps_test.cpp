@@ -71,6 +71,10 @@ TEST(McapCloud, EachValueIsStoredAsItsFieldsType) {
   cloud.Add({-1e30, 0.0, 2147483647.0});
   EXPECT_THROW(cloud.Add({1.0, 2.0}), std::logic_error);
   EXPECT_THROW(cloud.Add({1.0, 2.0, 3.0, 4.0}), std::logic_error);
+  EXPECT_THROW(cloud.Add({1.0, -1.0, 0.0}), std::logic_error);  // (a cast would be undefined behaviour)
+  EXPECT_THROW(cloud.Add({1.0, 4294967296.0, 0.0}), std::logic_error);
+  EXPECT_THROW(cloud.Add({1.0, 0.0, 2147483648.0}), std::logic_error);
+  EXPECT_THROW(cloud.Add({1.0, std::nan(""), 0.0}), std::logic_error);
   const Cloud c = Decode(cloud.Message({5, "s"}));
   EXPECT_EQ(c.header.frame_id, "s");
   EXPECT_EQ(c.width, 2u);
