@@ -447,7 +447,12 @@ class ScanStream : public MessageStream {
 // the laser scanner: its stripe pixels per mirror step and its clouds per scan (docs/mcap.md)
 void AddLaser(const fs::path& dir, Streams* out) {
   const fs::path stripes = dir / "sensors/laser_scanner/stripes.bin", scans = dir / "sensors/laser_scanner/scans";
-  if (!fs::exists(stripes)) return;
+  if (!fs::exists(stripes)) {
+    if (!LaserScanFiles(scans).empty())
+      throw sim::InputError(sim::FileLocation{scans.string()},
+                            "scan clouds without sensors/laser_scanner/stripes.bin (the times of their images)");
+    return;
+  }
   out->push_back(std::make_unique<RecordStream<StripeRecords, sim::LaserStripes>>(
       "/laser/stripes", "sensor_msgs/PointCloud2", std::make_unique<StripeRecords>(stripes), StripesCloud));
   if (!LaserScanFiles(scans).empty()) out->push_back(std::make_unique<ScanStream>(scans, stripes));

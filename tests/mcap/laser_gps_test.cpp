@@ -249,7 +249,8 @@ TEST(McapLaser, ScanPlyBecomesOneCloudPerScanWithPerPointTime) {
   EXPECT_TRUE(found);
 }
 
-// the layout is checked: a missing column, a point of an image outside its scan, a scan without images
+// the layout is checked: a missing column, a point of an image outside its scan, a scan without images, scans
+// without stripes.bin
 TEST(McapLaser, ScanFilesOffTheLayoutAreLocatedErrors) {
   const fs::path run = LaserRun("mcap_laser_scans_bad");
   const fs::path scan0 = run / "sensors/laser_scanner/scans/scan_000000.ply";
@@ -271,6 +272,8 @@ TEST(McapLaser, ScanFilesOffTheLayoutAreLocatedErrors) {
   sim::WriteFile(scan0, sim::PlyToBinary(ScanTable({0})));
   sim::WriteFile(run / "sensors/laser_scanner/scans/scan_000007.ply", sim::PlyToBinary(ScanTable({})));
   expect_error("scan index 7");
+  fs::remove(run / "sensors/laser_scanner/stripes.bin");
+  expect_error("without sensors/laser_scanner/stripes.bin");
 }
 
 // the local-tangent-plane map and its inverse compose to the identity (to rounding) at any origin
