@@ -230,6 +230,8 @@ function compareWithRun(byTopic, runDir) {
   checkDetections(byTopic);
   checkGps(byTopic, runDir);
   checkDiagnostics(byTopic, runDir);
+  checkStripes(byTopic, runDir);
+  checkScans(byTopic, runDir);
 }
 
 // /mbes/points decoded: per ping its stamp, ping_index and per-beam valid flag and range
@@ -358,6 +360,120 @@ function checkDiagnostics(byTopic, runDir) {
         JSON.stringify(Object.fromEntries(last.s.values.map((v) => [v.key, Number(v.value)]))) ===
           JSON.stringify(warnings) && last.s.level === (Object.keys(warnings).length ? 1 : 0),
         "/diagnostics seatwin/run = manifest.json warnings");
+}
+
+// sensors/laser_scanner/stripes.bin read here from its layout (docs/dataset.md): magic SWLSTR1, per record
+// t_ns int64, image_index uint64, scan_index uint32, step int32, n uint32, u_px, v_px, intensity_dn n × float32
+function stripesOf(file) {
+  if (!fs.existsSync(file)) return [];
+  const b = fs.readFileSync(file);
+  check(b.subarray(0, 8).toString("latin1") === "SWLSTR1\0", "stripes.bin magic");
+  const out = [];
+  for (let at = 8; at < b.length;) {
+    const n = b.readUInt32LE(at + 24), f = (k, i) => b.readFloatLE(at + 28 + 4 * (k * n + i));
+    const px = [];
+    for (let i = 0; i < n; i++) px.push([f(0, i), f(1, i), f(2, i)]);
+    out.push({ t: b.readBigInt64LE(at), image: b.readBigUInt64LE(at + 8), scan: b.readUInt32LE(at + 16),
+               step: b.readInt32LE(at + 20), px });
+    at += 28 + 12 * n;
+  }
+  return out;
+}
+
+// /laser/stripes: one PointCloud2 per stripes.bin record in the camera frame laser_scanner (a /tf_static
+// child of base_link_frd), a point per pixel with u_px, v_px, intensity_dn (float32) and the counters
+function checkStripes(byTopic, runDir) {
+  const records = stripesOf(path.join(runDir, "sensors/laser_scanner/stripes.bin"));
+  const msgs = byTopic["/laser/stripes"] ?? [];
+  check(msgs.length === records.length, `/laser/stripes: ${msgs.length} messages for ${records.length} records`);
+  if (!records.length) return;
+  const tfStatic = byTopic["/tf_static"][0].transforms;
+  check(tfStatic.some((t) => t.header.frame_id === "base_link_frd" && t.child_frame_id === "laser_scanner"),
+        "/tf_static base_link_frd → laser_scanner");
+  const want = [["u_px", 7], ["v_px", 7], ["intensity_dn", 7], ["image_index", 6], ["scan_index", 6], ["step", 5]];
+  let pixels = 0;
+  records.forEach((r, k) => {
+    const m = msgs[k];
+    if (!m) return;
+    check(stampNs(m.header) === r.t && m.header.frame_id === "laser_scanner" && m.height === 1 &&
+          m.width === r.px.length && m.point_step === 24 && m.data.length === 24 * r.px.length,
+          `/laser/stripes[${k}] stamp, frame and size`);
+    check(m.fields.length === want.length &&
+          m.fields.every((f, i) => f.name === want[i][0] && f.datatype === want[i][1] && f.offset === 4 * i),
+          `/laser/stripes[${k}] fields`);
+    const dv = new DataView(m.data.buffer, m.data.byteOffset, m.data.byteLength);
+    let same = true;
+    r.px.forEach((p, i) => {
+      const o = 24 * i;
+      same &&= dv.getFloat32(o, true) === p[0] && dv.getFloat32(o + 4, true) === p[1] &&
+               dv.getFloat32(o + 8, true) === p[2] && BigInt(dv.getUint32(o + 12, true)) === r.image &&
+               dv.getUint32(o + 16, true) === r.scan && dv.getInt32(o + 20, true) === r.step;
+    });
+    check(same, `/laser/stripes[${k}] pixels`);
+    pixels += r.px.length;
+  });
+  check(pixels > 0, "/laser/stripes: the run detected some stripe pixels");
+}
+
+// a binary little-endian PLY's vertex columns by name (float, double, int properties), read here from its header
+function plyColumns(file) {
+  const buf = fs.readFileSync(file);
+  const end = buf.indexOf("end_header\n") + 11;
+  const lines = buf.subarray(0, end).toString("latin1").split("\n");
+  const rows = Number(/element vertex (\d+)/.exec(lines.join("\n"))[1]);
+  const size = { float: 4, double: 8, int: 4 };
+  const props = lines.filter((l) => l.startsWith("property ")).map((l) => l.split(" "));
+  const step = props.reduce((n, p) => n + size[p[1]], 0);
+  const cols = {};
+  let offset = 0;
+  for (const [, type, name] of props) {
+    const o = offset, col = [];
+    for (let i = 0; i < rows; i++) {
+      const at = end + i * step + o;
+      col.push(type === "float" ? buf.readFloatLE(at) : type === "double" ? buf.readDoubleLE(at) : buf.readInt32LE(at));
+    }
+    cols[name] = { type, col };
+    offset += size[type];
+  }
+  return { rows, cols };
+}
+
+// /laser/points: one PointCloud2 per sensors/laser_scanner/scans/scan_NNNNNN.ply (docs/dataset.md), in
+// laser_scanner, stamped with the first image of the scan (stripes.bin), every column of the PLY row for row and
+// time = t_image − stamp (s, float32)
+function checkScans(byTopic, runDir) {
+  const dir = path.join(runDir, "sensors/laser_scanner/scans");
+  const files = fs.existsSync(dir) ? fs.readdirSync(dir).filter((f) => /^scan_\d{6,}\.ply$/.test(f)).sort() : [];
+  const msgs = byTopic["/laser/points"] ?? [];
+  check(msgs.length === files.length, `/laser/points: ${msgs.length} messages for ${files.length} scan files`);
+  const records = stripesOf(path.join(runDir, "sensors/laser_scanner/stripes.bin"));
+  const floats = ["x", "y", "z", "u_px", "v_px", "intensity_dn", "cov_xx", "cov_xy", "cov_xz", "cov_yy", "cov_yz",
+                  "cov_zz"];
+  const names = [...floats, "image", "step", "time"];
+  files.forEach((f, k) => {
+    const m = msgs[k];
+    if (!m) return;
+    const scan = Number(/\d+/.exec(f)[0]);
+    const images = records.filter((r) => r.scan === scan);
+    const t0 = images.length ? images[0].t : -1n;
+    const tOf = new Map(images.map((r) => [Number(r.image), r.t]));
+    const ply = plyColumns(path.join(dir, f));
+    check(stampNs(m.header) === t0 && m.header.frame_id === "laser_scanner" && m.width === ply.rows &&
+          m.point_step === 4 * names.length, `/laser/points[${k}] (${f}) stamp, frame and size`);
+    check(m.fields.map((x) => x.name).join() === names.join() &&
+          m.fields.every((x, i) => x.offset === 4 * i && x.datatype === (i === 12 || i === 13 ? 5 : 7)),
+          `/laser/points[${k}] fields`);
+    const dv = new DataView(m.data.buffer, m.data.byteOffset, m.data.byteLength);
+    let same = true;
+    for (let i = 0; i < ply.rows; i++) {
+      const o = i * m.point_step;
+      floats.forEach((name, c) => (same &&= dv.getFloat32(o + 4 * c, true) === ply.cols[name].col[i]));
+      const image = ply.cols.image.col[i];
+      same &&= dv.getInt32(o + 48, true) === image && dv.getInt32(o + 52, true) === ply.cols.step.col[i];
+      same &&= tOf.has(image) && dv.getFloat32(o + 56, true) === Math.fround(Number(tOf.get(image) - t0) * 1e-9);
+    }
+    check(same, `/laser/points[${k}] (${f}) points`);
+  });
 }
 
 main().catch((e) => {
