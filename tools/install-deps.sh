@@ -15,6 +15,7 @@ pkgs=(
   libcli11-dev
   libceres-dev
   libopencv-dev   # optics/calib_camera_in_air.cpp: chessboard corners and calibrateCamera (core, imgproc, calib3d)
+  libpcl-dev      # slam/coarse_registration.cpp: voxel grid, normals, FPFH (the laser SLAM's coarse stage)
   libtbb-dev
   libgtest-dev libgmock-dev
   clang-format-14

@@ -31,3 +31,12 @@ seatwin_add_test(pose_graph_test
     pose_slam_fixtures.cpp
     pose_graph_test.cpp
   LIBS seatwin::slam_graph)
+
+# laser point-cloud SLAM (thesis Ch.5): coarse FPFH + RANSAC registration, pICP on laser scans, scan submaps
+# (fixtures: an analytic pipe-and-valve structure and a ray-cast laser scan, laser_scan_fixtures.*)
+seatwin_add_test(laser_slam_test
+  SOURCES
+    laser_scan_fixtures.cpp
+    coarse_registration_test.cpp
+    laser_slam_test.cpp
+  LIBS seatwin::slam_laser)

@@ -1,0 +1,291 @@
+#include "slam/laser_slam.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <climits>
+#include <sstream>
+
+#include "sim/assert.h"
+
+namespace seatwin::slam {
+namespace {
+
+using Eigen::MatrixXd;
+using sim::Matrix6d;
+using sim::PoseVec;
+using sim::Vector6d;
+
+Matrix6d Sym(const Matrix6d& A) { return 0.5 * (A + A.transpose()); }
+
+Matrix6d Diag(double a, double b, double c, double d, double e, double f) {
+  Vector6d v;
+  v << a, b, c, d, e, f;
+  return v.asDiagonal();
+}
+
+Matrix6d DiagSigma(double sigma_m, double sigma_rad) {
+  return Diag(sigma_m, sigma_m, sigma_m, sigma_rad, sigma_rad, sigma_rad).cwiseAbs2();
+}
+
+// Eq (8)–(14): the vehicle pose q_k at each step relative to the central step mp (in the W-aligned frame at
+// mp), chained from the centre outward (the recursion of slam/submap.cpp)
+std::vector<sim::Gaussian6> StepPoses(const std::vector<PingDisplacement>& D, std::size_t mp) {
+  const std::size_t n = D.size();
+  std::vector<sim::Gaussian6> Q(n, sim::Gaussian6{Vector6d::Zero(), Matrix6d::Zero()});
+  const Matrix6d J1 = Diag(1, 1, 0, 0, 0, 0), J3 = Diag(0, 0, -1, 0, 0, 0);
+  const Matrix6d J4 = Diag(0, 0, 1, 1, 1, 1), J5 = Diag(-1, -1, 0, 0, 0, 0);
+  const Vector6d& omp = D[mp].o;
+  const Matrix6d& Pmp = D[mp].P_o;
+  Q[mp].mean << 0, 0, 0, omp(3), omp(4), omp(5);
+  Q[mp].cov = Diag(0, 0, 0, 1, 1, 1) * Pmp * Diag(0, 0, 0, 1, 1, 1);
+  for (std::size_t k = mp + 1; k < n; ++k) {
+    const Vector6d& o = D[k].o;
+    Q[k].mean << Q[k - 1].mean(0) + o(0), Q[k - 1].mean(1) + o(1), o(2) - omp(2), o(3), o(4), o(5);
+    Q[k].cov = J1 * Q[k - 1].cov * J1.transpose() + D[k].P_o + J3 * Pmp * J3.transpose();
+  }
+  for (std::size_t k = mp; k-- > 0;) {
+    const Vector6d& o = D[k].o;
+    const Vector6d& o1 = D[k + 1].o;
+    Q[k].mean << Q[k + 1].mean(0) - o1(0), Q[k + 1].mean(1) - o1(1), o(2) - omp(2), o(3), o(4), o(5);
+    Q[k].cov = J1 * Q[k + 1].cov * J1.transpose() + J5 * D[k + 1].P_o * J5.transpose() + J3 * Pmp * J3.transpose() +
+               J4 * D[k].P_o * J4.transpose();
+  }
+  for (auto& q : Q) q.cov = Sym(q.cov);
+  return Q;
+}
+
+// the submap's frames from the flattened steps: O, times, mp (the central step in time), X_WI, Q
+Submap HoldFrames(const std::vector<PingDisplacement>& D, std::uint64_t id) {
+  Submap s;
+  s.id = id;
+  s.closed_by = SubmapClose::kFlush;
+  s.mp = D.size() / 2;
+  s.X_WI = {D[s.mp].X_WB, D[s.mp].P_X_WB};
+  for (std::size_t k = 0; k < D.size(); ++k) {
+    s.O.push_back({D[k].o, D[k].P_o});
+    s.ping_t_ns.push_back(D[k].t_ns);
+    s.ping_index.push_back(D[k].ping_index);
+    if (k > 0) s.size_m += D[k].o.head<2>().norm();
+  }
+  s.Q = StepPoses(D, s.mp);
+  return s;
+}
+
+// the rows of q a registration constrains (PoseSlam's rule, slam/pose_slam.h "Registration and update"):
+// all six, or without the deg largest-variance directions of T P_q̂ T (T scales rotations by L); with
+// update_roll_pitch false, x, y, z, yaw without their marginal's directions beyond pICP's degeneracy threshold
+MatrixXd ConstrainedRows(const RegistrationResult& r, int deg, const PoseSlamConfig& cfg) {
+  Vector6d t;
+  t << 1, 1, 1, r.lever_m, r.lever_m, r.lever_m;
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> es(Sym(t.asDiagonal() * r.covariance * t.asDiagonal()));
+  if (cfg.update_roll_pitch) {
+    if (deg == 0) return MatrixXd::Identity(6, 6);
+    return es.eigenvectors().leftCols(6 - deg).transpose() * t.asDiagonal();  // eigenvalues ascending
+  }
+  Eigen::Matrix<double, 4, 6> S = Eigen::Matrix<double, 4, 6>::Zero();
+  S(0, 0) = S(1, 1) = S(2, 2) = S(3, 5) = 1.0;
+  const Eigen::Vector4d t4(1, 1, 1, r.lever_m);
+  const Eigen::Matrix4d Cs4 = t4.asDiagonal() * S * r.covariance * S.transpose() * t4.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es4(0.5 * (Cs4 + Cs4.transpose()));
+  int keep = 4;
+  if (deg > 0) {
+    const double tau = es.eigenvalues()(0) / cfg.picp.degeneracy_ratio;
+    keep = 0;
+    while (keep < 4 && es4.eigenvalues()(keep) <= tau) ++keep;
+  }
+  return es4.eigenvectors().leftCols(keep).transpose() * t4.asDiagonal() * S;
+}
+
+bool Settled(const RegistrationResult& r, int max_iterations) {
+  return !(r.termination == PicpTermination::kTooFewAssociations || r.termination == PicpTermination::kMaxIterations ||
+           (r.termination == PicpTermination::kDegenerate && r.iterations >= max_iterations));
+}
+
+}  // namespace
+
+PicpConfig LaserPicpConfig() {
+  PicpConfig c;
+  c.plane_points = 16;
+  c.centroid_residual = false;
+  // noisy local normals on pipes give the unobservable directions (along and about a pipe's axis) a spurious
+  // 1e-3 of the largest eigenvalue, against >= 0.1 for the observable ones (laser_slam_test)
+  c.degeneracy_ratio = 0.003;
+  return c;
+}
+
+std::string LaserSlamConfig::Validate() const {
+  std::ostringstream err;
+  if (const std::string e = slam.Validate(); !e.empty()) err << "slam: " << e;
+  if (const std::string e = coarse.Validate(); !e.empty()) err << "coarse: " << e;
+  if (!(coarse_gate_probability > 0.0 && coarse_gate_probability < 1.0))
+    err << "coarse_gate_probability must be in (0, 1); ";
+  if (!(coarse_sigma_m > 0.0) || !(coarse_sigma_rad > 0.0)) err << "coarse sigmas must be > 0; ";
+  if (max_candidates < 1) err << "max_candidates must be >= 1; ";
+  if (!(registration_floor_m >= 0.0) || !(registration_floor_rad >= 0.0)) err << "registration floors must be >= 0; ";
+  return err.str();
+}
+
+LaserSlamConfig LaserSlamConfig::Recommended() {
+  LaserSlamConfig c;
+  c.slam.subsample = true;
+  c.slam.octree.max_leaf_m = 0.03;
+  c.slam.octree.min_leaf_m = 0.0075;
+  c.slam.octree.threshold_m = 0.005;
+  c.slam.picp = LaserPicpConfig();
+  c.slam.overlap_fraction = 0.30;
+  c.slam.guess_sigma_floor_m = 0.02;
+  c.slam.guess_sigma_floor_rad = 0.005;
+  c.slam.update_roll_pitch = true;
+  return c;
+}
+
+Submap FormLaserSubmap(const std::vector<LaserScan>& scans, const std::vector<std::vector<PingDisplacement>>& D,
+                       std::uint64_t id) {
+  SEATWIN_DEMAND(!scans.empty() && scans.size() == D.size());
+  std::vector<PingDisplacement> all;
+  std::vector<std::size_t> first_step;  // index in `all` of each scan's step 0
+  for (std::size_t s = 0; s < scans.size(); ++s) {
+    SEATWIN_DEMAND(D[s].size() == scans[s].step_t_ns.size() && !D[s].empty());
+    first_step.push_back(all.size());
+    all.insert(all.end(), D[s].begin(), D[s].end());
+  }
+  Submap sm = HoldFrames(all, id);
+  const Eigen::Matrix3d R_mp = sim::RotationFromRpy(sm.X_WI.mean(3), sm.X_WI.mean(4), sm.X_WI.mean(5));
+  std::vector<Eigen::Vector3d> p_W;
+  for (std::size_t s = 0; s < scans.size(); ++s) {
+    const LaserScan& sc = scans[s];
+    SEATWIN_DEMAND(sc.point_step.size() == sc.points_S.size());
+    const Eigen::Matrix3d R_BS = sim::RotationFromRpy(sc.X_BS(3), sc.X_BS(4), sc.X_BS(5));
+    for (std::size_t i = 0; i < sc.points_S.size(); ++i) {
+      SEATWIN_DEMAND(sc.point_step[i] < sc.step_t_ns.size());
+      const std::size_t k = first_step[s] + sc.point_step[i];
+      // the laser point in B, then q_k ⊕ p_B in the W-aligned frame at mp (Eq (17)–(18)), then into I
+      const Eigen::Vector3d p_B = sim::CompoundPoint(sc.X_BS, sc.points_S.points[i]);
+      const Eigen::Matrix3d P_B = R_BS * sc.points_S.covariances[i] * R_BS.transpose();
+      sim::Matrix36d J1;
+      Eigen::Matrix3d J2;
+      const Eigen::Vector3d p_a = sim::CompoundPoint(sm.Q[k].mean, p_B, &J1, &J2);
+      const Eigen::Matrix3d P_a = J1 * sm.Q[k].cov * J1.transpose() + J2 * P_B * J2.transpose();
+      const Eigen::Matrix3d P_I = R_mp.transpose() * P_a * R_mp;
+      sm.points.Add(R_mp.transpose() * p_a, 0.5 * (P_I + P_I.transpose()));
+      sm.point_ping.push_back(static_cast<std::uint32_t>(k));
+      p_W.push_back(sim::CompoundPoint(sm.X_WI.mean, sm.points.points.back()));
+    }
+  }
+  sm.B = ComputeBoundary(p_W);
+  return sm;
+}
+
+LaserSlam::LaserSlam(const LaserSlamConfig& config)
+    : config_(config), slam_([&] {
+        SEATWIN_DEMAND(config.Validate().empty());
+        PoseSlamConfig c = config.slam;
+        c.min_index_gap = INT_MAX;  // PoseSlam's own matching off: the registrations are made here
+        return c;
+      }()) {}
+
+std::size_t LaserSlam::AddHold(const std::vector<LaserScan>& scans,
+                               const std::vector<std::vector<PingDisplacement>>& D) {
+  const Eigen::Vector3d viewpoint_I = scans.front().X_BS.head<3>();
+  return AddSubmap(FormLaserSubmap(scans, D, static_cast<std::uint64_t>(size())), viewpoint_I);
+}
+
+std::size_t LaserSlam::AddSubmap(const Submap& submap, const Eigen::Vector3d& viewpoint_I) {
+  slam_.AddSubmap(submap);  // augmentation only (Eq (39)–(48))
+  B_.push_back(submap.B);
+  viewpoint_.push_back(viewpoint_I);
+  const std::size_t n = size() - 1;
+  std::vector<double> overlap;
+  const std::vector<std::size_t> cand = Candidates(n, &overlap);
+  for (std::size_t c = 0; c < cand.size(); ++c) records_.push_back(RegisterPair(cand[c], n, overlap[c]));
+  return cand.size();
+}
+
+std::vector<std::size_t> LaserSlam::Candidates(std::size_t n, std::vector<double>* overlap) const {
+  // earlier submaps whose boundaries, moved to the current estimates, overlap n's; newest first
+  const BoundaryVolume Bn = MoveBoundary(B_[n], slam_.dr_pose(n), slam_.pose(n));
+  std::vector<std::size_t> out;
+  overlap->clear();
+  for (std::size_t i = n; i-- > 0 && static_cast<int>(out.size()) < config_.max_candidates;) {
+    const BoundaryVolume Bi = MoveBoundary(B_[i], slam_.dr_pose(i), slam_.pose(i));
+    const double f = BoundaryOverlapFraction(Bi, Bn, config_.slam.overlap_min_thickness_m);
+    if (f > config_.slam.overlap_fraction) {
+      out.push_back(i);
+      overlap->push_back(f);
+    }
+  }
+  return out;
+}
+
+LaserRegistrationRecord LaserSlam::RegisterPair(std::size_t i, std::size_t n, double overlap) {
+  LaserRegistrationRecord rec;
+  rec.ref_index = i;
+  rec.new_index = n;
+  rec.overlap_fraction = overlap;
+  MatrixXd H;
+  rec.q0.mean = RelativeMeasurement(slam_.state(), i, n, &H);  // Eq (49)–(51)
+  rec.q0.cov = Sym(H * slam_.state_covariance() * H.transpose());
+  const PointCloud& ref = slam_.cloud(i);
+  const PointCloud& nc = slam_.cloud(n);
+  const PoseSlamConfig& sc = config_.slam;
+  if (static_cast<int>(ref.size()) < sc.min_points || static_cast<int>(nc.size()) < sc.min_points) {
+    rec.outcome = RegistrationOutcome::kTooFewPoints;
+    rec.reason = "too few points";
+    return rec;
+  }
+  // the coarse stage, kept when it agrees with the navigation
+  const Matrix6d P_c = DiagSigma(config_.coarse_sigma_m, config_.coarse_sigma_rad);
+  if (config_.use_coarse) {
+    rec.coarse = CoarseRegister(ref.points, viewpoint_[i], nc.points, viewpoint_[n], config_.coarse);
+    if (rec.coarse.success) {
+      const Vector6d nu = sim::PoseDifference(rec.coarse.q, rec.q0.mean);
+      rec.coarse_nis = nu.dot(Matrix6d(rec.q0.cov + P_c).ldlt().solve(nu));
+      rec.coarse_used = rec.coarse_nis < ChiSquareQuantile(config_.coarse_gate_probability, 6);
+    }
+  }
+  const Matrix6d floor = DiagSigma(sc.guess_sigma_floor_m, sc.guess_sigma_floor_rad) + Matrix6d::Identity() * 1e-12;
+  const sim::Gaussian6 nav_guess{rec.q0.mean, rec.q0.cov + floor};
+  rec.result = rec.coarse_used ? slam::Register(ref, nc, sim::Gaussian6{rec.coarse.q, P_c + floor}, sc.picp)
+                               : slam::Register(ref, nc, nav_guess, sc.picp);
+  if (rec.coarse_used && rec.result.termination == PicpTermination::kDegenerate) {
+    rec.rerun_from_navigation = true;  // the unobservable directions at the navigation prior, not at q_c
+    rec.result = slam::Register(ref, nc, nav_guess, sc.picp);
+  }
+  Fuse(i, n, &rec);
+  return rec;
+}
+
+void LaserSlam::Fuse(std::size_t i, std::size_t n, LaserRegistrationRecord* rec) {
+  const RegistrationResult& r = rec->result;
+  const PoseSlamConfig& sc = config_.slam;
+  if (!Settled(r, sc.picp.max_iterations)) {
+    rec->outcome = RegistrationOutcome::kNotConverged;
+    rec->reason = r.message;
+    return;
+  }
+  const int deg = r.termination == PicpTermination::kDegenerate ? r.degenerate_directions : 0;
+  if (deg > 0 && sc.degenerate_policy == DegeneratePolicy::kSkip) {
+    rec->outcome = RegistrationOutcome::kDegenerateSkipped;
+    rec->reason = r.message;
+    return;
+  }
+  rec->U = deg >= 6 ? MatrixXd(0, 6) : ConstrainedRows(r, deg, sc);
+  if (rec->U.rows() == 0) {
+    rec->outcome = RegistrationOutcome::kNoConstraint;
+    rec->reason = "no constrained direction; " + r.message;
+    return;
+  }
+  rec->dof = static_cast<int>(rec->U.rows());
+  rec->R = Sym(sc.registration_covariance_scale * r.covariance +
+               DiagSigma(config_.registration_floor_m, config_.registration_floor_rad));
+  bool ok = false;
+  rec->nis = slam_.ApplyRelativeMeasurement(i, n, r.q, rec->R, rec->U, &ok);
+  rec->accepted = ok;
+  rec->outcome = ok ? RegistrationOutcome::kAccepted : RegistrationOutcome::kGated;
+  std::ostringstream msg;
+  msg << (ok ? "accepted" : "gated") << ": NIS " << rec->nis << " (" << rec->dof << " dof; coarse "
+      << (rec->coarse_used ? "used" : "not used") << "); " << r.message;
+  rec->reason = msg.str();
+}
+
+}  // namespace seatwin::slam

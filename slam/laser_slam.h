@@ -1,0 +1,153 @@
+#pragma once
+/// @file
+/// Laser point-cloud SLAM (thesis Ch.5): the scans of a laser scanner, taken while the vehicle holds station,
+/// as the submaps of the pose-based EKF SLAM of Ch.2 §4 (`slam::PoseSlam`, Eq (36)–(52)), registered to the
+/// earlier scans by a coarse, global stage (FPFH + RANSAC, slam/coarse_registration.h) and pICP
+/// (slam/picp.h) with the laser model's per-point covariances.
+///
+/// ## Submaps (Ch.2 Eq (7)–(18) with laser points)
+/// One submap is one hold: one or a few scans, each a set of triangulated points in the scanner frame S with
+/// their covariance P_S (the laser model: pixel noise through the sheet–ray intersection), each point from
+/// one mirror step. The dead-reckoning filter's output at every mirror step (`DeadReckoningEkf::OnPing` at
+/// the step's time stamp: the o_k of Eq (3)–(4)) gives the vehicle pose q_k of that step relative to the
+/// central step mp, with covariance chained from the centre outward as in Eq (8)–(14) (the same recursion
+/// as slam/submap.cpp). Frame I is the body frame at mp (slam/submap.h's convention); a point is
+///   p_I = R_mpᵀ (q_k ⊕ (X_BS ⊕ p_S)),  P_I = R_mpᵀ (J1⊕ P_qk J1⊕ᵀ + J2⊕ R_BS P_S R_BSᵀ J2⊕ᵀ) R_mp,
+/// so the per-point covariance is the laser model plus the navigation uncertainty during the scan. The
+/// scanner's centre in I (the normals' viewpoint of the coarse stage) is X_BS's position.
+///
+/// ## Registration and update
+/// The new submap n is added to the PoseSlam (augmentation, Eq (39)–(48)); PoseSlam's own pICP matching is
+/// switched off (`min_index_gap` beyond any index) and the registrations are made here, for the earlier
+/// submaps whose boundary volumes (moved to the current estimates) overlap n's by more than
+/// `slam.overlap_fraction`, newest first, at most `max_candidates`:
+///  1. q0 = ⊖x_Si ⊕ x_Sn with P_q0 = H P Hᵀ (Eq (49)–(51)).
+///  2. Coarse stage without a guess: q_c. Used as pICP's guess N(q_c, diag(coarse_sigma)²) when it
+///     succeeded and agrees with the navigation, (q_c ⊖ q0)ᵀ (P_q0 + P_c)⁻¹ (q_c ⊖ q0) < χ²_6(coarse_gate_probability);
+///     otherwise pICP starts from q0.
+///  3. pICP (`slam.picp`), the guess widened by the PoseSlam's guess floors for its gate. When pICP flags
+///     degenerate directions after a coarse guess it is run again from q0, so that pICP leaves those
+///     directions at the navigation prior (slam/picp.h, "Unobservable directions stay at the guess").
+///  4. Outcomes and the constrained rows U as PoseSlam's own matching (slam/pose_slam.h: not converged,
+///     degenerate policy, the subspace without the degenerate directions; x, y, z, yaw only with
+///     `update_roll_pitch = false`), the measurement noise R = s·P_q̂ + diag(floor)², s =
+///     `slam.registration_covariance_scale`, and `PoseSlam::ApplyRelativeMeasurement` (χ² gate, EKF update).
+/// The registration floor covers pICP's bias on curved surfaces, which its independent-point covariance
+/// cannot express (pipes of 6–8 cm radius sampled every ~2 cm: 4 mm and 0.1° of error against a covariance
+/// of ~0.1 mm, tests/slam/coarse_registration_test.cpp).
+///
+/// Reads measurements and beliefs only (never truth); deterministic and single-threaded.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/gaussian.h"
+#include "sim/pose.h"
+#include "sim/time.h"
+#include "slam/boundary.h"
+#include "slam/coarse_registration.h"
+#include "slam/dr_ekf.h"
+#include "slam/picp.h"
+#include "slam/point_cloud.h"
+#include "slam/pose_slam.h"
+#include "slam/submap.h"
+
+namespace seatwin::slam {
+
+/// One laser scan (the in-memory form of a per-scan cloud): triangulated points in the scanner frame S.
+struct LaserScan {
+  std::uint64_t id = 0;
+  sim::PoseVec X_BS = sim::PoseVec::Zero();  ///< the believed (nominal) mount, pose of S in B
+  std::vector<sim::TimeNs> step_t_ns;        ///< time stamp of each mirror step, ascending
+  PointCloud points_S;                       ///< points in S (m) with their laser-model covariance (m²)
+  std::vector<std::uint32_t> point_step;     ///< mirror step of each point (index into step_t_ns)
+};
+
+/// pICP settings for laser scans of structures: planes of 8 points, the point (not centroid) residual (two
+/// views of a pipe sample it with different densities, so the centroid's curvature bias does not cancel).
+PicpConfig LaserPicpConfig();
+
+/// Laser-SLAM configuration.
+///
+/// | field | unit | default | meaning |
+/// |---|---|---|---|
+/// | slam | | see `Recommended()` | the pose-based EKF (augmentation, gates, pICP, octree subsampling) |
+/// | coarse | | see slam/coarse_registration.h | the coarse stage |
+/// | use_coarse | – | true | run the coarse stage |
+/// | coarse_gate_probability | – | 0.999 | χ²_6 agreement of q_c with the navigation |
+/// | coarse_sigma_m, coarse_sigma_rad | m, rad | 0.05, 0.035 | the coarse result's 1σ (pICP's guess) |
+/// | max_candidates | – | 3 | registrations per new submap |
+/// | registration_floor_m, registration_floor_rad | m, rad | 0.01, 0.003 | added to R in quadrature |
+struct LaserSlamConfig {
+  PoseSlamConfig slam;
+  CoarseRegistrationConfig coarse;
+  bool use_coarse = true;
+  double coarse_gate_probability = 0.999;
+  double coarse_sigma_m = 0.05;
+  double coarse_sigma_rad = 0.035;
+  int max_candidates = 3;
+  double registration_floor_m = 0.01;
+  double registration_floor_rad = 0.01;
+
+  std::string Validate() const;  ///< empty when valid
+  /// The tank-structure settings: octree leaves ≤ 3 cm (the laser's density kept), LaserPicpConfig(), six-DoF
+  /// updates, overlap 30 % (Ch.2 Table 1, 3D column), PoseSlam's other defaults.
+  static LaserSlamConfig Recommended();
+};
+
+/// One registration of the laser SLAM.
+struct LaserRegistrationRecord {
+  std::size_t ref_index = 0, new_index = 0;  ///< state indices (PoseSlam order)
+  double overlap_fraction = 0.0;
+  sim::Gaussian6 q0{sim::PoseVec::Zero(), sim::Matrix6d::Zero()};  ///< the navigation's guess (Eq (49)–(51))
+  CoarseRegistrationResult coarse;
+  bool coarse_used = false;            ///< pICP started from the coarse result
+  double coarse_nis = 0.0;             ///< its agreement statistic with q0
+  bool rerun_from_navigation = false;  ///< pICP was degenerate from the coarse guess and ran again from q0
+  RegistrationResult result;           ///< pICP
+  RegistrationOutcome outcome = RegistrationOutcome::kTooFewPoints;
+  bool accepted = false;
+  int dof = 0;
+  Eigen::MatrixXd U;                        ///< rows used (dof × 6)
+  sim::Matrix6d R = sim::Matrix6d::Zero();  ///< measurement noise
+  double nis = 0.0;
+  std::string reason;
+};
+
+/// Forms the submap of one hold (see the file comment). D[s][k] is the DR output at step k of scans[s]
+/// (D[s].size() == scans[s].step_t_ns.size()); the first step of a hold carries the displacement since the
+/// previous hold's last step. @pre scans non-empty, index-aligned with D, each point's step valid.
+Submap FormLaserSubmap(const std::vector<LaserScan>& scans, const std::vector<std::vector<PingDisplacement>>& D,
+                       std::uint64_t id);
+
+/// The estimator. Not thread-safe.
+class LaserSlam {
+ public:
+  /// @pre config.Validate() is empty.
+  explicit LaserSlam(const LaserSlamConfig& config);
+
+  /// Adds the submap of one hold (FormLaserSubmap) and registers it. Returns the records appended.
+  std::size_t AddHold(const std::vector<LaserScan>& scans, const std::vector<std::vector<PingDisplacement>>& D);
+  /// The same with a formed submap (its points in I with covariances, frame convention of slam/submap.h).
+  std::size_t AddSubmap(const Submap& submap, const Eigen::Vector3d& viewpoint_I);
+
+  const PoseSlam& pose_slam() const { return slam_; }
+  std::size_t size() const { return slam_.size(); }
+  const std::vector<LaserRegistrationRecord>& registrations() const { return records_; }
+  const LaserSlamConfig& config() const { return config_; }
+
+ private:
+  std::vector<std::size_t> Candidates(std::size_t n, std::vector<double>* overlap) const;
+  LaserRegistrationRecord RegisterPair(std::size_t i, std::size_t n, double overlap);
+  void Fuse(std::size_t i, std::size_t n, LaserRegistrationRecord* rec);
+
+  LaserSlamConfig config_;
+  PoseSlam slam_;
+  std::vector<BoundaryVolume> B_;           ///< each submap's boundary under its DR pose
+  std::vector<Eigen::Vector3d> viewpoint_;  ///< each submap's scanner centre in I
+  std::vector<LaserRegistrationRecord> records_;
+};
+
+}  // namespace seatwin::slam

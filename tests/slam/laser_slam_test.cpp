@@ -1,0 +1,213 @@
+// The laser SLAM (slam/laser_slam.h) on simulated holds: scans of the analytic structures of
+// laser_scan_fixtures.h taken while the vehicle holds station, a dead reckoning that drifts between holds
+// (its error drawn inside its own stated covariance), the pose-based EKF fed by coarse + pICP registrations.
+#include "slam/laser_slam.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <iostream>
+
+#include "tests/slam/laser_scan_fixtures.h"
+
+namespace seatwin::slam {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr sim::TimeNs kStepNs = 20'000'000;  // 50 mirror steps per second
+
+// the scanner on the payload area: 0.4 m forward, 0.3 m down, looking forward and 45 deg down
+// (S: z forward along the optical axis, x to starboard, y completing the frame)
+sim::PoseVec ScannerMount() {
+  const Eigen::Vector3d z(std::cos(45 * kDeg), 0, std::sin(45 * kDeg)), x(0, 1, 0);
+  Eigen::Matrix3d R;
+  R << x, z.cross(x), z;
+  const Eigen::Vector3d rpy = sim::RpyFromRotation(R);
+  return sim::MakePose(0.4, 0.0, 0.3, rpy.x(), rpy.y(), rpy.z());
+}
+
+struct Hold {
+  sim::PoseVec X_WB_true;
+  sim::PoseVec X_WB_dr;  // the dead reckoning's belief during the hold
+};
+
+// the navigation's stated uncertainty: horizontal drift per transit, absolute depth and attitude
+struct NavNoise {
+  double transit_sigma_m = 0.3;
+  double depth_sigma_m = 0.02;
+  double rp_sigma_rad = 0.2 * kDeg;
+  double yaw_sigma_rad = 1.5 * kDeg;
+  double step_sigma_m = 0.0005;  // horizontal random walk per mirror step while holding station
+};
+
+// the DR outputs at the steps of a hold (PingDisplacement at each mirror step, sim: static during the hold)
+std::vector<PingDisplacement> HoldDisplacements(const Hold& h, const sim::PoseVec* prev_dr, int steps,
+                                                sim::TimeNs t0_ns, std::uint64_t first_index, const NavNoise& nn) {
+  std::vector<PingDisplacement> D(static_cast<std::size_t>(steps));
+  for (int k = 0; k < steps; ++k) {
+    PingDisplacement& d = D[static_cast<std::size_t>(k)];
+    d.t_ns = t0_ns + k * kStepNs;
+    d.ping_index = first_index + static_cast<std::uint64_t>(k);
+    d.X_WB = h.X_WB_dr;
+    d.o = h.X_WB_dr;
+    d.o.head<2>().setZero();
+    const bool transit = k == 0 && prev_dr != nullptr;
+    if (transit) d.o.head<2>() = h.X_WB_dr.head<2>() - prev_dr->head<2>();
+    const double sh = transit ? nn.transit_sigma_m : nn.step_sigma_m;
+    sim::Vector6d sd;
+    sd << sh, sh, nn.depth_sigma_m, nn.rp_sigma_rad, nn.rp_sigma_rad, nn.yaw_sigma_rad;
+    d.P_o = sd.cwiseAbs2().asDiagonal();
+    d.P_X_WB = d.P_o;
+  }
+  return D;
+}
+
+struct HoldScan {
+  LaserScan scan;
+  std::vector<PingDisplacement> D;
+};
+
+HoldScan ScanHold(const testing::Structure& s, const Hold& h, const sim::PoseVec* prev_dr, std::uint64_t id,
+                  const NavNoise& nn) {
+  testing::ScanPattern pat;
+  const sim::PoseVec X_BS = ScannerMount();
+  const testing::SimScan sim_scan = testing::ScanStructure(s, sim::Compound(h.X_WB_true, X_BS), pat, 100 + id);
+  HoldScan out;
+  out.scan.id = id;
+  out.scan.X_BS = X_BS;
+  const sim::TimeNs t0 = static_cast<sim::TimeNs>(id) * 600'000'000'000;
+  for (int k = 0; k < pat.steps; ++k) out.scan.step_t_ns.push_back(t0 + k * kStepNs);
+  out.scan.points_S = sim_scan.cloud_S;
+  out.scan.point_step = sim_scan.step;
+  out.D = HoldDisplacements(h, prev_dr, pat.steps, t0, id * 1000, nn);
+  return out;
+}
+
+// runs the laser SLAM over the holds; returns it
+LaserSlam RunHolds(const testing::Structure& s, const std::vector<Hold>& holds, const LaserSlamConfig& cfg,
+                   const NavNoise& nn = {}) {
+  LaserSlam slam(cfg);
+  for (std::size_t i = 0; i < holds.size(); ++i) {
+    const HoldScan hs = ScanHold(s, holds[i], i == 0 ? nullptr : &holds[i - 1].X_WB_dr, i, nn);
+    slam.AddHold({hs.scan}, {hs.D});
+  }
+  return slam;
+}
+
+TEST(LaserSlam, ConfigValidates) {
+  EXPECT_TRUE(LaserSlamConfig::Recommended().Validate().empty());
+  LaserSlamConfig c = LaserSlamConfig::Recommended();
+  c.max_candidates = 0;
+  EXPECT_NE(c.Validate().find("max_candidates"), std::string::npos);
+}
+
+TEST(LaserSlam, SubmapPointsAreTheScanPointsInTheCentralBodyFrame) {
+  // with noise-free navigation, X_WI ⊕ p_I is the true point up to the laser noise (≤ 5σ), and the point
+  // covariance is the laser model's turned into I plus nothing else at a perfect hold
+  const testing::Structure s = testing::PipeAndValveStructure();
+  const Hold h{sim::MakePose(-1.0, -2.2, 3.0, 0, 0, 80 * kDeg), sim::MakePose(-1.0, -2.2, 3.0, 0, 0, 80 * kDeg)};
+  NavNoise nn;
+  nn.step_sigma_m = 0.0;
+  const HoldScan hs = ScanHold(s, h, nullptr, 0, nn);
+  const Submap sm = FormLaserSubmap({hs.scan}, {hs.D}, 0);
+  ASSERT_EQ(sm.points.size(), hs.scan.points_S.size());
+  ASSERT_GT(sm.points.size(), 1000u);
+  const sim::PoseVec X_WS = sim::Compound(h.X_WB_true, hs.scan.X_BS);
+  const Eigen::Matrix3d R_IS = sim::RotationFromRpy(hs.scan.X_BS(3), hs.scan.X_BS(4), hs.scan.X_BS(5));
+  for (std::size_t i = 0; i < sm.points.size(); i += 97) {
+    const Eigen::Vector3d p_W = sim::CompoundPoint(sm.X_WI.mean, sm.points.points[i]);
+    EXPECT_LT((p_W - sim::CompoundPoint(X_WS, hs.scan.points_S.points[i])).norm(), 1e-9);
+    // the attitude's uncertainty adds the lever-arm term only; the laser part is R_IS P_S R_ISᵀ
+    const Eigen::Matrix3d P_laser = R_IS * hs.scan.points_S.covariances[i] * R_IS.transpose();
+    const Eigen::Matrix3d extra = sm.points.covariances[i] - P_laser;
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(extra).eigenvalues().minCoeff(), -1e-12);
+  }
+}
+
+TEST(LaserSlam, FlagsThePipeAxisDegeneracyAndLeavesItAtThePrior) {
+  // a lone pipe along W's x axis (each scan sees ~1 m of it), two holds 0.2 m apart along it; the DR is
+  // 0.25 m off along the pipe and 0.08 m across it at the second hold
+  const testing::Structure s = testing::LonePipe(0.15, 4.0);
+  const sim::PoseVec t0 = sim::MakePose(0.0, -1.5, 2.8, 0, 0, 90 * kDeg);
+  const sim::PoseVec t1 = sim::MakePose(0.2, -1.5, 2.8, 0, 0, 90 * kDeg);
+  const sim::PoseVec dr1 = sim::MakePose(0.45, -1.58, 2.8, 0, 0, 90 * kDeg);
+  const LaserSlam slam = RunHolds(s, {{t0, t0}, {t1, dr1}}, LaserSlamConfig::Recommended());
+  ASSERT_EQ(slam.registrations().size(), 1u);
+  const LaserRegistrationRecord& r = slam.registrations()[0];
+  std::cout << r.reason << "; coarse: " << r.coarse.message << "\n";
+  // flagged: two directions (along and about the axis), the rest constrained by a clear margin
+  EXPECT_EQ(r.result.termination, PicpTermination::kDegenerate);
+  EXPECT_EQ(r.result.degenerate_directions, 2);
+  const sim::Vector6d& ev = r.result.hessian_eigenvalues;
+  EXPECT_GT(ev(2) / ev(5), 10.0 * LaserPicpConfig().degeneracy_ratio);
+  // the degenerate subspace holds the translation along the pipe (W x = I's −y at yaw 90°)
+  const Eigen::Matrix<double, 6, 2> V = r.result.hessian_eigenvectors.leftCols<2>();
+  const sim::Vector6d axis = (sim::Vector6d() << 0, 1, 0, 0, 0, 0).finished();
+  EXPECT_GT((V.transpose() * axis).norm(), 0.99) << V.transpose();
+  // the coarse stage slid along the pipe; pICP ran again from the navigation and left the axis there
+  EXPECT_TRUE(r.rerun_from_navigation);
+  EXPECT_LT(std::abs(r.result.q(1) - r.q0.mean(1)), 0.03) << "along the axis: the navigation's guess";
+  ASSERT_TRUE(r.accepted) << r.reason;
+  EXPECT_EQ(r.dof, 4);
+  // across the pipe the registration corrects the DR's 0.08 m
+  const sim::PoseVec x1 = slam.pose_slam().pose(1);
+  EXPECT_LT(std::abs(x1(1) - t1(1)), 0.01);
+  EXPECT_LT(std::abs(x1(2) - t1(2)), 0.01);
+  // along the axis the estimate stays near the prior (the constrained rows, estimated from noisy normals,
+  // leak a little of the 0.3 m prior: PoseSlam's subspace update, see docs/slam.md "Laser SLAM")
+  std::cout << "along the axis: truth " << t1(0) << ", DR " << dr1(0) << ", SLAM " << x1(0) << "\n";
+  EXPECT_LT(std::abs(x1(0) - dr1(0)), 0.05);
+}
+
+// holds around the structure at 2–3 m, DR drifting between them
+std::vector<Hold> AroundTheStructure() {
+  std::vector<Hold> holds;
+  const double dx[] = {0.0, 0.12, 0.25, 0.33, 0.42};
+  const double dy[] = {0.0, -0.10, -0.18, -0.30, -0.36};
+  const double dyaw[] = {0.0, 1.0, -1.5, 0.8, 2.0};
+  for (int i = 0; i < 5; ++i) {
+    const double b = (-150.0 + 25.0 * i) * kDeg;  // bearing of the vehicle from the structure
+    const Eigen::Vector2d p = 2.6 * Eigen::Vector2d(std::cos(b), std::sin(b));
+    const double yaw = std::atan2(-p.y(), -p.x());
+    const sim::PoseVec t = sim::MakePose(p.x(), p.y(), 2.9, 0, 0, yaw);
+    holds.push_back({t, sim::MakePose(p.x() + dx[i], p.y() + dy[i], 2.9, 0, 0, yaw + dyaw[i] * kDeg)});
+  }
+  return holds;
+}
+
+TEST(LaserSlam, RegistrationsAroundTheStructureCorrectTheDrift) {
+  const std::vector<Hold> holds = AroundTheStructure();
+  const LaserSlam slam = RunHolds(testing::PipeAndValveStructure(), holds, LaserSlamConfig::Recommended());
+  int accepted = 0, coarse_used = 0;
+  for (const LaserRegistrationRecord& r : slam.registrations()) {
+    accepted += r.accepted ? 1 : 0;
+    coarse_used += r.coarse_used ? 1 : 0;
+    // the registration against the truth (the evaluation's per-scan registration error)
+    const sim::PoseVec q_true = sim::TailToTail(holds[r.ref_index].X_WB_true, holds[r.new_index].X_WB_true);
+    // scored in the rows the update used (a degenerate direction stays at the navigation's guess)
+    const sim::Vector6d e_full = sim::PoseDifference(r.result.q, q_true);
+    sim::Vector6d e = e_full;
+    if (r.dof > 0) e = r.U.transpose() * (r.U * r.U.transpose()).ldlt().solve(r.U * e_full);
+    std::cout << r.ref_index << "->" << r.new_index << ": " << r.reason << "; error " << e.head<3>().norm() * 1e3
+              << " mm, " << e.tail<3>().norm() / kDeg << " deg; eig "
+              << (r.result.hessian_eigenvalues / r.result.hessian_eigenvalues(5)).transpose() << "\n";
+    if (r.accepted) {
+      EXPECT_LT(e.head<3>().norm(), 0.05);
+    }
+  }
+  EXPECT_GE(accepted, 4);
+  EXPECT_GE(coarse_used, 1);
+  double se_dr = 0.0, se_slam = 0.0;
+  for (std::size_t i = 1; i < holds.size(); ++i) {
+    se_dr += (holds[i].X_WB_dr.head<3>() - holds[i].X_WB_true.head<3>()).squaredNorm();
+    se_slam += (slam.pose_slam().pose(i).head<3>() - holds[i].X_WB_true.head<3>()).squaredNorm();
+  }
+  const double ate_dr = std::sqrt(se_dr / 4), ate_slam = std::sqrt(se_slam / 4);
+  std::cout << "ATE: DR " << ate_dr << " m, SLAM " << ate_slam << " m\n";
+  EXPECT_LT(ate_slam, 0.2 * ate_dr);
+}
+
+}  // namespace
+}  // namespace seatwin::slam
