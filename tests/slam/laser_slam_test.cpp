@@ -179,7 +179,9 @@ std::vector<Hold> AroundTheStructure() {
 
 TEST(LaserSlam, RegistrationsAroundTheStructureCorrectTheDrift) {
   const std::vector<Hold> holds = AroundTheStructure();
-  const LaserSlam slam = RunHolds(testing::PipeAndValveStructure(), holds, LaserSlamConfig::Recommended());
+  LaserSlamConfig cfg = LaserSlamConfig::Recommended();
+  cfg.max_candidates = 2;  // (CI time: 7 registrations)
+  const LaserSlam slam = RunHolds(testing::PipeAndValveStructure(), holds, cfg);
   int accepted = 0, coarse_used = 0;
   for (const LaserRegistrationRecord& r : slam.registrations()) {
     accepted += r.accepted ? 1 : 0;
@@ -200,12 +202,20 @@ TEST(LaserSlam, RegistrationsAroundTheStructureCorrectTheDrift) {
   EXPECT_GE(accepted, 4);
   EXPECT_GE(coarse_used, 1);
   double se_dr = 0.0, se_slam = 0.0;
+  int nees_inside = 0;
   for (std::size_t i = 1; i < holds.size(); ++i) {
     se_dr += (holds[i].X_WB_dr.head<3>() - holds[i].X_WB_true.head<3>()).squaredNorm();
     se_slam += (slam.pose_slam().pose(i).head<3>() - holds[i].X_WB_true.head<3>()).squaredNorm();
+    // the submap pose's NEES against the two-sided 95 % band of chi2_6 [1.237, 14.449]
+    const sim::Vector6d e = sim::PoseDifference(slam.pose_slam().pose(i), holds[i].X_WB_true);
+    const double nees = e.dot(slam.pose_slam().covariance(i).ldlt().solve(e));
+    nees_inside += (nees >= 1.237 && nees <= 14.449) ? 1 : 0;
+    std::cout << "hold " << i << ": NEES " << nees << "\n";
   }
-  const double ate_dr = std::sqrt(se_dr / 4), ate_slam = std::sqrt(se_slam / 4);
-  std::cout << "ATE: DR " << ate_dr << " m, SLAM " << ate_slam << " m\n";
+  const double n = static_cast<double>(holds.size() - 1);
+  const double ate_dr = std::sqrt(se_dr / n), ate_slam = std::sqrt(se_slam / n);
+  std::cout << "ATE: DR " << ate_dr << " m, SLAM " << ate_slam << " m; NEES inside the two-sided band " << nees_inside
+            << " of " << n << "\n";
   EXPECT_LT(ate_slam, 0.2 * ate_dr);
 }
 
