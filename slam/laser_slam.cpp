@@ -107,8 +107,10 @@ PicpConfig LaserPicpConfig() {
   PicpConfig c;
   c.plane_points = 16;
   c.centroid_residual = false;
-  // noisy local normals on pipes give the unobservable directions (along and about a pipe's axis) a spurious
-  // 1e-3 of the largest eigenvalue, against >= 0.1 for the observable ones (laser_slam_test)
+  // noisy local normals give a lone pipe's unobservable directions (along and about its axis) a spurious
+  // 7-9e-4 of the largest eigenvalue against >= 0.1 for its observable ones; the structure's weakest direction
+  // (along its main pipes) lies at 1.6e-3-1.6e-2, so some structure registrations leave it at the prior
+  // (laser_slam_test)
   c.degeneracy_ratio = 0.003;
   return c;
 }

@@ -33,8 +33,8 @@
 ///     `update_roll_pitch = false`), the measurement noise R = s·P_q̂ + diag(floor)², s =
 ///     `slam.registration_covariance_scale`, and `PoseSlam::ApplyRelativeMeasurement` (χ² gate, EKF update).
 /// The registration floor covers pICP's bias on curved surfaces, which its independent-point covariance
-/// cannot express (pipes of 6–8 cm radius sampled every ~2 cm: 4 mm and 0.1° of error against a covariance
-/// of ~0.1 mm, tests/slam/coarse_registration_test.cpp).
+/// cannot express (pipes of 6–8 cm radius sampled every ~2 cm: 6 mm and 0.15° of error, NEES ≈ 400 against its
+/// covariance, tests/slam/coarse_registration_test.cpp; rotations up to 1.2° in laser_slam_test).
 ///
 /// Reads measurements and beliefs only (never truth); deterministic and single-threaded.
 
@@ -65,7 +65,8 @@ struct LaserScan {
   std::vector<std::uint32_t> point_step;     ///< mirror step of each point (index into step_t_ns)
 };
 
-/// pICP settings for laser scans of structures: planes of 8 points, the point (not centroid) residual (two
+/// pICP settings for laser scans of structures: planes of 16 points, degeneracy ratio 3·10⁻³ (noisy normals
+/// give a lone pipe's unobservable directions ~10⁻³ of the largest eigenvalue), the point (not centroid) residual (two
 /// views of a pipe sample it with different densities, so the centroid's curvature bias does not cancel).
 PicpConfig LaserPicpConfig();
 
@@ -79,7 +80,7 @@ PicpConfig LaserPicpConfig();
 /// | coarse_gate_probability | – | 0.999 | χ²_6 agreement of q_c with the navigation |
 /// | coarse_sigma_m, coarse_sigma_rad | m, rad | 0.05, 0.035 | the coarse result's 1σ (pICP's guess) |
 /// | max_candidates | – | 3 | registrations per new submap |
-/// | registration_floor_m, registration_floor_rad | m, rad | 0.01, 0.003 | added to R in quadrature |
+/// | registration_floor_m, registration_floor_rad | m, rad | 0.01, 0.01 | added to R in quadrature |
 struct LaserSlamConfig {
   PoseSlamConfig slam;
   CoarseRegistrationConfig coarse;
