@@ -58,6 +58,11 @@ EMBREE_INCLUDE = re.compile(r'^\s*#\s*include\s*[<"](embree3/[^>"]+|render/embre
 OPENCV_USERS = {"optics/calib_camera_in_air.cpp"}
 OPENCV_INCLUDE = re.compile(r'^\s*#\s*include\s*[<"](opencv2?/[^>"]+)[>"]')
 
+# PCL (voxel grid, normals and FPFH features of the laser SLAM's coarse registration, issue 19) stays in one file of
+# slam/ behind slam/coarse_registration.h (Eigen and sim types only): seatwin::slam itself stays PCL-free.
+PCL_USERS = {"slam/coarse_registration.cpp"}
+PCL_INCLUDE = re.compile(r'^\s*#\s*include\s*[<"](pcl/[^>"]+)[>"]')
+
 SUFFIXES = ("*.h", "*.cpp")  # the house spells C++ files .h / .cpp
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
 
@@ -130,6 +135,10 @@ def check_file(root: pathlib.Path, rel: str, bad: list, used_temporary: set) -> 
         if o and rel not in OPENCV_USERS:
             bad.append(f"{rel}:{lineno}: only {', '.join(sorted(OPENCV_USERS))} may include "
                        f"\"{o.group(1)}\" (OpenCV is reached through optics/calib_camera_in_air.h)")
+        p = PCL_INCLUDE.match(line)
+        if p and rel not in PCL_USERS:
+            bad.append(f"{rel}:{lineno}: only {', '.join(sorted(PCL_USERS))} may include "
+                       f"\"{p.group(1)}\" (PCL is reached through slam/coarse_registration.h)")
         m = INCLUDE.match(line)
         if not m:
             continue
