@@ -18,5 +18,6 @@ seatwin_add_module(optics
     sheet_surfaces.cpp
     triangulation.cpp
     triangulation_covariance.cpp
+    stripe_cloud.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen
   PRIVATE_LIBS Ceres::ceres opencv_core opencv_imgproc opencv_calib3d)

@@ -7,10 +7,12 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 #include <tuple>
 
 #include "eval/floor.h"
 #include "eval/metrics.h"
+#include "scenarios/laser_offline.h"
 #include "scenarios/scenario.h"
 #include "scenes/world_config.h"
 #include "sim/byte_sink.h"
@@ -432,6 +434,9 @@ EstimatorOutputs RunSlamOnDataset(const fs::path& dataset_dir, const fs::path& o
   manifest.seatwin_version = seatwin_version;
   manifest.scenario_name = "slam of " + dataset_dir.filename().string();
   WriteEstimates(run, est, &manifest.streams);
+  // the laser scanner's pixels triangulated again from the belief (est/laser_scanner/scans/, the run's bytes)
+  TriangulateLaserDataset(dataset_dir, run, &manifest.streams,
+                          static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   manifest.complete = true;
   run.WriteText("manifest.json", sim::ManifestToJson(manifest));
   run.Commit();

@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "scenarios/laser_records.h"
 #include "sensors/sensor_io.h"
 #include "sim/assert.h"
 
@@ -29,7 +30,8 @@ std::vector<std::unique_ptr<sensors::SensorModel>> MakeSensorModels(const Sensor
     sensors::laser::LaserStripeMount mount;
     mount.X_BC_nominal = l->X_BS.ToPoseVec();
     mount.X_BC_true = sim::Compound(mount.X_BC_nominal, l->X_BS_error.ToPoseVec());
-    add(sensors::laser::LaserStripeModel(l->model, mount, l->latency_s, "laser_scanner", "sensors.laser_scanner"));
+    add(sensors::laser::LaserStripeModel(l->model, mount, l->latency_s, "laser_scanner", "sensors.laser_scanner",
+                                         Eigen::Vector2d(l->column_sigma_px, l->row_sigma_px)));
   }
   return models;
 }
@@ -50,6 +52,7 @@ SensorSuite::SensorSuite(const SensorsConfig& config, std::uint64_t seed, const 
 void SensorSuite::Start(const render::RayScene* scene, int threads) {
   SEATWIN_DEMAND(!started_ && threads >= 1);
   for (Slot& s : slots_) s.sensor.emplace(*s.model, seed_, scene, threads);
+  threads_ = threads;
   started_ = true;
 }
 
@@ -113,7 +116,14 @@ sim::NominalCalibration SensorSuite::NominalCalibration() const {
 void SensorSuite::Write(const sim::RunDirectory& run, std::vector<std::string>* streams) const {
   run.WriteText("calib/nominal.json", sim::NominalCalibrationToJson(NominalCalibration()));
   streams->push_back("calib/nominal.json");
-  for (const Slot& s : slots_) sensors::WriteStreams(*s.model, s.log, run, streams);
+  for (const Slot& s : slots_) {
+    sensors::WriteStreams(*s.model, s.log, run, streams);
+    // the laser scanner's description, per-scan clouds and their truth (scenarios/laser_records.h)
+    if (const auto* laser = std::get_if<sensors::laser::LaserStripeModel>(s.model.get()))
+      WriteLaserScanFiles(*laser, std::get<std::vector<sim::LaserStripes>>(s.log.records),
+                          std::get<std::vector<sensors::laser::LaserStripesTruth>>(s.log.truths), run, streams,
+                          threads_);
+  }
 }
 
 }  // namespace seatwin::scenarios

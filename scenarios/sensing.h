@@ -67,8 +67,8 @@ class SensorSuite {
   /// Records produced so far of one kind.
   std::size_t records(sim::RecordKind kind) const;
 
-  /// Writes calib/nominal.json, then each sensor's sensors/ and truth/ files, into the run; appends the
-  /// files to `streams`.
+  /// Writes calib/nominal.json, then each sensor's sensors/ and truth/ files (for the laser scanner also its
+  /// description and per-scan clouds: scenarios/laser_records.h), into the run; appends the files to `streams`.
   void Write(const sim::RunDirectory& run, std::vector<std::string>* streams) const;
 
   /// What the vehicle believes (calib/nominal.json).
@@ -88,6 +88,7 @@ class SensorSuite {
   std::uint64_t seed_;
   std::vector<Slot> slots_;
   bool started_ = false, finished_ = false;
+  int threads_ = 1;  // of the pipelines (and of the laser clouds' triangulation)
   Eigen::Vector3d initial_position_W_m_ = Eigen::Vector3d::Zero();
 };
 

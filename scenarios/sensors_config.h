@@ -17,6 +17,7 @@
 ///         X_BS: {...}                                  # camera optical frame C in B (nominal)
 ///         X_BS_error: {...}                            # true mount = nominal ⊕ error
 ///         latency_s: 0                                 # exposure to record stamp
+///         column_sigma_px: 0.3, row_sigma_px: 0        # assumed detection noise (belief)
 ///         camera: {width_px: 480, ...}                 # the scanner's keys (defaults: VehicleScannerConfig)
 /// A sensor is present when its key is. The set of keys is the closed set of sensors/sensor.h. The nominal mounts,
 /// assumed sound speed and noise figures of the present sensors go to `calib/nominal.json`; the true ones to `truth/`.
@@ -56,6 +57,11 @@ struct LaserScannerSensorConfig {
   sim::PoseConfig X_BS{.translation_m = {0.5, 0.0, 0.3}, .rpy_deg = {0.0, 0.0, 90.0}};  ///< nominal mount
   sim::PoseConfig X_BS_error;  ///< true mount = X_BS ⊕ X_BS_error (unknown to processing)
   double latency_s = 0.0;      ///< from the exposure to the record's time stamp
+  /// The 1σ of a detection's column and row the vehicle assumes (calib/nominal.json; the scan clouds'
+  /// covariances): the row of a detection is exact (its image row), the column the detector's sub-pixel
+  /// estimate (its error on the tank scenario's images: docs/laser.md, "The scanner in the twin").
+  double column_sigma_px = 0.3;
+  double row_sigma_px = 0.0;
   optics::LaserScannerConfig model = sensors::laser::VehicleScannerConfig();
 
   template <class A>
@@ -63,6 +69,8 @@ struct LaserScannerSensorConfig {
     a->Visit("X_BS", &X_BS);
     a->Visit("X_BS_error", &X_BS_error);
     a->Visit("latency_s", &latency_s, sim::Range{0.0, 100.0});
+    a->Visit("column_sigma_px", &column_sigma_px, sim::Range{0.0, 100.0});
+    a->Visit("row_sigma_px", &row_sigma_px, sim::Range{0.0, 100.0});
     model.Serialize(a);  // the scanner's keys sit beside the mount's
   }
   bool operator==(const LaserScannerSensorConfig&) const = default;

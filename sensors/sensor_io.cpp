@@ -75,6 +75,9 @@ void Belief(const mbes::MbesModel& m, sim::NominalCalibration* c) {
 
 void Belief(const laser::LaserStripeModel& m, sim::NominalCalibration* c) {
   c->X_BS[m.name()] = m.mount().X_BC_nominal;
+  // the detection noise the scan clouds' covariances assume (the description: calib/laser_scanner.yaml)
+  c->noise[m.name()]["column_sigma_px"] = m.sigma_uv_px().x();
+  c->noise[m.name()]["row_sigma_px"] = m.sigma_uv_px().y();
 }
 
 // ---- files ----

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <exception>
 
+#include "optics/stripe_cloud.h"
 #include "sim/byte_sink.h"
 #include "sim/ply.h"
 
@@ -17,13 +18,7 @@ std::vector<int> ScanSteps(const optics::ScanConfig& scan) {
 
 std::vector<optics::StepSheet> CalibrateScan(const optics::LaserScannerConfig& config,
                                              const optics::LaserScannerOptics& optics) {
-  const optics::SheetSampling sampling{.rays = config.triangulation.fit_rays,
-                                       .points_per_ray = config.triangulation.fit_points_per_ray,
-                                       .first_m = config.triangulation.fit_first_m,
-                                       .spacing_m = config.triangulation.fit_spacing_m};
-  std::vector<optics::StepSheet> sheets;
-  for (int s : ScanSteps(config.scan)) sheets.push_back(optics::CalibrateStep(optics.projector, s, sampling));
-  return sheets;
+  return optics::CalibrateScanSheets(config, optics);
 }
 
 optics::Triangulation TriangulatePixel(const optics::LaserScannerOptics& optics, const optics::StepSheet& sheet,

@@ -40,13 +40,16 @@ optics::LaserScannerConfig BinnedScannerConfig(int factor, int rays, int step_st
 optics::LaserScannerConfig VehicleScannerConfig() { return BinnedScannerConfig(4, 512, 25, 25.0); }
 
 LaserStripeModel::LaserStripeModel(const optics::LaserScannerConfig& config, const LaserStripeMount& mount,
-                                   double latency_s, std::string name, const std::string& key_prefix)
+                                   double latency_s, std::string name, const std::string& key_prefix,
+                                   const Eigen::Vector2d& sigma_uv_px)
     : config_(Validated(config, key_prefix)),
       optics_(optics::BuildOptics(config_)),
       mount_(mount),
       latency_s_(latency_s),
       name_(std::move(name)),
+      sigma_uv_px_(sigma_uv_px),
       detector_(PeakDetectorFromName(config_.triangulation.detector)) {
+  SEATWIN_DEMAND(sigma_uv_px_.minCoeff() >= 0.0);
   for (int s = config_.scan.step_begin; s <= config_.scan.step_end; s += config_.scan.step_stride) steps_.push_back(s);
 }
 

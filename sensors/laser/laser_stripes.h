@@ -77,9 +77,12 @@ struct LaserStripesOutput {
 
 class LaserStripeModel {
  public:
+  /// `sigma_uv_px`: the 1σ of a detection's column and row the vehicle assumes (its belief, calib/nominal.json;
+  /// the per-point covariance of the scan clouds). @pre sigma_uv_px ≥ 0
   /// @throws sim::InputError when `config.Validate(key_prefix)` fails (or the detector is unknown).
   LaserStripeModel(const optics::LaserScannerConfig& config, const LaserStripeMount& mount, double latency_s,
-                   std::string name = "laser_scanner", const std::string& key_prefix = "sensors.laser_scanner");
+                   std::string name = "laser_scanner", const std::string& key_prefix = "sensors.laser_scanner",
+                   const Eigen::Vector2d& sigma_uv_px = Eigen::Vector2d(0.3, 0.0));
 
   LaserStripeState InitialState(std::uint64_t /*seed*/) const { return {}; }
 
@@ -92,6 +95,8 @@ class LaserStripeModel {
   const optics::LaserScannerConfig& config() const { return config_; }
   const LaserStripeMount& mount() const { return mount_; }
   double latency_s() const { return latency_s_; }
+  /// The assumed 1σ of a detection's (column, row), px.
+  const Eigen::Vector2d& sigma_uv_px() const { return sigma_uv_px_; }
   const std::string& name() const { return name_; }
   /// Mirror steps of one scan, in order.
   const std::vector<int>& steps() const { return steps_; }
@@ -102,6 +107,7 @@ class LaserStripeModel {
   LaserStripeMount mount_;
   double latency_s_ = 0.0;
   std::string name_;
+  Eigen::Vector2d sigma_uv_px_;
   std::vector<int> steps_;
   PeakDetector detector_;
 };

@@ -4,6 +4,7 @@ seatwin_add_test(laser_test
     laser_image_test.cpp
     laser_band_test.cpp
     triangulation_covariance_test.cpp
+    laser_scan_cloud_test.cpp
   LIBS seatwin::sensors
   LABELS unit)
 # calibration from rendered images: chessboard scene objects, OpenCV corners, step 1 (calibrateCamera)
