@@ -8,6 +8,7 @@ seatwin_add_test(cli_test
     dataset_doc_test.cpp
     validate_test.cpp
     all_sensors_test.cpp
+    laser_records_test.cpp
     ../test_utils/cli.cpp
   LIBS seatwin::scenarios
   LABELS integration)
@@ -15,7 +16,7 @@ add_dependencies(cli_test seatwin)
 
 # the short reference scenarios run headless with their `expect:` conditions, as a CI gate (JUnit per run)
 foreach(scenario pockmarks_survey_short harbour_pantilt_short rock_orbits_short cliff_survey_short
-                 lava_tongue_rollbias_short lava_tongue_control_short all_sensors_short)
+                 lava_tongue_rollbias_short lava_tongue_control_short all_sensors_short tank_pipe_laser_slam_short)
   add_test(NAME scenario.${scenario}
     COMMAND seatwin run ${PROJECT_SOURCE_DIR}/scenarios/reference/${scenario}.yaml --quiet --threads 2 --overwrite
             --out ${CMAKE_BINARY_DIR}/scenario_runs/${scenario}
@@ -42,7 +43,8 @@ set_tests_properties(reference.metrics_table_selftest PROPERTIES LABELS unit)
 # every reference scenario (the full variants too, which CI does not run) loads and validates
 foreach(scenario pockmarks_survey harbour_pantilt rock_orbits cliff_survey lava_tongue_rollbias lava_tongue_control
                  pockmarks_survey_short harbour_pantilt_short rock_orbits_short cliff_survey_short
-                 lava_tongue_rollbias_short lava_tongue_control_short all_sensors_short)
+                 lava_tongue_rollbias_short lava_tongue_control_short all_sensors_short
+                 tank_pipe_laser_slam tank_pipe_laser_slam_short)
   add_test(NAME validate.${scenario}
     COMMAND seatwin validate ${PROJECT_SOURCE_DIR}/scenarios/reference/${scenario}.yaml)
   set_tests_properties(validate.${scenario} PROPERTIES LABELS integration TIMEOUT 60)

@@ -1,0 +1,48 @@
+# Short CI variant of tank_pipe_laser_slam: three of its holds, half an orbit around a pipe-and-valve
+# structure on the floor of a CIRS-like water tank (16 x 8 x 5 m; thesis Ch.5 §4, Ch.7 §7.2.2). The vehicle faces the
+# structure (orbit heading towards_center) 3 m from its centre, 1.8-2.3 m horizontally from its edge and 2.5-3.5 m
+# along the scanner's line of sight; it holds station at each stop (the thesis's zero-velocity control) for two
+# scan periods, so one complete scan lies inside every hold (the scanner scans back to back; scans in transit are
+# the motion-distorted ones). The laser scanner sits in the payload area looking forward 45 deg down.
+#
+# Scan setting (thesis-like, not chosen to be fast): the full mirror range, steps -1375..1375 every 5th
+# (551 steps of 0.04 deg mechanical, 0.08 deg optical), one image per step at 50 Hz: 11.0 s a scan, 0.09 Hz
+# (the thesis: 0.09 Hz at full resolution to 6 Hz at low); the default vehicle camera, 1920 x 1200 binned
+# 4 x 4 to 480 x 300 px (sensors/laser/laser_stripes.h); the detector's column noise assumed 0.2 px (measured on this scenario's truth).
+#
+# Navigation at Girona 500's grade with the tank's short ranges: RDI Explorer 600 kHz DVL (0.3 % of speed
+# + 2 mm/s, 5 Hz; minimum slant range 0.7 m, the tank floor 2.5 m below), AHRS defaults (0.1 deg roll/pitch,
+# 0.5 deg heading noise, 0.01 deg/sqrt(s) heading random walk, magnetic heading bias 0.5 deg 1 sigma: steel tank
+# walls), depth sensor in fresh water (density 1000, both true and assumed).
+#
+# Metrics: dr.* now (dead reckoning; dr.cells on the 3D grid of the multibeam runs); the laser SLAM's slam.*
+# metrics arrive with its estimator (issue 19; docs/scenarios.md "tank_pipe_laser_slam").
+schema_version: 1
+random_seed: 19
+name: tank_pipe_laser_slam_short
+description: "Girona 500 orbits a pipe-and-valve structure in a CIRS-like tank, laser scans at station-keeping holds (short)."
+duration_s: 140.0
+world:
+  objects:
+    - name: tank
+      tank: {prism: false, gauge_blocks: false, propeller: false, amphora: false, panel: false}
+    - name: structure
+      pipes: {length_m: 2.4, width_m: 1.4, pipe_diameter_m: 0.2, axis_height_m: 0.5, bend_radius_m: 0.3,
+              riser_height_m: 1.0}
+      X_WO: {translation_m: [0.0, 0.0, 4.9], rpy_deg: [0.0, 0.0, 0.0]}  # the floor plate (0.1 m) on the tank floor
+mission:
+  type: orbit
+  vertical_mode: depth
+  depth_m: 2.5
+  speed_mps: 0.3
+  start: {translation_m: [-3.0, 0.0, 2.5], rpy_deg: [0.0, 0.0, 0.0]}  # on the circle, facing the structure
+  orbit: {center_m: [0.0, 0.0], radius_m: 3.0, laps: 0.5, start_angle_deg: 180.0, stop_angles_deg: [180.0, 270.0, 0.0],
+          stop_duration_s: 22.0, heading: towards_center}
+sensors:
+  dvl: {min_range_m: 0.7, velocity_sigma_fraction: 0.003, velocity_sigma_mps: 0.002}
+  ahrs: {}
+  depth: {water_density_kgm3: 1000.0, assumed_density_kgm3: 1000.0}
+  laser_scanner:
+    X_BS: {translation_m: [0.6, 0.0, 0.4], rpy_deg: [45.0, 0.0, 90.0]}  # camera z forward, 45 deg down
+    column_sigma_px: 0.2  # measured here: median |column error| 0.126 px, 95th percentile 0.43 px (sigma ~0.2)
+    scan: {step_begin: -1375, step_end: 1375, step_stride: 5, camera_rate_hz: 50.0}

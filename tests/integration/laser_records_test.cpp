@@ -1,0 +1,95 @@
+// The laser scanner's records end to end (docs/dataset.md, "laser scan clouds"): `seatwin run` writes one cloud
+// per scan triangulated from the recorded stripe pixels with the scanner's belief, and `seatwin slam` on the
+// run — with its truth/ removed — triangulates the recorded pixels again from calib/ and stripes.bin alone
+// and writes the same bytes; without the description it refuses the dataset (exit 2, naming the file).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "sim/dataset.h"
+#include "sim/ply.h"
+#include "test_utils/cli.h"
+
+namespace seatwin::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// the vehicle holds station 2.5 m over the default tank's floor objects, the scanner looking down: three
+// scans of 56 steps at 25 Hz, with the navigation sensors that `seatwin slam` reads
+constexpr const char* kScenario = R"(schema_version: 1
+random_seed: 4
+name: laser_records
+duration_s: 7.0
+world:
+  objects:
+    - name: tank
+      tank: {}
+mission:
+  type: waypoints
+  vertical_mode: depth
+  start: {translation_m: [0.0, 0.0, 2.5], rpy_deg: [0.0, 0.0, 0.0]}
+  waypoints:
+    - {p_m: [0.0, 0.0, 2.5], hold_s: 30.0}
+sensors:
+  dvl: {}
+  ahrs: {}
+  depth: {}
+  laser_scanner:
+    scan: {step_stride: 50, camera_rate_hz: 25.0}
+)";
+
+std::vector<fs::path> Files(const fs::path& dir) {
+  std::vector<fs::path> out;
+  if (!fs::exists(dir)) return out;
+  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(LaserRecords, SlamRetriangulatesTheRecordedPixelsToTheRunsCloudsBitForBit) {
+  const fs::path dir = FreshTempDir("laser_records"), run = dir / "run";
+  std::ofstream(dir / "laser.yaml") << kScenario;
+  std::string out;
+  ASSERT_EQ(RunSeatwin("run " + (dir / "laser.yaml").string() + " --quiet --threads 2 --out " + run.string(), &out), 0)
+      << out;
+  const std::vector<fs::path> scans = Files(run / "sensors/laser_scanner/scans");
+  ASSERT_GE(scans.size(), 3u);
+  EXPECT_EQ(Files(run / "truth/laser_scanner_scans"), scans);
+  // each cloud has points, its truth the same rows; the points lie within a few mm of the true ones
+  std::size_t points = 0;
+  double worst_m = 0.0;
+  for (const fs::path& f : scans) {
+    const auto cloud = sim::PlyFromBinary(sim::ReadFile(run / "sensors/laser_scanner/scans" / f), f.string());
+    const auto truth = sim::PlyFromBinary(sim::ReadFile(run / "truth/laser_scanner_scans" / f), f.string());
+    ASSERT_EQ(cloud.rows(), truth.rows());
+    points += cloud.rows();
+    for (std::size_t n = 0; n < cloud.rows(); ++n) {
+      if ((*truth.Int("object_id"))[n] < 0) continue;
+      const Eigen::Vector3d d((*cloud.Float("x"))[n] - (*truth.Float("true_x"))[n],
+                              (*cloud.Float("y"))[n] - (*truth.Float("true_y"))[n],
+                              (*cloud.Float("z"))[n] - (*truth.Float("true_z"))[n]);
+      worst_m = std::max(worst_m, d.norm());
+    }
+  }
+  EXPECT_GT(points, 3000u);
+  EXPECT_LT(worst_m, 0.05) << "a point far from its true one: the record and the cloud disagree";
+  // seatwin slam on the run without its truth: the same bytes
+  const fs::path shared = dir / "shared", slam = dir / "slam";
+  fs::copy(run, shared, fs::copy_options::recursive);
+  fs::remove_all(shared / "truth");
+  ASSERT_EQ(RunSeatwin("slam " + shared.string() + " --out " + slam.string(), &out), 0) << out;
+  EXPECT_EQ(Files(slam / "est/laser_scanner/scans"), scans);
+  for (const fs::path& f : scans)
+    EXPECT_TRUE(sim::ReadFile(slam / "est/laser_scanner/scans" / f) ==
+                sim::ReadFile(run / "sensors/laser_scanner/scans" / f))
+        << f << " differs";
+  // the belief is what it triangulates with: without the description, a located refusal
+  fs::remove(shared / "calib/laser_scanner.yaml");
+  EXPECT_EQ(RunSeatwin("slam " + shared.string() + " --out " + (dir / "slam2").string(), &out), 2) << out;
+  EXPECT_NE(out.find("laser_scanner.yaml"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace seatwin::test
