@@ -46,3 +46,8 @@ sensors:
     X_BS: {translation_m: [0.6, 0.0, 0.4], rpy_deg: [45.0, 0.0, 90.0]}  # camera z forward, 45 deg down
     column_sigma_px: 0.2  # measured here: median |column error| 0.126 px, 95th percentile 0.43 px (sigma ~0.2)
     scan: {step_begin: -1375, step_end: 1375, step_stride: 5, camera_rate_hz: 50.0}
+expect:
+  # the mission (every hold) flown; the DR and SLAM metrics join when the estimators take the laser scans: the
+  # seam is docs/scenarios.md "tank_pipe_laser_slam" (dr.cells, dr.ate_rmse_m, then slam.* with
+  # slam.cells below dr.cells, slam.ate_rmse_m below dr.ate_rmse_m, slam.map_to_truth_mean_m below DR's)
+  - {metric: vehicle.mission_complete, above: 0.5}
