@@ -15,6 +15,7 @@ seatwin_add_module(scenarios
     run_eval.cpp
     laser_offline.cpp
     laser_records.cpp
+    laser_dead_reckoning.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp
   PUBLIC_LIBS seatwin::eval seatwin::sensors seatwin::vehicle seatwin::slam seatwin::render seatwin::scenes seatwin::sim
   PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)

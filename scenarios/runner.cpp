@@ -9,6 +9,7 @@
 
 #include "render/ray_scene.h"
 #include "scenarios/estimators.h"
+#include "scenarios/laser_dead_reckoning.h"
 #include "scenarios/online_estimator.h"
 #include "scenarios/run_eval.h"
 #include "scenarios/sensing.h"
@@ -213,8 +214,14 @@ void EstimateAndScore(const Scenario& scenario, const World& world, const Flight
                       Estimators* est, int threads, const Progress& progress, RunOutput* out,
                       std::map<std::string, double>* metrics) {
   const std::string truth_tum = sim::TrajectoryToTum(flight.truth);
-  if (sensors->records(sim::RecordKind::kPing) == 0 || !(est->worker || est->setup_error))
-    return WriteDataset(truth_tum, flight, *sensors, out);
+  if (sensors->records(sim::RecordKind::kPing) == 0 || !(est->worker || est->setup_error)) {
+    WriteDataset(truth_tum, flight, *sensors, out);
+    // a laser run without multibeam: its DR and DR map from the files as written (scenarios/laser_dead_reckoning.h)
+    if (sensors->records(sim::RecordKind::kPing) == 0 && sensors->records(sim::RecordKind::kLaserStripes) > 0)
+      EvaluateLaserDeadReckoning(out->dir(), sim::TrajectoryFromTum(truth_tum, "truth"), world.rays.get(), threads,
+                                 out->streams(), metrics);
+    return;
+  }
   if (est->setup_error) std::rethrow_exception(est->setup_error);
   progress(0.8, "slam");
   const auto truth = sim::TrajectoryFromTum(truth_tum, "truth");

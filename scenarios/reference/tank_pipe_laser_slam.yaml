@@ -15,8 +15,8 @@
 # 0.5 deg heading noise, 0.01 deg/sqrt(s) heading random walk, magnetic heading bias 0.5 deg 1 sigma: steel tank
 # walls), depth sensor in fresh water (density 1000, both true and assumed).
 #
-# Metrics: dr.* now (dead reckoning; dr.cells on the 3D grid of the multibeam runs); the laser SLAM's slam.*
-# metrics arrive with its estimator (issue 19; docs/scenarios.md "tank_pipe_laser_slam").
+# Metrics: dr.* now (dead reckoning at the laser images, dr.cells on the 0.5 m 3D grid of the multibeam runs);
+# the laser SLAM's slam.* metrics arrive with its estimator (issue 19; docs/scenarios.md "tank_pipe_laser_slam").
 schema_version: 1
 random_seed: 1
 name: tank_pipe_laser_slam
@@ -47,7 +47,9 @@ sensors:
     column_sigma_px: 0.2  # measured here: median |column error| 0.126 px, 95th percentile 0.43 px (sigma ~0.2)
     scan: {step_begin: -1375, step_end: 1375, step_stride: 5, camera_rate_hz: 50.0}
 expect:
-  # the mission (every hold) flown; the DR and SLAM metrics join when the estimators take the laser scans: the
-  # seam is docs/scenarios.md "tank_pipe_laser_slam" (dr.cells, dr.ate_rmse_m, then slam.* with
-  # slam.cells below dr.cells, slam.ate_rmse_m below dr.ate_rmse_m, slam.map_to_truth_mean_m below DR's)
+  # the mission (every hold) flown and the dead reckoning scored (scenarios/laser_dead_reckoning.h; short run at
+  # seed 19: dr.ate_rmse_m 0.065 m, dr.cells 104). The SLAM's metrics join with the laser SLAM (the seam:
+  # docs/scenarios.md "tank_pipe_laser_slam"): slam.cells, slam.ate_rmse_m, slam.map_to_truth_mean_m below DR's
   - {metric: vehicle.mission_complete, above: 0.5}
+  - {metric: dr.ate_rmse_m, below: 1.0}
+  - {metric: dr.cells, above: 10}

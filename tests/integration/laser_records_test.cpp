@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "sim/dataset.h"
 #include "sim/ply.h"
@@ -75,6 +76,17 @@ TEST(LaserRecords, SlamRetriangulatesTheRecordedPixelsToTheRunsCloudsBitForBit) 
   }
   EXPECT_GT(points, 3000u);
   EXPECT_LT(worst_m, 0.05) << "a point far from its true one: the record and the cloud disagree";
+  {
+    SCOPED_TRACE("without a multibeam, the DR at the laser images and the scans placed with it are scored");
+    const auto metrics = nlohmann::json::parse(sim::ReadFile(run / "metrics.json"));
+    ASSERT_TRUE(metrics.contains("dr.ate_rmse_m") && metrics.contains("dr.cells")) << metrics.dump();
+    // still for 7 s: the DR stays within centimetres, and the DR map on the true surfaces (a wrong frame or
+    // mount in p_W = (X_WB ⊕ X_BS)·p_C would put the points decimetres to metres off)
+    EXPECT_LT(metrics["dr.ate_rmse_m"].get<double>(), 0.05);
+    EXPECT_GT(metrics["dr.cells"].get<double>(), 4.0);
+    EXPECT_LT(metrics["dr.map_to_truth_median_m"].get<double>(), 0.02);
+    EXPECT_TRUE(fs::exists(run / "est/dr_map.ply") && fs::exists(run / "est/dr.tum"));
+  }
   // seatwin slam on the run without its truth: the same bytes
   const fs::path shared = dir / "shared", slam = dir / "slam";
   fs::copy(run, shared, fs::copy_options::recursive);

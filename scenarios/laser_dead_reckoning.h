@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// Dead reckoning and its map for a run whose mapping sensor is the laser scanner (issue 19): the estimators
+/// of scenarios/estimators.h take pings only, so without a multibeam they give no trajectory. Until they take
+/// the laser records (the seam of docs/scenarios.md, "tank_pipe_laser_slam"), this evaluates the run as
+/// written: the DR filter (slam/dr_ekf.h, configured from calib/nominal.json as the estimators configure it)
+/// fed the AHRS, depth and DVL records in the estimators' merge order (time, then kind), its pose at each
+/// laser image's time stamp t_k from a copy of the filter predicted to t_k (so the filter itself only sees the
+/// navigation records), and each scan cloud's points placed with it:
+///     p_W = (X_WB^DR(t_k) ⊕ X_BS) · p_C                (X_BS the nominal mount, calib/nominal.json)
+/// Scored as the multibeam runs' DR is (eval/metrics.h): `dr.ate_rmse_m`, RPE over the image times,
+/// `dr.cells` on the same 3D grid, `dr.map_to_truth_*`; est/dr.tum and est/dr_map.ply (submap = scan index).
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "render/ray_scene.h"
+#include "sim/records.h"
+#include "sim/run_directory.h"
+
+namespace seatwin::scenarios {
+
+/// The DR pose of B at each laser image and the scans placed with it.
+struct LaserDeadReckoning {
+  std::vector<sim::TrajectorySample> dr;  ///< one per laser image after the filter's initialisation
+  sim::MapCloud dr_map;                   ///< the clouds' points in W, submap_id = scan index
+};
+
+/// The DR of the run in `run_dir` (its calib/, sensors/ and laser scan clouds as written; a run being
+/// written is read from its partial folder). Empty when the run has no laser stripes.
+/// @throws sim::InputError when a file is malformed (or the DR configuration is invalid).
+LaserDeadReckoning RunLaserDeadReckoning(const std::filesystem::path& run_dir);
+
+/// `RunLaserDeadReckoning`, scored against `truth` (and the true surface of `scene` when given) into `metrics`,
+/// est/dr.tum and est/dr_map.ply written into `run` and listed in `streams`; nothing without laser stripes.
+void EvaluateLaserDeadReckoning(const sim::RunDirectory& run, const std::vector<sim::TrajectorySample>& truth,
+                                const render::RayScene* scene, int threads, std::vector<std::string>* streams,
+                                std::map<std::string, double>* metrics);
+
+}  // namespace seatwin::scenarios
