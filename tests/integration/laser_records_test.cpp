@@ -1,7 +1,8 @@
 // The laser scanner's records end to end (docs/dataset.md, "laser scan clouds"): `seatwin run` writes one cloud
-// per scan triangulated from the recorded stripe pixels with the scanner's belief, and `seatwin slam` on the
-// run — with its truth/ removed — triangulates the recorded pixels again from calib/ and stripes.bin alone
-// and writes the same bytes; without the description it refuses the dataset (exit 2, naming the file).
+// per scan (the same files at 1 and 2 threads) triangulated from the recorded stripe pixels with the scanner's belief,
+// and `seatwin slam` on the run — with its truth/ removed — triangulates the recorded pixels again from calib/ and
+// stripes.bin alone and writes the same bytes; without the description it refuses the dataset (exit 2, naming the
+// file).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -49,7 +50,7 @@ std::vector<fs::path> Files(const fs::path& dir) {
   return out;
 }
 
-TEST(LaserRecords, SlamRetriangulatesTheRecordedPixelsToTheRunsCloudsBitForBit) {
+TEST(LaserRecords, SlamRetriangulatesTheRecordedPixelsToTheRunsCloudsBitForBitAtAnyThreadCount) {
   const fs::path dir = FreshTempDir("laser_records"), run = dir / "run";
   std::ofstream(dir / "laser.yaml") << kScenario;
   std::string out;
@@ -87,6 +88,12 @@ TEST(LaserRecords, SlamRetriangulatesTheRecordedPixelsToTheRunsCloudsBitForBit) 
     EXPECT_LT(metrics["dr.map_to_truth_median_m"].get<double>(), 0.02);
     EXPECT_TRUE(fs::exists(run / "est/dr_map.ply") && fs::exists(run / "est/dr.tum"));
   }
+  // the same run on one thread: every file the same (the clouds are triangulated per pixel, index-owned)
+  ASSERT_EQ(
+      RunSeatwin("run " + (dir / "laser.yaml").string() + " --quiet --threads 1 --out " + (dir / "one").string(), &out),
+      0)
+      << out;
+  EXPECT_EQ(DiffRunDirs(run, dir / "one"), std::vector<std::string>{});
   // seatwin slam on the run without its truth: the same bytes
   const fs::path shared = dir / "shared", slam = dir / "slam";
   fs::copy(run, shared, fs::copy_options::recursive);
