@@ -87,13 +87,21 @@ LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir) {
   for (const sim::LaserStripes& s : images) image_at[s.t_ns] = s.image_index;
   for (const sim::TrajectorySample& x : out.dr)
     X_WC_by_image[static_cast<std::int64_t>(image_at.at(x.t_ns))] = sim::Compound(x.X_WB, X_BS);
+  // the clouds in scan order (a folder's listing order is the file system's: sorted, so the map's bytes are not)
+  std::vector<std::pair<int, fs::path>> clouds;
   for (const auto& e : fs::directory_iterator(run_dir / kLaserScansDir)) {
-    const sim::PlyTable t = sim::PlyFromBinary(sim::ReadFile(e.path()), e.path().string());
-    const int scan = std::stoi(e.path().stem().string().substr(5));  // scan_NNNNNN
+    const std::string stem = e.path().stem().string();  // scan_NNNNNN
+    if (e.path().extension() == ".ply" && stem.rfind("scan_", 0) == 0 && stem.size() > 5 &&
+        stem.find_first_not_of("0123456789", 5) == std::string::npos)
+      clouds.emplace_back(std::stoi(stem.substr(5)), e.path());
+  }
+  std::sort(clouds.begin(), clouds.end());
+  for (const auto& [scan, path] : clouds) {
+    const sim::PlyTable t = sim::PlyFromBinary(sim::ReadFile(path), path.string());
     const auto *x = t.Float("x"), *y = t.Float("y"), *z = t.Float("z");
     const auto* image = t.Int("image");
     if (!x || !y || !z || !image)
-      throw sim::InputError(sim::FileLocation{e.path().string()}, "columns x y z image", "the scan cloud's", "others");
+      throw sim::InputError(sim::FileLocation{path.string()}, "columns x y z image", "the scan cloud's", "others");
     for (std::size_t n = 0; n < t.rows(); ++n) {
       const auto X = X_WC_by_image.find((*image)[n]);
       if (X == X_WC_by_image.end()) continue;  // before the filter's initialisation
