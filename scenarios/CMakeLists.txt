@@ -14,5 +14,5 @@ seatwin_add_module(scenarios
     online_estimator.cpp
     run_eval.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp
-  PUBLIC_LIBS seatwin::eval seatwin::sensors seatwin::vehicle seatwin::slam seatwin::render seatwin::scenes seatwin::sim
+  PUBLIC_LIBS seatwin::eval seatwin::sensors seatwin::vehicle seatwin::slam seatwin::slam_graph seatwin::render seatwin::scenes seatwin::sim
   PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)

@@ -6,6 +6,7 @@
 
 #include "scenarios/online_estimator.h"
 #include "scenarios/scenario.h"
+#include "slam/pose_graph.h"
 
 namespace seatwin::scenarios {
 
@@ -66,9 +67,23 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   if (s.picp.degeneracy_ratio) c.slam.picp.degeneracy_ratio = *s.picp.degeneracy_ratio;
   if (s.picp.max_iterations) c.slam.picp.max_iterations = *s.picp.max_iterations;
   if (s.picp.point_to_point_min_sigma_m) c.slam.picp.point_to_point_min_sigma_m = *s.picp.point_to_point_min_sigma_m;
+  c.backend = s.backend == "graph" ? SlamBackend::kGraph : SlamBackend::kEkf;
   c.slam.degenerate_policy = s.degenerate_policy == "skip" ? slam::DegeneratePolicy::kSkip
                                                            : slam::DegeneratePolicy::kSubspace;
   return c;
+}
+
+CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, SlamBackend backend) {
+  CorrectedSubmaps out;
+  for (std::size_t i = 0; i < slam.size(); ++i) out.P.push_back(slam.covariance(i));
+  if (backend == SlamBackend::kEkf || slam.size() == 0) {
+    out.X_WI = slam.poses();
+    return out;
+  }
+  slam::PoseGraph::Result r = slam::PoseGraphOf(slam).Solve();
+  out.X_WI = std::move(r.poses);
+  if (r.covariances.size() == out.X_WI.size()) out.P = std::move(r.covariances);
+  return out;
 }
 
 EstimatorOutputs RunEstimators(const sim::Dataset& data, const EstimatorConfig& config) {

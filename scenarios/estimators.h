@@ -20,12 +20,17 @@
 
 namespace seatwin::scenarios {
 
+/// The SLAM's back end over the submap poses: the thesis's pose-based EKF (Ch.2 §4, slam/pose_slam.h), or
+/// the pose graph over the same submaps, augmentations and accepted registrations (slam/pose_graph.h).
+enum class SlamBackend { kEkf, kGraph };
+
 struct EstimatorConfig {
   slam::SubmapConfig submap;  ///< closing criteria (defaults: thesis Table 1, 2.5D)
   slam::PoseSlamConfig slam;  ///< pose-based EKF SLAM (defaults: thesis Table 1, 2.5D)
   bool run_slam = true;
   bool pan_tilt = false;      ///< one submap per sweep (3D scenarios)
   bool chain_heading = true;  ///< take the AHRS heading random walk of calib/nominal.json into the SLAM
+  SlamBackend backend = SlamBackend::kEkf;
 };
 
 /// One corrected submap pose, for scoring (est/submaps.csv), and a map (sim/records.h).
@@ -49,6 +54,19 @@ struct EstimatorOutputs {
   int registrations_attempted = 0;
   int registrations_accepted = 0;
 };
+
+/// The corrected submap poses X_WI (index-aligned with the SLAM's submaps) and their 6 × 6 covariances.
+struct CorrectedSubmaps {
+  std::vector<sim::PoseVec> X_WI;
+  std::vector<sim::Matrix6d> P;
+};
+
+/// What a finished SLAM gives the run, by back end: kEkf, the EKF's state (PoseSlam::poses, covariance);
+/// kGraph, `slam::PoseGraphOf(slam)` solved once at the end from the DR poses (Ceres, Huber on the
+/// registrations; slam/pose_graph.h), with its marginal covariances (the EKF's where Ceres could not compute
+/// them). The registrations are the EKF's accepted ones (its χ² gate decided them): the back ends differ in
+/// how the same constraints are combined, not in which.
+CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, SlamBackend backend);
 
 /// The estimator configuration of a scenario's `slam:` section (`pan_tilt`: one submap per sweep).
 EstimatorConfig EstimatorConfigFrom(const struct SlamSection& section, bool pan_tilt);

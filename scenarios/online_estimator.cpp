@@ -202,8 +202,9 @@ void OnlineEstimator::FinishSlam() {
   // the corrected submap poses with their covariance (the DR ones without SLAM)
   std::vector<sim::Matrix6d> P_slam;
   if (slam_) {
-    out_.slam_X_WI = slam_->poses();
-    for (std::size_t i = 0; i < out_.submaps.size(); ++i) P_slam.push_back(slam_->covariance(i));
+    CorrectedSubmaps corrected = CorrectedSubmapsOf(*slam_, config_.backend);  // EKF or pose graph
+    out_.slam_X_WI = std::move(corrected.X_WI);
+    P_slam = std::move(corrected.P);
     out_.registrations = slam_->registrations();
     for (const auto& r : out_.registrations) {
       ++out_.registrations_attempted;

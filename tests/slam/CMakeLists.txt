@@ -31,3 +31,12 @@ seatwin_add_test(pose_graph_test
     pose_slam_fixtures.cpp
     pose_graph_test.cpp
   LIBS seatwin::slam_graph)
+
+# the scenario key slam.backend and the pose-graph back end inside a run (drives the seatwin executable)
+seatwin_add_test(slam_backend_test
+  SOURCES
+    slam_backend_test.cpp
+    ../test_utils/cli.cpp
+  LIBS seatwin::scenarios
+  LABELS integration)
+add_dependencies(slam_backend_test seatwin)

@@ -1,0 +1,93 @@
+// The scenario key slam.backend (ekf | graph) and the pose-graph back end inside a run (issue 22).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "scenarios/estimators.h"
+#include "scenarios/scenario.h"
+#include "sim/error.h"
+#include "test_utils/cli.h"
+
+namespace seatwin::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+int Lines(const std::string& text) {
+  int n = 0;
+  for (char c : text) n += c == '\n' ? 1 : 0;
+  return n;
+}
+
+TEST(SlamBackend, KeyParsesAndReachesTheEstimator) {
+  EXPECT_EQ(scenarios::EstimatorConfigFrom(scenarios::DefaultScenario().slam, false).backend,
+            scenarios::SlamBackend::kEkf);
+  const scenarios::Scenario s = scenarios::LoadScenarioString(
+      "schema_version: 1\nrandom_seed: 1\nslam: {backend: graph}\n", "s.yaml", ".");
+  EXPECT_EQ(s.slam.backend, "graph");
+  EXPECT_EQ(scenarios::EstimatorConfigFrom(s.slam, false).backend, scenarios::SlamBackend::kGraph);
+  EXPECT_EQ(scenarios::LoadScenarioString(scenarios::SaveScenario(s), "r.yaml", "."), s);
+}
+
+TEST(SlamBackend, UnknownBackendIsALocatedInputErrorAndExitsTwo) {
+  const std::string bad = "schema_version: 1\nrandom_seed: 1\nslam:\n  backend: gtsam\n";
+  try {
+    scenarios::LoadScenarioString(bad, "s.yaml", ".");
+    ADD_FAILURE() << "no error";
+  } catch (const sim::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("s.yaml:4:12: key 'slam.backend': expected one of", 0), 0u) << what;
+    EXPECT_NE(what.find("gtsam"), std::string::npos) << what;
+  }
+  const fs::path dir = FreshTempDir("slam_backend_bad");
+  std::ofstream(dir / "bad.yaml") << bad;
+  std::string out;
+  EXPECT_EQ(RunSeatwin("validate " + (dir / "bad.yaml").string(), &out), 2) << out;
+  EXPECT_NE(out.find("bad.yaml:4:12: key 'slam.backend'"), std::string::npos) << out;
+}
+
+// the default scenario (a seabed survey with loop closures) run with each back end: the graph gives every
+// estimate file, per-ping SLAM poses for the same pings, and poses of its own (not the EKF's, not DR's)
+TEST(SlamBackend, GraphBackendRunsAndWritesTheEstimates) {
+  const fs::path dir = FreshTempDir("slam_backend_run");
+  // scenarios/default.yaml (it has no slam: section) cut to 600 s: 7 submaps, 6 registrations
+  std::string base = Slurp(SourceDir() / "scenarios/default.yaml");
+  const std::string duration = "duration_s: 1200.0";
+  ASSERT_NE(base.find(duration), std::string::npos);
+  base.replace(base.find(duration), duration.size(), "duration_s: 600.0");
+  ASSERT_EQ(base.find("\nslam:"), std::string::npos);
+  std::ofstream(dir / "graph.yaml") << base << "slam: {backend: graph}\n";
+  std::ofstream(dir / "ekf.yaml") << base;
+  std::string out;
+  ASSERT_EQ(
+      RunSeatwin("run " + (dir / "graph.yaml").string() + " --quiet --no-report --out " + (dir / "graph").string(),
+                 &out),
+      0)
+      << out;
+  ASSERT_EQ(
+      RunSeatwin("run " + (dir / "ekf.yaml").string() + " --quiet --no-report --out " + (dir / "ekf").string(), &out),
+      0)
+      << out;
+  const std::string graph = Slurp(dir / "graph/est/slam.tum"), ekf = Slurp(dir / "ekf/est/slam.tum");
+  const std::string dr = Slurp(dir / "graph/est/dr.tum");
+  ASSERT_GT(Lines(graph), 1000);
+  EXPECT_EQ(Lines(graph), Lines(ekf));
+  EXPECT_NE(graph, ekf);
+  EXPECT_NE(graph, dr);
+  EXPECT_EQ(dr, Slurp(dir / "ekf/est/dr.tum"));  // the back end changes nothing upstream
+  for (const char* f : {"est/submaps.csv", "est/registrations.csv", "est/slam_map.ply", "metrics.json"})
+    EXPECT_FALSE(Slurp(dir / "graph" / f).empty()) << f;
+  EXPECT_EQ(Slurp(dir / "graph/est/registrations.csv"), Slurp(dir / "ekf/est/registrations.csv"));
+  EXPECT_NE(Slurp(dir / "graph/metrics.json").find("\"slam.ate_rmse_m\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace seatwin::test
