@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Cholesky>
+
 #include "sim/assert.h"
 #include "sim/parallel_for.h"
 
@@ -521,6 +523,17 @@ ConsistencyMetrics EvaluateConsistencyFast(const MapCloud& map, const Consistenc
   m.cbee_cells = cells;
   m.cbee_rms_m = cells ? std::sqrt(sum_sq / cells) : 0.0;
   return m;
+}
+
+std::optional<double> RegistrationNoiseNees(const slam::RegistrationRecord& r, const sim::PoseVec& q_true) {
+  if (r.dof < 1 || r.U.rows() != r.dof || r.U.cols() != 6) return std::nullopt;
+  const Eigen::VectorXd u = r.U * sim::PoseDifference(r.result.q, q_true);  // u = U (q̂ ⊖ q_true)
+  const Eigen::MatrixXd S = r.U * r.R * r.U.transpose();                    // U R Uᵀ
+  const Eigen::LLT<Eigen::MatrixXd> llt(S);
+  if (llt.info() != Eigen::Success) return std::nullopt;
+  const double nees = u.dot(llt.solve(u));
+  if (!std::isfinite(nees)) return std::nullopt;
+  return nees;
 }
 
 }  // namespace seatwin::eval

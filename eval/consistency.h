@@ -1,13 +1,17 @@
 #pragma once
 /// @file
-/// Map consistency at full-survey size: the metrics of `EvaluateConsistency` (eval/evaluation.h,
-/// definitions in docs/metrics.md: #Cells, per-cell depth std, CBEE) computed with counting sorts and
-/// per-cell parallelism, bit-identical to it.
+/// Map consistency at full-survey size (and, at the end, the consistency of one registration's noise): the metrics of
+/// `EvaluateConsistency` (eval/evaluation.h, definitions in docs/metrics.md: #Cells, per-cell depth std, CBEE) computed
+/// with counting sorts and per-cell parallelism, bit-identical to it.
 ///
 /// Frames and units: points in W (NED), metres; cells are ⌊x / cell⌋ per axis exactly as the reference
 /// computes them (the same division, floor and lround), so every point falls in the same cell.
 
+#include <optional>
+
 #include "eval/evaluation.h"
+#include "sim/pose.h"
+#include "slam/pose_slam.h"
 
 namespace seatwin::eval {
 
@@ -29,5 +33,15 @@ namespace seatwin::eval {
 /// with options.draws ≥ 1 (the reference divides by zero otherwise). threads < 1 is taken as 1. Maps of
 /// 2^32 points or more are handed to `EvaluateConsistency` itself.
 ConsistencyMetrics EvaluateConsistencyFast(const MapCloud& map, const ConsistencyOptions& options, int threads);
+
+/// The NEES of one registration with the noise the SLAM's χ² test and update used (`RegistrationRecord::R`:
+/// pICP's covariance × registration_covariance_scale, plus the navigation floor and frame anchor when on),
+/// against the true relative pose q_true = ⊖X_true(I_ref) ⊕ X_true(I_new) of its two frames:
+///   e = q̂ ⊖ q_true (sim::PoseDifference: angles wrapped),  u = U e,  NEES = uᵀ (U R Uᵀ)⁻¹ u,
+/// on the d = dof rows U the update used. χ²_d when R is honest (docs/metrics.md, `slam.registration_nees_*`);
+/// `slam.picp_nees_*` is the same with pICP's own covariance in place of R.
+/// nullopt when the record has no such rows (U not dof × 6, dof < 1) or U R Uᵀ is not positive definite
+/// (R not recorded: a dataset written before R was).
+std::optional<double> RegistrationNoiseNees(const slam::RegistrationRecord& r, const sim::PoseVec& q_true);
 
 }  // namespace seatwin::eval

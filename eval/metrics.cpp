@@ -86,6 +86,7 @@ std::optional<RegistrationError> ScoreRegistration(const slam::RegistrationRecor
   const Eigen::VectorXd u = r.U * d;
   const Eigen::MatrixXd S = r.U * r.result.covariance * r.U.transpose();
   e.nees = u.dot(S.ldlt().solve(u));
+  if (const auto n = RegistrationNoiseNees(r, q_true)) e.noise_nees = *n;
   return e;
 }
 
@@ -94,10 +95,11 @@ void RegistrationMetrics(const std::vector<RegistrationError>& errors, Metrics* 
   auto& m = *metrics;
   double err_t = 0, err_r = 0, guess_t = 0;
   int accepted = 0, better = 0;
-  std::vector<std::array<double, 2>> nees;
+  std::vector<std::array<double, 2>> nees, noise_nees;
   for (const auto& e : errors) {
     better += e.error_m < e.guess_error_m;
     if (std::isfinite(e.nees)) nees.push_back({e.nees, static_cast<double>(e.dof)});
+    if (std::isfinite(e.noise_nees)) noise_nees.push_back({e.noise_nees, static_cast<double>(e.dof)});
     if (!e.accepted) continue;
     err_t += e.error_m, err_r += e.error_deg, guess_t += e.guess_error_m;
     ++accepted;
@@ -111,6 +113,7 @@ void RegistrationMetrics(const std::vector<RegistrationError>& errors, Metrics* 
   m["slam.picp_tested"] = static_cast<double>(errors.size());
   m["slam.picp_better_than_guess_fraction"] = static_cast<double>(better) / static_cast<double>(errors.size());
   NeesMetrics("slam", "picp_", SummariseNees(nees), metrics);
+  if (!noise_nees.empty()) NeesMetrics("slam", "registration_", SummariseNees(noise_nees), metrics);
 }
 
 }  // namespace
@@ -144,12 +147,12 @@ std::vector<RegistrationError> SubmapMetrics(const std::vector<sim::SubmapEstima
 
 std::string RegistrationErrorsCsv(const std::vector<RegistrationError>& errors) {
   std::ostringstream csv;
-  csv << "new_index,ref_index,accepted,dof,error_m,error_deg,guess_error_m,guess_error_deg,nees\n";
+  csv << "new_index,ref_index,accepted,dof,error_m,error_deg,guess_error_m,guess_error_deg,nees,noise_nees\n";
   for (const auto& e : errors)
     csv << e.new_index << ',' << e.ref_index << ',' << (e.accepted ? 1 : 0) << ',' << e.dof << ','
         << sim::FormatDouble(e.error_m) << ',' << sim::FormatDouble(e.error_deg) << ','
         << sim::FormatDouble(e.guess_error_m) << ',' << sim::FormatDouble(e.guess_error_deg) << ','
-        << sim::FormatDouble(e.nees) << '\n';
+        << sim::FormatDouble(e.nees) << ',' << sim::FormatDouble(e.noise_nees) << '\n';
   return csv.str();
 }
 

@@ -6,6 +6,7 @@
 /// the estimators wrote (est/, read back or `AsWritten`), never anything they did not, so `seatwin eval` on
 /// a run gives the run's numbers. All deterministic, and independent of `threads`.
 
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -37,13 +38,16 @@ struct RegistrationError {
   double error_m = 0.0, error_deg = 0.0;              ///< |q̂ ⊖ q_true|: translation, rotation
   double guess_error_m = 0.0, guess_error_deg = 0.0;  ///< the same of the initial guess q0
   double nees = 0.0;  ///< (U e)ᵀ (U P_q̂ Uᵀ)⁻¹ (U e), e = q̂ ⊖ q_true, P_q̂ pICP's own covariance
+  /// the same with R, the noise the SLAM's test and update used (eval/consistency.h); NaN without R
+  double noise_nees = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The SLAM's consistency against truth, docs/metrics.md "Filter honesty": the NEES of each corrected
 /// submap pose against the true pose of its frame I (`slam.nees_*`, d = 6), the same of the DR pose with
 /// its DR covariance `P_dr` (index-aligned with `submaps`; `dr.nees_*`, skipped when empty), each accepted
 /// pICP update's errors (`slam.picp_error_mean_m`, `_deg`, `slam.picp_guess_error_mean_m`), and over every
-/// registration that reached the χ² test its NEES (`slam.picp_nees_*`, d = dof) and
+/// registration that reached the χ² test its NEES (`slam.picp_nees_*`, d = dof; `slam.registration_nees_*` with
+/// the noise R the SLAM used) and
 /// `slam.picp_better_than_guess_fraction`. Returns the per-registration errors of the latter.
 std::vector<RegistrationError> SubmapMetrics(const std::vector<sim::SubmapEstimate>& submaps,
                                              const std::vector<sim::Matrix6d>& P_dr,

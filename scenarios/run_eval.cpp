@@ -93,8 +93,9 @@ void ParseSubmaps(const std::string& text, const std::string& file, EstimatorOut
 
 // the columns of est/registrations.csv: the pair (new index, first reference index, how many consecutive
 // submaps merged), outcome, acceptance, dof, NIS and gate (nan when not reached), overlap, iterations, q̂0 and q̂;
-// then (since the evaluation floor) pICP's covariance (upper triangle) and the rows U of q used (6 × 6)
-std::string RegistrationsHeader(bool with_covariance) {
+// then (since the evaluation floor) pICP's covariance (upper triangle) and the rows U of q used (6 × 6), then
+// (since issue 22) the noise R of the test and update (upper triangle)
+std::string RegistrationsHeader(bool with_covariance, bool with_noise) {
   std::ostringstream h;
   h << "new_index,ref_index,merged,outcome,accepted,dof,nis,gate,overlap,iterations,"
        "q0_x_m,q0_y_m,q0_z_m,q0_roll_rad,q0_pitch_rad,q0_yaw_rad,q_x_m,q_y_m,q_z_m,q_roll_rad,q_pitch_rad,q_yaw_rad";
@@ -103,6 +104,9 @@ std::string RegistrationsHeader(bool with_covariance) {
     for (int c = r; c < 6; ++c) h << ",P_q" << r << c;
   for (int r = 0; r < 6; ++r)
     for (int c = 0; c < 6; ++c) h << ",U" << r << c;
+  if (!with_noise) return h.str();
+  for (int r = 0; r < 6; ++r)
+    for (int c = r; c < 6; ++c) h << ",R" << r << c;
   return h.str();
 }
 
@@ -122,11 +126,13 @@ std::size_t Index(sim::CsvReader* csv) {
   return static_cast<std::size_t>(v);
 }
 
-// est/registrations.csv read back (either header); the merged patch is `merged` consecutive submaps from
+// est/registrations.csv read back (any of the three headers); the merged patch is `merged` consecutive submaps from
 // ref_index, as PoseSlam forms them
 void ParseRegistrations(const std::string& text, const std::string& file, EstimatorOutputs* est) {
-  const bool with_covariance = text.compare(0, text.find('\n'), RegistrationsHeader(false)) != 0;
-  sim::CsvReader csv(text, RegistrationsHeader(with_covariance), file);
+  const std::string_view first = std::string_view(text).substr(0, text.find('\n'));
+  const bool with_covariance = first != RegistrationsHeader(false, false);
+  const bool with_noise = with_covariance && first != RegistrationsHeader(true, false);
+  sim::CsvReader csv(text, RegistrationsHeader(with_covariance, with_noise), file);
   const auto nan_ok = sim::CsvReader::NonFinite::kAllowed;
   while (csv.NextRow()) {
     slam::RegistrationRecord rec;
@@ -149,6 +155,7 @@ void ParseRegistrations(const std::string& text, const std::string& file, Estima
           if (a < rec.U.rows()) rec.U(a, b) = u;
         }
     }
+    if (with_noise) rec.R = UpperTriangle([&] { return csv.Num(); });
     est->registrations.push_back(rec);
   }
 }
@@ -178,7 +185,7 @@ std::string SubmapsCsv(const EstimatorOutputs& est) {
 
 // est/registrations.csv: every registration attempt
 std::string RegistrationsCsv(const EstimatorOutputs& est) {
-  sim::CsvWriter csv(RegistrationsHeader(true));
+  sim::CsvWriter csv(RegistrationsHeader(true, true));
   for (const auto& r : est.registrations) {
     csv.Int(static_cast<long long>(r.new_index))
         .Int(static_cast<long long>(r.ref_indices.empty() ? 0 : r.ref_indices.front()));
@@ -189,6 +196,8 @@ std::string RegistrationsCsv(const EstimatorOutputs& est) {
       for (int b = a; b < 6; ++b) csv.Num(r.result.covariance(a, b));
     for (int a = 0; a < 6; ++a)
       for (int b = 0; b < 6; ++b) csv.Num(a < r.U.rows() && r.U.cols() == 6 ? r.U(a, b) : 0.0);
+    for (int a = 0; a < 6; ++a)
+      for (int b = a; b < 6; ++b) csv.Num(r.R(a, b));
     csv.EndRow();
   }
   return csv.str();

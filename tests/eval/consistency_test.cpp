@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -237,6 +238,60 @@ TEST(MapDistance, WallsAndPointsOffTheGridAsOneFullSearch) {
     const std::vector<double> fast = MapToTruthDistances(*scene, p, threads);
     for (std::size_t i = 0; i < p.size(); ++i) ASSERT_EQ(fast[i], reference[i]) << i << " threads " << threads;
   }
+}
+
+// RegistrationNoiseNees: NEES = uᵀ (U R Uᵀ)⁻¹ u, u = U (q̂ ⊖ q_true), on a planted error with a known answer
+TEST(RegistrationNoiseNees, PlantedErrorOnTheUsedRowsWithWrappedYaw) {
+  const double deg = M_PI / 180.0;
+  slam::RegistrationRecord r;
+  const sim::Vector6d sigma = (sim::Vector6d() << 0.01, 0.02, 0.03, 0.1 * deg, 0.2 * deg, 0.3 * deg).finished();
+  r.R = sigma.cwiseAbs2().asDiagonal();
+  r.result.covariance = 1e-6 * r.R;  // pICP's own covariance: not what this NEES reads
+  r.dof = 4;                         // x, y, z, yaw (the 2.5D update)
+  r.U = Eigen::MatrixXd::Zero(4, 6);
+  r.U(0, 0) = r.U(1, 1) = r.U(2, 2) = r.U(3, 5) = 1.0;
+  // x +1σ, y −2σ, z 0, pitch 5σ (not a used row), yaw −1σ across ±π
+  const sim::PoseVec q_true = (sim::PoseVec() << 1.0, 2.0, 0.5, 0.0, 0.0, -M_PI + 0.15 * deg).finished();
+  r.result.q = q_true;
+  r.result.q(0) += 0.01, r.result.q(1) -= 0.04, r.result.q(4) += 1.0 * deg, r.result.q(5) = M_PI - 0.15 * deg;
+  const auto nees = RegistrationNoiseNees(r, q_true);
+  ASSERT_TRUE(nees.has_value());
+  EXPECT_NEAR(*nees, 1.0 + 4.0 + 0.0 + 1.0, 1e-9);
+  // no rows, or no recorded noise (a dataset written before R was): no figure
+  slam::RegistrationRecord no_rows = r;
+  no_rows.U.resize(0, 6), no_rows.dof = 0;
+  EXPECT_FALSE(RegistrationNoiseNees(no_rows, q_true).has_value());
+  slam::RegistrationRecord no_noise = r;
+  no_noise.R.setZero();
+  EXPECT_FALSE(RegistrationNoiseNees(no_noise, q_true).has_value());
+}
+
+// a Monte Carlo of the generating process: errors drawn from N(0, R) with a correlated R give a mean NEES of
+// d = 6 (χ²₆: mean 6, variance 12), and R taken 4× too large a mean of 1.5
+TEST(RegistrationNoiseNees, MeanIsTheDimensionWhenTheErrorsAreDrawnFromR) {
+  sim::Matrix6d A;
+  sim::Rng draw_a(3, sim::StreamId("registration_nees_cov"), 0);
+  for (int k = 0; k < 36; ++k) A(k / 6, k % 6) = draw_a.Normal();
+  const sim::Matrix6d R = 1e-4 * (A * A.transpose() + 0.1 * sim::Matrix6d::Identity());
+  const sim::Matrix6d L = R.llt().matrixL();
+  slam::RegistrationRecord r, inflated;
+  r.dof = 6, r.U = Eigen::MatrixXd::Identity(6, 6), r.R = R;
+  inflated = r, inflated.R = 4.0 * R;
+  const sim::PoseVec q_true = (sim::PoseVec() << 3.0, -1.0, 0.2, 0.01, -0.02, 0.5).finished();
+  const int n = 4000;
+  double sum = 0.0, sum_inflated = 0.0;
+  for (int i = 0; i < n; ++i) {
+    sim::Rng rng(3, sim::StreamId("registration_nees"), static_cast<std::uint64_t>(i));
+    sim::Vector6d z;
+    for (int k = 0; k < 6; ++k) z(k) = rng.Normal();
+    r.result.q = q_true + L * z;
+    inflated.result.q = r.result.q;
+    sum += *RegistrationNoiseNees(r, q_true);
+    sum_inflated += *RegistrationNoiseNees(inflated, q_true);
+  }
+  const double tol = 4.0 * std::sqrt(12.0 / n);  // 4σ of the mean of n χ²₆ draws
+  EXPECT_NEAR(sum / n, 6.0, tol);
+  EXPECT_NEAR(sum_inflated / n, 1.5, tol / 4.0);
 }
 
 }  // namespace

@@ -266,6 +266,19 @@ TEST(Nees, RegistrationAgainstTheTrueRelativePoseHandComputed) {
   EXPECT_EQ(m.at("slam.nees_inside_95_two_sided_fraction"), 0.0);
   EXPECT_EQ(m.at("slam.nees_inside_95_fraction"), 1.0);
   EXPECT_EQ(m.count("dr.nees_mean"), 0u);  // no DR covariances given
+  // no noise R recorded (R = 0): no slam.registration_nees_*
+  EXPECT_EQ(m.count("slam.registration_nees_mean"), 0u);
+  EXPECT_TRUE(std::isnan(errors[0].noise_nees));
+  // the noise the SLAM used, R = 100 × pICP's (σ = 1 m): NEES 0.3²/1² = 0.09, inside [χ²₂(0.025), χ²₂(0.975)]
+  r.R = 100.0 * r.result.covariance;
+  Metrics m_r;
+  const auto errors_r = SubmapMetrics(submaps, {}, {r}, truth, &m_r);
+  ASSERT_EQ(errors_r.size(), 1u);
+  EXPECT_NEAR(errors_r[0].noise_nees, 0.09, 1e-12);
+  EXPECT_NEAR(m_r.at("slam.registration_nees_mean"), 0.09, 1e-12);
+  EXPECT_EQ(m_r.at("slam.registration_nees_samples"), 1.0);
+  EXPECT_EQ(m_r.at("slam.registration_nees_inside_95_two_sided_fraction"), 1.0);  // χ²₂ ∈ [0.0506, 7.378]
+  EXPECT_NEAR(m_r.at("slam.picp_nees_mean"), 9.0, 1e-9);                          // unchanged
 }
 
 }  // namespace

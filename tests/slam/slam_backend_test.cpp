@@ -87,6 +87,22 @@ TEST(SlamBackend, GraphBackendRunsAndWritesTheEstimates) {
     EXPECT_FALSE(Slurp(dir / "graph" / f).empty()) << f;
   EXPECT_EQ(Slurp(dir / "graph/est/registrations.csv"), Slurp(dir / "ekf/est/registrations.csv"));
   EXPECT_NE(Slurp(dir / "graph/metrics.json").find("\"slam.ate_rmse_m\""), std::string::npos);
+  // the registrations' NEES with the noise the SLAM used (est/registrations.csv's R columns, eval/consistency.h)
+  EXPECT_NE(Slurp(dir / "ekf/metrics.json").find("\"slam.registration_nees_mean\""), std::string::npos);
+  // a dataset written before the R columns (21 of them, the last ones) is still scored, without that NEES
+  fs::copy(dir / "ekf", dir / "old", fs::copy_options::recursive);
+  std::istringstream rows(Slurp(dir / "ekf/est/registrations.csv"));
+  std::ofstream old_csv(dir / "old/est/registrations.csv", std::ios::trunc);
+  for (std::string row; std::getline(rows, row);) {
+    std::size_t cut = row.size();
+    for (int k = 0; k < 21; ++k) cut = row.rfind(',', cut - 1);
+    old_csv << row.substr(0, cut) << '\n';
+  }
+  old_csv.close();
+  fs::remove(dir / "old/metrics.json");  // (seatwin eval keeps the keys of an earlier metrics.json)
+  ASSERT_EQ(RunSeatwin("eval " + (dir / "old").string(), &out), 0) << out;
+  EXPECT_EQ(Slurp(dir / "old/metrics.json").find("slam.registration_nees"), std::string::npos);
+  EXPECT_NE(Slurp(dir / "old/metrics.json").find("\"slam.picp_nees_mean\""), std::string::npos);
 }
 
 }  // namespace
