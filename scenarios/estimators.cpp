@@ -68,21 +68,27 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   if (s.picp.max_iterations) c.slam.picp.max_iterations = *s.picp.max_iterations;
   if (s.picp.point_to_point_min_sigma_m) c.slam.picp.point_to_point_min_sigma_m = *s.picp.point_to_point_min_sigma_m;
   c.backend = s.backend == "graph" ? SlamBackend::kGraph : SlamBackend::kEkf;
+  c.estimate_roll_bias = s.estimate_roll_bias;
   c.slam.degenerate_policy = s.degenerate_policy == "skip" ? slam::DegeneratePolicy::kSkip
                                                            : slam::DegeneratePolicy::kSubspace;
   return c;
 }
 
-CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, SlamBackend backend) {
+CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, const EstimatorConfig& config) {
   CorrectedSubmaps out;
   for (std::size_t i = 0; i < slam.size(); ++i) out.P.push_back(slam.covariance(i));
-  if (backend == SlamBackend::kEkf || slam.size() == 0) {
-    out.X_WI = slam.poses();
+  if (config.backend == SlamBackend::kEkf || slam.size() == 0) {
+    out.X_WI = out.X_WI_map = slam.poses();
     return out;
   }
-  slam::PoseGraph::Result r = slam::PoseGraphOf(slam).Solve();
+  slam::PoseGraphConfig graph;
+  graph.estimate_roll_bias = config.estimate_roll_bias;
+  slam::PoseGraph::Result r = slam::PoseGraphOf(slam).Solve(graph);
   out.X_WI = std::move(r.poses);
   if (r.covariances.size() == out.X_WI.size()) out.P = std::move(r.covariances);
+  out.roll_bias_rad = r.roll_bias_rad;
+  const sim::PoseVec B = (sim::PoseVec() << 0.0, 0.0, 0.0, r.roll_bias_rad, 0.0, 0.0).finished();
+  for (const auto& X : out.X_WI) out.X_WI_map.push_back(sim::Compound(X, B));
   return out;
 }
 

@@ -31,6 +31,7 @@ struct EstimatorConfig {
   bool pan_tilt = false;      ///< one submap per sweep (3D scenarios)
   bool chain_heading = true;  ///< take the AHRS heading random walk of calib/nominal.json into the SLAM
   SlamBackend backend = SlamBackend::kEkf;
+  bool estimate_roll_bias = false;  ///< kGraph: the multibeam roll bias in the graph (slam/pose_graph.h)
 };
 
 /// One corrected submap pose, for scoring (est/submaps.csv), and a map (sim/records.h).
@@ -53,20 +54,25 @@ struct EstimatorOutputs {
   MapCloud slam_map;  ///< the same points placed with the corrected poses
   int registrations_attempted = 0;
   int registrations_accepted = 0;
+  double slam_roll_bias_rad = 0.0;  ///< the graph's multibeam roll bias b̂ (estimate_roll_bias), else 0
 };
 
 /// The corrected submap poses X_WI (index-aligned with the SLAM's submaps) and their 6 × 6 covariances.
 struct CorrectedSubmaps {
   std::vector<sim::PoseVec> X_WI;
   std::vector<sim::Matrix6d> P;
+  /// where each submap's cloud is placed in the map: X_WI, or with the roll bias b̂ X_WI ⊕ [0 0 0 b̂ 0 0]
+  std::vector<sim::PoseVec> X_WI_map;
+  double roll_bias_rad = 0.0;
 };
 
 /// What a finished SLAM gives the run, by back end: kEkf, the EKF's state (PoseSlam::poses, covariance);
 /// kGraph, `slam::PoseGraphOf(slam)` solved once at the end from the DR poses (Ceres, Huber on the
 /// registrations; slam/pose_graph.h), with its marginal covariances (the EKF's where Ceres could not compute
 /// them). The registrations are the EKF's accepted ones (its χ² gate decided them): the back ends differ in
-/// how the same constraints are combined, not in which.
-CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, SlamBackend backend);
+/// how the same constraints are combined, not in which. With `estimate_roll_bias` the graph also estimates
+/// the multibeam roll bias b and the clouds are placed with it (X_WI_map).
+CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, const EstimatorConfig& config);
 
 /// The estimator configuration of a scenario's `slam:` section (`pan_tilt`: one submap per sweep).
 EstimatorConfig EstimatorConfigFrom(const struct SlamSection& section, bool pan_tilt);

@@ -201,10 +201,13 @@ void OnlineEstimator::FinishSlam() {
   }
   // the corrected submap poses with their covariance (the DR ones without SLAM)
   std::vector<sim::Matrix6d> P_slam;
+  std::vector<sim::PoseVec> X_map;  // where the clouds go (the corrected poses, or with the roll bias)
   if (slam_) {
-    CorrectedSubmaps corrected = CorrectedSubmapsOf(*slam_, config_.backend);  // EKF or pose graph
+    CorrectedSubmaps corrected = CorrectedSubmapsOf(*slam_, config_);  // EKF or pose graph
     out_.slam_X_WI = std::move(corrected.X_WI);
     P_slam = std::move(corrected.P);
+    X_map = std::move(corrected.X_WI_map);
+    out_.slam_roll_bias_rad = corrected.roll_bias_rad;
     out_.registrations = slam_->registrations();
     for (const auto& r : out_.registrations) {
       ++out_.registrations_attempted;
@@ -234,7 +237,8 @@ void OnlineEstimator::FinishSlam() {
       const sim::PoseVec X_IB = sim::TailToTail(s.X_WI.mean, out_.dr[ping].X_WB);
       out_.slam.push_back(Sample(s.ping_t_ns[k], sim::Compound(out_.slam_X_WI[i], X_IB)));
     }
-    AppendMap(s, out_.slam_X_WI[i], static_cast<int>(i), &out_.slam_map);
+    AppendMap(s, X_map.size() == out_.submaps.size() ? X_map[i] : out_.slam_X_WI[i], static_cast<int>(i),
+              &out_.slam_map);
   }
   slam_finished_ = true;
 }

@@ -76,6 +76,9 @@ void Scenario::Validate() const {
   if (slam.submap_min_size_m > slam.submap_max_size_m)
     throw sim::InputError(sim::FileLocation{}, "slam.submap_min_size_m", "at most slam.submap_max_size_m",
                           sim::FormatDouble(slam.submap_min_size_m));
+  if (slam.estimate_roll_bias && slam.backend != "graph")
+    throw sim::InputError(sim::FileLocation{}, "slam.estimate_roll_bias", "false with slam.backend: " + slam.backend,
+                          "true");
 }
 
 void Scenario::ValidateSensorRates() const {

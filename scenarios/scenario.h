@@ -91,8 +91,9 @@ struct SlamSection {
   std::optional<bool> update_roll_pitch;  ///< registrations also update roll and pitch (default: idem Recommended*)
   std::optional<bool> frame_anchor;       ///< with navigation_floor, each frame's own z/roll/pitch covariance too
   std::optional<bool> direction_gate;     ///< also gate each eigendirection of the innovation (χ²₁)
-  std::string backend = "ekf";  ///< ekf (thesis Ch.2 §4) | graph (pose graph, slam/pose_graph.h; docs/slam.md)
-  PicpSection picp;             ///< pICP overrides (default: idem)
+  std::string backend = "ekf";      ///< ekf (thesis Ch.2 §4) | graph (pose graph, slam/pose_graph.h; docs/slam.md)
+  bool estimate_roll_bias = false;  ///< graph: estimate the multibeam roll bias (slam/pose_graph.h)
+  PicpSection picp;                 ///< pICP overrides (default: idem)
 
   template <class A>
   void Serialize(A* a) {
@@ -112,6 +113,7 @@ struct SlamSection {
     a->Visit("direction_gate", &direction_gate);
     a->Visit("min_index_gap", &min_index_gap, sim::Range{1, 1000});
     a->Visit("backend", &backend, sim::OneOf{{"ekf", "graph"}});
+    a->Visit("estimate_roll_bias", &estimate_roll_bias);
     a->Visit("picp", &picp);
   }
   bool operator==(const SlamSection&) const = default;

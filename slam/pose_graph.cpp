@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -115,6 +116,45 @@ struct RegistrationCost {
   }
 };
 
+// the registration with the roll bias b: z = ⊖(x_i ⊕ B) ⊕ (x_n ⊕ B) = B⁻¹ ∘ (⊖x_i ⊕ x_n) ∘ B, B = roll b
+struct BiasedRegistrationCost {
+  sim::PoseVec z;
+  Eigen::MatrixXd WU;
+  template <class T>
+  bool operator()(const T* xi, const T* xn, const T* b, T* r) const {
+    using std::asin, std::atan2;
+    const Vec6<T> q = TailToTailT(xi, xn);
+    const Mat3<T> B = Rot(b[0], T(0), T(0));
+    const Eigen::Matrix<T, 3, 1> t = B.transpose() * q.template head<3>();
+    const Mat3<T> R = B.transpose() * Rot(q(3), q(4), q(5)) * B;
+    Vec6<T> h, zv;
+    h << t, atan2(R(2, 1), R(2, 2)), -asin(R(2, 0)), atan2(R(1, 0), R(0, 0));
+    for (int k = 0; k < 6; ++k) zv(k) = T(z(k));
+    Whitened(zv, h, WU, r);
+    return true;
+  }
+};
+
+struct BiasPriorCost {
+  double sigma_rad = 1.0;
+  template <class T>
+  bool operator()(const T* b, T* r) const {
+    r[0] = b[0] / T(sigma_rad);
+    return true;
+  }
+};
+
+// U with the roll row appended unless roll is already in its row space
+Eigen::MatrixXd WithRollRow(const Eigen::MatrixXd& U) {
+  Eigen::RowVectorXd roll = Eigen::RowVectorXd::Zero(6);
+  roll(3) = 1.0;
+  const Eigen::VectorXd coeff = U.transpose().colPivHouseholderQr().solve(roll.transpose());
+  if ((U.transpose() * coeff - roll.transpose()).norm() < 1e-9) return U;
+  Eigen::MatrixXd out(U.rows() + 1, 6);
+  out << U, roll;
+  return out;
+}
+
 // W = L⁻¹ with L Lᵀ = C (C = U R Uᵀ), returned as W·U
 Eigen::MatrixXd WhitenRows(const Eigen::MatrixXd& C, const Eigen::MatrixXd& U) {
   // a tiny floor keeps exact constraints (a zero initial x–y variance) factorisable: 1e-6 m or rad
@@ -171,14 +211,22 @@ void PoseGraph::AddRegistration(std::size_t i, std::size_t n, const sim::PoseVec
   f.b = n;
   f.z = z;
   f.U = U;
+  f.R = R;
   f.W = WhitenRows(U * R * U.transpose(), U);
   factors_.push_back(std::move(f));
 }
 
-PoseGraph::Result PoseGraph::Solve(const PoseGraphConfig& config) const {
-  std::vector<sim::PoseVec> x = x0_;
-  ceres::Problem problem;
+void PoseGraph::AddResidualBlocks(ceres::Problem* problem_ptr, std::vector<sim::PoseVec>* x_ptr, double* b,
+                                  const PoseGraphConfig& config) const {
+  ceres::Problem& problem = *problem_ptr;
+  std::vector<sim::PoseVec>& x = *x_ptr;
   for (auto& xi : x) problem.AddParameterBlock(xi.data(), 6);
+  if (config.estimate_roll_bias) {
+    SEATWIN_DEMAND(config.roll_bias_sigma_rad > 0.0);
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<BiasPriorCost, 1, 1>(new BiasPriorCost{config.roll_bias_sigma_rad}), nullptr,
+        b);
+  }
   for (const Factor& f : factors_) {
     const int d = static_cast<int>(f.W.rows());
     if (f.kind == 0) {
@@ -188,13 +236,26 @@ PoseGraph::Result PoseGraph::Solve(const PoseGraphConfig& config) const {
       auto* c = new ceres::AutoDiffCostFunction<AugmentationCost, ceres::DYNAMIC, 6, 6>(
           new AugmentationCost{f.z, f.chained, f.yaw_dr_rad, f.W}, d);
       problem.AddResidualBlock(c, nullptr, x[f.a].data(), x[f.b].data());
-    } else {
+    } else if (!config.estimate_roll_bias) {
       auto* c = new ceres::AutoDiffCostFunction<RegistrationCost, ceres::DYNAMIC, 6, 6>(new RegistrationCost{f.z, f.W},
                                                                                         d);
       ceres::LossFunction* loss = config.huber_scale > 0.0 ? new ceres::HuberLoss(config.huber_scale) : nullptr;
       problem.AddResidualBlock(c, loss, x[f.a].data(), x[f.b].data());
+    } else {
+      const Eigen::MatrixXd U = WithRollRow(f.U);
+      auto* c = new ceres::AutoDiffCostFunction<BiasedRegistrationCost, ceres::DYNAMIC, 6, 6, 1>(
+          new BiasedRegistrationCost{f.z, WhitenRows(U * f.R * U.transpose(), U)}, static_cast<int>(U.rows()));
+      ceres::LossFunction* loss = config.huber_scale > 0.0 ? new ceres::HuberLoss(config.huber_scale) : nullptr;
+      problem.AddResidualBlock(c, loss, x[f.a].data(), x[f.b].data(), b);
     }
   }
+}
+
+PoseGraph::Result PoseGraph::Solve(const PoseGraphConfig& config) const {
+  std::vector<sim::PoseVec> x = x0_;
+  double b = 0.0;
+  ceres::Problem problem;
+  AddResidualBlocks(&problem, &x, &b, config);
   ceres::Solver::Options opt;
   opt.linear_solver_type = ceres::DENSE_QR;
   if (x.size() > 60) opt.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -219,7 +280,13 @@ PoseGraph::Result PoseGraph::Solve(const PoseGraphConfig& config) const {
     ceres::Covariance cov(copt);
     std::vector<std::pair<const double*, const double*>> blocks;
     for (const auto& xi : x) blocks.emplace_back(xi.data(), xi.data());
+    if (config.estimate_roll_bias) blocks.emplace_back(&b, &b);
     if (cov.Compute(blocks, &problem)) {
+      if (config.estimate_roll_bias) {
+        double var = 0.0;
+        cov.GetCovarianceBlock(&b, &b, &var);
+        out.roll_bias_sigma_rad = std::sqrt(std::max(var, 0.0));
+      }
       for (const auto& xi : x) {
         sim::Matrix6d C;
         cov.GetCovarianceBlock(xi.data(), xi.data(), C.data());
@@ -227,6 +294,7 @@ PoseGraph::Result PoseGraph::Solve(const PoseGraphConfig& config) const {
       }
     }
   }
+  out.roll_bias_rad = b;
   out.poses = std::move(x);
   return out;
 }

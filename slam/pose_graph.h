@@ -20,6 +20,18 @@
 ///   tests/slam/pose_graph_test.cpp a 2 m wrong registration moves the poses 0.30 m instead of 0.70 m.
 /// ⊖ on poses is the component difference with the angles wrapped (sim::PoseDifference), as in the EKF.
 ///
+/// ## Multibeam roll bias (option `estimate_roll_bias`, issue 22)
+/// A roll misalignment b of the multibeam mount (or a constant AHRS roll bias: the clouds see both alike)
+/// rotates every ping's beams about the body x axis, so a submap's cloud, formed with the nominal mount,
+/// sits in its frame I as B⁻¹·(true cloud), B = [0 0 0 b 0 0] (a roll about I's x axis: the track through
+/// the central ping; exact for a straight submap with the sensor at the body origin). pICP then measures
+/// z = ⊖(x_i ⊕ B) ⊕ (x_n ⊕ B) = B⁻¹ ∘ (⊖x_i ⊕ x_n) ∘ B: zero effect between parallel passes flown the same
+/// way, a relative roll of 2b between opposite ones, roll and pitch between crossing ones: observable on a
+/// survey with opposite or crossing lines. With the option one scalar b (prior N(0, roll_bias_sigma_rad²))
+/// joins the graph, every registration factor takes this model, and its rows are U plus the roll row (the
+/// 2.5D EKF leaves roll out of U). The map is then placed with x_i ⊕ B̂ (`Result::roll_bias_rad`). Not in the
+/// thesis; the EKF does not have it.
+///
 /// ## Solution
 /// Levenberg–Marquardt (Ceres, single-threaded: deterministic), from the given initial values (the EKF's
 /// or the DR poses). With `covariances` the marginal 6 × 6 covariance of every node is computed at the
@@ -33,6 +45,10 @@
 #include "sim/gaussian.h"
 #include "sim/pose.h"
 
+namespace ceres {
+class Problem;
+}  // namespace ceres
+
 namespace seatwin::slam {
 
 class PoseSlam;
@@ -42,10 +58,14 @@ class PoseSlam;
 /// | huber_scale | – | 3 | Huber threshold of the registration factors in whitened units (σ); ≤ 0: plain least squares |
 /// | max_iterations | – | 500 | Levenberg–Marquardt iterations |
 /// | covariances | – | true | compute the nodes' marginal covariances |
+/// | estimate_roll_bias | – | false | add the multibeam roll bias b (see above) |
+/// | roll_bias_sigma_rad | rad | 0.035 | its prior σ (2°) |
 struct PoseGraphConfig {
   double huber_scale = 3.0;
   int max_iterations = 500;
   bool covariances = true;
+  bool estimate_roll_bias = false;
+  double roll_bias_sigma_rad = 0.035;
 };
 
 /// The graph. Not thread-safe.
@@ -68,7 +88,9 @@ class PoseGraph {
     int iterations = 0;
     double initial_cost = 0.0, final_cost = 0.0;  ///< Ceres' ½ Σ ρ
     bool converged = false;
-    std::string report;  ///< Ceres' brief report
+    std::string report;                ///< Ceres' brief report
+    double roll_bias_rad = 0.0;        ///< b̂ (estimate_roll_bias), else 0
+    double roll_bias_sigma_rad = 0.0;  ///< its marginal σ (with covariances), else 0
   };
   /// Solves from the initial values. @pre every node reached by a prior or a chain of factors.
   Result Solve(const PoseGraphConfig& config = {}) const;
@@ -81,10 +103,14 @@ class PoseGraph {
     int kind = 0;  // 0 prior, 1 augmentation, 2 registration
     std::size_t a = 0, b = 0;
     sim::PoseVec z = sim::PoseVec::Zero();
-    Eigen::MatrixXd U, W;  // rows used, whitening
+    Eigen::MatrixXd U, W;                     // rows used, whitening
+    sim::Matrix6d R = sim::Matrix6d::Zero();  // a registration's noise (the roll row's whitening)
     bool chained = false;
     double yaw_dr_rad = 0.0;
   };
+  // every factor into `problem` over the node values x (and the roll bias b with estimate_roll_bias)
+  void AddResidualBlocks(ceres::Problem* problem, std::vector<sim::PoseVec>* x, double* b,
+                         const PoseGraphConfig& config) const;
   std::vector<sim::PoseVec> x0_;
   std::vector<Factor> factors_;
 };

@@ -7,6 +7,7 @@
 
 #include <chrono>
 
+#include "sim/rng.h"
 #include "slam/pose_slam.h"
 #include "tests/slam/pose_slam_fixtures.h"
 
@@ -167,6 +168,65 @@ TEST(PoseGraph, SurveyFixtureBesideTheEkf) {
   EXPECT_LT(graph, 0.7 * dr);
   EXPECT_LT(graph, 1.3 * ekf);
   EXPECT_LT(nees_graph / poses, 20.0);
+}
+
+}  // namespace
+}  // namespace seatwin::slam
+
+namespace seatwin::slam {
+namespace {
+
+// a lawnmower of 4 lines flown alternately east and west (2 submaps a line, heading 0 or π, 10 m apart), DR
+// augmentations on the true steps, registrations between neighbouring lines as a cloud rolled by the bias b
+// gives them: z = ⊖(x_i ⊕ B) ⊕ (x_n ⊕ B) (sim::Compound / sim::TailToTail, B = roll b), noise drawn from R,
+// on the 2.5D rows x, y, z, yaw (the EKF's U)
+PoseGraph RolledLawnmower(double bias_rad, std::vector<sim::PoseVec>* truth) {
+  const double deg = M_PI / 180.0;
+  truth->clear();
+  for (int line = 0; line < 4; ++line)
+    for (int k = 0; k < 2; ++k)
+      truth->push_back(sim::MakePose(line % 2 == 0 ? -15.0 + 30.0 * k : 15.0 - 30.0 * k, 10.0 * line, 20.0, 0.0, 0.0,
+                                     line % 2 == 0 ? 0.0 : M_PI));
+  PoseGraph g;
+  for (const auto& x : *truth) g.AddNode(x);
+  g.AddPrior(0, {(*truth)[0], Matrix6d::Identity() * 1e-6});
+  for (std::size_t n = 1; n < truth->size(); ++n)
+    g.AddAugmentation(n - 1, n, Step((*truth)[n - 1], (*truth)[n], 0.2, 0.05 * deg), false, 0.0);
+  const PoseVec B = sim::MakePose(0, 0, 0, bias_rad, 0, 0);
+  const Vector6d sigma = (Vector6d() << 0.02, 0.02, 0.02, 0.05 * deg, 0.05 * deg, 0.05 * deg).finished();
+  const Matrix6d R = sigma.cwiseAbs2().asDiagonal();
+  Eigen::MatrixXd U = Eigen::MatrixXd::Zero(4, 6);
+  U(0, 0) = U(1, 1) = U(2, 2) = U(3, 5) = 1.0;
+  std::uint64_t draw = 0;
+  for (std::size_t i = 0; i < truth->size(); ++i)
+    for (std::size_t n = i + 1; n < truth->size(); ++n) {
+      if (n / 2 != i / 2 + 1) continue;  // neighbouring lines only
+      PoseVec z = sim::TailToTail(sim::Compound((*truth)[i], B), sim::Compound((*truth)[n], B));
+      sim::Rng rng(5, sim::StreamId("rolled_lawnmower"), draw++);
+      for (int k = 0; k < 6; ++k) z(k) += sigma(k) * rng.Normal();
+      g.AddRegistration(i, n, z, R, U);
+    }
+  return g;
+}
+
+TEST(PoseGraph, RollBiasOfTheCloudsIsRecoveredOnALawnmowerWithOppositeLines) {
+  const double deg = M_PI / 180.0;
+  std::vector<PoseVec> truth;
+  PoseGraphConfig with_bias;
+  with_bias.estimate_roll_bias = true;
+  for (double b : {1.0 * deg, 0.0, -0.5 * deg}) {
+    const PoseGraph g = RolledLawnmower(b, &truth);
+    const PoseGraph::Result r = g.Solve(with_bias);
+    ASSERT_TRUE(r.converged) << r.report;
+    ASSERT_GT(r.roll_bias_sigma_rad, 0.0);
+    // opposite lines see 2b of relative roll, measured to 0.05°: b̂ within 3σ̂ of b, σ̂ well below 0.1°
+    // (measured: 1.003 ± 0.020°, 0.003 ± 0.020°, −0.497 ± 0.020°)
+    EXPECT_LT(std::abs(r.roll_bias_rad - b), 3.0 * r.roll_bias_sigma_rad) << b / deg << " " << r.roll_bias_rad / deg;
+    EXPECT_LT(r.roll_bias_sigma_rad, 0.1 * deg);
+    EXPECT_LT(WorstError(r.poses, truth), 0.08);
+    // without the bias the same graph has no b: 0 reported
+    EXPECT_EQ(g.Solve().roll_bias_rad, 0.0);
+  }
 }
 
 }  // namespace

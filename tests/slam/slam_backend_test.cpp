@@ -35,6 +35,22 @@ TEST(SlamBackend, KeyParsesAndReachesTheEstimator) {
   EXPECT_EQ(s.slam.backend, "graph");
   EXPECT_EQ(scenarios::EstimatorConfigFrom(s.slam, false).backend, scenarios::SlamBackend::kGraph);
   EXPECT_EQ(scenarios::LoadScenarioString(scenarios::SaveScenario(s), "r.yaml", "."), s);
+  EXPECT_FALSE(scenarios::EstimatorConfigFrom(s.slam, false).estimate_roll_bias);
+  const scenarios::Scenario b = scenarios::LoadScenarioString(
+      "schema_version: 1\nrandom_seed: 1\nslam: {backend: graph, estimate_roll_bias: true}\n", "s.yaml", ".");
+  EXPECT_TRUE(scenarios::EstimatorConfigFrom(b.slam, false).estimate_roll_bias);
+}
+
+TEST(SlamBackend, RollBiasNeedsTheGraphBackend) {
+  try {
+    scenarios::LoadScenarioString("schema_version: 1\nrandom_seed: 1\nslam:\n  estimate_roll_bias: true\n", "s.yaml",
+                                  ".");
+    ADD_FAILURE() << "no error";
+  } catch (const sim::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("s.yaml:4:23: key 'slam.estimate_roll_bias': expected false with slam.backend: ekf", 0), 0u)
+        << what;
+  }
 }
 
 TEST(SlamBackend, UnknownBackendIsALocatedInputErrorAndExitsTwo) {
