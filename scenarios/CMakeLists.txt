@@ -17,5 +17,5 @@ seatwin_add_module(scenarios
     laser_records.cpp
     laser_dead_reckoning.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp
-  PUBLIC_LIBS seatwin::eval seatwin::sensors seatwin::vehicle seatwin::slam seatwin::render seatwin::scenes seatwin::sim
+  PUBLIC_LIBS seatwin::eval seatwin::sensors seatwin::vehicle seatwin::slam seatwin::slam_graph seatwin::render seatwin::scenes seatwin::sim
   PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)

@@ -40,3 +40,11 @@ seatwin_add_test(laser_slam_test
     coarse_registration_test.cpp
     laser_slam_test.cpp
   LIBS seatwin::slam_laser)
+# the scenario key slam.backend and the pose-graph back end inside a run (drives the seatwin executable)
+seatwin_add_test(slam_backend_test
+  SOURCES
+    slam_backend_test.cpp
+    ../test_utils/cli.cpp
+  LIBS seatwin::scenarios
+  LABELS integration)
+add_dependencies(slam_backend_test seatwin)
