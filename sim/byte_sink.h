@@ -10,6 +10,7 @@
 /// closed (an exception on the way) is removed, never left looking complete.
 
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -90,12 +91,33 @@ class StringSink final : public ByteSink {
   std::string out_;
 };
 
+/// A write fault injected into one file (tests of every writer's error path, docs/reliability.md), read from
+/// the environment variable `SEATWIN_FAULT_INJECT=<file>:<fault>` when a FileSink opens: `<file>` is the end of
+/// the file's path (`manifest.json`, `sensors/mbes/pings.bin`, a whole path; `*` is every file), `<fault>` one of
+///   - `after=N`: the file takes N bytes, then every write fails with ENOSPC (a full disk; N = 0: nothing);
+///   - `flush=K`: the K-th buffer handed to the file (K >= 1; 4 MiB blocks, the last one partial, at `Close()`
+///     for a small file) fails with ENOSPC, nothing of it written;
+///   - `close`: every byte is written, then close(2) reports ENOSPC (an NFS or delayed-allocation error).
+/// The sink then fails as on the real error (an InputError naming the file, the temporary removed). Unset (the
+/// normal case) nothing is injected.
+struct SinkFault {
+  enum class Kind { kNone, kAfterBytes, kFlush, kClose };
+  Kind kind = Kind::kNone;
+  std::uint64_t n = 0;  ///< kAfterBytes: the bytes the file takes; kFlush: the failing flush, from 1
+};
+
+/// The fault `spec` (the variable's value, see SinkFault) injects into the file at `path`: kNone when
+/// `spec` is empty or names another file.
+/// @throws InputError (naming SEATWIN_FAULT_INJECT) when `spec` is malformed.
+SinkFault SinkFaultFor(const std::string& spec, const std::filesystem::path& path);
+
 /// Bytes written to a file, atomically: into `<path>.tmp`, renamed to `<path>` by `Close()`.
 ///
 /// Files beyond one buffer (4 MiB) are written with O_DIRECT where the file system allows it: on the
 /// 2-core VMs we run on, copying through the page cache cost ≈ 2 s of system CPU per GB written (dd,
 /// 2026-12-14), direct I/O ≈ 0.2 s. Smaller files, and the last partial block, go through the page cache.
-/// @throws InputError (naming the file) when it cannot be opened, written or renamed.
+/// @throws InputError (naming the file) when it cannot be opened, written or renamed (or a SinkFault of
+/// `SEATWIN_FAULT_INJECT` fails it).
 class FileSink final : public ByteSink {
  public:
   /// Opens `<path>.tmp` (parent folders are created).
@@ -109,9 +131,13 @@ class FileSink final : public ByteSink {
   void Flush(const char* p, std::size_t n) override;
   void WriteAll(const char* p, std::size_t n);
   void SetDirect(bool on);
+  /// write(2), or the injected fault's failure (errno ENOSPC)
+  long SystemWrite(const char* p, std::size_t n, bool failing_flush);
   std::filesystem::path path_, tmp_;
   int fd_ = -1;
   bool direct_ = false;
+  SinkFault fault_;
+  std::uint64_t written_ = 0, flushes_ = 0;
 };
 
 /// Writes `content` to `path` atomically (through `<path>.tmp`, as FileSink).

@@ -3,6 +3,9 @@
 seatwin_add_test(fuzz_hostile_inputs_test SOURCES hostile_inputs_test.cpp
   LIBS seatwin::scenarios seatwin::scenes LABELS unit)
 
+# the write faults a FileSink injects (SEATWIN_FAULT_INJECT, sim/byte_sink.h)
+seatwin_add_test(fuzz_sink_fault_test SOURCES sink_fault_test.cpp LIBS seatwin::sim LABELS unit)
+
 set(fuzz_libs_scenario seatwin::scenarios)
 set(fuzz_libs_gltf seatwin::scenes)
 set(fuzz_libs_dataset seatwin::sim)
@@ -33,4 +36,12 @@ if(SEATWIN_SANITIZE MATCHES "thread")
     ${PROJECT_SOURCE_DIR}/sim/parallel_for.cpp ${PROJECT_SOURCE_DIR}/sim/assert.cpp)
   seatwin_set_target_defaults(tsan_worker_pool_test)
   target_link_libraries(tsan_worker_pool_test PRIVATE Threads::Threads Eigen3::Eigen GTest::gtest GTest::gtest_main)
+endif()
+
+# the CRC-32 of the MCAP reader without libFuzzer's coverage and at -O2 in a fuzz build: a loop without branches
+# to learn from, which with the coverage hooks (and std::array's operator[] left out of line at -O1) took 35 % of
+# fuzz_mcap's time; ASan still checks its reads
+if(SEATWIN_FUZZ)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/mcap/crc32.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/mcap
+    PROPERTIES COMPILE_OPTIONS "-fno-sanitize=fuzzer-no-link;-O2")
 endif()

@@ -1,8 +1,9 @@
 // Faults (issue 25, docs/reliability.md), end to end with the seatwin executable: kill -9 at seeded points
 // of a run, a full disk (RLIMIT_FSIZE with SIGXFSZ ignored: every write past the limit fails with EFBIG, as
-// on a full file system), a read-only or unusable output parent. The invariant everywhere: a directory at
-// a run's path is either absent or the complete run, byte for byte (DiffRunDirs against a reference run of
-// the same scenario, deterministic), and no other run is ever touched.
+// on a full file system), ENOSPC injected into each file every command writes (SEATWIN_FAULT_INJECT,
+// sim/byte_sink.h: after N bytes, on a flush, on close), a read-only or unusable output parent. The invariant
+// everywhere: a directory at a run's path is either absent or the complete run, byte for byte (DiffRunDirs against a
+// reference run of the same scenario, deterministic), and no other run is ever touched.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -11,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -31,6 +33,8 @@ fs::path Scenario() { return SourceDir() / "tests/fuzz/fault_run.yaml"; }
 struct ChildOptions {
   long file_size_limit_bytes = -1;  ///< RLIMIT_FSIZE (with SIGXFSZ ignored), -1 = none
   bool drop_root = false;           ///< run as nobody (so file permissions bind)
+  std::string fault;                ///< SEATWIN_FAULT_INJECT (sim/byte_sink.h), "" = none
+  bool no_report = false;           ///< --no-report (the Python report is most of a short run's time)
 };
 
 // starts `seatwin run <scenario> --quiet --threads 2 --out <out> [extra]`, output to `log` (a file), or to
@@ -41,6 +45,7 @@ pid_t StartRun(const fs::path& out, const fs::path& log, const ChildOptions& o =
   std::vector<const char*> argv = {exe.c_str(), "run", scenario.c_str(), "--quiet",
                                    "--threads", "2",   "--out",          out_s.c_str()};
   if (extra != nullptr) argv.push_back(extra);
+  if (o.no_report) argv.push_back("--no-report");
   argv.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -51,6 +56,7 @@ pid_t StartRun(const fs::path& out, const fs::path& log, const ChildOptions& o =
       const rlimit lim{static_cast<rlim_t>(o.file_size_limit_bytes), static_cast<rlim_t>(o.file_size_limit_bytes)};
       ::setrlimit(RLIMIT_FSIZE, &lim);
     }
+    if (!o.fault.empty()) ::setenv("SEATWIN_FAULT_INJECT", o.fault.c_str(), 1);
     if (o.drop_root && ::getuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) ::_exit(126);
     ::execv(exe.c_str(), const_cast<char* const*>(argv.data()));
     ::_exit(127);
@@ -65,10 +71,10 @@ int Wait(pid_t pid) {
 }
 
 // runs to the end with the output captured through a pipe; returns the exit code
-int RunCaptured(const fs::path& out, const ChildOptions& o, std::string* log) {
+int RunCaptured(const fs::path& out, const ChildOptions& o, std::string* log, const char* extra = nullptr) {
   int fds[2];
   if (::pipe(fds) != 0) return -1;
-  const pid_t pid = StartRun(out, "", o, nullptr, fds[1]);
+  const pid_t pid = StartRun(out, "", o, extra, fds[1]);
   ::close(fds[1]);
   char buf[4096];
   for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) log->append(buf, static_cast<std::size_t>(n));
@@ -160,6 +166,128 @@ TEST(Faults, FullDiskFailsWithAClearErrorAndLeavesNoCompleteLookingRun) {
       EXPECT_EQ(rc, 0) << context;
       ExpectAbsentOrComplete(out, context);
     }
+  }
+}
+
+// the files under `dir` (relative, sorted) with their sizes
+std::vector<std::pair<std::string, std::uintmax_t>> FilesOf(const fs::path& dir) {
+  std::vector<std::pair<std::string, std::uintmax_t>> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) files.emplace_back(fs::relative(e.path(), dir).generic_string(), e.file_size());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// the k-th of the three injected faults for a file of `size` bytes: ENOSPC after half its bytes, on its first
+// flush (for a small file: at Close, before any byte), or on close after every byte (an empty file: on close)
+std::string KthFault(std::size_t k, std::uintmax_t size) {
+  if (size == 0 || k % 3 == 2) return "close";
+  return k % 3 == 0 ? "after=" + std::to_string(size / 2) : "flush=1";
+}
+
+// what a command failed by an injected fault in `rel` must say: exit 2, the file and ENOSPC named
+void ExpectClearWriteError(int rc, const std::string& log, const std::string& rel, const std::string& context) {
+  EXPECT_EQ(rc, 2) << context << log;
+  EXPECT_NE(log.find(rel + ": write failed"), std::string::npos) << context << log;
+  EXPECT_NE(log.find("No space left on device"), std::string::npos) << context << log;
+}
+
+// the environment variable for the commands this process runs through a shell (RunSeatwin)
+struct ScopedFault {
+  explicit ScopedFault(const std::string& spec) { ::setenv("SEATWIN_FAULT_INJECT", spec.c_str(), 1); }
+  ~ScopedFault() { ::unsetenv("SEATWIN_FAULT_INJECT"); }
+};
+
+// Every file a run writes through sim::FileSink (all but report/, which the Python script draws: a failed
+// report is a warning by design, docs/reliability.md), each failed once by ENOSPC (the faults rotating): the
+// run exits 2 naming the file, and leaves nothing (a fresh path) or the previous complete run byte for byte
+// (--overwrite); never a partial folder, never a manifest that says complete. The runs skip the report (most
+// of their time; it comes after every other file) but one: manifest.json is written twice, provisional
+// (complete: false) before the report and complete after it, listing report/ too; `after=<its size - 1>` with
+// the report passes the shorter provisional one and fails the final one, the last write before the commit.
+TEST(Faults, EnospcInEveryFileOfARunFailsItClearlyAndLeavesNoCompleteLookingRun) {
+  const fs::path root = FreshTempDir("fault_inject");
+  const fs::path replaced = root / "replaced";
+  ASSERT_EQ(Wait(StartRun(replaced, root / "replaced.log")), 0) << Slurp(root / "replaced.log");
+  struct Case {
+    std::string file, fault;
+    bool no_report = true;
+  };
+  std::vector<Case> cases;
+  for (const auto& [rel, size] : FilesOf(Reference())) {
+    if (rel.rfind("report/", 0) == 0) continue;
+    cases.push_back({rel, KthFault(cases.size(), size)});
+    if (rel == "manifest.json") cases.push_back({rel, "after=" + std::to_string(size - 1), false});
+  }
+  ASSERT_GE(cases.size(), 25u);
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const bool overwrite = k % 2 == 1;
+    const fs::path target = overwrite ? replaced : root / ("fresh_" + std::to_string(k));
+    ChildOptions o;
+    o.fault = cases[k].file + ":" + cases[k].fault;
+    o.no_report = cases[k].no_report;
+    std::string log;
+    const int rc = RunCaptured(target, o, &log, overwrite ? "--overwrite" : nullptr);
+    const std::string context = o.fault + (overwrite ? " (--overwrite of a complete run): " : ": ");
+    ExpectClearWriteError(rc, log, cases[k].file, context);
+    EXPECT_FALSE(fs::exists(target.string() + ".partial")) << context;
+    if (overwrite) {
+      EXPECT_EQ(DiffRunDirs(Reference(), replaced), std::vector<std::string>{}) << context;
+    } else {
+      EXPECT_FALSE(fs::exists(target)) << context;
+    }
+  }
+}
+
+// The other writers: the bag of `run --mcap`, `export mcap` (the bag and its topic map beside it),
+// `import mcap` and `slam` (each file of the dataset or run they write): exit 2 naming the file, and no
+// output that passes as complete (no bag, no dataset or run folder, no partial folder).
+TEST(Faults, EnospcInTheBagsAndInEveryFileOfImportAndSlamIsAClearError) {
+  const fs::path root = FreshTempDir("fault_inject_other");
+  const std::string ref = Reference().string();
+  for (const std::string fault : {"run.mcap:after=5000", "run.topics.yaml:close"}) {
+    ChildOptions o;
+    o.fault = fault;
+    o.no_report = true;
+    std::string log;
+    const fs::path out = root / "with_bag";
+    ExpectClearWriteError(RunCaptured(out, o, &log, "--mcap"), log, fault.substr(0, fault.find(':')), fault + ": ");
+    EXPECT_FALSE(fs::exists(out)) << fault;
+    EXPECT_FALSE(fs::exists(out.string() + ".partial")) << fault;
+  }
+  const fs::path bag = root / "bag.mcap";
+  std::string log;
+  ASSERT_EQ(RunSeatwin("export mcap " + ref + " --out " + bag.string(), &log), 0) << log;
+  const std::uintmax_t bag_size = fs::file_size(bag);
+  for (const std::string& fault :
+       {"after=" + std::to_string(bag_size / 2), std::string("flush=1"), std::string("close")}) {
+    const fs::path failed = root / "failed.mcap";
+    ScopedFault f("failed.mcap:" + fault);
+    const int rc = RunSeatwin("export mcap " + ref + " --out " + failed.string(), &log);
+    ExpectClearWriteError(rc, log, "failed.mcap", "export, " + fault + ": ");
+    EXPECT_FALSE(fs::exists(failed)) << fault;
+    EXPECT_FALSE(fs::exists(failed.string() + ".tmp")) << fault;
+  }
+  const fs::path imported = root / "imported", slam = root / "slam";
+  ASSERT_EQ(RunSeatwin("import mcap " + bag.string() + " --out " + imported.string(), &log), 0) << log;
+  ASSERT_EQ(RunSeatwin("slam " + imported.string() + " --out " + slam.string(), &log), 0) << log;
+  const std::vector<std::pair<std::string, std::string>> commands = {
+      {"import mcap " + bag.string() + " --out ", imported.string()},
+      {"slam " + imported.string() + " --out ", slam.string()}};
+  for (const auto& [command, reference] : commands) {
+    std::size_t k = 0;
+    for (const auto& [rel, size] : FilesOf(reference)) {
+      if (rel.rfind("report/", 0) == 0 || (command[0] == 's' && rel.rfind("est/", 0) != 0 && rel != "manifest.json"))
+        continue;  // (slam writes est/ and its manifest; the rest of its run is the dataset's, copied)
+      const std::string fault = rel + ":" + KthFault(k++, size);
+      const fs::path out = root / "failed";
+      ScopedFault f(fault);
+      const int rc = RunSeatwin(command + out.string(), &log);
+      ExpectClearWriteError(rc, log, rel, command.substr(0, command.find(' ')) + ", " + fault + ": ");
+      EXPECT_FALSE(fs::exists(out)) << fault;
+      EXPECT_FALSE(fs::exists(out.string() + ".partial")) << fault;
+    }
+    EXPECT_GE(k, 3u) << command;
   }
 }
 
