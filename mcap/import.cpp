@@ -22,12 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct TopicMap {
-  std::string dvl, dvl_beams, ahrs, ahrs_rpy, depth, depth_m, usbl, usbl_polar, mbes, tf = "/tf",
-                                                                                      tf_static = "/tf_static";
-  std::string base = "base_link_frd", calib_attachment = "calib/nominal.json";
-  std::map<std::string, std::string> frame_to_sensor;  ///< sensor frame name → sensor name (dvl, ahrs, …)
-};
+}  // namespace
 
 TopicMap LoadTopicMap(const std::string& text, const std::string& file) {
   TopicMap m;
@@ -57,6 +52,8 @@ TopicMap LoadTopicMap(const std::string& text, const std::string& file) {
   }
   return m;
 }
+
+namespace {
 
 Eigen::Vector3d GetVector(CdrReader* r) {
   Eigen::Vector3d v;
@@ -313,7 +310,10 @@ void SortByTime(std::vector<T>* v) {
 
 ImportedDataset DecodeMcap(std::string bytes, const std::string& topic_map_yaml, const std::string& map_file,
                            const std::string& file) {
-  const TopicMap map = LoadTopicMap(topic_map_yaml, map_file);
+  return DecodeMcap(std::move(bytes), LoadTopicMap(topic_map_yaml, map_file), file);
+}
+
+ImportedDataset DecodeMcap(std::string bytes, const TopicMap& map, const std::string& file) {
   const McapFile mcap = ReadMcap(std::move(bytes), file);
   Decoded d = DecodeBag(mcap, map, file);
   CompleteRecords(&d);

@@ -18,6 +18,7 @@
 /// Without the calib attachment `calib/nominal.json` is built from /tf_static (mounts) with default noise.
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,18 @@ namespace seatwin::mcap {
 struct ImportSummary {
   std::size_t dvl = 0, ahrs = 0, depth = 0, usbl = 0, pings = 0;
 };
+
+/// A topic map (the keys above), parsed.
+struct TopicMap {
+  std::string dvl, dvl_beams, ahrs, ahrs_rpy, depth, depth_m, usbl, usbl_polar, mbes, tf = "/tf",
+                                                                                      tf_static = "/tf_static";
+  std::string base = "base_link_frd", calib_attachment = "calib/nominal.json";
+  std::map<std::string, std::string> frame_to_sensor;  ///< sensor frame name → sensor name (dvl, ahrs, …)
+};
+
+/// Parses a topic map's YAML `text` (named `file` in errors).
+/// @throws sim::InputError for YAML that does not parse or a section that is not a map.
+TopicMap LoadTopicMap(const std::string& text, const std::string& file);
 
 /// The records of a bag held in `bytes` (named `file` in errors), decoded with the topic map `topic_map_yaml`
 /// (named `map_file`), sorted by time: what ImportMcap writes. Pure: no file is touched.
@@ -44,6 +57,8 @@ struct ImportedDataset {
 };
 ImportedDataset DecodeMcap(std::string bytes, const std::string& topic_map_yaml, const std::string& map_file,
                            const std::string& file);
+/// The same with the map parsed (LoadTopicMap): the fuzz target parses seatwin's once.
+ImportedDataset DecodeMcap(std::string bytes, const TopicMap& map, const std::string& file);
 
 /// Reads `bag` whole, decodes the mapped topics, then writes the dataset at `out` through sim::RunDirectory
 /// (its output rule; the bag is an input): nothing is written when anything fails.

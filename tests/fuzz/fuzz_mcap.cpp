@@ -8,10 +8,11 @@
 #include "sim/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::string kTopics = seatwin::mcap::TopicsYaml();
+  // (seatwin's map parsed once: its YAML parse per input took most of the target's time)
+  static const seatwin::mcap::TopicMap kTopics = seatwin::mcap::LoadTopicMap(seatwin::mcap::TopicsYaml(),
+                                                                             "topics.yaml");
   try {
-    seatwin::mcap::DecodeMcap(std::string(reinterpret_cast<const char*>(data), size), kTopics, "topics.yaml",
-                              "fuzz.mcap");
+    seatwin::mcap::DecodeMcap(std::string(reinterpret_cast<const char*>(data), size), kTopics, "fuzz.mcap");
   } catch (const seatwin::sim::InputError&) {
   }
   return 0;

@@ -14,8 +14,11 @@ shift 2
 targets=("$@")
 [[ ${#targets[@]} -eq 0 ]] && targets=(scenario gltf dataset mcap)
 src=$(cd "$(dirname "$0")" && pwd)
-# leaks count; aborts on the first UBSan report (the build sets -fno-sanitize-recover)
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_may_return_null=0}
+# leaks count; aborts on the first UBSan report (the build sets -fno-sanitize-recover); ASan's quarantine of freed
+# memory at 32 MB, not 256: MCAP's decompression buffers then reuse mapped pages instead of faulting in fresh ones
+# (fuzz_mcap: 2.4 -> 1.0 s of CPU for 300 runs of the zstd seed), at the cost of catching a use after free only
+# within the last 32 MB freed
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_may_return_null=0:quarantine_size_mb=32}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 failed=()
 for t in "${targets[@]}"; do
