@@ -90,6 +90,15 @@ class Walker {
   // the records of [begin, end) of `s`; returns the offset after the Footer (or end)
   std::size_t Records(std::string_view s, std::size_t begin, bool in_chunk, const std::string& chunk_where);
   void Record(std::uint8_t op, std::string_view content, const std::string& where, std::size_t at);
+  // takes a chunk's uncompressed size from the file's budget (kMaxMcapExpansion), before its allocation
+  void ClaimUnpacked(std::uint64_t size) {
+    if (size > unpack_budget_)
+      throw std::runtime_error(
+          "chunks claim more than the limit kMcapUnpackFreeBytes + kMaxMcapExpansion x the "
+          "file's size uncompressed (this one " +
+          std::to_string(size) + " bytes)");
+    unpack_budget_ -= size;
+  }
   [[noreturn]] void Fail(const std::string& where, const std::string& what) const {
     throw sim::InputError(sim::FileLocation{file_}, "record at " + where + ": " + what);
   }
@@ -99,11 +108,13 @@ class Walker {
   bool footer_ = false;
   std::uint32_t data_crc_ = 0;
   std::size_t data_end_at_ = 0;
+  std::uint64_t unpack_budget_ = 0;  ///< the uncompressed bytes the chunks not yet read may still claim
 };
 
 void Walker::Run(std::string_view all) {
   if (all.size() < 16 || all.substr(0, 8) != kMagic)
     throw sim::InputError(sim::FileLocation{file_}, "byte 0: not an MCAP file (no leading magic)");
+  unpack_budget_ = kMcapUnpackFreeBytes + kMaxMcapExpansion * all.size();  // (a file under 2^55 bytes)
   const std::size_t end = Records(all, 8, false, "");
   if (!footer_)
     throw sim::InputError(sim::FileLocation{file_}, "byte " + std::to_string(all.size()) +
@@ -191,6 +202,7 @@ void Walker::Record(std::uint8_t op, std::string_view content, const std::string
       const auto crc = r.Get<std::uint32_t>("uncompressed_crc");
       const std::string compression(r.Block32("compression"));
       const std::string_view stored = r.Block64("records");
+      ClaimUnpacked(size);
       f_->storage.push_back(Decompress(compression, stored, size));
       const std::string& records = f_->storage.back();
       if (crc != 0 && ComputeCrc32(records) != crc) throw std::runtime_error("chunk CRC mismatch");

@@ -39,6 +39,12 @@ struct McapFile {
   std::deque<std::string> storage;                 ///< the file and the decompressed chunks
 };
 
+/// The chunks of one file may claim at most kMcapUnpackFreeBytes + kMaxMcapExpansion × its size uncompressed
+/// in total (a decompression bomb, or a size field of 4 GiB in a few bytes, is refused before its allocation;
+/// docs/reliability.md). Real bags compress sensor data 2–10×.
+constexpr std::uint64_t kMcapUnpackFreeBytes = std::uint64_t{64} << 20;
+constexpr std::uint64_t kMaxMcapExpansion = 256;
+
 /// Reads a whole MCAP file held in `bytes`. @throws sim::InputError (located) for any defect.
 McapFile ReadMcap(std::string bytes, const std::string& file_for_errors);
 

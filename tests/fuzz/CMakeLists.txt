@@ -1,7 +1,7 @@
 # tests/fuzz (issue 25, docs/reliability.md): the hostile-input limits; the fuzz targets, replayed over their
 # seed corpora and regression inputs in every build; with SEATWIN_FUZZ=ON (clang) the libFuzzer executables.
 seatwin_add_test(fuzz_hostile_inputs_test SOURCES hostile_inputs_test.cpp
-  LIBS seatwin::scenarios seatwin::scenes LABELS unit)
+  LIBS seatwin::scenarios seatwin::scenes seatwin::mcap LABELS unit)
 
 # the write faults a FileSink injects (SEATWIN_FAULT_INJECT, sim/byte_sink.h)
 seatwin_add_test(fuzz_sink_fault_test SOURCES sink_fault_test.cpp LIBS seatwin::sim LABELS unit)

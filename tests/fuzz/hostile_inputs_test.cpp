@@ -3,10 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "mcap/export.h"
+#include "mcap/import.h"
+#include "mcap/reader.h"
 #include "scenarios/scenario.h"
 #include "scenes/gltf_io.h"
 #include "sim/error.h"
@@ -184,6 +189,30 @@ TEST(HostileScenario, HundredMillionBeamsAreRefusedAtTheKey) {
   EXPECT_EQ(e.where().line, 5);
   EXPECT_EQ(e.key_path(), "sensors.mbes.beam_count");
   EXPECT_NE(std::string(e.what()).find("[1, 4096]"), std::string::npos) << e.what();
+}
+
+// a chunk of our own zstd export whose uncompressed_size field says 1 GiB (found by fuzz_mcap: a size field
+// of gigabytes in an 18 kB bag, zero-filled before decompression, timed out; regressions/mcap/)
+TEST(HostileMcap, ChunkClaimingAGigabyteUncompressedIsRefusedBeforeItsAllocation) {
+  std::ifstream in(std::string(SEATWIN_TEST_SOURCE_DIR) + "/tests/fuzz/corpus/mcap/all_sensors_zstd.mcap",
+                   std::ios::binary);
+  std::string bag((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_GT(bag.size(), 1000u);
+  std::size_t at = 8;  // (after the magic) the records: opcode, length, content; a chunk is opcode 6
+  for (std::uint64_t len = 0; at + 9 <= bag.size() && bag[at] != 6; at += 9 + len) std::memcpy(&len, &bag[at + 1], 8);
+  ASSERT_LT(at + 9 + 24, bag.size()) << "no chunk in the seed";
+  const std::uint64_t gib = std::uint64_t{1} << 30;  // content: start time, end time, uncompressed_size
+  std::memcpy(&bag[at + 9 + 16], &gib, 8);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    mcap::DecodeMcap(bag, mcap::TopicsYaml(), "topics.yaml", "bomb.mcap");
+    ADD_FAILURE() << "read";
+  } catch (const sim::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bomb.mcap"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("kMaxMcapExpansion"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::to_string(gib) + " bytes"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
 }
 
 }  // namespace
