@@ -23,14 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct TopicMap {
-  std::string dvl, dvl_beams, ahrs, ahrs_rpy, depth, depth_m, usbl, usbl_polar, mbes, gps, tf = "/tf",
-                                                                                           tf_static = "/tf_static";
-  GeodeticOrigin origin;  ///< where W's origin is on WGS-84 (gps.geodetic_origin)
-  std::string base = "base_link_frd", calib_attachment = "calib/nominal.json";
-  std::map<std::string, std::string> frame_to_sensor;  ///< sensor frame name → sensor name (dvl, ahrs, …)
-};
-
 // gps.geodetic_origin: [LAT, LON] or [LAT, LON, ALT] (deg, deg, m), finite
 GeodeticOrigin GeodeticOriginOf(const YAML::Node& o, const std::string& file) {
   const auto fail = [&](const std::string& found) {
@@ -49,6 +41,8 @@ GeodeticOrigin GeodeticOriginOf(const YAML::Node& o, const std::string& file) {
   }
   return {v[0], v[1], v[2]};
 }
+
+}  // namespace
 
 TopicMap LoadTopicMap(const std::string& text, const std::string& file) {
   TopicMap m;
@@ -81,6 +75,8 @@ TopicMap LoadTopicMap(const std::string& text, const std::string& file) {
   }
   return m;
 }
+
+namespace {
 
 Eigen::Vector3d GetVector(CdrReader* r) {
   Eigen::Vector3d v;
@@ -357,6 +353,10 @@ ImportedDataset DecodeMcap(std::string bytes, const std::string& topic_map_yaml,
                            const std::string& file, const std::optional<GeodeticOrigin>& origin) {
   TopicMap map = LoadTopicMap(topic_map_yaml, map_file);
   if (origin) map.origin = *origin;
+  return DecodeMcap(std::move(bytes), map, file);
+}
+
+ImportedDataset DecodeMcap(std::string bytes, const TopicMap& map, const std::string& file) {
   const McapFile mcap = ReadMcap(std::move(bytes), file);
   Decoded d = DecodeBag(mcap, map, file);
   CompleteRecords(&d);
