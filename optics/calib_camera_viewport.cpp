@@ -9,6 +9,7 @@
 
 #include "optics/calib_covariance.h"
 #include "optics/calib_snell.h"
+#include "optics/calib_solve.h"
 
 namespace seatwin::optics {
 namespace {
@@ -111,22 +112,14 @@ CameraViewportResult CalibrateCameraViewport(const Pinhole& pinhole, const FlatP
     }
   }
   if (!options.estimate_thickness) problem.SetManifold(uvdt, new ceres::SubsetManifold(4, {3}));
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_SCHUR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
-  so.gradient_tolerance = 1e-20;
-  so.num_threads = 1;
-  ceres::Solver::Summary sum;
-  ceres::Solve(so, &problem, &sum);
-  out.iterations = static_cast<int>(sum.iterations.size()) - 1;
-  out.converged = sum.termination_type == ceres::CONVERGENCE;
-  out.message = sum.BriefReport();
   const int free_params = (options.estimate_thickness ? 4 : 3) + 6 * static_cast<int>(views.size());
   // each corner's 3-vector residual is orthogonal to r2: 2 degrees of freedom per corner
-  const int dof = 2 * (out.residuals / 3) - free_params;
-  const double sigma2 = 2.0 * sum.final_cost / std::max(1, dof);
+  const CalibSolveSummary sum = SolveCalibration(&problem, options.max_iterations,
+                                                 2 * (out.residuals / 3) - free_params);
+  out.iterations = sum.iterations;
+  out.converged = sum.converged;
+  out.message = sum.message;
+  const double sigma2 = sum.sigma2;
   out.sigma_hat_rad = std::sqrt(sigma2);
   out.rms_rad = std::sqrt(2.0 * sum.final_cost / std::max(1, out.residuals / 3));  // per corner
   out.covariance_ok = BlockCovariance<4>(&problem, uvdt, sigma2, &out.covariance);

@@ -9,7 +9,8 @@
 #include <vector>
 
 #include "optics/calib_covariance.h"
-#include "optics/calib_snell.h"
+#include "optics/calib_laser_path.h"
+#include "optics/calib_solve.h"
 
 namespace seatwin::optics {
 namespace {
@@ -33,11 +34,6 @@ void Rotate(const Eigen::Matrix3d& R0, const T* w, const T* v_local, T* out) {
   for (int i = 0; i < 3; ++i) out[i] = R0(i, 0) * u[0] + R0(i, 1) * u[1] + R0(i, 2) * u[2];
 }
 
-template <class T>
-T Dot(const T* a, const T* b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 // (A1) for one point
 struct InAirResidual {
   Eigen::Matrix3d R0_M, R0_L;
@@ -51,30 +47,16 @@ struct InAirResidual {
     T m[3], tM[3];
     Rotate(R0_M, p + 2, z_rot, m);
     for (int i = 0; i < 3; ++i) tM[i] = t0_M[i] + p[5] * R0_M(i, 1) + p[6] * R0_M(i, 2);
-    // the fan ray from t_CL, reflected
+    // the fan ray from t_CL, reflected, through the port slab (nominal, in air)
     const T fan[3] = {cos(alpha[0]), sin(alpha[0]), T(0.0)};
-    T r0[3], p1[3], r1[3], p2[3], r2[3], p3[3], r3[3];
+    T r0[3];
     Rotate(R0_L, p + 10, fan, r0);
-    const T* tL = p + 7;
-    const T mr0 = Dot(m, r0);
-    T d_tL[3] = {tM[0] - tL[0], tM[1] - tL[1], tM[2] - tL[2]};
-    const T l1 = (Dot(m, d_tL) + p[1]) / mr0;
-    for (int i = 0; i < 3; ++i) {
-      p1[i] = tL[i] + l1 * r0[i];
-      r1[i] = r0[i] - 2.0 * mr0 * m[i];
-    }
-    // the port slab (nominal, in air)
-    const T nn[3] = {T(n[0]), T(n[1]), T(n[2])};
-    const T l2 = (port_offset - Dot(nn, p1)) / Dot(nn, r1);
-    for (int i = 0; i < 3; ++i) p2[i] = p1[i] + l2 * r1[i];
-    CalibSnell(r1, nn, eta_ag, r2);
-    const T l3 = thickness / Dot(nn, r2);
-    for (int i = 0; i < 3; ++i) p3[i] = p2[i] + l3 * r2[i];
-    CalibSnell(r2, nn, eta_ga, r3);
-    const T q[3] = {P[0] - p3[0], P[1] - p3[1], P[2] - p3[2]};
-    e[0] = r3[1] * q[2] - r3[2] * q[1];
-    e[1] = r3[2] * q[0] - r3[0] * q[2];
-    e[2] = r3[0] * q[1] - r3[1] * q[0];
+    const CalibSlab<T> slab{.n = {T(n[0]), T(n[1]), T(n[2])},
+                            .offset = T(port_offset),
+                            .thickness = T(thickness),
+                            .eta_ag = eta_ag,
+                            .eta_go = eta_ga};
+    CalibLaserPathError(p + 7, r0, m, CalibDot(m, tM) + p[1], slab, P.data(), e);
     return true;
   }
 };

@@ -9,7 +9,8 @@
 
 #include "optics/calib_camera_viewport.h"
 #include "optics/calib_covariance.h"
-#include "optics/calib_snell.h"
+#include "optics/calib_laser_path.h"
+#include "optics/calib_solve.h"
 
 namespace seatwin::optics {
 namespace {
@@ -28,25 +29,15 @@ struct LaserResidual {
     const T nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     for (T& v : n) v /= nn;
     const T ca = cos(alpha[0]), sa = sin(alpha[0]);
-    T r0[3], p1[3], r1[3], p2[3], r2[3], p3[3], r3[3];
-    for (int i = 0; i < 3; ++i) r0[i] = ca * ex[i] + sa * ey[i];
-    const T mr0 = m[0] * r0[0] + m[1] * r0[1] + m[2] * r0[2];
-    const T l1 = (m_offset - m.dot(L)) / mr0;
+    T r0[3], tL[3], mm[3];
     for (int i = 0; i < 3; ++i) {
-      p1[i] = L[i] + l1 * r0[i];
-      r1[i] = r0[i] - 2.0 * mr0 * m[i];
+      r0[i] = ca * ex[i] + sa * ey[i];
+      tL[i] = T(L[i]);
+      mm[i] = T(m[i]);
     }
-    const T l2 = (uvdt[2] - (n[0] * p1[0] + n[1] * p1[1] + n[2] * p1[2])) /
-                 (n[0] * r1[0] + n[1] * r1[1] + n[2] * r1[2]);
-    for (int i = 0; i < 3; ++i) p2[i] = p1[i] + l2 * r1[i];
-    CalibSnell(r1, n, eta_ag, r2);
-    const T l3 = uvdt[3] / (n[0] * r2[0] + n[1] * r2[1] + n[2] * r2[2]);
-    for (int i = 0; i < 3; ++i) p3[i] = p2[i] + l3 * r2[i];
-    CalibSnell(r2, n, eta_gw, r3);
-    const T q[3] = {P[0] - p3[0], P[1] - p3[1], P[2] - p3[2]};
-    e[0] = r3[1] * q[2] - r3[2] * q[1];
-    e[1] = r3[2] * q[0] - r3[0] * q[2];
-    e[2] = r3[0] * q[1] - r3[1] * q[0];
+    const CalibSlab<T> slab{
+        .n = {n[0], n[1], n[2]}, .offset = uvdt[2], .thickness = uvdt[3], .eta_ag = eta_ag, .eta_go = eta_gw};
+    CalibLaserPathError(tL, r0, mm, T(m_offset), slab, P.data(), e);
     return true;
   }
 };
@@ -97,20 +88,12 @@ LaserViewportResult CalibrateLaserViewport(const LaserProjector& nominal, const 
   }
   out.points = static_cast<int>(points.size());
   if (!options.estimate_thickness) problem.SetManifold(uvdt, new ceres::SubsetManifold(4, {3}));
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_SCHUR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
-  so.gradient_tolerance = 1e-20;
-  so.num_threads = 1;
-  ceres::Solver::Summary sum;
-  ceres::Solve(so, &problem, &sum);
-  out.iterations = static_cast<int>(sum.iterations.size()) - 1;
-  out.converged = sum.termination_type == ceres::CONVERGENCE;
-  out.message = sum.BriefReport();
-  const int dof = out.points - (options.estimate_thickness ? 4 : 3);
-  const double sigma2 = 2.0 * sum.final_cost / std::max(1, dof);
+  const CalibSolveSummary sum = SolveCalibration(&problem, options.max_iterations,
+                                                 out.points - (options.estimate_thickness ? 4 : 3));
+  out.iterations = sum.iterations;
+  out.converged = sum.converged;
+  out.message = sum.message;
+  const double sigma2 = sum.sigma2;
   out.sigma_hat_m = std::sqrt(sigma2);
   out.rms_m = std::sqrt(2.0 * sum.final_cost / std::max(1, out.points));
   out.covariance_ok = BlockCovariance<4>(&problem, uvdt, sigma2, &out.covariance);
