@@ -22,6 +22,11 @@ bool BlockCovariance(ceres::Problem* problem, double* x, double sigma2, Eigen::M
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = -1;
+  // only directions the problem truly lacks: a weakly observed direction held by a prior has an eigenvalue
+  // ratio ~1e-14 (calib_laser_in_air: the mirror roll's 2° prior beside ρ's 1e3 m/rad), which Ceres's
+  // default 1e-14 cut treats as null and so reports a σ hundreds of times too small. The SVD is of J, whose
+  // singular values are accurate to ~1e-16·σ_max: a 1e-24 cut on their squared ratio is still well defined
+  co.min_reciprocal_condition_number = 1e-24;
   ceres::Covariance cov(co);
   const std::vector<std::pair<const double*, const double*>> blocks{{x, x}};
   if (!cov.Compute(blocks, problem)) return false;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -77,12 +78,23 @@ InAirResidual MakeResidual(const LaserProjector& nominal, const InAirLaserPoint&
 
 using InAirCost = ceres::AutoDiffCostFunction<InAirResidual, 3, 13, 1>;
 
-// the datasheet prior on δ, scaled to the point residuals
-struct DeltaPrior {
-  double delta0, weight;
+// (A2) the datasheet priors, in units of the point residuals (weight = point σ / prior σ): δ, the mirror's
+// roll about its axis (w_M x) and the laser's focal point within its fan plane, R_CLᵀ(t_CL − t0_L) x, y
+struct InAirPrior {
+  Eigen::Matrix3d R0_L;
+  Eigen::Vector3d t0_L;
+  double delta0, w_delta, w_roll, w_focal;
   template <class T>
   bool operator()(const T* p, T* r) const {
-    r[0] = weight * (p[1] - delta0);
+    r[0] = w_delta * (p[1] - delta0);
+    r[1] = w_roll * p[2];
+    T d[3], d_L0[3], d_L[3];
+    for (int i = 0; i < 3; ++i) d[i] = p[7 + i] - t0_L[i];
+    for (int i = 0; i < 3; ++i) d_L0[i] = R0_L(0, i) * d[0] + R0_L(1, i) * d[1] + R0_L(2, i) * d[2];
+    const T minus_w[3] = {-p[10], -p[11], -p[12]};
+    ceres::AngleAxisRotatePoint(minus_w, d_L0, d_L);
+    r[2] = w_focal * d_L[0];
+    r[3] = w_focal * d_L[1];
     return true;
   }
 };
@@ -97,6 +109,116 @@ void ToModel(const LaserProjector& nominal, const Vec13& p, InAirLaserResult* ou
   out->mirror.X_CM.translation() = nominal.mirror().X_CM.translation() + p(5) * R0_M.col(1) + p(6) * R0_M.col(2);
   out->X_CL.linear() = nominal.X_CL().linear() * Exp(p.segment<3>(10));
   out->X_CL.translation() = p.segment<3>(7);
+}
+
+// ---- the closed-form start (Palomer Ch.6 §4.1.2) ----
+
+struct StepPlane {
+  double step;
+  Plane3 plane;
+};
+
+// the nominal sheet normal at a step: the fan normal z_L reflected on the mirror, to orient the fits
+Eigen::Vector3d NominalSheetNormal(const LaserProjector& nominal, double step) {
+  const Eigen::Vector3d m = nominal.Mirror(step).plane.normal, z = nominal.X_CL().linear().col(2);
+  return z - 2.0 * m.dot(z) * m;
+}
+
+// (C1) the least-squares plane of each step's points (smallest singular vector of the centred points); only
+// steps whose points span a plane (≥ 2 projection planes: one plane's points of a step are a line)
+std::vector<StepPlane> FitStepPlanes(const LaserProjector& nominal, const std::vector<InAirLaserPoint>& points) {
+  std::map<double, std::vector<Eigen::Vector3d>> by_step;
+  for (const InAirLaserPoint& q : points) by_step[q.step].push_back(q.P_C);
+  std::vector<StepPlane> out;
+  for (const auto& [step, P] : by_step) {
+    if (P.size() < 3) continue;
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& x : P) c += x;
+    c /= static_cast<double>(P.size());
+    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    for (const auto& x : P) S += (x - c) * (x - c).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S);  // ascending eigenvalues
+    if (!(es.eigenvalues()(1) > 1e-6 * es.eigenvalues()(2))) continue;
+    Eigen::Vector3d n = es.eigenvectors().col(0);
+    if (n.dot(NominalSheetNormal(nominal, step)) < 0.0) n = -n;
+    out.push_back({step, {n, n.dot(c)}});
+  }
+  return out;
+}
+
+// (C2) the mirror normals of the steps, m_j ∥ z_L − n_j (the reflection that takes the fan normal z_L to
+// the sheet normal n_j), oriented as the nominal's; and the rotation axis, the direction orthogonal to all
+// of them (the thesis averages the consecutive sheets' intersection lines: the same when the fan plane
+// contains the axis)
+std::vector<Eigen::Vector3d> MirrorNormals(const std::vector<StepPlane>& planes, const Eigen::Vector3d& z_L,
+                                           const LaserProjector& nominal) {
+  std::vector<Eigen::Vector3d> m;
+  for (const StepPlane& p : planes) {
+    Eigen::Vector3d v = (z_L - p.plane.normal).normalized();
+    if (v.dot(nominal.Mirror(p.step).plane.normal) < 0.0) v = -v;
+    m.push_back(v);
+  }
+  return m;
+}
+
+Eigen::Vector3d AxisDirection(const std::vector<Eigen::Vector3d>& normals, const Eigen::Vector3d& x_nominal) {
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& n : normals) S += n * n.transpose();
+  const Eigen::Vector3d a = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvectors().col(0);
+  return a.dot(x_nominal) < 0.0 ? Eigen::Vector3d(-a) : a;
+}
+
+// (C3) ρ: the mirror normal turns by ρ per step about the axis; θ_j = θ_0 + ρ·s_j by least squares
+double StepAngle(const std::vector<StepPlane>& planes, const std::vector<Eigen::Vector3d>& normals,
+                 const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d u0 = (normals[0] - normals[0].dot(axis) * axis).normalized();
+  double ss = 0.0, st = 0.0, s1 = 0.0, t1 = 0.0;
+  for (size_t j = 0; j < planes.size(); ++j) {
+    const Eigen::Vector3d u = normals[j] - normals[j].dot(axis) * axis;
+    const double th = std::atan2(axis.dot(u0.cross(u)), u0.dot(u)), step = planes[j].step;
+    ss += step * step;
+    st += step * th;
+    s1 += step;
+    t1 += th;
+  }
+  const double k = static_cast<double>(planes.size());
+  return (k * st - s1 * t1) / (k * ss - s1 * s1);
+}
+
+// (C4) a point of the axis: the point ⟂ the axis nearest to every sheet, Σ(n_j·p − d_j)² (the sheets pass
+// through the axis for δ = 0 and a fan plane containing it; the refinement removes the δ-sized bias)
+Eigen::Vector3d AxisPoint(const std::vector<StepPlane>& planes, const Eigen::Vector3d& axis,
+                          const Eigen::Vector3d& t_nominal) {
+  const Eigen::Vector3d b1 = axis.unitOrthogonal(), b2 = axis.cross(b1);
+  Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d r = Eigen::Vector2d::Zero();
+  for (const StepPlane& p : planes) {
+    const Eigen::Vector2d g(p.plane.normal.dot(b1), p.plane.normal.dot(b2));
+    A += g * g.transpose();
+    r += g * (p.plane.offset_m - p.plane.normal.dot(axis) * axis.dot(t_nominal));
+  }
+  const Eigen::Vector2d xy = A.ldlt().solve(r);
+  return xy(0) * b1 + xy(1) * b2 + axis.dot(t_nominal) * axis;
+}
+
+// (C5) the fan plane: each sheet reflected back on its mirror plane m·x = c, x' = x − 2(m·x − c)m, averaged
+Plane3 FanPlane(const std::vector<StepPlane>& planes, const LaserProjector& mirror_only, const Eigen::Vector3d& z_L) {
+  Eigen::Vector3d n_sum = Eigen::Vector3d::Zero();
+  double d_sum = 0.0;
+  for (const StepPlane& p : planes) {
+    const Plane3 m = mirror_only.Mirror(p.step).plane;
+    const Eigen::Vector3d x0 = p.plane.offset_m * p.plane.normal;
+    Eigen::Vector3d n = p.plane.normal - 2.0 * m.normal.dot(p.plane.normal) * m.normal;
+    double d = n.dot(x0 - 2.0 * (m.normal.dot(x0) - m.offset_m) * m.normal);
+    if (n.dot(z_L) < 0.0) {
+      n = -n;
+      d = -d;
+    }
+    n_sum += n;
+    d_sum += d;
+  }
+  const double k = static_cast<double>(planes.size());
+  return {n_sum.normalized(), d_sum / k / (n_sum.norm() / k)};
 }
 
 }  // namespace
@@ -127,50 +249,103 @@ void InAirLaserResidual(const LaserProjector& nominal, const InAirLaserPoint& po
   f.Evaluate(params, e3, (J_params != nullptr || J_alpha != nullptr) ? jac : nullptr);
 }
 
+InAirLaserStart InAirLaserClosedForm(const LaserProjector& nominal, const std::vector<InAirLaserPoint>& points) {
+  InAirLaserStart out{.mirror = nominal.mirror(), .X_CL = nominal.X_CL(), .ok = false};
+  const std::vector<StepPlane> planes = FitStepPlanes(nominal, points);
+  if (planes.size() < 3) return out;
+  // alternate (C2)–(C5) from the nominal fan normal: each pass's fan plane gives the next pass's mirror normals
+  Eigen::Vector3d z_L = nominal.X_CL().linear().col(2);
+  for (int pass = 0; pass < 4; ++pass) {
+    const std::vector<Eigen::Vector3d> normals = MirrorNormals(planes, z_L, nominal);
+    const Eigen::Vector3d axis = AxisDirection(normals, nominal.mirror().X_CM.linear().col(0));
+    out.mirror.step_rad = StepAngle(planes, normals, axis);
+    // the mirror's zero (its roll about the axis) is held at the nominal: with the laser turned by twice the
+    // roll about the axis it gives the same rays (exactly for δ = 0); the refinement's prior (A2) keeps it
+    const Eigen::Vector3d m0 = nominal.Mirror(0.0).plane.normal;
+    const Eigen::Vector3d z_M = (m0 - m0.dot(axis) * axis).normalized();
+    out.mirror.X_CM.linear() << axis, z_M.cross(axis), z_M;
+    out.mirror.X_CM.translation() = AxisPoint(planes, axis, nominal.mirror().X_CM.translation());
+    const LaserProjector mirror_only(nominal.X_CL(), out.mirror, nominal.port().geometry(), nominal.alpha_begin_rad(),
+                                     nominal.alpha_end_rad());
+    const Plane3 fan = FanPlane(planes, mirror_only, nominal.X_CL().linear().col(2));
+    z_L = fan.normal;
+    // the laser frame: z_L the fan normal, x_L the nominal's projected into the fan plane, the origin the
+    // nominal's projected onto it (its place within the fan plane needs the stripe's end points, rarely seen)
+    const Eigen::Vector3d x0 = nominal.X_CL().linear().col(0);
+    const Eigen::Vector3d x_L = (x0 - x0.dot(fan.normal) * fan.normal).normalized();
+    out.X_CL.linear() << x_L, fan.normal.cross(x_L), fan.normal;
+    const Eigen::Vector3d t0 = nominal.X_CL().translation();
+    out.X_CL.translation() = t0 - (fan.normal.dot(t0) - fan.offset_m) * fan.normal;
+  }
+  out.ok = std::isfinite(out.mirror.step_rad) && out.mirror.step_rad > 0.0;
+  return out;
+}
+
+namespace {
+
+// adds the point residuals (A1) with their fan-angle blocks; returns how many end groups are observed
+int AddPoints(const LaserProjector& nominal, const LaserProjector& start, const std::vector<InAirLaserPoint>& points,
+              double* p, std::vector<double>* alpha, double* edges, ceres::Problem* problem) {
+  bool seen[2] = {false, false};
+  for (size_t k = 0; k < points.size(); ++k) {
+    double a = 0.0;
+    const LaserRay through = start.RayThrough(points[k].P_C, start.Mirror(points[k].step), &a);
+    (*alpha)[k] = through.valid ? a : 0.5 * (edges[0] + edges[1]);
+    double* block = points[k].end < 0 ? &edges[0] : points[k].end > 0 ? &edges[1] : &(*alpha)[k];
+    if (points[k].end != 0) seen[points[k].end > 0 ? 1 : 0] = true;
+    problem->AddResidualBlock(new InAirCost(new InAirResidual(MakeResidual(nominal, points[k]))), nullptr, p, block);
+  }
+  return (seen[0] ? 1 : 0) + (seen[1] ? 1 : 0);
+}
+
+// adds the priors (A2) that are asked for; returns how many residual rows they add
+int AddPriors(const LaserProjector& nominal, const InAirLaserOptions& o, double* p, ceres::Problem* problem) {
+  const auto weight = [&](double sigma) { return sigma > 0.0 ? o.point_sigma_m / sigma : 0.0; };
+  const InAirPrior prior{.R0_L = nominal.X_CL().linear(),
+                         .t0_L = nominal.X_CL().translation(),
+                         .delta0 = nominal.mirror().surface_offset_m,
+                         .w_delta = weight(o.delta_prior_sigma_m),
+                         .w_roll = weight(o.mirror_roll_prior_sigma_rad),
+                         .w_focal = weight(o.focal_point_prior_sigma_m)};
+  const int rows = (prior.w_delta > 0.0 ? 1 : 0) + (prior.w_roll > 0.0 ? 1 : 0) + (prior.w_focal > 0.0 ? 2 : 0);
+  if (rows > 0)
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<InAirPrior, 4, 13>(new InAirPrior(prior)), nullptr, p);
+  return rows;
+}
+
+}  // namespace
+
 InAirLaserResult CalibrateLaserInAir(const LaserProjector& nominal, const std::vector<InAirLaserPoint>& points,
                                      const InAirLaserOptions& options) {
   InAirLaserResult out;
-  Vec13 p = InAirLaserParameters(nominal, nominal.mirror(), nominal.X_CL());
+  InAirLaserStart start{.mirror = nominal.mirror(), .X_CL = nominal.X_CL(), .ok = false};
+  if (options.closed_form_start) start = InAirLaserClosedForm(nominal, points);
+  if (options.start != nullptr) start = *options.start;
+  out.closed_form_ok = start.ok;
+  if (!start.ok) start = {.mirror = nominal.mirror(), .X_CL = nominal.X_CL(), .ok = false};
+  const LaserProjector start_model(start.X_CL, start.mirror, nominal.port().geometry(), nominal.alpha_begin_rad(),
+                                   nominal.alpha_end_rad());
+  Vec13 p = InAirLaserParameters(nominal, start.mirror, start.X_CL);
+  p(12) = 0.0;  // the gauge: a rotation about z_L only renames α
   std::vector<double> alpha(points.size());
   double edges[2] = {nominal.alpha_begin_rad(), nominal.alpha_end_rad()};
   ceres::Problem problem;
-  for (size_t k = 0; k < points.size(); ++k) {
-    double a = 0.0;
-    const LaserRay through = nominal.RayThrough(points[k].P_C, nominal.Mirror(points[k].step), &a);
-    alpha[k] = through.valid ? a : 0.5 * (edges[0] + edges[1]);
-    double* block = points[k].end < 0 ? &edges[0] : points[k].end > 0 ? &edges[1] : &alpha[k];
-    problem.AddResidualBlock(new InAirCost(new InAirResidual(MakeResidual(nominal, points[k]))), nullptr, p.data(),
-                             block);
-  }
+  const int edge_groups = AddPoints(nominal, start_model, points, p.data(), &alpha, edges, &problem);
+  const int prior_rows = AddPriors(nominal, options, p.data(), &problem);
   out.points = static_cast<int>(points.size());
-  if (options.delta_prior_sigma_m > 0.0)
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<DeltaPrior, 1, 13>(
-            new DeltaPrior{nominal.mirror().surface_offset_m, options.point_sigma_m / options.delta_prior_sigma_m}),
-        nullptr, p.data());
-  // the gauge: a rotation about z_L only renames α (held at the nominal). The mirror's rotation about its own
-  // axis is nearly undone by the laser rotated by 2ε about it, exactly only for δ = 0: it stays free
   problem.SetManifold(p.data(), new ceres::SubsetManifold(13, {12}));
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_SCHUR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
-  so.gradient_tolerance = 1e-20;
-  so.num_threads = 1;
-  ceres::Solver::Summary sum;
-  ceres::Solve(so, &problem, &sum);
-  out.iterations = static_cast<int>(sum.iterations.size()) - 1;
-  out.converged = sum.termination_type == ceres::CONVERGENCE;
-  out.message = sum.BriefReport();
   int interior = 0;
   for (const auto& q : points) interior += q.end == 0 ? 1 : 0;
-  // two residual degrees of freedom a point, one per interior α, two edge angles, 12 model parameters
-  const int dof = 2 * out.points - interior - 2 - 12 + (options.delta_prior_sigma_m > 0.0 ? 1 : 0);
-  const double sigma2 = 2.0 * sum.final_cost / std::max(1, dof);
-  out.sigma_hat_m = std::sqrt(sigma2);
+  // two residual degrees of freedom a point, one per interior α and observed edge angle, 12 model parameters
+  const CalibSolveSummary sum = SolveCalibration(&problem, options.max_iterations,
+                                                 2 * out.points - interior - edge_groups - 12 + prior_rows);
+  out.iterations = sum.iterations;
+  out.converged = sum.converged;
+  out.message = sum.message;
+  out.final_cost = sum.final_cost;
+  out.sigma_hat_m = std::sqrt(sum.sigma2);
   out.rms_m = std::sqrt(2.0 * sum.final_cost / std::max(1, out.points));
-  out.covariance_ok = BlockCovariance<13>(&problem, p.data(), sigma2, &out.covariance);
+  out.covariance_ok = BlockCovariance<13>(&problem, p.data(), sum.sigma2, &out.covariance);
   ToModel(nominal, p, &out);
   out.alpha_begin_rad = edges[0];
   out.alpha_end_rad = edges[1];

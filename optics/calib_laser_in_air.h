@@ -1,16 +1,30 @@
 #pragma once
 /// @file
-/// Calibration step 2 (Palomer Ch.6 §4.1.2), its joint refinement: the in-air laser and mirror–galvanometer
-/// Π = {ρ, δ, C_t_M} and the laser pose C_t_L from stripe points on projection planes in air, starting from a
-/// nominal description (the design values). The thesis's closed-form start (per-step planes, axis from
-/// consecutive intersections, ρ from their angles, the laser plane by reflection) is not built: the
-/// refinement starts from the nominal instead.
+/// Calibration step 2 (Palomer Ch.6 §4.1.2): the in-air laser and mirror–galvanometer Π = {ρ, δ, C_t_M}
+/// and the laser pose C_t_L from stripe points on projection planes in air: the thesis's closed-form start
+/// (InAirLaserClosedForm: per-step planes (C1), the axis orthogonal to all their normals (C2), ρ from their
+/// turn per step (C3), a point of the axis (C4), the fan plane by reflection (C5)), then the joint
+/// refinement (A1) with datasheet priors (A2).
 ///
-/// STATUS (issue 20 item 3, not finished): recovered exactly from noise-free points (parameters to 1e-6,
-/// rays to 1e-12; ≈ 270 LM iterations: the valley is long) and the Jacobians are checked; but with 0.3 px noise
-/// from the nominal it slides 4–12 cm along the near-degenerate valleys (δ ↔ axis position ↔ laser origin;
-/// mirror zero angle ↔ laser rotation about the axis, exact for δ = 0), with or without a 1 mm prior on δ,
-/// while reporting σ(t_CL) of millimetres. Do not use its result as a calibration yet.
+/// Why it drifted 4–12 cm from the nominal under 0.3 px noise (issue 20, before the priors): three
+/// directions of the 12 parameters are not, or barely, observable from stripe points in air —
+///  1. the laser's focal point within its own fan plane (t_CL along x_L, y_L): exactly unobservable unless
+///     the stripe's end points (the fan's edge rays) are seen; the default 55° fan is wider than the
+///     camera's 35° field, so they never are (with α free per point, any origin in the fan plane gives the
+///     same sheets);
+///  2. the mirror's roll ε about its axis (w_M x): the laser turned by 2ε about the axis gives the same
+///     rays exactly for δ = 0; for δ ≠ 0 the virtual sources move by 2δ(R(ε) − I)·m(s), a few µm after the
+///     other parameters absorb it;
+///  3. δ itself: its shift 2δ·m(s) of the virtual sources is nearly absorbed by the axis position over the
+///     19° arc (linearised σ(δ) ≈ 13 mm at the truth for a 2 mm δ).
+/// The valley they span is curved: the linearised covariance (mm) underestimated the drift (decimetres)
+/// while the χ² fell by ≈ χ²₁₂ along it, i.e. the data could not tell the drifted solutions from the truth
+/// (measured in tests/optics/calib_laser_in_air_test.cpp). Not a noise-weighting problem, nor the start.
+/// The fix is the priors (A2), the datasheet knowledge a lab has anyway: residuals
+///   (δ − δ0)·σ_p/σ_δ,  w_M,x·σ_p/σ_roll,  [R_CLᵀ(t_CL − t0_L)]_{x,y}·σ_p/σ_focal,
+/// in units of the point residual σ_p; with them the covariance is honest (σ of an unobservable direction ≈
+/// its prior σ) and the estimates land within 3σ of the truth. Set a σ to 0 to drop its prior (the
+/// noise-free recovery test does: the noise-free optimum is exact).
 ///
 /// Inputs: per stripe point, its mirror step, P_C (camera ray ∩ plane, frame C, metres) and whether it is
 /// an end of the stripe (the fan's edge rays α0, α1: the thesis's groups P↑, P↓, which fix the laser's focal
@@ -51,8 +65,10 @@ struct InAirLaserResult {
   Eigen::Matrix<double, 13, 1> parameters = Eigen::Matrix<double, 13, 1>::Zero();  ///< in the covariance's order
   Eigen::Matrix<double, 13, 13> covariance = Eigen::Matrix<double, 13, 13>::Zero();
   double sigma_hat_m = 0.0, rms_m = 0.0;
+  double final_cost = 0.0;  ///< ½Σr² of (A1) + (A2) at the estimate
   int points = 0, iterations = 0;
   bool converged = false, covariance_ok = false;
+  bool closed_form_ok = false;  ///< the closed-form start was used (false: the nominal)
   std::string message;
 };
 
@@ -67,15 +83,30 @@ Eigen::Matrix<double, 13, 1> InAirLaserParameters(const LaserProjector& nominal,
 void InAirLaserResidual(const LaserProjector& nominal, const InAirLaserPoint& point, const double* params13,
                         double alpha_rad, double* e3, double* J_params = nullptr, double* J_alpha = nullptr);
 
-/// Estimates Π and C_t_L from `points`, starting from `nominal` (its mirror, laser pose, fan and port).
-/// @pre points from ≥ 3 planes and ≥ 3 steps, with end points.
-/// `delta_prior_sigma_m` > 0 adds the prior residual (δ − δ_nominal)/σ_prior·σ̂_px (the mirror's datasheet
-/// tolerance; δ is weakly observable from a short arc of virtual sources), in units of `point_sigma_m`.
+/// The closed-form start (C1)–(C5): ρ, the axis (direction and a point) and the fan plane from the points;
+/// the mirror's roll, δ, the focal point's place in the fan plane, the fan's x_L and its edges from
+/// `nominal`. `ok` false (and the nominal returned) with fewer than 3 steps seen on ≥ 2 planes each.
+struct InAirLaserStart {
+  GalvoMirror mirror;
+  Eigen::Isometry3d X_CL = Eigen::Isometry3d::Identity();
+  bool ok = false;
+};
+InAirLaserStart InAirLaserClosedForm(const LaserProjector& nominal, const std::vector<InAirLaserPoint>& points);
+
+/// Options of the refinement. Prior σ's are the datasheet tolerances about `nominal` (0: no prior).
 struct InAirLaserOptions {
   int max_iterations = 1000;
-  double delta_prior_sigma_m = 0.0;  ///< 0: no prior
-  double point_sigma_m = 1e-4;       ///< the expected point residual scale, to weight the prior
+  bool closed_form_start = true;               ///< false: start from the nominal
+  const InAirLaserStart* start = nullptr;      ///< if set, start here (for studies of the cost surface)
+  double delta_prior_sigma_m = 0.0005;         ///< δ
+  double mirror_roll_prior_sigma_rad = 0.035;  ///< the mirror's zero about its axis (2°)
+  double focal_point_prior_sigma_m = 0.005;    ///< the laser origin within its fan plane
+  double point_sigma_m = 1e-4;                 ///< the expected point residual scale, to weight the priors
 };
+
+/// Estimates Π and C_t_L from `points` by (A1) + (A2), from the closed-form start (or `nominal`'s mirror and
+/// laser pose); `nominal` also gives the parameters' frames, the fan, the port and the priors' centres.
+/// @pre points from ≥ 3 planes and ≥ 3 steps.
 InAirLaserResult CalibrateLaserInAir(const LaserProjector& nominal, const std::vector<InAirLaserPoint>& points,
                                      const InAirLaserOptions& options = {});
 

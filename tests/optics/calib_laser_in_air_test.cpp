@@ -91,7 +91,10 @@ TEST(CalibLaserInAir, RecoversPiAndTheLaserPoseFromNoiseFreePoints) {
   const Data d = MakeData(0.0, 1);
   ASSERT_GE(d.points.size(), 250u);  // of 5 × 9 × 13 (some fall outside the image)
   const LaserProjector nominal = BuildOptics(d.nominal).projector, truth = BuildOptics(d.truth).projector;
-  const InAirLaserResult r = CalibrateLaserInAir(nominal, d.points);
+  // the priors off: the noise-free optimum is exact
+  const InAirLaserResult r = CalibrateLaserInAir(
+      nominal, d.points,
+      {.delta_prior_sigma_m = 0.0, .mirror_roll_prior_sigma_rad = 0.0, .focal_point_prior_sigma_m = 0.0});
   std::printf("%s\n", r.message.c_str());
   const Eigen::Matrix<double, 13, 1> x = TrueParameters(d);
   EXPECT_NEAR(r.parameters(0), x(0), 1e-8 * x(0));                             // ρ, relative
@@ -136,28 +139,70 @@ TEST(CalibLaserInAir, JacobiansMatchCentralDifferences) {
   }
 }
 
-// fails today (the in-air step is not finished): run with --gtest_also_run_disabled_tests for its figures
-TEST(CalibLaserInAir, DISABLED_ConvergesFromTheNominalToWithinThreeSigmaWithNoise) {
+// the closed form (C1)–(C5) from noise-free points: ρ, the axis and the fan plane much nearer the truth than
+// the nominal is (they are exact only for δ = 0 and a fan plane through the axis: the refinement ends it)
+TEST(CalibLaserInAir, ClosedFormStartIsNearTheTruth) {
+  const Data d = MakeData(0.0, 1);
+  const LaserProjector nominal = BuildOptics(d.nominal).projector, truth = BuildOptics(d.truth).projector;
+  const InAirLaserStart s = InAirLaserClosedForm(nominal, d.points);
+  ASSERT_TRUE(s.ok);
+  const auto angle = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::acos(std::min(1.0, a.dot(b)));
+  };
+  const double rho = truth.mirror().step_rad;
+  EXPECT_LT(std::abs(s.mirror.step_rad - rho), 0.02 * std::abs(nominal.mirror().step_rad - rho));
+  const Eigen::Vector3d axis = truth.mirror().X_CM.linear().col(0), fan = truth.X_CL().linear().col(2);
+  EXPECT_LT(angle(s.mirror.X_CM.linear().col(0), axis), 1e-4);  // rad; the nominal is 0.015 off
+  EXPECT_GT(angle(nominal.mirror().X_CM.linear().col(0), axis), 0.01);
+  // the fan plane's tilt to the axis (its turn about the axis is the mirror roll's gauge)
+  const double tilt_true = std::asin(axis.dot(fan));
+  std::printf("fan tilt to the axis: true %.3e, closed form %.3e, nominal %.3e rad\n", tilt_true,
+              std::asin(s.mirror.X_CM.linear().col(0).dot(s.X_CL.linear().col(2))),
+              std::asin(nominal.mirror().X_CM.linear().col(0).dot(nominal.X_CL().linear().col(2))));
+  EXPECT_NEAR(std::asin(s.mirror.X_CM.linear().col(0).dot(s.X_CL.linear().col(2))), tilt_true, 1e-4);
+  // the refinement (with its priors) reaches the same optimum from it as from the nominal (with the priors the
+  // nominal start converges too: the drift was never the start's)
+  const InAirLaserResult r = CalibrateLaserInAir(nominal, d.points);
+  const InAirLaserResult r_nominal = CalibrateLaserInAir(nominal, d.points, {.closed_form_start = false});
+  std::printf("iterations from the closed form %d, from the nominal %d\n", r.iterations, r_nominal.iterations);
+  EXPECT_TRUE(r.closed_form_ok);
+  for (int i = 0; i < 13; ++i) EXPECT_NEAR(r.parameters(i), r_nominal.parameters(i), i == 0 ? 1e-12 : 1e-7) << i;
+}
+
+// with 0.3 px noise over 8 seeds (before issue 20's fix: decimetres off, reporting σ of millimetres): every
+// parameter within 3σ of the truth (σ from BlockCovariance), and for the parameters the data determine (ρ,
+// the axis direction and position, the fan tilt about x_L) the scatter over the seeds agrees with σ; the
+// prior-held ones (δ, the roll, the focal point in its fan plane, the laser's turn about the axis) keep
+// their prior's σ (their scatter is far smaller: the data do not move them)
+TEST(CalibLaserInAir, EstimatesWithinThreeSigmaOfTheTruthWithNoise) {
   const Data exact = MakeData(0.0, 1);
   const LaserProjector nominal = BuildOptics(exact.nominal).projector;
   const Eigen::Matrix<double, 13, 1> truth = TrueParameters(exact);
-  for (unsigned seed : {3u, 4u}) {
+  const std::vector<unsigned> seeds{3, 4, 5, 6, 7, 8, 9, 10};
+  Eigen::Matrix<double, 13, 1> sum = Eigen::Matrix<double, 13, 1>::Zero(), sum2 = sum, sigma = sum;
+  for (unsigned seed : seeds) {
     const Data d = MakeData(0.3, seed);
-    const InAirLaserResult r = CalibrateLaserInAir(nominal, d.points, {.delta_prior_sigma_m = 0.001});
-    ASSERT_TRUE(r.covariance_ok) << r.message;
+    const InAirLaserResult r = CalibrateLaserInAir(nominal, d.points);
+    ASSERT_TRUE(r.covariance_ok && r.converged && r.closed_form_ok) << r.message;
+    EXPECT_LT(r.iterations, 100);
     const Eigen::Matrix<double, 13, 1> err = r.parameters - truth;
-    for (int i = 0; i < 13; ++i) {
-      if (i == 12) continue;  // the gauge
+    for (int i = 0; i < 12; ++i) {  // 12: the gauge, held
       const double sig = std::sqrt(r.covariance(i, i));
       EXPECT_LT(std::abs(err(i)), 3.0 * sig) << "seed " << seed << " parameter " << i << " σ " << sig;
     }
-    double dir = 0.0, pos = 0.0;
-    RayDifference(Estimated(nominal, r), BuildOptics(d.truth).projector, &dir, &pos);
-    std::printf(
-        "seed %u: ρ error %.2e (σ %.2e) rad, δ error %.2e (σ %.2e) m, t_CL error %.2e m; rays within %.2e rad, "
-        "%.3f mm at 0.7 m; σ̂ %.2e m\n",
-        seed, err(0), std::sqrt(r.covariance(0, 0)), err(1), std::sqrt(r.covariance(1, 1)), err.segment<3>(7).norm(),
-        dir, pos * 1e3, r.sigma_hat_m);
+    sum += err;
+    sum2 += err.cwiseProduct(err);
+    sigma += r.covariance.diagonal().cwiseSqrt();
+    std::printf("seed %u: ρ error %.2e (σ %.2e) rad, axis position error %.2e, %.2e (σ %.2e, %.2e) m; σ̂ %.2e m\n", seed,
+                err(0), std::sqrt(r.covariance(0, 0)), err(5), err(6), std::sqrt(r.covariance(5, 5)),
+                std::sqrt(r.covariance(6, 6)), r.sigma_hat_m);
+  }
+  const double n = static_cast<double>(seeds.size());
+  for (int i : {0, 3, 4, 5, 6, 10}) {
+    const double sd = std::sqrt((sum2(i) - sum(i) * sum(i) / n) / (n - 1.0)), mean_sigma = sigma(i) / n;
+    std::printf("parameter %d: scatter over seeds %.2e, mean σ %.2e, ratio %.2f\n", i, sd, mean_sigma, sd / mean_sigma);
+    EXPECT_GT(sd / mean_sigma, 0.5) << i;  // 8 seeds: the sample σ is within ±27 % (1σ)
+    EXPECT_LT(sd / mean_sigma, 2.0) << i;
   }
 }
 
