@@ -19,7 +19,7 @@
 ///     19° arc (linearised σ(δ) ≈ 13 mm at the truth for a 2 mm δ).
 /// The valley they span is curved: the linearised covariance (mm) underestimated the drift (decimetres)
 /// while the χ² fell by ≈ χ²₁₂ along it, i.e. the data could not tell the drifted solutions from the truth
-/// (measured in tests/optics/calib_laser_in_air_test.cpp). Not a noise-weighting problem, nor the start.
+/// (measured: docs/laser.md §9.4). Not a noise-weighting problem, nor the start.
 /// The fix is the priors (A2), the datasheet knowledge a lab has anyway: residuals
 ///   (δ − δ0)·σ_p/σ_δ,  w_M,x·σ_p/σ_roll,  [R_CLᵀ(t_CL − t0_L)]_{x,y}·σ_p/σ_focal,
 /// in units of the point residual σ_p; with them the covariance is honest (σ of an unobservable direction ≈

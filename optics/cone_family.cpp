@@ -246,4 +246,28 @@ ConeFamily FitConeFamily(const LaserProjector& projector, double s0, double s1, 
   return f;
 }
 
+ConeFamilyConfig ToConeFamilyConfig(const ConeFamily& family) {
+  ConeFamilyConfig c{.step_begin = family.step_begin,
+                     .step_end = family.step_end,
+                     .degree = static_cast<int>(family.coefficients.cols()) - 1,
+                     .margin_fraction = family.margin_fraction,
+                     .coefficients = {}};
+  for (int i = 0; i < family.coefficients.rows(); ++i)
+    for (int j = 0; j < family.coefficients.cols(); ++j) c.coefficients.push_back(family.coefficients(i, j));
+  return c;
+}
+
+ConeFamily FromConeFamilyConfig(const ConeFamilyConfig& config, const Eigen::Vector3d& laser_port_normal_C) {
+  ConeFamily f;
+  f.step_begin = config.step_begin;
+  f.step_end = config.step_end;
+  f.R0_CQ = ConeFamilyFrame(laser_port_normal_C.normalized());
+  f.margin_fraction = config.margin_fraction;
+  f.coefficients = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      config.coefficients.data(), 10, config.degree + 1);
+  f.converged = true;
+  f.message = "from a scanner description";
+  return f;
+}
+
 }  // namespace seatwin::optics

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "optics/laser_projector.h"
+#include "optics/laser_scanner_config.h"
 #include "optics/sheet_surfaces.h"
 #include "optics/triangulation.h"
 
@@ -76,5 +77,11 @@ std::vector<StepSheet> ConeFamilySheets(const ConeFamily& family, const LaserPro
 /// @pre step_end > step_begin, options.knots ≥ options.degree + 1 ≥ 2.
 ConeFamily FitConeFamily(const LaserProjector& projector, double step_begin, double step_end,
                          const ConeFamilyOptions& options = {});
+
+/// The family as a scanner description holds it (its coefficients, not its fit diagnostics), and back:
+/// FromConeFamilyConfig(ToConeFamilyConfig(f), n) gives the same sheets as f when n is the port normal f was
+/// fitted with. @pre config passed LaserScannerConfig::Validate.
+ConeFamilyConfig ToConeFamilyConfig(const ConeFamily& family);
+ConeFamily FromConeFamilyConfig(const ConeFamilyConfig& config, const Eigen::Vector3d& laser_port_normal_C);
 
 }  // namespace seatwin::optics

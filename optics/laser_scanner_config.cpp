@@ -21,6 +21,21 @@ void CheckPort(const PortConfig& p, const std::string& key) {
   if (!(p.normal.norm() > 1e-9)) throw sim::InputError({}, key + ".normal", "a non-zero vector", "a zero vector");
 }
 
+// a family covers the scan's steps (a Chebyshev series does not extrapolate) with 10 × (D + 1) coefficients
+void CheckConeFamily(const ConeFamilyConfig& f, const ScanConfig& scan, const std::string& key) {
+  if (!(f.step_end > f.step_begin))
+    throw sim::InputError({}, key + ".step_end", "> step_begin (" + Num(f.step_begin) + ")", Num(f.step_end));
+  const size_t n = 10 * static_cast<size_t>(f.degree + 1);
+  if (f.coefficients.size() != n)
+    throw sim::InputError({}, key + ".coefficients", std::to_string(n) + " numbers (10 × (degree + 1))",
+                          std::to_string(f.coefficients.size()));
+  if (scan.step_begin < f.step_begin || scan.step_end > f.step_end)
+    throw sim::InputError({}, key + ".step_begin",
+                          "a range covering the scan's steps [" + Num(scan.step_begin) + ", " + Num(scan.step_end) +
+                              "]",
+                          "[" + Num(f.step_begin) + ", " + Num(f.step_end) + "]");
+}
+
 }  // namespace
 
 PinholeIntrinsics PinholeConfig::ToIntrinsics() const {
@@ -46,6 +61,7 @@ void LaserScannerConfig::Validate(const std::string& key_prefix) const {
                           "> aperture_begin_deg (" + Num(laser.aperture_begin_deg) + ")", Num(laser.aperture_end_deg));
   if (scan.step_end < scan.step_begin)
     throw sim::InputError({}, k + "scan.step_end", ">= step_begin (" + Num(scan.step_begin) + ")", Num(scan.step_end));
+  if (triangulation.cone_family) CheckConeFamily(*triangulation.cone_family, scan, k + "triangulation.cone_family");
   // the centres must be inside their ports
   if (!(camera_port.inner_offset_m > 0.0))
     throw sim::InputError({}, k + "camera_port.inner_offset_m", "> 0 (camera centre inside the port)",

@@ -33,9 +33,12 @@
 /// | water.backscatter_per_m_sr | 1/(m·sr) | 0.002 | β(π−ψ) for the light curtain |
 /// | imaging.* | | | exposure, sensor noise, ADC (see ImagingConfig) |
 /// | triangulation.method | – | cone | cone, plane or ray |
+/// | triangulation.cone_family | | absent | a fitted cone family (ConeFamilyConfig): the scan's cones from it |
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "optics/laser_projector.h"
 #include "optics/refractive_camera.h"
@@ -187,6 +190,25 @@ struct ImagingConfig {
   bool operator==(const ImagingConfig&) const = default;
 };
 
+/// A fitted cone family (optics/cone_family.h, (F1)) in a scanner description: the cones of every step as
+/// Chebyshev series, so a scan's sheets need no per-step fit. Its frame R0 is ConeFamilyFrame(laser_port.normal).
+struct ConeFamilyConfig {
+  double step_begin = 0.0, step_end = 1.0;  ///< s0 < s1: the steps it was fitted over (no extrapolation)
+  int degree = 8;                           ///< D
+  double margin_fraction = 0.02;            ///< the β extent's widening per side
+  std::vector<double> coefficients;         ///< c_ij row-major, 10 × (D + 1): apex, w, log a, b, β_lo, β_hi
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("step_begin", &step_begin);
+    a->Visit("step_end", &step_end);
+    a->Visit("degree", &degree, sim::Range{0, 64});
+    a->Visit("margin_fraction", &margin_fraction, sim::Range{0.0, 1.0});
+    a->Visit("coefficients", &coefficients);
+  }
+  bool operator==(const ConeFamilyConfig&) const = default;
+};
+
 /// How laser-line pixels become points.
 struct TriangulationConfig {
   std::string method = "cone";  ///< cone (closed form), plane, ray (1-D minimisation over α)
@@ -196,6 +218,8 @@ struct TriangulationConfig {
   double fit_spacing_m = 0.25;
   std::string detector = "gaussian";     ///< com, gaussian, blais_rioux
   double detection_threshold_dn = 40.0;  ///< minimum peak above background
+  /// the cones of a calibrated description (CalibrateScan takes its sheets from it); absent: a fit per step
+  std::optional<ConeFamilyConfig> cone_family;
 
   template <class A>
   void Serialize(A* a) {
@@ -206,6 +230,7 @@ struct TriangulationConfig {
     a->Visit("fit_spacing_m", &fit_spacing_m, sim::Range{1e-6, 100.0});
     a->Visit("detector", &detector, sim::OneOf{{"com", "gaussian", "blais_rioux"}});
     a->Visit("detection_threshold_dn", &detection_threshold_dn, sim::Range{0.0, 1e9});
+    a->Visit("cone_family", &cone_family);
   }
   bool operator==(const TriangulationConfig&) const = default;
 };

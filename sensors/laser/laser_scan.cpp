@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <exception>
 
+#include "optics/cone_family.h"
 #include "sim/byte_sink.h"
 #include "sim/ply.h"
 
@@ -21,6 +22,11 @@ std::vector<optics::StepSheet> CalibrateScan(const optics::LaserScannerConfig& c
                                        .points_per_ray = config.triangulation.fit_points_per_ray,
                                        .first_m = config.triangulation.fit_first_m,
                                        .spacing_m = config.triangulation.fit_spacing_m};
+  // a calibrated description's cone family: no per-step fit (its sheets carry no plane fit: not for "plane")
+  if (config.triangulation.cone_family && config.triangulation.method != "plane")
+    return optics::ConeFamilySheets(
+        optics::FromConeFamilyConfig(*config.triangulation.cone_family, optics.projector.port().geometry().normal),
+        optics.projector, config.scan.step_begin, config.scan.step_end, config.scan.step_stride);
   std::vector<optics::StepSheet> sheets;
   for (int s : ScanSteps(config.scan)) sheets.push_back(optics::CalibrateStep(optics.projector, s, sampling));
   return sheets;

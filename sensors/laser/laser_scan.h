@@ -27,7 +27,8 @@ namespace seatwin::sensors::laser {
 std::vector<int> ScanSteps(const optics::ScanConfig& scan);
 
 /// The per-step sheet models (plane and cone) of every step of the scan, from the exact ray model
-/// (calibration, Ch.6 §4.1.5), sampled as config.triangulation says.
+/// (calibration, Ch.6 §4.1.5), sampled as config.triangulation says; from config.triangulation.cone_family
+/// when the description has one (no fit; not for the "plane" method: the family has no plane fit).
 std::vector<optics::StepSheet> CalibrateScan(const optics::LaserScannerConfig& config,
                                              const optics::LaserScannerOptics& optics);
 

@@ -9,6 +9,7 @@
 
 #include "optics/cone_family.h"
 #include "optics/laser_scanner_config.h"
+#include "sim/error.h"
 
 namespace seatwin::optics {
 namespace {
@@ -100,6 +101,42 @@ TEST(ConeFamily, AFullScanModelComesFromTheCoefficientsWithoutAFit) {
     EXPECT_GT(sh.fit.cone.beta_end_rad, sh.fit.cone.beta_begin_rad);
   }
   EXPECT_LE(planar, 1);
+}
+
+// the family in the scanner description: the coefficients written and read back give bit-identical
+// sheets; a description whose family does not cover the scan, or has the wrong count, is refused
+TEST(ConeFamily, TheDescriptionCarriesTheFamily) {
+  LaserScannerConfig c;
+  c.scan.step_begin = -200;
+  c.scan.step_end = 200;
+  const LaserScannerOptics o = BuildOptics(c);
+  ConeFamilyOptions fo;
+  fo.knots = 7;
+  fo.degree = 4;
+  fo.max_iterations = 20;
+  const ConeFamily family = FitConeFamily(o.projector, c.scan.step_begin, c.scan.step_end, fo);
+  c.triangulation.cone_family = ToConeFamilyConfig(family);
+  EXPECT_NO_THROW(c.Validate());
+  EXPECT_EQ(c.triangulation.cone_family->coefficients.size(), 50u);
+  const ConeFamily back = FromConeFamilyConfig(*c.triangulation.cone_family, c.laser_port.normal);
+  for (int s : {-200, -37, 0, 111, 200}) {
+    const StepSheet a = ConeFamilySheet(family, o.projector, s), b = ConeFamilySheet(back, o.projector, s);
+    ASSERT_EQ(a.fit.cone_valid, b.fit.cone_valid);
+    EXPECT_EQ(a.fit.cone.a, b.fit.cone.a);
+    EXPECT_EQ(a.fit.cone.b, b.fit.cone.b);
+    EXPECT_EQ((a.fit.cone.X_CQ.matrix() - b.fit.cone.X_CQ.matrix()).norm(), 0.0);
+  }
+  LaserScannerConfig wide;  // beyond the fitted steps
+  wide.scan = c.scan;
+  wide.scan.step_end = 300;
+  wide.triangulation.cone_family = ToConeFamilyConfig(family);
+  EXPECT_THROW(wide.Validate(), sim::InputError);
+  ConeFamilyConfig short_family = ToConeFamilyConfig(family);
+  short_family.coefficients.resize(49);
+  LaserScannerConfig cut;
+  cut.scan = c.scan;
+  cut.triangulation.cone_family = short_family;
+  EXPECT_THROW(cut.Validate(), sim::InputError);
 }
 
 }  // namespace

@@ -8,9 +8,11 @@
 
 #include "optics/calib_camera_in_air.h"
 #include "optics/calib_camera_viewport.h"
+#include "optics/cone_family.h"
 #include "render/ray_scene.h"
 #include "scenes/calib_target.h"
 #include "sensors/laser/calib_images.h"
+#include "sensors/laser/laser_scan.h"
 
 namespace seatwin::sensors::laser {
 namespace {
@@ -255,6 +257,41 @@ TEST(UnderwaterChessboard, CameraViewportFromRenderedViews) {
   // the truth is far from the nominal in units of σ: the test sees the fit move
   EXPECT_GT(std::abs(tilt_true.x()) / std::sqrt(r.covariance(0, 0)), 5.0);
   EXPECT_GT(0.003 / std::sqrt(r.covariance(2, 2)), 2.0);
+}
+
+// a description with a cone family: CalibrateScan takes the scan's sheets from it (no per-step fit), and the
+// cone triangulation of points on the exact light path agrees with the per-step cones' to 0.05 mm
+TEST(CalibrateScan, UsesTheDescriptionsConeFamily) {
+  optics::LaserScannerConfig c;
+  c.scan.step_begin = -300;
+  c.scan.step_end = 300;
+  c.scan.step_stride = 100;
+  const optics::LaserScannerOptics o = optics::BuildOptics(c);
+  const std::vector<optics::StepSheet> per_step = CalibrateScan(c, o);
+  optics::ConeFamilyOptions fo;
+  fo.knots = 9;
+  fo.degree = 6;
+  fo.max_iterations = 30;
+  c.triangulation.cone_family = optics::ToConeFamilyConfig(optics::FitConeFamily(o.projector, -300, 300, fo));
+  const std::vector<optics::StepSheet> family = CalibrateScan(c, o);
+  ASSERT_EQ(family.size(), per_step.size());
+  for (size_t k = 0; k < family.size(); ++k) {
+    ASSERT_EQ(family[k].step, per_step[k].step);
+    // the family's sheets are not the per-step fits (which carry a plane fit and their own cone)
+    EXPECT_NE(family[k].fit.cone.a, per_step[k].fit.cone.a);
+    for (double alpha : {-0.3, 0.0, 0.3})
+      for (double t : {0.5, 1.0}) {
+        const optics::LaserRay r = o.projector.Trace(alpha, family[k].step);
+        ASSERT_TRUE(r.valid);
+        const Eigen::Vector3d P = r.water.At(t);
+        const optics::CameraProjection px = o.camera.Project(P);
+        if (!px.in_image) continue;
+        const optics::Triangulation a = TriangulatePixel(o, family[k], px.uv_px, "cone");
+        const optics::Triangulation b = TriangulatePixel(o, per_step[k], px.uv_px, "cone");
+        ASSERT_TRUE(a.valid && b.valid);
+        EXPECT_LT((a.p_C - P).norm(), (b.p_C - P).norm() + 5e-5) << family[k].step;
+      }
+  }
 }
 
 }  // namespace
