@@ -113,7 +113,8 @@ void CheckTransposedPatternSize(const std::vector<View>& views) {
 }
 
 // step 1 against the true intrinsics
-void CheckCalibrateCamera(const std::vector<View>& views, const optics::PinholeConfig& c) {
+void CheckCalibrateCamera(const std::vector<View>& views, const optics::PinholeConfig& c,
+                          optics::PinholeIntrinsics* estimate) {
   std::vector<std::vector<Eigen::Vector3d>> points_T;
   std::vector<std::vector<Eigen::Vector2d>> corners_px;
   for (const View& v : views) {
@@ -124,6 +125,7 @@ void CheckCalibrateCamera(const std::vector<View>& views, const optics::PinholeC
   }
   const optics::InAirCameraCalibration r = optics::CalibrateCameraInAir(points_T, corners_px, c.width_px, c.height_px);
   const auto& e = r.intrinsics;
+  *estimate = e;
   const double est[9] = {e.fx_px, e.fy_px, e.cx_px, e.cy_px, e.k1, e.k2, e.p1, e.p2, e.k3};
   const double truth[9] = {c.fx_px, c.fy_px, c.cx_px, c.cy_px, c.k1, c.k2, c.p1, c.p2, c.k3};
   const char* names[9] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
@@ -139,63 +141,11 @@ void CheckCalibrateCamera(const std::vector<View>& views, const optics::PinholeC
   EXPECT_LT(r.rms_px, 0.2);
 }
 
-// One test (ctest runs each test in its own process: the 12 renders are shared this way): the corners, the
-// transposed pattern size, step 1.
-TEST(InAirChessboard, CornersAndIntrinsicsFromRenderedViews) {
-  optics::LaserScannerConfig config;
-  config.in_air = true;
-  const std::vector<View> views = RenderViews(config, 2);
-  {
-    SCOPED_TRACE("corners against the projected true corners");
-    CheckCorners(views);
-  }
-  {
-    SCOPED_TRACE("the transposed pattern size fails the corner check");
-    CheckTransposedPatternSize(views);
-  }
-  {
-    SCOPED_TRACE("calibrateCamera recovers the intrinsics within 3 sigma");
-    CheckCalibrateCamera(views, config.camera);
-  }
-}
-
-// The image is a pure function of (seed, image index): identical at 1 and 3 threads, different for another seed;
-// and noise-free, a pixel deep inside a square reads its albedo exactly (white_e·ρ·e^{−cR}·gain).
-TEST(PassiveImage, ReproducibleAtAnyThreadCountAndExactInsideASquare) {
-  optics::LaserScannerConfig config;
-  config.camera = {.width_px = 320, .height_px = 200, .fx_px = 300, .fy_px = 300, .cx_px = 159.5, .cy_px = 99.5};
-  const optics::LaserScannerOptics optics = optics::BuildOptics(config);
-  scenes::Scene scene;
-  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
-  X_WT.translation() = Eigen::Vector3d(-0.12, -0.075, 0.5);
-  const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, scenes::ChessboardTarget{}, X_WT, 0);
-  const auto rays = render::RayScene::Build(scene);
-  const auto render = [&](int threads, std::uint64_t seed) {
-    return RenderPassiveImage(config, optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
-                              PassiveImaging{.threads = threads}, seed, 3)
-        .dn;
-  };
-  EXPECT_EQ(render(1, 5), render(3, 5));
-  EXPECT_NE(render(1, 5), render(1, 6));
-  config.imaging.noise = false;
-  const std::vector<float> clean = render(2, 5);
-  // the centre of square (1, 1), p_T = (15 mm, 15 mm), i + j = 2: dark, ±12 px from its edges
-  const Eigen::Vector3d centre_C = X_WT * Eigen::Vector3d(0.015, 0.015, 0.0);  // camera at W's origin
-  const optics::CameraProjection proj = optics.camera.Project(centre_C);
-  ASSERT_TRUE(proj.in_image);
-  const Eigen::Vector2d mid = proj.uv_px;
-  const double R_water = (centre_C - proj.outer_point).norm();
-  const double gain = (std::pow(2.0, config.imaging.adc_bits) - 1.0) / config.imaging.full_well_e;
-  const double expected = 12000.0 * 0.05 * std::exp(-config.water.attenuation_c_per_m * R_water) * gain;
-  const float got = clean[static_cast<size_t>(std::lround(mid.y())) * 320 + std::lround(mid.x())];
-  EXPECT_NEAR(got, expected, 1e-5 * expected);  // float storage: 6e-8
-}
-
 // Step 3 fed from rendered underwater views: the true camera port differs from the nominal by a 2.2° tilt
-// and +3 mm of inner offset; 8 boards at 0.6–0.95 m are rendered through it (true intrinsics: step 3's
-// precondition), their corners detected, each board's start pose from solvePnP ignoring the port, and
-// CalibrateCameraViewport started from the nominal port must land within 3σ of the true one.
-TEST(UnderwaterChessboard, CameraViewportFromRenderedViews) {
+// and +3 mm of inner offset; 8 boards at 0.6–0.95 m are rendered through it (seen through step 1's
+// estimated intrinsics, as a lab would), their corners detected, each board's start pose from solvePnP ignoring the
+// port, and CalibrateCameraViewport started from the nominal port must land within 3σ of the true one.
+void CheckCameraViewport(const optics::PinholeIntrinsics& step1) {
   optics::LaserScannerConfig truth;
   const Eigen::Vector3d n_true = (Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitX()) *
                                   Eigen::AngleAxisd(-0.025, Eigen::Vector3d::UnitY()))
@@ -233,12 +183,12 @@ TEST(UnderwaterChessboard, CameraViewportFromRenderedViews) {
     n += 54;
     worst = std::max(worst, w);
     optics::ChessboardView v{d.corners_px, scenes::ChessboardCorners_T(target), {}};
-    v.X_CO_start = optics::EstimateBoardPose(optics.camera.pinhole().intrinsics(), v.P_O, v.uv_px);
+    v.X_CO_start = optics::EstimateBoardPose(step1, v.P_O, v.uv_px);
     views.push_back(std::move(v));
   }
   std::printf("[figure] underwater corners of 8 views: rms %.4f px, worst %.4f px\n", std::sqrt(sum_sq / n), worst);
   const optics::FlatPortGeometry nominal_port = optics::MakePortGeometry(nominal.camera_port, nominal);
-  const optics::CameraViewportResult r = optics::CalibrateCameraViewport(optics.camera.pinhole(), nominal_port, views);
+  const optics::CameraViewportResult r = optics::CalibrateCameraViewport(optics::Pinhole(step1), nominal_port, views);
   ASSERT_TRUE(r.converged) << r.message;
   ASSERT_TRUE(r.covariance_ok);
   const Eigen::Vector2d tilt_true = optics::PortTilt(nominal_port.normal, n_true);
@@ -257,6 +207,61 @@ TEST(UnderwaterChessboard, CameraViewportFromRenderedViews) {
   // the truth is far from the nominal in units of σ: the test sees the fit move
   EXPECT_GT(std::abs(tilt_true.x()) / std::sqrt(r.covariance(0, 0)), 5.0);
   EXPECT_GT(0.003 / std::sqrt(r.covariance(2, 2)), 2.0);
+}
+
+// One test (ctest runs each test in its own process: the 12 renders are shared this way): the corners, the
+// transposed pattern size, step 1, and step 3 fed with step 1's estimate.
+TEST(InAirChessboard, CornersAndIntrinsicsFromRenderedViews) {
+  optics::LaserScannerConfig config;
+  config.in_air = true;
+  const std::vector<View> views = RenderViews(config, 2);
+  {
+    SCOPED_TRACE("corners against the projected true corners");
+    CheckCorners(views);
+  }
+  {
+    SCOPED_TRACE("the transposed pattern size fails the corner check");
+    CheckTransposedPatternSize(views);
+  }
+  {
+    SCOPED_TRACE("calibrateCamera recovers the intrinsics within 3 sigma");
+    optics::PinholeIntrinsics step1;
+    CheckCalibrateCamera(views, config.camera, &step1);
+    SCOPED_TRACE("step 3 from rendered underwater views through step 1's intrinsics");
+    CheckCameraViewport(step1);
+  }
+}
+
+// The image is a pure function of (seed, image index): identical at 1 and 3 threads, different for another seed;
+// and noise-free, a pixel deep inside a square reads its albedo exactly (white_e·ρ·e^{−cR}·gain).
+TEST(PassiveImage, ReproducibleAtAnyThreadCountAndExactInsideASquare) {
+  optics::LaserScannerConfig config;
+  config.camera = {.width_px = 320, .height_px = 200, .fx_px = 300, .fy_px = 300, .cx_px = 159.5, .cy_px = 99.5};
+  const optics::LaserScannerOptics optics = optics::BuildOptics(config);
+  scenes::Scene scene;
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.translation() = Eigen::Vector3d(-0.12, -0.075, 0.5);
+  const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, scenes::ChessboardTarget{}, X_WT, 0);
+  const auto rays = render::RayScene::Build(scene);
+  const auto render = [&](int threads, std::uint64_t seed) {
+    return RenderPassiveImage(config, optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
+                              PassiveImaging{.threads = threads}, seed, 3)
+        .dn;
+  };
+  EXPECT_EQ(render(1, 5), render(3, 5));
+  EXPECT_NE(render(1, 5), render(1, 6));
+  config.imaging.noise = false;
+  const std::vector<float> clean = render(2, 5);
+  // the centre of square (1, 1), p_T = (15 mm, 15 mm), i + j = 2: dark, ±12 px from its edges
+  const Eigen::Vector3d centre_C = X_WT * Eigen::Vector3d(0.015, 0.015, 0.0);  // camera at W's origin
+  const optics::CameraProjection proj = optics.camera.Project(centre_C);
+  ASSERT_TRUE(proj.in_image);
+  const Eigen::Vector2d mid = proj.uv_px;
+  const double R_water = (centre_C - proj.outer_point).norm();
+  const double gain = (std::pow(2.0, config.imaging.adc_bits) - 1.0) / config.imaging.full_well_e;
+  const double expected = 12000.0 * 0.05 * std::exp(-config.water.attenuation_c_per_m * R_water) * gain;
+  const float got = clean[static_cast<size_t>(std::lround(mid.y())) * 320 + std::lround(mid.x())];
+  EXPECT_NEAR(got, expected, 1e-5 * expected);  // float storage: 6e-8
 }
 
 // a description with a cone family: CalibrateScan takes the scan's sheets from it (no per-step fit), and the
