@@ -349,6 +349,18 @@ InAirLaserResult CalibrateLaserInAir(const LaserProjector& nominal, const std::v
   ToModel(nominal, p, &out);
   out.alpha_begin_rad = edges[0];
   out.alpha_end_rad = edges[1];
+  if (options.rescale_priors && prior_rows > 0 && out.sigma_hat_m > 0.0) {
+    const InAirLaserStart again{.mirror = out.mirror, .X_CL = out.X_CL, .ok = true};
+    InAirLaserOptions o = options;
+    o.start = &again;
+    o.point_sigma_m = out.sigma_hat_m;
+    o.rescale_priors = false;
+    o.closed_form_start = false;
+    InAirLaserResult second = CalibrateLaserInAir(nominal, points, o);
+    second.closed_form_ok = out.closed_form_ok;
+    second.iterations += out.iterations;
+    return second;
+  }
   return out;
 }
 

@@ -102,6 +102,9 @@ struct InAirLaserOptions {
   double mirror_roll_prior_sigma_rad = 0.035;  ///< the mirror's zero about its axis (2°)
   double focal_point_prior_sigma_m = 0.005;    ///< the laser origin within its fan plane
   double point_sigma_m = 1e-4;                 ///< the expected point residual scale, to weight the priors
+  /// with priors: solve once more from the estimate with point_sigma_m = the fitted σ̂ (so the priors weigh
+  /// what their σ says whatever the detector's noise; without it a prior-held σ is off by σ̂/point_sigma_m)
+  bool rescale_priors = true;
 };
 
 /// Estimates Π and C_t_L from `points` by (A1) + (A2), from the closed-form start (or `nominal`'s mirror and

@@ -190,4 +190,27 @@ ProjectedCorners ProjectChessboardCorners(const optics::LaserScannerOptics& opti
   return out;
 }
 
+std::vector<StripePoint> StripePointsOnPlane(const optics::LaserScannerConfig& config,
+                                             const optics::LaserScannerOptics& optics, const render::RayScene& scene,
+                                             const Eigen::Isometry3d& X_WC, const optics::Plane3& plane_C,
+                                             std::span<const double> steps, std::uint64_t seed,
+                                             std::uint64_t first_image_index, int row_stride) {
+  const PeakDetector detector = PeakDetectorFromName(config.triangulation.detector);
+  std::vector<StripePoint> out;
+  for (size_t k = 0; k < steps.size(); ++k) {
+    const StepImage img = RenderStep(config, optics, scene, X_WC, steps[k], seed, first_image_index + k,
+                                     RenderOptions{.band = true});
+    for (int row = 0; row < img.height(); row += std::max(1, row_stride)) {
+      const RowPeak peak = DetectRowPeak(img, row, detector, config.triangulation.detection_threshold_dn);
+      if (!peak.valid) continue;
+      const Eigen::Vector2d uv(peak.column_px, row);
+      const optics::CameraRay ray = optics.camera.PixelToWaterRay(uv);
+      double t = 0.0;
+      if (!ray.valid || !optics::IntersectPlane(ray.water, plane_C, &t)) continue;
+      out.push_back({steps[k], uv, ray.water.At(t)});
+    }
+  }
+  return out;
+}
+
 }  // namespace seatwin::sensors::laser

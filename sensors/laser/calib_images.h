@@ -58,4 +58,23 @@ ProjectedCorners ProjectChessboardCorners(const optics::LaserScannerOptics& opti
                                           const scenes::PlacedChessboard& board, const Eigen::Isometry3d& X_WC,
                                           bool through_port);
 
+/// One stripe detection on a projection plane (calibration steps 2 and 4).
+struct StripePoint {
+  double step = 0.0;
+  Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();  ///< detected (column, row)
+  Eigen::Vector3d P_C = Eigen::Vector3d::Zero();    ///< the camera's outside ray of uv_px ∩ the plane, frame C
+};
+
+/// Stripe points from rendered laser images of a projection plane (Palomer Ch.6 §4.1.2, §4.1.4, Fig 6): per
+/// mirror step, the laser image of `scene` (RenderStep, as a band: the same detections), then every
+/// `row_stride`-th row's peak (config.triangulation's detector and threshold) and the camera ray of that
+/// pixel (RefractiveCamera::PixelToWaterRay: through the port into the outside medium) intersected with the
+/// plane `plane_C` (frame C; a lab locates it with a chessboard beside the laser area). Image k of the
+/// list has index first_image_index + k (its noise stream).
+std::vector<StripePoint> StripePointsOnPlane(const optics::LaserScannerConfig& config,
+                                             const optics::LaserScannerOptics& optics, const render::RayScene& scene,
+                                             const Eigen::Isometry3d& X_WC, const optics::Plane3& plane_C,
+                                             std::span<const double> steps, std::uint64_t seed,
+                                             std::uint64_t first_image_index, int row_stride);
+
 }  // namespace seatwin::sensors::laser

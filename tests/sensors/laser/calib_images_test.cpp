@@ -8,6 +8,7 @@
 
 #include "optics/calib_camera_in_air.h"
 #include "optics/calib_camera_viewport.h"
+#include "optics/calib_laser_in_air.h"
 #include "optics/cone_family.h"
 #include "render/ray_scene.h"
 #include "scenes/calib_target.h"
@@ -297,6 +298,82 @@ TEST(CalibrateScan, UsesTheDescriptionsConeFamily) {
         EXPECT_LT((a.p_C - P).norm(), (b.p_C - P).norm() + 5e-5) << family[k].step;
       }
   }
+}
+
+// Step 2 fed from rendered stripe images (issue 20 item 2): the in-air scanner differs from the nominal as in
+// tests/optics/calib_laser_in_air_test.cpp (ρ +0.5 %, δ +0.5 mm, mirror 1° / 3 mm, laser 3 mm); 5 plain
+// projection planes at 0.4–1.0 m (their poses given: the chessboard that locates them is not rendered here),
+// 5 mirror steps each (25 band images, ≈ 20 s of CPU), the stripe detected on every 20th row, the pixel's ray through
+// the port in air ∩ the plane; CalibrateLaserInAir from the nominal lands within 3σ of the truth
+TEST(StripeImages, InAirLaserFromRenderedProjectionPlanes) {
+  optics::LaserScannerConfig nominal;
+  nominal.in_air = true;
+  optics::LaserScannerConfig truth = nominal;
+  truth.mirror.step_deg *= 1.005;
+  truth.mirror.surface_offset_m += 0.0005;
+  truth.mirror.X_CM.rpy_deg += Eigen::Vector3d(1.0, 0.5, -0.8);
+  truth.mirror.X_CM.translation_m += Eigen::Vector3d(0.0, -0.003, 0.002);
+  truth.laser.X_CL.translation_m += Eigen::Vector3d(0.003, 0.002, -0.002);
+  const optics::LaserScannerOptics o = optics::BuildOptics(truth);
+  const std::vector<std::pair<Eigen::Vector3d, double>> planes{{{0.1, 0.05, -1.0}, 0.4},
+                                                               {{-0.2, 0.1, -1.0}, 0.55},
+                                                               {{0.25, -0.1, -1.0}, 0.7},
+                                                               {{0.0, 0.2, -1.0}, 0.85},
+                                                               {{-0.1, -0.2, -1.0}, 1.0}};
+  std::vector<double> steps;
+  for (int j = 0; j < 5; ++j) steps.push_back(-1200.0 + 600.0 * j);
+  std::vector<optics::InAirLaserPoint> points;
+  double column_sq = 0.0;
+  int n_column = 0;
+  for (size_t i = 0; i < planes.size(); ++i) {
+    const Eigen::Vector3d n = -planes[i].first.normalized();  // towards the camera's far side, as z_T
+    const optics::Plane3 plane{n, planes[i].second * n.z()};
+    scenes::ChessboardTarget plain;  // a plain white plane, 1.3 m wide (the pattern's albedos equal)
+    plain.albedo_dark = plain.albedo_light = 0.85;
+    plain.margin_m = 0.5;
+    Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+    X_WT.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+    const Eigen::Vector3d centre_T(0.5 * 8 * plain.square_m, 0.5 * 5 * plain.square_m, 0.0);
+    X_WT.translation() = plane.offset_m * n - X_WT.linear() * centre_T;
+    scenes::Scene scene;
+    scenes::AddChessboard(&scene, plain, X_WT, 0);
+    const auto rays = render::RayScene::Build(scene);
+    const std::vector<StripePoint> found = StripePointsOnPlane(truth, o, *rays, Eigen::Isometry3d::Identity(), plane,
+                                                               steps, 21, 100 * i, 20);
+    for (const StripePoint& p : found) {
+      points.push_back({p.step, p.P_C, 0});
+      // the detection against the true stripe: the distance of P_C to the step's true sheet, in pixels
+      double a = 0.0;
+      const optics::LaserRay r = o.projector.RayThrough(p.P_C, o.projector.Mirror(p.step), &a);
+      if (!r.valid) continue;
+      const optics::LaserRay on = o.projector.Trace(a, p.step);
+      double t = 0.0;
+      if (!on.valid || !optics::IntersectPlane(on.water, plane, &t)) continue;
+      const optics::CameraProjection px = o.camera.Project(on.water.At(t));
+      if (!px.in_image) continue;
+      column_sq += (px.uv_px - p.uv_px).squaredNorm();
+      ++n_column;
+    }
+  }
+  ASSERT_GE(points.size(), 1000u);  // of 25 × 60 rows
+  const optics::LaserScannerOptics nom = optics::BuildOptics(nominal);
+  const optics::InAirLaserResult r = optics::CalibrateLaserInAir(nom.projector, points);
+  ASSERT_TRUE(r.converged && r.covariance_ok) << r.message;
+  const Eigen::Matrix<double, 13, 1> x = optics::InAirLaserParameters(nom.projector, o.projector.mirror(),
+                                                                      o.projector.X_CL());
+  std::printf(
+      "[figure] step 2 from %zu rendered stripe points (25 images): detection rms %.3f px, sigma_hat %.3g m, "
+      "%d iterations\n",
+      points.size(), std::sqrt(column_sq / std::max(1, n_column)), r.sigma_hat_m, r.iterations);
+  const char* names[12] = {"rho", "delta", "wMx", "wMy", "wMz", "a", "b", "tx", "ty", "tz", "wLx", "wLy"};
+  for (int i = 0; i < 12; ++i) {
+    const double sigma = std::sqrt(r.covariance(i, i)), err = r.parameters(i) - x(i);
+    std::printf("[figure]   %s: error %.3g, sigma %.3g, error/sigma %+.2f\n", names[i], err, sigma, err / sigma);
+    EXPECT_LT(std::abs(err), 3.0 * sigma) << names[i];
+  }
+  // the data-determined ones are determined: ρ to 1e-4 relative, the axis position to a millimetre
+  EXPECT_LT(std::sqrt(r.covariance(0, 0)), 1e-4 * x(0));
+  EXPECT_LT(std::sqrt(r.covariance(5, 5)), 1e-3);
 }
 
 }  // namespace
