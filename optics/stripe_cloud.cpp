@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "optics/cone_family.h"
 #include "optics/triangulation_covariance.h"
 #include "sim/assert.h"
 #include "sim/parallel_for.h"
@@ -14,8 +15,13 @@ std::vector<StepSheet> CalibrateScanSheets(const LaserScannerConfig& config, con
                                .points_per_ray = config.triangulation.fit_points_per_ray,
                                .first_m = config.triangulation.fit_first_m,
                                .spacing_m = config.triangulation.fit_spacing_m};
-  std::vector<StepSheet> sheets;
   const ScanConfig& scan = config.scan;
+  // a calibrated description's cone family: no per-step fit (its sheets carry no plane fit: not for "plane")
+  if (config.triangulation.cone_family && config.triangulation.method != "plane")
+    return ConeFamilySheets(
+        FromConeFamilyConfig(*config.triangulation.cone_family, optics.projector.port().geometry().normal),
+        optics.projector, scan.step_begin, scan.step_end, scan.step_stride);
+  std::vector<StepSheet> sheets;
   for (int s = scan.step_begin; s <= scan.step_end; s += scan.step_stride)
     sheets.push_back(CalibrateStep(optics.projector, s, sampling));
   return sheets;

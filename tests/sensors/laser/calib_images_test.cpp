@@ -8,9 +8,12 @@
 
 #include "optics/calib_camera_in_air.h"
 #include "optics/calib_camera_viewport.h"
+#include "optics/calib_laser_in_air.h"
+#include "optics/cone_family.h"
 #include "render/ray_scene.h"
 #include "scenes/calib_target.h"
 #include "sensors/laser/calib_images.h"
+#include "sensors/laser/laser_scan.h"
 
 namespace seatwin::sensors::laser {
 namespace {
@@ -111,7 +114,8 @@ void CheckTransposedPatternSize(const std::vector<View>& views) {
 }
 
 // step 1 against the true intrinsics
-void CheckCalibrateCamera(const std::vector<View>& views, const optics::PinholeConfig& c) {
+void CheckCalibrateCamera(const std::vector<View>& views, const optics::PinholeConfig& c,
+                          optics::PinholeIntrinsics* estimate) {
   std::vector<std::vector<Eigen::Vector3d>> points_T;
   std::vector<std::vector<Eigen::Vector2d>> corners_px;
   for (const View& v : views) {
@@ -122,6 +126,7 @@ void CheckCalibrateCamera(const std::vector<View>& views, const optics::PinholeC
   }
   const optics::InAirCameraCalibration r = optics::CalibrateCameraInAir(points_T, corners_px, c.width_px, c.height_px);
   const auto& e = r.intrinsics;
+  *estimate = e;
   const double est[9] = {e.fx_px, e.fy_px, e.cx_px, e.cy_px, e.k1, e.k2, e.p1, e.p2, e.k3};
   const double truth[9] = {c.fx_px, c.fy_px, c.cx_px, c.cy_px, c.k1, c.k2, c.p1, c.p2, c.k3};
   const char* names[9] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
@@ -137,63 +142,11 @@ void CheckCalibrateCamera(const std::vector<View>& views, const optics::PinholeC
   EXPECT_LT(r.rms_px, 0.2);
 }
 
-// One test (ctest runs each test in its own process: the 12 renders are shared this way): the corners, the
-// transposed pattern size, step 1.
-TEST(InAirChessboard, CornersAndIntrinsicsFromRenderedViews) {
-  optics::LaserScannerConfig config;
-  config.in_air = true;
-  const std::vector<View> views = RenderViews(config, 2);
-  {
-    SCOPED_TRACE("corners against the projected true corners");
-    CheckCorners(views);
-  }
-  {
-    SCOPED_TRACE("the transposed pattern size fails the corner check");
-    CheckTransposedPatternSize(views);
-  }
-  {
-    SCOPED_TRACE("calibrateCamera recovers the intrinsics within 3 sigma");
-    CheckCalibrateCamera(views, config.camera);
-  }
-}
-
-// The image is a pure function of (seed, image index): identical at 1 and 3 threads, different for another seed;
-// and noise-free, a pixel deep inside a square reads its albedo exactly (white_e·ρ·e^{−cR}·gain).
-TEST(PassiveImage, ReproducibleAtAnyThreadCountAndExactInsideASquare) {
-  optics::LaserScannerConfig config;
-  config.camera = {.width_px = 320, .height_px = 200, .fx_px = 300, .fy_px = 300, .cx_px = 159.5, .cy_px = 99.5};
-  const optics::LaserScannerOptics optics = optics::BuildOptics(config);
-  scenes::Scene scene;
-  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
-  X_WT.translation() = Eigen::Vector3d(-0.12, -0.075, 0.5);
-  const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, scenes::ChessboardTarget{}, X_WT, 0);
-  const auto rays = render::RayScene::Build(scene);
-  const auto render = [&](int threads, std::uint64_t seed) {
-    return RenderPassiveImage(config, optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
-                              PassiveImaging{.threads = threads}, seed, 3)
-        .dn;
-  };
-  EXPECT_EQ(render(1, 5), render(3, 5));
-  EXPECT_NE(render(1, 5), render(1, 6));
-  config.imaging.noise = false;
-  const std::vector<float> clean = render(2, 5);
-  // the centre of square (1, 1), p_T = (15 mm, 15 mm), i + j = 2: dark, ±12 px from its edges
-  const Eigen::Vector3d centre_C = X_WT * Eigen::Vector3d(0.015, 0.015, 0.0);  // camera at W's origin
-  const optics::CameraProjection proj = optics.camera.Project(centre_C);
-  ASSERT_TRUE(proj.in_image);
-  const Eigen::Vector2d mid = proj.uv_px;
-  const double R_water = (centre_C - proj.outer_point).norm();
-  const double gain = (std::pow(2.0, config.imaging.adc_bits) - 1.0) / config.imaging.full_well_e;
-  const double expected = 12000.0 * 0.05 * std::exp(-config.water.attenuation_c_per_m * R_water) * gain;
-  const float got = clean[static_cast<size_t>(std::lround(mid.y())) * 320 + std::lround(mid.x())];
-  EXPECT_NEAR(got, expected, 1e-5 * expected);  // float storage: 6e-8
-}
-
 // Step 3 fed from rendered underwater views: the true camera port differs from the nominal by a 2.2° tilt
-// and +3 mm of inner offset; 8 boards at 0.6–0.95 m are rendered through it (true intrinsics: step 3's
-// precondition), their corners detected, each board's start pose from solvePnP ignoring the port, and
-// CalibrateCameraViewport started from the nominal port must land within 3σ of the true one.
-TEST(UnderwaterChessboard, CameraViewportFromRenderedViews) {
+// and +3 mm of inner offset; 8 boards at 0.6–0.95 m are rendered through it (seen through step 1's
+// estimated intrinsics, as a lab would), their corners detected, each board's start pose from solvePnP ignoring the
+// port, and CalibrateCameraViewport started from the nominal port must land within 3σ of the true one.
+void CheckCameraViewport(const optics::PinholeIntrinsics& step1) {
   optics::LaserScannerConfig truth;
   const Eigen::Vector3d n_true = (Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitX()) *
                                   Eigen::AngleAxisd(-0.025, Eigen::Vector3d::UnitY()))
@@ -231,12 +184,12 @@ TEST(UnderwaterChessboard, CameraViewportFromRenderedViews) {
     n += 54;
     worst = std::max(worst, w);
     optics::ChessboardView v{d.corners_px, scenes::ChessboardCorners_T(target), {}};
-    v.X_CO_start = optics::EstimateBoardPose(optics.camera.pinhole().intrinsics(), v.P_O, v.uv_px);
+    v.X_CO_start = optics::EstimateBoardPose(step1, v.P_O, v.uv_px);
     views.push_back(std::move(v));
   }
   std::printf("[figure] underwater corners of 8 views: rms %.4f px, worst %.4f px\n", std::sqrt(sum_sq / n), worst);
   const optics::FlatPortGeometry nominal_port = optics::MakePortGeometry(nominal.camera_port, nominal);
-  const optics::CameraViewportResult r = optics::CalibrateCameraViewport(optics.camera.pinhole(), nominal_port, views);
+  const optics::CameraViewportResult r = optics::CalibrateCameraViewport(optics::Pinhole(step1), nominal_port, views);
   ASSERT_TRUE(r.converged) << r.message;
   ASSERT_TRUE(r.covariance_ok);
   const Eigen::Vector2d tilt_true = optics::PortTilt(nominal_port.normal, n_true);
@@ -255,6 +208,172 @@ TEST(UnderwaterChessboard, CameraViewportFromRenderedViews) {
   // the truth is far from the nominal in units of σ: the test sees the fit move
   EXPECT_GT(std::abs(tilt_true.x()) / std::sqrt(r.covariance(0, 0)), 5.0);
   EXPECT_GT(0.003 / std::sqrt(r.covariance(2, 2)), 2.0);
+}
+
+// One test (ctest runs each test in its own process: the 12 renders are shared this way): the corners, the
+// transposed pattern size, step 1, and step 3 fed with step 1's estimate.
+TEST(InAirChessboard, CornersAndIntrinsicsFromRenderedViews) {
+  optics::LaserScannerConfig config;
+  config.in_air = true;
+  const std::vector<View> views = RenderViews(config, 2);
+  {
+    SCOPED_TRACE("corners against the projected true corners");
+    CheckCorners(views);
+  }
+  {
+    SCOPED_TRACE("the transposed pattern size fails the corner check");
+    CheckTransposedPatternSize(views);
+  }
+  {
+    SCOPED_TRACE("calibrateCamera recovers the intrinsics within 3 sigma");
+    optics::PinholeIntrinsics step1;
+    CheckCalibrateCamera(views, config.camera, &step1);
+    SCOPED_TRACE("step 3 from rendered underwater views through step 1's intrinsics");
+    CheckCameraViewport(step1);
+  }
+}
+
+// The image is a pure function of (seed, image index): identical at 1 and 3 threads, different for another seed;
+// and noise-free, a pixel deep inside a square reads its albedo exactly (white_e·ρ·e^{−cR}·gain).
+TEST(PassiveImage, ReproducibleAtAnyThreadCountAndExactInsideASquare) {
+  optics::LaserScannerConfig config;
+  config.camera = {.width_px = 320, .height_px = 200, .fx_px = 300, .fy_px = 300, .cx_px = 159.5, .cy_px = 99.5};
+  const optics::LaserScannerOptics optics = optics::BuildOptics(config);
+  scenes::Scene scene;
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.translation() = Eigen::Vector3d(-0.12, -0.075, 0.5);
+  const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, scenes::ChessboardTarget{}, X_WT, 0);
+  const auto rays = render::RayScene::Build(scene);
+  const auto render = [&](int threads, std::uint64_t seed) {
+    return RenderPassiveImage(config, optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
+                              PassiveImaging{.threads = threads}, seed, 3)
+        .dn;
+  };
+  EXPECT_EQ(render(1, 5), render(3, 5));
+  EXPECT_NE(render(1, 5), render(1, 6));
+  config.imaging.noise = false;
+  const std::vector<float> clean = render(2, 5);
+  // the centre of square (1, 1), p_T = (15 mm, 15 mm), i + j = 2: dark, ±12 px from its edges
+  const Eigen::Vector3d centre_C = X_WT * Eigen::Vector3d(0.015, 0.015, 0.0);  // camera at W's origin
+  const optics::CameraProjection proj = optics.camera.Project(centre_C);
+  ASSERT_TRUE(proj.in_image);
+  const Eigen::Vector2d mid = proj.uv_px;
+  const double R_water = (centre_C - proj.outer_point).norm();
+  const double gain = (std::pow(2.0, config.imaging.adc_bits) - 1.0) / config.imaging.full_well_e;
+  const double expected = 12000.0 * 0.05 * std::exp(-config.water.attenuation_c_per_m * R_water) * gain;
+  const float got = clean[static_cast<size_t>(std::lround(mid.y())) * 320 + std::lround(mid.x())];
+  EXPECT_NEAR(got, expected, 1e-5 * expected);  // float storage: 6e-8
+}
+
+// a description with a cone family: CalibrateScan takes the scan's sheets from it (no per-step fit), and the
+// cone triangulation of points on the exact light path agrees with the per-step cones' to 0.05 mm
+TEST(CalibrateScan, UsesTheDescriptionsConeFamily) {
+  optics::LaserScannerConfig c;
+  c.scan.step_begin = -300;
+  c.scan.step_end = 300;
+  c.scan.step_stride = 100;
+  const optics::LaserScannerOptics o = optics::BuildOptics(c);
+  const std::vector<optics::StepSheet> per_step = CalibrateScan(c, o);
+  optics::ConeFamilyOptions fo;
+  fo.knots = 9;
+  fo.degree = 6;
+  fo.max_iterations = 30;
+  c.triangulation.cone_family = optics::ToConeFamilyConfig(optics::FitConeFamily(o.projector, -300, 300, fo));
+  const std::vector<optics::StepSheet> family = CalibrateScan(c, o);
+  ASSERT_EQ(family.size(), per_step.size());
+  for (size_t k = 0; k < family.size(); ++k) {
+    ASSERT_EQ(family[k].step, per_step[k].step);
+    // the family's sheets are not the per-step fits (which carry a plane fit and their own cone)
+    EXPECT_NE(family[k].fit.cone.a, per_step[k].fit.cone.a);
+    for (double alpha : {-0.3, 0.0, 0.3})
+      for (double t : {0.5, 1.0}) {
+        const optics::LaserRay r = o.projector.Trace(alpha, family[k].step);
+        ASSERT_TRUE(r.valid);
+        const Eigen::Vector3d P = r.water.At(t);
+        const optics::CameraProjection px = o.camera.Project(P);
+        if (!px.in_image) continue;
+        const optics::Triangulation a = TriangulatePixel(o, family[k], px.uv_px, "cone");
+        const optics::Triangulation b = TriangulatePixel(o, per_step[k], px.uv_px, "cone");
+        ASSERT_TRUE(a.valid && b.valid);
+        EXPECT_LT((a.p_C - P).norm(), (b.p_C - P).norm() + 5e-5) << family[k].step;
+      }
+  }
+}
+
+// Step 2 fed from rendered stripe images (issue 20 item 2): the in-air scanner differs from the nominal as in
+// tests/optics/calib_laser_in_air_test.cpp (ρ +0.5 %, δ +0.5 mm, mirror 1° / 3 mm, laser 3 mm); 5 plain
+// projection planes at 0.4–1.0 m (their poses given: the chessboard that locates them is not rendered here),
+// 5 mirror steps each (25 band images, ≈ 20 s of CPU), the stripe detected on every 20th row, the pixel's ray through
+// the port in air ∩ the plane; CalibrateLaserInAir from the nominal lands within 3σ of the truth
+TEST(StripeImages, InAirLaserFromRenderedProjectionPlanes) {
+  optics::LaserScannerConfig nominal;
+  nominal.in_air = true;
+  optics::LaserScannerConfig truth = nominal;
+  truth.mirror.step_deg *= 1.005;
+  truth.mirror.surface_offset_m += 0.0005;
+  truth.mirror.X_CM.rpy_deg += Eigen::Vector3d(1.0, 0.5, -0.8);
+  truth.mirror.X_CM.translation_m += Eigen::Vector3d(0.0, -0.003, 0.002);
+  truth.laser.X_CL.translation_m += Eigen::Vector3d(0.003, 0.002, -0.002);
+  const optics::LaserScannerOptics o = optics::BuildOptics(truth);
+  const std::vector<std::pair<Eigen::Vector3d, double>> planes{{{0.1, 0.05, -1.0}, 0.4},
+                                                               {{-0.2, 0.1, -1.0}, 0.55},
+                                                               {{0.25, -0.1, -1.0}, 0.7},
+                                                               {{0.0, 0.2, -1.0}, 0.85},
+                                                               {{-0.1, -0.2, -1.0}, 1.0}};
+  std::vector<double> steps;
+  for (int j = 0; j < 5; ++j) steps.push_back(-1200.0 + 600.0 * j);
+  std::vector<optics::InAirLaserPoint> points;
+  double column_sq = 0.0;
+  int n_column = 0;
+  for (size_t i = 0; i < planes.size(); ++i) {
+    const Eigen::Vector3d n = -planes[i].first.normalized();  // towards the camera's far side, as z_T
+    const optics::Plane3 plane{n, planes[i].second * n.z()};
+    scenes::ChessboardTarget plain;  // a plain white plane, 1.3 m wide (the pattern's albedos equal)
+    plain.albedo_dark = plain.albedo_light = 0.85;
+    plain.margin_m = 0.5;
+    Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+    X_WT.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+    const Eigen::Vector3d centre_T(0.5 * 8 * plain.square_m, 0.5 * 5 * plain.square_m, 0.0);
+    X_WT.translation() = plane.offset_m * n - X_WT.linear() * centre_T;
+    scenes::Scene scene;
+    scenes::AddChessboard(&scene, plain, X_WT, 0);
+    const auto rays = render::RayScene::Build(scene);
+    const std::vector<StripePoint> found = StripePointsOnPlane(truth, o, *rays, Eigen::Isometry3d::Identity(), plane,
+                                                               steps, 21, 100 * i, 20);
+    for (const StripePoint& p : found) {
+      points.push_back({p.step, p.P_C, 0});
+      // the detection against the true stripe: the distance of P_C to the step's true sheet, in pixels
+      double a = 0.0;
+      const optics::LaserRay r = o.projector.RayThrough(p.P_C, o.projector.Mirror(p.step), &a);
+      if (!r.valid) continue;
+      const optics::LaserRay on = o.projector.Trace(a, p.step);
+      double t = 0.0;
+      if (!on.valid || !optics::IntersectPlane(on.water, plane, &t)) continue;
+      const optics::CameraProjection px = o.camera.Project(on.water.At(t));
+      if (!px.in_image) continue;
+      column_sq += (px.uv_px - p.uv_px).squaredNorm();
+      ++n_column;
+    }
+  }
+  ASSERT_GE(points.size(), 1000u);  // of 25 × 60 rows
+  const optics::LaserScannerOptics nom = optics::BuildOptics(nominal);
+  const optics::InAirLaserResult r = optics::CalibrateLaserInAir(nom.projector, points);
+  ASSERT_TRUE(r.converged && r.covariance_ok) << r.message;
+  const Eigen::Matrix<double, 13, 1> x = optics::InAirLaserParameters(nom.projector, o.projector.mirror(),
+                                                                      o.projector.X_CL());
+  std::printf(
+      "[figure] step 2 from %zu rendered stripe points (25 images): detection rms %.3f px, sigma_hat %.3g m, "
+      "%d iterations\n",
+      points.size(), std::sqrt(column_sq / std::max(1, n_column)), r.sigma_hat_m, r.iterations);
+  const char* names[12] = {"rho", "delta", "wMx", "wMy", "wMz", "a", "b", "tx", "ty", "tz", "wLx", "wLy"};
+  for (int i = 0; i < 12; ++i) {
+    const double sigma = std::sqrt(r.covariance(i, i)), err = r.parameters(i) - x(i);
+    std::printf("[figure]   %s: error %.3g, sigma %.3g, error/sigma %+.2f\n", names[i], err, sigma, err / sigma);
+    EXPECT_LT(std::abs(err), 3.0 * sigma) << names[i];
+  }
+  // the data-determined ones are determined: ρ to 1e-4 relative, the axis position to a millimetre
+  EXPECT_LT(std::sqrt(r.covariance(0, 0)), 1e-4 * x(0));
+  EXPECT_LT(std::sqrt(r.covariance(5, 5)), 1e-3);
 }
 
 }  // namespace
