@@ -18,4 +18,4 @@ seatwin_add_module(scenarios
     laser_dead_reckoning.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp
   PUBLIC_LIBS seatwin::eval seatwin::sensors seatwin::vehicle seatwin::slam seatwin::render seatwin::scenes seatwin::sim
-  PRIVATE_LIBS yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE_LIBS seatwin::slam_laser yaml-cpp nlohmann_json::nlohmann_json)

@@ -13,6 +13,7 @@
 #include "sim/pose.h"
 #include "sim/sensor_streams.h"
 #include "slam/dr_ekf.h"
+#include "slam/laser_slam.h"
 
 namespace seatwin::scenarios {
 
@@ -38,8 +39,11 @@ slam::DeadReckoningEkf MakeFilter(const sim::NominalCalibration& calib) {
 }
 
 // DR poses at the laser images: navigation records and image stamps in merge order (t, kind, index)
+// and, from a second filter fed the same records, its output at every image (OnPing: the Eq (3)–(4)
+// displacement since the previous image) for the SLAM's submaps, index-aligned with the poses
 std::vector<sim::TrajectorySample> PosesAtImages(const sim::NominalCalibration& calib, const sim::Dataset& nav,
-                                                 const std::vector<sim::LaserStripes>& images) {
+                                                 const std::vector<sim::LaserStripes>& images,
+                                                 std::vector<slam::PingDisplacement>* D) {
   using Key = std::tuple<sim::TimeNs, int, std::size_t>;
   std::vector<Key> order;
   for (std::size_t i = 0; i < nav.ahrs.size(); ++i) order.emplace_back(nav.ahrs[i].t_ns, 0, i);
@@ -47,14 +51,15 @@ std::vector<sim::TrajectorySample> PosesAtImages(const sim::NominalCalibration& 
   for (std::size_t i = 0; i < nav.dvl.size(); ++i) order.emplace_back(nav.dvl[i].t_ns, 2, i);
   for (std::size_t i = 0; i < images.size(); ++i) order.emplace_back(images[i].t_ns, 6, i);
   std::sort(order.begin(), order.end());
-  slam::DeadReckoningEkf dr = MakeFilter(calib);
+  slam::DeadReckoningEkf dr = MakeFilter(calib), ds = MakeFilter(calib);
   std::vector<sim::TrajectorySample> out;
   for (const auto& [t, kind, i] : order) {
-    if (kind == 0) dr.Update(nav.ahrs[i]);  // (auto-initialises)
+    if (kind == 0) dr.Update(nav.ahrs[i]), ds.Update(nav.ahrs[i]);  // (auto-initialises)
     if (!dr.initialized()) continue;
-    if (kind == 1) dr.Update(nav.depth[i]);
-    if (kind == 2) dr.Update(nav.dvl[i]);
+    if (kind == 1) dr.Update(nav.depth[i]), ds.Update(nav.depth[i]);
+    if (kind == 2) dr.Update(nav.dvl[i]), ds.Update(nav.dvl[i]);
     if (kind == 6) {
+      D->push_back(ds.OnPing(t, images[i].image_index));
       slam::DeadReckoningEkf at = dr;  // a copy predicted to the image: the filter sees navigation only
       at.PredictTo(t);
       sim::TrajectorySample s;
@@ -64,6 +69,98 @@ std::vector<sim::TrajectorySample> PosesAtImages(const sim::NominalCalibration& 
     }
   }
   return out;
+}
+
+// one scan cloud as written: its points in C with the laser model's covariance, each with the position of its
+// image in the DR output (rows whose image precedes the filter's initialisation left out)
+struct ScanPoints {
+  int scan = 0;
+  std::vector<Eigen::Vector3d> p_C;
+  std::vector<Eigen::Matrix3d> P_C;
+  std::vector<std::size_t> at;
+};
+
+// the scan clouds in scan order (a folder's listing order is the file system's: sorted, so the map's bytes are not)
+std::vector<std::pair<int, fs::path>> ScanCloudFiles(const fs::path& run_dir) {
+  std::vector<std::pair<int, fs::path>> clouds;
+  for (const auto& e : fs::directory_iterator(run_dir / kLaserScansDir)) {
+    const std::string stem = e.path().stem().string();  // scan_NNNNNN
+    if (e.path().extension() == ".ply" && stem.rfind("scan_", 0) == 0 && stem.size() > 5 &&
+        stem.find_first_not_of("0123456789", 5) == std::string::npos)
+      clouds.emplace_back(std::stoi(stem.substr(5)), e.path());
+  }
+  std::sort(clouds.begin(), clouds.end());
+  return clouds;
+}
+
+ScanPoints ReadScan(int scan, const fs::path& path, const std::unordered_map<std::int64_t, std::size_t>& at_image) {
+  const sim::PlyTable t = sim::PlyFromBinary(sim::ReadFile(path), path.string());
+  const char* names[] = {"x", "y", "z", "cov_xx", "cov_xy", "cov_xz", "cov_yy", "cov_yz", "cov_zz"};
+  std::vector<const std::vector<float>*> c;
+  for (const char* n : names) c.push_back(t.Float(n));
+  const auto* image = t.Int("image");
+  if (std::count(c.begin(), c.end(), nullptr) > 0 || !image)
+    throw sim::InputError(sim::FileLocation{path.string()}, "columns x y z cov_xx..cov_zz image", "the scan cloud's",
+                          "others");
+  ScanPoints out;
+  out.scan = scan;
+  for (std::size_t n = 0; n < t.rows(); ++n) {
+    const auto k = at_image.find((*image)[n]);
+    if (k == at_image.end()) continue;  // before the filter's initialisation
+    const auto v = [&](int col) { return static_cast<double>((*c[static_cast<std::size_t>(col)])[n]); };
+    Eigen::Matrix3d P;
+    P << v(3), v(4), v(5), v(4), v(6), v(7), v(5), v(7), v(8);
+    out.p_C.emplace_back(v(0), v(1), v(2));
+    out.P_C.push_back(P);
+    out.at.push_back(k->second);
+  }
+  return out;
+}
+
+// the scans placed with a pose per image: p_W = (X_WB(t_k) ⊕ X_BS) · p_C, submap_id = scan index
+sim::MapCloud PlaceScans(const std::vector<ScanPoints>& scans, const std::vector<sim::PoseVec>& X_WB,
+                         const sim::PoseVec& X_BS) {
+  sim::MapCloud map;
+  for (const ScanPoints& s : scans)
+    for (std::size_t n = 0; n < s.p_C.size(); ++n) {
+      map.p_W.push_back(sim::ToIsometry(sim::Compound(X_WB[s.at[n]], X_BS)) * s.p_C[n]);
+      map.submap_id.push_back(s.scan);
+    }
+  return map;
+}
+
+constexpr std::size_t kMinSubmapPoints = 1000;  // a scan with fewer (e.g. cut by the filter's start) joins the next
+
+// the laser SLAM (slam/laser_slam.h) with each scan a submap, its steps the scan's images, D[k] the DR output
+// at image k; returns the submap of each image (the last one for images after it), empty without a submap
+std::vector<std::size_t> RunSlam(const std::vector<ScanPoints>& scans, const std::vector<slam::PingDisplacement>& D,
+                                 const std::vector<std::uint32_t>& scan_of, const sim::PoseVec& X_BS,
+                                 slam::LaserSlam* slam) {
+  std::unordered_map<int, const ScanPoints*> by_scan;
+  for (const ScanPoints& s : scans) by_scan[s.scan] = &s;
+  std::vector<std::size_t> submap_of(D.size(), 0);
+  std::size_t k0 = 0;  // the first image of the pending submap
+  slam::LaserScan pending;
+  pending.X_BS = X_BS;
+  for (std::size_t k = 0; k < D.size(); ++k) {
+    pending.step_t_ns.push_back(D[k].t_ns);
+    if (k + 1 < D.size() && scan_of[k + 1] == scan_of[k]) continue;
+    if (const auto s = by_scan.find(static_cast<int>(scan_of[k])); s != by_scan.end())
+      for (std::size_t n = 0; n < s->second->p_C.size(); ++n) {
+        pending.points_S.Add(s->second->p_C[n], s->second->P_C[n]);
+        pending.point_step.push_back(static_cast<std::uint32_t>(s->second->at[n] - k0));
+      }
+    if (pending.points_S.size() < kMinSubmapPoints) continue;
+    pending.id = slam->size();
+    const std::vector<slam::PingDisplacement> Dk(D.begin() + static_cast<std::ptrdiff_t>(k0),
+                                                 D.begin() + static_cast<std::ptrdiff_t>(k + 1));
+    slam->AddHold({pending}, {Dk});
+    std::fill(submap_of.begin() + static_cast<std::ptrdiff_t>(k0), submap_of.end(), slam->size() - 1);
+    pending = slam::LaserScan{};
+    pending.X_BS = X_BS;
+    k0 = k + 1;
+  }
+  return slam->size() == 0 ? std::vector<std::size_t>{} : submap_of;
 }
 
 }  // namespace
@@ -79,36 +176,36 @@ LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir) {
   nav.dvl = ReadIfPresent(run_dir, "sensors/dvl/dvl.csv", sim::DvlFromCsv);
   const fs::path stripes = run_dir / kLaserStripesFile;
   const std::vector<sim::LaserStripes> images = sim::LaserStripesFromBinary(sim::ReadFile(stripes), stripes.string());
-  out.dr = PosesAtImages(calib, nav, images);
-  // the clouds as written, each point with the DR pose of its image
-  std::unordered_map<std::int64_t, sim::PoseVec> X_WC_by_image;
+  std::vector<slam::PingDisplacement> D;
+  out.dr = PosesAtImages(calib, nav, images, &D);
   const sim::PoseVec X_BS = calib.X_BS.count("laser_scanner") ? calib.X_BS.at("laser_scanner") : sim::PoseVec::Zero();
-  std::unordered_map<sim::TimeNs, std::uint64_t> image_at;
-  for (const sim::LaserStripes& s : images) image_at[s.t_ns] = s.image_index;
-  for (const sim::TrajectorySample& x : out.dr)
-    X_WC_by_image[static_cast<std::int64_t>(image_at.at(x.t_ns))] = sim::Compound(x.X_WB, X_BS);
-  // the clouds in scan order (a folder's listing order is the file system's: sorted, so the map's bytes are not)
-  std::vector<std::pair<int, fs::path>> clouds;
-  for (const auto& e : fs::directory_iterator(run_dir / kLaserScansDir)) {
-    const std::string stem = e.path().stem().string();  // scan_NNNNNN
-    if (e.path().extension() == ".ply" && stem.rfind("scan_", 0) == 0 && stem.size() > 5 &&
-        stem.find_first_not_of("0123456789", 5) == std::string::npos)
-      clouds.emplace_back(std::stoi(stem.substr(5)), e.path());
+  std::unordered_map<sim::TimeNs, const sim::LaserStripes*> image_at;
+  for (const sim::LaserStripes& s : images) image_at[s.t_ns] = &s;
+  std::unordered_map<std::int64_t, std::size_t> at_image;  // image_index -> position in out.dr
+  std::vector<std::uint32_t> scan_of;
+  std::vector<sim::PoseVec> X_WB_dr, X_WB_slam;
+  for (std::size_t k = 0; k < out.dr.size(); ++k) {
+    const sim::LaserStripes* s = image_at.at(out.dr[k].t_ns);
+    at_image[static_cast<std::int64_t>(s->image_index)] = k;
+    scan_of.push_back(s->scan_index);
+    X_WB_dr.push_back(out.dr[k].X_WB);
   }
-  std::sort(clouds.begin(), clouds.end());
-  for (const auto& [scan, path] : clouds) {
-    const sim::PlyTable t = sim::PlyFromBinary(sim::ReadFile(path), path.string());
-    const auto *x = t.Float("x"), *y = t.Float("y"), *z = t.Float("z");
-    const auto* image = t.Int("image");
-    if (!x || !y || !z || !image)
-      throw sim::InputError(sim::FileLocation{path.string()}, "columns x y z image", "the scan cloud's", "others");
-    for (std::size_t n = 0; n < t.rows(); ++n) {
-      const auto X = X_WC_by_image.find((*image)[n]);
-      if (X == X_WC_by_image.end()) continue;  // before the filter's initialisation
-      out.dr_map.p_W.push_back(sim::ToIsometry(X->second) * Eigen::Vector3d((*x)[n], (*y)[n], (*z)[n]));
-      out.dr_map.submap_id.push_back(scan);
-    }
+  std::vector<ScanPoints> scans;
+  for (const auto& [scan, path] : ScanCloudFiles(run_dir)) scans.push_back(ReadScan(scan, path, at_image));
+  out.dr_map = PlaceScans(scans, X_WB_dr, X_BS);
+  // the SLAM: each image's DR pose moved with its submap's correction, X_WI' ⊕ (⊖X_WI ⊕ X_WB,k)
+  slam::LaserSlam slam(slam::LaserSlamConfig::Recommended());
+  const std::vector<std::size_t> submap_of = RunSlam(scans, D, scan_of, X_BS, &slam);
+  if (submap_of.empty()) return out;
+  for (std::size_t k = 0; k < D.size(); ++k) {
+    X_WB_slam.push_back(slam.pose_slam().CorrectedPose(submap_of[k], D[k].X_WB));
+    out.slam.push_back(sim::TrajectorySample{});
+    out.slam.back().t_ns = D[k].t_ns;
+    out.slam.back().X_WB = X_WB_slam.back();
   }
+  out.slam_map = PlaceScans(scans, X_WB_slam, X_BS);
+  out.slam_submaps = slam.size();
+  for (const slam::LaserRegistrationRecord& r : slam.registrations()) out.slam_registrations_accepted += r.accepted;
   return out;
 }
 
@@ -122,6 +219,14 @@ void EvaluateLaserDeadReckoning(const sim::RunDirectory& run, const std::vector<
   eval::TrajectoryMetrics("dr", dr.dr, truth, metrics);
   eval::MapMetrics("dr", dr.dr_map, scene, /*bathymetric=*/false, eval::Workers(threads), run, metrics);
   streams->push_back("est/dr_map.ply");
+  if (dr.slam.empty()) return;
+  run.WriteText("est/slam.tum", sim::TrajectoryToTum(dr.slam));
+  streams->push_back("est/slam.tum");
+  eval::TrajectoryMetrics("slam", dr.slam, truth, metrics);
+  eval::MapMetrics("slam", dr.slam_map, scene, /*bathymetric=*/false, eval::Workers(threads), run, metrics);
+  streams->push_back("est/slam_map.ply");
+  (*metrics)["slam.submaps"] = static_cast<double>(dr.slam_submaps);
+  (*metrics)["slam.registrations_accepted"] = static_cast<double>(dr.slam_registrations_accepted);
 }
 
 }  // namespace seatwin::scenarios

@@ -10,6 +10,16 @@
 ///     p_W = (X_WB^DR(t_k) ⊕ X_BS) · p_C                (X_BS the nominal mount, calib/nominal.json)
 /// Scored as the multibeam runs' DR is (eval/metrics.h): `dr.ate_rmse_m`, RPE over the image times,
 /// `dr.cells` on the same 3D grid, `dr.map_to_truth_*`; est/dr.tum and est/dr_map.ply (submap = scan index).
+///
+/// And the laser SLAM (slam/laser_slam.h, `LaserSlamConfig::Recommended()`): a second copy of the filter, fed
+/// the same records, gives its output at every image (`OnPing`: the displacement since the previous image,
+/// Eq (3)–(4)); each scan is one submap (`LaserSlam::AddHold`), its steps the scan's images after the filter's
+/// initialisation, a scan of fewer than 1000 points joined to the next. The pose at image k is its submap's
+/// correction applied to the DR, X_WB,k' = X_WI' ⊕ (⊖X_WI ⊕ X_WB,k) (`PoseSlam::CorrectedPose`; images after the
+/// last submap take the last one), and the SLAM map is the same points placed with X_WB,k' (the DR map's
+/// point set, so #Cells compares like with like): `slam.*` as `dr.*`, `slam.submaps`,
+/// `slam.registrations_accepted`; est/slam.tum and est/slam_map.ply. Every scan is a submap, the holds' and
+/// the transits' (motion compensated per image by the DR); the estimator reads no truth.
 
 #include <filesystem>
 #include <map>
@@ -24,8 +34,11 @@ namespace seatwin::scenarios {
 
 /// The DR pose of B at each laser image and the scans placed with it.
 struct LaserDeadReckoning {
-  std::vector<sim::TrajectorySample> dr;  ///< one per laser image after the filter's initialisation
-  sim::MapCloud dr_map;                   ///< the clouds' points in W, submap_id = scan index
+  std::vector<sim::TrajectorySample> dr;    ///< one per laser image after the filter's initialisation
+  sim::MapCloud dr_map;                     ///< the clouds' points in W, submap_id = scan index
+  std::vector<sim::TrajectorySample> slam;  ///< the laser SLAM's pose of B at the same images (empty: no submap)
+  sim::MapCloud slam_map;                   ///< the same points placed with the SLAM poses, submap_id = scan index
+  std::size_t slam_submaps = 0, slam_registrations_accepted = 0;
 };
 
 /// The DR of the run in `run_dir` (its calib/, sensors/ and laser scan clouds as written; a run being
