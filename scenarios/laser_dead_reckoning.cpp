@@ -129,6 +129,16 @@ sim::MapCloud PlaceScans(const std::vector<ScanPoints>& scans, const std::vector
   return map;
 }
 
+// Recommended() with one registration per new submap, against the newest overlapping one (consecutive scans
+// overlap by 0.7–0.99 here; older pairs rarely converge and cost most of the time), and pICP cut at 30
+// iterations (an accepted registration converges in ~5)
+slam::LaserSlamConfig SlamConfig() {
+  slam::LaserSlamConfig c = slam::LaserSlamConfig::Recommended();
+  c.max_candidates = 1;
+  c.slam.picp.max_iterations = 30;
+  return c;
+}
+
 constexpr std::size_t kMinSubmapPoints = 1000;  // a scan with fewer (e.g. cut by the filter's start) joins the next
 
 // the laser SLAM (slam/laser_slam.h) with each scan a submap, its steps the scan's images, D[k] the DR output
@@ -194,7 +204,7 @@ LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir) {
   for (const auto& [scan, path] : ScanCloudFiles(run_dir)) scans.push_back(ReadScan(scan, path, at_image));
   out.dr_map = PlaceScans(scans, X_WB_dr, X_BS);
   // the SLAM: each image's DR pose moved with its submap's correction, X_WI' ⊕ (⊖X_WI ⊕ X_WB,k)
-  slam::LaserSlam slam(slam::LaserSlamConfig::Recommended());
+  slam::LaserSlam slam(SlamConfig());
   const std::vector<std::size_t> submap_of = RunSlam(scans, D, scan_of, X_BS, &slam);
   if (submap_of.empty()) return out;
   for (std::size_t k = 0; k < D.size(); ++k) {

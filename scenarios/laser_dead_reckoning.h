@@ -11,15 +11,15 @@
 /// Scored as the multibeam runs' DR is (eval/metrics.h): `dr.ate_rmse_m`, RPE over the image times,
 /// `dr.cells` on the same 3D grid, `dr.map_to_truth_*`; est/dr.tum and est/dr_map.ply (submap = scan index).
 ///
-/// And the laser SLAM (slam/laser_slam.h, `LaserSlamConfig::Recommended()`): a second copy of the filter, fed
-/// the same records, gives its output at every image (`OnPing`: the displacement since the previous image,
-/// Eq (3)–(4)); each scan is one submap (`LaserSlam::AddHold`), its steps the scan's images after the filter's
-/// initialisation, a scan of fewer than 1000 points joined to the next. The pose at image k is its submap's
-/// correction applied to the DR, X_WB,k' = X_WI' ⊕ (⊖X_WI ⊕ X_WB,k) (`PoseSlam::CorrectedPose`; images after the
-/// last submap take the last one), and the SLAM map is the same points placed with X_WB,k' (the DR map's
-/// point set, so #Cells compares like with like): `slam.*` as `dr.*`, `slam.submaps`,
-/// `slam.registrations_accepted`; est/slam.tum and est/slam_map.ply. Every scan is a submap, the holds' and
-/// the transits' (motion compensated per image by the DR); the estimator reads no truth.
+/// And the laser SLAM (slam/laser_slam.h, `LaserSlamConfig::Recommended()`, one registration per submap against the
+/// newest overlapping one, pICP cut at 30 iterations): a second copy of the filter, fed the same records, gives its
+/// output at every image (`OnPing`: the displacement since the previous image, Eq (3)–(4)); each scan is one submap
+/// (`LaserSlam::AddHold`), its steps the scan's images after the filter's initialisation, a scan of fewer than 1000
+/// points joined to the next. The pose at image k is its submap's correction applied to the DR, X_WB,k' = X_WI' ⊕
+/// (⊖X_WI ⊕ X_WB,k) (`PoseSlam::CorrectedPose`; images after the last submap take the last one), and the SLAM map is
+/// the same points placed with X_WB,k' (the DR map's point set, so #Cells compares like with like): `slam.*` as `dr.*`,
+/// `slam.submaps`, `slam.registrations_accepted`; est/slam.tum and est/slam_map.ply. Every scan is a submap, the holds'
+/// and the transits' (motion compensated per image by the DR); the estimator reads no truth.
 
 #include <filesystem>
 #include <map>

@@ -15,8 +15,8 @@
 # 0.5 deg heading noise, 0.01 deg/sqrt(s) heading random walk, magnetic heading bias 0.5 deg 1 sigma: steel tank
 # walls), depth sensor in fresh water (density 1000, both true and assumed).
 #
-# Metrics: dr.* now (dead reckoning at the laser images, dr.cells on the 0.5 m 3D grid of the multibeam runs);
-# the laser SLAM's slam.* metrics arrive with its estimator (issue 19; docs/scenarios.md "tank_pipe_laser_slam").
+# Metrics: dr.* (dead reckoning at the laser images) and slam.* (every scan a submap of slam::LaserSlam, the same
+# points placed with its poses), #Cells on the 0.5 m 3D grid of the multibeam runs (scenarios/laser_dead_reckoning.h).
 schema_version: 1
 random_seed: 19
 name: tank_pipe_laser_slam_short
@@ -47,9 +47,13 @@ sensors:
     column_sigma_px: 0.2  # measured here: median |column error| 0.126 px, 95th percentile 0.43 px (sigma ~0.2)
     scan: {step_begin: -1375, step_end: 1375, step_stride: 5, camera_rate_hz: 50.0}
 expect:
-  # the mission (every hold) flown and the dead reckoning scored (scenarios/laser_dead_reckoning.h; short run at
-  # seed 19: dr.ate_rmse_m 0.065 m, dr.cells 104). The SLAM's metrics join with the laser SLAM (the seam:
-  # docs/scenarios.md "tank_pipe_laser_slam"): slam.cells, slam.ate_rmse_m, slam.map_to_truth_mean_m below DR's
+  # measured (DR -> SLAM): seed 19 ATE 0.0652 -> 0.0643 m, cells 104 -> 104, map-to-truth mean 0.3558 -> 0.3558 m
+  # (median 0.0111 -> 0.0110 m), 2 of 8 registrations accepted; seeds 1, 2: ATE 0.0760 -> 0.0754, 0.1076 -> 0.1059 m,
+  # cells 102 -> 102, 105 -> 105. The SLAM does not beat DR on #Cells (thesis: 6232 -> 5062, -18.77 %): DR drifts
+  # ~7 cm here, a seventh of a cell. The bounds below check the wiring and that SLAM is no worse, not a win.
   - {metric: vehicle.mission_complete, above: 0.5}
   - {metric: dr.ate_rmse_m, below: 1.0}
   - {metric: dr.cells, above: 10}
+  - {metric: slam.submaps, above: 2.5}
+  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 1.05}
+  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 1.02}
