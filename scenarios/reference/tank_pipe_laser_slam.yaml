@@ -47,9 +47,9 @@ sensors:
     column_sigma_px: 0.2  # measured here: median |column error| 0.126 px, 95th percentile 0.43 px (sigma ~0.2)
     scan: {step_begin: -1375, step_end: 1375, step_stride: 5, camera_rate_hz: 50.0}
 expect:
-  # the mission (every hold) flown and the dead reckoning scored (scenarios/laser_dead_reckoning.h; short run at
-  # seed 19: dr.ate_rmse_m 0.065 m, dr.cells 104). The SLAM's metrics join with the laser SLAM (the seam:
-  # docs/scenarios.md "tank_pipe_laser_slam"): slam.cells, slam.ate_rmse_m, slam.map_to_truth_mean_m below DR's
+  # the mission (every hold) flown and the dead reckoning scored; the laser SLAM's slam.* metrics are written too
+  # (scenarios/laser_dead_reckoning.h), not yet run over seeds here, so no slam-beats-DR bound (docs/scenarios.md
+  # "Laser SLAM": on the short run it does not beat DR on #Cells)
   - {metric: vehicle.mission_complete, above: 0.5}
   - {metric: dr.ate_rmse_m, below: 1.0}
   - {metric: dr.cells, above: 10}
