@@ -71,31 +71,6 @@ Submap HoldFrames(const std::vector<PingDisplacement>& D, std::uint64_t id) {
   return s;
 }
 
-// the rows of q a registration constrains (PoseSlam's rule, slam/pose_slam.h "Registration and update"):
-// all six, or without the deg largest-variance directions of T P_q̂ T (T scales rotations by L); with
-// update_roll_pitch false, x, y, z, yaw without their marginal's directions beyond pICP's degeneracy threshold
-MatrixXd ConstrainedRows(const RegistrationResult& r, int deg, const PoseSlamConfig& cfg) {
-  Vector6d t;
-  t << 1, 1, 1, r.lever_m, r.lever_m, r.lever_m;
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> es(Sym(t.asDiagonal() * r.covariance * t.asDiagonal()));
-  if (cfg.update_roll_pitch) {
-    if (deg == 0) return MatrixXd::Identity(6, 6);
-    return es.eigenvectors().leftCols(6 - deg).transpose() * t.asDiagonal();  // eigenvalues ascending
-  }
-  Eigen::Matrix<double, 4, 6> S = Eigen::Matrix<double, 4, 6>::Zero();
-  S(0, 0) = S(1, 1) = S(2, 2) = S(3, 5) = 1.0;
-  const Eigen::Vector4d t4(1, 1, 1, r.lever_m);
-  const Eigen::Matrix4d Cs4 = t4.asDiagonal() * S * r.covariance * S.transpose() * t4.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es4(0.5 * (Cs4 + Cs4.transpose()));
-  int keep = 4;
-  if (deg > 0) {
-    const double tau = es.eigenvalues()(0) / cfg.picp.degeneracy_ratio;
-    keep = 0;
-    while (keep < 4 && es4.eigenvalues()(keep) <= tau) ++keep;
-  }
-  return es4.eigenvectors().leftCols(keep).transpose() * t4.asDiagonal() * S;
-}
-
 bool Settled(const RegistrationResult& r, int max_iterations) {
   return !(r.termination == PicpTermination::kTooFewAssociations || r.termination == PicpTermination::kMaxIterations ||
            (r.termination == PicpTermination::kDegenerate && r.iterations >= max_iterations));

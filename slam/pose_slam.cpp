@@ -77,9 +77,10 @@ sim::Gaussian6 GateGuess(const sim::Gaussian6& q0, const PoseSlamConfig& cfg) {
   return {q0.mean, q0.cov + Matrix6d(floor.cwiseAbs2().asDiagonal()) + Matrix6d::Identity() * 1e-12};
 }
 
-// the rows U of the measurement a registration constrains (none when it constrains nothing): all six, or
-// without the deg largest-variance directions of T P_q̂ T (T scales rotations by L); with update_roll_pitch
-// false, x, y, z and yaw only, without the directions of their marginal whose scaled variance exceeds
+}  // namespace
+
+// (pose_slam.h) all six rows, or without the deg largest-variance directions of T P_q̂ T (T scales rotations by L); with
+// update_roll_pitch false, x, y, z and yaw only, without the directions of their marginal whose scaled variance exceeds
 // pICP's degeneracy threshold (λ_min of the full scaled covariance / degeneracy_ratio)
 MatrixXd ConstrainedRows(const RegistrationResult& r, int deg, const PoseSlamConfig& cfg) {
   Vector6d t;
@@ -103,6 +104,8 @@ MatrixXd ConstrainedRows(const RegistrationResult& r, int deg, const PoseSlamCon
   }
   return es4.eigenvectors().leftCols(keep).transpose() * t4.asDiagonal() * S;
 }
+
+namespace {
 
 // the registration's measurement noise: pICP's covariance scaled, plus with navigation_floor the clouds'
 // shared navigation errors N_ref + J N_new Jᵀ, J = ∂(q̂ ⊕ x)/∂x at 0

@@ -217,6 +217,13 @@ sim::PoseVec AugmentPoseChainedHeading(const sim::PoseVec& x_Sn, double yaw_dr_r
 /// The measurement h(x) = ⊖x_Si ⊕ x_Sn (Eq (52)) and its 6 × 6n Jacobian (Eq (51)) over the full state.
 sim::PoseVec RelativeMeasurement(const Eigen::VectorXd& x, std::size_t i, std::size_t n, Eigen::MatrixXd* H);
 
+/// The rows U (k × 6) of q that registration `r` constrains, its `deg` degenerate directions removed (the
+/// update's rule, "Registration and update" above; also the laser SLAM's, slam/laser_slam.h): all six; or
+/// without the deg largest-variance directions of T P_q̂ T, T = diag(1, 1, 1, L, L, L) with L = r.lever_m;
+/// with cfg.update_roll_pitch false, x, y, z and yaw only, without their marginal's directions beyond pICP's
+/// degeneracy threshold. Precondition: 0 ≤ deg < 6 (deg = 6 constrains nothing: no rows).
+Eigen::MatrixXd ConstrainedRows(const RegistrationResult& r, int deg, const PoseSlamConfig& cfg);
+
 /// The filter. Not thread-safe.
 class PoseSlam {
  public:
