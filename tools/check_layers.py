@@ -8,7 +8,8 @@ violation: a new folder needs its rule here first.
 Library modules, lower first (a lower layer never includes a higher one; slam/ sees only the core, sim/,
 so it runs unchanged on real data):
   sim < slam, optics, scenes < render, vehicle < sensors < eval < scenarios
-  (manip/, the manipulation twin, sits above sim, optics, scenes and render, below scenarios)
+  (manip/, the manipulation twin, sits above sim, optics, scenes, render and sensors, below scenarios:
+   its scanner in the loop and its marker images are the laser sensor's renderings)
 (optics/ is the laser scanner's measurement model without rendering, so `seatwin slam` triangulates without sensors/)
 Around the library: tools/ (the seatwin executable) and bench/ and studies/ each use the library and
 themselves only (tools/ never includes bench/ or studies/: `seatwin bench` runs the separate
@@ -34,7 +35,7 @@ ALLOWED = {
     "vehicle": {"sim", "scenes", "vehicle"},
     "sensors": {"sim", "optics", "scenes", "render", "sensors"},
     "eval": {"sim", "slam", "scenes", "render", "eval"},
-    "manip": {"sim", "optics", "scenes", "render", "manip"},  # the manipulation twin (issue 21)
+    "manip": {"sim", "optics", "scenes", "render", "sensors", "manip"},  # the manipulation twin (issue 21)
     "scenarios": set(LIBRARY) - {"sweeps"},
     "tools": set(LIBRARY) | {"tools"},
     "bench": set(LIBRARY) | {"bench"},

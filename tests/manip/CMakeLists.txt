@@ -18,3 +18,5 @@ seatwin_add_test(manip_arm_scene_test
   SOURCES arm_scene_test.cpp
   LIBS seatwin::manip
   LABELS unit)
+# the scanner-arm calibration's tests (issue 21, Ch.6 §4.2) list themselves in calib_tests.cmake
+include(${CMAKE_CURRENT_SOURCE_DIR}/calib_tests.cmake)
