@@ -46,4 +46,6 @@ add_test(NAME sizes COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_s
 add_test(NAME sizes_selftest COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/check_sizes_test.py)
 # the house format: every tracked C++ file as clang-format-14 formats it with the root .clang-format
 add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties(layering sizes sizes_selftest format PROPERTIES LABELS unit)
+# the report's files are written whole or not at all (a failed re-render keeps the previous report), issue 25
+add_test(NAME report_atomic COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/report_atomic_test.py)
+set_tests_properties(layering sizes sizes_selftest format report_atomic PROPERTIES LABELS unit)

@@ -4,7 +4,7 @@
 Usage: /usr/bin/python3 tools/report/make_report.py RUN_DIR
 
 Reads (whatever is present): truth/trajectory.tum, est/{dr,slam,usbl}.tum, est/{dr,slam}_map.ply,
-est/truth_map.ply, metrics.json. The page opens with the comparison table (tools/report/thesis.py). Writes report/*.png and report/index.html. Deterministic: the same run
+est/truth_map.ply, metrics.json. The page opens with the comparison table (tools/report/thesis.py). Writes report/*.png and report/index.html, each whole or not at all (a temporary renamed over it). Deterministic: the same run
 gives byte-identical PNGs (no timestamps in the metadata). Uses only Debian's python3-numpy and
 python3-matplotlib.
 """
@@ -56,9 +56,26 @@ def read_ply(path):
     return arr
 
 
+def write_atomically(path, write):
+    """Writes a report file whole or not at all: `write(tmp)` fills a temporary beside `path`, which is then
+    renamed over it (a full disk or a kill leaves the old file or none, never a truncated one)."""
+    path = pathlib.Path(path)
+    tmp = path.with_name("." + path.name + ".tmp")
+    try:
+        write(tmp)
+        with open(tmp, "rb+") as f:
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
 def save(fig, path):
-    fig.savefig(path, dpi=110, metadata=PNG_META)
-    plt.close(fig)
+    try:
+        write_atomically(path, lambda tmp: fig.savefig(tmp, dpi=110, metadata=PNG_META, format="png"))
+    finally:
+        plt.close(fig)
 
 
 def read_usbl(path):
@@ -370,7 +387,7 @@ of the floor; NEES two-sided: the fraction in [χ²₆(0.025), χ²₆(0.975)], 
 <p>Files: see <code>docs/dataset.md</code> and <code>docs/metrics.md</code> in the seatwin sources.</p>
 </body></html>
 """
-    (out / "index.html").write_text(page)
+    write_atomically(out / "index.html", lambda tmp: tmp.write_text(page))
     return 0
 
 
