@@ -486,9 +486,14 @@ std::map<std::string, double> EvaluateRunDirectory(const fs::path& run_dir) {
     EvaluateTruthPosed(est.submap_pings, est.slam_map.submap_id, *mbes,
                        EstimatorConfigFrom(scenario.slam, !bathymetric).submap.min_range_m, ray_scene.get(),
                        bathymetric, &metrics, wall, 0);
+  // each file replaced whole (a copy beside it, renamed over it): a kill or a full disk mid-copy never leaves a
+  // truncated file in the finished run
   for (const auto& f : streams) {
     fs::create_directories((run_dir / f).parent_path());
-    fs::copy_file(scratch.Path(f), run_dir / f, fs::copy_options::overwrite_existing);
+    fs::path tmp = run_dir / f;
+    tmp += ".eval.tmp";
+    fs::copy_file(scratch.Path(f), tmp, fs::copy_options::overwrite_existing);
+    fs::rename(tmp, run_dir / f);
   }
   sim::WriteFile(run_dir / "metrics.json", MetricsToJson(metrics));
   scratch.Abandon();
