@@ -9,6 +9,7 @@
 #include <queue>
 
 #include "mcap/export_topics.h"
+#include "mcap/laser_images.h"
 #include "mcap/laser_scans.h"
 #include "mcap/ros2_messages.h"
 #include "mcap/run_readers.h"
@@ -444,7 +445,27 @@ class ScanStream : public MessageStream {
   LaserScanStream scans_;
 };
 
-// the laser scanner: its stripe pixels per mirror step and its clouds per scan (docs/mcap.md)
+// the laser camera's images (laser_images.h), one message per image file of the index, read one at a time
+class ImageStream : public MessageStream {
+ public:
+  explicit ImageStream(const fs::path& index)
+      : MessageStream("/laser/image", "sensor_msgs/Image"),
+        dir_(index.parent_path()),
+        rows_(ReadLaserImageIndex(index)) {}
+  bool Next() override { return ++next_ <= rows_.size(); }
+  sim::TimeNs Time() const override { return rows_[next_ - 1].t_ns; }
+  std::string Message() override {
+    return ImageMessage(ReadMono16Png(dir_ / rows_[next_ - 1].file), Time(), "laser_scanner");
+  }
+
+ private:
+  fs::path dir_;
+  std::vector<LaserImageEntry> rows_;
+  std::size_t next_ = 0;
+};
+
+// the laser scanner: its stripe pixels per mirror step, its images when written, its clouds per scan
+// (docs/mcap.md)
 void AddLaser(const fs::path& dir, Streams* out) {
   const fs::path stripes = dir / "sensors/laser_scanner/stripes.bin", scans = dir / "sensors/laser_scanner/scans";
   if (!fs::exists(stripes)) {
@@ -455,6 +476,8 @@ void AddLaser(const fs::path& dir, Streams* out) {
   }
   out->push_back(std::make_unique<RecordStream<StripeRecords, sim::LaserStripes>>(
       "/laser/stripes", "sensor_msgs/PointCloud2", std::make_unique<StripeRecords>(stripes), StripesCloud));
+  if (const fs::path index = dir / "sensors/laser_scanner/images/index.csv"; fs::exists(index))
+    out->push_back(std::make_unique<ImageStream>(index));
   if (!LaserScanFiles(scans).empty()) out->push_back(std::make_unique<ScanStream>(scans, stripes));
 }
 
@@ -521,6 +544,7 @@ std::string TopicsYaml(const GeodeticOrigin& origin) {
          sim::FormatDouble(origin.latitude_deg) + ", " + sim::FormatDouble(origin.longitude_deg) + ", " +
          sim::FormatDouble(origin.altitude_m) +
          "]}\n"
+         "laser: {topic: /laser/stripes, frame: laser_scanner, description: calib/laser_scanner.yaml}\n"
          "tf: {dynamic: /tf, static: /tf_static, world: world_ned, base: base_link_frd}\n"
          "calib: {attachment: calib/nominal.json}\n";
 }

@@ -64,14 +64,16 @@ TopicMap LoadTopicMap(const std::string& text, const std::string& file) {
   get("usbl", "topic", &m.usbl), get("usbl", "polar", &m.usbl_polar);
   get("mbes", "topic", &m.mbes);
   get("gps", "topic", &m.gps);
+  get("laser", "topic", &m.laser), get("laser", "description", &m.laser_description);
   if (const YAML::Node gps = root["gps"]; gps && gps["geodetic_origin"])
     m.origin = GeodeticOriginOf(gps["geodetic_origin"], file);
   get("tf", "dynamic", &m.tf), get("tf", "static", &m.tf_static), get("tf", "base", &m.base);
   get("calib", "attachment", &m.calib_attachment);
-  for (const char* sensor : {"dvl", "ahrs", "depth", "usbl", "mbes", "gps"}) {
-    std::string frame = sensor;
+  for (const char* sensor : {"dvl", "ahrs", "depth", "usbl", "mbes", "gps", "laser"}) {
+    const std::string name = std::string(sensor) == "laser" ? "laser_scanner" : sensor;  // (its sensor name)
+    std::string frame = name;
     get(sensor, "frame", &frame);
-    m.frame_to_sensor[frame] = sensor;
+    m.frame_to_sensor[frame] = name;
   }
   return m;
 }
@@ -132,12 +134,17 @@ struct Cloud {
       std::memcpy(&u, p, 4);
       return u;
     }
+    if (type == 5) {
+      std::int32_t i;
+      std::memcpy(&i, p, 4);
+      return i;
+    }
     if (type == 8) {
       double d;
       std::memcpy(&d, p, 8);
       return d;
     }
-    throw std::runtime_error("PointCloud2 field '" + name + "' is not float32, float64 or uint32");
+    throw std::runtime_error("PointCloud2 field '" + name + "' is not float32, float64, int32 or uint32");
   }
 };
 
@@ -192,7 +199,7 @@ struct Decoded {
   std::map<sim::TimeNs, double> depth_m;
   std::vector<sim::UsblFix> usbl;
   std::vector<sim::GpsFix> gps;
-  std::vector<Cloud> clouds;
+  std::vector<Cloud> clouds, stripes;
   std::vector<Tf> tf, tf_static;
 };
 
@@ -241,6 +248,10 @@ void DecodeMessage(const TopicMap& m, const std::string& topic, CdrReader* r, De
     d->usbl.push_back(f);
   } else if (topic == m.mbes) {
     d->clouds.push_back(DecodeCloud(r));
+  } else if (topic == m.laser) {
+    d->stripes.push_back(DecodeCloud(r));
+    for (const char* f : {"u_px", "v_px"})
+      if (!d->stripes.back().fields.count(f)) throw std::runtime_error(std::string("no field '") + f + "'");
   } else if (topic == m.gps) {
     d->gps.push_back(DecodeGps(r, m.origin));
   } else if (topic == m.tf || topic == m.tf_static) {
@@ -250,8 +261,8 @@ void DecodeMessage(const TopicMap& m, const std::string& topic, CdrReader* r, De
 
 Decoded DecodeBag(const McapFile& f, const TopicMap& m, const std::string& file) {
   Decoded d;
-  const std::vector<std::string> wanted = {m.dvl,  m.dvl_beams,  m.ahrs, m.ahrs_rpy, m.depth, m.depth_m,
-                                           m.usbl, m.usbl_polar, m.mbes, m.gps,      m.tf,    m.tf_static};
+  const std::vector<std::string> wanted = {m.dvl,        m.dvl_beams, m.ahrs, m.ahrs_rpy, m.depth, m.depth_m,  m.usbl,
+                                           m.usbl_polar, m.mbes,      m.gps,  m.laser,    m.tf,    m.tf_static};
   for (const auto& msg : f.messages) {
     const McapChannel& ch = f.channels.at(msg.channel_id);
     if (ch.topic.empty() || std::find(wanted.begin(), wanted.end(), ch.topic) == wanted.end()) continue;
@@ -331,6 +342,52 @@ std::vector<sim::MbesPing> Pings(const Decoded& d, const TopicMap& m) {
   return pings;
 }
 
+// the mirror steps of a scan from the description's scan: {step_begin, step_end, step_stride} (empty when the
+// description or a key is missing)
+std::vector<int> ScanSteps(const std::optional<std::string>& description) {
+  std::vector<int> steps;
+  if (!description) return steps;
+  try {
+    const YAML::Node scan = YAML::Load(*description)["scan"];
+    if (!scan || !scan["step_begin"] || !scan["step_end"] || !scan["step_stride"]) return steps;
+    const int stride = scan["step_stride"].as<int>();
+    for (int k = scan["step_begin"].as<int>(); stride > 0 && k <= scan["step_end"].as<int>(); k += stride)
+      steps.push_back(k);
+  } catch (const YAML::Exception&) {
+    steps.clear();  // (seatwin slam refuses a malformed description, naming its key)
+  }
+  return steps;
+}
+
+// /laser/stripes back to the scanner's records (import.h: the counters of an image without detection)
+std::vector<sim::LaserStripes> Stripes(const Decoded& d, const std::vector<int>& steps) {
+  std::vector<sim::LaserStripes> out;
+  for (const Cloud& c : d.stripes) {
+    sim::LaserStripes s;
+    s.t_ns = c.t;
+    const bool counters = c.width > 0 && c.fields.count("image_index");
+    s.image_index = counters ? static_cast<std::uint64_t>(c.Value("image_index", 0))
+                             : (out.empty() ? 0 : out.back().image_index + 1);
+    if (counters && c.fields.count("scan_index") && c.fields.count("step")) {
+      s.scan_index = static_cast<std::uint32_t>(c.Value("scan_index", 0));
+      s.step = static_cast<std::int32_t>(c.Value("step", 0));
+    } else if (!steps.empty()) {
+      s.scan_index = static_cast<std::uint32_t>(s.image_index / steps.size());
+      s.step = steps[s.image_index % steps.size()];
+    } else if (!out.empty()) {
+      s.scan_index = out.back().scan_index, s.step = out.back().step;
+    }
+    const bool intensity = c.fields.count("intensity_dn") > 0;
+    for (std::size_t i = 0; i < c.width; ++i) {
+      s.u_px.push_back(static_cast<float>(c.Value("u_px", i)));
+      s.v_px.push_back(static_cast<float>(c.Value("v_px", i)));
+      s.intensity_dn.push_back(intensity ? static_cast<float>(c.Value("intensity_dn", i)) : 0.0f);
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 sim::NominalCalibration Calibration(const McapFile& f, const Decoded& d, const TopicMap& m, const std::string& file) {
   if (const auto it = f.attachments.find(m.calib_attachment); it != f.attachments.end())
     return sim::NominalCalibrationFromJson(it->second, file + ": attachment " + m.calib_attachment);
@@ -369,6 +426,10 @@ ImportedDataset DecodeMcap(std::string bytes, const TopicMap& map, const std::st
   out.usbl = std::move(d.usbl), out.gps = std::move(d.gps);
   if (const auto it = mcap.attachments.find("scenario.resolved.yaml"); it != mcap.attachments.end())
     out.scenario_yaml = it->second;
+  if (const auto it = mcap.attachments.find(map.laser_description); it != mcap.attachments.end())
+    out.laser_description_yaml = it->second;
+  out.laser = Stripes(d, ScanSteps(out.laser_description_yaml));
+  SortByTime(&out.laser);
   return out;
 }
 
@@ -396,11 +457,13 @@ ImportSummary ImportMcap(const fs::path& bag, const fs::path& config, const fs::
   if (!d.usbl.empty()) write("sensors/usbl/usbl.csv", sim::UsblToCsv(d.usbl));
   if (!d.pings.empty()) write("sensors/mbes/pings.bin", sim::PingsToBinary(d.pings));
   if (!d.gps.empty()) write("sensors/gps/gps.csv", sim::GpsToCsv(d.gps));
+  if (!d.laser.empty()) write("sensors/laser_scanner/stripes.bin", sim::LaserStripesToBinary(d.laser));
+  if (d.laser_description_yaml) write("calib/laser_scanner.yaml", *d.laser_description_yaml);
   if (d.scenario_yaml) dir.WriteText("scenario.resolved.yaml", *d.scenario_yaml);
   manifest.complete = true;
   dir.WriteText("manifest.json", sim::ManifestToJson(manifest));
   dir.Commit();
-  return {d.dvl.size(), d.ahrs.size(), d.depth.size(), d.usbl.size(), d.pings.size(), d.gps.size()};
+  return {d.dvl.size(), d.ahrs.size(), d.depth.size(), d.usbl.size(), d.pings.size(), d.gps.size(), d.laser.size()};
 }
 
 }  // namespace seatwin::mcap

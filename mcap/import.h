@@ -11,12 +11,18 @@
 ///     usbl:  {topic, polar?, frame?}      geometry_msgs/PointStamped in W (+ Vector3Stamped range, bearing, elev.)
 ///     mbes:  {topic, frame?}              sensor_msgs/PointCloud2 in the sensor frame
 ///     gps:   {topic, frame?, geodetic_origin?: [LAT, LON, ALT?]}   sensor_msgs/NavSatFix (back to x, y of W)
+///     laser: {topic, frame?, description?} sensor_msgs/PointCloud2, a point per stripe pixel: u_px, v_px
+///                                         (+ intensity_dn, image_index, scan_index, step); the description
+///                                         is the attachment holding calib/laser_scanner.yaml
 ///     tf:    {dynamic?, static?, base?}   tf2_msgs/TFMessage: sensor mounts (base → sensor frame)
 ///     calib: {attachment?}                the bag's attachment holding calib/nominal.json
 ///
 /// Without the optional topics the values are derived (rpy from the quaternion, depth from pressure with
 /// ρ = 1025 kg/m³, g = 9.80665 m/s², 101325 Pa at the surface; a ping's range and beam angle from x, y, z).
 /// Without the calib attachment `calib/nominal.json` is built from /tf_static (mounts) with default noise.
+/// A laser message of width 0 (an image without detection) has no point to carry its counters: its image_index
+/// is the previous record's + 1 and its scan and step follow from the description's scan (image k: scan
+/// ⌊k / n⌋, step steps[k mod n], sensors/laser/laser_stripes.h), else they are the previous record's.
 
 #include <filesystem>
 #include <map>
@@ -30,14 +36,15 @@
 namespace seatwin::mcap {
 
 struct ImportSummary {
-  std::size_t dvl = 0, ahrs = 0, depth = 0, usbl = 0, pings = 0, gps = 0;
+  std::size_t dvl = 0, ahrs = 0, depth = 0, usbl = 0, pings = 0, gps = 0, laser = 0;
 };
 
 /// A topic map (the keys above), parsed.
 struct TopicMap {
-  std::string dvl, dvl_beams, ahrs, ahrs_rpy, depth, depth_m, usbl, usbl_polar, mbes, gps, tf = "/tf",
-                                                                                           tf_static = "/tf_static";
-  GeodeticOrigin origin;  ///< where W's origin is on WGS-84 (gps.geodetic_origin)
+  std::string dvl, dvl_beams, ahrs, ahrs_rpy, depth, depth_m, usbl, usbl_polar, mbes, gps, laser,
+      tf = "/tf", tf_static = "/tf_static";
+  std::string laser_description = "calib/laser_scanner.yaml";  ///< the attachment (laser.description)
+  GeodeticOrigin origin;                                       ///< where W's origin is on WGS-84 (gps.geodetic_origin)
   std::string base = "base_link_frd", calib_attachment = "calib/nominal.json";
   std::map<std::string, std::string> frame_to_sensor;  ///< sensor frame name → sensor name (dvl, ahrs, …)
 };
@@ -56,7 +63,9 @@ struct ImportedDataset {
   std::vector<sim::DepthSample> depth;
   std::vector<sim::UsblFix> usbl;
   std::vector<sim::MbesPing> pings;
-  std::vector<sim::GpsFix> gps;  ///< x, y of W about the geodetic origin (NedFromGeodetic)
+  std::vector<sim::GpsFix> gps;                       ///< x, y of W about the geodetic origin (NedFromGeodetic)
+  std::vector<sim::LaserStripes> laser;               ///< sensors/laser_scanner/stripes.bin
+  std::optional<std::string> laser_description_yaml;  ///< the bag's calib/laser_scanner.yaml attachment, if any
   sim::NominalCalibration calib;
   std::optional<std::string> scenario_yaml;  ///< the bag's scenario.resolved.yaml attachment, if any
 };

@@ -1,8 +1,14 @@
 #include "scenarios/laser_records.h"
 
+#include <algorithm>
+#include <cstdio>
+
 #include "optics/stripe_cloud.h"
+#include "render/image_io.h"
 #include "scenarios/laser_offline.h"
 #include "sim/assert.h"
+#include "sim/csv.h"
+#include "sim/parallel_for.h"
 #include "sim/ply.h"
 #include "sim/pose.h"
 
@@ -51,6 +57,53 @@ void WriteLaserScanFiles(const sensors::laser::LaserStripeModel& model, const st
     write(std::string(kLaserScansDir) + optics::ScanCloudFileName(c.scan_index), optics::ScanCloudPly(c));
     write(std::string(kLaserScansTruthDir) + optics::ScanCloudFileName(c.scan_index), ScanTruthPly(c, truths));
   }
+}
+
+std::string LaserImageFileName(std::uint64_t image_index) {
+  char name[40];
+  std::snprintf(name, sizeof name, "image_%06llu.png", static_cast<unsigned long long>(image_index));
+  return name;
+}
+
+void WriteLaserImages(const sensors::laser::LaserStripeModel& model, const LaserImagesConfig& images,
+                      const std::vector<sim::LaserStripes>& records,
+                      const std::vector<sensors::laser::LaserStripesTruth>& truths, const render::RayScene& scene,
+                      std::uint64_t seed, const sim::RunDirectory& run, std::vector<std::string>* streams,
+                      int threads) {
+  SEATWIN_DEMAND(records.size() == truths.size() && images.every_n_steps >= 1);
+  const auto n = static_cast<std::uint64_t>(images.every_n_steps);
+  std::vector<std::size_t> chosen;
+  for (std::size_t k = 0; k < records.size(); ++k)
+    if (records[k].image_index % n == 0) chosen.push_back(k);
+  const optics::LaserScannerOptics optics = optics::BuildOptics(model.config());
+  sim::CsvWriter index(kLaserImagesIndexHeader);
+  // in batches of a few images a thread, each the full frame from its own pixel streams; written in order
+  const std::size_t batch = 4 * static_cast<std::size_t>(std::max(threads, 1));
+  for (std::size_t first = 0; first < chosen.size(); first += batch) {
+    const std::size_t count = std::min(batch, chosen.size() - first);
+    std::vector<sensors::laser::LaserImage> frames(count);
+    sim::ParallelFor(threads, count, 1, [&](int, std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        const sim::LaserStripes& r = records[chosen[first + i]];
+        const sensors::laser::LaserStripesTruth& t = truths[chosen[first + i]];
+        frames[i] = sensors::laser::RenderStep(model.config(), optics, scene, sim::ToIsometry(t.X_WC), r.step, seed,
+                                               r.image_index)
+                        .image;
+      }
+    });
+    for (std::size_t i = 0; i < count; ++i) {
+      const sim::LaserStripes& r = records[chosen[first + i]];
+      const std::string rel = std::string(kLaserImagesDir) + LaserImageFileName(r.image_index);
+      // the DN as the 16-bit value: [0, 65535] onto itself (DN are whole numbers ≤ 2^adc_bits − 1)
+      render::WriteScaledImage(run.Path(rel).string(), frames[i].width, frames[i].height, 1, frames[i].dn.data(),
+                               65535.0f, /*sixteen_bit=*/true);
+      streams->push_back(rel);
+      index.Time(r.t_ns).Int(static_cast<long long>(r.image_index)).Int(r.scan_index).Int(r.step);
+      index.Text(LaserImageFileName(r.image_index)).EndRow();
+    }
+  }
+  run.WriteText(kLaserImagesIndex, index.str());
+  streams->push_back(kLaserImagesIndex);
 }
 
 }  // namespace seatwin::scenarios

@@ -6,9 +6,12 @@
 /// scenarios/laser_offline.h), and its truth `truth/laser_scanner_scans/scan_NNNNNN.ply`, row for row: the
 /// lit point in the true camera frame of the detection's image, and the object.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "render/ray_scene.h"
+#include "scenarios/sensors_config.h"
 #include "sensors/laser/laser_stripes.h"
 #include "sim/records.h"
 #include "sim/run_directory.h"
@@ -16,11 +19,33 @@
 namespace seatwin::scenarios {
 
 inline constexpr const char* kLaserScansTruthDir = "truth/laser_scanner_scans/";
+inline constexpr const char* kLaserImagesDir = "sensors/laser_scanner/images/";
+inline constexpr const char* kLaserImagesIndex = "sensors/laser_scanner/images/index.csv";
+inline constexpr const char* kLaserImagesIndexHeader = "t_s,image_index,scan_index,step,file";
 
 /// Writes the description, the clouds and their truth into `run` (listed in `streams`), the points
 /// triangulated on `threads` threads (the bytes do not depend on it). @pre truths index-aligned with records
 void WriteLaserScanFiles(const sensors::laser::LaserStripeModel& model, const std::vector<sim::LaserStripes>& records,
                          const std::vector<sensors::laser::LaserStripesTruth>& truths, const sim::RunDirectory& run,
                          std::vector<std::string>* streams, int threads);
+
+}  // namespace seatwin::scenarios
+
+namespace seatwin::scenarios {
+
+/// The file of image `image_index` inside kLaserImagesDir: image_NNNNNN.png.
+std::string LaserImageFileName(std::uint64_t image_index);
+
+/// Writes the camera images `images` selects (record k when its image_index mod every_n_steps = 0) into `run`
+/// (listed in `streams`): each the full frame of its mirror step rendered again from the true camera pose of
+/// its truth with the run's `seed` (sensors/laser/laser_image.h: the pixels' noise streams make every pixel the
+/// value the run's band formed there), as a 16-bit grey PNG whose value is the pixel's DN, and the index
+/// kLaserImagesIndex: `t_s,image_index,scan_index,step,file` (t_s the record's stamp, as stripes.bin's; file
+/// relative to the folder). Rendered on `threads` threads in batches (the bytes do not depend on it).
+/// @pre truths index-aligned with records; the camera's adc_bits ≤ 16 (SensorsConfig::Validate)
+void WriteLaserImages(const sensors::laser::LaserStripeModel& model, const LaserImagesConfig& images,
+                      const std::vector<sim::LaserStripes>& records,
+                      const std::vector<sensors::laser::LaserStripesTruth>& truths, const render::RayScene& scene,
+                      std::uint64_t seed, const sim::RunDirectory& run, std::vector<std::string>* streams, int threads);
 
 }  // namespace seatwin::scenarios

@@ -109,6 +109,10 @@ void SensorsConfig::Validate() const {
   if (mbes) mbes->model.Validate("sensors.mbes");
   if (gps) gps->Validate("sensors.gps");
   if (laser_scanner) laser_scanner->model.Validate("sensors.laser_scanner");
+  if (laser_scanner && laser_scanner->images && laser_scanner->model.imaging.adc_bits > 16)
+    throw sim::InputError(sim::FileLocation{}, "sensors.laser_scanner.images",
+                          "sensors.laser_scanner.imaging.adc_bits at most 16 (a 16-bit PNG holds the DN)",
+                          "adc_bits: " + std::to_string(laser_scanner->model.imaging.adc_bits));
 }
 
 std::filesystem::path ScenarioBaseDir(const std::filesystem::path& scenario_file) {

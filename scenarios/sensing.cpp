@@ -37,6 +37,7 @@ std::vector<std::unique_ptr<sensors::SensorModel>> MakeSensorModels(const Sensor
 }
 
 SensorSuite::SensorSuite(const SensorsConfig& config, std::uint64_t seed) : seed_(seed) {
+  if (config.laser_scanner) laser_images_ = config.laser_scanner->images;
   for (auto& model : MakeSensorModels(config)) {
     const sim::RecordKind kind = sensors::KindOf(*model);
     for (const Slot& s : slots_) SEATWIN_DEMAND(s.log.records.index() != static_cast<std::size_t>(kind));
@@ -53,6 +54,7 @@ void SensorSuite::Start(const render::RayScene* scene, int threads) {
   SEATWIN_DEMAND(!started_ && threads >= 1);
   for (Slot& s : slots_) s.sensor.emplace(*s.model, seed_, scene, threads);
   threads_ = threads;
+  scene_ = scene;
   started_ = true;
 }
 
@@ -119,10 +121,13 @@ void SensorSuite::Write(const sim::RunDirectory& run, std::vector<std::string>* 
   for (const Slot& s : slots_) {
     sensors::WriteStreams(*s.model, s.log, run, streams);
     // the laser scanner's description, per-scan clouds and their truth (scenarios/laser_records.h)
-    if (const auto* laser = std::get_if<sensors::laser::LaserStripeModel>(s.model.get()))
-      WriteLaserScanFiles(*laser, std::get<std::vector<sim::LaserStripes>>(s.log.records),
-                          std::get<std::vector<sensors::laser::LaserStripesTruth>>(s.log.truths), run, streams,
-                          threads_);
+    if (const auto* laser = std::get_if<sensors::laser::LaserStripeModel>(s.model.get())) {
+      const auto& records = std::get<std::vector<sim::LaserStripes>>(s.log.records);
+      const auto& truths = std::get<std::vector<sensors::laser::LaserStripesTruth>>(s.log.truths);
+      WriteLaserScanFiles(*laser, records, truths, run, streams, threads_);
+      if (laser_images_ && scene_)
+        WriteLaserImages(*laser, *laser_images_, records, truths, *scene_, seed_, run, streams, threads_);
+    }
   }
 }
 

@@ -68,7 +68,8 @@ class SensorSuite {
   std::size_t records(sim::RecordKind kind) const;
 
   /// Writes calib/nominal.json, then each sensor's sensors/ and truth/ files (for the laser scanner also its
-  /// description and per-scan clouds: scenarios/laser_records.h), into the run; appends the files to `streams`.
+  /// description and per-scan clouds, and its images when `sensors.laser_scanner.images` asks for them, rendered
+  /// against the started scene: scenarios/laser_records.h), into the run; appends the files to `streams`.
   void Write(const sim::RunDirectory& run, std::vector<std::string>* streams) const;
 
   /// What the vehicle believes (calib/nominal.json).
@@ -88,7 +89,9 @@ class SensorSuite {
   std::uint64_t seed_;
   std::vector<Slot> slots_;
   bool started_ = false, finished_ = false;
-  int threads_ = 1;  // of the pipelines (and of the laser clouds' triangulation)
+  int threads_ = 1;                                // of the pipelines (and of the laser clouds' triangulation)
+  const render::RayScene* scene_ = nullptr;        // once started (the laser images are rendered against it)
+  std::optional<LaserImagesConfig> laser_images_;  // sensors.laser_scanner.images
   Eigen::Vector3d initial_position_W_m_ = Eigen::Vector3d::Zero();
 };
 

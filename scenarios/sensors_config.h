@@ -19,10 +19,12 @@
 ///         latency_s: 0                                 # exposure to record stamp
 ///         column_sigma_px: 0.3, row_sigma_px: 0        # assumed detection noise (belief)
 ///         camera: {width_px: 480, ...}                 # the scanner's keys (defaults: VehicleScannerConfig)
+///         images: {every_n_steps: 25, format: png}     # optional: the camera's full frames (LaserImagesConfig)
 /// A sensor is present when its key is. The set of keys is the closed set of sensors/sensor.h. The nominal mounts,
 /// assumed sound speed and noise figures of the present sensors go to `calib/nominal.json`; the true ones to `truth/`.
 
 #include <optional>
+#include <string>
 
 #include "optics/laser_scanner_config.h"
 #include "sensors/laser/laser_stripes.h"
@@ -51,6 +53,23 @@ struct MbesSensorConfig {
   bool operator==(const MbesSensorConfig&) const = default;
 };
 
+/// `sensors.laser_scanner.images`: the camera's stripe images written into the run (docs/dataset.md, "laser
+/// images"), absent by default. Image k (its image_index) is written when k mod every_n_steps = 0, as the full
+/// frame rendered again after the run from the true camera pose of the record (not the band the detector ran
+/// on: the band's formed pixels are the full frame's values there, laser_band.h), 16-bit PNG, the PNG value
+/// the pixel's DN; the camera's `imaging.adc_bits` must then be ≤ 16.
+struct LaserImagesConfig {
+  int every_n_steps = 1;
+  std::string format = "png";
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("every_n_steps", &every_n_steps, sim::Range{1.0, 1e9});
+    a->Visit("format", &format, sim::OneOf{{"png"}});
+  }
+  bool operator==(const LaserImagesConfig&) const = default;
+};
+
 /// The laser-line scanner with its mount. Its sensor frame is the camera's optical frame C (x right, y down,
 /// z forward); the default mount looks straight down from under the bow, image columns to starboard.
 struct LaserScannerSensorConfig {
@@ -63,6 +82,7 @@ struct LaserScannerSensorConfig {
   double column_sigma_px = 0.3;
   double row_sigma_px = 0.0;
   optics::LaserScannerConfig model = sensors::laser::VehicleScannerConfig();
+  std::optional<LaserImagesConfig> images;  ///< absent: no images written (the default)
 
   template <class A>
   void Serialize(A* a) {
@@ -71,6 +91,7 @@ struct LaserScannerSensorConfig {
     a->Visit("latency_s", &latency_s, sim::Range{0.0, 100.0});
     a->Visit("column_sigma_px", &column_sigma_px, sim::Range{0.0, 100.0});
     a->Visit("row_sigma_px", &row_sigma_px, sim::Range{0.0, 100.0});
+    a->Visit("images", &images);
     model.Serialize(a);  // the scanner's keys sit beside the mount's
   }
   bool operator==(const LaserScannerSensorConfig&) const = default;

@@ -59,6 +59,7 @@ TEST(LaserRecords, SlamRetriangulatesTheRecordedPixelsToTheRunsCloudsBitForBitAt
   const std::vector<fs::path> scans = Files(run / "sensors/laser_scanner/scans");
   ASSERT_GE(scans.size(), 3u);
   EXPECT_EQ(Files(run / "truth/laser_scanner_scans"), scans);
+  EXPECT_FALSE(fs::exists(run / "sensors/laser_scanner/images")) << "images are off by default";
   // each cloud has points, its truth the same rows; the points lie within a few mm of the true ones
   std::size_t points = 0;
   double worst_m = 0.0;
@@ -108,6 +109,33 @@ TEST(LaserRecords, SlamRetriangulatesTheRecordedPixelsToTheRunsCloudsBitForBitAt
   fs::remove(shared / "calib/laser_scanner.yaml");
   EXPECT_EQ(RunSeatwin("slam " + shared.string() + " --out " + (dir / "slam2").string(), &out), 2) << out;
   EXPECT_NE(out.find("laser_scanner.yaml"), std::string::npos) << out;
+}
+
+// sensors.laser_scanner.images (the camera's images in the run, off by default): a bad value is a located
+// refusal (exit 2) naming its key
+TEST(LaserRecords, BadImageSettingsAreLocatedRefusals) {
+  const fs::path dir = FreshTempDir("laser_images_bad");
+  const struct {
+    const char* lines;
+    const char* key;
+  } cases[] = {
+      {"    images: {every_n_steps: 0}\n", "sensors.laser_scanner.images.every_n_steps"},
+      {"    images: {every_n_steps: 2.5}\n", "sensors.laser_scanner.images.every_n_steps"},
+      {"    images: {format: jpg}\n", "sensors.laser_scanner.images.format"},
+      {"    images: {every_n_steps: 5, size: 3}\n", "size"},
+      {"    images: {}\n    imaging: {adc_bits: 20}\n", "sensors.laser_scanner.images"},
+  };
+  for (const auto& c : cases) {
+    std::ofstream(dir / "bad.yaml") << kScenario << c.lines;
+    std::string out;
+    EXPECT_EQ(RunSeatwin("validate " + (dir / "bad.yaml").string(), &out), 2) << c.lines << out;
+    EXPECT_NE(out.find(c.key), std::string::npos) << c.lines << out;
+    EXPECT_NE(out.find("bad.yaml:"), std::string::npos) << c.lines << out;
+  }
+  // the same settings valid: 16-bit DN, every 5th image
+  std::ofstream(dir / "good.yaml") << kScenario << "    images: {every_n_steps: 5}\n    imaging: {adc_bits: 16}\n";
+  std::string out;
+  EXPECT_EQ(RunSeatwin("validate " + (dir / "good.yaml").string(), &out), 0) << out;
 }
 
 }  // namespace

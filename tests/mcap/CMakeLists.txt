@@ -8,8 +8,9 @@ seatwin_add_test(mcap_test
     export_test.cpp
     reader_test.cpp
     laser_gps_test.cpp
+    laser_images_test.cpp
     ../test_utils/cli.cpp
-  LIBS seatwin::mcap
+  LIBS seatwin::mcap seatwin::scenarios
   LABELS unit)
 add_dependencies(mcap_test seatwin)
 
@@ -54,6 +55,21 @@ add_test(NAME mcap.validate_laser_scans
   COMMAND bash -c "/usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/make_laser_scans.py' '${all_dir}' '${scans_dir}' && rm -f '${bag_dir}'/scans.* && '$<TARGET_FILE:seatwin>' export mcap '${scans_dir}' --out '${bag_dir}/scans.mcap' > /dev/null && /usr/bin/node '${validate}' '${scans_dir}' '${bag_dir}/scans.mcap'")
 set_tests_properties(mcap.validate_laser_scans PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_all"
                      ENVIRONMENT "${node_env}" TIMEOUT 120 LABELS integration)
+# a laser-only run with the camera's images (laser_run.yaml), exported by `run --mcap`: /laser/image validated
+# against the PNGs, and the bag imported back to a dataset on which `seatwin slam` re-triangulates the run's clouds
+set(laser_dir ${CMAKE_CURRENT_BINARY_DIR}/laser_run)
+add_test(NAME mcap.run_laser_images
+  COMMAND seatwin run ${CMAKE_CURRENT_SOURCE_DIR}/laser_run.yaml --quiet --threads 2 --overwrite --mcap --no-report
+          --out ${laser_dir})
+set_tests_properties(mcap.run_laser_images PROPERTIES FIXTURES_SETUP mcap_laser TIMEOUT 300 LABELS integration)
+add_test(NAME mcap.validate_laser_images COMMAND /usr/bin/node ${validate} ${laser_dir} ${laser_dir}/run.mcap)
+set_tests_properties(mcap.validate_laser_images PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_laser"
+                     ENVIRONMENT "${node_env}" TIMEOUT 120 LABELS integration)
+add_test(NAME mcap.laser_round_trip
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/laser_round_trip.sh $<TARGET_FILE:seatwin> ${laser_dir}
+          ${CMAKE_CURRENT_BINARY_DIR}/laser_round_trip)
+set_tests_properties(mcap.laser_round_trip PROPERTIES FIXTURES_REQUIRED mcap_laser TIMEOUT 300 LABELS integration)
+
 # the validator itself: one flipped byte inside a chunk's records must fail it (a CRC the client checks)
 add_test(NAME mcap.validator_catches_corruption
   COMMAND bash -c "python3 -c \"import sys; b=bytearray(open(sys.argv[1],'rb').read()); b[len(b)//2]^=0x40; open(sys.argv[2],'wb').write(b)\" '${run_dir}/run.mcap' '${bag_dir}/corrupt.mcap' && ! /usr/bin/node '${validate}' '${run_dir}' '${bag_dir}/corrupt.mcap'")
@@ -80,12 +96,13 @@ add_test(NAME mcap.foreign_bags
 set_tests_properties(mcap.foreign_bags PROPERTIES FIXTURES_REQUIRED mcap_npm ENVIRONMENT "${node_env}" TIMEOUT 120
                      LABELS integration)
 
-# every topic and frame tools/foxglove/seatwin-layout.json names exists in an export
+# every topic and frame tools/foxglove/seatwin-layout.json names exists in an export (the multibeam run's or the
+# laser run's)
 add_test(NAME mcap.layout_topics
   COMMAND /usr/bin/node ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.cjs ${PROJECT_SOURCE_DIR}/tools/foxglove/seatwin-layout.json
-          ${run_dir}/run.mcap)
-set_tests_properties(mcap.layout_topics PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_run" ENVIRONMENT "${node_env}"
-                     TIMEOUT 120 LABELS integration)
+          ${run_dir}/run.mcap ${laser_dir}/run.mcap)
+set_tests_properties(mcap.layout_topics PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_run;mcap_laser"
+                     ENVIRONMENT "${node_env}" TIMEOUT 120 LABELS integration)
 
 # the export streams: exporting 3 copies of the run back to back takes no more memory than the run itself
 add_test(NAME mcap.export_bounded_memory

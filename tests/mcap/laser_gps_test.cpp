@@ -288,6 +288,55 @@ TEST(McapGps, NedFromGeodeticInvertsGeodeticFromNed) {
   }
 }
 
+// export → import of the laser scanner's records: every record of stripes.bin back exactly (stamps, float32
+// pixels, counters), the images without detection too — their counters rebuilt from the description's scan
+// pattern (image k: scan k / n, step steps[k mod n]); without the description an empty image takes the next index
+// and its predecessor's scan and step
+TEST(McapLaser, ExportThenImportGivesStripesBinBackWithItsEmptyImages) {
+  const fs::path run = test::FreshTempDir("mcap_laser_round_trip");
+  const int steps[5] = {-10, -5, 0, 5, 10};
+  std::vector<sim::LaserStripes> records;
+  for (int k = 0; k < 12; ++k) {
+    sim::LaserStripes r;
+    r.t_ns = static_cast<sim::TimeNs>(k) * 40'000'000 + 7;
+    r.image_index = static_cast<std::uint64_t>(k);
+    r.scan_index = static_cast<std::uint32_t>(k / 5);
+    r.step = steps[k % 5];
+    sim::Rng rng(5, sim::StreamId("mcap.test.laser"), k);
+    if (k != 3 && k != 5 && k != 11)  // images 3, 5 (a scan's first) and 11 (the last) without detection
+      for (int i = 0; i < 1 + k; ++i) {
+        r.u_px.push_back(static_cast<float>(480.0 * rng.Uniform()));
+        r.v_px.push_back(static_cast<float>(i));
+        r.intensity_dn.push_back(static_cast<float>(4095.0 * rng.Uniform()));
+      }
+    records.push_back(r);
+  }
+  fs::create_directories(run / "sensors/laser_scanner");
+  fs::create_directories(run / "calib");
+  sim::WriteFile(run / "sensors/laser_scanner/stripes.bin", sim::LaserStripesToBinary(records));
+  const std::string description = "scan:\n  step_begin: -10\n  step_end: 12\n  step_stride: 5\n";
+  sim::WriteFile(run / "calib/laser_scanner.yaml", description);
+  sim::StringSink sink;
+  ExportRun(run, &sink, WriterOptions{});
+  const std::string bag = sink.Take();
+  const ImportedDataset d = DecodeMcap(bag, TopicsYaml(), "map", "bag");
+  EXPECT_EQ(d.laser, records);
+  EXPECT_EQ(sim::LaserStripesToBinary(d.laser), sim::LaserStripesToBinary(records));
+  ASSERT_TRUE(d.laser_description_yaml.has_value());
+  EXPECT_EQ(*d.laser_description_yaml, description);
+  // without the description: image 5 keeps scan 0 and step 10 of image 4 (the pattern is unknown)
+  const ImportedDataset bare = DecodeMcap(bag, "laser: {topic: /laser/stripes, description: none.yaml}\n", "map",
+                                          "bag");
+  ASSERT_EQ(bare.laser.size(), records.size());
+  EXPECT_FALSE(bare.laser_description_yaml.has_value());
+  EXPECT_EQ(bare.laser[5].image_index, 5u);
+  EXPECT_EQ(bare.laser[5].scan_index, 0u);
+  EXPECT_EQ(bare.laser[5].step, 10);
+  EXPECT_EQ(bare.laser[4], records[4]);
+  // a topic map without a laser section imports none
+  EXPECT_TRUE(DecodeMcap(bag, "dvl: {topic: /dvl}\n", "map", "bag").laser.empty());
+}
+
 // export → import of a run's gps.csv: every row back, dropouts as dropouts, positions within 1 µm, about the
 // origin the topic map records (or the one given); read about another origin, the positions move
 TEST(McapGps, ExportThenImportGivesGpsCsvBack) {

@@ -8,6 +8,7 @@
 // @foxglove/rosmsg2-serialization (the CDR) and compared with the run's files. Exit 0 only if all pass.
 "use strict";
 const fs = require("fs");
+const zlib = require("zlib");
 const path = require("path");
 const { McapStreamReader, McapIndexedReader } = require("@mcap/core");
 const { crc32 } = require("@foxglove/crc");
@@ -232,6 +233,7 @@ function compareWithRun(byTopic, runDir) {
   checkDiagnostics(byTopic, runDir);
   checkStripes(byTopic, runDir);
   checkScans(byTopic, runDir);
+  checkImages(byTopic, runDir);
 }
 
 // /mbes/points decoded: per ping its stamp, ping_index and per-beam valid flag and range
@@ -473,6 +475,73 @@ function checkScans(byTopic, runDir) {
       same &&= tOf.has(image) && dv.getFloat32(o + 56, true) === Math.fround(Number(tOf.get(image) - t0) * 1e-9);
     }
     check(same, `/laser/points[${k}] (${f}) points`);
+  });
+}
+
+// a 16-bit grey, non-interlaced PNG decoded here (PNG spec: IHDR, IDAT zlib stream, per-row filter bytes 0-4
+// over 2-byte pixels, big-endian samples): { width, height, value[] } row-major
+function png16(file) {
+  const b = fs.readFileSync(file);
+  check(b.subarray(0, 8).equals(Buffer.from([137, 80, 78, 71, 13, 10, 26, 10])), `${file}: PNG signature`);
+  let width = 0, height = 0, depth = 0, colour = 0, interlace = 0;
+  const idat = [];
+  for (let at = 8; at < b.length;) {
+    const n = b.readUInt32BE(at), type = b.subarray(at + 4, at + 8).toString("latin1"), d = b.subarray(at + 8, at + 8 + n);
+    if (type === "IHDR") [width, height, depth, colour, interlace] =
+        [d.readUInt32BE(0), d.readUInt32BE(4), d[8], d[9], d[12]];
+    if (type === "IDAT") idat.push(d);
+    at += 12 + n;
+  }
+  check(depth === 16 && colour === 0 && interlace === 0, `${file}: 16-bit grey, not interlaced`);
+  const raw = zlib.inflateSync(Buffer.concat(idat)), bpp = 2, stride = 2 * width;
+  const rows = Buffer.alloc(stride * height);
+  for (let v = 0; v < height; v++) {
+    const f = raw[v * (stride + 1)], src = raw.subarray(v * (stride + 1) + 1, (v + 1) * (stride + 1));
+    for (let i = 0; i < stride; i++) {
+      const a = i >= bpp ? rows[v * stride + i - bpp] : 0, up = v > 0 ? rows[(v - 1) * stride + i] : 0;
+      const c = v > 0 && i >= bpp ? rows[(v - 1) * stride + i - bpp] : 0;
+      const p = a + up - c, pa = Math.abs(p - a), pb = Math.abs(p - up), pc = Math.abs(p - c);
+      const pred = [0, a, up, (a + up) >> 1, pa <= pb && pa <= pc ? a : pb <= pc ? up : c][f];
+      rows[v * stride + i] = (src[i] + pred) & 0xff;
+    }
+  }
+  const value = new Array(width * height);
+  for (let i = 0; i < width * height; i++) value[i] = rows.readUInt16BE(2 * i);
+  return { width, height, value };
+}
+
+// /laser/image: one sensor_msgs/Image mono16 per row of sensors/laser_scanner/images/index.csv (written when the
+// scenario asks for images), in laser_scanner, stamped as the stripes.bin record of that image, the PNG's
+// values little-endian; the run's detections lie on bright columns of their image
+function checkImages(byTopic, runDir) {
+  const dir = path.join(runDir, "sensors/laser_scanner/images");
+  const rows = csvRows(path.join(dir, "index.csv"));
+  const msgs = byTopic["/laser/image"] ?? [];
+  check(msgs.length === rows.length, `/laser/image: ${msgs.length} messages for ${rows.length} index rows`);
+  const records = new Map(stripesOf(path.join(runDir, "sensors/laser_scanner/stripes.bin"))
+                              .map((r) => [r.image, r]));
+  rows.forEach((row, k) => {
+    const m = msgs[k];
+    if (!m) return;
+    const img = png16(path.join(dir, row.file)), r = records.get(BigInt(row.image_index));
+    check(r && r.t === ns(row.t_s) && stampNs(m.header) === r.t && m.header.frame_id === "laser_scanner",
+          `/laser/image[${k}] stamp (the stripes record's) and frame`);
+    check(m.encoding === "mono16" && m.is_bigendian === 0 && m.width === img.width && m.height === img.height &&
+          m.step === 2 * img.width && m.data.length === 2 * img.value.length, `/laser/image[${k}] layout`);
+    const dv = new DataView(m.data.buffer, m.data.byteOffset, m.data.byteLength);
+    let same = true;
+    for (let i = 0; i < img.value.length; i++) same &&= dv.getUint16(2 * i, true) === img.value[i];
+    check(same, `/laser/image[${k}] pixels = ${row.file}`);
+    // each detection: its pixel is the brightest of its row within ±4 px, and above the row's median
+    let on = 0;
+    for (const [u, v] of r ? r.px : []) {
+      const at = (c) => img.value[v * img.width + Math.min(img.width - 1, Math.max(0, c))];
+      const row = img.value.slice(v * img.width, (v + 1) * img.width).sort((a, b) => a - b);
+      let best = -1;
+      for (let c = Math.round(u) - 4; c <= Math.round(u) + 4; c++) best = Math.max(best, at(c));
+      on += best > row[row.length >> 1];
+    }
+    check(!r || on === r.px.length, `/laser/image[${k}]: ${on} of ${r ? r.px.length : 0} detections on the stripe`);
   });
 }
 

@@ -61,8 +61,8 @@ void RegisterImport(CLI::App& app) {
     std::optional<mcap::GeodeticOrigin> origin;
     if (!args->origin.empty()) origin = ParseOrigin(args->origin);
     const auto s = mcap::ImportMcap(args->bag, args->config, args->out, args->overwrite, SEATWIN_VERSION, origin);
-    std::printf("imported %zu dvl, %zu ahrs, %zu depth, %zu usbl, %zu pings, %zu gps into %s\n", s.dvl, s.ahrs, s.depth,
-                s.usbl, s.pings, s.gps, args->out.c_str());
+    std::printf("imported %zu dvl, %zu ahrs, %zu depth, %zu usbl, %zu pings, %zu gps, %zu laser records into %s\n",
+                s.dvl, s.ahrs, s.depth, s.usbl, s.pings, s.gps, s.laser, args->out.c_str());
   });
 }
 
