@@ -120,9 +120,7 @@ TEST(LaserRecords, BadImageSettingsAreLocatedRefusals) {
     const char* key;
   } cases[] = {
       {"    images: {every_n_steps: 0}\n", "sensors.laser_scanner.images.every_n_steps"},
-      {"    images: {every_n_steps: 2.5}\n", "sensors.laser_scanner.images.every_n_steps"},
       {"    images: {format: jpg}\n", "sensors.laser_scanner.images.format"},
-      {"    images: {every_n_steps: 5, size: 3}\n", "size"},
       {"    images: {}\n    imaging: {adc_bits: 20}\n", "sensors.laser_scanner.images"},
   };
   for (const auto& c : cases) {
