@@ -189,6 +189,14 @@ sim::GpsFix DecodeGps(CdrReader* r, const GeodeticOrigin& origin) {
   return f;
 }
 
+// an integer field's value within [lo, hi] (a foreign cloud may hold anything there)
+long long Whole(const Cloud& c, const char* name, double lo, double hi) {
+  const double v = c.Value(name, 0);
+  if (!(v >= lo && v <= hi) || v != std::floor(v))
+    throw std::runtime_error(std::string("field '") + name + "' of the first point is not a whole number in range");
+  return static_cast<long long>(v);
+}
+
 // what the bag holds, keyed by stamp where a side topic completes a main one
 struct Decoded {
   std::vector<sim::DvlSample> dvl;
@@ -249,9 +257,13 @@ void DecodeMessage(const TopicMap& m, const std::string& topic, CdrReader* r, De
   } else if (topic == m.mbes) {
     d->clouds.push_back(DecodeCloud(r));
   } else if (topic == m.laser) {
-    d->stripes.push_back(DecodeCloud(r));
+    const Cloud& c = d->stripes.emplace_back(DecodeCloud(r));
     for (const char* f : {"u_px", "v_px"})
-      if (!d->stripes.back().fields.count(f)) throw std::runtime_error(std::string("no field '") + f + "'");
+      if (!c.fields.count(f)) throw std::runtime_error(std::string("no field '") + f + "'");
+    // the counters checked here, where an error names the message (Stripes converts them)
+    if (c.width > 0 && c.fields.count("image_index")) Whole(c, "image_index", 0.0, 0x1p53);
+    if (c.width > 0 && c.fields.count("scan_index")) Whole(c, "scan_index", 0.0, 4294967295.0);
+    if (c.width > 0 && c.fields.count("step")) Whole(c, "step", -2147483648.0, 2147483647.0);
   } else if (topic == m.gps) {
     d->gps.push_back(DecodeGps(r, m.origin));
   } else if (topic == m.tf || topic == m.tf_static) {
@@ -350,9 +362,10 @@ std::vector<int> ScanSteps(const std::optional<std::string>& description) {
   try {
     const YAML::Node scan = YAML::Load(*description)["scan"];
     if (!scan || !scan["step_begin"] || !scan["step_end"] || !scan["step_stride"]) return steps;
-    const int stride = scan["step_stride"].as<int>();
-    for (int k = scan["step_begin"].as<int>(); stride > 0 && k <= scan["step_end"].as<int>(); k += stride)
-      steps.push_back(k);
+    const long long begin = scan["step_begin"].as<int>(), end = scan["step_end"].as<int>();
+    const long long stride = scan["step_stride"].as<int>();
+    if (stride <= 0 || end < begin || (end - begin) / stride >= 1'000'000) return steps;  // (not a scan pattern)
+    for (long long k = begin; k <= end; k += stride) steps.push_back(static_cast<int>(k));
   } catch (const YAML::Exception&) {
     steps.clear();  // (seatwin slam refuses a malformed description, naming its key)
   }
@@ -366,11 +379,11 @@ std::vector<sim::LaserStripes> Stripes(const Decoded& d, const std::vector<int>&
     sim::LaserStripes s;
     s.t_ns = c.t;
     const bool counters = c.width > 0 && c.fields.count("image_index");
-    s.image_index = counters ? static_cast<std::uint64_t>(c.Value("image_index", 0))
+    s.image_index = counters ? static_cast<std::uint64_t>(Whole(c, "image_index", 0.0, 0x1p53))
                              : (out.empty() ? 0 : out.back().image_index + 1);
     if (counters && c.fields.count("scan_index") && c.fields.count("step")) {
-      s.scan_index = static_cast<std::uint32_t>(c.Value("scan_index", 0));
-      s.step = static_cast<std::int32_t>(c.Value("step", 0));
+      s.scan_index = static_cast<std::uint32_t>(Whole(c, "scan_index", 0.0, 4294967295.0));
+      s.step = static_cast<std::int32_t>(Whole(c, "step", -2147483648.0, 2147483647.0));
     } else if (!steps.empty()) {
       s.scan_index = static_cast<std::uint32_t>(s.image_index / steps.size());
       s.step = steps[s.image_index % steps.size()];

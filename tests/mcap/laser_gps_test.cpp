@@ -15,6 +15,7 @@
 #include "mcap/reader.h"
 #include "mcap/ros2_messages.h"
 #include "mcap/run_readers.h"
+#include "mcap/writer.h"
 #include "sim/byte_sink.h"
 #include "sim/dataset.h"
 #include "sim/error.h"
@@ -335,6 +336,34 @@ TEST(McapLaser, ExportThenImportGivesStripesBinBackWithItsEmptyImages) {
   EXPECT_EQ(bare.laser[4], records[4]);
   // a topic map without a laser section imports none
   EXPECT_TRUE(DecodeMcap(bag, "dvl: {topic: /dvl}\n", "map", "bag").laser.empty());
+}
+
+// a foreign stripes cloud whose counter is not a whole number (a float32 NaN image_index), or without v_px: a
+// located refusal naming the message's offset and topic
+TEST(McapLaser, ForeignStripesWithABadCounterOrWithoutVAreLocatedRefusals) {
+  for (const bool nan_index : {true, false}) {
+    ros2::CloudPoints cloud(nan_index ? std::vector<ros2::CloudField>{{"u_px"}, {"v_px"}, {"image_index"}}
+                                      : std::vector<ros2::CloudField>{{"u_px"}, {"image_index"}});
+    if (nan_index) cloud.Add({1.0, 2.0, std::numeric_limits<double>::quiet_NaN()});
+    if (!nan_index) cloud.Add({1.0, 3.0});
+    sim::StringSink sink;
+    Writer w(&sink, WriterOptions{});
+    const auto schema = w.AddSchema(ros2::SchemaName("sensor_msgs/PointCloud2"), "ros2msg",
+                                    ros2::SchemaText("sensor_msgs/PointCloud2"));
+    const auto channel = w.AddChannel(schema, "/cam/stripes", "cdr", {});
+    w.WriteMessage(channel, 5, 5, cloud.Message({5, "cam"}));
+    w.Finish();
+    try {
+      DecodeMcap(sink.Take(), "laser: {topic: /cam/stripes}\n", "map", "bag.mcap");
+      ADD_FAILURE() << "accepted";
+    } catch (const sim::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("bag.mcap"), std::string::npos) << what;
+      EXPECT_NE(what.find("message at byte"), std::string::npos) << what;
+      EXPECT_NE(what.find("/cam/stripes"), std::string::npos) << what;
+      EXPECT_NE(what.find(nan_index ? "image_index" : "v_px"), std::string::npos) << what;
+    }
+  }
 }
 
 // export → import of a run's gps.csv: every row back, dropouts as dropouts, positions within 1 µm, about the
