@@ -15,6 +15,7 @@
 #include "mcap/reader.h"
 #include "mcap/ros2_messages.h"
 #include "mcap/run_readers.h"
+#include "mcap/writer.h"
 #include "sim/byte_sink.h"
 #include "sim/dataset.h"
 #include "sim/error.h"
@@ -284,6 +285,83 @@ TEST(McapGps, NedFromGeodeticInvertsGeodeticFromNed) {
          {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1234.5, -987.25), Eigen::Vector2d(-4999.0, 4999.0)}) {
       const Eigen::Vector2d ll = GeodeticFromNed(o, ne.x(), ne.y());
       EXPECT_LT((NedFromGeodetic(o, ll.x(), ll.y()) - ne).norm(), 1e-8) << o.latitude_deg;
+    }
+  }
+}
+
+// export → import of the laser scanner's records: every record of stripes.bin back exactly (stamps, float32
+// pixels, counters), the images without detection too — their counters rebuilt from the description's scan
+// pattern (image k: scan k / n, step steps[k mod n]); without the description an empty image takes the next index
+// and its predecessor's scan and step
+TEST(McapLaser, ExportThenImportGivesStripesBinBackWithItsEmptyImages) {
+  const fs::path run = test::FreshTempDir("mcap_laser_round_trip");
+  const int steps[5] = {-10, -5, 0, 5, 10};
+  std::vector<sim::LaserStripes> records;
+  for (int k = 0; k < 12; ++k) {
+    sim::LaserStripes r;
+    r.t_ns = static_cast<sim::TimeNs>(k) * 40'000'000 + 7;
+    r.image_index = static_cast<std::uint64_t>(k);
+    r.scan_index = static_cast<std::uint32_t>(k / 5);
+    r.step = steps[k % 5];
+    sim::Rng rng(5, sim::StreamId("mcap.test.laser"), k);
+    if (k != 3 && k != 5 && k != 11)  // images 3, 5 (a scan's first) and 11 (the last) without detection
+      for (int i = 0; i < 1 + k; ++i) {
+        r.u_px.push_back(static_cast<float>(480.0 * rng.Uniform()));
+        r.v_px.push_back(static_cast<float>(i));
+        r.intensity_dn.push_back(static_cast<float>(4095.0 * rng.Uniform()));
+      }
+    records.push_back(r);
+  }
+  fs::create_directories(run / "sensors/laser_scanner");
+  fs::create_directories(run / "calib");
+  sim::WriteFile(run / "sensors/laser_scanner/stripes.bin", sim::LaserStripesToBinary(records));
+  const std::string description = "scan:\n  step_begin: -10\n  step_end: 12\n  step_stride: 5\n";
+  sim::WriteFile(run / "calib/laser_scanner.yaml", description);
+  sim::StringSink sink;
+  ExportRun(run, &sink, WriterOptions{});
+  const std::string bag = sink.Take();
+  const ImportedDataset d = DecodeMcap(bag, TopicsYaml(), "map", "bag");
+  EXPECT_EQ(d.laser, records);
+  EXPECT_EQ(sim::LaserStripesToBinary(d.laser), sim::LaserStripesToBinary(records));
+  ASSERT_TRUE(d.laser_description_yaml.has_value());
+  EXPECT_EQ(*d.laser_description_yaml, description);
+  // without the description: image 5 keeps scan 0 and step 10 of image 4 (the pattern is unknown)
+  const ImportedDataset bare = DecodeMcap(bag, "laser: {topic: /laser/stripes, description: none.yaml}\n", "map",
+                                          "bag");
+  ASSERT_EQ(bare.laser.size(), records.size());
+  EXPECT_FALSE(bare.laser_description_yaml.has_value());
+  EXPECT_EQ(bare.laser[5].image_index, 5u);
+  EXPECT_EQ(bare.laser[5].scan_index, 0u);
+  EXPECT_EQ(bare.laser[5].step, 10);
+  EXPECT_EQ(bare.laser[4], records[4]);
+  // a topic map without a laser section imports none
+  EXPECT_TRUE(DecodeMcap(bag, "dvl: {topic: /dvl}\n", "map", "bag").laser.empty());
+}
+
+// a foreign stripes cloud whose counter is not a whole number (a float32 NaN image_index), or without v_px: a
+// located refusal naming the message's offset and topic
+TEST(McapLaser, ForeignStripesWithABadCounterOrWithoutVAreLocatedRefusals) {
+  for (const bool nan_index : {true, false}) {
+    ros2::CloudPoints cloud(nan_index ? std::vector<ros2::CloudField>{{"u_px"}, {"v_px"}, {"image_index"}}
+                                      : std::vector<ros2::CloudField>{{"u_px"}, {"image_index"}});
+    if (nan_index) cloud.Add({1.0, 2.0, std::numeric_limits<double>::quiet_NaN()});
+    if (!nan_index) cloud.Add({1.0, 3.0});
+    sim::StringSink sink;
+    Writer w(&sink, WriterOptions{});
+    const auto schema = w.AddSchema(ros2::SchemaName("sensor_msgs/PointCloud2"), "ros2msg",
+                                    ros2::SchemaText("sensor_msgs/PointCloud2"));
+    const auto channel = w.AddChannel(schema, "/cam/stripes", "cdr", {});
+    w.WriteMessage(channel, 5, 5, cloud.Message({5, "cam"}));
+    w.Finish();
+    try {
+      DecodeMcap(sink.Take(), "laser: {topic: /cam/stripes}\n", "map", "bag.mcap");
+      ADD_FAILURE() << "accepted";
+    } catch (const sim::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("bag.mcap"), std::string::npos) << what;
+      EXPECT_NE(what.find("message at byte"), std::string::npos) << what;
+      EXPECT_NE(what.find("/cam/stripes"), std::string::npos) << what;
+      EXPECT_NE(what.find(nan_index ? "image_index" : "v_px"), std::string::npos) << what;
     }
   }
 }
