@@ -48,15 +48,8 @@ set_tests_properties(mcap.validate_exports PROPERTIES FIXTURES_REQUIRED "mcap_np
 add_test(NAME mcap.validate_all_sensors COMMAND /usr/bin/node ${validate} ${all_dir} ${bag_dir}/all.mcap)
 set_tests_properties(mcap.validate_all_sensors PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_all"
                      ENVIRONMENT "${node_env}" TIMEOUT 120 LABELS integration)
-# /laser/points: the all-sensors run with per-scan clouds of the layout of docs/dataset.md (written by the script
-# into a copy of the run while seatwin run does not write them yet), exported and validated against the PLYs
-set(scans_dir ${CMAKE_CURRENT_BINARY_DIR}/laser_scans_run)
-add_test(NAME mcap.validate_laser_scans
-  COMMAND bash -c "/usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/make_laser_scans.py' '${all_dir}' '${scans_dir}' && rm -f '${bag_dir}'/scans.* && '$<TARGET_FILE:seatwin>' export mcap '${scans_dir}' --out '${bag_dir}/scans.mcap' > /dev/null && /usr/bin/node '${validate}' '${scans_dir}' '${bag_dir}/scans.mcap'")
-set_tests_properties(mcap.validate_laser_scans PROPERTIES FIXTURES_REQUIRED "mcap_npm;mcap_all"
-                     ENVIRONMENT "${node_env}" TIMEOUT 120 LABELS integration)
 # a laser-only run with the camera's images (laser_run.yaml), exported by `run --mcap`: /laser/image validated
-# against the PNGs, and the bag imported back to a dataset on which `seatwin slam` re-triangulates the run's clouds
+# against the PNGs and /laser/points against the run's own per-scan PLYs, and the bag imported back to a dataset on which `seatwin slam` re-triangulates the run's clouds
 set(laser_dir ${CMAKE_CURRENT_BINARY_DIR}/laser_run)
 add_test(NAME mcap.run_laser_images
   COMMAND seatwin run ${CMAKE_CURRENT_SOURCE_DIR}/laser_run.yaml --quiet --threads 2 --overwrite --mcap --no-report
