@@ -1,0 +1,125 @@
+// The scanner–arm calibration (manip/arm_calib.h, Palomer Ch.6 §4.2, Eq 3–4) on exact and on Gaussian-noised
+// synthetic correspondences: recovery of t3, t4, t6 to 1e-6, and the covariance against a Monte Carlo of the
+// generating process (pixel noise drawn here, separately from the solver).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "manip/arm_calib.h"
+#include "manip/arm_calib_views.h"
+#include "manip/urdf_chain.h"
+#include "optics/laser_scanner_config.h"
+#include "sim/rng.h"
+
+namespace seatwin::manip {
+namespace {
+
+// a half-size scanner camera (960 × 600, the default's field of view) in water
+optics::LaserScannerConfig SmallCamera() {
+  optics::LaserScannerConfig c;
+  c.camera.width_px = 960;
+  c.camera.height_px = 600;
+  c.camera.fx_px = c.camera.fy_px = 950.0;
+  c.camera.cx_px = 479.5;
+  c.camera.cy_px = 299.5;
+  return c;
+}
+
+// the truth: the design values off by 1–2 cm and 0.6–1.2°, as an assembled mount might be
+Vector18 TrueOffset() {
+  Vector18 d;
+  d << 0.02, -0.015, 0.01, 0.008, -0.006, 0.01,  // t3: ω (rad), v (m)
+      -0.01, 0.02, 0.015, 0.01, 0.005, -0.008,   // t4
+      0.015, -0.01, 0.02, -0.004, 0.006, 0.005;  // t6
+  return d;
+}
+
+struct Fixture {
+  ScannerArmChains chains{ModelDirectory()};
+  optics::LaserScannerOptics optics = optics::BuildOptics(SmallCamera());
+  scenes::ChessboardTarget board = MarkerBoard();
+  ScannerArmTransforms design = chains.Design(MarkerMountDesign(board));
+  ScannerArmTransforms truth = Perturb(design, TrueOffset());
+  std::vector<MarkerConfiguration> configs = PlanMarkerViews(chains, optics.camera, board, design,
+                                                             MarkerViewPlanOptions{}, 1);
+};
+
+const Fixture& F() {
+  static const Fixture f;
+  return f;
+}
+
+double NormOf(const Vector18& e, int block, int part) { return e.segment<3>(6 * block + 3 * part).norm(); }
+
+TEST(ManipArmCalib, ViewsArePlannedWithTheMarkerInSight) {
+  ASSERT_EQ(F().configs.size(), 24u);
+  const auto obs = SyntheticObservations(F().chains, F().optics.camera, F().board, F().truth, F().configs);
+  EXPECT_GE(obs.size(), 22u);  // the true mount may push a board planned near the edge out of the image
+  // the chains as the URDF: t4 t5 t6 = the pan-and-tilt's FK at the design values
+  const JointVector q = Eigen::Vector2d(0.3, -0.2);
+  EXPECT_LT(TransformError(F().chains.CameraPose(F().design, q), F().chains.pan_tilt().ForwardKinematics(q)).norm(),
+            1e-12);
+}
+
+TEST(ManipArmCalib, NoiseFreeCorrespondencesRecoverTheTransforms) {
+  const auto obs = SyntheticObservations(F().chains, F().optics.camera, F().board, F().truth, F().configs);
+  const auto corners_M = scenes::ChessboardCorners_T(F().board);
+  // the design values are far off in the image: the recovery is not a start at the answer
+  double start_sq = 0.0;
+  for (const auto& o : obs) {
+    const auto uv = PredictMarkerCorners(F().chains, F().optics.camera, corners_M, F().design, o.q_arm, o.q_pan_tilt);
+    for (std::size_t i = 0; i < uv.size(); ++i) start_sq += (uv[i] - o.corners_px[i]).squaredNorm();
+  }
+  const double start_rms = std::sqrt(start_sq / (obs.size() * corners_M.size()));
+  EXPECT_GT(start_rms, 10.0);
+  const ScannerArmCalibration c = CalibrateScannerArm(F().chains, F().optics.camera, corners_M, obs, F().design);
+  const Vector18 e = TransformError(c.estimate, F().truth);
+  std::printf("[figure] noise-free: %zu views, start rms %.1f px, final rms %.2e px, |error| max %.2e, %d iterations\n",
+              obs.size(), start_rms, c.rms_px, e.cwiseAbs().maxCoeff(), c.iterations);
+  for (int b = 0; b < 3; ++b) {
+    EXPECT_LT(NormOf(e, b, 0), 1e-6) << "rotation of t" << (b == 0 ? 3 : b == 1 ? 4 : 6);
+    EXPECT_LT(NormOf(e, b, 1), 1e-6) << "translation of t" << (b == 0 ? 3 : b == 1 ? 4 : 6);
+  }
+  EXPECT_LT(c.rms_px, 1e-6);
+  EXPECT_TRUE(c.covariance_ok);
+}
+
+// Monte Carlo of the generating process: exact corners + N(0, σ²) pixel noise drawn here; the solver's σ̂²-scaled
+// covariance against the spread of the estimates, and the NEES against χ²(18)
+TEST(ManipArmCalib, CovarianceMatchesAMonteCarloOfPixelNoise) {
+  const auto exact = SyntheticObservations(F().chains, F().optics.camera, F().board, F().truth, F().configs);
+  const auto corners_M = scenes::ChessboardCorners_T(F().board);
+  constexpr int kTrials = 40;
+  constexpr double kSigmaPx = 0.25;
+  std::vector<Vector18> errors;
+  Matrix18 mean_cov = Matrix18::Zero();
+  double nees_sum = 0.0;
+  for (int t = 0; t < kTrials; ++t) {
+    sim::Rng rng(7, sim::StreamId("test.arm_calib_noise"), t);
+    auto obs = exact;
+    for (auto& o : obs)
+      for (auto& uv : o.corners_px) uv += Eigen::Vector2d(rng.Normal(0.0, kSigmaPx), rng.Normal(0.0, kSigmaPx));
+    const ScannerArmCalibration c = CalibrateScannerArm(F().chains, F().optics.camera, corners_M, obs, F().design);
+    ASSERT_TRUE(c.converged && c.covariance_ok);
+    const Vector18 e = TransformError(c.estimate, F().truth);
+    errors.push_back(e);
+    mean_cov += c.covariance / kTrials;
+    nees_sum += e.dot(c.covariance.ldlt().solve(e));
+  }
+  Vector18 sample_var = Vector18::Zero();
+  for (const Vector18& e : errors) sample_var += e.cwiseAbs2() / kTrials;  // about the truth (unbiased estimator)
+  const Vector18 ratio = sample_var.cwiseQuotient(mean_cov.diagonal());
+  const double nees = nees_sum / kTrials;
+  std::printf("[figure] Monte Carlo (%d trials, %.2f px): NEES mean %.2f (χ²18: 18), variance ratio %.2f … %.2f\n",
+              kTrials, kSigmaPx, nees, ratio.minCoeff(), ratio.maxCoeff());
+  // the mean of 40 χ²(18) lies within 18 ± 3 (±3.2 standard errors); one variance from 40 draws within
+  // [0.45, 1.8] of its expectation at ±3.5 standard errors (relative σ √(2/40) = 0.22)
+  EXPECT_GT(nees, 15.0);
+  EXPECT_LT(nees, 21.0);
+  EXPECT_GT(ratio.minCoeff(), 0.45);
+  EXPECT_LT(ratio.maxCoeff(), 1.8);
+}
+
+}  // namespace
+}  // namespace seatwin::manip
