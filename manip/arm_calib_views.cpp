@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <span>
 
 #include "optics/calib_camera_in_air.h"
@@ -11,8 +12,6 @@
 
 namespace seatwin::manip {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Vector3d BoardCentre_M(const scenes::ChessboardTarget& board) {
   return Eigen::Vector3d(0.5 * (board.InnerCornersX() - 1) * board.square_m,
@@ -30,8 +29,9 @@ bool DrawMarkerInCamera(const optics::RefractiveCamera& camera, const scenes::Ch
   const optics::CameraRay ray = camera.PixelToWaterRay(uv);
   if (!ray.valid) return false;
   const Eigen::Vector3d centre_S = ray.water.At(rng.Uniform(o.range_min_m, o.range_max_m));
-  // facing the camera: z_M against the line of sight, x_M as near the camera's x as that allows
-  const Eigen::Vector3d z = -centre_S.normalized();
+  // seen as the camera sees a board (calib_target.h, calib_images_test): z_M along the line of sight, x_M as
+  // near the camera's x as that allows (then y_M is near the camera's y: the board's rows run across the image)
+  const Eigen::Vector3d z = centre_S.normalized();
   const Eigen::Vector3d x = (Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX().dot(z) * z).normalized();
   Eigen::Matrix3d R0;
   R0 << x, z.cross(x), z;
@@ -68,17 +68,28 @@ bool AllInImage(const std::vector<Eigen::Vector2d>& uv, const optics::PinholeInt
   });
 }
 
-// the detected corners in ChessboardCorners_T order: as found or reversed, whichever is nearer `predicted`
+// the detected corners in ChessboardCorners_T order: of the four labellings of a rectangular grid (as found,
+// turned 180°, mirrored along x or along y: OpenCV cannot tell them apart), the nearest to `predicted`
 std::vector<Eigen::Vector2d> OrderLike(const std::vector<Eigen::Vector2d>& found,
-                                       const std::vector<Eigen::Vector2d>& predicted) {
-  double forward = 0.0, reversed = 0.0;
-  const std::size_t n = found.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    forward += (found[i] - predicted[i]).squaredNorm();
-    reversed += (found[n - 1 - i] - predicted[i]).squaredNorm();
+                                       const std::vector<Eigen::Vector2d>& predicted, int nx, int ny) {
+  std::vector<Eigen::Vector2d> best;
+  double best_sq = std::numeric_limits<double>::infinity();
+  for (int flip = 0; flip < 4; ++flip) {
+    std::vector<Eigen::Vector2d> c(found.size());
+    double sq = 0.0;
+    for (int b = 0; b < ny; ++b) {
+      for (int a = 0; a < nx; ++a) {
+        const int fa = (flip & 1) ? nx - 1 - a : a, fb = (flip & 2) ? ny - 1 - b : b;
+        c[a + b * nx] = found[fa + fb * nx];
+        sq += (c[a + b * nx] - predicted[a + b * nx]).squaredNorm();
+      }
+    }
+    if (sq < best_sq) {
+      best_sq = sq;
+      best = std::move(c);
+    }
   }
-  if (forward <= reversed) return found;
-  return std::vector<Eigen::Vector2d>(found.rbegin(), found.rend());
+  return best;
 }
 
 }  // namespace
@@ -93,9 +104,8 @@ scenes::ChessboardTarget MarkerBoard() {
 }
 
 Eigen::Isometry3d MarkerMountDesign(const scenes::ChessboardTarget& board) {
-  Eigen::Isometry3d t3 = Eigen::Isometry3d::Identity();
-  t3.linear() = AxisRotation(0, kPi);  // x_M = x_Aee, z_M = −z_Aee
-  t3.translation() = Eigen::Vector3d(0.0, 0.0, -0.03) - t3.linear() * BoardCentre_M(board);
+  Eigen::Isometry3d t3 = Eigen::Isometry3d::Identity();  // the axes of Aee
+  t3.translation() = Eigen::Vector3d(0.0, 0.0, -0.03) - BoardCentre_M(board);
   return t3;
 }
 
@@ -162,7 +172,8 @@ RenderedMarkerViews RenderMarkerObservations(const optics::LaserScannerConfig& c
                                                                           board.InnerCornersX(), board.InnerCornersY());
     if (!d.found || d.corners_px.size() != corners_M.size()) continue;
     const auto predicted = PredictMarkerCorners(chains, optics.camera, corners_M, reference, c.q_arm, c.q_pan_tilt);
-    MarkerObservation o{c.q_arm, c.q_pan_tilt, OrderLike(d.corners_px, predicted)};
+    MarkerObservation o{c.q_arm, c.q_pan_tilt,
+                        OrderLike(d.corners_px, predicted, board.InnerCornersX(), board.InnerCornersY())};
     for (std::size_t i = 0; i < corners_M.size(); ++i) {
       const double e = (o.corners_px[i] - truth_px.uv_px[i]).norm();
       sum_sq += e * e;

@@ -24,13 +24,13 @@ namespace seatwin::manip {
 /// The marker: 7 × 6 squares of 20 mm (6 × 5 inner corners), a 15 mm margin.
 scenes::ChessboardTarget MarkerBoard();
 
-/// The marker's design mount t3: the board centred on the tool axis 0.03 m behind the tool tip, facing back
-/// along it (z_M = −z_Aee, x_M = x_Aee).
+/// The marker's design mount t3: the board centred on the tool axis 0.03 m behind the tool tip, its axes those
+/// of Aee (the board normal z_M along the approach direction: the camera sees it looking along the tool).
 Eigen::Isometry3d MarkerMountDesign(const scenes::ChessboardTarget& board);
 
 /// How the configurations are drawn (Rng(seed, StreamId("manip.arm_calib_views"), candidate)): pan and tilt
 /// uniform in ±max; the board centre on the camera ray of a pixel uniform within ±image_fraction of the half
-/// image about the centre, at a range uniform in [range_min_m, range_max_m]; the board facing the camera,
+/// image about the centre, at a range uniform in [range_min_m, range_max_m]; z_M along the line of sight,
 /// turned about its two in-plane axes by up to ±board_tilt_max_rad and about its normal by ±board_roll_max_rad;
 /// the arm's joints by IK (6-DoF pose, from `ik_seeds` seeds) to put the marker there at the planning values.
 struct MarkerViewPlanOptions {
@@ -76,8 +76,8 @@ struct RenderedMarkerViews {
 
 /// Per configuration: the passive image (RenderPassiveImage through the port, default PassiveImaging, noise
 /// stream image index = the configuration's index) of the board at X_Ab,M(truth) seen from X_Ab,S(truth); its inner
-/// corners by DetectChessboardCorners; their order (OpenCV cannot tell a 180° turn) the one nearer to the
-/// corners predicted at `reference` (the design values a user has).
+/// corners by DetectChessboardCorners; their labelling (OpenCV cannot tell a 180° turn or a mirrored view of
+/// the grid) the one of the four nearest to the corners predicted at `reference` (the design values a user has).
 RenderedMarkerViews RenderMarkerObservations(const optics::LaserScannerConfig& config,
                                              const optics::LaserScannerOptics& optics, const ScannerArmChains& chains,
                                              const scenes::ChessboardTarget& board, const ScannerArmTransforms& truth,
