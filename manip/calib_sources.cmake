@@ -3,6 +3,7 @@
 set(SEATWIN_MANIP_CALIB_SOURCES
   arm_calib.cpp        # Eq 3-4: the two chains, the NLLS (Ceres, privately) and its covariance
   arm_calib_views.cpp  # the marker's configurations, exact and rendered/detected corners
+  arm_calib_residual.cpp  # Fig 10: the scanned arm against its model
 )
 # Ceres (privately, as optics/ and slam/): the target is created after this file is included, so the link is
 # deferred to the end of manip/CMakeLists.txt

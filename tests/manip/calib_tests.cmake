@@ -7,3 +7,7 @@ seatwin_add_test(manip_arm_calib_images_test
   SOURCES arm_calib_images_test.cpp
   LIBS seatwin::manip
   LABELS unit)
+seatwin_add_test(manip_arm_calib_residual_test
+  SOURCES arm_calib_residual_test.cpp
+  LIBS seatwin::manip
+  LABELS unit)
