@@ -4,6 +4,8 @@
 #include <limits>
 #include <memory>
 
+#include <Eigen/SVD>
+
 #include "manip/urdf_chain.h"
 #include "optics/calib_covariance.h"
 #include "optics/calib_solve.h"
@@ -54,6 +56,17 @@ void BuildProblem(ceres::Problem* problem, double* x, const ScannerArmChains& ch
     problem->AddResidualBlock(new ViewCost(f, ceres::TAKE_OWNERSHIP, 2 * static_cast<int>(o.corners_px.size())),
                               nullptr, x);
   }
+}
+
+// the Jacobian of every residual in the 18 parameters at the problem's current values, and its singular values
+Eigen::VectorXd JacobianSingularValues(ceres::Problem* problem) {
+  ceres::CRSMatrix crs;
+  problem->Evaluate(ceres::Problem::EvaluateOptions(), nullptr, nullptr, nullptr, &crs);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r) {
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
+  }
+  return Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues();
 }
 
 }  // namespace
@@ -150,7 +163,11 @@ ScannerArmCalibration CalibrateScannerArm(const ScannerArmChains& chains, const 
   problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
   out.sigma2_px2 = 2.0 * cost / std::max(1, dof);
   out.rms_px = std::sqrt(2.0 * cost / std::max(1, out.corners));
-  out.covariance_ok = optics::BlockCovariance<18>(&problem, x_at.data(), out.sigma2_px2, &out.covariance);
+  const Eigen::VectorXd sv = JacobianSingularValues(&problem);
+  out.jacobian_rank = static_cast<int>((sv.array() > 1e-7 * sv(0)).count());
+  out.jacobian_condition = sv(0) / sv(sv.size() - 1);
+  out.covariance_ok = optics::BlockCovariance<18>(&problem, x_at.data(), out.sigma2_px2, &out.covariance) &&
+                      out.jacobian_rank == 18;
   out.sigma = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
   return out;
 }

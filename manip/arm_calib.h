@@ -119,8 +119,13 @@ struct ScannerArmCalibration {
   int observations = 0, corners = 0;
   int iterations = 0;
   bool converged = false;
-  bool covariance_ok = false;
-  std::string message;  ///< Ceres's brief report of the main solve
+  /// the rank of the Jacobian ∂r/∂δ at the estimate (singular values above 1e-7 of the largest): 18 when the
+  /// configurations observe every unknown; a lower rank names a gauge of the chains (e.g. tilt never moved:
+  /// a shift along and a turn about the pan axis pass from t4 to t6 unseen)
+  int jacobian_rank = 0;
+  double jacobian_condition = 0.0;  ///< σ_max / σ_min of that Jacobian
+  bool covariance_ok = false;       ///< computed, and jacobian_rank == 18 (else the pseudo-inverse hides a gauge)
+  std::string message;              ///< Ceres's brief report of the main solve
 };
 
 /// Eq 4 by Levenberg–Marquardt (Ceres, central-difference Jacobian of the exact port projection) from

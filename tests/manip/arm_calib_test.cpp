@@ -75,14 +75,35 @@ TEST(ManipArmCalib, NoiseFreeCorrespondencesRecoverTheTransforms) {
   EXPECT_GT(start_rms, 10.0);
   const ScannerArmCalibration c = CalibrateScannerArm(F().chains, F().optics.camera, corners_M, obs, F().design);
   const Vector18 e = TransformError(c.estimate, F().truth);
-  std::printf("[figure] noise-free: %zu views, start rms %.1f px, final rms %.2e px, |error| max %.2e, %d iterations\n",
-              obs.size(), start_rms, c.rms_px, e.cwiseAbs().maxCoeff(), c.iterations);
+  std::printf(
+      "[figure] noise-free: %zu views, start rms %.1f px, final rms %.2e px, |error| max %.2e, %d iterations, "
+      "Jacobian condition %.1f\n",
+      obs.size(), start_rms, c.rms_px, e.cwiseAbs().maxCoeff(), c.iterations, c.jacobian_condition);
   for (int b = 0; b < 3; ++b) {
     EXPECT_LT(NormOf(e, b, 0), 1e-6) << "rotation of t" << (b == 0 ? 3 : b == 1 ? 4 : 6);
     EXPECT_LT(NormOf(e, b, 1), 1e-6) << "translation of t" << (b == 0 ? 3 : b == 1 ? 4 : 6);
   }
   EXPECT_LT(c.rms_px, 1e-6);
+  EXPECT_EQ(c.jacobian_rank, 18);
   EXPECT_TRUE(c.covariance_ok);
+}
+
+// the chains' gauge: with the tilt never moved, t4 · Tz(d) Rz(α) · Rz(pan) Tz(−0.08) · t6 equals
+// t4 · Rz(pan) Tz(−0.08) · Tz(d) Rz(α) t6 for every pan (all about the pan axis commute), so two directions of
+// [δ4; δ6] are unseen: the Jacobian's rank drops to 16 and the covariance is refused
+TEST(ManipArmCalib, WithoutTiltTheChainsHaveAGaugeAndTheCovarianceIsRefused) {
+  MarkerViewPlanOptions plan;
+  plan.tilt_max_rad = 0.0;
+  const auto configs = PlanMarkerViews(F().chains, F().optics.camera, F().board, F().design, plan, 2);
+  const auto obs = SyntheticObservations(F().chains, F().optics.camera, F().board, F().truth, configs);
+  ASSERT_GE(obs.size(), 20u);
+  const auto corners_M = scenes::ChessboardCorners_T(F().board);
+  const ScannerArmCalibration c = CalibrateScannerArm(F().chains, F().optics.camera, corners_M, obs, F().design);
+  std::printf("[figure] tilt fixed: Jacobian rank %d, condition %.2e (all configurations: rank 18)\n", c.jacobian_rank,
+              c.jacobian_condition);
+  EXPECT_EQ(c.jacobian_rank, 16);
+  EXPECT_FALSE(c.covariance_ok);
+  EXPECT_LT(c.rms_px, 1e-6);  // the corners are still fitted exactly: the data cannot tell
 }
 
 // Monte Carlo of the generating process: exact corners + N(0, σ²) pixel noise drawn here; the solver's σ̂²-scaled
