@@ -5,6 +5,7 @@
 #include <limits>
 #include <span>
 
+#include "manip/arm_calib_residual.h"
 #include "optics/calib_camera_in_air.h"
 #include "render/ray_scene.h"
 #include "sensors/laser/calib_images.h"
@@ -68,6 +69,57 @@ bool AllInImage(const std::vector<Eigen::Vector2d>& uv, const optics::PinholeInt
   });
 }
 
+// the marker's world (frame Ab): the arm's links at q_arm and the board at X_Ab,M = t2 t3
+struct MarkerWorld {
+  scenes::Scene scene;
+  scenes::PlacedChessboard board;
+};
+MarkerWorld BuildMarkerWorld(const ScannerArmChains& chains, const scenes::ChessboardTarget& board,
+                             const ScannerArmTransforms& t, const JointVector& q_arm) {
+  MarkerWorld w{ArmModelScene(chains.arm(), q_arm, Eigen::Isometry3d::Identity()), {}};
+  w.board = scenes::AddChessboard(&w.scene, board, chains.MarkerPose(t, q_arm), 0, "marker");
+  return w;
+}
+
+// whether the whole board (squares and margin, sampled every half square) projects `margin_px` inside the image
+// and nothing (the arm) lies between it and the port: the detector needs the board whole, white border included
+bool BoardInSight(const optics::RefractiveCamera& camera, const render::RayScene& scene,
+                  const scenes::PlacedChessboard& placed, const Eigen::Isometry3d& X_WC, double margin_px) {
+  const scenes::ChessboardTarget& b = placed.board;
+  const optics::PinholeIntrinsics& k = camera.pinhole().intrinsics();
+  const Eigen::Isometry3d X_CT = X_WC.inverse() * placed.X_WT;
+  const double h = 0.5 * b.square_m, x0 = -b.square_m - b.margin_m, y0 = x0;
+  const int nx = static_cast<int>(std::ceil((b.squares_x * b.square_m + 2 * b.margin_m) / h)) + 1;
+  const int ny = static_cast<int>(std::ceil((b.squares_y * b.square_m + 2 * b.margin_m) / h)) + 1;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const Eigen::Vector3d p_C = X_CT * Eigen::Vector3d(
+                                             std::min(x0 + i * h, x0 + b.squares_x * b.square_m + 2 * b.margin_m),
+                                             std::min(y0 + j * h, y0 + b.squares_y * b.square_m + 2 * b.margin_m), 0.0);
+      const optics::CameraProjection pr = camera.Project(p_C);
+      if (!pr.valid || !AllInImage({pr.uv_px}, k, margin_px)) return false;
+      render::Ray ray;
+      ray.origin_W = X_WC * pr.outer_point;
+      const Eigen::Vector3d d_C = p_C - pr.outer_point;
+      ray.dir_W = X_WC.linear() * d_C.normalized();
+      ray.t_max_m = d_C.norm() - 1e-5;
+      if (scene.Occluded(ray)) return false;
+    }
+  }
+  return true;
+}
+
+// whether the origin of any link with a collision shape projects into the image
+bool AnyLinkInImage(const ScannerArmChains& chains, const optics::RefractiveCamera& camera,
+                    const Eigen::Isometry3d& X_AbS, const JointVector& q_arm) {
+  const std::vector<Eigen::Isometry3d> X_AbL = chains.arm().SegmentPoses(q_arm);
+  for (const LinkShape& shape : chains.arm().model().shapes) {
+    const optics::CameraProjection p = camera.Project(X_AbS.inverse() * X_AbL[shape.segment].translation());
+    if (p.in_image) return true;
+  }
+  return false;
+}
+
 // the detected corners in ChessboardCorners_T order: of the four labellings of a rectangular grid (as found,
 // turned 180°, mirrored along x or along y: OpenCV cannot tell them apart), the nearest to `predicted`
 std::vector<Eigen::Vector2d> OrderLike(const std::vector<Eigen::Vector2d>& found,
@@ -105,7 +157,7 @@ scenes::ChessboardTarget MarkerBoard() {
 
 Eigen::Isometry3d MarkerMountDesign(const scenes::ChessboardTarget& board) {
   Eigen::Isometry3d t3 = Eigen::Isometry3d::Identity();  // the axes of Aee
-  t3.translation() = Eigen::Vector3d(0.0, 0.0, -0.03) - BoardCentre_M(board);
+  t3.translation() = Eigen::Vector3d(0.12, 0.0, -0.05) - BoardCentre_M(board);
   return t3;
 }
 
@@ -126,6 +178,10 @@ std::vector<MarkerConfiguration> PlanMarkerViews(const ScannerArmChains& chains,
     if (!SolveArm(chains.arm(), X_AbAee, options.ik_seeds, rng, &c.q_arm)) continue;
     const auto uv = PredictMarkerCorners(chains, camera, corners_M, planning, c.q_arm, c.q_pan_tilt);
     if (!AllInImage(uv, camera.pinhole().intrinsics(), options.edge_margin_px)) continue;
+    const MarkerWorld world = BuildMarkerWorld(chains, board, planning, c.q_arm);
+    const auto rays = render::RayScene::Build(world.scene);
+    if (!BoardInSight(camera, *rays, world.board, chains.CameraPose(planning, c.q_pan_tilt), options.edge_margin_px))
+      continue;
     out.push_back(std::move(c));
   }
   return out;
@@ -168,6 +224,7 @@ RenderedMarkerViews RenderMarkerObservations(const optics::LaserScannerConfig& c
     const sensors::laser::LaserImage image = sensors::laser::RenderPassiveImage(
         config, optics, *rays, std::span(&placed, 1), X_WC, sensors::laser::PassiveImaging{}, seed, k);
     ++out.rendered;
+    if (AnyLinkInImage(chains, optics.camera, X_WC, c.q_arm)) ++out.arm_in_image;
     const optics::ChessboardDetection d = optics::DetectChessboardCorners({image.width, image.height, image.dn.data()},
                                                                           board.InnerCornersX(), board.InnerCornersY());
     if (!d.found || d.corners_px.size() != corners_M.size()) continue;

@@ -6,9 +6,11 @@
 /// images (sensors/laser/calib_images.h through the port, optics/calib_camera_in_air.h's detector).
 ///
 /// Frames as arm_calib.h ({Ab} = the gantry head, which is also the render world W of the images).
-/// The images hold the marker board alone in water (no arm links, no tank: RenderPassiveImage takes a
-/// render::RayScene, and the arm's links live in a render::PosedScene); a configuration is kept only when the
-/// marker's corners all lie in the image at the true calibration, so every rendered board is whole.
+/// The images hold the arm's links (ArmModelScene: RenderPassiveImage takes a render::RayScene, so the arm is
+/// built into one per configuration rather than posed in a render::PosedScene) and the marker, in water (no tank).
+/// A configuration is planned only when the whole board (squares and white margin) is in the image and not hidden
+/// by the arm at the planning values, and rendered only when that holds at the true calibration: the detector
+/// needs the board whole (a partly hidden board is not found, at a high price in time).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -24,15 +26,17 @@ namespace seatwin::manip {
 /// The marker: 7 × 6 squares of 20 mm (6 × 5 inner corners), a 15 mm margin.
 scenes::ChessboardTarget MarkerBoard();
 
-/// The marker's design mount t3: the board centred on the tool axis 0.03 m behind the tool tip, its axes those
-/// of Aee (the board normal z_M along the approach direction: the camera sees it looking along the tool).
+/// The marker's design mount t3: the board beside the tool, its centre at (0.12, 0, −0.05) m in Aee (clear of
+/// the tool's and wrist's silhouettes seen along the tool), its axes those of Aee (the board normal z_M along the
+/// approach direction: the camera sees it looking along the tool).
 Eigen::Isometry3d MarkerMountDesign(const scenes::ChessboardTarget& board);
 
 /// How the configurations are drawn (Rng(seed, StreamId("manip.arm_calib_views"), candidate)): pan and tilt
 /// uniform in ±max; the board centre on the camera ray of a pixel uniform within ±image_fraction of the half
 /// image about the centre, at a range uniform in [range_min_m, range_max_m]; z_M along the line of sight,
 /// turned about its two in-plane axes by up to ±board_tilt_max_rad and about its normal by ±board_roll_max_rad;
-/// the arm's joints by IK (6-DoF pose, from `ik_seeds` seeds) to put the marker there at the planning values.
+/// the arm's joints by IK (6-DoF pose, from `ik_seeds` seeds) to put the marker there at the planning values;
+/// kept when the board is whole in sight (above) `edge_margin_px` inside the image.
 struct MarkerViewPlanOptions {
   int views = 24;
   double pan_max_rad = 0.6;
@@ -70,7 +74,8 @@ std::vector<MarkerObservation> SyntheticObservations(const ScannerArmChains& cha
 struct RenderedMarkerViews {
   std::vector<MarkerObservation> observations;  ///< the detected views, corners in ChessboardCorners_T order
   int rendered = 0;                             ///< images rendered (the board whole in view under truth)
-  double corner_rms_px = 0.0;                   ///< detected against the true projected corners
+  int arm_in_image = 0;        ///< of those, the images in which the origin of a link with a shape projects inside
+  double corner_rms_px = 0.0;  ///< detected against the true projected corners
   double corner_max_px = 0.0;
 };
 

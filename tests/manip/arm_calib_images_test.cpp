@@ -78,9 +78,11 @@ const Fixture& F() {
 // its own process, and the rendering is the cost.
 TEST(ManipArmCalibImages, WithinThreeSigmaOfTheTruthAndNeesOverSeedsIsChiSquare) {
   const SeedRun& r = F().runs[0];
-  std::printf("[figure] seed 1: %d of %d rendered views detected, corners against truth rms %.3f px max %.3f px\n",
-              static_cast<int>(r.views.observations.size()), r.views.rendered, r.views.corner_rms_px,
-              r.views.corner_max_px);
+  std::printf(
+      "[figure] seed 1: %d of %d rendered views detected (the arm in %d of the images), corners against "
+      "truth rms %.3f px max %.3f px\n",
+      static_cast<int>(r.views.observations.size()), r.views.rendered, r.views.arm_in_image, r.views.corner_rms_px,
+      r.views.corner_max_px);
   std::printf("[figure] reprojection rms %.3f px, σ̂ %.3f px, %d iterations\n", r.calibration.rms_px,
               std::sqrt(r.calibration.sigma2_px2), r.calibration.iterations);
   const char* names[3] = {"t3 (marker on Aee)", "t4 (Pb on Ab)", "t6 (S on Pt)"};
@@ -93,7 +95,8 @@ TEST(ManipArmCalibImages, WithinThreeSigmaOfTheTruthAndNeesOverSeedsIsChiSquare)
         1e3 * e(5), 1e3 * s(3), 1e3 * s(4), 1e3 * s(5));
   }
   ASSERT_GE(r.views.observations.size(), static_cast<std::size_t>(kViews - 2));
-  EXPECT_LT(r.views.corner_rms_px, 0.3);  // sub-pixel, and labelled as the board's corners (not a flipped grid)
+  EXPECT_GE(r.views.arm_in_image, kViews / 2);  // the images show the arm beside the marker
+  EXPECT_LT(r.views.corner_rms_px, 0.3);        // sub-pixel, and labelled as the board's corners (not a flipped grid)
   ASSERT_TRUE(r.calibration.converged && r.calibration.covariance_ok);
   for (int i = 0; i < 18; ++i) EXPECT_LT(std::abs(r.error(i)), 3.0 * r.calibration.sigma(i)) << "parameter " << i;
   // and the calibration matters: the design values are off by many σ

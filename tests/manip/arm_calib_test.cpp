@@ -62,6 +62,21 @@ TEST(ManipArmCalib, ViewsArePlannedWithTheMarkerInSight) {
             1e-12);
 }
 
+// the planner keeps the board whole in sight: a marker centred on the tool axis 0.03 m behind the tip, seen along
+// the tool, is hidden by the tool itself at every configuration; the design mount beside the tool is not
+TEST(ManipArmCalib, AMarkerHiddenBehindTheToolIsNeverPlanned) {
+  Eigen::Isometry3d behind = Eigen::Isometry3d::Identity();
+  behind.translation() = Eigen::Vector3d(0.0, 0.0, -0.03) - Eigen::Vector3d(0.05, 0.04, 0.0);  // board centre
+  MarkerViewPlanOptions plan;
+  plan.max_candidates = 60;
+  plan.views = 60;
+  const auto hidden = PlanMarkerViews(F().chains, F().optics.camera, F().board, F().chains.Design(behind), plan, 1);
+  const auto beside = PlanMarkerViews(F().chains, F().optics.camera, F().board, F().design, plan, 1);
+  std::printf("[figure] of 60 candidates: %zu planned beside the tool, %zu behind it\n", beside.size(), hidden.size());
+  EXPECT_EQ(hidden.size(), 0u);
+  EXPECT_GE(beside.size(), 5u);
+}
+
 TEST(ManipArmCalib, NoiseFreeCorrespondencesRecoverTheTransforms) {
   const auto obs = SyntheticObservations(F().chains, F().optics.camera, F().board, F().truth, F().configs);
   const auto corners_M = scenes::ChessboardCorners_T(F().board);
