@@ -1,12 +1,16 @@
 #include "scenarios/laser_dead_reckoning.h"
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 #include <tuple>
 #include <unordered_map>
 
+#include "eval/evaluation.h"
 #include "eval/metrics.h"
 #include "optics/stripe_cloud.h"
 #include "scenarios/laser_offline.h"
+#include "scenarios/run_eval.h"
 #include "sim/dataset.h"
 #include "sim/error.h"
 #include "sim/ply.h"
@@ -142,10 +146,11 @@ slam::LaserSlamConfig SlamConfig() {
 constexpr std::size_t kMinSubmapPoints = 1000;  // a scan with fewer (e.g. cut by the filter's start) joins the next
 
 // the laser SLAM (slam/laser_slam.h) with each scan a submap, its steps the scan's images, D[k] the DR output
-// at image k; returns the submap of each image (the last one for images after it), empty without a submap
+// at image k; returns the submap of each image (the last one for images after it), empty without a submap, and
+// in `centre` each submap's central image (its frame I: FormLaserSubmap's mp)
 std::vector<std::size_t> RunSlam(const std::vector<ScanPoints>& scans, const std::vector<slam::PingDisplacement>& D,
                                  const std::vector<std::uint32_t>& scan_of, const sim::PoseVec& X_BS,
-                                 slam::LaserSlam* slam) {
+                                 slam::LaserSlam* slam, std::vector<std::size_t>* centre) {
   std::unordered_map<int, const ScanPoints*> by_scan;
   for (const ScanPoints& s : scans) by_scan[s.scan] = &s;
   std::vector<std::size_t> submap_of(D.size(), 0);
@@ -165,12 +170,31 @@ std::vector<std::size_t> RunSlam(const std::vector<ScanPoints>& scans, const std
     const std::vector<slam::PingDisplacement> Dk(D.begin() + static_cast<std::ptrdiff_t>(k0),
                                                  D.begin() + static_cast<std::ptrdiff_t>(k + 1));
     slam->AddHold({pending}, {Dk});
+    centre->push_back(k0 + Dk.size() / 2);
     std::fill(submap_of.begin() + static_cast<std::ptrdiff_t>(k0), submap_of.end(), slam->size() - 1);
     pending = slam::LaserScan{};
     pending.X_BS = X_BS;
     k0 = k + 1;
   }
   return slam->size() == 0 ? std::vector<std::size_t>{} : submap_of;
+}
+
+// a laser registration as PoseSlam's record (what eval::SubmapMetrics scores)
+slam::RegistrationRecord AsPoseSlamRecord(const slam::LaserRegistrationRecord& r) {
+  slam::RegistrationRecord p;
+  p.new_index = r.new_index;
+  p.ref_indices = {r.ref_index};
+  p.overlap_fraction = r.overlap_fraction;
+  p.q0 = r.q0;
+  p.result = r.result;
+  p.outcome = r.outcome;
+  p.accepted = r.accepted;
+  p.dof = r.dof;
+  p.U = r.U;
+  p.nis = r.nis;
+  p.R = r.R;
+  p.reason = r.reason;
+  return p;
 }
 
 }  // namespace
@@ -205,7 +229,8 @@ LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir) {
   out.dr_map = PlaceScans(scans, X_WB_dr, X_BS);
   // the SLAM: each image's DR pose moved with its submap's correction, X_WI' ⊕ (⊖X_WI ⊕ X_WB,k)
   slam::LaserSlam slam(SlamConfig());
-  const std::vector<std::size_t> submap_of = RunSlam(scans, D, scan_of, X_BS, &slam);
+  std::vector<std::size_t> centre;
+  const std::vector<std::size_t> submap_of = RunSlam(scans, D, scan_of, X_BS, &slam, &centre);
   if (submap_of.empty()) return out;
   for (std::size_t k = 0; k < D.size(); ++k) {
     X_WB_slam.push_back(slam.pose_slam().CorrectedPose(submap_of[k], D[k].X_WB));
@@ -216,7 +241,39 @@ LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir) {
   out.slam_map = PlaceScans(scans, X_WB_slam, X_BS);
   out.slam_submaps = slam.size();
   for (const slam::LaserRegistrationRecord& r : slam.registrations()) out.slam_registrations_accepted += r.accepted;
+  for (std::size_t i = 0; i < slam.size(); ++i) {
+    const slam::PoseSlam& ps = slam.pose_slam();
+    out.submap_estimates.push_back({ps.submap_id(i), D[centre[i]].t_ns, ps.dr_pose(i), ps.pose(i), ps.covariance(i)});
+    out.submap_P_dr.push_back(D[centre[i]].P_X_WB);
+  }
+  out.registrations = slam.registrations();
   return out;
+}
+
+std::string LaserRegistrationsCsv(const LaserDeadReckoning& dr, const std::vector<sim::TrajectorySample>& truth) {
+  std::ostringstream csv;
+  csv << "ref_index,new_index,overlap,coarse_success,coarse_used,coarse_error_m,coarse_error_deg,rerun,termination,"
+         "iterations,point_to_point_iterations,associations,degenerate_directions,outcome,accepted,dof,nis,"
+         "guess_error_m,guess_error_deg,error_m,error_deg,picp_nees6\n";
+  for (const slam::LaserRegistrationRecord& r : dr.registrations) {
+    const auto Xi = eval::InterpolatePose(truth, dr.submap_estimates[r.ref_index].t_center_ns);
+    const auto Xn = eval::InterpolatePose(truth, dr.submap_estimates[r.new_index].t_center_ns);
+    const sim::PoseVec q_true = Xi && Xn ? sim::TailToTail(*Xi, *Xn) : sim::PoseVec::Constant(NAN);
+    const sim::Vector6d e = sim::PoseDifference(r.result.q, q_true), g = sim::PoseDifference(r.q0.mean, q_true);
+    const sim::Vector6d c = sim::PoseDifference(r.coarse.q, q_true);
+    const double nees6 = e.dot(r.result.covariance.ldlt().solve(e));
+    const auto f = [](double x) { return sim::FormatDouble(x); };
+    const double deg = 180.0 / M_PI;
+    csv << r.ref_index << ',' << r.new_index << ',' << f(r.overlap_fraction) << ',' << r.coarse.success << ','
+        << r.coarse_used << ',' << f(c.head<3>().norm()) << ',' << f(c.tail<3>().norm() * deg) << ','
+        << r.rerun_from_navigation << ',' << slam::ToString(r.result.termination) << ',' << r.result.iterations << ','
+        << r.result.point_to_point_iterations << ','
+        << (r.result.associations.empty() ? 0 : r.result.associations.back()) << ',' << r.result.degenerate_directions
+        << ',' << static_cast<int>(r.outcome) << ',' << r.accepted << ',' << r.dof << ',' << f(r.nis) << ','
+        << f(g.head<3>().norm()) << ',' << f(g.tail<3>().norm() * deg) << ',' << f(e.head<3>().norm()) << ','
+        << f(e.tail<3>().norm() * deg) << ',' << f(nees6) << '\n';
+  }
+  return csv.str();
 }
 
 void EvaluateLaserDeadReckoning(const sim::RunDirectory& run, const std::vector<sim::TrajectorySample>& truth,
@@ -235,6 +292,15 @@ void EvaluateLaserDeadReckoning(const sim::RunDirectory& run, const std::vector<
   eval::TrajectoryMetrics("slam", dr.slam, truth, metrics);
   eval::MapMetrics("slam", dr.slam_map, scene, /*bathymetric=*/false, eval::Workers(threads), run, metrics);
   streams->push_back("est/slam_map.ply");
+  // the registrations against truth: slam.picp_error_*, slam.picp_nees_*, slam.registration_nees_*, slam.nees_*
+  std::vector<slam::RegistrationRecord> records;
+  for (const slam::LaserRegistrationRecord& r : dr.registrations) records.push_back(AsPoseSlamRecord(r));
+  const auto errors = eval::SubmapMetrics(dr.submap_estimates, dr.submap_P_dr, records, truth, metrics);
+  fs::create_directories(run.Path(kRegistrationErrorsCsv).parent_path());
+  run.WriteText(kRegistrationErrorsCsv, eval::RegistrationErrorsCsv(errors));
+  run.WriteText(kLaserRegistrationsCsv, LaserRegistrationsCsv(dr, truth));
+  streams->push_back(kRegistrationErrorsCsv);
+  streams->push_back(kLaserRegistrationsCsv);
   (*metrics)["slam.submaps"] = static_cast<double>(dr.slam_submaps);
   (*metrics)["slam.registrations_accepted"] = static_cast<double>(dr.slam_registrations_accepted);
 }

@@ -29,8 +29,13 @@
 #include "render/ray_scene.h"
 #include "sim/records.h"
 #include "sim/run_directory.h"
+#include "slam/laser_slam.h"
 
 namespace seatwin::scenarios {
+
+/// Every registration of the laser SLAM with its outcome and its error against truth (written by
+/// `EvaluateLaserDeadReckoning` beside eval/registration_errors.csv, which holds those that reached the χ² test).
+inline constexpr const char* kLaserRegistrationsCsv = "eval/laser_registrations.csv";
 
 /// The DR pose of B at each laser image and the scans placed with it.
 struct LaserDeadReckoning {
@@ -39,12 +44,23 @@ struct LaserDeadReckoning {
   std::vector<sim::TrajectorySample> slam;  ///< the laser SLAM's pose of B at the same images (empty: no submap)
   sim::MapCloud slam_map;                   ///< the same points placed with the SLAM poses, submap_id = scan index
   std::size_t slam_submaps = 0, slam_registrations_accepted = 0;
+  /// per submap: the time of its central image (frame I = B there), its DR and SLAM poses and covariances
+  std::vector<sim::SubmapEstimate> submap_estimates;
+  std::vector<sim::Matrix6d> submap_P_dr;
+  std::vector<slam::LaserRegistrationRecord> registrations;  ///< every registration the SLAM made, in order
 };
 
 /// The DR of the run in `run_dir` (its calib/, sensors/ and laser scan clouds as written; a run being
 /// written is read from its partial folder). Empty when the run has no laser stripes.
 /// @throws sim::InputError when a file is malformed (or the DR configuration is invalid).
 LaserDeadReckoning RunLaserDeadReckoning(const std::filesystem::path& run_dir);
+
+/// `kLaserRegistrationsCsv`: per registration (`dr.registrations`) the overlap, the coarse stage (success, used,
+/// its error), how pICP ended (termination, iterations, the last iteration's associations, degenerate directions),
+/// the outcome (`slam::RegistrationOutcome` as a number), dof and NIS, the errors of the guess q0 and of q̂ against
+/// q_true = ⊖X_true(I_ref) ⊕ X_true(I_new) (`truth` interpolated at the submaps' central images; m and deg) and
+/// q̂'s NEES against pICP's own covariance on all six rows. NaN where the truth does not cover a frame.
+std::string LaserRegistrationsCsv(const LaserDeadReckoning& dr, const std::vector<sim::TrajectorySample>& truth);
 
 /// `RunLaserDeadReckoning`, scored against `truth` (and the true surface of `scene` when given) into `metrics`,
 /// est/dr.tum and est/dr_map.ply written into `run` and listed in `streams`; nothing without laser stripes.

@@ -98,6 +98,7 @@ std::string LaserSlamConfig::Validate() const {
     err << "coarse_gate_probability must be in (0, 1); ";
   if (!(coarse_sigma_m > 0.0) || !(coarse_sigma_rad > 0.0)) err << "coarse sigmas must be > 0; ";
   if (max_candidates < 1) err << "max_candidates must be >= 1; ";
+  if (!(min_range_m >= 0.0 && max_range_m > min_range_m)) err << "need 0 <= min_range_m < max_range_m; ";
   if (!(registration_floor_m >= 0.0) || !(registration_floor_rad >= 0.0)) err << "registration floors must be >= 0; ";
   return err.str();
 }
@@ -161,10 +162,27 @@ LaserSlam::LaserSlam(const LaserSlamConfig& config)
         return c;
       }()) {}
 
+LaserScan RangeGated(const LaserScan& scan, double min_range_m, double max_range_m, double sigma_floor_m) {
+  LaserScan out = scan;
+  out.points_S = PointCloud{};
+  out.point_step.clear();
+  for (std::size_t i = 0; i < scan.points_S.size(); ++i) {
+    const double r = scan.points_S.points[i].norm();
+    if (r < min_range_m || r > max_range_m) continue;
+    out.points_S.Add(scan.points_S.points[i],
+                     scan.points_S.covariances[i] + Eigen::Matrix3d::Identity() * (sigma_floor_m * sigma_floor_m));
+    out.point_step.push_back(scan.point_step[i]);
+  }
+  return out;
+}
+
 std::size_t LaserSlam::AddHold(const std::vector<LaserScan>& scans,
                                const std::vector<std::vector<PingDisplacement>>& D) {
   const Eigen::Vector3d viewpoint_I = scans.front().X_BS.head<3>();
-  return AddSubmap(FormLaserSubmap(scans, D, static_cast<std::uint64_t>(size())), viewpoint_I);
+  std::vector<LaserScan> gated;
+  for (const LaserScan& s : scans)
+    gated.push_back(RangeGated(s, config_.min_range_m, config_.max_range_m, config_.point_sigma_floor_m));
+  return AddSubmap(FormLaserSubmap(gated, D, static_cast<std::uint64_t>(size())), viewpoint_I);
 }
 
 std::size_t LaserSlam::AddSubmap(const Submap& submap, const Eigen::Vector3d& viewpoint_I) {

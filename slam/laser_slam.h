@@ -81,6 +81,8 @@ PicpConfig LaserPicpConfig();
 /// | coarse_sigma_m, coarse_sigma_rad | m, rad | 0.05, 0.035 | the coarse result's 1σ (pICP's guess) |
 /// | max_candidates | – | 3 | registrations per new submap |
 /// | registration_floor_m, registration_floor_rad | m, rad | 0.01, 0.01 | added to R in quadrature |
+/// | min_range_m, max_range_m | m | 1.0, 10.0 | `AddHold` drops points with |p_S| outside (the light curtain near the camera) |
+/// | point_sigma_floor_m | m | 0.003 | `AddHold` adds its square × I to each point's covariance (the stripe model's is rank one) |
 struct LaserSlamConfig {
   PoseSlamConfig slam;
   CoarseRegistrationConfig coarse;
@@ -91,6 +93,9 @@ struct LaserSlamConfig {
   int max_candidates = 3;
   double registration_floor_m = 0.01;
   double registration_floor_rad = 0.01;
+  double min_range_m = 1.0;
+  double max_range_m = 10.0;
+  double point_sigma_floor_m = 0.003;
 
   std::string Validate() const;  ///< empty when valid
   /// The tank-structure settings: octree leaves ≤ 3 cm (the laser's density kept), LaserPicpConfig(), six-DoF
@@ -117,9 +122,17 @@ struct LaserRegistrationRecord {
   std::string reason;
 };
 
-/// Forms the submap of one hold (see the file comment). D[s][k] is the DR output at step k of scans[s]
-/// (D[s].size() == scans[s].step_t_ns.size()); the first step of a hold carries the displacement since the
-/// previous hold's last step. @pre scans non-empty, index-aligned with D, each point's step valid.
+/// The scan without the points nearer to the scanner's centre than min_range_m or farther than max_range_m (|p_S|),
+/// each kept point's covariance P_S + sigma_floor_m² I. Why: in the tank scans 24–26 % of the points are false peaks
+/// 0.24–0.73 m from the camera (the light curtain, fixed in S: it pulls a registration towards no motion; the true
+/// points lie at 1.8–3.6 m), and the stripe model's covariance is rank one (column noise along the ray only), which
+/// would give point-to-plane residuals on planes across the ray an unbounded weight (docs/slam.md "Laser SLAM").
+LaserScan RangeGated(const LaserScan& scan, double min_range_m, double max_range_m, double sigma_floor_m);
+
+/// Forms the submap of one hold (see the file comment; `AddHold` range-gates the scans first, `RangeGated`). D[s][k] is
+/// the DR output at step k of scans[s] (D[s].size() == scans[s].step_t_ns.size()); the first step of a hold carries the
+/// displacement since the previous hold's last step. @pre scans non-empty, index-aligned with D, each point's step
+/// valid.
 Submap FormLaserSubmap(const std::vector<LaserScan>& scans, const std::vector<std::vector<PingDisplacement>>& D,
                        std::uint64_t id);
 

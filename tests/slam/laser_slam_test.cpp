@@ -126,6 +126,42 @@ TEST(LaserSlam, SubmapPointsAreTheScanPointsInTheCentralBodyFrame) {
   }
 }
 
+TEST(LaserSlam, RangeGateDropsTheLightCurtainAndFloorsTheRankOneCovariances) {
+  // the tank scans hold ~24 % false peaks 0.24-0.73 m from the camera (the light curtain: fixed in S, so they
+  // pull a registration towards "no motion"), and the stripe model's covariances are rank one (column noise
+  // along the ray only); Recommended() drops points nearer than min_range_m and adds point_sigma_floor_m² I
+  const testing::Structure s = testing::PipeAndValveStructure();
+  const sim::PoseVec X = sim::MakePose(-1.0, -2.2, 3.0, 0, 0, 80 * kDeg);
+  NavNoise nn;
+  HoldScan hs = ScanHold(s, {X, X}, nullptr, 0, nn);
+  const std::size_t n_true = hs.scan.points_S.size();
+  ASSERT_GT(n_true, 1000u);
+  const Eigen::Vector3d ray = Eigen::Vector3d(0.1, 0.2, 1.0).normalized();
+  for (int k = 0; k < 500; ++k) {  // near points with a rank-one covariance along their ray
+    const Eigen::Vector3d p = (0.25 + 0.001 * k) * ray;
+    hs.scan.points_S.Add(p, 1e-8 * ray * ray.transpose());
+    hs.scan.point_step.push_back(static_cast<std::uint32_t>(k % 100));
+  }
+  const LaserSlamConfig cfg = LaserSlamConfig::Recommended();
+  ASSERT_GT(cfg.min_range_m, 0.75);
+  const LaserScan gated = RangeGated(hs.scan, cfg.min_range_m, cfg.max_range_m, cfg.point_sigma_floor_m);
+  EXPECT_EQ(gated.points_S.size(), n_true);
+  ASSERT_EQ(gated.point_step.size(), gated.points_S.size());
+  for (std::size_t i = 0; i < gated.points_S.size(); ++i) {
+    EXPECT_GE(gated.points_S.points[i].norm(), cfg.min_range_m);
+    const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(gated.points_S.covariances[i]).eigenvalues()(0);
+    EXPECT_GE(lmin, 0.999 * cfg.point_sigma_floor_m * cfg.point_sigma_floor_m);
+    EXPECT_TRUE(gated.points_S.covariances[i].isApprox(
+        hs.scan.points_S.covariances[i] + Eigen::Matrix3d::Identity() * std::pow(cfg.point_sigma_floor_m, 2)));
+  }
+  // AddHold gates: the submap of the hold holds the structure points only
+  LaserSlam slam(cfg);
+  slam.AddHold({hs.scan}, {hs.D});
+  ASSERT_EQ(slam.size(), 1u);
+  for (const Eigen::Vector3d& p_I : slam.pose_slam().cloud(0).points)
+    EXPECT_GT((p_I - hs.scan.X_BS.head<3>()).norm(), 0.9 * cfg.min_range_m);
+}
+
 TEST(LaserSlam, FlagsThePipeAxisDegeneracyAndLeavesItAtThePrior) {
   // a lone pipe along W's x axis (each scan sees ~1 m of it), two holds 0.2 m apart along it; the DR is
   // 0.25 m off along the pipe and 0.08 m across it at the second hold
