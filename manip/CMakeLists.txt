@@ -18,6 +18,10 @@ seatwin_add_module(manip
     planner.cpp
     trajectory.cpp
     arm_scene.cpp
+    posed_ray_scene.cpp
+    scanner_loop.cpp
+    episode.cpp
+    episode_world.cpp
     ${SEATWIN_MANIP_CALIB_SOURCES}
   PUBLIC_LIBS seatwin::sensors seatwin::render seatwin::scenes seatwin::sim Eigen3::Eigen ${orocos_kdl_LIBRARIES} PkgConfig::OCTOMAP
   PRIVATE_LIBS PkgConfig::URDFDOM fcl ${OMPL_LIBRARIES})

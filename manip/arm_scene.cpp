@@ -33,6 +33,7 @@ ArmScene::ArmScene(const scenes::Scene& static_W, const ArmKinematics& arm, cons
     scenes::AppendMesh(&links.back().objects.back().mesh, ShapeMesh(shape, segments));
   }
   scene_ = std::make_unique<render::PosedScene>(static_W, links);
+  rays_ = std::make_unique<PosedRayScene>(*scene_, static_W, links);
 }
 
 void ArmScene::SetJoints(const JointVector& q) {

@@ -15,6 +15,7 @@
 
 #include "manip/kinematics.h"
 #include "manip/occupancy_map.h"
+#include "manip/posed_ray_scene.h"
 #include "render/posed_scene.h"
 #include "scenes/scene.h"
 
@@ -33,6 +34,8 @@ class ArmScene {
   void SetJoints(const JointVector& q);
 
   const render::PosedScene& scene() const { return *scene_; }
+  /// The same scene as a render::RayScene (for the sensor models; manip/posed_ray_scene.h).
+  const render::RayScene& ray_scene() const { return *rays_; }
 
   /// Object ids from this one on are the arm's (one object per link with shapes, in chain order).
   int first_arm_object() const { return first_arm_object_; }
@@ -43,6 +46,7 @@ class ArmScene {
   std::vector<int> instance_segments_;  ///< chain segment of every instance
   int first_arm_object_ = 0;
   std::unique_ptr<render::PosedScene> scene_;
+  std::unique_ptr<PosedRayScene> rays_;
 };
 
 /// X_WO: the scanner's optical frame in W from the arm's joints (its head link) and the pan-and-tilt's.

@@ -1,11 +1,15 @@
 #include "manip/collision.h"
 
+#include <algorithm>
+#include <limits>
+
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
 #include <octomap/OcTree.h>
 
 namespace seatwin::manip {
@@ -32,6 +36,16 @@ bool Collide(const GeometryPtr& a, const Eigen::Isometry3d& X_Wa, const Geometry
   fcl::CollisionResultd result;
   fcl::collide(&object_a, &object_b, request, result);
   return result.isCollision();
+}
+
+double Distance(const GeometryPtr& a, const Eigen::Isometry3d& X_Wa, const GeometryPtr& b,
+                const Eigen::Isometry3d& X_Wb) {
+  const fcl::CollisionObjectd object_a(a, fcl::Transform3d(X_Wa.matrix()));
+  const fcl::CollisionObjectd object_b(b, fcl::Transform3d(X_Wb.matrix()));
+  fcl::DistanceRequestd request;
+  fcl::DistanceResultd result;
+  fcl::distance(&object_a, &object_b, request, result);
+  return std::max(0.0, result.min_distance);
 }
 
 }  // namespace
@@ -84,6 +98,41 @@ CollisionReport ArmCollisionChecker::Check(const JointVector& q) const {
     }
   }
   return report;
+}
+
+struct TrueWorldChecker::Geometry {
+  std::vector<GeometryPtr> arm;
+  std::vector<GeometryPtr> world;
+};
+
+TrueWorldChecker::TrueWorldChecker(const ArmKinematics& arm, const Eigen::Isometry3d& X_WB,
+                                   std::vector<WorldShape> world)
+    : arm_(arm), X_WB_(X_WB), world_(std::move(world)), geometry_(std::make_unique<Geometry>()) {
+  for (const LinkShape& shape : arm.model().shapes) geometry_->arm.push_back(MakeShape(shape, 0.0));
+  for (const WorldShape& shape : world_) geometry_->world.push_back(MakeShape(shape, 0.0));
+}
+
+TrueWorldChecker::~TrueWorldChecker() = default;
+
+TrueContact TrueWorldChecker::Check(const JointVector& q, bool with_distance) const {
+  const std::vector<Eigen::Isometry3d> X_BL = arm_.SegmentPoses(q);
+  TrueContact out;
+  out.min_distance_m = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < geometry_->arm.size(); ++i) {
+    const LinkShape& shape = arm_.model().shapes[i];
+    const Eigen::Isometry3d X_WS = X_WB_ * X_BL[shape.segment] * shape.X_LS;
+    for (std::size_t j = 0; j < world_.size(); ++j) {
+      const bool contact = Collide(geometry_->arm[i], X_WS, geometry_->world[j], world_[j].X_LS);
+      if (!contact && !with_distance) continue;
+      const double d = contact ? 0.0 : Distance(geometry_->arm[i], X_WS, geometry_->world[j], world_[j].X_LS);
+      out.contacts += contact;
+      if (d < out.min_distance_m) {
+        out.min_distance_m = d;
+        out.closest_world_shape = static_cast<int>(j);
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace seatwin::manip

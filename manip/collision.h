@@ -59,4 +59,33 @@ class ArmCollisionChecker {
   std::unique_ptr<Geometry> geometry_;
 };
 
+/// One rigid primitive of the true world (the tank's slabs, the obstacles): a LinkShape whose `X_LS` is its pose
+/// X_WS in W (`segment` unused).
+using WorldShape = LinkShape;
+
+/// The arm against the TRUE world (never the map), exact for the primitives: FCL's primitive–primitive
+/// collision (contact when the closed shapes intersect) and distance (GJK on the primitives, libccd).
+struct TrueContact {
+  int contacts = 0;             ///< (arm shape, world shape) pairs in contact
+  double min_distance_m = 0.0;  ///< smallest distance over the pairs (0 when in contact)
+  int closest_world_shape = -1;
+};
+
+class TrueWorldChecker {
+ public:
+  /// @pre `arm` outlives the checker
+  TrueWorldChecker(const ArmKinematics& arm, const Eigen::Isometry3d& X_WB, std::vector<WorldShape> world);
+  ~TrueWorldChecker();
+  /// The contacts at q; with_distance: also the smallest distance (else min_distance_m is +inf unless in contact).
+  TrueContact Check(const JointVector& q, bool with_distance = true) const;
+  const std::vector<WorldShape>& world() const { return world_; }
+
+ private:
+  struct Geometry;
+  const ArmKinematics& arm_;
+  Eigen::Isometry3d X_WB_;
+  std::vector<WorldShape> world_;
+  std::unique_ptr<Geometry> geometry_;
+};
+
 }  // namespace seatwin::manip

@@ -16,6 +16,7 @@ seatwin_add_module(scenarios
     laser_offline.cpp
     laser_records.cpp
     laser_dead_reckoning.cpp
+    manip_run.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp
-  PUBLIC_LIBS seatwin::eval seatwin::sensors seatwin::vehicle seatwin::slam seatwin::slam_graph seatwin::render seatwin::scenes seatwin::sim
+  PUBLIC_LIBS seatwin::manip seatwin::eval seatwin::sensors seatwin::vehicle seatwin::slam seatwin::slam_graph seatwin::render seatwin::scenes seatwin::sim
   PRIVATE_LIBS seatwin::slam_laser yaml-cpp nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@
 #include "render/ray_scene.h"
 #include "scenarios/estimators.h"
 #include "scenarios/laser_dead_reckoning.h"
+#include "scenarios/manip_run.h"
 #include "scenarios/online_estimator.h"
 #include "scenarios/run_eval.h"
 #include "scenarios/sensing.h"
@@ -278,6 +279,14 @@ RunResult Run(const Scenario& scenario_in, const RunOptions& options, sim::Diagn
     if (options.progress) options.progress(f, stage);
   };
   RunOutput out(scenario, options);  // 0 the run directory (refused before anything else), the resolved scenario
+  if (scenario.manipulator) {        // a manipulator episode instead of the mission (scenarios/manip_run.h)
+    RunResult result;
+    progress(0.0, "manipulator");
+    RunManipulatorScenario(scenario, out.dir(), out.streams(), &result.metrics);
+    result.expectations = CheckExpectations(scenario.expect, result.metrics);
+    result.run_dir = out.Commit(result.metrics, options, diagnostics);
+    return result;
+  }
   progress(0.0, "world");
   const World world = BuildWorldOf(scenario, diagnostics);  // 1 the world and its ray scene
   SensorSuite sensors(scenario.sensors, scenario.random_seed, world.rays.get(), options.threads);

@@ -73,6 +73,7 @@ void Scenario::Validate() const {
   current.Validate("current");
   sensors.Validate();
   ValidateSensorRates();
+  if (manipulator) manipulator->Validate();
   if (slam.submap_min_size_m > slam.submap_max_size_m)
     throw sim::InputError(sim::FileLocation{}, "slam.submap_min_size_m", "at most slam.submap_max_size_m",
                           sim::FormatDouble(slam.submap_min_size_m));

@@ -11,6 +11,7 @@
 ///     sensors:  {dvl: {...}, ahrs: {...}, depth: {...}, usbl: {...}, mbes: {...}}
 ///     slam:     {...}
 ///     expect:   [{metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.6}, ...]
+///     manipulator: {...}         # optional: a manipulator episode instead of the mission (manip_config.h)
 ///
 /// Load → save → load gives an equal Scenario; the saved form (`scenario.resolved.yaml`) spells out every
 /// default so an old run stays reproducible when defaults change.
@@ -23,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "scenarios/manip_config.h"
 #include "scenarios/sensors_config.h"
 #include "scenes/world_config.h"
 #include "sim/config.h"
@@ -161,6 +163,8 @@ struct Scenario {
   SensorsConfig sensors;
   SlamSection slam;
   std::vector<Expectation> expect;
+  /// A manipulator scenario (scenarios/manip_config.h): its episode runs instead of the vehicle's mission.
+  std::optional<ManipulatorSection> manipulator;
   ScenarioSource source;  ///< where each key was read (set by the loaders; not serialized, ignored by ==)
 
   template <class A>
@@ -179,6 +183,7 @@ struct Scenario {
     a->Visit("sensors", &sensors);
     a->Visit("slam", &slam);
     a->Visit("expect", &expect);
+    a->Visit("manipulator", &manipulator);
   }
 
   /// Cross-field checks of every section (the loader re-locates their errors at the offending key).

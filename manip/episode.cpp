@@ -1,0 +1,246 @@
+#include "manip/episode.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "manip/arm_scene.h"
+#include "manip/trajectory.h"
+#include "sim/dataset.h"
+#include "sim/error.h"
+
+namespace seatwin::manip {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+/// The pan-and-tilt angles whose optical axis points from the optical centre at aim_W (Gauss–Newton on
+/// e = z_O(q) − d̂, d̂ the unit direction from the optical centre to the aim point, central-difference Jacobian).
+JointVector AimPanTilt(const ArmKinematics& arm, const ArmKinematics& pan_tilt, const Eigen::Isometry3d& X_WB,
+                       const JointVector& q_arm, JointVector q_pt, const Eigen::Vector3d& aim_W) {
+  const auto error = [&](const JointVector& q) {
+    const Eigen::Isometry3d X_WO = ScannerPose(arm, pan_tilt, X_WB, q_arm, q);
+    return Eigen::Vector3d(X_WO.linear().col(2) - (aim_W - X_WO.translation()).normalized());
+  };
+  for (int it = 0; it < 8; ++it) {
+    const Eigen::Vector3d e = error(q_pt);
+    Eigen::Matrix<double, 3, 2> J;
+    for (int j = 0; j < 2; ++j) {
+      JointVector a = q_pt, b = q_pt;
+      a[j] += 1e-6;
+      b[j] -= 1e-6;
+      J.col(j) = (error(a) - error(b)) / 2e-6;
+    }
+    const Eigen::Vector2d dq =
+        -(J.transpose() * J + 1e-6 * Eigen::Matrix2d::Identity()).ldlt().solve(J.transpose() * e);
+    q_pt = pan_tilt.ClampToLimits(q_pt + dq);
+    if (dq.norm() < 1e-9) break;
+  }
+  return q_pt;
+}
+
+/// q moved towards target by at most v_max · dt per joint.
+JointVector StepTowards(const JointVector& q, const JointVector& target, const JointVector& v_max, double dt) {
+  const JointVector limit = v_max * dt;
+  return q + (target - q).cwiseMax(-limit).cwiseMin(limit);
+}
+
+double RotationDeg(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
+  return Eigen::AngleAxisd(R_a.transpose() * R_b).angle() * kRadToDeg;
+}
+
+class Episode {
+ public:
+  Episode(const EpisodeConfig& c, const ArmKinematics& arm, const ArmKinematics& pan_tilt)
+      : c_(c),
+        arm_(arm),
+        pan_tilt_(pan_tilt),
+        world_(WithObstacles(TankShapes(c.tank_size_m, c.tank_wall_m), c.obstacles)),
+        scene_(WorldScene(world_, 5, 32), arm, c.X_WB),
+        map_(c.map_resolution_m),
+        scanner_(c.scanner, c.seed, "manipulator.scanner.laser"),
+        checker_(arm, c.X_WB, CollisionOptions{.padding_m = c.padding_m}),
+        truth_(arm, c.X_WB, world_),
+        planner_(arm.LowerLimits(), arm.UpperLimits(), PlannerWithSeed(c.planner, c.seed)) {
+    result_.world = world_;
+    workspace_W_ = Eigen::AlignedBox3d(Eigen::Vector3d(0.0, 0.0, -c.map_resolution_m),
+                                       Eigen::Vector3d(c.tank_size_m.x(), c.tank_size_m.y(), ScannerHeightLimit()));
+  }
+
+  EpisodeResult Run();
+
+ private:
+  static std::vector<WorldShape> WithObstacles(std::vector<WorldShape> tank, const std::vector<WorldShape>& o) {
+    tank.insert(tank.end(), o.begin(), o.end());
+    return tank;
+  }
+  static PlannerOptions PlannerWithSeed(PlannerOptions o, std::uint64_t seed) {
+    o.seed = seed;
+    return o;
+  }
+  /// With unknown = occupied: the top of the workspace box, below the scanner (it cannot see above itself).
+  double ScannerHeightLimit() const { return c_.X_WB.translation().z() - 0.3; }
+  bool Valid(const JointVector& q) const { return arm_.WithinLimits(q) && !checker_.InCollision(q); }
+  std::vector<JointVector> WaypointConfigurations() const;
+  void RefreshSnapshot() { checker_.SetObstacles(map_.Snapshot(c_.unknown, workspace_W_)); }
+  /// Advances the clock by dt with the arm moving q_prev → q (linearly), the pan-and-tilt towards aim_W; scans,
+  /// checks the true contacts, records the step. Returns whether the planner's snapshot was refreshed.
+  bool Step(double dt, const JointVector& q, const Eigen::Vector3d& aim_W);
+  void InitialScan(const JointVector& q0);
+  TransitResult Transit(int k, const JointVector& goal, const Eigen::Vector3d& goal_W);
+  void Finish();
+
+  const EpisodeConfig& c_;
+  const ArmKinematics& arm_;
+  const ArmKinematics& pan_tilt_;
+  std::vector<WorldShape> world_;
+  ArmScene scene_;
+  OccupancyMap map_;
+  ScannerLoop scanner_;
+  ArmCollisionChecker checker_;
+  TrueWorldChecker truth_;
+  JointSpacePlanner planner_;
+  Eigen::AlignedBox3d workspace_W_;
+  EpisodeResult result_;
+  double t_s_ = 0.0, t_last_update_s_ = -1e9;
+  int transit_ = -1;
+  std::uint64_t next_plan_ = 0;
+  JointVector q_, q_pt_;
+};
+
+std::vector<JointVector> Episode::WaypointConfigurations() const {
+  std::vector<JointVector> goals;
+  for (std::size_t i = 0; i < c_.waypoints_W.size(); ++i) {
+    Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+    X_WT.linear() = c_.R_WT;
+    X_WT.translation() = c_.waypoints_W[i];
+    const Eigen::Isometry3d X_BT = c_.X_WB.inverse() * X_WT;
+    JointVector seed = c_.q_arm_seed;
+    seed.head<2>() = arm_.ClampToLimits(seed).head<2>();
+    seed[0] = X_BT.translation().x();
+    seed[1] = X_BT.translation().y();
+    const IkResult ik = arm_.InverseKinematics(X_BT, arm_.ClampToLimits(seed));
+    if (!ik.converged || !arm_.WithinLimits(ik.q))
+      throw sim::InputError(sim::FileLocation{}, "manipulator.waypoints_m[" + std::to_string(i) + "]",
+                            "a tool pose the arm reaches within its joint limits",
+                            "an IK residual of " + sim::FormatDouble(ik.position_error_m) + " m");
+    goals.push_back(ik.q);
+  }
+  return goals;
+}
+
+bool Episode::Step(double dt, const JointVector& q, const Eigen::Vector3d& aim_W) {
+  const JointVector q_prev = q_, q_pt_prev = q_pt_;
+  const double t_prev = t_s_;
+  const JointVector target = AimPanTilt(arm_, pan_tilt_, c_.X_WB, q, q_pt_, aim_W);
+  q_pt_ = StepTowards(q_pt_, target, pan_tilt_.VelocityLimits(), dt);
+  q_ = q;
+  t_s_ += dt;
+  const auto state_at = [&](double t) {
+    const double s = dt > 0.0 ? std::clamp((t - t_prev) / dt, 0.0, 1.0) : 1.0;
+    ScannerState x;
+    x.q_arm = q_prev + s * (q_ - q_prev);
+    const JointVector q_pt = q_pt_prev + s * (q_pt_ - q_pt_prev);
+    x.X_WO_true = ScannerPose(arm_, pan_tilt_, c_.X_WB, x.q_arm, q_pt);
+    x.X_WO_belief = x.X_WO_true;
+    return x;
+  };
+  const ScanBatchStats scan = scanner_.ScanUntil(t_s_, state_at, &scene_, &map_, arm_, c_.X_WB);
+  result_.points_inserted += scan.inserted;
+  result_.arm_points_removed += scan.arm_points;
+  // the exact contacts along the executed motion, at joint-space steps of at most true_check_step
+  const int n = std::max(1, static_cast<int>(std::ceil((q_ - q_prev).norm() / c_.true_check_step)));
+  bool touched = false;
+  for (int i = 1; i <= n; ++i) {
+    const int contacts = truth_.Check(q_prev + (static_cast<double>(i) / n) * (q_ - q_prev), false).contacts;
+    result_.contacts += contacts;
+    touched = touched || contacts > 0;
+  }
+  result_.collision_steps += touched;
+  EpisodeSample sample{t_s_, transit_, q_, q_pt_, c_.X_WB * arm_.ForwardKinematics(q_), 0.0};
+  sample.clearance_m = truth_.Check(q_, true).min_distance_m;
+  if (!result_.samples.empty()) {
+    result_.tool_path_length_m += (sample.X_WT.translation() - result_.samples.back().X_WT.translation()).norm();
+    result_.joint_path_length += (q_ - q_prev).norm();
+  }
+  result_.samples.push_back(sample);
+  if (t_s_ - t_last_update_s_ < c_.map_update_period_s - 1e-9) return false;
+  RefreshSnapshot();
+  t_last_update_s_ = t_s_;
+  return true;
+}
+
+void Episode::InitialScan(const JointVector& q0) {
+  q_ = q0;
+  const Eigen::Vector3d tool_W = (c_.X_WB * arm_.ForwardKinematics(q0)).translation();
+  const int steps_per_scan = std::max(1, static_cast<int>(std::ceil(scanner_.scan_period_s() / c_.dt_s)));
+  // one scan looking at the tool; with unknown = occupied, a sweep of the pan-and-tilt poses after it
+  for (int s = 0; s < steps_per_scan; ++s) Step(s == 0 ? 0.0 : c_.dt_s, q0, tool_W);
+  if (c_.unknown == UnknownSpace::kOccupied) {
+    for (const Eigen::Vector2d& pt : c_.sweep_pan_tilt_rad) {
+      const JointVector target = pan_tilt_.ClampToLimits(pt);
+      const Eigen::Isometry3d X_WO = ScannerPose(arm_, pan_tilt_, c_.X_WB, q0, target);
+      const Eigen::Vector3d aim_W = X_WO * Eigen::Vector3d(0.0, 0.0, 1.0);  // straight along that axis
+      for (int s = 0; s < steps_per_scan * c_.sweep_scans_per_pose; ++s) Step(c_.dt_s, q0, aim_W);
+    }
+  }
+  RefreshSnapshot();
+  t_last_update_s_ = t_s_;
+}
+
+TransitResult Episode::Transit(int k, const JointVector& goal, const Eigen::Vector3d& goal_W) {
+  transit_ = k;
+  const double t0 = t_s_;
+  const StepObserver observe = [&](double /*t_local*/, const JointVector& q) {
+    const Eigen::Vector3d p_W = (c_.X_WB * arm_.ForwardKinematics(q)).translation();
+    const Eigen::Vector3d to_goal = goal_W - p_W;
+    const double d = to_goal.norm();
+    const Eigen::Vector3d aim_W = d > 1e-9 ? Eigen::Vector3d(p_W + std::min(c_.look_ahead_m, d) / d * to_goal) : p_W;
+    return Step(c_.dt_s, q, aim_W);
+  };
+  const StateValidity valid = [&](const JointVector& q) { return Valid(q); };
+  const ExecutionTrace trace = ExecuteWithReplanning(q_, goal, planner_, valid, arm_.VelocityLimits(), observe,
+                                                     ExecutionOptions{c_.dt_s, c_.max_replans}, next_plan_);
+  next_plan_ += static_cast<std::uint64_t>(trace.replans) + 1;
+  result_.plans += trace.replans + 1;
+  TransitResult r;
+  r.waypoint = static_cast<int>((k + 1) % c_.waypoints_W.size());
+  r.reached = trace.reached;
+  r.replans = trace.replans;
+  const Eigen::Isometry3d X_WT = c_.X_WB * arm_.ForwardKinematics(q_);
+  r.error_m = (X_WT.translation() - goal_W).norm();
+  r.error_deg = RotationDeg(X_WT.linear(), c_.R_WT);
+  r.duration_s = t_s_ - t0;
+  return r;
+}
+
+void Episode::Finish() {
+  double clearance = std::numeric_limits<double>::infinity();
+  for (const EpisodeSample& s : result_.samples) clearance = std::min(clearance, s.clearance_m);
+  result_.min_clearance_m = clearance;
+  result_.images = scanner_.images_taken();
+  result_.map_score = ScoreMap(map_, world_, workspace_W_);
+  result_.occupied_voxels_W = map_.OccupiedVoxelCentres();
+}
+
+EpisodeResult Episode::Run() {
+  const std::vector<JointVector> goals = WaypointConfigurations();
+  q_pt_ = c_.q_pan_tilt_start;
+  InitialScan(goals.front());
+  const int n = static_cast<int>(goals.size());
+  for (int k = 0; k < c_.cycles * n; ++k) {
+    const int w = (k + 1) % n;
+    result_.transits.push_back(Transit(k, goals[w], c_.waypoints_W[w]));
+  }
+  Finish();
+  return std::move(result_);
+}
+
+}  // namespace
+
+EpisodeResult RunEpisode(const EpisodeConfig& config, const ArmKinematics& arm, const ArmKinematics& pan_tilt) {
+  return Episode(config, arm, pan_tilt).Run();
+}
+
+}  // namespace seatwin::manip

@@ -1,0 +1,115 @@
+#pragma once
+/// @file
+/// The manipulation experiment as one headless episode (issue 21; thesis Ch.6 §3.2, §5.2, Ch.7 §7.2.3, Figs 13–14):
+/// the 8-DoF gantry + arm cycles its tool through way-points in a tank holding obstacles it does not know; the
+/// laser scanner on the pan-and-tilt scans while the arm moves (manip/scanner_loop.h) and fills an OctoMap; RRT-Connect
+/// plans against the map (unknown space free, as the thesis, or occupied after a pan-and-tilt sweep); the
+/// time-parametrised path is followed and, at every map update, the rest of it is re-checked, aborted and replanned on
+/// a conflict (manip/trajectory.h). The arm is scored against the TRUE world (exact primitives, never the map).
+///
+/// Frames: W the tank, z up, its floor z = 0, its inner walls x ∈ [0, L_x], y ∈ [0, L_y]; B the gantry base
+/// (X_WB, axes parallel to W's); T the tool; O the scanner's optical frame.
+/// Sequence: the tool starts at way-point 0; transit k goes to way-point (k + 1) mod n, for cycles · n transits.
+/// Pan-and-tilt: every control step it turns at its velocity limits towards the aim point
+///   a = p_WT + min(look_ahead_m, |g − p_WT|) · (g − p_WT)/|g − p_WT|   (g: the transit's goal tool position)
+/// so the scanner looks where the tool is going. Between control steps the arm and pan-and-tilt are interpolated
+/// linearly (the scanner's images fall between steps).
+/// Determinism: the scanner's images draw from Rng(seed, "laser.image", k), plan p of the episode from
+/// Rng(seed, "manip.rrt_connect", p); nothing depends on wall time or thread count.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "manip/collision.h"
+#include "manip/kinematics.h"
+#include "manip/occupancy_map.h"
+#include "manip/planner.h"
+#include "manip/scanner_loop.h"
+#include "scenes/scene.h"
+
+namespace seatwin::manip {
+
+struct EpisodeConfig {
+  std::uint64_t seed = 1;
+  Eigen::Vector3d tank_size_m{4.5, 3.5, 2.0};  ///< inner length, width, depth (W's extent)
+  double tank_wall_m = 0.1;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  std::vector<WorldShape> obstacles;                   ///< the true obstacles (X_LS = X_WS)
+  std::vector<Eigen::Vector3d> waypoints_W;            ///< tool positions
+  Eigen::Matrix3d R_WT = Eigen::Matrix3d::Identity();  ///< the tool's attitude at every way-point (constant)
+  JointVector q_arm_seed;        ///< IK seed of the arm joints (gantry joints set under the way-point)
+  JointVector q_pan_tilt_start;  ///< (pan, tilt), rad
+  int cycles = 3;
+  double dt_s = 0.1;  ///< control step
+  double map_resolution_m = 0.02;
+  UnknownSpace unknown = UnknownSpace::kFree;
+  double map_update_period_s = 0.5;  ///< the planner's snapshot is refreshed (and the path re-checked) this often
+  double padding_m = 0.03;           ///< the arm's shapes grown by this against the map
+  double look_ahead_m = 0.6;
+  double true_check_step = 0.01;  ///< joint-space step of the exact contact checks along executed motion
+  std::vector<Eigen::Vector2d> sweep_pan_tilt_rad;  ///< unknown = occupied: pan-and-tilt poses of the initial sweep
+  int sweep_scans_per_pose = 1;
+  int max_replans = 20;  ///< per transit
+  PlannerOptions planner;
+  ScannerLoopConfig scanner;
+};
+
+/// One executed control step.
+struct EpisodeSample {
+  double t_s = 0.0;
+  int transit = -1;  ///< -1: the initial scan / sweep
+  JointVector q_arm, q_pan_tilt;
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  double clearance_m = 0.0;  ///< the arm's distance to the true world at this step
+};
+
+struct TransitResult {
+  int waypoint = 0;
+  bool reached = false;
+  int replans = 0;
+  double error_m = 0.0, error_deg = 0.0;  ///< tool pose at the end against the way-point (true FK)
+  double duration_s = 0.0;
+};
+
+/// Voxels of the scored box against the true world (a voxel is truly occupied when its centre lies within half a
+/// voxel edge of a true solid).
+struct MapScore {
+  std::size_t right = 0, wrong = 0, unknown = 0;
+  std::size_t free_in_solid = 0;     ///< of the wrong: mapped free, truly occupied
+  std::size_t occupied_in_free = 0;  ///< of the wrong: mapped occupied, truly free
+};
+
+struct EpisodeResult {
+  std::vector<EpisodeSample> samples;
+  std::vector<TransitResult> transits;
+  int collision_steps = 0;       ///< executed motions (control steps) along which the arm touched the true world
+  int contacts = 0;              ///< (arm shape, world shape) contacts summed over the checked sub-steps
+  double min_clearance_m = 0.0;  ///< over the executed steps
+  double tool_path_length_m = 0.0;
+  double joint_path_length = 0.0;  ///< joint-space (m and rad mixed)
+  int plans = 0;
+  std::uint64_t images = 0;
+  std::size_t points_inserted = 0, arm_points_removed = 0;
+  MapScore map_score;
+  std::vector<Eigen::Vector3d> occupied_voxels_W;  ///< the final map's occupied voxel centres (the belief)
+  std::vector<WorldShape> world;                   ///< the true world (tank slabs, obstacles)
+};
+
+/// The tank's floor and four walls as boxes (the inner faces at z = 0, x = 0, L_x, y = 0, L_y).
+std::vector<WorldShape> TankShapes(const Eigen::Vector3d& size_m, double wall_m);
+
+/// The true world as a scene (one object per shape, `segments` facets around curved ones): the tank's material
+/// "tank", the obstacles' "obstacle".
+scenes::Scene WorldScene(const std::vector<WorldShape>& world, std::size_t tank_shapes, int segments);
+
+/// Scores `map` over the voxels of box_W (file header of MapScore).
+MapScore ScoreMap(const OccupancyMap& map, const std::vector<WorldShape>& world, const Eigen::AlignedBox3d& box_W);
+
+/// Runs the episode. @pre arm: the 8-DoF gantry_arm chain, pan_tilt: the pan_tilt chain whose base link is on `arm`
+/// @throws sim::InputError when a way-point has no IK solution within the limits (key "manipulator.waypoints_m[i]")
+EpisodeResult RunEpisode(const EpisodeConfig& config, const ArmKinematics& arm, const ArmKinematics& pan_tilt);
+
+}  // namespace seatwin::manip

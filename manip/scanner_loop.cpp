@@ -1,0 +1,70 @@
+#include "manip/scanner_loop.h"
+
+#include <cmath>
+
+#include "sim/pose.h"
+
+namespace seatwin::manip {
+
+optics::LaserScannerConfig ManipulatorScannerConfig() { return sensors::laser::BinnedScannerConfig(4, 256, 50, 50.0); }
+
+std::vector<Eigen::Vector3d> RemoveArmPoints(const std::vector<Eigen::Vector3d>& points_W, const ArmKinematics& arm,
+                                             const Eigen::Isometry3d& X_WB, const JointVector& q, double margin_m) {
+  const std::vector<Eigen::Isometry3d> X_BL = arm.SegmentPoses(q);
+  std::vector<Eigen::Isometry3d> X_WS;
+  for (const LinkShape& shape : arm.model().shapes) X_WS.push_back(X_WB * X_BL[shape.segment] * shape.X_LS);
+  std::vector<Eigen::Vector3d> kept;
+  for (const Eigen::Vector3d& p_W : points_W) {
+    bool on_arm = false;
+    for (std::size_t s = 0; s < X_WS.size() && !on_arm; ++s) {
+      on_arm = InsideShape(arm.model().shapes[s], X_WS[s], p_W, margin_m);
+    }
+    if (!on_arm) kept.push_back(p_W);
+  }
+  return kept;
+}
+
+ScannerLoop::ScannerLoop(const ScannerLoopConfig& config, std::uint64_t seed, const std::string& key_prefix)
+    : config_(config),
+      seed_(seed),
+      model_(config.laser, sensors::laser::LaserStripeMount{}, 0.0, "manip_scanner", key_prefix,
+             Eigen::Vector2d(config.column_sigma_px, 0.0)),
+      triangulator_(config.laser, Eigen::Vector2d(config.column_sigma_px, 0.0)) {}
+
+ScanBatchStats ScannerLoop::ScanUntil(double t_s, const std::function<ScannerState(double t_s)>& state_at,
+                                      ArmScene* scene, OccupancyMap* map, const ArmKinematics& arm_belief,
+                                      const Eigen::Isometry3d& X_WB_belief) {
+  ScanBatchStats stats;
+  const double rate = camera_rate_hz();
+  for (; static_cast<double>(next_image_) / rate <= t_s + 1e-12; ++next_image_) {
+    const double t_k = static_cast<double>(next_image_) / rate;
+    const ScannerState x = state_at(t_k);
+    scene->SetJoints(x.q_arm);
+    sim::TrajectorySample truth;
+    truth.t_ns = sim::SecondsToNs(t_k);
+    truth.X_WB = sim::FromIsometry(x.X_WO_true);  // the mount is the identity: C = O
+    const sensors::laser::LaserStripesOutput out = model_.Sample(truth, scene->ray_scene(), {}, seed_, next_image_);
+    const sim::LaserStripes& rec = out.stripes;
+    std::vector<Eigen::Vector3d> points_W;
+    for (std::size_t i = 0; i < rec.u_px.size(); ++i) {
+      const optics::StripePoint p = triangulator_.Triangulate(rec.step, Eigen::Vector2d(rec.u_px[i], rec.v_px[i]));
+      if (!p.valid) continue;
+      if (p.p_C.norm() < config_.min_range_m) {  // the scanner's minimum range: the light curtain, the arm's root
+        ++stats.short_range;
+        continue;
+      }
+      points_W.push_back(x.X_WO_belief * p.p_C);
+    }
+    const std::vector<Eigen::Vector3d> kept = RemoveArmPoints(points_W, arm_belief, X_WB_belief, x.q_arm,
+                                                              config_.arm_margin_m);
+    map->InsertScan(x.X_WO_belief.translation(), kept, config_.max_range_m);
+    ++stats.images;
+    stats.detections += rec.u_px.size();
+    stats.arm_points += points_W.size() - kept.size();
+    stats.inserted += kept.size();
+  }
+  ClearArmVolume(*map, arm_belief, X_WB_belief, state_at(t_s).q_arm);
+  return stats;
+}
+
+}  // namespace seatwin::manip

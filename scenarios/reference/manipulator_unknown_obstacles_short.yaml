@@ -1,0 +1,21 @@
+# Short CI variant of manipulator_unknown_obstacles: one cycle (three transits) instead of three, a 4 cm map.
+schema_version: 1
+random_seed: 1
+name: manipulator_unknown_obstacles_short
+description: "Gantry + arm cycles its tool through three way-points around a box, a cup and a sphere it discovers with the laser scanner (short)."
+manipulator:
+  tank_size_m: [4.5, 3.5, 2.0]
+  X_WB: {translation_m: [0.3, 0.35, 1.65], rpy_deg: [0.0, 0.0, 0.0]}
+  obstacles:
+    - {name: box, kind: box, size_m: [0.3, 0.3, 0.7], X_WO: {translation_m: [2.1, 1.1, 0.35]}}
+    - {name: cup, kind: cup, size_m: [0.1, 0.1, 0.7], X_WO: {translation_m: [2.65, 1.9, 0.35]}}
+    - {name: sphere, kind: sphere, size_m: [0.3, 0.3, 0.3], X_WO: {translation_m: [1.55, 1.8, 0.3]}}
+  waypoints_m: [[1.0, 1.0, 0.55], [3.2, 1.2, 0.55], [2.1, 2.6, 0.55]]
+  tool_rpy_deg: [180.0, 0.0, 0.0]
+  cycles: 1
+  map: {resolution_m: 0.04, unknown: free, update_period_s: 0.5, padding_m: 0.03}
+  scanner: {min_range_m: 0.6}
+expect:
+  - {metric: manip.waypoints_reached, above: 2.5}
+  - {metric: manip.collisions, below: 0.5}
+  - {metric: manip.replans_first_transit, above: 0.5}
