@@ -40,6 +40,19 @@ JointVector AimPanTilt(const ArmKinematics& arm, const ArmKinematics& pan_tilt, 
   return q_pt;
 }
 
+/// The pan-and-tilt's aim point (file header of episode.h): look_ahead_m ahead of the tool along the bisector of
+/// its motion p_prev → p (where the plan takes it) and the direction to the goal; never past the goal.
+Eigen::Vector3d AimPoint(const Eigen::Vector3d& p_prev_W, const Eigen::Vector3d& p_W, const Eigen::Vector3d& goal_W,
+                         double look_ahead_m) {
+  const Eigen::Vector3d v = p_W - p_prev_W, to_goal = goal_W - p_W;
+  const double d = to_goal.norm();
+  if (d < 1e-9) return p_W;
+  const Eigen::Vector3d towards = to_goal / d;
+  const Eigen::Vector3d blend = v.norm() > 1e-6 ? Eigen::Vector3d(v.normalized() + towards) : towards;
+  const Eigen::Vector3d dir = blend.norm() > 1e-6 ? Eigen::Vector3d(blend.normalized()) : towards;
+  return p_W + std::min(look_ahead_m, d) * dir;
+}
+
 /// q moved towards target by at most v_max · dt per joint.
 JointVector StepTowards(const JointVector& q, const JointVector& target, const JointVector& v_max, double dt) {
   const JointVector limit = v_max * dt;
@@ -89,6 +102,8 @@ class Episode {
   bool Step(double dt, const JointVector& q, const Eigen::Vector3d& aim_W);
   void InitialScan(const JointVector& q0);
   TransitResult Transit(int k, const JointVector& goal, const Eigen::Vector3d& goal_W);
+  /// After a failed execution: back along the executed motion to the latest state valid in the current map.
+  void Retreat(const Eigen::Vector3d& goal_W);
   void Finish();
 
   const EpisodeConfig& c_;
@@ -193,26 +208,43 @@ TransitResult Episode::Transit(int k, const JointVector& goal, const Eigen::Vect
   transit_ = k;
   const double t0 = t_s_;
   const StepObserver observe = [&](double /*t_local*/, const JointVector& q) {
+    const Eigen::Vector3d p_prev_W = (c_.X_WB * arm_.ForwardKinematics(q_)).translation();
     const Eigen::Vector3d p_W = (c_.X_WB * arm_.ForwardKinematics(q)).translation();
-    const Eigen::Vector3d to_goal = goal_W - p_W;
-    const double d = to_goal.norm();
-    const Eigen::Vector3d aim_W = d > 1e-9 ? Eigen::Vector3d(p_W + std::min(c_.look_ahead_m, d) / d * to_goal) : p_W;
-    return Step(c_.dt_s, q, aim_W);
+    return Step(c_.dt_s, q, AimPoint(p_prev_W, p_W, goal_W, c_.look_ahead_m));
   };
   const StateValidity valid = [&](const JointVector& q) { return Valid(q); };
-  const ExecutionTrace trace = ExecuteWithReplanning(q_, goal, planner_, valid, arm_.VelocityLimits(), observe,
-                                                     ExecutionOptions{c_.dt_s, c_.max_replans}, next_plan_);
-  next_plan_ += static_cast<std::uint64_t>(trace.replans) + 1;
-  result_.plans += trace.replans + 1;
   TransitResult r;
+  for (int attempt = 0; attempt <= c_.max_recoveries && !r.reached; ++attempt) {
+    if (attempt > 0) Retreat(goal_W);
+    const ExecutionTrace trace = ExecuteWithReplanning(q_, goal, planner_, valid, arm_.VelocityLimits(), observe,
+                                                       ExecutionOptions{c_.dt_s, c_.max_replans}, next_plan_);
+    next_plan_ += static_cast<std::uint64_t>(trace.replans) + 1;
+    result_.plans += trace.replans + 1;
+    r.reached = trace.reached;
+    r.replans += trace.replans + (attempt > 0 ? 1 : 0);
+  }
   r.waypoint = static_cast<int>((k + 1) % c_.waypoints_W.size());
-  r.reached = trace.reached;
-  r.replans = trace.replans;
   const Eigen::Isometry3d X_WT = c_.X_WB * arm_.ForwardKinematics(q_);
   r.error_m = (X_WT.translation() - goal_W).norm();
   r.error_deg = RotationDeg(X_WT.linear(), c_.R_WT);
   r.duration_s = t_s_ - t0;
   return r;
+}
+
+void Episode::Retreat(const Eigen::Vector3d& goal_W) {
+  ++result_.recoveries;
+  if (Valid(q_)) return;  // a plan failed from a valid start: the next attempt draws other samples
+  // back along the executed motion (truly free: the arm went through it) to the latest state the map allows
+  const int last = static_cast<int>(result_.samples.size()) - 1;
+  int j = last;
+  while (j >= 0 && !Valid(result_.samples[j].q_arm)) --j;
+  if (j < 0) return;
+  std::vector<JointVector> back;
+  for (int i = last - 1; i >= j; --i) back.push_back(result_.samples[i].q_arm);
+  for (const JointVector& q : back) {
+    const Eigen::Vector3d p_W = (c_.X_WB * arm_.ForwardKinematics(q)).translation();
+    Step(c_.dt_s, q, AimPoint(p_W, p_W, goal_W, c_.look_ahead_m));
+  }
 }
 
 void Episode::Finish() {

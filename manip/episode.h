@@ -11,11 +11,14 @@
 /// (X_WB, axes parallel to W's); T the tool; O the scanner's optical frame.
 /// Sequence: the tool starts at way-point 0; transit k goes to way-point (k + 1) mod n, for cycles · n transits.
 /// Pan-and-tilt: every control step it turns at its velocity limits towards the aim point
-///   a = p_WT + min(look_ahead_m, |g − p_WT|) · (g − p_WT)/|g − p_WT|   (g: the transit's goal tool position)
-/// so the scanner looks where the tool is going. Between control steps the arm and pan-and-tilt are interpolated
-/// linearly (the scanner's images fall between steps).
-/// Determinism: the scanner's images draw from Rng(seed, "laser.image", k), plan p of the episode from
-/// Rng(seed, "manip.rrt_connect", p); nothing depends on wall time or thread count.
+///   a = p_WT + min(look_ahead_m, |g − p_WT|) · û,  û ∝ v̂ + ĝ: the bisector of the tool's direction of motion
+///   over the last step and the direction to g, the transit's goal tool position (ĝ alone while it stands still)
+/// so the scanner looks where the plan takes the tool and where it must go. Between control steps the arm and
+/// pan-and-tilt are interpolated linearly (the scanner's images fall between steps). Recovery: a transit whose
+/// execution fails retreats and tries again (EpisodeConfig::max_recoveries). Recovery: a transit whose execution fails
+/// retreats and tries again (EpisodeConfig::max_recoveries). Determinism: the scanner's images draw from Rng(seed,
+/// "laser.image", k), plan p of the episode from Rng(seed, "manip.rrt_connect", p); nothing depends on wall time or
+/// thread count.
 
 #include <cstdint>
 #include <string>
@@ -52,7 +55,11 @@ struct EpisodeConfig {
   double true_check_step = 0.01;  ///< joint-space step of the exact contact checks along executed motion
   std::vector<Eigen::Vector2d> sweep_pan_tilt_rad;  ///< unknown = occupied: pan-and-tilt poses of the initial sweep
   int sweep_scans_per_pose = 1;
-  int max_replans = 20;  ///< per transit
+  int max_replans = 20;  ///< per execution
+  /// a transit whose execution ends short of its goal (no plan from where the arm stands: its padded shapes
+  /// meet newly mapped voxels, or the iterations ran out) retreats along its executed motion to the latest state
+  /// the map allows and executes again, at most this many times
+  int max_recoveries = 3;
   PlannerOptions planner;
   ScannerLoopConfig scanner;
 };
@@ -74,8 +81,9 @@ struct TransitResult {
   double duration_s = 0.0;
 };
 
-/// Voxels of the scored box against the true world (a voxel is truly occupied when its centre lies within half a
-/// voxel edge of a true solid).
+/// Voxels of the scored box against the true world: a voxel (half-open, [k·res, (k+1)·res) per axis) is truly
+/// occupied when it meets a true solid (exact for axis-aligned boxes; for spheres and cylinders: its centre within
+/// half a voxel edge of the solid).
 struct MapScore {
   std::size_t right = 0, wrong = 0, unknown = 0;
   std::size_t free_in_solid = 0;     ///< of the wrong: mapped free, truly occupied
@@ -91,6 +99,7 @@ struct EpisodeResult {
   double tool_path_length_m = 0.0;
   double joint_path_length = 0.0;  ///< joint-space (m and rad mixed)
   int plans = 0;
+  int recoveries = 0;  ///< retreat-and-retry attempts
   std::uint64_t images = 0;
   std::size_t points_inserted = 0, arm_points_removed = 0;
   MapScore map_score;

@@ -44,9 +44,13 @@ MapScore ScoreMap(const OccupancyMap& map, const std::vector<WorldShape>& world,
     for (int j = 0; j < n.y(); ++j) {
       for (int k = 0; k < n.z(); ++k) {
         const Eigen::Vector3d c = lo + res * Eigen::Vector3d(i, j, k);
+        // truly occupied: the half-open voxel [c − h, c + h) meets a solid (exact for axis-aligned boxes: the
+        // centre nudged towards the voxel's lower corner, within h of the solid)
+        const Eigen::Vector3d probe = c - Eigen::Vector3d::Constant(1e-9);
         bool solid = false;
-        for (std::size_t s = 0; s < world.size() && !solid; ++s)
-          solid = InsideShape(world[s], world[s].X_LS, c, res / 2 + 1e-9);
+        for (std::size_t s = 0; s < world.size() && !solid; ++s) {
+          solid = InsideShape(world[s], world[s].X_LS, probe, res / 2);
+        }
         const Occupancy o = map.Query(c);
         if (o == Occupancy::kUnknown) {
           ++score.unknown;

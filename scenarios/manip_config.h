@@ -68,7 +68,8 @@ struct ManipPlannerConfig {
   int max_iterations = 20000;
   double range = 0.5;
   double motion_step = 0.02;
-  int max_replans = 20;  ///< per transit
+  int max_replans = 20;    ///< per execution
+  int max_recoveries = 3;  ///< retreat-and-retry of a failed execution, per transit (manip/episode.h)
 
   template <class A>
   void Serialize(A* a) {
@@ -76,6 +77,7 @@ struct ManipPlannerConfig {
     a->Visit("range", &range, sim::Range{1e-3, 100.0});
     a->Visit("motion_step", &motion_step, sim::Range{1e-4, 1.0});
     a->Visit("max_replans", &max_replans, sim::Range{0, 1000});
+    a->Visit("max_recoveries", &max_recoveries, sim::Range{0, 100});
   }
   bool operator==(const ManipPlannerConfig&) const = default;
 };

@@ -95,6 +95,7 @@ void AddMetrics(const manip::EpisodeResult& r, std::map<std::string, double>* me
   m["manip.replans"] = replans;
   m["manip.replans_first_transit"] = r.transits.empty() ? 0.0 : r.transits.front().replans;
   m["manip.plans"] = r.plans;
+  m["manip.recoveries"] = r.recoveries;
   m["manip.collisions"] = r.collision_steps;
   m["manip.contacts"] = r.contacts;
   m["manip.min_clearance_m"] = r.min_clearance_m;
@@ -142,6 +143,7 @@ manip::EpisodeConfig ToEpisodeConfig(const ManipulatorSection& s, std::uint64_t 
   for (const Eigen::Vector2d& pt : s.map.sweep_pan_tilt_deg) c.sweep_pan_tilt_rad.push_back(pt * kDegToRad);
   c.sweep_scans_per_pose = s.map.sweep_scans_per_pose;
   c.max_replans = s.planner.max_replans;
+  c.max_recoveries = s.planner.max_recoveries;
   c.planner.max_iterations = s.planner.max_iterations;
   c.planner.range = s.planner.range;
   c.planner.motion_step = s.planner.motion_step;

@@ -23,8 +23,8 @@ manipulator:
   waypoints_m: [[1.0, 1.0, 0.55], [3.2, 1.2, 0.55], [2.1, 2.6, 0.55]]
   tool_rpy_deg: [180.0, 0.0, 0.0]
   cycles: 3
-  map: {resolution_m: 0.02, unknown: free, update_period_s: 0.5, padding_m: 0.03}
-  scanner: {min_range_m: 0.6}
+  map: {resolution_m: 0.02, unknown: free, update_period_s: 0.5, padding_m: 0.05}
+  scanner: {min_range_m: 0.6, arm_margin_m: 0.06}
 expect:
   - {metric: manip.waypoints_reached, above: 8.5}
   - {metric: manip.waypoint_error_max_m, below: 0.005}

@@ -13,7 +13,7 @@ manipulator:
   waypoints_m: [[1.0, 1.0, 0.55], [3.2, 1.2, 0.55], [2.1, 2.6, 0.55]]
   tool_rpy_deg: [180.0, 0.0, 0.0]
   cycles: 1
-  map: {resolution_m: 0.04, unknown: free, update_period_s: 0.5, padding_m: 0.03}
+  map: {resolution_m: 0.04, unknown: free, update_period_s: 0.5, padding_m: 0.05}
   scanner: {min_range_m: 0.6}
 expect:
   - {metric: manip.waypoints_reached, above: 2.5}

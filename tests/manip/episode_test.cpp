@@ -1,0 +1,141 @@
+// manip/episode, manip/posed_ray_scene, manip/collision (TrueWorldChecker): the pieces of the manipulator scenario
+// (issue 21) with closed forms; the episode end to end is the CTest scenario.manipulator_unknown_obstacles_short.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "manip/arm_scene.h"
+#include "manip/collision.h"
+#include "manip/episode.h"
+#include "manip/posed_ray_scene.h"
+#include "manip/scanner_loop.h"
+#include "sim/rng.h"
+
+namespace seatwin::manip {
+namespace {
+
+Eigen::Isometry3d BaseInTank() { return Eigen::Isometry3d(Eigen::Translation3d(0.3, 0.35, 1.65)); }
+
+struct Rig {
+  ArmKinematics arm{LoadUrdfChain(ModelDirectory() + "/gantry_arm.urdf", "world", "tool_link")};
+  ArmKinematics pan_tilt{LoadUrdfChain(ModelDirectory() + "/pan_tilt.urdf", "head", "scanner_optical")};
+};
+
+WorldShape Sphere(const Eigen::Vector3d& centre_W, double radius_m) {
+  WorldShape s;
+  s.link = "sphere";
+  s.kind = ShapeKind::kSphere;
+  s.size = Eigen::Vector3d::Constant(radius_m);
+  s.X_LS = Eigen::Isometry3d(Eigen::Translation3d(centre_W));
+  return s;
+}
+
+JointVector Hanging(double x, double y) {
+  JointVector q = JointVector::Zero(8);
+  q(0) = x;
+  q(1) = y;
+  return q;
+}
+
+// The RayScene view answers every ray as the posed scene (ids, distance) and its materials are indexed as the
+// posed scene numbers them: an arm hit's material is the arm's, a floor hit's the tank's.
+TEST(ManipPosedRayScene, AnswersAsThePosedSceneWithItsMaterialsIndexed) {
+  Rig rig;
+  const std::vector<WorldShape> world = TankShapes(Eigen::Vector3d(4.5, 3.5, 2.0), 0.1);
+  ArmScene scene(WorldScene(world, world.size(), 16), rig.arm, BaseInTank());
+  sim::Rng rng(3, sim::StreamId("manip.episode_test"), 0);
+  JointVector q = Hanging(1.0, 1.0);
+  q(3) = 0.6;
+  q(4) = -1.2;
+  scene.SetJoints(q);
+  const render::RayScene& view = scene.ray_scene();
+  int arm_hits = 0, tank_hits = 0;
+  for (int i = 0; i < 400; ++i) {
+    render::Ray ray;
+    ray.origin_W = Eigen::Vector3d(1.3 + rng.Uniform(-0.1, 0.1), 1.35 + rng.Uniform(-0.1, 0.1), 1.4);
+    ray.dir_W = Eigen::Vector3d(rng.Uniform(-0.4, 0.4), rng.Uniform(-0.4, 0.4), -1.0).normalized();
+    const render::Hit a = scene.scene().Intersect(ray), b = view.Intersect(ray);
+    ASSERT_EQ(a.valid, b.valid);
+    if (!a.valid) continue;
+    EXPECT_EQ(a.object_id, b.object_id);
+    EXPECT_EQ(a.distance_m, b.distance_m);
+    const std::string& material = view.scene().materials.at(static_cast<std::size_t>(b.material_id)).name;
+    if (b.object_id >= scene.first_arm_object()) {
+      EXPECT_EQ(material, "arm");
+      ++arm_hits;
+    } else {
+      EXPECT_EQ(material, "tank");
+      ++tank_hits;
+    }
+  }
+  EXPECT_GT(arm_hits, 10);
+  EXPECT_GT(tank_hits, 10);
+}
+
+// The arm hanging straight (every joint 0) has its tool cylinder's axis vertical; a sphere right below it is at
+// the gap between the cylinder's lower cap and the sphere (closed form), and in contact once they overlap.
+TEST(ManipTrueWorld, DistanceAndContactAgainstAClosedForm) {
+  Rig rig;
+  const JointVector q = Hanging(1.0, 1.0);
+  const ArmCollisionChecker poses(rig.arm, BaseInTank());
+  const std::vector<Eigen::Isometry3d> X_WS = poses.ShapePoses(q);
+  const LinkShape& tool = rig.arm.model().shapes.back();
+  ASSERT_EQ(tool.kind, ShapeKind::kCylinder);
+  const Eigen::Vector3d cap_W = X_WS.back() * Eigen::Vector3d(0, 0, tool.size.z() / 2);  // the lower cap (T's z down)
+  const Eigen::Vector3d cap_low_W = X_WS.back() * Eigen::Vector3d(0, 0, -tool.size.z() / 2);
+  const Eigen::Vector3d bottom_W = cap_W.z() < cap_low_W.z() ? cap_W : cap_low_W;
+  for (const double gap : {0.2, 0.05, 0.01}) {
+    const TrueWorldChecker truth(rig.arm, BaseInTank(), {Sphere(bottom_W - Eigen::Vector3d(0, 0, 0.1 + gap), 0.1)});
+    const TrueContact c = truth.Check(q);
+    EXPECT_EQ(c.contacts, 0) << gap;
+    EXPECT_NEAR(c.min_distance_m, gap, 1e-6) << gap;
+  }
+  const TrueWorldChecker touching(rig.arm, BaseInTank(), {Sphere(bottom_W - Eigen::Vector3d(0, 0, 0.09), 0.1)});
+  EXPECT_EQ(touching.Check(q).contacts, 1);
+  EXPECT_EQ(touching.Check(q).min_distance_m, 0.0);
+}
+
+// ScoreMap against a hand count: a 1 m box volume at 0.1 m holds 1000 voxels; a scan straight down onto the floor
+// marks its hit voxels (z ∈ [0, 0.1), meeting the floor's top face z = 0: truly solid) occupied and the voxels its rays
+// cross free; one false return in the open is the one wrong voxel.
+TEST(ManipEpisodeWorld, MapScoreCountsRightWrongAndUnknownVoxels) {
+  OccupancyMap map(0.1);
+  std::vector<Eigen::Vector3d> hits;
+  for (int i = 1; i < 9; ++i) hits.emplace_back(0.05 + 0.1 * i, 0.55, 0.0);  // a row of the floor, z = 0
+  hits.emplace_back(0.35, 0.75, 0.55);                                       // a false return in free space
+  map.InsertScan(Eigen::Vector3d(0.55, 0.55, 0.95), hits, 0.0);
+  const std::vector<WorldShape> world = TankShapes(Eigen::Vector3d(1.0, 1.0, 1.0), 0.1);
+  const MapScore s = ScoreMap(
+      map, world, Eigen::AlignedBox3d(Eigen::Vector3d(0.01, 0.01, 0.01), Eigen::Vector3d(0.99, 0.99, 0.99)));
+  EXPECT_EQ(s.right + s.wrong + s.unknown, 1000u);
+  EXPECT_EQ(s.occupied_in_free, 1u);  // the false return
+  EXPECT_EQ(s.free_in_solid, 0u);
+  EXPECT_EQ(s.wrong, 1u);
+  std::size_t floor_occupied = 0;
+  for (int i = 1; i < 9; ++i) {
+    floor_occupied += map.Query(Eigen::Vector3d(0.05 + 0.1 * i, 0.55, 0.05)) == Occupancy::kOccupied;
+  }
+  EXPECT_EQ(floor_occupied, 8u);
+  EXPECT_EQ(map.OccupiedVoxelCount(), 9u);
+  EXPECT_EQ(s.right + s.wrong, map.OccupiedVoxelCount() + map.FreeVoxelCount());  // every observed voxel is inside
+  EXPECT_GT(s.right, 20u);  // the floor's eight and the carved ones above them
+}
+
+// The model-based filter keeps a point 10 cm off the arm and drops one on its forearm's surface.
+TEST(ManipScannerLoop, RemoveArmPointsDropsTheArmsOwnPointsOnly) {
+  Rig rig;
+  const JointVector q = Hanging(1.0, 1.0);
+  const ArmCollisionChecker poses(rig.arm, BaseInTank());
+  const std::vector<Eigen::Isometry3d> X_WS = poses.ShapePoses(q);
+  const LinkShape& forearm = rig.arm.model().shapes[3];
+  ASSERT_EQ(forearm.kind, ShapeKind::kCylinder);
+  const Eigen::Vector3d on_W = X_WS[3] * Eigen::Vector3d(forearm.size.x(), 0, 0);
+  const Eigen::Vector3d off_W = X_WS[3] * Eigen::Vector3d(forearm.size.x() + 0.1, 0, 0);
+  const std::vector<Eigen::Vector3d> kept = RemoveArmPoints({on_W, off_W}, rig.arm, BaseInTank(), q, 0.03);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0], off_W);
+}
+
+}  // namespace
+}  // namespace seatwin::manip
