@@ -1,4 +1,5 @@
-# Short CI variant of manipulator_unknown_obstacles: one cycle (three transits) instead of three, a 4 cm map.
+# Short CI variant of manipulator_unknown_obstacles (see its header): one cycle (three transits) instead of three, a
+# 4 cm map. ~30 s of CPU (the scanner's ~2400 images and the FCL checks).
 schema_version: 1
 random_seed: 1
 name: manipulator_unknown_obstacles_short
@@ -16,6 +17,10 @@ manipulator:
   map: {resolution_m: 0.04, unknown: free, update_period_s: 0.5, padding_m: 0.05}
   scanner: {min_range_m: 0.6}
 expect:
+  # measured at seed 1 (this commit): 3 of 3 way-points (errors 9e-8 m, 4e-7 deg), 0 collisions, clearance 0.062 m,
+  # 3 replans in the first transit, 23 in all, 3 recoveries; map 142855 voxels right / 1305 wrong / 203880 unknown.
+  # Seeds 2-5 do NOT all hold (`--seed N`): 2: 2 of 3, 15 collision steps; 3: 3 of 3, 0, clearance 0.031 m;
+  # 4: 2 of 3, 0; 5: 3 of 3, 16 collision steps (issue 21's target is every seed: the gap is open).
   - {metric: manip.waypoints_reached, above: 2.5}
   - {metric: manip.collisions, below: 0.5}
   - {metric: manip.replans_first_transit, above: 0.5}
