@@ -20,4 +20,4 @@ seatwin_add_module(optics
     triangulation_covariance.cpp
     stripe_cloud.cpp
   PUBLIC_LIBS seatwin::sim Eigen3::Eigen
-  PRIVATE_LIBS Ceres::ceres opencv_core opencv_imgproc opencv_calib3d)
+  PRIVATE_LIBS Ceres::ceres opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs)

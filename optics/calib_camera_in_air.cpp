@@ -5,7 +5,10 @@
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "sim/error.h"
 
 namespace seatwin::optics {
 namespace {
@@ -43,6 +46,17 @@ Eigen::Isometry3d PoseOf(const cv::Mat& rvec, const cv::Mat& tvec) {
 }
 
 }  // namespace
+
+GrayImage ReadGrayImage(const std::string& path) {
+  const cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+  if (m.empty()) throw sim::InputError(sim::FileLocation{path}, "cannot read the image " + path);
+  cv::Mat f;
+  m.convertTo(f, CV_32F);
+  GrayImage out{f.cols, f.rows, std::vector<float>(static_cast<size_t>(f.cols) * f.rows)};
+  for (int v = 0; v < f.rows; ++v)
+    std::copy(f.ptr<float>(v), f.ptr<float>(v) + f.cols, out.values.begin() + static_cast<std::ptrdiff_t>(v) * f.cols);
+  return out;
+}
 
 ChessboardDetection DetectChessboardCorners(const GrayImageView& image, int corners_x, int corners_y,
                                             const ChessboardDetectorOptions& options) {

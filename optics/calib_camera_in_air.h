@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
 #include <vector>
 
 #include "optics/pinhole.h"
@@ -20,6 +21,18 @@ struct GrayImageView {
   int width = 0, height = 0;
   const float* values = nullptr;
 };
+
+/// A single-channel image read from a file, values in the file's own unit (a 16-bit PNG holding the ADC's
+/// DN reads as those DN; 8-bit as 0–255).
+struct GrayImage {
+  int width = 0, height = 0;
+  std::vector<float> values;
+  GrayImageView view() const { return {width, height, values.data()}; }
+};
+
+/// Reads a grey (or colour: converted to grey by OpenCV) 8- or 16-bit image, e.g. a lab's PNG (cv::imread).
+/// @throws sim::InputError naming the file when it cannot be read.
+GrayImage ReadGrayImage(const std::string& path);
 
 /// Corners found in one image.
 struct ChessboardDetection {

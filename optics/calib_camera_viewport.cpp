@@ -4,6 +4,7 @@
 #include <ceres/rotation.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -132,6 +133,22 @@ CameraViewportResult CalibrateCameraViewport(const Pinhole& pinhole, const FlatP
   out.port.thickness_m = uvdt[3];
   for (const auto& p : poses) out.X_CO.push_back(ParamsToPose(p.data()));
   return out;
+}
+
+Eigen::Isometry3d EstimateBoardPoseThroughPort(const Pinhole& pinhole, const FlatPortGeometry& port,
+                                               const ChessboardView& view) {
+  // the port's own normal is n0: (u, v) = 0 is the given port
+  double uvdt[4] = {0.0, 0.0, port.inner_offset_m, port.thickness_m};
+  std::array<double, 6> pose{};
+  PoseToParams(view.X_CO_start, pose.data());
+  ceres::Problem problem;
+  for (size_t k = 0; k < view.uv_px.size(); ++k) {
+    auto* r = new ViewportResidual(MakeResidual(port, InAirRay(pinhole, view.uv_px[k]), view.P_O[k]));
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ViewportResidual, 3, 4, 6>(r), nullptr, uvdt, pose.data());
+  }
+  problem.SetParameterBlockConstant(uvdt);
+  SolveCalibration(&problem, 100, 2 * static_cast<int>(view.uv_px.size()) - 6);
+  return ParamsToPose(pose.data());
 }
 
 }  // namespace seatwin::optics

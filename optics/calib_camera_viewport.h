@@ -75,4 +75,12 @@ CameraViewportResult CalibrateCameraViewport(const Pinhole& pinhole, const FlatP
                                              const std::vector<ChessboardView>& views,
                                              const CameraViewportOptions& options = {});
 
+/// The pose X_CO of one board seen through a *known* port (calibrated Ω_C; `port`'s outside medium
+/// water or air): (V1) over its corners with the port held fixed, Ceres LM from view.X_CO_start (e.g. a
+/// PnP ignoring the port). Locates a projection plane by the chessboard beside its laser area (Fig 6)
+/// without the few-millimetre bias of the pinhole's PnP through the glass.
+/// @pre ≥ 4 corners, not all collinear.
+Eigen::Isometry3d EstimateBoardPoseThroughPort(const Pinhole& pinhole, const FlatPortGeometry& port,
+                                               const ChessboardView& view);
+
 }  // namespace seatwin::optics

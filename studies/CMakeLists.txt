@@ -5,15 +5,17 @@
 #  - seatwin-study: the study executable, built next to `seatwin` (build/tools/), which `seatwin
 #    cone-study`, `seatwin laser-scan` and `seatwin mbes sigma-study` run.
 seatwin_add_module(studies
-  SOURCES cone_study.cpp plot.cpp
-  PUBLIC_LIBS seatwin::sensors seatwin::render seatwin::scenes seatwin::sim)
+  SOURCES cone_study.cpp plot.cpp laser_calibrate_render.cpp laser_calibrate_images.cpp laser_calibrate_json.cpp
+  PUBLIC_LIBS seatwin::scenarios seatwin::sensors seatwin::render seatwin::scenes seatwin::sim
+    nlohmann_json::nlohmann_json)
 target_compile_definitions(seatwin_studies PRIVATE SEATWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(seatwin-study
   main.cpp
   cone_study_command.cpp
   sigma_study_command.cpp
-  laser_scan_command.cpp)
+  laser_scan_command.cpp
+  laser_calibrate_command.cpp)
 seatwin_set_target_defaults(seatwin-study)
 target_compile_definitions(seatwin-study PRIVATE SEATWIN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(seatwin-study PRIVATE seatwin::studies seatwin::sensors seatwin::render seatwin::scenes

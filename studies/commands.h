@@ -10,9 +10,10 @@
 
 namespace seatwin::studies {
 
-void RegisterConeStudy(CLI::App& app);   // cone_study_command.cpp: `cone-study`
-void RegisterLaserScan(CLI::App& app);   // laser_scan_command.cpp: `laser-scan`
-void RegisterSigmaStudy(CLI::App& app);  // sigma_study_command.cpp: `mbes sigma-study`
+void RegisterConeStudy(CLI::App& app);       // cone_study_command.cpp: `cone-study`
+void RegisterLaserScan(CLI::App& app);       // laser_scan_command.cpp: `laser-scan`
+void RegisterLaserCalibrate(CLI::App& app);  // laser_calibrate_command.cpp: `laser-calibrate`
+void RegisterSigmaStudy(CLI::App& app);      // sigma_study_command.cpp: `mbes sigma-study`
 
 /// Prints a plotting warning (PlotStudy's result) to stderr when there is one.
 void WarnIfNotPlotted(const std::string& warning);

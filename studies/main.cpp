@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("seatwin-study ") + SEATWIN_VERSION);
   RegisterConeStudy(app);
   RegisterLaserScan(app);
+  RegisterLaserCalibrate(app);
   RegisterSigmaStudy(app);
   try {
     app.parse(argc, argv);

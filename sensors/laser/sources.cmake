@@ -9,4 +9,5 @@ set(SEATWIN_SENSORS_LASER_SOURCES
   laser/laser_scan.cpp
   laser/laser_stripes.cpp  # the laser as a vehicle sensor
   laser/calib_images.cpp  # passive images of chessboard targets (calibration)
+  laser/calib_stripes.cpp  # stripe pixels of a calibration image, off-stripe rows removed
 )

@@ -9,3 +9,10 @@ seatwin_add_test(studies_cli_test
   LIBS seatwin::sim nlohmann_json::nlohmann_json
   LABELS integration)
 add_dependencies(studies_cli_test seatwin seatwin-study)
+# `seatwin laser-calibrate --quick` (a 960 × 600 camera, 48 images, rendered and calibrated twice): 45 s on a loaded
+# machine (the render 23 s, each calibration 7 s)
+seatwin_add_test(laser_calibrate_test
+  SOURCES laser_calibrate_test.cpp ../test_utils/cli.cpp
+  LIBS seatwin::studies seatwin::sensors seatwin::sim nlohmann_json::nlohmann_json
+  LABELS integration)
+add_dependencies(laser_calibrate_test seatwin seatwin-study)

@@ -1,5 +1,5 @@
-// Commands of the laser family (registered from main.cpp): `seatwin cone-study` and `seatwin laser-scan`,
-// studies that run the sibling executable seatwin-study (studies/; cmd_bench.h), with their options.
+// Commands of the laser family (registered from main.cpp): `seatwin cone-study`, `seatwin laser-scan` and `seatwin
+// laser-calibrate`, studies that run the sibling executable seatwin-study (studies/; cmd_bench.h), with their options.
 #include "tools/seatwin/cmd_bench.h"
 #include "tools/seatwin/command.h"
 
@@ -14,6 +14,10 @@ void RegisterLaserCommands(CLI::App& app, CLI::App& /*bench*/, CommandContext& /
                        "Scan a flat tank wall with a ball in front: PLY cloud with truth columns, first images as "
                        "EXR and PNG",
                        "seatwin-study", {"laser-scan"});
+  AddForwardingCommand(app, "laser-calibrate",
+                       "Laser scanner calibration from images (Ch.6 §4.1): render a truth scanner's calibration set "
+                       "and calibrate from its images alone, or calibrate a lab's set (--images DIR)",
+                       "seatwin-study", {"laser-calibrate"});
 }
 
 }  // namespace seatwin::tools

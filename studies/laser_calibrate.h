@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// `seatwin laser-calibrate` (issue 20; Palomer Ch.6 §4.1, docs/laser.md §9.6): the laser scanner's
+/// calibration from images alone.
+///  - RenderCalibrationSet: a truth scanner (TruthScanner: the nominal off by a realistic amount) renders
+///    the calibration set into `images/` (16-bit PNGs holding the ADC's DN, manifest.json, the nominal
+///    description nominal.json); the truth goes apart (written by the command to `truth/`).
+///  - CalibrateFromImages: reads `images/` only (what a lab has: its images, the commanded mirror steps,
+///    the boards' sizes and the nominal design) and runs, from the nominal,
+///      step 1 in-air intrinsics (OpenCV corners, calibrateCamera) from the in-air boards;
+///      step 3 camera viewport Ω_C from the underwater boards and the boards beside the laser area of the
+///             underwater projection planes (their poses come out of the same fit: the planes of step 4);
+///      step 2 in-air laser and mirror Π, C_t_L from the in-air planes' stripes (each plane located by its
+///             board seen through the calibrated Ω_C in air, EstimateBoardPoseThroughPort);
+///      step 4 laser viewport Ω_L from the underwater planes' stripes (camera rays through Ω_C ∩ plane);
+///      step 5 the cone family of the estimated scanner (optics/cone_family.h).
+///    Step 3 runs before step 2 so the in-air stripe rays cross the calibrated camera port, not the nominal.
+/// Frames: the camera optical frame C (metres, radians); the boards' frames T (scenes/calib_target.h).
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "optics/laser_scanner_config.h"
+
+namespace seatwin::studies {
+
+/// How many targets of each kind the rendered set holds.
+struct CalibrationSetSize {
+  int in_air_boards = 12;   ///< step 1
+  int in_air_planes = 5;    ///< step 2
+  int water_boards = 8;     ///< step 3
+  int water_planes = 5;     ///< step 4 (their boards also feed step 3)
+  int steps_per_plane = 7;  ///< stripe images per plane, over the steps whose stripe is inside the image
+  int row_stride = 10;      ///< the stripe detected on every n-th row
+  bool cone_family = true;  ///< step 5
+};
+
+/// The small set of the CTest (`--quick`): 7 in-air boards, 4 + 4 planes of 4 steps, 5 underwater boards,
+/// every 20th row, no cone family; with QuickNominalScanner (the default one with a 960 × 600 camera, f = 950
+/// px: a quarter of the pixels to render).
+CalibrationSetSize QuickCalibrationSet();
+optics::LaserScannerConfig QuickNominalScanner();
+
+/// The truth scanner of `seed`: `nominal` with both viewports tilted 1–3° in a random direction and their
+/// offsets ±5 mm, the in-air camera's fx, fy ±0.5 %, cx, cy ±3 px, ρ ±0.5 %, δ ±0.5 mm, the mirror turned up
+/// to 1° and moved up to 3 mm, the laser moved up to 3 mm (uniform draws of Rng(seed, "laser_calibrate.truth")).
+optics::LaserScannerConfig TruthScanner(const optics::LaserScannerConfig& nominal, std::uint64_t seed);
+
+/// Renders the set seen by `truth` into `images_dir` (created): PNGs, manifest.json, nominal.json.
+/// Image noise from Rng streams of (seed, image index); the same at any thread count.
+void RenderCalibrationSet(const optics::LaserScannerConfig& nominal, const optics::LaserScannerConfig& truth,
+                          const CalibrationSetSize& size, std::uint64_t seed, const std::filesystem::path& images_dir,
+                          int threads);
+
+/// The estimate and the report of CalibrateFromImages.
+struct CalibrationFromImages {
+  optics::LaserScannerConfig estimate;
+  /// {"steps": {name: {rms, unit, points, iterations, converged}}, "parameters": [{name, step, estimate,
+  /// sigma, unit}]}: no truth in it
+  nlohmann::json report;
+};
+
+/// Calibrates from the manifest and images of `images_dir` alone, starting from its nominal.json.
+/// @throws sim::InputError on a missing/unreadable file or key, or when a step cannot run (too few boards found).
+CalibrationFromImages CalibrateFromImages(const std::filesystem::path& images_dir, int threads);
+
+/// The report's parameters with their true values (the same parametrisation: InAirLaserParameters, PortTilt)
+/// and error/σ added; `main_within_3_sigma` over the main ones whose σ is complete (fx, fy, cx, cy, Ω_C's u,
+/// v, d, the mirror's tilt and axis position, the fan's tilt); `conditional_worst_abs_error_over_sigma` over
+/// ρ and Ω_L, whose σ is given the upstream steps' estimates (their uncertainty is not propagated: not done).
+nlohmann::json CompareWithTruth(const nlohmann::json& report, const optics::LaserScannerConfig& nominal,
+                                const optics::LaserScannerConfig& truth);
+
+/// A scanner description as JSON through its Serialize (every key; absent optionals omitted). JSON is YAML:
+/// scenarios::LaserDescriptionFromYaml reads it back (DescriptionFromJson).
+std::string DescriptionToJson(const optics::LaserScannerConfig& config);
+optics::LaserScannerConfig DescriptionFromJson(const std::string& text, const std::string& file);
+
+}  // namespace seatwin::studies

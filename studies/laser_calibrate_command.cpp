@@ -1,0 +1,103 @@
+// seatwin-study laser-calibrate [--out DIR] [--seed N] [--images DIR] [--json] [--quick] [--threads N]: the
+// laser scanner's calibration from images (laser_calibrate.h, docs/laser.md §9.6). Without --images: render
+// the set of a truth scanner into OUT/images (the truth apart in OUT/truth), then calibrate through the same
+// path as --images, from the images alone; OUT/calib holds the estimated description and the report (no
+// truth in either), OUT/report.json the report against the truth.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "sim/error.h"
+#include "studies/commands.h"
+#include "studies/laser_calibrate.h"
+
+namespace seatwin::studies {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct CalibrateOptions {
+  std::string out = "laser-calibrate";
+  std::uint64_t seed = 1;
+  std::string images;
+  bool json = false, quick = false;
+  int threads = 0;  ///< 0: the hardware's
+};
+
+void WriteFile(const fs::path& p, const std::string& text) {
+  std::ofstream os(p);
+  if (!os) throw sim::InputError(sim::FileLocation{p.string()}, "cannot write " + p.string());
+  os << text;
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+void RunLaserCalibrate(const CalibrateOptions& o) {
+  const int threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  const fs::path out(o.out);
+  fs::create_directories(out / "calib");
+  const optics::LaserScannerConfig nominal = o.quick ? QuickNominalScanner() : optics::LaserScannerConfig{};
+  const optics::LaserScannerConfig truth = TruthScanner(nominal, o.seed);
+  json timing;
+  fs::path images = o.images;
+  if (images.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    images = out / "images";
+    fs::create_directories(out / "truth");
+    RenderCalibrationSet(nominal, truth, o.quick ? QuickCalibrationSet() : CalibrationSetSize{}, o.seed, images,
+                         threads);
+    WriteFile(out / "truth" / "laser_scanner.json", DescriptionToJson(truth));
+    timing["render_s"] = Seconds(t0);
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  const CalibrationFromImages r = CalibrateFromImages(images, threads);
+  timing["calibrate_s"] = Seconds(t1);
+  WriteFile(out / "calib" / "laser_scanner.json", DescriptionToJson(r.estimate));
+  WriteFile(out / "calib" / "report.json", r.report.dump(2) + "\n");
+  json report = r.report;
+  if (o.images.empty()) {
+    report = CompareWithTruth(r.report, nominal, truth);
+    report["seed"] = o.seed;
+  }
+  report["timing"] = timing;
+  if (o.images.empty()) WriteFile(out / "report.json", report.dump(2) + "\n");
+  if (o.json) {
+    std::printf("%s\n", report.dump(2).c_str());
+    return;
+  }
+  for (const auto& [step, s] : report["steps"].items())
+    std::printf("step %-18s rms %.4g %s\n", step.c_str(), s["rms"].get<double>(), s["unit"].get<std::string>().c_str());
+  if (report.contains("main_within_3_sigma"))
+    std::printf("main parameters within 3 sigma of the truth: %s (worst %.2f sigma)\n",
+                report["main_within_3_sigma"].get<bool>() ? "yes" : "no",
+                report["main_worst_abs_error_over_sigma"].get<double>());
+  std::printf("estimated description: %s\n", (out / "calib" / "laser_scanner.json").string().c_str());
+}
+
+}  // namespace
+
+void RegisterLaserCalibrate(CLI::App& app) {
+  auto* cmd = app.add_subcommand("laser-calibrate",
+                                 "Laser scanner calibration from images (Palomer Ch.6 §4.1): render a truth "
+                                 "scanner's calibration set, or read a lab's (--images), and calibrate from it");
+  auto o = std::make_shared<CalibrateOptions>();
+  cmd->add_option("--out", o->out, "output directory (images/, truth/, calib/, report.json)");
+  cmd->add_option("--seed", o->seed, "seed of the truth scanner and of the image noise");
+  cmd->add_option("--images", o->images, "calibrate from this set (manifest.json, nominal.json, PNGs); no rendering")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_flag("--json", o->json, "print the report as JSON");
+  cmd->add_flag("--quick", o->quick,
+                "a small set (the test's): a 960 x 600 camera, 7 + 5 boards, 4 + 4 planes of 4 steps, no cones");
+  cmd->add_option("--threads", o->threads, "threads (default: the hardware's; results do not depend on it)")
+      ->check(CLI::Range(1, 1024));
+  cmd->callback([o]() { RunLaserCalibrate(*o); });
+}
+
+}  // namespace seatwin::studies

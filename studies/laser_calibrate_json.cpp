@@ -1,0 +1,65 @@
+// The scanner description as JSON through its Serialize (laser_calibrate.h): a write archive over nlohmann's
+// ordered JSON (the keys in Serialize's order); read back through the scenarios' YAML reader (JSON is YAML).
+#include <optional>
+#include <type_traits>
+#include <vector>
+
+#include "scenarios/laser_offline.h"
+#include "studies/laser_calibrate.h"
+
+namespace seatwin::studies {
+namespace {
+
+using ordered = nlohmann::ordered_json;
+
+template <class T>
+struct IsOptional : std::false_type {};
+template <class T>
+struct IsOptional<std::optional<T>> : std::true_type {};
+
+class JsonWriteArchive {
+ public:
+  explicit JsonWriteArchive(ordered* node) : node_(node) {}
+
+  template <class T, class... Constraint>
+  void Visit(const char* key, T* value, const Constraint&...) {
+    if constexpr (IsOptional<T>::value) {
+      if (value->has_value()) Put(&(*node_)[key], &**value);
+    } else {
+      Put(&(*node_)[key], value);
+    }
+  }
+
+ private:
+  template <class T>
+  static void Put(ordered* j, T* v) {
+    if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+      *j = ordered::array({v->x(), v->y(), v->z()});
+    } else if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string> ||
+                         std::is_same_v<T, std::vector<double>>) {
+      *j = *v;
+    } else {
+      *j = ordered::object();
+      JsonWriteArchive sub(j);
+      v->Serialize(&sub);
+    }
+  }
+
+  ordered* node_;
+};
+
+}  // namespace
+
+std::string DescriptionToJson(const optics::LaserScannerConfig& config) {
+  ordered root = ordered::object();
+  JsonWriteArchive archive(&root);
+  optics::LaserScannerConfig copy = config;  // Serialize takes a mutable config
+  copy.Serialize(&archive);
+  return root.dump(2) + "\n";
+}
+
+optics::LaserScannerConfig DescriptionFromJson(const std::string& text, const std::string& file) {
+  return scenarios::LaserDescriptionFromYaml(text, file);
+}
+
+}  // namespace seatwin::studies

@@ -1,0 +1,121 @@
+// `seatwin laser-calibrate` (studies/laser_calibrate.h, docs/laser.md §9.6): the quick calibration set rendered by a
+// truth scanner and calibrated from its images alone; the same calibration from the images with the truth deleted,
+// byte for byte; the description's JSON round trip; the stripe filter of sensors/laser/calib_stripes.h.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "optics/cone_family.h"
+#include "sensors/laser/calib_stripes.h"
+#include "sim/rng.h"
+#include "studies/laser_calibrate.h"
+#include "test_utils/cli.h"
+
+namespace seatwin::test {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string Read(const fs::path& p) {
+  std::ifstream is(p, std::ios::binary);
+  std::stringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
+// the estimate, truth and σ of each parameter of a report against the truth
+std::map<std::string, json> Parameters(const json& report) {
+  std::map<std::string, json> out;
+  for (const json& p : report["parameters"]) out[p["name"].get<std::string>()] = p;
+  return out;
+}
+
+double Error(const json& p) { return p["estimate"].get<double>() - p["true"].get<double>(); }
+
+// One test (the render is shared): the default run from the nominal, then --images without the truth.
+TEST(LaserCalibrate, CalibratesFromImagesAloneAndTheTruthIsNeverRead) {
+  const fs::path a = FreshTempDir("laser_calibrate_a"), b = FreshTempDir("laser_calibrate_b");
+  std::string out;
+  ASSERT_EQ(RunSeatwin("laser-calibrate --quick --threads 2 --seed 3 --out " + a.string(), &out), 0) << out;
+  const json report = json::parse(Read(a / "report.json"));
+  for (const char* step : {"2_laser_in_air", "3_camera_viewport", "4_laser_viewport"})
+    EXPECT_TRUE(report["steps"][step]["converged"].get<bool>()) << step;
+  EXPECT_LT(report["steps"]["1_camera_in_air"]["rms"].get<double>(), 0.2);    // px
+  EXPECT_LT(report["steps"]["4_laser_viewport"]["rms"].get<double>(), 5e-4);  // m
+  std::map<std::string, json> p = Parameters(report);
+  // step 1's σ are complete (nothing upstream): the truth within 3σ
+  for (const char* name : {"camera.fx_px", "camera.fy_px", "camera.cx_px", "camera.cy_px"})
+    EXPECT_LT(std::abs(p[name]["error_over_sigma"].get<double>()), 3.0) << name;
+  // the viewports' tilts (truth 1–3° off the nominal, whose tilt is 0): within 0.25° of the truth and 20 % of the
+  // truth's offset, i.e. the fit moved from the nominal most of the way (Ω_L's weak tilt has σ ≈ 0.07° at this
+  // set, its σ given the upstream steps; their errors add ≈ 0.1°: measured 0.13° and 0.18° at seeds 1 and 3)
+  for (const char* port : {"camera_port", "laser_port"}) {
+    const std::string u = std::string(port) + ".tilt_u_rad", v = std::string(port) + ".tilt_v_rad";
+    const double err = std::hypot(Error(p[u]), Error(p[v]));
+    const double off = std::hypot(p[u]["true"].get<double>(), p[v]["true"].get<double>());
+    EXPECT_LT(err, 0.25 * M_PI / 180.0) << port;
+    EXPECT_LT(err, 0.2 * off) << port;
+  }
+  // ρ (truth up to 0.5 % off) to 0.1 % (measured 0.01 % and 0.05 % at seeds 1 and 3)
+  EXPECT_LT(std::abs(Error(p["mirror.rho_rad"])) / p["mirror.rho_rad"]["true"].get<double>(), 1e-3);
+  // the truth deleted, the same images: the same calibration, byte for byte
+  fs::remove_all(a / "truth");
+  ASSERT_EQ(
+      RunSeatwin("laser-calibrate --threads 1 --images " + (a / "images").string() + " --out " + b.string(), &out), 0)
+      << out;
+  for (const char* f : {"laser_scanner.json", "report.json"})
+    EXPECT_EQ(Read(a / "calib" / f), Read(b / "calib" / f)) << f;
+  EXPECT_FALSE(fs::exists(b / "report.json"));  // no truth, no comparison
+  // the estimate is a valid description (DescriptionFromJson validates)
+  const optics::LaserScannerConfig est = studies::DescriptionFromJson(Read(b / "calib" / "laser_scanner.json"),
+                                                                      "laser_scanner.json");
+  EXPECT_NE(est.camera.fx_px, optics::LaserScannerConfig{}.camera.fx_px);
+}
+
+// DescriptionToJson writes every key of Serialize (with a cone family: an optional and a vector), read back equal
+TEST(LaserCalibrate, TheDescriptionsJsonRoundTrips) {
+  optics::LaserScannerConfig c = studies::TruthScanner(optics::LaserScannerConfig{}, 5);
+  c.triangulation.cone_family = optics::ConeFamilyConfig{.step_begin = -1375,
+                                                         .step_end = 1375,
+                                                         .degree = 1,
+                                                         .margin_fraction = 0.02,
+                                                         .coefficients = std::vector<double>(20, 0.125)};
+  c.triangulation.cone_family->coefficients[3] = 1.0 / 3.0;
+  c.imaging.noise = false;
+  const optics::LaserScannerConfig back = studies::DescriptionFromJson(studies::DescriptionToJson(c), "c.json");
+  EXPECT_EQ(back, c);
+  // and the truth differs from the nominal by the documented amounts
+  const optics::LaserScannerConfig n;
+  const double tilt = std::acos(c.camera_port.normal.normalized().dot(n.camera_port.normal)) * 180.0 / M_PI;
+  EXPECT_GE(tilt, 1.0 - 1e-9);
+  EXPECT_LE(tilt, 3.0 + 1e-9);
+  EXPECT_LE(std::abs(c.laser_port.inner_offset_m - n.laser_port.inner_offset_m), 0.005);
+}
+
+// the stripe filter keeps the detections on the stripe's curve and drops the rows where another pixel won:
+// u = 300 + 0.05 v + 2e-5 v² with 0.3 px noise, every 4th row replaced by a column 50–900 px away
+TEST(StripeFilter, KeepsTheStripeAndDropsTheOffStripeRows) {
+  sim::Rng rng(1, sim::StreamId("test.stripe_filter"), 0);
+  std::vector<Eigen::Vector2d> uv;
+  std::vector<bool> truth;
+  for (int v = 0; v < 1200; v += 10) {
+    const bool off = (v / 10) % 4 == 1;
+    const double u = 300.0 + 0.05 * v + 2e-5 * v * v + (off ? rng.Uniform(50.0, 900.0) : rng.Normal(0.0, 0.3));
+    uv.emplace_back(u, v);
+    truth.push_back(!off);
+  }
+  EXPECT_EQ(sensors::laser::StripeInliers(uv), truth);
+  // too few detections: none kept
+  const std::vector<Eigen::Vector2d> few(uv.begin(), uv.begin() + 5);
+  EXPECT_EQ(sensors::laser::StripeInliers(few), std::vector<bool>(5, false));
+}
+
+}  // namespace
+}  // namespace seatwin::test
