@@ -1,4 +1,4 @@
-// seatwin-study laser-scan [--out DIR] [--lines N] [--noise] [--method M] [--velocity VX VY VZ]
+// seatwin-study laser-scan [--out DIR] [--lines N] [--noise] [--description FILE] [--method M] [--velocity VX VY VZ]
 // [--turn-rate D] [--rate-hz F] [--compensate]: the laser scanner's demo scan of a flat tank wall with a
 // ball in front: the PLY cloud with truth columns, the first images (EXR, PNG), the wall triangulated with
 // cones and with planes (CSV and figures, plot_study.py laser-wall), and the point errors.
@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "sensors/laser/laser_scan.h"
 #include "sim/error.h"
 #include "studies/commands.h"
+#include "studies/laser_calibrate.h"
 #include "studies/plot.h"
 
 namespace seatwin::studies {
@@ -44,6 +46,8 @@ struct DemoOptions {
   int lines = 64;
   bool noise = false;
   std::string method = "cone";
+  std::string
+      description;  ///< a scanner description (JSON or YAML: `seatwin laser-calibrate`'s calib/); empty: the default
   DemoMotion motion;
 };
 
@@ -127,6 +131,13 @@ void RunLaserScanDemo(const DemoOptions& d) {
   fs::create_directories(d.out);
   const fs::path dir(d.out);
   LaserScannerConfig config;
+  if (!d.description.empty()) {
+    std::ifstream is(d.description);
+    if (!is) throw sim::InputError(sim::FileLocation{d.description}, "cannot read " + d.description);
+    std::stringstream text;
+    text << is.rdbuf();
+    config = DescriptionFromJson(text.str(), d.description);
+  }
   config.imaging.noise = d.noise;
   if (d.motion.camera_rate_hz > 0.0) config.scan.camera_rate_hz = d.motion.camera_rate_hz;
   config.triangulation.method = d.method;
@@ -164,6 +175,9 @@ void RegisterLaserScan(CLI::App& app) {
   demo->add_option("--lines", d->lines, "number of mirror steps over the default scan range")
       ->check(CLI::Range(2, 100000));
   demo->add_flag("--noise", d->noise, "speckle, shot and read noise on");
+  demo->add_option("--description", d->description,
+                   "the scanner description to scan with (JSON, e.g. laser-calibrate's calib/laser_scanner.json)")
+      ->check(CLI::ExistingFile);
   demo->add_option("--method", d->method, "triangulation: cone, plane or ray")
       ->check(CLI::IsMember({"cone", "plane", "ray"}));
   demo->add_option("--velocity", d->motion.velocity_m_s,

@@ -77,6 +77,14 @@ TEST(LaserCalibrate, CalibratesFromImagesAloneAndTheTruthIsNeverRead) {
   const optics::LaserScannerConfig est = studies::DescriptionFromJson(Read(b / "calib" / "laser_scanner.json"),
                                                                       "laser_scanner.json");
   EXPECT_NE(est.camera.fx_px, optics::LaserScannerConfig{}.camera.fx_px);
+  // and `seatwin laser-scan` scans with it
+  const fs::path c = FreshTempDir("laser_calibrate_c");
+  ASSERT_EQ(RunSeatwin("laser-scan --lines 2 --description " + (b / "calib" / "laser_scanner.json").string() +
+                           " --out " + c.string(),
+                       &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("mean |z - wall|"), std::string::npos) << out;
 }
 
 // DescriptionToJson writes every key of Serialize (with a cone family: an optional and a vector), read back equal
