@@ -43,7 +43,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Ceres REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)  # optics/calib_camera_in_air.cpp only
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d imgcodecs)  # optics/calib_camera_in_air.cpp only
 find_package(Bullet REQUIRED CONFIGS BulletConfig-float64.cmake)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

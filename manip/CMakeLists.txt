@@ -24,7 +24,7 @@ seatwin_add_module(manip
     episode_world.cpp
     ${SEATWIN_MANIP_CALIB_SOURCES}
   PUBLIC_LIBS seatwin::sensors seatwin::render seatwin::scenes seatwin::sim Eigen3::Eigen ${orocos_kdl_LIBRARIES} PkgConfig::OCTOMAP
-  PRIVATE_LIBS PkgConfig::URDFDOM fcl ${OMPL_LIBRARIES})
+  PRIVATE_LIBS PkgConfig::URDFDOM fcl ${OMPL_LIBRARIES} Ceres::ceres)  # Ceres: the scanner-arm calibration's NLLS
 # OMPL's include folder only (its pkg-config flags force -std=c++14)
 target_include_directories(seatwin_manip SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
 target_compile_definitions(seatwin_manip PRIVATE SEATWIN_MANIP_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")

@@ -5,6 +5,3 @@ set(SEATWIN_MANIP_CALIB_SOURCES
   arm_calib_views.cpp  # the marker's configurations, exact and rendered/detected corners
   arm_calib_residual.cpp  # Fig 10: the scanned arm against its model
 )
-# Ceres (privately, as optics/ and slam/): the target is created after this file is included, so the link is
-# deferred to the end of manip/CMakeLists.txt
-cmake_language(DEFER CALL target_link_libraries seatwin_manip PRIVATE Ceres::ceres)
