@@ -1,7 +1,9 @@
 #include "scenarios/internal/yaml_archive.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 
 #include "sim/input_limits.h"
@@ -103,6 +105,41 @@ class YamlLimitWalk {
   std::uint64_t nodes_ = 0;
 };
 
+// The offset of the first byte that is not part of well-formed UTF-8 (RFC 3629: no overlongs, no surrogates,
+// at most U+10FFFF), or npos. YAML text is UTF-8; yaml-cpp passes other bytes through into strings and emits them
+// as U+FFFD, so such a scenario would not save and load back to itself.
+std::size_t FirstInvalidUtf8(const std::string& text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = b[i];
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+    if (c < 0x80) {
+      len = 1;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      if (c == 0xE0) lo = 0xA0;  // no overlong
+      if (c == 0xED) hi = 0x9F;  // no surrogate
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      if (c == 0xF0) lo = 0x90;  // no overlong
+      if (c == 0xF4) hi = 0x8F;  // at most U+10FFFF
+    } else {
+      return i;
+    }
+    if (i + len > n) return i;
+    for (std::size_t k = 1; k < len; ++k) {
+      const unsigned lo_k = k == 1 ? lo : 0x80u, hi_k = k == 1 ? hi : 0xBFu;
+      if (b[i + k] < lo_k || b[i + k] > hi_k) return i;
+    }
+    i += len;
+  }
+  return std::string::npos;
+}
+
 }  // namespace
 
 YAML::Node ParseYaml(const std::string& text, const std::string& file) {
@@ -110,6 +147,17 @@ YAML::Node ParseYaml(const std::string& text, const std::string& file) {
     throw sim::InputError(sim::FileLocation{file}, "YAML text of " + std::to_string(text.size()) +
                                                        " bytes exceeds the limit kMaxScenarioFileBytes = " +
                                                        std::to_string(sim::kMaxScenarioFileBytes) + " bytes");
+  if (const std::size_t bad = FirstInvalidUtf8(text); bad != std::string::npos) {
+    const auto at = text.begin() + static_cast<std::ptrdiff_t>(bad);
+    const int line = 1 + static_cast<int>(std::count(text.begin(), at, '\n'));
+    const std::size_t line_begin = bad == 0 ? 0 : text.rfind('\n', bad - 1) + 1;  // (npos + 1 = 0: the first line)
+    const int col = 1 + static_cast<int>(bad - line_begin);
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text[bad]));
+    throw sim::InputError(sim::FileLocation{file, line, col}, "YAML text: expected UTF-8, found the byte " +
+                                                                  std::string(byte) +
+                                                                  " that does not begin or continue a UTF-8 character");
+  }
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -2,6 +2,7 @@
 // loads saves to YAML that loads to an equal scenario (scenarios/scenario.h). Anything but an InputError
 // escaping, a sanitizer report or an unequal round trip is a crash.
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -17,8 +18,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const seatwin::sim::InputError&) {
     return 0;
   }
-  const seatwin::scenarios::Scenario again = LoadScenarioString(seatwin::scenarios::SaveScenario(s), "resaved.yaml",
-                                                                "/nonexistent-fuzz-dir");
-  if (!(again == s)) std::abort();
+  const std::string saved = seatwin::scenarios::SaveScenario(s);
+  const seatwin::scenarios::Scenario again = LoadScenarioString(saved, "resaved.yaml", "/nonexistent-fuzz-dir");
+  if (!(again == s)) {
+    // what differs, for the one who reproduces it: the two saves side by side
+    std::fprintf(stderr, "round trip unequal\n--- saved\n%s\n--- saved again\n%s\n", saved.c_str(),
+                 seatwin::scenarios::SaveScenario(again).c_str());
+    std::abort();
+  }
   return 0;
 }

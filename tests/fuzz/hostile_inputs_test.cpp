@@ -153,6 +153,23 @@ TEST(HostileYaml, HugeSequenceIsRefusedByTheNodeLimit) {
   EXPECT_NE(std::string(e.what()).find("kMaxYamlNodes"), std::string::npos) << e.what();
 }
 
+TEST(HostileYaml, TextThatIsNotUtf8IsRefusedAtItsByte) {
+  // found by fuzz_scenario: a 0xFF in a description loaded, was saved as U+FFFD and so did not load back equal
+  for (const char* bad : {"\xFF", "\xC3", "\xC0\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80"}) {
+    const std::string yaml = std::string("schema_version: 1\nrandom_seed: 1\ndescription: \"ab") + bad + "\"\n";
+    const sim::InputError e = ScenarioError(yaml);
+    EXPECT_EQ(e.where().line, 3);
+    EXPECT_EQ(e.where().column, 17);  // the bad byte, after `description: "ab`
+    EXPECT_NE(std::string(e.what()).find("expected UTF-8"), std::string::npos) << e.what();
+  }
+  // well-formed UTF-8 of 2, 3 and 4 bytes loads, and saves and loads back to itself
+  const std::string text = "Gu\xC3\xADxols 3\xC2\xB0 \xE2\x80\x94 \xF0\x9F\x90\x9F";
+  const scenarios::Scenario s = scenarios::LoadScenarioString(
+      "schema_version: 1\nrandom_seed: 1\ndescription: \"" + text + "\"\n", "s.yaml", ".");
+  EXPECT_EQ(s.description, text);
+  EXPECT_TRUE(scenarios::LoadScenarioString(scenarios::SaveScenario(s), "again.yaml", ".") == s);
+}
+
 TEST(HostileYaml, FileOverTheSizeLimitIsRefusedBeforeParsing) {
   const std::string yaml = "schema_version: 1\nrandom_seed: 1\n#" + std::string(sim::kMaxScenarioFileBytes, 'x');
   const sim::InputError e = ScenarioError(yaml);
