@@ -105,36 +105,41 @@ class YamlLimitWalk {
   std::uint64_t nodes_ = 0;
 };
 
-// The offset of the first byte that is not part of well-formed UTF-8 (RFC 3629: no overlongs, no surrogates,
-// at most U+10FFFF), or npos. YAML text is UTF-8; yaml-cpp passes other bytes through into strings and emits them
-// as U+FFFD, so such a scenario would not save and load back to itself.
-std::size_t FirstInvalidUtf8(const std::string& text) {
+// The offset of the first character that YAML 1.2 does not allow in a stream (§5.1 c-printable: TAB, LF, CR,
+// U+0020–U+007E, U+0085, U+00A0–U+D7FF, U+E000–U+FFFD, U+10000–U+10FFFF), or of the first byte that is not part of
+// well-formed UTF-8 (RFC 3629: no overlongs, no surrogates), or npos. yaml-cpp passes such bytes through into
+// strings and emits them otherwise (U+FFFD for bad UTF-8; a NUL ends a C string), so such a scenario would not save
+// and load back to itself.
+std::size_t FirstNonPrintable(const std::string& text) {
   const auto* b = reinterpret_cast<const unsigned char*>(text.data());
   const std::size_t n = text.size();
   for (std::size_t i = 0; i < n;) {
     const unsigned c = b[i];
-    std::size_t len = 0;
+    std::size_t len = 1;
     unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
-    if (c < 0x80) {
-      len = 1;
-    } else if (c >= 0xC2 && c <= 0xDF) {
-      len = 2;
+    char32_t cp = c;
+    if (c >= 0xC2 && c <= 0xDF) {
+      len = 2, cp = c & 0x1F;
     } else if (c >= 0xE0 && c <= 0xEF) {
-      len = 3;
+      len = 3, cp = c & 0x0F;
       if (c == 0xE0) lo = 0xA0;  // no overlong
       if (c == 0xED) hi = 0x9F;  // no surrogate
     } else if (c >= 0xF0 && c <= 0xF4) {
-      len = 4;
+      len = 4, cp = c & 0x07;
       if (c == 0xF0) lo = 0x90;  // no overlong
       if (c == 0xF4) hi = 0x8F;  // at most U+10FFFF
-    } else {
-      return i;
+    } else if (c >= 0x80) {
+      return i;  // a continuation byte first, or a byte no UTF-8 has
     }
     if (i + len > n) return i;
     for (std::size_t k = 1; k < len; ++k) {
       const unsigned lo_k = k == 1 ? lo : 0x80u, hi_k = k == 1 ? hi : 0xBFu;
       if (b[i + k] < lo_k || b[i + k] > hi_k) return i;
+      cp = (cp << 6) | (b[i + k] & 0x3F);
     }
+    const bool printable = cp == 0x09 || cp == 0x0A || cp == 0x0D || (cp >= 0x20 && cp <= 0x7E) || cp == 0x85 ||
+                           (cp >= 0xA0 && cp <= 0xFFFD) || cp >= 0x10000;  // (surrogates were refused above)
+    if (!printable) return i;
     i += len;
   }
   return std::string::npos;
@@ -147,16 +152,16 @@ YAML::Node ParseYaml(const std::string& text, const std::string& file) {
     throw sim::InputError(sim::FileLocation{file}, "YAML text of " + std::to_string(text.size()) +
                                                        " bytes exceeds the limit kMaxScenarioFileBytes = " +
                                                        std::to_string(sim::kMaxScenarioFileBytes) + " bytes");
-  if (const std::size_t bad = FirstInvalidUtf8(text); bad != std::string::npos) {
+  if (const std::size_t bad = FirstNonPrintable(text); bad != std::string::npos) {
     const auto at = text.begin() + static_cast<std::ptrdiff_t>(bad);
     const int line = 1 + static_cast<int>(std::count(text.begin(), at, '\n'));
     const std::size_t line_begin = bad == 0 ? 0 : text.rfind('\n', bad - 1) + 1;  // (npos + 1 = 0: the first line)
     const int col = 1 + static_cast<int>(bad - line_begin);
     char byte[8];
     std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text[bad]));
-    throw sim::InputError(sim::FileLocation{file, line, col}, "YAML text: expected UTF-8, found the byte " +
-                                                                  std::string(byte) +
-                                                                  " that does not begin or continue a UTF-8 character");
+    throw sim::InputError(sim::FileLocation{file, line, col},
+                          "YAML text: expected printable UTF-8 (YAML 1.2 §5.1), found the byte " + std::string(byte) +
+                              " that begins no printable character");
   }
   YAML::Node root;
   try {

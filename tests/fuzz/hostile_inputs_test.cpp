@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "mcap/export.h"
 #include "mcap/import.h"
@@ -154,16 +155,21 @@ TEST(HostileYaml, HugeSequenceIsRefusedByTheNodeLimit) {
 }
 
 TEST(HostileYaml, TextThatIsNotUtf8IsRefusedAtItsByte) {
-  // found by fuzz_scenario: a 0xFF in a description loaded, was saved as U+FFFD and so did not load back equal
-  for (const char* bad : {"\xFF", "\xC3", "\xC0\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80"}) {
+  // found by fuzz_scenario: a 0xFF in a description loaded, was saved as U+FFFD and so did not load back equal;
+  // then a NUL in a metric name. Bad UTF-8 (a stray byte, a truncated, overlong, surrogate or > U+10FFFF
+  // sequence), and characters YAML does not allow (NUL, other C0 controls, DEL, C1 controls, U+FFFE)
+  const std::vector<std::string> bads = {
+      "\xFF", "\xC3", "\xC0\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80", std::string(1, '\0'),
+      "\x01", "\x7F", "\xC2\x80", "\xEF\xBF\xBE"};
+  for (const std::string& bad : bads) {
     const std::string yaml = std::string("schema_version: 1\nrandom_seed: 1\ndescription: \"ab") + bad + "\"\n";
     const sim::InputError e = ScenarioError(yaml);
     EXPECT_EQ(e.where().line, 3);
     EXPECT_EQ(e.where().column, 17);  // the bad byte, after `description: "ab`
-    EXPECT_NE(std::string(e.what()).find("expected UTF-8"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected printable UTF-8"), std::string::npos) << e.what();
   }
-  // well-formed UTF-8 of 2, 3 and 4 bytes loads, and saves and loads back to itself
-  const std::string text = "Gu\xC3\xADxols 3\xC2\xB0 \xE2\x80\x94 \xF0\x9F\x90\x9F";
+  // well-formed UTF-8 of 2, 3 and 4 bytes and a tab load, and save and load back to themselves
+  const std::string text = "\tGu\xC3\xADxols 3\xC2\xB0 \xE2\x80\x94 \xF0\x9F\x90\x9F";
   const scenarios::Scenario s = scenarios::LoadScenarioString(
       "schema_version: 1\nrandom_seed: 1\ndescription: \"" + text + "\"\n", "s.yaml", ".");
   EXPECT_EQ(s.description, text);
