@@ -10,28 +10,13 @@
 #include "manip/arm_calib_views.h"
 #include "manip/urdf_chain.h"
 #include "optics/laser_scanner_config.h"
+#include "tests/manip/arm_calib_fixture.h"
 
 namespace seatwin::manip {
 namespace {
 
-// as arm_calib_test.cpp: a half-size scanner camera (960 × 600, the default's field of view) in water
-optics::LaserScannerConfig SmallCamera() {
-  optics::LaserScannerConfig c;
-  c.camera.width_px = 960;
-  c.camera.height_px = 600;
-  c.camera.fx_px = c.camera.fy_px = 950.0;
-  c.camera.cx_px = 479.5;
-  c.camera.cy_px = 299.5;
-  return c;
-}
-
-Vector18 TrueOffset() {
-  Vector18 d;
-  d << 0.02, -0.015, 0.01, 0.008, -0.006, 0.01,  // t3: ω (rad), v (m)
-      -0.01, 0.02, 0.015, 0.01, 0.005, -0.008,   // t4
-      0.015, -0.01, 0.02, -0.004, 0.006, 0.005;  // t6
-  return d;
-}
+using test::SmallCamera;
+using test::TrueOffset;
 
 constexpr int kViews = 20;
 constexpr int kSeeds = 3;

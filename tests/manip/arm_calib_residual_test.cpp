@@ -13,29 +13,19 @@
 #include "optics/laser_scanner_config.h"
 #include "sensors/laser/laser_scan.h"
 #include "sim/rng.h"
+#include "tests/manip/arm_calib_fixture.h"
 
 namespace seatwin::manip {
 namespace {
 
-// as arm_calib_test.cpp: the half-size camera, and a coarse scan (every 25th mirror step)
+// the half-size camera (arm_calib_fixture.h), and a coarse scan (every 25th mirror step)
 optics::LaserScannerConfig SmallScanner() {
-  optics::LaserScannerConfig c;
-  c.camera.width_px = 960;
-  c.camera.height_px = 600;
-  c.camera.fx_px = c.camera.fy_px = 950.0;
-  c.camera.cx_px = 479.5;
-  c.camera.cy_px = 299.5;
+  optics::LaserScannerConfig c = test::SmallCamera();
   c.scan.step_stride = 25;
   return c;
 }
 
-Vector18 TrueOffset() {
-  Vector18 d;
-  d << 0.02, -0.015, 0.01, 0.008, -0.006, 0.01,  // t3: ω (rad), v (m)
-      -0.01, 0.02, 0.015, 0.01, 0.005, -0.008,   // t4
-      0.015, -0.01, 0.02, -0.004, 0.006, 0.005;  // t6
-  return d;
-}
+using test::TrueOffset;
 
 TEST(ManipArmCalibResidual, ScannedArmOverlaysTheModelWithTheCalibration) {
   const optics::LaserScannerConfig config = SmallScanner();
