@@ -113,7 +113,10 @@ class YamlReadArchive {
     Frame f = std::move(stack_.back());
     stack_.pop_back();
     for (auto it = node.begin(); it != node.end(); ++it) {
-      const std::string k = it->first.as<std::string>();
+      // a complex key (`? [a, b]`, `? {k: v}`) names no field
+      if (!it->first.IsScalar())
+        throw sim::InputError(Where(it->first), path, "a key that is a plain name", DescribeNode(it->first));
+      const std::string k = it->first.Scalar();
       if (!f.visited.count(k)) {
         std::string known;
         for (const auto& v : f.visited) known += (known.empty() ? "" : ", ") + v;

@@ -154,6 +154,16 @@ TEST(HostileYaml, HugeSequenceIsRefusedByTheNodeLimit) {
   EXPECT_NE(std::string(e.what()).find("kMaxYamlNodes"), std::string::npos) << e.what();
 }
 
+TEST(HostileYaml, AComplexKeyIsALocatedErrorNotACrash) {
+  // found by fuzz_scenario: `? objects:` (a mapping as a key) escaped as yaml-cpp's TypedBadConversion
+  for (const char* key : {"? objects:\n    - x\n  : 1\n", "? [a, b]\n  : 1\n"}) {
+    const sim::InputError e = ScenarioError(std::string("schema_version: 1\nrandom_seed: 1\nname: x\nworld:\n  ") +
+                                            key);
+    EXPECT_EQ(e.where().line, 5) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a key that is a plain name"), std::string::npos) << e.what();
+  }
+}
+
 TEST(HostileYaml, TextThatIsNotUtf8IsRefusedAtItsByte) {
   // found by fuzz_scenario: a 0xFF in a description loaded, was saved as U+FFFD and so did not load back equal;
   // then a NUL in a metric name. Bad UTF-8 (a stray byte, a truncated, overlong, surrogate or > U+10FFFF
