@@ -2,6 +2,8 @@
 /// @file
 /// The run loop: scenario → run directory (docs/dataset.md), as stage calls on one screen (`Run`):
 ///   0 the run directory, checked first, and the resolved scenario
+///   0m a scenario with a `manipulator:` section runs a manipulator episode instead of stages 1–5
+///      (scenarios/manip_run.h: its own world, arm, scanner and planner), then its expectations and 6
 ///   1 the world and its ray scene
 ///   4 the online estimators started (scenarios/online_estimator.h: `EstimatorWorker`, the one place where
 ///     the run's estimation is concurrent, its invariants written there)
