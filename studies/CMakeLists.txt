@@ -22,3 +22,5 @@ target_link_libraries(seatwin-study PRIVATE seatwin::studies seatwin::sensors se
   seatwin::sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 # next to the seatwin executable: `seatwin cone-study` etc. exec the sibling file
 set_target_properties(seatwin-study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
+# the accuracy experiments and the miscalibration study of `seatwin laser-calibrate` (issue 20)
+target_sources(seatwin_studies PRIVATE laser_accuracy.cpp laser_accuracy_geometry.cpp laser_sensitivity.cpp)

@@ -13,6 +13,7 @@
 
 #include "sim/error.h"
 #include "studies/commands.h"
+#include "studies/laser_accuracy.h"
 #include "studies/laser_calibrate.h"
 
 namespace seatwin::studies {
@@ -26,7 +27,8 @@ struct CalibrateOptions {
   std::uint64_t seed = 1;
   std::string images;
   bool json = false, quick = false;
-  int threads = 0;  ///< 0: the hardware's
+  bool sensitivity = false;  ///< the miscalibration study (laser_accuracy.h)
+  int threads = 0;           ///< 0: the hardware's
 };
 
 void WriteFile(const fs::path& p, const std::string& text) {
@@ -65,6 +67,12 @@ void RunLaserCalibrate(const CalibrateOptions& o) {
   if (o.images.empty()) {
     report = CompareWithTruth(r.report, nominal, truth);
     report["seed"] = o.seed;
+    // the accuracy experiments (and the miscalibration study) against the truth (laser_accuracy.h)
+    const auto t2 = std::chrono::steady_clock::now();
+    report.update(RunAccuracyExperiments(r.estimate, truth, o.seed, threads, o.quick, out / "accuracy"));
+    if (o.sensitivity)
+      report["sensitivity"] = RunSensitivity(truth, r.report, o.seed, threads, o.quick, out / "accuracy");
+    timing["accuracy_s"] = Seconds(t2);
   }
   report["timing"] = timing;
   if (o.images.empty()) WriteFile(out / "report.json", report.dump(2) + "\n");
@@ -95,6 +103,8 @@ void RegisterLaserCalibrate(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print the report as JSON");
   cmd->add_flag("--quick", o->quick,
                 "a small set (the test's): a 960 x 600 camera, 7 + 5 boards, 4 + 4 planes of 4 steps, no cones");
+  cmd->add_flag("--sensitivity", o->sensitivity,
+                "also the miscalibration study: the prism and wall errors of each parameter off by 1, 3 sigma");
   cmd->add_option("--threads", o->threads, "threads (default: the hardware's; results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   cmd->callback([o]() { RunLaserCalibrate(*o); });

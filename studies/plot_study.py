@@ -6,6 +6,10 @@ Usage: /usr/bin/python3 studies/plot_study.py KIND DIR [TITLE]
   cone        DIR/cone_study_{a,b,c,d_thickness,d_port_gap}.csv -> DIR/laser_cone_study_{a,b,c,d,d_gap}.png
   sigma       DIR/mbes_sigma_vs_grazing_binned.csv              -> DIR/mbes_sigma_vs_grazing.png (TITLE)
   laser-wall  DIR/laser_wall_{cone,plane}.csv                  -> DIR/laser_wall_{cone,plane}.png
+  laser-accuracy     DIR/accuracy_{wall,prism,fig78_plane,fig78_cone}.csv
+                     -> DIR/accuracy_wall.png, accuracy_prism.png, accuracy_fig78.png
+  laser-sensitivity  DIR/sensitivity{,_wall}.csv, sensitivity_names.txt
+                     -> DIR/sensitivity_ranked.png, sensitivity_wall.png
 
 Deterministic (no timestamps or version strings in the PNGs). Uses only Debian's python3-numpy and
 python3-matplotlib. Exit code 0 when every figure was drawn, 1 otherwise (with the reason on stderr).
@@ -121,7 +125,71 @@ def laser_wall(d, _title):
         save(fig, d / f"laser_wall_{method}.png")
 
 
-KINDS = {"cone": cone, "sigma": sigma, "laser-wall": laser_wall}
+WAYS = (("true calibration, cones", BLUE), ("estimated calibration, cones", GREEN),
+        ("estimated calibration, planes", RED), ("true calibration, ray model", GREY))
+
+
+def laser_accuracy(d, _title):
+    w = read_csv(d / "accuracy_wall.csv")
+    fig, ax = figure("flat wall: max distance to its best-fit plane", "range (m)", "max |d| (mm)")
+    for k, (label, colour) in enumerate(WAYS):
+        for water, style in ((1, "o-"), (0, "s--")):
+            keep = (w["way"] == k) & (w["water"] == water)
+            if keep.any():
+                ax.plot(w["range_m"][keep], w["max_abs_mm"][keep], style, color=colour, markersize=4,
+                        label=f"{label}, {'water' if water else 'air'}")
+    ax.plot([1.2, 1.2], [4.39, 2.53], "*", color="k", markersize=9, label="thesis: 4.39 water, 2.53 air (far)")
+    ax.legend(loc="best", fontsize=7)
+    save(fig, d / "accuracy_wall.png")
+    p = read_csv(d / "accuracy_prism.csv")
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.5), dpi=120)
+    for k, (label, colour) in enumerate(WAYS):
+        keep = (p["way"] == k) & (p["valid"] > 0)
+        axes[0].plot(p["pose"][keep], np.abs(p["edge_error_mm"][keep]), "o-", color=colour, label=label)
+        axes[1].plot(p["pose"][keep], np.abs(p["angle_error_deg"][keep]), "o-", color=colour, label=label)
+    axes[0].axhline(0.53, color="k", ls=":", label="thesis mean 0.53 mm")
+    axes[1].axhline(0.072, color="k", ls=":", label="thesis mean 0.072 deg")
+    axes[0].set(title="prism 200 mm edge", xlabel="pose", ylabel="|error| (mm)")
+    axes[1].set(title="prism 64 deg angle", xlabel="pose", ylabel="|error| (deg)")
+    axes[0].legend(fontsize=7)
+    save(fig, d / "accuracy_prism.png")
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), dpi=120)
+    for ax, method in zip(axes, ("plane", "cone")):
+        f = read_csv(d / f"accuracy_fig78_{method}.csv")
+        sc = ax.scatter(f["x_m"], -f["y_m"], c=f["d_mm"], s=2, cmap="viridis")
+        fig.colorbar(sc, ax=ax, label="distance to best-fit plane (mm)")
+        ax.set(title=f"wall in water, estimated calibration, {method}s", xlabel="x (m)", ylabel="-y (m)")
+        ax.set_aspect("equal", adjustable="datalim")
+    save(fig, d / "accuracy_fig78.png")
+
+
+def laser_sensitivity(d, _title):
+    t = read_csv(d / "sensitivity.csv")
+    names = (d / "sensitivity_names.txt").read_text().splitlines()
+    n = min(len(names), 25)
+    fig, ax = plt.subplots(figsize=(9, 0.28 * n + 1.5), dpi=120)
+    y = np.arange(n)
+    ax.barh(y, t["wall_worst_max_mm"][:n], color=BLUE, label="wall in water: worst max |d| (mm)")
+    ax.barh(y + 0.4, t["edge_mean_mm"][:n], height=0.4, color=RED, label="prism edge mean |error| (mm)")
+    ax.set_yticks(y + 0.2)
+    ax.set_yticklabels(names[:n], fontsize=7)
+    ax.invert_yaxis()
+    ax.set_title("miscalibration: what each error costs (ranked)")
+    ax.legend(fontsize=7)
+    save(fig, d / "sensitivity_ranked.png")
+    w = read_csv(d / "sensitivity_wall.csv")
+    fig, ax = figure("wall in water against range, perturbed truth (cones, no noise)", "range (m)", "max |d| (mm)")
+    for i, name in enumerate(names):
+        if name.startswith("laser_port.tilt") or name.startswith("none") or i < 4:
+            keep = w["rank"] == i
+            ax.plot(w["range_m"][keep], w["max_abs_mm"][keep], "o-", markersize=3, label=name)
+    ax.plot([1.2], [4.39], "*", color="k", markersize=9, label="thesis 4.39 mm (water, far)")
+    ax.legend(fontsize=6, loc="best")
+    save(fig, d / "sensitivity_wall.png")
+
+
+KINDS = {"cone": cone, "sigma": sigma, "laser-wall": laser_wall, "laser-accuracy": laser_accuracy,
+         "laser-sensitivity": laser_sensitivity}
 
 
 def main(argv):

@@ -16,3 +16,8 @@ seatwin_add_test(laser_calibrate_test
   LIBS seatwin::studies seatwin::sensors seatwin::sim nlohmann_json::nlohmann_json
   LABELS integration)
 add_dependencies(laser_calibrate_test seatwin seatwin-study)
+# the accuracy experiments' measurements (exact prism, rendered noise-free prism and wall): cheap
+seatwin_add_test(laser_accuracy_test
+  SOURCES laser_accuracy_test.cpp
+  LIBS seatwin::studies seatwin::sensors seatwin::sim
+  LABELS unit)
