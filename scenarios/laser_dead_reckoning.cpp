@@ -6,11 +6,13 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "eval/consistency.h"
 #include "eval/evaluation.h"
 #include "eval/metrics.h"
 #include "optics/stripe_cloud.h"
 #include "scenarios/laser_offline.h"
 #include "scenarios/run_eval.h"
+#include "scenarios/scenario.h"
 #include "sim/dataset.h"
 #include "sim/error.h"
 #include "sim/ply.h"
@@ -97,7 +99,9 @@ std::vector<std::pair<int, fs::path>> ScanCloudFiles(const fs::path& run_dir) {
   return clouds;
 }
 
-ScanPoints ReadScan(int scan, const fs::path& path, const std::unordered_map<std::int64_t, std::size_t>& at_image) {
+// (points with |p_C| outside [min_range_m, max_range_m] left out: the light curtain's false peaks, slam::RangeGated)
+ScanPoints ReadScan(int scan, const fs::path& path, const std::unordered_map<std::int64_t, std::size_t>& at_image,
+                    double min_range_m, double max_range_m) {
   const sim::PlyTable t = sim::PlyFromBinary(sim::ReadFile(path), path.string());
   const char* names[] = {"x", "y", "z", "cov_xx", "cov_xy", "cov_xz", "cov_yy", "cov_yz", "cov_zz"};
   std::vector<const std::vector<float>*> c;
@@ -114,7 +118,9 @@ ScanPoints ReadScan(int scan, const fs::path& path, const std::unordered_map<std
     const auto v = [&](int col) { return static_cast<double>((*c[static_cast<std::size_t>(col)])[n]); };
     Eigen::Matrix3d P;
     P << v(3), v(4), v(5), v(4), v(6), v(7), v(5), v(7), v(8);
-    out.p_C.emplace_back(v(0), v(1), v(2));
+    const Eigen::Vector3d p(v(0), v(1), v(2));
+    if (p.norm() < min_range_m || p.norm() > max_range_m) continue;
+    out.p_C.push_back(p);
     out.P_C.push_back(P);
     out.at.push_back(k->second);
   }
@@ -131,16 +137,6 @@ sim::MapCloud PlaceScans(const std::vector<ScanPoints>& scans, const std::vector
       map.submap_id.push_back(s.scan);
     }
   return map;
-}
-
-// Recommended() with one registration per new submap, against the newest overlapping one (consecutive scans
-// overlap by 0.7–0.99 here; older pairs rarely converge and cost most of the time), and pICP cut at 30
-// iterations (an accepted registration converges in ~5)
-slam::LaserSlamConfig SlamConfig() {
-  slam::LaserSlamConfig c = slam::LaserSlamConfig::Recommended();
-  c.max_candidates = 1;
-  c.slam.picp.max_iterations = 30;
-  return c;
 }
 
 constexpr std::size_t kMinSubmapPoints = 1000;  // a scan with fewer (e.g. cut by the filter's start) joins the next
@@ -199,7 +195,39 @@ slam::RegistrationRecord AsPoseSlamRecord(const slam::LaserRegistrationRecord& r
 
 }  // namespace
 
+slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& s) {
+  slam::LaserSlamConfig c = slam::LaserSlamConfig::Recommended();
+  c.max_candidates = 1;
+  c.slam.picp.max_iterations = 30;
+  c.slam.overlap_fraction = s.overlap_fraction;
+  c.slam.gate_probability = s.gate_probability;
+  c.slam.drift_sigma_fraction = s.drift_sigma_fraction;
+  if (s.augmentation_noise_scale) c.slam.augmentation_noise_scale = *s.augmentation_noise_scale;
+  if (s.registration_covariance_scale) c.slam.registration_covariance_scale = *s.registration_covariance_scale;
+  if (s.update_roll_pitch) c.slam.update_roll_pitch = *s.update_roll_pitch;
+  c.slam.degenerate_policy = s.degenerate_policy == "skip" ? slam::DegeneratePolicy::kSkip
+                                                           : slam::DegeneratePolicy::kSubspace;
+  if (s.picp.degeneracy_ratio) c.slam.picp.degeneracy_ratio = *s.picp.degeneracy_ratio;
+  if (s.picp.max_iterations) c.slam.picp.max_iterations = *s.picp.max_iterations;
+  if (s.picp.point_to_point_min_sigma_m) c.slam.picp.point_to_point_min_sigma_m = *s.picp.point_to_point_min_sigma_m;
+  return c;
+}
+
+std::optional<slam::LaserSlamConfig> LaserSlamConfigOfRun(const fs::path& run_dir) {
+  const fs::path resolved = run_dir / "scenario.resolved.yaml";
+  const SlamSection section = fs::exists(resolved) ? LoadScenarioFile(resolved).slam : SlamSection{};
+  if (!section.enabled) return std::nullopt;
+  slam::LaserSlamConfig c = LaserSlamConfigFrom(section);
+  if (const std::string problem = c.Validate(); !problem.empty())
+    throw sim::InputError(sim::FileLocation{resolved.string()}, "laser SLAM configuration (slam:): " + problem);
+  return c;
+}
+
 LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir) {
+  return RunLaserDeadReckoning(run_dir, LaserSlamConfigOfRun(run_dir));
+}
+
+LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir, const std::optional<slam::LaserSlamConfig>& config) {
   LaserDeadReckoning out;
   if (!fs::exists(run_dir / kLaserStripesFile)) return out;
   const fs::path nominal = run_dir / "calib/nominal.json";
@@ -224,11 +252,15 @@ LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir) {
     scan_of.push_back(s->scan_index);
     X_WB_dr.push_back(out.dr[k].X_WB);
   }
+  // the maps' points: the SLAM's range gate (its default without a SLAM), so DR and SLAM place the same points
+  const slam::LaserSlamConfig gate = config ? *config : slam::LaserSlamConfig::Recommended();
   std::vector<ScanPoints> scans;
-  for (const auto& [scan, path] : ScanCloudFiles(run_dir)) scans.push_back(ReadScan(scan, path, at_image));
+  for (const auto& [scan, path] : ScanCloudFiles(run_dir))
+    scans.push_back(ReadScan(scan, path, at_image, gate.min_range_m, gate.max_range_m));
   out.dr_map = PlaceScans(scans, X_WB_dr, X_BS);
+  if (!config) return out;
   // the SLAM: each image's DR pose moved with its submap's correction, X_WI' ⊕ (⊖X_WI ⊕ X_WB,k)
-  slam::LaserSlam slam(SlamConfig());
+  slam::LaserSlam slam(*config);
   std::vector<std::size_t> centre;
   const std::vector<std::size_t> submap_of = RunSlam(scans, D, scan_of, X_BS, &slam, &centre);
   if (submap_of.empty()) return out;
@@ -247,6 +279,7 @@ LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir) {
     out.submap_P_dr.push_back(D[centre[i]].P_X_WB);
   }
   out.registrations = slam.registrations();
+  out.slam_config = slam.config();
   return out;
 }
 
@@ -276,6 +309,20 @@ std::string LaserRegistrationsCsv(const LaserDeadReckoning& dr, const std::vecto
   return csv.str();
 }
 
+int LaserMapCells(const sim::MapCloud& map, double cell_m, int threads) {
+  eval::ConsistencyOptions options;
+  options.compute_cbee = false;
+  options.cell_3d_m = cell_m;
+  return map.p_W.empty() ? 0 : eval::EvaluateConsistencyFast(map, options, threads).cells_3d;
+}
+
+// `name.cells` on the laser grid (kLaserCellM), the multibeam runs' 0.5 m count kept as `name.cells_0.5m`
+void LaserCellMetrics(const std::string& name, const sim::MapCloud& map, int threads,
+                      std::map<std::string, double>* metrics) {
+  (*metrics)[name + ".cells_0.5m"] = metrics->at(name + ".cells");
+  (*metrics)[name + ".cells"] = LaserMapCells(map, kLaserCellM, threads);
+}
+
 void EvaluateLaserDeadReckoning(const sim::RunDirectory& run, const std::vector<sim::TrajectorySample>& truth,
                                 const render::RayScene* scene, int threads, std::vector<std::string>* streams,
                                 std::map<std::string, double>* metrics) {
@@ -285,12 +332,14 @@ void EvaluateLaserDeadReckoning(const sim::RunDirectory& run, const std::vector<
   streams->push_back("est/dr.tum");
   eval::TrajectoryMetrics("dr", dr.dr, truth, metrics);
   eval::MapMetrics("dr", dr.dr_map, scene, /*bathymetric=*/false, eval::Workers(threads), run, metrics);
+  LaserCellMetrics("dr", dr.dr_map, eval::Workers(threads), metrics);
   streams->push_back("est/dr_map.ply");
   if (dr.slam.empty()) return;
   run.WriteText("est/slam.tum", sim::TrajectoryToTum(dr.slam));
   streams->push_back("est/slam.tum");
   eval::TrajectoryMetrics("slam", dr.slam, truth, metrics);
   eval::MapMetrics("slam", dr.slam_map, scene, /*bathymetric=*/false, eval::Workers(threads), run, metrics);
+  LaserCellMetrics("slam", dr.slam_map, eval::Workers(threads), metrics);
   streams->push_back("est/slam_map.ply");
   // the registrations against truth: slam.picp_error_*, slam.picp_nees_*, slam.registration_nees_*, slam.nees_*
   std::vector<slam::RegistrationRecord> records;

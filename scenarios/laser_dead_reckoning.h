@@ -11,9 +11,9 @@
 /// Scored as the multibeam runs' DR is (eval/metrics.h): `dr.ate_rmse_m`, RPE over the image times,
 /// `dr.cells` on the same 3D grid, `dr.map_to_truth_*`; est/dr.tum and est/dr_map.ply (submap = scan index).
 ///
-/// And the laser SLAM (slam/laser_slam.h, `LaserSlamConfig::Recommended()`, one registration per submap against the
-/// newest overlapping one, pICP cut at 30 iterations): a second copy of the filter, fed the same records, gives its
-/// output at every image (`OnPing`: the displacement since the previous image, Eq (3)–(4)); each scan is one submap
+/// And the laser SLAM (slam/laser_slam.h, configured by `LaserSlamConfigFrom` from the run's `slam:` section): a second
+/// copy of the filter, fed the same records, gives its output at every image (`OnPing`: the displacement since the
+/// previous image, Eq (3)–(4)); each scan is one submap
 /// (`LaserSlam::AddHold`), its steps the scan's images after the filter's initialisation, a scan of fewer than 1000
 /// points joined to the next. The pose at image k is its submap's correction applied to the DR, X_WB,k' = X_WI' ⊕
 /// (⊖X_WI ⊕ X_WB,k) (`PoseSlam::CorrectedPose`; images after the last submap take the last one), and the SLAM map is
@@ -23,6 +23,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,33 @@ namespace seatwin::scenarios {
 /// `EvaluateLaserDeadReckoning` beside eval/registration_errors.csv, which holds those that reached the χ² test).
 inline constexpr const char* kLaserRegistrationsCsv = "eval/laser_registrations.csv";
 
+struct SlamSection;
+
+/// The #Cells grid of the laser maps (m): the code of the multibeam runs' #Cells (eval::ConsistencyOptions::cell_3d_m,
+/// 0.5 m there, thesis Ch.2 §5) with a 0.1 m cell. Why smaller: the thesis's tank maps occupy 6232 (DR) and 5062
+/// (SLAM) cells (Ch.7 §7.2.2), more than the whole 16 × 8 × 5 m CIRS tank holds at 0.5 m (5120), so its grid was
+/// finer; and 0.5 m is 2.5 pipe diameters, coarser than the ~0.1 m drift of a tank mission, so no registration could
+/// change the count. The 0.5 m count is kept as `name.cells_0.5m`.
+inline constexpr double kLaserCellM = 0.1;
+
+/// #Cells of `map` on a 3D grid of `cell_m` (eval::EvaluateConsistencyFast, on `threads` threads); 0 when empty.
+int LaserMapCells(const sim::MapCloud& map, double cell_m, int threads);
+
+/// The laser SLAM's configuration from a scenario's `slam:` section: `LaserSlamConfig::Recommended()` with one
+/// registration per new submap, against the newest overlapping one (consecutive scans overlap by 0.7–0.99 here;
+/// older pairs rarely converge and cost most of the time) and pICP cut at 30 iterations (an accepted registration
+/// converges in ~5), then the section's keys that the laser SLAM has: overlap_fraction, gate_probability (the χ²
+/// test of the EKF update), drift_sigma_fraction, augmentation_noise_scale, registration_covariance_scale,
+/// update_roll_pitch, degenerate_policy, picp.{degeneracy_ratio, max_iterations, point_to_point_min_sigma_m}.
+/// The multibeam-only keys (submap sizes, chain_heading, min_index_gap, navigation_floor, frame_anchor,
+/// direction_gate, backend, estimate_roll_bias) do not apply: every scan is a submap, every registration is made by
+/// slam::LaserSlam and the back end is its EKF.
+slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& section);
+
+/// `LaserSlamConfigFrom` of the run's scenario.resolved.yaml (the defaults of `SlamSection` without one); nothing
+/// when its `slam: enabled` is false. @throws sim::InputError when the file or the resulting configuration is invalid.
+std::optional<slam::LaserSlamConfig> LaserSlamConfigOfRun(const std::filesystem::path& run_dir);
+
 /// The DR pose of B at each laser image and the scans placed with it.
 struct LaserDeadReckoning {
   std::vector<sim::TrajectorySample> dr;    ///< one per laser image after the filter's initialisation
@@ -48,12 +76,17 @@ struct LaserDeadReckoning {
   std::vector<sim::SubmapEstimate> submap_estimates;
   std::vector<sim::Matrix6d> submap_P_dr;
   std::vector<slam::LaserRegistrationRecord> registrations;  ///< every registration the SLAM made, in order
+  std::optional<slam::LaserSlamConfig> slam_config;          ///< the configuration the SLAM ran with (none: no SLAM)
 };
 
 /// The DR of the run in `run_dir` (its calib/, sensors/ and laser scan clouds as written; a run being
 /// written is read from its partial folder). Empty when the run has no laser stripes.
 /// @throws sim::InputError when a file is malformed (or the DR configuration is invalid).
+/// The SLAM runs with `LaserSlamConfigOfRun(run_dir)`.
 LaserDeadReckoning RunLaserDeadReckoning(const std::filesystem::path& run_dir);
+/// The same with the SLAM's configuration given (none: DR only). @pre config->Validate() is empty.
+LaserDeadReckoning RunLaserDeadReckoning(const std::filesystem::path& run_dir,
+                                         const std::optional<slam::LaserSlamConfig>& config);
 
 /// `kLaserRegistrationsCsv`: per registration (`dr.registrations`) the overlap, the coarse stage (success, used,
 /// its error), how pICP ended (termination, iterations, the last iteration's associations, degenerate directions),

@@ -9,6 +9,7 @@ seatwin_add_test(cli_test
     validate_test.cpp
     all_sensors_test.cpp
     laser_records_test.cpp
+    laser_slam_config_test.cpp
     ../test_utils/cli.cpp
   LIBS seatwin::scenarios
   LABELS integration)

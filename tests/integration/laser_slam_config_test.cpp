@@ -1,0 +1,107 @@
+// The laser SLAM's settings reach the estimator (scenarios/laser_dead_reckoning.h, `LaserSlamConfigOfRun`): the
+// run's `slam:` section, read back from its scenario.resolved.yaml, is the configuration slam::LaserSlam runs with,
+// and a setting changes what the registrations do. Before this test the laser SLAM ran with a fixed configuration,
+// whatever the scenario said (two runs with different `slam:` values gave the same numbers).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "scenarios/laser_dead_reckoning.h"
+#include "scenarios/scenario.h"
+#include "sim/dataset.h"
+#include "sim/error.h"
+#include "test_utils/cli.h"
+
+namespace seatwin::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// the vehicle holds station 2.5 m over the default tank's floor objects, the scanner looking down: scans of 56 steps
+// at 25 Hz (as tests/integration/laser_records_test.cpp), long enough for a few submaps
+constexpr const char* kScenario = R"(schema_version: 1
+random_seed: 4
+name: laser_slam_config
+duration_s: 12.0
+world:
+  objects:
+    - name: tank
+      tank: {}
+mission:
+  type: waypoints
+  vertical_mode: depth
+  start: {translation_m: [0.0, 0.0, 2.5], rpy_deg: [0.0, 0.0, 0.0]}
+  waypoints:
+    - {p_m: [0.0, 0.0, 2.5], hold_s: 30.0}
+sensors:
+  dvl: {}
+  ahrs: {}
+  depth: {}
+  laser_scanner:
+    scan: {step_stride: 50, camera_rate_hz: 25.0}
+)";
+
+// the run's scenario.resolved.yaml with its `slam:` section replaced by `slam` (a YAML mapping)
+void WithSlamSection(const fs::path& run, const std::string& slam) {
+  scenarios::Scenario s = scenarios::LoadScenarioFile(run / "scenario.resolved.yaml");
+  s.slam = scenarios::LoadScenarioString(std::string(kScenario) + "slam: " + slam, "slam.yaml", run).slam;
+  std::ofstream(run / "scenario.resolved.yaml") << scenarios::SaveScenario(s);
+}
+
+TEST(LaserSlamConfig, TheRunsSlamSectionIsTheConfigurationTheLaserSlamRunsWith) {
+  const fs::path dir = FreshTempDir("laser_slam_config"), run = dir / "run";
+  std::ofstream(dir / "laser.yaml") << kScenario;
+  std::string out;
+  ASSERT_EQ(
+      RunSeatwin("run " + (dir / "laser.yaml").string() + " --quiet --threads 2 --no-report --out " + run.string(),
+                 &out),
+      0)
+      << out;
+  const scenarios::LaserDeadReckoning defaults = scenarios::RunLaserDeadReckoning(run);
+  ASSERT_TRUE(defaults.slam_config.has_value());
+  ASSERT_GE(defaults.registrations.size(), 1u) << "the fixture must register at least one pair";
+  const slam::LaserSlamConfig d = *defaults.slam_config;
+
+  WithSlamSection(run,
+                  "{overlap_fraction: 0.2, gate_probability: 0.9, registration_covariance_scale: 7.0,\n"
+                  "       augmentation_noise_scale: 3.0, update_roll_pitch: false, degenerate_policy: skip,\n"
+                  "       picp: {max_iterations: 2, degeneracy_ratio: 0.02, point_to_point_min_sigma_m: 0.5}}\n");
+  const scenarios::LaserDeadReckoning set = scenarios::RunLaserDeadReckoning(run);
+  ASSERT_TRUE(set.slam_config.has_value());
+  const slam::LaserSlamConfig& c = *set.slam_config;
+  // every value the section sets, where the estimator reads it (and each differs from the default run's)
+  EXPECT_EQ(c.slam.overlap_fraction, 0.2);
+  EXPECT_EQ(c.slam.gate_probability, 0.9);
+  EXPECT_EQ(c.slam.registration_covariance_scale, 7.0);
+  EXPECT_EQ(c.slam.augmentation_noise_scale, 3.0);
+  EXPECT_FALSE(c.slam.update_roll_pitch);
+  EXPECT_EQ(c.slam.degenerate_policy, slam::DegeneratePolicy::kSkip);
+  EXPECT_EQ(c.slam.picp.max_iterations, 2);
+  EXPECT_EQ(c.slam.picp.degeneracy_ratio, 0.02);
+  EXPECT_EQ(c.slam.picp.point_to_point_min_sigma_m, 0.5);
+  EXPECT_NE(d.slam.gate_probability, 0.9);
+  EXPECT_NE(d.slam.registration_covariance_scale, 7.0);
+  EXPECT_NE(d.slam.picp.max_iterations, 2);
+  // and they act: no pICP runs past 2 iterations (the default run's did, or converged in more)
+  ASSERT_GE(set.registrations.size(), 1u);
+  for (const auto& r : set.registrations) EXPECT_LE(r.result.iterations, 2);
+  bool longer = false;
+  for (const auto& r : defaults.registrations) longer |= r.result.iterations > 2;
+  EXPECT_TRUE(longer) << "the default run's registrations all ended within 2 iterations: the check cannot fail";
+}
+
+TEST(LaserSlamConfig, SlamDisabledRunsNoLaserSlamAndABadSectionIsALocatedRefusal) {
+  const fs::path dir = FreshTempDir("laser_slam_config_off");
+  fs::create_directories(dir);
+  std::ofstream(dir / "scenario.resolved.yaml") << kScenario << "slam: {enabled: false}\n";
+  EXPECT_FALSE(scenarios::LaserSlamConfigOfRun(dir).has_value());
+  std::ofstream(dir / "scenario.resolved.yaml") << kScenario << "slam: {picp: {max_iterations: 0}}\n";
+  EXPECT_THROW(scenarios::LaserSlamConfigOfRun(dir), sim::InputError);
+  fs::remove(dir / "scenario.resolved.yaml");  // no resolved scenario: the defaults
+  ASSERT_TRUE(scenarios::LaserSlamConfigOfRun(dir).has_value());
+  EXPECT_EQ(scenarios::LaserSlamConfigOfRun(dir)->slam.gate_probability, scenarios::SlamSection{}.gate_probability);
+}
+
+}  // namespace
+}  // namespace seatwin::test
