@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DSEATWIN_WERROR=ON
 DEMO_OUT ?= out/demo
 
-.PHONY: all deps build demo test bench fuzz sanitize clean
+.PHONY: all deps build demo test bench fuzz sanitize tsan-full clean
 
 all: build
 
@@ -49,6 +49,11 @@ fuzz: deps
 # the CI sanitizer job: the loaders under ASan + UBSan, 20 s per fuzzer, TSan on the worker pool (tests/fuzz/sanitize.sh)
 sanitize: deps
 	bash tests/fuzz/sanitize.sh $(SAN_BUILD) $(JOBS)
+
+# TSan on a whole short run at --threads 2 (a local path, not CI: the TSan build of every module takes about an
+# hour on 2 cores; tests/fuzz/tsan_full.sh, docs/reliability.md)
+tsan-full: deps
+	bash tests/fuzz/tsan_full.sh $(SAN_BUILD)-tsan $(JOBS)
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-bench $(SAN_BUILD)

@@ -8,7 +8,9 @@
 #    runs each draw a seed, not from the luck of a landing);
 # 2. TSan: the worker pool of the run loop (sim/parallel_for.h, its tests) with tests/fuzz/tsan.supp.
 # Not here (the 10-minute budget): the scenario loader's fuzzer, scenarios_test and the short scenarios under
-# ASan, which need every module in the clang build (`SEATWIN_SAN_FULL=1` adds them).
+# ASan, which need every module in the clang build (`SEATWIN_SAN_FULL=1` adds them), nor TSan on a whole short
+# run at --threads 2, which needs every module in the TSan build (`SEATWIN_TSAN_FULL=1` adds it:
+# tests/fuzz/tsan_full.sh, in BUILD_DIR-tsan).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build-san}
@@ -53,4 +55,7 @@ cmake -S . -B "$build-tsan" "${common[@]}" -DSEATWIN_SANITIZE=thread >/dev/null
 cmake --build "$build-tsan" -j"$jobs" --target tsan_worker_pool_test
 TSAN_OPTIONS="halt_on_error=1:suppressions=$PWD/tests/fuzz/tsan.supp" \
   "$build-tsan/tests/fuzz/tsan_worker_pool_test" --gtest_brief=1
+if [[ -n "${SEATWIN_TSAN_FULL:-}" ]]; then
+  bash tests/fuzz/tsan_full.sh "$build-tsan" "$jobs"
+fi
 echo "sanitize: ASan + UBSan (${#unit[@]} unit tests, ${#fuzz[@]} fuzzers ${seconds} s each) and TSan passed"
