@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <numbers>
 
 #include "scenes/mesh_builders.h"
@@ -145,6 +146,21 @@ scenes::Scene WallScene(double range_m) {
   return s;
 }
 
+scenes::Scene GaugeScene(double range_m) {
+  scenes::Scene s;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.08 * range_m, 0, range_m);
+  s.objects.push_back({.name = "base", .material_id = 0, .mesh = Square(1.6, X)});
+  for (int i = 0; i < 3; ++i) {
+    scenes::SceneObject g{.name = "gauge", .material_id = 0, .mesh = {}};
+    const Eigen::Vector3d centre = X.translation() + Eigen::Vector3d(0.0, 0.06 * (i - 1), -0.0045);
+    scenes::AppendMesh(&g.mesh, scenes::MakeBox(Eigen::Vector3d(kGaugeLengthsM[i], 0.035, 0.009)),
+                       scenes::MakeTransform(centre));
+    s.objects.push_back(g);
+  }
+  return s;
+}
+
 AccuracyOptions DefaultAccuracyOptions(bool quick, std::uint64_t seed, int threads) {
   AccuracyOptions o;
   o.seed = seed;
@@ -152,6 +168,8 @@ AccuracyOptions DefaultAccuracyOptions(bool quick, std::uint64_t seed, int threa
   if (quick) {
     o.prism_poses = 4;
     o.wall_ranges_m = {0.5, 1.0, 1.5};
+    o.gauge_ranges_m = {0.6};
+    o.gauge_step_stride = 4;
     o.grid.stride = 32;
     o.row_stride = 8;
   }
@@ -159,11 +177,13 @@ AccuracyOptions DefaultAccuracyOptions(bool quick, std::uint64_t seed, int threa
 }
 
 namespace {
-// the grid's steps within `margin` steps of those whose stripe hits object 0 in a coarse pre-pass
-std::vector<int> StepsOnObject(const std::vector<StripeDetection>& coarse, const StepGrid& grid, int margin) {
+// the grid's steps within `margin` steps of those whose stripe hits object 0 (or, `gauges`, 1–3) in a
+// coarse pre-pass
+std::vector<int> StepsOnObject(const std::vector<StripeDetection>& coarse, const StepGrid& grid, int margin,
+                               bool gauges = false) {
   int lo = grid.end, hi = grid.begin;
   for (const StripeDetection& d : coarse)
-    if (d.object_id == 0) {
+    if (gauges ? d.object_id >= 1 : d.object_id == 0) {
       lo = std::min(lo, d.step);
       hi = std::max(hi, d.step);
     }
@@ -173,6 +193,31 @@ std::vector<int> StepsOnObject(const std::vector<StripeDetection>& coarse, const
   return out;
 }
 }  // namespace
+
+// the gauges at every range in water and in air, on one grid of every gauge_step_stride over the steps that
+// light a gauge at some range (a pre-pass per range)
+template <class Scan>
+void RenderGaugeScans(const optics::LaserScannerConfig& truth, const AccuracyOptions& o, const Scan& scan,
+                      AccuracyScans* s) {
+  const StepGrid coarse{o.grid.begin, o.grid.end, o.grid.stride};
+  int lo = o.grid.end, hi = o.grid.begin;
+  std::vector<std::unique_ptr<render::RayScene>> rays;
+  for (double r : o.gauge_ranges_m) {
+    rays.push_back(render::RayScene::Build(GaugeScene(r)));
+    const std::vector<int> on = StepsOnObject(scan(truth, *rays.back(), coarse.Steps(), o.row_stride), coarse,
+                                              coarse.stride, true);
+    if (on.empty()) continue;
+    lo = std::min(lo, on.front());
+    hi = std::max(hi, on.back());
+  }
+  s->gauge_grid = {lo, std::max(lo, hi), o.gauge_step_stride};
+  optics::LaserScannerConfig air = truth;
+  air.in_air = true;
+  for (const auto& r : rays) {
+    s->gauge_water.push_back(scan(truth, *r, s->gauge_grid.Steps(), o.row_stride));
+    s->gauge_air.push_back(scan(air, *r, s->gauge_grid.Steps(), o.row_stride));
+  }
+}
 
 AccuracyScans RenderAccuracyScans(const optics::LaserScannerConfig& truth, const AccuracyOptions& o) {
   AccuracyScans s;
@@ -200,11 +245,36 @@ AccuracyScans RenderAccuracyScans(const optics::LaserScannerConfig& truth, const
     s.wall_water.push_back(scan(truth, *rays, wall_steps, o.row_stride));
     s.wall_air.push_back(scan(air, *rays, wall_steps, o.row_stride));
   }
+  RenderGaugeScans(truth, o, scan, &s);
   return s;
 }
 
+namespace {
+// the three blocks of one gauge scan, each from its own points and their steps
+std::vector<GaugeMeasurement> MeasureGauges(const DescriptionModel& model, const std::vector<StripeDetection>& det,
+                                            std::uint64_t seed) {
+  std::vector<GaugeMeasurement> out;
+  for (int id = 1; id <= 3; ++id) {
+    std::vector<Eigen::Vector3d> p;
+    std::vector<int> steps;
+    for (const StripeDetection& d : det)
+      if (d.object_id == id)
+        if (const auto q = model.Triangulate(d)) {
+          p.push_back(*q);
+          steps.push_back(d.step);
+        }
+    out.push_back(MeasureGauge(p, steps, {.threshold_m = 0.002, .seed = seed}));
+  }
+  return out;
+}
+
+void Append(std::vector<GaugeMeasurement>* dst, const std::vector<GaugeMeasurement>& src) {
+  dst->insert(dst->end(), src.begin(), src.end());
+}
+}  // namespace
+
 AccuracyFigures MeasureAccuracy(const optics::LaserScannerConfig& description, const std::string& method,
-                                const AccuracyScans& scans, const AccuracyOptions& o, bool air) {
+                                const AccuracyScans& scans, const AccuracyOptions& o, bool full) {
   AccuracyFigures f;
   const DescriptionModel water(description, method, o.grid);
   for (std::size_t k = 0; k < scans.prism.size(); ++k) {
@@ -214,13 +284,17 @@ AccuracyFigures MeasureAccuracy(const optics::LaserScannerConfig& description, c
   }
   for (const auto& w : scans.wall_water)
     f.wall_water.push_back(MeasureFlatness(TriangulateDetections(water, w, 0, o.threads)));
-  if (!air) return f;
+  if (!full) return f;
+  const DescriptionModel gauge_water(description, method, scans.gauge_grid);
+  for (const auto& g : scans.gauge_water) Append(&f.gauge_water, MeasureGauges(gauge_water, g, o.seed));
   optics::LaserScannerConfig in_air = description;
   in_air.in_air = true;
   in_air.triangulation.cone_family.reset();  // fitted in water
   const DescriptionModel air_model(in_air, method, o.grid);
   for (const auto& w : scans.wall_air)
     f.wall_air.push_back(MeasureFlatness(TriangulateDetections(air_model, w, 0, o.threads)));
+  const DescriptionModel gauge_air(in_air, method, scans.gauge_grid);
+  for (const auto& g : scans.gauge_air) Append(&f.gauge_air, MeasureGauges(gauge_air, g, o.seed));
   return f;
 }
 
@@ -255,6 +329,21 @@ json PrismSummary(const std::vector<PrismMeasurement>& prism) {
           {"angle_std_deg", as}, {"valid_poses", edge.size()}, {"poses", poses}};
 }
 
+json GaugeSummary(const std::vector<GaugeMeasurement>& gauge) {
+  std::vector<double> err;
+  json blocks = json::array();
+  for (std::size_t i = 0; i < gauge.size(); ++i) {
+    const double truth_m = kGaugeLengthsM[i % 3];
+    blocks.push_back({{"valid", gauge[i].valid},
+                      {"true_mm", truth_m * 1e3},
+                      {"length_mm", gauge[i].length_m * 1e3},
+                      {"stripes", gauge[i].stripes}});
+    if (gauge[i].valid) err.push_back(std::abs(gauge[i].length_m - truth_m) * 1e3);
+  }
+  const auto [m, sd] = MeanStd(err);
+  return {{"error_mean_mm", m}, {"error_std_mm", sd}, {"valid", err.size()}, {"blocks", blocks}};
+}
+
 json FlatnessSummary(const std::vector<Flatness>& wall, const std::vector<double>& ranges_m) {
   json out = json::array();
   for (std::size_t i = 0; i < wall.size(); ++i)
@@ -272,6 +361,12 @@ double WorstMaxMm(const std::vector<Flatness>& wall) {
   double w = 0.0;
   for (const Flatness& f : wall) w = std::max(w, f.max_abs_m * 1e3);
   return w;
+}
+
+double SumMeanAbsMm(const std::vector<Flatness>& wall) {
+  double s = 0.0;
+  for (const Flatness& f : wall) s += f.mean_abs_m * 1e3;
+  return s;
 }
 
 std::ofstream OpenCsv(const fs::path& p) {
@@ -338,6 +433,8 @@ json RunAccuracyExperiments(const optics::LaserScannerConfig& estimate, const op
     acc["ways"][name] = {{"prism", PrismSummary(f.prism)},
                          {"wall_water", FlatnessSummary(f.wall_water, o.wall_ranges_m)},
                          {"wall_air", FlatnessSummary(f.wall_air, o.wall_ranges_m)},
+                         {"gauge_water", GaugeSummary(f.gauge_water)},
+                         {"gauge_air", GaugeSummary(f.gauge_air)},
                          {"wall_water_worst_max_mm", WorstMaxMm(f.wall_water)},
                          {"wall_air_worst_max_mm", WorstMaxMm(f.wall_air)}};
   acc["prism_poses"] = o.prism_poses;
@@ -349,8 +446,10 @@ json RunAccuracyExperiments(const optics::LaserScannerConfig& estimate, const op
                   {"edge_std_mm", est["prism"]["edge_std_mm"]},
                   {"angle_mean_deg", est["prism"]["angle_mean_deg"]},
                   {"angle_std_deg", est["prism"]["angle_std_deg"]}};
-  const double true_worst = WorstMaxMm(ways[0].second.wall_water);
-  out["ratio_estimated_over_true_wall"] = true_worst > 0.0 ? WorstMaxMm(ways[1].second.wall_water) / true_worst : 0.0;
+  const double true_sum = SumMeanAbsMm(ways[0].second.wall_water);
+  out["ratio_estimated_over_true_wall"] = true_sum > 0.0 ? SumMeanAbsMm(ways[1].second.wall_water) / true_sum : 0.0;
+  out["gauge"] = {{"water_error_mean_mm", est["gauge_water"]["error_mean_mm"]},
+                  {"air_error_mean_mm", est["gauge_air"]["error_mean_mm"]}};
   out["wall"] = {{"water_worst_max_mm", est["wall_water_worst_max_mm"]},
                  {"air_worst_max_mm", est["wall_air_worst_max_mm"]},
                  {"water", est["wall_water"]},

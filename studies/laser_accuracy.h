@@ -82,25 +82,34 @@ scenes::Scene PrismScene(const Eigen::Isometry3d& X_CP);
 /// A 4 m square wall ⊥ z_C at range `range_m`: object 0.
 scenes::Scene WallScene(double range_m);
 
+/// The gauge blocks (scenes/tank.h: 35 × 9 mm, 20/50/100 mm long) lying on a base ⊥ z_C at `range_m`
+/// (object 0), their lengths along x_C (across the stripes), 60 mm apart in y: objects 1, 2, 3.
+scenes::Scene GaugeScene(double range_m);
+inline constexpr double kGaugeLengthsM[3] = {0.02, 0.05, 0.1};
+
 /// Sizes of the experiments.
 struct AccuracyOptions {
   int prism_poses = 10;
   std::vector<double> wall_ranges_m{0.5, 0.75, 1.0, 1.25, 1.5};
+  std::vector<double> gauge_ranges_m{0.5, 0.8, 1.1};
+  int gauge_step_stride = 2;  ///< the gauges' own grid (about 0.3–0.6 mm between stripes)
   StepGrid grid;
   int row_stride = 4;
   std::uint64_t seed = 1;
   int threads = 1;
 };
-/// The default; `quick`: 4 prism poses, 3 wall ranges, every 32nd step and every 8th row.
+/// The default; `quick`: 4 prism poses, 3 wall ranges, 1 gauge range, every 32nd step and every 8th row.
 AccuracyOptions DefaultAccuracyOptions(bool quick, std::uint64_t seed, int threads);
 
 /// The detections of every experiment, rendered once by the truth (noise as truth.imaging says): the prism at
 /// every grid step whose stripe can light it (a pre-pass every 4th grid step and row finds them), the walls
 /// at every other grid step.
 struct AccuracyScans {
-  std::vector<std::vector<StripeDetection>> prism;       ///< per pose
-  std::vector<std::vector<StripeDetection>> wall_water;  ///< per range
-  std::vector<std::vector<StripeDetection>> wall_air;    ///< per range (truth with in_air)
+  std::vector<std::vector<StripeDetection>> prism;                   ///< per pose
+  std::vector<std::vector<StripeDetection>> wall_water;              ///< per range
+  std::vector<std::vector<StripeDetection>> wall_air;                ///< per range (truth with in_air)
+  std::vector<std::vector<StripeDetection>> gauge_water, gauge_air;  ///< per gauge range
+  StepGrid gauge_grid;  ///< the steps that light a gauge at any range, every gauge_step_stride
 };
 AccuracyScans RenderAccuracyScans(const optics::LaserScannerConfig& truth, const AccuracyOptions& o);
 
@@ -108,20 +117,25 @@ AccuracyScans RenderAccuracyScans(const optics::LaserScannerConfig& truth, const
 struct AccuracyFigures {
   std::vector<PrismMeasurement> prism;
   std::vector<Flatness> wall_water, wall_air;
+  std::vector<GaugeMeasurement> gauge_water, gauge_air;  ///< per gauge range, the 3 blocks
 };
-/// `description` triangulates the water scans; its in-air copy (in_air, no cone family) the air scans.
+/// `description` triangulates the water scans; its in-air copy (in_air, no cone family) the air scans;
+/// `full` false: the prism and the water wall only.
 AccuracyFigures MeasureAccuracy(const optics::LaserScannerConfig& description, const std::string& method,
-                                const AccuracyScans& scans, const AccuracyOptions& o, bool air = true);
+                                const AccuracyScans& scans, const AccuracyOptions& o, bool full = true);
 
 /// Prism figures against the true geometry (200 mm, 64°): mean and std of |error| (mm, deg), and per pose.
 nlohmann::json PrismSummary(const std::vector<PrismMeasurement>& prism);
+/// Gauge figures against kGaugeLengthsM: mean and std of |error| (mm) and per block.
+nlohmann::json GaugeSummary(const std::vector<GaugeMeasurement>& gauge);
 /// Per range: {range_m, points, mean_abs_mm, rms_mm, max_abs_mm}.
 nlohmann::json FlatnessSummary(const std::vector<Flatness>& wall, const std::vector<double>& ranges_m);
 
 /// The experiments three ways (the truth with cones, the estimate with cones, the estimate with planes;
 /// plus the truth with the exact ray model as the noise-only reference) and the report's keys:
 /// `prism.edge_mean_mm`, `prism.angle_mean_deg` (the estimate with cones: mean |error|),
-/// `ratio_estimated_over_true_wall` (the water wall's worst max |d| over the ranges, estimate/truth, cones),
+/// `ratio_estimated_over_true_wall` (the water wall's mean |d| summed over the ranges, estimate/truth, cones;
+/// the mean, not the max: the max of a noisy cloud is its worst detection's),
 /// `wall`, `accuracy` (everything). With `out_dir` non-empty, writes its CSVs there and draws
 /// `plot_study.py laser-accuracy` (a failed plot is `accuracy.plot_warning`, not an error).
 nlohmann::json RunAccuracyExperiments(const optics::LaserScannerConfig& estimate,

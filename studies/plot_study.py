@@ -131,15 +131,18 @@ WAYS = (("true calibration, cones", BLUE), ("estimated calibration, cones", GREE
 
 def laser_accuracy(d, _title):
     w = read_csv(d / "accuracy_wall.csv")
-    fig, ax = figure("flat wall: max distance to its best-fit plane", "range (m)", "max |d| (mm)")
-    for k, (label, colour) in enumerate(WAYS):
-        for water, style in ((1, "o-"), (0, "s--")):
-            keep = (w["way"] == k) & (w["water"] == water)
-            if keep.any():
-                ax.plot(w["range_m"][keep], w["max_abs_mm"][keep], style, color=colour, markersize=4,
-                        label=f"{label}, {'water' if water else 'air'}")
-    ax.plot([1.2, 1.2], [4.39, 2.53], "*", color="k", markersize=9, label="thesis: 4.39 water, 2.53 air (far)")
-    ax.legend(loc="best", fontsize=7)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5), dpi=120)
+    for ax, key, what in ((axes[0], "mean_abs_mm", "mean"), (axes[1], "max_abs_mm", "max")):
+        for k, (label, colour) in enumerate(WAYS):
+            for water, style in ((1, "o-"), (0, "s--")):
+                keep = (w["way"] == k) & (w["water"] == water)
+                if keep.any():
+                    ax.plot(w["range_m"][keep], w[key][keep], style, color=colour, markersize=4,
+                            label=f"{label}, {'water' if water else 'air'}")
+        ax.plot([1.2, 1.2], [4.39, 2.53], "*", color="k", markersize=9, label="thesis: 4.39 water, 2.53 air (far)")
+        ax.set(title=f"flat wall: {what} |distance to its best-fit plane|", xlabel="range (m)", ylabel=f"{what} |d| (mm)")
+        ax.grid(True, color="0.9")
+    axes[0].legend(loc="best", fontsize=6)
     save(fig, d / "accuracy_wall.png")
     p = read_csv(d / "accuracy_prism.csv")
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.5), dpi=120)
@@ -154,9 +157,10 @@ def laser_accuracy(d, _title):
     axes[0].legend(fontsize=7)
     save(fig, d / "accuracy_prism.png")
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), dpi=120)
+    lo, hi = np.percentile(read_csv(d / "accuracy_fig78_plane.csv")["d_mm"], [2, 98])  # one scale for both
     for ax, method in zip(axes, ("plane", "cone")):
         f = read_csv(d / f"accuracy_fig78_{method}.csv")
-        sc = ax.scatter(f["x_m"], -f["y_m"], c=f["d_mm"], s=2, cmap="viridis")
+        sc = ax.scatter(f["x_m"], -f["y_m"], c=f["d_mm"], s=2, cmap="viridis", vmin=lo, vmax=hi)
         fig.colorbar(sc, ax=ax, label="distance to best-fit plane (mm)")
         ax.set(title=f"wall in water, estimated calibration, {method}s", xlabel="x (m)", ylabel="-y (m)")
         ax.set_aspect("equal", adjustable="datalim")

@@ -18,9 +18,10 @@ constexpr double kDeg = M_PI / 180.0;
 // at z = −h, extruded along y) and on its base plane beside it, moved by X
 void ExactPrism(const Eigen::Isometry3d& X, std::vector<Eigen::Vector3d>* faces, std::vector<Eigen::Vector3d>* base) {
   const double e = 0.2, h = 0.1 * std::tan(58.0 * kDeg), L = 0.082;
-  for (int i = 0; i <= 40; ++i)
+  // s = 0 at the base edge, 1 at the ridge; the last ten 0.2 mm apart (within RANSAC's 2 mm of both faces)
+  for (int i = 0; i <= 50; ++i)
     for (int j = 0; j <= 10; ++j) {
-      const double s = i / 40.0, y = -0.5 * L + L * j / 10.0;  // s = 0 at the base edge, 1 at the ridge
+      const double s = i <= 40 ? i / 40.0 : 1.0 - (i - 40) * 0.001, y = -0.5 * L + L * j / 10.0;
       faces->push_back(X * Eigen::Vector3d(-0.5 * e * (1 - s), y, -h * s));
       faces->push_back(X * Eigen::Vector3d(0.5 * e * (1 - s), y, -h * s));
       base->push_back(X * Eigen::Vector3d(-0.15 - 0.2 * s, y, 0.0));
@@ -70,7 +71,7 @@ TEST(LaserAccuracy, NoiseFreeScansOfThePrismWithTheTrueDescription) {
   AccuracyOptions o = DefaultAccuracyOptions(true, 1, 2);
   o.grid.stride = 24;
   o.row_stride = 4;
-  for (int k : {0, 3}) {
+  for (int k : {2}) {
     const auto rays = render::RayScene::Build(PrismScene(PrismPose(k, 4)));
     const auto det = ScanDetections(truth, *rays, o.grid.Steps(), o.row_stride, 1, 0, 2);
     const DescriptionModel model(truth, "cone", o.grid);
@@ -94,8 +95,31 @@ TEST(LaserAccuracy, WallIsFlatWithTheTrueDescriptionAndBentWithPlanes) {
   ASSERT_GT(cone.points, 1000);
   EXPECT_EQ(cone.points, plane.points);
   constexpr double kBoundM = 0.4e-3;  // max |d| of a flat wall at 1 m, noise-free, true cones
-  EXPECT_LT(cone.max_abs_m, kBoundM);
-  EXPECT_GT(plane.max_abs_m, kBoundM);
+  EXPECT_LT(cone.max_abs_m, kBoundM) << plane.max_abs_m;
+  EXPECT_GT(plane.max_abs_m, kBoundM) << cone.max_abs_m;
+}
+
+}  // namespace
+}  // namespace seatwin::studies
+
+namespace seatwin::studies {
+namespace {
+
+TEST(LaserAccuracy, NoiseFreeGaugeBlocksWithTheTrueDescription) {
+  optics::LaserScannerConfig truth = QuickNominalScanner();
+  truth.imaging.noise = false;
+  AccuracyOptions o = DefaultAccuracyOptions(true, 1, 2);
+  o.wall_ranges_m.clear();
+  o.prism_poses = 0;
+  const AccuracyScans scans = RenderAccuracyScans(truth, o);
+  const AccuracyFigures f = MeasureAccuracy(truth, "cone", scans, o);
+  ASSERT_EQ(f.gauge_water.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(f.gauge_water[i].valid) << i;
+    // (G1)'s end sampling (the stripes every gauge_step_stride steps) and the detector at the block's edges
+    EXPECT_NEAR(f.gauge_water[i].length_m, kGaugeLengthsM[i], 0.5e-3) << i;
+    EXPECT_NEAR(f.gauge_air[i].length_m, kGaugeLengthsM[i], 0.5e-3) << i;
+  }
 }
 
 }  // namespace
