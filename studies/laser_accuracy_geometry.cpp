@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "sim/rng.h"
@@ -186,42 +187,61 @@ Flatness MeasureFlatness(const std::vector<Eigen::Vector3d>& points) {
   return out;
 }
 
+namespace {
+// the face's side (of its two principal directions in the plane) the stripes advance along: the one the
+// regression of the points on their mirror step leans to
+Eigen::Vector3d GaugeAxis(const std::vector<Eigen::Vector3d>& face, const std::vector<int>& step) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double step_mean = 0.0;
+  for (std::size_t i = 0; i < face.size(); ++i) {
+    c += face[i];
+    step_mean += step[i];
+  }
+  c /= static_cast<double>(face.size());
+  step_mean /= static_cast<double>(face.size());
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < face.size(); ++i) {
+    g += (step[i] - step_mean) * (face[i] - c);
+    S += (face[i] - c) * (face[i] - c).transpose();
+  }
+  const Eigen::Matrix3d E = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvectors();
+  return std::abs(E.col(2).dot(g)) >= std::abs(E.col(1).dot(g)) ? E.col(2) : E.col(1);
+}
+}  // namespace
+
 GaugeMeasurement MeasureGauge(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& steps,
                               const PrismFitOptions& options) {
   GaugeMeasurement out;
   const std::optional<Plane3> top = FitPlaneRansac(points, options.threshold_m, options.iterations, options.seed);
   if (!top) return out;
-  const std::vector<int> in = PlaneInliers(*top, points, options.threshold_m);
   std::vector<Eigen::Vector3d> face;
   std::vector<int> face_steps;
-  for (int i : in) {
+  for (int i : PlaneInliers(*top, points, options.threshold_m)) {
     face.push_back(points[i]);
     face_steps.push_back(steps[i]);
   }
-  const auto points_step = [&, on_face = face_steps](std::size_t i) { return static_cast<double>(on_face[i]); };
-  std::sort(face_steps.begin(), face_steps.end());
-  const auto n = std::unique(face_steps.begin(), face_steps.end()) - face_steps.begin();
-  if (n < 3) return out;
-  // the direction the stripes advance along: the regression of the points on their step, in the face
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  double step_mean = 0.0;
+  if (face.size() < 3) return out;
+  const Eigen::Vector3d a = GaugeAxis(face, face_steps);
+  // each stripe's mean position along a (its points' noise and mixed edge pixels averaged)
+  std::map<int, std::pair<double, int>> stripe;
   for (std::size_t i = 0; i < face.size(); ++i) {
-    c += face[i];
-    step_mean += points_step(i);
+    auto& [sum, count] = stripe[face_steps[i]];
+    sum += a.dot(face[i]);
+    ++count;
   }
-  c /= static_cast<double>(face.size());
-  step_mean /= static_cast<double>(face.size());
-  Eigen::Vector3d g = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < face.size(); ++i) g += (points_step(i) - step_mean) * (face[i] - c);
-  const Eigen::Vector3d a = (g - g.dot(top->n) * top->n).normalized();
   double lo = 1e300, hi = -1e300;
-  for (const auto& p : face) {
-    lo = std::min(lo, a.dot(p));
-    hi = std::max(hi, a.dot(p));
+  int n = 0;
+  for (const auto& [step, sc] : stripe) {
+    if (sc.second < 3) continue;
+    lo = std::min(lo, sc.first / sc.second);
+    hi = std::max(hi, sc.first / sc.second);
+    ++n;
   }
-  out.length_m = (hi - lo) * static_cast<double>(n) / static_cast<double>(n - 1);  // (G1)
+  if (n < 3) return out;
+  out.length_m = (hi - lo) * n / (n - 1.0);  // (G1)
   out.face_points = static_cast<int>(face.size());
-  out.stripes = static_cast<int>(n);
+  out.stripes = n;
   out.valid = true;
   return out;
 }

@@ -91,11 +91,12 @@ struct Flatness {
 Flatness MeasureFlatness(const std::vector<Eigen::Vector3d>& points);
 
 /// A gauge block's length from the points of its top face (Ch.7 §7.2.1: the thesis picks its two ends by
-/// hand). The face: the largest RANSAC plane of the block's points; its axis a: the direction in the face along
-/// which the stripes advance (the regression of the points on their mirror step; the block lies across the
-/// stripes, as the experiment places it), so its n distinct stripes (mirror steps) sample it every
-/// s ≈ extent/(n − 1), and each end is missed by U(0, s):
-///     ℓ = (max − min of a·p over the face) · n/(n − 1)                                                 (G1)
+/// hand). The face: the largest RANSAC plane of the block's points; its axis a: of the face's two principal
+/// directions, the one the stripes advance along (the regression of the points on their mirror step leans to
+/// it; the block lies across the stripes, as the experiment places it). Its n stripes (mirror steps with
+/// ≥ 3 face points) sample it every s ≈ extent/(n − 1), each stripe placed at the mean a·p of its points, and
+/// each end is missed by U(0, s):
+///     ℓ = (max − min over the stripes of their mean a·p) · n/(n − 1)                                   (G1)
 /// (E[extent] = ℓ − s). Invalid for fewer than 3 stripes on the face.
 struct GaugeMeasurement {
   bool valid = false;
