@@ -131,7 +131,8 @@ void WriteSensitivityCsv(const fs::path& dir, const json& ranked, const std::vec
     const json& r = ranked[i];
     t << i << "," << r["wall_worst_max_mm"].get<double>() << "," << r["prism"]["edge_mean_mm"].get<double>() << ","
       << r["prism"]["angle_mean_deg"].get<double>() << "\n";
-    n << r["name"].get<std::string>() << " " << r["kind"].get<std::string>() << "\n";
+    n << r["name"].get<std::string>() << " " << r["kind"].get<std::string>() << " " << r["amount"].get<double>() << " "
+      << r["unit"].get<std::string>() << "\n";
     for (std::size_t k = 0; k < ranges.size(); ++k)
       w << i << "," << ranges[k] << "," << r["wall_water"][k]["max_abs_mm"].get<double>() << ","
         << r["wall_water"][k]["mean_abs_mm"].get<double>() << "\n";
