@@ -199,6 +199,7 @@ slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& s) {
   slam::LaserSlamConfig c = slam::LaserSlamConfig::Recommended();
   c.max_candidates = 1;
   c.slam.picp.max_iterations = 30;
+  c.settle_window = 5;
   c.slam.overlap_fraction = s.overlap_fraction;
   c.slam.gate_probability = s.gate_probability;
   c.slam.drift_sigma_fraction = s.drift_sigma_fraction;

@@ -9,7 +9,8 @@
 /// navigation records), and each scan cloud's points placed with it:
 ///     p_W = (X_WB^DR(t_k) ⊕ X_BS) · p_C                (X_BS the nominal mount, calib/nominal.json)
 /// Scored as the multibeam runs' DR is (eval/metrics.h): `dr.ate_rmse_m`, RPE over the image times,
-/// `dr.cells` on the same 3D grid, `dr.map_to_truth_*`; est/dr.tum and est/dr_map.ply (submap = scan index).
+/// `dr.cells` on the laser grid (`kLaserCellM`, below; `dr.cells_0.5m` on the multibeam runs' grid),
+/// `dr.map_to_truth_*`; est/dr.tum and est/dr_map.ply (submap = scan index).
 ///
 /// And the laser SLAM (slam/laser_slam.h, configured by `LaserSlamConfigFrom` from the run's `slam:` section): a second
 /// copy of the filter, fed the same records, gives its output at every image (`OnPing`: the displacement since the
@@ -41,11 +42,12 @@ inline constexpr const char* kLaserRegistrationsCsv = "eval/laser_registrations.
 struct SlamSection;
 
 /// The #Cells grid of the laser maps (m): the code of the multibeam runs' #Cells (eval::ConsistencyOptions::cell_3d_m,
-/// 0.5 m there, thesis Ch.2 §5) with a 0.1 m cell. Why smaller: the thesis's tank maps occupy 6232 (DR) and 5062
+/// 0.5 m there, thesis Ch.2 §5) with a 0.05 m cell. Why smaller: the thesis's tank maps occupy 6232 (DR) and 5062
 /// (SLAM) cells (Ch.7 §7.2.2), more than the whole 16 × 8 × 5 m CIRS tank holds at 0.5 m (5120), so its grid was
-/// finer; and 0.5 m is 2.5 pipe diameters, coarser than the ~0.1 m drift of a tank mission, so no registration could
-/// change the count. The 0.5 m count is kept as `name.cells_0.5m`.
-inline constexpr double kLaserCellM = 0.1;
+/// finer; at 0.05 m the DR maps of our short tank run occupy 6557–6753 cells (seeds 19, 1), the thesis's count, at
+/// 0.1 m 1777–1796. (And 0.5 m is 2.5 pipe diameters: no registration of a ~0.1 m drift changes the count.) The
+/// 0.5 m count is kept as `name.cells_0.5m`.
+inline constexpr double kLaserCellM = 0.05;
 
 /// #Cells of `map` on a 3D grid of `cell_m` (eval::EvaluateConsistencyFast, on `threads` threads); 0 when empty.
 int LaserMapCells(const sim::MapCloud& map, double cell_m, int threads);
@@ -53,12 +55,13 @@ int LaserMapCells(const sim::MapCloud& map, double cell_m, int threads);
 /// The laser SLAM's configuration from a scenario's `slam:` section: `LaserSlamConfig::Recommended()` with one
 /// registration per new submap, against the newest overlapping one (consecutive scans overlap by 0.7–0.99 here;
 /// older pairs rarely converge and cost most of the time) and pICP cut at 30 iterations (an accepted registration
-/// converges in ~5), then the section's keys that the laser SLAM has: overlap_fraction, gate_probability (the χ²
-/// test of the EKF update), drift_sigma_fraction, augmentation_noise_scale, registration_covariance_scale,
-/// update_roll_pitch, degenerate_policy, picp.{degeneracy_ratio, max_iterations, point_to_point_min_sigma_m}.
-/// The multibeam-only keys (submap sizes, chain_heading, min_index_gap, navigation_floor, frame_anchor,
-/// direction_gate, backend, estimate_roll_bias) do not apply: every scan is a submap, every registration is made by
-/// slam::LaserSlam and the back end is its EKF.
+/// converges in ~5) and counted as settled when its last 5 steps each moved < 5 mm and < 0.11° (`settle_window`: the
+/// hold pairs' association sets chatter a few mm around the optimum), then the section's keys that the laser SLAM has:
+/// overlap_fraction, gate_probability (the χ² test of the EKF update), drift_sigma_fraction, augmentation_noise_scale,
+/// registration_covariance_scale, update_roll_pitch, degenerate_policy, picp.{degeneracy_ratio, max_iterations,
+/// point_to_point_min_sigma_m}. The multibeam-only keys (submap sizes, chain_heading, min_index_gap, navigation_floor,
+/// frame_anchor, direction_gate, backend, estimate_roll_bias) do not apply: every scan is a submap, every registration
+/// is made by slam::LaserSlam and the back end is its EKF.
 slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& section);
 
 /// `LaserSlamConfigFrom` of the run's scenario.resolved.yaml (the defaults of `SlamSection` without one); nothing

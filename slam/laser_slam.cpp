@@ -71,12 +71,23 @@ Submap HoldFrames(const std::vector<PingDisplacement>& D, std::uint64_t id) {
   return s;
 }
 
-bool Settled(const RegistrationResult& r, int max_iterations) {
-  return !(r.termination == PicpTermination::kTooFewAssociations || r.termination == PicpTermination::kMaxIterations ||
-           (r.termination == PicpTermination::kDegenerate && r.iterations >= max_iterations));
+// pICP ended inside a small box: each of its last `window` steps moved less than step_m and step_rad (the
+// association set chattering between configurations a few mm apart rather than walking away)
+bool ChatteredInPlace(const RegistrationResult& r, int window, double step_m, double step_rad) {
+  if (window <= 0 || static_cast<int>(r.step_m.size()) < window) return false;
+  for (std::size_t k = r.step_m.size() - static_cast<std::size_t>(window); k < r.step_m.size(); ++k)
+    if (!(r.step_m[k] < step_m && r.step_rad[k] < step_rad)) return false;
+  return true;
 }
 
 }  // namespace
+
+bool PicpSettled(const RegistrationResult& r, const LaserSlamConfig& c) {
+  if (r.termination == PicpTermination::kTooFewAssociations) return false;
+  const bool at_limit = r.termination == PicpTermination::kMaxIterations ||
+                        (r.termination == PicpTermination::kDegenerate && r.iterations >= c.slam.picp.max_iterations);
+  return !at_limit || ChatteredInPlace(r, c.settle_window, c.settle_step_m, c.settle_step_rad);
+}
 
 PicpConfig LaserPicpConfig() {
   PicpConfig c;
@@ -100,6 +111,8 @@ std::string LaserSlamConfig::Validate() const {
   if (max_candidates < 1) err << "max_candidates must be >= 1; ";
   if (!(min_range_m >= 0.0 && max_range_m > min_range_m)) err << "need 0 <= min_range_m < max_range_m; ";
   if (!(registration_floor_m >= 0.0) || !(registration_floor_rad >= 0.0)) err << "registration floors must be >= 0; ";
+  if (settle_window < 0 || !(settle_step_m > 0.0) || !(settle_step_rad > 0.0))
+    err << "need settle_window >= 0 and settle steps > 0; ";
   return err.str();
 }
 
@@ -253,7 +266,7 @@ LaserRegistrationRecord LaserSlam::RegisterPair(std::size_t i, std::size_t n, do
 void LaserSlam::Fuse(std::size_t i, std::size_t n, LaserRegistrationRecord* rec) {
   const RegistrationResult& r = rec->result;
   const PoseSlamConfig& sc = config_.slam;
-  if (!Settled(r, sc.picp.max_iterations)) {
+  if (!PicpSettled(r, config_)) {
     rec->outcome = RegistrationOutcome::kNotConverged;
     rec->reason = r.message;
     return;

@@ -28,7 +28,11 @@
 ///  3. pICP (`slam.picp`), the guess widened by the PoseSlam's guess floors for its gate. When pICP flags
 ///     degenerate directions after a coarse guess it is run again from q0, so that pICP leaves those
 ///     directions at the navigation prior (slam/picp.h, "Unobservable directions stay at the guess").
-///  4. Outcomes and the constrained rows U as PoseSlam's own matching (slam/pose_slam.h: not converged,
+///  4. Outcomes and the constrained rows U as PoseSlam's own matching (slam/pose_slam.h: not converged — except,
+///     with `settle_window` > 0, a pICP that reached its iteration limit chattering in place, each of its last
+///     settle_window steps below settle_step_m and settle_step_rad: on the laser scans the point-to-plane association
+///     set keeps flipping between configurations a few mm apart near the optimum, while a diverging pICP steps by
+///     decimetres —,
 ///     degenerate policy, the subspace without the degenerate directions; x, y, z, yaw only with
 ///     `update_roll_pitch = false`), the measurement noise R = s·P_q̂ + diag(floor)², s =
 ///     `slam.registration_covariance_scale`, and `PoseSlam::ApplyRelativeMeasurement` (χ² gate, EKF update).
@@ -82,6 +86,7 @@ PicpConfig LaserPicpConfig();
 /// | max_candidates | – | 3 | registrations per new submap |
 /// | registration_floor_m, registration_floor_rad | m, rad | 0.01, 0.01 | added to R in quadrature |
 /// | min_range_m, max_range_m | m | 1.0, 10.0 | `AddHold` drops points with |p_S| outside (the light curtain near the camera) |
+/// | settle_window, settle_step_m, settle_step_rad | –, m, rad | 0 (off), 0.005, 0.002 | a pICP cut at its iteration limit counts as settled when each of its last settle_window steps moved less than these (below) |
 /// | point_sigma_floor_m | m | 0.003 | `AddHold` adds its square × I to each point's covariance (the stripe model's is rank one) |
 struct LaserSlamConfig {
   PoseSlamConfig slam;
@@ -96,6 +101,9 @@ struct LaserSlamConfig {
   double min_range_m = 1.0;
   double max_range_m = 10.0;
   double point_sigma_floor_m = 0.003;
+  int settle_window = 0;
+  double settle_step_m = 0.005;
+  double settle_step_rad = 0.002;
 
   std::string Validate() const;  ///< empty when valid
   /// The tank-structure settings: octree leaves ≤ 3 cm (the laser's density kept), LaserPicpConfig(), six-DoF
@@ -121,6 +129,11 @@ struct LaserRegistrationRecord {
   double nis = 0.0;
   std::string reason;
 };
+
+/// Whether a pICP result may be fused (step 4 of the file comment): not when it formed too few associations, nor
+/// when it reached `slam.picp.max_iterations` (kMaxIterations, or kDegenerate at the limit) unless, with
+/// `settle_window` > 0, each of its last settle_window steps moved less than settle_step_m and settle_step_rad.
+bool PicpSettled(const RegistrationResult& r, const LaserSlamConfig& config);
 
 /// The scan without the points nearer to the scanner's centre than min_range_m or farther than max_range_m (|p_S|),
 /// each kept point's covariance P_S + sigma_floor_m² I. Why: in the tank scans 24–26 % of the points are false peaks

@@ -11,12 +11,17 @@
 # 4 x 4 to 480 x 300 px (sensors/laser/laser_stripes.h); the detector's column noise assumed 0.2 px (measured on this scenario's truth).
 #
 # Navigation at Girona 500's grade with the tank's short ranges: RDI Explorer 600 kHz DVL (0.3 % of speed
-# + 2 mm/s, 5 Hz; minimum slant range 0.7 m, the tank floor 2.5 m below), AHRS defaults (0.1 deg roll/pitch,
+# + 2 mm/s, 5 Hz; minimum slant range 0.7 m, the tank floor 2.5 m below). The Explorer's ±0.3 % ± 0.2 cm/s is its
+# long-term accuracy, i.e. a per-run error, so it is also drawn as one: each beam's constant bias 1.4 mm/s (= √2 sin 30°
+# · 2 mm/s, a 2 mm/s 1-sigma output bias, sensors/nav/dvl.h) and scale error 0.3 % (beam_bias_sigma_mps,
+# scale_factor_sigma; the white part kept at the same figures, an upper bound). In a tank the bias also runs while
+# the vehicle holds station, so DR drifts ~2 mm/s during the holds (the thesis: "the AUV drift accumulated in the
+# mission produces a non-consistent map when using the DR navigation", Ch.7 §7.2.2). AHRS defaults (0.1 deg roll/pitch,
 # 0.5 deg heading noise, 0.01 deg/sqrt(s) heading random walk, magnetic heading bias 0.5 deg 1 sigma: steel tank
 # walls), depth sensor in fresh water (density 1000, both true and assumed).
 #
-# Metrics: dr.* now (dead reckoning at the laser images, dr.cells on the 0.5 m 3D grid of the multibeam runs);
-# the laser SLAM's slam.* metrics arrive with its estimator (issue 19; docs/scenarios.md "tank_pipe_laser_slam").
+# Metrics: dr.* (dead reckoning at the laser images) and slam.* (the laser SLAM), #Cells on the 0.05 m 3D grid of
+# the short run's header (the 0.5 m count is *.cells_0.5m); docs/scenarios.md "tank_pipe_laser_slam".
 schema_version: 1
 random_seed: 1
 name: tank_pipe_laser_slam
@@ -39,13 +44,19 @@ mission:
   orbit: {center_m: [0.0, 0.0], radius_m: 3.0, laps: 1.0, start_angle_deg: 180.0, stop_angles_deg: [180.0, 225.0, 270.0, 315.0, 0.0, 45.0, 90.0, 135.0],
           stop_duration_s: 22.0, heading: towards_center}
 sensors:
-  dvl: {min_range_m: 0.7, velocity_sigma_fraction: 0.003, velocity_sigma_mps: 0.002}
+  dvl: {min_range_m: 0.7, velocity_sigma_fraction: 0.003, velocity_sigma_mps: 0.002, beam_bias_sigma_mps: 0.0014,
+        scale_factor_sigma: 0.003}
   ahrs: {}
   depth: {water_density_kgm3: 1000.0, assumed_density_kgm3: 1000.0}
   laser_scanner:
     X_BS: {translation_m: [0.6, 0.0, 0.4], rpy_deg: [45.0, 0.0, 90.0]}  # camera z forward, 45 deg down
     column_sigma_px: 0.2  # measured here: median |column error| 0.126 px, 95th percentile 0.43 px (sigma ~0.2)
     scan: {step_begin: -1375, step_end: 1375, step_stride: 5, camera_rate_hz: 50.0}
+# The DR filter does not model the DVL's per-run bias and scale (calib/nominal.json holds its white noise only), so
+# its relative poses between submaps are optimistic: dr.nees_mean 148 over 6 dof on the short run (seed 19), ~25 per
+# dof. The SLAM's augmentation inflates the DR's horizontal relative-pose covariance by that measured factor
+# (slam/pose_slam.h augmentation_noise_scale; the multibeam runs use 10 for the same reason).
+slam: {augmentation_noise_scale: 25.0}
 expect:
   # the mission (every hold) flown and the dead reckoning scored; the laser SLAM's slam.* metrics are written too
   # (scenarios/laser_dead_reckoning.h), not yet run over seeds here, so no slam-beats-DR bound (docs/scenarios.md

@@ -103,6 +103,38 @@ TEST(LaserSlam, ConfigValidates) {
   EXPECT_NE(c.Validate().find("max_candidates"), std::string::npos);
 }
 
+// a pICP cut at its iteration limit is fused only when, with settle_window > 0, its last steps stayed in the box
+TEST(LaserSlam, APicpAtItsIterationLimitIsSettledOnlyWhenItsLastStepsStayedSmall) {
+  LaserSlamConfig c = LaserSlamConfig::Recommended();
+  c.slam.picp.max_iterations = 8;
+  RegistrationResult r;
+  r.termination = PicpTermination::kMaxIterations;
+  r.iterations = 8;
+  r.step_m = {0.2, 0.05, 0.01, 0.004, 0.003, 0.004, 0.002, 0.003};  // chattering a few mm near the optimum
+  r.step_rad = std::vector<double>(8, 0.001);
+  EXPECT_FALSE(PicpSettled(r, c)) << "off by default: the iteration limit means not converged";
+  c.settle_window = 5;
+  EXPECT_TRUE(PicpSettled(r, c));
+  r.termination = PicpTermination::kDegenerate;  // degenerate at the limit: the same rule
+  EXPECT_TRUE(PicpSettled(r, c));
+  r.step_m[3] = 0.006;  // one of the last five steps beyond 5 mm: still walking
+  EXPECT_FALSE(PicpSettled(r, c));
+  r.step_m[3] = 0.004;
+  r.step_rad[7] = 0.003;  // or beyond 0.002 rad
+  EXPECT_FALSE(PicpSettled(r, c));
+  c.settle_window = 9;  // more steps asked than were taken
+  r.step_rad[7] = 0.001;
+  EXPECT_FALSE(PicpSettled(r, c));
+  c.settle_window = 5;
+  r.termination = PicpTermination::kTooFewAssociations;
+  EXPECT_FALSE(PicpSettled(r, c));
+  r.termination = PicpTermination::kConverged;
+  r.iterations = 3;
+  EXPECT_TRUE(PicpSettled(r, c));
+  c.settle_step_m = 0.0;
+  EXPECT_NE(c.Validate().find("settle"), std::string::npos);
+}
+
 TEST(LaserSlam, SubmapPointsAreTheScanPointsInTheCentralBodyFrame) {
   // with noise-free navigation, X_WI ⊕ p_I is the true point up to the laser noise (≤ 5σ), and the point
   // covariance is the laser model's turned into I plus nothing else at a perfect hold
