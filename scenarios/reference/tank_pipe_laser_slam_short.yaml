@@ -61,13 +61,22 @@ sensors:
 # (slam/pose_slam.h augmentation_noise_scale; the multibeam runs use 10 for the same reason).
 slam: {augmentation_noise_scale: 25.0}
 expect:
-  # measured (DR -> SLAM): seed 19 ATE 0.0652 -> 0.0643 m, cells 104 -> 104, map-to-truth mean 0.3558 -> 0.3558 m
-  # (median 0.0111 -> 0.0110 m), 2 of 8 registrations accepted; seeds 1, 2: ATE 0.0760 -> 0.0754, 0.1076 -> 0.1059 m,
-  # cells 102 -> 102, 105 -> 105. The SLAM does not beat DR on #Cells (thesis: 6232 -> 5062, -18.77 %): DR drifts
-  # ~7 cm here, a seventh of a cell. The bounds below check the wiring and that SLAM is no worse, not a win.
+  # measured, DR -> SLAM (ratio) on this file's records re-evaluated offline with the committed estimator
+  # (scenarios::RunLaserDeadReckoning, the scenario's slam: section; #Cells on the 0.05 m grid):
+  #   seed | ATE (m)                | #Cells               | map-to-truth mean (m)  | accepted
+  #   19   | 0.1584 -> 0.1240 (0.78) | 6753 -> 6603 (0.978) | 0.0165 -> 0.0144 (0.87) | 4 of 8
+  #   1    | 0.0716 -> 0.0696 (0.97) | 6557 -> 6467 (0.986) | 0.0145 -> 0.0140 (0.96) | 3 of 8
+  #   2    | 0.2287 -> 0.1897 (0.83) | 7318 -> 7053 (0.964) | 0.0230 -> 0.0181 (0.79) | 3 of 8
+  #   3    | 0.0330 -> 0.0303 (0.92) | 6455 -> 6457 (1.000) | 0.0102 -> 0.0099 (0.97) | 2 of 8
+  #   4    | 0.0689 -> 0.0705 (1.02) | 6710 -> 6772 (1.009) | 0.0126 -> 0.0126 (1.00) | 3 of 8
+  #   5    | 0.0852 -> 0.0836 (0.98) | 6405 -> 6397 (0.999) | 0.0176 -> 0.0174 (0.99) | 2 of 8
+  # The thesis: #Cells 6232 -> 5062 (-18.77 %). SLAM beats DR on all three at seeds 19, 1, 2 and, by under 2 %, at seed 5;
+  # at seed 3 (DR drift 3 cm) it ties on #Cells, at seed 4 it loses by 2 % ATE and 0.9 % #Cells: hold pairs whose
+  # pICP rotation is 1-2 deg off pass the chi2 gate (docs/slam.md "Laser SLAM beats DR"). The bounds hold at seed 19.
   - {metric: vehicle.mission_complete, above: 0.5}
   - {metric: dr.ate_rmse_m, below: 1.0}
-  - {metric: dr.cells, above: 10}
+  - {metric: dr.cells, above: 1000}
   - {metric: slam.submaps, above: 2.5}
-  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 1.05}
-  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 1.02}
+  - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.9}
+  - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.99}
+  - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 0.95}
