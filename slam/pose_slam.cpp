@@ -20,6 +20,13 @@ using sim::Vector6d;
 
 Index Off(std::size_t i) { return 6 * static_cast<Index>(i); }
 
+// ln Γ(a), through lgamma_r: std::lgamma writes the global signgam, a data race when two threads call it
+// (the SLAM thread and the laser's sensing: found by TSan, tests/fuzz/tsan_full.sh, docs/reliability.md)
+double LogGamma(double a) {
+  int sign = 0;
+  return ::lgamma_r(a, &sign);
+}
+
 // regularised lower incomplete gamma P(a, x)
 double LowerGammaP(double a, double x) {
   if (x <= 0.0) return 0.0;
@@ -31,7 +38,7 @@ double LowerGammaP(double a, double x) {
       sum += term;
       if (std::abs(term) < 1e-16 * std::abs(sum)) break;
     }
-    return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
+    return sum * std::exp(-x + a * std::log(x) - LogGamma(a));
   }
   // continued fraction for Q (Lentz)
   double b = x + 1.0 - a, c = 1e300, d = 1.0 / b, h = d;
@@ -47,7 +54,7 @@ double LowerGammaP(double a, double x) {
     h *= del;
     if (std::abs(del - 1.0) < 1e-16) break;
   }
-  return 1.0 - std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
+  return 1.0 - std::exp(-x + a * std::log(x) - LogGamma(a)) * h;
 }
 
 // n q_{n+1} from two o_k sequences (eq. (39)–(44))

@@ -106,6 +106,13 @@ std::vector<double> DepositBand(const std::vector<Blob>& blobs, const BandImage&
   return acc;
 }
 
+// ln Γ(a), through lgamma_r: std::lgamma writes the global signgam, a data race when two threads call it
+// (the SLAM thread and the laser's sensing: found by TSan, tests/fuzz/tsan_full.sh, docs/reliability.md)
+double LogGamma(double a) {
+  int sign = 0;
+  return ::lgamma_r(a, &sign);
+}
+
 // exact poisson sample: multiplication method below 10, Hörmann's PTRS transformed rejection above
 double Poisson(sim::Rng& rng, double mean) {
   if (mean <= 0.0) return 0.0;
@@ -128,7 +135,7 @@ double Poisson(sim::Rng& rng, double mean) {
     const double k = std::floor((2.0 * a / us + b) * U + mean + 0.43);
     if (us >= 0.07 && V <= vr) return k;
     if (k < 0.0 || (us < 0.013 && V > us)) continue;
-    if (std::log(V) + std::log(inv_alpha) - std::log(a / (us * us) + b) <= -mean + k * lmu - std::lgamma(k + 1.0))
+    if (std::log(V) + std::log(inv_alpha) - std::log(a / (us * us) + b) <= -mean + k * lmu - LogGamma(k + 1.0))
       return k;
   }
 }

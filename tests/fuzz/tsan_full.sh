@@ -24,9 +24,9 @@ log="$build/tsan_runs/$(basename "$scenario" .yaml).tsan.txt"
 mkdir -p "$(dirname "$out")"
 start=$(date +%s)
 rc=0
-TSAN_OPTIONS="halt_on_error=0:exitcode=66:second_deadlock_stack=1:suppressions=$PWD/tests/fuzz/tsan.supp" \
+TSAN_OPTIONS="halt_on_error=0:exitcode=66:second_deadlock_stack=1:print_suppressions=1:suppressions=$PWD/tests/fuzz/tsan.supp" \
   "$build/tools/seatwin" run "$scenario" --quiet --threads 2 --no-report --overwrite --out "$out" 2>"$log" || rc=$?
 reports=$(grep -c '^WARNING: ThreadSanitizer' "$log" || true)
 echo "tsan_full: $(basename "$scenario") --threads 2: rc=$rc, $reports TSan reports, $(($(date +%s) - start)) s (log: $log)"
-grep -E '^(WARNING|SUMMARY): ThreadSanitizer' "$log" | sort | uniq -c | head -20 || true
+grep -E "^(WARNING|SUMMARY): ThreadSanitizer|^ThreadSanitizer: Matched|^ *[0-9]+ (race|called_from_lib):" "$log" | sort | uniq -c | head -20 || true
 exit "$rc"
