@@ -45,6 +45,35 @@ Eigen::Isometry3d PoseOf(const cv::Mat& rvec, const cv::Mat& tvec) {
   return X;
 }
 
+// the 9 × 9 covariance of (fx, fy, cx, cy, k1, k2, p1, p2, k3): Σ_v [J_kᵀJ_k − J_kᵀJ_p (J_pᵀJ_p)⁻¹ J_pᵀJ_k]
+// over the views (J_k, J_p the reprojection Jacobians in the intrinsics and the view's 6 pose parameters)
+Eigen::Matrix<double, 9, 9> IntrinsicsCovariance(const std::vector<std::vector<cv::Point3f>>& obj,
+                                                 const std::vector<std::vector<cv::Point2f>>& img, const cv::Mat& K,
+                                                 const cv::Mat& dist, const std::vector<cv::Mat>& rvecs,
+                                                 const std::vector<cv::Mat>& tvecs) {
+  Eigen::Matrix<double, 9, 9> S = Eigen::Matrix<double, 9, 9>::Zero();
+  double sum_r2 = 0.0;
+  int rows = 0;
+  for (size_t v = 0; v < obj.size(); ++v) {
+    std::vector<cv::Point2f> proj;
+    cv::Mat J;  // 2N × (3 rot, 3 trans, 2 focal, 2 principal, 5 distortion)
+    cv::projectPoints(obj[v], rvecs[v], tvecs[v], K, dist, proj, J);
+    Eigen::MatrixXd Jp(J.rows, 6), Jk(J.rows, 9);
+    for (int r = 0; r < J.rows; ++r) {
+      for (int c = 0; c < 6; ++c) Jp(r, c) = J.at<double>(r, c);
+      for (int c = 0; c < 9; ++c) Jk(r, c) = J.at<double>(r, 6 + c);
+    }
+    for (size_t i = 0; i < proj.size(); ++i)
+      sum_r2 += std::pow(proj[i].x - img[v][i].x, 2) + std::pow(proj[i].y - img[v][i].y, 2);
+    rows += J.rows;
+    const Eigen::Matrix<double, 6, 6> Hpp = Jp.transpose() * Jp;
+    const Eigen::Matrix<double, 6, 9> Hpk = Jp.transpose() * Jk;
+    S += Jk.transpose() * Jk - Hpk.transpose() * Hpp.ldlt().solve(Hpk);
+  }
+  const double sigma2 = sum_r2 / std::max(1, rows - 9 - 6 * static_cast<int>(obj.size()));
+  return sigma2 * S.inverse();
+}
+
 }  // namespace
 
 GrayImage ReadGrayImage(const std::string& path) {
@@ -106,6 +135,7 @@ InAirCameraCalibration CalibrateCameraInAir(const std::vector<std::vector<Eigen:
   r.intrinsics.p2 = dist.at<double>(3);
   r.intrinsics.k3 = dist.at<double>(4);
   for (int i = 0; i < 9; ++i) r.sigma(i) = std_intr.at<double>(i);
+  r.covariance = IntrinsicsCovariance(obj, img, K, dist, rvecs, tvecs);
   for (size_t k = 0; k < rvecs.size(); ++k) {
     r.X_CT.push_back(PoseOf(rvecs[k], tvecs[k]));
     r.per_view_rms_px.push_back(per_view.at<double>(static_cast<int>(k)));

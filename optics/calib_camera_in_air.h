@@ -64,6 +64,11 @@ struct InAirCameraCalibration {
   /// σ of (fx, fy, cx, cy, k1, k2, p1, p2, k3), OpenCV's stdDeviationsIntrinsics (σ̂²·(JᵀJ)⁻¹ of the
   /// reprojection error, σ̂² from the residual with the degrees of freedom counted)
   Eigen::Matrix<double, 9, 1> sigma = Eigen::Matrix<double, 9, 1>::Zero();
+  /// the full covariance of the same 9 (σ̂²·S⁻¹, S the reprojection normal matrix with each view's pose
+  /// eliminated by its Schur complement; cv::projectPoints' Jacobians at the estimate, σ̂² = Σ|r|²/(2N − 9 −
+  /// 6V)): its diagonal is σ² (the correlations, e.g. of fx with fy and of k1, k2, k3, are what the later
+  /// steps' covariance propagation needs)
+  Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();
   double rms_px = 0.0;                  ///< reprojection rms over all corners
   std::vector<Eigen::Isometry3d> X_CT;  ///< per view
   std::vector<double> per_view_rms_px;  ///< per view

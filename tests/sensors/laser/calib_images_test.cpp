@@ -2,6 +2,8 @@
 // OpenCV's corners against the projected true corners, and cv::calibrateCamera against the true intrinsics.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -136,6 +138,16 @@ void CheckCalibrateCamera(const std::vector<View>& views, const optics::PinholeC
                 r.sigma(i), (est[i] - truth[i]) / r.sigma(i));
     EXPECT_LT(std::abs(est[i] - truth[i]), 3.0 * r.sigma(i)) << names[i];
   }
+  // the full covariance (Schur complement of the poses over cv::projectPoints' Jacobians, computed apart from
+  // calibrateCamera): its diagonal is OpenCV's own σ² but for OpenCV's degrees of freedom, which count a corner
+  // once (σ̂² = Σ|r|²/(N − p), N corners, p = 9 + 6 views) where it has two residuals (Σ|r|²/(2N − p)): 1 %
+  const double n_corners = 54.0 * views.size(), n_params = 9.0 + 6.0 * views.size();
+  const double dof_ratio = std::sqrt((n_corners - n_params) / (2.0 * n_corners - n_params));
+  for (int i = 0; i < 9; ++i)
+    EXPECT_NEAR(std::sqrt(r.covariance(i, i)), dof_ratio * r.sigma(i), 0.01 * r.sigma(i)) << names[i];
+  EXPECT_LT((r.covariance - r.covariance.transpose()).norm(), 1e-9 * r.covariance.norm());
+  using Matrix9 = Eigen::Matrix<double, 9, 9>;
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix9>(r.covariance).eigenvalues().minCoeff(), 0.0);
   // the σ are those of a real calibration, not loose enough to pass anything
   EXPECT_LT(r.sigma(0), 2.0);  // px
   EXPECT_LT(r.sigma(4), 0.01);
