@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "optics/calib_covariance.h"
 #include "optics/calib_snell.h"
@@ -69,7 +70,37 @@ Eigen::Isometry3d ParamsToPose(const double* p) {
   return X;
 }
 
+// the joint covariance of (u, v, d) and the poses (Ceres's dense SVD over the whole problem: 3 + 6·views
+// parameters), scaled by σ̂²; the thickness dropped
+Eigen::MatrixXd PortAndPoseCovariance(ceres::Problem* problem, double* uvdt, std::vector<std::array<double, 6>>& poses,
+                                      double sigma2) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  co.min_reciprocal_condition_number = 1e-24;
+  ceres::Covariance cov(co);
+  std::vector<const double*> blocks{uvdt};
+  for (auto& p : poses) blocks.push_back(p.data());
+  const int n = 4 + 6 * static_cast<int>(poses.size());
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(n, n);
+  if (!cov.Compute(blocks, problem) || !cov.GetCovarianceMatrix(blocks, c.data())) return {};
+  std::vector<int> keep{0, 1, 2};
+  for (int i = 4; i < n; ++i) keep.push_back(i);
+  Eigen::MatrixXd out(n - 1, n - 1);
+  for (int i = 0; i < n - 1; ++i)
+    for (int j = 0; j < n - 1; ++j) out(i, j) = sigma2 * c(keep[i], keep[j]);
+  return out;
+}
+
 }  // namespace
+
+Eigen::Matrix<double, 6, 1> PoseParameters(const Eigen::Isometry3d& X) {
+  Eigen::Matrix<double, 6, 1> p;
+  PoseToParams(X, p.data());
+  return p;
+}
+
+Eigen::Isometry3d PoseFromParameters(const Eigen::Matrix<double, 6, 1>& p) { return ParamsToPose(p.data()); }
 
 Eigen::Vector3d InAirRay(const Pinhole& pinhole, const Eigen::Vector2d& uv_px) {
   const Eigen::Vector2d xy = pinhole.FromPixel(uv_px);
@@ -123,7 +154,8 @@ CameraViewportResult CalibrateCameraViewport(const Pinhole& pinhole, const FlatP
   const double sigma2 = sum.sigma2;
   out.sigma_hat_rad = std::sqrt(sigma2);
   out.rms_rad = std::sqrt(2.0 * sum.final_cost / std::max(1, out.residuals / 3));  // per corner
-  out.covariance_ok = BlockCovariance<4>(&problem, uvdt, sigma2, &out.covariance);
+  if (options.covariance) out.covariance_ok = BlockCovariance<4>(&problem, uvdt, sigma2, &out.covariance);
+  if (options.pose_covariance) out.covariance_with_poses = PortAndPoseCovariance(&problem, uvdt, poses, sigma2);
   Eigen::Vector3d e1, e2;
   PortTiltBasis(nominal.normal, &e1, &e2);
   out.parameters << uvdt[0], uvdt[1], uvdt[2], uvdt[3];
@@ -136,7 +168,7 @@ CameraViewportResult CalibrateCameraViewport(const Pinhole& pinhole, const FlatP
 }
 
 Eigen::Isometry3d EstimateBoardPoseThroughPort(const Pinhole& pinhole, const FlatPortGeometry& port,
-                                               const ChessboardView& view) {
+                                               const ChessboardView& view, Eigen::Matrix<double, 6, 6>* covariance) {
   // the port's own normal is n0: (u, v) = 0 is the given port
   double uvdt[4] = {0.0, 0.0, port.inner_offset_m, port.thickness_m};
   std::array<double, 6> pose{};
@@ -147,7 +179,9 @@ Eigen::Isometry3d EstimateBoardPoseThroughPort(const Pinhole& pinhole, const Fla
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ViewportResidual, 3, 4, 6>(r), nullptr, uvdt, pose.data());
   }
   problem.SetParameterBlockConstant(uvdt);
-  SolveCalibration(&problem, 100, 2 * static_cast<int>(view.uv_px.size()) - 6);
+  const CalibSolveSummary sum = SolveCalibration(&problem, 100, 2 * static_cast<int>(view.uv_px.size()) - 6);
+  if (covariance != nullptr && !BlockCovariance<6>(&problem, pose.data(), sum.sigma2, covariance))
+    covariance->setZero();
   return ParamsToPose(pose.data());
 }
 

@@ -39,6 +39,8 @@ struct ChessboardView {
 struct CameraViewportOptions {
   bool estimate_thickness = false;
   int max_iterations = 200;
+  bool covariance = true;        ///< the port's covariance (false: skipped, e.g. for re-solves)
+  bool pose_covariance = false;  ///< also the joint covariance of (u, v, d) and every view's pose
 };
 
 /// The estimate and its covariance.
@@ -47,8 +49,11 @@ struct CameraViewportResult {
   std::vector<Eigen::Isometry3d> X_CO;                   ///< per view
   Eigen::Vector4d parameters = Eigen::Vector4d::Zero();  ///< (u, v, d, t) of the estimate
   Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();  ///< of (u, v, d, t); t's row and column 0 when fixed
-  double sigma_hat_rad = 0.0;                            ///< σ̂, the fitted residual scale per component
-  double rms_rad = 0.0;                                  ///< rms of |e| over the corners
+  /// with pose_covariance: the joint covariance of (u, v, d, then per view its pose parameters (w, t): the
+  /// rotation vector of R_CO and t_CO, PoseParameters)), 3 + 6·views square (the thickness held)
+  Eigen::MatrixXd covariance_with_poses;
+  double sigma_hat_rad = 0.0;  ///< σ̂, the fitted residual scale per component
+  double rms_rad = 0.0;        ///< rms of |e| over the corners
   int residuals = 0, iterations = 0;
   bool converged = false, covariance_ok = false;
   std::string message;
@@ -75,12 +80,18 @@ CameraViewportResult CalibrateCameraViewport(const Pinhole& pinhole, const FlatP
                                              const std::vector<ChessboardView>& views,
                                              const CameraViewportOptions& options = {});
 
+/// The pose parameters (rotation vector of R, t) of X, the parametrisation of the poses' covariances here.
+Eigen::Matrix<double, 6, 1> PoseParameters(const Eigen::Isometry3d& X);
+Eigen::Isometry3d PoseFromParameters(const Eigen::Matrix<double, 6, 1>& p);
+
 /// The pose X_CO of one board seen through a *known* port (calibrated Ω_C; `port`'s outside medium
 /// water or air): (V1) over its corners with the port held fixed, Ceres LM from view.X_CO_start (e.g. a
 /// PnP ignoring the port). Locates a projection plane by the chessboard beside its laser area (Fig 6)
 /// without the few-millimetre bias of the pinhole's PnP through the glass.
+/// `covariance` (if given): of the pose parameters (PoseParameters), σ̂²·(JᵀJ)⁻¹ of the fit, the port held.
 /// @pre ≥ 4 corners, not all collinear.
 Eigen::Isometry3d EstimateBoardPoseThroughPort(const Pinhole& pinhole, const FlatPortGeometry& port,
-                                               const ChessboardView& view);
+                                               const ChessboardView& view,
+                                               Eigen::Matrix<double, 6, 6>* covariance = nullptr);
 
 }  // namespace seatwin::optics

@@ -345,7 +345,10 @@ InAirLaserResult CalibrateLaserInAir(const LaserProjector& nominal, const std::v
   out.final_cost = sum.final_cost;
   out.sigma_hat_m = std::sqrt(sum.sigma2);
   out.rms_m = std::sqrt(2.0 * sum.final_cost / std::max(1, out.points));
-  out.covariance_ok = BlockCovariance<13>(&problem, p.data(), sum.sigma2, &out.covariance);
+  // the first pass's covariance is not wanted when the rescaled pass follows
+  const bool again = options.rescale_priors && prior_rows > 0 && sum.sigma2 > 0.0;
+  if (options.covariance && !again)
+    out.covariance_ok = BlockCovariance<13>(&problem, p.data(), sum.sigma2, &out.covariance);
   ToModel(nominal, p, &out);
   out.alpha_begin_rad = edges[0];
   out.alpha_end_rad = edges[1];

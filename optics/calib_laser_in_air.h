@@ -105,6 +105,9 @@ struct InAirLaserOptions {
   /// with priors: solve once more from the estimate with point_sigma_m = the fitted σ̂ (so the priors weigh
   /// what their σ says whatever the detector's noise; without it a prior-held σ is off by σ̂/point_sigma_m)
   bool rescale_priors = true;
+  /// the covariance (Ceres's dense SVD over every parameter, the fan angles included: minutes for thousands
+  /// of points; false skips it, e.g. when calib_laser_joint.h's refinement follows)
+  bool covariance = true;
 };
 
 /// Estimates Π and C_t_L from `points` by (A1) + (A2), from the closed-form start (or `nominal`'s mirror and

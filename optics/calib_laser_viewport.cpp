@@ -96,7 +96,7 @@ LaserViewportResult CalibrateLaserViewport(const LaserProjector& nominal, const 
   const double sigma2 = sum.sigma2;
   out.sigma_hat_m = std::sqrt(sigma2);
   out.rms_m = std::sqrt(2.0 * sum.final_cost / std::max(1, out.points));
-  out.covariance_ok = BlockCovariance<4>(&problem, uvdt, sigma2, &out.covariance);
+  if (options.covariance) out.covariance_ok = BlockCovariance<4>(&problem, uvdt, sigma2, &out.covariance);
   Eigen::Vector3d e1, e2;
   PortTiltBasis(g.normal, &e1, &e2);
   out.parameters << uvdt[0], uvdt[1], uvdt[2], uvdt[3];

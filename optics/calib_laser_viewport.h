@@ -36,6 +36,7 @@ struct LaserPlanePoint {
 struct LaserViewportOptions {
   bool estimate_thickness = false;
   int max_iterations = 200;
+  bool covariance = true;  ///< false: skipped (a dense SVD over every parameter, the fan angles included)
 };
 
 struct LaserViewportResult {

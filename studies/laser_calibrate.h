@@ -49,10 +49,11 @@ optics::LaserScannerConfig QuickNominalScanner();
 optics::LaserScannerConfig TruthScanner(const optics::LaserScannerConfig& nominal, std::uint64_t seed);
 
 /// Renders the set seen by `truth` into `images_dir` (created): PNGs, manifest.json, nominal.json.
-/// Image noise from Rng streams of (seed, image index); the same at any thread count.
-void RenderCalibrationSet(const optics::LaserScannerConfig& nominal, const optics::LaserScannerConfig& truth,
-                          const CalibrationSetSize& size, std::uint64_t seed, const std::filesystem::path& images_dir,
-                          int threads);
+/// Image noise from Rng streams of (seed, image index); the same at any thread count. Returns the summed
+/// per-image seconds by kind ({"passive_s", "stripe_s", "images"}: where the render's time goes).
+nlohmann::json RenderCalibrationSet(const optics::LaserScannerConfig& nominal, const optics::LaserScannerConfig& truth,
+                                    const CalibrationSetSize& size, std::uint64_t seed,
+                                    const std::filesystem::path& images_dir, int threads);
 
 /// The estimate and the report of CalibrateFromImages.
 struct CalibrationFromImages {
@@ -60,6 +61,9 @@ struct CalibrationFromImages {
   /// {"steps": {name: {rms, unit, points, iterations, converged}}, "parameters": [{name, step, estimate,
   /// sigma, unit}]}: no truth in it
   nlohmann::json report;
+  /// seconds per stage (detection, each step's solve, covariance propagation): wall time, apart from the
+  /// report (which is the same at any thread count)
+  nlohmann::json timing = nlohmann::json::object();
 };
 
 /// Calibrates from the manifest and images of `images_dir` alone, starting from its nominal.json.

@@ -27,6 +27,7 @@ struct CalibrateOptions {
   std::string images;
   bool json = false, quick = false;
   int threads = 0;  ///< 0: the hardware's
+  int nees = 0;     ///< > 0: that many seeds from `seed`, each rendered and calibrated (--nees)
 };
 
 void WriteFile(const fs::path& p, const std::string& text) {
@@ -39,8 +40,39 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+// --nees N: seeds seed … seed + N − 1 rendered into OUT/nees/seed_S and calibrated; the fraction whose NEES of
+// the main parameters lies in χ²₁₂'s two-sided 95 % interval (target ≥ 0.90), into OUT/nees.json
+void RunNees(const CalibrateOptions& o, int threads) {
+  const fs::path out(o.out);
+  const optics::LaserScannerConfig nominal = o.quick ? QuickNominalScanner() : optics::LaserScannerConfig{};
+  json seeds = json::array();
+  int inside = 0;
+  for (int i = 0; i < o.nees; ++i) {
+    const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
+    const fs::path images = out / "nees" / ("seed_" + std::to_string(seed));
+    const optics::LaserScannerConfig truth = TruthScanner(nominal, seed);
+    RenderCalibrationSet(nominal, truth, o.quick ? QuickCalibrationSet() : CalibrationSetSize{}, seed, images, threads);
+    const json report = CompareWithTruth(CalibrateFromImages(images, threads).report, nominal, truth);
+    const json& n = report["main_nees"];
+    inside += n["inside_95"].get<bool>() ? 1 : 0;
+    seeds.push_back({{"seed", seed}, {"nees", n["nees"]}, {"inside_95", n["inside_95"]}});
+  }
+  const json result{{"set", o.quick ? "quick" : "default"},
+                    {"dof", 12},
+                    {"interval_95", {4.4038, 23.3367}},
+                    {"seeds", seeds},
+                    {"nees_fraction_inside_95", static_cast<double>(inside) / std::max(1, o.nees)}};
+  WriteFile(out / "nees.json", result.dump(2) + "\n");
+  if (o.json)
+    std::printf("%s\n", result.dump(2).c_str());
+  else
+    std::printf("nees_fraction_inside_95 %.3f over %d seeds (%s set)\n",
+                result["nees_fraction_inside_95"].get<double>(), o.nees, o.quick ? "quick" : "default");
+}
+
 void RunLaserCalibrate(const CalibrateOptions& o) {
   const int threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  if (o.nees > 0) return RunNees(o, threads);
   const fs::path out(o.out);
   fs::create_directories(out / "calib");
   const optics::LaserScannerConfig nominal = o.quick ? QuickNominalScanner() : optics::LaserScannerConfig{};
@@ -51,14 +83,15 @@ void RunLaserCalibrate(const CalibrateOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     images = out / "images";
     fs::create_directories(out / "truth");
-    RenderCalibrationSet(nominal, truth, o.quick ? QuickCalibrationSet() : CalibrationSetSize{}, o.seed, images,
-                         threads);
+    timing["render_images"] = RenderCalibrationSet(
+        nominal, truth, o.quick ? QuickCalibrationSet() : CalibrationSetSize{}, o.seed, images, threads);
     WriteFile(out / "truth" / "laser_scanner.json", DescriptionToJson(truth));
     timing["render_s"] = Seconds(t0);
   }
   const auto t1 = std::chrono::steady_clock::now();
   const CalibrationFromImages r = CalibrateFromImages(images, threads);
   timing["calibrate_s"] = Seconds(t1);
+  timing["calibrate_stages"] = r.timing;
   WriteFile(out / "calib" / "laser_scanner.json", DescriptionToJson(r.estimate));
   WriteFile(out / "calib" / "report.json", r.report.dump(2) + "\n");
   json report = r.report;
@@ -75,9 +108,9 @@ void RunLaserCalibrate(const CalibrateOptions& o) {
   for (const auto& [step, s] : report["steps"].items())
     std::printf("step %-18s rms %.4g %s\n", step.c_str(), s["rms"].get<double>(), s["unit"].get<std::string>().c_str());
   if (report.contains("main_within_3_sigma"))
-    std::printf("main parameters within 3 sigma of the truth: %s (worst %.2f sigma)\n",
+    std::printf("main parameters within 3 sigma of the truth: %s (worst %.2f sigma); NEES %.2f (12 dof)\n",
                 report["main_within_3_sigma"].get<bool>() ? "yes" : "no",
-                report["main_worst_abs_error_over_sigma"].get<double>());
+                report["main_worst_abs_error_over_sigma"].get<double>(), report["main_nees"]["nees"].get<double>());
   std::printf("estimated description: %s\n", (out / "calib" / "laser_scanner.json").string().c_str());
 }
 
@@ -95,6 +128,9 @@ void RegisterLaserCalibrate(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print the report as JSON");
   cmd->add_flag("--quick", o->quick,
                 "a small set (the test's): a 960 x 600 camera, 7 + 5 boards, 4 + 4 planes of 4 steps, no cones");
+  cmd->add_option("--nees", o->nees,
+                  "render and calibrate N seeds from --seed; nees_fraction_inside_95 of the main parameters")
+      ->check(CLI::Range(1, 1000));
   cmd->add_option("--threads", o->threads, "threads (default: the hardware's; results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   cmd->callback([o]() { RunLaserCalibrate(*o); });

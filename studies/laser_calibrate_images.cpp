@@ -1,6 +1,7 @@
 // The lab half of `seatwin laser-calibrate`: the calibration from a set's images and manifest alone
 // (laser_calibrate.h; docs/laser.md §9.6). Reads nothing of the truth.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -11,6 +12,7 @@
 #include "optics/calib_camera_in_air.h"
 #include "optics/calib_camera_viewport.h"
 #include "optics/calib_laser_in_air.h"
+#include "optics/calib_laser_joint.h"
 #include "optics/calib_laser_viewport.h"
 #include "optics/cone_family.h"
 #include "sensors/laser/calib_stripes.h"
@@ -26,6 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 constexpr double kDeg = std::numbers::pi / 180.0;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 std::string ReadText(const fs::path& p) {
   std::ifstream is(p);
@@ -41,6 +44,21 @@ const json& Key(const json& j, const std::string& key, const fs::path& file) {
     throw sim::InputError(sim::FileLocation{file.string()}, key, "a value", "nothing");
   return j.at(key);
 }
+
+// wall-clock stage timer: Lap(name) stores the seconds since the previous lap under `name`
+class StageTimer {
+ public:
+  explicit StageTimer(json* out) : out_(out) {}
+  void Lap(const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    (*out_)[name] = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  json* out_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
 
 struct BoardSpec {
   int corners_x = 9, corners_y = 6;
@@ -152,101 +170,157 @@ PixelBox BoardBox(const optics::ChessboardDetection& d, const BoardSpec& b) {
   return box;
 }
 
-// one projection plane as located: its plane in C and where its board is in the image
+// one projection plane as located: its board's pose parameters in C (optics::PoseParameters; the plane is
+// z_T = 0), where its board is in the image, and (air planes) its view for the re-solves
 struct LocatedPlane {
   bool ok = false;
-  optics::Plane3 plane_C;
+  Vec6 pose = Vec6::Zero();
   PixelBox board;
+  optics::ChessboardView view;
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();  ///< air planes: own fit's
+};
+
+optics::Plane3 PlaneOf(const Vec6& pose) { return BoardPlane(optics::PoseFromParameters(pose)); }
+
+// intrinsic i of (fx, fy, cx, cy, k1, k2, p1, p2, k3): step 1's order
+double& Intrinsic(optics::PinholeIntrinsics* k, int i) {
+  double* p[9] = {&k->fx_px, &k->fy_px, &k->cx_px, &k->cy_px, &k->k1, &k->k2, &k->p1, &k->p2, &k->k3};
+  return *p[i];
+}
+double Intrinsic(optics::PinholeIntrinsics k, int i) { return Intrinsic(&k, i); }
+
+// Ω_C of (u, v, d) about the nominal camera port's normal, in water or in air (step 3's parameters)
+optics::FlatPortGeometry CameraPortOf(const CalibrationSet& s, const Eigen::Vector3d& c, bool in_air) {
+  optics::LaserScannerConfig cfg = s.nominal;
+  cfg.in_air = in_air;
+  optics::FlatPortGeometry g = optics::MakePortGeometry(cfg.camera_port, cfg);
+  Eigen::Vector3d e1, e2;
+  optics::PortTiltBasis(g.normal, &e1, &e2);
+  g.normal = (g.normal + c(0) * e1 + c(1) * e2).normalized();
+  g.inner_offset_m = c(2);
+  return g;
+}
+
+// step 3's output: the fit, its views, which view is which water plane's board
+struct Step3Out {
+  optics::CameraViewportResult r;
+  std::vector<optics::ChessboardView> views;
+  std::vector<int> plane_view;  ///< per water plane, its view (−1: board not found)
 };
 
 // step 3 (§4.1.3): Ω_C from the underwater boards and the underwater planes' boards (whose poses locate the
 // planes of step 4), from the nominal port and PnP starts through step 1's intrinsics
-optics::CameraViewportResult Step3(const CalibrationSet& s, const optics::PinholeIntrinsics& k, int threads,
-                                   std::vector<LocatedPlane>* water_planes, json* report) {
+Step3Out Step3(const CalibrationSet& s, const optics::PinholeIntrinsics& k, int threads,
+               std::vector<LocatedPlane>* water_planes, json* report) {
   const std::vector<std::string> boards = Files(Key(s.manifest, "water_boards", s.manifest_file));
   const std::vector<std::string> plane_boards = PlaneBoardFiles(s, "water_planes");
   const auto found_boards = DetectBoards(s, boards, s.board, threads);
   const auto found_planes = DetectBoards(s, plane_boards, s.plane_board, threads);
-  std::vector<optics::ChessboardView> views;
+  Step3Out out;
   const auto add = [&](const optics::ChessboardDetection& d, const BoardSpec& b) {
     optics::ChessboardView v{d.corners_px, b.P_T, {}};
     v.X_CO_start = optics::EstimateBoardPose(k, v.P_O, v.uv_px);
-    views.push_back(std::move(v));
+    out.views.push_back(std::move(v));
   };
   for (const auto& d : found_boards)
     if (d.found) add(d, s.board);
-  std::vector<int> plane_view(plane_boards.size(), -1);
+  out.plane_view.assign(plane_boards.size(), -1);
   for (size_t i = 0; i < found_planes.size(); ++i)
     if (found_planes[i].found) {
-      plane_view[i] = static_cast<int>(views.size());
+      out.plane_view[i] = static_cast<int>(out.views.size());
       add(found_planes[i], s.plane_board);
     }
-  if (views.size() < 2)
+  if (out.views.size() < 2)
     throw sim::InputError(sim::FileLocation{s.manifest_file.string()}, "water_boards", "≥ 2 boards found",
-                          std::to_string(views.size()));
+                          std::to_string(out.views.size()));
   const optics::FlatPortGeometry nominal = optics::MakePortGeometry(s.nominal.camera_port, s.nominal);
-  const optics::CameraViewportResult r = optics::CalibrateCameraViewport(optics::Pinhole(k), nominal, views);
+  out.r = optics::CalibrateCameraViewport(optics::Pinhole(k), nominal, out.views, {.pose_covariance = true});
   water_planes->assign(plane_boards.size(), {});
   for (size_t i = 0; i < plane_boards.size(); ++i)
-    if (plane_view[i] >= 0)
-      (*water_planes)[i] = {true, BoardPlane(r.X_CO[plane_view[i]]), BoardBox(found_planes[i], s.plane_board)};
-  (*report)["steps"]["3_camera_viewport"] = {{"rms", r.rms_rad},
+    if (out.plane_view[i] >= 0) {
+      LocatedPlane& p = (*water_planes)[i];
+      p.ok = true;
+      p.pose = optics::PoseParameters(out.r.X_CO[out.plane_view[i]]);
+      p.board = BoardBox(found_planes[i], s.plane_board);
+    }
+  (*report)["steps"]["3_camera_viewport"] = {{"rms", out.r.rms_rad},
                                              {"unit", "rad"},
-                                             {"views", views.size()},
-                                             {"iterations", r.iterations},
-                                             {"converged", r.converged}};
-  return r;
+                                             {"views", out.views.size()},
+                                             {"iterations", out.r.iterations},
+                                             {"converged", out.r.converged}};
+  return out;
 }
 
-// the in-air planes located by their boards seen through the calibrated Ω_C in air
+// the in-air planes located by their boards seen through the calibrated Ω_C in air (c: its (u, v, d))
 std::vector<LocatedPlane> LocateInAirPlanes(const CalibrationSet& s, const optics::PinholeIntrinsics& k,
-                                            const optics::FlatPortGeometry& port_in_air, int threads) {
+                                            const Eigen::Vector3d& c, int threads) {
   const std::vector<std::string> files = PlaneBoardFiles(s, "in_air_planes");
   const auto found = DetectBoards(s, files, s.plane_board, threads);
+  const optics::FlatPortGeometry port_in_air = CameraPortOf(s, c, true);
   std::vector<LocatedPlane> out(files.size());
   for (size_t i = 0; i < files.size(); ++i) {
     if (!found[i].found) continue;
-    optics::ChessboardView v{found[i].corners_px, s.plane_board.P_T, {}};
-    v.X_CO_start = optics::EstimateBoardPose(k, v.P_O, v.uv_px);
-    out[i] = {true, BoardPlane(optics::EstimateBoardPoseThroughPort(optics::Pinhole(k), port_in_air, v)),
-              BoardBox(found[i], s.plane_board)};
+    LocatedPlane& p = out[i];
+    p.ok = true;
+    p.view = {found[i].corners_px, s.plane_board.P_T, {}};
+    p.view.X_CO_start = optics::EstimateBoardPose(k, p.view.P_O, p.view.uv_px);
+    p.pose = optics::PoseParameters(
+        optics::EstimateBoardPoseThroughPort(optics::Pinhole(k), port_in_air, p.view, &p.covariance));
+    p.board = BoardBox(found[i], s.plane_board);
   }
   return out;
 }
 
+// one stripe detection: its step, pixel, plane (index into the located planes) and its point P_C
+struct StripeRecord {
+  double step = 0.0;
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+  int plane = -1;
+  Eigen::Vector3d P_C = Eigen::Vector3d::Zero();
+};
+
+// the point of a pixel: its ray through `camera` ∩ the plane; false when it has none
+bool PointOf(const optics::RefractiveCamera& camera, const Eigen::Vector2d& uv, const optics::Plane3& plane,
+             Eigen::Vector3d* P_C) {
+  const optics::CameraRay ray = camera.PixelToWaterRay(uv);
+  double t = 0.0;
+  if (!ray.valid || !optics::IntersectPlane(ray.water, plane, &t)) return false;
+  *P_C = ray.water.At(t);
+  return true;
+}
+
 // stripe points of the listed planes: every row_stride-th row's peak (the nominal description's detector)
 // outside the plane's board, its ray through `camera` ∩ the plane
-std::vector<optics::LaserPlanePoint> StripePoints(const CalibrationSet& s, const char* key,
-                                                  const std::vector<LocatedPlane>& planes,
-                                                  const optics::RefractiveCamera& camera, int threads) {
+std::vector<StripeRecord> StripePoints(const CalibrationSet& s, const char* key,
+                                       const std::vector<LocatedPlane>& planes, const optics::RefractiveCamera& camera,
+                                       int threads) {
   struct Job {
     std::string file;
     double step;
-    const LocatedPlane* plane;
+    int plane;
   };
   std::vector<Job> jobs;
   const json& list = Key(s.manifest, key, s.manifest_file);
   for (size_t i = 0; i < list.size() && i < planes.size(); ++i)
     if (planes[i].ok)
       for (const json& st : Key(list[i], "stripes", s.manifest_file))
-        jobs.push_back({Key(st, "image", s.manifest_file), Key(st, "step", s.manifest_file).get<double>(), &planes[i]});
+        jobs.push_back(
+            {Key(st, "image", s.manifest_file), Key(st, "step", s.manifest_file).get<double>(), static_cast<int>(i)});
   const auto detector = sensors::laser::PeakDetectorFromName(s.nominal.triangulation.detector);
-  std::vector<std::vector<optics::LaserPlanePoint>> per(jobs.size());
+  std::vector<std::vector<StripeRecord>> per(jobs.size());
   sim::ParallelFor(threads, jobs.size(), 1, [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) {
       const optics::GrayImage g = optics::ReadGrayImage((s.dir / jobs[k].file).string());
       const sensors::laser::LaserImage im{g.width, g.height, g.values};
+      const LocatedPlane& plane = planes[jobs[k].plane];
       for (const Eigen::Vector2d& uv : sensors::laser::DetectStripe(
                im, detector, s.nominal.triangulation.detection_threshold_dn, {.row_stride = s.row_stride})) {
-        if (jobs[k].plane->board.Contains(uv)) continue;
-        const optics::CameraRay ray = camera.PixelToWaterRay(uv);
-        double t = 0.0;
-        if (ray.valid && optics::IntersectPlane(ray.water, jobs[k].plane->plane_C, &t))
-          per[k].push_back({jobs[k].step, ray.water.At(t)});
+        StripeRecord r{jobs[k].step, uv, jobs[k].plane, {}};
+        if (!plane.board.Contains(uv) && PointOf(camera, uv, PlaneOf(plane.pose), &r.P_C)) per[k].push_back(r);
       }
     }
   });
-  std::vector<optics::LaserPlanePoint> out;
+  std::vector<StripeRecord> out;
   for (const auto& p : per) out.insert(out.end(), p.begin(), p.end());
   return out;
 }
@@ -261,73 +335,298 @@ void AddParameter(json* report, const char* step, const std::string& name, doubl
       {{"name", name}, {"step", step}, {"estimate", estimate}, {"sigma", sigma}, {"unit", unit}});
 }
 
-void ReportStep1(const optics::InAirCameraCalibration& r, json* report) {
-  const auto& e = r.intrinsics;
-  const double est[9] = {e.fx_px, e.fy_px, e.cx_px, e.cy_px, e.k1, e.k2, e.p1, e.p2, e.k3};
-  const char* names[9] = {"fx_px", "fy_px", "cx_px", "cy_px", "k1", "k2", "p1", "p2", "k3"};
-  for (int i = 0; i < 9; ++i)
-    AddParameter(report, "1", std::string("camera.") + names[i], est[i], r.sigma(i), i < 4 ? "px" : "1");
-}
-
-void ReportPort(const char* step, const char* port, const Eigen::Vector4d& x, const Eigen::Matrix4d& cov,
-                json* report) {
-  const char* names[3] = {"tilt_u_rad", "tilt_v_rad", "inner_offset_m"};
-  for (int i = 0; i < 3; ++i)
-    AddParameter(report, step, std::string(port) + "." + names[i], x(i), std::sqrt(cov(i, i)), i < 2 ? "rad" : "m");
-}
-
 // the 12 free parameters of step 2 (calib_laser_in_air.h's order)
 constexpr const char* kInAirLaserNames[12] = {"mirror.rho_rad", "mirror.delta_m",  "mirror.w_x_rad",  "mirror.w_y_rad",
                                               "mirror.w_z_rad", "mirror.axis_a_m", "mirror.axis_b_m", "laser.t_x_m",
                                               "laser.t_y_m",    "laser.t_z_m",     "laser.w_x_rad",   "laser.w_y_rad"};
 
-// steps 2 and 4, alternated twice: step 2's in-air light path crosses the laser port, whose tilt only step 4
-// sees (the nominal's would bias ρ by several σ), and step 4 needs step 2's Π and C_t_L; each step 4 starts
-// from the nominal port (its tilt parameters are about the nominal normal), each step 2 from its closed form
+std::vector<optics::InAirLaserPoint> AirPoints(const std::vector<StripeRecord>& r) {
+  std::vector<optics::InAirLaserPoint> out;
+  for (const StripeRecord& p : r) out.push_back({p.step, p.P_C, 0});
+  return out;
+}
+std::vector<optics::LaserPlanePoint> WaterPoints(const std::vector<StripeRecord>& r) {
+  std::vector<optics::LaserPlanePoint> out;
+  for (const StripeRecord& p : r) out.push_back({p.step, p.P_C});
+  return out;
+}
+
+// steps 2 and 4 alternated twice (the start), then refined jointly (calib_laser_joint.h): step 2's in-air
+// light path crosses the laser port, whose tilt only step 4 sees, and step 4 needs step 2's Π and C_t_L;
+// each step 4 starts from the nominal port (its tilt parameters are about the nominal normal), each step 2
+// from its closed form; no covariance in the alternation (the joint problem gives it)
 struct LaserSteps {
   optics::InAirLaserResult s2;
   optics::LaserViewportResult s4;
+  optics::LaserJointResult joint;
 };
 LaserSteps SolveLaserSteps(const optics::LaserScannerConfig& nominal, const std::vector<optics::InAirLaserPoint>& p2,
                            const std::vector<optics::LaserPlanePoint>& p4, optics::LaserScannerConfig* est) {
   LaserSteps r;
   est->laser_port = nominal.laser_port;
+  optics::LaserScannerConfig air = nominal;
+  air.in_air = true;
   for (int pass = 0; pass < 2; ++pass) {
-    optics::LaserScannerConfig air = nominal;
-    air.in_air = true;
     air.laser_port = est->laser_port;
-    r.s2 = optics::CalibrateLaserInAir(optics::BuildOptics(air).projector, p2);
+    r.s2 = optics::CalibrateLaserInAir(optics::BuildOptics(air).projector, p2, {.covariance = false});
     est->mirror.step_deg = r.s2.mirror.step_rad / kDeg;
     est->mirror.surface_offset_m = r.s2.mirror.surface_offset_m;
     est->mirror.X_CM = ToPoseConfig(r.s2.mirror.X_CM);
     est->laser.X_CL = ToPoseConfig(r.s2.X_CL);
     optics::LaserScannerConfig water = *est;
     water.laser_port = nominal.laser_port;
-    r.s4 = optics::CalibrateLaserViewport(optics::BuildOptics(water).projector, p4);
+    r.s4 = optics::CalibrateLaserViewport(optics::BuildOptics(water).projector, p4, {.covariance = false});
     est->laser_port = {r.s4.port.normal, r.s4.port.inner_offset_m, r.s4.port.thickness_m, r.s4.port.n_glass};
   }
+  air.laser_port = nominal.laser_port;
+  optics::LaserJointInput in{.air = optics::BuildOptics(air).projector,
+                             .water = optics::BuildOptics(nominal).projector,
+                             .air_points = p2,
+                             .water_points = p4,
+                             .air_sigma_m = std::max(r.s2.sigma_hat_m, 1e-9),
+                             .water_sigma_m = std::max(r.s4.sigma_hat_m, 1e-9),
+                             .priors = {}};
+  r.joint = optics::RefineLaserJoint(in, r.s2.parameters, r.s4.parameters.head<3>());
+  est->mirror.step_deg = r.joint.mirror.step_rad / kDeg;
+  est->mirror.surface_offset_m = r.joint.mirror.surface_offset_m;
+  est->mirror.X_CM = ToPoseConfig(r.joint.mirror.X_CM);
+  est->laser.X_CL = ToPoseConfig(r.joint.X_CL);
+  const optics::FlatPortGeometry& g = r.joint.laser_port;
+  est->laser_port = {g.normal, g.inner_offset_m, g.thickness_m, g.n_glass};
   return r;
 }
 
 void ReportLaserSteps(const LaserSteps& r, json* report) {
-  const optics::InAirLaserResult& s2 = r.s2;
-  (*report)["steps"]["2_laser_in_air"] = {{"rms", s2.rms_m},
+  (*report)["steps"]["2_laser_in_air"] = {{"rms", r.joint.rms_air_m},
                                           {"unit", "m"},
-                                          {"points", s2.points},
-                                          {"iterations", s2.iterations},
-                                          {"converged", s2.converged}};
-  for (int i = 0; i < 12; ++i)
-    AddParameter(report, "2", kInAirLaserNames[i], s2.parameters(i), std::sqrt(s2.covariance(i, i)),
-                 i == 0                           ? "rad/step"
-                 : (i == 1 || (i >= 5 && i <= 9)) ? "m"
-                                                  : "rad");
-  const optics::LaserViewportResult& s4 = r.s4;
-  (*report)["steps"]["4_laser_viewport"] = {{"rms", s4.rms_m},
+                                          {"points", r.s2.points},
+                                          {"iterations", r.s2.iterations},
+                                          {"converged", r.s2.converged}};
+  (*report)["steps"]["4_laser_viewport"] = {{"rms", r.joint.rms_water_m},
                                             {"unit", "m"},
-                                            {"points", s4.points},
-                                            {"iterations", s4.iterations},
-                                            {"converged", s4.converged}};
-  ReportPort("4", "laser_port", s4.parameters, s4.covariance, report);
+                                            {"points", r.s4.points},
+                                            {"iterations", r.s4.iterations},
+                                            {"converged", r.s4.converged}};
+  (*report)["steps"]["2_4_joint"] = {{"rms", r.joint.sigma_hat},
+                                     {"unit", "1 (residuals in units of their group's sigma)"},
+                                     {"points", r.s2.points + r.s4.points},
+                                     {"iterations", r.joint.iterations},
+                                     {"converged", r.joint.converged}};
+}
+
+// ---- the upstream steps' errors carried into steps 2 and 4 (laser_calibrate.h: the σ's are unconditional) ----
+
+// the upstream parameters U the stripe points depend on: step 1's 9 intrinsics, Ω_C's (u, v, d), the located
+// planes' poses (the water planes', then the air planes'; 6 each)
+struct Upstream {
+  optics::PinholeIntrinsics k;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  std::vector<Vec6> poses;
+  std::vector<int> water_slot, air_slot;  ///< per plane its index in `poses` (−1: not located)
+  int water_count = 0;
+  int Dim() const { return 12 + 6 * static_cast<int>(poses.size()); }
+  Upstream Moved(int j, double h) const {
+    Upstream u = *this;
+    if (j < 9)
+      Intrinsic(&u.k, j) += h;
+    else if (j < 12)
+      u.c(j - 9) += h;
+    else
+      u.poses[(j - 12) / 6]((j - 12) % 6) += h;
+    return u;
+  }
+};
+
+Upstream MakeUpstream(const optics::PinholeIntrinsics& k, const Eigen::Vector3d& c,
+                      const std::vector<LocatedPlane>& water, const std::vector<LocatedPlane>& air) {
+  Upstream u{.k = k, .c = c, .poses = {}, .water_slot = {}, .air_slot = {}, .water_count = 0};
+  for (const LocatedPlane& p : water) {
+    u.water_slot.push_back(p.ok ? static_cast<int>(u.poses.size()) : -1);
+    if (p.ok) u.poses.push_back(p.pose);
+  }
+  u.water_count = static_cast<int>(u.poses.size());
+  for (const LocatedPlane& p : air) {
+    u.air_slot.push_back(p.ok ? static_cast<int>(u.poses.size()) : -1);
+    if (p.ok) u.poses.push_back(p.pose);
+  }
+  return u;
+}
+
+// step 3's θ3 = (u, v, d, the water planes' poses) and its covariance given step 1's intrinsics
+Eigen::VectorXd Step3Theta(const optics::CameraViewportResult& r, const std::vector<int>& plane_view) {
+  std::vector<double> t{r.parameters(0), r.parameters(1), r.parameters(2)};
+  for (int v : plane_view)
+    if (v >= 0)
+      for (int i = 0; i < 6; ++i) t.push_back(optics::PoseParameters(r.X_CO[v])(i));
+  return Eigen::Map<Eigen::VectorXd>(t.data(), static_cast<Eigen::Index>(t.size()));
+}
+
+Eigen::MatrixXd Step3Covariance(const Step3Out& s3) {
+  std::vector<int> idx{0, 1, 2};
+  for (int v : s3.plane_view)
+    if (v >= 0)
+      for (int i = 0; i < 6; ++i) idx.push_back(3 + 6 * v + i);
+  const int n = static_cast<int>(idx.size());
+  Eigen::MatrixXd out(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) out(i, j) = s3.r.covariance_with_poses(idx[i], idx[j]);
+  return out;
+}
+
+// ∂θ3/∂k: step 3 re-solved from its estimate with each intrinsic moved by ±1σ (central differences)
+Eigen::MatrixXd Step3Sensitivity(const CalibrationSet& s, const Step3Out& s3, const optics::InAirCameraCalibration& s1,
+                                 int threads) {
+  std::vector<optics::ChessboardView> views = s3.views;
+  for (size_t v = 0; v < views.size(); ++v) views[v].X_CO_start = s3.r.X_CO[v];
+  const optics::FlatPortGeometry nominal = optics::MakePortGeometry(s.nominal.camera_port, s.nominal);
+  const Eigen::VectorXd theta = Step3Theta(s3.r, s3.plane_view);
+  Eigen::MatrixXd G(theta.size(), 9);
+  sim::ParallelFor(threads, 9, 1, [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const double h = std::sqrt(s1.covariance(i, i));
+      Eigen::VectorXd t[2];
+      for (int side = 0; side < 2; ++side) {
+        optics::PinholeIntrinsics k = s1.intrinsics;
+        Intrinsic(&k, static_cast<int>(i)) += side == 0 ? h : -h;
+        t[side] = Step3Theta(optics::CalibrateCameraViewport(optics::Pinhole(k), nominal, views, {.covariance = false}),
+                             s3.plane_view);
+      }
+      G.col(static_cast<Eigen::Index>(i)) = (t[0] - t[1]) / (2.0 * h);
+    }
+  });
+  return G;
+}
+
+// ∂pose/∂(k, c) of one air plane: its pose re-solved with each of the 12 moved by ±1σ
+Eigen::Matrix<double, 6, 12> AirPlaneSensitivity(const CalibrationSet& s, const LocatedPlane& p, const Upstream& u,
+                                                 const Eigen::VectorXd& h) {
+  Eigen::Matrix<double, 6, 12> G;
+  optics::ChessboardView view = p.view;
+  view.X_CO_start = optics::PoseFromParameters(p.pose);
+  for (int j = 0; j < 12; ++j) {
+    Vec6 t[2];
+    for (int side = 0; side < 2; ++side) {
+      const Upstream m = u.Moved(j, side == 0 ? h(j) : -h(j));
+      t[side] = optics::PoseParameters(
+          optics::EstimateBoardPoseThroughPort(optics::Pinhole(m.k), CameraPortOf(s, m.c, true), view));
+    }
+    G.col(j) = (t[0] - t[1]) / (2.0 * h(j));
+  }
+  return G;
+}
+
+// Σ_U = A·Σ_ε·Aᵀ over the independent sources ε (step 1's corners: k; step 3's corners: θ3 given k; each air
+// plane's board: its pose given k and Ω_C), U linear in them: k = ε1, θ3 = G3·ε1 + ε3,
+// a_i = (G_i,k + G_i,c·G3_c)·ε1 + G_i,c·ε3_c + ε_i
+Eigen::MatrixXd UpstreamCovariance(const CalibrationSet& s, const Upstream& u, const optics::InAirCameraCalibration& s1,
+                                   const Step3Out& s3, const std::vector<LocatedPlane>& air, int threads) {
+  const int n = u.Dim(), n3 = 3 + 6 * u.water_count;
+  const Eigen::MatrixXd G3 = Step3Sensitivity(s, s3, s1, threads);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n), E = Eigen::MatrixXd::Zero(n, n);
+  E.topLeftCorner(9, 9) = s1.covariance;
+  E.block(9, 9, n3, n3) = Step3Covariance(s3);
+  A.block(9, 0, n3, 9) = G3;
+  Eigen::VectorXd h(12);
+  for (int j = 0; j < 12; ++j) h(j) = std::sqrt(j < 9 ? s1.covariance(j, j) : E(j, j));
+  for (size_t i = 0; i < air.size(); ++i) {
+    if (u.air_slot[i] < 0) continue;
+    const int r = 12 + 6 * u.air_slot[i];
+    const Eigen::Matrix<double, 6, 12> G = AirPlaneSensitivity(s, air[i], u, h);
+    A.block(r, 0, 6, 9) = G.leftCols(9) + G.rightCols(3) * G3.topRows(3);
+    A.block(r, 9, 6, 3) = G.rightCols(3);
+    E.block(r, r, 6, 6) = air[i].covariance;
+  }
+  return A * E * A.transpose();
+}
+
+// G = ∂θ/∂U = Σ_k (∂θ/∂P_k)(∂P_k/∂U) (calib_laser_joint.h's influences; ∂P_k/∂U by central differences of
+// ±1σ of each U: the pixel's ray through the moved camera ∩ the moved plane)
+Eigen::MatrixXd LaserSensitivity(const CalibrationSet& s, const Upstream& u, const Eigen::MatrixXd& cov_U,
+                                 const std::vector<StripeRecord>& air, const std::vector<StripeRecord>& water,
+                                 const optics::LaserJointResult& joint, int threads) {
+  const int n = u.Dim();
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(16, n);
+  sim::ParallelFor(threads, static_cast<std::size_t>(n), 1, [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t jj = begin; jj < end; ++jj) {
+      const int j = static_cast<int>(jj);
+      const double h = std::sqrt(std::max(cov_U(j, j), 0.0));
+      if (!(h > 0.0)) continue;
+      const Upstream m[2] = {u.Moved(j, h), u.Moved(j, -h)};
+      for (const bool in_air : {true, false}) {
+        const std::vector<StripeRecord>& recs = in_air ? air : water;
+        const std::vector<optics::LaserJointInfluence>& infl = in_air ? joint.air_influence : joint.water_influence;
+        const std::vector<int>& slot = in_air ? u.air_slot : u.water_slot;
+        const optics::RefractiveCamera cam[2] = {{m[0].k, CameraPortOf(s, m[0].c, in_air)},
+                                                 {m[1].k, CameraPortOf(s, m[1].c, in_air)}};
+        for (size_t k = 0; k < recs.size(); ++k) {
+          const int sl = slot[recs[k].plane];
+          if (j >= 12 && (j - 12) / 6 != sl) continue;
+          Eigen::Vector3d P[2];
+          bool ok = true;
+          for (int side = 0; side < 2; ++side)
+            ok = ok && PointOf(cam[side], recs[k].uv, PlaneOf(m[side].poses[sl]), &P[side]);
+          if (ok) G.col(j) += infl[k] * (P[0] - P[1]) / (2.0 * h);
+        }
+      }
+    }
+  });
+  return G;
+}
+
+// the report's parameters: every estimate with its unconditional σ (from cov_V, V = (U, θ)) and, for steps 3,
+// 2 and 4, the σ given the upstream estimates; the main parameters' covariance for the NEES
+void ReportParameters(const optics::InAirCameraCalibration& s1, const Step3Out& s3, const Upstream& u,
+                      const LaserSteps& laser, const Eigen::MatrixXd& cov_V, json* report) {
+  const int n = u.Dim();
+  const auto sd = [&](int i) { return std::sqrt(std::max(cov_V(i, i), 0.0)); };
+  const char* cam[9] = {"fx_px", "fy_px", "cx_px", "cy_px", "k1", "k2", "p1", "p2", "k3"};
+  for (int i = 0; i < 9; ++i)
+    AddParameter(report, "1", std::string("camera.") + cam[i], Intrinsic(s1.intrinsics, i), sd(i), i < 4 ? "px" : "1");
+  const char* port[3] = {"tilt_u_rad", "tilt_v_rad", "inner_offset_m"};
+  for (int i = 0; i < 3; ++i) {
+    AddParameter(report, "3", std::string("camera_port.") + port[i], u.c(i), sd(9 + i), i < 2 ? "rad" : "m");
+    (*report)["parameters"].back()["sigma_given_upstream"] = std::sqrt(s3.r.covariance(i, i));
+  }
+  const optics::LaserJointResult& j = laser.joint;
+  for (int i = 0; i < 15; ++i) {
+    const int t = i < 12 ? i : i + 1;  // θ index (12: the fixed turn about z_L)
+    const std::string name = i < 12 ? kInAirLaserNames[i] : std::string("laser_port.") + port[i - 12];
+    const char* unit = i == 0 ? "rad/step" : (i == 1 || (i >= 5 && i <= 9) || i == 14) ? "m" : "rad";
+    AddParameter(report, i < 12 ? "2" : "4", name, j.parameters(t), sd(n + t), unit);
+    (*report)["parameters"].back()["sigma_given_upstream"] = std::sqrt(std::max(j.covariance(t, t), 0.0));
+  }
+  const std::vector<std::pair<std::string, int>> main{{"camera.fx_px", 0},
+                                                      {"camera.fy_px", 1},
+                                                      {"camera_port.tilt_u_rad", 9},
+                                                      {"camera_port.tilt_v_rad", 10},
+                                                      {"camera_port.inner_offset_m", 11},
+                                                      {"laser_port.tilt_u_rad", n + 13},
+                                                      {"laser_port.tilt_v_rad", n + 14},
+                                                      {"laser_port.inner_offset_m", n + 15},
+                                                      {"laser.t_x_m", n + 7},
+                                                      {"laser.t_y_m", n + 8},
+                                                      {"laser.t_z_m", n + 9},
+                                                      {"mirror.rho_rad", n}};
+  json names = json::array(), matrix = json::array();
+  for (const auto& [name, a] : main) {
+    names.push_back(name);
+    json row = json::array();
+    for (const auto& [other, b] : main) row.push_back(cov_V(a, b));
+    matrix.push_back(row);
+  }
+  (*report)["main_covariance"] = {{"names", names}, {"matrix", matrix}};
+}
+
+Eigen::MatrixXd JointCovariance(const Eigen::MatrixXd& cov_U, const Eigen::MatrixXd& G,
+                                const optics::LaserJointMatrix& given_U) {
+  const Eigen::Index n = cov_U.rows();
+  Eigen::MatrixXd V(n + 16, n + 16);
+  const Eigen::MatrixXd GC = G * cov_U;
+  V.topLeftCorner(n, n) = cov_U;
+  V.bottomLeftCorner(16, n) = GC;
+  V.topRightCorner(n, 16) = GC.transpose();
+  V.bottomRightCorner(16, 16) = GC * G.transpose() + given_U;
+  return V;
 }
 
 // the true values in the report's parametrisation
@@ -360,6 +659,7 @@ std::map<std::string, double> TrueParameters(const optics::LaserScannerConfig& n
 CalibrationFromImages CalibrateFromImages(const fs::path& images_dir, int threads) {
   const CalibrationSet s = ReadSet(images_dir);
   CalibrationFromImages out;
+  StageTimer timer(&out.timing);
   json& report = out.report;
   report["parameters"] = json::array();
   optics::LaserScannerConfig& est = out.estimate;
@@ -368,39 +668,68 @@ CalibrationFromImages CalibrateFromImages(const fs::path& images_dir, int thread
   const optics::InAirCameraCalibration s1 = Step1(s, threads, &report);
   const optics::PinholeIntrinsics& k = s1.intrinsics;
   est.camera = {k.width_px, k.height_px, k.fx_px, k.fy_px, k.cx_px, k.cy_px, k.k1, k.k2, k.k3, k.p1, k.p2};
-  ReportStep1(s1, &report);
+  timer.Lap("step1_s");
   // step 3 (and the underwater planes)
   std::vector<LocatedPlane> water_planes;
-  const optics::CameraViewportResult s3 = Step3(s, k, threads, &water_planes, &report);
-  est.camera_port = {s3.port.normal, s3.port.inner_offset_m, s3.port.thickness_m, s3.port.n_glass};
-  ReportPort("3", "camera_port", s3.parameters, s3.covariance, &report);
+  const Step3Out s3 = Step3(s, k, threads, &water_planes, &report);
+  est.camera_port = {s3.r.port.normal, s3.r.port.inner_offset_m, s3.r.port.thickness_m, s3.r.port.n_glass};
+  const Eigen::Vector3d c = s3.r.parameters.head<3>();
+  timer.Lap("step3_s");
   // the stripe points of steps 2 and 4 through the calibrated camera, in air and in water
-  optics::LaserScannerConfig in_air = est;
-  in_air.in_air = true;
-  const optics::FlatPortGeometry air_port = optics::MakePortGeometry(in_air.camera_port, in_air);
-  const std::vector<LocatedPlane> air_planes = LocateInAirPlanes(s, k, air_port, threads);
-  std::vector<optics::InAirLaserPoint> p2;
-  for (const auto& p : StripePoints(s, "in_air_planes", air_planes, optics::BuildOptics(in_air).camera, threads))
-    p2.push_back({p.step, p.P_C, 0});
-  const std::vector<optics::LaserPlanePoint> p4 = StripePoints(s, "water_planes", water_planes,
-                                                               optics::BuildOptics(est).camera, threads);
+  const std::vector<LocatedPlane> air_planes = LocateInAirPlanes(s, k, c, threads);
+  const optics::RefractiveCamera air_camera(k, CameraPortOf(s, c, true)), water_camera(k, CameraPortOf(s, c, false));
+  const std::vector<StripeRecord> air = StripePoints(s, "in_air_planes", air_planes, air_camera, threads);
+  const std::vector<StripeRecord> water = StripePoints(s, "water_planes", water_planes, water_camera, threads);
+  timer.Lap("stripe_points_s");
   // steps 2 and 4
-  const LaserSteps laser = SolveLaserSteps(s.nominal, p2, p4, &est);
+  const LaserSteps laser = SolveLaserSteps(s.nominal, AirPoints(air), WaterPoints(water), &est);
   ReportLaserSteps(laser, &report);
+  timer.Lap("steps_2_4_s");
+  // the covariance of everything, the upstream steps' errors carried through
+  const Upstream u = MakeUpstream(k, c, water_planes, air_planes);
+  const Eigen::MatrixXd cov_U = UpstreamCovariance(s, u, s1, s3, air_planes, threads);
+  const Eigen::MatrixXd G = LaserSensitivity(s, u, cov_U, air, water, laser.joint, threads);
+  ReportParameters(s1, s3, u, laser, JointCovariance(cov_U, G, laser.joint.covariance), &report);
+  timer.Lap("covariance_s");
   // step 5: the cones of the estimated scanner
   if (Key(s.manifest, "cone_family", s.manifest_file).get<bool>())
     est.triangulation.cone_family = optics::ToConeFamilyConfig(
         optics::FitConeFamily(optics::BuildOptics(est).projector, est.scan.step_begin, est.scan.step_end));
+  timer.Lap("step5_cones_s");
   est.Validate("estimate");
   return out;
+}
+
+// NEES = eᵀ Σ⁻¹ e of the main parameters (report["main_covariance"]) and whether it lies in χ²₁₂'s two-sided
+// 95 % interval [4.4038, 23.3367] (the 0.025 and 0.975 quantiles of χ² with 12 degrees of freedom)
+json MainNees(const json& report, const std::map<std::string, double>& truth) {
+  const json& mc = report.at("main_covariance");
+  const int d = static_cast<int>(mc["names"].size());
+  Eigen::MatrixXd S(d, d);
+  Eigen::VectorXd e(d);
+  std::map<std::string, double> est;
+  for (const json& p : report["parameters"]) est[p["name"].get<std::string>()] = p["estimate"].get<double>();
+  for (int i = 0; i < d; ++i) {
+    const std::string name = mc["names"][i].get<std::string>();
+    e(i) = est.at(name) - truth.at(name);
+    for (int j = 0; j < d; ++j) S(i, j) = mc["matrix"][i][j].get<double>();
+  }
+  // scaled to a unit diagonal (the parameters' units span 10 decades)
+  const Eigen::VectorXd w = S.diagonal().cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd Ss = w.asDiagonal() * S * w.asDiagonal();
+  const Eigen::VectorXd es = w.asDiagonal() * e;
+  const double nees = es.dot(Ss.ldlt().solve(es));
+  constexpr double kLo = 4.4038, kHi = 23.3367;  // χ²₁₂(0.025), χ²₁₂(0.975)
+  return {
+      {"nees", nees}, {"dof", d}, {"interval_95", {kLo, kHi}}, {"inside_95", d == 12 && nees >= kLo && nees <= kHi}};
 }
 
 json CompareWithTruth(const json& report, const optics::LaserScannerConfig& nominal,
                       const optics::LaserScannerConfig& truth) {
   const std::map<std::string, double> t = TrueParameters(nominal, truth);
-  // the data-determined ones whose σ is complete (the prior-held δ, mirror roll and focal point keep their
-  // priors' σ); ρ and Ω_L have σ's given the upstream steps' estimates (their errors not propagated), listed
-  // apart as `conditional`
+  // the main ones (the issue's: the viewports' normals and distances, C_t_L, ρ, fx/fy) and the other
+  // data-determined ones (cx, cy; the mirror's tilt and axis position; the fan's tilt); the prior-held δ,
+  // mirror roll and focal point keep their priors' σ
   const std::set<std::string> main{"camera.fx_px",
                                    "camera.fy_px",
                                    "camera.cx_px",
@@ -408,15 +737,18 @@ json CompareWithTruth(const json& report, const optics::LaserScannerConfig& nomi
                                    "camera_port.tilt_u_rad",
                                    "camera_port.tilt_v_rad",
                                    "camera_port.inner_offset_m",
+                                   "mirror.rho_rad",
                                    "mirror.w_y_rad",
                                    "mirror.w_z_rad",
                                    "mirror.axis_a_m",
                                    "mirror.axis_b_m",
-                                   "laser.w_x_rad"};
-  const std::set<std::string> conditional{"mirror.rho_rad", "laser_port.tilt_u_rad", "laser_port.tilt_v_rad",
-                                          "laser_port.inner_offset_m"};
+                                   "laser.w_x_rad",
+                                   "laser.t_z_m",
+                                   "laser_port.tilt_u_rad",
+                                   "laser_port.tilt_v_rad",
+                                   "laser_port.inner_offset_m"};
   json out = report;
-  double worst = 0.0, worst_conditional = 0.0;
+  double worst = 0.0;
   for (json& p : out["parameters"]) {
     const std::string name = p["name"].get<std::string>();
     const double truth_value = t.at(name);
@@ -424,13 +756,11 @@ json CompareWithTruth(const json& report, const optics::LaserScannerConfig& nomi
     p["true"] = truth_value;
     p["error_over_sigma"] = z;
     p["main"] = main.count(name) > 0;
-    p["conditional"] = conditional.count(name) > 0;
     if (main.count(name)) worst = std::max(worst, std::abs(z));
-    if (conditional.count(name)) worst_conditional = std::max(worst_conditional, std::abs(z));
   }
   out["main_worst_abs_error_over_sigma"] = worst;
-  out["conditional_worst_abs_error_over_sigma"] = worst_conditional;
   out["main_within_3_sigma"] = worst <= 3.0;
+  out["main_nees"] = MainNees(report, t);
   return out;
 }
 

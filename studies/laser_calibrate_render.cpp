@@ -1,5 +1,6 @@
 // The rendered half of `seatwin laser-calibrate`: the truth scanner and its calibration set (laser_calibrate.h).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -229,7 +230,7 @@ optics::LaserScannerConfig TruthScanner(const optics::LaserScannerConfig& nomina
   return t;
 }
 
-void RenderCalibrationSet(const optics::LaserScannerConfig& nominal, const optics::LaserScannerConfig& truth,
+json RenderCalibrationSet(const optics::LaserScannerConfig& nominal, const optics::LaserScannerConfig& truth,
                           const CalibrationSetSize& size, std::uint64_t seed, const fs::path& images_dir, int threads) {
   fs::create_directories(images_dir);
   json manifest;
@@ -242,15 +243,23 @@ void RenderCalibrationSet(const optics::LaserScannerConfig& nominal, const optic
   manifest["cone_family"] = size.cone_family;
   const std::vector<Shot> shots = PlanShots(size, truth, &manifest);
   // one image per worker at a time (each image's randomness is its own stream: any thread count)
+  std::vector<double> seconds(shots.size(), 0.0);
   sim::ParallelFor(threads, shots.size(), 1, [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
       const sensors::laser::LaserImage im = RenderShot(shots[k], truth, seed, k, 1);
       render::WriteScaledImage((images_dir / shots[k].file).string(), im.width, im.height, 1, im.dn.data(), 65535.0f,
                                true);
+      seconds[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
   });
   std::ofstream(images_dir / "manifest.json") << manifest.dump(2) << "\n";
   std::ofstream(images_dir / "nominal.json") << DescriptionToJson(nominal);
+  json timing{{"passive_s", 0.0}, {"stripe_s", 0.0}, {"images", shots.size()}};
+  for (size_t k = 0; k < shots.size(); ++k)
+    timing[shots[k].stripe ? "stripe_s" : "passive_s"] =
+        timing[shots[k].stripe ? "stripe_s" : "passive_s"].get<double>() + seconds[k];
+  return timing;
 }
 
 }  // namespace seatwin::studies

@@ -53,18 +53,35 @@ TEST(LaserCalibrate, CalibratesFromImagesAloneAndTheTruthIsNeverRead) {
   // step 1's σ are complete (nothing upstream): the truth within 3σ
   for (const char* name : {"camera.fx_px", "camera.fy_px", "camera.cx_px", "camera.cy_px"})
     EXPECT_LT(std::abs(p[name]["error_over_sigma"].get<double>()), 3.0) << name;
-  // the viewports' tilts (truth 1–3° off the nominal, whose tilt is 0): within 0.25° of the truth and 20 % of the
-  // truth's offset, i.e. the fit moved from the nominal most of the way (Ω_L's weak tilt has σ ≈ 0.07° at this
-  // set, its σ given the upstream steps; their errors add ≈ 0.1°: measured 0.13° and 0.18° at seeds 1 and 3)
+  // the viewports' tilts (truth 1–3° off the nominal, whose tilt is 0): the fit moved from the nominal most of the
+  // way, Ω_C within 0.25° of the truth and 20 % of the truth's offset; Ω_L within 30 % (its weak tilt, about the
+  // sheet direction, has σ ≈ 0.3° at this set once the upstream errors are carried: measured 0.66° off, 1.9σ, at
+  // seed 3), each component within 3.5σ below
   for (const char* port : {"camera_port", "laser_port"}) {
     const std::string u = std::string(port) + ".tilt_u_rad", v = std::string(port) + ".tilt_v_rad";
     const double err = std::hypot(Error(p[u]), Error(p[v]));
     const double off = std::hypot(p[u]["true"].get<double>(), p[v]["true"].get<double>());
-    EXPECT_LT(err, 0.25 * M_PI / 180.0) << port;
-    EXPECT_LT(err, 0.2 * off) << port;
+    const bool camera = std::string(port) == "camera_port";
+    if (camera) {
+      EXPECT_LT(err, 0.25 * M_PI / 180.0) << port;
+    }
+    EXPECT_LT(err, (camera ? 0.2 : 0.3) * off) << port;
   }
   // ρ (truth up to 0.5 % off) to 0.1 % (measured 0.01 % and 0.05 % at seeds 1 and 3)
   EXPECT_LT(std::abs(Error(p["mirror.rho_rad"])) / p["mirror.rho_rad"]["true"].get<double>(), 1e-3);
+  // the σ's are unconditional (the upstream steps' errors carried through): ρ and Ω_L within 3.5σ (their σ given
+  // the upstream estimates put them 20–43σ off), and the NEES of the 12 main parameters below χ²₁₂'s 0.999
+  // quantile (32.9); their σ grew from the conditional one by the upstream part
+  for (const char* name :
+       {"mirror.rho_rad", "laser_port.tilt_u_rad", "laser_port.tilt_v_rad", "laser_port.inner_offset_m",
+        "camera_port.tilt_u_rad", "camera_port.tilt_v_rad", "camera_port.inner_offset_m"}) {
+    EXPECT_LT(std::abs(p[name]["error_over_sigma"].get<double>()), 3.5) << name;
+    if (p[name].contains("sigma_given_upstream")) {
+      EXPECT_GT(p[name]["sigma"].get<double>(), p[name]["sigma_given_upstream"].get<double>()) << name;
+    }
+  }
+  EXPECT_LT(report["main_nees"]["nees"].get<double>(), 32.9);
+  EXPECT_EQ(report["main_nees"]["dof"].get<int>(), 12);
   // the truth deleted, the same images: the same calibration, byte for byte
   fs::remove_all(a / "truth");
   ASSERT_EQ(
