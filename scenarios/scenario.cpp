@@ -1,6 +1,7 @@
 #include "scenarios/scenario.h"
 
 #include "scenarios/internal/yaml_archive.h"
+#include "scenarios/laser_offline.h"
 #include "sim/dataset.h"
 #include "sim/error.h"
 #include "sim/input_limits.h"
@@ -43,6 +44,9 @@ Scenario LoadScenarioString(const std::string& yaml, const std::string& file, co
                             "'" + *gltf + "' (no such file: " + p.string() + ")");
     *gltf = std::filesystem::absolute(p).lexically_normal().string();
   }
+  // the laser scanner's description (its belief), errors located in that file
+  if (auto& l = s.sensors.laser_scanner; l && l->description)
+    l->belief = LaserDescriptionFromYaml(sim::ReadFile(*l->description), *l->description);
   return s;
 }
 

@@ -83,6 +83,12 @@ struct LaserScannerSensorConfig {
   double row_sigma_px = 0.0;
   optics::LaserScannerConfig model = sensors::laser::VehicleScannerConfig();
   std::optional<LaserImagesConfig> images;  ///< absent: no images written (the default)
+  /// `description: FILE`: the scanner's belief, a description as `seatwin laser-calibrate` writes it
+  /// (calib/laser_scanner.json, or the YAML of calib/laser_scanner.yaml; relative to the scenario's folder).
+  /// The loader reads it into `belief` (a bad file: sim::InputError at its file:line:col); absent: the
+  /// belief is `model`, the truth.
+  std::optional<std::string> description;
+  std::optional<optics::LaserScannerConfig> belief;  ///< not a key: the loaded description
 
   template <class A>
   void Serialize(A* a) {
@@ -92,6 +98,7 @@ struct LaserScannerSensorConfig {
     a->Visit("column_sigma_px", &column_sigma_px, sim::Range{0.0, 100.0});
     a->Visit("row_sigma_px", &row_sigma_px, sim::Range{0.0, 100.0});
     a->Visit("images", &images);
+    a->Visit("description", &description, sim::FileRef{});
     model.Serialize(a);  // the scanner's keys sit beside the mount's
   }
   bool operator==(const LaserScannerSensorConfig&) const = default;

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "scenarios/estimators.h"
 #include "scenarios/sensing.h"
 #include "sim/error.h"
@@ -83,6 +86,44 @@ TEST(Scenario, MissingGltfIsLocated) {
 TEST(Scenario, UnknownNestedKeyNamesItsFullPath) {
   const std::string err = ErrorOf("schema_version: 1\nrandom_seed: 1\nvehicle:\n  mass_kgs: 3\n");
   EXPECT_EQ(err.rfind("s.yaml:4:3: key 'vehicle.mass_kgs': expected one of the known keys (", 0), 0u) << err;
+}
+
+// sensors.laser_scanner.description: FILE (a description as `seatwin laser-calibrate` writes it: JSON, which is
+// YAML) is the scanner's belief; the truth (`model`) stays the scenario's keys; a bad file is located in it
+TEST(Scenario, LaserScannerDescriptionIsTheBelief) {
+  const auto dir = std::filesystem::temp_directory_path() / "seatwin_laser_description";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "good.json") << "{\n  \"camera\": {\"fx_px\": 1234.5, \"fy_px\": 1233.5},\n"
+                                      "  \"laser_port\": {\"inner_offset_m\": 0.0123}\n}\n";
+  std::ofstream(dir / "syntax.json") << "{\n  \"camera\": {\"fx_px\": 1234.5,, }\n";
+  std::ofstream(dir / "key.json") << "{\n  \"camera\": {\"fxx_px\": 1234.5}\n}\n";
+  const auto load = [&](const std::string& file) {
+    return LoadScenarioString(
+        "schema_version: 1\nrandom_seed: 1\nsensors:\n  laser_scanner:\n    description: " + file + "\n", "s.yaml",
+        dir);
+  };
+  const Scenario s = load("good.json");
+  ASSERT_TRUE(s.sensors.laser_scanner && s.sensors.laser_scanner->belief);
+  const auto& l = *s.sensors.laser_scanner;
+  EXPECT_EQ(l.belief->camera.fx_px, 1234.5);
+  EXPECT_EQ(l.belief->camera.fy_px, 1233.5);
+  EXPECT_EQ(l.belief->laser_port.inner_offset_m, 0.0123);
+  EXPECT_NE(l.model.camera.fx_px, 1234.5);  // the truth is not the belief
+  EXPECT_EQ(*l.description, (dir / "good.json").string());
+  EXPECT_EQ(LoadScenarioString(SaveScenario(s), "r.yaml", "."), s);
+  const auto error = [&](const std::string& file) {
+    try {
+      load(file);
+    } catch (const sim::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string syntax = error("syntax.json"), key = error("key.json"), missing = error("none.json");
+  EXPECT_EQ(syntax.rfind((dir / "syntax.json").string() + ":3:1: syntax error", 0), 0u) << syntax;
+  EXPECT_EQ(key.rfind((dir / "key.json").string() + ":2:14: key 'camera.fxx_px'", 0), 0u) << key;
+  EXPECT_EQ(missing.rfind("s.yaml:5:18: key 'sensors.laser_scanner.description': expected an existing file", 0), 0u)
+      << missing;
 }
 
 TEST(Scenario, GpsAndLaserScannerKeysLoadValidateAndRoundTrip) {
