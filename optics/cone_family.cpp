@@ -270,4 +270,40 @@ ConeFamily FromConeFamilyConfig(const ConeFamilyConfig& config, const Eigen::Vec
   return f;
 }
 
+ConeFamilyError ConeFamilyExtraError(const ConeFamily& family, const LaserProjector& projector,
+                                     const std::vector<double>& steps, const SheetSampling& sampling) {
+  ConeFamilyError e;
+  for (const double step : steps) {
+    const StepSheet own = CalibrateStep(projector, step, sampling);
+    const StepSheet fam = ConeFamilySheet(family, projector, step);
+    const MirrorAtStep m = projector.Mirror(step);
+    const double a0 = projector.alpha_begin_rad(), a1 = projector.alpha_end_rad();
+    for (int i = 0; i < 13; ++i) {
+      const LaserRay r = projector.Trace(a0 + (a1 - a0) * (0.03 + 0.94 * i / 12.0), m);
+      if (!r.valid) continue;
+      for (const double t : {0.3, 0.6, 0.9, 1.2}) {
+        const Eigen::Vector3d p = r.water.At(t), u = p.normalized();
+        const Ray3 camera{p - 0.4 * u, u};
+        const Triangulation f = TriangulateCone(fam, camera), s = TriangulateCone(own, camera);
+        if (!s.valid) continue;
+        if (!f.valid) {
+          ++e.family_lost;
+          continue;
+        }
+        const double ef = (f.p_C - p).norm() * 1e3;
+        e.family_mean_mm += ef;
+        e.family_worst_mm = std::max(e.family_worst_mm, ef);
+        e.per_step_mean_mm += (s.p_C - p).norm() * 1e3;
+        ++e.points;
+      }
+    }
+  }
+  if (e.points > 0) {
+    e.family_mean_mm /= e.points;
+    e.per_step_mean_mm /= e.points;
+  }
+  e.extra_mm = e.family_mean_mm - e.per_step_mean_mm;
+  return e;
+}
+
 }  // namespace seatwin::optics

@@ -78,6 +78,17 @@ std::vector<StepSheet> ConeFamilySheets(const ConeFamily& family, const LaserPro
 ConeFamily FitConeFamily(const LaserProjector& projector, double step_begin, double step_end,
                          const ConeFamilyOptions& options = {});
 
+/// The family's extra triangulation error against per-step cones (issue 20's check: ≤ 0.01 mm mean): on each
+/// of `steps`, points on the projector's exact rays (13 fan angles from 3 % to 97 % of the fan, 0.3, 0.6, 0.9 and
+/// 1.2 m into the water), each seen along the ray from 0.4 m before it towards the camera centre, triangulated
+/// by the family's sheet and by the step's own fitted cone (CalibrateStep with `sampling`); millimetres.
+struct ConeFamilyError {
+  double family_mean_mm = 0.0, per_step_mean_mm = 0.0, extra_mm = 0.0, family_worst_mm = 0.0;
+  int points = 0, family_lost = 0;  ///< compared points; points the family's sheet missed
+};
+ConeFamilyError ConeFamilyExtraError(const ConeFamily& family, const LaserProjector& projector,
+                                     const std::vector<double>& steps, const SheetSampling& sampling);
+
 /// The family as a scanner description holds it (its coefficients, not its fit diagnostics), and back:
 /// FromConeFamilyConfig(ToConeFamilyConfig(f), n) gives the same sheets as f when n is the port normal f was
 /// fitted with. @pre config passed LaserScannerConfig::Validate.

@@ -6,6 +6,7 @@
 #    cone-study`, `seatwin laser-scan` and `seatwin mbes sigma-study` run.
 seatwin_add_module(studies
   SOURCES cone_study.cpp plot.cpp laser_calibrate_render.cpp laser_calibrate_images.cpp laser_calibrate_json.cpp
+    laser_calibrate_truth.cpp
   PUBLIC_LIBS seatwin::scenarios seatwin::sensors seatwin::render seatwin::scenes seatwin::sim
     nlohmann_json::nlohmann_json)
 target_compile_definitions(seatwin_studies PRIVATE SEATWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -26,6 +26,11 @@
 
 namespace seatwin::studies {
 
+/// The 12 free parameters of step 2 as the report names them (calib_laser_in_air.h's order).
+inline constexpr const char* kInAirLaserParameterNames[12] = {
+    "mirror.rho_rad",  "mirror.delta_m", "mirror.w_x_rad", "mirror.w_y_rad", "mirror.w_z_rad", "mirror.axis_a_m",
+    "mirror.axis_b_m", "laser.t_x_m",    "laser.t_y_m",    "laser.t_z_m",    "laser.w_x_rad",  "laser.w_y_rad"};
+
 /// How many targets of each kind the rendered set holds.
 struct CalibrationSetSize {
   int in_air_boards = 12;   ///< step 1
@@ -59,7 +64,8 @@ nlohmann::json RenderCalibrationSet(const optics::LaserScannerConfig& nominal, c
 struct CalibrationFromImages {
   optics::LaserScannerConfig estimate;
   /// {"steps": {name: {rms, unit, points, iterations, converged}}, "parameters": [{name, step, estimate,
-  /// sigma, unit}]}: no truth in it
+  /// sigma (unconditional), sigma_given_upstream (steps 3, 2, 4), unit}], "main_covariance": {names, matrix},
+  /// with a cone family "cone_family_extra_mm" and "cone_family"}: no truth in it
   nlohmann::json report;
   /// seconds per stage (detection, each step's solve, covariance propagation): wall time, apart from the
   /// report (which is the same at any thread count)
@@ -71,9 +77,9 @@ struct CalibrationFromImages {
 CalibrationFromImages CalibrateFromImages(const std::filesystem::path& images_dir, int threads);
 
 /// The report's parameters with their true values (the same parametrisation: InAirLaserParameters, PortTilt)
-/// and error/σ added; `main_within_3_sigma` over the main ones whose σ is complete (fx, fy, cx, cy, Ω_C's u,
-/// v, d, the mirror's tilt and axis position, the fan's tilt); `conditional_worst_abs_error_over_sigma` over
-/// ρ and Ω_L, whose σ is given the upstream steps' estimates (their uncertainty is not propagated: not done).
+/// and error/σ added (σ unconditional: the upstream steps' errors carried, docs/laser.md §9.6);
+/// `main_within_3_sigma` over the data-determined ones; `main_nees`: {nees, dof 12, interval_95, inside_95}
+/// of the 12 main parameters of report["main_covariance"].
 nlohmann::json CompareWithTruth(const nlohmann::json& report, const optics::LaserScannerConfig& nominal,
                                 const optics::LaserScannerConfig& truth);
 

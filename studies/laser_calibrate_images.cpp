@@ -335,11 +335,6 @@ void AddParameter(json* report, const char* step, const std::string& name, doubl
       {{"name", name}, {"step", step}, {"estimate", estimate}, {"sigma", sigma}, {"unit", unit}});
 }
 
-// the 12 free parameters of step 2 (calib_laser_in_air.h's order)
-constexpr const char* kInAirLaserNames[12] = {"mirror.rho_rad", "mirror.delta_m",  "mirror.w_x_rad",  "mirror.w_y_rad",
-                                              "mirror.w_z_rad", "mirror.axis_a_m", "mirror.axis_b_m", "laser.t_x_m",
-                                              "laser.t_y_m",    "laser.t_z_m",     "laser.w_x_rad",   "laser.w_y_rad"};
-
 std::vector<optics::InAirLaserPoint> AirPoints(const std::vector<StripeRecord>& r) {
   std::vector<optics::InAirLaserPoint> out;
   for (const StripeRecord& p : r) out.push_back({p.step, p.P_C, 0});
@@ -590,7 +585,7 @@ void ReportParameters(const optics::InAirCameraCalibration& s1, const Step3Out& 
   const optics::LaserJointResult& j = laser.joint;
   for (int i = 0; i < 15; ++i) {
     const int t = i < 12 ? i : i + 1;  // θ index (12: the fixed turn about z_L)
-    const std::string name = i < 12 ? kInAirLaserNames[i] : std::string("laser_port.") + port[i - 12];
+    const std::string name = i < 12 ? kInAirLaserParameterNames[i] : std::string("laser_port.") + port[i - 12];
     const char* unit = i == 0 ? "rad/step" : (i == 1 || (i >= 5 && i <= 9) || i == 14) ? "m" : "rad";
     AddParameter(report, i < 12 ? "2" : "4", name, j.parameters(t), sd(n + t), unit);
     (*report)["parameters"].back()["sigma_given_upstream"] = std::sqrt(std::max(j.covariance(t, t), 0.0));
@@ -629,32 +624,43 @@ Eigen::MatrixXd JointCovariance(const Eigen::MatrixXd& cov_U, const Eigen::Matri
   return V;
 }
 
-// the true values in the report's parametrisation
-std::map<std::string, double> TrueParameters(const optics::LaserScannerConfig& nominal,
-                                             const optics::LaserScannerConfig& truth) {
-  std::map<std::string, double> t;
-  const optics::PinholeConfig& c = truth.camera;
-  const double cam[9] = {c.fx_px, c.fy_px, c.cx_px, c.cy_px, c.k1, c.k2, c.p1, c.p2, c.k3};
-  const char* names[9] = {"fx_px", "fy_px", "cx_px", "cy_px", "k1", "k2", "p1", "p2", "k3"};
-  for (int i = 0; i < 9; ++i) t[std::string("camera.") + names[i]] = cam[i];
-  const auto port = [&](const char* name, const optics::PortConfig& n0, const optics::PortConfig& p) {
-    const Eigen::Vector2d uv = optics::PortTilt(n0.normal.normalized(), p.normal.normalized());
-    t[std::string(name) + ".tilt_u_rad"] = uv.x();
-    t[std::string(name) + ".tilt_v_rad"] = uv.y();
-    t[std::string(name) + ".inner_offset_m"] = p.inner_offset_m;
-  };
-  port("camera_port", nominal.camera_port, truth.camera_port);
-  port("laser_port", nominal.laser_port, truth.laser_port);
-  optics::LaserScannerConfig nominal_air = nominal, truth_air = truth;
-  nominal_air.in_air = truth_air.in_air = true;
-  const optics::LaserProjector true_projector = optics::BuildOptics(truth_air).projector;
-  const Eigen::Matrix<double, 13, 1> x = optics::InAirLaserParameters(optics::BuildOptics(nominal_air).projector,
-                                                                      true_projector.mirror(), true_projector.X_CL());
-  for (int i = 0; i < 12; ++i) t[kInAirLaserNames[i]] = x(i);
-  return t;
-}
-
 }  // namespace
+
+// step 5's check (issue 20): the family's extra triangulation error against per-step cones of the estimated
+// scanner (the description's own per-step fit settings) on 14 steps between the knots, at the scan's ends and
+// both sides of the planar step; and the time to set a full scan's model up from the description (timing)
+void ReportConeFamily(const optics::LaserScannerConfig& est, const optics::ConeFamily& family,
+                      const optics::LaserProjector& projector, json* report, json* timing) {
+  const optics::TriangulationConfig& t = est.triangulation;
+  const optics::SheetSampling sa{.rays = t.fit_rays,
+                                 .points_per_ray = t.fit_points_per_ray,
+                                 .first_m = t.fit_first_m,
+                                 .spacing_m = t.fit_spacing_m};
+  const double s0 = est.scan.step_begin, s1 = est.scan.step_end;
+  std::vector<double> steps;
+  for (const double f :
+       {0.0, 0.031, 0.135, 0.278, 0.409, 0.4865, 0.4993, 0.5004, 0.5033, 0.548, 0.675, 0.819, 0.941, 1.0})
+    steps.push_back(std::round(s0 + (s1 - s0) * f));
+  const optics::ConeFamilyError e = optics::ConeFamilyExtraError(family, projector, steps, sa);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto sheets = optics::ConeFamilySheets(
+      optics::FromConeFamilyConfig(*t.cone_family, est.laser_port.normal.normalized()), projector, est.scan.step_begin,
+      est.scan.step_end);
+  (*timing)["cone_family_setup_ms"] =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  (*timing)["cone_family_setup_steps"] = sheets.size();
+  (*report)["cone_family_extra_mm"] = e.extra_mm;
+  (*report)["cone_family"] = {{"extra_mm", e.extra_mm},
+                              {"family_mean_mm", e.family_mean_mm},
+                              {"per_step_mean_mm", e.per_step_mean_mm},
+                              {"family_worst_mm", e.family_worst_mm},
+                              {"points", e.points},
+                              {"family_lost", e.family_lost},
+                              {"fit_rms_m", family.rms_m},
+                              {"fit_iterations", family.iterations},
+                              {"fit_converged", family.converged},
+                              {"steps", steps}};
+}
 
 CalibrationFromImages CalibrateFromImages(const fs::path& images_dir, int threads) {
   const CalibrationSet s = ReadSet(images_dir);
@@ -692,75 +698,14 @@ CalibrationFromImages CalibrateFromImages(const fs::path& images_dir, int thread
   ReportParameters(s1, s3, u, laser, JointCovariance(cov_U, G, laser.joint.covariance), &report);
   timer.Lap("covariance_s");
   // step 5: the cones of the estimated scanner
-  if (Key(s.manifest, "cone_family", s.manifest_file).get<bool>())
-    est.triangulation.cone_family = optics::ToConeFamilyConfig(
-        optics::FitConeFamily(optics::BuildOptics(est).projector, est.scan.step_begin, est.scan.step_end));
-  timer.Lap("step5_cones_s");
+  if (Key(s.manifest, "cone_family", s.manifest_file).get<bool>()) {
+    const optics::LaserScannerOptics o = optics::BuildOptics(est);
+    const optics::ConeFamily family = optics::FitConeFamily(o.projector, est.scan.step_begin, est.scan.step_end);
+    est.triangulation.cone_family = optics::ToConeFamilyConfig(family);
+    timer.Lap("step5_cones_s");
+    ReportConeFamily(est, family, o.projector, &report, &out.timing);
+  }
   est.Validate("estimate");
-  return out;
-}
-
-// NEES = eᵀ Σ⁻¹ e of the main parameters (report["main_covariance"]) and whether it lies in χ²₁₂'s two-sided
-// 95 % interval [4.4038, 23.3367] (the 0.025 and 0.975 quantiles of χ² with 12 degrees of freedom)
-json MainNees(const json& report, const std::map<std::string, double>& truth) {
-  const json& mc = report.at("main_covariance");
-  const int d = static_cast<int>(mc["names"].size());
-  Eigen::MatrixXd S(d, d);
-  Eigen::VectorXd e(d);
-  std::map<std::string, double> est;
-  for (const json& p : report["parameters"]) est[p["name"].get<std::string>()] = p["estimate"].get<double>();
-  for (int i = 0; i < d; ++i) {
-    const std::string name = mc["names"][i].get<std::string>();
-    e(i) = est.at(name) - truth.at(name);
-    for (int j = 0; j < d; ++j) S(i, j) = mc["matrix"][i][j].get<double>();
-  }
-  // scaled to a unit diagonal (the parameters' units span 10 decades)
-  const Eigen::VectorXd w = S.diagonal().cwiseSqrt().cwiseInverse();
-  const Eigen::MatrixXd Ss = w.asDiagonal() * S * w.asDiagonal();
-  const Eigen::VectorXd es = w.asDiagonal() * e;
-  const double nees = es.dot(Ss.ldlt().solve(es));
-  constexpr double kLo = 4.4038, kHi = 23.3367;  // χ²₁₂(0.025), χ²₁₂(0.975)
-  return {
-      {"nees", nees}, {"dof", d}, {"interval_95", {kLo, kHi}}, {"inside_95", d == 12 && nees >= kLo && nees <= kHi}};
-}
-
-json CompareWithTruth(const json& report, const optics::LaserScannerConfig& nominal,
-                      const optics::LaserScannerConfig& truth) {
-  const std::map<std::string, double> t = TrueParameters(nominal, truth);
-  // the main ones (the issue's: the viewports' normals and distances, C_t_L, ρ, fx/fy) and the other
-  // data-determined ones (cx, cy; the mirror's tilt and axis position; the fan's tilt); the prior-held δ,
-  // mirror roll and focal point keep their priors' σ
-  const std::set<std::string> main{"camera.fx_px",
-                                   "camera.fy_px",
-                                   "camera.cx_px",
-                                   "camera.cy_px",
-                                   "camera_port.tilt_u_rad",
-                                   "camera_port.tilt_v_rad",
-                                   "camera_port.inner_offset_m",
-                                   "mirror.rho_rad",
-                                   "mirror.w_y_rad",
-                                   "mirror.w_z_rad",
-                                   "mirror.axis_a_m",
-                                   "mirror.axis_b_m",
-                                   "laser.w_x_rad",
-                                   "laser.t_z_m",
-                                   "laser_port.tilt_u_rad",
-                                   "laser_port.tilt_v_rad",
-                                   "laser_port.inner_offset_m"};
-  json out = report;
-  double worst = 0.0;
-  for (json& p : out["parameters"]) {
-    const std::string name = p["name"].get<std::string>();
-    const double truth_value = t.at(name);
-    const double z = (p["estimate"].get<double>() - truth_value) / p["sigma"].get<double>();
-    p["true"] = truth_value;
-    p["error_over_sigma"] = z;
-    p["main"] = main.count(name) > 0;
-    if (main.count(name)) worst = std::max(worst, std::abs(z));
-  }
-  out["main_worst_abs_error_over_sigma"] = worst;
-  out["main_within_3_sigma"] = worst <= 3.0;
-  out["main_nees"] = MainNees(report, t);
   return out;
 }
 
