@@ -8,6 +8,7 @@
 #include <random>
 
 #include "optics/calib_camera_viewport.h"
+#include "optics/calib_laser_joint.h"
 #include "optics/calib_laser_viewport.h"
 #include "optics/laser_scanner_config.h"
 
@@ -117,6 +118,74 @@ TEST(CalibLaserViewport, ConvergesFromTheNominalToWithinThreeSigmaWithNoise) {
     for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(err(i)), 3.0 * sig(i)) << i;
     EXPECT_LT(sig.head<2>().maxCoeff(), 0.1 * 3.0 * kDeg);  // resolved
   }
+}
+
+// steps 2 and 4 jointly (calib_laser_joint.h), noise-free: points traced by the true scanner onto planes, in air
+// and in water (truth: ρ +0.3 %, the laser port tilted 2.5° and moved 5 mm); from the nominal, Ω_L to 1e-6 and ρ to
+// 1e-8 relative. Then the influences against a re-solve: every water point moved by 20 µm along z moves the
+// estimate by Σ_k (∂θ/∂P_k)·δP_k to first order (Ω_L's and ρ's change within 5 % of their size)
+TEST(CalibLaserJoint, RecoversNoiseFreeAndItsInfluencesPredictARe_solve) {
+  const Scan water = MakeScan(2.5, 0.005, 0.0, 1);
+  LaserScannerConfig truth = water.truth, nominal = water.nominal;
+  truth.mirror.step_deg *= 1.003;
+  LaserJointInput in{.air = BuildOptics([&] {
+                              auto c = nominal;
+                              c.in_air = true;
+                              return c;
+                            }())
+                                .projector,
+                     .water = BuildOptics(nominal).projector,
+                     .air_points = {},
+                     .water_points = {},
+                     .air_sigma_m = 1e-4,
+                     .water_sigma_m = 1e-4,
+                     .priors = {.delta_prior_sigma_m = 0.0005,
+                                .mirror_roll_prior_sigma_rad = 0.035,
+                                .focal_point_prior_sigma_m = 0.005}};
+  for (const bool in_air : {true, false}) {
+    LaserScannerConfig c = truth;
+    c.in_air = in_air;
+    const LaserProjector pr = BuildOptics(c).projector;
+    for (const double z : {0.5, 0.75, 1.0, 1.2}) {
+      const Plane3 plane{Eigen::Vector3d(0.1 * z, -0.05, -1.0).normalized(), 0.0};
+      const Plane3 pl{plane.normal, z * plane.normal.z()};
+      for (int j = 0; j < 7; ++j) {
+        const double step = -1200.0 + 400.0 * j;
+        for (int i = 0; i < 9; ++i) {
+          const double a = pr.alpha_begin_rad() + (pr.alpha_end_rad() - pr.alpha_begin_rad()) * (0.3 + 0.4 * i / 8.0);
+          const LaserRay r = pr.Trace(a, step);
+          double t = 0.0;
+          if (!r.valid || !IntersectPlane(r.water, pl, &t)) continue;
+          if (in_air)
+            in.air_points.push_back({step, r.water.At(t), 0});
+          else
+            in.water_points.push_back({step, r.water.At(t)});
+        }
+      }
+    }
+  }
+  ASSERT_GT(in.air_points.size(), 150u);
+  ASSERT_GT(in.water_points.size(), 150u);
+  const Eigen::Matrix<double, 13, 1> start13 = InAirLaserParameters(in.air, in.air.mirror(), in.air.X_CL());
+  const Eigen::Vector3d start_uvd(0.0, 0.0, nominal.laser_port.inner_offset_m);
+  const LaserJointResult r = RefineLaserJoint(in, start13, start_uvd);
+  const Eigen::Vector3d n_true = truth.laser_port.normal.normalized();
+  EXPECT_LT(std::acos(std::min(1.0, r.laser_port.normal.dot(n_true))), 1e-6);
+  EXPECT_NEAR(r.laser_port.inner_offset_m, truth.laser_port.inner_offset_m, 1e-6);
+  EXPECT_NEAR(r.mirror.step_rad / (truth.mirror.step_deg * kDeg), 1.0, 1e-8);
+  EXPECT_LT(r.rms_water_m, 1e-8);
+  // the influences against a re-solve from the estimate
+  LaserJointInput moved = in;
+  Eigen::Matrix<double, 16, 1> predicted = Eigen::Matrix<double, 16, 1>::Zero();
+  const Eigen::Vector3d dP(0.0, 0.0, 2e-5);
+  for (size_t k = 0; k < moved.water_points.size(); ++k) {
+    moved.water_points[k].P_C += dP;
+    predicted += r.water_influence[k] * dP;
+  }
+  const LaserJointResult m = RefineLaserJoint(moved, r.parameters.head<13>(), r.parameters.tail<3>());
+  const Eigen::Matrix<double, 16, 1> actual = m.parameters - r.parameters;
+  for (int i : {0, 13, 14, 15}) EXPECT_NEAR(predicted(i), actual(i), 0.05 * std::abs(actual(i)) + 1e-12) << i;
+  EXPECT_GT(std::abs(actual(15)), 1e-6);  // the move is seen
 }
 
 }  // namespace
