@@ -47,6 +47,7 @@ void RunNees(const CalibrateOptions& o, int threads) {
   const optics::LaserScannerConfig nominal = o.quick ? QuickNominalScanner() : optics::LaserScannerConfig{};
   json seeds = json::array();
   int inside = 0;
+  json result;
   for (int i = 0; i < o.nees; ++i) {
     const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
     const fs::path images = out / "nees" / ("seed_" + std::to_string(seed));
@@ -56,13 +57,15 @@ void RunNees(const CalibrateOptions& o, int threads) {
     const json& n = report["main_nees"];
     inside += n["inside_95"].get<bool>() ? 1 : 0;
     seeds.push_back({{"seed", seed}, {"nees", n["nees"]}, {"inside_95", n["inside_95"]}});
+    // written after every seed (a long run can be read while it goes on)
+    result = {{"set", o.quick ? "quick" : "default"},
+              {"dof", 12},
+              {"interval_95", {4.4038, 23.3367}},
+              {"seeds", seeds},
+              {"seeds_done", i + 1},
+              {"nees_fraction_inside_95", static_cast<double>(inside) / (i + 1)}};
+    WriteFile(out / "nees.json", result.dump(2) + "\n");
   }
-  const json result{{"set", o.quick ? "quick" : "default"},
-                    {"dof", 12},
-                    {"interval_95", {4.4038, 23.3367}},
-                    {"seeds", seeds},
-                    {"nees_fraction_inside_95", static_cast<double>(inside) / std::max(1, o.nees)}};
-  WriteFile(out / "nees.json", result.dump(2) + "\n");
   if (o.json)
     std::printf("%s\n", result.dump(2).c_str());
   else
