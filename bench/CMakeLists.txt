@@ -26,6 +26,13 @@ target_link_libraries(seatwin-bench PRIVATE seatwin::bench seatwin::scenarios se
 # next to the seatwin executable: `seatwin bench` execs the sibling file
 set_target_properties(seatwin-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
 
+# the manipulator Monte Carlo (issue 21; bench/manip_mc.cpp), not in CI: ./tools/seatwin-manip-mc --help
+add_executable(seatwin-manip-mc manip_mc.cpp)
+seatwin_set_target_defaults(seatwin-manip-mc)
+target_compile_definitions(seatwin-manip-mc PRIVATE SEATWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(seatwin-manip-mc PRIVATE seatwin::scenarios seatwin::manip seatwin::sensors CLI11::CLI11)
+set_target_properties(seatwin-manip-mc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
+
 if(NOT SEATWIN_BUILD_BENCH)
   return()
 endif()

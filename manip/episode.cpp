@@ -1,9 +1,11 @@
 #include "manip/episode.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <set>
 
 #include "manip/arm_scene.h"
 #include "manip/trajectory.h"
@@ -14,6 +16,8 @@ namespace seatwin::manip {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
+/// how far the optical centre moves with the pan-and-tilt (its 0.08 + 0.10 m tilt lever, manip/models/pan_tilt.urdf)
+constexpr double kOpticalCentreTravel_m = 0.2;
 
 /// The pan-and-tilt angles whose optical axis points from the optical centre at aim_W (Gauss–Newton on
 /// e = z_O(q) − d̂, d̂ the unit direction from the optical centre to the aim point, central-difference Jacobian).
@@ -75,7 +79,9 @@ class Episode {
         scanner_(c.scanner, c.seed, "manipulator.scanner.laser"),
         checker_(arm, c.X_WB, CollisionOptions{.padding_m = c.padding_m}),
         truth_(arm, c.X_WB, world_),
-        planner_(arm.LowerLimits(), arm.UpperLimits(), PlannerWithSeed(c.planner, c.seed)) {
+        planner_(arm.LowerLimits(), arm.UpperLimits(), PlannerWithSeed(c.planner, c.seed)),
+        sigma_arm_(EncoderSigmas(arm, c.encoder_sigma_m, c.encoder_sigma_rad)),
+        sigma_pan_tilt_(EncoderSigmas(pan_tilt, c.encoder_sigma_m, c.encoder_sigma_rad)) {
     result_.world = world_;
     workspace_W_ = Eigen::AlignedBox3d(Eigen::Vector3d(0.0, 0.0, -c.map_resolution_m),
                                        Eigen::Vector3d(c.tank_size_m.x(), c.tank_size_m.y(), ScannerHeightLimit()));
@@ -96,12 +102,25 @@ class Episode {
   double ScannerHeightLimit() const { return c_.X_WB.translation().z() - 0.3; }
   bool Valid(const JointVector& q) const { return arm_.WithinLimits(q) && !checker_.InCollision(q); }
   std::vector<JointVector> WaypointConfigurations() const;
-  void RefreshSnapshot() { checker_.SetObstacles(map_.Snapshot(c_.unknown, workspace_W_)); }
+  void RefreshSnapshot() { checker_.SetObstacles(map_.Snapshot(c_.unknown, workspace_W_, presumed_W_)); }
+  /// After a hold that timed out: the voxels still unknown, except those next to the arm where it stands (within
+  /// padding + one voxel: hidden by the arm itself), are presumed occupied.
+  void Presume(const std::vector<Eigen::Vector3d>& unknown_W);
+  std::array<long long, 3> VoxelKey(const Eigen::Vector3d& p_W) const {
+    const Eigen::Vector3d k = (p_W / c_.map_resolution_m).array().floor();
+    return {std::llround(k.x()), std::llround(k.y()), std::llround(k.z())};
+  }
   /// Advances the clock by dt with the arm moving q_prev → q (linearly), the pan-and-tilt towards aim_W; scans,
   /// checks the true contacts, records the step. Returns whether the planner's snapshot was refreshed.
   bool Step(double dt, const JointVector& q, const Eigen::Vector3d& aim_W);
   void InitialScan(const JointVector& q0);
   TransitResult Transit(int k, const JointVector& goal, const Eigen::Vector3d& goal_W);
+  /// The unknown voxels (workspace box) inside the arm's shapes grown by observe_margin_m at q.
+  std::vector<Eigen::Vector3d> UnobservedAt(const JointVector& q) const;
+  /// The unknown voxels of the earliest state q(t + h), h = dt … observe_ahead_s, with more than observe_max_unknown.
+  std::vector<Eigen::Vector3d> UnobservedAhead(const TimedPath& path, double t) const;
+  /// The guarded-motion step guard (episode.h file header); returns whether it held.
+  bool HoldUntilObserved(const TimedPath& path, double t);
   /// After a failed execution: back along the executed motion to the latest state valid in the current map.
   void Retreat(const Eigen::Vector3d& goal_W);
   void Finish();
@@ -116,11 +135,15 @@ class Episode {
   ArmCollisionChecker checker_;
   TrueWorldChecker truth_;
   JointSpacePlanner planner_;
+  JointVector sigma_arm_, sigma_pan_tilt_;  ///< encoder σ per joint
   Eigen::AlignedBox3d workspace_W_;
   EpisodeResult result_;
   double t_s_ = 0.0, t_last_update_s_ = -1e9;
   int transit_ = -1;
   std::uint64_t next_plan_ = 0;
+  double motion_s_ = 0.0, guard_rests_until_s_ = -1.0;  ///< time in motion; the guard rests until then
+  std::vector<Eigen::Vector3d> presumed_W_;             ///< looked at, unobservable: occupied for the planner
+  std::set<std::array<long long, 3>> presumed_keys_;
   JointVector q_, q_pt_;
 };
 
@@ -159,6 +182,13 @@ bool Episode::Step(double dt, const JointVector& q, const Eigen::Vector3d& aim_W
     const JointVector q_pt = q_pt_prev + s * (q_pt_ - q_pt_prev);
     x.X_WO_true = ScannerPose(arm_, pan_tilt_, c_.X_WB, x.q_arm, q_pt);
     x.X_WO_belief = x.X_WO_true;
+    if (c_.encoder_sigma_m > 0.0 || c_.encoder_sigma_rad > 0.0) {  // the joints as read at t (its image index)
+      const auto k = static_cast<std::uint64_t>(std::llround(std::max(0.0, t) * scanner_.camera_rate_hz()));
+      sim::Rng rng(c_.seed, sim::StreamId("manip.encoders"), k);
+      x.q_arm_belief = ReadJoints(x.q_arm, sigma_arm_, &rng);
+      x.X_WO_belief = ScannerPose(arm_, pan_tilt_, c_.X_WB, x.q_arm_belief, ReadJoints(q_pt, sigma_pan_tilt_, &rng));
+    }
+    x.X_WO_belief = x.X_WO_belief * c_.scanner_mount_error;
     return x;
   };
   const ScanBatchStats scan = scanner_.ScanUntil(t_s_, state_at, &scene_, &map_, arm_, c_.X_WB);
@@ -181,6 +211,75 @@ bool Episode::Step(double dt, const JointVector& q, const Eigen::Vector3d& aim_W
   }
   result_.samples.push_back(sample);
   if (t_s_ - t_last_update_s_ < c_.map_update_period_s - 1e-9) return false;
+  RefreshSnapshot();
+  t_last_update_s_ = t_s_;
+  return true;
+}
+
+std::vector<Eigen::Vector3d> Episode::UnobservedAt(const JointVector& q) const {
+  std::vector<Eigen::Vector3d> unknown;
+  const std::vector<Eigen::Isometry3d> X_BL = arm_.SegmentPoses(q);
+  const double grow = c_.observe_margin_m;
+  // nearer than its minimum range (+ the optical centre's travel with the pan-and-tilt) the scanner sees nothing
+  const Eigen::Vector3d o_W = ScannerPose(arm_, pan_tilt_, c_.X_WB, q_, q_pt_).translation();
+  const double near_m = c_.scanner.min_range_m + kOpticalCentreTravel_m;
+  for (const LinkShape& shape : arm_.model().shapes) {
+    const Eigen::Isometry3d X_WS = c_.X_WB * X_BL[shape.segment] * shape.X_LS;
+    const Eigen::Vector3d r = Eigen::Vector3d::Constant(shape.size.norm() + grow);
+    const Eigen::AlignedBox3d box =
+        Eigen::AlignedBox3d(X_WS.translation() - r, X_WS.translation() + r).intersection(workspace_W_);
+    for (const Eigen::Vector3d& c :
+         map_.UnknownVoxelsWhere(box, [&](const Eigen::Vector3d& c) { return InsideShape(shape, X_WS, c, grow); })) {
+      if ((c - o_W).norm() < near_m || presumed_keys_.count(VoxelKey(c)) > 0) continue;
+      unknown.push_back(c);
+    }
+  }
+  return unknown;
+}
+
+std::vector<Eigen::Vector3d> Episode::UnobservedAhead(const TimedPath& path, double t) const {
+  const int n = static_cast<int>(std::ceil(c_.observe_ahead_s / c_.dt_s - 1e-9));
+  for (int i = 1; i <= n; ++i) {
+    const double t_i = std::min(t + i * c_.dt_s, path.duration_s());
+    std::vector<Eigen::Vector3d> u = UnobservedAt(path.At(t_i));
+    if (static_cast<int>(u.size()) > c_.observe_max_unknown) return u;
+    if (t_i >= path.duration_s()) break;
+  }
+  return {};
+}
+
+void Episode::Presume(const std::vector<Eigen::Vector3d>& unknown_W) {
+  const std::vector<Eigen::Isometry3d> X_BL = arm_.SegmentPoses(q_);
+  const double near = c_.padding_m + c_.map_resolution_m;
+  for (const Eigen::Vector3d& c : unknown_W) {
+    bool by_arm = false;
+    for (const LinkShape& shape : arm_.model().shapes) {
+      by_arm = by_arm || InsideShape(shape, c_.X_WB * X_BL[shape.segment] * shape.X_LS, c, near);
+    }
+    if (by_arm || !presumed_keys_.insert(VoxelKey(c)).second) continue;
+    presumed_W_.push_back(c);
+  }
+}
+
+bool Episode::HoldUntilObserved(const TimedPath& path, double t) {
+  if (c_.observe_ahead_s <= 0.0 || motion_s_ < guard_rests_until_s_) return false;
+  std::vector<Eigen::Vector3d> unknown = UnobservedAhead(path, t);
+  if (unknown.empty()) return false;
+  ++result_.holds;
+  const int max_steps = std::max(1, static_cast<int>(std::ceil(c_.observe_max_hold_s / c_.dt_s - 1e-9)));
+  for (int s = 0; s < max_steps && !unknown.empty(); ++s) {
+    Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : unknown) centroid_W += p;
+    Step(c_.dt_s, q_, centroid_W / static_cast<double>(unknown.size()));
+    result_.hold_s += c_.dt_s;
+    unknown = UnobservedAhead(path, t);
+  }
+  if (!unknown.empty()) {
+    ++result_.hold_timeouts;
+    const std::size_t before = presumed_W_.size();
+    Presume(unknown);
+    if (presumed_W_.size() == before) guard_rests_until_s_ = motion_s_ + c_.observe_ahead_s;
+  }
   RefreshSnapshot();
   t_last_update_s_ = t_s_;
   return true;
@@ -210,15 +309,18 @@ TransitResult Episode::Transit(int k, const JointVector& goal, const Eigen::Vect
   const StepObserver observe = [&](double /*t_local*/, const JointVector& q) {
     const Eigen::Vector3d p_prev_W = (c_.X_WB * arm_.ForwardKinematics(q_)).translation();
     const Eigen::Vector3d p_W = (c_.X_WB * arm_.ForwardKinematics(q)).translation();
+    motion_s_ += c_.dt_s;
     return Step(c_.dt_s, q, AimPoint(p_prev_W, p_W, goal_W, c_.look_ahead_m));
   };
+  const StepGuard guard = [&](const TimedPath& path, double t) { return HoldUntilObserved(path, t); };
   const StateValidity valid = [&](const JointVector& q) { return Valid(q); };
   TransitResult r;
   for (int attempt = 0; attempt <= c_.max_recoveries && !r.reached; ++attempt) {
     if (attempt > 0) Retreat(goal_W);
     const ExecutionTrace trace = ExecuteWithReplanning(q_, goal, planner_, valid, arm_.VelocityLimits(), observe,
-                                                       ExecutionOptions{c_.dt_s, c_.max_replans}, next_plan_);
+                                                       ExecutionOptions{c_.dt_s, c_.max_replans}, next_plan_, guard);
     next_plan_ += static_cast<std::uint64_t>(trace.replans) + 1;
+    result_.plan_wall_s.insert(result_.plan_wall_s.end(), trace.plan_wall_s.begin(), trace.plan_wall_s.end());
     result_.plans += trace.replans + 1;
     r.reached = trace.reached;
     r.replans += trace.replans + (attempt > 0 ? 1 : 0);
@@ -252,6 +354,7 @@ void Episode::Finish() {
   for (const EpisodeSample& s : result_.samples) clearance = std::min(clearance, s.clearance_m);
   result_.min_clearance_m = clearance;
   result_.images = scanner_.images_taken();
+  result_.presumed_voxels = presumed_W_.size();
   result_.map_score = ScoreMap(map_, world_, workspace_W_);
   result_.occupied_voxels_W = map_.OccupiedVoxelCentres();
 }

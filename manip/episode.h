@@ -13,12 +13,23 @@
 /// Pan-and-tilt: every control step it turns at its velocity limits towards the aim point
 ///   a = p_WT + min(look_ahead_m, |g − p_WT|) · û,  û ∝ v̂ + ĝ: the bisector of the tool's direction of motion
 ///   over the last step and the direction to g, the transit's goal tool position (ĝ alone while it stands still)
-/// so the scanner looks where the plan takes the tool and where it must go. Between control steps the arm and
-/// pan-and-tilt are interpolated linearly (the scanner's images fall between steps). Recovery: a transit whose
-/// execution fails retreats and tries again (EpisodeConfig::max_recoveries). Recovery: a transit whose execution fails
-/// retreats and tries again (EpisodeConfig::max_recoveries). Determinism: the scanner's images draw from Rng(seed,
-/// "laser.image", k), plan p of the episode from Rng(seed, "manip.rrt_connect", p); nothing depends on wall time or
-/// thread count.
+/// so the scanner looks where the plan takes the tool and where it must go.
+/// Guarded motion (EpisodeConfig::observe_ahead_s > 0; what the thesis's optimistic unknown = free lacks): the
+/// scanner on the head sees only part of the space the next motion sweeps (it sits 0.25 m +x of the head, the arm
+/// hides what is behind it), so before every step the voxels inside the arm's shapes at the path's states
+///   q(t + h), h = dt, 2 dt, …, observe_ahead_s
+/// are looked up; unknown ones in the workspace box, farther from the optical centre than the scanner's minimum
+/// range + 0.2 m (nearer it cannot observe: there the guard is as blind as the thesis's planner), mean the motion would
+/// enter unobserved space: the arm holds (the clock, the scanner and the map updates run on) and the pan-and-tilt aims
+/// at the centroid of the unknown voxels of the earliest such state, until they are observed (the rest of the path is
+/// then re-checked and replanned on a conflict, before the arm moves) or the hold times out: then the voxels still
+/// unknown (e.g. inside a solid whose surface the scanner saw, or behind it) are presumed occupied for the planner —
+/// unless they lie next to the arm where it stands (hidden by the arm itself) — so the rest of the path, if it enters
+/// them, is aborted and replanned around them. Between control steps the arm and pan-and-tilt are interpolated linearly
+/// (the scanner's images fall between steps). Recovery: a transit whose execution fails retreats and tries again
+/// (EpisodeConfig::max_recoveries). Determinism: the scanner's images draw from Rng(seed, "laser.image", k), the joint
+/// readings at image k from Rng(seed, "manip.encoders", k), plan p of the episode from Rng(seed, "manip.rrt_connect",
+/// p); nothing depends on wall time or thread count.
 
 #include <cstdint>
 #include <string>
@@ -52,6 +63,11 @@ struct EpisodeConfig {
   double map_update_period_s = 0.5;  ///< the planner's snapshot is refreshed (and the path re-checked) this often
   double padding_m = 0.03;           ///< the arm's shapes grown by this against the map
   double look_ahead_m = 0.6;
+  /// joint readings (manip/scanner_loop.h ReadJoints): σ of a prismatic (m) and a revolute (rad) joint's reading,
+  /// arm and pan-and-tilt; the scans are placed (and the arm's own points removed) at the joints as read
+  double encoder_sigma_m = 0.0, encoder_sigma_rad = 0.0;
+  /// the believed optical frame in the true one (a scanner–arm miscalibration): X_WO_belief = X_WO(q_read) · E
+  Eigen::Isometry3d scanner_mount_error = Eigen::Isometry3d::Identity();
   double true_check_step = 0.01;  ///< joint-space step of the exact contact checks along executed motion
   std::vector<Eigen::Vector2d> sweep_pan_tilt_rad;  ///< unknown = occupied: pan-and-tilt poses of the initial sweep
   int sweep_scans_per_pose = 1;
@@ -60,6 +76,15 @@ struct EpisodeConfig {
   /// meet newly mapped voxels, or the iterations ran out) retreats along its executed motion to the latest state
   /// the map allows and executes again, at most this many times
   int max_recoveries = 3;
+  /// Guarded motion ("look before you move", manip/episode.h file header): before every control step, the arm's
+  /// link shapes grown by observe_margin_m at the path's states over the next observe_ahead_s must lie in observed
+  /// space (at most observe_max_unknown unknown voxels inside the workspace box); else the arm holds and the
+  /// pan-and-tilt looks at the unknown voxels, for at most observe_max_hold_s (then the guard rests for
+  /// observe_ahead_s of motion: space the scanner cannot see from there). observe_ahead_s = 0: off (the thesis).
+  double observe_ahead_s = 0.0;
+  double observe_margin_m = 0.0;
+  int observe_max_unknown = 0;
+  double observe_max_hold_s = 3.0;
   PlannerOptions planner;
   ScannerLoopConfig scanner;
 };
@@ -99,7 +124,13 @@ struct EpisodeResult {
   double tool_path_length_m = 0.0;
   double joint_path_length = 0.0;  ///< joint-space (m and rad mixed)
   int plans = 0;
-  int recoveries = 0;  ///< retreat-and-retry attempts
+  int recoveries = 0;     ///< retreat-and-retry attempts
+  int holds = 0;          ///< guarded-motion holds (the next motion entered unobserved space)
+  int hold_timeouts = 0;  ///< of them, ended by observe_max_hold_s with the space still unobserved
+  double hold_s = 0.0;    ///< time spent holding
+  std::size_t presumed_voxels = 0;
+  std::vector<double> plan_wall_s;  ///< wall time of every plan (s): benches only, never an output  ///< unknown voxels
+                                    ///< presumed occupied after holds that timed out
   std::uint64_t images = 0;
   std::size_t points_inserted = 0, arm_points_removed = 0;
   MapScore map_score;

@@ -63,6 +63,25 @@ std::size_t OccupancyMap::SetFreeWhere(const Eigen::AlignedBox3d& box_W,
   return count;
 }
 
+std::vector<Eigen::Vector3d> OccupancyMap::UnknownVoxelsWhere(
+    const Eigen::AlignedBox3d& box_W, const std::function<bool(const Eigen::Vector3d&)>& inside) const {
+  std::vector<Eigen::Vector3d> unknown;
+  if (box_W.isEmpty()) return unknown;
+  const octomap::OcTreeKey lo = tree_->coordToKey(ToOcto(box_W.min()));
+  const octomap::OcTreeKey hi = tree_->coordToKey(ToOcto(box_W.max()));
+  for (unsigned x = lo[0]; x <= hi[0]; ++x) {
+    for (unsigned y = lo[1]; y <= hi[1]; ++y) {
+      for (unsigned z = lo[2]; z <= hi[2]; ++z) {
+        const octomap::OcTreeKey key(x, y, z);
+        const octomap::point3d c = tree_->keyToCoord(key);
+        const Eigen::Vector3d c_W(c.x(), c.y(), c.z());
+        if (inside(c_W) && tree_->search(key) == nullptr) unknown.push_back(c_W);
+      }
+    }
+  }
+  return unknown;
+}
+
 Eigen::Vector3d OccupancyMap::VoxelCentre(const Eigen::Vector3d& p_W) const {
   const octomap::point3d c = tree_->keyToCoord(tree_->coordToKey(p_W.x(), p_W.y(), p_W.z()));
   return Eigen::Vector3d(c.x(), c.y(), c.z());
@@ -102,9 +121,17 @@ std::size_t OccupancyMap::FreeVoxelCount() const {
   return count;
 }
 
-std::shared_ptr<const octomap::OcTree> OccupancyMap::Snapshot(UnknownSpace unknown,
-                                                              const Eigen::AlignedBox3d& workspace_W) const {
+std::shared_ptr<const octomap::OcTree> OccupancyMap::Snapshot(
+    UnknownSpace unknown, const Eigen::AlignedBox3d& workspace_W,
+    const std::vector<Eigen::Vector3d>& presumed_occupied_W) const {
   auto copy = std::make_shared<octomap::OcTree>(*tree_);
+  if (!presumed_occupied_W.empty()) {
+    for (const Eigen::Vector3d& p : presumed_occupied_W) {
+      const octomap::OcTreeKey key = copy->coordToKey(ToOcto(p));
+      if (tree_->search(key) == nullptr) copy->setNodeValue(key, copy->getClampingThresMaxLog(), true);
+    }
+    copy->updateInnerOccupancy();
+  }
   if (unknown == UnknownSpace::kFree || workspace_W.isEmpty()) return copy;
   const octomap::OcTreeKey lo = copy->coordToKey(ToOcto(workspace_W.min()));
   const octomap::OcTreeKey hi = copy->coordToKey(ToOcto(workspace_W.max()));

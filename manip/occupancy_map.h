@@ -46,6 +46,11 @@ class OccupancyMap {
   /// arm itself fills, where no obstacle can be). Returns the number of voxels set.
   std::size_t SetFreeWhere(const Eigen::AlignedBox3d& box_W, const std::function<bool(const Eigen::Vector3d&)>& inside);
 
+  /// Centres of the full-resolution voxels overlapping box_W whose centre satisfies `inside` and that no ray has
+  /// reached (unknown), in key order (x, then y, then z).
+  std::vector<Eigen::Vector3d> UnknownVoxelsWhere(const Eigen::AlignedBox3d& box_W,
+                                                  const std::function<bool(const Eigen::Vector3d&)>& inside) const;
+
   /// Centre of the leaf voxel (at full resolution) containing p_W.
   Eigen::Vector3d VoxelCentre(const Eigen::Vector3d& p_W) const;
 
@@ -59,7 +64,10 @@ class OccupancyMap {
   /// An immutable copy of the tree for collision checks. With UnknownSpace::kOccupied every unknown voxel that
   /// overlaps workspace_W is set occupied in the copy (the map itself is unchanged); outside workspace_W unknown stays
   /// free.
-  std::shared_ptr<const octomap::OcTree> Snapshot(UnknownSpace unknown, const Eigen::AlignedBox3d& workspace_W) const;
+  /// Every voxel containing a point of presumed_occupied_W that is still unknown is set occupied in the copy too
+  /// (space looked at and found unobservable, e.g. inside a solid: manip/episode.h, guarded motion).
+  std::shared_ptr<const octomap::OcTree> Snapshot(UnknownSpace unknown, const Eigen::AlignedBox3d& workspace_W,
+                                                  const std::vector<Eigen::Vector3d>& presumed_occupied_W = {}) const;
 
  private:
   double resolution_m_;

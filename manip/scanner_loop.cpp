@@ -24,6 +24,25 @@ std::vector<Eigen::Vector3d> RemoveArmPoints(const std::vector<Eigen::Vector3d>&
   return kept;
 }
 
+JointVector EncoderSigmas(const ArmKinematics& chain, double sigma_m, double sigma_rad) {
+  JointVector sigma(chain.dof());
+  int j = 0;
+  for (const KDL::Segment& segment : chain.model().chain.segments) {
+    const KDL::Joint& joint = segment.getJoint();
+    if (joint.getType() == KDL::Joint::None) continue;
+    const bool prismatic = joint.getType() == KDL::Joint::TransAxis || joint.getType() == KDL::Joint::TransX ||
+                           joint.getType() == KDL::Joint::TransY || joint.getType() == KDL::Joint::TransZ;
+    sigma[j++] = prismatic ? sigma_m : sigma_rad;
+  }
+  return sigma;
+}
+
+JointVector ReadJoints(const JointVector& q, const JointVector& sigma, sim::Rng* rng) {
+  JointVector read = q;
+  for (int j = 0; j < q.size(); ++j) read[j] += sigma[j] * rng->Normal();
+  return read;
+}
+
 ScannerLoop::ScannerLoop(const ScannerLoopConfig& config, std::uint64_t seed, const std::string& key_prefix)
     : config_(config),
       seed_(seed),
@@ -55,7 +74,8 @@ ScanBatchStats ScannerLoop::ScanUntil(double t_s, const std::function<ScannerSta
       }
       points_W.push_back(x.X_WO_belief * p.p_C);
     }
-    const std::vector<Eigen::Vector3d> kept = RemoveArmPoints(points_W, arm_belief, X_WB_belief, x.q_arm,
+    const JointVector& q_read = x.q_arm_belief.size() > 0 ? x.q_arm_belief : x.q_arm;
+    const std::vector<Eigen::Vector3d> kept = RemoveArmPoints(points_W, arm_belief, X_WB_belief, q_read,
                                                               config_.arm_margin_m);
     map->InsertScan(x.X_WO_belief.translation(), kept, config_.max_range_m);
     ++stats.images;
@@ -63,7 +83,8 @@ ScanBatchStats ScannerLoop::ScanUntil(double t_s, const std::function<ScannerSta
     stats.arm_points += points_W.size() - kept.size();
     stats.inserted += kept.size();
   }
-  ClearArmVolume(*map, arm_belief, X_WB_belief, state_at(t_s).q_arm);
+  const ScannerState end = state_at(t_s);
+  ClearArmVolume(*map, arm_belief, X_WB_belief, end.q_arm_belief.size() > 0 ? end.q_arm_belief : end.q_arm);
   return stats;
 }
 

@@ -7,9 +7,10 @@
 ///
 /// Image k is taken at t_k = k / camera_rate_hz, mirror step steps[k mod n] (the scanner's scan pattern), from
 /// the optical frame's TRUE pose X_WO(t_k) (the arm and the pan-and-tilt at t_k); its points are placed with the
-/// BELIEVED pose (from the kinematics the arm believes: identical unless a calibration error is set) and
+/// BELIEVED pose (from the kinematics the arm believes, at the joints as read: identical unless a calibration
+/// error or encoder noise is set) and
 ///   0. points nearer than min_range_m dropped;
-///   1. the arm's own points dropped by its model (RemoveArmPoints, at the believed q(t_k));
+///   1. the arm's own points dropped by its model (RemoveArmPoints, at the read q(t_k));
 ///   2. the rest inserted as rays from the believed optical centre (OccupancyMap::InsertScan);
 /// and after each batch of images the arm's volume is cleared (ClearArmVolume), so the map never holds the arm.
 /// Frames: W world (z up in the manipulator's tank), O the scanner's optical frame = the laser camera's C
@@ -27,6 +28,7 @@
 #include "optics/laser_scanner_config.h"
 #include "optics/stripe_cloud.h"
 #include "sensors/laser/laser_stripes.h"
+#include "sim/rng.h"
 
 namespace seatwin::manip {
 
@@ -47,6 +49,7 @@ optics::LaserScannerConfig ManipulatorScannerConfig();
 /// and believed.
 struct ScannerState {
   JointVector q_arm;
+  JointVector q_arm_belief;  ///< the arm's joints as read (its own points, its volume); empty: q_arm
   Eigen::Isometry3d X_WO_true = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d X_WO_belief = Eigen::Isometry3d::Identity();
 };
@@ -82,6 +85,14 @@ class ScannerLoop {
   optics::StripeTriangulator triangulator_;
   std::uint64_t next_image_ = 0;
 };
+
+/// Joint readings (encoders): every reading is q_read,j = q_j + n_j, n_j ~ N(0, σ_j²) independent and white
+/// (quantisation and read-out noise; no bias, no backlash). σ_j = sigma_m for a prismatic joint, sigma_rad for a
+/// revolute one (docs/manipulation.md, "Joint readings", states the grade).
+JointVector EncoderSigmas(const ArmKinematics& chain, double sigma_m, double sigma_rad);
+
+/// q + n, n_j = σ_j · N(0, 1) drawn from *rng in joint order. @pre sigma.size() == q.size()
+JointVector ReadJoints(const JointVector& q, const JointVector& sigma, sim::Rng* rng);
 
 /// The points of `points_W` outside every link shape grown by margin_m at q (the arm's own returns removed).
 std::vector<Eigen::Vector3d> RemoveArmPoints(const std::vector<Eigen::Vector3d>& points_W, const ArmKinematics& arm,

@@ -1,6 +1,7 @@
 #include "manip/trajectory.h"
 
 #include <algorithm>
+#include <chrono>
 
 namespace seatwin::manip {
 
@@ -45,16 +46,32 @@ JointPath Remaining(const TimedPath& timed, double t, const JointVector& q_now) 
 ExecutionTrace ExecuteWithReplanning(const JointVector& start, const JointVector& goal,
                                      const JointSpacePlanner& planner, const StateValidity& valid,
                                      const JointVector& v_max, const StepObserver& observe,
-                                     const ExecutionOptions& options, std::uint64_t first_plan_index) {
+                                     const ExecutionOptions& options, std::uint64_t first_plan_index,
+                                     const StepGuard& guard) {
   ExecutionTrace trace;
   trace.t_s.push_back(0.0);
   trace.q.push_back(start);
-  PlanResult plan = planner.Plan(start, goal, valid, first_plan_index);
+  const auto timed_plan = [&](const JointVector& from, std::uint64_t index) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PlanResult p = planner.Plan(from, goal, valid, index);
+    trace.plan_wall_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return p;
+  };
+  PlanResult plan = timed_plan(start, first_plan_index);
   double t_episode = 0.0;
+  const auto conflict = [&](const TimedPath& timed, double t, const JointVector& q) {
+    return FirstInvalidSegment(Remaining(timed, t, q), valid, planner.options().motion_step) >= 0;
+  };
   while (plan.solved()) {
     const TimedPath timed = TimeParametrise(plan.path, v_max);
     bool aborted = false;
     for (double t = options.dt_s; !aborted; t += options.dt_s) {
+      const double t_before = std::min(t - options.dt_s, timed.duration_s());
+      if (guard && guard(timed, t_before) && conflict(timed, t_before, trace.q.back())) {
+        aborted = true;  // what the guard's look revealed blocks the rest: replan from here, before moving
+        t_episode += t_before;
+        break;
+      }
       const double t_clamped = std::min(t, timed.duration_s());
       const JointVector q = timed.At(t_clamped);
       trace.t_s.push_back(t_episode + t_clamped);
@@ -64,8 +81,7 @@ ExecutionTrace ExecuteWithReplanning(const JointVector& start, const JointVector
         trace.reached = true;
         return trace;
       }
-      if (world_changed &&
-          FirstInvalidSegment(Remaining(timed, t_clamped, q), valid, planner.options().motion_step) >= 0) {
+      if (world_changed && conflict(timed, t_clamped, q)) {
         aborted = true;
         t_episode += t_clamped;
       }
@@ -73,7 +89,7 @@ ExecutionTrace ExecuteWithReplanning(const JointVector& start, const JointVector
     trace.abort_steps.push_back(static_cast<int>(trace.q.size()) - 1);
     if (trace.replans == options.max_replans) break;
     ++trace.replans;
-    plan = planner.Plan(trace.q.back(), goal, valid, first_plan_index + trace.replans);
+    plan = timed_plan(trace.q.back(), first_plan_index + trace.replans);
   }
   return trace;
 }

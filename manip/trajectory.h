@@ -42,17 +42,26 @@ struct ExecutionTrace {
   std::vector<double> t_s;       ///< time of every executed step
   JointPath q;                   ///< configuration at every executed step (start first)
   std::vector<int> abort_steps;  ///< indices into q where a plan was aborted
+  /// wall time of every Plan call (s): for benches only, never an output (not deterministic)
+  std::vector<double> plan_wall_s;
 };
 
 /// Called after every executed step with (time, configuration); returns true when the world changed since the
 /// last call (so the rest of the path must be re-checked).
 using StepObserver = std::function<bool(double t_s, const JointVector& q)>;
 
-/// Plans start → goal and follows it, replanning on conflicts (file header). Plan k of the episode uses
-/// plan_index = first_plan_index + k.
+/// Called before every step with the timed path being followed and the time t along it (the arm at path.At(t)):
+/// it may hold the arm there (the caller's clock and scanner run on: e.g. to look at the space the next motion
+/// enters before entering it) and returns true when the world changed while it held, so that the rest of the path
+/// is re-checked (and aborted and replanned on a conflict) before the step is taken. Empty: never holds.
+using StepGuard = std::function<bool(const TimedPath& path, double t_s)>;
+
+/// Plans start → goal and follows it, replanning on conflicts (file header); before each step the guard (if any)
+/// may hold. Plan k of the episode uses plan_index = first_plan_index + k.
 ExecutionTrace ExecuteWithReplanning(const JointVector& start, const JointVector& goal,
                                      const JointSpacePlanner& planner, const StateValidity& valid,
                                      const JointVector& v_max, const StepObserver& observe,
-                                     const ExecutionOptions& options = {}, std::uint64_t first_plan_index = 0);
+                                     const ExecutionOptions& options = {}, std::uint64_t first_plan_index = 0,
+                                     const StepGuard& guard = {});
 
 }  // namespace seatwin::manip

@@ -12,6 +12,7 @@
 ///       map: {resolution_m: 0.02, unknown: free, update_period_s: 0.5, padding_m: 0.03}
 ///       planner: {max_iterations: 20000, range: 0.5, motion_step: 0.02}
 ///       scanner: {look_ahead_m: 0.6, laser: {...optics::LaserScannerConfig}}
+///       guard: {ahead_s: 1.0, margin_m: 0.0, max_unknown: 0, max_hold_s: 3.0}   # look before moving (0 s: off)
 ///
 /// Obstacle kinds: box (size_m = full extents), cylinder or cup (size_m = radius, radius, height; axis the
 /// obstacle frame's z, centred), sphere (size_m = radius, radius, radius); X_WO the obstacle's centre in W.
@@ -102,6 +103,24 @@ struct ManipScannerConfig {
   bool operator==(const ManipScannerConfig&) const = default;
 };
 
+/// Guarded motion (manip/episode.h): before each step the arm's shapes over the next ahead_s of the path must lie
+/// in observed space, else the arm holds while the pan-and-tilt looks there (at most max_hold_s). ahead_s = 0: off.
+struct ManipGuardConfig {
+  double ahead_s = 0.0;
+  double margin_m = 0.0;  ///< the shapes grown by this for the look-up
+  int max_unknown = 0;    ///< unknown voxels tolerated in one state
+  double max_hold_s = 3.0;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("ahead_s", &ahead_s, sim::Range{0.0, 100.0});
+    a->Visit("margin_m", &margin_m, sim::Range{0.0, 1.0});
+    a->Visit("max_unknown", &max_unknown, sim::Range{0, 1000000});
+    a->Visit("max_hold_s", &max_hold_s, sim::Range{0.0, 1000.0});
+  }
+  bool operator==(const ManipGuardConfig&) const = default;
+};
+
 struct ManipulatorSection {
   Eigen::Vector3d tank_size_m{4.5, 3.5, 2.0};
   sim::PoseConfig X_WB{.translation_m = {0.3, 0.35, 1.5}, .rpy_deg = {0.0, 0.0, 0.0}};
@@ -117,6 +136,7 @@ struct ManipulatorSection {
   ManipMapConfig map;
   ManipPlannerConfig planner;
   ManipScannerConfig scanner;
+  ManipGuardConfig guard;
 
   template <class A>
   void Serialize(A* a) {
@@ -133,6 +153,7 @@ struct ManipulatorSection {
     a->Visit("map", &map);
     a->Visit("planner", &planner);
     a->Visit("scanner", &scanner);
+    a->Visit("guard", &guard);
   }
   /// @throws sim::InputError naming manipulator.<key> (fewer than two way-points, a bad laser section).
   void Validate() const;

@@ -96,6 +96,10 @@ void AddMetrics(const manip::EpisodeResult& r, std::map<std::string, double>* me
   m["manip.replans_first_transit"] = r.transits.empty() ? 0.0 : r.transits.front().replans;
   m["manip.plans"] = r.plans;
   m["manip.recoveries"] = r.recoveries;
+  m["manip.holds"] = r.holds;
+  m["manip.hold_timeouts"] = r.hold_timeouts;
+  m["manip.hold_s"] = r.hold_s;
+  m["manip.presumed_voxels"] = static_cast<double>(r.presumed_voxels);
   m["manip.collisions"] = r.collision_steps;
   m["manip.contacts"] = r.contacts;
   m["manip.min_clearance_m"] = r.min_clearance_m;
@@ -148,6 +152,10 @@ manip::EpisodeConfig ToEpisodeConfig(const ManipulatorSection& s, std::uint64_t 
   c.planner.range = s.planner.range;
   c.planner.motion_step = s.planner.motion_step;
   c.look_ahead_m = s.scanner.look_ahead_m;
+  c.observe_ahead_s = s.guard.ahead_s;
+  c.observe_margin_m = s.guard.margin_m;
+  c.observe_max_unknown = s.guard.max_unknown;
+  c.observe_max_hold_s = s.guard.max_hold_s;
   c.scanner = manip::ScannerLoopConfig{s.scanner.laser, s.scanner.arm_margin_m, s.scanner.max_range_m,
                                        s.scanner.min_range_m, s.scanner.column_sigma_px};
   return c;

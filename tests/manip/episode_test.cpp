@@ -137,5 +137,55 @@ TEST(ManipScannerLoop, RemoveArmPointsDropsTheArmsOwnPointsOnly) {
   EXPECT_EQ(kept[0], off_W);
 }
 
+// Joint readings (ReadJoints with EncoderSigmas): a scanned point r = 1.2 m along the optical axis placed from
+// the joints as read scatters with the first-order covariance  Σ_p = J Σ_q Jᵀ  (J = ∂p/∂(q_arm, q_pan_tilt),
+// central differences; Σ_q = diag σ², σ = 1e-4 m on the two gantry joints, 2e-4 rad on the revolute ones):
+// the Monte Carlo of the readings (4000 draws) against trace(Σ_p) within 6 % (the sample trace's relative
+// 1σ is ≈ √(2/N_eff) ≈ 3 %), and the mean within 4σ of the true point.
+TEST(ManipScannerLoop, JointReadingNoisePlacesPointsWithTheFirstOrderCovariance) {
+  Rig rig;
+  const JointVector s_arm = EncoderSigmas(rig.arm, 1e-4, 2e-4), s_pt = EncoderSigmas(rig.pan_tilt, 1e-4, 2e-4);
+  ASSERT_EQ(s_arm.size(), 8);
+  EXPECT_EQ(s_arm(0), 1e-4);  // gantry x, y: prismatic
+  EXPECT_EQ(s_arm(1), 1e-4);
+  for (int j = 2; j < 8; ++j) EXPECT_EQ(s_arm(j), 2e-4) << j;
+  EXPECT_EQ(s_pt, Eigen::Vector2d(2e-4, 2e-4));
+  JointVector q = Hanging(1.2, 1.1);
+  q.tail<6>() << 0.3, 0.6, -1.2, 0.1, 0.6, -0.2;
+  const Eigen::Vector2d q_pt(0.4, 0.7);
+  const auto point = [&](const JointVector& qa, const JointVector& qp) {
+    return Eigen::Vector3d(ScannerPose(rig.arm, rig.pan_tilt, BaseInTank(), qa, qp) * Eigen::Vector3d(0, 0, 1.2));
+  };
+  Eigen::Matrix<double, 3, 10> J;
+  for (int j = 0; j < 10; ++j) {
+    JointVector a = q, b = q;
+    Eigen::Vector2d pa = q_pt, pb = q_pt;
+    if (j < 8)
+      a(j) += 1e-6, b(j) -= 1e-6;
+    else
+      pa(j - 8) += 1e-6, pb(j - 8) -= 1e-6;
+    J.col(j) = (point(a, pa) - point(b, pb)) / 2e-6;
+  }
+  Eigen::Matrix<double, 10, 1> var;
+  var << s_arm.array().square(), s_pt.array().square();
+  const double trace_predicted = (J * var.asDiagonal() * J.transpose()).trace();
+  const Eigen::Vector3d p_true = point(q, q_pt);
+  const int n = 4000;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double sum_sq = 0.0;
+  for (int k = 0; k < n; ++k) {
+    sim::Rng rng(7, sim::StreamId("manip.encoders"), static_cast<std::uint64_t>(k));
+    const JointVector qa = ReadJoints(q, s_arm, &rng), qp = ReadJoints(q_pt, s_pt, &rng);
+    const Eigen::Vector3d d = point(qa, qp) - p_true;
+    sum += d;
+    sum_sq += d.squaredNorm();
+  }
+  const Eigen::Vector3d mean = sum / n;
+  const double trace_sample = sum_sq / n - mean.squaredNorm();
+  EXPECT_NEAR(trace_sample / trace_predicted, 1.0, 0.06) << trace_sample << " vs " << trace_predicted;
+  EXPECT_LT(mean.norm(), 4.0 * std::sqrt(trace_predicted / n));
+  EXPECT_GT(std::sqrt(trace_predicted), 2e-4);  // the lever arms make it more than one reading's σ
+}
+
 }  // namespace
 }  // namespace seatwin::manip

@@ -275,6 +275,65 @@ TEST(ManipExecution, ADiscoveryOffThePathKeepsThePlan) {
   EXPECT_EQ(trace.replans, 0);
 }
 
+/// Executes 0.8 → 2.6 m in X on an empty map with a step guard that, when the path 0.5 s ahead of t reaches
+/// x_look, "looks" there (the wall's scan arrives) and reports a change; `hold` makes it also report a change at
+/// every other call without mapping anything.
+ExecutionTrace RunWithGuard(World& world, double x_look, bool reveal, bool hold, int* look_step) {
+  const JointSpacePlanner planner(world.arm.LowerLimits(), world.arm.UpperLimits(), TestOptions(5));
+  int steps = 0;
+  bool looked = false;
+  const StepObserver observe = [&](double, const JointVector&) {
+    ++steps;
+    return false;
+  };
+  const StepGuard guard = [&](const TimedPath& path, double t) {
+    if (looked || path.At(t + 0.5)(0) < x_look) return hold && steps % 2 == 0;
+    looked = true;
+    *look_step = steps;
+    if (reveal) InsertSolid(world.map, Wall(), Eigen::Vector3d(path.At(t)(0), 1.0, 2.5));
+    world.Refresh();
+    return true;
+  };
+  world.Refresh();
+  return ExecuteWithReplanning(Pose(0.8, 1.0), Pose(2.6, 1.0), planner, world.Validity(), world.arm.VelocityLimits(),
+                               observe, ExecutionOptions{0.1, 5}, 0, guard);
+}
+
+// The guard's look reveals the wall before the next step: the executor aborts at the state the guard was called
+// in (no step taken after the look), replans from it and goes round; nothing executed meets the wall.
+TEST(ManipExecution, AGuardThatRevealsABlockReplansBeforeTheStep) {
+  World world;
+  int look_step = -1;
+  const ExecutionTrace trace = RunWithGuard(world, 1.5, true, false, &look_step);
+  ASSERT_TRUE(trace.reached);
+  EXPECT_EQ(trace.replans, 1);
+  ASSERT_EQ(trace.abort_steps.size(), 1u);
+  EXPECT_EQ(trace.abort_steps[0], look_step);  // trace.q[look_step] is the state the guard looked from
+  EXPECT_LT(trace.q[look_step](0), 1.5);
+  EXPECT_GT(trace.q[look_step](0), 1.5 - 0.5 * world.arm.VelocityLimits()(0) - 0.03);
+  for (const JointVector& q : trace.q) ASSERT_TRUE(ClearOf(world.checker, world.arm, q, Wall()));
+}
+
+// A guard that holds (reports a change) but reveals nothing leaves the plan and its execution bytewise as without
+// a guard: holding never moves the arm, and an unchanged map is no conflict.
+TEST(ManipExecution, AGuardThatRevealsNothingKeepsThePlan) {
+  World guarded, plain;
+  int look_step = -1;
+  const ExecutionTrace a = RunWithGuard(guarded, 1.5, false, true, &look_step);
+  const JointSpacePlanner planner(plain.arm.LowerLimits(), plain.arm.UpperLimits(), TestOptions(5));
+  plain.Refresh();
+  const ExecutionTrace b = ExecuteWithReplanning(Pose(0.8, 1.0), Pose(2.6, 1.0), planner, plain.Validity(),
+                                                 plain.arm.VelocityLimits(),
+                                                 [](double, const JointVector&) { return false; }, {0.1, 5});
+  ASSERT_TRUE(a.reached);
+  EXPECT_GT(look_step, 0);
+  EXPECT_EQ(a.replans, 0);
+  ASSERT_EQ(a.q.size(), b.q.size());
+  for (std::size_t k = 0; k < a.q.size(); ++k) {
+    ASSERT_EQ(std::memcmp(a.q[k].data(), b.q[k].data(), sizeof(double) * 8), 0) << k;
+  }
+}
+
 TEST(ManipTrajectory, TimeParametrisationMeetsTheVelocityLimitsInClosedForm) {
   const JointPath path{Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0.5), Eigen::Vector2d(1, 0.5), Eigen::Vector2d(1, 1)};
   const Eigen::Vector2d v_max(0.5, 1.0);
