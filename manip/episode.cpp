@@ -119,6 +119,9 @@ class Episode {
   std::vector<Eigen::Vector3d> UnobservedAt(const JointVector& q) const;
   /// The unknown voxels of the earliest state q(t + h), h = dt … observe_ahead_s, with more than observe_max_unknown.
   std::vector<Eigen::Vector3d> UnobservedAhead(const TimedPath& path, double t) const;
+  /// unknown = occupied: holds while the pan-and-tilt looks at the unknown voxels of the goal configuration
+  /// (at most observe_max_hold_s), so that the goal can be planned to.
+  void LookAtGoal(const JointVector& goal);
   /// The guarded-motion step guard (episode.h file header); returns whether it held.
   bool HoldUntilObserved(const TimedPath& path, double t);
   /// After a failed execution: back along the executed motion to the latest state valid in the current map.
@@ -188,7 +191,7 @@ bool Episode::Step(double dt, const JointVector& q, const Eigen::Vector3d& aim_W
       x.q_arm_belief = ReadJoints(x.q_arm, sigma_arm_, &rng);
       x.X_WO_belief = ScannerPose(arm_, pan_tilt_, c_.X_WB, x.q_arm_belief, ReadJoints(q_pt, sigma_pan_tilt_, &rng));
     }
-    x.X_WO_belief = x.X_WO_belief * c_.scanner_mount_error;
+    if (!c_.scanner_mount_error.matrix().isIdentity(0.0)) x.X_WO_belief = x.X_WO_belief * c_.scanner_mount_error;
     return x;
   };
   const ScanBatchStats scan = scanner_.ScanUntil(t_s_, state_at, &scene_, &map_, arm_, c_.X_WB);
@@ -261,6 +264,19 @@ void Episode::Presume(const std::vector<Eigen::Vector3d>& unknown_W) {
   }
 }
 
+void Episode::LookAtGoal(const JointVector& goal) {
+  std::vector<Eigen::Vector3d> unknown = UnobservedAt(goal);
+  const int max_steps = std::max(1, static_cast<int>(std::ceil(c_.observe_max_hold_s / c_.dt_s - 1e-9)));
+  for (int s = 0; s < max_steps && !unknown.empty(); ++s) {
+    Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : unknown) centroid_W += p;
+    Step(c_.dt_s, q_, centroid_W / static_cast<double>(unknown.size()));
+    unknown = UnobservedAt(goal);
+  }
+  RefreshSnapshot();
+  t_last_update_s_ = t_s_;
+}
+
 bool Episode::HoldUntilObserved(const TimedPath& path, double t) {
   if (c_.observe_ahead_s <= 0.0 || motion_s_ < guard_rests_until_s_) return false;
   std::vector<Eigen::Vector3d> unknown = UnobservedAhead(path, t);
@@ -317,6 +333,7 @@ TransitResult Episode::Transit(int k, const JointVector& goal, const Eigen::Vect
   TransitResult r;
   for (int attempt = 0; attempt <= c_.max_recoveries && !r.reached; ++attempt) {
     if (attempt > 0) Retreat(goal_W);
+    if (c_.unknown == UnknownSpace::kOccupied) LookAtGoal(goal);
     const ExecutionTrace trace = ExecuteWithReplanning(q_, goal, planner_, valid, arm_.VelocityLimits(), observe,
                                                        ExecutionOptions{c_.dt_s, c_.max_replans}, next_plan_, guard);
     next_plan_ += static_cast<std::uint64_t>(trace.replans) + 1;

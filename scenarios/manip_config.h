@@ -12,6 +12,7 @@
 ///       map: {resolution_m: 0.02, unknown: free, update_period_s: 0.5, padding_m: 0.03}
 ///       planner: {max_iterations: 20000, range: 0.5, motion_step: 0.02}
 ///       scanner: {look_ahead_m: 0.6, laser: {...optics::LaserScannerConfig}}
+///       encoders: {sigma_m: 1e-4, sigma_rad: 2e-4}   # joint-reading noise of the scans' kinematics (0: exact)
 ///       guard: {ahead_s: 1.0, margin_m: 0.0, max_unknown: 0, max_hold_s: 3.0}   # look before moving (0 s: off)
 ///
 /// Obstacle kinds: box (size_m = full extents), cylinder or cup (size_m = radius, radius, height; axis the
@@ -121,6 +122,22 @@ struct ManipGuardConfig {
   bool operator==(const ManipGuardConfig&) const = default;
 };
 
+/// Joint readings (manip/scanner_loop.h ReadJoints): white noise σ on every reading of a prismatic (m) and a
+/// revolute (rad) joint of the arm and the pan-and-tilt; the scans are placed at the joints as read. 0: exact.
+/// The grade of docs/manipulation.md ("Joint readings"): sigma_m 1e-4 (a 0.1 mm linear-encoder gantry), sigma_rad
+/// 2e-4 (a 14-bit absolute encoder, LSB 3.8e-4 rad, plus read-out noise).
+struct ManipEncoderConfig {
+  double sigma_m = 0.0;
+  double sigma_rad = 0.0;
+
+  template <class A>
+  void Serialize(A* a) {
+    a->Visit("sigma_m", &sigma_m, sim::Range{0.0, 1.0});
+    a->Visit("sigma_rad", &sigma_rad, sim::Range{0.0, 1.0});
+  }
+  bool operator==(const ManipEncoderConfig&) const = default;
+};
+
 struct ManipulatorSection {
   Eigen::Vector3d tank_size_m{4.5, 3.5, 2.0};
   sim::PoseConfig X_WB{.translation_m = {0.3, 0.35, 1.5}, .rpy_deg = {0.0, 0.0, 0.0}};
@@ -137,6 +154,7 @@ struct ManipulatorSection {
   ManipPlannerConfig planner;
   ManipScannerConfig scanner;
   ManipGuardConfig guard;
+  ManipEncoderConfig encoders;
 
   template <class A>
   void Serialize(A* a) {
@@ -154,6 +172,7 @@ struct ManipulatorSection {
     a->Visit("planner", &planner);
     a->Visit("scanner", &scanner);
     a->Visit("guard", &guard);
+    a->Visit("encoders", &encoders);
   }
   /// @throws sim::InputError naming manipulator.<key> (fewer than two way-points, a bad laser section).
   void Validate() const;

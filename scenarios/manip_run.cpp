@@ -152,6 +152,8 @@ manip::EpisodeConfig ToEpisodeConfig(const ManipulatorSection& s, std::uint64_t 
   c.planner.range = s.planner.range;
   c.planner.motion_step = s.planner.motion_step;
   c.look_ahead_m = s.scanner.look_ahead_m;
+  c.encoder_sigma_m = s.encoders.sigma_m;
+  c.encoder_sigma_rad = s.encoders.sigma_rad;
   c.observe_ahead_s = s.guard.ahead_s;
   c.observe_margin_m = s.guard.margin_m;
   c.observe_max_unknown = s.guard.max_unknown;

@@ -21,6 +21,10 @@ expect:
   # 3 replans in the first transit, 23 in all, 3 recoveries; map 142855 voxels right / 1305 wrong / 203880 unknown.
   # Seeds 2-5 do NOT all hold (`--seed N`): 2: 2 of 3, 15 collision steps; 3: 3 of 3, 0, clearance 0.031 m;
   # 4: 2 of 3, 0; 5: 3 of 3, 16 collision steps (issue 21's target is every seed: the gap is open).
+  # With the guarded motion of docs/manipulation.md §7.1 (`guard: {ahead_s: 1.0, margin_m: 0.0, max_unknown: 4,
+  # max_hold_s: 2.0}`, scanner arm_margin_m 0.06), measured by hand (`--seed N`): seed 1: 1 of 3, 0 collisions;
+  # 2: 2 of 3, 0; 3: 3 of 3, 0; 4: 2 of 3, 0; 5: 2 of 3, 0 (docs/manipulation.md §7.4). No collision at any seed,
+  # but fewer way-points (transits end with no plan from where the arm holds): not on here until it holds 3 of 3.
   - {metric: manip.waypoints_reached, above: 2.5}
   - {metric: manip.collisions, below: 0.5}
   - {metric: manip.replans_first_transit, above: 0.5}

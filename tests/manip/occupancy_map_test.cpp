@@ -123,5 +123,27 @@ TEST(ManipOccupancyMap, SnapshotReadsUnknownAsOccupiedOnlyInsideTheWorkspace) {
   EXPECT_EQ(map.Query(unseen_inside), Occupancy::kUnknown);
 }
 
+// Presumed-occupied voxels (guarded motion): an unknown one becomes occupied in the snapshot, an observed free one
+// stays free; UnknownVoxelsWhere lists exactly the unknown voxels of a box; the map itself is unchanged.
+TEST(ManipOccupancyMap, PresumedVoxelsAreOccupiedInTheSnapshotOnlyWhereUnknown) {
+  OccupancyMap map(0.05);
+  map.InsertScan(Eigen::Vector3d(0.025, 0.025, 0.025), {Eigen::Vector3d(0.525, 0.025, 0.025)}, -1.0);
+  const Eigen::Vector3d seen_free(0.275, 0.025, 0.025), unseen(0.275, 0.125, 0.025);
+  const auto snapshot = map.Snapshot(UnknownSpace::kFree, {}, {seen_free, unseen});
+  const octomap::OcTreeNode* a = snapshot->search(seen_free.x(), seen_free.y(), seen_free.z());
+  const octomap::OcTreeNode* b = snapshot->search(unseen.x(), unseen.y(), unseen.z());
+  ASSERT_NE(a, nullptr);
+  ASSERT_NE(b, nullptr);
+  EXPECT_FALSE(snapshot->isNodeOccupied(a));
+  EXPECT_TRUE(snapshot->isNodeOccupied(b));
+  EXPECT_EQ(map.Query(unseen), Occupancy::kUnknown);
+  // the row y, z ∈ voxel 0, x ∈ voxels 0 … 11: voxels 0 … 9 carved, 10 hit, 11 unknown
+  const Eigen::AlignedBox3d row(Eigen::Vector3d(0.01, 0.01, 0.01), Eigen::Vector3d(0.59, 0.04, 0.04));
+  const std::vector<Eigen::Vector3d> unknown = map.UnknownVoxelsWhere(row, [](const Eigen::Vector3d&) { return true; });
+  ASSERT_EQ(unknown.size(), 1u);
+  EXPECT_LT((unknown[0] - Eigen::Vector3d(0.575, 0.025, 0.025)).norm(), 1e-6);
+  EXPECT_TRUE(map.UnknownVoxelsWhere(row, [](const Eigen::Vector3d& c) { return c.x() < 0.55; }).empty());
+}
+
 }  // namespace
 }  // namespace seatwin::manip
