@@ -9,9 +9,10 @@ namespace seatwin::scenarios {
 
 namespace {
 
-// dead reckoning from the nominal calibration, starting at the known launch point
+// dead reckoning from the nominal calibration, starting at the known launch point; the ping poses' attitude
+// floored at what the AHRS cannot average (its bias and heading random walk, slam/dr_ekf.h)
 slam::DrConfig DrConfigOf(const sim::NominalCalibration& calib) {
-  slam::DrConfig c = slam::DrConfigFromCalibration(calib);
+  slam::DrConfig c = slam::DrConfigFromCalibration(calib, {}, /*honest_attitude=*/true);
   c.initial_xy_m = calib.initial_position_W_m.head<2>();
   c.initial_sigma_xy_m = calib.initial_position_sigma_m;
   return c;
@@ -39,6 +40,8 @@ slam::PoseSlamConfig SlamConfigOf(const sim::NominalCalibration& calib, const Es
     if (const auto a = calib.noise.find("ahrs"); a != calib.noise.end())
       if (const auto rw = a->second.find("heading_random_walk_rad_per_sqrt_s"); rw != a->second.end())
         c.heading_random_walk_rad_per_sqrt_s = rw->second;
+  // the AHRS roll/pitch bias the DR adds to its ping poses, considered by the SLAM (slam/pose_slam.h)
+  c.attitude_bias_sigma_rad = slam::DrConfigFromCalibration(calib, {}, true).attitude_bias_sigma_rad;
   return c;
 }
 

@@ -31,11 +31,13 @@ std::string DrConfig::Validate() const {
   if (initial_sigma_xy_m < 0.0 || initial_sigma_velocity_mps < 0.0 || initial_sigma_rate_radps < 0.0 ||
       !(initial_sigma_z_m > 0.0))
     err << "initial sigmas must be >= 0 (z > 0); ";
-  if (!((attitude_sigma_floor_rad.array() >= 0.0).all())) err << "attitude_sigma_floor_rad must be >= 0; ";
+  if (!((attitude_bias_sigma_rad.array() >= 0.0).all())) err << "attitude_bias_sigma_rad must be >= 0; ";
+  if (!(heading_bias_sigma_rad >= 0.0) || !(heading_random_walk_rad_per_sqrt_s >= 0.0))
+    err << "heading bias and random walk must be >= 0; ";
   return err.str();
 }
 
-DrConfig DrConfigFromCalibration(const sim::NominalCalibration& c, DrConfig cfg) {
+DrConfig DrConfigFromCalibration(const sim::NominalCalibration& c, DrConfig cfg, bool honest_attitude) {
   const auto mount = [&](const char* a, const char* b, sim::PoseVec* out) {
     if (auto it = c.X_BS.find(a); it != c.X_BS.end()) {
       *out = it->second;
@@ -52,6 +54,12 @@ DrConfig DrConfigFromCalibration(const sim::NominalCalibration& c, DrConfig cfg)
   cfg.sigma_ahrs_rpy_rad.z() = NoiseOr(c, "ahrs", "yaw_rad", cfg.sigma_ahrs_rpy_rad.z());
   cfg.sigma_ahrs_rate_radps.setConstant(NoiseOr(c, "ahrs", "rate_radps", cfg.sigma_ahrs_rate_radps.x()));
   cfg.sigma_depth_m = NoiseOr(c, "depth", "depth_m", NoiseOr(c, "pressure", "depth_m", cfg.sigma_depth_m));
+  if (honest_attitude) {
+    cfg.attitude_bias_sigma_rad.x() = NoiseOr(c, "ahrs", "roll_pitch_bias_rad", cfg.sigma_ahrs_rpy_rad.x());
+    cfg.attitude_bias_sigma_rad.y() = NoiseOr(c, "ahrs", "roll_pitch_bias_rad", cfg.sigma_ahrs_rpy_rad.y());
+    cfg.heading_bias_sigma_rad = NoiseOr(c, "ahrs", "heading_bias_rad", cfg.sigma_ahrs_rpy_rad.z());
+    cfg.heading_random_walk_rad_per_sqrt_s = NoiseOr(c, "ahrs", "heading_random_walk_rad_per_sqrt_s", 0.0);
+  }
   return cfg;
 }
 
@@ -60,7 +68,7 @@ DeadReckoningEkf::DeadReckoningEkf(const DrConfig& config) : config_(config) {
 }
 
 void DeadReckoningEkf::Initialize(sim::TimeNs t_ns, const DrState& x, const DrMatrix& P) {
-  t_ns_ = t_ns;
+  t_ns_ = t_init_ns_ = t_ns;
   x_ = x;
   P_ = 0.5 * (P + P.transpose());
   DrMatrix J;
@@ -183,12 +191,13 @@ PingDisplacement DeadReckoningEkf::OnPing(sim::TimeNs t_ns, std::uint64_t ping_i
   d.P_o = Jo * P_ * Jo.transpose();
   d.X_WB = x_.head<6>();
   d.P_X_WB = P_.topLeftCorner<6, 6>();
-  // the AHRS bias the filter cannot average (DrConfig::attitude_sigma_floor_rad)
-  for (int k = 0; k < 2; ++k) {
-    const double floor2 = config_.attitude_sigma_floor_rad(k) * config_.attitude_sigma_floor_rad(k);
-    d.P_X_WB(3 + k, 3 + k) = std::max(d.P_X_WB(3 + k, 3 + k), floor2);
-    d.P_o(3 + k, 3 + k) = std::max(d.P_o(3 + k, 3 + k), floor2);
-  }
+  // the AHRS bias and heading random walk the filter cannot average (DrConfig::attitude_bias_sigma_rad,
+  // heading_bias_sigma_rad), independent of its own error: on the absolute pose only
+  for (int k = 0; k < 2; ++k)
+    d.P_X_WB(3 + k, 3 + k) += config_.attitude_bias_sigma_rad(k) * config_.attitude_bias_sigma_rad(k);
+  const double since_init_s = 1e-9 * static_cast<double>(std::max<sim::TimeNs>(0, t_ns_ - t_init_ns_));
+  const double q = config_.heading_random_walk_rad_per_sqrt_s;
+  d.P_X_WB(5, 5) += config_.heading_bias_sigma_rad * config_.heading_bias_sigma_rad + q * q * since_init_s;
   // eq. (5)–(6)
   DrMatrix Jr;
   x_ = ResetStoredPosition(x_, &Jr);

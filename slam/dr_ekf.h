@@ -33,7 +33,8 @@ namespace seatwin::slam {
 /// | sigma_ahrs_rpy_rad | rad | (0.005, 0.005, 0.02) | AHRS roll, pitch, yaw 1σ |
 /// | sigma_ahrs_rate_radps | rad/s | 0.002 | AHRS rate 1σ; ≤ 0 disables the rate update |
 /// | sigma_depth_m | m | 0.02 | depth 1σ |
-/// | attitude_sigma_floor_rad | rad | (0, 0) | floor of the roll and pitch 1σ of the ping outputs (P_X_WB, P_o); see below |
+/// | attitude_bias_sigma_rad | rad | (0, 0) | roll and pitch bias 1σ of the AHRS, added to the ping pose P_X_WB; see below |
+/// | heading_bias_sigma_rad, heading_random_walk_rad_per_sqrt_s | rad, rad/√s | 0, 0 | AHRS heading bias and random walk, added to P_X_WB (below) |
 /// | initial_sigma_* | | | prior 1σ at auto-initialisation |
 /// | dvl_gate_chi2 | – | 0 | reject DVL innovations with NIS above this (0 = never) |
 struct DrConfig {
@@ -49,11 +50,20 @@ struct DrConfig {
   double sigma_depth_m = 0.02;
   /// The filter treats the AHRS attitude error as white and averages it, so its roll and pitch 1σ falls far
   /// below the sensor's; an AHRS's constant bias cannot be averaged away (issue 22: SLAM's pitch NEES alone
-  /// was 56 on pockmarks_survey_short, a 0.1° bias against a claimed 0.017°). OnPing raises the roll and
-  /// pitch variances of P_X_WB and of P_o's absolute part to this floor² (e.g. the AHRS spec σ, white noise
-  /// and bias together). Zero (the default, also from DrConfigFromCalibration): off; an option, measured
-  /// in docs/slam.md "Diagnosis" (it moves the harbour's pICP gates: not on by default).
-  Eigen::Vector2d attitude_sigma_floor_rad = Eigen::Vector2d::Zero();
+  /// was 56 on pockmarks_survey_short, a 0.1° bias against a claimed 0.017°). OnPing adds this σ² to the
+  /// roll and pitch variances of the absolute pose P_X_WB (the filter's error is its white-noise average,
+  /// which P models, plus the bias, independent of it; DrConfigFromCalibration: see there). P_o is left as it is: a
+  /// constant bias is common to every ping of a submap and cancels in its frame I (p_I = R_mpᵀ R_k p: the cloud is
+  /// unchanged to first order), so it must not widen the points' covariances (Eq (17)–(18)); it moves only the frame,
+  /// which X_WI's covariance carries. Zero: off.
+  Eigen::Vector2d attitude_bias_sigma_rad = Eigen::Vector2d::Zero();
+  /// The AHRS heading error is a constant bias plus a random walk w(t) (sensors/nav/ahrs.h), neither of
+  /// which the filter can average: OnPing adds to the heading variance of P_X_WB
+  /// heading_bias_sigma_rad² + heading_random_walk_rad_per_sqrt_s²·(t − t_init) (t_init the first AHRS
+  /// sample). P_o's heading is left as it is (the chained SLAM heading adds the random walk between submaps
+  /// itself, slam/pose_slam.h). Zero: off.
+  double heading_bias_sigma_rad = 0.0;
+  double heading_random_walk_rad_per_sqrt_s = 0.0;
   Eigen::Vector2d initial_xy_m = Eigen::Vector2d::Zero();  ///< x–y of the vehicle at auto-initialisation
   double initial_sigma_xy_m = 0.0;
   double initial_sigma_velocity_mps = 0.5;
@@ -68,8 +78,13 @@ struct DrConfig {
 /// Builds a config from the nominal calibration (calib/nominal.json). Mount keys in `X_BS`: "dvl", "ahrs",
 /// "depth" (or "pressure"). Noise keys (all optional, otherwise the defaults above):
 /// noise["dvl"]["velocity_mps"], noise["ahrs"]["roll_rad"|"pitch_rad"|"yaw_rad"|"rate_radps"],
-/// noise["depth"]["depth_m"] (or noise["pressure"]["depth_m"]).
-DrConfig DrConfigFromCalibration(const sim::NominalCalibration& calib, DrConfig base = {});
+/// noise["depth"]["depth_m"] (or noise["pressure"]["depth_m"]). With `honest_attitude` (off by default; the multibeam
+/// run's estimator turns it on) also the AHRS errors the filter cannot average, added to the ping pose's attitude
+/// variance: roll and pitch bias noise["ahrs"]["roll_pitch_bias_rad"] (else the roll_rad / pitch_rad grade, white and
+/// bias together: an upper bound), heading bias noise["ahrs"]["heading_bias_rad"] (else yaw_rad) with the random walk
+/// noise["ahrs"]["heading_random_walk_rad_per_sqrt_s"].
+DrConfig DrConfigFromCalibration(const sim::NominalCalibration& calib, DrConfig base = {},
+                                 bool honest_attitude = false);
 
 /// Outcome of one asynchronous update.
 struct DrUpdateResult {
@@ -129,6 +144,7 @@ class DeadReckoningEkf {
   DrConfig config_;
   bool initialized_ = false;
   sim::TimeNs t_ns_ = 0;
+  sim::TimeNs t_init_ns_ = 0;
   DrState x_ = DrState::Zero();
   DrMatrix P_ = DrMatrix::Zero();
   std::int64_t out_of_order_ = 0;

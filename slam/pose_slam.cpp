@@ -135,6 +135,7 @@ std::string PoseSlamConfig::Validate() const {
   if (!(registration_covariance_scale >= 1.0)) err << "registration_covariance_scale must be >= 1; ";
   if (!(drift_sigma_fraction >= 0.0)) err << "drift_sigma_fraction must be >= 0; ";
   if (!(heading_random_walk_rad_per_sqrt_s >= 0.0)) err << "heading_random_walk_rad_per_sqrt_s must be >= 0; ";
+  if (!(attitude_bias_sigma_rad.array() >= 0.0).all()) err << "attitude_bias_sigma_rad must be >= 0; ";
   if (max_registrations_per_submap < 0) err << "max_registrations_per_submap must be >= 0; ";
   if (subsample) {
     if (const std::string e = octree.Validate(); !e.empty()) err << "octree: " << e;
@@ -245,7 +246,12 @@ std::vector<PoseVec> PoseSlam::poses() const {
   return out;
 }
 
-Matrix6d PoseSlam::covariance(std::size_t i) const { return P_.block<6, 6>(Off(i), Off(i)); }
+Matrix6d PoseSlam::covariance(std::size_t i) const {
+  Matrix6d P = P_.block<6, 6>(Off(i), Off(i));
+  P(3, 3) += config_.attitude_bias_sigma_rad.x() * config_.attitude_bias_sigma_rad.x();
+  P(4, 4) += config_.attitude_bias_sigma_rad.y() * config_.attitude_bias_sigma_rad.y();
+  return P;
+}
 
 void PoseSlam::Augment(const Submap& s) {
   Stored st;
@@ -255,7 +261,9 @@ void PoseSlam::Augment(const Submap& s) {
   if (config_.navigation_floor) {
     st.N = SubmapNavigationCovariance(s);
     // the frame's own absolute z, roll, pitch errors at the central ping, which its cloud does not share
-    if (config_.frame_anchor) st.N.block<3, 3>(2, 2) += s.X_WI.cov.block<3, 3>(2, 2);
+    // (the central ping's own filter errors, P_o at mp: a constant AHRS bias is common to the cloud and
+    // its frame and is not among them, slam/dr_ekf.h)
+    if (config_.frame_anchor && !s.O.empty()) st.N.block<3, 3>(2, 2) += s.O[s.mp].cov.block<3, 3>(2, 2);
   }
   st.O = s.O;
   st.mp = s.mp;
@@ -266,6 +274,9 @@ void PoseSlam::Augment(const Submap& s) {
     // the first submap: its DR pose and covariance
     x_ = s.X_WI.mean;
     P_ = Sym(s.X_WI.cov);
+    // roll and pitch without the DR's AHRS-bias term (slam/dr_ekf.h): that bias is common to every submap
+    // and enters covariance(i) as a considered parameter (attitude_bias_sigma_rad), not the state
+    if (!s.O.empty()) P_(3, 3) = s.O[s.mp].cov(3, 3), P_(4, 4) = s.O[s.mp].cov(4, 4);
     first_prior_ = {s.X_WI.mean, Sym(s.X_WI.cov)};
   } else {
     // eq. (45)–(46): x_{n+1} = x_n ⊞ n q_{n+1}

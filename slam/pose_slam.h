@@ -96,6 +96,7 @@ enum class DegeneratePolicy { kSubspace, kSkip };
 /// | frame_anchor | – | false | with navigation_floor, also each frame's own absolute z, roll, pitch covariance (below) |
 /// | direction_gate | – | false | also gate each eigendirection of the innovation covariance (below) |
 /// | max_registrations_per_submap | – | 0 | 0 = all candidates |
+/// | attitude_bias_sigma_rad | rad | (0, 0) | roll, pitch bias common to all submaps, added to covariance(i) only (below) |
 ///
 /// ### Navigation floor (`navigation_floor = true`)
 /// pICP's P_q̂ treats the points as independent, but the points of a submap share the DR errors of their
@@ -144,6 +145,11 @@ struct PoseSlamConfig {
   bool frame_anchor = false;
   bool direction_gate = false;
   int max_registrations_per_submap = 0;
+  /// A roll and pitch bias common to every submap (the AHRS's, which the DR cannot average; slam/dr_ekf.h),
+  /// rad 1σ, treated as a considered parameter (Schmidt): not in the state, so the registrations see the
+  /// relative roll and pitch without it (a common bias cancels there), but added to the roll and pitch
+  /// variances `covariance(i)` reports (the absolute error of every submap is its filter error plus it).
+  Eigen::Vector2d attitude_bias_sigma_rad = Eigen::Vector2d::Zero();
 
   std::string Validate() const;  ///< empty when valid
 
@@ -245,6 +251,8 @@ class PoseSlam {
   /// Corrected submap poses X_WI' (index = order of AddSubmap).
   std::vector<sim::PoseVec> poses() const;
   sim::PoseVec pose(std::size_t i) const { return x_.segment<6>(6 * static_cast<Eigen::Index>(i)); }
+  /// The marginal covariance of submap i: its state block plus the considered attitude bias
+  /// (PoseSlamConfig::attitude_bias_sigma_rad) on roll and pitch.
   sim::Matrix6d covariance(std::size_t i) const;
   const Eigen::VectorXd& state() const { return x_; }
   const Eigen::MatrixXd& state_covariance() const { return P_; }

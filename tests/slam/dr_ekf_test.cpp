@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "sim/rng.h"
 #include "tests/slam/slam_fixtures.h"
 
 namespace seatwin::slam {
@@ -194,36 +195,93 @@ TEST(DrEkf, ConfigFromCalibrationReadsMountsAndNoise) {
   EXPECT_FALSE(bad.Validate().empty());
 }
 
-TEST(DrEkf, PingAttitudeCovarianceIsFlooredAtTheAhrsSpec) {
-  // 60 s of AHRS samples at 10 Hz: the filter averages them as white noise, so without the floor its roll
-  // and pitch σ falls well below the sensor's; a constant AHRS bias cannot be averaged (issue 22)
+TEST(DrEkf, PingAttitudeCovarianceCarriesTheAhrsBiasAndHeadingRandomWalk) {
+  // 60 s of AHRS samples at 10 Hz: the filter averages them as white noise, so without the bias terms its
+  // roll and pitch σ falls well below the sensor's; a constant AHRS bias cannot be averaged (issue 22)
   sim::NominalCalibration c;
   c.noise["ahrs"]["roll_rad"] = 0.002;
   c.noise["ahrs"]["pitch_rad"] = 0.003;
+  c.noise["ahrs"]["yaw_rad"] = 0.004;
+  c.noise["ahrs"]["heading_random_walk_rad_per_sqrt_s"] = 5e-4;
   const DrConfig white = DrConfigFromCalibration(c);
-  EXPECT_EQ(white.attitude_sigma_floor_rad, Eigen::Vector2d::Zero());  // off unless asked for
-  DrConfig floored = white;
-  floored.attitude_sigma_floor_rad = white.sigma_ahrs_rpy_rad.head<2>();
+  EXPECT_EQ(white.attitude_bias_sigma_rad, Eigen::Vector2d::Zero());  // off unless asked for
+  EXPECT_EQ(white.heading_bias_sigma_rad, 0.0);
+  const DrConfig floored = DrConfigFromCalibration(c, {}, /*honest_attitude=*/true);
+  EXPECT_EQ(floored.attitude_bias_sigma_rad, Eigen::Vector2d(0.002, 0.003));  // no bias key: the grade
+  EXPECT_EQ(floored.heading_bias_sigma_rad, 0.004);
+  EXPECT_EQ(floored.heading_random_walk_rad_per_sqrt_s, 5e-4);
+  c.noise["ahrs"]["roll_pitch_bias_rad"] = 0.001;
+  c.noise["ahrs"]["heading_bias_rad"] = 0.0015;
+  const DrConfig split = DrConfigFromCalibration(c, {}, true);
+  EXPECT_EQ(split.attitude_bias_sigma_rad, Eigen::Vector2d(0.001, 0.001));
+  EXPECT_EQ(split.heading_bias_sigma_rad, 0.0015);
   const auto run = [](const DrConfig& cfg) {
     DeadReckoningEkf ekf(cfg);
     for (int k = 0; k <= 600; ++k) {
       sim::AhrsSample a;
-      a.t_ns = k * 100'000'000LL;
+      a.t_ns = 1'000'000'000LL + k * 100'000'000LL;
       a.rpy_rad << 0.01, -0.02, 0.5;
       ekf.Update(a);
     }
-    return ekf.OnPing(60'050'000'000LL, 0);
+    return ekf.OnPing(61'050'000'000LL, 0);
   };
   const PingDisplacement w = run(white), f = run(floored);
   EXPECT_LT(std::sqrt(w.P_X_WB(3, 3)), 0.5 * 0.002);
   EXPECT_LT(std::sqrt(w.P_X_WB(4, 4)), 0.5 * 0.003);
-  EXPECT_NEAR(std::sqrt(f.P_X_WB(3, 3)), 0.002, 1e-12);
-  EXPECT_NEAR(std::sqrt(f.P_X_WB(4, 4)), 0.003, 1e-12);
-  EXPECT_NEAR(std::sqrt(f.P_o(3, 3)), 0.002, 1e-12);
-  EXPECT_NEAR(std::sqrt(f.P_o(4, 4)), 0.003, 1e-12);
-  // the rest untouched
-  EXPECT_EQ(f.P_X_WB(5, 5), w.P_X_WB(5, 5));
+  EXPECT_NEAR(f.P_X_WB(3, 3), w.P_X_WB(3, 3) + 0.002 * 0.002, 1e-15);
+  EXPECT_NEAR(f.P_X_WB(4, 4), w.P_X_WB(4, 4) + 0.003 * 0.003, 1e-15);
+  // heading: + bias² + q²·(t − t_first_sample), 60.05 s after the first AHRS sample
+  EXPECT_NEAR(f.P_X_WB(5, 5), w.P_X_WB(5, 5) + 0.004 * 0.004 + 5e-4 * 5e-4 * 60.05, 1e-15);
+  // the displacement (what the submap's points are formed with) is not floored: a bias common to the pings
+  // of a submap cancels in its frame I
+  EXPECT_EQ(f.P_o, w.P_o);
   EXPECT_EQ(f.P_X_WB(0, 0), w.P_X_WB(0, 0));
+}
+
+// Monte Carlo of the AHRS's generating process (sensors/nav/ahrs.h: a constant bias, a heading random walk
+// and white noise, written here separately): with the bias terms the ping pose's attitude NEES per axis is ≈ 1;
+// the white-noise filter alone claims a σ that these errors exceed by far.
+TEST(DrEkf, PingAttitudeFloorsMatchAMonteCarloOfAnAhrsWithBiasAndRandomWalk) {
+  const double white_rad = 0.002, bias_rad = 0.002, q = 5e-4, rate_hz = 10.0, T_s = 100.0;
+  sim::NominalCalibration c;
+  c.noise["ahrs"]["roll_rad"] = c.noise["ahrs"]["pitch_rad"] = c.noise["ahrs"]["yaw_rad"] = std::hypot(white_rad,
+                                                                                                       bias_rad);
+  c.noise["ahrs"]["roll_pitch_bias_rad"] = c.noise["ahrs"]["heading_bias_rad"] = bias_rad;
+  c.noise["ahrs"]["heading_random_walk_rad_per_sqrt_s"] = q;
+  DrConfig honest = DrConfigFromCalibration(c, {}, true), plain = DrConfigFromCalibration(c);
+  honest.max_step_s = plain.max_step_s = 1.0 / rate_hz;  // at rest: one prediction step per sample
+  const int trials = 300;
+  Eigen::Vector3d z2_honest = Eigen::Vector3d::Zero(), z2_plain = Eigen::Vector3d::Zero();
+  for (int trial = 0; trial < trials; ++trial) {
+    sim::Rng bias_rng(7, 1, static_cast<std::uint64_t>(trial));
+    const Eigen::Vector3d b(bias_rng.Normal(0, bias_rad), bias_rng.Normal(0, bias_rad), bias_rng.Normal(0, bias_rad));
+    DeadReckoningEkf e_h(honest), e_p(plain);
+    double walk = 0.0;
+    const int n = static_cast<int>(T_s * rate_hz);
+    for (int k = 0; k <= n; ++k) {
+      sim::Rng rng(7, 2 + static_cast<std::uint64_t>(trial), static_cast<std::uint64_t>(k));
+      if (k > 0) walk += q * std::sqrt(1.0 / rate_hz) * rng.Normal();
+      sim::AhrsSample a;
+      a.t_ns = static_cast<sim::TimeNs>(std::llround(1e9 * k / rate_hz));
+      a.rpy_rad = b + Eigen::Vector3d(0, 0, walk);
+      for (int i = 0; i < 3; ++i) a.rpy_rad(i) += white_rad * rng.Normal();
+      e_h.Update(a);
+      e_p.Update(a);
+    }
+    const sim::TimeNs t_ping = static_cast<sim::TimeNs>(1e9 * T_s) + 1'000'000;
+    const PingDisplacement h = e_h.OnPing(t_ping, 0), p = e_p.OnPing(t_ping, 0);
+    for (int i = 0; i < 3; ++i) {  // the true attitude is zero
+      z2_honest(i) += h.X_WB(3 + i) * h.X_WB(3 + i) / h.P_X_WB(3 + i, 3 + i) / trials;
+      z2_plain(i) += p.X_WB(3 + i) * p.X_WB(3 + i) / p.P_X_WB(3 + i, 3 + i) / trials;
+    }
+  }
+  std::cout << "attitude e2/s2 (roll pitch yaw): with the bias terms " << z2_honest.transpose() << ", white model "
+            << z2_plain.transpose() << "\n";
+  // mean of 300 χ²₁ draws: σ ≈ √(2/300) ≈ 0.08
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(z2_honest(i), 1.0, 0.3) << i;
+    EXPECT_GT(z2_plain(i), 5.0) << i;
+  }
 }
 
 }  // namespace

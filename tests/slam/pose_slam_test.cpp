@@ -386,13 +386,35 @@ TEST(PoseSlam, FrameAnchorAddsTheCentralPingsAbsoluteZRollPitchToTheRegistration
   const std::size_t i = ra.ref_indices[0], n = ra.new_index;
   // R_b − R_a = the z, roll, pitch blocks of both frames' DR covariance (the new one carried by J = ∂(q̂ ⊕ x)/∂x)
   Matrix6d Ai = Matrix6d::Zero(), An = Matrix6d::Zero();
-  Ai.block<3, 3>(2, 2) = s.submaps[i].X_WI.cov.block<3, 3>(2, 2);
-  An.block<3, 3>(2, 2) = s.submaps[n].X_WI.cov.block<3, 3>(2, 2);
+  // (the central ping's own filter covariance P_o: without an AHRS bias term, slam/dr_ekf.h)
+  Ai.block<3, 3>(2, 2) = s.submaps[i].O[s.submaps[i].mp].cov.block<3, 3>(2, 2);
+  An.block<3, 3>(2, 2) = s.submaps[n].O[s.submaps[n].mp].cov.block<3, 3>(2, 2);
   Matrix6d J1, J2;
   sim::Compound(rb.result.q, PoseVec::Zero(), &J1, &J2);
   const Matrix6d expected = Ai + J2 * An * J2.transpose();
   EXPECT_LT((rb.R - ra.R - expected).norm(), 1e-9 * expected.norm());
   EXPECT_GT(expected(2, 2), 0.0);
+}
+
+// the AHRS's roll/pitch bias, common to every submap, is a considered parameter: the estimate, the state
+// covariance and the registrations stay as without it; only the reported marginals carry it
+TEST(PoseSlam, ConsideredAttitudeBiasWidensOnlyTheReportedRollAndPitch) {
+  const test::Survey s = NoisySurvey(102);
+  PoseSlamConfig plain = TestConfig(), considered = TestConfig();
+  considered.attitude_bias_sigma_rad << 0.002, 0.003;
+  const PoseSlam a = test::RunSlam(s, plain), b = test::RunSlam(s, considered);
+  ASSERT_FALSE(a.registrations().empty());
+  ASSERT_EQ(a.registrations().size(), b.registrations().size());
+  for (std::size_t k = 0; k < a.registrations().size(); ++k)
+    EXPECT_EQ(a.registrations()[k].accepted, b.registrations()[k].accepted) << k;
+  EXPECT_EQ(a.state(), b.state());
+  EXPECT_EQ(a.state_covariance(), b.state_covariance());
+  Matrix6d extra = Matrix6d::Zero();
+  extra(3, 3) = 0.002 * 0.002, extra(4, 4) = 0.003 * 0.003;
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LT((b.covariance(i) - a.covariance(i) - extra).norm(), 1e-15) << i;
+  PoseSlamConfig bad = TestConfig();
+  bad.attitude_bias_sigma_rad.x() = -1.0;
+  EXPECT_FALSE(bad.Validate().empty());
 }
 
 TEST(PoseSlam, MergesConsecutivePatchesDeterministically) {
