@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "optics/calib_covariance.h"
@@ -143,6 +144,7 @@ CameraViewportResult CalibrateCameraViewport(const Pinhole& pinhole, const FlatP
       out.residuals += 3;
     }
   }
+  if (!problem.HasParameterBlock(uvdt)) throw std::invalid_argument("CalibrateCameraViewport: no corner");
   if (!options.estimate_thickness) problem.SetManifold(uvdt, new ceres::SubsetManifold(4, {3}));
   const int free_params = (options.estimate_thickness ? 4 : 3) + 6 * static_cast<int>(views.size());
   // each corner's 3-vector residual is orthogonal to r2: 2 degrees of freedom per corner

@@ -76,6 +76,7 @@ void CameraViewportResidual(const FlatPortGeometry& port, const Eigen::Vector3d&
 
 /// Estimates Ω_C and the board poses from `views`, starting from `nominal` and each view's X_CO_start.
 /// @pre at least 2 views with ≥ 4 corners each.
+/// @throws std::invalid_argument with no corner in any view (Ceres would abort the process on it).
 CameraViewportResult CalibrateCameraViewport(const Pinhole& pinhole, const FlatPortGeometry& nominal,
                                              const std::vector<ChessboardView>& views,
                                              const CameraViewportOptions& options = {});

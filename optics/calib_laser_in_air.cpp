@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -333,6 +334,7 @@ InAirLaserResult CalibrateLaserInAir(const LaserProjector& nominal, const std::v
   const int edge_groups = AddPoints(nominal, start_model, points, p.data(), &alpha, edges, &problem);
   const int prior_rows = AddPriors(nominal, options, p.data(), &problem);
   out.points = static_cast<int>(points.size());
+  if (!problem.HasParameterBlock(p.data())) throw std::invalid_argument("CalibrateLaserInAir: no point");
   problem.SetManifold(p.data(), new ceres::SubsetManifold(13, {12}));
   int interior = 0;
   for (const auto& q : points) interior += q.end == 0 ? 1 : 0;

@@ -113,6 +113,7 @@ struct InAirLaserOptions {
 /// Estimates Π and C_t_L from `points` by (A1) + (A2), from the closed-form start (or `nominal`'s mirror and
 /// laser pose); `nominal` also gives the parameters' frames, the fan, the port and the priors' centres.
 /// @pre points from ≥ 3 planes and ≥ 3 steps.
+/// @throws std::invalid_argument with no point and no prior (Ceres would abort the process on it).
 InAirLaserResult CalibrateLaserInAir(const LaserProjector& nominal, const std::vector<InAirLaserPoint>& points,
                                      const InAirLaserOptions& options = {});
 

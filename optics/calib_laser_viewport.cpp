@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -74,6 +75,8 @@ void LaserViewportResidual(const LaserProjector& projector, const LaserPlanePoin
 
 LaserViewportResult CalibrateLaserViewport(const LaserProjector& nominal, const std::vector<LaserPlanePoint>& points,
                                            const LaserViewportOptions& options) {
+  if (points.size() < 3)
+    throw std::invalid_argument("CalibrateLaserViewport: " + std::to_string(points.size()) + " points, needs ≥ 3");
   LaserViewportResult out;
   const FlatPortGeometry& g = nominal.port().geometry();
   double uvdt[4] = {0.0, 0.0, g.inner_offset_m, g.thickness_m};

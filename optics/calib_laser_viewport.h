@@ -57,6 +57,7 @@ void LaserViewportResidual(const LaserProjector& projector, const LaserPlanePoin
 /// Estimates Ω_L from the points, starting from `nominal`'s port (whose normal is n0) and, per point, the
 /// fan angle through P_C under the nominal port (LaserProjector::RayThrough).
 /// @pre ≥ 3 points from ≥ 2 planes at different distances.
+/// @throws std::invalid_argument with fewer than 3 points (Ceres would abort the process on it).
 LaserViewportResult CalibrateLaserViewport(const LaserProjector& nominal, const std::vector<LaserPlanePoint>& points,
                                            const LaserViewportOptions& options = {});
 

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "optics/calib_camera_in_air.h"
 #include "optics/calib_camera_viewport.h"
@@ -333,6 +334,15 @@ void AddParameter(json* report, const char* step, const std::string& name, doubl
                   const char* unit) {
   (*report)["parameters"].push_back(
       {{"name", name}, {"step", step}, {"estimate", estimate}, {"sigma", sigma}, {"unit", unit}});
+}
+
+// a located refusal when the images gave too few stripe points on the planes of `key` (e.g. every stripe
+// missed the planes, or no plane's board was found)
+void RequireStripePoints(const CalibrationSet& s, const char* key, size_t found, size_t needed) {
+  if (found < needed)
+    throw sim::InputError(sim::FileLocation{s.manifest_file.string()}, key,
+                          "≥ " + std::to_string(needed) + " stripe points on the located planes",
+                          std::to_string(found));
 }
 
 std::vector<optics::InAirLaserPoint> AirPoints(const std::vector<StripeRecord>& r) {
@@ -662,8 +672,9 @@ void ReportConeFamily(const optics::LaserScannerConfig& est, const optics::ConeF
                               {"steps", steps}};
 }
 
-CalibrationFromImages CalibrateFromImages(const fs::path& images_dir, int threads) {
-  const CalibrationSet s = ReadSet(images_dir);
+namespace {
+
+CalibrationFromImages CalibrateSet(const CalibrationSet& s, int threads) {
   CalibrationFromImages out;
   StageTimer timer(&out.timing);
   json& report = out.report;
@@ -687,7 +698,9 @@ CalibrationFromImages CalibrateFromImages(const fs::path& images_dir, int thread
   const std::vector<StripeRecord> air = StripePoints(s, "in_air_planes", air_planes, air_camera, threads);
   const std::vector<StripeRecord> water = StripePoints(s, "water_planes", water_planes, water_camera, threads);
   timer.Lap("stripe_points_s");
-  // steps 2 and 4
+  // steps 2 and 4: Π and C_t_L (12 parameters) and Ω_L (3) need more stripe points than unknowns
+  RequireStripePoints(s, "in_air_planes", air.size(), 40);
+  RequireStripePoints(s, "water_planes", water.size(), 20);
   const LaserSteps laser = SolveLaserSteps(s.nominal, AirPoints(air), WaterPoints(water), &est);
   ReportLaserSteps(laser, &report);
   timer.Lap("steps_2_4_s");
@@ -707,6 +720,18 @@ CalibrationFromImages CalibrateFromImages(const fs::path& images_dir, int thread
   }
   est.Validate("estimate");
   return out;
+}
+
+}  // namespace
+
+CalibrationFromImages CalibrateFromImages(const fs::path& images_dir, int threads) {
+  const CalibrationSet s = ReadSet(images_dir);
+  try {
+    return CalibrateSet(s, threads);
+  } catch (const std::invalid_argument& e) {  // a step left with nothing to fit (optics' preconditions)
+    throw sim::InputError(sim::FileLocation{s.manifest_file.string()},
+                          std::string("the images leave a calibration step nothing to fit: ") + e.what());
+  }
 }
 
 }  // namespace seatwin::studies

@@ -6,8 +6,10 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "optics/calib_camera_viewport.h"
+#include "optics/calib_laser_in_air.h"
 #include "optics/calib_laser_joint.h"
 #include "optics/calib_laser_viewport.h"
 #include "optics/laser_scanner_config.h"
@@ -69,6 +71,26 @@ TEST(CalibLaserViewport, RecoversThePortFromNoiseFreePoints) {
   EXPECT_NEAR(r.port.inner_offset_m, s.truth.laser_port.inner_offset_m, 1e-6);
   EXPECT_LT(r.rms_m, 1e-9);
   EXPECT_GT(std::acos(s.nominal.laser_port.normal.normalized().dot(n_true)), 0.04);  // it did move
+}
+
+// nothing to fit (every stripe missed the planes) is a thrown precondition, not Ceres's process abort
+// ("Parameter block not found" in SetManifold: laser-calibrate seed 13 of the quick set died of it)
+TEST(CalibLaserViewport, NothingToFitIsAThrownPreconditionNotAnAbort) {
+  const Scan s = MakeScan(2.5, 0.005, 0.0, 1);
+  const LaserProjector nominal = BuildOptics(s.nominal).projector;
+  EXPECT_THROW(CalibrateLaserViewport(nominal, {}), std::invalid_argument);
+  EXPECT_THROW(CalibrateLaserViewport(nominal, {s.points[0], s.points[1]}), std::invalid_argument);
+  InAirLaserOptions no_priors;
+  no_priors.closed_form_start = false;
+  no_priors.delta_prior_sigma_m = 0.0;
+  no_priors.mirror_roll_prior_sigma_rad = 0.0;
+  no_priors.focal_point_prior_sigma_m = 0.0;
+  EXPECT_THROW(CalibrateLaserInAir(nominal, {}, no_priors), std::invalid_argument);
+  EXPECT_THROW(CalibrateCameraViewport(Pinhole(PinholeIntrinsics{}), nominal.port().geometry(), {}),
+               std::invalid_argument);
+  ChessboardView empty_view;  // a view with no corner
+  EXPECT_THROW(CalibrateCameraViewport(Pinhole(PinholeIntrinsics{}), nominal.port().geometry(), {empty_view}),
+               std::invalid_argument);
 }
 
 TEST(CalibLaserViewport, JacobiansMatchCentralDifferences) {
