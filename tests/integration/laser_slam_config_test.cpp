@@ -12,6 +12,7 @@
 #include "sim/dataset.h"
 #include "sim/error.h"
 #include "test_utils/cli.h"
+#include "test_utils/laser_hold_scenario.h"
 
 namespace seatwin::test {
 namespace {
@@ -20,27 +21,7 @@ namespace fs = std::filesystem;
 
 // the vehicle holds station 2.5 m over the default tank's floor objects, the scanner looking down: scans of 56 steps
 // at 25 Hz (as tests/integration/laser_records_test.cpp), long enough for a few submaps
-constexpr const char* kScenario = R"(schema_version: 1
-random_seed: 4
-name: laser_slam_config
-duration_s: 12.0
-world:
-  objects:
-    - name: tank
-      tank: {}
-mission:
-  type: waypoints
-  vertical_mode: depth
-  start: {translation_m: [0.0, 0.0, 2.5], rpy_deg: [0.0, 0.0, 0.0]}
-  waypoints:
-    - {p_m: [0.0, 0.0, 2.5], hold_s: 30.0}
-sensors:
-  dvl: {}
-  ahrs: {}
-  depth: {}
-  laser_scanner:
-    scan: {step_stride: 50, camera_rate_hz: 25.0}
-)";
+const std::string kScenario = test::LaserHoldScenario("laser_slam_config", "12.0");  // test_utils/laser_hold_scenario.h
 
 // the run's scenario.resolved.yaml with its `slam:` section replaced by `slam` (a YAML mapping)
 void WithSlamSection(const fs::path& run, const std::string& slam) {

@@ -16,6 +16,7 @@
 #include "sim/dataset.h"
 #include "sim/sensor_streams.h"
 #include "test_utils/cli.h"
+#include "test_utils/laser_hold_scenario.h"
 
 namespace seatwin::mcap {
 namespace {
@@ -23,27 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // the vehicle holds station 2.5 m over the default tank's floor objects, the scanner looking down
-constexpr const char* kScenario = R"(schema_version: 1
-random_seed: 4
-name: laser_images
-duration_s: 1.2
-world:
-  objects:
-    - name: tank
-      tank: {}
-mission:
-  type: waypoints
-  vertical_mode: depth
-  start: {translation_m: [0.0, 0.0, 2.5], rpy_deg: [0.0, 0.0, 0.0]}
-  waypoints:
-    - {p_m: [0.0, 0.0, 2.5], hold_s: 30.0}
-sensors:
-  dvl: {}
-  ahrs: {}
-  depth: {}
-  laser_scanner:
-    scan: {step_stride: 50, camera_rate_hz: 25.0}
-)";
+const std::string kScenario = test::LaserHoldScenario("laser_images", "1.2");  // test_utils/laser_hold_scenario.h
 
 TEST(LaserImages, EveryNthImageIsTheFullFrameTheDetectorSawTheSameAtAnyThreadCount) {
   const fs::path dir = test::FreshTempDir("laser_images"), two = dir / "two", one = dir / "one";
