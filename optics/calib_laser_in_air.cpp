@@ -79,26 +79,7 @@ InAirResidual MakeResidual(const LaserProjector& nominal, const InAirLaserPoint&
 
 using InAirCost = ceres::AutoDiffCostFunction<InAirResidual, 3, 13, 1>;
 
-// (A2) the datasheet priors, in units of the point residuals (weight = point σ / prior σ): δ, the mirror's
-// roll about its axis (w_M x) and the laser's focal point within its fan plane, R_CLᵀ(t_CL − t0_L) x, y
-struct InAirPrior {
-  Eigen::Matrix3d R0_L;
-  Eigen::Vector3d t0_L;
-  double delta0, w_delta, w_roll, w_focal;
-  template <class T>
-  bool operator()(const T* p, T* r) const {
-    r[0] = w_delta * (p[1] - delta0);
-    r[1] = w_roll * p[2];
-    T d[3], d_L0[3], d_L[3];
-    for (int i = 0; i < 3; ++i) d[i] = p[7 + i] - t0_L[i];
-    for (int i = 0; i < 3; ++i) d_L0[i] = R0_L(0, i) * d[0] + R0_L(1, i) * d[1] + R0_L(2, i) * d[2];
-    const T minus_w[3] = {-p[10], -p[11], -p[12]};
-    ceres::AngleAxisRotatePoint(minus_w, d_L0, d_L);
-    r[2] = w_focal * d_L[0];
-    r[3] = w_focal * d_L[1];
-    return true;
-  }
-};
+using InAirPrior = LaserPriorResidual;  // (A2), calib_laser_path.h
 
 // the model of the 13 parameters
 void ToModel(const LaserProjector& nominal, const Vec13& p, InAirLaserResult* out) {

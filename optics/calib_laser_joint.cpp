@@ -69,25 +69,7 @@ JointResidual MakeResidual(const LaserProjector& nominal, double step, const Eig
   return r;
 }
 
-// (A2) in units of the priors' σ
-struct JointPrior {
-  Eigen::Matrix3d R0_L;
-  Eigen::Vector3d t0_L;
-  double delta0, w_delta, w_roll, w_focal;
-  template <class T>
-  bool operator()(const T* p, T* r) const {
-    r[0] = w_delta * (p[1] - delta0);
-    r[1] = w_roll * p[2];
-    T d[3], d_L0[3], d_L[3];
-    for (int i = 0; i < 3; ++i) d[i] = p[7 + i] - t0_L[i];
-    for (int i = 0; i < 3; ++i) d_L0[i] = R0_L(0, i) * d[0] + R0_L(1, i) * d[1] + R0_L(2, i) * d[2];
-    const T minus_w[3] = {-p[10], -p[11], -p[12]};
-    ceres::AngleAxisRotatePoint(minus_w, d_L0, d_L);
-    r[2] = w_focal * d_L[0];
-    r[3] = w_focal * d_L[1];
-    return true;
-  }
-};
+using JointPrior = LaserPriorResidual;  // (A2) in units of the priors' σ, calib_laser_path.h
 using PriorCost = ceres::AutoDiffCostFunction<JointPrior, 4, 16>;
 
 Eigen::Matrix3d Exp(const Eigen::Vector3d& w) {

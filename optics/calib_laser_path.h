@@ -8,6 +8,10 @@
 ///   e = r3 × (P − p3)
 /// (frame C, metres; |e| is the distance of P to the outside ray r3). m, n unit; r0 unit.
 
+#include <ceres/rotation.h>
+
+#include <Eigen/Core>
+
 #include "optics/calib_snell.h"
 
 namespace seatwin::optics {
@@ -48,5 +52,28 @@ void CalibLaserPathError(const T* t_CL, const T* r0, const T* m, const T& m_offs
   e[1] = r3[2] * q[0] - r3[0] * q[2];
   e[2] = r3[0] * q[1] - r3[1] * q[0];
 }
+
+// (A2) the datasheet priors of the laser's parameters p (InAirLaserParameters' layout: p[1] δ, p[2] the mirror's
+// roll about its axis (w_M x), p[7..9] t_CL, p[10..12] the laser's rotation vector), weighted w = scale / prior σ:
+// δ, the roll, and the laser's focal point within its fan plane, R_CLᵀ(t_CL − t0_L) x, y (steps 2 and the joint
+// refinement of 2 and 4)
+struct LaserPriorResidual {
+  Eigen::Matrix3d R0_L;
+  Eigen::Vector3d t0_L;
+  double delta0, w_delta, w_roll, w_focal;
+  template <class T>
+  bool operator()(const T* p, T* r) const {
+    r[0] = w_delta * (p[1] - delta0);
+    r[1] = w_roll * p[2];
+    T d[3], d_L0[3], d_L[3];
+    for (int i = 0; i < 3; ++i) d[i] = p[7 + i] - t0_L[i];
+    for (int i = 0; i < 3; ++i) d_L0[i] = R0_L(0, i) * d[0] + R0_L(1, i) * d[1] + R0_L(2, i) * d[2];
+    const T minus_w[3] = {-p[10], -p[11], -p[12]};
+    ceres::AngleAxisRotatePoint(minus_w, d_L0, d_L);
+    r[2] = w_focal * d_L[0];
+    r[3] = w_focal * d_L[1];
+    return true;
+  }
+};
 
 }  // namespace seatwin::optics
