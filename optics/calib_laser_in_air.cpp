@@ -28,14 +28,6 @@ Eigen::Matrix3d Exp(const Eigen::Vector3d& w) {
   return w.norm() > 0.0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
 }
 
-// v in C of R0·Exp(w)·v_local
-template <class T>
-void Rotate(const Eigen::Matrix3d& R0, const T* w, const T* v_local, T* out) {
-  T u[3];
-  ceres::AngleAxisRotatePoint(w, v_local, u);
-  for (int i = 0; i < 3; ++i) out[i] = R0(i, 0) * u[0] + R0(i, 1) * u[1] + R0(i, 2) * u[2];
-}
-
 // (A1) for one point
 struct InAirResidual {
   Eigen::Matrix3d R0_M, R0_L;

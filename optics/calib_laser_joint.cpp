@@ -18,13 +18,6 @@ namespace {
 
 constexpr int kFixed = 12;  // the laser's turn about z_L (a rotation about z_L only renames α)
 
-template <class T>
-void Rotate(const Eigen::Matrix3d& R0, const T* w, const T* v_local, T* out) {
-  T u[3];
-  ceres::AngleAxisRotatePoint(w, v_local, u);
-  for (int i = 0; i < 3; ++i) out[i] = R0(i, 0) * u[0] + R0(i, 1) * u[1] + R0(i, 2) * u[2];
-}
-
 // (A1) or (L1) of one point, weighted: the 16 parameters (13, u, v, d) and its fan angle
 struct JointResidual {
   Eigen::Matrix3d R0_M, R0_L;

@@ -53,6 +53,14 @@ void CalibLaserPathError(const T* t_CL, const T* r0, const T* m, const T& m_offs
   e[2] = r3[0] * q[1] - r3[1] * q[0];
 }
 
+// v in C of R0·Exp(w)·v_local (a rotation about the nominal R0 by the rotation vector w)
+template <class T>
+void Rotate(const Eigen::Matrix3d& R0, const T* w, const T* v_local, T* out) {
+  T u[3];
+  ceres::AngleAxisRotatePoint(w, v_local, u);
+  for (int i = 0; i < 3; ++i) out[i] = R0(i, 0) * u[0] + R0(i, 1) * u[1] + R0(i, 2) * u[2];
+}
+
 // (A2) the datasheet priors of the laser's parameters p (InAirLaserParameters' layout: p[1] δ, p[2] the mirror's
 // roll about its axis (w_M x), p[7..9] t_CL, p[10..12] the laser's rotation vector), weighted w = scale / prior σ:
 // δ, the roll, and the laser's focal point within its fan plane, R_CLᵀ(t_CL − t0_L) x, y (steps 2 and the joint
