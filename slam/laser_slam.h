@@ -139,7 +139,7 @@ bool PicpSettled(const RegistrationResult& r, const LaserSlamConfig& config);
 /// each kept point's covariance P_S + sigma_floor_m² I. Why: in the tank scans 24–26 % of the points are false peaks
 /// 0.24–0.73 m from the camera (the light curtain, fixed in S: it pulls a registration towards no motion; the true
 /// points lie at 1.8–3.6 m), and the stripe model's covariance is rank one (column noise along the ray only), which
-/// would give point-to-plane residuals on planes across the ray an unbounded weight (docs/slam.md "Laser SLAM").
+/// would give point-to-plane residuals on planes across the ray an unbounded weight (docs/laser_slam.md).
 LaserScan RangeGated(const LaserScan& scan, double min_range_m, double max_range_m, double sigma_floor_m);
 
 /// Forms the submap of one hold (see the file comment; `AddHold` range-gates the scans first, `RangeGated`). D[s][k] is

@@ -72,7 +72,7 @@ expect:
   #   5    | 0.0852 -> 0.0836 (0.98) | 6405 -> 6397 (0.999) | 0.0176 -> 0.0174 (0.99) | 2 of 8
   # The thesis: #Cells 6232 -> 5062 (-18.77 %). SLAM beats DR on all three at seeds 19, 1, 2 and, by under 2 %, at seed 5;
   # at seed 3 (DR drift 3 cm) it ties on #Cells, at seed 4 it loses by 2 % ATE and 0.9 % #Cells: hold pairs whose
-  # pICP rotation is 1-2 deg off pass the chi2 gate (docs/slam.md "Laser SLAM beats DR"). The bounds hold at seed 19.
+  # pICP rotation is 1-2 deg off pass the chi2 gate (docs/laser_slam.md "Laser SLAM beats DR"). The bounds hold at seed 19.
   - {metric: vehicle.mission_complete, above: 0.5}
   - {metric: dr.ate_rmse_m, below: 1.0}
   - {metric: dr.cells, above: 1000}

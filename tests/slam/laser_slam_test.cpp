@@ -224,7 +224,7 @@ TEST(LaserSlam, FlagsThePipeAxisDegeneracyAndLeavesItAtThePrior) {
   EXPECT_LT(std::abs(x1(1) - t1(1)), 0.01);
   EXPECT_LT(std::abs(x1(2) - t1(2)), 0.01);
   // along the axis the estimate stays near the prior (the constrained rows, estimated from noisy normals,
-  // leak a little of the 0.3 m prior: PoseSlam's subspace update, see docs/slam.md "Laser SLAM")
+  // leak a little of the 0.3 m prior: PoseSlam's subspace update, see docs/laser_slam.md)
   std::cout << "along the axis: truth " << t1(0) << ", DR " << dr1(0) << ", SLAM " << x1(0) << "\n";
   EXPECT_LT(std::abs(x1(0) - dr1(0)), 0.05);
 }
