@@ -1,5 +1,7 @@
 #include "scenarios/laser_offline.h"
 
+#include <algorithm>
+
 #include "scenarios/internal/yaml_archive.h"
 #include "sim/dataset.h"
 #include "sim/error.h"
@@ -27,7 +29,13 @@ optics::LaserScannerConfig LaserDescriptionFromYaml(const std::string& text, con
   try {
     config.Validate("description");
   } catch (const sim::InputError& e) {
-    throw sim::InputError(sim::FileLocation{file}, e.what());
+    // located at the key it names (description.K: K, else its nearest parent given in the file; else the root)
+    std::string path = e.key_path().substr(std::min(e.key_path().size(), std::string("description.").size()));
+    while (!path.empty() && !archive.locations().count(path)) {
+      const std::size_t dot = path.rfind('.');
+      path.resize(dot == std::string::npos ? 0 : dot);
+    }
+    throw e.Relocated(path.empty() ? archive.Where(root) : archive.locations().at(path));
   }
   return config;
 }

@@ -8,6 +8,7 @@
 #include "scenarios/laser_offline.h"
 #include "sim/assert.h"
 #include "sim/csv.h"
+#include "sim/error.h"
 #include "sim/parallel_for.h"
 #include "sim/ply.h"
 #include "sim/pose.h"
@@ -42,7 +43,24 @@ std::string ScanTruthPly(const optics::ScanCloud& c, const std::vector<sensors::
 
 }  // namespace
 
-void WriteLaserScanFiles(const sensors::laser::LaserStripeModel& model, const std::vector<sim::LaserStripes>& records,
+optics::LaserScannerConfig LaserBelief(const LaserScannerSensorConfig& config) {
+  if (!config.belief) return config.model;
+  // the records' format: the image size and the mirror steps, "W × H px, steps b..e every s"
+  const auto format = [](const optics::LaserScannerConfig& c) {
+    return std::to_string(c.camera.width_px) + " x " + std::to_string(c.camera.height_px) + " px, steps " +
+           std::to_string(c.scan.step_begin) + ".." + std::to_string(c.scan.step_end) + " every " +
+           std::to_string(c.scan.step_stride);
+  };
+  const std::string truth = format(config.model), belief = format(*config.belief);
+  if (belief != truth)
+    throw sim::InputError({}, "sensors.laser_scanner.description",
+                          "a description of the scanner's camera and scan (" + truth + ")",
+                          belief + " in " + config.description.value_or("the description"));
+  return *config.belief;
+}
+
+void WriteLaserScanFiles(const sensors::laser::LaserStripeModel& model, const optics::LaserScannerConfig& belief,
+                         const std::vector<sim::LaserStripes>& records,
                          const std::vector<sensors::laser::LaserStripesTruth>& truths, const sim::RunDirectory& run,
                          std::vector<std::string>* streams, int threads) {
   SEATWIN_DEMAND(records.size() == truths.size());
@@ -50,9 +68,10 @@ void WriteLaserScanFiles(const sensors::laser::LaserStripeModel& model, const st
     run.WriteText(rel, bytes);
     streams->push_back(rel);
   };
-  write(kLaserDescriptionFile, LaserDescriptionToYaml(model.config()));
-  // the clouds from the pixels as recorded, with the belief (the nominal description and detection noise)
-  const optics::StripeTriangulator triangulator(model.config(), model.sigma_uv_px());
+  write(kLaserDescriptionFile, LaserDescriptionToYaml(belief));
+  // the clouds from the pixels as recorded (formed by the true scanner), with the belief: the description and
+  // the assumed detection noise
+  const optics::StripeTriangulator triangulator(belief, model.sigma_uv_px());
   for (const optics::ScanCloud& c : optics::TriangulateScans(triangulator, records, threads)) {
     write(std::string(kLaserScansDir) + optics::ScanCloudFileName(c.scan_index), optics::ScanCloudPly(c));
     write(std::string(kLaserScansTruthDir) + optics::ScanCloudFileName(c.scan_index), ScanTruthPly(c, truths));

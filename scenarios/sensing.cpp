@@ -37,11 +37,14 @@ std::vector<std::unique_ptr<sensors::SensorModel>> MakeSensorModels(const Sensor
 }
 
 SensorSuite::SensorSuite(const SensorsConfig& config, std::uint64_t seed) : seed_(seed) {
-  if (config.laser_scanner) laser_images_ = config.laser_scanner->images;
   for (auto& model : MakeSensorModels(config)) {
     const sim::RecordKind kind = sensors::KindOf(*model);
     for (const Slot& s : slots_) SEATWIN_DEMAND(s.log.records.index() != static_cast<std::size_t>(kind));
     slots_.push_back(Slot{std::move(model), std::nullopt, sensors::SensorLog(kind), 0});
+  }
+  if (config.laser_scanner) {
+    laser_images_ = config.laser_scanner->images;
+    laser_belief_ = LaserBelief(*config.laser_scanner);
   }
 }
 
@@ -120,11 +123,12 @@ void SensorSuite::Write(const sim::RunDirectory& run, std::vector<std::string>* 
   streams->push_back("calib/nominal.json");
   for (const Slot& s : slots_) {
     sensors::WriteStreams(*s.model, s.log, run, streams);
-    // the laser scanner's description, per-scan clouds and their truth (scenarios/laser_records.h)
+    // the laser scanner's belief, the per-scan clouds triangulated with it and their truth (laser_records.h)
     if (const auto* laser = std::get_if<sensors::laser::LaserStripeModel>(s.model.get())) {
       const auto& records = std::get<std::vector<sim::LaserStripes>>(s.log.records);
       const auto& truths = std::get<std::vector<sensors::laser::LaserStripesTruth>>(s.log.truths);
-      WriteLaserScanFiles(*laser, records, truths, run, streams, threads_);
+      SEATWIN_DEMAND(laser_belief_.has_value());
+      WriteLaserScanFiles(*laser, *laser_belief_, records, truths, run, streams, threads_);
       if (laser_images_ && scene_)
         WriteLaserImages(*laser, *laser_images_, records, truths, *scene_, seed_, run, streams, threads_);
     }

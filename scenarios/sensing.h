@@ -44,7 +44,7 @@ class SensorSuite {
   /// ones on `threads` threads. @pre threads ≥ 1. @throws sim::InputError from the models' validation.
   SensorSuite(const SensorsConfig& config, std::uint64_t seed, const render::RayScene* scene, int threads);
   /// The models only, not started (their validation and `NominalCalibration`: scenarios/preflight.h); it
-  /// takes no samples.
+  /// takes no samples. The laser scanner's belief is checked against its truth here (LaserBelief).
   SensorSuite(const SensorsConfig& config, std::uint64_t seed);
 
   /// The launch position the vehicle knows (recorded as the belief's initial position).
@@ -68,8 +68,9 @@ class SensorSuite {
   std::size_t records(sim::RecordKind kind) const;
 
   /// Writes calib/nominal.json, then each sensor's sensors/ and truth/ files (for the laser scanner also its
-  /// description and per-scan clouds, and its images when `sensors.laser_scanner.images` asks for them, rendered
-  /// against the started scene: scenarios/laser_records.h), into the run; appends the files to `streams`.
+  /// belief's description and the per-scan clouds triangulated with that belief, and its images when
+  /// `sensors.laser_scanner.images` asks for them, rendered by the true scanner against the started scene:
+  /// scenarios/laser_records.h), into the run; appends the files to `streams`.
   void Write(const sim::RunDirectory& run, std::vector<std::string>* streams) const;
 
   /// What the vehicle believes (calib/nominal.json).
@@ -92,6 +93,9 @@ class SensorSuite {
   int threads_ = 1;                                // of the pipelines (and of the laser clouds' triangulation)
   const render::RayScene* scene_ = nullptr;        // once started (the laser images are rendered against it)
   std::optional<LaserImagesConfig> laser_images_;  // sensors.laser_scanner.images
+  // the laser scanner's belief (its description, or its truth: scenarios/laser_records.h LaserBelief), apart
+  // from the truth its model renders with; it triangulates the clouds
+  std::optional<optics::LaserScannerConfig> laser_belief_;
   Eigen::Vector3d initial_position_W_m_ = Eigen::Vector3d::Zero();
 };
 

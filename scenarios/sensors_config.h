@@ -86,7 +86,9 @@ struct LaserScannerSensorConfig {
   /// `description: FILE`: the scanner's belief, a description as `seatwin laser-calibrate` writes it
   /// (calib/laser_scanner.json, or the YAML of calib/laser_scanner.yaml; relative to the scenario's folder).
   /// The loader reads it into `belief` (a bad file: sim::InputError at its file:line:col); absent: the
-  /// belief is `model`, the truth.
+  /// belief is `model`, the truth. The truth (`model`) forms the images and their pixels; the belief
+  /// triangulates them (calib/laser_scanner.yaml, the scan clouds: scenarios/laser_records.h). It must have
+  /// the truth's image size and mirror steps (else a refusal at this key).
   std::optional<std::string> description;
   std::optional<optics::LaserScannerConfig> belief;  ///< not a key: the loaded description
 
