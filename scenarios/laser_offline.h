@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// The laser scanner's records triangulated from a dataset's files alone (what `seatwin slam` does with a
-/// run's laser scanner): the scanner's belief — its nominal description `calib/laser_scanner.yaml` and the
+/// run's laser scanner): the scanner's belief — its description `calib/laser_scanner.yaml` (the scenario's
+/// `sensors.laser_scanner.description`, else the true scanner: scenarios/laser_records.h) and the
 /// assumed detection noise `noise.laser_scanner` of `calib/nominal.json` — and its raw measurement
 /// `sensors/laser_scanner/stripes.bin`, through the measurement model of optics/stripe_cloud.h. Nothing from
 /// truth/ and nothing from sensors/ (the image model): the same code would triangulate a real scanner's
@@ -29,7 +30,9 @@ inline constexpr const char* kLaserScansEstDir = "est/laser_scanner/scans/";
 /// The scanner description as calib/laser_scanner.yaml holds it: every key of `optics::LaserScannerConfig`,
 /// numbers as the shortest text that reads back to the same double.
 std::string LaserDescriptionToYaml(const optics::LaserScannerConfig& config);
-/// Reads it back, strictly (unknown keys, wrong types, out-of-range values are located errors).
+/// Reads it back, strictly (unknown keys, wrong types, out-of-range values are located errors; a failed
+/// cross-check of `LaserScannerConfig::Validate` is located at the key it names, `description.<key>`, or at
+/// its nearest parent present in the file, else at the root). Keys left out keep `LaserScannerConfig`'s defaults.
 /// @throws sim::InputError naming file:line:col and the key.
 optics::LaserScannerConfig LaserDescriptionFromYaml(const std::string& text, const std::string& file_for_errors);
 

@@ -105,6 +105,10 @@ class LaserBelief : public ::testing::Test {
     // (absolute: the run's scenario.resolved.yaml keeps the path, and is read again from the run's folder)
     return RunScenario(*dir_, name, *truth_yaml_ + "    description: " + (*dir_ / file).string() + "\n");
   }
+  // the checks below, on the one run of the true scanner (one test: CTest runs each test in its own process)
+  static void NominalBeliefOnAMiscalibratedTruthTriangulatesItsPixelsOffTheirTruth();
+  static void TrueDescriptionInLaserCalibratesFormatIsBackOnTheNoiseFloor();
+  static void ColumnCentreErrorMovesEveryPointByItsFirstOrderJacobian();
   static fs::path* dir_;
   static std::string* truth_yaml_;
   static fs::path* truth_run_;
@@ -119,7 +123,7 @@ fs::path* LaserBelief::truth_run_ = nullptr;
 // ≈ 0.5° (1 − cos θ_a /(n_w cos θ_w) of the tilt), ≈ 22 mm across it at 2.5 m, and the triangulation at
 // the camera-sheet angle γ ≈ b/r ≈ 5° stretches that ×1/sin γ along the camera ray); `seatwin slam` makes the
 // same clouds from the files alone
-TEST_F(LaserBelief, NominalBeliefOnAMiscalibratedTruthTriangulatesItsPixelsOffTheirTruth) {
+void LaserBelief::NominalBeliefOnAMiscalibratedTruthTriangulatesItsPixelsOffTheirTruth() {
   const std::string nominal = scenarios::LaserDescriptionToYaml(ScannerOf(HoldScenario()));
   const fs::path run = RunWithBelief("nominal_belief", "nominal.yaml", nominal);
   EXPECT_EQ(sim::ReadFile(run / "calib/laser_scanner.yaml"), nominal) << "the belief, as given";
@@ -157,7 +161,7 @@ TEST_F(LaserBelief, NominalBeliefOnAMiscalibratedTruthTriangulatesItsPixelsOffTh
 // the true scanner's description in the file format `seatwin laser-calibrate` writes (calib/laser_scanner.json:
 // studies::DescriptionToJson) loads with the key, and as the belief gives back the run without a description:
 // the same calib/laser_scanner.yaml (JSON → belief → YAML round trip) and the same clouds, bit for bit
-TEST_F(LaserBelief, TrueDescriptionInLaserCalibratesFormatIsBackOnTheNoiseFloor) {
+void LaserBelief::TrueDescriptionInLaserCalibratesFormatIsBackOnTheNoiseFloor() {
   const optics::LaserScannerConfig truth = ScannerOf(*truth_yaml_);
   const std::string json = studies::DescriptionToJson(truth);
   ASSERT_EQ(json.front(), '{');
@@ -176,7 +180,7 @@ TEST_F(LaserBelief, TrueDescriptionInLaserCalibratesFormatIsBackOnTheNoiseFloor)
 // p_belief(u, v) = p_truth(u − Δ, v) = p_truth(u, v) − Δ ∂p/∂u + O(Δ²). The cloud's covariance
 // Σ = J diag(σ_u², 0) Jᵀ = σ_u² (∂p/∂u)(∂p/∂u)ᵀ (row_sigma_px = 0) carries |∂p/∂u| = √tr Σ / σ_u, so every
 // point moves by Δ √tr Σ / σ_u (measured: 1.003–1.018 of it over ~17000 points; ~30 mm mean)
-TEST_F(LaserBelief, ColumnCentreErrorMovesEveryPointByItsFirstOrderJacobian) {
+void LaserBelief::ColumnCentreErrorMovesEveryPointByItsFirstOrderJacobian() {
   constexpr double kDeltaPx = 1.0;
   optics::LaserScannerConfig belief = ScannerOf(*truth_yaml_);
   belief.camera.cx_px += kDeltaPx;
@@ -205,6 +209,21 @@ TEST_F(LaserBelief, ColumnCentreErrorMovesEveryPointByItsFirstOrderJacobian) {
   ASSERT_GT(matched, 10000u);
   EXPECT_LT(worst_ratio_error, 0.04) << "a point moved otherwise than Δ ∂p/∂u";
   EXPECT_GT(moved_mm / static_cast<double>(matched), 10.0) << "the belief did not move the points";
+}
+
+TEST_F(LaserBelief, TriangulatesTheTruthsPixels) {
+  {
+    SCOPED_TRACE("a nominal belief on a miscalibrated truth");
+    NominalBeliefOnAMiscalibratedTruthTriangulatesItsPixelsOffTheirTruth();
+  }
+  {
+    SCOPED_TRACE("the true description in laser-calibrate's format");
+    TrueDescriptionInLaserCalibratesFormatIsBackOnTheNoiseFloor();
+  }
+  {
+    SCOPED_TRACE("a principal point 1 px off");
+    ColumnCentreErrorMovesEveryPointByItsFirstOrderJacobian();
+  }
 }
 
 // a description that cannot be the scanner's belief: a located refusal (exit 2) at file:line:col with the key,
