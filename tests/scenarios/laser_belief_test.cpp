@@ -119,7 +119,7 @@ fs::path* LaserBelief::truth_run_ = nullptr;
 
 // the nominal belief (viewports at their nominal 15° and 10 mm) on the miscalibrated truth: calib/ holds the
 // belief as given, the pixels are the truth's, the clouds are the belief's triangulation of them and lie far
-// off their truth (measured 258 mm mean against a 5.6 mm floor: 46×; the 2° tilt turns the refracted sheet by
+// off their truth (measured 255 mm mean against a 5.6 mm floor: 46×; the 2° tilt turns the refracted sheet by
 // ≈ 0.5° (1 − cos θ_a /(n_w cos θ_w) of the tilt), ≈ 22 mm across it at 2.5 m, and the triangulation at
 // the camera-sheet angle γ ≈ b/r ≈ 5° stretches that ×1/sin γ along the camera ray); `seatwin slam` makes the
 // same clouds from the files alone
