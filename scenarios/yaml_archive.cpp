@@ -45,7 +45,8 @@ void YamlReadArchive::ResolveFile(const YAML::Node& node, const std::string& pat
   std::error_code ec;
   if (!fs::is_regular_file(p, ec))
     throw sim::InputError(Where(node), path, "an existing file", "'" + *value + "' (no such file: " + p.string() + ")");
-  *value = p.lexically_normal().string();
+  // absolute, as glTF paths are: the run re-reads its own scenario.resolved.yaml from the run folder
+  *value = fs::absolute(p).lexically_normal().string();
 }
 
 namespace {

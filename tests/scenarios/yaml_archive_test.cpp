@@ -166,5 +166,21 @@ TEST(YamlArchive, MissingReferencedFileIsLocated) {
   }
 }
 
+// a run re-reads its own scenario.resolved.yaml from the run folder: a path relative to the scenario's folder
+// must be written out absolute, or it no longer resolves there (a relative `description:` broke `seatwin run`)
+TEST(YamlArchive, ReferencedFileBecomesAbsoluteWhenTheScenarioFolderIsRelative) {
+  const auto dir = std::filesystem::temp_directory_path() / "seatwin_fileref_rel";
+  std::filesystem::create_directories(dir / "scen");
+  std::ofstream(dir / "scen" / "desc.yaml") << "x";
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  WithFile w;
+  YamlReadArchive a("scen/s.yaml", "scen");
+  a.ReadRoot(ParseYaml("mesh: desc.yaml\n", "scen/s.yaml"), &w);
+  std::filesystem::current_path(cwd);
+  EXPECT_TRUE(std::filesystem::path(w.mesh).is_absolute()) << w.mesh;
+  EXPECT_EQ(w.mesh, (dir / "scen" / "desc.yaml").lexically_normal().string());
+}
+
 }  // namespace
 }  // namespace seatwin::scenarios::internal
