@@ -87,6 +87,9 @@ void ToModel(const LaserProjector& nominal, const Vec13& p, InAirLaserResult* ou
 
 // ---- the closed-form start (Palomer Ch.6 §4.1.2) ----
 
+// (C1)'s test that a step's points span a plane: their rms width across the line ≥ this × their rms length
+constexpr double kMinWidthOverLength = 0.1;
+
 struct StepPlane {
   double step;
   Plane3 plane;
@@ -99,7 +102,12 @@ Eigen::Vector3d NominalSheetNormal(const LaserProjector& nominal, double step) {
 }
 
 // (C1) the least-squares plane of each step's points (smallest singular vector of the centred points); only
-// steps whose points span a plane (≥ 2 projection planes: one plane's points of a step are a line)
+// steps whose points span a plane (≥ 2 projection planes: one plane's points of a step are a line). A line
+// lies exactly in its projection plane (its points are camera rays ∩ that plane: λ₀ ≈ 0) and its width λ₁ is
+// the detector's noise, so the test is the width against the length: λ₁ > kMinWidthOverLength²·λ₂. The old
+// bound 1e-6·λ₂ let a noisy line through ((0.12 mm / 95 mm)² = 1.5e-6), whose "sheet" is the projection plane
+// (issue 20, quick seeds 2 and 4, whose planes share few steps: the closed form then put the mirror axis 0.4 m
+// off and step 2 ended at 18–44 mm rms).
 std::vector<StepPlane> FitStepPlanes(const LaserProjector& nominal, const std::vector<InAirLaserPoint>& points) {
   std::map<double, std::vector<Eigen::Vector3d>> by_step;
   for (const InAirLaserPoint& q : points) by_step[q.step].push_back(q.P_C);
@@ -112,7 +120,7 @@ std::vector<StepPlane> FitStepPlanes(const LaserProjector& nominal, const std::v
     Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
     for (const auto& x : P) S += (x - c) * (x - c).transpose();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(S);  // ascending eigenvalues
-    if (!(es.eigenvalues()(1) > 1e-6 * es.eigenvalues()(2))) continue;
+    if (!(es.eigenvalues()(1) > kMinWidthOverLength * kMinWidthOverLength * es.eigenvalues()(2))) continue;
     Eigen::Vector3d n = es.eigenvectors().col(0);
     if (n.dot(NominalSheetNormal(nominal, step)) < 0.0) n = -n;
     out.push_back({step, {n, n.dot(c)}});

@@ -56,6 +56,7 @@ void RunNees(const CalibrateOptions& o, int threads) {
     const optics::LaserScannerConfig truth = TruthScanner(nominal, seed);
     RenderCalibrationSet(nominal, truth, o.quick ? QuickCalibrationSet() : CalibrationSetSize{}, seed, images, threads);
     const json report = CompareWithTruth(CalibrateFromImages(images, threads).report, nominal, truth);
+    WriteFile(images / "report.json", report.dump(2) + "\n");  // each seed's estimate against its truth
     const json& n = report["main_nees"];
     inside += n["inside_95"].get<bool>() ? 1 : 0;
     seeds.push_back({{"seed", seed}, {"nees", n["nees"]}, {"inside_95", n["inside_95"]}});

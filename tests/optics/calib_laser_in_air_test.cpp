@@ -18,8 +18,10 @@ struct Data {
 };
 
 // truth: the nominal in-air scanner with realistic errors (ρ +0.5 %, δ +0.5 mm, mirror ±1°, ±3 mm, laser
-// ±3 mm and tilted ≈ 1° about x_L, y_L); 5 planes at 0.4–1.0 m, 9 steps, 11 interior points and both ends
-Data MakeData(double noise_px, unsigned seed) {
+// ±3 mm and tilted ≈ 1° about x_L, y_L); 5 planes at 0.4–1.0 m, 9 steps, 11 interior points and both ends;
+// with `single_plane_steps`, also 2 steps per plane that no other plane sees (as the rendered sets have:
+// each plane's steps are those whose stripe stays in its image)
+Data MakeData(double noise_px, unsigned seed, bool single_plane_steps = false) {
   Data d;
   d.nominal.in_air = true;
   d.truth = d.nominal;
@@ -37,10 +39,14 @@ Data MakeData(double noise_px, unsigned seed) {
                                                                {{0.0, 0.2, -1.0}, 0.85},
                                                                {{-0.1, -0.2, -1.0}, 1.0}};
   const double a0 = o.projector.alpha_begin_rad(), a1 = o.projector.alpha_end_rad();
-  for (const auto& [normal, z] : planes) {
-    const Plane3 plane{normal.normalized(), z * normal.normalized().z()};
-    for (int j = 0; j < 9; ++j) {
-      const double step = -1200.0 + 300.0 * j;
+  for (size_t k = 0; k < planes.size(); ++k) {
+    const Eigen::Vector3d normal = planes[k].first.normalized();
+    const Plane3 plane{normal, planes[k].second * normal.z()};
+    std::vector<double> steps;
+    for (int j = 0; j < 9; ++j) steps.push_back(-1200.0 + 300.0 * j);
+    if (single_plane_steps)
+      for (const double s : {-1150.0 + 100.0 * k, 650.0 + 100.0 * k}) steps.push_back(s);
+    for (const double step : steps) {
       const MirrorAtStep m = o.projector.Mirror(step);
       for (int i = -1; i <= 11; ++i) {
         const int end = i < 0 ? -1 : i > 10 ? 1 : 0;
@@ -167,6 +173,30 @@ TEST(CalibLaserInAir, ClosedFormStartIsNearTheTruth) {
   std::printf("iterations from the closed form %d, from the nominal %d\n", r.iterations, r_nominal.iterations);
   EXPECT_TRUE(r.closed_form_ok);
   for (int i = 0; i < 13; ++i) EXPECT_NEAR(r.parameters(i), r_nominal.parameters(i), i == 0 ? 1e-12 : 1e-7) << i;
+}
+
+// a step seen on one plane only is a line in that plane, not a sheet: (C1) must not fit a plane to it. With
+// 1 px noise (the rendered quick set's 0.45 px at f = 950 px is ≈ 0.9 px of this 1900 px camera) such a
+// line's squared width over length passes the old bound 1e-6 (its plane was then the projection plane: the
+// start put the mirror axis 0.49 m off and the refinement ended at 13.5 mm rms, as at quick seeds 2 and 4 of
+// issue 20); now the start is as good as without those steps and the refinement from it converges
+TEST(CalibLaserInAir, ClosedFormIgnoresStepsSeenOnOnePlane) {
+  const Data d = MakeData(1.0, 3, true), plain = MakeData(1.0, 3, false);
+  ASSERT_GT(d.points.size(), plain.points.size() + 40);
+  const LaserProjector nominal = BuildOptics(d.nominal).projector;
+  const InAirLaserStart s = InAirLaserClosedForm(nominal, d.points);
+  ASSERT_TRUE(s.ok);
+  const Eigen::Matrix<double, 13, 1> p = InAirLaserParameters(nominal, s.mirror, s.X_CL), t = TrueParameters(d);
+  std::printf("closed form: axis position (a, b) off by %.2f, %.2f mm; mirror tilt off by %.2e, %.2e rad\n",
+              (p(5) - t(5)) * 1e3, (p(6) - t(6)) * 1e3, p(3) - t(3), p(4) - t(4));
+  EXPECT_LT(std::abs(p(5) - t(5)), 0.02);  // m (measured 1.5, 9.0 mm: (C4)'s δ-sized bias)
+  EXPECT_LT(std::abs(p(6) - t(6)), 0.02);
+  EXPECT_LT(std::abs(p(3) - t(3)), 0.003);  // rad; the nominal is ≈ 0.015 off
+  EXPECT_LT(std::abs(p(4) - t(4)), 0.003);
+  const InAirLaserResult r = CalibrateLaserInAir(nominal, d.points, {.covariance = false});
+  EXPECT_TRUE(r.closed_form_ok);
+  EXPECT_LT(r.rms_m, 1e-3);  // the points' noise (0.35 mm), not a diverged fit's centimetres
+  EXPECT_NEAR(r.parameters(0), t(0), 1e-3 * t(0));
 }
 
 // with 0.3 px noise over 8 seeds (before issue 20's fix: decimetres off, reporting σ of millimetres): every
