@@ -76,22 +76,37 @@ class KnotCost : public ceres::CostFunction {
   Eigen::Matrix3d R0_;
 };
 
-// (F2) the physics start at one knot: axis = the port normal (w = 0), (a, b) from the directions' conic
+// (F2) the physics start at one knot: axis = the port normal, the directions' conic A·u² + B·uv + C·v² = 1
+// (u = d_x/d_z, v = d_y/d_z in R0; centred: the in-air sheet's directions are a great circle, which the flat
+// port maps to a cone about its normal), its principal axes giving the turn w_z about the normal (the
+// eigenvector nearer x0 is the cone's x_Q), a and b. Without the cross term (the start before issue 20's
+// lcalacc branch) a fan tilted to the mirror axis — every calibrated scanner's — left the ellipse's turn to
+// the LM, which then stopped in a worse valley (0.086 mm extra error at quick seed 1's estimate).
 Eigen::Matrix<double, kShape, 1> KnotStart(const SheetSamples& s, const Eigen::Matrix3d& R0) {
-  Eigen::MatrixXd M(s.rays.size(), 2);
-  double mean_v = 0.0;
+  Eigen::MatrixXd M(s.rays.size(), 3);
+  std::vector<Eigen::Vector2d> uv;
   for (size_t i = 0; i < s.rays.size(); ++i) {
     const Eigen::Vector3d d = R0.transpose() * s.rays[i].dir;
-    const double u = d.x() / d.z(), v = d.y() / d.z();
-    M.row(i) << u * u, v * v;
-    mean_v += v;
+    uv.emplace_back(d.x() / d.z(), d.y() / d.z());
+    M.row(i) << uv.back().x() * uv.back().x(), uv.back().x() * uv.back().y(), uv.back().y() * uv.back().y();
   }
-  const Eigen::Vector2d AB = M.colPivHouseholderQr().solve(Eigen::VectorXd::Ones(M.rows()));
-  const double b = AB(1) > 1.0 ? std::copysign(1.0 / std::sqrt(AB(1)), mean_v) : 0.0;
+  const Eigen::Vector3d ABC = M.colPivHouseholderQr().solve(Eigen::VectorXd::Ones(M.rows()));
+  Eigen::Matrix2d Q;
+  Q << ABC(0), 0.5 * ABC(1), 0.5 * ABC(1), ABC(2);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(Q);
+  // the principal axis nearer x0 is x_Q (its eigenvalue 1/a²), the other y_Q (1/b²)
+  const int ix = std::abs(es.eigenvectors()(0, 0)) >= std::abs(es.eigenvectors()(0, 1)) ? 0 : 1;
+  Eigen::Vector2d ex = es.eigenvectors().col(ix);
+  if (ex.x() < 0.0) ex = -ex;
+  const Eigen::Vector2d ey(-ex.y(), ex.x());
+  const double lx = es.eigenvalues()(ix), ly = es.eigenvalues()(1 - ix);
+  double mean_v = 0.0;
+  for (const Eigen::Vector2d& q : uv) mean_v += q.dot(ey);
+  const double b = ly > 1.0 ? std::copysign(1.0 / std::sqrt(ly), mean_v) : 0.0;
   Eigen::Matrix<double, kShape, 1> p;
   p.head<3>() = ClosestPointToRays(s.rays.data(), static_cast<int>(s.rays.size()));
-  p.segment<3>(3).setZero();
-  p(6) = -0.5 * std::log(std::max(AB(0), 1e-12));
+  p.segment<3>(3) << 0.0, 0.0, std::atan2(ex.y(), ex.x());
+  p(6) = -0.5 * std::log(std::max(lx, 1e-12));
   p(7) = b;
   return p;
 }

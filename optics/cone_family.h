@@ -14,9 +14,10 @@
 /// β_lo, β_hi} (β in the b > 0 convention: cos β = q_x/(a·q_z)) is a Chebyshev series of degree D in the
 /// normalised step t = (2s − s0 − s1)/(s1 − s0) ∈ [−1, 1]:
 ///   p_i(s) = Σ_{j=0..D} c_ij·T_j(t),  T_0 = 1, T_1 = t, T_{j+1} = 2t·T_j − T_{j−1}.                 (F1)
-/// The fit (FitConeFamily): (F2) per knot step, the physics start: w = 0, (1/a², 1/b²) from the linear
-/// conic A·u² + B·v² = 1 of the directions u = d_x/d_z, v = d_y/d_z in R0 (exact for the directions:
-/// docs/laser.md §3), sign b = sign of mean v, apex = the point closest to the rays; (F3) Chebyshev
+/// The fit (FitConeFamily): (F2) per knot step, the physics start: the centred conic A·u² + B·uv + C·v² = 1
+/// of the directions u = d_x/d_z, v = d_y/d_z in R0 (exact for the directions: docs/laser.md §3), its
+/// principal axes giving w = (0, 0, their turn about the port normal) and (1/a², 1/b²), sign b = sign of the
+/// mean v along y_Q, apex = the point closest to the rays; (F3) Chebyshev
 /// least squares of each parameter over the knots; (F4) Ceres LM on all knots' Sampson distances
 /// G/|∇G| over the 8·(D+1) shape coefficients jointly; (F5) the fan extent of each knot, fitted alike.
 

@@ -49,8 +49,9 @@ void AccumulateStep(const LaserProjector& projector, const ConeFamily& family, d
   }
 }
 
-TEST(ConeFamily, TriangulatesWithinTenMicrometresOfPerStepConesOverAFullScan) {
-  const LaserScannerConfig c;
+// the family of scanner c against per-step cones over a full scan: the fit converges, loses no point, and adds
+// ≤ 0.01 mm mean (the issue's bound) and < 0.5 mm worst
+void ExpectFamilyAsGoodAsPerStepCones(const LaserScannerConfig& c) {
   const LaserScannerOptics o = BuildOptics(c);
   const SheetSampling sa{.rays = c.triangulation.fit_rays,
                          .points_per_ray = c.triangulation.fit_points_per_ray,
@@ -61,6 +62,7 @@ TEST(ConeFamily, TriangulatesWithinTenMicrometresOfPerStepConesOverAFullScan) {
   const ConeFamily family = FitConeFamily(o.projector, c.scan.step_begin, c.scan.step_end, fo);
   std::printf("family fit: %d iterations, Sampson rms %.3g m, max %.3g m; %s\n", family.iterations, family.rms_m,
               family.max_m, family.message.c_str());
+  EXPECT_TRUE(family.converged);
   ErrorSums e;
   // steps between the knots, the scan's ends and both sides of the planar step (γ = 0 near step 0)
   for (double s :
@@ -73,6 +75,27 @@ TEST(ConeFamily, TriangulatesWithinTenMicrometresOfPerStepConesOverAFullScan) {
   EXPECT_EQ(e.family_lost, 0);
   EXPECT_LE(family_mean - per_step_mean, 0.01);
   EXPECT_LT(e.family_worst_mm, 0.5);
+}
+
+TEST(ConeFamily, TriangulatesWithinTenMicrometresOfPerStepConesOverAFullScan) {
+  ExpectFamilyAsGoodAsPerStepCones(LaserScannerConfig{});
+}
+
+// a calibrated scanner: the laser port tilted 1.5°, the fan tilted ≈ 0.2° to the mirror axis (as every
+// estimate is: quick seed 1's laser came out at roll/pitch 0.17°/−0.15°). The directions' conic then has a
+// cross term (the ellipse turned about the port normal); the start without it (before issue 20's lcalacc
+// branch) stopped the LM at its 300-iteration cap, in a valley 0.087 mm worse than per-step cones (0.21 mm
+// near the planar step); 785 iterations converged to the same valley
+TEST(ConeFamily, FitsAFanTiltedToTheMirrorAxisAndATiltedPort) {
+  LaserScannerConfig c;  // quick seed 1's truth (studies' TruthScanner), the fan tilted as its estimate
+  c.mirror.step_deg = 0.0080007;
+  c.mirror.surface_offset_m = 0.00248;
+  c.mirror.X_CM = {.translation_m = {0.2, -0.00228, -0.00172}, .rpy_deg = {37.968, -0.785, 90.226}};
+  c.laser.X_CL.translation_m = {0.24933, 0.00053, 0.00103};
+  c.laser.X_CL.rpy_deg += Eigen::Vector3d(0.17, -0.15, 0.0);
+  c.laser_port.normal = Eigen::Vector3d(-0.2789, 0.0245, 0.9600).normalized();
+  c.laser_port.inner_offset_m = -0.0229;
+  ExpectFamilyAsGoodAsPerStepCones(c);
 }
 
 TEST(ConeFamily, AFullScanModelComesFromTheCoefficientsWithoutAFit) {
