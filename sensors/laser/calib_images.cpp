@@ -19,6 +19,9 @@ struct CornerSample {
   double range_m = 0.0;
 };
 
+// the pixel corners to trace: columns [u0, u1), rows [v0, v1) of the (W + 1) × (H + 1) corner grid
+using CornerRoi = PassiveRegion;
+
 // the outside ray of a (sub)pixel in C: the bare pinhole's, or through the port
 bool PixelRay_C(const optics::LaserScannerOptics& optics, bool through_port, const Eigen::Vector2d& uv,
                 optics::Ray3* ray) {
@@ -34,26 +37,29 @@ bool PixelRay_C(const optics::LaserScannerOptics& optics, bool through_port, con
   return ok;
 }
 
-// the pixel-corner samples of corner row v (W + 1 of them) into `row`
+// the pixel-corner samples of corner row v, columns [roi.u0, roi.u1), into `row` (W + 1 of them; the others
+// stay misses)
 void TraceCornerRow(const optics::LaserScannerOptics& optics, const render::RayScene& scene,
-                    std::span<const scenes::PlacedChessboard> boards, const Eigen::Isometry3d& X_WC, bool through_port,
-                    int v, std::span<CornerSample> row) {
-  const int W = static_cast<int>(row.size());
-  std::vector<render::Ray> rays(W);
-  std::vector<render::Hit> hits(W);
-  std::vector<char> ok(W);
+                    std::span<const scenes::PlacedChessboard> boards, std::span<const Eigen::Isometry3d> X_TW,
+                    const Eigen::Isometry3d& X_WC, bool through_port, const CornerRoi& roi, int v,
+                    std::span<CornerSample> row) {
+  const int n = roi.u1 - roi.u0;
+  if (n <= 0) return;
+  std::vector<render::Ray> rays(n);
+  std::vector<render::Hit> hits(n);
+  std::vector<char> ok(n);
   const auto& materials = scene.scene().materials;
-  for (int u = 0; u < W; ++u) {
+  for (int i = 0; i < n; ++i) {
     optics::Ray3 r;
-    ok[u] = PixelRay_C(optics, through_port, Eigen::Vector2d(u - 0.5, v - 0.5), &r);
-    rays[u].origin_W = X_WC * r.origin;
-    rays[u].dir_W = X_WC.linear() * r.dir;
+    ok[i] = PixelRay_C(optics, through_port, Eigen::Vector2d(roi.u0 + i - 0.5, v - 0.5), &r);
+    rays[i].origin_W = X_WC * r.origin;
+    rays[i].dir_W = X_WC.linear() * r.dir;
   }
   scene.IntersectBatch(rays, hits);
-  for (int u = 0; u < W; ++u) {
-    CornerSample& s = row[u];
-    const render::Hit& h = hits[u];
-    if (!ok[u] || !h.valid) continue;
+  for (int i = 0; i < n; ++i) {
+    CornerSample& s = row[roi.u0 + i];
+    const render::Hit& h = hits[i];
+    if (!ok[i] || !h.valid) continue;
     s.range_m = h.distance_m;
     s.albedo = h.material_id >= 0 && h.material_id < static_cast<int>(materials.size())
                    ? materials[h.material_id].reflectance
@@ -61,7 +67,7 @@ void TraceCornerRow(const optics::LaserScannerOptics& optics, const render::RayS
     for (size_t b = 0; b < boards.size(); ++b) {
       if (boards[b].object_id != h.object_id) continue;
       s.board = static_cast<int>(b);
-      s.p_T = (boards[b].X_WT.inverse() * h.point_W).head<2>();
+      s.p_T = (X_TW[b] * h.point_W).head<2>();
       s.square = scenes::ChessboardSquare(boards[b].board, s.p_T);
       const double a = scenes::ChessboardAlbedo(boards[b].board, s.p_T);
       s.albedo = std::isnan(a) ? 0.0 : a;
@@ -69,28 +75,55 @@ void TraceCornerRow(const optics::LaserScannerOptics& optics, const render::RayS
   }
 }
 
-// the (W+1)×(H+1) pixel-corner samples, rows in parallel (no randomness: identical at any thread count)
+// the (W+1)×(H+1) pixel-corner samples, those of `roi` traced (rows in parallel; no randomness: identical at
+// any thread count), the others misses
 std::vector<CornerSample> TraceCorners(const optics::LaserScannerOptics& optics, const render::RayScene& scene,
                                        std::span<const scenes::PlacedChessboard> boards, const Eigen::Isometry3d& X_WC,
-                                       bool through_port, int threads) {
+                                       bool through_port, const CornerRoi& roi, int threads) {
   const auto& k = optics.camera.pinhole().intrinsics();
   const int W = k.width_px + 1, H = k.height_px + 1;
   std::vector<CornerSample> out(static_cast<size_t>(W) * H);
-  sim::ParallelFor(threads, H, 16, [&](int, std::size_t begin, std::size_t end) {
-    for (std::size_t v = begin; v < end; ++v)
-      TraceCornerRow(optics, scene, boards, X_WC, through_port, static_cast<int>(v), std::span(out).subspan(v * W, W));
+  std::vector<Eigen::Isometry3d> X_TW;
+  for (const scenes::PlacedChessboard& b : boards) X_TW.push_back(b.X_WT.inverse());
+  const int rows = std::max(0, roi.v1 - roi.v0);
+  sim::ParallelFor(threads, rows, 16, [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) {
+      const std::size_t v = roi.v0 + r;
+      TraceCornerRow(optics, scene, boards, X_TW, X_WC, through_port, roi, static_cast<int>(v),
+                     std::span(out).subspan(v * W, W));
+    }
   });
   return out;
 }
 
+// whether the hull of the four corners' p_T (which holds every bilinear sample of PixelAlbedo: convex
+// combinations of the corners) lies in the board's light margin: all four inside the board's outline (convex)
+// and beyond one side of the squares' rectangle [−s, (n_x − 1)s) × [−s, (n_y − 1)s) (a half-plane, convex)
+bool InMargin(const scenes::ChessboardTarget& t, const CornerSample* c[4]) {
+  const double s = t.square_m, x0 = -s, x1 = (t.squares_x - 1) * s, y0 = -s, y1 = (t.squares_y - 1) * s;
+  bool left = true, right = true, below = true, above = true;
+  for (int i = 0; i < 4; ++i) {
+    if (c[i]->square >= 0 || c[i]->albedo != t.albedo_light) return false;  // a square, or off the outline
+    const Eigen::Vector2d& p = c[i]->p_T;
+    left = left && p.x() < x0;
+    right = right && p.x() > x1;
+    below = below && p.y() < y0;
+    above = above && p.y() > y1;
+  }
+  return left || right || below || above;
+}
+
 // mean albedo over the pixel whose corners are c00 (u−½, v−½), c10, c01, c11 (the box filter above)
 double PixelAlbedo(std::span<const scenes::PlacedChessboard> boards, const CornerSample& c00, const CornerSample& c10,
-                   const CornerSample& c01, const CornerSample& c11, int n) {
+                   const CornerSample& c01, const CornerSample& c11, int n, bool uniform_pixels) {
   const int b = c00.board;
   if (b < 0 || c10.board != b || c01.board != b || c11.board != b)
     return 0.25 * (c00.albedo + c10.albedo + c01.albedo + c11.albedo);
-  if (c00.square >= 0 && c10.square == c00.square && c01.square == c00.square && c11.square == c00.square)
+  if (uniform_pixels && c00.square >= 0 && c10.square == c00.square && c01.square == c00.square &&
+      c11.square == c00.square)
     return c00.albedo;  // inside one (convex) square
+  const CornerSample* corners[4] = {&c00, &c10, &c01, &c11};
+  if (uniform_pixels && InMargin(boards[b].board, corners)) return c00.albedo;  // every sample in the uniform margin
   double sum = 0.0;
   for (int j = 0; j < n; ++j) {
     const double t = (j + 0.5) / n;
@@ -128,6 +161,86 @@ std::vector<double> Blur(const std::vector<double>& img, int W, int H, double si
   return out;
 }
 
+// the pixel of p_C: the bare pinhole's (in front of the camera) or the port's exact projection
+bool ProjectPoint(const optics::LaserScannerOptics& optics, bool through_port, const Eigen::Vector3d& p_C,
+                  Eigen::Vector2d* uv) {
+  if (through_port) {
+    const optics::CameraProjection pr = optics.camera.Project(p_C);
+    *uv = pr.uv_px;
+    return pr.valid;
+  }
+  if (!(p_C.z() > 0.0)) return false;
+  *uv = optics.camera.pinhole().ToPixel(p_C.head<2>() / p_C.z());
+  return true;
+}
+
+// The corners whose rays can hit a board (the region of interest): when the scene holds the boards and nothing
+// else, every ray that hits lands inside a board's outline, whose image is bounded by the image of the outline's
+// four edges (the camera's map is continuous and one-to-one on the board's plane). Each edge is sampled at
+// kSamples points, projected exactly, and the box of all samples widened by kMarginPx (> the worst distance of
+// the image curve from its chords, which are checked to be ≤ 1 px). Any sample not projectable, or a chord
+// longer than 1 px, or other objects in the scene: the whole grid.
+}  // namespace
+
+PassiveRegion PassiveRegionOfInterest(const optics::LaserScannerOptics& optics, const render::RayScene& scene,
+                                      std::span<const scenes::PlacedChessboard> boards, const Eigen::Isometry3d& X_WC,
+                                      bool through_port) {
+  const auto& k = optics.camera.pinhole().intrinsics();
+  const CornerRoi full{0, k.width_px + 1, 0, k.height_px + 1};
+  if (scene.scene().objects.size() != boards.size()) return full;
+  constexpr int kSamples = 4096;
+  constexpr double kMarginPx = 2.0;
+  Eigen::AlignedBox2d box;
+  for (const scenes::PlacedChessboard& b : boards) {
+    const scenes::ChessboardTarget& t = b.board;
+    const double s = t.square_m;
+    const double x0 = -s - t.margin_m, x1 = (t.squares_x - 1) * s + t.margin_m;
+    const double y0 = -s - t.margin_m, y1 = (t.squares_y - 1) * s + t.margin_m;
+    const Eigen::Vector2d q[5] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}, {x0, y0}};
+    const Eigen::Isometry3d X_CT = X_WC.inverse() * b.X_WT;
+    for (int e = 0; e < 4; ++e) {
+      Eigen::Vector2d last;
+      for (int i = 0; i <= kSamples; ++i) {
+        const Eigen::Vector2d p_T = q[e] + (q[e + 1] - q[e]) * (static_cast<double>(i) / kSamples);
+        Eigen::Vector2d uv;
+        if (!ProjectPoint(optics, through_port, X_CT * Eigen::Vector3d(p_T.x(), p_T.y(), 0.0), &uv) ||
+            !uv.allFinite() || (i > 0 && (uv - last).norm() > 1.0))
+          return full;
+        box.extend(uv);
+        last = uv;
+      }
+    }
+  }
+  if (box.isEmpty()) return full;
+  // corner i at i − ½: i from ⌊min + ½ − margin⌋ to ⌈max + ½ + margin⌉
+  const auto lo = [](double x) { return static_cast<int>(std::floor(std::max(x, -1e6))); };
+  const auto hi = [](double x) { return static_cast<int>(std::ceil(std::min(x, 1e6))) + 1; };
+  return CornerRoi{std::clamp(lo(box.min().x() + 0.5 - kMarginPx), 0, full.u1),
+                   std::clamp(hi(box.max().x() + 0.5 + kMarginPx), 0, full.u1),
+                   std::clamp(lo(box.min().y() + 0.5 - kMarginPx), 0, full.v1),
+                   std::clamp(hi(box.max().y() + 0.5 + kMarginPx), 0, full.v1)};
+}
+
+namespace {
+
+// the readout (the conventions of laser_image.h's SensorReadout, docs/laser.md (5.7), without speckle): shot
+// and read noise as one draw N(e, e + read_noise_e²) (the sum of the independent N(e, e) and N(0, σ_r²)),
+// clipping, ADC
+LaserImage Readout(const optics::ImagingConfig& im, const std::vector<double>& e, int W, int H, std::uint64_t seed,
+                   std::uint64_t image_index) {
+  const double gain = (std::pow(2.0, im.adc_bits) - 1.0) / im.full_well_e;
+  const double read_var = im.read_noise_e * im.read_noise_e;
+  sim::Rng rng(seed, sim::StreamId("laser.calib_image"), image_index);
+  LaserImage out{W, H, std::vector<float>(e.size())};
+  for (size_t p = 0; p < e.size(); ++p) {
+    double x = e[p];
+    if (im.noise) x = rng.Normal(x, std::sqrt(std::max(x, 0.0) + read_var));
+    x = std::clamp(x, 0.0, im.full_well_e);
+    out.dn[p] = static_cast<float>(im.noise ? std::round(x * gain) : x * gain);
+  }
+  return out;
+}
+
 }  // namespace
 
 LaserImage RenderPassiveImage(const optics::LaserScannerConfig& config, const optics::LaserScannerOptics& optics,
@@ -136,32 +249,26 @@ LaserImage RenderPassiveImage(const optics::LaserScannerConfig& config, const op
                               std::uint64_t image_index) {
   const auto& k = optics.camera.pinhole().intrinsics();
   const int W = k.width_px, H = k.height_px;
-  const std::vector<CornerSample> c = TraceCorners(optics, scene, boards, X_WC, imaging.through_port, imaging.threads);
+  const CornerRoi roi = imaging.region_of_interest
+                            ? PassiveRegionOfInterest(optics, scene, boards, X_WC, imaging.through_port)
+                            : CornerRoi{0, W + 1, 0, H + 1};
+  const std::vector<CornerSample> c = TraceCorners(optics, scene, boards, X_WC, imaging.through_port, roi,
+                                                   imaging.threads);
   const bool water = imaging.through_port && !config.in_air;
   const double att = water ? config.water.attenuation_c_per_m : 0.0;
-  std::vector<double> e(static_cast<size_t>(W) * H);
-  for (int v = 0; v < H; ++v)
-    for (int u = 0; u < W; ++u) {
+  std::vector<double> e(static_cast<size_t>(W) * H, 0.0);
+  // outside the region every corner is a miss: e = 0 there
+  for (int v = std::max(0, roi.v0 - 1); v < std::min(H, roi.v1); ++v)
+    for (int u = std::max(0, roi.u0 - 1); u < std::min(W, roi.u1); ++u) {
       const auto at = [&](int du, int dv) -> const CornerSample& {
         return c[static_cast<size_t>(v + dv) * (W + 1) + u + du];
       };
-      const double rho = PixelAlbedo(boards, at(0, 0), at(1, 0), at(0, 1), at(1, 1), imaging.supersample);
+      const double rho = PixelAlbedo(boards, at(0, 0), at(1, 0), at(0, 1), at(1, 1), imaging.supersample,
+                                     imaging.uniform_pixels);
       const double R = 0.25 * (at(0, 0).range_m + at(1, 0).range_m + at(0, 1).range_m + at(1, 1).range_m);
       e[static_cast<size_t>(v) * W + u] = imaging.white_e * rho * std::exp(-att * R);
     }
-  e = Blur(e, W, H, config.imaging.optics_blur_px);
-  // readout (the conventions of laser_image.h's SensorReadout, docs/laser.md (5.7), without speckle)
-  const optics::ImagingConfig& im = config.imaging;
-  const double gain = (std::pow(2.0, im.adc_bits) - 1.0) / im.full_well_e;
-  sim::Rng rng(seed, sim::StreamId("laser.calib_image"), image_index);
-  LaserImage out{W, H, std::vector<float>(e.size())};
-  for (size_t p = 0; p < e.size(); ++p) {
-    double x = e[p];
-    if (im.noise) x = rng.Normal(x, std::sqrt(std::max(x, 0.0))) + rng.Normal(0.0, im.read_noise_e);
-    x = std::clamp(x, 0.0, im.full_well_e);
-    out.dn[p] = static_cast<float>(im.noise ? std::round(x * gain) : x * gain);
-  }
-  return out;
+  return Readout(config.imaging, Blur(e, W, H, config.imaging.optics_blur_px), W, H, seed, image_index);
 }
 
 ProjectedCorners ProjectChessboardCorners(const optics::LaserScannerOptics& optics,

@@ -14,9 +14,15 @@
 ///  - electrons e = white_e·ρ̄·e^{−c·R} (R the mean outside path length, c = water.attenuation_c_per_m in
 ///    water, 0 in air), then the optics' Gaussian PSF of σ = imaging.optics_blur_px (separable, discretely
 ///    normalised), then the readout: shot noise N(e, e) (the normal limit of Poisson, its relative error at
-///    the ≥ 100 e of these images is < 1 %), read noise N(0, read_noise_e²), clipping at full_well_e, ADC
+///    the ≥ 100 e of these images is < 1 %) plus read noise N(0, read_noise_e²), drawn as their sum
+///    N(e, e + read_noise_e²) (one draw per pixel), clipping at full_well_e, ADC
 ///    DN = round(e·(2^bits − 1)/full_well_e) (imaging.noise == false: no noise and no rounding).
-/// Randomness: Rng(seed, StreamId("laser.calib_image"), image_index), drawn pixel by pixel in row order.
+/// Randomness: Rng(seed, StreamId("laser.calib_image"), image_index), one draw per pixel in row order.
+/// Speed (the same image, not an approximation): when the scene holds the boards and nothing else, only the
+/// pixel corners inside the box of the boards' projected outlines (+ 2 px) are traced (the others miss: e = 0);
+/// a pixel whose four corners lie in one square, or beyond one side of the squares in the uniform margin,
+/// takes that albedo without sub-samples (every sub-sample is a convex combination of the corners, inside
+/// that convex region).
 /// Frames: scene in W, camera optical frame C at X_WC, board frame T (scenes/calib_target.h).
 
 #include <Eigen/Core>
@@ -34,11 +40,23 @@ namespace seatwin::sensors::laser {
 
 /// Ambient illumination and sampling of a passive image.
 struct PassiveImaging {
-  double white_e = 12000.0;  ///< electrons of an albedo-1 surface at zero range (ambient light × exposure)
-  int supersample = 4;       ///< per axis, per pixel fully on one board
-  bool through_port = true;  ///< false: the bare pinhole in air (step 1)
-  int threads = 1;           ///< for the ray tracing (the image is identical at any count)
+  double white_e = 12000.0;        ///< electrons of an albedo-1 surface at zero range (ambient light × exposure)
+  int supersample = 16;            ///< per axis, per pixel on a board across an edge (the corners converge: 4 did not)
+  bool through_port = true;        ///< false: the bare pinhole in air (step 1)
+  int threads = 1;                 ///< for the ray tracing (the image is identical at any count)
+  bool region_of_interest = true;  ///< trace only the boards' box (above); false: every pixel corner
+  bool uniform_pixels = true;      ///< one-square and margin pixels without sub-samples; false: all sub-sampled
 };
+
+/// The pixels a passive image traces (PassiveImaging::region_of_interest): [u0, u1) × [v0, v1), pixel corners
+/// (i − ½, j − ½) for i in [u0, u1), j in [v0, v1); the whole image when the scene holds other objects or an
+/// outline is not projectable.
+struct PassiveRegion {
+  int u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+};
+PassiveRegion PassiveRegionOfInterest(const optics::LaserScannerOptics& optics, const render::RayScene& scene,
+                                      std::span<const scenes::PlacedChessboard> boards, const Eigen::Isometry3d& X_WC,
+                                      bool through_port);
 
 /// The passive image of the scene with the given boards (the albedo pattern of each board's object).
 LaserImage RenderPassiveImage(const optics::LaserScannerConfig& config, const optics::LaserScannerOptics& optics,

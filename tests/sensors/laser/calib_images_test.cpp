@@ -277,6 +277,172 @@ TEST(PassiveImage, ReproducibleAtAnyThreadCountAndExactInsideASquare) {
   EXPECT_NEAR(got, expected, 1e-5 * expected);  // float storage: 6e-8
 }
 
+// a board of `target` tilted 25° and 20° about x and y and turned `turn_deg` about its normal at `z` (camera at
+// W's origin), its centre at (x, y)
+Eigen::Isometry3d TiltedBoard(const scenes::ChessboardTarget& target, double x, double y, double z,
+                              double turn_deg = 0.0) {
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.linear() = (Eigen::AngleAxisd(25.0 * kPi / 180.0, Eigen::Vector3d::UnitX()) *
+                   Eigen::AngleAxisd(-20.0 * kPi / 180.0, Eigen::Vector3d::UnitY()) *
+                   Eigen::AngleAxisd(turn_deg * kPi / 180.0, Eigen::Vector3d::UnitZ()))
+                      .toRotationMatrix();
+  const Eigen::Vector3d centre_T(0.5 * 8 * target.square_m, 0.5 * 5 * target.square_m, 0.0);
+  X_WT.translation() = Eigen::Vector3d(x, y, z) - X_WT.linear() * centre_T;
+  return X_WT;
+}
+
+// The fast paths (the region of interest; one-square and margin pixels without sub-samples) render the image of
+// the brute force (every pixel corner traced, every pixel on a board sub-sampled), noise-free: in air (bare
+// pinhole), in water through the port, a projection plane (a 1 m margin beyond the image: no region), and a
+// scene with another object (the region must be the whole image). The region is inside the image for the
+// boards (the fast path is exercised) and holds their projected corners.
+TEST(PassiveImage, FastPathsRenderTheBruteForceImage) {
+  optics::LaserScannerConfig config;
+  config.camera = {.width_px = 640, .height_px = 400, .fx_px = 630, .fy_px = 630, .cx_px = 319.5, .cy_px = 199.5};
+  config.imaging.noise = false;
+  scenes::ChessboardTarget plane;
+  plane.square_m = 0.015;
+  plane.margin_m = 1.0;
+  struct Case {
+    const char* name;
+    bool in_air, through_port, other_object;
+    scenes::ChessboardTarget target;
+    double z, turn_deg;
+    bool region_inside, corner_in_pixel = false;
+  };
+  // the last: facing the camera, turned 45° about its normal, the squares' outer corner (−s, −s) 0.1 px away from
+  // the margin from pixel (320, 200)'s centre: that pixel's four corners lie in the margin on either side of
+  // the squares (board axes along the pixel's diagonals) but a sixth of it sees the dark square (0, 0)
+  const Case cases[] = {{"in air, bare pinhole", true, false, false, {}, 0.6, 0.0, true},
+                        {"water, through the port, turned 45 deg", false, true, false, {}, 0.7, 45.0, true},
+                        {"projection plane in air, through the port", true, true, false, plane, 0.5, 0.0, false},
+                        {"another object in the scene", false, true, true, {}, 0.7, 0.0, false},
+                        {"a square's corner inside a margin pixel", true, false, false, {}, 0.5, 45.0, true, true}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    config.in_air = c.in_air;
+    const optics::LaserScannerOptics optics = optics::BuildOptics(config);
+    scenes::Scene scene;
+    scene.materials = {scenes::Material{}};
+    Eigen::Isometry3d X_WT = TiltedBoard(c.target, 0.03, -0.02, c.z, c.turn_deg);
+    if (c.corner_in_pixel) {
+      X_WT.linear() = Eigen::AngleAxisd(c.turn_deg * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const double px_m = c.z / 630.0, s = c.target.square_m;
+      const Eigen::Vector3d centre_W(0.5 * px_m, 0.5 * px_m, c.z);  // pixel (320, 200)'s ray at z
+      const Eigen::Vector3d towards_margin = X_WT.linear() * Eigen::Vector3d(-1.0, -1.0, 0.0).normalized();
+      X_WT.translation() = centre_W - 0.1 * px_m * towards_margin - X_WT.linear() * Eigen::Vector3d(-s, -s, 0.0);
+    }
+    const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, c.target, X_WT, 0);
+    if (c.other_object) {  // a small plate beside the board, off the board's box
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.translation() = Eigen::Vector3d(-0.3, 0.1, 0.8);
+      scenes::ChessboardTarget small;
+      small.squares_x = small.squares_y = 2;
+      scenes::AddChessboard(&scene, small, X, 0, "plate");
+    }
+    const auto rays = render::RayScene::Build(scene);
+    const auto render = [&](bool fast) {
+      return RenderPassiveImage(config, optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
+                                {.supersample = 12,
+                                 .through_port = c.through_port,
+                                 .threads = 2,
+                                 .region_of_interest = fast,
+                                 .uniform_pixels = fast},
+                                1, 0)
+          .dn;
+    };
+    const std::vector<float> fast = render(true), brute = render(false);
+    float top = 0.0f, worst = 0.0f;
+    for (size_t p = 0; p < brute.size(); ++p) {
+      top = std::max(top, brute[p]);
+      worst = std::max(worst, std::abs(fast[p] - brute[p]));
+    }
+    EXPECT_GT(top, 100.0f);
+    EXPECT_LE(worst, 1e-6f * top);
+    const PassiveRegion r = PassiveRegionOfInterest(optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
+                                                    c.through_port);
+    const bool whole = r.u0 == 0 && r.v0 == 0 && r.u1 == 641 && r.v1 == 401;
+    EXPECT_EQ(whole, !c.region_inside);
+    const ProjectedCorners corners = ProjectChessboardCorners(optics, board, Eigen::Isometry3d::Identity(),
+                                                              c.through_port);
+    for (size_t i = 0; i < corners.uv_px.size(); ++i) {
+      const Eigen::Vector2d& uv = corners.uv_px[i];
+      if (!corners.in_image[i]) continue;
+      EXPECT_TRUE(uv.x() + 0.5 > r.u0 && uv.x() + 0.5 < r.u1 - 1 && uv.y() + 0.5 > r.v0 && uv.y() + 0.5 < r.v1 - 1);
+    }
+  }
+}
+
+// The readout: a plain dark board filling the image (albedo 0.05, white_e 500: e = 25 e⁻ in air) reads, over
+// its 256 000 pixels, mean gain·e and variance gain²·(e + read_noise_e²) + 1/12 (shot plus read noise, then
+// the ADC's rounding, Sheppard): 2.18 DN²; shot noise alone would give 1.13.
+TEST(PassiveImage, ReadoutNoiseIsShotPlusReadNoise) {
+  optics::LaserScannerConfig config;
+  config.in_air = true;
+  config.camera = {.width_px = 640, .height_px = 400, .fx_px = 630, .fy_px = 630, .cx_px = 319.5, .cy_px = 199.5};
+  const optics::LaserScannerOptics optics = optics::BuildOptics(config);
+  scenes::ChessboardTarget plain;
+  plain.albedo_dark = plain.albedo_light = 0.05;
+  plain.margin_m = 2.0;
+  scenes::Scene scene;
+  scene.materials = {scenes::Material{}};
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.translation() = Eigen::Vector3d(0.0, 0.0, 0.5);
+  const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, plain, X_WT, 0);
+  const auto rays = render::RayScene::Build(scene);
+  const std::vector<float> dn = RenderPassiveImage(config, optics, *rays, std::span(&board, 1),
+                                                   Eigen::Isometry3d::Identity(),
+                                                   {.white_e = 500.0, .through_port = false, .threads = 2}, 3, 1)
+                                    .dn;
+  double sum = 0.0, sum_sq = 0.0;
+  for (float x : dn) sum += x;
+  const double mean = sum / dn.size();
+  for (float x : dn) sum_sq += (x - mean) * (x - mean);
+  const double var = sum_sq / (dn.size() - 1);
+  const double gain = (std::pow(2.0, config.imaging.adc_bits) - 1.0) / config.imaging.full_well_e;
+  const double e = 500.0 * 0.05, r = config.imaging.read_noise_e;
+  std::printf("[figure] readout: mean %.4f DN (expected %.4f), variance %.4f DN^2 (expected %.4f)\n", mean, gain * e,
+              var, gain * gain * (e + r * r) + 1.0 / 12.0);
+  EXPECT_NEAR(mean, gain * e, 0.01);
+  EXPECT_NEAR(var, gain * gain * (e + r * r) + 1.0 / 12.0, 0.03 * var);  // 11σ of the estimate: 0.28 %
+}
+
+// The corners do not depend on the sub-sample grid: a noise-free 960 × 600 view in water, OpenCV's corners with
+// 16 × 16 sub-samples (the default) against 32 × 32 agree to 0.01 px; 4 × 4 (the default before) did not
+// (0.14 px): its box filter steps the edges in quarter pixels, and the corners' rms against the truth was 0.063 px
+// where it converges to 0.042 px (OpenCV and the blur's own)
+TEST(PassiveImage, CornersConvergeInTheSubSampleGrid) {
+  optics::LaserScannerConfig config;
+  config.camera = {.width_px = 960, .height_px = 600, .fx_px = 950, .fy_px = 950, .cx_px = 479.5, .cy_px = 299.5};
+  config.imaging.noise = false;
+  const optics::LaserScannerOptics optics = optics::BuildOptics(config);
+  const scenes::ChessboardTarget target;
+  scenes::Scene scene;
+  scene.materials = {scenes::Material{}};
+  const scenes::PlacedChessboard board = scenes::AddChessboard(&scene, target, TiltedBoard(target, 0.0, 0.0, 0.7), 0);
+  const auto rays = render::RayScene::Build(scene);
+  const ProjectedCorners truth = ProjectChessboardCorners(optics, board, Eigen::Isometry3d::Identity(), true);
+  std::vector<std::vector<Eigen::Vector2d>> corners;
+  for (int n : {4, PassiveImaging{}.supersample, 32}) {
+    const LaserImage im = RenderPassiveImage(config, optics, *rays, std::span(&board, 1), Eigen::Isometry3d::Identity(),
+                                             {.supersample = n, .threads = 2}, 1, 0);
+    const optics::ChessboardDetection d = optics::DetectChessboardCorners({im.width, im.height, im.dn.data()}, 9, 6);
+    ASSERT_TRUE(d.found) << n;
+    corners.push_back(d.corners_px);
+    double rms = 0.0, worst = 0.0;
+    CornerError(d.corners_px, truth.uv_px, &rms, &worst);
+    std::printf("[figure] %d x %d sub-samples: corners against the truth rms %.4f px, worst %.4f px\n", n, n, rms,
+                worst);
+  }
+  double d4 = 0.0, d16 = 0.0;
+  for (size_t i = 0; i < corners[0].size(); ++i) {
+    d4 = std::max(d4, (corners[0][i] - corners[2][i]).norm());
+    d16 = std::max(d16, (corners[1][i] - corners[2][i]).norm());
+  }
+  std::printf("[figure] corners against 32 x 32 sub-samples: 4 x 4 worst %.5f px, default worst %.5f px\n", d4, d16);
+  EXPECT_LT(d16, 0.01);
+}
+
 // a description with a cone family: CalibrateScan takes the scan's sheets from it (no per-step fit), and the
 // cone triangulation of points on the exact light path agrees with the per-step cones' to 0.05 mm
 TEST(CalibrateScan, UsesTheDescriptionsConeFamily) {
