@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <fstream>
 #include <memory>
 #include <numbers>
@@ -185,6 +186,33 @@ std::vector<Shot> PlanShots(const CalibrationSetSize& size, const optics::LaserS
   return shots;
 }
 
+// a shot's wall seconds (render + write), and its thread's CPU seconds rendering and writing the PNG (the
+// CPU figures do not depend on the machine's load)
+struct ShotSeconds {
+  double wall_s = 0.0, cpu_s = 0.0, write_cpu_s = 0.0;
+};
+
+// now: the wall clock and the calling thread's CPU clock (the ShotSeconds of a difference)
+ShotSeconds Now() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return {std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(),
+          static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec), 0.0};
+}
+
+// {"passive_s", "stripe_s"} the summed per-image wall seconds by kind (render + write), {"passive_cpu_s",
+// "stripe_cpu_s"} their render's thread CPU seconds, "png_write_cpu_s" the PNG writing's, "images"
+json TimingJson(const std::vector<Shot>& shots, const std::vector<ShotSeconds>& seconds) {
+  double wall[2] = {0.0, 0.0}, cpu[2] = {0.0, 0.0}, write = 0.0;
+  for (size_t k = 0; k < shots.size(); ++k) {
+    wall[shots[k].stripe] += seconds[k].wall_s;
+    cpu[shots[k].stripe] += seconds[k].cpu_s;
+    write += seconds[k].write_cpu_s;
+  }
+  return {{"passive_s", wall[0]},   {"stripe_s", wall[1]},      {"passive_cpu_s", cpu[0]},
+          {"stripe_cpu_s", cpu[1]}, {"png_write_cpu_s", write}, {"images", shots.size()}};
+}
+
 }  // namespace
 
 optics::LaserScannerConfig QuickNominalScanner() {
@@ -243,23 +271,21 @@ json RenderCalibrationSet(const optics::LaserScannerConfig& nominal, const optic
   manifest["cone_family"] = size.cone_family;
   const std::vector<Shot> shots = PlanShots(size, truth, &manifest);
   // one image per worker at a time (each image's randomness is its own stream: any thread count)
-  std::vector<double> seconds(shots.size(), 0.0);
+  std::vector<ShotSeconds> seconds(shots.size());
   sim::ParallelFor(threads, shots.size(), 1, [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const ShotSeconds t0 = Now();
       const sensors::laser::LaserImage im = RenderShot(shots[k], truth, seed, k, 1);
+      const ShotSeconds t1 = Now();
       render::WriteScaledImage((images_dir / shots[k].file).string(), im.width, im.height, 1, im.dn.data(), 65535.0f,
                                true);
-      seconds[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const ShotSeconds t2 = Now();
+      seconds[k] = {t2.wall_s - t0.wall_s, t1.cpu_s - t0.cpu_s, t2.cpu_s - t1.cpu_s};
     }
   });
   std::ofstream(images_dir / "manifest.json") << manifest.dump(2) << "\n";
   std::ofstream(images_dir / "nominal.json") << DescriptionToJson(nominal);
-  json timing{{"passive_s", 0.0}, {"stripe_s", 0.0}, {"images", shots.size()}};
-  for (size_t k = 0; k < shots.size(); ++k)
-    timing[shots[k].stripe ? "stripe_s" : "passive_s"] =
-        timing[shots[k].stripe ? "stripe_s" : "passive_s"].get<double>() + seconds[k];
-  return timing;
+  return TimingJson(shots, seconds);
 }
 
 }  // namespace seatwin::studies
