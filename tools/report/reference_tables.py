@@ -44,6 +44,16 @@ def parse_expectations(path):
     return out
 
 
+def scenario_seed(path):
+    """The scenario file's `random_seed:` ("?" when it has none)."""
+    with open(path) as f:
+        for line in f:
+            m = re.match(r"^random_seed:\s*(\d+)", line)
+            if m:
+                return m.group(1)
+    return "?"
+
+
 def check_expectation(e, m):
     """(passed, value / bound) of one expect line against a run's metrics, as scenarios::CheckExpectations does;
     value / bound < 1 passes a `below` line, > 1 an `above` line. (None, None) when a metric is missing."""
@@ -80,15 +90,18 @@ def expectation_tables(out, runs):
     lines = ["## Expectations by seed\n", "Cells: value / bound (a `below` line holds under 1, an `above` line "
              "over 1); ✗ marks a failure, – a missing metric.\n"]
     for name, seeds in sorted(by_scenario.items()):
-        expect = parse_expectations(os.path.join(SCENARIO_DIR, name + ".yaml"))
+        path = os.path.join(SCENARIO_DIR, name + ".yaml")
+        expect = parse_expectations(path)
         if not expect:
             continue
+        own = scenario_seed(path)
         metrics = {}
         for seed, run in seeds:
             with open(os.path.join(out, run, "metrics.json")) as f:
                 metrics[seed] = json.load(f)
         lines.append("### " + name + "\n")
-        lines.append("| line | " + " | ".join("seed " + s for s, _ in seeds) + " | fails |")
+        lines.append("| line | " + " | ".join("seed " + (s if s != "own" else "%s (own)" % own) for s, _ in seeds) +
+                     " | fails |")
         lines.append("|---|" + "---|" * (len(seeds) + 1))
         for e in expect:
             cells, fails = [], 0
