@@ -74,7 +74,8 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   return c;
 }
 
-CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, const EstimatorConfig& config) {
+CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, const std::vector<slam::Submap>& submaps,
+                                    const EstimatorConfig& config) {
   CorrectedSubmaps out;
   for (std::size_t i = 0; i < slam.size(); ++i) out.P.push_back(slam.covariance(i));
   if (config.backend == SlamBackend::kEkf || slam.size() == 0) {
@@ -83,12 +84,22 @@ CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, const EstimatorC
   }
   slam::PoseGraphConfig graph;
   graph.estimate_roll_bias = config.estimate_roll_bias;
-  slam::PoseGraph::Result r = slam::PoseGraphOf(slam).Solve(graph);
+  slam::PoseGraph::Result r;
+  if (config.estimate_roll_bias && config.roll_bias_rounds > 0) {
+    slam::RollBiasAlternationConfig rounds;
+    rounds.max_rounds = config.roll_bias_rounds;
+    rounds.p_BS_B_m = config.mbes_p_BS_B_m;
+    slam::RollBiasAlternation a = slam::SolveRollBiasAlternating(slam, submaps, slam.config(), graph, rounds);
+    r = std::move(a.result);
+    out.P = std::move(a.ekf_covariances);
+    out.registrations = std::move(a.registrations);
+  } else {
+    r = slam::PoseGraphOf(slam).Solve(graph);
+  }
   out.X_WI = std::move(r.poses);
   if (r.covariances.size() == out.X_WI.size()) out.P = std::move(r.covariances);
   out.roll_bias_rad = r.roll_bias_rad;
-  const sim::PoseVec B = (sim::PoseVec() << 0.0, 0.0, 0.0, r.roll_bias_rad, 0.0, 0.0).finished();
-  for (const auto& X : out.X_WI) out.X_WI_map.push_back(sim::Compound(X, B));
+  out.X_WI_map = out.X_WI;  // the clouds are turned ping by ping (slam::RolledSubmap) before they are placed
   return out;
 }
 

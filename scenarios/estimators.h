@@ -32,6 +32,11 @@ struct EstimatorConfig {
   bool chain_heading = true;  ///< take the AHRS heading random walk of calib/nominal.json into the SLAM
   SlamBackend backend = SlamBackend::kEkf;
   bool estimate_roll_bias = false;  ///< kGraph: the multibeam roll bias in the graph (slam/pose_graph.h)
+  /// with estimate_roll_bias: re-registrations with the estimated bias (slam::SolveRollBiasAlternating;
+  /// 0 = one solve on the EKF's registrations)
+  int roll_bias_rounds = 3;
+  /// the multibeam's position in B, m (the OnlineEstimator sets it from calib/ X_BS["mbes"])
+  Eigen::Vector3d mbes_p_BS_B_m = Eigen::Vector3d::Zero();
 };
 
 /// One corrected submap pose, for scoring (est/submaps.csv), and a map (sim/records.h).
@@ -61,9 +66,12 @@ struct EstimatorOutputs {
 struct CorrectedSubmaps {
   std::vector<sim::PoseVec> X_WI;
   std::vector<sim::Matrix6d> P;
-  /// where each submap's cloud is placed in the map: X_WI, or with the roll bias b̂ X_WI ⊕ [0 0 0 b̂ 0 0]
+  /// where each submap's cloud is placed in the map: X_WI (with the roll bias b̂, the cloud turned back by b̂
+  /// ping by ping first, slam::RolledSubmap)
   std::vector<sim::PoseVec> X_WI_map;
   double roll_bias_rad = 0.0;
+  /// with roll-bias rounds: the last re-run's registrations (what the graph used), else empty (the EKF's)
+  std::vector<slam::RegistrationRecord> registrations;
 };
 
 /// What a finished SLAM gives the run, by back end: kEkf, the EKF's state (PoseSlam::poses, covariance);
@@ -71,8 +79,11 @@ struct CorrectedSubmaps {
 /// registrations; slam/pose_graph.h), with its marginal covariances (the EKF's where Ceres could not compute
 /// them). The registrations are the EKF's accepted ones (its χ² gate decided them): the back ends differ in
 /// how the same constraints are combined, not in which. With `estimate_roll_bias` the graph also estimates
-/// the multibeam roll bias b and the clouds are placed with it (X_WI_map).
-CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, const EstimatorConfig& config);
+/// the multibeam roll bias b and the clouds are turned back by it before they are placed; with `roll_bias_rounds` > 0
+/// it alternates b̂ with re-registrations of the clouds turned back by b̂ (slam::SolveRollBiasAlternating on `submaps`,
+/// the ones `slam` ran on; then P and `registrations` are the last re-run's).
+CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, const std::vector<slam::Submap>& submaps,
+                                    const EstimatorConfig& config);
 
 /// The estimator configuration of a scenario's `slam:` section (`pan_tilt`: one submap per sweep).
 EstimatorConfig EstimatorConfigFrom(const struct SlamSection& section, bool pan_tilt);

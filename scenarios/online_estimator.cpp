@@ -4,6 +4,7 @@
 
 #include "sim/assert.h"
 #include "sim/error.h"
+#include "slam/pose_graph.h"
 
 namespace seatwin::scenarios {
 
@@ -70,6 +71,8 @@ OnlineEstimator::OnlineEstimator(const sim::NominalCalibration& calib, const Est
       dr_(ValidDrConfig(calib)),
       builder_(ValidSubmapConfig(config)),
       usbl_expected_(usbl_expected) {
+  // the multibeam's position in B: the axis a roll-bias correction turns its beams about (slam/pose_graph.h)
+  if (const auto m = calib.X_BS.find("mbes"); m != calib.X_BS.end()) config_.mbes_p_BS_B_m = m->second.head<3>();
   // the USBL-aided filter: the same dead reckoning, also updated with the fixes
   if (usbl_expected) {
     slam::UsblAidedConfig uc = slam::UsblAidedConfigFromCalibration(calib);
@@ -206,12 +209,12 @@ void OnlineEstimator::FinishSlam() {
   std::vector<sim::Matrix6d> P_slam;
   std::vector<sim::PoseVec> X_map;  // where the clouds go (the corrected poses, or with the roll bias)
   if (slam_) {
-    CorrectedSubmaps corrected = CorrectedSubmapsOf(*slam_, config_);  // EKF or pose graph
+    CorrectedSubmaps corrected = CorrectedSubmapsOf(*slam_, out_.submaps, config_);  // EKF or pose graph
     out_.slam_X_WI = std::move(corrected.X_WI);
     P_slam = std::move(corrected.P);
     X_map = std::move(corrected.X_WI_map);
     out_.slam_roll_bias_rad = corrected.roll_bias_rad;
-    out_.registrations = slam_->registrations();
+    out_.registrations = corrected.registrations.empty() ? slam_->registrations() : std::move(corrected.registrations);
     for (const auto& r : out_.registrations) {
       ++out_.registrations_attempted;
       out_.registrations_accepted += r.accepted ? 1 : 0;
@@ -240,8 +243,13 @@ void OnlineEstimator::FinishSlam() {
       const sim::PoseVec X_IB = sim::TailToTail(s.X_WI.mean, out_.dr[ping].X_WB);
       out_.slam.push_back(Sample(s.ping_t_ns[k], sim::Compound(out_.slam_X_WI[i], X_IB)));
     }
-    AppendMap(s, X_map.size() == out_.submaps.size() ? X_map[i] : out_.slam_X_WI[i], static_cast<int>(i),
-              &out_.slam_map);
+    const sim::PoseVec& X = X_map.size() == out_.submaps.size() ? X_map[i] : out_.slam_X_WI[i];
+    if (out_.slam_roll_bias_rad != 0.0) {
+      AppendMap(slam::RolledSubmap(s, out_.slam_roll_bias_rad, config_.mbes_p_BS_B_m), X, static_cast<int>(i),
+                &out_.slam_map);
+    } else {
+      AppendMap(s, X, static_cast<int>(i), &out_.slam_map);
+    }
   }
   slam_finished_ = true;
 }

@@ -9,6 +9,7 @@
 
 #include "sim/assert.h"
 #include "slam/pose_slam.h"
+#include "slam/submap.h"
 
 namespace seatwin::slam {
 namespace {
@@ -299,7 +300,7 @@ PoseGraph::Result PoseGraph::Solve(const PoseGraphConfig& config) const {
   return out;
 }
 
-PoseGraph PoseGraphOf(const PoseSlam& slam) {
+PoseGraph PoseGraphOf(const PoseSlam& slam, bool with_gated) {
   PoseGraph g;
   for (std::size_t i = 0; i < slam.size(); ++i) g.AddNode(slam.dr_pose(i));
   if (slam.size() == 0) return g;
@@ -309,8 +310,57 @@ PoseGraph PoseGraphOf(const PoseSlam& slam) {
     g.AddAugmentation(n - 1, n, a.q, a.chained, a.yaw_dr_prev_rad);
   }
   for (const RegistrationRecord& r : slam.registrations())
-    if (r.accepted) g.AddRegistration(r.ref_indices[0], r.new_index, r.result.q, r.R, r.U);
+    if (r.accepted || (with_gated && r.outcome == RegistrationOutcome::kGated))
+      g.AddRegistration(r.ref_indices[0], r.new_index, r.result.q, r.R, r.U);
   return g;
+}
+
+}  // namespace seatwin::slam
+
+namespace seatwin::slam {
+
+Submap RolledSubmap(const Submap& s, double b_rad, const Eigen::Vector3d& p_BS_B) {
+  SEATWIN_DEMAND(s.point_ping.size() == s.points.size());
+  Submap out = s;
+  const Eigen::Matrix3d Rb = sim::RotationFromRpy(b_rad, 0.0, 0.0);
+  // the points are q_j ⊕ p_B in the W-aligned frame I_a (slam/submap.h), then turned into I by R_mpᵀ
+  const Eigen::Matrix3d R_mp = sim::RotationFromRpy(s.X_WI.mean(3), s.X_WI.mean(4), s.X_WI.mean(5));
+  for (std::size_t k = 0; k < out.points.size(); ++k) {
+    // ping j's beams turned by b about the body x axis through the sensor: p_B' = p_S + Rx(b)(p_B − p_S)
+    const sim::PoseVec& q = s.Q[s.point_ping[k]].mean;
+    const Eigen::Matrix3d R = R_mp.transpose() * sim::RotationFromRpy(q(3), q(4), q(5));  // B at ping j in I
+    const Eigen::Vector3d t = R_mp.transpose() * q.head<3>();
+    const Eigen::Vector3d p_B = R.transpose() * (s.points.points[k] - t);
+    out.points.points[k] = R * (p_BS_B + Rb * (p_B - p_BS_B)) + t;
+    const Eigen::Matrix3d M = R * Rb * R.transpose();
+    out.points.covariances[k] = M * s.points.covariances[k] * M.transpose();
+  }
+  return out;
+}
+
+RollBiasAlternation SolveRollBiasAlternating(const PoseSlam& first, const std::vector<Submap>& submaps,
+                                             const PoseSlamConfig& slam_config, const PoseGraphConfig& graph,
+                                             const RollBiasAlternationConfig& config) {
+  SEATWIN_DEMAND(graph.estimate_roll_bias && first.size() == submaps.size());
+  RollBiasAlternation out;
+  out.result = PoseGraphOf(first, /*with_gated=*/true).Solve(graph);
+  out.registrations = first.registrations();
+  for (std::size_t i = 0; i < first.size(); ++i) out.ekf_covariances.push_back(first.covariance(i));
+  double b_rad = out.result.roll_bias_rad;  // b̂_1
+  out.roll_bias_steps_rad.push_back(b_rad);
+  for (int k = 0; k < config.max_rounds && std::abs(out.result.roll_bias_rad) >= config.roll_bias_tolerance_rad; ++k) {
+    // re-register with the clouds turned back by b̂_k, then solve for the residual δ_k
+    PoseSlam slam(slam_config);
+    for (const Submap& s : submaps) slam.AddSubmap(RolledSubmap(s, b_rad, config.p_BS_B_m));
+    out.result = PoseGraphOf(slam).Solve(graph);
+    b_rad += out.result.roll_bias_rad;
+    out.roll_bias_steps_rad.push_back(b_rad);
+    out.registrations = slam.registrations();
+    out.ekf_covariances.clear();
+    for (std::size_t i = 0; i < slam.size(); ++i) out.ekf_covariances.push_back(slam.covariance(i));
+  }
+  out.result.roll_bias_rad = b_rad;
+  return out;
 }
 
 }  // namespace seatwin::slam

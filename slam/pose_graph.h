@@ -32,6 +32,19 @@
 /// 2.5D EKF leaves roll out of U). The map is then placed with x_i ⊕ B̂ (`Result::roll_bias_rad`). Not in the
 /// thesis; the EKF does not have it.
 ///
+/// ## Roll bias alternated with the registrations (`SolveRollBiasAlternating`, issue 22)
+/// b̂ from one solve rests on the EKF's registrations, which were made, gated and accepted with the tilted
+/// clouds (the 2.5D rows' translations pulled by the tilted swaths), and between opposite passes the bias
+/// makes the EKF's gate reject them (B⁻¹ q B moves the 12 m line offset by 12 m·sin 2b in z: 0.4 m for 1°).
+/// So the first solve also takes the gated registrations (`PoseGraphOf(first, true)`; Huber bounds the
+/// wrong ones), and round k = 1..K re-registers with the
+/// estimate: every ping's beams turned back by b̂_k about the body x axis (RolledSubmap: the model above
+/// inverted ping by ping, so the residual bias of the new clouds is b − b̂_k), the PoseSlam
+/// is re-run on them from the start (new registrations, new χ² gate), its graph solved for the residual
+/// δ_k, and b̂_{k+1} = b̂_k + δ_k; it stops when |δ_k| < `roll_bias_tolerance_rad` or after K rounds. The
+/// result is the last round's graph with roll_bias_rad = the total b̂ (the map placed with x_i ⊕ B(b̂) from
+/// the original clouds is the last graph's x_i ⊕ B(δ_K) on the turned ones).
+///
 /// ## Solution
 /// Levenberg–Marquardt (Ceres, single-threaded: deterministic), from the given initial values (the EKF's
 /// or the DR poses). With `covariances` the marginal 6 × 6 covariance of every node is computed at the
@@ -52,6 +65,9 @@ class Problem;
 namespace seatwin::slam {
 
 class PoseSlam;
+struct PoseSlamConfig;
+struct RegistrationRecord;
+struct Submap;
 
 /// | field | unit | default | meaning |
 /// |---|---|---|---|
@@ -117,7 +133,38 @@ class PoseGraph {
 
 /// The graph of a finished PoseSlam run: node i = submap i (initial value: its DR pose), the prior of the
 /// first submap, every augmentation step the EKF made and every accepted registration with the noise the
-/// EKF used (RegistrationRecord::R).
-PoseGraph PoseGraphOf(const PoseSlam& slam);
+/// EKF used (RegistrationRecord::R); `with_gated`: also the registrations the EKF's χ² gate rejected (pICP
+/// converged, the test reached: a model the EKF lacks, like the roll bias, can explain them).
+PoseGraph PoseGraphOf(const PoseSlam& slam, bool with_gated = false);
+
+/// A submap with each ping's beams turned by b about the body x axis through the sensor (p_BS_B, m, in B):
+/// a point p (in I) of ping j, T_j = the vehicle at ping j in I (Q[j], in the W-aligned I_a, turned by
+/// R_mpᵀ, R_mp = the rotation of X_WI), p_B = T_j⁻¹·p, becomes T_j·(p_S + Rx(b)(p_B − p_S)); its covariance
+/// turns with M = R_j Rx(b) R_jᵀ. (On a straight submap with
+/// the sensor at B this is the frame roll of "Multibeam roll bias" above; it is exact through turns too.)
+/// @pre point_ping index-aligned with the points.
+Submap RolledSubmap(const Submap& s, double b_rad, const Eigen::Vector3d& p_BS_B = Eigen::Vector3d::Zero());
+
+/// The roll bias alternated with the registrations (see "Roll bias alternated" above).
+/// | field | unit | default | meaning |
+/// |---|---|---|---|
+/// | max_rounds | – | 3 | re-registrations K (0: one solve on the first PoseSlam's registrations) |
+/// | roll_bias_tolerance_rad | rad | 1e-4 | stop when the residual |δ_k| is below it (0.006°) |
+/// | p_BS_B_m | m | 0 | the multibeam's position in B (the axis the beams are turned about) |
+struct RollBiasAlternationConfig {
+  int max_rounds = 3;
+  double roll_bias_tolerance_rad = 1e-4;
+  Eigen::Vector3d p_BS_B_m = Eigen::Vector3d::Zero();
+};
+struct RollBiasAlternation {
+  PoseGraph::Result result;                       ///< the last round's graph, roll_bias_rad = the total b̂
+  std::vector<RegistrationRecord> registrations;  ///< the last PoseSlam's (the first's when no round ran)
+  std::vector<sim::Matrix6d> ekf_covariances;     ///< the last PoseSlam's covariance(i)
+  std::vector<double> roll_bias_steps_rad;        ///< b̂ after each solve: b̂_1 (the first), b̂_2, …
+};
+/// @pre `first` ran on `submaps` (in order) with `slam_config`; graph.estimate_roll_bias.
+RollBiasAlternation SolveRollBiasAlternating(const PoseSlam& first, const std::vector<Submap>& submaps,
+                                             const PoseSlamConfig& slam_config, const PoseGraphConfig& graph,
+                                             const RollBiasAlternationConfig& config = {});
 
 }  // namespace seatwin::slam

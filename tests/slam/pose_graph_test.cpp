@@ -229,5 +229,95 @@ TEST(PoseGraph, RollBiasOfTheCloudsIsRecoveredOnALawnmowerWithOppositeLines) {
   }
 }
 
+// mean |z − h(x, y)| of the survey's soundings (every 7th point) with each submap's cloud turned back by b
+// (slam::RolledSubmap, as the run places them) and placed with x_i: the map's distance to the analytic
+// seabed, the twin's slam.map_to_truth_mean_m in closed form
+double MapToSeabedMean(const test::Survey& s, const test::Seabed& seabed, const std::vector<PoseVec>& poses,
+                       double b_rad) {
+  double acc = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const Submap m = RolledSubmap(s.submaps[i], b_rad);
+    const Eigen::Matrix3d R = sim::RotationFromRpy(poses[i](3), poses[i](4), poses[i](5));
+    for (std::size_t k = 0; k < m.points.size(); k += 7) {
+      const Eigen::Vector3d p = R * m.points.points[k] + poses[i].head<3>();
+      acc += std::abs(p.z() - seabed.depth(p.x(), p.y()));
+      ++n;
+    }
+  }
+  return acc / static_cast<double>(n);
+}
+
+TEST(PoseGraph, RolledSubmapTurnsEachPingsBeamsAboutTheBodyXAxisThroughTheSensor) {
+  // one point of a ping whose vehicle pose in the W-aligned frame I_a is T = (t, yaw 90°, roll 2°), in a submap
+  // whose frame I has yaw 30°: closed form with Eigen's AngleAxis, p_I' = R_Iᵀ(T·(p_S + Rx(b)(T⁻¹·R_I p_I − p_S)))
+  const double deg = M_PI / 180.0, b = 1.5 * deg;
+  Submap s;
+  s.X_WI.mean = sim::MakePose(5.0, -3.0, 20.0, 0.0, 0.0, 30.0 * deg);
+  s.Q.push_back({sim::MakePose(2.0, 1.0, 0.3, 2.0 * deg, 0.0, 90.0 * deg), Matrix6d::Zero()});
+  const Eigen::Vector3d p_I(1.0, 4.0, 9.0), p_S(0.6, 0.0, 0.3);
+  s.points.Add(p_I, Eigen::Matrix3d::Identity() * 1e-4);
+  s.point_ping.push_back(0);
+  const Eigen::Matrix3d R_I(Eigen::AngleAxisd(30.0 * deg, Eigen::Vector3d::UnitZ()));
+  const Eigen::Matrix3d R_T = (Eigen::AngleAxisd(90.0 * deg, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(2.0 * deg, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+  const Eigen::Vector3d t_T(2.0, 1.0, 0.3);
+  const Eigen::Vector3d p_B = R_T.transpose() * (R_I * p_I - t_T);
+  const Eigen::Vector3d expected = R_I.transpose() *
+                                   (R_T * (p_S + Eigen::AngleAxisd(b, Eigen::Vector3d::UnitX()) * (p_B - p_S)) + t_T);
+  const Submap r = RolledSubmap(s, b, p_S);
+  EXPECT_LT((r.points.points[0] - expected).norm(), 1e-12)
+      << r.points.points[0].transpose() << " / " << expected.transpose();
+  // b = 0 leaves the cloud as it was; the covariance is turned, not scaled
+  EXPECT_LT((RolledSubmap(s, 0.0, p_S).points.points[0] - p_I).norm(), 1e-12);
+  EXPECT_NEAR(r.points.covariances[0].trace(), 3e-4, 1e-15);
+}
+
+TEST(PoseGraph, RollBiasAlternatedWithTheRegistrationsRemovesWhatOneSolveLeaves) {
+  // the fixture lawnmower (4 legs flown alternately, 12 m apart, 10 m altitude over a rocky seabed) with the
+  // multibeam's mount rolled by 1° while the pings report it level (processing's nominal mount): the clouds
+  // are formed tilted. One solve estimates b on the registrations made with the tilted clouds; the
+  // alternation re-registers with the clouds turned back by b̂ (slam::SolveRollBiasAlternating).
+  const double deg = M_PI / 180.0, b = 1.0 * deg;
+  const test::Seabed seabed = test::RockySeabed(30.0);
+  test::SurveySpec spec = test::NoisySurveySpec(0.02, 0.002, 41);
+  spec.mbes.X_BS = sim::MakePose(0, 0, 0, b, 0, 0);
+  spec.mbes.X_BS_reported = PoseVec::Zero();
+  const test::Survey s = test::RunBiasedSurvey(test::LawnmowerTruth({}), seabed, spec, Eigen::Vector3d::Zero());
+  const PoseSlamConfig config = PoseSlamConfig::Recommended25D();
+  const PoseSlam slam = test::RunSlam(s, config);
+  PoseGraphConfig graph;
+  graph.estimate_roll_bias = true;
+  const PoseGraph::Result one = PoseGraphOf(slam).Solve(graph);
+  const RollBiasAlternation alt = SolveRollBiasAlternating(slam, s.submaps, config, graph);
+  std::vector<PoseVec> dr;
+  for (const auto& m : s.submaps) dr.push_back(m.X_WI.mean);
+  const double map_dr = MapToSeabedMean(s, seabed, dr, 0.0),
+               map_one = MapToSeabedMean(s, seabed, one.poses, one.roll_bias_rad),
+               map_alt = MapToSeabedMean(s, seabed, alt.result.poses, alt.result.roll_bias_rad);
+  // the floor: the true poses with the true bias
+  std::vector<PoseVec> truth;
+  for (const auto& m : s.submaps) truth.push_back(test::TrueSubmapPose(s, m));
+  const double map_floor = MapToSeabedMean(s, seabed, truth, b);
+  int accepted = 0;
+  for (const auto& r : slam.registrations()) accepted += r.accepted ? 1 : 0;
+  std::cout << "[report] " << s.submaps.size() << " submaps, " << accepted << "/" << slam.registrations().size()
+            << " registrations accepted\n";
+  std::cout << "[report] roll bias 1°: b̂ one solve " << one.roll_bias_rad / deg << "°, alternated";
+  for (double x : alt.roll_bias_steps_rad) std::cout << " " << x / deg;
+  std::cout << "°; map to seabed DR " << map_dr << ", one solve " << map_one << ", alternated " << map_alt
+            << ", true poses and bias " << map_floor << " m; position RMSE one " << test::PositionRmse(s, one.poses)
+            << ", alternated " << test::PositionRmse(s, alt.result.poses) << " m\n";
+  ASSERT_TRUE(alt.result.converged) << alt.result.report;
+  EXPECT_GE(alt.roll_bias_steps_rad.size(), 2u);
+  EXPECT_LT(std::abs(alt.result.roll_bias_rad - b), 0.05 * deg);
+  // measured (seed 41): b̂ 1.017° then 1.013°; map to seabed DR 0.119, one solve 0.119 (every registration
+  // gated: b̂ = 0), alternated 0.0417, true poses and bias 0.0267 m; position RMSE 0.092 → 0.063 m
+  EXPECT_LT(map_alt, 2.0 * map_floor);
+  EXPECT_LT(map_alt, 0.5 * map_one);
+  EXPECT_LT(test::PositionRmse(s, alt.result.poses), test::PositionRmse(s, one.poses));
+}
+
 }  // namespace
 }  // namespace seatwin::slam

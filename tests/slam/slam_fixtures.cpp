@@ -167,8 +167,9 @@ sim::MbesPing SimulatePing(const Seabed& seabed, const sim::PoseVec& X_WB, const
   sim::MbesPing p;
   p.t_ns = t;
   p.ping_index = ping_index;
-  p.p_BS_B = spec.X_BS.head<3>();
-  p.q_BS = sim::ToQuaternion(spec.X_BS);
+  const sim::PoseVec X_BS_reported = spec.X_BS_reported.value_or(spec.X_BS);
+  p.p_BS_B = X_BS_reported.head<3>();
+  p.q_BS = sim::ToQuaternion(X_BS_reported);
   const sim::PoseVec X_WS = sim::Compound(X_WB, spec.X_BS);
   const Matrix3d R_WS = Rot(X_WS.tail<3>());
   sim::Rng rng(seed, sim::StreamId("mbes"), ping_index);

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
 #include <variant>
 #include <vector>
 
@@ -73,7 +74,8 @@ Seabed RoughSeabed(double depth_m);
 
 /// Multibeam spec: beams over [−half, +half] across track, noise figures, mount.
 struct MbesSpec {
-  sim::PoseVec X_BS = sim::PoseVec::Zero();
+  sim::PoseVec X_BS = sim::PoseVec::Zero();   ///< the true mount (the beams go from it)
+  std::optional<sim::PoseVec> X_BS_reported;  ///< the mount the pings say (processing's; default X_BS)
   int beams = 64;
   double half_aperture_rad = 1.0;
   double max_range_m = 80.0;
