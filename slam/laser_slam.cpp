@@ -89,6 +89,22 @@ bool PicpSettled(const RegistrationResult& r, const LaserSlamConfig& c) {
   return !at_limit || ChatteredInPlace(r, c.settle_window, c.settle_step_m, c.settle_step_rad);
 }
 
+Submap WithVelocityBias(const Submap& submap, sim::TimeNs t_prev_centre_ns, double sigma_mps) {
+  SEATWIN_DEMAND(!submap.O.empty() && submap.mp < submap.ping_t_ns.size());
+  Submap out = submap;
+  const double T_s = 1e-9 * static_cast<double>(submap.ping_t_ns[submap.mp] - t_prev_centre_ns);
+  SEATWIN_DEMAND(T_s >= 0.0);
+  out.O[0].cov.topLeftCorner<2, 2>() += Eigen::Matrix2d::Identity() * (sigma_mps * T_s) * (sigma_mps * T_s);
+  return out;
+}
+
+double RotationNis(const sim::Gaussian6& q0, const RegistrationResult& r, double floor_rad) {
+  const Eigen::Vector3d nu = sim::PoseDifference(r.q, q0.mean).tail<3>();
+  const Eigen::Matrix3d S = q0.cov.bottomRightCorner<3, 3>() + r.covariance.bottomRightCorner<3, 3>() +
+                            Eigen::Matrix3d::Identity() * (floor_rad * floor_rad);
+  return nu.dot(Eigen::Matrix3d(0.5 * (S + S.transpose())).ldlt().solve(nu));
+}
+
 PicpConfig LaserPicpConfig() {
   PicpConfig c;
   c.plane_points = 16;
@@ -113,6 +129,9 @@ std::string LaserSlamConfig::Validate() const {
   if (!(registration_floor_m >= 0.0) || !(registration_floor_rad >= 0.0)) err << "registration floors must be >= 0; ";
   if (settle_window < 0 || !(settle_step_m > 0.0) || !(settle_step_rad > 0.0))
     err << "need settle_window >= 0 and settle steps > 0; ";
+  if (!(velocity_bias_sigma_mps >= 0.0)) err << "velocity_bias_sigma_mps must be >= 0; ";
+  if (!(rotation_gate_probability >= 0.0 && rotation_gate_probability < 1.0) || !(rotation_gate_floor_rad >= 0.0))
+    err << "need rotation_gate_probability in [0, 1) and rotation_gate_floor_rad >= 0; ";
   return err.str();
 }
 
@@ -199,7 +218,12 @@ std::size_t LaserSlam::AddHold(const std::vector<LaserScan>& scans,
 }
 
 std::size_t LaserSlam::AddSubmap(const Submap& submap, const Eigen::Vector3d& viewpoint_I) {
-  slam_.AddSubmap(submap);  // augmentation only (Eq (39)–(48))
+  const sim::TimeNs t_centre_ns = submap.ping_t_ns.at(submap.mp);
+  if (config_.velocity_bias_sigma_mps > 0.0 && !t_centre_ns_.empty())
+    slam_.AddSubmap(WithVelocityBias(submap, t_centre_ns_.back(), config_.velocity_bias_sigma_mps));
+  else
+    slam_.AddSubmap(submap);  // augmentation only (Eq (39)–(48))
+  t_centre_ns_.push_back(t_centre_ns);
   B_.push_back(submap.B);
   viewpoint_.push_back(viewpoint_I);
   const std::size_t n = size() - 1;
@@ -269,6 +293,13 @@ void LaserSlam::Fuse(std::size_t i, std::size_t n, LaserRegistrationRecord* rec)
   if (!PicpSettled(r, config_)) {
     rec->outcome = RegistrationOutcome::kNotConverged;
     rec->reason = r.message;
+    return;
+  }
+  rec->rotation_nis = RotationNis(rec->q0, r, config_.rotation_gate_floor_rad);
+  if (config_.rotation_gate_probability > 0.0 &&
+      !(rec->rotation_nis < ChiSquareQuantile(config_.rotation_gate_probability, 3))) {
+    rec->outcome = RegistrationOutcome::kGated;
+    rec->reason = "rotation gated: " + std::to_string(rec->rotation_nis) + " against the navigation; " + r.message;
     return;
   }
   const int deg = r.termination == PicpTermination::kDegenerate ? r.degenerate_directions : 0;

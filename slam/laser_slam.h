@@ -88,6 +88,9 @@ PicpConfig LaserPicpConfig();
 /// | min_range_m, max_range_m | m | 1.0, 10.0 | `AddHold` drops points with |p_S| outside (the light curtain near the camera) |
 /// | settle_window, settle_step_m, settle_step_rad | –, m, rad | 0 (off), 0.005, 0.002 | a pICP cut at its iteration limit counts as settled when each of its last settle_window steps moved less than these (below) |
 /// | point_sigma_floor_m | m | 0.003 | `AddHold` adds its square × I to each point's covariance (the stripe model's is rank one) |
+/// | rotation_gate_probability | – | 0.999 | χ²_3 test of q̂'s rotation against the navigation's before the update (`RotationNis`); 0: off |
+/// | velocity_bias_sigma_mps | m/s | 0 (off) | the DVL's horizontal velocity bias (1σ, constant over the run) the DR filter does not model: `AddSubmap` adds (σ_b T)² to each horizontal axis of the relative pose to the previous submap, T the time between their centres (`WithVelocityBias`) |
+/// | rotation_gate_floor_rad | rad | 0.004 | added in quadrature to that test's covariance (pICP's curved-surface bias, 0.15–0.25°) |
 struct LaserSlamConfig {
   PoseSlamConfig slam;
   CoarseRegistrationConfig coarse;
@@ -104,6 +107,9 @@ struct LaserSlamConfig {
   int settle_window = 0;
   double settle_step_m = 0.005;
   double settle_step_rad = 0.002;
+  double velocity_bias_sigma_mps = 0.0;
+  double rotation_gate_probability = 0.999;
+  double rotation_gate_floor_rad = 0.004;
 
   std::string Validate() const;  ///< empty when valid
   /// The tank-structure settings: octree leaves ≤ 3 cm (the laser's density kept), LaserPicpConfig(), six-DoF
@@ -127,6 +133,7 @@ struct LaserRegistrationRecord {
   Eigen::MatrixXd U;                        ///< rows used (dof × 6)
   sim::Matrix6d R = sim::Matrix6d::Zero();  ///< measurement noise
   double nis = 0.0;
+  double rotation_nis = 0.0;  ///< `RotationNis` of q̂ against q0 (0 when pICP did not settle)
   std::string reason;
 };
 
@@ -134,6 +141,25 @@ struct LaserRegistrationRecord {
 /// when it reached `slam.picp.max_iterations` (kMaxIterations, or kDegenerate at the limit) unless, with
 /// `settle_window` > 0, each of its last settle_window steps moved less than settle_step_m and settle_step_rad.
 bool PicpSettled(const RegistrationResult& r, const LaserSlamConfig& config);
+
+/// The submap with the displacement from the previous submap's last step to its first step (O[0], which PoseSlam's
+/// augmentation sums between the two centres, Eq (42)–(43)) widened by the DVL's unmodelled velocity bias b ~ N(0, σ_b²
+/// I) on each horizontal axis: P_o0,xy += (σ_b T)² I, T = t_mp − t_mp,prev (s) the time between the two centres, the
+/// displacement error b·T of a constant bias. Why: the DR filter models the DVL's white noise only, and while the
+/// vehicle holds station between scans its drift is the bias's (2 mm/s × 11 s = 22 mm between consecutive tank scans,
+/// against a modelled 1σ of 0.7 mm; docs/laser_slam.md "The DVL bias"). Exact for consecutive submaps; the bias's
+/// correlation between successive augmentations is not carried (a relative pose over several submaps gets Σ T_k², less
+/// than (Σ T_k)²). @pre submap.O non-empty; t_prev_centre_ns ≤ the submap's central time.
+Submap WithVelocityBias(const Submap& submap, sim::TimeNs t_prev_centre_ns, double sigma_mps);
+
+/// The rotation of a registration against the navigation's (step 4 of the file comment, before the χ² update): with
+/// ν = (q̂ ⊖ q̂0)_{φθψ},  d² = νᵀ (P_q0,φθψ + P_q̂,φθψ + σ_f² I)⁻¹ ν,  σ_f = floor_rad,
+/// P_q0 the navigation's relative covariance (Eq (49)–(51)) and P_q̂ pICP's own (not R: its floor of 0.57° would let a
+/// 1–2° error through). Why: in the tank the DR's relative attitude between consecutive scans is good to 0.01–0.06°
+/// (σ 0.02° roll and pitch, 0.06–0.08° yaw, consistent) while pICP's rotation on some hold pairs is 1–2° off (its own
+/// σ 0.07°): the 6-dof χ² test with R passes those (NIS 5–16 against 16.8), and each such update tilts the map
+/// (docs/laser_slam.md, "The rotation gate"). Compared with χ²_3(rotation_gate_probability).
+double RotationNis(const sim::Gaussian6& q0, const RegistrationResult& r, double floor_rad);
 
 /// The scan without the points nearer to the scanner's centre than min_range_m or farther than max_range_m (|p_S|),
 /// each kept point's covariance P_S + sigma_floor_m² I. Why: in the tank scans 24–26 % of the points are false peaks
@@ -174,6 +200,7 @@ class LaserSlam {
   PoseSlam slam_;
   std::vector<BoundaryVolume> B_;           ///< each submap's boundary under its DR pose
   std::vector<Eigen::Vector3d> viewpoint_;  ///< each submap's scanner centre in I
+  std::vector<sim::TimeNs> t_centre_ns_;    ///< each submap's central step time
   std::vector<LaserRegistrationRecord> records_;
 };
 

@@ -101,6 +101,9 @@ TEST(LaserSlam, ConfigValidates) {
   LaserSlamConfig c = LaserSlamConfig::Recommended();
   c.max_candidates = 0;
   EXPECT_NE(c.Validate().find("max_candidates"), std::string::npos);
+  c = LaserSlamConfig::Recommended();
+  c.rotation_gate_probability = 1.0;
+  EXPECT_NE(c.Validate().find("rotation_gate"), std::string::npos);
 }
 
 // a pICP cut at its iteration limit is fused only when, with settle_window > 0, its last steps stayed in the box
@@ -285,6 +288,114 @@ TEST(LaserSlam, RegistrationsAroundTheStructureCorrectTheDrift) {
   std::cout << "ATE: DR " << ate_dr << " m, SLAM " << ate_slam << " m; NEES inside the two-sided band " << nees_inside
             << " of " << n << "\n";
   EXPECT_LT(ate_slam, 0.2 * ate_dr);
+}
+
+// a hold of `steps` mirror steps with a few points only (fewer than PoseSlam's min_points: augmentation, no
+// registration)
+HoldScan TinyHold(const Hold& h, const sim::PoseVec* prev_dr, int steps, sim::TimeNs t0_ns, std::uint64_t id) {
+  HoldScan out;
+  out.scan.id = id;
+  out.scan.X_BS = ScannerMount();
+  for (int k = 0; k < steps; ++k) out.scan.step_t_ns.push_back(t0_ns + k * kStepNs);
+  for (int i = 0; i < 10; ++i) {
+    out.scan.points_S.Add(Eigen::Vector3d(0.01 * i, 0.0, 2.5), Eigen::Matrix3d::Identity() * 1e-6);
+    out.scan.point_step.push_back(static_cast<std::uint32_t>(i % steps));
+  }
+  out.D = HoldDisplacements(h, prev_dr, steps, t0_ns, id * 1000, NavNoise{});
+  return out;
+}
+
+TEST(LaserSlam, TheVelocityBiasWidensTheRelativePoseByItsDriftBetweenTheCentres) {
+  // closed form: a constant horizontal velocity bias b ~ N(0, σ_b²) drifts the DR by b·T between two submap
+  // centres T apart, so the augmented horizontal covariance grows by (σ_b T)² per axis and nothing else changes
+  const Hold h0{sim::MakePose(0, 0, 3, 0, 0, 0), sim::MakePose(0, 0, 3, 0, 0, 0)};
+  const Hold h1{sim::MakePose(0.5, 0.2, 3, 0, 0, 0.1), sim::MakePose(0.5, 0.2, 3, 0, 0, 0.1)};
+  const sim::TimeNs t1_ns = 30'000'000'000;  // the second hold starts 30 s after the first
+  const HoldScan a = TinyHold(h0, nullptr, 101, 0, 0), b = TinyHold(h1, &h0.X_WB_dr, 101, t1_ns, 1);
+  const auto run = [&](double sigma_mps) {
+    LaserSlamConfig cfg = LaserSlamConfig::Recommended();
+    cfg.velocity_bias_sigma_mps = sigma_mps;
+    LaserSlam slam(cfg);
+    slam.AddHold({a.scan}, {a.D});
+    slam.AddHold({b.scan}, {b.D});
+    EXPECT_EQ(slam.registrations().size(), 0u);  // (too few points: augmentation only)
+    return slam.pose_slam().covariance(1);
+  };
+  const double sigma = 0.002, T_s = 30.0;  // centres: step 50 of each hold, 30 s apart
+  sim::Matrix6d d = run(sigma) - run(0.0);
+  const double expect = (sigma * T_s) * (sigma * T_s) * LaserSlamConfig::Recommended().slam.augmentation_noise_scale;
+  EXPECT_NEAR(d(0, 0), expect, 1e-12);
+  EXPECT_NEAR(d(1, 1), expect, 1e-12);
+  EXPECT_NEAR(d(0, 1), 0.0, 1e-12);
+  d.topLeftCorner<2, 2>().setZero();
+  EXPECT_LT(d.cwiseAbs().maxCoeff(), 1e-15) << d;
+  // the first submap (no predecessor) is unchanged, and WithVelocityBias itself touches O[0]'s xy block only
+  const Submap sm = FormLaserSubmap({b.scan}, {b.D}, 1);
+  const Submap wb = WithVelocityBias(sm, 0, sigma);
+  const double T_b = 1e-9 * static_cast<double>(sm.ping_t_ns[sm.mp]);
+  EXPECT_NEAR((wb.O[0].cov - sm.O[0].cov)(0, 0), (sigma * T_b) * (sigma * T_b), 1e-15);
+  EXPECT_EQ((wb.O[0].cov - sm.O[0].cov).bottomRows<4>().cwiseAbs().maxCoeff(), 0.0);
+  for (std::size_t k = 1; k < sm.O.size(); ++k) EXPECT_EQ(wb.O[k].cov, sm.O[k].cov);
+}
+
+TEST(LaserSlam, RotationNisIsTheMahalanobisDistanceOfTheRotationRows) {
+  // closed form with diagonal covariances: d² = Σ_k ν_k² / (σ0_k² + σp_k² + σf²) over roll, pitch, yaw
+  sim::Gaussian6 q0{sim::MakePose(0.1, 0.2, 0.0, 0.01, -0.02, 0.3), sim::Matrix6d::Zero()};
+  RegistrationResult r;
+  r.q = sim::MakePose(0.5, -0.2, 0.1, 0.01 + 0.02, -0.02, 0.3 - 0.01);  // translation differences do not enter
+  sim::Vector6d s0, sp;
+  s0 << 1, 1, 1, 0.001, 0.002, 0.003;
+  sp << 9, 9, 9, 0.004, 0.001, 0.002;
+  q0.cov = s0.cwiseAbs2().asDiagonal();
+  r.covariance = sp.cwiseAbs2().asDiagonal();
+  const double f = 0.004;
+  // (q̂ ⊖ q̂0) in rotation: R0ᵀ R̂ as roll, pitch, yaw; for these small angles ≈ the differences (to ~1e-4 relative)
+  const Eigen::Vector3d nu = sim::PoseDifference(r.q, q0.mean).tail<3>();
+  EXPECT_NEAR(nu(0), 0.02, 2e-4);
+  EXPECT_NEAR(nu(2), -0.01, 2e-4);
+  double expect = 0.0;
+  for (int k = 0; k < 3; ++k) expect += nu(k) * nu(k) / (s0(3 + k) * s0(3 + k) + sp(3 + k) * sp(3 + k) + f * f);
+  EXPECT_NEAR(RotationNis(q0, r, f), expect, 1e-9 * expect);
+}
+
+TEST(LaserSlam, ARegistrationWhoseRotationDisagreesWithAConfidentNavigationIsNotFused) {
+  // two scans of the structure 1 cm apart (a hold pair), the navigation's relative attitude good to 0.02° (roll,
+  // pitch) and 0.05° (yaw), as the tank's DR between consecutive scans; the second scan's believed mount is turned
+  // 1.5° in yaw (pICP's rotation on some tank hold pairs is 1-2° off, docs/laser_slam.md "The rotation gate")
+  const testing::Structure s = testing::PipeAndValveStructure();
+  const sim::PoseVec t0 = AroundTheStructure()[2].X_WB_true;
+  const sim::PoseVec t1 = sim::Compound(t0, sim::MakePose(0.01, 0.0, 0.0, 0, 0, 0));
+  NavNoise nn;
+  nn.transit_sigma_m = 0.02;
+  nn.rp_sigma_rad = 0.02 * kDeg;
+  nn.yaw_sigma_rad = 0.05 * kDeg;
+  const auto run = [&](double mount_turn_rad, const LaserSlamConfig& cfg) {
+    LaserSlam slam(cfg);
+    const HoldScan h0 = ScanHold(s, {t0, t0}, nullptr, 0, nn);
+    HoldScan h1 = ScanHold(s, {t1, t1}, &t0, 1, nn);
+    h1.scan.X_BS = sim::Compound(sim::MakePose(0, 0, 0, 0, 0, mount_turn_rad), h1.scan.X_BS);
+    slam.AddHold({h0.scan}, {h0.D});
+    slam.AddHold({h1.scan}, {h1.D});
+    EXPECT_EQ(slam.registrations().size(), 1u);
+    return slam.registrations().at(0);
+  };
+  LaserSlamConfig off = LaserSlamConfig::Recommended();
+  off.rotation_gate_probability = 0.0;
+  // without the gate (today's wiring before it) the turned scan passes the 6-dof χ² test with R's 0.57° floor
+  const LaserRegistrationRecord turned_off = run(1.5 * kDeg, off);
+  std::cout << "gate off: " << turned_off.reason << "\n";
+  EXPECT_TRUE(turned_off.accepted);
+  // with it the rotation, 1.5° from the navigation's, is rejected before the update
+  const LaserRegistrationRecord turned = run(1.5 * kDeg, LaserSlamConfig::Recommended());
+  std::cout << "gate on: " << turned.reason << "\n";
+  EXPECT_FALSE(turned.accepted);
+  EXPECT_EQ(turned.outcome, RegistrationOutcome::kGated);
+  EXPECT_GT(turned.rotation_nis, ChiSquareQuantile(0.999, 3));
+  // and a registration that agrees with the navigation passes it
+  const LaserRegistrationRecord agrees = run(0.0, LaserSlamConfig::Recommended());
+  std::cout << "consistent: " << agrees.reason << "; rotation NIS " << agrees.rotation_nis << "\n";
+  EXPECT_TRUE(agrees.accepted) << agrees.reason;
+  EXPECT_LT(agrees.rotation_nis, ChiSquareQuantile(0.999, 3));
 }
 
 }  // namespace
