@@ -214,11 +214,18 @@ slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& s) {
   return c;
 }
 
+double DvlHorizontalBiasSigma(const sensors::nav::DvlConfig& dvl) {
+  return dvl.beam_bias_sigma_mps / (std::sqrt(2.0) * std::sin(dvl.beam_angle_deg * M_PI / 180.0));
+}
+
 std::optional<slam::LaserSlamConfig> LaserSlamConfigOfRun(const fs::path& run_dir) {
   const fs::path resolved = run_dir / "scenario.resolved.yaml";
-  const SlamSection section = fs::exists(resolved) ? LoadScenarioFile(resolved).slam : SlamSection{};
+  const std::optional<Scenario> scenario = fs::exists(resolved) ? std::optional(LoadScenarioFile(resolved))
+                                                                : std::nullopt;
+  const SlamSection section = scenario ? scenario->slam : SlamSection{};
   if (!section.enabled) return std::nullopt;
   slam::LaserSlamConfig c = LaserSlamConfigFrom(section);
+  if (scenario && scenario->sensors.dvl) c.velocity_bias_sigma_mps = DvlHorizontalBiasSigma(*scenario->sensors.dvl);
   if (const std::string problem = c.Validate(); !problem.empty())
     throw sim::InputError(sim::FileLocation{resolved.string()}, "laser SLAM configuration (slam:): " + problem);
   return c;

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "render/ray_scene.h"
+#include "sensors/nav/dvl.h"
 #include "sim/records.h"
 #include "sim/run_directory.h"
 #include "slam/laser_slam.h"
@@ -64,8 +65,16 @@ int LaserMapCells(const sim::MapCloud& map, double cell_m, int threads);
 /// is made by slam::LaserSlam and the back end is its EKF.
 slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& section);
 
-/// `LaserSlamConfigFrom` of the run's scenario.resolved.yaml (the defaults of `SlamSection` without one); nothing
-/// when its `slam: enabled` is false. @throws sim::InputError when the file or the resulting configuration is invalid.
+/// The DVL's horizontal velocity bias (1σ per body axis, m/s) from its datasheet figure per beam: the Janus
+/// least-squares velocity from four beams at α from vertical, 90° apart in azimuth, has Var(v_x) = Var(v_y) =
+/// σ_beam² / (Σ_i sin²α cos²ψ_i) = σ_beam² / (2 sin²α), so σ_b = σ_beam / (√2 sin α) (2 mm/s for the tank's 1.4 mm/s
+/// at 30°).
+double DvlHorizontalBiasSigma(const sensors::nav::DvlConfig& dvl);
+
+/// `LaserSlamConfigFrom` of the run's scenario.resolved.yaml (the defaults of `SlamSection` without one), with
+/// `velocity_bias_sigma_mps` = `DvlHorizontalBiasSigma` of its DVL: the datasheet's long-term accuracy, the same source
+/// as calib/nominal.json's white-noise figures (which do not yet carry the bias; the DR filter does not model it);
+/// nothing when its `slam: enabled` is false. @throws sim::InputError when the file or the configuration is invalid.
 std::optional<slam::LaserSlamConfig> LaserSlamConfigOfRun(const std::filesystem::path& run_dir);
 
 /// The DR pose of B at each laser image and the scans placed with it.

@@ -11,6 +11,7 @@
 #include "scenarios/scenario.h"
 #include "sim/dataset.h"
 #include "sim/error.h"
+#include "sim/rng.h"
 #include "test_utils/cli.h"
 #include "test_utils/laser_hold_scenario.h"
 
@@ -82,6 +83,51 @@ TEST(LaserSlamConfig, SlamDisabledRunsNoLaserSlamAndABadSectionIsALocatedRefusal
   fs::remove(dir / "scenario.resolved.yaml");  // no resolved scenario: the defaults
   ASSERT_TRUE(scenarios::LaserSlamConfigOfRun(dir).has_value());
   EXPECT_EQ(scenarios::LaserSlamConfigOfRun(dir)->slam.gate_probability, scenarios::SlamSection{}.gate_probability);
+}
+
+TEST(LaserSlamConfig, TheDvlBiasIsTheJanusVelocityOfTheBeamBiasesMonteCarlo) {
+  // Monte Carlo of the generating process: four beams at α from vertical, azimuths 45° + 90° i, each with a constant
+  // bias b_i ~ N(0, σ²); the body velocity is the least-squares solution of d_iᵀ v = b_i; its x and y spread is
+  // DvlHorizontalBiasSigma
+  sensors::nav::DvlConfig dvl;
+  dvl.beam_bias_sigma_mps = 0.0014;
+  dvl.beam_angle_deg = 30.0;
+  const double a = dvl.beam_angle_deg * M_PI / 180.0;
+  Eigen::Matrix<double, 4, 3> D;
+  for (int i = 0; i < 4; ++i) {
+    const double psi = (45.0 + 90.0 * i) * M_PI / 180.0;
+    D.row(i) << std::sin(a) * std::cos(psi), std::sin(a) * std::sin(psi), std::cos(a);
+  }
+  const Eigen::Matrix<double, 3, 4> pinv = (D.transpose() * D).inverse() * D.transpose();
+  sim::Rng rng(7, sim::StreamId("dvl_bias_mc"), 0);
+  const int n = 40000;
+  double sxx = 0.0, syy = 0.0;
+  for (int k = 0; k < n; ++k) {
+    Eigen::Vector4d b;
+    for (int i = 0; i < 4; ++i) b(i) = dvl.beam_bias_sigma_mps * rng.Normal();
+    const Eigen::Vector3d v = pinv * b;
+    sxx += v.x() * v.x();
+    syy += v.y() * v.y();
+  }
+  const double sigma = scenarios::DvlHorizontalBiasSigma(dvl);
+  EXPECT_NEAR(sigma, 0.00198, 1e-5);  // the tank's figure (scenarios/reference/tank_pipe_laser_slam*.yaml)
+  EXPECT_NEAR(std::sqrt(sxx / n) / sigma, 1.0, 0.02);
+  EXPECT_NEAR(std::sqrt(syy / n) / sigma, 1.0, 0.02);
+}
+
+TEST(LaserSlamConfig, TheRunsDvlSetsTheVelocityBiasTheLaserSlamModels) {
+  const fs::path dir = FreshTempDir("laser_slam_config_dvl");
+  fs::create_directories(dir);
+  scenarios::Scenario s = scenarios::LoadScenarioString(kScenario, "laser.yaml", dir);
+  ASSERT_TRUE(s.sensors.dvl.has_value());
+  s.sensors.dvl->beam_bias_sigma_mps = 0.003;
+  std::ofstream(dir / "scenario.resolved.yaml") << scenarios::SaveScenario(s);
+  const auto c = scenarios::LaserSlamConfigOfRun(dir);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->velocity_bias_sigma_mps, scenarios::DvlHorizontalBiasSigma(*s.sensors.dvl));
+  EXPECT_GT(c->velocity_bias_sigma_mps, 0.0);
+  fs::remove(dir / "scenario.resolved.yaml");  // no resolved scenario: no DVL, no bias
+  EXPECT_EQ(scenarios::LaserSlamConfigOfRun(dir)->velocity_bias_sigma_mps, 0.0);
 }
 
 }  // namespace
