@@ -64,18 +64,19 @@ sensors:
 # measured NEES per dof.)
 slam: {drift_sigma_fraction: 0.003}
 expect:
-  # measured, DR -> SLAM (ratio) on this file's records re-evaluated offline with the committed estimator
-  # (scenarios::RunLaserDeadReckoning, the scenario's slam: section; #Cells on the 0.05 m grid):
-  #   seed | ATE (m)                | #Cells               | map-to-truth mean (m)  | accepted
-  #   19   | 0.1584 -> 0.1240 (0.78) | 6753 -> 6603 (0.978) | 0.0165 -> 0.0144 (0.87) | 4 of 8
-  #   1    | 0.0716 -> 0.0696 (0.97) | 6557 -> 6467 (0.986) | 0.0145 -> 0.0140 (0.96) | 3 of 8
-  #   2    | 0.2287 -> 0.1897 (0.83) | 7318 -> 7053 (0.964) | 0.0230 -> 0.0181 (0.79) | 3 of 8
-  #   3    | 0.0330 -> 0.0303 (0.92) | 6455 -> 6457 (1.000) | 0.0102 -> 0.0099 (0.97) | 2 of 8
-  #   4    | 0.0689 -> 0.0705 (1.02) | 6710 -> 6772 (1.009) | 0.0126 -> 0.0126 (1.00) | 3 of 8
-  #   5    | 0.0852 -> 0.0836 (0.98) | 6405 -> 6397 (0.999) | 0.0176 -> 0.0174 (0.99) | 2 of 8
-  # The thesis: #Cells 6232 -> 5062 (-18.77 %). SLAM beats DR on all three at seeds 19, 1, 2 and, by under 2 %, at seed 5;
-  # at seed 3 (DR drift 3 cm) it ties on #Cells, at seed 4 it loses by 2 % ATE and 0.9 % #Cells: hold pairs whose
-  # pICP rotation is 1-2 deg off pass the chi2 gate (docs/laser_slam.md "Laser SLAM beats DR"). The bounds hold at seed 19.
+  # measured, DR -> SLAM (ratio) on this file's records re-evaluated offline with the committed estimator (the
+  # rotation gate and the DVL bias model; scenarios::RunLaserDeadReckoning, the scenario's slam: section; #Cells on
+  # the 0.05 m grid; docs/laser_slam.md "The rotation gate and the DVL bias"):
+  #   seed | ATE (m)                  | #Cells               | map-to-truth mean (m)    | accepted
+  #   19   | 0.1584 -> 0.1129 (0.713) | 6753 -> 6524 (0.966) | 0.0165 -> 0.0139 (0.842) | 3 of 8
+  #   1    | 0.0716 -> 0.0695 (0.971) | 6557 -> 6476 (0.988) | 0.0145 -> 0.0139 (0.960) | 3 of 8
+  #   2    | 0.2287 -> 0.1844 (0.806) | 7318 -> 7019 (0.959) | 0.0230 -> 0.0176 (0.764) | 3 of 8
+  #   3    | 0.0330 -> 0.0300 (0.909) | 6455 -> 6459 (1.001) | 0.0102 -> 0.0099 (0.966) | 2 of 8
+  #   4    | 0.0689 -> 0.0691 (1.003) | 6710 -> 6683 (0.996) | 0.0126 -> 0.0126 (1.000) | 1 of 8
+  #   5    | 0.0852 -> 0.0834 (0.980) | 6405 -> 6397 (0.999) | 0.0176 -> 0.0173 (0.985) | 2 of 8
+  # The thesis: #Cells 6232 -> 5062 (-18.77 %). The bounds below hold at seeds 19 and 2 only: at seeds 1, 3, 5 SLAM
+  # beats DR on ATE and map-to-truth by 2-9 % (not by the bounds), ties on #Cells at seed 3; at seed 4 it ties (ATE
+  # +0.3 %): 5 of its 8 pairs are transit scans that do not register and 2 hold pairs are rightly rotation-gated.
   - {metric: vehicle.mission_complete, above: 0.5}
   - {metric: dr.ate_rmse_m, below: 1.0}
   - {metric: dr.cells, above: 1000}
