@@ -64,7 +64,8 @@ expect:
   # the mission (every hold) flown and both estimates scored. Measured (seed 1, this file's records re-evaluated with
   # the committed estimator, the rotation gate and the DVL bias model; DR -> SLAM): ATE 0.0784 -> 0.0892 m (1.14),
   # #Cells (0.05 m) 9256 -> 9419 (1.018), 6 of 22 registrations accepted: SLAM loses on both (before the gate and the
-  # bias model: 0.0647 m and 9355 cells). docs/laser_slam.md "The rotation gate and the DVL bias". No slam-beats-DR bound.
+  # bias model: 0.0647 m and 9355 cells). Seed 2: ATE 0.2984 -> 0.2500 m (0.838), #Cells 11118 -> 10513 (0.946), 7 of
+  # 22 accepted: SLAM wins. Seed 3 not run. docs/laser_slam.md "The rotation gate and the DVL bias". No slam-beats-DR bound.
   - {metric: vehicle.mission_complete, above: 0.5}
   - {metric: dr.ate_rmse_m, below: 1.0}
   - {metric: dr.cells, above: 10}
