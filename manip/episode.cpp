@@ -63,6 +63,15 @@ JointVector StepTowards(const JointVector& q, const JointVector& target, const J
   return q + (target - q).cwiseMax(-limit).cwiseMin(limit);
 }
 
+void CountFailure(PlanStatus status, TransitResult* r) {
+  switch (status) {
+    case PlanStatus::kInvalidStart: ++r->invalid_start; break;
+    case PlanStatus::kInvalidGoal: ++r->invalid_goal; break;
+    case PlanStatus::kNoPathWithinIterations: ++r->no_path; break;
+    case PlanStatus::kSolved: ++r->replans_exhausted; break;
+  }
+}
+
 double RotationDeg(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
   return Eigen::AngleAxisd(R_a.transpose() * R_b).angle() * kRadToDeg;
 }
@@ -197,6 +206,7 @@ bool Episode::Step(double dt, const JointVector& q, const Eigen::Vector3d& aim_W
   const ScanBatchStats scan = scanner_.ScanUntil(t_s_, state_at, &scene_, &map_, arm_, c_.X_WB);
   result_.points_inserted += scan.inserted;
   result_.arm_points_removed += scan.arm_points;
+  result_.dim_near_points += scan.dim_near;
   // the exact contacts along the executed motion, at joint-space steps of at most true_check_step
   const int n = std::max(1, static_cast<int>(std::ceil((q_ - q_prev).norm() / c_.true_check_step)));
   bool touched = false;
@@ -340,6 +350,7 @@ TransitResult Episode::Transit(int k, const JointVector& goal, const Eigen::Vect
     result_.plan_wall_s.insert(result_.plan_wall_s.end(), trace.plan_wall_s.begin(), trace.plan_wall_s.end());
     result_.plans += trace.replans + 1;
     r.reached = trace.reached;
+    if (!trace.reached) CountFailure(trace.last_status, &r);
     r.replans += trace.replans + (attempt > 0 ? 1 : 0);
   }
   r.waypoint = static_cast<int>((k + 1) % c_.waypoints_W.size());

@@ -104,6 +104,9 @@ struct TransitResult {
   int replans = 0;
   double error_m = 0.0, error_deg = 0.0;  ///< tool pose at the end against the way-point (true FK)
   double duration_s = 0.0;
+  /// how its executions ended short (one count per failed execution, by the last plan's status): the start
+  /// invalid in the map, the goal invalid, no path within the planner's iterations, the replans used up
+  int invalid_start = 0, invalid_goal = 0, no_path = 0, replans_exhausted = 0;
 };
 
 /// Voxels of the scored box against the true world: a voxel (half-open, [k·res, (k+1)·res) per axis) is truly
@@ -133,6 +136,7 @@ struct EpisodeResult {
                                     ///< presumed occupied after holds that timed out
   std::uint64_t images = 0;
   std::size_t points_inserted = 0, arm_points_removed = 0;
+  std::size_t dim_near_points = 0;  ///< dropped as the light curtain (ScannerLoopConfig::near_min_peak_dn)
   MapScore map_score;
   std::vector<Eigen::Vector3d> occupied_voxels_W;  ///< the final map's occupied voxel centres (the belief)
   std::vector<WorldShape> world;                   ///< the true world (tank slabs, obstacles)

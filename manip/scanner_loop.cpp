@@ -72,6 +72,10 @@ ScanBatchStats ScannerLoop::ScanUntil(double t_s, const std::function<ScannerSta
         ++stats.short_range;
         continue;
       }
+      if (p.p_C.norm() < config_.near_range_m && rec.intensity_dn[i] < config_.near_min_peak_dn) {  // the curtain
+        ++stats.dim_near;
+        continue;
+      }
       points_W.push_back(x.X_WO_belief * p.p_C);
     }
     const JointVector& q_read = x.q_arm_belief.size() > 0 ? x.q_arm_belief : x.q_arm;

@@ -9,7 +9,8 @@
 /// the optical frame's TRUE pose X_WO(t_k) (the arm and the pan-and-tilt at t_k); its points are placed with the
 /// BELIEVED pose (from the kinematics the arm believes, at the joints as read: identical unless a calibration
 /// error or encoder noise is set) and
-///   0. points nearer than min_range_m dropped;
+///   0. points nearer than min_range_m dropped, and those nearer than near_range_m whose peak is dimmer than
+///      near_min_peak_dn (the light curtain);
 ///   1. the arm's own points dropped by its model (RemoveArmPoints, at the read q(t_k));
 ///   2. the rest inserted as rays from the believed optical centre (OccupancyMap::InsertScan);
 /// and after each batch of images the arm's volume is cleared (ClearArmVolume), so the map never holds the arm.
@@ -40,6 +41,13 @@ struct ScannerLoopConfig {
   /// are mostly the light curtain, and what lies there is the arm's root)
   double min_range_m = 0.5;
   double column_sigma_px = 0.2;  ///< the detector's assumed column 1σ (the triangulator's covariance)
+  /// points nearer than near_range_m whose peak is below near_min_peak_dn are dropped: the sheet's light curtain
+  /// (its single scatter in the water in front of the camera, sensors/laser/laser_image.h) lies on the laser plane,
+  /// so where a row has no brighter surface stripe the detector's peak is the curtain's and triangulates to a point
+  /// in open water. Measured (short scenario, seed 1, 4 x 4 binning): curtain peaks <= 190 DN, all nearer than
+  /// 0.95 m; surface peaks at 0.7-1.1 m >= 260 DN at their 1st percentile. 0: off.
+  double near_range_m = 1.0;
+  double near_min_peak_dn = 0.0;
 };
 
 /// The vehicle scanner binned 4 × 4, 256 fan rays, every 50th mirror step (56 a scan) at 50 Hz: 1.1 s a scan.
@@ -58,6 +66,7 @@ struct ScanBatchStats {
   int images = 0;
   std::size_t detections = 0;   ///< stripe pixels found
   std::size_t short_range = 0;  ///< triangulated nearer than min_range_m (dropped)
+  std::size_t dim_near = 0;     ///< nearer than near_range_m with a peak below near_min_peak_dn (dropped)
   std::size_t arm_points = 0;   ///< of the rest, dropped as the arm's
   std::size_t inserted = 0;     ///< inserted into the map
 };

@@ -54,6 +54,7 @@ ExecutionTrace ExecuteWithReplanning(const JointVector& start, const JointVector
   const auto timed_plan = [&](const JointVector& from, std::uint64_t index) {
     const auto t0 = std::chrono::steady_clock::now();
     PlanResult p = planner.Plan(from, goal, valid, index);
+    trace.last_status = p.status;
     trace.plan_wall_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     return p;
   };

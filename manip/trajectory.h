@@ -42,6 +42,8 @@ struct ExecutionTrace {
   std::vector<double> t_s;       ///< time of every executed step
   JointPath q;                   ///< configuration at every executed step (start first)
   std::vector<int> abort_steps;  ///< indices into q where a plan was aborted
+  /// the last plan's status: kSolved when reached, or when the replans ran out (max_replans) with a plan in hand
+  PlanStatus last_status = PlanStatus::kSolved;
   /// wall time of every Plan call (s): for benches only, never an output (not deterministic)
   std::vector<double> plan_wall_s;
 };

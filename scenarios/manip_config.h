@@ -90,6 +90,8 @@ struct ManipScannerConfig {
   double max_range_m = 4.0;
   double min_range_m = 0.5;  ///< nearer points dropped (manip/scanner_loop.h)
   double column_sigma_px = 0.2;
+  double near_range_m = 1.0;      ///< nearer points need a peak of near_min_peak_dn (manip/scanner_loop.h)
+  double near_min_peak_dn = 0.0;  ///< 0: off
   optics::LaserScannerConfig laser = manip::ManipulatorScannerConfig();
 
   template <class A>
@@ -99,6 +101,8 @@ struct ManipScannerConfig {
     a->Visit("max_range_m", &max_range_m, sim::Range{0.1, 100.0});
     a->Visit("min_range_m", &min_range_m, sim::Range{0.0, 100.0});
     a->Visit("column_sigma_px", &column_sigma_px, sim::Range{0.0, 100.0});
+    a->Visit("near_range_m", &near_range_m, sim::Range{0.0, 100.0});
+    a->Visit("near_min_peak_dn", &near_min_peak_dn, sim::Range{0.0, 1e9});
     a->Visit("laser", &laser);
   }
   bool operator==(const ManipScannerConfig&) const = default;

@@ -61,11 +61,13 @@ std::string ObstaclesCsv(const manip::EpisodeResult& r) {
 
 std::string TransitsCsv(const manip::EpisodeResult& r) {
   std::ostringstream s;
-  s << "transit,waypoint,reached,replans,error_m,error_deg,duration_s\n";
+  s << "transit,waypoint,reached,replans,error_m,error_deg,duration_s,invalid_start,invalid_goal,no_path,"
+       "replans_exhausted\n";
   for (std::size_t k = 0; k < r.transits.size(); ++k) {
     const manip::TransitResult& t = r.transits[k];
     s << k << ',' << t.waypoint << ',' << (t.reached ? 1 : 0) << ',' << t.replans << ',' << F(t.error_m) << ','
-      << F(t.error_deg) << ',' << F(t.duration_s) << '\n';
+      << F(t.error_deg) << ',' << F(t.duration_s) << ',' << t.invalid_start << ',' << t.invalid_goal << ',' << t.no_path
+      << ',' << t.replans_exhausted << '\n';
   }
   return s.str();
 }
@@ -109,6 +111,7 @@ void AddMetrics(const manip::EpisodeResult& r, std::map<std::string, double>* me
   m["manip.images"] = static_cast<double>(r.images);
   m["manip.points_inserted"] = static_cast<double>(r.points_inserted);
   m["manip.arm_points_removed"] = static_cast<double>(r.arm_points_removed);
+  m["manip.dim_near_points"] = static_cast<double>(r.dim_near_points);
   m["manip.map_voxels_right"] = static_cast<double>(r.map_score.right);
   m["manip.map_voxels_wrong"] = static_cast<double>(r.map_score.wrong);
   m["manip.map_voxels_unknown"] = static_cast<double>(r.map_score.unknown);
@@ -158,8 +161,9 @@ manip::EpisodeConfig ToEpisodeConfig(const ManipulatorSection& s, std::uint64_t 
   c.observe_margin_m = s.guard.margin_m;
   c.observe_max_unknown = s.guard.max_unknown;
   c.observe_max_hold_s = s.guard.max_hold_s;
-  c.scanner = manip::ScannerLoopConfig{s.scanner.laser, s.scanner.arm_margin_m, s.scanner.max_range_m,
-                                       s.scanner.min_range_m, s.scanner.column_sigma_px};
+  c.scanner = manip::ScannerLoopConfig{s.scanner.laser,           s.scanner.arm_margin_m,    s.scanner.max_range_m,
+                                       s.scanner.min_range_m,     s.scanner.column_sigma_px, s.scanner.near_range_m,
+                                       s.scanner.near_min_peak_dn};
   return c;
 }
 

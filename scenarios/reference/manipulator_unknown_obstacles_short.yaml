@@ -1,5 +1,5 @@
 # Short CI variant of manipulator_unknown_obstacles (see its header): one cycle (three transits) instead of three, a
-# 4 cm map. ~30 s of CPU (the scanner's ~2400 images and the FCL checks).
+# 4 cm map. ~20 s of CPU (the scanner's ~2000 images and the FCL checks).
 schema_version: 1
 random_seed: 1
 name: manipulator_unknown_obstacles_short
@@ -15,16 +15,21 @@ manipulator:
   tool_rpy_deg: [180.0, 0.0, 0.0]
   cycles: 1
   map: {resolution_m: 0.04, unknown: free, update_period_s: 0.5, padding_m: 0.05}
-  scanner: {min_range_m: 0.6}
+  scanner: {min_range_m: 0.6, arm_margin_m: 0.06, near_min_peak_dn: 230}
+  guard: {ahead_s: 1.0, margin_m: 0.0, max_unknown: 4, max_hold_s: 2.0}
 expect:
-  # measured at seed 1 (this commit): 3 of 3 way-points (errors 9e-8 m, 4e-7 deg), 0 collisions, clearance 0.062 m,
-  # 3 replans in the first transit, 23 in all, 3 recoveries; map 142855 voxels right / 1305 wrong / 203880 unknown.
-  # Seeds 2-5 do NOT all hold (`--seed N`): 2: 2 of 3, 15 collision steps; 3: 3 of 3, 0, clearance 0.031 m;
-  # 4: 2 of 3, 0; 5: 3 of 3, 16 collision steps (issue 21's target is every seed: the gap is open).
-  # With the guarded motion of docs/manipulation.md §7.1 (`guard: {ahead_s: 1.0, margin_m: 0.0, max_unknown: 4,
-  # max_hold_s: 2.0}`, scanner arm_margin_m 0.06), measured by hand (`--seed N`): seed 1: 1 of 3, 0 collisions;
-  # 2: 2 of 3, 0; 3: 3 of 3, 0; 4: 2 of 3, 0; 5: 2 of 3, 0 (docs/manipulation.md §7.4). No collision at any seed,
-  # but fewer way-points (transits end with no plan from where the arm holds): not on here until it holds 3 of 3.
+  # Guarded motion on (docs/manipulation.md §7.1) and the light curtain's dim near peaks dropped (§7.4: below
+  # 230 DN nearer than 1 m; before, they mapped ~70 phantom voxels in open water at seed 1, whose padded conflicts
+  # left the arm with no valid start or goal). Measured (this commit, `--seed N`; way-points of 3 / collision steps /
+  # replans in the first transit / min clearance m / holds, of them timed out / voxels presumed):
+  #   seed 1: 3 / 0 / 1 / 0.117 / 8, 3 / 35      seed 2: 3 / 0 / 3 / 0.077 / 5, 2 / 12
+  #   seed 3: 3 / 0 / 1 / 0.116 / 7, 2 / 12      seed 4: 3 / 0 / 1 / 0.105 / 5, 1 / 5
+  #   seed 5: 3 / 0 / 5 / 0.102 / 11, 2 / 11
+  # way-point errors 9e-8 m, 4e-7 deg at every seed. Before (guard off, no curtain filter): seeds 2 and 5 collided
+  # (15, 16 steps), 2 and 4 reached 2 of 3; guard on without the filter: 1, 2, 3, 2, 2 of 3.
   - {metric: manip.waypoints_reached, above: 2.5}
+  - {metric: manip.waypoint_error_max_m, below: 0.005}
+  - {metric: manip.waypoint_error_max_deg, below: 1.0}
   - {metric: manip.collisions, below: 0.5}
   - {metric: manip.replans_first_transit, above: 0.5}
+  - {metric: manip.holds, above: 0.5}

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "manip/arm_scene.h"
@@ -185,6 +186,73 @@ TEST(ManipScannerLoop, JointReadingNoisePlacesPointsWithTheFirstOrderCovariance)
   EXPECT_NEAR(trace_sample / trace_predicted, 1.0, 0.06) << trace_sample << " vs " << trace_predicted;
   EXPECT_LT(mean.norm(), 4.0 * std::sqrt(trace_predicted / n));
   EXPECT_GT(std::sqrt(trace_predicted), 2e-4);  // the lever arms make it more than one reading's σ
+}
+
+// The light curtain (the laser sheet's single scatter in the water in front of the camera, laser_image.h) is the
+// detector's peak in the rows where no brighter surface stripe lies, and triangulates to a point on the laser
+// plane in open water near the scanner. One scan at a state of the short scenario (seed 1, guard on, t = 4.2 s: the
+// arm holding 0.5 m −x of the box, the pan-and-tilt looking past the tool at the box) maps occupied voxels farther
+// than 8 cm from every true solid and the arm (phantoms) unless the near points with a dim peak are dropped
+// (ScannerLoopConfig::near_min_peak_dn); with the filter no phantom is left and the box's voxels stay (≥ 90 %).
+TEST(ManipScannerLoop, TheLightCurtainsDimNearPeaksAreDroppedAndTheSurfacesKept) {
+  Rig rig;
+  const Eigen::Isometry3d X_WB = BaseInTank();
+  WorldShape box;
+  box.link = "box";
+  box.kind = ShapeKind::kBox;
+  box.size = Eigen::Vector3d(0.3, 0.3, 0.7);
+  box.X_LS = Eigen::Isometry3d(Eigen::Translation3d(2.1, 1.1, 0.35));
+  std::vector<WorldShape> world = TankShapes(Eigen::Vector3d(4.5, 3.5, 2.0), 0.1);
+  world.push_back(box);
+  world.push_back(Sphere(Eigen::Vector3d(1.55, 1.8, 0.3), 0.3));
+  JointVector q(8);
+  q << 1.2, 0.8184, 0.0395, 0.5586, -1.1264, 0.0025, 0.5937, 0.0096;
+  const Eigen::Vector2d q_pt(0.4277, -0.1942);
+  const auto scan = [&](double near_min_peak_dn, OccupancyMap* map) {
+    ArmScene scene(WorldScene(world, 5, 32), rig.arm, X_WB);
+    ScannerLoopConfig config;
+    config.laser = ManipulatorScannerConfig();
+    config.arm_margin_m = 0.06;
+    config.min_range_m = 0.6;
+    config.near_min_peak_dn = near_min_peak_dn;
+    ScannerLoop loop(config, 1, "test.scanner");
+    const auto state_at = [&](double) {
+      ScannerState x;
+      x.q_arm = q;
+      x.X_WO_true = x.X_WO_belief = ScannerPose(rig.arm, rig.pan_tilt, X_WB, q, q_pt);
+      return x;
+    };
+    return loop.ScanUntil(loop.scan_period_s() - 1e-6, state_at, &scene, map, rig.arm, X_WB);
+  };
+  const TrueWorldChecker truth(rig.arm, X_WB, world);
+  const ArmCollisionChecker poses(rig.arm, X_WB);
+  const std::vector<Eigen::Isometry3d> X_WS = poses.ShapePoses(q);
+  const auto count = [&](const OccupancyMap& map, int* phantoms, int* on_box) {
+    *phantoms = *on_box = 0;
+    for (const Eigen::Vector3d& c : map.OccupiedVoxelCentres()) {
+      bool near_solid = false;
+      for (const WorldShape& w : world) near_solid = near_solid || InsideShape(w, w.X_LS, c, 0.08);
+      for (std::size_t s = 0; s < X_WS.size(); ++s) {
+        near_solid = near_solid || InsideShape(rig.arm.model().shapes[s], X_WS[s], c, 0.08);
+      }
+      *phantoms += !near_solid;
+      *on_box += InsideShape(box, box.X_LS, c, 0.04);
+    }
+  };
+  OccupancyMap raw(0.02), filtered(0.02);
+  const ScanBatchStats raw_stats = scan(0.0, &raw), filtered_stats = scan(230.0, &filtered);
+  int raw_phantoms = 0, raw_box = 0, phantoms = 0, on_box = 0;
+  count(raw, &raw_phantoms, &raw_box);
+  count(filtered, &phantoms, &on_box);
+  std::printf(
+      "figure: curtain: %d phantom voxels unfiltered, %d filtered (%zu dim near points dropped); box voxels "
+      "%d / %d\n",
+      raw_phantoms, phantoms, filtered_stats.dim_near, on_box, raw_box);
+  EXPECT_EQ(raw_stats.dim_near, 0u);
+  EXPECT_GE(raw_phantoms, 5);  // the curtain is there: without the filter it maps open water
+  EXPECT_EQ(phantoms, 0);
+  EXPECT_GT(raw_box, 20);
+  EXPECT_GE(on_box, 0.9 * raw_box);
 }
 
 }  // namespace
