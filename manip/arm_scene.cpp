@@ -111,6 +111,22 @@ std::size_t ClearArmVolume(OccupancyMap& map, const ArmKinematics& arm, const Ei
   return count;
 }
 
+std::vector<Eigen::Vector3d> UnknownNearArm(const OccupancyMap& map, const ArmKinematics& arm,
+                                            const Eigen::Isometry3d& X_WB, const JointVector& q, double margin_m) {
+  const std::vector<Eigen::Isometry3d> X_BL = arm.SegmentPoses(q);
+  std::vector<Eigen::Vector3d> unknown;
+  for (const LinkShape& shape : arm.model().shapes) {
+    const Eigen::Isometry3d X_WS = X_WB * X_BL[shape.segment] * shape.X_LS;
+    const Eigen::Vector3d r = Eigen::Vector3d::Constant(shape.size.norm() + margin_m);
+    const Eigen::AlignedBox3d box(X_WS.translation() - r, X_WS.translation() + r);
+    for (const Eigen::Vector3d& c :
+         map.UnknownVoxelsWhere(box, [&](const Eigen::Vector3d& c) { return InsideShape(shape, X_WS, c, margin_m); })) {
+      unknown.push_back(c);
+    }
+  }
+  return unknown;
+}
+
 std::size_t MapScan(OccupancyMap& map, const render::PosedScene& scene, const Eigen::Isometry3d& X_WO,
                     const ScanPattern& pattern, const ArmKinematics& arm, const Eigen::Isometry3d& X_WB,
                     const JointVector& q, double margin_m) {

@@ -76,6 +76,14 @@ std::vector<Eigen::Vector3d> RemoveArmPoints(const std::vector<render::Hit>& hit
 std::size_t ClearArmVolume(OccupancyMap& map, const ArmKinematics& arm, const Eigen::Isometry3d& X_WB,
                            const JointVector& q);
 
+/// The unknown voxels (centres) whose centres lie within margin_m of a link shape at q: the shell round the arm
+/// where it stands that the arm itself hides from the scanner (behind it, or nearer than the scanner's minimum
+/// range). With unknown = occupied the planner's snapshot leaves them free (OccupancyMap::Snapshot's assumed_free_W):
+/// the arm stands there without touching anything, and read as occupied they would make every start invalid once
+/// the arm's shapes are padded.
+std::vector<Eigen::Vector3d> UnknownNearArm(const OccupancyMap& map, const ArmKinematics& arm,
+                                            const Eigen::Isometry3d& X_WB, const JointVector& q, double margin_m);
+
 /// One mapping step of the loop: scan `scene` from X_WO, drop the arm's own returns (margin_m), insert the rest as
 /// rays from X_WO's origin (pattern.max_range_m), then clear the arm's volume. Returns the points inserted.
 std::size_t MapScan(OccupancyMap& map, const render::PosedScene& scene, const Eigen::Isometry3d& X_WO,

@@ -111,7 +111,15 @@ class Episode {
   double ScannerHeightLimit() const { return c_.X_WB.translation().z() - 0.3; }
   bool Valid(const JointVector& q) const { return arm_.WithinLimits(q) && !checker_.InCollision(q); }
   std::vector<JointVector> WaypointConfigurations() const;
-  void RefreshSnapshot() { checker_.SetObstacles(map_.Snapshot(c_.unknown, workspace_W_, presumed_W_)); }
+  /// With unknown = occupied the unknown shell round the arm where it stands (within padding + one voxel, as
+  /// Presume's exception) stays free: the arm hides it (manip/arm_scene.h UnknownNearArm).
+  void RefreshSnapshot() {
+    const std::vector<Eigen::Vector3d> shell = c_.unknown == UnknownSpace::kOccupied && q_.size() > 0
+                                                   ? UnknownNearArm(map_, arm_, c_.X_WB, q_,
+                                                                    c_.padding_m + c_.map_resolution_m)
+                                                   : std::vector<Eigen::Vector3d>{};
+    checker_.SetObstacles(map_.Snapshot(c_.unknown, workspace_W_, presumed_W_, shell));
+  }
   /// After a hold that timed out: the voxels still unknown, except those next to the arm where it stands (within
   /// padding + one voxel: hidden by the arm itself), are presumed occupied.
   void Presume(const std::vector<Eigen::Vector3d>& unknown_W);

@@ -123,7 +123,7 @@ std::size_t OccupancyMap::FreeVoxelCount() const {
 
 std::shared_ptr<const octomap::OcTree> OccupancyMap::Snapshot(
     UnknownSpace unknown, const Eigen::AlignedBox3d& workspace_W,
-    const std::vector<Eigen::Vector3d>& presumed_occupied_W) const {
+    const std::vector<Eigen::Vector3d>& presumed_occupied_W, const std::vector<Eigen::Vector3d>& assumed_free_W) const {
   auto copy = std::make_shared<octomap::OcTree>(*tree_);
   if (!presumed_occupied_W.empty()) {
     for (const Eigen::Vector3d& p : presumed_occupied_W) {
@@ -136,12 +136,14 @@ std::shared_ptr<const octomap::OcTree> OccupancyMap::Snapshot(
   const octomap::OcTreeKey lo = copy->coordToKey(ToOcto(workspace_W.min()));
   const octomap::OcTreeKey hi = copy->coordToKey(ToOcto(workspace_W.max()));
   const float occupied = copy->getClampingThresMaxLog();
+  octomap::KeySet assumed_free;
+  for (const Eigen::Vector3d& p : assumed_free_W) assumed_free.insert(copy->coordToKey(ToOcto(p)));
   octomap::OcTreeKey key;
   for (unsigned x = lo[0]; x <= hi[0]; ++x) {
     for (unsigned y = lo[1]; y <= hi[1]; ++y) {
       for (unsigned z = lo[2]; z <= hi[2]; ++z) {
         key = octomap::OcTreeKey(x, y, z);
-        if (tree_->search(key) == nullptr) copy->setNodeValue(key, occupied, /*lazy_eval=*/true);
+        if (tree_->search(key) == nullptr && assumed_free.count(key) == 0) copy->setNodeValue(key, occupied, true);
       }
     }
   }

@@ -66,8 +66,11 @@ class OccupancyMap {
   /// free.
   /// Every voxel containing a point of presumed_occupied_W that is still unknown is set occupied in the copy too
   /// (space looked at and found unobservable, e.g. inside a solid: manip/episode.h, guarded motion).
+  /// With UnknownSpace::kOccupied, the unknown voxels containing a point of assumed_free_W stay free in the copy (the
+  /// shell round the arm where it stands that the arm hides: manip/arm_scene.h UnknownNearArm).
   std::shared_ptr<const octomap::OcTree> Snapshot(UnknownSpace unknown, const Eigen::AlignedBox3d& workspace_W,
-                                                  const std::vector<Eigen::Vector3d>& presumed_occupied_W = {}) const;
+                                                  const std::vector<Eigen::Vector3d>& presumed_occupied_W = {},
+                                                  const std::vector<Eigen::Vector3d>& assumed_free_W = {}) const;
 
  private:
   double resolution_m_;

@@ -154,5 +154,37 @@ TEST(ManipArmScene, APanTiltSweepMakesTheArmsSurroundingsKnown) {
   EXPECT_FALSE(checker.Check(q).map);
 }
 
+// The planner's arm is padded against the map; with unknown = occupied the unknown shell the arm hides round
+// itself (behind it from the scanner) then blocks the arm where it stands, so no plan can start: the episode's
+// snapshot leaves that shell (UnknownNearArm, padding + one voxel) free, and only it: the unseen workspace 2.2 m on
+// still blocks, and a pose 0.3 m on (swept space) stays free.
+TEST(ManipArmScene, TheUnknownShellTheArmHidesIsFreeForThePaddedArmWhereItStands) {
+  Rig rig;
+  const JointVector q = Hanging(1.0, 1.0);
+  rig.scene.SetJoints(q);
+  OccupancyMap map(0.05);
+  ScanPattern pattern;
+  pattern.rows = pattern.cols = 24;
+  for (int i = 0; i < 8; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Vector2d q_pt(-2.8 + 0.8 * i, -0.6 + 0.6 * j);
+      const Eigen::Isometry3d X_WO = ScannerPose(rig.arm, rig.pan_tilt, BaseInTank(), q, q_pt);
+      MapScan(map, rig.scene.scene(), X_WO, pattern, rig.arm, BaseInTank(), q, 0.005);
+    }
+  }
+  const Eigen::AlignedBox3d workspace(Eigen::Vector3d(0.01, 0.01, 0.06), Eigen::Vector3d(3.49, 1.99, 1.69));
+  const double padding_m = 0.05;
+  ArmCollisionChecker padded(rig.arm, BaseInTank(), CollisionOptions{.padding_m = padding_m});
+  padded.SetObstacles(map.Snapshot(UnknownSpace::kOccupied, workspace));
+  EXPECT_TRUE(padded.Check(q).map);  // the hidden shell, read as occupied, meets the padded arm
+  const std::vector<Eigen::Vector3d> shell = UnknownNearArm(map, rig.arm, BaseInTank(), q, padding_m + 0.05);
+  EXPECT_GT(shell.size(), 0u);
+  for (const Eigen::Vector3d& c : shell) EXPECT_EQ(map.Query(c), Occupancy::kUnknown);
+  padded.SetObstacles(map.Snapshot(UnknownSpace::kOccupied, workspace, {}, shell));
+  EXPECT_FALSE(padded.Check(q).any());
+  EXPECT_FALSE(padded.Check(Hanging(1.3, 1.0)).map);
+  EXPECT_TRUE(padded.Check(Hanging(3.2, 1.0)).map);
+}
+
 }  // namespace
 }  // namespace seatwin::manip
