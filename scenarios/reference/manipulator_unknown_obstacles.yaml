@@ -29,7 +29,9 @@ expect:
   # the issue's acceptance targets. Measured at seed 1 (this commit, 992 s wall at nice 10 on a loaded machine):
   # 7 of 9 way-points (transits 8, 9 end short: no plan after 3 retreats), 0 collisions, clearance 0.0074 m,
   # 2 replans in the first transit, 26 in all, 8 recoveries; map 1118780 right / 9047 wrong / 1616717 unknown.
-  # NOT met yet: waypoints_reached and the way-point errors (seeds 2-5 not run at 2 cm).
+  # NOT met yet: waypoints_reached and the way-point errors (seeds 2-5 not run at 2 cm). The short scenario meets
+  # its targets at seeds 1-5 with `near_min_peak_dn: 230` and the guard on (its header); not yet measured here (at
+  # 2 cm the guard's max_unknown 4 of the short scenario is the volume of 32 voxels).
   - {metric: manip.waypoints_reached, above: 8.5}
   - {metric: manip.waypoint_error_max_m, below: 0.005}
   - {metric: manip.waypoint_error_max_deg, below: 1.0}
