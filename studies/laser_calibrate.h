@@ -54,8 +54,10 @@ optics::LaserScannerConfig QuickNominalScanner();
 optics::LaserScannerConfig TruthScanner(const optics::LaserScannerConfig& nominal, std::uint64_t seed);
 
 /// Renders the set seen by `truth` into `images_dir` (created): PNGs, manifest.json, nominal.json.
-/// Image noise from Rng streams of (seed, image index); the same at any thread count. Returns the summed
-/// per-image seconds by kind ({"passive_s", "stripe_s", "images"}: where the render's time goes).
+/// Image noise from Rng streams of (seed, image index); the same at any thread count. Returns where the
+/// render's time goes: {"passive_s", "stripe_s"} the summed per-image wall seconds by kind (render + PNG
+/// write), {"passive_cpu_s", "stripe_cpu_s", "png_write_cpu_s"} the rendering's thread CPU seconds by kind
+/// and the PNG writing's, and "images" their count.
 nlohmann::json RenderCalibrationSet(const optics::LaserScannerConfig& nominal, const optics::LaserScannerConfig& truth,
                                     const CalibrationSetSize& size, std::uint64_t seed,
                                     const std::filesystem::path& images_dir, int threads);
@@ -87,5 +89,17 @@ nlohmann::json CompareWithTruth(const nlohmann::json& report, const optics::Lase
 /// scenarios::LaserDescriptionFromYaml reads it back (DescriptionFromJson).
 std::string DescriptionToJson(const optics::LaserScannerConfig& config);
 optics::LaserScannerConfig DescriptionFromJson(const std::string& text, const std::string& file);
+/// DescriptionFromJson of a file's text (`laser-calibrate --nominal FILE`).
+/// @throws sim::InputError on an unreadable file or a bad description (at its file:line:col).
+optics::LaserScannerConfig DescriptionFromFile(const std::filesystem::path& file);
+
+/// The scanner a scenario carries (`laser-calibrate --scenario FILE`): the scanner keys of its
+/// `sensors.laser_scanner` (`LaserScannerSensorConfig::model`, the one that forms its images), e.g.
+/// tank_pipe_laser_slam_short's binned 480 × 300 camera and its scan. Used as the nominal of a calibration,
+/// its estimate keeps that image size and those mirror steps, so it loads as the scenario's
+/// `sensors.laser_scanner.description` and passes `scenarios::LaserBelief`'s check. Not the scenario's
+/// `description` (a belief): the design is what the scanner was built to.
+/// @throws sim::InputError from the scenario's loader, or at `sensors.laser_scanner` when it has none.
+optics::LaserScannerConfig ScenarioScanner(const std::filesystem::path& scenario_file);
 
 }  // namespace seatwin::studies

@@ -1,6 +1,8 @@
-// seatwin-study laser-calibrate [--out DIR] [--seed N] [--images DIR] [--json] [--quick] [--threads N]: the
-// laser scanner's calibration from images (laser_calibrate.h, docs/laser.md §9.6). Without --images: render
-// the set of a truth scanner into OUT/images (the truth apart in OUT/truth), then calibrate through the same
+// seatwin-study laser-calibrate [--out DIR] [--seed N] [--images DIR] [--json] [--quick] [--threads N]
+// [--scenario FILE | --nominal FILE]: the laser scanner's calibration from images (laser_calibrate.h,
+// docs/laser.md §9.6). The nominal: a scenario's scanner (--scenario), a description (--nominal), else the
+// default scanner (QuickNominalScanner with --quick). Without --images: render the set of a truth scanner
+// drawn around the nominal into OUT/images (the truth apart in OUT/truth), then calibrate through the same
 // path as --images, from the images alone; OUT/calib holds the estimated description and the report (no
 // truth in either), OUT/report.json the report against the truth.
 #include <chrono>
@@ -26,6 +28,8 @@ struct CalibrateOptions {
   std::string out = "laser-calibrate";
   std::uint64_t seed = 1;
   std::string images;
+  std::string scenario;  ///< --scenario: the nominal is the scanner this scenario carries (ScenarioScanner)
+  std::string nominal;   ///< --nominal: the nominal is this description (DescriptionFromFile)
   bool json = false, quick = false;
   bool sensitivity = false;  ///< the miscalibration study (laser_accuracy.h)
   int threads = 0;           ///< 0: the hardware's
@@ -42,11 +46,18 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+// the nominal scanner of the run: the scenario's, the description's, or the default (the quick one with --quick)
+optics::LaserScannerConfig Nominal(const CalibrateOptions& o) {
+  if (!o.scenario.empty()) return ScenarioScanner(o.scenario);
+  if (!o.nominal.empty()) return DescriptionFromFile(o.nominal);
+  return o.quick ? QuickNominalScanner() : optics::LaserScannerConfig{};
+}
+
 // --nees N: seeds seed … seed + N − 1 rendered into OUT/nees/seed_S and calibrated; the fraction whose NEES of
 // the main parameters lies in χ²₁₂'s two-sided 95 % interval (target ≥ 0.90), into OUT/nees.json
 void RunNees(const CalibrateOptions& o, int threads) {
   const fs::path out(o.out);
-  const optics::LaserScannerConfig nominal = o.quick ? QuickNominalScanner() : optics::LaserScannerConfig{};
+  const optics::LaserScannerConfig nominal = Nominal(o);
   json seeds = json::array();
   int inside = 0;
   json result;
@@ -81,7 +92,7 @@ void RunLaserCalibrate(const CalibrateOptions& o) {
   if (o.nees > 0) return RunNees(o, threads);
   const fs::path out(o.out);
   fs::create_directories(out / "calib");
-  const optics::LaserScannerConfig nominal = o.quick ? QuickNominalScanner() : optics::LaserScannerConfig{};
+  const optics::LaserScannerConfig nominal = Nominal(o);
   const optics::LaserScannerConfig truth = TruthScanner(nominal, o.seed);
   json timing;
   fs::path images = o.images;
@@ -138,8 +149,16 @@ void RegisterLaserCalibrate(CLI::App& app) {
   cmd->add_option("--images", o->images, "calibrate from this set (manifest.json, nominal.json, PNGs); no rendering")
       ->check(CLI::ExistingDirectory);
   cmd->add_flag("--json", o->json, "print the report as JSON");
+  auto* scenario = cmd->add_option("--scenario", o->scenario,
+                                   "calibrate the scanner this scenario carries (its sensors.laser_scanner): the "
+                                   "estimate loads as its sensors.laser_scanner.description")
+                       ->check(CLI::ExistingFile);
+  cmd->add_option("--nominal", o->nominal, "calibrate the scanner of this description (JSON/YAML) as the nominal")
+      ->check(CLI::ExistingFile)
+      ->excludes(scenario);
   cmd->add_flag("--quick", o->quick,
-                "a small set (the test's): a 960 x 600 camera, 7 + 5 boards, 4 + 4 planes of 4 steps, no cones");
+                "a small set (the test's): 7 + 5 boards, 4 + 4 planes of 4 steps, no cones; without --scenario or "
+                "--nominal a 960 x 600 camera");
   cmd->add_flag("--sensitivity", o->sensitivity,
                 "also the miscalibration study: the prism and wall errors of each parameter off by 1, 3 sigma");
   cmd->add_option("--nees", o->nees,

@@ -1,10 +1,14 @@
 // The scanner description as JSON through its Serialize (laser_calibrate.h): a write archive over nlohmann's
 // ordered JSON (the keys in Serialize's order); read back through the scenarios' YAML reader (JSON is YAML).
+#include <fstream>
 #include <optional>
+#include <sstream>
 #include <type_traits>
 #include <vector>
 
 #include "scenarios/laser_offline.h"
+#include "scenarios/scenario.h"
+#include "sim/error.h"
 #include "studies/laser_calibrate.h"
 
 namespace seatwin::studies {
@@ -60,6 +64,22 @@ std::string DescriptionToJson(const optics::LaserScannerConfig& config) {
 
 optics::LaserScannerConfig DescriptionFromJson(const std::string& text, const std::string& file) {
   return scenarios::LaserDescriptionFromYaml(text, file);
+}
+
+optics::LaserScannerConfig DescriptionFromFile(const std::filesystem::path& file) {
+  std::ifstream is(file, std::ios::binary);
+  if (!is) throw sim::InputError(sim::FileLocation{file.string()}, "cannot read " + file.string());
+  std::stringstream text;
+  text << is.rdbuf();
+  return DescriptionFromJson(text.str(), file.string());
+}
+
+optics::LaserScannerConfig ScenarioScanner(const std::filesystem::path& scenario_file) {
+  const scenarios::Scenario s = scenarios::LoadScenarioFile(scenario_file);
+  if (!s.sensors.laser_scanner)
+    throw sim::InputError(sim::FileLocation{scenario_file.string()}, "sensors.laser_scanner",
+                          "a scenario with a laser scanner", "none in " + scenario_file.string());
+  return s.sensors.laser_scanner->model;
 }
 
 }  // namespace seatwin::studies

@@ -21,3 +21,9 @@ seatwin_add_test(laser_accuracy_test
   SOURCES laser_accuracy_test.cpp
   LIBS seatwin::studies seatwin::sensors seatwin::sim
   LABELS unit)
+# `laser-calibrate --scenario`: tank_pipe_laser_slam_short's 480 × 300 scanner, its quick set rendered and calibrated
+# in-process, the estimate loaded as the scenario's description: 7–10 s on the loaded machine
+seatwin_add_test(laser_calibrate_scenario_test
+  SOURCES laser_calibrate_scenario_test.cpp ../test_utils/cli.cpp
+  LIBS seatwin::studies seatwin::scenarios seatwin::sim nlohmann_json::nlohmann_json
+  LABELS unit)
