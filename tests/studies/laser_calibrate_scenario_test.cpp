@@ -89,5 +89,17 @@ TEST(LaserCalibrateScenario, TheEstimateOfAScenariosScannerIsAcceptedAsItsDescri
   }
 }
 
+// a scenario without a laser scanner has none to calibrate: refused at the key, in that file
+TEST(LaserCalibrateScenario, AScenarioWithoutAScannerIsRefusedAtItsKey) {
+  const fs::path file = SourceDir() / "scenarios/default.yaml";
+  try {
+    studies::ScenarioScanner(file);
+    ADD_FAILURE() << "no error";
+  } catch (const sim::InputError& e) {
+    EXPECT_EQ(e.key_path(), "sensors.laser_scanner");
+    EXPECT_NE(std::string(e.what()).find("default.yaml"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace seatwin::test
