@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "optics/laser_scanner_config.h"
@@ -101,5 +102,14 @@ optics::LaserScannerConfig DescriptionFromFile(const std::filesystem::path& file
 /// `description` (a belief): the design is what the scanner was built to.
 /// @throws sim::InputError from the scenario's loader, or at `sensors.laser_scanner` when it has none.
 optics::LaserScannerConfig ScenarioScanner(const std::filesystem::path& scenario_file);
+
+/// The scenario of `scenario_file` (resolved: every key, SaveScenario) with its scanner's truth replaced by
+/// `truth` (e.g. a calibration run's TruthScanner) and its belief the description file `description` (an
+/// absolute path; absent: no description, the belief is the truth). What `laser-calibrate --scenario` writes to
+/// OUT/truth/scenario_truth.yaml and OUT/truth/scenario_estimate.yaml: the vehicle run of the scanner that
+/// was calibrated, triangulated with its truth or with its estimate.
+/// @throws sim::InputError as ScenarioScanner.
+std::string ScenarioWithScanner(const std::filesystem::path& scenario_file, const optics::LaserScannerConfig& truth,
+                                const std::optional<std::filesystem::path>& description);
 
 }  // namespace seatwin::studies

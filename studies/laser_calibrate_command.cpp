@@ -2,9 +2,10 @@
 // [--scenario FILE | --nominal FILE]: the laser scanner's calibration from images (laser_calibrate.h,
 // docs/laser.md §9.6). The nominal: a scenario's scanner (--scenario), a description (--nominal), else the
 // default scanner (QuickNominalScanner with --quick). Without --images: render the set of a truth scanner
-// drawn around the nominal into OUT/images (the truth apart in OUT/truth), then calibrate through the same
-// path as --images, from the images alone; OUT/calib holds the estimated description and the report (no
-// truth in either), OUT/report.json the report against the truth.
+// drawn around the nominal into OUT/images (the truth apart in OUT/truth; with --scenario also that scenario
+// with this truth, scenario_truth.yaml, and with the estimate as its belief, scenario_estimate.yaml), then
+// calibrate through the same path as --images, from the images alone; OUT/calib holds the estimated
+// description and the report (no truth in either), OUT/report.json the report against the truth.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -111,6 +112,13 @@ void RunLaserCalibrate(const CalibrateOptions& o) {
   timing["calibrate_stages"] = r.timing;
   WriteFile(out / "calib" / "laser_scanner.json", DescriptionToJson(r.estimate));
   WriteFile(out / "calib" / "report.json", r.report.dump(2) + "\n");
+  if (o.images.empty() && !o.scenario.empty()) {
+    // the vehicle run of this scanner: the scenario with the truth drawn here, triangulated with its truth or
+    // with the estimate (seatwin run OUT/truth/scenario_estimate.yaml)
+    WriteFile(out / "truth" / "scenario_truth.yaml", ScenarioWithScanner(o.scenario, truth, std::nullopt));
+    WriteFile(out / "truth" / "scenario_estimate.yaml",
+              ScenarioWithScanner(o.scenario, truth, out / "calib" / "laser_scanner.json"));
+  }
   json report = r.report;
   if (o.images.empty()) {
     report = CompareWithTruth(r.report, nominal, truth);

@@ -74,12 +74,29 @@ optics::LaserScannerConfig DescriptionFromFile(const std::filesystem::path& file
   return DescriptionFromJson(text.str(), file.string());
 }
 
-optics::LaserScannerConfig ScenarioScanner(const std::filesystem::path& scenario_file) {
-  const scenarios::Scenario s = scenarios::LoadScenarioFile(scenario_file);
+namespace {
+scenarios::Scenario ScenarioWithLaser(const std::filesystem::path& scenario_file) {
+  scenarios::Scenario s = scenarios::LoadScenarioFile(scenario_file);
   if (!s.sensors.laser_scanner)
     throw sim::InputError(sim::FileLocation{scenario_file.string()}, "sensors.laser_scanner",
                           "a scenario with a laser scanner", "none in " + scenario_file.string());
-  return s.sensors.laser_scanner->model;
+  return s;
+}
+}  // namespace
+
+optics::LaserScannerConfig ScenarioScanner(const std::filesystem::path& scenario_file) {
+  return ScenarioWithLaser(scenario_file).sensors.laser_scanner->model;
+}
+
+std::string ScenarioWithScanner(const std::filesystem::path& scenario_file, const optics::LaserScannerConfig& truth,
+                                const std::optional<std::filesystem::path>& description) {
+  scenarios::Scenario s = ScenarioWithLaser(scenario_file);
+  scenarios::LaserScannerSensorConfig& laser = *s.sensors.laser_scanner;
+  laser.model = truth;
+  laser.belief.reset();
+  laser.description.reset();
+  if (description) laser.description = std::filesystem::absolute(*description).lexically_normal().string();
+  return scenarios::SaveScenario(s);
 }
 
 }  // namespace seatwin::studies

@@ -73,6 +73,19 @@ TEST(LaserCalibrateScenario, TheEstimateOfAScenariosScannerIsAcceptedAsItsDescri
   const scenarios::Scenario d = WithDescription(scenario_file, dir / "default.json");
   EXPECT_THROW(scenarios::LaserBelief(*d.sensors.laser_scanner), sim::InputError);
 
+  // the vehicle run of the calibrated scanner (OUT/truth/scenario_estimate.yaml): the truth drawn here forms the
+  // images, the estimate is the belief, and the rest of the scenario is as it was
+  const scenarios::Scenario v = scenarios::LoadScenarioString(
+      studies::ScenarioWithScanner(scenario_file, truth, dir / "laser_scanner.json"), "scenario_estimate.yaml", dir);
+  ASSERT_TRUE(v.sensors.laser_scanner);
+  EXPECT_EQ(studies::DescriptionToJson(v.sensors.laser_scanner->model), studies::DescriptionToJson(truth));
+  EXPECT_EQ(studies::DescriptionToJson(scenarios::LaserBelief(*v.sensors.laser_scanner)),
+            studies::DescriptionToJson(r.estimate));
+  scenarios::Scenario rest = v;
+  *rest.sensors.laser_scanner = *s.sensors.laser_scanner;
+  EXPECT_EQ(scenarios::SaveScenario(rest), scenarios::SaveScenario(s));
+  EXPECT_NE(scenarios::SaveScenario(v), scenarios::SaveScenario(s));
+
   // the estimate against the truth: the main parameters within 3σ (measured: worst 1.88σ at seed 2), and the fit
   // moved most of the way from the nominal to the truth (the viewports 1–3° off, fx, fy 0.5 %): within a quarter of
   // the nominal's error (measured 0.4–9 %). Ω_L's tilt v, about the sheet direction, is weak at this set (σ 0.5°).
