@@ -114,5 +114,16 @@ TEST(LaserCalibrateScenario, AScenarioWithoutAScannerIsRefusedAtItsKey) {
   }
 }
 
+// `--nominal FILE`: a description file read back as written; a missing one refused
+TEST(LaserCalibrateScenario, ANominalDescriptionFileReadsBackAsWritten) {
+  const fs::path dir = FreshTempDir("laser_calibrate_nominal");
+  const optics::LaserScannerConfig scanner = studies::ScenarioScanner(
+      SourceDir() / "scenarios/reference/tank_pipe_laser_slam_short.yaml");
+  std::ofstream(dir / "nominal.json") << studies::DescriptionToJson(scanner);
+  EXPECT_EQ(studies::DescriptionToJson(studies::DescriptionFromFile(dir / "nominal.json")),
+            studies::DescriptionToJson(scanner));
+  EXPECT_THROW(studies::DescriptionFromFile(dir / "absent.json"), sim::InputError);
+}
+
 }  // namespace
 }  // namespace seatwin::test
