@@ -10,14 +10,20 @@
 /// Unknowns: the port normal n = (n0 + u·e1 + v·e2)/|·| (n0 the nominal normal, e1, e2 a fixed basis
 /// orthogonal to it: (u, v) ≈ the tilt from nominal in radians), the inner-interface offset d = n·p, the
 /// thickness t (fixed at nominal unless asked), and per view X_CO_i = [Exp(w_i) | t_i].
-/// Inputs: the pixel's in-air ray r_u,0 (unit, from the undistorted pinhole ray), the refractive indices.
-/// Residual of one corner (the ray–point error of Fig 7), an angle in radians:
-///   o1 = (d/(n·r0))·r0,  r1 = Snell(r0; n_a → n_g),  o2 = o1 + (t/(n·r1))·r1,  r2 = Snell(r1; n_g → n_w),
-///   X = Exp(w_i)·P_O + t_i,   e = r2 × (X − o2) / |X − o2|                                            (V1)
-/// with Snell(d; n1 → n2) = η·d + (√(1 − η²(1 − c²)) − η·c)·n, η = n1/n2, c = n·d (the normal along the
-/// light). |e| = sin of the angle at o2 between the ray and the corner, ≈ pixel error / focal length.
-/// Result: the least-squares estimate (Ceres LM, autodiff Jacobians) and its covariance
-/// σ̂²·(JᵀJ)⁻¹ with σ̂² = 2·cost/(2·corners − free parameters) (e ⟂ r2: two degrees of freedom a corner).
+/// Residual of one corner: the refractive projection of the corner against the measured pixel, in the
+/// measurement's own coordinates (no parameter acts on the noisy pixel: a ray–point residual from the pixel's
+/// ray carries the noise through the parameter-dependent refraction and biases d by O(σ²) a corner, −1.5σ
+/// over 8 views at 0.3 px). With X = Exp(w_i)·P_O + t_i, z = n·X, ρ² = |X|² − z², the layer heights
+/// h = (d, t, z − d − t) and indices n_k = (n_a, n_g, n_w), the ray's Snell invariant n_a·sin θ_a = κ·ρ solves
+///   g(κ) = Σ_k h_k·κ / √(n_k² − κ²ρ²) − 1 = 0                                                        (V2)
+/// (the radial run of the ray through the three layers equals ρ; Newton in κ), the in-air ray is
+///   r0 ∝ √(1 − κ²ρ²/n_a²)·n + (κ/n_a)·(X − z·n)                                                     (V3)
+/// and, x = r0.xy / r0.z its undistorted normalised point and x_m the measured pixel's (Pinhole::FromPixel),
+///   e = D·(x − x_m),  D = ∂Distort/∂x at x_m (fixed per corner)                                        (V1)
+/// so e = (pixel error)/f to first order: dimensionless, ≈ the in-air angle in radians.
+/// Result: the least-squares estimate (Ceres LM, autodiff Jacobians; the root κ enters by one Newton step in
+/// the Jets, i.e. the implicit-function derivative) and its covariance σ̂²·(JᵀJ)⁻¹ with
+/// σ̂² = 2·cost/(2·corners − free parameters).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -52,8 +58,8 @@ struct CameraViewportResult {
   /// with pose_covariance: the joint covariance of (u, v, d, then per view its pose parameters (w, t): the
   /// rotation vector of R_CO and t_CO, PoseParameters)), 3 + 6·views square (the thickness held)
   Eigen::MatrixXd covariance_with_poses;
-  double sigma_hat_rad = 0.0;  ///< σ̂, the fitted residual scale per component
-  double rms_rad = 0.0;        ///< rms of |e| over the corners
+  double sigma_hat_rad = 0.0;  ///< σ̂, the fitted residual scale per component (≈ pixel σ / f)
+  double rms_rad = 0.0;        ///< rms of |e| over the corners (≈ rms pixel error / f)
   int residuals = 0, iterations = 0;
   bool converged = false, covariance_ok = false;
   std::string message;
@@ -68,11 +74,12 @@ void PortTiltBasis(const Eigen::Vector3d& n0, Eigen::Vector3d* e1, Eigen::Vector
 /// (u, v) of a unit normal n in the tilt parameters about n0: u = n·e1/n·n0, v = n·e2/n·n0.
 Eigen::Vector2d PortTilt(const Eigen::Vector3d& n0, const Eigen::Vector3d& n);
 
-/// The residual (V1) of one corner and, if asked, its Jacobians (row-major 3×4 in (u, v, d, t), 3×6 in
-/// (w, t_i)), by forward-mode automatic differentiation. `port` holds the indices, n0 its normal.
-void CameraViewportResidual(const FlatPortGeometry& port, const Eigen::Vector3d& r0_C, const Eigen::Vector3d& P_O,
-                            const double* uvdt, const double* pose6, double* e3, double* J_port = nullptr,
-                            double* J_pose = nullptr);
+/// The residual (V1) of one corner (pixel uv_px, board point P_O) and, if asked, its Jacobians (row-major
+/// 2×4 in (u, v, d, t), 2×6 in (w, t_i)), by forward-mode automatic differentiation. `port` holds the
+/// indices, n0 its normal. False when the corner is not beyond the port (a layer height ≤ 0).
+bool CameraViewportResidual(const FlatPortGeometry& port, const Pinhole& pinhole, const Eigen::Vector2d& uv_px,
+                            const Eigen::Vector3d& P_O, const double* uvdt, const double* pose6, double* e2,
+                            double* J_port = nullptr, double* J_pose = nullptr);
 
 /// Estimates Ω_C and the board poses from `views`, starting from `nominal` and each view's X_CO_start.
 /// @pre at least 2 views with ≥ 4 corners each.
