@@ -201,7 +201,10 @@ void CheckCameraViewport(const optics::PinholeIntrinsics& step1) {
   }
   std::printf("[figure] underwater corners of 8 views: rms %.4f px, worst %.4f px\n", std::sqrt(sum_sq / n), worst);
   const optics::FlatPortGeometry nominal_port = optics::MakePortGeometry(nominal.camera_port, nominal);
-  const optics::CameraViewportResult r = optics::CalibrateCameraViewport(optics::Pinhole(step1), nominal_port, views);
+  // step 3 alone, with the true intrinsics: its σ is conditional on them (step 1's k2/k3 errors of ≈ 1σ move d by
+  // millimetres; the study's NEES carries step 1's covariance through, this test does not)
+  const optics::CameraViewportResult r = optics::CalibrateCameraViewport(optics::Pinhole(truth.camera.ToIntrinsics()),
+                                                                         nominal_port, views);
   ASSERT_TRUE(r.converged) << r.message;
   ASSERT_TRUE(r.covariance_ok);
   const Eigen::Vector2d tilt_true = optics::PortTilt(nominal_port.normal, n_true);
