@@ -80,7 +80,10 @@ int Run(const Options& o) {
   const manip::ArmKinematics pan_tilt(manip::LoadUrdfChain(models + "/pan_tilt.urdf", "head", "scanner_optical"));
   std::FILE* csv = o.csv.empty() ? nullptr : std::fopen(o.csv.c_str(), "w");
   if (csv)
-    std::fprintf(csv, "episode,seed,reached,transits,collision_steps,replans,min_clearance_m,plans,holds,wall_s\n");
+    std::fprintf(
+        csv,
+        "episode,seed,reached,transits,collision_steps,replans,min_clearance_m,plans,holds,wall_s,plan_median_s,"
+        "plan_max_s\n");
   int successes = 0, collided = 0, replans = 0;
   std::vector<double> plan_s, clearance;
   for (int e = 0; e < o.episodes; ++e) {
@@ -105,14 +108,18 @@ int Run(const Options& o) {
     replans += ep_replans;
     plan_s.insert(plan_s.end(), r.plan_wall_s.begin(), r.plan_wall_s.end());
     clearance.push_back(r.min_clearance_m);
+    // this episode's planning wall times, so that a run stopped before its summary still gives them
+    const double ep_plan_median_s = Percentile(r.plan_wall_s, 0.5), ep_plan_max_s = Percentile(r.plan_wall_s, 1.0);
     std::printf(
-        "episode %d seed %llu: %d/%zu reached, %d collision steps, %d replans, clearance %.4f m, %d holds, %.1f s\n", e,
-        static_cast<unsigned long long>(c.seed), reached, r.transits.size(), r.collision_steps, ep_replans,
-        r.min_clearance_m, r.holds, wall);
+        "episode %d seed %llu: %d/%zu reached, %d collision steps, %d replans, clearance %.4f m, %d holds, %.1f s, "
+        "planning median %.4f s, max %.4f s\n",
+        e, static_cast<unsigned long long>(c.seed), reached, r.transits.size(), r.collision_steps, ep_replans,
+        r.min_clearance_m, r.holds, wall, ep_plan_median_s, ep_plan_max_s);
     std::fflush(stdout);
     if (csv) {
-      std::fprintf(csv, "%d,%llu,%d,%zu,%d,%d,%.6f,%d,%d,%.3f\n", e, static_cast<unsigned long long>(c.seed), reached,
-                   r.transits.size(), r.collision_steps, ep_replans, r.min_clearance_m, r.plans, r.holds, wall);
+      std::fprintf(csv, "%d,%llu,%d,%zu,%d,%d,%.6f,%d,%d,%.3f,%.6f,%.6f\n", e, static_cast<unsigned long long>(c.seed),
+                   reached, r.transits.size(), r.collision_steps, ep_replans, r.min_clearance_m, r.plans, r.holds, wall,
+                   ep_plan_median_s, ep_plan_max_s);
       std::fflush(csv);
     }
   }
