@@ -24,16 +24,22 @@ manipulator:
   tool_rpy_deg: [180.0, 0.0, 0.0]
   cycles: 3
   map: {resolution_m: 0.02, unknown: free, update_period_s: 0.5, padding_m: 0.05}
-  scanner: {min_range_m: 0.6, arm_margin_m: 0.06}
+  scanner: {min_range_m: 0.6, arm_margin_m: 0.06, near_min_peak_dn: 230}
+  guard: {ahead_s: 1.0, margin_m: 0.0, max_unknown: 32, max_hold_s: 2.0}
 expect:
-  # the issue's acceptance targets. Measured at seed 1 (this commit, 992 s wall at nice 10 on a loaded machine):
-  # 7 of 9 way-points (transits 8, 9 end short: no plan after 3 retreats), 0 collisions, clearance 0.0074 m,
-  # 2 replans in the first transit, 26 in all, 8 recoveries; map 1118780 right / 9047 wrong / 1616717 unknown.
-  # NOT met yet: waypoints_reached and the way-point errors (seeds 2-5 not run at 2 cm). The short scenario meets
-  # its targets at seeds 1-5 with `near_min_peak_dn: 230` and the guard on (its header); not yet measured here (at
-  # 2 cm the guard's max_unknown 4 of the short scenario is the volume of 32 voxels).
+  # the issue's acceptance targets. Guarded motion on (docs/manipulation.md §7.1) with `max_unknown: 32` (the volume
+  # of the short scenario's 4 voxels at 4 cm) and the light curtain's dim near peaks dropped (§7.4), as the short
+  # scenario. Measured (this commit, `seatwin run … --seed N --threads 2`, nice 10 on the loaded machine; way-points of
+  # 9 / collision steps / replans in the first transit, in all / min clearance m / holds, of them timed out / voxels
+  # presumed / CPU s):
+  #   seed 1: 9 / 0 / 1, 9 / 0.072 / 9, 3 / 133 / 192
+  # way-point errors 9e-8 m, 4e-7 deg; 1 recovery; map 850375 right / 5625 wrong / 1888544 unknown.
+  # Before (guard off, no curtain filter, seed 1): 7 of 9 (transits 8, 9 ended short: no plan after 3 retreats),
+  # 0 collisions, clearance 0.0074 m, 2 replans in the first transit, 26 in all, 8 recoveries; map 1118780 right /
+  # 9047 wrong / 1616717 unknown.
   - {metric: manip.waypoints_reached, above: 8.5}
   - {metric: manip.waypoint_error_max_m, below: 0.005}
   - {metric: manip.waypoint_error_max_deg, below: 1.0}
   - {metric: manip.collisions, below: 0.5}
   - {metric: manip.replans_first_transit, above: 0.5}
+  - {metric: manip.holds, above: 0.5}
