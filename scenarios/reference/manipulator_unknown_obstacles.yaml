@@ -31,10 +31,10 @@ expect:
   # of the short scenario's 4 voxels at 4 cm) and the light curtain's dim near peaks dropped (§7.4), as the short
   # scenario. Measured (this commit, `seatwin run … --seed N --threads 2`, nice 10 on the loaded machine; way-points of
   # 9 / collision steps / replans in the first transit, in all / min clearance m / holds, of them timed out / voxels
-  # presumed / CPU s):
-  #   seed 1: 9 / 0 / 1, 9 / 0.072 / 9, 3 / 133 / 192      seed 2: 9 / 0 / 1, 6 / 0.066 / 4, 2 / 99 / 205
-  # way-point errors 9e-8 m, 4e-7 deg, 1 recovery at every seed; map at seed 1: 850375 right / 5625 wrong / 1888544
-  # unknown.
+  # presumed / recoveries / CPU s):
+  #   seed 1: 9 / 0 / 1, 9 / 0.072 / 9, 3 / 133 / 1 / 192      seed 2: 9 / 0 / 1, 6 / 0.066 / 4, 2 / 99 / 1 / 205
+  #   seed 3: 9 / 0 / 2, 8 / 0.055 / 10, 3 / 117 / 0 / 213
+  # way-point errors 9e-8 m, 4e-7 deg at every seed; map at seed 1: 850375 right / 5625 wrong / 1888544 unknown.
   # Before (guard off, no curtain filter, seed 1): 7 of 9 (transits 8, 9 ended short: no plan after 3 retreats),
   # 0 collisions, clearance 0.0074 m, 2 replans in the first transit, 26 in all, 8 recoveries; map 1118780 right /
   # 9047 wrong / 1616717 unknown.
