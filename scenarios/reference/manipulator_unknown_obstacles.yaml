@@ -33,7 +33,7 @@ expect:
   # 9 / collision steps / replans in the first transit, in all / min clearance m / holds, of them timed out / voxels
   # presumed / recoveries / CPU s):
   #   seed 1: 9 / 0 / 1, 9 / 0.072 / 9, 3 / 133 / 1 / 192      seed 2: 9 / 0 / 1, 6 / 0.066 / 4, 2 / 99 / 1 / 205
-  #   seed 3: 9 / 0 / 2, 8 / 0.055 / 10, 3 / 117 / 0 / 213
+  #   seed 3: 9 / 0 / 2, 8 / 0.055 / 10, 3 / 117 / 0 / 213     seed 4: 9 / 0 / 1, 7 / 0.076 / 4, 1 / 78 / 0 / 155
   # way-point errors 9e-8 m, 4e-7 deg at every seed; map at seed 1: 850375 right / 5625 wrong / 1888544 unknown.
   # Before (guard off, no curtain filter, seed 1): 7 of 9 (transits 8, 9 ended short: no plan after 3 retreats),
   # 0 collisions, clearance 0.0074 m, 2 replans in the first transit, 26 in all, 8 recoveries; map 1118780 right /
