@@ -34,6 +34,7 @@ expect:
   # presumed / recoveries / CPU s):
   #   seed 1: 9 / 0 / 1, 9 / 0.072 / 9, 3 / 133 / 1 / 192      seed 2: 9 / 0 / 1, 6 / 0.066 / 4, 2 / 99 / 1 / 205
   #   seed 3: 9 / 0 / 2, 8 / 0.055 / 10, 3 / 117 / 0 / 213     seed 4: 9 / 0 / 1, 7 / 0.076 / 4, 1 / 78 / 0 / 155
+  #   seed 5: 9 / 0 / 4, 17 / 0.074 / 29, 11 / 529 / 0 / 277
   # way-point errors 9e-8 m, 4e-7 deg at every seed; map at seed 1: 850375 right / 5625 wrong / 1888544 unknown.
   # Before (guard off, no curtain filter, seed 1): 7 of 9 (transits 8, 9 ended short: no plan after 3 retreats),
   # 0 collisions, clearance 0.0074 m, 2 replans in the first transit, 26 in all, 8 recoveries; map 1118780 right /
