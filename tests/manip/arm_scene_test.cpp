@@ -109,6 +109,20 @@ TEST(ManipArmScene, TheScanMapsTheBoxAndTheArmsOwnReturnsAreRemoved) {
   EXPECT_EQ(arm_voxels(filtered), 0);
 }
 
+// the initial pan-and-tilt sweep of both tests: 8 pans × tilt −0.6 … 0.6 rad (±0.6 rad of view: the sweep sees
+// 1.2 rad off vertical), each scan inserted with the arm's own points removed; returns the points inserted
+std::size_t PanTiltSweep(Rig& rig, const JointVector& q, const ScanPattern& pattern, OccupancyMap* map) {
+  std::size_t inserted = 0;
+  for (int i = 0; i < 8; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Vector2d q_pt(-2.8 + 0.8 * i, -0.6 + 0.6 * j);
+      const Eigen::Isometry3d X_WO = ScannerPose(rig.arm, rig.pan_tilt, BaseInTank(), q, q_pt);
+      inserted += MapScan(*map, rig.scene.scene(), X_WO, pattern, rig.arm, BaseInTank(), q, 0.005);
+    }
+  }
+  return inserted;
+}
+
 // With unknown = occupied the run begins with a pan-and-tilt sweep: after it, the arm's own volume (cleared by
 // its model: the scanner never sees inside or behind the arm) and the swept space around it are known free, so
 // the arm where it stands is collision-free, while the unseen rest of the workspace still blocks it.
@@ -119,15 +133,7 @@ TEST(ManipArmScene, APanTiltSweepMakesTheArmsSurroundingsKnown) {
   OccupancyMap map(0.05);
   ScanPattern pattern;
   pattern.rows = pattern.cols = 24;
-  std::size_t inserted = 0;
-  for (int i = 0; i < 8; ++i) {
-    for (int j = 0; j < 3; ++j) {  // tilt −0.6 … 0.6 rad, ±0.6 rad of view: the sweep sees 1.2 rad off vertical
-      const Eigen::Vector2d q_pt(-2.8 + 0.8 * i, -0.6 + 0.6 * j);
-      const Eigen::Isometry3d X_WO = ScannerPose(rig.arm, rig.pan_tilt, BaseInTank(), q, q_pt);
-      inserted += MapScan(map, rig.scene.scene(), X_WO, pattern, rig.arm, BaseInTank(), q, 0.005);
-    }
-  }
-  EXPECT_GT(inserted, 10000u);
+  EXPECT_GT(PanTiltSweep(rig, q, pattern, &map), 10000u);
   // the tank below the scanner (z 1.77 m: the shoulder and head above it are never seen and are left out)
   const Eigen::AlignedBox3d workspace(Eigen::Vector3d(0.01, 0.01, 0.06), Eigen::Vector3d(3.49, 1.99, 1.69));
   ArmCollisionChecker checker(rig.arm, BaseInTank());
@@ -165,13 +171,7 @@ TEST(ManipArmScene, TheUnknownShellTheArmHidesIsFreeForThePaddedArmWhereItStands
   OccupancyMap map(0.05);
   ScanPattern pattern;
   pattern.rows = pattern.cols = 24;
-  for (int i = 0; i < 8; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      const Eigen::Vector2d q_pt(-2.8 + 0.8 * i, -0.6 + 0.6 * j);
-      const Eigen::Isometry3d X_WO = ScannerPose(rig.arm, rig.pan_tilt, BaseInTank(), q, q_pt);
-      MapScan(map, rig.scene.scene(), X_WO, pattern, rig.arm, BaseInTank(), q, 0.005);
-    }
-  }
+  PanTiltSweep(rig, q, pattern, &map);
   const Eigen::AlignedBox3d workspace(Eigen::Vector3d(0.01, 0.01, 0.06), Eigen::Vector3d(3.49, 1.99, 1.69));
   const double padding_m = 0.05;
   ArmCollisionChecker padded(rig.arm, BaseInTank(), CollisionOptions{.padding_m = padding_m});

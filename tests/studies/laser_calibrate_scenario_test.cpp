@@ -24,12 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string Read(const fs::path& p) {
-  std::ifstream is(p, std::ios::binary);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+std::string Read(const fs::path& p) { return ReadFileBytes(p); }
 
 // the scenario's text with `description: FILE` as the first key of its sensors.laser_scanner
 scenarios::Scenario WithDescription(const fs::path& scenario_file, const fs::path& description) {

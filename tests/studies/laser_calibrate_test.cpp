@@ -23,12 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string Read(const fs::path& p) {
-  std::ifstream is(p, std::ios::binary);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+std::string Read(const fs::path& p) { return ReadFileBytes(p); }
 
 // the estimate, truth and σ of each parameter of a report against the truth
 std::map<std::string, json> Parameters(const json& report) {

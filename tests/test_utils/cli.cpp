@@ -47,6 +47,13 @@ int RunSeatwinIn(const fs::path& cwd, const std::string& args, std::string* outp
   return RunCaptured("cd '" + cwd.string() + "' && " + SeatwinBinary() + " " + args + " 2>&1", output);
 }
 
+std::string ReadFileBytes(const fs::path& p) {
+  std::ifstream is(p, std::ios::binary);
+  std::stringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
 fs::path FreshTempDir(const std::string& name) {
   // one folder per build tree (named by a hash of its binary's path): two checkouts testing at once never share
   // one, and a rerun reuses its own

@@ -25,6 +25,9 @@ int RunSeatwinIn(const std::filesystem::path& cwd, const std::string& args, std:
 /// A fresh empty temporary folder for one test.
 std::filesystem::path FreshTempDir(const std::string& name);
 
+/// The whole file's bytes (empty if it cannot be opened).
+std::string ReadFileBytes(const std::filesystem::path& p);
+
 /// Lists files that differ between two run directories (missing on one side, or different bytes).
 /// `manifest.json` is compared with its `created_utc` line removed.
 std::vector<std::string> DiffRunDirs(const std::filesystem::path& a, const std::filesystem::path& b);
