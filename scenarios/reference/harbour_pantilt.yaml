@@ -52,7 +52,9 @@ sensors:
     # [Th Ch.7 §7.1]: tilt 0–90°; 3°/s [A] (a sweep of 30 s, ≈ 15 m of track at 0.5 m/s)
     pan_tilt: {enabled: true, tilt_min_deg: 0.0, tilt_max_deg: 90.0, tilt_speed_deg_s: 3.0}
 expect:
-  # the thesis's direction only (SLAM map more consistent than DR's), bounds from docs/slam_twins.md's runs
+  # the thesis's direction (the SLAM map more consistent than DR's). Measured at seeds 11, 1, 2, 3
+  # (docs/slam_twins.md): slam/dr #Cells 0.886, 0.920, 0.956, 0.930 (thesis 0.942); wall 0.168, 0.252, 0.570,
+  # 0.176 (DR wall 1.70, 1.12, 0.81, 0.92 m; thesis 1.33 m); ATE 0.378, 0.968, 0.766, 0.862
   - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 1.0}
   - {metric: slam.wall_thickness_m, below_ratio_of: dr.wall_thickness_m, ratio: 1.0}
   - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 1.0}
