@@ -35,11 +35,17 @@ constexpr double kGB = 1e9;
 //   harbour_pantilt_short (347 s)                         0.01 M   0.22 M    0.24 GB   0.45 GB
 //   pockmarks_survey_short (910 s)                        0.09 M   0.35 M    0.37 GB   0.50 GB
 //   rock_orbits_short (876 s)                             0.06 M   0.56 M    0.40 GB   0.57 GB
-//   pockmarks_survey, first 600 s                         0.36 M   3.07 M    1.23 GB   1.24 GB
+//   pockmarks_survey, first 600 s (before the twin)      0.36 M   3.07 M    1.23 GB   1.24 GB
 //   pockmarks_survey (4767 s; docs/scenarios.md, 840f126) 0.36 M  24.4 M    7.03 GB   8.20 GB
+// and (2026-12-21, main at 69f5f83: the Tasmania twin, 260 kHz multibeam, 0.5 m/s; docs/slam_twins.md),
+// with 320 B per beam:
+//   pockmarks_survey, first 600 s                                            0.97 GB   see the test
+//   pockmarks_survey (7932 s planned)                     0.36 M  25.4 M    8.26 GB   see the test
+//   harbour_pantilt (the Sant Feliu twin)                                    1.27 GB
 //
 // (estimates with the mission-time rule below; the 2 km and 1 km worlds fit 144 B per cell = 1 vertex +
-// 2 triangles; the 600 s and full surveys 272 B per beam, above a 0.3 GB intercept.) World: the Scene
+// 2 triangles; the 600 s and full surveys 272 B per beam, above a 0.3 GB intercept, before the twin; the twin's
+// 600 s and full runs need 320 B per beam for the estimate to stay above the peak.) World: the Scene
 // (12 B per vertex and per triangle), RayScene's own copy plus a 4 B first-vertex index per triangle,
 // Embree's BVH (compact above 4 M triangles) and the collision index of vehicle/physics. Sensing, per beam
 // of every ping: the ping and its truth (41 B), the DR and SLAM maps, the submaps, the evaluation. Small
@@ -47,7 +53,7 @@ constexpr double kGB = 1e9;
 constexpr double kBaseBytes = 0.3 * kGB;
 constexpr double kBytesPerWorldVertex = 24.0;
 constexpr double kBytesPerWorldTriangle = 60.0;
-constexpr double kBytesPerBeam = 280.0;
+constexpr double kBytesPerBeam = 320.0;
 constexpr double kBytesPerNavRecord = 200.0;    // the record, its truth, the estimators' copies
 constexpr double kBytesPerTruthSample = 330.0;  // TrajectorySample (104 B) + its TUM and CSV text
 constexpr double kBytesPerLaserRow = 48.0;      // a detection (3 floats) and its truth (7 floats, an id)

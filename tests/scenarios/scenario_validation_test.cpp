@@ -285,11 +285,11 @@ TEST(Preflight, EstimatesMatchTheCalibration) {
   first_600_s.replace(first_600_s.find("duration_s: 20000.0"), 19, "duration_s: 600.0");
   const Scenario s = LoadScenarioString(full, "s.yaml", ".");
   const PreflightReport full_report = Preflight(s, {.max_memory_gb = 1e6});
-  EXPECT_GE(full_report.memory.total_bytes() / 1e9, 7.03);
-  EXPECT_LE(full_report.memory.total_bytes() / 1e9, 1.25 * 7.03);
+  EXPECT_GE(full_report.memory.total_bytes() / 1e9, 8.26);
+  EXPECT_LE(full_report.memory.total_bytes() / 1e9, 1.25 * 8.26);
   const PreflightReport slice = Preflight(LoadScenarioString(first_600_s, "s.yaml", "."), {.max_memory_gb = 1e6});
-  EXPECT_GE(slice.memory.total_bytes() / 1e9, 1.23);
-  EXPECT_LE(slice.memory.total_bytes() / 1e9, 1.25 * 1.23);
+  EXPECT_GE(slice.memory.total_bytes() / 1e9, 0.97);
+  EXPECT_LE(slice.memory.total_bytes() / 1e9, 1.25 * 0.97);
   // the 2 km × 2 km world without sensors
   const double world_gb = EstimateRunMemory(Scenario{}, 4008u * 4008u, 2u * 4000u * 4000u).total_bytes() / 1e9;
   EXPECT_GE(world_gb, 2.45);
