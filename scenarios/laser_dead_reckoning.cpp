@@ -218,6 +218,20 @@ double DvlHorizontalBiasSigma(const sensors::nav::DvlConfig& dvl) {
   return dvl.beam_bias_sigma_mps / (std::sqrt(2.0) * std::sin(dvl.beam_angle_deg * M_PI / 180.0));
 }
 
+double VelocityBiasBelief(const fs::path& run_dir) {
+  const fs::path nominal = run_dir / "calib/nominal.json";
+  if (!fs::exists(nominal)) return 0.0;
+  const sim::NominalCalibration calib = sim::NominalCalibrationFromJson(sim::ReadFile(nominal), nominal.string());
+  const auto dvl = calib.noise.find("dvl");
+  if (dvl == calib.noise.end()) return 0.0;
+  const auto bias = dvl->second.find("velocity_bias_mps");
+  if (bias == dvl->second.end()) return 0.0;
+  if (!(bias->second >= 0.0))
+    throw sim::InputError(sim::FileLocation{nominal.string()}, "noise.dvl.velocity_bias_mps", "a number >= 0",
+                          std::to_string(bias->second));
+  return bias->second;
+}
+
 std::optional<slam::LaserSlamConfig> LaserSlamConfigOfRun(const fs::path& run_dir) {
   const fs::path resolved = run_dir / "scenario.resolved.yaml";
   const std::optional<Scenario> scenario = fs::exists(resolved) ? std::optional(LoadScenarioFile(resolved))
@@ -225,7 +239,7 @@ std::optional<slam::LaserSlamConfig> LaserSlamConfigOfRun(const fs::path& run_di
   const SlamSection section = scenario ? scenario->slam : SlamSection{};
   if (!section.enabled) return std::nullopt;
   slam::LaserSlamConfig c = LaserSlamConfigFrom(section);
-  if (scenario && scenario->sensors.dvl) c.velocity_bias_sigma_mps = DvlHorizontalBiasSigma(*scenario->sensors.dvl);
+  c.velocity_bias_sigma_mps = VelocityBiasBelief(run_dir);
   if (const std::string problem = c.Validate(); !problem.empty())
     throw sim::InputError(sim::FileLocation{resolved.string()}, "laser SLAM configuration (slam:): " + problem);
   return c;

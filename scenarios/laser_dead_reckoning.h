@@ -71,10 +71,16 @@ slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& section);
 /// at 30°).
 double DvlHorizontalBiasSigma(const sensors::nav::DvlConfig& dvl);
 
+/// The vehicle's belief in its DVL's horizontal velocity bias (1σ per body axis, m/s): `noise.dvl.velocity_bias_mps`
+/// of the run's calib/nominal.json (written by the DVL's belief, sensors/sensor_io.cpp, as `DvlHorizontalBiasSigma` of
+/// the datasheet figure the vehicle believes); 0 (no bias modelled) without the file or the key. Never the scenario's
+/// truth DVL settings. @throws sim::InputError when the file is malformed or the figure is negative.
+double VelocityBiasBelief(const std::filesystem::path& run_dir);
+
 /// `LaserSlamConfigFrom` of the run's scenario.resolved.yaml (the defaults of `SlamSection` without one), with
-/// `velocity_bias_sigma_mps` = `DvlHorizontalBiasSigma` of its DVL: the datasheet's long-term accuracy, the same source
-/// as calib/nominal.json's white-noise figures (which do not yet carry the bias; the DR filter does not model it);
-/// nothing when its `slam: enabled` is false. @throws sim::InputError when the file or the configuration is invalid.
+/// `velocity_bias_sigma_mps` = `VelocityBiasBelief(run_dir)` (the belief in calib/nominal.json; the DR filter does not
+/// model the bias); nothing when its `slam: enabled` is false. @throws sim::InputError when a file or the
+/// configuration is invalid.
 std::optional<slam::LaserSlamConfig> LaserSlamConfigOfRun(const std::filesystem::path& run_dir);
 
 /// The DR pose of B at each laser image and the scans placed with it.

@@ -27,6 +27,9 @@ void Belief(const nav::DvlModel& m, sim::NominalCalibration* c) {
   // model meets: DvlModel::OutputSigmaMps) plus the beam bias carried through the Janus geometry
   const double bias_sigma = d.beam_bias_sigma_mps / (std::sqrt(2.0) * std::sin(d.beam_angle_deg * kDeg));
   c->noise[m.name()]["velocity_mps"] = m.OutputSigmaMps(0.5).x() + bias_sigma;
+  // the constant part alone (1σ per horizontal body axis, constant over the run): the laser SLAM's bias model
+  // (slam::LaserSlamConfig::velocity_bias_sigma_mps, read from here by scenarios::LaserSlamConfigOfRun)
+  c->noise[m.name()]["velocity_bias_mps"] = bias_sigma;
 }
 
 void Belief(const nav::AhrsModel& m, sim::NominalCalibration* c) {

@@ -55,11 +55,11 @@ sensors:
     X_BS: {translation_m: [0.6, 0.0, 0.4], rpy_deg: [45.0, 0.0, 90.0]}  # camera z forward, 45 deg down
     column_sigma_px: 0.2  # measured here: median |column error| 0.126 px, 95th percentile 0.43 px (sigma ~0.2)
     scan: {step_begin: -1375, step_end: 1375, step_stride: 5, camera_rate_hz: 50.0}
-# The DR filter does not model the DVL's per-run bias and scale error (calib/nominal.json holds its white noise only),
+# The DR filter does not model the DVL's per-run bias and scale error (it assumes white noise only),
 # so its relative poses between submaps are optimistic (dr.nees_mean 148 over 6 dof on the short run, seed 19). The
 # laser SLAM models both: the bias as (sigma_b T)^2 on each horizontal axis of the relative pose between consecutive
-# scans, T the time between their centres, sigma_b = 1.4 mm/s / (sqrt(2) sin 30 deg) = 2 mm/s from this file's DVL
-# (slam::WithVelocityBias, scenarios::DvlHorizontalBiasSigma), and the scale error as 0.3 % of the horizontal
+# scans, T the time between their centres, sigma_b = 1.4 mm/s / (sqrt(2) sin 30 deg) = 2 mm/s, the vehicle's belief
+# in calib/nominal.json (noise.dvl.velocity_bias_mps; slam::WithVelocityBias, scenarios::VelocityBiasBelief), and the scale error as 0.3 % of the horizontal
 # distance between them (drift_sigma_fraction: the DVL's scale_factor_sigma). (Was: augmentation_noise_scale 25, the
 # measured NEES per dof.)
 slam: {drift_sigma_fraction: 0.003}

@@ -9,6 +9,7 @@
 
 #include "scenarios/laser_dead_reckoning.h"
 #include "scenarios/scenario.h"
+#include "sensors/sensor_io.h"
 #include "sim/dataset.h"
 #include "sim/error.h"
 #include "sim/rng.h"
@@ -115,19 +116,48 @@ TEST(LaserSlamConfig, TheDvlBiasIsTheJanusVelocityOfTheBeamBiasesMonteCarlo) {
   EXPECT_NEAR(std::sqrt(syy / n) / sigma, 1.0, 0.02);
 }
 
-TEST(LaserSlamConfig, TheRunsDvlSetsTheVelocityBiasTheLaserSlamModels) {
+// The bias the laser SLAM models is the vehicle's belief (calib/nominal.json, noise.dvl.velocity_bias_mps), not the
+// scenario's truth DVL: a run whose belief differs from its truth runs with the belief (before: the truth's
+// DvlHorizontalBiasSigma, 4.24 mm/s here, whatever the belief said).
+TEST(LaserSlamConfig, TheVelocityBiasIsTheVehiclesBeliefInNominalJson) {
   const fs::path dir = FreshTempDir("laser_slam_config_dvl");
-  fs::create_directories(dir);
+  fs::create_directories(dir / "calib");
   scenarios::Scenario s = scenarios::LoadScenarioString(kScenario, "laser.yaml", dir);
   ASSERT_TRUE(s.sensors.dvl.has_value());
-  s.sensors.dvl->beam_bias_sigma_mps = 0.003;
+  s.sensors.dvl->beam_bias_sigma_mps = 0.003;  // the truth: σ_b = 4.24 mm/s
   std::ofstream(dir / "scenario.resolved.yaml") << scenarios::SaveScenario(s);
-  const auto c = scenarios::LaserSlamConfigOfRun(dir);
-  ASSERT_TRUE(c.has_value());
-  EXPECT_EQ(c->velocity_bias_sigma_mps, scenarios::DvlHorizontalBiasSigma(*s.sensors.dvl));
-  EXPECT_GT(c->velocity_bias_sigma_mps, 0.0);
-  fs::remove(dir / "scenario.resolved.yaml");  // no resolved scenario: no DVL, no bias
+  sim::NominalCalibration belief;
+  belief.noise["dvl"]["velocity_mps"] = 0.004;
+  belief.noise["dvl"]["velocity_bias_mps"] = 0.0011;
+  std::ofstream(dir / "calib/nominal.json") << sim::NominalCalibrationToJson(belief);
+  ASSERT_TRUE(scenarios::LaserSlamConfigOfRun(dir).has_value());
+  EXPECT_EQ(scenarios::LaserSlamConfigOfRun(dir)->velocity_bias_sigma_mps, 0.0011);
+  belief.noise["dvl"].erase("velocity_bias_mps");  // no bias believed: none modelled
+  std::ofstream(dir / "calib/nominal.json") << sim::NominalCalibrationToJson(belief);
   EXPECT_EQ(scenarios::LaserSlamConfigOfRun(dir)->velocity_bias_sigma_mps, 0.0);
+  fs::remove(dir / "calib/nominal.json");
+  EXPECT_EQ(scenarios::LaserSlamConfigOfRun(dir)->velocity_bias_sigma_mps, 0.0);
+  belief.noise["dvl"]["velocity_bias_mps"] = -0.001;  // a refusal located at the file and key
+  std::ofstream(dir / "calib/nominal.json") << sim::NominalCalibrationToJson(belief);
+  try {
+    (void)scenarios::LaserSlamConfigOfRun(dir);
+    ADD_FAILURE() << "a negative bias was accepted";
+  } catch (const sim::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("noise.dvl.velocity_bias_mps"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("nominal.json"), std::string::npos) << e.what();
+  }
+}
+
+// The DVL's belief written into calib/nominal.json carries that bias: the Janus velocity of the datasheet's beam bias
+// (DvlHorizontalBiasSigma, Monte Carlo above), so the tank runs model the 1.98 mm/s they modelled before.
+TEST(LaserSlamConfig, TheDvlBeliefCarriesTheJanusVelocityBias) {
+  sensors::nav::DvlConfig dvl;
+  dvl.beam_bias_sigma_mps = 0.0014;
+  dvl.beam_angle_deg = 30.0;
+  sim::NominalCalibration calib;
+  sensors::AddBelief(sensors::SensorModel(sensors::nav::DvlModel(dvl, "dvl")), &calib);
+  EXPECT_DOUBLE_EQ(calib.noise["dvl"]["velocity_bias_mps"], scenarios::DvlHorizontalBiasSigma(dvl));
+  EXPECT_NEAR(calib.noise["dvl"]["velocity_bias_mps"], 0.00198, 1e-5);
 }
 
 }  // namespace
