@@ -12,6 +12,8 @@
 
 #include "bench/benches.h"
 #include "bench/timing.h"
+#include "optics/cone_family.h"
+#include "optics/stripe_cloud.h"
 #include "render/ray_scene.h"
 #include "sensors/laser/laser_image.h"
 #include "sensors/laser/laser_scan.h"
@@ -431,6 +433,108 @@ void TimeBandStep(bool quick, nlohmann::json* j) {
   r["band_over_full_speedup"] = (full_s / full_steps) / (band_s / steps);
 }
 
+// the recorded pixels of one scan (the steps of c.scan) at 1280 × 1024 on a wall at 2.5 m: per step the fan's rays
+// inside the image (found by 2048 rays over the aperture), then 4096 rays over that part, at most one detection per
+// image row (as the row detector gives)
+std::vector<sim::LaserStripes> ScanStripes(const LaserScannerConfig& c, const LaserScannerOptics& o) {
+  std::vector<sim::LaserStripes> out;
+  const LaserProjector& pj = o.projector;
+  auto pixel = [&](double a, const MirrorAtStep& mirror, Eigen::Vector2d* uv) {
+    const LaserRay r = pj.Trace(a, mirror);
+    double t = 0.0;
+    if (!r.valid || !IntersectPlane(r.water, {Eigen::Vector3d::UnitZ(), 2.5}, &t)) return false;
+    const CameraProjection pr = o.camera.Project(r.water.At(t));
+    *uv = pr.uv_px;
+    return pr.in_image;
+  };
+  for (int step = c.scan.step_begin; step <= c.scan.step_end; step += c.scan.step_stride) {
+    const MirrorAtStep mirror = pj.Mirror(step);
+    double a0 = pj.alpha_end_rad(), a1 = pj.alpha_begin_rad();
+    Eigen::Vector2d uv;
+    for (int i = 0; i <= 2048; ++i) {
+      const double a = pj.alpha_begin_rad() + (pj.alpha_end_rad() - pj.alpha_begin_rad()) * i / 2048;
+      if (pixel(a, mirror, &uv)) a0 = std::min(a0, a), a1 = std::max(a1, a);
+    }
+    sim::LaserStripes rec;
+    rec.image_index = out.size();
+    rec.step = step;
+    std::vector<bool> row_taken(static_cast<std::size_t>(c.camera.height_px), false);
+    for (int i = 0; a1 > a0 && i <= 4096; ++i) {
+      const int row = pixel(a0 + (a1 - a0) * i / 4096, mirror, &uv) ? static_cast<int>(std::lround(uv.y())) : -1;
+      if (row < 0 || row >= c.camera.height_px || row_taken[static_cast<std::size_t>(row)]) continue;
+      row_taken[static_cast<std::size_t>(row)] = true;
+      rec.u_px.push_back(static_cast<float>(uv.x()));
+      rec.v_px.push_back(static_cast<float>(row));
+      rec.intensity_dn.push_back(200.f);
+    }
+    out.push_back(std::move(rec));
+  }
+  return out;
+}
+
+void ReportConeFamily(nlohmann::json* j, double family_s, std::size_t family_points) {
+  (*j)["scan500_cone_family_triangulate_s"] = family_s;
+  (*j)["scan500_cone_family_triangulate_s_is"] =
+      "the same with a calibrated description's cone family (triangulation.cone_family: the sheets from the family, "
+      "no per-step fit)";
+  (*j)["scan500_cone_family_points"] = family_points;
+}
+
+// issue 19: one scan of 500 steps at 1280 × 1024 triangulated (seatwin slam's path, optics/stripe_cloud.h: the model
+// built from the description, per-step sheet fits included, then every pixel through the cone with its covariance)
+// on one thread; the baseline in the same run: the exact ray model on the same pixels without any setup
+void TimeScan500(bool quick, nlohmann::json* j) {
+  LaserScannerConfig c = Camera1280x1024();
+  // 500 steps −800..1196 (every 4th; quick: 50 steps every 40th): the stripe inside the image on the wall at 2.5 m
+  c.scan.step_stride = quick ? 40 : 4;
+  c.scan.step_begin = -800;
+  c.scan.step_end = c.scan.step_begin + c.scan.step_stride * (quick ? 49 : 499);
+  const LaserScannerOptics o = BuildOptics(c);
+  const std::vector<sim::LaserStripes> records = ScanStripes(c, o);
+  std::size_t points = 0, pixels = 0;
+  const double total_s = MinThreadCpu(quick ? 1 : 3, [&] {
+    const StripeTriangulator model(c, Eigen::Vector2d(0.2, 0.2));
+    points = TriangulateScans(model, records, 1).at(0).size();
+  });
+  const double setup_s = MinThreadCpu(quick ? 1 : 3,
+                                      [&] { const StripeTriangulator model(c, Eigen::Vector2d(0.2, 0.2)); });
+  double sink = 0.0;
+  const double exact_s = MinThreadCpu(1, [&] {
+    for (const sim::LaserStripes& rec : records) {
+      const MirrorAtStep mirror = o.projector.Mirror(rec.step);
+      for (std::size_t i = 0; i < rec.pixel_count(); ++i) {
+        const Ray3 ray = o.camera.PixelToWaterRay(Eigen::Vector2d(rec.u_px[i], rec.v_px[i])).water;
+        sink += TriangulateRayModel(o.projector, mirror, ray, 1e-9).p_C.z();
+      }
+    }
+  });
+  // the same with a calibrated description (its cone family, as laser-calibrate writes it: no per-step fit)
+  LaserScannerConfig cf = c;
+  cf.triangulation.cone_family = ToConeFamilyConfig(FitConeFamily(o.projector, c.scan.step_begin, c.scan.step_end));
+  std::size_t family_points = 0;
+  const double family_s = MinThreadCpu(quick ? 1 : 3, [&] {
+    const StripeTriangulator model(cf, Eigen::Vector2d(0.2, 0.2));
+    family_points = TriangulateScans(model, records, 1).at(0).size();
+  });
+  for (const sim::LaserStripes& rec : records) pixels += rec.pixel_count();
+  ReportConeFamily(j, family_s, family_points);
+  nlohmann::json& r = *j;
+  r["scan500_steps"] = records.size();
+  r["scan500_pixels"] = pixels;
+  r["scan500_points"] = points;
+  r["scan500_triangulate_s"] = total_s;
+  r["scan500_triangulate_s_is"] =
+      "thread CPU s, least of 3: StripeTriangulator built from the description (per-step cone and plane fits) and "
+      "TriangulateScans of the scan's pixels on 1 thread, each point with its covariance (seatwin slam's path)";
+  r["scan500_setup_s"] = setup_s;
+  r["scan500_baseline_exact_ray_s"] = exact_s;
+  r["scan500_baseline_exact_ray_s_is"] =
+      "thread CPU s in the same run: the exact ray model (cold) on the same pixels, "
+      "no setup, no covariance";
+  r["scan500_speedup_vs_exact_ray"] = exact_s / total_s;
+  r["scan500_checksum"] = sink;
+}
+
 int RunLaserBench(bool json, bool quick) {
   LaserBenchSetup s;
   const double calib_s = Setup(quick, &s);
@@ -440,6 +544,7 @@ int RunLaserBench(bool json, bool quick) {
   TimeForwardProjection(s, quick, &j);
   TimeImageFormation(s, quick, &j);
   TimeBandStep(quick, &j);
+  TimeScan500(quick, &j);
   j["calibration_s_per_step"] = calib_s;
   j["thesis"] = {{"cone_over_cold_ray_speedup", 4.2},
                  {"cone_mean_diff_mm", 0.05},
@@ -451,7 +556,8 @@ int RunLaserBench(bool json, bool quick) {
                 {"cone_mean_diff_mm", "<= 0.05"},
                 {"full_scan_cone_s_2t", "<= 0.5"},
                 {"fwdproj_speedup_vs_gn", ">= 10"},
-                {"band_step_ms", "<= 2"}};
+                {"band_step_ms", "<= 2"},
+                {"scan500_triangulate_s", "<= 1"}};
   if (json) {
     std::printf("%s\n", j.dump().c_str());
   } else {
