@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <climits>
 #include <sstream>
 
@@ -98,6 +99,21 @@ Submap WithVelocityBias(const Submap& submap, sim::TimeNs t_prev_centre_ns, doub
   return out;
 }
 
+sim::Matrix6d VelocityBiasCorrelation(const std::vector<sim::TimeNs>& t_centre_ns, std::size_t i, std::size_t n,
+                                      double sigma_mps) {
+  SEATWIN_DEMAND(i <= n && n < t_centre_ns.size());
+  double sum_s = 0.0, sum_sq_s2 = 0.0;
+  for (std::size_t k = i + 1; k <= n; ++k) {
+    const double T_s = 1e-9 * static_cast<double>(t_centre_ns[k] - t_centre_ns[k - 1]);
+    SEATWIN_DEMAND(T_s >= 0.0);
+    sum_s += T_s;
+    sum_sq_s2 += T_s * T_s;
+  }
+  Matrix6d P = Matrix6d::Zero();
+  P.topLeftCorner<2, 2>() = Eigen::Matrix2d::Identity() * sigma_mps * sigma_mps * (sum_s * sum_s - sum_sq_s2);
+  return P;
+}
+
 double RotationNis(const sim::Gaussian6& q0, const RegistrationResult& r, double floor_rad) {
   const Eigen::Vector3d nu = sim::PoseDifference(r.q, q0.mean).tail<3>();
   const Eigen::Matrix3d S = q0.cov.bottomRightCorner<3, 3>() + r.covariance.bottomRightCorner<3, 3>() +
@@ -125,6 +141,7 @@ std::string LaserSlamConfig::Validate() const {
     err << "coarse_gate_probability must be in (0, 1); ";
   if (!(coarse_sigma_m > 0.0) || !(coarse_sigma_rad > 0.0)) err << "coarse sigmas must be > 0; ";
   if (max_candidates < 1) err << "max_candidates must be >= 1; ";
+  if (loop_candidates < 0 || loop_min_gap < 2) err << "need loop_candidates >= 0 and loop_min_gap >= 2; ";
   if (!(min_range_m >= 0.0 && max_range_m > min_range_m)) err << "need 0 <= min_range_m < max_range_m; ";
   if (!(registration_floor_m >= 0.0) || !(registration_floor_rad >= 0.0)) err << "registration floors must be >= 0; ";
   if (settle_window < 0 || !(settle_step_m > 0.0) || !(settle_step_rad > 0.0))
@@ -228,32 +245,41 @@ std::size_t LaserSlam::AddSubmap(const Submap& submap, const Eigen::Vector3d& vi
   viewpoint_.push_back(viewpoint_I);
   const std::size_t n = size() - 1;
   std::vector<double> overlap;
-  const std::vector<std::size_t> cand = Candidates(n, &overlap);
-  for (std::size_t c = 0; c < cand.size(); ++c) records_.push_back(RegisterPair(cand[c], n, overlap[c]));
+  std::size_t newest = 0;
+  const std::vector<std::size_t> cand = Candidates(n, &overlap, &newest);
+  for (std::size_t c = 0; c < cand.size(); ++c) records_.push_back(RegisterPair(cand[c], n, overlap[c], c >= newest));
   return cand.size();
 }
 
-std::vector<std::size_t> LaserSlam::Candidates(std::size_t n, std::vector<double>* overlap) const {
+std::vector<std::size_t> LaserSlam::Candidates(std::size_t n, std::vector<double>* overlap, std::size_t* newest) const {
   // earlier submaps whose boundaries, moved to the current estimates, overlap n's; newest first
   const BoundaryVolume Bn = MoveBoundary(B_[n], slam_.dr_pose(n), slam_.pose(n));
+  std::vector<double> f(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    f[i] = BoundaryOverlapFraction(MoveBoundary(B_[i], slam_.dr_pose(i), slam_.pose(i)), Bn,
+                                   config_.slam.overlap_min_thickness_m);
   std::vector<std::size_t> out;
   overlap->clear();
-  for (std::size_t i = n; i-- > 0 && static_cast<int>(out.size()) < config_.max_candidates;) {
-    const BoundaryVolume Bi = MoveBoundary(B_[i], slam_.dr_pose(i), slam_.pose(i));
-    const double f = BoundaryOverlapFraction(Bi, Bn, config_.slam.overlap_min_thickness_m);
-    if (f > config_.slam.overlap_fraction) {
-      out.push_back(i);
-      overlap->push_back(f);
-    }
-  }
+  for (std::size_t i = n; i-- > 0 && static_cast<int>(out.size()) < config_.max_candidates;)
+    if (f[i] > config_.slam.overlap_fraction) out.push_back(i);
+  *newest = out.size();
+  // loop closures: the older submaps not yet chosen, largest overlap first (ties: the older one)
+  std::vector<std::size_t> loop;
+  for (std::size_t i = 0; i + static_cast<std::size_t>(config_.loop_min_gap) <= n; ++i)
+    if (f[i] > config_.slam.overlap_fraction && std::find(out.begin(), out.end(), i) == out.end()) loop.push_back(i);
+  std::stable_sort(loop.begin(), loop.end(), [&](std::size_t a, std::size_t b) { return f[a] > f[b]; });
+  if (loop.size() > static_cast<std::size_t>(config_.loop_candidates)) loop.resize(config_.loop_candidates);
+  out.insert(out.end(), loop.begin(), loop.end());
+  for (std::size_t i : out) overlap->push_back(f[i]);
   return out;
 }
 
-LaserRegistrationRecord LaserSlam::RegisterPair(std::size_t i, std::size_t n, double overlap) {
+LaserRegistrationRecord LaserSlam::RegisterPair(std::size_t i, std::size_t n, double overlap, bool loop) {
   LaserRegistrationRecord rec;
   rec.ref_index = i;
   rec.new_index = n;
   rec.overlap_fraction = overlap;
+  rec.loop_closure = loop;
   MatrixXd H;
   rec.q0.mean = RelativeMeasurement(slam_.state(), i, n, &H);  // Eq (49)–(51)
   rec.q0.cov = Sym(H * slam_.state_covariance() * H.transpose());
@@ -317,6 +343,8 @@ void LaserSlam::Fuse(std::size_t i, std::size_t n, LaserRegistrationRecord* rec)
   rec->dof = static_cast<int>(rec->U.rows());
   rec->R = Sym(sc.registration_covariance_scale * r.covariance +
                DiagSigma(config_.registration_floor_m, config_.registration_floor_rad));
+  if (config_.velocity_bias_sigma_mps > 0.0 && n > i + 1)  // the bias's drift the state does not correlate
+    rec->R += VelocityBiasCorrelation(t_centre_ns_, i, n, config_.velocity_bias_sigma_mps);
   bool ok = false;
   rec->nis = slam_.ApplyRelativeMeasurement(i, n, r.q, rec->R, rec->U, &ok);
   rec->accepted = ok;

@@ -91,6 +91,8 @@ PicpConfig LaserPicpConfig();
 /// | rotation_gate_probability | – | 0.999 | χ²_3 test of q̂'s rotation against the navigation's before the update (`RotationNis`); 0: off |
 /// | velocity_bias_sigma_mps | m/s | 0 (off) | the DVL's horizontal velocity bias (1σ, constant over the run) the DR filter does not model: `AddSubmap` adds (σ_b T)² to each horizontal axis of the relative pose to the previous submap, T the time between their centres (`WithVelocityBias`) |
 /// | rotation_gate_floor_rad | rad | 0.004 | added in quadrature to that test's covariance (pICP's curved-surface bias, 0.15–0.25°) |
+/// | loop_candidates | – | 0 (off) | loop closures per new submap: after the newest-first candidates, the older submaps (index ≤ n − loop_min_gap, not yet a candidate) with the largest navigation overlap above `slam.overlap_fraction`, largest first (`Candidates`) |
+/// | loop_min_gap | – | 2 | the smallest index gap of a loop candidate |
 struct LaserSlamConfig {
   PoseSlamConfig slam;
   CoarseRegistrationConfig coarse;
@@ -110,6 +112,8 @@ struct LaserSlamConfig {
   double velocity_bias_sigma_mps = 0.0;
   double rotation_gate_probability = 0.999;
   double rotation_gate_floor_rad = 0.004;
+  int loop_candidates = 0;
+  int loop_min_gap = 2;
 
   std::string Validate() const;  ///< empty when valid
   /// The tank-structure settings: octree leaves ≤ 3 cm (the laser's density kept), LaserPicpConfig(), six-DoF
@@ -121,6 +125,7 @@ struct LaserSlamConfig {
 struct LaserRegistrationRecord {
   std::size_t ref_index = 0, new_index = 0;  ///< state indices (PoseSlam order)
   double overlap_fraction = 0.0;
+  bool loop_closure = false;  ///< a loop candidate (`loop_candidates`), not one of the newest-first ones
   sim::Gaussian6 q0{sim::PoseVec::Zero(), sim::Matrix6d::Zero()};  ///< the navigation's guess (Eq (49)–(51))
   CoarseRegistrationResult coarse;
   bool coarse_used = false;            ///< pICP started from the coarse result
@@ -151,6 +156,16 @@ bool PicpSettled(const RegistrationResult& r, const LaserSlamConfig& config);
 /// correlation between successive augmentations is not carried (a relative pose over several submaps gets Σ T_k², less
 /// than (Σ T_k)²). @pre submap.O non-empty; t_prev_centre_ns ≤ the submap's central time.
 Submap WithVelocityBias(const Submap& submap, sim::TimeNs t_prev_centre_ns, double sigma_mps);
+
+/// The part of the DVL bias's drift between submaps i and n that the augmentation (`WithVelocityBias`) leaves out: a
+/// constant bias b drifts b·(t_n − t_i) between the two centres, of variance σ_b² (Σ_k T_k)², while the state carries
+/// the consecutive intervals T_k = t_k − t_{k−1} (k = i+1..n) as independent, Σ_k σ_b² T_k². The difference
+///   ΔP_xy = σ_b² ((Σ_k T_k)² − Σ_k T_k²) I₂   (x, y of the relative pose; 0 for consecutive submaps)
+/// is added to a registration's R between non-consecutive submaps, so that its χ² test and update see the innovation
+/// covariance H P Hᵀ + R of a constant bias (isotropic in x, y: invariant to the heading between the frames).
+/// @pre t_centre_ns ascending, i ≤ n < t_centre_ns.size()
+sim::Matrix6d VelocityBiasCorrelation(const std::vector<sim::TimeNs>& t_centre_ns, std::size_t i, std::size_t n,
+                                      double sigma_mps);
 
 /// The rotation of a registration against the navigation's (step 4 of the file comment, before the χ² update): with
 /// ν = (q̂ ⊖ q̂0)_{φθψ},  d² = νᵀ (P_q0,φθψ + P_q̂,φθψ + σ_f² I)⁻¹ ν,  σ_f = floor_rad,
@@ -192,8 +207,9 @@ class LaserSlam {
   const LaserSlamConfig& config() const { return config_; }
 
  private:
-  std::vector<std::size_t> Candidates(std::size_t n, std::vector<double>* overlap) const;
-  LaserRegistrationRecord RegisterPair(std::size_t i, std::size_t n, double overlap);
+  /// n's candidates: up to max_candidates newest first (their count in *newest), then up to loop_candidates loops
+  std::vector<std::size_t> Candidates(std::size_t n, std::vector<double>* overlap, std::size_t* newest) const;
+  LaserRegistrationRecord RegisterPair(std::size_t i, std::size_t n, double overlap, bool loop);
   void Fuse(std::size_t i, std::size_t n, LaserRegistrationRecord* rec);
 
   LaserSlamConfig config_;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "sim/rng.h"
 #include "tests/slam/laser_scan_fixtures.h"
 
 namespace seatwin::slam {
@@ -303,6 +304,68 @@ HoldScan TinyHold(const Hold& h, const sim::PoseVec* prev_dr, int steps, sim::Ti
   }
   out.D = HoldDisplacements(h, prev_dr, steps, t0_ns, id * 1000, NavNoise{});
   return out;
+}
+
+TEST(LaserSlam, TheVelocityBiasCorrelationIsTheConstantBiasDriftTheStateLeavesOut) {
+  // Monte Carlo of the generating process: one constant bias b ~ N(0, σ_b²) per run drifts the DR by b·T_k over each
+  // interval between consecutive submap centres; the state holds the intervals as independent (Σ σ_b² T_k²), the
+  // drift over i..n has variance E[(b Σ T_k)²]; VelocityBiasCorrelation is the difference, on x and y only
+  const std::vector<sim::TimeNs> t_ns = {0, 11'000'000'000, 22'000'000'000, 40'000'000'000, 51'000'000'000};
+  const double sigma = 0.002;
+  sim::Rng rng(3, sim::StreamId("laser_slam_bias_mc"), 0);
+  const int n = 40000;
+  double drift2 = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double b = sigma * rng.Normal();
+    double d = 0.0;
+    for (std::size_t j = 2; j <= 4; ++j) d += b * 1e-9 * static_cast<double>(t_ns[j] - t_ns[j - 1]);
+    drift2 += d * d;
+  }
+  const double state = sigma * sigma * (18.0 * 18.0 + 11.0 * 11.0 + 11.0 * 11.0);  // Σ σ_b² T_k², k = 2..4 (1 → 4)
+  const sim::Matrix6d P = VelocityBiasCorrelation(t_ns, 1, 4, sigma);
+  EXPECT_NEAR(P(0, 0) / (drift2 / n - state), 1.0, 0.03);
+  EXPECT_EQ(P(0, 0), P(1, 1));
+  sim::Matrix6d rest = P;
+  rest(0, 0) = rest(1, 1) = 0.0;
+  EXPECT_EQ(rest.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(VelocityBiasCorrelation(t_ns, 2, 3, sigma).cwiseAbs().maxCoeff(), 0.0);  // consecutive: all in the state
+}
+
+TEST(LaserSlam, LoopCandidatesAreTheOlderOverlappingSubmapsAfterTheNewest) {
+  // three holds at one place: the third overlaps both earlier ones; with one newest-first candidate and one loop
+  // candidate it is registered to 1 (newest) and to 0 (a loop closure); without loop candidates to 1 only
+  const Hold h{sim::MakePose(0, 0, 3, 0, 0, 0), sim::MakePose(0, 0, 3, 0, 0, 0)};
+  HoldScan a = TinyHold(h, nullptr, 21, 0, 0), b = TinyHold(h, &h.X_WB_dr, 21, 10'000'000'000, 1),
+           c = TinyHold(h, &h.X_WB_dr, 21, 20'000'000'000, 2);
+  for (HoldScan* s : {&a, &b, &c}) {  // a 0.4 m cube of 27 points (a boundary volume with thickness; too few for pICP)
+    s->scan.points_S = PointCloud{};
+    s->scan.point_step.clear();
+    for (int i = 0; i < 27; ++i) {
+      s->scan.points_S.Add(Eigen::Vector3d(0.2 * (i % 3), 0.2 * (i / 3 % 3), 2.3 + 0.2 * (i / 9)),
+                           Eigen::Matrix3d::Identity() * 1e-6);
+      s->scan.point_step.push_back(static_cast<std::uint32_t>(i % 21));
+    }
+  }
+  const auto run = [&](int loops) {
+    LaserSlamConfig cfg = LaserSlamConfig::Recommended();
+    cfg.max_candidates = 1;
+    cfg.loop_candidates = loops;
+    LaserSlam slam(cfg);
+    for (const HoldScan* s : {&a, &b, &c}) slam.AddHold({s->scan}, {s->D});
+    return slam.registrations();
+  };
+  const auto without = run(0), with = run(1);
+  ASSERT_EQ(without.size(), 2u);  // 0 → 1, 1 → 2
+  EXPECT_FALSE(without[1].loop_closure);
+  ASSERT_EQ(with.size(), 3u);  // 0 → 1, 1 → 2, 0 → 2
+  EXPECT_EQ(with[1].ref_index, 1u);
+  EXPECT_FALSE(with[1].loop_closure);
+  EXPECT_EQ(with[2].ref_index, 0u);
+  EXPECT_EQ(with[2].new_index, 2u);
+  EXPECT_TRUE(with[2].loop_closure);
+  LaserSlamConfig bad = LaserSlamConfig::Recommended();
+  bad.loop_min_gap = 1;
+  EXPECT_NE(bad.Validate().find("loop_min_gap"), std::string::npos);
 }
 
 TEST(LaserSlam, TheVelocityBiasWidensTheRelativePoseByItsDriftBetweenTheCentres) {
