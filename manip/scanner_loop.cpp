@@ -8,6 +8,11 @@ namespace seatwin::manip {
 
 optics::LaserScannerConfig ManipulatorScannerConfig() { return sensors::laser::BinnedScannerConfig(4, 256, 50, 50.0); }
 
+double NearMinPeakDn(const ScannerLoopConfig& config) {
+  return config.near_min_peak_dn * config.laser.imaging.pixel_etendue_m2_sr /
+         ManipulatorScannerConfig().imaging.pixel_etendue_m2_sr;
+}
+
 std::vector<Eigen::Vector3d> RemoveArmPoints(const std::vector<Eigen::Vector3d>& points_W, const ArmKinematics& arm,
                                              const Eigen::Isometry3d& X_WB, const JointVector& q, double margin_m) {
   const std::vector<Eigen::Isometry3d> X_BL = arm.SegmentPoses(q);
@@ -45,6 +50,7 @@ JointVector ReadJoints(const JointVector& q, const JointVector& sigma, sim::Rng*
 
 ScannerLoop::ScannerLoop(const ScannerLoopConfig& config, std::uint64_t seed, const std::string& key_prefix)
     : config_(config),
+      near_min_peak_dn_(NearMinPeakDn(config)),
       seed_(seed),
       model_(config.laser, sensors::laser::LaserStripeMount{}, 0.0, "manip_scanner", key_prefix,
              Eigen::Vector2d(config.column_sigma_px, 0.0)),
@@ -72,7 +78,7 @@ ScanBatchStats ScannerLoop::ScanUntil(double t_s, const std::function<ScannerSta
         ++stats.short_range;
         continue;
       }
-      if (p.p_C.norm() < config_.near_range_m && rec.intensity_dn[i] < config_.near_min_peak_dn) {  // the curtain
+      if (p.p_C.norm() < config_.near_range_m && rec.intensity_dn[i] < near_min_peak_dn_) {  // the curtain
         ++stats.dim_near;
         continue;
       }

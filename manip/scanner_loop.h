@@ -46,9 +46,17 @@ struct ScannerLoopConfig {
   /// so where a row has no brighter surface stripe the detector's peak is the curtain's and triangulates to a point
   /// in open water. Measured (short scenario, seed 1, 4 x 4 binning): curtain peaks <= 190 DN, all nearer than
   /// 0.95 m; surface peaks at 0.7-1.1 m >= 260 DN at their 1st percentile. 0: off.
+  /// near_min_peak_dn is stated for the pixel of ManipulatorScannerConfig (4 x 4 binning); the loop scales it with
+  /// the configured pixel's etendue (NearMinPeakDn: a binned pixel sums f^2 pixels' light, so the curtain's and the
+  /// surfaces' peaks below saturation rise by (f / 4)^2 together; 8 x 8 binning: x 4).
   double near_range_m = 1.0;
   double near_min_peak_dn = 0.0;
 };
+
+/// The curtain threshold at config.laser's pixel:
+///   DN_min = near_min_peak_dn * e_px / e_px,ref   (e_px: imaging.pixel_etendue_m2_sr; ref: ManipulatorScannerConfig)
+/// the peaks' signal electrons are proportional to the pixel's etendue (the same gain and full well).
+double NearMinPeakDn(const ScannerLoopConfig& config);
 
 /// The vehicle scanner binned 4 × 4, 256 fan rays, every 50th mirror step (56 a scan) at 50 Hz: 1.1 s a scan.
 optics::LaserScannerConfig ManipulatorScannerConfig();
@@ -89,6 +97,7 @@ class ScannerLoop {
 
  private:
   ScannerLoopConfig config_;
+  double near_min_peak_dn_;  ///< NearMinPeakDn(config_)
   std::uint64_t seed_;
   sensors::laser::LaserStripeModel model_;
   optics::StripeTriangulator triangulator_;

@@ -11,6 +11,7 @@
 #include "manip/episode.h"
 #include "manip/posed_ray_scene.h"
 #include "manip/scanner_loop.h"
+#include "sensors/laser/laser_stripes.h"
 #include "sim/rng.h"
 
 namespace seatwin::manip {
@@ -194,7 +195,14 @@ TEST(ManipScannerLoop, JointReadingNoisePlacesPointsWithTheFirstOrderCovariance)
 // arm holding 0.5 m −x of the box, the pan-and-tilt looking past the tool at the box) maps occupied voxels farther
 // than 8 cm from every true solid and the arm (phantoms) unless the near points with a dim peak are dropped
 // (ScannerLoopConfig::near_min_peak_dn); with the filter no phantom is left and the box's voxels stay (≥ 90 %).
-TEST(ManipScannerLoop, TheLightCurtainsDimNearPeaksAreDroppedAndTheSurfacesKept) {
+struct CurtainCounts {
+  int phantoms = 0;  ///< occupied voxels farther than 8 cm from every true solid and the arm
+  int on_box = 0;    ///< occupied voxels within 4 cm of the box
+  std::size_t dim_near = 0;
+};
+
+/// One scan at the curtain state above with `laser` and the threshold near_min_peak_dn (0: off), mapped at 2 cm.
+CurtainCounts ScanAtTheCurtainState(const optics::LaserScannerConfig& laser, double near_min_peak_dn) {
   Rig rig;
   const Eigen::Isometry3d X_WB = BaseInTank();
   WorldShape box;
@@ -208,51 +216,72 @@ TEST(ManipScannerLoop, TheLightCurtainsDimNearPeaksAreDroppedAndTheSurfacesKept)
   JointVector q(8);
   q << 1.2, 0.8184, 0.0395, 0.5586, -1.1264, 0.0025, 0.5937, 0.0096;
   const Eigen::Vector2d q_pt(0.4277, -0.1942);
-  const auto scan = [&](double near_min_peak_dn, OccupancyMap* map) {
-    ArmScene scene(WorldScene(world, 5, 32), rig.arm, X_WB);
-    ScannerLoopConfig config;
-    config.laser = ManipulatorScannerConfig();
-    config.arm_margin_m = 0.06;
-    config.min_range_m = 0.6;
-    config.near_min_peak_dn = near_min_peak_dn;
-    ScannerLoop loop(config, 1, "test.scanner");
-    const auto state_at = [&](double) {
-      ScannerState x;
-      x.q_arm = q;
-      x.X_WO_true = x.X_WO_belief = ScannerPose(rig.arm, rig.pan_tilt, X_WB, q, q_pt);
-      return x;
-    };
-    return loop.ScanUntil(loop.scan_period_s() - 1e-6, state_at, &scene, map, rig.arm, X_WB);
+  ArmScene scene(WorldScene(world, 5, 32), rig.arm, X_WB);
+  ScannerLoopConfig config;
+  config.laser = laser;
+  config.arm_margin_m = 0.06;
+  config.min_range_m = 0.6;
+  config.near_min_peak_dn = near_min_peak_dn;
+  ScannerLoop loop(config, 1, "test.scanner");
+  const auto state_at = [&](double) {
+    ScannerState x;
+    x.q_arm = q;
+    x.X_WO_true = x.X_WO_belief = ScannerPose(rig.arm, rig.pan_tilt, X_WB, q, q_pt);
+    return x;
   };
-  const TrueWorldChecker truth(rig.arm, X_WB, world);
+  OccupancyMap map(0.02);
+  CurtainCounts n;
+  n.dim_near = loop.ScanUntil(loop.scan_period_s() - 1e-6, state_at, &scene, &map, rig.arm, X_WB).dim_near;
   const ArmCollisionChecker poses(rig.arm, X_WB);
   const std::vector<Eigen::Isometry3d> X_WS = poses.ShapePoses(q);
-  const auto count = [&](const OccupancyMap& map, int* phantoms, int* on_box) {
-    *phantoms = *on_box = 0;
-    for (const Eigen::Vector3d& c : map.OccupiedVoxelCentres()) {
-      bool near_solid = false;
-      for (const WorldShape& w : world) near_solid = near_solid || InsideShape(w, w.X_LS, c, 0.08);
-      for (std::size_t s = 0; s < X_WS.size(); ++s) {
-        near_solid = near_solid || InsideShape(rig.arm.model().shapes[s], X_WS[s], c, 0.08);
-      }
-      *phantoms += !near_solid;
-      *on_box += InsideShape(box, box.X_LS, c, 0.04);
+  for (const Eigen::Vector3d& c : map.OccupiedVoxelCentres()) {
+    bool near_solid = false;
+    for (const WorldShape& w : world) near_solid = near_solid || InsideShape(w, w.X_LS, c, 0.08);
+    for (std::size_t s = 0; s < X_WS.size(); ++s) {
+      near_solid = near_solid || InsideShape(rig.arm.model().shapes[s], X_WS[s], c, 0.08);
     }
-  };
-  OccupancyMap raw(0.02), filtered(0.02);
-  const ScanBatchStats raw_stats = scan(0.0, &raw), filtered_stats = scan(230.0, &filtered);
-  int raw_phantoms = 0, raw_box = 0, phantoms = 0, on_box = 0;
-  count(raw, &raw_phantoms, &raw_box);
-  count(filtered, &phantoms, &on_box);
+    n.phantoms += !near_solid;
+    n.on_box += InsideShape(box, box.X_LS, c, 0.04);
+  }
+  return n;
+}
+
+TEST(ManipScannerLoop, TheLightCurtainsDimNearPeaksAreDroppedAndTheSurfacesKept) {
+  const CurtainCounts raw = ScanAtTheCurtainState(ManipulatorScannerConfig(), 0.0);
+  const CurtainCounts filtered = ScanAtTheCurtainState(ManipulatorScannerConfig(), 230.0);
   std::printf(
       "figure: curtain: %d phantom voxels unfiltered, %d filtered (%zu dim near points dropped); box voxels "
       "%d / %d\n",
-      raw_phantoms, phantoms, filtered_stats.dim_near, on_box, raw_box);
-  EXPECT_EQ(raw_stats.dim_near, 0u);
-  EXPECT_GE(raw_phantoms, 5);  // the curtain is there: without the filter it maps open water
-  EXPECT_EQ(phantoms, 0);
-  EXPECT_GT(raw_box, 20);
-  EXPECT_GE(on_box, 0.9 * raw_box);
+      raw.phantoms, filtered.phantoms, filtered.dim_near, filtered.on_box, raw.on_box);
+  EXPECT_EQ(raw.dim_near, 0u);
+  EXPECT_GE(raw.phantoms, 5);  // the curtain is there: without the filter it maps open water
+  EXPECT_EQ(filtered.phantoms, 0);
+  EXPECT_GT(raw.on_box, 20);
+  EXPECT_GE(filtered.on_box, 0.9 * raw.on_box);
+}
+
+// The bench's --fast scanner bins the camera 8 x 8: a binned pixel sums 64 pixels' light instead of 16, so the
+// curtain's and the surfaces' peaks (below saturation) rise 4 x together and the threshold stated for 4 x 4 must rise
+// with them (NearMinPeakDn: x e_px / e_px,ref = 4). The same state as above, scanned 8 x 8: 230 DN unscaled (the old
+// code's comparison; here a configured 57.5 DN, which the loop scales to 230) leaves the curtain's phantoms; 230
+// scaled (920 DN at that pixel) removes them and keeps the box.
+TEST(ManipScannerLoop, TheCurtainThresholdScalesWithTheBinning) {
+  const optics::LaserScannerConfig fast = sensors::laser::BinnedScannerConfig(8, 128, 100, 50.0);
+  ScannerLoopConfig c;
+  c.laser = fast;
+  c.near_min_peak_dn = 230.0;
+  EXPECT_NEAR(NearMinPeakDn(c), 920.0, 1e-9);
+  c.laser = ManipulatorScannerConfig();
+  EXPECT_NEAR(NearMinPeakDn(c), 230.0, 1e-12);
+  const CurtainCounts raw = ScanAtTheCurtainState(fast, 0.0);
+  const CurtainCounts unscaled = ScanAtTheCurtainState(fast, 230.0 / 4.0);
+  const CurtainCounts scaled = ScanAtTheCurtainState(fast, 230.0);
+  std::printf("figure: 8 x 8 curtain: %d phantom voxels unfiltered, %d at 230 DN unscaled, %d scaled; box %d / %d\n",
+              raw.phantoms, unscaled.phantoms, scaled.phantoms, scaled.on_box, raw.on_box);
+  EXPECT_GE(unscaled.phantoms, 3);  // the unscaled threshold lets the curtain through at 8 x 8
+  EXPECT_EQ(scaled.phantoms, 0);
+  EXPECT_GT(raw.on_box, 10);
+  EXPECT_GE(scaled.on_box, 0.9 * raw.on_box);
 }
 
 }  // namespace
