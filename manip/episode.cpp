@@ -94,6 +94,8 @@ class Episode {
     result_.world = world_;
     workspace_W_ = Eigen::AlignedBox3d(Eigen::Vector3d(0.0, 0.0, -c.map_resolution_m),
                                        Eigen::Vector3d(c.tank_size_m.x(), c.tank_size_m.y(), ScannerHeightLimit()));
+    unknown_box_W_ = workspace_W_;
+    if (c.unknown == UnknownSpace::kOccupied) unknown_box_W_.max().z() = std::min(ScannerHeightLimit(), BlindTop_m());
   }
 
   EpisodeResult Run();
@@ -109,6 +111,15 @@ class Episode {
   }
   /// With unknown = occupied: the top of the workspace box, below the scanner (it cannot see above itself).
   double ScannerHeightLimit() const { return c_.X_WB.translation().z() - 0.3; }
+  /// With unknown = occupied: the top of the space read as occupied while unknown, the optical centre's height at
+  /// pan = tilt = 0 less the scanner's minimum range. Above it the gantry carries the upper arm through the scanner's
+  /// blind sphere (nearer than min_range_m, the sphere moves with the head): space there that the arm's next gantry
+  /// move enters has never been farther than min_range_m from the scanner, so read as occupied it would forbid every
+  /// gantry move (measured: every transit away from the start failed).
+  double BlindTop_m() const {
+    const JointVector q0 = JointVector::Zero(arm_.dof()), pt0 = JointVector::Zero(pan_tilt_.dof());
+    return ScannerPose(arm_, pan_tilt_, c_.X_WB, q0, pt0).translation().z() - c_.scanner.min_range_m;
+  }
   bool Valid(const JointVector& q) const { return arm_.WithinLimits(q) && !checker_.InCollision(q); }
   std::vector<JointVector> WaypointConfigurations() const;
   /// With unknown = occupied the unknown shell round the arm where it stands (within padding + one voxel, as
@@ -118,7 +129,7 @@ class Episode {
                                                    ? UnknownNearArm(map_, arm_, c_.X_WB, q_,
                                                                     c_.padding_m + c_.map_resolution_m)
                                                    : std::vector<Eigen::Vector3d>{};
-    checker_.SetObstacles(map_.Snapshot(c_.unknown, workspace_W_, presumed_W_, shell));
+    checker_.SetObstacles(map_.Snapshot(c_.unknown, unknown_box_W_, presumed_W_, shell));
   }
   /// After a hold that timed out: the voxels still unknown, except those next to the arm where it stands (within
   /// padding + one voxel: hidden by the arm itself), are presumed occupied.
@@ -143,6 +154,15 @@ class Episode {
   bool HoldUntilObserved(const TimedPath& path, double t);
   /// After a failed execution: back along the executed motion to the latest state valid in the current map.
   void Retreat(const Eigen::Vector3d& goal_W);
+  /// The arm configuration putting the tool at p_W with the attitude R_WT (IK seeded from `seed` with the gantry
+  /// under p_W); false when IK does not converge within the limits.
+  bool ToolAt(const Eigen::Vector3d& p_W, const JointVector& seed, JointVector* q) const;
+  /// unknown = occupied: the next-best view towards the goal (episode.h file header); returns whether it moved.
+  bool Explore(const JointVector& goal, const Eigen::Vector3d& goal_W, TransitResult* r);
+  /// One scan at each group of unknown voxels of the arm's shapes along the joint-space corridor q_ → goal.
+  void LookAlongCorridor(const JointVector& goal);
+  /// Executes a plan to `target` (guarded, replanning); returns whether it got there.
+  bool Execute(const JointVector& target, const Eigen::Vector3d& goal_W, TransitResult* r);
   void Finish();
 
   const EpisodeConfig& c_;
@@ -156,7 +176,8 @@ class Episode {
   TrueWorldChecker truth_;
   JointSpacePlanner planner_;
   JointVector sigma_arm_, sigma_pan_tilt_;  ///< encoder σ per joint
-  Eigen::AlignedBox3d workspace_W_;
+  Eigen::AlignedBox3d workspace_W_;         ///< the scored map box (below the scanner)
+  Eigen::AlignedBox3d unknown_box_W_;       ///< unknown read as occupied (kOccupied) and looked at by the guard in it
   EpisodeResult result_;
   double t_s_ = 0.0, t_last_update_s_ = -1e9;
   int transit_ = -1;
@@ -248,7 +269,7 @@ std::vector<Eigen::Vector3d> Episode::UnobservedAt(const JointVector& q) const {
     const Eigen::Isometry3d X_WS = c_.X_WB * X_BL[shape.segment] * shape.X_LS;
     const Eigen::Vector3d r = Eigen::Vector3d::Constant(shape.size.norm() + grow);
     const Eigen::AlignedBox3d box =
-        Eigen::AlignedBox3d(X_WS.translation() - r, X_WS.translation() + r).intersection(workspace_W_);
+        Eigen::AlignedBox3d(X_WS.translation() - r, X_WS.translation() + r).intersection(unknown_box_W_);
     for (const Eigen::Vector3d& c :
          map_.UnknownVoxelsWhere(box, [&](const Eigen::Vector3d& c) { return InsideShape(shape, X_WS, c, grow); })) {
       if ((c - o_W).norm() < near_m || presumed_keys_.count(VoxelKey(c)) > 0) continue;
@@ -340,6 +361,37 @@ void Episode::InitialScan(const JointVector& q0) {
 TransitResult Episode::Transit(int k, const JointVector& goal, const Eigen::Vector3d& goal_W) {
   transit_ = k;
   const double t0 = t_s_;
+  TransitResult r;
+  int recoveries = 0, explorations = 0;
+  for (bool first = true; !r.reached; first = false) {
+    if (!first) {
+      const bool unseen_goal = r.last_status == PlanStatus::kInvalidGoal ||
+                               r.last_status == PlanStatus::kNoPathWithinIterations;
+      if (c_.unknown == UnknownSpace::kOccupied && unseen_goal && explorations < c_.max_explorations) {
+        ++explorations;
+        ++result_.explorations;
+        Explore(goal, goal_W, &r);
+      } else if (recoveries < c_.max_recoveries) {
+        ++recoveries;
+        ++r.replans;
+        Retreat(goal_W);
+      } else {
+        break;
+      }
+    }
+    if (c_.unknown == UnknownSpace::kOccupied) LookAtGoal(goal);
+    r.reached = Execute(goal, goal_W, &r);
+    if (!r.reached) CountFailure(r.last_status, &r);
+  }
+  r.waypoint = static_cast<int>((k + 1) % c_.waypoints_W.size());
+  const Eigen::Isometry3d X_WT = c_.X_WB * arm_.ForwardKinematics(q_);
+  r.error_m = (X_WT.translation() - goal_W).norm();
+  r.error_deg = RotationDeg(X_WT.linear(), c_.R_WT);
+  r.duration_s = t_s_ - t0;
+  return r;
+}
+
+bool Episode::Execute(const JointVector& target, const Eigen::Vector3d& goal_W, TransitResult* r) {
   const StepObserver observe = [&](double /*t_local*/, const JointVector& q) {
     const Eigen::Vector3d p_prev_W = (c_.X_WB * arm_.ForwardKinematics(q_)).translation();
     const Eigen::Vector3d p_W = (c_.X_WB * arm_.ForwardKinematics(q)).translation();
@@ -348,25 +400,61 @@ TransitResult Episode::Transit(int k, const JointVector& goal, const Eigen::Vect
   };
   const StepGuard guard = [&](const TimedPath& path, double t) { return HoldUntilObserved(path, t); };
   const StateValidity valid = [&](const JointVector& q) { return Valid(q); };
-  TransitResult r;
-  for (int attempt = 0; attempt <= c_.max_recoveries && !r.reached; ++attempt) {
-    if (attempt > 0) Retreat(goal_W);
-    if (c_.unknown == UnknownSpace::kOccupied) LookAtGoal(goal);
-    const ExecutionTrace trace = ExecuteWithReplanning(q_, goal, planner_, valid, arm_.VelocityLimits(), observe,
-                                                       ExecutionOptions{c_.dt_s, c_.max_replans}, next_plan_, guard);
-    next_plan_ += static_cast<std::uint64_t>(trace.replans) + 1;
-    result_.plan_wall_s.insert(result_.plan_wall_s.end(), trace.plan_wall_s.begin(), trace.plan_wall_s.end());
-    result_.plans += trace.replans + 1;
-    r.reached = trace.reached;
-    if (!trace.reached) CountFailure(trace.last_status, &r);
-    r.replans += trace.replans + (attempt > 0 ? 1 : 0);
+  const ExecutionTrace trace = ExecuteWithReplanning(q_, target, planner_, valid, arm_.VelocityLimits(), observe,
+                                                     ExecutionOptions{c_.dt_s, c_.max_replans}, next_plan_, guard);
+  next_plan_ += static_cast<std::uint64_t>(trace.replans) + 1;
+  result_.plan_wall_s.insert(result_.plan_wall_s.end(), trace.plan_wall_s.begin(), trace.plan_wall_s.end());
+  result_.plans += trace.replans + 1;
+  r->replans += trace.replans;
+  r->last_status = trace.last_status;
+  return trace.reached;
+}
+
+bool Episode::ToolAt(const Eigen::Vector3d& p_W, const JointVector& seed, JointVector* q) const {
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+  X_WT.linear() = c_.R_WT;
+  X_WT.translation() = p_W;
+  const Eigen::Isometry3d X_BT = c_.X_WB.inverse() * X_WT;
+  JointVector s = seed;
+  s[0] = X_BT.translation().x();
+  s[1] = X_BT.translation().y();
+  const IkResult ik = arm_.InverseKinematics(X_BT, arm_.ClampToLimits(s));
+  *q = ik.q;
+  return ik.converged && arm_.WithinLimits(ik.q);
+}
+
+bool Episode::Explore(const JointVector& goal, const Eigen::Vector3d& goal_W, TransitResult* r) {
+  const Eigen::Vector3d p_W = (c_.X_WB * arm_.ForwardKinematics(q_)).translation();
+  const double d = (goal_W - p_W).norm();
+  bool moved = false;
+  for (const double back_m : {0.6, 1.0, 1.4}) {  // short of the goal: above it, the arm hides the goal's voxels
+    if (back_m >= d) break;
+    JointVector view;
+    const Eigen::Vector3d p_view_W = goal_W + (back_m / d) * (p_W - goal_W) +
+                                     Eigen::Vector3d(0.0, 0.0, c_.explore_lift_m);
+    if (!ToolAt(p_view_W, goal, &view) || !Valid(view) || (view - q_).norm() < 1e-6) continue;
+    moved = Execute(view, goal_W, r);
+    if (moved) break;
   }
-  r.waypoint = static_cast<int>((k + 1) % c_.waypoints_W.size());
-  const Eigen::Isometry3d X_WT = c_.X_WB * arm_.ForwardKinematics(q_);
-  r.error_m = (X_WT.translation() - goal_W).norm();
-  r.error_deg = RotationDeg(X_WT.linear(), c_.R_WT);
-  r.duration_s = t_s_ - t0;
-  return r;
+  LookAlongCorridor(goal);
+  return moved;
+}
+
+void Episode::LookAlongCorridor(const JointVector& goal) {
+  const int steps_per_scan = std::max(1, static_cast<int>(std::ceil(scanner_.scan_period_s() / c_.dt_s)));
+  const JointVector from = q_;
+  constexpr int kStates = 8;
+  for (int i = 1; i <= kStates; ++i) {
+    const std::vector<Eigen::Vector3d> unknown = UnobservedAt(from +
+                                                              (static_cast<double>(i) / kStates) * (goal - from));
+    if (unknown.empty()) continue;
+    Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : unknown) centroid_W += p;
+    centroid_W /= static_cast<double>(unknown.size());
+    for (int s = 0; s < steps_per_scan; ++s) Step(c_.dt_s, q_, centroid_W);
+  }
+  RefreshSnapshot();
+  t_last_update_s_ = t_s_;
 }
 
 void Episode::Retreat(const Eigen::Vector3d& goal_W) {

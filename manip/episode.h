@@ -27,9 +27,18 @@
 /// unless they lie next to the arm where it stands (hidden by the arm itself) — so the rest of the path, if it enters
 /// them, is aborted and replanned around them. Between control steps the arm and pan-and-tilt are interpolated linearly
 /// (the scanner's images fall between steps). Recovery: a transit whose execution fails retreats and tries again
-/// (EpisodeConfig::max_recoveries). Determinism: the scanner's images draw from Rng(seed, "laser.image", k), the joint
-/// readings at image k from Rng(seed, "manip.encoders", k), plan p of the episode from Rng(seed, "manip.rrt_connect",
-/// p); nothing depends on wall time or thread count.
+/// (EpisodeConfig::max_recoveries).
+/// Exploration (unknown = occupied, EpisodeConfig::max_explorations > 0; what a user of a real arm does when the
+/// goal lies in space the initial sweep never saw): when an execution ends on an invalid goal or with no path, the
+/// arm moves to a next-best viewpoint towards the goal — the first of the tool positions
+///   p_v = g + r (p_T − g) / |p_T − g| + (0, 0, explore_lift_m),  r = 0.6, 1.0, 1.4 m < |p_T − g|
+/// (short of the goal: from above it the arm would hide the goal's own voxels; the tool's attitude R_WT, by IK)
+/// whose configuration is valid in the map and reached by a plan (an execution like any other, guarded) — and
+/// from there the pan-and-tilt looks, one scan each, at the unknown voxels of the arm's shapes at the states
+///   q(σ) = q_v + σ (q_goal − q_v),  σ = 1/8, 2/8, …, 1
+/// (the corridor to the goal, then the goal); then the transit plans again. Determinism: the scanner's images draw from
+/// Rng(seed, "laser.image", k), the joint readings at image k from Rng(seed, "manip.encoders", k), plan p of the
+/// episode from Rng(seed, "manip.rrt_connect", p); nothing depends on wall time or thread count.
 
 #include <cstdint>
 #include <string>
@@ -76,6 +85,11 @@ struct EpisodeConfig {
   /// meet newly mapped voxels, or the iterations ran out) retreats along its executed motion to the latest state
   /// the map allows and executes again, at most this many times
   int max_recoveries = 3;
+  /// unknown = occupied: after an execution that ends on an invalid goal or with no path (the goal or the way to it
+  /// unseen), the next-best view towards the goal (Episode::Explore, file header), at most this many per transit
+  /// (not counted as recoveries); 0: off. explore_lift_m: the viewpoints' tool height above the straight tool line.
+  int max_explorations = 0;
+  double explore_lift_m = 0.3;
   /// Guarded motion ("look before you move", manip/episode.h file header): before every control step, the arm's
   /// link shapes grown by observe_margin_m at the path's states over the next observe_ahead_s must lie in observed
   /// space (at most observe_max_unknown unknown voxels inside the workspace box); else the arm holds and the
@@ -107,6 +121,7 @@ struct TransitResult {
   /// how its executions ended short (one count per failed execution, by the last plan's status): the start
   /// invalid in the map, the goal invalid, no path within the planner's iterations, the replans used up
   int invalid_start = 0, invalid_goal = 0, no_path = 0, replans_exhausted = 0;
+  PlanStatus last_status = PlanStatus::kSolved;  ///< how the latest execution's last plan ended
 };
 
 /// Voxels of the scored box against the true world: a voxel (half-open, [k·res, (k+1)·res) per axis) is truly
@@ -128,6 +143,7 @@ struct EpisodeResult {
   double joint_path_length = 0.0;  ///< joint-space (m and rad mixed)
   int plans = 0;
   int recoveries = 0;     ///< retreat-and-retry attempts
+  int explorations = 0;   ///< next-best-view moves and looks (unknown = occupied)
   int holds = 0;          ///< guarded-motion holds (the next motion entered unobserved space)
   int hold_timeouts = 0;  ///< of them, ended by observe_max_hold_s with the space still unobserved
   double hold_s = 0.0;    ///< time spent holding

@@ -53,6 +53,10 @@ struct ManipMapConfig {
   double padding_m = 0.03;                          ///< the arm's shapes grown by this against the map
   std::vector<Eigen::Vector2d> sweep_pan_tilt_deg;  ///< unknown = occupied: the initial sweep's (pan, tilt) poses
   int sweep_scans_per_pose = 1;
+  /// unknown = occupied: next-best-view explorations towards an unseen goal, per transit (manip/episode.h; 0: off),
+  /// and the viewpoints' tool lift above the straight tool line (m)
+  int explorations = 3;
+  double explore_lift_m = 0.3;
 
   template <class A>
   void Serialize(A* a) {
@@ -62,6 +66,8 @@ struct ManipMapConfig {
     a->Visit("padding_m", &padding_m, sim::Range{0.0, 1.0});
     a->Visit("sweep_pan_tilt_deg", &sweep_pan_tilt_deg, sim::Range{-180.0, 180.0});
     a->Visit("sweep_scans_per_pose", &sweep_scans_per_pose, sim::Range{1, 100});
+    a->Visit("explorations", &explorations, sim::Range{0, 100});
+    a->Visit("explore_lift_m", &explore_lift_m, sim::Range{0.0, 2.0});
   }
   bool operator==(const ManipMapConfig&) const = default;
 };

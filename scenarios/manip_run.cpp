@@ -79,6 +79,20 @@ std::string VoxelsCsv(const manip::EpisodeResult& r) {
   return s.str();
 }
 
+/// Steps, while the arm stands still in a transit, at which the pan-and-tilt's motion reverses: s_k · s_{k−1} < 0
+/// for its joint steps s_k = q_pt,k − q_pt,k−1 (both longer than 1e-6 rad). A hold whose aim flips between two
+/// targets reverses at every step.
+int HoldPanTiltReversals(const std::vector<manip::EpisodeSample>& samples) {
+  int reversals = 0;
+  for (std::size_t k = 2; k < samples.size(); ++k) {
+    const manip::EpisodeSample &a = samples[k - 2], &b = samples[k - 1], &c = samples[k];
+    if (c.transit < 0 || c.q_arm != b.q_arm || b.q_arm != a.q_arm) continue;
+    const Eigen::VectorXd s0 = b.q_pan_tilt - a.q_pan_tilt, s1 = c.q_pan_tilt - b.q_pan_tilt;
+    reversals += s0.norm() > 1e-6 && s1.norm() > 1e-6 && s0.dot(s1) < 0.0;
+  }
+  return reversals;
+}
+
 void AddMetrics(const manip::EpisodeResult& r, std::map<std::string, double>* metrics) {
   auto& m = *metrics;
   int reached = 0, replans = 0;
@@ -98,9 +112,11 @@ void AddMetrics(const manip::EpisodeResult& r, std::map<std::string, double>* me
   m["manip.replans_first_transit"] = r.transits.empty() ? 0.0 : r.transits.front().replans;
   m["manip.plans"] = r.plans;
   m["manip.recoveries"] = r.recoveries;
+  m["manip.explorations"] = r.explorations;
   m["manip.holds"] = r.holds;
   m["manip.hold_timeouts"] = r.hold_timeouts;
   m["manip.hold_s"] = r.hold_s;
+  m["manip.hold_pan_tilt_reversals"] = HoldPanTiltReversals(r.samples);
   m["manip.presumed_voxels"] = static_cast<double>(r.presumed_voxels);
   m["manip.collisions"] = r.collision_steps;
   m["manip.contacts"] = r.contacts;
@@ -149,6 +165,8 @@ manip::EpisodeConfig ToEpisodeConfig(const ManipulatorSection& s, std::uint64_t 
   c.padding_m = s.map.padding_m;
   for (const Eigen::Vector2d& pt : s.map.sweep_pan_tilt_deg) c.sweep_pan_tilt_rad.push_back(pt * kDegToRad);
   c.sweep_scans_per_pose = s.map.sweep_scans_per_pose;
+  c.max_explorations = s.map.explorations;
+  c.explore_lift_m = s.map.explore_lift_m;
   c.max_replans = s.planner.max_replans;
   c.max_recoveries = s.planner.max_recoveries;
   c.planner.max_iterations = s.planner.max_iterations;

@@ -11,8 +11,8 @@
 # other folder in the way is refused, exit 2) and OUT_DIR/tables.md. Exit status 0 even when an
 # expectation fails (the tables' "Expectations by seed" say which line failed where); 2 on bad input.
 set -u
-# the full (long) reference scenarios run with --full, besides every *_short.yaml
-FULL_SCENARIOS=(manipulator_unknown_obstacles)
+# the full (long) reference scenarios, and the unknown = occupied variant, run with --full besides every *_short.yaml
+FULL_SCENARIOS=(manipulator_unknown_obstacles manipulator_unknown_obstacles_occupied)
 only=
 full=0
 while [ $# -gt 0 ]; do

@@ -38,7 +38,14 @@ add_test(NAME manip.scenario_determinism
   COMMAND bash -c "'$<TARGET_FILE:seatwin>' run '${PROJECT_SOURCE_DIR}/scenarios/reference/${manip_short}.yaml' --quiet --threads 1 --overwrite --no-report --out '${manip_t1}' && for f in metrics.json truth/ee_trajectory.csv truth/obstacles.csv est/map_occupied.csv manip/transits.csv scenario.resolved.yaml; do cmp '${manip_t1}/'$f '${CMAKE_BINARY_DIR}/scenario_runs/${manip_short}/'$f || exit 1; done")
 set_tests_properties(manip.scenario_determinism PROPERTIES LABELS "integration;manip" TIMEOUT 300
                      FIXTURES_REQUIRED manip_scenario_run)
-foreach(scenario manipulator_unknown_obstacles manipulator_unknown_obstacles_short)
+# unknown = occupied with the next-best-view exploration (docs/manipulation.md §7.5): its `expect:` (3 of 3, 0 collisions)
+set(manip_occupied manipulator_unknown_obstacles_occupied)
+add_test(NAME scenario.${manip_occupied}
+  COMMAND seatwin run ${PROJECT_SOURCE_DIR}/scenarios/reference/${manip_occupied}.yaml --quiet --threads 2 --overwrite
+          --no-report --out ${CMAKE_BINARY_DIR}/scenario_runs/${manip_occupied}
+          --junit ${CMAKE_BINARY_DIR}/scenario_runs/${manip_occupied}.junit.xml)
+set_tests_properties(scenario.${manip_occupied} PROPERTIES LABELS "integration;manip" TIMEOUT 400)
+foreach(scenario manipulator_unknown_obstacles manipulator_unknown_obstacles_short manipulator_unknown_obstacles_occupied)
   add_test(NAME validate.${scenario} COMMAND seatwin validate ${PROJECT_SOURCE_DIR}/scenarios/reference/${scenario}.yaml)
   set_tests_properties(validate.${scenario} PROPERTIES LABELS "integration;manip" TIMEOUT 60)
 endforeach()
