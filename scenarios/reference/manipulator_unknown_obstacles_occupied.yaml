@@ -31,7 +31,7 @@ manipulator:
 expect:
   # Measured (this commit, `seatwin run scenarios/reference/manipulator_unknown_obstacles_occupied.yaml --seed N`;
   # way-points of 3 / collision steps / explorations / min clearance m):
-  #   seed 2: 3 / 0 / 5 / 0.105
+  #   seed 1: 3 / 0 / 3 / 0.137      seed 2: 3 / 0 / 5 / 0.105
   # Before (the whole box below the scanner read as occupied, no exploration): 1 of 3 at seeds 1, 2.
   - {metric: manip.waypoints_reached, above: 2.5}
   - {metric: manip.waypoint_error_max_m, below: 0.005}
