@@ -32,6 +32,8 @@ expect:
   # Measured (this commit, `seatwin run scenarios/reference/manipulator_unknown_obstacles_occupied.yaml --seed N`;
   # way-points of 3 / collision steps / explorations / min clearance m):
   #   seed 1: 3 / 0 / 3 / 0.137      seed 2: 3 / 0 / 5 / 0.105
+  #   seed 3: 1 / 0 / 7 / 0.122      seed 4: 3 / 0 / 4 / 0.231      seed 5: 3 / 0 / 3 / 0.176
+  # (seed 3: transits 1, 2 end on invalid goals: open)
   # Before (the whole box below the scanner read as occupied, no exploration): 1 of 3 at seeds 1, 2.
   - {metric: manip.waypoints_reached, above: 2.5}
   - {metric: manip.waypoint_error_max_m, below: 0.005}
