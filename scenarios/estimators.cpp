@@ -69,6 +69,7 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   if (s.picp.point_to_point_min_sigma_m) c.slam.picp.point_to_point_min_sigma_m = *s.picp.point_to_point_min_sigma_m;
   c.backend = s.backend == "graph" ? SlamBackend::kGraph : SlamBackend::kEkf;
   c.estimate_roll_bias = s.estimate_roll_bias;
+  c.roll_bias_rounds = s.roll_bias_rounds;
   c.slam.degenerate_policy = s.degenerate_policy == "skip" ? slam::DegeneratePolicy::kSkip
                                                            : slam::DegeneratePolicy::kSubspace;
   return c;
@@ -91,6 +92,7 @@ CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, const std::vecto
     rounds.p_BS_B_m = config.mbes_p_BS_B_m;
     slam::RollBiasAlternation a = slam::SolveRollBiasAlternating(slam, submaps, slam.config(), graph, rounds);
     r = std::move(a.result);
+    out.roll_bias_rounds = static_cast<int>(a.roll_bias_steps_rad.size()) - 1;
     out.P = std::move(a.ekf_covariances);
     out.registrations = std::move(a.registrations);
   } else {
@@ -99,6 +101,7 @@ CorrectedSubmaps CorrectedSubmapsOf(const slam::PoseSlam& slam, const std::vecto
   out.X_WI = std::move(r.poses);
   if (r.covariances.size() == out.X_WI.size()) out.P = std::move(r.covariances);
   out.roll_bias_rad = r.roll_bias_rad;
+  out.roll_bias_sigma_rad = r.roll_bias_sigma_rad;
   out.X_WI_map = out.X_WI;  // the clouds are turned ping by ping (slam::RolledSubmap) before they are placed
   return out;
 }

@@ -59,7 +59,9 @@ struct EstimatorOutputs {
   MapCloud slam_map;  ///< the same points placed with the corrected poses
   int registrations_attempted = 0;
   int registrations_accepted = 0;
-  double slam_roll_bias_rad = 0.0;  ///< the graph's multibeam roll bias b̂ (estimate_roll_bias), else 0
+  double slam_roll_bias_rad = 0.0;        ///< the graph's multibeam roll bias b̂ (estimate_roll_bias), else 0
+  double slam_roll_bias_sigma_rad = 0.0;  ///< its marginal σ from the last graph (0 when not computed)
+  int slam_roll_bias_rounds = 0;  ///< re-registrations run (slam::SolveRollBiasAlternating), ≤ roll_bias_rounds
 };
 
 /// The corrected submap poses X_WI (index-aligned with the SLAM's submaps) and their 6 × 6 covariances.
@@ -70,6 +72,8 @@ struct CorrectedSubmaps {
   /// ping by ping first, slam::RolledSubmap)
   std::vector<sim::PoseVec> X_WI_map;
   double roll_bias_rad = 0.0;
+  double roll_bias_sigma_rad = 0.0;  ///< b̂'s marginal σ (the last graph's), 0 when not computed
+  int roll_bias_rounds = 0;          ///< re-registrations run (0: one solve)
   /// with roll-bias rounds: the last re-run's registrations (what the graph used), else empty (the EKF's)
   std::vector<slam::RegistrationRecord> registrations;
 };

@@ -214,6 +214,8 @@ void OnlineEstimator::FinishSlam() {
     P_slam = std::move(corrected.P);
     X_map = std::move(corrected.X_WI_map);
     out_.slam_roll_bias_rad = corrected.roll_bias_rad;
+    out_.slam_roll_bias_sigma_rad = corrected.roll_bias_sigma_rad;
+    out_.slam_roll_bias_rounds = corrected.roll_bias_rounds;
     out_.registrations = corrected.registrations.empty() ? slam_->registrations() : std::move(corrected.registrations);
     for (const auto& r : out_.registrations) {
       ++out_.registrations_attempted;

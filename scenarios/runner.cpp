@@ -249,6 +249,11 @@ void EstimateAndScore(const Scenario& scenario, const World& world, const Flight
   (*metrics)["slam.submaps"] = static_cast<double>(e.submaps.size());
   (*metrics)["slam.registrations_attempted"] = e.registrations_attempted;
   (*metrics)["slam.registrations_accepted"] = e.registrations_accepted;
+  if (est->config.estimate_roll_bias && est->config.run_slam) {  // the graph's multibeam roll bias (docs/metrics.md)
+    (*metrics)["slam.roll_bias_deg"] = e.slam_roll_bias_rad * 180.0 / M_PI;
+    (*metrics)["slam.roll_bias_sigma_deg"] = e.slam_roll_bias_sigma_rad * 180.0 / M_PI;
+    (*metrics)["slam.roll_bias_rounds"] = e.slam_roll_bias_rounds;
+  }
   const EstimatorOutputs slam = AsWrittenSlam(std::move(e));
   EvaluateSlam(slam, truth, world.rays.get(), bathymetric, out->dir(), metrics, wall, threads);
   if (!slam.submap_estimates.empty()) out->streams()->push_back(kRegistrationErrorsCsv);

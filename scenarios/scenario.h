@@ -95,7 +95,10 @@ struct SlamSection {
   std::optional<bool> direction_gate;     ///< also gate each eigendirection of the innovation (χ²₁)
   std::string backend = "ekf";      ///< ekf (thesis Ch.2 §4) | graph (pose graph, slam/pose_graph.h; docs/slam.md)
   bool estimate_roll_bias = false;  ///< graph: estimate the multibeam roll bias (slam/pose_graph.h)
-  PicpSection picp;                 ///< pICP overrides (default: idem)
+  /// with estimate_roll_bias: at most this many re-registrations of the clouds turned back by b̂, alternated with
+  /// the graph's solve (slam::SolveRollBiasAlternating); 0 = one solve on the EKF's registrations
+  int roll_bias_rounds = 3;
+  PicpSection picp;  ///< pICP overrides (default: idem)
 
   template <class A>
   void Serialize(A* a) {
@@ -116,6 +119,7 @@ struct SlamSection {
     a->Visit("min_index_gap", &min_index_gap, sim::Range{1, 1000});
     a->Visit("backend", &backend, sim::OneOf{{"ekf", "graph"}});
     a->Visit("estimate_roll_bias", &estimate_roll_bias);
+    a->Visit("roll_bias_rounds", &roll_bias_rounds, sim::Range{0, 20});
     a->Visit("picp", &picp);
   }
   bool operator==(const SlamSection&) const = default;

@@ -1,6 +1,7 @@
 // The scenario key slam.backend (ekf | graph) and the pose-graph back end inside a run (issue 22).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -50,6 +51,24 @@ TEST(SlamBackend, RollBiasNeedsTheGraphBackend) {
     const std::string what = e.what();
     EXPECT_EQ(what.rfind("s.yaml:4:23: key 'slam.estimate_roll_bias': expected false with slam.backend: ekf", 0), 0u)
         << what;
+  }
+}
+
+// slam.roll_bias_rounds: the re-registrations of slam::SolveRollBiasAlternating (default 3; 0 = one solve)
+TEST(SlamBackend, RollBiasRoundsKeyParsesAndReachesTheEstimator) {
+  EXPECT_EQ(scenarios::EstimatorConfigFrom(scenarios::DefaultScenario().slam, false).roll_bias_rounds, 3);
+  const scenarios::Scenario s = scenarios::LoadScenarioString(
+      "schema_version: 1\nrandom_seed: 1\nslam: {backend: graph, estimate_roll_bias: true, roll_bias_rounds: 0}\n",
+      "s.yaml", ".");
+  EXPECT_EQ(s.slam.roll_bias_rounds, 0);
+  EXPECT_EQ(scenarios::EstimatorConfigFrom(s.slam, false).roll_bias_rounds, 0);
+  EXPECT_EQ(scenarios::LoadScenarioString(scenarios::SaveScenario(s), "r.yaml", "."), s);
+  try {
+    scenarios::LoadScenarioString("schema_version: 1\nrandom_seed: 1\nslam:\n  roll_bias_rounds: -1\n", "s.yaml", ".");
+    ADD_FAILURE() << "no error";
+  } catch (const sim::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("s.yaml:4:21: key 'slam.roll_bias_rounds': expected a value in [0, 20]", 0), 0u) << what;
   }
 }
 
@@ -119,6 +138,33 @@ TEST(SlamBackend, GraphBackendRunsAndWritesTheEstimates) {
   ASSERT_EQ(RunSeatwin("eval " + (dir / "old").string(), &out), 0) << out;
   EXPECT_EQ(Slurp(dir / "old/metrics.json").find("slam.registration_nees"), std::string::npos);
   EXPECT_NE(Slurp(dir / "old/metrics.json").find("\"slam.picp_nees_mean\""), std::string::npos);
+}
+
+// the estimated roll bias in metrics.json: the default survey (opposite lines) cut to 600 s with the multibeam
+// mount rolled 1° that calib/ does not know; one re-registration round (roll_bias_rounds: 1)
+TEST(SlamBackend, RollBiasEstimateAndItsRoundsAreInTheMetrics) {
+  const fs::path dir = FreshTempDir("slam_backend_roll_bias");
+  std::string base = Slurp(SourceDir() / "scenarios/default.yaml");
+  const std::string duration = "duration_s: 1200.0", mbes = "  mbes:\n    mode: physical";
+  ASSERT_NE(base.find(duration), std::string::npos);
+  ASSERT_NE(base.find(mbes), std::string::npos);
+  base.replace(base.find(duration), duration.size(), "duration_s: 600.0");
+  base.replace(base.find(mbes), mbes.size(), "  mbes:\n    X_BS_error: {rpy_deg: [1.0, 0.0, 0.0]}\n    mode: physical");
+  std::ofstream(dir / "bias.yaml") << base << "slam: {backend: graph, estimate_roll_bias: true, roll_bias_rounds: 1}\n";
+  std::string out;
+  ASSERT_EQ(
+      RunSeatwin("run " + (dir / "bias.yaml").string() + " --quiet --no-report --out " + (dir / "bias").string(), &out),
+      0)
+      << out;
+  const std::string metrics = Slurp(dir / "bias/metrics.json");
+  const auto value = [&](const std::string& key) {
+    const std::size_t at = metrics.find("\"" + key + "\":");
+    EXPECT_NE(at, std::string::npos) << key;
+    return at == std::string::npos ? std::nan("") : std::stod(metrics.substr(at + key.size() + 3));
+  };
+  EXPECT_NEAR(value("slam.roll_bias_deg"), 1.0, 0.2);
+  EXPECT_GT(value("slam.roll_bias_sigma_deg"), 0.0);
+  EXPECT_EQ(value("slam.roll_bias_rounds"), 1.0);
 }
 
 }  // namespace
