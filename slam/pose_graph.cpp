@@ -291,7 +291,7 @@ PoseGraph::Result PoseGraph::Solve(const PoseGraphConfig& config) const {
       for (const auto& xi : x) {
         sim::Matrix6d C;
         cov.GetCovarianceBlock(xi.data(), xi.data(), C.data());
-        out.covariances.push_back(0.5 * (C + C.transpose()));
+        out.covariances.push_back(0.5 * (C + C.transpose()) + considered_);
       }
     }
   }
@@ -305,6 +305,7 @@ PoseGraph PoseGraphOf(const PoseSlam& slam, bool with_gated) {
   for (std::size_t i = 0; i < slam.size(); ++i) g.AddNode(slam.dr_pose(i));
   if (slam.size() == 0) return g;
   g.AddPrior(0, slam.first_prior());
+  g.SetConsideredCovariance(slam.considered_covariance());
   for (std::size_t n = 1; n < slam.size(); ++n) {
     const PoseSlam::Augmentation& a = slam.augmentation(n);
     g.AddAugmentation(n - 1, n, a.q, a.chained, a.yaw_dr_prev_rad);

@@ -97,6 +97,10 @@ class PoseGraph {
   /// Registration z = ⊖x_i ⊕ x_n + v on the rows U (d × 6, full row rank), v ~ N(0, R).
   void AddRegistration(std::size_t i, std::size_t n, const sim::PoseVec& z, const sim::Matrix6d& R,
                        const Eigen::MatrixXd& U);
+  /// A covariance C added to every node's reported marginal (Result::covariances), not to the problem: a
+  /// parameter common to every node that the graph does not estimate (Schmidt-considered; PoseGraphOf sets the
+  /// pose SLAM's considered AHRS roll/pitch bias, PoseSlam::considered_covariance). Default zero.
+  void SetConsideredCovariance(const sim::Matrix6d& C) { considered_ = C; }
 
   struct Result {
     std::vector<sim::PoseVec> poses;
@@ -129,12 +133,14 @@ class PoseGraph {
                          const PoseGraphConfig& config) const;
   std::vector<sim::PoseVec> x0_;
   std::vector<Factor> factors_;
+  sim::Matrix6d considered_ = sim::Matrix6d::Zero();
 };
 
 /// The graph of a finished PoseSlam run: node i = submap i (initial value: its DR pose), the prior of the
 /// first submap, every augmentation step the EKF made and every accepted registration with the noise the
 /// EKF used (RegistrationRecord::R); `with_gated`: also the registrations the EKF's χ² gate rejected (pICP
-/// converged, the test reached: a model the EKF lacks, like the roll bias, can explain them).
+/// converged, the test reached: a model the EKF lacks, like the roll bias, can explain them). Its considered
+/// covariance is the pose SLAM's (PoseSlam::considered_covariance), so its marginals are comparable with covariance(i).
 PoseGraph PoseGraphOf(const PoseSlam& slam, bool with_gated = false);
 
 /// A submap with each ping's beams turned by b about the body x axis through the sensor (p_BS_B, m, in B):

@@ -253,12 +253,14 @@ std::vector<PoseVec> PoseSlam::poses() const {
   return out;
 }
 
-Matrix6d PoseSlam::covariance(std::size_t i) const {
-  Matrix6d P = P_.block<6, 6>(Off(i), Off(i));
-  P(3, 3) += config_.attitude_bias_sigma_rad.x() * config_.attitude_bias_sigma_rad.x();
-  P(4, 4) += config_.attitude_bias_sigma_rad.y() * config_.attitude_bias_sigma_rad.y();
-  return P;
+Matrix6d PoseSlam::considered_covariance() const {
+  Matrix6d C = Matrix6d::Zero();
+  C(3, 3) = config_.attitude_bias_sigma_rad.x() * config_.attitude_bias_sigma_rad.x();
+  C(4, 4) = config_.attitude_bias_sigma_rad.y() * config_.attitude_bias_sigma_rad.y();
+  return C;
 }
+
+Matrix6d PoseSlam::covariance(std::size_t i) const { return P_.block<6, 6>(Off(i), Off(i)) + considered_covariance(); }
 
 void PoseSlam::Augment(const Submap& s) {
   Stored st;

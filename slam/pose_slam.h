@@ -254,6 +254,9 @@ class PoseSlam {
   /// The marginal covariance of submap i: its state block plus the considered attitude bias
   /// (PoseSlamConfig::attitude_bias_sigma_rad) on roll and pitch.
   sim::Matrix6d covariance(std::size_t i) const;
+  /// The considered part of covariance(i), common to every submap and kept out of the state: diag(0, 0, 0,
+  /// σ_roll², σ_pitch², 0) of PoseSlamConfig::attitude_bias_sigma_rad.
+  sim::Matrix6d considered_covariance() const;
   const Eigen::VectorXd& state() const { return x_; }
   const Eigen::MatrixXd& state_covariance() const { return P_; }
   /// A DR vehicle pose X_WB recorded during submap i, moved with the correction of its submap:

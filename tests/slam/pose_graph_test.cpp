@@ -170,6 +170,31 @@ TEST(PoseGraph, SurveyFixtureBesideTheEkf) {
   EXPECT_LT(nees_graph / poses, 20.0);
 }
 
+// the pose SLAM's considered AHRS roll/pitch bias (common to every submap, kept out of the state) is in the
+// graph's reported marginals as in the EKF's covariance(i): without it the graph back end reported roll and
+// pitch σ of the chain alone (its NEES 54–101 against the EKF's 7–15 on cliff_survey_short, docs/slam.md)
+TEST(PoseGraph, MarginalsCarryThePoseSlamsConsideredAttitudeBias) {
+  const auto truth = test::LawnmowerTruth({});
+  const test::Survey s = test::RunBiasedSurvey(truth, test::RoughSeabed(30.0), test::NoisySurveySpec(0.05, 0.002, 100),
+                                               Eigen::Vector3d::Zero());
+  PoseSlamConfig config = PoseSlamConfig::Recommended25D();
+  const double sigma_b = 0.5 * M_PI / 180.0;  // ≫ the chain's own roll/pitch σ
+  config.attitude_bias_sigma_rad = Eigen::Vector2d(sigma_b, 0.5 * sigma_b);
+  const PoseSlam slam = test::RunSlam(s, config);
+  const PoseGraph::Result r = PoseGraphOf(slam).Solve();
+  ASSERT_EQ(r.covariances.size(), slam.size());
+  for (std::size_t i = 0; i < slam.size(); ++i) {
+    // 2.5D registrations leave roll and pitch alone: both back ends hold the same chain there, plus the bias
+    for (int k : {3, 4}) {
+      const double ekf = slam.covariance(i)(k, k), graph = r.covariances[i](k, k);
+      EXPECT_NEAR(graph / ekf, 1.0, 0.05) << "submap " << i << " axis " << k;
+    }
+    EXPECT_GE(r.covariances[i](3, 3), sigma_b * sigma_b);
+    const Matrix6d considered = slam.covariance(i) - slam.state_covariance().block<6, 6>(6 * i, 6 * i);
+    EXPECT_TRUE(considered.isApprox(slam.considered_covariance()));
+  }
+}
+
 }  // namespace
 }  // namespace seatwin::slam
 
