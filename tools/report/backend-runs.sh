@@ -5,7 +5,7 @@
 # to a scratch directory, then copied into the copy), `seatwin eval` on the copy; RUN.<backend>.time holds the
 # user CPU seconds of `seatwin slam`. Then tools/report/backend_tables.py OUT_DIR > OUT_DIR/backends.md.
 # usage: tools/report/backend-runs.sh [--only REGEX] BUILD_DIR OUT_DIR
-#   BACKENDS="ekf graph" (default) or e.g. BACKENDS="graph_rb" (graph + estimate_roll_bias)
+#   BACKENDS="ekf graph" (default; BACKENDS=graph alone: the EKF column is then the run itself) or e.g. BACKENDS="graph_rb" (graph + estimate_roll_bias)
 # The copies share sensors/ and truth/ with RUN by hard links (neither command writes there); every other file
 # is a real copy. Copies already made (RUN.<backend>/metrics.json present) are kept. Never touches RUN itself.
 set -u

@@ -3,7 +3,8 @@
 
 usage: backend_tables.py OUT_DIR [BACKEND_A BACKEND_B]   (default: ekf graph)
 OUT_DIR as tools/report/backend-runs.sh leaves it: OUT_DIR/<scenario>[_seed<N>].<backend>/metrics.json and
-.<backend>.time (user CPU s of `seatwin slam`). Prints Markdown: one row per scenario and seed with both back ends
+.<backend>.time (user CPU s of `seatwin slam`); without a copy RUN.ekf the EKF column is RUN itself (the default
+back end; `seatwin run`'s figures equal `seatwin slam` + `seatwin eval`'s, docs/slam.md), CPU then "–". Prints Markdown: one row per scenario and seed with both back ends
 ("a / b") and the thesis's SLAM-vs-DR change where it has one; then the issue's goals counted over the rows.
 Only the standard library."""
 import json
@@ -18,6 +19,10 @@ from thesis import THESIS, THESIS_METRIC, base_name  # noqa: E402
 
 def load(out, run, be):
     p = os.path.join(out, "%s.%s" % (run, be), "metrics.json")
+    if not os.path.isfile(os.path.join(out, "%s.%s.done" % (run, be))):  # (a copy still being made)
+        p = ""
+    if not os.path.isfile(p) and be == "ekf":
+        p = os.path.join(out, run, "metrics.json")  # the run itself: the EKF is the default back end
     if not os.path.isfile(p):
         return None
     with open(p) as f:
@@ -104,7 +109,8 @@ def main():
         return 2
     out = sys.argv[1]
     bes = sys.argv[2:4] if len(sys.argv) == 4 else ["ekf", "graph"]
-    runs = sorted({d.rsplit(".", 1)[0] for d in os.listdir(out) if re.search(r"\.(%s)$" % "|".join(bes), d)})
+    runs = sorted({d.rsplit(".", 1)[0] for d in os.listdir(out) if re.search(r"\.(%s)$" % "|".join(bes), d)
+                   and os.path.isdir(os.path.join(out, d))})
     print("| scenario | seed | DR ATE m | ATE m %s | removed | RPE slam/dr | CBEE %% vs DR (thesis) | "
           "#Cells %% vs DR (thesis) | map-to-truth m (DR) | NEES | NEES 2-sided | reg. NEES (R) mean, 2-sided | "
           "pICP better | CPU s |" % " / ".join(bes))
