@@ -17,6 +17,7 @@
 ///    Step 3 runs before step 2 so the in-air stripe rays cross the calibrated camera port, not the nominal.
 /// Frames: the camera optical frame C (metres, radians); the boards' frames T (scenes/calib_target.h).
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -34,7 +35,7 @@ inline constexpr const char* kInAirLaserParameterNames[12] = {
 
 /// How many targets of each kind the rendered set holds.
 struct CalibrationSetSize {
-  int in_air_boards = 12;   ///< step 1
+  int in_air_boards = 48;   ///< step 1: the 12 base poses in their four mirror groups (InAirBoardPose)
   int in_air_planes = 5;    ///< step 2
   int water_boards = 8;     ///< step 3
   int water_planes = 5;     ///< step 4 (their boards also feed step 3)
@@ -42,6 +43,12 @@ struct CalibrationSetSize {
   int row_stride = 10;      ///< the stripe detected on every n-th row
   bool cone_family = true;  ///< step 5
 };
+
+/// The pose X_CT of in-air board k of step 1 (any k ≥ 0; the set takes k < in_air_boards): 12 base poses at
+/// 0.45–0.725 m tilted 15–35° about both board axes and shifted so the corners reach the image's edges, then
+/// groups of 12 mirroring them (the board leaning the other way in each part of the image), 12.5 mm farther per
+/// group. The quick set's 7 are k = 0…6, as before the default set grew from 12 to 48 views.
+Eigen::Isometry3d InAirBoardPose(int k);
 
 /// The small set of the CTest (`--quick`): 7 in-air boards, 4 + 4 planes of 4 steps, 5 underwater boards,
 /// every 20th row, no cone family; with QuickNominalScanner (the default one with a 960 × 600 camera, f = 950
@@ -90,6 +97,13 @@ nlohmann::json CompareWithTruth(const nlohmann::json& report, const optics::Lase
 /// scenarios::LaserDescriptionFromYaml reads it back (DescriptionFromJson).
 std::string DescriptionToJson(const optics::LaserScannerConfig& config);
 optics::LaserScannerConfig DescriptionFromJson(const std::string& text, const std::string& file);
+/// Writes `text` to `file` all or nothing: into `file`.tmp.<pid> in the same folder, flushed, closed and checked,
+/// then renamed over `file` (rename(2) replaces it atomically within one file system). On a failed write (a full
+/// disk, a file-size limit) or rename the temporary is removed and `file` keeps what it held: a report, a
+/// description or a manifest is either complete or absent, never truncated.
+/// @throws sim::InputError naming `file`.
+void WriteFileAtomically(const std::filesystem::path& file, const std::string& text);
+
 /// DescriptionFromJson of a file's text (`laser-calibrate --nominal FILE`).
 /// @throws sim::InputError on an unreadable file or a bad description (at its file:line:col).
 optics::LaserScannerConfig DescriptionFromFile(const std::filesystem::path& file);

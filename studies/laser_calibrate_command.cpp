@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
@@ -37,11 +36,7 @@ struct CalibrateOptions {
   int nees = 0;              ///< > 0: that many seeds from `seed`, each rendered and calibrated (--nees)
 };
 
-void WriteFile(const fs::path& p, const std::string& text) {
-  std::ofstream os(p);
-  if (!os) throw sim::InputError(sim::FileLocation{p.string()}, "cannot write " + p.string());
-  os << text;
-}
+void WriteFile(const fs::path& p, const std::string& text) { WriteFileAtomically(p, text); }
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();

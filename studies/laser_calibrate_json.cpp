@@ -1,5 +1,8 @@
 // The scanner description as JSON through its Serialize (laser_calibrate.h): a write archive over nlohmann's
 // ordered JSON (the keys in Serialize's order); read back through the scenarios' YAML reader (JSON is YAML).
+#include <unistd.h>
+
+#include <cstdio>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -64,6 +67,28 @@ std::string DescriptionToJson(const optics::LaserScannerConfig& config) {
 
 optics::LaserScannerConfig DescriptionFromJson(const std::string& text, const std::string& file) {
   return scenarios::LaserDescriptionFromYaml(text, file);
+}
+
+void WriteFileAtomically(const std::filesystem::path& file, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path tmp = file.string() + ".tmp." + std::to_string(::getpid());
+  bool written = false;
+  {
+    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    if (os) {
+      os.write(text.data(), static_cast<std::streamsize>(text.size()));
+      os.flush();
+      os.close();
+      written = !os.fail();
+    }
+  }
+  std::error_code ec;
+  if (written) fs::rename(tmp, file, ec);
+  if (!written || ec) {
+    fs::remove(tmp, ec);
+    throw sim::InputError(sim::FileLocation{file.string()},
+                          "cannot write " + file.string() + (written ? " (rename failed)" : " (write failed)"));
+  }
 }
 
 optics::LaserScannerConfig DescriptionFromFile(const std::filesystem::path& file) {

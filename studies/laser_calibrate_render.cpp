@@ -41,17 +41,23 @@ scenes::ChessboardTarget PlaneTarget() {
   return t;
 }
 
-// board k of a set of views at `z0 + dz·k`: tilted 15–35° about both axes, shifted so the corners reach the
-// image's edges (the poses of tests/sensors/laser/calib_images_test.cpp)
+// board k of a set of views: base pose j = k mod 12 at `z0 + dz·j`, tilted 15–35° about both axes, shifted so the
+// corners reach the image's edges (the poses of tests/sensors/laser/calib_images_test.cpp); group g = k / 12 ≥ 1
+// repeats them mirrored, dz/2 farther per group: the tilt about x_T and the vertical shift reversed when g is odd,
+// the tilt about y_T and the horizontal shift when g & 2 (the same corner of the image seen with the board
+// leaning both ways, as a lab sweeps it; k < 12 are the poses of before)
 Eigen::Isometry3d BoardPose(int k, double z0, double dz, double shift_x, double shift_y) {
   const scenes::ChessboardTarget target;
-  const double ax = (k % 2 ? 1 : -1) * (15.0 + 10.0 * (k % 3)) * kDeg;
-  const double ay = (k % 3 == 0 ? 1 : -1) * (12.0 + 5.0 * (k % 4)) * kDeg;
+  const int j = k % 12, g = k / 12;
+  const double mx = (g & 1) ? -1.0 : 1.0, my = (g & 2) ? -1.0 : 1.0;
+  const double ax = mx * (j % 2 ? 1 : -1) * (15.0 + 10.0 * (j % 3)) * kDeg;
+  const double ay = my * (j % 3 == 0 ? 1 : -1) * (12.0 + 5.0 * (j % 4)) * kDeg;
   const Eigen::Vector3d centre_T(0.5 * 8 * target.square_m, 0.5 * 5 * target.square_m, 0.0);
   Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
   X_WT.linear() =
       (Eigen::AngleAxisd(ax, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(ay, Eigen::Vector3d::UnitY())).matrix();
-  X_WT.translation() = Eigen::Vector3d(shift_x * ((k % 3) - 1), shift_y * (((k / 3) % 3) - 1), z0 + dz * k) -
+  X_WT.translation() = Eigen::Vector3d(my * shift_x * ((j % 3) - 1), mx * shift_y * (((j / 3) % 3) - 1),
+                                       z0 + dz * j + 0.5 * dz * g) -
                        X_WT.linear() * centre_T;
   return X_WT;
 }
@@ -153,7 +159,7 @@ std::vector<Shot> PlanShots(const CalibrationSetSize& size, const optics::LaserS
   (*manifest)["in_air_boards"] = json::array();
   for (int k = 0; k < size.in_air_boards; ++k) {
     std::snprintf(name, sizeof name, "step1_board_%02d.png", k);
-    shots.push_back({name, board, BoardPose(k, 0.45, 0.025, 0.06, 0.05), true, false});
+    shots.push_back({name, board, InAirBoardPose(k), true, false});
     (*manifest)["in_air_boards"].push_back(name);
   }
   (*manifest)["water_boards"] = json::array();
@@ -214,6 +220,8 @@ json TimingJson(const std::vector<Shot>& shots, const std::vector<ShotSeconds>& 
 }
 
 }  // namespace
+
+Eigen::Isometry3d InAirBoardPose(int k) { return BoardPose(k, 0.45, 0.025, 0.06, 0.05); }
 
 optics::LaserScannerConfig QuickNominalScanner() {
   optics::LaserScannerConfig c;
@@ -283,8 +291,8 @@ json RenderCalibrationSet(const optics::LaserScannerConfig& nominal, const optic
       seconds[k] = {t2.wall_s - t0.wall_s, t1.cpu_s - t0.cpu_s, t2.cpu_s - t1.cpu_s};
     }
   });
-  std::ofstream(images_dir / "manifest.json") << manifest.dump(2) << "\n";
-  std::ofstream(images_dir / "nominal.json") << DescriptionToJson(nominal);
+  WriteFileAtomically(images_dir / "nominal.json", DescriptionToJson(nominal));
+  WriteFileAtomically(images_dir / "manifest.json", manifest.dump(2) + "\n");  // last: the set is complete
   return TimingJson(shots, seconds);
 }
 

@@ -2,8 +2,11 @@
 // truth scanner and calibrated from its images alone; the same calibration from the images with the truth deleted,
 // byte for byte; the description's JSON round trip; the stripe filter of sensors/laser/calib_stripes.h.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <cmath>
+#include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,8 +14,11 @@
 #include <sstream>
 #include <string>
 
+#include "optics/calib_camera_in_air.h"
 #include "optics/cone_family.h"
+#include "optics/pinhole.h"
 #include "sensors/laser/calib_stripes.h"
+#include "sim/error.h"
 #include "sim/rng.h"
 #include "studies/laser_calibrate.h"
 #include "test_utils/cli.h"
@@ -117,6 +123,81 @@ TEST(LaserCalibrate, TheDescriptionsJsonRoundTrips) {
   EXPECT_GE(tilt, 1.0 - 1e-9);
   EXPECT_LE(tilt, 3.0 + 1e-9);
   EXPECT_LE(std::abs(c.laser_port.inner_offset_m - n.laser_port.inner_offset_m), 0.005);
+}
+
+// The default set's step 1 pins the principal point and the focal lengths twice as well as the 12 views of before
+// (docs/laser.md §11, "The prism angle's ratio"): at default seed 2 the estimate's cx, cy (off by 0.17, 0.44 px;
+// +0.6σ, +2.3σ) alone cost 0.012° of the 64° angle (the truth with them swapped in), as much as the noise floor
+// (0.012°), so the angle was 2.0× the true calibration's; an excess ∝ σ must halve to reach 1.5×, i.e. 4× the
+// views. Synthetic corners: the default camera's exact projection of the set's boards plus 0.03 px Gaussian noise
+// per coordinate (the rendered detections' 0.042 px rms of |r|), calibrateCamera's covariance; this reproduces the
+// rendered 12-view σ(fx, fy, cx, cy) of 0.19, 0.19, 0.28, 0.19 px (report.json, seed 2).
+TEST(LaserCalibrate, TheDefaultInAirSetPinsThePrincipalPoint) {
+  const optics::LaserScannerConfig nominal;
+  const optics::Pinhole pinhole(nominal.camera.ToIntrinsics());
+  const studies::CalibrationSetSize size;
+  std::vector<Eigen::Vector3d> P_T;
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 9; ++x) P_T.emplace_back(0.03 * x, 0.03 * y, 0.0);
+  const auto sigmas = [&](int views) {
+    sim::Rng rng(1, sim::StreamId("test.in_air_set"), 0);
+    std::vector<std::vector<Eigen::Vector3d>> points;
+    std::vector<std::vector<Eigen::Vector2d>> corners;
+    for (int k = 0; k < views; ++k) {
+      const Eigen::Isometry3d X_CT = studies::InAirBoardPose(k);
+      std::vector<Eigen::Vector2d> uv;
+      for (const Eigen::Vector3d& p : P_T) {
+        const Eigen::Vector3d X = X_CT * p;
+        const Eigen::Vector2d px = pinhole.ToPixel(X.head<2>() / X.z());
+        EXPECT_TRUE(pinhole.InImage(px)) << "view " << k;
+        uv.push_back(px + Eigen::Vector2d(rng.Normal(0.0, 0.03), rng.Normal(0.0, 0.03)));
+      }
+      points.push_back(P_T);
+      corners.push_back(uv);
+    }
+    const auto r = optics::CalibrateCameraInAir(points, corners, nominal.camera.width_px, nominal.camera.height_px);
+    return Eigen::Vector4d(r.covariance.diagonal().head<4>().cwiseSqrt());
+  };
+  const Eigen::Vector4d before = sigmas(12), now = sigmas(size.in_air_boards);
+  std::printf("[figure] sigma(fx, fy, cx, cy) px: 12 views %.3f %.3f %.3f %.3f; %d views %.3f %.3f %.3f %.3f\n",
+              before[0], before[1], before[2], before[3], size.in_air_boards, now[0], now[1], now[2], now[3]);
+  EXPECT_GT(before[2], 0.25);  // the old set's weak cx, as rendered
+  for (int i = 0; i < 4; ++i) EXPECT_LE(now[i], 0.55 * before[i]) << i;
+  EXPECT_LE(now[2], 0.15);
+  EXPECT_LE(now[3], 0.15);
+}
+
+// WriteFileAtomically (the command's reports, descriptions and the set's manifest): a write that fails half-way
+// (here at a 4 KiB file-size limit, EFBIG with SIGXFSZ ignored) throws, leaves the file as it was (a complete
+// earlier version) and no temporary beside it; the old in-place write truncated the file to 4 KiB and returned
+TEST(LaserCalibrate, AFailedWriteLeavesTheEarlierFileWholeAndNoTemporary) {
+  const fs::path dir = FreshTempDir("laser_calibrate_atomic");
+  const fs::path file = dir / "report.json";
+  studies::WriteFileAtomically(file, "{\"complete\": true}\n");
+  EXPECT_EQ(Read(file), "{\"complete\": true}\n");
+  const std::string big(1 << 20, 'x');
+  rlimit old{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+  rlimit small = old;
+  small.rlim_cur = 4096;
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  bool threw = false;
+  try {
+    studies::WriteFileAtomically(file, big);
+  } catch (const sim::InputError& e) {
+    threw = std::string(e.what()).find(file.string()) != std::string::npos;
+  }
+  setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_TRUE(threw);
+  EXPECT_EQ(Read(file), "{\"complete\": true}\n");
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1);  // no temporary left
+  // and a write that succeeds replaces the file whole
+  studies::WriteFileAtomically(file, big);
+  EXPECT_EQ(Read(file), big);
 }
 
 // the stripe filter keeps the detections on the stripe's curve and drops the rows where another pixel won:
