@@ -157,11 +157,12 @@ std::vector<Shot> PlanShots(const CalibrationSetSize& size, const optics::LaserS
   const scenes::ChessboardTarget board;
   char name[64];
   (*manifest)["in_air_boards"] = json::array();
-  for (int k = 0; k < size.in_air_boards; ++k) {
+  const auto in_air_board = [&](int k) {
     std::snprintf(name, sizeof name, "step1_board_%02d.png", k);
     shots.push_back({name, board, InAirBoardPose(k), true, false});
     (*manifest)["in_air_boards"].push_back(name);
-  }
+  };
+  for (int k = 0; k < std::min(size.in_air_boards, 12); ++k) in_air_board(k);
   (*manifest)["water_boards"] = json::array();
   for (int k = 0; k < size.water_boards; ++k) {
     std::snprintf(name, sizeof name, "step3_board_%02d.png", k);
@@ -189,6 +190,9 @@ std::vector<Shot> PlanShots(const CalibrationSetSize& size, const optics::LaserS
       (*manifest)[key].push_back(plane);
     }
   }
+  // the in-air boards beyond the 12 base poses last: every other image keeps its index (its noise stream) of the
+  // 12-view set of before
+  for (int k = 12; k < size.in_air_boards; ++k) in_air_board(k);
   return shots;
 }
 
