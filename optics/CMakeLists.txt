@@ -15,6 +15,7 @@ seatwin_add_module(optics
     calib_laser_viewport.cpp
     calib_laser_in_air.cpp
     calib_laser_joint.cpp
+    corner_phase_model.cpp
     calib_camera_in_air.cpp  # the only OpenCV user (chessboard corners, calibrateCamera)
     sheet_surfaces.cpp
     triangulation.cpp

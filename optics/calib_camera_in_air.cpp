@@ -46,11 +46,12 @@ Eigen::Isometry3d PoseOf(const cv::Mat& rvec, const cv::Mat& tvec) {
 }
 
 // the 9 × 9 covariance of (fx, fy, cx, cy, k1, k2, p1, p2, k3): Σ_v [J_kᵀJ_k − J_kᵀJ_p (J_pᵀJ_p)⁻¹ J_pᵀJ_k]
-// over the views (J_k, J_p the reprojection Jacobians in the intrinsics and the view's 6 pose parameters)
+// over the views (J_k, J_p the reprojection Jacobians in the intrinsics and the view's 6 pose parameters);
+// σ̂² from the residuals with the intrinsics, the poses and `model_terms` other fitted values counted
 Eigen::Matrix<double, 9, 9> IntrinsicsCovariance(const std::vector<std::vector<cv::Point3f>>& obj,
                                                  const std::vector<std::vector<cv::Point2f>>& img, const cv::Mat& K,
                                                  const cv::Mat& dist, const std::vector<cv::Mat>& rvecs,
-                                                 const std::vector<cv::Mat>& tvecs) {
+                                                 const std::vector<cv::Mat>& tvecs, int model_terms) {
   Eigen::Matrix<double, 9, 9> S = Eigen::Matrix<double, 9, 9>::Zero();
   double sum_r2 = 0.0;
   int rows = 0;
@@ -70,7 +71,7 @@ Eigen::Matrix<double, 9, 9> IntrinsicsCovariance(const std::vector<std::vector<c
     const Eigen::Matrix<double, 6, 9> Hpk = Jp.transpose() * Jk;
     S += Jk.transpose() * Jk - Hpk.transpose() * Hpp.ldlt().solve(Hpk);
   }
-  const double sigma2 = sum_r2 / std::max(1, rows - 9 - 6 * static_cast<int>(obj.size()));
+  const double sigma2 = sum_r2 / std::max(1, rows - 9 - 6 * static_cast<int>(obj.size()) - model_terms);
   return sigma2 * S.inverse();
 }
 
@@ -108,15 +109,12 @@ ChessboardDetection DetectChessboardCorners(const GrayImageView& image, int corn
   return d;
 }
 
-InAirCameraCalibration CalibrateCameraInAir(const std::vector<std::vector<Eigen::Vector3d>>& points_T,
-                                            const std::vector<std::vector<Eigen::Vector2d>>& corners_px, int width_px,
-                                            int height_px) {
-  std::vector<std::vector<cv::Point3f>> obj(points_T.size());
-  std::vector<std::vector<cv::Point2f>> img(corners_px.size());
-  for (size_t k = 0; k < points_T.size(); ++k) {
-    for (const auto& p : points_T[k]) obj[k].emplace_back(p.x(), p.y(), p.z());
-    for (const auto& u : corners_px[k]) img[k].emplace_back(u.x(), u.y());
-  }
+namespace {
+
+// one cv::calibrateCamera over the corners (cv types), its covariance with `model_terms` more fitted values
+InAirCameraCalibration CalibrateOnce(const std::vector<std::vector<cv::Point3f>>& obj,
+                                     const std::vector<std::vector<cv::Point2f>>& img, int width_px, int height_px,
+                                     int model_terms) {
   cv::Mat K, dist, std_intr, std_extr, per_view;
   std::vector<cv::Mat> rvecs, tvecs;
   InAirCameraCalibration r;
@@ -135,11 +133,69 @@ InAirCameraCalibration CalibrateCameraInAir(const std::vector<std::vector<Eigen:
   r.intrinsics.p2 = dist.at<double>(3);
   r.intrinsics.k3 = dist.at<double>(4);
   for (int i = 0; i < 9; ++i) r.sigma(i) = std_intr.at<double>(i);
-  r.covariance = IntrinsicsCovariance(obj, img, K, dist, rvecs, tvecs);
+  r.covariance = IntrinsicsCovariance(obj, img, K, dist, rvecs, tvecs, model_terms);
   for (size_t k = 0; k < rvecs.size(); ++k) {
     r.X_CT.push_back(PoseOf(rvecs[k], tvecs[k]));
     r.per_view_rms_px.push_back(per_view.at<double>(static_cast<int>(k)));
   }
+  return r;
+}
+
+// (C1) fitted to the residuals of the detections `uv` against the reprojections of calibration `r`, at the
+// reprojections (sites: their phase and grid-line directions)
+CornerPhaseModel FitCornerModel(const InAirCameraCalibration& r,
+                                const std::vector<std::vector<Eigen::Vector3d>>& points_T,
+                                const std::vector<std::vector<Eigen::Vector2d>>& uv, int nx, int ny) {
+  const Pinhole camera(r.intrinsics);
+  std::vector<CornerSite> sites;
+  std::vector<Eigen::Vector2d> residuals;
+  for (size_t v = 0; v < uv.size(); ++v) {
+    std::vector<Eigen::Vector2d> proj;
+    for (const Eigen::Vector3d& p_T : points_T[v]) {
+      const Eigen::Vector3d p_C = r.X_CT[v] * p_T;
+      proj.push_back(camera.ToPixel(p_C.head<2>() / p_C.z()));
+    }
+    const std::vector<Eigen::Vector2d> theta = GridLineDirections(proj, nx, ny);
+    for (size_t i = 0; i < proj.size(); ++i) {
+      sites.push_back({proj[i], theta[i].x(), theta[i].y()});
+      residuals.push_back(uv[v][i] - proj[i]);
+    }
+  }
+  return FitCornerPhaseModel(sites, residuals);
+}
+
+std::vector<std::vector<cv::Point2f>> ToCv(const std::vector<std::vector<Eigen::Vector2d>>& uv) {
+  std::vector<std::vector<cv::Point2f>> img(uv.size());
+  for (size_t k = 0; k < uv.size(); ++k)
+    for (const auto& u : uv[k]) img[k].emplace_back(u.x(), u.y());
+  return img;
+}
+
+}  // namespace
+
+InAirCameraCalibration CalibrateCameraInAir(const std::vector<std::vector<Eigen::Vector3d>>& points_T,
+                                            const std::vector<std::vector<Eigen::Vector2d>>& corners_px, int width_px,
+                                            int height_px, const InAirCalibrationOptions& options) {
+  std::vector<std::vector<cv::Point3f>> obj(points_T.size());
+  for (size_t k = 0; k < points_T.size(); ++k)
+    for (const auto& p : points_T[k]) obj[k].emplace_back(p.x(), p.y(), p.z());
+  InAirCameraCalibration r = CalibrateOnce(obj, ToCv(corners_px), width_px, height_px, 0);
+  const double rms_given = r.rms_px;
+  const int nx = options.corners_x, ny = options.corners_y;
+  size_t corners = 0;
+  for (const auto& view : corners_px) corners += view.size();
+  const bool grid = nx > 0 && ny > 0 &&
+                    corners >= static_cast<size_t>(options.min_corners_per_term) * kCornerPhaseTerms;
+  for (int pass = 0; grid && pass < options.corner_passes; ++pass) {
+    // (C1) at the latest reprojections, then every view's detections corrected by (C2) and calibrated again
+    const CornerPhaseModel model = FitCornerModel(r, points_T, corners_px, nx, ny);
+    std::vector<std::vector<Eigen::Vector2d>> corrected;
+    for (const auto& view : corners_px) corrected.push_back(CorrectGridCorners(model, view, nx, ny));
+    r = CalibrateOnce(obj, ToCv(corrected), width_px, height_px, 2 * kCornerPhaseTerms);
+    r.corner_model = model;
+    r.corners_corrected = true;
+  }
+  r.rms_uncorrected_px = rms_given;
   return r;
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "optics/corner_phase_model.h"
 #include "optics/pinhole.h"
 
 namespace seatwin::optics {
@@ -58,6 +59,18 @@ struct ChessboardDetectorOptions {
 ChessboardDetection DetectChessboardCorners(const GrayImageView& image, int corners_x, int corners_y,
                                             const ChessboardDetectorOptions& options = {});
 
+/// Step 1's options.
+struct InAirCalibrationOptions {
+  /// > 0 (both): every view is a corners_x × corners_y grid (x fastest) and the detector's pixel-locking error
+  /// (corner_phase_model.h, (C1)) is fitted to the reprojection residuals and removed from the corners (C2),
+  /// then the camera is calibrated again (`corner_passes` times); 0: the corners as given
+  int corners_x = 0, corners_y = 0;
+  int corner_passes = 3;
+  /// the model is fitted only from ≥ this many corners per coefficient and axis (≥ 20 · 45 = 900 corners, 17
+  /// views of a 9 × 6 board): fewer leave its coefficients noisy enough to add as much error as they remove
+  int min_corners_per_term = 20;
+};
+
 /// Result of step 1.
 struct InAirCameraCalibration {
   PinholeIntrinsics intrinsics;
@@ -66,20 +79,24 @@ struct InAirCameraCalibration {
   Eigen::Matrix<double, 9, 1> sigma = Eigen::Matrix<double, 9, 1>::Zero();
   /// the full covariance of the same 9 (σ̂²·S⁻¹, S the reprojection normal matrix with each view's pose
   /// eliminated by its Schur complement; cv::projectPoints' Jacobians at the estimate, σ̂² = Σ|r|²/(2N − 9 −
-  /// 6V)): its diagonal is σ² (the correlations, e.g. of fx with fy and of k1, k2, k3, are what the later
-  /// steps' covariance propagation needs)
+  /// 6V − 90 when the corner model is fitted)): its diagonal is σ² (the correlations, e.g. of fx with fy and of k1, k2,
+  /// k3, are what the later steps' covariance propagation needs)
   Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Zero();
-  double rms_px = 0.0;                  ///< reprojection rms over all corners
+  double rms_px = 0.0;                  ///< reprojection rms over all corners (the corrected ones, if corrected)
+  double rms_uncorrected_px = 0.0;      ///< the same of the corners as given (the first calibration)
+  bool corners_corrected = false;       ///< the detector error model was fitted and removed
+  CornerPhaseModel corner_model;        ///< its (C1) (zero when not fitted): apply to the other steps' corners
   std::vector<Eigen::Isometry3d> X_CT;  ///< per view
   std::vector<double> per_view_rms_px;  ///< per view
 };
 
 /// cv::calibrateCamera (Zhang's closed form, then LM on the reprojection error u(K, dist, X_CT; p_T) − ũ)
-/// over the views' corners, with distortion (k1, k2, p1, p2, k3) as in pinhole.h.
-/// @pre points_T.size() == corners_px.size() ≥ 3, each pair of equal size ≥ 4
+/// over the views' corners, with distortion (k1, k2, p1, p2, k3) as in pinhole.h; with the options' grid, the
+/// corners' pixel-locking error fitted (C1) at the reprojections of the previous pass and removed (C2).
+/// @pre points_T.size() == corners_px.size() ≥ 3, each pair of equal size ≥ 4 (= corners_x·corners_y with a grid)
 InAirCameraCalibration CalibrateCameraInAir(const std::vector<std::vector<Eigen::Vector3d>>& points_T,
                                             const std::vector<std::vector<Eigen::Vector2d>>& corners_px, int width_px,
-                                            int height_px);
+                                            int height_px, const InAirCalibrationOptions& options = {});
 
 /// The board pose X_CT of one view from its corners by cv::solvePnP (iterative, the pinhole with its
 /// distortion, no port): exact in air, a start for the underwater steps (the port's magnification makes it

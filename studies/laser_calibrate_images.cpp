@@ -100,14 +100,18 @@ CalibrationSet ReadSet(const fs::path& dir) {
   return s;
 }
 
-// corners of every listed image (in parallel: each image's detection is its own)
+// corners of every listed image (in parallel: each image's detection is its own), corrected by step 1's
+// detector error model when given (corner_phase_model.h (C2))
 std::vector<optics::ChessboardDetection> DetectBoards(const CalibrationSet& s, const std::vector<std::string>& files,
-                                                      const BoardSpec& b, int threads) {
+                                                      const BoardSpec& b, int threads,
+                                                      const optics::CornerPhaseModel* model = nullptr) {
   std::vector<optics::ChessboardDetection> out(files.size());
   sim::ParallelFor(threads, files.size(), 1, [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) {
       const optics::GrayImage im = optics::ReadGrayImage((s.dir / files[k]).string());
       out[k] = optics::DetectChessboardCorners(im.view(), b.corners_x, b.corners_y);
+      if (model != nullptr && out[k].found)
+        out[k].corners_px = optics::CorrectGridCorners(*model, out[k].corners_px, b.corners_x, b.corners_y);
     }
   });
   return out;
@@ -139,9 +143,14 @@ optics::InAirCameraCalibration Step1(const CalibrationSet& s, int threads, json*
   if (P_T.size() < 3)
     throw sim::InputError(sim::FileLocation{s.manifest_file.string()}, "in_air_boards", "≥ 3 boards found",
                           std::to_string(P_T.size()));
-  const auto r = optics::CalibrateCameraInAir(P_T, uv, s.nominal.camera.width_px, s.nominal.camera.height_px);
-  (*report)["steps"]["1_camera_in_air"] = {
-      {"rms", r.rms_px}, {"unit", "px"}, {"views", P_T.size()}, {"views_listed", files.size()}};
+  const auto r = optics::CalibrateCameraInAir(P_T, uv, s.nominal.camera.width_px, s.nominal.camera.height_px,
+                                              {.corners_x = s.board.corners_x, .corners_y = s.board.corners_y});
+  (*report)["steps"]["1_camera_in_air"] = {{"rms", r.rms_px},
+                                           {"rms_uncorrected", r.rms_uncorrected_px},
+                                           {"corners_corrected", r.corners_corrected},
+                                           {"unit", "px"},
+                                           {"views", P_T.size()},
+                                           {"views_listed", files.size()}};
   return r;
 }
 
@@ -211,12 +220,14 @@ struct Step3Out {
 
 // step 3 (§4.1.3): Ω_C from the underwater boards and the underwater planes' boards (whose poses locate the
 // planes of step 4), from the nominal port and PnP starts through step 1's intrinsics
-Step3Out Step3(const CalibrationSet& s, const optics::PinholeIntrinsics& k, int threads,
+Step3Out Step3(const CalibrationSet& s, const optics::InAirCameraCalibration& s1, int threads,
                std::vector<LocatedPlane>* water_planes, json* report) {
+  const optics::PinholeIntrinsics& k = s1.intrinsics;
   const std::vector<std::string> boards = Files(Key(s.manifest, "water_boards", s.manifest_file));
   const std::vector<std::string> plane_boards = PlaneBoardFiles(s, "water_planes");
-  const auto found_boards = DetectBoards(s, boards, s.board, threads);
-  const auto found_planes = DetectBoards(s, plane_boards, s.plane_board, threads);
+  const optics::CornerPhaseModel* model = s1.corners_corrected ? &s1.corner_model : nullptr;
+  const auto found_boards = DetectBoards(s, boards, s.board, threads, model);
+  const auto found_planes = DetectBoards(s, plane_boards, s.plane_board, threads, model);
   Step3Out out;
   const auto add = [&](const optics::ChessboardDetection& d, const BoardSpec& b) {
     optics::ChessboardView v{d.corners_px, b.P_T, {}};
@@ -253,10 +264,11 @@ Step3Out Step3(const CalibrationSet& s, const optics::PinholeIntrinsics& k, int 
 }
 
 // the in-air planes located by their boards seen through the calibrated Ω_C in air (c: its (u, v, d))
-std::vector<LocatedPlane> LocateInAirPlanes(const CalibrationSet& s, const optics::PinholeIntrinsics& k,
+std::vector<LocatedPlane> LocateInAirPlanes(const CalibrationSet& s, const optics::InAirCameraCalibration& s1,
                                             const Eigen::Vector3d& c, int threads) {
+  const optics::PinholeIntrinsics& k = s1.intrinsics;
   const std::vector<std::string> files = PlaneBoardFiles(s, "in_air_planes");
-  const auto found = DetectBoards(s, files, s.plane_board, threads);
+  const auto found = DetectBoards(s, files, s.plane_board, threads, s1.corners_corrected ? &s1.corner_model : nullptr);
   const optics::FlatPortGeometry port_in_air = CameraPortOf(s, c, true);
   std::vector<LocatedPlane> out(files.size());
   for (size_t i = 0; i < files.size(); ++i) {
@@ -688,12 +700,12 @@ CalibrationFromImages CalibrateSet(const CalibrationSet& s, int threads) {
   timer.Lap("step1_s");
   // step 3 (and the underwater planes)
   std::vector<LocatedPlane> water_planes;
-  const Step3Out s3 = Step3(s, k, threads, &water_planes, &report);
+  const Step3Out s3 = Step3(s, s1, threads, &water_planes, &report);
   est.camera_port = {s3.r.port.normal, s3.r.port.inner_offset_m, s3.r.port.thickness_m, s3.r.port.n_glass};
   const Eigen::Vector3d c = s3.r.parameters.head<3>();
   timer.Lap("step3_s");
   // the stripe points of steps 2 and 4 through the calibrated camera, in air and in water
-  const std::vector<LocatedPlane> air_planes = LocateInAirPlanes(s, k, c, threads);
+  const std::vector<LocatedPlane> air_planes = LocateInAirPlanes(s, s1, c, threads);
   const optics::RefractiveCamera air_camera(k, CameraPortOf(s, c, true)), water_camera(k, CameraPortOf(s, c, false));
   const std::vector<StripeRecord> air = StripePoints(s, "in_air_planes", air_planes, air_camera, threads);
   const std::vector<StripeRecord> water = StripePoints(s, "water_planes", water_planes, water_camera, threads);

@@ -7,5 +7,6 @@ seatwin_add_test(optics_test
     calib_camera_viewport_test.cpp
     calib_laser_viewport_test.cpp
     calib_laser_in_air_test.cpp
+    corner_phase_model_test.cpp
   LIBS seatwin::optics Ceres::ceres
   LABELS unit)

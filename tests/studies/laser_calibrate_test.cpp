@@ -167,6 +167,92 @@ TEST(LaserCalibrate, TheDefaultInAirSetPinsThePrincipalPoint) {
   EXPECT_LE(now[3], 0.15);
 }
 
+// Step 1's detector error model makes its covariance honest (docs/laser.md §9.5). The generating process, written
+// here apart from optics/corner_phase_model.h: each of a corner's two grid lines pulls its detection towards the
+// pixel grid along each image axis in proportion to how square the line's normal is to that axis,
+//   e_u = A·Σ_lines n_u²·[sin 2πφ_u + 0.1 sin 4πφ_u] + N(0, σ²),  e_v likewise in φ_v, n_v,
+// A = 0.05 px (0.036 px rms, about the rendered default camera's 0.042), σ = 0.014 px (what the image noise
+// adds); its second harmonic lies outside the model's span. The first 24 views of the default set (900 corners
+// are needed), 8 sub-pixel shifts of the principal point (every corner's phase changed, nothing else): the
+// independent-error covariance of the raw corners understates the scatter of fx, fy (as rendered with 48
+// views: sd 0.15 px against σ 0.096 px); with the model fitted and removed (2 passes) it does not. ≈ 6 CPU-s.
+TEST(LaserCalibrate, TheCornerModelMakesStepOnesCovarianceHonest) {
+  const optics::LaserScannerConfig nominal;
+  std::vector<Eigen::Vector3d> P_T;
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 9; ++x) P_T.emplace_back(0.03 * x, 0.03 * y, 0.0);
+  const double shifts[8][2] = {{0.37, 0.61}, {0.71, 0.23}, {0.13, 0.82}, {0.55, 0.07},
+                               {0.91, 0.44}, {0.29, 0.33}, {0.66, 0.91}, {0.04, 0.49}};
+  double z2_raw = 0.0, z2_fixed = 0.0, z_fixed = 0.0, e2_raw = 0.0, e2_fixed = 0.0;
+  int n = 0, corners = 0;
+  for (int j = 0; j < 8; ++j) {
+    optics::PinholeIntrinsics K = nominal.camera.ToIntrinsics();
+    K.cx_px += shifts[j][0];
+    K.cy_px += shifts[j][1];
+    const optics::Pinhole pinhole(K);
+    sim::Rng rng(1, sim::StreamId("test.corner_lock"), static_cast<std::uint64_t>(j));
+    std::vector<std::vector<Eigen::Vector3d>> points;
+    std::vector<std::vector<Eigen::Vector2d>> detected, truth;
+    for (int k = 0; k < 24; ++k) {
+      const Eigen::Isometry3d X_CT = studies::InAirBoardPose(k);
+      std::vector<Eigen::Vector2d> uv, du;
+      for (const Eigen::Vector3d& p : P_T) {
+        const auto px = [&](const Eigen::Vector3d& q) {
+          const Eigen::Vector3d X = X_CT * q;
+          return pinhole.ToPixel(X.head<2>() / X.z());
+        };
+        const Eigen::Vector2d u = px(p);
+        const Eigen::Vector2d phi = u - u.array().round().matrix();
+        Eigen::Vector2d e = Eigen::Vector2d::Zero();
+        for (const Eigen::Vector3d& along : {Eigen::Vector3d(1e-3, 0, 0), Eigen::Vector3d(0, 1e-3, 0)}) {
+          const Eigen::Vector2d d = (px(p + along) - u).normalized();
+          const Eigen::Vector2d normal(-d.y(), d.x());
+          for (int a = 0; a < 2; ++a)
+            e(a) += 0.05 * normal(a) * normal(a) *
+                    (std::sin(2.0 * M_PI * phi(a)) + 0.1 * std::sin(4.0 * M_PI * phi(a)));
+        }
+        uv.push_back(u + e + Eigen::Vector2d(rng.Normal(0.0, 0.014), rng.Normal(0.0, 0.014)));
+        du.push_back(u);
+      }
+      points.push_back(P_T);
+      detected.push_back(uv);
+      truth.push_back(du);
+    }
+    const auto raw = optics::CalibrateCameraInAir(points, detected, K.width_px, K.height_px);
+    const auto fixed = optics::CalibrateCameraInAir(points, detected, K.width_px, K.height_px,
+                                                    {.corners_x = 9, .corners_y = 6, .corner_passes = 2});
+    ASSERT_TRUE(fixed.corners_corrected);
+    ASSERT_FALSE(raw.corners_corrected);
+    const double truth_f[2] = {K.fx_px, K.fy_px}, raw_f[2] = {raw.intrinsics.fx_px, raw.intrinsics.fy_px},
+                 fixed_f[2] = {fixed.intrinsics.fx_px, fixed.intrinsics.fy_px};
+    for (int i = 0; i < 2; ++i) {
+      const double zr = (raw_f[i] - truth_f[i]) / std::sqrt(raw.covariance(i, i));
+      const double zf = (fixed_f[i] - truth_f[i]) / std::sqrt(fixed.covariance(i, i));
+      z2_raw += zr * zr;
+      z2_fixed += zf * zf;
+      z_fixed += zf;
+      ++n;
+    }
+    for (size_t v = 0; v < detected.size(); ++v) {
+      const auto c = optics::CorrectGridCorners(fixed.corner_model, detected[v], 9, 6);
+      for (size_t i = 0; i < c.size(); ++i, ++corners) {
+        e2_raw += (detected[v][i] - truth[v][i]).squaredNorm();
+        e2_fixed += (c[i] - truth[v][i]).squaredNorm();
+      }
+    }
+  }
+  const double rms_z_raw = std::sqrt(z2_raw / n), rms_z_fixed = std::sqrt(z2_fixed / n);
+  std::printf(
+      "[figure] step 1 fx, fy error/sigma over 8 phase shifts, rms: raw %.2f, corrected %.2f (mean %+.2f); "
+      "corner error rms %.4f -> %.4f px\n",
+      rms_z_raw, rms_z_fixed, z_fixed / n, std::sqrt(e2_raw / corners), std::sqrt(e2_fixed / corners));
+  EXPECT_GT(rms_z_raw, 1.5);  // the independent-error covariance of the raw corners is overconfident
+  EXPECT_GT(rms_z_fixed, 0.5);
+  EXPECT_LT(rms_z_fixed, 1.5);
+  EXPECT_LT(std::abs(z_fixed / n), 0.8);
+  EXPECT_LT(std::sqrt(e2_fixed / corners), 0.6 * std::sqrt(e2_raw / corners));
+}
+
 // WriteFileAtomically (the command's reports, descriptions and the set's manifest): a write that fails half-way
 // (here at a 4 KiB file-size limit, EFBIG with SIGXFSZ ignored) throws, leaves the file as it was (a complete
 // earlier version) and no temporary beside it; the old in-place write truncated the file to 4 KiB and returned
