@@ -8,13 +8,17 @@
 // within 0.3 m of a way-point. --fast: the scanner binned 8 × 8, 128 fan rays, every 100th mirror step (a scan
 // 0.56 s) — cheaper images, a sparser map. --calib-error-mm D: the scanner's believed optical frame is off by
 // D mm along its x axis (a scanner–arm miscalibration); the clearance statistics show its effect.
+// The CSV gets one line per episode, flushed as the episode ends (a stopped run keeps its finished episodes); wall_s
+// and the planning times are wall-clock (load-dependent), cpu_s the episode's CPU time (it runs on one thread).
 // Not in CI. Usage: seatwin-manip-mc [--scenario FILE] [--episodes N] [--first-seed S] [--unknown free|occupied]
 //                   [--guard-s A] [--fast] [--calib-error-mm D] [--csv FILE]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -83,7 +87,9 @@ int Run(const Options& o) {
     std::fprintf(
         csv,
         "episode,seed,reached,transits,collision_steps,replans,min_clearance_m,plans,holds,wall_s,plan_median_s,"
-        "plan_max_s\n");
+        "plan_max_s,cpu_s\n");
+  // the scanner's triangulator (its sheets' calibration, ~1 s) is a constant of the run: built once
+  std::shared_ptr<const optics::StripeTriangulator> triangulator;
   int successes = 0, collided = 0, replans = 0;
   std::vector<double> plan_s, clearance;
   for (int e = 0; e < o.episodes; ++e) {
@@ -95,9 +101,13 @@ int Run(const Options& o) {
     if (o.guard_s >= 0.0) c.observe_ahead_s = o.guard_s;
     if (o.fast) c.scanner.laser = sensors::laser::BinnedScannerConfig(8, 128, 100, 50.0);
     c.scanner_mount_error.translation().x() = 1e-3 * o.calib_error_mm;
+    if (!triangulator) triangulator = manip::ScannerLoop::MakeTriangulator(c.scanner, "manipulator.scanner.laser");
+    c.scanner_triangulator = triangulator;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t cpu0 = std::clock();
     const manip::EpisodeResult r = manip::RunEpisode(c, arm, pan_tilt);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;  // the episode runs on one thread
     int reached = 0, ep_replans = 0;
     for (const manip::TransitResult& t : r.transits) {
       reached += t.reached && t.error_m < 0.005 && t.error_deg < 1.0;
@@ -111,15 +121,15 @@ int Run(const Options& o) {
     // this episode's planning wall times, so that a run stopped before its summary still gives them
     const double ep_plan_median_s = Percentile(r.plan_wall_s, 0.5), ep_plan_max_s = Percentile(r.plan_wall_s, 1.0);
     std::printf(
-        "episode %d seed %llu: %d/%zu reached, %d collision steps, %d replans, clearance %.4f m, %d holds, %.1f s, "
-        "planning median %.4f s, max %.4f s\n",
+        "episode %d seed %llu: %d/%zu reached, %d collision steps, %d replans, clearance %.4f m, %d holds, %.1f s "
+        "(CPU %.1f s), planning median %.4f s, max %.4f s\n",
         e, static_cast<unsigned long long>(c.seed), reached, r.transits.size(), r.collision_steps, ep_replans,
-        r.min_clearance_m, r.holds, wall, ep_plan_median_s, ep_plan_max_s);
+        r.min_clearance_m, r.holds, wall, cpu, ep_plan_median_s, ep_plan_max_s);
     std::fflush(stdout);
     if (csv) {
-      std::fprintf(csv, "%d,%llu,%d,%zu,%d,%d,%.6f,%d,%d,%.3f,%.6f,%.6f\n", e, static_cast<unsigned long long>(c.seed),
-                   reached, r.transits.size(), r.collision_steps, ep_replans, r.min_clearance_m, r.plans, r.holds, wall,
-                   ep_plan_median_s, ep_plan_max_s);
+      std::fprintf(csv, "%d,%llu,%d,%zu,%d,%d,%.6f,%d,%d,%.3f,%.6f,%.6f,%.2f\n", e,
+                   static_cast<unsigned long long>(c.seed), reached, r.transits.size(), r.collision_steps, ep_replans,
+                   r.min_clearance_m, r.plans, r.holds, wall, ep_plan_median_s, ep_plan_max_s, cpu);
       std::fflush(csv);
     }
   }

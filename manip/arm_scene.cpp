@@ -1,6 +1,7 @@
 #include "manip/arm_scene.h"
 
 #include <cmath>
+#include <limits>
 
 #include "scenes/mesh_builders.h"
 
@@ -69,8 +70,9 @@ std::vector<render::Hit> Scan(const render::PosedScene& scene, const Eigen::Isom
   return hits;
 }
 
-bool InsideShape(const LinkShape& shape, const Eigen::Isometry3d& X_WS, const Eigen::Vector3d& p_W, double margin_m) {
-  const Eigen::Vector3d p_S = X_WS.inverse() * p_W;
+namespace {
+
+bool InsideShapeS(const LinkShape& shape, const Eigen::Vector3d& p_S, double margin_m) {
   switch (shape.kind) {
     case ShapeKind::kBox: return (p_S.cwiseAbs() - shape.size / 2).maxCoeff() <= margin_m;
     case ShapeKind::kCylinder:
@@ -80,17 +82,52 @@ bool InsideShape(const LinkShape& shape, const Eigen::Isometry3d& X_WS, const Ei
   return false;
 }
 
+}  // namespace
+
+bool InsideShape(const LinkShape& shape, const Eigen::Isometry3d& X_WS, const Eigen::Vector3d& p_W, double margin_m) {
+  return InsideShapeS(shape, X_WS.inverse() * p_W, margin_m);
+}
+
+bool ShapeTest::operator()(const Eigen::Vector3d& p_W) const { return InsideShapeS(*shape_, X_SW_ * p_W, margin_m_); }
+
+Eigen::AlignedBox3d ShapeBoundsW(const LinkShape& shape, const Eigen::Isometry3d& X_WS, double margin_m) {
+  Eigen::Vector3d e_S = Eigen::Vector3d::Constant(shape.size.x() + margin_m);  // a sphere's
+  if (shape.kind == ShapeKind::kBox) e_S = shape.size / 2 + Eigen::Vector3d::Constant(margin_m);
+  if (shape.kind == ShapeKind::kCylinder)
+    e_S = Eigen::Vector3d(shape.size.x(), shape.size.x(), shape.size.z() / 2) + Eigen::Vector3d::Constant(margin_m);
+  const Eigen::Vector3d e_W = X_WS.linear().cwiseAbs() * e_S + Eigen::Vector3d::Constant(1e-6);
+  return Eigen::AlignedBox3d(X_WS.translation() - e_W, X_WS.translation() + e_W);
+}
+
+Eigen::AlignedBox3d ShapeScanBox(const LinkShape& shape, const Eigen::Isometry3d& X_WS, double margin_m,
+                                 const Eigen::AlignedBox3d& clip_W) {
+  const Eigen::Vector3d r = Eigen::Vector3d::Constant(shape.size.norm() + margin_m);
+  const Eigen::AlignedBox3d cube =
+      Eigen::AlignedBox3d(X_WS.translation() - r, X_WS.translation() + r).intersection(clip_W);
+  if (cube.isEmpty()) return cube;
+  const Eigen::AlignedBox3d tight = ShapeBoundsW(shape, X_WS, margin_m);
+  const Eigen::Vector3d lo = tight.min().cwiseMax(cube.min()).cwiseMin(cube.max());
+  const Eigen::Vector3d hi = tight.max().cwiseMax(cube.min()).cwiseMin(cube.max());
+  return Eigen::AlignedBox3d(lo, hi);
+}
+
+Eigen::AlignedBox3d ShapeScanBox(const LinkShape& shape, const Eigen::Isometry3d& X_WS, double margin_m) {
+  const double inf = std::numeric_limits<double>::infinity();
+  return ShapeScanBox(shape, X_WS, margin_m,
+                      Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-inf), Eigen::Vector3d::Constant(inf)));
+}
+
 std::vector<Eigen::Vector3d> RemoveArmPoints(const std::vector<render::Hit>& hits, const ArmKinematics& arm,
                                              const Eigen::Isometry3d& X_WB, const JointVector& q, double margin_m) {
   const std::vector<Eigen::Isometry3d> X_BL = arm.SegmentPoses(q);
   std::vector<Eigen::Isometry3d> X_WS;
   for (const LinkShape& shape : arm.model().shapes) X_WS.push_back(X_WB * X_BL[shape.segment] * shape.X_LS);
   std::vector<Eigen::Vector3d> kept;
+  std::vector<ShapeTest> inside;
+  for (std::size_t s = 0; s < X_WS.size(); ++s) inside.emplace_back(arm.model().shapes[s], X_WS[s], margin_m);
   for (const render::Hit& hit : hits) {
     bool on_arm = false;
-    for (std::size_t s = 0; s < X_WS.size() && !on_arm; ++s) {
-      on_arm = InsideShape(arm.model().shapes[s], X_WS[s], hit.point_W, margin_m);
-    }
+    for (std::size_t s = 0; s < inside.size() && !on_arm; ++s) on_arm = inside[s](hit.point_W);
     if (!on_arm) kept.push_back(hit.point_W);
   }
   return kept;
@@ -103,10 +140,7 @@ std::size_t ClearArmVolume(OccupancyMap& map, const ArmKinematics& arm, const Ei
   std::size_t count = 0;
   for (const LinkShape& shape : arm.model().shapes) {
     const Eigen::Isometry3d X_WS = X_WB * X_BL[shape.segment] * shape.X_LS;
-    const double reach = shape.size.norm() + grow;  // bounds |p_S| over the grown shape of any kind
-    const Eigen::Vector3d r = Eigen::Vector3d::Constant(reach);
-    const Eigen::AlignedBox3d box(X_WS.translation() - r, X_WS.translation() + r);
-    count += map.SetFreeWhere(box, [&](const Eigen::Vector3d& c) { return InsideShape(shape, X_WS, c, grow); });
+    count += map.SetFreeWhere(ShapeScanBox(shape, X_WS, grow), ShapeTest(shape, X_WS, grow));
   }
   return count;
 }
@@ -117,10 +151,8 @@ std::vector<Eigen::Vector3d> UnknownNearArm(const OccupancyMap& map, const ArmKi
   std::vector<Eigen::Vector3d> unknown;
   for (const LinkShape& shape : arm.model().shapes) {
     const Eigen::Isometry3d X_WS = X_WB * X_BL[shape.segment] * shape.X_LS;
-    const Eigen::Vector3d r = Eigen::Vector3d::Constant(shape.size.norm() + margin_m);
-    const Eigen::AlignedBox3d box(X_WS.translation() - r, X_WS.translation() + r);
     for (const Eigen::Vector3d& c :
-         map.UnknownVoxelsWhere(box, [&](const Eigen::Vector3d& c) { return InsideShape(shape, X_WS, c, margin_m); })) {
+         map.UnknownVoxelsWhere(ShapeScanBox(shape, X_WS, margin_m), ShapeTest(shape, X_WS, margin_m))) {
       unknown.push_back(c);
     }
   }

@@ -93,4 +93,33 @@ std::size_t MapScan(OccupancyMap& map, const render::PosedScene& scene, const Ei
 /// Whether p_W lies inside `shape` at pose X_WS grown by margin_m.
 bool InsideShape(const LinkShape& shape, const Eigen::Isometry3d& X_WS, const Eigen::Vector3d& p_W, double margin_m);
 
+/// InsideShape for many points of one posed shape: X_SW = X_WS⁻¹ computed once instead of per point (the same
+/// arithmetic, so the same answer point by point).
+class ShapeTest {
+ public:
+  ShapeTest(const LinkShape& shape, const Eigen::Isometry3d& X_WS, double margin_m)
+      : shape_(&shape), X_SW_(X_WS.inverse()), margin_m_(margin_m) {}
+  bool operator()(const Eigen::Vector3d& p_W) const;
+
+ private:
+  const LinkShape* shape_;
+  Eigen::Isometry3d X_SW_;
+  double margin_m_;
+};
+
+/// The axis-aligned box in W that holds every p_W InsideShape(shape, X_WS, p_W, margin_m) accepts:
+///   centre t_WS, half-extents |R_WS| e_S + 1e-6 m (|·| elementwise),
+/// e_S the grown shape's half-extents in S (box size/2 + m; cylinder (r + m, r + m, L/2 + m); sphere r + m); the
+/// 1e-6 m covers rounding.
+Eigen::AlignedBox3d ShapeBoundsW(const LinkShape& shape, const Eigen::Isometry3d& X_WS, double margin_m);
+
+/// The box a voxel loop over a posed shape grown by margin_m scans (OccupancyMap::SetFreeWhere, UnknownVoxelsWhere):
+/// B = the cube of half-edge |size| + margin_m round t_WS (what the loops scanned before) ∩ clip_W; empty when B is;
+/// else ShapeBoundsW's corners clamped into B, per axis. The voxels it overlaps are a subset of B's and, the voxel keys
+/// being monotone in the coordinates, hold every voxel of B whose centre InsideShape accepts: a loop over it accepts
+/// the same voxels in the same key order as over B, and tests ~10–30× fewer (the cube bounds an arm link loosely).
+Eigen::AlignedBox3d ShapeScanBox(const LinkShape& shape, const Eigen::Isometry3d& X_WS, double margin_m,
+                                 const Eigen::AlignedBox3d& clip_W);
+Eigen::AlignedBox3d ShapeScanBox(const LinkShape& shape, const Eigen::Isometry3d& X_WS, double margin_m);
+
 }  // namespace seatwin::manip

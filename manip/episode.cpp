@@ -85,7 +85,7 @@ class Episode {
         world_(WithObstacles(TankShapes(c.tank_size_m, c.tank_wall_m), c.obstacles)),
         scene_(WorldScene(world_, 5, 32), arm, c.X_WB),
         map_(c.map_resolution_m),
-        scanner_(c.scanner, c.seed, "manipulator.scanner.laser"),
+        scanner_(c.scanner, c.seed, "manipulator.scanner.laser", c.scanner_triangulator),
         checker_(arm, c.X_WB, CollisionOptions{.padding_m = c.padding_m}),
         truth_(arm, c.X_WB, world_),
         planner_(arm.LowerLimits(), arm.UpperLimits(), PlannerWithSeed(c.planner, c.seed)),
@@ -267,11 +267,8 @@ std::vector<Eigen::Vector3d> Episode::UnobservedAt(const JointVector& q) const {
   const double near_m = c_.scanner.min_range_m + kOpticalCentreTravel_m;
   for (const LinkShape& shape : arm_.model().shapes) {
     const Eigen::Isometry3d X_WS = c_.X_WB * X_BL[shape.segment] * shape.X_LS;
-    const Eigen::Vector3d r = Eigen::Vector3d::Constant(shape.size.norm() + grow);
-    const Eigen::AlignedBox3d box =
-        Eigen::AlignedBox3d(X_WS.translation() - r, X_WS.translation() + r).intersection(unknown_box_W_);
-    for (const Eigen::Vector3d& c :
-         map_.UnknownVoxelsWhere(box, [&](const Eigen::Vector3d& c) { return InsideShape(shape, X_WS, c, grow); })) {
+    const Eigen::AlignedBox3d box = ShapeScanBox(shape, X_WS, grow, unknown_box_W_);
+    for (const Eigen::Vector3d& c : map_.UnknownVoxelsWhere(box, ShapeTest(shape, X_WS, grow))) {
       if ((c - o_W).norm() < near_m || presumed_keys_.count(VoxelKey(c)) > 0) continue;
       unknown.push_back(c);
     }

@@ -41,6 +41,7 @@
 /// episode from Rng(seed, "manip.rrt_connect", p); nothing depends on wall time or thread count.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -101,6 +102,9 @@ struct EpisodeConfig {
   double observe_max_hold_s = 3.0;
   PlannerOptions planner;
   ScannerLoopConfig scanner;
+  /// null, or ScannerLoop::MakeTriangulator(scanner, …) built once for many episodes with this `scanner`
+  /// (a bench's cache of a constant: the same points as building it per episode)
+  std::shared_ptr<const optics::StripeTriangulator> scanner_triangulator;
 };
 
 /// One executed control step.

@@ -47,7 +47,7 @@ std::size_t OccupancyMap::SetFreeWhere(const Eigen::AlignedBox3d& box_W,
   const octomap::OcTreeKey lo = tree_->coordToKey(ToOcto(box_W.min()));
   const octomap::OcTreeKey hi = tree_->coordToKey(ToOcto(box_W.max()));
   const float free = tree_->getClampingThresMinLog();
-  std::size_t count = 0;
+  std::vector<octomap::OcTreeKey> set;
   for (unsigned x = lo[0]; x <= hi[0]; ++x) {
     for (unsigned y = lo[1]; y <= hi[1]; ++y) {
       for (unsigned z = lo[2]; z <= hi[2]; ++z) {
@@ -55,12 +55,29 @@ std::size_t OccupancyMap::SetFreeWhere(const Eigen::AlignedBox3d& box_W,
         const octomap::point3d c = tree_->keyToCoord(key);
         if (!inside(Eigen::Vector3d(c.x(), c.y(), c.z()))) continue;
         tree_->setNodeValue(key, free, /*lazy_eval=*/true);
-        ++count;
+        set.push_back(key);
       }
     }
   }
-  tree_->updateInnerOccupancy();
-  return count;
+  UpdateAncestors(set);
+  return set.size();
+}
+
+void OccupancyMap::UpdateAncestors(const std::vector<octomap::OcTreeKey>& keys) {
+  if (keys.empty()) return;
+  // bottom-up, as OcTree::updateInnerOccupancy: an inner node's log-odds = the maximum of its children's
+  const auto depth = static_cast<int>(tree_->getTreeDepth());
+  for (int d = depth - 1; d >= 1; --d) {
+    octomap::KeySet done;
+    for (const octomap::OcTreeKey& key : keys) {
+      const octomap::OcTreeKey at_depth = tree_->adjustKeyAtDepth(key, static_cast<unsigned>(d));
+      if (!done.insert(at_depth).second) continue;
+      octomap::OcTreeNode* node = tree_->search(at_depth, static_cast<unsigned>(d));
+      if (node != nullptr && tree_->nodeHasChildren(node)) node->updateOccupancyChildren();
+    }
+  }
+  octomap::OcTreeNode* root = tree_->getRoot();
+  if (root != nullptr && tree_->nodeHasChildren(root)) root->updateOccupancyChildren();
 }
 
 std::vector<Eigen::Vector3d> OccupancyMap::UnknownVoxelsWhere(

@@ -17,7 +17,8 @@
 
 namespace octomap {
 class OcTree;
-}
+class OcTreeKey;
+}  // namespace octomap
 
 namespace seatwin::manip {
 
@@ -43,7 +44,9 @@ class OccupancyMap {
   Occupancy Query(const Eigen::Vector3d& p_W) const;
 
   /// Sets free every full-resolution voxel overlapping box_W whose centre satisfies `inside` (e.g. the volume the
-  /// arm itself fills, where no obstacle can be). Returns the number of voxels set.
+  /// arm itself fills, where no obstacle can be). Returns the number of voxels set. The inner nodes above them are
+  /// then updated (log-odds = their children's maximum), only those: the same tree as OctoMap's whole-tree
+  /// updateInnerOccupancy, since every operation of this class leaves every other inner node up to date.
   std::size_t SetFreeWhere(const Eigen::AlignedBox3d& box_W, const std::function<bool(const Eigen::Vector3d&)>& inside);
 
   /// Centres of the full-resolution voxels overlapping box_W whose centre satisfies `inside` and that no ray has
@@ -73,6 +76,9 @@ class OccupancyMap {
                                                   const std::vector<Eigen::Vector3d>& assumed_free_W = {}) const;
 
  private:
+  /// Bottom-up update of the inner nodes above the leaves `keys` (lazily set), depth 15 … 0.
+  void UpdateAncestors(const std::vector<octomap::OcTreeKey>& keys);
+
   double resolution_m_;
   std::unique_ptr<octomap::OcTree> tree_;
 };

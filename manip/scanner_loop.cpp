@@ -1,6 +1,7 @@
 #include "manip/scanner_loop.h"
 
 #include <cmath>
+#include <utility>
 
 #include "sim/pose.h"
 
@@ -16,14 +17,13 @@ double NearMinPeakDn(const ScannerLoopConfig& config) {
 std::vector<Eigen::Vector3d> RemoveArmPoints(const std::vector<Eigen::Vector3d>& points_W, const ArmKinematics& arm,
                                              const Eigen::Isometry3d& X_WB, const JointVector& q, double margin_m) {
   const std::vector<Eigen::Isometry3d> X_BL = arm.SegmentPoses(q);
-  std::vector<Eigen::Isometry3d> X_WS;
-  for (const LinkShape& shape : arm.model().shapes) X_WS.push_back(X_WB * X_BL[shape.segment] * shape.X_LS);
+  std::vector<ShapeTest> inside;
+  for (const LinkShape& shape : arm.model().shapes)
+    inside.emplace_back(shape, X_WB * X_BL[shape.segment] * shape.X_LS, margin_m);
   std::vector<Eigen::Vector3d> kept;
   for (const Eigen::Vector3d& p_W : points_W) {
     bool on_arm = false;
-    for (std::size_t s = 0; s < X_WS.size() && !on_arm; ++s) {
-      on_arm = InsideShape(arm.model().shapes[s], X_WS[s], p_W, margin_m);
-    }
+    for (std::size_t s = 0; s < inside.size() && !on_arm; ++s) on_arm = inside[s](p_W);
     if (!on_arm) kept.push_back(p_W);
   }
   return kept;
@@ -48,13 +48,20 @@ JointVector ReadJoints(const JointVector& q, const JointVector& sigma, sim::Rng*
   return read;
 }
 
-ScannerLoop::ScannerLoop(const ScannerLoopConfig& config, std::uint64_t seed, const std::string& key_prefix)
+ScannerLoop::ScannerLoop(const ScannerLoopConfig& config, std::uint64_t seed, const std::string& key_prefix,
+                         std::shared_ptr<const optics::StripeTriangulator> triangulator)
     : config_(config),
       near_min_peak_dn_(NearMinPeakDn(config)),
       seed_(seed),
       model_(config.laser, sensors::laser::LaserStripeMount{}, 0.0, "manip_scanner", key_prefix,
              Eigen::Vector2d(config.column_sigma_px, 0.0)),
-      triangulator_(config.laser, Eigen::Vector2d(config.column_sigma_px, 0.0)) {}
+      triangulator_(triangulator ? std::move(triangulator) : MakeTriangulator(config, key_prefix)) {}
+
+std::shared_ptr<const optics::StripeTriangulator> ScannerLoop::MakeTriangulator(const ScannerLoopConfig& config,
+                                                                                const std::string& key_prefix) {
+  config.laser.Validate(key_prefix);
+  return std::make_shared<const optics::StripeTriangulator>(config.laser, Eigen::Vector2d(config.column_sigma_px, 0.0));
+}
 
 ScanBatchStats ScannerLoop::ScanUntil(double t_s, const std::function<ScannerState(double t_s)>& state_at,
                                       ArmScene* scene, OccupancyMap* map, const ArmKinematics& arm_belief,
@@ -72,7 +79,7 @@ ScanBatchStats ScannerLoop::ScanUntil(double t_s, const std::function<ScannerSta
     const sim::LaserStripes& rec = out.stripes;
     std::vector<Eigen::Vector3d> points_W;
     for (std::size_t i = 0; i < rec.u_px.size(); ++i) {
-      const optics::StripePoint p = triangulator_.Triangulate(rec.step, Eigen::Vector2d(rec.u_px[i], rec.v_px[i]));
+      const optics::StripePoint p = triangulator_->Triangulate(rec.step, Eigen::Vector2d(rec.u_px[i], rec.v_px[i]));
       if (!p.valid) continue;
       if (p.p_C.norm() < config_.min_range_m) {  // the scanner's minimum range: the light curtain, the arm's root
         ++stats.short_range;

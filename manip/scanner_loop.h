@@ -19,6 +19,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -81,8 +83,18 @@ struct ScanBatchStats {
 
 class ScannerLoop {
  public:
+  /// `triangulator`: one built by MakeTriangulator for this config.laser and config.column_sigma_px, to share between
+  /// loops (it calibrates the scan's sheets, a constant of the scanner: ~1 s of CPU for ManipulatorScannerConfig, 5 %
+  /// of a short episode; a bench running many episodes builds it once); null: built here. Either gives the same
+  /// points (the calibration is deterministic).
   /// @throws sim::InputError when config.laser does not validate (key_prefix names it)
-  ScannerLoop(const ScannerLoopConfig& config, std::uint64_t seed, const std::string& key_prefix);
+  ScannerLoop(const ScannerLoopConfig& config, std::uint64_t seed, const std::string& key_prefix,
+              std::shared_ptr<const optics::StripeTriangulator> triangulator = nullptr);
+
+  /// The triangulator of config.laser with the detector's column σ (config.column_sigma_px).
+  /// @throws sim::InputError when config.laser does not validate (key_prefix names it)
+  static std::shared_ptr<const optics::StripeTriangulator> MakeTriangulator(const ScannerLoopConfig& config,
+                                                                            const std::string& key_prefix);
 
   /// Takes every image due in (t_done, t_s] (t_done: the last call's t_s, initially −∞: image 0 at t = 0),
   /// posing `scene`'s arm at each image's q_arm, and maps their points (file header); then clears the arm's
@@ -100,7 +112,7 @@ class ScannerLoop {
   double near_min_peak_dn_;  ///< NearMinPeakDn(config_)
   std::uint64_t seed_;
   sensors::laser::LaserStripeModel model_;
-  optics::StripeTriangulator triangulator_;
+  std::shared_ptr<const optics::StripeTriangulator> triangulator_;
   std::uint64_t next_image_ = 0;
 };
 
