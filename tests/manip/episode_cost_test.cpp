@@ -17,15 +17,12 @@
 #include "scenes/mesh_builders.h"
 #include "sensors/laser/laser_stripes.h"
 #include "sim/rng.h"
+#include "tests/manip/tank_rig.h"
 
 namespace seatwin::manip {
 namespace {
 
-Eigen::Isometry3d BaseInTank() { return Eigen::Isometry3d(Eigen::Translation3d(0.3, 0.35, 1.65)); }
-
-struct Rig {
-  ArmKinematics arm{LoadUrdfChain(ModelDirectory() + "/gantry_arm.urdf", "world", "tool_link")};
-  ArmKinematics pan_tilt{LoadUrdfChain(ModelDirectory() + "/pan_tilt.urdf", "head", "scanner_optical")};
+struct Rig : TankRig {
   std::vector<WorldShape> world;
   Rig() {
     world = TankShapes(Eigen::Vector3d(4.5, 3.5, 2.0), 0.1);

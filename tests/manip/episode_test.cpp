@@ -13,16 +13,12 @@
 #include "manip/scanner_loop.h"
 #include "sensors/laser/laser_stripes.h"
 #include "sim/rng.h"
+#include "tests/manip/tank_rig.h"
 
 namespace seatwin::manip {
 namespace {
 
-Eigen::Isometry3d BaseInTank() { return Eigen::Isometry3d(Eigen::Translation3d(0.3, 0.35, 1.65)); }
-
-struct Rig {
-  ArmKinematics arm{LoadUrdfChain(ModelDirectory() + "/gantry_arm.urdf", "world", "tool_link")};
-  ArmKinematics pan_tilt{LoadUrdfChain(ModelDirectory() + "/pan_tilt.urdf", "head", "scanner_optical")};
-};
+using Rig = TankRig;
 
 WorldShape Sphere(const Eigen::Vector3d& centre_W, double radius_m) {
   WorldShape s;
