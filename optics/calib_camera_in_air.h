@@ -67,7 +67,8 @@ struct InAirCalibrationOptions {
   int corners_x = 0, corners_y = 0;
   int corner_passes = 3;
   /// the model is fitted only from ≥ this many corners per coefficient and axis (≥ 20 · 45 = 900 corners, 17
-  /// views of a 9 × 6 board): fewer leave its coefficients noisy enough to add as much error as they remove
+  /// views of a 9 × 6 board; the coefficients' noise then adds ≈ σ·√(45/900) ≈ 0.2σ to a corrected corner): a
+  /// margin, not a measured limit; the quick set's 7 views (378 corners) stay as detected
   int min_corners_per_term = 20;
 };
 
