@@ -15,7 +15,8 @@ std::string LaserDescriptionToYaml(const optics::LaserScannerConfig& config) {
   internal::YamlWriteArchive archive;
   optics::LaserScannerConfig copy = config;  // the archive's protocol takes a mutable config
   archive.WriteRoot(copy);
-  return "# seatwin: the laser scanner's nominal description (docs/dataset.md, optics/laser_scanner_config.h)\n" +
+  return "# seatwin: the laser scanner's description as the vehicle believes it (the nominal or a calibration's "
+         "estimate; docs/dataset.md, optics/laser_scanner_config.h)\n" +
          archive.str();
 }
 

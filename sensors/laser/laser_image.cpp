@@ -393,8 +393,14 @@ std::vector<Blob> LightCurtain(const StepContext& x, const FanTrace& f) {
 double ReadPixel(const optics::ImagingConfig& im, double gain, double laser_e, double curtain_e, sim::Rng rng) {
   double e = laser_e;
   if (im.noise && im.speckle_looks > 0 && e > 0.0) {
+    // Gamma(M, 1) = Σ −ln u_k = −ln Π u_k: one logarithm for M looks (Π u_k ≥ 2^(−53·M) stays a normal double
+    // for M ≤ 19; more looks are summed in groups of 16)
     double g = 0.0;
-    for (int k = 0; k < im.speckle_looks; ++k) g -= std::log(rng.UniformOpen0());
+    for (int k = 0; k < im.speckle_looks; k += 16) {
+      double product = 1.0;
+      for (int j = k; j < std::min(k + 16, im.speckle_looks); ++j) product *= rng.UniformOpen0();
+      g -= std::log(product);
+    }
     e *= g / im.speckle_looks;
   }
   e += curtain_e + im.ambient_e;
@@ -497,6 +503,10 @@ BandImage BandLayout(const StepContext& x, const std::vector<Blob>& stripe, cons
 }
 
 }  // namespace
+
+double ReadoutDn(const optics::ImagingConfig& imaging, double laser_e, double curtain_e, sim::Rng rng) {
+  return ReadPixel(imaging, AdcGain(imaging), laser_e, curtain_e, rng);
+}
 
 std::uint64_t PixelStream(std::uint64_t image_index) {
   return sim::StreamId("laser.image") ^ sim::Mix64(image_index + 1);

@@ -76,6 +76,13 @@ inline constexpr int kDetectorReachPx = 4;
 /// Rng(seed, PixelStream(image_index), v·W + u), so a pixel's value does not depend on which others are formed.
 std::uint64_t PixelStream(std::uint64_t image_index);
 
+/// docs/laser.md (5.7): one pixel's readout in DN from its laser and curtain electrons (the expected values):
+/// e = laser_e·G + curtain_e + ambient_e with speckle G ~ Gamma(M, 1/M) (M = `speckle_looks`), then Poisson
+/// shot noise, Gaussian read noise, the full well and the ADC (DN = round(e·(2^bits − 1)/full_well)); without
+/// `noise` the expected e in DN, unrounded. So E[e] = laser_e + curtain_e + ambient_e and, below the full
+/// well, Var[e] = laser_e²/M + E[e] + read_noise_e². Draws from `rng` only (the pixel's own stream).
+double ReadoutDn(const optics::ImagingConfig& imaging, double laser_e, double curtain_e, sim::Rng rng);
+
 /// Renders the image of mirror step `step` for camera pose X_WC; randomness from the pixels' streams only.
 StepImage RenderStep(const optics::LaserScannerConfig& config, const optics::LaserScannerOptics& optics,
                      const render::RayScene& scene, const Eigen::Isometry3d& X_WC, double step, std::uint64_t seed,

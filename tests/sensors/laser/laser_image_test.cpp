@@ -312,5 +312,33 @@ TEST(Scan, CompensationRemovesTheMotionDistortion) {
   EXPECT_NEAR(raw_at[1] / raw_at[0], 4.0, 0.4);
 }
 
+// docs/laser.md (5.7) against its closed form: the readout's DN over 2·10⁵ pixels has mean g·E[e] and variance
+// g²·(laser_e²/M + E[e] + read_noise_e²) + 1/12 (speckle Gamma(M, 1/M), Poisson shot noise, read noise, then the
+// ADC's rounding), g = (2¹² − 1)/full_well; for M = 8 (the default) and M = 20 (more looks than one product of
+// uniforms holds), at a dim and a bright laser pixel. Tolerances 4 standard errors of the sample moments (the
+// variance's from the fourth moment, Gamma's excess kurtosis 6/M): a speckle of M − 1 looks is 12–14 % off.
+TEST(LaserReadout, MomentsAreSpeckleShotReadNoiseAndTheAdc) {
+  for (const int looks : {8, 20})
+    for (const double laser_e : {400.0, 4000.0}) {
+      optics::ImagingConfig im;
+      im.speckle_looks = looks;
+      const double curtain_e = 25.0, gain = 4095.0 / im.full_well_e;
+      const double mean_e = laser_e + curtain_e + im.ambient_e;
+      const double var_e = laser_e * laser_e / looks + mean_e + im.read_noise_e * im.read_noise_e;
+      const int n = 200000;
+      double sum = 0.0, sum2 = 0.0;
+      for (int p = 0; p < n; ++p) {
+        const double dn = ReadoutDn(im, laser_e, curtain_e, sim::Rng(7, 11, static_cast<std::uint64_t>(p)));
+        sum += dn;
+        sum2 += dn * dn;
+      }
+      const double mean = sum / n, var = sum2 / n - mean * mean;
+      const double var_dn = gain * gain * var_e + 1.0 / 12.0;
+      const double kurtosis_factor = 2.0 + 6.0 / looks;  // (μ₄ − σ⁴)/σ⁴, speckle-dominated
+      EXPECT_NEAR(mean, gain * mean_e, 4.0 * std::sqrt(var_dn / n)) << looks << " looks, " << laser_e << " e";
+      EXPECT_NEAR(var, var_dn, 4.0 * var_dn * std::sqrt(kurtosis_factor / n)) << looks << " looks, " << laser_e;
+    }
+}
+
 }  // namespace
 }  // namespace seatwin::sensors::laser
