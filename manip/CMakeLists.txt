@@ -21,6 +21,7 @@ seatwin_add_module(manip
     posed_ray_scene.cpp
     scanner_loop.cpp
     episode.cpp
+    observation_guard.cpp
     episode_world.cpp
     ${SEATWIN_MANIP_CALIB_SOURCES}
   PUBLIC_LIBS seatwin::sensors seatwin::render seatwin::scenes seatwin::sim Eigen3::Eigen ${orocos_kdl_LIBRARIES} PkgConfig::OCTOMAP

@@ -1,13 +1,12 @@
 #include "manip/episode.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <set>
 
 #include "manip/arm_scene.h"
+#include "manip/observation_guard.h"
 #include "manip/trajectory.h"
 #include "sim/dataset.h"
 #include "sim/error.h"
@@ -90,12 +89,12 @@ class Episode {
         truth_(arm, c.X_WB, world_),
         planner_(arm.LowerLimits(), arm.UpperLimits(), PlannerWithSeed(c.planner, c.seed)),
         sigma_arm_(EncoderSigmas(arm, c.encoder_sigma_m, c.encoder_sigma_rad)),
-        sigma_pan_tilt_(EncoderSigmas(pan_tilt, c.encoder_sigma_m, c.encoder_sigma_rad)) {
+        sigma_pan_tilt_(EncoderSigmas(pan_tilt, c.encoder_sigma_m, c.encoder_sigma_rad)),
+        workspace_W_(Eigen::Vector3d(0.0, 0.0, -c.map_resolution_m),
+                     Eigen::Vector3d(c.tank_size_m.x(), c.tank_size_m.y(), ScannerHeightLimit())),
+        unknown_box_W_(UnknownBox()),
+        guard_(arm, c.X_WB, GuardConfig()) {
     result_.world = world_;
-    workspace_W_ = Eigen::AlignedBox3d(Eigen::Vector3d(0.0, 0.0, -c.map_resolution_m),
-                                       Eigen::Vector3d(c.tank_size_m.x(), c.tank_size_m.y(), ScannerHeightLimit()));
-    unknown_box_W_ = workspace_W_;
-    if (c.unknown == UnknownSpace::kOccupied) unknown_box_W_.max().z() = std::min(ScannerHeightLimit(), BlindTop_m());
   }
 
   EpisodeResult Run();
@@ -120,6 +119,23 @@ class Episode {
     const JointVector q0 = JointVector::Zero(arm_.dof()), pt0 = JointVector::Zero(pan_tilt_.dof());
     return ScannerPose(arm_, pan_tilt_, c_.X_WB, q0, pt0).translation().z() - c_.scanner.min_range_m;
   }
+  /// The box in which unknown voxels are read as occupied (kOccupied) and looked at by the guard.
+  Eigen::AlignedBox3d UnknownBox() const {
+    Eigen::AlignedBox3d box = workspace_W_;
+    if (c_.unknown == UnknownSpace::kOccupied) box.max().z() = std::min(ScannerHeightLimit(), BlindTop_m());
+    return box;
+  }
+  /// The guard's bookkeeping (manip/observation_guard.h): nearer than its minimum range (+ the optical centre's travel
+  /// with the pan-and-tilt) the scanner sees nothing; the arm's neighbourhood is the planner's padding + one voxel (as
+  /// UnknownNearArm's); a waiver lasts observe_ahead_s of motion (the span the guard looks ahead).
+  ObservationGuardConfig GuardConfig() const {
+    return ObservationGuardConfig{.resolution_m = c_.map_resolution_m,
+                                  .margin_m = c_.observe_margin_m,
+                                  .near_m = c_.scanner.min_range_m + kOpticalCentreTravel_m,
+                                  .keep_clear_m = c_.padding_m + c_.map_resolution_m,
+                                  .waive_s = c_.observe_ahead_s,
+                                  .box_W = unknown_box_W_};
+  }
   bool Valid(const JointVector& q) const { return arm_.WithinLimits(q) && !checker_.InCollision(q); }
   std::vector<JointVector> WaypointConfigurations() const;
   /// With unknown = occupied the unknown shell round the arm where it stands (within padding + one voxel, as
@@ -129,22 +145,17 @@ class Episode {
                                                    ? UnknownNearArm(map_, arm_, c_.X_WB, q_,
                                                                     c_.padding_m + c_.map_resolution_m)
                                                    : std::vector<Eigen::Vector3d>{};
-    checker_.SetObstacles(map_.Snapshot(c_.unknown, unknown_box_W_, presumed_W_, shell));
-  }
-  /// After a hold that timed out: the voxels still unknown, except those next to the arm where it stands (within
-  /// padding + one voxel: hidden by the arm itself), are presumed occupied.
-  void Presume(const std::vector<Eigen::Vector3d>& unknown_W);
-  std::array<long long, 3> VoxelKey(const Eigen::Vector3d& p_W) const {
-    const Eigen::Vector3d k = (p_W / c_.map_resolution_m).array().floor();
-    return {std::llround(k.x()), std::llround(k.y()), std::llround(k.z())};
+    checker_.SetObstacles(map_.Snapshot(c_.unknown, unknown_box_W_, guard_.presumed_W(), shell));
   }
   /// Advances the clock by dt with the arm moving q_prev → q (linearly), the pan-and-tilt towards aim_W; scans,
   /// checks the true contacts, records the step. Returns whether the planner's snapshot was refreshed.
   bool Step(double dt, const JointVector& q, const Eigen::Vector3d& aim_W);
   void InitialScan(const JointVector& q0);
   TransitResult Transit(int k, const JointVector& goal, const Eigen::Vector3d& goal_W);
-  /// The unknown voxels (workspace box) inside the arm's shapes grown by observe_margin_m at q.
-  std::vector<Eigen::Vector3d> UnobservedAt(const JointVector& q) const;
+  /// The unknown voxels the guard counts at q (ObservationGuard::Unobserved, the optical centre where it is now).
+  std::vector<Eigen::Vector3d> UnobservedAt(const JointVector& q) const {
+    return guard_.Unobserved(map_, q, ScannerPose(arm_, pan_tilt_, c_.X_WB, q_, q_pt_).translation(), motion_s_);
+  }
   /// The unknown voxels of the earliest state q(t + h), h = dt … observe_ahead_s, with more than observe_max_unknown.
   std::vector<Eigen::Vector3d> UnobservedAhead(const TimedPath& path, double t) const;
   /// unknown = occupied: holds while the pan-and-tilt looks at the unknown voxels of the goal configuration
@@ -182,9 +193,8 @@ class Episode {
   double t_s_ = 0.0, t_last_update_s_ = -1e9;
   int transit_ = -1;
   std::uint64_t next_plan_ = 0;
-  double motion_s_ = 0.0, guard_rests_until_s_ = -1.0;  ///< time in motion; the guard rests until then
-  std::vector<Eigen::Vector3d> presumed_W_;             ///< looked at, unobservable: occupied for the planner
-  std::set<std::array<long long, 3>> presumed_keys_;
+  ObservationGuard guard_;  ///< presumed and waived voxels (manip/observation_guard.h)
+  double motion_s_ = 0.0;   ///< time in motion (control steps along a path)
   JointVector q_, q_pt_;
 };
 
@@ -258,24 +268,6 @@ bool Episode::Step(double dt, const JointVector& q, const Eigen::Vector3d& aim_W
   return true;
 }
 
-std::vector<Eigen::Vector3d> Episode::UnobservedAt(const JointVector& q) const {
-  std::vector<Eigen::Vector3d> unknown;
-  const std::vector<Eigen::Isometry3d> X_BL = arm_.SegmentPoses(q);
-  const double grow = c_.observe_margin_m;
-  // nearer than its minimum range (+ the optical centre's travel with the pan-and-tilt) the scanner sees nothing
-  const Eigen::Vector3d o_W = ScannerPose(arm_, pan_tilt_, c_.X_WB, q_, q_pt_).translation();
-  const double near_m = c_.scanner.min_range_m + kOpticalCentreTravel_m;
-  for (const LinkShape& shape : arm_.model().shapes) {
-    const Eigen::Isometry3d X_WS = c_.X_WB * X_BL[shape.segment] * shape.X_LS;
-    const Eigen::AlignedBox3d box = ShapeScanBox(shape, X_WS, grow, unknown_box_W_);
-    for (const Eigen::Vector3d& c : map_.UnknownVoxelsWhere(box, ShapeTest(shape, X_WS, grow))) {
-      if ((c - o_W).norm() < near_m || presumed_keys_.count(VoxelKey(c)) > 0) continue;
-      unknown.push_back(c);
-    }
-  }
-  return unknown;
-}
-
 std::vector<Eigen::Vector3d> Episode::UnobservedAhead(const TimedPath& path, double t) const {
   const int n = static_cast<int>(std::ceil(c_.observe_ahead_s / c_.dt_s - 1e-9));
   for (int i = 1; i <= n; ++i) {
@@ -285,19 +277,6 @@ std::vector<Eigen::Vector3d> Episode::UnobservedAhead(const TimedPath& path, dou
     if (t_i >= path.duration_s()) break;
   }
   return {};
-}
-
-void Episode::Presume(const std::vector<Eigen::Vector3d>& unknown_W) {
-  const std::vector<Eigen::Isometry3d> X_BL = arm_.SegmentPoses(q_);
-  const double near = c_.padding_m + c_.map_resolution_m;
-  for (const Eigen::Vector3d& c : unknown_W) {
-    bool by_arm = false;
-    for (const LinkShape& shape : arm_.model().shapes) {
-      by_arm = by_arm || InsideShape(shape, c_.X_WB * X_BL[shape.segment] * shape.X_LS, c, near);
-    }
-    if (by_arm || !presumed_keys_.insert(VoxelKey(c)).second) continue;
-    presumed_W_.push_back(c);
-  }
 }
 
 void Episode::LookAtGoal(const JointVector& goal) {
@@ -314,7 +293,7 @@ void Episode::LookAtGoal(const JointVector& goal) {
 }
 
 bool Episode::HoldUntilObserved(const TimedPath& path, double t) {
-  if (c_.observe_ahead_s <= 0.0 || motion_s_ < guard_rests_until_s_) return false;
+  if (c_.observe_ahead_s <= 0.0) return false;
   std::vector<Eigen::Vector3d> unknown = UnobservedAhead(path, t);
   if (unknown.empty()) return false;
   ++result_.holds;
@@ -328,9 +307,7 @@ bool Episode::HoldUntilObserved(const TimedPath& path, double t) {
   }
   if (!unknown.empty()) {
     ++result_.hold_timeouts;
-    const std::size_t before = presumed_W_.size();
-    Presume(unknown);
-    if (presumed_W_.size() == before) guard_rests_until_s_ = motion_s_ + c_.observe_ahead_s;
+    guard_.OnTimeOut(unknown, q_, path.q.back(), motion_s_);  // presumed occupied, or waived (observation_guard.h)
   }
   RefreshSnapshot();
   t_last_update_s_ = t_s_;
@@ -475,7 +452,7 @@ void Episode::Finish() {
   for (const EpisodeSample& s : result_.samples) clearance = std::min(clearance, s.clearance_m);
   result_.min_clearance_m = clearance;
   result_.images = scanner_.images_taken();
-  result_.presumed_voxels = presumed_W_.size();
+  result_.presumed_voxels = guard_.presumed_W().size();
   result_.map_score = ScoreMap(map_, world_, workspace_W_);
   result_.occupied_voxels_W = map_.OccupiedVoxelCentres();
 }

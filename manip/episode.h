@@ -24,8 +24,10 @@
 /// at the centroid of the unknown voxels of the earliest such state, until they are observed (the rest of the path is
 /// then re-checked and replanned on a conflict, before the arm moves) or the hold times out: then the voxels still
 /// unknown (e.g. inside a solid whose surface the scanner saw, or behind it) are presumed occupied for the planner —
-/// unless they lie next to the arm where it stands (hidden by the arm itself) — so the rest of the path, if it enters
-/// them, is aborted and replanned around them. Between control steps the arm and pan-and-tilt are interpolated linearly
+/// unless they lie next to the arm where it stands (hidden by the arm itself) or next to the goal configuration: those
+/// are waived, not held for again for observe_ahead_s of motion, while the guard keeps looking at every other voxel
+/// (manip/observation_guard.h) — so the rest of the path, if it enters them, is aborted and replanned around them.
+/// Between control steps the arm and pan-and-tilt are interpolated linearly
 /// (the scanner's images fall between steps). Recovery: a transit whose execution fails retreats and tries again
 /// (EpisodeConfig::max_recoveries).
 /// Exploration (unknown = occupied, EpisodeConfig::max_explorations > 0; what a user of a real arm does when the
@@ -94,8 +96,9 @@ struct EpisodeConfig {
   /// Guarded motion ("look before you move", manip/episode.h file header): before every control step, the arm's
   /// link shapes grown by observe_margin_m at the path's states over the next observe_ahead_s must lie in observed
   /// space (at most observe_max_unknown unknown voxels inside the workspace box); else the arm holds and the
-  /// pan-and-tilt looks at the unknown voxels, for at most observe_max_hold_s (then the guard rests for
-  /// observe_ahead_s of motion: space the scanner cannot see from there). observe_ahead_s = 0: off (the thesis).
+  /// pan-and-tilt looks at the unknown voxels, for at most observe_max_hold_s (then the voxels still unknown are
+  /// presumed occupied, or waived for observe_ahead_s of motion next to the arm or the goal:
+  /// manip/observation_guard.h). observe_ahead_s = 0: off (the thesis).
   double observe_ahead_s = 0.0;
   double observe_margin_m = 0.0;
   int observe_max_unknown = 0;

@@ -28,6 +28,10 @@ seatwin_add_test(manip_episode_cost_test
   SOURCES episode_cost_test.cpp
   LIBS seatwin::manip
   LABELS unit)
+seatwin_add_test(manip_observation_guard_test
+  SOURCES observation_guard_test.cpp
+  LIBS seatwin::manip
+  LABELS unit)
 
 # the manipulator scenario (issue 21) headless with its `expect:`, and byte-identical at 1 and 2 threads
 set(manip_short manipulator_unknown_obstacles_short)
