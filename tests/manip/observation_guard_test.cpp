@@ -1,6 +1,6 @@
 // The guard's time-out (issue 21, docs/manipulation.md §7.3: the four guard-on episodes that collided). A scripted
 // case of the mechanism: the arm stands with the tool at a way-point's height at the edge of unseen space (a slab
-// 0.6 m along +x, where the sphere's unseen side lay in seeds 62, 76, 85, 91) and its next motion is a +x gantry
+// 0.6 m along +x, a stand-in for the sphere's unseen side in seeds 62, 76, 85, 91) and its next motion is a +x gantry
 // move. The first state ahead counts unknown voxels that all lie next to the arm where it stands (hidden by the
 // arm itself): a hold on them times out and presumes none. The guard must still count the unknown voxels 0.36 m on
 // (the old rule rested the whole guard for observe_ahead_s of motion, so it held for nothing there and the tool drove
