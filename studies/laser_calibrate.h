@@ -36,9 +36,9 @@ inline constexpr const char* kInAirLaserParameterNames[12] = {
 /// How many targets of each kind the rendered set holds.
 struct CalibrationSetSize {
   int in_air_boards = 48;   ///< step 1: the 12 base poses in their four mirror groups (InAirBoardPose)
-  int in_air_planes = 5;    ///< step 2
+  int in_air_planes = 10;   ///< step 2 (5 before 2026-12-21: docs/laser.md §11, "The prism angle's ratio")
   int water_boards = 8;     ///< step 3
-  int water_planes = 5;     ///< step 4 (their boards also feed step 3)
+  int water_planes = 10;    ///< step 4 (their boards also feed step 3)
   int steps_per_plane = 7;  ///< stripe images per plane, over the steps whose stripe is inside the image
   int row_stride = 10;      ///< the stripe detected on every n-th row
   bool cone_family = true;  ///< step 5

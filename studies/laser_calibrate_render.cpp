@@ -62,8 +62,9 @@ Eigen::Isometry3d BoardPose(int k, double z0, double dz, double shift_x, double 
   return X_WT;
 }
 
-// projection plane i of n at 0.45–1.0 m (in air) or 0.55–1.1 m (water), turned up to 14° from facing the
-// camera; its board's centre on the ray (−0.18, −0.09, 1) (the image's upper left), z_T along the normal
+// projection plane i of n at 0.45–1.0 m (in air) or 0.55–1.1 m (water), turned up to 14° from facing the camera in
+// one of 5 directions (i mod 5); its board's centre on the ray (−0.18, −0.09, 1) (the image's upper left), z_T along
+// the normal
 Eigen::Isometry3d PlanePose(int i, int n, bool water) {
   const scenes::ChessboardTarget board = PlaneTarget();
   const double z = (water ? 0.55 : 0.45) + 0.55 * i / std::max(1, n - 1);
