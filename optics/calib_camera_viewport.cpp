@@ -222,6 +222,29 @@ CameraViewportResult CalibrateCameraViewport(const Pinhole& pinhole, const FlatP
   out.port.inner_offset_m = uvdt[2];
   out.port.thickness_m = uvdt[3];
   for (const auto& p : poses) out.X_CO.push_back(ParamsToPose(p.data()));
+  for (size_t i = 0; i < views.size(); ++i) {
+    double sum2 = 0.0;
+    int n = 0;
+    for (size_t k = 0; k < views[i].uv_px.size(); ++k) {
+      double e[2];
+      if (!CameraViewportResidual(nominal, pinhole, views[i].uv_px[k], views[i].P_O[k], uvdt, poses[i].data(), e))
+        continue;
+      sum2 += e[0] * e[0] + e[1] * e[1];
+      ++n;
+    }
+    out.view_rms_rad.push_back(n > 0 ? std::sqrt(sum2 / n) : 0.0);
+  }
+  return out;
+}
+
+std::vector<int> OutlierViews(const std::vector<double>& view_rms_rad, double factor) {
+  std::vector<int> out;
+  if (view_rms_rad.size() < 3) return out;
+  std::vector<double> sorted = view_rms_rad;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  for (size_t i = 0; i < view_rms_rad.size(); ++i)
+    if (view_rms_rad[i] > factor * median) out.push_back(static_cast<int>(i));
   return out;
 }
 

@@ -58,8 +58,9 @@ struct CameraViewportResult {
   /// with pose_covariance: the joint covariance of (u, v, d, then per view its pose parameters (w, t): the
   /// rotation vector of R_CO and t_CO, PoseParameters)), 3 + 6·views square (the thickness held)
   Eigen::MatrixXd covariance_with_poses;
-  double sigma_hat_rad = 0.0;  ///< σ̂, the fitted residual scale per component (≈ pixel σ / f)
-  double rms_rad = 0.0;        ///< rms of |e| over the corners (≈ rms pixel error / f)
+  double sigma_hat_rad = 0.0;        ///< σ̂, the fitted residual scale per component (≈ pixel σ / f)
+  double rms_rad = 0.0;              ///< rms of |e| over the corners (≈ rms pixel error / f)
+  std::vector<double> view_rms_rad;  ///< per view, the rms of |e| over its corners at the estimate
   int residuals = 0, iterations = 0;
   bool converged = false, covariance_ok = false;
   std::string message;
@@ -87,6 +88,12 @@ bool CameraViewportResidual(const FlatPortGeometry& port, const Pinhole& pinhole
 CameraViewportResult CalibrateCameraViewport(const Pinhole& pinhole, const FlatPortGeometry& nominal,
                                              const std::vector<ChessboardView>& views,
                                              const CameraViewportOptions& options = {});
+
+/// The views whose rms residual (`view_rms_rad`) exceeds `factor` × the median view's, ascending: a wrongly
+/// detected board (its corners misplaced or misordered) fits no pose, so its rms stands out while a good view's
+/// is the noise's (docs/laser.md §11: good views within 1.4× of the median over 20 rendered sets, a wrong
+/// detection at 22×). Empty with fewer than 3 views. @pre factor > 1
+std::vector<int> OutlierViews(const std::vector<double>& view_rms_rad, double factor);
 
 /// The pose parameters (rotation vector of R, t) of X, the parametrisation of the poses' covariances here.
 Eigen::Matrix<double, 6, 1> PoseParameters(const Eigen::Isometry3d& X);

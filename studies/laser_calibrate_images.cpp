@@ -211,6 +211,9 @@ optics::FlatPortGeometry CameraPortOf(const CalibrationSet& s, const Eigen::Vect
   return g;
 }
 
+// step 3 drops a view whose rms residual is beyond this many times the median view's (optics::OutlierViews)
+constexpr double kOutlierViewFactor = 5.0;
+
 // step 3's output: the fit, its views, which view is which water plane's board
 struct Step3Out {
   optics::CameraViewportResult r;
@@ -229,24 +232,38 @@ Step3Out Step3(const CalibrationSet& s, const optics::InAirCameraCalibration& s1
   const auto found_boards = DetectBoards(s, boards, s.board, threads, model);
   const auto found_planes = DetectBoards(s, plane_boards, s.plane_board, threads, model);
   Step3Out out;
-  const auto add = [&](const optics::ChessboardDetection& d, const BoardSpec& b) {
+  std::vector<std::string> names;  // per view, its image
+  const auto add = [&](const optics::ChessboardDetection& d, const BoardSpec& b, const std::string& file) {
     optics::ChessboardView v{d.corners_px, b.P_T, {}};
     v.X_CO_start = optics::EstimateBoardPose(k, v.P_O, v.uv_px);
     out.views.push_back(std::move(v));
+    names.push_back(file);
   };
-  for (const auto& d : found_boards)
-    if (d.found) add(d, s.board);
+  for (size_t i = 0; i < found_boards.size(); ++i)
+    if (found_boards[i].found) add(found_boards[i], s.board, boards[i]);
   out.plane_view.assign(plane_boards.size(), -1);
   for (size_t i = 0; i < found_planes.size(); ++i)
     if (found_planes[i].found) {
       out.plane_view[i] = static_cast<int>(out.views.size());
-      add(found_planes[i], s.plane_board);
+      add(found_planes[i], s.plane_board, plane_boards[i]);
     }
   if (out.views.size() < 2)
     throw sim::InputError(sim::FileLocation{s.manifest_file.string()}, "water_boards", "≥ 2 boards found",
                           std::to_string(out.views.size()));
   const optics::FlatPortGeometry nominal = optics::MakePortGeometry(s.nominal.camera_port, s.nominal);
   out.r = optics::CalibrateCameraViewport(optics::Pinhole(k), nominal, out.views, {.pose_covariance = true});
+  json rejected = json::array();
+  for (std::vector<int> bad = optics::OutlierViews(out.r.view_rms_rad, kOutlierViewFactor); !bad.empty();
+       bad = optics::OutlierViews(out.r.view_rms_rad, kOutlierViewFactor)) {
+    const double fit_rms = out.r.rms_rad;
+    for (auto v = bad.rbegin(); v != bad.rend(); ++v) {  // a wrong detection: drop the view, refit without it
+      rejected.push_back({{"image", names[*v]}, {"rms_rad", out.r.view_rms_rad[*v]}, {"fit_rms_rad", fit_rms}});
+      out.views.erase(out.views.begin() + *v);
+      names.erase(names.begin() + *v);
+      for (int& pv : out.plane_view) pv = pv == *v ? -1 : pv > *v ? pv - 1 : pv;
+    }
+    out.r = optics::CalibrateCameraViewport(optics::Pinhole(k), nominal, out.views, {.pose_covariance = true});
+  }
   water_planes->assign(plane_boards.size(), {});
   for (size_t i = 0; i < plane_boards.size(); ++i)
     if (out.plane_view[i] >= 0) {
@@ -255,11 +272,9 @@ Step3Out Step3(const CalibrationSet& s, const optics::InAirCameraCalibration& s1
       p.pose = optics::PoseParameters(out.r.X_CO[out.plane_view[i]]);
       p.board = BoardBox(found_planes[i], s.plane_board);
     }
-  (*report)["steps"]["3_camera_viewport"] = {{"rms", out.r.rms_rad},
-                                             {"unit", "rad"},
-                                             {"views", out.views.size()},
-                                             {"iterations", out.r.iterations},
-                                             {"converged", out.r.converged}};
+  (*report)["steps"]["3_camera_viewport"] = {{"rms", out.r.rms_rad},         {"unit", "rad"},
+                                             {"views", out.views.size()},    {"iterations", out.r.iterations},
+                                             {"converged", out.r.converged}, {"views_rejected", rejected}};
   return out;
 }
 

@@ -4,6 +4,7 @@
 // residual (its own Newton solve of the Snell invariant, (V2)) does not use.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -209,6 +210,31 @@ TEST(CalibCameraViewport, EstimateIsUnbiasedOverNoiseDraws) {
       EXPECT_NEAR(sd, 1.0, 0.25) << names[i];
     }
   }
+}
+
+// A wrongly detected board (its corners misordered: each row mirrored, which no rigid pose fits) stands out of the
+// per-view rms by far, while the good views' rms is the noise's, √2·σ/f (two components), all within 1.6× of
+// the median; OutlierViews(·, 5) names that view only, and the fit without it is within 3σ of the truth.
+TEST(CalibCameraViewport, AWronglyDetectedViewStandsOutOfThePerViewRms) {
+  Scene s = MakeScene(2.5, 0.005, 0.3, 7);
+  const CameraViewportResult clean = CalibrateCameraViewport(Pinhole(s.k), s.nominal, s.views);
+  ASSERT_EQ(clean.view_rms_rad.size(), s.views.size());
+  EXPECT_TRUE(OutlierViews(clean.view_rms_rad, 5.0).empty());
+  const double expected = std::sqrt(2.0) * 0.3 / s.k.fx_px;
+  for (double rms : clean.view_rms_rad) EXPECT_NEAR(rms, expected, 0.3 * expected);
+  int v = 0;  // the first view with every corner in the image
+  while (s.views[v].uv_px.size() != 54u) ASSERT_LT(++v, 8);
+  ChessboardView& bad = s.views[v];
+  for (int j = 0; j < 6; ++j) std::reverse(bad.uv_px.begin() + 9 * j, bad.uv_px.begin() + 9 * (j + 1));
+  const CameraViewportResult fouled = CalibrateCameraViewport(Pinhole(s.k), s.nominal, s.views);
+  EXPECT_EQ(OutlierViews(fouled.view_rms_rad, 5.0), std::vector<int>{v});
+  s.views.erase(s.views.begin() + v);
+  const CameraViewportResult r = CalibrateCameraViewport(Pinhole(s.k), s.nominal, s.views);
+  const Eigen::Vector2d tilt_true = PortTilt(s.nominal.normal, s.truth.normal);
+  EXPECT_LT(std::abs(r.parameters(0) - tilt_true(0)), 3.0 * std::sqrt(r.covariance(0, 0)));
+  EXPECT_LT(std::abs(r.parameters(1) - tilt_true(1)), 3.0 * std::sqrt(r.covariance(1, 1)));
+  EXPECT_LT(std::abs(r.parameters(2) - s.truth.inner_offset_m), 3.0 * std::sqrt(r.covariance(2, 2)));
+  EXPECT_TRUE(OutlierViews({1.0, 1.1}, 5.0).empty());  // fewer than 3 views: no median to stand out of
 }
 
 }  // namespace
