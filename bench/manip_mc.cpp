@@ -9,7 +9,9 @@
 // 0.56 s) — cheaper images, a sparser map. --calib-error-mm D: the scanner's believed optical frame is off by
 // D mm along its x axis (a scanner–arm miscalibration); the clearance statistics show its effect.
 // The CSV gets one line per episode, flushed as the episode ends (a stopped run keeps its finished episodes); wall_s
-// and the planning times are wall-clock (load-dependent), cpu_s the episode's CPU time (it runs on one thread).
+// and the planning times are wall-clock (load-dependent), cpu_s the episode's CPU time (it runs on one thread);
+// invalid_start, invalid_goal, no_path and replans_exhausted count how its failed executions ended, summed over its
+// transits (manip::TransitResult), explorations and recoveries its next-best-view moves and retreats.
 // Not in CI. Usage: seatwin-manip-mc [--scenario FILE] [--episodes N] [--first-seed S] [--unknown free|occupied]
 //                   [--guard-s A] [--fast] [--calib-error-mm D] [--csv FILE]
 #include <CLI/CLI.hpp>
@@ -87,7 +89,7 @@ int Run(const Options& o) {
     std::fprintf(
         csv,
         "episode,seed,reached,transits,collision_steps,replans,min_clearance_m,plans,holds,wall_s,plan_median_s,"
-        "plan_max_s,cpu_s\n");
+        "plan_max_s,cpu_s,invalid_start,invalid_goal,no_path,replans_exhausted,explorations,recoveries\n");
   // the scanner's triangulator (its sheets' calibration, ~1 s) is a constant of the run: built once
   std::shared_ptr<const optics::StripeTriangulator> triangulator;
   int successes = 0, collided = 0, replans = 0;
@@ -108,10 +110,12 @@ int Run(const Options& o) {
     const manip::EpisodeResult r = manip::RunEpisode(c, arm, pan_tilt);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;  // the episode runs on one thread
-    int reached = 0, ep_replans = 0;
+    int reached = 0, ep_replans = 0, invalid_start = 0, invalid_goal = 0, no_path = 0, exhausted = 0;
     for (const manip::TransitResult& t : r.transits) {
       reached += t.reached && t.error_m < 0.005 && t.error_deg < 1.0;
       ep_replans += t.replans;
+      invalid_start += t.invalid_start, invalid_goal += t.invalid_goal, no_path += t.no_path;
+      exhausted += t.replans_exhausted;
     }
     successes += reached == static_cast<int>(r.transits.size());
     collided += r.collision_steps > 0;
@@ -127,9 +131,11 @@ int Run(const Options& o) {
         r.min_clearance_m, r.holds, wall, cpu, ep_plan_median_s, ep_plan_max_s);
     std::fflush(stdout);
     if (csv) {
-      std::fprintf(csv, "%d,%llu,%d,%zu,%d,%d,%.6f,%d,%d,%.3f,%.6f,%.6f,%.2f\n", e,
+      // how the failed executions ended, summed over the transits (manip::TransitResult)
+      std::fprintf(csv, "%d,%llu,%d,%zu,%d,%d,%.6f,%d,%d,%.3f,%.6f,%.6f,%.2f,%d,%d,%d,%d,%d,%d\n", e,
                    static_cast<unsigned long long>(c.seed), reached, r.transits.size(), r.collision_steps, ep_replans,
-                   r.min_clearance_m, r.plans, r.holds, wall, ep_plan_median_s, ep_plan_max_s, cpu);
+                   r.min_clearance_m, r.plans, r.holds, wall, ep_plan_median_s, ep_plan_max_s, cpu, invalid_start,
+                   invalid_goal, no_path, exhausted, r.explorations, r.recoveries);
       std::fflush(csv);
     }
   }

@@ -200,6 +200,12 @@ slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& s) {
   c.max_candidates = 1;
   c.slam.picp.max_iterations = 30;
   c.settle_window = 5;
+  // the scans' points as 3 cm means, the navigation's relative attitude kept, outliers down-weighted
+  // (docs/laser_slam.md "Registration in the tank: means, translation, Geman–McClure")
+  c.voxel_m = 0.03;
+  c.slam.picp.estimate_rotation = false;
+  c.slam.picp.robust_scale_m = 0.01;
+  c.use_coarse = false;  // its rotation would replace the navigation's
   c.slam.overlap_fraction = s.overlap_fraction;
   c.slam.gate_probability = s.gate_probability;
   c.slam.drift_sigma_fraction = s.drift_sigma_fraction;

@@ -57,7 +57,10 @@ int LaserMapCells(const sim::MapCloud& map, double cell_m, int threads);
 /// registration per new submap, against the newest overlapping one (consecutive scans overlap by 0.7–0.99 here;
 /// older pairs rarely converge and cost most of the time) and pICP cut at 30 iterations (an accepted registration
 /// converges in ~5) and counted as settled when its last 5 steps each moved < 5 mm and < 0.11° (`settle_window`: the
-/// hold pairs' association sets chatter a few mm around the optimum), then the section's keys that the laser SLAM has:
+/// hold pairs' association sets chatter a few mm around the optimum), each submap's points as their 3 cm means
+/// (`voxel_m`), pICP for the translation alone with the navigation's relative attitude kept (`estimate_rotation`
+/// false, and so no coarse stage: its rotation would replace the navigation's) and Geman–McClure weights of scale 1 cm
+/// (`robust_scale_m`; docs/laser_slam.md "Means, translation, Geman–McClure"), then the section's keys that the laser SLAM has:
 /// overlap_fraction, gate_probability (the χ² test of the EKF update), drift_sigma_fraction, augmentation_noise_scale,
 /// registration_covariance_scale, update_roll_pitch, degenerate_policy, picp.{degeneracy_ratio, max_iterations,
 /// point_to_point_min_sigma_m}. The multibeam-only keys (submap sizes, chain_heading, min_index_gap, navigation_floor,

@@ -3,7 +3,10 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <climits>
+#include <cmath>
+#include <map>
 #include <sstream>
 
 #include "sim/assert.h"
@@ -142,6 +145,7 @@ std::string LaserSlamConfig::Validate() const {
   if (!(coarse_sigma_m > 0.0) || !(coarse_sigma_rad > 0.0)) err << "coarse sigmas must be > 0; ";
   if (max_candidates < 1) err << "max_candidates must be >= 1; ";
   if (loop_candidates < 0 || loop_min_gap < 2) err << "need loop_candidates >= 0 and loop_min_gap >= 2; ";
+  if (!(voxel_m >= 0.0)) err << "voxel_m must be >= 0; ";
   if (!(min_range_m >= 0.0 && max_range_m > min_range_m)) err << "need 0 <= min_range_m < max_range_m; ";
   if (!(registration_floor_m >= 0.0) || !(registration_floor_rad >= 0.0)) err << "registration floors must be >= 0; ";
   if (settle_window < 0 || !(settle_step_m > 0.0) || !(settle_step_rad > 0.0))
@@ -207,7 +211,8 @@ LaserSlam::LaserSlam(const LaserSlamConfig& config)
     : config_(config), slam_([&] {
         SEATWIN_DEMAND(config.Validate().empty());
         PoseSlamConfig c = config.slam;
-        c.min_index_gap = INT_MAX;  // PoseSlam's own matching off: the registrations are made here
+        c.min_index_gap = INT_MAX;                      // PoseSlam's own matching off: the registrations are made here
+        if (config.voxel_m > 0.0) c.subsample = false;  // AddHold's voxel means replace the octree
         return c;
       }()) {}
 
@@ -225,13 +230,41 @@ LaserScan RangeGated(const LaserScan& scan, double min_range_m, double max_range
   return out;
 }
 
+Submap VoxelMeans(const Submap& submap, double voxel_m, double sigma_floor_m) {
+  SEATWIN_DEMAND(voxel_m > 0.0 && submap.point_ping.size() == submap.points.size());
+  std::map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>> cells;
+  for (std::size_t i = 0; i < submap.points.size(); ++i) {
+    const Eigen::Vector3d& p = submap.points.points[i];
+    cells[{static_cast<std::int64_t>(std::floor(p.x() / voxel_m)),
+           static_cast<std::int64_t>(std::floor(p.y() / voxel_m)),
+           static_cast<std::int64_t>(std::floor(p.z() / voxel_m))}]
+        .push_back(static_cast<std::uint32_t>(i));
+  }
+  Submap out = submap;
+  out.points = PointCloud{};
+  out.point_ping.clear();
+  out.points.Reserve(cells.size());
+  for (const auto& [cell, idx] : cells) {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+    for (const std::uint32_t i : idx) p += submap.points.points[i], P += submap.points.covariances[i];
+    const double n = static_cast<double>(idx.size());
+    out.points.Add(p / n, P / (n * n) + Eigen::Matrix3d::Identity() * (sigma_floor_m * sigma_floor_m));
+    out.point_ping.push_back(submap.point_ping[idx[idx.size() / 2]]);
+  }
+  return out;
+}
+
 std::size_t LaserSlam::AddHold(const std::vector<LaserScan>& scans,
                                const std::vector<std::vector<PingDisplacement>>& D) {
   const Eigen::Vector3d viewpoint_I = scans.front().X_BS.head<3>();
+  const bool means = config_.voxel_m > 0.0;  // the floor once per mean, not per raw point
   std::vector<LaserScan> gated;
   for (const LaserScan& s : scans)
-    gated.push_back(RangeGated(s, config_.min_range_m, config_.max_range_m, config_.point_sigma_floor_m));
-  return AddSubmap(FormLaserSubmap(gated, D, static_cast<std::uint64_t>(size())), viewpoint_I);
+    gated.push_back(RangeGated(s, config_.min_range_m, config_.max_range_m, means ? 0.0 : config_.point_sigma_floor_m));
+  Submap sm = FormLaserSubmap(gated, D, static_cast<std::uint64_t>(size()));
+  if (means) sm = VoxelMeans(sm, config_.voxel_m, config_.point_sigma_floor_m);
+  return AddSubmap(sm, viewpoint_I);
 }
 
 std::size_t LaserSlam::AddSubmap(const Submap& submap, const Eigen::Vector3d& viewpoint_I) {

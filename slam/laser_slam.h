@@ -93,6 +93,7 @@ PicpConfig LaserPicpConfig();
 /// | rotation_gate_floor_rad | rad | 0.004 | added in quadrature to that test's covariance (pICP's curved-surface bias, 0.15–0.25°) |
 /// | loop_candidates | – | 0 (off) | loop closures per new submap: after the newest-first candidates, the older submaps (index ≤ n − loop_min_gap, not yet a candidate) with the largest navigation overlap above `slam.overlap_fraction`, largest first (`Candidates`) |
 /// | loop_min_gap | – | 2 | the smallest index gap of a loop candidate |
+/// | voxel_m | m | 0 (off) | `AddHold` replaces each submap's points by their means per voxel (`VoxelMeans`), in place of PoseSlam's octree (slam.subsample is then ignored); point_sigma_floor_m is added once per mean |
 struct LaserSlamConfig {
   PoseSlamConfig slam;
   CoarseRegistrationConfig coarse;
@@ -114,6 +115,7 @@ struct LaserSlamConfig {
   double rotation_gate_floor_rad = 0.004;
   int loop_candidates = 0;
   int loop_min_gap = 2;
+  double voxel_m = 0.0;
 
   std::string Validate() const;  ///< empty when valid
   /// The tank-structure settings: octree leaves ≤ 3 cm (the laser's density kept), LaserPicpConfig(), six-DoF
@@ -182,6 +184,16 @@ double RotationNis(const sim::Gaussian6& q0, const RegistrationResult& r, double
 /// points lie at 1.8–3.6 m), and the stripe model's covariance is rank one (column noise along the ray only), which
 /// would give point-to-plane residuals on planes across the ray an unbounded weight (docs/laser_slam.md).
 LaserScan RangeGated(const LaserScan& scan, double min_range_m, double max_range_m, double sigma_floor_m);
+
+/// The submap with its points replaced by their means per cube of `voxel_m` (cells ⌊p_I / voxel_m⌋ in its frame I,
+/// in ascending cell order): p̄ = (1/N) Σ p_i, P̄ = (1/N²) Σ P_i + σ_f² I (σ_f = `sigma_floor_m`), the point_ping of
+/// the cell's middle point (in input order). Why: the laser points' own noise (1σ 4–14 mm at 3 m, mostly along the
+/// ray) is as large as their spacing, so the 16-point neighbourhoods of the raw or octree-subsampled scan (the octree
+/// keeps one raw point per leaf) are blobs, not planes (λ₀/λ₁ 0.44 at the median against the 0.1 a plane must
+/// reach: 92 % of them are refused); a 3 cm mean of ~20 points has a third of the noise (docs/laser_slam.md). The
+/// points' shared navigation errors do not average out, which the floor stands for. The boundary B is kept.
+/// @pre voxel_m > 0; submap.point_ping index-aligned with its points.
+Submap VoxelMeans(const Submap& submap, double voxel_m, double sigma_floor_m);
 
 /// Forms the submap of one hold (see the file comment; `AddHold` range-gates the scans first, `RangeGated`). D[s][k] is
 /// the DR output at step k of scans[s] (D[s].size() == scans[s].step_t_ns.size()); the first step of a hold carries the

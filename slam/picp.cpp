@@ -106,6 +106,7 @@ std::string PicpConfig::Validate() const {
   if (!(degeneracy_ratio > 0.0 && degeneracy_ratio < 1.0)) err << "degeneracy_ratio must be in (0, 1); ";
   if (!use_point_to_point && !use_point_to_plane) err << "at least one stage must be enabled; ";
   if (!(point_to_point_min_sigma_m >= 0.0)) err << "point_to_point_min_sigma_m must be >= 0; ";
+  if (!(robust_scale_m >= 0.0)) err << "robust_scale_m must be >= 0; ";
   return err.str();
 }
 
@@ -295,15 +296,22 @@ const Plane* NeighbourhoodPlane(const PointCloud& ref, std::span<const std::uint
   return plane;
 }
 
+// ψ(s)/s of the Geman–McClure ρ(s) = (s²/2)/(1 + s²/c²): (c²/(c² + s²))²
+double GemanMcClureWeight(double s, double c) {
+  const double k = c * c / (c * c + s * s);
+  return k * k;
+}
+
 // Eq (29)–(30) into the sum of Eq (31): the virtual point a_i = m_i − s ν; a_i − m_i is parallel to ν, so
 // the residual is the scalar s = νᵀ(m_i − p_µ) with variance νᵀ J2⊕ P_ni J2⊕ᵀ ν + σ²_plane(m_i) (the
 // header); with G_n, also the sensitivities to n_i (returned) and, through the plane fit, to its points
 void AddPointToPlaneResidual(const PointCloud& ref, const Plane& pl, const std::vector<std::uint32_t>& plane_idx,
                              const Vector3d& m, const sim::Matrix36d& J1, const Matrix3d& R,
-                             const Matrix3d& P_rotated_n, Matrix63* G_n, System* sys) {
+                             const Matrix3d& P_rotated_n, double robust_scale_m, Matrix63* G_n, System* sys) {
   const Vector3d& nu = pl.normal;
   const double s = pl.Distance(m);
-  const double w = 1.0 / (nu.dot(P_rotated_n * nu) + pl.DistanceVariance(m));
+  double w = 1.0 / (nu.dot(P_rotated_n * nu) + pl.DistanceVariance(m));
+  if (robust_scale_m > 0.0) w *= GemanMcClureWeight(s, robust_scale_m);  // the IRLS weight (slam/picp.h)
   const RowVector6d J = nu.transpose() * J1;
   sys->H += w * J.transpose() * J;
   sys->g -= w * J.transpose() * s;
@@ -346,7 +354,7 @@ void BuildSystem(const PointCloud& ref, const PointCloud& nc, const NewCloudCent
     } else {
       const Plane* pl = NeighbourhoodPlane(ref, w->knn[i], cfg, &w->plane_idx[i], &w->plane[i]);
       if (pl == nullptr) continue;
-      AddPointToPlaneResidual(ref, *pl, w->plane_idx[i], w->m[i], J1, map.R, P_rotated_n, G, &sys);
+      AddPointToPlaneResidual(ref, *pl, w->plane_idx[i], w->m[i], J1, map.R, P_rotated_n, cfg.robust_scale_m, G, &sys);
     }
     if (final_pass) AddNewPointSensitivity(nc, i, smooth, G_n, &sys);
     sys.lever2 += w->m[i].squaredNorm();
@@ -382,13 +390,30 @@ Matrix6d CentroidTwistBasis(const System& sys, const sim::PoseVec& q, double* L)
 
 // Eq (32), Δ = (Jᵀ P_ξ⁻¹ J)⁻¹ Jᵀ P_ξ⁻¹ ξ, in the eigenbasis of the scaled Hessian with the degenerate
 // directions left at their current value
-GaussNewton SolveGaussNewton(const System& sys, const sim::PoseVec& q, double degeneracy_ratio) {
+// the eigen-decomposition of the scaled Hessian; with the rotation held (`estimate_rotation` false) that of its
+// translation block, the three rotation axes given eigenvalue 0 (unobserved by construction): ξ_rot = 0 is δq_rot = 0
+void ScaledHessianEigen(const Matrix6d& Hs, bool estimate_rotation, Vector6d* lam, Matrix6d* V) {
+  if (estimate_rotation) {
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> es(0.5 * (Hs + Hs.transpose()));
+    *lam = es.eigenvalues();
+    *V = es.eigenvectors();
+    return;
+  }
+  const Matrix3d Ht = Hs.topLeftCorner<3, 3>();
+  const Eigen::SelfAdjointEigenSolver<Matrix3d> et(0.5 * (Ht + Ht.transpose()));
+  lam->setZero();
+  V->setZero();
+  V->bottomLeftCorner<3, 3>().setIdentity();  // columns 0–2: the rotation axes
+  lam->tail<3>() = et.eigenvalues();
+  V->topRightCorner<3, 3>() = et.eigenvectors();
+}
+
+GaussNewton SolveGaussNewton(const System& sys, const sim::PoseVec& q, double degeneracy_ratio,
+                             bool estimate_rotation) {
   GaussNewton gn;
   gn.AD = CentroidTwistBasis(sys, q, &gn.L);
   const Matrix6d Hs = gn.AD.transpose() * sys.H * gn.AD;
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> es(0.5 * (Hs + Hs.transpose()));
-  gn.lam = es.eigenvalues();
-  gn.V = es.eigenvectors();
+  ScaledHessianEigen(Hs, estimate_rotation, &gn.lam, &gn.V);
   const double lmax = std::max(gn.lam(5), 1e-300);
   double lmin_observable = lmax;
   for (int k = 0; k < 6; ++k) {
@@ -532,7 +557,7 @@ RegistrationResult RegisterWith(const PointCloud& ref, LazyAssociator& assoc, co
       res.message = "too few associations (" + std::to_string(w.sys.residuals) + ") in iteration " + std::to_string(it);
       return res;
     }
-    const GaussNewton gn = SolveGaussNewton(w.sys, res.q, cfg.degeneracy_ratio);  // Eq (32)
+    const GaussNewton gn = SolveGaussNewton(w.sys, res.q, cfg.degeneracy_ratio, cfg.estimate_rotation);  // Eq (32)
     if (final_pass) {
       Finish(w.sys, gn, nc_in, ref, q0.mean, max_reached, cfg, &res);
       return res;

@@ -121,6 +121,20 @@ namespace seatwin::slam {
 /// | degenerate_at_guess | – | true | reset the degenerate directions to the guess at the end (false: leave them where the iterations put them) |
 /// | centroid_residual | – | true | point-to-plane residual of the new points' neighbourhood centroids |
 /// | point_to_point_min_sigma_m | m | 1.0 | the point-to-point stage runs only when σ_g exceeds this (0: always) |
+/// | robust_scale_m | m | 0 (off) | Geman–McClure scale c of the point-to-plane residuals (below) |
+/// | estimate_rotation | – | true | false: translation only, the rotation held at the guess's (below) |
+///
+/// Two options beyond the thesis, both off by default (the multibeam SLAM does not use them):
+/// - `robust_scale_m` = c > 0 runs the point-to-plane stage as iteratively reweighted least squares: each residual's
+///   weight 1/σ²_s is multiplied by (c² / (c² + s²))², the IRLS weight ψ(s)/s of the Geman–McClure cost
+///   ρ(s) = (s²/2) / (1 + s²/c²), so that residuals beyond a few c (points whose own surface the reference did not
+///   see, associated to a neighbouring one through a wide gate) stop pulling. The covariance is the sandwich above
+///   with those weights.
+/// - `estimate_rotation` = false solves Eq (32) for the translation alone (δq_rot = 0: in the scaled twist
+///   coordinates ξ_rot = 0), the rotation staying at the guess's; the three rotation directions are reported as
+///   degenerate (eigenvalue 0, eigenvectors the rotation axes), so `degenerate_directions` ≥ 3, the covariance along
+///   them is effectively unbounded and a pose-based SLAM updates the translation rows only. For a sensor whose
+///   navigation knows the relative attitude far better than a registration measures it (docs/laser_slam.md).
 /// The most reference points a plane fit uses (`PicpConfig::plane_points` ≤ this).
 inline constexpr int kMaxPlanePoints = 64;
 
@@ -142,6 +156,8 @@ struct PicpConfig {
   bool use_point_to_point = true;
   bool use_point_to_plane = true;
   double point_to_point_min_sigma_m = 1.0;
+  double robust_scale_m = 0.0;
+  bool estimate_rotation = true;
   bool centroid_residual = true;
   bool degenerate_at_guess = true;
 

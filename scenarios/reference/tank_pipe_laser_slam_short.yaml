@@ -64,19 +64,19 @@ sensors:
 # measured NEES per dof.)
 slam: {drift_sigma_fraction: 0.003}
 expect:
-  # measured, DR -> SLAM (ratio) on this file's records re-evaluated offline with the committed estimator (the
-  # rotation gate and the DVL bias model; scenarios::RunLaserDeadReckoning, the scenario's slam: section; #Cells on
-  # the 0.05 m grid; docs/laser_slam.md "The rotation gate and the DVL bias"):
+  # measured, DR -> SLAM (ratio): `seatwin run` of this file at each seed, --threads 1 (docs/laser_slam.md "Means,
+  # translation, Geman-McClure"; #Cells on the 0.05 m grid):
   #   seed | ATE (m)                  | #Cells               | map-to-truth mean (m)    | accepted
-  #   19   | 0.1584 -> 0.1129 (0.713) | 6753 -> 6524 (0.966) | 0.0165 -> 0.0139 (0.842) | 3 of 8
-  #   1    | 0.0716 -> 0.0695 (0.971) | 6557 -> 6476 (0.988) | 0.0145 -> 0.0139 (0.960) | 3 of 8
-  #   2    | 0.2287 -> 0.1844 (0.806) | 7318 -> 7019 (0.959) | 0.0230 -> 0.0176 (0.764) | 3 of 8
-  #   3    | 0.0330 -> 0.0300 (0.909) | 6455 -> 6459 (1.001) | 0.0102 -> 0.0099 (0.966) | 2 of 8
-  #   4    | 0.0689 -> 0.0691 (1.003) | 6710 -> 6683 (0.996) | 0.0126 -> 0.0126 (1.000) | 1 of 8
-  #   5    | 0.0852 -> 0.0834 (0.980) | 6405 -> 6397 (0.999) | 0.0176 -> 0.0173 (0.985) | 2 of 8
-  # The thesis: #Cells 6232 -> 5062 (-18.77 %). The bounds below hold at seeds 19 and 2 only: at seeds 1, 3, 5 SLAM
-  # beats DR on ATE and map-to-truth by 2-9 % (not by the bounds), ties on #Cells at seed 3; at seed 4 it ties (ATE
-  # +0.3 %): 5 of its 8 pairs are transit scans that do not register and 2 hold pairs are rightly rotation-gated.
+  #   19   | 0.1584 -> 0.1217 (0.768) | 6753 -> 6634 (0.982) | 0.0165 -> 0.0136 (0.826) | 8 of 8
+  #   1    | 0.0716 -> 0.0876 (1.224) | 6557 -> 6442 (0.982) | 0.0145 -> 0.0148 (1.017) | 8 of 8
+  #   2    | 0.2287 -> 0.1578 (0.690) | 7318 -> 7038 (0.962) | 0.0230 -> 0.0162 (0.705) | 8 of 8
+  #   3    | 0.0330 -> 0.0199 (0.601) | 6455 -> 6449 (0.999) | 0.0102 -> 0.0089 (0.871) | 8 of 8
+  #   4    | 0.0689 -> 0.0303 (0.439) | 6710 -> 6394 (0.953) | 0.0126 -> 0.0094 (0.751) | 8 of 8
+  #   5    | 0.0852 -> 0.0608 (0.714) | 6405 -> 6392 (0.998) | 0.0176 -> 0.0135 (0.765) | 8 of 8
+  # The thesis: #Cells 6232 -> 5062 (-18.77 %). SLAM beats DR on all three at seeds 19, 2, 3, 4, 5 (the bounds below
+  # hold at 19, 2 and 4; at 3 and 5 #Cells is 0.998-0.999). At seed 1 it loses on ATE and map-to-truth: that run's
+  # AHRS heading bias is 1.23 deg (the magnetic bias, 2.5 sigma of 0.5 deg), common to DR and SLAM and unobservable
+  # from scan-to-scan registration; SE(3)-aligned, SLAM's ATE is 0.87 of DR's there (0.61-0.87 at every seed).
   - {metric: vehicle.mission_complete, above: 0.5}
   - {metric: dr.ate_rmse_m, below: 1.0}
   - {metric: dr.cells, above: 1000}

@@ -39,6 +39,7 @@ seatwin_add_test(laser_slam_test
     laser_scan_fixtures.cpp
     coarse_registration_test.cpp
     laser_slam_test.cpp
+    laser_registration_options_test.cpp
   LIBS seatwin::slam_laser)
 # the scenario key slam.backend and the pose-graph back end inside a run (drives the seatwin executable)
 seatwin_add_test(slam_backend_test
