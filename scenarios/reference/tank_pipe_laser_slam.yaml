@@ -61,11 +61,15 @@ sensors:
 # measured NEES per dof.)
 slam: {drift_sigma_fraction: 0.003}
 expect:
-  # the mission (every hold) flown and both estimates scored. Measured (seed 1, this file's records re-evaluated with
-  # the committed estimator, the rotation gate and the DVL bias model; DR -> SLAM): ATE 0.0784 -> 0.0892 m (1.14),
-  # #Cells (0.05 m) 9256 -> 9419 (1.018), 6 of 22 registrations accepted: SLAM loses on both (before the gate and the
-  # bias model: 0.0647 m and 9355 cells). Seed 2: ATE 0.2984 -> 0.2500 m (0.838), #Cells 11118 -> 10513 (0.946), 7 of
-  # 22 accepted: SLAM wins. Seed 3 not run. docs/laser_slam.md "The rotation gate and the DVL bias". No slam-beats-DR bound.
+  # the mission (every hold) flown and both estimates scored. Measured (`seatwin run` of this file, --threads 1;
+  # DR -> SLAM, ratio; #Cells on the 0.05 m grid; docs/laser_slam.md "Means, translation, Geman-McClure"):
+  #   seed | ATE (m)                  | #Cells                 | map-to-truth mean (m)    | accepted
+  #   1    | 0.0784 -> 0.1044 (1.332) | 9256 -> 9101 (0.983)   | 0.0137 -> 0.0145 (1.058) | 22 of 22
+  #   2    | 0.2984 -> 0.2095 (0.702) | 11118 -> 10382 (0.934) | 0.0326 -> 0.0201 (0.617) | 22 of 22
+  #   3    | 0.0361 -> 0.0201 (0.557) | 9115 -> 9099 (0.998)   | 0.0106 -> 0.0087 (0.827) | 22 of 22
+  # Seed 1's AHRS heading bias is 1.06-1.26 deg (the short run's seed 1 too): unobservable by the registrations, it
+  # rotates DR and SLAM alike; SE(3)-aligned SLAM's ATE is 0.78 of DR's there (0.79 at seed 2, 0.84 at 3).
+  # Thesis: #Cells 6232 -> 5062 (-18.77 %). No slam-beats-DR bound (seed 1).
   - {metric: vehicle.mission_complete, above: 0.5}
   - {metric: dr.ate_rmse_m, below: 1.0}
   - {metric: dr.cells, above: 10}
