@@ -60,12 +60,12 @@ int LaserMapCells(const sim::MapCloud& map, double cell_m, int threads);
 /// hold pairs' association sets chatter a few mm around the optimum), each submap's points as their 3 cm means
 /// (`voxel_m`), pICP for the translation alone with the navigation's relative attitude kept (`estimate_rotation`
 /// false, and so no coarse stage: its rotation would replace the navigation's) and Geman–McClure weights of scale 1 cm
-/// (`robust_scale_m`; docs/laser_slam.md "Means, translation, Geman–McClure"), then the section's keys that the laser SLAM has:
-/// overlap_fraction, gate_probability (the χ² test of the EKF update), drift_sigma_fraction, augmentation_noise_scale,
-/// registration_covariance_scale, update_roll_pitch, degenerate_policy, picp.{degeneracy_ratio, max_iterations,
-/// point_to_point_min_sigma_m}. The multibeam-only keys (submap sizes, chain_heading, min_index_gap, navigation_floor,
-/// frame_anchor, direction_gate, backend, estimate_roll_bias) do not apply: every scan is a submap, every registration
-/// is made by slam::LaserSlam and the back end is its EKF.
+/// (`robust_scale_m`; docs/laser_slam.md "Means, translation, Geman–McClure"), then the section's keys that the laser
+/// SLAM has: overlap_fraction, gate_probability (the χ² test of the EKF update), drift_sigma_fraction,
+/// augmentation_noise_scale, registration_covariance_scale, update_roll_pitch, degenerate_policy,
+/// picp.{degeneracy_ratio, max_iterations, point_to_point_min_sigma_m}. The multibeam-only keys (submap sizes,
+/// chain_heading, min_index_gap, navigation_floor, frame_anchor, direction_gate, backend, estimate_roll_bias) do not
+/// apply: every scan is a submap, every registration is made by slam::LaserSlam and the back end is its EKF.
 slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& section);
 
 /// The DVL's horizontal velocity bias (1σ per body axis, m/s) from its datasheet figure per beam: the Janus
