@@ -70,6 +70,7 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   c.backend = s.backend == "graph" ? SlamBackend::kGraph : SlamBackend::kEkf;
   c.estimate_roll_bias = s.estimate_roll_bias;
   c.roll_bias_rounds = s.roll_bias_rounds;
+  c.blend_corrections = s.blend_corrections;
   c.slam.degenerate_policy = s.degenerate_policy == "skip" ? slam::DegeneratePolicy::kSkip
                                                            : slam::DegeneratePolicy::kSubspace;
   return c;

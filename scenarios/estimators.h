@@ -35,6 +35,9 @@ struct EstimatorConfig {
   /// with estimate_roll_bias: re-registrations with the estimated bias (slam::SolveRollBiasAlternating;
   /// 0 = one solve on the EKF's registrations)
   int roll_bias_rounds = 3;
+  /// the per-ping SLAM trajectory blends the corrections of the two submaps whose centres bracket each ping
+  /// (slam::BlendedCorrectedPose) instead of moving each submap's pings with its own correction alone
+  bool blend_corrections = true;
   /// the multibeam's position in B, m (the OnlineEstimator sets it from calib/ X_BS["mbes"])
   Eigen::Vector3d mbes_p_BS_B_m = Eigen::Vector3d::Zero();
 };

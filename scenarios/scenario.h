@@ -98,6 +98,8 @@ struct SlamSection {
   /// with estimate_roll_bias: at most this many re-registrations of the clouds turned back by b̂, alternated with
   /// the graph's solve (slam::SolveRollBiasAlternating); 0 = one solve on the EKF's registrations
   int roll_bias_rounds = 3;
+  /// the per-ping SLAM trajectory: corrections of the two bracketing submaps blended (false: each submap's own)
+  bool blend_corrections = true;
   PicpSection picp;  ///< pICP overrides (default: idem)
 
   template <class A>
@@ -120,6 +122,7 @@ struct SlamSection {
     a->Visit("backend", &backend, sim::OneOf{{"ekf", "graph"}});
     a->Visit("estimate_roll_bias", &estimate_roll_bias);
     a->Visit("roll_bias_rounds", &roll_bias_rounds, sim::Range{0, 20});
+    a->Visit("blend_corrections", &blend_corrections);
     a->Visit("picp", &picp);
   }
   bool operator==(const SlamSection&) const = default;

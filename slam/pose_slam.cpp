@@ -89,6 +89,15 @@ sim::Gaussian6 GateGuess(const sim::Gaussian6& q0, const PoseSlamConfig& cfg) {
 // (pose_slam.h) all six rows, or without the deg largest-variance directions of T P_q̂ T (T scales rotations by L); with
 // update_roll_pitch false, x, y, z and yaw only, without the directions of their marginal whose scaled variance exceeds
 // pICP's degeneracy threshold (λ_min of the full scaled covariance / degeneracy_ratio)
+sim::PoseVec BlendedCorrectedPose(const sim::PoseVec& X_WB_dr, const sim::PoseVec& X_WIa_dr, const sim::PoseVec& X_WIa,
+                                  const sim::PoseVec& X_WIb_dr, const sim::PoseVec& X_WIb, double alpha) {
+  SEATWIN_DEMAND(alpha >= 0.0 && alpha <= 1.0);
+  const sim::PoseVec Pa = sim::Compound(X_WIa, sim::TailToTail(X_WIa_dr, X_WB_dr));
+  const sim::PoseVec Pb = sim::Compound(X_WIb, sim::TailToTail(X_WIb_dr, X_WB_dr));
+  const Eigen::Vector3d p = (1.0 - alpha) * Pa.head<3>() + alpha * Pb.head<3>();
+  return sim::FromPositionQuaternion(p, sim::ToQuaternion(Pa).slerp(alpha, sim::ToQuaternion(Pb)));
+}
+
 MatrixXd ConstrainedRows(const RegistrationResult& r, int deg, const PoseSlamConfig& cfg) {
   Vector6d t;
   t << 1, 1, 1, r.lever_m, r.lever_m, r.lever_m;

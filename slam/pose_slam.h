@@ -231,6 +231,17 @@ sim::PoseVec RelativeMeasurement(const Eigen::VectorXd& x, std::size_t i, std::s
 Eigen::MatrixXd ConstrainedRows(const RegistrationResult& r, int deg, const PoseSlamConfig& cfg);
 
 /// The filter. Not thread-safe.
+/// A DR pose X_WB (recorded at a time between the central pings of submaps a and b) moved with both submaps'
+/// corrections and blended: P_a = X_WIa' ⊕ (⊖X_WIa ⊕ X_WB), P_b likewise with b (the per-submap rule of
+/// `PoseSlam::CorrectedPose`), the result at position (1 − α) p_a + α p_b and attitude slerp(q_a, q_b, α),
+/// α = (t − t_a)/(t_b − t_a) ∈ [0, 1] the fraction of the time between the two centres. Why: the per-submap rule moves
+/// each submap's DR piece rigidly, so the trajectory steps by the difference of two neighbouring corrections at every
+/// submap boundary (the relative motion across it 1.04–3.94× DR's on the clean multibeam scenarios; docs/slam.md
+/// "The goals"); blended, it is continuous, equal to the submap's own correction at its centre.
+/// @pre 0 ≤ alpha ≤ 1
+sim::PoseVec BlendedCorrectedPose(const sim::PoseVec& X_WB_dr, const sim::PoseVec& X_WIa_dr, const sim::PoseVec& X_WIa,
+                                  const sim::PoseVec& X_WIb_dr, const sim::PoseVec& X_WIb, double alpha);
+
 class PoseSlam {
  public:
   /// @pre config.Validate() is empty.

@@ -34,6 +34,32 @@ std::vector<PoseVec> DrPoses(const test::Survey& s) {
   return out;
 }
 
+TEST(PoseSlam, BlendedCorrectionIsEachSubmapsOwnAtItsEndsAndContinuousBetween) {
+  // a DR pose between the centres of submaps a and b, whose corrections differ by 0.4 m and 2 deg of yaw
+  const sim::PoseVec X_WB = sim::MakePose(10.0, 5.0, 20.0, 0.01, -0.02, 0.6);
+  const sim::PoseVec Xa_dr = sim::MakePose(8.0, 4.0, 20.0, 0.0, 0.0, 0.55),
+                     Xb_dr = sim::MakePose(12.0, 6.0, 20.0, 0, 0, 0.65);
+  const sim::PoseVec Xa = sim::MakePose(8.1, 3.9, 20.05, 0.0, 0.0, 0.56);
+  const sim::PoseVec Xb = sim::MakePose(12.4, 6.2, 19.9, 0.0, 0.0, 0.65 + 2.0 * M_PI / 180.0);
+  const sim::PoseVec Pa = sim::Compound(Xa, sim::TailToTail(Xa_dr, X_WB));  // PoseSlam::CorrectedPose's rule
+  const sim::PoseVec Pb = sim::Compound(Xb, sim::TailToTail(Xb_dr, X_WB));
+  EXPECT_LT(sim::PoseDifference(BlendedCorrectedPose(X_WB, Xa_dr, Xa, Xb_dr, Xb, 0.0), Pa).norm(), 1e-12);
+  EXPECT_LT(sim::PoseDifference(BlendedCorrectedPose(X_WB, Xa_dr, Xa, Xb_dr, Xb, 1.0), Pb).norm(), 1e-12);
+  const sim::PoseVec mid = BlendedCorrectedPose(X_WB, Xa_dr, Xa, Xb_dr, Xb, 0.5);
+  EXPECT_LT((mid.head<3>() - 0.5 * (Pa.head<3>() + Pb.head<3>())).norm(), 1e-12);
+  EXPECT_NEAR(sim::PoseDifference(mid, Pa)(5), 0.5 * sim::PoseDifference(Pb, Pa)(5), 1e-9) << "half the yaw";
+  // continuous: a small change of alpha moves the pose a little
+  double worst = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    const sim::PoseVec p0 = BlendedCorrectedPose(X_WB, Xa_dr, Xa, Xb_dr, Xb, k / 100.0);
+    const sim::PoseVec p1 = BlendedCorrectedPose(X_WB, Xa_dr, Xa, Xb_dr, Xb, (k + 1) / 100.0);
+    worst = std::max(worst, (p1.head<3>() - p0.head<3>()).norm());
+  }
+  EXPECT_LT(worst, 1.01 * (Pb.head<3>() - Pa.head<3>()).norm() / 100.0);
+  // equal corrections: the blend is that correction at any alpha
+  EXPECT_LT(sim::PoseDifference(BlendedCorrectedPose(X_WB, Xa_dr, Xa, Xa_dr, Xa, 0.37), Pa).norm(), 1e-12);
+}
+
 TEST(PoseSlam, ChiSquareQuantileMatchesTables) {
   EXPECT_NEAR(ChiSquareQuantile(0.95, 3), 7.8147, 1e-4);
   EXPECT_NEAR(ChiSquareQuantile(0.99, 1), 6.6349, 1e-4);
