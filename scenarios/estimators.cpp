@@ -67,6 +67,8 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   if (s.picp.degeneracy_ratio) c.slam.picp.degeneracy_ratio = *s.picp.degeneracy_ratio;
   if (s.picp.max_iterations) c.slam.picp.max_iterations = *s.picp.max_iterations;
   if (s.picp.point_to_point_min_sigma_m) c.slam.picp.point_to_point_min_sigma_m = *s.picp.point_to_point_min_sigma_m;
+  if (s.picp.robust_scale_m) c.slam.picp.robust_scale_m = *s.picp.robust_scale_m;
+  if (s.picp.estimate_rotation) c.slam.picp.estimate_rotation = *s.picp.estimate_rotation;
   c.backend = s.backend == "graph" ? SlamBackend::kGraph : SlamBackend::kEkf;
   c.estimate_roll_bias = s.estimate_roll_bias;
   c.roll_bias_rounds = s.roll_bias_rounds;

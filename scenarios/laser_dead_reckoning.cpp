@@ -201,11 +201,10 @@ slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& s) {
   c.slam.picp.max_iterations = 30;
   c.settle_window = 5;
   // the scans' points as 3 cm means, the navigation's relative attitude kept, outliers down-weighted
-  // (docs/laser_slam.md "Registration in the tank: means, translation, Geman–McClure")
+  // (docs/laser_slam.md "Means, translation, Geman–McClure")
   c.voxel_m = 0.03;
   c.slam.picp.estimate_rotation = false;
   c.slam.picp.robust_scale_m = 0.01;
-  c.use_coarse = false;  // its rotation would replace the navigation's
   c.slam.overlap_fraction = s.overlap_fraction;
   c.slam.gate_probability = s.gate_probability;
   c.slam.drift_sigma_fraction = s.drift_sigma_fraction;
@@ -217,6 +216,10 @@ slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& s) {
   if (s.picp.degeneracy_ratio) c.slam.picp.degeneracy_ratio = *s.picp.degeneracy_ratio;
   if (s.picp.max_iterations) c.slam.picp.max_iterations = *s.picp.max_iterations;
   if (s.picp.point_to_point_min_sigma_m) c.slam.picp.point_to_point_min_sigma_m = *s.picp.point_to_point_min_sigma_m;
+  if (s.picp.robust_scale_m) c.slam.picp.robust_scale_m = *s.picp.robust_scale_m;
+  if (s.picp.estimate_rotation) c.slam.picp.estimate_rotation = *s.picp.estimate_rotation;
+  c.use_coarse = c.slam.picp.estimate_rotation;  // translation only: the coarse stage's rotation would replace the
+                                                 // navigation's
   return c;
 }
 

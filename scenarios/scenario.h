@@ -64,12 +64,16 @@ struct PicpSection {
   std::optional<double> degeneracy_ratio;            ///< scaled-Hessian eigenvalue ratio flagged degenerate
   std::optional<int> max_iterations;                 ///< over both stages
   std::optional<double> point_to_point_min_sigma_m;  ///< the point-to-point stage runs when σ_g exceeds this
+  std::optional<double> robust_scale_m;              ///< Geman–McClure scale of the point-to-plane residuals (0: off)
+  std::optional<bool> estimate_rotation;             ///< false: translation only, the navigation's rotation kept
 
   template <class A>
   void Serialize(A* a) {
     a->Visit("degeneracy_ratio", &degeneracy_ratio, sim::Range{1e-12, 0.5});
     a->Visit("max_iterations", &max_iterations, sim::Range{1, 100000});
     a->Visit("point_to_point_min_sigma_m", &point_to_point_min_sigma_m, sim::Range{0.0, 1e3});
+    a->Visit("robust_scale_m", &robust_scale_m, sim::Range{0.0, 1e3});
+    a->Visit("estimate_rotation", &estimate_rotation);
   }
   bool operator==(const PicpSection&) const = default;
 };

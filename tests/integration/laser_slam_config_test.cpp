@@ -49,7 +49,8 @@ TEST(LaserSlamConfig, TheRunsSlamSectionIsTheConfigurationTheLaserSlamRunsWith) 
   WithSlamSection(run,
                   "{overlap_fraction: 0.2, gate_probability: 0.9, registration_covariance_scale: 7.0,\n"
                   "       augmentation_noise_scale: 3.0, update_roll_pitch: false, degenerate_policy: skip,\n"
-                  "       picp: {max_iterations: 2, degeneracy_ratio: 0.02, point_to_point_min_sigma_m: 0.5}}\n");
+                  "       picp: {max_iterations: 2, degeneracy_ratio: 0.02, point_to_point_min_sigma_m: 0.5,\n"
+                  "              robust_scale_m: 0.05, estimate_rotation: true}}\n");
   const scenarios::LaserDeadReckoning set = scenarios::RunLaserDeadReckoning(run);
   ASSERT_TRUE(set.slam_config.has_value());
   const slam::LaserSlamConfig& c = *set.slam_config;
@@ -63,6 +64,14 @@ TEST(LaserSlamConfig, TheRunsSlamSectionIsTheConfigurationTheLaserSlamRunsWith) 
   EXPECT_EQ(c.slam.picp.max_iterations, 2);
   EXPECT_EQ(c.slam.picp.degeneracy_ratio, 0.02);
   EXPECT_EQ(c.slam.picp.point_to_point_min_sigma_m, 0.5);
+  EXPECT_EQ(c.slam.picp.robust_scale_m, 0.05);
+  EXPECT_TRUE(c.slam.picp.estimate_rotation);
+  EXPECT_TRUE(c.use_coarse) << "with the rotation estimated, the coarse stage runs again";
+  // the tank wiring's defaults: 3 cm means, translation only without the coarse stage, Geman-McClure 1 cm
+  EXPECT_EQ(d.voxel_m, 0.03);
+  EXPECT_FALSE(d.slam.picp.estimate_rotation);
+  EXPECT_FALSE(d.use_coarse);
+  EXPECT_EQ(d.slam.picp.robust_scale_m, 0.01);
   EXPECT_NE(d.slam.gate_probability, 0.9);
   EXPECT_NE(d.slam.registration_covariance_scale, 7.0);
   EXPECT_NE(d.slam.picp.max_iterations, 2);
