@@ -388,8 +388,6 @@ Matrix6d CentroidTwistBasis(const System& sys, const sim::PoseVec& q, double* L)
   return A * d.asDiagonal();
 }
 
-// Eq (32), Δ = (Jᵀ P_ξ⁻¹ J)⁻¹ Jᵀ P_ξ⁻¹ ξ, in the eigenbasis of the scaled Hessian with the degenerate
-// directions left at their current value
 // the eigen-decomposition of the scaled Hessian; with the rotation held (`estimate_rotation` false) that of its
 // translation block, the three rotation axes given eigenvalue 0 (unobserved by construction): ξ_rot = 0 is δq_rot = 0
 void ScaledHessianEigen(const Matrix6d& Hs, bool estimate_rotation, Vector6d* lam, Matrix6d* V) {
@@ -408,6 +406,8 @@ void ScaledHessianEigen(const Matrix6d& Hs, bool estimate_rotation, Vector6d* la
   V->topRightCorner<3, 3>() = et.eigenvectors();
 }
 
+// Eq (32), Δ = (Jᵀ P_ξ⁻¹ J)⁻¹ Jᵀ P_ξ⁻¹ ξ, in the eigenbasis of the scaled Hessian with the degenerate
+// directions left at their current value
 GaussNewton SolveGaussNewton(const System& sys, const sim::PoseVec& q, double degeneracy_ratio,
                              bool estimate_rotation) {
   GaussNewton gn;

@@ -124,7 +124,8 @@ namespace seatwin::slam {
 /// | robust_scale_m | m | 0 (off) | Geman–McClure scale c of the point-to-plane residuals (below) |
 /// | estimate_rotation | – | true | false: translation only, the rotation held at the guess's (below) |
 ///
-/// Two options beyond the thesis, both off by default (the multibeam SLAM does not use them):
+/// Two options beyond the thesis, both off by default (the tank's laser runs use both, docs/laser_slam.md; on the
+/// multibeam runs they were measured and left off, docs/slam.md):
 /// - `robust_scale_m` = c > 0 runs the point-to-plane stage as iteratively reweighted least squares: each residual's
 ///   weight 1/σ²_s is multiplied by (c² / (c² + s²))², the IRLS weight ψ(s)/s of the Geman–McClure cost
 ///   ρ(s) = (s²/2) / (1 + s²/c²), so that residuals beyond a few c (points whose own surface the reference did not

@@ -86,9 +86,6 @@ sim::Gaussian6 GateGuess(const sim::Gaussian6& q0, const PoseSlamConfig& cfg) {
 
 }  // namespace
 
-// (pose_slam.h) all six rows, or without the deg largest-variance directions of T P_q̂ T (T scales rotations by L); with
-// update_roll_pitch false, x, y, z and yaw only, without the directions of their marginal whose scaled variance exceeds
-// pICP's degeneracy threshold (λ_min of the full scaled covariance / degeneracy_ratio)
 sim::PoseVec BlendedCorrectedPose(const sim::PoseVec& X_WB_dr, const sim::PoseVec& X_WIa_dr, const sim::PoseVec& X_WIa,
                                   const sim::PoseVec& X_WIb_dr, const sim::PoseVec& X_WIb, double alpha) {
   SEATWIN_DEMAND(alpha >= 0.0 && alpha <= 1.0);
@@ -98,6 +95,9 @@ sim::PoseVec BlendedCorrectedPose(const sim::PoseVec& X_WB_dr, const sim::PoseVe
   return sim::FromPositionQuaternion(p, sim::ToQuaternion(Pa).slerp(alpha, sim::ToQuaternion(Pb)));
 }
 
+// (pose_slam.h) all six rows, or without the deg largest-variance directions of T P_q̂ T (T scales rotations by L); with
+// update_roll_pitch false, x, y, z and yaw only, without the directions of their marginal whose scaled variance exceeds
+// pICP's degeneracy threshold (λ_min of the full scaled covariance / degeneracy_ratio)
 MatrixXd ConstrainedRows(const RegistrationResult& r, int deg, const PoseSlamConfig& cfg) {
   Vector6d t;
   t << 1, 1, 1, r.lever_m, r.lever_m, r.lever_m;
