@@ -347,7 +347,6 @@ int LaserMapCells(const sim::MapCloud& map, double cell_m, int threads) {
   return map.p_W.empty() ? 0 : eval::EvaluateConsistencyFast(map, options, threads).cells_3d;
 }
 
-// `name.cells` on the laser grid (kLaserCellM), the multibeam runs' 0.5 m count kept as `name.cells_0.5m`
 void LaserCellMetrics(const std::string& name, const sim::MapCloud& map, int threads,
                       std::map<std::string, double>* metrics) {
   (*metrics)[name + ".cells_0.5m"] = metrics->at(name + ".cells");

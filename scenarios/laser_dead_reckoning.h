@@ -53,6 +53,11 @@ inline constexpr double kLaserCellM = 0.05;
 /// #Cells of `map` on a 3D grid of `cell_m` (eval::EvaluateConsistencyFast, on `threads` threads); 0 when empty.
 int LaserMapCells(const sim::MapCloud& map, double cell_m, int threads);
 
+/// A laser run's `name.cells` on the laser grid (`kLaserCellM`), the 0.5 m count that eval::MapMetrics wrote there kept
+/// as `name.cells_0.5m` (what `seatwin run` and `seatwin eval` both write). @pre metrics holds `name.cells`.
+void LaserCellMetrics(const std::string& name, const sim::MapCloud& map, int threads,
+                      std::map<std::string, double>* metrics);
+
 /// The laser SLAM's configuration from a scenario's `slam:` section: `LaserSlamConfig::Recommended()` with one
 /// registration per new submap, against the newest overlapping one (consecutive scans overlap by 0.7–0.99 here;
 /// older pairs rarely converge and cost most of the time) and pICP cut at 30 iterations (an accepted registration

@@ -12,6 +12,7 @@
 
 #include "eval/floor.h"
 #include "eval/metrics.h"
+#include "scenarios/laser_dead_reckoning.h"
 #include "scenarios/laser_offline.h"
 #include "scenarios/scenario.h"
 #include "scenes/world_config.h"
@@ -471,7 +472,9 @@ std::map<std::string, double> EvaluateRunDirectory(const fs::path& run_dir) {
     for (const auto& [k, v] : j.items())
       if (v.is_number()) metrics[k] = v.get<double>();
   }
-  const bool bathymetric = !(scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled);
+  // a laser run's maps are scored as `seatwin run` scores them: not bathymetric, #Cells on the laser grid
+  const bool laser = fs::exists(run_dir / kLaserStripesFile);
+  const bool bathymetric = !laser && !(scenario.sensors.mbes && scenario.sensors.mbes->model.pan_tilt.enabled);
   // rewrite in place: evaluation files go through a scratch run directory beside the run (never committed;
   // its destructor removes it), then are copied over
   sim::OutputPolicy scratch_policy;
@@ -482,6 +485,10 @@ std::map<std::string, double> EvaluateRunDirectory(const fs::path& run_dir) {
   std::vector<std::string> streams;
   const std::optional<WallProbe> wall = HarbourWallProbe(scenario);
   EvaluateEstimates(est, truth, ray_scene.get(), bathymetric, scratch, &streams, &metrics, wall);
+  if (laser) {
+    if (!est.dr_map.p_W.empty()) LaserCellMetrics("dr", est.dr_map, eval::Workers(0), &metrics);
+    if (!est.slam_map.p_W.empty()) LaserCellMetrics("slam", est.slam_map, eval::Workers(0), &metrics);
+  }
   if (const auto mbes = LoadMultibeamTruth(run_dir))
     EvaluateTruthPosed(est.submap_pings, est.slam_map.submap_id, *mbes,
                        EstimatorConfigFrom(scenario.slam, !bathymetric).submap.min_range_m, ray_scene.get(),

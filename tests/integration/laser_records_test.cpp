@@ -92,6 +92,31 @@ TEST(LaserRecords, SlamRetriangulatesTheRecordedPixelsToTheRunsCloudsBitForBitAt
   EXPECT_NE(out.find("laser_scanner.yaml"), std::string::npos) << out;
 }
 
+// `seatwin eval` scores a laser run's maps as `seatwin run` did: #Cells on the laser grid (0.05 m, the 0.5 m count as
+// *.cells_0.5m) and no bathymetric CBEE (it wrote the 0.5 m count over dr.cells and added dr.cbee before)
+TEST(LaserRecords, EvalRescoresALaserRunsMapsAsTheRunDid) {
+  const fs::path dir = FreshTempDir("laser_eval"), run = dir / "run";
+  std::ofstream(dir / "laser.yaml") << kScenario;
+  std::string out;
+  ASSERT_EQ(
+      RunSeatwin("run " + (dir / "laser.yaml").string() + " --quiet --threads 2 --no-report --out " + run.string(),
+                 &out),
+      0)
+      << out;
+  const auto Metrics = [&] { return nlohmann::json::parse(std::ifstream(run / "metrics.json")); };
+  const nlohmann::json before = Metrics();
+  ASSERT_TRUE(before.contains("dr.cells") && before.contains("dr.cells_0.5m")) << before.dump();
+  ASSERT_NE(before["dr.cells"], before["dr.cells_0.5m"]) << "the two grids must differ for the check to mean anything";
+  ASSERT_EQ(RunSeatwin("eval " + run.string(), &out), 0) << out;
+  const nlohmann::json after = Metrics();
+  for (const char* k : {"dr.cells", "dr.cells_0.5m", "slam.cells", "slam.cells_0.5m"}) {
+    if (before.contains(k)) {
+      EXPECT_EQ(after.value(k, -1.0), before[k].get<double>()) << k;
+    }
+  }
+  EXPECT_EQ(after.contains("dr.cbee"), before.contains("dr.cbee"));
+}
+
 // sensors.laser_scanner.images (the camera's images in the run, off by default): a bad value is a located
 // refusal (exit 2) naming its key
 TEST(LaserRecords, BadImageSettingsAreLocatedRefusals) {
