@@ -96,13 +96,8 @@ TEST(LaserRecords, SlamRetriangulatesTheRecordedPixelsToTheRunsCloudsBitForBitAt
 // *.cells_0.5m) and no bathymetric CBEE (it wrote the 0.5 m count over dr.cells and added dr.cbee before)
 TEST(LaserRecords, EvalRescoresALaserRunsMapsAsTheRunDid) {
   const fs::path dir = FreshTempDir("laser_eval"), run = dir / "run";
-  std::ofstream(dir / "laser.yaml") << kScenario;
   std::string out;
-  ASSERT_EQ(
-      RunSeatwin("run " + (dir / "laser.yaml").string() + " --quiet --threads 2 --no-report --out " + run.string(),
-                 &out),
-      0)
-      << out;
+  ASSERT_EQ(RunScenarioText(dir, kScenario, run, &out), 0) << out;
   const auto Metrics = [&] { return nlohmann::json::parse(std::ifstream(run / "metrics.json")); };
   const nlohmann::json before = Metrics();
   ASSERT_TRUE(before.contains("dr.cells") && before.contains("dr.cells_0.5m")) << before.dump();

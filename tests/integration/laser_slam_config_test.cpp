@@ -34,13 +34,8 @@ void WithSlamSection(const fs::path& run, const std::string& slam) {
 
 TEST(LaserSlamConfig, TheRunsSlamSectionIsTheConfigurationTheLaserSlamRunsWith) {
   const fs::path dir = FreshTempDir("laser_slam_config"), run = dir / "run";
-  std::ofstream(dir / "laser.yaml") << kScenario;
   std::string out;
-  ASSERT_EQ(
-      RunSeatwin("run " + (dir / "laser.yaml").string() + " --quiet --threads 2 --no-report --out " + run.string(),
-                 &out),
-      0)
-      << out;
+  ASSERT_EQ(RunScenarioText(dir, kScenario, run, &out), 0) << out;
   const scenarios::LaserDeadReckoning defaults = scenarios::RunLaserDeadReckoning(run);
   ASSERT_TRUE(defaults.slam_config.has_value());
   ASSERT_GE(defaults.registrations.size(), 1u) << "the fixture must register at least one pair";

@@ -101,4 +101,11 @@ std::vector<std::string> DiffRunDirs(const fs::path& a, const fs::path& b) {
   return diffs;
 }
 
+int RunScenarioText(const std::filesystem::path& dir, const std::string& scenario_yaml,
+                    const std::filesystem::path& run, std::string* output) {
+  const std::filesystem::path file = dir / "scenario.yaml";
+  std::ofstream(file) << scenario_yaml;
+  return RunSeatwin("run " + file.string() + " --quiet --threads 2 --no-report --out " + run.string(), output);
+}
+
 }  // namespace seatwin::test

@@ -22,6 +22,11 @@ int RunSeatwin(const std::string& args, std::string* output = nullptr);
 /// The same, run from the folder `cwd`.
 int RunSeatwinIn(const std::filesystem::path& cwd, const std::string& args, std::string* output = nullptr);
 
+/// Writes `scenario_yaml` to dir/scenario.yaml and runs it headless: `seatwin run FILE --quiet --threads 2
+/// --no-report --out RUN`; returns the exit code.
+int RunScenarioText(const std::filesystem::path& dir, const std::string& scenario_yaml,
+                    const std::filesystem::path& run, std::string* output = nullptr);
+
 /// A fresh empty temporary folder for one test.
 std::filesystem::path FreshTempDir(const std::string& name);
 
