@@ -307,6 +307,8 @@ nlohmann::json RegisterPair(const RealRun& run, const slam::PointCloud& ref, sim
       {"nees", nees},
       {"nees_with_navigation_floor", nees_floor},
       {"guess_sigma_m", res.guess_sigma_m},
+      {"cost", res.cost},
+      {"associations_last", res.associations.empty() ? 0 : res.associations.back()},
       {"time_s", secs}};
 }
 

@@ -35,8 +35,10 @@ auto ReadIfPresent(const fs::path& run_dir, const std::string& rel, const F& par
 }
 
 // the DR filter as the estimators configure it (scenarios/online_estimator.cpp: from the launch point)
+// and its honest attitude: the AHRS bias and heading random walk it cannot average in P_X_WB, not in P_o
+// (slam/dr_ekf.h)
 slam::DeadReckoningEkf MakeFilter(const sim::NominalCalibration& calib) {
-  slam::DrConfig c = slam::DrConfigFromCalibration(calib);
+  slam::DrConfig c = slam::DrConfigFromCalibration(calib, {}, /*honest_attitude=*/true);
   c.initial_xy_m = calib.initial_position_W_m.head<2>();
   c.initial_sigma_xy_m = calib.initial_position_sigma_m;
   if (const std::string problem = c.Validate(); !problem.empty())
@@ -220,6 +222,7 @@ slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& s) {
   if (s.picp.estimate_rotation) c.slam.picp.estimate_rotation = *s.picp.estimate_rotation;
   c.use_coarse = c.slam.picp.estimate_rotation;  // translation only: the coarse stage's rotation would replace the
                                                  // navigation's
+  c.blend_corrections = s.blend_corrections;
   return c;
 }
 
@@ -227,18 +230,42 @@ double DvlHorizontalBiasSigma(const sensors::nav::DvlConfig& dvl) {
   return dvl.beam_bias_sigma_mps / (std::sqrt(2.0) * std::sin(dvl.beam_angle_deg * M_PI / 180.0));
 }
 
+namespace {
+
+// a noise figure of calib/nominal.json (noise.<sensor>.<key>), nothing without it
+std::optional<double> NoiseBelief(const sim::NominalCalibration& calib, const fs::path& nominal, const char* sensor,
+                                  const char* key) {
+  const auto s = calib.noise.find(sensor);
+  if (s == calib.noise.end()) return std::nullopt;
+  const auto v = s->second.find(key);
+  if (v == s->second.end()) return std::nullopt;
+  if (!(v->second >= 0.0))
+    throw sim::InputError(sim::FileLocation{nominal.string()}, std::string("noise.") + sensor + "." + key,
+                          "a number >= 0", std::to_string(v->second));
+  return v->second;
+}
+
+std::optional<sim::NominalCalibration> CalibrationOfRun(const fs::path& nominal) {
+  if (!fs::exists(nominal)) return std::nullopt;
+  return sim::NominalCalibrationFromJson(sim::ReadFile(nominal), nominal.string());
+}
+
+}  // namespace
+
 double VelocityBiasBelief(const fs::path& run_dir) {
   const fs::path nominal = run_dir / "calib/nominal.json";
-  if (!fs::exists(nominal)) return 0.0;
-  const sim::NominalCalibration calib = sim::NominalCalibrationFromJson(sim::ReadFile(nominal), nominal.string());
-  const auto dvl = calib.noise.find("dvl");
-  if (dvl == calib.noise.end()) return 0.0;
-  const auto bias = dvl->second.find("velocity_bias_mps");
-  if (bias == dvl->second.end()) return 0.0;
-  if (!(bias->second >= 0.0))
-    throw sim::InputError(sim::FileLocation{nominal.string()}, "noise.dvl.velocity_bias_mps", "a number >= 0",
-                          std::to_string(bias->second));
-  return bias->second;
+  const auto calib = CalibrationOfRun(nominal);
+  return calib ? NoiseBelief(*calib, nominal, "dvl", "velocity_bias_mps").value_or(0.0) : 0.0;
+}
+
+void ApplyNavigationBelief(const fs::path& run_dir, bool chain_heading, slam::LaserSlamConfig* c) {
+  const fs::path nominal = run_dir / "calib/nominal.json";
+  const auto calib = CalibrationOfRun(nominal);
+  if (!calib) return;
+  c->velocity_bias_sigma_mps = NoiseBelief(*calib, nominal, "dvl", "velocity_bias_mps").value_or(0.0);
+  c->slam.attitude_bias_sigma_rad = slam::DrConfigFromCalibration(*calib, {}, true).attitude_bias_sigma_rad;
+  c->slam.heading_random_walk_rad_per_sqrt_s =
+      chain_heading ? NoiseBelief(*calib, nominal, "ahrs", "heading_random_walk_rad_per_sqrt_s").value_or(0.0) : 0.0;
 }
 
 std::optional<slam::LaserSlamConfig> LaserSlamConfigOfRun(const fs::path& run_dir) {
@@ -248,7 +275,7 @@ std::optional<slam::LaserSlamConfig> LaserSlamConfigOfRun(const fs::path& run_di
   const SlamSection section = scenario ? scenario->slam : SlamSection{};
   if (!section.enabled) return std::nullopt;
   slam::LaserSlamConfig c = LaserSlamConfigFrom(section);
-  c.velocity_bias_sigma_mps = VelocityBiasBelief(run_dir);
+  ApplyNavigationBelief(run_dir, section.chain_heading, &c);
   if (const std::string problem = c.Validate(); !problem.empty())
     throw sim::InputError(sim::FileLocation{resolved.string()}, "laser SLAM configuration (slam:): " + problem);
   return c;
@@ -290,16 +317,25 @@ LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir, const std::opt
     scans.push_back(ReadScan(scan, path, at_image, gate.min_range_m, gate.max_range_m));
   out.dr_map = PlaceScans(scans, X_WB_dr, X_BS);
   if (!config) return out;
-  // the SLAM: each image's DR pose moved with its submap's correction, X_WI' ⊕ (⊖X_WI ⊕ X_WB,k)
+  // the SLAM. The map: each image's DR pose moved with its submap's correction, X_WI' ⊕ (⊖X_WI ⊕ X_WB,k), so a scan is
+  // placed as the rigid cloud its registrations aligned. The trajectory: with blend_corrections, blended between the
+  // two submaps whose centres bracket the image (slam::CorrectedPoseAt), so it does not step between holds.
   slam::LaserSlam slam(*config);
   std::vector<std::size_t> centre;
   const std::vector<std::size_t> submap_of = RunSlam(scans, D, scan_of, X_BS, &slam, &centre);
   if (submap_of.empty()) return out;
+  slam::SubmapCorrections corrections;
+  for (std::size_t i = 0; i < slam.size(); ++i) {
+    corrections.t_centre_ns.push_back(D[centre[i]].t_ns);
+    corrections.X_WI_dr.push_back(slam.pose_slam().dr_pose(i));
+    corrections.X_WI.push_back(slam.pose_slam().pose(i));
+  }
   for (std::size_t k = 0; k < D.size(); ++k) {
     X_WB_slam.push_back(slam.pose_slam().CorrectedPose(submap_of[k], D[k].X_WB));
     out.slam.push_back(sim::TrajectorySample{});
     out.slam.back().t_ns = D[k].t_ns;
-    out.slam.back().X_WB = X_WB_slam.back();
+    out.slam.back().X_WB = slam::CorrectedPoseAt(corrections, submap_of[k], D[k].t_ns, D[k].X_WB,
+                                                 config->blend_corrections);
   }
   out.slam_map = PlaceScans(scans, X_WB_slam, X_BS);
   out.slam_submaps = slam.size();

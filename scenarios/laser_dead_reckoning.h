@@ -68,8 +68,10 @@ void LaserCellMetrics(const std::string& name, const sim::MapCloud& map, int thr
 /// (`robust_scale_m`; docs/laser_slam.md "Means, translation, Geman–McClure"), then the section's keys that the laser
 /// SLAM has: overlap_fraction, gate_probability (the χ² test of the EKF update), drift_sigma_fraction,
 /// augmentation_noise_scale, registration_covariance_scale, update_roll_pitch, degenerate_policy,
-/// picp.{degeneracy_ratio, max_iterations, point_to_point_min_sigma_m}. The multibeam-only keys (submap sizes,
-/// chain_heading, min_index_gap, navigation_floor, frame_anchor, direction_gate, backend, estimate_roll_bias) do not
+/// picp.{degeneracy_ratio, max_iterations, point_to_point_min_sigma_m, robust_scale_m, estimate_rotation},
+/// blend_corrections (the per-image trajectory); chain_heading acts through `ApplyNavigationBelief`. The multibeam-only
+/// keys (submap sizes,
+/// min_index_gap, navigation_floor, frame_anchor, direction_gate, backend, estimate_roll_bias) do not
 /// apply: every scan is a submap, every registration is made by slam::LaserSlam and the back end is its EKF.
 slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& section);
 
@@ -85,10 +87,20 @@ double DvlHorizontalBiasSigma(const sensors::nav::DvlConfig& dvl);
 /// truth DVL settings. @throws sim::InputError when the file is malformed or the figure is negative.
 double VelocityBiasBelief(const std::filesystem::path& run_dir);
 
+/// What the vehicle believes of its navigation (the run's calib/nominal.json; nothing changed without the file), set in
+/// a laser SLAM configuration: `velocity_bias_sigma_mps` = `VelocityBiasBelief(run_dir)` (the DR filter does not model
+/// the bias); the AHRS roll/pitch bias as `slam.attitude_bias_sigma_rad`, a considered parameter of the reported
+/// covariance; with `chain_heading`, `slam.heading_random_walk_rad_per_sqrt_s` from noise.ahrs (0 without): the
+/// submaps' headings chained from the first one's, whose prior carries the heading bias (slam/pose_slam.h "Chained
+/// heading"), as in the multibeam SLAM (scenarios/online_estimator.cpp). Without the chain every submap's heading is
+/// absolute with the AHRS's averaged white noise (≈ 0.04°), and translation-only registrations then "observe" the
+/// common heading bias that they cannot (the SLAM's heading σ fell from 0.57° to 0.047° at the first registration,
+/// NEES ≈ 750 at the tank's seed 1). @throws sim::InputError when the file is malformed or a figure is negative.
+void ApplyNavigationBelief(const std::filesystem::path& run_dir, bool chain_heading, slam::LaserSlamConfig* config);
+
 /// `LaserSlamConfigFrom` of the run's scenario.resolved.yaml (the defaults of `SlamSection` without one), with
-/// `velocity_bias_sigma_mps` = `VelocityBiasBelief(run_dir)` (the belief in calib/nominal.json; the DR filter does not
-/// model the bias); nothing when its `slam: enabled` is false. @throws sim::InputError when a file or the
-/// configuration is invalid.
+/// `ApplyNavigationBelief(run_dir, slam.chain_heading)`; nothing when its `slam: enabled` is false. @throws
+/// sim::InputError when a file or the configuration is invalid.
 std::optional<slam::LaserSlamConfig> LaserSlamConfigOfRun(const std::filesystem::path& run_dir);
 
 /// The DR pose of B at each laser image and the scans placed with it.

@@ -238,12 +238,21 @@ void OnlineEstimator::FinishSlam() {
   std::size_t ping = 0, points = 0;
   for (const auto& s : out_.submaps) points += s.points.points.size();
   out_.slam_map.p_W.reserve(points), out_.slam_map.submap_id.reserve(points);  // (no regrowth of GB vectors)
+  slam::SubmapCorrections corrections;
+  for (std::size_t i = 0; i < out_.submaps.size(); ++i) {
+    const auto& s = out_.submaps[i];
+    corrections.t_centre_ns.push_back(s.ping_t_ns[s.mp]);
+    corrections.X_WI_dr.push_back(s.X_WI.mean);
+    corrections.X_WI.push_back(out_.slam_X_WI[i]);
+  }
   for (std::size_t i = 0; i < out_.submaps.size(); ++i) {
     const auto& s = out_.submaps[i];
     for (std::size_t k = 0; k < s.ping_t_ns.size(); ++k) {
       while (ping < out_.dr.size() && out_.dr[ping].t_ns < s.ping_t_ns[k]) ++ping;
       if (ping >= out_.dr.size()) break;
-      out_.slam.push_back(Sample(s.ping_t_ns[k], PerPingPose(i, s.ping_t_ns[k], out_.dr[ping].X_WB)));
+      const sim::PoseVec X = slam::CorrectedPoseAt(corrections, i, s.ping_t_ns[k], out_.dr[ping].X_WB,
+                                                   config_.blend_corrections);
+      out_.slam.push_back(Sample(s.ping_t_ns[k], X));
     }
     const sim::PoseVec& X = X_map.size() == out_.submaps.size() ? X_map[i] : out_.slam_X_WI[i];
     if (out_.slam_roll_bias_rad != 0.0) {
@@ -254,20 +263,6 @@ void OnlineEstimator::FinishSlam() {
     }
   }
   slam_finished_ = true;
-}
-
-sim::PoseVec OnlineEstimator::PerPingPose(std::size_t i, sim::TimeNs t_ns, const sim::PoseVec& X_WB_dr) const {
-  const auto& S = out_.submaps;
-  const auto centre = [&](std::size_t j) { return S[j].ping_t_ns[S[j].mp]; };
-  std::size_t a = i, b = i;  // the submaps whose centres bracket t
-  if (t_ns < centre(i) && i > 0) a = i - 1;
-  if (t_ns >= centre(i) && i + 1 < S.size()) b = i + 1;
-  if (!config_.blend_corrections || a == b || centre(b) <= centre(a))
-    return sim::Compound(out_.slam_X_WI[i], sim::TailToTail(S[i].X_WI.mean, X_WB_dr));
-  const double alpha = std::clamp(static_cast<double>(t_ns - centre(a)) / static_cast<double>(centre(b) - centre(a)),
-                                  0.0, 1.0);
-  return slam::BlendedCorrectedPose(X_WB_dr, S[a].X_WI.mean, out_.slam_X_WI[a], S[b].X_WI.mean, out_.slam_X_WI[b],
-                                    alpha);
 }
 
 EstimatorOutputs OnlineEstimator::TakeOutputs() {

@@ -86,8 +86,6 @@ class OnlineEstimator {
   std::size_t records_pending() const { return merger_.pending(); }
 
  private:
-  /// the SLAM pose of DR pose X_WB_dr recorded at t_ns during submap i (FinishSlam's per-ping rule)
-  sim::PoseVec PerPingPose(std::size_t i, sim::TimeNs t_ns, const sim::PoseVec& X_WB_dr) const;
   // the payloads of one stream not yet released, from index `base` on
   template <class T>
   struct Buffer {

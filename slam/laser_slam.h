@@ -94,6 +94,7 @@ PicpConfig LaserPicpConfig();
 /// | loop_candidates | – | 0 (off) | loop closures per new submap: after the newest-first candidates, the older submaps (index ≤ n − loop_min_gap, not yet a candidate) with the largest navigation overlap above `slam.overlap_fraction`, largest first (`Candidates`) |
 /// | loop_min_gap | – | 2 | the smallest index gap of a loop candidate |
 /// | voxel_m | m | 0 (off) | `AddHold` replaces each submap's points by their means per voxel (`VoxelMeans`), in place of PoseSlam's octree (slam.subsample is then ignored); point_sigma_floor_m is added once per mean |
+/// | blend_corrections | – | true | not used here: the per-image trajectory's rule of the caller (`slam::CorrectedPoseAt`'s blend, scenarios/laser_dead_reckoning.cpp) |
 struct LaserSlamConfig {
   PoseSlamConfig slam;
   CoarseRegistrationConfig coarse;
@@ -116,6 +117,7 @@ struct LaserSlamConfig {
   int loop_candidates = 0;
   int loop_min_gap = 2;
   double voxel_m = 0.0;
+  bool blend_corrections = true;
 
   std::string Validate() const;  ///< empty when valid
   /// The tank-structure settings: octree leaves ≤ 3 cm (the laser's density kept), LaserPicpConfig(), six-DoF

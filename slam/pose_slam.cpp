@@ -95,6 +95,18 @@ sim::PoseVec BlendedCorrectedPose(const sim::PoseVec& X_WB_dr, const sim::PoseVe
   return sim::FromPositionQuaternion(p, sim::ToQuaternion(Pa).slerp(alpha, sim::ToQuaternion(Pb)));
 }
 
+sim::PoseVec CorrectedPoseAt(const SubmapCorrections& c, std::size_t i, sim::TimeNs t_ns, const sim::PoseVec& X_WB_dr,
+                             bool blend) {
+  SEATWIN_DEMAND(i < c.X_WI.size() && c.X_WI_dr.size() == c.X_WI.size() && c.t_centre_ns.size() == c.X_WI.size());
+  const auto& T = c.t_centre_ns;
+  std::size_t a = i, b = i;  // the submaps whose centres bracket t
+  if (t_ns < T[i] && i > 0) a = i - 1;
+  if (t_ns >= T[i] && i + 1 < T.size()) b = i + 1;
+  if (!blend || a == b || T[b] <= T[a]) return sim::Compound(c.X_WI[i], sim::TailToTail(c.X_WI_dr[i], X_WB_dr));
+  const double alpha = std::clamp(static_cast<double>(t_ns - T[a]) / static_cast<double>(T[b] - T[a]), 0.0, 1.0);
+  return BlendedCorrectedPose(X_WB_dr, c.X_WI_dr[a], c.X_WI[a], c.X_WI_dr[b], c.X_WI[b], alpha);
+}
+
 // (pose_slam.h) all six rows, or without the deg largest-variance directions of T P_q̂ T (T scales rotations by L); with
 // update_roll_pitch false, x, y, z and yaw only, without the directions of their marginal whose scaled variance exceeds
 // pICP's degeneracy threshold (λ_min of the full scaled covariance / degeneracy_ratio)

@@ -230,7 +230,6 @@ sim::PoseVec RelativeMeasurement(const Eigen::VectorXd& x, std::size_t i, std::s
 /// degeneracy threshold. Precondition: 0 ≤ deg < 6 (deg = 6 constrains nothing: no rows).
 Eigen::MatrixXd ConstrainedRows(const RegistrationResult& r, int deg, const PoseSlamConfig& cfg);
 
-/// The filter. Not thread-safe.
 /// A DR pose X_WB (recorded at a time between the central pings of submaps a and b) moved with both submaps'
 /// corrections and blended: P_a = X_WIa' ⊕ (⊖X_WIa ⊕ X_WB), P_b likewise with b (the per-submap rule of
 /// `PoseSlam::CorrectedPose`), the result at position (1 − α) p_a + α p_b and attitude slerp(q_a, q_b, α),
@@ -242,6 +241,22 @@ Eigen::MatrixXd ConstrainedRows(const RegistrationResult& r, int deg, const Pose
 sim::PoseVec BlendedCorrectedPose(const sim::PoseVec& X_WB_dr, const sim::PoseVec& X_WIa_dr, const sim::PoseVec& X_WIa,
                                   const sim::PoseVec& X_WIb_dr, const sim::PoseVec& X_WIb, double alpha);
 
+/// The corrections of a trajectory's submaps, in submap order (centres ascending): each submap's central time,
+/// its DR pose X_WI and its corrected pose X_WI' (the back end's estimate).
+struct SubmapCorrections {
+  std::vector<sim::TimeNs> t_centre_ns;
+  std::vector<sim::PoseVec> X_WI_dr;
+  std::vector<sim::PoseVec> X_WI;
+};
+
+/// The corrected pose of a DR pose X_WB recorded at t_ns inside submap i: with `blend`, `BlendedCorrectedPose` of the
+/// two submaps whose centres bracket t (i − 1 and i before i's centre, i and i + 1 from it; at the ends submap i's
+/// own), α the fraction of the time between their centres; without, submap i's own X_WI' ⊕ (⊖X_WI ⊕ X_WB).
+/// @pre i < c.X_WI.size(), the three vectors of equal size
+sim::PoseVec CorrectedPoseAt(const SubmapCorrections& c, std::size_t i, sim::TimeNs t_ns, const sim::PoseVec& X_WB_dr,
+                             bool blend);
+
+/// The filter. Not thread-safe.
 class PoseSlam {
  public:
   /// @pre config.Validate() is empty.

@@ -64,19 +64,20 @@ sensors:
 # measured NEES per dof.)
 slam: {drift_sigma_fraction: 0.003}
 expect:
-  # measured, DR -> SLAM (ratio): `seatwin run` of this file at each seed, --threads 1 (docs/laser_slam.md "Means,
-  # translation, Geman-McClure"; #Cells on the 0.05 m grid):
-  #   seed | ATE (m)                  | #Cells               | map-to-truth mean (m)    | accepted
-  #   19   | 0.1584 -> 0.1217 (0.768) | 6753 -> 6634 (0.982) | 0.0165 -> 0.0136 (0.826) | 8 of 8
-  #   1    | 0.0716 -> 0.0876 (1.224) | 6557 -> 6442 (0.982) | 0.0145 -> 0.0148 (1.017) | 8 of 8
-  #   2    | 0.2287 -> 0.1578 (0.690) | 7318 -> 7038 (0.962) | 0.0230 -> 0.0162 (0.705) | 8 of 8
-  #   3    | 0.0330 -> 0.0199 (0.601) | 6455 -> 6449 (0.999) | 0.0102 -> 0.0089 (0.871) | 8 of 8
-  #   4    | 0.0689 -> 0.0303 (0.439) | 6710 -> 6394 (0.953) | 0.0126 -> 0.0094 (0.751) | 8 of 8
-  #   5    | 0.0852 -> 0.0608 (0.714) | 6405 -> 6392 (0.998) | 0.0176 -> 0.0135 (0.765) | 8 of 8
+  # measured, DR -> SLAM (ratio): `seatwin run` of this file at each seed, --threads 1 (docs/laser_slam.md "An honest
+  # heading, the heading floor, a continuous trajectory"; #Cells on the 0.05 m grid; 8 of 8 registrations accepted):
+  #   seed | ATE (m)                  | #Cells               | map-to-truth mean (m)    | SLAM NEES, two-sided
+  #   19   | 0.1584 -> 0.1220 (0.770) | 6753 -> 6631 (0.982) | 0.0165 -> 0.0136 (0.826) | 12.3, 0.78
+  #   1    | 0.0716 -> 0.0876 (1.223) | 6557 -> 6441 (0.982) | 0.0145 -> 0.0147 (1.017) | 6.7, 1.00
+  #   2    | 0.2287 -> 0.1572 (0.688) | 7318 -> 7035 (0.961) | 0.0230 -> 0.0162 (0.703) | 18.5, 0.22
+  #   3    | 0.0330 -> 0.0198 (0.599) | 6455 -> 6450 (0.999) | 0.0102 -> 0.0089 (0.870) | 1.8, 0.56
+  #   4    | 0.0689 -> 0.0296 (0.430) | 6710 -> 6393 (0.953) | 0.0126 -> 0.0094 (0.748) | 3.9, 1.00
+  #   5    | 0.0852 -> 0.0605 (0.711) | 6405 -> 6389 (0.998) | 0.0176 -> 0.0134 (0.763) | 2.7, 0.78
   # The thesis: #Cells 6232 -> 5062 (-18.77 %). SLAM beats DR on all three at seeds 19, 2, 3, 4, 5 (the bounds below
   # hold at 19, 2 and 4; at 3 and 5 #Cells is 0.998-0.999). At seed 1 it loses on ATE and map-to-truth: that run's
-  # AHRS heading bias is 1.23 deg (the magnetic bias, 2.5 sigma of 0.5 deg), common to DR and SLAM and unobservable
-  # from scan-to-scan registration; SE(3)-aligned, SLAM's ATE is 0.87 of DR's there (0.61-0.87 at every seed).
+  # AHRS heading bias is 1.28 deg (the magnetic bias, 2.5 sigma of 0.5 deg), common to DR and SLAM and unobservable
+  # from scan-to-scan registration; the truth turned by it about the start has an ATE of 0.094 m, above DR's 0.072 m
+  # (tests/slam/heading_floor.py), so no registration-based SLAM can beat DR there but by DR's luck.
   - {metric: vehicle.mission_complete, above: 0.5}
   - {metric: dr.ate_rmse_m, below: 1.0}
   - {metric: dr.cells, above: 1000}
@@ -84,3 +85,5 @@ expect:
   - {metric: slam.ate_rmse_m, below_ratio_of: dr.ate_rmse_m, ratio: 0.9}
   - {metric: slam.cells, below_ratio_of: dr.cells, ratio: 0.99}
   - {metric: slam.map_to_truth_mean_m, below_ratio_of: dr.map_to_truth_mean_m, ratio: 0.95}
+  # the SLAM's NEES (6 dof): 1.8-18.5 at the six seeds above; 55-798 before the heading was chained (docs/laser_slam.md)
+  - {metric: slam.nees_mean, below: 25}

@@ -152,6 +152,42 @@ TEST(LaserSlamConfig, TheVelocityBiasIsTheVehiclesBeliefInNominalJson) {
   }
 }
 
+// The AHRS beliefs reach the laser SLAM as they reach the multibeam's (scenarios::ApplyNavigationBelief): the heading
+// random walk chains the submaps' headings (with slam.chain_heading, the default) and the roll/pitch bias is the
+// considered parameter of the reported covariance. Before, the laser SLAM held every submap's heading absolute with the
+// AHRS's averaged white noise and its NEES was ≈ 750 at the tank run's seed 1 (tests/slam/common_heading_test.cpp has
+// the Monte Carlo).
+TEST(LaserSlamConfig, TheAhrsBeliefsChainTheHeadingAndAreConsidered) {
+  const fs::path dir = FreshTempDir("laser_slam_config_ahrs");
+  fs::create_directories(dir / "calib");
+  std::ofstream(dir / "scenario.resolved.yaml")
+      << scenarios::SaveScenario(scenarios::LoadScenarioString(kScenario, "laser.yaml", dir));
+  sim::NominalCalibration belief;
+  belief.noise["ahrs"]["heading_random_walk_rad_per_sqrt_s"] = 1.7e-4;
+  belief.noise["ahrs"]["roll_pitch_bias_rad"] = 8.7e-4;
+  std::ofstream(dir / "calib/nominal.json") << sim::NominalCalibrationToJson(belief);
+  const auto c = scenarios::LaserSlamConfigOfRun(dir);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->slam.heading_random_walk_rad_per_sqrt_s, 1.7e-4);
+  EXPECT_EQ(c->slam.attitude_bias_sigma_rad, Eigen::Vector2d(8.7e-4, 8.7e-4));
+  EXPECT_TRUE(c->blend_corrections);
+  WithSlamSection(dir, "{chain_heading: false, blend_corrections: false}");
+  const auto off = scenarios::LaserSlamConfigOfRun(dir);
+  EXPECT_EQ(off->slam.heading_random_walk_rad_per_sqrt_s, 0.0);
+  EXPECT_EQ(off->slam.attitude_bias_sigma_rad, Eigen::Vector2d(8.7e-4, 8.7e-4));
+  EXPECT_FALSE(off->blend_corrections);
+  belief.noise["ahrs"]["heading_random_walk_rad_per_sqrt_s"] = -1.0;  // a refusal located at the file and key
+  std::ofstream(dir / "calib/nominal.json") << sim::NominalCalibrationToJson(belief);
+  WithSlamSection(dir, "{chain_heading: true}");
+  try {
+    (void)scenarios::LaserSlamConfigOfRun(dir);
+    ADD_FAILURE() << "a negative random walk was accepted";
+  } catch (const sim::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("noise.ahrs.heading_random_walk_rad_per_sqrt_s"), std::string::npos)
+        << e.what();
+  }
+}
+
 // The DVL's belief written into calib/nominal.json carries that bias: the Janus velocity of the datasheet's beam bias
 // (DvlHorizontalBiasSigma, Monte Carlo above), so the tank runs model the 1.98 mm/s they modelled before.
 TEST(LaserSlamConfig, TheDvlBeliefCarriesTheJanusVelocityBias) {

@@ -21,6 +21,7 @@ seatwin_add_test(pose_slam_test
     slam_fixtures.cpp
     pose_slam_fixtures.cpp
     pose_slam_test.cpp
+    common_heading_test.cpp
     usbl_aided_test.cpp
   LIBS seatwin::slam)
 
