@@ -69,6 +69,7 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   if (s.picp.point_to_point_min_sigma_m) c.slam.picp.point_to_point_min_sigma_m = *s.picp.point_to_point_min_sigma_m;
   if (s.picp.robust_scale_m) c.slam.picp.robust_scale_m = *s.picp.robust_scale_m;
   if (s.picp.estimate_rotation) c.slam.picp.estimate_rotation = *s.picp.estimate_rotation;
+  if (s.picp.residual_variance_factor) c.slam.picp.residual_variance_factor = *s.picp.residual_variance_factor;
   c.backend = s.backend == "graph" ? SlamBackend::kGraph : SlamBackend::kEkf;
   c.estimate_roll_bias = s.estimate_roll_bias;
   c.roll_bias_rounds = s.roll_bias_rounds;

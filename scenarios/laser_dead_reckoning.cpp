@@ -220,6 +220,7 @@ slam::LaserSlamConfig LaserSlamConfigFrom(const SlamSection& s) {
   if (s.picp.point_to_point_min_sigma_m) c.slam.picp.point_to_point_min_sigma_m = *s.picp.point_to_point_min_sigma_m;
   if (s.picp.robust_scale_m) c.slam.picp.robust_scale_m = *s.picp.robust_scale_m;
   if (s.picp.estimate_rotation) c.slam.picp.estimate_rotation = *s.picp.estimate_rotation;
+  if (s.picp.residual_variance_factor) c.slam.picp.residual_variance_factor = *s.picp.residual_variance_factor;
   c.use_coarse = c.slam.picp.estimate_rotation;  // translation only: the coarse stage's rotation would replace the
                                                  // navigation's
   c.blend_corrections = s.blend_corrections;

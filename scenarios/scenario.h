@@ -66,6 +66,7 @@ struct PicpSection {
   std::optional<double> point_to_point_min_sigma_m;  ///< the point-to-point stage runs when σ_g exceeds this
   std::optional<double> robust_scale_m;              ///< Geman–McClure scale of the point-to-plane residuals (0: off)
   std::optional<bool> estimate_rotation;             ///< false: translation only, the navigation's rotation kept
+  std::optional<bool> residual_variance_factor;      ///< true: pICP's covariance × max(1, σ̂₀²) (slam/picp.h)
 
   template <class A>
   void Serialize(A* a) {
@@ -74,6 +75,7 @@ struct PicpSection {
     a->Visit("point_to_point_min_sigma_m", &point_to_point_min_sigma_m, sim::Range{0.0, 1e3});
     a->Visit("robust_scale_m", &robust_scale_m, sim::Range{0.0, 1e3});
     a->Visit("estimate_rotation", &estimate_rotation);
+    a->Visit("residual_variance_factor", &residual_variance_factor);
   }
   bool operator==(const PicpSection&) const = default;
 };

@@ -510,6 +510,10 @@ void Finish(const System& sys, const GaussNewton& gn, const PointCloud& nc, cons
   res->degenerate_directions = gn.n_degenerate;
   res->lever_m = gn.L;
   res->cost = sys.cost;
+  const int p = cfg.estimate_rotation ? 6 : 3;
+  const int n = res->associations.empty() ? 0 : res->associations.back();
+  res->variance_factor = n > p ? sys.cost / static_cast<double>(n - p) : 0.0;
+  if (cfg.residual_variance_factor && res->variance_factor > 1.0) res->covariance *= res->variance_factor;
   if (gn.n_degenerate > 0 && cfg.degenerate_at_guess) ResetDegenerateToGuess(gn, q0, &res->q);
   res->termination = max_reached ? PicpTermination::kMaxIterations : PicpTermination::kConverged;
   if (gn.n_degenerate > 0) res->termination = PicpTermination::kDegenerate;

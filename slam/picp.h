@@ -123,6 +123,7 @@ namespace seatwin::slam {
 /// | point_to_point_min_sigma_m | m | 1.0 | the point-to-point stage runs only when σ_g exceeds this (0: always) |
 /// | robust_scale_m | m | 0 (off) | Geman–McClure scale c of the point-to-plane residuals (below) |
 /// | estimate_rotation | – | true | false: translation only, the rotation held at the guess's (below) |
+/// | residual_variance_factor | – | false | true: the covariance scaled by max(1, σ̂₀²), the a-posteriori variance factor (below) |
 ///
 /// Two options beyond the thesis, both off by default (the tank's laser runs use both, docs/laser_slam.md; on the
 /// multibeam runs they were measured and left off, docs/slam.md):
@@ -136,6 +137,12 @@ namespace seatwin::slam {
 ///   degenerate (eigenvalue 0, eigenvectors the rotation axes), so `degenerate_directions` ≥ 3, the covariance along
 ///   them is effectively unbounded and a pose-based SLAM updates the translation rows only. For a sensor whose
 ///   navigation knows the relative attitude far better than a registration measures it (docs/laser_slam.md).
+/// - `residual_variance_factor`: the first-order covariance assumes the residuals have the variances the point and
+///   plane models give them. When the fit leaves them larger (clouds that disagree with each other beyond their
+///   noise: a distorted submap, a wrong association set), the least-squares a-posteriori variance factor
+///   σ̂₀² = cost / (n − p) exceeds 1 (n the last iteration's residuals, p the parameters solved for: 6, or 3 with
+///   `estimate_rotation` false), and the covariance is multiplied by max(1, σ̂₀²) (never shrunk below the model's).
+///   `variance_factor` reports σ̂₀² either way.
 /// The most reference points a plane fit uses (`PicpConfig::plane_points` ≤ this).
 inline constexpr int kMaxPlanePoints = 64;
 
@@ -159,6 +166,7 @@ struct PicpConfig {
   double point_to_point_min_sigma_m = 1.0;
   double robust_scale_m = 0.0;
   bool estimate_rotation = true;
+  bool residual_variance_factor = false;
   bool centroid_residual = true;
   bool degenerate_at_guess = true;
 
@@ -188,6 +196,7 @@ struct RegistrationResult {
   int degenerate_directions = 0;                                   ///< eigenvalues below degeneracy_ratio·λ_max
   double lever_m = 1.0;                                            ///< L used in the scaling
   double cost = 0.0;           ///< Σ Mahalanobis² of the last iteration's residuals
+  double variance_factor = 0.0;  ///< σ̂₀² = cost / (n − p) of the last iteration (see `residual_variance_factor`)
   double guess_sigma_m = 0.0;  ///< σ_g, the prior's median horizontal 1σ at the mapped points (m)
   std::string message;
 };

@@ -238,5 +238,38 @@ TEST(Picp, PrecomputedCentroidsGiveTheSameResult) {
   }
 }
 
+// `residual_variance_factor` (slam/picp.h): point covariances that understate the noise 3× in σ leave residuals 9×
+// their modelled variance; σ̂₀² finds the 9 and the scaled covariance is honest again (NEES of the Monte Carlo draws
+// back in the band), while on correctly modelled noise σ̂₀² stays near 1 and nothing changes.
+TEST(Picp, ResidualVarianceFactorRestoresTheNeesOfUnderstatedPointNoise) {
+  const int runs = 30;
+  PicpConfig plain, scaled;
+  scaled.residual_variance_factor = true;
+  double nees_plain = 0.0, nees_scaled = 0.0, factor_true = 0.0, factor_understated = 0.0;
+  for (int run = 0; run < runs; ++run) {
+    bench::PicpPair pair = bench::MakePicpPair(NeesSpec(), 3000 + run);
+    factor_true += Register(pair.ref, pair.moved, pair.q0, plain).variance_factor;
+    for (auto* cloud : {&pair.ref, &pair.moved})
+      for (Eigen::Matrix3d& P : cloud->covariances) P /= 9.0;  // the model's σ a third of the drawn one
+    const RegistrationResult a = Register(pair.ref, pair.moved, pair.q0, plain);
+    const RegistrationResult b = Register(pair.ref, pair.moved, pair.q0, scaled);
+    factor_understated += b.variance_factor;
+    EXPECT_EQ(a.q, b.q) << "the factor scales the covariance only";
+    const sim::Vector6d ea = Err(a.q, pair.q_true), eb = Err(b.q, pair.q_true);
+    nees_plain += ea.dot(a.covariance.ldlt().solve(ea));
+    nees_scaled += eb.dot(b.covariance.ldlt().solve(eb));
+  }
+  nees_plain /= runs, nees_scaled /= runs, factor_true /= runs, factor_understated /= runs;
+  const auto band = test::NeesBand95(runs, 6);
+  std::cout << "[report] " << runs << " runs: σ̂₀² " << factor_true << " (noise as modelled), " << factor_understated
+            << " (understated 3×); NEES " << nees_plain << " unscaled, " << nees_scaled << " scaled, band ["
+            << band.first << ", " << band.second << "]\n";
+  EXPECT_NEAR(factor_true, 1.0, 0.3);
+  EXPECT_NEAR(factor_understated, 9.0 * factor_true, 0.1 * 9.0 * factor_true);
+  EXPECT_GT(nees_plain, 5.0 * band.second);
+  EXPECT_GT(nees_scaled, band.first);
+  EXPECT_LT(nees_scaled, 1.15 * band.second);  // (the centroid residual's 15 %, above)
+}
+
 }  // namespace
 }  // namespace seatwin::slam
