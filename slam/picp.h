@@ -195,9 +195,9 @@ struct RegistrationResult {
   sim::Matrix6d hessian_eigenvectors = sim::Matrix6d::Identity();  ///< columns, scaled coordinates
   int degenerate_directions = 0;                                   ///< eigenvalues below degeneracy_ratio·λ_max
   double lever_m = 1.0;                                            ///< L used in the scaling
-  double cost = 0.0;           ///< Σ Mahalanobis² of the last iteration's residuals
+  double cost = 0.0;             ///< Σ Mahalanobis² of the last iteration's residuals
   double variance_factor = 0.0;  ///< σ̂₀² = cost / (n − p) of the last iteration (see `residual_variance_factor`)
-  double guess_sigma_m = 0.0;  ///< σ_g, the prior's median horizontal 1σ at the mapped points (m)
+  double guess_sigma_m = 0.0;    ///< σ_g, the prior's median horizontal 1σ at the mapped points (m)
   std::string message;
 };
 
