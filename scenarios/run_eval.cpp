@@ -439,7 +439,18 @@ EstimatorOutputs RunSlamOnDataset(const fs::path& dataset_dir, const fs::path& o
   if (fs::exists(dataset_dir / "scenario.resolved.yaml"))
     section = LoadScenarioFile(dataset_dir / "scenario.resolved.yaml").slam;
   const EstimatorConfig config = EstimatorConfigFrom(section, pan_tilt);
-  const EstimatorOutputs est = RunEstimators(data, config);
+  EstimatorOutputs est = RunEstimators(data, config);
+  // a laser run without multibeam: the laser DR and SLAM, as `seatwin run` ran them (scenarios/laser_dead_reckoning.h;
+  // the scan clouds it reads are the bytes TriangulateLaserDataset writes below)
+  if (data.pings.empty() && fs::exists(dataset_dir / kLaserStripesFile)) {
+    LaserDeadReckoning laser = RunLaserDeadReckoning(dataset_dir);
+    est.dr = std::move(laser.dr);
+    est.slam = std::move(laser.slam);
+    est.dr_map = std::move(laser.dr_map);
+    est.slam_map = std::move(laser.slam_map);
+    est.registrations_attempted = static_cast<int>(laser.registrations.size());
+    est.registrations_accepted = static_cast<int>(laser.slam_registrations_accepted);
+  }
   sim::Manifest manifest;
   manifest.seatwin_version = seatwin_version;
   manifest.scenario_name = "slam of " + dataset_dir.filename().string();

@@ -86,6 +86,16 @@ TEST(LaserRecords, SlamRetriangulatesTheRecordedPixelsToTheRunsCloudsBitForBitAt
     EXPECT_TRUE(sim::ReadFile(slam / "est/laser_scanner/scans" / f) ==
                 sim::ReadFile(run / "sensors/laser_scanner/scans" / f))
         << f << " differs";
+  // and the same trajectories (DR, and the laser SLAM's when it ran), byte for byte
+  std::size_t trajectories = 0;
+  for (const auto& e : fs::directory_iterator(run / "est")) {
+    if (e.path().extension() != ".tum") continue;
+    ++trajectories;
+    const fs::path mine = slam / "est" / e.path().filename();
+    ASSERT_TRUE(fs::exists(mine)) << mine;
+    EXPECT_TRUE(sim::ReadFile(mine) == sim::ReadFile(e.path())) << e.path().filename() << " differs";
+  }
+  EXPECT_GE(trajectories, 1u);
   // the belief is what it triangulates with: without the description, a located refusal
   fs::remove(shared / "calib/laser_scanner.yaml");
   EXPECT_EQ(RunSeatwin("slam " + shared.string() + " --out " + (dir / "slam2").string(), &out), 2) << out;
