@@ -49,6 +49,9 @@ EstimatorConfig EstimatorConfigFrom(const SlamSection& s, bool pan_tilt) {
   EstimatorConfig c;
   // the tuned defaults of slam/pose_slam.h, then the scenario's overrides
   c.slam = pan_tilt ? slam::PoseSlamConfig::RecommendedPanTilt() : slam::PoseSlamConfig::Recommended25D();
+  // pICP's covariance scaled by its fit's a-posteriori variance factor (slam/picp.h; docs/slam.md "The a-posteriori
+  // variance factor": on the full reference surveys the SLAM no longer loses to DR where clouds disagree)
+  c.slam.picp.residual_variance_factor = true;
   c.run_slam = s.enabled;
   c.pan_tilt = pan_tilt;
   c.submap.min_size_m = s.submap_min_size_m;

@@ -125,8 +125,8 @@ namespace seatwin::slam {
 /// | estimate_rotation | – | true | false: translation only, the rotation held at the guess's (below) |
 /// | residual_variance_factor | – | false | true: the covariance scaled by max(1, σ̂₀²), the a-posteriori variance factor (below) |
 ///
-/// Two options beyond the thesis, both off by default (the tank's laser runs use both, docs/laser_slam.md; on the
-/// multibeam runs they were measured and left off, docs/slam.md):
+/// Options beyond the thesis, all off by default here (the tank's laser runs use the first two, docs/laser_slam.md, and
+/// the multibeam runs the third, scenarios::EstimatorConfigFrom; docs/slam.md):
 /// - `robust_scale_m` = c > 0 runs the point-to-plane stage as iteratively reweighted least squares: each residual's
 ///   weight 1/σ²_s is multiplied by (c² / (c² + s²))², the IRLS weight ψ(s)/s of the Geman–McClure cost
 ///   ρ(s) = (s²/2) / (1 + s²/c²), so that residuals beyond a few c (points whose own surface the reference did not

@@ -79,16 +79,16 @@ TEST(SlamBackend, BlendAndPicpOptionKeysParseAndReachTheEstimator) {
   EXPECT_TRUE(d.blend_corrections);
   EXPECT_EQ(d.slam.picp.robust_scale_m, 0.0);
   EXPECT_TRUE(d.slam.picp.estimate_rotation);
-  EXPECT_FALSE(d.slam.picp.residual_variance_factor);
+  EXPECT_TRUE(d.slam.picp.residual_variance_factor);  // on by default in the multibeam runs
   const scenarios::Scenario s = scenarios::LoadScenarioString(
       "schema_version: 1\nrandom_seed: 1\nslam: {blend_corrections: false, picp: {robust_scale_m: 0.1, "
-      "estimate_rotation: false, residual_variance_factor: true}}\n",
+      "estimate_rotation: false, residual_variance_factor: false}}\n",
       "s.yaml", ".");
   const scenarios::EstimatorConfig c = scenarios::EstimatorConfigFrom(s.slam, false);
   EXPECT_FALSE(c.blend_corrections);
   EXPECT_EQ(c.slam.picp.robust_scale_m, 0.1);
   EXPECT_FALSE(c.slam.picp.estimate_rotation);
-  EXPECT_TRUE(c.slam.picp.residual_variance_factor);
+  EXPECT_FALSE(c.slam.picp.residual_variance_factor);
   EXPECT_EQ(scenarios::LoadScenarioString(scenarios::SaveScenario(s), "r.yaml", "."), s);
   try {
     scenarios::LoadScenarioString("schema_version: 1\nrandom_seed: 1\nslam:\n  picp: {robust_scale_m: -1}\n", "s.yaml",

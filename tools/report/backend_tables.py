@@ -2,6 +2,7 @@
 """The SLAM back ends side by side, beside the thesis (docs/slam.md "EKF and pose graph"; issue 22).
 
 usage: backend_tables.py OUT_DIR [BACKEND_A BACKEND_B]   (default: ekf graph)
+       backend_tables.py OUT_DIR --ekf   (every finished run, its own (EKF) figures alone, no copies needed)
 OUT_DIR as tools/report/backend-runs.sh leaves it: OUT_DIR/<scenario>[_seed<N>].<backend>/metrics.json and
 .<backend>.time (user CPU s of `seatwin slam`); without a copy RUN.ekf the EKF column is RUN itself (the default
 back end; `seatwin run`'s figures equal `seatwin slam` + `seatwin eval`'s, docs/slam.md), CPU then "–". Prints Markdown: one row per scenario and seed with both back ends
@@ -104,16 +105,21 @@ GOALS = [
 
 
 def main():
-    if len(sys.argv) not in (2, 4):
+    if len(sys.argv) not in (2, 3, 4) or (len(sys.argv) == 3 and sys.argv[2] != "--ekf"):
         print(__doc__, file=sys.stderr)
         return 2
     out = sys.argv[1]
+    single = len(sys.argv) == 3
     bes = sys.argv[2:4] if len(sys.argv) == 4 else ["ekf", "graph"]
-    runs = sorted({d.rsplit(".", 1)[0] for d in os.listdir(out) if re.search(r"\.(%s)$" % "|".join(bes), d)
-                   and os.path.isdir(os.path.join(out, d))})
+    if single:  # each run's own figures, printed once ("a / a" folded to "a")
+        bes = ["ekf", "ekf"]
+        runs = sorted(d for d in os.listdir(out) if "." not in d and os.path.isfile(os.path.join(out, d, "metrics.json")))
+    else:
+        runs = sorted({d.rsplit(".", 1)[0] for d in os.listdir(out) if re.search(r"\.(%s)$" % "|".join(bes), d)
+                       and os.path.isdir(os.path.join(out, d))})
     print("| scenario | seed | DR ATE m | ATE m %s | removed | RPE slam/dr | CBEE %% vs DR (thesis) | "
           "#Cells %% vs DR (thesis) | map-to-truth m (DR) | NEES | NEES 2-sided | reg. NEES (R) mean, 2-sided | "
-          "pICP better | CPU s |" % " / ".join(bes))
+          "pICP better | CPU s |" % ("ekf" if single else " / ".join(bes)))
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     met = {label: [0, 0, 0] for label, _ in GOALS}  # a, b, rows
     names = []
@@ -121,6 +127,8 @@ def main():
         cells, ms = row(out, run, bes)
         if cells is None:
             continue
+        if single:
+            cells = [re.sub(r"^(.*) / \1( \(|$)", r"\1\2", x) for x in cells]
         print("| " + " | ".join(cells) + " |")
         names.append(base_name(run))
         for label, ok in GOALS:
