@@ -89,9 +89,10 @@ struct ScanPoints {
 };
 
 // the scan clouds in scan order (a folder's listing order is the file system's: sorted, so the map's bytes are not)
-std::vector<std::pair<int, fs::path>> ScanCloudFiles(const fs::path& run_dir) {
+std::vector<std::pair<int, fs::path>> ScanCloudFiles(const fs::path& scans_dir) {
   std::vector<std::pair<int, fs::path>> clouds;
-  for (const auto& e : fs::directory_iterator(run_dir / kLaserScansDir)) {
+  if (!fs::is_directory(scans_dir)) return clouds;
+  for (const auto& e : fs::directory_iterator(scans_dir)) {
     const std::string stem = e.path().stem().string();  // scan_NNNNNN
     if (e.path().extension() == ".ply" && stem.rfind("scan_", 0) == 0 && stem.size() > 5 &&
         stem.find_first_not_of("0123456789", 5) == std::string::npos)
@@ -286,7 +287,8 @@ LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir) {
   return RunLaserDeadReckoning(run_dir, LaserSlamConfigOfRun(run_dir));
 }
 
-LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir, const std::optional<slam::LaserSlamConfig>& config) {
+LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir, const std::optional<slam::LaserSlamConfig>& config,
+                                         const fs::path& scans_dir) {
   LaserDeadReckoning out;
   if (!fs::exists(run_dir / kLaserStripesFile)) return out;
   const fs::path nominal = run_dir / "calib/nominal.json";
@@ -314,7 +316,7 @@ LaserDeadReckoning RunLaserDeadReckoning(const fs::path& run_dir, const std::opt
   // the maps' points: the SLAM's range gate (its default without a SLAM), so DR and SLAM place the same points
   const slam::LaserSlamConfig gate = config ? *config : slam::LaserSlamConfig::Recommended();
   std::vector<ScanPoints> scans;
-  for (const auto& [scan, path] : ScanCloudFiles(run_dir))
+  for (const auto& [scan, path] : ScanCloudFiles(scans_dir.empty() ? run_dir / kLaserScansDir : scans_dir))
     scans.push_back(ReadScan(scan, path, at_image, gate.min_range_m, gate.max_range_m));
   out.dr_map = PlaceScans(scans, X_WB_dr, X_BS);
   if (!config) return out;

@@ -122,9 +122,12 @@ struct LaserDeadReckoning {
 /// @throws sim::InputError when a file is malformed (or the DR configuration is invalid).
 /// The SLAM runs with `LaserSlamConfigOfRun(run_dir)`.
 LaserDeadReckoning RunLaserDeadReckoning(const std::filesystem::path& run_dir);
-/// The same with the SLAM's configuration given (none: DR only). @pre config->Validate() is empty.
+/// The same with the SLAM's configuration given (none: DR only), the scan clouds read from `scans_dir` (empty: the
+/// run's `kLaserScansDir`; `seatwin slam` passes the clouds it triangulated again, as a dataset imported from a bag
+/// has none; no folder: no clouds). @pre config->Validate() is empty.
 LaserDeadReckoning RunLaserDeadReckoning(const std::filesystem::path& run_dir,
-                                         const std::optional<slam::LaserSlamConfig>& config);
+                                         const std::optional<slam::LaserSlamConfig>& config,
+                                         const std::filesystem::path& scans_dir = {});
 
 /// `kLaserRegistrationsCsv`: per registration (`dr.registrations`) the overlap, the coarse stage (success, used,
 /// its error), how pICP ended (termination, iterations, the last iteration's associations, degenerate directions),

@@ -440,10 +440,15 @@ EstimatorOutputs RunSlamOnDataset(const fs::path& dataset_dir, const fs::path& o
     section = LoadScenarioFile(dataset_dir / "scenario.resolved.yaml").slam;
   const EstimatorConfig config = EstimatorConfigFrom(section, pan_tilt);
   EstimatorOutputs est = RunEstimators(data, config);
-  // a laser run without multibeam: the laser DR and SLAM, as `seatwin run` ran them (scenarios/laser_dead_reckoning.h;
-  // the scan clouds it reads are the bytes TriangulateLaserDataset writes below)
+  sim::Manifest manifest;
+  // the laser scanner's pixels triangulated again from the belief (est/laser_scanner/scans/, the run's bytes)
+  TriangulateLaserDataset(dataset_dir, run, &manifest.streams,
+                          static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  // a laser run without multibeam: the laser DR and SLAM as `seatwin run` ran them (scenarios/laser_dead_reckoning.h),
+  // on the clouds just triangulated
   if (data.pings.empty() && fs::exists(dataset_dir / kLaserStripesFile)) {
-    LaserDeadReckoning laser = RunLaserDeadReckoning(dataset_dir);
+    LaserDeadReckoning laser = RunLaserDeadReckoning(dataset_dir, LaserSlamConfigOfRun(dataset_dir),
+                                                     run.Path(kLaserScansEstDir));
     est.dr = std::move(laser.dr);
     est.slam = std::move(laser.slam);
     est.dr_map = std::move(laser.dr_map);
@@ -451,13 +456,9 @@ EstimatorOutputs RunSlamOnDataset(const fs::path& dataset_dir, const fs::path& o
     est.registrations_attempted = static_cast<int>(laser.registrations.size());
     est.registrations_accepted = static_cast<int>(laser.slam_registrations_accepted);
   }
-  sim::Manifest manifest;
   manifest.seatwin_version = seatwin_version;
   manifest.scenario_name = "slam of " + dataset_dir.filename().string();
   WriteEstimates(run, est, &manifest.streams);
-  // the laser scanner's pixels triangulated again from the belief (est/laser_scanner/scans/, the run's bytes)
-  TriangulateLaserDataset(dataset_dir, run, &manifest.streams,
-                          static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   manifest.complete = true;
   run.WriteText("manifest.json", sim::ManifestToJson(manifest));
   run.Commit();
