@@ -74,8 +74,8 @@ expect:
   #   4    | 0.0689 -> 0.0296 (0.430) | 6710 -> 6393 (0.953) | 0.0126 -> 0.0094 (0.748) | 3.9, 1.00
   #   5    | 0.0852 -> 0.0605 (0.711) | 6405 -> 6389 (0.998) | 0.0176 -> 0.0134 (0.763) | 2.7, 0.78
   # The thesis: #Cells 6232 -> 5062 (-18.77 %). SLAM beats DR on all three at seeds 19, 2, 3, 4, 5, and the bounds
-  # below hold there (#Cells: "beats", ratio 1.0; it was 0.99, which seeds 3 and 5 missed at 0.998-0.999). At seed 1 it loses on ATE and map-to-truth: that run's
-  # AHRS heading bias is 1.28 deg (the magnetic bias, 2.5 sigma of 0.5 deg), common to DR and SLAM and unobservable
+  # below hold there (#Cells: "beats", ratio 1.0; it was 0.99, which seeds 3 and 5 missed at 0.998-0.999).
+  # At seed 1 it loses on ATE and map-to-truth: that run's AHRS heading bias is 1.28 deg (the magnetic bias, 2.5 sigma of 0.5 deg), common to DR and SLAM and unobservable
   # from scan-to-scan registration; the truth turned by it about the start has an ATE of 0.094 m, above DR's 0.072 m
   # (tests/slam/heading_floor.py), so no registration-based SLAM can beat DR there but by DR's luck.
   - {metric: vehicle.mission_complete, above: 0.5}
